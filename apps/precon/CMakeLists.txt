@@ -1,0 +1,25 @@
+include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
+
+set(embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_examples.cpp)
+# A list cannot pass through add_custom_command as one argument: join with "|".
+string(REPLACE ";" "|" embed_inputs "${PRECON_THESIS_SCENARIOS}")
+add_custom_command(
+  OUTPUT ${embedded}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} "-DINPUTS=${embed_inputs}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${PRECON_THESIS_SCENARIOS} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the thesis scenarios"
+  VERBATIM)
+
+add_executable(precon_cli
+  main.cpp
+  cli_common.cpp
+  cmd_demo.cpp
+  cmd_graph.cpp
+  cmd_learn.cpp
+  cmd_run.cpp
+  ${embedded}
+)
+set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(precon_cli PRIVATE precon::precon CLI11::CLI11 yaml-cpp precon_warnings)

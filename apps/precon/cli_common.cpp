@@ -1,0 +1,68 @@
+#include "apps/precon/cli_common.hpp"
+
+#include <iostream>
+
+#include "precon/error.hpp"
+#include "precon/model_io.hpp"
+
+namespace precon::cli {
+
+std::shared_ptr<const Model> load(const std::string& path) { return load_source(path); }
+
+std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
+  std::vector<HelperEvent> events;
+  for (const auto& text : texts) {
+    try {
+      events.push_back(parse_helper_event(text));
+    } catch (const Error& e) {
+      throw Error("--helper: " + e.message());
+    }
+  }
+  return events;
+}
+
+UnitId find_unit(const Model& model, const std::string& name) {
+  if (auto unit = model.unit_by_id(name)) return *unit;
+  if (auto where = model.locate(name)) return where->unit;
+  if (const Removal* r = model.removal(name)) {
+    throw Error("--behavior " + name + ": it was removed as irrelevant (in " +
+                std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
+                " demonstrations), so it has no graph");
+  }
+  std::string known;
+  for (const auto& unit : model.units()) known += (known.empty() ? "" : ", ") + unit.id;
+  throw Error("--behavior " + name + ": no such behavior (the model has: " + known + ")");
+}
+
+CLI::Option* add_format_option(CLI::App& command, std::string& format,
+                               const std::vector<std::string>& choices) {
+  format = choices.front();
+  std::string names;
+  for (const auto& c : choices) names += (names.empty() ? "" : "|") + c;
+  return command.add_option("--format", format, "Output format: " + names)
+      ->check(CLI::IsMember(choices))
+      ->capture_default_str();
+}
+
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
+  return command
+      .add_option("--seed", seed, "Seed for breaking ties between equally likely steps")
+      ->capture_default_str();
+}
+
+CLI::Option* add_mode_option(CLI::App& command, std::string& mode) {
+  mode = "imitate";
+  return command
+      .add_option(
+          "--mode", mode,
+          "How to choose steps: imitate (Section 3.4: follow a demonstrated history)")
+      ->check(CLI::IsMember(policy_names()))
+      ->capture_default_str();
+}
+
+void emit(const std::string& text) {
+  std::cout << text;
+  std::cout.flush();
+}
+
+}  // namespace precon::cli

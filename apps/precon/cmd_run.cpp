@@ -1,0 +1,42 @@
+// precon run TASK|MODEL: execute the learned task, with scripted helper events.
+#include "apps/precon/cli_common.hpp"
+#include "precon/describe.hpp"
+#include "precon/json.hpp"
+
+namespace precon::cli {
+
+void add_run_command(CLI::App& app) {
+  struct Options {
+    std::string source;
+    std::uint64_t seed = 0;
+    std::vector<std::string> helpers;
+    std::string format;
+    std::string mode;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "Execute the learned task step by step");
+  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
+      ->required();
+  add_seed_option(*cmd, opt->seed);
+  cmd->add_option("--helper", opt->helpers,
+                  "\"K: STEP\": once K steps are done in total, the helper does STEP "
+                  "(repeatable)");
+  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_mode_option(*cmd, opt->mode);
+  cmd->callback([opt] {
+    auto model = load(opt->source);
+    auto helpers = parse_helpers(opt->helpers);
+    std::shared_ptr<const Policy> policy = make_policy(opt->mode, model);
+    SessionState state = execute(model, policy, opt->seed, helpers);
+    if (opt->format == "json") {
+      nlohmann::json out = execution_json(state);
+      out["seed"] = opt->seed;
+      out["mode"] = opt->mode;
+      emit(out.dump(2) + "\n");
+    } else {
+      emit(execution_text(state));
+    }
+  });
+}
+
+}  // namespace precon::cli

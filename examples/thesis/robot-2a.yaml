@@ -1,0 +1,21 @@
+# The thesis's robot scenario robot-2a (Section 4.2.2, example 1), from
+# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-2a.yaml
+name: "cookie dough, NAO robot scenario 2a"
+behaviors:                 # Table 4.2
+  Su: {name: Add Sugar, amounts: [1], unit: cup}
+  F:  {name: Add Flour, amounts: [1], unit: cup}
+  CC: {name: Add Chocolate Chips, amounts: [1], unit: cup}
+  St: {name: Stir, amounts: [1, 2, 3, 4], unit: time}
+demonstrations:
+  - F(1) Su(1) CC(1) St(1)
+  - Su(1) F(1) St(1) CC(1)
+  - CC(1) St(1) F(1) Su(1)
+thesis:                      # what the thesis shows; read by precon demo and the tests
+  id: robot-2a
+  section: "4.2.2, example 1"
+  shows: "generalization 1.2 on the NAO robot"
+  output: "F(1) Su(1) CC(1) St(1)"
+  valid_outputs:              # every sequence the algorithm can produce (ties broken either way)
+    - "CC(1) St(1) F(1) Su(1)"
+    - "F(1) Su(1) CC(1) St(1)"
+    - "Su(1) F(1) St(1) CC(1)"

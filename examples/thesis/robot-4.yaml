@@ -1,0 +1,21 @@
+# The thesis's robot scenario robot-4 (Section 4.2.4), from
+# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-4.yaml
+name: "cookie dough, NAO robot scenario 4"
+behaviors:                 # Table 4.2
+  Su: {name: Add Sugar, amounts: [1], unit: cup}
+  F:  {name: Add Flour, amounts: [1], unit: cup}
+  CC: {name: Add Chocolate Chips, amounts: [1], unit: cup}
+  St: {name: Stir, amounts: [1, 2, 3, 4], unit: time}
+demonstrations:
+  - Su(1) F(1) St(1) CC(1)
+  - CC(1) Su(1) F(1) St(1)
+  - CC(1) St(1) Su(1) F(1)
+thesis:                      # what the thesis shows; read by precon demo and the tests
+  id: robot-4
+  section: "4.2.4"
+  shows: "generalization 1.3.2 on the NAO robot: Su+F always consecutive"
+  output: "CC(1) Su(1) F(1) St(1)"
+  valid_outputs:              # every sequence the algorithm can produce (ties broken either way)
+    - "CC(1) St(1) Su(1) F(1)"
+    - "CC(1) Su(1) F(1) St(1)"
+  generalized_behaviors: [[Su, F]]

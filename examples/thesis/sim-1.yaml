@@ -1,0 +1,28 @@
+# The thesis's simulation scenario sim-1 (Section 4.1.1), from
+# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-1.yaml
+name: "cookie dough, simulation scenario 1"
+behaviors:                 # Table 4.1
+  Su:  {name: Add Sugar, amounts: [0.5], unit: cup}
+  Sa:  {name: Add Salt, amounts: [1], unit: tsp}
+  BSo: {name: Add Baking Soda, amounts: [1], unit: tsp}
+  F:   {name: Add Flour, amounts: [0.5, 1, 2], unit: cup}
+  CC:  {name: Add Chocolate Chips, amounts: [0.5, 1, 2], unit: cup}
+  BSu: {name: Add Brown Sugar, amounts: [1, 2], unit: cup}
+  V:   {name: Add Vanilla, amounts: [1], unit: tsp}
+  B:   {name: Add Butter, amounts: [0.5, 1, 2], unit: cup}
+  E:   {name: Add Eggs, amounts: [1, 2], unit: egg}
+  N:   {name: Add Nuts, amounts: [0.5, 1, 2], unit: cup}
+  St:  {name: Stir, amounts: [1, 2, 3, 4], unit: time}
+demonstrations:
+  - F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(2) CC(2)
+  - F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(2) CC(2)
+  - F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(2) CC(2)
+thesis:                      # what the thesis shows; read by precon demo and the tests
+  id: sim-1
+  section: "4.1.1"
+  shows: "generalization 1.1: every demonstration in the same exact order"
+  output: "F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(2) CC(2)"
+  valid_outputs:              # every sequence the algorithm can produce (ties broken either way)
+    - "F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(2) CC(2)"
+  helper: ["7: E(1)"]
+  helper_output: "F(2) Sa(1) BSo(1) B(2) BSu(1) Su(0.5) V(1) E(1) E(1) CC(2)"

@@ -1,0 +1,24 @@
+// JSON forms of what precon learned and did (docs/formats.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "precon/model.hpp"
+#include "precon/session.hpp"
+
+namespace precon {
+
+// A number when the amount has a finite decimal form (2, 0.5), else "1/3".
+[[nodiscard]] nlohmann::json amount_json(const Amount& amount);
+// Reads what amount_json writes (and decimal or fraction strings).
+[[nodiscard]] Amount amount_from_json(const nlohmann::json& value);
+
+// {"removed": [...], "units": [{"id", "members", "support", "branches"}]}
+[[nodiscard]] nlohmann::json graph_json(const Model& model);
+[[nodiscard]] nlohmann::json unit_json(const Model& model, UnitId unit);
+// {"behavior": "F", "amount": 2, "actor": "robot"}
+[[nodiscard]] nlohmann::json step_json(const ExecutedStep& step);
+// {"outcome", "steps", "warnings", "divergence"?}
+[[nodiscard]] nlohmann::json execution_json(const SessionState& state);
+
+}  // namespace precon

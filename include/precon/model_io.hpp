@@ -1,0 +1,26 @@
+// The model file: a versioned JSON file that every command accepts in place
+// of a task, with identical results (docs/formats.md).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "precon/model.hpp"
+
+namespace precon {
+
+inline constexpr int kModelFormatVersion = 1;
+
+[[nodiscard]] std::string save_model(const Model& model);
+// Throws Error for a malformed, newer or inconsistent model file.
+[[nodiscard]] Model load_model(std::string_view text, const std::string& file);
+
+// TASK|MODEL: a model file (.json, or text starting with '{') or a task file.
+[[nodiscard]] std::shared_ptr<const Model> load_source(const std::string& path);
+
+// Writes a file through a temporary one renamed into place, so that a failed
+// or interrupted write leaves the old file as it was.
+void write_file_atomically(const std::string& path, std::string_view content);
+
+}  // namespace precon

@@ -1,0 +1,156 @@
+#include "precon/model_io.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "precon/error.hpp"
+#include "precon/json.hpp"
+#include "precon/task_io.hpp"
+#include "src/text_checks.hpp"
+
+namespace precon {
+namespace {
+
+using nlohmann::json;
+
+Location position_to_location(std::string_view text, std::size_t byte,
+                              const std::string& file) {
+  int line = 1;
+  int column = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return Location{file, line, column};
+}
+
+const json& field(const json& object, const char* key, const std::string& file) {
+  auto it = object.find(key);
+  if (it == object.end()) {
+    throw Error(std::string("model file has no '") + key + "'", Location{file, 0, 0});
+  }
+  return *it;
+}
+
+}  // namespace
+
+std::string save_model(const Model& model) {
+  const Task& task = model.task();
+  json behaviors = json::array();
+  for (const auto& spec : task.catalogue.behaviors()) {
+    json amounts = json::array();
+    for (const auto& a : spec.amounts) amounts.push_back(a.to_string());
+    behaviors.push_back({{"id", spec.id},
+                         {"name", spec.name},
+                         {"amounts", amounts},
+                         {"unit", spec.unit}});
+  }
+  json demonstrations = json::array();
+  for (const auto& demo : task.demonstrations)
+    demonstrations.push_back(format_steps(demo.steps));
+  json out = {{"format", "precon-model"},
+              {"version", kModelFormatVersion},
+              {"name", task.name},
+              {"threshold", task.threshold.to_string()},
+              {"catalogue_given", task.catalogue_given},
+              {"behaviors", behaviors},
+              {"demonstrations", demonstrations},
+              {"learned", graph_json(model)}};
+  return out.dump(2) + "\n";
+}
+
+Model load_model(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    auto colon = what.find("parse error");
+    throw Error(
+        "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon)),
+        position_to_location(text, e.byte > 0 ? e.byte - 1 : 0, file));
+  }
+  try {
+    if (!root.is_object() || root.value("format", "") != "precon-model") {
+      throw Error("not a precon model file (expected \"format\": \"precon-model\")",
+                  Location{file, 1, 1});
+    }
+    int version = field(root, "version", file).get<int>();
+    if (version > kModelFormatVersion) {
+      throw Error("model format version " + std::to_string(version) +
+                      " is newer than this precon reads (" +
+                      std::to_string(kModelFormatVersion) + "); upgrade precon",
+                  Location{file, 0, 0});
+    }
+    if (version < 1) throw Error("invalid model format version", Location{file, 0, 0});
+    Task task;
+    task.source = file;
+    task.name = root.value("name", "");
+    auto threshold = Amount::parse(field(root, "threshold", file).get<std::string>());
+    if (!threshold || *threshold > Amount(1)) {
+      throw Error("invalid threshold in model file", Location{file, 0, 0});
+    }
+    task.threshold = *threshold;
+    task.catalogue_given = field(root, "catalogue_given", file).get<bool>();
+    for (const auto& b : field(root, "behaviors", file)) {
+      BehaviorSpec spec{
+          b.at("id").get<std::string>(), b.value("name", ""), {}, b.value("unit", "")};
+      for (const auto& a : b.at("amounts")) spec.amounts.push_back(amount_from_json(a));
+      task.catalogue.add(std::move(spec));
+    }
+    std::size_t index = 0;
+    for (const auto& d : field(root, "demonstrations", file)) {
+      ++index;
+      Location where{file + " (demonstration " + std::to_string(index) + ")", 0, 0};
+      Demonstration demo{parse_steps(d.get<std::string>(), where), where};
+      task.demonstrations.push_back(std::move(demo));
+    }
+    validate(task);
+    Model model = Model::learn(std::move(task));
+    if (root.contains("learned") && root["learned"] != graph_json(model)) {
+      throw Error(
+          "model file is inconsistent: its learned graphs do not match its "
+          "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
+          Location{file, 0, 0});
+    }
+    return model;
+  } catch (const json::exception& e) {
+    throw Error(std::string("malformed model file: ") + e.what(), Location{file, 0, 0});
+  }
+}
+
+std::shared_ptr<const Model> load_source(const std::string& path) {
+  std::string text = read_file(path);
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  bool is_model =
+      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  if (is_model) return std::make_shared<const Model>(load_model(text, path));
+  return std::make_shared<const Model>(Model::learn(parse_task(text, path)));
+}
+
+void write_file_atomically(const std::string& path, std::string_view content) {
+  std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write file", Location{path, 0, 0});
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      std::remove(temp.c_str());
+      throw Error("cannot write file", Location{path, 0, 0});
+    }
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw Error("cannot write file", Location{path, 0, 0});
+  }
+}
+
+}  // namespace precon

@@ -1,0 +1,81 @@
+#include "precon/prefix_index.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace precon {
+namespace {
+
+// The amounts seen on one edge: how often each, and first in which demonstration.
+using AmountVotes = std::map<std::vector<Amount>, std::pair<std::size_t, std::size_t>>;
+
+std::vector<Amount> most_common(const AmountVotes& votes) {
+  const std::vector<Amount>* best = nullptr;
+  std::pair<std::size_t, std::size_t> best_vote{0, 0};
+  for (const auto& [amounts, vote] : votes) {
+    bool better = best == nullptr || vote.first > best_vote.first ||
+                  (vote.first == best_vote.first && vote.second < best_vote.second);
+    if (better) {
+      best = &amounts;
+      best_vote = vote;
+    }
+  }
+  return best == nullptr ? std::vector<Amount>{} : *best;
+}
+
+}  // namespace
+
+PrefixIndex::PrefixIndex(const std::vector<UnitSequence>& demonstrations) {
+  nodes_.emplace_back();
+  std::vector<std::vector<AmountVotes>> votes(1);  // per node, per edge
+  for (std::size_t d = 0; d < demonstrations.size(); ++d) {
+    std::size_t at = 0;
+    for (const auto& step : demonstrations[d]) {
+      auto& edges = nodes_[at].edges;
+      auto it =
+          std::lower_bound(edges.begin(), edges.end(), step.unit,
+                           [](const PrefixEdge& e, UnitId u) { return e.unit < u; });
+      std::size_t slot = static_cast<std::size_t>(it - edges.begin());
+      if (it == edges.end() || it->unit != step.unit) {
+        nodes_.emplace_back();
+        votes.emplace_back();
+        auto& fresh = nodes_[at].edges;  // nodes_ may have moved
+        fresh.insert(fresh.begin() + static_cast<std::ptrdiff_t>(slot),
+                     PrefixEdge{step.unit, 0, {}, nodes_.size() - 1});
+        votes[at].insert(votes[at].begin() + static_cast<std::ptrdiff_t>(slot),
+                         AmountVotes{});
+      }
+      PrefixEdge& edge = nodes_[at].edges[slot];
+      ++edge.count;
+      auto [vote, inserted] = votes[at][slot].try_emplace(step.amounts, 0, d);
+      ++vote->second.first;
+      at = edge.child;
+    }
+    ++nodes_[at].ends;
+  }
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    for (std::size_t e = 0; e < nodes_[n].edges.size(); ++e) {
+      nodes_[n].edges[e].targets = most_common(votes[n][e]);
+    }
+  }
+}
+
+std::optional<std::size_t> PrefixIndex::step(std::size_t node, UnitId unit) const {
+  const auto& edges = nodes_[node].edges;
+  auto it = std::lower_bound(edges.begin(), edges.end(), unit,
+                             [](const PrefixEdge& e, UnitId u) { return e.unit < u; });
+  if (it == edges.end() || it->unit != unit) return std::nullopt;
+  return it->child;
+}
+
+std::optional<std::size_t> PrefixIndex::find(const std::vector<UnitId>& history) const {
+  std::size_t at = root();
+  for (UnitId unit : history) {
+    auto next = step(at, unit);
+    if (!next) return std::nullopt;
+    at = *next;
+  }
+  return at;
+}
+
+}  // namespace precon

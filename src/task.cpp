@@ -1,0 +1,52 @@
+#include "precon/task.hpp"
+
+#include "precon/error.hpp"
+
+namespace precon {
+namespace {
+
+std::string allowed_list(const BehaviorSpec& spec) {
+  std::string out;
+  for (const auto& amount : spec.amounts) {
+    if (!out.empty()) out += ", ";
+    out += amount.to_string();
+  }
+  return out;
+}
+
+void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
+  const BehaviorSpec* spec = catalogue.find(step.behavior);
+  if (spec == nullptr) {
+    std::string known;
+    for (const auto& b : catalogue.behaviors())
+      known += (known.empty() ? "" : ", ") + b.id;
+    throw Error(
+        "unknown behavior '" + step.behavior + "' (the catalogue has: " + known + ")",
+        step.where);
+  }
+  if (!catalogue.allows(step.behavior, step.amount)) {
+    throw Error("behavior '" + step.behavior + "' cannot do " + step.amount.to_string() +
+                    " in one step (allowed: " + allowed_list(*spec) + ")",
+                step.where);
+  }
+}
+
+}  // namespace
+
+void validate(Task& task) {
+  if (task.demonstrations.empty()) {
+    throw Error("the task has no demonstrations", Location{task.source, 0, 0});
+  }
+  for (const auto& demo : task.demonstrations) {
+    if (demo.steps.empty()) throw Error("empty demonstration", demo.where);
+    for (const auto& step : demo.steps) {
+      if (task.catalogue_given) {
+        check_against_catalogue(step, task.catalogue);
+      } else {
+        task.catalogue.allow(step.behavior, step.amount);
+      }
+    }
+  }
+}
+
+}  // namespace precon

@@ -1,0 +1,108 @@
+#include "src/text_checks.hpp"
+
+#include "precon/error.hpp"
+
+namespace precon::detail {
+namespace {
+
+constexpr int kMaxFlowDepth = 200;
+constexpr std::size_t kMaxBlockIndent = 2000;
+
+// Length of the UTF-8 sequence starting at text[i], or 0 if it is invalid.
+std::size_t utf8_length(std::string_view text, std::size_t i) {
+  auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  unsigned char c = byte(i);
+  if (c < 0x80) return 1;
+  std::size_t length = 0;
+  unsigned int min = 0;
+  if ((c & 0xE0) == 0xC0) {
+    length = 2;
+    min = 0x80;
+  } else if ((c & 0xF0) == 0xE0) {
+    length = 3;
+    min = 0x800;
+  } else if ((c & 0xF8) == 0xF0) {
+    length = 4;
+    min = 0x10000;
+  } else {
+    return 0;
+  }
+  if (i + length > text.size()) return 0;
+  unsigned int code = c & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (byte(i + k) & 0x3F);
+  }
+  if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return 0;
+  return length;
+}
+
+}  // namespace
+
+void check_text(std::string_view text, const std::string& file) {
+  int line = 1;
+  int column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] == '\0') {
+      throw Error("binary data (a NUL byte): expected a text file",
+                  Location{file, line, column});
+    }
+    std::size_t length = utf8_length(text, i);
+    if (length == 0) throw Error("invalid UTF-8", Location{file, line, column});
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += length;
+  }
+}
+
+void check_nesting(std::string_view text, const std::string& file) {
+  int line = 1;
+  int depth = 0;
+  std::size_t indent = 0;
+  bool at_line_start = true;
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '\n') {
+      ++line;
+      indent = 0;
+      at_line_start = true;
+      quote = 0;
+      continue;
+    }
+    if (at_line_start) {
+      if (c == ' ' || c == '-') {
+        if (++indent > kMaxBlockIndent) {
+          throw Error("nested too deeply (more than " + std::to_string(kMaxBlockIndent) +
+                          " columns of indentation)",
+                      Location{file, line, static_cast<int>(indent)});
+        }
+        continue;
+      }
+      at_line_start = false;
+    }
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth) {
+        throw Error("nested too deeply (more than " + std::to_string(kMaxFlowDepth) +
+                        " levels of brackets)",
+                    Location{file, line, 0});
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+}  // namespace precon::detail

@@ -1,0 +1,258 @@
+// The precon program, run as a separate process the way users run it.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("precon_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(path(name)) << content;
+    return path(name);
+  }
+
+  Result run(const std::string& args) const {
+    std::string command = std::string(PRECON_BINARY) + " " + args + " >" +
+                          path("out.txt") + " 2>" + path("err.txt") + " </dev/null";
+    int status = std::system(command.c_str());
+    Result r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = test::read_text(path("out.txt"));
+    r.err = test::read_text(path("err.txt"));
+    return r;
+  }
+
+  static std::string example(const std::string& id) { return test::example_path(id); }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunPrintsTheSequenceAndOutcome) {
+  Result r = run("run " + example("sim-7b"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("F(2) F(0.5)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("outcome: done"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RunMarksHelperStepsAndTakesEveryHelperFlag) {
+  Result r = run("run " + example("sim-4") + " --helper '0: CC(2)' --helper '5: B(1)'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "[CC(2)] F(2) Sa(1) BSo(1) BSu(1) [B(1)] B(1) E(2) V(1) Su(0.5)");
+}
+
+TEST_F(Cli, RunJsonHasTheDocumentedKeys) {
+  Result r = run("run " + example("sim-1") + " --helper '7: E(1)' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "done");
+  ASSERT_EQ(j["steps"].size(), 10u);
+  EXPECT_EQ(j["steps"][0],
+            (nlohmann::json{{"behavior", "F"}, {"amount", 2}, {"actor", "robot"}}));
+  EXPECT_EQ(j["steps"][5]["amount"], 0.5);
+  EXPECT_EQ(j["steps"][7]["actor"], "helper");
+  EXPECT_TRUE(j["warnings"].is_array());
+}
+
+TEST_F(Cli, RunReportsDivergenceClearly) {
+  Result r = run("run " + example("sim-4") + " --helper '0: E(2)' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "diverged");
+  EXPECT_NE(j["divergence"]["message"].get<std::string>().find("E(2)"),
+            std::string::npos);
+  Result text = run("run " + example("sim-4") + " --helper '0: E(2)'");
+  EXPECT_NE(text.out.find("diverged at step 1: E(2) fits no demonstration"),
+            std::string::npos)
+      << text.out;
+}
+
+TEST_F(Cli, DifferentSeedsReachDifferentValidSequences) {
+  std::set<std::string> seen;
+  for (int seed = 0; seed < 12; ++seed) {
+    seen.insert(
+        run("run " + example("robot-2a") + " --seed " + std::to_string(seed)).out);
+  }
+  EXPECT_EQ(seen.size(), 3u);
+  EXPECT_EQ(run("run " + example("robot-2a") + " --seed 5").out,
+            run("run " + example("robot-2a") + " --seed 5").out);
+}
+
+TEST_F(Cli, PlainTextTasksWork) {
+  std::string task = write("demos.txt", "# Chapter 3\na b c d\nc a d b\nc d b a\n");
+  Result r = run("run " + task);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("c(1) ", 0), 0u) << r.out;
+}
+
+TEST_F(Cli, LearnWritesAModelThatEveryCommandAcceptsWithIdenticalResults) {
+  std::string model = path("model.json");
+  Result learned = run("learn " + example("sim-7a") + " -o " + model);
+  ASSERT_EQ(learned.exit_code, 0) << learned.err;
+  auto j = nlohmann::json::parse(test::read_text(model));
+  EXPECT_EQ(j["format"], "precon-model");
+  EXPECT_EQ(j["version"], 1);
+  for (const std::string args :
+       {"run {} --seed 3", "run {} --helper '0: B(2)' --format json", "graph {}",
+        "graph {} --format json", "graph {} --behavior St"}) {
+    auto with = [&](const std::string& source) {
+      std::string a = args;
+      return a.replace(a.find("{}"), 2, source);
+    };
+    Result from_task = run(with(example("sim-7a")));
+    Result from_model = run(with(model));
+    EXPECT_EQ(from_task.exit_code, 0) << from_task.err;
+    EXPECT_EQ(from_task.out, from_model.out) << args;
+  }
+}
+
+TEST_F(Cli, GraphTextUsesTheThesisLabels) {
+  std::string task = write("demos.txt", "a b c d\nc a d b\nc d b a\n");
+  Result r = run("graph " + task + " --behavior d");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* label : {"a1", "b2", "c3_1", "c1_1", "a2_1"}) {
+    EXPECT_NE(r.out.find(label), std::string::npos) << label << "\n" << r.out;
+  }
+}
+
+TEST_F(Cli, GraphJsonListsUnitsAndBranches) {
+  Result r = run("graph " + example("sim-4") + " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["removed"].empty());
+  bool found = false;
+  for (const auto& unit : j["units"]) {
+    if (unit["id"] != "B+E+V") continue;
+    found = true;
+    EXPECT_EQ(unit["members"], (nlohmann::json{"B", "E", "V"}));
+    EXPECT_EQ(unit["support"], 1.0);
+    nlohmann::json expected = {{"history", {"CC", "F+Sa+BSo+BSu"}}, {"count", 1}};
+    EXPECT_NE(std::find(unit["branches"].begin(), unit["branches"].end(), expected),
+              unit["branches"].end());
+    nlohmann::json null_branch = {{"history", nlohmann::json::array()}, {"count", 1}};
+    EXPECT_NE(std::find(unit["branches"].begin(), unit["branches"].end(), null_branch),
+              unit["branches"].end());
+  }
+  EXPECT_TRUE(found);
+  Result removed = run("graph " + example("sim-5a") + " --format json");
+  EXPECT_EQ(nlohmann::json::parse(removed.out)["removed"], (nlohmann::json{"N"}));
+}
+
+TEST_F(Cli, DemoRunsEveryScenarioAndAgreesWithTheThesis) {
+  Result r = run("demo");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  for (const auto& id : test::example_ids()) {
+    EXPECT_NE(r.out.find("━━ " + id + " "), std::string::npos) << id;
+  }
+  EXPECT_NE(r.out.find("removed N: in 1 of 3 demonstrations"), std::string::npos);
+  EXPECT_NE(r.out.find("generalized behavior F+Sa+BSo+BSu"), std::string::npos);
+  EXPECT_NE(r.out.find("St total 5"), std::string::npos);
+  EXPECT_EQ(r.out.find("✗"), std::string::npos) << r.out;
+}
+
+struct BadCall {
+  const char* name;
+  std::string args;
+  std::string file_content;  // written to bad.yaml when not empty
+  const char* message_part;
+};
+
+void PrintTo(const BadCall& bad, std::ostream* os) { *os << bad.name; }
+
+class CliErrors : public Cli, public ::testing::WithParamInterface<BadCall> {};
+
+TEST_P(CliErrors, ExitTwoWithAMessageAndNothingWritten) {
+  const BadCall& bad = GetParam();
+  if (!bad.file_content.empty()) write("bad.yaml", bad.file_content);
+  std::string args = bad.args;
+  for (auto at = args.find("DIR/"); at != std::string::npos; at = args.find("DIR/")) {
+    args.replace(at, 4, dir_.string() + "/");
+  }
+  Result r = run(args);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find(bad.message_part), std::string::npos) << r.err;
+  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  EXPECT_FALSE(fs::exists(path("model.json")));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, CliErrors,
+    ::testing::Values(
+        BadCall{"missing_file", "run DIR/none.yaml", "", "none.yaml: cannot open file"},
+        BadCall{"bad_step", "learn DIR/bad.yaml -o DIR/model.json",
+                "demonstrations:\n  - F(2) St(\n", "bad.yaml:2:13: expected ')'"},
+        BadCall{"unknown_behavior", "run DIR/bad.yaml",
+                "behaviors:\n  F: {amounts: [1]}\ndemonstrations:\n  - F(1) X\n",
+                "bad.yaml:4:10: unknown behavior 'X'"},
+        BadCall{"bad_helper", "run DIR/bad.yaml --helper 'x: F'",
+                "demonstrations:\n  - F\n", "--helper"},
+        BadCall{"unknown_flag", "run DIR/bad.yaml --frobnicate",
+                "demonstrations:\n  - F\n", "frobnicate"},
+        BadCall{"bad_format", "run DIR/bad.yaml --format xml", "demonstrations:\n  - F\n",
+                "format"},
+        BadCall{"no_command", "", "", "subcommand"},
+        BadCall{"unknown_behavior_flag", "graph DIR/bad.yaml --behavior Q",
+                "demonstrations:\n  - F\n", "no such behavior"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST_F(Cli, AFailedLearnLeavesTheOldModelIntact) {
+  std::string model = path("keep.json");
+  ASSERT_EQ(run("learn " + example("sim-1") + " -o " + model).exit_code, 0);
+  std::string before = test::read_text(model);
+  write("bad.yaml", "demonstrations:\n  - F(\n");
+  EXPECT_EQ(run("learn " + path("bad.yaml") + " -o " + model).exit_code, 2);
+  EXPECT_EQ(test::read_text(model), before);
+}
+
+TEST_F(Cli, EditedOrNewerModelFilesAreRejected) {
+  std::string model = path("m.json");
+  ASSERT_EQ(run("learn " + example("sim-4") + " -o " + model).exit_code, 0);
+  auto j = nlohmann::json::parse(test::read_text(model));
+  j["learned"]["units"][0]["branches"][0]["count"] = 99;
+  write("edited.json", j.dump());
+  Result edited = run("run " + path("edited.json"));
+  EXPECT_EQ(edited.exit_code, 2);
+  EXPECT_NE(edited.err.find("inconsistent"), std::string::npos) << edited.err;
+  j = nlohmann::json::parse(test::read_text(model));
+  j["version"] = 99;
+  write("newer.json", j.dump());
+  Result newer = run("run " + path("newer.json"));
+  EXPECT_EQ(newer.exit_code, 2);
+  EXPECT_NE(newer.err.find("newer"), std::string::npos) << newer.err;
+  std::string text = test::read_text(model);
+  write("truncated.json", text.substr(0, text.size() / 2));
+  Result truncated = run("run " + path("truncated.json"));
+  EXPECT_EQ(truncated.exit_code, 2);
+  EXPECT_NE(truncated.err.find("truncated.json:"), std::string::npos) << truncated.err;
+}
+
+}  // namespace
+}  // namespace precon

@@ -1,0 +1,157 @@
+// The thesis's guarantee, over random demonstrations: the robot never
+// produces an execution inconsistent with the demonstrations.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+
+#include "precon/json.hpp"
+#include "precon/model_io.hpp"
+#include "precon/policy.hpp"
+#include "precon/run.hpp"
+#include "precon/task_io.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+// Random demonstrations over a few behaviors, with repeats and amounts.
+rc::Gen<std::string> demonstrations_text() {
+  return rc::gen::exec([] {
+    int behaviors = *rc::gen::inRange(1, 7);
+    int count = *rc::gen::inRange(1, 7);
+    std::string text;
+    for (int d = 0; d < count; ++d) {
+      int length = *rc::gen::inRange(1, 10);
+      for (int s = 0; s < length; ++s) {
+        int b = *rc::gen::inRange(0, behaviors);
+        int amount = *rc::gen::inRange(1, 4);
+        text += "b" + std::to_string(b) + "(" + std::to_string(amount) + ") ";
+      }
+      text += "\n";
+    }
+    return text;
+  });
+}
+
+bool is_demonstrated(const Model& model, const std::vector<UnitId>& history) {
+  for (const auto& demo : model.normalized().demonstrations) {
+    if (demo.size() != history.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < demo.size() && same; ++i)
+      same = demo[i].unit == history[i];
+    if (same) return true;
+  }
+  return false;
+}
+
+std::shared_ptr<const Model> learn(const std::string& text) {
+  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
+}
+
+RC_GTEST_PROP(Guarantee, EveryExecutionIsADemonstrationReadAsUnits, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  auto state = execute(model, make_policy("imitate", model), seed);
+  RC_ASSERT(state.outcome == Outcome::done);
+  RC_ASSERT(is_demonstrated(*model, state.history));
+  RC_ASSERT(state.warnings.empty());
+}
+
+RC_GTEST_PROP(Guarantee, EveryStepReachesAnAmountADemonstrationUsedThere, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  auto state = execute(model, make_policy("imitate", model), seed);
+  std::vector<Step> executed;
+  for (const auto& s : state.steps) executed.push_back(Step{s.behavior, s.amount, {}});
+  auto totals = aggregate_repeats(executed);
+  for (std::size_t i = 0; i < totals.size(); ++i) {
+    bool used = false;
+    for (const auto& demo : model->normalized().aggregated) {
+      if (demo.size() <= i || demo[i].amount != totals[i].amount) continue;
+      bool same_prefix = true;
+      for (std::size_t k = 0; k <= i && same_prefix; ++k) {
+        same_prefix = demo[k].behavior == totals[k].behavior;
+      }
+      used = used || same_prefix;
+    }
+    RC_ASSERT(used);
+  }
+}
+
+RC_GTEST_PROP(Guarantee, TheLiteralSectionThreeFourProcedureChoosesIdentically, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  auto fast = execute(model, make_policy("imitate", model), seed);
+  auto literal = execute(model, make_policy("literal", model), seed);
+  RC_ASSERT(fast.history == literal.history);
+  RC_ASSERT(fast.outcome == literal.outcome);
+  // And at every prefix of the way, the same applicable units and counts.
+  ImitatePolicy imitate(model);
+  LiteralImitatePolicy scan(model);
+  std::vector<UnitId> prefix;
+  for (UnitId u : fast.history) {
+    auto a = imitate.options(prefix);
+    auto b = scan.options(prefix);
+    RC_ASSERT(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      RC_ASSERT(a[i].unit == b[i].unit);
+      RC_ASSERT(a[i].weight == b[i].weight);
+    }
+    prefix.push_back(u);
+  }
+}
+
+RC_GTEST_PROP(Guarantee, SameSeedSameOutput, ()) {
+  std::string text = *demonstrations_text();
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  auto a = learn(text);
+  auto b = learn(text);
+  RC_ASSERT(test::run_sequence(a, seed) == test::run_sequence(b, seed));
+}
+
+RC_GTEST_PROP(Guarantee, AHelperDoingPartOfTheRobotsStepKeepsTheExecutionConsistent, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Session session(model, make_policy("imitate", model), seed);
+  while (auto proposal = session.next()) {
+    bool helps = *rc::gen::inRange(0, 3) == 0;
+    session.record(proposal->step, helps ? Actor::helper : Actor::robot);
+  }
+  RC_ASSERT(session.outcome() == Outcome::done);
+  RC_ASSERT(is_demonstrated(*model, session.state().history));
+}
+
+RC_GTEST_PROP(Guarantee, AnyHelperStepEndsDoneOrDivergedNeverInconsistent, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Session session(model, make_policy("imitate", model), seed);
+  const auto& behaviors = model->catalogue().behaviors();
+  for (int i = 0; i < 40 && session.outcome() == Outcome::in_progress; ++i) {
+    if (*rc::gen::inRange(0, 4) == 0) {
+      const auto& spec = behaviors[*rc::gen::inRange<std::size_t>(0, behaviors.size())];
+      session.record(Step{spec.id, spec.amounts.front(), {}}, Actor::helper);
+    } else if (auto p = session.next()) {
+      session.record(p->step, Actor::robot);
+    }
+  }
+  auto outcome = session.outcome();
+  RC_ASSERT(outcome != Outcome::stuck);
+  if (outcome == Outcome::done)
+    RC_ASSERT(is_demonstrated(*model, session.state().history));
+  if (outcome == Outcome::diverged) RC_ASSERT(session.state().divergence.has_value());
+}
+
+RC_GTEST_PROP(ModelFile, RoundTripGivesTheSameModelAndRuns, ()) {
+  auto model = learn(*demonstrations_text());
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  std::string saved = save_model(*model);
+  auto loaded = std::make_shared<const Model>(load_model(saved, "model.json"));
+  RC_ASSERT(graph_json(*loaded) == graph_json(*model));
+  RC_ASSERT(save_model(*loaded) == saved);
+  RC_ASSERT(test::run_sequence(loaded, seed) == test::run_sequence(model, seed));
+}
+
+}  // namespace
+}  // namespace precon

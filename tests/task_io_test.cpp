@@ -1,0 +1,150 @@
+#include "precon/task_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "precon/error.hpp"
+
+namespace precon {
+namespace {
+
+constexpr const char* kTask = R"(name: cookie dough, scenario 4
+threshold: 0.5
+behaviors:
+  F:  {name: Add Flour, amounts: [0.5, 1, 2], unit: cup}
+  St: {name: Stir, amounts: [1, 2, 3, 4], unit: time}
+demonstrations:
+  - F(2) St(1) St(2)
+  - St(3) F(1) F(1)
+)";
+
+TEST(TaskYaml, ReadsTheDocumentedFormat) {
+  Task task = parse_task_yaml(kTask, "task.yaml");
+  EXPECT_EQ(task.name, "cookie dough, scenario 4");
+  EXPECT_EQ(task.threshold, Amount(1, 2));
+  ASSERT_TRUE(task.catalogue_given);
+  ASSERT_EQ(task.catalogue.behaviors().size(), 2u);
+  EXPECT_EQ(task.catalogue.find("F")->name, "Add Flour");
+  EXPECT_EQ(task.catalogue.find("F")->unit, "cup");
+  EXPECT_EQ(task.catalogue.find("St")->amounts.size(), 4u);
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  EXPECT_EQ(format_steps(task.demonstrations[1].steps), "St(3) F(1) F(1)");
+  EXPECT_EQ(task.demonstrations[1].steps[1].where.line, 8);
+  EXPECT_EQ(task.demonstrations[1].steps[1].where.column, 11);
+}
+
+TEST(TaskYaml, DemonstrationsMayBeListsOfSteps) {
+  Task task = parse_task_yaml("demonstrations:\n  - [F(2), St]\n", "t.yaml");
+  EXPECT_EQ(format_steps(task.demonstrations[0].steps), "F(2) St(1)");
+}
+
+TEST(TaskYaml, WithoutCatalogueEveryBehaviorSeenIsDeclaredWithItsAmounts) {
+  Task task = parse_task_yaml("demonstrations:\n  - F(2) St(1) St(2)\n  - St(3) F(1)\n",
+                              "t.yaml");
+  EXPECT_FALSE(task.catalogue_given);
+  ASSERT_NE(task.catalogue.find("St"), nullptr);
+  EXPECT_EQ(task.catalogue.find("St")->amounts,
+            (std::vector<Amount>{Amount(1), Amount(2), Amount(3)}));
+  EXPECT_EQ(task.catalogue.find("F")->amounts,
+            (std::vector<Amount>{Amount(1), Amount(2)}));
+  EXPECT_EQ(task.threshold, Amount(1, 2));
+}
+
+struct BadTask {
+  const char* name;
+  const char* text;
+  int line;
+  int column;
+  const char* message_part;
+};
+
+void PrintTo(const BadTask& bad, std::ostream* os) { *os << bad.name; }
+
+class TaskErrors : public ::testing::TestWithParam<BadTask> {};
+
+TEST_P(TaskErrors, NameFileLineColumnAndWhatWasExpected) {
+  const BadTask& bad = GetParam();
+  try {
+    (void)parse_task_yaml(bad.text, "bad.yaml");
+    FAIL() << "accepted " << bad.name;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, "bad.yaml") << e.what();
+    EXPECT_EQ(e.where().line, bad.line) << e.what();
+    if (bad.column > 0) {
+      EXPECT_EQ(e.where().column, bad.column) << e.what();
+    }
+    EXPECT_NE(std::string(e.what()).find(bad.message_part), std::string::npos)
+        << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, TaskErrors,
+    ::testing::Values(
+        BadTask{"empty", "", 1, 1, "expected a task"},
+        BadTask{"no demonstrations", "name: x\n", 1, 1, "no 'demonstrations'"},
+        BadTask{"empty list", "demonstrations: []\n", 1, 17, "non-empty list"},
+        BadTask{"empty demonstration", "demonstrations:\n  - ''\n", 2, 5,
+                "empty demonstration"},
+        BadTask{"unknown behavior",
+                "behaviors:\n  F: {amounts: [1]}\ndemonstrations:\n  - F(1) X(1)\n", 4,
+                10, "unknown behavior 'X'"},
+        BadTask{"amount not allowed",
+                "behaviors:\n  F: {amounts: [0.5, 1]}\ndemonstrations:\n  - F(2)\n", 4, 5,
+                "cannot do 2 in one step (allowed: 0.5, 1)"},
+        BadTask{"duplicate id", "behaviors:\n  F: {}\n  F: {}\ndemonstrations:\n  - F\n",
+                3, 3, "declared twice"},
+        BadTask{"threshold above 1", "threshold: 1.5\ndemonstrations:\n  - F\n", 1, 12,
+                "threshold must be a number from 0 to 1"},
+        BadTask{"negative threshold", "threshold: -0.1\ndemonstrations:\n  - F\n", 1, 12,
+                "threshold"},
+        BadTask{"unknown key", "demos:\n  - F\n", 1, 1, "unknown key 'demos'"},
+        BadTask{"bad step", "demonstrations:\n  - F(2) St(\n", 2, 13, "')'"},
+        BadTask{"quoted step column", "demonstrations:\n  - \"F(2) S+t\"\n", 2, 12,
+                "reserved"},
+        BadTask{"bad amount in catalogue",
+                "behaviors:\n  F: {amounts: [0.5, nan]}\ndemonstrations:\n  - F\n", 2, 22,
+                "invalid amount"},
+        BadTask{"invalid yaml", "demonstrations: [F\n", 2, 0, "invalid YAML"},
+        BadTask{"flow nesting",
+                "demonstrations: "
+                "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
+                "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
+                "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
+                "[[[[[[[[[[[[[\n",
+                1, 0, "nested too deeply"}));
+
+TEST(TaskYaml, DeepNestingIsRejectedBeforeTheParserRecurses) {
+  std::string deep(100000, '[');
+  EXPECT_THROW((void)parse_task_yaml(deep, "deep.yaml"), Error);
+  std::string block;
+  for (int i = 0; i < 3000; ++i) block += std::string(i, ' ') + "-\n";
+  EXPECT_THROW((void)parse_task_yaml(block, "deep.yaml"), Error);
+}
+
+TEST(TaskText, OneDemonstrationPerLineWithComments) {
+  Task task = parse_task_text(
+      "# two demonstrations\nF(2) St  # flour first\n\nSt(3) F(1)\n", "demos.txt");
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  EXPECT_EQ(format_steps(task.demonstrations[0].steps), "F(2) St(1)");
+  EXPECT_EQ(task.demonstrations[1].where.line, 4);
+}
+
+TEST(TaskText, ErrorsPointAtTheLineAndColumn) {
+  try {
+    (void)parse_task_text("F(2)\nSt(1) F(x)\n", "demos.txt");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("demos.txt:2:9: ", 0), 0u) << e.what();
+  }
+}
+
+TEST(TaskText, RejectsBinaryAndInvalidUtf8) {
+  EXPECT_THROW((void)parse_task_text(std::string("F(1)\0\x01", 6), "bin.txt"), Error);
+  EXPECT_THROW((void)parse_task_text("F(1) \xff\xfe", "bad.txt"), Error);
+  EXPECT_THROW((void)parse_task_text("# nothing\n\n", "empty.txt"), Error);
+}
+
+}  // namespace
+}  // namespace precon

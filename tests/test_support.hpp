@@ -1,0 +1,31 @@
+// Shared helpers for the tests.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "precon/model.hpp"
+#include "precon/run.hpp"
+
+namespace precon::test {
+
+[[nodiscard]] std::string source_dir();
+[[nodiscard]] std::string example_path(const std::string& id);
+// The scenario IDs listed in examples/thesis/scenarios.cmake.
+[[nodiscard]] std::vector<std::string> example_ids();
+[[nodiscard]] std::string read_text(const std::string& path);
+
+// Learns from plain text, one demonstration per line.
+[[nodiscard]] std::shared_ptr<const Model> learn_text(const std::string& demonstrations);
+[[nodiscard]] std::shared_ptr<const Model> load_example(const std::string& id);
+
+// The execution's steps in step notation.
+[[nodiscard]] std::string run_sequence(const std::shared_ptr<const Model>& model,
+                                       std::uint64_t seed,
+                                       const std::vector<std::string>& helpers = {});
+// Unit IDs in order: "c d b a".
+[[nodiscard]] std::string units_text(const Model& model,
+                                     const std::vector<UnitId>& units);
+
+}  // namespace precon::test
