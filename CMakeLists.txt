@@ -3,6 +3,11 @@ project(precon VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Learning to generalize from demonstrations: precondition graphs")
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Reuse compiled objects across build directories when ccache is there.
+find_program(PRECON_CCACHE ccache)
+if(PRECON_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PRECON_CCACHE})
+endif()
 option(PRECON_BUILD_TESTS "Build the tests" ON)
 option(PRECON_BUILD_BENCH "Build the benchmarks" ON)
 

@@ -17,6 +17,11 @@ std::size_t Policy::choose(const std::vector<Option>& options,
   return tied[tie_break(seed, history, tied.size())];
 }
 
+std::optional<Option> Policy::unplanned(UnitId /*unit*/, const std::vector<UnitId>& /*history*/,
+                                        std::string& /*broken*/) const {
+  return std::nullopt;
+}
+
 ImitatePolicy::ImitatePolicy(std::shared_ptr<const Model> model)
     : model_(std::move(model)) {}
 

@@ -101,12 +101,21 @@ Outcome Session::record(const Step& step, Actor actor) {
     for (const auto& option : options) {
       if (option.unit == where->unit && where->member == 0) match = &option;
     }
-    if (match == nullptr) {
+    std::optional<Option> unplanned;
+    std::string broken;
+    if (match == nullptr && where->member == 0) {
+      unplanned = policy_->unplanned(where->unit, state_.history, broken);
+    }
+    if (match == nullptr && !unplanned) {
       diverge(format_step(step.behavior, step.amount) + " fits no demonstration after " +
               model_->describe(state_.history) + ": expected " + expected_now());
       return state_.outcome;
     }
-    start_unit(*match);
+    if (unplanned) {
+      state_.warnings.push_back(std::string(to_string(actor)) + " step " +
+                                format_step(step.behavior, step.amount) + " breaks " + broken);
+    }
+    start_unit(match != nullptr ? *match : *unplanned);
   }
   apply(step);
   settle();

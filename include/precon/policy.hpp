@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,13 @@ class Policy {
   [[nodiscard]] virtual std::size_t choose(const std::vector<Option>& options,
                                            const std::vector<UnitId>& history,
                                            std::uint64_t seed) const;
+  // A unit that a helper started although it is not among options(history).
+  // A policy that can carry on returns the option to start it with and sets
+  // `broken` to the rule the step broke (the session warns); nullopt makes
+  // the session diverge. Imitate never carries on: no demonstration did this.
+  [[nodiscard]] virtual std::optional<Option> unplanned(UnitId unit,
+                                                        const std::vector<UnitId>& history,
+                                                        std::string& broken) const;
 };
 
 // Section 3.4 through the prefix index: a unit is applicable when the history
