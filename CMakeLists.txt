@@ -10,6 +10,7 @@ if(PRECON_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 option(PRECON_BUILD_TESTS "Build the tests" ON)
 option(PRECON_BUILD_BENCH "Build the benchmarks" ON)
+option(PRECON_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -26,6 +27,9 @@ target_compile_options(precon_warnings INTERFACE
 add_library(precon
   src/amount.cpp
   src/catalogue.cpp
+  src/check.cpp
+  src/constraints.cpp
+  src/generalize_policy.cpp
   src/decompose.cpp
   src/demonstration.cpp
   src/error.cpp
@@ -39,11 +43,19 @@ add_library(precon
   src/random.cpp
   src/run.cpp
   src/session.cpp
+  src/protocol.cpp
+  src/kitchen.cpp
   src/task.cpp
   src/task_io.cpp
   src/text_checks.cpp
   src/thesis.cpp
   src/describe.cpp
+  src/scene.cpp
+  src/segment.cpp
+  src/track_gen.cpp
+  src/dot.cpp
+  src/process.cpp
+  src/report.cpp
 )
 add_library(precon::precon ALIAS precon)
 target_compile_features(precon PUBLIC cxx_std_20)
@@ -57,6 +69,9 @@ add_subdirectory(apps/precon)
 if(PRECON_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PRECON_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(PRECON_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 .PHONY: demo test build setup bench asan clean format
 
 demo: build
-	./$(BUILD_DIR)/precon demo
+	./$(BUILD_DIR)/precon demo --reports $(BUILD_DIR)/reports
 
 test: build
 	ctest --preset $(PRESET) --output-on-failure -j2

@@ -1,3 +1,9 @@
 add_executable(precon_bench bench_main.cpp)
 target_include_directories(precon_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(precon_bench PRIVATE precon::precon benchmark::benchmark benchmark::benchmark_main)
+
+# Step error rate of segmentation under noise (docs/sensing.md).
+add_executable(precon_segment_bench segment_bench.cpp)
+target_include_directories(precon_segment_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(precon_segment_bench PRIVATE PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(precon_segment_bench PRIVATE precon::precon benchmark::benchmark benchmark::benchmark_main)

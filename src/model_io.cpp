@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 
@@ -28,6 +29,33 @@ Location position_to_location(std::string_view text, std::size_t byte,
     }
   }
   return Location{file, line, column};
+}
+
+std::string content_checksum(json object);
+
+}  // namespace
+
+namespace detail {
+std::string model_checksum(std::string_view model_json) {
+  return content_checksum(json::parse(model_json));
+}
+}  // namespace detail
+
+namespace {
+
+// FNV-1a over the compact dump of everything but the checksum itself: any
+// change to the content changes it.
+std::string content_checksum(json object) {
+  object.erase("checksum");
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : object.dump()) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  static const char* kHex = "0123456789abcdef";
+  std::string out = "fnv1a64:";
+  for (int shift = 60; shift >= 0; shift -= 4) out += kHex[(hash >> shift) & 0xF];
+  return out;
 }
 
 const json& field(const json& object, const char* key, const std::string& file) {
@@ -62,11 +90,13 @@ std::string save_model(const Model& model) {
               {"behaviors", behaviors},
               {"demonstrations", demonstrations},
               {"learned", graph_json(model)}};
+  out["checksum"] = content_checksum(out);
   return out.dump(2) + "\n";
 }
 
 Model load_model(std::string_view text, const std::string& file) {
   detail::check_text(text, file);
+  detail::check_nesting(text, file);
   json root;
   try {
     root = json::parse(text);
@@ -76,6 +106,13 @@ Model load_model(std::string_view text, const std::string& file) {
     throw Error(
         "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon)),
         position_to_location(text, e.byte > 0 ? e.byte - 1 : 0, file));
+  } catch (const json::exception& e) {
+    // Not a syntax error but still unreadable, e.g. a number too large to hold.
+    std::string what = e.what();
+    auto bracket = what.find("] ");
+    throw Error(
+        "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)),
+        Location{file, 0, 0});
   }
   try {
     if (!root.is_object() || root.value("format", "") != "precon-model") {
@@ -90,6 +127,12 @@ Model load_model(std::string_view text, const std::string& file) {
                   Location{file, 0, 0});
     }
     if (version < 1) throw Error("invalid model format version", Location{file, 0, 0});
+    if (!root.contains("checksum") || !root["checksum"].is_string() ||
+        root["checksum"].get<std::string>() != content_checksum(root)) {
+      throw Error("model file checksum does not match its content: the file was modified or "
+                  "corrupted; relearn it with 'precon learn'",
+                  Location{file, 0, 0});
+    }
     Task task;
     task.source = file;
     task.name = root.value("name", "");

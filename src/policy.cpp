@@ -1,6 +1,7 @@
 #include "precon/policy.hpp"
 
 #include "precon/error.hpp"
+#include "precon/generalize_policy.hpp"
 #include "precon/random.hpp"
 
 namespace precon {
@@ -105,13 +106,14 @@ bool LiteralImitatePolicy::complete(const std::vector<UnitId>& history) const {
   return false;
 }
 
-std::vector<std::string> policy_names() { return {"imitate"}; }
+std::vector<std::string> policy_names() { return {"imitate", "generalize"}; }
 
 std::unique_ptr<Policy> make_policy(std::string_view name,
                                     std::shared_ptr<const Model> model) {
   if (name == "imitate") return std::make_unique<ImitatePolicy>(std::move(model));
   if (name == "literal") return std::make_unique<LiteralImitatePolicy>(std::move(model));
-  throw Error("unknown mode '" + std::string(name) + "' (expected: imitate)");
+  if (name == "generalize") return std::make_unique<GeneralizePolicy>(std::move(model));
+  throw Error("unknown mode '" + std::string(name) + "' (expected: imitate, generalize)");
 }
 
 }  // namespace precon

@@ -7,6 +7,7 @@ namespace {
 
 constexpr int kMaxFlowDepth = 200;
 constexpr std::size_t kMaxBlockIndent = 2000;
+constexpr int kMaxLineBytes = 1 << 20;
 
 // Length of the UTF-8 sequence starting at text[i], or 0 if it is invalid.
 std::size_t utf8_length(std::string_view text, std::size_t i) {
@@ -52,8 +53,9 @@ void check_text(std::string_view text, const std::string& file) {
     if (text[i] == '\n') {
       ++line;
       column = 1;
-    } else {
-      ++column;
+    } else if (++column > kMaxLineBytes) {
+      throw Error("line longer than 1 MiB: expected one demonstration or setting per line",
+                  Location{file, line, column});
     }
     i += length;
   }
@@ -61,6 +63,7 @@ void check_text(std::string_view text, const std::string& file) {
 
 void check_nesting(std::string_view text, const std::string& file) {
   int line = 1;
+  std::size_t line_start = 0;
   int depth = 0;
   std::size_t indent = 0;
   bool at_line_start = true;
@@ -69,6 +72,7 @@ void check_nesting(std::string_view text, const std::string& file) {
     char c = text[i];
     if (c == '\n') {
       ++line;
+      line_start = i + 1;
       indent = 0;
       at_line_start = true;
       quote = 0;
@@ -97,7 +101,7 @@ void check_nesting(std::string_view text, const std::string& file) {
       if (++depth > kMaxFlowDepth) {
         throw Error("nested too deeply (more than " + std::to_string(kMaxFlowDepth) +
                         " levels of brackets)",
-                    Location{file, line, 0});
+                    Location{file, line, static_cast<int>(i - line_start + 1)});
       }
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "precon/model_io.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -240,7 +241,12 @@ TEST_F(Cli, EditedOrNewerModelFilesAreRejected) {
   write("edited.json", j.dump());
   Result edited = run("run " + path("edited.json"));
   EXPECT_EQ(edited.exit_code, 2);
-  EXPECT_NE(edited.err.find("inconsistent"), std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("checksum does not match"), std::string::npos) << edited.err;
+  j["checksum"] = detail::model_checksum(j.dump());  // resealed, still inconsistent
+  write("resealed.json", j.dump());
+  Result resealed = run("run " + path("resealed.json"));
+  EXPECT_EQ(resealed.exit_code, 2);
+  EXPECT_NE(resealed.err.find("inconsistent"), std::string::npos) << resealed.err;
   j = nlohmann::json::parse(test::read_text(model));
   j["version"] = 99;
   write("newer.json", j.dump());

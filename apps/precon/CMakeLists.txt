@@ -15,9 +15,19 @@ add_executable(precon_cli
   main.cpp
   cli_common.cpp
   cmd_demo.cpp
+  cmd_explain.cpp
+  cmd_check.cpp
+  cmd_compare.cpp
   cmd_graph.cpp
   cmd_learn.cpp
+  cmd_report.cpp
+  demo_reports.cpp
   cmd_run.cpp
+  cmd_serve.cpp
+  cmd_interactive.cpp
+  cmd_simulate.cpp
+  cmd_segment.cpp
+  cmd_generate_tracks.cpp
   ${embedded}
 )
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

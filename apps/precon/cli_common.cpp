@@ -55,7 +55,10 @@ CLI::Option* add_mode_option(CLI::App& command, std::string& mode) {
   return command
       .add_option(
           "--mode", mode,
-          "How to choose steps: imitate (Section 3.4: follow a demonstrated history)")
+          "How to choose steps: imitate (Section 3.4: follow a demonstrated history); "
+          "generalize (obey the learned constraints - precedence, strict sequences, "
+          "fixed positions, counts - in any order they allow, carrying on past a "
+          "helper's out-of-order step; docs/constraints.md)")
       ->check(CLI::IsMember(policy_names()))
       ->capture_default_str();
 }

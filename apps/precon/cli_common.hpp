@@ -45,6 +45,12 @@ void emit(const std::string& text);
 void add_demo_command(CLI::App& app);
 void add_graph_command(CLI::App& app);
 void add_learn_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
+void add_interactive_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_segment_command(CLI::App& app);
+void add_generate_tracks_command(CLI::App& app);
 
 }  // namespace precon::cli

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/demo_reports.hpp"
 #include "apps/precon/embedded_examples.hpp"
 #include "precon/describe.hpp"
 #include "precon/task_io.hpp"
@@ -118,7 +119,10 @@ void add_demo_command(CLI::App& app) {
       "demo",
       "Run every thesis scenario (Chapter 4) and compare with what the thesis printed");
   add_seed_option(*cmd, *seed);
-  cmd->callback([seed] {
+  auto reports = std::make_shared<std::string>();
+  cmd->add_option("--reports", *reports,
+                  "Also write each scenario's HTML report (precon report) into DIR");
+  cmd->callback([seed, reports] {
     Tally tally;
     std::string out =
         "precon demo: the experiments of \"Learning to Generalize from Demonstrations\"\n"
@@ -128,6 +132,7 @@ void add_demo_command(CLI::App& app) {
            std::to_string(tally.checks) + " comparisons with the thesis: " +
            std::to_string(tally.checks - tally.mismatches.size()) + " agree\n";
     for (const auto& m : tally.mismatches) out += "  differs: " + m + "\n";
+    if (!reports->empty()) out += write_demo_reports(*reports, *seed);
     emit(out);
     if (!tally.mismatches.empty())
       throw std::runtime_error("the demo differs from the thesis");

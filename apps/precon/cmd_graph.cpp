@@ -1,35 +1,80 @@
-// precon graph TASK|MODEL: the precondition graphs, as text or JSON.
+// precon graph TASK|MODEL: the precondition graphs, as text, JSON, DOT, or a
+// picture drawn by Graphviz (SVG, PNG).
+#include <unistd.h>
+
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
 #include "precon/describe.hpp"
+#include "precon/dot.hpp"
+#include "precon/error.hpp"
 #include "precon/json.hpp"
+#include "precon/model_io.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct GraphOptions {
+  std::string source;
+  std::string behavior;
+  std::string format;
+  std::string output;
+  bool precedence = false;  // the constraint model's task graph (issue 5)
+  std::string order_support;
+};
+
+// The graphs in the chosen format; `only` restricts them to one unit.
+std::string graph_output(const Model& model, std::optional<UnitId> only,
+                         const std::string& format) {
+  if (format == "json") {
+    nlohmann::json out = graph_json(model);
+    if (only) out["units"] = nlohmann::json::array({unit_json(model, *only)});
+    return out.dump(2) + "\n";
+  }
+  if (format == "text") return only ? graph_text(model, *only) : graphs_text(model);
+  std::string dot = only ? graph_dot(model, *only) : graphs_dot(model);
+  if (format == "dot") return dot;
+  return render_dot(dot, format);
+}
+
+void write_output(const GraphOptions& opt, const std::string& content) {
+  if (opt.output.empty() || opt.output == "-") {
+    // Binary data on a terminal is only noise: ask for a file instead.
+    if (opt.format == "png" && ::isatty(STDOUT_FILENO) == 1) {
+      throw Error("--format png: give -o FILE (or redirect stdout), not a terminal");
+    }
+    emit(content);
+    return;
+  }
+  write_file_atomically(opt.output, content);
+}
+
+}  // namespace
 
 void add_graph_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::string behavior;
-    std::string format;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<GraphOptions>();
   CLI::App* cmd = app.add_subcommand("graph", "Show the learned precondition graphs");
   cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
       ->required();
   cmd->add_option(
       "--behavior", opt->behavior,
       "Only this unit's graph (a behavior ID, or a generalized one like B+E+V)");
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_format_option(*cmd, opt->format, {"text", "json", "dot", "svg", "png"});
+  cmd->add_option("-o,--output", opt->output,
+                  "Write to this file (atomically) instead of stdout");
+  cmd->add_flag("--precedence", opt->precedence,
+                "The learned precedence relation as a task graph (START/END, transitive "
+                "reduction over instances; docs/constraints.md)");
+  add_order_support_option(*cmd, opt->order_support);
   cmd->callback([opt] {
     auto model = load(opt->source);
+    if (opt->precedence) {
+      if (!opt->behavior.empty()) throw Error("--precedence cannot be used with --behavior");
+      write_output(*opt, precedence_graph_output(*model, opt->format, opt->order_support));
+      return;
+    }
     std::optional<UnitId> only;
     if (!opt->behavior.empty()) only = find_unit(*model, opt->behavior);
-    if (opt->format == "json") {
-      nlohmann::json out = graph_json(*model);
-      if (only) out["units"] = nlohmann::json::array({unit_json(*model, *only)});
-      emit(out.dump(2) + "\n");
-    } else {
-      emit(only ? graph_text(*model, *only) : graphs_text(*model));
-    }
+    write_output(*opt, graph_output(*model, only, opt->format));
   });
 }
 

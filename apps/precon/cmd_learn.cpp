@@ -3,6 +3,9 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/model_io.hpp"
+#include "precon/scene.hpp"
+#include "precon/segment.hpp"
+#include "precon/task_io.hpp"
 
 namespace precon::cli {
 
@@ -10,14 +13,30 @@ void add_learn_command(CLI::App& app) {
   struct Options {
     std::string source;
     std::string output;
+    std::vector<std::string> tracks;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("learn", "Learn a task and save the model file");
   cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
       ->required();
   cmd->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
+  cmd->add_option("--tracks", opt->tracks,
+                  "Hand-tracking logs (CSV), one per demonstration: they replace the "
+                  "task's typed demonstrations, segmented with its scene "
+                  "(docs/sensing.md)");
   cmd->callback([opt] {
-    auto model = load(opt->source);
+    std::shared_ptr<const Model> model;
+    if (opt->tracks.empty()) {
+      model = load(opt->source);
+    } else {
+      Task task = load_task(opt->source);
+      Scene scene = load_scene(opt->source, task.catalogue);
+      task.demonstrations.clear();
+      for (const auto& track : opt->tracks)
+        task.demonstrations.push_back(demonstration_from_track(scene, track));
+      validate(task);
+      model = std::make_shared<const Model>(Model::learn(std::move(task)));
+    }
     write_file_atomically(opt->output, save_model(*model));
     emit("learned " + std::to_string(model->units().size()) + " units from " +
          std::to_string(model->demonstration_count()) +

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
 #include "precon/error.hpp"
 
 int main(int argc, char** argv) {
@@ -12,8 +13,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "precon 0.1.0");
   precon::cli::add_run_command(app);
+  precon::cli::add_serve_command(app);
+  precon::cli::add_interactive_command(app);
+  precon::cli::add_simulate_command(app);
+  precon::cli::add_segment_command(app);
+  precon::cli::add_generate_tracks_command(app);
   precon::cli::add_learn_command(app);
   precon::cli::add_graph_command(app);
+  precon::cli::add_explain_command(app);
+  precon::cli::add_check_command(app);
+  precon::cli::add_compare_command(app);
+  precon::cli::add_report_command(app);
   precon::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);
@@ -24,7 +34,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "precon: " << e.what() << "\nRun 'precon --help' for usage.\n";
+    std::cerr << "precon: " << e.what() << " (see 'precon --help')\n";
     return precon::cli::kExitBadInput;
   } catch (const precon::Error& e) {
     std::string what = e.what();

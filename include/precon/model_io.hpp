@@ -23,4 +23,9 @@ inline constexpr int kModelFormatVersion = 1;
 // or interrupted write leaves the old file as it was.
 void write_file_atomically(const std::string& path, std::string_view content);
 
+namespace detail {
+// The checksum a model file's text should carry (for tests and tools).
+[[nodiscard]] std::string model_checksum(std::string_view model_json);
+}  // namespace detail
+
 }  // namespace precon

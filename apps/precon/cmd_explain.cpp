@@ -1,0 +1,58 @@
+// precon explain TASK|MODEL: the constraint model in plain words or JSON.
+#include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
+#include "precon/dot.hpp"
+
+namespace precon::cli {
+
+CLI::Option* add_order_support_option(CLI::App& command, std::string& text) {
+  text = "1";
+  return command
+      .add_option("--order-support", text,
+                  "Fraction S (0 < S <= 1) of the demonstrations containing both x and y "
+                  "that must have x first for 'x before y' (relaxes 'every', for noisy "
+                  "demonstrations)")
+      ->capture_default_str();
+}
+
+ConstraintOptions constraint_options(const std::string& order_support) {
+  ConstraintOptions options;
+  options.order_support = parse_order_support(order_support);
+  return options;
+}
+
+std::string precedence_graph_output(const Model& model, const std::string& format,
+                                    const std::string& order_support) {
+  Constraints c = Constraints::learn(model, constraint_options(order_support));
+  if (format == "json") return precedence_graph_json(c).dump(2) + "\n";
+  if (format == "text") return precedence_graph_text(c);
+  std::string dot = precedence_graph_dot(
+      c, model.task().name.empty() ? "precedence" : model.task().name);
+  if (format == "dot") return dot;
+  return render_dot(dot, format);
+}
+
+void add_explain_command(CLI::App& app) {
+  struct Options {
+    std::string source;
+    std::string format;
+    std::string order_support;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd =
+      app.add_subcommand("explain",
+                         "Say what was learned: required orders, strict sequences, fixed "
+                         "positions, dropped steps, repeats");
+  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
+      ->required();
+  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_order_support_option(*cmd, opt->order_support);
+  cmd->callback([opt] {
+    auto model = load(opt->source);
+    Constraints c = Constraints::learn(*model, constraint_options(opt->order_support));
+    emit(opt->format == "json" ? explain_json(*model, c).dump(2) + "\n"
+                               : explain_text(*model, c));
+  });
+}
+
+}  // namespace precon::cli

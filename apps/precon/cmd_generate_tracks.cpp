@@ -1,0 +1,55 @@
+// precon generate-tracks TASK "STEPS" -o TRACK.csv: a synthetic hand-tracking
+// log of a teacher doing STEPS in the task's scene.
+#include "apps/precon/cli_common.hpp"
+#include "precon/model_io.hpp"
+#include "precon/scene.hpp"
+#include "precon/task_io.hpp"
+#include "precon/track_gen.hpp"
+
+namespace precon::cli {
+
+void add_generate_tracks_command(CLI::App& app) {
+  struct Options {
+    std::string task;
+    std::string steps;
+    std::string output;
+    TrackOptions track;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "generate-tracks", "Draw a synthetic hand-tracking log of a demonstration");
+  cmd->add_option("TASK", opt->task, "YAML task file with the catalogue and the scene")
+      ->required();
+  cmd->add_option("STEPS", opt->steps, "The demonstration, e.g. \"F(1) Su(1) St(1)\"")
+      ->required();
+  cmd->add_option("--noise", opt->track.noise,
+                  "Standard deviation of the Gaussian jitter per axis (metres)")
+      ->capture_default_str();
+  cmd->add_option("--dropout", opt->track.dropout,
+                  "Probability that a frame is dropped, in [0, 1)")
+      ->capture_default_str();
+  cmd->add_option("--seed", opt->track.seed, "Seed of the jitter and the dropped frames")
+      ->capture_default_str();
+  cmd->add_option("--rate", opt->track.rate, "Frames per second")->capture_default_str();
+  cmd->add_option("--speed", opt->track.speed, "Hand speed between objects (m/s)")
+      ->capture_default_str();
+  cmd->add_option("--dwell", opt->track.dwell,
+                  "Seconds at each object (0: twice the scene's min_contact)")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", opt->output, "Tracking log to write (CSV)")->required();
+  cmd->callback([opt] {
+    Task task = load_task(opt->task);
+    Scene scene = load_scene(opt->task, task.catalogue);
+    std::vector<Step> steps = parse_steps(opt->steps, Location{"STEPS", 1, 1});
+    if (steps.empty())
+      throw Error("STEPS is empty: expected steps such as \"F(1) St(1)\"");
+    std::vector<Frame> frames = generate_track(scene, steps, opt->track);
+    write_file_atomically(opt->output, format_track(frames));
+    double seconds = frames.empty() ? 0.0 : frames.back().t;
+    emit("generated " + std::to_string(frames.size()) + " frames (" +
+         std::to_string(static_cast<long long>(seconds + 0.5)) + " s) of " +
+         std::to_string(steps.size()) + " steps: " + opt->output + "\n");
+  });
+}
+
+}  // namespace precon::cli

@@ -1,0 +1,37 @@
+// precon report TASK|MODEL -o report.html: the whole learning run on one
+// self-contained HTML page (docs/visualization.md).
+#include "apps/precon/cli_common.hpp"
+#include "precon/model_io.hpp"
+#include "precon/report.hpp"
+
+namespace precon::cli {
+
+void add_report_command(CLI::App& app) {
+  struct Options {
+    std::string source;
+    std::string output;
+    std::uint64_t seed = 0;
+    std::vector<std::string> helpers;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Write one self-contained HTML page: demonstrations, graphs, executions");
+  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
+      ->required();
+  cmd->add_option("-o,--output", opt->output, "HTML file to write")->required();
+  add_seed_option(*cmd, opt->seed);
+  cmd->add_option(
+      "--helper", opt->helpers,
+      "\"K: STEP\": the helper event of the run with the helper (repeatable)");
+  cmd->callback([opt] {
+    auto model = load(opt->source);
+    ReportOptions options;
+    options.source = opt->source;
+    options.seed = opt->seed;
+    options.helpers = parse_helpers(opt->helpers);
+    write_file_atomically(opt->output, report_html(model, options));
+    emit("report: " + opt->output + "\n");
+  });
+}
+
+}  // namespace precon::cli

@@ -1,0 +1,96 @@
+// precon segment TRACK.csv --task TASK: a hand-tracking log becomes a
+// demonstration in step notation. With TRACK "-" it reads frames from stdin
+// as they arrive and prints each step the moment it is recognized.
+#include <iostream>
+
+#include "apps/precon/cli_common.hpp"
+#include "precon/json.hpp"
+#include "precon/scene.hpp"
+#include "precon/segment.hpp"
+#include "precon/task_io.hpp"
+
+namespace precon::cli {
+namespace {
+
+nlohmann::json sensed_step_json(const SensedStep& s) {
+  return {{"step", format_step(s.step.behavior, s.step.amount)},
+          {"behavior", s.step.behavior},
+          {"amount", amount_json(s.step.amount)},
+          {"object", s.object},
+          {"start", s.start},
+          {"end", s.end},
+          {"recognized", s.recognized}};
+}
+
+std::string steps_text(const std::vector<SensedStep>& steps) {
+  std::vector<Step> plain;
+  for (const auto& s : steps) plain.push_back(s.step);
+  return format_steps(plain);
+}
+
+void segment_offline(const Scene& scene, const std::string& path,
+                     const std::string& format) {
+  std::vector<Frame> frames = read_track(read_file(path), path);
+  std::vector<SensedStep> steps = segment(scene, frames);
+  if (format == "json") {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : steps) list.push_back(sensed_step_json(s));
+    nlohmann::json out = {{"track", path},
+                          {"frames", frames.size()},
+                          {"demonstration", steps_text(steps)},
+                          {"steps", list}};
+    emit(out.dump(2) + "\n");
+  } else {
+    emit(steps_text(steps) + "\n");
+  }
+}
+
+// One line per step, flushed at once: a text step, or a JSON object per line.
+void print_live(const std::vector<SensedStep>& steps, const std::string& format) {
+  for (const auto& s : steps) {
+    std::cout << (format == "json" ? sensed_step_json(s).dump()
+                                   : format_step(s.step.behavior, s.step.amount))
+              << '\n';
+  }
+  if (!steps.empty()) std::cout.flush();
+}
+
+void segment_live(const Scene& scene, const std::string& format) {
+  TrackReader reader("<stdin>");
+  Segmenter segmenter(scene);
+  for (std::string line; std::getline(std::cin, line);) {
+    if (auto frame = reader.read_line(line)) print_live(segmenter.push(*frame), format);
+  }
+  reader.finish();
+  print_live(segmenter.finish(), format);
+}
+
+}  // namespace
+
+void add_segment_command(CLI::App& app) {
+  struct Options {
+    std::string track;
+    std::string task;
+    std::string format;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "segment", "Turn a hand-tracking log (CSV t,x,y[,z]) into a demonstration");
+  cmd->add_option("TRACK", opt->track,
+                  "Tracking log (CSV); '-' reads frames live from stdin")
+      ->required();
+  cmd->add_option("--task", opt->task, "YAML task file with the catalogue and the scene")
+      ->required();
+  add_format_option(*cmd, opt->format, {"text", "json"});
+  cmd->callback([opt] {
+    Task task = load_task(opt->task);
+    Scene scene = load_scene(opt->task, task.catalogue);
+    if (opt->track == "-") {
+      segment_live(scene, opt->format);
+    } else {
+      segment_offline(scene, opt->track, opt->format);
+    }
+  });
+}
+
+}  // namespace precon::cli

@@ -1,0 +1,61 @@
+// precon simulate TASK|MODEL: many runs in a simulated kitchen with a helper
+// who joins in at random (docs/simulate.md).
+#include "apps/precon/cli_common.hpp"
+#include "precon/error.hpp"
+#include "precon/kitchen.hpp"
+
+namespace precon::cli {
+
+void add_simulate_command(CLI::App& app) {
+  struct Options {
+    std::string source;
+    std::size_t trials = 100;
+    std::uint64_t seed = 0;
+    std::string helper_rate = "0.25";
+    std::string partial_rate = "0.5";
+    std::string helper_choice = "any";
+    std::string format;
+    std::string mode;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Run the task many times in a simulated kitchen with a helper");
+  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
+      ->required();
+  cmd->add_option("--trials", opt->trials, "How many runs")->capture_default_str();
+  cmd->add_option("--seed", opt->seed,
+                  "Seed of the first run; run i uses seed + i (ties and the helper)")
+      ->capture_default_str();
+  cmd->add_option("--helper-rate", opt->helper_rate,
+                  "Chance (0..1, e.g. 0.25 or 1/3) that the helper acts before each "
+                  "robot step")
+      ->capture_default_str();
+  cmd->add_option("--partial-rate", opt->partial_rate,
+                  "Chance (0..1) that a helper step is only part of a step")
+      ->capture_default_str();
+  cmd->add_option("--helper-choice", opt->helper_choice,
+                  "What the helper may do: any (the robot's next step or anything "
+                  "the recipe still lacks) or robot (only the robot's next step)")
+      ->check(CLI::IsMember({"any", "robot"}))
+      ->capture_default_str();
+  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_mode_option(*cmd, opt->mode);
+  cmd->callback([opt] {
+    SimulationOptions options;
+    options.trials = opt->trials;
+    options.seed = opt->seed;
+    options.helper_rate = parse_probability(opt->helper_rate, "--helper-rate");
+    options.partial_rate = parse_probability(opt->partial_rate, "--partial-rate");
+    options.helper_choice = *parse_helper_choice(opt->helper_choice);
+    auto model = load(opt->source);
+    std::shared_ptr<const Policy> policy = make_policy(opt->mode, model);
+    SimulationReport report = simulate(model, policy, options);
+    if (opt->format == "json") {
+      emit(simulation_json(*model, report).dump(2) + "\n");
+    } else {
+      emit(simulation_text(*model, report));
+    }
+  });
+}
+
+}  // namespace precon::cli

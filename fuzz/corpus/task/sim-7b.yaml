@@ -1,0 +1,30 @@
+# The thesis's simulation scenario sim-7b (Section 4.1.7, example 2), from
+# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-7b.yaml
+name: "cookie dough, simulation scenario 7b"
+behaviors:                 # Table 4.1
+  Su:  {name: Add Sugar, amounts: [0.5], unit: cup}
+  Sa:  {name: Add Salt, amounts: [1], unit: tsp}
+  BSo: {name: Add Baking Soda, amounts: [1], unit: tsp}
+  F:   {name: Add Flour, amounts: [0.5, 1, 2], unit: cup}
+  CC:  {name: Add Chocolate Chips, amounts: [0.5, 1, 2], unit: cup}
+  BSu: {name: Add Brown Sugar, amounts: [1, 2], unit: cup}
+  V:   {name: Add Vanilla, amounts: [1], unit: tsp}
+  B:   {name: Add Butter, amounts: [0.5, 1, 2], unit: cup}
+  E:   {name: Add Eggs, amounts: [1, 2], unit: egg}
+  N:   {name: Add Nuts, amounts: [0.5, 1, 2], unit: cup}
+  St:  {name: Stir, amounts: [1, 2, 3, 4], unit: time}
+demonstrations:
+  - Su(0.5) F(1) F(1) F(0.5) BSu(1) Sa(1) B(2) V(1) E(2) BSo(1) CC(2)
+  - E(2) BSo(1) Sa(1) B(2) F(1) F(0.5) F(0.5) F(0.5) BSu(1) V(1) CC(2) Su(0.5)
+  - CC(2) V(1) BSu(1) BSo(1) Su(0.5) E(2) F(1) F(1) F(0.5) Sa(1)
+thesis:                      # what the thesis shows; read by precon demo and the tests
+  id: sim-7b
+  section: "4.1.7, example 2"
+  shows: "generalization 3: flour added until 2.5 cups"
+  output: "E(2) BSo(1) Sa(1) B(2) F(2) F(0.5) BSu(1) V(1) CC(2) Su(0.5)"
+  valid_outputs:              # every sequence the algorithm can produce (ties broken either way)
+    - "CC(2) V(1) BSu(1) BSo(1) Su(0.5) E(2) F(2) F(0.5) Sa(1)"
+    - "E(2) BSo(1) Sa(1) B(2) F(2) F(0.5) BSu(1) V(1) CC(2) Su(0.5)"
+    - "Su(0.5) F(2) F(0.5) BSu(1) Sa(1) B(2) V(1) E(2) BSo(1) CC(2)"
+  helper: ["0: Su(0.5)", "1: F(1)"]
+  helper_output: "Su(0.5) F(1) F(1) F(0.5) BSu(1) Sa(1) B(2) V(1) E(2) BSo(1) CC(2)"

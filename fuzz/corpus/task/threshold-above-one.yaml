@@ -1,0 +1,3 @@
+threshold: 1.5
+demonstrations:
+  - F(1)

@@ -1,0 +1,135 @@
+// precon check: broken constraints with the step where they broke, missing
+// and extra instances, amounts; and the imitate form.
+#include "precon/check.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+CheckReport generalize(const std::string& id, const std::string& steps) {
+  auto model = test::load_example(id);
+  return check_generalize(*model, Constraints::learn(*model), parse_steps(steps));
+}
+
+const BrokenConstraint* find_broken(const CheckReport& r, const std::string& constraint) {
+  for (const auto& b : r.broken) {
+    if (b.constraint == constraint) return &b;
+  }
+  return nullptr;
+}
+
+TEST(Check, EveryDemonstrationOfEveryScenarioBreaksNothing) {
+  for (const auto& id : test::example_ids()) {
+    auto model = test::load_example(id);
+    Constraints c = Constraints::learn(*model);
+    for (const auto& demo : model->task().demonstrations) {
+      CheckReport r = check_generalize(*model, c, demo.steps);
+      EXPECT_TRUE(r.broken.empty()) << id << ": " << check_text(r);
+    }
+  }
+}
+
+TEST(Check, NamesThePrecedenceAndTheStepWhereItBroke) {
+  CheckReport r = generalize("sim-3", "CC(2) E(2) Sa(1)");
+  const BrokenConstraint* b = find_broken(r, "Sa before E");
+  ASSERT_NE(b, nullptr) << check_text(r);
+  EXPECT_EQ(b->step, 2u);
+  EXPECT_EQ(b->kind, "precedence");
+  EXPECT_FALSE(r.consistent);
+  EXPECT_EQ(r.first_error, 2u);
+}
+
+TEST(Check, AConsistentPrefixIsNotComplete) {
+  CheckReport r = generalize("sim-3", "CC(2) Sa(1)");
+  EXPECT_TRUE(r.consistent) << check_text(r);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.missing.size(), 7u);
+  EXPECT_FALSE(r.first_error.has_value());
+}
+
+TEST(Check, FixedPositionTakenByAnotherStep) {
+  CheckReport r = generalize("sim-6", "CC(2) BSu(1) BSo(1) F(2) Su(0.5) B(2)");
+  const BrokenConstraint* b = find_broken(r, "B always 5th");
+  ASSERT_NE(b, nullptr) << check_text(r);
+  EXPECT_EQ(b->step, 5u);
+  EXPECT_EQ(b->kind, "fixed_position");
+}
+
+TEST(Check, StrictSequenceBrokenInTheMiddle) {
+  CheckReport r = generalize("sim-4", "B(2) E(2) Su(0.5) V(1)");
+  const BrokenConstraint* b = find_broken(r, "B → E → V");
+  ASSERT_NE(b, nullptr) << check_text(r);
+  EXPECT_EQ(b->step, 3u);
+  EXPECT_EQ(b->kind, "strict_sequence");
+}
+
+TEST(Check, AGeneralizedBehaviorInProgressIsAPrefix) {
+  CheckReport r = generalize("sim-4", "B(2) E(2)");
+  EXPECT_TRUE(r.consistent) << check_text(r);
+  EXPECT_FALSE(r.complete);
+}
+
+TEST(Check, AmountsRepeatsAndExtras) {
+  // Stirring 5, then 4 (short) and a third time (extra).
+  CheckReport r = generalize("sim-7a",
+                             "Su(0.5) Sa(1) BSo(1) F(2) CC(2) St(4) St(1) BSu(1) V(1) "
+                             "B(2) E(2) St(4) N(1) St(2)");
+  ASSERT_EQ(r.extra.size(), 1u) << check_text(r);
+  EXPECT_EQ(r.extra[0].first, "N");  // never demonstrated in sim-7a
+  ASSERT_EQ(r.amounts.size(), 1u) << check_text(r);
+  // N is unknown and ignored for aggregation; St(4) St(2) are one step of 6.
+  EXPECT_EQ(r.amounts[0].instance, "St#2");
+  EXPECT_EQ(r.amounts[0].actual, Amount(6));
+  EXPECT_EQ(r.amounts[0].target, Amount(5));
+  EXPECT_FALSE(r.amounts[0].pending);
+  EXPECT_TRUE(r.missing.empty());
+}
+
+TEST(Check, AShortLastAmountMayStillBeInProgress) {
+  CheckReport r = generalize("sim-7b", "Su(0.5) F(2)");
+  ASSERT_EQ(r.amounts.size(), 1u);
+  EXPECT_TRUE(r.amounts[0].pending);
+  EXPECT_TRUE(r.consistent) << check_text(r);
+}
+
+TEST(Check, AnExtraOccurrenceIsNamed) {
+  CheckReport r = generalize("sim-3", "CC(2) Sa(1) CC(2)");
+  ASSERT_EQ(r.extra.size(), 1u) << check_text(r);
+  EXPECT_EQ(r.extra[0], (std::pair<std::string, std::size_t>{"CC#2", 3}));
+}
+
+TEST(Check, RemovedBehaviorsAreIgnoredWithANote) {
+  CheckReport r = generalize("sim-5a", "E(2) N(2) B(2)");
+  EXPECT_TRUE(r.consistent) << check_text(r);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("removed as irrelevant"), std::string::npos);
+}
+
+TEST(Check, ImitateFollowsTheLongestDemonstratedPrefix) {
+  auto model = test::load_example("sim-3");
+  CheckReport r = check_imitate(model, parse_steps("CC(2) Sa(1) E(2)"));
+  EXPECT_FALSE(r.consistent);
+  EXPECT_EQ(r.followed, 2u);
+  EXPECT_EQ(r.demonstrations, std::vector<std::size_t>{1});
+  EXPECT_EQ(r.first_error, 3u);
+  EXPECT_NE(r.leaves.find("step 3"), std::string::npos) << r.leaves;
+  CheckReport whole = check_imitate(
+      model, parse_steps("BSo(1) F(2) BSu(1) Sa(1) CC(2) E(2) B(2) Su(0.5) V(1)"));
+  EXPECT_TRUE(whole.consistent && whole.complete) << check_text(whole);
+  EXPECT_EQ(whole.demonstrations, std::vector<std::size_t>{2});
+}
+
+TEST(Check, JsonHasTheDocumentedKeys) {
+  auto j = check_json(generalize("sim-3", "E(2)"));
+  for (const char* key : {"mode", "ok", "consistent", "complete", "first_error", "broken",
+                          "missing", "extra", "amounts"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["broken"][0]["step"], 1);
+}
+
+}  // namespace
+}  // namespace precon

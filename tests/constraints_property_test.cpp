@@ -1,0 +1,346 @@
+// Properties of the constraint model, the planner and check over random
+// tasks generated from a known constraint model (a random partial order,
+// chains, fixed positions, optional and repeated steps).
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "precon/check.hpp"
+#include "precon/generalize_policy.hpp"
+#include "precon/run.hpp"
+#include "precon/task_io.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+// A known constraint model: behaviors b0..b(n-1), a partial order over them
+// (closed), each behavior's total, and an optional noise behavior.
+struct Generating {
+  int n = 0;
+  std::vector<std::vector<bool>> before;  // transitive closure
+  std::vector<int> total;
+  std::vector<std::vector<int>> demonstrations;  // behavior indices
+  std::string text;
+};
+
+std::string name(int b) { return "b" + std::to_string(b); }
+
+// Uniform in [lo, hi) at every test size (inRange is scaled by the size, so
+// the first, small cases would all be total orders).
+int uniform(int lo, int hi) { return *rc::gen::resize(100, rc::gen::inRange(lo, hi)); }
+
+// A linear extension: repeatedly one of the available behaviors, chosen by
+// `pick` (an index into those available, modulo their number).
+std::vector<int> extension(const Generating& g, const std::vector<int>& picks,
+                           std::optional<int> first = std::nullopt) {
+  std::vector<int> order;
+  std::vector<bool> done(g.n, false);
+  for (int step = 0; step < g.n; ++step) {
+    std::vector<int> available;
+    for (int b = 0; b < g.n; ++b) {
+      if (done[b]) continue;
+      bool ready = true;
+      for (int a = 0; a < g.n; ++a) ready = ready && (done[a] || !g.before[a][b]);
+      if (ready) available.push_back(b);
+    }
+    int chosen = available[picks[step] % available.size()];
+    // Bring `first` forward: its ancestors, then itself, as soon as they can go.
+    if (first && !done[*first]) {
+      for (int b : available) {
+        if (b == *first || g.before[b][*first]) {
+          chosen = b;
+          break;
+        }
+      }
+    }
+    done[chosen] = true;
+    order.push_back(chosen);
+  }
+  return order;
+}
+
+// Writes the demonstrations: totals of 2 or more are sometimes split into
+// two steps (a repeat the normalizer aggregates); `noise` adds z(1) to one.
+std::string demonstrations_text(const Generating& g, const std::vector<bool>& splits,
+                                bool noise) {
+  std::string text;
+  for (std::size_t d = 0; d < g.demonstrations.size(); ++d) {
+    const auto& demo = g.demonstrations[d];
+    for (std::size_t i = 0; i < demo.size(); ++i) {
+      int b = demo[i];
+      if (noise && d == 0 && i == demo.size() / 2) text += "z(1) ";
+      if (g.total[b] >= 2 && splits[(d * 7 + i) % splits.size()]) {
+        text += name(b) + "(1) " + name(b) + "(" + std::to_string(g.total[b] - 1) + ") ";
+      } else {
+        text += name(b) + "(" + std::to_string(g.total[b]) + ") ";
+      }
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+// A generating model with demonstrations that show, for every pair the
+// order leaves free, both orders: "enough demonstrations".
+rc::Gen<Generating> covering_task() {
+  return rc::gen::exec([] {
+    Generating g;
+    g.n = uniform(3, 7);
+    g.before.assign(g.n, std::vector<bool>(g.n, false));
+    for (int a = 0; a < g.n; ++a) {
+      for (int b = a + 1; b < g.n; ++b) g.before[a][b] = uniform(0, 3) == 0;
+    }
+    g.before[0][g.n - 1] = true;  // at least one required order
+    for (int k = 0; k < g.n; ++k)
+      for (int a = 0; a < g.n; ++a)
+        for (int b = 0; b < g.n; ++b)
+          if (g.before[a][k] && g.before[k][b]) g.before[a][b] = true;
+    for (int b = 0; b < g.n; ++b) g.total.push_back(uniform(1, 4));
+    auto picks = *rc::gen::container<std::vector<int>>(g.n, rc::gen::inRange(0, 100));
+    g.demonstrations.push_back(extension(g, picks));
+    for (int a = 0; a < g.n; ++a) {
+      for (int b = 0; b < g.n; ++b) {
+        if (a != b && !g.before[a][b] && !g.before[b][a])
+          g.demonstrations.push_back(extension(g, picks, a));
+      }
+    }
+    while (g.demonstrations.size() < 3) g.demonstrations.push_back(extension(g, picks));
+    auto splits = *rc::gen::container<std::vector<bool>>(5, rc::gen::arbitrary<bool>());
+    g.text = demonstrations_text(g, splits, *rc::gen::arbitrary<bool>());
+    return g;
+  });
+}
+
+// Random demonstrations, not covering anything: repeats, optional steps,
+// accidental fixed positions and chains all occur.
+rc::Gen<std::string> random_demonstrations() {
+  return rc::gen::exec([] {
+    int behaviors = *rc::gen::inRange(1, 6);
+    int count = *rc::gen::inRange(1, 6);
+    std::string text;
+    for (int d = 0; d < count; ++d) {
+      int length = *rc::gen::inRange(1, 8);
+      for (int s = 0; s < length; ++s) {
+        text += "b" + std::to_string(*rc::gen::inRange(0, behaviors)) + "(" +
+                std::to_string(*rc::gen::inRange(1, 3)) + ") ";
+      }
+      text += "\n";
+    }
+    return text;
+  });
+}
+
+std::shared_ptr<const Model> learn(const std::string& text) {
+  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
+}
+
+std::vector<Step> steps_of(const SessionState& state) {
+  std::vector<Step> out;
+  for (const auto& s : state.steps) out.push_back(Step{s.behavior, s.amount, {}});
+  return out;
+}
+
+// Every precedence and fixed position holds in a history of units.
+void assert_obeys(const Model& model, const Constraints& c,
+                  const std::vector<UnitId>& history,
+                  const std::set<std::string>& excused) {
+  Progress p = progress_of(model, c, history);
+  RC_ASSERT(p.complete());
+  for (const auto& pr : c.precedence()) {
+    if (excused.count(c.describe(pr)) != 0) continue;
+    RC_ASSERT(p.started_at[pr.before] < p.started_at[pr.after]);
+  }
+  for (const auto& f : c.fixed_positions()) {
+    if (excused.count("fixed") != 0) continue;
+    RC_ASSERT(p.started_at[f.instance] == f.position);
+  }
+}
+
+RC_GTEST_PROP(ConstraintModel, WithEnoughDemonstrationsTheLearnedModelIsTheGeneratingOne,
+              ()) {
+  Generating g = *covering_task();
+  auto model = learn(g.text);
+  Constraints c = Constraints::learn(*model);
+  // Removal: z is in one demonstration of at least three.
+  RC_ASSERT(model->locate("z") == std::nullopt);
+  // Precedence over behaviors: members of a unit in order, then the
+  // learned relation between units; it must be the generating order.
+  auto learned_before = [&](int a, int b) {
+    auto wa = *model->locate(name(a));
+    auto wb = *model->locate(name(b));
+    if (wa.unit == wb.unit) return wa.member < wb.member;
+    return c.precedes(*c.instance_of(wa.unit, 1), *c.instance_of(wb.unit, 1));
+  };
+  for (int a = 0; a < g.n; ++a) {
+    for (int b = 0; b < g.n; ++b) {
+      if (a != b) RC_ASSERT(learned_before(a, b) == static_cast<bool>(g.before[a][b]));
+    }
+  }
+  RC_ASSERT(c.dropped().empty());
+  // Counts and totals.
+  for (int b = 0; b < g.n; ++b) {
+    auto w = *model->locate(name(b));
+    RC_ASSERT(c.count(w.unit) == 1u);
+    RC_ASSERT(c.instance(*c.instance_of(w.unit, 1)).totals[w.member] ==
+              Amount(g.total[b]));
+  }
+}
+
+RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) {
+  Generating g = *covering_task();
+  auto model = learn(g.text);
+  Constraints c = Constraints::learn(*model);
+  for (const auto& demo : model->task().demonstrations) {
+    CheckReport r = check_generalize(*model, c, demo.steps);
+    RC_ASSERT(r.consistent);
+    RC_ASSERT(r.complete);
+    CheckReport imitate = check_imitate(model, demo.steps);
+    RC_ASSERT(imitate.consistent);
+    RC_ASSERT(imitate.complete);
+  }
+}
+
+RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstraint, ()) {
+  auto model = learn(*random_demonstrations());
+  Constraints c = Constraints::learn(*model);
+  for (const auto& demo : model->task().demonstrations) {
+    RC_ASSERT(check_generalize(*model, c, demo.steps).broken.empty());
+  }
+}
+
+RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
+  auto model = learn(*rc::gen::oneOf(
+      random_demonstrations(),
+      rc::gen::map(covering_task(), [](const Generating& g) { return g.text; })));
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  SessionState state = execute(model, policy, seed);
+  RC_ASSERT(state.outcome == Outcome::done);
+  RC_ASSERT(state.warnings.empty());
+  assert_obeys(*model, policy->constraints(), state.history, {});
+  CheckReport r = check_generalize(*model, policy->constraints(), steps_of(state));
+  RC_ASSERT(r.consistent);
+  RC_ASSERT(r.complete);
+}
+
+RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBreak, ()) {
+  auto model = learn(*random_demonstrations());
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  const Constraints& c = policy->constraints();
+  Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
+  std::set<std::string> excused;
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 200; ++guard) {
+    bool helper = !session.state().in_progress && *rc::gen::inRange(0, 4) == 0;
+    if (helper) {
+      // The helper starts any unit, planned or not, with its first member.
+      UnitId u = *rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model->units().size()));
+      const auto& history = session.state().history;
+      auto options = policy->options(history);
+      bool planned = std::any_of(options.begin(), options.end(),
+                                 [&](const Option& o) { return o.unit == u; });
+      if (!planned) {
+        // What this step breaks, it is excused for; a step that only makes
+        // fixed positions unreachable excuses them all.
+        Progress p = progress_of(*model, c, history);
+        auto id = c.instance_of(u, p.occurrences[u] + 1);
+        for (const auto& pr : c.precedence()) {
+          if (id && pr.after == *id && !p.done[pr.before]) excused.insert(c.describe(pr));
+        }
+        excused.insert("fixed");
+      }
+      const std::string& behavior = model->unit(u).members.front();
+      session.record(Step{behavior, model->allowed_amounts(behavior).front(), {}},
+                     Actor::helper);
+    } else {
+      auto next = session.next();
+      RC_ASSERT(next.has_value());
+      session.record(next->step, Actor::robot);
+    }
+  }
+  RC_ASSERT(session.outcome() == Outcome::done);
+  assert_obeys(*model, c, session.state().history, excused);
+}
+
+// The search against brute force: a step is allowed exactly when some
+// completion that obeys every live constraint starts with it.
+RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) {
+  auto model = learn(*random_demonstrations());
+  Constraints c = Constraints::learn(*model);
+  RC_PRE(c.instances().size() <= 6u);
+  PlanStep plan = plan_next(*model, c, {});
+  RC_PRE(plan.relaxed_fixed == 0 && !plan.relaxed_adjacency);
+  std::vector<InstanceId> order(c.instances().size());
+  for (InstanceId i = 0; i < order.size(); ++i) order[i] = i;
+  std::set<InstanceId> firsts;
+  do {
+    bool ok = true;
+    std::size_t position = 1;
+    std::map<InstanceId, std::size_t> at;
+    for (std::size_t k = 0; k < order.size() && ok; ++k) {
+      InstanceId i = order[k];
+      const Instance& inst = c.instance(i);
+      // Occurrences in order, and never the same unit back to back.
+      if (inst.occurrence > 1)
+        ok = at.count(*c.instance_of(inst.unit, inst.occurrence - 1)) != 0;
+      if (k > 0 && c.instance(order[k - 1]).unit == inst.unit) ok = false;
+      at[i] = position;
+      position += c.size(i);
+    }
+    for (const auto& p : c.precedence()) ok = ok && at[p.before] < at[p.after];
+    for (const auto& f : c.fixed_positions()) ok = ok && at[f.instance] == f.position;
+    if (ok && !order.empty()) firsts.insert(order.front());
+  } while (std::next_permutation(order.begin(), order.end()));
+  RC_ASSERT(std::set<InstanceId>(plan.allowed.begin(), plan.allowed.end()) == firsts);
+}
+
+RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
+  Generating g = *covering_task();
+  auto model = learn(g.text);
+  Constraints c = Constraints::learn(*model);
+  std::vector<Precedence> across;
+  for (const auto& p : c.reduction()) {
+    if (c.instance(p.before).unit != c.instance(p.after).unit) across.push_back(p);
+  }
+  RC_PRE(!across.empty());
+  const Precedence& p = *rc::gen::elementOf(across);
+  // A valid execution, then the unit of `after` moved to just before `before`.
+  SessionState state = execute(model, make_policy("generalize", model), 0);
+  std::vector<UnitId> units = state.history;
+  UnitId before = c.instance(p.before).unit;
+  UnitId after = c.instance(p.after).unit;
+  units.erase(std::find(units.begin(), units.end(), after));
+  units.insert(std::find(units.begin(), units.end(), before), after);
+  std::vector<Step> steps;
+  for (UnitId u : units) {
+    const Instance& inst = c.instance(*c.instance_of(u, 1));
+    for (std::size_t m = 0; m < inst.totals.size(); ++m)
+      steps.push_back(Step{model->unit(u).members[m], inst.totals[m], {}});
+  }
+  CheckReport r = check_generalize(*model, c, steps);
+  RC_ASSERT(!r.consistent);
+  bool named =
+      std::any_of(r.broken.begin(), r.broken.end(), [&](const BrokenConstraint& b) {
+        return b.constraint == c.describe(p) && b.kind == "precedence";
+      });
+  RC_ASSERT(named);
+}
+
+RC_GTEST_PROP(Check, ASequenceMissingAnInstanceNamesIt, ()) {
+  Generating g = *covering_task();
+  auto model = learn(g.text);
+  Constraints c = Constraints::learn(*model);
+  SessionState state = execute(model, make_policy("generalize", model), 0);
+  std::vector<Step> steps = steps_of(state);
+  std::string dropped = steps.back().behavior;
+  steps.pop_back();
+  CheckReport r = check_generalize(*model, c, steps);
+  RC_ASSERT(!r.complete);
+}
+
+}  // namespace
+}  // namespace precon

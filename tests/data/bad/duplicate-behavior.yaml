@@ -1,0 +1,5 @@
+behaviors:
+  F: {amounts: [1]}
+  F: {amounts: [2]}
+demonstrations:
+  - F(1)

@@ -1,0 +1,3 @@
+demonstrations:
+  - F(1) St(1)
+  - ""

@@ -1,0 +1,2 @@
+demonstrations:
+  - F(1)

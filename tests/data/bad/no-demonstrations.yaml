@@ -1,0 +1,3 @@
+name: no demonstrations here
+behaviors:
+  F: {amounts: [1]}

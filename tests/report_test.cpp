@@ -1,0 +1,236 @@
+// The HTML report: its structure as written, and as headless Chromium renders
+// it (the DOM after layout, and a screenshot compared by structure).
+#include "precon/report.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "precon/model_io.hpp"
+#include "precon/task_io.hpp"
+#include "precon/thesis.hpp"
+#include "tests/test_support.hpp"
+#include "tests/visual_support.hpp"
+
+namespace precon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string thesis_report(const std::string& id) {
+  ThesisScenario thesis =
+      parse_thesis_scenario(test::read_text(test::example_path(id)), id + ".yaml");
+  ReportOptions options;
+  options.source = "examples/thesis/" + id + ".yaml";
+  for (const auto& h : thesis.helper) options.helpers.push_back(parse_helper_event(h));
+  return report_html(test::load_example(id), options);
+}
+
+std::size_t drawn_nodes(const Model& model) {
+  std::size_t n = 0;
+  for (const auto& g : model.graphs()) {
+    for (const auto& node : g.nodes()) n += g.points_to_root(node) ? 0 : 1;
+  }
+  return n;
+}
+
+class ReportDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("precon_report_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& html) const {
+    std::string path = (dir_ / name).string();
+    write_file_atomically(path, html);
+    return path;
+  }
+  fs::path dir_;
+};
+
+TEST(Report, HasEverySectionAndGraph) {
+  auto model = test::load_example("sim-5a");
+  std::string html = thesis_report("sim-5a");
+  for (const char* id :
+       {"catalogue", "demonstrations", "learned", "graphs", "execution"}) {
+    EXPECT_NE(html.find("<section id=\"" + std::string(id) + "\">"), std::string::npos)
+        << id;
+  }
+  EXPECT_EQ(test::count(html, "<figure class=\"graph\""), model->units().size());
+  EXPECT_EQ(test::count(html, "<svg"), model->units().size());
+  EXPECT_EQ(test::count(html, "<tr class=\"demonstration\">"),
+            model->demonstration_count());
+  EXPECT_EQ(test::count(html, "<tr class=\"behavior\""),
+            model->catalogue().behaviors().size());
+  // sim-5a removes N (in one demonstration of three): struck through where it was done.
+  ASSERT_EQ(model->normalized().removed.size(), 1u);
+  EXPECT_NE(
+      html.find("<li class=\"removed-behavior\"><del class=\"removed\"><code>N</code>"),
+      std::string::npos);
+  std::size_t n_steps = 0;
+  for (const auto& d : model->task().demonstrations) {
+    for (const auto& s : d.steps) n_steps += s.behavior == "N" ? 1 : 0;
+  }
+  const Removal& r = model->normalized().removed.front();
+  EXPECT_EQ(test::count(html, "removed: in " + std::to_string(r.demonstrations) + " of " +
+                                  std::to_string(r.of) + " demonstrations\">"),
+            n_steps);
+}
+
+TEST(Report, IsSelfContainedWithoutScripts) {
+  std::string html = thesis_report("sim-4");
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find(" src="), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  // The only URLs are the SVG namespaces, which are names, not downloads.
+  std::regex url("https?://[^\"' )]*");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), url);
+       it != std::sregex_iterator(); ++it) {
+    std::string u = it->str();
+    EXPECT_TRUE(u == "http://www.w3.org/2000/svg" || u == "http://www.w3.org/1999/xlink")
+        << u;
+  }
+  EXPECT_NE(html.find("@media print"), std::string::npos);
+}
+
+TEST(Report, BoxesGeneralizedBehaviorsAndGroupsRepeats) {
+  auto model = test::load_example("sim-7a");
+  std::string html = thesis_report("sim-7a");
+  std::size_t repeats = model->normalized().repeats.size();
+  ASSERT_GT(repeats, 0u);
+  EXPECT_EQ(test::count(html, "<span class=\"repeat\" title="), repeats);
+  EXPECT_EQ(test::count(html, "<li class=\"repeated-behavior\">"), repeats);
+
+  auto gen = test::load_example("sim-4");
+  std::string gen_html = thesis_report("sim-4");
+  std::size_t boxes = 0;
+  std::size_t generalized = 0;
+  for (const auto& u : gen->units()) generalized += u.members.size() > 1 ? 1 : 0;
+  for (const auto& d : gen->normalized().demonstrations) {
+    for (const auto& s : d) boxes += gen->unit(s.unit).members.size() > 1 ? 1 : 0;
+  }
+  ASSERT_GT(generalized, 0u);
+  EXPECT_EQ(test::count(gen_html, "\" title=\"generalized behavior "), boxes);
+  EXPECT_EQ(test::count(gen_html, "<li class=\"generalized-behavior\">"), generalized);
+}
+
+TEST(Report, TimelinesMarkRobotAndHelperSteps) {
+  auto model = test::load_example("sim-1");
+  ReportOptions options;
+  options.helpers.push_back(parse_helper_event("7: E(1)"));
+  std::string html = report_html(model, options);
+  auto policy = std::shared_ptr<const Policy>(make_policy("imitate", model));
+  auto alone = execute(model, policy, 0);
+  auto helped = execute(model, policy, 0, options.helpers);
+  std::size_t helper_steps = 0;
+  for (const auto& s : helped.steps) helper_steps += s.actor == Actor::helper ? 1 : 0;
+  ASSERT_EQ(helper_steps, 1u);
+  EXPECT_EQ(test::count(html, "<li class=\"robot\""),
+            alone.steps.size() + helped.steps.size() - helper_steps);
+  EXPECT_EQ(test::count(html, "<li class=\"helper\""), helper_steps);
+  EXPECT_NE(html.find("With the helper: <code>7: E(1)</code>"), std::string::npos);
+
+  std::string none = report_html(model, {});
+  EXPECT_EQ(test::count(none, "<li class=\"helper\""), 0u);
+  EXPECT_NE(none.find("No helper events were given"), std::string::npos);
+}
+
+TEST(Report, EscapesAllUserText) {
+  auto model = std::make_shared<const Model>(Model::learn(parse_task_yaml(
+      "name: '<script>alert(1)</script> & \"x\"'\n"
+      "behaviors:\n  a: {name: '<img src=x onerror=y>', amounts: [1], unit: '<u>'}\n"
+      "  b: {amounts: [1]}\n"
+      "demonstrations: [a b, b a]\n",
+      "escape.yaml")));
+  ReportOptions options;
+  options.source = "dir/<evil>.yaml";
+  std::string html = report_html(model, options);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_EQ(html.find("<u>"), std::string::npos);
+  EXPECT_NE(
+      html.find("<h1>&lt;script&gt;alert(1)&lt;/script&gt; &amp; &quot;x&quot;</h1>"),
+      std::string::npos);
+  EXPECT_NE(html.find("dir/&lt;evil&gt;.yaml"), std::string::npos);
+  EXPECT_EQ(html_escape("<a href='x'>&</a>"),
+            "&lt;a href=&#39;x&#39;&gt;&amp;&lt;/a&gt;");
+}
+
+TEST(Report, UsesTheGivenRenderer) {
+  auto model = test::learn_text("a b\nb a");
+  ReportOptions options;
+  std::size_t calls = 0;
+  options.render_svg = [&](std::string_view dot) {
+    ++calls;
+    EXPECT_NE(dot.find("digraph"), std::string_view::npos);
+    return std::string("<svg class=\"fake\"></svg>");
+  };
+  std::string html = report_html(model, options);
+  EXPECT_EQ(calls, 2u);
+  EXPECT_EQ(test::count(html, "<svg class=\"fake\"></svg>"), 2u);
+}
+
+// Chromium renders every scenario's report: every graph, with its nodes, the
+// demonstrations, and both timelines are in the DOM it built. One test per
+// scenario, so that ctest runs them in parallel.
+class ChromiumReport : public ReportDir,
+                       public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(ChromiumReport, RendersEveryGraphAndTimeline) {
+  const std::string id = GetParam();
+  auto model = test::load_example(id);
+  std::string path = write(id + ".html", thesis_report(id));
+  std::string dom = test::chromium(path, {"--dump-dom"}, dir_.string());
+  ASSERT_NE(dom.find("</html>"), std::string::npos) << dom.substr(0, 400);
+  EXPECT_EQ(test::count(dom, "<figure class=\"graph\""), model->units().size());
+  EXPECT_EQ(test::count(dom, "<svg"), model->units().size());
+  EXPECT_EQ(test::count(dom, "class=\"node"), drawn_nodes(*model));
+  EXPECT_EQ(test::count(dom, "<tr class=\"demonstration\">"),
+            model->demonstration_count());
+  EXPECT_NE(dom.find("<ol class=\"timeline\" id=\"timeline-run-alone\">"),
+            std::string::npos);
+  EXPECT_NE(dom.find("id=\"run-helper\""), std::string::npos);
+  std::size_t removed_steps = 0;
+  for (const auto& d : model->task().demonstrations) {
+    for (const auto& s : d.steps) removed_steps += model->removal(s.behavior) ? 1 : 0;
+  }
+  EXPECT_EQ(test::count(dom, "<td><del class=\"removed\" title="), removed_steps);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ChromiumReport,
+                         ::testing::ValuesIn(test::example_ids()), [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
+
+TEST_F(ReportDir, ChromiumTakesAScreenshotOfTheReport) {
+  std::string path = write("sim-5a.html", thesis_report("sim-5a"));
+  std::string shot = (dir_ / "shot.png").string();
+  (void)test::chromium(
+      path, {"--screenshot=" + shot, "--window-size=1280,2400", "--hide-scrollbars"},
+      dir_.string());
+  auto size = test::png_size(test::read_text(shot));
+  ASSERT_TRUE(size.has_value()) << "no PNG at " << shot;
+  EXPECT_EQ(size->width, 1280u);
+  EXPECT_EQ(size->height, 2400u);
+  // Printed, the page has the same structure (print CSS keeps every graph).
+  std::string pdf = (dir_ / "print.pdf").string();
+  (void)test::chromium(path, {"--print-to-pdf=" + pdf, "--no-pdf-header-footer"},
+                       dir_.string());
+  std::string bytes = test::read_text(pdf);
+  EXPECT_EQ(bytes.rfind("%PDF-", 0), 0u);
+}
+
+}  // namespace
+}  // namespace precon

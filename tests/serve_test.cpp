@@ -1,0 +1,226 @@
+// The serve protocol in-process: one request line in, one reply line out.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include "precon/protocol.hpp"
+#include "precon/run.hpp"
+#include "precon/thesis.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+using nlohmann::json;
+
+json ask(ServeSession& serve, const std::string& line) {
+  return json::parse(serve.handle_line(line));
+}
+
+json ask_json(ServeSession& serve, const json& request) {
+  return ask(serve, request.dump());
+}
+
+ServeSession example(const std::string& id, std::uint64_t seed = 0) {
+  return ServeSession(test::load_example(id), "imitate", seed);
+}
+
+TEST(Serve, NextGivesTheStepAndRecordAdvances) {
+  auto serve = example("sim-1");
+  json next = ask(serve, R"j({"op": "next"})j");
+  EXPECT_EQ(next["ok"], true);
+  EXPECT_EQ(next["step"], (json{{"behavior", "F"}, {"amount", 2}}));
+  EXPECT_EQ(next["outcome"], "in_progress");
+  json recorded = ask(serve, R"j({"op": "record", "step": "F(2)", "actor": "robot"})j");
+  EXPECT_EQ(recorded["ok"], true);
+  EXPECT_EQ(recorded["outcome"], "in_progress");
+  EXPECT_EQ(ask(serve, R"j({"op": "next"})j")["step"],
+            (json{{"behavior", "Sa"}, {"amount", 1}}));
+}
+
+TEST(Serve, ARunToTheEndRepliesANullStepAndDone) {
+  auto serve = example("sim-7b");
+  for (int guard = 0; guard < 100; ++guard) {
+    json next = ask(serve, R"j({"op": "next"})j");
+    ASSERT_EQ(next["ok"], true);
+    if (next["step"].is_null()) {
+      EXPECT_EQ(next["outcome"], "done");
+      break;
+    }
+    ASSERT_EQ(ask_json(serve, json{{"op", "record"},
+                                   {"step", next["step"]},
+                                   {"actor", "robot"}})["ok"],
+              true);
+  }
+  json state = ask(serve, R"j({"op": "state"})j");
+  EXPECT_EQ(state["outcome"], "done");
+  EXPECT_TRUE(state["in_progress"].is_null());
+  EXPECT_EQ(state["remaining"], 0);
+  EXPECT_EQ(
+      format_steps(parse_steps(test::run_sequence(test::load_example("sim-7b"), 0))),
+      format_execution(serve.session().state().steps, false));
+}
+
+TEST(Serve, StateTellsHistoryUnitInProgressRemainingOutcomeAndWarnings) {
+  auto serve = example("sim-1");
+  for (int i = 0; i < 7; ++i) {
+    json next = ask(serve, R"j({"op": "next"})j");
+    ask_json(serve, json{{"op", "record"}, {"step", next["step"]}, {"actor", "robot"}});
+  }
+  ask(serve, R"j({"op": "record", "step": "E(1)", "actor": "helper"})j");
+  json state = ask(serve, R"j({"op": "state"})j");
+  EXPECT_EQ(state["ok"], true);
+  EXPECT_TRUE(state["history"].is_array());
+  EXPECT_EQ(state["in_progress"]["behavior"], "E");
+  EXPECT_EQ(state["remaining"], 1);
+  EXPECT_EQ(state["outcome"], "in_progress");
+  EXPECT_TRUE(state["warnings"].is_array());
+  EXPECT_EQ(state["steps"].size(), 8u);
+  EXPECT_EQ(state["steps"][7],
+            (json{{"behavior", "E"}, {"amount", 1}, {"actor", "helper"}}));
+  EXPECT_EQ(ask(serve, R"j({"op": "next"})j")["step"],
+            (json{{"behavior", "E"}, {"amount", 1}}));
+}
+
+TEST(Serve, AStepTheModelCannotPlaceIsAValidRequestThatDiverges) {
+  auto serve = example("sim-1");
+  json reply = ask(serve, R"j({"op": "record", "step": "E(1)", "actor": "helper"})j");
+  EXPECT_EQ(reply["ok"], true);
+  EXPECT_EQ(reply["outcome"], "diverged");
+  EXPECT_EQ(reply["divergence"]["step"], 0);
+  EXPECT_NE(reply["divergence"]["message"].get<std::string>().find("expected F"),
+            std::string::npos)
+      << reply;
+}
+
+TEST(Serve, ARemovedBehaviorIsReportedAndIgnored) {
+  // sim-5a: nuts (N) appear in too few demonstrations and are removed.
+  auto model = test::load_example("sim-5a");
+  ASSERT_FALSE(model->normalized().removed.empty());
+  ServeSession serve(model, "imitate", 0);
+  std::string removed = model->normalized().removed.front().behavior;
+  json reply = ask_json(serve, json{{"op", "record"},
+                                    {"step", {{"behavior", removed}, {"amount", 1}}},
+                                    {"actor", "helper"}});
+  EXPECT_EQ(reply["ok"], true);
+  EXPECT_EQ(reply["outcome"], "in_progress");
+  EXPECT_EQ(reply["ignored"], true);
+  ASSERT_EQ(reply["warnings"].size(), 1u);
+  EXPECT_NE(reply["warnings"][0].get<std::string>().find("removed"), std::string::npos);
+}
+
+TEST(Serve, ResetStartsAFreshSessionWithTheSeed) {
+  auto serve = example("sim-1");
+  ask(serve, R"j({"op": "record", "step": "F(2)", "actor": "robot"})j");
+  json reply = ask(serve, R"j({"op": "reset", "seed": 3})j");
+  EXPECT_EQ(reply["ok"], true);
+  EXPECT_EQ(reply["seed"], 3);
+  json state = ask(serve, R"j({"op": "state"})j");
+  EXPECT_TRUE(state["steps"].empty());
+  EXPECT_EQ(state["seed"], 3);
+  EXPECT_EQ(ask(serve, R"j({"op": "reset"})j")["seed"], 3)
+      << "no seed keeps the current one";
+}
+
+TEST(Serve, MalformedRequestsAreRejectedAndTheSessionIsUnchanged) {
+  auto serve = example("sim-4");
+  ask(serve, R"j({"op": "record", "step": "CC(2)", "actor": "robot"})j");
+  const std::string before = serve.handle_line(R"j({"op": "state"})j");
+  for (
+      const std::string line :
+      {"", "x", "{", "null", "[]", "{}", R"j({"op": null})j", R"j({"op": "Next"})j",
+       R"j({"op": "record", "step": "F(2"})j", R"j({"op": "record", "actor": "robot"})j",
+       R"j({"op": "record", "step": 7, "actor": "robot"})j",
+       R"j({"op": "record", "step": "F(0)", "actor": "robot"})j",
+       R"j({"op": "record", "step": "F(2)", "actor": "Robot"})j",
+       R"j({"op": "record", "step": {"behavior": "F", "amount": -1}, "actor": "robot"})j",
+       R"j({"op": "reset", "seed": -3})j", R"j({"op": "reset", "seed": "1"})j"}) {
+    json reply = ask(serve, line);
+    EXPECT_EQ(reply["ok"], false) << line;
+    EXPECT_TRUE(reply["error"].is_string()) << line;
+    EXPECT_EQ(serve.handle_line(R"j({"op": "state"})j"), before) << line;
+  }
+}
+
+TEST(Serve, AnOpThatThrowsHalfwayLeavesTheSessionAsItWas) {
+  auto serve = example("sim-1");
+  serve.add_op("half", [](ServeSession& s, const json&) -> json {
+    s.session().record(Step{"F", Amount(2), {}}, Actor::robot);
+    throw ProtocolError("gave up halfway");
+  });
+  const std::string before = serve.handle_line(R"j({"op": "state"})j");
+  json reply = ask(serve, R"j({"op": "half", "id": 9})j");
+  EXPECT_EQ(reply, (json{{"ok", false}, {"error", "gave up halfway"}, {"id", 9}}));
+  EXPECT_EQ(serve.handle_line(R"j({"op": "state"})j"), before);
+}
+
+TEST(Serve, OpsCanBeAddedAndAreListed) {
+  auto serve = example("sim-1");
+  serve.add_op("echo", [](ServeSession&, const json& request) -> json {
+    return {{"echo", request_string(request, "text")}};
+  });
+  EXPECT_EQ(ask(serve, R"j({"op": "echo", "text": "hi"})j"),
+            (json{{"ok", true}, {"echo", "hi"}}));
+  json ops = ask(serve, R"j({"op": "ops"})j")["ops"];
+  EXPECT_NE(std::find(ops.begin(), ops.end(), "echo"), ops.end());
+  for (const auto& name : {"next", "record", "state", "reset"})
+    EXPECT_NE(std::find(ops.begin(), ops.end(), name), ops.end()) << name;
+}
+
+TEST(Serve, ThesisHelperRunsThroughTheProtocolGiveTheThesisSequence) {
+  for (const auto& id : test::example_ids()) {
+    auto thesis = parse_thesis_scenario(test::read_text(test::example_path(id)), id);
+    if (thesis.helper.empty() || thesis.helper_output.empty()) continue;
+    auto serve = example(id);
+    std::vector<HelperEvent> events;
+    for (const auto& h : thesis.helper) events.push_back(parse_helper_event(h));
+    std::size_t next_event = 0;
+    for (int guard = 0; guard < 200; ++guard) {
+      while (next_event < events.size() &&
+             events[next_event].after <= serve.session().state().steps.size()) {
+        const Step& s = events[next_event++].step;
+        ask_json(serve, json{{"op", "record"},
+                             {"step", format_step(s.behavior, s.amount)},
+                             {"actor", "helper"}});
+      }
+      json next = ask(serve, R"j({"op": "next"})j");
+      if (next["step"].is_null()) break;
+      ask_json(serve, json{{"op", "record"}, {"step", next["step"]}, {"actor", "robot"}});
+    }
+    EXPECT_EQ(format_execution(serve.session().state().steps, false),
+              format_steps(parse_steps(thesis.helper_output)))
+        << id;
+  }
+}
+
+// Whatever the line, the reply is one JSON object with "ok"; a rejected line
+// changes nothing.
+RC_GTEST_PROP(ServeProperty, EveryLineGetsOneReplyAndRejectionsChangeNothing,
+              (const std::vector<std::string>& fragments)) {
+  static const auto model = test::load_example("sim-4");
+  ServeSession serve(model, "imitate", 0);
+  static const std::vector<std::string> pieces = {
+      "{",         "}",         "\"op\"",     ":",        "\"next\"",  "\"record\"",
+      "\"state\"", "\"reset\"", "\"step\"",   "\"F(2)\"", "\"CC(2)\"", "\"E(1\"",
+      "\"actor\"", "\"robot\"", "\"helper\"", ",",        "\"seed\"",  "3",
+      "-1",        "[",         "]",          "null",     "\xff",      " "};
+  for (const auto& fragment : fragments) {
+    std::string line;
+    // Mostly near-JSON assembled from pieces, sometimes the raw fragment.
+    for (char c : fragment) line += pieces[static_cast<unsigned char>(c) % pieces.size()];
+    if (!fragment.empty() && fragment[0] == 'r') line = fragment;
+    const std::string before = serve.handle_line(R"j({"op": "state"})j");
+    std::string reply_text = serve.handle_line(line);
+    RC_ASSERT(reply_text.find('\n') == std::string::npos);
+    json reply = json::parse(reply_text);
+    RC_ASSERT(reply.is_object());
+    RC_ASSERT(reply["ok"].is_boolean());
+    if (reply["ok"] == false) {
+      RC_ASSERT(reply["error"].is_string());
+      RC_ASSERT(serve.handle_line(R"j({"op": "state"})j") == before);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace precon
