@@ -30,6 +30,8 @@ add_library(precon
   src/check.cpp
   src/constraints.cpp
   src/generalize_policy.cpp
+  src/generate.cpp
+  src/merge.cpp
   src/decompose.cpp
   src/demonstration.cpp
   src/error.cpp
@@ -44,6 +46,8 @@ add_library(precon
   src/run.cpp
   src/session.cpp
   src/protocol.cpp
+  src/serve_check.cpp
+  src/serve_sensing.cpp
   src/kitchen.cpp
   src/task.cpp
   src/task_io.cpp

@@ -83,11 +83,15 @@ json op_ops(ServeSession& serve, const json& /*request*/) {
 
 }  // namespace
 
+namespace detail {
+json op_check(ServeSession& serve, const json& request);  // src/serve_check.cpp
+}  // namespace detail
+
 const std::map<std::string, OpHandler>& default_ops() {
   // One line per op; see protocol.hpp for how to add one.
   static const std::map<std::string, OpHandler> ops = {
       {"next", op_next},   {"record", op_record}, {"state", op_state},
-      {"reset", op_reset}, {"ops", op_ops},
+      {"reset", op_reset}, {"ops", op_ops},  {"check", detail::op_check},
   };
   return ops;
 }
@@ -266,6 +270,32 @@ json session_state_json(const Model& model, const SessionState& state) {
               {"warnings", state.warnings}};
   if (state.divergence) out["divergence"] = divergence_json(*state.divergence);
   return out;
+}
+
+}  // namespace precon
+
+namespace precon {
+
+LineRead read_request_line(std::istream& in, std::string& line, std::size_t limit) {
+  line.clear();
+  bool too_long = false;
+  std::streambuf* buffer = in.rdbuf();
+  for (int c = buffer->sbumpc();; c = buffer->sbumpc()) {
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      if (too_long) return LineRead::too_long;
+      return line.empty() ? LineRead::end : LineRead::line;
+    }
+    if (c == '\n') return too_long ? LineRead::too_long : LineRead::line;
+    if (too_long) continue;
+    if (line.size() == limit) {
+      too_long = true;
+      line.clear();
+      line.shrink_to_fit();
+      continue;
+    }
+    line.push_back(static_cast<char>(c));
+  }
 }
 
 }  // namespace precon

@@ -46,9 +46,10 @@ add_dependencies(precon_bad_input_tests precon_cli)
 gtest_discover_tests(precon_bad_input_tests DISCOVERY_TIMEOUT 60)
 
 # serve and interactive, run as separate processes over pipes and a pseudo-terminal.
-add_executable(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp test_support.cpp)
+add_executable(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
+  serve_robustness_test.cpp test_support.cpp)
 target_include_directories(precon_serve_process_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(precon_serve_process_tests PRIVATE precon::precon GTest::gtest_main util)
+target_link_libraries(precon_serve_process_tests PRIVATE precon::precon GTest::gtest_main util pthread)
 target_compile_definitions(precon_serve_process_tests PRIVATE
   PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PRECON_BINARY="$<TARGET_FILE:precon_cli>")
@@ -104,3 +105,14 @@ target_compile_definitions(precon_explain_cli_tests PRIVATE
   PRECON_BINARY="$<TARGET_FILE:precon_cli>")
 add_dependencies(precon_explain_cli_tests precon_cli)
 gtest_discover_tests(precon_explain_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Synthetic tasks, incremental learning and merging (docs/performance.md, docs/cli.md).
+add_executable(precon_scale_tests generate_test.cpp incremental_property_test.cpp
+  scale_cli_test.cpp test_support.cpp)
+target_include_directories(precon_scale_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(precon_scale_tests PRIVATE precon::precon GTest::gtest_main rapidcheck)
+target_compile_definitions(precon_scale_tests PRIVATE
+  PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PRECON_BINARY="$<TARGET_FILE:precon_cli>")
+add_dependencies(precon_scale_tests precon_cli)
+gtest_discover_tests(precon_scale_tests DISCOVERY_TIMEOUT 60)

@@ -62,6 +62,8 @@ class ChildProcess {
     }
   }
 
+  [[nodiscard]] pid_t pid() const { return pid_; }
+
   void write_line(const std::string& line) {
     std::fputs(line.c_str(), to_child_);
     std::fputc('\n', to_child_);

@@ -49,9 +49,8 @@ TEST(Generalize, EveryThesisScenarioIsCompletedConsistently) {
 }
 
 TEST(Generalize, TakesOrdersNobodyDemonstrated) {
-  // a and b in any order, then c: generalize may do "b a c" although
-  // only "a b c" and "b a c" ... were shown; with four free steps it finds
-  // orders outside the two demonstrations.
+  // Only e last and c 3rd are required: generalize finds orders of a, b, d
+  // that neither demonstration shows.
   auto model = test::learn_text("a b c d e\nd c b a e\n");
   std::set<std::string> seen;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {

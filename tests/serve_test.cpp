@@ -222,5 +222,29 @@ RC_GTEST_PROP(ServeProperty, EveryLineGetsOneReplyAndRejectionsChangeNothing,
   }
 }
 
+TEST(Serve, CheckTellsWhetherTheStepsSoFarAreConsistent) {
+  ServeSession serve(test::load_example("sim-3"), "imitate", 0);
+  // Nothing done yet: consistent, not complete.
+  json empty = json::parse(serve.handle_line(R"j({"op": "check"})j"));
+  ASSERT_EQ(empty["ok"], true) << empty;
+  EXPECT_EQ(empty["check"]["consistent"], true);
+  EXPECT_EQ(empty["check"]["complete"], false);
+  // E before Sa breaks "Sa always before E" (generalize), and leaves every
+  // demonstration (imitate).
+  json broken = json::parse(serve.handle_line(
+      R"j({"op": "check", "steps": "CC(2) E(2)", "mode": "generalize"})j"));
+  EXPECT_EQ(broken["check"]["consistent"], false) << broken;
+  EXPECT_NE(broken["check"].dump().find("Sa before E"), std::string::npos) << broken;
+  json left = json::parse(serve.handle_line(R"j({"op": "check", "steps": "CC(2) E(2)"})j"));
+  EXPECT_EQ(left["check"]["consistent"], false) << left;
+  // A demonstration checks as consistent and complete.
+  json whole = json::parse(serve.handle_line(
+      R"j({"op": "check", "steps": "CC(2) Sa(1) V(1) Su(0.5) BSu(1) B(2) BSo(1) E(2) F(2)"})j"));
+  EXPECT_EQ(whole["check"]["ok"], true) << whole;
+  // Bad requests are rejected.
+  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "steps": "F("})j"))["ok"], false);
+  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "mode": "x"})j"))["ok"], false);
+}
+
 }  // namespace
 }  // namespace precon

@@ -28,6 +28,8 @@ add_executable(precon_cli
   cmd_simulate.cpp
   cmd_segment.cpp
   cmd_generate_tracks.cpp
+  cmd_generate.cpp
+  cmd_merge.cpp
   ${embedded}
 )
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -52,5 +52,7 @@ void add_interactive_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
 void add_generate_tracks_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 
 }  // namespace precon::cli

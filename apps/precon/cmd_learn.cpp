@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "precon/merge.hpp"
 #include "precon/model_io.hpp"
 #include "precon/scene.hpp"
 #include "precon/segment.hpp"
@@ -14,6 +15,7 @@ void add_learn_command(CLI::App& app) {
     std::string source;
     std::string output;
     std::vector<std::string> tracks;
+    std::vector<std::string> add;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("learn", "Learn a task and save the model file");
@@ -24,6 +26,9 @@ void add_learn_command(CLI::App& app) {
                   "Hand-tracking logs (CSV), one per demonstration: they replace the "
                   "task's typed demonstrations, segmented with its scene "
                   "(docs/sensing.md)");
+  cmd->add_option("--add", opt->add,
+                  "More demonstrations to learn with TASK's (text, YAML task or model "
+                  "file; repeatable): the result is exactly learning all at once");
   cmd->callback([opt] {
     std::shared_ptr<const Model> model;
     if (opt->tracks.empty()) {
@@ -35,6 +40,11 @@ void add_learn_command(CLI::App& app) {
       for (const auto& track : opt->tracks)
         task.demonstrations.push_back(demonstration_from_track(scene, track));
       validate(task);
+      model = std::make_shared<const Model>(Model::learn(std::move(task)));
+    }
+    if (!opt->add.empty()) {
+      Task task = model->task();
+      for (const auto& path : opt->add) task = with_file(task, path);
       model = std::make_shared<const Model>(Model::learn(std::move(task)));
     }
     write_file_atomically(opt->output, save_model(*model));

@@ -5,8 +5,21 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/protocol.hpp"
+#include "precon/scene.hpp"
+#include "precon/serve_sensing.hpp"
+#include "precon/task_io.hpp"
 
 namespace precon::cli {
+namespace {
+
+// A YAML task file with a `scene:` block: then `serve` accepts frames.
+bool has_scene(const std::string& path) {
+  if (!has_yaml_extension(path)) return false;
+  std::string text = read_file(path);
+  return text.rfind("scene:", 0) == 0 || text.find("\nscene:") != std::string::npos;
+}
+
+}  // namespace
 
 void add_serve_command(CLI::App& app) {
   struct Options {
@@ -23,10 +36,21 @@ void add_serve_command(CLI::App& app) {
   add_mode_option(*cmd, opt->mode);
   cmd->callback([opt] {
     // Loading errors end the program before any reply (exit 2, stdout empty).
-    ServeSession serve(load(opt->source), opt->mode, opt->seed);
-    for (std::string line; std::getline(std::cin, line);) {
+    std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
+    auto model = load(opt->source);
+    ServeSession serve(model, opt->mode, opt->seed);
+    if (has_scene(opt->source)) enable_frames(serve, load_scene(opt->source, model->catalogue()));
+    std::string line;
+    for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
       // One reply line per request line, flushed: the controller waits for it.
-      std::cout << serve.handle_line(line) << '\n' << std::flush;
+      if (read == LineRead::too_long) {
+        std::cout << nlohmann::json{{"ok", false},
+                                    {"error", "request line longer than 1 MiB; ignored"}}
+                         .dump();
+      } else {
+        std::cout << serve.handle_line(line);
+      }
+      std::cout << '\n' << std::flush;
     }
   });
 }

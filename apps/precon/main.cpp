@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   precon::cli::add_segment_command(app);
   precon::cli::add_generate_tracks_command(app);
   precon::cli::add_learn_command(app);
+  precon::cli::add_merge_command(app);
+  precon::cli::add_generate_command(app);
   precon::cli::add_graph_command(app);
   precon::cli::add_explain_command(app);
   precon::cli::add_check_command(app);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <istream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,6 +27,9 @@ class ProtocolError : public Error {
 
 class ServeSession;
 
+// The longest request line `serve` reads: 1 MiB.
+inline constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 20;
+
 // An op reads the request and returns the reply's fields; "ok": true (and the
 // request's "id", if any) are added by the dispatcher. A handler throws
 // ProtocolError (or any precon::Error) for a bad request; the dispatcher then
@@ -33,7 +37,8 @@ class ServeSession;
 using OpHandler =
     std::function<nlohmann::json(ServeSession& serve, const nlohmann::json& request)>;
 
-// The ops every ServeSession starts with: next, record, state, reset, ops.
+// The ops every ServeSession starts with: next, record, state, reset, check,
+// ops (and `frame`, added by enable_frames when the task has a scene).
 //
 // Adding an op (e.g. "check" for issue 5, "frame" for issue 8) takes two
 // steps in src/protocol.cpp: write a function
@@ -65,6 +70,7 @@ class ServeSession {
   [[nodiscard]] Session& session() { return session_; }
   [[nodiscard]] const Session& session() const { return session_; }
   [[nodiscard]] const Model& model() const { return *model_; }
+  [[nodiscard]] const std::shared_ptr<const Model>& shared_model() const { return model_; }
   [[nodiscard]] const std::string& mode() const { return mode_; }
 
  private:
@@ -87,6 +93,12 @@ class ServeSession {
 // A non-negative integer that fits 64 bits.
 [[nodiscard]] std::uint64_t request_seed(const nlohmann::json& request,
                                          const std::string& key);
+
+// Reads one request line of at most `limit` bytes. A longer line is skipped
+// to its end without being held in memory, and `too_long` is returned.
+enum class LineRead { line, too_long, end };
+[[nodiscard]] LineRead read_request_line(std::istream& in, std::string& line,
+                                         std::size_t limit = kMaxRequestBytes);
 
 // {"behavior": "F", "amount": 2}
 [[nodiscard]] nlohmann::json proposal_json(const Model& model, const Proposal& proposal);

@@ -1,0 +1,92 @@
+// precon generate: a seeded synthetic task (a random partial order and N
+// random runs of it), for benchmarks and for trying precon at scale.
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "apps/precon/cli_common.hpp"
+#include "precon/error.hpp"
+#include "precon/generate.hpp"
+
+namespace precon::cli {
+namespace {
+
+void write_generated(const TaskGenerator& generator, const std::string& format,
+                     std::ostream& out) {
+  if (format == "yaml") {
+    write_generated_yaml(generator, out);
+  } else {
+    write_generated_text(generator, out);
+  }
+}
+
+// Streams into a temporary file renamed into place: a million demonstrations
+// never sit in memory, and a failed write leaves no half file.
+void write_to_file(const TaskGenerator& generator, const std::string& format,
+                   const std::string& path) {
+  std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write file", Location{path, 0, 0});
+    write_generated(generator, format, out);
+    out.flush();
+    if (!out) {
+      std::remove(temp.c_str());
+      throw Error("cannot write file", Location{path, 0, 0});
+    }
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw Error("cannot write file", Location{path, 0, 0});
+  }
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app) {
+  struct Options {
+    GenerateOptions generate;
+    std::string format;
+    std::string output;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "generate", "Write a seeded synthetic task: N random runs of a random partial order");
+  cmd->add_option("-a,--behaviors", opt->generate.behaviors, "Number of behaviors (A)")
+      ->capture_default_str();
+  cmd->add_option("-n,--demonstrations", opt->generate.demonstrations,
+                  "Number of demonstrations (N)")
+      ->capture_default_str();
+  cmd->add_option("--seed", opt->generate.seed, "Seed of the order and the runs")
+      ->capture_default_str();
+  cmd->add_option("--chains", opt->generate.chain_percent,
+                  "Percent of behaviors always done right after the previous one")
+      ->capture_default_str();
+  cmd->add_option("--optional", opt->generate.optional_percent,
+                  "Percent of behaviors left out of some demonstrations")
+      ->capture_default_str();
+  cmd->add_option("--repeats", opt->generate.repeat_percent,
+                  "Percent of behaviors done in several steps with amounts")
+      ->capture_default_str();
+  cmd->add_option("--predecessors", opt->generate.max_predecessors,
+                  "At most this many behaviors each behavior must follow")
+      ->capture_default_str();
+  add_format_option(*cmd, opt->format, {"text", "yaml"});
+  cmd->add_option("-o,--output", opt->output, "File to write (default: stdout)");
+  cmd->callback([opt] {
+    TaskGenerator generator(opt->generate);
+    if (opt->output.empty()) {
+      write_generated(generator, opt->format, std::cout);
+      std::cout.flush();
+      return;
+    }
+    write_to_file(generator, opt->format, opt->output);
+    emit("generated " + std::to_string(opt->generate.demonstrations) +
+         " demonstrations of " + std::to_string(opt->generate.behaviors) +
+         " behaviors: " + opt->output + "\n");
+  });
+}
+
+}  // namespace precon::cli

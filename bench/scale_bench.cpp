@@ -1,0 +1,336 @@
+// Benchmarks at scale (docs/performance.md): parsing, learning, peak memory,
+// next() latency, whole executions, check, and the literal Section 3.4
+// procedure against the prefix index, over synthetic tasks from
+// precon::TaskGenerator for A in {10, 50, 200} behaviors and N demonstrations.
+//
+// PRECON_BENCH_SCALE=quick (the default; CI, under two minutes) runs
+// N <= 1,000; PRECON_BENCH_SCALE=full (make bench) runs N up to 1,000,000
+// while A*N stays at most 10^7 events.
+//
+// Also a helper mode for the memory figures: `precon_scale_bench
+// --learn-peak FILE` learns FILE and prints its peak resident memory, so that
+// each size is measured in a fresh process.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "precon/check.hpp"
+#include "precon/generate.hpp"
+#include "precon/model.hpp"
+#include "precon/policy.hpp"
+#include "precon/run.hpp"
+#include "precon/session.hpp"
+#include "precon/task_io.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool full_scale() {
+  const char* scale = std::getenv("PRECON_BENCH_SCALE");
+  return scale != nullptr && std::strcmp(scale, "full") == 0;
+}
+
+precon::GenerateOptions generate_options(std::size_t a, std::size_t n) {
+  precon::GenerateOptions o;
+  o.behaviors = a;
+  o.demonstrations = n;
+  o.seed = 1;
+  return o;
+}
+
+// Generated text, cached per size: generating is not what is measured.
+const std::string& corpus(std::size_t a, std::size_t n) {
+  static std::map<std::pair<std::size_t, std::size_t>, std::string> cache;
+  auto key = std::make_pair(a, n);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    if (cache.size() > 3) cache.clear();  // keep memory near one large corpus
+    it = cache.emplace(key, precon::generated_text(precon::TaskGenerator(
+                                generate_options(a, n))))
+             .first;
+  }
+  return it->second;
+}
+
+std::size_t count_events(const precon::Task& task) {
+  std::size_t events = 0;
+  for (const auto& d : task.demonstrations) events += d.steps.size();
+  return events;
+}
+
+std::shared_ptr<const precon::Model> model_for(std::size_t a, std::size_t n) {
+  static std::map<std::pair<std::size_t, std::size_t>, std::shared_ptr<const precon::Model>>
+      cache;
+  auto key = std::make_pair(a, n);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    if (cache.size() > 2) cache.clear();
+    auto model = std::make_shared<const precon::Model>(
+        precon::Model::learn(precon::parse_task_text(corpus(a, n), "bench.txt")));
+    it = cache.emplace(key, std::move(model)).first;
+  }
+  return it->second;
+}
+
+void BM_Parse(benchmark::State& state) {
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  const std::string& text = corpus(a, n);
+  std::size_t events = 0;
+  for (auto _ : state) {
+    precon::Task task = precon::parse_task_text(text, "bench.txt");
+    events = count_events(task);
+    benchmark::DoNotOptimize(task);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events));
+  state.counters["events"] = static_cast<double>(events);
+}
+
+void BM_LearnFromText(benchmark::State& state) {
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  const std::string& text = corpus(a, n);
+  std::size_t events = 0;
+  for (auto _ : state) {
+    precon::Task task = precon::parse_task_text(text, "bench.txt");
+    events = count_events(task);
+    auto model = precon::Model::learn(std::move(task));
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events));
+  state.counters["events"] = static_cast<double>(events);
+}
+
+// VmHWM (peak resident set) of this process, in bytes.
+std::size_t peak_resident() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoul(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+std::size_t current_resident() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoul(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+// The helper process: "BASELINE PEAK FILE_BYTES EVENTS" on stdout.
+int learn_peak(const char* path) {
+  std::size_t baseline = current_resident();
+  std::string text = precon::read_file(path);
+  std::size_t bytes = text.size();
+  precon::Task task = precon::parse_task_text(text, path);
+  std::size_t events = count_events(task);
+  auto model = precon::Model::learn(std::move(task));
+  benchmark::DoNotOptimize(model);
+  std::printf("%zu %zu %zu %zu\n", baseline, peak_resident(), bytes, events);
+  return 0;
+}
+
+// Peak memory of learning one file, in a fresh process per size.
+void BM_PeakMemory(benchmark::State& state) {
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  std::string file = "/tmp/precon_bench_" + std::to_string(::getpid()) + "_" +
+                     std::to_string(a) + "_" + std::to_string(n) + ".txt";
+  {
+    std::ofstream out(file, std::ios::binary);
+    precon::write_generated_text(precon::TaskGenerator(generate_options(a, n)), out);
+  }
+  std::size_t baseline = 0, peak = 0, bytes = 0, events = 0;
+  for (auto _ : state) {
+    std::string command = "/proc/" + std::to_string(::getpid()) + "/exe --learn-peak " + file;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr || std::fscanf(pipe, "%zu %zu %zu %zu", &baseline, &peak, &bytes,
+                                       &events) != 4) {
+      state.SkipWithError("the --learn-peak process failed");
+    }
+    if (pipe != nullptr) ::pclose(pipe);
+  }
+  std::remove(file.c_str());
+  double above = static_cast<double>(peak) - static_cast<double>(baseline) -
+                 static_cast<double>(bytes);
+  state.counters["events"] = static_cast<double>(events);
+  state.counters["peak_MB"] = static_cast<double>(peak - baseline) / 1e6;
+  state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
+  state.counters["bytes_per_event_above_file"] = above / static_cast<double>(events);
+}
+
+std::shared_ptr<const precon::Policy> policy_for(
+    const std::shared_ptr<const precon::Model>& model, int mode) {
+  static const char* kNames[] = {"imitate", "generalize", "literal"};
+  return precon::make_policy(kNames[mode], model);
+}
+
+// Latency of each next() of whole executions (robot only), median and p99.
+void BM_NextLatency(benchmark::State& state) {
+  auto model = model_for(static_cast<std::size_t>(state.range(0)),
+                         static_cast<std::size_t>(state.range(1)));
+  auto policy = policy_for(model, static_cast<int>(state.range(2)));
+  std::vector<double> samples;
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    precon::Session session(model, policy, seed++);
+    while (true) {
+      auto start = Clock::now();
+      auto proposal = session.next();
+      auto stop = Clock::now();
+      samples.push_back(std::chrono::duration<double, std::nano>(stop - start).count());
+      if (!proposal) break;
+      session.record(proposal->step, precon::Actor::robot);
+    }
+  }
+  std::sort(samples.begin(), samples.end());
+  state.counters["median_ns"] = samples[samples.size() / 2];
+  state.counters["p99_ns"] = samples[samples.size() * 99 / 100];
+  state.counters["next_calls"] = static_cast<double>(samples.size());
+  state.SetLabel(std::string(policy->name()));
+}
+
+void BM_Execute(benchmark::State& state) {
+  auto model = model_for(static_cast<std::size_t>(state.range(0)),
+                         static_cast<std::size_t>(state.range(1)));
+  auto policy = policy_for(model, static_cast<int>(state.range(2)));
+  std::uint64_t seed = 0;
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    auto result = precon::execute(model, policy, seed++);
+    steps += result.steps.size();
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(steps));
+  state.SetLabel(std::string(policy->name()));
+}
+
+// check_imitate over the demonstrations of another log of the same task.
+void BM_CheckImitate(benchmark::State& state) {
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  auto model = model_for(a, n);
+  precon::GenerateOptions o = generate_options(a, 100);
+  precon::Task log = precon::parse_task_text(
+      precon::generated_text(precon::TaskGenerator(o)), "log.txt");
+  std::size_t events = 0;
+  for (auto _ : state) {
+    for (const auto& demo : log.demonstrations) {
+      auto report = precon::check_imitate(model, demo.steps);
+      benchmark::DoNotOptimize(report);
+      events += demo.steps.size();
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(events));
+}
+
+// The literal Section 3.4 procedure against the prefix index, on the same
+// histories (the first steps of an execution): literal_ns / real_ns.
+void BM_LiteralVsReal(benchmark::State& state) {
+  auto model = model_for(static_cast<std::size_t>(state.range(0)),
+                         static_cast<std::size_t>(state.range(1)));
+  auto real = policy_for(model, 0);
+  auto literal = policy_for(model, 2);
+  auto run = precon::execute(model, real, 0);
+  std::vector<std::vector<precon::UnitId>> histories;
+  for (std::size_t i = 0; i <= std::min<std::size_t>(run.history.size(), 4); ++i)
+    histories.emplace_back(run.history.begin(), run.history.begin() + static_cast<long>(i));
+  double literal_ns = 0;
+  double real_ns = 0;
+  std::size_t real_calls = 0;
+  for (auto _ : state) {
+    auto start = Clock::now();
+    for (const auto& h : histories) benchmark::DoNotOptimize(literal->options(h));
+    literal_ns += std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+    start = Clock::now();
+    // Enough repetitions of the fast one to time it well.
+    for (int r = 0; r < 1000; ++r) {
+      for (const auto& h : histories) benchmark::DoNotOptimize(real->options(h));
+    }
+    real_ns += std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+    real_calls += 1000;
+  }
+  double literal_per = literal_ns / static_cast<double>(state.iterations());
+  double real_per = real_ns / static_cast<double>(real_calls);
+  state.counters["literal_us"] = literal_per / 1e3 / static_cast<double>(histories.size());
+  state.counters["real_ns"] = real_per / static_cast<double>(histories.size());
+  state.counters["ratio"] = literal_per / real_per;
+}
+
+void register_all() {
+  const bool full = full_scale();
+  const std::vector<std::int64_t> sizes_a = {10, 50, 200};
+  std::vector<std::int64_t> sizes_n = {10, 100, 1000};
+  if (full) sizes_n = {10, 100, 1000, 10000, 100000, 1000000};
+  const std::int64_t max_events = full ? 10000000 : 200000;
+  auto fits = [&](std::int64_t a, std::int64_t n) { return a * n <= max_events; };
+  for (auto a : sizes_a) {
+    for (auto n : sizes_n) {
+      if (!fits(a, n)) continue;
+      benchmark::RegisterBenchmark("BM_Parse", BM_Parse)->Args({a, n})->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("BM_LearnFromText", BM_LearnFromText)
+          ->Args({a, n})
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("BM_PeakMemory", BM_PeakMemory)
+          ->Args({a, n})
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  // next(): imitate over every size; generalize up to A = 200 instances.
+  for (auto a : sizes_a) {
+    for (auto n : sizes_n) {
+      if (!fits(a, n)) continue;
+      benchmark::RegisterBenchmark("BM_NextLatency", BM_NextLatency)->Args({a, n, 0});
+      benchmark::RegisterBenchmark("BM_Execute", BM_Execute)
+          ->Args({a, n, 0})
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark("BM_CheckImitate", BM_CheckImitate)
+          ->Args({a, n})
+          ->Unit(benchmark::kMillisecond);
+    }
+    for (std::int64_t n : {10, 100, 1000}) {
+      benchmark::RegisterBenchmark("BM_NextLatency", BM_NextLatency)->Args({a, n, 1});
+      benchmark::RegisterBenchmark("BM_Execute", BM_Execute)
+          ->Args({a, n, 1})
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  for (std::int64_t n : {100, 1000}) {
+    benchmark::RegisterBenchmark("BM_LiteralVsReal", BM_LiteralVsReal)
+        ->Args({10, n})
+        ->Iterations(3);
+  }
+  if (full) {
+    benchmark::RegisterBenchmark("BM_LiteralVsReal", BM_LiteralVsReal)
+        ->Args({10, 10000})
+        ->Iterations(1);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--learn-peak") == 0) return learn_peak(argv[2]);
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
