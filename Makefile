@@ -2,7 +2,7 @@
 PRESET ?= default
 BUILD_DIR ?= build
 
-.PHONY: demo test build setup bench asan clean format
+.PHONY: demo test build setup bench bench-smoke asan clean format
 
 demo: build
 	./$(BUILD_DIR)/precon demo --reports $(BUILD_DIR)/reports
@@ -19,6 +19,11 @@ setup:
 
 bench: build
 	./$(BUILD_DIR)/bench/precon_bench
+	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_scale_bench
+
+# The scale benchmarks with N <= 1,000 (CI, under two minutes): docs/performance.md.
+bench-smoke: build
+	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_scale_bench --benchmark_min_time=0.05
 
 asan: setup
 	cmake --preset asan && cmake --build --preset asan && ctest --preset asan -j2

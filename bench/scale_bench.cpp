@@ -56,8 +56,9 @@ const std::string& corpus(std::size_t a, std::size_t n) {
   auto it = cache.find(key);
   if (it == cache.end()) {
     if (cache.size() > 3) cache.clear();  // keep memory near one large corpus
-    it = cache.emplace(key, precon::generated_text(precon::TaskGenerator(
-                                generate_options(a, n))))
+    it = cache
+             .emplace(key, precon::generated_text(
+                               precon::TaskGenerator(generate_options(a, n))))
              .first;
   }
   return it->second;
@@ -70,7 +71,8 @@ std::size_t count_events(const precon::Task& task) {
 }
 
 std::shared_ptr<const precon::Model> model_for(std::size_t a, std::size_t n) {
-  static std::map<std::pair<std::size_t, std::size_t>, std::shared_ptr<const precon::Model>>
+  static std::map<std::pair<std::size_t, std::size_t>,
+                  std::shared_ptr<const precon::Model>>
       cache;
   auto key = std::make_pair(a, n);
   auto it = cache.find(key);
@@ -157,10 +159,11 @@ void BM_PeakMemory(benchmark::State& state) {
   }
   std::size_t baseline = 0, peak = 0, bytes = 0, events = 0;
   for (auto _ : state) {
-    std::string command = "/proc/" + std::to_string(::getpid()) + "/exe --learn-peak " + file;
+    std::string command =
+        "/proc/" + std::to_string(::getpid()) + "/exe --learn-peak " + file;
     FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr || std::fscanf(pipe, "%zu %zu %zu %zu", &baseline, &peak, &bytes,
-                                       &events) != 4) {
+    if (pipe == nullptr ||
+        std::fscanf(pipe, "%zu %zu %zu %zu", &baseline, &peak, &bytes, &events) != 4) {
       state.SkipWithError("the --learn-peak process failed");
     }
     if (pipe != nullptr) ::pclose(pipe);
@@ -249,7 +252,8 @@ void BM_LiteralVsReal(benchmark::State& state) {
   auto run = precon::execute(model, real, 0);
   std::vector<std::vector<precon::UnitId>> histories;
   for (std::size_t i = 0; i <= std::min<std::size_t>(run.history.size(), 4); ++i)
-    histories.emplace_back(run.history.begin(), run.history.begin() + static_cast<long>(i));
+    histories.emplace_back(run.history.begin(),
+                           run.history.begin() + static_cast<long>(i));
   double literal_ns = 0;
   double real_ns = 0;
   std::size_t real_calls = 0;
@@ -267,7 +271,8 @@ void BM_LiteralVsReal(benchmark::State& state) {
   }
   double literal_per = literal_ns / static_cast<double>(state.iterations());
   double real_per = real_ns / static_cast<double>(real_calls);
-  state.counters["literal_us"] = literal_per / 1e3 / static_cast<double>(histories.size());
+  state.counters["literal_us"] =
+      literal_per / 1e3 / static_cast<double>(histories.size());
   state.counters["real_ns"] = real_per / static_cast<double>(histories.size());
   state.counters["ratio"] = literal_per / real_per;
 }
@@ -282,7 +287,9 @@ void register_all() {
   for (auto a : sizes_a) {
     for (auto n : sizes_n) {
       if (!fits(a, n)) continue;
-      benchmark::RegisterBenchmark("BM_Parse", BM_Parse)->Args({a, n})->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("BM_Parse", BM_Parse)
+          ->Args({a, n})
+          ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark("BM_LearnFromText", BM_LearnFromText)
           ->Args({a, n})
           ->Unit(benchmark::kMillisecond);

@@ -6,7 +6,7 @@ packages=(
   cmake ninja-build g++ clang libclang-rt-14-dev pkg-config
   libgtest-dev libbenchmark-dev librapidcheck-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  graphviz
+  graphviz gnuplot-nox
   chromium libxml2-utils
 )
 

@@ -23,6 +23,7 @@ void Catalogue::add(BehaviorSpec spec) {
   std::vector<Amount> sorted;
   for (const auto& amount : spec.amounts) insert_sorted(sorted, amount);
   spec.amounts = std::move(sorted);
+  index_.emplace(spec.id, behaviors_.size());
   behaviors_.push_back(std::move(spec));
 }
 
@@ -41,10 +42,9 @@ const BehaviorSpec* Catalogue::find(std::string_view id) const {
 }
 
 std::optional<std::size_t> Catalogue::index_of(std::string_view id) const {
-  for (std::size_t i = 0; i < behaviors_.size(); ++i) {
-    if (behaviors_[i].id == id) return i;
-  }
-  return std::nullopt;
+  auto it = index_.find(id);
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
 }
 
 bool Catalogue::allows(std::string_view id, const Amount& amount) const {

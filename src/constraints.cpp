@@ -474,13 +474,6 @@ nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
 }  // namespace
 
 nlohmann::json explain_json(const Model& model, const Constraints& c) {
-  nlohmann::json removed = nlohmann::json::array();
-  nlohmann::json removed_details = nlohmann::json::array();
-  for (const auto& r : model.normalized().removed) {
-    removed.push_back(r.behavior);
-    removed_details.push_back(
-        {{"behavior", r.behavior}, {"demonstrations", r.demonstrations}, {"of", r.of}});
-  }
   nlohmann::json units = nlohmann::json::array();
   for (UnitId u = 0; u < model.units().size(); ++u) {
     units.push_back({{"id", model.unit(u).id},
@@ -511,17 +504,17 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
   }
   nlohmann::json dropped = nlohmann::json::array();
   for (const auto& p : c.dropped()) dropped.push_back(precedence_detail(c, p));
-  return {{"class", c.task_class()},
-          {"class_parts", c.class_parts()},
-          {"removed", removed},
-          {"removed_details", removed_details},
-          {"units", units},
-          {"instances", instances},
-          {"precedence", precedence},
-          {"precedence_details", details},
-          {"fixed_positions", fixed},
-          {"dropped", dropped},
-          {"order_support", amount_json(c.order_support())}};
+  nlohmann::json out = {{"class", c.task_class()},
+                        {"class_parts", c.class_parts()},
+                        {"units", units},
+                        {"instances", instances},
+                        {"precedence", precedence},
+                        {"precedence_details", details},
+                        {"fixed_positions", fixed},
+                        {"dropped", dropped},
+                        {"order_support", amount_json(c.order_support())}};
+  add_removed_json(out, model);
+  return out;
 }
 
 // ---- the precedence graph --------------------------------------------------

@@ -243,6 +243,20 @@ GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
     : model_(std::move(model)) {
   if (!model_) throw Error("the generalize policy needs a model");
   constraints_ = Constraints::learn(*model_, options);
+  // The search is exhaustive: if the first step needs a relaxation, no order
+  // obeys every constraint, and the user should hear it before the robot starts.
+  PlanStep first = plan_next(*model_, constraints_, {});
+  if (first.relaxed_adjacency) {
+    warnings_.push_back(
+        "the demonstrations disagree too much for every learned constraint to hold: two "
+        "instances of one behavior must be done back to back (they read as one step)");
+  }
+  if (first.relaxed_fixed > 0) {
+    warnings_.push_back(
+        "the demonstrations disagree too much for every learned constraint "
+        "to hold: " +
+        std::to_string(first.relaxed_fixed) + " fixed position(s) cannot be kept");
+  }
 }
 
 std::vector<Option> GeneralizePolicy::options(const std::vector<UnitId>& history) const {

@@ -45,7 +45,7 @@ nlohmann::json unit_json(const Model& model, UnitId id) {
           {"branches", branches}};
 }
 
-nlohmann::json graph_json(const Model& model) {
+void add_removed_json(nlohmann::json& out, const Model& model) {
   nlohmann::json removed = nlohmann::json::array();
   nlohmann::json removed_details = nlohmann::json::array();
   for (const auto& r : model.normalized().removed) {
@@ -53,9 +53,16 @@ nlohmann::json graph_json(const Model& model) {
     removed_details.push_back(
         {{"behavior", r.behavior}, {"demonstrations", r.demonstrations}, {"of", r.of}});
   }
+  out["removed"] = std::move(removed);
+  out["removed_details"] = std::move(removed_details);
+}
+
+nlohmann::json graph_json(const Model& model) {
   nlohmann::json units = nlohmann::json::array();
   for (UnitId u = 0; u < model.units().size(); ++u) units.push_back(unit_json(model, u));
-  return {{"removed", removed}, {"removed_details", removed_details}, {"units", units}};
+  nlohmann::json out = {{"units", units}};
+  add_removed_json(out, model);
+  return out;
 }
 
 nlohmann::json step_json(const ExecutedStep& step) {

@@ -20,7 +20,8 @@ std::string catalogue_difference(const Catalogue& a, const Catalogue& b) {
   const auto& y = b.behaviors();
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     std::string where = "behavior " + std::to_string(i + 1) + " is ";
-    if (x[i].id != y[i].id) return where + "'" + x[i].id + "' in one and '" + y[i].id + "' in the other";
+    if (x[i].id != y[i].id)
+      return where + "'" + x[i].id + "' in one and '" + y[i].id + "' in the other";
     if (x[i].amounts != y[i].amounts) {
       return "'" + x[i].id + "' allows " + amounts_text(x[i].amounts) + " in one and " +
              amounts_text(y[i].amounts) + " in the other";
@@ -51,7 +52,8 @@ Task combine_tasks(const Task& first, const Task& second) {
                       second.threshold.to_string() + ")");
   }
   if (first.catalogue_given != second.catalogue_given) {
-    not_same_task(first, second, "one declares a catalogue of behaviors and the other does not");
+    not_same_task(first, second,
+                  "one declares a catalogue of behaviors and the other does not");
   }
   if (first.catalogue_given) {
     std::string difference = catalogue_difference(first.catalogue, second.catalogue);

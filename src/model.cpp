@@ -8,19 +8,26 @@ Model Model::learn(Task task) {
   Model model;
   model.task_ = std::move(task);
   model.normalized_ = normalize(model.task_);
-  model.graphs_ = build_graphs(model.normalized_);
   model.index_ = PrefixIndex(model.normalized_.demonstrations);
+  const auto& units = model.normalized_.units;
+  for (UnitId u = 0; u < units.size(); ++u) {
+    model.unit_ids_.emplace(units[u].id, u);
+    for (std::size_t m = 0; m < units[u].members.size(); ++m)
+      model.members_.emplace(units[u].members[m], MemberRef{u, m});
+  }
   return model;
 }
 
+const std::vector<PreconditionGraph>& Model::graphs() const {
+  std::call_once(graphs_->once,
+                 [this] { graphs_->graphs = build_graphs(normalized_); });
+  return graphs_->graphs;
+}
+
 std::optional<MemberRef> Model::locate(std::string_view behavior) const {
-  const auto& units = normalized_.units;
-  for (UnitId u = 0; u < units.size(); ++u) {
-    for (std::size_t m = 0; m < units[u].members.size(); ++m) {
-      if (units[u].members[m] == behavior) return MemberRef{u, m};
-    }
-  }
-  return std::nullopt;
+  auto it = members_.find(behavior);
+  if (it == members_.end()) return std::nullopt;
+  return it->second;
 }
 
 const Removal* Model::removal(std::string_view behavior) const {
@@ -31,10 +38,9 @@ const Removal* Model::removal(std::string_view behavior) const {
 }
 
 std::optional<UnitId> Model::unit_by_id(std::string_view id) const {
-  for (UnitId u = 0; u < normalized_.units.size(); ++u) {
-    if (normalized_.units[u].id == id) return u;
-  }
-  return std::nullopt;
+  auto it = unit_ids_.find(id);
+  if (it == unit_ids_.end()) return std::nullopt;
+  return it->second;
 }
 
 const std::vector<Amount>& Model::allowed_amounts(std::string_view behavior) const {

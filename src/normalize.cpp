@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <unordered_set>
 
 #include "precon/error.hpp"
 
@@ -16,22 +17,49 @@ struct Neighbours {
   std::map<std::string, std::optional<std::string>> prev;
 };
 
-void note_neighbour(std::map<std::string, std::optional<std::string>>& table,
-                    const std::string& of, const std::string* neighbour) {
-  auto [it, inserted] = table.try_emplace(
-      of, neighbour ? std::optional<std::string>(*neighbour) : std::nullopt);
-  if (!inserted && (neighbour == nullptr || it->second != *neighbour)) it->second.reset();
+// Neighbour of one behavior on one side, over dense behavior numbers.
+constexpr int kUnset = -2;  // no occurrence seen yet
+constexpr int kNone = -1;   // occurrences disagree, or one has no neighbour
+
+void note_neighbour(int& slot, int neighbour) {
+  if (slot == kUnset) {
+    slot = neighbour;
+  } else if (slot != neighbour) {
+    slot = kNone;
+  }
 }
 
+// One pass over the steps with behaviors numbered densely (a hash lookup
+// per step); the per-behavior tables are then as before, A entries each.
 Neighbours find_neighbours(const std::vector<std::vector<Step>>& demonstrations) {
-  Neighbours n;
+  StringMap<int> number;
+  std::vector<const std::string*> names;
+  std::vector<int> next;
+  std::vector<int> prev;
+  std::vector<int> ids;
   for (const auto& demo : demonstrations) {
-    for (std::size_t i = 0; i < demo.size(); ++i) {
-      const std::string* next = i + 1 < demo.size() ? &demo[i + 1].behavior : nullptr;
-      const std::string* prev = i > 0 ? &demo[i - 1].behavior : nullptr;
-      note_neighbour(n.next, demo[i].behavior, next);
-      note_neighbour(n.prev, demo[i].behavior, prev);
+    ids.clear();
+    for (const auto& step : demo) {
+      auto [it, inserted] = number.try_emplace(step.behavior, static_cast<int>(names.size()));
+      if (inserted) {
+        names.push_back(&it->first);
+        next.push_back(kUnset);
+        prev.push_back(kUnset);
+      }
+      ids.push_back(it->second);
     }
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      note_neighbour(next[ids[i]], i + 1 < ids.size() ? ids[i + 1] : kNone);
+      note_neighbour(prev[ids[i]], i > 0 ? ids[i - 1] : kNone);
+    }
+  }
+  Neighbours n;
+  auto named = [&](int id) {
+    return id < 0 ? std::nullopt : std::optional<std::string>(*names[id]);
+  };
+  for (std::size_t b = 0; b < names.size(); ++b) {
+    n.next.emplace(*names[b], named(next[b]));
+    n.prev.emplace(*names[b], named(prev[b]));
   }
   return n;
 }
@@ -70,13 +98,21 @@ std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
 std::vector<Removal> irrelevant_behaviors(const Task& task) {
   const std::size_t total = task.demonstrations.size();
   std::vector<Removal> removed;
-  for (const auto& spec : task.catalogue.behaviors()) {
-    std::size_t containing = 0;
-    for (const auto& demo : task.demonstrations) {
-      bool has = std::any_of(demo.steps.begin(), demo.steps.end(),
-                             [&](const Step& s) { return s.behavior == spec.id; });
-      if (has) ++containing;
+  // One pass: how many demonstrations contain each catalogue behavior.
+  const auto& behaviors = task.catalogue.behaviors();
+  std::vector<std::size_t> containing_of(behaviors.size(), 0);
+  std::vector<std::size_t> last_demo(behaviors.size(), total);
+  for (std::size_t d = 0; d < total; ++d) {
+    for (const auto& step : task.demonstrations[d].steps) {
+      auto index = task.catalogue.index_of(step.behavior);
+      if (!index || last_demo[*index] == d) continue;
+      last_demo[*index] = d;
+      ++containing_of[*index];
     }
+  }
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    const BehaviorSpec& spec = behaviors[b];
+    std::size_t containing = containing_of[b];
     if (containing == 0) continue;  // never demonstrated: nothing to remove
     if (Amount(static_cast<std::int64_t>(containing), static_cast<std::int64_t>(total)) <
         task.threshold) {
@@ -118,9 +154,10 @@ std::vector<std::vector<std::string>> generalized_behaviors(
 Normalized normalize(const Task& task) {
   Normalized out;
   out.removed = irrelevant_behaviors(task);
+  std::unordered_set<std::string> removed_ids;
+  for (const auto& r : out.removed) removed_ids.insert(r.behavior);
   auto is_removed = [&](const std::string& behavior) {
-    return std::any_of(out.removed.begin(), out.removed.end(),
-                       [&](const Removal& r) { return r.behavior == behavior; });
+    return !removed_ids.empty() && removed_ids.count(behavior) != 0;
   };
 
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
@@ -140,14 +177,16 @@ Normalized normalize(const Task& task) {
 
   // Units: the generalized behaviors, and every other behavior on its own.
   auto chains = generalized_behaviors(out.aggregated, task.catalogue);
-  std::map<std::string, std::pair<UnitId, std::size_t>>
-      unit_of;  // behavior -> unit, member
+  StringMap<std::pair<UnitId, std::size_t>> unit_of;  // behavior -> unit, member
   std::vector<std::vector<std::string>> members;
   std::set<std::string> in_chain;
   for (const auto& chain : chains) in_chain.insert(chain.begin(), chain.end());
-  std::set<std::string> seen;
+  std::unordered_set<std::string> seen;
   for (const auto& demo : out.aggregated) {
-    for (const auto& step : demo) seen.insert(step.behavior);
+    for (const auto& step : demo) {
+      if (seen.size() == task.catalogue.behaviors().size()) break;
+      seen.insert(step.behavior);
+    }
   }
   for (const auto& spec : task.catalogue.behaviors()) {
     if (seen.count(spec.id) == 0) continue;
@@ -164,9 +203,11 @@ Normalized normalize(const Task& task) {
     out.units.push_back(Unit{join(members[u], '+'), members[u], 0});
   }
 
-  for (const auto& demo : out.aggregated) {
+  std::vector<std::size_t> last_demo(out.units.size(), out.aggregated.size());
+  for (std::size_t d = 0; d < out.aggregated.size(); ++d) {
+    const auto& demo = out.aggregated[d];
     UnitSequence sequence;
-    std::set<UnitId> present;
+    sequence.reserve(demo.size());
     for (std::size_t i = 0; i < demo.size();) {
       auto [unit, member] = unit_of.at(demo[i].behavior);
       if (member != 0)
@@ -175,10 +216,12 @@ Normalized normalize(const Task& task) {
       for (std::size_t m = 0; m < out.units[unit].members.size(); ++m, ++i) {
         step.amounts.push_back(demo.at(i).amount);
       }
-      present.insert(unit);
+      if (last_demo[unit] != d) {
+        last_demo[unit] = d;
+        ++out.units[unit].demonstrations;
+      }
       sequence.push_back(std::move(step));
     }
-    for (UnitId u : present) ++out.units[u].demonstrations;
     out.demonstrations.push_back(std::move(sequence));
   }
   return out;

@@ -6,21 +6,35 @@
 namespace precon {
 namespace {
 
-// The amounts seen on one edge: how often each, and first in which demonstration.
-using AmountVotes = std::map<std::vector<Amount>, std::pair<std::size_t, std::size_t>>;
+// One distinct amount vector seen on an edge: how often, and first in which
+// demonstration.
+struct Vote {
+  std::vector<Amount> amounts;
+  std::size_t count = 0;
+  std::size_t first = 0;
+};
+// An edge sees few distinct amounts: a vector searched linearly beats a map,
+// and the first vote is its insertion order (the earliest demonstration).
+using AmountVotes = std::vector<Vote>;
 
-std::vector<Amount> most_common(const AmountVotes& votes) {
-  const std::vector<Amount>* best = nullptr;
-  std::pair<std::size_t, std::size_t> best_vote{0, 0};
-  for (const auto& [amounts, vote] : votes) {
-    bool better = best == nullptr || vote.first > best_vote.first ||
-                  (vote.first == best_vote.first && vote.second < best_vote.second);
-    if (better) {
-      best = &amounts;
-      best_vote = vote;
+void add_vote(AmountVotes& votes, const std::vector<Amount>& amounts, std::size_t demo) {
+  for (auto& vote : votes) {
+    if (vote.amounts == amounts) {
+      ++vote.count;
+      return;
     }
   }
-  return best == nullptr ? std::vector<Amount>{} : *best;
+  votes.push_back(Vote{amounts, 1, demo});
+}
+
+std::vector<Amount> most_common(AmountVotes& votes) {
+  Vote* best = nullptr;
+  for (auto& vote : votes) {
+    bool better = best == nullptr || vote.count > best->count ||
+                  (vote.count == best->count && vote.first < best->first);
+    if (better) best = &vote;
+  }
+  return best == nullptr ? std::vector<Amount>{} : std::move(best->amounts);
 }
 
 }  // namespace
@@ -47,8 +61,7 @@ PrefixIndex::PrefixIndex(const std::vector<UnitSequence>& demonstrations) {
       }
       PrefixEdge& edge = nodes_[at].edges[slot];
       ++edge.count;
-      auto [vote, inserted] = votes[at][slot].try_emplace(step.amounts, 0, d);
-      ++vote->second.first;
+      add_vote(votes[at][slot], step.amounts, d);
       at = edge.child;
     }
     ++nodes_[at].ends;

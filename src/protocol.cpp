@@ -91,7 +91,7 @@ const std::map<std::string, OpHandler>& default_ops() {
   // One line per op; see protocol.hpp for how to add one.
   static const std::map<std::string, OpHandler> ops = {
       {"next", op_next},   {"record", op_record}, {"state", op_state},
-      {"reset", op_reset}, {"ops", op_ops},  {"check", detail::op_check},
+      {"reset", op_reset}, {"ops", op_ops},       {"check", detail::op_check},
   };
   return ops;
 }

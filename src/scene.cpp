@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "precon/task_io.hpp"
+#include "src/yaml_support.hpp"
 
 namespace precon {
 namespace {
@@ -14,22 +15,9 @@ namespace {
 // How far below the lowest object the default home lies (metres).
 constexpr double kHomeMargin = 0.2;
 
-Location location_of(const YAML::Node& node, const std::string& file) {
-  const YAML::Mark mark = node.Mark();
-  if (mark.line < 0) return Location{file, 0, 0};
-  return Location{file, mark.line + 1, mark.column + 1};
-}
-
-[[noreturn]] void fail_at(const YAML::Node& node, const std::string& file,
-                          const std::string& message) {
-  throw Error(message, location_of(node, file));
-}
-
-std::string scalar_of(const YAML::Node& node, const std::string& file,
-                      const std::string& what) {
-  if (!node.IsScalar()) fail_at(node, file, "expected " + what + " as a single value");
-  return node.Scalar();
-}
+using detail::fail_at;
+using detail::location_of;
+using detail::scalar_of;
 
 double number_of(const YAML::Node& node, const std::string& file,
                  const std::string& what) {

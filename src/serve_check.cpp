@@ -25,14 +25,16 @@ json op_check(ServeSession& serve, const json& request) {
       steps.push_back(Step{s.behavior, s.amount, {}});
     }
   }
-  std::string mode = request.contains("mode") ? request_string(request, "mode") : serve.mode();
+  std::string mode =
+      request.contains("mode") ? request_string(request, "mode") : serve.mode();
   if (mode != "imitate" && mode != "generalize") {
-    throw ProtocolError("\"mode\" must be \"imitate\" or \"generalize\", got \"" + mode + "\"");
+    throw ProtocolError("\"mode\" must be \"imitate\" or \"generalize\", got \"" + mode +
+                        "\"");
   }
-  CheckReport report = mode == "generalize"
-                           ? check_generalize(serve.model(),
-                                              Constraints::learn(serve.model()), steps)
-                           : check_imitate(serve.shared_model(), steps);
+  CheckReport report =
+      mode == "generalize"
+          ? check_generalize(serve.model(), Constraints::learn(serve.model()), steps)
+          : check_imitate(serve.shared_model(), steps);
   return {{"check", check_json(report)}};
 }
 

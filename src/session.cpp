@@ -39,6 +39,7 @@ Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Polic
                  std::uint64_t seed)
     : model_(std::move(model)), policy_(std::move(policy)), seed_(seed) {
   if (!model_ || !policy_) throw Error("a session needs a model and a policy");
+  state_.warnings = policy_->warnings();
   update_outcome();
 }
 
@@ -113,7 +114,8 @@ Outcome Session::record(const Step& step, Actor actor) {
     }
     if (unplanned) {
       state_.warnings.push_back(std::string(to_string(actor)) + " step " +
-                                format_step(step.behavior, step.amount) + " breaks " + broken);
+                                format_step(step.behavior, step.amount) + " breaks " +
+                                broken);
     }
     start_unit(match != nullptr ? *match : *unplanned);
   }

@@ -9,26 +9,14 @@
 
 #include "precon/error.hpp"
 #include "src/text_checks.hpp"
+#include "src/yaml_support.hpp"
 
 namespace precon {
 namespace {
 
-Location location_of(const YAML::Node& node, const std::string& file) {
-  const YAML::Mark mark = node.Mark();
-  if (mark.line < 0) return Location{file, 0, 0};
-  return Location{file, mark.line + 1, mark.column + 1};
-}
-
-[[noreturn]] void fail_at(const YAML::Node& node, const std::string& file,
-                          const std::string& message) {
-  throw Error(message, location_of(node, file));
-}
-
-std::string scalar_of(const YAML::Node& node, const std::string& file,
-                      const std::string& what) {
-  if (!node.IsScalar()) fail_at(node, file, "expected " + what + " as a single value");
-  return node.Scalar();
-}
+using detail::fail_at;
+using detail::location_of;
+using detail::scalar_of;
 
 // Where the text of a scalar starts: after the opening quote when quoted.
 Location text_start(const YAML::Node& node, const std::string& file) {

@@ -58,15 +58,18 @@ void generate(const std::string& kind, const fs::path& path) {
   } else if (kind == "long-line") {
     std::string chunk;
     for (int i = 0; i < 1024; ++i) chunk += "F(1) ";
-    for (int i = 0; i < 100 * 1024 * 1024 / static_cast<int>(chunk.size()); ++i) out << chunk;
+    for (int i = 0; i < 100 * 1024 * 1024 / static_cast<int>(chunk.size()); ++i)
+      out << chunk;
     out << "\n";
   } else {
     FAIL() << "unknown generator " << kind;
   }
 }
 
-std::string replace_all(std::string text, const std::string& what, const std::string& with) {
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + with.size())) {
+std::string replace_all(std::string text, const std::string& what,
+                        const std::string& with) {
+  for (auto at = text.find(what); at != std::string::npos;
+       at = text.find(what, at + with.size())) {
     text.replace(at, what.size(), with);
   }
   return text;
@@ -85,12 +88,12 @@ TEST_P(BadInputs, ClearErrorExitTwoNothingWritten) {
   }
   fs::path output = dir / "out.json";
   fs::remove(output);
-  std::string args = replace_all(replace_all(bad.args, "{}", input.string()), "{out}",
-                                 output.string());
+  std::string args =
+      replace_all(replace_all(bad.args, "{}", input.string()), "{out}", output.string());
   fs::path out_file = dir / "stdout.txt";
   fs::path err_file = dir / "stderr.txt";
-  std::string command = std::string(PRECON_BINARY) + " " + args + " >" + out_file.string() +
-                        " 2>" + err_file.string() + " </dev/null";
+  std::string command = std::string(PRECON_BINARY) + " " + args + " >" +
+                        out_file.string() + " 2>" + err_file.string() + " </dev/null";
   int status = std::system(command.c_str());
   std::string out = test::read_text(out_file.string());
   std::string err = test::read_text(err_file.string());
@@ -108,7 +111,8 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputs, ::testing::ValuesIn(load_cases())
                          [](const auto& param_info) {
                            std::string name;
                            for (char c : param_info.param.name) {
-                             name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                             name +=
+                                 std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            }
                            return name;
                          });

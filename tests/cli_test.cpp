@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "precon/model_io.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -16,44 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = test::CliResult;
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("precon_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(path(name)) << content;
-    return path(name);
-  }
-
-  Result run(const std::string& args) const {
-    std::string command = std::string(PRECON_BINARY) + " " + args + " >" +
-                          path("out.txt") + " 2>" + path("err.txt") + " </dev/null";
-    int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::read_text(path("out.txt"));
-    r.err = test::read_text(path("err.txt"));
-    return r;
-  }
-
-  static std::string example(const std::string& id) { return test::example_path(id); }
-
-  fs::path dir_;
-};
+class Cli : public test::CliTest {};
 
 TEST_F(Cli, RunPrintsTheSequenceAndOutcome) {
   Result r = run("run " + example("sim-7b"));

@@ -221,6 +221,14 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
   auto seed = *rc::gen::arbitrary<std::uint64_t>();
   SessionState state = execute(model, policy, seed);
   RC_ASSERT(state.outcome == Outcome::done);
+  if (!policy->warnings().empty()) {
+    // No order obeys everything (the exhaustive search says so, and
+    // Planner.AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion checks the
+    // search): it still finishes.
+    RC_TAG("constraints cannot all hold");
+    RC_ASSERT(state.warnings == policy->warnings());
+    return;
+  }
   RC_ASSERT(state.warnings.empty());
   assert_obeys(*model, policy->constraints(), state.history, {});
   CheckReport r = check_generalize(*model, policy->constraints(), steps_of(state));
@@ -234,6 +242,11 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   std::set<std::string> excused;
+  // When the fixed positions cannot all hold even without a helper, the
+  // planner says so up front and keeps what it can.
+  for (const auto& w : policy->warnings()) {
+    if (w.find("fixed position") != std::string::npos) excused.insert("fixed");
+  }
   for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 200; ++guard) {
     bool helper = !session.state().in_progress && *rc::gen::inRange(0, 4) == 0;
     if (helper) {

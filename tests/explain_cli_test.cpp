@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -15,44 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = test::CliResult;
 
-class ExplainCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("precon_explain_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream((dir_ / name).string()) << content;
-    return (dir_ / name).string();
-  }
-
-  Result run(const std::string& args) const {
-    std::string out = (dir_ / "out.txt").string();
-    std::string err = (dir_ / "err.txt").string();
-    std::string command = std::string(PRECON_BINARY) + " " + args + " >" + out + " 2>" +
-                          err + " </dev/null";
-    int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::read_text(out);
-    r.err = test::read_text(err);
-    return r;
-  }
-
-  static std::string example(const std::string& id) { return test::example_path(id); }
-
-  fs::path dir_;
-};
+class ExplainCli : public test::CliTest {};
 
 TEST_F(ExplainCli, ExplainTextSaysWhatTheThesisShows) {
   Result r = run("explain " + example("sim-3"));

@@ -48,6 +48,21 @@ TEST(Generalize, EveryThesisScenarioIsCompletedConsistently) {
   }
 }
 
+TEST(Generalize, WarnsBeforeTheFirstStepWhenTheConstraintsCannotAllHold) {
+  // Found by Planner.NeverDeadEndsAndObeysEverythingWithoutAHelper: b0 is done
+  // once (the most common count, tie to the smaller) and b1 twice, so nothing
+  // can go between the two b1 and they read as one step.
+  auto model = test::learn_text("b0 b0 b1 b0 b1 b0\nb0 b1 b0 b0 b0 b1\nb0\n");
+  std::shared_ptr<const Policy> policy = make_policy("generalize", model);
+  ASSERT_EQ(policy->warnings().size(), 1u);
+  EXPECT_NE(policy->warnings()[0].find("back to back"), std::string::npos);
+  SessionState state = execute(model, policy, 0);
+  EXPECT_EQ(state.outcome, Outcome::done);
+  EXPECT_EQ(state.warnings, policy->warnings());
+  // Constraints that can hold give no warning.
+  EXPECT_TRUE(make_policy("generalize", test::load_example("sim-6"))->warnings().empty());
+}
+
 TEST(Generalize, TakesOrdersNobodyDemonstrated) {
   // Only e last and c 3rd are required: generalize finds orders of a, b, d
   // that neither demonstration shows.

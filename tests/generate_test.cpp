@@ -34,7 +34,8 @@ void expect_valid(const TaskGenerator& generator) {
     std::vector<Step> steps = parse_steps(generator.demonstration_text(d));
     ASSERT_FALSE(steps.empty());
     for (const auto& s : steps) {
-      ASSERT_TRUE(catalogue.allows(s.behavior, s.amount)) << format_step(s.behavior, s.amount);
+      ASSERT_TRUE(catalogue.allows(s.behavior, s.amount))
+          << format_step(s.behavior, s.amount);
     }
     std::vector<Step> runs = aggregate_repeats(steps);
     std::map<std::size_t, std::size_t> position;
@@ -48,7 +49,8 @@ void expect_valid(const TaskGenerator& generator) {
                     runs[i].amount == Amount(3));
       }
     }
-    if (runs.size() == 1 && position.count(0) == 1 && behaviors[0].presence < 100) continue;
+    if (runs.size() == 1 && position.count(0) == 1 && behaviors[0].presence < 100)
+      continue;
     for (const auto& [b, at] : position) {
       for (std::size_t before : behaviors[b].after) {
         auto it = position.find(before);
@@ -56,7 +58,8 @@ void expect_valid(const TaskGenerator& generator) {
           ASSERT_NE(it, position.end()) << "chained member without its predecessor";
           EXPECT_EQ(it->second + 1, at) << "chain broken in demonstration " << d;
         } else if (it != position.end()) {
-          EXPECT_LT(it->second, at) << behaviors[before].id << " after " << behaviors[b].id;
+          EXPECT_LT(it->second, at)
+              << behaviors[before].id << " after " << behaviors[b].id;
         }
       }
     }

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "precon/process.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
 
@@ -15,20 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class GraphCli : public ::testing::Test {
+class GraphCli : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("precon_graph_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  [[nodiscard]] std::string path(const std::string& name) const {
-    return (dir_ / name).string();
-  }
-
   // precon with these arguments; `env` entries ("PATH=...") replace the
   // environment's, through env(1) so that no shell is involved.
   [[nodiscard]] static ProcessResult precon(const std::vector<std::string>& args,
@@ -42,8 +31,6 @@ class GraphCli : public ::testing::Test {
     argv.insert(argv.end(), args.begin(), args.end());
     return run_process(argv, "");
   }
-
-  fs::path dir_;
 };
 
 TEST_F(GraphCli, TextAndJsonAreUnchangedByTheNewFormats) {

@@ -54,8 +54,8 @@ Corpus random_corpus() {
 
 // Cut points 0 = c0 < c1 < ... < ck = n.
 std::vector<std::size_t> random_split(std::size_t n) {
-  auto inner = *rc::gen::container<std::vector<std::size_t>>(
-      rc::gen::inRange<std::size_t>(1, n));
+  auto inner =
+      *rc::gen::container<std::vector<std::size_t>>(rc::gen::inRange<std::size_t>(1, n));
   std::vector<std::size_t> cuts{0};
   std::sort(inner.begin(), inner.end());
   for (std::size_t c : inner) {
@@ -98,7 +98,8 @@ RC_GTEST_PROP(Incremental, MergingAnySplitEqualsLearningAtOnce, ()) {
   while (level.size() > 1) {
     std::vector<Model> up;
     for (std::size_t i = 0; i < level.size(); i += 2) {
-      up.push_back(i + 1 < level.size() ? merge_models(level[i], level[i + 1]) : level[i]);
+      up.push_back(i + 1 < level.size() ? merge_models(level[i], level[i + 1])
+                                        : level[i]);
     }
     level = std::move(up);
   }
@@ -137,9 +138,14 @@ TEST(Merge, DifferentThresholdsAreAnError) {
 }
 
 TEST(Merge, DifferentCataloguesAreAnError) {
-  Task a = yaml_task("behaviors: {a: {amounts: [1]}, b: {amounts: [1]}}\ndemonstrations: [\"a b\"]\n");
-  Task b = yaml_task("behaviors: {a: {amounts: [1, 2]}, b: {amounts: [1]}}\ndemonstrations: [\"a b\"]\n");
-  Task c = yaml_task("behaviors: {a: {amounts: [1]}, b: {amounts: [1]}, x: {amounts: [1]}}\ndemonstrations: [\"a b\"]\n");
+  Task a = yaml_task(
+      "behaviors: {a: {amounts: [1]}, b: {amounts: [1]}}\ndemonstrations: [\"a b\"]\n");
+  Task b = yaml_task(
+      "behaviors: {a: {amounts: [1, 2]}, b: {amounts: [1]}}\ndemonstrations: [\"a "
+      "b\"]\n");
+  Task c = yaml_task(
+      "behaviors: {a: {amounts: [1]}, b: {amounts: [1]}, x: {amounts: "
+      "[1]}}\ndemonstrations: [\"a b\"]\n");
   EXPECT_THROW((void)combine_tasks(a, b), Error);
   EXPECT_THROW((void)combine_tasks(a, c), Error);
   try {
@@ -159,8 +165,8 @@ TEST(Merge, ACatalogueAndNoneAreAnError) {
 }
 
 TEST(Merge, WithoutCataloguesTheCatalogueIsRebuiltFromAll) {
-  Model merged = merge_models(Model::learn(text_task("a b\n")),
-                              Model::learn(text_task("a(2) c\n")));
+  Model merged =
+      merge_models(Model::learn(text_task("a b\n")), Model::learn(text_task("a(2) c\n")));
   ASSERT_EQ(merged.catalogue().behaviors().size(), 3U);
   EXPECT_EQ(merged.catalogue().behaviors()[0].amounts,
             (std::vector<Amount>{Amount(1), Amount(2)}));
@@ -168,9 +174,11 @@ TEST(Merge, WithoutCataloguesTheCatalogueIsRebuiltFromAll) {
 }
 
 TEST(Merge, AddedStepsAreCheckedAgainstTheModelsCatalogue) {
-  Model model = Model::learn(yaml_task("behaviors: {a: , b: }\ndemonstrations: [\"a b\"]\n"));
+  Model model =
+      Model::learn(yaml_task("behaviors: {a: , b: }\ndemonstrations: [\"a b\"]\n"));
   EXPECT_THROW((void)add_demonstrations(model, text_task("a z\n").demonstrations), Error);
-  EXPECT_THROW((void)add_demonstrations(model, text_task("a(2) b\n").demonstrations), Error);
+  EXPECT_THROW((void)add_demonstrations(model, text_task("a(2) b\n").demonstrations),
+               Error);
   Model more = add_demonstrations(model, text_task("b a\n").demonstrations);
   EXPECT_EQ(more.demonstration_count(), 2U);
 }

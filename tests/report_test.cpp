@@ -13,6 +13,7 @@
 #include "precon/model_io.hpp"
 #include "precon/task_io.hpp"
 #include "precon/thesis.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
 
@@ -38,21 +39,13 @@ std::size_t drawn_nodes(const Model& model) {
   return n;
 }
 
-class ReportDir : public ::testing::Test {
+class ReportDir : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("precon_report_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& name, const std::string& html) const {
-    std::string path = (dir_ / name).string();
-    write_file_atomically(path, html);
-    return path;
+    std::string file = path(name);
+    write_file_atomically(file, html);
+    return file;
   }
-  fs::path dir_;
 };
 
 TEST(Report, HasEverySectionAndGraph) {

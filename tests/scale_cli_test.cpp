@@ -91,8 +91,8 @@ TEST_F(ScaleCli, MergingDifferentTasksIsBadInput) {
   std::ofstream(path("b.yaml")) << "threshold: 3/4\ndemonstrations: [\"a b\"]\n";
   ASSERT_EQ(run("learn " + path("a.yaml") + " -o " + path("a.json")), 0) << err_;
   ASSERT_EQ(run("learn " + path("b.yaml") + " -o " + path("b.json")), 0) << err_;
-  EXPECT_EQ(run("merge " + path("a.json") + " " + path("b.json") + " -o " + path("c.json")),
-            2);
+  EXPECT_EQ(
+      run("merge " + path("a.json") + " " + path("b.json") + " -o " + path("c.json")), 2);
   EXPECT_NE(err_.find("thresholds differ"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(path("c.json")));
   std::ofstream(path("bad.txt")) << "a b(x)\n";

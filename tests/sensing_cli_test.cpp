@@ -9,6 +9,7 @@
 
 #include "precon/task_io.hpp"
 #include "tests/child_process.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -16,35 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = test::CliResult;
 
-class SensingCli : public ::testing::Test {
+class SensingCli : public test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("precon_sensing_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  Result run(const std::string& args, const std::string& stdin_path = "/dev/null") const {
-    std::string command = std::string(PRECON_BINARY) + " " + args + " >" +
-                          path("out.txt") + " 2>" + path("err.txt") + " <" + stdin_path;
-    int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::read_text(path("out.txt"));
-    r.err = test::read_text(path("err.txt"));
-    return r;
-  }
-
   static std::string kitchen() {
     return test::source_dir() + "/examples/nao-kitchen.yaml";
   }
@@ -60,8 +36,6 @@ class SensingCli : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return path(name);
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SensingCli, GeneratedTrackSegmentsBackToItsSteps) {

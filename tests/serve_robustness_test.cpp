@@ -2,9 +2,9 @@
 // million requests with flat memory, over-long lines rejected without being
 // held, and frames from a tracker recorded as helper steps.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -45,7 +45,8 @@ TEST(ServeSoak, AMillionRequestsWithFlatMemory) {
   constexpr std::size_t kRequests = 1'000'000;
   test::ChildProcess serve({"serve", test::example_path("robot-1")});
   std::thread writer([&] {
-    for (std::size_t i = 0; i < kRequests; ++i) serve.write_line(kCycle[i % kCycle.size()]);
+    for (std::size_t i = 0; i < kRequests; ++i)
+      serve.write_line(kCycle[i % kCycle.size()]);
     serve.close_input();
   });
   std::size_t replies = 0;
@@ -60,7 +61,8 @@ TEST(ServeSoak, AMillionRequestsWithFlatMemory) {
     if (replies == kRequests / 10) early = resident_kb(serve.pid());
     if (replies == kRequests - 1000) {
       long late = resident_kb(serve.pid());
-      EXPECT_LT(late - early, 1024) << "memory grew from " << early << " kB to " << late << " kB";
+      EXPECT_LT(late - early, 1024)
+          << "memory grew from " << early << " kB to " << late << " kB";
     }
   }
   writer.join();
@@ -75,7 +77,8 @@ TEST(ServeSoak, AMillionRequestsWithFlatMemory) {
 TEST(ServeLimits, ALineOverOneMebibyteIsRejectedAndTheSessionCarriesOn) {
   test::ChildProcess serve({"serve", test::example_path("robot-1")});
   std::thread writer([&] {
-    serve.write_line(R"j({"op": "next", "pad": ")j" + std::string(3 << 20, 'x') + R"j("})j");
+    serve.write_line(R"j({"op": "next", "pad": ")j" + std::string(3 << 20, 'x') +
+                     R"j("})j");
     serve.write_line(R"j({"op": "next"})j");
     serve.close_input();
   });
@@ -120,7 +123,8 @@ TEST(ServeFrames, TrackedFramesBecomeHelperStepsInTheSession) {
     std::getline(fields, t, ',');
     std::getline(fields, x, ',');
     std::getline(fields, y, ',');
-    serve.write_line(R"j({"op": "frame", "t": )j" + t + R"j(, "x": )j" + x + R"j(, "y": )j" + y + "}");
+    serve.write_line(R"j({"op": "frame", "t": )j" + t + R"j(, "x": )j" + x +
+                     R"j(, "y": )j" + y + "}");
     ASSERT_TRUE(serve.read_line(reply));
     json j = json::parse(reply);
     ASSERT_EQ(j["ok"], true) << reply;

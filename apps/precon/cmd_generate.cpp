@@ -53,7 +53,8 @@ void add_generate_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "generate", "Write a seeded synthetic task: N random runs of a random partial order");
+      "generate",
+      "Write a seeded synthetic task: N random runs of a random partial order");
   cmd->add_option("-a,--behaviors", opt->generate.behaviors, "Number of behaviors (A)")
       ->capture_default_str();
   cmd->add_option("-n,--demonstrations", opt->generate.demonstrations,

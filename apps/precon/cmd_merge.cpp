@@ -26,8 +26,8 @@ void add_merge_command(CLI::App& app) {
       task = combine_tasks(task, load(opt->sources[i])->task());
     Model model = Model::learn(std::move(task));
     write_file_atomically(opt->output, save_model(model));
-    emit("merged " + std::to_string(opt->sources.size()) + " models: " +
-         std::to_string(model.units().size()) + " units from " +
+    emit("merged " + std::to_string(opt->sources.size()) +
+         " models: " + std::to_string(model.units().size()) + " units from " +
          std::to_string(model.demonstration_count()) + " demonstrations: " + opt->output +
          "\n");
   });

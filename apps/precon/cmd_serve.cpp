@@ -39,7 +39,8 @@ void add_serve_command(CLI::App& app) {
     std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
     auto model = load(opt->source);
     ServeSession serve(model, opt->mode, opt->seed);
-    if (has_scene(opt->source)) enable_frames(serve, load_scene(opt->source, model->catalogue()));
+    if (has_scene(opt->source))
+      enable_frames(serve, load_scene(opt->source, model->catalogue()));
     std::string line;
     for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
       // One reply line per request line, flushed: the controller waits for it.

@@ -6,11 +6,23 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "precon/amount.hpp"
 
 namespace precon {
+
+// Hashes strings and string_views alike, so that lookups by string_view
+// build no string.
+struct StringHash {
+  using is_transparent = void;
+  [[nodiscard]] std::size_t operator()(std::string_view text) const noexcept {
+    return std::hash<std::string_view>{}(text);
+  }
+};
+template <typename Value>
+using StringMap = std::unordered_map<std::string, Value, StringHash, std::equal_to<>>;
 
 struct BehaviorSpec {
   std::string id;               // "F"
@@ -34,6 +46,8 @@ class Catalogue {
 
  private:
   std::vector<BehaviorSpec> behaviors_;  // in declaration order
+  // ID -> position: index_of is called once per step when learning.
+  StringMap<std::size_t> index_;
 };
 
 }  // namespace precon

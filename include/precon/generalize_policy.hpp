@@ -68,11 +68,15 @@ class GeneralizePolicy : public Policy {
                                                 const std::vector<UnitId>& history,
                                                 std::string& broken) const override;
 
+  // Non-empty when no order obeys every learned constraint (the planner then
+  // relaxes, as plan_next describes).
+  [[nodiscard]] std::vector<std::string> warnings() const override { return warnings_; }
   [[nodiscard]] const Constraints& constraints() const { return constraints_; }
 
  private:
   std::shared_ptr<const Model> model_;
   Constraints constraints_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace precon

@@ -19,7 +19,7 @@ struct GenerateOptions {
   std::size_t demonstrations = 10;  // N
   std::uint64_t seed = 1;
   // Percentages of the behaviors that are...
-  std::size_t chain_percent = 20;     // ...glued to the previous one (always right after it)
+  std::size_t chain_percent = 20;  // ...glued to the previous one (always right after it)
   std::size_t optional_percent = 20;  // ...left out of some demonstrations
   std::size_t repeat_percent = 20;    // ...done in several steps with amounts
   // How many earlier behaviors each behavior must come after, at most.

@@ -13,6 +13,10 @@ namespace precon {
 // Reads what amount_json writes (and decimal or fraction strings).
 [[nodiscard]] Amount amount_from_json(const nlohmann::json& value);
 
+// Sets out["removed"] (behavior IDs) and out["removed_details"]
+// ([{"behavior", "demonstrations", "of"}]): what relevance removed.
+void add_removed_json(nlohmann::json& out, const Model& model);
+
 // {"removed": [...], "units": [{"id", "members", "support", "branches"}]}
 [[nodiscard]] nlohmann::json graph_json(const Model& model);
 [[nodiscard]] nlohmann::json unit_json(const Model& model, UnitId unit);

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <unordered_map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,7 +34,9 @@ class Model {
   [[nodiscard]] const Normalized& normalized() const { return normalized_; }
   [[nodiscard]] const std::vector<Unit>& units() const { return normalized_.units; }
   [[nodiscard]] const Unit& unit(UnitId id) const { return normalized_.units.at(id); }
-  [[nodiscard]] const std::vector<PreconditionGraph>& graphs() const { return graphs_; }
+  // Built on first use: execution needs only the prefix index, and a graph
+  // with one node per event is what would make learning quadratic.
+  [[nodiscard]] const std::vector<PreconditionGraph>& graphs() const;
   [[nodiscard]] const PrefixIndex& prefix_index() const { return index_; }
   [[nodiscard]] std::size_t demonstration_count() const {
     return task_.demonstrations.size();
@@ -50,10 +55,20 @@ class Model {
   [[nodiscard]] std::string describe(const std::vector<UnitId>& history) const;
 
  private:
+  // The graphs, computed once; shared by copies (they derive from the same
+  // immutable demonstrations).
+  struct LazyGraphs {
+    std::once_flag once;
+    std::vector<PreconditionGraph> graphs;
+  };
+
   Task task_;
   Normalized normalized_;
-  std::vector<PreconditionGraph> graphs_;
+  std::shared_ptr<LazyGraphs> graphs_ = std::make_shared<LazyGraphs>();
   PrefixIndex index_;
+  // behavior -> where it sits; unit ID -> unit (Model::locate is per step).
+  StringMap<MemberRef> members_;
+  StringMap<UnitId> unit_ids_;
 };
 
 }  // namespace precon

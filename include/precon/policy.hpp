@@ -40,9 +40,11 @@ class Policy {
   // A policy that can carry on returns the option to start it with and sets
   // `broken` to the rule the step broke (the session warns); nullopt makes
   // the session diverge. Imitate never carries on: no demonstration did this.
-  [[nodiscard]] virtual std::optional<Option> unplanned(UnitId unit,
-                                                        const std::vector<UnitId>& history,
-                                                        std::string& broken) const;
+  [[nodiscard]] virtual std::optional<Option> unplanned(
+      UnitId unit, const std::vector<UnitId>& history, std::string& broken) const;
+  // What a user should know before the first step, e.g. that the learned
+  // constraints cannot all hold at once. A session starts with these warnings.
+  [[nodiscard]] virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 // Section 3.4 through the prefix index: a unit is applicable when the history

@@ -70,7 +70,9 @@ class ServeSession {
   [[nodiscard]] Session& session() { return session_; }
   [[nodiscard]] const Session& session() const { return session_; }
   [[nodiscard]] const Model& model() const { return *model_; }
-  [[nodiscard]] const std::shared_ptr<const Model>& shared_model() const { return model_; }
+  [[nodiscard]] const std::shared_ptr<const Model>& shared_model() const {
+    return model_;
+  }
   [[nodiscard]] const std::string& mode() const { return mode_; }
 
  private:
