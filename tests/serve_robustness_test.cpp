@@ -132,7 +132,8 @@ TEST(ServeFrames, TrackedFramesBecomeHelperStepsInTheSession) {
   }
   serve.write_line(R"j({"op": "frames_end"})j");
   ASSERT_TRUE(serve.read_line(reply));
-  for (const auto& s : json::parse(reply)["steps"]) sensed.push_back(s["behavior"]);
+  json end = json::parse(reply);
+  for (const auto& s : end["steps"]) sensed.push_back(s["behavior"]);
   EXPECT_EQ(sensed, (std::vector<std::string>{"F", "Su"}));
   serve.write_line(R"j({"op": "state"})j");
   ASSERT_TRUE(serve.read_line(reply));
