@@ -39,16 +39,25 @@ Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed
   std::int64_t scale = target.den();
   for (const auto& a : allowed) scale = common_denominator(scale, a.den());
   auto to_units = [&](const Amount& a) {
-    return static_cast<std::int64_t>(static_cast<Wide>(a.num()) * (scale / a.den()));
+    Wide units = static_cast<Wide>(a.num()) * (scale / a.den());
+    if (units > std::numeric_limits<std::int64_t>::max()) {
+      throw Error("the amount " + a.to_string() + " is too large to plan exactly");
+    }
+    return static_cast<std::int64_t>(units);
   };
+  std::int64_t value = to_units(target);
+  // Steps larger than the target can never be part of it.
   std::vector<std::int64_t> coins;
   for (const auto& a : allowed) {
-    if (!a.is_zero()) coins.push_back(to_units(a));
+    if (!a.is_zero() && a <= target) coins.push_back(to_units(a));
+  }
+  if (coins.empty()) {
+    out.exact = false;
+    return out;
   }
   std::sort(coins.begin(), coins.end(), std::greater<>());
   coins.erase(std::unique(coins.begin(), coins.end()), coins.end());
   const std::int64_t largest = coins.front();
-  std::int64_t value = to_units(target);
 
   // An optimal solution uses fewer than `largest` smaller coins (any
   // `largest` of them contain a subset summing to a multiple of it), so

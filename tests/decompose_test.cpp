@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include "precon/error.hpp"
+
 namespace precon {
 namespace {
 
@@ -74,6 +76,26 @@ RC_GTEST_PROP(DecomposeProperty, FewestStepsLargerFirstAndNeverOver, ()) {
   std::size_t best = fewest_by_search(target, coins);
   RC_ASSERT(d.exact == (best != SIZE_MAX));
   if (d.exact) RC_ASSERT(d.parts.size() == best);
+}
+
+}  // namespace
+}  // namespace precon
+
+namespace precon {
+namespace {
+
+TEST(Decompose, StepsLargerThanTheTargetAreNeverNeeded) {
+  // A huge step would make the exact search table huge; it cannot be used.
+  auto d = decompose(Amount(5), {Amount(1), Amount(1'000'000'000'000)});
+  EXPECT_EQ(d.parts, std::vector<Amount>(5, Amount(1)));
+}
+
+TEST(Decompose, AmountsBeyondSixtyFourBitsAreAnErrorNotACrash) {
+  // Found by fuzz_task: 1.123 and 1212345678901235780 share no 64-bit denominator.
+  EXPECT_THROW(
+      (void)decompose(*Amount::parse("1212345678901235780"),
+                      {*Amount::parse("1.123"), *Amount::parse("1212345678901235780")}),
+      Error);
 }
 
 }  // namespace

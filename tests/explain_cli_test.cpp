@@ -116,3 +116,27 @@ TEST_F(ExplainCli, GraphPrecedenceAndCompare) {
 
 }  // namespace
 }  // namespace precon
+
+namespace precon {
+namespace {
+
+TEST_F(ExplainCli, RunTakesOrderSupportForTheGeneralizePlanner) {
+  // a before b in 2 of 3 demonstrations: a precedence only when relaxed.
+  std::string task = write("noisy.txt", "a b c\na b c\nb a c\n");
+  Result strict =
+      run("run " + task + " --mode generalize --helper '0: b(1)' --format json");
+  ASSERT_EQ(strict.exit_code, 0) << strict.err;
+  EXPECT_EQ(nlohmann::json::parse(strict.out)["warnings"].size(), 0u) << strict.out;
+  Result relaxed =
+      run("run " + task +
+          " --mode generalize --order-support 2/3 --helper '0: b(1)' --format json");
+  ASSERT_EQ(relaxed.exit_code, 0) << relaxed.err;
+  auto j = nlohmann::json::parse(relaxed.out);
+  EXPECT_EQ(j["outcome"], "done");
+  ASSERT_EQ(j["warnings"].size(), 1u) << relaxed.out;
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("a before b"), std::string::npos);
+  EXPECT_EQ(run("run " + task + " --order-support 0").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace precon
