@@ -44,6 +44,12 @@ CLI::Option* add_format_option(CLI::App& command, std::string& format,
       ->capture_default_str();
 }
 
+CLI::Option* add_source_option(CLI::App& command, std::string& source) {
+  return command
+      .add_option("TASK", source, "Task file (.yaml or text) or model file (.json)")
+      ->required();
+}
+
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
   return command
       .add_option("--seed", seed, "Seed for breaking ties between equally likely steps")

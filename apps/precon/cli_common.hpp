@@ -32,6 +32,8 @@ inline constexpr int kExitBadInput = 2;
 // Adds --format with the given choices; the default is the first.
 CLI::Option* add_format_option(CLI::App& command, std::string& format,
                                const std::vector<std::string>& choices);
+// Adds the required TASK positional: a task file or a model file.
+CLI::Option* add_source_option(CLI::App& command, std::string& source);
 // Adds --seed.
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed);
 // Adds --mode (the policy).

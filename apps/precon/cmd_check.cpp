@@ -46,8 +46,7 @@ void add_check_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "check",
       "Check a sequence of steps (complete or in progress) against what was learned");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   cmd->add_option("STEPS", opt->steps, "The steps done so far, e.g. \"F(2) Sa(1) E(2)\"");
   cmd->add_option("--file", opt->file, "Check every sequence in this file, one per line");
   cmd->add_option(

@@ -43,8 +43,7 @@ void add_explain_command(CLI::App& app) {
       app.add_subcommand("explain",
                          "Say what was learned: required orders, strict sequences, fixed "
                          "positions, dropped steps, repeats");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
   cmd->callback([opt] {

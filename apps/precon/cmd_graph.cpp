@@ -53,8 +53,7 @@ void write_output(const GraphOptions& opt, const std::string& content) {
 void add_graph_command(CLI::App& app) {
   auto opt = std::make_shared<GraphOptions>();
   CLI::App* cmd = app.add_subcommand("graph", "Show the learned precondition graphs");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   cmd->add_option(
       "--behavior", opt->behavior,
       "Only this unit's graph (a behavior ID, or a generalized one like B+E+V)");

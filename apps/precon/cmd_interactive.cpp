@@ -176,8 +176,7 @@ void add_interactive_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "interactive", "Perform the task together with a person at the terminal");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
   cmd->callback([opt] {

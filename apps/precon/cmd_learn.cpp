@@ -19,8 +19,7 @@ void add_learn_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("learn", "Learn a task and save the model file");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   cmd->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
   cmd->add_option("--tracks", opt->tracks,
                   "Hand-tracking logs (CSV), one per demonstration: they replace the "

@@ -16,8 +16,7 @@ void add_report_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "report", "Write one self-contained HTML page: demonstrations, graphs, executions");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   cmd->add_option("-o,--output", opt->output, "HTML file to write")->required();
   add_seed_option(*cmd, opt->seed);
   cmd->add_option(

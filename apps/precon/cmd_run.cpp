@@ -18,8 +18,7 @@ void add_run_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Execute the learned task step by step");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   cmd->add_option("--helper", opt->helpers,
                   "\"K: STEP\": once K steps are done in total, the helper does STEP "

@@ -30,8 +30,7 @@ void add_serve_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "serve", "Drive one session with JSON lines on stdin/stdout (docs/protocol.md)");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
   cmd->callback([opt] {

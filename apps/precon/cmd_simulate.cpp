@@ -20,8 +20,7 @@ void add_simulate_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run the task many times in a simulated kitchen with a helper");
-  cmd->add_option("TASK", opt->source, "Task file (.yaml or text) or model file (.json)")
-      ->required();
+  add_source_option(*cmd, opt->source);
   cmd->add_option("--trials", opt->trials, "How many runs")->capture_default_str();
   cmd->add_option("--seed", opt->seed,
                   "Seed of the first run; run i uses seed + i (ties and the helper)")
