@@ -34,6 +34,7 @@ add_library(precon
   src/merge.cpp
   src/decompose.cpp
   src/demonstration.cpp
+  src/event_log.cpp
   src/error.cpp
   src/json.cpp
   src/model.cpp

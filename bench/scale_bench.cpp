@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "precon/check.hpp"
+#include "precon/event_log.hpp"
 #include "precon/generate.hpp"
 #include "precon/model.hpp"
 #include "precon/policy.hpp"
@@ -64,12 +65,6 @@ const std::string& corpus(std::size_t a, std::size_t n) {
   return it->second;
 }
 
-std::size_t count_events(const precon::Task& task) {
-  std::size_t events = 0;
-  for (const auto& d : task.demonstrations) events += d.steps.size();
-  return events;
-}
-
 std::shared_ptr<const precon::Model> model_for(std::size_t a, std::size_t n) {
   static std::map<std::pair<std::size_t, std::size_t>,
                   std::shared_ptr<const precon::Model>>
@@ -79,7 +74,7 @@ std::shared_ptr<const precon::Model> model_for(std::size_t a, std::size_t n) {
   if (it == cache.end()) {
     if (cache.size() > 2) cache.clear();
     auto model = std::make_shared<const precon::Model>(
-        precon::Model::learn(precon::parse_task_text(corpus(a, n), "bench.txt")));
+        precon::Model::learn(precon::parse_logged_text(corpus(a, n), "bench.txt")));
     it = cache.emplace(key, std::move(model)).first;
   }
   return it->second;
@@ -91,8 +86,8 @@ void BM_Parse(benchmark::State& state) {
   const std::string& text = corpus(a, n);
   std::size_t events = 0;
   for (auto _ : state) {
-    precon::Task task = precon::parse_task_text(text, "bench.txt");
-    events = count_events(task);
+    precon::LoggedTask task = precon::parse_logged_text(text, "bench.txt");
+    events = task.log.step_count();
     benchmark::DoNotOptimize(task);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
@@ -106,9 +101,8 @@ void BM_LearnFromText(benchmark::State& state) {
   const std::string& text = corpus(a, n);
   std::size_t events = 0;
   for (auto _ : state) {
-    precon::Task task = precon::parse_task_text(text, "bench.txt");
-    events = count_events(task);
-    auto model = precon::Model::learn(std::move(task));
+    auto model = precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
+    events = model.event_log().step_count();
     benchmark::DoNotOptimize(model);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
@@ -139,9 +133,8 @@ int learn_peak(const char* path) {
   std::size_t baseline = current_resident();
   std::string text = precon::read_file(path);
   std::size_t bytes = text.size();
-  precon::Task task = precon::parse_task_text(text, path);
-  std::size_t events = count_events(task);
-  auto model = precon::Model::learn(std::move(task));
+  auto model = precon::Model::learn(precon::parse_logged_text(text, path));
+  std::size_t events = model.event_log().step_count();
   benchmark::DoNotOptimize(model);
   std::printf("%zu %zu %zu %zu\n", baseline, peak_resident(), bytes, events);
   return 0;

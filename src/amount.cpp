@@ -123,6 +123,11 @@ std::string Amount::to_string() const {
 }
 
 Amount operator+(const Amount& a, const Amount& b) {
+  // Repeats in a log mostly add amounts of one denominator: no 128-bit work.
+  std::int64_t sum = 0;
+  if (a.den_ == b.den_ && !__builtin_add_overflow(a.num_, b.num_, &sum)) {
+    return a.den_ == 1 ? Amount(sum) : Amount(sum, a.den_);
+  }
   return reduce(Wide(a.num_) * b.den_ + Wide(b.num_) * a.den_, Wide(a.den_) * b.den_);
 }
 

@@ -221,16 +221,14 @@ class GeneralizeChecker {
   std::set<std::string> reported_;
 };
 
+// 1-based, as the report numbers them.
 std::vector<std::size_t> demonstrations_starting_with(
     const Model& model, const std::vector<UnitId>& history) {
-  std::vector<std::size_t> out;
-  const auto& demos = model.normalized().demonstrations;
-  for (std::size_t d = 0; d < demos.size(); ++d) {
-    bool same = demos[d].size() >= history.size();
-    for (std::size_t i = 0; i < history.size() && same; ++i)
-      same = demos[d][i].unit == history[i];
-    if (same) out.push_back(d + 1);
-  }
+  const PrefixIndex& index = model.prefix_index();
+  auto at = index.find(history);
+  if (!at) return {};
+  std::vector<std::size_t> out = index.demonstrations_from(*at);
+  for (auto& d : out) ++d;
   return out;
 }
 

@@ -82,6 +82,19 @@ std::string decomposition_text(const Model& model, const std::string& behavior,
   return out;
 }
 
+// The most common of `seen`, ties to the earliest; empty when `seen` is.
+// Counted in a map: comparing every pair is quadratic in the demonstrations.
+std::vector<Amount> most_common(const std::vector<std::vector<Amount>>& seen) {
+  std::map<std::vector<Amount>, std::size_t> votes;
+  std::size_t best_votes = 0;
+  for (const auto& candidate : seen)
+    best_votes = std::max(best_votes, ++votes[candidate]);
+  for (const auto& candidate : seen) {
+    if (votes.at(candidate) == best_votes) return candidate;
+  }
+  return {};
+}
+
 }  // namespace
 
 Amount Precedence::support() const {
@@ -109,6 +122,7 @@ Constraints Constraints::learn(const Model& model, const ConstraintOptions& opti
   c.learn_instances(model);
   c.learn_precedence(model);
   c.break_cycles();
+  c.index_precedence();
   c.learn_fixed_positions(model);
   c.classify(model);
   return c;
@@ -172,17 +186,8 @@ void Constraints::learn_instances(const Model& model) {
   }
   // Target totals: the most common; ties to the earliest demonstration.
   for (InstanceId i = 0; i < instances_.size(); ++i) {
-    const auto& seen = amounts[i];
-    instances_[i].demonstrations = seen.size();
-    std::size_t best_votes = 0;
-    for (const auto& candidate : seen) {
-      auto votes =
-          static_cast<std::size_t>(std::count(seen.begin(), seen.end(), candidate));
-      if (votes > best_votes) {
-        instances_[i].totals = candidate;
-        best_votes = votes;
-      }
-    }
+    instances_[i].demonstrations = amounts[i].size();
+    instances_[i].totals = most_common(amounts[i]);
   }
 }
 
@@ -244,6 +249,19 @@ void Constraints::break_cycles() {
     precedes_[gone.before][gone.after] = false;
     precedence_.erase(precedence_.begin() + static_cast<std::ptrdiff_t>(*weakest));
     dropped_.push_back(gone);
+  }
+}
+
+void Constraints::index_precedence() {
+  const std::size_t n = instances_.size();
+  predecessors_.assign(n, {});
+  successors_.assign(n, {});
+  for (InstanceId x = 0; x < n; ++x) {
+    for (InstanceId y = 0; y < n; ++y) {
+      if (!precedes_[x][y]) continue;
+      successors_[x].push_back(y);
+      predecessors_[y].push_back(x);
+    }
   }
 }
 

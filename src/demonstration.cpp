@@ -14,7 +14,10 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; 
 // Reads steps one at a time, tracking the column for error messages.
 class StepReader {
  public:
-  StepReader(std::string_view text, const Location& start) : text_(text), start_(start) {}
+  StepReader(std::string_view text, const Location& start, std::size_t pos = 0)
+      : text_(text), start_(start), pos_(pos) {}
+
+  [[nodiscard]] std::size_t position() const { return pos_; }
 
   [[nodiscard]] bool at_end() {
     skip_space();
@@ -113,6 +116,19 @@ bool is_valid_behavior_id(std::string_view id) {
   }
   return true;
 }
+
+namespace detail {
+
+bool read_step(std::string_view text, std::size_t& pos, const Location& start,
+               Step& out) {
+  StepReader reader(text, start, pos);
+  if (reader.at_end()) return false;
+  out = reader.read();
+  pos = reader.position();
+  return true;
+}
+
+}  // namespace detail
 
 std::vector<Step> parse_steps(std::string_view text, const Location& start) {
   StepReader reader(text, start);

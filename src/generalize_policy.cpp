@@ -1,170 +1,326 @@
 #include "precon/generalize_policy.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <mutex>
 #include <unordered_set>
 
 #include "precon/error.hpp"
 
 namespace precon {
 
-Progress progress_of(const Model& model, const Constraints& c,
-                     const std::vector<UnitId>& history) {
+namespace {
+
+// The progress of an empty history.
+Progress start_progress(const Model& model, const Constraints& c) {
   Progress p;
   p.done.assign(c.instances().size(), false);
   p.started_at.assign(c.instances().size(), 0);
   p.occurrences.assign(model.units().size(), 0);
-  for (UnitId u : history) {
-    std::size_t k = ++p.occurrences.at(u);
-    if (auto id = c.instance_of(u, k)) {
-      p.done[*id] = true;
-      p.started_at[*id] = p.position;
-    }
-    p.position += model.unit(u).members.size();
+  p.remaining = c.instances().size();
+  return p;
+}
+
+// One more unit of the history; returns the instance it completes, if any.
+std::optional<InstanceId> advance(Progress& p, const Model& model, const Constraints& c,
+                                  UnitId u) {
+  std::size_t k = ++p.occurrences.at(u);
+  auto id = c.instance_of(u, k);
+  if (id) {
+    p.done[*id] = true;
+    p.started_at[*id] = p.position;
+    --p.remaining;  // instance_of gives each instance for one occurrence only
   }
-  if (!history.empty()) p.last = history.back();
-  p.remaining = static_cast<std::size_t>(std::count(p.done.begin(), p.done.end(), false));
+  p.position += model.unit(u).members.size();
+  p.last = u;
+  return id;
+}
+
+}  // namespace
+
+Progress progress_of(const Model& model, const Constraints& c,
+                     const std::vector<UnitId>& history) {
+  Progress p = start_progress(model, c);
+  for (UnitId u : history) advance(p, model, c, u);
   return p;
 }
 
 namespace {
 
+// A set of instances, one bit each: the search's state is such a set, and
+// words make testing, hashing and walking it cheap.
+class InstanceSet {
+ public:
+  explicit InstanceSet(std::size_t n) : words_((n + 63) / 64, 0) {}
+
+  [[nodiscard]] bool contains(InstanceId i) const {
+    return (words_[i / 64] & bit(i)) != 0;
+  }
+  void insert(InstanceId i) { words_[i / 64] |= bit(i); }
+  void erase(InstanceId i) { words_[i / 64] &= ~bit(i); }
+  [[nodiscard]] const std::vector<std::uint64_t>& words() const { return words_; }
+
+ private:
+  static std::uint64_t bit(InstanceId i) { return std::uint64_t{1} << (i % 64); }
+  std::vector<std::uint64_t> words_;
+};
+
+struct WordsHash {
+  std::size_t operator()(const std::vector<std::uint64_t>& words) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (std::uint64_t w : words) h = (h ^ w) * 0x100000001B3ULL + (h >> 29);
+    return static_cast<std::size_t>(h);
+  }
+};
+
 // Depth-first search over the sets of remaining instances done so far, with
 // a memo of the sets from which no completion exists. The position is a
 // function of the set (the sizes add up), so (set, last unit) is the whole
-// state: at most 2^m * units states for m remaining instances, each tried
-// with m successors. Precedence alone never needs it (any topological order
-// completes), so without live fixed positions or the adjacency rule every
-// state succeeds on its first path; fixed positions make it a real search
-// (filling the gap before a fixed instance exactly is a subset-sum problem
-// when generalized behaviors have different sizes), pruned by counting what
-// must and what can fit before each fixed instance.
+// state: at most 2^m * units states for m remaining instances. Precedence
+// alone never needs it (any topological order completes), so without live
+// fixed positions or the adjacency rule every state succeeds on its first
+// path; fixed positions make it a real search (filling the gap before a fixed
+// instance exactly is a subset-sum problem when generalized behaviors have
+// different sizes), pruned by counting what must and what can fit before each
+// fixed instance.
+//
+// The answer for a first step is whether a completion exists, so how the
+// search gets there is free: it keeps the set of instances whose predecessors
+// are all done up to date move by move (instead of testing every pair), keeps
+// the pruning sums the same way, and reuses the completions it has found: a
+// step `a` that can start now also completes when a found completion, with
+// `a` moved to the front, still keeps every fixed position and the adjacency
+// rule (moving a ready step earlier never breaks a precedence).
 class Search {
  public:
   Search(const Constraints& c, const Progress& progress,
          const std::vector<FixedPosition>& fixed, bool no_adjacent)
-      : no_adjacent_(no_adjacent),
+      : c_(c),
+        no_adjacent_(no_adjacent),
         base_position_(progress.position),
-        base_last_(progress.last) {
-    for (InstanceId i = 0; i < c.instances().size(); ++i) {
-      if (progress.done[i]) continue;
-      local_.push_back(i);
-      size_.push_back(c.size(i));
-      unit_.push_back(c.instance(i).unit);
-    }
-    const std::size_t m = local_.size();
-    fixed_.assign(m, 0);
-    for (const auto& f : fixed) {
-      for (std::size_t a = 0; a < m; ++a) {
-        if (local_[a] == f.instance) fixed_[a] = f.position;
+        base_last_(progress.last),
+        done_(c.instances().size()),
+        ready_(c.instances().size()),
+        position_(progress.position),
+        last_(progress.last) {
+    const std::size_t n = c.instances().size();
+    size_.resize(n);
+    unit_.resize(n);
+    waiting_.assign(n, 0);
+    fixed_at_.assign(n, 0);
+    for (InstanceId i = 0; i < n; ++i) {
+      size_[i] = c.size(i);
+      unit_[i] = c.instance(i).unit;
+      if (progress.done[i]) {
+        done_.insert(i);
+      } else {
+        ++left_;
+        remaining_size_ += size_[i];
       }
     }
-    // before_[b][a]: a must come before b, through live precedence among the
-    // remaining instances (closed transitively).
-    before_.assign(m, std::vector<bool>(m, false));
-    for (std::size_t a = 0; a < m; ++a) {
-      for (std::size_t b = 0; b < m; ++b) {
-        if (a != b && c.precedes(local_[a], local_[b])) before_[b][a] = true;
-      }
+    for (InstanceId i = 0; i < n; ++i) {
+      for (InstanceId p : c.predecessors(i)) waiting_[i] += done_.contains(p) ? 0 : 1;
+      if (!done_.contains(i) && waiting_[i] == 0) ready_.insert(i);
     }
-    for (std::size_t k = 0; k < m; ++k) {
-      for (std::size_t b = 0; b < m; ++b) {
-        if (!before_[b][k]) continue;
-        for (std::size_t a = 0; a < m; ++a) {
-          if (before_[k][a]) before_[b][a] = true;
-        }
-      }
-    }
+    for (const auto& f : fixed) add_gap(f);
+    path_.reserve(left_);
   }
 
-  // The remaining instances that can start now and leave a completion.
+  // The remaining instances that can start now and leave a completion, in
+  // instance order.
   std::vector<InstanceId> allowed() {
-    std::vector<bool> mask(local_.size(), false);
     std::vector<InstanceId> out;
-    for (std::size_t a = 0; a < local_.size(); ++a) {
-      if (!can_start(mask, base_position_, base_last_, a)) continue;
-      mask[a] = true;
-      if (feasible(mask, base_position_ + size_[a], unit_[a], local_.size() - 1))
-        out.push_back(local_[a]);
-      mask[a] = false;
-    }
+    for_each_ready([&](InstanceId a) {
+      if (!can_start(a)) return;
+      if (completes_with_first(a)) {
+        out.push_back(a);
+        return;
+      }
+      place(a);
+      bool ok = feasible();
+      undo(a, base_last_);
+      if (ok) out.push_back(a);
+    });
     return out;
   }
 
  private:
-  bool can_start(const std::vector<bool>& mask, std::size_t position,
-                 std::optional<UnitId> last, std::size_t a) const {
-    if (mask[a]) return false;
-    if (no_adjacent_ && last == unit_[a]) return false;
-    for (std::size_t b = 0; b < local_.size(); ++b) {
-      if (before_[a][b] && !mask[b]) return false;
+  // A fixed instance still to come, with what the pruning counts about it.
+  struct Gap {
+    InstanceId instance = 0;
+    std::size_t position = 0;
+    InstanceSet before;            // remaining instances that must precede it
+    InstanceSet after;             // remaining instances that must follow it
+    std::size_t needed = 0;        // sizes of `before` not done yet
+    std::size_t forced_after = 0;  // sizes of `after` not done yet
+  };
+
+  void add_gap(const FixedPosition& f) {
+    fixed_at_[f.instance] = f.position;
+    Gap gap{f.instance, f.position, reach(f.instance, true), reach(f.instance, false)};
+    for (InstanceId i = 0; i < size_.size(); ++i) {
+      if (gap.before.contains(i)) gap.needed += size_[i];
+      if (gap.after.contains(i)) gap.forced_after += size_[i];
     }
-    if (fixed_[a] != 0 && fixed_[a] != position) return false;
+    gaps_.push_back(std::move(gap));
+  }
+
+  // The remaining instances that must come before (or after) `from`, through
+  // precedence among the remaining instances only; `from` itself excluded.
+  InstanceSet reach(InstanceId from, bool backwards) const {
+    InstanceSet seen(size_.size());
+    std::vector<InstanceId> stack{from};
+    while (!stack.empty()) {
+      InstanceId x = stack.back();
+      stack.pop_back();
+      for (InstanceId y : backwards ? c_.predecessors(x) : c_.successors(x)) {
+        if (done_.contains(y) || seen.contains(y)) continue;
+        seen.insert(y);
+        stack.push_back(y);
+      }
+    }
+    seen.erase(from);
+    return seen;
+  }
+
+  // Calls f on each ready instance, ascending. f may place and undo moves:
+  // each word is read once and the set is the same again after f returns.
+  template <typename F>
+  void for_each_ready(F f) {
+    for (std::size_t w = 0; w < ready_.words().size(); ++w) {
+      for (std::uint64_t bits = ready_.words()[w]; bits != 0; bits &= bits - 1) {
+        f(static_cast<InstanceId>(w * 64 +
+                                  static_cast<std::size_t>(std::countr_zero(bits))));
+      }
+    }
+  }
+
+  // `a` is ready (its predecessors are done); may it start here?
+  [[nodiscard]] bool can_start(InstanceId a) const {
+    if (no_adjacent_ && last_ == unit_[a]) return false;
+    if (fixed_at_[a] != 0 && fixed_at_[a] != position_) return false;
     // Starting a must not cover another fixed instance's position.
-    for (std::size_t b = 0; b < local_.size(); ++b) {
-      if (b == a || mask[b] || fixed_[b] == 0) continue;
-      if (fixed_[b] >= position && fixed_[b] < position + size_[a]) return false;
+    for (const Gap& g : gaps_) {
+      if (g.instance == a || done_.contains(g.instance)) continue;
+      if (g.position >= position_ && g.position < position_ + size_[a]) return false;
     }
     return true;
   }
 
+  void place(InstanceId a) {
+    done_.insert(a);
+    ready_.erase(a);
+    for (InstanceId s : c_.successors(a)) {
+      if (--waiting_[s] == 0 && !done_.contains(s)) ready_.insert(s);
+    }
+    for (Gap& g : gaps_) {
+      if (g.before.contains(a)) g.needed -= size_[a];
+      if (g.after.contains(a)) g.forced_after -= size_[a];
+    }
+    position_ += size_[a];
+    remaining_size_ -= size_[a];
+    last_ = unit_[a];
+    --left_;
+    path_.push_back(a);
+  }
+
+  void undo(InstanceId a, std::optional<UnitId> last) {
+    path_.pop_back();
+    ++left_;
+    last_ = last;
+    remaining_size_ += size_[a];
+    position_ -= size_[a];
+    for (Gap& g : gaps_) {
+      if (g.before.contains(a)) g.needed += size_[a];
+      if (g.after.contains(a)) g.forced_after += size_[a];
+    }
+    for (InstanceId s : c_.successors(a)) {
+      if (waiting_[s]++ == 0 && !done_.contains(s)) ready_.erase(s);
+    }
+    done_.erase(a);
+    ready_.insert(a);
+  }
+
   // Quick necessary conditions for each fixed instance still to come.
-  bool hopeless(const std::vector<bool>& mask, std::size_t position) const {
-    for (std::size_t j = 0; j < local_.size(); ++j) {
-      if (mask[j] || fixed_[j] == 0) continue;
-      if (fixed_[j] < position) return true;
-      std::size_t gap = fixed_[j] - position;
-      std::size_t needed = 0;
-      std::size_t available = 0;
-      for (std::size_t a = 0; a < local_.size(); ++a) {
-        if (mask[a] || a == j) continue;
-        if (before_[j][a]) needed += size_[a];
-        if (!before_[a][j]) available += size_[a];  // not forced after j
-      }
-      if (needed > gap || available < gap) return true;
+  [[nodiscard]] bool hopeless() const {
+    for (const Gap& g : gaps_) {
+      if (done_.contains(g.instance)) continue;
+      if (g.position < position_) return true;
+      std::size_t gap = g.position - position_;
+      // What is not forced after the fixed instance, apart from itself.
+      std::size_t available = remaining_size_ - size_[g.instance] - g.forced_after;
+      if (g.needed > gap || available < gap) return true;
     }
     return false;
   }
 
-  std::string key(const std::vector<bool>& mask, std::optional<UnitId> last) const {
-    std::string k((mask.size() + 7) / 8 + sizeof(UnitId) + 1, '\0');
-    for (std::size_t a = 0; a < mask.size(); ++a) {
-      if (mask[a]) k[a / 8] = static_cast<char>(k[a / 8] | (1 << (a % 8)));
-    }
-    if (no_adjacent_ && last) {
-      std::size_t at = (mask.size() + 7) / 8;
-      k[at] = 1;
-      for (std::size_t b = 0; b < sizeof(UnitId); ++b)
-        k[at + 1 + b] = static_cast<char>((*last >> (8 * b)) & 0xFF);
-    }
+  [[nodiscard]] std::vector<std::uint64_t> key() const {
+    std::vector<std::uint64_t> k = done_.words();
+    k.push_back(no_adjacent_ && last_ ? *last_ + 1 : 0);
     return k;
   }
 
-  bool feasible(std::vector<bool>& mask, std::size_t position, std::optional<UnitId> last,
-                std::size_t left) {
-    if (left == 0) return true;
-    if (hopeless(mask, position)) return false;
-    std::string k = key(mask, last);
-    if (failed_.count(k) != 0) return false;
-    for (std::size_t a = 0; a < local_.size(); ++a) {
-      if (!can_start(mask, position, last, a)) continue;
-      mask[a] = true;
-      bool ok = feasible(mask, position + size_[a], unit_[a], left - 1);
-      mask[a] = false;
+  bool feasible() {
+    if (left_ == 0) {
+      completions_.push_back(path_);
+      return true;
+    }
+    if (hopeless()) return false;
+    if (!failed_.empty() && failed_.count(key()) != 0) return false;
+    const std::optional<UnitId> last = last_;
+    bool ok = false;
+    for_each_ready([&](InstanceId a) {
+      if (ok || !can_start(a)) return;
+      place(a);
+      ok = feasible();
+      undo(a, last);
+    });
+    if (!ok) failed_.insert(key());
+    return ok;
+  }
+
+  // Whether a completion found so far, with `a` moved to its front, is
+  // still one: every fixed instance at its position, no unit back to back.
+  [[nodiscard]] bool completes_with_first(InstanceId a) const {
+    for (const auto& completion : completions_) {
+      std::size_t position = base_position_;
+      std::optional<UnitId> last = base_last_;
+      auto keeps = [&](InstanceId i) {
+        if (no_adjacent_ && last == unit_[i]) return false;
+        if (fixed_at_[i] != 0 && fixed_at_[i] != position) return false;
+        position += size_[i];
+        last = unit_[i];
+        return true;
+      };
+      bool ok = keeps(a);
+      for (std::size_t k = 0; k < completion.size() && ok; ++k) {
+        if (completion[k] != a) ok = keeps(completion[k]);
+      }
       if (ok) return true;
     }
-    failed_.insert(std::move(k));
     return false;
   }
 
+  const Constraints& c_;
   bool no_adjacent_;
   std::size_t base_position_;
   std::optional<UnitId> base_last_;
-  std::vector<InstanceId> local_;
-  std::vector<std::size_t> size_;
-  std::vector<UnitId> unit_;
-  std::vector<std::size_t> fixed_;  // 0: not fixed
-  std::vector<std::vector<bool>> before_;
-  std::unordered_set<std::string> failed_;
+  std::vector<std::size_t> size_;      // per instance
+  std::vector<UnitId> unit_;           // per instance
+  std::vector<std::size_t> fixed_at_;  // per instance: its kept position, 0 if none
+  std::vector<Gap> gaps_;              // the kept fixed positions
+  // The state: what is done (before the search or by it), and what follows.
+  InstanceSet done_;
+  InstanceSet ready_;                 // not done, every predecessor done
+  std::vector<std::size_t> waiting_;  // per instance: predecessors not done
+  std::size_t position_;
+  std::optional<UnitId> last_;
+  std::size_t left_ = 0;            // remaining instances not done
+  std::size_t remaining_size_ = 0;  // their sizes
+  std::vector<InstanceId> path_;    // placed by the search, in order
+  std::vector<std::vector<InstanceId>> completions_;
+  std::unordered_set<std::vector<std::uint64_t>, WordsHash> failed_;
 };
 
 // The fixed positions still ahead of the history, earliest first.
@@ -185,12 +341,9 @@ std::string join(const std::vector<std::string>& parts, const std::string& separ
   return out;
 }
 
-}  // namespace
-
-PlanStep plan_next(const Model& model, const Constraints& c,
-                   const std::vector<UnitId>& history) {
+// The instances allowed after a history whose progress this is (plan_next).
+PlanStep plan_from(const Constraints& c, const Progress& progress) {
   PlanStep out;
-  Progress progress = progress_of(model, c, history);
   if (progress.complete()) return out;
   std::vector<FixedPosition> fixed = live_fixed(c, progress);
   // Relax only as far as needed: first the adjacency rule, then the latest
@@ -208,6 +361,13 @@ PlanStep plan_next(const Model& model, const Constraints& c,
     }
   }
   throw Error("internal: the precedence relation has no completion");
+}
+
+}  // namespace
+
+PlanStep plan_next(const Model& model, const Constraints& c,
+                   const std::vector<UnitId>& history) {
+  return plan_from(c, progress_of(model, c, history));
 }
 
 std::string broken_by(const Model& model, const Constraints& c,
@@ -238,11 +398,69 @@ std::string broken_by(const Model& model, const Constraints& c,
   return join(reasons, "; ");
 }
 
+// What options() worked out for the last history it was asked about. A
+// session asks about one history several times (record, then next) and then
+// about that history plus one unit, so the next call starts from here
+// instead of from the whole history.
+struct GeneralizePolicy::Memo {
+  std::vector<UnitId> history;
+  Progress progress;
+  // Per demonstration: the index of its first instance not done, and per
+  // instance: the demonstrations whose first instance not done it is (its
+  // votes). Instances only become done as the history grows, so a
+  // demonstration moves on only when the instance it waits at is done.
+  std::vector<std::size_t> cursor;
+  std::vector<std::vector<std::size_t>> waiting_at;
+  // options() of exactly `history`: a session asks for it more than once.
+  std::optional<std::vector<Option>> options;
+};
+
+GeneralizePolicy::~GeneralizePolicy() = default;
+
+void GeneralizePolicy::restart_memo() const {
+  Memo& m = *memo_;
+  const auto& demos = constraints_.demonstrations();
+  m.history.clear();
+  m.progress = start_progress(*model_, constraints_);
+  m.cursor.assign(demos.size(), 0);
+  m.waiting_at.resize(constraints_.instances().size());
+  for (auto& waiting : m.waiting_at) waiting.clear();
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    if (!demos[d].empty()) m.waiting_at[demos[d].front()].push_back(d);
+  }
+  m.options.reset();
+}
+
+void GeneralizePolicy::catch_up(const std::vector<UnitId>& history) const {
+  Memo& m = *memo_;
+  const bool extends = m.history.size() <= history.size() &&
+                       std::equal(m.history.begin(), m.history.end(), history.begin());
+  if (!extends) restart_memo();
+  if (m.history.size() == history.size()) return;
+  m.options.reset();
+  const auto& demos = constraints_.demonstrations();
+  for (std::size_t i = m.history.size(); i < history.size(); ++i) {
+    auto done = advance(m.progress, *model_, constraints_, history[i]);
+    if (!done) continue;
+    // The demonstrations waiting at the instance just done move on.
+    for (std::size_t d : m.waiting_at[*done]) {
+      std::size_t& at = m.cursor[d];
+      while (at < demos[d].size() && m.progress.done[demos[d][at]]) ++at;
+      if (at < demos[d].size()) m.waiting_at[demos[d][at]].push_back(d);
+    }
+    m.waiting_at[*done].clear();
+  }
+  m.history.insert(m.history.end(),
+                   history.begin() + static_cast<std::ptrdiff_t>(m.history.size()),
+                   history.end());
+}
+
 GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
                                    const ConstraintOptions& options)
-    : model_(std::move(model)) {
+    : model_(std::move(model)), memo_(std::make_unique<Memo>()) {
   if (!model_) throw Error("the generalize policy needs a model");
   constraints_ = Constraints::learn(*model_, options);
+  restart_memo();
   // The search is exhaustive: if the first step needs a relaxation, no order
   // obeys every constraint, and the user should hear it before the robot starts.
   PlanStep first = plan_next(*model_, constraints_, {});
@@ -260,23 +478,21 @@ GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
 }
 
 std::vector<Option> GeneralizePolicy::options(const std::vector<UnitId>& history) const {
-  PlanStep plan = plan_next(*model_, constraints_, history);
-  Progress progress = progress_of(*model_, constraints_, history);
-  // Each demonstration votes for its first instance not yet done, so that
-  // with nothing to enforce the execution still looks like them.
-  std::vector<std::size_t> votes(constraints_.instances().size(), 0);
-  for (const auto& demo : constraints_.demonstrations()) {
-    for (InstanceId i : demo) {
-      if (!progress.done[i]) {
-        ++votes[i];
-        break;
-      }
-    }
-  }
+  std::lock_guard<std::mutex> lock(memo_mutex_);
+  catch_up(history);
+  if (!memo_->options) memo_->options = plan_options();
+  return *memo_->options;
+}
+
+std::vector<Option> GeneralizePolicy::plan_options() const {
+  PlanStep plan = plan_from(constraints_, memo_->progress);
   std::vector<Option> out;
+  out.reserve(plan.allowed.size());
   for (InstanceId i : plan.allowed) {
     const Instance& instance = constraints_.instance(i);
-    out.push_back(Option{instance.unit, votes[i], instance.totals});
+    // Each demonstration votes for its first instance not yet done, so that
+    // with nothing to enforce the execution still looks like them.
+    out.push_back(Option{instance.unit, memo_->waiting_at[i].size(), instance.totals});
   }
   std::sort(out.begin(), out.end(),
             [](const Option& a, const Option& b) { return a.unit < b.unit; });

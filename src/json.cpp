@@ -28,27 +28,36 @@ Amount amount_from_json(const nlohmann::json& value) {
   return *amount;
 }
 
-nlohmann::json unit_json(const Model& model, UnitId id) {
+namespace {
+
+nlohmann::json unit_summary_json(const Model& model, UnitId id) {
   const Unit& unit = model.unit(id);
+  double support = static_cast<double>(unit.demonstrations) /
+                   static_cast<double>(model.demonstration_count());
+  return {{"id", unit.id},
+          {"members", unit.members},
+          {"support", support},
+          {"demonstrations", unit.demonstrations}};
+}
+
+}  // namespace
+
+nlohmann::json unit_json(const Model& model, UnitId id) {
   nlohmann::json branches = nlohmann::json::array();
   for (const auto& branch : model.graphs().at(id).branches()) {
     nlohmann::json history = nlohmann::json::array();
     for (UnitId u : branch.history) history.push_back(model.unit(u).id);
     branches.push_back({{"history", history}, {"count", branch.count}});
   }
-  double support = static_cast<double>(unit.demonstrations) /
-                   static_cast<double>(model.demonstration_count());
-  return {{"id", unit.id},
-          {"members", unit.members},
-          {"support", support},
-          {"demonstrations", unit.demonstrations},
-          {"branches", branches}};
+  nlohmann::json out = unit_summary_json(model, id);
+  out["branches"] = std::move(branches);
+  return out;
 }
 
 void add_removed_json(nlohmann::json& out, const Model& model) {
   nlohmann::json removed = nlohmann::json::array();
   nlohmann::json removed_details = nlohmann::json::array();
-  for (const auto& r : model.normalized().removed) {
+  for (const auto& r : model.removed()) {
     removed.push_back(r.behavior);
     removed_details.push_back(
         {{"behavior", r.behavior}, {"demonstrations", r.demonstrations}, {"of", r.of}});
@@ -57,12 +66,23 @@ void add_removed_json(nlohmann::json& out, const Model& model) {
   out["removed_details"] = std::move(removed_details);
 }
 
-nlohmann::json graph_json(const Model& model) {
+namespace {
+
+template <typename UnitJson>
+nlohmann::json units_json(const Model& model, UnitJson unit) {
   nlohmann::json units = nlohmann::json::array();
-  for (UnitId u = 0; u < model.units().size(); ++u) units.push_back(unit_json(model, u));
+  for (UnitId u = 0; u < model.units().size(); ++u) units.push_back(unit(model, u));
   nlohmann::json out = {{"units", units}};
   add_removed_json(out, model);
   return out;
+}
+
+}  // namespace
+
+nlohmann::json graph_json(const Model& model) { return units_json(model, unit_json); }
+
+nlohmann::json learned_json(const Model& model) {
+  return units_json(model, unit_summary_json);
 }
 
 nlohmann::json step_json(const ExecutedStep& step) {

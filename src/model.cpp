@@ -3,48 +3,93 @@
 #include "precon/error.hpp"
 
 namespace precon {
+namespace {
+
+Task header_of(const Task& task) {
+  Task header;
+  header.name = task.name;
+  header.threshold = task.threshold;
+  header.catalogue = task.catalogue;
+  header.catalogue_given = task.catalogue_given;
+  header.source = task.source;
+  return header;
+}
+
+}  // namespace
 
 Model Model::learn(Task task) {
-  Model model;
-  model.task_ = std::move(task);
-  model.normalized_ = normalize(model.task_);
-  model.index_ = PrefixIndex(model.normalized_.demonstrations);
-  const auto& units = model.normalized_.units;
+  auto state = std::make_shared<State>();
+  state->header = header_of(task);
+  state->log = event_log_of(task);
+  std::call_once(state->task.once, [&] { state->task.value = std::move(task); });
+  return learn_state(std::move(state));
+}
+
+Model Model::learn(LoggedTask task) {
+  auto state = std::make_shared<State>();
+  state->header = std::move(task.header);
+  state->log = std::move(task.log);
+  return learn_state(std::move(state));
+}
+
+Model Model::learn_state(std::shared_ptr<State> state) {
+  CompactNormalized compact =
+      normalize_log(state->log, state->header.catalogue, state->header.threshold);
+  state->units = std::move(compact.units);
+  state->removed = std::move(compact.removed);
+  state->index = PrefixIndex(std::move(compact.demonstrations));
+  const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
-    model.unit_ids_.emplace(units[u].id, u);
+    state->unit_ids.emplace(units[u].id, u);
     for (std::size_t m = 0; m < units[u].members.size(); ++m)
-      model.members_.emplace(units[u].members[m], MemberRef{u, m});
+      state->members.emplace(units[u].members[m], MemberRef{u, m});
   }
+  Model model;
+  model.state_ = std::move(state);
   return model;
 }
 
+const Task& Model::task() const {
+  std::call_once(state_->task.once,
+                 [this] { state_->task.value = task_of(state_->header, state_->log); });
+  return *state_->task.value;
+}
+
+const Normalized& Model::normalized() const {
+  std::call_once(state_->normalized.once, [this] {
+    state_->normalized.value = normalized_view(state_->units, state_->removed, unit_log(),
+                                               state_->log, state_->header.catalogue);
+  });
+  return *state_->normalized.value;
+}
+
 const std::vector<PreconditionGraph>& Model::graphs() const {
-  std::call_once(graphs_->once,
-                 [this] { graphs_->graphs = build_graphs(normalized_); });
-  return graphs_->graphs;
+  std::call_once(state_->graphs.once,
+                 [this] { state_->graphs.value = build_graphs(normalized()); });
+  return *state_->graphs.value;
 }
 
 std::optional<MemberRef> Model::locate(std::string_view behavior) const {
-  auto it = members_.find(behavior);
-  if (it == members_.end()) return std::nullopt;
+  auto it = state_->members.find(behavior);
+  if (it == state_->members.end()) return std::nullopt;
   return it->second;
 }
 
 const Removal* Model::removal(std::string_view behavior) const {
-  for (const auto& r : normalized_.removed) {
+  for (const auto& r : state_->removed) {
     if (r.behavior == behavior) return &r;
   }
   return nullptr;
 }
 
 std::optional<UnitId> Model::unit_by_id(std::string_view id) const {
-  auto it = unit_ids_.find(id);
-  if (it == unit_ids_.end()) return std::nullopt;
+  auto it = state_->unit_ids.find(id);
+  if (it == state_->unit_ids.end()) return std::nullopt;
   return it->second;
 }
 
 const std::vector<Amount>& Model::allowed_amounts(std::string_view behavior) const {
-  const BehaviorSpec* spec = task_.catalogue.find(behavior);
+  const BehaviorSpec* spec = state_->header.catalogue.find(behavior);
   if (spec == nullptr) throw Error("unknown behavior '" + std::string(behavior) + "'");
   return spec->amounts;
 }

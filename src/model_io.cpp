@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "precon/error.hpp"
+#include "precon/event_log.hpp"
 #include "precon/json.hpp"
 #include "precon/task_io.hpp"
 #include "src/text_checks.hpp"
@@ -68,8 +69,35 @@ const json& field(const json& object, const char* key, const std::string& file) 
 
 }  // namespace
 
+namespace {
+
+// The demonstrations as step notation, written from the event log: one text
+// per distinct step, so no Step is built.
+json demonstrations_json(const Model& model) {
+  const EventLog& log = model.event_log();
+  const auto& behaviors = model.catalogue().behaviors();
+  std::vector<std::string> text(log.symbol_count());
+  for (std::uint32_t s = 0; s < text.size(); ++s) {
+    const Symbol& symbol = log.symbol(s);
+    text[s] = format_step(behaviors[symbol.behavior].id, symbol.amount);
+  }
+  json out = json::array();
+  std::string line;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    line.clear();
+    for (std::uint32_t s : log.demonstration(d)) {
+      if (!line.empty()) line += ' ';
+      line += text[s];
+    }
+    out.push_back(line);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string save_model(const Model& model) {
-  const Task& task = model.task();
+  const Task& task = model.header();
   json behaviors = json::array();
   for (const auto& spec : task.catalogue.behaviors()) {
     json amounts = json::array();
@@ -79,17 +107,14 @@ std::string save_model(const Model& model) {
                          {"amounts", amounts},
                          {"unit", spec.unit}});
   }
-  json demonstrations = json::array();
-  for (const auto& demo : task.demonstrations)
-    demonstrations.push_back(format_steps(demo.steps));
   json out = {{"format", "precon-model"},
               {"version", kModelFormatVersion},
               {"name", task.name},
               {"threshold", task.threshold.to_string()},
               {"catalogue_given", task.catalogue_given},
               {"behaviors", behaviors},
-              {"demonstrations", demonstrations},
-              {"learned", graph_json(model)}};
+              {"demonstrations", demonstrations_json(model)},
+              {"learned", learned_json(model)}};
   out["checksum"] = content_checksum(out);
   return out.dump(2) + "\n";
 }
@@ -110,9 +135,9 @@ Model load_model(std::string_view text, const std::string& file) {
     // Not a syntax error but still unreadable, e.g. a number too large to hold.
     std::string what = e.what();
     auto bracket = what.find("] ");
-    throw Error(
-        "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)),
-        Location{file, 0, 0});
+    throw Error("invalid JSON: " +
+                    (bracket == std::string::npos ? what : what.substr(bracket + 2)),
+                Location{file, 0, 0});
   }
   try {
     if (!root.is_object() || root.value("format", "") != "precon-model") {
@@ -129,9 +154,10 @@ Model load_model(std::string_view text, const std::string& file) {
     if (version < 1) throw Error("invalid model format version", Location{file, 0, 0});
     if (!root.contains("checksum") || !root["checksum"].is_string() ||
         root["checksum"].get<std::string>() != content_checksum(root)) {
-      throw Error("model file checksum does not match its content: the file was modified or "
-                  "corrupted; relearn it with 'precon learn'",
-                  Location{file, 0, 0});
+      throw Error(
+          "model file checksum does not match its content: the file was modified or "
+          "corrupted; relearn it with 'precon learn'",
+          Location{file, 0, 0});
     }
     Task task;
     task.source = file;
@@ -157,9 +183,12 @@ Model load_model(std::string_view text, const std::string& file) {
     }
     validate(task);
     Model model = Model::learn(std::move(task));
-    if (root.contains("learned") && root["learned"] != graph_json(model)) {
+    bool consistent =
+        !root.contains("learned") ||
+        root["learned"] == (version == 1 ? graph_json(model) : learned_json(model));
+    if (!consistent) {
       throw Error(
-          "model file is inconsistent: its learned graphs do not match its "
+          "model file is inconsistent: what it says was learned does not match its "
           "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
           Location{file, 0, 0});
     }
@@ -175,7 +204,9 @@ std::shared_ptr<const Model> load_source(const std::string& path) {
   bool is_model =
       path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
   if (is_model) return std::make_shared<const Model>(load_model(text, path));
-  return std::make_shared<const Model>(Model::learn(parse_task(text, path)));
+  if (has_yaml_extension(path))
+    return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, path)));
+  return std::make_shared<const Model>(Model::learn(parse_logged_text(text, path)));
 }
 
 void write_file_atomically(const std::string& path, std::string_view content) {

@@ -1,72 +1,116 @@
 #include "precon/normalize.hpp"
 
 #include <algorithm>
-#include <map>
-#include <optional>
-#include <set>
-#include <unordered_set>
+#include <limits>
 
 #include "precon/error.hpp"
 
 namespace precon {
 namespace {
 
-// The one behavior that follows every occurrence of each behavior (or none).
-struct Neighbours {
-  std::map<std::string, std::optional<std::string>> next;
-  std::map<std::string, std::optional<std::string>> prev;
+constexpr std::uint32_t kNoSymbol = std::numeric_limits<std::uint32_t>::max();
+
+// One aggregated step: consecutive kept steps of one behavior (generalization
+// 3). Removed behaviors are dropped first, so a run may span one.
+struct Run {
+  std::uint32_t behavior = 0;
+  std::uint32_t first = 0;        // the symbol of its first step
+  std::uint32_t parts_begin = 0;  // into RunReader::parts
+  std::uint32_t parts = 0;        // how many steps it aggregates
+  Amount total;                   // their sum
 };
 
-// Neighbour of one behavior on one side, over dense behavior numbers.
-constexpr int kUnset = -2;  // no occurrence seen yet
-constexpr int kNone = -1;   // occurrences disagree, or one has no neighbour
+// Turns a demonstration into its runs, reusing its buffers between calls.
+class RunReader {
+ public:
+  RunReader(const EventLog& log, const std::vector<char>& removed)
+      : log_(log), removed_(removed) {}
 
-void note_neighbour(int& slot, int neighbour) {
-  if (slot == kUnset) {
-    slot = neighbour;
-  } else if (slot != neighbour) {
-    slot = kNone;
-  }
-}
-
-// One pass over the steps with behaviors numbered densely (a hash lookup
-// per step); the per-behavior tables are then as before, A entries each.
-Neighbours find_neighbours(const std::vector<std::vector<Step>>& demonstrations) {
-  StringMap<int> number;
-  std::vector<const std::string*> names;
-  std::vector<int> next;
-  std::vector<int> prev;
-  std::vector<int> ids;
-  for (const auto& demo : demonstrations) {
-    ids.clear();
-    for (const auto& step : demo) {
-      auto [it, inserted] = number.try_emplace(step.behavior, static_cast<int>(names.size()));
-      if (inserted) {
-        names.push_back(&it->first);
-        next.push_back(kUnset);
-        prev.push_back(kUnset);
+  const std::vector<Run>& read(std::span<const std::uint32_t> demo) {
+    runs_.clear();
+    parts_.clear();
+    for (std::uint32_t s : demo) {
+      const Symbol& symbol = log_.symbol(s);
+      if (removed_[symbol.behavior] != 0) continue;
+      if (!runs_.empty() && runs_.back().behavior == symbol.behavior) {
+        runs_.back().total += symbol.amount;
+        ++runs_.back().parts;
+      } else {
+        runs_.push_back(Run{symbol.behavior, s, static_cast<std::uint32_t>(parts_.size()),
+                            1, symbol.amount});
       }
-      ids.push_back(it->second);
+      parts_.push_back(s);
     }
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      note_neighbour(next[ids[i]], i + 1 < ids.size() ? ids[i + 1] : kNone);
-      note_neighbour(prev[ids[i]], i > 0 ? ids[i - 1] : kNone);
-    }
+    return runs_;
   }
-  Neighbours n;
-  auto named = [&](int id) {
-    return id < 0 ? std::nullopt : std::optional<std::string>(*names[id]);
-  };
-  for (std::size_t b = 0; b < names.size(); ++b) {
-    n.next.emplace(*names[b], named(next[b]));
-    n.prev.emplace(*names[b], named(prev[b]));
-  }
-  return n;
-}
 
-std::size_t catalogue_rank(const Catalogue& catalogue, const std::string& id) {
-  return catalogue.index_of(id).value_or(catalogue.behaviors().size());
-}
+  [[nodiscard]] std::span<const std::uint32_t> parts(const Run& run) const {
+    return {parts_.data() + run.parts_begin, run.parts};
+  }
+
+ private:
+  const EventLog& log_;
+  const std::vector<char>& removed_;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> parts_;
+};
+
+// The one behavior that follows (precedes) every occurrence of each behavior,
+// over behavior numbers.
+class NeighbourTable {
+ public:
+  explicit NeighbourTable(std::size_t behaviors)
+      : next_(behaviors, kUnset), prev_(behaviors, kUnset) {}
+
+  void note(std::span<const std::uint32_t> behaviors) {
+    for (std::size_t i = 0; i < behaviors.size(); ++i) {
+      note_neighbour(next_[behaviors[i]], i + 1 < behaviors.size()
+                                              ? static_cast<int>(behaviors[i + 1])
+                                              : kNone);
+      note_neighbour(prev_[behaviors[i]],
+                     i > 0 ? static_cast<int>(behaviors[i - 1]) : kNone);
+    }
+  }
+
+  // Chains x -> y where each is the other's only neighbour on that side,
+  // ordered by their first behavior's number.
+  [[nodiscard]] std::vector<std::vector<std::uint32_t>> chains() const {
+    const std::size_t n = next_.size();
+    std::vector<int> link(n, kNone);
+    std::vector<char> has_incoming(n, 0);
+    for (std::size_t x = 0; x < n; ++x) {
+      int y = next_[x];
+      if (y < 0 || y == static_cast<int>(x) || prev_[y] != static_cast<int>(x)) continue;
+      link[x] = y;
+      has_incoming[y] = 1;
+    }
+    std::vector<std::vector<std::uint32_t>> out;
+    for (std::size_t start = 0; start < n; ++start) {
+      if (link[start] == kNone || has_incoming[start] != 0) continue;
+      std::vector<std::uint32_t> chain{static_cast<std::uint32_t>(start)};
+      for (int at = link[start]; at != kNone; at = link[at]) {
+        chain.push_back(static_cast<std::uint32_t>(at));
+      }
+      out.push_back(std::move(chain));
+    }
+    return out;
+  }
+
+ private:
+  static constexpr int kUnset = -2;  // no occurrence seen yet
+  static constexpr int kNone = -1;   // occurrences disagree, or one has no neighbour
+
+  static void note_neighbour(int& slot, int neighbour) {
+    if (slot == kUnset) {
+      slot = neighbour;
+    } else if (slot != neighbour) {
+      slot = kNone;
+    }
+  }
+
+  std::vector<int> next_;
+  std::vector<int> prev_;
+};
 
 std::string join(const std::vector<std::string>& parts, char separator) {
   std::string out;
@@ -77,7 +121,135 @@ std::string join(const std::vector<std::string>& parts, char separator) {
   return out;
 }
 
+std::vector<char> removed_mask(const std::vector<Removal>& removed,
+                               const Catalogue& catalogue) {
+  std::vector<char> mask(catalogue.behaviors().size(), 0);
+  for (const auto& r : removed) mask[*catalogue.index_of(r.behavior)] = 1;
+  return mask;
+}
+
+// Where each behavior sits in the units.
+struct Membership {
+  std::uint32_t unit = kNoSymbol;
+  std::uint32_t member = 0;
+};
+
+// The units: the generalized behaviors, and every other kept behavior seen
+// on its own, in catalogue order of their first member.
+std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& chains,
+                             const std::vector<char>& seen, const Catalogue& catalogue,
+                             std::vector<Membership>& membership) {
+  const auto& behaviors = catalogue.behaviors();
+  std::vector<int> chain_of(behaviors.size(), -1);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    for (std::uint32_t b : chains[c]) chain_of[b] = static_cast<int>(c);
+  }
+  std::vector<Unit> units;
+  membership.assign(behaviors.size(), Membership{});
+  auto add_unit = [&](const std::vector<std::uint32_t>& members) {
+    Unit unit;
+    for (std::uint32_t m = 0; m < members.size(); ++m) {
+      membership[members[m]] = Membership{static_cast<std::uint32_t>(units.size()), m};
+      unit.members.push_back(behaviors[members[m]].id);
+    }
+    unit.id = join(unit.members, '+');
+    units.push_back(std::move(unit));
+  };
+  for (std::uint32_t b = 0; b < behaviors.size(); ++b) {
+    if (seen[b] == 0) continue;
+    if (chain_of[b] < 0) {
+      add_unit({b});
+    } else if (chains[chain_of[b]].front() == b) {
+      add_unit(chains[chain_of[b]]);
+    }
+  }
+  return units;
+}
+
+// Rewrites runs as unit symbols, counting the demonstrations each unit is in.
+class UnitWriter {
+ public:
+  UnitWriter(const EventLog& log, std::vector<Unit>& units,
+             const std::vector<Membership>& membership, UnitLog& out)
+      : log_(log),
+        units_(units),
+        membership_(membership),
+        out_(out),
+        single_(log.symbol_count(), kNoSymbol),
+        last_demo_(units.size(), kNoSymbol) {}
+
+  void write(const std::vector<Run>& runs, std::uint32_t demo) {
+    for (std::size_t i = 0; i < runs.size();) {
+      Membership m = membership_[runs[i].behavior];
+      if (m.member != 0)
+        throw Error("internal: generalized behavior split in a demonstration");
+      std::size_t members = units_[m.unit].members.size();
+      if (i + members > runs.size())
+        throw Error("internal: generalized behavior cut short in a demonstration");
+      out_.push(symbol_of(m.unit, runs.data() + i, members));
+      if (last_demo_[m.unit] != demo) {
+        last_demo_[m.unit] = demo;
+        ++units_[m.unit].demonstrations;
+      }
+      i += members;
+    }
+    out_.end_demonstration();
+  }
+
+ private:
+  std::uint32_t symbol_of(std::uint32_t unit, const Run* runs, std::size_t members) {
+    // Most unit steps are one plain step: remembered by its event symbol.
+    bool plain = members == 1 && runs[0].parts == 1;
+    if (plain && single_[runs[0].first] != kNoSymbol) return single_[runs[0].first];
+    scratch_.unit = unit;
+    scratch_.amounts.clear();
+    for (std::size_t k = 0; k < members; ++k) scratch_.amounts.push_back(runs[k].total);
+    std::uint32_t symbol = out_.intern(scratch_);
+    if (plain) single_[runs[0].first] = symbol;
+    return symbol;
+  }
+
+  const EventLog& log_;
+  std::vector<Unit>& units_;
+  const std::vector<Membership>& membership_;
+  UnitLog& out_;
+  std::vector<std::uint32_t> single_;     // event symbol -> unit symbol
+  std::vector<std::uint32_t> last_demo_;  // per unit
+  UnitStep scratch_;
+};
+
+std::span<const std::uint32_t> behaviors_of(const std::vector<Run>& runs,
+                                            std::vector<std::uint32_t>& out) {
+  out.clear();
+  for (const auto& run : runs) out.push_back(run.behavior);
+  return out;
+}
+
 }  // namespace
+
+std::size_t UnitLog::StepHash::operator()(const UnitStep& step) const noexcept {
+  std::uint64_t h = step.unit;
+  for (const auto& a : step.amounts) {
+    h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(a.num());
+    h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(a.den());
+  }
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+std::uint32_t UnitLog::intern(const UnitStep& step) {
+  auto it = symbol_ids_.find(step);
+  if (it != symbol_ids_.end()) return it->second;
+  auto symbol = static_cast<std::uint32_t>(symbols_.size());
+  symbols_.push_back(step);
+  symbol_ids_.emplace(step, symbol);
+  return symbol;
+}
+
+UnitSequence UnitLog::sequence(std::size_t d) const {
+  UnitSequence out;
+  for (std::uint32_t s : demonstration(d)) out.push_back(symbols_[s]);
+  return out;
+}
 
 std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
                                     std::vector<std::vector<Amount>>* parts) {
@@ -96,27 +268,30 @@ std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
 }
 
 std::vector<Removal> irrelevant_behaviors(const Task& task) {
-  const std::size_t total = task.demonstrations.size();
-  std::vector<Removal> removed;
+  return irrelevant_behaviors(event_log_of(task), task.catalogue, task.threshold);
+}
+
+std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
+                                          const Amount& threshold) {
+  const std::size_t total = log.demonstration_count();
+  const auto& behaviors = catalogue.behaviors();
   // One pass: how many demonstrations contain each catalogue behavior.
-  const auto& behaviors = task.catalogue.behaviors();
-  std::vector<std::size_t> containing_of(behaviors.size(), 0);
+  std::vector<std::size_t> containing(behaviors.size(), 0);
   std::vector<std::size_t> last_demo(behaviors.size(), total);
   for (std::size_t d = 0; d < total; ++d) {
-    for (const auto& step : task.demonstrations[d].steps) {
-      auto index = task.catalogue.index_of(step.behavior);
-      if (!index || last_demo[*index] == d) continue;
-      last_demo[*index] = d;
-      ++containing_of[*index];
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t b = log.symbol(s).behavior;
+      if (last_demo[b] == d) continue;
+      last_demo[b] = d;
+      ++containing[b];
     }
   }
+  std::vector<Removal> removed;
   for (std::size_t b = 0; b < behaviors.size(); ++b) {
-    const BehaviorSpec& spec = behaviors[b];
-    std::size_t containing = containing_of[b];
-    if (containing == 0) continue;  // never demonstrated: nothing to remove
-    if (Amount(static_cast<std::int64_t>(containing), static_cast<std::int64_t>(total)) <
-        task.threshold) {
-      removed.push_back(Removal{spec.id, containing, total});
+    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
+    if (Amount(static_cast<std::int64_t>(containing[b]),
+               static_cast<std::int64_t>(total)) < threshold) {
+      removed.push_back(Removal{behaviors[b].id, containing[b], total});
     }
   }
   return removed;
@@ -124,107 +299,92 @@ std::vector<Removal> irrelevant_behaviors(const Task& task) {
 
 std::vector<std::vector<std::string>> generalized_behaviors(
     const std::vector<std::vector<Step>>& demonstrations, const Catalogue& catalogue) {
-  Neighbours n = find_neighbours(demonstrations);
-  // x -> y when each is the other's only neighbour on that side.
-  std::map<std::string, std::string> link;
-  std::set<std::string> has_incoming;
-  for (const auto& [x, y] : n.next) {
-    if (!y || *y == x) continue;
-    auto prev = n.prev.find(*y);
-    if (prev != n.prev.end() && prev->second == x) {
-      link[x] = *y;
-      has_incoming.insert(*y);
+  // Behaviors outside the catalogue are numbered after it.
+  StringMap<std::uint32_t> number;
+  std::vector<std::string> names;
+  for (const auto& spec : catalogue.behaviors()) {
+    number.emplace(spec.id, static_cast<std::uint32_t>(names.size()));
+    names.push_back(spec.id);
+  }
+  std::vector<std::vector<std::uint32_t>> numbered;
+  for (const auto& demo : demonstrations) {
+    numbered.emplace_back();
+    for (const auto& step : demo) {
+      auto [it, inserted] =
+          number.try_emplace(step.behavior, static_cast<std::uint32_t>(names.size()));
+      if (inserted) names.push_back(step.behavior);
+      numbered.back().push_back(it->second);
     }
   }
+  NeighbourTable table(names.size());
+  for (const auto& demo : numbered) table.note(demo);
   std::vector<std::vector<std::string>> chains;
-  for (const auto& [start, ignored] : link) {
-    if (has_incoming.count(start) != 0) continue;
-    std::vector<std::string> chain{start};
-    for (auto it = link.find(start); it != link.end(); it = link.find(it->second)) {
-      chain.push_back(it->second);
-    }
-    chains.push_back(std::move(chain));
+  for (const auto& chain : table.chains()) {
+    chains.emplace_back();
+    for (std::uint32_t b : chain) chains.back().push_back(names[b]);
   }
-  std::sort(chains.begin(), chains.end(), [&](const auto& a, const auto& b) {
-    return catalogue_rank(catalogue, a.front()) < catalogue_rank(catalogue, b.front());
-  });
   return chains;
 }
 
-Normalized normalize(const Task& task) {
-  Normalized out;
-  out.removed = irrelevant_behaviors(task);
-  std::unordered_set<std::string> removed_ids;
-  for (const auto& r : out.removed) removed_ids.insert(r.behavior);
-  auto is_removed = [&](const std::string& behavior) {
-    return !removed_ids.empty() && removed_ids.count(behavior) != 0;
-  };
+CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
+                                const Amount& threshold) {
+  CompactNormalized out;
+  out.removed = irrelevant_behaviors(log, catalogue, threshold);
+  std::vector<char> removed = removed_mask(out.removed, catalogue);
+  RunReader reader(log, removed);
+  std::vector<std::uint32_t> behaviors;
 
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    std::vector<Step> kept;
-    for (const auto& step : task.demonstrations[d].steps) {
-      if (!is_removed(step.behavior)) kept.push_back(step);
-    }
-    std::vector<std::vector<Amount>> parts;
-    out.aggregated.push_back(aggregate_repeats(kept, &parts));
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (parts[i].size() > 1) {
-        const Step& step = out.aggregated.back()[i];
-        out.repeats.push_back(Repeat{d, step.behavior, parts[i], step.amount});
-      }
-    }
+  // Generalized behaviors are found on the aggregated demonstrations.
+  NeighbourTable neighbours(catalogue.behaviors().size());
+  std::vector<char> seen(catalogue.behaviors().size(), 0);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    neighbours.note(behaviors_of(reader.read(log.demonstration(d)), behaviors));
+    for (std::uint32_t b : behaviors) seen[b] = 1;
   }
+  std::vector<Membership> membership;
+  out.units = make_units(neighbours.chains(), seen, catalogue, membership);
 
-  // Units: the generalized behaviors, and every other behavior on its own.
-  auto chains = generalized_behaviors(out.aggregated, task.catalogue);
-  StringMap<std::pair<UnitId, std::size_t>> unit_of;  // behavior -> unit, member
-  std::vector<std::vector<std::string>> members;
-  std::set<std::string> in_chain;
-  for (const auto& chain : chains) in_chain.insert(chain.begin(), chain.end());
-  std::unordered_set<std::string> seen;
-  for (const auto& demo : out.aggregated) {
-    for (const auto& step : demo) {
-      if (seen.size() == task.catalogue.behaviors().size()) break;
-      seen.insert(step.behavior);
-    }
-  }
-  for (const auto& spec : task.catalogue.behaviors()) {
-    if (seen.count(spec.id) == 0) continue;
-    if (in_chain.count(spec.id) == 0) {
-      members.push_back({spec.id});
-      continue;
-    }
-    for (const auto& chain : chains) {
-      if (chain.front() == spec.id) members.push_back(chain);
-    }
-  }
-  for (UnitId u = 0; u < members.size(); ++u) {
-    for (std::size_t m = 0; m < members[u].size(); ++m) unit_of[members[u][m]] = {u, m};
-    out.units.push_back(Unit{join(members[u], '+'), members[u], 0});
-  }
-
-  std::vector<std::size_t> last_demo(out.units.size(), out.aggregated.size());
-  for (std::size_t d = 0; d < out.aggregated.size(); ++d) {
-    const auto& demo = out.aggregated[d];
-    UnitSequence sequence;
-    sequence.reserve(demo.size());
-    for (std::size_t i = 0; i < demo.size();) {
-      auto [unit, member] = unit_of.at(demo[i].behavior);
-      if (member != 0)
-        throw Error("internal: generalized behavior split in a demonstration");
-      UnitStep step{unit, {}};
-      for (std::size_t m = 0; m < out.units[unit].members.size(); ++m, ++i) {
-        step.amounts.push_back(demo.at(i).amount);
-      }
-      if (last_demo[unit] != d) {
-        last_demo[unit] = d;
-        ++out.units[unit].demonstrations;
-      }
-      sequence.push_back(std::move(step));
-    }
-    out.demonstrations.push_back(std::move(sequence));
+  out.demonstrations = std::make_shared<UnitLog>();
+  out.demonstrations->reserve_steps(log.step_count());
+  UnitWriter writer(log, out.units, membership, *out.demonstrations);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    writer.write(reader.read(log.demonstration(d)), static_cast<std::uint32_t>(d));
   }
   return out;
+}
+
+Normalized normalized_view(const std::vector<Unit>& units,
+                           const std::vector<Removal>& removed,
+                           const UnitLog& demonstrations, const EventLog& log,
+                           const Catalogue& catalogue) {
+  Normalized out;
+  out.units = units;
+  out.removed = removed;
+  std::vector<char> mask = removed_mask(removed, catalogue);
+  RunReader reader(log, mask);
+  const auto& behaviors = catalogue.behaviors();
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    out.demonstrations.push_back(demonstrations.sequence(d));
+    std::vector<Step> aggregated;
+    for (const Run& run : reader.read(log.demonstration(d))) {
+      const std::string& behavior = behaviors[run.behavior].id;
+      aggregated.push_back(Step{behavior, run.total, {}});
+      if (run.parts < 2) continue;
+      Repeat repeat{d, behavior, {}, run.total};
+      for (std::uint32_t s : reader.parts(run))
+        repeat.parts.push_back(log.symbol(s).amount);
+      out.repeats.push_back(std::move(repeat));
+    }
+    out.aggregated.push_back(std::move(aggregated));
+  }
+  return out;
+}
+
+Normalized normalize(const Task& task) {
+  EventLog log = event_log_of(task);
+  CompactNormalized compact = normalize_log(log, task.catalogue, task.threshold);
+  return normalized_view(compact.units, compact.removed, *compact.demonstrations, log,
+                         task.catalogue);
 }
 
 }  // namespace precon

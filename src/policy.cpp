@@ -18,7 +18,8 @@ std::size_t Policy::choose(const std::vector<Option>& options,
   return tied[tie_break(seed, history, tied.size())];
 }
 
-std::optional<Option> Policy::unplanned(UnitId /*unit*/, const std::vector<UnitId>& /*history*/,
+std::optional<Option> Policy::unplanned(UnitId /*unit*/,
+                                        const std::vector<UnitId>& /*history*/,
                                         std::string& /*broken*/) const {
   return std::nullopt;
 }
@@ -29,18 +30,19 @@ ImitatePolicy::ImitatePolicy(std::shared_ptr<const Model> model)
 std::vector<Option> ImitatePolicy::options(const std::vector<UnitId>& history) const {
   std::vector<Option> out;
   const PrefixIndex& index = model_->prefix_index();
-  auto node = index.find(history);
-  if (!node) return out;
-  for (const auto& edge : index.node(*node).edges) {
-    out.push_back(Option{edge.unit, edge.count, edge.targets});
+  auto at = index.find(history);
+  if (!at) return out;
+  for (const auto& edge : index.next(*at)) {
+    out.push_back(
+        Option{edge.unit, edge.count, index.demonstrations().symbol(edge.step).amounts});
   }
   return out;
 }
 
 bool ImitatePolicy::complete(const std::vector<UnitId>& history) const {
   const PrefixIndex& index = model_->prefix_index();
-  auto node = index.find(history);
-  return node && index.node(*node).ends > 0;
+  auto at = index.find(history);
+  return at && index.ends(*at) > 0;
 }
 
 LiteralImitatePolicy::LiteralImitatePolicy(std::shared_ptr<const Model> model)

@@ -180,29 +180,13 @@ Task parse_task_text(std::string_view text, const std::string& file) {
   detail::check_text(text, file);
   Task task;
   task.source = file;
-  int line_number = 0;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(begin, end - begin);
-    ++line_number;
-    if (auto hash = line.find('#'); hash != std::string_view::npos)
-      line = line.substr(0, hash);
-    auto steps = parse_steps(line, Location{file, line_number, 1});
-    if (!steps.empty()) {
-      task.demonstrations.push_back(
-          Demonstration{std::move(steps), Location{file, line_number, 1}});
-    }
-    if (end == text.size()) break;
-    begin = end + 1;
-  }
-  if (task.demonstrations.empty()) {
-    throw Error(
-        "no demonstrations: expected one demonstration per line, such as "
-        "\"F(2) Sa(1) St(1)\"",
-        Location{file, 1, 1});
-  }
+  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
+    auto steps = parse_steps(line, Location{file, number, 1});
+    if (steps.empty()) return false;
+    task.demonstrations.push_back(
+        Demonstration{std::move(steps), Location{file, number, 1}});
+    return true;
+  });
   validate(task);
   return task;
 }
@@ -215,8 +199,19 @@ std::string read_file(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open file", Location{path, 0, 0});
-  std::string content((std::istreambuf_iterator<char>(in)),
-                      std::istreambuf_iterator<char>());
+  // Sized up front: growing the string would hold two copies of a large log.
+  std::string content;
+  in.seekg(0, std::ios::end);
+  auto size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && in) {
+    content.resize(static_cast<std::size_t>(size));
+    in.read(content.data(), size);
+    content.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  // Files whose size is unknown up front (pipes, /proc) are read to the end.
+  in.clear();
+  content.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   if (in.bad()) throw Error("cannot read file", Location{path, 0, 0});
   return content;
 }

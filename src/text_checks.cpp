@@ -54,8 +54,9 @@ void check_text(std::string_view text, const std::string& file) {
       ++line;
       column = 1;
     } else if (++column > kMaxLineBytes) {
-      throw Error("line longer than 1 MiB: expected one demonstration or setting per line",
-                  Location{file, line, column});
+      throw Error(
+          "line longer than 1 MiB: expected one demonstration or setting per line",
+          Location{file, line, column});
     }
     i += length;
   }
@@ -106,6 +107,30 @@ void check_nesting(std::string_view text, const std::string& file) {
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }
+  }
+}
+
+void for_each_demonstration_line(std::string_view text, const std::string& file,
+                                 const std::function<bool(std::string_view, int)>& line) {
+  bool any = false;
+  int line_number = 0;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view content = text.substr(begin, end - begin);
+    ++line_number;
+    if (auto hash = content.find('#'); hash != std::string_view::npos)
+      content = content.substr(0, hash);
+    if (line(content, line_number)) any = true;
+    if (end == text.size()) break;
+    begin = end + 1;
+  }
+  if (!any) {
+    throw Error(
+        "no demonstrations: expected one demonstration per line, such as "
+        "\"F(2) Sa(1) St(1)\"",
+        Location{file, 1, 1});
   }
 }
 

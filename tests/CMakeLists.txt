@@ -59,8 +59,9 @@ precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp RUNS
 # The constraint model, the generalize planner and check (docs/constraints.md).
 precon_test(precon_constraints_tests constraints_test.cpp generalize_test.cpp check_test.cpp
   constraints_property_test.cpp LIBS rapidcheck)
+precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp LIBS rapidcheck)
 precon_test(precon_explain_cli_tests explain_cli_test.cpp RUNS_CLI)
 
 # Synthetic tasks, incremental learning and merging (docs/performance.md, docs/cli.md).
-precon_test(precon_scale_tests generate_test.cpp incremental_property_test.cpp
+precon_test(precon_scale_tests generate_test.cpp incremental_property_test.cpp event_log_test.cpp
   scale_cli_test.cpp LIBS rapidcheck RUNS_CLI)

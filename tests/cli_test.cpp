@@ -85,7 +85,7 @@ TEST_F(Cli, LearnWritesAModelThatEveryCommandAcceptsWithIdenticalResults) {
   ASSERT_EQ(learned.exit_code, 0) << learned.err;
   auto j = nlohmann::json::parse(test::read_text(model));
   EXPECT_EQ(j["format"], "precon-model");
-  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["version"], 2);
   for (const std::string args :
        {"run {} --seed 3", "run {} --helper '0: B(2)' --format json", "graph {}",
         "graph {} --format json", "graph {} --behavior St"}) {
@@ -203,7 +203,7 @@ TEST_F(Cli, EditedOrNewerModelFilesAreRejected) {
   std::string model = path("m.json");
   ASSERT_EQ(run("learn " + example("sim-4") + " -o " + model).exit_code, 0);
   auto j = nlohmann::json::parse(test::read_text(model));
-  j["learned"]["units"][0]["branches"][0]["count"] = 99;
+  j["learned"]["units"][0]["demonstrations"] = 99;
   write("edited.json", j.dump());
   Result edited = run("run " + path("edited.json"));
   EXPECT_EQ(edited.exit_code, 2);

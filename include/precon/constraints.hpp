@@ -77,6 +77,15 @@ class Constraints {
   // Pairs that held but were dropped to break a cycle, in the order dropped.
   [[nodiscard]] const std::vector<Precedence>& dropped() const { return dropped_; }
   [[nodiscard]] bool precedes(InstanceId before, InstanceId after) const;
+  // The same relation as adjacency lists, ascending: the instances that must
+  // come directly before (after) `id`. The planner walks these instead of
+  // testing every pair with precedes().
+  [[nodiscard]] const std::vector<InstanceId>& predecessors(InstanceId id) const {
+    return predecessors_.at(id);
+  }
+  [[nodiscard]] const std::vector<InstanceId>& successors(InstanceId id) const {
+    return successors_.at(id);
+  }
 
   [[nodiscard]] const std::vector<FixedPosition>& fixed_positions() const {
     return fixed_;
@@ -100,6 +109,7 @@ class Constraints {
   void learn_instances(const Model& model);
   void learn_precedence(const Model& model);
   void break_cycles();
+  void index_precedence();
   void learn_fixed_positions(const Model& model);
   void classify(const Model& model);
 
@@ -109,7 +119,9 @@ class Constraints {
   std::vector<std::size_t> unit_sizes_;           // per unit
   std::vector<Precedence> precedence_;
   std::vector<Precedence> dropped_;
-  std::vector<std::vector<bool>> precedes_;  // [before][after]
+  std::vector<std::vector<bool>> precedes_;            // [before][after]
+  std::vector<std::vector<InstanceId>> predecessors_;  // per instance, ascending
+  std::vector<std::vector<InstanceId>> successors_;    // per instance, ascending
   std::vector<FixedPosition> fixed_;
   std::vector<std::vector<InstanceId>> demonstrations_;
   std::string class_;

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,7 @@ class GeneralizePolicy : public Policy {
  public:
   explicit GeneralizePolicy(std::shared_ptr<const Model> model,
                             const ConstraintOptions& options = {});
+  ~GeneralizePolicy() override;
 
   [[nodiscard]] std::string_view name() const override { return "generalize"; }
   [[nodiscard]] std::vector<Option> options(
@@ -77,6 +79,16 @@ class GeneralizePolicy : public Policy {
   std::shared_ptr<const Model> model_;
   Constraints constraints_;
   std::vector<std::string> warnings_;
+
+  // The state of the last history options() was asked about: a cache, since
+  // the interface is const and takes the whole history every time. These
+  // run with memo_mutex_ held.
+  struct Memo;
+  void restart_memo() const;
+  void catch_up(const std::vector<UnitId>& history) const;
+  [[nodiscard]] std::vector<Option> plan_options() const;  // of memo_'s history
+  mutable std::mutex memo_mutex_;
+  std::unique_ptr<Memo> memo_;
 };
 
 }  // namespace precon

@@ -17,9 +17,13 @@ namespace precon {
 // ([{"behavior", "demonstrations", "of"}]): what relevance removed.
 void add_removed_json(nlohmann::json& out, const Model& model);
 
-// {"removed": [...], "units": [{"id", "members", "support", "branches"}]}
+// {"removed": [...], "units": [{"id", "members", "support", "demonstrations",
+// "branches"}]}: the precondition graphs (their size grows with the square of
+// the demonstrations' length).
 [[nodiscard]] nlohmann::json graph_json(const Model& model);
 [[nodiscard]] nlohmann::json unit_json(const Model& model, UnitId unit);
+// graph_json without "branches": what the model file keeps as "learned".
+[[nodiscard]] nlohmann::json learned_json(const Model& model);
 // {"behavior": "F", "amount": 2, "actor": "robot"}
 [[nodiscard]] nlohmann::json step_json(const ExecutedStep& step);
 // {"outcome", "steps", "warnings", "divergence"?}

@@ -10,7 +10,8 @@
 
 namespace precon {
 
-inline constexpr int kModelFormatVersion = 1;
+// 2: "learned" without the graphs' branches (version 1 files still load).
+inline constexpr int kModelFormatVersion = 2;
 
 [[nodiscard]] std::string save_model(const Model& model);
 // Throws Error for a malformed, newer or inconsistent model file.

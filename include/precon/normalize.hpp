@@ -6,11 +6,15 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "precon/amount.hpp"
 #include "precon/demonstration.hpp"
+#include "precon/event_log.hpp"
 #include "precon/task.hpp"
 
 namespace precon {
@@ -60,12 +64,65 @@ struct Normalized {
   std::vector<Repeat> repeats;
 };
 
+// The normalized demonstrations in compact form: one 32-bit symbol per unit
+// step, a symbol being a distinct UnitStep (a unit with its members' totals).
+class UnitLog {
+ public:
+  // The symbol for `step`, added when new.
+  std::uint32_t intern(const UnitStep& step);
+  void push(std::uint32_t symbol) { steps_.push_back(symbol); }
+  void end_demonstration() { starts_.push_back(steps_.size()); }
+  void reserve_steps(std::size_t steps) { steps_.reserve(steps); }
+
+  [[nodiscard]] std::size_t demonstration_count() const { return starts_.size() - 1; }
+  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
+    return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
+  }
+  [[nodiscard]] const UnitStep& symbol(std::uint32_t s) const { return symbols_[s]; }
+  [[nodiscard]] UnitId unit_of(std::uint32_t s) const { return symbols_[s].unit; }
+  // Demonstration d as UnitSteps.
+  [[nodiscard]] UnitSequence sequence(std::size_t d) const;
+
+ private:
+  struct StepHash {
+    std::size_t operator()(const UnitStep& step) const noexcept;
+  };
+  std::vector<std::uint32_t> steps_;
+  std::vector<std::uint64_t> starts_{0};
+  std::vector<UnitStep> symbols_;
+  std::unordered_map<UnitStep, std::uint32_t, StepHash> symbol_ids_;
+};
+
+// What learning keeps of the normalization: everything else in Normalized
+// is derived from it and the event log on demand (normalized_view).
+struct CompactNormalized {
+  std::vector<Unit> units;
+  std::shared_ptr<UnitLog> demonstrations;  // shared with the prefix index
+  std::vector<Removal> removed;
+};
+
+// Chapter 3's normalization over an event log, in the thesis's order:
+// relevance, repeats, generalized behaviors.
+[[nodiscard]] CompactNormalized normalize_log(const EventLog& log,
+                                              const Catalogue& catalogue,
+                                              const Amount& threshold);
+
+// The full Normalized of a compact one (aggregated steps, repeats).
+[[nodiscard]] Normalized normalized_view(const std::vector<Unit>& units,
+                                         const std::vector<Removal>& removed,
+                                         const UnitLog& demonstrations,
+                                         const EventLog& log, const Catalogue& catalogue);
+
 // Consecutive steps of the same behavior become one step with their total.
 [[nodiscard]] std::vector<Step> aggregate_repeats(
     const std::vector<Step>& steps, std::vector<std::vector<Amount>>* parts = nullptr);
 
 // Behaviors that appear in fewer than `threshold` of the demonstrations.
 [[nodiscard]] std::vector<Removal> irrelevant_behaviors(const Task& task);
+[[nodiscard]] std::vector<Removal> irrelevant_behaviors(const EventLog& log,
+                                                        const Catalogue& catalogue,
+                                                        const Amount& threshold);
 
 // Chains of behaviors x -> y where every x is immediately followed by y and
 // every y immediately preceded by x. The thesis states only the first half;

@@ -1,0 +1,89 @@
+// The demonstrations in compact form: one 32-bit symbol per step.
+//
+// Event logs hold millions of steps; as `Step`s (a behavior string and a
+// location each) they would cost about 90 bytes a step. Here a step is the
+// number of a distinct (behavior, amount) pair, its symbol, so a log costs 4
+// bytes a step plus 12 a demonstration. Learning (normalize.hpp) reads this
+// form; a `Task` is made from it only when a caller asks for one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "precon/amount.hpp"
+#include "precon/task.hpp"
+
+namespace precon {
+
+// A distinct step: a catalogue behavior (its position) done with an amount.
+struct Symbol {
+  std::uint32_t behavior = 0;
+  Amount amount{1};
+};
+
+class EventLog {
+ public:
+  // The symbol for (behavior, amount), added when new.
+  std::uint32_t intern(std::uint32_t behavior, const Amount& amount);
+  // Appends a step to the demonstration being written.
+  void push(std::uint32_t symbol) { steps_.push_back(symbol); }
+  // Closes the demonstration being written; `line` is where it starts in its
+  // file (0 when it has no line).
+  void end_demonstration(int line);
+  // Room for this many steps. Pages reserved but never written cost no
+  // memory, so an upper bound is fine.
+  void reserve_steps(std::size_t steps) { steps_.reserve(steps); }
+
+  [[nodiscard]] std::size_t demonstration_count() const { return lines_.size(); }
+  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
+    return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
+  }
+  [[nodiscard]] int line(std::size_t d) const { return lines_[d]; }
+  [[nodiscard]] const Symbol& symbol(std::uint32_t s) const { return symbols_[s]; }
+  [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
+
+ private:
+  struct SymbolKey {
+    std::uint32_t behavior;
+    std::int64_t num;
+    std::int64_t den;
+    friend bool operator==(const SymbolKey&, const SymbolKey&) = default;
+  };
+  struct SymbolKeyHash {
+    std::size_t operator()(const SymbolKey& k) const noexcept;
+  };
+
+  std::vector<std::uint32_t> steps_;
+  std::vector<std::uint64_t> starts_{0};  // demonstration d is [starts_[d], starts_[d+1])
+  std::vector<int> lines_;
+  std::vector<Symbol> symbols_;
+  std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
+};
+
+// A task whose demonstrations are held as an event log: `header` has the
+// name, threshold, catalogue and source, and no demonstrations.
+struct LoggedTask {
+  Task header;
+  EventLog log;
+};
+
+// The compact form of a validated task's demonstrations (against its catalogue).
+[[nodiscard]] EventLog event_log_of(const Task& task);
+
+// The task back with its demonstrations as steps: `header` with the log's
+// demonstrations. A step's location is its demonstration's line (no column).
+[[nodiscard]] Task task_of(const Task& header, const EventLog& log);
+
+// Parses a plain-text task (one demonstration a line, as parse_task_text)
+// straight into an event log: same errors, same catalogue, without building a
+// Step per step. The catalogue is made from the steps seen.
+[[nodiscard]] LoggedTask parse_logged_text(std::string_view text,
+                                           const std::string& file);
+
+}  // namespace precon

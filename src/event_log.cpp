@@ -1,0 +1,162 @@
+#include "precon/event_log.hpp"
+
+#include <limits>
+
+#include "precon/error.hpp"
+#include "src/text_checks.hpp"
+
+namespace precon {
+namespace {
+
+constexpr std::uint64_t kMaxSymbols = std::numeric_limits<std::uint32_t>::max();
+
+bool is_id_start(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9') || c == '_'; }
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The end of the step starting at `begin` when it is written the common way,
+// "F", "F(2)" or "F(1/2)": then equal texts are equal steps and the text can
+// be looked up whole. 0 for anything else (spaces inside, errors), which the
+// full step reader handles.
+std::size_t plain_step_end(std::string_view line, std::size_t begin) {
+  std::size_t pos = begin;
+  if (!is_id_start(line[pos])) return 0;
+  while (pos < line.size() && is_id_char(line[pos])) ++pos;
+  if (pos == line.size()) return pos;
+  if (line[pos] == '(') {
+    std::size_t open = pos++;
+    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
+           !is_blank(line[pos])) {
+      ++pos;
+    }
+    if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
+    return pos + 1;
+  }
+  if (!is_blank(line[pos])) return 0;
+  // "St (1/4)" is one step: leave a parenthesis after blanks to the reader.
+  std::size_t after = pos;
+  while (after < line.size() && is_blank(line[after])) ++after;
+  return after < line.size() && line[after] == '(' ? 0 : pos;
+}
+
+// Reads text lines into an event log, building the catalogue from the steps.
+class LogReader {
+ public:
+  LogReader(LoggedTask& out, const std::string& file) : out_(out), file_(file) {}
+
+  // False when the line has no steps.
+  bool read_line(std::string_view line, int line_number) {
+    std::size_t pos = 0;
+    std::size_t before = out_.log.step_count();
+    while (true) {
+      while (pos < line.size() && is_blank(line[pos])) ++pos;
+      if (pos == line.size()) break;
+      out_.log.push(read_step(line, pos, line_number));
+    }
+    if (out_.log.step_count() == before) return false;
+    out_.log.end_demonstration(line_number);
+    return true;
+  }
+
+ private:
+  std::uint32_t read_step(std::string_view line, std::size_t& pos, int line_number) {
+    std::size_t begin = pos;
+    std::size_t end = plain_step_end(line, begin);
+    std::string_view text = line.substr(begin, end - begin);
+    if (end != 0) {
+      auto known = by_text_.find(text);
+      if (known != by_text_.end()) {
+        pos = end;
+        return known->second;
+      }
+    }
+    Step step;
+    detail::read_step(line, pos, Location{file_, line_number, 1}, step);
+    out_.header.catalogue.allow(step.behavior, step.amount);
+    auto behavior = out_.header.catalogue.index_of(step.behavior);
+    std::uint32_t symbol =
+        out_.log.intern(static_cast<std::uint32_t>(*behavior), step.amount);
+    if (end != 0) by_text_.emplace(text, symbol);
+    return symbol;
+  }
+
+  LoggedTask& out_;
+  const std::string& file_;
+  StringMap<std::uint32_t> by_text_;  // "F(2)" -> its symbol
+};
+
+}  // namespace
+
+std::size_t EventLog::SymbolKeyHash::operator()(const SymbolKey& k) const noexcept {
+  std::uint64_t h = k.behavior;
+  h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(k.num);
+  h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(k.den);
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+std::uint32_t EventLog::intern(std::uint32_t behavior, const Amount& amount) {
+  auto [it, inserted] =
+      symbol_ids_.try_emplace(SymbolKey{behavior, amount.num(), amount.den()},
+                              static_cast<std::uint32_t>(symbols_.size()));
+  if (inserted) {
+    if (symbols_.size() >= kMaxSymbols)
+      throw Error("too many distinct steps in one task");
+    symbols_.push_back(Symbol{behavior, amount});
+  }
+  return it->second;
+}
+
+void EventLog::end_demonstration(int line) {
+  if (lines_.size() >= kMaxSymbols) throw Error("too many demonstrations in one task");
+  starts_.push_back(steps_.size());
+  lines_.push_back(line);
+}
+
+EventLog event_log_of(const Task& task) {
+  EventLog log;
+  std::size_t steps = 0;
+  for (const auto& demo : task.demonstrations) steps += demo.steps.size();
+  log.reserve_steps(steps);
+  for (const auto& demo : task.demonstrations) {
+    for (const auto& step : demo.steps) {
+      auto behavior = task.catalogue.index_of(step.behavior);
+      if (!behavior) throw Error("unknown behavior '" + step.behavior + "'", step.where);
+      log.push(log.intern(static_cast<std::uint32_t>(*behavior), step.amount));
+    }
+    log.end_demonstration(demo.where.line);
+  }
+  return log;
+}
+
+Task task_of(const Task& header, const EventLog& log) {
+  Task task = header;
+  const auto& behaviors = task.catalogue.behaviors();
+  task.demonstrations.reserve(log.demonstration_count());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    Location where{task.source, log.line(d), log.line(d) > 0 ? 1 : 0};
+    Demonstration demo{{}, where};
+    demo.steps.reserve(log.demonstration(d).size());
+    for (std::uint32_t s : log.demonstration(d)) {
+      const Symbol& symbol = log.symbol(s);
+      demo.steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount,
+                                Location{task.source, where.line, 0}});
+    }
+    task.demonstrations.push_back(std::move(demo));
+  }
+  return task;
+}
+
+LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  LoggedTask out;
+  out.header.source = file;
+  // A step takes at least two bytes (a letter and a separator).
+  out.log.reserve_steps(text.size() / 2 + 1);
+  LogReader reader(out, file);
+  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
+    return reader.read_line(line, number);
+  });
+  return out;
+}
+
+}  // namespace precon

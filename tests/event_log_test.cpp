@@ -1,0 +1,152 @@
+// The event-log reader (parse_logged_text) against the step reader
+// (parse_task_text): on any text, the same task or the same error, and
+// models learned either way are the same model.
+#include "precon/event_log.hpp"
+
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <optional>
+#include <string>
+
+#include "precon/error.hpp"
+#include "precon/generate.hpp"
+#include "precon/json.hpp"
+#include "precon/model.hpp"
+#include "precon/model_io.hpp"
+#include "precon/task_io.hpp"
+
+namespace precon {
+namespace {
+
+// Text built from pieces that make valid steps, odd but valid spacing, and
+// mistakes, so that both readers meet every path of theirs.
+rc::Gen<std::string> gen_log_text(bool with_mistakes) {
+  std::vector<std::string> pieces = {"F",        "F(2)", "Sa(1)", "St(1/2)", "St (1)",
+                                     "B_2(0.5)", "F(1)", "St",    " ",       "\t",
+                                     "\n",       "\n",   "# c",   "\r\n",    "Sa( 2 )"};
+  if (with_mistakes) {
+    for (const char* bad : {"(", ")", "F(", "F()", "F(0)", "F(-1)", "A+B", "2x", "F(1/0)",
+                            "F)", "\xff", "St(1", "F(2)G"}) {
+      pieces.emplace_back(bad);
+    }
+  }
+  return rc::gen::map(
+      rc::gen::container<std::vector<std::string>>(rc::gen::elementOf(pieces)),
+      [](const std::vector<std::string>& parts) {
+        std::string text;
+        for (const auto& p : parts) text += p + (p == "\t" ? "" : " ");
+        return text;
+      });
+}
+
+struct Outcome {
+  std::optional<Task> task;
+  std::string error;
+  Location where;
+};
+
+template <typename Parse>
+Outcome outcome_of(Parse parse) {
+  Outcome out;
+  try {
+    out.task = parse();
+  } catch (const Error& e) {
+    out.error = e.message();
+    out.where = e.where();
+  }
+  return out;
+}
+
+void expect_same_task(const Task& logged, const Task& stepped) {
+  ASSERT_EQ(logged.demonstrations.size(), stepped.demonstrations.size());
+  for (std::size_t d = 0; d < logged.demonstrations.size(); ++d) {
+    RC_ASSERT(logged.demonstrations[d].steps == stepped.demonstrations[d].steps);
+    RC_ASSERT(logged.demonstrations[d].where.line ==
+              stepped.demonstrations[d].where.line);
+  }
+  const auto& a = logged.catalogue.behaviors();
+  const auto& b = stepped.catalogue.behaviors();
+  RC_ASSERT(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    RC_ASSERT(a[i].id == b[i].id);
+    RC_ASSERT(a[i].amounts == b[i].amounts);
+  }
+}
+
+RC_GTEST_PROP(EventLog, ReadsAnyTextAsTheStepReaderDoes, ()) {
+  std::string text = *gen_log_text(*rc::gen::arbitrary<bool>());
+  Outcome logged = outcome_of([&] {
+    LoggedTask t = parse_logged_text(text, "log.txt");
+    return task_of(t.header, t.log);
+  });
+  Outcome stepped = outcome_of([&] { return parse_task_text(text, "log.txt"); });
+  RC_ASSERT(logged.error == stepped.error);
+  RC_ASSERT(logged.where.line == stepped.where.line);
+  RC_ASSERT(logged.where.column == stepped.where.column);
+  RC_ASSERT(logged.task.has_value() == stepped.task.has_value());
+  if (logged.task) expect_same_task(*logged.task, *stepped.task);
+}
+
+RC_GTEST_PROP(EventLog, LearnsTheSameModelAsFromSteps, ()) {
+  GenerateOptions options;
+  options.behaviors = *rc::gen::inRange<std::size_t>(2, 12);
+  options.demonstrations = *rc::gen::inRange<std::size_t>(1, 40);
+  options.seed = *rc::gen::arbitrary<std::uint64_t>();
+  std::string text = generated_text(TaskGenerator(options));
+  Model logged = Model::learn(parse_logged_text(text, "log.txt"));
+  Model stepped = Model::learn(parse_task_text(text, "log.txt"));
+  RC_ASSERT(save_model(logged) == save_model(stepped));
+}
+
+TEST(EventLog, InternsEachDistinctStepOnce) {
+  LoggedTask t =
+      parse_logged_text("F(2) F(2) St St(1) St(1/2)\nF(2.0) St(0.5)\n", "log.txt");
+  EXPECT_EQ(t.log.demonstration_count(), 2u);
+  EXPECT_EQ(t.log.step_count(), 7u);
+  // F(2), St(1) and St(1/2), however they are written.
+  EXPECT_EQ(t.log.symbol_count(), 3u);
+  EXPECT_EQ(t.log.line(1), 2);
+  auto second = t.log.demonstration(1);
+  EXPECT_EQ(second[0], t.log.demonstration(0)[0]);
+  EXPECT_EQ(t.log.symbol(second[1]).amount, Amount(1, 2));
+}
+
+TEST(EventLog, NamesTheFileLineAndColumnOfABadStep) {
+  try {
+    (void)parse_logged_text("F(1) Sa(1)\nF(1) Sa(x)\n", "log.txt");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, "log.txt");
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_EQ(e.where().column, 9);
+    EXPECT_NE(e.message().find("invalid amount 'x'"), std::string::npos) << e.message();
+  }
+}
+
+// Version 1 model files listed every graph branch under "learned"; they
+// still load, and what they say was learned is still checked.
+TEST(ModelFile, ReadsVersionOneFiles) {
+  Model model = Model::learn(
+      parse_task_text("F(2) St(1)\nSt(1) F(2)\nF(2) St(1) St(1)\n", "t.txt"));
+  auto v1 = nlohmann::json::parse(save_model(model));
+  EXPECT_EQ(v1["version"], kModelFormatVersion);
+  EXPECT_FALSE(v1["learned"]["units"][0].contains("branches"));
+  v1["version"] = 1;
+  v1["learned"] = graph_json(model);
+  v1["checksum"] = detail::model_checksum(v1.dump());
+  Model loaded = load_model(v1.dump(), "old.json");
+  EXPECT_EQ(save_model(loaded), save_model(model));
+
+  v1["learned"]["units"][0]["branches"][0]["count"] = 99;
+  v1["checksum"] = detail::model_checksum(v1.dump());
+  try {
+    (void)load_model(v1.dump(), "old.json");
+    FAIL() << "expected an inconsistent model";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("inconsistent"), std::string::npos) << e.message();
+  }
+}
+
+}  // namespace
+}  // namespace precon

@@ -1,0 +1,489 @@
+// The fast generalize planner (bitset search, reused completions, a memo of
+// the last history) against the planner it replaced, kept here word for word
+// as the reference: same allowed steps, same relaxations, same options and
+// votes, same sessions, whatever the demonstrations and the history.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "precon/error.hpp"
+#include "precon/generalize_policy.hpp"
+#include "precon/generate.hpp"
+#include "precon/run.hpp"
+#include "precon/session.hpp"
+#include "precon/task_io.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+// ---- the reference: the planner before the speed-up ------------------------
+
+Progress reference_progress_of(const Model& model, const Constraints& c,
+                               const std::vector<UnitId>& history) {
+  Progress p;
+  p.done.assign(c.instances().size(), false);
+  p.started_at.assign(c.instances().size(), 0);
+  p.occurrences.assign(model.units().size(), 0);
+  for (UnitId u : history) {
+    std::size_t k = ++p.occurrences.at(u);
+    if (auto id = c.instance_of(u, k)) {
+      p.done[*id] = true;
+      p.started_at[*id] = p.position;
+    }
+    p.position += model.unit(u).members.size();
+  }
+  if (!history.empty()) p.last = history.back();
+  p.remaining = static_cast<std::size_t>(std::count(p.done.begin(), p.done.end(), false));
+  return p;
+}
+
+class ReferenceSearch {
+ public:
+  ReferenceSearch(const Constraints& c, const Progress& progress,
+                  const std::vector<FixedPosition>& fixed, bool no_adjacent)
+      : no_adjacent_(no_adjacent),
+        base_position_(progress.position),
+        base_last_(progress.last) {
+    for (InstanceId i = 0; i < c.instances().size(); ++i) {
+      if (progress.done[i]) continue;
+      local_.push_back(i);
+      size_.push_back(c.size(i));
+      unit_.push_back(c.instance(i).unit);
+    }
+    const std::size_t m = local_.size();
+    fixed_.assign(m, 0);
+    for (const auto& f : fixed) {
+      for (std::size_t a = 0; a < m; ++a) {
+        if (local_[a] == f.instance) fixed_[a] = f.position;
+      }
+    }
+    before_.assign(m, std::vector<bool>(m, false));
+    for (std::size_t a = 0; a < m; ++a) {
+      for (std::size_t b = 0; b < m; ++b) {
+        if (a != b && c.precedes(local_[a], local_[b])) before_[b][a] = true;
+      }
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      for (std::size_t b = 0; b < m; ++b) {
+        if (!before_[b][k]) continue;
+        for (std::size_t a = 0; a < m; ++a) {
+          if (before_[k][a]) before_[b][a] = true;
+        }
+      }
+    }
+  }
+
+  std::vector<InstanceId> allowed() {
+    std::vector<bool> mask(local_.size(), false);
+    std::vector<InstanceId> out;
+    for (std::size_t a = 0; a < local_.size(); ++a) {
+      if (!can_start(mask, base_position_, base_last_, a)) continue;
+      mask[a] = true;
+      if (feasible(mask, base_position_ + size_[a], unit_[a], local_.size() - 1))
+        out.push_back(local_[a]);
+      mask[a] = false;
+    }
+    return out;
+  }
+
+ private:
+  bool can_start(const std::vector<bool>& mask, std::size_t position,
+                 std::optional<UnitId> last, std::size_t a) const {
+    if (mask[a]) return false;
+    if (no_adjacent_ && last == unit_[a]) return false;
+    for (std::size_t b = 0; b < local_.size(); ++b) {
+      if (before_[a][b] && !mask[b]) return false;
+    }
+    if (fixed_[a] != 0 && fixed_[a] != position) return false;
+    for (std::size_t b = 0; b < local_.size(); ++b) {
+      if (b == a || mask[b] || fixed_[b] == 0) continue;
+      if (fixed_[b] >= position && fixed_[b] < position + size_[a]) return false;
+    }
+    return true;
+  }
+
+  bool hopeless(const std::vector<bool>& mask, std::size_t position) const {
+    for (std::size_t j = 0; j < local_.size(); ++j) {
+      if (mask[j] || fixed_[j] == 0) continue;
+      if (fixed_[j] < position) return true;
+      std::size_t gap = fixed_[j] - position;
+      std::size_t needed = 0;
+      std::size_t available = 0;
+      for (std::size_t a = 0; a < local_.size(); ++a) {
+        if (mask[a] || a == j) continue;
+        if (before_[j][a]) needed += size_[a];
+        if (!before_[a][j]) available += size_[a];
+      }
+      if (needed > gap || available < gap) return true;
+    }
+    return false;
+  }
+
+  std::string key(const std::vector<bool>& mask, std::optional<UnitId> last) const {
+    std::string k((mask.size() + 7) / 8 + sizeof(UnitId) + 1, '\0');
+    for (std::size_t a = 0; a < mask.size(); ++a) {
+      if (mask[a]) k[a / 8] = static_cast<char>(k[a / 8] | (1 << (a % 8)));
+    }
+    if (no_adjacent_ && last) {
+      std::size_t at = (mask.size() + 7) / 8;
+      k[at] = 1;
+      for (std::size_t b = 0; b < sizeof(UnitId); ++b)
+        k[at + 1 + b] = static_cast<char>((*last >> (8 * b)) & 0xFF);
+    }
+    return k;
+  }
+
+  bool feasible(std::vector<bool>& mask, std::size_t position, std::optional<UnitId> last,
+                std::size_t left) {
+    if (left == 0) return true;
+    if (hopeless(mask, position)) return false;
+    std::string k = key(mask, last);
+    if (failed_.count(k) != 0) return false;
+    for (std::size_t a = 0; a < local_.size(); ++a) {
+      if (!can_start(mask, position, last, a)) continue;
+      mask[a] = true;
+      bool ok = feasible(mask, position + size_[a], unit_[a], left - 1);
+      mask[a] = false;
+      if (ok) return true;
+    }
+    failed_.insert(std::move(k));
+    return false;
+  }
+
+  bool no_adjacent_;
+  std::size_t base_position_;
+  std::optional<UnitId> base_last_;
+  std::vector<InstanceId> local_;
+  std::vector<std::size_t> size_;
+  std::vector<UnitId> unit_;
+  std::vector<std::size_t> fixed_;
+  std::vector<std::vector<bool>> before_;
+  std::unordered_set<std::string> failed_;
+};
+
+std::vector<FixedPosition> reference_live_fixed(const Constraints& c,
+                                                const Progress& progress) {
+  std::vector<FixedPosition> out;
+  for (const auto& f : c.fixed_positions()) {
+    if (!progress.done[f.instance] && f.position >= progress.position) out.push_back(f);
+  }
+  std::sort(out.begin(), out.end(), [](const FixedPosition& a, const FixedPosition& b) {
+    return a.position < b.position;
+  });
+  return out;
+}
+
+PlanStep reference_plan_next(const Model& model, const Constraints& c,
+                             const std::vector<UnitId>& history) {
+  PlanStep out;
+  Progress progress = reference_progress_of(model, c, history);
+  if (progress.complete()) return out;
+  std::vector<FixedPosition> fixed = reference_live_fixed(c, progress);
+  for (std::size_t keep = fixed.size() + 1; keep-- > 0;) {
+    std::vector<FixedPosition> kept(fixed.begin(),
+                                    fixed.begin() + static_cast<std::ptrdiff_t>(keep));
+    for (bool no_adjacent : {true, false}) {
+      out.allowed = ReferenceSearch(c, progress, kept, no_adjacent).allowed();
+      if (!out.allowed.empty()) {
+        out.relaxed_fixed = fixed.size() - keep;
+        out.relaxed_adjacency = !no_adjacent;
+        return out;
+      }
+    }
+  }
+  throw Error("internal: the precedence relation has no completion");
+}
+
+// GeneralizePolicy as it was: everything recomputed from the whole history.
+class ReferencePolicy : public Policy {
+ public:
+  ReferencePolicy(std::shared_ptr<const Model> model, Constraints constraints,
+                  std::vector<std::string> warnings)
+      : model_(std::move(model)),
+        c_(std::move(constraints)),
+        warnings_(std::move(warnings)) {}
+
+  [[nodiscard]] std::string_view name() const override { return "reference"; }
+  [[nodiscard]] std::vector<Option> options(
+      const std::vector<UnitId>& history) const override {
+    PlanStep plan = reference_plan_next(*model_, c_, history);
+    Progress progress = reference_progress_of(*model_, c_, history);
+    std::vector<std::size_t> votes(c_.instances().size(), 0);
+    for (const auto& demo : c_.demonstrations()) {
+      for (InstanceId i : demo) {
+        if (!progress.done[i]) {
+          ++votes[i];
+          break;
+        }
+      }
+    }
+    std::vector<Option> out;
+    for (InstanceId i : plan.allowed) {
+      const Instance& instance = c_.instance(i);
+      out.push_back(Option{instance.unit, votes[i], instance.totals});
+    }
+    std::sort(out.begin(), out.end(),
+              [](const Option& a, const Option& b) { return a.unit < b.unit; });
+    return out;
+  }
+  [[nodiscard]] bool complete(const std::vector<UnitId>& history) const override {
+    return reference_progress_of(*model_, c_, history).complete();
+  }
+  [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
+                                                const std::vector<UnitId>& history,
+                                                std::string& broken) const override {
+    broken = broken_by(*model_, c_, history, unit);
+    auto progress = reference_progress_of(*model_, c_, history);
+    if (broken.empty()) {
+      std::string ahead;
+      for (const auto& f : reference_live_fixed(c_, progress)) {
+        ahead += (ahead.empty() ? "" : "; ") + c_.instance(f.instance).id + " always " +
+                 detail::ordinal(f.position);
+      }
+      broken = ahead.empty() ? "the rule that " + model_->unit(unit).id +
+                                   " is never done twice in a row"
+                             : "what can still be reached of: " + ahead;
+    }
+    std::size_t k = progress.occurrences.at(unit) + 1;
+    auto id = c_.instance_of(unit, k);
+    if (!id) id = c_.instance_of(unit, c_.count(unit));
+    std::vector<Amount> targets;
+    if (id) targets = c_.instance(*id).totals;
+    return Option{unit, 0, targets};
+  }
+  [[nodiscard]] std::vector<std::string> warnings() const override { return warnings_; }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  Constraints c_;
+  std::vector<std::string> warnings_;
+};
+
+// ---- random tasks ------------------------------------------------------------
+
+// Uniform in [lo, hi) at every test size (inRange is scaled by the size).
+int uniform(int lo, int hi) { return *rc::gen::resize(100, rc::gen::inRange(lo, hi)); }
+
+// Chunks of behaviors always done together (generalized behaviors of
+// different sizes), shuffled, some left out, some done twice: fixed
+// positions, subset-sum gaps and back-to-back relaxations all occur.
+rc::Gen<std::string> chunky_demonstrations() {
+  return rc::gen::exec([] {
+    int behaviors = uniform(1, 11);
+    std::vector<std::vector<int>> chunks;
+    for (int b = 0; b < behaviors;) {
+      int size = std::min(behaviors - b, *rc::gen::inRange(1, 4));
+      std::vector<int> chunk;
+      for (int k = 0; k < size; ++k) chunk.push_back(b++);
+      chunks.push_back(chunk);
+    }
+    int count = uniform(1, 5);
+    std::string text;
+    for (int d = 0; d < count; ++d) {
+      std::vector<std::size_t> order;
+      for (std::size_t k = 0; k < chunks.size(); ++k) {
+        if (*rc::gen::inRange(0, 6) != 0) order.push_back(k);
+        if (*rc::gen::inRange(0, 8) == 0) order.push_back(k);
+      }
+      if (order.empty()) order.push_back(0);
+      auto keys =
+          *rc::gen::container<std::vector<int>>(order.size(), rc::gen::inRange(0, 1000));
+      std::vector<std::size_t> index(order.size());
+      for (std::size_t k = 0; k < index.size(); ++k) index[k] = k;
+      std::stable_sort(index.begin(), index.end(),
+                       [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+      for (std::size_t k : index) {
+        for (int b : chunks[order[k]]) text += "b" + std::to_string(b) + " ";
+      }
+      text += "\n";
+    }
+    return text;
+  });
+}
+
+// Random steps, not covering anything (as in constraints_property_test).
+rc::Gen<std::string> random_demonstrations() {
+  return rc::gen::exec([] {
+    int behaviors = *rc::gen::inRange(1, 6);
+    int count = *rc::gen::inRange(1, 6);
+    std::string text;
+    for (int d = 0; d < count; ++d) {
+      int length = *rc::gen::inRange(1, 8);
+      for (int s = 0; s < length; ++s) {
+        text += "b" + std::to_string(*rc::gen::inRange(0, behaviors)) + "(" +
+                std::to_string(*rc::gen::inRange(1, 3)) + ") ";
+      }
+      text += "\n";
+    }
+    return text;
+  });
+}
+
+// A generated task (precon generate): chains, optional and repeated steps.
+rc::Gen<std::string> generated_demonstrations() {
+  return rc::gen::exec([] {
+    GenerateOptions o;
+    o.behaviors = static_cast<std::size_t>(uniform(1, 20));
+    o.demonstrations = static_cast<std::size_t>(uniform(1, 6));
+    o.seed = *rc::gen::arbitrary<std::uint64_t>();
+    return generated_text(TaskGenerator(o));
+  });
+}
+
+rc::Gen<std::string> any_demonstrations() {
+  return rc::gen::oneOf(chunky_demonstrations(), random_demonstrations(),
+                        generated_demonstrations());
+}
+
+std::shared_ptr<const Model> learn(const std::string& text) {
+  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
+}
+
+// ---- comparisons -------------------------------------------------------------
+
+void assert_same(const Progress& a, const Progress& b) {
+  RC_ASSERT(a.done == b.done);
+  RC_ASSERT(a.started_at == b.started_at);
+  RC_ASSERT(a.occurrences == b.occurrences);
+  RC_ASSERT(a.position == b.position);
+  RC_ASSERT(a.last == b.last);
+  RC_ASSERT(a.remaining == b.remaining);
+}
+
+void assert_same(const PlanStep& a, const PlanStep& b) {
+  RC_ASSERT(a.allowed == b.allowed);
+  RC_ASSERT(a.relaxed_fixed == b.relaxed_fixed);
+  RC_ASSERT(a.relaxed_adjacency == b.relaxed_adjacency);
+}
+
+void assert_same(const std::vector<Option>& a, const std::vector<Option>& b) {
+  RC_ASSERT(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    RC_ASSERT(a[i].unit == b[i].unit);
+    RC_ASSERT(a[i].weight == b[i].weight);
+    RC_ASSERT(a[i].targets == b[i].targets);
+  }
+}
+
+void assert_same(const SessionState& a, const SessionState& b) {
+  RC_ASSERT(a.history == b.history);
+  RC_ASSERT(a.outcome == b.outcome);
+  RC_ASSERT(a.warnings == b.warnings);
+  RC_ASSERT(a.steps.size() == b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    RC_ASSERT(a.steps[i].behavior == b.steps[i].behavior);
+    RC_ASSERT(a.steps[i].amount == b.steps[i].amount);
+    RC_ASSERT(a.steps[i].actor == b.steps[i].actor);
+    RC_ASSERT(a.steps[i].ignored == b.steps[i].ignored);
+  }
+  RC_ASSERT(a.divergence.has_value() == b.divergence.has_value());
+  if (a.divergence) RC_ASSERT(a.divergence->message == b.divergence->message);
+}
+
+// A random history of units: in order, out of order, with extra occurrences.
+std::vector<UnitId> random_history(const Model& model, const Constraints& c) {
+  const auto units = static_cast<UnitId>(model.units().size());
+  auto length = *rc::gen::inRange<std::size_t>(0, c.instances().size() + 3);
+  return *rc::gen::container<std::vector<UnitId>>(length,
+                                                  rc::gen::inRange<UnitId>(0, units));
+}
+
+RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
+  auto model = learn(*any_demonstrations());
+  Constraints c = Constraints::learn(*model);
+  GeneralizePolicy policy(model);
+  ReferencePolicy reference(model, c, policy.warnings());
+  RC_CLASSIFY(!c.fixed_positions().empty(), "fixed positions");
+  RC_CLASSIFY(!policy.warnings().empty(), "constraints cannot all hold");
+  RC_CLASSIFY(c.instances().size() > 8, "more than 8 instances");
+  // Histories in any order, so that the policy's memo restarts and extends.
+  for (int round = 0; round < 6; ++round) {
+    std::vector<UnitId> history = random_history(*model, c);
+    for (std::size_t length = 0; length <= history.size(); ++length) {
+      std::vector<UnitId> prefix(history.begin(),
+                                 history.begin() + static_cast<std::ptrdiff_t>(length));
+      assert_same(progress_of(*model, c, prefix),
+                  reference_progress_of(*model, c, prefix));
+      assert_same(plan_next(*model, c, prefix), reference_plan_next(*model, c, prefix));
+      assert_same(policy.options(prefix), reference.options(prefix));
+      RC_ASSERT(policy.complete(prefix) == reference.complete(prefix));
+    }
+  }
+}
+
+RC_GTEST_PROP(FastPlanner, WarnsExactlyAsTheReference, ()) {
+  auto model = learn(*any_demonstrations());
+  Constraints c = Constraints::learn(*model);
+  GeneralizePolicy policy(model);
+  PlanStep first = reference_plan_next(*model, c, {});
+  RC_ASSERT(policy.warnings().size() ==
+            static_cast<std::size_t>(first.relaxed_adjacency) +
+                static_cast<std::size_t>(first.relaxed_fixed > 0));
+}
+
+// Sessions with and without random helpers, with the fast policy and with
+// the reference, in lockstep: every proposal and the final state agree.
+RC_GTEST_PROP(FastPlanner, RunsSessionsExactlyAsTheReference, ()) {
+  auto model = learn(*any_demonstrations());
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto reference =
+      std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
+  const int helper_rate = *rc::gen::inRange(0, 4);  // 0: no helper
+  for (int run = 0; run < 3; ++run) {
+    auto seed = *rc::gen::arbitrary<std::uint64_t>();
+    Session fast(model, policy, seed);
+    Session slow(model, reference, seed);
+    for (int guard = 0; fast.outcome() == Outcome::in_progress && guard < 200; ++guard) {
+      auto proposal = fast.next();
+      auto expected = slow.next();
+      RC_ASSERT(proposal.has_value() == expected.has_value());
+      bool helper = !fast.state().in_progress && helper_rate != 0 &&
+                    *rc::gen::inRange(0, 2 * helper_rate) == 0;
+      if (helper) {
+        UnitId u =
+            *rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model->units().size()));
+        const std::string& behavior = model->unit(u).members.front();
+        Step step{behavior, model->allowed_amounts(behavior).front(), {}};
+        fast.record(step, Actor::helper);
+        slow.record(step, Actor::helper);
+      } else {
+        RC_ASSERT(proposal.has_value());
+        RC_ASSERT(proposal->unit == expected->unit);
+        RC_ASSERT(proposal->member == expected->member);
+        RC_ASSERT(proposal->step.behavior == expected->step.behavior);
+        RC_ASSERT(proposal->step.amount == expected->step.amount);
+        fast.record(proposal->step, Actor::robot);
+        slow.record(expected->step, Actor::robot);
+      }
+      RC_ASSERT(fast.outcome() == slow.outcome());
+    }
+    assert_same(fast.state(), slow.state());
+  }
+}
+
+// The benchmark's task, smaller: whole executions agree seed by seed.
+TEST(FastPlanner, GeneratedTaskExecutionsMatchTheReference) {
+  GenerateOptions o;
+  o.behaviors = 40;
+  o.demonstrations = 60;
+  auto model = learn(generated_text(TaskGenerator(o)));
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto reference =
+      std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    SessionState a = execute(model, policy, seed);
+    SessionState b = execute(model, reference, seed);
+    EXPECT_EQ(a.history, b.history) << "seed " << seed;
+    EXPECT_EQ(a.warnings, b.warnings) << "seed " << seed;
+    EXPECT_EQ(a.outcome, Outcome::done);
+  }
+}
+
+}  // namespace
+}  // namespace precon
