@@ -39,52 +39,6 @@ std::size_t plain_step_end(std::string_view line, std::size_t begin) {
   return after < line.size() && line[after] == '(' ? 0 : pos;
 }
 
-// Reads text lines into an event log, building the catalogue from the steps.
-class LogReader {
- public:
-  LogReader(LoggedTask& out, const std::string& file) : out_(out), file_(file) {}
-
-  // False when the line has no steps.
-  bool read_line(std::string_view line, int line_number) {
-    std::size_t pos = 0;
-    std::size_t before = out_.log.step_count();
-    while (true) {
-      while (pos < line.size() && is_blank(line[pos])) ++pos;
-      if (pos == line.size()) break;
-      out_.log.push(read_step(line, pos, line_number));
-    }
-    if (out_.log.step_count() == before) return false;
-    out_.log.end_demonstration(line_number);
-    return true;
-  }
-
- private:
-  std::uint32_t read_step(std::string_view line, std::size_t& pos, int line_number) {
-    std::size_t begin = pos;
-    std::size_t end = plain_step_end(line, begin);
-    std::string_view text = line.substr(begin, end - begin);
-    if (end != 0) {
-      auto known = by_text_.find(text);
-      if (known != by_text_.end()) {
-        pos = end;
-        return known->second;
-      }
-    }
-    Step step;
-    detail::read_step(line, pos, Location{file_, line_number, 1}, step);
-    out_.header.catalogue.allow(step.behavior, step.amount);
-    auto behavior = out_.header.catalogue.index_of(step.behavior);
-    std::uint32_t symbol =
-        out_.log.intern(static_cast<std::uint32_t>(*behavior), step.amount);
-    if (end != 0) by_text_.emplace(text, symbol);
-    return symbol;
-  }
-
-  LoggedTask& out_;
-  const std::string& file_;
-  StringMap<std::uint32_t> by_text_;  // "F(2)" -> its symbol
-};
-
 }  // namespace
 
 std::size_t EventLog::SymbolKeyHash::operator()(const SymbolKey& k) const noexcept {
@@ -110,6 +64,45 @@ void EventLog::end_demonstration(int line) {
   if (lines_.size() >= kMaxSymbols) throw Error("too many demonstrations in one task");
   starts_.push_back(steps_.size());
   lines_.push_back(line);
+}
+
+bool LogReader::read(std::string_view text, const Location& start) {
+  std::size_t pos = 0;
+  std::size_t before = out_.log.step_count();
+  while (true) {
+    while (pos < text.size() && is_blank(text[pos])) ++pos;
+    if (pos == text.size()) break;
+    out_.log.push(read_step(text, pos, start));
+  }
+  if (out_.log.step_count() == before) return false;
+  out_.log.end_demonstration(start.line);
+  return true;
+}
+
+std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
+                                   const Location& start) {
+  std::size_t begin = pos;
+  std::size_t end = plain_step_end(text, begin);
+  std::string_view plain = text.substr(begin, end - begin);
+  if (end != 0) {
+    auto known = by_text_.find(plain);
+    if (known != by_text_.end()) {
+      pos = end;
+      return known->second;
+    }
+  }
+  Step step;
+  detail::read_step(text, pos, start, step);
+  Catalogue& catalogue = out_.header.catalogue;
+  if (out_.header.catalogue_given) {
+    detail::check_against_catalogue(step, catalogue);
+  } else {
+    catalogue.allow(step.behavior, step.amount);
+  }
+  auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
+  std::uint32_t symbol = out_.log.intern(behavior, step.amount);
+  if (end != 0) by_text_.emplace(plain, symbol);
+  return symbol;
 }
 
 EventLog event_log_of(const Task& task) {
@@ -152,9 +145,9 @@ LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
   out.header.source = file;
   // A step takes at least two bytes (a letter and a separator).
   out.log.reserve_steps(text.size() / 2 + 1);
-  LogReader reader(out, file);
+  LogReader reader(out);
   detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
-    return reader.read_line(line, number);
+    return reader.read(line, Location{file, number, 1});
   });
   return out;
 }

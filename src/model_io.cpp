@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <ostream>
+#include <streambuf>
 
 #include "precon/error.hpp"
 #include "precon/event_log.hpp"
@@ -32,32 +34,55 @@ Location position_to_location(std::string_view text, std::size_t byte,
   return Location{file, line, column};
 }
 
-std::string content_checksum(json object);
+// FNV-1a of what is written to it, without keeping it: a model's compact
+// dump is as large as its demonstrations.
+class Fnv1aBuffer : public std::streambuf {
+ public:
+  [[nodiscard]] std::string hex() const {
+    static const char* kHex = "0123456789abcdef";
+    std::string out = "fnv1a64:";
+    for (int shift = 60; shift >= 0; shift -= 4) out += kHex[(hash_ >> shift) & 0xF];
+    return out;
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (c != traits_type::eof()) add(static_cast<unsigned char>(c));
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    for (std::streamsize i = 0; i < n; ++i) add(static_cast<unsigned char>(s[i]));
+    return n;
+  }
+
+ private:
+  void add(unsigned char c) {
+    hash_ ^= c;
+    hash_ *= 0x100000001b3ULL;
+  }
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+// FNV-1a over the compact dump of everything but the checksum itself: any
+// change to the content changes it. `object` has no "checksum".
+std::string content_checksum(const json& object) {
+  Fnv1aBuffer hash;
+  std::ostream out(&hash);
+  out << object;
+  return hash.hex();
+}
 
 }  // namespace
 
 namespace detail {
 std::string model_checksum(std::string_view model_json) {
-  return content_checksum(json::parse(model_json));
+  json object = json::parse(model_json);
+  object.erase("checksum");
+  return content_checksum(object);
 }
 }  // namespace detail
 
 namespace {
-
-// FNV-1a over the compact dump of everything but the checksum itself: any
-// change to the content changes it.
-std::string content_checksum(json object) {
-  object.erase("checksum");
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : object.dump()) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  static const char* kHex = "0123456789abcdef";
-  std::string out = "fnv1a64:";
-  for (int shift = 60; shift >= 0; shift -= 4) out += kHex[(hash >> shift) & 0xF];
-  return out;
-}
 
 const json& field(const json& object, const char* key, const std::string& file) {
   auto it = object.find(key);
@@ -152,14 +177,19 @@ Model load_model(std::string_view text, const std::string& file) {
                   Location{file, 0, 0});
     }
     if (version < 1) throw Error("invalid model format version", Location{file, 0, 0});
-    if (!root.contains("checksum") || !root["checksum"].is_string() ||
-        root["checksum"].get<std::string>() != content_checksum(root)) {
+    std::string checksum;
+    if (auto it = root.find("checksum"); it != root.end() && it->is_string()) {
+      checksum = it->get<std::string>();
+      root.erase(it);
+    }
+    if (checksum.empty() || checksum != content_checksum(root)) {
       throw Error(
           "model file checksum does not match its content: the file was modified or "
           "corrupted; relearn it with 'precon learn'",
           Location{file, 0, 0});
     }
-    Task task;
+    LoggedTask logged;
+    Task& task = logged.header;
     task.source = file;
     task.name = root.value("name", "");
     auto threshold = Amount::parse(field(root, "threshold", file).get<std::string>());
@@ -174,15 +204,16 @@ Model load_model(std::string_view text, const std::string& file) {
       for (const auto& a : b.at("amounts")) spec.amounts.push_back(amount_from_json(a));
       task.catalogue.add(std::move(spec));
     }
+    LogReader reader(logged);
     std::size_t index = 0;
     for (const auto& d : field(root, "demonstrations", file)) {
       ++index;
       Location where{file + " (demonstration " + std::to_string(index) + ")", 0, 0};
-      Demonstration demo{parse_steps(d.get<std::string>(), where), where};
-      task.demonstrations.push_back(std::move(demo));
+      if (!reader.read(d.get_ref<const std::string&>(), where))
+        throw Error("empty demonstration", where);
     }
-    validate(task);
-    Model model = Model::learn(std::move(task));
+    if (index == 0) throw Error("the task has no demonstrations", Location{file, 0, 0});
+    Model model = Model::learn(std::move(logged));
     bool consistent =
         !root.contains("learned") ||
         root["learned"] == (version == 1 ? graph_json(model) : learned_json(model));

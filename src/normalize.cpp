@@ -171,8 +171,7 @@ class UnitWriter {
  public:
   UnitWriter(const EventLog& log, std::vector<Unit>& units,
              const std::vector<Membership>& membership, UnitLog& out)
-      : log_(log),
-        units_(units),
+      : units_(units),
         membership_(membership),
         out_(out),
         single_(log.symbol_count(), kNoSymbol),
@@ -209,7 +208,6 @@ class UnitWriter {
     return symbol;
   }
 
-  const EventLog& log_;
   std::vector<Unit>& units_;
   const std::vector<Membership>& membership_;
   UnitLog& out_;

@@ -1,5 +1,7 @@
 #include "precon/policy.hpp"
 
+#include <algorithm>
+
 #include "precon/error.hpp"
 #include "precon/generalize_policy.hpp"
 #include "precon/random.hpp"
@@ -30,7 +32,7 @@ ImitatePolicy::ImitatePolicy(std::shared_ptr<const Model> model)
 std::vector<Option> ImitatePolicy::options(const std::vector<UnitId>& history) const {
   std::vector<Option> out;
   const PrefixIndex& index = model_->prefix_index();
-  auto at = index.find(history);
+  auto at = find(history);
   if (!at) return out;
   for (const auto& edge : index.next(*at)) {
     out.push_back(
@@ -40,9 +42,28 @@ std::vector<Option> ImitatePolicy::options(const std::vector<UnitId>& history) c
 }
 
 bool ImitatePolicy::complete(const std::vector<UnitId>& history) const {
+  auto at = find(history);
+  return at && model_->prefix_index().ends(*at) > 0;
+}
+
+std::optional<PrefixIndex::Cursor> ImitatePolicy::find(
+    const std::vector<UnitId>& history) const {
   const PrefixIndex& index = model_->prefix_index();
-  auto at = index.find(history);
-  return at && index.ends(*at) > 0;
+  std::lock_guard lock(memo_mutex_);
+  bool extends = memo_history_.size() <= history.size() &&
+                 std::equal(memo_history_.begin(), memo_history_.end(), history.begin());
+  if (!extends) {
+    memo_history_.clear();
+    memo_at_ = PrefixIndex::root();
+  }
+  const std::size_t known = memo_history_.size();
+  for (std::size_t i = known; i < history.size() && memo_at_; ++i) {
+    memo_at_ = index.step(*memo_at_, history[i]);
+  }
+  memo_history_.insert(memo_history_.end(),
+                       history.begin() + static_cast<std::ptrdiff_t>(known),
+                       history.end());
+  return memo_at_;
 }
 
 LiteralImitatePolicy::LiteralImitatePolicy(std::shared_ptr<const Model> model)

@@ -14,6 +14,10 @@ std::string allowed_list(const BehaviorSpec& spec) {
   return out;
 }
 
+}  // namespace
+
+namespace detail {
+
 void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
   const BehaviorSpec* spec = catalogue.find(step.behavior);
   if (spec == nullptr) {
@@ -31,7 +35,7 @@ void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
   }
 }
 
-}  // namespace
+}  // namespace detail
 
 void validate(Task& task) {
   if (task.demonstrations.empty()) {
@@ -41,7 +45,7 @@ void validate(Task& task) {
     if (demo.steps.empty()) throw Error("empty demonstration", demo.where);
     for (const auto& step : demo.steps) {
       if (task.catalogue_given) {
-        check_against_catalogue(step, task.catalogue);
+        detail::check_against_catalogue(step, task.catalogue);
       } else {
         task.catalogue.allow(step.behavior, step.amount);
       }

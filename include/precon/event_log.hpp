@@ -80,6 +80,23 @@ struct LoggedTask {
 // demonstrations. A step's location is its demonstration's line (no column).
 [[nodiscard]] Task task_of(const Task& header, const EventLog& log);
 
+// Reads demonstrations in step notation into a LoggedTask's event log. Each
+// distinct step text is read once: checked against the catalogue when the
+// header says it was given, else added to it (as validate() does).
+class LogReader {
+ public:
+  explicit LogReader(LoggedTask& out) : out_(out) {}
+  // Reads one demonstration's text, which starts at `start` in its file
+  // (errors point into it); false when it has no steps.
+  bool read(std::string_view text, const Location& start);
+
+ private:
+  std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
+
+  LoggedTask& out_;
+  std::unordered_map<std::string, std::uint32_t, StringHash, std::equal_to<>> by_text_;
+};
+
 // Parses a plain-text task (one demonstration a line, as parse_task_text)
 // straight into an event log: same errors, same catalogue, without building a
 // Step per step. The catalogue is made from the steps seen.

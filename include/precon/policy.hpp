@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -59,7 +60,16 @@ class ImitatePolicy : public Policy {
   [[nodiscard]] bool complete(const std::vector<UnitId>& history) const override;
 
  private:
+  // Where `history` leads in the prefix index. A session asks about its
+  // history a few times per step, each time the same or one step longer:
+  // the last answer is kept, so a step costs one edge, not the whole walk.
+  [[nodiscard]] std::optional<PrefixIndex::Cursor> find(
+      const std::vector<UnitId>& history) const;
+
   std::shared_ptr<const Model> model_;
+  mutable std::mutex memo_mutex_;
+  mutable std::vector<UnitId> memo_history_;
+  mutable std::optional<PrefixIndex::Cursor> memo_at_ = PrefixIndex::root();
 };
 
 // Section 3.4 word for word: scans every graph's branches at every step.
