@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -72,6 +73,13 @@ std::string content_checksum(const json& object) {
   return hash.hex();
 }
 
+// The same checksum over text already in its compact form.
+std::string checksum_of(std::string_view compact) {
+  Fnv1aBuffer hash;
+  hash.sputn(compact.data(), static_cast<std::streamsize>(compact.size()));
+  return hash.hex();
+}
+
 }  // namespace
 
 namespace detail {
@@ -96,9 +104,25 @@ const json& field(const json& object, const char* key, const std::string& file) 
 
 namespace {
 
-// The demonstrations as step notation, written from the event log: one text
-// per distinct step, so no Step is built.
-json demonstrations_json(const Model& model) {
+// `text` as nlohmann::json writes a string; plain text (the usual step
+// notation) is quoted without building a json value.
+std::string json_string(const std::string& text) {
+  bool plain = std::all_of(text.begin(), text.end(), [](char c) {
+    auto byte = static_cast<unsigned char>(c);
+    return byte >= 0x20 && byte < 0x80 && c != '"' && c != '\\';
+  });
+  if (!plain) return json(text).dump();
+  std::string out;
+  out.reserve(text.size() + 2);
+  out += '"';
+  out += text;
+  out += '"';
+  return out;
+}
+
+// The demonstrations as step notation, written from the event log (one text
+// per distinct step, so no Step is built), each already a JSON string.
+std::vector<std::string> demonstration_strings(const Model& model) {
   const EventLog& log = model.event_log();
   const auto& behaviors = model.catalogue().behaviors();
   std::vector<std::string> text(log.symbol_count());
@@ -106,7 +130,8 @@ json demonstrations_json(const Model& model) {
     const Symbol& symbol = log.symbol(s);
     text[s] = format_step(behaviors[symbol.behavior].id, symbol.amount);
   }
-  json out = json::array();
+  std::vector<std::string> out;
+  out.reserve(log.demonstration_count());
   std::string line;
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     line.clear();
@@ -114,9 +139,60 @@ json demonstrations_json(const Model& model) {
       if (!line.empty()) line += ' ';
       line += text[s];
     }
-    out.push_back(line);
+    out.push_back(json_string(line));
   }
   return out;
+}
+
+// Writes `root` with a "demonstrations" array spliced in at its place among
+// the keys, exactly as nlohmann::json would dump the whole object (compact,
+// or with 2-space indentation): a model's demonstrations are most of its
+// size, and a json value per demonstration costs more than learning them.
+void write_model_object(std::string& out, const json& root,
+                        const std::vector<std::string>& demonstrations, bool pretty) {
+  const std::string_view kKey = "demonstrations";
+  const char* separator = pretty ? ",\n  " : ",";
+  const char* colon = pretty ? ": " : ":";
+  bool first = true;
+  bool spliced = false;
+  auto begin_member = [&](std::string_view key) {
+    out += first ? (pretty ? "{\n  " : "{") : separator;
+    first = false;
+    out += '"';
+    out += key;
+    out += '"';
+    out += colon;
+  };
+  auto write_demonstrations = [&] {
+    begin_member(kKey);
+    if (demonstrations.empty()) {
+      out += "[]";
+    } else {
+      out += pretty ? "[\n    " : "[";
+      for (std::size_t i = 0; i < demonstrations.size(); ++i) {
+        if (i > 0) out += pretty ? ",\n    " : ",";
+        out += demonstrations[i];
+      }
+      out += pretty ? "\n  ]" : "]";
+    }
+    spliced = true;
+  };
+  for (const auto& [key, value] : root.items()) {
+    if (!spliced && key > kKey) write_demonstrations();
+    begin_member(key);
+    if (!pretty) {
+      out += value.dump();
+      continue;
+    }
+    // Nested one level deeper: every line of its own dump moves 2 spaces in
+    // (a dumped string never holds a raw newline).
+    for (char c : value.dump(2)) {
+      out += c;
+      if (c == '\n') out += "  ";
+    }
+  }
+  if (!spliced) write_demonstrations();
+  out += pretty ? "\n}" : "}";
 }
 
 }  // namespace
@@ -138,10 +214,15 @@ std::string save_model(const Model& model) {
               {"threshold", task.threshold.to_string()},
               {"catalogue_given", task.catalogue_given},
               {"behaviors", behaviors},
-              {"demonstrations", demonstrations_json(model)},
               {"learned", learned_json(model)}};
-  out["checksum"] = content_checksum(out);
-  return out.dump(2) + "\n";
+  std::vector<std::string> demonstrations = demonstration_strings(model);
+  std::string text;
+  write_model_object(text, out, demonstrations, /*pretty=*/false);
+  out["checksum"] = checksum_of(text);
+  text.clear();
+  write_model_object(text, out, demonstrations, /*pretty=*/true);
+  text += '\n';
+  return text;
 }
 
 Model load_model(std::string_view text, const std::string& file) {

@@ -124,6 +124,26 @@ TEST(EventLog, NamesTheFileLineAndColumnOfABadStep) {
   }
 }
 
+// save_model writes the file by hand around the demonstrations; it must be
+// exactly what nlohmann::json writes for the same content, or the checksum
+// that load_model recomputes from the parsed file would not match.
+TEST(ModelFile, IsWrittenExactlyAsJsonWritesIt) {
+  for (const char* text : {
+           "name: \"quote \\\" tab \\t caf\u00e9 \\u0001\"\n"
+           "behaviors:\n"
+           "  F: {name: \"Add \\\"flour\\\"\\nnow\", amounts: [0.5, 1, 2], unit: "
+           "\"cup\u00e9\"}\n"
+           "  St: {amounts: [1, 2]}\n"
+           "demonstrations:\n  - F(2) St(1)\n  - St(2) F(1/2)\n",
+           "demonstrations:\n  - X\n",
+       }) {
+    Model model = Model::learn(parse_task_yaml(text, "odd.yaml"));
+    std::string saved = save_model(model);
+    EXPECT_EQ(saved, nlohmann::json::parse(saved).dump(2) + "\n");
+    EXPECT_EQ(save_model(load_model(saved, "odd.json")), saved);
+  }
+}
+
 // Version 1 model files listed every graph branch under "learned"; they
 // still load, and what they say was learned is still checked.
 TEST(ModelFile, ReadsVersionOneFiles) {
