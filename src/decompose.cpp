@@ -36,6 +36,13 @@ Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed
     out.exact = target.is_zero();
     return out;
   }
+  // One step is the fewest there can be: the usual case, a target that is
+  // itself an allowed amount, needs no table.
+  if (std::find(allowed.begin(), allowed.end(), target) != allowed.end()) {
+    out.parts.push_back(target);
+    out.total = target;
+    return out;
+  }
   std::int64_t scale = target.den();
   for (const auto& a : allowed) scale = common_denominator(scale, a.den());
   auto to_units = [&](const Amount& a) {

@@ -12,12 +12,21 @@ std::size_t Policy::choose(const std::vector<Option>& options,
                            const std::vector<UnitId>& history, std::uint64_t seed) const {
   if (options.empty()) throw Error("internal: choose() called without options");
   std::size_t best = 0;
-  for (const auto& option : options) best = std::max(best, option.weight);
-  std::vector<std::size_t> tied;
-  for (std::size_t i = 0; i < options.size(); ++i) {
-    if (options[i].weight == best) tied.push_back(i);
+  std::size_t tied = 0;
+  for (const auto& option : options) {
+    if (option.weight > best) {
+      best = option.weight;
+      tied = 0;
+    }
+    if (option.weight == best) ++tied;
   }
-  return tied[tie_break(seed, history, tied.size())];
+  // A single best option needs no draw (and hashing the history would make
+  // every step cost as much as the history is long).
+  std::size_t pick = tied == 1 ? 0 : tie_break(seed, history, tied);
+  for (std::size_t i = 0; i < options.size(); ++i) {
+    if (options[i].weight == best && pick-- == 0) return i;
+  }
+  throw Error("internal: no option has the best weight");
 }
 
 std::optional<Option> Policy::unplanned(UnitId /*unit*/,

@@ -1,6 +1,7 @@
 #include "precon/prefix_index.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 
 namespace precon {
@@ -203,6 +204,30 @@ std::size_t PrefixIndex::ends(Cursor at) const {
   return first_end_[at.node + 1] - first_end_[at.node];
 }
 
+namespace {
+
+// Distinct demonstration numbers below `count`, in ascending order. Near the
+// root a prefix is shared by a large part of the log: marking them in a
+// bitset and reading it back is linear where sorting is not.
+std::vector<std::size_t> ascending(std::vector<std::size_t> numbers, std::size_t count) {
+  constexpr std::size_t kBits = 64;
+  if (numbers.size() < count / kBits) {
+    std::sort(numbers.begin(), numbers.end());
+    return numbers;
+  }
+  std::vector<std::uint64_t> marked((count + kBits - 1) / kBits, 0);
+  for (std::size_t n : numbers) marked[n / kBits] |= std::uint64_t{1} << (n % kBits);
+  numbers.clear();
+  for (std::size_t w = 0; w < marked.size(); ++w) {
+    for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
+      numbers.push_back(w * kBits + static_cast<std::size_t>(std::countr_zero(bits)));
+    }
+  }
+  return numbers;
+}
+
+}  // namespace
+
 std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
   if (at.demo != Cursor::kNoDemo) return {at.demo};
   std::vector<std::size_t> out;
@@ -220,8 +245,7 @@ std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
       }
     }
   }
-  std::sort(out.begin(), out.end());
-  return out;
+  return ascending(std::move(out), log_->demonstration_count());
 }
 
 }  // namespace precon

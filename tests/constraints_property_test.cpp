@@ -13,6 +13,7 @@
 #include "precon/generalize_policy.hpp"
 #include "precon/run.hpp"
 #include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -116,25 +117,6 @@ rc::Gen<Generating> covering_task() {
   });
 }
 
-// Random demonstrations, not covering anything: repeats, optional steps,
-// accidental fixed positions and chains all occur.
-rc::Gen<std::string> random_demonstrations() {
-  return rc::gen::exec([] {
-    int behaviors = *rc::gen::inRange(1, 6);
-    int count = *rc::gen::inRange(1, 6);
-    std::string text;
-    for (int d = 0; d < count; ++d) {
-      int length = *rc::gen::inRange(1, 8);
-      for (int s = 0; s < length; ++s) {
-        text += "b" + std::to_string(*rc::gen::inRange(0, behaviors)) + "(" +
-                std::to_string(*rc::gen::inRange(1, 3)) + ") ";
-      }
-      text += "\n";
-    }
-    return text;
-  });
-}
-
 std::shared_ptr<const Model> learn(const std::string& text) {
   return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
 }
@@ -206,7 +188,7 @@ RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) 
 }
 
 RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstraint, ()) {
-  auto model = learn(*random_demonstrations());
+  auto model = learn(*test::random_demonstrations());
   Constraints c = Constraints::learn(*model);
   for (const auto& demo : model->task().demonstrations) {
     RC_ASSERT(check_generalize(*model, c, demo.steps).broken.empty());
@@ -215,7 +197,7 @@ RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstrain
 
 RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
   auto model = learn(*rc::gen::oneOf(
-      random_demonstrations(),
+      test::random_demonstrations(),
       rc::gen::map(covering_task(), [](const Generating& g) { return g.text; })));
   auto policy = std::make_shared<GeneralizePolicy>(model);
   auto seed = *rc::gen::arbitrary<std::uint64_t>();
@@ -237,7 +219,7 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
 }
 
 RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBreak, ()) {
-  auto model = learn(*random_demonstrations());
+  auto model = learn(*test::random_demonstrations());
   auto policy = std::make_shared<GeneralizePolicy>(model);
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
@@ -282,7 +264,7 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
 // The search against brute force: a step is allowed exactly when some
 // completion that obeys every live constraint starts with it.
 RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) {
-  auto model = learn(*random_demonstrations());
+  auto model = learn(*test::random_demonstrations());
   Constraints c = Constraints::learn(*model);
   RC_PRE(c.instances().size() <= 6u);
   PlanStep plan = plan_next(*model, c, {});

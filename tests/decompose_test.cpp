@@ -78,12 +78,6 @@ RC_GTEST_PROP(DecomposeProperty, FewestStepsLargerFirstAndNeverOver, ()) {
   if (d.exact) RC_ASSERT(d.parts.size() == best);
 }
 
-}  // namespace
-}  // namespace precon
-
-namespace precon {
-namespace {
-
 TEST(Decompose, StepsLargerThanTheTargetAreNeverNeeded) {
   // A huge step would make the exact search table huge; it cannot be used.
   auto d = decompose(Amount(5), {Amount(1), Amount(1'000'000'000'000)});
@@ -91,11 +85,22 @@ TEST(Decompose, StepsLargerThanTheTargetAreNeverNeeded) {
 }
 
 TEST(Decompose, AmountsBeyondSixtyFourBitsAreAnErrorNotACrash) {
-  // Found by fuzz_task: 1.123 and 1212345678901235780 share no 64-bit denominator.
+  // Found by fuzz_task: 1.123 and 1212345678901235780 share no 64-bit
+  // denominator, so a target that needs planning cannot be planned exactly.
   EXPECT_THROW(
-      (void)decompose(*Amount::parse("1212345678901235780"),
+      (void)decompose(*Amount::parse("2424691357802471560"),
                       {*Amount::parse("1.123"), *Amount::parse("1212345678901235780")}),
       Error);
+}
+
+TEST(Decompose, ATargetThatIsAnAllowedAmountIsOneStepWithoutPlanning) {
+  Amount huge = *Amount::parse("1212345678901235780");
+  Decomposition plan = decompose(huge, {*Amount::parse("1.123"), huge});
+  EXPECT_EQ(plan.parts, std::vector<Amount>{huge});
+  EXPECT_EQ(plan.total, huge);
+  EXPECT_TRUE(plan.exact);
+  EXPECT_EQ(decompose(Amount(2), {Amount(1, 2), Amount(1), Amount(2)}).parts,
+            amounts({2}));
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "precon/run.hpp"
 #include "precon/session.hpp"
 #include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -307,24 +308,6 @@ rc::Gen<std::string> chunky_demonstrations() {
   });
 }
 
-// Random steps, not covering anything (as in constraints_property_test).
-rc::Gen<std::string> random_demonstrations() {
-  return rc::gen::exec([] {
-    int behaviors = *rc::gen::inRange(1, 6);
-    int count = *rc::gen::inRange(1, 6);
-    std::string text;
-    for (int d = 0; d < count; ++d) {
-      int length = *rc::gen::inRange(1, 8);
-      for (int s = 0; s < length; ++s) {
-        text += "b" + std::to_string(*rc::gen::inRange(0, behaviors)) + "(" +
-                std::to_string(*rc::gen::inRange(1, 3)) + ") ";
-      }
-      text += "\n";
-    }
-    return text;
-  });
-}
-
 // A generated task (precon generate): chains, optional and repeated steps.
 rc::Gen<std::string> generated_demonstrations() {
   return rc::gen::exec([] {
@@ -337,7 +320,7 @@ rc::Gen<std::string> generated_demonstrations() {
 }
 
 rc::Gen<std::string> any_demonstrations() {
-  return rc::gen::oneOf(chunky_demonstrations(), random_demonstrations(),
+  return rc::gen::oneOf(chunky_demonstrations(), test::random_demonstrations(),
                         generated_demonstrations());
 }
 

@@ -11,6 +11,7 @@
 #include "precon/policy.hpp"
 #include "precon/run.hpp"
 #include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -18,21 +19,8 @@ namespace {
 
 // Random demonstrations over a few behaviors, with repeats and amounts.
 rc::Gen<std::string> demonstrations_text() {
-  return rc::gen::exec([] {
-    int behaviors = *rc::gen::inRange(1, 7);
-    int count = *rc::gen::inRange(1, 7);
-    std::string text;
-    for (int d = 0; d < count; ++d) {
-      int length = *rc::gen::inRange(1, 10);
-      for (int s = 0; s < length; ++s) {
-        int b = *rc::gen::inRange(0, behaviors);
-        int amount = *rc::gen::inRange(1, 4);
-        text += "b" + std::to_string(b) + "(" + std::to_string(amount) + ") ";
-      }
-      text += "\n";
-    }
-    return text;
-  });
+  return test::random_demonstrations(
+      {.behaviors = 7, .demonstrations = 7, .length = 10, .amount = 4});
 }
 
 bool is_demonstrated(const Model& model, const std::vector<UnitId>& history) {

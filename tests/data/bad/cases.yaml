@@ -38,5 +38,6 @@
 - {name: model number overflow, file: model-number-overflow.json, args: "run {}", exit: 2, error: 'model-number-overflow\.json: invalid JSON: number overflow'}
 - {name: model nested too deeply, generate: deep-json, file: deep.json, args: "run {}", exit: 2, error: 'deep\.json:1:\d+: nested too deeply'}
 # Found by fuzz_task: amounts whose common denominator overflows 64 bits
-# escaped as std::length_error while planning the steps.
+# escaped as std::length_error while planning the steps (here the target
+# 2 x 1212345678901235780 must be planned from steps of it and of 1.123).
 - {name: amounts too large to plan, file: huge-amount-units.txt, args: "run {}", exit: 2, error: 'too large to plan exactly'}

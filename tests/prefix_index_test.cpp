@@ -1,0 +1,117 @@
+// The prefix index (include/precon/prefix_index.hpp) against the
+// demonstrations themselves: every answer it gives about a history is the
+// one a scan of every normalized demonstration gives.
+#include "precon/prefix_index.hpp"
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "precon/generate.hpp"
+#include "precon/model.hpp"
+#include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
+
+namespace precon {
+namespace {
+
+std::vector<UnitId> units_of(const UnitLog& log, std::size_t d) {
+  std::vector<UnitId> out;
+  for (std::uint32_t s : log.demonstration(d)) out.push_back(log.unit_of(s));
+  return out;
+}
+
+bool starts_with(const std::vector<UnitId>& sequence, const std::vector<UnitId>& prefix) {
+  return sequence.size() >= prefix.size() &&
+         std::equal(prefix.begin(), prefix.end(), sequence.begin());
+}
+
+// Checks find, next, ends and demonstrations_from after `history` against a
+// scan of `demos`.
+void expect_index_answers(const PrefixIndex& index,
+                          const std::vector<std::vector<UnitId>>& demos,
+                          const std::vector<UnitId>& history) {
+  std::vector<std::size_t> starting;
+  std::size_t ending = 0;
+  std::map<UnitId, std::size_t> following;
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    if (!starts_with(demos[d], history)) continue;
+    starting.push_back(d);
+    if (demos[d].size() == history.size()) {
+      ++ending;
+    } else {
+      ++following[demos[d][history.size()]];
+    }
+  }
+  auto at = index.find(history);
+  RC_ASSERT(at.has_value() == !starting.empty());
+  if (!at) return;
+  RC_ASSERT(index.demonstrations_from(*at) == starting);
+  RC_ASSERT(index.ends(*at) == ending);
+  std::map<UnitId, std::size_t> next;
+  for (const PrefixEdge& e : index.next(*at)) next[e.unit] = e.count;
+  RC_ASSERT(next == following);
+}
+
+rc::Gen<std::string> demonstrations() {
+  // Small random logs, and generated ones large enough that a prefix is
+  // shared by many demonstrations (both ways of listing them).
+  return rc::gen::oneOf(
+      test::random_demonstrations({.behaviors = 4, .demonstrations = 12, .length = 6}),
+      rc::gen::exec([] {
+        GenerateOptions options;
+        options.behaviors = *rc::gen::inRange<std::size_t>(2, 8);
+        options.demonstrations = *rc::gen::inRange<std::size_t>(1, 400);
+        options.seed = *rc::gen::arbitrary<std::uint64_t>();
+        return generated_text(TaskGenerator(options));
+      }));
+}
+
+RC_GTEST_PROP(PrefixIndex, AnswersAsAScanOfTheDemonstrations, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  const PrefixIndex& index = model.prefix_index();
+  const UnitLog& log = model.unit_log();
+  std::vector<std::vector<UnitId>> demos;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    demos.push_back(units_of(log, d));
+  // Every prefix of a few demonstrations, and each of them with a unit that
+  // may or may not follow it.
+  auto picks = *rc::gen::container<std::vector<std::size_t>>(
+      3, rc::gen::inRange<std::size_t>(0, demos.size()));
+  for (std::size_t d : picks) {
+    for (std::size_t length = 0; length <= demos[d].size(); ++length) {
+      std::vector<UnitId> history(demos[d].begin(),
+                                  demos[d].begin() + static_cast<std::ptrdiff_t>(length));
+      expect_index_answers(index, demos, history);
+      history.push_back(*rc::gen::inRange<UnitId>(0, model.units().size()));
+      expect_index_answers(index, demos, history);
+    }
+  }
+}
+
+// Stepping one unit at a time reaches the same place as finding the whole
+// history, through nodes and single-demonstration tails alike.
+RC_GTEST_PROP(PrefixIndex, StepsAsItFinds, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  const PrefixIndex& index = model.prefix_index();
+  const UnitLog& log = model.unit_log();
+  std::vector<UnitId> demo =
+      units_of(log, *rc::gen::inRange<std::size_t>(0, log.demonstration_count()));
+  auto at = std::optional<PrefixIndex::Cursor>(PrefixIndex::root());
+  for (std::size_t i = 0; i < demo.size(); ++i) {
+    at = index.step(*at, demo[i]);
+    RC_ASSERT(at.has_value());
+    auto found = index.find(std::span<const UnitId>(demo.data(), i + 1));
+    RC_ASSERT(found.has_value());
+    RC_ASSERT(index.demonstrations_from(*at) == index.demonstrations_from(*found));
+    RC_ASSERT(index.ends(*at) == index.ends(*found));
+  }
+}
+
+}  // namespace
+}  // namespace precon
