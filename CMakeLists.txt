@@ -31,6 +31,7 @@ add_library(precon
   src/constraints.cpp
   src/generalize_policy.cpp
   src/generate.cpp
+  src/huge_pages.cpp
   src/merge.cpp
   src/decompose.cpp
   src/demonstration.cpp

@@ -11,6 +11,7 @@
 // --learn-peak FILE` learns FILE and prints its peak resident memory, so that
 // each size is measured in a fresh process.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -274,7 +275,9 @@ void register_all() {
   const bool full = full_scale();
   const std::vector<std::int64_t> sizes_a = {10, 50, 200};
   std::vector<std::int64_t> sizes_n = {10, 100, 1000};
-  if (full) sizes_n = {10, 100, 1000, 10000, 100000, 1000000};
+  // Each A's largest N also comes halved: doubling N at the top is the
+  // linearity target.
+  if (full) sizes_n = {10, 100, 1000, 5000, 10000, 50000, 100000, 500000, 1000000};
   const std::int64_t max_events = full ? 10000000 : 200000;
   auto fits = [&](std::int64_t a, std::int64_t n) { return a * n <= max_events; };
   for (auto a : sizes_a) {
@@ -327,6 +330,12 @@ void register_all() {
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--learn-peak") == 0) return learn_peak(argv[2]);
+  // A process learns a log once, so its large buffers are fresh pages from
+  // the kernel. glibc's adaptive threshold would instead keep buffers under
+  // 32 MB on the heap between iterations (warm, and faster than any real
+  // run) and map larger ones afresh: a fixed threshold maps every large
+  // buffer in every iteration, at every size alike.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "precon/error.hpp"
+#include "src/huge_pages.hpp"
 
 namespace precon {
 namespace {
@@ -232,6 +233,11 @@ std::size_t UnitLog::StepHash::operator()(const UnitStep& step) const noexcept {
     h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(a.den());
   }
   return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+void UnitLog::reserve_steps(std::size_t steps) {
+  steps_.reserve(steps);
+  detail::advise_huge_pages(steps_.data(), steps_.capacity() * sizeof(std::uint32_t));
 }
 
 std::uint32_t UnitLog::intern(const UnitStep& step) {

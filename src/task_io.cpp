@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "precon/error.hpp"
+#include "src/huge_pages.hpp"
 #include "src/text_checks.hpp"
 #include "src/yaml_support.hpp"
 
@@ -205,6 +206,8 @@ std::string read_file(const std::string& path) {
   auto size = in.tellg();
   in.seekg(0, std::ios::beg);
   if (size > 0 && in) {
+    content.reserve(static_cast<std::size_t>(size));
+    detail::advise_huge_pages(content.data(), content.capacity());
     content.resize(static_cast<std::size_t>(size));
     in.read(content.data(), size);
     content.resize(static_cast<std::size_t>(in.gcount()));

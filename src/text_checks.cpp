@@ -1,5 +1,8 @@
 #include "src/text_checks.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 #include "precon/error.hpp"
 
 namespace precon::detail {
@@ -38,9 +41,42 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
   return length;
 }
 
+// True when `text` passes check_text, found without tracking lines and
+// columns: eight bytes at a time while they are ASCII and not NUL, and no
+// line longer in bytes than the limit in characters. Event logs are
+// millions of lines; only a text that fails is read again to say where.
+bool is_clean_text(std::string_view text) {
+  constexpr std::uint64_t kLow = 0x0101010101010101ULL;
+  constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
+  for (std::size_t i = 0; i < text.size();) {
+    if (i + 8 <= text.size()) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, text.data() + i, 8);
+      bool has_zero = ((word - kLow) & ~word & kHigh) != 0;
+      if (!has_zero && (word & kHigh) == 0) {
+        i += 8;
+        continue;
+      }
+    }
+    if (text[i] == '\0') return false;
+    std::size_t length = utf8_length(text, i);
+    if (length == 0) return false;
+    i += length;
+  }
+  std::size_t line_start = 0;
+  while (true) {
+    std::size_t end = text.find('\n', line_start);
+    if (end == std::string_view::npos) end = text.size();
+    if (end - line_start >= static_cast<std::size_t>(kMaxLineBytes)) return false;
+    if (end == text.size()) return true;
+    line_start = end + 1;
+  }
+}
+
 }  // namespace
 
 void check_text(std::string_view text, const std::string& file) {
+  if (is_clean_text(text)) return;
   int line = 1;
   int column = 1;
   for (std::size_t i = 0; i < text.size();) {

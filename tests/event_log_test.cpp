@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -22,9 +23,13 @@ namespace {
 // Text built from pieces that make valid steps, odd but valid spacing, and
 // mistakes, so that both readers meet every path of theirs.
 rc::Gen<std::string> gen_log_text(bool with_mistakes) {
-  std::vector<std::string> pieces = {"F",        "F(2)", "Sa(1)", "St(1/2)", "St (1)",
-                                     "B_2(0.5)", "F(1)", "St",    " ",       "\t",
-                                     "\n",       "\n",   "# c",   "\r\n",    "Sa( 2 )"};
+  std::vector<std::string> pieces = {
+      "F", "F(2)", "Sa(1)", "St(1/2)", "St (1)", "B_2(0.5)", "F(1)", "St", " ", "\t",
+      "\n", "\n", "# c", "\r\n", "Sa( 2 )",
+      // Step texts of 8 to 16 bytes and longer ones
+      // that differ only in the middle.
+      "Abcdefgh", "Abcdefghijklm(2)", "Abcdefghijklmn(2)", "LongBehaviorName_1(3/4)",
+      "LongBehaviorName_2(3/4)"};
   if (with_mistakes) {
     for (const char* bad : {"(", ")", "F(", "F()", "F(0)", "F(-1)", "A+B", "2x", "F(1/0)",
                             "F)", "\xff", "St(1", "F(2)G"}) {
@@ -97,6 +102,34 @@ RC_GTEST_PROP(EventLog, LearnsTheSameModelAsFromSteps, ()) {
   Model logged = Model::learn(parse_logged_text(text, "log.txt"));
   Model stepped = Model::learn(parse_task_text(text, "log.txt"));
   RC_ASSERT(save_model(logged) == save_model(stepped));
+}
+
+// Every text of every length finds what was inserted for it, and only that.
+TEST(StepTextTable, FindsEachTextInsertedAndNoOther) {
+  detail::StepTextTable table;
+  std::vector<std::string> texts;
+  for (int length = 1; length <= 40; ++length) {
+    for (char differing : {'a', 'b', 'c'}) {
+      for (int at : {0, length / 2, length - 1}) {
+        std::string text(static_cast<std::size_t>(length), 'x');
+        text[static_cast<std::size_t>(at)] = differing;
+        if (std::find(texts.begin(), texts.end(), text) == texts.end())
+          texts.push_back(text);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < texts.size(); i += 2) {
+    table.insert(texts[i], static_cast<std::uint32_t>(i));
+  }
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const std::uint32_t* found = table.find(texts[i]);
+    if (i % 2 == 0) {
+      ASSERT_NE(found, nullptr) << texts[i];
+      EXPECT_EQ(*found, i) << texts[i];
+    } else {
+      EXPECT_EQ(found, nullptr) << texts[i];
+    }
+  }
 }
 
 TEST(EventLog, InternsEachDistinctStepOnce) {

@@ -37,7 +37,7 @@ class EventLog {
   void end_demonstration(int line);
   // Room for this many steps. Pages reserved but never written cost no
   // memory, so an upper bound is fine.
-  void reserve_steps(std::size_t steps) { steps_.reserve(steps); }
+  void reserve_steps(std::size_t steps);
 
   [[nodiscard]] std::size_t demonstration_count() const { return lines_.size(); }
   [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
@@ -80,6 +80,44 @@ struct LoggedTask {
 // demonstrations. A step's location is its demonstration's line (no column).
 [[nodiscard]] Task task_of(const Task& header, const EventLog& log);
 
+namespace detail {
+
+// Step texts already read, and their symbols: an open-addressing table over
+// the short texts of a log's distinct steps, looked up once per step (a
+// std::unordered_map's string hashing, bucket division and comparison cost
+// more than the rest of reading a step).
+class StepTextTable {
+ public:
+  [[nodiscard]] const std::uint32_t* find(std::string_view text) const;
+  void insert(std::string_view text, std::uint32_t symbol);
+
+ private:
+  // A text of up to 16 bytes is its length and two words that hold all of
+  // its bytes; a longer one is a hash and a place in texts_.
+  struct Key {
+    std::uint64_t a = 0;
+    std::uint64_t b = 0;
+    std::uint32_t length = 0;
+  };
+  struct Slot {
+    Key key;
+    std::uint32_t offset = 0;  // a long text's place in texts_
+    std::uint32_t symbol = kEmpty;
+  };
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  static constexpr std::size_t kInline = 16;
+  [[nodiscard]] static Key key_of(std::string_view text);
+  [[nodiscard]] std::size_t first_probe(const Key& key) const;
+  // The slot holding `text`, or the empty one where it would go.
+  [[nodiscard]] std::size_t slot_of(std::string_view text, const Key& key) const;
+
+  std::vector<Slot> slots_ = std::vector<Slot>(64);
+  std::size_t used_ = 0;
+  std::string texts_;
+};
+
+}  // namespace detail
+
 // Reads demonstrations in step notation into a LoggedTask's event log. Each
 // distinct step text is read once: checked against the catalogue when the
 // header says it was given, else added to it (as validate() does).
@@ -94,7 +132,7 @@ class LogReader {
   std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
 
   LoggedTask& out_;
-  std::unordered_map<std::string, std::uint32_t, StringHash, std::equal_to<>> by_text_;
+  detail::StepTextTable by_text_;
 };
 
 // Parses a plain-text task (one demonstration a line, as parse_task_text)

@@ -72,7 +72,7 @@ class UnitLog {
   std::uint32_t intern(const UnitStep& step);
   void push(std::uint32_t symbol) { steps_.push_back(symbol); }
   void end_demonstration() { starts_.push_back(steps_.size()); }
-  void reserve_steps(std::size_t steps) { steps_.reserve(steps); }
+  void reserve_steps(std::size_t steps);
 
   [[nodiscard]] std::size_t demonstration_count() const { return starts_.size() - 1; }
   [[nodiscard]] std::size_t step_count() const { return steps_.size(); }

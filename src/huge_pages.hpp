@@ -1,0 +1,15 @@
+// Large buffers written once from start to end (an event log's steps, a
+// file's text) are faulted in a 4 KB page at a time; under virtualization
+// that is a large part of learning a big log. Where the kernel offers
+// transparent huge pages on request, asking for them cuts the faults 512-fold.
+#pragma once
+
+#include <cstddef>
+
+namespace precon::detail {
+
+// A hint for the buffer [data, data + bytes) not yet written: back it with
+// huge pages where possible. Does nothing for small buffers or elsewhere.
+void advise_huge_pages(const void* data, std::size_t bytes);
+
+}  // namespace precon::detail
