@@ -81,7 +81,31 @@ std::shared_ptr<const precon::Model> model_for(std::size_t a, std::size_t n) {
   return it->second;
 }
 
+// How the allocator treats large buffers, set by each benchmark for the
+// process it stands for. glibc's adaptive default would keep buffers under
+// 32 MB on the heap between iterations and map larger ones afresh, so that
+// one size is measured warm and the next cold.
+enum class Memory {
+  // A process that learns a log once: every large buffer is fresh pages
+  // from the kernel, in every iteration and at every size.
+  fresh,
+  // A long-running process (a controller, a checker): freed memory is
+  // reused.
+  reused,
+};
+
+void use_memory(Memory memory) {
+  if (memory == Memory::fresh) {
+    mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024);
+  } else {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+  }
+}
+
 void BM_Parse(benchmark::State& state) {
+  use_memory(Memory::fresh);
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
   const std::string& text = corpus(a, n);
@@ -97,6 +121,7 @@ void BM_Parse(benchmark::State& state) {
 }
 
 void BM_LearnFromText(benchmark::State& state) {
+  use_memory(Memory::fresh);
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
   const std::string& text = corpus(a, n);
@@ -179,6 +204,7 @@ std::shared_ptr<const precon::Policy> policy_for(
 
 // Latency of each next() of whole executions (robot only), median and p99.
 void BM_NextLatency(benchmark::State& state) {
+  use_memory(Memory::reused);
   auto model = model_for(static_cast<std::size_t>(state.range(0)),
                          static_cast<std::size_t>(state.range(1)));
   auto policy = policy_for(model, static_cast<int>(state.range(2)));
@@ -203,6 +229,7 @@ void BM_NextLatency(benchmark::State& state) {
 }
 
 void BM_Execute(benchmark::State& state) {
+  use_memory(Memory::reused);
   auto model = model_for(static_cast<std::size_t>(state.range(0)),
                          static_cast<std::size_t>(state.range(1)));
   auto policy = policy_for(model, static_cast<int>(state.range(2)));
@@ -219,6 +246,7 @@ void BM_Execute(benchmark::State& state) {
 
 // check_imitate over the demonstrations of another log of the same task.
 void BM_CheckImitate(benchmark::State& state) {
+  use_memory(Memory::reused);
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
   auto model = model_for(a, n);
@@ -239,6 +267,7 @@ void BM_CheckImitate(benchmark::State& state) {
 // The literal Section 3.4 procedure against the prefix index, on the same
 // histories (the first steps of an execution): literal_ns / real_ns.
 void BM_LiteralVsReal(benchmark::State& state) {
+  use_memory(Memory::reused);
   auto model = model_for(static_cast<std::size_t>(state.range(0)),
                          static_cast<std::size_t>(state.range(1)));
   auto real = policy_for(model, 0);
@@ -330,12 +359,6 @@ void register_all() {
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--learn-peak") == 0) return learn_peak(argv[2]);
-  // A process learns a log once, so its large buffers are fresh pages from
-  // the kernel. glibc's adaptive threshold would instead keep buffers under
-  // 32 MB on the heap between iterations (warm, and faster than any real
-  // run) and map larger ones afresh: a fixed threshold maps every large
-  // buffer in every iteration, at every size alike.
-  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -36,11 +36,13 @@ c_unit=$(column "$learning" time_unit)
 c_events=$(column "$learning" events)
 m_events=$(column "$memory" events)
 m_peak=$(column "$memory" peak_MB)
+m_file=$(column "$memory" file_MB)
 for a in 10 50 200; do
   grep "^\"BM_LearnFromText/$a/" "$learning" | awk -F, -v t="$c_time" -v u="$c_unit" -v e="$c_events" '
     { s = $t; if ($u == "ms") s /= 1e3; else if ($u == "us") s /= 1e6; else if ($u == "ns") s /= 1e9;
       print $e, s }' >"$out/learn_a$a.dat"
-  grep "^\"BM_PeakMemory/$a/" "$memory" | awk -F, -v e="$m_events" -v p="$m_peak" '{ print $e, $p }' \
+  grep "^\"BM_PeakMemory/$a/" "$memory" | awk -F, -v e="$m_events" -v p="$m_peak" -v f="$m_file" \
+    '{ print $e, $p, $f }' \
     >"$out/memory_a$a.dat"
 done
 
@@ -63,7 +65,7 @@ set title "Peak resident memory while learning"
 plot "$out/memory_a10.dat" using 1:2 with linespoints title "A = 10", \
      "$out/memory_a50.dat" using 1:2 with linespoints title "A = 50", \
      "$out/memory_a200.dat" using 1:2 with linespoints title "A = 200", \
-     "$out/memory_a50.dat" using 1:(\$1*16/1e6) with lines dashtype 2 title "16 B/event target (above the file)"
+     "$out/memory_a50.dat" using 1:(\$3+\$1*16/1e6) with lines dashtype 2 title "target: the file + 16 B/event (A = 50)"
 unset multiplot
 GNUPLOT
 echo "wrote docs/performance.png and $out/*.csv"
