@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <ostream>
+#include <span>
 #include <streambuf>
 
 #include "precon/error.hpp"
@@ -35,10 +36,19 @@ Location position_to_location(std::string_view text, std::size_t byte,
   return Location{file, line, column};
 }
 
-// FNV-1a of what is written to it, without keeping it: a model's compact
-// dump is as large as its demonstrations.
-class Fnv1aBuffer : public std::streambuf {
+// FNV-1a, fed in pieces: a model's compact form is as large as its
+// demonstrations and is hashed without being kept.
+class Fnv1a {
  public:
+  Fnv1a& operator+=(std::string_view text) {
+    for (unsigned char c : text) {
+      hash_ ^= c;
+      hash_ *= 0x100000001b3ULL;
+    }
+    return *this;
+  }
+  Fnv1a& operator+=(char c) { return *this += std::string_view(&c, 1); }
+
   [[nodiscard]] std::string hex() const {
     static const char* kHex = "0123456789abcdef";
     std::string out = "fnv1a64:";
@@ -46,37 +56,37 @@ class Fnv1aBuffer : public std::streambuf {
     return out;
   }
 
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+// An output stream's buffer that feeds an Fnv1a: nlohmann::json dumps into
+// it without building the text.
+class HashingBuffer : public std::streambuf {
+ public:
+  explicit HashingBuffer(Fnv1a& hash) : hash_(hash) {}
+
  protected:
   int_type overflow(int_type c) override {
-    if (c != traits_type::eof()) add(static_cast<unsigned char>(c));
+    if (c != traits_type::eof()) hash_ += static_cast<char>(c);
     return traits_type::not_eof(c);
   }
   std::streamsize xsputn(const char* s, std::streamsize n) override {
-    for (std::streamsize i = 0; i < n; ++i) add(static_cast<unsigned char>(s[i]));
+    hash_ += std::string_view(s, static_cast<std::size_t>(n));
     return n;
   }
 
  private:
-  void add(unsigned char c) {
-    hash_ ^= c;
-    hash_ *= 0x100000001b3ULL;
-  }
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+  Fnv1a& hash_;
 };
 
 // FNV-1a over the compact dump of everything but the checksum itself: any
 // change to the content changes it. `object` has no "checksum".
 std::string content_checksum(const json& object) {
-  Fnv1aBuffer hash;
-  std::ostream out(&hash);
+  Fnv1a hash;
+  HashingBuffer buffer(hash);
+  std::ostream out(&buffer);
   out << object;
-  return hash.hex();
-}
-
-// The same checksum over text already in its compact form.
-std::string checksum_of(std::string_view compact) {
-  Fnv1aBuffer hash;
-  hash.sputn(compact.data(), static_cast<std::streamsize>(compact.size()));
   return hash.hex();
 }
 
@@ -104,59 +114,77 @@ const json& field(const json& object, const char* key, const std::string& file) 
 
 namespace {
 
-// `text` as nlohmann::json writes a string; plain text (the usual step
-// notation) is quoted without building a json value.
-std::string json_string(const std::string& text) {
-  bool plain = std::all_of(text.begin(), text.end(), [](char c) {
+// True when nlohmann::json writes `text` as it is, between quotes.
+bool is_plain(std::string_view text) {
+  return std::all_of(text.begin(), text.end(), [](char c) {
     auto byte = static_cast<unsigned char>(c);
     return byte >= 0x20 && byte < 0x80 && c != '"' && c != '\\';
   });
-  if (!plain) return json(text).dump();
-  std::string out;
-  out.reserve(text.size() + 2);
-  out += '"';
-  out += text;
-  out += '"';
-  return out;
 }
 
-// The demonstrations as step notation, written from the event log (one text
-// per distinct step, so no Step is built), each already a JSON string.
-std::vector<std::string> demonstration_strings(const Model& model) {
-  const EventLog& log = model.event_log();
-  const auto& behaviors = model.catalogue().behaviors();
-  std::vector<std::string> text(log.symbol_count());
-  for (std::uint32_t s = 0; s < text.size(); ++s) {
-    const Symbol& symbol = log.symbol(s);
-    text[s] = format_step(behaviors[symbol.behavior].id, symbol.amount);
-  }
-  std::vector<std::string> out;
-  out.reserve(log.demonstration_count());
-  std::string line;
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    line.clear();
-    for (std::uint32_t s : log.demonstration(d)) {
-      if (!line.empty()) line += ' ';
-      line += text[s];
+// The demonstrations in step notation as JSON strings, written from the
+// event log: one text per distinct step, so neither a Step nor a json value
+// is built per demonstration.
+class DemonstrationTexts {
+ public:
+  explicit DemonstrationTexts(const Model& model) : log_(model.event_log()) {
+    const auto& behaviors = model.catalogue().behaviors();
+    for (std::uint32_t s = 0; s < log_.symbol_count(); ++s) {
+      const Symbol& symbol = log_.symbol(s);
+      text_.push_back(format_step(behaviors[symbol.behavior].id, symbol.amount));
+      plain_.push_back(is_plain(text_.back()) ? 1 : 0);
     }
-    out.push_back(json_string(line));
   }
-  return out;
-}
+
+  [[nodiscard]] std::size_t size() const { return log_.demonstration_count(); }
+
+  // Demonstration d as a JSON string.
+  template <class Out>
+  void write(Out& out, std::size_t d) const {
+    auto steps = log_.demonstration(d);
+    // Steps joined by spaces are plain when every step is.
+    bool plain = std::all_of(steps.begin(), steps.end(),
+                             [&](std::uint32_t s) { return plain_[s] != 0; });
+    if (plain) {
+      out += '"';
+      join(out, steps);
+      out += '"';
+      return;
+    }
+    std::string line;
+    join(line, steps);
+    out += json(line).dump();
+  }
+
+ private:
+  template <class Out>
+  void join(Out& out, std::span<const std::uint32_t> steps) const {
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      if (i > 0) out += ' ';
+      out += text_[steps[i]];
+    }
+  }
+
+  const EventLog& log_;
+  std::vector<std::string> text_;  // per symbol
+  std::vector<char> plain_;        // per symbol
+};
 
 // Writes `root` with a "demonstrations" array spliced in at its place among
 // the keys, exactly as nlohmann::json would dump the whole object (compact,
-// or with 2-space indentation): a model's demonstrations are most of its
-// size, and a json value per demonstration costs more than learning them.
-void write_model_object(std::string& out, const json& root,
-                        const std::vector<std::string>& demonstrations, bool pretty) {
+// or with 2-space indentation), into `out`: a string, or an Fnv1a for the
+// checksum. A model's demonstrations are most of its size, and a json value
+// per demonstration costs more than learning them.
+template <class Out>
+void write_model_object(Out& out, const json& root,
+                        const DemonstrationTexts& demonstrations, bool pretty) {
   const std::string_view kKey = "demonstrations";
-  const char* separator = pretty ? ",\n  " : ",";
-  const char* colon = pretty ? ": " : ":";
+  const std::string_view separator = pretty ? ",\n  " : ",";
+  const std::string_view colon = pretty ? ": " : ":";
   bool first = true;
   bool spliced = false;
   auto begin_member = [&](std::string_view key) {
-    out += first ? (pretty ? "{\n  " : "{") : separator;
+    out += first ? std::string_view(pretty ? "{\n  " : "{") : separator;
     first = false;
     out += '"';
     out += key;
@@ -165,15 +193,15 @@ void write_model_object(std::string& out, const json& root,
   };
   auto write_demonstrations = [&] {
     begin_member(kKey);
-    if (demonstrations.empty()) {
-      out += "[]";
+    if (demonstrations.size() == 0) {
+      out += std::string_view("[]");
     } else {
-      out += pretty ? "[\n    " : "[";
-      for (std::size_t i = 0; i < demonstrations.size(); ++i) {
-        if (i > 0) out += pretty ? ",\n    " : ",";
-        out += demonstrations[i];
+      out += std::string_view(pretty ? "[\n    " : "[");
+      for (std::size_t d = 0; d < demonstrations.size(); ++d) {
+        if (d > 0) out += std::string_view(pretty ? ",\n    " : ",");
+        demonstrations.write(out, d);
       }
-      out += pretty ? "\n  ]" : "]";
+      out += std::string_view(pretty ? "\n  ]" : "]");
     }
     spliced = true;
   };
@@ -188,11 +216,11 @@ void write_model_object(std::string& out, const json& root,
     // (a dumped string never holds a raw newline).
     for (char c : value.dump(2)) {
       out += c;
-      if (c == '\n') out += "  ";
+      if (c == '\n') out += std::string_view("  ");
     }
   }
   if (!spliced) write_demonstrations();
-  out += pretty ? "\n}" : "}";
+  out += std::string_view(pretty ? "\n}" : "}");
 }
 
 }  // namespace
@@ -215,11 +243,11 @@ std::string save_model(const Model& model) {
               {"catalogue_given", task.catalogue_given},
               {"behaviors", behaviors},
               {"learned", learned_json(model)}};
-  std::vector<std::string> demonstrations = demonstration_strings(model);
+  DemonstrationTexts demonstrations(model);
+  Fnv1a hash;
+  write_model_object(hash, out, demonstrations, /*pretty=*/false);
+  out["checksum"] = hash.hex();
   std::string text;
-  write_model_object(text, out, demonstrations, /*pretty=*/false);
-  out["checksum"] = checksum_of(text);
-  text.clear();
   write_model_object(text, out, demonstrations, /*pretty=*/true);
   text += '\n';
   return text;

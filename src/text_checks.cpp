@@ -41,45 +41,31 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
   return length;
 }
 
-// True when `text` passes check_text, found without tracking lines and
-// columns: eight bytes at a time while they are ASCII and not NUL, and no
-// line longer in bytes than the limit in characters. Event logs are
-// millions of lines; only a text that fails is read again to say where.
-bool is_clean_text(std::string_view text) {
+// True when the eight bytes at text[i] are ASCII characters other than NUL
+// and newline: each moves the column by one. Event logs are millions of
+// lines, so check_text takes them eight at a time.
+bool is_plain_word(std::string_view text, std::size_t i) {
   constexpr std::uint64_t kLow = 0x0101010101010101ULL;
   constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
-  for (std::size_t i = 0; i < text.size();) {
-    if (i + 8 <= text.size()) {
-      std::uint64_t word = 0;
-      std::memcpy(&word, text.data() + i, 8);
-      bool has_zero = ((word - kLow) & ~word & kHigh) != 0;
-      if (!has_zero && (word & kHigh) == 0) {
-        i += 8;
-        continue;
-      }
-    }
-    if (text[i] == '\0') return false;
-    std::size_t length = utf8_length(text, i);
-    if (length == 0) return false;
-    i += length;
-  }
-  std::size_t line_start = 0;
-  while (true) {
-    std::size_t end = text.find('\n', line_start);
-    if (end == std::string_view::npos) end = text.size();
-    if (end - line_start >= static_cast<std::size_t>(kMaxLineBytes)) return false;
-    if (end == text.size()) return true;
-    line_start = end + 1;
-  }
+  auto has_zero_byte = [&](std::uint64_t w) { return ((w - kLow) & ~w & kHigh) != 0; };
+  if (i + 8 > text.size()) return false;
+  std::uint64_t word = 0;
+  std::memcpy(&word, text.data() + i, 8);
+  return (word & kHigh) == 0 && !has_zero_byte(word) &&
+         !has_zero_byte(word ^ (kLow * static_cast<unsigned char>('\n')));
 }
 
 }  // namespace
 
 void check_text(std::string_view text, const std::string& file) {
-  if (is_clean_text(text)) return;
   int line = 1;
   int column = 1;
   for (std::size_t i = 0; i < text.size();) {
+    if (column + 8 <= kMaxLineBytes && is_plain_word(text, i)) {
+      column += 8;
+      i += 8;
+      continue;
+    }
     if (text[i] == '\0') {
       throw Error("binary data (a NUL byte): expected a text file",
                   Location{file, line, column});
