@@ -206,7 +206,7 @@ void write_model_object(Out& out, const json& root,
     spliced = true;
   };
   for (const auto& [key, value] : root.items()) {
-    if (!spliced && key > kKey) write_demonstrations();
+    if (!spliced && std::string_view(key).compare(kKey) > 0) write_demonstrations();
     begin_member(key);
     if (!pretty) {
       out += value.dump();
