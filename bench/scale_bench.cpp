@@ -136,6 +136,44 @@ void BM_LearnFromText(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events);
 }
 
+// The linearity target: learning the log of N demonstrations against the
+// log of half as many, the two timed one after the other in each iteration
+// so that a neighbour's load on the machine weighs on both alike.
+// time_ratio is the median over iterations of t(N) / t(N / 2); per_event the
+// same divided by the ratio of their events (a little off 2).
+void BM_LearnDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  // Both held here: corpus() may drop one to make room for the other.
+  const std::string half =
+      precon::generated_text(precon::TaskGenerator(generate_options(a, n / 2)));
+  const std::string whole =
+      precon::generated_text(precon::TaskGenerator(generate_options(a, n)));
+  auto learn = [](const std::string& text, std::size_t& events) {
+    auto start = Clock::now();
+    auto model = precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
+    events = model.event_log().step_count();
+    benchmark::DoNotOptimize(model);
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  std::vector<double> ratios;
+  std::size_t half_events = 0;
+  std::size_t whole_events = 0;
+  for (auto _ : state) {
+    double t_half = learn(half, half_events);
+    double t_whole = learn(whole, whole_events);
+    ratios.push_back(t_whole / t_half);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  double ratio = ratios[ratios.size() / 2];
+  double event_ratio =
+      static_cast<double>(whole_events) / static_cast<double>(half_events);
+  state.counters["time_ratio"] = ratio;
+  state.counters["event_ratio"] = event_ratio;
+  state.counters["per_event"] = ratio / event_ratio;
+}
+
 // VmHWM (peak resident set) of this process, in bytes.
 std::size_t peak_resident() {
   std::ifstream status("/proc/self/status");
@@ -323,6 +361,15 @@ void register_all() {
           ->Iterations(1)
           ->Unit(benchmark::kMillisecond);
     }
+  }
+  // Each A's largest log against its half (quick: N = 1,000 against 500).
+  for (auto a : sizes_a) {
+    std::int64_t top = full ? max_events / a : 1000;
+    if (top >= 1000000) top = 1000000;
+    benchmark::RegisterBenchmark("BM_LearnDoubling", BM_LearnDoubling)
+        ->Args({a, top})
+        ->Iterations(full ? 7 : 3)
+        ->Unit(benchmark::kMillisecond);
   }
   // next(): imitate over every size; generalize up to A = 200 instances.
   for (auto a : sizes_a) {

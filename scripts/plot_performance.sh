@@ -21,6 +21,7 @@ bench() {
 # PLOT_ONLY=1 redraws from the CSV files already there.
 if [ -z "${PLOT_ONLY:-}" ]; then
   bench 'BM_Parse|BM_LearnFromText' learning.csv
+  bench 'BM_LearnDoubling' doubling.csv
   bench 'BM_PeakMemory' memory.csv
   bench 'BM_NextLatency' latency.csv
   bench 'BM_Execute|BM_CheckImitate' execution.csv

@@ -235,7 +235,8 @@ std::size_t UnitLog::StepHash::operator()(const UnitStep& step) const noexcept {
   return static_cast<std::size_t>(h ^ (h >> 29));
 }
 
-void UnitLog::reserve_steps(std::size_t steps) {
+void UnitLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {
+  starts_.reserve(demonstrations + 1);
   steps_.reserve(steps);
   detail::advise_huge_pages(steps_.data(), steps_.capacity() * sizeof(std::uint32_t));
 }
@@ -349,7 +350,7 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   out.units = make_units(neighbours.chains(), seen, catalogue, membership);
 
   out.demonstrations = std::make_shared<UnitLog>();
-  out.demonstrations->reserve_steps(log.step_count());
+  out.demonstrations->reserve_steps(log.step_count(), log.demonstration_count());
   UnitWriter writer(log, out.units, membership, *out.demonstrations);
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     writer.write(reader.read(log.demonstration(d)), static_cast<std::uint32_t>(d));

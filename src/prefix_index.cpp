@@ -4,79 +4,87 @@
 #include <bit>
 #include <limits>
 
+#include "src/huge_pages.hpp"
+
 namespace precon {
 
-// Adds demonstrations one at a time, as the thesis builds its graphs: a new
-// demonstration follows the tree while it agrees with it, and where it meets
-// another's tail the shared step becomes a node.
+namespace {
+
+// Asks for the cache line at `address` ahead of its use: the reads of a
+// partition pass are independent, so many can be in flight at once.
+inline void prefetch(const void* address) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+
+}  // namespace
+
+// Builds the tree top-down, as a most-significant-digit radix sort of the
+// demonstrations: those through a node are partitioned by the unit they take
+// next; a part of two or more is a child node, a part of one the tail of its
+// demonstration. A pass reads independent places in the log, so the memory
+// system fetches many at once, where adding demonstrations one at a time, as
+// the thesis builds its graphs, waits on each node of each walk in turn. The
+// partition is stable, so every part keeps its demonstrations in order and
+// the rules that name the earliest demonstration (a tie between unit steps,
+// the order of ends) come out as they would one demonstration at a time.
 class PrefixIndex::Builder {
  public:
-  explicit Builder(const UnitLog& log) : log_(log) {
-    nodes_.push_back(Node{kNone, 0, 0});
+  Builder(const UnitLog& log, PrefixIndex& index) : log_(log), index_(index) {
+    // Keys by symbol, in a flat table the partition passes read.
+    std::uint32_t top = kEnds;
+    key_of_.reserve(log.symbol_count());
+    for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+      key_of_.push_back(log.unit_of(s) + 1);
+      top = std::max(top, key_of_.back());
+    }
+    count_.assign(top + 1, 0);
   }
 
-  void add(std::uint32_t demo) {
-    auto sequence = log_.demonstration(demo);
-    std::uint32_t node = 0;
-    for (std::uint32_t i = 0;; ++i) {
-      if (i == sequence.size()) {
-        end_at(node, demo);
-        return;
-      }
-      std::uint32_t step = sequence[i];
-      std::uint32_t e = find_edge(node, log_.unit_of(step));
-      if (e == kNone) {
-        add_edge(node, log_.unit_of(step), demo, step);
-        return;
-      }
-      if (edges_[e].count == 1) split_tail(e, i + 1);
-      vote(e, step);
-      ++edges_[e].count;
-      node = edges_[e].to;
+  void build() {
+    auto demos = static_cast<std::uint32_t>(log_.demonstration_count());
+    // Room for a node per demonstration and an edge per node and tail, more
+    // than a log of many demonstrations needs (a long prefix that only a few
+    // share needs more: the vectors then grow). Room never written costs
+    // address space, not memory, and spares the copies of growing.
+    reserve(index_.depth_, demos + 1);
+    reserve(index_.first_edge_, demos + 2);
+    reserve(index_.first_end_, demos + 2);
+    reserve(index_.edges_, 2 * std::size_t{demos});
+    reserve(index_.ending_, demos);
+    for (auto& buffer : walks_) reserve(buffer, demos);
+    for (auto& buffer : steps_) reserve(buffer, demos);
+    for (auto& buffer : walks_) buffer.resize(demos);
+    for (auto& buffer : steps_) buffer.resize(demos);
+    for (std::uint32_t d = 0; d < demos; ++d) walks_[0][d] = d;
+    index_.first_edge_.assign(1, 0);
+    index_.first_end_.assign(1, 0);
+    pending_.push_back(Pending{0, demos, 0, kNone, 0});
+    while (!pending_.empty()) {
+      Pending node = pending_.back();
+      pending_.pop_back();
+      add_node(node);
     }
-  }
-
-  void finish(PrefixIndex& index) {
-    index.first_edge_.assign(1, 0);
-    index.edges_.clear();
-    index.depth_.clear();
-    index.first_end_.assign(1, 0);
-    std::vector<PrefixIndex::Edge> edges;
-    for (const Node& node : nodes_) {
-      edges.clear();
-      for (std::uint32_t e = node.first; e != kNone; e = edges_[e].sibling) {
-        const Edge& edge = edges_[e];
-        edges.push_back(
-            PrefixIndex::Edge{edge.unit, edge.count, most_common(edge), edge.to});
-      }
-      std::sort(edges.begin(), edges.end(),
-                [](const auto& a, const auto& b) { return a.unit < b.unit; });
-      index.edges_.insert(index.edges_.end(), edges.begin(), edges.end());
-      index.first_edge_.push_back(static_cast<std::uint32_t>(index.edges_.size()));
-      index.depth_.push_back(node.depth);
-      index.first_end_.push_back(index.first_end_.back() + node.ends);
-    }
-    // Demonstrations by the node they end at, each node's in order.
-    index.ending_.resize(ends_.size());
-    std::vector<std::uint32_t> next(index.first_end_.begin(), index.first_end_.end() - 1);
-    for (auto [node, demo] : ends_) index.ending_[next[node]++] = demo;
   }
 
  private:
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // The step of a demonstration that ends at the node, and its key: before
+  // every unit.
+  static constexpr std::uint32_t kEnded = kNone;
+  static constexpr std::uint32_t kEnds = 0;
 
-  struct Node {
-    std::uint32_t first;  // its first edge; the rest follow `sibling`
-    std::uint32_t ends;
+  // A node still to partition: walks_[buffer][begin, end) share its prefix of
+  // `depth` units; edges_[edge] leads to it (kNone for the root).
+  struct Pending {
+    std::uint32_t begin;
+    std::uint32_t end;
     std::uint32_t depth;
-  };
-  struct Edge {
-    UnitId unit;
-    std::uint32_t count;
-    std::uint32_t to;  // a node, or with count 1 the demonstration of the tail
-    std::uint32_t sibling;
-    std::uint32_t lead;   // the unit step of the first demonstration through it
-    std::uint32_t tally;  // kNone while every demonstration used `lead`
+    std::uint32_t edge;
+    std::uint32_t buffer;
   };
   // Distinct unit steps through an edge, in order of first use.
   struct Vote {
@@ -84,80 +92,152 @@ class PrefixIndex::Builder {
     std::uint32_t count;
   };
 
-  std::uint32_t find_edge(std::uint32_t node, UnitId unit) const {
-    std::uint32_t e = nodes_[node].first;
-    while (e != kNone && edges_[e].unit != unit) e = edges_[e].sibling;
-    return e;
+  // Room for `size` elements in fresh memory, on huge pages where the
+  // system offers them.
+  template <typename T>
+  static void reserve(std::vector<T>& buffer, std::size_t size) {
+    buffer.reserve(size);
+    detail::advise_huge_pages(buffer.data(), buffer.capacity() * sizeof(T));
   }
 
-  void add_edge(std::uint32_t node, UnitId unit, std::uint32_t demo, std::uint32_t step) {
-    edges_.push_back(Edge{unit, 1, demo, nodes_[node].first, step, kNone});
-    nodes_[node].first = static_cast<std::uint32_t>(edges_.size() - 1);
+  std::uint32_t key(std::uint32_t step) const {
+    return step == kEnded ? kEnds : key_of_[step];
   }
 
-  // A second demonstration takes edge e: the tail it started moves one node down.
-  void split_tail(std::uint32_t e, std::uint32_t depth) {
-    std::uint32_t demo = edges_[e].to;
-    auto child = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back(Node{kNone, 0, depth});
-    edges_[e].to = child;
-    auto rest = log_.demonstration(demo);
-    if (depth == rest.size()) {
-      end_at(child, demo);
-    } else {
-      add_edge(child, log_.unit_of(rest[depth]), demo, rest[depth]);
+  void add_node(Pending node) {
+    auto id = static_cast<std::uint32_t>(index_.depth_.size());
+    if (node.edge != kNone) index_.edges_[node.edge].to = id;
+    index_.depth_.push_back(node.depth);
+    node.buffer = partition(node);
+    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    std::uint32_t at = node.begin;
+    while (at < node.end && steps[at] == kEnded) index_.ending_.push_back(walks[at++]);
+    index_.first_end_.push_back(static_cast<std::uint32_t>(index_.ending_.size()));
+    std::size_t first_child = pending_.size();
+    while (at < node.end) {
+      std::uint32_t part_end = at + 1;
+      while (part_end < node.end && key(steps[part_end]) == key(steps[at])) ++part_end;
+      add_edge(node, at, part_end);
+      at = part_end;
     }
+    index_.first_edge_.push_back(static_cast<std::uint32_t>(index_.edges_.size()));
+    // Children are taken in unit order.
+    std::reverse(pending_.begin() + static_cast<std::ptrdiff_t>(first_child),
+                 pending_.end());
   }
 
-  void end_at(std::uint32_t node, std::uint32_t demo) {
-    ++nodes_[node].ends;
-    ends_.push_back({node, demo});
-  }
-
-  void vote(std::uint32_t e, std::uint32_t step) {
-    Edge& edge = edges_[e];
-    if (edge.tally == kNone) {
-      if (step == edge.lead) return;
-      edge.tally = static_cast<std::uint32_t>(tallies_.size());
-      tallies_.push_back({Vote{edge.lead, edge.count}, Vote{step, 1}});
+  // The edge for the part [begin, end) of `node`, all taking one unit.
+  void add_edge(const Pending& node, std::uint32_t begin, std::uint32_t end) {
+    std::uint32_t count = end - begin;
+    std::uint32_t step = most_common(steps_[node.buffer], begin, end);
+    UnitId unit = log_.unit_of(step);
+    if (count == 1) {
+      index_.edges_.push_back(
+          PrefixIndex::Edge{unit, 1, step, walks_[node.buffer][begin]});
       return;
     }
-    auto& votes = tallies_[edge.tally];
-    for (auto& v : votes) {
-      if (v.step == step) {
-        ++v.count;
-        return;
-      }
-    }
-    votes.push_back(Vote{step, 1});
+    auto edge = static_cast<std::uint32_t>(index_.edges_.size());
+    index_.edges_.push_back(PrefixIndex::Edge{unit, count, step, kNone});
+    pending_.push_back(Pending{begin, end, node.depth + 1, edge, node.buffer});
   }
 
-  // The amounts most demonstrations used; ties go to the earliest.
-  std::uint32_t most_common(const Edge& edge) const {
-    if (edge.tally == kNone) return edge.lead;
-    const Vote* best = nullptr;
-    for (const auto& v : tallies_[edge.tally]) {
-      if (best == nullptr || v.count > best->count) best = &v;
+  // Orders the node's walks by the unit each takes at its depth (ends
+  // first), stably, with that step beside each; returns the buffer that holds
+  // them.
+  std::uint32_t partition(const Pending& node) {
+    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    // Two reads per walk depend on each other (where its demonstration
+    // starts, then its step): the first is fetched twice as far ahead.
+    constexpr std::uint32_t kAhead = 16;
+    const std::uint64_t* starts = log_.starts().data();
+    const std::uint32_t* log_steps = log_.steps();
+    present_.clear();
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
+      if (i + 2 * kAhead < node.end) prefetch(starts + walks[i + 2 * kAhead]);
+      if (i + kAhead < node.end) {
+        std::uint32_t ahead = walks[i + kAhead];
+        if (node.depth < starts[ahead + 1] - starts[ahead]) {
+          prefetch(log_steps + starts[ahead] + node.depth);
+        }
+      }
+      std::uint64_t at = starts[walks[i]] + node.depth;
+      steps[i] = at < starts[walks[i] + 1] ? log_steps[at] : kEnded;
+      if (count_[key(steps[i])]++ == 0) present_.push_back(key(steps[i]));
+    }
+    if (present_.size() == 1) {
+      count_[present_.front()] = 0;
+      return node.buffer;
+    }
+    return sort_by_key(node);
+  }
+
+  // A stable counting sort of the node's walks by key into the other buffer,
+  // over the keys they have (counted by `partition`).
+  std::uint32_t sort_by_key(const Pending& node) {
+    std::sort(present_.begin(), present_.end());
+    std::uint32_t offset = node.begin;
+    for (std::uint32_t key : present_) {
+      std::uint32_t n = count_[key];
+      count_[key] = offset;
+      offset += n;
+    }
+    std::uint32_t other = 1 - node.buffer;
+    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
+      std::uint32_t to = count_[key(steps[i])]++;
+      walks_[other][to] = walks[i];
+      steps_[other][to] = steps[i];
+    }
+    for (std::uint32_t key : present_) count_[key] = 0;
+    return other;
+  }
+
+  // The unit step most of steps[begin, end) are; ties go to the earliest.
+  std::uint32_t most_common(const std::vector<std::uint32_t>& steps, std::uint32_t begin,
+                            std::uint32_t end) {
+    std::uint32_t lead = steps[begin];
+    std::uint32_t i = begin + 1;
+    while (i < end && steps[i] == lead) ++i;
+    if (i == end) return lead;
+    votes_.assign(1, Vote{lead, i - begin});
+    for (; i < end; ++i) {
+      auto v = std::find_if(votes_.begin(), votes_.end(),
+                            [&](const Vote& vote) { return vote.step == steps[i]; });
+      if (v == votes_.end()) {
+        votes_.push_back(Vote{steps[i], 1});
+      } else {
+        ++v->count;
+      }
+    }
+    const Vote* best = &votes_.front();
+    for (const Vote& v : votes_) {
+      if (v.count > best->count) best = &v;
     }
     return best->step;
   }
 
   const UnitLog& log_;
-  std::vector<Node> nodes_;
-  std::vector<Edge> edges_;
-  std::vector<std::vector<Vote>> tallies_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends_;  // (node, demonstration)
+  PrefixIndex& index_;
+  std::vector<std::uint32_t> key_of_;  // per symbol: its unit + 1
+  // Two buffers of the demonstrations being placed ("walks"), each with the
+  // step every one takes at its node's depth: a partition moves a node's
+  // walks from one buffer to the other.
+  std::vector<std::uint32_t> walks_[2];
+  std::vector<std::uint32_t> steps_[2];
+  std::vector<std::uint32_t> count_;    // per key: the walks with it, then where they go
+  std::vector<std::uint32_t> present_;  // the keys of the node being partitioned
+  std::vector<Vote> votes_;
+  std::vector<Pending> pending_;
 };
 
 PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
 
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations)
     : log_(std::move(demonstrations)) {
-  Builder builder(*log_);
-  for (std::size_t d = 0; d < log_->demonstration_count(); ++d) {
-    builder.add(static_cast<std::uint32_t>(d));
-  }
-  builder.finish(*this);
+  Builder(*log_, *this).build();
 }
 
 std::optional<PrefixIndex::Cursor> PrefixIndex::step(Cursor at, UnitId unit) const {

@@ -31,21 +31,33 @@ bool starts_with(const std::vector<UnitId>& sequence, const std::vector<UnitId>&
          std::equal(prefix.begin(), prefix.end(), sequence.begin());
 }
 
-// Checks find, next, ends and demonstrations_from after `history` against a
-// scan of `demos`.
-void expect_index_answers(const PrefixIndex& index,
+// The unit step most of `steps` are; a tie goes to the one used first.
+std::uint32_t most_common(const std::vector<std::uint32_t>& steps) {
+  std::map<std::uint32_t, std::size_t> count;
+  for (std::uint32_t s : steps) ++count[s];
+  std::uint32_t best = steps.front();
+  for (std::uint32_t s : steps) {
+    if (count[s] > count[best]) best = s;
+  }
+  return best;
+}
+
+// Checks find, next (units, counts and most common steps), ends and
+// demonstrations_from after `history` against a scan of `demos`, the units
+// of the demonstrations in `log`.
+void expect_index_answers(const PrefixIndex& index, const UnitLog& log,
                           const std::vector<std::vector<UnitId>>& demos,
                           const std::vector<UnitId>& history) {
   std::vector<std::size_t> starting;
   std::size_t ending = 0;
-  std::map<UnitId, std::size_t> following;
+  std::map<UnitId, std::vector<std::uint32_t>> following;  // their steps in order
   for (std::size_t d = 0; d < demos.size(); ++d) {
     if (!starts_with(demos[d], history)) continue;
     starting.push_back(d);
     if (demos[d].size() == history.size()) {
       ++ending;
     } else {
-      ++following[demos[d][history.size()]];
+      following[demos[d][history.size()]].push_back(log.demonstration(d)[history.size()]);
     }
   }
   auto at = index.find(history);
@@ -53,9 +65,15 @@ void expect_index_answers(const PrefixIndex& index,
   if (!at) return;
   RC_ASSERT(index.demonstrations_from(*at) == starting);
   RC_ASSERT(index.ends(*at) == ending);
-  std::map<UnitId, std::size_t> next;
-  for (const PrefixEdge& e : index.next(*at)) next[e.unit] = e.count;
-  RC_ASSERT(next == following);
+  std::vector<PrefixEdge> next = index.next(*at);
+  RC_ASSERT(next.size() == following.size());
+  auto expected = following.begin();
+  for (const PrefixEdge& e : next) {
+    RC_ASSERT(e.unit == expected->first);
+    RC_ASSERT(e.count == expected->second.size());
+    RC_ASSERT(e.step == most_common(expected->second));
+    ++expected;
+  }
 }
 
 rc::Gen<std::string> demonstrations() {
@@ -87,11 +105,29 @@ RC_GTEST_PROP(PrefixIndex, AnswersAsAScanOfTheDemonstrations, ()) {
     for (std::size_t length = 0; length <= demos[d].size(); ++length) {
       std::vector<UnitId> history(demos[d].begin(),
                                   demos[d].begin() + static_cast<std::ptrdiff_t>(length));
-      expect_index_answers(index, demos, history);
+      expect_index_answers(index, log, demos, history);
       history.push_back(*rc::gen::inRange<UnitId>(0, model.units().size()));
-      expect_index_answers(index, demos, history);
+      expect_index_answers(index, log, demos, history);
     }
   }
+}
+
+// The tree has a node for the empty history and for each history that two or
+// more demonstrations begin with, and no other.
+RC_GTEST_PROP(PrefixIndex, HasANodePerSharedPrefix, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  const UnitLog& log = model.unit_log();
+  std::map<std::vector<UnitId>, std::size_t> sharing;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    std::vector<UnitId> demo = units_of(log, d);
+    for (std::size_t length = 1; length <= demo.size(); ++length) {
+      ++sharing[std::vector<UnitId>(demo.begin(),
+                                    demo.begin() + static_cast<std::ptrdiff_t>(length))];
+    }
+  }
+  std::size_t shared = 0;
+  for (const auto& [prefix, count] : sharing) shared += count >= 2 ? 1 : 0;
+  RC_ASSERT(model.prefix_index().node_count() == shared + 1);
 }
 
 // Stepping one unit at a time reaches the same place as finding the whole
