@@ -59,7 +59,10 @@ class PrefixIndex::Builder {
     for (auto& buffer : steps_) reserve(buffer, demos);
     for (auto& buffer : walks_) buffer.resize(demos);
     for (auto& buffer : steps_) buffer.resize(demos);
-    for (std::uint32_t d = 0; d < demos; ++d) walks_[0][d] = d;
+    for (std::uint32_t d = 0; d < demos; ++d) {
+      auto steps = log_.demonstration(d);
+      walks_[0][d] = Walk{steps.data(), static_cast<std::uint32_t>(steps.size()), d};
+    }
     index_.first_edge_.assign(1, 0);
     index_.first_end_.assign(1, 0);
     pending_.push_back(Pending{0, demos, 0, kNone, 0});
@@ -77,6 +80,13 @@ class PrefixIndex::Builder {
   static constexpr std::uint32_t kEnded = kNone;
   static constexpr std::uint32_t kEnds = 0;
 
+  // A demonstration being placed: where its steps are, and its number. Kept
+  // beside it so that a pass reads only the log's lines it needs.
+  struct Walk {
+    const std::uint32_t* steps;
+    std::uint32_t length;
+    std::uint32_t demo;
+  };
   // A node still to partition: walks_[buffer][begin, end) share its prefix of
   // `depth` units; edges_[edge] leads to it (kNone for the root).
   struct Pending {
@@ -109,10 +119,11 @@ class PrefixIndex::Builder {
     if (node.edge != kNone) index_.edges_[node.edge].to = id;
     index_.depth_.push_back(node.depth);
     node.buffer = partition(node);
-    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    const std::vector<Walk>& walks = walks_[node.buffer];
     const std::vector<std::uint32_t>& steps = steps_[node.buffer];
     std::uint32_t at = node.begin;
-    while (at < node.end && steps[at] == kEnded) index_.ending_.push_back(walks[at++]);
+    while (at < node.end && steps[at] == kEnded)
+      index_.ending_.push_back(walks[at++].demo);
     index_.first_end_.push_back(static_cast<std::uint32_t>(index_.ending_.size()));
     std::size_t first_child = pending_.size();
     while (at < node.end) {
@@ -134,7 +145,7 @@ class PrefixIndex::Builder {
     UnitId unit = log_.unit_of(step);
     if (count == 1) {
       index_.edges_.push_back(
-          PrefixIndex::Edge{unit, 1, step, walks_[node.buffer][begin]});
+          PrefixIndex::Edge{unit, 1, step, walks_[node.buffer][begin].demo});
       return;
     }
     auto edge = static_cast<std::uint32_t>(index_.edges_.size());
@@ -146,24 +157,16 @@ class PrefixIndex::Builder {
   // first), stably, with that step beside each; returns the buffer that holds
   // them.
   std::uint32_t partition(const Pending& node) {
-    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    const std::vector<Walk>& walks = walks_[node.buffer];
     std::vector<std::uint32_t>& steps = steps_[node.buffer];
-    // Two reads per walk depend on each other (where its demonstration
-    // starts, then its step): the first is fetched twice as far ahead.
     constexpr std::uint32_t kAhead = 16;
-    const std::uint64_t* starts = log_.starts().data();
-    const std::uint32_t* log_steps = log_.steps();
     present_.clear();
     for (std::uint32_t i = node.begin; i < node.end; ++i) {
-      if (i + 2 * kAhead < node.end) prefetch(starts + walks[i + 2 * kAhead]);
-      if (i + kAhead < node.end) {
-        std::uint32_t ahead = walks[i + kAhead];
-        if (node.depth < starts[ahead + 1] - starts[ahead]) {
-          prefetch(log_steps + starts[ahead] + node.depth);
-        }
+      if (i + kAhead < node.end && node.depth < walks[i + kAhead].length) {
+        prefetch(walks[i + kAhead].steps + node.depth);
       }
-      std::uint64_t at = starts[walks[i]] + node.depth;
-      steps[i] = at < starts[walks[i] + 1] ? log_steps[at] : kEnded;
+      const Walk& walk = walks[i];
+      steps[i] = node.depth < walk.length ? walk.steps[node.depth] : kEnded;
       if (count_[key(steps[i])]++ == 0) present_.push_back(key(steps[i]));
     }
     if (present_.size() == 1) {
@@ -184,7 +187,7 @@ class PrefixIndex::Builder {
       offset += n;
     }
     std::uint32_t other = 1 - node.buffer;
-    const std::vector<std::uint32_t>& walks = walks_[node.buffer];
+    const std::vector<Walk>& walks = walks_[node.buffer];
     const std::vector<std::uint32_t>& steps = steps_[node.buffer];
     for (std::uint32_t i = node.begin; i < node.end; ++i) {
       std::uint32_t to = count_[key(steps[i])]++;
@@ -225,7 +228,7 @@ class PrefixIndex::Builder {
   // Two buffers of the demonstrations being placed ("walks"), each with the
   // step every one takes at its node's depth: a partition moves a node's
   // walks from one buffer to the other.
-  std::vector<std::uint32_t> walks_[2];
+  std::vector<Walk> walks_[2];
   std::vector<std::uint32_t> steps_[2];
   std::vector<std::uint32_t> count_;    // per key: the walks with it, then where they go
   std::vector<std::uint32_t> present_;  // the keys of the node being partitioned
