@@ -120,17 +120,20 @@ void BM_Parse(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events);
 }
 
+// Parses and learns `text`, end to end; returns its events.
+std::size_t learn_from_text(const std::string& text) {
+  auto model = precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
+  benchmark::DoNotOptimize(model);
+  return model.event_log().step_count();
+}
+
 void BM_LearnFromText(benchmark::State& state) {
   use_memory(Memory::fresh);
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
   const std::string& text = corpus(a, n);
   std::size_t events = 0;
-  for (auto _ : state) {
-    auto model = precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
-    events = model.event_log().step_count();
-    benchmark::DoNotOptimize(model);
-  }
+  for (auto _ : state) events = learn_from_text(text);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events));
   state.counters["events"] = static_cast<double>(events);
@@ -152,9 +155,7 @@ void BM_LearnDoubling(benchmark::State& state) {
       precon::generated_text(precon::TaskGenerator(generate_options(a, n)));
   auto learn = [](const std::string& text, std::size_t& events) {
     auto start = Clock::now();
-    auto model = precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
-    events = model.event_log().step_count();
-    benchmark::DoNotOptimize(model);
+    events = learn_from_text(text);
     return std::chrono::duration<double>(Clock::now() - start).count();
   };
   std::vector<double> ratios;
@@ -364,8 +365,7 @@ void register_all() {
   }
   // Each A's largest log against its half (quick: N = 1,000 against 500).
   for (auto a : sizes_a) {
-    std::int64_t top = full ? max_events / a : 1000;
-    if (top >= 1000000) top = 1000000;
+    std::int64_t top = full ? std::min<std::int64_t>(max_events / a, 1000000) : 1000;
     benchmark::RegisterBenchmark("BM_LearnDoubling", BM_LearnDoubling)
         ->Args({a, top})
         ->Iterations(full ? 7 : 3)

@@ -65,8 +65,7 @@ std::uint32_t EventLog::intern(std::uint32_t behavior, const Amount& amount) {
 }
 
 void EventLog::reserve_steps(std::size_t steps) {
-  steps_.reserve(steps);
-  detail::advise_huge_pages(steps_.data(), steps_.capacity() * sizeof(std::uint32_t));
+  detail::reserve_on_huge_pages(steps_, steps);
 }
 
 void EventLog::end_demonstration(int line) {

@@ -12,4 +12,12 @@ namespace precon::detail {
 // huge pages where possible. Does nothing for small buffers or elsewhere.
 void advise_huge_pages(const void* data, std::size_t bytes);
 
+// Room for `size` elements in `buffer` (a std::vector or std::string not yet
+// written), on huge pages where possible.
+template <typename Buffer>
+void reserve_on_huge_pages(Buffer& buffer, std::size_t size) {
+  buffer.reserve(size);
+  advise_huge_pages(buffer.data(), buffer.capacity() * sizeof(*buffer.data()));
+}
+
 }  // namespace precon::detail

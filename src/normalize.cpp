@@ -237,8 +237,7 @@ std::size_t UnitLog::StepHash::operator()(const UnitStep& step) const noexcept {
 
 void UnitLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {
   starts_.reserve(demonstrations + 1);
-  steps_.reserve(steps);
-  detail::advise_huge_pages(steps_.data(), steps_.capacity() * sizeof(std::uint32_t));
+  detail::reserve_on_huge_pages(steps_, steps);
 }
 
 std::uint32_t UnitLog::intern(const UnitStep& step) {

@@ -50,13 +50,13 @@ class PrefixIndex::Builder {
     // than a log of many demonstrations needs (a long prefix that only a few
     // share needs more: the vectors then grow). Room never written costs
     // address space, not memory, and spares the copies of growing.
-    reserve(index_.depth_, demos + 1);
-    reserve(index_.first_edge_, demos + 2);
-    reserve(index_.first_end_, demos + 2);
-    reserve(index_.edges_, 2 * std::size_t{demos});
-    reserve(index_.ending_, demos);
-    for (auto& buffer : walks_) reserve(buffer, demos);
-    for (auto& buffer : steps_) reserve(buffer, demos);
+    detail::reserve_on_huge_pages(index_.depth_, demos + 1);
+    detail::reserve_on_huge_pages(index_.first_edge_, demos + 2);
+    detail::reserve_on_huge_pages(index_.first_end_, demos + 2);
+    detail::reserve_on_huge_pages(index_.edges_, 2 * std::size_t{demos});
+    detail::reserve_on_huge_pages(index_.ending_, demos);
+    for (auto& buffer : walks_) detail::reserve_on_huge_pages(buffer, demos);
+    for (auto& buffer : steps_) detail::reserve_on_huge_pages(buffer, demos);
     for (auto& buffer : walks_) buffer.resize(demos);
     for (auto& buffer : steps_) buffer.resize(demos);
     for (std::uint32_t d = 0; d < demos; ++d) {
@@ -101,14 +101,6 @@ class PrefixIndex::Builder {
     std::uint32_t step;
     std::uint32_t count;
   };
-
-  // Room for `size` elements in fresh memory, on huge pages where the
-  // system offers them.
-  template <typename T>
-  static void reserve(std::vector<T>& buffer, std::size_t size) {
-    buffer.reserve(size);
-    detail::advise_huge_pages(buffer.data(), buffer.capacity() * sizeof(T));
-  }
 
   std::uint32_t key(std::uint32_t step) const {
     return step == kEnded ? kEnds : key_of_[step];

@@ -206,8 +206,7 @@ std::string read_file(const std::string& path) {
   auto size = in.tellg();
   in.seekg(0, std::ios::beg);
   if (size > 0 && in) {
-    content.reserve(static_cast<std::size_t>(size));
-    detail::advise_huge_pages(content.data(), content.capacity());
+    detail::reserve_on_huge_pages(content, static_cast<std::size_t>(size));
     content.resize(static_cast<std::size_t>(size));
     in.read(content.data(), size);
     content.resize(static_cast<std::size_t>(in.gcount()));

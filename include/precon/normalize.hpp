@@ -75,17 +75,13 @@ class UnitLog {
   // Room for this many steps and demonstrations: pages reserved but never
   // written cost no memory, and each growth of a large buffer costs fresh
   // pages for a copy.
-  void reserve_steps(std::size_t steps, std::size_t demonstrations = 0);
+  void reserve_steps(std::size_t steps, std::size_t demonstrations);
 
   [[nodiscard]] std::size_t demonstration_count() const { return starts_.size() - 1; }
   [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
   [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
-  // Demonstration d is steps [starts()[d], starts()[d + 1]) of the log: for
-  // passes that fetch ahead of where they read.
-  [[nodiscard]] std::span<const std::uint64_t> starts() const { return starts_; }
-  [[nodiscard]] const std::uint32_t* steps() const { return steps_.data(); }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
   [[nodiscard]] const UnitStep& symbol(std::uint32_t s) const { return symbols_[s]; }
   [[nodiscard]] UnitId unit_of(std::uint32_t s) const { return symbols_[s].unit; }
