@@ -63,14 +63,20 @@ class NeighbourTable {
   explicit NeighbourTable(std::size_t behaviors)
       : next_(behaviors, kUnset), prev_(behaviors, kUnset) {}
 
+  // Behavior x immediately followed by y, where either may be kNone: the
+  // start or the end of a demonstration.
+  void note_pair(int x, int y) {
+    if (x != kNone) note_neighbour(next_[x], y);
+    if (y != kNone) note_neighbour(prev_[y], x);
+  }
+
   void note(std::span<const std::uint32_t> behaviors) {
-    for (std::size_t i = 0; i < behaviors.size(); ++i) {
-      note_neighbour(next_[behaviors[i]], i + 1 < behaviors.size()
-                                              ? static_cast<int>(behaviors[i + 1])
-                                              : kNone);
-      note_neighbour(prev_[behaviors[i]],
-                     i > 0 ? static_cast<int>(behaviors[i - 1]) : kNone);
+    int previous = kNone;
+    for (std::uint32_t b : behaviors) {
+      note_pair(previous, static_cast<int>(b));
+      previous = static_cast<int>(b);
     }
+    if (previous != kNone) note_pair(previous, kNone);
   }
 
   // Chains x -> y where each is the other's only neighbour on that side,
@@ -97,16 +103,15 @@ class NeighbourTable {
     return out;
   }
 
+  static constexpr int kNone = -1;  // occurrences disagree, or one has no neighbour
+
  private:
   static constexpr int kUnset = -2;  // no occurrence seen yet
-  static constexpr int kNone = -1;   // occurrences disagree, or one has no neighbour
 
+  // Without branches: once behaviors disagree, which one comes next is
+  // unpredictable.
   static void note_neighbour(int& slot, int neighbour) {
-    if (slot == kUnset) {
-      slot = neighbour;
-    } else if (slot != neighbour) {
-      slot = kNone;
-    }
+    slot = slot == kUnset || slot == neighbour ? neighbour : kNone;
   }
 
   std::vector<int> next_;
@@ -167,62 +172,211 @@ std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& chai
   return units;
 }
 
-// Rewrites runs as unit symbols, counting the demonstrations each unit is in.
+constexpr std::uint32_t kRemoved = kNoSymbol;
+
+// The behavior of each event symbol, kRemoved where it was found irrelevant:
+// what a pass over the log reads per step (4 bytes, where a Symbol holds an
+// amount too).
+std::vector<std::uint32_t> kept_behaviors(const EventLog& log,
+                                          const std::vector<char>& removed) {
+  std::vector<std::uint32_t> kept(log.symbol_count());
+  for (std::uint32_t s = 0; s < kept.size(); ++s) {
+    std::uint32_t b = log.symbol(s).behavior;
+    kept[s] = removed[b] != 0 ? kRemoved : b;
+  }
+  return kept;
+}
+
+// Generalization 3 and the neighbours of generalized behaviors in one pass:
+// the behaviors of a demonstration's kept steps, each run of one behavior
+// noted once.
+void note_aggregated(NeighbourTable& table, std::span<const std::uint32_t> demo,
+                     const std::vector<std::uint32_t>& kept) {
+  int previous = NeighbourTable::kNone;
+  for (std::uint32_t s : demo) {
+    std::uint32_t b = kept[s];
+    if (b == kRemoved || static_cast<int>(b) == previous) continue;
+    table.note_pair(previous, static_cast<int>(b));
+    previous = static_cast<int>(b);
+  }
+  if (previous != NeighbourTable::kNone) table.note_pair(previous, NeighbourTable::kNone);
+}
+
+// The unit steps already met, by the event symbols they were made of: a unit
+// step's events (its members' runs in order) determine it, so a step read
+// before is found in one lookup per event, without summing amounts or
+// hashing a UnitStep. Node 0 is the empty sequence.
+class UnitStepTrie {
+ public:
+  static constexpr std::uint32_t kRoot = 0;
+  static constexpr std::uint32_t kUntracked = kNoSymbol;
+
+  explicit UnitStepTrie(std::size_t event_symbols)
+      : from_root_(event_symbols, kUntracked), symbols_(1, kNoSymbol) {}
+
+  // The node for `node`'s events followed by `event`, made when new;
+  // kUntracked once the trie is full (the caller then interns the step from
+  // its amounts).
+  [[nodiscard]] std::uint32_t child(std::uint32_t node, std::uint32_t event) {
+    if (node == kUntracked) return kUntracked;
+    if (node == kRoot) {
+      std::uint32_t& slot = from_root_[event];
+      if (slot == kUntracked) slot = make_node();
+      return slot;
+    }
+    std::uint64_t key = (static_cast<std::uint64_t>(node) << 32) | event;
+    std::size_t at = slot_of(key);
+    if (keys_[at] == key) return values_[at];
+    std::uint32_t made = make_node();
+    if (made == kUntracked) return kUntracked;
+    keys_[at] = key;
+    values_[at] = made;
+    if (++used_ * 2 > keys_.size()) grow();
+    return made;
+  }
+
+  // The unit symbol of the step at `node` (kNoSymbol until set).
+  [[nodiscard]] std::uint32_t& symbol(std::uint32_t node) { return symbols_[node]; }
+
+ private:
+  // Unit steps with long runs of parts could make a node per event; past
+  // this many the rest are interned from their amounts, at the old cost.
+  static constexpr std::size_t kMaxNodes = std::size_t{1} << 16;
+
+  std::uint32_t make_node() {
+    if (symbols_.size() >= kMaxNodes) return kUntracked;
+    symbols_.push_back(kNoSymbol);
+    return static_cast<std::uint32_t>(symbols_.size() - 1);
+  }
+
+  [[nodiscard]] std::size_t slot_of(std::uint64_t key) const {
+    std::size_t mask = keys_.size() - 1;
+    std::size_t at = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 40) & mask;
+    while (keys_[at] != 0 && keys_[at] != key) at = (at + 1) & mask;
+    return at;
+  }
+
+  void grow() {
+    std::vector<std::uint64_t> keys(keys_.size() * 2, 0);
+    std::vector<std::uint32_t> values(keys.size());
+    keys.swap(keys_);
+    values.swap(values_);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == 0) continue;
+      std::size_t at = slot_of(keys[i]);
+      keys_[at] = keys[i];
+      values_[at] = values[i];
+    }
+  }
+
+  std::vector<std::uint32_t> from_root_;  // by event symbol
+  std::vector<std::uint64_t> keys_ =
+      std::vector<std::uint64_t>(64, 0);  // node << 32 | event, 0 empty
+  std::vector<std::uint32_t> values_ = std::vector<std::uint32_t>(64);
+  std::size_t used_ = 0;
+  std::vector<std::uint32_t> symbols_;  // per node
+};
+
+// Rewrites each demonstration's kept steps as unit symbols (a unit step being
+// a generalized behavior's members, or a lone behavior, each with the total
+// of its run of steps), counting the demonstrations each unit is in.
 class UnitWriter {
  public:
-  UnitWriter(const EventLog& log, std::vector<Unit>& units,
-             const std::vector<Membership>& membership, UnitLog& out)
-      : units_(units),
+  UnitWriter(const EventLog& log, const std::vector<std::uint32_t>& kept,
+             std::vector<Unit>& units, const std::vector<Membership>& membership,
+             UnitLog& out)
+      : log_(log),
+        kept_(kept),
+        units_(units),
         membership_(membership),
         out_(out),
-        single_(log.symbol_count(), kNoSymbol),
-        last_demo_(units.size(), kNoSymbol) {}
+        trie_(log.symbol_count()),
+        last_demo_(units.size(), kNoSymbol) {
+    for (const auto& unit : units) member_counts_.push_back(unit.members.size());
+  }
 
-  void write(const std::vector<Run>& runs, std::uint32_t demo) {
-    for (std::size_t i = 0; i < runs.size();) {
-      Membership m = membership_[runs[i].behavior];
-      if (m.member != 0)
-        throw Error("internal: generalized behavior split in a demonstration");
-      std::size_t members = units_[m.unit].members.size();
-      if (i + members > runs.size())
-        throw Error("internal: generalized behavior cut short in a demonstration");
-      out_.push(symbol_of(m.unit, runs.data() + i, members));
-      if (last_demo_[m.unit] != demo) {
-        last_demo_[m.unit] = demo;
-        ++units_[m.unit].demonstrations;
+  void write(std::span<const std::uint32_t> demo, std::uint32_t d) {
+    for (std::uint32_t s : demo) {
+      std::uint32_t b = kept_[s];
+      if (b == kRemoved) continue;
+      if (b != run_behavior_) {
+        if (run_behavior_ != kNoSymbol) end_run(d);
+        start_run(b);
       }
-      i += members;
+      node_ = trie_.child(node_, s);
+      events_.push_back(s);
+    }
+    if (run_behavior_ != kNoSymbol) {
+      if (member_ + 1 != member_counts_[unit_])
+        throw Error("internal: generalized behavior cut short in a demonstration");
+      end_run(d);
     }
     out_.end_demonstration();
   }
 
  private:
-  std::uint32_t symbol_of(std::uint32_t unit, const Run* runs, std::size_t members) {
-    // Most unit steps are one plain step: remembered by its event symbol.
-    bool plain = members == 1 && runs[0].parts == 1;
-    if (plain && single_[runs[0].first] != kNoSymbol) return single_[runs[0].first];
-    scratch_.unit = unit;
-    scratch_.amounts.clear();
-    for (std::size_t k = 0; k < members; ++k) scratch_.amounts.push_back(runs[k].total);
-    std::uint32_t symbol = out_.intern(scratch_);
-    if (plain) single_[runs[0].first] = symbol;
-    return symbol;
+  void start_run(std::uint32_t behavior) {
+    Membership m = membership_[behavior];
+    bool continues_unit = node_ != UnitStepTrie::kRoot;
+    if (continues_unit ? (m.unit != unit_ || m.member != member_ + 1) : m.member != 0)
+      throw Error("internal: generalized behavior split in a demonstration");
+    unit_ = m.unit;
+    member_ = m.member;
+    run_behavior_ = behavior;
   }
 
+  // A run ends where another behavior's begins; with its unit's last member,
+  // the unit step is complete.
+  void end_run(std::uint32_t d) {
+    run_behavior_ = kNoSymbol;
+    if (member_ + 1 != member_counts_[unit_]) return;
+    out_.push(unit_symbol());
+    if (last_demo_[unit_] != d) {
+      last_demo_[unit_] = d;
+      ++units_[unit_].demonstrations;
+    }
+    node_ = UnitStepTrie::kRoot;
+    events_.clear();
+  }
+
+  std::uint32_t unit_symbol() {
+    if (node_ != UnitStepTrie::kUntracked && trie_.symbol(node_) != kNoSymbol)
+      return trie_.symbol(node_);
+    scratch_.unit = unit_;
+    scratch_.amounts.clear();
+    std::uint32_t behavior = kNoSymbol;
+    for (std::uint32_t e : events_) {
+      const Symbol& symbol = log_.symbol(e);
+      if (symbol.behavior == behavior) {
+        scratch_.amounts.back() += symbol.amount;
+      } else {
+        scratch_.amounts.push_back(symbol.amount);
+        behavior = symbol.behavior;
+      }
+    }
+    std::uint32_t made = out_.intern(scratch_);
+    if (node_ != UnitStepTrie::kUntracked) trie_.symbol(node_) = made;
+    return made;
+  }
+
+  const EventLog& log_;
+  const std::vector<std::uint32_t>& kept_;
   std::vector<Unit>& units_;
   const std::vector<Membership>& membership_;
   UnitLog& out_;
-  std::vector<std::uint32_t> single_;     // event symbol -> unit symbol
-  std::vector<std::uint32_t> last_demo_;  // per unit
+  UnitStepTrie trie_;
+  std::vector<std::size_t> member_counts_;  // per unit
+  std::vector<std::uint32_t> last_demo_;    // per unit
+  // The unit step being read: its unit, the member whose run is being read
+  // (run_behavior_ its behavior, kNoSymbol between runs), its trie node and
+  // its events.
+  std::uint32_t unit_ = 0;
+  std::uint32_t member_ = 0;
+  std::uint32_t run_behavior_ = kNoSymbol;
+  std::uint32_t node_ = UnitStepTrie::kRoot;
+  std::vector<std::uint32_t> events_;
   UnitStep scratch_;
 };
-
-std::span<const std::uint32_t> behaviors_of(const std::vector<Run>& runs,
-                                            std::vector<std::uint32_t>& out) {
-  out.clear();
-  for (const auto& run : runs) out.push_back(run.behavior);
-  return out;
-}
 
 }  // namespace
 
@@ -282,9 +436,12 @@ std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& 
   // One pass: how many demonstrations contain each catalogue behavior.
   std::vector<std::size_t> containing(behaviors.size(), 0);
   std::vector<std::size_t> last_demo(behaviors.size(), total);
+  std::vector<std::uint32_t> behavior_of(log.symbol_count());
+  for (std::uint32_t s = 0; s < behavior_of.size(); ++s)
+    behavior_of[s] = log.symbol(s).behavior;
   for (std::size_t d = 0; d < total; ++d) {
     for (std::uint32_t s : log.demonstration(d)) {
-      std::uint32_t b = log.symbol(s).behavior;
+      std::uint32_t b = behavior_of[s];
       if (last_demo[b] == d) continue;
       last_demo[b] = d;
       ++containing[b];
@@ -334,26 +491,25 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
                                 const Amount& threshold) {
   CompactNormalized out;
   out.removed = irrelevant_behaviors(log, catalogue, threshold);
-  std::vector<char> removed = removed_mask(out.removed, catalogue);
-  RunReader reader(log, removed);
-  std::vector<std::uint32_t> behaviors;
+  std::vector<std::uint32_t> kept =
+      kept_behaviors(log, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.
   NeighbourTable neighbours(catalogue.behaviors().size());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    note_aggregated(neighbours, log.demonstration(d), kept);
   std::vector<char> seen(catalogue.behaviors().size(), 0);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    neighbours.note(behaviors_of(reader.read(log.demonstration(d)), behaviors));
-    for (std::uint32_t b : behaviors) seen[b] = 1;
+  for (std::uint32_t b : kept) {
+    if (b != kRemoved) seen[b] = 1;
   }
   std::vector<Membership> membership;
   out.units = make_units(neighbours.chains(), seen, catalogue, membership);
 
   out.demonstrations = std::make_shared<UnitLog>();
   out.demonstrations->reserve_steps(log.step_count(), log.demonstration_count());
-  UnitWriter writer(log, out.units, membership, *out.demonstrations);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    writer.write(reader.read(log.demonstration(d)), static_cast<std::uint32_t>(d));
-  }
+  UnitWriter writer(log, kept, out.units, membership, *out.demonstrations);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
   return out;
 }
 

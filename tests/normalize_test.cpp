@@ -1,8 +1,16 @@
 #include "precon/normalize.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
 
+#include <map>
+#include <random>
+#include <set>
+
+#include "precon/generate.hpp"
 #include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -79,6 +87,155 @@ TEST(Normalize, RepeatsAreReportedWithTheirParts) {
   EXPECT_EQ(n.repeats[0].total, Amount(5, 2));
   EXPECT_EQ(n.repeats[0].parts.size(), 3u);
   EXPECT_EQ(n.repeats[1].demonstration, 1u);
+}
+
+// Chapter 3's normalization written plainly over Steps, as the thesis states
+// it: the oracle for normalize_log's passes over symbols.
+struct PlainNormalized {
+  std::vector<std::string> units;  // ids, in catalogue order of their first member
+  std::vector<std::size_t> unit_demonstrations;
+  std::vector<std::vector<std::pair<std::string, std::vector<Amount>>>> demonstrations;
+};
+
+PlainNormalized plain_normalize(const Task& task) {
+  const std::size_t total = task.demonstrations.size();
+  // Relevance: in fewer than the threshold's share of the demonstrations.
+  std::map<std::string, std::size_t> containing;
+  for (const auto& demo : task.demonstrations) {
+    std::set<std::string> in;
+    for (const auto& step : demo.steps) in.insert(step.behavior);
+    for (const auto& b : in) ++containing[b];
+  }
+  auto kept = [&](const std::string& b) {
+    return !(Amount(static_cast<std::int64_t>(containing[b]),
+                    static_cast<std::int64_t>(total)) < task.threshold);
+  };
+  // Repeats: consecutive kept steps of one behavior become their total.
+  std::vector<std::vector<Step>> aggregated;
+  for (const auto& demo : task.demonstrations) {
+    aggregated.emplace_back();
+    for (const auto& step : demo.steps) {
+      if (!kept(step.behavior)) continue;
+      if (!aggregated.back().empty() &&
+          aggregated.back().back().behavior == step.behavior) {
+        aggregated.back().back().amount += step.amount;
+      } else {
+        aggregated.back().push_back(step);
+      }
+    }
+  }
+  // Generalized behaviors: x -> y when every x is followed by y and every y
+  // preceded by x ("" is a demonstration's start or end).
+  std::map<std::string, std::set<std::string>> after;
+  std::map<std::string, std::set<std::string>> before;
+  for (const auto& demo : aggregated) {
+    for (std::size_t i = 0; i < demo.size(); ++i) {
+      after[demo[i].behavior].insert(i + 1 < demo.size() ? demo[i + 1].behavior : "");
+      before[demo[i].behavior].insert(i > 0 ? demo[i - 1].behavior : "");
+    }
+  }
+  std::map<std::string, std::string> link;
+  std::set<std::string> linked_to;
+  for (const auto& [x, ys] : after) {
+    const std::string& y = *ys.begin();
+    if (ys.size() == 1 && !y.empty() && y != x && before[y] == std::set<std::string>{x}) {
+      link[x] = y;
+      linked_to.insert(y);
+    }
+  }
+  PlainNormalized out;
+  std::map<std::string, std::vector<std::string>> unit_of_head;
+  for (const auto& spec : task.catalogue.behaviors()) {
+    const std::string& b = spec.id;
+    if (after.count(b) == 0 || linked_to.count(b) != 0) continue;
+    std::vector<std::string> members{b};
+    for (auto it = link.find(b); it != link.end(); it = link.find(it->second))
+      members.push_back(it->second);
+    std::string id;
+    for (const auto& m : members) id += (id.empty() ? "" : "+") + m;
+    unit_of_head[b] = members;
+    out.units.push_back(id);
+  }
+  std::map<std::string, std::size_t> unit_demos;
+  for (const auto& demo : aggregated) {
+    out.demonstrations.emplace_back();
+    std::set<std::string> in;
+    for (std::size_t i = 0; i < demo.size();) {
+      const auto& members = unit_of_head.at(demo[i].behavior);
+      std::string id;
+      std::vector<Amount> amounts;
+      for (const auto& m : members) {
+        EXPECT_EQ(demo[i].behavior, m);
+        id += (id.empty() ? "" : "+") + m;
+        amounts.push_back(demo[i++].amount);
+      }
+      in.insert(id);
+      out.demonstrations.back().emplace_back(id, amounts);
+    }
+    for (const auto& id : in) ++unit_demos[id];
+  }
+  for (const auto& id : out.units) out.unit_demonstrations.push_back(unit_demos[id]);
+  return out;
+}
+
+PlainNormalized plain_form(const Normalized& n) {
+  PlainNormalized out;
+  for (const auto& unit : n.units) {
+    out.units.push_back(unit.id);
+    out.unit_demonstrations.push_back(unit.demonstrations);
+  }
+  for (const auto& demo : n.demonstrations) {
+    out.demonstrations.emplace_back();
+    for (const auto& step : demo)
+      out.demonstrations.back().emplace_back(n.units[step.unit].id, step.amounts);
+  }
+  return out;
+}
+
+void expect_normalized_as_the_thesis_says(const Task& task) {
+  PlainNormalized expected = plain_normalize(task);
+  PlainNormalized got = plain_form(normalize(task));
+  RC_ASSERT(got.units == expected.units);
+  RC_ASSERT(got.unit_demonstrations == expected.unit_demonstrations);
+  RC_ASSERT(got.demonstrations == expected.demonstrations);
+}
+
+RC_GTEST_PROP(Normalize, RandomStepsNormalizeAsTheThesisSays, ()) {
+  std::string text = *test::random_demonstrations(
+      {.behaviors = 6, .demonstrations = 8, .length = 10, .amount = 4});
+  expect_normalized_as_the_thesis_says(parse_task_text(text, "random.txt"));
+}
+
+// Generated tasks have generalized behaviors, optional behaviors (some
+// removed) and repeats with amounts in the same demonstration.
+RC_GTEST_PROP(Normalize, GeneratedTasksNormalizeAsTheThesisSays, ()) {
+  GenerateOptions options;
+  options.behaviors = *rc::gen::inRange<std::size_t>(1, 16);
+  options.demonstrations = *rc::gen::inRange<std::size_t>(1, 12);
+  options.seed = *rc::gen::arbitrary<std::uint32_t>();
+  options.chain_percent = *rc::gen::inRange<std::size_t>(0, 80);
+  std::string text = generated_text(TaskGenerator(options));
+  expect_normalized_as_the_thesis_says(parse_task_text(text, "generated.txt"));
+}
+
+// More distinct unit steps (runs of parts) than normalize_log remembers by
+// their events: the rest are found by their amounts, to the same result.
+TEST(Normalize, ManyDistinctRunsOfPartsNormalizeAsTheThesisSays) {
+  std::mt19937 random(7);
+  std::string text;
+  for (int d = 0; d < 4000; ++d) {
+    for (int run = 0; run < 10; ++run) {
+      for (int part = 0; part < 5; ++part)
+        text += "a(" + std::to_string(1 + random() % 20) + ") ";
+      text += "b ";
+    }
+    text += "\n";
+  }
+  Task task = parse_task_text(text, "runs.txt");
+  PlainNormalized expected = plain_normalize(task);
+  PlainNormalized got = plain_form(normalize(task));
+  EXPECT_EQ(got.units, expected.units);
+  EXPECT_EQ(got.demonstrations, expected.demonstrations);
 }
 
 }  // namespace
