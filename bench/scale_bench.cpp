@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -139,11 +140,37 @@ void BM_LearnFromText(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events);
 }
 
+// The order statistics that bound the median of n samples with at least 95%
+// confidence, whatever their distribution: [sorted[k], sorted[n - 1 - k]]
+// misses the median only when k or fewer samples fall on one side of it,
+// which has probability 2 P(Binomial(n, 1/2) <= k). Returns the largest
+// such k, or 0 (the whole range) when there is none: under 6 samples the
+// range has less than 95%.
+std::size_t median_interval_rank(std::size_t n) {
+  std::size_t k = 0;
+  double term = std::ldexp(1.0, -static_cast<int>(n));  // P(Binomial = k)
+  double tail = term;                                   // P(Binomial <= k)
+  while (2 * (k + 1) < n) {
+    double next = term * static_cast<double>(n - k) / static_cast<double>(k + 1);
+    if (2 * (tail + next) > 0.05) break;
+    term = next;
+    tail += next;
+    ++k;
+  }
+  return k;
+}
+
 // The linearity target: learning the log of N demonstrations against the
 // log of half as many, the two timed one after the other in each iteration
-// so that a neighbour's load on the machine weighs on both alike.
-// time_ratio is the median over iterations of t(N) / t(N / 2); per_event the
-// same divided by the ratio of their events (a little off 2).
+// so that a neighbour's load on the machine weighs on both alike, and in
+// alternating order (the first of a pair finds the memory its predecessor
+// freed). time_ratio is the median over iterations of t(N) / t(N / 2),
+// time_ratio_low and time_ratio_high a 95% confidence interval of that
+// median; per_event is the median divided by the ratio of their events (a
+// little off 2), per_event_high the interval's top divided by it.
+// fastest_ratio is the fastest t(N) over the fastest t(N / 2): a neighbour's
+// load only ever adds time, so the fastest run of each is the least
+// disturbed.
 void BM_LearnDoubling(benchmark::State& state) {
   use_memory(Memory::fresh);
   auto a = static_cast<std::size_t>(state.range(0));
@@ -161,18 +188,34 @@ void BM_LearnDoubling(benchmark::State& state) {
   std::vector<double> ratios;
   std::size_t half_events = 0;
   std::size_t whole_events = 0;
+  double fastest_half = 0;
+  double fastest_whole = 0;
   for (auto _ : state) {
-    double t_half = learn(half, half_events);
-    double t_whole = learn(whole, whole_events);
+    double t_half = 0;
+    double t_whole = 0;
+    if (ratios.size() % 2 == 0) {
+      t_half = learn(half, half_events);
+      t_whole = learn(whole, whole_events);
+    } else {
+      t_whole = learn(whole, whole_events);
+      t_half = learn(half, half_events);
+    }
     ratios.push_back(t_whole / t_half);
+    if (ratios.size() == 1 || t_half < fastest_half) fastest_half = t_half;
+    if (ratios.size() == 1 || t_whole < fastest_whole) fastest_whole = t_whole;
   }
   std::sort(ratios.begin(), ratios.end());
-  double ratio = ratios[ratios.size() / 2];
+  std::size_t k = median_interval_rank(ratios.size());
   double event_ratio =
       static_cast<double>(whole_events) / static_cast<double>(half_events);
-  state.counters["time_ratio"] = ratio;
+  double median = ratios[ratios.size() / 2];
+  state.counters["time_ratio"] = median;
+  state.counters["time_ratio_low"] = ratios[k];
+  state.counters["time_ratio_high"] = ratios[ratios.size() - 1 - k];
   state.counters["event_ratio"] = event_ratio;
-  state.counters["per_event"] = ratio / event_ratio;
+  state.counters["per_event"] = median / event_ratio;
+  state.counters["per_event_high"] = ratios[ratios.size() - 1 - k] / event_ratio;
+  state.counters["fastest_ratio"] = fastest_whole / fastest_half;
 }
 
 // VmHWM (peak resident set) of this process, in bytes.
@@ -368,7 +411,7 @@ void register_all() {
     std::int64_t top = full ? std::min<std::int64_t>(max_events / a, 1000000) : 1000;
     benchmark::RegisterBenchmark("BM_LearnDoubling", BM_LearnDoubling)
         ->Args({a, top})
-        ->Iterations(full ? 7 : 3)
+        ->Iterations(full ? 21 : 3)
         ->Unit(benchmark::kMillisecond);
   }
   // next(): imitate over every size; generalize up to A = 200 instances.

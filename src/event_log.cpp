@@ -64,8 +64,10 @@ std::uint32_t EventLog::intern(std::uint32_t behavior, const Amount& amount) {
   return it->second;
 }
 
-void EventLog::reserve_steps(std::size_t steps) {
+void EventLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {
   detail::reserve_on_huge_pages(steps_, steps);
+  detail::reserve_on_huge_pages(starts_, demonstrations + 1);
+  detail::reserve_on_huge_pages(lines_, demonstrations);
 }
 
 void EventLog::end_demonstration(int line) {
@@ -207,7 +209,7 @@ EventLog event_log_of(const Task& task) {
   EventLog log;
   std::size_t steps = 0;
   for (const auto& demo : task.demonstrations) steps += demo.steps.size();
-  log.reserve_steps(steps);
+  log.reserve_steps(steps, task.demonstrations.size());
   for (const auto& demo : task.demonstrations) {
     for (const auto& step : demo.steps) {
       auto behavior = task.catalogue.index_of(step.behavior);
@@ -238,11 +240,12 @@ Task task_of(const Task& header, const EventLog& log) {
 }
 
 LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
-  detail::check_text(text, file);
+  std::size_t lines = detail::check_text(text, file);
   LoggedTask out;
   out.header.source = file;
-  // A step takes at least two bytes (a letter and a separator).
-  out.log.reserve_steps(text.size() / 2 + 1);
+  // A step takes at least two bytes (a letter and a separator); a
+  // demonstration is at most a line.
+  out.log.reserve_steps(text.size() / 2 + 1, lines);
   LogReader reader(out);
   detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
     return reader.read(line, Location{file, number, 1});

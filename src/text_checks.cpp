@@ -57,7 +57,7 @@ bool is_plain_word(std::string_view text, std::size_t i) {
 
 }  // namespace
 
-void check_text(std::string_view text, const std::string& file) {
+std::size_t check_text(std::string_view text, const std::string& file) {
   int line = 1;
   int column = 1;
   for (std::size_t i = 0; i < text.size();) {
@@ -82,6 +82,7 @@ void check_text(std::string_view text, const std::string& file) {
     }
     i += length;
   }
+  return static_cast<std::size_t>(line);
 }
 
 void check_nesting(std::string_view text, const std::string& file) {

@@ -7,8 +7,9 @@
 
 namespace precon::detail {
 
-// Rejects binary data (NUL bytes) and invalid UTF-8, naming the line and column.
-void check_text(std::string_view text, const std::string& file);
+// Rejects binary data (NUL bytes) and invalid UTF-8, naming the line and
+// column. Returns how many lines the text has (its newlines, plus one).
+std::size_t check_text(std::string_view text, const std::string& file);
 
 // Rejects YAML nested deeper than the parser can safely recurse.
 void check_nesting(std::string_view text, const std::string& file);

@@ -35,9 +35,10 @@ class EventLog {
   // Closes the demonstration being written; `line` is where it starts in its
   // file (0 when it has no line).
   void end_demonstration(int line);
-  // Room for this many steps. Pages reserved but never written cost no
-  // memory, so an upper bound is fine.
-  void reserve_steps(std::size_t steps);
+  // Room for this many steps and demonstrations. Pages reserved but never
+  // written cost no memory, so upper bounds are fine; growing a large buffer
+  // instead costs fresh pages for each copy.
+  void reserve_steps(std::size_t steps, std::size_t demonstrations);
 
   [[nodiscard]] std::size_t demonstration_count() const { return lines_.size(); }
   [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
