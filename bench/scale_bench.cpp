@@ -160,62 +160,61 @@ std::size_t median_interval_rank(std::size_t n) {
   return k;
 }
 
-// The linearity target: learning the log of N demonstrations against the
-// log of half as many, the two timed one after the other in each iteration
-// so that a neighbour's load on the machine weighs on both alike, and in
-// alternating order (the first of a pair finds the memory its predecessor
-// freed). time_ratio is the median over iterations of t(N) / t(N / 2),
-// time_ratio_low and time_ratio_high a 95% confidence interval of that
-// median; per_event is the median divided by the ratio of their events (a
-// little off 2), per_event_high the interval's top divided by it.
-// fastest_ratio is the fastest t(N) over the fastest t(N / 2): a neighbour's
-// load only ever adds time, so the fastest run of each is the least
-// disturbed.
+// The linearity target: learning the logs of N / 8, N / 4, N / 2 and N
+// demonstrations, all four timed in each iteration so that a neighbour's load
+// on the machine weighs on every size alike, in alternating order (the first
+// finds the memory its predecessor freed).
+//   time_ratio            median over iterations of t(N) / t(N / 2);
+//   time_ratio_low/_high  a 95% confidence interval of that median;
+//   event_ratio           events(N) / events(N / 2), a little off 2;
+//   per_event(_high)      time_ratio (its interval's top) over event_ratio;
+//   fastest_ratio         the fastest t(N) over the fastest t(N / 2): a
+//                         neighbour's load only adds time;
+//   ns_per_event_N8, _N4, _N2, _N   each size's median time per event: a
+//                         linear cost keeps them level across the sizes.
 void BM_LearnDoubling(benchmark::State& state) {
   use_memory(Memory::fresh);
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
-  // Both held here: corpus() may drop one to make room for the other.
-  const std::string half =
-      precon::generated_text(precon::TaskGenerator(generate_options(a, n / 2)));
-  const std::string whole =
-      precon::generated_text(precon::TaskGenerator(generate_options(a, n)));
-  auto learn = [](const std::string& text, std::size_t& events) {
-    auto start = Clock::now();
-    events = learn_from_text(text);
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  };
+  constexpr std::size_t kSizes = 4;  // N / 8, N / 4, N / 2, N
+  const char* names[kSizes] = {"ns_per_event_N8", "ns_per_event_N4", "ns_per_event_N2",
+                               "ns_per_event_N"};
+  // All held here: corpus() may drop one to make room for another.
+  std::vector<std::string> texts;
+  for (std::size_t i = 0; i < kSizes; ++i) {
+    texts.push_back(precon::generated_text(
+        precon::TaskGenerator(generate_options(a, n >> (kSizes - 1 - i)))));
+  }
+  std::vector<std::vector<double>> times(kSizes);
+  std::vector<std::size_t> events(kSizes, 0);
   std::vector<double> ratios;
-  std::size_t half_events = 0;
-  std::size_t whole_events = 0;
-  double fastest_half = 0;
-  double fastest_whole = 0;
   for (auto _ : state) {
-    double t_half = 0;
-    double t_whole = 0;
-    if (ratios.size() % 2 == 0) {
-      t_half = learn(half, half_events);
-      t_whole = learn(whole, whole_events);
-    } else {
-      t_whole = learn(whole, whole_events);
-      t_half = learn(half, half_events);
+    for (std::size_t j = 0; j < kSizes; ++j) {
+      std::size_t i = ratios.size() % 2 == 0 ? j : kSizes - 1 - j;
+      auto start = Clock::now();
+      events[i] = learn_from_text(texts[i]);
+      times[i].push_back(std::chrono::duration<double>(Clock::now() - start).count());
     }
-    ratios.push_back(t_whole / t_half);
-    if (ratios.size() == 1 || t_half < fastest_half) fastest_half = t_half;
-    if (ratios.size() == 1 || t_whole < fastest_whole) fastest_whole = t_whole;
+    ratios.push_back(times[kSizes - 1].back() / times[kSizes - 2].back());
   }
   std::sort(ratios.begin(), ratios.end());
   std::size_t k = median_interval_rank(ratios.size());
   double event_ratio =
-      static_cast<double>(whole_events) / static_cast<double>(half_events);
+      static_cast<double>(events[kSizes - 1]) / static_cast<double>(events[kSizes - 2]);
   double median = ratios[ratios.size() / 2];
+  double high = ratios[ratios.size() - 1 - k];
   state.counters["time_ratio"] = median;
   state.counters["time_ratio_low"] = ratios[k];
-  state.counters["time_ratio_high"] = ratios[ratios.size() - 1 - k];
+  state.counters["time_ratio_high"] = high;
   state.counters["event_ratio"] = event_ratio;
   state.counters["per_event"] = median / event_ratio;
-  state.counters["per_event_high"] = ratios[ratios.size() - 1 - k] / event_ratio;
-  state.counters["fastest_ratio"] = fastest_whole / fastest_half;
+  state.counters["per_event_high"] = high / event_ratio;
+  for (auto& t : times) std::sort(t.begin(), t.end());
+  state.counters["fastest_ratio"] = times[kSizes - 1].front() / times[kSizes - 2].front();
+  for (std::size_t i = 0; i < kSizes; ++i) {
+    state.counters[names[i]] =
+        times[i][times[i].size() / 2] * 1e9 / static_cast<double>(events[i]);
+  }
 }
 
 // VmHWM (peak resident set) of this process, in bytes.
