@@ -5,15 +5,19 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <streambuf>
+#include <unordered_map>
 
 #include "precon/error.hpp"
 #include "precon/event_log.hpp"
 #include "precon/json.hpp"
 #include "precon/task_io.hpp"
+#include "src/huge_pages.hpp"
 #include "src/text_checks.hpp"
 
 namespace precon {
@@ -138,6 +142,21 @@ class DemonstrationTexts {
 
   [[nodiscard]] std::size_t size() const { return log_.demonstration_count(); }
 
+  // The bytes of every demonstration as a JSON string, quotes included: a
+  // step's text escapes alike wherever it stands.
+  [[nodiscard]] std::size_t written_size() const {
+    std::vector<std::size_t> written(text_.size());
+    for (std::size_t s = 0; s < text_.size(); ++s)
+      written[s] = plain_[s] != 0 ? text_[s].size() : json(text_[s]).dump().size() - 2;
+    std::size_t total = 0;
+    for (std::size_t d = 0; d < size(); ++d) {
+      auto steps = log_.demonstration(d);
+      total += 2 + steps.size();  // quotes, and a space between steps (one too many)
+      for (std::uint32_t s : steps) total += written[s];
+    }
+    return total;
+  }
+
   // Demonstration d as a JSON string.
   template <class Out>
   void write(Out& out, std::size_t d) const {
@@ -174,10 +193,11 @@ class DemonstrationTexts {
 // the keys, exactly as nlohmann::json would dump the whole object (compact,
 // or with 2-space indentation), into `out`: a string, or an Fnv1a for the
 // checksum. A model's demonstrations are most of its size, and a json value
-// per demonstration costs more than learning them.
-template <class Out>
-void write_model_object(Out& out, const json& root,
-                        const DemonstrationTexts& demonstrations, bool pretty) {
+// per demonstration costs more than learning them. `demonstrations` has
+// size() and write(out, d), which writes demonstration d as a JSON string.
+template <class Out, class Demonstrations>
+void write_model_object(Out& out, const json& root, const Demonstrations& demonstrations,
+                        bool pretty) {
   const std::string_view kKey = "demonstrations";
   const std::string_view separator = pretty ? ",\n  " : ",";
   const std::string_view colon = pretty ? ": " : ":";
@@ -223,6 +243,191 @@ void write_model_object(Out& out, const json& root,
   out += std::string_view(pretty ? "\n}" : "}");
 }
 
+// A model file's demonstrations read straight from its text: the JSON
+// strings of the top-level "demonstrations" array, each kept as its bytes in
+// the file when those are already how nlohmann::json would write it (no
+// escape: the common case), else decoded and written again.
+class DemonstrationSpans {
+ public:
+  // The demonstrations of `text`, and where their array is in it; nullopt
+  // for anything but a well-formed top-level object whose keys have no
+  // escapes, with one "demonstrations" array of strings (the caller then
+  // reads the file as a JSON document, which also says what is wrong).
+  static std::optional<DemonstrationSpans> scan(std::string_view text);
+
+  [[nodiscard]] std::size_t size() const { return texts_.size(); }
+  // Demonstration d in step notation.
+  [[nodiscard]] std::string_view text(std::size_t d) const { return texts_[d]; }
+  template <class Out>
+  void write(Out& out, std::size_t d) const {
+    if (escaped_[d] != 0) {
+      out += std::string_view(written_.at(d));
+      return;
+    }
+    out += '"';
+    out += texts_[d];
+    out += '"';
+  }
+  // The file's text with the array replaced by [].
+  [[nodiscard]] std::string without_array(std::string_view text) const {
+    std::string out(text.substr(0, array_begin_));
+    out += "[]";
+    out += text.substr(array_end_);
+    return out;
+  }
+
+ private:
+  // Past the JSON value that starts at `i` (nullopt when there is none).
+  static std::optional<std::size_t> skip_value(std::string_view text, std::size_t i);
+  // Past the string that starts at `i` (a quote), nullopt when unterminated;
+  // `escaped` says whether it holds a backslash or a control character.
+  static std::optional<std::size_t> skip_string(std::string_view text, std::size_t i,
+                                                bool& escaped);
+  static std::size_t skip_space(std::string_view text, std::size_t i) {
+    while (i < text.size() &&
+           (text[i] == ' ' || text[i] == '\n' || text[i] == '\r' || text[i] == '\t'))
+      ++i;
+    return i;
+  }
+  bool read_array(std::string_view text, std::size_t& i);
+
+  std::vector<std::string_view> texts_;
+  std::vector<char> escaped_;  // per demonstration
+  // For those with escapes: the decoded strings, and how nlohmann::json
+  // writes them.
+  std::deque<std::string> decoded_;
+  std::unordered_map<std::size_t, std::string> written_;
+  std::size_t array_begin_ = 0;
+  std::size_t array_end_ = 0;
+};
+
+std::optional<std::size_t> DemonstrationSpans::skip_string(std::string_view text,
+                                                           std::size_t i, bool& escaped) {
+  escaped = false;
+  // Most strings have no escape: up to the next quote, without a branch per
+  // byte; only one with a backslash or a control character is read again.
+  if (std::size_t quote = text.find('"', i + 1); quote != std::string_view::npos) {
+    unsigned char special = 0;
+    for (std::size_t j = i + 1; j < quote; ++j) {
+      auto c = static_cast<unsigned char>(text[j]);
+      special |= static_cast<unsigned char>((c < 0x20) | (c == '\\'));
+    }
+    if (special == 0) return quote + 1;
+  }
+  for (++i; i < text.size(); ++i) {
+    auto c = static_cast<unsigned char>(text[i]);
+    if (c == '"') return i + 1;
+    if (c == '\\') {
+      escaped = true;
+      ++i;
+    } else if (c < 0x20) {
+      escaped = true;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> DemonstrationSpans::skip_value(std::string_view text,
+                                                          std::size_t i) {
+  if (i >= text.size()) return std::nullopt;
+  bool escaped = false;
+  if (text[i] == '"') return skip_string(text, i, escaped);
+  if (text[i] != '{' && text[i] != '[') {
+    std::size_t end = i;
+    while (end < text.size() &&
+           std::string_view(",}] \t\r\n").find(text[end]) == std::string_view::npos)
+      ++end;
+    if (end == i) return std::nullopt;
+    return end;
+  }
+  // Nested: only the brackets outside strings count (the JSON document
+  // checks the rest).
+  std::size_t depth = 0;
+  while (i < text.size()) {
+    char c = text[i];
+    if (c == '"') {
+      auto end = skip_string(text, i, escaped);
+      if (!end) return std::nullopt;
+      i = *end;
+      continue;
+    }
+    if (c == '{' || c == '[') ++depth;
+    if ((c == '}' || c == ']') && --depth == 0) return i + 1;
+    ++i;
+  }
+  return std::nullopt;
+}
+
+bool DemonstrationSpans::read_array(std::string_view text, std::size_t& i) {
+  array_begin_ = i;
+  i = skip_space(text, i + 1);
+  if (i < text.size() && text[i] == ']') {
+    array_end_ = ++i;
+    return true;
+  }
+  while (i < text.size() && text[i] == '"') {
+    bool escaped = false;
+    auto end = skip_string(text, i, escaped);
+    if (!end) return false;
+    if (escaped) {
+      json value;
+      try {
+        value = json::parse(text.substr(i, *end - i));
+      } catch (const json::exception&) {
+        return false;
+      }
+      written_.emplace(texts_.size(), value.dump());
+      decoded_.push_back(value.get<std::string>());
+      texts_.push_back(decoded_.back());
+    } else {
+      texts_.push_back(text.substr(i + 1, *end - i - 2));
+    }
+    escaped_.push_back(escaped ? 1 : 0);
+    i = skip_space(text, *end);
+    if (i < text.size() && text[i] == ']') {
+      array_end_ = ++i;
+      return true;
+    }
+    if (i >= text.size() || text[i] != ',') return false;
+    i = skip_space(text, i + 1);
+  }
+  return false;
+}
+
+std::optional<DemonstrationSpans> DemonstrationSpans::scan(std::string_view text) {
+  DemonstrationSpans out;
+  bool found = false;
+  std::size_t i = skip_space(text, 0);
+  if (i >= text.size() || text[i] != '{') return std::nullopt;
+  i = skip_space(text, i + 1);
+  while (i < text.size() && text[i] == '"') {
+    bool escaped = false;
+    auto key_end = skip_string(text, i, escaped);
+    if (!key_end || escaped) return std::nullopt;
+    std::string_view key = text.substr(i + 1, *key_end - i - 2);
+    i = skip_space(text, *key_end);
+    if (i >= text.size() || text[i] != ':') return std::nullopt;
+    i = skip_space(text, i + 1);
+    if (key == "demonstrations") {
+      if (found || i >= text.size() || text[i] != '[' || !out.read_array(text, i))
+        return std::nullopt;
+      found = true;
+    } else {
+      auto end = skip_value(text, i);
+      if (!end) return std::nullopt;
+      i = *end;
+    }
+    i = skip_space(text, i);
+    if (i < text.size() && text[i] == '}') {
+      if (skip_space(text, i + 1) != text.size() || !found) return std::nullopt;
+      return out;
+    }
+    if (i >= text.size() || text[i] != ',') return std::nullopt;
+    i = skip_space(text, i + 1);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string save_model(const Model& model) {
@@ -247,18 +452,23 @@ std::string save_model(const Model& model) {
   Fnv1a hash;
   write_model_object(hash, out, demonstrations, /*pretty=*/false);
   out["checksum"] = hash.hex();
+  // Sized up front: a model file is as large as its log, and growing the
+  // text copies it into fresh pages at every doubling. The demonstrations
+  // take their own bytes and 6 a line; the rest is as long as its own dump.
   std::string text;
+  detail::reserve_on_huge_pages(text, demonstrations.written_size() +
+                                          6 * demonstrations.size() + out.dump(2).size() +
+                                          64);
   write_model_object(text, out, demonstrations, /*pretty=*/true);
   text += '\n';
   return text;
 }
 
-Model load_model(std::string_view text, const std::string& file) {
-  detail::check_text(text, file);
-  detail::check_nesting(text, file);
-  json root;
+namespace {
+
+json parse_model_json(std::string_view text, const std::string& file) {
   try {
-    root = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     auto colon = what.find("parse error");
@@ -273,6 +483,13 @@ Model load_model(std::string_view text, const std::string& file) {
                     (bracket == std::string::npos ? what : what.substr(bracket + 2)),
                 Location{file, 0, 0});
   }
+}
+
+// The model in `root`, a model file's JSON document. `demonstrations`, when
+// given, holds the file's demonstrations, read from its text, and `root` has
+// none (its "demonstrations" key is removed); else they are in `root`.
+Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
+                      const std::string& file) {
   try {
     if (!root.is_object() || root.value("format", "") != "precon-model") {
       throw Error("not a precon model file (expected \"format\": \"precon-model\")",
@@ -291,7 +508,15 @@ Model load_model(std::string_view text, const std::string& file) {
       checksum = it->get<std::string>();
       root.erase(it);
     }
-    if (checksum.empty() || checksum != content_checksum(root)) {
+    std::string content;
+    if (demonstrations != nullptr) {
+      Fnv1a hash;
+      write_model_object(hash, root, *demonstrations, /*pretty=*/false);
+      content = hash.hex();
+    } else {
+      content = content_checksum(root);
+    }
+    if (checksum.empty() || checksum != content) {
       throw Error(
           "model file checksum does not match its content: the file was modified or "
           "corrupted; relearn it with 'precon learn'",
@@ -315,11 +540,17 @@ Model load_model(std::string_view text, const std::string& file) {
     }
     LogReader reader(logged);
     std::size_t index = 0;
-    for (const auto& d : field(root, "demonstrations", file)) {
+    auto read = [&](std::string_view demonstration) {
       ++index;
       Location where{file + " (demonstration " + std::to_string(index) + ")", 0, 0};
-      if (!reader.read(d.get_ref<const std::string&>(), where))
-        throw Error("empty demonstration", where);
+      if (!reader.read(demonstration, where)) throw Error("empty demonstration", where);
+    };
+    if (demonstrations != nullptr) {
+      for (std::size_t d = 0; d < demonstrations->size(); ++d)
+        read(demonstrations->text(d));
+    } else {
+      for (const auto& d : field(root, "demonstrations", file))
+        read(d.get_ref<const std::string&>());
     }
     if (index == 0) throw Error("the task has no demonstrations", Location{file, 0, 0});
     Model model = Model::learn(std::move(logged));
@@ -336,6 +567,47 @@ Model load_model(std::string_view text, const std::string& file) {
   } catch (const json::exception& e) {
     throw Error(std::string("malformed model file: ") + e.what(), Location{file, 0, 0});
   }
+}
+
+// The file's JSON document without its demonstrations, when they could be
+// read from its text: a model's demonstrations are most of its size, and a
+// JSON value per demonstration costs several times what learning them does.
+std::optional<json> document_without(const DemonstrationSpans& demonstrations,
+                                     std::string_view text) {
+  json root;
+  try {
+    root = json::parse(demonstrations.without_array(text));
+  } catch (const json::exception&) {
+    return std::nullopt;  // the whole document says where
+  }
+  root.erase("demonstrations");
+  return root;
+}
+
+}  // namespace
+
+namespace detail {
+Model load_model_document(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  detail::check_nesting(text, file);
+  json root = parse_model_json(text, file);
+  return model_from_json(root, nullptr, file);
+}
+bool reads_demonstrations_from_text(std::string_view text) {
+  auto demonstrations = DemonstrationSpans::scan(text);
+  return demonstrations && document_without(*demonstrations, text).has_value();
+}
+}  // namespace detail
+
+Model load_model(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  detail::check_nesting(text, file);
+  if (auto demonstrations = DemonstrationSpans::scan(text)) {
+    if (auto root = document_without(*demonstrations, text))
+      return model_from_json(*root, &*demonstrations, file);
+  }
+  json root = parse_model_json(text, file);
+  return model_from_json(root, nullptr, file);
 }
 
 std::shared_ptr<const Model> load_source(const std::string& path) {

@@ -64,5 +64,5 @@ precon_test(precon_explain_cli_tests explain_cli_test.cpp RUNS_CLI)
 
 # Synthetic tasks, incremental learning and merging (docs/performance.md, docs/cli.md).
 precon_test(precon_scale_tests generate_test.cpp incremental_property_test.cpp event_log_test.cpp
-  prefix_index_test.cpp
+  prefix_index_test.cpp model_io_test.cpp
   scale_cli_test.cpp LIBS rapidcheck RUNS_CLI)
