@@ -92,6 +92,13 @@ void check_nesting(std::string_view text, const std::string& file) {
   std::size_t indent = 0;
   bool at_line_start = true;
   char quote = 0;
+  // Where the current line ends: a quoted string or a comment is skipped to
+  // its end in one search (a model file is mostly quoted demonstrations).
+  auto line_end = [&](std::size_t from) {
+    std::size_t end = text.find('\n', from);
+    return end == std::string_view::npos ? text.size() : end;
+  };
+  std::size_t next_newline = line_end(0);
   for (std::size_t i = 0; i < text.size(); ++i) {
     char c = text[i];
     if (c == '\n') {
@@ -100,6 +107,7 @@ void check_nesting(std::string_view text, const std::string& file) {
       indent = 0;
       at_line_start = true;
       quote = 0;
+      next_newline = line_end(i + 1);
       continue;
     }
     if (at_line_start) {
@@ -114,13 +122,21 @@ void check_nesting(std::string_view text, const std::string& file) {
       at_line_start = false;
     }
     if (quote != 0) {
-      if (c == quote) quote = 0;
+      // At the closing quote, or at the line's last character (a quote
+      // never spans lines here).
+      std::size_t close = text.substr(0, next_newline).find(quote, i);
+      if (close == std::string_view::npos) {
+        i = next_newline - 1;
+      } else {
+        i = close;
+        quote = 0;
+      }
       continue;
     }
     if (c == '"' || c == '\'') {
       quote = c;
     } else if (c == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      i = next_newline - 1;
     } else if (c == '[' || c == '{') {
       if (++depth > kMaxFlowDepth) {
         throw Error("nested too deeply (more than " + std::to_string(kMaxFlowDepth) +

@@ -1,10 +1,14 @@
 #include "precon/task_io.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
 
+#include <functional>
 #include <string>
 
 #include "precon/error.hpp"
+#include "src/text_checks.hpp"
 
 namespace precon {
 namespace {
@@ -144,6 +148,73 @@ TEST(TaskText, RejectsBinaryAndInvalidUtf8) {
   EXPECT_THROW((void)parse_task_text(std::string("F(1)\0\x01", 6), "bin.txt"), Error);
   EXPECT_THROW((void)parse_task_text("F(1) \xff\xfe", "bad.txt"), Error);
   EXPECT_THROW((void)parse_task_text("# nothing\n\n", "empty.txt"), Error);
+}
+
+// check_nesting read a character at a time, as it was before it skipped
+// quoted strings and comments in one search: the oracle for those skips.
+void nesting_a_character_at_a_time(std::string_view text) {
+  int line = 1;
+  std::size_t line_start = 0;
+  int depth = 0;
+  std::size_t indent = 0;
+  bool at_line_start = true;
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      indent = 0;
+      at_line_start = true;
+      quote = 0;
+      continue;
+    }
+    if (at_line_start) {
+      if (c == ' ' || c == '-') {
+        if (++indent > 2000) throw Error("indent", Location{"t", line, int(indent)});
+        continue;
+      }
+      at_line_start = false;
+    }
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > 200)
+        throw Error("depth", Location{"t", line, int(i - line_start + 1)});
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+// Where a nesting check stops: "" when it passes, else the line and column.
+std::string nesting_stop(const std::function<void()>& check) {
+  try {
+    check();
+    return "";
+  } catch (const Error& e) {
+    return std::to_string(e.where().line) + ":" + std::to_string(e.where().column);
+  }
+}
+
+RC_GTEST_PROP(TextChecks, NestingStopsWhereACharacterAtATimeStops, ()) {
+  const std::vector<std::string> pieces = {"[", "]",  "{", "}", "\"", "'",
+                                           "#", "\n", "a", " ", "-",  "x\"y"};
+  std::string text;
+  int count = *rc::gen::inRange(0, 60);
+  for (int k = 0; k < count; ++k) {
+    std::string piece = pieces[*rc::gen::inRange<std::size_t>(0, pieces.size())];
+    int repeat = *rc::gen::inRange(1, 800);
+    for (int r = 0; r < repeat; ++r) text += piece;
+  }
+  RC_ASSERT(nesting_stop([&] { detail::check_nesting(text, "t"); }) ==
+            nesting_stop([&] { nesting_a_character_at_a_time(text); }));
 }
 
 }  // namespace
