@@ -11,7 +11,6 @@
 #include <ostream>
 #include <span>
 #include <streambuf>
-#include <unordered_map>
 
 #include "precon/error.hpp"
 #include "precon/event_log.hpp"
@@ -260,8 +259,8 @@ class DemonstrationSpans {
   [[nodiscard]] std::string_view text(std::size_t d) const { return texts_[d]; }
   template <class Out>
   void write(Out& out, std::size_t d) const {
-    if (escaped_[d] != 0) {
-      out += std::string_view(written_.at(d));
+    if (written_of_[d] != kPlain) {
+      out += std::string_view(written_[written_of_[d]]);
       return;
     }
     out += '"';
@@ -292,11 +291,14 @@ class DemonstrationSpans {
   bool read_array(std::string_view text, std::size_t& i);
 
   std::vector<std::string_view> texts_;
-  std::vector<char> escaped_;  // per demonstration
-  // For those with escapes: the decoded strings, and how nlohmann::json
-  // writes them.
+  // Per demonstration: where written_ has it, or kPlain (its bytes in the
+  // file are how it is written).
+  static constexpr std::uint32_t kPlain = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> written_of_;
+  // For those with escapes: the decoded strings (texts_ points into them),
+  // and how nlohmann::json writes them.
   std::deque<std::string> decoded_;
-  std::unordered_map<std::size_t, std::string> written_;
+  std::vector<std::string> written_;
   std::size_t array_begin_ = 0;
   std::size_t array_end_ = 0;
 };
@@ -376,13 +378,14 @@ bool DemonstrationSpans::read_array(std::string_view text, std::size_t& i) {
       } catch (const json::exception&) {
         return false;
       }
-      written_.emplace(texts_.size(), value.dump());
+      written_of_.push_back(static_cast<std::uint32_t>(written_.size()));
+      written_.push_back(value.dump());
       decoded_.push_back(value.get<std::string>());
       texts_.push_back(decoded_.back());
     } else {
+      written_of_.push_back(kPlain);
       texts_.push_back(text.substr(i + 1, *end - i - 2));
     }
-    escaped_.push_back(escaped ? 1 : 0);
     i = skip_space(text, *end);
     if (i < text.size() && text[i] == ']') {
       array_end_ = ++i;
@@ -569,19 +572,32 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
   }
 }
 
-// The file's JSON document without its demonstrations, when they could be
-// read from its text: a model's demonstrations are most of its size, and a
-// JSON value per demonstration costs several times what learning them does.
-std::optional<json> document_without(const DemonstrationSpans& demonstrations,
-                                     std::string_view text) {
+// A model file read without a JSON value per demonstration: its
+// demonstrations from the text, the rest as a JSON document without them (a
+// model's demonstrations are most of its size, and a JSON value each costs
+// several times what learning them does). nullopt when the file is laid out
+// otherwise; reading it as one document then also says what is wrong.
+struct ReadFromText {
+  DemonstrationSpans demonstrations;
+  json root;  // without "demonstrations"
+};
+std::optional<ReadFromText> read_from_text(std::string_view text) {
+  auto demonstrations = DemonstrationSpans::scan(text);
+  if (!demonstrations) return std::nullopt;
   json root;
   try {
-    root = json::parse(demonstrations.without_array(text));
+    root = json::parse(demonstrations->without_array(text));
   } catch (const json::exception&) {
-    return std::nullopt;  // the whole document says where
+    return std::nullopt;
   }
   root.erase("demonstrations");
-  return root;
+  return ReadFromText{std::move(*demonstrations), std::move(root)};
+}
+
+// A model file read as one JSON document, its text already checked.
+Model model_from_document(std::string_view text, const std::string& file) {
+  json root = parse_model_json(text, file);
+  return model_from_json(root, nullptr, file);
 }
 
 }  // namespace
@@ -590,24 +606,19 @@ namespace detail {
 Model load_model_document(std::string_view text, const std::string& file) {
   detail::check_text(text, file);
   detail::check_nesting(text, file);
-  json root = parse_model_json(text, file);
-  return model_from_json(root, nullptr, file);
+  return model_from_document(text, file);
 }
 bool reads_demonstrations_from_text(std::string_view text) {
-  auto demonstrations = DemonstrationSpans::scan(text);
-  return demonstrations && document_without(*demonstrations, text).has_value();
+  return read_from_text(text).has_value();
 }
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
   detail::check_text(text, file);
   detail::check_nesting(text, file);
-  if (auto demonstrations = DemonstrationSpans::scan(text)) {
-    if (auto root = document_without(*demonstrations, text))
-      return model_from_json(*root, &*demonstrations, file);
-  }
-  json root = parse_model_json(text, file);
-  return model_from_json(root, nullptr, file);
+  if (auto read = read_from_text(text))
+    return model_from_json(read->root, &read->demonstrations, file);
+  return model_from_document(text, file);
 }
 
 std::shared_ptr<const Model> load_source(const std::string& path) {

@@ -174,17 +174,49 @@ std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& chai
 
 constexpr std::uint32_t kRemoved = kNoSymbol;
 
-// The behavior of each event symbol, kRemoved where it was found irrelevant:
-// what a pass over the log reads per step (4 bytes, where a Symbol holds an
-// amount too).
-std::vector<std::uint32_t> kept_behaviors(const EventLog& log,
-                                          const std::vector<char>& removed) {
-  std::vector<std::uint32_t> kept(log.symbol_count());
-  for (std::uint32_t s = 0; s < kept.size(); ++s) {
-    std::uint32_t b = log.symbol(s).behavior;
-    kept[s] = removed[b] != 0 ? kRemoved : b;
+// The behavior of each event symbol: what a pass over the log reads per step
+// (4 bytes, where a Symbol holds an amount too).
+std::vector<std::uint32_t> behaviors_of_symbols(const EventLog& log) {
+  std::vector<std::uint32_t> behavior_of(log.symbol_count());
+  for (std::uint32_t s = 0; s < behavior_of.size(); ++s)
+    behavior_of[s] = log.symbol(s).behavior;
+  return behavior_of;
+}
+
+// Relevance over the log, each symbol's behavior read from `behavior_of`.
+std::vector<Removal> irrelevant_in(const EventLog& log,
+                                   const std::vector<std::uint32_t>& behavior_of,
+                                   const Catalogue& catalogue, const Amount& threshold) {
+  const std::size_t total = log.demonstration_count();
+  const auto& behaviors = catalogue.behaviors();
+  // One pass: how many demonstrations contain each catalogue behavior.
+  std::vector<std::size_t> containing(behaviors.size(), 0);
+  std::vector<std::size_t> last_demo(behaviors.size(), total);
+  for (std::size_t d = 0; d < total; ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t b = behavior_of[s];
+      if (last_demo[b] == d) continue;
+      last_demo[b] = d;
+      ++containing[b];
+    }
   }
-  return kept;
+  std::vector<Removal> removed;
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
+    if (Amount(static_cast<std::int64_t>(containing[b]),
+               static_cast<std::int64_t>(total)) < threshold) {
+      removed.push_back(Removal{behaviors[b].id, containing[b], total});
+    }
+  }
+  return removed;
+}
+
+// Marks the symbols of removed behaviors kRemoved in `behavior_of`.
+void mark_removed(std::vector<std::uint32_t>& behavior_of,
+                  const std::vector<char>& removed) {
+  for (std::uint32_t& b : behavior_of) {
+    if (removed[b] != 0) b = kRemoved;
+  }
 }
 
 // Generalization 3 and the neighbours of generalized behaviors in one pass:
@@ -431,31 +463,7 @@ std::vector<Removal> irrelevant_behaviors(const Task& task) {
 
 std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
                                           const Amount& threshold) {
-  const std::size_t total = log.demonstration_count();
-  const auto& behaviors = catalogue.behaviors();
-  // One pass: how many demonstrations contain each catalogue behavior.
-  std::vector<std::size_t> containing(behaviors.size(), 0);
-  std::vector<std::size_t> last_demo(behaviors.size(), total);
-  std::vector<std::uint32_t> behavior_of(log.symbol_count());
-  for (std::uint32_t s = 0; s < behavior_of.size(); ++s)
-    behavior_of[s] = log.symbol(s).behavior;
-  for (std::size_t d = 0; d < total; ++d) {
-    for (std::uint32_t s : log.demonstration(d)) {
-      std::uint32_t b = behavior_of[s];
-      if (last_demo[b] == d) continue;
-      last_demo[b] = d;
-      ++containing[b];
-    }
-  }
-  std::vector<Removal> removed;
-  for (std::size_t b = 0; b < behaviors.size(); ++b) {
-    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
-    if (Amount(static_cast<std::int64_t>(containing[b]),
-               static_cast<std::int64_t>(total)) < threshold) {
-      removed.push_back(Removal{behaviors[b].id, containing[b], total});
-    }
-  }
-  return removed;
+  return irrelevant_in(log, behaviors_of_symbols(log), catalogue, threshold);
 }
 
 std::vector<std::vector<std::string>> generalized_behaviors(
@@ -490,9 +498,10 @@ std::vector<std::vector<std::string>> generalized_behaviors(
 CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
                                 const Amount& threshold) {
   CompactNormalized out;
-  out.removed = irrelevant_behaviors(log, catalogue, threshold);
-  std::vector<std::uint32_t> kept =
-      kept_behaviors(log, removed_mask(out.removed, catalogue));
+  // Each symbol's behavior, then kRemoved for those found irrelevant.
+  std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
+  out.removed = irrelevant_in(log, kept, catalogue, threshold);
+  mark_removed(kept, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.
   NeighbourTable neighbours(catalogue.behaviors().size());

@@ -10,6 +10,7 @@
 #include "precon/error.hpp"
 #include "precon/normalize.hpp"
 #include "precon/task_io.hpp"
+#include "tests/random_text.hpp"
 
 namespace precon {
 namespace {
@@ -144,15 +145,7 @@ TEST(Generate, RejectsOptionsOutOfRange) {
 }
 
 RC_GTEST_PROP(GenerateProperty, EveryDemonstrationIsALinearExtension, ()) {
-  GenerateOptions o;
-  o.behaviors = *rc::gen::inRange<std::size_t>(1, 40);
-  o.demonstrations = *rc::gen::inRange<std::size_t>(1, 20);
-  o.seed = *rc::gen::arbitrary<std::uint64_t>();
-  o.chain_percent = *rc::gen::inRange<std::size_t>(0, 101);
-  o.optional_percent = *rc::gen::inRange<std::size_t>(0, 101);
-  o.repeat_percent = *rc::gen::inRange<std::size_t>(0, 101);
-  o.max_predecessors = *rc::gen::inRange<std::size_t>(0, 5);
-  TaskGenerator generator(o);
+  TaskGenerator generator(*test::random_generate_options(40, 20));
   expect_valid(generator);
   RC_ASSERT(!::testing::Test::HasFailure());
 }

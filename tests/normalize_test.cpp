@@ -209,12 +209,8 @@ RC_GTEST_PROP(Normalize, RandomStepsNormalizeAsTheThesisSays, ()) {
 // Generated tasks have generalized behaviors, optional behaviors (some
 // removed) and repeats with amounts in the same demonstration.
 RC_GTEST_PROP(Normalize, GeneratedTasksNormalizeAsTheThesisSays, ()) {
-  GenerateOptions options;
-  options.behaviors = *rc::gen::inRange<std::size_t>(1, 16);
-  options.demonstrations = *rc::gen::inRange<std::size_t>(1, 12);
-  options.seed = *rc::gen::arbitrary<std::uint32_t>();
-  options.chain_percent = *rc::gen::inRange<std::size_t>(0, 80);
-  std::string text = generated_text(TaskGenerator(options));
+  std::string text =
+      generated_text(TaskGenerator(*test::random_generate_options(16, 12)));
   expect_normalized_as_the_thesis_says(parse_task_text(text, "generated.txt"));
 }
 
