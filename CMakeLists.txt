@@ -2,19 +2,37 @@ cmake_minimum_required(VERSION 3.20)
 project(precon VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Learning to generalize from demonstrations: precondition graphs")
 
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Reuse compiled objects across build directories when ccache is there.
-find_program(PRECON_CCACHE ccache)
-if(PRECON_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${PRECON_CCACHE})
+# Tests, benchmarks and examples build only when precon is the project being
+# built, not when another project includes it with add_subdirectory (the
+# pattern of {fmt} and CLI11).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(PRECON_TOP_LEVEL ON)
+else()
+  set(PRECON_TOP_LEVEL OFF)
 endif()
-option(PRECON_BUILD_TESTS "Build the tests" ON)
-option(PRECON_BUILD_BENCH "Build the benchmarks" ON)
+option(PRECON_BUILD_CLI "Build the precon program" ${PRECON_TOP_LEVEL})
+option(PRECON_BUILD_TESTS "Build the tests" ${PRECON_TOP_LEVEL})
+option(PRECON_BUILD_BENCH "Build the benchmarks" ${PRECON_TOP_LEVEL})
+option(PRECON_BUILD_EXAMPLES "Build the examples" ${PRECON_TOP_LEVEL})
 option(PRECON_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+option(PRECON_INSTALL "Generate the install rules" ${PRECON_TOP_LEVEL})
+# The tests that install precon and build projects against it (find_package,
+# pkg-config, add_subdirectory): slow, and about packaging, so the sanitizer
+# and clang presets leave them out.
+option(PRECON_TEST_PACKAGING "Test the installed and embedded package" ON)
 
+if(PRECON_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  # Reuse compiled objects across build directories when ccache is there.
+  find_program(PRECON_CCACHE ccache)
+  if(PRECON_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${PRECON_CCACHE})
+  endif()
+endif()
+
+include(GNUInstallDirs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 
 # Warnings as a private interface target: they apply to precon's own code only.
 add_library(precon_warnings INTERFACE)
@@ -24,54 +42,95 @@ target_compile_options(precon_warnings INTERFACE
   # GCC 12 reports false -Wrestrict warnings inside std::string (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
-add_library(precon
-  src/amount.cpp
-  src/catalogue.cpp
-  src/check.cpp
-  src/constraints.cpp
-  src/generalize_policy.cpp
-  src/generate.cpp
-  src/huge_pages.cpp
-  src/merge.cpp
-  src/decompose.cpp
-  src/demonstration.cpp
-  src/event_log.cpp
-  src/error.cpp
-  src/json.cpp
-  src/model.cpp
-  src/model_io.cpp
-  src/normalize.cpp
-  src/policy.cpp
-  src/precondition_graph.cpp
-  src/prefix_index.cpp
-  src/random.cpp
-  src/run.cpp
-  src/session.cpp
-  src/protocol.cpp
-  src/serve_check.cpp
-  src/serve_sensing.cpp
-  src/kitchen.cpp
-  src/task.cpp
-  src/task_io.cpp
-  src/text_checks.cpp
-  src/thesis.cpp
-  src/describe.cpp
-  src/scene.cpp
-  src/segment.cpp
-  src/track_gen.cpp
-  src/dot.cpp
-  src/process.cpp
-  src/report.cpp
+# The version, written once (project(VERSION) above).
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/precon/version.hpp @ONLY)
+
+# precon_library(TARGET SOURCES...): one library of the layers (docs/development.md).
+function(precon_library target)
+  add_library(${target} ${ARGN})
+  add_library(precon::${target} ALIAS ${target})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:precon_warnings>)
+endfunction()
+
+# util, task, learn, exec: everything a robot controller needs to learn and
+# execute. No nlohmann in its headers; yaml-cpp is private.
+precon_library(precon_core
+  src/util/error.cpp
+  src/util/files.cpp
+  src/util/huge_pages.cpp
+  src/util/process.cpp
+  src/util/strings.cpp
+  src/util/text_checks.cpp
+  src/task/amount.cpp
+  src/task/catalogue.cpp
+  src/task/decompose.cpp
+  src/task/demonstration.cpp
+  src/task/event_log.cpp
+  src/task/scene.cpp
+  src/task/segment.cpp
+  src/task/task.cpp
+  src/task/task_io.cpp
+  src/learn/constraints.cpp
+  src/learn/model.cpp
+  src/learn/normalize.cpp
+  src/learn/precondition_graph.cpp
+  src/learn/prefix_index.cpp
+  src/learn/unit_log.cpp
+  src/exec/check.cpp
+  src/exec/generalize_policy.cpp
+  src/exec/mode.cpp
+  src/exec/policy.cpp
+  src/exec/policy_factory.cpp
+  src/exec/run.cpp
+  src/exec/session.cpp
+  src/exec/tie_break.cpp
 )
+target_link_libraries(precon_core PRIVATE yaml-cpp)
+
+# File formats and protocols: JSON, model files, merging, explain and check
+# output, task graphs, DOT, the serve protocol.
+precon_library(precon_io
+  src/io/check_output.cpp
+  src/io/describe.cpp
+  src/io/dot.cpp
+  src/io/explain.cpp
+  src/io/json.cpp
+  src/io/merge.cpp
+  src/io/model_io.cpp
+  src/io/model_scanner.cpp
+  src/io/protocol.cpp
+  src/io/serve_check.cpp
+  src/io/serve_sensing.cpp
+  src/io/task_graph.cpp
+)
+target_link_libraries(precon_io PUBLIC precon_core nlohmann_json::nlohmann_json)
+
+# What the program and the tests build on: the HTML report, the simulated
+# kitchen, the task and track generators, the thesis scenarios.
+precon_library(precon_tools
+  src/tools/generate.cpp
+  src/tools/kitchen.cpp
+  src/tools/report.cpp
+  src/tools/thesis.cpp
+  src/tools/track_gen.cpp
+)
+target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
+
+# What an embedder links: core + io (precon/precon.hpp).
+add_library(precon INTERFACE)
 add_library(precon::precon ALIAS precon)
-target_compile_features(precon PUBLIC cxx_std_20)
-target_include_directories(precon
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(precon PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp precon_warnings)
+target_link_libraries(precon INTERFACE precon_core precon_io)
 
-add_subdirectory(apps/precon)
-
+if(PRECON_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps/precon)
+endif()
 if(PRECON_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -85,7 +144,44 @@ if(PRECON_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+if(PRECON_BUILD_EXAMPLES)
+  add_executable(session_example examples/session_example.cpp)
+  set_target_properties(session_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+  target_link_libraries(session_example PRIVATE precon::precon)
+endif()
 
-add_executable(session_example examples/session_example.cpp)
-set_target_properties(session_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
-target_link_libraries(session_example PRIVATE precon::precon)
+if(PRECON_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/precon)
+  install(TARGETS precon_core precon_io precon_tools precon EXPORT preconTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/precon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${PROJECT_BINARY_DIR}/include/precon/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/precon)
+  install(EXPORT preconTargets NAMESPACE precon:: DESTINATION ${config_dir})
+  configure_package_config_file(cmake/preconConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/preconConfig.cmake INSTALL_DESTINATION ${config_dir})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/preconConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/preconConfig.cmake
+                ${PROJECT_BINARY_DIR}/preconConfigVersion.cmake
+          DESTINATION ${config_dir})
+  # pkg-config: static libraries need their dependencies on every link line.
+  if(BUILD_SHARED_LIBS)
+    set(PRECON_PC_REQUIRES "nlohmann_json >= 3")
+    set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp")
+  else()
+    set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp")
+    set(PRECON_PC_REQUIRES_PRIVATE "")
+  endif()
+  file(RELATIVE_PATH PRECON_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+  string(REGEX REPLACE "/$" "" PRECON_PC_TO_PREFIX "${PRECON_PC_TO_PREFIX}")
+  configure_file(cmake/precon.pc.in ${PROJECT_BINARY_DIR}/precon.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/precon.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  if(PRECON_BUILD_CLI)
+    install(TARGETS precon_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/precon)
+endif()

@@ -3,11 +3,12 @@
 
 #include <string>
 
-#include "precon/model.hpp"
-#include "precon/policy.hpp"
-#include "precon/random.hpp"
-#include "precon/run.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/hash.hpp"
 
 namespace {
 
@@ -46,8 +47,9 @@ void BM_Execute(benchmark::State& state) {
                                                     static_cast<int>(state.range(1)), 2),
                               "bench.txt")));
   std::shared_ptr<const precon::Policy> policy =
-      state.range(2) == 0 ? precon::make_policy("imitate", model)
-                          : precon::make_policy("literal", model);
+      state.range(2) == 0
+          ? std::shared_ptr<const precon::Policy>(precon::make_policy("imitate", model))
+          : std::make_shared<precon::LiteralImitatePolicy>(model);
   std::uint64_t seed = 0;
   for (auto _ : state) benchmark::DoNotOptimize(precon::execute(model, policy, seed++));
   state.SetLabel(std::string(policy->name()));

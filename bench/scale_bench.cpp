@@ -26,14 +26,17 @@
 #include <string>
 #include <vector>
 
-#include "precon/check.hpp"
-#include "precon/event_log.hpp"
-#include "precon/generate.hpp"
-#include "precon/model.hpp"
-#include "precon/policy.hpp"
-#include "precon/run.hpp"
-#include "precon/session.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "precon/util/files.hpp"
 
 namespace {
 
@@ -279,8 +282,9 @@ void BM_PeakMemory(benchmark::State& state) {
 
 std::shared_ptr<const precon::Policy> policy_for(
     const std::shared_ptr<const precon::Model>& model, int mode) {
-  static const char* kNames[] = {"imitate", "generalize", "literal"};
-  return precon::make_policy(kNames[mode], model);
+  if (mode == 2) return std::make_shared<precon::LiteralImitatePolicy>(model);
+  return precon::make_policy(mode == 0 ? precon::Mode::imitate : precon::Mode::generalize,
+                             model);
 }
 
 // Latency of each next() of whole executions (robot only), median and p99.
@@ -346,7 +350,8 @@ void BM_CheckImitate(benchmark::State& state) {
 }
 
 // The literal Section 3.4 procedure against the prefix index, on the same
-// histories (the first steps of an execution): literal_ns / real_ns.
+// histories (the first steps of an execution, walked by a cursor as a
+// session walks them): literal_ns / real_ns.
 void BM_LiteralVsReal(benchmark::State& state) {
   use_memory(Memory::reused);
   auto model = model_for(static_cast<std::size_t>(state.range(0)),
@@ -354,30 +359,36 @@ void BM_LiteralVsReal(benchmark::State& state) {
   auto real = policy_for(model, 0);
   auto literal = policy_for(model, 2);
   auto run = precon::execute(model, real, 0);
-  std::vector<std::vector<precon::UnitId>> histories;
-  for (std::size_t i = 0; i <= std::min<std::size_t>(run.history.size(), 4); ++i)
-    histories.emplace_back(run.history.begin(),
-                           run.history.begin() + static_cast<long>(i));
+  std::vector<precon::UnitId> path(
+      run.history.begin(), run.history.begin() + static_cast<long>(std::min<std::size_t>(
+                                                     run.history.size(), 4)));
+  // options() after each prefix of `path`, the cursor moving on one unit at a time.
+  auto walk = [&](const precon::Policy& policy) {
+    precon::PolicyCursor cursor = policy.start();
+    for (std::size_t i = 0;; ++i) {
+      benchmark::DoNotOptimize(cursor.options());
+      if (i == path.size()) break;
+      cursor.advance(path[i]);
+    }
+  };
   double literal_ns = 0;
   double real_ns = 0;
   std::size_t real_calls = 0;
   for (auto _ : state) {
     auto start = Clock::now();
-    for (const auto& h : histories) benchmark::DoNotOptimize(literal->options(h));
+    walk(*literal);
     literal_ns += std::chrono::duration<double, std::nano>(Clock::now() - start).count();
     start = Clock::now();
     // Enough repetitions of the fast one to time it well.
-    for (int r = 0; r < 1000; ++r) {
-      for (const auto& h : histories) benchmark::DoNotOptimize(real->options(h));
-    }
+    for (int r = 0; r < 1000; ++r) walk(*real);
     real_ns += std::chrono::duration<double, std::nano>(Clock::now() - start).count();
     real_calls += 1000;
   }
   double literal_per = literal_ns / static_cast<double>(state.iterations());
   double real_per = real_ns / static_cast<double>(real_calls);
-  state.counters["literal_us"] =
-      literal_per / 1e3 / static_cast<double>(histories.size());
-  state.counters["real_ns"] = real_per / static_cast<double>(histories.size());
+  const auto histories = static_cast<double>(path.size() + 1);
+  state.counters["literal_us"] = literal_per / 1e3 / histories;
+  state.counters["real_ns"] = real_per / histories;
   state.counters["ratio"] = literal_per / real_per;
 }
 

@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "precon/scene.hpp"
-#include "precon/segment.hpp"
-#include "precon/task_io.hpp"
-#include "precon/track_gen.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/segment.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/track_gen.hpp"
 
 namespace {
 

@@ -2,9 +2,7 @@
 // reports what a helper did meanwhile. Built as build/examples/session_example.
 #include <iostream>
 
-#include "precon/model_io.hpp"
-#include "precon/run.hpp"
-#include "precon/session.hpp"
+#include "precon/precon.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -13,7 +11,8 @@ int main(int argc, char** argv) {
   }
   try {
     auto model = precon::load_source(argv[1]);
-    precon::Session session(model, precon::make_policy("imitate", model), /*seed=*/0);
+    precon::Session session(model, precon::make_policy(precon::Mode::imitate, model),
+                            /*seed=*/0);
     bool helped = false;
     while (auto proposal = session.next()) {
       // Halfway, a person does part of the robot's next step.

@@ -7,8 +7,9 @@
 #include <string>
 #include <string_view>
 
-#include "precon/error.hpp"
-#include "precon/model_io.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
 
 namespace {
 

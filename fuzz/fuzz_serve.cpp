@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "precon/model.hpp"
-#include "precon/protocol.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/protocol.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
 
 namespace {
 
@@ -25,8 +25,9 @@ std::shared_ptr<const precon::Model> task_model() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view input(reinterpret_cast<const char*>(data), size);
-  static const char* kModes[] = {"imitate", "generalize"};
-  precon::ServeSession serve(task_model(), kModes[size % 2], size);
+  const precon::Mode mode =
+      size % 2 == 0 ? precon::Mode::imitate : precon::Mode::generalize;
+  precon::ServeSession serve(task_model(), mode, size);
   while (!input.empty()) {
     std::size_t end = input.find('\n');
     std::string_view line = input.substr(0, end);

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "precon/demonstration.hpp"
-#include "precon/run.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/task/demonstration.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -5,14 +5,16 @@
 #include <memory>
 #include <string_view>
 
-#include "precon/model.hpp"
-#include "precon/policy.hpp"
-#include "precon/run.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
 
 namespace {
 void learn_and_run(precon::Task task) {
-  auto model = std::make_shared<const precon::Model>(precon::Model::learn(std::move(task)));
+  auto model =
+      std::make_shared<const precon::Model>(precon::Model::learn(std::move(task)));
   auto state = precon::execute(model, precon::make_policy("imitate", model), 0);
   if (state.outcome != precon::Outcome::done) __builtin_trap();
 }

@@ -3,15 +3,22 @@ find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 
-# precon_test(NAME SOURCES... [LIBS libs...] [RUNS_CLI]): a GoogleTest program
-# linked with precon, its tests registered with ctest. RUNS_CLI: it runs the
-# precon program as a process (PRECON_BINARY).
+# What every test program shares (tests/test_support.hpp): core only.
+add_library(precon_test_support STATIC test_support.cpp)
+target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(precon_test_support PUBLIC precon_core GTest::gtest)
+target_compile_definitions(precon_test_support PUBLIC PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# precon_test(NAME SOURCES... LINK TARGET [LIBS libs...] [RUNS_CLI]): a
+# GoogleTest program, its tests registered with ctest. LINK is the narrowest
+# library that covers it (precon_core, precon_io or precon_tools), so that a
+# test of a lower layer that reaches up fails to link (docs/development.md).
+# RUNS_CLI: it runs the precon program as a process (PRECON_BINARY).
 function(precon_test name)
-  cmake_parse_arguments(T "RUNS_CLI" "" "LIBS" ${ARGN})
-  add_executable(${name} ${T_UNPARSED_ARGUMENTS} test_support.cpp)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE precon::precon GTest::gtest_main ${T_LIBS})
-  target_compile_definitions(${name} PRIVATE PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  cmake_parse_arguments(T "RUNS_CLI" "LINK" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
+                        ${T_LIBS})
   if(T_RUNS_CLI)
     target_compile_definitions(${name} PRIVATE PRECON_BINARY="$<TARGET_FILE:precon_cli>")
     add_dependencies(${name} precon_cli)
@@ -19,50 +26,85 @@ function(precon_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Unit, scenario and property tests of the library.
-precon_test(precon_tests
+# The core layers (util, task, learn, exec): no file format beyond task
+# files, no JSON.
+precon_test(precon_core_tests
   amount_test.cpp
   decompose_test.cpp
   demonstration_test.cpp
-  normalize_test.cpp
+  errors_test.cpp
+  policy_cursor_test.cpp
   precondition_graph_test.cpp
-  property_test.cpp
-  scenario_test.cpp
   session_test.cpp
-  serve_test.cpp
-  kitchen_test.cpp
   task_io_test.cpp
-  LIBS rapidcheck yaml-cpp precon_warnings)
-target_compile_options(precon_tests PRIVATE
+  LINK precon_core LIBS rapidcheck)
+# task_io_test checks a private header of the util layer against its oracle.
+target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# The io layer: explain, check and task-graph output, DOT read back by Graphviz.
+precon_test(precon_io_tests
+  check_test.cpp
+  constraints_test.cpp
+  dot_test.cpp
+  generalize_test.cpp
+  visual_support.cpp
+  LINK precon_io LIBS rapidcheck yaml-cpp)
+
+# Unit, scenario and property tests that use the tools layer (the thesis
+# scenarios' expectations, the task generator, the kitchen, the report).
+precon_test(precon_tools_tests
+  constraints_property_test.cpp
+  event_log_test.cpp
+  generate_test.cpp
+  incremental_property_test.cpp
+  kitchen_test.cpp
+  model_io_test.cpp
+  normalize_test.cpp
+  prefix_index_test.cpp
+  property_test.cpp
+  report_test.cpp
+  scenario_test.cpp
+  segment_test.cpp
+  serve_test.cpp
+  track_gen_test.cpp
+  visual_support.cpp
+  LINK precon_tools LIBS rapidcheck yaml-cpp)
+target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
+precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
+  LINK precon_tools LIBS rapidcheck)
 
-# The command-line program, run as a separate process.
-precon_test(precon_cli_tests cli_test.cpp RUNS_CLI)
-
-# The catalogue of bad inputs, tests/data/bad/cases.yaml.
-precon_test(precon_bad_input_tests bad_input_test.cpp LIBS yaml-cpp RUNS_CLI)
-
-# serve and interactive, run as separate processes over pipes and a pseudo-terminal.
+# The command-line program, run as a separate process: outputs, exit codes,
+# the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/
+# compare, graph pictures, scale, sensing.
+precon_test(precon_cli_tests cli_test.cpp LINK precon_io RUNS_CLI)
+precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
+precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
+precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp
+  LINK precon_core RUNS_CLI)
+precon_test(precon_scale_cli_tests scale_cli_test.cpp LINK precon_core RUNS_CLI)
+precon_test(precon_sensing_cli_tests sensing_cli_test.cpp LINK precon_core RUNS_CLI)
+# serve and interactive, over pipes and a pseudo-terminal.
 precon_test(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
-  serve_robustness_test.cpp LIBS util pthread RUNS_CLI)
+  serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI)
 
-# Sensing (docs/sensing.md): segmentation and generated tracks, and their commands.
-precon_test(precon_sensing_tests segment_test.cpp track_gen_test.cpp LIBS rapidcheck)
-precon_test(precon_sensing_cli_tests sensing_cli_test.cpp RUNS_CLI)
+# The layers: no file includes a layer above its own (scripts/check_layers.sh),
+# and the check itself fails on a wrong include.
+add_test(NAME layers.CheckPasses
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.CheckFailsOnAnIncludeThatClimbs
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/check_layers_test.sh
+                 ${PROJECT_SOURCE_DIR})
 
-# Pictures: DOT read back by Graphviz, the HTML report in headless Chromium
-# (docs/visualization.md), and graph/report/demo --reports as processes.
-precon_test(precon_visual_tests dot_test.cpp report_test.cpp visual_support.cpp
-  LIBS rapidcheck yaml-cpp)
-precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp RUNS_CLI)
-
-# The constraint model, the generalize planner and check (docs/constraints.md).
-precon_test(precon_constraints_tests constraints_test.cpp generalize_test.cpp check_test.cpp
-  constraints_property_test.cpp LIBS rapidcheck)
-precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp LIBS rapidcheck)
-precon_test(precon_explain_cli_tests explain_cli_test.cpp RUNS_CLI)
-
-# Synthetic tasks, incremental learning and merging (docs/performance.md, docs/cli.md).
-precon_test(precon_scale_tests generate_test.cpp incremental_property_test.cpp event_log_test.cpp
-  prefix_index_test.cpp model_io_test.cpp
-  scale_cli_test.cpp LIBS rapidcheck RUNS_CLI)
+# Packaging: install, then build a small program against the installed tree
+# (find_package and pkg-config), and against the source tree (add_subdirectory).
+if(PRECON_TEST_PACKAGING)
+  add_test(NAME packaging.InstalledFindPackageAndPkgConfig
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/installed_test.sh
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
+  add_test(NAME packaging.AddSubdirectory
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/subdirectory_test.sh
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(packaging.InstalledFindPackageAndPkgConfig packaging.AddSubdirectory
+                       PROPERTIES TIMEOUT 900)
+endif()

@@ -1,8 +1,8 @@
-#include "precon/amount.hpp"
+#include "precon/task/amount.hpp"
 
 #include <gtest/gtest.h>
 
-#include "precon/error.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon {
 namespace {

@@ -1,9 +1,12 @@
 // precon check: broken constraints with the step where they broke, missing
 // and extra instances, amounts; and the imitate form.
-#include "precon/check.hpp"
+#include "precon/exec/check.hpp"
 
 #include <gtest/gtest.h>
 
+#include "precon/io/check_output.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -37,7 +40,7 @@ TEST(Check, NamesThePrecedenceAndTheStepWhereItBroke) {
   const BrokenConstraint* b = find_broken(r, "Sa before E");
   ASSERT_NE(b, nullptr) << check_text(r);
   EXPECT_EQ(b->step, 2u);
-  EXPECT_EQ(b->kind, "precedence");
+  EXPECT_EQ(b->kind, ConstraintKind::precedence);
   EXPECT_FALSE(r.consistent);
   EXPECT_EQ(r.first_error, 2u);
 }
@@ -55,7 +58,7 @@ TEST(Check, FixedPositionTakenByAnotherStep) {
   const BrokenConstraint* b = find_broken(r, "B always 5th");
   ASSERT_NE(b, nullptr) << check_text(r);
   EXPECT_EQ(b->step, 5u);
-  EXPECT_EQ(b->kind, "fixed_position");
+  EXPECT_EQ(b->kind, ConstraintKind::fixed_position);
 }
 
 TEST(Check, StrictSequenceBrokenInTheMiddle) {
@@ -63,7 +66,7 @@ TEST(Check, StrictSequenceBrokenInTheMiddle) {
   const BrokenConstraint* b = find_broken(r, "B → E → V");
   ASSERT_NE(b, nullptr) << check_text(r);
   EXPECT_EQ(b->step, 3u);
-  EXPECT_EQ(b->kind, "strict_sequence");
+  EXPECT_EQ(b->kind, ConstraintKind::strict_sequence);
 }
 
 TEST(Check, AGeneralizedBehaviorInProgressIsAPrefix) {

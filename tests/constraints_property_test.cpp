@@ -9,10 +9,14 @@
 #include <map>
 #include <set>
 
-#include "precon/check.hpp"
-#include "precon/generalize_policy.hpp"
-#include "precon/run.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/exec/generalize_policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
@@ -235,7 +239,7 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
       // The helper starts any unit, planned or not, with its first member.
       UnitId u = *rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model->units().size()));
       const auto& history = session.state().history;
-      auto options = policy->options(history);
+      auto options = cursor_after(*policy, history).options();
       bool planned = std::any_of(options.begin(), options.end(),
                                  [&](const Option& o) { return o.unit == u; });
       if (!planned) {
@@ -320,7 +324,7 @@ RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
   RC_ASSERT(!r.consistent);
   bool named =
       std::any_of(r.broken.begin(), r.broken.end(), [&](const BrokenConstraint& b) {
-        return b.constraint == c.describe(p) && b.kind == "precedence";
+        return b.constraint == c.describe(p) && b.kind == ConstraintKind::precedence;
       });
   RC_ASSERT(named);
 }

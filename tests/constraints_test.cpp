@@ -1,12 +1,15 @@
 // The constraint model: instances, counts, precedence (with --order-support
 // and cycle breaking), strict sequences, fixed positions, amounts, the task
 // class, and what the thesis says each scenario shows.
-#include "precon/constraints.hpp"
+#include "precon/learn/constraints.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
+#include "precon/io/explain.hpp"
+#include "precon/io/task_graph.hpp"
+#include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -1,9 +1,9 @@
-#include "precon/decompose.hpp"
+#include "precon/task/decompose.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
-#include "precon/error.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon {
 namespace {

@@ -1,4 +1,4 @@
-#include "precon/demonstration.hpp"
+#include "precon/task/demonstration.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The DOT precon writes, read back by Graphviz itself (dot -Tjson) and
 // compared with what the thesis's figures show.
-#include "precon/dot.hpp"
+#include "precon/io/dot.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -10,9 +10,12 @@
 #include <set>
 #include <sstream>
 
-#include "precon/error.hpp"
-#include "precon/process.hpp"
-#include "precon/task_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/precondition_graph.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/process.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
 

@@ -1,7 +1,7 @@
 // The event-log reader (parse_logged_text) against the step reader
 // (parse_task_text): on any text, the same task or the same error, and
 // models learned either way are the same model.
-#include "precon/event_log.hpp"
+#include "precon/task/event_log.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -10,12 +10,12 @@
 #include <optional>
 #include <string>
 
-#include "precon/error.hpp"
-#include "precon/generate.hpp"
-#include "precon/json.hpp"
-#include "precon/model.hpp"
-#include "precon/model_io.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/json.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon {
 namespace {

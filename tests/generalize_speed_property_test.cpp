@@ -11,12 +11,16 @@
 #include <unordered_set>
 #include <vector>
 
-#include "precon/error.hpp"
-#include "precon/generalize_policy.hpp"
-#include "precon/generate.hpp"
-#include "precon/run.hpp"
-#include "precon/session.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/generalize_policy.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
@@ -198,25 +202,26 @@ PlanStep reference_plan_next(const Model& model, const Constraints& c,
       }
     }
   }
-  throw Error("internal: the precedence relation has no completion");
+  throw InternalError("the precedence relation has no completion");
 }
 
-// GeneralizePolicy as it was: everything recomputed from the whole history.
-class ReferencePolicy : public Policy {
+// GeneralizePolicy as it was: everything recomputed from the whole history,
+// which the reference cursor keeps.
+class ReferenceCursor : public PolicyCursor::State {
  public:
-  ReferencePolicy(std::shared_ptr<const Model> model, Constraints constraints,
-                  std::vector<std::string> warnings)
-      : model_(std::move(model)),
-        c_(std::move(constraints)),
-        warnings_(std::move(warnings)) {}
+  ReferenceCursor(std::shared_ptr<const Model> model,
+                  std::shared_ptr<const Constraints> constraints)
+      : model_(std::move(model)), c_(std::move(constraints)) {}
 
-  [[nodiscard]] std::string_view name() const override { return "reference"; }
-  [[nodiscard]] std::vector<Option> options(
-      const std::vector<UnitId>& history) const override {
-    PlanStep plan = reference_plan_next(*model_, c_, history);
-    Progress progress = reference_progress_of(*model_, c_, history);
-    std::vector<std::size_t> votes(c_.instances().size(), 0);
-    for (const auto& demo : c_.demonstrations()) {
+  [[nodiscard]] std::unique_ptr<State> clone() const override {
+    return std::make_unique<ReferenceCursor>(*this);
+  }
+  void advance(UnitId unit) override { history_.push_back(unit); }
+  [[nodiscard]] std::vector<Option> options() const override {
+    PlanStep plan = reference_plan_next(*model_, *c_, history_);
+    Progress progress = reference_progress_of(*model_, *c_, history_);
+    std::vector<std::size_t> votes(c_->instances().size(), 0);
+    for (const auto& demo : c_->demonstrations()) {
       for (InstanceId i : demo) {
         if (!progress.done[i]) {
           ++votes[i];
@@ -226,43 +231,60 @@ class ReferencePolicy : public Policy {
     }
     std::vector<Option> out;
     for (InstanceId i : plan.allowed) {
-      const Instance& instance = c_.instance(i);
+      const Instance& instance = c_->instance(i);
       out.push_back(Option{instance.unit, votes[i], instance.totals});
     }
     std::sort(out.begin(), out.end(),
               [](const Option& a, const Option& b) { return a.unit < b.unit; });
     return out;
   }
-  [[nodiscard]] bool complete(const std::vector<UnitId>& history) const override {
-    return reference_progress_of(*model_, c_, history).complete();
+  [[nodiscard]] bool complete() const override {
+    return reference_progress_of(*model_, *c_, history_).complete();
   }
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
-                                                const std::vector<UnitId>& history,
                                                 std::string& broken) const override {
-    broken = broken_by(*model_, c_, history, unit);
-    auto progress = reference_progress_of(*model_, c_, history);
+    broken = broken_by(*model_, *c_, history_, unit);
+    auto progress = reference_progress_of(*model_, *c_, history_);
     if (broken.empty()) {
       std::string ahead;
-      for (const auto& f : reference_live_fixed(c_, progress)) {
-        ahead += (ahead.empty() ? "" : "; ") + c_.instance(f.instance).id + " always " +
-                 detail::ordinal(f.position);
+      for (const auto& f : reference_live_fixed(*c_, progress)) {
+        ahead += (ahead.empty() ? "" : "; ") + c_->instance(f.instance).id + " always " +
+                 ordinal(f.position);
       }
       broken = ahead.empty() ? "the rule that " + model_->unit(unit).id +
                                    " is never done twice in a row"
                              : "what can still be reached of: " + ahead;
     }
     std::size_t k = progress.occurrences.at(unit) + 1;
-    auto id = c_.instance_of(unit, k);
-    if (!id) id = c_.instance_of(unit, c_.count(unit));
+    auto id = c_->instance_of(unit, k);
+    if (!id) id = c_->instance_of(unit, c_->count(unit));
     std::vector<Amount> targets;
-    if (id) targets = c_.instance(*id).totals;
+    if (id) targets = c_->instance(*id).totals;
     return Option{unit, 0, targets};
+  }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Constraints> c_;
+  std::vector<UnitId> history_;
+};
+
+class ReferencePolicy : public Policy {
+ public:
+  ReferencePolicy(std::shared_ptr<const Model> model, Constraints constraints,
+                  std::vector<std::string> warnings)
+      : Policy(std::move(model)),
+        c_(std::make_shared<const Constraints>(std::move(constraints))),
+        warnings_(std::move(warnings)) {}
+
+  [[nodiscard]] std::string_view name() const override { return "reference"; }
+  [[nodiscard]] PolicyCursor start() const override {
+    return PolicyCursor(std::make_unique<ReferenceCursor>(model(), c_));
   }
   [[nodiscard]] std::vector<std::string> warnings() const override { return warnings_; }
 
  private:
-  std::shared_ptr<const Model> model_;
-  Constraints c_;
+  std::shared_ptr<const Constraints> c_;
   std::vector<std::string> warnings_;
 };
 
@@ -385,17 +407,22 @@ RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
   RC_CLASSIFY(!c.fixed_positions().empty(), "fixed positions");
   RC_CLASSIFY(!policy.warnings().empty(), "constraints cannot all hold");
   RC_CLASSIFY(c.instances().size() > 8, "more than 8 instances");
-  // Histories in any order, so that the policy's memo restarts and extends.
+  // A cursor moved along each history one unit at a time, and one made
+  // afresh for each prefix, against the reference.
   for (int round = 0; round < 6; ++round) {
     std::vector<UnitId> history = random_history(*model, c);
+    PolicyCursor running = policy.start();
     for (std::size_t length = 0; length <= history.size(); ++length) {
       std::vector<UnitId> prefix(history.begin(),
                                  history.begin() + static_cast<std::ptrdiff_t>(length));
       assert_same(progress_of(*model, c, prefix),
                   reference_progress_of(*model, c, prefix));
       assert_same(plan_next(*model, c, prefix), reference_plan_next(*model, c, prefix));
-      assert_same(policy.options(prefix), reference.options(prefix));
-      RC_ASSERT(policy.complete(prefix) == reference.complete(prefix));
+      PolicyCursor expected = cursor_after(reference, prefix);
+      assert_same(running.options(), expected.options());
+      assert_same(cursor_after(policy, prefix).options(), expected.options());
+      RC_ASSERT(running.complete() == expected.complete());
+      if (length < history.size()) running.advance(history[length]);
     }
   }
 }

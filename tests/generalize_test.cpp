@@ -5,9 +5,13 @@
 
 #include <set>
 
-#include "precon/check.hpp"
-#include "precon/generalize_policy.hpp"
-#include "precon/run.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/exec/generalize_policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/io/check_output.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -27,7 +31,7 @@ SessionState run_generalize(const std::shared_ptr<const Model>& model, std::uint
 }
 
 TEST(Generalize, IsRegisteredAsAMode) {
-  auto names = policy_names();
+  auto names = mode_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "generalize"), names.end());
   auto model = test::load_example("sim-3");
   EXPECT_EQ(make_policy("generalize", model)->name(), "generalize");

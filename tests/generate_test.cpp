@@ -1,5 +1,5 @@
 // The synthetic task generator: deterministic, valid, and what it claims.
-#include "precon/generate.hpp"
+#include "precon/tools/generate.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -7,9 +7,10 @@
 #include <map>
 #include <sstream>
 
-#include "precon/error.hpp"
-#include "precon/normalize.hpp"
-#include "precon/task_io.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
+#include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 
 namespace precon {

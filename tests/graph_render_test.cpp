@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "precon/process.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/process.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"

@@ -6,11 +6,13 @@
 
 #include <sstream>
 
-#include "precon/error.hpp"
-#include "precon/generate.hpp"
-#include "precon/merge.hpp"
-#include "precon/model_io.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/merge.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon {
 namespace {

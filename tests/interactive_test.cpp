@@ -3,8 +3,8 @@
 #include <poll.h>
 #include <pty.h>
 
-#include "precon/demonstration.hpp"
-#include "precon/thesis.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/tools/thesis.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
 

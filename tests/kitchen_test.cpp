@@ -1,12 +1,14 @@
 // The simulated kitchen: sensing by comparing bowls, the helper model, and the
 // statistics of `precon simulate`.
-#include "precon/kitchen.hpp"
+#include "precon/tools/kitchen.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
-#include "precon/policy.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -1,7 +1,7 @@
 // Loading a model file: its demonstrations are read straight from the text
 // when they can be, and that gives exactly what reading the whole file as a
 // JSON document gives, the same model or the same error.
-#include "precon/model_io.hpp"
+#include "precon/io/model_io.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -9,9 +9,10 @@
 
 #include <string>
 
-#include "precon/error.hpp"
-#include "precon/json.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/json.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
 #include "tests/random_text.hpp"
 
 namespace precon {

@@ -1,4 +1,4 @@
-#include "precon/normalize.hpp"
+#include "precon/learn/normalize.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -8,8 +8,11 @@
 #include <random>
 #include <set>
 
-#include "precon/generate.hpp"
-#include "precon/task_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 

@@ -1,11 +1,14 @@
-#include "precon/precondition_graph.hpp"
+#include "precon/learn/precondition_graph.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
 
-#include "precon/task_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -1,7 +1,7 @@
 // The prefix index (include/precon/prefix_index.hpp) against the
 // demonstrations themselves: every answer it gives about a history is the
 // one a scan of every normalized demonstration gives.
-#include "precon/prefix_index.hpp"
+#include "precon/learn/prefix_index.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "precon/generate.hpp"
-#include "precon/model.hpp"
-#include "precon/task_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
 #include "tests/random_text.hpp"
 
 namespace precon {

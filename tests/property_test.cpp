@@ -6,11 +6,14 @@
 
 #include <algorithm>
 
-#include "precon/json.hpp"
-#include "precon/model_io.hpp"
-#include "precon/policy.hpp"
-#include "precon/run.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/io/json.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
@@ -72,22 +75,24 @@ RC_GTEST_PROP(Guarantee, TheLiteralSectionThreeFourProcedureChoosesIdentically, 
   auto model = learn(*demonstrations_text());
   auto seed = *rc::gen::arbitrary<std::uint64_t>();
   auto fast = execute(model, make_policy("imitate", model), seed);
-  auto literal = execute(model, make_policy("literal", model), seed);
+  auto literal = execute(model, std::make_shared<LiteralImitatePolicy>(model), seed);
   RC_ASSERT(fast.history == literal.history);
   RC_ASSERT(fast.outcome == literal.outcome);
   // And at every prefix of the way, the same applicable units and counts.
   ImitatePolicy imitate(model);
   LiteralImitatePolicy scan(model);
-  std::vector<UnitId> prefix;
+  PolicyCursor at_imitate = imitate.start();
+  PolicyCursor at_scan = scan.start();
   for (UnitId u : fast.history) {
-    auto a = imitate.options(prefix);
-    auto b = scan.options(prefix);
+    auto a = at_imitate.options();
+    auto b = at_scan.options();
     RC_ASSERT(a.size() == b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
       RC_ASSERT(a[i].unit == b[i].unit);
       RC_ASSERT(a[i].weight == b[i].weight);
     }
-    prefix.push_back(u);
+    at_imitate.advance(u);
+    at_scan.advance(u);
   }
 }
 

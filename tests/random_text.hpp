@@ -8,8 +8,6 @@
 #include <cstdint>
 #include <string>
 
-#include "precon/generate.hpp"
-
 namespace precon::test {
 
 // Bounds of random_demonstrations (each exclusive, as rc::gen::inRange).
@@ -38,23 +36,6 @@ inline rc::Gen<std::string> random_demonstrations(RandomTextBounds bounds = {}) 
       text += "\n";
     }
     return text;
-  });
-}
-
-// Random options of precon generate: fewer than `behaviors` behaviors and
-// `demonstrations` demonstrations, any seed, percentages and predecessors.
-inline rc::Gen<GenerateOptions> random_generate_options(std::size_t behaviors,
-                                                        std::size_t demonstrations) {
-  return rc::gen::exec([behaviors, demonstrations] {
-    GenerateOptions o;
-    o.behaviors = *rc::gen::inRange<std::size_t>(1, behaviors);
-    o.demonstrations = *rc::gen::inRange<std::size_t>(1, demonstrations);
-    o.seed = *rc::gen::arbitrary<std::uint64_t>();
-    o.chain_percent = *rc::gen::inRange<std::size_t>(0, 101);
-    o.optional_percent = *rc::gen::inRange<std::size_t>(0, 101);
-    o.repeat_percent = *rc::gen::inRange<std::size_t>(0, 101);
-    o.max_predecessors = *rc::gen::inRange<std::size_t>(0, 5);
-    return o;
   });
 }
 

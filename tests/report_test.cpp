@@ -1,6 +1,6 @@
 // The HTML report: its structure as written, and as headless Chromium renders
 // it (the DOM after layout, and a screenshot compared by structure).
-#include "precon/report.hpp"
+#include "precon/tools/report.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,9 +10,15 @@
 #include <fstream>
 #include <regex>
 
-#include "precon/model_io.hpp"
-#include "precon/task_io.hpp"
-#include "precon/thesis.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/precondition_graph.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/thesis.hpp"
+#include "precon/util/files.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"

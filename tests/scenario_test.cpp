@@ -8,8 +8,12 @@
 #include <algorithm>
 #include <set>
 
-#include "precon/demonstration.hpp"
-#include "precon/thesis.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/tools/thesis.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

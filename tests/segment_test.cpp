@@ -1,12 +1,13 @@
 // Segmentation of hand-tracking logs: the scene, the CSV reader, the contact
 // rules and each hand-written hazard log (tests/data/tracks/README.md).
-#include "precon/segment.hpp"
+#include "precon/task/segment.hpp"
 
 #include <gtest/gtest.h>
 
-#include "precon/scene.hpp"
-#include "precon/task_io.hpp"
-#include "precon/track_gen.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/track_gen.hpp"
+#include "precon/util/files.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "precon/demonstration.hpp"
-#include "precon/run.hpp"
-#include "precon/thesis.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/tools/thesis.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
 

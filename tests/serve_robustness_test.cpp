@@ -8,8 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "precon/protocol.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/protocol.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
 

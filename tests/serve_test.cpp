@@ -3,9 +3,11 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
-#include "precon/protocol.hpp"
-#include "precon/run.hpp"
-#include "precon/thesis.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/io/protocol.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/tools/thesis.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -22,7 +24,7 @@ json ask_json(ServeSession& serve, const json& request) {
 }
 
 ServeSession example(const std::string& id, std::uint64_t seed = 0) {
-  return ServeSession(test::load_example(id), "imitate", seed);
+  return ServeSession(test::load_example(id), Mode::imitate, seed);
 }
 
 TEST(Serve, NextGivesTheStepAndRecordAdvances) {
@@ -97,7 +99,7 @@ TEST(Serve, ARemovedBehaviorIsReportedAndIgnored) {
   // sim-5a: nuts (N) appear in too few demonstrations and are removed.
   auto model = test::load_example("sim-5a");
   ASSERT_FALSE(model->normalized().removed.empty());
-  ServeSession serve(model, "imitate", 0);
+  ServeSession serve(model, Mode::imitate, 0);
   std::string removed = model->normalized().removed.front().behavior;
   json reply = ask_json(serve, json{{"op", "record"},
                                     {"step", {{"behavior", removed}, {"amount", 1}}},
@@ -198,7 +200,7 @@ TEST(Serve, ThesisHelperRunsThroughTheProtocolGiveTheThesisSequence) {
 RC_GTEST_PROP(ServeProperty, EveryLineGetsOneReplyAndRejectionsChangeNothing,
               (const std::vector<std::string>& fragments)) {
   static const auto model = test::load_example("sim-4");
-  ServeSession serve(model, "imitate", 0);
+  ServeSession serve(model, Mode::imitate, 0);
   static const std::vector<std::string> pieces = {
       "{",         "}",         "\"op\"",     ":",        "\"next\"",  "\"record\"",
       "\"state\"", "\"reset\"", "\"step\"",   "\"F(2)\"", "\"CC(2)\"", "\"E(1\"",
@@ -223,7 +225,7 @@ RC_GTEST_PROP(ServeProperty, EveryLineGetsOneReplyAndRejectionsChangeNothing,
 }
 
 TEST(Serve, CheckTellsWhetherTheStepsSoFarAreConsistent) {
-  ServeSession serve(test::load_example("sim-3"), "imitate", 0);
+  ServeSession serve(test::load_example("sim-3"), Mode::imitate, 0);
   // Nothing done yet: consistent, not complete.
   json empty = json::parse(serve.handle_line(R"j({"op": "check"})j"));
   ASSERT_EQ(empty["ok"], true) << empty;
@@ -235,15 +237,18 @@ TEST(Serve, CheckTellsWhetherTheStepsSoFarAreConsistent) {
       R"j({"op": "check", "steps": "CC(2) E(2)", "mode": "generalize"})j"));
   EXPECT_EQ(broken["check"]["consistent"], false) << broken;
   EXPECT_NE(broken["check"].dump().find("Sa before E"), std::string::npos) << broken;
-  json left = json::parse(serve.handle_line(R"j({"op": "check", "steps": "CC(2) E(2)"})j"));
+  json left =
+      json::parse(serve.handle_line(R"j({"op": "check", "steps": "CC(2) E(2)"})j"));
   EXPECT_EQ(left["check"]["consistent"], false) << left;
   // A demonstration checks as consistent and complete.
   json whole = json::parse(serve.handle_line(
       R"j({"op": "check", "steps": "CC(2) Sa(1) V(1) Su(0.5) BSu(1) B(2) BSo(1) E(2) F(2)"})j"));
   EXPECT_EQ(whole["check"]["ok"], true) << whole;
   // Bad requests are rejected.
-  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "steps": "F("})j"))["ok"], false);
-  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "mode": "x"})j"))["ok"], false);
+  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "steps": "F("})j"))["ok"],
+            false);
+  EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "mode": "x"})j"))["ok"],
+            false);
 }
 
 }  // namespace

@@ -1,9 +1,13 @@
-#include "precon/session.hpp"
+#include "precon/exec/session.hpp"
 
 #include <gtest/gtest.h>
 
-#include "precon/policy.hpp"
-#include "precon/run.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/exec/tie_break.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -22,9 +26,17 @@ struct Applicable {
 std::vector<Applicable> applicable(const Model& model, const Policy& policy,
                                    const std::vector<UnitId>& history) {
   std::vector<Applicable> out;
-  for (const auto& o : policy.options(history))
+  for (const auto& o : cursor_after(policy, history).options())
     out.push_back({model.unit(o.unit).id, o.weight});
   return out;
+}
+
+// The option a session with this seed picks after `history`.
+std::size_t chosen_after(const Policy& policy, const std::vector<UnitId>& history,
+                         std::uint64_t seed) {
+  TieBreak tie(seed);
+  for (UnitId u : history) tie.advance(u);
+  return choose(cursor_after(policy, history).options(), tie);
 }
 
 TEST(Imitate, TheSectionThreeFourWalkThrough) {
@@ -35,24 +47,24 @@ TEST(Imitate, TheSectionThreeFourWalkThrough) {
   EXPECT_EQ(applicable(*model, policy, {}),
             (std::vector<Applicable>{{"a", 1}, {"c", 2}}));
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    auto options = policy.options({});
-    EXPECT_EQ(options[policy.choose(options, {}, seed)].unit, c);
+    auto options = policy.start().options();
+    EXPECT_EQ(options[chosen_after(policy, {}, seed)].unit, c);
   }
   // t1: a and d, equally likely: both are chosen for some seed.
   EXPECT_EQ(applicable(*model, policy, {c}),
             (std::vector<Applicable>{{"a", 1}, {"d", 1}}));
   std::set<UnitId> chosen;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    auto options = policy.options({c});
-    chosen.insert(options[policy.choose(options, {c}, seed)].unit);
+    auto options = cursor_after(policy, {c}).options();
+    chosen.insert(options[chosen_after(policy, {c}, seed)].unit);
   }
   EXPECT_EQ(chosen, (std::set<UnitId>{a, d}));
   // t2, t3, then nothing: the task is done.
   EXPECT_EQ(applicable(*model, policy, {c, d}), (std::vector<Applicable>{{"b", 1}}));
   EXPECT_EQ(applicable(*model, policy, {c, d, b}), (std::vector<Applicable>{{"a", 1}}));
   EXPECT_TRUE(applicable(*model, policy, {c, d, b, a}).empty());
-  EXPECT_TRUE(policy.complete({c, d, b, a}));
-  EXPECT_FALSE(policy.complete({c, d, b}));
+  EXPECT_TRUE(cursor_after(policy, {c, d, b, a}).complete());
+  EXPECT_FALSE(cursor_after(policy, {c, d, b}).complete());
 }
 
 TEST(Session, NextIsAQueryThatDoesNotChangeTheSession) {

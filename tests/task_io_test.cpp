@@ -1,4 +1,4 @@
-#include "precon/task_io.hpp"
+#include "precon/task/task_io.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -7,8 +7,8 @@
 #include <functional>
 #include <string>
 
-#include "precon/error.hpp"
-#include "src/text_checks.hpp"
+#include "precon/util/error.hpp"
+#include "util/text_checks.hpp"
 
 namespace precon {
 namespace {
@@ -171,7 +171,7 @@ void nesting_a_character_at_a_time(std::string_view text) {
     }
     if (at_line_start) {
       if (c == ' ' || c == '-') {
-        if (++indent > 2000) throw Error("indent", Location{"t", line, int(indent)});
+        if (++indent > 2000) throw InputError("indent", Location{"t", line, int(indent)});
         continue;
       }
       at_line_start = false;
@@ -186,7 +186,7 @@ void nesting_a_character_at_a_time(std::string_view text) {
       while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
     } else if (c == '[' || c == '{') {
       if (++depth > 200)
-        throw Error("depth", Location{"t", line, int(i - line_start + 1)});
+        throw InputError("depth", Location{"t", line, int(i - line_start + 1)});
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }

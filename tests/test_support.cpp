@@ -3,8 +3,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "precon/policy.hpp"
-#include "precon/task_io.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
 
 namespace precon::test {
 

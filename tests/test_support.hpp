@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "precon/model.hpp"
-#include "precon/run.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/model.hpp"
 
 namespace precon::test {
 

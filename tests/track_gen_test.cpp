@@ -1,17 +1,18 @@
 // The track generator, and the round trip of the thesis's robot scenarios:
 // generated tracks of each demonstration segment back to it, and learning
 // from them gives the model learned from the typed demonstrations.
-#include "precon/track_gen.hpp"
+#include "precon/tools/track_gen.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
 
-#include "precon/model_io.hpp"
-#include "precon/scene.hpp"
-#include "precon/segment.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/segment.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

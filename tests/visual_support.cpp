@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "precon/process.hpp"
+#include "precon/util/process.hpp"
 
 namespace precon::test {
 

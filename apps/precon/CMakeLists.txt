@@ -34,4 +34,4 @@ add_executable(precon_cli
 )
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(precon_cli PRIVATE precon::precon CLI11::CLI11 yaml-cpp precon_warnings)
+target_link_libraries(precon_cli PRIVATE precon::precon_tools CLI11::CLI11 precon_warnings)

@@ -2,8 +2,12 @@
 
 #include <iostream>
 
-#include "precon/error.hpp"
-#include "precon/model_io.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon::cli {
 
@@ -14,8 +18,8 @@ std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
   for (const auto& text : texts) {
     try {
       events.push_back(parse_helper_event(text));
-    } catch (const Error& e) {
-      throw Error("--helper: " + e.message());
+    } catch (const InputError& e) {
+      throw InputError("--helper: " + e.message());
     }
   }
   return events;
@@ -25,21 +29,20 @@ UnitId find_unit(const Model& model, const std::string& name) {
   if (auto unit = model.unit_by_id(name)) return *unit;
   if (auto where = model.locate(name)) return where->unit;
   if (const Removal* r = model.removal(name)) {
-    throw Error("--behavior " + name + ": it was removed as irrelevant (in " +
-                std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
-                " demonstrations), so it has no graph");
+    throw InputError("--behavior " + name + ": it was removed as irrelevant (in " +
+                     std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
+                     " demonstrations), so it has no graph");
   }
-  std::string known;
-  for (const auto& unit : model.units()) known += (known.empty() ? "" : ", ") + unit.id;
-  throw Error("--behavior " + name + ": no such behavior (the model has: " + known + ")");
+  std::vector<std::string> known;
+  for (const auto& unit : model.units()) known.push_back(unit.id);
+  throw InputError("--behavior " + name +
+                   ": no such behavior (the model has: " + join(known, ", ") + ")");
 }
 
 CLI::Option* add_format_option(CLI::App& command, std::string& format,
                                const std::vector<std::string>& choices) {
   format = choices.front();
-  std::string names;
-  for (const auto& c : choices) names += (names.empty() ? "" : "|") + c;
-  return command.add_option("--format", format, "Output format: " + names)
+  return command.add_option("--format", format, "Output format: " + join(choices, "|"))
       ->check(CLI::IsMember(choices))
       ->capture_default_str();
 }
@@ -57,7 +60,7 @@ CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
 }
 
 CLI::Option* add_mode_option(CLI::App& command, std::string& mode) {
-  mode = "imitate";
+  mode = std::string(to_string(Mode::imitate));
   return command
       .add_option(
           "--mode", mode,
@@ -65,8 +68,17 @@ CLI::Option* add_mode_option(CLI::App& command, std::string& mode) {
           "generalize (obey the learned constraints - precedence, strict sequences, "
           "fixed positions, counts - in any order they allow, carrying on past a "
           "helper's out-of-order step; docs/constraints.md)")
-      ->check(CLI::IsMember(policy_names()))
+      ->check(CLI::IsMember(mode_names()))
       ->capture_default_str();
+}
+
+Mode mode_of(const std::string& mode) {
+  auto parsed = parse_mode(mode);
+  if (!parsed) {
+    throw InputError("--mode: expected one of " + join(mode_names(), ", ") + ", got '" +
+                     mode + "'");
+  }
+  return *parsed;
 }
 
 void emit(const std::string& text) {

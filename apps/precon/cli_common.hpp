@@ -1,23 +1,40 @@
-// What the subcommands share: loading TASK|MODEL, output formats, printing.
+// What the subcommands share: loading TASK|MODEL, the common options, output.
+// Each subcommand lives in its own file (cmd_*.cpp): add_x_command() sets up
+// its options, and its callback calls a plain run_x(options).
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "precon/model.hpp"
-#include "precon/policy.hpp"
-#include "precon/run.hpp"
+#include "precon/exec/mode.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/fwd.hpp"
 
 namespace precon::cli {
 
 // Exit codes (docs/cli.md).
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitInternal = 1;
-inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 1;  // a bug; also a demo that disagrees
+inline constexpr int kExitBadInput = 2;  // bad input or usage
+inline constexpr int kExitSystem = 2;    // the system refused (a file, a disk)
+
+// A command that ran and reports a negative result (the demo disagreeing
+// with the thesis): its output is already written; main prints the message
+// and exits with `code`.
+class Failure : public std::runtime_error {
+ public:
+  Failure(const std::string& message, int code)
+      : std::runtime_error(message), code_(code) {}
+  [[nodiscard]] int code() const { return code_; }
+
+ private:
+  int code_;
+};
 
 // Loads a task or model file given on the command line.
 [[nodiscard]] std::shared_ptr<const Model> load(const std::string& path);
@@ -38,23 +55,28 @@ CLI::Option* add_source_option(CLI::App& command, std::string& source);
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed);
 // Adds --mode (the policy).
 CLI::Option* add_mode_option(CLI::App& command, std::string& mode);
+// The Mode of a --mode value (add_mode_option only lets mode_names() through).
+[[nodiscard]] Mode mode_of(const std::string& mode);
 
 // Writes to stdout only once everything is computed: an error leaves nothing
 // half-printed.
 void emit(const std::string& text);
 
 // The subcommands, one file each.
+void add_check_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_explain_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+void add_generate_tracks_command(CLI::App& app);
 void add_graph_command(CLI::App& app);
+void add_interactive_command(CLI::App& app);
 void add_learn_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_run_command(CLI::App& app);
-void add_serve_command(CLI::App& app);
-void add_interactive_command(CLI::App& app);
-void add_simulate_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
-void add_generate_tracks_command(CLI::App& app);
-void add_generate_command(CLI::App& app);
-void add_merge_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace precon::cli

@@ -1,27 +1,22 @@
 // precon compare LEARNED.json REFERENCE.json: edge precision, recall and F1
 // of a task graph ({"nodes", "edges"}) against a reference one.
-#include <fstream>
-#include <sstream>
-
 #include "apps/precon/cli_common.hpp"
-#include "apps/precon/constraints_cli.hpp"
-#include "precon/error.hpp"
-#include "precon/json.hpp"
+#include "precon/io/json.hpp"
+#include "precon/io/task_graph.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
 
 std::vector<std::pair<std::string, std::string>> load_graph(const std::string& path,
                                                             bool terminals) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read the task graph " + path, Location{path, 0, 0});
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text = read_file(path);
   nlohmann::json graph;
   try {
-    graph = nlohmann::json::parse(text.str());
+    graph = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw Error(std::string("not valid JSON: ") + e.what(), Location{path, 0, 0});
+    throw InputError(std::string("not valid JSON: ") + e.what(), Location{path, 0, 0});
   }
   auto edges = read_task_graph(graph, path);
   if (!terminals) {
@@ -52,16 +47,49 @@ nlohmann::json edges_json(const std::vector<std::pair<std::string, std::string>>
   return out;
 }
 
+struct CompareOptions {
+  std::string learned;
+  std::string reference;
+  std::string format;
+  bool no_terminals = false;
+};
+
+void run_compare(const CompareOptions& opt) {
+  auto learned = load_graph(opt.learned, !opt.no_terminals);
+  auto reference = load_graph(opt.reference, !opt.no_terminals);
+  GraphComparison r = compare_graphs(learned, reference);
+  if (opt.format == "json") {
+    auto exact = [](const std::optional<Amount>& v) {
+      return v ? nlohmann::json(v->to_string()) : nlohmann::json();
+    };
+    nlohmann::json out = {{"precision", ratio_json(r.precision())},
+                          {"recall", ratio_json(r.recall())},
+                          {"f1", ratio_json(r.f1())},
+                          {"precision_exact", exact(r.precision())},
+                          {"recall_exact", exact(r.recall())},
+                          {"f1_exact", exact(r.f1())},
+                          {"learned_edges", r.learned},
+                          {"reference_edges", r.reference},
+                          {"matched", r.matched},
+                          {"missing", edges_json(r.missing)},
+                          {"extra", edges_json(r.extra)}};
+    emit(out.dump(2) + "\n");
+    return;
+  }
+  std::string out = "precision " + ratio_text(r.precision()) + "\nrecall    " +
+                    ratio_text(r.recall()) + "\nF1        " + ratio_text(r.f1()) + "\n" +
+                    std::to_string(r.matched) + " of " + std::to_string(r.learned) +
+                    " learned edges are in the reference's " +
+                    std::to_string(r.reference) + "\n";
+  for (const auto& [a, b] : r.missing) out += "missing: " + a + " -> " + b + "\n";
+  for (const auto& [a, b] : r.extra) out += "extra:   " + a + " -> " + b + "\n";
+  emit(out);
+}
+
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
-  struct Options {
-    std::string learned;
-    std::string reference;
-    std::string format;
-    bool no_terminals = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "Edge precision, recall and F1 of a task graph against a reference");
   cmd->add_option("LEARNED", opt->learned,
@@ -73,37 +101,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_flag("--no-terminals", opt->no_terminals,
                 "Leave out the edges from START and to END");
   add_format_option(*cmd, opt->format, {"text", "json"});
-  cmd->callback([opt] {
-    auto learned = load_graph(opt->learned, !opt->no_terminals);
-    auto reference = load_graph(opt->reference, !opt->no_terminals);
-    GraphComparison r = compare_graphs(learned, reference);
-    if (opt->format == "json") {
-      auto exact = [](const std::optional<Amount>& v) {
-        return v ? nlohmann::json(v->to_string()) : nlohmann::json();
-      };
-      nlohmann::json out = {{"precision", ratio_json(r.precision())},
-                            {"recall", ratio_json(r.recall())},
-                            {"f1", ratio_json(r.f1())},
-                            {"precision_exact", exact(r.precision())},
-                            {"recall_exact", exact(r.recall())},
-                            {"f1_exact", exact(r.f1())},
-                            {"learned_edges", r.learned},
-                            {"reference_edges", r.reference},
-                            {"matched", r.matched},
-                            {"missing", edges_json(r.missing)},
-                            {"extra", edges_json(r.extra)}};
-      emit(out.dump(2) + "\n");
-      return;
-    }
-    std::string out =
-        "precision " + ratio_text(r.precision()) + "\nrecall    " +
-        ratio_text(r.recall()) + "\nF1        " + ratio_text(r.f1()) + "\n" +
-        std::to_string(r.matched) + " of " + std::to_string(r.learned) +
-        " learned edges are in the reference's " + std::to_string(r.reference) + "\n";
-    for (const auto& [a, b] : r.missing) out += "missing: " + a + " -> " + b + "\n";
-    for (const auto& [a, b] : r.extra) out += "extra:   " + a + " -> " + b + "\n";
-    emit(out);
-  });
+  cmd->callback([opt] { run_compare(*opt); });
 }
 
 }  // namespace precon::cli

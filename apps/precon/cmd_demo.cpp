@@ -6,9 +6,13 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/demo_reports.hpp"
 #include "apps/precon/embedded_examples.hpp"
-#include "precon/describe.hpp"
-#include "precon/task_io.hpp"
-#include "precon/thesis.hpp"
+#include "precon/exec/policy.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/io/describe.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/thesis.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon::cli {
 namespace {
@@ -37,7 +41,7 @@ std::string show_scenario(const EmbeddedFile& file, std::uint64_t seed, Tally& t
   ThesisScenario thesis = parse_thesis_scenario(file.content, path);
   std::string name = task.name;
   auto model = std::make_shared<const Model>(Model::learn(std::move(task)));
-  std::shared_ptr<const Policy> policy = make_policy("imitate", model);
+  auto policy = std::make_shared<const ImitatePolicy>(model);
   ++tally.scenarios;
 
   std::string out =
@@ -81,11 +85,8 @@ std::string show_scenario(const EmbeddedFile& file, std::uint64_t seed, Tally& t
 
   if (!thesis.helper.empty()) {
     std::vector<HelperEvent> events;
-    std::string listed;
-    for (const auto& h : thesis.helper) {
-      events.push_back(parse_helper_event(h));
-      listed += (listed.empty() ? "" : ", ") + h;
-    }
+    for (const auto& h : thesis.helper) events.push_back(parse_helper_event(h));
+    std::string listed = join(thesis.helper, ", ");
     SessionState helped = execute(model, policy, seed, events);
     out += "with the helper (" + listed + "; [X] = the helper's step):\n  " +
            format_execution(helped.steps, true) + "   [" +
@@ -111,32 +112,40 @@ std::string show_scenario(const EmbeddedFile& file, std::uint64_t seed, Tally& t
   return out + "\n";
 }
 
+struct DemoOptions {
+  std::uint64_t seed = 0;
+  std::string reports;  // a directory, or empty
+};
+
+void run_demo(const DemoOptions& opt) {
+  Tally tally;
+  std::string out =
+      "precon demo: the experiments of \"Learning to Generalize from Demonstrations\"\n"
+      "(Browne & Nicolescu, 2012), learned and executed again.\n\n";
+  for (const auto& file : embedded_examples())
+    out += show_scenario(file, opt.seed, tally);
+  out += "━━ " + std::to_string(tally.scenarios) + " scenarios, " +
+         std::to_string(tally.checks) + " comparisons with the thesis: " +
+         std::to_string(tally.checks - tally.mismatches.size()) + " agree\n";
+  for (const auto& m : tally.mismatches) out += "  differs: " + m + "\n";
+  if (!opt.reports.empty()) out += write_demo_reports(opt.reports, opt.seed);
+  emit(out);
+  if (!tally.mismatches.empty()) {
+    throw Failure("the demo differs from the thesis", kExitInternal);
+  }
+}
+
 }  // namespace
 
 void add_demo_command(CLI::App& app) {
-  auto seed = std::make_shared<std::uint64_t>(0);
+  auto opt = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand(
       "demo",
       "Run every thesis scenario (Chapter 4) and compare with what the thesis printed");
-  add_seed_option(*cmd, *seed);
-  auto reports = std::make_shared<std::string>();
-  cmd->add_option("--reports", *reports,
+  add_seed_option(*cmd, opt->seed);
+  cmd->add_option("--reports", opt->reports,
                   "Also write each scenario's HTML report (precon report) into DIR");
-  cmd->callback([seed, reports] {
-    Tally tally;
-    std::string out =
-        "precon demo: the experiments of \"Learning to Generalize from Demonstrations\"\n"
-        "(Browne & Nicolescu, 2012), learned and executed again.\n\n";
-    for (const auto& file : embedded_examples()) out += show_scenario(file, *seed, tally);
-    out += "━━ " + std::to_string(tally.scenarios) + " scenarios, " +
-           std::to_string(tally.checks) + " comparisons with the thesis: " +
-           std::to_string(tally.checks - tally.mismatches.size()) + " agree\n";
-    for (const auto& m : tally.mismatches) out += "  differs: " + m + "\n";
-    if (!reports->empty()) out += write_demo_reports(*reports, *seed);
-    emit(out);
-    if (!tally.mismatches.empty())
-      throw std::runtime_error("the demo differs from the thesis");
-  });
+  cmd->callback([opt] { run_demo(*opt); });
 }
 
 }  // namespace precon::cli

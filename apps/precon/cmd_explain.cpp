@@ -1,7 +1,11 @@
 // precon explain TASK|MODEL: the constraint model in plain words or JSON.
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
-#include "precon/dot.hpp"
+#include "precon/io/dot.hpp"
+#include "precon/io/explain.hpp"
+#include "precon/io/task_graph.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
 
 namespace precon::cli {
 
@@ -32,13 +36,25 @@ std::string precedence_graph_output(const Model& model, const std::string& forma
   return render_dot(dot, format);
 }
 
+namespace {
+
+struct ExplainOptions {
+  std::string source;
+  std::string format;
+  std::string order_support;
+};
+
+void run_explain(const ExplainOptions& opt) {
+  auto model = load(opt.source);
+  Constraints c = Constraints::learn(*model, constraint_options(opt.order_support));
+  emit(opt.format == "json" ? explain_json(*model, c).dump(2) + "\n"
+                            : explain_text(*model, c));
+}
+
+}  // namespace
+
 void add_explain_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::string format;
-    std::string order_support;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<ExplainOptions>();
   CLI::App* cmd =
       app.add_subcommand("explain",
                          "Say what was learned: required orders, strict sequences, fixed "
@@ -46,12 +62,7 @@ void add_explain_command(CLI::App& app) {
   add_source_option(*cmd, opt->source);
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
-  cmd->callback([opt] {
-    auto model = load(opt->source);
-    Constraints c = Constraints::learn(*model, constraint_options(opt->order_support));
-    emit(opt->format == "json" ? explain_json(*model, c).dump(2) + "\n"
-                               : explain_text(*model, c));
-  });
+  cmd->callback([opt] { run_explain(*opt); });
 }
 
 }  // namespace precon::cli

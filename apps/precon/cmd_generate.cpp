@@ -1,17 +1,19 @@
 // precon generate: a seeded synthetic task (a random partial order and N
 // random runs of it), for benchmarks and for trying precon at scale.
-#include <unistd.h>
-
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/error.hpp"
-#include "precon/generate.hpp"
+#include "precon/tools/generate.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
+
+struct GenerateCommandOptions {
+  GenerateOptions generate;
+  std::string format;
+  std::string output;
+};
 
 void write_generated(const TaskGenerator& generator, const std::string& format,
                      std::ostream& out) {
@@ -22,36 +24,26 @@ void write_generated(const TaskGenerator& generator, const std::string& format,
   }
 }
 
-// Streams into a temporary file renamed into place: a million demonstrations
-// never sit in memory, and a failed write leaves no half file.
-void write_to_file(const TaskGenerator& generator, const std::string& format,
-                   const std::string& path) {
-  std::string temp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write file", Location{path, 0, 0});
-    write_generated(generator, format, out);
-    out.flush();
-    if (!out) {
-      std::remove(temp.c_str());
-      throw Error("cannot write file", Location{path, 0, 0});
-    }
+void run_generate(const GenerateCommandOptions& opt) {
+  TaskGenerator generator(opt.generate);
+  if (opt.output.empty()) {
+    write_generated(generator, opt.format, std::cout);
+    std::cout.flush();
+    return;
   }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw Error("cannot write file", Location{path, 0, 0});
-  }
+  // Streamed into the file: a million demonstrations never sit in memory.
+  write_file_atomically(opt.output, [&](std::ostream& out) {
+    write_generated(generator, opt.format, out);
+  });
+  emit("generated " + std::to_string(opt.generate.demonstrations) +
+       " demonstrations of " + std::to_string(opt.generate.behaviors) +
+       " behaviors: " + opt.output + "\n");
 }
 
 }  // namespace
 
 void add_generate_command(CLI::App& app) {
-  struct Options {
-    GenerateOptions generate;
-    std::string format;
-    std::string output;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<GenerateCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "generate",
       "Write a seeded synthetic task: N random runs of a random partial order");
@@ -76,18 +68,7 @@ void add_generate_command(CLI::App& app) {
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "yaml"});
   cmd->add_option("-o,--output", opt->output, "File to write (default: stdout)");
-  cmd->callback([opt] {
-    TaskGenerator generator(opt->generate);
-    if (opt->output.empty()) {
-      write_generated(generator, opt->format, std::cout);
-      std::cout.flush();
-      return;
-    }
-    write_to_file(generator, opt->format, opt->output);
-    emit("generated " + std::to_string(opt->generate.demonstrations) +
-         " demonstrations of " + std::to_string(opt->generate.behaviors) +
-         " behaviors: " + opt->output + "\n");
-  });
+  cmd->callback([opt] { run_generate(*opt); });
 }
 
 }  // namespace precon::cli

@@ -1,21 +1,41 @@
 // precon generate-tracks TASK "STEPS" -o TRACK.csv: a synthetic hand-tracking
 // log of a teacher doing STEPS in the task's scene.
 #include "apps/precon/cli_common.hpp"
-#include "precon/model_io.hpp"
-#include "precon/scene.hpp"
-#include "precon/task_io.hpp"
-#include "precon/track_gen.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/track_gen.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct GenerateTracksOptions {
+  std::string task;
+  std::string steps;
+  std::string output;
+  TrackOptions track;
+};
+
+void run_generate_tracks(const GenerateTracksOptions& opt) {
+  Task task = load_task(opt.task);
+  Scene scene = load_scene(opt.task, task.catalogue);
+  std::vector<Step> steps = parse_steps(opt.steps, Location{"STEPS", 1, 1});
+  if (steps.empty()) {
+    throw InputError("STEPS is empty: expected steps such as \"F(1) St(1)\"");
+  }
+  std::vector<Frame> frames = generate_track(scene, steps, opt.track);
+  write_file_atomically(opt.output, format_track(frames));
+  double seconds = frames.empty() ? 0.0 : frames.back().t;
+  emit("generated " + std::to_string(frames.size()) + " frames (" +
+       std::to_string(static_cast<long long>(seconds + 0.5)) + " s) of " +
+       std::to_string(steps.size()) + " steps: " + opt.output + "\n");
+}
+
+}  // namespace
 
 void add_generate_tracks_command(CLI::App& app) {
-  struct Options {
-    std::string task;
-    std::string steps;
-    std::string output;
-    TrackOptions track;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<GenerateTracksOptions>();
   CLI::App* cmd = app.add_subcommand(
       "generate-tracks", "Draw a synthetic hand-tracking log of a demonstration");
   cmd->add_option("TASK", opt->task, "YAML task file with the catalogue and the scene")
@@ -37,19 +57,7 @@ void add_generate_tracks_command(CLI::App& app) {
                   "Seconds at each object (0: twice the scene's min_contact)")
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "Tracking log to write (CSV)")->required();
-  cmd->callback([opt] {
-    Task task = load_task(opt->task);
-    Scene scene = load_scene(opt->task, task.catalogue);
-    std::vector<Step> steps = parse_steps(opt->steps, Location{"STEPS", 1, 1});
-    if (steps.empty())
-      throw Error("STEPS is empty: expected steps such as \"F(1) St(1)\"");
-    std::vector<Frame> frames = generate_track(scene, steps, opt->track);
-    write_file_atomically(opt->output, format_track(frames));
-    double seconds = frames.empty() ? 0.0 : frames.back().t;
-    emit("generated " + std::to_string(frames.size()) + " frames (" +
-         std::to_string(static_cast<long long>(seconds + 0.5)) + " s) of " +
-         std::to_string(steps.size()) + " steps: " + opt->output + "\n");
-  });
+  cmd->callback([opt] { run_generate_tracks(*opt); });
 }
 
 }  // namespace precon::cli

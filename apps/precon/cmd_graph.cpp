@@ -4,11 +4,13 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
-#include "precon/describe.hpp"
-#include "precon/dot.hpp"
-#include "precon/error.hpp"
-#include "precon/json.hpp"
-#include "precon/model_io.hpp"
+#include "precon/io/describe.hpp"
+#include "precon/io/dot.hpp"
+#include "precon/io/json.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -40,12 +42,25 @@ void write_output(const GraphOptions& opt, const std::string& content) {
   if (opt.output.empty() || opt.output == "-") {
     // Binary data on a terminal is only noise: ask for a file instead.
     if (opt.format == "png" && ::isatty(STDOUT_FILENO) == 1) {
-      throw Error("--format png: give -o FILE (or redirect stdout), not a terminal");
+      throw InputError("--format png: give -o FILE (or redirect stdout), not a terminal");
     }
     emit(content);
     return;
   }
   write_file_atomically(opt.output, content);
+}
+
+void run_graph(const GraphOptions& opt) {
+  auto model = load(opt.source);
+  if (opt.precedence) {
+    if (!opt.behavior.empty())
+      throw InputError("--precedence cannot be used with --behavior");
+    write_output(opt, precedence_graph_output(*model, opt.format, opt.order_support));
+    return;
+  }
+  std::optional<UnitId> only;
+  if (!opt.behavior.empty()) only = find_unit(*model, opt.behavior);
+  write_output(opt, graph_output(*model, only, opt.format));
 }
 
 }  // namespace
@@ -64,17 +79,7 @@ void add_graph_command(CLI::App& app) {
                 "The learned precedence relation as a task graph (START/END, transitive "
                 "reduction over instances; docs/constraints.md)");
   add_order_support_option(*cmd, opt->order_support);
-  cmd->callback([opt] {
-    auto model = load(opt->source);
-    if (opt->precedence) {
-      if (!opt->behavior.empty()) throw Error("--precedence cannot be used with --behavior");
-      write_output(*opt, precedence_graph_output(*model, opt->format, opt->order_support));
-      return;
-    }
-    std::optional<UnitId> only;
-    if (!opt->behavior.empty()) only = find_unit(*model, opt->behavior);
-    write_output(*opt, graph_output(*model, only, opt->format));
-  });
+  cmd->callback([opt] { run_graph(*opt); });
 }
 
 }  // namespace precon::cli

@@ -8,9 +8,12 @@
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/describe.hpp"
-#include "precon/error.hpp"
-#include "precon/session.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/io/describe.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon::cli {
 namespace {
@@ -165,25 +168,28 @@ class Conversation {
   std::ostream& out_;
 };
 
+struct InteractiveOptions {
+  std::string source;
+  std::uint64_t seed = 0;
+  std::string mode;
+};
+
+void run_interactive(const InteractiveOptions& opt) {
+  auto model = load(opt.source);
+  std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
+  Conversation(model, policy, opt.seed, std::cin, std::cout).run();
+}
+
 }  // namespace
 
 void add_interactive_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::uint64_t seed = 0;
-    std::string mode;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<InteractiveOptions>();
   CLI::App* cmd = app.add_subcommand(
       "interactive", "Perform the task together with a person at the terminal");
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
-  cmd->callback([opt] {
-    auto model = load(opt->source);
-    std::shared_ptr<const Policy> policy = make_policy(opt->mode, model);
-    Conversation(model, policy, opt->seed, std::cin, std::cout).run();
-  });
+  cmd->callback([opt] { run_interactive(*opt); });
 }
 
 }  // namespace precon::cli

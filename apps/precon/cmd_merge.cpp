@@ -2,17 +2,36 @@
 // disjoint sets of demonstrations of the same task, exactly as if learned at
 // once from A's demonstrations followed by B's.
 #include "apps/precon/cli_common.hpp"
-#include "precon/merge.hpp"
-#include "precon/model_io.hpp"
+#include "precon/io/merge.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct MergeOptions {
+  std::vector<std::string> sources;
+  std::string output;
+};
+
+void run_merge(const MergeOptions& opt) {
+  Task task = load(opt.sources.front())->task();
+  for (std::size_t i = 1; i < opt.sources.size(); ++i)
+    task = combine_tasks(task, load(opt.sources[i])->task());
+  Model model = Model::learn(std::move(task));
+  write_file_atomically(opt.output, save_model(model));
+  emit("merged " + std::to_string(opt.sources.size()) +
+       " models: " + std::to_string(model.units().size()) + " units from " +
+       std::to_string(model.demonstration_count()) + " demonstrations: " + opt.output +
+       "\n");
+}
+
+}  // namespace
 
 void add_merge_command(CLI::App& app) {
-  struct Options {
-    std::vector<std::string> sources;
-    std::string output;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<MergeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "merge", "Merge models (or tasks) of the same task into one model file");
   cmd->add_option("MODELS", opt->sources,
@@ -20,17 +39,7 @@ void add_merge_command(CLI::App& app) {
       ->required()
       ->expected(2, -1);
   cmd->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
-  cmd->callback([opt] {
-    Task task = load(opt->sources.front())->task();
-    for (std::size_t i = 1; i < opt->sources.size(); ++i)
-      task = combine_tasks(task, load(opt->sources[i])->task());
-    Model model = Model::learn(std::move(task));
-    write_file_atomically(opt->output, save_model(model));
-    emit("merged " + std::to_string(opt->sources.size()) +
-         " models: " + std::to_string(model.units().size()) + " units from " +
-         std::to_string(model.demonstration_count()) + " demonstrations: " + opt->output +
-         "\n");
-  });
+  cmd->callback([opt] { run_merge(*opt); });
 }
 
 }  // namespace precon::cli

@@ -1,19 +1,34 @@
 // precon report TASK|MODEL -o report.html: the whole learning run on one
 // self-contained HTML page (docs/visualization.md).
 #include "apps/precon/cli_common.hpp"
-#include "precon/model_io.hpp"
-#include "precon/report.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/tools/report.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct ReportCommandOptions {
+  std::string source;
+  std::string output;
+  std::uint64_t seed = 0;
+  std::vector<std::string> helpers;
+};
+
+void run_report(const ReportCommandOptions& opt) {
+  auto model = load(opt.source);
+  ReportOptions options;
+  options.source = opt.source;
+  options.seed = opt.seed;
+  options.helpers = parse_helpers(opt.helpers);
+  write_file_atomically(opt.output, report_html(model, options));
+  emit("report: " + opt.output + "\n");
+}
+
+}  // namespace
 
 void add_report_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::string output;
-    std::uint64_t seed = 0;
-    std::vector<std::string> helpers;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<ReportCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "report", "Write one self-contained HTML page: demonstrations, graphs, executions");
   add_source_option(*cmd, opt->source);
@@ -22,15 +37,7 @@ void add_report_command(CLI::App& app) {
   cmd->add_option(
       "--helper", opt->helpers,
       "\"K: STEP\": the helper event of the run with the helper (repeatable)");
-  cmd->callback([opt] {
-    auto model = load(opt->source);
-    ReportOptions options;
-    options.source = opt->source;
-    options.seed = opt->seed;
-    options.helpers = parse_helpers(opt->helpers);
-    write_file_atomically(opt->output, report_html(model, options));
-    emit("report: " + opt->output + "\n");
-  });
+  cmd->callback([opt] { run_report(*opt); });
 }
 
 }  // namespace precon::cli

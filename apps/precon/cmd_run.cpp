@@ -1,22 +1,46 @@
 // precon run TASK|MODEL: execute the learned task, with scripted helper events.
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
-#include "precon/describe.hpp"
-#include "precon/generalize_policy.hpp"
-#include "precon/json.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/io/describe.hpp"
+#include "precon/io/json.hpp"
+#include "precon/learn/constraints.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct RunOptions {
+  std::string source;
+  std::uint64_t seed = 0;
+  std::vector<std::string> helpers;
+  std::string format;
+  std::string mode;
+  std::string order_support;
+};
+
+void run_run(const RunOptions& opt) {
+  auto model = load(opt.source);
+  auto helpers = parse_helpers(opt.helpers);
+  // Checked in any mode, though only generalize uses it.
+  ConstraintOptions constraints = constraint_options(opt.order_support);
+  std::shared_ptr<const Policy> policy =
+      make_policy(mode_of(opt.mode), model, constraints);
+  SessionState state = execute(model, policy, opt.seed, helpers);
+  if (opt.format == "json") {
+    nlohmann::json out = execution_json(state);
+    out["seed"] = opt.seed;
+    out["mode"] = opt.mode;
+    emit(out.dump(2) + "\n");
+  } else {
+    emit(execution_text(state));
+  }
+}
+
+}  // namespace
 
 void add_run_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::uint64_t seed = 0;
-    std::vector<std::string> helpers;
-    std::string format;
-    std::string mode;
-    std::string order_support;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Execute the learned task step by step");
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
@@ -26,27 +50,7 @@ void add_run_command(CLI::App& app) {
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
-  cmd->callback([opt] {
-    auto model = load(opt->source);
-    auto helpers = parse_helpers(opt->helpers);
-    ConstraintOptions constraints =
-        constraint_options(opt->order_support);  // checked in any mode
-    std::shared_ptr<const Policy> policy;
-    if (opt->mode == "generalize") {
-      policy = std::make_shared<GeneralizePolicy>(model, constraints);
-    } else {
-      policy = make_policy(opt->mode, model);
-    }
-    SessionState state = execute(model, policy, opt->seed, helpers);
-    if (opt->format == "json") {
-      nlohmann::json out = execution_json(state);
-      out["seed"] = opt->seed;
-      out["mode"] = opt->mode;
-      emit(out.dump(2) + "\n");
-    } else {
-      emit(execution_text(state));
-    }
-  });
+  cmd->callback([opt] { run_run(*opt); });
 }
 
 }  // namespace precon::cli

@@ -4,10 +4,11 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/json.hpp"
-#include "precon/scene.hpp"
-#include "precon/segment.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/json.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/segment.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -65,15 +66,26 @@ void segment_live(const Scene& scene, const std::string& format) {
   print_live(segmenter.finish(), format);
 }
 
+struct SegmentOptions {
+  std::string track;
+  std::string task;
+  std::string format;
+};
+
+void run_segment(const SegmentOptions& opt) {
+  Task task = load_task(opt.task);
+  Scene scene = load_scene(opt.task, task.catalogue);
+  if (opt.track == "-") {
+    segment_live(scene, opt.format);
+  } else {
+    segment_offline(scene, opt.track, opt.format);
+  }
+}
+
 }  // namespace
 
 void add_segment_command(CLI::App& app) {
-  struct Options {
-    std::string track;
-    std::string task;
-    std::string format;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<SegmentOptions>();
   CLI::App* cmd = app.add_subcommand(
       "segment", "Turn a hand-tracking log (CSV t,x,y[,z]) into a demonstration");
   cmd->add_option("TRACK", opt->track,
@@ -82,15 +94,7 @@ void add_segment_command(CLI::App& app) {
   cmd->add_option("--task", opt->task, "YAML task file with the catalogue and the scene")
       ->required();
   add_format_option(*cmd, opt->format, {"text", "json"});
-  cmd->callback([opt] {
-    Task task = load_task(opt->task);
-    Scene scene = load_scene(opt->task, task.catalogue);
-    if (opt->track == "-") {
-      segment_live(scene, opt->format);
-    } else {
-      segment_offline(scene, opt->track, opt->format);
-    }
-  });
+  cmd->callback([opt] { run_segment(*opt); });
 }
 
 }  // namespace precon::cli

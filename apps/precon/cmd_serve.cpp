@@ -4,10 +4,12 @@
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/protocol.hpp"
-#include "precon/scene.hpp"
-#include "precon/serve_sensing.hpp"
-#include "precon/task_io.hpp"
+#include "precon/io/protocol.hpp"
+#include "precon/io/serve_sensing.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/scene.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -19,40 +21,43 @@ bool has_scene(const std::string& path) {
   return text.rfind("scene:", 0) == 0 || text.find("\nscene:") != std::string::npos;
 }
 
+struct ServeOptions {
+  std::string source;
+  std::uint64_t seed = 0;
+  std::string mode;
+};
+
+void run_serve(const ServeOptions& opt) {
+  // Loading errors end the program before any reply (exit 2, stdout empty).
+  std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
+  auto model = load(opt.source);
+  ServeSession serve(model, mode_of(opt.mode), opt.seed);
+  if (has_scene(opt.source))
+    enable_frames(serve, load_scene(opt.source, model->catalogue()));
+  std::string line;
+  for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
+    // One reply line per request line, flushed: the controller waits for it.
+    if (read == LineRead::too_long) {
+      std::cout << nlohmann::json{{"ok", false},
+                                  {"error", "request line longer than 1 MiB; ignored"}}
+                       .dump();
+    } else {
+      std::cout << serve.handle_line(line);
+    }
+    std::cout << '\n' << std::flush;
+  }
+}
+
 }  // namespace
 
 void add_serve_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::uint64_t seed = 0;
-    std::string mode;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<ServeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "serve", "Drive one session with JSON lines on stdin/stdout (docs/protocol.md)");
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
-  cmd->callback([opt] {
-    // Loading errors end the program before any reply (exit 2, stdout empty).
-    std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
-    auto model = load(opt->source);
-    ServeSession serve(model, opt->mode, opt->seed);
-    if (has_scene(opt->source))
-      enable_frames(serve, load_scene(opt->source, model->catalogue()));
-    std::string line;
-    for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
-      // One reply line per request line, flushed: the controller waits for it.
-      if (read == LineRead::too_long) {
-        std::cout << nlohmann::json{{"ok", false},
-                                    {"error", "request line longer than 1 MiB; ignored"}}
-                         .dump();
-      } else {
-        std::cout << serve.handle_line(line);
-      }
-      std::cout << '\n' << std::flush;
-    }
-  });
+  cmd->callback([opt] { run_serve(*opt); });
 }
 
 }  // namespace precon::cli

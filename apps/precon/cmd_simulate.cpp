@@ -1,23 +1,45 @@
 // precon simulate TASK|MODEL: many runs in a simulated kitchen with a helper
 // who joins in at random (docs/simulate.md).
 #include "apps/precon/cli_common.hpp"
-#include "precon/error.hpp"
-#include "precon/kitchen.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/tools/kitchen.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string source;
+  std::size_t trials = 100;
+  std::uint64_t seed = 0;
+  std::string helper_rate = "0.25";
+  std::string partial_rate = "0.5";
+  std::string helper_choice = "any";
+  std::string format;
+  std::string mode;
+};
+
+void run_simulate(const SimulateOptions& opt) {
+  SimulationOptions options;
+  options.trials = opt.trials;
+  options.seed = opt.seed;
+  options.helper_rate = parse_probability(opt.helper_rate, "--helper-rate");
+  options.partial_rate = parse_probability(opt.partial_rate, "--partial-rate");
+  options.helper_choice = *parse_helper_choice(opt.helper_choice);
+  auto model = load(opt.source);
+  std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
+  SimulationReport report = simulate(model, policy, options);
+  if (opt.format == "json") {
+    emit(simulation_json(*model, report).dump(2) + "\n");
+  } else {
+    emit(simulation_text(*model, report));
+  }
+}
+
+}  // namespace
 
 void add_simulate_command(CLI::App& app) {
-  struct Options {
-    std::string source;
-    std::size_t trials = 100;
-    std::uint64_t seed = 0;
-    std::string helper_rate = "0.25";
-    std::string partial_rate = "0.5";
-    std::string helper_choice = "any";
-    std::string format;
-    std::string mode;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run the task many times in a simulated kitchen with a helper");
   add_source_option(*cmd, opt->source);
@@ -39,22 +61,7 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_mode_option(*cmd, opt->mode);
-  cmd->callback([opt] {
-    SimulationOptions options;
-    options.trials = opt->trials;
-    options.seed = opt->seed;
-    options.helper_rate = parse_probability(opt->helper_rate, "--helper-rate");
-    options.partial_rate = parse_probability(opt->partial_rate, "--partial-rate");
-    options.helper_choice = *parse_helper_choice(opt->helper_choice);
-    auto model = load(opt->source);
-    std::shared_ptr<const Policy> policy = make_policy(opt->mode, model);
-    SimulationReport report = simulate(model, policy, options);
-    if (opt->format == "json") {
-      emit(simulation_json(*model, report).dump(2) + "\n");
-    } else {
-      emit(simulation_text(*model, report));
-    }
-  });
+  cmd->callback([opt] { run_simulate(*opt); });
 }
 
 }  // namespace precon::cli

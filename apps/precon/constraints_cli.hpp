@@ -5,8 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "precon/constraints.hpp"
-#include "precon/model.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/fwd.hpp"
 
 namespace precon::cli {
 
@@ -18,9 +18,5 @@ CLI::Option* add_order_support_option(CLI::App& command, std::string& text);
 [[nodiscard]] std::string precedence_graph_output(const Model& model,
                                                   const std::string& format,
                                                   const std::string& order_support);
-
-void add_explain_command(CLI::App& app);
-void add_check_command(CLI::App& app);
-void add_compare_command(CLI::App& app);
 
 }  // namespace precon::cli

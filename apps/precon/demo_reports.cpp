@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "apps/precon/embedded_examples.hpp"
-#include "precon/error.hpp"
-#include "precon/model_io.hpp"
-#include "precon/report.hpp"
-#include "precon/task_io.hpp"
-#include "precon/thesis.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/report.hpp"
+#include "precon/tools/thesis.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -40,7 +42,8 @@ std::string index_html(const std::vector<Written>& reports) {
 std::string write_demo_reports(const std::string& dir, std::uint64_t seed) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw Error("--reports: cannot create the directory: " + ec.message(), {dir});
+  if (ec)
+    throw InputError("--reports: cannot create the directory: " + ec.message(), {dir});
   std::vector<Written> written;
   for (const auto& file : embedded_examples()) {
     std::string path = "examples/thesis/" + std::string(file.name);

@@ -1,0 +1,81 @@
+// precon check: is a sequence of steps (complete, or a prefix of one in
+// progress) consistent with what was learned? Mistake detection: the first
+// step that breaks the task is named, with the rule it broke.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "precon/exec/mode.hpp"
+#include "precon/learn/fwd.hpp"
+#include "precon/task/amount.hpp"
+#include "precon/task/demonstration.hpp"
+
+namespace precon {
+
+// The kinds of learned constraint a sequence can break (docs/constraints.md).
+enum class ConstraintKind {
+  precedence,       // x before y (1.3.1)
+  strict_sequence,  // members of a generalized behavior back to back (1.3.2)
+  fixed_position,   // x always k-th (1.3.3)
+};
+
+// "precedence", "strict_sequence", "fixed_position": the JSON names.
+[[nodiscard]] std::string_view to_string(ConstraintKind kind);
+[[nodiscard]] std::optional<ConstraintKind> parse_constraint_kind(std::string_view text);
+
+// A constraint the sequence broke, and the step (1-based) where it broke.
+struct BrokenConstraint {
+  ConstraintKind kind = ConstraintKind::precedence;
+  std::string constraint;  // "Sa before E", "B always 5th", "B → E → V"
+  std::size_t step = 0;
+  std::string message;  // what happened there
+};
+
+// An instance whose amount is not its learned target.
+struct AmountDifference {
+  std::string instance;
+  std::string behavior;
+  Amount target;
+  Amount actual;
+  std::size_t step = 0;  // where the instance started
+  bool pending = false;  // the last step, below target: may still be going on
+};
+
+struct CheckReport {
+  Mode mode = Mode::imitate;               // what it was checked against
+  std::size_t steps = 0;                   // primitive steps checked
+  bool consistent = true;                  // nothing broken (a prefix may be fine)
+  bool complete = false;                   // a whole execution, nothing missing
+  std::optional<std::size_t> first_error;  // the first step that broke something
+
+  // generalize
+  std::vector<BrokenConstraint> broken;
+  std::vector<std::string> missing;                        // instances not done
+  std::vector<std::pair<std::string, std::size_t>> extra;  // instance or behavior, step
+  std::vector<AmountDifference> amounts;
+  std::vector<std::string> notes;  // removed behaviors ignored, and the like
+
+  // imitate
+  std::size_t followed = 0;                 // steps that follow a demonstration
+  std::vector<std::size_t> demonstrations;  // 1-based, those it follows that far
+  std::string leaves;                       // where and how it leaves them
+};
+
+// Against the constraint model.
+[[nodiscard]] CheckReport check_generalize(const Model& model, const Constraints& c,
+                                           const std::vector<Step>& steps);
+// Against the demonstrated histories (the thesis's execution, step by step).
+[[nodiscard]] CheckReport check_imitate(const std::shared_ptr<const Model>& model,
+                                        const std::vector<Step>& steps);
+// Either of the above by mode; `c` is used in generalize mode only.
+[[nodiscard]] CheckReport check(const std::shared_ptr<const Model>& model,
+                                const Constraints& c, const std::vector<Step>& steps,
+                                Mode mode);
+
+}  // namespace precon

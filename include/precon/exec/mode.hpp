@@ -1,0 +1,23 @@
+// The modes of execution and of checking (--mode, and "mode" in the serve
+// protocol): one enum, one parse, one name each.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace precon {
+
+enum class Mode {
+  imitate,     // Section 3.4: follow a demonstrated history
+  generalize,  // obey the learned constraints in any order they allow
+};
+
+[[nodiscard]] std::string_view to_string(Mode mode);
+// nullopt for anything but a name mode_names() lists.
+[[nodiscard]] std::optional<Mode> parse_mode(std::string_view text);
+// "imitate", "generalize": in the order of the enum.
+[[nodiscard]] std::vector<std::string> mode_names();
+
+}  // namespace precon

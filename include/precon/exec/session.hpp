@@ -1,0 +1,120 @@
+// Executing a learned task step by step, together with a helper (Sections
+// 3.4 and 4.1): ask next(), do it, record() it; record() also takes what a
+// helper did, fully or partly, and the robot carries on from there.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/exec/policy.hpp"
+#include "precon/exec/tie_break.hpp"
+#include "precon/learn/fwd.hpp"
+#include "precon/task/demonstration.hpp"
+
+namespace precon {
+
+enum class Actor { robot, helper };
+enum class Outcome {
+  in_progress,  // there is more to do
+  done,         // the history is a whole demonstration
+  diverged,     // a recorded step matches no demonstration
+  stuck,        // nothing applicable, yet the task is not complete
+};
+
+[[nodiscard]] std::string_view to_string(Actor actor);
+[[nodiscard]] std::string_view to_string(Outcome outcome);
+[[nodiscard]] std::optional<Actor> parse_actor(std::string_view text);
+
+// A primitive step that was done, by whom, and whether the model placed it.
+struct ExecutedStep {
+  std::string behavior;
+  Amount amount;
+  Actor actor = Actor::robot;
+  bool ignored = false;  // a removed or unknown behavior, not matched
+};
+
+// The unit being executed: its members' targets and what is done so far.
+struct UnitProgress {
+  UnitId unit = 0;
+  std::size_t member = 0;       // the member being done
+  std::vector<Amount> targets;  // per member
+  std::vector<Amount> done;     // per member
+};
+
+struct Divergence {
+  std::size_t step = 0;  // index into the executed steps
+  std::string message;   // which step, and what was expected
+};
+
+struct SessionState {
+  std::vector<UnitId> history;  // units completed
+  std::optional<UnitProgress> in_progress;
+  std::vector<ExecutedStep> steps;
+  Outcome outcome = Outcome::in_progress;
+  std::optional<Divergence> divergence;
+  std::vector<std::string> warnings;
+
+  // The member being done and what remains of it, when a unit is in progress.
+  [[nodiscard]] Amount remaining() const;
+};
+
+// What the robot should do now.
+struct Proposal {
+  Step step;
+  UnitId unit = 0;
+  std::size_t member = 0;
+};
+
+// One execution (OMPL's planner lifecycle): made from a model, a policy made
+// for that model, and a seed; then next() and record() until the outcome is
+// no longer in_progress. The session owns where the execution stands (the
+// policy's cursor, the tie-break state, the units applicable now); the
+// policy and the model are shared and never change. A copy is an
+// independent session in the same state (for rollback, or to try a step).
+class Session {
+ public:
+  // Throws std::invalid_argument when either is missing or the policy was
+  // made for another model.
+  Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+          std::uint64_t seed);
+
+  // The step to do now, or nullopt when the outcome is not in_progress.
+  // Calling it again without record() gives the same step.
+  [[nodiscard]] std::optional<Proposal> next() const;
+  // Reports a step done by the robot or a helper. Returns the outcome; a step
+  // the model cannot place makes it diverged (never an exception).
+  Outcome record(const Step& step, Actor actor);
+
+  [[nodiscard]] const SessionState& state() const { return state_; }
+  [[nodiscard]] Outcome outcome() const { return state_.outcome; }
+  [[nodiscard]] const Model& model() const { return *model_; }
+  [[nodiscard]] std::uint64_t seed() const { return seed_; }
+
+ private:
+  void start_unit(const Option& option);
+  void apply(const Step& step);
+  // Moves past members that are done (or cannot be completed exactly), and
+  // past the unit when all are; then updates the outcome.
+  void settle();
+  // The history grew by `unit`: the cursor, the tie-break and the options
+  // follow it.
+  void complete_unit(UnitId unit);
+  void update_outcome();
+  void diverge(std::string message);
+  [[nodiscard]] std::string expected_now() const;
+
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Policy> policy_;
+  std::uint64_t seed_;
+  PolicyCursor cursor_;
+  TieBreak tie_;
+  std::vector<Option> options_;  // cursor_.options(), asked once per history
+  SessionState state_;
+};
+
+}  // namespace precon

@@ -1,0 +1,24 @@
+// Plain-text descriptions of what was learned and done, for people.
+#pragma once
+
+#include <string>
+
+#include "precon/exec/session.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon {
+
+// One unit's precondition graph as an indented tree with the thesis's labels.
+[[nodiscard]] std::string graph_text(const Model& model, UnitId unit);
+// Every unit's graph, in unit order.
+[[nodiscard]] std::string graphs_text(const Model& model);
+
+// What normalization found: removed behaviors (with their support),
+// generalized behaviors, repeats with their totals. One finding per line.
+[[nodiscard]] std::string learned_text(const Model& model,
+                                       const std::string& indent = "");
+
+// The sequence ([X] marks helper steps), the outcome and the warnings.
+[[nodiscard]] std::string execution_text(const SessionState& state);
+
+}  // namespace precon

@@ -1,0 +1,50 @@
+// Task graphs: the learned precedence relation as a graph from START to END
+// (`graph --precedence`), read from and compared with annotated task graphs
+// (`precon compare`; docs/constraints.md).
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "precon/learn/fwd.hpp"
+#include "precon/task/amount.hpp"
+
+namespace precon {
+
+// The precedence relation as a task graph: the transitive reduction, plus
+// START -> every instance with no predecessor, every instance with no
+// successor -> END. {"nodes": [...], "edges": [["START", "a"], ...]}.
+[[nodiscard]] nlohmann::json precedence_graph_json(const Constraints& c);
+// The same graph in Graphviz DOT (render it with `dot -Tsvg`).
+[[nodiscard]] std::string precedence_graph_dot(const Constraints& c,
+                                               const std::string& title);
+// The same graph as text: one "a -> b" line per edge.
+[[nodiscard]] std::string precedence_graph_text(const Constraints& c);
+
+// Edge precision, recall and F1 of a learned task graph against a reference.
+struct GraphComparison {
+  std::size_t learned = 0;    // edges in the learned graph
+  std::size_t reference = 0;  // edges in the reference graph
+  std::size_t matched = 0;    // edges in both
+  std::vector<std::pair<std::string, std::string>> missing;  // reference only
+  std::vector<std::pair<std::string, std::string>> extra;    // learned only
+
+  // nullopt when the denominator is 0.
+  [[nodiscard]] std::optional<Amount> precision() const;
+  [[nodiscard]] std::optional<Amount> recall() const;
+  [[nodiscard]] std::optional<Amount> f1() const;
+};
+
+// Reads a {"nodes", "edges"} task graph; throws InputError naming the file
+// and what is wrong. Duplicate edges count once.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> read_task_graph(
+    const nlohmann::json& graph, const std::string& file);
+[[nodiscard]] GraphComparison compare_graphs(
+    const std::vector<std::pair<std::string, std::string>>& learned,
+    const std::vector<std::pair<std::string, std::string>>& reference);
+
+}  // namespace precon

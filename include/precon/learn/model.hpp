@@ -1,0 +1,79 @@
+// What precon learned from a task: the normalized demonstrations, one
+// precondition graph per unit, and the prefix index used to execute them.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/learn/fwd.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// Where a behavior sits in the learned units.
+struct MemberRef {
+  UnitId unit = 0;
+  std::size_t member = 0;
+};
+
+// A model keeps the demonstrations as an event log and the normalized ones as
+// a unit log (4 bytes a step each) with the prefix index over them. Task,
+// Normalized and graph views are built on first use, once, and shared by
+// copies: a copy of a Model is cheap, and all of it is immutable.
+//
+// The types it returns are defined in their own headers: unit_log.hpp
+// (Unit, UnitLog), normalize.hpp (Normalized, Removal),
+// precondition_graph.hpp, prefix_index.hpp, and task/event_log.hpp.
+class Model {
+ public:
+  // Learns from a validated task (Chapter 3).
+  [[nodiscard]] static Model learn(Task task);
+  // Learns from a task held as an event log (parse_logged_text), without
+  // building a Step per step.
+  [[nodiscard]] static Model learn(LoggedTask task);
+
+  // The task with its demonstrations as steps (built on first use when the
+  // model was learned from an event log).
+  [[nodiscard]] const Task& task() const;
+  // The task without its demonstrations (name, threshold, catalogue, source).
+  [[nodiscard]] const Task& header() const;
+  [[nodiscard]] const Catalogue& catalogue() const;
+  [[nodiscard]] const Amount& threshold() const;
+  [[nodiscard]] const EventLog& event_log() const;
+  // Normalized demonstrations as UnitSteps, aggregated steps and repeats
+  // (built on first use; unit_log() is the compact form).
+  [[nodiscard]] const Normalized& normalized() const;
+  [[nodiscard]] const UnitLog& unit_log() const;
+  [[nodiscard]] const std::vector<Unit>& units() const;
+  [[nodiscard]] const Unit& unit(UnitId id) const;
+  [[nodiscard]] const std::vector<Removal>& removed() const;
+  // Built on first use: execution needs only the prefix index, and a graph
+  // with one node per event is what would make learning quadratic.
+  [[nodiscard]] const std::vector<PreconditionGraph>& graphs() const;
+  [[nodiscard]] const PrefixIndex& prefix_index() const;
+  [[nodiscard]] std::size_t demonstration_count() const;
+
+  // The unit and member a behavior belongs to; nullopt when it was removed
+  // or never demonstrated.
+  [[nodiscard]] std::optional<MemberRef> locate(std::string_view behavior) const;
+  [[nodiscard]] const Removal* removal(std::string_view behavior) const;
+  [[nodiscard]] std::optional<UnitId> unit_by_id(std::string_view id) const;
+  // The amounts a behavior can do in one step.
+  [[nodiscard]] const std::vector<Amount>& allowed_amounts(
+      std::string_view behavior) const;
+  // "c d b" for a history of units.
+  [[nodiscard]] std::string describe(const std::vector<UnitId>& history) const;
+
+ private:
+  struct State;  // src/learn/model.cpp
+  explicit Model(std::shared_ptr<State> state);
+  static Model learn_state(std::shared_ptr<State> state);
+
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace precon

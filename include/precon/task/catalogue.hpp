@@ -1,0 +1,42 @@
+// The catalogue: which behaviors the robot has and what amounts each can do
+// in one step (Table 4.1: flour 0.5, 1 or 2 cups; stir 1-4 times).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/task/amount.hpp"
+#include "precon/util/hash.hpp"
+
+namespace precon {
+
+struct BehaviorSpec {
+  std::string id;               // "F"
+  std::string name;             // "Add Flour" (may be empty)
+  std::vector<Amount> amounts;  // allowed in one step, ascending, distinct
+  std::string unit;             // "cup" (may be empty)
+};
+
+class Catalogue {
+ public:
+  // Adds a behavior; throws Error if its ID is declared already or invalid.
+  void add(BehaviorSpec spec);
+  // Adds an amount to a behavior's allowed set, declaring it if needed.
+  void allow(std::string_view id, const Amount& amount);
+
+  [[nodiscard]] const BehaviorSpec* find(std::string_view id) const;
+  [[nodiscard]] std::optional<std::size_t> index_of(std::string_view id) const;
+  [[nodiscard]] const std::vector<BehaviorSpec>& behaviors() const { return behaviors_; }
+  [[nodiscard]] bool empty() const { return behaviors_.empty(); }
+  [[nodiscard]] bool allows(std::string_view id, const Amount& amount) const;
+
+ private:
+  std::vector<BehaviorSpec> behaviors_;  // in declaration order
+  // ID -> position: index_of is called once per step when learning.
+  StringMap<std::size_t> index_;
+};
+
+}  // namespace precon

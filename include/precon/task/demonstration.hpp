@@ -1,0 +1,51 @@
+// Steps and demonstrations in step notation: "F(2) Sa(1) St St (1/4)".
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/task/amount.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+// One primitive step: a behavior done once with an amount.
+struct Step {
+  std::string behavior;
+  Amount amount{1};
+  Location where;  // where it was written, for error messages
+
+  friend bool operator==(const Step& a, const Step& b) {
+    return a.behavior == b.behavior && a.amount == b.amount;
+  }
+};
+
+// A teacher's demonstration: the steps in the order they were done.
+struct Demonstration {
+  std::vector<Step> steps;
+  Location where;
+};
+
+// True for letters, digits and '_' starting with a letter.
+[[nodiscard]] bool is_valid_behavior_id(std::string_view id);
+
+// Parses a whitespace-separated sequence of steps. `start` is where the
+// text begins in its file; errors point at the offending character.
+[[nodiscard]] std::vector<Step> parse_steps(std::string_view text,
+                                            const Location& start = {});
+
+namespace detail {
+// Reads the step at or after `pos` in `text` (which starts at `start` in its
+// file) and moves `pos` past it; false when only whitespace is left.
+bool read_step(std::string_view text, std::size_t& pos, const Location& start, Step& out);
+}  // namespace detail
+
+// Parses exactly one step ("E(1)"); throws Error otherwise.
+[[nodiscard]] Step parse_step(std::string_view text, const Location& start = {});
+
+// "F(2)"; a step notation that parse_step reads back.
+[[nodiscard]] std::string format_step(std::string_view behavior, const Amount& amount);
+[[nodiscard]] std::string format_steps(const std::vector<Step>& steps);
+
+}  // namespace precon

@@ -1,0 +1,145 @@
+// The demonstrations in compact form: one 32-bit symbol per step.
+//
+// Event logs hold millions of steps; as `Step`s (a behavior string and a
+// location each) they would cost about 90 bytes a step. Here a step is the
+// number of a distinct (behavior, amount) pair, its symbol, so a log costs 4
+// bytes a step plus 12 a demonstration. Learning (normalize.hpp) reads this
+// form; a `Task` is made from it only when a caller asks for one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "precon/task/amount.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// A distinct step: a catalogue behavior (its position) done with an amount.
+struct Symbol {
+  std::uint32_t behavior = 0;
+  Amount amount{1};
+};
+
+class EventLog {
+ public:
+  // The symbol for (behavior, amount), added when new.
+  std::uint32_t intern(std::uint32_t behavior, const Amount& amount);
+  // Appends a step to the demonstration being written.
+  void push(std::uint32_t symbol) { steps_.push_back(symbol); }
+  // Closes the demonstration being written; `line` is where it starts in its
+  // file (0 when it has no line).
+  void end_demonstration(int line);
+  // Room for this many steps and demonstrations. Pages reserved but never
+  // written cost no memory, so upper bounds are fine; growing a large buffer
+  // instead costs fresh pages for each copy.
+  void reserve_steps(std::size_t steps, std::size_t demonstrations);
+
+  [[nodiscard]] std::size_t demonstration_count() const { return lines_.size(); }
+  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
+    return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
+  }
+  [[nodiscard]] int line(std::size_t d) const { return lines_[d]; }
+  [[nodiscard]] const Symbol& symbol(std::uint32_t s) const { return symbols_[s]; }
+  [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
+
+ private:
+  struct SymbolKey {
+    std::uint32_t behavior;
+    std::int64_t num;
+    std::int64_t den;
+    friend bool operator==(const SymbolKey&, const SymbolKey&) = default;
+  };
+  struct SymbolKeyHash {
+    std::size_t operator()(const SymbolKey& k) const noexcept;
+  };
+
+  std::vector<std::uint32_t> steps_;
+  std::vector<std::uint64_t> starts_{0};  // demonstration d is [starts_[d], starts_[d+1])
+  std::vector<int> lines_;
+  std::vector<Symbol> symbols_;
+  std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
+};
+
+// A task whose demonstrations are held as an event log: `header` has the
+// name, threshold, catalogue and source, and no demonstrations.
+struct LoggedTask {
+  Task header;
+  EventLog log;
+};
+
+// The compact form of a validated task's demonstrations (against its catalogue).
+[[nodiscard]] EventLog event_log_of(const Task& task);
+
+// The task back with its demonstrations as steps: `header` with the log's
+// demonstrations. A step's location is its demonstration's line (no column).
+[[nodiscard]] Task task_of(const Task& header, const EventLog& log);
+
+namespace detail {
+
+// Step texts already read, and their symbols: an open-addressing table over
+// the short texts of a log's distinct steps, looked up once per step (a
+// std::unordered_map's string hashing, bucket division and comparison cost
+// more than the rest of reading a step).
+class StepTextTable {
+ public:
+  [[nodiscard]] const std::uint32_t* find(std::string_view text) const;
+  void insert(std::string_view text, std::uint32_t symbol);
+
+ private:
+  // A text of up to 16 bytes is its length and two words that hold all of
+  // its bytes; a longer one is a hash and a place in texts_.
+  struct Key {
+    std::uint64_t a = 0;
+    std::uint64_t b = 0;
+    std::uint32_t length = 0;
+  };
+  struct Slot {
+    Key key;
+    std::uint32_t offset = 0;  // a long text's place in texts_
+    std::uint32_t symbol = kEmpty;
+  };
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  static constexpr std::size_t kInline = 16;
+  [[nodiscard]] static Key key_of(std::string_view text);
+  [[nodiscard]] std::size_t first_probe(const Key& key) const;
+  // The slot holding `text`, or the empty one where it would go.
+  [[nodiscard]] std::size_t slot_of(std::string_view text, const Key& key) const;
+
+  std::vector<Slot> slots_ = std::vector<Slot>(64);
+  std::size_t used_ = 0;
+  std::string texts_;
+};
+
+}  // namespace detail
+
+// Reads demonstrations in step notation into a LoggedTask's event log. Each
+// distinct step text is read once: checked against the catalogue when the
+// header says it was given, else added to it (as validate() does).
+class LogReader {
+ public:
+  explicit LogReader(LoggedTask& out) : out_(out) {}
+  // Reads one demonstration's text, which starts at `start` in its file
+  // (errors point into it); false when it has no steps.
+  bool read(std::string_view text, const Location& start);
+
+ private:
+  std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
+
+  LoggedTask& out_;
+  detail::StepTextTable by_text_;
+};
+
+// Parses a plain-text task (one demonstration a line, as parse_task_text)
+// straight into an event log: same errors, same catalogue, without building a
+// Step per step. The catalogue is made from the steps seen.
+[[nodiscard]] LoggedTask parse_logged_text(std::string_view text,
+                                           const std::string& file);
+
+}  // namespace precon

@@ -1,0 +1,36 @@
+// A task as the teacher gave it: the catalogue and the demonstrations.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "precon/task/amount.hpp"
+#include "precon/task/catalogue.hpp"
+#include "precon/task/demonstration.hpp"
+
+namespace precon {
+
+// The thesis's relevance threshold (Section 3.3): 50%.
+inline const Amount kDefaultThreshold{1, 2};
+
+struct Task {
+  std::string name;
+  Amount threshold = kDefaultThreshold;
+  Catalogue catalogue;
+  // False when the file gave no catalogue: then every behavior seen is
+  // declared, with the amounts seen as its allowed amounts.
+  bool catalogue_given = false;
+  std::vector<Demonstration> demonstrations;
+  std::string source;  // the file it came from, for messages
+};
+
+// Checks the demonstrations against the catalogue (or, without one, builds
+// the catalogue from them). Throws Error with the step's location.
+void validate(Task& task);
+
+namespace detail {
+// Throws Error at the step's location unless the catalogue allows it.
+void check_against_catalogue(const Step& step, const Catalogue& catalogue);
+}  // namespace detail
+
+}  // namespace precon

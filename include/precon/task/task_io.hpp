@@ -1,0 +1,25 @@
+// Reading tasks: a YAML task file, or plain text with one demonstration a line.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// Parses a YAML task file (see docs/formats.md). `file` names it in errors.
+[[nodiscard]] Task parse_task_yaml(std::string_view text, const std::string& file);
+
+// Parses plain text: one demonstration per line, '#' starts a comment.
+[[nodiscard]] Task parse_task_text(std::string_view text, const std::string& file);
+
+// True for the names a YAML task file has (.yaml, .yml).
+[[nodiscard]] bool has_yaml_extension(std::string_view path);
+
+// Loads a task file by its extension: .yaml/.yml are YAML, anything else is
+// plain text. The result is validated.
+[[nodiscard]] Task load_task(const std::string& path);
+[[nodiscard]] Task parse_task(std::string_view text, const std::string& file);
+
+}  // namespace precon

@@ -1,0 +1,32 @@
+// One learning run on one page: a self-contained HTML report of a task
+// (catalogue, demonstrations, what was learned, every precondition graph, and
+// an execution with and without a helper). See docs/visualization.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/exec/run.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon {
+
+struct ReportOptions {
+  std::string source;  // the file the task came from, shown in the header
+  std::uint64_t seed = 0;
+  std::vector<HelperEvent> helpers;  // the run "with the helper"
+  // Draws DOT as SVG; the default runs Graphviz's `dot` (render_dot).
+  std::function<std::string(std::string_view dot)> render_svg;
+};
+
+// The whole page. Throws Error when the graphs cannot be drawn.
+[[nodiscard]] std::string report_html(const std::shared_ptr<const Model>& model,
+                                      const ReportOptions& options);
+
+// Text made safe for HTML element content and attribute values.
+[[nodiscard]] std::string html_escape(std::string_view text);
+
+}  // namespace precon

@@ -1,0 +1,69 @@
+// Errors name their kind. Everything precon throws on purpose is an Error;
+// what went wrong decides which one, and the CLI's exit code follows from it
+// (docs/cli.md, "Exit codes"):
+//   InputError     the input or the request is wrong: fix it (exit 2);
+//   SystemError    the system refused (a file cannot be opened, a disk is
+//                  full): the path and the system's reason (exit 2);
+//   InternalError  an invariant of precon broke: a bug (exit 1).
+// Outcomes a caller expects (stuck, diverged, done) are values, never errors.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace precon {
+
+// A place in an input file. Line and column are 1-based; 0 means unknown.
+struct Location {
+  std::string file;
+  int line = 0;
+  int column = 0;
+
+  // "FILE:LINE:COL", leaving out the parts that are unknown.
+  [[nodiscard]] std::string to_string() const;
+};
+
+// The base of the three kinds. what() is "FILE:LINE:COL: message" when the
+// location is known, so that the CLI can print it as it is.
+class Error : public std::runtime_error {
+ public:
+  [[nodiscard]] const Location& where() const noexcept { return where_; }
+  [[nodiscard]] const std::string& message() const noexcept { return message_; }
+
+ protected:
+  Error(std::string message, Location where);
+
+ private:
+  Location where_;
+  std::string message_;
+};
+
+// Bad input or a bad request: a file, a flag, a step, a call that the model
+// cannot take. Carries where the input is wrong when that is known.
+class InputError : public Error {
+ public:
+  explicit InputError(std::string message, Location where = {});
+};
+
+// A system call failed: keeps errno (code()) and the path it was about.
+// what() is "PATH: what was tried: the system's message".
+class SystemError : public Error {
+ public:
+  // `doing` says what was tried ("cannot open", "cannot write").
+  SystemError(std::string path, const std::string& doing, int error_number);
+
+  [[nodiscard]] const std::error_code& code() const noexcept { return code_; }
+  [[nodiscard]] const std::string& path() const noexcept { return where().file; }
+
+ private:
+  std::error_code code_;
+};
+
+// A broken invariant: precon itself is wrong. Never caused by input.
+class InternalError : public Error {
+ public:
+  explicit InternalError(std::string message);
+};
+
+}  // namespace precon

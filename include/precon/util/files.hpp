@@ -1,0 +1,28 @@
+// Reading and writing whole files. A write goes to a temporary file in the
+// same directory that replaces the target only once all of it is written and
+// flushed to disk, so a failed or interrupted write leaves the old file as
+// it was.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+
+namespace precon {
+
+// A file's bytes; "-" is standard input. A directory, or anything else that
+// is not a regular file or a stream, is an InputError naming the path; a
+// failing system call is a SystemError.
+[[nodiscard]] std::string read_file(const std::string& path);
+
+// Replaces `path` with `content`, atomically (see above). Throws SystemError
+// with the path and the system's reason when any step fails.
+void write_file_atomically(const std::string& path, std::string_view content);
+
+// The same, for content written piece by piece into a stream (a generated
+// log that should never sit whole in memory). A stream error is a failure.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
+
+}  // namespace precon

@@ -1,0 +1,26 @@
+// Words and lists for messages: the pieces every text output builds from.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace precon {
+
+// The parts with `separator` between them: join({"a", "b"}, ", ") is "a, b".
+[[nodiscard]] std::string join(const std::vector<std::string>& parts,
+                               std::string_view separator);
+
+// "1st", "5th", "22nd".
+[[nodiscard]] std::string ordinal(std::size_t n);
+// "once", "twice", "3 times".
+[[nodiscard]] std::string times_word(std::size_t n);
+// `word` with an "s" unless n is 1: plural(1, "step") is "step".
+[[nodiscard]] std::string plural(std::size_t n, std::string_view word);
+// Rounded percentage of k/n in integers (no floating point): "67%"; "0%"
+// when n is 0.
+[[nodiscard]] std::string percent(std::int64_t k, std::int64_t n);
+
+}  // namespace precon

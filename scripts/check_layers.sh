@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Fails when a file includes a layer above its own (docs/development.md):
+#   util < task < learn < exec < io < tools
+# Public headers are include/precon/<layer>/, implementations and private
+# headers src/<layer>/; a file may include its own layer and those below,
+# as "precon/<layer>/x.hpp" (public) or "<layer>/x.hpp" (private, src/).
+# Also: the core layers' public headers (util..exec) never include
+# nlohmann/json, so that an embedder of precon_core does not compile it; and
+# no source or header sits outside the layer folders.
+# Usage: scripts/check_layers.sh [ROOT]   (ROOT: the source tree; default: ..)
+set -euo pipefail
+root=${1:-$(dirname "$0")/..}
+cd "$root"
+
+status=0
+# Every include of a layer, as "FILE:LINE:TEXT", judged in one awk pass.
+grep -rnE '^ *#include +"(precon/)?(util|task|learn|exec|io|tools)/' \
+    include/precon src --include='*.hpp' --include='*.cpp' 2>/dev/null |
+  awk -F: '
+    BEGIN { n = split("util task learn exec io tools", names, " ")
+            for (i = 1; i <= n; ++i) rank[names[i]] = i }
+    {
+      file = $1
+      if (match(file, /^(include\/precon|src)\/[a-z_]+\//) == 0) next
+      own = substr(file, 1, RLENGTH - 1); sub(/.*\//, "", own)
+      if (!(own in rank)) next
+      text = $0; sub(/^[^:]*:[0-9]+:/, "", text)
+      target = text; sub(/^ *#include +"(precon\/)?/, "", target); sub(/\/.*/, "", target)
+      if (rank[target] > rank[own]) {
+        printf "check_layers: %s:%s: %s includes %s, a layer above it\n", file, $2, own, target
+        bad = 1
+      }
+    }
+    END { exit bad }' >&2 || status=1
+
+for layer in util task learn exec; do
+  [ -d "include/precon/$layer" ] || continue
+  hits=$(grep -rnE '^ *#include +[<"]nlohmann/' "include/precon/$layer" || true)
+  if [ -n "$hits" ]; then
+    sed 's/^/check_layers: /; s/$/: a core header includes nlohmann\/json/' <<<"$hits" >&2
+    status=1
+  fi
+done
+
+for stray in include/precon/*.hpp src/*.cpp src/*.hpp; do
+  [ -e "$stray" ] || continue
+  [ "$stray" = include/precon/precon.hpp ] && continue
+  echo "check_layers: $stray: not in a layer folder" >&2
+  status=1
+done
+
+if [ "$status" -ne 0 ]; then
+  echo "check_layers: an include climbs a layer (see above)" >&2
+  exit 1
+fi
+echo "check_layers: every include stays in its layer or below"

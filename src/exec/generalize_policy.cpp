@@ -1,0 +1,514 @@
+#include "precon/exec/generalize_policy.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <unordered_set>
+
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
+
+namespace precon {
+
+namespace {
+
+// The progress of an empty history.
+Progress start_progress(const Model& model, const Constraints& c) {
+  Progress p;
+  p.done.assign(c.instances().size(), false);
+  p.started_at.assign(c.instances().size(), 0);
+  p.occurrences.assign(model.units().size(), 0);
+  p.remaining = c.instances().size();
+  return p;
+}
+
+// One more unit of the history; returns the instance it completes, if any.
+std::optional<InstanceId> advance_progress(Progress& p, const Model& model,
+                                           const Constraints& c, UnitId u) {
+  std::size_t k = ++p.occurrences.at(u);
+  auto id = c.instance_of(u, k);
+  if (id) {
+    p.done[*id] = true;
+    p.started_at[*id] = p.position;
+    --p.remaining;  // instance_of gives each instance for one occurrence only
+  }
+  p.position += model.unit(u).members.size();
+  p.last = u;
+  return id;
+}
+
+}  // namespace
+
+Progress progress_of(const Model& model, const Constraints& c,
+                     const std::vector<UnitId>& history) {
+  Progress p = start_progress(model, c);
+  for (UnitId u : history) advance_progress(p, model, c, u);
+  return p;
+}
+
+namespace {
+
+// A set of instances, one bit each: the search's state is such a set, and
+// words make testing, hashing and walking it cheap.
+class InstanceSet {
+ public:
+  explicit InstanceSet(std::size_t n) : words_((n + 63) / 64, 0) {}
+
+  [[nodiscard]] bool contains(InstanceId i) const {
+    return (words_[i / 64] & bit(i)) != 0;
+  }
+  void insert(InstanceId i) { words_[i / 64] |= bit(i); }
+  void erase(InstanceId i) { words_[i / 64] &= ~bit(i); }
+  [[nodiscard]] const std::vector<std::uint64_t>& words() const { return words_; }
+
+ private:
+  static std::uint64_t bit(InstanceId i) { return std::uint64_t{1} << (i % 64); }
+  std::vector<std::uint64_t> words_;
+};
+
+struct WordsHash {
+  std::size_t operator()(const std::vector<std::uint64_t>& words) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (std::uint64_t w : words) h = (h ^ w) * 0x100000001B3ULL + (h >> 29);
+    return static_cast<std::size_t>(h);
+  }
+};
+
+// Depth-first search over the sets of remaining instances done so far, with
+// a memo of the sets from which no completion exists. The position is a
+// function of the set (the sizes add up), so (set, last unit) is the whole
+// state: at most 2^m * units states for m remaining instances. Precedence
+// alone never needs it (any topological order completes), so without live
+// fixed positions or the adjacency rule every state succeeds on its first
+// path; fixed positions make it a real search (filling the gap before a fixed
+// instance exactly is a subset-sum problem when generalized behaviors have
+// different sizes), pruned by counting what must and what can fit before each
+// fixed instance.
+//
+// The answer for a first step is whether a completion exists, so how the
+// search gets there is free: it keeps the set of instances whose predecessors
+// are all done up to date move by move (instead of testing every pair), keeps
+// the pruning sums the same way, and reuses the completions it has found: a
+// step `a` that can start now also completes when a found completion, with
+// `a` moved to the front, still keeps every fixed position and the adjacency
+// rule (moving a ready step earlier never breaks a precedence).
+class Search {
+ public:
+  Search(const Constraints& c, const Progress& progress,
+         const std::vector<FixedPosition>& fixed, bool no_adjacent)
+      : c_(c),
+        no_adjacent_(no_adjacent),
+        base_position_(progress.position),
+        base_last_(progress.last),
+        done_(c.instances().size()),
+        ready_(c.instances().size()),
+        position_(progress.position),
+        last_(progress.last) {
+    const std::size_t n = c.instances().size();
+    size_.resize(n);
+    unit_.resize(n);
+    waiting_.assign(n, 0);
+    fixed_at_.assign(n, 0);
+    for (InstanceId i = 0; i < n; ++i) {
+      size_[i] = c.size(i);
+      unit_[i] = c.instance(i).unit;
+      if (progress.done[i]) {
+        done_.insert(i);
+      } else {
+        ++left_;
+        remaining_size_ += size_[i];
+      }
+    }
+    for (InstanceId i = 0; i < n; ++i) {
+      for (InstanceId p : c.predecessors(i)) waiting_[i] += done_.contains(p) ? 0 : 1;
+      if (!done_.contains(i) && waiting_[i] == 0) ready_.insert(i);
+    }
+    for (const auto& f : fixed) add_gap(f);
+    path_.reserve(left_);
+  }
+
+  // The remaining instances that can start now and leave a completion, in
+  // instance order.
+  std::vector<InstanceId> allowed() {
+    std::vector<InstanceId> out;
+    for_each_ready([&](InstanceId a) {
+      if (!can_start(a)) return;
+      if (completes_with_first(a)) {
+        out.push_back(a);
+        return;
+      }
+      place(a);
+      bool ok = feasible();
+      undo(a, base_last_);
+      if (ok) out.push_back(a);
+    });
+    return out;
+  }
+
+ private:
+  // A fixed instance still to come, with what the pruning counts about it.
+  struct Gap {
+    InstanceId instance = 0;
+    std::size_t position = 0;
+    InstanceSet before;            // remaining instances that must precede it
+    InstanceSet after;             // remaining instances that must follow it
+    std::size_t needed = 0;        // sizes of `before` not done yet
+    std::size_t forced_after = 0;  // sizes of `after` not done yet
+  };
+
+  void add_gap(const FixedPosition& f) {
+    fixed_at_[f.instance] = f.position;
+    Gap gap{f.instance, f.position, reach(f.instance, true), reach(f.instance, false)};
+    for (InstanceId i = 0; i < size_.size(); ++i) {
+      if (gap.before.contains(i)) gap.needed += size_[i];
+      if (gap.after.contains(i)) gap.forced_after += size_[i];
+    }
+    gaps_.push_back(std::move(gap));
+  }
+
+  // The remaining instances that must come before (or after) `from`, through
+  // precedence among the remaining instances only; `from` itself excluded.
+  InstanceSet reach(InstanceId from, bool backwards) const {
+    InstanceSet seen(size_.size());
+    std::vector<InstanceId> stack{from};
+    while (!stack.empty()) {
+      InstanceId x = stack.back();
+      stack.pop_back();
+      for (InstanceId y : backwards ? c_.predecessors(x) : c_.successors(x)) {
+        if (done_.contains(y) || seen.contains(y)) continue;
+        seen.insert(y);
+        stack.push_back(y);
+      }
+    }
+    seen.erase(from);
+    return seen;
+  }
+
+  // Calls f on each ready instance, ascending. f may place and undo moves:
+  // each word is read once and the set is the same again after f returns.
+  template <typename F>
+  void for_each_ready(F f) {
+    for (std::size_t w = 0; w < ready_.words().size(); ++w) {
+      for (std::uint64_t bits = ready_.words()[w]; bits != 0; bits &= bits - 1) {
+        f(static_cast<InstanceId>(w * 64 +
+                                  static_cast<std::size_t>(std::countr_zero(bits))));
+      }
+    }
+  }
+
+  // `a` is ready (its predecessors are done); may it start here?
+  [[nodiscard]] bool can_start(InstanceId a) const {
+    if (no_adjacent_ && last_ == unit_[a]) return false;
+    if (fixed_at_[a] != 0 && fixed_at_[a] != position_) return false;
+    // Starting a must not cover another fixed instance's position.
+    for (const Gap& g : gaps_) {
+      if (g.instance == a || done_.contains(g.instance)) continue;
+      if (g.position >= position_ && g.position < position_ + size_[a]) return false;
+    }
+    return true;
+  }
+
+  void place(InstanceId a) {
+    done_.insert(a);
+    ready_.erase(a);
+    for (InstanceId s : c_.successors(a)) {
+      if (--waiting_[s] == 0 && !done_.contains(s)) ready_.insert(s);
+    }
+    for (Gap& g : gaps_) {
+      if (g.before.contains(a)) g.needed -= size_[a];
+      if (g.after.contains(a)) g.forced_after -= size_[a];
+    }
+    position_ += size_[a];
+    remaining_size_ -= size_[a];
+    last_ = unit_[a];
+    --left_;
+    path_.push_back(a);
+  }
+
+  void undo(InstanceId a, std::optional<UnitId> last) {
+    path_.pop_back();
+    ++left_;
+    last_ = last;
+    remaining_size_ += size_[a];
+    position_ -= size_[a];
+    for (Gap& g : gaps_) {
+      if (g.before.contains(a)) g.needed += size_[a];
+      if (g.after.contains(a)) g.forced_after += size_[a];
+    }
+    for (InstanceId s : c_.successors(a)) {
+      if (waiting_[s]++ == 0 && !done_.contains(s)) ready_.erase(s);
+    }
+    done_.erase(a);
+    ready_.insert(a);
+  }
+
+  // Quick necessary conditions for each fixed instance still to come.
+  [[nodiscard]] bool hopeless() const {
+    for (const Gap& g : gaps_) {
+      if (done_.contains(g.instance)) continue;
+      if (g.position < position_) return true;
+      std::size_t gap = g.position - position_;
+      // What is not forced after the fixed instance, apart from itself.
+      std::size_t available = remaining_size_ - size_[g.instance] - g.forced_after;
+      if (g.needed > gap || available < gap) return true;
+    }
+    return false;
+  }
+
+  [[nodiscard]] std::vector<std::uint64_t> key() const {
+    std::vector<std::uint64_t> k = done_.words();
+    k.push_back(no_adjacent_ && last_ ? *last_ + 1 : 0);
+    return k;
+  }
+
+  bool feasible() {
+    if (left_ == 0) {
+      completions_.push_back(path_);
+      return true;
+    }
+    if (hopeless()) return false;
+    if (!failed_.empty() && failed_.count(key()) != 0) return false;
+    const std::optional<UnitId> last = last_;
+    bool ok = false;
+    for_each_ready([&](InstanceId a) {
+      if (ok || !can_start(a)) return;
+      place(a);
+      ok = feasible();
+      undo(a, last);
+    });
+    if (!ok) failed_.insert(key());
+    return ok;
+  }
+
+  // Whether a completion found so far, with `a` moved to its front, is
+  // still one: every fixed instance at its position, no unit back to back.
+  [[nodiscard]] bool completes_with_first(InstanceId a) const {
+    for (const auto& completion : completions_) {
+      std::size_t position = base_position_;
+      std::optional<UnitId> last = base_last_;
+      auto keeps = [&](InstanceId i) {
+        if (no_adjacent_ && last == unit_[i]) return false;
+        if (fixed_at_[i] != 0 && fixed_at_[i] != position) return false;
+        position += size_[i];
+        last = unit_[i];
+        return true;
+      };
+      bool ok = keeps(a);
+      for (std::size_t k = 0; k < completion.size() && ok; ++k) {
+        if (completion[k] != a) ok = keeps(completion[k]);
+      }
+      if (ok) return true;
+    }
+    return false;
+  }
+
+  const Constraints& c_;
+  bool no_adjacent_;
+  std::size_t base_position_;
+  std::optional<UnitId> base_last_;
+  std::vector<std::size_t> size_;      // per instance
+  std::vector<UnitId> unit_;           // per instance
+  std::vector<std::size_t> fixed_at_;  // per instance: its kept position, 0 if none
+  std::vector<Gap> gaps_;              // the kept fixed positions
+  // The state: what is done (before the search or by it), and what follows.
+  InstanceSet done_;
+  InstanceSet ready_;                 // not done, every predecessor done
+  std::vector<std::size_t> waiting_;  // per instance: predecessors not done
+  std::size_t position_;
+  std::optional<UnitId> last_;
+  std::size_t left_ = 0;            // remaining instances not done
+  std::size_t remaining_size_ = 0;  // their sizes
+  std::vector<InstanceId> path_;    // placed by the search, in order
+  std::vector<std::vector<InstanceId>> completions_;
+  std::unordered_set<std::vector<std::uint64_t>, WordsHash> failed_;
+};
+
+// The fixed positions still ahead of the history, earliest first.
+std::vector<FixedPosition> live_fixed(const Constraints& c, const Progress& progress) {
+  std::vector<FixedPosition> out;
+  for (const auto& f : c.fixed_positions()) {
+    if (!progress.done[f.instance] && f.position >= progress.position) out.push_back(f);
+  }
+  std::sort(out.begin(), out.end(), [](const FixedPosition& a, const FixedPosition& b) {
+    return a.position < b.position;
+  });
+  return out;
+}
+
+// The instances allowed after a history whose progress this is (plan_next).
+PlanStep plan_from(const Constraints& c, const Progress& progress) {
+  PlanStep out;
+  if (progress.complete()) return out;
+  std::vector<FixedPosition> fixed = live_fixed(c, progress);
+  // Relax only as far as needed: first the adjacency rule, then the latest
+  // fixed positions one by one. Precedence alone always has a completion.
+  for (std::size_t keep = fixed.size() + 1; keep-- > 0;) {
+    std::vector<FixedPosition> kept(fixed.begin(),
+                                    fixed.begin() + static_cast<std::ptrdiff_t>(keep));
+    for (bool no_adjacent : {true, false}) {
+      out.allowed = Search(c, progress, kept, no_adjacent).allowed();
+      if (!out.allowed.empty()) {
+        out.relaxed_fixed = fixed.size() - keep;
+        out.relaxed_adjacency = !no_adjacent;
+        return out;
+      }
+    }
+  }
+  throw InternalError("the precedence relation has no completion");
+}
+
+}  // namespace
+
+PlanStep plan_next(const Model& model, const Constraints& c,
+                   const std::vector<UnitId>& history) {
+  return plan_from(c, progress_of(model, c, history));
+}
+
+namespace {
+
+// broken_by for a history whose progress this is.
+std::string broken_after(const Model& model, const Constraints& c,
+                         const Progress& progress, UnitId unit) {
+  std::size_t k = progress.occurrences.at(unit) + 1;
+  auto id = c.instance_of(unit, k);
+  const std::string& name = model.unit(unit).id;
+  std::vector<std::string> reasons;
+  if (!id) {
+    reasons.push_back(name + " done " + times_word(c.count(unit)) +
+                      " in the demonstrations (this is the " + ordinal(k) + " time)");
+  }
+  for (InstanceId x = 0; x < c.instances().size() && id; ++x) {
+    if (!progress.done[x] && x != *id && c.precedes(x, *id))
+      reasons.push_back(c.instance(x).id + " before " + c.instance(*id).id);
+  }
+  if (auto p = id ? c.fixed_position(*id) : std::nullopt; p && *p != progress.position) {
+    reasons.push_back(c.instance(*id).id + " always " + ordinal(*p));
+  }
+  const std::size_t size = model.unit(unit).members.size();
+  for (const auto& f : live_fixed(c, progress)) {
+    if (f.instance != id && f.position < progress.position + size)
+      reasons.push_back(c.instance(f.instance).id + " always " + ordinal(f.position));
+  }
+  return join(reasons, "; ");
+}
+
+}  // namespace
+
+std::string broken_by(const Model& model, const Constraints& c,
+                      const std::vector<UnitId>& history, UnitId unit) {
+  return broken_after(model, c, progress_of(model, c, history), unit);
+}
+
+// Where one execution stands against the constraint model. Besides the
+// progress it keeps, per demonstration, the index of its first instance not
+// done, and per instance the demonstrations whose first instance not done it
+// is (its votes). Instances only become done as the history grows, so a
+// demonstration moves on only when the instance it waits at is done: a whole
+// execution moves each demonstration along once.
+class GeneralizePolicy::Cursor : public PolicyCursor::State {
+ public:
+  Cursor(std::shared_ptr<const Model> model, std::shared_ptr<const Constraints> c)
+      : model_(std::move(model)),
+        c_(std::move(c)),
+        progress_(start_progress(*model_, *c_)),
+        cursor_(c_->demonstrations().size(), 0),
+        waiting_at_(c_->instances().size()) {
+    const auto& demos = c_->demonstrations();
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      if (!demos[d].empty()) waiting_at_[demos[d].front()].push_back(d);
+    }
+  }
+
+  [[nodiscard]] std::unique_ptr<State> clone() const override {
+    return std::make_unique<Cursor>(*this);
+  }
+
+  void advance(UnitId unit) override {
+    auto done = advance_progress(progress_, *model_, *c_, unit);
+    if (!done) return;
+    // The demonstrations waiting at the instance just done move on.
+    const auto& demos = c_->demonstrations();
+    for (std::size_t d : waiting_at_[*done]) {
+      std::size_t& at = cursor_[d];
+      while (at < demos[d].size() && progress_.done[demos[d][at]]) ++at;
+      if (at < demos[d].size()) waiting_at_[demos[d][at]].push_back(d);
+    }
+    waiting_at_[*done].clear();
+  }
+
+  [[nodiscard]] std::vector<Option> options() const override {
+    PlanStep plan = plan_from(*c_, progress_);
+    std::vector<Option> out;
+    out.reserve(plan.allowed.size());
+    for (InstanceId i : plan.allowed) {
+      const Instance& instance = c_->instance(i);
+      // Each demonstration votes for its first instance not yet done, so that
+      // with nothing to enforce the execution still looks like them.
+      out.push_back(Option{instance.unit, waiting_at_[i].size(), instance.totals});
+    }
+    std::sort(out.begin(), out.end(),
+              [](const Option& a, const Option& b) { return a.unit < b.unit; });
+    return out;
+  }
+
+  [[nodiscard]] bool complete() const override { return progress_.complete(); }
+
+  // A helper's out-of-order step: accepted, with what it broke.
+  [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
+                                                std::string& broken) const override {
+    broken = broken_after(*model_, *c_, progress_, unit);
+    if (broken.empty()) {
+      // Allowed on its own, yet it leaves a learned rule unreachable.
+      std::vector<std::string> ahead;
+      for (const auto& f : live_fixed(*c_, progress_)) {
+        ahead.push_back(c_->instance(f.instance).id + " always " + ordinal(f.position));
+      }
+      broken = ahead.empty() ? "the rule that " + model_->unit(unit).id +
+                                   " is never done twice in a row"
+                             : "what can still be reached of: " + join(ahead, "; ");
+    }
+    std::size_t k = progress_.occurrences.at(unit) + 1;
+    auto id = c_->instance_of(unit, k);
+    if (!id) id = c_->instance_of(unit, c_->count(unit));
+    std::vector<Amount> targets;
+    if (id) targets = c_->instance(*id).totals;
+    return Option{unit, 0, targets};
+  }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Constraints> c_;
+  Progress progress_;
+  std::vector<std::size_t> cursor_;                   // per demonstration
+  std::vector<std::vector<std::size_t>> waiting_at_;  // per instance
+};
+
+GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
+                                   const ConstraintOptions& options)
+    : Policy(std::move(model)),
+      constraints_(std::make_shared<const Constraints>(
+          Constraints::learn(*this->model(), options))),
+      start_(std::make_unique<Cursor>(this->model(), constraints_)) {
+  // The search is exhaustive: if the first step needs a relaxation, no order
+  // obeys every constraint, and the user should hear it before the robot starts.
+  PlanStep first = plan_next(*this->model(), *constraints_, {});
+  if (first.relaxed_adjacency) {
+    warnings_.push_back(
+        "the demonstrations disagree too much for every learned constraint to hold: two "
+        "instances of one behavior must be done back to back (they read as one step)");
+  }
+  if (first.relaxed_fixed > 0) {
+    warnings_.push_back(
+        "the demonstrations disagree too much for every learned constraint "
+        "to hold: " +
+        std::to_string(first.relaxed_fixed) + " fixed position(s) cannot be kept");
+  }
+}
+
+GeneralizePolicy::~GeneralizePolicy() = default;
+
+PolicyCursor GeneralizePolicy::start() const { return PolicyCursor(start_->clone()); }
+
+}  // namespace precon

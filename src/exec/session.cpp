@@ -1,0 +1,224 @@
+#include "precon/exec/session.hpp"
+
+#include <stdexcept>
+
+#include "precon/learn/model.hpp"
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/decompose.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+std::string_view to_string(Actor actor) {
+  return actor == Actor::robot ? "robot" : "helper";
+}
+
+std::string_view to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::in_progress:
+      return "in_progress";
+    case Outcome::done:
+      return "done";
+    case Outcome::diverged:
+      return "diverged";
+    case Outcome::stuck:
+      return "stuck";
+  }
+  return "in_progress";
+}
+
+std::optional<Actor> parse_actor(std::string_view text) {
+  if (text == "robot") return Actor::robot;
+  if (text == "helper") return Actor::helper;
+  return std::nullopt;
+}
+
+Amount SessionState::remaining() const {
+  if (!in_progress) return Amount{};
+  const auto& p = *in_progress;
+  return p.targets[p.member] - p.done[p.member];
+}
+
+namespace {
+
+const Policy& checked(const std::shared_ptr<const Model>& model,
+                      const std::shared_ptr<const Policy>& policy) {
+  if (!model || !policy)
+    throw std::invalid_argument("a session needs a model and a policy");
+  if (policy->model() != model) {
+    throw std::invalid_argument("the session's policy was made for another model");
+  }
+  return *policy;
+}
+
+}  // namespace
+
+Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+                 std::uint64_t seed)
+    : model_(std::move(model)),
+      policy_(std::move(policy)),
+      seed_(seed),
+      cursor_(checked(model_, policy_).start()),
+      tie_(seed),
+      options_(cursor_.options()) {
+  state_.warnings = policy_->warnings();
+  update_outcome();
+}
+
+std::optional<Proposal> Session::next() const {
+  if (state_.outcome != Outcome::in_progress) return std::nullopt;
+  UnitId unit = 0;
+  std::size_t member = 0;
+  Amount remaining;
+  if (state_.in_progress) {
+    unit = state_.in_progress->unit;
+    member = state_.in_progress->member;
+    remaining = state_.remaining();
+  } else {
+    if (options_.empty()) return std::nullopt;
+    const Option& chosen = options_[choose(options_, tie_)];
+    unit = chosen.unit;
+    remaining = chosen.targets.empty() ? Amount(1) : chosen.targets.front();
+  }
+  const std::string& behavior = model_->unit(unit).members[member];
+  Decomposition plan = decompose(remaining, model_->allowed_amounts(behavior));
+  if (plan.parts.empty()) return std::nullopt;
+  return Proposal{Step{behavior, plan.parts.front(), {}}, unit, member};
+}
+
+Outcome Session::record(const Step& step, Actor actor) {
+  state_.steps.push_back(ExecutedStep{step.behavior, step.amount, actor, false});
+  if (state_.outcome == Outcome::diverged) return state_.outcome;
+  auto where = model_->locate(step.behavior);
+  if (!where) {
+    state_.steps.back().ignored = true;
+    const Removal* removed = model_->removal(step.behavior);
+    std::string why = removed != nullptr
+                          ? "was removed as irrelevant (in " +
+                                std::to_string(removed->demonstrations) + " of " +
+                                std::to_string(removed->of) + " demonstrations)"
+                          : "was never demonstrated";
+    state_.warnings.push_back(std::string(to_string(actor)) + " step " +
+                              format_step(step.behavior, step.amount) + ": " +
+                              step.behavior + " " + why + "; ignored for matching");
+    return state_.outcome;
+  }
+  if (state_.outcome != Outcome::in_progress) {
+    diverge(format_step(step.behavior, step.amount) +
+            " comes after the task was complete");
+    return state_.outcome;
+  }
+  if (state_.in_progress) {
+    const UnitProgress& p = *state_.in_progress;
+    if (where->unit != p.unit || where->member != p.member) {
+      diverge(format_step(step.behavior, step.amount) + " does not continue " +
+              model_->unit(p.unit).id + ", which is in progress: expected " +
+              model_->unit(p.unit).members[p.member] + " (" +
+              state_.remaining().to_string() + " remaining)");
+      return state_.outcome;
+    }
+  } else {
+    const Option* match = nullptr;
+    for (const auto& option : options_) {
+      if (option.unit == where->unit && where->member == 0) match = &option;
+    }
+    std::optional<Option> unplanned;
+    std::string broken;
+    if (match == nullptr && where->member == 0) {
+      unplanned = cursor_.unplanned(where->unit, broken);
+    }
+    if (match == nullptr && !unplanned) {
+      diverge(format_step(step.behavior, step.amount) + " fits no demonstration after " +
+              model_->describe(state_.history) + ": expected " + expected_now());
+      return state_.outcome;
+    }
+    if (unplanned) {
+      state_.warnings.push_back(std::string(to_string(actor)) + " step " +
+                                format_step(step.behavior, step.amount) + " breaks " +
+                                broken);
+    }
+    start_unit(match != nullptr ? *match : *unplanned);
+  }
+  apply(step);
+  settle();
+  return state_.outcome;
+}
+
+void Session::start_unit(const Option& option) {
+  UnitProgress progress;
+  progress.unit = option.unit;
+  progress.targets = option.targets;
+  if (progress.targets.empty())
+    progress.targets.assign(model_->unit(option.unit).members.size(), Amount(1));
+  progress.done.assign(progress.targets.size(), Amount{});
+  state_.in_progress = std::move(progress);
+}
+
+void Session::apply(const Step& step) {
+  UnitProgress& p = *state_.in_progress;
+  Amount remaining = p.targets[p.member] - p.done[p.member];
+  if (step.amount > remaining) {
+    state_.warnings.push_back(format_step(step.behavior, step.amount) +
+                              " is more than the " + remaining.to_string() +
+                              " remaining of " + step.behavior + "'s target " +
+                              p.targets[p.member].to_string() + "; counted as complete");
+    p.done[p.member] = p.targets[p.member];
+  } else {
+    p.done[p.member] += step.amount;
+  }
+}
+
+void Session::settle() {
+  while (state_.in_progress) {
+    UnitProgress& p = *state_.in_progress;
+    const std::string& behavior = model_->unit(p.unit).members[p.member];
+    Amount remaining = p.targets[p.member] - p.done[p.member];
+    if (!remaining.is_zero()) {
+      if (!decompose(remaining, model_->allowed_amounts(behavior)).parts.empty()) break;
+      state_.warnings.push_back(behavior + " reached " + p.done[p.member].to_string() +
+                                " of its target " + p.targets[p.member].to_string() +
+                                ": the remaining " + remaining.to_string() +
+                                " cannot be done with its allowed amounts");
+    }
+    if (++p.member == p.targets.size()) {
+      UnitId done = p.unit;
+      state_.in_progress.reset();
+      complete_unit(done);
+    }
+  }
+  update_outcome();
+}
+
+void Session::complete_unit(UnitId unit) {
+  state_.history.push_back(unit);
+  cursor_.advance(unit);
+  tie_.advance(unit);
+  options_ = cursor_.options();
+}
+
+void Session::update_outcome() {
+  if (state_.outcome == Outcome::diverged || state_.in_progress) return;
+  if (!options_.empty()) {
+    state_.outcome = Outcome::in_progress;
+  } else {
+    state_.outcome = cursor_.complete() ? Outcome::done : Outcome::stuck;
+  }
+}
+
+void Session::diverge(std::string message) {
+  state_.outcome = Outcome::diverged;
+  state_.divergence = Divergence{state_.steps.size() - 1, std::move(message)};
+}
+
+std::string Session::expected_now() const {
+  if (options_.empty()) return "nothing more (the task is complete)";
+  std::string out = options_.size() == 1 ? "" : "one of ";
+  for (std::size_t i = 0; i < options_.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += model_->unit(options_[i].unit).members.front();
+  }
+  return out;
+}
+
+}  // namespace precon

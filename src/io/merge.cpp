@@ -1,0 +1,100 @@
+#include "precon/io/merge.hpp"
+
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
+
+namespace precon {
+namespace {
+
+std::string amounts_text(const std::vector<Amount>& amounts) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < amounts.size(); ++i)
+    out += (i > 0 ? ", " : "") + amounts[i].to_string();
+  return out + "]";
+}
+
+// The first difference between two catalogues, or "" when they are equal.
+std::string catalogue_difference(const Catalogue& a, const Catalogue& b) {
+  const auto& x = a.behaviors();
+  const auto& y = b.behaviors();
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    std::string where = "behavior " + std::to_string(i + 1) + " is ";
+    if (x[i].id != y[i].id)
+      return where + "'" + x[i].id + "' in one and '" + y[i].id + "' in the other";
+    if (x[i].amounts != y[i].amounts) {
+      return "'" + x[i].id + "' allows " + amounts_text(x[i].amounts) + " in one and " +
+             amounts_text(y[i].amounts) + " in the other";
+    }
+    if (x[i].name != y[i].name || x[i].unit != y[i].unit)
+      return "'" + x[i].id + "' has a different name or unit";
+  }
+  if (x.size() != y.size()) {
+    return "one declares " + std::to_string(x.size()) + " behaviors and the other " +
+           std::to_string(y.size());
+  }
+  return "";
+}
+
+[[noreturn]] void not_same_task(const Task& first, const Task& second,
+                                const std::string& why) {
+  throw InputError("cannot combine " +
+                   (first.source.empty() ? "the model" : first.source) + " and " +
+                   (second.source.empty() ? "the other model" : second.source) + ": " +
+                   why + "; they must be learned from the same task");
+}
+
+}  // namespace
+
+Task combine_tasks(const Task& first, const Task& second) {
+  if (first.threshold != second.threshold) {
+    not_same_task(first, second,
+                  "their thresholds differ (" + first.threshold.to_string() + " and " +
+                      second.threshold.to_string() + ")");
+  }
+  if (first.catalogue_given != second.catalogue_given) {
+    not_same_task(first, second,
+                  "one declares a catalogue of behaviors and the other does not");
+  }
+  if (first.catalogue_given) {
+    std::string difference = catalogue_difference(first.catalogue, second.catalogue);
+    if (!difference.empty())
+      not_same_task(first, second, "their catalogues differ: " + difference);
+  }
+  Task out = with_demonstrations(first, second.demonstrations);
+  if (out.name.empty()) out.name = second.name;
+  return out;
+}
+
+Task with_demonstrations(const Task& task, std::vector<Demonstration> more) {
+  Task out = task;
+  out.demonstrations.reserve(out.demonstrations.size() + more.size());
+  for (auto& demo : more) out.demonstrations.push_back(std::move(demo));
+  // Without a catalogue it is what the demonstrations use, in order of first
+  // appearance: rebuilding it from all of them is what learning at once does.
+  if (!out.catalogue_given) out.catalogue = Catalogue{};
+  validate(out);
+  return out;
+}
+
+Task with_file(const Task& task, const std::string& path) {
+  std::string text = read_file(path);
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  bool is_model =
+      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  if (is_model) return combine_tasks(task, load_model(text, path).task());
+  if (has_yaml_extension(path)) return combine_tasks(task, parse_task_yaml(text, path));
+  return with_demonstrations(task, parse_task_text(text, path).demonstrations);
+}
+
+Model merge_models(const Model& first, const Model& second) {
+  return Model::learn(combine_tasks(first.task(), second.task()));
+}
+
+Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {
+  return Model::learn(with_demonstrations(model.task(), std::move(more)));
+}
+
+}  // namespace precon

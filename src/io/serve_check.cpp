@@ -1,0 +1,48 @@
+// The `check` op of `precon serve` (docs/protocol.md): mistake detection
+// online — is the sequence so far consistent with what was learned?
+#include "io/serve_ops.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/io/check_output.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon::detail {
+
+using nlohmann::json;
+
+// {"op": "check"[, "steps": "F(2) Sa(1)"][, "mode": "imitate"|"generalize"]}:
+// without "steps", the steps executed in this session so far; without
+// "mode", the session's own.
+json op_check(ServeSession& serve, const json& request) {
+  std::vector<Step> steps;
+  if (request.contains("steps")) {
+    try {
+      steps = parse_steps(request_string(request, "steps"));
+    } catch (const ProtocolError&) {
+      throw;
+    } catch (const Error& e) {
+      throw ProtocolError("\"steps\": " + e.message());
+    }
+  } else {
+    for (const auto& s : serve.session().state().steps) {
+      steps.push_back(Step{s.behavior, s.amount, {}});
+    }
+  }
+  Mode mode = serve.mode();
+  if (request.contains("mode")) {
+    std::string name = request_string(request, "mode");
+    auto parsed = parse_mode(name);
+    if (!parsed) {
+      throw ProtocolError("\"mode\" must be \"imitate\" or \"generalize\", got \"" +
+                          name + "\"");
+    }
+    mode = *parsed;
+  }
+  CheckReport report =
+      mode == Mode::generalize
+          ? check_generalize(serve.model(), Constraints::learn(serve.model()), steps)
+          : check_imitate(serve.shared_model(), steps);
+  return {{"check", check_json(report)}};
+}
+
+}  // namespace precon::detail

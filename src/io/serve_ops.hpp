@@ -1,0 +1,15 @@
+// The ops of the serve protocol that live in their own files, for
+// default_ops() in protocol.cpp (docs/protocol.md). Private to the io layer.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "precon/io/protocol.hpp"
+
+namespace precon::detail {
+
+// {"op": "check"[, "steps": "F(2) Sa(1)"][, "mode": "imitate"|"generalize"]}
+// (serve_check.cpp).
+[[nodiscard]] nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request);
+
+}  // namespace precon::detail

@@ -1,0 +1,151 @@
+#include "precon/learn/model.hpp"
+
+#include <mutex>
+
+#include "precon/learn/normalize.hpp"
+#include "precon/learn/precondition_graph.hpp"
+#include "precon/learn/prefix_index.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
+
+namespace precon {
+namespace {
+
+// A view built on first use, once, whichever thread asks first.
+template <typename T>
+struct Lazy {
+  std::once_flag once;
+  std::optional<T> value;
+};
+
+Task header_of(const Task& task) {
+  Task header;
+  header.name = task.name;
+  header.threshold = task.threshold;
+  header.catalogue = task.catalogue;
+  header.catalogue_given = task.catalogue_given;
+  header.source = task.source;
+  return header;
+}
+
+}  // namespace
+
+struct Model::State {
+  Task header;  // everything but the demonstrations
+  EventLog log;
+  std::vector<Unit> units;
+  std::vector<Removal> removed;
+  PrefixIndex index;
+  // behavior -> where it sits; unit ID -> unit (Model::locate is per step).
+  StringMap<MemberRef> members;
+  StringMap<UnitId> unit_ids;
+  Lazy<Task> task;
+  Lazy<Normalized> normalized;
+  Lazy<std::vector<PreconditionGraph>> graphs;
+};
+
+Model::Model(std::shared_ptr<State> state) : state_(std::move(state)) {}
+
+Model Model::learn(Task task) {
+  auto state = std::make_shared<State>();
+  state->header = header_of(task);
+  state->log = event_log_of(task);
+  std::call_once(state->task.once, [&] { state->task.value = std::move(task); });
+  return learn_state(std::move(state));
+}
+
+Model Model::learn(LoggedTask task) {
+  auto state = std::make_shared<State>();
+  state->header = std::move(task.header);
+  state->log = std::move(task.log);
+  return learn_state(std::move(state));
+}
+
+Model Model::learn_state(std::shared_ptr<State> state) {
+  CompactNormalized compact =
+      normalize_log(state->log, state->header.catalogue, state->header.threshold);
+  state->units = std::move(compact.units);
+  state->removed = std::move(compact.removed);
+  state->index = PrefixIndex(std::move(compact.demonstrations));
+  const auto& units = state->units;
+  for (UnitId u = 0; u < units.size(); ++u) {
+    state->unit_ids.emplace(units[u].id, u);
+    for (std::size_t m = 0; m < units[u].members.size(); ++m)
+      state->members.emplace(units[u].members[m], MemberRef{u, m});
+  }
+  return Model(std::move(state));
+}
+
+const Task& Model::task() const {
+  std::call_once(state_->task.once,
+                 [this] { state_->task.value = task_of(state_->header, state_->log); });
+  return *state_->task.value;
+}
+
+const Task& Model::header() const { return state_->header; }
+const Catalogue& Model::catalogue() const { return state_->header.catalogue; }
+const Amount& Model::threshold() const { return state_->header.threshold; }
+const EventLog& Model::event_log() const { return state_->log; }
+const UnitLog& Model::unit_log() const { return state_->index.demonstrations(); }
+const std::vector<Unit>& Model::units() const { return state_->units; }
+const Unit& Model::unit(UnitId id) const { return state_->units.at(id); }
+const std::vector<Removal>& Model::removed() const { return state_->removed; }
+const PrefixIndex& Model::prefix_index() const { return state_->index; }
+std::size_t Model::demonstration_count() const {
+  return state_->log.demonstration_count();
+}
+
+const Normalized& Model::normalized() const {
+  std::call_once(state_->normalized.once, [this] {
+    state_->normalized.value = normalized_view(state_->units, state_->removed, unit_log(),
+                                               state_->log, state_->header.catalogue);
+  });
+  return *state_->normalized.value;
+}
+
+const std::vector<PreconditionGraph>& Model::graphs() const {
+  std::call_once(state_->graphs.once,
+                 [this] { state_->graphs.value = build_graphs(normalized()); });
+  return *state_->graphs.value;
+}
+
+std::optional<MemberRef> Model::locate(std::string_view behavior) const {
+  auto it = state_->members.find(behavior);
+  if (it == state_->members.end()) return std::nullopt;
+  return it->second;
+}
+
+const Removal* Model::removal(std::string_view behavior) const {
+  for (const auto& r : state_->removed) {
+    if (r.behavior == behavior) return &r;
+  }
+  return nullptr;
+}
+
+std::optional<UnitId> Model::unit_by_id(std::string_view id) const {
+  auto it = state_->unit_ids.find(id);
+  if (it == state_->unit_ids.end()) return std::nullopt;
+  return it->second;
+}
+
+const std::vector<Amount>& Model::allowed_amounts(std::string_view behavior) const {
+  const BehaviorSpec* spec = state_->header.catalogue.find(behavior);
+  if (spec == nullptr) {
+    throw InputError("unknown behavior '" + std::string(behavior) + "'");
+  }
+  return spec->amounts;
+}
+
+std::string Model::describe(const std::vector<UnitId>& history) const {
+  if (history.empty()) return "(nothing yet)";
+  std::string out;
+  for (UnitId u : history) {
+    if (!out.empty()) out += ' ';
+    out += unit(u).id;
+  }
+  return out;
+}
+
+}  // namespace precon

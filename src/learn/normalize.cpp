@@ -1,0 +1,522 @@
+#include "precon/learn/normalize.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
+#include "util/huge_pages.hpp"
+
+namespace precon {
+namespace {
+
+constexpr std::uint32_t kNoSymbol = std::numeric_limits<std::uint32_t>::max();
+
+// One aggregated step: consecutive kept steps of one behavior (generalization
+// 3). Removed behaviors are dropped first, so a run may span one.
+struct Run {
+  std::uint32_t behavior = 0;
+  std::uint32_t first = 0;        // the symbol of its first step
+  std::uint32_t parts_begin = 0;  // into RunReader::parts
+  std::uint32_t parts = 0;        // how many steps it aggregates
+  Amount total;                   // their sum
+};
+
+// Turns a demonstration into its runs, reusing its buffers between calls.
+class RunReader {
+ public:
+  RunReader(const EventLog& log, const std::vector<char>& removed)
+      : log_(log), removed_(removed) {}
+
+  const std::vector<Run>& read(std::span<const std::uint32_t> demo) {
+    runs_.clear();
+    parts_.clear();
+    for (std::uint32_t s : demo) {
+      const Symbol& symbol = log_.symbol(s);
+      if (removed_[symbol.behavior] != 0) continue;
+      if (!runs_.empty() && runs_.back().behavior == symbol.behavior) {
+        runs_.back().total += symbol.amount;
+        ++runs_.back().parts;
+      } else {
+        runs_.push_back(Run{symbol.behavior, s, static_cast<std::uint32_t>(parts_.size()),
+                            1, symbol.amount});
+      }
+      parts_.push_back(s);
+    }
+    return runs_;
+  }
+
+  [[nodiscard]] std::span<const std::uint32_t> parts(const Run& run) const {
+    return {parts_.data() + run.parts_begin, run.parts};
+  }
+
+ private:
+  const EventLog& log_;
+  const std::vector<char>& removed_;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> parts_;
+};
+
+// The one behavior that follows (precedes) every occurrence of each behavior,
+// over behavior numbers.
+class NeighbourTable {
+ public:
+  explicit NeighbourTable(std::size_t behaviors)
+      : next_(behaviors, kUnset), prev_(behaviors, kUnset) {}
+
+  // Behavior x immediately followed by y, where either may be kNone: the
+  // start or the end of a demonstration.
+  void note_pair(int x, int y) {
+    if (x != kNone) note_neighbour(next_[x], y);
+    if (y != kNone) note_neighbour(prev_[y], x);
+  }
+
+  void note(std::span<const std::uint32_t> behaviors) {
+    int previous = kNone;
+    for (std::uint32_t b : behaviors) {
+      note_pair(previous, static_cast<int>(b));
+      previous = static_cast<int>(b);
+    }
+    if (previous != kNone) note_pair(previous, kNone);
+  }
+
+  // Chains x -> y where each is the other's only neighbour on that side,
+  // ordered by their first behavior's number.
+  [[nodiscard]] std::vector<std::vector<std::uint32_t>> chains() const {
+    const std::size_t n = next_.size();
+    std::vector<int> link(n, kNone);
+    std::vector<char> has_incoming(n, 0);
+    for (std::size_t x = 0; x < n; ++x) {
+      int y = next_[x];
+      if (y < 0 || y == static_cast<int>(x) || prev_[y] != static_cast<int>(x)) continue;
+      link[x] = y;
+      has_incoming[y] = 1;
+    }
+    std::vector<std::vector<std::uint32_t>> out;
+    for (std::size_t start = 0; start < n; ++start) {
+      if (link[start] == kNone || has_incoming[start] != 0) continue;
+      std::vector<std::uint32_t> chain{static_cast<std::uint32_t>(start)};
+      for (int at = link[start]; at != kNone; at = link[at]) {
+        chain.push_back(static_cast<std::uint32_t>(at));
+      }
+      out.push_back(std::move(chain));
+    }
+    return out;
+  }
+
+  static constexpr int kNone = -1;  // occurrences disagree, or one has no neighbour
+
+ private:
+  static constexpr int kUnset = -2;  // no occurrence seen yet
+
+  // Without branches: once behaviors disagree, which one comes next is
+  // unpredictable.
+  static void note_neighbour(int& slot, int neighbour) {
+    slot = slot == kUnset || slot == neighbour ? neighbour : kNone;
+  }
+
+  std::vector<int> next_;
+  std::vector<int> prev_;
+};
+
+std::vector<char> removed_mask(const std::vector<Removal>& removed,
+                               const Catalogue& catalogue) {
+  std::vector<char> mask(catalogue.behaviors().size(), 0);
+  for (const auto& r : removed) mask[*catalogue.index_of(r.behavior)] = 1;
+  return mask;
+}
+
+// Where each behavior sits in the units.
+struct Membership {
+  std::uint32_t unit = kNoSymbol;
+  std::uint32_t member = 0;
+};
+
+// The units: the generalized behaviors, and every other kept behavior seen
+// on its own, in catalogue order of their first member.
+std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& chains,
+                             const std::vector<char>& seen, const Catalogue& catalogue,
+                             std::vector<Membership>& membership) {
+  const auto& behaviors = catalogue.behaviors();
+  std::vector<int> chain_of(behaviors.size(), -1);
+  for (std::size_t c = 0; c < chains.size(); ++c) {
+    for (std::uint32_t b : chains[c]) chain_of[b] = static_cast<int>(c);
+  }
+  std::vector<Unit> units;
+  membership.assign(behaviors.size(), Membership{});
+  auto add_unit = [&](const std::vector<std::uint32_t>& members) {
+    Unit unit;
+    for (std::uint32_t m = 0; m < members.size(); ++m) {
+      membership[members[m]] = Membership{static_cast<std::uint32_t>(units.size()), m};
+      unit.members.push_back(behaviors[members[m]].id);
+    }
+    unit.id = join(unit.members, "+");
+    units.push_back(std::move(unit));
+  };
+  for (std::uint32_t b = 0; b < behaviors.size(); ++b) {
+    if (seen[b] == 0) continue;
+    if (chain_of[b] < 0) {
+      add_unit({b});
+    } else if (chains[chain_of[b]].front() == b) {
+      add_unit(chains[chain_of[b]]);
+    }
+  }
+  return units;
+}
+
+constexpr std::uint32_t kRemoved = kNoSymbol;
+
+// The behavior of each event symbol: what a pass over the log reads per step
+// (4 bytes, where a Symbol holds an amount too).
+std::vector<std::uint32_t> behaviors_of_symbols(const EventLog& log) {
+  std::vector<std::uint32_t> behavior_of(log.symbol_count());
+  for (std::uint32_t s = 0; s < behavior_of.size(); ++s)
+    behavior_of[s] = log.symbol(s).behavior;
+  return behavior_of;
+}
+
+// Relevance over the log, each symbol's behavior read from `behavior_of`.
+std::vector<Removal> irrelevant_in(const EventLog& log,
+                                   const std::vector<std::uint32_t>& behavior_of,
+                                   const Catalogue& catalogue, const Amount& threshold) {
+  const std::size_t total = log.demonstration_count();
+  const auto& behaviors = catalogue.behaviors();
+  // One pass: how many demonstrations contain each catalogue behavior.
+  std::vector<std::size_t> containing(behaviors.size(), 0);
+  std::vector<std::size_t> last_demo(behaviors.size(), total);
+  for (std::size_t d = 0; d < total; ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t b = behavior_of[s];
+      if (last_demo[b] == d) continue;
+      last_demo[b] = d;
+      ++containing[b];
+    }
+  }
+  std::vector<Removal> removed;
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
+    if (Amount(static_cast<std::int64_t>(containing[b]),
+               static_cast<std::int64_t>(total)) < threshold) {
+      removed.push_back(Removal{behaviors[b].id, containing[b], total});
+    }
+  }
+  return removed;
+}
+
+// Marks the symbols of removed behaviors kRemoved in `behavior_of`.
+void mark_removed(std::vector<std::uint32_t>& behavior_of,
+                  const std::vector<char>& removed) {
+  for (std::uint32_t& b : behavior_of) {
+    if (removed[b] != 0) b = kRemoved;
+  }
+}
+
+// Generalization 3 and the neighbours of generalized behaviors in one pass:
+// the behaviors of a demonstration's kept steps, each run of one behavior
+// noted once.
+void note_aggregated(NeighbourTable& table, std::span<const std::uint32_t> demo,
+                     const std::vector<std::uint32_t>& kept) {
+  int previous = NeighbourTable::kNone;
+  for (std::uint32_t s : demo) {
+    std::uint32_t b = kept[s];
+    if (b == kRemoved || static_cast<int>(b) == previous) continue;
+    table.note_pair(previous, static_cast<int>(b));
+    previous = static_cast<int>(b);
+  }
+  if (previous != NeighbourTable::kNone) table.note_pair(previous, NeighbourTable::kNone);
+}
+
+// The unit steps already met, by the event symbols they were made of: a unit
+// step's events (its members' runs in order) determine it, so a step read
+// before is found in one lookup per event, without summing amounts or
+// hashing a UnitStep. Node 0 is the empty sequence.
+class UnitStepTrie {
+ public:
+  static constexpr std::uint32_t kRoot = 0;
+  static constexpr std::uint32_t kUntracked = kNoSymbol;
+
+  explicit UnitStepTrie(std::size_t event_symbols)
+      : from_root_(event_symbols, kUntracked), symbols_(1, kNoSymbol) {}
+
+  // The node for `node`'s events followed by `event`, made when new;
+  // kUntracked once the trie is full (the caller then interns the step from
+  // its amounts).
+  [[nodiscard]] std::uint32_t child(std::uint32_t node, std::uint32_t event) {
+    if (node == kUntracked) return kUntracked;
+    if (node == kRoot) {
+      std::uint32_t& slot = from_root_[event];
+      if (slot == kUntracked) slot = make_node();
+      return slot;
+    }
+    std::uint64_t key = (static_cast<std::uint64_t>(node) << 32) | event;
+    std::size_t at = slot_of(key);
+    if (keys_[at] == key) return values_[at];
+    std::uint32_t made = make_node();
+    if (made == kUntracked) return kUntracked;
+    keys_[at] = key;
+    values_[at] = made;
+    if (++used_ * 2 > keys_.size()) grow();
+    return made;
+  }
+
+  // The unit symbol of the step at `node` (kNoSymbol until set).
+  [[nodiscard]] std::uint32_t& symbol(std::uint32_t node) { return symbols_[node]; }
+
+ private:
+  // Unit steps with long runs of parts could make a node per event; past
+  // this many the rest are interned from their amounts, at the old cost.
+  static constexpr std::size_t kMaxNodes = std::size_t{1} << 16;
+
+  std::uint32_t make_node() {
+    if (symbols_.size() >= kMaxNodes) return kUntracked;
+    symbols_.push_back(kNoSymbol);
+    return static_cast<std::uint32_t>(symbols_.size() - 1);
+  }
+
+  [[nodiscard]] std::size_t slot_of(std::uint64_t key) const {
+    std::size_t mask = keys_.size() - 1;
+    std::size_t at = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 40) & mask;
+    while (keys_[at] != 0 && keys_[at] != key) at = (at + 1) & mask;
+    return at;
+  }
+
+  void grow() {
+    std::vector<std::uint64_t> keys(keys_.size() * 2, 0);
+    std::vector<std::uint32_t> values(keys.size());
+    keys.swap(keys_);
+    values.swap(values_);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == 0) continue;
+      std::size_t at = slot_of(keys[i]);
+      keys_[at] = keys[i];
+      values_[at] = values[i];
+    }
+  }
+
+  std::vector<std::uint32_t> from_root_;  // by event symbol
+  std::vector<std::uint64_t> keys_ =
+      std::vector<std::uint64_t>(64, 0);  // node << 32 | event, 0 empty
+  std::vector<std::uint32_t> values_ = std::vector<std::uint32_t>(64);
+  std::size_t used_ = 0;
+  std::vector<std::uint32_t> symbols_;  // per node
+};
+
+// Rewrites each demonstration's kept steps as unit symbols (a unit step being
+// a generalized behavior's members, or a lone behavior, each with the total
+// of its run of steps), counting the demonstrations each unit is in.
+class UnitWriter {
+ public:
+  UnitWriter(const EventLog& log, const std::vector<std::uint32_t>& kept,
+             std::vector<Unit>& units, const std::vector<Membership>& membership,
+             UnitLog& out)
+      : log_(log),
+        kept_(kept),
+        units_(units),
+        membership_(membership),
+        out_(out),
+        trie_(log.symbol_count()),
+        last_demo_(units.size(), kNoSymbol) {
+    for (const auto& unit : units) member_counts_.push_back(unit.members.size());
+  }
+
+  void write(std::span<const std::uint32_t> demo, std::uint32_t d) {
+    for (std::uint32_t s : demo) {
+      std::uint32_t b = kept_[s];
+      if (b == kRemoved) continue;
+      if (b != run_behavior_) {
+        if (run_behavior_ != kNoSymbol) end_run(d);
+        start_run(b);
+      }
+      node_ = trie_.child(node_, s);
+      events_.push_back(s);
+    }
+    if (run_behavior_ != kNoSymbol) {
+      if (member_ + 1 != member_counts_[unit_])
+        throw InternalError("generalized behavior cut short in a demonstration");
+      end_run(d);
+    }
+    out_.end_demonstration();
+  }
+
+ private:
+  void start_run(std::uint32_t behavior) {
+    Membership m = membership_[behavior];
+    bool continues_unit = node_ != UnitStepTrie::kRoot;
+    if (continues_unit ? (m.unit != unit_ || m.member != member_ + 1) : m.member != 0)
+      throw InternalError("generalized behavior split in a demonstration");
+    unit_ = m.unit;
+    member_ = m.member;
+    run_behavior_ = behavior;
+  }
+
+  // A run ends where another behavior's begins; with its unit's last member,
+  // the unit step is complete.
+  void end_run(std::uint32_t d) {
+    run_behavior_ = kNoSymbol;
+    if (member_ + 1 != member_counts_[unit_]) return;
+    out_.push(unit_symbol());
+    if (last_demo_[unit_] != d) {
+      last_demo_[unit_] = d;
+      ++units_[unit_].demonstrations;
+    }
+    node_ = UnitStepTrie::kRoot;
+    events_.clear();
+  }
+
+  std::uint32_t unit_symbol() {
+    if (node_ != UnitStepTrie::kUntracked && trie_.symbol(node_) != kNoSymbol)
+      return trie_.symbol(node_);
+    scratch_.unit = unit_;
+    scratch_.amounts.clear();
+    std::uint32_t behavior = kNoSymbol;
+    for (std::uint32_t e : events_) {
+      const Symbol& symbol = log_.symbol(e);
+      if (symbol.behavior == behavior) {
+        scratch_.amounts.back() += symbol.amount;
+      } else {
+        scratch_.amounts.push_back(symbol.amount);
+        behavior = symbol.behavior;
+      }
+    }
+    std::uint32_t made = out_.intern(scratch_);
+    if (node_ != UnitStepTrie::kUntracked) trie_.symbol(node_) = made;
+    return made;
+  }
+
+  const EventLog& log_;
+  const std::vector<std::uint32_t>& kept_;
+  std::vector<Unit>& units_;
+  const std::vector<Membership>& membership_;
+  UnitLog& out_;
+  UnitStepTrie trie_;
+  std::vector<std::size_t> member_counts_;  // per unit
+  std::vector<std::uint32_t> last_demo_;    // per unit
+  // The unit step being read: its unit, the member whose run is being read
+  // (run_behavior_ its behavior, kNoSymbol between runs), its trie node and
+  // its events.
+  std::uint32_t unit_ = 0;
+  std::uint32_t member_ = 0;
+  std::uint32_t run_behavior_ = kNoSymbol;
+  std::uint32_t node_ = UnitStepTrie::kRoot;
+  std::vector<std::uint32_t> events_;
+  UnitStep scratch_;
+};
+
+}  // namespace
+
+std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
+                                    std::vector<std::vector<Amount>>* parts) {
+  std::vector<Step> out;
+  if (parts != nullptr) parts->clear();
+  for (const auto& step : steps) {
+    if (!out.empty() && out.back().behavior == step.behavior) {
+      out.back().amount += step.amount;
+      if (parts != nullptr) parts->back().push_back(step.amount);
+    } else {
+      out.push_back(step);
+      if (parts != nullptr) parts->push_back({step.amount});
+    }
+  }
+  return out;
+}
+
+std::vector<Removal> irrelevant_behaviors(const Task& task) {
+  return irrelevant_behaviors(event_log_of(task), task.catalogue, task.threshold);
+}
+
+std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
+                                          const Amount& threshold) {
+  return irrelevant_in(log, behaviors_of_symbols(log), catalogue, threshold);
+}
+
+std::vector<std::vector<std::string>> generalized_behaviors(
+    const std::vector<std::vector<Step>>& demonstrations, const Catalogue& catalogue) {
+  // Behaviors outside the catalogue are numbered after it.
+  StringMap<std::uint32_t> number;
+  std::vector<std::string> names;
+  for (const auto& spec : catalogue.behaviors()) {
+    number.emplace(spec.id, static_cast<std::uint32_t>(names.size()));
+    names.push_back(spec.id);
+  }
+  std::vector<std::vector<std::uint32_t>> numbered;
+  for (const auto& demo : demonstrations) {
+    numbered.emplace_back();
+    for (const auto& step : demo) {
+      auto [it, inserted] =
+          number.try_emplace(step.behavior, static_cast<std::uint32_t>(names.size()));
+      if (inserted) names.push_back(step.behavior);
+      numbered.back().push_back(it->second);
+    }
+  }
+  NeighbourTable table(names.size());
+  for (const auto& demo : numbered) table.note(demo);
+  std::vector<std::vector<std::string>> chains;
+  for (const auto& chain : table.chains()) {
+    chains.emplace_back();
+    for (std::uint32_t b : chain) chains.back().push_back(names[b]);
+  }
+  return chains;
+}
+
+CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
+                                const Amount& threshold) {
+  CompactNormalized out;
+  // Each symbol's behavior, then kRemoved for those found irrelevant.
+  std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
+  out.removed = irrelevant_in(log, kept, catalogue, threshold);
+  mark_removed(kept, removed_mask(out.removed, catalogue));
+
+  // Generalized behaviors are found on the aggregated demonstrations.
+  NeighbourTable neighbours(catalogue.behaviors().size());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    note_aggregated(neighbours, log.demonstration(d), kept);
+  std::vector<char> seen(catalogue.behaviors().size(), 0);
+  for (std::uint32_t b : kept) {
+    if (b != kRemoved) seen[b] = 1;
+  }
+  std::vector<Membership> membership;
+  out.units = make_units(neighbours.chains(), seen, catalogue, membership);
+
+  out.demonstrations = std::make_shared<UnitLog>();
+  out.demonstrations->reserve_steps(log.step_count(), log.demonstration_count());
+  UnitWriter writer(log, kept, out.units, membership, *out.demonstrations);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
+  return out;
+}
+
+Normalized normalized_view(const std::vector<Unit>& units,
+                           const std::vector<Removal>& removed,
+                           const UnitLog& demonstrations, const EventLog& log,
+                           const Catalogue& catalogue) {
+  Normalized out;
+  out.units = units;
+  out.removed = removed;
+  std::vector<char> mask = removed_mask(removed, catalogue);
+  RunReader reader(log, mask);
+  const auto& behaviors = catalogue.behaviors();
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    out.demonstrations.push_back(demonstrations.sequence(d));
+    std::vector<Step> aggregated;
+    for (const Run& run : reader.read(log.demonstration(d))) {
+      const std::string& behavior = behaviors[run.behavior].id;
+      aggregated.push_back(Step{behavior, run.total, {}});
+      if (run.parts < 2) continue;
+      Repeat repeat{d, behavior, {}, run.total};
+      for (std::uint32_t s : reader.parts(run))
+        repeat.parts.push_back(log.symbol(s).amount);
+      out.repeats.push_back(std::move(repeat));
+    }
+    out.aggregated.push_back(std::move(aggregated));
+  }
+  return out;
+}
+
+Normalized normalize(const Task& task) {
+  EventLog log = event_log_of(task);
+  CompactNormalized compact = normalize_log(log, task.catalogue, task.threshold);
+  return normalized_view(compact.units, compact.removed, *compact.demonstrations, log,
+                         task.catalogue);
+}
+
+}  // namespace precon

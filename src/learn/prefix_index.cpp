@@ -1,0 +1,326 @@
+#include "precon/learn/prefix_index.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <limits>
+
+#include "util/huge_pages.hpp"
+
+namespace precon {
+
+namespace {
+
+// Asks for the cache line at `address` ahead of its use: the reads of a
+// partition pass are independent, so many can be in flight at once.
+inline void prefetch(const void* address) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(address);
+#else
+  (void)address;
+#endif
+}
+
+}  // namespace
+
+// Builds the tree top-down, as a most-significant-digit radix sort of the
+// demonstrations: those through a node are partitioned by the unit they take
+// next; a part of two or more is a child node, a part of one the tail of its
+// demonstration. A pass reads independent places in the log, so the memory
+// system fetches many at once, where adding demonstrations one at a time, as
+// the thesis builds its graphs, waits on each node of each walk in turn. The
+// partition is stable, so every part keeps its demonstrations in order and
+// the rules that name the earliest demonstration (a tie between unit steps,
+// the order of ends) come out as they would one demonstration at a time.
+class PrefixIndex::Builder {
+ public:
+  Builder(const UnitLog& log, PrefixIndex& index) : log_(log), index_(index) {
+    // Keys by symbol, in a flat table the partition passes read.
+    std::uint32_t top = kEnds;
+    key_of_.reserve(log.symbol_count());
+    for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+      key_of_.push_back(log.unit_of(s) + 1);
+      top = std::max(top, key_of_.back());
+    }
+    count_.assign(top + 1, 0);
+  }
+
+  void build() {
+    auto demos = static_cast<std::uint32_t>(log_.demonstration_count());
+    // Room for a node per demonstration and an edge per node and tail, more
+    // than a log of many demonstrations needs (a long prefix that only a few
+    // share needs more: the vectors then grow). Room never written costs
+    // address space, not memory, and spares the copies of growing.
+    detail::reserve_on_huge_pages(index_.depth_, demos + 1);
+    detail::reserve_on_huge_pages(index_.first_edge_, demos + 2);
+    detail::reserve_on_huge_pages(index_.first_end_, demos + 2);
+    detail::reserve_on_huge_pages(index_.edges_, 2 * std::size_t{demos});
+    detail::reserve_on_huge_pages(index_.ending_, demos);
+    for (auto& buffer : walks_) detail::reserve_on_huge_pages(buffer, demos);
+    for (auto& buffer : steps_) detail::reserve_on_huge_pages(buffer, demos);
+    for (auto& buffer : walks_) buffer.resize(demos);
+    for (auto& buffer : steps_) buffer.resize(demos);
+    for (std::uint32_t d = 0; d < demos; ++d) {
+      auto steps = log_.demonstration(d);
+      walks_[0][d] = Walk{steps.data(), static_cast<std::uint32_t>(steps.size()), d};
+    }
+    index_.first_edge_.assign(1, 0);
+    index_.first_end_.assign(1, 0);
+    pending_.push_back(Pending{0, demos, 0, kNone, 0});
+    while (!pending_.empty()) {
+      Pending node = pending_.back();
+      pending_.pop_back();
+      add_node(node);
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  // The step of a demonstration that ends at the node, and its key: before
+  // every unit.
+  static constexpr std::uint32_t kEnded = kNone;
+  static constexpr std::uint32_t kEnds = 0;
+
+  // A demonstration being placed: where its steps are, and its number. Kept
+  // beside it so that a pass reads only the log's lines it needs.
+  struct Walk {
+    const std::uint32_t* steps;
+    std::uint32_t length;
+    std::uint32_t demo;
+  };
+  // A node still to partition: walks_[buffer][begin, end) share its prefix of
+  // `depth` units; edges_[edge] leads to it (kNone for the root).
+  struct Pending {
+    std::uint32_t begin;
+    std::uint32_t end;
+    std::uint32_t depth;
+    std::uint32_t edge;
+    std::uint32_t buffer;
+  };
+  // Distinct unit steps through an edge, in order of first use.
+  struct Vote {
+    std::uint32_t step;
+    std::uint32_t count;
+  };
+
+  std::uint32_t key(std::uint32_t step) const {
+    return step == kEnded ? kEnds : key_of_[step];
+  }
+
+  void add_node(Pending node) {
+    auto id = static_cast<std::uint32_t>(index_.depth_.size());
+    if (node.edge != kNone) index_.edges_[node.edge].to = id;
+    index_.depth_.push_back(node.depth);
+    node.buffer = partition(node);
+    const std::vector<Walk>& walks = walks_[node.buffer];
+    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    std::uint32_t at = node.begin;
+    while (at < node.end && steps[at] == kEnded)
+      index_.ending_.push_back(walks[at++].demo);
+    index_.first_end_.push_back(static_cast<std::uint32_t>(index_.ending_.size()));
+    std::size_t first_child = pending_.size();
+    while (at < node.end) {
+      std::uint32_t part_end = at + 1;
+      while (part_end < node.end && key(steps[part_end]) == key(steps[at])) ++part_end;
+      add_edge(node, at, part_end);
+      at = part_end;
+    }
+    index_.first_edge_.push_back(static_cast<std::uint32_t>(index_.edges_.size()));
+    // Children are taken in unit order.
+    std::reverse(pending_.begin() + static_cast<std::ptrdiff_t>(first_child),
+                 pending_.end());
+  }
+
+  // The edge for the part [begin, end) of `node`, all taking one unit.
+  void add_edge(const Pending& node, std::uint32_t begin, std::uint32_t end) {
+    std::uint32_t count = end - begin;
+    std::uint32_t step = most_common(steps_[node.buffer], begin, end);
+    UnitId unit = log_.unit_of(step);
+    if (count == 1) {
+      index_.edges_.push_back(
+          PrefixIndex::Edge{unit, 1, step, walks_[node.buffer][begin].demo});
+      return;
+    }
+    auto edge = static_cast<std::uint32_t>(index_.edges_.size());
+    index_.edges_.push_back(PrefixIndex::Edge{unit, count, step, kNone});
+    pending_.push_back(Pending{begin, end, node.depth + 1, edge, node.buffer});
+  }
+
+  // Orders the node's walks by the unit each takes at its depth (ends
+  // first), stably, with that step beside each; returns the buffer that holds
+  // them.
+  std::uint32_t partition(const Pending& node) {
+    const std::vector<Walk>& walks = walks_[node.buffer];
+    std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    constexpr std::uint32_t kAhead = 16;
+    present_.clear();
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
+      if (i + kAhead < node.end && node.depth < walks[i + kAhead].length) {
+        prefetch(walks[i + kAhead].steps + node.depth);
+      }
+      const Walk& walk = walks[i];
+      steps[i] = node.depth < walk.length ? walk.steps[node.depth] : kEnded;
+      if (count_[key(steps[i])]++ == 0) present_.push_back(key(steps[i]));
+    }
+    if (present_.size() == 1) {
+      count_[present_.front()] = 0;
+      return node.buffer;
+    }
+    return sort_by_key(node);
+  }
+
+  // A stable counting sort of the node's walks by key into the other buffer,
+  // over the keys they have (counted by `partition`).
+  std::uint32_t sort_by_key(const Pending& node) {
+    std::sort(present_.begin(), present_.end());
+    std::uint32_t offset = node.begin;
+    for (std::uint32_t key : present_) {
+      std::uint32_t n = count_[key];
+      count_[key] = offset;
+      offset += n;
+    }
+    std::uint32_t other = 1 - node.buffer;
+    const std::vector<Walk>& walks = walks_[node.buffer];
+    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
+      std::uint32_t to = count_[key(steps[i])]++;
+      walks_[other][to] = walks[i];
+      steps_[other][to] = steps[i];
+    }
+    for (std::uint32_t key : present_) count_[key] = 0;
+    return other;
+  }
+
+  // The unit step most of steps[begin, end) are; ties go to the earliest.
+  std::uint32_t most_common(const std::vector<std::uint32_t>& steps, std::uint32_t begin,
+                            std::uint32_t end) {
+    std::uint32_t lead = steps[begin];
+    std::uint32_t i = begin + 1;
+    while (i < end && steps[i] == lead) ++i;
+    if (i == end) return lead;
+    votes_.assign(1, Vote{lead, i - begin});
+    for (; i < end; ++i) {
+      auto v = std::find_if(votes_.begin(), votes_.end(),
+                            [&](const Vote& vote) { return vote.step == steps[i]; });
+      if (v == votes_.end()) {
+        votes_.push_back(Vote{steps[i], 1});
+      } else {
+        ++v->count;
+      }
+    }
+    const Vote* best = &votes_.front();
+    for (const Vote& v : votes_) {
+      if (v.count > best->count) best = &v;
+    }
+    return best->step;
+  }
+
+  const UnitLog& log_;
+  PrefixIndex& index_;
+  std::vector<std::uint32_t> key_of_;  // per symbol: its unit + 1
+  // Two buffers of the demonstrations being placed ("walks"), each with the
+  // step every one takes at its node's depth: a partition moves a node's
+  // walks from one buffer to the other.
+  std::vector<Walk> walks_[2];
+  std::vector<std::uint32_t> steps_[2];
+  std::vector<std::uint32_t> count_;    // per key: the walks with it, then where they go
+  std::vector<std::uint32_t> present_;  // the keys of the node being partitioned
+  std::vector<Vote> votes_;
+  std::vector<Pending> pending_;
+};
+
+PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
+
+PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations)
+    : log_(std::move(demonstrations)) {
+  Builder(*log_, *this).build();
+}
+
+std::optional<PrefixIndex::Cursor> PrefixIndex::step(Cursor at, UnitId unit) const {
+  if (at.demo != Cursor::kNoDemo) {
+    auto rest = log_->demonstration(at.demo);
+    if (at.pos >= rest.size() || log_->unit_of(rest[at.pos]) != unit) return std::nullopt;
+    return Cursor{0, at.demo, at.pos + 1};
+  }
+  auto list = edges(at.node);
+  auto it = std::lower_bound(list.begin(), list.end(), unit,
+                             [](const Edge& e, UnitId u) { return e.unit < u; });
+  if (it == list.end() || it->unit != unit) return std::nullopt;
+  if (it->count == 1) return Cursor{0, it->to, depth_[at.node] + 1};
+  return Cursor{it->to};
+}
+
+std::optional<PrefixIndex::Cursor> PrefixIndex::find(
+    std::span<const UnitId> history) const {
+  Cursor at = root();
+  for (UnitId unit : history) {
+    auto next = step(at, unit);
+    if (!next) return std::nullopt;
+    at = *next;
+  }
+  return at;
+}
+
+std::vector<PrefixEdge> PrefixIndex::next(Cursor at) const {
+  std::vector<PrefixEdge> out;
+  if (at.demo != Cursor::kNoDemo) {
+    auto rest = log_->demonstration(at.demo);
+    if (at.pos < rest.size())
+      out.push_back(PrefixEdge{log_->unit_of(rest[at.pos]), 1, rest[at.pos]});
+    return out;
+  }
+  for (const Edge& e : edges(at.node)) out.push_back(PrefixEdge{e.unit, e.count, e.step});
+  return out;
+}
+
+std::size_t PrefixIndex::ends(Cursor at) const {
+  if (at.demo != Cursor::kNoDemo) {
+    return at.pos == log_->demonstration(at.demo).size() ? 1 : 0;
+  }
+  return first_end_[at.node + 1] - first_end_[at.node];
+}
+
+namespace {
+
+// Distinct demonstration numbers below `count`, in ascending order. Near the
+// root a prefix is shared by a large part of the log: marking them in a
+// bitset and reading it back is linear where sorting is not.
+std::vector<std::size_t> ascending(std::vector<std::size_t> numbers, std::size_t count) {
+  constexpr std::size_t kBits = 64;
+  if (numbers.size() < count / kBits) {
+    std::sort(numbers.begin(), numbers.end());
+    return numbers;
+  }
+  std::vector<std::uint64_t> marked((count + kBits - 1) / kBits, 0);
+  for (std::size_t n : numbers) marked[n / kBits] |= std::uint64_t{1} << (n % kBits);
+  numbers.clear();
+  for (std::size_t w = 0; w < marked.size(); ++w) {
+    for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
+      numbers.push_back(w * kBits + static_cast<std::size_t>(std::countr_zero(bits)));
+    }
+  }
+  return numbers;
+}
+
+}  // namespace
+
+std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
+  if (at.demo != Cursor::kNoDemo) return {at.demo};
+  std::vector<std::size_t> out;
+  std::vector<std::uint32_t> pending{at.node};
+  while (!pending.empty()) {
+    std::uint32_t node = pending.back();
+    pending.pop_back();
+    out.insert(out.end(), ending_.begin() + first_end_[node],
+               ending_.begin() + first_end_[node + 1]);
+    for (const Edge& e : edges(node)) {
+      if (e.count == 1) {
+        out.push_back(e.to);
+      } else {
+        pending.push_back(e.to);
+      }
+    }
+  }
+  return ascending(std::move(out), log_->demonstration_count());
+}
+
+}  // namespace precon

@@ -1,0 +1,56 @@
+#include "precon/task/catalogue.hpp"
+
+#include <algorithm>
+
+#include "precon/task/demonstration.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+namespace {
+void insert_sorted(std::vector<Amount>& amounts, const Amount& amount) {
+  auto it = std::lower_bound(amounts.begin(), amounts.end(), amount);
+  if (it == amounts.end() || *it != amount) amounts.insert(it, amount);
+}
+}  // namespace
+
+void Catalogue::add(BehaviorSpec spec) {
+  if (!is_valid_behavior_id(spec.id)) {
+    throw InputError("invalid behavior ID '" + spec.id +
+                     "': expected a letter, then letters, digits or '_'");
+  }
+  if (find(spec.id) != nullptr)
+    throw InputError("behavior '" + spec.id + "' is declared twice");
+  std::vector<Amount> sorted;
+  for (const auto& amount : spec.amounts) insert_sorted(sorted, amount);
+  spec.amounts = std::move(sorted);
+  index_.emplace(spec.id, behaviors_.size());
+  behaviors_.push_back(std::move(spec));
+}
+
+void Catalogue::allow(std::string_view id, const Amount& amount) {
+  auto index = index_of(id);
+  if (!index) {
+    add(BehaviorSpec{std::string(id), "", {amount}, ""});
+    return;
+  }
+  insert_sorted(behaviors_[*index].amounts, amount);
+}
+
+const BehaviorSpec* Catalogue::find(std::string_view id) const {
+  auto index = index_of(id);
+  return index ? &behaviors_[*index] : nullptr;
+}
+
+std::optional<std::size_t> Catalogue::index_of(std::string_view id) const {
+  auto it = index_.find(id);
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool Catalogue::allows(std::string_view id, const Amount& amount) const {
+  const BehaviorSpec* spec = find(id);
+  return spec != nullptr &&
+         std::binary_search(spec->amounts.begin(), spec->amounts.end(), amount);
+}
+
+}  // namespace precon

@@ -1,0 +1,258 @@
+#include "precon/task/event_log.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
+#include "util/huge_pages.hpp"
+#include "util/text_checks.hpp"
+
+namespace precon {
+namespace {
+
+constexpr std::uint64_t kMaxSymbols = std::numeric_limits<std::uint32_t>::max();
+
+bool is_id_start(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9') || c == '_'; }
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The end of the step starting at `begin` when it is written the common way,
+// "F", "F(2)" or "F(1/2)": then equal texts are equal steps and the text can
+// be looked up whole. 0 for anything else (spaces inside, errors), which the
+// full step reader handles.
+std::size_t plain_step_end(std::string_view line, std::size_t begin) {
+  std::size_t pos = begin;
+  if (!is_id_start(line[pos])) return 0;
+  while (pos < line.size() && is_id_char(line[pos])) ++pos;
+  if (pos == line.size()) return pos;
+  if (line[pos] == '(') {
+    std::size_t open = pos++;
+    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
+           !is_blank(line[pos])) {
+      ++pos;
+    }
+    if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
+    return pos + 1;
+  }
+  if (!is_blank(line[pos])) return 0;
+  // "St (1/4)" is one step: leave a parenthesis after blanks to the reader.
+  std::size_t after = pos;
+  while (after < line.size() && is_blank(line[after])) ++after;
+  return after < line.size() && line[after] == '(' ? 0 : pos;
+}
+
+}  // namespace
+
+std::size_t EventLog::SymbolKeyHash::operator()(const SymbolKey& k) const noexcept {
+  std::uint64_t h = k.behavior;
+  h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(k.num);
+  h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(k.den);
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+std::uint32_t EventLog::intern(std::uint32_t behavior, const Amount& amount) {
+  auto [it, inserted] =
+      symbol_ids_.try_emplace(SymbolKey{behavior, amount.num(), amount.den()},
+                              static_cast<std::uint32_t>(symbols_.size()));
+  if (inserted) {
+    if (symbols_.size() >= kMaxSymbols)
+      throw InputError("too many distinct steps in one task");
+    symbols_.push_back(Symbol{behavior, amount});
+  }
+  return it->second;
+}
+
+void EventLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {
+  detail::reserve_on_huge_pages(steps_, steps);
+  detail::reserve_on_huge_pages(starts_, demonstrations + 1);
+  detail::reserve_on_huge_pages(lines_, demonstrations);
+}
+
+void EventLog::end_demonstration(int line) {
+  if (lines_.size() >= kMaxSymbols)
+    throw InputError("too many demonstrations in one task");
+  starts_.push_back(steps_.size());
+  lines_.push_back(line);
+}
+
+namespace detail {
+
+namespace {
+
+std::uint64_t load8(const char* p) {
+  std::uint64_t word = 0;
+  std::memcpy(&word, p, 8);
+  return word;
+}
+
+std::uint64_t load4(const char* p) {
+  std::uint32_t word = 0;
+  std::memcpy(&word, p, 4);
+  return word;
+}
+
+}  // namespace
+
+StepTextTable::Key StepTextTable::key_of(std::string_view text) {
+  // Fixed-size loads that stay inside the text and overlap where they must:
+  // for a given length, they determine every byte.
+  const char* p = text.data();
+  const std::size_t n = text.size();
+  Key key;
+  key.length = static_cast<std::uint32_t>(n);
+  if (n >= 8 && n <= kInline) {
+    key.a = load8(p);
+    key.b = load8(p + n - 8);
+  } else if (n >= 4 && n < 8) {
+    key.a = load4(p) | (load4(p + n - 4) << 32);
+  } else if (n > 0 && n < 4) {
+    auto byte = [&](std::size_t i) {
+      return static_cast<std::uint64_t>(static_cast<unsigned char>(p[i]));
+    };
+    key.a = byte(0) | (byte(n / 2) << 8) | (byte(n - 1) << 16);
+  } else if (n > kInline) {
+    std::uint64_t h = mix64(n);
+    for (std::size_t i = 0; i + 8 <= n; i += 8) h = mix64(h ^ load8(p + i));
+    key.a = mix64(h ^ load8(p + n - 8));
+  }
+  return key;
+}
+
+std::size_t StepTextTable::first_probe(const Key& key) const {
+  return mix64(key.a ^ mix64(key.b ^ key.length)) & (slots_.size() - 1);
+}
+
+std::size_t StepTextTable::slot_of(std::string_view text, const Key& key) const {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = first_probe(key);; i = (i + 1) & mask) {
+    const Slot& slot = slots_[i];
+    if (slot.symbol == kEmpty) return i;
+    if (slot.key.a != key.a || slot.key.b != key.b || slot.key.length != key.length)
+      continue;
+    if (text.size() <= kInline ||
+        std::memcmp(texts_.data() + slot.offset, text.data(), text.size()) == 0) {
+      return i;
+    }
+  }
+}
+
+const std::uint32_t* StepTextTable::find(std::string_view text) const {
+  const Slot& slot = slots_[slot_of(text, key_of(text))];
+  return slot.symbol == kEmpty ? nullptr : &slot.symbol;
+}
+
+void StepTextTable::insert(std::string_view text, std::uint32_t symbol) {
+  // Only the texts of distinct steps come here; past 4 GB of long ones, the
+  // rest are read without the table.
+  if (texts_.size() + text.size() > std::numeric_limits<std::uint32_t>::max()) return;
+  if (2 * (used_ + 1) > slots_.size()) {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    for (const Slot& slot : old) {
+      if (slot.symbol == kEmpty) continue;
+      // Distinct keys: the first empty slot of the probe is the place.
+      std::size_t i = first_probe(slot.key);
+      while (slots_[i].symbol != kEmpty) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = slot;
+    }
+  }
+  Key key = key_of(text);
+  Slot& slot = slots_[slot_of(text, key)];
+  if (slot.symbol != kEmpty) return;
+  slot = Slot{key, static_cast<std::uint32_t>(texts_.size()), symbol};
+  if (text.size() > kInline) texts_.append(text);
+  ++used_;
+}
+
+}  // namespace detail
+
+bool LogReader::read(std::string_view text, const Location& start) {
+  std::size_t pos = 0;
+  std::size_t before = out_.log.step_count();
+  while (true) {
+    while (pos < text.size() && is_blank(text[pos])) ++pos;
+    if (pos == text.size()) break;
+    out_.log.push(read_step(text, pos, start));
+  }
+  if (out_.log.step_count() == before) return false;
+  out_.log.end_demonstration(start.line);
+  return true;
+}
+
+std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
+                                   const Location& start) {
+  std::size_t begin = pos;
+  std::size_t end = plain_step_end(text, begin);
+  std::string_view plain = text.substr(begin, end - begin);
+  if (end != 0) {
+    if (const std::uint32_t* known = by_text_.find(plain)) {
+      pos = end;
+      return *known;
+    }
+  }
+  Step step;
+  detail::read_step(text, pos, start, step);
+  Catalogue& catalogue = out_.header.catalogue;
+  if (out_.header.catalogue_given) {
+    detail::check_against_catalogue(step, catalogue);
+  } else {
+    catalogue.allow(step.behavior, step.amount);
+  }
+  auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
+  std::uint32_t symbol = out_.log.intern(behavior, step.amount);
+  if (end != 0) by_text_.insert(plain, symbol);
+  return symbol;
+}
+
+EventLog event_log_of(const Task& task) {
+  EventLog log;
+  std::size_t steps = 0;
+  for (const auto& demo : task.demonstrations) steps += demo.steps.size();
+  log.reserve_steps(steps, task.demonstrations.size());
+  for (const auto& demo : task.demonstrations) {
+    for (const auto& step : demo.steps) {
+      auto behavior = task.catalogue.index_of(step.behavior);
+      if (!behavior)
+        throw InputError("unknown behavior '" + step.behavior + "'", step.where);
+      log.push(log.intern(static_cast<std::uint32_t>(*behavior), step.amount));
+    }
+    log.end_demonstration(demo.where.line);
+  }
+  return log;
+}
+
+Task task_of(const Task& header, const EventLog& log) {
+  Task task = header;
+  const auto& behaviors = task.catalogue.behaviors();
+  task.demonstrations.reserve(log.demonstration_count());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    Location where{task.source, log.line(d), log.line(d) > 0 ? 1 : 0};
+    Demonstration demo{{}, where};
+    demo.steps.reserve(log.demonstration(d).size());
+    for (std::uint32_t s : log.demonstration(d)) {
+      const Symbol& symbol = log.symbol(s);
+      demo.steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount,
+                                Location{task.source, where.line, 0}});
+    }
+    task.demonstrations.push_back(std::move(demo));
+  }
+  return task;
+}
+
+LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
+  std::size_t lines = detail::check_text(text, file);
+  LoggedTask out;
+  out.header.source = file;
+  // A step takes at least two bytes (a letter and a separator); a
+  // demonstration is at most a line.
+  out.log.reserve_steps(text.size() / 2 + 1, lines);
+  LogReader reader(out);
+  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
+    return reader.read(line, Location{file, number, 1});
+  });
+  return out;
+}
+
+}  // namespace precon

@@ -1,0 +1,57 @@
+#include "precon/task/task.hpp"
+
+#include "precon/util/error.hpp"
+
+namespace precon {
+namespace {
+
+std::string allowed_list(const BehaviorSpec& spec) {
+  std::string out;
+  for (const auto& amount : spec.amounts) {
+    if (!out.empty()) out += ", ";
+    out += amount.to_string();
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace detail {
+
+void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
+  const BehaviorSpec* spec = catalogue.find(step.behavior);
+  if (spec == nullptr) {
+    std::string known;
+    for (const auto& b : catalogue.behaviors())
+      known += (known.empty() ? "" : ", ") + b.id;
+    throw InputError(
+        "unknown behavior '" + step.behavior + "' (the catalogue has: " + known + ")",
+        step.where);
+  }
+  if (!catalogue.allows(step.behavior, step.amount)) {
+    throw InputError("behavior '" + step.behavior + "' cannot do " +
+                         step.amount.to_string() +
+                         " in one step (allowed: " + allowed_list(*spec) + ")",
+                     step.where);
+  }
+}
+
+}  // namespace detail
+
+void validate(Task& task) {
+  if (task.demonstrations.empty()) {
+    throw InputError("the task has no demonstrations", Location{task.source, 0, 0});
+  }
+  for (const auto& demo : task.demonstrations) {
+    if (demo.steps.empty()) throw InputError("empty demonstration", demo.where);
+    for (const auto& step : demo.steps) {
+      if (task.catalogue_given) {
+        detail::check_against_catalogue(step, task.catalogue);
+      } else {
+        task.catalogue.allow(step.behavior, step.amount);
+      }
+    }
+  }
+}
+
+}  // namespace precon

@@ -1,0 +1,38 @@
+#include "precon/util/error.hpp"
+
+#include <cstring>
+
+namespace precon {
+
+std::string Location::to_string() const {
+  std::string out = file.empty() ? std::string("<input>") : file;
+  if (line > 0) {
+    out += ":" + std::to_string(line);
+    if (column > 0) out += ":" + std::to_string(column);
+  }
+  return out;
+}
+
+namespace {
+std::string compose(const std::string& message, const Location& where) {
+  if (where.file.empty() && where.line == 0) return message;
+  return where.to_string() + ": " + message;
+}
+}  // namespace
+
+Error::Error(std::string message, Location where)
+    : std::runtime_error(compose(message, where)),
+      where_(std::move(where)),
+      message_(std::move(message)) {}
+
+InputError::InputError(std::string message, Location where)
+    : Error(std::move(message), std::move(where)) {}
+
+SystemError::SystemError(std::string path, const std::string& doing, int error_number)
+    : Error(doing + ": " + std::strerror(error_number), Location{std::move(path), 0, 0}),
+      code_(error_number, std::system_category()) {}
+
+InternalError::InternalError(std::string message)
+    : Error("internal error: " + std::move(message), Location{}) {}
+
+}  // namespace precon

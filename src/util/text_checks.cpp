@@ -1,0 +1,177 @@
+#include "util/text_checks.hpp"
+
+#include <cstdint>
+#include <cstring>
+
+#include "precon/util/error.hpp"
+
+namespace precon::detail {
+namespace {
+
+constexpr int kMaxFlowDepth = 200;
+constexpr std::size_t kMaxBlockIndent = 2000;
+constexpr int kMaxLineBytes = 1 << 20;
+
+// Length of the UTF-8 sequence starting at text[i], or 0 if it is invalid.
+std::size_t utf8_length(std::string_view text, std::size_t i) {
+  auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  unsigned char c = byte(i);
+  if (c < 0x80) return 1;
+  std::size_t length = 0;
+  unsigned int min = 0;
+  if ((c & 0xE0) == 0xC0) {
+    length = 2;
+    min = 0x80;
+  } else if ((c & 0xF0) == 0xE0) {
+    length = 3;
+    min = 0x800;
+  } else if ((c & 0xF8) == 0xF0) {
+    length = 4;
+    min = 0x10000;
+  } else {
+    return 0;
+  }
+  if (i + length > text.size()) return 0;
+  unsigned int code = c & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (byte(i + k) & 0x3F);
+  }
+  if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return 0;
+  return length;
+}
+
+// True when the eight bytes at text[i] are ASCII characters other than NUL
+// and newline: each moves the column by one. Event logs are millions of
+// lines, so check_text takes them eight at a time.
+bool is_plain_word(std::string_view text, std::size_t i) {
+  constexpr std::uint64_t kLow = 0x0101010101010101ULL;
+  constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
+  auto has_zero_byte = [&](std::uint64_t w) { return ((w - kLow) & ~w & kHigh) != 0; };
+  if (i + 8 > text.size()) return false;
+  std::uint64_t word = 0;
+  std::memcpy(&word, text.data() + i, 8);
+  return (word & kHigh) == 0 && !has_zero_byte(word) &&
+         !has_zero_byte(word ^ (kLow * static_cast<unsigned char>('\n')));
+}
+
+}  // namespace
+
+std::size_t check_text(std::string_view text, const std::string& file) {
+  int line = 1;
+  int column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    if (column + 8 <= kMaxLineBytes && is_plain_word(text, i)) {
+      column += 8;
+      i += 8;
+      continue;
+    }
+    if (text[i] == '\0') {
+      throw InputError("binary data (a NUL byte): expected a text file",
+                       Location{file, line, column});
+    }
+    std::size_t length = utf8_length(text, i);
+    if (length == 0) throw InputError("invalid UTF-8", Location{file, line, column});
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else if (++column > kMaxLineBytes) {
+      throw InputError(
+          "line longer than 1 MiB: expected one demonstration or setting per line",
+          Location{file, line, column});
+    }
+    i += length;
+  }
+  return static_cast<std::size_t>(line);
+}
+
+void check_nesting(std::string_view text, const std::string& file) {
+  int line = 1;
+  std::size_t line_start = 0;
+  int depth = 0;
+  std::size_t indent = 0;
+  bool at_line_start = true;
+  char quote = 0;
+  // Where the current line ends: a quoted string or a comment is skipped to
+  // its end in one search (a model file is mostly quoted demonstrations).
+  auto line_end = [&](std::size_t from) {
+    std::size_t end = text.find('\n', from);
+    return end == std::string_view::npos ? text.size() : end;
+  };
+  std::size_t next_newline = line_end(0);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      indent = 0;
+      at_line_start = true;
+      quote = 0;
+      next_newline = line_end(i + 1);
+      continue;
+    }
+    if (at_line_start) {
+      if (c == ' ' || c == '-') {
+        if (++indent > kMaxBlockIndent) {
+          throw InputError("nested too deeply (more than " +
+                               std::to_string(kMaxBlockIndent) +
+                               " columns of indentation)",
+                           Location{file, line, static_cast<int>(indent)});
+        }
+        continue;
+      }
+      at_line_start = false;
+    }
+    if (quote != 0) {
+      // At the closing quote, or at the line's last character (a quote
+      // never spans lines here).
+      std::size_t close = text.substr(0, next_newline).find(quote, i);
+      if (close == std::string_view::npos) {
+        i = next_newline - 1;
+      } else {
+        i = close;
+        quote = 0;
+      }
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      i = next_newline - 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth) {
+        throw InputError("nested too deeply (more than " + std::to_string(kMaxFlowDepth) +
+                             " levels of brackets)",
+                         Location{file, line, static_cast<int>(i - line_start + 1)});
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+void for_each_demonstration_line(std::string_view text, const std::string& file,
+                                 const std::function<bool(std::string_view, int)>& line) {
+  bool any = false;
+  int line_number = 0;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view content = text.substr(begin, end - begin);
+    ++line_number;
+    if (auto hash = content.find('#'); hash != std::string_view::npos)
+      content = content.substr(0, hash);
+    if (line(content, line_number)) any = true;
+    if (end == text.size()) break;
+    begin = end + 1;
+  }
+  if (!any) {
+    throw InputError(
+        "no demonstrations: expected one demonstration per line, such as "
+        "\"F(2) Sa(1) St(1)\"",
+        Location{file, 1, 1});
+  }
+}
+
+}  // namespace precon::detail

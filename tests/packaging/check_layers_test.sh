@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# scripts/check_layers.sh fails on an include that climbs a layer, on
+# nlohmann in a core header and on a file outside the layer folders, and
+# passes on the tree as it is. Usage: check_layers_test.sh SOURCE_DIR
+set -euo pipefail
+source_dir=${1:?usage: check_layers_test.sh SOURCE_DIR}
+check=$source_dir/scripts/check_layers.sh
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+fresh_copy() {
+  rm -rf "$work/tree"
+  mkdir -p "$work/tree"
+  cp -r "$source_dir/include" "$source_dir/src" "$work/tree/"
+}
+expect_failure() {  # what, expected message
+  if "$check" "$work/tree" > "$work/out" 2>&1; then
+    echo "FAIL: $1: the check passed"; cat "$work/out"; exit 1
+  fi
+  grep -q -- "$2" "$work/out" || { echo "FAIL: $1: no '$2' in:"; cat "$work/out"; exit 1; }
+  echo "ok: $1"
+}
+
+fresh_copy
+"$check" "$work/tree" > /dev/null || { echo "FAIL: the unchanged tree does not pass"; exit 1; }
+echo "ok: the tree as it is passes"
+
+fresh_copy
+printf '#include "precon/exec/session.hpp"\n' >> "$work/tree/include/precon/learn/model.hpp"
+expect_failure "a learn header including exec" "learn includes exec, a layer above it"
+
+fresh_copy
+printf '#include "io/model_scanner.hpp"\n' >> "$work/tree/src/task/amount.cpp"
+expect_failure "a task source including a private io header" "task includes io, a layer above it"
+
+fresh_copy
+printf '#include <nlohmann/json.hpp>\n' >> "$work/tree/include/precon/exec/session.hpp"
+expect_failure "nlohmann in a core header" "a core header includes nlohmann/json"
+
+fresh_copy
+touch "$work/tree/src/stray.cpp"
+expect_failure "a source outside the layer folders" "not in a layer folder"
