@@ -2,20 +2,30 @@
 PRESET ?= default
 BUILD_DIR ?= build
 
-.PHONY: demo test build setup bench bench-smoke asan clean format
+.PHONY: demo test build configure-demo configure-test bench bench-smoke asan clean format
 
-demo: build
+# Only what the demo needs: the build's and the demo's packages, the program.
+demo: configure-demo
+	cmake --build --preset $(PRESET) --target precon_cli
 	./$(BUILD_DIR)/precon demo --reports $(BUILD_DIR)/reports
 
+# Everything: the test packages, every target, every test.
 test: build
 	ctest --preset $(PRESET) --output-on-failure -j2
 
-build: setup
-	@[ -f $(BUILD_DIR)/build.ninja ] || cmake --preset $(PRESET)
+build: configure-test
 	cmake --build --preset $(PRESET)
 
-setup:
-	@./scripts/setup.sh
+# A build tree made by `make demo` has no tests; `make test` turns them on
+# (and needs their packages). A tree that has them keeps them.
+configure-demo:
+	@./scripts/setup.sh demo
+	@[ -f $(BUILD_DIR)/build.ninja ] || cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=OFF -DPRECON_BUILD_BENCH=OFF
+
+configure-test:
+	@./scripts/setup.sh test
+	@if [ ! -f $(BUILD_DIR)/build.ninja ] || grep -q '^PRECON_BUILD_TESTS:BOOL=OFF' $(BUILD_DIR)/CMakeCache.txt; then \
+	  cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=ON -DPRECON_BUILD_BENCH=ON; fi
 
 bench: build
 	./$(BUILD_DIR)/bench/precon_bench
@@ -25,11 +35,12 @@ bench: build
 bench-smoke: build
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_scale_bench --benchmark_min_time=0.05
 
-asan: setup
+asan:
+	@./scripts/setup.sh test
 	cmake --preset asan && cmake --build --preset asan && ctest --preset asan -j2
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-debug build-asan
+	rm -rf build build-debug build-asan build-clang build-fuzz

@@ -9,6 +9,7 @@
 # plotted, and the plot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+./scripts/setup.sh plot
 build=${1:-build}
 scale=${2:-full}
 out=docs/performance

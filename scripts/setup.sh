@@ -1,14 +1,28 @@
 #!/usr/bin/env bash
 # Installs the Debian packages precon needs, only those that are missing.
+#
+#   scripts/setup.sh demo   what building precon and running `make demo` need
+#   scripts/setup.sh test   that, and what the tests, sanitizers, fuzzers and
+#                           benchmarks need (make test, CI)
+#   scripts/setup.sh plot   gnuplot, for scripts/plot_performance.sh
 set -euo pipefail
 
-packages=(
-  cmake ninja-build g++ clang libclang-rt-14-dev pkg-config
-  libgtest-dev libbenchmark-dev librapidcheck-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  graphviz gnuplot-nox
-  chromium libxml2-utils
+build=(cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev)
+demo=(graphviz)  # precon demo --reports draws the graphs with Graphviz
+test=(
+  clang libclang-rt-14-dev                       # the clang build and the fuzzers
+  libgtest-dev librapidcheck-dev libbenchmark-dev
+  chromium libxml2-utils                         # the HTML report in a browser, SVG checks
 )
+plot=(gnuplot-nox)
+
+packages=()
+case "${1:-test}" in
+  demo) packages=("${build[@]}" "${demo[@]}") ;;
+  test) packages=("${build[@]}" "${demo[@]}" "${test[@]}") ;;
+  plot) packages=("${plot[@]}") ;;
+  *) echo "usage: scripts/setup.sh demo|test|plot" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -52,7 +52,14 @@ class CliTest : public TempDirTest {
  protected:
   [[nodiscard]] CliResult run(const std::string& args,
                               const std::string& stdin_path = "/dev/null") const {
-    std::string command = std::string(PRECON_BINARY) + " " + args + " >" +
+    return run_with_env("", args, stdin_path);
+  }
+  // The same with "NAME=VALUE ..." set in the program's environment.
+  [[nodiscard]] CliResult run_with_env(
+      const std::string& environment, const std::string& args,
+      const std::string& stdin_path = "/dev/null") const {
+    std::string command = environment + (environment.empty() ? "" : " ") +
+                          std::string(PRECON_BINARY) + " " + args + " >" +
                           path("out.txt") + " 2>" + path("err.txt") + " <" + stdin_path;
     int status = std::system(command.c_str());
     CliResult r;

@@ -191,6 +191,59 @@ INSTANTIATE_TEST_SUITE_P(
                 "demonstrations:\n  - F\n", "no such behavior"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
+// Exit codes by kind of failure (docs/cli.md): bad input 2, a system error
+// 2 with the path and the system's reason, an internal error 1.
+TEST_F(Cli, ADirectoryGivenAsAFileIsBadInputNamingIt) {
+  fs::create_directories(path("adir"));
+  const std::string d = path("adir");
+  const std::string task = example("sim-1");
+  for (const std::string& args :
+       {"run " + d, "explain " + d, "learn " + d + " -o " + path("model.json"),
+        "learn " + task + " --add " + d + " -o " + path("model.json"),
+        "merge " + d + " " + task + " -o " + path("model.json"),
+        "check " + task + " --file " + d,
+        "segment " + d + " --task " + test::source_dir() + "/examples/nao-kitchen.yaml",
+        "compare " + d + " " + d, "report " + d + " -o " + path("model.json")}) {
+    Result r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
+    EXPECT_EQ(r.err, d + ": is a directory; expected a file\n") << args;
+    EXPECT_FALSE(fs::exists(path("model.json"))) << args;
+  }
+}
+
+TEST_F(Cli, ASystemErrorNamesThePathAndTheReason) {
+  Result missing = run("run " + path("none.txt"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err,
+            path("none.txt") + ": cannot open file: No such file or directory\n");
+  Result unwritable =
+      run("learn " + example("sim-1") + " -o " + path("no/such/dir/m.json"));
+  EXPECT_EQ(unwritable.exit_code, 2);
+  EXPECT_EQ(unwritable.err,
+            path("no/such/dir/m.json") +
+                ": cannot create a temporary file: No such file or directory\n");
+  EXPECT_TRUE(unwritable.out.empty());
+  Result injected = run_with_env("PRECON_TEST_FAULT=system", "run " + example("sim-1"));
+  EXPECT_EQ(injected.exit_code, 2);
+  EXPECT_EQ(injected.err, "PRECON_TEST_FAULT: test fault: Input/output error\n");
+}
+
+TEST_F(Cli, AnInternalErrorExitsOneAndSaysItIsABug) {
+  Result r = run_with_env("PRECON_TEST_FAULT=internal", "run " + example("sim-1"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(
+      r.err,
+      "precon: internal error: test fault (PRECON_TEST_FAULT) (a bug: please report "
+      "it)\n");
+  Result memory = run_with_env("PRECON_TEST_FAULT=memory", "run " + example("sim-1"));
+  EXPECT_EQ(memory.exit_code, 1);
+  EXPECT_EQ(memory.err, "precon: internal error: out of memory\n");
+  // Unset, the hook does nothing.
+  EXPECT_EQ(run("run " + example("sim-1")).exit_code, 0);
+}
+
 TEST_F(Cli, AFailedLearnLeavesTheOldModelIntact) {
   std::string model = path("keep.json");
   ASSERT_EQ(run("learn " + example("sim-1") + " -o " + model).exit_code, 0);

@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "precon/learn/normalize.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {

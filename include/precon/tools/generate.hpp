@@ -1,6 +1,9 @@
 // Synthetic tasks for benchmarks and tests (`precon generate`): a seeded
 // random partial order over A behaviors, and N demonstrations, each a random
 // linear extension of it. The same options always give the same bytes.
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
 #pragma once
 
 #include <cstddef>

@@ -2,6 +2,9 @@
 // the robot and a helping person add to. The session learns what happened
 // only by comparing the bowl before and after (the robot's sensing), never
 // from the helper declaring it. docs/simulate.md.
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,9 @@
 // One learning run on one page: a self-contained HTML report of a task
 // (catalogue, demonstrations, what was learned, every precondition graph, and
 // an execution with and without a helper). See docs/visualization.md.
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,8 @@
 // The thesis's experiments as data: the `thesis:` block of the task files in
 // examples/thesis/, read by `precon demo` and by the scenario tests.
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
 #pragma once
 
 #include <string>

@@ -2,6 +2,9 @@
 // the objects of given steps in order, for tests and for users without a
 // tracker. Deterministic: the same scene, steps and options give the same
 // frames on every platform (randomness via precon::mix64 only).
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
 #pragma once
 
 #include <cstdint>
