@@ -22,6 +22,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/strings.hpp"
 #include "tests/random_text.hpp"
+#include "tests/same_state.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -376,21 +377,6 @@ void assert_same(const std::vector<Option>& a, const std::vector<Option>& b) {
   }
 }
 
-void assert_same(const SessionState& a, const SessionState& b) {
-  RC_ASSERT(a.history == b.history);
-  RC_ASSERT(a.outcome == b.outcome);
-  RC_ASSERT(a.warnings == b.warnings);
-  RC_ASSERT(a.steps.size() == b.steps.size());
-  for (std::size_t i = 0; i < a.steps.size(); ++i) {
-    RC_ASSERT(a.steps[i].behavior == b.steps[i].behavior);
-    RC_ASSERT(a.steps[i].amount == b.steps[i].amount);
-    RC_ASSERT(a.steps[i].actor == b.steps[i].actor);
-    RC_ASSERT(a.steps[i].ignored == b.steps[i].ignored);
-  }
-  RC_ASSERT(a.divergence.has_value() == b.divergence.has_value());
-  if (a.divergence) RC_ASSERT(a.divergence->message == b.divergence->message);
-}
-
 // A random history of units: in order, out of order, with extra occurrences.
 std::vector<UnitId> random_history(const Model& model, const Constraints& c) {
   const auto units = static_cast<UnitId>(model.units().size());
@@ -473,7 +459,7 @@ RC_GTEST_PROP(FastPlanner, RunsSessionsExactlyAsTheReference, ()) {
       }
       RC_ASSERT(fast.outcome() == slow.outcome());
     }
-    assert_same(fast.state(), slow.state());
+    test::assert_same_state(fast.state(), slow.state());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "precon/exec/generalize_policy.hpp"
@@ -16,6 +17,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "tests/random_text.hpp"
+#include "tests/same_state.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -25,19 +27,6 @@ std::vector<UnitId> option_units(const std::vector<Option>& options) {
   std::vector<UnitId> out;
   for (const auto& o : options) out.push_back(o.unit);
   return out;
-}
-
-// What every step's session shows: the outcome, the history and the steps.
-void expect_same(const SessionState& a, const SessionState& b) {
-  RC_ASSERT(a.outcome == b.outcome);
-  RC_ASSERT(a.history == b.history);
-  RC_ASSERT(a.warnings == b.warnings);
-  RC_ASSERT(a.steps.size() == b.steps.size());
-  for (std::size_t i = 0; i < a.steps.size(); ++i) {
-    RC_ASSERT(a.steps[i].behavior == b.steps[i].behavior);
-    RC_ASSERT(a.steps[i].amount == b.steps[i].amount);
-    RC_ASSERT(a.steps[i].actor == b.steps[i].actor);
-  }
 }
 
 // The robot alone, to the end.
@@ -109,8 +98,8 @@ RC_GTEST_PROP(PolicyCursor, SessionsSharingAPolicyRunAsIfAlone, (bool generalize
       model, make_policy(generalize ? Mode::generalize : Mode::imitate, model), seed_b);
   run_to_end(alone_a);
   run_to_end(alone_b);
-  expect_same(a.state(), alone_a.state());
-  expect_same(b.state(), alone_b.state());
+  test::assert_same_state(a.state(), alone_a.state());
+  test::assert_same_state(b.state(), alone_b.state());
 }
 
 RC_GTEST_PROP(Session, ACopyIsAnIndependentSessionForRollback, (bool generalize)) {
@@ -125,17 +114,48 @@ RC_GTEST_PROP(Session, ACopyIsAnIndependentSessionForRollback, (bool generalize)
     session.record(next->step, Actor::robot);
   }
   Session saved = session;
-  // A step no demonstration has: the session diverges; the copy does not.
+  // The original takes a step no demonstration has (ignored, with a warning)
+  // and runs to its end, its cursor moving on; the copy's must not.
   session.record(Step{"never_seen", Amount(1), {}}, Actor::helper);
   run_to_end(session);
+  RC_ASSERT(session.state().warnings.size() > saved.state().warnings.size());
   Session rolled_back = saved;
   run_to_end(saved);
   run_to_end(rolled_back);
-  expect_same(saved.state(), rolled_back.state());
+  test::assert_same_state(saved.state(), rolled_back.state());
   // And the copy runs exactly as a session that was never copied.
   Session straight(model, policy, session.seed());
   run_to_end(straight);
-  expect_same(saved.state(), straight.state());
+  test::assert_same_state(saved.state(), straight.state());
+}
+
+// Section 3.4's choice, as docs/algorithm.md defines it: the highest weight,
+// ties broken by tie_break(seed, whole history, ties). The session keeps the
+// tie-break up to date one unit at a time; it must choose the same.
+RC_GTEST_PROP(Session, BreaksTiesByTheSeedAndTheWholeHistory, (bool generalize)) {
+  auto model = test::learn_text(*test::random_demonstrations());
+  std::shared_ptr<const Policy> policy =
+      make_policy(generalize ? Mode::generalize : Mode::imitate, model);
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  Session session(model, policy, seed);
+  for (int guard = 0; guard < 1000; ++guard) {
+    auto next = session.next();
+    if (!next) break;
+    if (!session.state().in_progress) {
+      const auto& history = session.state().history;
+      auto options = cursor_after(*policy, history).options();
+      std::size_t best = 0;
+      for (const auto& o : options) best = std::max(best, o.weight);
+      std::vector<UnitId> tied;
+      for (const auto& o : options) {
+        if (o.weight == best) tied.push_back(o.unit);
+      }
+      UnitId expected =
+          tied.size() == 1 ? tied.front() : tied[tie_break(seed, history, tied.size())];
+      RC_ASSERT(next->unit == expected);
+    }
+    session.record(next->step, Actor::robot);
+  }
 }
 
 RC_GTEST_PROP(TieBreak, KeptUpToDateItPicksAsTheWholeHistoryDoes, ()) {
