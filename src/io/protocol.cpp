@@ -34,7 +34,7 @@ json divergence_json(const Divergence& divergence) {
 }
 
 json op_next(ServeSession& serve, const json& /*request*/) {
-  const Session& session = serve.session();
+  const Session& session = std::as_const(serve).session();
   auto proposal = session.next();
   json reply = {{"outcome", std::string(to_string(session.outcome()))}};
   if (proposal) {
@@ -67,17 +67,19 @@ json op_record(ServeSession& serve, const json& request) {
 }
 
 json op_state(ServeSession& serve, const json& /*request*/) {
-  json reply = session_state_json(serve.model(), serve.session().state());
-  reply["seed"] = serve.session().seed();
+  const Session& session = std::as_const(serve).session();
+  json reply = session_state_json(serve.model(), session.state());
+  reply["seed"] = session.seed();
   reply["mode"] = std::string(to_string(serve.mode()));
   return reply;
 }
 
 json op_reset(ServeSession& serve, const json& request) {
-  std::uint64_t seed =
-      request.contains("seed") ? request_seed(request, "seed") : serve.session().seed();
+  std::uint64_t seed = request.contains("seed") ? request_seed(request, "seed")
+                                                : std::as_const(serve).session().seed();
   serve.reset(seed);
-  return {{"seed", seed}, {"outcome", std::string(to_string(serve.session().outcome()))}};
+  return {{"seed", seed},
+          {"outcome", std::string(to_string(std::as_const(serve).session().outcome()))}};
 }
 
 json op_ops(ServeSession& serve, const json& /*request*/) {
@@ -114,7 +116,17 @@ std::vector<std::string> ServeSession::op_names() const {
 }
 
 void ServeSession::reset(std::uint64_t seed) {
+  keep_for_rollback();
   session_ = Session(model_, policy_, seed);
+}
+
+Session& ServeSession::session() {
+  keep_for_rollback();
+  return session_;
+}
+
+void ServeSession::keep_for_rollback() {
+  if (in_request_ && !before_request_) before_request_ = session_;
 }
 
 std::string ServeSession::handle_line(std::string_view line) {
@@ -145,14 +157,19 @@ json ServeSession::handle(const json& request) {
       throw ProtocolError("unknown op " + json_quote(op) + " (known: " + known + ")");
     }
     // A rejected request leaves the session as it was, whatever the handler
-    // changed before it threw.
-    Session saved = session_;
+    // changed before it threw (session() kept a copy before the first change).
+    in_request_ = true;
+    before_request_.reset();
     try {
       reply = handler->second(*this, request);
     } catch (...) {
-      session_ = std::move(saved);
+      if (before_request_) session_ = std::move(*before_request_);
+      in_request_ = false;
+      before_request_.reset();
       throw;
     }
+    in_request_ = false;
+    before_request_.reset();
     if (!reply.is_object()) reply = json::object();
     reply["ok"] = true;
   } catch (const Error& e) {

@@ -1,5 +1,7 @@
 // The `check` op of `precon serve` (docs/protocol.md): mistake detection
 // online — is the sequence so far consistent with what was learned?
+#include <utility>
+
 #include "io/serve_ops.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/io/check_output.hpp"
@@ -24,7 +26,7 @@ json op_check(ServeSession& serve, const json& request) {
       throw ProtocolError("\"steps\": " + e.message());
     }
   } else {
-    for (const auto& s : serve.session().state().steps) {
+    for (const auto& s : std::as_const(serve).session().state().steps) {
       steps.push_back(Step{s.behavior, s.amount, {}});
     }
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "precon/io/json.hpp"
 #include "precon/task/segment.hpp"
@@ -30,7 +31,7 @@ json record_sensed(ServeSession& serve, const std::vector<SensedStep>& sensed) {
                      {"start", s.start},
                      {"end", s.end}});
   }
-  const SessionState& state = serve.session().state();
+  const SessionState& state = std::as_const(serve).session().state();
   json reply = {{"steps", steps}, {"outcome", std::string(to_string(state.outcome))}};
   if (state.divergence) {
     reply["divergence"] = {{"step", state.divergence->step},

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,7 +68,11 @@ class ServeSession {
   // A fresh session with the given seed, same model and policy.
   void reset(std::uint64_t seed);
 
-  [[nodiscard]] Session& session() { return session_; }
+  // The session, to change it. During a request, the first such call keeps a
+  // copy of the session as it was, which the dispatcher puts back if the
+  // request is rejected; an op that only reads asks through a const
+  // ServeSession (std::as_const) and costs no copy.
+  [[nodiscard]] Session& session();
   [[nodiscard]] const Session& session() const { return session_; }
   [[nodiscard]] const Model& model() const { return *model_; }
   [[nodiscard]] const std::shared_ptr<const Model>& shared_model() const {
@@ -79,8 +84,13 @@ class ServeSession {
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Policy> policy_;
   Mode mode_;
+  // Keeps the session as it was before the request changes it.
+  void keep_for_rollback();
+
   Session session_;
   std::map<std::string, OpHandler> ops_;
+  bool in_request_ = false;
+  std::optional<Session> before_request_;
 };
 
 // Reading a request's fields; each throws ProtocolError naming the field and
