@@ -4,9 +4,10 @@
 # Public headers are include/precon/<layer>/, implementations and private
 # headers src/<layer>/; a file may include its own layer and those below,
 # as "precon/<layer>/x.hpp" (public) or "<layer>/x.hpp" (private, src/).
-# Also: the core layers' public headers (util..exec) never include
-# nlohmann/json, so that an embedder of precon_core does not compile it; and
-# no source or header sits outside the layer folders.
+# Also: no layer includes the umbrella header, the program or the tests; the
+# core layers' public headers (util..exec) never include nlohmann/json, so
+# that an embedder of precon_core does not compile it; and no source or
+# header sits outside the layer folders.
 # Usage: scripts/check_layers.sh [ROOT]   (ROOT: the source tree; default: ..)
 set -euo pipefail
 root=${1:-$(dirname "$0")/..}
@@ -32,6 +33,16 @@ grep -rnE '^ *#include +"(precon/)?(util|task|learn|exec|io|tools)/' \
       }
     }
     END { exit bad }' >&2 || status=1
+
+# The umbrella header (core + io), the program and the tests are above every
+# layer.
+hits=$(grep -rnE '^ *#include +"(precon/precon\.hpp|apps/|tests/)' include/precon src \
+         --include='*.hpp' --include='*.cpp' 2>/dev/null | grep -v '^include/precon/precon.hpp:' || true)
+if [ -n "$hits" ]; then
+  sed 's/^/check_layers: /; s/$/: a layer includes the umbrella header, the program or the tests/' \
+    <<<"$hits" >&2
+  status=1
+fi
 
 for layer in util task learn exec; do
   [ -d "include/precon/$layer" ] || continue

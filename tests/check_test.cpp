@@ -24,6 +24,22 @@ const BrokenConstraint* find_broken(const CheckReport& r, const std::string& con
   return nullptr;
 }
 
+// The kinds' names are the JSON's "kind" (docs/constraints.md): one name
+// each, read back by the one parse.
+TEST(Check, EachConstraintKindHasOneNameThatParsesBack) {
+  for (ConstraintKind kind : {ConstraintKind::precedence, ConstraintKind::strict_sequence,
+                              ConstraintKind::fixed_position}) {
+    auto name = std::string(to_string(kind));
+    ASSERT_TRUE(parse_constraint_kind(name).has_value()) << name;
+    EXPECT_EQ(*parse_constraint_kind(name), kind);
+  }
+  EXPECT_FALSE(parse_constraint_kind("count").has_value());
+  CheckReport r = generalize("sim-3", "CC(2) E(2) Sa(1)");
+  ASSERT_FALSE(r.broken.empty());
+  EXPECT_EQ(check_json(r)["broken"][0]["kind"], "precedence");
+  EXPECT_EQ(check_json(r)["mode"], "generalize");
+}
+
 TEST(Check, EveryDemonstrationOfEveryScenarioBreaksNothing) {
   for (const auto& id : test::example_ids()) {
     auto model = test::load_example(id);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# scripts/check_layers.sh fails on an include that climbs a layer, on
-# nlohmann in a core header and on a file outside the layer folders, and
-# passes on the tree as it is. Usage: check_layers_test.sh SOURCE_DIR
+# scripts/check_layers.sh fails on an include that climbs a layer, on the
+# umbrella header in a layer, on nlohmann in a core header and on a file
+# outside the layer folders, and passes on the tree as it is. Usage: check_layers_test.sh SOURCE_DIR
 set -euo pipefail
 source_dir=${1:?usage: check_layers_test.sh SOURCE_DIR}
 check=$source_dir/scripts/check_layers.sh
@@ -36,6 +36,10 @@ expect_failure "a task source including a private io header" "task includes io, 
 fresh_copy
 printf '#include <nlohmann/json.hpp>\n' >> "$work/tree/include/precon/exec/session.hpp"
 expect_failure "nlohmann in a core header" "a core header includes nlohmann/json"
+
+fresh_copy
+printf '#include "precon/precon.hpp"\n' >> "$work/tree/src/exec/session.cpp"
+expect_failure "a source including the umbrella header" "includes the umbrella header"
 
 fresh_copy
 touch "$work/tree/src/stray.cpp"
