@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <map>
-#include <set>
 
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"

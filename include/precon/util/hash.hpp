@@ -42,7 +42,6 @@ class Fnv1a {
   }
   Fnv1a& operator+=(char c) { return *this += std::string_view(&c, 1); }
 
-  [[nodiscard]] std::uint64_t value() const { return hash_; }
   // "fnv1a64:" and 16 hex digits.
   [[nodiscard]] std::string hex() const {
     static const char* kHex = "0123456789abcdef";
