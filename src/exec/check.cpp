@@ -26,11 +26,8 @@ std::string_view to_string(ConstraintKind kind) {
 }
 
 std::optional<ConstraintKind> parse_constraint_kind(std::string_view text) {
-  for (ConstraintKind kind : {ConstraintKind::precedence, ConstraintKind::strict_sequence,
-                              ConstraintKind::fixed_position}) {
-    if (text == to_string(kind)) return kind;
-  }
-  return std::nullopt;
+  return parse_name(text, {ConstraintKind::precedence, ConstraintKind::strict_sequence,
+                           ConstraintKind::fixed_position});
 }
 
 namespace {

@@ -1,12 +1,9 @@
 #include "precon/exec/mode.hpp"
 
 #include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon {
-
-namespace {
-constexpr Mode kModes[] = {Mode::imitate, Mode::generalize};
-}  // namespace
 
 std::string_view to_string(Mode mode) {
   switch (mode) {
@@ -19,16 +16,12 @@ std::string_view to_string(Mode mode) {
 }
 
 std::optional<Mode> parse_mode(std::string_view text) {
-  for (Mode mode : kModes) {
-    if (text == to_string(mode)) return mode;
-  }
-  return std::nullopt;
+  return parse_name(text, {Mode::imitate, Mode::generalize});
 }
 
 std::vector<std::string> mode_names() {
-  std::vector<std::string> out;
-  for (Mode mode : kModes) out.emplace_back(to_string(mode));
-  return out;
+  return {std::string(to_string(Mode::imitate)),
+          std::string(to_string(Mode::generalize))};
 }
 
 }  // namespace precon

@@ -7,6 +7,7 @@
 #include "precon/learn/unit_log.hpp"
 #include "precon/task/decompose.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon {
 
@@ -29,9 +30,7 @@ std::string_view to_string(Outcome outcome) {
 }
 
 std::optional<Actor> parse_actor(std::string_view text) {
-  if (text == "robot") return Actor::robot;
-  if (text == "helper") return Actor::helper;
-  return std::nullopt;
+  return parse_name(text, {Actor::robot, Actor::helper});
 }
 
 Amount SessionState::remaining() const {

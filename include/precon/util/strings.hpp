@@ -3,6 +3,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +21,17 @@ namespace precon {
 [[nodiscard]] std::string times_word(std::size_t n);
 // `word` with an "s" unless n is 1: plural(1, "step") is "step".
 [[nodiscard]] std::string plural(std::size_t n, std::string_view word);
+// The one of `values` whose name, to_string(value), is `text`: the parse of
+// an enum that has a to_string (found by argument-dependent lookup).
+template <typename Enum>
+[[nodiscard]] std::optional<Enum> parse_name(std::string_view text,
+                                             std::initializer_list<Enum> values) {
+  for (Enum value : values) {
+    if (to_string(value) == text) return value;
+  }
+  return std::nullopt;
+}
+
 // Rounded percentage of k/n in integers (no floating point): "67%"; "0%"
 // when n is 0.
 [[nodiscard]] std::string percent(std::int64_t k, std::int64_t n);
