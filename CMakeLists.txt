@@ -79,6 +79,7 @@ precon_library(precon_core
   src/learn/constraints.cpp
   src/learn/model.cpp
   src/learn/normalize.cpp
+  src/learn/order_evidence.cpp
   src/learn/precondition_graph.cpp
   src/learn/prefix_index.cpp
   src/learn/unit_log.cpp
@@ -90,6 +91,7 @@ precon_library(precon_core
   src/exec/run.cpp
   src/exec/session.cpp
   src/exec/tie_break.cpp
+  src/exec/evaluate.cpp
 )
 target_link_libraries(precon_core PRIVATE yaml-cpp)
 
@@ -108,6 +110,7 @@ precon_library(precon_io
   src/io/serve_check.cpp
   src/io/serve_sensing.cpp
   src/io/task_graph.cpp
+  src/io/eval_output.cpp
 )
 target_link_libraries(precon_io PUBLIC precon_core nlohmann_json::nlohmann_json)
 

@@ -13,6 +13,7 @@ test=(
   clang libclang-rt-14-dev                       # the clang build and the fuzzers
   libgtest-dev librapidcheck-dev libbenchmark-dev
   chromium libxml2-utils                         # the HTML report in a browser, SVG checks
+  python3                                        # the CaptainCook4D benchmark (scripts/)
 )
 plot=(gnuplot-nox)
 

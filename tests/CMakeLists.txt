@@ -37,6 +37,7 @@ precon_test(precon_core_tests
   precondition_graph_test.cpp
   session_test.cpp
   task_io_test.cpp
+  evaluate_test.cpp
   LINK precon_core LIBS rapidcheck)
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -54,6 +55,7 @@ precon_test(precon_io_tests
 # scenarios' expectations, the task generator, the kitchen, the report).
 precon_test(precon_tools_tests
   constraints_property_test.cpp
+  evidence_test.cpp
   event_log_test.cpp
   generate_test.cpp
   incremental_property_test.cpp
@@ -80,6 +82,7 @@ precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
 precon_test(precon_cli_tests cli_test.cpp LINK precon_io RUNS_CLI)
 precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
 precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
+precon_test(precon_eval_cli_tests eval_cli_test.cpp LINK precon_core RUNS_CLI)
 precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp
   LINK precon_core RUNS_CLI)
 precon_test(precon_scale_cli_tests scale_cli_test.cpp LINK precon_core RUNS_CLI)
@@ -108,3 +111,15 @@ if(PRECON_TEST_PACKAGING)
   set_tests_properties(packaging.InstalledFindPackageAndPkgConfig packaging.AddSubdirectory
                        PROPERTIES TIMEOUT 900)
 endif()
+
+# The CaptainCook4D benchmark (scripts/captaincook_bench.py, standard-library
+# Python): --short runs one recipe through precon in a few seconds; the script's
+# own tests check that its baselines reproduce the README's figures on the full
+# data (bench/data/captaincook4d-dev), the task conversion and the exit codes.
+add_test(NAME captaincook.ShortBenchmark
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/captaincook_bench.py
+                 --precon $<TARGET_FILE:precon_cli> --short)
+add_test(NAME captaincook.ScriptTests
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/captaincook_bench_test.py
+                 $<TARGET_FILE:precon_cli>)
+set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTIES TIMEOUT 300)

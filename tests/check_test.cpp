@@ -14,7 +14,8 @@ namespace {
 
 CheckReport generalize(const std::string& id, const std::string& steps) {
   auto model = test::load_example(id);
-  return check_generalize(*model, Constraints::learn(*model), parse_steps(steps));
+  return check_generalize(*model, Constraints::learn(*model, test::always_before()),
+                          parse_steps(steps));
 }
 
 const BrokenConstraint* find_broken(const CheckReport& r, const std::string& constraint) {
@@ -43,7 +44,7 @@ TEST(Check, EachConstraintKindHasOneNameThatParsesBack) {
 TEST(Check, EveryDemonstrationOfEveryScenarioBreaksNothing) {
   for (const auto& id : test::example_ids()) {
     auto model = test::load_example(id);
-    Constraints c = Constraints::learn(*model);
+    Constraints c = Constraints::learn(*model, test::always_before());
     for (const auto& demo : model->task().demonstrations) {
       CheckReport r = check_generalize(*model, c, demo.steps);
       EXPECT_TRUE(r.broken.empty()) << id << ": " << check_text(r);

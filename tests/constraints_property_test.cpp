@@ -139,6 +139,8 @@ void assert_obeys(const Model& model, const Constraints& c,
   RC_ASSERT(p.complete());
   for (const auto& pr : c.precedence()) {
     if (excused.count(c.describe(pr)) != 0) continue;
+    // An optional instance the plan left out keeps no order.
+    if (!p.done[pr.before] || !p.done[pr.after]) continue;
     RC_ASSERT(p.started_at[pr.before] < p.started_at[pr.after]);
   }
   for (const auto& f : c.fixed_positions()) {
@@ -151,7 +153,7 @@ RC_GTEST_PROP(ConstraintModel, WithEnoughDemonstrationsTheLearnedModelIsTheGener
               ()) {
   Generating g = *covering_task();
   auto model = learn(g.text);
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   // Removal: z is in one demonstration of at least three.
   RC_ASSERT(model->locate("z") == std::nullopt);
   // Precedence over behaviors: members of a unit in order, then the
@@ -180,7 +182,7 @@ RC_GTEST_PROP(ConstraintModel, WithEnoughDemonstrationsTheLearnedModelIsTheGener
 RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) {
   Generating g = *covering_task();
   auto model = learn(g.text);
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   for (const auto& demo : model->task().demonstrations) {
     CheckReport r = check_generalize(*model, c, demo.steps);
     RC_ASSERT(r.consistent);
@@ -193,7 +195,7 @@ RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) 
 
 RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstraint, ()) {
   auto model = learn(*test::random_demonstrations());
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   for (const auto& demo : model->task().demonstrations) {
     RC_ASSERT(check_generalize(*model, c, demo.steps).broken.empty());
   }
@@ -203,7 +205,7 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
   auto model = learn(*rc::gen::oneOf(
       test::random_demonstrations(),
       rc::gen::map(covering_task(), [](const Generating& g) { return g.text; })));
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
   auto seed = *rc::gen::arbitrary<std::uint64_t>();
   SessionState state = execute(model, policy, seed);
   RC_ASSERT(state.outcome == Outcome::done);
@@ -224,7 +226,7 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
 
 RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBreak, ()) {
   auto model = learn(*test::random_demonstrations());
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   std::set<std::string> excused;
@@ -269,12 +271,16 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
 // completion that obeys every live constraint starts with it.
 RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) {
   auto model = learn(*test::random_demonstrations());
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   RC_PRE(c.instances().size() <= 6u);
   PlanStep plan = plan_next(*model, c, {});
   RC_PRE(plan.relaxed_fixed == 0 && !plan.relaxed_adjacency);
-  std::vector<InstanceId> order(c.instances().size());
-  for (InstanceId i = 0; i < order.size(); ++i) order[i] = i;
+  // The plan covers the planned instances (every required one).
+  std::vector<InstanceId> order;
+  for (InstanceId i = 0; i < c.instances().size(); ++i) {
+    if (c.instance(i).planned) order.push_back(i);
+  }
+  auto planned = [&](InstanceId i) { return c.instance(i).planned; };
   std::set<InstanceId> firsts;
   do {
     bool ok = true;
@@ -290,8 +296,12 @@ RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) 
       at[i] = position;
       position += c.size(i);
     }
-    for (const auto& p : c.precedence()) ok = ok && at[p.before] < at[p.after];
-    for (const auto& f : c.fixed_positions()) ok = ok && at[f.instance] == f.position;
+    for (const auto& p : c.precedence()) {
+      if (planned(p.before) && planned(p.after)) ok = ok && at[p.before] < at[p.after];
+    }
+    for (const auto& f : c.fixed_positions()) {
+      if (planned(f.instance)) ok = ok && at[f.instance] == f.position;
+    }
     if (ok && !order.empty()) firsts.insert(order.front());
   } while (std::next_permutation(order.begin(), order.end()));
   RC_ASSERT(std::set<InstanceId>(plan.allowed.begin(), plan.allowed.end()) == firsts);
@@ -300,7 +310,7 @@ RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) 
 RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
   Generating g = *covering_task();
   auto model = learn(g.text);
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   std::vector<Precedence> across;
   for (const auto& p : c.reduction()) {
     if (c.instance(p.before).unit != c.instance(p.after).unit) across.push_back(p);
@@ -308,7 +318,8 @@ RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
   RC_PRE(!across.empty());
   const Precedence& p = *rc::gen::elementOf(across);
   // A valid execution, then the unit of `after` moved to just before `before`.
-  SessionState state = execute(model, make_policy("generalize", model), 0);
+  SessionState state =
+      execute(model, make_policy(Mode::generalize, model, test::always_before()), 0);
   std::vector<UnitId> units = state.history;
   UnitId before = c.instance(p.before).unit;
   UnitId after = c.instance(p.after).unit;
@@ -332,8 +343,9 @@ RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
 RC_GTEST_PROP(Check, ASequenceMissingAnInstanceNamesIt, ()) {
   Generating g = *covering_task();
   auto model = learn(g.text);
-  Constraints c = Constraints::learn(*model);
-  SessionState state = execute(model, make_policy("generalize", model), 0);
+  Constraints c = Constraints::learn(*model, test::always_before());
+  SessionState state =
+      execute(model, make_policy(Mode::generalize, model, test::always_before()), 0);
   std::vector<Step> steps = steps_of(state);
   std::string dropped = steps.back().behavior;
   steps.pop_back();

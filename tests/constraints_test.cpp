@@ -35,7 +35,7 @@ bool has_line(const std::string& text, const std::string& line) {
 
 TEST(Constraints, PrecedenceHoldsOnlyWhenEveryCoOccurringDemonstrationAgrees) {
   auto model = test::learn_text("a b c\nb a c\na c b\n");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_pair(c, c.precedence(), "a", "c"));
   EXPECT_FALSE(has_pair(c, c.precedence(), "b", "c"));
   EXPECT_FALSE(has_pair(c, c.precedence(), "a", "b"));
@@ -44,22 +44,26 @@ TEST(Constraints, PrecedenceHoldsOnlyWhenEveryCoOccurringDemonstrationAgrees) {
 
 TEST(Constraints, OrderSupportRelaxesEveryToAFraction) {
   auto model = test::learn_text("a b c\na b c\nb a c\n");
-  EXPECT_FALSE(has_pair(Constraints::learn(*model),
-                        Constraints::learn(*model).precedence(), "a", "b"));
-  auto relaxed = Constraints::learn(*model, {Amount(2, 3)});
+  EXPECT_FALSE(has_pair(Constraints::learn(*model, test::always_before()),
+                        Constraints::learn(*model, test::always_before()).precedence(),
+                        "a", "b"));
+  auto relaxed = Constraints::learn(*model, test::always_before(Amount(2, 3)));
   EXPECT_TRUE(has_pair(relaxed, relaxed.precedence(), "a", "b"));
-  auto strict = Constraints::learn(*model, {Amount(3, 4)});
+  auto strict = Constraints::learn(*model, test::always_before(Amount(3, 4)));
   EXPECT_FALSE(has_pair(strict, strict.precedence(), "a", "b"));
 }
 
 TEST(Constraints, ACycleLosesItsWeakestPairAndReportsIt) {
   // Optional steps: a<b (2 of 2), b<c (1 of 1), c<a (1 of 1): a cycle at
-  // support 1; the pairs seen together least often go first.
+  // support 1. The strongest (a<b, seen most often) goes in first; then b<c
+  // would imply a<c and c<a would imply c<b, both contradicted by a
+  // demonstration, so both are left out.
   auto model = test::learn_text("a b d\na b d\nb c d\nc a d\n");
-  auto c = Constraints::learn(*model);
-  ASSERT_EQ(c.dropped().size(), 1u);
+  auto c = Constraints::learn(*model, test::always_before());
+  ASSERT_EQ(c.dropped().size(), 2u);
   EXPECT_TRUE(has_pair(c, c.precedence(), "a", "b"));
-  EXPECT_TRUE(has_pair(c, c.dropped(), "c", "a") || has_pair(c, c.dropped(), "b", "c"));
+  EXPECT_TRUE(has_pair(c, c.dropped(), "c", "a"));
+  EXPECT_TRUE(has_pair(c, c.dropped(), "b", "c"));
   // What is left is acyclic: a planner can execute it.
   EXPECT_FALSE(has_pair(c, c.precedence(), "b", "c") &&
                has_pair(c, c.precedence(), "c", "a"));
@@ -67,19 +71,21 @@ TEST(Constraints, ACycleLosesItsWeakestPairAndReportsIt) {
 
 TEST(Constraints, HalfSupportDropsOneDirectionOfAnEvenSplit) {
   auto model = test::learn_text("a b\nb a\n");
-  auto c = Constraints::learn(*model, {Amount(1, 2)});
+  auto c = Constraints::learn(*model, test::always_before(Amount(1, 2)));
   EXPECT_EQ(c.precedence().size(), 1u);
   EXPECT_EQ(c.dropped().size(), 1u);
 }
 
 TEST(Constraints, CountIsTheMostCommonTieToTheSmaller) {
   auto model = test::learn_text("a(1) x a(2) y\na(1) y\na(3) x a(2) y a(1)\n");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   UnitId a = *model->unit_by_id("a");
   EXPECT_EQ(c.count(a), 1u);  // counts 2, 1, 3: each once, tie to the smallest
   auto model2 = test::learn_text("a(1) x a(2) y\na(1) y a(2)\na(3) x\n");
-  EXPECT_EQ(Constraints::learn(*model2).count(*model2->unit_by_id("a")), 2u);
-  auto c2 = Constraints::learn(*model2);
+  EXPECT_EQ(
+      Constraints::learn(*model2, test::always_before()).count(*model2->unit_by_id("a")),
+      2u);
+  auto c2 = Constraints::learn(*model2, test::always_before());
   EXPECT_EQ(c2.instance(*c2.instance_of(*model2->unit_by_id("a"), 1)).id, "a#1");
   // Totals: the most common, ties to the earliest demonstration.
   EXPECT_EQ(c2.instance(*c2.instance_of(*model2->unit_by_id("a"), 1)).totals,
@@ -91,7 +97,7 @@ TEST(Constraints, CountIsTheMostCommonTieToTheSmaller) {
 TEST(Constraints, FixedPositionsCountAggregatedStepsAfterRemoval) {
   // n is removed (1 of 3); s s aggregates into one step; b is 3rd everywhere.
   auto model = test::learn_text("a s(1) s(1) b c\nn c a b s\ns c b a\n");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   ASSERT_EQ(c.fixed_positions().size(), 1u);
   EXPECT_EQ(c.instance(c.fixed_positions()[0].instance).id, "b");
   EXPECT_EQ(c.fixed_positions()[0].position, 3u);
@@ -99,16 +105,16 @@ TEST(Constraints, FixedPositionsCountAggregatedStepsAfterRemoval) {
 
 TEST(Constraints, ClassOneOneWhenAllAreTheSameAndOneTwoWithoutOrder) {
   auto same = test::learn_text("a b c\na b c\n");
-  EXPECT_EQ(Constraints::learn(*same).task_class(), "1.1");
+  EXPECT_EQ(Constraints::learn(*same, test::always_before()).task_class(), "1.1");
   auto free = test::learn_text("a b c\nc a b\nb c a\nc b a\n");
-  auto c = Constraints::learn(*free);
+  auto c = Constraints::learn(*free, test::always_before());
   EXPECT_EQ(c.task_class(), "1.2");
   EXPECT_TRUE(c.precedence().empty());
 }
 
 TEST(Constraints, TheReductionLeavesOutImpliedPairs) {
   auto model = test::learn_text("a x b y c\nx a y b c\na y x b c\n");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_pair(c, c.precedence(), "a", "c"));
   EXPECT_FALSE(has_pair(c, c.reduction(), "a", "c"));
   EXPECT_TRUE(has_pair(c, c.reduction(), "a", "b"));
@@ -126,15 +132,16 @@ TEST(Constraints, OrderSupportMustBeAFractionOfAtMostOne) {
 
 TEST(ThesisConstraints, Sim3SaAlwaysBeforeE) {
   auto model = test::load_example("sim-3");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_pair(c, c.reduction(), "Sa", "E"));
   EXPECT_TRUE(has_line(explain_text(*model, c),
-                       "Sa always before E (3 of 3), never immediately before"));
+                       "Sa always before E (3 of 3), never immediately before: likely "
+                       "required (0.65)"));
 }
 
 TEST(ThesisConstraints, Sim4TheTwoGeneralizedBehaviors) {
   auto model = test::load_example("sim-4");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   std::string text = explain_text(*model, c);
   EXPECT_TRUE(has_line(text, "B → E → V always consecutive: one generalized behavior"));
   EXPECT_TRUE(
@@ -152,7 +159,7 @@ TEST(ThesisConstraints, Sim4TheTwoGeneralizedBehaviors) {
 
 TEST(ThesisConstraints, Sim5aNDropped) {
   auto model = test::load_example("sim-5a");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_line(explain_text(*model, c),
                        "N dropped: in 1 of 3 demonstrations (33% < 50%)"));
   EXPECT_EQ(explain_json(*model, c)["removed"], nlohmann::json::array({"N"}));
@@ -160,7 +167,7 @@ TEST(ThesisConstraints, Sim5aNDropped) {
 
 TEST(ThesisConstraints, Sim6BAtPositionFive) {
   auto model = test::load_example("sim-6");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   auto j = explain_json(*model, c);
   EXPECT_EQ(j["fixed_positions"],
             nlohmann::json::array({{{"instance", "B"}, {"position", 5}}}));
@@ -169,7 +176,7 @@ TEST(ThesisConstraints, Sim6BAtPositionFive) {
 
 TEST(ThesisConstraints, Sim7aStirringTwiceFiveEach) {
   auto model = test::load_example("sim-7a");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_line(explain_text(*model, c),
                        "St done twice, 5 times each: executed as St(4) St(1)"));
   auto j = explain_json(*model, c);
@@ -187,7 +194,7 @@ TEST(ThesisConstraints, Sim7aStirringTwiceFiveEach) {
 
 TEST(ThesisConstraints, Sim7bFlourTwoAndAHalf) {
   auto model = test::load_example("sim-7b");
-  auto c = Constraints::learn(*model);
+  auto c = Constraints::learn(*model, test::always_before());
   EXPECT_TRUE(has_line(explain_text(*model, c),
                        "F done once, 2.5 cups in total: executed as F(2) F(0.5)"));
   auto j = explain_json(*model, c);
@@ -198,7 +205,7 @@ TEST(ThesisConstraints, Sim7bFlourTwoAndAHalf) {
 
 TEST(ThesisConstraints, ExplainJsonHasTheIssueKeys) {
   auto model = test::load_example("sim-7a");
-  auto j = explain_json(*model, Constraints::learn(*model));
+  auto j = explain_json(*model, Constraints::learn(*model, test::always_before()));
   for (const char* key : {"class", "removed", "units", "instances", "precedence",
                           "fixed_positions", "dropped"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -212,12 +219,13 @@ TEST(ThesisConstraints, ExplainJsonHasTheIssueKeys) {
 
 TEST(TaskGraph, StartAndEndFrameTheReduction) {
   auto model = test::learn_text("a b c\nb a c\n");
-  auto g = precedence_graph_json(Constraints::learn(*model));
+  auto g = precedence_graph_json(Constraints::learn(*model, test::always_before()));
   EXPECT_EQ(g["nodes"], nlohmann::json::array({"START", "a", "b", "c", "END"}));
   EXPECT_EQ(g["edges"],
             nlohmann::json::parse(
                 R"([["START","a"],["START","b"],["a","c"],["b","c"],["c","END"]])"));
-  std::string dot = precedence_graph_dot(Constraints::learn(*model), "t");
+  std::string dot =
+      precedence_graph_dot(Constraints::learn(*model, test::always_before()), "t");
   EXPECT_NE(dot.find("\"a\" -> \"c\";"), std::string::npos) << dot;
 }
 

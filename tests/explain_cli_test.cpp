@@ -45,7 +45,8 @@ TEST_F(ExplainCli, ExplainJsonAndOrderSupport) {
 }
 
 TEST_F(ExplainCli, CheckFlagsTheFirstStepThatBreaksTheTask) {
-  Result r = run("check " + example("sim-3") + " 'CC(2) E(2)' --mode generalize");
+  Result r = run("check " + example("sim-3") +
+                 " 'CC(2) E(2)' --mode generalize --confidence 0.01");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("broken: Sa before E at step 2"), std::string::npos) << r.out;
   r = run("check " + example("sim-3") + " 'CC(2) Sa(1)' --mode generalize --format json");
@@ -63,7 +64,7 @@ TEST_F(ExplainCli, CheckFlagsTheFirstStepThatBreaksTheTask) {
 TEST_F(ExplainCli, CheckAFileOfSequences) {
   std::string file = write("seqs.txt", "# one per line\nCC(2) E(2)\n\nSa(1) CC(2)\n");
   Result r = run("check " + example("sim-3") + " --file " + file +
-                 " --mode generalize --format json");
+                 " --mode generalize --format json --confidence 0.01");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.size(), 2u);
@@ -79,14 +80,16 @@ TEST_F(ExplainCli, CheckAFileOfSequences) {
 }
 
 TEST_F(ExplainCli, RunInGeneralizeModeCarriesOnPastAHelper) {
-  Result r = run("run " + example("sim-3") + " --mode generalize --helper '0: E(2)'");
+  Result r = run("run " + example("sim-3") +
+                 " --mode generalize --confidence 0.01 --helper '0: E(2)'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("outcome: done"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("breaks Sa before E"), std::string::npos) << r.out;
 }
 
 TEST_F(ExplainCli, GraphPrecedenceAndCompare) {
-  Result r = run("graph " + example("sim-3") + " --precedence --format json");
+  Result r =
+      run("graph " + example("sim-3") + " --precedence --format json --confidence 0.01");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto g = nlohmann::json::parse(r.out);
   EXPECT_EQ(g["nodes"].front(), "START");
@@ -106,7 +109,7 @@ TEST_F(ExplainCli, GraphPrecedenceAndCompare) {
   EXPECT_EQ(j["precision_exact"], "2/3");
   EXPECT_EQ(j["recall_exact"], "0.5");
   EXPECT_EQ(j["f1_exact"], "4/7");
-  r = run("graph " + example("sim-3") + " --precedence --format dot");
+  r = run("graph " + example("sim-3") + " --precedence --format dot --confidence 0.01");
   EXPECT_NE(r.out.find("\"Sa\" -> \"E\";"), std::string::npos) << r.out;
   std::string broken = write("broken.json", "{\"edges\": 3}");
   r = run("compare " + broken + " " + b);
@@ -124,12 +127,13 @@ TEST_F(ExplainCli, RunTakesOrderSupportForTheGeneralizePlanner) {
   // a before b in 2 of 3 demonstrations: a precedence only when relaxed.
   std::string task = write("noisy.txt", "a b c\na b c\nb a c\n");
   Result strict =
-      run("run " + task + " --mode generalize --helper '0: b(1)' --format json");
+      run("run " + task +
+          " --mode generalize --confidence 0.01 --helper '0: b(1)' --format json");
   ASSERT_EQ(strict.exit_code, 0) << strict.err;
   EXPECT_EQ(nlohmann::json::parse(strict.out)["warnings"].size(), 0u) << strict.out;
-  Result relaxed =
-      run("run " + task +
-          " --mode generalize --order-support 2/3 --helper '0: b(1)' --format json");
+  Result relaxed = run("run " + task +
+                       " --mode generalize --order-support 2/3 --confidence 0.01 "
+                       "--helper '0: b(1)' --format json");
   ASSERT_EQ(relaxed.exit_code, 0) << relaxed.err;
   auto j = nlohmann::json::parse(relaxed.out);
   EXPECT_EQ(j["outcome"], "done");

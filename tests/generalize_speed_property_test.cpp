@@ -45,6 +45,21 @@ Progress reference_progress_of(const Model& model, const Constraints& c,
     p.position += model.unit(u).members.size();
   }
   if (!history.empty()) p.last = history.back();
+  // What the plan does not need counts as done here: the unplanned
+  // instances, and the other options of a choice the history made.
+  std::vector<bool> needless(c.instances().size(), false);
+  for (InstanceId i = 0; i < c.instances().size(); ++i)
+    needless[i] = !c.instance(i).planned;
+  for (const auto& choice : c.choices()) {
+    for (InstanceId o : choice.options) {
+      if (!p.done[o]) continue;
+      for (InstanceId other : choice.options) needless[other] = other != o;
+    }
+  }
+  for (InstanceId i = 0; i < c.instances().size(); ++i) {
+    if (needless[i]) p.done[i] = true;
+  }
+  p.skipped.assign(c.instances().size(), false);
   p.remaining = static_cast<std::size_t>(std::count(p.done.begin(), p.done.end(), false));
   return p;
 }
@@ -239,6 +254,7 @@ class ReferenceCursor : public PolicyCursor::State {
               [](const Option& a, const Option& b) { return a.unit < b.unit; });
     return out;
   }
+  [[nodiscard]] bool carries_on() const override { return true; }
   [[nodiscard]] bool complete() const override {
     return reference_progress_of(*model_, *c_, history_).complete();
   }
@@ -353,8 +369,16 @@ std::shared_ptr<const Model> learn(const std::string& text) {
 
 // ---- comparisons -------------------------------------------------------------
 
+// Done, or not needed by the plan (the reference folds the two together).
+std::vector<bool> settled(const Progress& p) {
+  std::vector<bool> out = p.done;
+  for (std::size_t i = 0; i < out.size() && i < p.skipped.size(); ++i)
+    out[i] = out[i] || p.skipped[i];
+  return out;
+}
+
 void assert_same(const Progress& a, const Progress& b) {
-  RC_ASSERT(a.done == b.done);
+  RC_ASSERT(settled(a) == settled(b));
   RC_ASSERT(a.started_at == b.started_at);
   RC_ASSERT(a.occurrences == b.occurrences);
   RC_ASSERT(a.position == b.position);
@@ -387,8 +411,8 @@ std::vector<UnitId> random_history(const Model& model, const Constraints& c) {
 
 RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
   auto model = learn(*any_demonstrations());
-  Constraints c = Constraints::learn(*model);
-  GeneralizePolicy policy(model);
+  Constraints c = Constraints::learn(*model, test::always_before());
+  GeneralizePolicy policy(model, test::always_before());
   ReferencePolicy reference(model, c, policy.warnings());
   RC_CLASSIFY(!c.fixed_positions().empty(), "fixed positions");
   RC_CLASSIFY(!policy.warnings().empty(), "constraints cannot all hold");
@@ -415,8 +439,8 @@ RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
 
 RC_GTEST_PROP(FastPlanner, WarnsExactlyAsTheReference, ()) {
   auto model = learn(*any_demonstrations());
-  Constraints c = Constraints::learn(*model);
-  GeneralizePolicy policy(model);
+  Constraints c = Constraints::learn(*model, test::always_before());
+  GeneralizePolicy policy(model, test::always_before());
   PlanStep first = reference_plan_next(*model, c, {});
   RC_ASSERT(policy.warnings().size() ==
             static_cast<std::size_t>(first.relaxed_adjacency) +
@@ -427,7 +451,7 @@ RC_GTEST_PROP(FastPlanner, WarnsExactlyAsTheReference, ()) {
 // the reference, in lockstep: every proposal and the final state agree.
 RC_GTEST_PROP(FastPlanner, RunsSessionsExactlyAsTheReference, ()) {
   auto model = learn(*any_demonstrations());
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
   auto reference =
       std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
   const int helper_rate = *rc::gen::inRange(0, 4);  // 0: no helper
@@ -469,7 +493,7 @@ TEST(FastPlanner, GeneratedTaskExecutionsMatchTheReference) {
   o.behaviors = 40;
   o.demonstrations = 60;
   auto model = learn(generated_text(TaskGenerator(o)));
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
   auto reference =
       std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
   for (std::uint64_t seed = 0; seed < 5; ++seed) {

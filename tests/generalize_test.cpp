@@ -27,20 +27,22 @@ SessionState run_generalize(const std::shared_ptr<const Model>& model, std::uint
                             const std::vector<std::string>& helpers = {}) {
   std::vector<HelperEvent> events;
   for (const auto& h : helpers) events.push_back(parse_helper_event(h));
-  return execute(model, make_policy("generalize", model), seed, events);
+  return execute(model, make_policy(Mode::generalize, model, test::always_before()), seed,
+                 events);
 }
 
 TEST(Generalize, IsRegisteredAsAMode) {
   auto names = mode_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "generalize"), names.end());
   auto model = test::load_example("sim-3");
-  EXPECT_EQ(make_policy("generalize", model)->name(), "generalize");
+  EXPECT_EQ(make_policy(Mode::generalize, model, test::always_before())->name(),
+            "generalize");
 }
 
 TEST(Generalize, EveryThesisScenarioIsCompletedConsistently) {
   for (const auto& id : test::example_ids()) {
     auto model = test::load_example(id);
-    Constraints c = Constraints::learn(*model);
+    Constraints c = Constraints::learn(*model, test::always_before());
     for (std::uint64_t seed = 0; seed < 20; ++seed) {
       SessionState state = run_generalize(model, seed);
       ASSERT_EQ(state.outcome, Outcome::done) << id << " seed " << seed;
@@ -57,7 +59,8 @@ TEST(Generalize, WarnsBeforeTheFirstStepWhenTheConstraintsCannotAllHold) {
   // once (the most common count, tie to the smaller) and b1 twice, so nothing
   // can go between the two b1 and they read as one step.
   auto model = test::learn_text("b0 b0 b1 b0 b1 b0\nb0 b1 b0 b0 b0 b1\nb0\n");
-  std::shared_ptr<const Policy> policy = make_policy("generalize", model);
+  std::shared_ptr<const Policy> policy =
+      make_policy(Mode::generalize, model, test::always_before());
   ASSERT_EQ(policy->warnings().size(), 1u);
   EXPECT_NE(policy->warnings()[0].find("back to back"), std::string::npos);
   SessionState state = execute(model, policy, 0);
@@ -111,7 +114,7 @@ TEST(Generalize, FixedPositionsAreKept) {
 TEST(Generalize, TheSearchExcludesStepsThatLeaveAFixedPositionUnreachable) {
   // X is 3rd everywhere; A+B is one generalized behavior of two steps.
   auto model = test::learn_text("A B X C E\nC E X A B\nE C X A B\n");
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   UnitId ab = *model->unit_by_id("A+B");
   UnitId cc = *model->unit_by_id("C");
   UnitId e = *model->unit_by_id("E");
@@ -136,7 +139,7 @@ TEST(Generalize, AHelperOutOfOrderIsWarnedAboutAndTheTaskStillFinishes) {
   ASSERT_FALSE(state.warnings.empty());
   EXPECT_NE(state.warnings.front().find("breaks Sa before E"), std::string::npos)
       << state.warnings.front();
-  Constraints c = Constraints::learn(*model);
+  Constraints c = Constraints::learn(*model, test::always_before());
   CheckReport r = check_generalize(*model, c, steps_of(state));
   EXPECT_TRUE(r.missing.empty());
   for (const auto& b : r.broken) EXPECT_EQ(b.step, 1u) << b.constraint;
@@ -158,7 +161,7 @@ TEST(Generalize, AnExtraOccurrenceIsAcceptedAndNamed) {
   EXPECT_EQ(state.outcome, Outcome::done);
   bool named = false;
   for (const auto& w : state.warnings)
-    named = named || w.find("CC done once") != std::string::npos;
+    named = named || w.find("CC done at most once") != std::string::npos;
   EXPECT_TRUE(named);
 }
 

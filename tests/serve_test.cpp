@@ -231,12 +231,15 @@ TEST(Serve, CheckTellsWhetherTheStepsSoFarAreConsistent) {
   ASSERT_EQ(empty["ok"], true) << empty;
   EXPECT_EQ(empty["check"]["consistent"], true);
   EXPECT_EQ(empty["check"]["complete"], false);
-  // E before Sa breaks "Sa always before E" (generalize), and leaves every
+  // E before Sa breaks "Sa always before E", which three demonstrations do
+  // not make more than a habit (generalize: a note), and leaves every
   // demonstration (imitate).
   json broken = json::parse(serve.handle_line(
       R"j({"op": "check", "steps": "CC(2) E(2)", "mode": "generalize"})j"));
-  EXPECT_EQ(broken["check"]["consistent"], false) << broken;
-  EXPECT_NE(broken["check"].dump().find("Sa before E"), std::string::npos) << broken;
+  EXPECT_EQ(broken["check"]["consistent"], true) << broken;
+  EXPECT_NE(broken["check"]["notes"].dump().find("breaks Sa before E, a habit"),
+            std::string::npos)
+      << broken;
   json left =
       json::parse(serve.handle_line(R"j({"op": "check", "steps": "CC(2) E(2)"})j"));
   EXPECT_EQ(left["check"]["consistent"], false) << left;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "precon/exec/run.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 
 namespace precon::test {
@@ -27,5 +28,14 @@ namespace precon::test {
 // Unit IDs in order: "c d b a".
 [[nodiscard]] std::string units_text(const Model& model,
                                      const std::vector<UnitId>& units);
+
+// Every candidate order required: the thesis's "always before" (1.3.1)
+// without weighing its evidence, for tests of the structure built on it.
+inline ConstraintOptions always_before(Amount order_support = Amount(1)) {
+  ConstraintOptions options;
+  options.order_support = order_support;
+  options.confidence = Amount(1, 1'000'000'000'000);
+  return options;
+}
 
 }  // namespace precon::test

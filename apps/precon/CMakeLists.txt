@@ -30,6 +30,7 @@ add_executable(precon_cli
   cmd_generate_tracks.cpp
   cmd_generate.cpp
   cmd_merge.cpp
+  cmd_eval.cpp
   ${embedded}
 )
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

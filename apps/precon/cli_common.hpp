@@ -66,6 +66,7 @@ void emit(const std::string& text);
 void add_check_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 void add_explain_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_generate_tracks_command(CLI::App& app);

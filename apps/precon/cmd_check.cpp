@@ -19,6 +19,7 @@ struct CheckOptions {
   std::string mode;
   std::string format;
   std::string order_support;
+  std::string confidence;
 };
 
 struct Sequence {
@@ -51,7 +52,8 @@ void run_check(const CheckOptions& opt) {
   }
   Mode mode = mode_of(opt.mode);
   auto model = load(opt.source);
-  Constraints c = Constraints::learn(*model, constraint_options(opt.order_support));
+  Constraints c =
+      Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
   std::vector<Sequence> sequences;
   if (opt.file.empty()) {
     sequences.push_back(Sequence{parse_steps(opt.steps, Location{"STEPS", 1, 1}), 0});
@@ -97,6 +99,7 @@ void add_check_command(CLI::App& app) {
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_check(*opt); });
 }
 

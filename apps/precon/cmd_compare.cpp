@@ -10,7 +10,7 @@ namespace precon::cli {
 namespace {
 
 std::vector<std::pair<std::string, std::string>> load_graph(const std::string& path,
-                                                            bool terminals) {
+                                                            bool terminals, bool expand) {
   std::string text = read_file(path);
   nlohmann::json graph;
   try {
@@ -19,6 +19,9 @@ std::vector<std::pair<std::string, std::string>> load_graph(const std::string& p
     throw InputError(std::string("not valid JSON: ") + e.what(), Location{path, 0, 0});
   }
   auto edges = read_task_graph(graph, path);
+  // Annotated graphs are over single steps: a generalized behavior's node is
+  // compared as the chain of its members.
+  if (expand) edges = expand_members(edges, read_task_graph_members(graph, path));
   if (!terminals) {
     std::erase_if(edges, [](const auto& e) {
       return e.first == "START" || e.second == "END" || e.first == "END" ||
@@ -52,11 +55,12 @@ struct CompareOptions {
   std::string reference;
   std::string format;
   bool no_terminals = false;
+  bool no_expand = false;
 };
 
 void run_compare(const CompareOptions& opt) {
-  auto learned = load_graph(opt.learned, !opt.no_terminals);
-  auto reference = load_graph(opt.reference, !opt.no_terminals);
+  auto learned = load_graph(opt.learned, !opt.no_terminals, !opt.no_expand);
+  auto reference = load_graph(opt.reference, !opt.no_terminals, !opt.no_expand);
   GraphComparison r = compare_graphs(learned, reference);
   if (opt.format == "json") {
     auto exact = [](const std::optional<Amount>& v) {
@@ -100,6 +104,9 @@ void add_compare_command(CLI::App& app) {
       ->required();
   cmd->add_flag("--no-terminals", opt->no_terminals,
                 "Leave out the edges from START and to END");
+  cmd->add_flag("--no-expand", opt->no_expand,
+                "Compare generalized behaviors as single nodes instead of the chains of "
+                "their members (the graph's \"members\")");
   add_format_option(*cmd, opt->format, {"text", "json"});
   cmd->callback([opt] { run_compare(*opt); });
 }

@@ -19,16 +19,29 @@ CLI::Option* add_order_support_option(CLI::App& command, std::string& text) {
       ->capture_default_str();
 }
 
-ConstraintOptions constraint_options(const std::string& order_support) {
+CLI::Option* add_confidence_option(CLI::App& command, std::string& text) {
+  text = kDefaultConfidence.to_string();
+  return command
+      .add_option("--confidence", text,
+                  "Probability C (0 < C <= 1) an order needs of being required rather "
+                  "than a habit; weaker orders are habits (notes in check)")
+      ->capture_default_str();
+}
+
+ConstraintOptions constraint_options(const std::string& order_support,
+                                     const std::string& confidence) {
   ConstraintOptions options;
   options.order_support = parse_order_support(order_support);
+  if (!confidence.empty()) options.confidence = parse_confidence(confidence);
   return options;
 }
 
 std::string precedence_graph_output(const Model& model, const std::string& format,
-                                    const std::string& order_support) {
-  Constraints c = Constraints::learn(model, constraint_options(order_support));
-  if (format == "json") return precedence_graph_json(c).dump(2) + "\n";
+                                    const std::string& order_support,
+                                    const std::string& confidence) {
+  Constraints c =
+      Constraints::learn(model, constraint_options(order_support, confidence));
+  if (format == "json") return precedence_graph_json(model, c).dump(2) + "\n";
   if (format == "text") return precedence_graph_text(c);
   std::string dot = precedence_graph_dot(
       c, model.task().name.empty() ? "precedence" : model.task().name);
@@ -42,11 +55,13 @@ struct ExplainOptions {
   std::string source;
   std::string format;
   std::string order_support;
+  std::string confidence;
 };
 
 void run_explain(const ExplainOptions& opt) {
   auto model = load(opt.source);
-  Constraints c = Constraints::learn(*model, constraint_options(opt.order_support));
+  Constraints c =
+      Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
   emit(opt.format == "json" ? explain_json(*model, c).dump(2) + "\n"
                             : explain_text(*model, c));
 }
@@ -62,6 +77,7 @@ void add_explain_command(CLI::App& app) {
   add_source_option(*cmd, opt->source);
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_explain(*opt); });
 }
 

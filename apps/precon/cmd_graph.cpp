@@ -22,6 +22,7 @@ struct GraphOptions {
   std::string output;
   bool precedence = false;  // the constraint model's task graph (issue 5)
   std::string order_support;
+  std::string confidence;
 };
 
 // The graphs in the chosen format; `only` restricts them to one unit.
@@ -55,7 +56,8 @@ void run_graph(const GraphOptions& opt) {
   if (opt.precedence) {
     if (!opt.behavior.empty())
       throw InputError("--precedence cannot be used with --behavior");
-    write_output(opt, precedence_graph_output(*model, opt.format, opt.order_support));
+    write_output(opt, precedence_graph_output(*model, opt.format, opt.order_support,
+                                              opt.confidence));
     return;
   }
   std::optional<UnitId> only;
@@ -79,6 +81,7 @@ void add_graph_command(CLI::App& app) {
                 "The learned precedence relation as a task graph (START/END, transitive "
                 "reduction over instances; docs/constraints.md)");
   add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_graph(*opt); });
 }
 

@@ -17,13 +17,14 @@ struct RunOptions {
   std::string format;
   std::string mode;
   std::string order_support;
+  std::string confidence;
 };
 
 void run_run(const RunOptions& opt) {
   auto model = load(opt.source);
   auto helpers = parse_helpers(opt.helpers);
   // Checked in any mode, though only generalize uses it.
-  ConstraintOptions constraints = constraint_options(opt.order_support);
+  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
   std::shared_ptr<const Policy> policy =
       make_policy(mode_of(opt.mode), model, constraints);
   SessionState state = execute(model, policy, opt.seed, helpers);
@@ -50,6 +51,7 @@ void add_run_command(CLI::App& app) {
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_run(*opt); });
 }
 

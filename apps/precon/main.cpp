@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   add_explain_command(app);
   add_check_command(app);
   add_compare_command(app);
+  add_eval_command(app);
   add_report_command(app);
   add_demo_command(app);
   try {

@@ -1,14 +1,14 @@
 #include "precon/exec/check.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
-#include "precon/exec/policy.hpp"
-#include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/prefix_index.hpp"
+#include "precon/task/catalogue.hpp"
 #include "precon/util/strings.hpp"
 
 namespace precon {
@@ -43,7 +43,8 @@ struct Aggregated {
 // One occurrence of a unit in the checked sequence.
 struct Occurrence {
   UnitId unit = 0;
-  std::vector<Amount> amounts;  // per member done
+  std::vector<Amount> amounts;       // per member done
+  std::vector<std::size_t> members;  // per member done: its first step
   std::size_t step = 0;
   std::size_t position = 0;  // aggregated, 1-based
   std::size_t length = 0;    // aggregated steps it took
@@ -52,8 +53,13 @@ struct Occurrence {
 
 class GeneralizeChecker {
  public:
-  GeneralizeChecker(const Model& model, const Constraints& c) : model_(model), c_(c) {
+  GeneralizeChecker(const Model& model, const Constraints& c)
+      : model_(model), c_(c), habits_(c.instances().size()) {
     report_.mode = Mode::generalize;
+    for (const auto& h : c.habitual()) {
+      habits_[h.before].push_back(h);
+      habits_[h.after].push_back(h);
+    }
   }
 
   CheckReport run(const std::vector<Step>& steps) {
@@ -75,8 +81,11 @@ class GeneralizeChecker {
       }
     }
     for (InstanceId i = 0; i < c_.instances().size(); ++i) {
-      if (!done_[i]) report_.missing.push_back(c_.instance(i).id);
+      if (!done_[i] && c_.instance(i).required)
+        report_.missing.push_back(c_.instance(i).id);
     }
+    note_choices();
+    note_counts(seen);
     bool pending =
         ends_in_unit || std::any_of(report_.amounts.begin(), report_.amounts.end(),
                                     [](const AmountDifference& a) { return a.pending; });
@@ -140,23 +149,27 @@ class GeneralizeChecker {
         // A later member without its start: outside its strict sequence.
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
               a.behavior + " is only ever done right after " +
-                  unit.members[a.ref.member - 1]);
-        out.push_back(Occurrence{a.ref.unit, {a.total}, a.step, i + 1, 1, true});
+                  unit.members[a.ref.member - 1],
+              c_.sequence_strength(a.ref.unit));
+        out.push_back(
+            Occurrence{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, true});
         ++i;
         continue;
       }
-      Occurrence o{a.ref.unit, {a.total}, a.step, i + 1, 1, false};
+      Occurrence o{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, false};
       std::size_t j = i + 1;
       while (o.amounts.size() < unit.members.size() && j < agg.size() &&
              agg[j].ref.unit == a.ref.unit && agg[j].ref.member == o.amounts.size()) {
         o.amounts.push_back(agg[j].total);
+        o.members.push_back(agg[j].step);
         ++o.length;
         ++j;
       }
       if (o.amounts.size() < unit.members.size() && j < agg.size()) {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
               agg[j].behavior + " where " + unit.members[o.amounts.size()] +
-                  " always follows " + unit.members[o.amounts.size() - 1]);
+                  " always follows " + unit.members[o.amounts.size() - 1],
+              c_.sequence_strength(a.ref.unit));
       }
       out.push_back(std::move(o));
       i = j;
@@ -175,7 +188,8 @@ class GeneralizeChecker {
         broke(ConstraintKind::fixed_position, rule, step,
               "step " + std::to_string(step) + " takes position " +
                   std::to_string(f.position) + " before " + c_.instance(f.instance).id +
-                  " was done");
+                  " was done",
+              c_.fixed_strength(f));
       }
     }
   }
@@ -186,48 +200,127 @@ class GeneralizeChecker {
     if (!id) {
       report_.extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
-                              " is done " + times_word(c_.count(o.unit)) +
+                              " is done at most " + times_word(c_.max_count(o.unit)) +
                               " in the demonstrations; this is the " + ordinal(k));
       cover(o.position, o.length, o.step, std::nullopt);
       return;
     }
     const std::string& name = c_.instance(*id).id;
-    const std::size_t everyone = c_.demonstrations().size();
+    note_habits(*id, o.step);
     for (InstanceId x = 0; x < c_.instances().size(); ++x) {
       if (x == *id) continue;
-      if (!done_[x] && c_.precedes(x, *id) && c_.instance(x).demonstrations == everyone) {
+      if (!done_[x] && c_.precedes(x, *id) && c_.instance(x).required) {
         // x is in every demonstration, so it must still come: too late now.
         broke(
             ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
-            name + " at step " + std::to_string(o.step) + " before " + c_.instance(x).id);
+            name + " at step " + std::to_string(o.step) + " before " + c_.instance(x).id,
+            c_.pair(x, *id).strength);
       }
       if (done_[x] && c_.precedes(*id, x)) {
         // An optional instance breaks the order only by arriving late.
         broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
               name + " at step " + std::to_string(o.step) + " after " +
-                  c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")");
+                  c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
+              c_.pair(*id, x).strength);
       }
     }
     if (auto p = c_.fixed_position(*id); p && *p != o.position) {
       broke(ConstraintKind::fixed_position, name + " always " + ordinal(*p), o.step,
-            name + " is " + ordinal(o.position) + " here");
+            name + " is " + ordinal(o.position) + " here",
+            c_.fixed_strength(FixedPosition{*id, *p}));
     }
     cover(o.position, o.length, o.step, id);
     done_[*id] = true;
     started_[*id] = o.step;
-    const auto& targets = c_.instance(*id).totals;
+    check_amounts(o, c_.instance(*id), last);
+  }
+
+  // Any total the demonstrations reached is accepted (a note when it is not
+  // the usual one); beyond that range it is a difference, at the member's step.
+  void check_amounts(const Occurrence& o, const Instance& instance, bool last) {
+    const Unit& unit = model_.unit(o.unit);
+    const auto& targets = instance.totals;
     for (std::size_t m = 0; m < o.amounts.size() && m < targets.size(); ++m) {
-      if (o.amounts[m] == targets[m]) continue;
-      bool pending = last && m + 1 == o.amounts.size() && o.amounts[m] < targets[m];
-      report_.amounts.push_back(AmountDifference{name, unit.members[m], targets[m],
-                                                 o.amounts[m], o.step, pending});
+      const Amount& actual = o.amounts[m];
+      if (actual == targets[m]) continue;
+      // Below every total seen, the last step may still be going on.
+      bool pending = last && m + 1 == o.amounts.size() && actual < instance.lowest[m];
+      bool seen = instance.lowest[m] <= actual && actual <= instance.highest[m];
+      if (seen && !pending) {
+        const BehaviorSpec* spec = model_.catalogue().find(unit.members[m]);
+        const std::string measure = spec != nullptr ? spec->unit : "";
+        report_.notes.push_back("step " + std::to_string(o.members[m]) + ": " +
+                                unit.members[m] + ": " +
+                                format_quantity(actual, measure) + ", usually " +
+                                format_quantity(targets[m], measure));
+        continue;
+      }
+      report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
+                                                 actual, o.members[m], pending});
     }
   }
 
+  // A habitual order the step does not keep: a note, not a mistake.
+  void note_habits(InstanceId id, std::size_t step) {
+    for (const Precedence& h : habits_[id]) {
+      bool broken =
+          (h.after == id && !done_[h.before] && c_.instance(h.before).required) ||
+          (h.before == id && done_[h.after]);
+      if (!broken) continue;
+      const std::string strength = two_decimals(h.strength);
+      report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
+                              c_.describe(h) + ", a habit (" + std::to_string(h.holds) +
+                              " of " + std::to_string(h.together) + ", strength " +
+                              strength + " < " + confidence_text() + "); not a mistake");
+    }
+  }
+
+  static std::string two_decimals(double value) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%.2f", value);
+    return text;
+  }
+
+  std::string confidence_text() const {
+    return two_decimals(c_.confidence().to_double());
+  }
+
+  // A required choice with no option done is missing; two options done is
+  // what no demonstration did (a note).
+  void note_choices() {
+    for (const Choice& choice : c_.choices()) {
+      std::size_t done = 0;
+      for (InstanceId o : choice.options) done += done_[o] ? 1 : 0;
+      if (done == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
+      if (done > 1) {
+        report_.notes.push_back("both of " + c_.describe(choice) +
+                                " done; each demonstration does one of them");
+      }
+    }
+  }
+
+  // A count the demonstrations had but not the usual one: a note.
+  void note_counts(const std::vector<std::size_t>& seen) {
+    for (UnitId u = 0; u < seen.size(); ++u) {
+      if (seen[u] == 0 || seen[u] == c_.count(u) || seen[u] > c_.max_count(u)) continue;
+      if (c_.count(u) == 0) continue;
+      report_.notes.push_back(model_.unit(u).id + " done " + times_word(seen[u]) +
+                              ", usually " + times_word(c_.count(u)));
+    }
+  }
+
+  // A constraint broken: a mistake when its strength reaches the confidence,
+  // else a note.
   void broke(ConstraintKind kind, const std::string& constraint, std::size_t step,
-             const std::string& message) {
+             const std::string& message, double strength) {
     if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
-    report_.broken.push_back(BrokenConstraint{kind, constraint, step, message});
+    if (strength < c_.confidence().to_double()) {
+      report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
+                              constraint + ", strength " + two_decimals(strength) +
+                              " < " + confidence_text() + "); not a mistake");
+      return;
+    }
+    report_.broken.push_back(BrokenConstraint{kind, constraint, step, message, strength});
   }
 
   void note_error(std::size_t step) {
@@ -238,20 +331,10 @@ class GeneralizeChecker {
   const Constraints& c_;
   CheckReport report_;
   std::vector<bool> done_;
-  std::vector<std::size_t> started_;  // per instance: its step
+  std::vector<std::size_t> started_;             // per instance: its step
+  std::vector<std::vector<Precedence>> habits_;  // per instance: its habitual pairs
   std::set<std::string> reported_;
 };
-
-// 1-based, as the report numbers them.
-std::vector<std::size_t> demonstrations_starting_with(
-    const Model& model, const std::vector<UnitId>& history) {
-  const PrefixIndex& index = model.prefix_index();
-  auto at = index.find(history);
-  if (!at) return {};
-  std::vector<std::size_t> out = index.demonstrations_from(*at);
-  for (auto& d : out) ++d;
-  return out;
-}
 
 }  // namespace
 
@@ -260,33 +343,106 @@ CheckReport check_generalize(const Model& model, const Constraints& c,
   return GeneralizeChecker(model, c).run(steps);
 }
 
+namespace {
+
+// The thesis's histories, read the way a normalizer reads the sequence:
+// removed behaviors ignored, repeats aggregated, members grouped into units,
+// then the units followed down the demonstrations' prefix tree. Amounts are
+// not compared: the histories are sequences of units (Section 3.4).
+class ImitateChecker {
+ public:
+  explicit ImitateChecker(const Model& model)
+      : model_(model), index_(model.prefix_index()), at_(PrefixIndex::root()) {
+    report_.mode = Mode::imitate;
+  }
+
+  CheckReport run(const std::vector<Step>& steps) {
+    report_.steps = steps.size();
+    for (std::size_t s = 0; s < steps.size() && report_.consistent; ++s) {
+      if (steps[s].behavior == last_) continue;  // aggregated with the one before
+      take(steps[s], s);
+    }
+    if (report_.consistent) report_.followed = steps.size();
+    report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
+    std::vector<std::size_t> from = index_.demonstrations_from(at_);
+    for (std::size_t d : from) report_.demonstrations.push_back(d + 1);
+    return report_;
+  }
+
+ private:
+  void take(const Step& step, std::size_t s) {
+    auto where = model_.locate(step.behavior);
+    if (!where) {
+      const Removal* r = model_.removal(step.behavior);
+      report_.notes.push_back(
+          "step " + std::to_string(s + 1) + ": " + step.behavior +
+          (r != nullptr
+               ? " was removed as irrelevant (in " + std::to_string(r->demonstrations) +
+                     " of " + std::to_string(r->of) + " demonstrations); ignored"
+               : " was never demonstrated; ignored"));
+      return;
+    }
+    last_ = step.behavior;
+    if (member_) {
+      const Unit& unit = model_.unit(unit_);
+      if (where->unit != unit_ || where->member != *member_) {
+        leave(s, step.behavior + " does not continue " + unit.id +
+                     ", which is in progress: "
+                     "expected " +
+                     unit.members[*member_]);
+        return;
+      }
+      next_member();
+      return;
+    }
+    auto next = where->member == 0 ? index_.step(at_, where->unit) : std::nullopt;
+    if (!next) {
+      leave(s, step.behavior + " fits no demonstration after " +
+                   model_.describe(history_) + ": expected " + expected());
+      return;
+    }
+    at_ = *next;
+    history_.push_back(where->unit);
+    unit_ = where->unit;
+    member_ = 0;
+    next_member();
+  }
+
+  void next_member() {
+    if (++*member_ == model_.unit(unit_).members.size()) member_.reset();
+  }
+
+  std::string expected() const {
+    std::vector<PrefixEdge> edges = index_.next(at_);
+    if (edges.empty()) return "nothing more (the task is complete)";
+    std::string out = edges.size() == 1 ? "" : "one of ";
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      out += (i == 0 ? "" : ", ") + model_.unit(edges[i].unit).members.front();
+    return out;
+  }
+
+  void leave(std::size_t s, const std::string& message) {
+    report_.consistent = false;
+    report_.followed = s;
+    report_.first_error = s + 1;
+    report_.leaves = "step " + std::to_string(s + 1) + ": " + message;
+  }
+
+  const Model& model_;
+  const PrefixIndex& index_;
+  PrefixIndex::Cursor at_;
+  std::vector<UnitId> history_;
+  UnitId unit_ = 0;
+  std::optional<std::size_t> member_;  // the member expected next, in a unit
+  std::string last_;                   // the behavior of the last step matched
+  CheckReport report_;
+};
+
+}  // namespace
+
 CheckReport check_imitate(const std::shared_ptr<const Model>& model,
                           const std::vector<Step>& steps) {
-  CheckReport report;
-  report.mode = Mode::imitate;
-  report.steps = steps.size();
-  auto policy = std::make_shared<const ImitatePolicy>(model);
-  Session session(model, policy, 0);
-  std::vector<UnitId> history;
-  for (const auto& step : steps) {
-    history = session.state().history;
-    if (session.record(step, Actor::helper) == Outcome::diverged) break;
-  }
-  const SessionState& state = session.state();
-  report.notes = state.warnings;
-  if (state.divergence) {
-    report.consistent = false;
-    report.followed = state.divergence->step;
-    report.first_error = state.divergence->step + 1;
-    report.leaves = "step " + std::to_string(state.divergence->step + 1) + ": " +
-                    state.divergence->message;
-  } else {
-    history = state.history;
-    report.followed = steps.size();
-  }
-  report.demonstrations = demonstrations_starting_with(*model, history);
-  report.complete = state.outcome == Outcome::done;
-  return report;
+  return ImitateChecker(*model).run(steps);
 }
 
 CheckReport check(const std::shared_ptr<const Model>& model, const Constraints& c,

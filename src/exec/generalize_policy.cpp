@@ -18,25 +18,47 @@ namespace {
 Progress start_progress(const Model& model, const Constraints& c) {
   Progress p;
   p.done.assign(c.instances().size(), false);
+  p.skipped.assign(c.instances().size(), false);
   p.started_at.assign(c.instances().size(), 0);
   p.occurrences.assign(model.units().size(), 0);
-  p.remaining = c.instances().size();
+  for (InstanceId i = 0; i < c.instances().size(); ++i) {
+    p.skipped[i] = !c.instance(i).planned;
+    p.remaining += c.instance(i).planned ? 1 : 0;
+  }
   return p;
 }
 
-// One more unit of the history; returns the instance it completes, if any.
-std::optional<InstanceId> advance_progress(Progress& p, const Model& model,
-                                           const Constraints& c, UnitId u) {
+// Marks an instance as no longer needed.
+void skip(Progress& p, InstanceId i, std::vector<InstanceId>& settled) {
+  if (p.skipped[i] || p.done[i]) return;
+  p.skipped[i] = true;
+  --p.remaining;
+  settled.push_back(i);
+}
+
+// One more unit of the history; returns the instances it settles: the one
+// it completes, if any, and the options of its choice it makes unneeded.
+std::vector<InstanceId> advance_progress(Progress& p, const Model& model,
+                                         const Constraints& c, UnitId u) {
+  std::vector<InstanceId> settled;
   std::size_t k = ++p.occurrences.at(u);
   auto id = c.instance_of(u, k);
   if (id) {
+    // instance_of gives each instance for one occurrence only.
+    if (!p.skipped[*id]) --p.remaining;
     p.done[*id] = true;
+    p.skipped[*id] = false;
     p.started_at[*id] = p.position;
-    --p.remaining;  // instance_of gives each instance for one occurrence only
+    settled.push_back(*id);
+    if (auto choice = c.instance(*id).choice) {
+      for (InstanceId o : c.choices()[*choice].options) {
+        if (o != *id) skip(p, o, settled);
+      }
+    }
   }
   p.position += model.unit(u).members.size();
   p.last = u;
-  return id;
+  return settled;
 }
 
 }  // namespace
@@ -114,7 +136,7 @@ class Search {
     for (InstanceId i = 0; i < n; ++i) {
       size_[i] = c.size(i);
       unit_[i] = c.instance(i).unit;
-      if (progress.done[i]) {
+      if (progress.done[i] || progress.skipped[i]) {
         done_.insert(i);
       } else {
         ++left_;
@@ -329,7 +351,9 @@ class Search {
 std::vector<FixedPosition> live_fixed(const Constraints& c, const Progress& progress) {
   std::vector<FixedPosition> out;
   for (const auto& f : c.fixed_positions()) {
-    if (!progress.done[f.instance] && f.position >= progress.position) out.push_back(f);
+    if (!progress.done[f.instance] && !progress.skipped[f.instance] &&
+        f.position >= progress.position)
+      out.push_back(f);
   }
   std::sort(out.begin(), out.end(), [](const FixedPosition& a, const FixedPosition& b) {
     return a.position < b.position;
@@ -376,11 +400,11 @@ std::string broken_after(const Model& model, const Constraints& c,
   const std::string& name = model.unit(unit).id;
   std::vector<std::string> reasons;
   if (!id) {
-    reasons.push_back(name + " done " + times_word(c.count(unit)) +
+    reasons.push_back(name + " done at most " + times_word(c.max_count(unit)) +
                       " in the demonstrations (this is the " + ordinal(k) + " time)");
   }
   for (InstanceId x = 0; x < c.instances().size() && id; ++x) {
-    if (!progress.done[x] && x != *id && c.precedes(x, *id))
+    if (!progress.done[x] && !progress.skipped[x] && x != *id && c.precedes(x, *id))
       reasons.push_back(c.instance(x).id + " before " + c.instance(*id).id);
   }
   if (auto p = id ? c.fixed_position(*id) : std::nullopt; p && *p != progress.position) {
@@ -417,7 +441,9 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
         waiting_at_(c_->instances().size()) {
     const auto& demos = c_->demonstrations();
     for (std::size_t d = 0; d < demos.size(); ++d) {
-      if (!demos[d].empty()) waiting_at_[demos[d].front()].push_back(d);
+      std::size_t& at = cursor_[d];
+      while (at < demos[d].size() && settled(demos[d][at])) ++at;
+      if (at < demos[d].size()) waiting_at_[demos[d][at]].push_back(d);
     }
   }
 
@@ -426,16 +452,7 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   }
 
   void advance(UnitId unit) override {
-    auto done = advance_progress(progress_, *model_, *c_, unit);
-    if (!done) return;
-    // The demonstrations waiting at the instance just done move on.
-    const auto& demos = c_->demonstrations();
-    for (std::size_t d : waiting_at_[*done]) {
-      std::size_t& at = cursor_[d];
-      while (at < demos[d].size() && progress_.done[demos[d][at]]) ++at;
-      if (at < demos[d].size()) waiting_at_[demos[d][at]].push_back(d);
-    }
-    waiting_at_[*done].clear();
+    for (InstanceId i : advance_progress(progress_, *model_, *c_, unit)) move_on(i);
   }
 
   [[nodiscard]] std::vector<Option> options() const override {
@@ -454,6 +471,7 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   }
 
   [[nodiscard]] bool complete() const override { return progress_.complete(); }
+  [[nodiscard]] bool carries_on() const override { return true; }
 
   // A helper's out-of-order step: accepted, with what it broke.
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
@@ -471,13 +489,29 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
     }
     std::size_t k = progress_.occurrences.at(unit) + 1;
     auto id = c_->instance_of(unit, k);
-    if (!id) id = c_->instance_of(unit, c_->count(unit));
+    if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
     if (id) targets = c_->instance(*id).totals;
     return Option{unit, 0, targets};
   }
 
  private:
+  // Done, or not needed: a demonstration no longer waits for it.
+  [[nodiscard]] bool settled(InstanceId i) const {
+    return progress_.done[i] || progress_.skipped[i];
+  }
+
+  // The demonstrations waiting at an instance just settled move on.
+  void move_on(InstanceId instance) {
+    const auto& demos = c_->demonstrations();
+    for (std::size_t d : waiting_at_[instance]) {
+      std::size_t& at = cursor_[d];
+      while (at < demos[d].size() && settled(demos[d][at])) ++at;
+      if (at < demos[d].size()) waiting_at_[demos[d][at]].push_back(d);
+    }
+    waiting_at_[instance].clear();
+  }
+
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Constraints> c_;
   Progress progress_;

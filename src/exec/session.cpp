@@ -108,40 +108,97 @@ Outcome Session::record(const Step& step, Actor actor) {
             " comes after the task was complete");
     return state_.outcome;
   }
-  if (state_.in_progress) {
-    const UnitProgress& p = *state_.in_progress;
-    if (where->unit != p.unit || where->member != p.member) {
+  if (state_.in_progress && !continues(*where)) {
+    if (!cursor_.carries_on()) {
+      const UnitProgress& p = *state_.in_progress;
       diverge(format_step(step.behavior, step.amount) + " does not continue " +
               model_->unit(p.unit).id + ", which is in progress: expected " +
               model_->unit(p.unit).members[p.member] + " (" +
               state_.remaining().to_string() + " remaining)");
       return state_.outcome;
     }
-  } else {
-    const Option* match = nullptr;
-    for (const auto& option : options_) {
-      if (option.unit == where->unit && where->member == 0) match = &option;
-    }
-    std::optional<Option> unplanned;
-    std::string broken;
-    if (match == nullptr && where->member == 0) {
-      unplanned = cursor_.unplanned(where->unit, broken);
-    }
-    if (match == nullptr && !unplanned) {
-      diverge(format_step(step.behavior, step.amount) + " fits no demonstration after " +
-              model_->describe(state_.history) + ": expected " + expected_now());
-      return state_.outcome;
-    }
-    if (unplanned) {
-      state_.warnings.push_back(std::string(to_string(actor)) + " step " +
-                                format_step(step.behavior, step.amount) + " breaks " +
-                                broken);
-    }
-    start_unit(match != nullptr ? *match : *unplanned);
+    interrupt(step, actor, *where);
   }
+  if (!state_.in_progress && !start(step, actor, *where)) return state_.outcome;
   apply(step);
   settle();
   return state_.outcome;
+}
+
+bool Session::continues(const MemberRef& where) const {
+  const UnitProgress& p = *state_.in_progress;
+  return where.unit == p.unit && where.member == p.member;
+}
+
+std::string Session::chain(UnitId unit) const {
+  return join(model_->unit(unit).members, " → ");
+}
+
+// A helper's step that does not continue the generalized behavior in
+// progress (generalize only): a later member of it skips ahead; anything else
+// ends it short and starts afresh. Either way the robot carries on.
+void Session::interrupt(const Step& step, Actor actor, const MemberRef& where) {
+  UnitProgress& p = *state_.in_progress;
+  const std::string& member = model_->unit(p.unit).members[p.member];
+  const BehaviorSpec* spec = model_->catalogue().find(member);
+  std::string shortfall = member + " " +
+                          format_quantity(state_.remaining(), spec ? spec->unit : "") +
+                          " short";
+  state_.warnings.push_back(std::string(to_string(actor)) + " step " +
+                            format_step(step.behavior, step.amount) + " breaks " +
+                            chain(p.unit) + ": " + shortfall);
+  if (where.unit == p.unit && where.member > p.member) {
+    p.member = where.member;
+    return;
+  }
+  UnitId done = p.unit;
+  state_.in_progress.reset();
+  complete_unit(done);
+}
+
+// The start of a unit: one of the options, or (when the policy carries on) a
+// helper's step out of order. False when the session diverged instead.
+bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
+  if (state_.outcome == Outcome::done && !cursor_.carries_on()) {
+    diverge(format_step(step.behavior, step.amount) +
+            " comes after the task was complete");
+    return false;
+  }
+  // Of several options of the unit (demonstrations that did it with
+  // different amounts), a helper's step goes with one whose target it is.
+  const Option* match = nullptr;
+  for (const auto& option : options_) {
+    if (option.unit != where.unit || where.member != 0) continue;
+    bool exact = actor == Actor::helper && !option.targets.empty() &&
+                 option.targets.front() == step.amount;
+    if (match == nullptr || exact ||
+        !(actor == Actor::helper && !match->targets.empty() &&
+          match->targets.front() == step.amount))
+      match = &option;
+  }
+  std::optional<Option> unplanned;
+  std::string broken;
+  bool stray = where.member != 0 && cursor_.carries_on();
+  if (match == nullptr && (where.member == 0 || stray)) {
+    unplanned = cursor_.unplanned(where.unit, broken);
+  }
+  if (match == nullptr && !unplanned) {
+    diverge(format_step(step.behavior, step.amount) + " fits no demonstration after " +
+            model_->describe(state_.history) + ": expected " + expected_now());
+    return false;
+  }
+  if (stray) {
+    broken = chain(where.unit) + ": started at " + step.behavior +
+             (broken.empty() ? "" : "; " + broken);
+  }
+  if (unplanned) {
+    state_.warnings.push_back(std::string(to_string(actor)) + " step " +
+                              format_step(step.behavior, step.amount) + " breaks " +
+                              broken);
+  }
+  start_unit(match != nullptr ? *match : *unplanned);
+  state_.in_progress->member = where.member;
+  return true;
 }
 
 void Session::start_unit(const Option& option) {

@@ -26,7 +26,8 @@ nlohmann::json check_json(const CheckReport& r) {
     broken.push_back({{"kind", std::string(to_string(b.kind))},
                       {"constraint", b.constraint},
                       {"step", b.step},
-                      {"message", b.message}});
+                      {"message", b.message},
+                      {"strength", std::round(b.strength * 10000) / 10000}});
   }
   nlohmann::json extra = nlohmann::json::array();
   for (const auto& [what, step] : r.extra)

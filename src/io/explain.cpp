@@ -2,6 +2,8 @@
 #include "precon/io/explain.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "precon/io/json.hpp"
@@ -9,20 +11,13 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/unit_log.hpp"
+#include "precon/task/catalogue.hpp"
 #include "precon/task/decompose.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/util/strings.hpp"
 
 namespace precon {
 namespace {
-
-// "5 times", "2.5 cups", "1 tsp": abbreviations (no vowel) stay as they are.
-std::string quantity(const Amount& amount, const std::string& unit) {
-  if (unit.empty()) return amount.to_string();
-  bool word = unit.find_first_of("aeiouAEIOU") != std::string::npos && unit.size() >= 3;
-  bool plural = word && amount != Amount(1) && unit.back() != 's';
-  return amount.to_string() + " " + unit + (plural ? "s" : "");
-}
 
 std::string decomposition_text(const Model& model, const std::string& behavior,
                                const Amount& total) {
@@ -35,8 +30,7 @@ std::string decomposition_text(const Model& model, const std::string& behavior,
 
 std::string class_line(const Constraints& c) {
   if (c.task_class() == "1.1") {
-    return "class 1.1: every demonstration is the same sequence, so that order is "
-           "required\n";
+    return "class 1.1: every demonstration is the same sequence\n";
   }
   if (c.task_class() == "1.2") {
     return "class 1.2: no order is required: the steps can be done in any order\n";
@@ -44,6 +38,21 @@ std::string class_line(const Constraints& c) {
   std::string parts;
   for (const auto& p : c.class_parts()) parts += (parts.empty() ? "" : ", ") + p;
   return "class 1.3: some orders are required (" + parts + ")\n";
+}
+
+std::string strength_text(double strength) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%.2f", strength);
+  return text;
+}
+
+// "likely required (0.97)" or "habitual (0.62)": the evidence of an order.
+std::string verdict(const Constraints& c, const Precedence& p) {
+  bool within_unit = c.instance(p.before).unit == c.instance(p.after).unit;
+  if (within_unit) return "by definition";
+  bool required = p.strength >= c.confidence().to_double();
+  return std::string(required ? "likely required (" : "habitual (") +
+         strength_text(p.strength) + ")";
 }
 
 std::string precedence_line(const Constraints& c, const Precedence& p) {
@@ -64,7 +73,34 @@ std::string precedence_line(const Constraints& c, const Precedence& p) {
   } else {
     out += ", immediately before in " + std::to_string(p.adjacent);
   }
-  return out;
+  return out + ": " + verdict(c, p);
+}
+
+// "to tell whether Bo must come before T, demonstrate T before Bo once".
+std::string settle_line(const Constraints& c, const Precedence& p) {
+  const std::string& x = c.instance(p.before).id;
+  const std::string& y = c.instance(p.after).id;
+  return x + " before " + y + " (" + std::to_string(p.holds) + " of " +
+         std::to_string(p.together) + ", " + strength_text(p.strength) +
+         "): to tell whether " + x + " must come before " + y + ", demonstrate " + y +
+         " before " + x + " once";
+}
+
+// "M optional: in 3 of 5 demonstrations, done by the planner".
+std::string optional_line(const Constraints& c, const Instance& i) {
+  std::string out = i.id + " optional: in " + std::to_string(i.demonstrations) + " of " +
+                    std::to_string(c.demonstrations().size()) + " demonstrations";
+  return out + (i.planned ? ", done by the planner" : ", not done by the planner");
+}
+
+std::string choice_line(const Constraints& c, const Choice& choice) {
+  std::string out = c.describe(choice) + ": never together, in the same place (";
+  for (std::size_t k = 0; k < choice.options.size(); ++k) {
+    const Instance& i = c.instance(choice.options[k]);
+    out += (k == 0 ? "" : ", ") + i.id + " in " + std::to_string(i.demonstrations);
+  }
+  out += " of " + std::to_string(c.demonstrations().size()) + ")";
+  return out + (choice.required ? "; one of them is required" : "");
 }
 
 std::string repeat_line(const Model& model, const Constraints& c, UnitId u) {
@@ -74,21 +110,32 @@ std::string repeat_line(const Model& model, const Constraints& c, UnitId u) {
   std::string measure = spec != nullptr ? spec->unit : "";
   std::vector<InstanceId> ids;
   for (std::size_t k = 1; k <= c.count(u); ++k) ids.push_back(*c.instance_of(u, k));
+  if (ids.empty()) return unit.id + " not done by the planner";
   bool same = std::all_of(ids.begin(), ids.end(), [&](InstanceId i) {
     return c.instance(i).totals == c.instance(ids.front()).totals;
   });
   std::string out = unit.id + " done " + times_word(ids.size());
+  if (c.min_count(u) != c.max_count(u)) {
+    out += " (the demonstrations: " + std::to_string(c.min_count(u)) + " to " +
+           std::to_string(c.max_count(u)) + ")";
+  }
   if (unit.members.size() > 1) return out;
   if (same) {
     const Amount& total = c.instance(ids.front()).totals.front();
-    out += ", " + quantity(total, measure) + (ids.size() > 1 ? " each" : " in total") +
-           ": executed as " + decomposition_text(model, behavior, total);
+    out += ", " + format_quantity(total, measure) +
+           (ids.size() > 1 ? " each" : " in total") + ": executed as " +
+           decomposition_text(model, behavior, total);
+    const Instance& first = c.instance(ids.front());
+    if (first.lowest != first.highest) {
+      out += " (seen " + format_quantity(first.lowest.front(), measure) + " to " +
+             format_quantity(first.highest.front(), measure) + ")";
+    }
     return out;
   }
   out += ":";
   for (InstanceId i : ids) {
     const Amount& total = c.instance(i).totals.front();
-    out += " " + c.instance(i).id + " " + quantity(total, measure) + " (" +
+    out += " " + c.instance(i).id + " " + format_quantity(total, measure) + " (" +
            decomposition_text(model, behavior, total) + ")";
   }
   return out;
@@ -107,7 +154,26 @@ std::string explain_text(const Model& model, const Constraints& c) {
   std::string out = class_line(c);
   std::vector<std::string> lines;
   for (const auto& p : c.reduction()) lines.push_back(precedence_line(c, p));
-  section(out, "1.3.1 precedence (what must come before what):", lines);
+  section(out,
+          "1.3.1 precedence (what must come before what, at confidence " +
+              strength_text(c.confidence().to_double()) + "):",
+          lines);
+  lines.clear();
+  for (const auto& p : c.habitual()) {
+    if (c.instance(p.before).unit != c.instance(p.after).unit)
+      lines.push_back(precedence_line(c, p));
+  }
+  if (!lines.empty())
+    section(out, "habits (kept by the demonstrations, not required):", lines);
+  lines.clear();
+  for (const auto& p : c.uncertain()) lines.push_back(settle_line(c, p));
+  if (!lines.empty()) section(out, "least sure:", lines);
+  lines.clear();
+  for (const auto& i : c.instances()) {
+    if (!i.required && !i.choice) lines.push_back(optional_line(c, i));
+  }
+  for (const auto& choice : c.choices()) lines.push_back(choice_line(c, choice));
+  if (!lines.empty()) section(out, "optional steps and choices:", lines);
   lines.clear();
   for (const auto& unit : model.units()) {
     if (unit.members.size() < 2) continue;
@@ -143,11 +209,10 @@ std::string explain_text(const Model& model, const Constraints& c) {
   if (!c.dropped().empty()) {
     lines.clear();
     for (const auto& p : c.dropped()) {
-      lines.push_back(c.describe(p) + " dropped to break a cycle (" +
-                      std::to_string(p.holds) + " of " + std::to_string(p.together) +
-                      ")");
+      lines.push_back(c.describe(p) + " dropped (" + std::to_string(p.holds) + " of " +
+                      std::to_string(p.together) + ")");
     }
-    section(out, "cycles broken:", lines);
+    section(out, "left out (they conflict with stronger orders):", lines);
   }
   return out;
 }
@@ -158,12 +223,22 @@ nlohmann::json pair_json(const Constraints& c, const Precedence& p) {
   return nlohmann::json::array({c.instance(p.before).id, c.instance(p.after).id});
 }
 
+// Four decimals: the same text on every machine.
+double rounded(double strength) { return std::round(strength * 10000) / 10000; }
+
 nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
   return {{"before", c.instance(p.before).id},
           {"after", c.instance(p.after).id},
           {"holds", p.holds},
           {"together", p.together},
-          {"adjacent", p.adjacent}};
+          {"adjacent", p.adjacent},
+          {"strength", rounded(p.strength)}};
+}
+
+nlohmann::json amounts_json(const std::vector<Amount>& amounts) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& a : amounts) out.push_back(amount_json(a));
+  return out;
 }
 
 }  // namespace
@@ -173,7 +248,9 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
   for (UnitId u = 0; u < model.units().size(); ++u) {
     units.push_back({{"id", model.unit(u).id},
                      {"members", model.unit(u).members},
-                     {"count", c.count(u)}});
+                     {"count", c.count(u)},
+                     {"min_count", c.min_count(u)},
+                     {"max_count", c.max_count(u)}});
   }
   nlohmann::json instances = nlohmann::json::array();
   for (const auto& i : c.instances()) {
@@ -185,8 +262,25 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
                          {"count", c.count(i.unit)},
                          {"total", totals.size() == 1 ? totals[0] : totals},
                          {"totals", totals},
-                         {"demonstrations", i.demonstrations}});
+                         {"lowest", amounts_json(i.lowest)},
+                         {"highest", amounts_json(i.highest)},
+                         {"demonstrations", i.demonstrations},
+                         {"required", i.required},
+                         {"planned", i.planned}});
+    if (i.choice) instances.back()["choice"] = *i.choice;
   }
+  nlohmann::json choices = nlohmann::json::array();
+  for (const auto& choice : c.choices()) {
+    nlohmann::json options = nlohmann::json::array();
+    for (InstanceId o : choice.options) options.push_back(c.instance(o).id);
+    choices.push_back({{"options", options},
+                       {"demonstrations", choice.demonstrations},
+                       {"required", choice.required}});
+  }
+  nlohmann::json habitual = nlohmann::json::array();
+  for (const auto& p : c.habitual()) habitual.push_back(precedence_detail(c, p));
+  nlohmann::json uncertain = nlohmann::json::array();
+  for (const auto& p : c.uncertain()) uncertain.push_back(precedence_detail(c, p));
   nlohmann::json precedence = nlohmann::json::array();
   nlohmann::json details = nlohmann::json::array();
   for (const auto& p : c.reduction()) {
@@ -207,7 +301,11 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
                         {"precedence_details", details},
                         {"fixed_positions", fixed},
                         {"dropped", dropped},
-                        {"order_support", amount_json(c.order_support())}};
+                        {"order_support", amount_json(c.order_support())},
+                        {"confidence", amount_json(c.confidence())},
+                        {"choices", choices},
+                        {"habitual", habitual},
+                        {"uncertain", uncertain}};
   add_removed_json(out, model);
   return out;
 }

@@ -1,9 +1,12 @@
 #include "precon/io/task_graph.hpp"
 
+#include <map>
 #include <set>
 
 #include "precon/io/dot.hpp"
 #include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/strings.hpp"
 
@@ -42,6 +45,67 @@ nlohmann::json precedence_graph_json(const Constraints& c) {
   nlohmann::json edges = nlohmann::json::array();
   for (const auto& [a, b] : task_graph_edges(c)) edges.push_back({a, b});
   return {{"nodes", nodes}, {"edges", edges}};
+}
+
+nlohmann::json precedence_graph_json(const Model& model, const Constraints& c) {
+  nlohmann::json out = precedence_graph_json(c);
+  nlohmann::json members = nlohmann::json::object();
+  for (const auto& i : c.instances()) {
+    const Unit& unit = model.unit(i.unit);
+    if (unit.members.size() < 2) continue;
+    // "W+T#2" is done as "W#2 T#2".
+    std::string suffix = i.id.size() > unit.id.size() ? i.id.substr(unit.id.size()) : "";
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& m : unit.members) names.push_back(m + suffix);
+    members[i.id] = names;
+  }
+  out["members"] = members;
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> expand_members(
+    const std::vector<std::pair<std::string, std::string>>& edges,
+    const std::map<std::string, std::vector<std::string>>& members) {
+  std::set<std::pair<std::string, std::string>> seen;
+  std::vector<std::pair<std::string, std::string>> out;
+  auto add = [&](const std::string& a, const std::string& b) {
+    if (seen.emplace(a, b).second) out.emplace_back(a, b);
+  };
+  auto first = [&](const std::string& node) {
+    auto it = members.find(node);
+    return it == members.end() || it->second.empty() ? node : it->second.front();
+  };
+  auto last = [&](const std::string& node) {
+    auto it = members.find(node);
+    return it == members.end() || it->second.empty() ? node : it->second.back();
+  };
+  for (const auto& [node, names] : members) {
+    for (std::size_t k = 1; k < names.size(); ++k) add(names[k - 1], names[k]);
+  }
+  for (const auto& [a, b] : edges) add(last(a), first(b));
+  return out;
+}
+
+std::map<std::string, std::vector<std::string>> read_task_graph_members(
+    const nlohmann::json& graph, const std::string& file) {
+  std::map<std::string, std::vector<std::string>> out;
+  if (!graph.is_object() || !graph.contains("members")) return out;
+  const auto& members = graph["members"];
+  auto bad = [&] {
+    throw InputError(
+        "expected \"members\" to map each node to its list of member names, such as "
+        "{\"W+T\": [\"W\", \"T\"]}",
+        Location{file, 0, 0});
+  };
+  if (!members.is_object()) bad();
+  for (const auto& [node, names] : members.items()) {
+    if (!names.is_array() || names.empty()) bad();
+    for (const auto& name : names) {
+      if (!name.is_string()) bad();
+      out[node].push_back(name.get<std::string>());
+    }
+  }
+  return out;
 }
 
 std::string precedence_graph_dot(const Constraints& c, const std::string& title) {

@@ -53,4 +53,11 @@ bool Catalogue::allows(std::string_view id, const Amount& amount) const {
          std::binary_search(spec->amounts.begin(), spec->amounts.end(), amount);
 }
 
+std::string format_quantity(const Amount& amount, const std::string& unit) {
+  if (unit.empty()) return amount.to_string();
+  bool word = unit.find_first_of("aeiouAEIOU") != std::string::npos && unit.size() >= 3;
+  bool plural = word && amount != Amount(1) && unit.back() != 's';
+  return amount.to_string() + " " + unit + (plural ? "s" : "");
+}
+
 }  // namespace precon

@@ -35,6 +35,7 @@ struct BrokenConstraint {
   std::string constraint;  // "Sa before E", "B always 5th", "B → E → V"
   std::size_t step = 0;
   std::string message;  // what happened there
+  double strength = 1;  // of the constraint (at least the confidence)
 };
 
 // An instance whose amount is not its learned target.

@@ -1,7 +1,8 @@
 // --mode generalize: a planner that executes the constraint model instead of
-// replaying a demonstrated history. It does every kept instance its count
-// times (members consecutively: the Session does that), obeys every
-// precedence and fixed position, and never walks into a dead end.
+// replaying a demonstrated history. It does every planned instance (the
+// required ones, and the optional ones most demonstrations do; members
+// consecutively: the Session does that), obeys every required precedence and
+// fixed position, and never walks into a dead end.
 // docs/constraints.md describes the search and its cost.
 #pragma once
 
@@ -18,12 +19,15 @@ namespace precon {
 
 // Where a history of units stands against the constraint model.
 struct Progress {
-  std::vector<bool> done;                // per instance
+  std::vector<bool> done;  // per instance
+  // Per instance: not needed by the plan (not planned, or another option of
+  // its choice was done). The search treats it as done.
+  std::vector<bool> skipped;
   std::vector<std::size_t> started_at;   // per instance: its position, 0 if not done
   std::vector<std::size_t> occurrences;  // per unit, in the history
   std::size_t position = 1;              // where the next unit would start
   std::optional<UnitId> last;            // the last unit of the history
-  std::size_t remaining = 0;             // instances not done
+  std::size_t remaining = 0;             // instances needed and not done
 
   [[nodiscard]] bool complete() const { return remaining == 0; }
 };

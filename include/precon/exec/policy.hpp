@@ -44,6 +44,7 @@ class PolicyCursor {
     [[nodiscard]] virtual bool complete() const = 0;
     [[nodiscard]] virtual std::optional<Option> unplanned(UnitId unit,
                                                           std::string& broken) const;
+    [[nodiscard]] virtual bool carries_on() const { return false; }
   };
 
   explicit PolicyCursor(std::unique_ptr<State> state);
@@ -67,6 +68,10 @@ class PolicyCursor {
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit, std::string& broken) const {
     return state_->unplanned(unit, broken);
   }
+  // Whether a helper may interrupt a generalized behavior in progress: the
+  // session then warns, counts the behavior as done short and carries on.
+  // Imitate does not: no demonstration broke one.
+  [[nodiscard]] bool carries_on() const { return state_->carries_on(); }
 
  private:
   std::unique_ptr<State> state_;

@@ -96,6 +96,10 @@ class Session {
   [[nodiscard]] std::uint64_t seed() const { return seed_; }
 
  private:
+  [[nodiscard]] bool continues(const MemberRef& where) const;
+  [[nodiscard]] std::string chain(UnitId unit) const;
+  void interrupt(const Step& step, Actor actor, const MemberRef& where);
+  bool start(const Step& step, Actor actor, const MemberRef& where);
   void start_unit(const Option& option);
   void apply(const Step& step);
   // Moves past members that are done (or cannot be completed exactly), and

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -19,6 +20,11 @@ namespace precon {
 // START -> every instance with no predecessor, every instance with no
 // successor -> END. {"nodes": [...], "edges": [["START", "a"], ...]}.
 [[nodiscard]] nlohmann::json precedence_graph_json(const Constraints& c);
+// The same with "members": each generalized behavior's node and the steps it
+// is made of, in order ({"W+T": ["W", "T"]}), so that the graph can be
+// compared over single steps (expand_members).
+[[nodiscard]] nlohmann::json precedence_graph_json(const Model& model,
+                                                   const Constraints& c);
 // The same graph in Graphviz DOT (render it with `dot -Tsvg`).
 [[nodiscard]] std::string precedence_graph_dot(const Constraints& c,
                                                const std::string& title);
@@ -43,6 +49,15 @@ struct GraphComparison {
 // and what is wrong. Duplicate edges count once.
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> read_task_graph(
     const nlohmann::json& graph, const std::string& file);
+// A task graph's "members" (empty when it has none); throws InputError when
+// it is not an object of non-empty string lists.
+[[nodiscard]] std::map<std::string, std::vector<std::string>> read_task_graph_members(
+    const nlohmann::json& graph, const std::string& file);
+// The edges over single steps: a node with members becomes the chain of its
+// members, entered at the first and left at the last.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> expand_members(
+    const std::vector<std::pair<std::string, std::string>>& edges,
+    const std::map<std::string, std::vector<std::string>>& members);
 [[nodiscard]] GraphComparison compare_graphs(
     const std::vector<std::pair<std::string, std::string>>& learned,
     const std::vector<std::pair<std::string, std::string>>& reference);

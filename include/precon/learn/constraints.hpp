@@ -17,13 +17,28 @@ namespace precon {
 
 using InstanceId = std::size_t;  // index into Constraints::instances()
 
-// The k-th occurrence of a unit: "St#2", or "B" when B is done only once.
+// The k-th occurrence of a unit: "St#2", or "B" when no demonstration does B
+// more than once.
 struct Instance {
   std::string id;
   UnitId unit = 0;
-  std::size_t occurrence = 1;      // k, 1-based
-  std::vector<Amount> totals;      // target amount per member
-  std::size_t demonstrations = 0;  // how many demonstrations contain it
+  std::size_t occurrence = 1;         // k, 1-based
+  std::vector<Amount> totals;         // target amount per member: the most common
+  std::vector<Amount> lowest;         // per member, the smallest total seen
+  std::vector<Amount> highest;        // per member, the largest total seen
+  std::size_t demonstrations = 0;     // how many demonstrations contain it (its support)
+  bool required = false;              // every demonstration contains it
+  bool planned = false;               // the planner does it (docs/constraints.md)
+  std::optional<std::size_t> choice;  // index into Constraints::choices()
+};
+
+// An exclusive choice, "L or M": optional units done once that never occur
+// in the same demonstration and fill the same place (the same required
+// instances around them). The planner does the most common one.
+struct Choice {
+  std::vector<InstanceId> options;  // ascending
+  std::size_t demonstrations = 0;   // demonstrations with one of them
+  bool required = false;            // every demonstration has one of them
 };
 
 // `before` must come before `after` (generalization 1.3.1).
@@ -33,6 +48,9 @@ struct Precedence {
   std::size_t holds = 0;     // demonstrations where before comes first
   std::size_t together = 0;  // demonstrations containing both
   std::size_t adjacent = 0;  // demonstrations where before is immediately before
+  // The posterior probability that the order is required rather than a
+  // habit (docs/constraints.md, "Evidence"); 1 for U#1 before U#2.
+  double strength = 1;
 
   [[nodiscard]] Amount support() const;  // holds / together
 };
@@ -43,14 +61,23 @@ struct FixedPosition {
   std::size_t position = 0;  // 1-based, in aggregated steps
 };
 
+// The default --confidence: an order is required when the posterior
+// probability that it is more than a habit is at least this.
+inline const Amount kDefaultConfidence{19, 25};
+
 struct ConstraintOptions {
   // The fraction of co-occurring demonstrations that must agree on an order
-  // for it to become a precedence (1 = all of them).
+  // for it to become a candidate precedence (1 = all of them).
   Amount order_support{1};
+  // The strength a candidate needs to be required (0 < C <= 1); weaker
+  // candidates are habits: preferred by the planner, notes in check.
+  Amount confidence = kDefaultConfidence;
 };
 
 // Parses --order-support ("0.8", "4/5"); throws Error unless 0 < S <= 1.
 [[nodiscard]] Amount parse_order_support(const std::string& text);
+// Parses --confidence ("0.95", "19/20"); throws Error unless 0 < C <= 1.
+[[nodiscard]] Amount parse_confidence(const std::string& text);
 
 class Constraints {
  public:
@@ -61,21 +88,51 @@ class Constraints {
   [[nodiscard]] const Instance& instance(InstanceId id) const {
     return instances_.at(id);
   }
-  // How many times each unit is done (0 for none).
+  // How many times each unit is done: the most common count among the
+  // demonstrations that do it (0 for none). The planner's target.
   [[nodiscard]] std::size_t count(UnitId unit) const { return counts_.at(unit); }
+  // The fewest and most times a demonstration does it (min 0 when some
+  // demonstration does not); instances exist up to max_count.
+  [[nodiscard]] std::size_t min_count(UnitId unit) const { return min_counts_.at(unit); }
+  [[nodiscard]] std::size_t max_count(UnitId unit) const {
+    return by_unit_.at(unit).size();
+  }
+  [[nodiscard]] const std::vector<Choice>& choices() const { return choices_; }
+  // "L or M".
+  [[nodiscard]] std::string describe(const Choice& choice) const;
   // The k-th (1-based) occurrence of a unit, when it is a kept instance.
   [[nodiscard]] std::optional<InstanceId> instance_of(UnitId unit,
                                                       std::size_t occurrence) const;
   // Aggregated steps an instance takes: its unit's member count.
   [[nodiscard]] std::size_t size(InstanceId id) const;
 
-  // Every kept precedence (not reduced), ordered by (before, after).
+  // Every required precedence (not reduced), ordered by (before, after):
+  // the candidates whose strength reaches the confidence, and what they imply.
   [[nodiscard]] const std::vector<Precedence>& precedence() const { return precedence_; }
+  // The candidates below the confidence: orders the demonstrations kept that
+  // may be habits. Strongest first.
+  [[nodiscard]] const std::vector<Precedence>& habitual() const { return habitual_; }
+  // The candidates whose strength is least decided (closest to 1/2 among
+  // those between 1 - C and C), least sure first; at most `limit`.
+  [[nodiscard]] std::vector<Precedence> uncertain(std::size_t limit = 5) const;
   // The transitive reduction of precedence(): what explain and graph show.
   [[nodiscard]] std::vector<Precedence> reduction() const;
-  // Pairs that held but were dropped to break a cycle, in the order dropped.
+  // Candidates left out because, with the stronger ones, they would close a
+  // cycle or imply an order the demonstrations contradict; in the order dropped.
   [[nodiscard]] const std::vector<Precedence>& dropped() const { return dropped_; }
   [[nodiscard]] bool precedes(InstanceId before, InstanceId after) const;
+  // The counts and strength of any pair (strength 0 when it is no candidate).
+  [[nodiscard]] const Precedence& pair(InstanceId before, InstanceId after) const {
+    return pairs_.at(before).at(after);
+  }
+  // The strength of a pattern every one of `kept_by` demonstrations kept
+  // when nothing says how likely it is by chance: Laplace's rule of
+  // succession, (h + 1) / (h + 2).
+  [[nodiscard]] static double pattern_strength(std::size_t kept_by);
+  // A strict sequence (one generalized behavior: its members done together)
+  // and a fixed position are each one such pattern.
+  [[nodiscard]] double sequence_strength(UnitId unit) const;
+  [[nodiscard]] double fixed_strength(const FixedPosition& f) const;
   // The same relation as adjacency lists, ascending: the instances that must
   // come directly before (after) `id`. The planner walks these instead of
   // testing every pair with precedes().
@@ -100,25 +157,34 @@ class Constraints {
     return demonstrations_;
   }
   [[nodiscard]] const Amount& order_support() const { return order_support_; }
+  [[nodiscard]] const Amount& confidence() const { return confidence_; }
 
   // "Sa before E".
   [[nodiscard]] std::string describe(const Precedence& p) const;
 
  private:
   void learn_instances(const Model& model);
+  void learn_choices(const Model& model);
+  void plan_instances();
   void learn_precedence(const Model& model);
-  void break_cycles();
+  void close_consistently(std::vector<Precedence> candidates);
+  void weigh_evidence();
   void index_precedence();
   void learn_fixed_positions(const Model& model);
   void classify(const Model& model);
 
   std::vector<Instance> instances_;
-  std::vector<std::size_t> counts_;               // per unit
+  std::vector<std::size_t> counts_;      // per unit
+  std::vector<std::size_t> min_counts_;  // per unit
+  std::vector<Choice> choices_;
   std::vector<std::vector<InstanceId>> by_unit_;  // per unit, by occurrence
   std::vector<std::size_t> unit_sizes_;           // per unit
   std::vector<Precedence> precedence_;
   std::vector<Precedence> dropped_;
-  std::vector<std::vector<bool>> precedes_;            // [before][after]
+  std::vector<Precedence> habitual_;
+  std::vector<std::vector<Precedence>> pairs_;         // [x][y]: the counts of every pair
+  std::vector<std::vector<bool>> order_;               // the candidates, closed
+  std::vector<std::vector<bool>> precedes_;            // [before][after]: required
   std::vector<std::vector<InstanceId>> predecessors_;  // per instance, ascending
   std::vector<std::vector<InstanceId>> successors_;    // per instance, ascending
   std::vector<FixedPosition> fixed_;
@@ -126,6 +192,7 @@ class Constraints {
   std::string class_;
   std::vector<std::string> parts_;
   Amount order_support_{1};
+  Amount confidence_ = kDefaultConfidence;
 };
 
 }  // namespace precon

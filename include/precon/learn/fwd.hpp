@@ -22,6 +22,7 @@ class PrefixIndex;
 class Model;
 class Constraints;
 struct ConstraintOptions;
+struct MemberRef;
 
 // From the task layer, which learning reads.
 class EventLog;

@@ -39,4 +39,8 @@ class Catalogue {
   StringMap<std::size_t> index_;
 };
 
+// "5 times", "2.5 cups", "1 tsp": an amount in a behavior's unit;
+// abbreviations (no vowel, or under three letters) stay as they are.
+[[nodiscard]] std::string format_quantity(const Amount& amount, const std::string& unit);
+
 }  // namespace precon

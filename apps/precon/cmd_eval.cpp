@@ -1,0 +1,82 @@
+// precon eval TASK|MODEL: leave-one-demonstration-out on the user's own
+// data, and a learning curve: has the user shown enough? (docs/cli.md)
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+#include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
+#include "precon/exec/evaluate.hpp"
+#include "precon/io/eval_output.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon::cli {
+namespace {
+
+struct EvalOptions {
+  std::string source;
+  std::string format;
+  std::string order_support;
+  std::string confidence;
+};
+
+// "eval: 12/71 models learned" on one line of stderr, overwritten, and
+// cleared when done (or on an error), so that stdout and the error message
+// are left as they would be without it. Only on a terminal: a log or a pipe
+// gets nothing.
+class Progress {
+ public:
+  Progress() : on_terminal_(::isatty(STDERR_FILENO) == 1) {}
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  ~Progress() { clear(); }
+
+  void show(std::size_t done, std::size_t total) {
+    if (!on_terminal_) return;
+    std::fprintf(stderr, "\r\033[Keval: %zu/%zu models learned", done, total);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+
+  void clear() {
+    if (!shown_) return;
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool on_terminal_;
+  bool shown_ = false;
+};
+
+void run_eval(const EvalOptions& opt) {
+  auto model = load(opt.source);
+  EvaluateOptions options;
+  options.constraints = constraint_options(opt.order_support, opt.confidence);
+  Progress progress;
+  options.progress = [&progress](std::size_t done, std::size_t total) {
+    progress.show(done, total);
+  };
+  EvaluationReport report = evaluate(*model, options);
+  progress.clear();
+  emit(opt.format == "json" ? eval_json(report).dump(2) + "\n" : eval_text(report));
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto opt = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "Leave one demonstration out: does a model learned from the others accept it "
+      "(per mode), what rejected it, and a learning curve: have you shown enough?");
+  add_source_option(*cmd, opt->source);
+  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
+  cmd->callback([opt] { run_eval(*opt); });
+}
+
+}  // namespace precon::cli

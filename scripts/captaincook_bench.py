@@ -1,0 +1,875 @@
+#!/usr/bin/python3
+"""precon on real cooking recordings: the CaptainCook4D development half.
+
+Runs the two measurements of bench/data/captaincook4d-dev/README.md on precon
+and on the README's baselines (computed here, in Python, and checked against
+the README's figures):
+
+1. Task graph: learn from the first k normal recordings of a recipe
+   (k = 1, 3, 5, all), `precon graph TASK --precedence --format json`, and
+   compare its edges over steps (START and END included) with the annotated
+   task graph: precision, recall, F1 per recipe, macro-averaged.
+2. Mistake detection: check every recording (learned from the recipe's normal
+   recordings, the checked one left out when it is normal) with
+   `precon check TASK --file F --mode MODE --format json`; flagged when `ok`
+   is false; a mistake when `order_error` or `missing_step`. Precision,
+   recall, F1 and the false-alarm rate (flagged normal recordings / normal
+   recordings), pooled over all recordings of all recipes.
+
+Usage:
+  /usr/bin/python3 scripts/captaincook_bench.py --precon build/precon
+      [--data DIR] [--short] [--confidence C ...] [--modes imitate generalize]
+      [--json OUT.json] [--markdown OUT.md] [--plot-data OUT.dat] [--workdir DIR]
+
+Standard library only. Exit 0 on success, 2 for bad input (no binary, no
+data, a malformed recipe file, a --confidence precon rejects), 1 when a precon
+call fails or prints something unexpected.
+"""
+
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_DATA = ROOT / "bench" / "data" / "captaincook4d-dev"
+SHORT_RECIPE = "tomatomozzarellasalad"  # the fewest steps (9) of the 12
+KS_FULL = [1, 3, 5, "all"]
+KS_SHORT = [1, 3, "all"]
+MODES = ("imitate", "generalize")
+THRESHOLD = "0.5"
+CALL_TIMEOUT = 300  # seconds per precon call
+
+# The README's figures for the 12 recipes of the development half.
+README_RECIPES = frozenset({
+    "blenderbananapancakes", "broccolistirfry", "capresebruschetta", "coffee",
+    "dressedupmeatballs", "microwaveeggsandwich", "microwavemugpizza",
+    "panfriedtofu", "ramen", "scrambledeggs", "spicytunaavocadowraps",
+    "tomatomozzarellasalad"})
+README_GRAPH_F1 = {1: 52.3, 3: 74.2, 5: 82.5, "all": 83.6}
+README_DETECTION = {"annotated_graph": (93.9, 9.1), "always_before": (80.2, 42.0)}
+
+
+class BenchError(Exception):
+    code = 1
+
+
+class InputError(BenchError):
+    code = 2
+
+
+class PreconFailed(BenchError):
+    code = 1
+
+
+# ----------------------------------------------------------------------------
+# Data
+
+def load_recipe(path):
+    """One recipe file, validated: ids as ints, END = the largest id."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            d = json.load(f)
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: cannot read a recipe: {e}") from e
+    try:
+        steps = {int(k): str(v) for k, v in d["steps"].items()}
+        end = max(steps)
+        if 0 not in steps or len(steps) < 3:
+            raise ValueError("steps must have 0 (START), END and at least one step")
+
+        def recording(r, erroneous):
+            seq = [int(s) for s in r["steps"]]
+            if any(s <= 0 or s >= end or s not in steps for s in seq):
+                raise ValueError(f"recording {r['recording']}: a step that is not a step id")
+            if len(set(seq)) != len(seq):
+                raise ValueError(f"recording {r['recording']}: a step twice")
+            if not seq:
+                raise ValueError(f"recording {r['recording']}: no steps")
+            out = {"recording": str(r["recording"]), "steps": seq}
+            if erroneous:
+                out["mistake"] = bool(r["order_error"]) or bool(r["missing_step"])
+                out["order_error"] = bool(r["order_error"])
+                out["missing_step"] = bool(r["missing_step"])
+            return out
+
+        recipe = {
+            "recipe": str(d["recipe"]),
+            "steps": steps,
+            "end": end,
+            "edges": sorted({(int(a), int(b)) for a, b in d["edges"]}),
+            "normal": [recording(r, False) for r in d["normal"]],
+            "errors": [recording(r, True) for r in d["errors"]],
+        }
+        if not recipe["normal"]:
+            raise ValueError("no normal recordings")
+        if not re.fullmatch(r"[A-Za-z0-9_]+", recipe["recipe"]):
+            raise ValueError(f"recipe name {recipe['recipe']!r}: letters, digits and _ only")
+    except (KeyError, TypeError, ValueError) as e:
+        raise InputError(f"{path}: not a recipe file of the expected form: {e}") from e
+    return recipe
+
+
+def load_data(data_dir, short):
+    data_dir = Path(data_dir)
+    if not data_dir.is_dir():
+        raise InputError(f"{data_dir}: no such data directory")
+    files = sorted(p for p in data_dir.glob("*.json"))
+    if not files:
+        raise InputError(f"{data_dir}: no recipe files (*.json)")
+    if short:
+        pick = [p for p in files if p.stem == SHORT_RECIPE]
+        files = pick or files[:1]
+    return [load_recipe(p) for p in files]
+
+
+# ----------------------------------------------------------------------------
+# Conversion to a precon task
+
+def behavior(step):
+    """Step id 7 -> behavior s7 (letters, digits, _; starting with a letter)."""
+    return f"s{step}"
+
+
+def step_of(name):
+    m = re.fullmatch(r"s([0-9]+)", name)
+    if not m:
+        raise PreconFailed(f"unexpected behavior name {name!r} in precon's output")
+    return int(m.group(1))
+
+
+def demonstration(steps):
+    return " ".join(f"{behavior(s)}(1)" for s in steps)
+
+
+def yaml_string(text):
+    # A JSON string is a valid YAML double-quoted scalar (YAML 1.2 is a
+    # superset of JSON): quotes, backslashes, ':' and '#' are all safe.
+    return json.dumps(text, ensure_ascii=False)
+
+
+def task_yaml(recipe, recordings, title):
+    """The task file: every step of the recipe in the catalogue (named by its
+    description), one demonstration per recording, threshold 0.5."""
+    lines = [
+        "# Generated by scripts/captaincook_bench.py from CaptainCook4D "
+        "(Peddi et al., NeurIPS 2024 D&B; MIT).",
+        f"name: {yaml_string(title)}",
+        f"threshold: {THRESHOLD}",
+        "behaviors:",
+    ]
+    for s in range(1, recipe["end"]):
+        if s in recipe["steps"]:
+            lines.append(f"  {behavior(s)}: {{name: {yaml_string(recipe['steps'][s])}, amounts: [1]}}")
+    lines.append("demonstrations:")
+    for r in recordings:
+        lines.append(f"  - {yaml_string(demonstration(r['steps']))}")
+    return "\n".join(lines) + "\n"
+
+
+def parse_task_yaml(text):
+    """Reads back what task_yaml writes (that subset of YAML only): the
+    threshold, the catalogue {step: description} and the demonstrations as
+    lists of step ids. For the round-trip test."""
+    catalogue, demos, threshold, section = {}, [], None, None
+    for line in text.splitlines():
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        if not line.startswith(" "):
+            key, _, value = line.partition(":")
+            section = key
+            if key == "threshold":
+                threshold = value.strip()
+            continue
+        if section == "behaviors":
+            m = re.fullmatch(r"  (s[0-9]+): \{name: (\".*\"), amounts: \[1\]\}", line)
+            catalogue[step_of(m.group(1))] = json.loads(m.group(2))
+        elif section == "demonstrations":
+            m = re.fullmatch(r"  - (\".*\")", line)
+            demo = []
+            for tok in json.loads(m.group(1)).split():
+                mm = re.fullmatch(r"(s[0-9]+)\(1\)", tok)
+                demo.append(step_of(mm.group(1)))
+            demos.append(demo)
+    return {"threshold": threshold, "catalogue": catalogue, "demonstrations": demos}
+
+
+# ----------------------------------------------------------------------------
+# Running precon
+
+class Precon:
+    def __init__(self, path, workdir):
+        self.path = str(path)
+        self.workdir = Path(workdir)
+        self.calls = 0
+        self.seconds = 0.0
+
+    def run(self, args, what):
+        """precon ARGS; its stdout. A nonzero exit raises PreconFailed."""
+        cmd = [self.path] + [str(a) for a in args]
+        t0 = time.monotonic()
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=CALL_TIMEOUT,
+                               encoding="utf-8", errors="replace")
+        except FileNotFoundError as e:
+            raise InputError(f"{self.path}: cannot run precon: {e.strerror}") from e
+        except PermissionError as e:
+            raise InputError(f"{self.path}: cannot run precon: {e.strerror}") from e
+        except OSError as e:
+            raise InputError(f"{self.path}: cannot run precon: {e}") from e
+        except subprocess.TimeoutExpired as e:
+            raise PreconFailed(f"{what}: precon took more than {CALL_TIMEOUT} s: "
+                               f"{' '.join(cmd)}") from e
+        finally:
+            self.calls += 1
+            self.seconds += time.monotonic() - t0
+        if p.returncode != 0:
+            err = PreconFailed(f"{what}: precon exited with {p.returncode}: {' '.join(cmd)}\n"
+                               f"  {p.stderr.strip() or '(nothing on stderr)'}")
+            err.returncode = p.returncode
+            err.stderr = p.stderr
+            raise err
+        return p.stdout
+
+    def json(self, args, what):
+        out = self.run(args, what)
+        try:
+            return json.loads(out)
+        except ValueError as e:
+            raise PreconFailed(f"{what}: precon did not print JSON ({e}): {out[:200]!r}") from e
+
+    def version(self):
+        return self.run(["--version"], "precon --version").strip()
+
+    def write(self, relpath, text):
+        path = self.workdir / relpath
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        return path
+
+
+def confidence_args(confidence):
+    return [] if confidence is None else ["--confidence", confidence]
+
+
+UNSUPPORTED = re.compile(r"not expected|unknown option|unrecognized|not recognized|"
+                         r"no such option|not implemented|not supported", re.I)
+
+
+def probe_confidence(precon, recipe, confidence):
+    """None when `graph` and `check` accept --confidence C; otherwise why not
+    (precon does not know the flag). A value precon rejects is bad input."""
+    task = precon.write(f"probe/{recipe['recipe']}.yaml",
+                        task_yaml(recipe, recipe["normal"], "probe"))
+    line = precon.write("probe/check.txt", demonstration(recipe["normal"][0]["steps"]) + "\n")
+    for args in (["graph", task, "--precedence", "--format", "json"],
+                 ["check", task, "--file", line, "--format", "json"]):
+        try:
+            precon.run(args + confidence_args(confidence), "probe --confidence")
+        except PreconFailed as e:
+            stderr = getattr(e, "stderr", "")
+            if UNSUPPORTED.search(stderr or ""):
+                precon.run(args, "probe without --confidence")  # the rest works
+                return (f"precon {args[0]} does not accept --confidence "
+                        f"(not implemented yet?): {stderr.strip()}")
+            raise InputError(f"--confidence {confidence}: precon {args[0]} rejects it:\n"
+                             f"  {(stderr or '').strip()}") from e
+    return None
+
+
+# ----------------------------------------------------------------------------
+# Graphs and metrics
+
+def reachable_without(adj, a, b):
+    """Is b reachable from a without the direct edge a -> b?"""
+    stack, seen = [v for v in adj.get(a, ()) if v != b], set()
+    while stack:
+        u = stack.pop()
+        if u == b:
+            return True
+        if u in seen:
+            continue
+        seen.add(u)
+        stack.extend(adj.get(u, ()))
+    return False
+
+
+def transitive_reduction(rel):
+    adj = {}
+    for a, b in rel:
+        adj.setdefault(a, set()).add(b)
+    return {(a, b) for a, b in rel if not reachable_without(adj, a, b)}
+
+
+def with_terminals(nodes, edges, end):
+    """START (0) before every node without a predecessor, END after every
+    node without a successor."""
+    out = set(edges)
+    has_pred = {b for _, b in edges}
+    has_succ = {a for a, _ in edges}
+    for n in nodes:
+        if n not in has_pred:
+            out.add((0, n))
+        if n not in has_succ:
+            out.add((n, end))
+    return out
+
+
+def always_before(recordings):
+    """(steps seen, {(x, y)}: x came first in every recording with both; they
+    co-occur at least once)."""
+    positions = [{s: i for i, s in enumerate(r)} for r in recordings]
+    seen = sorted({s for r in recordings for s in r})
+    rel = set()
+    for x in seen:
+        for y in seen:
+            if x != y:
+                both = [p for p in positions if x in p and y in p]
+                if both and all(p[x] < p[y] for p in both):
+                    rel.add((x, y))
+    return seen, rel
+
+
+def always_before_graph(recordings, end):
+    """The README's "always before" task graph: over the steps seen,
+    transitively reduced, with START and END."""
+    seen, rel = always_before(recordings)
+    return with_terminals(seen, transitive_reduction(rel), end)
+
+
+def prf(learned, reference):
+    """Precision, recall, F1 (in %) of two edge sets; None when undefined."""
+    learned, reference = set(learned), set(reference)
+    m = len(learned & reference)
+    p = 100.0 * m / len(learned) if learned else None
+    r = 100.0 * m / len(reference) if reference else None
+    f = 100.0 * 2 * m / (len(learned) + len(reference)) if learned or reference else None
+    return {"precision": p, "recall": r, "f1": f, "matched": m,
+            "learned_edges": len(learned), "reference_edges": len(reference)}
+
+
+def mean(values):
+    values = [v for v in values if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def node_steps(name, members, end):
+    """A node of precon's task graph as the list of step ids it covers."""
+    if name == "START":
+        return [0]
+    if name == "END":
+        return [end]
+    if members and name in members:
+        parts = list(members[name])
+    else:
+        # A generalized behavior is `s1+s2+s3`; an instance `U#k` (not in
+        # this data: no step is done twice) keeps the unit's name.
+        parts = name.split("#")[0].split("+")
+    if not parts:
+        raise PreconFailed(f"precon's task graph has a node with no members: {name!r}")
+    return [step_of(p.split("#")[0]) for p in parts]
+
+
+def precon_graph_edges(graph, end):
+    """Step edges of `precon graph --precedence --format json`: a unit node
+    becomes the chain of its members (incoming edges to the first, outgoing
+    from the last). Also what it shows: units, steps covered."""
+    try:
+        nodes, edges = graph["nodes"], graph["edges"]
+        members = graph.get("members") or {}
+        cover = {n: node_steps(n, members, end) for n in nodes}
+        out = set()
+        for chain in cover.values():
+            out.update(zip(chain, chain[1:]))
+        for a, b in edges:
+            if a not in cover or b not in cover:
+                raise PreconFailed(f"precon's task graph has an edge to an unlisted node: {a} -> {b}")
+            out.add((cover[a][-1], cover[b][0]))
+    except (KeyError, TypeError, ValueError) as e:
+        raise PreconFailed(f"precon's task graph is not {{nodes, edges}}: {e}") from e
+    out = {(a, b) for a, b in out if a != b}
+    units = sorted(n for n, c in cover.items() if len(c) > 1)
+    steps = sorted({s for c in cover.values() for s in c} - {0, end})
+    return out, {"units": units, "steps": steps,
+                 "reduced": transitive_reduction(out) == out}
+
+
+def measure_graphs(recipes, ks, precon, confidences):
+    """Measurement 1. {setting: {k: {"recipes": {...}, macro averages}}}."""
+    results = {"always_before": {}}
+    for c in confidences:
+        results[setting_name(None, c)] = {}
+    for k in ks:
+        per = {name: {} for name in results}
+        for recipe in recipes:
+            n = len(recipe["normal"]) if k == "all" else min(k, len(recipe["normal"]))
+            train = recipe["normal"][:n]
+            ref = set(recipe["edges"])
+            end = recipe["end"]
+            ab = prf(always_before_graph([r["steps"] for r in train], end), ref)
+            ab["k"] = n
+            per["always_before"][recipe["recipe"]] = ab
+            if precon is None:
+                continue
+            task = precon.write(f"{recipe['recipe']}/graph_k{k}.yaml",
+                                task_yaml(recipe, train, f"{recipe['recipe']}, first {n} normal recordings"))
+            seen = {s for r in train for s in r["steps"]}
+            for c in confidences:
+                graph = precon.json(["graph", task, "--precedence", "--format", "json"]
+                                    + confidence_args(c),
+                                    f"{recipe['recipe']}, k = {k}: precon graph")
+                edges, shown = precon_graph_edges(graph, end)
+                m = prf(edges, ref)
+                m["k"] = n
+                m["units"] = shown["units"]
+                m["not_in_graph"] = sorted(seen - set(shown["steps"]))
+                m["reduced"] = shown["reduced"]
+                per[setting_name(None, c)][recipe["recipe"]] = m
+        for name, rs in per.items():
+            if rs:
+                results[name][k] = {
+                    "precision": mean(r["precision"] for r in rs.values()),
+                    "recall": mean(r["recall"] for r in rs.values()),
+                    "f1": mean(r["f1"] for r in rs.values()),
+                    "recipes": rs,
+                }
+    return {name: r for name, r in results.items() if r}
+
+
+def setting_name(mode, confidence):
+    name = "precon" if mode is None else f"precon {mode}"
+    return name if confidence is None else f"{name} --confidence {confidence}"
+
+
+# ----------------------------------------------------------------------------
+# Mistake detection
+
+def check_items(recipe):
+    """(training recordings, checked recording, is normal) for every recording."""
+    normal = recipe["normal"]
+    for i, r in enumerate(normal):
+        yield normal[:i] + normal[i + 1:], r, True
+    for r in recipe["errors"]:
+        yield normal, r, False
+
+
+def annotated_predecessors(recipe):
+    """The annotated graph's predecessors of each step, over the steps that
+    some recording of the recipe contains: a step nobody did
+    (dressedupmeatballs 5 and 8) is left out and its edges bridged (7 -> 8 ->
+    5 -> 14 becomes 7 -> 14). START is no constraint."""
+    done = {s for r in recipe["normal"] + recipe["errors"] for s in r["steps"]}
+    preds = {}
+    for a, b in recipe["edges"]:
+        preds.setdefault(b, set()).add(a)
+
+    def effective(s, visiting):
+        out = set()
+        for p in preds.get(s, ()):
+            if p == 0 or p in visiting:
+                continue
+            if p in done:
+                out.add(p)
+            else:
+                out |= effective(p, visiting | {p})
+        return out
+
+    return {s: effective(s, {s}) for s in done}, done
+
+
+def annotated_flag(preds, required, steps):
+    """Flag a step whose predecessors were not all done before it, or a
+    finished recording that lacks a step."""
+    done = set()
+    for s in steps:
+        if preds.get(s, set()) - done:
+            return True
+        done.add(s)
+    return bool(required - done)
+
+
+def always_before_flag(train, steps):
+    """Flag a pair done against "always before", or a step seen in every
+    training recording missing."""
+    _, rel = always_before(train)
+    required = set(train[0]).intersection(*train[1:]) if train else set()
+    pos = {s: i for i, s in enumerate(steps)}
+    if any(x in pos and y in pos and pos[y] < pos[x] for x, y in rel):
+        return True
+    return bool(required - set(pos))
+
+
+def detection_metrics(outcomes):
+    """outcomes: [(flagged, mistake, normal)] -> pooled metrics in %."""
+    tp = sum(1 for f, m, _ in outcomes if f and m)
+    fp = sum(1 for f, m, _ in outcomes if f and not m)
+    fn = sum(1 for f, m, _ in outcomes if not f and m)
+    normal = [f for f, _, n in outcomes if n]
+    return {
+        "precision": 100.0 * tp / (tp + fp) if tp + fp else None,
+        "recall": 100.0 * tp / (tp + fn) if tp + fn else None,
+        "f1": 100.0 * 2 * tp / (2 * tp + fp + fn) if tp + fp + fn else None,
+        "false_alarm_rate": 100.0 * sum(normal) / len(normal) if normal else None,
+        "tp": tp, "fp": fp, "fn": fn, "tn": len(outcomes) - tp - fp - fn,
+        "flagged_normal": sum(normal), "normal": len(normal), "recordings": len(outcomes),
+    }
+
+
+def detect_baselines(recipes):
+    out = {}
+    for name in ("annotated_graph", "always_before"):
+        pooled, per = [], {}
+        for recipe in recipes:
+            preds, required = annotated_predecessors(recipe)
+            rows = []
+            for train, r, is_normal in check_items(recipe):
+                if name == "annotated_graph":
+                    flagged = annotated_flag(preds, required, r["steps"])
+                else:
+                    flagged = always_before_flag([t["steps"] for t in train], r["steps"])
+                rows.append((flagged, r.get("mistake", False), is_normal))
+            pooled += rows
+            per[recipe["recipe"]] = detection_metrics(rows)
+        out[name] = dict(detection_metrics(pooled), recipes=per)
+    return out
+
+
+def check_reports(precon, task, recordings, mode, confidence, what):
+    """precon check --file: {recording: report}."""
+    lines = precon.write(task.with_suffix(".txt").relative_to(precon.workdir),
+                         "".join(demonstration(r["steps"]) + "\n" for r in recordings))
+    reports = precon.json(["check", task, "--file", lines, "--mode", mode, "--format", "json"]
+                          + confidence_args(confidence), what)
+    if isinstance(reports, dict):
+        reports = [reports]
+    if not isinstance(reports, list) or len(reports) != len(recordings):
+        raise PreconFailed(f"{what}: expected {len(recordings)} reports, got "
+                           f"{len(reports) if isinstance(reports, list) else type(reports).__name__}")
+    out = {}
+    for i, (rep, r) in enumerate(zip(reports, recordings)):
+        line = rep.get("line", i + 1) if isinstance(rep, dict) else None
+        if not isinstance(rep, dict) or "ok" not in rep or line != i + 1:
+            raise PreconFailed(f"{what}: report {i + 1} has no `ok` or the wrong `line`: {rep!r:.200}")
+        out[r["recording"]] = rep
+    return out
+
+
+def detect_precon(recipes, precon, mode, confidence):
+    pooled, per, flagged_at = [], {}, {}
+    for recipe in recipes:
+        name = recipe["recipe"]
+        tag = "" if confidence is None else f"_c{confidence}"
+        reports = {}
+        for i, r in enumerate(recipe["normal"]):
+            train = recipe["normal"][:i] + recipe["normal"][i + 1:]
+            task = precon.write(f"{name}/check_without_{r['recording']}{tag}_{mode}.yaml",
+                                task_yaml(recipe, train, f"{name}, normal recordings but {r['recording']}"))
+            reports.update(check_reports(precon, task, [r], mode, confidence,
+                                         f"{name}, {r['recording']} left out: precon check --mode {mode}"))
+        if recipe["errors"]:
+            task = precon.write(f"{name}/check_errors{tag}_{mode}.yaml",
+                                task_yaml(recipe, recipe["normal"], f"{name}, all normal recordings"))
+            reports.update(check_reports(precon, task, recipe["errors"], mode, confidence,
+                                         f"{name}, erroneous recordings: precon check --mode {mode}"))
+        rows = []
+        for _, r, is_normal in check_items(recipe):
+            rep = reports[r["recording"]]
+            flagged = rep["ok"] is False
+            rows.append((flagged, r.get("mistake", False), is_normal))
+            if flagged and is_normal:
+                flagged_at.setdefault(name, []).append(
+                    {"recording": r["recording"], "first_error": rep.get("first_error"),
+                     "why": summarize_report(rep)})
+        pooled += rows
+        per[name] = detection_metrics(rows)
+    return dict(detection_metrics(pooled), recipes=per, false_alarms=flagged_at)
+
+
+def summarize_report(rep):
+    """A few words on why a report is not ok (for the false alarms list)."""
+    why = []
+    for b in rep.get("broken", []) or []:
+        why.append(f"{b.get('kind')}: {b.get('constraint')}")
+    if rep.get("missing"):
+        why.append("missing " + " ".join(map(str, rep["missing"])))
+    if rep.get("extra"):
+        why.append("extra " + " ".join(str(e.get("instance")) for e in rep["extra"]))
+    if rep.get("leaves"):
+        why.append(f"leaves: {rep['leaves']}" if not isinstance(rep["leaves"], dict)
+                   else "leaves: " + str(rep["leaves"].get("message", rep["leaves"])))
+    if not why and rep.get("complete") is False:
+        why.append("not complete")
+    return "; ".join(why)[:300]
+
+
+# ----------------------------------------------------------------------------
+# Output
+
+def fmt(v, width=5):
+    return f"{v:{width}.1f}" if isinstance(v, (int, float)) else f"{'n/a':>{width}}"
+
+
+def readme_check(value, expected):
+    if expected is None:
+        return ""
+    return "ok" if value is not None and round(value, 1) == expected else f"DIFFERS (README {expected})"
+
+
+def text_report(res):
+    out = []
+    meta = res["data"]
+    out.append(f"CaptainCook4D dev half: {meta['recipes']} recipe(s), {meta['normal']} normal and "
+               f"{meta['erroneous']} erroneous recordings ({meta['mistakes']} with an order or "
+               f"missing-step mistake)")
+    out.append(f"precon: {res.get('precon', {}).get('version', 'not run')}")
+    for s in res.get("skipped", []):
+        out.append(f"skipped: {s}")
+    out.append("")
+    out.append(f"1. Task graph: macro average over {meta['recipes']} recipe(s), %, "
+               f"START/END edges included")
+    g = res["graph"]
+    names = [n for n in g if n != "always_before"] + ["always_before"]
+    out.append(f"  {'k':>4}  {'learner':<34} {'P':>5} {'R':>5} {'F1':>5}  README F1")
+    for k in res["ks"]:
+        for n in names:
+            row = g[n].get(str(k)) or g[n].get(k)
+            if row is None:
+                continue
+            label = "always before (baseline)" if n == "always_before" else n
+            check = readme_check(row["f1"], res["readme"]["graph_f1"].get(str(k))) \
+                if n == "always_before" else ""
+            out.append(f"  {str(k):>4}  {label:<34} {fmt(row['precision'])} {fmt(row['recall'])} "
+                       f"{fmt(row['f1'])}  {check}")
+    out.append("")
+    out.append(f"2. Mistake detection: pooled over all {meta['normal'] + meta['erroneous']} recordings "
+               f"of {meta['recipes']} recipe(s), %")
+    out.append(f"  {'learner':<44} {'P':>5} {'R':>5} {'F1':>5} {'FA':>5}  "
+               f"{'TP':>3} {'FP':>3} {'FN':>3}  README F1 / FA")
+    d = res["detection"]
+    for n, row in d.items():
+        label = {"annotated_graph": "annotated graph (baseline)",
+                 "always_before": "always before, all-seen required (baseline)"}.get(n, n)
+        exp = res["readme"]["detection"].get(n)
+        check = ""
+        if exp:
+            ok = readme_check(row["f1"], exp[0]) == "ok" and readme_check(row["false_alarm_rate"], exp[1]) == "ok"
+            check = "ok" if ok else f"DIFFERS (README {exp[0]} / {exp[1]})"
+        out.append(f"  {label:<44} {fmt(row['precision'])} {fmt(row['recall'])} {fmt(row['f1'])} "
+                   f"{fmt(row['false_alarm_rate'])}  {row['tp']:>3} {row['fp']:>3} {row['fn']:>3}  {check}")
+    out.append("  (FA: false alarms, the % of normal recordings flagged; a mistake = order_error or "
+               "missing_step)")
+    if not res["readme"]["comparable"]:
+        out.append("  (README figures not compared: not the 12 recipes of the development half)")
+    notes = res.get("notes", [])
+    if notes:
+        out.append("")
+        out.append("Notes on precon's output:")
+        out += [f"  - {n}" for n in notes]
+    out.append("")
+    out.append(f"{res['run']['precon_calls']} precon calls, {res['run']['precon_seconds']:.1f} s in precon, "
+               f"{res['run']['seconds']:.1f} s in all")
+    return "\n".join(out) + "\n"
+
+
+def markdown_report(res):
+    meta = res["data"]
+    g, d = res["graph"], res["detection"]
+    names = [n for n in g if n != "always_before"] + ["always_before"]
+    label = {"always_before": "always before (baseline)"}
+    out = [f"Task graph (macro average over {meta['recipes']} recipes; F1, with precision / recall; %):",
+           "",
+           "| k | " + " | ".join(label.get(n, n) for n in names) + " |",
+           "|---|" + "---|" * len(names)]
+    for k in res["ks"]:
+        cells = []
+        for n in names:
+            row = g[n].get(str(k))
+            cells.append("" if row is None else
+                         f"{fmt(row['f1'], 0)} ({fmt(row['precision'], 0)} / {fmt(row['recall'], 0)})")
+        out.append(f"| {k} | " + " | ".join(cells) + " |")
+    out += ["", f"Mistake detection (pooled over all {meta['normal'] + meta['erroneous']} recordings "
+                f"of {meta['recipes']} recipes; %):", "",
+            "| learner | precision | recall | F1 | false alarms |", "|---|---|---|---|---|"]
+    dl = {"annotated_graph": "annotated task graph (baseline)",
+          "always_before": "always before, all-seen steps required (baseline)"}
+    for n, row in d.items():
+        out.append(f"| {dl.get(n, n)} | {fmt(row['precision'], 0)} | {fmt(row['recall'], 0)} | "
+                   f"{fmt(row['f1'], 0)} | {fmt(row['false_alarm_rate'], 0)} "
+                   f"({row['flagged_normal']}/{row['normal']}) |")
+    last = str(res["ks"][-1])
+    out += ["", f"Task graph F1 per recipe at k = {last}:", "",
+            "| recipe | " + " | ".join(label.get(n, n) for n in names) + " |",
+            "|---|" + "---|" * len(names)]
+    for recipe in sorted(g["always_before"][last]["recipes"]):
+        out.append(f"| {recipe} | " + " | ".join(
+            fmt(g[n][last]["recipes"][recipe]["f1"], 0) if last in g[n] else "" for n in names) + " |")
+    return "\n".join(out) + "\n"
+
+
+def plot_data(res):
+    out = ["# label false_alarm_rate recall  (mistake detection, %; scripts/captaincook_bench.py)"]
+    for n, row in res["detection"].items():
+        lab = re.sub(r"[^A-Za-z0-9_.]+", "_", n.replace("precon ", "precon_")).strip("_")
+        out.append(f"{lab} {fmt(row['false_alarm_rate'], 0).strip()} {fmt(row['recall'], 0).strip()}")
+    return "\n".join(out) + "\n"
+
+
+def write_output(path, text):
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as e:
+        raise InputError(f"{path}: cannot write: {e.strerror or e}") from e
+
+
+def keys_as_strings(obj):
+    if isinstance(obj, dict):
+        return {str(k): keys_as_strings(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [keys_as_strings(v) for v in obj]
+    return obj
+
+
+# ----------------------------------------------------------------------------
+
+def collect_notes(res):
+    """What precon's output showed that a reader of the figures should know."""
+    notes = []
+    for n, per_k in res["graph"].items():
+        if n == "always_before":
+            continue
+        for k, row in per_k.items():
+            missing = {r: m["not_in_graph"] for r, m in row["recipes"].items() if m["not_in_graph"]}
+            units = {r: m["units"] for r, m in row["recipes"].items() if m["units"]}
+            unreduced = [r for r, m in row["recipes"].items() if not m["reduced"]]
+            if missing:
+                total = sum(len(v) for v in missing.values())
+                notes.append(f"{n}, k = {k}: {total} step(s) seen in training missing from the graph "
+                             f"(relevance threshold 0.5) in {len(missing)} recipe(s)")
+            if units:
+                total = sum(len(v) for v in units.values())
+                example = next(iter(units.values()))[0]
+                notes.append(f"{n}, k = {k}: {total} generalized behavior(s) (e.g. {example}) in "
+                             f"{len(units)} recipe(s), expanded into chains")
+            if unreduced:
+                notes.append(f"{n}, k = {k}: the expanded graph is not transitively reduced in "
+                             f"{', '.join(unreduced)}")
+    return notes
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        description="precon on CaptainCook4D (development half): task graphs and mistake detection.")
+    ap.add_argument("--precon", required=True, help="the precon binary")
+    ap.add_argument("--data", default=str(DEFAULT_DATA), help="the recipe files (default %(default)s)")
+    ap.add_argument("--short", action="store_true",
+                    help=f"one recipe ({SHORT_RECIPE}), k = 1, 3, all: for CI")
+    ap.add_argument("--confidence", nargs="+", default=[], metavar="C",
+                    help="also run precon with --confidence C (each C given)")
+    ap.add_argument("--modes", nargs="+", default=list(MODES), choices=MODES,
+                    help="precon check modes (default: both)")
+    ap.add_argument("--json", metavar="OUT.json", help="write every figure, per recipe too")
+    ap.add_argument("--markdown", metavar="OUT.md", help="write the tables as Markdown")
+    ap.add_argument("--plot-data", metavar="OUT.dat",
+                    help="write label, false-alarm rate, recall (for scripts/plot_learning.sh)")
+    ap.add_argument("--workdir", help="keep the generated task files here (default: a temporary "
+                                      "directory, removed at the end)")
+    args = ap.parse_args(argv)
+    t0 = time.monotonic()
+
+    binary = Path(args.precon)
+    if not binary.is_file() or not os.access(binary, os.X_OK):
+        raise InputError(f"{binary}: no such executable (build precon first, or give --precon PATH)")
+    recipes = load_data(args.data, args.short)
+    ks = KS_SHORT if args.short else KS_FULL
+
+    if args.workdir:
+        workdir = Path(args.workdir)
+        try:
+            workdir.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise InputError(f"{workdir}: cannot create the work directory: {e.strerror}") from e
+        cleanup = False
+    else:
+        workdir = Path(tempfile.mkdtemp(prefix="captaincook-bench-"))
+        cleanup = True
+    try:
+        precon = Precon(binary.resolve(), workdir)
+        version = precon.version()
+        confidences, skipped = [None], []
+        for c in dict.fromkeys(args.confidence):
+            why = probe_confidence(precon, recipes[0], c)
+            if why:
+                print(f"captaincook_bench: skipping --confidence {c}: {why}", file=sys.stderr)
+                skipped.append(f"--confidence {c}: {why}")
+            else:
+                confidences.append(c)
+
+        graph = measure_graphs(recipes, ks, precon, confidences)
+        detection = {}
+        for c in confidences:
+            for mode in args.modes:
+                detection[setting_name(mode, c)] = detect_precon(recipes, precon, mode, c)
+        detection.update(detect_baselines(recipes))
+    finally:
+        if cleanup:
+            shutil.rmtree(workdir, ignore_errors=True)
+
+    names = {r["recipe"] for r in recipes}
+    comparable = names == README_RECIPES and not args.short
+    res = {
+        "benchmark": "CaptainCook4D development half (Peddi et al., NeurIPS 2024 D&B; MIT)",
+        "data": {"dir": str(args.data), "recipes": len(recipes),
+                 "recipe_names": sorted(names),
+                 "normal": sum(len(r["normal"]) for r in recipes),
+                 "erroneous": sum(len(r["errors"]) for r in recipes),
+                 "mistakes": sum(e["mistake"] for r in recipes for e in r["errors"])},
+        "precon": {"binary": str(binary), "version": version, "threshold": THRESHOLD,
+                   "confidences": [c for c in confidences if c is not None], "modes": args.modes},
+        "skipped": skipped,
+        "ks": ks,
+        "graph": keys_as_strings(graph),
+        "detection": detection,
+        "readme": {"comparable": comparable,
+                   "graph_f1": {str(k): v for k, v in README_GRAPH_F1.items()} if comparable else {},
+                   "detection": {k: list(v) for k, v in README_DETECTION.items()} if comparable else {}},
+        "metrics": "percent; task graph: per recipe, then the mean over recipes (macro); "
+                   "mistake detection: pooled over all recordings of all recipes",
+    }
+    res["notes"] = collect_notes(res)
+    res["run"] = {"seconds": time.monotonic() - t0, "precon_calls": precon.calls,
+                  "precon_seconds": precon.seconds}
+    if comparable:
+        diffs = [r for r in text_report(res).splitlines() if "DIFFERS" in r and "baseline" in r]
+        for line in diffs:
+            print(f"captaincook_bench: warning: a baseline does not reproduce the README:{line}",
+                  file=sys.stderr)
+    # The files first: a file that cannot be written fails before stdout.
+    if args.json:
+        write_output(args.json, json.dumps(res, indent=1, ensure_ascii=False) + "\n")
+    if args.markdown:
+        write_output(args.markdown, markdown_report(res))
+    if args.plot_data:
+        write_output(args.plot_data, plot_data(res))
+    sys.stdout.write(text_report(res))
+    return 0
+
+
+def entry():
+    try:
+        return main()
+    except BenchError as e:
+        print(f"captaincook_bench: {e}", file=sys.stderr)
+        return e.code
+    except KeyboardInterrupt:
+        print("captaincook_bench: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(entry())

@@ -1,0 +1,347 @@
+#include "precon/exec/evaluate.hpp"
+
+#include <algorithm>
+#include <map>
+#include <utility>
+
+#include "precon/exec/check.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
+
+namespace precon {
+
+std::string_view to_string(RejectionKind kind) {
+  switch (kind) {
+    case RejectionKind::precedence:
+      return "precedence";
+    case RejectionKind::strict_sequence:
+      return "strict_sequence";
+    case RejectionKind::fixed_position:
+      return "fixed_position";
+    case RejectionKind::missing:
+      return "missing";
+    case RejectionKind::extra:
+      return "extra";
+    case RejectionKind::amount:
+      return "amount";
+    case RejectionKind::incomplete:
+      return "incomplete";
+    case RejectionKind::diverged:
+      return "diverged";
+  }
+  throw InternalError("unknown rejection kind");
+}
+
+std::optional<RejectionKind> parse_rejection_kind(std::string_view text) {
+  return parse_name(
+      text, {RejectionKind::precedence, RejectionKind::strict_sequence,
+             RejectionKind::fixed_position, RejectionKind::missing, RejectionKind::extra,
+             RejectionKind::amount, RejectionKind::incomplete, RejectionKind::diverged});
+}
+
+std::string_view to_string(Sufficiency s) {
+  switch (s) {
+    case Sufficiency::enough:
+      return "enough";
+    case Sufficiency::show_more:
+      return "show_more";
+    case Sufficiency::plateau:
+      return "plateau";
+  }
+  throw InternalError("unknown sufficiency");
+}
+
+Amount ModeSummary::acceptance() const {
+  return Amount(static_cast<std::int64_t>(accepted), static_cast<std::int64_t>(of));
+}
+
+Amount CurvePoint::acceptance(Mode mode) const {
+  return Amount(static_cast<std::int64_t>(accepted[mode]),
+                static_cast<std::int64_t>(checked.size()));
+}
+
+std::vector<std::size_t> evenly_spaced(std::size_t n, std::size_t k) {
+  std::vector<std::size_t> out;
+  if (n <= k) {
+    for (std::size_t i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  // n > k, so consecutive values differ by at least 1: no duplicates.
+  for (std::size_t i = 0; i < k; ++i) out.push_back(i * n / k);
+  return out;
+}
+
+std::vector<std::size_t> curve_sizes(std::size_t n, std::size_t points) {
+  std::vector<std::size_t> out;
+  if (n < 2) return out;
+  if (n - 1 <= points) {
+    for (std::size_t size = 1; size < n; ++size) out.push_back(size);
+    return out;
+  }
+  // Rounded to the nearest: N-2 > points-1, so the values strictly increase.
+  const std::size_t steps = points - 1;
+  for (std::size_t i = 0; i < points; ++i)
+    out.push_back(1 + (i * (n - 2) + steps / 2) / steps);
+  return out;
+}
+
+Task task_with(const Task& task, const std::vector<std::size_t>& keep) {
+  Task out;
+  out.name = task.name;
+  out.threshold = task.threshold;
+  // The whole task's catalogue, so that a behavior only the held-out
+  // demonstration has is still known (and its amounts allowed).
+  out.catalogue = task.catalogue;
+  out.catalogue_given = task.catalogue_given;
+  out.source = task.source;
+  out.demonstrations.reserve(keep.size());
+  for (std::size_t d : keep) out.demonstrations.push_back(task.demonstrations.at(d));
+  return out;
+}
+
+namespace {
+
+std::optional<RejectionKind> kind_of(ConstraintKind kind) {
+  return parse_rejection_kind(to_string(kind));
+}
+
+// "St#2 total 5"; a generalized behavior's member is named: "B+E: E total 2".
+std::string amount_constraint(const AmountDifference& a) {
+  bool own = a.instance == a.behavior || a.instance.starts_with(a.behavior + "#");
+  return a.instance + (own ? "" : ": " + a.behavior) + " total " + a.target.to_string();
+}
+
+// The check's "step 3: E(2) fits no demonstration ..." without "step 3: ",
+// so that held-out demonstrations leaving at different steps for the same
+// reason count together.
+std::string without_step(const std::string& leaves) {
+  if (!leaves.starts_with("step ")) return leaves;
+  auto colon = leaves.find(": ");
+  return colon == std::string::npos ? leaves : leaves.substr(colon + 2);
+}
+
+void add_reason(std::vector<Rejection>& reasons, RejectionKind kind, std::string what) {
+  Rejection r{kind, std::move(what)};
+  if (std::find(reasons.begin(), reasons.end(), r) == reasons.end())
+    reasons.push_back(std::move(r));
+}
+
+std::vector<Rejection> reasons_of(const CheckReport& r) {
+  std::vector<Rejection> out;
+  for (const auto& b : r.broken) {
+    auto kind = kind_of(b.kind);
+    if (!kind) throw InternalError("a constraint kind without a rejection kind");
+    add_reason(out, *kind, b.constraint);
+  }
+  for (const auto& [what, step] : r.extra) add_reason(out, RejectionKind::extra, what);
+  for (const auto& m : r.missing) add_reason(out, RejectionKind::missing, m);
+  // Pending ones too: a whole demonstration that ends below a target is
+  // short of it.
+  for (const auto& a : r.amounts)
+    add_reason(out, RejectionKind::amount, amount_constraint(a));
+  if (r.mode == Mode::imitate && !r.consistent)
+    add_reason(out, RejectionKind::diverged, without_step(r.leaves));
+  if (out.empty())
+    add_reason(out, RejectionKind::incomplete, "ends before the task is complete");
+  return out;
+}
+
+// A model learned from some of the demonstrations (`keep`), and its
+// constraints: what the others are judged against.
+class Fold {
+ public:
+  Fold(const Task& task, const std::vector<std::size_t>& keep,
+       const ConstraintOptions& options)
+      : model_(std::make_shared<const Model>(Model::learn(task_with(task, keep)))),
+        constraints_(Constraints::learn(*model_, options)) {}
+
+  [[nodiscard]] ByMode<Verdict> judge(const std::vector<Step>& steps) const {
+    ByMode<Verdict> out;
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      out[mode] = precon::judge(model_, constraints_, steps, mode);
+    return out;
+  }
+  [[nodiscard]] ConstraintCounts counts() const {
+    return count_constraints(*model_, constraints_);
+  }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  Constraints constraints_;
+};
+
+std::vector<std::size_t> all_but(std::size_t n, std::size_t left_out) {
+  std::vector<std::size_t> out;
+  out.reserve(n - 1);
+  for (std::size_t d = 0; d < n; ++d) {
+    if (d != left_out) out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<std::size_t> first(std::size_t n) {
+  std::vector<std::size_t> out(n);
+  for (std::size_t d = 0; d < n; ++d) out[d] = d;
+  return out;
+}
+
+// Those checked at a curve point of size n: the later ones, evenly spaced.
+std::vector<std::size_t> later(std::size_t total, std::size_t n, std::size_t limit) {
+  std::vector<std::size_t> out = evenly_spaced(total - n, limit);
+  for (auto& d : out) d += n;
+  return out;
+}
+
+class Evaluation {
+ public:
+  Evaluation(const Model& model, const EvaluateOptions& options)
+      : task_(model.task()), options_(options) {
+    report_.demonstrations = task_.demonstrations.size();
+    report_.constraints =
+        count_constraints(model, Constraints::learn(model, options.constraints));
+  }
+
+  EvaluationReport run() {
+    const std::size_t n = report_.demonstrations;
+    std::vector<std::size_t> held = evenly_spaced(n, options_.max_held_out);
+    std::vector<std::size_t> sizes = curve_sizes(n, options_.max_curve_points);
+    total_ = held.size() + sizes.size();
+    tick();
+    for (std::size_t d : held) leave_out(d);
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      report_.modes[mode] = summarize(report_.held_out, mode);
+    for (std::size_t size : sizes) add_point(size);
+    judge_sufficiency();
+    return std::move(report_);
+  }
+
+ private:
+  void tick() {
+    if (options_.progress) options_.progress(done_, total_);
+  }
+
+  void leave_out(std::size_t d) {
+    Fold fold(task_, all_but(report_.demonstrations, d), options_.constraints);
+    report_.held_out.push_back(HeldOut{d, fold.judge(task_.demonstrations[d].steps)});
+    ++done_;
+    tick();
+  }
+
+  void add_point(std::size_t size) {
+    Fold fold(task_, first(size), options_.constraints);
+    CurvePoint point;
+    point.demonstrations = size;
+    point.checked = later(report_.demonstrations, size, options_.max_held_out);
+    for (std::size_t d : point.checked) {
+      ByMode<Verdict> v = fold.judge(task_.demonstrations[d].steps);
+      for (Mode mode : {Mode::imitate, Mode::generalize})
+        point.accepted[mode] += v[mode].accepted ? 1 : 0;
+    }
+    point.constraints = fold.counts();
+    report_.curve.push_back(std::move(point));
+    ++done_;
+    tick();
+  }
+
+  // A rejected held-out demonstration is one that changed what was learned;
+  // whether more would keep doing so is read off the trend.
+  void judge_sufficiency() {
+    const auto& curve = report_.curve;
+    const std::size_t n = report_.demonstrations;
+    while (report_.half + 1 < curve.size() &&
+           curve[report_.half + 1].demonstrations <= n / 2)
+      ++report_.half;
+    const ModeSummary& g = report_.modes.generalize;
+    report_.still_rising =
+        g.acceptance() > curve[report_.half].acceptance(Mode::generalize);
+    report_.changed_by_last = curve.back().constraints != report_.constraints;
+    if (g.accepted == g.of && !report_.changed_by_last) {
+      report_.sufficiency = Sufficiency::enough;
+    } else if (report_.still_rising || report_.changed_by_last) {
+      report_.sufficiency = Sufficiency::show_more;
+    } else {
+      report_.sufficiency = Sufficiency::plateau;
+    }
+  }
+
+  const Task& task_;
+  const EvaluateOptions& options_;
+  EvaluationReport report_;
+  std::size_t done_ = 0;
+  std::size_t total_ = 0;
+};
+
+void require_two(std::size_t demonstrations, const std::string& source) {
+  if (demonstrations >= 2) return;
+  throw InputError("eval needs at least 2 demonstrations (" +
+                   (source.empty() ? std::string("the task") : source) + " has " +
+                   std::to_string(demonstrations) + ")");
+}
+
+void check_limits(const EvaluateOptions& options) {
+  if (options.max_held_out < 1)
+    throw InputError("eval: the number of held-out demonstrations must be at least 1");
+  if (options.max_curve_points < 2)
+    throw InputError("eval: the learning curve needs at least 2 points");
+}
+
+}  // namespace
+
+Verdict judge(const std::shared_ptr<const Model>& model, const Constraints& c,
+              const std::vector<Step>& steps, Mode mode) {
+  CheckReport r = check(model, c, steps, mode);
+  Verdict v;
+  v.accepted = r.consistent && r.complete;
+  v.first_error = r.first_error;
+  if (!v.accepted) v.reasons = reasons_of(r);
+  return v;
+}
+
+ConstraintCounts count_constraints(const Model& model, const Constraints& c) {
+  ConstraintCounts out;
+  out.precedence = c.reduction().size();
+  out.fixed_positions = c.fixed_positions().size();
+  for (const auto& unit : model.units()) {
+    if (unit.members.size() > 1) ++out.generalized;
+  }
+  return out;
+}
+
+ModeSummary summarize(const std::vector<HeldOut>& held_out, Mode mode) {
+  ModeSummary out;
+  out.of = held_out.size();
+  std::map<std::pair<RejectionKind, std::string>, std::vector<std::size_t>> by_reason;
+  for (const auto& h : held_out) {
+    const Verdict& v = h.verdicts[mode];
+    if (v.accepted) {
+      ++out.accepted;
+      continue;
+    }
+    for (const auto& r : v.reasons)
+      by_reason[{r.kind, r.constraint}].push_back(h.demonstration);
+  }
+  for (auto& [key, demonstrations] : by_reason)
+    out.rejected_by.push_back(RejectionCount{{key.first, key.second}, demonstrations});
+  // The map's order breaks ties (kind, then constraint): stable_sort keeps it.
+  std::stable_sort(out.rejected_by.begin(), out.rejected_by.end(),
+                   [](const RejectionCount& a, const RejectionCount& b) {
+                     return a.demonstrations.size() > b.demonstrations.size();
+                   });
+  return out;
+}
+
+EvaluationReport evaluate(const Model& model, const EvaluateOptions& options) {
+  check_limits(options);
+  require_two(model.demonstration_count(), model.header().source);
+  return Evaluation(model, options).run();
+}
+
+EvaluationReport evaluate(const Task& task, const EvaluateOptions& options) {
+  check_limits(options);
+  require_two(task.demonstrations.size(), task.source);
+  return evaluate(Model::learn(task), options);
+}
+
+}  // namespace precon

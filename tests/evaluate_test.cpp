@@ -1,0 +1,282 @@
+// precon eval's library part (exec/evaluate.hpp): leave-one-out verdicts,
+// what rejected them, the learning curve's points, the limits, and a
+// property that every verdict is what learning from the others and checking
+// gives.
+#include "precon/exec/evaluate.hpp"
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "precon/exec/check.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
+#include "tests/random_text.hpp"
+
+namespace precon {
+namespace {
+
+Task task(const std::string& text) { return parse_task_text(text, "test.txt"); }
+
+std::string repeat(const std::string& line, int times) {
+  std::string out;
+  for (int i = 0; i < times; ++i) out += line + "\n";
+  return out;
+}
+
+const RejectionCount* find_reason(const ModeSummary& s, RejectionKind kind,
+                                  const std::string& constraint) {
+  for (const auto& r : s.rejected_by) {
+    if (r.reason.kind == kind && r.reason.constraint == constraint) return &r;
+  }
+  return nullptr;
+}
+
+TEST(Evaluate, TheSameSequenceEverywhereIsAcceptedInBothModes) {
+  EvaluationReport r = evaluate(task(repeat("a(1) b(2) c(1)", 4)));
+  EXPECT_EQ(r.demonstrations, 4u);
+  ASSERT_EQ(r.held_out.size(), 4u);
+  EXPECT_FALSE(r.sampled());
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    EXPECT_EQ(r.modes[mode].accepted, 4u);
+    EXPECT_EQ(r.modes[mode].of, 4u);
+    EXPECT_TRUE(r.modes[mode].rejected_by.empty());
+  }
+  for (const auto& h : r.held_out) EXPECT_TRUE(h.verdicts.generalize.reasons.empty());
+  EXPECT_EQ(r.sufficiency, Sufficiency::enough);
+  EXPECT_FALSE(r.still_rising);
+  EXPECT_FALSE(r.changed_by_last);
+}
+
+TEST(Evaluate, ABehaviorNoOtherDemonstrationHasIsNamedAsRejecting) {
+  EvaluationReport r =
+      evaluate(task(repeat("a(1) b(1) c(1)", 3) + "a(1) x(1) b(1) c(1)\n"));
+  const ModeSummary& g = r.modes.generalize;
+  EXPECT_EQ(g.accepted, 3u);
+  EXPECT_EQ(g.of, 4u);
+  const RejectionCount* x = find_reason(g, RejectionKind::extra, "x");
+  ASSERT_NE(x, nullptr);
+  EXPECT_EQ(x->demonstrations, std::vector<std::size_t>{3});
+  EXPECT_FALSE(r.held_out[3].verdicts.generalize.accepted);
+  EXPECT_EQ(r.held_out[3].verdicts.generalize.first_error, 2u);
+  EXPECT_EQ(r.sufficiency, Sufficiency::show_more);
+}
+
+TEST(Evaluate, AnOrderTheOthersAgreeOnRejectsTheOneThatBreaksIt) {
+  // F anywhere, so that nothing is a generalized behavior or fixed; enough
+  // of them that the order is required, not a habit.
+  EvaluationReport r =
+      evaluate(task(repeat("Sa(1) E(1) F(1)\nF(1) Sa(1) E(1)\nSa(1) F(1) E(1)", 10) +
+                    "E(1) Sa(1) F(1)\n"));
+  const RejectionCount* order =
+      find_reason(r.modes.generalize, RejectionKind::precedence, "Sa before E");
+  ASSERT_NE(order, nullptr);
+  EXPECT_EQ(order->demonstrations, std::vector<std::size_t>{30});
+  EXPECT_EQ(r.modes.generalize.accepted, 30u);
+  // Imitate: it leaves every demonstrated history at its first step.
+  const Verdict& v = r.held_out[30].verdicts.imitate;
+  EXPECT_FALSE(v.accepted);
+  ASSERT_FALSE(v.reasons.empty());
+  EXPECT_EQ(v.reasons[0].kind, RejectionKind::diverged);
+  EXPECT_EQ(v.reasons[0].constraint.find("step "), std::string::npos);
+}
+
+TEST(Evaluate, MostRejectingReasonsComeFirstThenInKindOrder) {
+  auto rejected = [](std::size_t d, std::vector<Rejection> reasons) {
+    HeldOut h{d, {}};
+    h.verdicts.generalize = Verdict{false, 1, std::move(reasons)};
+    h.verdicts.imitate.accepted = true;
+    return h;
+  };
+  const Rejection x{RejectionKind::extra, "x"};
+  const Rejection order{RejectionKind::precedence, "a before b"};
+  const Rejection total{RejectionKind::amount, "a total 1"};
+  std::vector<HeldOut> held = {rejected(0, {x}), rejected(2, {total, order}),
+                               rejected(3, {total})};
+  held.insert(held.begin() + 1,
+              HeldOut{1, {Verdict{true, {}, {}}, Verdict{true, {}, {}}}});
+  ModeSummary g = summarize(held, Mode::generalize);
+  EXPECT_EQ(g.accepted, 1u);
+  EXPECT_EQ(g.of, 4u);
+  ASSERT_EQ(g.rejected_by.size(), 3u);
+  EXPECT_EQ(g.rejected_by[0].reason, total);
+  EXPECT_EQ(g.rejected_by[0].demonstrations, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(g.rejected_by[1].reason, order);  // precedence before extra
+  EXPECT_EQ(g.rejected_by[2].reason, x);
+  ModeSummary i = summarize(held, Mode::imitate);
+  EXPECT_EQ(i.accepted, 4u);
+  EXPECT_TRUE(i.rejected_by.empty());
+}
+
+TEST(Evaluate, CurveSizesAreOneToNMinusOneOrEvenlySpacedBetweenThem) {
+  EXPECT_EQ(curve_sizes(2, 20), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(curve_sizes(5, 20), (std::vector<std::size_t>{1, 2, 3, 4}));
+  EXPECT_EQ(curve_sizes(21, 20).size(), 20u);
+  EXPECT_EQ(curve_sizes(7, 3), (std::vector<std::size_t>{1, 4, 6}));
+  for (std::size_t n : {22u, 23u, 50u, 200u, 1001u}) {
+    auto sizes = curve_sizes(n, 20);
+    ASSERT_EQ(sizes.size(), 20u) << n;
+    EXPECT_EQ(sizes.front(), 1u);
+    EXPECT_EQ(sizes.back(), n - 1);
+    EXPECT_TRUE(std::adjacent_find(sizes.begin(), sizes.end(), std::greater_equal<>()) ==
+                sizes.end())
+        << n;
+  }
+}
+
+TEST(Evaluate, HeldOutDemonstrationsAreAllOrEvenlySpaced) {
+  EXPECT_EQ(evenly_spaced(3, 5), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(evenly_spaced(10, 3), (std::vector<std::size_t>{0, 3, 6}));
+  EXPECT_EQ(evenly_spaced(1000, 50).back(), 980u);
+}
+
+TEST(Evaluate, TheCurveLearnsFromTheFirstNAndChecksTheLaterOnes) {
+  EvaluateOptions options;
+  options.max_held_out = 3;
+  options.max_curve_points = 4;
+  EvaluationReport r =
+      evaluate(task(repeat("a(1) b(1)", 4) + repeat("b(1) a(1)", 4)), options);
+  EXPECT_TRUE(r.sampled());
+  std::vector<std::size_t> held;
+  for (const auto& h : r.held_out) held.push_back(h.demonstration);
+  EXPECT_EQ(held, (std::vector<std::size_t>{0, 2, 5}));
+  ASSERT_EQ(r.curve.size(), 4u);
+  std::vector<std::size_t> sizes;
+  for (const auto& p : r.curve) sizes.push_back(p.demonstrations);
+  EXPECT_EQ(sizes, curve_sizes(8, 4));
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{1, 3, 5, 7}));
+  EXPECT_EQ(r.half, 1u);  // n = 3, the largest n <= 8/2
+  // n = 1: 7 later ones, at most 3 checked, evenly spaced among them.
+  EXPECT_EQ(r.curve[0].checked, (std::vector<std::size_t>{1, 3, 5}));
+  EXPECT_EQ(r.curve[3].checked, (std::vector<std::size_t>{7}));
+  // Learned from "a b" alone, a and b are one generalized behavior: "b a"
+  // breaks it.
+  EXPECT_EQ(r.curve[0].accepted.generalize, 2u);
+  EXPECT_EQ(r.curve[0].acceptance(Mode::generalize), Amount(2, 3));
+  EXPECT_EQ(r.curve[3].accepted.generalize, 1u);
+}
+
+TEST(Evaluate, RejectionsThatDoNotFallWithMoreDemonstrationsAreAPlateau) {
+  // Every other demonstration does a step of its own: half of them are
+  // rejected whatever the number learned from.
+  std::string text;
+  for (int d = 0; d < 8; ++d)
+    text += d % 2 == 0 ? "a(1) b(1)\n" : "a(1) b(1) x" + std::to_string(d) + "(1)\n";
+  EvaluationReport r = evaluate(task(text));
+  EXPECT_EQ(r.modes.generalize.accepted, 4u);
+  EXPECT_EQ(r.curve[r.half].demonstrations, 4u);
+  EXPECT_EQ(r.curve[r.half].acceptance(Mode::generalize), Amount(1, 2));
+  EXPECT_FALSE(r.still_rising);
+  EXPECT_FALSE(r.changed_by_last);
+  EXPECT_EQ(r.sufficiency, Sufficiency::plateau);
+}
+
+TEST(Evaluate, ProgressCountsEveryModelLearned) {
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  EvaluateOptions options;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    calls.emplace_back(done, total);
+  };
+  EvaluationReport r = evaluate(task(repeat("a(1) b(1)", 5)), options);
+  const std::size_t total = r.held_out.size() + r.curve.size();
+  ASSERT_EQ(calls.size(), total + 1);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].first, i);
+    EXPECT_EQ(calls[i].second, total);
+  }
+}
+
+TEST(Evaluate, FewerThanTwoDemonstrationsIsAnInputError) {
+  try {
+    (void)evaluate(task("a(1) b(1)\n"));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("eval needs at least 2 demonstrations"),
+              std::string::npos)
+        << e.what();
+  }
+  EvaluateOptions options;
+  options.max_curve_points = 1;
+  EXPECT_THROW((void)evaluate(task(repeat("a(1)", 3)), options), InputError);
+}
+
+TEST(Evaluate, RejectionKindsParseBackFromTheirNames) {
+  for (RejectionKind kind :
+       {RejectionKind::precedence, RejectionKind::strict_sequence,
+        RejectionKind::fixed_position, RejectionKind::missing, RejectionKind::extra,
+        RejectionKind::amount, RejectionKind::incomplete, RejectionKind::diverged}) {
+    EXPECT_EQ(parse_rejection_kind(to_string(kind)), kind);
+  }
+  // The constraint kinds of check keep their names.
+  for (ConstraintKind kind : {ConstraintKind::precedence, ConstraintKind::strict_sequence,
+                              ConstraintKind::fixed_position}) {
+    EXPECT_TRUE(parse_rejection_kind(to_string(kind)).has_value());
+  }
+  EXPECT_FALSE(parse_rejection_kind("nothing").has_value());
+}
+
+// The verdict, recomputed without evaluate: the task without demonstration
+// d, learned and checked directly.
+bool accepted_without(const Task& full, std::size_t d, Mode mode) {
+  Task rest = full;
+  rest.demonstrations.erase(rest.demonstrations.begin() + static_cast<std::ptrdiff_t>(d));
+  auto model = std::make_shared<const Model>(Model::learn(rest));
+  Constraints c = Constraints::learn(*model);
+  CheckReport r = check(model, c, full.demonstrations[d].steps, mode);
+  return r.consistent && r.complete;
+}
+
+RC_GTEST_PROP(Evaluate, EveryVerdictIsLearningFromTheOthersAndCheckingAndCountsAddUp,
+              ()) {
+  Task full = task(*test::random_demonstrations());
+  RC_PRE(full.demonstrations.size() >= 2);
+  EvaluationReport r = evaluate(full);
+  RC_ASSERT(r.held_out.size() == full.demonstrations.size());
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    std::set<std::size_t> rejected;
+    for (const auto& h : r.held_out) {
+      const Verdict& v = h.verdicts[mode];
+      RC_ASSERT(v.accepted == accepted_without(full, h.demonstration, mode));
+      RC_ASSERT(v.accepted == v.reasons.empty());
+      if (!v.accepted) rejected.insert(h.demonstration);
+      // Each reason counts this demonstration.
+      for (const auto& reason : v.reasons) {
+        const RejectionCount* c =
+            find_reason(r.modes[mode], reason.kind, reason.constraint);
+        RC_ASSERT(c != nullptr);
+        RC_ASSERT(std::count(c->demonstrations.begin(), c->demonstrations.end(),
+                             h.demonstration) == 1);
+      }
+    }
+    const ModeSummary& s = r.modes[mode];
+    RC_ASSERT(s.of == r.held_out.size());
+    RC_ASSERT(s.accepted + rejected.size() == s.of);
+    std::set<std::size_t> counted;
+    for (const auto& c : s.rejected_by) {
+      RC_ASSERT(!c.demonstrations.empty());
+      counted.insert(c.demonstrations.begin(), c.demonstrations.end());
+    }
+    RC_ASSERT(counted == rejected);
+  }
+  // The last point learns from all but the last demonstration, as its
+  // leave-one-out fold does.
+  RC_ASSERT(r.curve.back().demonstrations == full.demonstrations.size() - 1);
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    RC_ASSERT(r.curve.back().accepted[mode] ==
+              (r.held_out.back().verdicts[mode].accepted ? 1u : 0u));
+  }
+  auto whole = Model::learn(full);
+  RC_ASSERT(r.constraints == count_constraints(whole, Constraints::learn(whole)));
+}
+
+}  // namespace
+}  // namespace precon

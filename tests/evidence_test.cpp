@@ -1,0 +1,278 @@
+// What a few demonstrations can support (docs/constraints.md): optional
+// instances, count and amount ranges, exclusive choices, one meaning of done,
+// the strength of an order, and helpers that interrupt a generalized
+// behavior in generalize mode.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "precon/exec/check.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/io/explain.hpp"
+#include "precon/io/task_graph.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/unit_log.hpp"
+#include "precon/task/task_io.hpp"
+#include "precon/tools/generate.hpp"
+#include "tests/random_generate.hpp"
+#include "tests/random_text.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+std::shared_ptr<const Model> learn(const std::string& text) {
+  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "t.txt")));
+}
+
+bool contains(const std::vector<std::string>& lines, const std::string& part) {
+  return std::any_of(lines.begin(), lines.end(), [&](const std::string& line) {
+    return line.find(part) != std::string::npos;
+  });
+}
+
+const Instance& instance_named(const Constraints& c, const std::string& id) {
+  for (const auto& i : c.instances()) {
+    if (i.id == id) return i;
+  }
+  throw std::runtime_error("no instance " + id);
+}
+
+// Both modes accept every demonstration the model learned from, as a whole
+// execution, at the default confidence and with every candidate required.
+void assert_accepts_its_demonstrations(const std::shared_ptr<const Model>& model) {
+  for (const ConstraintOptions& options : {ConstraintOptions{}, test::always_before()}) {
+    Constraints c = Constraints::learn(*model, options);
+    for (const auto& demo : model->task().demonstrations) {
+      CheckReport g = check_generalize(*model, c, demo.steps);
+      RC_ASSERT(g.consistent);
+      RC_ASSERT(g.complete);
+      CheckReport i = check_imitate(model, demo.steps);
+      RC_ASSERT(i.consistent);
+      RC_ASSERT(i.complete);
+    }
+  }
+}
+
+rc::Gen<std::string> generated_with_optional_and_repeated_steps() {
+  return rc::gen::map(test::random_generate_options(9, 12),
+                      [](GenerateOptions o) { return generated_text(TaskGenerator(o)); });
+}
+
+RC_GTEST_PROP(OwnDemonstrations, AreAcceptedInBothModesFromRandomText, ()) {
+  assert_accepts_its_demonstrations(learn(*test::random_demonstrations()));
+}
+
+RC_GTEST_PROP(OwnDemonstrations, AreAcceptedInBothModesFromGeneratedTasks, ()) {
+  assert_accepts_its_demonstrations(learn(*generated_with_optional_and_repeated_steps()));
+}
+
+TEST(OwnDemonstrations, AreAcceptedInBothModesForEveryExample) {
+  for (const auto& id : test::example_ids()) {
+    SCOPED_TRACE(id);
+    auto model = test::load_example(id);
+    for (const ConstraintOptions& options :
+         {ConstraintOptions{}, test::always_before()}) {
+      Constraints c = Constraints::learn(*model, options);
+      for (const auto& demo : model->task().demonstrations) {
+        CheckReport g = check_generalize(*model, c, demo.steps);
+        EXPECT_TRUE(g.consistent && g.complete);
+        CheckReport i = check_imitate(model, demo.steps);
+        EXPECT_TRUE(i.consistent && i.complete);
+      }
+    }
+  }
+}
+
+// The issue's tea: milk in 3 of 5, sugar once taken twice.
+constexpr const char* kTea =
+    "W(1) T(1) M(1) Su(1) St(1)\n"
+    "W(1) T(1) Su(1) St(1)\n"
+    "W(1) T(1) M(1) Su(1) Su(1) St(1)\n"
+    "W(1) T(1) Su(1) M(1) St(1)\n"
+    "W(1) T(1) Su(1) St(1)\n";
+
+TEST(Tea, MilkIsOptionalSugarOneOrTwoAndEveryDemonstrationIsAccepted) {
+  auto model = learn(kTea);
+  Constraints c = Constraints::learn(*model);
+  const Instance& milk = instance_named(c, "M");
+  EXPECT_FALSE(milk.required);
+  EXPECT_EQ(milk.demonstrations, 3u);
+  EXPECT_TRUE(milk.planned);  // most demonstrations add milk
+  const Instance& sugar = instance_named(c, "Su");
+  EXPECT_TRUE(sugar.required);
+  EXPECT_EQ(sugar.totals, std::vector<Amount>{Amount(1)});
+  EXPECT_EQ(sugar.lowest, std::vector<Amount>{Amount(1)});
+  EXPECT_EQ(sugar.highest, std::vector<Amount>{Amount(2)});
+  for (const auto& demo : model->task().demonstrations) {
+    CheckReport r = check_generalize(*model, c, demo.steps);
+    EXPECT_TRUE(r.consistent && r.complete) << r.missing.size();
+    EXPECT_TRUE(check_imitate(model, demo.steps).complete);
+  }
+  CheckReport twice = check_generalize(*model, c, model->task().demonstrations[2].steps);
+  EXPECT_TRUE(contains(twice.notes, "Su: 2, usually 1"));
+  std::string text = explain_text(*model, c);
+  EXPECT_NE(text.find("M optional: in 3 of 5 demonstrations"), std::string::npos) << text;
+  // The robot plans sugar once: a generalize run does Su(1).
+  SessionState run = execute(model, make_policy(Mode::generalize, model), 0);
+  ASSERT_EQ(run.outcome, Outcome::done);
+  std::size_t sugar_steps = 0;
+  for (const auto& s : run.steps) sugar_steps += s.behavior == "Su" ? 1 : 0;
+  EXPECT_EQ(sugar_steps, 1u);
+}
+
+TEST(Tea, WithoutARequiredStepIsMissingItButWithoutAnOptionalOneIsNot) {
+  auto model = learn(kTea);
+  Constraints c = Constraints::learn(*model);
+  CheckReport r = check_generalize(*model, c, parse_steps("W(1) T(1) M(1) St(1)"));
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.missing, std::vector<std::string>{"Su"});
+}
+
+TEST(Done, InImitateCheckASequenceThatIsAWholeDemonstrationIsComplete) {
+  auto model = learn("a b c d\na b c\n");
+  CheckReport r = check_imitate(model, parse_steps("a(1) b(1) c(1)"));
+  EXPECT_TRUE(r.consistent);
+  EXPECT_TRUE(r.complete);
+  EXPECT_FALSE(check_imitate(model, parse_steps("a(1) b(1)")).complete);
+}
+
+TEST(Choice, TwoStepsThatNeverMeetInTheSamePlaceAreOneChoice) {
+  // L and M in half the demonstrations each (kept: the threshold is 1/2).
+  auto model = learn("a L b\na M b\na L b\na M b\n");
+  Constraints c = Constraints::learn(*model);
+  ASSERT_EQ(c.choices().size(), 1u);
+  EXPECT_EQ(c.describe(c.choices()[0]), "L or M");
+  EXPECT_TRUE(c.choices()[0].required);
+  // Neither is in most demonstrations, but the choice is in all: the first
+  // of the equally common options is planned.
+  EXPECT_TRUE(instance_named(c, "L").planned);
+  EXPECT_FALSE(instance_named(c, "M").planned);
+  EXPECT_TRUE(check_generalize(*model, c, parse_steps("a(1) M(1) b(1)")).complete);
+  CheckReport none = check_generalize(*model, c, parse_steps("a(1) b(1)"));
+  EXPECT_EQ(none.missing, std::vector<std::string>{"L or M"});
+  // The robot does one of them.
+  SessionState run = execute(model, make_policy(Mode::generalize, model), 0);
+  ASSERT_EQ(run.outcome, Outcome::done);
+  EXPECT_EQ(run.steps.size(), 3u);
+}
+
+// x always before y and nothing else ordered (a, b and x, y are never
+// always adjacent): the free pair, p = 1/2.
+constexpr const char* kFree = "x y a b\na x b y\nb x a y\nx a y b\n";
+
+double strength_of_x_before_y(const std::shared_ptr<const Model>& m) {
+  Constraints c = Constraints::learn(*m, test::always_before());
+  return c
+      .pair(*c.instance_of(*m->unit_by_id("x"), 1),
+            *c.instance_of(*m->unit_by_id("y"), 1))
+      .strength;
+}
+
+TEST(Evidence, TheSameOrderSeenTenTimesAsOftenIsStronger) {
+  std::string forty;
+  for (int k = 0; k < 10; ++k) forty += kFree;
+  double few = strength_of_x_before_y(learn(kFree));
+  double many = strength_of_x_before_y(learn(forty));
+  EXPECT_GT(many, few);
+  EXPECT_GT(few, 0.5);
+  // Four demonstrations of a free pair: the odds are 5 to 1 (docs).
+  EXPECT_NEAR(few, 5.0 / 6.0, 1e-9);
+}
+
+TEST(Evidence, AnOrderOtherStepsMakeLikelyAnywayIsWeakerThanAFreeOne) {
+  // Likely anyway: a and b always come before y, so in a random order x
+  // comes before y 3 times in 4.
+  auto likely = learn("x a b y\na x b y\na b x y\nb a x y\n");
+  EXPECT_GT(strength_of_x_before_y(learn(kFree)), strength_of_x_before_y(likely));
+}
+
+RC_GTEST_PROP(Evidence, RepeatingTheDemonstrationsNeverWeakensAnOrder, ()) {
+  std::string text = *test::random_demonstrations();
+  auto once = learn(text);
+  auto twice = learn(text + text);
+  Constraints c1 = Constraints::learn(*once, test::always_before());
+  Constraints c2 = Constraints::learn(*twice, test::always_before());
+  // The same demonstrations twice: the same units and instances, the same
+  // candidates, twice the evidence for each.
+  RC_ASSERT(c1.instances().size() == c2.instances().size());
+  for (const auto& p : c1.precedence()) {
+    if (c1.instance(p.before).unit == c1.instance(p.after).unit) continue;
+    RC_ASSERT(c2.pair(p.before, p.after).strength >= p.strength);
+  }
+}
+
+TEST(Check, TheFirstErrorIsTheMemberThatWentWrong) {
+  // P W R always together; R(5) was never seen: the mistake is at step 3.
+  auto model = learn("P(1) W(2) R(1) S(1)\nS(1) P(1) W(2) R(1)\nP(1) W(2) R(1) S(1)\n");
+  Constraints c = Constraints::learn(*model);
+  CheckReport r = check_generalize(*model, c, parse_steps("P(1) W(2) R(5) S(1)"));
+  ASSERT_TRUE(r.first_error.has_value());
+  EXPECT_EQ(*r.first_error, 3u);
+}
+
+TEST(Check, AWeakConstraintBrokenIsANoteAndAStrongOneAMistake) {
+  auto model = test::load_example("sim-3");
+  auto steps = parse_steps("CC(2) E(2)");
+  CheckReport weak = check_generalize(*model, Constraints::learn(*model), steps);
+  EXPECT_TRUE(weak.consistent);
+  EXPECT_TRUE(contains(weak.notes, "breaks Sa before E, a habit"));
+  CheckReport strong =
+      check_generalize(*model, Constraints::learn(*model, test::always_before()), steps);
+  EXPECT_FALSE(strong.consistent);
+  ASSERT_FALSE(strong.broken.empty());
+  EXPECT_EQ(strong.broken.front().step, 2u);
+}
+
+TEST(Helpers, InGeneralizeModeAHelperWhoInterruptsAGeneralizedBehaviorIsWarnedAbout) {
+  auto model = learn("P(1) W(2) R(1) S(1)\nS(1) P(1) W(2) R(1)\nP(1) W(2) R(1) S(1)\n");
+  ASSERT_TRUE(model->unit_by_id("P+W+R").has_value());
+  // The robot starts P+W+R (the demonstrations' most common first step);
+  // the helper does S after P.
+  std::vector<HelperEvent> events{parse_helper_event("1: S(1)")};
+  SessionState g = execute(model, make_policy(Mode::generalize, model), 0, events);
+  EXPECT_EQ(g.outcome, Outcome::done);
+  EXPECT_TRUE(contains(g.warnings, "helper step S(1) breaks P → W → R: W 2 short"));
+  SessionState i = execute(model, make_policy(Mode::imitate, model), 0, events);
+  EXPECT_EQ(i.outcome, Outcome::diverged);
+}
+
+TEST(Helpers, InGeneralizeModeALaterMemberSkipsAheadInItsBehavior) {
+  auto model = learn("P(1) W(2) R(1) S(1)\nS(1) P(1) W(2) R(1)\nP(1) W(2) R(1) S(1)\n");
+  std::vector<HelperEvent> events{parse_helper_event("1: R(1)")};
+  SessionState g = execute(model, make_policy(Mode::generalize, model), 0, events);
+  EXPECT_EQ(g.outcome, Outcome::done);
+  EXPECT_TRUE(contains(g.warnings, "breaks P → W → R: W 2 short"));
+  std::size_t w = 0;
+  for (const auto& s : g.steps) w += s.behavior == "W" ? 1 : 0;
+  EXPECT_EQ(w, 0u);
+}
+
+TEST(TaskGraph, GeneralizedBehaviorsAreComparedAsTheChainsOfTheirMembers) {
+  auto model = learn("a b c\na b c\nd a b c\n");
+  Constraints c = Constraints::learn(*model);
+  nlohmann::json g = precedence_graph_json(*model, c);
+  ASSERT_TRUE(g.contains("members"));
+  auto members = read_task_graph_members(g, "g.json");
+  auto edges = expand_members(read_task_graph(g, "g.json"), members);
+  // Whatever the order learned, the chain of the members is in the graph.
+  for (const auto& [node, names] : members) {
+    for (std::size_t k = 1; k < names.size(); ++k) {
+      EXPECT_NE(
+          std::find(edges.begin(), edges.end(), std::make_pair(names[k - 1], names[k])),
+          edges.end());
+    }
+  }
+  EXPECT_FALSE(members.empty());
+  EXPECT_THROW((void)read_task_graph_members(nlohmann::json{{"members", 3}}, "g.json"),
+               InputError);
+}
+
+}  // namespace
+}  // namespace precon

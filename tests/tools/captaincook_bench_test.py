@@ -1,0 +1,189 @@
+#!/usr/bin/python3
+"""Tests of scripts/captaincook_bench.py (standard library only).
+
+  /usr/bin/python3 tests/tools/captaincook_bench_test.py [PRECON_BINARY] [unittest args]
+
+Without PRECON_BINARY the tests that run precon are skipped. The baselines
+are pure Python and are checked against the README's figures on the full
+development half.
+"""
+import json
+import os
+import stat
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "captaincook_bench.py"
+DATA = ROOT / "bench" / "data" / "captaincook4d-dev"
+sys.path.insert(0, str(SCRIPT.parent))
+import captaincook_bench as cb  # noqa: E402
+
+# The binary, when given: read before the classes, whose skips depend on it.
+PRECON = None
+if __name__ == "__main__" and len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
+    PRECON = os.path.abspath(sys.argv.pop(1))
+
+
+def run_script(*args, env=None):
+    return subprocess.run(["/usr/bin/python3", str(SCRIPT)] + [str(a) for a in args],
+                          capture_output=True, text=True, timeout=600, env=env)
+
+
+def in_range(test, value):
+    if value is not None:
+        test.assertGreaterEqual(value, 0.0)
+        test.assertLessEqual(value, 100.0)
+
+
+class Baselines(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.recipes = cb.load_data(DATA, short=False)
+
+    def test_the_data_is_the_development_half(self):
+        self.assertEqual({r["recipe"] for r in self.recipes}, cb.README_RECIPES)
+        self.assertTrue((DATA / "LICENSE").is_file())
+        self.assertIn("MIT License", (DATA / "LICENSE").read_text())
+
+    def test_always_before_graph_reproduces_the_readme(self):
+        res = cb.measure_graphs(self.recipes, cb.KS_FULL, None, [None])
+        for k, expected in cb.README_GRAPH_F1.items():
+            row = res["always_before"][k]
+            self.assertEqual(round(row["f1"], 1), expected, f"k = {k}")
+            for m in ("precision", "recall", "f1"):
+                in_range(self, row[m])
+                for per in row["recipes"].values():
+                    in_range(self, per[m])
+
+    def test_detection_baselines_reproduce_the_readme(self):
+        res = cb.detect_baselines(self.recipes)
+        for name, (f1, false_alarms) in cb.README_DETECTION.items():
+            self.assertEqual(round(res[name]["f1"], 1), f1, name)
+            self.assertEqual(round(res[name]["false_alarm_rate"], 1), false_alarms, name)
+            for m in ("precision", "recall", "f1", "false_alarm_rate"):
+                in_range(self, res[name][m])
+        self.assertEqual(res["annotated_graph"]["recordings"], 88 + 111)
+        self.assertEqual(res["annotated_graph"]["normal"], 88)
+
+    def test_transitive_reduction_and_terminals(self):
+        self.assertEqual(cb.transitive_reduction({(1, 2), (2, 3), (1, 3)}), {(1, 2), (2, 3)})
+        self.assertEqual(cb.always_before_graph([[1, 2, 3], [1, 3, 2]], 9),
+                         {(0, 1), (1, 2), (1, 3), (2, 9), (3, 9)})
+
+    def test_unit_nodes_expand_into_chains(self):
+        graph = {"nodes": ["START", "s1+s2+s3", "s4", "END"],
+                 "edges": [["START", "s1+s2+s3"], ["START", "s4"], ["s1+s2+s3", "END"], ["s4", "END"]]}
+        edges, shown = cb.precon_graph_edges(graph, 5)
+        self.assertEqual(edges, {(0, 1), (1, 2), (2, 3), (3, 5), (0, 4), (4, 5)})
+        self.assertEqual(shown["units"], ["s1+s2+s3"])
+        graph = {"nodes": ["START", "u", "END"], "edges": [["START", "u"], ["u", "END"]],
+                 "members": {"u": ["s2", "s1"]}}
+        self.assertEqual(cb.precon_graph_edges(graph, 3)[0], {(0, 2), (2, 1), (1, 3)})
+
+
+class Converter(unittest.TestCase):
+    def test_a_recipe_round_trips(self):
+        for recipe in cb.load_data(DATA, short=False):
+            text = cb.task_yaml(recipe, recipe["normal"], f'{recipe["recipe"]}: "all" #1')
+            back = cb.parse_task_yaml(text)
+            self.assertEqual(back["threshold"], "0.5")
+            self.assertEqual(back["demonstrations"], [r["steps"] for r in recipe["normal"]])
+            self.assertEqual(back["catalogue"],
+                             {s: d for s, d in recipe["steps"].items() if 0 < s < recipe["end"]})
+
+    def test_behavior_names_follow_the_step_notation(self):
+        for s in (1, 7, 26):
+            self.assertRegex(cb.behavior(s), r"^[A-Za-z][A-Za-z0-9_]*$")
+            self.assertEqual(cb.step_of(cb.behavior(s)), s)
+
+    @unittest.skipUnless(PRECON, "no precon binary given")
+    def test_precon_reads_the_task_back(self):
+        recipe = cb.load_data(DATA, short=True)[0]
+        with tempfile.TemporaryDirectory() as tmp:
+            task = Path(tmp) / "t.yaml"
+            task.write_text(cb.task_yaml(recipe, recipe["normal"], "round trip"), encoding="utf-8")
+            model = Path(tmp) / "m.json"
+            subprocess.run([PRECON, "learn", str(task), "-o", str(model)], check=True,
+                           capture_output=True, timeout=60)
+            m = json.loads(model.read_text(encoding="utf-8"))
+        self.assertEqual({cb.step_of(b["id"]): b["name"] for b in m["behaviors"]},
+                         {s: d for s, d in recipe["steps"].items() if 0 < s < recipe["end"]})
+        demos = [[cb.step_of(t.split("(")[0]) for t in d.split()] for d in m["demonstrations"]]
+        self.assertEqual(demos, [r["steps"] for r in recipe["normal"]])
+
+
+class Failures(unittest.TestCase):
+    def test_a_missing_binary_is_bad_input(self):
+        p = run_script("--precon", "/nonexistent/precon", "--short")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("/nonexistent/precon", p.stderr)
+        self.assertEqual(p.stdout, "")
+
+    def test_a_missing_data_dir_is_bad_input(self):
+        p = run_script("--precon", sys.executable, "--data", "/nonexistent/data", "--short")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("/nonexistent/data", p.stderr)
+
+    def test_a_failing_precon_call_exits_nonzero(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            fake = Path(tmp) / "precon"
+            # Answers --version, fails on everything else.
+            fake.write_text('#!/bin/sh\n[ "$1" = --version ] && { echo "precon 0"; exit 0; }\n'
+                            'echo "precon: internal error: boom" >&2\nexit 1\n')
+            fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
+            p = run_script("--precon", fake, "--short")
+            self.assertEqual(p.returncode, 1, p.stderr)
+            self.assertIn("boom", p.stderr)
+            self.assertEqual(p.stdout, "")
+
+    @unittest.skipUnless(PRECON, "no precon binary given")
+    def test_a_precon_fault_exits_nonzero(self):
+        env = dict(os.environ, PRECON_TEST_FAULT="internal")
+        p = run_script("--precon", PRECON, "--short", env=env)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("internal error", p.stderr)
+
+    def test_the_workdir_is_removed(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            env = dict(os.environ, TMPDIR=tmp)
+            fake = Path(tmp) / "precon"
+            fake.write_text("#!/bin/sh\nexit 1\n")
+            fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
+            p = run_script("--precon", fake, "--short", env=env)
+            self.assertNotEqual(p.returncode, 0)
+            self.assertEqual(sorted(x.name for x in Path(tmp).iterdir()), ["precon"])
+
+
+@unittest.skipUnless(PRECON, "no precon binary given")
+class ShortRun(unittest.TestCase):
+    def test_short_run_gives_figures_in_range(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "r.json"
+            dat = Path(tmp) / "r.dat"
+            md = Path(tmp) / "r.md"
+            p = run_script("--precon", PRECON, "--short", "--json", out, "--plot-data", dat,
+                           "--markdown", md)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            res = json.loads(out.read_text())
+            self.assertEqual(res["data"]["recipe_names"], [cb.SHORT_RECIPE])
+            self.assertEqual(res["ks"], cb.KS_SHORT)
+            for k in ("1", "3", "all"):
+                for m in ("precision", "recall", "f1"):
+                    in_range(self, res["graph"]["precon"][k][m])
+            for mode in cb.MODES:
+                row = res["detection"][f"precon {mode}"]
+                self.assertEqual(row["recordings"], res["data"]["normal"] + res["data"]["erroneous"])
+                for m in ("precision", "recall", "f1", "false_alarm_rate"):
+                    in_range(self, row[m])
+            rows = [line.split() for line in dat.read_text().splitlines() if not line.startswith("#")]
+            self.assertTrue(rows and all(len(r) == 3 for r in rows))
+            self.assertIn("| k |", md.read_text())
+            self.assertIn("Mistake detection", p.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
