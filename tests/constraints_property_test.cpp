@@ -251,6 +251,8 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
         auto id = c.instance_of(u, p.occurrences[u] + 1);
         for (const auto& pr : c.precedence()) {
           if (id && pr.after == *id && !p.done[pr.before]) excused.insert(c.describe(pr));
+          // An optional instance left out of the plan, done late.
+          if (id && pr.before == *id && p.done[pr.after]) excused.insert(c.describe(pr));
         }
         excused.insert("fixed");
       }

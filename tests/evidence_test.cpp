@@ -217,6 +217,15 @@ TEST(Check, TheFirstErrorIsTheMemberThatWentWrong) {
   EXPECT_EQ(*r.first_error, 3u);
 }
 
+TEST(Check, ASequenceThatEndsInsideAGeneralizedBehaviorSaysWhatIsStillToDo) {
+  auto model = learn("P(1) W(2) R(1) S(1)\nS(1) P(1) W(2) R(1)\nP(1) W(2) R(1) S(1)\n");
+  CheckReport r =
+      check_generalize(*model, Constraints::learn(*model), parse_steps("S(1) P(1) W(2)"));
+  EXPECT_TRUE(r.consistent);
+  EXPECT_FALSE(r.complete);
+  EXPECT_TRUE(contains(r.notes, "ends inside P → W → R: R still to do"));
+}
+
 TEST(Check, AWeakConstraintBrokenIsANoteAndAStrongOneAMistake) {
   auto model = test::load_example("sim-3");
   auto steps = parse_steps("CC(2) E(2)");

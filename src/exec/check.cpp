@@ -69,6 +69,14 @@ class GeneralizeChecker {
     bool ends_in_unit = !occurrences.empty() && !occurrences.back().stray &&
                         occurrences.back().amounts.size() <
                             model_.unit(occurrences.back().unit).members.size();
+    if (ends_in_unit) {
+      // Not complete, and the report says why: a generalized behavior is
+      // still going on.
+      const Occurrence& o = occurrences.back();
+      report_.notes.push_back("the sequence ends inside " + chain(o.unit) + ": " +
+                              model_.unit(o.unit).members[o.amounts.size()] +
+                              " still to do");
+    }
     done_.assign(c_.instances().size(), false);
     started_.assign(c_.instances().size(), 0);
     std::vector<std::size_t> seen(model_.units().size(), 0);

@@ -407,6 +407,11 @@ std::string broken_after(const Model& model, const Constraints& c,
     if (!progress.done[x] && !progress.skipped[x] && x != *id && c.precedes(x, *id))
       reasons.push_back(c.instance(x).id + " before " + c.instance(*id).id);
   }
+  // An optional instance the plan left out, done after what it must precede.
+  for (InstanceId y = 0; y < c.instances().size() && id; ++y) {
+    if (progress.done[y] && y != *id && c.precedes(*id, y))
+      reasons.push_back(c.instance(*id).id + " before " + c.instance(y).id);
+  }
   if (auto p = id ? c.fixed_position(*id) : std::nullopt; p && *p != progress.position) {
     reasons.push_back(c.instance(*id).id + " always " + ordinal(*p));
   }
