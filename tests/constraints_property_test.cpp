@@ -179,6 +179,68 @@ RC_GTEST_PROP(ConstraintModel, WithEnoughDemonstrationsTheLearnedModelIsTheGener
   }
 }
 
+// The covering task with optional behaviors and amount ranges: an optional
+// behavior is left out of one extra demonstration; a ranged one does one
+// more in the first demonstration. Enough demonstrations: the learned model
+// has the generating orders, optional instances and ranges.
+RC_GTEST_PROP(ConstraintModel, OptionalBehaviorsAndRangesAreTheGeneratingOnes, ()) {
+  Generating g = *covering_task();
+  std::vector<bool> optional(g.n, false);
+  std::vector<bool> ranged(g.n, false);
+  for (int b = 0; b < g.n; ++b) {
+    optional[b] = uniform(0, 3) == 0;
+    ranged[b] = uniform(0, 3) == 0;
+  }
+  // The demonstrations as text: the covering ones (the first with the ranged
+  // totals one higher), then one without each optional behavior.
+  auto line = [&](const std::vector<int>& demo, bool first, std::optional<int> without) {
+    std::string text;
+    for (int b : demo) {
+      if (without && b == *without) continue;
+      int total = g.total[b] + (first && ranged[b] ? 1 : 0);
+      text += name(b) + "(" + std::to_string(total) + ") ";
+    }
+    return text + "\n";
+  };
+  std::string text;
+  for (std::size_t d = 0; d < g.demonstrations.size(); ++d)
+    text += line(g.demonstrations[d], d == 0, std::nullopt);
+  // The extra demonstrations follow the second covering one, so that the
+  // first stays the only one with the higher totals.
+  for (int b = 0; b < g.n; ++b) {
+    if (optional[b]) text += line(g.demonstrations[1], false, b);
+  }
+  auto model = learn(text);
+  for (const ConstraintOptions& options : {test::always_before(), ConstraintOptions{}}) {
+    Constraints c = Constraints::learn(*model, options);
+    for (int b = 0; b < g.n; ++b) {
+      auto w = *model->locate(name(b));
+      const Unit& unit = model->unit(w.unit);
+      if (unit.members.size() > 1) continue;  // merged with a neighbour: one unit
+      RC_ASSERT(c.max_count(w.unit) == 1u);
+      const Instance& i = c.instance(*c.instance_of(w.unit, 1));
+      RC_ASSERT(i.required == !optional[b]);
+      RC_ASSERT(i.planned);  // in all demonstrations but at most one
+      RC_ASSERT(i.totals.front() == Amount(g.total[b]));
+      RC_ASSERT(i.lowest.front() == Amount(g.total[b]));
+      RC_ASSERT(i.highest.front() == Amount(g.total[b] + (ranged[b] ? 1 : 0)));
+    }
+  }
+  // With every candidate required, the orders are the generating ones.
+  Constraints c = Constraints::learn(*model, test::always_before());
+  for (int a = 0; a < g.n; ++a) {
+    for (int b = 0; b < g.n; ++b) {
+      if (a == b) continue;
+      auto wa = *model->locate(name(a));
+      auto wb = *model->locate(name(b));
+      bool learned = wa.unit == wb.unit ? wa.member < wb.member
+                                        : c.precedes(*c.instance_of(wa.unit, 1),
+                                                     *c.instance_of(wb.unit, 1));
+      RC_ASSERT(learned == static_cast<bool>(g.before[a][b]));
+    }
+  }
+}
+
 RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) {
   Generating g = *covering_task();
   auto model = learn(g.text);
