@@ -17,6 +17,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "precon/task/task_io.hpp"
+#include "tests/own_demonstrations.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
@@ -243,16 +244,7 @@ RC_GTEST_PROP(ConstraintModel, OptionalBehaviorsAndRangesAreTheGeneratingOnes, (
 
 RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) {
   Generating g = *covering_task();
-  auto model = learn(g.text);
-  Constraints c = Constraints::learn(*model, test::always_before());
-  for (const auto& demo : model->task().demonstrations) {
-    CheckReport r = check_generalize(*model, c, demo.steps);
-    RC_ASSERT(r.consistent);
-    RC_ASSERT(r.complete);
-    CheckReport imitate = check_imitate(model, demo.steps);
-    RC_ASSERT(imitate.consistent);
-    RC_ASSERT(imitate.complete);
-  }
+  test::assert_accepts_its_demonstrations(learn(g.text));
 }
 
 RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstraint, ()) {

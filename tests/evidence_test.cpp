@@ -20,6 +20,7 @@
 #include "precon/learn/unit_log.hpp"
 #include "precon/task/task_io.hpp"
 #include "precon/tools/generate.hpp"
+#include "tests/own_demonstrations.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
@@ -44,33 +45,18 @@ const Instance& instance_named(const Constraints& c, const std::string& id) {
   throw std::runtime_error("no instance " + id);
 }
 
-// Both modes accept every demonstration the model learned from, as a whole
-// execution, at the default confidence and with every candidate required.
-void assert_accepts_its_demonstrations(const std::shared_ptr<const Model>& model) {
-  for (const ConstraintOptions& options : {ConstraintOptions{}, test::always_before()}) {
-    Constraints c = Constraints::learn(*model, options);
-    for (const auto& demo : model->task().demonstrations) {
-      CheckReport g = check_generalize(*model, c, demo.steps);
-      RC_ASSERT(g.consistent);
-      RC_ASSERT(g.complete);
-      CheckReport i = check_imitate(model, demo.steps);
-      RC_ASSERT(i.consistent);
-      RC_ASSERT(i.complete);
-    }
-  }
-}
-
 rc::Gen<std::string> generated_with_optional_and_repeated_steps() {
   return rc::gen::map(test::random_generate_options(9, 12),
                       [](GenerateOptions o) { return generated_text(TaskGenerator(o)); });
 }
 
 RC_GTEST_PROP(OwnDemonstrations, AreAcceptedInBothModesFromRandomText, ()) {
-  assert_accepts_its_demonstrations(learn(*test::random_demonstrations()));
+  test::assert_accepts_its_demonstrations(learn(*test::random_demonstrations()));
 }
 
 RC_GTEST_PROP(OwnDemonstrations, AreAcceptedInBothModesFromGeneratedTasks, ()) {
-  assert_accepts_its_demonstrations(learn(*generated_with_optional_and_repeated_steps()));
+  test::assert_accepts_its_demonstrations(
+      learn(*generated_with_optional_and_repeated_steps()));
 }
 
 TEST(OwnDemonstrations, AreAcceptedInBothModesForEveryExample) {

@@ -88,14 +88,9 @@ std::vector<std::size_t> curve_sizes(std::size_t n, std::size_t points) {
 }
 
 Task task_with(const Task& task, const std::vector<std::size_t>& keep) {
-  Task out;
-  out.name = task.name;
-  out.threshold = task.threshold;
   // The whole task's catalogue, so that a behavior only the held-out
   // demonstration has is still known (and its amounts allowed).
-  out.catalogue = task.catalogue;
-  out.catalogue_given = task.catalogue_given;
-  out.source = task.source;
+  Task out = header_of(task);
   out.demonstrations.reserve(keep.size());
   for (std::size_t d : keep) out.demonstrations.push_back(task.demonstrations.at(d));
   return out;

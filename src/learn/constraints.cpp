@@ -58,26 +58,28 @@ Amount Precedence::support() const {
   return Amount(static_cast<std::int64_t>(holds), static_cast<std::int64_t>(together));
 }
 
-Amount parse_order_support(const std::string& text) {
+namespace {
+
+// A flag's value in (0, 1]; `expected` names it for the message.
+Amount parse_unit_fraction(const std::string& text, const std::string& flag,
+                           const std::string& expected) {
   auto value = Amount::parse(text);
   if (!value || value->is_zero() || *value > Amount(1)) {
-    throw InputError(
-        "--order-support: expected a fraction S with 0 < S <= 1 (such as 0.8 or "
-        "4/5), got '" +
-        text + "'");
+    throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
   }
   return *value;
 }
 
+}  // namespace
+
+Amount parse_order_support(const std::string& text) {
+  return parse_unit_fraction(text, "--order-support",
+                             "a fraction S with 0 < S <= 1 (such as 0.8 or 4/5)");
+}
+
 Amount parse_confidence(const std::string& text) {
-  auto value = Amount::parse(text);
-  if (!value || value->is_zero() || *value > Amount(1)) {
-    throw InputError(
-        "--confidence: expected a probability C with 0 < C <= 1 (such as 0.95 or "
-        "19/20), got '" +
-        text + "'");
-  }
-  return *value;
+  return parse_unit_fraction(text, "--confidence",
+                             "a probability C with 0 < C <= 1 (such as 0.95 or 19/20)");
 }
 
 Constraints Constraints::learn(const Model& model, const ConstraintOptions& options) {

@@ -20,16 +20,6 @@ struct Lazy {
   std::optional<T> value;
 };
 
-Task header_of(const Task& task) {
-  Task header;
-  header.name = task.name;
-  header.threshold = task.threshold;
-  header.catalogue = task.catalogue;
-  header.catalogue_given = task.catalogue_given;
-  header.source = task.source;
-  return header;
-}
-
 }  // namespace
 
 struct Model::State {

@@ -54,4 +54,14 @@ void validate(Task& task) {
   }
 }
 
+Task header_of(const Task& task) {
+  Task header;
+  header.name = task.name;
+  header.threshold = task.threshold;
+  header.catalogue = task.catalogue;
+  header.catalogue_given = task.catalogue_given;
+  header.source = task.source;
+  return header;
+}
+
 }  // namespace precon

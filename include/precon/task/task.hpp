@@ -24,6 +24,9 @@ struct Task {
   std::string source;  // the file it came from, for messages
 };
 
+// The task without its demonstrations: name, threshold, catalogue, source.
+[[nodiscard]] Task header_of(const Task& task);
+
 // Checks the demonstrations against the catalogue (or, without one, builds
 // the catalogue from them). Throws Error with the step's location.
 void validate(Task& task);
