@@ -197,7 +197,7 @@ class GeneralizeChecker {
               "step " + std::to_string(step) + " takes position " +
                   std::to_string(f.position) + " before " + c_.instance(f.instance).id +
                   " was done",
-              c_.fixed_strength(f));
+              c_.fixed_strength());
       }
     }
   }
@@ -234,8 +234,7 @@ class GeneralizeChecker {
     }
     if (auto p = c_.fixed_position(*id); p && *p != o.position) {
       broke(ConstraintKind::fixed_position, name + " always " + ordinal(*p), o.step,
-            name + " is " + ordinal(o.position) + " here",
-            c_.fixed_strength(FixedPosition{*id, *p}));
+            name + " is " + ordinal(o.position) + " here", c_.fixed_strength());
     }
     cover(o.position, o.length, o.step, id);
     done_[*id] = true;

@@ -159,23 +159,21 @@ void Session::interrupt(const Step& step, Actor actor, const MemberRef& where) {
 // The start of a unit: one of the options, or (when the policy carries on) a
 // helper's step out of order. False when the session diverged instead.
 bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
-  if (state_.outcome == Outcome::done && !cursor_.carries_on()) {
-    diverge(format_step(step.behavior, step.amount) +
-            " comes after the task was complete");
-    return false;
-  }
   // Of several options of the unit (demonstrations that did it with
-  // different amounts), a helper's step goes with one whose target it is.
+  // different amounts), a helper's step goes with one whose target it is;
+  // else the last.
+  auto exact = [&](const Option& o) {
+    return actor == Actor::helper && !o.targets.empty() &&
+           o.targets.front() == step.amount;
+  };
   const Option* match = nullptr;
+  const Option* exact_match = nullptr;
   for (const auto& option : options_) {
     if (option.unit != where.unit || where.member != 0) continue;
-    bool exact = actor == Actor::helper && !option.targets.empty() &&
-                 option.targets.front() == step.amount;
-    if (match == nullptr || exact ||
-        !(actor == Actor::helper && !match->targets.empty() &&
-          match->targets.front() == step.amount))
-      match = &option;
+    match = &option;
+    if (exact(option)) exact_match = &option;
   }
+  if (exact_match != nullptr) match = exact_match;
   std::optional<Option> unplanned;
   std::string broken;
   bool stray = where.member != 0 && cursor_.carries_on();

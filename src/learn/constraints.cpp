@@ -95,7 +95,7 @@ Constraints Constraints::learn(const Model& model, const ConstraintOptions& opti
   c.learn_instances(model);
   c.learn_choices(model);
   c.plan_instances();
-  c.learn_precedence(model);
+  c.learn_precedence();
   c.weigh_evidence();
   c.index_precedence();
   c.learn_fixed_positions(model);
@@ -264,8 +264,7 @@ void Constraints::plan_instances() {
   }
 }
 
-void Constraints::learn_precedence(const Model& model) {
-  (void)model;
+void Constraints::learn_precedence() {
   const std::size_t n = instances_.size();
   // index[d][i]: where demonstration d has instance i.
   std::vector<std::vector<std::size_t>> index(demonstrations_.size(),
@@ -363,9 +362,10 @@ void Constraints::weigh_evidence() {
         strength[x][y] = 1;
         continue;
       }
-      detail::Relation without = order_;
-      without[x][y] = false;
-      double p = detail::fraction_before(without, x, y, extensions);
+      // The rest of the order: the pair taken out for the count, then back.
+      order_[x][y] = false;
+      double p = detail::fraction_before(order_, x, y, extensions);
+      order_[x][y] = true;
       const Precedence& pair = pairs_[x][y];
       strength[x][y] = detail::order_strength(pair.holds, pair.together - pair.holds, p,
                                               order_support_);
@@ -506,8 +506,8 @@ double Constraints::sequence_strength(UnitId unit) const {
   return pattern_strength(instances_.at(by_unit_.at(unit).front()).demonstrations);
 }
 
-double Constraints::fixed_strength(const FixedPosition& f) const {
-  (void)f;  // every fixed position is kept by every demonstration
+double Constraints::fixed_strength() const {
+  // Every fixed position is kept by every demonstration.
   return pattern_strength(demonstrations_.size());
 }
 

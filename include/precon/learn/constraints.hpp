@@ -132,7 +132,7 @@ class Constraints {
   // A strict sequence (one generalized behavior: its members done together)
   // and a fixed position are each one such pattern.
   [[nodiscard]] double sequence_strength(UnitId unit) const;
-  [[nodiscard]] double fixed_strength(const FixedPosition& f) const;
+  [[nodiscard]] double fixed_strength() const;
   // The same relation as adjacency lists, ascending: the instances that must
   // come directly before (after) `id`. The planner walks these instead of
   // testing every pair with precedes().
@@ -166,7 +166,7 @@ class Constraints {
   void learn_instances(const Model& model);
   void learn_choices(const Model& model);
   void plan_instances();
-  void learn_precedence(const Model& model);
+  void learn_precedence();
   void close_consistently(std::vector<Precedence> candidates);
   void weigh_evidence();
   void index_precedence();
