@@ -31,6 +31,7 @@
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "precon/task/event_log.hpp"
@@ -175,19 +176,13 @@ std::size_t median_interval_rank(std::size_t n) {
 //                         neighbour's load only adds time;
 //   ns_per_event_N8, _N4, _N2, _N   each size's median time per event: a
 //                         linear cost keeps them level across the sizes.
-void BM_LearnDoubling(benchmark::State& state) {
-  use_memory(Memory::fresh);
-  auto a = static_cast<std::size_t>(state.range(0));
-  auto n = static_cast<std::size_t>(state.range(1));
+// Times run(i) for the sizes N / 8, N / 4, N / 2, N (i = 0..3; run returns
+// the events it covered) and sets the counters above.
+template <typename Run>
+void measure_doubling(benchmark::State& state, Run run) {
   constexpr std::size_t kSizes = 4;  // N / 8, N / 4, N / 2, N
   const char* names[kSizes] = {"ns_per_event_N8", "ns_per_event_N4", "ns_per_event_N2",
                                "ns_per_event_N"};
-  // All held here: corpus() may drop one to make room for another.
-  std::vector<std::string> texts;
-  for (std::size_t i = 0; i < kSizes; ++i) {
-    texts.push_back(precon::generated_text(
-        precon::TaskGenerator(generate_options(a, n >> (kSizes - 1 - i)))));
-  }
   std::vector<std::vector<double>> times(kSizes);
   std::vector<std::size_t> events(kSizes, 0);
   std::vector<double> ratios;
@@ -195,7 +190,7 @@ void BM_LearnDoubling(benchmark::State& state) {
     for (std::size_t j = 0; j < kSizes; ++j) {
       std::size_t i = ratios.size() % 2 == 0 ? j : kSizes - 1 - j;
       auto start = Clock::now();
-      events[i] = learn_from_text(texts[i]);
+      events[i] = run(i);
       times[i].push_back(std::chrono::duration<double>(Clock::now() - start).count());
     }
     ratios.push_back(times[kSizes - 1].back() / times[kSizes - 2].back());
@@ -220,6 +215,55 @@ void BM_LearnDoubling(benchmark::State& state) {
   }
 }
 
+// The generated logs of N / 8, N / 4, N / 2 and N demonstrations, all held
+// (corpus() may drop one to make room for another).
+std::vector<std::string> doubling_texts(std::size_t a, std::size_t n) {
+  std::vector<std::string> texts;
+  for (std::size_t i = 0; i < 4; ++i) {
+    texts.push_back(
+        precon::generated_text(precon::TaskGenerator(generate_options(a, n >> (3 - i)))));
+  }
+  return texts;
+}
+
+void BM_LearnDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
+                              static_cast<std::size_t>(state.range(1)));
+  measure_doubling(state, [&](std::size_t i) { return learn_from_text(texts[i]); });
+}
+
+// The constraint model (Constraints::learn) from learned models: the
+// counting pass and the evidence, per event of the log.
+void BM_ConstraintsDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
+                              static_cast<std::size_t>(state.range(1)));
+  std::vector<precon::Model> models;
+  for (const auto& text : texts)
+    models.push_back(precon::Model::learn(precon::parse_logged_text(text, "bench.txt")));
+  texts.clear();
+  measure_doubling(state, [&](std::size_t i) {
+    auto c = precon::Constraints::learn(models[i]);
+    benchmark::DoNotOptimize(c);
+    return models[i].event_log().step_count();
+  });
+}
+
+// Constraints::learn on a learned model, per event of the log.
+void BM_LearnConstraints(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto model = model_for(static_cast<std::size_t>(state.range(0)),
+                         static_cast<std::size_t>(state.range(1)));
+  std::size_t events = model->event_log().step_count();
+  for (auto _ : state) {
+    auto c = precon::Constraints::learn(*model);
+    benchmark::DoNotOptimize(c);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events));
+  state.counters["events"] = static_cast<double>(events);
+}
+
 // VmHWM (peak resident set) of this process, in bytes.
 std::size_t peak_resident() {
   std::ifstream status("/proc/self/status");
@@ -238,22 +282,29 @@ std::size_t current_resident() {
   return 0;
 }
 
-// The helper process: "BASELINE PEAK FILE_BYTES EVENTS" on stdout.
-int learn_peak(const char* path) {
+// The helper process: "BASELINE PEAK FILE_BYTES EVENTS" on stdout. With
+// `constraints`, it also learns the constraint model.
+int learn_peak(const char* path, bool constraints) {
   std::size_t baseline = current_resident();
   std::string text = precon::read_file(path);
   std::size_t bytes = text.size();
   auto model = precon::Model::learn(precon::parse_logged_text(text, path));
   std::size_t events = model.event_log().step_count();
   benchmark::DoNotOptimize(model);
+  if (constraints) {
+    auto c = precon::Constraints::learn(model);
+    benchmark::DoNotOptimize(c);
+  }
   std::printf("%zu %zu %zu %zu\n", baseline, peak_resident(), bytes, events);
   return 0;
 }
 
-// Peak memory of learning one file, in a fresh process per size.
+// Peak memory of learning one file, in a fresh process per size; with a
+// third argument 1, of learning it and its constraint model.
 void BM_PeakMemory(benchmark::State& state) {
   auto a = static_cast<std::size_t>(state.range(0));
   auto n = static_cast<std::size_t>(state.range(1));
+  const bool constraints = state.range(2) != 0;
   std::string file = "/tmp/precon_bench_" + std::to_string(::getpid()) + "_" +
                      std::to_string(a) + "_" + std::to_string(n) + ".txt";
   {
@@ -262,8 +313,8 @@ void BM_PeakMemory(benchmark::State& state) {
   }
   std::size_t baseline = 0, peak = 0, bytes = 0, events = 0;
   for (auto _ : state) {
-    std::string command =
-        "/proc/" + std::to_string(::getpid()) + "/exe --learn-peak " + file;
+    std::string command = "/proc/" + std::to_string(::getpid()) + "/exe " +
+                          (constraints ? "--constraints-peak " : "--learn-peak ") + file;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (pipe == nullptr ||
         std::fscanf(pipe, "%zu %zu %zu %zu", &baseline, &peak, &bytes, &events) != 4) {
@@ -411,7 +462,14 @@ void register_all() {
           ->Args({a, n})
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark("BM_PeakMemory", BM_PeakMemory)
+          ->Args({a, n, 0})
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("BM_LearnConstraints", BM_LearnConstraints)
           ->Args({a, n})
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("BM_PeakMemory", BM_PeakMemory)
+          ->Args({a, n, 1})
           ->Iterations(1)
           ->Unit(benchmark::kMillisecond);
     }
@@ -420,6 +478,10 @@ void register_all() {
   for (auto a : sizes_a) {
     std::int64_t top = full ? std::min<std::int64_t>(max_events / a, 1000000) : 1000;
     benchmark::RegisterBenchmark("BM_LearnDoubling", BM_LearnDoubling)
+        ->Args({a, top})
+        ->Iterations(full ? 21 : 3)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_ConstraintsDoubling", BM_ConstraintsDoubling)
         ->Args({a, top})
         ->Iterations(full ? 21 : 3)
         ->Unit(benchmark::kMillisecond);
@@ -458,7 +520,10 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 3 && std::strcmp(argv[1], "--learn-peak") == 0) return learn_peak(argv[2]);
+  if (argc == 3 && std::strcmp(argv[1], "--learn-peak") == 0)
+    return learn_peak(argv[2], false);
+  if (argc == 3 && std::strcmp(argv[1], "--constraints-peak") == 0)
+    return learn_peak(argv[2], true);
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -54,6 +54,10 @@ precon_test(precon_io_tests
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
 precon_test(precon_tools_tests
+  check_oracle.cpp
+  check_stream_test.cpp
+  constraints_counts_test.cpp
+  constraints_oracle.cpp
   constraints_property_test.cpp
   evidence_test.cpp
   event_log_test.cpp
@@ -61,6 +65,7 @@ precon_test(precon_tools_tests
   incremental_property_test.cpp
   kitchen_test.cpp
   model_io_test.cpp
+  model_statistics_test.cpp
   normalize_test.cpp
   prefix_index_test.cpp
   property_test.cpp

@@ -133,13 +133,15 @@ TEST(Check, ImitateFollowsTheLongestDemonstratedPrefix) {
   CheckReport r = check_imitate(model, parse_steps("CC(2) Sa(1) E(2)"));
   EXPECT_FALSE(r.consistent);
   EXPECT_EQ(r.followed, 2u);
-  EXPECT_EQ(r.demonstrations, std::vector<std::size_t>{1});
+  EXPECT_EQ(r.demonstrations, 1u);
+  EXPECT_EQ(r.first_demonstrations, std::vector<std::size_t>{1});
   EXPECT_EQ(r.first_error, 3u);
   EXPECT_NE(r.leaves.find("step 3"), std::string::npos) << r.leaves;
   CheckReport whole = check_imitate(
       model, parse_steps("BSo(1) F(2) BSu(1) Sa(1) CC(2) E(2) B(2) Su(0.5) V(1)"));
   EXPECT_TRUE(whole.consistent && whole.complete) << check_text(whole);
-  EXPECT_EQ(whole.demonstrations, std::vector<std::size_t>{2});
+  EXPECT_EQ(whole.demonstrations, 1u);
+  EXPECT_EQ(whole.first_demonstrations, std::vector<std::size_t>{2});
 }
 
 TEST(Check, JsonHasTheDocumentedKeys) {

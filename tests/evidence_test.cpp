@@ -13,6 +13,7 @@
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/exec/session.hpp"
 #include "precon/io/explain.hpp"
 #include "precon/io/task_graph.hpp"
 #include "precon/learn/constraints.hpp"
@@ -247,6 +248,26 @@ TEST(Helpers, InGeneralizeModeALaterMemberSkipsAheadInItsBehavior) {
   std::size_t w = 0;
   for (const auto& s : g.steps) w += s.behavior == "W" ? 1 : 0;
   EXPECT_EQ(w, 0u);
+}
+
+// A helper who does a unit more times than any demonstration: the extra
+// occurrence takes the amounts of the unit's last instance (b#2: 1), not of
+// its first (b#1: 3), so each b(1) is a whole occurrence. (The planner's
+// reference in generalize_speed_property_test.cpp took the first, and
+// FastPlanner.RunsSessionsExactlyAsTheReference failed on such tasks.)
+TEST(Helpers, AnOccurrenceBeyondEveryInstanceTakesTheLastInstancesAmounts) {
+  auto model = learn("b(3) c(1)\nb(2)\nb(1) c(1) b(1)\n");
+  Constraints c = Constraints::learn(*model);
+  UnitId b = *model->unit_by_id("b");
+  ASSERT_EQ(c.max_count(b), 2u);
+  ASSERT_EQ(c.instance(*c.instance_of(b, 1)).totals, std::vector<Amount>{Amount(3)});
+  ASSERT_EQ(c.instance(*c.instance_of(b, 2)).totals, std::vector<Amount>{Amount(1)});
+  std::shared_ptr<const Policy> policy = make_policy(Mode::generalize, model);
+  Session session(model, policy, 0);
+  // b#1 (3), b#2 (1), then two occurrences beyond the instances.
+  session.record(Step{"b", Amount(3), {}}, Actor::helper);
+  for (int k = 0; k < 3; ++k) session.record(Step{"b", Amount(1), {}}, Actor::helper);
+  EXPECT_EQ(session.state().history.size(), 4u);
 }
 
 TEST(TaskGraph, GeneralizedBehaviorsAreComparedAsTheChainsOfTheirMembers) {

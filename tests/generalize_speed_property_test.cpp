@@ -237,8 +237,8 @@ class ReferenceCursor : public PolicyCursor::State {
     PlanStep plan = reference_plan_next(*model_, *c_, history_);
     Progress progress = reference_progress_of(*model_, *c_, history_);
     std::vector<std::size_t> votes(c_->instances().size(), 0);
-    for (const auto& demo : c_->demonstrations()) {
-      for (InstanceId i : demo) {
+    for (std::size_t d = 0; d < c_->demonstrations().size(); ++d) {
+      for (InstanceId i : c_->demonstrations()[d]) {
         if (!progress.done[i]) {
           ++votes[i];
           break;
@@ -274,7 +274,7 @@ class ReferenceCursor : public PolicyCursor::State {
     }
     std::size_t k = progress.occurrences.at(unit) + 1;
     auto id = c_->instance_of(unit, k);
-    if (!id) id = c_->instance_of(unit, c_->count(unit));
+    if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
     if (id) targets = c_->instance(*id).totals;
     return Option{unit, 0, targets};

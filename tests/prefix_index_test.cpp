@@ -43,9 +43,9 @@ std::uint32_t most_common(const std::vector<std::uint32_t>& steps) {
   return best;
 }
 
-// Checks find, next (units, counts and most common steps), ends and
-// demonstrations_from after `history` against a scan of `demos`, the units
-// of the demonstrations in `log`.
+// Checks find, next (units, counts and most common steps), ends,
+// demonstrations_from, count and first_demonstrations after `history` against a scan of
+// `demos`, the units of the demonstrations in `log`.
 void expect_index_answers(const PrefixIndex& index, const UnitLog& log,
                           const std::vector<std::vector<UnitId>>& demos,
                           const std::vector<UnitId>& history) {
@@ -65,6 +65,15 @@ void expect_index_answers(const PrefixIndex& index, const UnitLog& log,
   RC_ASSERT(at.has_value() == !starting.empty());
   if (!at) return;
   RC_ASSERT(index.demonstrations_from(*at) == starting);
+  // The count and the first few, found without listing them all.
+  RC_ASSERT(index.count(*at) == starting.size());
+  for (std::size_t limit : {std::size_t{0}, std::size_t{1}, std::size_t{2},
+                            std::size_t{5}, starting.size(), starting.size() + 1}) {
+    std::vector<std::size_t> first(
+        starting.begin(),
+        starting.begin() + static_cast<std::ptrdiff_t>(std::min(limit, starting.size())));
+    RC_ASSERT(index.first_demonstrations(*at, limit) == first);
+  }
   RC_ASSERT(index.ends(*at) == ending);
   std::vector<PrefixEdge> next = index.next(*at);
   RC_ASSERT(next.size() == following.size());

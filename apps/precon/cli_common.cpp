@@ -1,5 +1,6 @@
 #include "apps/precon/cli_common.hpp"
 
+#include <cerrno>
 #include <iostream>
 
 #include "precon/io/model_io.hpp"
@@ -82,8 +83,11 @@ Mode mode_of(const std::string& mode) {
 }
 
 void emit(const std::string& text) {
+  errno = 0;
   std::cout << text;
   std::cout.flush();
+  // A full disk or a closed pipe: an error, not a silently short output.
+  if (!std::cout) throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);
 }
 
 }  // namespace precon::cli

@@ -59,7 +59,7 @@ CLI::Option* add_mode_option(CLI::App& command, std::string& mode);
 [[nodiscard]] Mode mode_of(const std::string& mode);
 
 // Writes to stdout only once everything is computed: an error leaves nothing
-// half-printed.
+// half-printed. A failed write is a SystemError ("<stdout>: cannot write").
 void emit(const std::string& text);
 
 // The subcommands, one file each.

@@ -1,13 +1,29 @@
 // precon check TASK|MODEL "STEPS": is a sequence (or a prefix of one)
-// consistent with what was learned? --file checks one sequence per line.
+// consistent with what was learned? --file checks one sequence per line,
+// streaming: one line at a time from the file to the output, in the memory
+// of the longest line whatever the number of lines.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"  // detail::plain_step_end
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -22,28 +38,400 @@ struct CheckOptions {
   std::string confidence;
 };
 
-struct Sequence {
-  std::vector<Step> steps;
-  std::size_t line = 0;  // in --file, 1-based; 0 for the argument
+constexpr std::size_t kChunk = std::size_t{1} << 16;
+
+// Closes a descriptor when it goes out of scope (on the error paths too).
+class Descriptor {
+ public:
+  explicit Descriptor(int fd) : fd_(fd) {}
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  ~Descriptor() {
+    if (fd_ > 2) ::close(fd_);
+  }
+  [[nodiscard]] int get() const { return fd_; }
+
+ private:
+  int fd_;
 };
 
-// Non-empty lines that are not comments ('#').
-std::vector<Sequence> read_sequences(const std::string& path) {
-  std::string text = read_file(path);
-  std::vector<Sequence> out;
-  std::size_t number = 0;
-  for (std::size_t begin = 0; begin < text.size();) {
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + begin, end - begin);
-    begin = end + 1;
-    ++number;
-    auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos || line[first] == '#') continue;
-    out.push_back(
-        Sequence{parse_steps(line, Location{path, static_cast<int>(number), 1}), number});
+// Writes all of `data` to `fd`: 0, or the errno of the failure.
+int write_all(int fd, std::string_view data) {
+  while (!data.empty()) {
+    ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    data.remove_prefix(static_cast<std::size_t>(n));
   }
-  return out;
+  return 0;
+}
+
+// The lines of a descriptor, read a chunk at a time: a line is a view that
+// lasts until the next call. With a `copy_to` descriptor, every byte read is
+// also written there (the spool of a stream that is read twice).
+class LineReader {
+ public:
+  LineReader(int fd, std::string name, int copy_to = -1)
+      : fd_(fd), name_(std::move(name)), copy_to_(copy_to) {}
+
+  // The next line without its '\n', numbered from 1; false at the end.
+  bool next(std::string_view& line) {
+    for (;;) {
+      // Past what an earlier call scanned: a long line is scanned once.
+      auto end = buffer_.find('\n', std::max(begin_, scanned_));
+      if (end != std::string::npos) {
+        line = std::string_view(buffer_).substr(begin_, end - begin_);
+        begin_ = end + 1;
+        ++number_;
+        return true;
+      }
+      scanned_ = buffer_.size();
+      if (eof_) {
+        if (begin_ >= buffer_.size()) return false;
+        line = std::string_view(buffer_).substr(begin_);  // the last, without '\n'
+        begin_ = buffer_.size();
+        ++number_;
+        return true;
+      }
+      fill();
+    }
+  }
+  [[nodiscard]] std::size_t number() const { return number_; }
+
+ private:
+  void fill() {
+    buffer_.erase(0, begin_);  // keeps the unfinished line
+    scanned_ -= std::min(scanned_, begin_);
+    begin_ = 0;
+    std::size_t have = buffer_.size();
+    buffer_.resize(have + kChunk);
+    ssize_t n = 0;
+    do {
+      n = ::read(fd_, buffer_.data() + have, kChunk);
+    } while (n < 0 && errno == EINTR);
+    if (n < 0) throw SystemError(name_, "cannot read file", errno);
+    buffer_.resize(have + static_cast<std::size_t>(n));
+    if (n == 0) {
+      eof_ = true;
+      return;
+    }
+    if (copy_to_ >= 0) {
+      std::string_view read(buffer_.data() + have, static_cast<std::size_t>(n));
+      if (int error = write_all(copy_to_, read); error != 0)
+        throw SystemError(name_, "cannot copy to a temporary file", error);
+    }
+  }
+
+  int fd_;
+  std::string name_;
+  int copy_to_;
+  std::string buffer_;
+  std::size_t begin_ = 0;    // where the next line starts
+  std::size_t scanned_ = 0;  // no '\n' in [begin_, scanned_)
+  std::size_t number_ = 0;
+  bool eof_ = false;
+};
+
+// Standard output through a buffer, every write checked: a full disk or a
+// closed pipe is an error (exit 2), not a silently short report.
+class Output {
+ public:
+  Output() {
+    std::cout.flush();  // anything written through emit() goes first
+    buffer_.reserve(kChunk);
+  }
+  void write(std::string_view text) {
+    buffer_.append(text);
+    if (buffer_.size() >= kChunk) flush();
+  }
+  void flush() {
+    if (int error = write_all(STDOUT_FILENO, buffer_); error != 0)
+      throw SystemError("<stdout>", "cannot write", error);
+    buffer_.clear();
+  }
+
+ private:
+  std::string buffer_;
+};
+
+// A sequence line: not blank, not a comment ('#').
+bool is_sequence(std::string_view line) {
+  auto first = line.find_first_not_of(" \t\r");
+  return first != std::string_view::npos && line[first] != '#';
+}
+
+// Reads the steps of one line after another. A log repeats a few step
+// texts ("b3(0.5)") millions of times, so each distinct one written the
+// common way (detail::plain_step_end) is parsed once, then found whole by
+// its bytes; the rest goes through the full step reader, whose errors name
+// the file, line and column.
+class StepParser {
+ public:
+  explicit StepParser(std::string name) : name_(std::move(name)), slots_(kSlots) {}
+
+  // The steps of line `number` into `steps` (reusing its room).
+  void parse(std::string_view text, std::size_t number, std::vector<Step>& steps) {
+    std::string_view line = padded(text);
+    std::size_t n = 0;
+    for (std::size_t pos = 0;;) {
+      while (pos < line.size() && is_blank(line[pos])) ++pos;
+      if (pos == line.size()) break;
+      const Step& step = read(line, number, pos);
+      if (n < steps.size()) {
+        steps[n] = step;
+      } else {
+        steps.push_back(step);
+      }
+      ++n;
+    }
+    steps.resize(n);
+  }
+
+  // Only whether the line parses (the error when it does not).
+  void validate(std::string_view text, std::size_t number) {
+    std::string_view line = padded(text);
+    for (std::size_t pos = 0;;) {
+      while (pos < line.size() && is_blank(line[pos])) ++pos;
+      if (pos == line.size()) return;
+      (void)read(line, number, pos);
+    }
+  }
+
+ private:
+  // A text of up to 16 bytes as two words (its bytes, in order) and its
+  // length.
+  struct Key {
+    std::uint64_t a = 0;
+    std::uint64_t b = 0;
+    std::size_t length = 0;
+    friend bool operator==(const Key&, const Key&) = default;
+  };
+  struct Slot {
+    Key key;
+    std::uint32_t step = kEmpty;  // index into steps_
+  };
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  static constexpr std::size_t kInline = 16;
+  // At most this many texts are known (half the slots), so that a file of
+  // ever new amounts does not grow the memory with its length.
+  static constexpr std::size_t kSlots = std::size_t{1} << 16;
+
+  static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+  // The line followed by kInline readable bytes, so that key_at may read
+  // them whole.
+  std::string_view padded(std::string_view text) {
+    padded_.assign(text);
+    padded_.append(kInline, '\0');
+    return {padded_.data(), text.size()};
+  }
+
+  // The bytes of each word that are ' ', '\t' or '\r': the lowest set bit
+  // is the first of them (a borrow only marks bytes above a true match).
+  static std::uint64_t blanks(std::uint64_t word) {
+    constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+    constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+    auto zeros = [](std::uint64_t x) { return (x - kOnes) & ~x & kHighs; };
+    return zeros(word ^ (kOnes * ' ')) | zeros(word ^ (kOnes * '\t')) |
+           zeros(word ^ (kOnes * '\r'));
+  }
+
+  static std::uint64_t low_bytes(std::size_t n) {
+    return n >= 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * n)) - 1;
+  }
+
+  // The text from `pos` to the next blank as a key, a word at a time (its
+  // length more than kInline when it is longer). A branch per byte would be
+  // mispredicted at the end of every step.
+  static Key key_at(std::string_view line, std::size_t pos) {
+    Key key;
+    std::size_t left = line.size() - pos;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(&key.a, line.data() + pos, sizeof key.a);
+      std::memcpy(&key.b, line.data() + pos + sizeof key.a, sizeof key.b);
+      std::size_t length = kInline + 1;
+      if (std::uint64_t m = blanks(key.a); m != 0) {
+        length = static_cast<std::size_t>(std::countr_zero(m)) / 8;
+      } else if (m = blanks(key.b); m != 0) {
+        length = 8 + static_cast<std::size_t>(std::countr_zero(m)) / 8;
+      }
+      key.length = std::min(length, left);
+      key.a &= low_bytes(key.length);
+      key.b &= key.length > 8 ? low_bytes(key.length - 8) : 0;
+    } else {
+      std::size_t i = 0;
+      for (; i < left && i <= kInline && !is_blank(line[pos + i]); ++i) {
+        auto byte = std::uint64_t{static_cast<unsigned char>(line[pos + i])};
+        if (i < 8) {
+          key.a |= byte << (8 * i);
+        } else if (i < kInline) {
+          key.b |= byte << (8 * (i - 8));
+        }
+      }
+      key.length = i;
+    }
+    return key;
+  }
+
+  // The slot of `key`, or the empty one where it goes.
+  std::size_t slot_of(const Key& key) const {
+    std::uint64_t h =
+        (key.a * 0x9e3779b97f4a7c15ULL) ^ (key.b * 0xc2b2ae3d27d4eb4fULL) ^ key.length;
+    std::size_t slot = static_cast<std::size_t>(h >> 48) & (kSlots - 1);
+    while (slots_[slot].step != kEmpty && !(slots_[slot].key == key))
+      slot = (slot + 1) & (kSlots - 1);
+    return slot;
+  }
+
+  const Step& read(std::string_view line, std::size_t number, std::size_t& pos) {
+    // The text up to the next blank, unless a '(' follows after blanks
+    // ("St (1/4)" is one step): a text known to be a whole plain step.
+    Key key = key_at(line, pos);
+    std::size_t end = pos + key.length;
+    if (key.length > kInline) {
+      while (end < line.size() && !is_blank(line[end])) ++end;
+      key.length = end - pos;
+    }
+    std::size_t after = end;
+    while (after < line.size() && is_blank(line[after])) ++after;
+    bool whole = key.length <= kInline && (after == line.size() || line[after] != '(');
+    std::size_t slot = 0;
+    if (whole) {
+      slot = slot_of(key);
+      if (slots_[slot].step != kEmpty) {
+        pos = end;
+        return steps_[slots_[slot].step];
+      }
+    }
+    bool plain = whole && detail::plain_step_end(line, pos) == end;
+    // Without the file's name, which every step would copy; an error gets
+    // it back.
+    const Location at{"", static_cast<int>(number), 1};
+    Step step;
+    try {
+      detail::read_step(line, pos, at, step);
+    } catch (const InputError& e) {
+      Location where = e.where();
+      where.file = name_;
+      throw InputError(e.message(), where);
+    }
+    step.where = Location{};
+    if (!plain || 2 * steps_.size() >= kSlots) {
+      scratch_ = std::move(step);
+      return scratch_;
+    }
+    steps_.push_back(std::move(step));
+    slots_[slot] = Slot{key, static_cast<std::uint32_t>(steps_.size() - 1)};
+    return steps_.back();
+  }
+
+  std::string name_;
+  std::vector<Slot> slots_;  // open addressing: a plain step's text -> steps_
+  std::deque<Step> steps_;   // a deque: a step read stays where it is
+  Step scratch_;             // the last step read that is not in steps_
+  std::string padded_;       // the line being read, then kInline zeros
+};
+
+// Every line parses (and is dropped): bad input fails before any output.
+void validate(LineReader& lines, StepParser& parser) {
+  for (std::string_view line; lines.next(line);) {
+    if (is_sequence(line)) parser.validate(line, lines.number());
+  }
+}
+
+// A file read twice: a regular file is, as it is; anything else (stdin, a
+// pipe) is copied into an unnamed temporary file while it is validated.
+class Input {
+ public:
+  Input(const std::string& path, StepParser& parser)
+      : name_(path == "-" ? "<stdin>" : path),
+        fd_(path == "-" ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+    if (fd_.get() < 0) throw SystemError(path, "cannot open file", errno);
+    struct stat info {};
+    if (::fstat(fd_.get(), &info) != 0)
+      throw SystemError(name_, "cannot read file", errno);
+    if (S_ISDIR(info.st_mode))
+      throw InputError("is a directory; expected a file", Location{path, 0, 0});
+    if (S_ISREG(info.st_mode)) {
+      LineReader lines(fd_.get(), name_);
+      validate(lines, parser);
+      if (::lseek(fd_.get(), 0, SEEK_SET) != 0)
+        throw SystemError(name_, "cannot read file", errno);
+      return;
+    }
+    spool_ = std::make_unique<Descriptor>(make_spool());
+    LineReader lines(fd_.get(), name_, spool_->get());
+    validate(lines, parser);
+    if (::lseek(spool_->get(), 0, SEEK_SET) != 0)
+      throw SystemError(name_, "cannot read the temporary copy", errno);
+  }
+
+  [[nodiscard]] LineReader lines() const {
+    return LineReader(spool_ ? spool_->get() : fd_.get(), name_);
+  }
+  [[nodiscard]] const std::string& name() const { return name_; }
+
+ private:
+  // A temporary file in $TMPDIR (or /tmp), removed from the folder at once:
+  // nothing is left behind however the program ends.
+  static int make_spool() {
+    std::string path =
+        (std::filesystem::temp_directory_path() / "precon-check-XXXXXX").string();
+    int fd = ::mkstemp(path.data());
+    if (fd < 0) throw SystemError(path, "cannot create a temporary file", errno);
+    ::unlink(path.c_str());
+    return fd;
+  }
+
+  std::string name_;
+  Descriptor fd_;
+  std::unique_ptr<Descriptor> spool_;
+};
+
+// Indents an element's dump(2) by two spaces, as dump(2) of the array of
+// them writes it.
+void write_indented(Output& out, std::string_view json) {
+  out.write("  ");
+  for (std::size_t at = 0;;) {
+    std::size_t end = json.find('\n', at);
+    if (end == std::string_view::npos) {
+      out.write(json.substr(at));
+      return;
+    }
+    out.write(json.substr(at, end + 1 - at));
+    out.write("  ");
+    at = end + 1;
+  }
+}
+
+// --file: each line's report as it is checked. The JSON is byte for byte
+// the dump(2) of the array of reports: "[]" when there are none.
+void check_file(Checker& checker, const std::string& path, bool json) {
+  StepParser parser(path == "-" ? "<stdin>" : path);
+  Input input(path, parser);
+  LineReader lines = input.lines();
+  Output out;
+  std::vector<Step> steps;
+  bool first = true;
+  for (std::string_view line; lines.next(line);) {
+    if (!is_sequence(line)) continue;
+    parser.parse(line, lines.number(), steps);
+    CheckReport report = checker.check(steps);
+    if (json) {
+      nlohmann::json j = check_json(report);
+      j["line"] = lines.number();
+      out.write(first ? "[\n" : ",\n");
+      write_indented(out, j.dump(2));
+    } else {
+      out.write("line " + std::to_string(lines.number()) + ": ");
+      out.write(check_text(report));
+    }
+    first = false;
+  }
+  if (json) out.write(first ? "[]\n" : "\n]\n");
+  out.flush();
 }
 
 void run_check(const CheckOptions& opt) {
@@ -52,31 +440,17 @@ void run_check(const CheckOptions& opt) {
   }
   Mode mode = mode_of(opt.mode);
   auto model = load(opt.source);
-  Constraints c =
-      Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
-  std::vector<Sequence> sequences;
-  if (opt.file.empty()) {
-    sequences.push_back(Sequence{parse_steps(opt.steps, Location{"STEPS", 1, 1}), 0});
-  } else {
-    sequences = read_sequences(opt.file);
+  ConstraintOptions options = constraint_options(opt.order_support, opt.confidence);
+  // Imitate mode follows the histories: the constraint model is not needed.
+  std::optional<Constraints> c;
+  if (mode == Mode::generalize) c = Constraints::learn(*model, options);
+  Checker checker = c ? Checker(model, *c, mode) : Checker(model);
+  if (!opt.file.empty()) {
+    check_file(checker, opt.file, opt.format == "json");
+    return;
   }
-  nlohmann::json all = nlohmann::json::array();
-  std::string text;
-  for (const auto& s : sequences) {
-    CheckReport report = check(model, c, s.steps, mode);
-    nlohmann::json j = check_json(report);
-    if (s.line > 0) {
-      j["line"] = s.line;
-      text += "line " + std::to_string(s.line) + ": ";
-    }
-    text += check_text(report);
-    all.push_back(std::move(j));
-  }
-  if (opt.format == "json") {
-    emit((opt.file.empty() ? all[0] : all).dump(2) + "\n");
-  } else {
-    emit(text);
-  }
+  CheckReport report = checker.check(parse_steps(opt.steps, Location{"STEPS", 1, 1}));
+  emit(opt.format == "json" ? check_json(report).dump(2) + "\n" : check_text(report));
 }
 
 }  // namespace
@@ -88,7 +462,8 @@ void add_check_command(CLI::App& app) {
       "Check a sequence of steps (complete or in progress) against what was learned");
   add_source_option(*cmd, opt->source);
   cmd->add_option("STEPS", opt->steps, "The steps done so far, e.g. \"F(2) Sa(1) E(2)\"");
-  cmd->add_option("--file", opt->file, "Check every sequence in this file, one per line");
+  cmd->add_option("--file", opt->file,
+                  "Check every sequence in this file, one per line; '-' reads stdin");
   opt->mode = std::string(to_string(Mode::imitate));
   cmd->add_option(
          "--mode", opt->mode,

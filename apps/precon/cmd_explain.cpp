@@ -44,7 +44,7 @@ std::string precedence_graph_output(const Model& model, const std::string& forma
   if (format == "json") return precedence_graph_json(model, c).dump(2) + "\n";
   if (format == "text") return precedence_graph_text(c);
   std::string dot = precedence_graph_dot(
-      c, model.task().name.empty() ? "precedence" : model.task().name);
+      c, model.header().name.empty() ? "precedence" : model.header().name);
   if (format == "dot") return dot;
   return render_dot(dot, format);
 }

@@ -1,6 +1,8 @@
 #include "precon/exec/check.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <set>
 
@@ -34,66 +36,136 @@ namespace {
 
 // A step after removal and aggregation, as a normalizer would see it.
 struct Aggregated {
-  std::string behavior;
+  std::string_view behavior;  // into the checked steps
   Amount total;
   std::size_t step = 0;  // 1-based, the first primitive step
   MemberRef ref;
 };
 
-// One occurrence of a unit in the checked sequence.
+// One occurrence of a unit in the checked sequence. Its members' totals and
+// first steps are [first, first + length) of the checker's flat arrays (one
+// array for all occurrences instead of two vectors each).
 struct Occurrence {
   UnitId unit = 0;
-  std::vector<Amount> amounts;       // per member done
-  std::vector<std::size_t> members;  // per member done: its first step
+  std::size_t first = 0;
+  std::size_t length = 0;  // aggregated steps it took: members done
   std::size_t step = 0;
   std::size_t position = 0;  // aggregated, 1-based
-  std::size_t length = 0;    // aggregated steps it took
   bool stray = false;        // a later member without its start
 };
 
-class GeneralizeChecker {
+const std::string kNoUnit;
+
+// Instance sets as bit masks, 64 to a word.
+using Word = std::uint64_t;
+constexpr std::size_t kWordBits = 64;
+
+std::size_t words_for(std::size_t bits) { return (bits + kWordBits - 1) / kWordBits; }
+
+bool test_bit(const Word* mask, std::size_t i) {
+  return ((mask[i / kWordBits] >> (i % kWordBits)) & 1U) != 0;
+}
+
+void set_bit(Word* mask, std::size_t i) {
+  mask[i / kWordBits] |= Word{1} << (i % kWordBits);
+}
+
+}  // namespace
+
+// Against the constraint model. The tables are per model and constraints;
+// the rest is the state of one check, reset by run().
+class Checker::Generalize {
  public:
-  GeneralizeChecker(const Model& model, const Constraints& c)
-      : model_(model), c_(c), habits_(c.instances().size()) {
-    report_.mode = Mode::generalize;
+  Generalize(std::shared_ptr<const Model> model, const Constraints& c)
+      : owner_(std::move(model)),
+        model_(*owner_),
+        c_(c),
+        instances_(c.instances().size()),
+        words_(words_for(instances_)),
+        habits_(instances_),
+        habit_follow_(instances_ * words_, 0),
+        habit_precede_(instances_ * words_, 0),
+        must_follow_(instances_ * words_, 0),
+        must_precede_(instances_ * words_, 0),
+        required_(words_, 0),
+        fixed_of_(instances_),
+        done_(words_, 0),
+        started_(instances_, 0) {
     for (const auto& h : c.habitual()) {
       habits_[h.before].push_back(h);
       habits_[h.after].push_back(h);
     }
+    for (UnitId u = 0; u < model_.units().size(); ++u) {
+      instances_of_.emplace_back();
+      for (std::size_t k = 1; k <= c.max_count(u); ++k) {
+        auto id = c.instance_of(u, k);
+        if (!id) break;
+        instances_of_.back().push_back(*id);
+      }
+    }
+    // Per instance y: the required x that must come before it (too late once
+    // y is done without them), and the x it must come before (broken when x
+    // is already done).
+    for (InstanceId x = 0; x < instances_; ++x) {
+      if (c.instance(x).required) set_bit(required_.data(), x);
+    }
+    // The same for the habits, to tell at once that a step breaks none.
+    for (const auto& h : c.habitual()) {
+      if (c.instance(h.before).required)
+        set_bit(&habit_follow_[h.after * words_], h.before);
+      set_bit(&habit_precede_[h.before * words_], h.after);
+    }
+    for (InstanceId y = 0; y < instances_; ++y) {
+      for (InstanceId x = 0; x < instances_; ++x) {
+        if (x == y) continue;
+        if (c.instance(x).required && c.precedes(x, y))
+          set_bit(&must_follow_[y * words_], x);
+        if (c.precedes(y, x)) set_bit(&must_precede_[y * words_], x);
+      }
+    }
+    const auto& fixed = c.fixed_positions();
+    for (std::size_t f = 0; f < fixed.size(); ++f) {
+      if (!fixed_of_[fixed[f].instance]) fixed_of_[fixed[f].instance] = fixed[f].position;
+      if (fixed[f].position >= fixed_at_.size()) fixed_at_.resize(fixed[f].position + 1);
+      fixed_at_[fixed[f].position].push_back(f);
+    }
   }
 
   CheckReport run(const std::vector<Step>& steps) {
+    report_ = CheckReport{};
+    report_.mode = Mode::generalize;
     report_.steps = steps.size();
-    std::vector<Aggregated> aggregated = aggregate(steps);
-    std::vector<Occurrence> occurrences = group(aggregated);
-    bool ends_in_unit = !occurrences.empty() && !occurrences.back().stray &&
-                        occurrences.back().amounts.size() <
-                            model_.unit(occurrences.back().unit).members.size();
+    reported_.clear();
+    aggregate(steps);
+    group();
+    bool ends_in_unit =
+        !occurrences_.empty() && !occurrences_.back().stray &&
+        occurrences_.back().length < model_.unit(occurrences_.back().unit).members.size();
     if (ends_in_unit) {
       // Not complete, and the report says why: a generalized behavior is
       // still going on.
-      const Occurrence& o = occurrences.back();
+      const Occurrence& o = occurrences_.back();
       report_.notes.push_back("the sequence ends inside " + chain(o.unit) + ": " +
-                              model_.unit(o.unit).members[o.amounts.size()] +
-                              " still to do");
+                              model_.unit(o.unit).members[o.length] + " still to do");
     }
-    done_.assign(c_.instances().size(), false);
-    started_.assign(c_.instances().size(), 0);
-    std::vector<std::size_t> seen(model_.units().size(), 0);
-    for (std::size_t o = 0; o < occurrences.size(); ++o) {
-      const Occurrence& occurrence = occurrences[o];
+    std::fill(done_.begin(), done_.end(), 0);
+    seen_.assign(model_.units().size(), 0);
+    for (std::size_t o = 0; o < occurrences_.size(); ++o) {
+      const Occurrence& occurrence = occurrences_[o];
       if (occurrence.stray) {
         cover(occurrence.position, occurrence.length, occurrence.step, std::nullopt);
       } else {
-        place(occurrence, ++seen[occurrence.unit], o + 1 == occurrences.size());
+        place(occurrence, ++seen_[occurrence.unit], o + 1 == occurrences_.size());
       }
     }
-    for (InstanceId i = 0; i < c_.instances().size(); ++i) {
-      if (!done_[i] && c_.instance(i).required)
+    for (std::size_t w = 0; w < words_; ++w) {
+      for (Word bits = required_[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
+        auto i = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
         report_.missing.push_back(c_.instance(i).id);
+      }
     }
     note_choices();
-    note_counts(seen);
+    note_counts();
     bool pending =
         ends_in_unit || std::any_of(report_.amounts.begin(), report_.amounts.end(),
                                     [](const AmountDifference& a) { return a.pending; });
@@ -111,12 +183,26 @@ class GeneralizeChecker {
               [](const BrokenConstraint& a, const BrokenConstraint& b) {
                 return a.step < b.step;
               });
-    return report_;
+    return std::move(report_);
   }
 
  private:
-  std::vector<Aggregated> aggregate(const std::vector<Step>& steps) {
-    std::vector<Aggregated> out;
+  bool done(InstanceId i) const { return test_bit(done_.data(), i); }
+
+  // Whether doing `id` now leaves out one of its `follow` (not done yet) or
+  // comes after one of its `precede` (done already).
+  bool breaks_any(const std::vector<Word>& follow, const std::vector<Word>& precede,
+                  InstanceId id) const {
+    for (std::size_t w = 0; w < words_; ++w) {
+      if (((follow[id * words_ + w] & ~done_[w]) |
+           (precede[id * words_ + w] & done_[w])) != 0)
+        return true;
+    }
+    return false;
+  }
+
+  void aggregate(const std::vector<Step>& steps) {
+    aggregated_.clear();
     for (std::size_t s = 0; s < steps.size(); ++s) {
       const Step& step = steps[s];
       auto where = model_.locate(step.behavior);
@@ -133,13 +219,12 @@ class GeneralizeChecker {
         }
         continue;
       }
-      if (!out.empty() && out.back().behavior == step.behavior) {
-        out.back().total += step.amount;
+      if (!aggregated_.empty() && aggregated_.back().behavior == step.behavior) {
+        aggregated_.back().total += step.amount;
       } else {
-        out.push_back(Aggregated{step.behavior, step.amount, s + 1, *where});
+        aggregated_.push_back(Aggregated{step.behavior, step.amount, s + 1, *where});
       }
     }
-    return out;
   }
 
   std::string chain(UnitId u) const {
@@ -148,63 +233,78 @@ class GeneralizeChecker {
     return out;
   }
 
-  std::vector<Occurrence> group(const std::vector<Aggregated>& agg) {
-    std::vector<Occurrence> out;
+  // Starts an occurrence with its first member `a`, the i-th aggregated step.
+  Occurrence start(const Aggregated& a, std::size_t i, bool stray) {
+    Occurrence o{a.ref.unit, totals_.size(), 1, a.step, i + 1, stray};
+    totals_.push_back(a.total);
+    member_steps_.push_back(a.step);
+    return o;
+  }
+
+  void group() {
+    const std::vector<Aggregated>& agg = aggregated_;
+    occurrences_.clear();
+    totals_.clear();
+    member_steps_.clear();
     for (std::size_t i = 0; i < agg.size();) {
       const Aggregated& a = agg[i];
       const Unit& unit = model_.unit(a.ref.unit);
       if (a.ref.member != 0) {
         // A later member without its start: outside its strict sequence.
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
-              a.behavior + " is only ever done right after " +
+              std::string(a.behavior) + " is only ever done right after " +
                   unit.members[a.ref.member - 1],
               c_.sequence_strength(a.ref.unit));
-        out.push_back(
-            Occurrence{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, true});
+        occurrences_.push_back(start(a, i, true));
         ++i;
         continue;
       }
-      Occurrence o{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, false};
+      Occurrence o = start(a, i, false);
       std::size_t j = i + 1;
-      while (o.amounts.size() < unit.members.size() && j < agg.size() &&
-             agg[j].ref.unit == a.ref.unit && agg[j].ref.member == o.amounts.size()) {
-        o.amounts.push_back(agg[j].total);
-        o.members.push_back(agg[j].step);
+      while (o.length < unit.members.size() && j < agg.size() &&
+             agg[j].ref.unit == a.ref.unit && agg[j].ref.member == o.length) {
+        totals_.push_back(agg[j].total);
+        member_steps_.push_back(agg[j].step);
         ++o.length;
         ++j;
       }
-      if (o.amounts.size() < unit.members.size() && j < agg.size()) {
+      if (o.length < unit.members.size() && j < agg.size()) {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
-              agg[j].behavior + " where " + unit.members[o.amounts.size()] +
-                  " always follows " + unit.members[o.amounts.size() - 1],
+              std::string(agg[j].behavior) + " where " + unit.members[o.length] +
+                  " always follows " + unit.members[o.length - 1],
               c_.sequence_strength(a.ref.unit));
       }
-      out.push_back(std::move(o));
+      occurrences_.push_back(o);
       i = j;
     }
-    return out;
   }
 
-  // Fixed positions another step took: position..position+length-1.
+  // Fixed positions another step took: position..position+length-1, in the
+  // order of fixed_positions().
   void cover(std::size_t position, std::size_t length, std::size_t step,
              std::optional<InstanceId> self) {
-    for (const auto& f : c_.fixed_positions()) {
-      if (done_[f.instance] || f.instance == self) continue;
-      if (f.position >= position && f.position < position + length) {
-        const std::string rule =
-            c_.instance(f.instance).id + " always " + ordinal(f.position);
-        broke(ConstraintKind::fixed_position, rule, step,
-              "step " + std::to_string(step) + " takes position " +
-                  std::to_string(f.position) + " before " + c_.instance(f.instance).id +
-                  " was done",
-              c_.fixed_strength());
-      }
+    if (position >= fixed_at_.size()) return;
+    covered_.clear();
+    for (std::size_t p = position; p < position + length && p < fixed_at_.size(); ++p)
+      covered_.insert(covered_.end(), fixed_at_[p].begin(), fixed_at_[p].end());
+    if (covered_.size() > 1) std::sort(covered_.begin(), covered_.end());
+    for (std::size_t index : covered_) {
+      const FixedPosition& f = c_.fixed_positions()[index];
+      if (done(f.instance) || f.instance == self) continue;
+      const std::string rule =
+          c_.instance(f.instance).id + " always " + ordinal(f.position);
+      broke(ConstraintKind::fixed_position, rule, step,
+            "step " + std::to_string(step) + " takes position " +
+                std::to_string(f.position) + " before " + c_.instance(f.instance).id +
+                " was done",
+            c_.fixed_strength());
     }
   }
 
   void place(const Occurrence& o, std::size_t k, bool last) {
     const Unit& unit = model_.unit(o.unit);
-    auto id = c_.instance_of(o.unit, k);
+    const std::vector<InstanceId>& of = instances_of_[o.unit];
+    auto id = k <= of.size() ? std::optional<InstanceId>(of[k - 1]) : std::nullopt;
     if (!id) {
       report_.extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
@@ -213,31 +313,40 @@ class GeneralizeChecker {
       cover(o.position, o.length, o.step, std::nullopt);
       return;
     }
-    const std::string& name = c_.instance(*id).id;
     note_habits(*id, o.step);
-    for (InstanceId x = 0; x < c_.instances().size(); ++x) {
-      if (x == *id) continue;
-      if (!done_[x] && c_.precedes(x, *id) && c_.instance(x).required) {
-        // x is in every demonstration, so it must still come: too late now.
-        broke(
-            ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
-            name + " at step " + std::to_string(o.step) + " before " + c_.instance(x).id,
-            c_.pair(x, *id).strength);
-      }
-      if (done_[x] && c_.precedes(*id, x)) {
-        // An optional instance breaks the order only by arriving late.
-        broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
-              name + " at step " + std::to_string(o.step) + " after " +
-                  c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
-              c_.pair(*id, x).strength);
+    // The orders it breaks, in the order of the other instance: a required x
+    // not done yet that must come before it (x is in every demonstration,
+    // so it must still come: too late now), or a done x it must come before
+    // (an optional instance breaks an order only by arriving late). The two
+    // sets are disjoint: one needs x done, the other not.
+    const Word* follow = &must_follow_[*id * words_];
+    const Word* precede = &must_precede_[*id * words_];
+    for (std::size_t w = 0; w < words_; ++w) {
+      Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
+      for (; bits != 0; bits &= bits - 1) {
+        auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        const std::string& name = c_.instance(*id).id;
+        if (!done(x)) {
+          broke(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
+                name + " at step " + std::to_string(o.step) + " before " +
+                    c_.instance(x).id,
+                c_.pair(x, *id).strength);
+        } else {
+          broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
+                name + " at step " + std::to_string(o.step) + " after " +
+                    c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
+                c_.pair(*id, x).strength);
+        }
       }
     }
-    if (auto p = c_.fixed_position(*id); p && *p != o.position) {
-      broke(ConstraintKind::fixed_position, name + " always " + ordinal(*p), o.step,
-            name + " is " + ordinal(o.position) + " here", c_.fixed_strength());
+    if (auto p = fixed_of_[*id]; p && *p != o.position) {
+      broke(ConstraintKind::fixed_position,
+            c_.instance(*id).id + " always " + ordinal(*p), o.step,
+            c_.instance(*id).id + " is " + ordinal(o.position) + " here",
+            c_.fixed_strength());
     }
     cover(o.position, o.length, o.step, id);
-    done_[*id] = true;
+    set_bit(done_.data(), *id);
     started_[*id] = o.step;
     check_amounts(o, c_.instance(*id), last);
   }
@@ -247,32 +356,40 @@ class GeneralizeChecker {
   void check_amounts(const Occurrence& o, const Instance& instance, bool last) {
     const Unit& unit = model_.unit(o.unit);
     const auto& targets = instance.totals;
-    for (std::size_t m = 0; m < o.amounts.size() && m < targets.size(); ++m) {
-      const Amount& actual = o.amounts[m];
+    for (std::size_t m = 0; m < o.length && m < targets.size(); ++m) {
+      const Amount& actual = totals_[o.first + m];
       if (actual == targets[m]) continue;
       // Below every total seen, the last step may still be going on.
-      bool pending = last && m + 1 == o.amounts.size() && actual < instance.lowest[m];
+      bool pending = last && m + 1 == o.length && actual < instance.lowest[m];
       bool seen = instance.lowest[m] <= actual && actual <= instance.highest[m];
+      std::size_t step = member_steps_[o.first + m];
       if (seen && !pending) {
         const BehaviorSpec* spec = model_.catalogue().find(unit.members[m]);
-        const std::string measure = spec != nullptr ? spec->unit : "";
-        report_.notes.push_back("step " + std::to_string(o.members[m]) + ": " +
-                                unit.members[m] + ": " +
-                                format_quantity(actual, measure) + ", usually " +
-                                format_quantity(targets[m], measure));
+        const std::string& measure = spec != nullptr ? spec->unit : kNoUnit;
+        // One string, appended to: a report of a long log has many such notes.
+        std::string note = "step ";
+        note += std::to_string(step);
+        note += ": ";
+        note += unit.members[m];
+        note += ": ";
+        note += format_quantity(actual, measure);
+        note += ", usually ";
+        note += format_quantity(targets[m], measure);
+        report_.notes.push_back(std::move(note));
         continue;
       }
       report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
-                                                 actual, o.members[m], pending});
+                                                 actual, step, pending});
     }
   }
 
   // A habitual order the step does not keep: a note, not a mistake.
   void note_habits(InstanceId id, std::size_t step) {
+    if (!breaks_any(habit_follow_, habit_precede_, id)) return;
     for (const Precedence& h : habits_[id]) {
       bool broken =
-          (h.after == id && !done_[h.before] && c_.instance(h.before).required) ||
-          (h.before == id && done_[h.after]);
+          (h.after == id && !done(h.before) && c_.instance(h.before).required) ||
+          (h.before == id && done(h.after));
       if (!broken) continue;
       const std::string strength = two_decimals(h.strength);
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
@@ -296,10 +413,10 @@ class GeneralizeChecker {
   // what no demonstration did (a note).
   void note_choices() {
     for (const Choice& choice : c_.choices()) {
-      std::size_t done = 0;
-      for (InstanceId o : choice.options) done += done_[o] ? 1 : 0;
-      if (done == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
-      if (done > 1) {
+      std::size_t n = 0;
+      for (InstanceId o : choice.options) n += done(o) ? 1 : 0;
+      if (n == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
+      if (n > 1) {
         report_.notes.push_back("both of " + c_.describe(choice) +
                                 " done; each demonstration does one of them");
       }
@@ -307,11 +424,12 @@ class GeneralizeChecker {
   }
 
   // A count the demonstrations had but not the usual one: a note.
-  void note_counts(const std::vector<std::size_t>& seen) {
-    for (UnitId u = 0; u < seen.size(); ++u) {
-      if (seen[u] == 0 || seen[u] == c_.count(u) || seen[u] > c_.max_count(u)) continue;
+  void note_counts() {
+    for (UnitId u = 0; u < seen_.size(); ++u) {
+      if (seen_[u] == 0 || seen_[u] == c_.count(u) || seen_[u] > c_.max_count(u))
+        continue;
       if (c_.count(u) == 0) continue;
-      report_.notes.push_back(model_.unit(u).id + " done " + times_word(seen[u]) +
+      report_.notes.push_back(model_.unit(u).id + " done " + times_word(seen_[u]) +
                               ", usually " + times_word(c_.count(u)));
     }
   }
@@ -334,36 +452,52 @@ class GeneralizeChecker {
     if (!report_.first_error || step < *report_.first_error) report_.first_error = step;
   }
 
+  // Per model and constraints.
+  std::shared_ptr<const Model> owner_;  // null when the caller keeps the model
   const Model& model_;
   const Constraints& c_;
-  CheckReport report_;
-  std::vector<bool> done_;
-  std::vector<std::size_t> started_;             // per instance: its step
+  std::size_t instances_;
+  std::size_t words_;                            // per instance mask
   std::vector<std::vector<Precedence>> habits_;  // per instance: its habitual pairs
+  std::vector<Word> habit_follow_;   // per instance: required x of "x before it" habits
+  std::vector<Word> habit_precede_;  // per instance: x of "it before x" habits
+  std::vector<std::vector<InstanceId>> instances_of_;  // per unit, by occurrence
+  std::vector<Word> must_follow_;   // per instance: required x it must follow
+  std::vector<Word> must_precede_;  // per instance: x it must come before
+  std::vector<Word> required_;      // the required instances
+  std::vector<std::optional<std::size_t>> fixed_of_;  // per instance: its position
+  std::vector<std::vector<std::size_t>> fixed_at_;    // per position: fixed_positions()
+
+  // Per check.
+  CheckReport report_;
+  std::vector<Word> done_;
+  std::vector<std::size_t> started_;  // per instance: its step (when done)
+  std::vector<std::size_t> seen_;     // per unit: occurrences so far
+  std::vector<Aggregated> aggregated_;
+  std::vector<Occurrence> occurrences_;
+  std::vector<Amount> totals_;             // per member done, of every occurrence
+  std::vector<std::size_t> member_steps_;  // the same members' first steps
+  std::vector<std::size_t> covered_;
   std::set<std::string> reported_;
 };
-
-}  // namespace
-
-CheckReport check_generalize(const Model& model, const Constraints& c,
-                             const std::vector<Step>& steps) {
-  return GeneralizeChecker(model, c).run(steps);
-}
-
-namespace {
 
 // The thesis's histories, read the way a normalizer reads the sequence:
 // removed behaviors ignored, repeats aggregated, members grouped into units,
 // then the units followed down the demonstrations' prefix tree. Amounts are
 // not compared: the histories are sequences of units (Section 3.4).
-class ImitateChecker {
+class Checker::Imitate {
  public:
-  explicit ImitateChecker(const Model& model)
-      : model_(model), index_(model.prefix_index()), at_(PrefixIndex::root()) {
-    report_.mode = Mode::imitate;
-  }
+  explicit Imitate(std::shared_ptr<const Model> model)
+      : owner_(std::move(model)), model_(*owner_), index_(model_.prefix_index()) {}
 
   CheckReport run(const std::vector<Step>& steps) {
+    report_ = CheckReport{};
+    report_.mode = Mode::imitate;
+    at_ = PrefixIndex::root();
+    history_.clear();
+    unit_ = 0;
+    member_.reset();
+    last_ = {};
     report_.steps = steps.size();
     for (std::size_t s = 0; s < steps.size() && report_.consistent; ++s) {
       if (steps[s].behavior == last_) continue;  // aggregated with the one before
@@ -371,9 +505,12 @@ class ImitateChecker {
     }
     if (report_.consistent) report_.followed = steps.size();
     report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
-    std::vector<std::size_t> from = index_.demonstrations_from(at_);
-    for (std::size_t d : from) report_.demonstrations.push_back(d + 1);
-    return report_;
+    // A count and the first few: the tree knows both without listing every
+    // demonstration through the node.
+    report_.demonstrations = index_.count(at_);
+    report_.first_demonstrations = index_.first_demonstrations(at_, kFirstDemonstrations);
+    for (std::size_t& d : report_.first_demonstrations) ++d;
+    return std::move(report_);
   }
 
  private:
@@ -435,27 +572,53 @@ class ImitateChecker {
     report_.leaves = "step " + std::to_string(s + 1) + ": " + message;
   }
 
+  std::shared_ptr<const Model> owner_;
   const Model& model_;
   const PrefixIndex& index_;
   PrefixIndex::Cursor at_;
   std::vector<UnitId> history_;
   UnitId unit_ = 0;
   std::optional<std::size_t> member_;  // the member expected next, in a unit
-  std::string last_;                   // the behavior of the last step matched
+  std::string_view last_;              // the behavior of the last step matched
   CheckReport report_;
 };
 
-}  // namespace
+Checker::Checker(std::shared_ptr<const Model> model)
+    : mode_(Mode::imitate), imitate_(std::make_unique<Imitate>(std::move(model))) {}
+
+Checker::Checker(std::shared_ptr<const Model> model, const Constraints& c, Mode mode)
+    : mode_(mode) {
+  if (mode == Mode::generalize) {
+    generalize_ = std::make_unique<Generalize>(std::move(model), c);
+  } else {
+    imitate_ = std::make_unique<Imitate>(std::move(model));
+  }
+}
+
+Checker::Checker(Checker&&) noexcept = default;
+Checker& Checker::operator=(Checker&&) noexcept = default;
+Checker::~Checker() = default;
+
+CheckReport Checker::check(const std::vector<Step>& steps) {
+  return mode_ == Mode::generalize ? generalize_->run(steps) : imitate_->run(steps);
+}
+
+CheckReport check_generalize(const Model& model, const Constraints& c,
+                             const std::vector<Step>& steps) {
+  // The model is the caller's: an aliasing pointer that owns nothing.
+  return Checker(std::shared_ptr<const Model>(std::shared_ptr<const Model>(), &model), c,
+                 Mode::generalize)
+      .check(steps);
+}
 
 CheckReport check_imitate(const std::shared_ptr<const Model>& model,
                           const std::vector<Step>& steps) {
-  return ImitateChecker(*model).run(steps);
+  return Checker(model).check(steps);
 }
 
 CheckReport check(const std::shared_ptr<const Model>& model, const Constraints& c,
                   const std::vector<Step>& steps, Mode mode) {
-  return mode == Mode::generalize ? check_generalize(*model, c, steps)
-                                  : check_imitate(model, steps);
+  return Checker(model, c, mode).check(steps);
 }
 
 }  // namespace precon

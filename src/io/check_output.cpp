@@ -17,7 +17,8 @@ nlohmann::json check_json(const CheckReport& r) {
   out["first_error"] = r.first_error ? nlohmann::json(*r.first_error) : nlohmann::json();
   if (r.mode == Mode::imitate) {
     out["followed"] = r.followed;
-    out["demonstrations"] = r.demonstrations;
+    out["demonstrations"] = {{"count", r.demonstrations},
+                             {"first", r.first_demonstrations}};
     out["leaves"] = r.leaves.empty() ? nlohmann::json() : nlohmann::json(r.leaves);
     return out;
   }
@@ -49,20 +50,31 @@ nlohmann::json check_json(const CheckReport& r) {
 }
 
 std::string check_text(const CheckReport& r) {
-  std::string verdict = !r.consistent ? "inconsistent"
-                        : r.complete  ? "consistent and complete"
-                                      : "consistent so far (a prefix: not complete)";
-  std::string out = std::string(to_string(r.mode)) + " check of " +
-                    std::to_string(r.steps) + " steps: " + verdict + "\n";
+  // Appended to one string (check --file writes one of these per line).
+  std::string_view verdict = !r.consistent ? "inconsistent"
+                             : r.complete  ? "consistent and complete"
+                                           : "consistent so far (a prefix: not complete)";
+  std::string out(to_string(r.mode));
+  out += " check of ";
+  out += std::to_string(r.steps);
+  out += " steps: ";
+  out += verdict;
+  out += '\n';
   if (r.first_error)
     out += "first error at step " + std::to_string(*r.first_error) + "\n";
   if (r.mode == Mode::imitate) {
+    // "follows demonstrations 1, 2, 4 for 5 steps"; past the first few,
+    // "follows demonstrations 1, 3, 6, 7, 9 and 41867 more for 5 steps".
     std::string demos;
-    for (auto d : r.demonstrations)
+    for (auto d : r.first_demonstrations)
       demos += (demos.empty() ? "" : ", ") + std::to_string(d);
-    out += "follows " + plural(r.demonstrations.size(), "demonstration") + " " +
-           (demos.empty() ? "none" : demos) + " for " + std::to_string(r.followed) +
-           " steps\n";
+    if (r.demonstrations > r.first_demonstrations.size()) {
+      demos += " and " +
+               std::to_string(r.demonstrations - r.first_demonstrations.size()) + " more";
+    }
+    out += "follows " + plural(r.demonstrations, "demonstration") + " " +
+           (r.demonstrations == 0 ? "none" : demos) + " for " +
+           std::to_string(r.followed) + " steps\n";
     if (!r.leaves.empty()) out += "leaves them at " + r.leaves + "\n";
   }
   for (const auto& b : r.broken) {
@@ -80,11 +92,18 @@ std::string check_text(const CheckReport& r) {
            (a.pending ? ", may still be in progress" : "") + "\n";
   }
   if (!r.missing.empty()) {
-    std::string missing;
-    for (const auto& m : r.missing) missing += (missing.empty() ? "" : " ") + m;
-    out += (r.consistent ? "still to do: " : "missing: ") + missing + "\n";
+    out += r.consistent ? "still to do:" : "missing:";
+    for (const auto& m : r.missing) {
+      out += ' ';
+      out += m;
+    }
+    out += '\n';
   }
-  for (const auto& n : r.notes) out += "note: " + n + "\n";
+  for (const auto& n : r.notes) {
+    out += "note: ";
+    out += n;
+    out += '\n';
+  }
   return out;
 }
 

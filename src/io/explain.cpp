@@ -188,8 +188,8 @@ std::string explain_text(const Model& model, const Constraints& c) {
   }
   section(out, "1.3.3 fixed positions:", lines);
   lines.clear();
-  const Amount& threshold = model.task().threshold;
-  for (const auto& r : model.normalized().removed) {
+  const Amount& threshold = model.threshold();
+  for (const auto& r : model.removed()) {
     auto k = static_cast<std::int64_t>(r.demonstrations);
     auto n = static_cast<std::int64_t>(r.of);
     lines.push_back(r.behavior + " dropped: in " + std::to_string(r.demonstrations) +
@@ -199,7 +199,9 @@ std::string explain_text(const Model& model, const Constraints& c) {
   section(out, "2 irrelevant steps:", lines);
   lines.clear();
   std::set<std::string> repeated;
-  for (const auto& r : model.normalized().repeats) repeated.insert(r.behavior);
+  for (auto& b :
+       repeated_behaviors(model.removed(), model.event_log(), model.catalogue()))
+    repeated.insert(std::move(b));
   for (UnitId u = 0; u < model.units().size(); ++u) {
     bool shown = c.count(u) > 1 || (model.unit(u).members.size() == 1 &&
                                     repeated.count(model.unit(u).members.front()) != 0);

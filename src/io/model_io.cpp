@@ -9,6 +9,7 @@
 
 #include "io/model_scanner.hpp"
 #include "precon/io/json.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/task_io.hpp"
@@ -219,6 +220,90 @@ void write_model_object(Out& out, const json& root, const Demonstrations& demons
   out += std::string_view(pretty ? "\n}" : "}");
 }
 
+// The constraint statistics as the model file keeps them (docs/formats.md):
+// the pairs that ever came in that order, as [before, after, holds, adjacent].
+json statistics_json(const ConstraintStatistics& st) {
+  json instances = json::array();
+  for (const auto& i : st.instances) {
+    json amounts = json::array();
+    for (const auto& vote : i.amounts) {
+      json totals = json::array();
+      for (const auto& a : vote.amounts) totals.push_back(a.to_string());
+      amounts.push_back(
+          {{"amounts", totals}, {"count", vote.count}, {"first", vote.first}});
+    }
+    instances.push_back({{"support", i.support},
+                         {"position", i.position ? json(*i.position) : json()},
+                         {"same_position", i.same_position},
+                         {"amounts", amounts}});
+  }
+  const std::size_t n = st.instances.size();
+  json pairs = json::array();
+  for (std::size_t before = 0; before < n; ++before) {
+    for (std::size_t after = 0; after < n; ++after) {
+      std::uint32_t holds = st.holds[after * n + before];
+      if (holds > 0)
+        pairs.push_back({before, after, holds, st.adjacent[after * n + before]});
+    }
+  }
+  return {{"demonstrations", st.demonstrations},
+          {"count_votes", st.count_votes},
+          {"instances", instances},
+          {"pairs", pairs}};
+}
+
+// Reads what statistics_json writes, and checks that it fits `model` (its
+// counts are not recounted: docs/formats.md).
+ConstraintStatistics statistics_from_json(const json& j, const Model& model,
+                                          const std::string& file) {
+  auto fail = [&](const std::string& what) {
+    throw InputError("model file: constraint_statistics: " + what, Location{file, 0, 0});
+  };
+  if (!j.is_object()) fail("expected an object");
+  ConstraintStatistics st;
+  st.demonstrations = j.at("demonstrations").get<std::size_t>();
+  st.count_votes = j.at("count_votes").get<std::vector<std::vector<std::size_t>>>();
+  for (const auto& i : j.at("instances")) {
+    ConstraintStatistics::InstanceCounts counts;
+    counts.support = i.at("support").get<std::size_t>();
+    if (!i.at("position").is_null())
+      counts.position = i.at("position").get<std::size_t>();
+    counts.same_position = i.at("same_position").get<std::size_t>();
+    if (counts.support > st.demonstrations || counts.same_position > counts.support)
+      fail("an instance counted in more demonstrations than there are");
+    for (const auto& vote : i.at("amounts")) {
+      ConstraintStatistics::AmountVote v;
+      for (const auto& a : vote.at("amounts")) v.amounts.push_back(amount_from_json(a));
+      v.count = vote.at("count").get<std::size_t>();
+      v.first = vote.at("first").get<std::size_t>();
+      counts.amounts.push_back(std::move(v));
+    }
+    st.instances.push_back(std::move(counts));
+  }
+  const std::size_t n = st.instances.size();
+  st.holds.assign(n * n, 0);
+  st.adjacent.assign(n * n, 0);
+  for (const auto& pair : j.at("pairs")) {
+    if (!pair.is_array() || pair.size() != 4)
+      fail("a pair is [before, after, holds, adjacent]");
+    auto before = pair[0].get<std::size_t>();
+    auto after = pair[1].get<std::size_t>();
+    auto holds = pair[2].get<std::uint32_t>();
+    auto adjacent = pair[3].get<std::uint32_t>();
+    if (before >= n || after >= n || before == after) fail("a pair of unknown instances");
+    if (holds > st.demonstrations || adjacent > holds)
+      fail("a pair counted in more demonstrations than there are");
+    st.holds[after * n + before] = holds;
+    st.adjacent[after * n + before] = adjacent;
+  }
+  try {
+    Constraints::check_fits(model, st);
+  } catch (const InputError& e) {
+    fail(e.what());
+  }
+  return st;
+}
+
 }  // namespace
 
 std::string save_model(const Model& model) {
@@ -238,7 +323,8 @@ std::string save_model(const Model& model) {
               {"threshold", task.threshold.to_string()},
               {"catalogue_given", task.catalogue_given},
               {"behaviors", behaviors},
-              {"learned", learned_json(model)}};
+              {"learned", learned_json(model)},
+              {"constraint_statistics", statistics_json(Constraints::count(model))}};
   DemonstrationTexts demonstrations(model);
   Fnv1a hash;
   write_model_object(hash, out, demonstrations, /*pretty=*/false);
@@ -357,6 +443,10 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
           "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
           Location{file, 0, 0});
     }
+    // Version 3 keeps what the constraint model is learned from; older
+    // files count it again when a command needs it.
+    if (auto it = root.find("constraint_statistics"); it != root.end())
+      model.keep_constraint_statistics(statistics_from_json(*it, model, file));
     return model;
   } catch (const json::exception& e) {
     throw InputError(std::string("malformed model file: ") + e.what(),

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 
 #include "learn/order_evidence.hpp"
@@ -38,19 +37,6 @@ std::vector<std::vector<bool>> reachability(const std::vector<std::vector<bool>>
   return reach;
 }
 
-// The most common of `seen`, ties to the earliest; empty when `seen` is.
-// Counted in a map: comparing every pair is quadratic in the demonstrations.
-std::vector<Amount> most_common(const std::vector<std::vector<Amount>>& seen) {
-  std::map<std::vector<Amount>, std::size_t> votes;
-  std::size_t best_votes = 0;
-  for (const auto& candidate : seen)
-    best_votes = std::max(best_votes, ++votes[candidate]);
-  for (const auto& candidate : seen) {
-    if (votes.at(candidate) == best_votes) return candidate;
-  }
-  return {};
-}
-
 }  // namespace
 
 Amount Precedence::support() const {
@@ -82,102 +68,287 @@ Amount parse_confidence(const std::string& text) {
                              "a probability C with 0 < C <= 1 (such as 0.95 or 19/20)");
 }
 
-Constraints Constraints::learn(const Model& model, const ConstraintOptions& options) {
+void InstanceLog::reserve(std::size_t steps, std::size_t demonstrations) {
+  steps_.reserve(steps);
+  starts_.reserve(demonstrations + 1);
+}
+
+namespace {
+
+void check_options(const ConstraintOptions& options) {
   if (options.order_support.is_zero() || options.order_support > Amount(1)) {
     throw InputError("the order support must be in (0, 1]");
   }
   if (options.confidence.is_zero() || options.confidence > Amount(1)) {
     throw InputError("the confidence must be in (0, 1]");
   }
+}
+
+}  // namespace
+
+// Statistics that do not fit the model (given through the API, or read from
+// a model file) would index past what it has.
+void Constraints::check_fits(const Model& model, const ConstraintStatistics& counts) {
+  auto fail = [](const std::string& what) {
+    throw InputError("the constraint statistics do not fit the model: " + what);
+  };
+  if (counts.demonstrations != model.unit_log().demonstration_count())
+    fail("they count " + std::to_string(counts.demonstrations) +
+         " demonstrations, the model has " +
+         std::to_string(model.unit_log().demonstration_count()));
+  if (counts.count_votes.size() != model.units().size())
+    fail("one count per unit expected");
+  std::size_t n = 0;
+  for (UnitId u = 0; u < counts.count_votes.size(); ++u) {
+    const auto& votes = counts.count_votes[u];
+    if (!votes.empty()) n += votes.size() - 1;
+  }
+  if (counts.instances.size() != n) fail("one entry per instance expected");
+  if (counts.holds.size() != n * n || counts.adjacent.size() != n * n)
+    fail("one pair count per pair of instances expected");
+  std::size_t i = 0;
+  for (UnitId u = 0; u < counts.count_votes.size(); ++u) {
+    const std::size_t members = model.unit(u).members.size();
+    for (std::size_t k = 1; k < counts.count_votes[u].size(); ++k, ++i) {
+      const auto& instance = counts.instances[i];
+      std::size_t voted = 0;
+      for (std::size_t v = 0; v < instance.amounts.size(); ++v) {
+        const auto& vote = instance.amounts[v];
+        if (vote.amounts.size() != members) fail("one amount per member expected");
+        if (vote.first >= counts.demonstrations)
+          fail("a first demonstration past the last");
+        if (vote.count == 0 || (v > 0 && vote.first <= instance.amounts[v - 1].first))
+          fail("the amounts of an instance come by first demonstration, each counted");
+        voted += vote.count;
+      }
+      if (voted != instance.support)
+        fail("every demonstration of an instance has amounts");
+    }
+  }
+}
+
+Constraints Constraints::learn(const Model& model, const ConstraintOptions& options) {
+  if (const ConstraintStatistics* cached = model.constraint_statistics())
+    return learn(model, *cached, options);
+  check_options(options);
   Constraints c;
   c.order_support_ = options.order_support;
   c.confidence_ = options.confidence;
-  c.learn_instances(model);
-  c.learn_choices(model);
-  c.plan_instances();
-  c.learn_precedence();
-  c.weigh_evidence();
-  c.index_precedence();
-  c.learn_fixed_positions(model);
-  c.classify(model);
+  const UnitLog& log = model.unit_log();
+  ConstraintStatistics counts;
+  count_units(log, counts);
+  c.make_instances(model, counts);
+  c.count_demonstrations(log, &counts);
+  c.decide(model, counts);
   return c;
 }
 
-void Constraints::learn_instances(const Model& model) {
-  const auto& demos = model.normalized().demonstrations;
+Constraints Constraints::learn(const Model& model, const ConstraintStatistics& counts,
+                               const ConstraintOptions& options) {
+  check_options(options);
+  check_fits(model, counts);
+  Constraints c;
+  c.order_support_ = options.order_support;
+  c.confidence_ = options.confidence;
+  c.make_instances(model, counts);
+  c.count_demonstrations(model.unit_log(), nullptr);
+  c.decide(model, counts);
+  return c;
+}
+
+ConstraintStatistics Constraints::count(const Model& model) {
+  if (const ConstraintStatistics* cached = model.constraint_statistics()) return *cached;
+  Constraints c;
+  const UnitLog& log = model.unit_log();
+  ConstraintStatistics counts;
+  count_units(log, counts);
+  c.make_instances(model, counts);
+  c.count_demonstrations(log, &counts);
+  return counts;
+}
+
+// Everything else follows from the counts.
+void Constraints::decide(const Model& model, const ConstraintStatistics& counts) {
+  learn_amounts(counts);
+  learn_fixed_positions(counts);
+  learn_pairs(counts);
+  learn_choices();
+  plan_instances();
+  learn_precedence();
+  weigh_evidence();
+  index_precedence();
+  classify(model);
+}
+
+// How many times each demonstration does each unit: the instances to make
+// (up to the most times) and the target count.
+void Constraints::count_units(const UnitLog& log, ConstraintStatistics& counts) {
+  const std::size_t demos = log.demonstration_count();
+  counts.demonstrations = demos;
+  std::vector<std::size_t> done;  // per unit, in this demonstration
+  std::vector<UnitId> touched;    // the units this demonstration does
+  for (std::size_t d = 0; d < demos; ++d) {
+    for (std::uint32_t symbol : log.demonstration(d)) {
+      UnitId u = log.unit_of(symbol);
+      if (u >= done.size()) done.resize(std::size_t{u} + 1, 0);
+      if (done[u]++ == 0) touched.push_back(u);
+    }
+    for (UnitId u : touched) {
+      if (u >= counts.count_votes.size()) counts.count_votes.resize(std::size_t{u} + 1);
+      auto& votes = counts.count_votes[u];
+      if (done[u] >= votes.size()) votes.resize(done[u] + 1, 0);
+      ++votes[done[u]];
+      done[u] = 0;
+    }
+    touched.clear();
+  }
+}
+
+// An instance for every occurrence some demonstration has: the model
+// represents each demonstration it learned from. The target: the most common
+// count among the demonstrations that do the unit; ties to the smaller, so
+// that a rare extra occurrence is not planned.
+void Constraints::make_instances(const Model& model, const ConstraintStatistics& counts) {
   const std::size_t units = model.units().size();
   counts_.assign(units, 0);
-  min_counts_.assign(units, demos.empty() ? 0 : static_cast<std::size_t>(-1));
+  min_counts_.assign(units, 0);
   by_unit_.assign(units, {});
   unit_sizes_.clear();
   for (const auto& unit : model.units()) unit_sizes_.push_back(unit.members.size());
-
-  // occurrences[d][u]: how many times demonstration d does unit u.
-  std::vector<std::vector<std::size_t>> occurrences(demos.size(),
-                                                    std::vector<std::size_t>(units, 0));
-  for (std::size_t d = 0; d < demos.size(); ++d) {
-    for (const auto& step : demos[d]) ++occurrences[d][step.unit];
-  }
-  std::vector<std::size_t> max_counts(units, 0);
-  // The target: the most common count among the demonstrations that do the
-  // unit; ties to the smaller, so that a rare extra occurrence is not planned.
   for (UnitId u = 0; u < units; ++u) {
-    std::map<std::size_t, std::size_t> votes;
-    for (const auto& per_demo : occurrences) {
-      min_counts_[u] = std::min(min_counts_[u], per_demo[u]);
-      max_counts[u] = std::max(max_counts[u], per_demo[u]);
-      if (per_demo[u] > 0) ++votes[per_demo[u]];
-    }
-    std::size_t best = 0;
+    const std::vector<std::size_t> none;
+    const auto& votes = u < counts.count_votes.size() ? counts.count_votes[u] : none;
+    std::size_t doing = 0;
     std::size_t best_votes = 0;
-    for (const auto& [count, n] : votes) {
-      if (n > best_votes) {
-        best = count;
-        best_votes = n;
+    for (std::size_t k = 1; k < votes.size(); ++k) {
+      doing += votes[k];
+      if (votes[k] > best_votes) {
+        counts_[u] = k;
+        best_votes = votes[k];
       }
     }
-    counts_[u] = best;
-  }
-  // An instance for every occurrence some demonstration has: the model
-  // represents each demonstration it learned from.
-  for (UnitId u = 0; u < units; ++u) {
+    if (doing == counts.demonstrations) {
+      for (std::size_t k = 1; k < votes.size() && min_counts_[u] == 0; ++k) {
+        if (votes[k] > 0) min_counts_[u] = k;
+      }
+    }
     const Unit& unit = model.unit(u);
-    for (std::size_t k = 1; k <= max_counts[u]; ++k) {
+    const std::size_t max_count = votes.empty() ? 0 : votes.size() - 1;
+    for (std::size_t k = 1; k <= max_count; ++k) {
       Instance instance;
       instance.unit = u;
       instance.occurrence = k;
-      instance.id = max_counts[u] > 1 ? unit.id + "#" + std::to_string(k) : unit.id;
+      instance.id = max_count > 1 ? unit.id + "#" + std::to_string(k) : unit.id;
       by_unit_[u].push_back(instances_.size());
       instances_.push_back(std::move(instance));
     }
   }
-  // Each demonstration as instances; the amounts each instance reached.
-  std::vector<std::vector<std::vector<Amount>>> amounts(instances_.size());
-  for (const auto& demo : demos) {
-    std::vector<std::size_t> seen(units, 0);
-    std::vector<InstanceId> sequence;
-    for (const auto& step : demo) {
-      InstanceId id = by_unit_[step.unit][seen[step.unit]++];
-      sequence.push_back(id);
-      amounts[id].push_back(step.amounts);
-    }
-    demonstrations_.push_back(std::move(sequence));
+}
+
+// The pass over the demonstrations: each as its instances (kept flat for
+// the planner) and, when `counts` is given, the counters per instance and per
+// pair. A pair costs one increment per demonstration that has both, so a
+// demonstration of k instances costs k^2 / 2.
+void Constraints::count_demonstrations(const UnitLog& log, ConstraintStatistics* counts) {
+  const std::size_t n = instances_.size();
+  const std::size_t demos = log.demonstration_count();
+  // Per symbol of the unit log and occurrence k (index k - 1): how many
+  // demonstrations reached those amounts there, and the first that did.
+  std::vector<std::vector<ConstraintStatistics::AmountVote>> votes_by_symbol;
+  std::vector<std::size_t> first_position;
+  if (counts != nullptr) {
+    counts->instances.assign(n, {});
+    first_position.assign(n, kAbsent);
+    votes_by_symbol.assign(log.symbol_count(), {});
+    counts->holds.assign(n * n, 0);
+    counts->adjacent.assign(n * n, 0);
   }
-  // Target totals: the most common (ties to the earliest demonstration); the
-  // range: the smallest and largest per member.
+  demonstrations_.reserve(log.step_count(), demos);
+  std::vector<std::size_t> done(by_unit_.size(), 0);  // per unit, in this demonstration
+  std::vector<InstanceId> sequence;
+  for (std::size_t d = 0; d < demos; ++d) {
+    sequence.clear();
+    std::size_t position = 1;  // aggregated, of the next step
+    for (std::uint32_t symbol : log.demonstration(d)) {
+      const UnitId u = log.unit_of(symbol);
+      const std::size_t k = done[u]++;
+      if (k >= by_unit_[u].size())
+        throw InputError(
+            "the constraint statistics do not fit the model: demonstration " +
+            std::to_string(d + 1) + " does a unit more times than counted");
+      const InstanceId id = by_unit_[u][k];
+      if (counts != nullptr) {
+        auto& votes = votes_by_symbol[symbol];
+        if (votes.size() <= k) votes.resize(k + 1);
+        if (votes[k].count++ == 0) votes[k].first = d;
+        ConstraintStatistics::InstanceCounts& at = counts->instances[id];
+        ++at.support;
+        if (d == 0) first_position[id] = position;
+        if (first_position[id] == position) ++at.same_position;
+        std::uint32_t* before = counts->holds.data() + id * n;
+        for (InstanceId earlier : sequence) ++before[earlier];
+        if (!sequence.empty()) ++counts->adjacent[id * n + sequence.back()];
+      }
+      position += unit_sizes_[u];
+      sequence.push_back(id);
+      demonstrations_.push(id);
+    }
+    demonstrations_.end_demonstration();
+    for (InstanceId id : sequence) done[instances_[id].unit] = 0;
+  }
+  if (counts == nullptr) return;
+  for (std::uint32_t s = 0; s < votes_by_symbol.size(); ++s) {
+    const UnitStep& step = log.symbol(s);
+    for (std::size_t k = 0; k < votes_by_symbol[s].size(); ++k) {
+      ConstraintStatistics::AmountVote vote = votes_by_symbol[s][k];
+      if (vote.count == 0) continue;
+      vote.amounts = step.amounts;
+      counts->instances[by_unit_[step.unit][k]].amounts.push_back(std::move(vote));
+    }
+  }
+  for (InstanceId i = 0; i < n; ++i) {
+    auto& instance = counts->instances[i];
+    std::sort(instance.amounts.begin(), instance.amounts.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (first_position[i] != kAbsent) instance.position = first_position[i];
+  }
+}
+
+// Each instance's support and amounts: the target totals are the most
+// common (ties to the earliest demonstration), the range the smallest and
+// largest per member.
+void Constraints::learn_amounts(const ConstraintStatistics& counts) {
   for (InstanceId i = 0; i < instances_.size(); ++i) {
     Instance& instance = instances_[i];
-    instance.demonstrations = amounts[i].size();
-    instance.required = instance.demonstrations == demos.size();
-    instance.totals = most_common(amounts[i]);
-    instance.lowest = instance.totals;
-    instance.highest = instance.totals;
-    for (const auto& seen : amounts[i]) {
-      for (std::size_t m = 0; m < seen.size() && m < instance.lowest.size(); ++m) {
-        instance.lowest[m] = std::min(instance.lowest[m], seen[m]);
-        instance.highest[m] = std::max(instance.highest[m], seen[m]);
+    const auto& seen = counts.instances[i];
+    instance.demonstrations = seen.support;
+    instance.required = instance.demonstrations == counts.demonstrations;
+    std::size_t best = 0;
+    for (const auto& vote : seen.amounts) {
+      if (instance.totals.empty()) {
+        instance.lowest = vote.amounts;
+        instance.highest = vote.amounts;
+      }
+      for (std::size_t m = 0; m < vote.amounts.size() && m < instance.lowest.size();
+           ++m) {
+        instance.lowest[m] = std::min(instance.lowest[m], vote.amounts[m]);
+        instance.highest[m] = std::max(instance.highest[m], vote.amounts[m]);
+      }
+      // By first demonstration: a later vote wins only with more.
+      if (instance.totals.empty() || vote.count > best) {
+        instance.totals = vote.amounts;
+        best = vote.count;
       }
     }
+  }
+}
+
+// An instance every demonstration has at the same position (1.3.3).
+void Constraints::learn_fixed_positions(const ConstraintStatistics& counts) {
+  for (InstanceId i = 0; i < instances_.size(); ++i) {
+    const auto& at = counts.instances[i];
+    if (at.position && at.same_position == counts.demonstrations)
+      fixed_.push_back(FixedPosition{i, *at.position});
   }
 }
 
@@ -191,17 +362,21 @@ using Place = std::pair<std::size_t, std::size_t>;
 
 // Two optional units done once, never in the same demonstration, at the
 // same place: the demonstrations chose between them.
-void Constraints::learn_choices(const Model& model) {
-  const auto& demos = demonstrations_;
+void Constraints::learn_choices() {
   const std::size_t n = instances_.size();
   auto single = [&](InstanceId i) {
     return !instances_[i].required && by_unit_[instances_[i].unit].size() == 1 &&
            instances_[i].demonstrations > 0;
   };
+  if (std::none_of(
+          instances_.begin(), instances_.end(),
+          [&, i = InstanceId{0}](const Instance&) mutable { return single(i++); }))
+    return;
   std::vector<std::set<Place>> places(n);
-  std::vector<std::vector<bool>> together(n, std::vector<bool>(n, false));
-  for (const auto& demo : demos) {
-    std::vector<std::size_t> previous(demo.size(), kAbsent);
+  std::vector<std::size_t> previous;
+  for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
+    const auto demo = demonstrations_[d];
+    previous.assign(demo.size(), kAbsent);
     std::size_t last = kAbsent;
     for (std::size_t j = 0; j < demo.size(); ++j) {
       previous[j] = last;
@@ -212,12 +387,9 @@ void Constraints::learn_choices(const Model& model) {
       if (single(demo[j])) places[demo[j]].insert({previous[j], following});
       if (instances_[demo[j]].required) following = demo[j];
     }
-    for (InstanceId a : demo) {
-      for (InstanceId b : demo) together[a][b] = true;
-    }
   }
   auto compatible = [&](InstanceId a, InstanceId b) {
-    if (together[a][b]) return false;
+    if (pairs_[a][b].together > 0) return false;
     return std::any_of(places[a].begin(), places[a].end(),
                        [&](const Place& p) { return places[b].count(p) != 0; });
   };
@@ -238,7 +410,7 @@ void Constraints::learn_choices(const Model& model) {
       instances_[o].choice = choices_.size();
       choice.demonstrations += instances_[o].demonstrations;
     }
-    choice.required = choice.demonstrations == model.normalized().demonstrations.size();
+    choice.required = choice.demonstrations == demonstrations_.size();
     choices_.push_back(std::move(choice));
   }
 }
@@ -264,30 +436,32 @@ void Constraints::plan_instances() {
   }
 }
 
-void Constraints::learn_precedence() {
+// Every pair's counts: in a demonstration with both, exactly one is first.
+void Constraints::learn_pairs(const ConstraintStatistics& counts) {
   const std::size_t n = instances_.size();
-  // index[d][i]: where demonstration d has instance i.
-  std::vector<std::vector<std::size_t>> index(demonstrations_.size(),
-                                              std::vector<std::size_t>(n, kAbsent));
-  for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
-    for (std::size_t j = 0; j < demonstrations_[d].size(); ++j)
-      index[d][demonstrations_[d][j]] = j;
-  }
   pairs_.assign(n, std::vector<Precedence>(n));
-  std::vector<Precedence> candidates;
   for (InstanceId x = 0; x < n; ++x) {
     for (InstanceId y = 0; y < n; ++y) {
       Precedence& p = pairs_[x][y];
       p.before = x;
       p.after = y;
       if (x == y) continue;
-      for (const auto& at : index) {
-        if (at[x] == kAbsent || at[y] == kAbsent) continue;
-        ++p.together;
-        if (at[x] < at[y]) ++p.holds;
-        if (at[x] + 1 == at[y]) ++p.adjacent;
-      }
-      if (p.together > 0 && p.support() >= order_support_) candidates.push_back(p);
+      p.holds = counts.holds[y * n + x];
+      p.together = p.holds + counts.holds[x * n + y];
+      p.adjacent = counts.adjacent[y * n + x];
+    }
+  }
+}
+
+// The candidates: the orders kept by at least the support.
+void Constraints::learn_precedence() {
+  const std::size_t n = instances_.size();
+  std::vector<Precedence> candidates;
+  for (InstanceId x = 0; x < n; ++x) {
+    for (InstanceId y = 0; y < n; ++y) {
+      const Precedence& p = pairs_[x][y];
+      if (x != y && p.together > 0 && p.support() >= order_support_)
+        candidates.push_back(p);
     }
   }
   close_consistently(std::move(candidates));
@@ -415,37 +589,13 @@ void Constraints::index_precedence() {
   }
 }
 
-void Constraints::learn_fixed_positions(const Model& model) {
-  const auto& demos = model.normalized().demonstrations;
-  if (demos.empty()) return;
-  // position[d][i]: the aggregated position of instance i in demonstration d.
-  std::vector<std::vector<std::size_t>> position(
-      demos.size(), std::vector<std::size_t>(instances_.size(), kAbsent));
-  for (std::size_t d = 0; d < demos.size(); ++d) {
-    std::vector<std::size_t> seen(model.units().size(), 0);
-    std::size_t at = 1;
-    for (const auto& step : demos[d]) {
-      std::size_t k = ++seen[step.unit];
-      position[d][by_unit_[step.unit][k - 1]] = at;
-      at += unit_sizes_[step.unit];
-    }
-  }
-  for (InstanceId i = 0; i < instances_.size(); ++i) {
-    std::size_t p = position[0][i];
-    bool fixed = p != kAbsent;
-    for (const auto& per_demo : position) fixed = fixed && per_demo[i] == p;
-    if (fixed) fixed_.push_back(FixedPosition{i, p});
-  }
-}
-
 void Constraints::classify(const Model& model) {
-  const auto& demos = model.normalized().demonstrations;
+  // The same instances in the same order is the same units in that order.
   bool identical = true;
-  for (const auto& demo : demos) {
-    identical =
-        identical && demo.size() == demos.front().size() &&
-        std::equal(demo.begin(), demo.end(), demos.front().begin(),
-                   [](const UnitStep& a, const UnitStep& b) { return a.unit == b.unit; });
+  for (std::size_t d = 1; d < demonstrations_.size() && identical; ++d) {
+    auto demo = demonstrations_[d];
+    auto first = demonstrations_[0];
+    identical = std::equal(demo.begin(), demo.end(), first.begin(), first.end());
   }
   if (identical) {
     class_ = "1.1";

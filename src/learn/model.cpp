@@ -2,6 +2,7 @@
 
 #include <mutex>
 
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/precondition_graph.hpp"
 #include "precon/learn/prefix_index.hpp"
@@ -34,6 +35,7 @@ struct Model::State {
   Lazy<Task> task;
   Lazy<Normalized> normalized;
   Lazy<std::vector<PreconditionGraph>> graphs;
+  std::shared_ptr<const ConstraintStatistics> constraint_statistics;
 };
 
 Model::Model(std::shared_ptr<State> state) : state_(std::move(state)) {}
@@ -82,6 +84,15 @@ const UnitLog& Model::unit_log() const { return state_->index.demonstrations(); 
 const std::vector<Unit>& Model::units() const { return state_->units; }
 const Unit& Model::unit(UnitId id) const { return state_->units.at(id); }
 const std::vector<Removal>& Model::removed() const { return state_->removed; }
+
+const ConstraintStatistics* Model::constraint_statistics() const {
+  return state_->constraint_statistics.get();
+}
+
+void Model::keep_constraint_statistics(ConstraintStatistics counts) {
+  state_->constraint_statistics =
+      std::make_shared<const ConstraintStatistics>(std::move(counts));
+}
 const PrefixIndex& Model::prefix_index() const { return state_->index; }
 std::size_t Model::demonstration_count() const {
   return state_->log.demonstration_count();

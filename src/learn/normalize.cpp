@@ -512,6 +512,24 @@ Normalized normalized_view(const std::vector<Unit>& units,
   return out;
 }
 
+std::vector<std::string> repeated_behaviors(const std::vector<Removal>& removed,
+                                            const EventLog& log,
+                                            const Catalogue& catalogue) {
+  std::vector<char> mask = removed_mask(removed, catalogue);
+  std::vector<char> repeated(catalogue.behaviors().size(), 0);
+  RunReader reader(log, mask);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (const Run& run : reader.read(log.demonstration(d))) {
+      if (run.parts >= 2) repeated[run.behavior] = 1;
+    }
+  }
+  std::vector<std::string> out;
+  for (std::size_t b = 0; b < repeated.size(); ++b) {
+    if (repeated[b] != 0) out.push_back(catalogue.behaviors()[b].id);
+  }
+  return out;
+}
+
 Normalized normalize(const Task& task) {
   EventLog log = event_log_of(task);
   CompactNormalized compact = normalize_log(log, task.catalogue, task.threshold);

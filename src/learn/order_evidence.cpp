@@ -66,14 +66,23 @@ double estimate_fraction_before(const Relation& order, std::size_t x, std::size_
   const std::size_t n = order.size();
   std::vector<std::size_t> line = some_extension(order);
   if (line.size() < 2) return 0.5;
+  // The walk asks the order hundreds of thousands of times: a flat byte
+  // matrix instead of the bit vectors.
+  std::vector<std::uint8_t> before(n * n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) before[a * n + b] = order[a][b] ? 1 : 0;
+  }
   Walk walk(mix64(x * 0x9E3779B97F4A7C15ULL + y));
   auto step = [&] {
     std::uint64_t r = walk.next();
     std::size_t i = scale_to(r >> 1, n - 1);
-    if ((r & 1) == 0) return;  // the lazy half of the chain
     std::size_t a = line[i];
     std::size_t b = line[i + 1];
-    if (!order[a][b]) std::swap(line[i], line[i + 1]);
+    // Half the steps stay put (the lazy chain), and so does an ordered pair;
+    // written without branches, which would be mispredicted half the time.
+    const bool swap = ((r & 1) != 0) & (before[a * n + b] == 0);
+    line[i] = swap ? b : a;
+    line[i + 1] = swap ? a : b;
   };
   const std::size_t burn = 4 * n * n;
   const std::size_t gap = 2 * n;

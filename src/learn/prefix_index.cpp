@@ -51,6 +51,7 @@ class PrefixIndex::Builder {
     // share needs more: the vectors then grow). Room never written costs
     // address space, not memory, and spares the copies of growing.
     detail::reserve_on_huge_pages(index_.depth_, demos + 1);
+    detail::reserve_on_huge_pages(index_.first_, demos + 1);
     detail::reserve_on_huge_pages(index_.first_edge_, demos + 2);
     detail::reserve_on_huge_pages(index_.first_end_, demos + 2);
     detail::reserve_on_huge_pages(index_.edges_, 2 * std::size_t{demos});
@@ -110,6 +111,10 @@ class PrefixIndex::Builder {
     auto id = static_cast<std::uint32_t>(index_.depth_.size());
     if (node.edge != kNone) index_.edges_[node.edge].to = id;
     index_.depth_.push_back(node.depth);
+    // The partitions are stable, so a node's walks are in the order of the
+    // demonstrations: the first is the smallest through it.
+    index_.first_.push_back(node.begin < node.end ? walks_[node.buffer][node.begin].demo
+                                                  : kNone);
     node.buffer = partition(node);
     const std::vector<Walk>& walks = walks_[node.buffer];
     const std::vector<std::uint32_t>& steps = steps_[node.buffer];
@@ -321,6 +326,66 @@ std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
     }
   }
   return ascending(std::move(out), log_->demonstration_count());
+}
+
+std::size_t PrefixIndex::count(Cursor at) const {
+  if (at.demo != Cursor::kNoDemo) return 1;
+  std::size_t n = first_end_[at.node + 1] - first_end_[at.node];
+  for (const Edge& e : edges(at.node)) n += e.count;
+  return n;
+}
+
+std::vector<std::size_t> PrefixIndex::first_demonstrations(Cursor at,
+                                                           std::size_t limit) const {
+  std::vector<std::size_t> out;
+  if (limit == 0) return out;
+  if (at.demo != Cursor::kNoDemo) {
+    out.push_back(at.demo);
+    return out;
+  }
+  // Best first, smallest demonstration first: a candidate is a node (keyed
+  // by the first demonstration through it), a single demonstration (a tail),
+  // or the demonstrations ending at a node from ending_[at] on (ascending).
+  // Only the nodes on the way to the first `limit` are opened, each once.
+  enum class Kind : std::uint8_t { node, demo, ends };
+  struct Candidate {
+    std::uint32_t key;  // the smallest demonstration it stands for
+    Kind kind;
+    std::uint32_t at;   // the node, or the index into ending_
+    std::uint32_t end;  // for ends: the node's last index + 1
+  };
+  auto later = [](const Candidate& a, const Candidate& b) { return a.key > b.key; };
+  std::vector<Candidate> heap{Candidate{first_[at.node], Kind::node, at.node, 0}};
+  while (!heap.empty() && out.size() < limit) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Candidate c = heap.back();
+    heap.pop_back();
+    auto push = [&](Candidate next) {
+      heap.push_back(next);
+      std::push_heap(heap.begin(), heap.end(), later);
+    };
+    switch (c.kind) {
+      case Kind::demo:
+        out.push_back(c.key);
+        break;
+      case Kind::ends:
+        out.push_back(c.key);
+        if (c.at + 1 < c.end)
+          push(Candidate{ending_[c.at + 1], Kind::ends, c.at + 1, c.end});
+        break;
+      case Kind::node:
+        if (first_end_[c.at] < first_end_[c.at + 1]) {
+          push(Candidate{ending_[first_end_[c.at]], Kind::ends, first_end_[c.at],
+                         first_end_[c.at + 1]});
+        }
+        for (const Edge& e : edges(c.at)) {
+          push(e.count == 1 ? Candidate{e.to, Kind::demo, 0, 0}
+                            : Candidate{first_[e.to], Kind::node, e.to, 0});
+        }
+        break;
+    }
+  }
+  return out;
 }
 
 }  // namespace precon

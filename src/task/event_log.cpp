@@ -18,31 +18,6 @@ bool is_id_start(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z
 bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9') || c == '_'; }
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
-// The end of the step starting at `begin` when it is written the common way,
-// "F", "F(2)" or "F(1/2)": then equal texts are equal steps and the text can
-// be looked up whole. 0 for anything else (spaces inside, errors), which the
-// full step reader handles.
-std::size_t plain_step_end(std::string_view line, std::size_t begin) {
-  std::size_t pos = begin;
-  if (!is_id_start(line[pos])) return 0;
-  while (pos < line.size() && is_id_char(line[pos])) ++pos;
-  if (pos == line.size()) return pos;
-  if (line[pos] == '(') {
-    std::size_t open = pos++;
-    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
-           !is_blank(line[pos])) {
-      ++pos;
-    }
-    if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
-    return pos + 1;
-  }
-  if (!is_blank(line[pos])) return 0;
-  // "St (1/4)" is one step: leave a parenthesis after blanks to the reader.
-  std::size_t after = pos;
-  while (after < line.size() && is_blank(line[after])) ++after;
-  return after < line.size() && line[after] == '(' ? 0 : pos;
-}
-
 }  // namespace
 
 std::size_t EventLog::SymbolKeyHash::operator()(const SymbolKey& k) const noexcept {
@@ -166,6 +141,27 @@ void StepTextTable::insert(std::string_view text, std::uint32_t symbol) {
   ++used_;
 }
 
+std::size_t plain_step_end(std::string_view line, std::size_t begin) {
+  std::size_t pos = begin;
+  if (!is_id_start(line[pos])) return 0;
+  while (pos < line.size() && is_id_char(line[pos])) ++pos;
+  if (pos == line.size()) return pos;
+  if (line[pos] == '(') {
+    std::size_t open = pos++;
+    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
+           !is_blank(line[pos])) {
+      ++pos;
+    }
+    if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
+    return pos + 1;
+  }
+  if (!is_blank(line[pos])) return 0;
+  // "St (1/4)" is one step: leave a parenthesis after blanks to the reader.
+  std::size_t after = pos;
+  while (after < line.size() && is_blank(line[after])) ++after;
+  return after < line.size() && line[after] == '(' ? 0 : pos;
+}
+
 }  // namespace detail
 
 bool LogReader::read(std::string_view text, const Location& start) {
@@ -184,7 +180,7 @@ bool LogReader::read(std::string_view text, const Location& start) {
 std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
                                    const Location& start) {
   std::size_t begin = pos;
-  std::size_t end = plain_step_end(text, begin);
+  std::size_t end = detail::plain_step_end(text, begin);
   std::string_view plain = text.substr(begin, end - begin);
   if (end != 0) {
     if (const std::uint32_t* known = by_text_.find(plain)) {

@@ -63,10 +63,17 @@ struct CheckReport {
   std::vector<std::string> notes;  // removed behaviors ignored, and the like
 
   // imitate
-  std::size_t followed = 0;                 // steps that follow a demonstration
-  std::vector<std::size_t> demonstrations;  // 1-based, those it follows that far
-  std::string leaves;                       // where and how it leaves them
+  std::size_t followed = 0;  // steps that follow a demonstration
+  // How many demonstrations it follows that far, and the first few of them
+  // (at most kFirstDemonstrations, 1-based, ascending). Not the whole list:
+  // near the root of 100 k demonstrations it would be most of the output.
+  std::size_t demonstrations = 0;
+  std::vector<std::size_t> first_demonstrations;
+  std::string leaves;  // where and how it leaves them
 };
+
+// How many of the demonstrations an imitate check follows it names.
+inline constexpr std::size_t kFirstDemonstrations = 5;
 
 // Against the constraint model.
 [[nodiscard]] CheckReport check_generalize(const Model& model, const Constraints& c,
@@ -78,5 +85,34 @@ struct CheckReport {
 [[nodiscard]] CheckReport check(const std::shared_ptr<const Model>& model,
                                 const Constraints& c, const std::vector<Step>& steps,
                                 Mode mode);
+
+// Checks one sequence after another against the same model, each as the
+// functions above would. What depends only on the model and the constraints
+// (per instance its habits, the orders it must keep as bit masks and its
+// fixed position; the fixed positions by position) is built once, so that a
+// check costs about its steps rather than the size of the model. It keeps
+// the model and a reference to `c`, which must outlive it; check() reuses
+// scratch space, so a Checker serves one thread at a time.
+class Checker {
+ public:
+  // Against the demonstrated histories: no constraints needed.
+  explicit Checker(std::shared_ptr<const Model> model);
+  // By mode; `c` is used in generalize mode only.
+  Checker(std::shared_ptr<const Model> model, const Constraints& c, Mode mode);
+  Checker(Checker&&) noexcept;
+  Checker& operator=(Checker&&) noexcept;
+  ~Checker();
+
+  [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] CheckReport check(const std::vector<Step>& steps);
+
+ private:
+  class Generalize;
+  class Imitate;
+
+  Mode mode_;
+  std::unique_ptr<Generalize> generalize_;
+  std::unique_ptr<Imitate> imitate_;
+};
 
 }  // namespace precon

@@ -11,7 +11,7 @@
 namespace precon {
 
 // 2: "learned" without the graphs' branches (version 1 files still load).
-inline constexpr int kModelFormatVersion = 2;
+inline constexpr int kModelFormatVersion = 3;
 
 [[nodiscard]] std::string save_model(const Model& model);
 // Throws InputError for a malformed, newer or inconsistent model file.

@@ -6,7 +6,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,8 +81,75 @@ struct ConstraintOptions {
 // Parses --confidence ("0.95", "19/20"); throws Error unless 0 < C <= 1.
 [[nodiscard]] Amount parse_confidence(const std::string& text);
 
+// The normalized demonstrations as instances, flat: 4 bytes a step.
+class InstanceLog {
+ public:
+  void push(InstanceId id) { steps_.push_back(static_cast<std::uint32_t>(id)); }
+  void end_demonstration() { starts_.push_back(steps_.size()); }
+  void reserve(std::size_t steps, std::size_t demonstrations);
+
+  [[nodiscard]] std::size_t size() const { return starts_.size() - 1; }
+  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> operator[](std::size_t d) const {
+    return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
+  }
+
+ private:
+  std::vector<std::uint32_t> steps_;
+  std::vector<std::size_t> starts_{0};
+};
+
+// What the constraint model is learned from, counted from the normalized
+// demonstrations before any option (support, confidence) applies: a function
+// of the demonstrations alone, so a model file keeps it (docs/formats.md)
+// and commands on a model file do not count again. Instances are in
+// Constraints' order: by unit, then occurrence.
+struct ConstraintStatistics {
+  // Demonstrations that reached these amounts at an instance (one total per
+  // member), and the first of them (0-based).
+  struct AmountVote {
+    std::vector<Amount> amounts;
+    std::size_t count = 0;
+    std::size_t first = 0;
+    friend bool operator==(const AmountVote&, const AmountVote&) = default;
+  };
+  struct InstanceCounts {
+    std::size_t support = 0;  // demonstrations that have it
+    std::optional<std::size_t>
+        position;                     // in the first demonstration (aggregated, 1-based)
+    std::size_t same_position = 0;    // demonstrations that have it there
+    std::vector<AmountVote> amounts;  // by first demonstration
+    friend bool operator==(const InstanceCounts&, const InstanceCounts&) = default;
+  };
+
+  std::size_t demonstrations = 0;
+  // Per unit: [k] = the demonstrations that do it k times (k >= 1); the
+  // size is one more than the most times.
+  std::vector<std::vector<std::size_t>> count_votes;
+  std::vector<InstanceCounts> instances;
+  // [after * n + before] for n instances: the demonstrations with `before`
+  // first, and with it immediately first.
+  std::vector<std::uint32_t> holds;
+  std::vector<std::uint32_t> adjacent;
+
+  friend bool operator==(const ConstraintStatistics&,
+                         const ConstraintStatistics&) = default;
+};
+
 class Constraints {
  public:
+  // Counts what the model is learned from: linear in the steps of the
+  // demonstrations, plus a counter per pair of instances.
+  [[nodiscard]] static ConstraintStatistics count(const Model& model);
+  // From counts of this model's demonstrations (a model file's).
+  [[nodiscard]] static Constraints learn(const Model& model,
+                                         const ConstraintStatistics& counts,
+                                         const ConstraintOptions& options = {});
+  // Throws InputError unless `statistics` could be this model's: one entry
+  // per unit, instance and pair, amounts per member, as many demonstrations.
+  static void check_fits(const Model& model, const ConstraintStatistics& statistics);
+  // From the model's own statistics when it has them (read from a model
+  // file), else counted.
   [[nodiscard]] static Constraints learn(const Model& model,
                                          const ConstraintOptions& options = {});
 
@@ -152,10 +221,8 @@ class Constraints {
   [[nodiscard]] const std::string& task_class() const { return class_; }
   [[nodiscard]] const std::vector<std::string>& class_parts() const { return parts_; }
 
-  // Each normalized demonstration as its kept instances, in order.
-  [[nodiscard]] const std::vector<std::vector<InstanceId>>& demonstrations() const {
-    return demonstrations_;
-  }
+  // Each normalized demonstration as its instances, in order.
+  [[nodiscard]] const InstanceLog& demonstrations() const { return demonstrations_; }
   [[nodiscard]] const Amount& order_support() const { return order_support_; }
   [[nodiscard]] const Amount& confidence() const { return confidence_; }
 
@@ -163,14 +230,19 @@ class Constraints {
   [[nodiscard]] std::string describe(const Precedence& p) const;
 
  private:
-  void learn_instances(const Model& model);
-  void learn_choices(const Model& model);
+  void decide(const Model& model, const ConstraintStatistics& counts);
+  static void count_units(const UnitLog& log, ConstraintStatistics& counts);
+  void make_instances(const Model& model, const ConstraintStatistics& counts);
+  void count_demonstrations(const UnitLog& log, ConstraintStatistics* counts);
+  void learn_amounts(const ConstraintStatistics& counts);
+  void learn_fixed_positions(const ConstraintStatistics& counts);
+  void learn_pairs(const ConstraintStatistics& counts);
+  void learn_choices();
   void plan_instances();
   void learn_precedence();
   void close_consistently(std::vector<Precedence> candidates);
   void weigh_evidence();
   void index_precedence();
-  void learn_fixed_positions(const Model& model);
   void classify(const Model& model);
 
   std::vector<Instance> instances_;
@@ -188,7 +260,7 @@ class Constraints {
   std::vector<std::vector<InstanceId>> predecessors_;  // per instance, ascending
   std::vector<std::vector<InstanceId>> successors_;    // per instance, ascending
   std::vector<FixedPosition> fixed_;
-  std::vector<std::vector<InstanceId>> demonstrations_;
+  InstanceLog demonstrations_;
   std::string class_;
   std::vector<std::string> parts_;
   Amount order_support_{1};

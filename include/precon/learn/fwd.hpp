@@ -21,6 +21,7 @@ class PreconditionGraph;
 class PrefixIndex;
 class Model;
 class Constraints;
+struct ConstraintStatistics;
 struct ConstraintOptions;
 struct MemberRef;
 

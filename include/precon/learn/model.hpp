@@ -65,6 +65,14 @@ class Model {
   // The amounts a behavior can do in one step.
   [[nodiscard]] const std::vector<Amount>& allowed_amounts(
       std::string_view behavior) const;
+  // The constraint counts read with the model from a model file (nullptr
+  // when it was learned from a task, or its file has none):
+  // Constraints::learn starts from them instead of counting.
+  [[nodiscard]] const ConstraintStatistics* constraint_statistics() const;
+  // For a model file's reader, before the model is shared (copies share
+  // them): the counts of this model's demonstrations.
+  void keep_constraint_statistics(ConstraintStatistics counts);
+
   // "c d b" for a history of units.
   [[nodiscard]] std::string describe(const std::vector<UnitId>& history) const;
 

@@ -58,6 +58,11 @@ struct CompactNormalized {
                                               const Catalogue& catalogue,
                                               const Amount& threshold);
 
+// The behaviors some demonstration repeats back to back (the Repeats of
+// normalized_view, without building the view), in catalogue order.
+[[nodiscard]] std::vector<std::string> repeated_behaviors(
+    const std::vector<Removal>& removed, const EventLog& log, const Catalogue& catalogue);
+
 // The full Normalized of a compact one (aggregated steps, repeats).
 [[nodiscard]] Normalized normalized_view(const std::vector<Unit>& units,
                                          const std::vector<Removal>& removed,

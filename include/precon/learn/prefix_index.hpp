@@ -55,6 +55,13 @@ class PrefixIndex {
   // The demonstrations (0-based, ascending) that begin with the history that
   // leads to `at`.
   [[nodiscard]] std::vector<std::size_t> demonstrations_from(Cursor at) const;
+  // How many they are: demonstrations_from(at).size() without listing them.
+  [[nodiscard]] std::size_t count(Cursor at) const;
+  // The first `limit` of them (demonstrations_from(at) cut to `limit`),
+  // found without listing the rest: near the root a prefix is shared by most
+  // of the log, and a check reports only the first few.
+  [[nodiscard]] std::vector<std::size_t> first_demonstrations(Cursor at,
+                                                              std::size_t limit) const;
   [[nodiscard]] const UnitLog& demonstrations() const { return *log_; }
   // Nodes (shared prefixes) in the tree.
   [[nodiscard]] std::size_t node_count() const { return depth_.size(); }
@@ -82,6 +89,9 @@ class PrefixIndex {
   std::vector<std::uint32_t> first_end_;
   std::vector<std::uint32_t> ending_;
   std::vector<std::uint32_t> depth_;  // per node: the length of its prefix
+  // Per node: the first (smallest) demonstration through it, which orders
+  // the search of first_demonstrations.
+  std::vector<std::uint32_t> first_;
 };
 
 }  // namespace precon
