@@ -1,6 +1,6 @@
 // Benchmarks at scale (docs/performance.md): parsing, learning, peak memory,
-// next() latency, whole executions, check, and the literal Section 3.4
-// procedure against the prefix index, over synthetic tasks from
+// next() latency, whole executions, check (and check --file's loop), and the literal
+// Section 3.4 procedure against the prefix index, over synthetic tasks from
 // precon::TaskGenerator for A in {10, 50, 200} behaviors and N demonstrations.
 //
 // PRECON_BENCH_SCALE=quick (the default; CI, under two minutes) runs
@@ -23,6 +23,8 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,7 @@
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
@@ -400,6 +403,58 @@ void BM_CheckImitate(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(events));
 }
 
+// check --file without its file: a Checker over the demonstrations of
+// another log of the same task (the generator's demonstrations after the
+// model's N, which it never saw), each distinct step located once as the
+// command's parser locates it, and each report written as its JSON into a
+// reused buffer (what --format json adds): events/s. Mode 0 imitate, 1
+// generalize (the constraint model learned before the timing).
+void BM_CheckFile(benchmark::State& state) {
+  use_memory(Memory::reused);
+  auto a = static_cast<std::size_t>(state.range(0));
+  auto n = static_cast<std::size_t>(state.range(1));
+  const bool generalize = state.range(2) != 0;
+  auto model = model_for(a, n);
+  const std::size_t sequences = full_scale() ? 10000 : 1000;
+  precon::TaskGenerator generator(generate_options(a, n));
+  std::string text;
+  for (std::size_t i = n; i < n + sequences; ++i) {
+    generator.append_demonstration(i, text);
+    text += '\n';
+  }
+  precon::Task log = precon::parse_task_text(text, "log.txt");
+  std::optional<precon::Constraints> c;
+  if (generalize) c = precon::Constraints::learn(*model);
+  precon::Checker checker =
+      c ? precon::Checker(model, *c, precon::Mode::generalize) : precon::Checker(model);
+  std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
+  std::vector<std::vector<precon::LocatedStep>> located;
+  std::size_t per_pass = 0;
+  for (const auto& demo : log.demonstrations) {
+    located.emplace_back();
+    for (const auto& step : demo.steps) {
+      auto it = places.find(step.behavior);
+      if (it == places.end())
+        it = places.emplace(step.behavior, checker.locate(step.behavior)).first;
+      located.back().push_back(precon::LocatedStep{&step, it->second});
+    }
+    per_pass += demo.steps.size();
+  }
+  std::string out;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < located.size(); ++i) {
+      precon::CheckReport report =
+          checker.check(std::span<const precon::LocatedStep>(located[i]));
+      out.clear();
+      precon::append_check_json(out, report, i + 1, 1);
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * per_pass));
+  state.counters["events"] = static_cast<double>(per_pass);
+  state.SetLabel(generalize ? "generalize" : "imitate");
+}
+
 // The literal Section 3.4 procedure against the prefix index, on the same
 // histories (the first steps of an execution, walked by a cursor as a
 // session walks them): literal_ns / real_ns.
@@ -497,6 +552,11 @@ void register_all() {
       benchmark::RegisterBenchmark("BM_CheckImitate", BM_CheckImitate)
           ->Args({a, n})
           ->Unit(benchmark::kMillisecond);
+      for (std::int64_t mode : {0, 1}) {
+        benchmark::RegisterBenchmark("BM_CheckFile", BM_CheckFile)
+            ->Args({a, n, mode})
+            ->Unit(benchmark::kMillisecond);
+      }
     }
     for (std::int64_t n : {10, 100, 1000}) {
       benchmark::RegisterBenchmark("BM_NextLatency", BM_NextLatency)->Args({a, n, 1});

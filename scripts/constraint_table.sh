@@ -87,6 +87,7 @@ row "run train.txt" "$events" run train.txt
 row "explain train.txt" "$events" explain train.txt
 row "run train.txt --mode generalize" "$events" run train.txt --mode generalize
 row "graph train.txt --precedence --format json" "$events" graph train.txt --precedence --format json
+row "run m.json" "$events" run MODEL
 row "run m.json --mode generalize" "$events" run MODEL --mode generalize
 row "check m.json --file seq1k.txt (imitate)" "$events1k" check MODEL --file seq1k.txt --format json
 row "check m.json --file seq1k.txt --mode generalize" "$events1k" check MODEL --file seq1k.txt --mode generalize --format json

@@ -1,12 +1,15 @@
 // A Checker checks sequence after sequence (precon check --file): each
 // report is the one checking that sequence alone gives, and the one the
 // check before it streamed gave (tests/check_oracle.cpp); an imitate
-// check counts the demonstrations it follows and names the first few.
+// check counts the demonstrations it follows and names the first few; the
+// JSON writer of check --file writes what check_json(...).dump(2) writes.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -106,6 +109,148 @@ RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsBefore, ()) {
       }
     }
   }
+}
+
+// What append_check_json(out, r, line, depth) must write: the element of
+// check_json(r) (with "line" when given) nested `depth` arrays deep, as the
+// dump(2) of those arrays writes it, or the error that dump throws.
+std::string dumped(const CheckReport& r, std::optional<std::size_t> line,
+                   std::size_t depth) {
+  nlohmann::json j = check_json(r);
+  if (line) j["line"] = *line;
+  for (std::size_t d = 0; d < depth; ++d) j = nlohmann::json::array({j});
+  try {
+    return j.dump(2);
+  } catch (const nlohmann::json::exception& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+std::string written(const CheckReport& r, std::optional<std::size_t> line,
+                    std::size_t depth) {
+  // The arrays around it as dump(2) writes them: "[\n  " ... "\n]".
+  std::string out;
+  for (std::size_t d = 0; d < depth; ++d) out += "[\n" + std::string(2 * (d + 1), ' ');
+  try {
+    append_check_json(out, r, line, depth);
+  } catch (const nlohmann::json::exception& e) {
+    return std::string("error: ") + e.what();
+  }
+  for (std::size_t d = depth; d-- > 0;) out += "\n" + std::string(2 * d, ' ') + "]";
+  return out;
+}
+
+// Nothing, or any number.
+std::optional<std::size_t> maybe_number() {
+  if (*rc::gen::arbitrary<bool>()) return std::nullopt;
+  return *rc::gen::arbitrary<std::size_t>();
+}
+
+void assert_written_as_dumped(const CheckReport& r) {
+  std::optional<std::size_t> line = maybe_number();
+  auto depth = *rc::gen::inRange<std::size_t>(0, 4);
+  RC_ASSERT(written(r, line, depth) == dumped(r, line, depth));
+  std::string text = "before ";
+  append_check_text(text, r);
+  RC_ASSERT(text == "before " + check_text(r));
+}
+
+// check --file writes each report without building its JSON value: byte for
+// byte what check_json(r).dump(2) writes, in the array or alone, on the
+// reports of real checks in both modes.
+RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumps, ()) {
+  auto model = learn(*demonstrations());
+  std::vector<std::vector<Step>> sequences = sequences_for(*model);
+  Constraints c = Constraints::learn(
+      *model, *rc::gen::element(ConstraintOptions{}, test::always_before()));
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    Checker checker(model, c, mode);
+    for (const auto& steps : sequences) assert_written_as_dumped(checker.check(steps));
+  }
+}
+
+// Text the writer must escape as nlohmann does, among plain IDs: any ASCII,
+// and UTF-8 pieces.
+rc::Gen<std::string> report_text() {
+  return rc::gen::oneOf(
+      rc::gen::map(rc::gen::arbitrary<std::string>(),
+                   [](std::string text) {
+                     for (char& c : text) c = static_cast<char>(c & 0x7f);
+                     return text;
+                   }),
+      rc::gen::exec([] {
+        auto pieces =
+            *rc::gen::container<std::vector<std::string>>(rc::gen::element<std::string>(
+                "b1", "St", " before ", "→", "é", "\"", "\\", "/", "\n", "\t", "\r", "\b",
+                "\f", std::string(1, '\0'), "\x01", "\x1f", "\x7f", "{}", "[1]"));
+        std::string out;
+        for (const auto& p : pieces) out += p;
+        return out;
+      }));
+}
+
+// Sometimes not UTF-8 (a byte that cannot start a character, a character
+// cut short), which nlohmann refuses to write.
+std::string maybe_invalid(std::string text) {
+  if (*rc::gen::inRange(0, 20) == 0)
+    text += *rc::gen::element<std::string>("\xff", "\xc3");
+  return text;
+}
+
+rc::Gen<double> strength() {
+  return rc::gen::oneOf(
+      rc::gen::arbitrary<double>(),
+      rc::gen::map(rc::gen::inRange(0, 10001), [](int k) { return k / 10000.0; }),
+      rc::gen::element(0.0, -0.0, 1.0, 0.76, 0.99995, 1e-5, 2.5e-5, 123456.789, 1e300,
+                       std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::infinity(),
+                       -std::numeric_limits<double>::infinity()));
+}
+
+rc::Gen<Amount> amount() {
+  return rc::gen::exec([] {
+    auto num = *rc::gen::inRange<std::int64_t>(0, 100000);
+    auto den =
+        *rc::gen::element<std::int64_t>(1, 2, 3, 4, 5, 7, 8, 10, 16, 1000, 1024, 999983);
+    return Amount(num, den);
+  });
+}
+
+// Random reports, whatever a check could give: every field, text that needs
+// escaping or is not UTF-8, any double, fractions and decimals.
+RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumpsOfAnyReport, ()) {
+  CheckReport r;
+  r.mode = *rc::gen::element(Mode::imitate, Mode::generalize);
+  r.steps = *rc::gen::arbitrary<std::size_t>();
+  r.consistent = *rc::gen::arbitrary<bool>();
+  r.complete = *rc::gen::arbitrary<bool>();
+  r.first_error = maybe_number();
+  auto few = [](auto gen) {
+    return rc::gen::resize(
+        6, rc::gen::container<std::vector<typename decltype(gen)::ValueType>>(gen));
+  };
+  r.notes = *few(report_text());
+  if (!r.notes.empty()) r.notes.back() = maybe_invalid(r.notes.back());
+  r.missing = *few(report_text());
+  r.followed = *rc::gen::arbitrary<std::size_t>();
+  r.demonstrations = *rc::gen::arbitrary<std::size_t>();
+  r.first_demonstrations = *few(rc::gen::arbitrary<std::size_t>());
+  r.leaves = *rc::gen::oneOf(rc::gen::just(std::string()), report_text());
+  for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i) {
+    r.broken.push_back(BrokenConstraint{
+        *rc::gen::element(ConstraintKind::precedence, ConstraintKind::strict_sequence,
+                          ConstraintKind::fixed_position),
+        *report_text(), *rc::gen::arbitrary<std::size_t>(), maybe_invalid(*report_text()),
+        *strength()});
+  }
+  for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i)
+    r.extra.emplace_back(*report_text(), *rc::gen::arbitrary<std::size_t>());
+  for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i) {
+    r.amounts.push_back(AmountDifference{*report_text(), *report_text(), *amount(),
+                                         *amount(), *rc::gen::arbitrary<std::size_t>(),
+                                         *rc::gen::arbitrary<bool>()});
+  }
+  assert_written_as_dumped(r);
 }
 
 // Brute force over the normalized demonstrations: a sequence built from a

@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -39,6 +41,9 @@ struct CheckOptions {
 };
 
 constexpr std::size_t kChunk = std::size_t{1} << 16;
+// Readable bytes past the end of every line a LineReader gives: the step
+// parser reads a step's text a word at a time, up to 16 bytes from its start.
+constexpr std::size_t kSlack = 16;
 
 // Closes a descriptor when it goes out of scope (on the error paths too).
 class Descriptor {
@@ -69,8 +74,9 @@ int write_all(int fd, std::string_view data) {
 }
 
 // The lines of a descriptor, read a chunk at a time: a line is a view that
-// lasts until the next call. With a `copy_to` descriptor, every byte read is
-// also written there (the spool of a stream that is read twice).
+// lasts until the next call, with kSlack readable bytes after it. With a
+// `copy_to` descriptor, every byte read is also written there (the spool of
+// a stream that is read twice).
 class LineReader {
  public:
   LineReader(int fd, std::string name, int copy_to = -1)
@@ -80,18 +86,20 @@ class LineReader {
   bool next(std::string_view& line) {
     for (;;) {
       // Past what an earlier call scanned: a long line is scanned once.
-      auto end = buffer_.find('\n', std::max(begin_, scanned_));
-      if (end != std::string::npos) {
-        line = std::string_view(buffer_).substr(begin_, end - begin_);
+      std::size_t from = std::max(begin_, scanned_);
+      const char* base = buffer_.data();
+      if (const void* found = std::memchr(base + from, '\n', end_ - from)) {
+        auto end = static_cast<std::size_t>(static_cast<const char*>(found) - base);
+        line = std::string_view(base + begin_, end - begin_);
         begin_ = end + 1;
         ++number_;
         return true;
       }
-      scanned_ = buffer_.size();
+      scanned_ = end_;
       if (eof_) {
-        if (begin_ >= buffer_.size()) return false;
-        line = std::string_view(buffer_).substr(begin_);  // the last, without '\n'
-        begin_ = buffer_.size();
+        if (begin_ >= end_) return false;
+        line = std::string_view(base + begin_, end_ - begin_);  // the last, without '\n'
+        begin_ = end_;
         ++number_;
         return true;
       }
@@ -101,33 +109,38 @@ class LineReader {
   [[nodiscard]] std::size_t number() const { return number_; }
 
  private:
+  // Reads the next chunk after the unfinished line, which moves to the
+  // front. The buffer holds [0, end_) and at least kSlack bytes more.
   void fill() {
-    buffer_.erase(0, begin_);  // keeps the unfinished line
+    std::size_t keep = end_ - begin_;
+    if (keep != 0 && begin_ != 0)
+      std::memmove(buffer_.data(), buffer_.data() + begin_, keep);
     scanned_ -= std::min(scanned_, begin_);
     begin_ = 0;
-    std::size_t have = buffer_.size();
-    buffer_.resize(have + kChunk);
+    end_ = keep;
+    if (buffer_.size() < end_ + kChunk + kSlack) buffer_.resize(end_ + kChunk + kSlack);
     ssize_t n = 0;
     do {
-      n = ::read(fd_, buffer_.data() + have, kChunk);
+      n = ::read(fd_, buffer_.data() + end_, kChunk);
     } while (n < 0 && errno == EINTR);
     if (n < 0) throw SystemError(name_, "cannot read file", errno);
-    buffer_.resize(have + static_cast<std::size_t>(n));
     if (n == 0) {
       eof_ = true;
       return;
     }
     if (copy_to_ >= 0) {
-      std::string_view read(buffer_.data() + have, static_cast<std::size_t>(n));
+      std::string_view read(buffer_.data() + end_, static_cast<std::size_t>(n));
       if (int error = write_all(copy_to_, read); error != 0)
         throw SystemError(name_, "cannot copy to a temporary file", error);
     }
+    end_ += static_cast<std::size_t>(n);
   }
 
   int fd_;
   std::string name_;
   int copy_to_;
-  std::string buffer_;
+  std::string buffer_ = std::string(kSlack, '\0');
+  std::size_t end_ = 0;      // the bytes read: [0, end_)
   std::size_t begin_ = 0;    // where the next line starts
   std::size_t scanned_ = 0;  // no '\n' in [begin_, scanned_)
   std::size_t number_ = 0;
@@ -144,6 +157,11 @@ class Output {
   }
   void write(std::string_view text) {
     buffer_.append(text);
+    flush_if_full();
+  }
+  // To append to directly (then flush_if_full()).
+  std::string& buffer() { return buffer_; }
+  void flush_if_full() {
     if (buffer_.size() >= kChunk) flush();
   }
   void flush() {
@@ -164,34 +182,35 @@ bool is_sequence(std::string_view line) {
 
 // Reads the steps of one line after another. A log repeats a few step
 // texts ("b3(0.5)") millions of times, so each distinct one written the
-// common way (detail::plain_step_end) is parsed once, then found whole by
-// its bytes; the rest goes through the full step reader, whose errors name
-// the file, line and column.
+// common way (detail::plain_step_end) is parsed and located in the model
+// once, then found whole by its bytes; the rest goes through the full step
+// reader, whose errors name the file, line and column.
 class StepParser {
  public:
-  explicit StepParser(std::string name) : name_(std::move(name)), slots_(kSlots) {}
+  StepParser(std::string name, const Checker& checker)
+      : name_(std::move(name)), checker_(checker), slots_(kFirstSlots) {}
 
-  // The steps of line `number` into `steps` (reusing its room).
-  void parse(std::string_view text, std::size_t number, std::vector<Step>& steps) {
-    std::string_view line = padded(text);
-    std::size_t n = 0;
+  // The steps of line `number` into `steps`, located; they last until the
+  // next call. `line` is a LineReader's (kSlack readable bytes after it).
+  void parse(std::string_view line, std::size_t number, std::vector<LocatedStep>& steps) {
+    steps.clear();
+    uncommon_.clear();
     for (std::size_t pos = 0;;) {
       while (pos < line.size() && is_blank(line[pos])) ++pos;
       if (pos == line.size()) break;
-      const Step& step = read(line, number, pos);
-      if (n < steps.size()) {
-        steps[n] = step;
+      std::uint32_t known = read(line, number, pos);
+      if (known != kEmpty) {
+        steps.push_back(known_[known]);
       } else {
-        steps.push_back(step);
+        const Step& step = uncommon_.back();
+        steps.push_back(LocatedStep{&step, checker_.locate(step.behavior)});
       }
-      ++n;
     }
-    steps.resize(n);
   }
 
   // Only whether the line parses (the error when it does not).
-  void validate(std::string_view text, std::size_t number) {
-    std::string_view line = padded(text);
+  void validate(std::string_view line, std::size_t number) {
+    uncommon_.clear();
     for (std::size_t pos = 0;;) {
       while (pos < line.size() && is_blank(line[pos])) ++pos;
       if (pos == line.size()) return;
@@ -210,23 +229,19 @@ class StepParser {
   };
   struct Slot {
     Key key;
-    std::uint32_t step = kEmpty;  // index into steps_
+    std::uint32_t step = kEmpty;  // index into known_
   };
   static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
-  static constexpr std::size_t kInline = 16;
+  static constexpr std::size_t kInline = kSlack;
   // At most this many texts are known (half the slots), so that a file of
   // ever new amounts does not grow the memory with its length.
   static constexpr std::size_t kSlots = std::size_t{1} << 16;
+  // The table starts small and doubles when half full: a log's hundred or
+  // so distinct steps then sit in a few pages, not spread over 2 MB (a TLB
+  // miss per step).
+  static constexpr std::size_t kFirstSlots = std::size_t{1} << 10;
 
   static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-  // The line followed by kInline readable bytes, so that key_at may read
-  // them whole.
-  std::string_view padded(std::string_view text) {
-    padded_.assign(text);
-    padded_.append(kInline, '\0');
-    return {padded_.data(), text.size()};
-  }
 
   // The bytes of each word that are ' ', '\t' or '\r': the lowest set bit
   // is the first of them (a borrow only marks bytes above a true match).
@@ -279,13 +294,16 @@ class StepParser {
   std::size_t slot_of(const Key& key) const {
     std::uint64_t h =
         (key.a * 0x9e3779b97f4a7c15ULL) ^ (key.b * 0xc2b2ae3d27d4eb4fULL) ^ key.length;
-    std::size_t slot = static_cast<std::size_t>(h >> 48) & (kSlots - 1);
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t slot = static_cast<std::size_t>(h >> 48) & mask;
     while (slots_[slot].step != kEmpty && !(slots_[slot].key == key))
-      slot = (slot + 1) & (kSlots - 1);
+      slot = (slot + 1) & mask;
     return slot;
   }
 
-  const Step& read(std::string_view line, std::size_t number, std::size_t& pos) {
+  // The step at `pos`, moving `pos` past it: its index in known_, or kEmpty
+  // for one not kept there (then the back of uncommon_).
+  std::uint32_t read(std::string_view line, std::size_t number, std::size_t& pos) {
     // The text up to the next blank, unless a '(' follows after blanks
     // ("St (1/4)" is one step): a text known to be a whole plain step.
     Key key = key_at(line, pos);
@@ -301,8 +319,8 @@ class StepParser {
     if (whole) {
       slot = slot_of(key);
       if (slots_[slot].step != kEmpty) {
-        pos = end;
-        return steps_[slots_[slot].step];
+        pos = after;  // the blanks after it are skipped anyway
+        return slots_[slot].step;
       }
     }
     bool plain = whole && detail::plain_step_end(line, pos) == end;
@@ -319,19 +337,33 @@ class StepParser {
     }
     step.where = Location{};
     if (!plain || 2 * steps_.size() >= kSlots) {
-      scratch_ = std::move(step);
-      return scratch_;
+      uncommon_.push_back(std::move(step));
+      return kEmpty;
     }
     steps_.push_back(std::move(step));
-    slots_[slot] = Slot{key, static_cast<std::uint32_t>(steps_.size() - 1)};
-    return steps_.back();
+    known_.push_back(
+        LocatedStep{&steps_.back(), checker_.locate(steps_.back().behavior)});
+    auto index = static_cast<std::uint32_t>(known_.size() - 1);
+    slots_[slot] = Slot{key, index};
+    if (2 * known_.size() >= slots_.size() && slots_.size() < kSlots) grow();
+    return index;
+  }
+
+  // Twice the slots, every known text moved to its place among them.
+  void grow() {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.step != kEmpty) slots_[slot_of(s.key)] = s;
+    }
   }
 
   std::string name_;
-  std::vector<Slot> slots_;  // open addressing: a plain step's text -> steps_
-  std::deque<Step> steps_;   // a deque: a step read stays where it is
-  Step scratch_;             // the last step read that is not in steps_
-  std::string padded_;       // the line being read, then kInline zeros
+  const Checker& checker_;
+  std::vector<Slot> slots_;         // open addressing: a plain step's text -> known_
+  std::deque<Step> steps_;          // a deque: a step read stays where it is
+  std::vector<LocatedStep> known_;  // steps_, each located once
+  std::deque<Step> uncommon_;       // the line's steps not kept in steps_
 };
 
 // Every line parses (and is dropped): bad input fails before any output.
@@ -390,44 +422,36 @@ class Input {
   std::unique_ptr<Descriptor> spool_;
 };
 
-// Indents an element's dump(2) by two spaces, as dump(2) of the array of
-// them writes it.
-void write_indented(Output& out, std::string_view json) {
-  out.write("  ");
-  for (std::size_t at = 0;;) {
-    std::size_t end = json.find('\n', at);
-    if (end == std::string_view::npos) {
-      out.write(json.substr(at));
-      return;
-    }
-    out.write(json.substr(at, end + 1 - at));
-    out.write("  ");
-    at = end + 1;
-  }
-}
-
 // --file: each line's report as it is checked. The JSON is byte for byte
 // the dump(2) of the array of reports: "[]" when there are none.
 void check_file(Checker& checker, const std::string& path, bool json) {
-  StepParser parser(path == "-" ? "<stdin>" : path);
+  StepParser parser(path == "-" ? "<stdin>" : path, checker);
   Input input(path, parser);
   LineReader lines = input.lines();
   Output out;
-  std::vector<Step> steps;
+  std::vector<LocatedStep> steps;
   bool first = true;
   for (std::string_view line; lines.next(line);) {
     if (!is_sequence(line)) continue;
     parser.parse(line, lines.number(), steps);
-    CheckReport report = checker.check(steps);
+    CheckReport report = checker.check(std::span<const LocatedStep>(steps));
+    // Written straight into the output's buffer: the JSON as the dump(2)
+    // of the array of the reports, each with its "line", would write it.
+    std::string& text = out.buffer();
     if (json) {
-      nlohmann::json j = check_json(report);
-      j["line"] = lines.number();
-      out.write(first ? "[\n" : ",\n");
-      write_indented(out, j.dump(2));
+      text += first ? "[\n  " : ",\n  ";
+      append_check_json(text, report, lines.number(), 1);
     } else {
-      out.write("line " + std::to_string(lines.number()) + ": ");
-      out.write(check_text(report));
+      text += "line ";
+      std::array<char, 24> number{};
+      text.append(
+          number.data(),
+          std::to_chars(number.data(), number.data() + number.size(), lines.number())
+              .ptr);
+      text += ": ";
+      append_check_text(text, report);
     }
+    out.flush_if_full();
     first = false;
   }
   if (json) out.write(first ? "[]\n" : "\n]\n");

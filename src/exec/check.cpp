@@ -36,7 +36,7 @@ namespace {
 
 // A step after removal and aggregation, as a normalizer would see it.
 struct Aggregated {
-  std::string_view behavior;  // into the checked steps
+  const std::string* behavior = nullptr;  // into the checked steps
   Amount total;
   std::size_t step = 0;  // 1-based, the first primitive step
   MemberRef ref;
@@ -55,6 +55,13 @@ struct Occurrence {
 };
 
 const std::string kNoUnit;
+
+// a < b, without the 128-bit products when they share a denominator (the
+// totals of a log mostly do).
+bool less(const Amount& a, const Amount& b) {
+  if (a.den() == b.den()) return a.num() < b.num();
+  return a < b;
+}
 
 // Instance sets as bit masks, 64 to a word.
 using Word = std::uint64_t;
@@ -96,6 +103,13 @@ class Checker::Generalize {
       habits_[h.after].push_back(h);
     }
     for (UnitId u = 0; u < model_.units().size(); ++u) {
+      const Unit& unit = model_.unit(u);
+      units_.push_back(&unit);
+      measures_.emplace_back();
+      for (const auto& member : unit.members) {
+        const BehaviorSpec* spec = model_.catalogue().find(member);
+        measures_.back().push_back(spec != nullptr ? &spec->unit : &kNoUnit);
+      }
       instances_of_.emplace_back();
       for (std::size_t k = 1; k <= c.max_count(u); ++k) {
         auto id = c.instance_of(u, k);
@@ -107,7 +121,15 @@ class Checker::Generalize {
     // y is done without them), and the x it must come before (broken when x
     // is already done).
     for (InstanceId x = 0; x < instances_; ++x) {
-      if (c.instance(x).required) set_bit(required_.data(), x);
+      const Instance& instance = c.instance(x);
+      if (instance.required) set_bit(required_.data(), x);
+      usual_.emplace_back();
+      for (std::size_t m = 0; m < instance.totals.size(); ++m) {
+        const std::string& measure =
+            m < measures_[instance.unit].size() ? *measures_[instance.unit][m] : kNoUnit;
+        usual_.back().push_back(", usually " +
+                                format_quantity(instance.totals[m], measure));
+      }
     }
     // The same for the habits, to tell at once that a step breaks none.
     for (const auto& h : c.habitual()) {
@@ -131,7 +153,7 @@ class Checker::Generalize {
     }
   }
 
-  CheckReport run(const std::vector<Step>& steps) {
+  CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
     report_.mode = Mode::generalize;
     report_.steps = steps.size();
@@ -140,7 +162,7 @@ class Checker::Generalize {
     group();
     bool ends_in_unit =
         !occurrences_.empty() && !occurrences_.back().stray &&
-        occurrences_.back().length < model_.unit(occurrences_.back().unit).members.size();
+        occurrences_.back().length < units_[occurrences_.back().unit]->members.size();
     if (ends_in_unit) {
       // Not complete, and the report says why: a generalized behavior is
       // still going on.
@@ -201,11 +223,17 @@ class Checker::Generalize {
     return false;
   }
 
-  void aggregate(const std::vector<Step>& steps) {
+  // Two located steps have the same behavior when they have the same place:
+  // a place holds one behavior (the unit's member there).
+  static bool same_place(const MemberRef& a, const MemberRef& b) {
+    return a.unit == b.unit && a.member == b.member;
+  }
+
+  void aggregate(std::span<const LocatedStep> steps) {
     aggregated_.clear();
     for (std::size_t s = 0; s < steps.size(); ++s) {
-      const Step& step = steps[s];
-      auto where = model_.locate(step.behavior);
+      const Step& step = *steps[s].step;
+      const std::optional<MemberRef>& where = steps[s].where;
       if (!where) {
         if (const Removal* r = model_.removal(step.behavior)) {
           report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
@@ -219,10 +247,10 @@ class Checker::Generalize {
         }
         continue;
       }
-      if (!aggregated_.empty() && aggregated_.back().behavior == step.behavior) {
+      if (!aggregated_.empty() && same_place(aggregated_.back().ref, *where)) {
         aggregated_.back().total += step.amount;
       } else {
-        aggregated_.push_back(Aggregated{step.behavior, step.amount, s + 1, *where});
+        aggregated_.push_back(Aggregated{&step.behavior, step.amount, s + 1, *where});
       }
     }
   }
@@ -248,11 +276,11 @@ class Checker::Generalize {
     member_steps_.clear();
     for (std::size_t i = 0; i < agg.size();) {
       const Aggregated& a = agg[i];
-      const Unit& unit = model_.unit(a.ref.unit);
+      const Unit& unit = *units_[a.ref.unit];
       if (a.ref.member != 0) {
         // A later member without its start: outside its strict sequence.
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
-              std::string(a.behavior) + " is only ever done right after " +
+              *a.behavior + " is only ever done right after " +
                   unit.members[a.ref.member - 1],
               c_.sequence_strength(a.ref.unit));
         occurrences_.push_back(start(a, i, true));
@@ -270,8 +298,8 @@ class Checker::Generalize {
       }
       if (o.length < unit.members.size() && j < agg.size()) {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
-              std::string(agg[j].behavior) + " where " + unit.members[o.length] +
-                  " always follows " + unit.members[o.length - 1],
+              *agg[j].behavior + " where " + unit.members[o.length] + " always follows " +
+                  unit.members[o.length - 1],
               c_.sequence_strength(a.ref.unit));
       }
       occurrences_.push_back(o);
@@ -302,7 +330,7 @@ class Checker::Generalize {
   }
 
   void place(const Occurrence& o, std::size_t k, bool last) {
-    const Unit& unit = model_.unit(o.unit);
+    const Unit& unit = *units_[o.unit];
     const std::vector<InstanceId>& of = instances_of_[o.unit];
     auto id = k <= of.size() ? std::optional<InstanceId>(of[k - 1]) : std::nullopt;
     if (!id) {
@@ -348,34 +376,32 @@ class Checker::Generalize {
     cover(o.position, o.length, o.step, id);
     set_bit(done_.data(), *id);
     started_[*id] = o.step;
-    check_amounts(o, c_.instance(*id), last);
+    check_amounts(o, *id, last);
   }
 
   // Any total the demonstrations reached is accepted (a note when it is not
   // the usual one); beyond that range it is a difference, at the member's step.
-  void check_amounts(const Occurrence& o, const Instance& instance, bool last) {
-    const Unit& unit = model_.unit(o.unit);
+  void check_amounts(const Occurrence& o, InstanceId id, bool last) {
+    const Unit& unit = *units_[o.unit];
+    const Instance& instance = c_.instance(id);
     const auto& targets = instance.totals;
     for (std::size_t m = 0; m < o.length && m < targets.size(); ++m) {
       const Amount& actual = totals_[o.first + m];
       if (actual == targets[m]) continue;
       // Below every total seen, the last step may still be going on.
-      bool pending = last && m + 1 == o.length && actual < instance.lowest[m];
-      bool seen = instance.lowest[m] <= actual && actual <= instance.highest[m];
+      bool pending = last && m + 1 == o.length && less(actual, instance.lowest[m]);
+      bool seen = !less(actual, instance.lowest[m]) && !less(instance.highest[m], actual);
       std::size_t step = member_steps_[o.first + m];
       if (seen && !pending) {
-        const BehaviorSpec* spec = model_.catalogue().find(unit.members[m]);
-        const std::string& measure = spec != nullptr ? spec->unit : kNoUnit;
-        // One string, appended to: a report of a long log has many such notes.
-        std::string note = "step ";
+        // One string, appended to: a report of a long log has many such
+        // notes ("usually 2" made once per instance).
+        std::string& note = report_.notes.emplace_back("step ");
         note += std::to_string(step);
         note += ": ";
         note += unit.members[m];
         note += ": ";
-        note += format_quantity(actual, measure);
-        note += ", usually ";
-        note += format_quantity(targets[m], measure);
-        report_.notes.push_back(std::move(note));
+        note += format_quantity(actual, *measures_[o.unit][m]);
+        note += usual_[id][m];
         continue;
       }
       report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
@@ -467,6 +493,9 @@ class Checker::Generalize {
   std::vector<Word> required_;      // the required instances
   std::vector<std::optional<std::size_t>> fixed_of_;  // per instance: its position
   std::vector<std::vector<std::size_t>> fixed_at_;    // per position: fixed_positions()
+  std::vector<const Unit*> units_;                    // model_.unit(u), without a call
+  std::vector<std::vector<const std::string*>> measures_;  // per unit, member: its unit
+  std::vector<std::vector<std::string>> usual_;  // per instance, member: ", usually 2"
 
   // Per check.
   CheckReport report_;
@@ -490,18 +519,22 @@ class Checker::Imitate {
   explicit Imitate(std::shared_ptr<const Model> model)
       : owner_(std::move(model)), model_(*owner_), index_(model_.prefix_index()) {}
 
-  CheckReport run(const std::vector<Step>& steps) {
+  CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
     report_.mode = Mode::imitate;
     at_ = PrefixIndex::root();
     history_.clear();
     unit_ = 0;
     member_.reset();
-    last_ = {};
+    last_.reset();
     report_.steps = steps.size();
     for (std::size_t s = 0; s < steps.size() && report_.consistent; ++s) {
-      if (steps[s].behavior == last_) continue;  // aggregated with the one before
-      take(steps[s], s);
+      // Aggregated with the one before: the same place is the same behavior
+      // (a step the model does not have never matched one).
+      const auto& where = steps[s].where;
+      if (where && last_ && where->unit == last_->unit && where->member == last_->member)
+        continue;
+      take(*steps[s].step, where, s);
     }
     if (report_.consistent) report_.followed = steps.size();
     report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
@@ -514,8 +547,7 @@ class Checker::Imitate {
   }
 
  private:
-  void take(const Step& step, std::size_t s) {
-    auto where = model_.locate(step.behavior);
+  void take(const Step& step, const std::optional<MemberRef>& where, std::size_t s) {
     if (!where) {
       const Removal* r = model_.removal(step.behavior);
       report_.notes.push_back(
@@ -526,7 +558,7 @@ class Checker::Imitate {
                : " was never demonstrated; ignored"));
       return;
     }
-    last_ = step.behavior;
+    last_ = *where;
     if (member_) {
       const Unit& unit = model_.unit(unit_);
       if (where->unit != unit_ || where->member != *member_) {
@@ -579,15 +611,15 @@ class Checker::Imitate {
   std::vector<UnitId> history_;
   UnitId unit_ = 0;
   std::optional<std::size_t> member_;  // the member expected next, in a unit
-  std::string_view last_;              // the behavior of the last step matched
+  std::optional<MemberRef> last_;      // the place of the last step matched
   CheckReport report_;
 };
 
 Checker::Checker(std::shared_ptr<const Model> model)
-    : mode_(Mode::imitate), imitate_(std::make_unique<Imitate>(std::move(model))) {}
+    : mode_(Mode::imitate), model_(model), imitate_(std::make_unique<Imitate>(model)) {}
 
 Checker::Checker(std::shared_ptr<const Model> model, const Constraints& c, Mode mode)
-    : mode_(mode) {
+    : mode_(mode), model_(model) {
   if (mode == Mode::generalize) {
     generalize_ = std::make_unique<Generalize>(std::move(model), c);
   } else {
@@ -599,7 +631,18 @@ Checker::Checker(Checker&&) noexcept = default;
 Checker& Checker::operator=(Checker&&) noexcept = default;
 Checker::~Checker() = default;
 
+std::optional<MemberRef> Checker::locate(std::string_view behavior) const {
+  return model_->locate(behavior);
+}
+
 CheckReport Checker::check(const std::vector<Step>& steps) {
+  located_.clear();
+  for (const Step& step : steps)
+    located_.push_back(LocatedStep{&step, locate(step.behavior)});
+  return check(std::span<const LocatedStep>(located_));
+}
+
+CheckReport Checker::check(std::span<const LocatedStep> steps) {
   return mode_ == Mode::generalize ? generalize_->run(steps) : imitate_->run(steps);
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -13,6 +14,7 @@
 
 #include "precon/exec/mode.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/learn/model.hpp"  // MemberRef
 #include "precon/task/amount.hpp"
 #include "precon/task/demonstration.hpp"
 
@@ -86,6 +88,15 @@ inline constexpr std::size_t kFirstDemonstrations = 5;
                                 const Constraints& c, const std::vector<Step>& steps,
                                 Mode mode);
 
+// A step to check and where the model has its behavior (Checker::locate,
+// nullopt when it has none). A log of many sequences repeats a few distinct
+// steps: a caller that locates each once spares the checker a lookup per
+// step. `step` must outlive the check.
+struct LocatedStep {
+  const Step* step = nullptr;
+  std::optional<MemberRef> where;
+};
+
 // Checks one sequence after another against the same model, each as the
 // functions above would. What depends only on the model and the constraints
 // (per instance its habits, the orders it must keep as bit masks and its
@@ -105,12 +116,18 @@ class Checker {
 
   [[nodiscard]] Mode mode() const { return mode_; }
   [[nodiscard]] CheckReport check(const std::vector<Step>& steps);
+  // The same, each step's `where` as locate() gives it.
+  [[nodiscard]] CheckReport check(std::span<const LocatedStep> steps);
+  // Model::locate: where the checked model has `behavior`.
+  [[nodiscard]] std::optional<MemberRef> locate(std::string_view behavior) const;
 
  private:
   class Generalize;
   class Imitate;
 
   Mode mode_;
+  std::shared_ptr<const Model> model_;
+  std::vector<LocatedStep> located_;  // check(steps)'s, reused
   std::unique_ptr<Generalize> generalize_;
   std::unique_ptr<Imitate> imitate_;
 };
