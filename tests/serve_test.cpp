@@ -3,8 +3,11 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include "precon/exec/check.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/io/check_output.hpp"
 #include "precon/io/protocol.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/tools/thesis.hpp"
@@ -252,6 +255,26 @@ TEST(Serve, CheckTellsWhetherTheStepsSoFarAreConsistent) {
             false);
   EXPECT_EQ(json::parse(serve.handle_line(R"j({"op": "check", "mode": "x"})j"))["ok"],
             false);
+}
+
+// The `check` op keeps one checker per mode for the session; a check after
+// others gives what checking those steps alone gives.
+TEST(Serve, RepeatedChecksAnswerAsEachAlone) {
+  auto model = test::load_example("sim-3");
+  ServeSession serve(model, Mode::imitate, 0);
+  const Constraints c = Constraints::learn(*model);
+  for (const char* steps : {"CC(2) E(2)", "CC(2) Sa(1) V(1)", "F(2)", "CC(2) E(2)",
+                            "CC(2) Sa(1) V(1) Su(0.5) BSu(1) B(2) BSo(1) E(2) F(2)"}) {
+    for (Mode mode : {Mode::generalize, Mode::imitate}) {
+      json request = {{"op", "check"}, {"steps", steps}, {"mode", to_string(mode)}};
+      json reply = json::parse(serve.handle_line(request.dump()));
+      ASSERT_EQ(reply["ok"], true) << reply;
+      std::vector<Step> parsed = parse_steps(steps);
+      CheckReport alone = mode == Mode::generalize ? check_generalize(*model, c, parsed)
+                                                   : check_imitate(model, parsed);
+      EXPECT_EQ(reply["check"], check_json(alone)) << steps;
+    }
+  }
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "precon/io/protocol.hpp"
 
 #include "io/serve_ops.hpp"
+#include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/io/json.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 
@@ -104,6 +106,24 @@ ServeSession::ServeSession(std::shared_ptr<const Model> model, Mode mode,
       mode_(mode),
       session_(model_, policy_, seed),
       ops_(default_ops()) {}
+
+ServeSession::ServeSession(ServeSession&&) noexcept = default;
+ServeSession& ServeSession::operator=(ServeSession&&) noexcept = default;
+ServeSession::~ServeSession() = default;
+
+Checker& ServeSession::checker(Mode mode) {
+  auto& checker = checkers_[mode == Mode::generalize ? 1 : 0];
+  if (!checker) {
+    if (mode == Mode::generalize) {
+      if (!constraints_)
+        constraints_ = std::make_unique<Constraints>(Constraints::learn(*model_));
+      checker = std::make_unique<Checker>(model_, *constraints_, mode);
+    } else {
+      checker = std::make_unique<Checker>(model_);
+    }
+  }
+  return *checker;
+}
 
 void ServeSession::add_op(std::string name, OpHandler handler) {
   ops_[std::move(name)] = std::move(handler);

@@ -40,11 +40,7 @@ json op_check(ServeSession& serve, const json& request) {
     }
     mode = *parsed;
   }
-  CheckReport report =
-      mode == Mode::generalize
-          ? check_generalize(serve.model(), Constraints::learn(serve.model()), steps)
-          : check_imitate(serve.shared_model(), steps);
-  return {{"check", check_json(report)}};
+  return {{"check", check_json(serve.checker(mode).check(steps))}};
 }
 
 }  // namespace precon::detail

@@ -28,6 +28,7 @@ class ProtocolError : public InputError {
 };
 
 class ServeSession;
+class Checker;
 
 // The longest request line `serve` reads: 1 MiB.
 inline constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 20;
@@ -54,6 +55,9 @@ using OpHandler =
 class ServeSession {
  public:
   ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed);
+  ServeSession(ServeSession&&) noexcept;
+  ServeSession& operator=(ServeSession&&) noexcept;
+  ~ServeSession();
 
   // One request line in, one reply line out (compact JSON, no newline).
   // Never throws for any input line.
@@ -79,6 +83,10 @@ class ServeSession {
     return model_;
   }
   [[nodiscard]] Mode mode() const { return mode_; }
+  // The checker of the `check` op in `mode`, built on the first check and
+  // kept: learning the constraint model again for every request would cost
+  // far more than the check.
+  [[nodiscard]] Checker& checker(Mode mode);
 
  private:
   std::shared_ptr<const Model> model_;
@@ -91,6 +99,8 @@ class ServeSession {
   std::map<std::string, OpHandler> ops_;
   bool in_request_ = false;
   std::optional<Session> before_request_;
+  std::unique_ptr<Constraints> constraints_;  // the generalize checker's
+  std::unique_ptr<Checker> checkers_[2];      // by Mode
 };
 
 // Reading a request's fields; each throws ProtocolError naming the field and
