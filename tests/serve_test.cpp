@@ -277,5 +277,19 @@ TEST(Serve, RepeatedChecksAnswerAsEachAlone) {
   }
 }
 
+// --confidence reaches the session's policy and its `check` op: at a
+// confidence that makes every kept order required, the habit that E(2)
+// breaks is a broken constraint.
+TEST(Serve, TheConstraintOptionsReachTheCheckOp) {
+  auto model = test::load_example("sim-3");
+  const json request = {{"op", "check"}, {"steps", "CC(2) E(2)"}, {"mode", "generalize"}};
+  ServeSession loose(model, Mode::generalize, 0);
+  EXPECT_EQ(json::parse(loose.handle_line(request.dump()))["check"]["consistent"], true);
+  ServeSession strict(model, Mode::generalize, 0, test::always_before());
+  json reply = json::parse(strict.handle_line(request.dump()));
+  EXPECT_EQ(reply["check"]["consistent"], false) << reply;
+  EXPECT_EQ(reply["check"]["broken"][0]["constraint"], "Sa before E") << reply;
+}
+
 }  // namespace
 }  // namespace precon

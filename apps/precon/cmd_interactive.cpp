@@ -8,9 +8,11 @@
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/io/describe.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
@@ -172,11 +174,15 @@ struct InteractiveOptions {
   std::string source;
   std::uint64_t seed = 0;
   std::string mode;
+  std::string order_support;
+  std::string confidence;
 };
 
 void run_interactive(const InteractiveOptions& opt) {
+  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
   auto model = load(opt.source);
-  std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
+  std::shared_ptr<const Policy> policy =
+      make_policy(mode_of(opt.mode), model, constraints);
   Conversation(model, policy, opt.seed, std::cin, std::cout).run();
 }
 
@@ -189,6 +195,8 @@ void add_interactive_command(CLI::App& app) {
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
+  add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_interactive(*opt); });
 }
 

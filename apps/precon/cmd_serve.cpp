@@ -4,8 +4,10 @@
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/constraints_cli.hpp"
 #include "precon/io/protocol.hpp"
 #include "precon/io/serve_sensing.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/scene.hpp"
 #include "precon/task/task_io.hpp"
@@ -25,13 +27,16 @@ struct ServeOptions {
   std::string source;
   std::uint64_t seed = 0;
   std::string mode;
+  std::string order_support;
+  std::string confidence;
 };
 
 void run_serve(const ServeOptions& opt) {
   // Loading errors end the program before any reply (exit 2, stdout empty).
   std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
+  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
   auto model = load(opt.source);
-  ServeSession serve(model, mode_of(opt.mode), opt.seed);
+  ServeSession serve(model, mode_of(opt.mode), opt.seed, constraints);
   if (has_scene(opt.source))
     enable_frames(serve, load_scene(opt.source, model->catalogue()));
   std::string line;
@@ -57,6 +62,8 @@ void add_serve_command(CLI::App& app) {
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
+  add_order_support_option(*cmd, opt->order_support);
+  add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_serve(*opt); });
 }
 

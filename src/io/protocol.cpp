@@ -101,11 +101,16 @@ const std::map<std::string, OpHandler>& default_ops() {
 
 ServeSession::ServeSession(std::shared_ptr<const Model> model, Mode mode,
                            std::uint64_t seed)
+    : ServeSession(std::move(model), mode, seed, ConstraintOptions{}) {}
+
+ServeSession::ServeSession(std::shared_ptr<const Model> model, Mode mode,
+                           std::uint64_t seed, const ConstraintOptions& options)
     : model_(std::move(model)),
-      policy_(make_policy(mode, model_)),
+      policy_(make_policy(mode, model_, options)),
       mode_(mode),
       session_(model_, policy_, seed),
-      ops_(default_ops()) {}
+      ops_(default_ops()),
+      options_(std::make_shared<const ConstraintOptions>(options)) {}
 
 ServeSession::ServeSession(ServeSession&&) noexcept = default;
 ServeSession& ServeSession::operator=(ServeSession&&) noexcept = default;
@@ -116,7 +121,8 @@ Checker& ServeSession::checker(Mode mode) {
   if (!checker) {
     if (mode == Mode::generalize) {
       if (!constraints_)
-        constraints_ = std::make_unique<Constraints>(Constraints::learn(*model_));
+        constraints_ =
+            std::make_unique<Constraints>(Constraints::learn(*model_, *options_));
       checker = std::make_unique<Checker>(model_, *constraints_, mode);
     } else {
       checker = std::make_unique<Checker>(model_);

@@ -55,6 +55,10 @@ using OpHandler =
 class ServeSession {
  public:
   ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed);
+  // With the constraint options (--order-support, --confidence) of the
+  // generalize policy and of the `check` op.
+  ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed,
+               const ConstraintOptions& options);
   ServeSession(ServeSession&&) noexcept;
   ServeSession& operator=(ServeSession&&) noexcept;
   ~ServeSession();
@@ -99,6 +103,7 @@ class ServeSession {
   std::map<std::string, OpHandler> ops_;
   bool in_request_ = false;
   std::optional<Session> before_request_;
+  std::shared_ptr<const ConstraintOptions> options_;
   std::unique_ptr<Constraints> constraints_;  // the generalize checker's
   std::unique_ptr<Checker> checkers_[2];      // by Mode
 };
