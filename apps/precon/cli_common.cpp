@@ -1,7 +1,12 @@
 #include "apps/precon/cli_common.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <sstream>
 
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
@@ -54,9 +59,48 @@ CLI::Option* add_source_option(CLI::App& command, std::string& source) {
       ->required();
 }
 
+CLI::Validator whole_number(std::uint64_t low, std::uint64_t high) {
+  std::string range = std::to_string(low) + " to " + std::to_string(high);
+  return CLI::Validator(
+      [low, high, range](std::string& text) -> std::string {
+        bool digits = !text.empty() && text.size() <= 20 &&
+                      std::all_of(text.begin(), text.end(),
+                                  [](char c) { return c >= '0' && c <= '9'; });
+        std::uint64_t value = 0;
+        bool fits = digits;
+        for (std::size_t i = 0; fits && i < text.size(); ++i) {
+          auto digit = static_cast<std::uint64_t>(text[i] - '0');
+          fits = value <= (std::numeric_limits<std::uint64_t>::max() - digit) / 10;
+          value = value * 10 + digit;
+        }
+        if (!fits || value < low || value > high)
+          return "expected a whole number from " + range + ", got '" + text + "'";
+        return {};
+      },
+      "UINT in " + range);
+}
+
+CLI::Validator real_number(double low, double high, bool open_low) {
+  std::ostringstream range;
+  range << (open_low ? "(" : "[") << low << ", " << high << "]";
+  return CLI::Validator(
+      [low, high, open_low, range = range.str()](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        double value = std::strtod(text.c_str(), &end);
+        bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0 &&
+                      std::isfinite(value);
+        bool inside = parsed && (open_low ? value > low : value >= low) && value <= high;
+        if (!inside) return "expected a number in " + range + ", got '" + text + "'";
+        return {};
+      },
+      "NUMBER in " + range.str());
+}
+
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
   return command
       .add_option("--seed", seed, "Seed for breaking ties between equally likely steps")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
 }
 

@@ -52,6 +52,13 @@ CLI::Option* add_format_option(CLI::App& command, std::string& format,
 // Adds the required TASK positional: a task file or a model file.
 CLI::Option* add_source_option(CLI::App& command, std::string& source);
 // Adds --seed.
+// A whole number from `low` to `high`, digits only: CLI11 itself would read
+// "-1" into an unsigned option as 2^64 - 1 (a run that never ends).
+[[nodiscard]] CLI::Validator whole_number(std::uint64_t low, std::uint64_t high);
+// A real number from `low` to `high` (excluded with `open_low`): huge or
+// negative speeds and durations would make unbounded work.
+[[nodiscard]] CLI::Validator real_number(double low, double high, bool open_low = false);
+
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed);
 // Adds --mode (the policy).
 CLI::Option* add_mode_option(CLI::App& command, std::string& mode);

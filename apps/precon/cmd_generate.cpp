@@ -1,6 +1,7 @@
 // precon generate: a seeded synthetic task (a random partial order and N
 // random runs of it), for benchmarks and for trying precon at scale.
 #include <iostream>
+#include <limits>
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/tools/generate.hpp"
@@ -48,23 +49,30 @@ void add_generate_command(CLI::App& app) {
       "generate",
       "Write a seeded synthetic task: N random runs of a random partial order");
   cmd->add_option("-a,--behaviors", opt->generate.behaviors, "Number of behaviors (A)")
+      ->check(whole_number(1, 100000))
       ->capture_default_str();
   cmd->add_option("-n,--demonstrations", opt->generate.demonstrations,
                   "Number of demonstrations (N)")
+      ->check(whole_number(1, 1000000000))
       ->capture_default_str();
   cmd->add_option("--seed", opt->generate.seed, "Seed of the order and the runs")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--chains", opt->generate.chain_percent,
                   "Percent of behaviors always done right after the previous one")
+      ->check(whole_number(0, 100))
       ->capture_default_str();
   cmd->add_option("--optional", opt->generate.optional_percent,
                   "Percent of behaviors left out of some demonstrations")
+      ->check(whole_number(0, 100))
       ->capture_default_str();
   cmd->add_option("--repeats", opt->generate.repeat_percent,
                   "Percent of behaviors done in several steps with amounts")
+      ->check(whole_number(0, 100))
       ->capture_default_str();
   cmd->add_option("--predecessors", opt->generate.max_predecessors,
                   "At most this many behaviors each behavior must follow")
+      ->check(whole_number(0, 100000))
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "yaml"});
   cmd->add_option("-o,--output", opt->output, "File to write (default: stdout)");

@@ -1,5 +1,7 @@
 // precon generate-tracks TASK "STEPS" -o TRACK.csv: a synthetic hand-tracking
 // log of a teacher doing STEPS in the task's scene.
+#include <limits>
+
 #include "apps/precon/cli_common.hpp"
 #include "precon/task/scene.hpp"
 #include "precon/task/task_io.hpp"
@@ -44,17 +46,21 @@ void add_generate_tracks_command(CLI::App& app) {
       ->required();
   cmd->add_option("--noise", opt->track.noise,
                   "Standard deviation of the Gaussian jitter per axis (metres)")
+      ->check(real_number(0, 1))
       ->capture_default_str();
   cmd->add_option("--dropout", opt->track.dropout,
                   "Probability that a frame is dropped, in [0, 1)")
       ->capture_default_str();
   cmd->add_option("--seed", opt->track.seed, "Seed of the jitter and the dropped frames")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--rate", opt->track.rate, "Frames per second")->capture_default_str();
   cmd->add_option("--speed", opt->track.speed, "Hand speed between objects (m/s)")
+      ->check(real_number(0.01, 100))
       ->capture_default_str();
   cmd->add_option("--dwell", opt->track.dwell,
                   "Seconds at each object (0: twice the scene's min_contact)")
+      ->check(real_number(0, 600))
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "Tracking log to write (CSV)")->required();
   cmd->callback([opt] { run_generate_tracks(*opt); });

@@ -1,5 +1,7 @@
 // precon simulate TASK|MODEL: many runs in a simulated kitchen with a helper
 // who joins in at random (docs/simulate.md).
+#include <limits>
+
 #include "apps/precon/cli_common.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/tools/kitchen.hpp"
@@ -43,9 +45,12 @@ void add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run the task many times in a simulated kitchen with a helper");
   add_source_option(*cmd, opt->source);
-  cmd->add_option("--trials", opt->trials, "How many runs")->capture_default_str();
+  cmd->add_option("--trials", opt->trials, "How many runs")
+      ->check(whole_number(1, 1000000000))
+      ->capture_default_str();
   cmd->add_option("--seed", opt->seed,
                   "Seed of the first run; run i uses seed + i (ties and the helper)")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--helper-rate", opt->helper_rate,
                   "Chance (0..1, e.g. 0.25 or 1/3) that the helper acts before each "

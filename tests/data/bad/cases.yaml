@@ -41,3 +41,11 @@
 # escaped as std::length_error while planning the steps (here the target
 # 2 x 1212345678901235780 must be planned from steps of it and of 1.123).
 - {name: amounts too large to plan, file: huge-amount-units.txt, args: "run {}", exit: 2, error: 'too large to plan exactly'}
+# Numbers that wrapped or grew without bound (issue 20, item 11).
+- {name: negative trials, file: good.yaml, args: "simulate {} --trials -1", exit: 2, error: "--trials: expected a whole number from 1 to 1000000000, got '-1'"}
+- {name: negative demonstrations, file: good.yaml, args: "generate -n -1 -o {out}", exit: 2, error: "--demonstrations: expected a whole number from 1 to 1000000000, got '-1'"}
+- {name: negative seed, file: good.yaml, args: "run {} --seed -1", exit: 2, error: "--seed: expected a whole number from 0 to 18446744073709551615, got '-1'"}
+- {name: seed past 64 bits, file: good.yaml, args: "run {} --seed 18446744073709551616", exit: 2, error: "--seed: expected a whole number"}
+- {name: percent above 100, file: good.yaml, args: "generate --chains 101 -o {out}", exit: 2, error: "--chains: expected a whole number from 0 to 100"}
+- {name: hand speed near zero, file: good.yaml, args: "generate-tracks {} 'F(1)' --speed 1e-9 -o {out}", exit: 2, error: "--speed: expected a number in \\[0.01, 100\\]"}
+- {name: dwell of a year, file: good.yaml, args: "generate-tracks {} 'F(1)' --dwell 3e7 -o {out}", exit: 2, error: "--dwell: expected a number in \\[0, 600\\]"}
