@@ -29,6 +29,29 @@ TEST_F(Cli, RunPrintsTheSequenceAndOutcome) {
   EXPECT_NE(r.out.find("outcome: done"), std::string::npos) << r.out;
 }
 
+// `precon help` and `precon help CMD` answer; a typo of a command or flag
+// gets the nearest name (issue 20, item 19).
+TEST_F(Cli, HelpAnswersAndTyposGetTheNearestName) {
+  auto all = run("help");
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_NE(all.out.find("explain"), std::string::npos);
+  auto one = run("help run");
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("--seed"), std::string::npos);
+  auto typo = run("explian " + example("sim-3"));
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_EQ(typo.out, "");
+  EXPECT_NE(typo.err.find("unknown command 'explian'; did you mean 'explain'?"),
+            std::string::npos)
+      << typo.err;
+  auto flag = run("run " + example("sim-3") + " --sed 3");
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_NE(flag.err.find(
+                "unknown flag '--sed'; did you mean '--seed'? (see 'precon run --help')"),
+            std::string::npos)
+      << flag.err;
+}
+
 TEST_F(Cli, RunMarksHelperStepsAndTakesEveryHelperFlag) {
   Result r = run("run " + example("sim-4") + " --helper '0: CC(2)' --helper '5: B(1)'");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -1,10 +1,14 @@
 // precon: learn a task from a handful of demonstrations, then perform it.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <iostream>
 #include <new>
+#include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/util/error.hpp"
@@ -27,6 +31,82 @@ void inject_test_fault() {
 // "FILE:LINE:COL: message" as it is; "precon: message" when no file is known.
 void print_error(const precon::Error& e) {
   std::cerr << (e.where().file.empty() ? "precon: " : "") << e.what() << "\n";
+}
+
+// The number of single-character edits (insert, delete, substitute, swap
+// of neighbours) from a to b: how far a typo is from what was meant.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1,
+                                          std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+// The closest of `names` to `typed`, when it is close enough to be what was
+// meant (at most 2 edits, and fewer than half its letters).
+std::string nearest(std::string_view typed, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const auto& name : names) {
+    std::size_t distance = edit_distance(typed, name);
+    if (distance < best_distance && 2 * distance < std::max(typed.size(), name.size())) {
+      best = name;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+std::vector<std::string> command_names(CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  return names;
+}
+
+// The long flags of the command being parsed (or of the program).
+std::vector<std::string> flag_names(CLI::App& app) {
+  CLI::App* command = &app;
+  for (CLI::App* sub : app.get_subcommands()) command = sub;
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command->get_options()) {
+    for (const auto& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  return names;
+}
+
+// `precon help [CMD]`, and a word that is no command: answered before CLI11
+// parses (it would only say that a subcommand is required). nullopt: parse.
+std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  std::string word = argv[1];
+  std::vector<std::string> names = command_names(app);
+  if (std::find(names.begin(), names.end(), word) != names.end()) return std::nullopt;
+  if (word == "help") {
+    if (argc == 2) {
+      std::cout << app.help();
+      return precon::cli::kExitOk;
+    }
+    std::string topic = argv[2];
+    if (std::find(names.begin(), names.end(), topic) != names.end()) {
+      std::cout << app.get_subcommand(topic)->help();
+      return precon::cli::kExitOk;
+    }
+    word = topic;
+  }
+  std::string guess = nearest(word, names);
+  std::cerr << "precon: unknown command '" << word << "'"
+            << (guess.empty() ? "" : "; did you mean '" + guess + "'?")
+            << " (see 'precon --help')\n";
+  return precon::cli::kExitBadInput;
 }
 
 }  // namespace
@@ -56,6 +136,7 @@ int main(int argc, char** argv) {
   add_demo_command(app);
   try {
     inject_test_fault();
+    if (auto answered = answer_help_or_typo(app, argc, argv)) return *answered;
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -63,8 +144,32 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    // "--sed 3": say which flag was meant, and where its help is.
+    std::string hint;
+    for (int i = 1; i < argc && hint.empty(); ++i) {
+      std::string_view arg = argv[i];
+      if (!arg.starts_with("--")) continue;
+      std::vector<std::string> flags = flag_names(app);
+      std::string flag(arg.substr(0, arg.find('=')));
+      if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
+      std::string guess = nearest(flag, flags);
+      hint = "unknown flag '" + flag + "'" +
+             (guess.empty() ? "" : "; did you mean '" + guess + "'?");
+    }
+    CLI::App* command = &app;
+    for (CLI::App* sub : app.get_subcommands()) command = sub;
+    std::string help =
+        command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
+    std::cerr << "precon: " << (hint.empty() ? e.what() : hint) << " (see '" << help
+              << "')\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "precon: " << e.what() << " (see 'precon --help')\n";
+    CLI::App* command = &app;
+    for (CLI::App* sub : app.get_subcommands()) command = sub;
+    std::string help =
+        command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
+    std::cerr << "precon: " << e.what() << " (see '" << help << "')\n";
     return kExitBadInput;
   } catch (const precon::InputError& e) {
     print_error(e);
