@@ -72,12 +72,23 @@ std::vector<std::string> command_names(CLI::App& app) {
   return names;
 }
 
-// The long flags of the command being parsed (or of the program).
-std::vector<std::string> flag_names(CLI::App& app) {
+// The command being parsed (the program itself before one is named).
+CLI::App* parsed_command(CLI::App& app) {
   CLI::App* command = &app;
   for (CLI::App* sub : app.get_subcommands()) command = sub;
+  return command;
+}
+
+// "precon run --help": where the command's flags are listed.
+std::string help_of(CLI::App& app) {
+  CLI::App* command = parsed_command(app);
+  return command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
+}
+
+// The long flags of the command being parsed (or of the program).
+std::vector<std::string> flag_names(CLI::App& app) {
   std::vector<std::string> names;
-  for (const CLI::Option* option : command->get_options()) {
+  for (const CLI::Option* option : parsed_command(app)->get_options()) {
     for (const auto& name : option->get_lnames()) names.push_back("--" + name);
   }
   return names;
@@ -157,18 +168,12 @@ int main(int argc, char** argv) {
       hint = "unknown flag '" + flag + "'" +
              (guess.empty() ? "" : "; did you mean '" + guess + "'?");
     }
-    CLI::App* command = &app;
-    for (CLI::App* sub : app.get_subcommands()) command = sub;
-    std::string help =
-        command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
+    std::string help = help_of(app);
     std::cerr << "precon: " << (hint.empty() ? e.what() : hint) << " (see '" << help
               << "')\n";
     return kExitBadInput;
   } catch (const CLI::ParseError& e) {
-    CLI::App* command = &app;
-    for (CLI::App* sub : app.get_subcommands()) command = sub;
-    std::string help =
-        command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
+    std::string help = help_of(app);
     std::cerr << "precon: " << e.what() << " (see '" << help << "')\n";
     return kExitBadInput;
   } catch (const precon::InputError& e) {
