@@ -26,6 +26,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"  // detail::plain_step_end
 #include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
@@ -44,34 +45,6 @@ constexpr std::size_t kChunk = std::size_t{1} << 16;
 // Readable bytes past the end of every line a LineReader gives: the step
 // parser reads a step's text a word at a time, up to 16 bytes from its start.
 constexpr std::size_t kSlack = 16;
-
-// Closes a descriptor when it goes out of scope (on the error paths too).
-class Descriptor {
- public:
-  explicit Descriptor(int fd) : fd_(fd) {}
-  Descriptor(const Descriptor&) = delete;
-  Descriptor& operator=(const Descriptor&) = delete;
-  ~Descriptor() {
-    if (fd_ > 2) ::close(fd_);
-  }
-  [[nodiscard]] int get() const { return fd_; }
-
- private:
-  int fd_;
-};
-
-// Writes all of `data` to `fd`: 0, or the errno of the failure.
-int write_all(int fd, std::string_view data) {
-  while (!data.empty()) {
-    ssize_t n = ::write(fd, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    data.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return 0;
-}
 
 // The lines of a descriptor, read a chunk at a time: a line is a view that
 // lasts until the next call, with kSlack readable bytes after it. With a
@@ -379,7 +352,8 @@ class Input {
  public:
   Input(const std::string& path, StepParser& parser)
       : name_(path == "-" ? "<stdin>" : path),
-        fd_(path == "-" ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+        fd_(path == "-" ? FileDescriptor(STDIN_FILENO, /*owned=*/false)
+                        : FileDescriptor(::open(path.c_str(), O_RDONLY | O_CLOEXEC))) {
     if (fd_.get() < 0) throw SystemError(path, "cannot open file", errno);
     struct stat info {};
     if (::fstat(fd_.get(), &info) != 0)
@@ -393,7 +367,7 @@ class Input {
         throw SystemError(name_, "cannot read file", errno);
       return;
     }
-    spool_ = std::make_unique<Descriptor>(make_spool());
+    spool_ = std::make_unique<FileDescriptor>(make_spool());
     LineReader lines(fd_.get(), name_, spool_->get());
     validate(lines, parser);
     if (::lseek(spool_->get(), 0, SEEK_SET) != 0)
@@ -418,8 +392,8 @@ class Input {
   }
 
   std::string name_;
-  Descriptor fd_;
-  std::unique_ptr<Descriptor> spool_;
+  FileDescriptor fd_;
+  std::unique_ptr<FileDescriptor> spool_;
 };
 
 // --file: each line's report as it is checked. The JSON is byte for byte

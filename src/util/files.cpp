@@ -18,27 +18,6 @@
 namespace precon {
 namespace {
 
-// Closes a descriptor when it goes out of scope (on the error paths).
-class Descriptor {
- public:
-  explicit Descriptor(int fd) : fd_(fd) {}
-  Descriptor(const Descriptor&) = delete;
-  Descriptor& operator=(const Descriptor&) = delete;
-  ~Descriptor() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  [[nodiscard]] int get() const { return fd_; }
-  // Closes it now, returning close()'s errno (0 when it succeeded).
-  int close() {
-    int fd = fd_;
-    fd_ = -1;
-    return ::close(fd) == 0 ? 0 : errno;
-  }
-
- private:
-  int fd_;
-};
-
 // Reads what `fd` holds into `out`: first the `expected` bytes that a
 // regular file's size promises, into room already there, then whatever else
 // comes (a file that grew, a pipe) in chunks. false with errno set on error.
@@ -63,20 +42,6 @@ bool read_all(int fd, std::string& out, std::size_t expected) {
   }
 }
 
-// Writes all of [data, data + size) to `fd`: 0, or the errno of the failure.
-int write_all(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return 0;
-}
-
 // A stream buffer over a descriptor that remembers the first error's errno.
 class DescriptorBuffer : public std::streambuf {
  public:
@@ -97,7 +62,8 @@ class DescriptorBuffer : public std::streambuf {
  private:
   int drain() {
     if (error_ == 0)
-      error_ = write_all(fd_, pbase(), static_cast<std::size_t>(pptr() - pbase()));
+      error_ = write_all(
+          fd_, std::string_view(pbase(), static_cast<std::size_t>(pptr() - pbase())));
     setp(buffer_, buffer_ + sizeof buffer_);
     return error_;
   }
@@ -109,7 +75,7 @@ class DescriptorBuffer : public std::streambuf {
 
 // A new file beside `path` that nobody else can have opened: an
 // unpredictable name, created exclusively, never through a symbolic link.
-Descriptor create_temporary(const std::string& path, std::string& temp) {
+FileDescriptor create_temporary(const std::string& path, std::string& temp) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     std::uint64_t bits = 0;
     if (getrandom(&bits, sizeof bits, 0) != static_cast<ssize_t>(sizeof bits)) {
@@ -123,7 +89,7 @@ Descriptor create_temporary(const std::string& path, std::string& temp) {
     temp = path + ".tmp." + suffix;
     int fd =
         ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    if (fd >= 0) return Descriptor(fd);
+    if (fd >= 0) return FileDescriptor(fd);
     if (errno != EEXIST) throw SystemError(path, "cannot create a temporary file", errno);
   }
   throw SystemError(path, "cannot create a temporary file", EEXIST);
@@ -135,7 +101,7 @@ Descriptor create_temporary(const std::string& path, std::string& temp) {
 template <typename WriteInto>
 void replace_file(const std::string& path, WriteInto write_into) {
   std::string temp;
-  Descriptor fd = create_temporary(path, temp);
+  FileDescriptor fd = create_temporary(path, temp);
   try {
     if (int error = write_into(fd.get()); error != 0) {
       throw SystemError(path, "cannot write file", error);
@@ -154,6 +120,29 @@ void replace_file(const std::string& path, WriteInto write_into) {
 
 }  // namespace
 
+FileDescriptor::~FileDescriptor() {
+  if (owned_ && fd_ >= 0) ::close(fd_);
+}
+
+int FileDescriptor::close() {
+  int fd = fd_;
+  fd_ = -1;
+  if (!owned_ || fd < 0) return 0;
+  return ::close(fd) == 0 ? 0 : errno;
+}
+
+int write_all(int fd, std::string_view data) {
+  while (!data.empty()) {
+    ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return 0;
+}
+
 std::string read_file(const std::string& path) {
   if (path == "-") {
     std::ostringstream buffer;
@@ -161,7 +150,7 @@ std::string read_file(const std::string& path) {
     if (std::cin.bad()) throw SystemError("<stdin>", "cannot read", EIO);
     return buffer.str();
   }
-  Descriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
   struct stat info {};
   if (::fstat(fd.get(), &info) != 0) throw SystemError(path, "cannot read file", errno);
@@ -181,8 +170,7 @@ std::string read_file(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, std::string_view content) {
-  replace_file(path,
-               [&](int fd) { return write_all(fd, content.data(), content.size()); });
+  replace_file(path, [&](int fd) { return write_all(fd, content); });
 }
 
 void write_file_atomically(const std::string& path,

@@ -25,4 +25,25 @@ void write_file_atomically(const std::string& path, std::string_view content);
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
 
+// Owns a file descriptor: closes it when it goes out of scope, on the error
+// paths too. One made with `owned` false (standard input, say) is only used.
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd, bool owned = true) : fd_(fd), owned_(owned) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor();
+  [[nodiscard]] int get() const { return fd_; }
+  // Closes it now: close()'s errno, 0 when it succeeded.
+  int close();
+
+ private:
+  int fd_;
+  bool owned_;
+};
+
+// Writes all of `data` to `fd`, through short writes and interruptions:
+// 0, or the errno of the failure.
+[[nodiscard]] int write_all(int fd, std::string_view data);
+
 }  // namespace precon
