@@ -130,26 +130,16 @@ void Constraints::check_fits(const Model& model, const ConstraintStatistics& cou
 Constraints Constraints::learn(const Model& model, const ConstraintOptions& options) {
   if (const ConstraintStatistics* cached = model.constraint_statistics())
     return learn(model, *cached, options);
-  check_options(options);
-  Constraints c;
-  c.order_support_ = options.order_support;
-  c.confidence_ = options.confidence;
-  const UnitLog& log = model.unit_log();
-  ConstraintStatistics counts;
-  count_units(log, counts);
-  c.make_instances(model, counts);
-  c.count_demonstrations(log, &counts);
+  Constraints c = with_options(options);
+  ConstraintStatistics counts = c.count_into(model);
   c.decide(model, counts);
   return c;
 }
 
 Constraints Constraints::learn(const Model& model, const ConstraintStatistics& counts,
                                const ConstraintOptions& options) {
-  check_options(options);
+  Constraints c = with_options(options);
   check_fits(model, counts);
-  Constraints c;
-  c.order_support_ = options.order_support;
-  c.confidence_ = options.confidence;
   c.make_instances(model, counts);
   c.count_demonstrations(model.unit_log(), nullptr);
   c.decide(model, counts);
@@ -159,11 +149,25 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
 ConstraintStatistics Constraints::count(const Model& model) {
   if (const ConstraintStatistics* cached = model.constraint_statistics()) return *cached;
   Constraints c;
+  return c.count_into(model);
+}
+
+Constraints Constraints::with_options(const ConstraintOptions& options) {
+  check_options(options);
+  Constraints c;
+  c.order_support_ = options.order_support;
+  c.confidence_ = options.confidence;
+  return c;
+}
+
+// The counting: the instances and the demonstrations as instances, kept,
+// and the statistics returned.
+ConstraintStatistics Constraints::count_into(const Model& model) {
   const UnitLog& log = model.unit_log();
   ConstraintStatistics counts;
   count_units(log, counts);
-  c.make_instances(model, counts);
-  c.count_demonstrations(log, &counts);
+  make_instances(model, counts);
+  count_demonstrations(log, &counts);
   return counts;
 }
 

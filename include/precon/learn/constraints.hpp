@@ -230,6 +230,8 @@ class Constraints {
   [[nodiscard]] std::string describe(const Precedence& p) const;
 
  private:
+  [[nodiscard]] static Constraints with_options(const ConstraintOptions& options);
+  [[nodiscard]] ConstraintStatistics count_into(const Model& model);
   void decide(const Model& model, const ConstraintStatistics& counts);
   static void count_units(const UnitLog& log, ConstraintStatistics& counts);
   void make_instances(const Model& model, const ConstraintStatistics& counts);
