@@ -16,6 +16,18 @@ option(PRECON_BUILD_BENCH "Build the benchmarks" ${PRECON_TOP_LEVEL})
 option(PRECON_BUILD_EXAMPLES "Build the examples" ${PRECON_TOP_LEVEL})
 option(PRECON_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 option(PRECON_INSTALL "Generate the install rules" ${PRECON_TOP_LEVEL})
+# The Python module (python/, docs/python.md). AUTO builds it with the tests
+# (so `make test` runs its pytest suite; a tree first made by `make demo`
+# gets it when `make test` turns the tests on); ON builds it without them.
+# Either way pybind11 and the interpreter's headers must be there: a clear
+# configure error, not a silently missing module.
+set(PRECON_BUILD_PYTHON AUTO CACHE STRING "Build the Python module: AUTO (with the tests), ON, OFF")
+set_property(CACHE PRECON_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+if(PRECON_BUILD_PYTHON STREQUAL "AUTO")
+  set(PRECON_PYTHON ${PRECON_BUILD_TESTS})
+else()
+  set(PRECON_PYTHON ${PRECON_BUILD_PYTHON})
+endif()
 # The tests that install precon and build projects against it (find_package,
 # pkg-config, add_subdirectory): slow, and about packaging, so the sanitizer
 # and clang presets leave them out.
@@ -129,10 +141,18 @@ target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
 add_library(precon INTERFACE)
 add_library(precon::precon ALIAS precon)
 target_link_libraries(precon INTERFACE precon_core precon_io)
+# The Python module is a shared object: the static libraries it links must be
+# position-independent.
+if(PRECON_PYTHON)
+  set_target_properties(precon_core precon_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 if(PRECON_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/precon)
+endif()
+if(PRECON_PYTHON)
+  add_subdirectory(python)
 endif()
 if(PRECON_BUILD_TESTS)
   enable_testing()

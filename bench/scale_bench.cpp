@@ -34,6 +34,7 @@
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/io/check_output.hpp"
+#include "precon/io/protocol.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
@@ -234,6 +235,67 @@ void BM_LearnDoubling(benchmark::State& state) {
   auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
                               static_cast<std::size_t>(state.range(1)));
   measure_doubling(state, [&](std::size_t i) { return learn_from_text(texts[i]); });
+}
+
+// One behavior done `steps` times in a row between two others: the repeat
+// that `run` used to take quadratic time for (issue 20, item 8).
+std::string repeat_line(std::size_t steps) {
+  std::string line = "a";
+  line.reserve(2 * steps + 8);
+  for (std::size_t i = 0; i < steps; ++i) line += " b";
+  line += " c\n";
+  return line;
+}
+
+// `precon run` on a repeat line of N / 8 ... N steps, in process: parse,
+// learn, execute, format the output. Per step of the repeat.
+void BM_RunRepeatDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<std::string> texts;
+  for (std::size_t i = 0; i < 4; ++i) texts.push_back(repeat_line(n >> (3 - i)));
+  measure_doubling(state, [&](std::size_t i) {
+    auto model = std::make_shared<const precon::Model>(
+        precon::Model::learn(precon::parse_logged_text(texts[i], "bench.txt")));
+    precon::SessionState run =
+        precon::execute(model, precon::make_policy(precon::Mode::imitate, model), 0, {});
+    std::string out = precon::format_execution(run.steps, true);
+    benchmark::DoNotOptimize(out);
+    return run.steps.size();
+  });
+}
+
+// A `serve` session of N / 8 ... N records, each request line handled as
+// serve does (parse, record with its rollback checkpoint, reply): a flat
+// per-request latency keeps ns_per_event_N8 ... _N level and time_ratio
+// near 2 (issue 20, item 9: the copy for rollback made it quadratic).
+void BM_ServeRecordsDoubling(benchmark::State& state) {
+  use_memory(Memory::reused);
+  auto n = static_cast<std::size_t>(state.range(0));
+  // One demonstration a b...b c (n steps of b): built as a task, its line
+  // being longer than a text line may be.
+  precon::Task task;
+  task.demonstrations.emplace_back();
+  auto& steps = task.demonstrations.back().steps;
+  steps.push_back(precon::Step{"a", precon::Amount(1), {}});
+  for (std::size_t i = 0; i < n; ++i)
+    steps.push_back(precon::Step{"b", precon::Amount(1), {}});
+  steps.push_back(precon::Step{"c", precon::Amount(1), {}});
+  precon::validate(task);
+  auto model =
+      std::make_shared<const precon::Model>(precon::Model::learn(std::move(task)));
+  const std::string first =
+      "{\"op\": \"record\", \"step\": \"a(1)\", \"actor\": \"robot\"}";
+  const std::string record =
+      "{\"op\": \"record\", \"step\": \"b(1)\", \"actor\": \"helper\"}";
+  measure_doubling(state, [&](std::size_t i) {
+    std::size_t records = n >> (3 - i);
+    precon::ServeSession serve(model, precon::Mode::imitate, 0);
+    std::string reply = serve.handle_line(first);
+    for (std::size_t r = 1; r < records; ++r) reply = serve.handle_line(record);
+    benchmark::DoNotOptimize(reply);
+    return records;
+  });
 }
 
 // The constraint model (Constraints::learn) from learned models: the
@@ -565,6 +627,16 @@ void register_all() {
           ->Unit(benchmark::kMicrosecond);
     }
   }
+  // Issue 20: a 500,000-step repeat line in `run`, a 1,000,000-record serve
+  // session (quick: the same sizes, fewer iterations).
+  benchmark::RegisterBenchmark("BM_RunRepeatDoubling", BM_RunRepeatDoubling)
+      ->Args({500000})
+      ->Iterations(full ? 11 : 3)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ServeRecordsDoubling", BM_ServeRecordsDoubling)
+      ->Args({1000000})
+      ->Iterations(full ? 11 : 3)
+      ->Unit(benchmark::kMillisecond);
   for (std::int64_t n : {100, 1000}) {
     benchmark::RegisterBenchmark("BM_LiteralVsReal", BM_LiteralVsReal)
         ->Args({10, n})

@@ -7,13 +7,19 @@
 #   scripts/setup.sh plot   gnuplot, for scripts/plot_performance.sh
 set -euo pipefail
 
-build=(cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev)
+build=(cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+       libedit-dev)  # line editing in `precon interactive`
 demo=(graphviz)  # precon demo --reports draws the graphs with Graphviz
 test=(
   clang libclang-rt-14-dev                       # the clang build and the fuzzers
   libgtest-dev librapidcheck-dev libbenchmark-dev
   chromium libxml2-utils                         # the HTML report in a browser, SVG checks
   python3                                        # the CaptainCook4D benchmark (scripts/)
+  # The Python module (python/, docs/python.md): pybind11 against the system
+  # interpreter, pandas/numpy in and out, sharded learning on Dask, its pytest suite.
+  pybind11-dev python3-dev python3-pandas python3-numpy
+  python3-dask python3-distributed python3-pytest python3-networkx
+  python3-yaml                                   # its test reads tests/data/bad/cases.yaml
 )
 plot=(gnuplot-nox)
 

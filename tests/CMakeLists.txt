@@ -47,9 +47,13 @@ precon_test(precon_io_tests
   check_test.cpp
   constraints_test.cpp
   dot_test.cpp
+  explain_repeats_test.cpp
   generalize_test.cpp
   visual_support.cpp
   LINK precon_io LIBS rapidcheck yaml-cpp)
+# Graph labels over random IDs, and the legend of `graph --format svg`.
+precon_test(precon_graph_labels_tests graph_labels_test.cpp
+  LINK precon_io LIBS rapidcheck RUNS_CLI)
 
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
@@ -93,8 +97,28 @@ precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp
 precon_test(precon_scale_cli_tests scale_cli_test.cpp LINK precon_core RUNS_CLI)
 precon_test(precon_sensing_cli_tests sensing_cli_test.cpp LINK precon_core RUNS_CLI)
 # serve and interactive, over pipes and a pseudo-terminal.
+# Bounded cost and consistent input rules (issue 20, items 6-9, 13, 14).
+precon_test(precon_bounded_tests input_rules_test.cpp long_repeat_test.cpp
+  serve_rollback_test.cpp serve_stream_test.cpp
+  LINK precon_tools LIBS rapidcheck pthread RUNS_CLI)
+# input_rules_test checks the alias budget of a private header of util.
+target_include_directories(precon_bounded_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 precon_test(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
   serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI)
+
+# Files written safely (issue 20, items 1-5, 10, 12; docs/robustness.md,
+# "Files"): special targets, locks, limits, and with a preloaded shim that
+# fails the n-th write, fsync, close, rename or creation (or slows writes
+# down), fault injection, kills during a write and concurrent writers.
+add_library(precon_fault_shim MODULE fault_injection/fault_shim.cpp)
+set_target_properties(precon_fault_shim PROPERTIES PREFIX "")
+target_link_libraries(precon_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+precon_test(precon_file_safety_tests file_safety_test.cpp fault_injection_test.cpp
+  kill_during_write_test.cpp concurrent_add_test.cpp LINK precon_core LIBS pthread RUNS_CLI)
+target_compile_definitions(precon_file_safety_tests PRIVATE
+  PRECON_FAULT_SHIM="$<TARGET_FILE:precon_fault_shim>")
+add_dependencies(precon_file_safety_tests precon_fault_shim)
 
 # The layers: no file includes a layer above its own (scripts/check_layers.sh),
 # and the check itself fails on a wrong include.
@@ -128,3 +152,31 @@ add_test(NAME captaincook.ScriptTests
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/captaincook_bench_test.py
                  $<TARGET_FILE:precon_cli>)
 set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTIES TIMEOUT 300)
+
+# The docs' commands (issue 20, item 21): docs/cli.md's synopsis has every flag
+# of every command; every runnable command shown in README.md and docs/ exits
+# 0; shown output (README's run, the serve transcript) is what precon prints.
+add_test(NAME docs.CommandsShownRunAsShown
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/docs_commands_test.py
+                 $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.CommandsShownRunAsShown PROPERTIES TIMEOUT 300)
+
+# The Python module (python/, docs/python.md): its pytest suite, against the
+# build tree's package, with the system interpreter that has the Debian
+# packages. No bytecode or cache is written into the source tree.
+if(PRECON_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${PRECON_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python.pytest PROPERTIES
+    TIMEOUT 180
+    ENVIRONMENT "PYTHONPATH=${PRECON_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;PRECON_BINARY=$<TARGET_FILE:precon_cli>;PRECON_BUILD_DIR=${PROJECT_BINARY_DIR};PRECON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # ctest builds nothing: `make test` builds every target first.
+endif()
+
+# The progress line (docs/cli.md#progress): on a pseudo-terminal, not on a pipe
+# or with --quiet; standard output the same either way.
+add_test(NAME progress.OnATerminalOnly
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/progress_test.py
+                 $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(progress.OnATerminalOnly PROPERTIES TIMEOUT 600)

@@ -79,10 +79,99 @@ TEST_F(Cli, RunReportsDivergenceClearly) {
   EXPECT_EQ(j["outcome"], "diverged");
   EXPECT_NE(j["divergence"]["message"].get<std::string>().find("E(2)"),
             std::string::npos);
+  // Step numbers count from 1 in JSON as in text: step 1 is steps[0].
+  EXPECT_EQ(j["divergence"]["step"], 1);
+  EXPECT_EQ(j["steps"][0]["behavior"], "E");
+  EXPECT_EQ(j["steps"][0]["actor"], "helper");
   Result text = run("run " + example("sim-4") + " --helper '0: E(2)'");
   EXPECT_NE(text.out.find("diverged at step 1: E(2) fits no demonstration"),
             std::string::npos)
       << text.out;
+}
+
+TEST_F(Cli, ADivergenceLaterInTheRunHasTheStepNumberOfItsStep) {
+  Result r = run("run " + example("sim-4") + " --helper '3: E(2)' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["outcome"], "diverged");
+  int step = j["divergence"]["step"].get<int>();
+  ASSERT_GE(step, 1);
+  ASSERT_LE(step, static_cast<int>(j["steps"].size()));
+  EXPECT_EQ(j["steps"][step - 1]["actor"], "helper");
+  Result text = run("run " + example("sim-4") + " --helper '3: E(2)'");
+  EXPECT_NE(text.out.find("diverged at step " + std::to_string(step) + ":"),
+            std::string::npos)
+      << text.out;
+}
+
+// check --file reads lines as every other reader does: a byte-order mark is
+// skipped and a lone CR ends a line (issue 20, item 14).
+TEST_F(Cli, CheckFileTakesAByteOrderMarkAndCrLineEnds) {
+  std::string lines[] = {"F(2) Sa(1)", "E(2)", "F(2) Sa(1) BSo(1)"};
+  std::string lf, cr, crlf;
+  for (const auto& l : lines) {
+    lf += l + "\n";
+    cr += l + "\r";
+    crlf += l + "\r\n";
+  }
+  Result plain = run("check " + example("sim-1") + " --file " + write("lf.txt", lf) +
+                     " --format json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  for (const auto& [name, text] :
+       {std::pair<std::string, std::string>{"bom.txt", "\xEF\xBB\xBF" + lf},
+        {"cr.txt", cr},
+        {"bom-cr.txt", "\xEF\xBB\xBF" + cr},
+        {"crlf.txt", crlf}}) {
+    Result r = run("check " + example("sim-1") + " --file " + write(name, text) +
+                   " --format json");
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_EQ(r.out, plain.out) << name;
+    Result piped =
+        run("check " + example("sim-1") + " --file - --format json", path(name));
+    EXPECT_EQ(piped.out, plain.out) << name << " on stdin";
+  }
+}
+
+TEST_F(Cli, SimulateRatesAreAlwaysNumbers) {
+  Result r = run("simulate " + example("sim-1") +
+                 " --trials 2 --helper-rate 1/3 --partial-rate 0.5 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["helper_rate"].is_number()) << j["helper_rate"];
+  EXPECT_NEAR(j["helper_rate"].get<double>(), 1.0 / 3.0, 1e-15);
+  EXPECT_EQ(j["partial_rate"], 0.5);
+}
+
+TEST_F(Cli, ConstraintFlagsInImitateModeAreWarnedAbout) {
+  for (std::string command : {"run", "check"}) {
+    std::string steps = command == "check" ? " 'F(2)'" : "";
+    Result plain = run(command + " " + example("sim-1") + steps);
+    Result flagged =
+        run(command + " " + example("sim-1") + steps + " --order-support 0.8");
+    ASSERT_EQ(flagged.exit_code, plain.exit_code) << flagged.err;
+    EXPECT_EQ(flagged.out, plain.out);
+    EXPECT_EQ(plain.err, "");
+    EXPECT_NE(flagged.err.find("warning: --order-support has no effect in imitate mode"),
+              std::string::npos)
+        << command << ": " << flagged.err;
+    Result generalize = run(command + " " + example("sim-1") + steps +
+                            " --mode generalize --order-support 0.8");
+    EXPECT_EQ(generalize.err.find("warning"), std::string::npos) << generalize.err;
+  }
+}
+
+TEST_F(Cli, AModelWithEveryBehaviorDroppedIsWarnedAbout) {
+  std::string task = write(
+      "nothing.yaml", "threshold: 1\ndemonstrations:\n  - A(1) B(1)\n  - C(1) D(1)\n");
+  for (std::string command : {"run", "explain"}) {
+    Result r = run(command + " " + task);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: every behavior was dropped as irrelevant"),
+              std::string::npos)
+        << command << ": " << r.err;
+  }
+  Result kept = run("run " + example("sim-1"));
+  EXPECT_EQ(kept.err.find("warning"), std::string::npos) << kept.err;
 }
 
 TEST_F(Cli, DifferentSeedsReachDifferentValidSequences) {
@@ -246,7 +335,7 @@ TEST_F(Cli, ASystemErrorNamesThePathAndTheReason) {
   EXPECT_EQ(unwritable.exit_code, 2);
   EXPECT_EQ(unwritable.err,
             path("no/such/dir/m.json") +
-                ": cannot create a temporary file: No such file or directory\n");
+                ".lock: cannot create the lock file: No such file or directory\n");
   EXPECT_TRUE(unwritable.out.empty());
   Result injected = run_with_env("PRECON_TEST_FAULT=system", "run " + example("sim-1"));
   EXPECT_EQ(injected.exit_code, 2);

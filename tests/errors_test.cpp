@@ -148,7 +148,8 @@ TEST(Files, WritingIntoAMissingDirectoryIsASystemError) {
     FAIL() << "wrote into a missing directory";
   } catch (const SystemError& e) {
     EXPECT_EQ(e.code().value(), ENOENT);
-    EXPECT_EQ(e.path(), dir / "no/such/dir/out.json");
+    // The first file a write creates is its lock, beside the target.
+    EXPECT_EQ(e.path(), dir / "no/such/dir/out.json.lock");
   }
 }
 

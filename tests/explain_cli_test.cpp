@@ -200,7 +200,7 @@ TEST_F(ExplainCli, CheckSaysWhenItCannotWrite) {
     int status = std::system(command.c_str());
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 2) << args;
-    EXPECT_NE(test::read_text(path("err.txt")).find("<stdout>: cannot write"),
+    EXPECT_NE(test::read_text(path("err.txt")).find("write error on standard output: No space left on device"),
               std::string::npos)
         << test::read_text(path("err.txt"));
   }

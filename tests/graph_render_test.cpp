@@ -83,8 +83,9 @@ TEST_F(GraphCli, SvgIsWellFormedXml) {
   EXPECT_EQ(test::xml_errors(out), "");
   std::string svg = test::read_text(out);
   EXPECT_NE(svg.find("<svg"), std::string::npos);
+  // One cluster per unit, and the legend's (docs/visualization.md).
   EXPECT_EQ(test::count(svg, "class=\"cluster\""),
-            test::load_example("sim-7a")->units().size());
+            test::load_example("sim-7a")->units().size() + 1);
   // To stdout too, when there is no -o.
   ProcessResult stdout_svg = precon(
       {"graph", test::example_path("ch3-generalized-behavior"), "--format", "svg"});

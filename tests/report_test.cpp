@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 
 #include "precon/exec/policy_factory.hpp"
 #include "precon/io/model_io.hpp"
@@ -45,6 +47,25 @@ std::size_t drawn_nodes(const Model& model) {
   return n;
 }
 
+// The part of the page in <section id="ID">.
+std::string section(const std::string& html, const std::string& id) {
+  std::size_t start = html.find("<section id=\"" + id + "\">");
+  if (start == std::string::npos) return {};
+  return html.substr(start, html.find("</section>", start) - start);
+}
+
+// The first demonstration of each variant (demonstrations done step for step
+// alike): the rows of the page.
+std::vector<std::size_t> variant_firsts(const Model& model) {
+  std::vector<std::size_t> firsts;
+  std::set<std::string> seen;
+  for (std::size_t d = 0; d < model.demonstration_count(); ++d) {
+    if (seen.insert(format_steps(model.task().demonstrations[d].steps)).second)
+      firsts.push_back(d);
+  }
+  return firsts;
+}
+
 class ReportDir : public test::TempDirTest {
  protected:
   std::string write(const std::string& name, const std::string& html) const {
@@ -58,14 +79,19 @@ TEST(Report, HasEverySectionAndGraph) {
   auto model = test::load_example("sim-5a");
   std::string html = thesis_report("sim-5a");
   for (const char* id :
-       {"catalogue", "demonstrations", "learned", "graphs", "execution"}) {
+       {"catalogue", "demonstrations", "learned", "requires", "graphs", "execution"}) {
     EXPECT_NE(html.find("<section id=\"" + std::string(id) + "\">"), std::string::npos)
         << id;
   }
-  EXPECT_EQ(test::count(html, "<figure class=\"graph\""), model->units().size());
-  EXPECT_EQ(test::count(html, "<svg"), model->units().size());
+  std::string graphs = section(html, "graphs");
+  EXPECT_EQ(test::count(graphs, "<figure class=\"graph\""), model->units().size());
+  EXPECT_EQ(test::count(graphs, "<svg"), model->units().size());
   EXPECT_EQ(test::count(html, "<tr class=\"demonstration\">"),
-            model->demonstration_count());
+            variant_firsts(*model).size());
+  // What explain finds, and the precedence graph drawn.
+  std::string requires_part = section(html, "requires");
+  EXPECT_NE(requires_part.find("<pre class=\"explain\">class "), std::string::npos);
+  EXPECT_EQ(test::count(requires_part, "<svg"), 1u);
   EXPECT_EQ(test::count(html, "<tr class=\"behavior\""),
             model->catalogue().behaviors().size());
   // sim-5a removes N (in one demonstration of three): struck through where it was done.
@@ -74,8 +100,9 @@ TEST(Report, HasEverySectionAndGraph) {
       html.find("<li class=\"removed-behavior\"><del class=\"removed\"><code>N</code>"),
       std::string::npos);
   std::size_t n_steps = 0;
-  for (const auto& d : model->task().demonstrations) {
-    for (const auto& s : d.steps) n_steps += s.behavior == "N" ? 1 : 0;
+  for (std::size_t d : variant_firsts(*model)) {
+    for (const auto& s : model->task().demonstrations[d].steps)
+      n_steps += s.behavior == "N" ? 1 : 0;
   }
   const Removal& r = model->normalized().removed.front();
   EXPECT_EQ(test::count(html, "removed: in " + std::to_string(r.demonstrations) + " of " +
@@ -106,7 +133,12 @@ TEST(Report, BoxesGeneralizedBehaviorsAndGroupsRepeats) {
   std::string html = thesis_report("sim-7a");
   std::size_t repeats = model->normalized().repeats.size();
   ASSERT_GT(repeats, 0u);
-  EXPECT_EQ(test::count(html, "<span class=\"repeat\" title="), repeats);
+  std::size_t shown = 0;
+  for (std::size_t d : variant_firsts(*model)) {
+    for (const auto& r : model->normalized().repeats)
+      shown += r.demonstration == d ? 1 : 0;
+  }
+  EXPECT_EQ(test::count(html, "<span class=\"repeat\" title="), shown);
   EXPECT_EQ(test::count(html, "<li class=\"repeated-behavior\">"), repeats);
 
   auto gen = test::load_example("sim-4");
@@ -174,8 +206,69 @@ TEST(Report, UsesTheGivenRenderer) {
     return std::string("<svg class=\"fake\"></svg>");
   };
   std::string html = report_html(model, options);
-  EXPECT_EQ(calls, 2u);
-  EXPECT_EQ(test::count(html, "<svg class=\"fake\"></svg>"), 2u);
+  EXPECT_EQ(calls, 3u);  // the two units' graphs and the precedence graph
+  EXPECT_EQ(test::count(html, "<svg class=\"fake\"></svg>"), 3u);
+}
+
+// A log of many runs is its variants, each once with how many did it; past
+// the caps, the page says how many more there are instead of listing them.
+TEST(Report, ALargeLogIsItsVariantsWithCounts) {
+  std::string log;
+  for (int i = 0; i < 50; ++i) log += "a b c\n";
+  for (int i = 0; i < 30; ++i) log += "b a c\n";
+  log += "a c b\n";
+  auto model = test::learn_text(log);
+  ReportOptions options;
+  options.render_svg = [](std::string_view) { return std::string("<svg></svg>"); };
+  std::string html = report_html(model, options);
+  EXPECT_EQ(test::count(html, "<tr class=\"demonstration\">"), 3u);
+  EXPECT_NE(html.find("1 <span class=\"count\">×50</span>"), std::string::npos);
+  EXPECT_NE(html.find("51 <span class=\"count\">×30</span>"), std::string::npos);
+  EXPECT_NE(html.find("<th>81</th>"), std::string::npos);  // done once: no count
+  EXPECT_NE(html.find("81 demonstrations in 3 variants"), std::string::npos);
+
+  std::string many;
+  for (int i = 0; i < 250; ++i) many += "x(1) y(" + std::to_string(i + 1) + ")\n";
+  auto wide = test::learn_text(many);
+  std::string page = report_html(wide, options);
+  EXPECT_EQ(test::count(page, "<tr class=\"demonstration\">"), 200u);
+  EXPECT_NE(page.find("and 50 more variants (50 demonstrations)"), std::string::npos);
+}
+
+// A graph of thousands of states is not handed to Graphviz (minutes); the
+// page names the command that draws it alone.
+TEST(Report, DoesNotDrawAGraphTooLargeForThePage) {
+  // 400 orders of eight behaviors: graphs of hundreds of histories.
+  std::vector<std::string> order = {"a", "b", "c", "d", "e", "f", "g", "h"};
+  std::string log;
+  for (int i = 0; i < 400; ++i) {
+    for (int k = 0; k < 97; ++k) std::next_permutation(order.begin(), order.end());
+    for (const auto& b : order) log += b + " ";
+    log += "\n";
+  }
+  auto model = test::learn_text(log);
+  std::vector<std::string> large;
+  for (UnitId u = 0; u < model->units().size(); ++u) {
+    if (model->graphs().at(u).nodes().size() > 300) large.push_back(model->unit(u).id);
+  }
+  ASSERT_FALSE(large.empty());
+  ReportOptions options;
+  options.source = "runs.txt";
+  std::size_t drawn = 0;
+  options.render_svg = [&](std::string_view) {
+    ++drawn;
+    return std::string("<svg></svg>");
+  };
+  std::string html = report_html(model, options);
+  for (const auto& id : large) {
+    EXPECT_NE(html.find("too many to draw on this page. <code>precon graph runs.txt "
+                        "--behavior " +
+                        id + " --format svg -o " + id + ".svg</code>"),
+              std::string::npos)
+        << id;
+  }
+  // Every other graph, and the precedence graph, is drawn.
+  EXPECT_EQ(drawn, model->units().size() - large.size() + 1);
 }
 
 // Chromium renders every scenario's report: every graph, with its nodes, the
@@ -190,17 +283,20 @@ TEST_P(ChromiumReport, RendersEveryGraphAndTimeline) {
   std::string path = write(id + ".html", thesis_report(id));
   std::string dom = test::chromium(path, {"--dump-dom"}, dir_.string());
   ASSERT_NE(dom.find("</html>"), std::string::npos) << dom.substr(0, 400);
-  EXPECT_EQ(test::count(dom, "<figure class=\"graph\""), model->units().size());
-  EXPECT_EQ(test::count(dom, "<svg"), model->units().size());
-  EXPECT_EQ(test::count(dom, "class=\"node"), drawn_nodes(*model));
+  std::string graphs = section(dom, "graphs");
+  EXPECT_EQ(test::count(graphs, "<figure class=\"graph\""), model->units().size());
+  EXPECT_EQ(test::count(graphs, "<svg"), model->units().size());
+  EXPECT_EQ(test::count(graphs, "class=\"node"), drawn_nodes(*model));
+  EXPECT_EQ(test::count(section(dom, "requires"), "<svg"), 1u);
   EXPECT_EQ(test::count(dom, "<tr class=\"demonstration\">"),
-            model->demonstration_count());
+            variant_firsts(*model).size());
   EXPECT_NE(dom.find("<ol class=\"timeline\" id=\"timeline-run-alone\">"),
             std::string::npos);
   EXPECT_NE(dom.find("id=\"run-helper\""), std::string::npos);
   std::size_t removed_steps = 0;
-  for (const auto& d : model->task().demonstrations) {
-    for (const auto& s : d.steps) removed_steps += model->removal(s.behavior) ? 1 : 0;
+  for (std::size_t d : variant_firsts(*model)) {
+    for (const auto& s : model->task().demonstrations[d].steps)
+      removed_steps += model->removal(s.behavior) ? 1 : 0;
   }
   EXPECT_EQ(test::count(dom, "<td><del class=\"removed\" title="), removed_steps);
 }

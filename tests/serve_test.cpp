@@ -92,7 +92,7 @@ TEST(Serve, AStepTheModelCannotPlaceIsAValidRequestThatDiverges) {
   json reply = ask(serve, R"j({"op": "record", "step": "E(1)", "actor": "helper"})j");
   EXPECT_EQ(reply["ok"], true);
   EXPECT_EQ(reply["outcome"], "diverged");
-  EXPECT_EQ(reply["divergence"]["step"], 0);
+  EXPECT_EQ(reply["divergence"]["step"], 1);  // counted from 1
   EXPECT_NE(reply["divergence"]["message"].get<std::string>().find("expected F"),
             std::string::npos)
       << reply;

@@ -13,6 +13,7 @@
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 #include "precon/util/strings.hpp"
 
 namespace precon::cli {
@@ -131,7 +132,16 @@ void emit(const std::string& text) {
   std::cout << text;
   std::cout.flush();
   // A full disk or a closed pipe: an error, not a silently short output.
-  if (!std::cout) throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);
+  if (!std::cout) throw stdout_write_error(errno != 0 ? errno : EIO);
+}
+
+void report_written(const std::string& output, const std::string& summary) {
+  // With `-o -` the file is stdout: the summary must not end up inside it.
+  if (resolve_output(output).kind == OutputKind::standard_output) {
+    std::cerr << summary;
+    return;
+  }
+  emit(summary);
 }
 
 }  // namespace precon::cli

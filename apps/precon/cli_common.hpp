@@ -66,8 +66,14 @@ CLI::Option* add_mode_option(CLI::App& command, std::string& mode);
 [[nodiscard]] Mode mode_of(const std::string& mode);
 
 // Writes to stdout only once everything is computed: an error leaves nothing
-// half-printed. A failed write is a SystemError ("<stdout>: cannot write").
+// half-printed. A failed write is a SystemError ("write error on standard
+// output: REASON", precon::stdout_write_error); main checks every other
+// write to std::cout when it flushes and closes stdout at exit.
 void emit(const std::string& text);
+
+// Prints the "wrote FILE" summary of a command that wrote `output` (-o):
+// on stdout, or on stderr when `output` is "-" (the file is stdout).
+void report_written(const std::string& output, const std::string& summary);
 
 // The subcommands, one file each.
 void add_check_command(CLI::App& app);

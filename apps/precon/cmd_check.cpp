@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/io/check_output.hpp"
@@ -55,19 +56,34 @@ class LineReader {
   LineReader(int fd, std::string name, int copy_to = -1)
       : fd_(fd), name_(std::move(name)), copy_to_(copy_to) {}
 
-  // The next line without its '\n', numbered from 1; false at the end.
+  // The next line without its '\n', numbered from 1; false at the end. As
+  // every reader of precon's (docs/robustness.md): a byte-order mark before
+  // the first line is skipped, and a '\r' not followed by '\n' ends a line
+  // (old Mac files); the '\r' of "\r\n" stays, as a blank the parser skips.
   bool next(std::string_view& line) {
     for (;;) {
+      if (number_ == 0 && !skip_byte_order_mark()) {
+        fill();
+        continue;
+      }
       // Past what an earlier call scanned: a long line is scanned once.
       std::size_t from = std::max(begin_, scanned_);
       const char* base = buffer_.data();
-      if (const void* found = std::memchr(base + from, '\n', end_ - from)) {
-        auto end = static_cast<std::size_t>(static_cast<const char*>(found) - base);
-        line = std::string_view(base + begin_, end - begin_);
-        begin_ = end + 1;
-        ++number_;
-        return true;
+      const void* newline = std::memchr(base + from, '\n', end_ - from);
+      std::size_t until =
+          newline != nullptr
+              ? static_cast<std::size_t>(static_cast<const char*>(newline) - base)
+              : end_;
+      if (const void* cr = std::memchr(base + from, '\r', until - from)) {
+        auto end = static_cast<std::size_t>(static_cast<const char*>(cr) - base);
+        if (end + 1 < end_ || eof_) {
+          if (end + 1 == end_ || base[end + 1] != '\n') return give(line, end);
+        } else {
+          fill();  // is it "\r\n"? the next byte says
+          continue;
+        }
       }
+      if (newline != nullptr) return give(line, until);
       scanned_ = end_;
       if (eof_) {
         if (begin_ >= end_) return false;
@@ -82,6 +98,26 @@ class LineReader {
   [[nodiscard]] std::size_t number() const { return number_; }
 
  private:
+  // The line [begin_, end), ended by the byte at `end`.
+  bool give(std::string_view& line, std::size_t end) {
+    line = std::string_view(buffer_.data() + begin_, end - begin_);
+    begin_ = end + 1;
+    ++number_;
+    return true;
+  }
+
+  // False while too few bytes are read to tell whether the input starts
+  // with a byte-order mark.
+  bool skip_byte_order_mark() {
+    if (bom_checked_) return true;
+    if (end_ - begin_ < 3 && !eof_) return false;
+    bom_checked_ = true;
+    if (end_ - begin_ >= 3 &&
+        std::memcmp(buffer_.data() + begin_, "\xEF\xBB\xBF", 3) == 0)
+      begin_ += 3;
+    return true;
+  }
+
   // Reads the next chunk after the unfinished line, which moves to the
   // front. The buffer holds [0, end_) and at least kSlack bytes more.
   void fill() {
@@ -101,6 +137,10 @@ class LineReader {
       eof_ = true;
       return;
     }
+    // Endless input (`yes | precon check M --file -`) ends here, not when
+    // memory or the spool's disk is full.
+    total_ += static_cast<std::uint64_t>(n);
+    if (total_ > limit_) throw_input_too_large(name_);
     if (copy_to_ >= 0) {
       std::string_view read(buffer_.data() + end_, static_cast<std::size_t>(n));
       if (int error = write_all(copy_to_, read); error != 0)
@@ -118,6 +158,9 @@ class LineReader {
   std::size_t scanned_ = 0;  // no '\n' in [begin_, scanned_)
   std::size_t number_ = 0;
   bool eof_ = false;
+  bool bom_checked_ = false;
+  std::uint64_t total_ = 0;  // bytes read, at most input_limit()
+  std::uint64_t limit_ = input_limit();
 };
 
 // Standard output through a buffer, every write checked: a full disk or a
@@ -139,7 +182,7 @@ class Output {
   }
   void flush() {
     if (int error = write_all(STDOUT_FILENO, buffer_); error != 0)
-      throw SystemError("<stdout>", "cannot write", error);
+      throw stdout_write_error(error);
     buffer_.clear();
   }
 
@@ -359,7 +402,7 @@ class Input {
     if (::fstat(fd_.get(), &info) != 0)
       throw SystemError(name_, "cannot read file", errno);
     if (S_ISDIR(info.st_mode))
-      throw InputError("is a directory; expected a file", Location{path, 0, 0});
+      throw InputError("is a directory; expected a file", Location{name_, 0, 0});
     if (S_ISREG(info.st_mode)) {
       LineReader lines(fd_.get(), name_);
       validate(lines, parser);
@@ -438,6 +481,7 @@ void run_check(const CheckOptions& opt) {
   }
   Mode mode = mode_of(opt.mode);
   auto model = load(opt.source);
+  warn_if_nothing_learned("check", *model);
   ConstraintOptions options = constraint_options(opt.order_support, opt.confidence);
   // Imitate mode follows the histories: the constraint model is not needed.
   std::optional<Constraints> c;
@@ -473,7 +517,10 @@ void add_check_command(CLI::App& app) {
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
-  cmd->callback([opt] { run_check(*opt); });
+  cmd->callback([opt, cmd] {
+    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    run_check(*opt);
+  });
 }
 
 }  // namespace precon::cli

@@ -1,5 +1,6 @@
 // precon explain TASK|MODEL: the constraint model in plain words or JSON.
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "precon/io/dot.hpp"
 #include "precon/io/explain.hpp"
@@ -60,6 +61,7 @@ struct ExplainOptions {
 
 void run_explain(const ExplainOptions& opt) {
   auto model = load(opt.source);
+  warn_if_nothing_learned("explain", *model);
   Constraints c =
       Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
   emit(opt.format == "json" ? explain_json(*model, c).dump(2) + "\n"

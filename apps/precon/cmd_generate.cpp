@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/progress_bar.hpp"
 #include "precon/tools/generate.hpp"
 #include "precon/util/files.hpp"
 
@@ -14,31 +15,34 @@ struct GenerateCommandOptions {
   GenerateOptions generate;
   std::string format;
   std::string output;
+  bool quiet = false;
 };
 
 void write_generated(const TaskGenerator& generator, const std::string& format,
-                     std::ostream& out) {
+                     std::ostream& out, const ProgressCallback& progress) {
   if (format == "yaml") {
-    write_generated_yaml(generator, out);
+    write_generated_yaml(generator, out, progress);
   } else {
-    write_generated_text(generator, out);
+    write_generated_text(generator, out, progress);
   }
 }
 
 void run_generate(const GenerateCommandOptions& opt) {
   TaskGenerator generator(opt.generate);
-  if (opt.output.empty()) {
-    write_generated(generator, opt.format, std::cout);
-    std::cout.flush();
-    return;
+  // Streamed into the file (or stdout, "-"): a million demonstrations never
+  // sit in memory, and the first failed write ends the run at once.
+  std::string output = opt.output.empty() ? "-" : opt.output;
+  {
+    ProgressBar bar("generate", "demonstrations", opt.generate.demonstrations, opt.quiet);
+    write_file_atomically(output, [&](std::ostream& out) {
+      write_generated(generator, opt.format, out, bar.callback());
+    });
   }
-  // Streamed into the file: a million demonstrations never sit in memory.
-  write_file_atomically(opt.output, [&](std::ostream& out) {
-    write_generated(generator, opt.format, out);
-  });
-  emit("generated " + std::to_string(opt.generate.demonstrations) +
-       " demonstrations of " + std::to_string(opt.generate.behaviors) +
-       " behaviors: " + opt.output + "\n");
+  if (output == "-") return;
+  report_written(opt.output, "generated " + std::to_string(opt.generate.demonstrations) +
+                                 " demonstrations of " +
+                                 std::to_string(opt.generate.behaviors) +
+                                 " behaviors: " + opt.output + "\n");
 }
 
 }  // namespace
@@ -75,6 +79,7 @@ void add_generate_command(CLI::App& app) {
       ->check(whole_number(0, 100000))
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "yaml"});
+  add_quiet_option(*cmd, opt->quiet);
   cmd->add_option("-o,--output", opt->output, "File to write (default: stdout)");
   cmd->callback([opt] { run_generate(*opt); });
 }

@@ -20,7 +20,7 @@ struct GenerateTracksOptions {
 };
 
 void run_generate_tracks(const GenerateTracksOptions& opt) {
-  Task task = load_task(opt.task);
+  Task task = load_sensing_task(opt.task);
   Scene scene = load_scene(opt.task, task.catalogue);
   std::vector<Step> steps = parse_steps(opt.steps, Location{"STEPS", 1, 1});
   if (steps.empty()) {
@@ -29,9 +29,10 @@ void run_generate_tracks(const GenerateTracksOptions& opt) {
   std::vector<Frame> frames = generate_track(scene, steps, opt.track);
   write_file_atomically(opt.output, format_track(frames));
   double seconds = frames.empty() ? 0.0 : frames.back().t;
-  emit("generated " + std::to_string(frames.size()) + " frames (" +
-       std::to_string(static_cast<long long>(seconds + 0.5)) + " s) of " +
-       std::to_string(steps.size()) + " steps: " + opt.output + "\n");
+  report_written(opt.output, "generated " + std::to_string(frames.size()) + " frames (" +
+                                 std::to_string(static_cast<long long>(seconds + 0.5)) +
+                                 " s) of " + std::to_string(steps.size()) +
+                                 " steps: " + opt.output + "\n");
 }
 
 }  // namespace

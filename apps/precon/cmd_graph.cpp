@@ -34,7 +34,10 @@ std::string graph_output(const Model& model, std::optional<UnitId> only,
     return out.dump(2) + "\n";
   }
   if (format == "text") return only ? graph_text(model, *only) : graphs_text(model);
-  std::string dot = only ? graph_dot(model, *only) : graphs_dot(model);
+  // A picture on its own explains its shapes and labels (docs/visualization.md).
+  DotOptions options;
+  options.legend = is_render_format(format);
+  std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
   if (format == "dot") return dot;
   return render_dot(dot, format);
 }

@@ -1,13 +1,23 @@
 // precon interactive TASK|MODEL: the serve loop for a person at a terminal.
 // precon proposes the next step; the person says the robot did it, or types
-// what the helper did, asks for the state, or quits.
+// what the helper did, asks for the state, takes a step back, or quits.
+#include <histedit.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <clocale>
+#include <csignal>
+#include <cwchar>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
@@ -20,13 +30,224 @@
 namespace precon::cli {
 namespace {
 
+// The exit code after Ctrl-C (128 + SIGINT, as shells report it), once the
+// summary is printed (docs/cli.md).
+constexpr int kExitInterrupted = 130;
+// A longer line is not read as a command (bounded memory on any input).
+constexpr std::size_t kMaxLine = 64 * 1024;
+constexpr std::size_t kHistory = 500;
+
 constexpr const char* kHelp =
     "  Enter or y      the robot did the proposed step\n"
     "  E(1)            what the helper did (several steps: E(1) F(2))\n"
     "  robot F(1)      the robot did something else than proposed\n"
+    "  undo            take back the last recorded step (robot's or helper's)\n"
+    "  generalize      carry on in generalize mode (the learned constraints)\n"
     "  state           what is done, what is in progress, warnings\n"
     "  help            this list\n"
-    "  quit            stop here (so does the end of input)\n";
+    "  quit            stop here (so do the end of input and Ctrl-C)\n";
+
+// The words that are commands (for "did you mean ...?").
+const std::vector<std::string>& command_words() {
+  static const std::vector<std::string> words = {"yes",   "no",    "quit", "exit",
+                                                 "state", "help",  "undo", "generalize",
+                                                 "robot", "helper"};
+  return words;
+}
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_interrupt(int /*signal*/) { g_interrupted = 1; }
+
+// SIGINT sets a flag instead of killing the program, and interrupts a read
+// in progress (no SA_RESTART), so that Ctrl-C ends the session with its
+// summary. The previous handler comes back at the end.
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    g_interrupted = 0;
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;
+    installed_ = ::sigaction(SIGINT, &action, &previous_) == 0;
+  }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+  ~InterruptHandler() {
+    if (installed_) ::sigaction(SIGINT, &previous_, nullptr);
+  }
+
+ private:
+  struct sigaction previous_ {};
+  bool installed_ = false;
+};
+
+enum class Read { line, too_long, end, interrupted };
+
+// Where the person's lines come from.
+class LineSource {
+ public:
+  virtual ~LineSource() = default;
+  // Shows `prompt` and reads one line, without its line end.
+  virtual Read read(const std::string& prompt, std::string& line) = 0;
+  // A terminal echoes what is typed; a pipe does not.
+  [[nodiscard]] virtual bool echoes() const = 0;
+  // Keeps a line in the history (arrow up).
+  virtual void remember(const std::string& /*line*/) {}
+};
+
+// Lines from a pipe or a file: read(2) directly, so that Ctrl-C (EINTR) is
+// noticed while waiting for input.
+class PlainSource : public LineSource {
+ public:
+  // `terminal`: stdin is a terminal (that echoes) but stdout is not.
+  PlainSource(std::ostream& out, bool terminal) : out_(out), terminal_(terminal) {}
+
+  Read read(const std::string& prompt, std::string& line) override {
+    out_ << prompt << std::flush;
+    bool too_long = false;
+    while (true) {
+      std::size_t end = buffer_.find('\n');
+      if (end != std::string::npos) {
+        line = buffer_.substr(0, end);
+        buffer_.erase(0, end + 1);
+        return too_long ? Read::too_long : Read::line;
+      }
+      if (buffer_.size() > kMaxLine) {
+        // Drops what is read of an endless line and keeps reading to its end.
+        buffer_.clear();
+        too_long = true;
+      }
+      if (eof_) {
+        if (buffer_.empty() && !too_long) return Read::end;
+        line = std::move(buffer_);
+        buffer_.clear();
+        return too_long ? Read::too_long : Read::line;
+      }
+      if (g_interrupted != 0) return Read::interrupted;
+      char chunk[4096];
+      ssize_t n = ::read(STDIN_FILENO, chunk, sizeof chunk);
+      if (n > 0) {
+        buffer_.append(chunk, static_cast<std::size_t>(n));
+      } else if (n == 0) {
+        eof_ = true;
+      } else if (errno == EINTR) {
+        if (g_interrupted != 0) return Read::interrupted;
+      } else {
+        throw SystemError("<stdin>", "cannot read", errno);
+      }
+    }
+  }
+
+  [[nodiscard]] bool echoes() const override { return terminal_; }
+
+ private:
+  std::ostream& out_;
+  bool terminal_;
+  std::string buffer_;
+  bool eof_ = false;
+};
+
+// Lines typed at a terminal, with line editing and history (libedit).
+class EditSource : public LineSource {
+ public:
+  EditSource() {
+    // Multibyte characters (UTF-8) are read in the user's encoding.
+    std::setlocale(LC_CTYPE, "");
+    history_ = ::history_init();
+    editor_ = ::el_init("precon", stdin, stdout, stderr);
+    if (history_ == nullptr || editor_ == nullptr) {
+      release();
+      throw SystemError("<terminal>", "cannot start line editing",
+                        errno != 0 ? errno : EIO);
+    }
+    HistEvent event;
+    ::history(history_, &event, H_SETSIZE, static_cast<int>(kHistory));
+    ::history(history_, &event, H_SETUNIQUE, 1);
+    ::el_set(editor_, EL_CLIENTDATA, this);
+    ::el_set(editor_, EL_EDITOR, "emacs");
+    ::el_set(editor_, EL_HIST, ::history, history_);
+    ::el_set(editor_, EL_PROMPT, &EditSource::prompt_of);
+    ::el_set(editor_, EL_GETCFN, &EditSource::read_char);
+  }
+  EditSource(const EditSource&) = delete;
+  EditSource& operator=(const EditSource&) = delete;
+  ~EditSource() override { release(); }
+
+  Read read(const std::string& prompt, std::string& line) override {
+    prompt_ = prompt;
+    std::cout.flush();
+    if (g_interrupted != 0) return Read::interrupted;
+    int count = 0;
+    errno = 0;
+    const char* text = ::el_gets(editor_, &count);
+    if (g_interrupted != 0) return Read::interrupted;
+    if (text == nullptr || count <= 0) {
+      if (count < 0 && errno != 0 && errno != EINTR)
+        throw SystemError("<stdin>", "cannot read", errno);
+      return Read::end;
+    }
+    line.assign(text, static_cast<std::size_t>(count));
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    return line.size() > kMaxLine ? Read::too_long : Read::line;
+  }
+
+  [[nodiscard]] bool echoes() const override { return true; }
+
+  void remember(const std::string& line) override {
+    if (line.empty() || line.size() > kMaxLine) return;
+    HistEvent event;
+    ::history(history_, &event, H_ENTER, line.c_str());
+  }
+
+ private:
+  void release() {
+    // el_end puts the terminal back as it was.
+    if (editor_ != nullptr) ::el_end(editor_);
+    if (history_ != nullptr) ::history_end(history_);
+    editor_ = nullptr;
+    history_ = nullptr;
+  }
+
+  static char* prompt_of(EditLine* editor) {
+    void* self = nullptr;
+    ::el_get(editor, EL_CLIENTDATA, &self);
+    return static_cast<EditSource*>(self)->prompt_.data();
+  }
+
+  // One character for libedit. Its own reader retries a read that a signal
+  // interrupted; this one gives up when it was Ctrl-C.
+  static int read_char(EditLine* editor, wchar_t* out) {
+    void* self_data = nullptr;
+    ::el_get(editor, EL_CLIENTDATA, &self_data);
+    auto* self = static_cast<EditSource*>(self_data);
+    while (true) {
+      if (g_interrupted != 0) return -1;
+      char byte = 0;
+      ssize_t n = ::read(STDIN_FILENO, &byte, 1);
+      if (n == 0) return 0;
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        return -1;
+      }
+      wchar_t wide = 0;
+      std::size_t used = std::mbrtowc(&wide, &byte, 1, &self->shift_);
+      if (used == static_cast<std::size_t>(-2)) continue;  // more bytes to come
+      if (used == static_cast<std::size_t>(-1)) {
+        self->shift_ = std::mbstate_t{};
+        continue;  // not a character: dropped
+      }
+      *out = wide;
+      return 1;
+    }
+  }
+
+  EditLine* editor_ = nullptr;
+  History* history_ = nullptr;
+  std::string prompt_;
+  std::mbstate_t shift_{};
+};
 
 std::string trim(const std::string& text) {
   auto begin = text.find_first_not_of(" \t\r\n");
@@ -38,6 +259,53 @@ std::string trim(const std::string& text) {
 std::string lower(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
+}
+
+// What a person typed, fit to be quoted in one line: short, printable.
+std::string shown(const std::string& text) {
+  std::string out;
+  for (char c : text.substr(0, 40)) {
+    out += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+  }
+  return text.size() > 40 ? out + "..." : out;
+}
+
+// Single-character edits (insert, delete, substitute, swap of neighbours).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1,
+                                          std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+// The command or behavior ID a typo most likely meant: one that differs only
+// in case, else the nearest within 2 edits (and fewer than the word's
+// length), ignoring case. Empty when nothing is close.
+std::string nearest(const std::string& typed, const std::vector<std::string>& names) {
+  if (typed.size() > 64) return "";
+  std::string key = lower(typed);
+  for (const auto& name : names) {
+    if (lower(name) == key) return name;
+  }
+  std::string best;
+  std::size_t best_distance = std::min<std::size_t>(3, typed.size());
+  for (const auto& name : names) {
+    std::size_t distance = edit_distance(key, lower(name));
+    if (distance < best_distance) {
+      best = name;
+      best_distance = distance;
+    }
+  }
+  return best;
 }
 
 // "F(2)  (Add Flour, 2 cup)"
@@ -68,50 +336,124 @@ std::string state_text(const Model& model, const SessionState& state) {
   return out;
 }
 
+// A step as it was recorded: enough to replay the session up to any point.
+struct Record {
+  Step step;
+  Actor actor = Actor::robot;
+};
+
 class Conversation {
  public:
-  Conversation(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
-               std::uint64_t seed, std::istream& in, std::ostream& out)
-      : model_(model), session_(model, std::move(policy), seed), in_(in), out_(out) {}
+  Conversation(std::shared_ptr<const Model> model, Mode mode,
+               ConstraintOptions constraints, std::uint64_t seed, LineSource& in,
+               std::ostream& out)
+      : model_(std::move(model)),
+        mode_(mode),
+        constraints_(std::move(constraints)),
+        seed_(seed),
+        policy_(make_policy(mode_, model_, constraints_)),
+        session_(model_, policy_, seed_),
+        in_(in),
+        out_(out) {}
 
-  void run() {
+  // False when Ctrl-C ended it.
+  bool run() {
     const Task& task = model_->task();
     out_ << "precon interactive: " << (task.name.empty() ? task.source : task.name)
          << "\nlearned " << model_->units().size() << " units from "
          << model_->demonstration_count() << " demonstrations. Commands:\n"
          << kHelp;
-    while (auto proposal = session_.next()) {
-      out_ << "\n[" << session_.state().steps.size() + 1
-           << "] next: " << describe_step(*model_, proposal->step) << "\n> "
-           << std::flush;
+    bool interrupted = false;
+    while (true) {
+      std::optional<Proposal> proposal = session_.next();
+      if (proposal) {
+        out_ << "\n[" << session_.state().steps.size() + 1
+             << "] next: " << describe_step(*model_, proposal->step) << "\n";
+      } else if (session_.outcome() == Outcome::done) {
+        break;
+      } else {
+        out_ << "\n" << offer() << "\n";
+      }
       std::string line;
-      if (!std::getline(in_, line)) {
+      Read read = in_.read("> ", line);
+      if (read == Read::end) {
         out_ << "\n(end of input)\n";
+        break;
+      }
+      if (read == Read::interrupted) {
+        interrupted = true;
+        out_ << "\n(interrupted)\n";
         break;
       }
       // Piped input is not echoed by a terminal: echo it, so that the
       // transcript reads like the conversation it was.
-      if (!echoes_) out_ << line << "\n";
-      if (!answer(trim(line), *proposal)) break;
+      if (!in_.echoes()) out_ << shown_line(line, read) << "\n";
+      if (read == Read::too_long) {
+        out_ << "not understood: a line of more than " << kMaxLine
+             << " bytes. Type help for the commands.\n";
+        continue;
+      }
+      in_.remember(trim(line));
+      if (!answer(trim(line), proposal)) break;
     }
     out_ << "\n" << execution_text(session_.state()) << std::flush;
+    return !interrupted;
   }
 
  private:
+  static std::string shown_line(const std::string& line, Read read) {
+    return read == Read::too_long ? line.substr(0, 80) + "..." : line;
+  }
+
+  // What can be done when there is no step to propose.
+  std::string offer() const {
+    std::string out =
+        session_.outcome() == Outcome::diverged
+            ? "The session diverged (" + std::string(to_string(mode_)) + " mode). Type"
+            : "Nothing can be done next (stuck). Type";
+    if (!records_.empty()) {
+      const Record& last = records_.back();
+      out += " undo to take back " + std::string(to_string(last.actor)) + " step " +
+             format_step(last.step.behavior, last.step.amount) + ",";
+    }
+    if (mode_ != Mode::generalize) {
+      out +=
+          " generalize to carry on in generalize mode (any order the learned "
+          "constraints allow),";
+    }
+    return out + " state, or quit.";
+  }
+
+  std::string example_step(const std::optional<Proposal>& proposal) const {
+    if (proposal) return format_step(proposal->step.behavior, proposal->step.amount);
+    const auto& behaviors = model_->catalogue().behaviors();
+    return behaviors.empty() ? "F(1)" : format_step(behaviors.front().id, Amount(1));
+  }
+
   // False when the person quits.
-  bool answer(const std::string& line, const Proposal& proposal) {
+  bool answer(const std::string& line, const std::optional<Proposal>& proposal) {
     std::string command = lower(line);
-    if (command.empty() || command == "y" || command == "yes") {
-      record({proposal.step}, Actor::robot);
-    } else if (command == "quit" || command == "q" || command == "exit") {
-      return false;
-    } else if (command == "state" || command == "s") {
+    if (command == "quit" || command == "q" || command == "exit") return false;
+    if (command == "state" || command == "s") {
       out_ << state_text(*model_, session_.state());
     } else if (command == "help" || command == "h" || command == "?") {
       out_ << kHelp;
+    } else if (command == "undo") {
+      undo();
+    } else if (command == "generalize") {
+      generalize();
+    } else if (command == "robot" || command == "helper") {
+      out_ << command << " did what? Type the steps after it, such as " << command << " "
+           << example_step(proposal) << "\n";
+    } else if (!proposal && (command.empty() || command == "y" || command == "yes" ||
+                             command == "n" || command == "no")) {
+      out_ << "there is no proposed step\n";  // the offer follows again
+    } else if (command.empty() || command == "y" || command == "yes") {
+      record({proposal->step}, Actor::robot);
     } else if (command == "n" || command == "no") {
       out_ << "type what the helper did instead, such as "
-           << format_step(proposal.step.behavior, proposal.step.amount) << ", or quit\n";
+           << format_step(proposal->step.behavior, proposal->step.amount)
+           << ", or undo, or quit\n";
     } else {
       record_text(line);
     }
@@ -136,24 +478,52 @@ class Conversation {
       return;
     }
     if (steps.empty()) {
-      out_ << "not understood. Type help for the commands.\n";
+      out_ << "not understood: no step after '" << shown(line)
+           << "'. Type help for the commands.\n";
+      return;
+    }
+    // A word that is no behavior of the task is a typo or a question, never
+    // a step: nothing of the line is recorded.
+    for (const auto& step : steps) {
+      if (model_->catalogue().find(step.behavior) != nullptr) continue;
+      out_ << unknown_text(step.behavior) << "\n";
       return;
     }
     record(steps, actor);
   }
 
+  std::string unknown_text(const std::string& word) const {
+    std::vector<std::string> names = command_words();
+    for (const auto& spec : model_->catalogue().behaviors()) names.push_back(spec.id);
+    std::string guess = nearest(word, names);
+    std::string out = "unknown command or behavior '" + shown(word) + "'";
+    if (!guess.empty()) return out + " — did you mean " + guess + "? Nothing recorded.";
+    out += "; nothing recorded. The behaviors:";
+    std::size_t listed = 0;
+    for (const auto& spec : model_->catalogue().behaviors()) {
+      if (listed++ == 20) {
+        out += " ...";
+        break;
+      }
+      out += " " + spec.id;
+    }
+    return out + ". Type help for the commands.";
+  }
+
   // Records every step of the line, or none of them if one is rejected.
   void record(const std::vector<Step>& steps, Actor actor) {
-    Session saved = session_;
+    std::size_t records_before = records_.size();
     std::size_t warnings_before = session_.state().warnings.size();
     try {
       for (const auto& step : steps) {
         session_.record(step, actor);
+        records_.push_back(Record{step, actor});
         out_ << to_string(actor) << " did " << format_step(step.behavior, step.amount)
              << "\n";
       }
     } catch (const Error& e) {
-      session_ = std::move(saved);
+      records_.resize(records_before);
+      replay();
       out_ << "not recorded: " << e.what() << "\n";
       return;
     }
@@ -163,10 +533,50 @@ class Conversation {
     if (state.divergence) out_ << "diverged: " << state.divergence->message << "\n";
   }
 
+  // The session as it was after the recorded steps: a session is
+  // deterministic (model, policy, seed, steps), so replaying them gives
+  // exactly that state, at a cost only when a step is taken back.
+  void replay() {
+    session_ = Session(model_, policy_, seed_);
+    for (const auto& r : records_) session_.record(r.step, r.actor);
+  }
+
+  void undo() {
+    if (records_.empty()) {
+      out_ << "nothing to undo\n";
+      return;
+    }
+    Record last = records_.back();
+    records_.pop_back();
+    replay();
+    out_ << "undone: " << to_string(last.actor) << " step "
+         << format_step(last.step.behavior, last.step.amount) << "\n";
+  }
+
+  void generalize() {
+    if (mode_ == Mode::generalize) {
+      out_ << "already in generalize mode\n";
+      return;
+    }
+    mode_ = Mode::generalize;
+    policy_ = make_policy(mode_, model_, constraints_);
+    replay();
+    out_ << "carrying on in generalize mode: the same steps, placed by the learned "
+            "constraints instead of one demonstrated history\n";
+    for (const auto& w : session_.state().warnings) out_ << "warning: " << w << "\n";
+    if (session_.state().divergence)
+      out_ << "diverged in generalize mode too: " << session_.state().divergence->message
+           << "\n";
+  }
+
   std::shared_ptr<const Model> model_;
+  Mode mode_;
+  ConstraintOptions constraints_;
+  std::uint64_t seed_;
+  std::shared_ptr<const Policy> policy_;
   Session session_;
-  bool echoes_ = ::isatty(STDIN_FILENO) != 0;
-  std::istream& in_;
+  std::vector<Record> records_;
+  LineSource& in_;
   std::ostream& out_;
 };
 
@@ -181,9 +591,21 @@ struct InteractiveOptions {
 void run_interactive(const InteractiveOptions& opt) {
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
   auto model = load(opt.source);
-  std::shared_ptr<const Policy> policy =
-      make_policy(mode_of(opt.mode), model, constraints);
-  Conversation(model, policy, opt.seed, std::cin, std::cout).run();
+  Mode mode = mode_of(opt.mode);
+  InterruptHandler interrupts;
+  bool finished = false;
+  {
+    std::unique_ptr<LineSource> in;
+    if (::isatty(STDIN_FILENO) != 0 && ::isatty(STDOUT_FILENO) != 0) {
+      in = std::make_unique<EditSource>();
+    } else {
+      in = std::make_unique<PlainSource>(std::cout, ::isatty(STDIN_FILENO) != 0);
+    }
+    finished = Conversation(model, mode, constraints, opt.seed, *in, std::cout).run();
+  }
+  std::cout.flush();
+  if (!std::cout) throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);
+  if (!finished) throw Failure("interrupted", kExitInterrupted);
 }
 
 }  // namespace
@@ -197,7 +619,10 @@ void add_interactive_command(CLI::App& app) {
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
-  cmd->callback([opt] { run_interactive(*opt); });
+  cmd->callback([opt, cmd] {
+    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    run_interactive(*opt);
+  });
 }
 
 }  // namespace precon::cli

@@ -2,6 +2,8 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
+#include "apps/precon/progress_bar.hpp"
 #include "precon/io/merge.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
@@ -19,14 +21,21 @@ struct LearnOptions {
   std::string output;
   std::vector<std::string> tracks;
   std::vector<std::string> add;
+  bool quiet = false;
 };
 
 void run_learn(const LearnOptions& opt) {
+  // Taken before anything is read: with `learn M --add X -o M`, a second
+  // writer of M would otherwise read the old M and lose this batch.
+  FileLock lock(opt.output);
+  // Learning has no natural count to show: its stages.
+  ProgressBar progress("learn", "", 0, opt.quiet);
+  progress.stage("reading and learning " + opt.source);
   std::shared_ptr<const Model> model;
   if (opt.tracks.empty()) {
     model = load(opt.source);
   } else {
-    Task task = load_task(opt.source);
+    Task task = load_sensing_task(opt.source);
     Scene scene = load_scene(opt.source, task.catalogue);
     task.demonstrations.clear();
     for (const auto& track : opt.tracks)
@@ -39,10 +48,14 @@ void run_learn(const LearnOptions& opt) {
     for (const auto& path : opt.add) task = with_file(task, path);
     model = std::make_shared<const Model>(Model::learn(std::move(task)));
   }
+  warn_if_nothing_learned("learn", *model);
+  progress.stage("writing " + opt.output);
   write_file_atomically(opt.output, save_model(*model));
-  emit("learned " + std::to_string(model->units().size()) + " units from " +
-       std::to_string(model->demonstration_count()) + " demonstrations: " + opt.output +
-       "\n");
+  progress.finish();
+  report_written(opt.output, "learned " + std::to_string(model->units().size()) +
+                                 " units from " +
+                                 std::to_string(model->demonstration_count()) +
+                                 " demonstrations: " + opt.output + "\n");
 }
 
 }  // namespace
@@ -59,6 +72,7 @@ void add_learn_command(CLI::App& app) {
   cmd->add_option("--add", opt->add,
                   "More demonstrations to learn with TASK's (text, YAML task or model "
                   "file; repeatable): the result is exactly learning all at once");
+  add_quiet_option(*cmd, opt->quiet);
   cmd->callback([opt] { run_learn(*opt); });
 }
 

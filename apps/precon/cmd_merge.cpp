@@ -17,15 +17,18 @@ struct MergeOptions {
 };
 
 void run_merge(const MergeOptions& opt) {
+  // Before anything is read: `merge A B -o A` is a read-modify-write of A.
+  FileLock lock(opt.output);
   Task task = load(opt.sources.front())->task();
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
     task = combine_tasks(task, load(opt.sources[i])->task());
   Model model = Model::learn(std::move(task));
   write_file_atomically(opt.output, save_model(model));
-  emit("merged " + std::to_string(opt.sources.size()) +
-       " models: " + std::to_string(model.units().size()) + " units from " +
-       std::to_string(model.demonstration_count()) + " demonstrations: " + opt.output +
-       "\n");
+  report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +
+                                 " models: " + std::to_string(model.units().size()) +
+                                 " units from " +
+                                 std::to_string(model.demonstration_count()) +
+                                 " demonstrations: " + opt.output + "\n");
 }
 
 }  // namespace

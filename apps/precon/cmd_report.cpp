@@ -16,13 +16,14 @@ struct ReportCommandOptions {
 };
 
 void run_report(const ReportCommandOptions& opt) {
+  FileLock lock(opt.output);  // a second writer fails before the work
   auto model = load(opt.source);
   ReportOptions options;
   options.source = opt.source;
   options.seed = opt.seed;
   options.helpers = parse_helpers(opt.helpers);
   write_file_atomically(opt.output, report_html(model, options));
-  emit("report: " + opt.output + "\n");
+  report_written(opt.output, "report: " + opt.output + "\n");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // precon run TASK|MODEL: execute the learned task, with scripted helper events.
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
@@ -22,6 +23,7 @@ struct RunOptions {
 
 void run_run(const RunOptions& opt) {
   auto model = load(opt.source);
+  warn_if_nothing_learned("run", *model);
   auto helpers = parse_helpers(opt.helpers);
   // Checked in any mode, though only generalize uses it.
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
@@ -52,7 +54,10 @@ void add_run_command(CLI::App& app) {
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
-  cmd->callback([opt] { run_run(*opt); });
+  cmd->callback([opt, cmd] {
+    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    run_run(*opt);
+  });
 }
 
 }  // namespace precon::cli

@@ -1,6 +1,7 @@
 // precon segment TRACK.csv --task TASK: a hand-tracking log becomes a
 // demonstration in step notation. With TRACK "-" it reads frames from stdin
 // as they arrive and prints each step the moment it is recognized.
+#include <cerrno>
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
@@ -8,6 +9,7 @@
 #include "precon/task/scene.hpp"
 #include "precon/task/segment.hpp"
 #include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
 
 namespace precon::cli {
@@ -53,13 +55,32 @@ void print_live(const std::vector<SensedStep>& steps, const std::string& format)
                                    : format_step(s.step.behavior, s.step.amount))
               << '\n';
   }
-  if (!steps.empty()) std::cout.flush();
+  if (!steps.empty()) emit("");  // flushed, and checked
+}
+
+// A frame line is short: one longer than 1 MiB (`segment - < /dev/zero`) is
+// bad input, found before it fills memory. A live stream has no total limit.
+constexpr std::size_t kMaxFrameLine = std::size_t{1} << 20;
+
+bool read_frame_line(std::istream& in, std::string& line, std::size_t number) {
+  line.clear();
+  for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+    if (c == '\n') return true;
+    if (line.size() == kMaxFrameLine) {
+      throw InputError("line longer than 1 MiB: expected one frame t,x,y[,z] per line",
+                       Location{"<stdin>", static_cast<int>(number), 1});
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  if (in.bad()) throw SystemError("<stdin>", "cannot read", EIO);
+  return !line.empty();
 }
 
 void segment_live(const Scene& scene, const std::string& format) {
   TrackReader reader("<stdin>");
   Segmenter segmenter(scene);
-  for (std::string line; std::getline(std::cin, line);) {
+  std::size_t number = 1;
+  for (std::string line; read_frame_line(std::cin, line, number); ++number) {
     if (auto frame = reader.read_line(line)) print_live(segmenter.push(*frame), format);
   }
   reader.finish();
@@ -73,7 +94,7 @@ struct SegmentOptions {
 };
 
 void run_segment(const SegmentOptions& opt) {
-  Task task = load_task(opt.task);
+  Task task = load_sensing_task(opt.task);
   Scene scene = load_scene(opt.task, task.catalogue);
   if (opt.track == "-") {
     segment_live(scene, opt.format);

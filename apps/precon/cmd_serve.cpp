@@ -1,26 +1,39 @@
 // precon serve TASK|MODEL: one session over stdin/stdout, one JSON object per
 // line (docs/protocol.md), for robot controllers in any language.
+#include <cerrno>
 #include <iostream>
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "precon/io/model_io.hpp"
 #include "precon/io/protocol.hpp"
 #include "precon/io/serve_sensing.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/scene.hpp"
 #include "precon/task/task_io.hpp"
+#include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
 
 namespace precon::cli {
 namespace {
 
 // A YAML task file with a `scene:` block: then `serve` accepts frames.
-bool has_scene(const std::string& path) {
+bool has_scene(const std::string& text, const std::string& path) {
   if (!has_yaml_extension(path)) return false;
-  std::string text = read_file(path);
   return text.rfind("scene:", 0) == 0 || text.find("\nscene:") != std::string::npos;
+}
+
+// A reply that cannot be written ends the session: with SIGPIPE ignored (as
+// under systemd), a reader that went away shows only as EPIPE here, and
+// carrying on would execute requests whose replies nobody sees.
+void check_written(std::ostream& out) {
+  if (!out) {
+    int error = errno != 0 ? errno : EIO;
+    throw SystemError("standard output", "cannot write a reply", error);
+  }
 }
 
 struct ServeOptions {
@@ -33,23 +46,31 @@ struct ServeOptions {
 
 void run_serve(const ServeOptions& opt) {
   // Loading errors end the program before any reply (exit 2, stdout empty).
-  std::ios::sync_with_stdio(false);  // buffered stdin: requests arrive in bursts
+  // No sync_with_stdio(false): it would replace std::cout's checked buffer
+  // (main's install_checked_stdout), and a failed reply would then be an
+  // "iostream error" instead of the system's reason. stdin is still read
+  // through stdio's own buffer.
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
-  auto model = load(opt.source);
+  // The file is read once: the model and the scene come from the same text,
+  // even when it is a FIFO or is replaced meanwhile.
+  std::string text = read_file(opt.source);
+  auto model = load_source_text(text, opt.source);
   ServeSession serve(model, mode_of(opt.mode), opt.seed, constraints);
-  if (has_scene(opt.source))
-    enable_frames(serve, load_scene(opt.source, model->catalogue()));
+  if (has_scene(text, opt.source))
+    enable_frames(serve, parse_scene(text, opt.source, model->catalogue()));
+  text = std::string();
   std::string line;
   for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
     // One reply line per request line, flushed: the controller waits for it.
-    if (read == LineRead::too_long) {
-      std::cout << nlohmann::json{{"ok", false},
-                                  {"error", "request line longer than 1 MiB; ignored"}}
-                       .dump();
-    } else {
-      std::cout << serve.handle_line(line);
-    }
-    std::cout << '\n' << std::flush;
+    std::string reply =
+        read == LineRead::too_long
+            ? nlohmann::json{{"ok", false},
+                             {"error", "request line longer than 1 MiB; ignored"}}
+                  .dump()
+            : serve.handle_line(line);
+    errno = 0;
+    std::cout << reply << '\n' << std::flush;
+    check_written(std::cout);
   }
 }
 
@@ -64,7 +85,10 @@ void add_serve_command(CLI::App& app) {
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
-  cmd->callback([opt] { run_serve(*opt); });
+  cmd->callback([opt, cmd] {
+    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    run_serve(*opt);
+  });
 }
 
 }  // namespace precon::cli

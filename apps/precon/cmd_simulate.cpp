@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/progress_bar.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/tools/kitchen.hpp"
 #include "precon/util/error.hpp"
@@ -19,6 +20,7 @@ struct SimulateOptions {
   std::string helper_choice = "any";
   std::string format;
   std::string mode;
+  bool quiet = false;
 };
 
 void run_simulate(const SimulateOptions& opt) {
@@ -30,7 +32,12 @@ void run_simulate(const SimulateOptions& opt) {
   options.helper_choice = *parse_helper_choice(opt.helper_choice);
   auto model = load(opt.source);
   std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
-  SimulationReport report = simulate(model, policy, options);
+  SimulationReport report;
+  {
+    ProgressBar progress("simulate", "trials", opt.trials, opt.quiet);
+    options.on_progress = progress.callback();
+    report = simulate(model, policy, options);
+  }
   if (opt.format == "json") {
     emit(simulation_json(*model, report).dump(2) + "\n");
   } else {
@@ -66,6 +73,7 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_mode_option(*cmd, opt->mode);
+  add_quiet_option(*cmd, opt->quiet);
   cmd->callback([opt] { run_simulate(*opt); });
 }
 

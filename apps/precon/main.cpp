@@ -12,6 +12,7 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/files.hpp"
 #include "precon/version.hpp"
 
 namespace {
@@ -120,15 +121,30 @@ std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
   return precon::cli::kExitBadInput;
 }
 
-}  // namespace
+// --max-input-size: a size such as 512M (precon::parse_byte_size).
+CLI::Validator byte_size() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (precon::parse_byte_size(text)) return {};
+        return "expected a size in bytes such as 1048576, 512M or 2G, got '" + text + "'";
+      },
+      "SIZE");
+}
 
-int main(int argc, char** argv) {
+int run_precon(int argc, char** argv) {
   using namespace precon::cli;
   CLI::App app{
       "precon: learn a task from a few demonstrations (precondition graphs), "
       "then perform it, alone or with a helper"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("precon ") + precon::kVersion);
+  app.add_option("--max-input-size",
+                 "The most bytes one input (a file, stdin) may have; default 1G, or "
+                 "PRECON_MAX_INPUT_BYTES (docs/robustness.md)")
+      ->check(byte_size())
+      ->each([](const std::string& text) {
+        precon::set_input_limit(*precon::parse_byte_size(text));
+      });
   add_run_command(app);
   add_serve_command(app);
   add_interactive_command(app);
@@ -196,4 +212,29 @@ int main(int argc, char** argv) {
     return kExitInternal;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace precon::cli;
+  // A signal ends the program without leaving temporary files or locks;
+  // every write to std::cout is checked (docs/robustness.md).
+  precon::install_cleanup_on_signals();
+  precon::install_checked_stdout();
+  int code = kExitOk;
+  try {
+    code = run_precon(argc, argv);
+  } catch (const precon::SystemError& e) {
+    // Help or a version printed to a stdout that cannot be written.
+    print_error(e);
+    code = kExitSystem;
+  }
+  // Output still buffered, and close()'s own report: a full disk or a
+  // closed pipe fails the command instead of a silently short output.
+  if (int error = precon::finish_stdout(); error != 0 && code == kExitOk) {
+    print_error(precon::stdout_write_error(error));
+    code = kExitSystem;
+  }
+  return code;
 }

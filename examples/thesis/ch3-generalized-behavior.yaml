@@ -1,5 +1,5 @@
 # The thesis's chapter 3 example ch3-generalized-behavior (Section 3.3 (Figure 3.5)), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/ch3-generalized-behavior.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/ch3-generalized-behavior.yaml
 name: "Chapter 3: a generalized behavior"
 demonstrations:
   - a b c d e

@@ -1,5 +1,5 @@
 # The thesis's chapter 3 example ch3-repeated-behavior (Section 3.3 (Figure 3.4)), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/ch3-repeated-behavior.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/ch3-repeated-behavior.yaml
 name: "Chapter 3: a repeated behavior"
 demonstrations:
   - a b c f d e f g

@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-1 (Section 4.2.1), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-1.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-1.yaml
 name: "cookie dough, NAO robot scenario 1"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

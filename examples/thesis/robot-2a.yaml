@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-2a (Section 4.2.2, example 1), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-2a.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-2a.yaml
 name: "cookie dough, NAO robot scenario 2a"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-2b (Section 4.2.2, example 2), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-2b.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-2b.yaml
 name: "cookie dough, NAO robot scenario 2b"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

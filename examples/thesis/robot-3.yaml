@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-3 (Section 4.2.3), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-3.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-3.yaml
 name: "cookie dough, NAO robot scenario 3"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

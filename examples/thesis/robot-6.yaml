@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-6 (Section 4.2.5), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-6.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-6.yaml
 name: "cookie dough, NAO robot scenario 6"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

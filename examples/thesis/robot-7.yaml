@@ -1,5 +1,5 @@
 # The thesis's robot scenario robot-7 (Section 4.2.6), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/robot-7.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/robot-7.yaml
 name: "cookie dough, NAO robot scenario 7"
 behaviors:                 # Table 4.2
   Su: {name: Add Sugar, amounts: [1], unit: cup}

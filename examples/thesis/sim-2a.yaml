@@ -1,5 +1,5 @@
 # The thesis's simulation scenario sim-2a (Section 4.1.2, example 1), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-2a.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/sim-2a.yaml
 name: "cookie dough, simulation scenario 2a"
 behaviors:                 # Table 4.1
   Su:  {name: Add Sugar, amounts: [0.5], unit: cup}

@@ -1,5 +1,5 @@
 # The thesis's simulation scenario sim-5a (Section 4.1.5, example 1), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-5a.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/sim-5a.yaml
 name: "cookie dough, simulation scenario 5a"
 threshold: 0.5
 behaviors:                 # Table 4.1

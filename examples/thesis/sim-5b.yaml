@@ -1,5 +1,5 @@
 # The thesis's simulation scenario sim-5b (Section 4.1.5, example 2), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-5b.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/sim-5b.yaml
 name: "cookie dough, simulation scenario 5b"
 threshold: 0.5
 behaviors:                 # Table 4.1

@@ -1,5 +1,5 @@
 # The thesis's simulation scenario sim-7a (Section 4.1.7, example 1), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-7a.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/sim-7a.yaml
 name: "cookie dough, simulation scenario 7a"
 behaviors:                 # Table 4.1
   Su:  {name: Add Sugar, amounts: [0.5], unit: cup}

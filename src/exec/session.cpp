@@ -81,9 +81,11 @@ std::optional<Proposal> Session::next() const {
     remaining = chosen.targets.empty() ? Amount(1) : chosen.targets.front();
   }
   const std::string& behavior = model_->unit(unit).members[member];
-  Decomposition plan = decompose(remaining, model_->allowed_amounts(behavior));
-  if (plan.parts.empty()) return std::nullopt;
-  return Proposal{Step{behavior, plan.parts.front(), {}}, unit, member};
+  // Only the first step of the plan: listing all of a long repeat's steps
+  // on every call would make a run quadratic in its length.
+  auto part = first_part(remaining, model_->allowed_amounts(behavior));
+  if (!part) return std::nullopt;
+  return Proposal{Step{behavior, *part, {}}, unit, member};
 }
 
 Outcome Session::record(const Step& step, Actor actor) {
@@ -229,7 +231,7 @@ void Session::settle() {
     const std::string& behavior = model_->unit(p.unit).members[p.member];
     Amount remaining = p.targets[p.member] - p.done[p.member];
     if (!remaining.is_zero()) {
-      if (!decompose(remaining, model_->allowed_amounts(behavior)).parts.empty()) break;
+      if (first_part(remaining, model_->allowed_amounts(behavior))) break;
       state_.warnings.push_back(behavior + " reached " + p.done[p.member].to_string() +
                                 " of its target " + p.targets[p.member].to_string() +
                                 ": the remaining " + remaining.to_string() +
@@ -263,6 +265,38 @@ void Session::update_outcome() {
 void Session::diverge(std::string message) {
   state_.outcome = Outcome::diverged;
   state_.divergence = Divergence{state_.steps.size() - 1, std::move(message)};
+}
+
+Session::Checkpoint::Checkpoint(const Session& session)
+    : history_size_(session.state_.history.size()),
+      steps_size_(session.state_.steps.size()),
+      warnings_size_(session.state_.warnings.size()),
+      in_progress_(session.state_.in_progress),
+      outcome_(session.state_.outcome),
+      divergence_(session.state_.divergence),
+      cursor_(session.cursor_),
+      tie_(session.tie_),
+      options_(session.options_) {}
+
+void Session::restore(Checkpoint checkpoint) {
+  SessionState& s = state_;
+  if (s.history.size() < checkpoint.history_size_ ||
+      s.steps.size() < checkpoint.steps_size_ ||
+      s.warnings.size() < checkpoint.warnings_size_) {
+    throw InternalError("a session checkpoint restored onto another session");
+  }
+  s.history.resize(checkpoint.history_size_);
+  s.steps.erase(s.steps.begin() + static_cast<std::ptrdiff_t>(checkpoint.steps_size_),
+                s.steps.end());
+  s.warnings.erase(
+      s.warnings.begin() + static_cast<std::ptrdiff_t>(checkpoint.warnings_size_),
+      s.warnings.end());
+  s.in_progress = std::move(checkpoint.in_progress_);
+  s.outcome = checkpoint.outcome_;
+  s.divergence = std::move(checkpoint.divergence_);
+  cursor_ = std::move(checkpoint.cursor_);
+  tie_ = checkpoint.tie_;
+  options_ = std::move(checkpoint.options_);
 }
 
 std::string Session::expected_now() const {

@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "precon/exec/run.hpp"
+#include "precon/io/dot.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/precondition_graph.hpp"
@@ -13,6 +14,7 @@ namespace precon {
 std::string graph_text(const Model& model, UnitId id) {
   const Unit& unit = model.unit(id);
   const PreconditionGraph& graph = model.graphs().at(id);
+  NodeLabels labels(model.units());
   std::string out = unit.id;
   if (unit.members.size() > 1) {
     out += "  (generalized behavior:";
@@ -27,7 +29,7 @@ std::string graph_text(const Model& model, UnitId id) {
         for (std::size_t i = 0; i < children.size(); ++i) {
           const GraphNode& node = graph.nodes()[children[i]];
           bool last = i + 1 == children.size();
-          out += prefix + (last ? "└─ " : "├─ ") + graph.label(node, model.units());
+          out += prefix + (last ? "└─ " : "├─ ") + labels(node);
           if (graph.points_to_root(node)) out += "  (back to " + unit.id + ")";
           out += "\n";
           walk(children[i], prefix + (last ? "   " : "│  "));

@@ -1,6 +1,10 @@
 #include "precon/io/dot.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <map>
+#include <sstream>
 
 #include "precon/learn/model.hpp"
 #include "precon/learn/precondition_graph.hpp"
@@ -17,6 +21,8 @@ constexpr const char* kRootFill = "#dce8f5";
 constexpr const char* kFinalFill = "#fdf3d7";
 constexpr const char* kNullFill = "#eeeeee";
 constexpr const char* kBackColor = "#b03a2e";
+
+bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 
 // The members' catalogue names ("F: Add Flour, St: Stir"), when there are any.
 std::string member_names(const Model& model, const Unit& unit) {
@@ -65,6 +71,7 @@ class GraphWriter {
         unit_(unit),
         graph_(model.graphs().at(unit)),
         options_(options),
+        labels_(model.units()),
         indent_(std::move(indent)) {}
 
   std::string write() {
@@ -99,7 +106,7 @@ class GraphWriter {
   }
 
   [[nodiscard]] std::string label(std::size_t node) const {
-    return graph_.label(graph_.nodes()[node], model_.units());
+    return labels_(graph_.nodes()[node]);
   }
 
   // "a b c": the history from the root down to a node.
@@ -199,6 +206,7 @@ class GraphWriter {
   UnitId unit_;
   const PreconditionGraph& graph_;
   const DotOptions& options_;
+  NodeLabels labels_;
   std::string indent_;
   std::vector<std::size_t> parents_;
   std::string out_;
@@ -216,7 +224,81 @@ std::string header(const std::string& title, const DotOptions& options) {
   return out;
 }
 
+// Figure-style legend: one example of each kind of node and edge, labelled
+// in the model's notation.
+// Placed below the graphs (an invisible edge from `anchor`, a root, longer
+// than the deepest level), so that it widens the picture no more than needed.
+std::string legend_dot(const Model& model, const std::string& anchor,
+                       const std::string& indent) {
+  NodeLabels labels(model.units());
+  std::size_t deepest = 0;
+  for (const auto& graph : model.graphs()) {
+    for (const auto& n : graph.nodes()) deepest = std::max(deepest, n.level);
+  }
+  auto node = [&](const std::string& name, const std::string& label,
+                  const std::string& attrs) {
+    return indent + "  " + dot_quote(name) + " [label=" + dot_quote(label_text(label)) +
+           (attrs.empty() ? "" : ", " + attrs) + "];\n";
+  };
+  std::string x3 = labels.compose("x", 3, 0);
+  std::string x3_2 = labels.compose("x", 3, 2);
+  std::string null1 = labels.compose(labels.null_name(), 1, 1);
+  std::string out = indent + "subgraph \"cluster_legend\" {\n";
+  out += indent +
+         "  graph [label=\"legend\", labelloc=t, style=\"rounded,dashed\", "
+         "color=\"#999999\", fontsize=10, id=\"legend\"];\n";
+  out += indent + "  node [fontsize=10];\n";
+  out += node("legend_root", "R: the behavior whose\npreconditions the graph holds",
+              "shape=box, style=\"rounded,filled,bold\", fillcolor=\"" +
+                  std::string(kRootFill) + "\"");
+  out += node(
+      "legend_level",
+      x3 + ": x done as step 3\nof the history (level 3;\nlevel 1 = the first step)", "");
+  out +=
+      node("legend_final",
+           x3_2 + ": the history ended here\n(a final state) 2 times:\nthen R was done",
+           "peripheries=2, style=filled, fillcolor=\"" + std::string(kFinalFill) + "\"");
+  out +=
+      node("legend_null", null1 + ": R was done first\n(nothing before it), once",
+           "peripheries=2, style=filled, fillcolor=\"" + std::string(kNullFill) + "\"");
+  out +=
+      indent +
+      "  \"legend_root\" -> \"legend_level\" [dir=none, label=\" history, top down\"];\n";
+  out += indent + "  \"legend_level\" -> \"legend_final\" [dir=none];\n";
+  out += indent + "  \"legend_root\" -> \"legend_null\" [dir=none];\n";
+  out += indent + "  \"legend_final\" -> \"legend_root\" [style=dashed, color=\"" +
+         std::string(kBackColor) + "\", fontcolor=\"" + kBackColor +
+         "\", constraint=false, label=\"back to the root:\\nR again in the history\"];\n";
+  out += indent + "}\n";
+  return out + indent + dot_quote(anchor) +
+         " -> \"legend_root\" [style=invis, minlen=" + std::to_string(deepest + 1) +
+         "];\n";
+}
+
 }  // namespace
+
+NodeLabels::NodeLabels(const std::vector<Unit>& units) : units_(&units) {
+  for (const auto& unit : units) {
+    if (unit.id.empty() || !is_letter(unit.id.back())) thesis_ = false;
+    if (unit.id == "NULL") {
+      thesis_ = false;
+      null_name_ = "(none)";
+    }
+  }
+}
+
+std::string NodeLabels::compose(const std::string& id, std::size_t level,
+                                std::size_t final_count) const {
+  if (level == 0) return id;
+  std::string out = id + (thesis_ ? "" : ":") + std::to_string(level);
+  if (final_count > 0) out += "_" + std::to_string(final_count);
+  return out;
+}
+
+std::string NodeLabels::operator()(const GraphNode& node) const {
+  const std::string& id = node.unit == kNullUnit ? null_name_ : units_->at(node.unit).id;
+  return compose(id, node.level, node.final_count);
+}
 
 std::string dot_quote(std::string_view text) {
   std::string out = "\"";
@@ -251,6 +333,7 @@ std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options
            ", labelloc=t];\n";
   }
   out += GraphWriter(model, unit, options, "  ").write();
+  if (options.legend) out += legend_dot(model, "u" + std::to_string(unit) + "n0", "  ");
   return out + "}\n";
 }
 
@@ -275,6 +358,7 @@ std::string graphs_dot(const Model& model, const DotOptions& options) {
     out += "  \"u" + std::to_string(u - 1) + "n0\" -> \"u" + std::to_string(u) +
            "n0\" [style=invis, constraint=false];\n";
   }
+  if (options.legend && !model.units().empty()) out += legend_dot(model, "u0n0", "  ");
   return out + "}\n";
 }
 
@@ -288,14 +372,25 @@ std::string render_dot(std::string_view dot, std::string_view format,
     throw InputError("cannot draw graphs as '" + std::string(format) +
                      "' (expected svg or png)");
   }
+  // A hung `dot` must not hang precon: PRECON_DOT_TIMEOUT seconds, 60 unset.
+  std::chrono::milliseconds timeout =
+      seconds_from_environment("PRECON_DOT_TIMEOUT", std::chrono::seconds(60));
   ProcessResult result;
   try {
-    result = run_process({program, "-T" + std::string(format)}, dot);
+    result = run_process({program, "-T" + std::string(format)}, dot, timeout);
   } catch (const SystemError& e) {
     throw SystemError(program,
                       "cannot draw the graphs: Graphviz's program is not available "
                       "(install the Debian package graphviz: scripts/setup.sh)",
                       e.code().value());
+  }
+  if (result.timed_out) {
+    std::ostringstream seconds;
+    seconds << static_cast<double>(timeout.count()) / 1000;
+    throw SystemError(program,
+                      "did not finish drawing the graphs in " + seconds.str() +
+                          " s and was stopped (PRECON_DOT_TIMEOUT=SECONDS waits longer)",
+                      std::error_code(ETIMEDOUT, std::system_category()));
   }
   if (result.exit_code != 0 || result.out.empty()) {
     std::string why = result.err.empty() ? "no output" : result.err;

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <set>
 
 #include "precon/io/json.hpp"
 #include "precon/learn/constraints.hpp"
@@ -14,6 +14,7 @@
 #include "precon/task/catalogue.hpp"
 #include "precon/task/decompose.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/event_log.hpp"
 #include "precon/util/strings.hpp"
 
 namespace precon {
@@ -103,42 +104,155 @@ std::string choice_line(const Constraints& c, const Choice& choice) {
   return out + (choice.required ? "; one of them is required" : "");
 }
 
-std::string repeat_line(const Model& model, const Constraints& c, UnitId u) {
-  const Unit& unit = model.unit(u);
-  const std::string& behavior = unit.members.front();
-  const BehaviorSpec* spec = model.catalogue().find(behavior);
-  std::string measure = spec != nullptr ? spec->unit : "";
+// Back-to-back repeats of one behavior (St(1) St(1) St(1)), read from the
+// event log as the normalizer reads it (removed behaviors skipped): in how
+// many demonstrations, and how many steps in a row.
+struct RepeatEvidence {
+  std::size_t demonstrations = 0;
+  std::size_t fewest = 0;  // steps in a row, over the runs of 2 or more
+  std::size_t most = 0;
+};
+
+std::vector<RepeatEvidence> repeat_evidence(const Model& model) {
+  const Catalogue& catalogue = model.catalogue();
+  const EventLog& log = model.event_log();
+  std::vector<char> removed(catalogue.behaviors().size(), 0);
+  for (const auto& r : model.removed()) {
+    if (auto at = catalogue.index_of(r.behavior)) removed[*at] = 1;
+  }
+  std::vector<RepeatEvidence> out(catalogue.behaviors().size());
+  std::vector<std::size_t> counted_in(out.size(), static_cast<std::size_t>(-1));
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    std::uint32_t behavior = 0;
+    std::size_t run = 0;
+    auto close = [&] {
+      if (run < 2) return;
+      RepeatEvidence& e = out[behavior];
+      if (counted_in[behavior] != d) {
+        counted_in[behavior] = d;
+        ++e.demonstrations;
+      }
+      e.fewest = e.fewest == 0 ? run : std::min(e.fewest, run);
+      e.most = std::max(e.most, run);
+    };
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t b = log.symbol(s).behavior;
+      if (removed[b] != 0) continue;
+      if (run > 0 && b == behavior) {
+        ++run;
+        continue;
+      }
+      close();
+      behavior = b;
+      run = 1;
+    }
+    close();
+  }
+  return out;
+}
+
+// "St repeated back to back in 3 of 3 demonstrations (2 to 4 steps in a row)".
+std::string evidence_line(const Model& model, const std::string& behavior,
+                          const RepeatEvidence& e) {
+  std::string rows = e.fewest == e.most
+                         ? std::to_string(e.most)
+                         : std::to_string(e.fewest) + " to " + std::to_string(e.most);
+  return behavior + " repeated back to back in " + std::to_string(e.demonstrations) +
+         " of " + std::to_string(model.demonstration_count()) + " demonstrations (" +
+         rows + " steps in a row): each run is one step, its amounts added";
+}
+
+// " (the demonstrations do it 1 to 2 times)" when the count varies.
+std::string count_range(const Constraints& c, UnitId u) {
+  if (c.min_count(u) == c.max_count(u)) return "";
+  return " (the demonstrations do it " + std::to_string(c.min_count(u)) + " to " +
+         std::to_string(c.max_count(u)) + " times)";
+}
+
+std::vector<InstanceId> instances_of(const Constraints& c, UnitId u) {
   std::vector<InstanceId> ids;
   for (std::size_t k = 1; k <= c.count(u); ++k) ids.push_back(*c.instance_of(u, k));
-  if (ids.empty()) return unit.id + " not done by the planner";
-  bool same = std::all_of(ids.begin(), ids.end(), [&](InstanceId i) {
-    return c.instance(i).totals == c.instance(ids.front()).totals;
-  });
-  std::string out = unit.id + " done " + times_word(ids.size());
-  if (c.min_count(u) != c.max_count(u)) {
-    out += " (the demonstrations: " + std::to_string(c.min_count(u)) + " to " +
-           std::to_string(c.max_count(u)) + ")";
+  return ids;
+}
+
+// Whether member `m`'s total differs between the instances or the
+// demonstrations.
+bool total_varies(const Constraints& c, const std::vector<InstanceId>& ids,
+                  std::size_t m) {
+  for (InstanceId i : ids) {
+    const Instance& instance = c.instance(i);
+    if (instance.lowest[m] != instance.highest[m] ||
+        instance.totals[m] != c.instance(ids.front()).totals[m])
+      return true;
   }
-  if (unit.members.size() > 1) return out;
+  return false;
+}
+
+// One member's count and totals: "St done twice, 5 times each: executed as
+// St(4) St(1)"; inside a generalized behavior "St (in Su+St) done once, ...".
+std::string repeat_line(const Model& model, const Constraints& c, UnitId u,
+                        std::size_t m) {
+  const Unit& unit = model.unit(u);
+  const std::string& behavior = unit.members[m];
+  const BehaviorSpec* spec = model.catalogue().find(behavior);
+  std::string measure = spec != nullptr ? spec->unit : "";
+  std::string name = behavior + (unit.members.size() > 1 ? " (in " + unit.id + ")" : "");
+  std::vector<InstanceId> ids = instances_of(c, u);
+  if (ids.empty()) return name + " not done by the planner" + count_range(c, u);
+  bool same = std::all_of(ids.begin(), ids.end(), [&](InstanceId i) {
+    return c.instance(i).totals[m] == c.instance(ids.front()).totals[m];
+  });
+  std::string out = name + " done " + times_word(ids.size()) + count_range(c, u);
   if (same) {
-    const Amount& total = c.instance(ids.front()).totals.front();
+    const Amount& total = c.instance(ids.front()).totals[m];
     out += ", " + format_quantity(total, measure) +
            (ids.size() > 1 ? " each" : " in total") + ": executed as " +
            decomposition_text(model, behavior, total);
     const Instance& first = c.instance(ids.front());
-    if (first.lowest != first.highest) {
-      out += " (seen " + format_quantity(first.lowest.front(), measure) + " to " +
-             format_quantity(first.highest.front(), measure) + ")";
+    if (first.lowest[m] != first.highest[m]) {
+      out += " (seen " + format_quantity(first.lowest[m], measure) + " to " +
+             format_quantity(first.highest[m], measure) + ")";
     }
     return out;
   }
   out += ":";
   for (InstanceId i : ids) {
-    const Amount& total = c.instance(i).totals.front();
+    const Amount& total = c.instance(i).totals[m];
     out += " " + c.instance(i).id + " " + format_quantity(total, measure) + " (" +
            decomposition_text(model, behavior, total) + ")";
   }
   return out;
+}
+
+// Section 3: every unit done more than once (or a varying number of times),
+// and every behavior, inside generalized behaviors too, that some
+// demonstration repeats back to back or whose total varies; each repeated
+// behavior with its evidence.
+std::vector<std::string> repeat_lines(const Model& model, const Constraints& c) {
+  std::vector<RepeatEvidence> evidence = repeat_evidence(model);
+  auto evidence_of = [&](const std::string& behavior) -> const RepeatEvidence* {
+    auto at = model.catalogue().index_of(behavior);
+    if (!at || evidence[*at].demonstrations == 0) return nullptr;
+    return &evidence[*at];
+  };
+  std::vector<std::string> lines;
+  for (UnitId u = 0; u < model.units().size(); ++u) {
+    const Unit& unit = model.unit(u);
+    std::vector<InstanceId> ids = instances_of(c, u);
+    bool several = c.count(u) > 1 || c.min_count(u) != c.max_count(u);
+    if (unit.members.size() > 1 && several) {
+      lines.push_back(unit.id + " done " + times_word(ids.size()) + count_range(c, u));
+    }
+    for (std::size_t m = 0; m < unit.members.size(); ++m) {
+      const RepeatEvidence* e = evidence_of(unit.members[m]);
+      bool varies = !ids.empty() && total_varies(c, ids, m);
+      bool shown = e != nullptr || varies || (unit.members.size() == 1 && several);
+      if (!shown) continue;
+      lines.push_back(repeat_line(model, c, u, m));
+      if (e != nullptr) lines.push_back(evidence_line(model, unit.members[m], *e));
+    }
+  }
+  return lines;
 }
 
 void section(std::string& out, const std::string& title,
@@ -197,16 +311,7 @@ std::string explain_text(const Model& model, const Constraints& c) {
                     " < " + percent(threshold.num(), threshold.den()) + ")");
   }
   section(out, "2 irrelevant steps:", lines);
-  lines.clear();
-  std::set<std::string> repeated;
-  for (auto& b :
-       repeated_behaviors(model.removed(), model.event_log(), model.catalogue()))
-    repeated.insert(std::move(b));
-  for (UnitId u = 0; u < model.units().size(); ++u) {
-    bool shown = c.count(u) > 1 || (model.unit(u).members.size() == 1 &&
-                                    repeated.count(model.unit(u).members.front()) != 0);
-    if (shown) lines.push_back(repeat_line(model, c, u));
-  }
+  lines = repeat_lines(model, c);
   section(out, "3 repeated steps:", lines);
   if (!c.dropped().empty()) {
     lines.clear();
@@ -308,6 +413,21 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
                         {"choices", choices},
                         {"habitual", habitual},
                         {"uncertain", uncertain}};
+  // Back-to-back repeats of each behavior, inside generalized behaviors too.
+  nlohmann::json repeats = nlohmann::json::array();
+  std::vector<RepeatEvidence> evidence = repeat_evidence(model);
+  for (const auto& unit : model.units()) {
+    for (const auto& member : unit.members) {
+      auto at = model.catalogue().index_of(member);
+      if (!at || evidence[*at].demonstrations == 0) continue;
+      repeats.push_back({{"behavior", member},
+                         {"unit", unit.id},
+                         {"demonstrations", evidence[*at].demonstrations},
+                         {"min_run", evidence[*at].fewest},
+                         {"max_run", evidence[*at].most}});
+    }
+  }
+  out["repeats"] = repeats;
   add_removed_json(out, model);
   return out;
 }

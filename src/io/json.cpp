@@ -97,16 +97,17 @@ nlohmann::json step_json(const ExecutedStep& step) {
   return out;
 }
 
+nlohmann::json divergence_json(const Divergence& divergence) {
+  return {{"step", divergence.step + 1}, {"message", divergence.message}};
+}
+
 nlohmann::json execution_json(const SessionState& state) {
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& step : state.steps) steps.push_back(step_json(step));
   nlohmann::json out = {{"outcome", std::string(to_string(state.outcome))},
                         {"steps", steps},
                         {"warnings", state.warnings}};
-  if (state.divergence) {
-    out["divergence"] = {{"step", state.divergence->step},
-                         {"message", state.divergence->message}};
-  }
+  if (state.divergence) out["divergence"] = divergence_json(*state.divergence);
   return out;
 }
 

@@ -2,12 +2,15 @@
 
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
 #include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
 
 namespace precon {
 namespace {
+
+constexpr std::uint32_t kNoSymbol = 0xFFFFFFFFu;
 
 std::string amounts_text(const std::vector<Amount>& amounts) {
   std::string out = "[";
@@ -46,9 +49,8 @@ std::string catalogue_difference(const Catalogue& a, const Catalogue& b) {
                    why + "; they must be learned from the same task");
 }
 
-}  // namespace
-
-Task combine_tasks(const Task& first, const Task& second) {
+// Throws unless the two tasks can be combined (combine_tasks).
+void check_same_task(const Task& first, const Task& second) {
   if (first.threshold != second.threshold) {
     not_same_task(first, second,
                   "their thresholds differ (" + first.threshold.to_string() + " and " +
@@ -63,6 +65,42 @@ Task combine_tasks(const Task& first, const Task& second) {
     if (!difference.empty())
       not_same_task(first, second, "their catalogues differ: " + difference);
   }
+}
+
+// Appends `model`'s demonstrations to `out`, each step's symbol translated
+// once: what with_demonstrations' validate() and event_log_of do per step
+// (the catalogue grows in order of first appearance, or is checked), a
+// table lookup per step here.
+void append_log(LoggedTask& out, const Model& model) {
+  const EventLog& log = model.event_log();
+  const auto& behaviors = model.catalogue().behaviors();
+  Catalogue& catalogue = out.header.catalogue;
+  std::vector<std::uint32_t> symbols(log.symbol_count(), kNoSymbol);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t& symbol = symbols[s];
+      if (symbol == kNoSymbol) {
+        const Symbol& from = log.symbol(s);
+        Step step{behaviors[from.behavior].id, from.amount,
+                  Location{model.header().source, log.line(d), log.line(d) > 0 ? 1 : 0}};
+        if (out.header.catalogue_given) {
+          detail::check_against_catalogue(step, catalogue);
+        } else {
+          catalogue.allow(step.behavior, step.amount);
+        }
+        auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
+        symbol = out.log.intern(behavior, step.amount);
+      }
+      out.log.push(symbol);
+    }
+    out.log.end_demonstration(log.line(d));
+  }
+}
+
+}  // namespace
+
+Task combine_tasks(const Task& first, const Task& second) {
+  check_same_task(first, second);
   Task out = with_demonstrations(first, second.demonstrations);
   if (out.name.empty()) out.name = second.name;
   return out;
@@ -90,7 +128,17 @@ Task with_file(const Task& task, const std::string& path) {
 }
 
 Model merge_models(const Model& first, const Model& second) {
-  return Model::learn(combine_tasks(first.task(), second.task()));
+  // combine_tasks on the models' event logs: the same task, learned the same
+  // way, without a Step per step (the Python module's tree of merges).
+  check_same_task(first.header(), second.header());
+  LoggedTask out{first.header(), EventLog{}};
+  if (!out.header.catalogue_given) out.header.catalogue = Catalogue{};
+  if (out.header.name.empty()) out.header.name = second.header().name;
+  out.log.reserve_steps(first.event_log().step_count() + second.event_log().step_count(),
+                        first.demonstration_count() + second.demonstration_count());
+  append_log(out, first);
+  append_log(out, second);
+  return Model::learn(std::move(out));
 }
 
 Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {

@@ -16,6 +16,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
 #include "precon/util/hash.hpp"
+#include "precon/util/strings.hpp"
 #include "util/huge_pages.hpp"
 #include "util/text_checks.hpp"
 
@@ -372,7 +373,13 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
       throw InputError("not a precon model file (expected \"format\": \"precon-model\")",
                        Location{file, 1, 1});
     }
-    int version = field(root, "version", file).get<int>();
+    // As strictly as a task file: 2.9 is not version 2.
+    const json& version_field = field(root, "version", file);
+    if (!version_field.is_number_integer())
+      throw InputError("model format version must be a whole number, got " +
+                           printable(version_field.dump()),
+                       Location{file, 0, 0});
+    int version = version_field.get<int>();
     if (version > kModelFormatVersion) {
       throw InputError("model format version " + std::to_string(version) +
                            " is newer than this precon reads (" +
@@ -413,7 +420,15 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
     for (const auto& b : field(root, "behaviors", file)) {
       BehaviorSpec spec{
           b.at("id").get<std::string>(), b.value("name", ""), {}, b.value("unit", "")};
-      for (const auto& a : b.at("amounts")) spec.amounts.push_back(amount_from_json(a));
+      for (const auto& a : b.at("amounts")) {
+        Amount amount = amount_from_json(a);
+        if (amount.is_zero()) {
+          throw InputError("behavior '" + printable(spec.id) +
+                               "': an allowed amount must be greater than 0, got 0",
+                           Location{file, 0, 0});
+        }
+        spec.amounts.push_back(amount);
+      }
       task.catalogue.add(std::move(spec));
     }
     LogReader reader(logged);
@@ -486,7 +501,7 @@ Model model_from_document(std::string_view text, const std::string& file) {
 
 namespace detail {
 Model load_model_document(std::string_view text, const std::string& file) {
-  detail::check_text(text, file);
+  detail::check_text(text, file, detail::kUnlimitedLine);
   detail::check_nesting(text, file);
   return model_from_document(text, file);
 }
@@ -496,7 +511,7 @@ bool reads_demonstrations_from_text(std::string_view text) {
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
-  detail::check_text(text, file);
+  detail::check_text(text, file, detail::kUnlimitedLine);
   detail::check_nesting(text, file);
   if (auto read = read_from_text(text))
     return model_from_json(read->root, &read->demonstrations, file);
@@ -504,14 +519,24 @@ Model load_model(std::string_view text, const std::string& file) {
 }
 
 std::shared_ptr<const Model> load_source(const std::string& path) {
-  std::string text = read_file(path);
+  return load_source_text(read_file(path), path);
+}
+
+std::shared_ptr<const Model> load_source_text(std::string_view text,
+                                              const std::string& path) {
   std::size_t first = text.find_first_not_of(" \t\r\n");
   bool is_model =
       path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
   if (is_model) return std::make_shared<const Model>(load_model(text, path));
-  if (has_yaml_extension(path))
-    return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, path)));
-  return std::make_shared<const Model>(Model::learn(parse_logged_text(text, path)));
+  try {
+    if (has_yaml_extension(path))
+      return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, path)));
+    return std::make_shared<const Model>(Model::learn(parse_logged_text(text, path)));
+  } catch (const InputError& e) {
+    // Learning knows a demonstration's line, not the file's name.
+    if (!e.where().file.empty() || e.where().line == 0) throw;
+    throw InputError(e.message(), Location{path, e.where().line, e.where().column});
+  }
 }
 
 }  // namespace precon

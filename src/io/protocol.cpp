@@ -31,10 +31,6 @@ std::string without_exception_tag(const std::string& what) {
              : what;
 }
 
-json divergence_json(const Divergence& divergence) {
-  return {{"step", divergence.step}, {"message", divergence.message}};
-}
-
 json op_next(ServeSession& serve, const json& /*request*/) {
   const Session& session = std::as_const(serve).session();
   auto proposal = session.next();
@@ -142,8 +138,11 @@ std::vector<std::string> ServeSession::op_names() const {
 }
 
 void ServeSession::reset(std::uint64_t seed) {
-  keep_for_rollback();
-  session_ = Session(model_, policy_, seed);
+  Session fresh(model_, policy_, seed);
+  if (in_request_ && !replaced_) {
+    replaced_ = std::move(session_);
+  }
+  session_ = std::move(fresh);
 }
 
 Session& ServeSession::session() {
@@ -152,13 +151,34 @@ Session& ServeSession::session() {
 }
 
 void ServeSession::keep_for_rollback() {
-  if (in_request_ && !before_request_) before_request_ = session_;
+  // After a reset, the session before it is kept whole; the fresh one needs
+  // no checkpoint.
+  if (in_request_ && !checkpoint_ && !replaced_) checkpoint_ = session_.checkpoint();
+}
+
+void ServeSession::roll_back() {
+  if (replaced_) session_ = std::move(*replaced_);
+  if (checkpoint_) session_.restore(std::move(*checkpoint_));
+  forget_rollback();
+}
+
+void ServeSession::forget_rollback() {
+  in_request_ = false;
+  replaced_.reset();
+  checkpoint_.reset();
 }
 
 std::string ServeSession::handle_line(std::string_view line) {
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ' ||
                            line.back() == '\t' || line.back() == '\n')) {
     line.remove_suffix(1);
+  }
+  // A NUL would end the text for a parser reading it as a C string, and
+  // the part before it would be executed as if it were the request.
+  if (auto nul = line.find('\0'); nul != std::string_view::npos) {
+    return dump_line({{"ok", false},
+                      {"error", "request line has a NUL byte at column " +
+                                    std::to_string(nul + 1) + "; ignored"}});
   }
   json request;
   try {
@@ -183,19 +203,17 @@ json ServeSession::handle(const json& request) {
       throw ProtocolError("unknown op " + json_quote(op) + " (known: " + known + ")");
     }
     // A rejected request leaves the session as it was, whatever the handler
-    // changed before it threw (session() kept a copy before the first change).
+    // changed before it threw (session() kept a checkpoint before the first
+    // change).
+    forget_rollback();
     in_request_ = true;
-    before_request_.reset();
     try {
       reply = handler->second(*this, request);
     } catch (...) {
-      if (before_request_) session_ = std::move(*before_request_);
-      in_request_ = false;
-      before_request_.reset();
+      roll_back();
       throw;
     }
-    in_request_ = false;
-    before_request_.reset();
+    forget_rollback();
     if (!reply.is_object()) reply = json::object();
     reply["ok"] = true;
   } catch (const Error& e) {

@@ -33,10 +33,7 @@ json record_sensed(ServeSession& serve, const std::vector<SensedStep>& sensed) {
   }
   const SessionState& state = std::as_const(serve).session().state();
   json reply = {{"steps", steps}, {"outcome", std::string(to_string(state.outcome))}};
-  if (state.divergence) {
-    reply["divergence"] = {{"step", state.divergence->step},
-                           {"message", state.divergence->message}};
-  }
+  if (state.divergence) reply["divergence"] = divergence_json(*state.divergence);
   return reply;
 }
 

@@ -480,8 +480,18 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   out.demonstrations = std::make_shared<UnitLog>();
   out.demonstrations->reserve_steps(log.step_count(), log.demonstration_count());
   UnitWriter writer(log, kept, out.units, membership, *out.demonstrations);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
-    writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    try {
+      writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
+    } catch (const InputError& e) {
+      // A total that overflows (the sum of a repeat) is the demonstration's
+      // fault: say which, by its line (the file is the caller's to add).
+      if (!e.where().file.empty() || e.where().line > 0) throw;
+      throw InputError("demonstration " + std::to_string(d + 1) + ": the total of a " +
+                           "repeated behavior: " + e.message(),
+                       Location{"", log.line(d), 0});
+    }
+  }
   return out;
 }
 

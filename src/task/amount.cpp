@@ -120,6 +120,9 @@ std::string Amount::to_string() const {
   }
   text.insert(text.end() - digits, '.');
   while (text.back() == '0') text.pop_back();
+  // What is written must read back: a decimal of more digits than parse()
+  // holds (922337203685477.5808) is written as the fraction.
+  if (parse(text) != *this) return std::to_string(num_) + "/" + std::to_string(den_);
   return text;
 }
 

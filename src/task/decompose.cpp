@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "precon/util/error.hpp"
 
@@ -28,10 +29,19 @@ std::vector<std::int32_t> fewest_coins(std::int64_t limit,
   return best;
 }
 
-}  // namespace
+// The plan of decompose() without listing it: `bulk` copies of the largest
+// step (the run beyond the table's window), then `tail`. Its cost depends on
+// the allowed amounts only, never on how many steps the target takes, so a
+// session asking for the next step of a long repeat pays O(1) per step.
+struct Plan {
+  std::int64_t bulk = 0;
+  Amount largest;
+  std::vector<Amount> tail;  // larger first
+  bool exact = true;
+};
 
-Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed) {
-  Decomposition out;
+Plan plan(const Amount& target, const std::vector<Amount>& allowed) {
+  Plan out;
   if (target.is_zero() || allowed.empty()) {
     out.exact = target.is_zero();
     return out;
@@ -39,8 +49,7 @@ Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed
   // One step is the fewest there can be: the usual case, a target that is
   // itself an allowed amount, needs no table.
   if (std::find(allowed.begin(), allowed.end(), target) != allowed.end()) {
-    out.parts.push_back(target);
-    out.total = target;
+    out.tail.push_back(target);
     return out;
   }
   std::int64_t scale = target.den();
@@ -87,20 +96,43 @@ Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed
   std::int64_t reached = value;
   while (reached > 0 && best[reached] == kUnreachable) --reached;
   out.exact = reached == value;
-  for (std::int64_t i = 0; i < bulk; ++i) out.parts.push_back(Amount(largest, scale));
+  out.bulk = bulk;
+  out.largest = Amount(largest, scale);
   // Taking the largest coin that keeps the count optimal yields the parts
   // already in non-increasing order.
   for (std::int64_t v = reached; v > 0;) {
     for (std::int64_t c : coins) {
       if (c <= v && best[v - c] != kUnreachable && best[v - c] + 1 == best[v]) {
-        out.parts.push_back(Amount(c, scale));
+        out.tail.push_back(Amount(c, scale));
         v -= c;
         break;
       }
     }
   }
-  for (const auto& part : out.parts) out.total += part;
   return out;
+}
+
+}  // namespace
+
+Decomposition decompose(const Amount& target, const std::vector<Amount>& allowed) {
+  Plan p = plan(target, allowed);
+  Decomposition out;
+  out.exact = p.exact;
+  out.parts.reserve(static_cast<std::size_t>(p.bulk) + p.tail.size());
+  out.parts.assign(static_cast<std::size_t>(p.bulk), p.largest);
+  out.parts.insert(out.parts.end(), p.tail.begin(), p.tail.end());
+  // bulk * largest + tail, without adding the bulk one part at a time.
+  if (p.bulk > 0) out.total = p.largest * p.bulk;
+  for (const auto& part : p.tail) out.total += part;
+  return out;
+}
+
+std::optional<Amount> first_part(const Amount& target,
+                                 const std::vector<Amount>& allowed) {
+  Plan p = plan(target, allowed);
+  if (p.bulk > 0) return p.largest;
+  if (!p.tail.empty()) return p.tail.front();
+  return std::nullopt;
 }
 
 }  // namespace precon

@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "precon/util/strings.hpp"
+
 namespace precon {
 namespace {
 
@@ -96,7 +98,9 @@ class StepReader {
   [[nodiscard]] std::string describe_unexpected(const std::string& expected) const {
     if (pos_ >= text_.size())
       return "expected " + expected + ", found the end of the line";
-    return "expected " + expected + ", found '" + std::string(1, text_[pos_]) + "'";
+    // The whole character (é, not its first byte), and a control character
+    // escaped.
+    return "expected " + expected + ", found '" + character_at(text_, pos_) + "'";
   }
 
   [[noreturn]] void fail(const std::string& message) const {

@@ -6,6 +6,7 @@
 
 #include "precon/task/task_io.hpp"
 #include "precon/util/files.hpp"
+#include "util/text_checks.hpp"
 
 namespace precon {
 namespace {
@@ -134,14 +135,11 @@ void TrackReader::finish() const {
 std::vector<Frame> read_track(std::string_view text, const std::string& file) {
   TrackReader reader(file);
   std::vector<Frame> frames;
-  std::size_t begin = 0;
-  while (begin < text.size()) {
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string_view::npos) end = text.size();
-    if (auto frame = reader.read_line(text.substr(begin, end - begin)))
-      frames.push_back(*frame);
-    begin = end + 1;
-  }
+  // The line rules of every text input: a byte-order mark skipped; LF, CR LF
+  // or a lone CR end a line.
+  detail::for_each_line(text, [&](std::string_view line, int /*number*/) {
+    if (auto frame = reader.read_line(line)) frames.push_back(*frame);
+  });
   reader.finish();
   return frames;
 }

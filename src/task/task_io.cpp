@@ -60,9 +60,9 @@ BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
     } else if (name == "amounts") {
       has_amounts = true;
       const YAML::Node& list = field.second;
-      if (list.IsScalar()) {
-        spec.amounts.push_back(parse_amount_node(list, file));
-      } else if (list.IsSequence() && list.size() > 0) {
+      // A scalar is rejected, not read as a list of one: `amounts: 1` may
+      // as well be a misspelt total as a list.
+      if (list.IsSequence() && list.size() > 0) {
         for (const auto& item : list)
           spec.amounts.push_back(parse_amount_node(item, file));
       } else {
@@ -107,9 +107,10 @@ Amount parse_threshold(const YAML::Node& node, const std::string& file) {
 
 }  // namespace
 
-Task parse_task_yaml(std::string_view text, const std::string& file) {
+Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
   detail::check_text(text, file);
   detail::check_nesting(text, file);
+  detail::check_yaml_structure(text, file);
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));
@@ -127,6 +128,7 @@ Task parse_task_yaml(std::string_view text, const std::string& file) {
   Task task;
   task.source = file;
   bool has_demonstrations = false;
+  bool has_scene = false;  // sensing needs no demonstrations (docs/sensing.md)
   try {
     for (const auto& entry : root) {
       std::string key = scalar_of(entry.first, file, "a key");
@@ -154,6 +156,7 @@ Task parse_task_yaml(std::string_view text, const std::string& file) {
           task.demonstrations.push_back(parse_demonstration_node(item, file));
         }
       } else if (key == "thesis" || key == "scene") {
+        has_scene = has_scene || key == "scene";
         // Read by `precon demo` and the tests (thesis) and by sensing (scene).
       } else {
         fail_at(entry.first, file,
@@ -165,8 +168,12 @@ Task parse_task_yaml(std::string_view text, const std::string& file) {
     throw InputError("invalid task file: " + e.msg,
                      Location{file, e.mark.line + 1, e.mark.column + 1});
   }
+  if (!has_demonstrations && has_scene && use == TaskUse::sensing) return task;
   if (!has_demonstrations) {
-    throw InputError("the task has no 'demonstrations' list", Location{file, 1, 1});
+    throw InputError(has_scene ? "the task has no 'demonstrations' list (its 'scene' is "
+                                 "enough for segment and learn --tracks, not for this)"
+                               : "the task has no 'demonstrations' list",
+                     Location{file, 1, 1});
   }
   validate(task);
   return task;
@@ -197,5 +204,24 @@ Task parse_task(std::string_view text, const std::string& file) {
 }
 
 Task load_task(const std::string& path) { return parse_task(read_file(path), path); }
+
+Task load_sensing_task(const std::string& path) {
+  if (!has_yaml_extension(path)) {
+    // A model file (JSON) or a plain-text task would be read as step
+    // notation and fail on its first character: say what is needed instead.
+    bool model = path.ends_with(".json");
+    if (!model) {
+      std::string text = read_file(path);
+      std::size_t first = text.find_first_not_of(" \t\r\n");
+      model = first != std::string::npos && text[first] == '{';
+    }
+    throw InputError(
+        std::string(model ? "this is a model file" : "this is a plain-text task") +
+            "; sensing needs the YAML task (.yaml or .yml) with a 'scene:' block "
+            "(docs/sensing.md)",
+        Location{path, 0, 0});
+  }
+  return parse_task_yaml(read_file(path), path, TaskUse::sensing);
+}
 
 }  // namespace precon

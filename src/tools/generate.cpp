@@ -173,28 +173,35 @@ std::string options_comment(const GenerateOptions& o) {
 
 // Writes the demonstrations in batches: a million of them never sit in memory.
 template <typename Line>
-void write_lines(const TaskGenerator& generator, std::ostream& out, Line line) {
+void write_lines(const TaskGenerator& generator, std::ostream& out, Line line,
+                 const ProgressCallback& progress) {
   std::string buffer;
   for (std::size_t d = 0; d < generator.options().demonstrations; ++d) {
     line(d, buffer);
     if (buffer.size() > (1U << 20)) {
       out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
       buffer.clear();
+      if (progress) progress(d + 1);
     }
   }
   out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
 }
 }  // namespace
 
-void write_generated_text(const TaskGenerator& generator, std::ostream& out) {
+void write_generated_text(const TaskGenerator& generator, std::ostream& out,
+                          const ProgressCallback& progress) {
   out << options_comment(generator.options());
-  write_lines(generator, out, [&](std::size_t d, std::string& buffer) {
-    generator.append_demonstration(d, buffer);
-    buffer += '\n';
-  });
+  write_lines(
+      generator, out,
+      [&](std::size_t d, std::string& buffer) {
+        generator.append_demonstration(d, buffer);
+        buffer += '\n';
+      },
+      progress);
 }
 
-void write_generated_yaml(const TaskGenerator& generator, std::ostream& out) {
+void write_generated_yaml(const TaskGenerator& generator, std::ostream& out,
+                          const ProgressCallback& progress) {
   const GenerateOptions& o = generator.options();
   out << options_comment(o);
   out << "name: generated-a" << o.behaviors << "-n" << o.demonstrations << "-s" << o.seed
@@ -210,11 +217,14 @@ void write_generated_yaml(const TaskGenerator& generator, std::ostream& out) {
     out << "\n";
   }
   out << "demonstrations:\n";
-  write_lines(generator, out, [&](std::size_t d, std::string& buffer) {
-    buffer += "  - \"";
-    generator.append_demonstration(d, buffer);
-    buffer += "\"\n";
-  });
+  write_lines(
+      generator, out,
+      [&](std::size_t d, std::string& buffer) {
+        buffer += "  - \"";
+        generator.append_demonstration(d, buffer);
+        buffer += "\"\n";
+      },
+      progress);
 }
 
 std::string generated_text(const TaskGenerator& generator) {

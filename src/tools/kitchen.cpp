@@ -245,6 +245,8 @@ SimulationReport simulate(std::shared_ptr<const Model> model,
                           const SimulationOptions& options) {
   SimulationReport report;
   report.options = options;
+  // The report outlives whoever showed the progress.
+  report.options.on_progress = nullptr;
   report.mode = std::string(policy->name());
   for (std::size_t i = 0; i < options.trials; ++i) {
     Trial trial = run_trial(model, policy, options, options.seed + i);
@@ -263,6 +265,7 @@ SimulationReport simulate(std::shared_ptr<const Model> model,
     if (trial.matches()) ++report.matching_bowls;
     if (!report.worst || worse_than(trial, *report.worst))
       report.worst = std::move(trial);
+    if (options.on_progress) options.on_progress(report.trials);
   }
   return report;
 }
@@ -301,8 +304,10 @@ nlohmann::json simulation_json(const Model& model, const SimulationReport& repor
   const SimulationOptions& o = report.options;
   nlohmann::json out = {{"trials", report.trials},
                         {"seed", o.seed},
-                        {"helper_rate", amount_json(o.helper_rate)},
-                        {"partial_rate", amount_json(o.partial_rate)},
+                        // Probabilities are always JSON numbers, 1/3 too (its
+                        // exact value is in the text output's header).
+                        {"helper_rate", o.helper_rate.to_double()},
+                        {"partial_rate", o.partial_rate.to_double()},
                         {"helper_choice", choice_name(o.helper_choice)},
                         {"mode", report.mode},
                         {"done", report.done},
@@ -327,8 +332,7 @@ nlohmann::json simulation_json(const Model& model, const SimulationReport& repor
                             {"bowl", bowl_json(model, w.bowl)},
                             {"warnings", w.state.warnings}};
     if (w.state.divergence) {
-      worst["divergence"] = {{"step", w.state.divergence->step},
-                             {"message", w.state.divergence->message}};
+      worst["divergence"] = divergence_json(*w.state.divergence);
     }
     out["worst"] = worst;
   }

@@ -1,10 +1,14 @@
 #include "precon/tools/report.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "precon/exec/policy.hpp"
 #include "precon/io/dot.hpp"
+#include "precon/io/explain.hpp"
+#include "precon/io/task_graph.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/precondition_graph.hpp"
@@ -14,6 +18,15 @@
 
 namespace precon {
 namespace {
+
+// What one page shows of a large log, so that it stays quick to write and to
+// render: the first variants, repeats and graphs, and a pointer to the rest.
+constexpr std::size_t kShownVariants = 200;
+constexpr std::size_t kListedDemonstrations = 20;  // in a variant's tooltip
+constexpr std::size_t kShownRepeats = 100;
+// A precondition graph with more states than this is not drawn (Graphviz
+// takes minutes on one of thousands); the page says how to draw it alone.
+constexpr std::size_t kDrawnStates = 300;
 
 // The page's style: screen first, then print. No external fonts or images,
 // so the file reads the same offline and years later.
@@ -71,6 +84,9 @@ ol.timeline li.robot { border-color: var(--robot); background: var(--robot-bg); 
 ol.timeline li.helper { border-color: var(--helper); background: var(--helper-bg);
   border-style: dashed; }
 ol.timeline li.ignored { opacity: .65; text-decoration: line-through; }
+pre.explain { background: #fafbfc; border: 1px solid var(--line); border-radius: 8px;
+  padding: 10px 14px; overflow-x: auto; font-size: .9em; }
+table.demos th .count { color: var(--muted); font-weight: normal; }
 ol.timeline .n { font-size: .72em; color: var(--muted); }
 ol.timeline .what { font-family: ui-monospace, "DejaVu Sans Mono", Menlo, monospace;
   font-weight: 600; }
@@ -130,6 +146,7 @@ class ReportWriter {
     write_catalogue();
     write_demonstrations();
     write_learned();
+    write_requirements();
     write_graphs();
     write_execution();
     out_ +=
@@ -153,7 +170,8 @@ class ReportWriter {
     out_ +=
         "<nav class=\"toc\"><a href=\"#catalogue\">Catalogue</a>"
         "<a href=\"#demonstrations\">Demonstrations</a><a href=\"#learned\">What was "
-        "learned</a><a href=\"#graphs\">Precondition graphs</a><a href=\"#execution\">"
+        "learned</a><a href=\"#requires\">What they require</a><a "
+        "href=\"#graphs\">Precondition graphs</a><a href=\"#execution\">"
         "Execution</a></nav>\n";
   }
 
@@ -291,6 +309,37 @@ class ReportWriter {
     return cells;
   }
 
+  // Demonstrations done step for step alike, in the order each first
+  // appears: a log of 100,000 runs of a few variants is a few rows.
+  struct Variant {
+    std::size_t first = 0;                    // its first demonstration
+    std::vector<std::size_t> demonstrations;  // all of them, ascending
+  };
+
+  [[nodiscard]] std::vector<Variant> variants() const {
+    std::vector<Variant> out;
+    std::map<std::string, std::size_t> index;
+    for (std::size_t d = 0; d < m_.demonstration_count(); ++d) {
+      std::string key = format_steps(m_.task().demonstrations[d].steps);
+      auto [it, added] = index.emplace(std::move(key), out.size());
+      if (added) out.push_back(Variant{d, {}});
+      out[it->second].demonstrations.push_back(d);
+    }
+    return out;
+  }
+
+  // "1", or "2 ×3" with the demonstrations in its tooltip (the first few).
+  [[nodiscard]] static std::string variant_heading(const Variant& v) {
+    if (v.demonstrations.size() == 1) return std::to_string(v.first + 1);
+    std::vector<std::string> which;
+    for (std::size_t i = 0; i < v.demonstrations.size() && i < kListedDemonstrations; ++i)
+      which.push_back(std::to_string(v.demonstrations[i] + 1));
+    if (v.demonstrations.size() > kListedDemonstrations) which.push_back("...");
+    return "<span title=\"demonstrations " + join(which, ", ") + "\">" +
+           std::to_string(v.first + 1) + " <span class=\"count\">×" +
+           std::to_string(v.demonstrations.size()) + "</span></span>";
+  }
+
   void write_demonstrations() {
     out_ += "<section id=\"demonstrations\">\n<h2>Demonstrations</h2>\n";
     out_ +=
@@ -302,13 +351,32 @@ class ReportWriter {
         "</span> a generalized behavior</span><span><span class=\"repeat\"><span "
         "class=\"step\">St(1)</span><span class=\"step\">St(2)</span><span "
         "class=\"total\">"
-        "= St(3)</span></span> a repeat, done as one total</span></p>\n";
-    out_ += "<div class=\"scroll\"><table class=\"demos\">\n<tbody>\n";
-    for (std::size_t d = 0; d < m_.demonstration_count(); ++d) {
-      out_ += "<tr class=\"demonstration\"><th>" + std::to_string(d + 1) + "</th>" +
-              demonstration_cells(d) + "</tr>\n";
+        "= St(3)</span></span> a repeat, done as one total</span><span><span "
+        "class=\"count\">×3</span> a variant done in 3 demonstrations</span></p>\n";
+    std::vector<Variant> all = variants();
+    if (all.size() < m_.demonstration_count()) {
+      out_ += "<p class=\"meta\">" + count_of(m_.demonstration_count(), "demonstration") +
+              " in " + count_of(all.size(), "variant") +
+              " (demonstrations done step for step alike), each shown once with its "
+              "first demonstration and how many did it.</p>\n";
     }
-    out_ += "</tbody>\n</table></div>\n</section>\n";
+    out_ += "<div class=\"scroll\"><table class=\"demos\">\n<tbody>\n";
+    for (std::size_t v = 0; v < all.size() && v < kShownVariants; ++v) {
+      out_ += "<tr class=\"demonstration\"><th>" + variant_heading(all[v]) + "</th>" +
+              demonstration_cells(all[v].first) + "</tr>\n";
+    }
+    out_ += "</tbody>\n</table></div>\n";
+    if (all.size() > kShownVariants) {
+      std::size_t rest = 0;
+      for (std::size_t v = kShownVariants; v < all.size(); ++v)
+        rest += all[v].demonstrations.size();
+      out_ += "<p class=\"none\">and " +
+              count_of(all.size() - kShownVariants, "more variant") + " (" +
+              count_of(rest, "demonstration") +
+              "), not shown: what they share is under <a href=\"#requires\">What the "
+              "demonstrations require</a>.</p>\n";
+    }
+    out_ += "</section>\n";
   }
 
   void write_learned() {
@@ -349,7 +417,8 @@ class ReportWriter {
       out_ += "<p class=\"none\">none</p>\n";
     } else {
       out_ += "<ul class=\"findings\">\n";
-      for (const auto& r : n.repeats) {
+      for (std::size_t i = 0; i < n.repeats.size() && i < kShownRepeats; ++i) {
+        const auto& r = n.repeats[i];
         std::vector<std::string> parts;
         for (const auto& p : r.parts)
           parts.push_back(html_escape(format_step(r.behavior, p)));
@@ -359,8 +428,34 @@ class ReportWriter {
                 html_escape(r.total.to_string()) + "</li>\n";
       }
       out_ += "</ul>\n";
+      if (n.repeats.size() > kShownRepeats) {
+        out_ += "<p class=\"none\">and " +
+                count_of(n.repeats.size() - kShownRepeats, "more repeat") +
+                " (<code>precon explain</code> sums them up per behavior)</p>\n";
+      }
     }
     out_ += "</section>\n";
+  }
+
+  // explain's findings (docs/constraints.md) and the precedence task graph:
+  // what every demonstration shares, however many variants there are.
+  void write_requirements() {
+    Constraints c = Constraints::learn(m_);
+    out_ += "<section id=\"requires\">\n<h2>What the demonstrations require</h2>\n";
+    out_ +=
+        "<p class=\"legend\">What <code>precon explain</code> finds (the constraints "
+        "<code>--mode generalize</code> obeys and <code>check</code> tests), and the "
+        "precedence task graph: an arrow x → y says x is required before y.</p>\n";
+    out_ += "<pre class=\"explain\">" + html_escape(explain_text(m_, c)) + "</pre>\n";
+    std::string dot =
+        precedence_graph_dot(c, m_.task().name.empty() ? "precedence" : m_.task().name);
+    out_ +=
+        "<figure class=\"graph\" id=\"precedence\">\n<figcaption>Precedence "
+        "<span class=\"sub\">" +
+        count_of(c.precedence().size(), "required order") + "</span></figcaption>\n" +
+        inline_svg(options_.render_svg ? options_.render_svg(dot)
+                                       : render_dot(dot, "svg")) +
+        "</figure>\n</section>\n";
   }
 
   // Graphviz's SVG without its XML prolog and doctype, ready to inline.
@@ -374,7 +469,10 @@ class ReportWriter {
     out_ += "<section id=\"graphs\">\n<h2>Precondition graphs</h2>\n";
     out_ +=
         "<p class=\"legend\">One graph per learned unit (Section 3.3): the root on top, "
-        "what preceded it below, one level per row. <b>Double border</b>: a final "
+        "what preceded it below, one level per row: level 1 is the <i>first</i> step "
+        "of a history, level 2 the second, and so on (<code>c3</code>: c was the third "
+        "step; with IDs that end in a digit, <code>b12:3</code>). <b>Double border</b>: "
+        "a final "
         "state, with <code>_n</code> the times the root followed that history; "
         "<b>NULL</b>: the root was done first; a <span style=\"color:#b03a2e\">dashed "
         "arrow</span> goes back to the root when it occurred earlier in the same "
@@ -385,9 +483,19 @@ class ReportWriter {
       DotOptions dot_options;
       dot_options.id_prefix = "g" + std::to_string(u);
       dot_options.title = false;  // the figure's caption says it
-      std::string svg = options_.render_svg
-                            ? options_.render_svg(graph_dot(m_, u, dot_options))
-                            : render_dot(graph_dot(m_, u, dot_options), "svg");
+      std::size_t states = m_.graphs().at(u).nodes().size();
+      std::string drawing;
+      if (states > kDrawnStates) {
+        drawing = "<p class=\"none\">" + count_of(states, "state") +
+                  ": too many to draw on this page. <code>precon graph " +
+                  html_escape(options_.source.empty() ? "TASK" : options_.source) +
+                  " --behavior " + html_escape(unit.id) + " --format svg -o " +
+                  html_escape(unit.id) + ".svg</code> draws it alone.</p>\n";
+      } else {
+        drawing = inline_svg(options_.render_svg
+                                 ? options_.render_svg(graph_dot(m_, u, dot_options))
+                                 : render_dot(graph_dot(m_, u, dot_options), "svg"));
+      }
       std::string sub = "in " + std::to_string(unit.demonstrations) + " of " +
                         std::to_string(m_.demonstration_count()) + " demonstrations";
       std::vector<std::string> names;
@@ -400,7 +508,7 @@ class ReportWriter {
       out_ += "<figure class=\"graph\" id=\"graph-" + std::to_string(u) +
               "\" data-unit=\"" + html_escape(unit.id) + "\">\n<figcaption>" +
               html_escape(unit.id) + " <span class=\"sub\">" + html_escape(sub) +
-              "</span></figcaption>\n" + inline_svg(svg) + "</figure>\n";
+              "</span></figcaption>\n" + drawing + "</figure>\n";
     }
     out_ += "</div>\n</section>\n";
   }

@@ -32,6 +32,9 @@ SystemError::SystemError(std::string path, const std::string& doing, int error_n
     : Error(doing + ": " + std::strerror(error_number), Location{std::move(path), 0, 0}),
       code_(error_number, std::system_category()) {}
 
+SystemError::SystemError(std::string path, std::string message, std::error_code code)
+    : Error(std::move(message), Location{std::move(path), 0, 0}), code_(code) {}
+
 InternalError::InternalError(std::string message)
     : Error("internal error: " + std::move(message), Location{}) {}
 

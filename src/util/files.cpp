@@ -1,15 +1,22 @@
 #include "precon/util/files.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
-#include <sstream>
-#include <streambuf>
+#include <limits>
+#include <mutex>
+#include <set>
 
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
@@ -18,10 +25,32 @@
 namespace precon {
 namespace {
 
+constexpr std::uint64_t kDefaultInputLimit = std::uint64_t{1} << 30;  // 1 GiB
+constexpr std::size_t kChunk = std::size_t{1} << 16;
+
+// --- input limit -----------------------------------------------------------
+
+std::optional<std::uint64_t>& limit_override() {
+  static std::optional<std::uint64_t> limit;
+  return limit;
+}
+
+std::string size_text(std::uint64_t bytes) {
+  static constexpr const char* kUnits[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  std::size_t unit = 0;
+  while (unit + 1 < std::size(kUnits) && bytes % 1024 == 0 && bytes >= 1024) {
+    bytes /= 1024;
+    ++unit;
+  }
+  return std::to_string(bytes) + " " + kUnits[unit];
+}
+
 // Reads what `fd` holds into `out`: first the `expected` bytes that a
 // regular file's size promises, into room already there, then whatever else
-// comes (a file that grew, a pipe) in chunks. false with errno set on error.
-bool read_all(int fd, std::string& out, std::size_t expected) {
+// comes (a file that grew, a pipe) in chunks, never past `limit` bytes
+// (throws for `name`). false with errno set on a read error.
+bool read_all(int fd, std::string& out, std::size_t expected, std::uint64_t limit,
+              const std::string& name) {
   out.resize(expected);
   std::size_t have = 0;
   while (have < expected) {
@@ -32,50 +61,203 @@ bool read_all(int fd, std::string& out, std::size_t expected) {
     have += static_cast<std::size_t>(n);
   }
   out.resize(have);
-  char chunk[1 << 16];
+  char chunk[kChunk];
   for (;;) {
     ssize_t n = ::read(fd, chunk, sizeof chunk);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return false;
     if (n == 0) return true;
+    if (out.size() + static_cast<std::uint64_t>(n) > limit) throw_input_too_large(name);
     out.append(chunk, static_cast<std::size_t>(n));
   }
 }
 
-// A stream buffer over a descriptor that remembers the first error's errno.
-class DescriptorBuffer : public std::streambuf {
- public:
-  explicit DescriptorBuffer(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
-  [[nodiscard]] int error() const { return error_; }
+// --- signal cleanup ----------------------------------------------------------
 
- protected:
-  int_type overflow(int_type c) override {
-    if (drain() != 0) return traits_type::eof();
-    if (c != traits_type::eof()) {
-      *pptr() = static_cast<char>(c);
-      pbump(1);
-    }
-    return traits_type::not_eof(c);
+// Paths to remove if SIGINT, SIGTERM or SIGHUP ends the program. Fixed
+// storage and atomic states, because the handler may only read memory and
+// call unlink(): 0 free, 1 being filled, 2 armed.
+struct CleanupSlot {
+  std::atomic<int> state{0};
+  char path[PATH_MAX];
+};
+constexpr int kCleanupSlots = 64;
+CleanupSlot g_cleanup[kCleanupSlots];
+constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+extern "C" void cleanup_and_reraise(int signal_number) {
+  for (auto& slot : g_cleanup) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
   }
-  int sync() override { return drain() == 0 ? 0 : -1; }
+  // The default action, once this handler returns and the signal is
+  // unblocked: the program ends as that signal says (its exit status too).
+  struct sigaction fallback {};
+  fallback.sa_handler = SIG_DFL;
+  sigemptyset(&fallback.sa_mask);
+  ::sigaction(signal_number, &fallback, nullptr);
+  ::raise(signal_number);
+}
+
+int register_cleanup(const std::string& path) {
+  if (path.size() >= PATH_MAX) return -1;
+  for (int i = 0; i < kCleanupSlots; ++i) {
+    int expected = 0;
+    if (g_cleanup[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_cleanup[i].path, path.c_str(), path.size() + 1);
+      g_cleanup[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // 64 files at once: the rest are only removed on errors
+}
+
+void unregister_cleanup(int slot) {
+  if (slot >= 0) g_cleanup[slot].state.store(0);
+}
+
+// Blocks the cleanup signals on this thread while a file is created and
+// registered (or removed and unregistered): a signal in between would leave
+// it behind, or remove another program's file of the same name.
+class SignalBlock {
+ public:
+  SignalBlock() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : kCleanupSignals) sigaddset(&set, s);
+    ::pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  SignalBlock(const SignalBlock&) = delete;
+  SignalBlock& operator=(const SignalBlock&) = delete;
+  ~SignalBlock() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
 
  private:
-  int drain() {
-    if (error_ == 0)
-      error_ = write_all(
-          fd_, std::string_view(pbase(), static_cast<std::size_t>(pptr() - pbase())));
-    setp(buffer_, buffer_ + sizeof buffer_);
-    return error_;
-  }
-
-  int fd_;
-  int error_ = 0;
-  char buffer_[1 << 16];
+  sigset_t old_{};
 };
 
-// A new file beside `path` that nobody else can have opened: an
-// unpredictable name, created exclusively, never through a symbolic link.
-FileDescriptor create_temporary(const std::string& path, std::string& temp) {
+// --- locks -----------------------------------------------------------------
+
+std::mutex g_locks_mutex;
+std::set<std::string>& held_locks() {
+  static std::set<std::string> locks;
+  return locks;
+}
+
+std::string directory_of(const std::string& path) {
+  auto slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string base_name(const std::string& path) {
+  auto slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// "NAME.tmp." and 16 hex digits: what create_temporary names a file.
+bool is_temporary_of(std::string_view entry, std::string_view base) {
+  constexpr std::string_view kInfix = ".tmp.";
+  if (entry.size() != base.size() + kInfix.size() + 16) return false;
+  if (entry.substr(0, base.size()) != base) return false;
+  if (entry.substr(base.size(), kInfix.size()) != kInfix) return false;
+  for (char c : entry.substr(base.size() + kInfix.size())) {
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
+// With the target's lock held, a temporary file of it is one whose writer
+// was killed (SIGKILL, a crash, a power cut): every writer holds the lock
+// while its temporary file exists. Removed, and said.
+void remove_stale_temporaries(const std::string& target) {
+  std::string dir = directory_of(target);
+  std::string base = base_name(target);
+  DIR* listing = ::opendir(dir.c_str());
+  if (listing == nullptr) return;
+  std::vector<std::string> stale;
+  while (dirent* entry = ::readdir(listing)) {
+    if (is_temporary_of(entry->d_name, base)) stale.emplace_back(entry->d_name);
+  }
+  ::closedir(listing);
+  for (const auto& name : stale) {
+    std::string path = target.find('/') == std::string::npos ? name : dir + "/" + name;
+    if (::unlink(path.c_str()) == 0) {
+      std::cerr << "precon: removed " << path << ", left by an interrupted write of "
+                << target << "\n";
+    }
+  }
+}
+
+// The process that made a lock file, when it says.
+std::string lock_owner(const std::string& lock) {
+  FileDescriptor fd(::open(lock.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
+  if (fd.get() < 0) return {};
+  char text[32] = {};
+  ssize_t n = ::read(fd.get(), text, sizeof text - 1);
+  if (n <= 0) return {};
+  std::string pid(text, static_cast<std::size_t>(n));
+  while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+  if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) return {};
+  return pid;
+}
+
+// --- targets ---------------------------------------------------------------
+
+struct Resolved {
+  OutputTarget target;
+  bool exists = false;
+  struct stat info {};
+};
+
+// Follows symbolic links to the file they finally name (which may not
+// exist yet), and says what kind of file that is.
+Resolved resolve(const std::string& path) {
+  Resolved r;
+  if (path == "-") {
+    r.target = {OutputKind::standard_output, path};
+    return r;
+  }
+  std::string at = path;
+  for (int hops = 0;; ++hops) {
+    struct stat info {};
+    if (::lstat(at.c_str(), &info) != 0) {
+      if (errno != ENOENT) throw SystemError(path, "cannot open file", errno);
+      r.target = {OutputKind::replaced, at};
+      return r;
+    }
+    if (S_ISLNK(info.st_mode)) {
+      if (hops == 40) throw SystemError(path, "cannot follow the symbolic link", ELOOP);
+      std::string link(PATH_MAX, '\0');
+      ssize_t n = ::readlink(at.c_str(), link.data(), link.size());
+      if (n < 0) throw SystemError(path, "cannot follow the symbolic link", errno);
+      link.resize(static_cast<std::size_t>(n));
+      at = link.front() == '/' ? link : directory_of(at) + "/" + link;
+      continue;
+    }
+    r.exists = true;
+    r.info = info;
+    if (S_ISREG(info.st_mode)) {
+      r.target = {OutputKind::replaced, at};
+    } else if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode)) {
+      r.target = {OutputKind::written_through, at};
+    } else if (S_ISDIR(info.st_mode)) {
+      throw InputError("is a directory; expected a file", Location{path, 0, 0});
+    } else {
+      throw InputError(S_ISBLK(info.st_mode)
+                           ? "is a block device; precon writes only files, FIFOs "
+                             "and character devices"
+                           : "is a socket; expected a file",
+                       Location{path, 0, 0});
+    }
+    return r;
+  }
+}
+
+// A new file beside `target` that nobody else can have opened: an
+// unpredictable name, created exclusively, never through a symbolic link,
+// registered for removal on a signal.
+FileDescriptor create_temporary(const std::string& path, const std::string& target,
+                                mode_t mode, std::string& temp, int& slot) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     std::uint64_t bits = 0;
     if (getrandom(&bits, sizeof bits, 0) != static_cast<ssize_t>(sizeof bits)) {
@@ -86,39 +268,284 @@ FileDescriptor create_temporary(const std::string& path, std::string& temp) {
     char suffix[17];
     std::snprintf(suffix, sizeof suffix, "%016llx",
                   static_cast<unsigned long long>(bits));
-    temp = path + ".tmp." + suffix;
+    temp = target + ".tmp." + suffix;
+    SignalBlock block;
     int fd =
-        ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    if (fd >= 0) return FileDescriptor(fd);
+        ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+    if (fd >= 0) {
+      slot = register_cleanup(temp);
+      return FileDescriptor(fd);
+    }
     if (errno != EEXIST) throw SystemError(path, "cannot create a temporary file", errno);
   }
   throw SystemError(path, "cannot create a temporary file", EEXIST);
 }
 
-// Writes through `write_into(fd)` (which returns 0 or an errno) into a
-// temporary file, then renames it over `path`. On any failure, an exception
-// from `write_into` included, the temporary file is removed.
+// The replaced file's owner (where the system lets us: root can give a
+// file to anyone, others only to their own groups) and mode.
+void keep_owner_and_mode(int fd, const std::string& path, const struct stat& old) {
+  if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) {
+    if (::fchown(fd, old.st_uid, old.st_gid) != 0) {
+      if (errno != EPERM && errno != EINVAL)
+        throw SystemError(path, "cannot keep the file's owner", errno);
+      (void)::fchown(fd, static_cast<uid_t>(-1), old.st_gid);
+    }
+  }
+  if (::fchmod(fd, old.st_mode & 07777) != 0)
+    throw SystemError(path, "cannot keep the file's mode", errno);
+}
+
+// A rename is durable once the folder that holds it is on disk.
+void sync_directory(const std::string& path, const std::string& target) {
+  std::string dir = directory_of(target);
+  FileDescriptor fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (fd.get() < 0) throw SystemError(path, "cannot flush the folder to disk", errno);
+  // EINVAL: a file system that cannot sync folders (it has nothing to do).
+  if (::fsync(fd.get()) != 0 && errno != EINVAL)
+    throw SystemError(path, "cannot flush the folder to disk", errno);
+}
+
+// Writes through `write_into(fd)` (which returns 0 or an errno) to where
+// `path` leads: standard output, a written-through device or FIFO, or a
+// temporary file renamed over the target (removed on any failure, an
+// exception from `write_into` included).
 template <typename WriteInto>
-void replace_file(const std::string& path, WriteInto write_into) {
+void write_to(const std::string& path, WriteInto write_into) {
+  Resolved r = resolve(path);
+  if (r.target.kind == OutputKind::standard_output) {
+    std::cout.flush();  // what was written before goes first
+    if (!std::cout) throw stdout_write_error(EIO);
+    if (int error = write_into(STDOUT_FILENO); error != 0)
+      throw stdout_write_error(error);
+    return;
+  }
+  if (r.target.kind == OutputKind::written_through) {
+    FileDescriptor fd(::open(r.target.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC));
+    if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
+    if (int error = write_into(fd.get()); error != 0)
+      throw SystemError(path, "cannot write file", error);
+    if (int error = fd.close(); error != 0)
+      throw SystemError(path, "cannot write file", error);
+    return;
+  }
+  FileLock lock(path);
+  const std::string& target = r.target.path;
   std::string temp;
-  FileDescriptor fd = create_temporary(path, temp);
+  int slot = -1;
+  // A replaced file's mode is set below; until then nobody else may read.
+  FileDescriptor fd =
+      create_temporary(path, target, r.exists ? S_IRUSR | S_IWUSR : 0666, temp, slot);
   try {
-    if (int error = write_into(fd.get()); error != 0) {
+    if (r.exists) keep_owner_and_mode(fd.get(), path, r.info);
+    if (int error = write_into(fd.get()); error != 0)
       throw SystemError(path, "cannot write file", error);
-    }
-    if (int error = fd.close(); error != 0) {
+    if (::fsync(fd.get()) != 0)
+      throw SystemError(path, "cannot flush the file to disk", errno);
+    if (int error = fd.close(); error != 0)
       throw SystemError(path, "cannot write file", error);
-    }
-    if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    if (::rename(temp.c_str(), target.c_str()) != 0)
       throw SystemError(path, "cannot replace the file", errno);
-    }
   } catch (...) {
+    SignalBlock block;
     ::unlink(temp.c_str());
+    unregister_cleanup(slot);
     throw;
+  }
+  unregister_cleanup(slot);
+  sync_directory(path, target);
+}
+
+CheckedOutputBuffer* g_stdout = nullptr;
+std::streambuf* g_original_stdout = nullptr;
+
+}  // namespace
+
+// --- input -------------------------------------------------------------------
+
+std::uint64_t input_limit() {
+  if (limit_override()) return *limit_override();
+  static const std::optional<std::uint64_t> from_environment =
+      []() -> std::optional<std::uint64_t> {
+    const char* text = std::getenv("PRECON_MAX_INPUT_BYTES");
+    if (text == nullptr || *text == '\0') return std::nullopt;
+    return parse_byte_size(text);
+  }();
+  if (const char* text = std::getenv("PRECON_MAX_INPUT_BYTES");
+      text != nullptr && *text != '\0' && !from_environment) {
+    throw InputError(std::string("PRECON_MAX_INPUT_BYTES: expected a size such as "
+                                 "1048576, 512M or 2G, got '") +
+                     text + "'");
+  }
+  return from_environment.value_or(kDefaultInputLimit);
+}
+
+void set_input_limit(std::uint64_t bytes) { limit_override() = bytes; }
+
+std::optional<std::uint64_t> parse_byte_size(std::string_view text) {
+  std::uint64_t unit = 1;
+  if (!text.empty()) {
+    switch (text.back()) {
+      case 'K':
+      case 'k':
+        unit = std::uint64_t{1} << 10;
+        break;
+      case 'M':
+      case 'm':
+        unit = std::uint64_t{1} << 20;
+        break;
+      case 'G':
+      case 'g':
+        unit = std::uint64_t{1} << 30;
+        break;
+      case 'T':
+      case 't':
+        unit = std::uint64_t{1} << 40;
+        break;
+      default:
+        break;
+    }
+    if (unit != 1) text.remove_suffix(1);
+  }
+  if (text.empty() || text.size() > 19) return std::nullopt;
+  std::uint64_t value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  if (value == 0 || value > std::numeric_limits<std::uint64_t>::max() / unit)
+    return std::nullopt;
+  return value * unit;
+}
+
+void throw_input_too_large(const std::string& name) {
+  throw InputError("larger than the input limit of " + size_text(input_limit()) +
+                       " (raise it with --max-input-size or PRECON_MAX_INPUT_BYTES)",
+                   Location{name, 0, 0});
+}
+
+std::string read_file(const std::string& path) {
+  bool from_stdin = path == "-";
+  std::string name = from_stdin ? "<stdin>" : path;
+  FileDescriptor fd = from_stdin
+                          ? FileDescriptor(STDIN_FILENO, /*owned=*/false)
+                          : FileDescriptor(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
+  struct stat info {};
+  if (::fstat(fd.get(), &info) != 0) throw SystemError(name, "cannot read file", errno);
+  if (S_ISDIR(info.st_mode)) {
+    throw InputError("is a directory; expected a file", Location{name, 0, 0});
+  }
+  std::uint64_t limit = input_limit();
+  if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > limit)
+    throw_input_too_large(name);
+  // Sized up front: growing the string would hold two copies of a large log.
+  // Files whose size is unknown up front (pipes, /proc) are read to the end.
+  std::size_t expected = S_ISREG(info.st_mode) && info.st_size > 0
+                             ? static_cast<std::size_t>(info.st_size)
+                             : 0;
+  std::string content;
+  detail::reserve_on_huge_pages(content, expected);
+  if (!read_all(fd.get(), content, expected, limit, name))
+    throw SystemError(name, "cannot read file", errno);
+  return content;
+}
+
+// --- output ------------------------------------------------------------------
+
+OutputTarget resolve_output(const std::string& path) { return resolve(path).target; }
+
+void write_file_atomically(const std::string& path, std::string_view content) {
+  write_to(path, [&](int fd) { return write_all(fd, content); });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
+  write_to(path, [&](int fd) {
+    CheckedOutputBuffer buffer(fd, path);
+    std::ostream out(&buffer);
+    out.exceptions(std::ios::badbit);
+    try {
+      write(out);
+      out.flush();
+    } catch (const std::ios_base::failure&) {
+      // The writer's own stream went bad (a failed write throws SystemError
+      // from the buffer before this): the file is not what it meant to write.
+      throw SystemError(path, "cannot write file", EIO);
+    }
+    return 0;
+  });
+}
+
+FileLock::FileLock(const std::string& path) {
+  Resolved r = resolve(path);
+  if (r.target.kind != OutputKind::replaced) return;
+  std::string lock = r.target.path + ".lock";
+  {
+    std::lock_guard<std::mutex> guard(g_locks_mutex);
+    if (held_locks().count(lock) != 0) return;  // this process holds it already
+  }
+  {
+    SignalBlock block;
+    int fd =
+        ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      int error = errno;
+      if (error != EEXIST) throw SystemError(lock, "cannot create the lock file", error);
+      std::string owner = lock_owner(lock);
+      throw SystemError(lock,
+                        "another precon" +
+                            (owner.empty() ? "" : " (process " + owner + ")") +
+                            " is writing " + path +
+                            "; if none is running, one was killed while "
+                            "writing: remove " +
+                            lock + " and try again",
+                        std::error_code(EEXIST, std::system_category()));
+    }
+    FileDescriptor owned(fd);
+    slot_ = register_cleanup(lock);
+    lock_ = lock;
+    std::string pid = std::to_string(::getpid()) + "\n";
+    int error = write_all(fd, pid);
+    if (error == 0) error = owned.close();
+    if (error != 0) {
+      ::unlink(lock.c_str());
+      unregister_cleanup(slot_);
+      lock_.clear();
+      throw SystemError(lock, "cannot write the lock file", error);
+    }
+  }
+  {
+    std::lock_guard<std::mutex> guard(g_locks_mutex);
+    held_locks().insert(lock_);
+  }
+  remove_stale_temporaries(r.target.path);
+}
+
+FileLock::~FileLock() {
+  if (lock_.empty()) return;
+  {
+    std::lock_guard<std::mutex> guard(g_locks_mutex);
+    held_locks().erase(lock_);
+  }
+  SignalBlock block;
+  ::unlink(lock_.c_str());
+  unregister_cleanup(slot_);
+}
+
+void install_cleanup_on_signals() {
+  for (int s : kCleanupSignals) {
+    struct sigaction old {};
+    if (::sigaction(s, nullptr, &old) != 0) continue;
+    if (old.sa_handler == SIG_IGN) continue;  // nohup: stay immune
+    struct sigaction action {};
+    action.sa_handler = cleanup_and_reraise;
+    sigemptyset(&action.sa_mask);
+    for (int other : kCleanupSignals) sigaddset(&action.sa_mask, other);
+    ::sigaction(s, &action, nullptr);
   }
 }
 
-}  // namespace
+// --- descriptors ---------------------------------------------------------------
 
 FileDescriptor::~FileDescriptor() {
   if (owned_ && fd_ >= 0) ::close(fd_);
@@ -128,6 +555,8 @@ int FileDescriptor::close() {
   int fd = fd_;
   fd_ = -1;
   if (!owned_ || fd < 0) return 0;
+  // Linux closes the descriptor even when close() fails (EINTR too): never
+  // retry, but the error is the write's (NFS reports a full disk here).
   return ::close(fd) == 0 ? 0 : errno;
 }
 
@@ -143,46 +572,98 @@ int write_all(int fd, std::string_view data) {
   return 0;
 }
 
-std::string read_file(const std::string& path) {
-  if (path == "-") {
-    std::ostringstream buffer;
-    buffer << std::cin.rdbuf();
-    if (std::cin.bad()) throw SystemError("<stdin>", "cannot read", EIO);
-    return buffer.str();
-  }
-  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
-  struct stat info {};
-  if (::fstat(fd.get(), &info) != 0) throw SystemError(path, "cannot read file", errno);
-  if (S_ISDIR(info.st_mode)) {
-    throw InputError("is a directory; expected a file", Location{path, 0, 0});
-  }
-  // Sized up front: growing the string would hold two copies of a large log.
-  // Files whose size is unknown up front (pipes, /proc) are read to the end.
-  std::size_t expected = S_ISREG(info.st_mode) && info.st_size > 0
-                             ? static_cast<std::size_t>(info.st_size)
-                             : 0;
-  std::string content;
-  detail::reserve_on_huge_pages(content, expected);
-  if (!read_all(fd.get(), content, expected))
-    throw SystemError(path, "cannot read file", errno);
-  return content;
+CheckedOutputBuffer::CheckedOutputBuffer(int fd, std::string name)
+    : fd_(fd), name_(std::move(name)), buffer_(new char[kChunk]) {
+  setp(buffer_, buffer_ + kChunk);
 }
 
-void write_file_atomically(const std::string& path, std::string_view content) {
-  replace_file(path, [&](int fd) { return write_all(fd, content); });
+CheckedOutputBuffer::~CheckedOutputBuffer() {
+  (void)drain();
+  delete[] buffer_;
 }
 
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write) {
-  replace_file(path, [&](int fd) {
-    DescriptorBuffer buffer(fd);
-    std::ostream out(&buffer);
-    write(out);
-    out.flush();
-    if (buffer.error() != 0) return buffer.error();
-    return out ? 0 : EIO;
-  });
+int CheckedOutputBuffer::drain() noexcept {
+  if (pptr() != pbase()) used_ = true;
+  if (error_ == 0) {
+    error_ = write_all(
+        fd_, std::string_view(pbase(), static_cast<std::size_t>(pptr() - pbase())));
+  }
+  setp(buffer_, buffer_ + kChunk);
+  return error_;
+}
+
+void CheckedOutputBuffer::fail(int error) {
+  if (fd_ == STDOUT_FILENO) throw stdout_write_error(error);
+  throw SystemError(name_, "cannot write file", error);
+}
+
+CheckedOutputBuffer::int_type CheckedOutputBuffer::overflow(int_type c) {
+  if (int error = drain(); error != 0) fail(error);
+  if (c != traits_type::eof()) {
+    *pptr() = static_cast<char>(c);
+    pbump(1);
+  }
+  return traits_type::not_eof(c);
+}
+
+std::streamsize CheckedOutputBuffer::xsputn(const char* data, std::streamsize size) {
+  auto n = static_cast<std::size_t>(size);
+  if (n <= static_cast<std::size_t>(epptr() - pptr())) {
+    std::memcpy(pptr(), data, n);
+    pbump(static_cast<int>(n));
+    return size;
+  }
+  // Larger than the room left: what is buffered, then this, straight out.
+  if (int error = drain(); error != 0) fail(error);
+  if (n < kChunk) {
+    std::memcpy(pptr(), data, n);
+    pbump(static_cast<int>(n));
+    return size;
+  }
+  used_ = true;
+  if (error_ = write_all(fd_, std::string_view(data, n)); error_ != 0) fail(error_);
+  return size;
+}
+
+int CheckedOutputBuffer::sync() {
+  if (int error = drain(); error != 0) fail(error);
+  return 0;
+}
+
+SystemError stdout_write_error(int error) {
+  return SystemError("", "write error on standard output", error);
+}
+
+void install_checked_stdout() {
+  if (g_stdout != nullptr) return;
+  std::cout.flush();
+  // Never deleted: std::cout may be flushed after main returns.
+  g_stdout = new CheckedOutputBuffer(STDOUT_FILENO, "<stdout>");
+  // No exceptions(badbit) on std::cout: code that checks the stream itself
+  // (serve, emit) keeps working, and a failed write sets badbit as ever.
+  g_original_stdout = std::cout.rdbuf(g_stdout);
+}
+
+int finish_stdout() noexcept {
+  int error = 0;
+  bool used = false;
+  if (g_stdout != nullptr && std::cout.rdbuf() == g_stdout) {
+    error = g_stdout->drain();
+    used = g_stdout->used();
+    std::cout.rdbuf(g_original_stdout);
+    std::cout.clear();
+  } else {
+    // Someone replaced the buffer (sync_with_stdio(false) does): its state.
+    std::cout.flush();
+    used = true;
+    if (!std::cout) error = EIO;
+    std::cout.clear();
+  }
+  // The last chance to hear of a failed write (NFS reports it at close).
+  // Nothing written and no stdout at all (`precon ... >&-`) is no error.
+  if (::close(STDOUT_FILENO) != 0 && error == 0 && !(errno == EBADF && !used))
+    error = errno;
+  return error;
 }
 
 }  // namespace precon

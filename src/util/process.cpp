@@ -7,8 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 #include "precon/util/error.hpp"
@@ -82,8 +85,10 @@ void set_nonblocking(int fd) { ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NON
 
 // Feeds stdin and drains stdout and stderr together: a program that writes a
 // lot before reading all its input would otherwise deadlock with us.
+// With a timeout, gives up (result.timed_out) once `deadline` has passed.
 void exchange(Pipe& in, Pipe& out, Pipe& err, std::string_view input,
-              ProcessResult& result) {
+              ProcessResult& result, std::chrono::milliseconds timeout,
+              std::chrono::steady_clock::time_point deadline) {
   SigpipeBlock no_sigpipe;
   set_nonblocking(in.write_end());
   std::size_t written = 0;
@@ -96,10 +101,22 @@ void exchange(Pipe& in, Pipe& out, Pipe& err, std::string_view input,
     if (err.read_end() >= 0) fds[count++] = {err.read_end(), POLLIN, 0};
     if (in.write_end() >= 0) fds[count++] = {in.write_end(), POLLOUT, 0};
     if (count == 0) break;
-    if (::poll(fds.data(), count, -1) < 0) {
+    int wait_ms = -1;
+    if (timeout != kNoTimeout) {
+      auto left = std::chrono::ceil<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) {
+        result.timed_out = true;
+        return;
+      }
+      wait_ms = static_cast<int>(std::min<std::int64_t>(left.count(), 1 << 30));
+    }
+    int ready = ::poll(fds.data(), count, wait_ms);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       throw SystemError("poll", "cannot wait for a helper program", errno);
     }
+    if (ready == 0) continue;  // the deadline, checked above
     for (nfds_t i = 0; i < count; ++i) {
       if (fds[i].revents == 0) continue;
       int fd = fds[i].fd;
@@ -129,8 +146,10 @@ void exchange(Pipe& in, Pipe& out, Pipe& err, std::string_view input,
 
 }  // namespace
 
-ProcessResult run_process(const std::vector<std::string>& argv, std::string_view input) {
+ProcessResult run_process(const std::vector<std::string>& argv, std::string_view input,
+                          std::chrono::milliseconds timeout) {
   if (argv.empty()) throw InternalError("run_process: no program given");
+  auto deadline = std::chrono::steady_clock::now() + timeout;
   Pipe in;
   Pipe out;
   Pipe err;
@@ -146,9 +165,17 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
 
+  // A process group of its own: a timeout kills what it started too (a
+  // shell script's children would otherwise live on, holding our pipes).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+
   pid_t pid = 0;
-  int spawned = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  int spawned = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (spawned != 0) {
     throw SystemError(argv[0], "cannot run", spawned);
   }
@@ -160,13 +187,14 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
 
   ProcessResult result;
   try {
-    exchange(in, out, err, input, result);
+    exchange(in, out, err, input, result, timeout, deadline);
   } catch (...) {
-    ::kill(pid, SIGKILL);
+    ::kill(-pid, SIGKILL);
     int ignored = 0;
     ::waitpid(pid, &ignored, 0);
     throw;
   }
+  if (result.timed_out) ::kill(-pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw SystemError(argv[0], "cannot wait for the program", errno);
@@ -177,6 +205,23 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
     result.signal = WTERMSIG(status);
   }
   return result;
+}
+
+std::chrono::milliseconds seconds_from_environment(const char* name,
+                                                   std::chrono::milliseconds fallback) {
+  const char* text = std::getenv(name);
+  if (text == nullptr || *text == '\0') return fallback;
+  char* end = nullptr;
+  errno = 0;
+  double seconds = std::strtod(text, &end);
+  if (*end != '\0' || errno != 0 || !(seconds > 0) || seconds > 1e6) {
+    throw InputError(std::string(name) +
+                     ": expected a number of seconds above 0 (at most "
+                     "1000000), got '" +
+                     text + "'");
+  }
+  return std::chrono::milliseconds(
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(seconds * 1000)));
 }
 
 }  // namespace precon

@@ -33,6 +33,61 @@ std::string plural(std::size_t n, std::string_view word) {
   return out;
 }
 
+namespace {
+
+// Bytes in the valid UTF-8 sequence at text[i] that is not a control
+// character; 0 when it is not one.
+std::size_t printable_length(std::string_view text, std::size_t i) {
+  auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  unsigned char c = byte(i);
+  if (c < 0x80) return c >= 0x20 && c != 0x7F ? 1 : 0;
+  std::size_t length = (c & 0xE0) == 0xC0   ? 2
+                       : (c & 0xF0) == 0xE0 ? 3
+                       : (c & 0xF8) == 0xF0 ? 4
+                                            : 0;
+  if (length == 0 || i + length > text.size()) return 0;
+  unsigned int code = c & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (byte(i + k) & 0x3F);
+  }
+  static constexpr unsigned int kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (code < kMin[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+    return 0;
+  if (code >= 0x80 && code < 0xA0) return 0;  // C1 controls
+  return length;
+}
+
+void append_escaped(std::string& out, unsigned char c) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  out += "\\x";
+  out += kHex[c >> 4];
+  out += kHex[c & 0xF];
+}
+
+}  // namespace
+
+std::string printable(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t length = printable_length(text, i);
+    if (length == 0) {
+      append_escaped(out, static_cast<unsigned char>(text[i]));
+      ++i;
+    } else {
+      out.append(text.substr(i, length));
+      i += length;
+    }
+  }
+  return out;
+}
+
+std::string character_at(std::string_view text, std::size_t pos) {
+  if (pos >= text.size()) return "";
+  std::size_t length = printable_length(text, pos);
+  return printable(text.substr(pos, length == 0 ? 1 : length));
+}
+
 std::string percent(std::int64_t k, std::int64_t n) {
   if (n == 0) return "0%";
   return std::to_string((200 * k + n) / (2 * n)) + "%";

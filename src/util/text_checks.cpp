@@ -1,16 +1,27 @@
 #include "util/text_checks.hpp"
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <vector>
 
 #include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon::detail {
 namespace {
 
 constexpr int kMaxFlowDepth = 200;
 constexpr std::size_t kMaxBlockIndent = 2000;
-constexpr int kMaxLineBytes = 1 << 20;
 
 // Length of the UTF-8 sequence starting at text[i], or 0 if it is invalid.
 std::size_t utf8_length(std::string_view text, std::size_t i) {
@@ -52,33 +63,42 @@ bool is_plain_word(std::string_view text, std::size_t i) {
   std::uint64_t word = 0;
   std::memcpy(&word, text.data() + i, 8);
   return (word & kHigh) == 0 && !has_zero_byte(word) &&
-         !has_zero_byte(word ^ (kLow * static_cast<unsigned char>('\n')));
+         !has_zero_byte(word ^ (kLow * static_cast<unsigned char>('\n'))) &&
+         !has_zero_byte(word ^ (kLow * static_cast<unsigned char>('\r')));
 }
 
 }  // namespace
 
-std::size_t check_text(std::string_view text, const std::string& file) {
+std::size_t check_text(std::string_view text, const std::string& file,
+                       std::size_t max_line_bytes) {
   int line = 1;
-  int column = 1;
+  // Counted in 64 bits: a model file's line may pass 2^31 bytes.
+  std::size_t column = 1;
+  auto at = [&] {
+    return Location{
+        file, line,
+        static_cast<int>(std::min<std::size_t>(
+            column, static_cast<std::size_t>(std::numeric_limits<int>::max())))};
+  };
   for (std::size_t i = 0; i < text.size();) {
-    if (column + 8 <= kMaxLineBytes && is_plain_word(text, i)) {
+    if (column + 8 <= max_line_bytes && is_plain_word(text, i)) {
       column += 8;
       i += 8;
       continue;
     }
     if (text[i] == '\0') {
-      throw InputError("binary data (a NUL byte): expected a text file",
-                       Location{file, line, column});
+      throw InputError("binary data (a NUL byte): expected a text file", at());
     }
     std::size_t length = utf8_length(text, i);
-    if (length == 0) throw InputError("invalid UTF-8", Location{file, line, column});
-    if (text[i] == '\n') {
+    if (length == 0) throw InputError("invalid UTF-8", at());
+    // A CR alone ends a line too (old Mac files), as for_each_line reads it.
+    if (text[i] == '\n' ||
+        (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) {
       ++line;
       column = 1;
-    } else if (++column > kMaxLineBytes) {
+    } else if (++column > max_line_bytes) {
       throw InputError(
-          "line longer than 1 MiB: expected one demonstration or setting per line",
-          Location{file, line, column});
+          "line longer than 1 MiB: expected one demonstration or setting per line", at());
     }
     i += length;
   }
@@ -150,22 +170,202 @@ void check_nesting(std::string_view text, const std::string& file) {
   }
 }
 
-void for_each_demonstration_line(std::string_view text, const std::string& file,
-                                 const std::function<bool(std::string_view, int)>& line) {
-  bool any = false;
+namespace {
+
+// The size of a node as a reader walking it sees it: aliases counted as
+// copies of what they name. Saturates instead of wrapping: nested aliases
+// grow it exponentially.
+struct Extent {
+  std::size_t nodes = 0;
+  std::size_t bytes = 0;
+
+  void add(const Extent& other) {
+    constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max();
+    nodes = other.nodes > kMax - nodes ? kMax : nodes + other.nodes;
+    bytes = other.bytes > kMax - bytes ? kMax : bytes + other.bytes;
+  }
+};
+
+class StructureCheck : public YAML::EventHandler {
+ public:
+  StructureCheck(const std::string& file, std::size_t text_bytes)
+      : file_(file), max_bytes_(kMaxAliasBytes + text_bytes) {}
+
+  void OnDocumentStart(const YAML::Mark& /*mark*/) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    leaf(mark, anchor, Extent{1, 0}, nullptr);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    auto it = anchors_.find(anchor);
+    Extent extent = it == anchors_.end() ? Extent{1, 0} : it->second;
+    // What the alias adds beyond the one node it is in the text.
+    aliased_.add(extent);
+    if (aliased_.nodes > kMaxAliasNodes + literal_nodes_ || aliased_.bytes > max_bytes_) {
+      fail(mark, "YAML aliases expand to more than " + std::to_string(kMaxAliasNodes) +
+                     " nodes or " + std::to_string(kMaxAliasBytes >> 20) +
+                     " MiB beyond the file itself; write the content out instead of "
+                     "repeating it with aliases");
+    }
+    key_or_value(mark, nullptr);
+    add_to_parent(extent);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t anchor,
+                const std::string& value) override {
+    leaf(mark, anchor, Extent{1, value.size()}, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                       YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value /*style*/) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/,
+                  YAML::anchor_t anchor, YAML::EmitterStyle::value /*style*/) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor = 0;
+    bool is_map = false;
+    std::size_t children = 0;
+    Extent extent{1, 0};
+    std::set<std::string> keys;
+    std::string last_key;  // of a mapping: its latest scalar key
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
+    throw InputError(message, Location{file_, mark.line + 1, mark.column + 1});
+  }
+
+  // A mapping's children alternate key, value: a scalar key seen before in
+  // the same mapping is an error (yaml-cpp keeps one of them silently).
+  void key_or_value(const YAML::Mark& mark, const std::string* scalar) {
+    if (open_.empty()) return;
+    Open& top = open_.back();
+    bool is_key = top.is_map && top.children % 2 == 0;
+    ++top.children;
+    if (is_key && scalar != nullptr && !top.keys.insert(*scalar).second) {
+      // The catalogue's own words for its keys, the behavior IDs.
+      if (open_.size() == 2 && open_.front().last_key == "behaviors")
+        fail(mark, "behavior '" + printable(*scalar) + "' is declared twice");
+      fail(mark, "duplicate key '" + printable(*scalar) + "' in this mapping");
+    }
+    if (is_key) top.last_key = scalar != nullptr ? *scalar : std::string();
+  }
+
+  void add_to_parent(const Extent& extent) {
+    if (!open_.empty()) open_.back().extent.add(extent);
+  }
+
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const Extent& extent,
+            const std::string* scalar) {
+    ++literal_nodes_;
+    key_or_value(mark, scalar);
+    if (anchor != 0) anchors_[anchor] = extent;
+    add_to_parent(extent);
+  }
+
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool is_map) {
+    ++literal_nodes_;
+    key_or_value(mark, nullptr);
+    open_.push_back(Open{anchor, is_map, 0, Extent{1, 0}, {}, {}});
+  }
+
+  void close() {
+    Open done = std::move(open_.back());
+    open_.pop_back();
+    if (done.anchor != 0) anchors_[done.anchor] = done.extent;
+    add_to_parent(done.extent);
+  }
+
+  const std::string& file_;
+  std::size_t max_bytes_;
+  std::size_t literal_nodes_ = 0;
+  Extent aliased_;
+  std::map<YAML::anchor_t, Extent> anchors_;
+  std::vector<Open> open_;
+};
+
+}  // namespace
+
+void check_yaml_structure(std::string_view text, const std::string& file) {
+  std::istringstream in{std::string(text)};
+  try {
+    YAML::Parser parser(in);
+    StructureCheck check(file, text.size());
+    if (!parser.HandleNextDocument(check)) return;
+    // A second document would be ignored by the reader without a word.
+    struct Start : YAML::EventHandler {
+      std::optional<YAML::Mark> at;
+      void OnDocumentStart(const YAML::Mark& mark) override {
+        if (!at) at = mark;
+      }
+      void OnDocumentEnd() override {}
+      void OnNull(const YAML::Mark& mark, YAML::anchor_t) override {
+        OnDocumentStart(mark);
+      }
+      void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+        OnDocumentStart(mark);
+      }
+      void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                    const std::string&) override {
+        OnDocumentStart(mark);
+      }
+      void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                           YAML::EmitterStyle::value) override {
+        OnDocumentStart(mark);
+      }
+      void OnSequenceEnd() override {}
+      void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                      YAML::EmitterStyle::value) override {
+        OnDocumentStart(mark);
+      }
+      void OnMapEnd() override {}
+    };
+    Start second;
+    if (parser.HandleNextDocument(second)) {
+      YAML::Mark at = second.at.value_or(YAML::Mark());
+      throw InputError("a second YAML document: expected one task per file",
+                       Location{file, at.line + 1, at.column + 1});
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError("invalid YAML: " + e.msg,
+                     Location{file, e.mark.line + 1, e.mark.column + 1});
+  }
+}
+
+std::string_view without_bom(std::string_view text) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  return text.starts_with(kBom) ? text.substr(kBom.size()) : text;
+}
+
+void for_each_line(std::string_view text,
+                   const std::function<void(std::string_view, int)>& line) {
+  text = without_bom(text);
   int line_number = 0;
   std::size_t begin = 0;
   while (begin <= text.size()) {
-    std::size_t end = text.find('\n', begin);
+    std::size_t end = text.find_first_of("\r\n", begin);
     if (end == std::string_view::npos) end = text.size();
-    std::string_view content = text.substr(begin, end - begin);
-    ++line_number;
+    line(text.substr(begin, end - begin), ++line_number);
+    if (end == text.size()) break;
+    // CR LF is one line end; CR alone or LF alone is one too.
+    begin = end +
+            (text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n' ? 2 : 1);
+  }
+}
+
+void for_each_demonstration_line(std::string_view text, const std::string& file,
+                                 const std::function<bool(std::string_view, int)>& line) {
+  bool any = false;
+  for_each_line(text, [&](std::string_view content, int line_number) {
     if (auto hash = content.find('#'); hash != std::string_view::npos)
       content = content.substr(0, hash);
     if (line(content, line_number)) any = true;
-    if (end == text.size()) break;
-    begin = end + 1;
-  }
+  });
   if (!any) {
     throw InputError(
         "no demonstrations: expected one demonstration per line, such as "

@@ -1,5 +1,5 @@
 # The thesis's chapter 3 example ch3-precondition-graphs (Section 3.3, 3.4 (Figures 3.1-3.3)), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/ch3-precondition-graphs.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/ch3-precondition-graphs.yaml
 name: "Chapter 3: precondition graphs"
 demonstrations:
   - a b c d

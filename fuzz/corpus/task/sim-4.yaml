@@ -1,5 +1,5 @@
 # The thesis's simulation scenario sim-4 (Section 4.1.4), from
-# ../shared/thesis/scenarios.yaml. Run it: precon run examples/thesis/sim-4.yaml
+# Browne & Nicolescu (2012). Run it: precon run examples/thesis/sim-4.yaml
 name: "cookie dough, simulation scenario 4"
 behaviors:                 # Table 4.1
   Su:  {name: Add Sugar, amounts: [0.5], unit: cup}

@@ -95,6 +95,29 @@ class Session {
   [[nodiscard]] const Model& model() const { return *model_; }
   [[nodiscard]] std::uint64_t seed() const { return seed_; }
 
+  // What record() may change, kept to undo it (serve's rollback of a
+  // rejected request). The steps, warnings and history only grow, so their
+  // lengths are kept, not their contents: a checkpoint costs what the
+  // cursor and the options cost, never what the session's length does.
+  class Checkpoint {
+   private:
+    friend class Session;
+    Checkpoint(const Session& session);
+    std::size_t history_size_;
+    std::size_t steps_size_;
+    std::size_t warnings_size_;
+    std::optional<UnitProgress> in_progress_;
+    Outcome outcome_;
+    std::optional<Divergence> divergence_;
+    PolicyCursor cursor_;
+    TieBreak tie_;
+    std::vector<Option> options_;
+  };
+  [[nodiscard]] Checkpoint checkpoint() const { return Checkpoint(*this); }
+  // Puts the session back as it was at `checkpoint`, which must have been
+  // taken of this session, with only record() called since.
+  void restore(Checkpoint checkpoint);
+
  private:
   [[nodiscard]] bool continues(const MemberRef& where) const;
   [[nodiscard]] std::string chain(UnitId unit) const;

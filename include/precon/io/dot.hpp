@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "precon/learn/model.hpp"
+#include "precon/learn/precondition_graph.hpp"
 
 namespace precon {
 
@@ -15,6 +16,33 @@ struct DotOptions {
   std::string id_prefix;
   // graph_dot: draw the unit's title (ID, names, support) above the graph.
   bool title = true;
+  // Draw a legend of the shapes, colours and labels beside the graphs (for a
+  // picture on its own: `graph --format svg`).
+  bool legend = false;
+};
+
+// How the nodes of a model's precondition graphs are labelled
+// (docs/visualization.md). The thesis's "c3_1" (c at level 3, a final state
+// once) when it cannot be misread: every unit ID ends in a letter and none is
+// NULL. Otherwise, for every graph of the model, the ID and the level are
+// separated by ':', which no ID contains ("b12:1", "b12:1_2"), so that b12 at
+// level 1 and b1 at level 21 differ.
+class NodeLabels {
+ public:
+  explicit NodeLabels(const std::vector<Unit>& units);
+  [[nodiscard]] bool thesis() const { return thesis_; }
+  // The label of one node ("c3_1"; the root: its unit's ID; "NULL1_2").
+  [[nodiscard]] std::string operator()(const GraphNode& node) const;
+  // What the NULL node is called: "NULL", or "(none)" if a unit is NULL.
+  [[nodiscard]] const std::string& null_name() const { return null_name_; }
+  // A label made of these parts, in this model's notation.
+  [[nodiscard]] std::string compose(const std::string& id, std::size_t level,
+                                    std::size_t final_count) const;
+
+ private:
+  const std::vector<Unit>* units_;
+  bool thesis_ = true;
+  std::string null_name_ = "NULL";
 };
 
 // One unit's precondition graph as a DOT digraph: the root on top, one rank

@@ -26,6 +26,9 @@ void add_removed_json(nlohmann::json& out, const Model& model);
 [[nodiscard]] nlohmann::json learned_json(const Model& model);
 // {"behavior": "F", "amount": 2, "actor": "robot"}
 [[nodiscard]] nlohmann::json step_json(const ExecutedStep& step);
+// {"step", "message"}: "step" counts from 1, as every step number in
+// precon's JSON does (the first step is step 1; docs/formats.md).
+[[nodiscard]] nlohmann::json divergence_json(const Divergence& divergence);
 // {"outcome", "steps", "warnings", "divergence"?}
 [[nodiscard]] nlohmann::json execution_json(const SessionState& state);
 

@@ -19,6 +19,10 @@ inline constexpr int kModelFormatVersion = 3;
 
 // TASK|MODEL: a model file (.json, or text starting with '{') or a task file.
 [[nodiscard]] std::shared_ptr<const Model> load_source(const std::string& path);
+// The same for the text of the file at `path`, already read (a command that
+// needs the text again, e.g. for a scene, reads the file once).
+[[nodiscard]] std::shared_ptr<const Model> load_source_text(std::string_view text,
+                                                            const std::string& path);
 
 namespace detail {
 // The checksum a model file's text should carry (for tests and tools).

@@ -76,10 +76,12 @@ class ServeSession {
   // A fresh session with the given seed, same model and policy.
   void reset(std::uint64_t seed);
 
-  // The session, to change it. During a request, the first such call keeps a
-  // copy of the session as it was, which the dispatcher puts back if the
-  // request is rejected; an op that only reads asks through a const
-  // ServeSession (std::as_const) and costs no copy.
+  // The session, to change it with record() (or replace it with reset()).
+  // During a request, the first such call keeps a checkpoint of the session
+  // (Session::Checkpoint: what record() may change, not the steps so far),
+  // which the dispatcher restores if the request is rejected: the cost of a
+  // rollback does not grow with the session. An op that only reads asks
+  // through a const ServeSession (std::as_const) and costs nothing.
   [[nodiscard]] Session& session();
   [[nodiscard]] const Session& session() const { return session_; }
   [[nodiscard]] const Model& model() const { return *model_; }
@@ -102,7 +104,13 @@ class ServeSession {
   Session session_;
   std::map<std::string, OpHandler> ops_;
   bool in_request_ = false;
-  std::optional<Session> before_request_;
+  // The rollback of the request in progress: the session before reset()
+  // replaced it (moved, not copied), and a checkpoint of the one record()
+  // changed first.
+  std::optional<Session> replaced_;
+  std::optional<Session::Checkpoint> checkpoint_;
+  void roll_back();
+  void forget_rollback();
   std::shared_ptr<const ConstraintOptions> options_;
   std::unique_ptr<Constraints> constraints_;  // the generalize checker's
   std::unique_ptr<Checker> checkers_[2];      // by Mode

@@ -2,6 +2,7 @@
 // "add one cup of flour twice", not a quarter cup eight times).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "precon/task/amount.hpp"
@@ -21,5 +22,11 @@ struct Decomposition {
 // Throws Error when the amounts are too fine to search exactly.
 [[nodiscard]] Decomposition decompose(const Amount& target,
                                       const std::vector<Amount>& allowed);
+
+// decompose(target, allowed).parts.front(), or nullopt when there are no
+// parts; without listing the parts, so its cost does not grow with the
+// number of steps (a session asks it once per step of a long repeat).
+[[nodiscard]] std::optional<Amount> first_part(const Amount& target,
+                                               const std::vector<Amount>& allowed);
 
 }  // namespace precon

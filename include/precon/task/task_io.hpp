@@ -8,8 +8,14 @@
 
 namespace precon {
 
+// What a task is read for: learning needs its demonstrations; sensing
+// (segment, learn --tracks) only its catalogue and scene, so there a task
+// with a 'scene:' may leave 'demonstrations' out (docs/sensing.md).
+enum class TaskUse { learning, sensing };
+
 // Parses a YAML task file (see docs/formats.md). `file` names it in errors.
-[[nodiscard]] Task parse_task_yaml(std::string_view text, const std::string& file);
+[[nodiscard]] Task parse_task_yaml(std::string_view text, const std::string& file,
+                                   TaskUse use = TaskUse::learning);
 
 // Parses plain text: one demonstration per line, '#' starts a comment.
 [[nodiscard]] Task parse_task_text(std::string_view text, const std::string& file);
@@ -21,5 +27,9 @@ namespace precon {
 // plain text. The result is validated.
 [[nodiscard]] Task load_task(const std::string& path);
 [[nodiscard]] Task parse_task(std::string_view text, const std::string& file);
+
+// The task of the sensing commands: a YAML task file (TaskUse::sensing). A
+// model file or a plain-text task is refused with what is needed.
+[[nodiscard]] Task load_sensing_task(const std::string& path);
 
 }  // namespace precon

@@ -14,6 +14,7 @@
 
 #include "precon/task/amount.hpp"
 #include "precon/task/task.hpp"
+#include "precon/util/progress.hpp"
 
 namespace precon {
 
@@ -72,9 +73,13 @@ class TaskGenerator {
 };
 
 // Plain text: one demonstration per line, after a '#' comment naming the options.
-void write_generated_text(const TaskGenerator& generator, std::ostream& out);
+// `progress`, when given, hears the demonstrations written so far, about
+// once per MiB of output.
+void write_generated_text(const TaskGenerator& generator, std::ostream& out,
+                          const ProgressCallback& progress = {});
 // A YAML task file with the catalogue (behaviors and their amounts).
-void write_generated_yaml(const TaskGenerator& generator, std::ostream& out);
+void write_generated_yaml(const TaskGenerator& generator, std::ostream& out,
+                          const ProgressCallback& progress = {});
 // The plain text as a string (for benchmarks and tests).
 [[nodiscard]] std::string generated_text(const TaskGenerator& generator);
 

@@ -19,6 +19,7 @@
 #include "precon/exec/session.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/amount.hpp"
+#include "precon/util/progress.hpp"
 
 namespace precon {
 
@@ -83,6 +84,7 @@ struct SimulationOptions {
   Amount partial_rate{1, 2};  // the chance a helper step is only part of a step
   HelperChoice helper_choice = HelperChoice::any;
   std::size_t max_steps = 10000;  // a guard; a trial cut off is "unfinished"
+  ProgressCallback on_progress;   // after each trial, with the trials done
 };
 
 // Parses a probability "0.25" or "1/4" in [0, 1]; throws Error naming `flag`.

@@ -52,6 +52,9 @@ class SystemError : public Error {
  public:
   // `doing` says what was tried ("cannot open", "cannot write").
   SystemError(std::string path, const std::string& doing, int error_number);
+  // A message that says more than "doing: the system's message" (a lock
+  // held by another writer): what() is "PATH: message".
+  SystemError(std::string path, std::string message, std::error_code code);
 
   [[nodiscard]] const std::error_code& code() const noexcept { return code_; }
   [[nodiscard]] const std::string& path() const noexcept { return where().file; }

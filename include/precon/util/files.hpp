@@ -1,29 +1,97 @@
-// Reading and writing whole files. A write goes to a temporary file in the
-// same directory that replaces the target only once all of it is written and
-// flushed to disk, so a failed or interrupted write leaves the old file as
-// it was.
+// Reading and writing whole files, as safely as git writes its index
+// (docs/robustness.md, "Files"):
+//   - a write goes to a temporary file beside the target (an unpredictable
+//     name, created exclusively, never through a symbolic link), flushed to
+//     disk, renamed over the target, and the folder flushed too: a failed or
+//     interrupted write leaves the old file whole, a finished one survives a
+//     crash;
+//   - while it writes, precon holds TARGET.lock (created with O_EXCL), so
+//     that two writers of one file fail clearly instead of losing one's work;
+//   - SIGINT, SIGTERM and SIGHUP remove the temporary file and the lock;
+//   - the replaced file keeps its mode (and owner, where the system allows);
+//   - "-" is standard output; a FIFO or a character device (/dev/null) is
+//     written through, never replaced; a symbolic link is followed and its
+//     final target replaced (the link stays);
+//   - every input is at most input_limit() bytes.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
+#include <streambuf>
 #include <string>
 #include <string_view>
 
 namespace precon {
 
-// A file's bytes; "-" is standard input. A directory, or anything else that
-// is not a regular file or a stream, is an InputError naming the path; a
-// failing system call is a SystemError.
+class SystemError;
+
+// The most bytes one input may have: 1 GiB, or PRECON_MAX_INPUT_BYTES from
+// the environment, or what set_input_limit() said last. A larger input is an
+// InputError naming it (exit 2), found before it is held in memory.
+[[nodiscard]] std::uint64_t input_limit();
+void set_input_limit(std::uint64_t bytes);
+// "1048576", "64K", "512M", "2G", "1T" (powers of 1024) from 1 byte up:
+// nullopt when it is not such a size.
+[[nodiscard]] std::optional<std::uint64_t> parse_byte_size(std::string_view text);
+// The error for `name` (a file, "<stdin>") past the limit.
+[[noreturn]] void throw_input_too_large(const std::string& name);
+
+// A file's bytes; "-" is standard input. A directory (also as stdin) is an
+// InputError naming the path ("is a directory; expected a file"); more than
+// input_limit() bytes is an InputError; a failing system call is a
+// SystemError.
 [[nodiscard]] std::string read_file(const std::string& path);
 
-// Replaces `path` with `content`, atomically (see above). Throws SystemError
-// with the path and the system's reason when any step fails.
+// Replaces `path` with `content`, atomically and durably (see above). Throws
+// SystemError with the path and the system's reason when any step fails, and
+// an InputError for a target that cannot be written as a file (a directory, a
+// block device, a socket).
 void write_file_atomically(const std::string& path, std::string_view content);
 
 // The same, for content written piece by piece into a stream (a generated
-// log that should never sit whole in memory). A stream error is a failure.
+// log that should never sit whole in memory). The stream throws the
+// SystemError of the first failed write, which ends `write` at once.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
+
+// Where a write to `path` goes.
+enum class OutputKind {
+  standard_output,  // "-"
+  replaced,         // a regular file, or none yet: replaced atomically
+  written_through,  // a FIFO or a character device: opened and written
+};
+struct OutputTarget {
+  OutputKind kind = OutputKind::replaced;
+  std::string path;  // with symbolic links followed to the final target
+};
+[[nodiscard]] OutputTarget resolve_output(const std::string& path);
+
+// TARGET.lock beside the (resolved) target of `path`, held from construction
+// to destruction: what makes a read-modify-write (`learn M --add X -o M`)
+// safe against a second writer. A lock held by another process is a
+// SystemError naming the lock file and what to do if it is stale. Taking it
+// also removes temporary files of the target left by a writer that was
+// killed (they cannot be in use: their writer held this lock), saying so on
+// stderr. write_file_atomically takes it unless this process holds it. For
+// standard output and written-through targets it does nothing.
+class FileLock {
+ public:
+  explicit FileLock(const std::string& path);
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  ~FileLock();
+
+ private:
+  std::string lock_;  // empty: nothing to release
+  int slot_ = -1;     // its entry in the signal cleanup registry
+};
+
+// Installs handlers of SIGINT, SIGTERM and SIGHUP (unless ignored) that
+// remove the temporary files and locks being written, then end the program
+// with the same signal. Call once at start-up; async-signal-safe inside.
+void install_cleanup_on_signals();
 
 // Owns a file descriptor: closes it when it goes out of scope, on the error
 // paths too. One made with `owned` false (standard input, say) is only used.
@@ -45,5 +113,47 @@ class FileDescriptor {
 // Writes all of `data` to `fd`, through short writes and interruptions:
 // 0, or the errno of the failure.
 [[nodiscard]] int write_all(int fd, std::string_view data);
+
+// A stream buffer over a descriptor whose every write is checked: the first
+// failure throws (SystemError for `name` and "cannot write file", or for
+// standard output stdout_write_error), and an ostream with
+// exceptions(badbit) passes that on to its writer. Flushes on sync().
+class CheckedOutputBuffer : public std::streambuf {
+ public:
+  CheckedOutputBuffer(int fd, std::string name);
+  CheckedOutputBuffer(const CheckedOutputBuffer&) = delete;
+  CheckedOutputBuffer& operator=(const CheckedOutputBuffer&) = delete;
+  ~CheckedOutputBuffer() override;
+  // Writes what is buffered: 0, or the errno of the failure (no throw).
+  int drain() noexcept;
+  // Whether anything was ever written (or tried).
+  [[nodiscard]] bool used() const { return used_; }
+
+ protected:
+  int_type overflow(int_type c) override;
+  std::streamsize xsputn(const char* data, std::streamsize size) override;
+  int sync() override;
+
+ private:
+  [[noreturn]] void fail(int error);
+  int fd_;
+  std::string name_;
+  int error_ = 0;
+  bool used_ = false;
+  char* buffer_;
+};
+
+// "write error on standard output: REASON" (exit 2): the one message for a
+// failed write to stdout, from any command.
+[[nodiscard]] SystemError stdout_write_error(int error);
+
+// Makes std::cout write through a CheckedOutputBuffer on descriptor 1 (a
+// failed write sets its badbit, as any stream's, and is remembered), and
+// finish_stdout() flush and close it: 0, or the errno of the first failure
+// (close()'s included). Nothing written and a closed stdout is no failure.
+// A long stream to stdout (generate) goes through write_file_atomically("-",
+// ...), whose stream throws at the first failed write.
+void install_checked_stdout();
+[[nodiscard]] int finish_stdout() noexcept;
 
 }  // namespace precon

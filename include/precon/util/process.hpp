@@ -2,6 +2,7 @@
 // passed as they are, so no user text is ever interpreted by /bin/sh.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,16 +10,30 @@
 namespace precon {
 
 struct ProcessResult {
-  int exit_code = -1;  // -1 when the program was killed by a signal
-  int signal = 0;      // the signal that ended it, 0 if it exited
-  std::string out;     // everything it wrote to stdout
-  std::string err;     // everything it wrote to stderr
+  int exit_code = -1;      // -1 when the program was killed by a signal
+  int signal = 0;          // the signal that ended it, 0 if it exited
+  std::string out;         // everything it wrote to stdout
+  std::string err;         // everything it wrote to stderr
+  bool timed_out = false;  // it ran past the timeout and was killed
 };
+
+// No timeout: wait as long as the program runs.
+inline constexpr std::chrono::milliseconds kNoTimeout{0};
 
 // Runs argv[0] (looked up in PATH when it has no '/') with `input` on its
 // stdin, and collects stdout and stderr. Throws SystemError when the program cannot
 // be started (not installed); a program that runs and fails is a result.
+// With a `timeout`, a program still running after it is killed (SIGKILL, with
+// everything it started: it runs in a process group of its own) and the
+// result says timed_out.
 [[nodiscard]] ProcessResult run_process(const std::vector<std::string>& argv,
-                                        std::string_view input);
+                                        std::string_view input,
+                                        std::chrono::milliseconds timeout = kNoTimeout);
+
+// A duration in seconds (a number above 0 such as "60" or "0.5") from the
+// environment variable `name`, or `fallback` when it is unset. Any other
+// value is an InputError naming the variable.
+[[nodiscard]] std::chrono::milliseconds seconds_from_environment(
+    const char* name, std::chrono::milliseconds fallback);
 
 }  // namespace precon

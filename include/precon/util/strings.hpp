@@ -34,6 +34,13 @@ template <typename Enum>
 
 // Rounded percentage of k/n in integers (no floating point): "67%"; "0%"
 // when n is 0.
+// `text` made safe to quote in a one-line message: whole UTF-8 characters
+// as they are, control characters and bytes that are not UTF-8 as \xNN
+// (a terminal shows neither raw).
+[[nodiscard]] std::string printable(std::string_view text);
+// The character at text[pos] (all of its UTF-8 bytes), as printable() shows it.
+[[nodiscard]] std::string character_at(std::string_view text, std::size_t pos);
+
 [[nodiscard]] std::string percent(std::int64_t k, std::int64_t n);
 
 }  // namespace precon

@@ -49,3 +49,26 @@
 - {name: percent above 100, file: good.yaml, args: "generate --chains 101 -o {out}", exit: 2, error: "--chains: expected a whole number from 0 to 100"}
 - {name: hand speed near zero, file: good.yaml, args: "generate-tracks {} 'F(1)' --speed 1e-9 -o {out}", exit: 2, error: "--speed: expected a number in \\[0.01, 100\\]"}
 - {name: dwell of a year, file: good.yaml, args: "generate-tracks {} 'F(1)' --dwell 3e7 -o {out}", exit: 2, error: "--dwell: expected a number in \\[0, 600\\]"}
+# Sensing takes a YAML task with a scene, whose demonstrations may be left
+# out; everything else needs them (issue 20, item 18).
+- {name: model file as sensing task, file: model-edited.json, args: "segment {} --task {}", exit: 2, error: "model-edited\\.json: this is a model file; sensing needs the YAML task \\(\\.yaml or \\.yml\\) with a 'scene:' block"}
+- {name: plain-text task for learn --tracks, file: plain-task.txt, args: "learn {} --tracks {} -o {out}", exit: 2, error: "plain-task\\.txt: this is a plain-text task; sensing needs the YAML task"}
+- {name: scene without demonstrations to run, file: scene-no-demonstrations.yaml, args: "run {}", exit: 2, error: "scene-no-demonstrations\\.yaml:1:1: the task has no 'demonstrations' list \\(its 'scene' is enough for segment and learn --tracks"}
+- {name: scene without demonstrations to learn, file: scene-no-demonstrations.yaml, args: "learn {} -o {out}", exit: 2, error: "scene-no-demonstrations\\.yaml:1:1: the task has no 'demonstrations' list \\(its 'scene'"}
+# Bounded cost and consistent input rules (issue 20, items 7 and 14).
+- {name: YAML aliases expand past the budget, file: yaml-billion-laughs.yaml, args: "learn {} -o {out}", exit: 2, error: 'yaml-billion-laughs\.yaml:3367:5: YAML aliases expand to more than 100000 nodes or 16 MiB'}
+- {name: YAML nested aliases, file: yaml-nested-aliases.yaml, args: "learn {} -o {out}", exit: 2, error: 'yaml-nested-aliases\.yaml:9:\d+: YAML aliases expand to more than'}
+- {name: YAML duplicate key, file: yaml-duplicate-key.yaml, args: "learn {} -o {out}", exit: 2, error: "yaml-duplicate-key\\.yaml:3:1: duplicate key 'threshold' in this mapping"}
+- {name: YAML second document, file: yaml-second-document.yaml, args: "learn {} -o {out}", exit: 2, error: 'yaml-second-document\.yaml:2:1: a second YAML document'}
+- {name: amounts a scalar, file: amounts-scalar.yaml, args: "learn {} -o {out}", exit: 2, error: 'amounts-scalar\.yaml:2:33: expected a non-empty list of amounts'}
+- {name: model version not whole, file: model-version-fraction.json, args: "run {}", exit: 2, error: 'model-version-fraction\.json: model format version must be a whole number, got 2\.9'}
+- {name: control character in a step, file: control-character.txt, args: "learn {} -o {out}", exit: 2, error: "control-character\\.txt:1:6: expected a behavior ID .*, found '\\\\x01'"}
+- {name: whole UTF-8 character in a message, file: utf8-character.txt, args: "learn {} -o {out}", exit: 2, error: "utf8-character\\.txt:1:6: expected a behavior ID .*, found 'é'"}
+# Inputs without end or of the wrong kind, and outputs that are no file
+# (issue 20, items 5 and 10; docs/robustness.md, "Files").
+- {name: directory as a model to extend, file: ., args: "learn {} --add {} -o {out}", exit: 2, error: 'bad/\.: is a directory; expected a file'}
+- {name: input past the limit, file: good.yaml, args: "--max-input-size 16 learn {} -o {out}", exit: 2, error: 'good\.yaml: larger than the input limit of 16 bytes \(raise it with --max-input-size or PRECON_MAX_INPUT_BYTES\)'}
+- {name: endless input, file: good.yaml, args: "--max-input-size 1M run /dev/zero", exit: 2, error: '^/dev/zero: larger than the input limit of 1 MiB'}
+- {name: endless file to check, file: good.yaml, args: "--max-input-size 1M check {} --file /dev/zero", exit: 2, error: '^/dev/zero: larger than the input limit of 1 MiB'}
+- {name: input limit of zero, file: good.yaml, args: "--max-input-size 0 run {}", exit: 2, error: "--max-input-size: expected a size in bytes such as 1048576, 512M or 2G, got '0'"}
+- {name: output onto a directory, file: good.yaml, args: "learn {} -o /", exit: 2, error: '^/: is a directory; expected a file'}

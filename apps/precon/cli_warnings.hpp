@@ -1,0 +1,25 @@
+// Warnings the commands print on stderr when what was asked cannot mean what
+// the user probably meant: the command still runs, and its output is the
+// same as without the warning.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string_view>
+
+#include "precon/exec/mode.hpp"
+#include "precon/learn/fwd.hpp"
+
+namespace precon::cli {
+
+// Prints "precon COMMAND: warning: TEXT" on stderr.
+void warn(std::string_view command, std::string_view text);
+
+// --order-support and --confidence shape the constraint model, which only
+// --mode generalize uses: given with imitate mode they change nothing.
+void warn_if_constraint_flags_unused(const CLI::App& command, Mode mode);
+
+// A model whose every behavior was dropped as irrelevant has nothing to do:
+// it runs as "done (0 steps)" and its constraints hold trivially.
+void warn_if_nothing_learned(std::string_view command, const Model& model);
+
+}  // namespace precon::cli

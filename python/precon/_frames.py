@@ -1,0 +1,206 @@
+"""Event logs as pandas DataFrames, with process mining's column names.
+
+``from_dataframe`` turns a log into a Task in one call into C++ (no Python
+loop over rows); ``Task.to_dataframe``, ``Model.to_dataframe`` and
+``Execution.to_dataframe`` give DataFrames back.
+"""
+
+import re
+from fractions import Fraction
+from typing import Any, Dict, Optional
+
+from . import _precon
+from ._errors import InputError
+
+CASE = "case:concept:name"
+ACTIVITY = "concept:name"
+TIMESTAMP = "time:timestamp"
+RESOURCE = "org:resource"
+
+_VALID_ID = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+_NOT_ID = re.compile(r"[^A-Za-z0-9_]")
+_INT64_MIN = -(2**63)
+
+
+def behavior_id(label: Any) -> str:
+    """The behavior ID an activity label becomes in ``from_dataframe``.
+
+    A label that is a valid ID (letters, digits and ``_``, starting with an
+    ASCII letter) stays as it is. Any other value is written with ``str()``,
+    every character other than those becomes ``_``, and an ``a`` is put in
+    front when it does not start with a letter: ``"register request"`` ->
+    ``"register_request"``, ``3`` -> ``"a3"``. The rule depends on the label
+    alone, so every shard of a log maps it the same way.
+    """
+    text = label if isinstance(label, str) else str(label)
+    if _VALID_ID.match(text):
+        return text
+    text = _NOT_ID.sub("_", text)
+    if not text or not ("A" <= text[0] <= "Z" or "a" <= text[0] <= "z"):
+        text = "a" + text
+    return text
+
+
+def _column(df, name: str, what: str) -> int:
+    if name not in df.columns:
+        raise InputError(
+            f"<dataframe>: no {what} column '{name}' (the frame has: "
+            f"{', '.join(map(str, df.columns))})",
+            f"no {what} column '{name}'", "<dataframe>")
+    return int(df.columns.get_loc(name)) + 1
+
+
+def _factorize(column):
+    """pandas.factorize(column, sort=False); for a column of Python strings
+    the same codes from C++, several times faster on large logs."""
+    import pandas as pd
+
+    if column.dtype == object:
+        done = _precon._factorize_strings(column.to_numpy())
+        if done is not None:
+            return done
+    return pd.factorize(column, sort=False)
+
+
+def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
+                   timestamp: Optional[str] = TIMESTAMP, amount: Optional[str] = None,
+                   *, catalogue: Optional[Dict[str, Any]] = None,
+                   threshold: Any = Fraction(1, 2), name: str = "") -> "_precon.Task":
+    """A Task from an event log in a pandas DataFrame, one row per step.
+
+    Column names follow process mining's conventions (XES, pm4py) and can all
+    be overridden:
+
+    - ``case``: which demonstration a row belongs to. Demonstrations are in
+      the order their case first appears in the rows.
+    - ``activity``: the behavior. Labels that are not behavior IDs are
+      mapped by :func:`behavior_id` (``"register request"`` ->
+      ``"register_request"``, ``3`` -> ``"a3"``); two labels that map to the
+      same ID are an InputError.
+    - ``timestamp``: the order within a case. Rows need not be sorted: each
+      case's rows are sorted by timestamp, **stably**, so rows with equal
+      timestamps keep their row order. Datetimes, integers and any other
+      ordered values work. When the frame has no column of the default name
+      ``"time:timestamp"`` (or ``timestamp=None``), the row order is the
+      order; a column named explicitly must exist.
+    - ``amount``: the amount of each step (int, Fraction, a string such as
+      ``"1/4"``, or a float only when exactly the decimal it prints as:
+      TypeError otherwise). None (the default): every step does 1.
+
+    ``catalogue``, ``threshold`` and ``name`` are as in :class:`Task`. A
+    missing value (NaN, None, NaT) is an InputError whose ``file`` is
+    ``"<dataframe>"``, ``line`` the row's position + 1 and ``column`` the
+    column's position + 1.
+
+    The rows are read as numpy arrays (``pandas.factorize``, or a
+    categorical's codes) and handed to C++ in one call: millions of rows a
+    second (docs/python.md).
+    """
+    import numpy as np
+    import pandas as pd
+
+    positions = {"case": _column(df, case, "case"),
+                 "activity": _column(df, activity, "activity"), "timestamp": 0, "amount": 0}
+    if timestamp is not None and timestamp not in df.columns and timestamp == TIMESTAMP:
+        timestamp = None
+    if timestamp is not None:
+        positions["timestamp"] = _column(df, timestamp, "timestamp")
+    if amount is not None:
+        positions["amount"] = _column(df, amount, "amount")
+
+    cases, _ = _factorize(df[case])
+    activities, labels = _factorize(df[activity])
+    ids = []
+    seen: Dict[str, Any] = {}
+    for label in labels.tolist() if hasattr(labels, "tolist") else list(labels):
+        bid = behavior_id(label)
+        if bid in seen:
+            raise InputError(
+                f"<dataframe>: activities {seen[bid]!r} and {label!r} are both behavior "
+                f"'{bid}'; rename one",
+                f"activities {seen[bid]!r} and {label!r} are both behavior '{bid}'",
+                "<dataframe>", None, positions["activity"])
+        seen[bid] = label
+        ids.append(bid)
+
+    times = None
+    missing_time = None
+    if timestamp is not None:
+        column = df[timestamp]
+        if pd.api.types.is_datetime64_any_dtype(column) or \
+                pd.api.types.is_timedelta64_dtype(column):
+            kind = "datetime64[ns]" if pd.api.types.is_datetime64_any_dtype(column) \
+                else "timedelta64[ns]"
+            values = column
+            if getattr(column.dtype, "tz", None) is not None:
+                values = column.dt.tz_convert("UTC").dt.tz_localize(None)
+            times = np.ascontiguousarray(values.to_numpy(kind).view(np.int64))
+            missing_time = _INT64_MIN
+        elif pd.api.types.is_integer_dtype(column) and not column.hasnans:
+            times = np.ascontiguousarray(column.to_numpy(np.int64))
+        else:
+            # Ranks keep the order of any comparable values (floats, strings).
+            times, _ = pd.factorize(column, sort=True)
+            missing_time = -1
+
+    amount_codes = None
+    amounts: list = []
+    if amount is not None:
+        amount_codes, uniques = pd.factorize(df[amount], sort=False)
+        amounts = uniques.tolist() if hasattr(uniques, "tolist") else list(uniques)
+
+    names = [str(case), str(activity), str(timestamp or ""), str(amount or "")]
+    order = [positions["case"], positions["activity"], positions["timestamp"],
+             positions["amount"]]
+    return _precon._task_from_codes(
+        np.ascontiguousarray(cases, dtype=np.int64), times, missing_time,
+        np.ascontiguousarray(activities, dtype=np.int64), ids,
+        None if amount_codes is None else np.ascontiguousarray(amount_codes, dtype=np.int64),
+        amounts, catalogue, threshold, name, names, order)
+
+
+def _log_frame(columns, case: str, activity: str, amount: str):
+    import numpy as np
+    import pandas as pd
+
+    symbols = columns["symbol"]
+    behaviors = np.asarray(columns["symbol_behavior"], dtype=np.int64)[symbols] \
+        if len(symbols) else np.zeros(0, dtype=np.int64)
+    amounts = np.empty(len(columns["symbol_amount"]), dtype=object)
+    amounts[:] = columns["symbol_amount"]
+    return pd.DataFrame({
+        case: columns["case"],
+        activity: pd.Categorical.from_codes(behaviors, categories=columns["behaviors"]),
+        amount: amounts[symbols],
+    })
+
+
+def task_to_dataframe(self, case: str = CASE, activity: str = ACTIVITY,
+                      amount: str = "amount"):
+    """The demonstrations as an event log: one row per step, in order.
+
+    Columns ``case`` (the demonstration's position, 0-based), ``activity``
+    (the behavior ID, categorical) and ``amount`` (fractions.Fraction).
+    ``precon.from_dataframe(df, amount="amount")`` reads it back into the
+    same task.
+    """
+    return _log_frame(self._log_columns(), case, activity, amount)
+
+
+def execution_to_dataframe(self, activity: str = ACTIVITY, amount: str = "amount",
+                           resource: str = RESOURCE):
+    """The steps done as a DataFrame, one row per step, in order.
+
+    Columns ``activity`` (behavior ID), ``amount`` (fractions.Fraction),
+    ``resource`` (who did it: "robot" or "helper", process mining's
+    ``org:resource``) and ``ignored`` (a step the model did not place).
+    """
+    import pandas as pd
+
+    steps = self.steps
+    return pd.DataFrame({
+        activity: [s.behavior for s in steps],
+        amount: pd.Series([s.amount for s in steps], dtype=object),
+        resource: [s.actor for s in steps],
+        "ignored": [s.ignored for s in steps],
+    })

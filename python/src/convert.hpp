@@ -1,0 +1,42 @@
+// Python values to precon's and back: exact amounts (fractions.Fraction), steps,
+// and precon's errors as the package's exceptions (precon/_errors.py).
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+#include "precon/exec/run.hpp"
+#include "precon/task/amount.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon::python {
+
+namespace py = pybind11;
+
+// An amount from a Python value: an int, a fractions.Fraction (any
+// numbers.Rational), a decimal.Decimal, a string ("2", "0.5", "1/4"), or a
+// float only when it is exactly the short decimal it prints as (0.5, 2.0; not
+// 0.1, which is 3602879701896397/36028797018963968): TypeError otherwise.
+// Bad values (negative, zero denominators, too large) are InputError naming
+// `what` and `where`.
+[[nodiscard]] Amount to_amount(py::handle value, const std::string& what,
+                               const Location& where = {});
+// fractions.Fraction(num, den).
+[[nodiscard]] py::object to_fraction(const Amount& amount);
+
+// A step from a precon.Step, a step string ("E(1)") or a (behavior, amount)
+// pair (amount optional: ("E",) is E(1)).
+[[nodiscard]] Step to_step(py::handle value, const Location& where);
+// Steps from a string in step notation, or an iterable of steps as above.
+[[nodiscard]] std::vector<Step> to_steps(py::handle value, const Location& where);
+// Helper events from "K: STEP" strings or (K, step) pairs.
+[[nodiscard]] std::vector<HelperEvent> to_helpers(py::handle value);
+
+// Raises the package's exception for a precon error (InputError,
+// PreconSystemError, InternalError); registered once by the module.
+void register_errors();
+
+}  // namespace precon::python

@@ -1,0 +1,922 @@
+// precon._precon: the C++ library as a Python extension (docs/python.md). The
+// package precon/__init__.py re-exports it and adds the pandas and networkx
+// views. Everything here calls the library: the JSON a method returns is the
+// one the `precon` program prints, from the same io/ functions.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "convert.hpp"
+#include "event_log.hpp"
+#include "precon/precon.hpp"
+
+namespace precon::python {
+namespace {
+
+// A task held as its event log (4 bytes a step), validated.
+struct PyTask {
+  LoggedTask task;
+};
+
+// A learned model and the policies made for it so far: a generalize policy
+// learns the constraint model, which a robot loop should not pay per session.
+struct Policies {
+  std::map<std::string, std::shared_ptr<const Policy>> by_key;
+  std::mutex mutex;  // Dask may call from several threads
+};
+struct PyModel {
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<Policies> policies = std::make_shared<Policies>();
+
+  explicit PyModel(std::shared_ptr<const Model> m) : model(std::move(m)) {}
+};
+
+// What an execution (or a session so far) did, with the seed and mode that
+// `precon run --format json` prints alongside.
+struct Execution {
+  SessionState state;
+  std::uint64_t seed = 0;
+  std::string mode;
+};
+
+struct PySession {
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const Policy> policy;
+  Session session;
+  std::string mode;
+};
+
+struct Check {
+  CheckReport report;
+};
+
+Mode mode_of(const std::string& mode) {
+  auto parsed = parse_mode(mode);
+  if (!parsed) {
+    throw InputError("mode: expected one of " + join(mode_names(), ", ") + ", got '" +
+                     mode + "'");
+  }
+  return *parsed;
+}
+
+std::uint64_t seed_of(const py::int_& seed) {
+  if (PyBool_Check(seed.ptr())) throw py::type_error("seed: expected an int, got a bool");
+  int overflow = 0;
+  unsigned long long v = PyLong_AsUnsignedLongLong(seed.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    overflow = 1;
+  }
+  if (overflow != 0) {
+    throw InputError("seed: expected a whole number from 0 to " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+                     ", got " + "'" + py::str(py::handle(seed)).cast<std::string>() +
+                     "'");
+  }
+  return v;
+}
+
+// --order-support and --confidence as the program reads them: the same
+// checks and messages (a Python amount is written out first).
+std::string option_text(const py::object& value, const char* what) {
+  if (PyUnicode_Check(value.ptr())) return value.cast<std::string>();
+  return to_amount(value, what).to_string();
+}
+
+ConstraintOptions constraint_options(const py::object& order_support,
+                                     const py::object& confidence) {
+  ConstraintOptions options;
+  options.order_support =
+      parse_order_support(option_text(order_support, "order_support"));
+  if (!confidence.is_none())
+    options.confidence = parse_confidence(option_text(confidence, "confidence"));
+  return options;
+}
+
+std::shared_ptr<const Policy> policy_of(PyModel& m, const std::string& mode,
+                                        const py::object& order_support,
+                                        const py::object& confidence) {
+  Mode parsed = mode_of(mode);
+  ConstraintOptions options = constraint_options(order_support, confidence);
+  std::string key = mode + "|" + options.order_support.to_string() + "|" +
+                    options.confidence.to_string();
+  // The lock is taken without the GIL: a thread waiting for it must not hold
+  // the GIL that the thread making the policy needs back.
+  py::gil_scoped_release release;
+  std::lock_guard lock(m.policies->mutex);
+  auto& policy = m.policies->by_key[key];
+  if (!policy) policy = make_policy(parsed, m.model, options);
+  return policy;
+}
+
+py::object json_to_python(const nlohmann::json& value) {
+  static py::handle loads =
+      py::object(py::module_::import("json").attr("loads")).release();
+  return loads(value.dump());
+}
+
+// The unit a `behavior` names: a unit ID (B+E+V) or one of its members (E).
+UnitId find_unit(const Model& model, const std::string& name) {
+  if (auto unit = model.unit_by_id(name)) return *unit;
+  if (auto where = model.locate(name)) return where->unit;
+  if (const Removal* r = model.removal(name)) {
+    throw InputError("behavior " + name + ": it was removed as irrelevant (in " +
+                     std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
+                     " demonstrations), so it has no graph");
+  }
+  std::vector<std::string> known;
+  for (const auto& unit : model.units()) known.push_back(unit.id);
+  throw InputError("behavior " + name +
+                   ": no such behavior (the model has: " + join(known, ", ") + ")");
+}
+
+py::dict catalogue_dict(const Catalogue& catalogue) {
+  py::dict out;
+  for (const auto& b : catalogue.behaviors()) {
+    py::list amounts;
+    for (const auto& a : b.amounts) amounts.append(to_fraction(a));
+    py::dict spec;
+    spec["name"] = b.name;
+    spec["amounts"] = amounts;
+    spec["unit"] = b.unit;
+    out[py::str(b.id)] = spec;
+  }
+  return out;
+}
+
+Catalogue catalogue_of(const py::dict& specs) {
+  Catalogue catalogue;
+  for (auto [key, value] : specs) {
+    if (!PyUnicode_Check(key.ptr()))
+      throw py::type_error("catalogue: behavior IDs are strings, got " +
+                           py::repr(key).cast<std::string>());
+    BehaviorSpec spec;
+    spec.id = key.cast<std::string>();
+    std::string what = "catalogue '" + spec.id + "'";
+    py::object amounts;
+    if (py::isinstance<py::dict>(value)) {
+      auto d = py::reinterpret_borrow<py::dict>(value);
+      for (auto [k, v] : d) {
+        auto name = py::str(k).cast<std::string>();
+        if (name == "name") {
+          spec.name = v.cast<std::string>();
+        } else if (name == "unit") {
+          spec.unit = v.cast<std::string>();
+        } else if (name == "amounts") {
+          amounts = py::reinterpret_borrow<py::object>(v);
+        } else {
+          throw InputError(what + ": unknown key '" + name +
+                           "' (expected name, amounts, unit)");
+        }
+      }
+    } else {
+      amounts = py::reinterpret_borrow<py::object>(value);  // just the amounts
+    }
+    if (!amounts || amounts.is_none()) {
+      spec.amounts = {Amount(1)};
+    } else {
+      for (py::handle a : py::iter(amounts)) spec.amounts.push_back(to_amount(a, what));
+      std::sort(spec.amounts.begin(), spec.amounts.end());
+      spec.amounts.erase(std::unique(spec.amounts.begin(), spec.amounts.end()),
+                         spec.amounts.end());
+      if (spec.amounts.empty()) throw InputError(what + ": no amounts");
+    }
+    catalogue.add(std::move(spec));
+  }
+  return catalogue;
+}
+
+Amount threshold_of(const py::object& value) {
+  std::optional<Amount> t;
+  if (PyUnicode_Check(value.ptr())) {
+    t = Amount::parse(value.cast<std::string>());
+  } else if (!PyBool_Check(value.ptr()) && value.equal(py::int_(0))) {
+    t = Amount(0);
+  } else {
+    t = to_amount(value, "threshold");
+  }
+  if (!t || Amount(1) < *t) {
+    throw InputError("threshold must be a number from 0 to 1, got '" +
+                     py::str(value).cast<std::string>() + "'");
+  }
+  return *t;
+}
+
+PyTask make_task(const py::object& demonstrations, const py::object& catalogue,
+                 const py::object& threshold, const std::string& name) {
+  Task task;
+  task.name = name;
+  task.threshold = threshold_of(threshold);
+  if (!catalogue.is_none()) {
+    if (!py::isinstance<py::dict>(catalogue))
+      throw py::type_error(
+          "catalogue: expected a dict {behavior: {name, amounts, unit}}");
+    task.catalogue = catalogue_of(py::reinterpret_borrow<py::dict>(catalogue));
+    task.catalogue_given = true;
+  }
+  if (PyUnicode_Check(demonstrations.ptr()))
+    throw py::type_error(
+        "demonstrations: expected a list of demonstrations, got a string");
+  py::list demos(demonstrations);
+  bool all_text = demos.size() > 0;
+  std::string buffer;
+  std::vector<std::pair<std::size_t, std::size_t>> spans;
+  for (py::handle demo : demos) {
+    if (!PyUnicode_Check(demo.ptr())) {
+      all_text = false;
+      break;
+    }
+    auto text = demo.cast<std::string_view>();
+    if (text.find('\n') != std::string_view::npos) {
+      all_text = false;
+      break;
+    }
+    spans.emplace_back(buffer.size(), text.size());
+    buffer.append(text);
+    buffer += '\n';
+  }
+  if (all_text) {
+    // Step strings only: read straight into the event log, each distinct
+    // step text parsed once (as a text file is), with validate()'s checks.
+    buffer.append(16, '\0');  // the step reader may look a word past a step
+    PyTask out;
+    out.task.header = std::move(task);
+    LogReader reader(out.task);
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      Location where{"<demonstrations>", static_cast<int>(i + 1), 1};
+      if (!reader.read(std::string_view(buffer).substr(spans[i].first, spans[i].second),
+                       where))
+        throw InputError("empty demonstration", where);
+    }
+    return out;
+  }
+  int index = 0;
+  for (py::handle demo : demos) {
+    ++index;
+    Location where{"<demonstrations>", index, 1};
+    task.demonstrations.push_back(Demonstration{to_steps(demo, where), where});
+  }
+  validate(task);
+  PyTask out;
+  out.task.header = header_of(task);
+  out.task.log = event_log_of(task);
+  return out;
+}
+
+PyTask task_from_file(const std::string& path) {
+  if (has_yaml_extension(path)) {
+    Task task = load_task(path);
+    PyTask out;
+    out.task.header = header_of(task);
+    out.task.log = event_log_of(task);
+    return out;
+  }
+  std::string text = read_file(path);
+  return PyTask{parse_logged_text(text, path)};
+}
+
+std::shared_ptr<const Model> learn_task(const LoggedTask& task) {
+  LoggedTask copy = task;
+  py::gil_scoped_release release;
+  return std::make_shared<const Model>(Model::learn(std::move(copy)));
+}
+
+py::list steps_list(const std::vector<Step>& steps) {
+  py::list out;
+  for (const auto& s : steps) out.append(py::cast(Step{s.behavior, s.amount, {}}));
+  return out;
+}
+
+py::list demonstrations_list(const Task& header, const EventLog& log) {
+  py::list out;
+  const auto& behaviors = header.catalogue.behaviors();
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    py::list demo;
+    for (std::uint32_t s : log.demonstration(d)) {
+      const Symbol& symbol = log.symbol(s);
+      demo.append(py::cast(Step{behaviors[symbol.behavior].id, symbol.amount, {}}));
+    }
+    out.append(demo);
+  }
+  return out;
+}
+
+std::string execution_json_text(const Execution& e) {
+  nlohmann::json out = execution_json(e.state);
+  out["seed"] = e.seed;
+  out["mode"] = e.mode;
+  return out.dump(2) + "\n";
+}
+
+py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
+                       bool precedence, const py::object& order_support,
+                       const py::object& confidence) {
+  static const std::vector<std::string> kFormats = {"text", "json", "dot", "svg", "png"};
+  if (std::find(kFormats.begin(), kFormats.end(), format) == kFormats.end()) {
+    throw InputError("format: expected one of " + join(kFormats, ", ") + ", got '" +
+                     format + "'");
+  }
+  const Model& model = *m.model;
+  std::string out;
+  if (precedence) {
+    if (!behavior.is_none())
+      throw InputError("precedence=True cannot be used with behavior");
+    Constraints c =
+        Constraints::learn(model, constraint_options(order_support, confidence));
+    if (format == "json") {
+      out = precedence_graph_json(model, c).dump(2) + "\n";
+    } else if (format == "text") {
+      out = precedence_graph_text(c);
+    } else {
+      out = precedence_graph_dot(
+          c, model.header().name.empty() ? "precedence" : model.header().name);
+      if (format != "dot") out = render_dot(out, format);
+    }
+  } else {
+    std::optional<UnitId> only;
+    if (!behavior.is_none()) only = find_unit(model, behavior.cast<std::string>());
+    if (format == "json") {
+      nlohmann::json j = graph_json(model);
+      if (only) j["units"] = nlohmann::json::array({unit_json(model, *only)});
+      out = j.dump(2) + "\n";
+    } else if (format == "text") {
+      out = only ? graph_text(model, *only) : graphs_text(model);
+    } else {
+      out = only ? graph_dot(model, *only) : graphs_dot(model);
+      if (format != "dot") out = render_dot(out, format);
+    }
+  }
+  if (format == "png") return py::bytes(out);
+  return py::str(out);
+}
+
+const char* kModuleDoc = R"doc(The C++ core of the precon package (use ``import precon``).
+
+Learn a task from demonstrations, execute it with a helper, explain and check
+it: the C++ library of the ``precon`` program, called in-process.)doc";
+
+}  // namespace
+}  // namespace precon::python
+
+PYBIND11_MODULE(_precon, mod) {
+  using namespace precon;
+  using namespace precon::python;
+  namespace py = pybind11;
+  mod.doc() = kModuleDoc;
+  mod.attr("__version__") = std::string(kVersion);
+  mod.attr("MODEL_FORMAT_VERSION") = kModelFormatVersion;
+  register_errors();
+
+  py::class_<Step>(mod, "Step",
+                   R"doc(One primitive step: a behavior done once with an amount.
+
+``Step("E", 2)``, ``Step("F", "1/2")``, ``Step("F", Fraction(1, 2))``. Unpacks as
+``behavior, amount = step``; ``str(step)`` is the step notation ``E(2)``; equal to
+another Step, or to a ``(behavior, amount)`` tuple, with the same behavior and amount.)doc")
+      .def(py::init([](const std::string& behavior, const py::object& amount) {
+             Step step = to_step(py::make_tuple(behavior, amount), Location{});
+             return step;
+           }),
+           py::arg("behavior"), py::arg("amount") = 1)
+      .def_readonly("behavior", &Step::behavior, "The behavior's ID (\"E\").")
+      .def_property_readonly(
+          "amount", [](const Step& s) { return to_fraction(s.amount); },
+          "The amount, exact (fractions.Fraction).")
+      .def("__str__", [](const Step& s) { return format_step(s.behavior, s.amount); })
+      .def("__repr__",
+           [](const Step& s) {
+             return "Step('" + s.behavior + "', " +
+                    (s.amount.is_integer() ? s.amount.to_string()
+                                           : "'" + s.amount.to_string() + "'") +
+                    ")";
+           })
+      .def("__eq__",
+           [](const Step& s, const py::object& other) {
+             if (py::isinstance<Step>(other)) return s == other.cast<const Step&>();
+             if (PyTuple_Check(other.ptr())) {
+               try {
+                 return s == to_step(other, Location{});
+               } catch (const std::exception&) {
+                 return false;
+               }
+             }
+             return false;
+           })
+      .def("__hash__",
+           [](const Step& s) {
+             return py::hash(py::make_tuple(s.behavior, to_fraction(s.amount)));
+           })
+      .def("__len__", [](const Step&) { return 2; })
+      .def("__getitem__",
+           [](const Step& s, int i) -> py::object {
+             if (i == 0 || i == -2) return py::str(s.behavior);
+             if (i == 1 || i == -1) return to_fraction(s.amount);
+             throw py::index_error("a Step is (behavior, amount)");
+           })
+      .def(py::pickle(
+          [](const Step& s) { return py::make_tuple(s.behavior, s.amount.to_string()); },
+          [](const py::tuple& t) {
+            return to_step(py::make_tuple(t[0], t[1]), Location{});
+          }));
+
+  py::class_<ExecutedStep>(mod, "ExecutedStep",
+                           R"doc(A step of an execution: what was done, by whom.
+
+Unpacks as ``behavior, amount, actor = step``.)doc")
+      .def_readonly("behavior", &ExecutedStep::behavior, "The behavior's ID.")
+      .def_property_readonly(
+          "amount", [](const ExecutedStep& s) { return to_fraction(s.amount); },
+          "The amount done, exact (fractions.Fraction).")
+      .def_property_readonly(
+          "actor", [](const ExecutedStep& s) { return std::string(to_string(s.actor)); },
+          "\"robot\" or \"helper\".")
+      .def_readonly("ignored", &ExecutedStep::ignored,
+                    "True for a removed or unknown behavior the model did not place.")
+      .def("__len__", [](const ExecutedStep&) { return 3; })
+      .def("__getitem__",
+           [](const ExecutedStep& s, int i) -> py::object {
+             if (i < 0) i += 3;
+             if (i == 0) return py::str(s.behavior);
+             if (i == 1) return to_fraction(s.amount);
+             if (i == 2) return py::str(std::string(to_string(s.actor)));
+             throw py::index_error("an ExecutedStep is (behavior, amount, actor)");
+           })
+      .def("__str__",
+           [](const ExecutedStep& s) {
+             std::string text = format_step(s.behavior, s.amount);
+             return s.actor == Actor::helper ? "[" + text + "]" : text;
+           })
+      .def("__repr__", [](const ExecutedStep& s) {
+        return "ExecutedStep('" + s.behavior + "', '" + s.amount.to_string() + "', '" +
+               std::string(to_string(s.actor)) + "')";
+      });
+
+  py::class_<Execution>(
+      mod, "Execution",
+      R"doc(What an execution did: ``model.run()`` or ``session.state()``.
+
+``outcome`` is "done", "diverged", "stuck" or "in_progress"; ``steps`` the steps
+done (robot and helper); ``to_json()`` is exactly what ``precon run --format json``
+prints.)doc")
+      .def_property_readonly(
+          "outcome",
+          [](const Execution& e) { return std::string(to_string(e.state.outcome)); },
+          "\"done\", \"diverged\", \"stuck\" or \"in_progress\".")
+      .def_property_readonly(
+          "steps", [](const Execution& e) { return e.state.steps; },
+          "The steps done, in order: ExecutedStep(behavior, amount, actor).")
+      .def_property_readonly(
+          "warnings", [](const Execution& e) { return e.state.warnings; },
+          "What the user should know (helper events never reached, relaxed constraints).")
+      .def_property_readonly(
+          "divergence",
+          [](const Execution& e) -> py::object {
+            if (!e.state.divergence) return py::none();
+            py::dict d;
+            d["step"] = e.state.divergence->step;
+            d["message"] = e.state.divergence->message;
+            return d;
+          },
+          "None, or {\"step\": index into steps, \"message\": what was expected}.")
+      .def_property_readonly(
+          "history", [](const Execution& e) { return e.state.history; },
+          "The units completed, as positions in Model.units.")
+      .def_readonly("seed", &Execution::seed, "The seed of the tie-breaks.")
+      .def_readonly("mode", &Execution::mode, "\"imitate\" or \"generalize\".")
+      .def("to_json", &execution_json_text,
+           "The execution as JSON text, byte for byte ``precon run --format json``.")
+      .def(
+          "to_dict",
+          [](const Execution& e) {
+            nlohmann::json out = execution_json(e.state);
+            out["seed"] = e.seed;
+            out["mode"] = e.mode;
+            return json_to_python(out);
+          },
+          "The JSON of to_json() as a dict (amounts as the JSON has them).")
+      .def_property_readonly(
+          "text", [](const Execution& e) { return execution_text(e.state); },
+          "What ``precon run`` prints: the sequence ([X] = helper), outcome, warnings.")
+      .def("__str__",
+           [](const Execution& e) { return format_execution(e.state.steps, true); })
+      .def("__repr__", [](const Execution& e) {
+        return "<precon.Execution " + std::string(to_string(e.state.outcome)) + ": " +
+               format_execution(e.state.steps, true) + ">";
+      });
+
+  py::class_<PySession>(mod, "Session",
+                        R"doc(One execution step by step, for a robot's control loop.
+
+Made by ``model.session(seed, mode)``::
+
+    session = model.session(seed=0)
+    while (step := session.next()) is not None:
+        robot.do(step)                    # your robot
+        session.record(step, "robot")     # or what a helper did: record("E(1)", "helper")
+
+``next()`` proposes the step to do now (the same again until ``record()``);
+``record()`` reports a step done by the robot or a helper, fully or partly, and
+returns the outcome; a step the model cannot place makes it "diverged" (never an
+exception).)doc")
+      .def(
+          "next",
+          [](const PySession& s) -> std::optional<Step> {
+            auto proposal = s.session.next();
+            if (!proposal) return std::nullopt;
+            return std::move(proposal->step);
+          },
+          "The step to do now (a Step), or None when the execution is over.")
+      .def(
+          "record",
+          [](PySession& s, const py::handle& step, const std::string& actor) {
+            auto who = parse_actor(actor);
+            if (!who)
+              throw InputError("actor: expected robot or helper, got '" + actor + "'");
+            Outcome outcome = py::isinstance<Step>(step)
+                                  ? s.session.record(step.cast<const Step&>(), *who)
+                                  : s.session.record(to_step(step, Location{}), *who);
+            return std::string(to_string(outcome));
+          },
+          py::arg("step"), py::arg("actor") = "robot",
+          R"doc(Reports a step done: a Step, "E(1)" or ("E", 1); actor "robot" or "helper".
+
+Returns the outcome: "in_progress", "done", "diverged" or "stuck".)doc")
+      .def(
+          "state",
+          [](const PySession& s) {
+            return Execution{s.session.state(), s.session.seed(), s.mode};
+          },
+          "Where the execution stands, as an Execution (outcome, steps, warnings).")
+      .def_property_readonly(
+          "outcome",
+          [](const PySession& s) { return std::string(to_string(s.session.outcome())); },
+          "The outcome so far.")
+      .def_property_readonly(
+          "remaining",
+          [](const PySession& s) -> py::object {
+            const auto& st = s.session.state();
+            if (!st.in_progress) return py::none();
+            return to_fraction(st.remaining());
+          },
+          "What remains of the member being done (a Fraction), or None between units.")
+      .def(
+          "copy", [](const PySession& s) { return PySession(s); },
+          "An independent session in the same state (to try a step, or roll back).")
+      .def("__copy__", [](const PySession& s) { return PySession(s); });
+
+  py::class_<Check>(mod, "CheckResult", R"doc(What ``model.check(steps)`` found.
+
+``ok`` (consistent and complete), ``consistent`` (nothing broken: a prefix may
+be fine), ``complete``, ``first_error`` (1-based step, or None); ``to_json()`` is
+exactly ``precon check --format json``, ``to_dict()`` the same parsed, ``text``
+what ``precon check`` prints.)doc")
+      .def_property_readonly(
+          "ok", [](const Check& c) { return c.report.consistent && c.report.complete; },
+          "Consistent and complete.")
+      .def_property_readonly(
+          "consistent", [](const Check& c) { return c.report.consistent; },
+          "Nothing broken (a prefix in progress may be consistent).")
+      .def_property_readonly(
+          "complete", [](const Check& c) { return c.report.complete; },
+          "A whole execution, nothing missing.")
+      .def_property_readonly(
+          "first_error", [](const Check& c) { return c.report.first_error; },
+          "The first step (1-based) that broke something, or None.")
+      .def_property_readonly(
+          "mode", [](const Check& c) { return std::string(to_string(c.report.mode)); },
+          "What it was checked against: \"imitate\" or \"generalize\".")
+      .def(
+          "to_json", [](const Check& c) { return check_json(c.report).dump(2) + "\n"; },
+          "As JSON text, byte for byte ``precon check --format json``.")
+      .def(
+          "to_dict", [](const Check& c) { return json_to_python(check_json(c.report)); },
+          "The JSON as a dict: broken constraints, missing, extra, amounts, notes...")
+      .def_property_readonly(
+          "text", [](const Check& c) { return check_text(c.report); },
+          "What ``precon check`` prints.")
+      .def("__bool__",
+           [](const Check& c) { return c.report.consistent && c.report.complete; })
+      .def("__repr__", [](const Check& c) {
+        return std::string("<precon.CheckResult ") +
+               (c.report.consistent && c.report.complete ? "ok" : "not ok") + ": " +
+               check_text(c.report).substr(0, check_text(c.report).find('\n')) + ">";
+      });
+
+  py::class_<PyTask>(mod, "Task",
+                     R"doc(A task as the teacher gave it: demonstrations and a catalogue.
+
+``Task(demonstrations=["F(2) St(1)", [("St", 3), ("F", "1/2")]],
+catalogue={"F": {"name": "Add Flour", "amounts": [Fraction(1, 2), 1, 2], "unit": "cup"},
+"St": [1, 2, 3]}, threshold=Fraction(1, 2), name="dough")``
+
+A demonstration is a string in step notation or a list of steps (Step,
+"E(1)", or (behavior, amount)). The catalogue is optional: without it every
+behavior seen is declared with the amounts seen. Amounts are exact: int,
+Fraction, or strings such as "1/4"; a float only when it is exactly the decimal it
+prints as (0.5 yes, 0.1 no: TypeError). Bad input raises InputError with the
+place (file "<demonstrations>", line = the demonstration's position, 1-based).)doc")
+      .def(py::init(&make_task), py::arg("demonstrations"),
+           py::arg("catalogue") = py::none(),
+           py::arg("threshold") = py::module_::import("fractions").attr("Fraction")(1, 2),
+           py::arg("name") = "")
+      .def(
+          "learn", [](const PyTask& t) { return PyModel(learn_task(t.task)); },
+          "Learns the task (Chapter 3): a Model.")
+      .def_property_readonly(
+          "name", [](const PyTask& t) { return t.task.header.name; }, "The task's name.")
+      .def_property_readonly(
+          "threshold",
+          [](const PyTask& t) { return to_fraction(t.task.header.threshold); },
+          "The relevance threshold (a Fraction; default 1/2).")
+      .def_property_readonly(
+          "catalogue",
+          [](const PyTask& t) { return catalogue_dict(t.task.header.catalogue); },
+          "{behavior: {\"name\", \"amounts\" (Fractions), \"unit\"}}, given or built.")
+      .def_property_readonly(
+          "catalogue_given",
+          [](const PyTask& t) { return t.task.header.catalogue_given; },
+          "Whether the catalogue was given (else built from the demonstrations).")
+      .def_property_readonly(
+          "demonstrations",
+          [](const PyTask& t) { return demonstrations_list(t.task.header, t.task.log); },
+          "The demonstrations as lists of Steps.")
+      .def_property_readonly(
+          "event_count", [](const PyTask& t) { return t.task.log.step_count(); },
+          "The number of steps (events) in all demonstrations.")
+      .def("__len__", [](const PyTask& t) { return t.task.log.demonstration_count(); })
+      .def(
+          "_log_columns",
+          [](const PyTask& t) {
+            return log_columns(t.task.log, t.task.header.catalogue);
+          },
+          "Internal: the event log as columns (to_dataframe).")
+      .def("__repr__", [](const PyTask& t) {
+        return "<precon.Task '" + t.task.header.name +
+               "': " + std::to_string(t.task.log.demonstration_count()) +
+               " demonstrations, " + std::to_string(t.task.log.step_count()) + " steps>";
+      });
+
+  py::class_<PyModel>(mod, "Model", R"doc(What precon learned from a task (immutable).
+
+``precon.load(path)``, ``task.learn()`` or ``precon.load_model(path)`` make one.
+``run()`` executes it with scripted helper events, ``session()`` step by step;
+``explain()``, ``check()``, ``graph()`` and ``precedence()`` say what it learned.
+``save(path)`` writes the model file every ``precon`` command accepts. Models
+pickle (as their model file text), so Dask and multiprocessing can ship them.)doc")
+      .def(
+          "run",
+          [](PyModel& m, const py::int_& seed, const py::object& helpers,
+             const std::string& mode, const py::object& order_support,
+             const py::object& confidence) {
+            std::uint64_t s = seed_of(seed);
+            auto events = to_helpers(helpers);
+            auto policy = policy_of(m, mode, order_support, confidence);
+            Execution e;
+            e.seed = s;
+            e.mode = mode;
+            {
+              py::gil_scoped_release release;
+              e.state = execute(m.model, policy, s, std::move(events));
+            }
+            return e;
+          },
+          py::arg("seed") = 0, py::arg("helpers") = py::none(),
+          py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(Executes the task to its end (``precon run``): an Execution.
+
+seed: breaks ties between equally likely steps (same seed, same execution).
+helpers: scripted helper events, [(7, "E(1)")] or ["7: E(1)"]: once 7 steps are
+done in total the helper does E(1). mode: "imitate" (follow a demonstrated
+history) or "generalize" (any order the learned constraints allow).
+order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
+      .def(
+          "session",
+          [](PyModel& m, const py::int_& seed, const std::string& mode,
+             const py::object& order_support, const py::object& confidence) {
+            auto policy = policy_of(m, mode, order_support, confidence);
+            return PySession{m.model, policy, Session(m.model, policy, seed_of(seed)),
+                             mode};
+          },
+          py::arg("seed") = 0, py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          "A Session: next() and record() until it is over (a robot's control loop).")
+      .def(
+          "explain",
+          [](PyModel& m, const std::string& format, const py::object& order_support,
+             const py::object& confidence) -> py::object {
+            if (format != "text" && format != "json" && format != "dict")
+              throw InputError("format: expected one of text, json, dict, got '" +
+                               format + "'");
+            Constraints c = Constraints::learn(
+                *m.model, constraint_options(order_support, confidence));
+            if (format == "text") return py::str(explain_text(*m.model, c));
+            nlohmann::json j = explain_json(*m.model, c);
+            if (format == "dict") return json_to_python(j);
+            return py::str(j.dump(2) + "\n");
+          },
+          py::arg("format") = "text", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(What the demonstrations require, in words (``precon explain``).
+
+format "text" (plain words), "json" (the JSON text of ``explain --format json``,
+byte for byte) or "dict" (that JSON parsed).)doc")
+      .def(
+          "check",
+          [](PyModel& m, const py::object& steps, const std::string& mode,
+             const py::object& order_support, const py::object& confidence) {
+            Mode parsed = mode_of(mode);
+            auto list = to_steps(steps, Location{"STEPS", 1, 1});
+            std::optional<Constraints> c;
+            if (parsed == Mode::generalize)
+              c = Constraints::learn(*m.model,
+                                     constraint_options(order_support, confidence));
+            Checker checker = c ? Checker(m.model, *c, parsed) : Checker(m.model);
+            return Check{checker.check(list)};
+          },
+          py::arg("steps"), py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(Is a sequence (complete, or a prefix in progress) consistent with the model?
+
+steps: "CC(2) E(2)" or a list of steps. mode "imitate" (against the demonstrated
+histories) or "generalize" (against the learned constraints). A CheckResult.)doc")
+      .def("graph", &model_graph, py::arg("format") = "text",
+           py::arg("behavior") = py::none(), py::arg("precedence") = false,
+           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+           R"doc(The precondition graphs (``precon graph``) as text.
+
+format "text", "json" (``graph --format json``, byte for byte), "dot", "svg"
+(drawn by Graphviz's ``dot`` program) or "png" (bytes). behavior: one unit's
+graph only. precedence=True: the learned precedence relation as a task graph
+(``graph --precedence``).)doc")
+      .def(
+          "_precedence_json",
+          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+            Constraints c = Constraints::learn(
+                *m.model, constraint_options(order_support, confidence));
+            return json_to_python(precedence_graph_json(*m.model, c));
+          },
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          "Internal: the task graph's JSON as a dict (precedence()).")
+      .def(
+          "save",
+          [](const PyModel& m, const std::string& path) {
+            write_file_atomically(path, save_model(*m.model));
+          },
+          py::arg("path"),
+          "Writes the model file (atomically: the old file stays whole on failure).")
+      .def(
+          "model_file", [](const PyModel& m) { return save_model(*m.model); },
+          "The model file's text (what save() writes, ``precon learn -o`` too).")
+      .def(
+          "merge",
+          [](const PyModel& m, const PyModel& other) {
+            std::shared_ptr<const Model> merged;
+            {
+              py::gil_scoped_release release;
+              merged =
+                  std::make_shared<const Model>(merge_models(*m.model, *other.model));
+            }
+            return PyModel(merged);
+          },
+          py::arg("other"),
+          R"doc(This model's demonstrations then other's, learned: exactly the model learned
+from all of them at once (``precon merge``). InputError if they are not the same
+task (thresholds or catalogues differ).)doc")
+      .def_property_readonly(
+          "name", [](const PyModel& m) { return m.model->header().name; },
+          "The task's name.")
+      .def_property_readonly(
+          "threshold", [](const PyModel& m) { return to_fraction(m.model->threshold()); },
+          "The relevance threshold (a Fraction).")
+      .def_property_readonly(
+          "catalogue",
+          [](const PyModel& m) { return catalogue_dict(m.model->catalogue()); },
+          "{behavior: {\"name\", \"amounts\" (Fractions), \"unit\"}}.")
+      .def_property_readonly(
+          "units",
+          [](const PyModel& m) {
+            py::list out;
+            for (const auto& u : m.model->units())
+              out.append(py::make_tuple(u.id, u.members, u.demonstrations));
+            return out;
+          },
+          "The learned units, in order: (id, members, demonstrations containing it). A "
+          "generalized behavior's id joins its members: \"B+E+V\".")
+      .def_property_readonly(
+          "removed",
+          [](const PyModel& m) {
+            py::list out;
+            for (const auto& r : m.model->removed())
+              out.append(py::make_tuple(r.behavior, r.demonstrations, r.of));
+            return out;
+          },
+          "Behaviors removed as irrelevant: (behavior, demonstrations with it, of).")
+      .def_property_readonly(
+          "demonstration_count",
+          [](const PyModel& m) { return m.model->demonstration_count(); },
+          "How many demonstrations it was learned from.")
+      .def_property_readonly(
+          "event_count",
+          [](const PyModel& m) { return m.model->event_log().step_count(); },
+          "How many steps (events) those demonstrations have.")
+      .def_property_readonly(
+          "task",
+          [](const PyModel& m) {
+            return PyTask{LoggedTask{m.model->header(), m.model->event_log()}};
+          },
+          "The task it was learned from (a Task).")
+      .def(
+          "describe", [](const PyModel& m) { return learned_text(*m.model); },
+          "What normalization found: removed behaviors, generalized behaviors, repeats.")
+      .def(
+          "_log_columns",
+          [](const PyModel& m) {
+            return log_columns(m.model->event_log(), m.model->catalogue());
+          },
+          "Internal: the event log as columns (to_dataframe).")
+      .def(py::pickle([](const PyModel& m) { return save_model(*m.model); },
+                      [](const std::string& text) {
+                        return PyModel(
+                            std::make_shared<const Model>(load_model(text, "<pickle>")));
+                      }))
+      .def("__repr__", [](const PyModel& m) {
+        return "<precon.Model '" + m.model->header().name +
+               "': " + std::to_string(m.model->units().size()) + " units from " +
+               std::to_string(m.model->demonstration_count()) + " demonstrations>";
+      });
+
+  mod.def(
+      "load",
+      [](const std::string& path) {
+        std::shared_ptr<const Model> model;
+        {
+          py::gil_scoped_release release;
+          model = load_source(path);
+        }
+        return PyModel(model);
+      },
+      py::arg("path"),
+      R"doc(Loads a task file (YAML, or text with one demonstration a line) and learns it,
+or loads a model file (.json): the Model every ``precon`` command would use.)doc");
+  mod.def(
+      "load_model",
+      [](const std::string& path) {
+        std::string text = read_file(path);
+        py::gil_scoped_release release;
+        return PyModel(std::make_shared<const Model>(load_model(text, path)));
+      },
+      py::arg("path"), "Loads a model file (``model.save()``, ``precon learn -o``).");
+  mod.def(
+      "loads_model",
+      [](const std::string& text) {
+        return PyModel(std::make_shared<const Model>(load_model(text, "<string>")));
+      },
+      py::arg("text"), "A Model from a model file's text (``model.model_file()``).");
+  mod.def("load_task", &task_from_file, py::arg("path"),
+          "Loads a task file (YAML, or text with one demonstration a line) without "
+          "learning it.");
+  mod.def(
+      "parse_steps",
+      [](const std::string& text) {
+        return steps_list(parse_steps(text, Location{"STEPS", 1, 1}));
+      },
+      py::arg("text"),
+      "Steps in step notation (\"F(2) St St(1/4)\") as a list of Steps.");
+  mod.def("_factorize_strings", &factorize_strings, py::arg("values"),
+          "Internal: pandas.factorize(values, sort=False) for str objects, or None.");
+  mod.def(
+      "_task_from_codes",
+      [](const Codes& cases, const std::optional<Codes>& times,
+         std::optional<std::int64_t> missing_time, const Codes& activities,
+         const std::vector<std::string>& behaviors,
+         const std::optional<Codes>& amount_codes, const py::list& amounts,
+         const py::object& catalogue, const py::object& threshold,
+         const std::string& name, const std::vector<std::string>& names,
+         const std::vector<int>& positions) {
+        Task header;
+        header.name = name;
+        header.threshold = threshold_of(threshold);
+        if (!catalogue.is_none()) {
+          header.catalogue = catalogue_of(py::reinterpret_borrow<py::dict>(catalogue));
+          header.catalogue_given = true;
+        }
+        Columns columns{names.at(0),     names.at(1),     names.at(2),
+                        names.at(3),     positions.at(0), positions.at(1),
+                        positions.at(2), positions.at(3)};
+        std::vector<Amount> values;
+        for (std::size_t i = 0; i < amounts.size(); ++i)
+          values.push_back(to_amount(amounts[i], "column '" + columns.amount_name + "'",
+                                     Location{"<dataframe>", 0, columns.amount_column}));
+        return PyTask{task_from_codes(cases, times, missing_time, activities, behaviors,
+                                      amount_codes, values, std::move(header), columns)};
+      },
+      "Internal: from_dataframe's one call into C++.");
+}

@@ -1,0 +1,3 @@
+demonstrations: [F(1)]
+---
+demonstrations: [F(2)]

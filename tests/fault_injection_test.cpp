@@ -1,0 +1,134 @@
+// Fault injection (docs/robustness.md, "Files"): a preloaded shim
+// (tests/fault_injection/fault_shim.c) makes the n-th write, fsync, close,
+// rename or file creation under out/ fail, for every n up to the last one a
+// command makes (for demo, which repeats one writer 21 times, a sample), for
+// every command that writes files. No failure may leave
+// a damaged file, a temporary file or a lock behind, or exit 0.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "tests/fault_injection/writers.hpp"
+
+namespace precon::test {
+namespace {
+
+const char* const kCalls[] = {"open", "write", "fsync", "close", "rename"};
+
+std::map<std::string, long> read_counts(const fs::path& file) {
+  std::map<std::string, long> counts;
+  std::istringstream in(slurp(file));
+  std::string name;
+  long n = 0;
+  while (in >> name >> n) counts[name] = n;
+  return counts;
+}
+
+class FaultInjection : public WriterTest, public ::testing::WithParamInterface<Writer> {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
+#endif
+    WriterTest::SetUp();
+  }
+  [[nodiscard]] std::string shim_environment(const std::string& more) const {
+    return std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() + " " +
+           more;
+  }
+};
+
+TEST_P(FaultInjection, EveryFailedCallLeavesOldOrNewFilesAndExitsNonZero) {
+  const Writer& w = GetParam();
+  FolderState new_files = new_state(w);
+  FolderState old_files = old_state(w);
+  ASSERT_FALSE(new_files.empty());
+
+  fs::path counts_file = dir_ / "counts.txt";
+  Finished counted = run_precon(
+      dir_, args_of(w), shim_environment("FAULT_COUNT_FILE=" + counts_file.string()));
+  ASSERT_EQ(counted.code(), 0) << counted.err;
+  EXPECT_EQ(snapshot(out()), new_files) << "the shim changed what is written";
+  std::map<std::string, long> counts = read_counts(counts_file);
+  // Durability: each replaced file is flushed, and so is its folder.
+  EXPECT_GE(counts["fsync"], 2) << "no fsync of the file and of its folder";
+  EXPECT_GE(counts["rename"], 1);
+
+  int runs = 0;
+  for (const char* call : kCalls) {
+    for (long n = 1; n <= counts[call]; ++n) {
+      // demo writes 21 reports through the same writer, 4 s a run on a busy
+      // machine: its first two, middle and last two calls of each kind.
+      long last = counts[call];
+      if (w.name == "demo" && n > 2 && n != last / 2 && n < last - 1) continue;
+      restore(out(), old_files);
+      Finished f = run_precon(dir_, args_of(w),
+                              shim_environment(std::string("FAULT_CALL=") + call +
+                                               " FAULT_N=" + std::to_string(n)));
+      ++runs;
+      std::string what = w.name + ": " + call + " #" + std::to_string(n) + " failed";
+      ASSERT_TRUE(f.exited()) << what << ": crashed: " << f.err;
+      EXPECT_NE(f.code(), 0) << what << " and precon exited 0";
+      EXPECT_NE(f.err.find("No space left on device"), std::string::npos)
+          << what << ": the message does not say why: " << f.err;
+      EXPECT_EQ(check_old_or_new(snapshot(out()), old_files, new_files), "") << what;
+      // Before the rename nothing may have changed; only the folder's fsync
+      // comes after it (the new file is whole there, the exit code says it
+      // may not be on disk).
+      if (std::string(call) != "fsync" && w.target != "") {
+        EXPECT_EQ(snapshot(out()), old_files) << what << ": the target changed";
+      }
+    }
+  }
+  EXPECT_GE(runs, 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Writers, FaultInjection, ::testing::ValuesIn(writers()),
+                         [](const auto& info) { return info.param.name; });
+
+// Standard output: every failed write and the failed close of stdout (a
+// file here) make the command fail, with the reason.
+class FaultInjectionStdout : public WriterTest {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
+#endif
+    WriterTest::SetUp();
+  }
+};
+
+TEST_F(FaultInjectionStdout, EveryFailedWriteOrCloseOfStdoutFails) {
+  for (const std::string& args : std::vector<std::string>{
+           std::string("generate -a 20 -n 3000"), "learn " + in() + "/small.txt -o -",
+           "run " + in() + "/small.txt", "graph " + in() + "/small.txt --format dot",
+           "explain " + in() + "/log.txt", "demo"}) {
+    fs::path counts_file = dir_ / "counts.txt";
+    std::string shim = std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM +
+                       " FAULT_PATH=/nowhere FAULT_STDOUT=1";
+    Finished counted =
+        run_precon(dir_, args, shim + " FAULT_COUNT_FILE=" + counts_file.string());
+    ASSERT_EQ(counted.code(), 0) << args << ": " << counted.err;
+    std::map<std::string, long> counts = read_counts(counts_file);
+    EXPECT_EQ(counts["close"], 1) << args << ": stdout is not closed (and checked)";
+    for (const char* call : {"write", "close"}) {
+      for (long n = 1; n <= counts[call]; ++n) {
+        Finished f = run_precon(
+            dir_, args, shim + " FAULT_CALL=" + call + " FAULT_N=" + std::to_string(n));
+        std::string what = args + ": " + call + " #" + std::to_string(n) + " failed";
+        ASSERT_TRUE(f.exited()) << what << ": crashed: " << f.err;
+        EXPECT_EQ(f.code(), 2) << what;
+        // (A summary on stderr may come first: with -o - it goes there.)
+        EXPECT_TRUE(f.err.ends_with(
+            "precon: write error on standard output: No space left on device\n"))
+            << what << ": " << f.err;
+        EXPECT_LE(std::count(f.err.begin(), f.err.end(), '\n'),
+                  args.ends_with("-o -") ? 2 : 1)
+            << what << ": " << f.err;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace precon::test
