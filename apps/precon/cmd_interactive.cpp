@@ -26,6 +26,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon::cli {
 namespace {
@@ -268,23 +269,6 @@ std::string shown(const std::string& text) {
     out += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
   }
   return text.size() > 40 ? out + "..." : out;
-}
-
-// Single-character edits (insert, delete, substitute, swap of neighbours).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1,
-                                          std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
 }
 
 // The command or behavior ID a typo most likely meant: one that differs only

@@ -13,6 +13,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
+#include "precon/util/strings.hpp"
 #include "precon/version.hpp"
 
 namespace {
@@ -34,31 +35,13 @@ void print_error(const precon::Error& e) {
   std::cerr << (e.where().file.empty() ? "precon: " : "") << e.what() << "\n";
 }
 
-// The number of single-character edits (insert, delete, substitute, swap
-// of neighbours) from a to b: how far a typo is from what was meant.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1,
-                                          std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
 // The closest of `names` to `typed`, when it is close enough to be what was
 // meant (at most 2 edits, and fewer than half its letters).
 std::string nearest(std::string_view typed, const std::vector<std::string>& names) {
   std::string best;
   std::size_t best_distance = 3;
   for (const auto& name : names) {
-    std::size_t distance = edit_distance(typed, name);
+    std::size_t distance = precon::edit_distance(typed, name);
     if (distance < best_distance && 2 * distance < std::max(typed.size(), name.size())) {
       best = name;
       best_distance = distance;

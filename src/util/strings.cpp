@@ -1,5 +1,8 @@
 #include "precon/util/strings.hpp"
 
+#include <algorithm>
+#include <vector>
+
 namespace precon {
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator) {
@@ -91,6 +94,22 @@ std::string character_at(std::string_view text, std::size_t pos) {
 std::string percent(std::int64_t k, std::int64_t n) {
   if (n == 0) return "0%";
   return std::to_string((200 * k + n) / (2 * n)) + "%";
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1,
+                                          std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
 }
 
 }  // namespace precon

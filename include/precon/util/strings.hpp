@@ -43,4 +43,9 @@ template <typename Enum>
 
 [[nodiscard]] std::string percent(std::int64_t k, std::int64_t n);
 
+// The number of single-character edits (insert, delete, substitute, swap
+// of neighbours) from a to b: how far a typo is from what was meant (the
+// suggestions of the CLI and of `interactive`).
+[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
+
 }  // namespace precon
