@@ -24,14 +24,8 @@ std::map<std::string, long> read_counts(const fs::path& file) {
   return counts;
 }
 
-class FaultInjection : public WriterTest, public ::testing::WithParamInterface<Writer> {
+class FaultInjection : public ShimTest, public ::testing::WithParamInterface<Writer> {
  protected:
-  void SetUp() override {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
-#endif
-    WriterTest::SetUp();
-  }
   [[nodiscard]] std::string shim_environment(const std::string& more) const {
     return std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() + " " +
            more;
@@ -88,15 +82,7 @@ INSTANTIATE_TEST_SUITE_P(Writers, FaultInjection, ::testing::ValuesIn(writers())
 
 // Standard output: every failed write and the failed close of stdout (a
 // file here) make the command fail, with the reason.
-class FaultInjectionStdout : public WriterTest {
- protected:
-  void SetUp() override {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
-#endif
-    WriterTest::SetUp();
-  }
-};
+class FaultInjectionStdout : public ShimTest {};
 
 TEST_F(FaultInjectionStdout, EveryFailedWriteOrCloseOfStdoutFails) {
   for (const std::string& args : std::vector<std::string>{

@@ -23,14 +23,8 @@ bool has_temporary(const fs::path& dir) {
   return false;
 }
 
-class KillDuringWrite : public WriterTest, public ::testing::WithParamInterface<Writer> {
+class KillDuringWrite : public ShimTest, public ::testing::WithParamInterface<Writer> {
  protected:
-  void SetUp() override {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
-#endif
-    WriterTest::SetUp();
-  }
   [[nodiscard]] std::string slow() const {
     return std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() +
            " FAULT_SHORT=8192 FAULT_DELAY_US=1500";

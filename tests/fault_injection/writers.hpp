@@ -270,4 +270,16 @@ class WriterTest : public ::testing::Test {
   fs::path dir_;
 };
 
+// A test that runs precon with the LD_PRELOAD fault shim: skipped under the
+// sanitizers, whose runtime must be the first library loaded.
+class ShimTest : public WriterTest {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
+#endif
+    WriterTest::SetUp();
+  }
+};
+
 }  // namespace precon::test
