@@ -32,20 +32,6 @@ std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
   return events;
 }
 
-UnitId find_unit(const Model& model, const std::string& name) {
-  if (auto unit = model.unit_by_id(name)) return *unit;
-  if (auto where = model.locate(name)) return where->unit;
-  if (const Removal* r = model.removal(name)) {
-    throw InputError("--behavior " + name + ": it was removed as irrelevant (in " +
-                     std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
-                     " demonstrations), so it has no graph");
-  }
-  std::vector<std::string> known;
-  for (const auto& unit : model.units()) known.push_back(unit.id);
-  throw InputError("--behavior " + name +
-                   ": no such behavior (the model has: " + join(known, ", ") + ")");
-}
-
 CLI::Option* add_format_option(CLI::App& command, std::string& format,
                                const std::vector<std::string>& choices) {
   format = choices.front();

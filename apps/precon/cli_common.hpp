@@ -43,8 +43,6 @@ class Failure : public std::runtime_error {
 [[nodiscard]] std::vector<HelperEvent> parse_helpers(
     const std::vector<std::string>& texts);
 
-// The unit a --behavior names: a unit ID (B+E+V) or one of its members (E).
-[[nodiscard]] UnitId find_unit(const Model& model, const std::string& name);
 
 // Adds --format with the given choices; the default is the first.
 CLI::Option* add_format_option(CLI::App& command, std::string& format,

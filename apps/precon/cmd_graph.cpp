@@ -64,7 +64,7 @@ void run_graph(const GraphOptions& opt) {
     return;
   }
   std::optional<UnitId> only;
-  if (!opt.behavior.empty()) only = find_unit(*model, opt.behavior);
+  if (!opt.behavior.empty()) only = find_unit(*model, opt.behavior, "--behavior");
   write_output(opt, graph_output(*model, only, opt.format));
 }
 

@@ -121,21 +121,6 @@ py::object json_to_python(const nlohmann::json& value) {
   return loads(value.dump());
 }
 
-// The unit a `behavior` names: a unit ID (B+E+V) or one of its members (E).
-UnitId find_unit(const Model& model, const std::string& name) {
-  if (auto unit = model.unit_by_id(name)) return *unit;
-  if (auto where = model.locate(name)) return where->unit;
-  if (const Removal* r = model.removal(name)) {
-    throw InputError("behavior " + name + ": it was removed as irrelevant (in " +
-                     std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
-                     " demonstrations), so it has no graph");
-  }
-  std::vector<std::string> known;
-  for (const auto& unit : model.units()) known.push_back(unit.id);
-  throw InputError("behavior " + name +
-                   ": no such behavior (the model has: " + join(known, ", ") + ")");
-}
-
 py::dict catalogue_dict(const Catalogue& catalogue) {
   py::dict out;
   for (const auto& b : catalogue.behaviors()) {
@@ -341,7 +326,8 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
     }
   } else {
     std::optional<UnitId> only;
-    if (!behavior.is_none()) only = find_unit(model, behavior.cast<std::string>());
+    if (!behavior.is_none())
+      only = find_unit(model, behavior.cast<std::string>(), "behavior");
     if (format == "json") {
       nlohmann::json j = graph_json(model);
       if (only) j["units"] = nlohmann::json::array({unit_json(model, *only)});

@@ -8,6 +8,8 @@
 #include "precon/learn/normalize.hpp"
 #include "precon/learn/precondition_graph.hpp"
 #include "precon/learn/unit_log.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/strings.hpp"
 
 namespace precon {
 
@@ -87,6 +89,21 @@ std::string execution_text(const SessionState& state) {
   }
   for (const auto& w : state.warnings) out += "warning: " + w + "\n";
   return out;
+}
+
+UnitId find_unit(const Model& model, const std::string& name, std::string_view what) {
+  if (auto unit = model.unit_by_id(name)) return *unit;
+  if (auto where = model.locate(name)) return where->unit;
+  std::string named = std::string(what) + " " + name;
+  if (const Removal* r = model.removal(name)) {
+    throw InputError(named + ": it was removed as irrelevant (in " +
+                     std::to_string(r->demonstrations) + " of " + std::to_string(r->of) +
+                     " demonstrations), so it has no graph");
+  }
+  std::vector<std::string> known;
+  for (const auto& unit : model.units()) known.push_back(unit.id);
+  throw InputError(named + ": no such behavior (the model has: " + join(known, ", ") +
+                   ")");
 }
 
 }  // namespace precon

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "precon/exec/session.hpp"
 #include "precon/learn/model.hpp"
@@ -20,5 +21,11 @@ namespace precon {
 
 // The sequence ([X] marks helper steps), the outcome and the warnings.
 [[nodiscard]] std::string execution_text(const SessionState& state);
+
+// The unit `name` names: a unit ID (B+E+V) or one of its members (E). A
+// removed or unknown behavior is an InputError that starts with `what` and
+// the name ("--behavior x: ...") and says why it has no graph.
+[[nodiscard]] UnitId find_unit(const Model& model, const std::string& name,
+                               std::string_view what);
 
 }  // namespace precon
