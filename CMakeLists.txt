@@ -45,6 +45,9 @@ endif()
 include(GNUInstallDirs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Event logs: XES read as a stream (expat), .xes.gz inflated as it is read (zlib).
+find_package(EXPAT REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Warnings as a private interface target: they apply to precon's own code only.
 add_library(precon_warnings INTERFACE)
@@ -84,6 +87,11 @@ precon_library(precon_core
   src/task/decompose.cpp
   src/task/demonstration.cpp
   src/task/event_log.cpp
+  src/task/activity_names.cpp
+  src/task/log_formats.cpp
+  src/task/csv_log.cpp
+  src/task/xes_reader.cpp
+  src/task/intervals.cpp
   src/task/scene.cpp
   src/task/segment.cpp
   src/task/task.cpp
@@ -105,22 +113,27 @@ precon_library(precon_core
   src/exec/tie_break.cpp
   src/exec/evaluate.cpp
 )
-target_link_libraries(precon_core PRIVATE yaml-cpp)
+target_link_libraries(precon_core PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB)
 
 # File formats and protocols: JSON, model files, merging, explain and check
 # output, task graphs, DOT, the serve protocol.
 precon_library(precon_io
+  src/io/btcpp.cpp
   src/io/check_output.cpp
+  src/io/declare.cpp
   src/io/describe.cpp
   src/io/dot.cpp
   src/io/explain.cpp
+  src/io/graph_formats.cpp
   src/io/json.cpp
+  src/io/log_export.cpp
   src/io/merge.cpp
   src/io/model_io.cpp
   src/io/model_scanner.cpp
   src/io/protocol.cpp
   src/io/serve_check.cpp
   src/io/serve_sensing.cpp
+  src/io/serve_undo.cpp
   src/io/task_graph.cpp
   src/io/eval_output.cpp
 )
@@ -128,14 +141,45 @@ target_link_libraries(precon_io PUBLIC precon_core nlohmann_json::nlohmann_json)
 
 # What the program and the tests build on: the HTML report, the simulated
 # kitchen, the task and track generators, the thesis scenarios.
+# `precon web`'s page (web/page/index.html), embedded in the program.
+set(PRECON_WEB_PAGE ${PROJECT_SOURCE_DIR}/web/page/index.html)
+set(PRECON_WEB_PAGE_CPP ${PROJECT_BINARY_DIR}/web_page.cpp)
+add_custom_command(
+  OUTPUT ${PRECON_WEB_PAGE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PRECON_WEB_PAGE} -DOUTPUT=${PRECON_WEB_PAGE_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+  DEPENDS ${PRECON_WEB_PAGE} ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+  COMMENT "Embedding the web page"
+  VERBATIM)
 precon_library(precon_tools
   src/tools/generate.cpp
   src/tools/kitchen.cpp
   src/tools/report.cpp
   src/tools/thesis.cpp
   src/tools/track_gen.cpp
+  src/tools/web_log.cpp
+  src/tools/web_server.cpp
+  src/tools/web_views.cpp
+  ${PRECON_WEB_PAGE_CPP}
 )
 target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
+# cpp-httplib (Debian's libcpp-httplib-dev, a compiled library) for `precon
+# web`: private to web_server.cpp. Its header must see the options the
+# library was built with (pkg-config's Cflags), or the classes differ. The
+# library is linked by its path, so the exported precon_tools needs no
+# imported target of it.
+find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+find_package(Threads REQUIRED)
+set(PRECON_HTTPLIB_DEFINITIONS
+  CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
+set_source_files_properties(src/tools/web_server.cpp PROPERTIES
+  COMPILE_DEFINITIONS "${PRECON_HTTPLIB_DEFINITIONS}")
+target_include_directories(precon_tools SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
+# Threads only for the build: glibc has them in libc for whoever links the
+# installed library.
+target_link_libraries(precon_tools PRIVATE ${PRECON_HTTPLIB_LIBRARY}
+  $<BUILD_INTERFACE:Threads::Threads>)
 
 # What an embedder links: core + io (precon/precon.hpp).
 add_library(precon INTERFACE)
@@ -194,9 +238,9 @@ if(PRECON_INSTALL)
   # pkg-config: static libraries need their dependencies on every link line.
   if(BUILD_SHARED_LIBS)
     set(PRECON_PC_REQUIRES "nlohmann_json >= 3")
-    set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp")
+    set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp, expat, zlib")
   else()
-    set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp")
+    set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp, expat, zlib")
     set(PRECON_PC_REQUIRES_PRIVATE "")
   endif()
   file(RELATIVE_PATH PRECON_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")

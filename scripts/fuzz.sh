@@ -7,7 +7,7 @@ seconds=${1:-600}
 cd "$(dirname "$0")/.."
 cmake --preset fuzz > /dev/null
 cmake --build --preset fuzz
-for target in steps task model serve; do
+for target in steps task model serve xes csv intervals; do
   work=$(mktemp -d)
   cp -r "fuzz/corpus/$target/." "$work/"
   echo "fuzz_$target: ${seconds}s"

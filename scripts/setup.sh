@@ -8,12 +8,15 @@
 set -euo pipefail
 
 build=(cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-       libedit-dev)  # line editing in `precon interactive`
+       libedit-dev   # line editing in `precon interactive`
+       libexpat1-dev zlib1g-dev  # XES event logs, streamed and gzipped
+       libcpp-httplib-dev)  # the HTTP server of `precon web`
 demo=(graphviz)  # precon demo --reports draws the graphs with Graphviz
 test=(
   clang libclang-rt-14-dev                       # the clang build and the fuzzers
   libgtest-dev librapidcheck-dev libbenchmark-dev
   chromium libxml2-utils                         # the HTML report in a browser, SVG checks
+  nodejs        # the browser tests of `precon web` (tests/web/: playwright-core from npm, Node >= 20)
   python3                                        # the CaptainCook4D benchmark (scripts/)
   # The Python module (python/, docs/python.md): pybind11 against the system
   # interpreter, pandas/numpy in and out, sharded learning on Dask, its pytest suite.
@@ -31,13 +34,27 @@ case "${1:-test}" in
   *) echo "usage: scripts/setup.sh demo|test|plot" >&2; exit 2 ;;
 esac
 
+# The browser tests' npm packages (tests/web/package-lock.json, exactly), into
+# tests/web/node_modules, when they are missing or not those of the lockfile.
+web_modules() {
+  [ "$1" = test ] || return 0
+  local dir stamp
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/web"
+  stamp="$dir/node_modules/.precon-package-lock.json"
+  if [ -f "$stamp" ] && cmp -s "$stamp" "$dir/package-lock.json"; then return 0; fi
+  command -v npm >/dev/null || { echo "setup: npm is missing (Debian's npm, or a nodejs that has it)" >&2; return 1; }
+  echo "setup: npm ci --prefix tests/web"
+  npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error
+  cp "$dir/package-lock.json" "$stamp"
+}
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+[ ${#missing[@]} -eq 0 ] && { web_modules "${1:-test}"; exit 0; }
 
 echo "setup: installing ${missing[*]}"
 sudo=""
@@ -48,3 +65,8 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Debian's nodejs comes without npm (NodeSource's has it).
+if [ "${1:-test}" = test ] && ! command -v npm >/dev/null; then
+  $sudo apt-get install -y -qq --no-install-recommends npm
+fi
+web_modules "${1:-test}"

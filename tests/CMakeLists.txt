@@ -84,11 +84,19 @@ target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
 precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
+# Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
+# activity-name mapping, through the library and the command line.
+precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp
+  LINK precon_io LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
 
 # The command-line program, run as a separate process: outputs, exit codes,
 # the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/
 # compare, graph pictures, scale, sensing.
 precon_test(precon_cli_tests cli_test.cpp LINK precon_io RUNS_CLI)
+# Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
+# read back (issue 18).
+precon_test(precon_export_tests export_test.cpp export_property_test.cpp
+  LINK precon_io LIBS rapidcheck RUNS_CLI)
 precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
 precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
 precon_test(precon_eval_cli_tests eval_cli_test.cpp LINK precon_core RUNS_CLI)
@@ -106,6 +114,13 @@ target_include_directories(precon_bounded_tests PRIVATE ${PROJECT_SOURCE_DIR}/sr
 
 precon_test(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
   serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI)
+
+# `precon web` over HTTP on 127.0.0.1 (issue 19), with cpp-httplib's client
+# (built with the library's options, as web_server.cpp is).
+precon_test(precon_web_tests web_api_test.cpp
+  LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
+target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
+target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
 
 # Files written safely (issue 20, items 1-5, 10, 12; docs/robustness.md,
 # "Files"): special targets, locks, limits, and with a preloaded shim that
@@ -180,3 +195,21 @@ add_test(NAME progress.OnATerminalOnly
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/progress_test.py
                  $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(progress.OnATerminalOnly PROPERTIES TIMEOUT 600)
+
+# `precon web`'s page in headless Chromium (issue 19; tests/web/browser_test.mjs,
+# playwright-core from tests/web/package-lock.json, installed by
+# `scripts/setup.sh test`). Screenshots go to web-artifacts/ in the build tree.
+# Without node or chromium the test is still there, and fails saying so: CI
+# installs both, so a missing one is a broken setup, not a skip.
+find_program(PRECON_NODE node)
+find_program(PRECON_CHROMIUM chromium)
+if(PRECON_NODE AND PRECON_CHROMIUM)
+  add_test(NAME web.BrowserTest
+           COMMAND ${PRECON_NODE} ${PROJECT_SOURCE_DIR}/tests/web/browser_test.mjs
+                   --precon $<TARGET_FILE:precon_cli> --root ${PROJECT_SOURCE_DIR}
+                   --artifacts ${PROJECT_BINARY_DIR}/web-artifacts --chromium ${PRECON_CHROMIUM})
+else()
+  add_test(NAME web.BrowserTest
+           COMMAND sh -c "echo 'web.BrowserTest: needs node and chromium (node: ${PRECON_NODE}, chromium: ${PRECON_CHROMIUM}); scripts/setup.sh test installs them' >&2; exit 1")
+endif()
+set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300)

@@ -33,10 +33,10 @@ TEST_F(ConcurrentAdd, BothBatchesLandOrTheSecondFailsOnTheLock) {
   std::string args2 = "learn " + model + " --add " + in() + "/x2.txt -o " + model;
   // Slowed writes (when the shim can be preloaded) make the two overlap.
   std::string environment = "PRECON_UNUSED=1";
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-  environment = std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() +
-                " FAULT_SHORT=8192 FAULT_DELAY_US=1000";
-#endif
+  if (!kSanitized) {
+    environment = std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM +
+                  " FAULT_PATH=" + out() + " FAULT_SHORT=8192 FAULT_DELAY_US=1000";
+  }
   int overlapped = 0;
   for (int round = 0; round < 6; ++round) {
     fs::copy_file(in() + "/a.json", model, fs::copy_options::overwrite_existing);

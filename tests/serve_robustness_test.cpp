@@ -11,6 +11,7 @@
 #include "precon/io/protocol.hpp"
 #include "precon/task/task_io.hpp"
 #include "tests/child_process.hpp"
+#include "tests/sanitizers.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -41,8 +42,12 @@ const std::vector<std::string> kCycle = {
     R"j({"op": "fly"})j",
 };
 
+// Under a sanitizer, resident memory also holds the allocator's quarantine of
+// freed blocks and wanders by more than the bound (CI saw +1.1 MB over 900,000
+// requests under ASan): there the test checks the replies on fewer requests,
+// and LeakSanitizer, which makes the exit code non-zero, checks what is kept.
 TEST(ServeSoak, AMillionRequestsWithFlatMemory) {
-  constexpr std::size_t kRequests = 1'000'000;
+  constexpr std::size_t kRequests = test::kSanitized ? 200'000 : 1'000'000;
   test::ChildProcess serve({"serve", test::example_path("robot-1")});
   std::thread writer([&] {
     for (std::size_t i = 0; i < kRequests; ++i)
@@ -59,7 +64,7 @@ TEST(ServeSoak, AMillionRequestsWithFlatMemory) {
     if (line.find(R"j("ok":false)j") != std::string::npos) ++failures;
     if (line.find(R"j("outcome":"done")j") != std::string::npos) ++done;
     if (replies == kRequests / 10) early = resident_kb(serve.pid());
-    if (replies == kRequests - 1000) {
+    if (replies == kRequests - 1000 && !test::kSanitized) {
       long late = resident_kb(serve.pid());
       EXPECT_LT(late - early, 1024)
           << "memory grew from " << early << " kB to " << late << " kB";

@@ -15,6 +15,7 @@ add_executable(precon_cli
   main.cpp
   cli_common.cpp
   cli_warnings.cpp
+  log_options.cpp
   progress_bar.cpp
   cmd_demo.cpp
   cmd_explain.cpp
@@ -26,6 +27,7 @@ add_executable(precon_cli
   demo_reports.cpp
   cmd_run.cpp
   cmd_serve.cpp
+  cmd_web.cpp
   cmd_interactive.cpp
   cmd_simulate.cpp
   cmd_segment.cpp

@@ -43,7 +43,6 @@ class Failure : public std::runtime_error {
 [[nodiscard]] std::vector<HelperEvent> parse_helpers(
     const std::vector<std::string>& texts);
 
-
 // Adds --format with the given choices; the default is the first.
 CLI::Option* add_format_option(CLI::App& command, std::string& format,
                                const std::vector<std::string>& choices);
@@ -89,6 +88,7 @@ void add_report_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_segment_command(CLI::App& app);
 void add_serve_command(CLI::App& app);
+void add_web_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 
 }  // namespace precon::cli

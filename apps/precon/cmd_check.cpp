@@ -21,6 +21,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
@@ -33,6 +34,7 @@ namespace precon::cli {
 namespace {
 
 struct CheckOptions {
+  LogInput log;
   std::string source;
   std::string steps;
   std::string file;
@@ -480,7 +482,7 @@ void run_check(const CheckOptions& opt) {
     throw InputError("check: give either STEPS or --file FILE (one of them)");
   }
   Mode mode = mode_of(opt.mode);
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("check", *model);
   ConstraintOptions options = constraint_options(opt.order_support, opt.confidence);
   // Imitate mode follows the histories: the constraint model is not needed.
@@ -488,11 +490,13 @@ void run_check(const CheckOptions& opt) {
   if (mode == Mode::generalize) c = Constraints::learn(*model, options);
   Checker checker = c ? Checker(model, *c, mode) : Checker(model);
   if (!opt.file.empty()) {
+    if (check_log_file(checker, opt.file, opt.log, opt.format == "json")) return;
     check_file(checker, opt.file, opt.format == "json");
     return;
   }
   CheckReport report = checker.check(parse_steps(opt.steps, Location{"STEPS", 1, 1}));
-  emit(opt.format == "json" ? check_json(report).dump(2) + "\n" : check_text(report));
+  emit(opt.format == "json" ? check_json(report).dump(2) + "\n"
+                            : check_text(report) + names_legend(*model));
 }
 
 }  // namespace
@@ -503,6 +507,7 @@ void add_check_command(CLI::App& app) {
       "check",
       "Check a sequence of steps (complete or in progress) against what was learned");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   cmd->add_option("STEPS", opt->steps, "The steps done so far, e.g. \"F(2) Sa(1) E(2)\"");
   cmd->add_option("--file", opt->file,
                   "Check every sequence in this file, one per line; '-' reads stdin");

@@ -7,6 +7,7 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/exec/evaluate.hpp"
 #include "precon/io/eval_output.hpp"
 #include "precon/learn/model.hpp"
@@ -15,6 +16,7 @@ namespace precon::cli {
 namespace {
 
 struct EvalOptions {
+  LogInput log;
   std::string source;
   std::string format;
   std::string order_support;
@@ -52,7 +54,7 @@ class Progress {
 };
 
 void run_eval(const EvalOptions& opt) {
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   EvaluateOptions options;
   options.constraints = constraint_options(opt.order_support, opt.confidence);
   Progress progress;
@@ -61,7 +63,8 @@ void run_eval(const EvalOptions& opt) {
   };
   EvaluationReport report = evaluate(*model, options);
   progress.clear();
-  emit(opt.format == "json" ? eval_json(report).dump(2) + "\n" : eval_text(report));
+  emit(opt.format == "json" ? eval_json(report).dump(2) + "\n"
+                            : eval_text(report) + names_legend(*model));
 }
 
 }  // namespace
@@ -73,6 +76,7 @@ void add_eval_command(CLI::App& app) {
       "Leave one demonstration out: does a model learned from the others accept it "
       "(per mode), what rejected it, and a learning curve: have you shown enough?");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   add_format_option(*cmd, opt->format, {"text", "json"});
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);

@@ -1,10 +1,11 @@
-// precon explain TASK|MODEL: the constraint model in plain words or JSON.
+// precon explain TASK|MODEL: the constraint model in plain words, JSON or
+// Declare (.decl).
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
-#include "precon/io/dot.hpp"
+#include "apps/precon/log_options.hpp"
+#include "precon/io/declare.hpp"
 #include "precon/io/explain.hpp"
-#include "precon/io/task_graph.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 
@@ -37,22 +38,10 @@ ConstraintOptions constraint_options(const std::string& order_support,
   return options;
 }
 
-std::string precedence_graph_output(const Model& model, const std::string& format,
-                                    const std::string& order_support,
-                                    const std::string& confidence) {
-  Constraints c =
-      Constraints::learn(model, constraint_options(order_support, confidence));
-  if (format == "json") return precedence_graph_json(model, c).dump(2) + "\n";
-  if (format == "text") return precedence_graph_text(c);
-  std::string dot = precedence_graph_dot(
-      c, model.header().name.empty() ? "precedence" : model.header().name);
-  if (format == "dot") return dot;
-  return render_dot(dot, format);
-}
-
 namespace {
 
 struct ExplainOptions {
+  LogInput log;
   std::string source;
   std::string format;
   std::string order_support;
@@ -60,12 +49,17 @@ struct ExplainOptions {
 };
 
 void run_explain(const ExplainOptions& opt) {
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("explain", *model);
   Constraints c =
       Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
-  emit(opt.format == "json" ? explain_json(*model, c).dump(2) + "\n"
-                            : explain_text(*model, c));
+  if (opt.format == "json") {
+    emit(explain_json(*model, c).dump(2) + "\n");
+  } else if (opt.format == "decl") {
+    emit(declare_model(*model, c));
+  } else {
+    emit(explain_text(*model, c) + names_legend(*model));
+  }
 }
 
 }  // namespace
@@ -77,7 +71,8 @@ void add_explain_command(CLI::App& app) {
                          "Say what was learned: required orders, strict sequences, fixed "
                          "positions, dropped steps, repeats");
   add_source_option(*cmd, opt->source);
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_log_options(*cmd, opt->log);
+  add_format_option(*cmd, opt->format, {"text", "json", "decl"});
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
   cmd->callback([opt] { run_explain(*opt); });

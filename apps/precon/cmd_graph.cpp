@@ -1,12 +1,13 @@
 // precon graph TASK|MODEL: the precondition graphs, as text, JSON, DOT, or a
-// picture drawn by Graphviz (SVG, PNG).
+// picture drawn by Graphviz (SVG, PNG); or the learned order as a
+// BehaviorTree.CPP tree (btcpp).
 #include <unistd.h>
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/io/describe.hpp"
-#include "precon/io/dot.hpp"
-#include "precon/io/json.hpp"
+#include "precon/io/graph_formats.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
@@ -16,6 +17,7 @@ namespace precon::cli {
 namespace {
 
 struct GraphOptions {
+  LogInput log;
   std::string source;
   std::string behavior;
   std::string format;
@@ -25,27 +27,15 @@ struct GraphOptions {
   std::string confidence;
 };
 
-// The graphs in the chosen format; `only` restricts them to one unit.
-std::string graph_output(const Model& model, std::optional<UnitId> only,
-                         const std::string& format) {
-  if (format == "json") {
-    nlohmann::json out = graph_json(model);
-    if (only) out["units"] = nlohmann::json::array({unit_json(model, *only)});
-    return out.dump(2) + "\n";
-  }
-  if (format == "text") return only ? graph_text(model, *only) : graphs_text(model);
-  // A picture on its own explains its shapes and labels (docs/visualization.md).
-  DotOptions options;
-  options.legend = is_render_format(format);
-  std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
-  if (format == "dot") return dot;
-  return render_dot(dot, format);
+GraphFormat format_of(const std::string& name) {
+  // add_format_option lets only graph_format_names() through.
+  return parse_graph_format(name).value_or(GraphFormat::text);
 }
 
 void write_output(const GraphOptions& opt, const std::string& content) {
   if (opt.output.empty() || opt.output == "-") {
     // Binary data on a terminal is only noise: ask for a file instead.
-    if (opt.format == "png" && ::isatty(STDOUT_FILENO) == 1) {
+    if (is_binary_graph_format(format_of(opt.format)) && ::isatty(STDOUT_FILENO) == 1) {
       throw InputError("--format png: give -o FILE (or redirect stdout), not a terminal");
     }
     emit(content);
@@ -55,17 +45,18 @@ void write_output(const GraphOptions& opt, const std::string& content) {
 }
 
 void run_graph(const GraphOptions& opt) {
-  auto model = load(opt.source);
-  if (opt.precedence) {
-    if (!opt.behavior.empty())
-      throw InputError("--precedence cannot be used with --behavior");
-    write_output(opt, precedence_graph_output(*model, opt.format, opt.order_support,
-                                              opt.confidence));
-    return;
+  auto model = load(opt.source, opt.log);
+  GraphFormat format = format_of(opt.format);
+  GraphRequest request;
+  request.precedence = opt.precedence;
+  // Only the constraint model's outputs read the flags (as before btcpp).
+  if (opt.precedence || format == GraphFormat::btcpp)
+    request.constraints = constraint_options(opt.order_support, opt.confidence);
+  if (!opt.behavior.empty()) {
+    if (opt.precedence) throw InputError("--precedence cannot be used with --behavior");
+    request.only = find_unit(*model, opt.behavior, "--behavior");
   }
-  std::optional<UnitId> only;
-  if (!opt.behavior.empty()) only = find_unit(*model, opt.behavior, "--behavior");
-  write_output(opt, graph_output(*model, only, opt.format));
+  write_output(opt, graph_output(*model, format, request));
 }
 
 }  // namespace
@@ -74,10 +65,11 @@ void add_graph_command(CLI::App& app) {
   auto opt = std::make_shared<GraphOptions>();
   CLI::App* cmd = app.add_subcommand("graph", "Show the learned precondition graphs");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   cmd->add_option(
       "--behavior", opt->behavior,
       "Only this unit's graph (a behavior ID, or a generalized one like B+E+V)");
-  add_format_option(*cmd, opt->format, {"text", "json", "dot", "svg", "png"});
+  add_format_option(*cmd, opt->format, graph_format_names());
   cmd->add_option("-o,--output", opt->output,
                   "Write to this file (atomically) instead of stdout");
   cmd->add_flag("--precedence", opt->precedence,

@@ -19,6 +19,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/io/describe.hpp"
@@ -320,12 +321,6 @@ std::string state_text(const Model& model, const SessionState& state) {
   return out;
 }
 
-// A step as it was recorded: enough to replay the session up to any point.
-struct Record {
-  Step step;
-  Actor actor = Actor::robot;
-};
-
 class Conversation {
  public:
   Conversation(std::shared_ptr<const Model> model, Mode mode,
@@ -395,10 +390,10 @@ class Conversation {
         session_.outcome() == Outcome::diverged
             ? "The session diverged (" + std::string(to_string(mode_)) + " mode). Type"
             : "Nothing can be done next (stuck). Type";
-    if (!records_.empty()) {
-      const Record& last = records_.back();
+    if (!session_.state().steps.empty()) {
+      const ExecutedStep& last = session_.state().steps.back();
       out += " undo to take back " + std::string(to_string(last.actor)) + " step " +
-             format_step(last.step.behavior, last.step.amount) + ",";
+             format_step(last.behavior, last.amount) + ",";
     }
     if (mode_ != Mode::generalize) {
       out +=
@@ -496,18 +491,16 @@ class Conversation {
 
   // Records every step of the line, or none of them if one is rejected.
   void record(const std::vector<Step>& steps, Actor actor) {
-    std::size_t records_before = records_.size();
+    std::size_t steps_before = session_.state().steps.size();
     std::size_t warnings_before = session_.state().warnings.size();
     try {
       for (const auto& step : steps) {
         session_.record(step, actor);
-        records_.push_back(Record{step, actor});
         out_ << to_string(actor) << " did " << format_step(step.behavior, step.amount)
              << "\n";
       }
     } catch (const Error& e) {
-      records_.resize(records_before);
-      replay();
+      session_ = session_.replayed(steps_before);
       out_ << "not recorded: " << e.what() << "\n";
       return;
     }
@@ -517,24 +510,16 @@ class Conversation {
     if (state.divergence) out_ << "diverged: " << state.divergence->message << "\n";
   }
 
-  // The session as it was after the recorded steps: a session is
-  // deterministic (model, policy, seed, steps), so replaying them gives
-  // exactly that state, at a cost only when a step is taken back.
-  void replay() {
-    session_ = Session(model_, policy_, seed_);
-    for (const auto& r : records_) session_.record(r.step, r.actor);
-  }
-
   void undo() {
-    if (records_.empty()) {
+    const std::vector<ExecutedStep>& steps = session_.state().steps;
+    if (steps.empty()) {
       out_ << "nothing to undo\n";
       return;
     }
-    Record last = records_.back();
-    records_.pop_back();
-    replay();
+    ExecutedStep last = steps.back();
+    session_ = session_.replayed(steps.size() - 1);
     out_ << "undone: " << to_string(last.actor) << " step "
-         << format_step(last.step.behavior, last.step.amount) << "\n";
+         << format_step(last.behavior, last.amount) << "\n";
   }
 
   void generalize() {
@@ -544,7 +529,9 @@ class Conversation {
     }
     mode_ = Mode::generalize;
     policy_ = make_policy(mode_, model_, constraints_);
-    replay();
+    // The same steps, placed by the new policy.
+    std::vector<ExecutedStep> steps = session_.state().steps;
+    session_ = replay(model_, policy_, seed_, steps);
     out_ << "carrying on in generalize mode: the same steps, placed by the learned "
             "constraints instead of one demonstrated history\n";
     for (const auto& w : session_.state().warnings) out_ << "warning: " << w << "\n";
@@ -559,12 +546,12 @@ class Conversation {
   std::uint64_t seed_;
   std::shared_ptr<const Policy> policy_;
   Session session_;
-  std::vector<Record> records_;
   LineSource& in_;
   std::ostream& out_;
 };
 
 struct InteractiveOptions {
+  LogInput log;
   std::string source;
   std::uint64_t seed = 0;
   std::string mode;
@@ -574,7 +561,7 @@ struct InteractiveOptions {
 
 void run_interactive(const InteractiveOptions& opt) {
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   Mode mode = mode_of(opt.mode);
   InterruptHandler interrupts;
   bool finished = false;
@@ -599,6 +586,7 @@ void add_interactive_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "interactive", "Perform the task together with a person at the terminal");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);

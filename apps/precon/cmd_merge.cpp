@@ -2,6 +2,7 @@
 // disjoint sets of demonstrations of the same task, exactly as if learned at
 // once from A's demonstrations followed by B's.
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/io/merge.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
@@ -12,6 +13,7 @@ namespace precon::cli {
 namespace {
 
 struct MergeOptions {
+  LogInput log;
   std::vector<std::string> sources;
   std::string output;
 };
@@ -19,9 +21,9 @@ struct MergeOptions {
 void run_merge(const MergeOptions& opt) {
   // Before anything is read: `merge A B -o A` is a read-modify-write of A.
   FileLock lock(opt.output);
-  Task task = load(opt.sources.front())->task();
+  Task task = load(opt.sources.front(), opt.log)->task();
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
-    task = combine_tasks(task, load(opt.sources[i])->task());
+    task = combine_tasks(task, load(opt.sources[i], opt.log)->task());
   Model model = Model::learn(std::move(task));
   write_file_atomically(opt.output, save_model(model));
   report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +
@@ -42,6 +44,7 @@ void add_merge_command(CLI::App& app) {
       ->required()
       ->expected(2, -1);
   cmd->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
+  add_log_options(*cmd, opt->log);
   cmd->callback([opt] { run_merge(*opt); });
 }
 

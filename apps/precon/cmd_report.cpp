@@ -1,6 +1,7 @@
 // precon report TASK|MODEL -o report.html: the whole learning run on one
 // self-contained HTML page (docs/visualization.md).
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/tools/report.hpp"
 #include "precon/util/files.hpp"
@@ -9,6 +10,7 @@ namespace precon::cli {
 namespace {
 
 struct ReportCommandOptions {
+  LogInput log;
   std::string source;
   std::string output;
   std::uint64_t seed = 0;
@@ -17,7 +19,7 @@ struct ReportCommandOptions {
 
 void run_report(const ReportCommandOptions& opt) {
   FileLock lock(opt.output);  // a second writer fails before the work
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   ReportOptions options;
   options.source = opt.source;
   options.seed = opt.seed;
@@ -33,6 +35,7 @@ void add_report_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "report", "Write one self-contained HTML page: demonstrations, graphs, executions");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   cmd->add_option("-o,--output", opt->output, "HTML file to write")->required();
   add_seed_option(*cmd, opt->seed);
   cmd->add_option(

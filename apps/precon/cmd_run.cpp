@@ -2,16 +2,20 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/io/btcpp.hpp"
 #include "precon/io/describe.hpp"
 #include "precon/io/json.hpp"
+#include "precon/io/log_export.hpp"
 #include "precon/learn/constraints.hpp"
 
 namespace precon::cli {
 namespace {
 
 struct RunOptions {
+  LogInput log;
   std::string source;
   std::uint64_t seed = 0;
   std::vector<std::string> helpers;
@@ -22,7 +26,7 @@ struct RunOptions {
 };
 
 void run_run(const RunOptions& opt) {
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("run", *model);
   auto helpers = parse_helpers(opt.helpers);
   // Checked in any mode, though only generalize uses it.
@@ -35,8 +39,13 @@ void run_run(const RunOptions& opt) {
     out["seed"] = opt.seed;
     out["mode"] = opt.mode;
     emit(out.dump(2) + "\n");
+  } else if (opt.format == "xes" || opt.format == "csv") {
+    emit(execution_log(*model, state,
+                       opt.format == "xes" ? LogFormat::xes : LogFormat::csv));
+  } else if (opt.format == "btcpp") {
+    emit(btcpp_execution_tree(*model, state));
   } else {
-    emit(execution_text(state));
+    emit(execution_text(state) + names_legend(*model));
   }
 }
 
@@ -46,11 +55,12 @@ void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Execute the learned task step by step");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   add_seed_option(*cmd, opt->seed);
   cmd->add_option("--helper", opt->helpers,
                   "\"K: STEP\": once K steps are done in total, the helper does STEP "
                   "(repeatable)");
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_format_option(*cmd, opt->format, {"text", "json", "xes", "csv", "btcpp"});
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/log_options.hpp"
 #include "apps/precon/progress_bar.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/tools/kitchen.hpp"
@@ -12,6 +13,7 @@ namespace precon::cli {
 namespace {
 
 struct SimulateOptions {
+  LogInput log;
   std::string source;
   std::size_t trials = 100;
   std::uint64_t seed = 0;
@@ -30,7 +32,7 @@ void run_simulate(const SimulateOptions& opt) {
   options.helper_rate = parse_probability(opt.helper_rate, "--helper-rate");
   options.partial_rate = parse_probability(opt.partial_rate, "--partial-rate");
   options.helper_choice = *parse_helper_choice(opt.helper_choice);
-  auto model = load(opt.source);
+  auto model = load(opt.source, opt.log);
   std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
   SimulationReport report;
   {
@@ -41,7 +43,7 @@ void run_simulate(const SimulateOptions& opt) {
   if (opt.format == "json") {
     emit(simulation_json(*model, report).dump(2) + "\n");
   } else {
-    emit(simulation_text(*model, report));
+    emit(simulation_text(*model, report) + names_legend(*model));
   }
 }
 
@@ -52,6 +54,7 @@ void add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run the task many times in a simulated kitchen with a helper");
   add_source_option(*cmd, opt->source);
+  add_log_options(*cmd, opt->log);
   cmd->add_option("--trials", opt->trials, "How many runs")
       ->check(whole_number(1, 1000000000))
       ->capture_default_str();

@@ -1,5 +1,5 @@
 // The commands of the constraint model (docs/constraints.md): explain, check,
-// compare, and what `graph --precedence` prints.
+// compare; `graph --precedence` is in precon/io/graph_formats.hpp.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -17,11 +17,5 @@ CLI::Option* add_confidence_option(CLI::App& command, std::string& text);
 // From the two flags' text; an empty confidence is the default.
 [[nodiscard]] ConstraintOptions constraint_options(const std::string& order_support,
                                                    const std::string& confidence = "");
-
-// `precon graph --precedence` in a graph format: text, json, dot, svg, png.
-[[nodiscard]] std::string precedence_graph_output(const Model& model,
-                                                  const std::string& format,
-                                                  const std::string& order_support,
-                                                  const std::string& confidence);
 
 }  // namespace precon::cli

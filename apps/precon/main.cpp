@@ -130,6 +130,7 @@ int run_precon(int argc, char** argv) {
       });
   add_run_command(app);
   add_serve_command(app);
+  add_web_command(app);
   add_interactive_command(app);
   add_simulate_command(app);
   add_segment_command(app);

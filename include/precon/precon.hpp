@@ -24,15 +24,20 @@
 #include "precon/util/strings.hpp"
 
 // task
+#include "precon/task/activity_names.hpp"
 #include "precon/task/amount.hpp"
 #include "precon/task/catalogue.hpp"
+#include "precon/task/csv_log.hpp"
 #include "precon/task/decompose.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/task/event_log.hpp"
+#include "precon/task/intervals.hpp"
+#include "precon/task/log_formats.hpp"
 #include "precon/task/scene.hpp"
 #include "precon/task/segment.hpp"
 #include "precon/task/task.hpp"
 #include "precon/task/task_io.hpp"
+#include "precon/task/xes_reader.hpp"
 
 // learn
 #include "precon/learn/constraints.hpp"
@@ -53,11 +58,15 @@
 #include "precon/exec/tie_break.hpp"
 
 // io
+#include "precon/io/btcpp.hpp"
 #include "precon/io/check_output.hpp"
+#include "precon/io/declare.hpp"
 #include "precon/io/describe.hpp"
 #include "precon/io/dot.hpp"
 #include "precon/io/explain.hpp"
+#include "precon/io/graph_formats.hpp"
 #include "precon/io/json.hpp"
+#include "precon/io/log_export.hpp"
 #include "precon/io/merge.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/io/protocol.hpp"

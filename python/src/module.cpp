@@ -255,8 +255,63 @@ PyTask make_task(const py::object& demonstrations, const py::object& catalogue,
   return out;
 }
 
-PyTask task_from_file(const std::string& path) {
-  if (has_yaml_extension(path)) {
+// The event log options of load() and load_task(), as keyword arguments
+// (docs/python.md; the CLI's --input-format, --amount-key, ...).
+struct LogArgs {
+  std::string input_format = "automatic";
+  std::string amount_key;
+  bool sort_by_time = false;
+  std::string lifecycle = "complete";
+  std::string case_column = "case:concept:name";
+  std::string activity_column = "concept:name";
+  std::string timestamp_column = "time:timestamp";
+  std::string amount_column;
+  std::string actor_column;
+
+  [[nodiscard]] LogReadOptions options() const {
+    LogReadOptions o;
+    auto format = parse_input_format(input_format);
+    if (!format) {
+      throw InputError("input_format: expected one of " +
+                       join(input_format_names(), ", ") + ", got '" + input_format + "'");
+    }
+    auto life = parse_lifecycle(lifecycle);
+    if (!life)
+      throw InputError("lifecycle: expected start, complete or all, got '" + lifecycle +
+                       "'");
+    o.format = *format;
+    o.amount_key = amount_key;
+    o.sort_by_time = sort_by_time;
+    o.lifecycle = *life;
+    o.case_column = case_column;
+    o.activity_column = activity_column;
+    o.timestamp_column = timestamp_column;
+    o.amount_column = amount_column;
+    o.actor_column = actor_column;
+    return o;
+  }
+};
+
+// A reader's warnings (overlapping segments) as Python UserWarnings.
+void warn_all(const std::vector<LogWarning>& warnings) {
+  for (const auto& w : warnings) {
+    std::string where = w.where.to_string();
+    std::string text = where.empty() ? w.message : where + ": " + w.message;
+    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0)
+      throw py::error_already_set();
+  }
+}
+
+PyTask task_from_file(const std::string& path, const LogArgs& args = {}) {
+  LogReadOptions options = args.options();
+  if (is_event_log_format(resolve_input_format(path, options))) {
+    std::vector<LogWarning> warnings;
+    PyTask out{read_event_log(path, options, &warnings)};
+    warn_all(warnings);
+    return out;
+  }
+  if (options.format == InputFormat::yaml ||
+      (options.format == InputFormat::automatic && has_yaml_extension(path))) {
     Task task = load_task(path);
     PyTask out;
     out.task.header = header_of(task);
@@ -303,43 +358,24 @@ std::string execution_json_text(const Execution& e) {
 py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
                        bool precedence, const py::object& order_support,
                        const py::object& confidence) {
-  static const std::vector<std::string> kFormats = {"text", "json", "dot", "svg", "png"};
-  if (std::find(kFormats.begin(), kFormats.end(), format) == kFormats.end()) {
-    throw InputError("format: expected one of " + join(kFormats, ", ") + ", got '" +
-                     format + "'");
+  // The same formats and output as `precon graph` (io/graph_formats.hpp).
+  std::optional<GraphFormat> chosen = parse_graph_format(format);
+  if (!chosen) {
+    throw InputError("format: expected one of " + join(graph_format_names(), ", ") +
+                     ", got '" + format + "'");
   }
   const Model& model = *m.model;
-  std::string out;
-  if (precedence) {
-    if (!behavior.is_none())
-      throw InputError("precedence=True cannot be used with behavior");
-    Constraints c =
-        Constraints::learn(model, constraint_options(order_support, confidence));
-    if (format == "json") {
-      out = precedence_graph_json(model, c).dump(2) + "\n";
-    } else if (format == "text") {
-      out = precedence_graph_text(c);
-    } else {
-      out = precedence_graph_dot(
-          c, model.header().name.empty() ? "precedence" : model.header().name);
-      if (format != "dot") out = render_dot(out, format);
-    }
-  } else {
-    std::optional<UnitId> only;
-    if (!behavior.is_none())
-      only = find_unit(model, behavior.cast<std::string>(), "behavior");
-    if (format == "json") {
-      nlohmann::json j = graph_json(model);
-      if (only) j["units"] = nlohmann::json::array({unit_json(model, *only)});
-      out = j.dump(2) + "\n";
-    } else if (format == "text") {
-      out = only ? graph_text(model, *only) : graphs_text(model);
-    } else {
-      out = only ? graph_dot(model, *only) : graphs_dot(model);
-      if (format != "dot") out = render_dot(out, format);
-    }
+  GraphRequest request;
+  request.precedence = precedence;
+  request.legend = false;  // as graph() has always drawn them
+  if (precedence || *chosen == GraphFormat::btcpp)
+    request.constraints = constraint_options(order_support, confidence);
+  if (!behavior.is_none()) {
+    if (precedence) throw InputError("precedence=True cannot be used with behavior");
+    request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
   }
-  if (format == "png") return py::bytes(out);
+  std::string out = graph_output(model, *chosen, request);
+  if (is_binary_graph_format(*chosen)) return py::bytes(out);
   return py::str(out);
 }
 
@@ -739,7 +775,8 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
            R"doc(The precondition graphs (``precon graph``) as text.
 
 format "text", "json" (``graph --format json``, byte for byte), "dot", "svg"
-(drawn by Graphviz's ``dot`` program) or "png" (bytes). behavior: one unit's
+(drawn by Graphviz's ``dot`` program), "png" (bytes) or "btcpp" (the learned
+order as a BehaviorTree.CPP v4 tree, ``graph --format btcpp``). behavior: one unit's
 graph only. precedence=True: the learned precedence relation as a task graph
 (``graph --precedence``).)doc")
       .def(
@@ -841,17 +878,35 @@ task (thresholds or catalogues differ).)doc")
 
   mod.def(
       "load",
-      [](const std::string& path) {
+      [](const std::string& path, const std::string& input_format,
+         const std::string& amount_key, bool sort_by_time, const std::string& lifecycle,
+         const std::string& case_column, const std::string& activity_column,
+         const std::string& timestamp_column, const std::string& amount_column,
+         const std::string& actor_column) {
+        LogArgs args{input_format,     amount_key,    sort_by_time,
+                     lifecycle,        case_column,   activity_column,
+                     timestamp_column, amount_column, actor_column};
+        LogReadOptions options = args.options();
         std::shared_ptr<const Model> model;
+        std::vector<LogWarning> warnings;
         {
           py::gil_scoped_release release;
-          model = load_source(path);
+          model = load_source(path, options, &warnings);
         }
+        warn_all(warnings);
         return PyModel(model);
       },
-      py::arg("path"),
+      py::arg("path"), py::kw_only(), py::arg("input_format") = "automatic",
+      py::arg("amount_key") = "", py::arg("sort_by_time") = false,
+      py::arg("lifecycle") = "complete", py::arg("case") = "case:concept:name",
+      py::arg("activity") = "concept:name", py::arg("timestamp") = "time:timestamp",
+      py::arg("amount") = "", py::arg("actor") = "",
       R"doc(Loads a task file (YAML, or text with one demonstration a line) and learns it,
-or loads a model file (.json): the Model every ``precon`` command would use.)doc");
+or loads a model file (.json): the Model every ``precon`` command would use.
+Event logs too (XES, CSV, interval annotations; docs/formats.md), chosen by the
+name or ``input_format``; the keyword arguments are the CLI's --input-format,
+--amount-key, --sort-by-time, --lifecycle, --case, --activity, --timestamp,
+--amount and --actor. A reader's warnings are UserWarnings.)doc");
   mod.def(
       "load_model",
       [](const std::string& path) {
@@ -866,9 +921,25 @@ or loads a model file (.json): the Model every ``precon`` command would use.)doc
         return PyModel(std::make_shared<const Model>(load_model(text, "<string>")));
       },
       py::arg("text"), "A Model from a model file's text (``model.model_file()``).");
-  mod.def("load_task", &task_from_file, py::arg("path"),
-          "Loads a task file (YAML, or text with one demonstration a line) without "
-          "learning it.");
+  mod.def(
+      "load_task",
+      [](const std::string& path, const std::string& input_format,
+         const std::string& amount_key, bool sort_by_time, const std::string& lifecycle,
+         const std::string& case_column, const std::string& activity_column,
+         const std::string& timestamp_column, const std::string& amount_column,
+         const std::string& actor_column) {
+        return task_from_file(
+            path,
+            LogArgs{input_format, amount_key, sort_by_time, lifecycle, case_column,
+                    activity_column, timestamp_column, amount_column, actor_column});
+      },
+      py::arg("path"), py::kw_only(), py::arg("input_format") = "automatic",
+      py::arg("amount_key") = "", py::arg("sort_by_time") = false,
+      py::arg("lifecycle") = "complete", py::arg("case") = "case:concept:name",
+      py::arg("activity") = "concept:name", py::arg("timestamp") = "time:timestamp",
+      py::arg("amount") = "", py::arg("actor") = "",
+      "Loads a task file (YAML, or text with one demonstration a line) or an event "
+      "log (XES, CSV, interval annotations; docs/formats.md) without learning it.");
   mod.def(
       "parse_steps",
       [](const std::string& text) {

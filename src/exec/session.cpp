@@ -1,5 +1,6 @@
 #include "precon/exec/session.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "precon/learn/model.hpp"
@@ -307,6 +308,19 @@ std::string Session::expected_now() const {
     out += model_->unit(options_[i].unit).members.front();
   }
   return out;
+}
+
+Session Session::replayed(std::size_t count) const {
+  std::span<const ExecutedStep> steps(state_.steps);
+  return replay(model_, policy_, seed_, steps.first(std::min(count, steps.size())));
+}
+
+Session replay(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+               std::uint64_t seed, std::span<const ExecutedStep> steps) {
+  Session session(std::move(model), std::move(policy), seed);
+  for (const auto& step : steps)
+    session.record(Step{step.behavior, step.amount, {}}, step.actor);
+  return session;
 }
 
 }  // namespace precon

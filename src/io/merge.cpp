@@ -97,11 +97,27 @@ void append_log(LoggedTask& out, const Model& model) {
   }
 }
 
+// A catalogue rebuilt from the demonstrations, with the names its behaviors
+// had in `a` or `b` (an event log's activity names: docs/formats.md).
+Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a, const Catalogue& b) {
+  Catalogue out;
+  for (BehaviorSpec spec : rebuilt.behaviors()) {
+    for (const Catalogue* from : {&a, &b}) {
+      const BehaviorSpec* known = from->find(spec.id);
+      if (spec.name.empty() && known != nullptr) spec.name = known->name;
+    }
+    out.add(std::move(spec));
+  }
+  return out;
+}
+
 }  // namespace
 
 Task combine_tasks(const Task& first, const Task& second) {
   check_same_task(first, second);
   Task out = with_demonstrations(first, second.demonstrations);
+  if (!out.catalogue_given)
+    out.catalogue = keep_names(out.catalogue, first.catalogue, second.catalogue);
   if (out.name.empty()) out.name = second.name;
   return out;
 }
@@ -114,6 +130,7 @@ Task with_demonstrations(const Task& task, std::vector<Demonstration> more) {
   // appearance: rebuilding it from all of them is what learning at once does.
   if (!out.catalogue_given) out.catalogue = Catalogue{};
   validate(out);
+  if (!out.catalogue_given) out.catalogue = keep_names(out.catalogue, task.catalogue, {});
   return out;
 }
 
@@ -127,6 +144,26 @@ Task with_file(const Task& task, const std::string& path) {
   return with_demonstrations(task, parse_task_text(text, path).demonstrations);
 }
 
+Task with_file(const Task& task, const std::string& path, const LogReadOptions& options) {
+  InputFormat format = resolve_input_format(path, options);
+  if (!is_event_log_format(format)) {
+    if (options.format == InputFormat::automatic) return with_file(task, path);
+    std::string text = read_file(path);
+    std::string name = path == "-" ? "<stdin>" : path;
+    if (format == InputFormat::yaml)
+      return combine_tasks(task, parse_task_yaml(text, name));
+    return with_demonstrations(task, parse_task_text(text, name).demonstrations);
+  }
+  // An event log carries no catalogue: its demonstrations are added as plain
+  // text's are, and its activity names kept.
+  LoggedTask logged = read_event_log(path, options);
+  Task more = task_of(logged.header, logged.log);
+  Task out = with_demonstrations(task, std::move(more.demonstrations));
+  if (!out.catalogue_given)
+    out.catalogue = keep_names(out.catalogue, task.catalogue, more.catalogue);
+  return out;
+}
+
 Model merge_models(const Model& first, const Model& second) {
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
@@ -138,6 +175,10 @@ Model merge_models(const Model& first, const Model& second) {
                         first.demonstration_count() + second.demonstration_count());
   append_log(out, first);
   append_log(out, second);
+  if (!out.header.catalogue_given) {
+    out.header.catalogue =
+        keep_names(out.header.catalogue, first.catalogue(), second.catalogue());
+  }
   return Model::learn(std::move(out));
 }
 

@@ -522,6 +522,23 @@ std::shared_ptr<const Model> load_source(const std::string& path) {
   return load_source_text(read_file(path), path);
 }
 
+std::shared_ptr<const Model> load_source(const std::string& path,
+                                         const LogReadOptions& options,
+                                         std::vector<LogWarning>* warnings) {
+  InputFormat format = resolve_input_format(path, options);
+  if (is_event_log_format(format)) {
+    return std::make_shared<const Model>(
+        Model::learn(read_event_log(path, options, warnings)));
+  }
+  if (options.format == InputFormat::automatic) return load_source(path);
+  // Named explicitly: the file is read as that, whatever its name.
+  std::string text = read_file(path);
+  std::string name = path == "-" ? "<stdin>" : path;
+  if (format == InputFormat::yaml)
+    return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, name)));
+  return std::make_shared<const Model>(Model::learn(parse_logged_text(text, name)));
+}
+
 std::shared_ptr<const Model> load_source_text(std::string_view text,
                                               const std::string& path) {
   std::size_t first = text.find_first_not_of(" \t\r\n");

@@ -89,8 +89,9 @@ json op_ops(ServeSession& serve, const json& /*request*/) {
 const std::map<std::string, OpHandler>& default_ops() {
   // One line per op; see protocol.hpp for how to add one.
   static const std::map<std::string, OpHandler> ops = {
-      {"next", op_next},   {"record", op_record}, {"state", op_state},
-      {"reset", op_reset}, {"ops", op_ops},       {"check", detail::op_check},
+      {"next", op_next},         {"record", op_record}, {"state", op_state},
+      {"reset", op_reset},       {"ops", op_ops},       {"check", detail::op_check},
+      {"undo", detail::op_undo},
   };
   return ops;
 }

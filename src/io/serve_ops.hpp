@@ -12,4 +12,8 @@ namespace precon::detail {
 // (serve_check.cpp).
 [[nodiscard]] nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request);
 
+// {"op": "undo"}: the last recorded step taken back, by replaying the others
+// (serve_undo.cpp).
+[[nodiscard]] nlohmann::json op_undo(ServeSession& serve, const nlohmann::json& request);
+
 }  // namespace precon::detail

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/sanitizers.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon::test {
@@ -275,9 +276,8 @@ class WriterTest : public ::testing::Test {
 class ShimTest : public WriterTest {
  protected:
   void SetUp() override {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
-#endif
+    if (kSanitized)
+      GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
     WriterTest::SetUp();
   }
 };

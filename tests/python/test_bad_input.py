@@ -37,7 +37,7 @@ def expressible(case):
     sensing (--tracks)."""
     args = case["args"].split()
     return args[0] in ("learn", "run") and args[1] == "{}" and \
-        not any(a in args for a in ("--frobnicate", "--tracks", "--task"))
+        not any(a in args for a in ("--frobnicate", "--tracks", "--task", "--export-log"))
 
 
 @pytest.mark.parametrize("case", [c for c in CASES if expressible(c)],
@@ -78,8 +78,11 @@ def test_bad_input_raises_with_the_cli_location(case, tmp_path):
         assert e.value.errno == 2 and e.value.filename == str(path)
         assert re.search(pattern, str(e.value))
         return
+    # The event log flags (docs/formats.md) are load()'s keyword arguments.
+    options = {key.replace("-", "_"): value for key, value in
+               re.findall(r"--(input-format|amount-key) (\S+)", args)}
     with pytest.raises(precon.InputError) as e:
-        model = precon.load(str(path))
+        model = precon.load(str(path), **options)
         model.run()  # some (amounts too large to plan) fail only when executed
     error = e.value
     assert re.search(pattern, str(error)), (pattern, str(error))

@@ -14,6 +14,7 @@ import pathlib
 import pty
 import subprocess
 import sys
+import time
 import unittest
 
 PRECON = None
@@ -47,16 +48,38 @@ def run_with_terminal_stderr(args):
         os.close(leader)
 
 
+def simulation(trials):
+    return ["simulate", str(ROOT / "examples" / "thesis" / "sim-7a.yaml"),
+            "--trials", str(trials)]
+
+
+def trials_lasting(seconds):
+    """Trials that take about `seconds` with this binary: a fixed count would
+    take minutes under the sanitizers (CI: 337 s for three runs under ASan)
+    and might end before the first line on a fast machine."""
+    probe = 2000
+    start = time.monotonic()
+    subprocess.run([PRECON] + simulation(probe), capture_output=True, check=True)
+    elapsed = max(time.monotonic() - start, 1e-3)
+    return max(probe, min(100000, int(probe * seconds / elapsed)))
+
+
 class Progress(unittest.TestCase):
-    def long_simulation(self):
+    trials = None
+
+    @classmethod
+    def setUpClass(cls):
         # Long enough to pass the half second before the first line.
-        return ["simulate", str(ROOT / "examples" / "thesis" / "sim-7a.yaml"),
-                "--trials", "100000"]
+        cls.trials = trials_lasting(3.0)
+
+    def long_simulation(self):
+        return simulation(self.trials)
 
     def test_a_terminal_sees_the_progress_line_and_then_a_clean_line(self):
         code, out, terminal = run_with_terminal_stderr(self.long_simulation())
         self.assertEqual(code, 0, terminal)
-        self.assertRegex(terminal, r"simulate: [\d,]+ of 100,000 trials \(\d+%\), \d+ s")
+        self.assertRegex(terminal, r"simulate: [\d,]+ of " + f"{self.trials:,}" +
+                         r" trials \(\d+%\), \d+ s")
         self.assertTrue(terminal.endswith("\r\033[K"), repr(terminal[-40:]))
         piped = subprocess.run([PRECON] + self.long_simulation(), capture_output=True)
         self.assertEqual(piped.returncode, 0)

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -118,6 +119,10 @@ class Session {
   // taken of this session, with only record() called since.
   void restore(Checkpoint checkpoint);
 
+  // The session as it was after only the first `count` of its steps (all of
+  // them when there are fewer): undo, by replay (see replay()).
+  [[nodiscard]] Session replayed(std::size_t count) const;
+
  private:
   [[nodiscard]] bool continues(const MemberRef& where) const;
   [[nodiscard]] std::string chain(UnitId unit) const;
@@ -143,5 +148,13 @@ class Session {
   std::vector<Option> options_;  // cursor_.options(), asked once per history
   SessionState state_;
 };
+
+// The session `steps` lead to from a fresh start with this model, policy and
+// seed. A session is deterministic (model, policy, seed, steps), so replaying
+// the steps gives exactly the state they left: undo (`precon interactive`,
+// the `undo` op of `precon serve`) costs only when a step is taken back.
+[[nodiscard]] Session replay(std::shared_ptr<const Model> model,
+                             std::shared_ptr<const Policy> policy, std::uint64_t seed,
+                             std::span<const ExecutedStep> steps);
 
 }  // namespace precon

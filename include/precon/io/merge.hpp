@@ -13,6 +13,7 @@
 
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/log_formats.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon {
@@ -33,6 +34,10 @@ namespace precon {
 // task is combined as by combine_tasks; plain text is appended as by
 // with_demonstrations. "-" is stdin (plain text).
 [[nodiscard]] Task with_file(const Task& task, const std::string& path);
+// The same, reading event logs too (by the name, or options.format): their
+// demonstrations are appended as plain text's are, keeping activity names.
+[[nodiscard]] Task with_file(const Task& task, const std::string& path,
+                             const LogReadOptions& options);
 
 // Learns the combined task.
 [[nodiscard]] Model merge_models(const Model& first, const Model& second);

@@ -5,8 +5,10 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "precon/learn/fwd.hpp"
+#include "precon/task/log_formats.hpp"
 
 namespace precon {
 
@@ -19,6 +21,12 @@ inline constexpr int kModelFormatVersion = 3;
 
 // TASK|MODEL: a model file (.json, or text starting with '{') or a task file.
 [[nodiscard]] std::shared_ptr<const Model> load_source(const std::string& path);
+// The same, reading event logs (XES, CSV, interval annotations) too: by the
+// name, or as options.format says (docs/formats.md, "Event logs"). A
+// reader's warnings go to `warnings` when it is given.
+[[nodiscard]] std::shared_ptr<const Model> load_source(
+    const std::string& path, const LogReadOptions& options,
+    std::vector<LogWarning>* warnings = nullptr);
 // The same for the text of the file at `path`, already read (a command that
 // needs the text again, e.g. for a scene, reads the file once).
 [[nodiscard]] std::shared_ptr<const Model> load_source_text(std::string_view text,

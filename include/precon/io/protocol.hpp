@@ -40,7 +40,7 @@ inline constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 20;
 using OpHandler =
     std::function<nlohmann::json(ServeSession& serve, const nlohmann::json& request)>;
 
-// The ops every ServeSession starts with: next, record, state, reset, check,
+// The ops every ServeSession starts with: next, record, state, reset, check, undo,
 // ops (and `frame`, added by enable_frames when the task has a scene).
 //
 // Adding an op takes two steps: write a function

@@ -72,3 +72,19 @@
 - {name: endless file to check, file: good.yaml, args: "--max-input-size 1M check {} --file /dev/zero", exit: 2, error: '^/dev/zero: larger than the input limit of 1 MiB'}
 - {name: input limit of zero, file: good.yaml, args: "--max-input-size 0 run {}", exit: 2, error: "--max-input-size: expected a size in bytes such as 1048576, 512M or 2G, got '0'"}
 - {name: output onto a directory, file: good.yaml, args: "learn {} -o /", exit: 2, error: '^/: is a directory; expected a file'}
+# Event logs (issue 18): XES at the element (or XML error), CSV at the field,
+# interval annotations at the row or field.
+- {name: XES event without concept:name, file: xes-no-activity.xes, args: "learn {} -o {out}", exit: 2, error: "xes-no-activity\\.xes:3:5: an event without concept:name"}
+- {name: XES mismatched tag, file: xes-mismatched-tag.xes, args: "learn {} -o {out}", exit: 2, error: 'xes-mismatched-tag\.xes:4:5: malformed XML: mismatched tag'}
+- {name: XES amount not a number, file: xes-bad-amount.xes, args: "learn {} --amount-key cups -o {out}", exit: 2, error: "xes-bad-amount\\.xes:1:13: attribute 'cups': expected an amount \\(2, 0\\.5 or 1/4\\), got 'lots'"}
+- {name: XES with a DOCTYPE, file: xes-doctype.xes, args: "learn {} -o {out}", exit: 2, error: 'xes-doctype\.xes:2:\d+: a DOCTYPE in an XES file'}
+- {name: XES gzip cut short, file: xes-truncated.xes.gz, args: "learn {} -o {out}", exit: 2, error: 'xes-truncated\.xes\.gz: truncated gzip data'}
+- {name: CSV bad timestamp, file: csv-bad-timestamp.csv, args: "learn {} -o {out}", exit: 2, error: "csv-bad-timestamp\\.csv:3:5: expected an ISO 8601 timestamp"}
+- {name: CSV unterminated quote, file: csv-unterminated-quote.csv, args: "learn {} -o {out}", exit: 2, error: 'csv-unterminated-quote\.csv:2:3: unterminated quoted field'}
+- {name: CSV without the case column, file: csv-no-case-column.csv, args: "learn {} -o {out}", exit: 2, error: "csv-no-case-column\\.csv:1:1: no column 'case:concept:name' in the header \\(it has 'case', 'activity'\\): name the column with --case"}
+- {name: CSV row with an extra field, file: csv-extra-field.csv, args: "learn {} -o {out}", exit: 2, error: 'csv-extra-field\.csv:2:1: this row has 3 fields, the header 2'}
+- {name: interval ends before it starts, file: intervals-end-before-start.csv, args: "learn {} --input-format intervals -o {out}", exit: 2, error: 'intervals-end-before-start\.csv:3:1: the segment ends \(2\) before it starts \(5\)'}
+- {name: interval time not a number, file: intervals-bad-time.csv, args: "learn {} --input-format intervals -o {out}", exit: 2, error: "intervals-bad-time\\.csv:2:5: start: expected a time in seconds \\(12 or 12\\.5\\), got 'zero'"}
+# Exports (issue 18): a log name with no log format, and btcpp of one unit.
+- {name: export log extension, file: good.yaml, args: "learn {} -o {out} --export-log {out}.txt", exit: 2, error: '--export-log .*: expected a file name ending in \.xes or \.csv'}
+- {name: btcpp of one behavior, file: good.yaml, args: "graph {} --format btcpp --behavior F -o {out}", exit: 2, error: 'format btcpp is the whole task'}

@@ -1,0 +1,32 @@
+// Fuzzes CSV event logs (RFC 4180, ISO 8601 times, the amount column on or off by the
+// input size): they read, learn and execute, or throw precon::Error. Nothing else is
+// allowed: no crash, no other exception, no hang.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/csv_log.hpp"
+#include "precon/task/intervals.hpp"
+#include "precon/task/xes_reader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string_view text(reinterpret_cast<const char*>(data), size);
+  precon::LogReadOptions o;
+  if (size % 2 == 0) o.amount_column = "cups";
+  if (size % 3 == 0) o.timestamp_column.clear();
+  std::vector<precon::LogWarning> warnings;
+  try {
+    auto model = std::make_shared<const precon::Model>(
+        precon::Model::learn(precon::parse_csv_log(text, "fuzz.csv", o)));
+    auto state = precon::execute(model, precon::make_policy("imitate", model), 0);
+    if (state.outcome != precon::Outcome::done) __builtin_trap();
+  } catch (const precon::Error&) {
+  }
+  return 0;
+}

@@ -1,0 +1,37 @@
+// Event logs out (docs/formats.md, "Exporting event logs"): the
+// demonstrations of a model (`learn --export-log`) and one execution
+// (`run --format xes|csv`) as XES (IEEE 1849) or CSV with PM4Py's column
+// names, which precon reads back (task/log_formats.hpp) to the same model.
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "precon/exec/session.hpp"
+#include "precon/learn/fwd.hpp"
+
+namespace precon {
+
+enum class LogFormat { xes, csv };
+
+// By the file's extension: .xes, .csv (any case); nullopt for others.
+[[nodiscard]] std::optional<LogFormat> log_format_of_path(const std::string& path);
+
+// The activity name of a behavior in exported logs and Declare models: its
+// catalogue name when it has one that differs from the ID (a behavior read
+// from a log keeps the log's name there), else the ID.
+[[nodiscard]] std::string activity_name(const Model& model, const std::string& behavior);
+
+// One trace per demonstration (concept:name "1", "2", ... in order), one
+// event per step: concept:name the activity, "amount" the step's amount.
+// Demonstrations have no actor, so no org:resource.
+[[nodiscard]] std::string demonstrations_log(const Model& model, LogFormat format);
+// The same written to `out` as it is made (learn --export-log of a large log).
+void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out);
+// One trace, the execution: every step with org:resource "robot" or
+// "helper" (and "precon:ignored" true for a step the model did not match).
+[[nodiscard]] std::string execution_log(const Model& model, const SessionState& state,
+                                        LogFormat format);
+
+}  // namespace precon

@@ -1,0 +1,102 @@
+// Event logs from other tools (docs/formats.md, "Event logs"): XES
+// (IEEE 1849), CSV with PM4Py's column names, and interval annotations of
+// recorded demonstrations. Each is read into a LoggedTask, as the step
+// notation is by parse_logged_text, and learned with Model::learn.
+#pragma once
+
+#include <compare>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/task/event_log.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+// How a task or log file is read. `automatic` chooses by the file's name:
+// .xes and .xes.gz are XES, .csv is CSV, .yaml/.yml a YAML task, anything
+// else the step notation (a model file, .json or text starting with '{', is
+// recognized by the commands before this).
+enum class InputFormat { automatic, text, yaml, xes, csv, intervals };
+
+// Which XES events are steps, by their lifecycle:transition (an event
+// without one is `complete`): the ends of activities by default, their
+// starts, or every event.
+enum class Lifecycle { start, complete, all };
+
+struct LogReadOptions {
+  InputFormat format = InputFormat::automatic;
+  // XES: the numeric event attribute that is a step's amount (its decimal
+  // text read exactly); empty: every step has amount 1.
+  std::string amount_key;
+  // XES: order each trace's events by time:timestamp (stable: equal or
+  // missing times keep the file's order). CSV rows are always ordered by
+  // their timestamp column when there is one.
+  bool sort_by_time = false;
+  Lifecycle lifecycle = Lifecycle::complete;
+  // CSV columns (PM4Py's names by default). An empty timestamp column means
+  // none: the rows' order. An empty amount column: amount 1. The actor
+  // column, when given, must exist; who did a demonstrated step does not
+  // change what is learned.
+  std::string case_column = "case:concept:name";
+  std::string activity_column = "concept:name";
+  std::string timestamp_column = "time:timestamp";
+  std::string amount_column;
+  std::string actor_column;
+};
+
+// Something a reader noticed that does not stop it (overlapping segments).
+struct LogWarning {
+  Location where;
+  std::string message;
+};
+
+// "automatic", "text", "yaml", "xes", "csv", "intervals".
+[[nodiscard]] std::string_view input_format_name(InputFormat format);
+[[nodiscard]] std::optional<InputFormat> parse_input_format(std::string_view name);
+[[nodiscard]] const std::vector<std::string>& input_format_names();
+[[nodiscard]] std::string_view lifecycle_name(Lifecycle lifecycle);
+[[nodiscard]] std::optional<Lifecycle> parse_lifecycle(std::string_view name);
+
+// The format `path` is read in: options.format unless it is automatic, else
+// by the name (never `automatic`).
+[[nodiscard]] InputFormat resolve_input_format(const std::string& path,
+                                               const LogReadOptions& options);
+// XES, CSV and interval annotations: the formats read_event_log reads.
+[[nodiscard]] bool is_event_log_format(InputFormat format);
+
+// Reads an event log file ("-" is standard input) in the format
+// resolve_input_format gives, which must be an event log format. Errors are
+// InputErrors at FILE:LINE:COL; warnings, when `warnings` is given, are
+// added to it (else dropped).
+[[nodiscard]] LoggedTask read_event_log(const std::string& path,
+                                        const LogReadOptions& options,
+                                        std::vector<LogWarning>* warnings = nullptr);
+// The same for a log's text already in memory (an XES text may be gzipped).
+[[nodiscard]] LoggedTask parse_event_log(std::string_view text, const std::string& file,
+                                         InputFormat format,
+                                         const LogReadOptions& options,
+                                         std::vector<LogWarning>* warnings = nullptr);
+
+namespace detail {
+
+// An instant as an exact count: seconds since 1970-01-01T00:00:00Z and the
+// nanoseconds into that second. Compared exactly, never through a double.
+struct Instant {
+  std::int64_t seconds = 0;
+  std::int32_t nanos = 0;
+  friend auto operator<=>(const Instant&, const Instant&) = default;
+};
+
+// An ISO 8601 date or date-time: "2024-03-01", "2024-03-01T10:15",
+// "2024-03-01T10:15:30", with a fraction of up to 9 digits, with 'T' or ' '
+// between date and time, and a zone "Z", "+01:00", "+0100" or "+01" or none
+// (then it is read as UTC). nullopt for anything else.
+[[nodiscard]] std::optional<Instant> parse_iso8601(std::string_view text);
+
+}  // namespace detail
+
+}  // namespace precon

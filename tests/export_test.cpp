@@ -1,0 +1,381 @@
+// The exports through the program (issue 18, part 2): XES and CSV event
+// logs, Declare, BehaviorTree.CPP trees. Every XES and BT document is
+// validated with xmllint against the schemas in ../shared/schemas; Declare
+// is read back by a parser of the test's own and compared with explain's
+// JSON; logs are read back to the same model.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tests/cli_support.hpp"
+#include "tests/export_support.hpp"
+
+namespace precon::test {
+namespace {
+
+const std::string kBtSchema = shared_schema("behaviortree-cpp-4.10-step.xsd");
+const std::string kXesSchema = shared_schema("xes-ieee-1849-2016.xsd");
+
+class ExportTest : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    if (!have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
+  }
+
+  // The program's stdout, which must succeed.
+  std::string output(const std::string& args) const {
+    CliResult r = run(args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    return r.out;
+  }
+
+  void expect_valid(const std::string& xml, const std::string& schema,
+                    const std::string& what) const {
+    EXPECT_EQ(schema_errors(xml, schema, path("doc")), "") << what << "\n" << xml;
+  }
+
+  // The first --helper of a scenario's thesis notes, when it has one.
+  static std::string helper_of(const std::string& id) {
+    std::string text = read_text(example_path(id));
+    auto at = text.find("  helper: [\"");
+    if (at == std::string::npos) return "";
+    at += 12;
+    return text.substr(at, text.find('"', at) - at);
+  }
+};
+
+TEST_F(ExportTest, EveryThesisExecutionAndTaskTreeValidatesAgainstBehaviorTreeCppSchema) {
+  for (const std::string& id : example_ids()) {
+    std::string task = example(id);
+    expect_valid(output("graph " + task + " --format btcpp"), kBtSchema, id + " graph");
+    expect_valid(output("run " + task + " --format btcpp"), kBtSchema, id + " run");
+    std::string helper = helper_of(id);
+    if (!helper.empty()) {
+      expect_valid(output("run " + task + " --format btcpp --helper '" + helper + "'"),
+                   kBtSchema, id + " run with helper");
+    }
+  }
+}
+
+TEST_F(ExportTest, EveryThesisLogValidatesAgainstTheXesSchema) {
+  for (const std::string& id : example_ids()) {
+    std::string task = example(id);
+    expect_valid(output("run " + task + " --format xes"), kXesSchema, id + " run");
+    std::string helper = helper_of(id);
+    if (!helper.empty()) {
+      std::string xes = output("run " + task + " --format xes --helper '" + helper + "'");
+      expect_valid(xes, kXesSchema, id + " run with helper");
+      EXPECT_NE(xes.find("<string key=\"org:resource\" value=\"helper\"/>"),
+                std::string::npos)
+          << id;
+    }
+    ASSERT_EQ(
+        run("learn " + task + " -o " + path("m.json") + " --export-log " + path("d.xes"))
+            .exit_code,
+        0);
+    expect_valid(read_text(path("d.xes")), kXesSchema, id + " demonstrations");
+  }
+}
+
+TEST_F(ExportTest, AnExecutionIsOneTraceWithItsActorsInXesAndCsv) {
+  std::string task = example("sim-1");
+  nlohmann::json json =
+      nlohmann::json::parse(output("run " + task + " --helper '7: E(1)' --format json"));
+  std::string csv = output("run " + task + " --helper '7: E(1)' --format csv");
+  // One row per executed step, with the robot or the helper as resource.
+  ASSERT_EQ(csv.rfind("case:concept:name,concept:name,org:resource,amount\n", 0), 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
+            json["steps"].size() + 1);
+  EXPECT_NE(csv.find("1,Add Eggs,helper,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("1,Add Flour,robot,2\n"), std::string::npos) << csv;
+  std::string xes = output("run " + task + " --helper '7: E(1)' --format xes");
+  std::size_t traces = 0;
+  for (std::string::size_type at = 0; (at = xes.find("<trace>", at)) != std::string::npos;
+       ++at)
+    ++traces;
+  EXPECT_EQ(traces, 1u);
+}
+
+TEST_F(ExportTest, DemonstrationsReadBackToTheSameModelFile) {
+  // Without a catalogue (the behaviors, their names and amounts are what
+  // the demonstrations show), the log is everything the model holds.
+  std::string task = write("t.txt",
+                           "F(2) Sa(1/3) St St(1/4)\n"
+                           "Sa(1/3) F(1) F(1) St(1.25)\n"
+                           "St(4) F(2)\n");
+  ASSERT_EQ(
+      run("learn " + task + " -o " + path("m.json") + " --export-log " + path("d.xes"))
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      run("learn " + task + " -o " + path("m.json") + " --export-log " + path("d.csv"))
+          .exit_code,
+      0);
+  ASSERT_EQ(run("learn " + path("d.xes") + " --amount-key amount -o " + path("x.json"))
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      run("learn " + path("d.csv") + " --amount amount -o " + path("c.json")).exit_code,
+      0);
+  std::string model = read_text(path("m.json"));
+  EXPECT_EQ(read_text(path("x.json")), model);
+  EXPECT_EQ(read_text(path("c.json")), model);
+}
+
+TEST_F(ExportTest, MappedActivityNamesAreExportedAsTheOriginalNames) {
+  std::string log = write("n.csv",
+                          "case:concept:name,concept:name,amount\n"
+                          "1,Add flour,2\n1,\"Stir, gently\",1\n1,Caf\xC3\xA9,1\n"
+                          "2,Caf\xC3\xA9,1\n2,Add flour,1\n2,Add flour,1\n");
+  ASSERT_EQ(run("learn " + log + " --amount amount -o " + path("n.json") +
+                " --export-log " + path("n.xes"))
+                .exit_code,
+            0);
+  std::string xes = read_text(path("n.xes"));
+  EXPECT_NE(xes.find("value=\"Stir, gently\""), std::string::npos);
+  EXPECT_NE(xes.find("value=\"Add flour\""), std::string::npos);
+  ASSERT_EQ(run("learn " + path("n.xes") + " --amount-key amount -o " + path("n2.json") +
+                " --export-log " + path("n2.csv"))
+                .exit_code,
+            0);
+  EXPECT_EQ(read_text(path("n2.json")), read_text(path("n.json")));
+  EXPECT_NE(read_text(path("n2.csv")).find("1,\"Stir, gently\",1\n"), std::string::npos);
+}
+
+// The default constraints, and for the small tasks written here, more
+// orders required (--confidence 0.01): the thesis scenarios once each keeps
+// the test quick.
+std::vector<std::string> flag_sets(const std::string& task) {
+  if (task.find("/examples/") != std::string::npos) return {""};
+  return {"", " --confidence 0.01"};
+}
+
+// The activities and constraints explain's JSON implies, by the mapping
+// docs/formats.md states (independent of src/io/declare.cpp).
+DeclModel expected_decl(const nlohmann::json& explain, const nlohmann::json& model) {
+  std::map<std::string, std::string> names;
+  for (const auto& b : model["behaviors"]) {
+    std::string id = b["id"].get<std::string>();
+    std::string name = b.value("name", std::string());
+    bool usable = !name.empty() && name.find_first_of("[],|#\r\n") == std::string::npos &&
+                  name.front() != ' ' && name.back() != ' ';
+    names[id] = usable ? name : id;
+  }
+  DeclModel out;
+  std::map<std::string, std::vector<std::string>> members;  // by unit
+  for (const auto& u : explain["units"]) {
+    std::vector<std::string> m;
+    for (const auto& id : u["members"]) m.push_back(names.at(id.get<std::string>()));
+    members[u["id"].get<std::string>()] = m;
+    for (const auto& a : m) out.activities.push_back(a);
+    for (std::size_t i = 0; i + 1 < m.size(); ++i)
+      out.constraints.insert({"Chain Succession", {m[i], m[i + 1]}});
+    std::size_t low = u["min_count"].get<std::size_t>();
+    std::size_t high = u["max_count"].get<std::size_t>();
+    if (high == 0) continue;
+    for (const auto& a : m) {
+      if (low == high) {
+        out.constraints.insert({"Exactly" + std::to_string(low), {a}});
+        continue;
+      }
+      if (low > 0) out.constraints.insert({"Existence" + std::to_string(low), {a}});
+      out.constraints.insert({"Absence" + std::to_string(high + 1), {a}});
+    }
+  }
+  std::map<std::string, std::pair<std::string, std::size_t>>
+      instances;  // unit, occurrence
+  std::vector<std::string> ids;
+  for (const auto& i : explain["instances"]) {
+    instances[i["id"].get<std::string>()] = {i["unit"].get<std::string>(),
+                                             i["occurrence"].get<std::size_t>()};
+    ids.push_back(i["id"].get<std::string>());
+  }
+  for (const auto& f : explain["fixed_positions"])
+    if (f["position"].get<std::size_t>() == 1) {
+      const std::string& unit = instances.at(f["instance"].get<std::string>()).first;
+      out.constraints.insert({"Init", {members.at(unit).front()}});
+    }
+  // The closure of the reduced relation, then Declare's reading of it.
+  std::set<std::pair<std::string, std::string>> closure;
+  for (const auto& p : explain["precedence"])
+    closure.insert({p[0].get<std::string>(), p[1].get<std::string>()});
+  for (const auto& k : ids)
+    for (const auto& i : ids)
+      for (const auto& j : ids)
+        if (closure.count({i, k}) && closure.count({k, j})) closure.insert({i, j});
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (const auto& [a, b] : closure) {
+    const auto& [unit_a, occ_a] = instances.at(a);
+    const auto& [unit_b, occ_b] = instances.at(b);
+    if (occ_b != 1 || unit_a == unit_b) continue;
+    pairs.insert({members.at(unit_a).back(), members.at(unit_b).front()});
+  }
+  for (const auto& [x, z] : pairs) {
+    bool implied = false;
+    for (const auto& [y, w] : pairs)
+      if (y == x && pairs.count({w, z})) implied = true;
+    if (!implied) out.constraints.insert({"Precedence", {x, z}});
+  }
+  return out;
+}
+
+TEST_F(ExportTest, DeclareReadBackAgreesWithExplainJson) {
+  std::vector<std::string> tasks;
+  for (const std::string& id : example_ids()) tasks.push_back(example(id));
+  tasks.push_back(
+      write("n.txt", "a b c d\nb d a c\nb a c d\nb a d c\na b d c\nb d a c\na b c d\n"));
+  tasks.push_back(write("r.txt", "a b a c\na a b c\nb a c a\n"));
+  for (const std::string& task : tasks) {
+    ASSERT_EQ(run("learn " + task + " -o " + path("m.json")).exit_code, 0);
+    nlohmann::json model = nlohmann::json::parse(read_text(path("m.json")));
+    for (const std::string& flags : flag_sets(task)) {
+      DeclModel got = read_decl(output("explain " + task + " --format decl" + flags));
+      nlohmann::json explain =
+          nlohmann::json::parse(output("explain " + task + " --format json" + flags));
+      DeclModel want = expected_decl(explain, model);
+      EXPECT_TRUE(got.errors.empty()) << task << ": not .decl: " << got.errors.front();
+      EXPECT_EQ(got.unsupported, 0u) << task;
+      EXPECT_EQ(got.activities, want.activities) << task;
+      EXPECT_EQ(got.constraints, want.constraints) << task << flags;
+    }
+  }
+}
+
+TEST_F(ExportTest, DeclareSaysWhatItCannotExpress) {
+  // sim-6: "B always 5th" is a fixed position beyond the first.
+  std::string decl = output("explain " + example("sim-6") + " --format decl");
+  EXPECT_NE(decl.find("# No Declare equivalent"), std::string::npos);
+  EXPECT_NE(decl.find("a fixed position: B always 5th"), std::string::npos) << decl;
+  EXPECT_NE(decl.find("the amounts"), std::string::npos) << decl;
+}
+
+// The tree runs every learned order: for each edge of the task graph
+// between instances that are one leaf each, the first leaf's branch comes
+// first in their lowest common Sequence.
+void expect_tree_keeps_order(const std::string& tree_xml, const nlohmann::json& graph,
+                             const nlohmann::json& explain, const std::string& what) {
+  BtNode document = read_xml(tree_xml);
+  const BtNode* main = tree_by_id(document, "Task");
+  ASSERT_NE(main, nullptr) << what;
+  std::vector<BtLeaf> leaves;
+  std::vector<std::pair<std::string, std::size_t>> path;
+  collect_leaves(*main, path, leaves);
+  std::size_t planned = 0;
+  std::map<std::string, std::string> unit_of;
+  std::map<std::string, std::size_t> per_unit;
+  for (const auto& i : explain["instances"]) {
+    if (!i["planned"].get<bool>()) continue;
+    ++planned;
+    unit_of[i["id"]] = i["unit"];
+    ++per_unit[i["unit"]];
+  }
+  EXPECT_EQ(leaves.size(), planned) << what;
+  std::map<std::string, const BtLeaf*> leaf_of;  // units with one leaf
+  for (const BtLeaf& leaf : leaves)
+    if (per_unit[leaf.key] == 1) leaf_of[leaf.key] = &leaf;
+  for (const auto& edge : graph["edges"]) {
+    std::string a = edge[0], b = edge[1];
+    if (!unit_of.count(a) || !unit_of.count(b)) continue;  // START, END, unplanned
+    auto la = leaf_of.find(unit_of[a]), lb = leaf_of.find(unit_of[b]);
+    if (la == leaf_of.end() || lb == leaf_of.end()) continue;
+    EXPECT_TRUE(runs_before(*la->second, *lb->second))
+        << what << ": " << a << " -> " << b;
+  }
+}
+
+TEST_F(ExportTest, TheTaskTreeKeepsEveryLearnedOrder) {
+  std::vector<std::string> tasks;
+  for (const std::string& id : example_ids()) tasks.push_back(example(id));
+  // Not series-parallel (a N: a before c, b before c and d): layers.
+  tasks.push_back(
+      write("n.txt", "a b c d\nb d a c\nb a c d\nb a d c\na b d c\nb d a c\na b c d\n"));
+  for (const std::string& task : tasks) {
+    for (const std::string& flags : flag_sets(task)) {
+      std::string tree = output("graph " + task + " --format btcpp" + flags);
+      expect_valid(tree, kBtSchema, task);
+      expect_tree_keeps_order(
+          tree,
+          nlohmann::json::parse(
+              output("graph " + task + " --precedence --format json" + flags)),
+          nlohmann::json::parse(output("explain " + task + " --format json" + flags)),
+          task + flags);
+    }
+  }
+  std::string n = output("graph " + path("n.txt") + " --format btcpp --confidence 0.01");
+  EXPECT_NE(n.find("not series-parallel"), std::string::npos) << n;
+}
+
+TEST_F(ExportTest, GeneralizedBehaviorsBecomeSubTreesOfTheirMembers) {
+  // sim-4 generalizes B+E+V (docs/learning.md).
+  std::string tree =
+      output("graph " + example("ch3-generalized-behavior") + " --format btcpp");
+  BtNode document = read_xml(tree);
+  const BtNode* main = tree_by_id(document, "Task");
+  ASSERT_NE(main, nullptr);
+  std::vector<BtLeaf> leaves;
+  std::vector<std::pair<std::string, std::size_t>> path;
+  collect_leaves(*main, path, leaves);
+  std::size_t subtrees = 0;
+  for (const BtLeaf& leaf : leaves) {
+    if (leaf.key.find('+') == std::string::npos) continue;
+    ++subtrees;
+    const BtNode* sub = tree_by_id(document, leaf.key);
+    ASSERT_NE(sub, nullptr) << leaf.key;
+    std::vector<BtLeaf> steps;
+    collect_leaves(*sub, path, steps);
+    std::string joined;
+    for (const BtLeaf& s : steps) joined += (joined.empty() ? "" : "+") + s.key;
+    EXPECT_EQ(joined, leaf.key);
+  }
+  EXPECT_GT(subtrees, 0u) << tree;
+}
+
+TEST_F(ExportTest, TheBehaviorTreeDeclaresStepAndItsPorts) {
+  std::string tree = output("run " + example("sim-3") + " --format btcpp");
+  EXPECT_NE(tree.find("<root BTCPP_format=\"4\""), std::string::npos);
+  EXPECT_NE(tree.find("<Action ID=\"Step\">"), std::string::npos);
+  EXPECT_NE(tree.find("<input_port name=\"behavior\""), std::string::npos);
+  EXPECT_NE(tree.find("<input_port name=\"amount\""), std::string::npos);
+  // An execution is one Sequence of its steps, in order.
+  BtNode document = read_xml(tree);
+  std::vector<BtLeaf> leaves;
+  std::vector<std::pair<std::string, std::size_t>> path;
+  collect_leaves(*tree_by_id(document, "Task"), path, leaves);
+  std::string steps;
+  for (const BtLeaf& leaf : leaves)
+    steps += (steps.empty() ? "" : " ") + leaf.key + "(" + leaf.amount + ")";
+  EXPECT_EQ(steps + "\n", output("run " + example("sim-3")).substr(0, steps.size() + 1));
+}
+
+TEST_F(ExportTest, BadExportRequestsExitTwoAndWriteNothing) {
+  std::string task = example("sim-3");
+  CliResult r =
+      run("learn " + task + " -o " + path("m.json") + " --export-log " + path("log.txt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("expected a file name ending in .xes or .csv"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("m.json")));
+  EXPECT_FALSE(std::filesystem::exists(path("log.txt")));
+
+  r = run("learn " + task + " -o " + path("m.json") + " --export-log " +
+          path("missing/dir/d.xes"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("missing/dir/d.xes")));
+
+  EXPECT_EQ(run("run " + task + " --format xml").exit_code, 2);
+  EXPECT_EQ(run("explain " + task + " --format declare").exit_code, 2);
+  r = run("graph " + task + " --format btcpp --behavior F");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("btcpp"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+}  // namespace
+}  // namespace precon::test

@@ -1,0 +1,536 @@
+// Importing event logs (issue 18, "Import"): XES (plain, gzipped,
+// namespaced or not), CSV with PM4Py's columns, interval annotations, the
+// activity-name mapping, and the errors of each, in the library and through
+// the command line (exit 2, FILE:LINE:COL, nothing written).
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "precon/io/merge.hpp"
+#include "precon/io/model_io.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/activity_names.hpp"
+#include "precon/task/csv_log.hpp"
+#include "precon/task/intervals.hpp"
+#include "precon/task/log_formats.hpp"
+#include "precon/task/xes_reader.hpp"
+#include "tests/cli_support.hpp"
+
+namespace precon {
+namespace {
+
+// The demonstrations as step notation, one a line ("F(2) St(1)").
+std::string demos(const LoggedTask& logged) {
+  std::string out;
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    for (std::uint32_t s : logged.log.demonstration(d)) {
+      const Symbol& symbol = logged.log.symbol(s);
+      out += behaviors[symbol.behavior].id + "(" + symbol.amount.to_string() + ") ";
+    }
+    out.back() = '\n';
+  }
+  return out;
+}
+
+std::string event(const std::string& name, const std::string& extra = "") {
+  return "<event><string key=\"concept:name\" value=\"" + name + "\"/>" + extra +
+         "</event>";
+}
+
+std::string xes(const std::string& traces, bool namespaced = true) {
+  return std::string(
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<log "
+             "xes.version=\"1849-2016\"") +
+         (namespaced ? " xmlns=\"http://www.xes-standard.org/\"" : "") +
+         ">\n<string key=\"concept:name\" value=\"dough\"/>\n" + traces + "</log>\n";
+}
+
+LogReadOptions options() { return LogReadOptions{}; }
+
+TEST(XesImport, OneTraceIsOneDemonstrationNamespacedOrNot) {
+  std::string traces = "<trace>" + event("F") + event("St") + "</trace>\n<trace>" +
+                       event("St") + event("F") + "</trace>\n";
+  LoggedTask a = parse_xes(xes(traces, true), "a.xes", options());
+  LoggedTask b = parse_xes(xes(traces, false), "b.xes", options());
+  EXPECT_EQ(demos(a), "F(1) St(1)\nSt(1) F(1)\n");
+  EXPECT_EQ(demos(b), demos(a));
+  EXPECT_EQ(a.header.name, "dough");
+  EXPECT_EQ(a.log.line(1), 5);
+}
+
+TEST(XesImport, GlobalsAndTraceAttributesAreNoSteps) {
+  std::string text = xes("<global scope=\"event\">" + event("X") +
+                         "<string key=\"concept:name\" value=\"X\"/></global>"
+                         "<trace><string key=\"concept:name\" value=\"case 1\"/>" +
+                         event("F") + "</trace>");
+  EXPECT_EQ(demos(parse_xes(text, "g.xes", options())), "F(1)\n");
+}
+
+TEST(XesImport, GzippedReadsAsPlain) {
+  std::string plain = xes("<trace>" + event("F") + event("St") + "</trace>");
+  std::string path = (std::filesystem::temp_directory_path() /
+                      ("precon_gz_" + std::to_string(::getpid()) + ".xes.gz"))
+                         .string();
+  gzFile gz = gzopen(path.c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  // Twice, as two gzip members: concatenated files are one stream.
+  ASSERT_EQ(gzwrite(gz, plain.data(), static_cast<unsigned>(plain.size() / 2)),
+            static_cast<int>(plain.size() / 2));
+  gzclose(gz);
+  gz = gzopen(path.c_str(), "ab");
+  std::string rest = plain.substr(plain.size() / 2);
+  ASSERT_EQ(gzwrite(gz, rest.data(), static_cast<unsigned>(rest.size())),
+            static_cast<int>(rest.size()));
+  gzclose(gz);
+  LoggedTask from_file = read_xes_file(path, options());
+  std::string bytes = test::read_text(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(demos(from_file), "F(1) St(1)\n");
+  EXPECT_EQ(demos(parse_xes(bytes, "x.xes.gz", options())), "F(1) St(1)\n");
+  EXPECT_THROW(
+      (void)parse_xes(bytes.substr(0, bytes.size() - 12), "cut.xes.gz", options()),
+      InputError);
+}
+
+TEST(XesImport, LifecycleChoosesTheEvents) {
+  auto life = [](const std::string& name, const std::string& t) {
+    return event(name, "<string key=\"lifecycle:transition\" value=\"" + t + "\"/>");
+  };
+  std::string text = xes("<trace>" + life("F", "start") + life("F", "complete") +
+                         life("St", "START") + event("St") + "</trace>");
+  LogReadOptions o;
+  EXPECT_EQ(demos(parse_xes(text, "l.xes", o)), "F(1) St(1)\n");
+  o.lifecycle = Lifecycle::start;
+  EXPECT_EQ(demos(parse_xes(text, "l.xes", o)), "F(1) St(1)\n");
+  o.lifecycle = Lifecycle::all;
+  EXPECT_EQ(demos(parse_xes(text, "l.xes", o)), "F(1) F(1) St(1) St(1)\n");
+  std::string starts_only = xes("<trace>" + life("F", "start") + "</trace>");
+  o.lifecycle = Lifecycle::start;
+  EXPECT_EQ(demos(parse_xes(starts_only, "s.xes", o)), "F(1)\n");
+  o.lifecycle = Lifecycle::complete;
+  EXPECT_THROW((void)parse_xes(starts_only, "s.xes", o), InputError);
+}
+
+TEST(XesImport, AmountKeyIsReadExactly) {
+  std::string text = xes("<trace>" + event("F", "<float key=\"cups\" value=\"0.1\"/>") +
+                         event("St", "<int key=\"cups\" value=\"3\"/>") + "</trace>");
+  LogReadOptions o;
+  EXPECT_EQ(demos(parse_xes(text, "a.xes", o)), "F(1) St(1)\n");
+  o.amount_key = "cups";
+  LoggedTask logged = parse_xes(text, "a.xes", o);
+  EXPECT_EQ(demos(logged), "F(0.1) St(3)\n");
+  EXPECT_EQ(logged.log.symbol(logged.log.demonstration(0)[0]).amount, Amount(1, 10));
+  o.amount_key = "litres";
+  try {
+    (void)parse_xes(text, "a.xes", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().to_string(), "a.xes:4:8");
+    EXPECT_NE(e.message().find("'litres'"), std::string::npos);
+  }
+}
+
+TEST(XesImport, SortByTimeIsStable) {
+  auto at = [](const std::string& name, const std::string& time) {
+    return event(name, "<date key=\"time:timestamp\" value=\"" + time + "\"/>");
+  };
+  std::string text =
+      xes("<trace>" + at("C", "2024-01-01T10:00:00.000+01:00") +
+          at("A", "2024-01-01T09:30:00Z") + at("B", "2024-01-01T09:00:00Z") +
+          at("D", "2024-01-01T09:30:00.000Z") + "</trace>");
+  LogReadOptions o;
+  EXPECT_EQ(demos(parse_xes(text, "t.xes", o)), "C(1) A(1) B(1) D(1)\n");
+  o.sort_by_time = true;
+  // C is 09:00Z too: C, B, A, D (equal times keep the file's order).
+  EXPECT_EQ(demos(parse_xes(text, "t.xes", o)), "C(1) B(1) A(1) D(1)\n");
+}
+
+TEST(XesImport, ErrorsNameTheElement) {
+  auto error_at = [](const std::string& text) {
+    try {
+      (void)parse_xes(text, "e.xes", options());
+    } catch (const InputError& e) {
+      return e.where().to_string() + ": " + e.message();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      error_at(
+          "<log>\n<trace>\n  <event><int key=\"n\" value=\"1\"/></event></trace></log>")
+          .substr(0, 11),
+      "e.xes:3:3: ");
+  EXPECT_EQ(error_at("<log><trace><event>").substr(0, 34),
+            "e.xes:1:20: malformed XML: no elem");
+  EXPECT_EQ(error_at("<xml/>").substr(0, 10), "e.xes:1:1:");
+  EXPECT_NE(error_at("<!DOCTYPE log [<!ENTITY a \"b\">]><log/>").find("DOCTYPE"),
+            std::string::npos);
+  EXPECT_NE(error_at(xes("")).find("no demonstrations"), std::string::npos);
+}
+
+// parse_xes reads most files without expat; what it gives must be what the
+// expat reader gives (XesReader), result or error, for any text.
+std::string through(const std::string& text, bool expat_only, const LogReadOptions& o) {
+  try {
+    LoggedTask logged;
+    if (expat_only) {
+      XesReader reader("d.xes", o);
+      reader.feed(text);
+      logged = reader.finish();
+    } else {
+      logged = parse_xes(text, "d.xes", o);
+    }
+    std::string lines;
+    for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d)
+      lines += std::to_string(logged.log.line(d)) + " ";
+    return logged.header.name + "\n" + lines + "\n" +
+           save_model(Model::learn(std::move(logged)));
+  } catch (const InputError& e) {
+    return std::string("error ") + e.what();
+  }
+}
+
+TEST(XesImport, TheFastPathReadsWhatExpatReads) {
+  LogReadOptions o;
+  o.amount_key = "n";
+  const std::string e1 =
+      "<event><string key=\"concept:name\" value=\"a &amp; b\"/></event>";
+  for (const std::string& text : std::vector<std::string>{
+           xes("<trace>" + e1 + "</trace>"),
+           "\xEF\xBB\xBF<?xml version='1.0' encoding='utf-8'?>\n<!-- a comment "
+           "-->\n<xes:log "
+           "xmlns:xes=\"http://www.xes-standard.org/"
+           "\"><xes:trace>\n<xes:event><xes:string "
+           "key='concept:name' value='caf&#xE9; &#233; &lt;&gt;&quot;&apos;'/><xes:int "
+           "key='n' "
+           "value='2'/></xes:event></xes:trace></xes:log>\n",
+           "<log><trace><event><string key=\"concept:name\" value=\"line&#10;two\"/>"
+           "<int key=\"n\" value=\"3\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" value=\"tab\there\"/>"
+           "<int key=\"n\" value=\"1\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" value=\"x\" "
+           "value=\"y\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"a\"/><![CDATA[x]]></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"a\"/></event></trace></log><log/>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"&bogus;\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"&#0;\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"\xC3\x28\"/></event></trace></log>",
+           "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><log><trace><event><string "
+           "key=\"concept:name\" value=\"\xE9\"/><int key=\"n\" "
+           "value=\"1\"/></event></trace></log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"a\"></string></event></trace>"
+           "</log>",
+           "<log><trace><event><string key=\"concept:name\" "
+           "value=\"a\"/></event></trace></lg>",
+           "<log>text<trace/></log>",
+           "<log><!-- -- --></log>",
+           " <?xml version=\"1.0\"?><log/>",
+           "<log><trace><event><string key=\"concept:name\" value=\"a\"/><int key=\"n\" "
+           "value=\"0\"/></event></trace></log>",
+       }) {
+    for (bool sort : {false, true}) {
+      o.sort_by_time = sort;
+      EXPECT_EQ(through(text, false, o), through(text, true, o)) << text;
+    }
+  }
+}
+
+TEST(CsvImport, QuotingFollowsRfc4180) {
+  std::string text =
+      "case:concept:name,concept:name,time:timestamp\r\n"
+      "1,\"Stir, gently\",2024-01-01T10:00:00Z\r\n"
+      "1,\"Say \"\"hi\"\"\",2024-01-01T10:01:00Z\r\n"
+      "1,\"two\nlines\",2024-01-01T10:02:00Z\r\n";
+  LoggedTask logged = parse_csv_log(text, "q.csv", options());
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  ASSERT_EQ(behaviors.size(), 3u);
+  EXPECT_EQ(behaviors[0].name, "Stir, gently");
+  EXPECT_EQ(behaviors[1].name, "Say \"hi\"");
+  EXPECT_EQ(behaviors[2].name, "two\nlines");
+  EXPECT_EQ(behaviors[0].id, "Stir_2C_20gently");
+  EXPECT_THROW((void)parse_csv_log("case:concept:name,concept:name\n1,\"open\n", "u.csv",
+                                   options()),
+               InputError);
+}
+
+TEST(CsvImport, RowsAreSortedByCaseThenTimeThenRow) {
+  std::string sorted =
+      "case:concept:name,concept:name,time:timestamp\n"
+      "2,a,2024-01-01T10:00:00Z\n"
+      "2,b,2024-01-01T10:00:00Z\n"
+      "2,c,2024-01-01T11:00:00Z\n"
+      "10,c,2024-01-01T09:00:00Z\n"
+      "10,a,2024-01-01T10:00:00Z\n"
+      "x,b,2024-01-01T10:00:00Z\n";
+  std::string shuffled =
+      "case:concept:name,concept:name,time:timestamp\n"
+      "x,b,2024-01-01T10:00:00Z\n"
+      "10,a,2024-01-01T10:00:00Z\n"
+      "2,c,2024-01-01T11:00:00Z\n"
+      "2,a,2024-01-01T10:00:00Z\n"
+      "10,c,2024-01-01T09:00:00Z\n"
+      "2,b,2024-01-01T10:00:00Z\n";
+  EXPECT_EQ(demos(parse_csv_log(sorted, "s.csv", options())),
+            "a(1) b(1) c(1)\nc(1) a(1)\nb(1)\n");
+  // The same steps, and the same catalogue: the model sorted rows give.
+  LoggedTask a = parse_csv_log(sorted, "s.csv", options());
+  LoggedTask b = parse_csv_log(shuffled, "u.csv", options());
+  EXPECT_EQ(demos(a), demos(b));
+  EXPECT_EQ(save_model(Model::learn(std::move(a))),
+            save_model(Model::learn(std::move(b))));
+}
+
+TEST(CsvImport, WithoutTimestampsRowOrderDecides) {
+  std::string text = "case:concept:name,concept:name\n1,b\n1,a\n2,a\n1,c\n";
+  EXPECT_EQ(demos(parse_csv_log(text, "n.csv", options())), "b(1) a(1) c(1)\na(1)\n");
+}
+
+TEST(CsvImport, ZonesGiveOneInstant) {
+  // 10:00+01:00 is 09:00Z: before 09:30Z; equal to 09:00Z (then row order).
+  std::string text =
+      "case:concept:name,concept:name,time:timestamp\n"
+      "1,late,2024-01-01T09:30:00Z\n"
+      "1,early,2024-01-01T10:00:00+01:00\n"
+      "1,same,2024-01-01 09:00:00\n"
+      "1,first,2023-12-31T23:59:59.999999999-09:00\n";
+  EXPECT_EQ(demos(parse_csv_log(text, "z.csv", options())),
+            "first(1) early(1) same(1) late(1)\n");
+}
+
+TEST(CsvImport, ColumnsCanBeRenamed) {
+  std::string text =
+      "trace;x,step,when,qty,who\nr1,F,2024-01-02,2,robot\nr1,St,2024-01-01,0.5,helper\n";
+  LogReadOptions o;
+  o.case_column = "trace;x";
+  o.activity_column = "step";
+  o.timestamp_column = "when";
+  o.amount_column = "qty";
+  o.actor_column = "who";
+  EXPECT_EQ(demos(parse_csv_log(text, "c.csv", o)), "St(0.5) F(2)\n");
+  o.actor_column = "resource";
+  try {
+    (void)parse_csv_log(text, "c.csv", o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().to_string(), "c.csv:1:1");
+    EXPECT_NE(e.message().find("--actor"), std::string::npos);
+  }
+}
+
+TEST(CsvImport, ErrorsNameTheField) {
+  auto error_at = [](const std::string& text) {
+    try {
+      (void)parse_csv_log(text, "e.csv", options());
+    } catch (const InputError& e) {
+      return e.where().to_string();
+    }
+    return std::string("no error");
+  };
+  const std::string header = "case:concept:name,concept:name,time:timestamp\n";
+  EXPECT_EQ(error_at(header + "1,a,2024-01-01\n1,b,yesterday\n"), "e.csv:3:5");
+  EXPECT_EQ(error_at(header + "1,a,2024-02-30\n"), "e.csv:2:5");
+  EXPECT_EQ(error_at(header + "1,,2024-01-01\n"), "e.csv:2:3");
+  EXPECT_EQ(error_at(header + "1,a\n"), "e.csv:2:1");
+  EXPECT_EQ(error_at(header + "1,a\"b,2024-01-01\n"), "e.csv:2:4");
+  EXPECT_EQ(error_at(header), "e.csv:2:1");
+  EXPECT_EQ(error_at(""), "e.csv:1:1");
+}
+
+TEST(Iso8601, InstantsAreExact) {
+  using detail::Instant;
+  using detail::parse_iso8601;
+  EXPECT_EQ(parse_iso8601("1970-01-01"), (Instant{0, 0}));
+  EXPECT_EQ(parse_iso8601("1970-01-01T00:00:01.5Z"), (Instant{1, 500000000}));
+  EXPECT_EQ(parse_iso8601("2000-03-01T00:00:00+0100"), (Instant{951865200, 0}));
+  EXPECT_EQ(parse_iso8601("2024-02-29T12:00"), (Instant{1709208000, 0}));
+  EXPECT_EQ(parse_iso8601("1969-12-31T23:59:59.000000001Z"), (Instant{-1, 1}));
+  EXPECT_EQ(parse_iso8601("2024-01-01T00:00:00-05"),
+            parse_iso8601("2024-01-01T05:00:00Z"));
+  for (const char* bad : {"", "2024", "2023-02-29", "2024-13-01", "2024-01-01T25:00",
+                          "2024-01-01T10:00:00.1234567891", "2024-01-01T10:00:00+1",
+                          "2024-01-01T10:00:00 Z", "2024-01-01T10:00:00.", "1.5"}) {
+    EXPECT_FALSE(parse_iso8601(bad).has_value()) << bad;
+  }
+}
+
+TEST(IntervalImport, SkippedStepsLeftOutOverlapsReported) {
+  std::string text =
+      "recording,step,start,end\n"
+      "r1,pour milk,10,20\n"
+      "r1,crack egg,0,12\n"
+      "r1,stir,,\n"
+      "r2,crack egg,0,5\n"
+      "r2,pour milk,5,9.5\n";
+  std::vector<LogWarning> warnings;
+  LoggedTask logged = parse_intervals(text, "i.csv", options(), &warnings);
+  EXPECT_EQ(demos(logged),
+            "crack_20egg(1) pour_20milk(1)\ncrack_20egg(1) pour_20milk(1)\n");
+  ASSERT_EQ(warnings.size(), 1u);  // 5-9.5 after 0-5 touches, does not overlap
+  EXPECT_EQ(warnings[0].where.to_string(), "i.csv:2:1");
+  EXPECT_NE(warnings[0].message.find("overlaps step 'crack egg'"), std::string::npos);
+  // The stir was skipped: no behavior for it.
+  EXPECT_EQ(logged.header.catalogue.behaviors().size(), 2u);
+}
+
+TEST(IntervalImport, JsonIsReadLikeCsv) {
+  std::string json =
+      "[\n {\"recording\": \"r1\", \"step\": \"b\", \"start\": 2, \"end\": 3},\n"
+      " {\"recording\": \"r1\", \"step\": \"a\", \"start\": 0.5, \"end\": 1},\n"
+      " {\"recording\": \"r2\", \"step\": \"c\", \"start\": null, \"end\": null},\n"
+      " {\"recording\": \"r2\", \"step\": \"a\", \"start\": 0, \"end\": 1}\n]\n";
+  std::vector<LogWarning> warnings;
+  EXPECT_EQ(demos(parse_intervals(json, "i.json", options(), &warnings)),
+            "a(1) b(1)\na(1)\n");
+  EXPECT_TRUE(warnings.empty());
+  try {
+    (void)parse_intervals(
+        "[\n {\"recording\": \"r\", \"step\": \"a\", \"start\": 3, \"end\": 1}]",
+        "i.json", options());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().to_string(), "i.json:2:2");
+  }
+}
+
+TEST(ActivityNames, MappingIsStableAndReversible) {
+  EXPECT_EQ(activity_id("F"), "F");
+  EXPECT_EQ(activity_id("Add_Flour"), "Add_Flour");
+  EXPECT_EQ(activity_id("Add flour"), "Add_20flour");
+  EXPECT_EQ(activity_id("Café"), "Caf_C3_A9");
+  EXPECT_EQ(activity_id("1st"), "x__1st");
+  EXPECT_EQ(activity_id("_a"), "x___5Fa");
+  EXPECT_THROW((void)activity_id(""), InputError);
+  for (const char* name :
+       {"Add flour", "Café", "1st", "_a", "a-b", "x  y", "F", "ä", "12"}) {
+    std::string id = activity_id(name);
+    EXPECT_TRUE(is_valid_behavior_id(id)) << id;
+    EXPECT_EQ(activity_name_of(id), std::string(name)) << id;
+  }
+  EXPECT_TRUE(is_mapped_activity_id("Add_20flour"));
+  EXPECT_FALSE(is_mapped_activity_id("Add_Flour"));
+  EXPECT_FALSE(is_mapped_activity_id("a_5Fb"));  // "a_b" is its own ID
+}
+
+TEST(ActivityNames, TwoNamesForOneIdAreAnError) {
+  std::string text = "case:concept:name,concept:name\n1,Add flour\n1,Add_20flour\n";
+  try {
+    (void)parse_csv_log(text, "c.csv", options());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().to_string(), "c.csv:3:3");
+    EXPECT_NE(e.message().find("both map"), std::string::npos);
+  }
+}
+
+TEST(LogFormats, ChosenByNameOrOption) {
+  LogReadOptions o;
+  EXPECT_EQ(resolve_input_format("a.xes", o), InputFormat::xes);
+  EXPECT_EQ(resolve_input_format("a.XES.GZ", o), InputFormat::xes);
+  EXPECT_EQ(resolve_input_format("a.csv", o), InputFormat::csv);
+  EXPECT_EQ(resolve_input_format("a.yml", o), InputFormat::yaml);
+  EXPECT_EQ(resolve_input_format("a.txt", o), InputFormat::text);
+  o.format = InputFormat::intervals;
+  EXPECT_EQ(resolve_input_format("a.csv", o), InputFormat::intervals);
+  for (const auto& name : input_format_names())
+    EXPECT_EQ(input_format_name(*parse_input_format(name)), name);
+  EXPECT_FALSE(parse_input_format("json").has_value());
+}
+
+// Names survive learning, saving and loading, and adding more of a log.
+TEST(LogFormats, NamesAreKeptInModels) {
+  LoggedTask logged = parse_csv_log("case:concept:name,concept:name\n1,Add flour\n1,b\n",
+                                    "n.csv", options());
+  Model model = Model::learn(std::move(logged));
+  Model again = load_model(save_model(model), "m.json");
+  ASSERT_NE(again.catalogue().find("Add_20flour"), nullptr);
+  EXPECT_EQ(again.catalogue().find("Add_20flour")->name, "Add flour");
+  Model merged = merge_models(again, model);
+  EXPECT_EQ(merged.catalogue().find("Add_20flour")->name, "Add flour");
+  EXPECT_EQ(merged.demonstration_count(), 2u);
+}
+
+using test::CliResult;
+class LogImportCli : public test::CliTest {};
+
+TEST_F(LogImportCli, EveryFormatThroughTheCommands) {
+  write("a.csv",
+        "case:concept:name,concept:name,time:timestamp\n"
+        "1,Add flour,2024-01-01T10:00:00Z\n1,Stir,2024-01-01T10:01:00Z\n");
+  write("b.xes", xes("<trace>" + event("Add flour") + event("Stir") + "</trace>"));
+  write("c.txt", "recording,step,start,end\nv,Add flour,0,1\nv,Stir,1,2\n");
+  for (const std::string& args : {std::string("run a.csv"), std::string("run b.xes"),
+                                  std::string("run c.txt --input-format intervals"),
+                                  std::string("run - --input-format csv <a.csv")}) {
+    std::string command = "cd " + dir_.string() + " && " + PRECON_BINARY + " " + args;
+    std::string out = path("o.txt");
+    int status = std::system((command + " >" + out + " 2>&1").c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 0) << args;
+    EXPECT_EQ(test::read_text(out).substr(0, 22), "Add_20flour(1) Stir(1)") << args;
+  }
+  CliResult learned = run("learn " + path("a.csv") + " -o " + path("m.json") + " --add " +
+                          path("b.xes") + " --quiet");
+  ASSERT_EQ(learned.exit_code, 0) << learned.err;
+  EXPECT_NE(test::read_text(path("m.json")).find("\"name\": \"Add flour\""),
+            std::string::npos);
+  EXPECT_NE(learned.out.find("from 2 demonstrations"), std::string::npos);
+  CliResult merged =
+      run("merge " + path("a.csv") + " " + path("b.xes") + " -o " + path("n.json"));
+  EXPECT_EQ(merged.exit_code, 0) << merged.err;
+  CliResult explained = run("explain " + path("b.xes") + " --format json");
+  EXPECT_EQ(explained.exit_code, 0) << explained.err;
+  // check --file LOG: each demonstration of the log, under its line.
+  write("d.csv",
+        "case:concept:name,concept:name\n1,Add flour\n1,Stir\n2,Stir\n2,Add flour\n");
+  CliResult checked = run("check " + path("a.csv") + " --file " + path("d.csv"));
+  EXPECT_EQ(checked.exit_code, 0) << checked.err;
+  EXPECT_EQ(checked.out.substr(0, 58),
+            "line 2: imitate check of 2 steps: consistent and complete\n");
+  EXPECT_NE(checked.out.find("line 4: imitate check of 2 steps: inconsistent"),
+            std::string::npos)
+      << checked.out;
+}
+
+TEST_F(LogImportCli, OverlapsAreWarnedOnStderr) {
+  write("v.csv", "recording,step,start,end\nv,a,0,2\nv,b,1,3\n");
+  CliResult r = run("run " + path("v.csv") + " --input-format intervals");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.err.find("precon run: warning: " + path("v.csv") + ":3:1: recording 'v'"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST_F(LogImportCli, ErrorsExit2AndWriteNothing) {
+  write("bad.xes",
+        "<log>\n <trace>\n  <event><string key=\"x\" "
+        "value=\"1\"/></event>\n</trace></log>\n");
+  write("bad.csv", "case:concept:name,concept:name,time:timestamp\n1,a,noon\n");
+  write("bad.txt", "recording,step,start,end\nv,a,2,1\n");
+  struct Case {
+    std::string args;
+    std::string where;
+  };
+  for (const Case& c :
+       {Case{"bad.xes", "bad.xes:3:3: "}, Case{"bad.csv", "bad.csv:2:5: "},
+        Case{"bad.txt --input-format intervals", "bad.txt:2:1: "},
+        Case{"bad.csv --lifecycle sometimes", "--lifecycle"},
+        Case{"bad.csv --input-format json", "--input-format"}}) {
+    CliResult r = run("learn " + path(c.args.substr(0, c.args.find(' '))) +
+                      c.args.substr(std::min(c.args.find(' '), c.args.size())) + " -o " +
+                      path("out.json"));
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.where), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_FALSE(std::filesystem::exists(path("out.json"))) << c.args;
+  }
+}
+
+}  // namespace
+}  // namespace precon

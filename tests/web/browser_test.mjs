@@ -1,0 +1,471 @@
+// Browser tests of `precon web`'s page (issue 19), in headless Chromium (the
+// system's /usr/bin/chromium, driven by playwright-core from
+// tests/web/package-lock.json):
+//
+//   node tests/web/browser_test.mjs --precon build/precon [--root .] [--artifacts build/web-artifacts]
+//
+// Starts `precon web` on a free port of 127.0.0.1 for a thesis scenario with
+// helper steps, clicks (and types) through it as the helper beside the robot
+// would, and checks what the page shows against the API and against
+// tests/data/thesis_expected.yaml: the next step in words, the timeline, the
+// highlighted branch of the precondition graph, the task graph's states, the
+// outcome; a second page follows live; a reload keeps the session; variants
+// filter and highlight a path; a mistake is reported and undone (imitate), a
+// broken learned order is reported with its warning (generalize). Screenshots
+// at phone and desktop sizes go into the artifact folder. Any request that
+// leaves 127.0.0.1 fails the test. Prints "N passed, M failed".
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import readline from 'node:readline';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+
+function parseArgs(argv) {
+  const out = { precon: process.env.PRECON_BINARY || '', root: path.resolve(here, '..', '..'), artifacts: '',
+    chromium: process.env.PRECON_CHROMIUM || '/usr/bin/chromium', only: '' };
+  for (let i = 2; i < argv.length; i++) {
+    const key = argv[i].replace(/^--/, '');
+    if (!(key in out) || i + 1 >= argv.length) { console.error(`usage: node browser_test.mjs --precon PATH [--root DIR] [--artifacts DIR] [--chromium PATH]`); process.exit(2); }
+    out[key] = argv[++i];
+  }
+  if (!out.precon) { console.error('browser_test: --precon PATH (the precon program) is required'); process.exit(2); }
+  if (!out.artifacts) out.artifacts = path.join(path.dirname(path.resolve(out.precon)), 'web-artifacts');
+  return out;
+}
+const args = parseArgs(process.argv);
+
+async function loadPlaywright() {
+  try {
+    return await import(path.join(here, 'node_modules', 'playwright-core', 'index.mjs'));
+  } catch (e) {
+    console.error('browser_test: playwright-core is not installed in tests/web/node_modules: run ' +
+      '`npm ci --prefix tests/web` (scripts/setup.sh test does it)\n  ' + e.message);
+    process.exit(1);
+  }
+}
+
+// ---- tests/data/thesis_expected.yaml: the subset of YAML it is written in ----
+// (maps by indentation, "- item" lists, flow lists of quoted strings, scalars).
+function parseExpected(text) {
+  const lines = text.split('\n').filter((l) => l.trim() && !l.trim().startsWith('#'));
+  const scalar = (v) => {
+    v = v.trim();
+    if (v.startsWith('[') || v.startsWith('"')) return JSON.parse(v);
+    return v;
+  };
+  let i = 0;
+  function block(indent) {
+    const first = lines[i];
+    const isList = first.trimStart().startsWith('- ');
+    const result = isList ? [] : {};
+    while (i < lines.length) {
+      const line = lines[i];
+      const ind = line.length - line.trimStart().length;
+      if (ind < indent) break;
+      const body = line.trim();
+      i++;
+      if (isList) { result.push(scalar(body.slice(2))); continue; }
+      const m = /^([^:]+):\s*(.*)$/.exec(body);
+      if (!m) throw new Error('thesis_expected.yaml: cannot read ' + JSON.stringify(line));
+      if (m[2] === '') result[m[1]] = i < lines.length ? block(lines[i].length - lines[i].trimStart().length) : null;
+      else result[m[1]] = scalar(m[2]);
+    }
+    return result;
+  }
+  return block(0);
+}
+const stepsOf = (text) => text.trim().split(/\s+/);
+
+// ---- the little test harness ------------------------------------------------------
+let passed = 0, failed = 0;
+const failures = [];
+function check(cond, what) {
+  if (cond) { passed++; return; }
+  failed++; failures.push(what);
+  console.log('  FAIL ' + what);
+}
+function eq(actual, expected, what) {
+  const ok = JSON.stringify(actual) === JSON.stringify(expected);
+  check(ok, what + (ok ? '' : `\n       expected ${JSON.stringify(expected)}\n       actual   ${JSON.stringify(actual)}`));
+}
+
+// ---- precon web, started and stopped by the test ---------------------------------------
+async function startServer(task, extra = []) {
+  const child = spawn(args.precon, ['web', task, '--port', '0', ...extra], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stderr = '';
+  child.stderr.on('data', (d) => { stderr += d; });
+  const url = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error('precon web printed no URL in 20 s; stderr: ' + stderr)), 20000);
+    const rl = readline.createInterface({ input: child.stdout });
+    rl.once('line', (line) => {
+      clearTimeout(timer);
+      const m = /^precon web: (http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32})$/.exec(line);
+      m ? resolve(m[1]) : reject(new Error('unexpected first line: ' + line));
+    });
+    child.once('exit', (code) => { clearTimeout(timer); reject(new Error('precon web exited ' + code + ': ' + stderr)); });
+    child.once('error', (e) => { clearTimeout(timer); reject(new Error('cannot start ' + args.precon + ': ' + e.message)); });
+  });
+  const u = new URL(url);
+  const token = u.searchParams.get('token');
+  const apiCall = async (method, p, body) => {
+    const r = await fetch(u.origin + p, { method, headers: { 'X-Precon-Token': token, 'Content-Type': 'application/json' },
+      body: body === undefined ? undefined : JSON.stringify(body) });
+    return r.json();
+  };
+  const stop = () => new Promise((resolve) => {
+    if (child.exitCode !== null) return resolve(child.exitCode);
+    child.once('exit', (code, signal) => resolve(code ?? signal));
+    child.kill('SIGTERM');
+    setTimeout(() => child.kill('SIGKILL'), 5000).unref();
+  });
+  return { url, origin: u.origin, token, api: apiCall, stop, child };
+}
+
+// ---- what the page must say, derived from the catalogue (not from the page) --------------
+const INVARIANT = new Set(['tsp', 'tbsp', 'g', 'kg', 'ml', 'l', 'oz', 'lb']);
+function expectedWords(behaviors, stepText) {
+  const m = /^([^()]+)\(([^)]+)\)$/.exec(stepText);
+  const b = behaviors.find((x) => x.id === m[1]);
+  const amount = m[2];
+  const [num, den] = amount.split('/');
+  const value = Number(num) / (den === undefined ? 1 : Number(den));
+  let unit = b.unit || '';
+  if (unit && value > 1 && !INVARIANT.has(unit) && !unit.endsWith('s')) unit += 's';
+  return (b.name || b.id) + ' — ' + amount + (unit ? ' ' + unit : '');
+}
+
+async function viewOf(server, sid) { return server.api('GET', `/api/sessions/${sid}/view`); }
+const stepTextOf = (s) => `${s.behavior}(${s.amount})`;
+
+// Waits until the page shows `n` recorded steps (the body's data-steps) and
+// has no request on its way (its buttons ignore presses until then).
+async function waitSteps(page, n, what) {
+  try {
+    await page.waitForFunction((k) => document.body.dataset.steps === String(k) && document.body.dataset.busy !== 'true', n,
+      { timeout: 10000 });
+    return true;
+  } catch (e) {
+    check(false, `${what}: the page shows ${n} steps (it shows ${await page.evaluate(() => document.body.dataset.steps)})`);
+    return false;
+  }
+}
+async function timeline(page) {
+  return page.$$eval('#timeline li[data-step]', (items) => items.map((li) => ({ step: li.dataset.step, actor: li.dataset.actor })));
+}
+
+// The page agrees with the API about this session: next step, timeline,
+// outcome, highlighted branch and the task graph's states.
+async function checkPageAgrees(page, server, sid, behaviors, what) {
+  const view = await viewOf(server, sid);
+  const shown = (await page.textContent('#next-step')).trim();
+  if (view.next.step) eq(shown, expectedWords(behaviors, stepTextOf(view.next.step)), `${what}: next step in words`);
+  else check(/^(Done|Stopped|Stuck)/.test(shown), `${what}: no next step shown as the outcome (${shown})`);
+  eq(await timeline(page), view.state.steps.map((s) => ({ step: stepTextOf(s), actor: s.actor })), `${what}: timeline`);
+  eq((await page.textContent('#outcome')).trim(), view.state.outcome.replace('_', ' '), `${what}: outcome badge`);
+  if (view.graph) {
+    // The highlighted path of the precondition graph is what was done so far.
+    const hi = await page.$$eval('#pg-box .g-node.hi', (n) => n.map((x) => ({ unit: x.dataset.unit, level: Number(x.dataset.level) })));
+    hi.sort((a, b) => a.level - b.level);
+    const history = view.state.history;
+    const exactBranch = view.graph.branches.findIndex((b, i) => view.matched.includes(i) && b.history.length === history.length);
+    const expectedPath = history.length ? history : exactBranch >= 0 ? ['NULL'] : [];
+    eq(hi.map((x) => x.unit), expectedPath, `${what}: highlighted branch of ${view.graph.id}`);
+    const exact = await page.$$eval('#pg-box .g-node.exact', (n) => n.map((x) => x.dataset.unit));
+    eq(exact.length, exactBranch >= 0 ? 1 : 0, `${what}: the matching branch's final state is marked`);
+  }
+  const states = await page.$$eval('#tg-box .g-node', (n) => Object.fromEntries(n.map((x) => [x.dataset.node, x.dataset.state])));
+  for (const [node, state] of Object.entries(view.precedence_states)) {
+    if (node === 'START' || node === 'END') continue;
+    if (states[node] !== state) { eq(states[node], state, `${what}: task graph state of ${node}`); return view; }
+  }
+  passed++;
+  return view;
+}
+
+// Records one step through the page, as the person would.
+async function recordThroughPage(page, kind, stepText, useKeys) {
+  if (kind === 'robot') return useKeys ? page.keyboard.press('r') : page.click('#btn-robot');
+  if (kind === 'helper-same') return useKeys ? page.keyboard.press('h') : page.click('#btn-helper');
+  const [, behavior, amount] = /^([^()]+)\(([^)]+)\)$/.exec(stepText);
+  if (useKeys) await page.keyboard.press('o'); else await page.click('#btn-other');
+  await page.waitForSelector('#other-dialog[open]');
+  await page.selectOption('#other-behavior', behavior);
+  await page.fill('#other-amount', amount);
+  await page.click('#other-submit');
+}
+
+async function scenarioRun(context, expected, name) {
+  console.log(`scenario ${name}`);
+  const spec = expected.scenarios[name];
+  const helperEvents = new Map(spec.helper.map((e) => { const [k, step] = e.split(':').map((x) => x.trim()); return [Number(k), step]; }));
+  const outputs = spec.helper_outputs.map(stepsOf);
+  const robotSteps = spec.helper_robot_steps.map(stepsOf);
+  const server = await startServer(path.join(args.root, 'examples', 'thesis', name + '.yaml'));
+  try {
+    const task = await server.api('GET', '/api/task');
+    const behaviors = task.behaviors;
+    const page = await context.newPage();
+    await page.setViewportSize({ width: 1280, height: 800 });
+    const consoleErrors = [];
+    page.on('pageerror', (e) => consoleErrors.push(String(e)));
+    page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const sid = new URL(page.url()).hash.slice(1);
+    check(/^s\d+$/.test(sid), `the session id is kept in the URL fragment (${page.url()})`);
+    eq((await page.textContent('#task-name')).trim(), task.task, 'the task name is shown');
+    check(await page.getAttribute('#next-live', 'aria-live') === 'polite', 'the next step is an ARIA live region');
+    let second = null;
+    let candidates = outputs.map((_, i) => i);
+    for (let count = 0; count < 40; count++) {
+      let view = await checkPageAgrees(page, server, sid, behaviors, `${name} after ${count} steps`);
+      if (!view.next.step) break;
+      const nextText = stepTextOf(view.next.step);
+      let kind = 'robot', stepText = nextText;
+      if (helperEvents.has(count)) {
+        stepText = helperEvents.get(count);
+        kind = stepText === nextText ? 'helper-same' : 'helper-other';
+      } else {
+        // The robot's step shown must be the next step of a thesis sequence.
+        candidates = candidates.filter((i) => outputs[i][count] === nextText);
+        check(candidates.length > 0, `${name}: robot step ${count + 1} ${nextText} is the thesis's next step (${outputs.map((o) => o[count]).join(' or ')})`);
+      }
+      if (count === 2) {
+        // Undo: a step recorded by mistake ("I did it") goes away again.
+        await page.keyboard.press('h');
+        await waitSteps(page, count + 1, 'after h');
+        const tl = await timeline(page);
+        eq(tl[tl.length - 1], { step: nextText, actor: 'helper' }, `${name}: "I did it" (key h) records the shown step as the helper's`);
+        await page.keyboard.press('u');
+        await waitSteps(page, count, 'after u');
+        view = await checkPageAgrees(page, server, sid, behaviors, `${name}: undo restores`);
+        eq(stepTextOf(view.next.step), nextText, `${name}: after undo the same next step`);
+      }
+      if (count === 3) {
+        // A second page on the same session sees what the first records, live.
+        second = await context.newPage();
+        await second.goto(server.url.replace(/#.*$/, '') + '#' + sid);
+        await second.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+        eq(await timeline(second), await timeline(page), 'a second page shows the same timeline');
+        await second.waitForFunction(() => document.getElementById('live').textContent === 'live', null, { timeout: 10000 }).catch(() => {});
+      }
+      if (helperEvents.has(count)) candidates = candidates.filter((i) => outputs[i][count] === stepText);
+      await recordThroughPage(page, kind, stepText, count % 2 === 1);
+      await waitSteps(page, count + 1, `${name} step ${count + 1}`);
+      const tl = await timeline(page);
+      eq(tl[tl.length - 1], { step: stepText, actor: kind === 'robot' ? 'robot' : 'helper' }, `${name}: step ${count + 1} in the timeline`);
+      if (second) {
+        const live = await waitSteps(second, count + 1, 'the second page (live)');
+        if (live) eq(await timeline(second), tl, `the second page shows step ${count + 1} live`);
+      }
+      if (count === 5) {
+        // A reload keeps the session.
+        await page.reload();
+        await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+        eq(new URL(page.url()).hash, '#' + sid, 'the reload keeps the session in the URL');
+        eq((await timeline(page)).length, count + 1, 'the reload keeps the recorded steps');
+      }
+      if (count === 1) {
+        await page.screenshot({ path: path.join(args.artifacts, `${name}-desktop-in-progress.png`), fullPage: true });
+        await page.screenshot({ path: path.join(args.artifacts, `${name}-desktop-in-progress-top.png`) });
+      }
+      if (count === 4) {
+        await page.setViewportSize({ width: 390, height: 844 });
+        await page.screenshot({ path: path.join(args.artifacts, `${name}-phone-in-progress.png`) });
+        await page.setViewportSize({ width: 1280, height: 800 });
+      }
+    }
+    const final = await checkPageAgrees(page, server, sid, behaviors, `${name} at the end`);
+    eq(final.state.outcome, spec.helper_outcome, `${name}: outcome`);
+    const steps = final.state.steps.map(stepTextOf);
+    check(outputs.some((o) => JSON.stringify(o) === JSON.stringify(steps)), `${name}: the whole run ${steps.join(' ')} is the thesis's helper run`);
+    const robot = final.state.steps.filter((s) => s.actor === 'robot').map(stepTextOf);
+    check(robotSteps.some((o) => JSON.stringify(o) === JSON.stringify(robot)), `${name}: the robot's steps are the thesis's`);
+    eq((await page.textContent('#next-step')).trim(), 'Done — the task is complete', `${name}: the page says it is done`);
+    check(await page.isDisabled('#btn-robot'), 'nothing to record once done');
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-desktop-done.png`), fullPage: true });
+
+    // Variants: filtered through the API's filter, and a click shows the path.
+    await page.fill('#variant-filter', 'CC(2) F(2)');
+    const api = await server.api('GET', '/api/variants?offset=0&limit=20&filter=' + encodeURIComponent('CC(2) F(2)'));
+    await page.waitForFunction((n) => document.querySelectorAll('#variants .variant-btn').length === n, api.items.length, { timeout: 5000 }).catch(() => {});
+    const rows = await page.$$eval('#variants .variant-btn', (b) => b.map((x) => x.textContent));
+    eq(rows.length, api.items.length, 'the filter shows the matching variants');
+    check(rows.every((r) => r.includes('CC(2) F(2)')), 'every variant shown matches the filter');
+    if (rows.length) {
+      await page.click('#variants .variant-btn');
+      const onPath = await page.$$eval('#tg-box .g-node.on-path', (n) => n.map((x) => x.dataset.node));
+      const units = api.items[0].units;
+      check(onPath.length >= units.length, `a click on a variant marks its path in the task graph (${onPath.join(' ')})`);
+      check(await page.getAttribute('#variants .variant-btn', 'aria-pressed') === 'true', 'the selected variant is marked pressed');
+      await page.click('#path-note button');
+      eq(await page.$$eval('#tg-box .g-node.on-path', (n) => n.length), 0, '"Clear" removes the path');
+    }
+    await page.fill('#variant-filter', '');
+    await page.waitForFunction((n) => document.querySelectorAll('#variants .variant-btn').length === n,
+      Math.min(20, (await server.api('GET', '/api/variants?limit=20')).items.length), { timeout: 5000 }).catch(() => {});
+
+    // A mistake: a new session, a step no demonstration begins with.
+    await page.click('#new-session');
+    await page.waitForFunction((old) => location.hash !== '#' + old && document.body.dataset.steps === '0', sid, { timeout: 10000 });
+    const sid2 = new URL(page.url()).hash.slice(1);
+    check(sid2 !== sid, `"New session" opens another session (${sid2})`);
+    // (imitate: a behavior no demonstration begins with leaves them all).
+    const firsts = new Set(outputs.map((o) => o[0].replace(/\(.*$/, '')));
+    const oddBehavior = behaviors.find((b) => !firsts.has(b.id));
+    const odd = `${oddBehavior.id}(${oddBehavior.amounts && oddBehavior.amounts.length ? oddBehavior.amounts[0] : 1})`;
+    await recordThroughPage(page, 'helper-other', odd, true);
+    await waitSteps(page, 1, 'after the odd step');
+    const v2 = await viewOf(server, sid2);
+    const mistakes = await page.$$eval('#check li.mistake', (l) => l.map((x) => x.textContent));
+    eq(v2.check && v2.check.first_error, 1, `the API's check flags ${odd} at step 1`);
+    check(mistakes.length > 0 && /^First mistake — Step 1: /.test(mistakes[0]) && mistakes[0].includes(oddBehavior.id),
+      `a step that leaves the demonstrations is reported in words: ${mistakes[0]}`);
+    check(await page.$eval('#timeline li[data-step]', (li) => li.classList.contains('flagged')), 'the step that broke it is marked in the timeline');
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-desktop-mistake.png`), fullPage: true });
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-desktop-mistake-top.png`), fullPage: true,
+      clip: { x: 0, y: 0, width: 1280, height: 1000 } });
+    await page.click('#btn-undo');
+    await waitSteps(page, 0, 'after undoing the odd step');
+    eq((await page.$$eval('#check li.mistake', (l) => l.length)), 0, 'undo clears the mistake');
+    // The first session is still as it was.
+    const back = await viewOf(server, sid);
+    eq(back.state.steps.map(stepTextOf), steps, 'the other session is unchanged');
+
+    // Phone size: the page fits its width.
+    await page.goto(server.url.replace(/#.*$/, '') + '#' + sid);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await page.setViewportSize({ width: 390, height: 844 });
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    check(overflow <= 1, `the page fits a phone's width (overflow ${overflow} px)`);
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-phone-done.png`), fullPage: true });
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-phone-top.png`) });
+    eq(consoleErrors, [], 'no script error on the page');
+    if (second) await second.close();
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
+// The controls are real buttons in a sensible tab order, with a visible focus.
+async function keyboardAndLayout(context) {
+  console.log('keyboard and layout');
+  const name = 'sim-1';
+  const server = await startServer(path.join(args.root, 'examples', 'thesis', name + '.yaml'));
+  try {
+    const page = await context.newPage();
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const tags = await page.$$eval('#btn-robot, #btn-helper, #btn-other, #btn-undo', (b) => b.map((x) => x.tagName));
+    eq(tags, ['BUTTON', 'BUTTON', 'BUTTON', 'BUTTON'], 'the four controls are buttons');
+    const order = [];
+    await page.focus('#new-mode');
+    for (let i = 0; i < 4; i++) { await page.keyboard.press('Tab'); order.push(await page.evaluate(() => document.activeElement.id)); }
+    // (undo is disabled before the first step, so it is skipped.)
+    eq(order.slice(0, 3), ['btn-robot', 'btn-helper', 'btn-other'], 'Tab goes from the session controls to the buttons, in order');
+    const outline = await page.evaluate(() => getComputedStyle(document.activeElement).outlineStyle);
+    check(outline !== 'none', 'the focused button has a visible outline');
+    const help = await page.textContent('#keys-help');
+    check(['R', 'H', 'O', 'U'].every((k) => help.includes(k)), 'the shortcuts are written on the page');
+    // The picker offers the catalogue only; Escape closes it. (Keys go to
+    // the page when no text field has the focus.)
+    await page.focus('#btn-robot');
+    await page.keyboard.press('o');
+    await page.waitForSelector('#other-dialog[open]');
+    await page.selectOption('#other-behavior', 'E');
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-phone-picker.png`) });
+    const options = await page.$$eval('#other-behavior option', (o) => o.map((x) => x.value));
+    const task = await server.api('GET', '/api/task');
+    eq(options, task.behaviors.map((b) => b.id), 'the picker lists the catalogue behaviors');
+    await page.fill('#other-amount', 'two');
+    await page.click('#other-submit');
+    check(/amount/i.test(await page.textContent('#other-error')), 'a malformed amount is refused in the picker');
+    eq((await viewOf(server, new URL(page.url()).hash.slice(1))).state.steps.length, 0, 'and nothing is recorded');
+    await page.keyboard.press('Escape');
+    check(!(await page.$('#other-dialog[open]')), 'Escape closes the picker');
+    await page.screenshot({ path: path.join(args.artifacts, `${name}-phone-start.png`), fullPage: false });
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
+// Generalize mode: a helper step out of order is a warning of the session and
+// a broken constraint of the online check, both shown in words as it happens.
+async function generalizeMistake(context) {
+  console.log('generalize: a broken constraint');
+  const server = await startServer(path.join(args.root, 'examples', 'thesis', 'sim-6.yaml'), ['--mode', 'generalize']);
+  try {
+    const page = await context.newPage();
+    await page.setViewportSize({ width: 1280, height: 800 });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const sid = new URL(page.url()).hash.slice(1);
+    // sim-6 requires Sa before E (explain: "Sa always before E (3 of 3)").
+    const task = await server.api('GET', '/api/task');
+    const order = task.explain.precedence.find(([a, b]) => a === 'Sa' && b === 'E');
+    check(!!order, 'sim-6 learns Sa before E');
+    await recordThroughPage(page, 'helper-other', 'E(2)', false);
+    await waitSteps(page, 1, 'after E(2)');
+    const view = await viewOf(server, sid);
+    const mistakes = await page.$$eval('#check li.mistake', (l) => l.map((x) => x.textContent));
+    const warnings = await page.$$eval('#check li.warning', (l) => l.map((x) => x.textContent));
+    check(view.check.broken.length > 0, 'the API reports a broken constraint');
+    for (const b of view.check.broken) {
+      check(mistakes.some((m) => m.includes(`Step ${b.step}: breaks ${b.constraint}`)), `the page names "${b.constraint}" broken at step ${b.step}`);
+    }
+    for (const w of view.state.warnings) check(warnings.some((x) => x.includes(w)), `the page shows the warning "${w}"`);
+    eq((await timeline(page)).map((x) => x.actor), ['helper'], 'the helper step is in the timeline');
+    await page.screenshot({ path: path.join(args.artifacts, 'sim-6-generalize-mistake.png'), fullPage: true });
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
+async function main() {
+  const major = Number(process.versions.node.split('.')[0]);
+  if (major < 20) { console.error(`browser_test: needs Node 20 or later (playwright-core), this is ${process.version}`); process.exit(1); }
+  fs.mkdirSync(args.artifacts, { recursive: true });
+  if (!fs.existsSync(args.chromium)) { console.error(`browser_test: no Chromium at ${args.chromium} (scripts/setup.sh test installs it)`); process.exit(1); }
+  const { chromium } = await loadPlaywright();
+  const expected = parseExpected(fs.readFileSync(path.join(args.root, 'tests', 'data', 'thesis_expected.yaml'), 'utf8'));
+  const userData = fs.mkdtempSync(path.join(os.tmpdir(), 'precon-web-chromium-'));
+  // A fresh profile (--user-data-dir, given by Playwright from userData).
+  const context = await chromium.launchPersistentContext(userData, {
+    executablePath: args.chromium, headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync'],
+  });
+  // Nothing may leave 127.0.0.1: every request of every page is seen here,
+  // and any other is aborted and fails the test.
+  const outside = [];
+  await context.route('**/*', (route) => {
+    const u = new URL(route.request().url());
+    if (u.protocol === 'http:' && u.hostname === '127.0.0.1') return route.continue();
+    outside.push(route.request().url());
+    return route.abort();
+  });
+  try {
+    for (const p of context.pages()) await p.close();
+    await scenarioRun(context, expected, 'sim-4');
+    await keyboardAndLayout(context);
+    await generalizeMistake(context);
+  } catch (e) {
+    check(false, 'the test ran to its end: ' + (e && e.stack || e));
+  } finally {
+    await context.close();
+    fs.rmSync(userData, { recursive: true, force: true });
+  }
+  eq(outside, [], 'no request left 127.0.0.1');
+  console.log(`screenshots in ${args.artifacts}`);
+  if (failures.length) console.log('failed:\n  ' + failures.map((f) => f.split('\n')[0]).join('\n  '));
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(failed ? 1 : 0);
+}
+main();
