@@ -498,6 +498,20 @@ TEST_F(LogImportCli, EveryFormatThroughTheCommands) {
       << checked.out;
 }
 
+// serve and web read TASK in their own way (serve: once, for a scene); a log
+// still goes through the log readers (serve once read b.xes as step text).
+TEST_F(LogImportCli, ServeReadsALog) {
+  write("b.xes", xes("<trace>" + event("Add flour") + event("Stir") + "</trace>"));
+  write("requests.txt", "{\"op\": \"next\"}\n");
+  std::string command = "cd " + dir_.string() + " && " + PRECON_BINARY +
+                        " serve b.xes <requests.txt >reply.txt 2>&1";
+  int status = std::system(command.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_NE(test::read_text(path("reply.txt")).find("\"behavior\":\"Add_20flour\""),
+            std::string::npos)
+      << test::read_text(path("reply.txt"));
+}
+
 TEST_F(LogImportCli, OverlapsAreWarnedOnStderr) {
   write("v.csv", "recording,step,start,end\nv,a,0,2\nv,b,1,3\n");
   CliResult r = run("run " + path("v.csv") + " --input-format intervals");

@@ -7,6 +7,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/io/model_io.hpp"
 #include "precon/io/protocol.hpp"
 #include "precon/io/serve_sensing.hpp"
@@ -42,7 +43,10 @@ struct ServeOptions {
   std::string mode;
   std::string order_support;
   std::string confidence;
+  LogInput log;
 };
+
+void serve_requests(ServeSession& serve);
 
 void run_serve(const ServeOptions& opt) {
   // Loading errors end the program before any reply (exit 2, stdout empty).
@@ -51,6 +55,13 @@ void run_serve(const ServeOptions& opt) {
   // "iostream error" instead of the system's reason. stdin is still read
   // through stdio's own buffer.
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
+  // An event log (XES, CSV, intervals) is read by its own reader, in one pass.
+  if (is_event_log_format(resolve_input_format(opt.source, opt.log.options))) {
+    ServeSession serve(load(opt.source, opt.log), mode_of(opt.mode), opt.seed,
+                       constraints);
+    serve_requests(serve);
+    return;
+  }
   // The file is read once: the model and the scene come from the same text,
   // even when it is a FIFO or is replaced meanwhile.
   std::string text = read_file(opt.source);
@@ -59,6 +70,11 @@ void run_serve(const ServeOptions& opt) {
   if (has_scene(text, opt.source))
     enable_frames(serve, parse_scene(text, opt.source, model->catalogue()));
   text = std::string();
+  serve_requests(serve);
+}
+
+// Answers request lines until the end of standard input.
+void serve_requests(ServeSession& serve) {
   std::string line;
   for (LineRead read; (read = read_request_line(std::cin, line)) != LineRead::end;) {
     // One reply line per request line, flushed: the controller waits for it.
@@ -85,6 +101,7 @@ void add_serve_command(CLI::App& app) {
   add_mode_option(*cmd, opt->mode);
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
+  add_log_options(*cmd, opt->log);
   cmd->callback([opt, cmd] {
     warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
     run_serve(*opt);

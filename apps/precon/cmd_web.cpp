@@ -7,6 +7,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/log_options.hpp"
 #include "precon/tools/web.hpp"
 #include "precon/util/error.hpp"
 
@@ -23,12 +24,13 @@ struct WebCommandOptions {
   std::string log;
   std::string order_support;
   std::string confidence;
+  LogInput input;
 };
 
 void run_web_command(const WebCommandOptions& opt) {
   WebOptions options;
   options.constraints = constraint_options(opt.order_support, opt.confidence);
-  options.model = load(opt.source);
+  options.model = load(opt.source, opt.input);
   options.mode = mode_of(opt.mode);
   options.seed = opt.seed;
   options.bind = opt.bind;
@@ -65,6 +67,7 @@ void add_web_command(CLI::App& app) {
                   "Append every accepted change to this session log (JSON lines)");
   add_order_support_option(*cmd, opt->order_support);
   add_confidence_option(*cmd, opt->confidence);
+  add_log_options(*cmd, opt->input);
   cmd->callback([opt, cmd] {
     warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
     run_web_command(*opt);

@@ -77,9 +77,16 @@ bool same_token(const std::string& given, const std::string& token) {
   return diff == 0;
 }
 
+// cpp-httplib compresses an "application/json" reply for every browser (they
+// all accept br and gzip), which at 100,000 demonstrations made a 1.5 MB view
+// take 3.5 s instead of 0.3 s. The charset parameter is still JSON to every
+// client and keeps the library from compressing: on loopback or a lab network
+// the bytes cost less than the compressing.
+constexpr const char* kJsonType = "application/json; charset=utf-8";
+
 void reply(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(dump(body), "application/json");
+  res.set_content(dump(body), kJsonType);
 }
 
 void error_reply(httplib::Response& res, int status, const std::string& message) {
@@ -377,7 +384,7 @@ void WebServer::Impl::routes() {
     res.set_content(web_page_html(), "text/html; charset=utf-8");
   });
   http.Get("/api/task", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(views->task_reply(), "application/json");
+    res.set_content(views->task_reply(), kJsonType);
   });
   http.Get("/api/variants", [this](const httplib::Request& req, httplib::Response& res) {
     std::size_t offset = size_param(req, "offset", 0);
@@ -432,7 +439,7 @@ void WebServer::Impl::routes() {
     auto session = find(req.matches[1]);
     if (!session)
       return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
-    res.set_content(view_line(*session), "application/json");
+    res.set_content(view_line(*session), kJsonType);
   });
   http.Get(id_pattern + "/events", [this](const httplib::Request& req,
                                           httplib::Response& res) {
