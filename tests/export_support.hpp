@@ -22,7 +22,7 @@
 namespace precon::test {
 
 inline std::string shared_schema(const std::string& name) {
-  return source_dir() + "/../shared/schemas/" + name;
+  return source_dir() + "/tests/data/schemas/" + name;
 }
 
 inline void write_text(const std::string& path, const std::string& text) {

@@ -1,6 +1,6 @@
 // The exports through the program (issue 18, part 2): XES and CSV event
 // logs, Declare, BehaviorTree.CPP trees. Every XES and BT document is
-// validated with xmllint against the schemas in ../shared/schemas; Declare
+// validated with xmllint against the schemas in tests/data/schemas; Declare
 // is read back by a parser of the test's own and compared with explain's
 // JSON; logs are read back to the same model.
 #include <gtest/gtest.h>
