@@ -290,6 +290,16 @@ Actor request_actor(const json& request, const std::string& key) {
   return *actor;
 }
 
+Mode request_mode(const json& request, const std::string& key) {
+  std::string name = request_string(request, key);
+  auto parsed = parse_mode(name);
+  if (!parsed) {
+    throw ProtocolError(json_quote(key) +
+                        " must be \"imitate\" or \"generalize\", got \"" + name + "\"");
+  }
+  return *parsed;
+}
+
 std::uint64_t request_seed(const json& request, const std::string& key) {
   const json& value = request_field(request, key);
   if (value.is_number_unsigned()) return value.get<std::uint64_t>();

@@ -31,15 +31,7 @@ json op_check(ServeSession& serve, const json& request) {
     }
   }
   Mode mode = serve.mode();
-  if (request.contains("mode")) {
-    std::string name = request_string(request, "mode");
-    auto parsed = parse_mode(name);
-    if (!parsed) {
-      throw ProtocolError("\"mode\" must be \"imitate\" or \"generalize\", got \"" +
-                          name + "\"");
-    }
-    mode = *parsed;
-  }
+  if (request.contains("mode")) mode = request_mode(request, "mode");
   return {{"check", check_json(serve.checker(mode).check(steps))}};
 }
 

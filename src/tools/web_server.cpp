@@ -176,15 +176,7 @@ struct WebServer::Impl {
     std::uint64_t seed =
         request.contains("seed") ? request_seed(request, "seed") : options.seed;
     Mode mode = options.mode;
-    if (request.contains("mode")) {
-      std::string name = request_string(request, "mode");
-      auto parsed = parse_mode(name);
-      if (!parsed) {
-        throw ProtocolError("\"mode\" must be \"imitate\" or \"generalize\", got \"" +
-                            name + "\"");
-      }
-      mode = *parsed;
-    }
+    if (request.contains("mode")) mode = request_mode(request, "mode");
     std::string name = request.contains("name") ? request_string(request, "name") : "";
     if (name.size() > 200) throw ProtocolError("\"name\": at most 200 bytes");
     request = {{"seed", seed}, {"mode", std::string(to_string(mode))}, {"name", name}};

@@ -128,6 +128,8 @@ class ServeSession {
 // A non-negative integer that fits 64 bits.
 [[nodiscard]] std::uint64_t request_seed(const nlohmann::json& request,
                                          const std::string& key);
+// "imitate" or "generalize".
+[[nodiscard]] Mode request_mode(const nlohmann::json& request, const std::string& key);
 
 // Reads one request line of at most `limit` bytes. A longer line is skipped
 // to its end without being held in memory, and `too_long` is returned.
