@@ -102,6 +102,7 @@ precon_library(precon_core
   src/learn/order_evidence.cpp
   src/learn/precondition_graph.cpp
   src/learn/prefix_index.cpp
+  src/learn/shard.cpp
   src/learn/unit_log.cpp
   src/exec/check.cpp
   src/exec/generalize_policy.cpp

@@ -4,9 +4,10 @@
 // names need mapping), CSV rows sorted or shuffled, XES plain or gzipped.
 //
 // Also helper modes for the memory figures, each size in a fresh process:
-//   precon_log_import_bench --write-log FILE xes|csv EVENTS   writes a log
-//   precon_log_import_bench --read-peak FILE                  reads it, prints
-//                                                             events and peak RSS
+//   precon_log_import_bench --write-log FILE KIND EVENTS   writes a log: KIND
+//       xes, csv (rows sorted by case and time) or csv-shuffled
+//   precon_log_import_bench --read-peak FILE               reads it, prints
+//                                                          events and peak RSS
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <zlib.h>
@@ -142,12 +143,16 @@ BENCHMARK(BM_XesRead)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_XesReadSortByTime)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_XesReadGzipped)->Unit(benchmark::kMillisecond)->MinTime(2);
 
-int write_log(const char* path, const std::string& format, std::size_t events) {
+int write_log(const char* path, const std::string& kind, std::size_t events) {
+  if (kind != "xes" && kind != "csv" && kind != "csv-shuffled") {
+    std::fprintf(stderr, "--write-log: KIND is xes, csv or csv-shuffled\n");
+    return 2;
+  }
   std::ofstream out(path, std::ios::binary);
-  if (format == "csv") {
-    out << csv_log(events, true);
-  } else {
+  if (kind == "xes") {
     write_xes(events, [&](const std::string& s) { out << s; });
+  } else {
+    out << csv_log(events, kind == "csv-shuffled");
   }
   out.close();
   return out ? 0 : 1;

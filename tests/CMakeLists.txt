@@ -84,10 +84,13 @@ target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
 precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
+# Sharded learning (include/precon/learn/shard.hpp) equals learning at once.
+precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
+  LINK precon_tools LIBS rapidcheck)
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line.
 precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp
-  LINK precon_io LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
+  xes_behavior_test.cpp csv_stream_test.cpp LINK precon_io LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
 
 # The command-line program, run as a separate process: outputs, exit codes,
 # the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/

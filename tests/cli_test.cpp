@@ -72,6 +72,27 @@ TEST_F(Cli, RunJsonHasTheDocumentedKeys) {
   EXPECT_TRUE(j["warnings"].is_array());
 }
 
+// Activity names mapped to IDs are shown in every output: the text legend,
+// and "names" in JSON (issue 18); a task of plain IDs has neither.
+TEST_F(Cli, JsonOutputsNameTheBehaviorsMappedFromActivityNames) {
+  std::string log = write("named.csv",
+                          "case:concept:name,concept:name\n1,Add Flour\n1,Stir it\n"
+                          "2,Add Flour\n2,Stir it\n");
+  const nlohmann::json names = {{"Add_20Flour", "Add Flour"}, {"Stir_20it", "Stir it"}};
+  for (const char* command : {"run", "explain", "simulate --trials 3", "eval"}) {
+    Result r = run(std::string(command) + " " + log + " --format json");
+    ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["names"], names) << command;
+    Result plain = run(std::string(command) + " " + example("sim-1") + " --format json");
+    ASSERT_EQ(plain.exit_code, 0) << command << ": " << plain.err;
+    EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("names")) << command;
+  }
+  Result text = run("run " + log);
+  EXPECT_NE(text.out.find("names: Add_20Flour = \"Add Flour\", Stir_20it = \"Stir it\""),
+            std::string::npos)
+      << text.out;
+}
+
 TEST_F(Cli, RunReportsDivergenceClearly) {
   Result r = run("run " + example("sim-4") + " --helper '0: E(2)' --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

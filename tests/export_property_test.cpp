@@ -1,6 +1,10 @@
 // Properties of the exports over random tasks (issue 18, part 2): precon ->
 // XES/CSV -> precon gives the same model file, also for activity names that
-// need mapping to IDs; every XES and BehaviorTree.CPP document validates.
+// need mapping to IDs and for behaviors whose names are not their IDs (F
+// named "Add Flour": precon:behavior carries the ID); a task file's
+// catalogue is not in a log, so such a task keeps its IDs, names, amounts
+// and order, and the log is a fixed point; every XES and BehaviorTree.CPP
+// document validates.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -20,7 +24,9 @@
 #include "precon/io/model_io.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/activity_names.hpp"
 #include "precon/task/log_formats.hpp"
+#include "precon/task/task_io.hpp"
 #include "tests/export_support.hpp"
 #include "tests/test_support.hpp"
 
@@ -96,13 +102,16 @@ std::shared_ptr<const Model> read_back(const std::string& text, InputFormat form
       Model::learn(parse_event_log(text, "export", format, read_options())));
 }
 
+void expect_round_trip(const Model& model, LogFormat format) {
+  InputFormat input = format == LogFormat::xes ? InputFormat::xes : InputFormat::csv;
+  auto back = read_back(demonstrations_log(model, format), input);
+  RC_ASSERT(save_model(*back) == save_model(model));
+}
+
+// Both formats; CSV has no place for the task's name, so `model` has none.
 void expect_round_trip(const Model& model) {
-  std::string file = save_model(model);
-  for (auto [format, input] : {std::pair{LogFormat::xes, InputFormat::xes},
-                               std::pair{LogFormat::csv, InputFormat::csv}}) {
-    auto back = read_back(demonstrations_log(model, format), input);
-    RC_ASSERT(save_model(*back) == file);
-  }
+  expect_round_trip(model, LogFormat::xes);
+  expect_round_trip(model, LogFormat::csv);
 }
 
 RC_GTEST_PROP(ExportRoundTrip, ALogWithNamesThatNeedMappingReadsBackToTheSameModel, ()) {
@@ -114,6 +123,218 @@ RC_GTEST_PROP(ExportRoundTrip, ALogWithNamesThatNeedMappingReadsBackToTheSameMod
 RC_GTEST_PROP(ExportRoundTrip, ATaskInStepNotationReadsBackToTheSameModel, ()) {
   RandomLog log = *random_log({"a", "b", "c", "St", "F", "B_2"});
   expect_round_trip(*learn_text(text_of(log)));
+}
+
+// ---- Tasks with a catalogue whose names are not their IDs -------------------
+
+// IDs, some of them another ID's or name's mapped form; names with spaces,
+// punctuation, XML's and CSV's special characters, Unicode, names that are
+// another behavior's ID or mapped form, or their own behavior's ID.
+const std::vector<std::string> kIds = {"F",           "St",     "a",         "b",
+                                       "Add_20Flour", "x__1st", "Caf_C3_A9", "B_2"};
+const std::vector<std::string> kCatalogueNames = {
+    "Add Flour", "Stir, gently", "Caf\xC3\xA9",   "1st",       "b",           "a",
+    "F",         "Add_20Flour",  "pour \"milk\"", "x < y & z", "\xC3\x96len", "it's",
+    "St",        "back\\slash",  "Add flour"};
+
+struct CatalogueTask {
+  bool named = false;  // the task's name
+  std::vector<std::string> ids;
+  std::vector<std::string> names;                 // "" for none
+  std::vector<std::vector<std::string>> amounts;  // allowed, per behavior
+  std::vector<std::vector<std::pair<std::size_t, std::string>>> demonstrations;
+};
+
+// A YAML double-quoted scalar.
+std::string yaml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::string yaml_of(const CatalogueTask& task) {
+  std::string out = task.named ? "name: \"random & \\\"named\\\" <task>\"\n" : "";
+  out += "behaviors:\n";
+  for (std::size_t b = 0; b < task.ids.size(); ++b) {
+    out += "  " + task.ids[b] + ": {";
+    if (!task.names[b].empty()) out += "name: " + yaml_quoted(task.names[b]) + ", ";
+    out += "unit: cup, amounts: [";
+    for (std::size_t k = 0; k < task.amounts[b].size(); ++k)
+      out += (k > 0 ? ", " : "") + yaml_quoted(task.amounts[b][k]);
+    out += "]}\n";
+  }
+  out += "demonstrations:\n";
+  for (const auto& demonstration : task.demonstrations) {
+    out += "  -";
+    for (const auto& [b, amount] : demonstration)
+      out += " " + task.ids[b] + "(" + amount + ")";
+    out += "\n";
+  }
+  return out;
+}
+
+rc::Gen<CatalogueTask> random_catalogue_task() {
+  return rc::gen::exec([] {
+    CatalogueTask task;
+    task.named = *rc::gen::arbitrary<bool>();
+    std::size_t k = *rc::gen::inRange<std::size_t>(1, 6);
+    std::vector<std::string> ids = kIds, names = kCatalogueNames;
+    for (std::size_t i = 0; i < k; ++i) {
+      std::swap(ids[i], ids[*rc::gen::inRange(i, ids.size())]);
+      std::swap(names[i], names[*rc::gen::inRange(i, names.size())]);
+      task.ids.push_back(ids[i]);
+      // One name a behavior (distinct: one name naming two behaviors is no
+      // log precon reads), or none.
+      task.names.push_back(*rc::gen::inRange(0, 4) == 0 ? std::string() : names[i]);
+      std::vector<std::string> allowed;
+      for (const std::string& amount : kAmounts)
+        if (allowed.empty() || *rc::gen::inRange(0, 2) == 0) allowed.push_back(amount);
+      task.amounts.push_back(allowed);
+    }
+    std::size_t n = *rc::gen::inRange<std::size_t>(1, 6);
+    for (std::size_t d = 0; d < n; ++d) {
+      std::vector<std::pair<std::size_t, std::string>> demonstration;
+      for (std::size_t steps = *rc::gen::inRange<std::size_t>(1, 8); steps > 0; --steps) {
+        std::size_t b = *rc::gen::inRange<std::size_t>(0, k);
+        demonstration.emplace_back(b, *rc::gen::elementOf(task.amounts[b]));
+      }
+      task.demonstrations.push_back(demonstration);
+    }
+    return task;
+  });
+}
+
+// The demonstrations in step notation, by ID: "F(2) St(1)\n...".
+std::string demonstrations_text(const Model& model) {
+  const EventLog& log = model.event_log();
+  const auto& behaviors = model.catalogue().behaviors();
+  std::string out;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      const Symbol& symbol = log.symbol(s);
+      out += behaviors.at(symbol.behavior).id + "(" + symbol.amount.to_string() + ") ";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// What a log holds of a model: each behavior's ID and the activity shown.
+std::string behaviors_text(const Model& model) {
+  std::string out;
+  for (const BehaviorSpec& spec : model.catalogue().behaviors())
+    out += spec.id + "=" + activity_name(model, spec.id) + "\n";
+  return out;
+}
+
+// The behaviors of `model` that its demonstrations do, as behaviors_text.
+std::string done_behaviors_text(const Model& model) {
+  std::vector<bool> done(model.catalogue().behaviors().size());
+  const EventLog& log = model.event_log();
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s)
+    done.at(log.symbol(s).behavior) = true;
+  std::string out;
+  for (std::size_t b = 0; b < done.size(); ++b) {
+    const std::string& id = model.catalogue().behaviors()[b].id;
+    if (done[b]) out += id + "=" + activity_name(model, id) + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> sorted_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos;
+       start = end + 1)
+    lines.push_back(text.substr(start, end - start));
+  std::sort(lines.begin(), lines.end());
+  return lines;
+}
+
+// The rule (docs/formats.md, "Event logs out"): a task with a catalogue
+// reads back with the same demonstrations (IDs, amounts, order), names and
+// task name (XES); the catalogue's allowed amounts, units, order and
+// undemonstrated behaviors are not in a log. The log read back is then exactly the same
+// log written again, and the model read back (which has no catalogue section) round-trips
+// exactly, byte for byte.
+RC_GTEST_PROP(ExportRoundTrip, ATaskWithNamedBehaviorsKeepsItsIdsNamesAndAmounts, ()) {
+  CatalogueTask task = *random_catalogue_task();
+  std::string yaml = yaml_of(task);
+  RC_LOG() << yaml;
+  auto model =
+      std::make_shared<const Model>(Model::learn(parse_task_yaml(yaml, "t.yaml")));
+  for (auto [format, input] : {std::pair{LogFormat::xes, InputFormat::xes},
+                               std::pair{LogFormat::csv, InputFormat::csv}}) {
+    std::string log = demonstrations_log(*model, format);
+    auto back = read_back(log, input);
+    RC_ASSERT(demonstrations_text(*back) == demonstrations_text(*model));
+    // The same behaviors, in the order first done rather than declared.
+    RC_ASSERT(sorted_lines(behaviors_text(*back)) ==
+              sorted_lines(done_behaviors_text(*model)));
+    RC_ASSERT(!back->task().catalogue_given);
+    if (format == LogFormat::xes) RC_ASSERT(back->header().name == model->header().name);
+    RC_ASSERT(demonstrations_log(*back, format) == log);
+    // With no catalogue section, exact (CSV: the name is not in it).
+    if (format == LogFormat::csv || back->header().name.empty())
+      expect_round_trip(*back);
+    else
+      expect_round_trip(*back, LogFormat::xes);
+    // An execution is one trace: its steps read back in order, named alike.
+    SessionState state = execute(model, make_policy(Mode::imitate, model), 7);
+    if (state.steps.empty()) continue;  // every behavior removed: no event to read
+    auto run = read_back(execution_log(*model, state, format), input);
+    std::string steps;
+    for (const ExecutedStep& s : state.steps)
+      steps += s.behavior + "(" + s.amount.to_string() + ") ";
+    RC_ASSERT(demonstrations_text(*run) == steps + "\n");
+    for (const BehaviorSpec& spec : run->catalogue().behaviors())
+      RC_ASSERT(activity_name(*run, spec.id) == activity_name(*model, spec.id));
+  }
+}
+
+// Issue 18's example: F named "Add Flour" is exported as the activity "Add
+// Flour" with precon:behavior F, and reads back as F named "Add Flour" (not
+// as Add_20Flour); a behavior named by its ID needs no attribute.
+TEST(ExportRoundTrip, FNamedAddFlourReadsBackAsF) {
+  auto model = std::make_shared<const Model>(Model::learn(parse_task_yaml(
+      "behaviors:\n  F: {name: Add Flour, amounts: [1, 2]}\n  St: {amounts: [1]}\n"
+      "demonstrations:\n  - F(2) St\n  - St F(1)\n",
+      "f.yaml")));
+  std::string xes = demonstrations_log(*model, LogFormat::xes);
+  EXPECT_NE(xes.find("<string key=\"concept:name\" value=\"Add Flour\"/>\n      "
+                     "<string key=\"precon:behavior\" value=\"F\"/>"),
+            std::string::npos)
+      << xes;
+  EXPECT_NE(xes.find("<extension name=\"precon\" prefix=\"precon\""), std::string::npos);
+  EXPECT_EQ(xes.find("<string key=\"precon:behavior\" value=\"St\"/>"),
+            std::string::npos);
+  std::string csv = demonstrations_log(*model, LogFormat::csv);
+  EXPECT_EQ(csv,
+            "case:concept:name,concept:name,precon:behavior,amount\n"
+            "1,Add Flour,F,2\n1,St,St,1\n2,St,St,1\n2,Add Flour,F,1\n");
+  for (auto [text, input] :
+       {std::pair{xes, InputFormat::xes}, std::pair{csv, InputFormat::csv}}) {
+    auto back = read_back(text, input);
+    const BehaviorSpec* f = back->catalogue().find("F");
+    ASSERT_NE(f, nullptr) << text;
+    EXPECT_EQ(f->name, "Add Flour");
+    EXPECT_EQ(back->catalogue().find("Add_20Flour"), nullptr);
+    EXPECT_EQ(demonstrations_text(*back), "F(2) St(1) \nSt(1) F(1) \n");
+  }
+}
+
+// A log of plain IDs is as it was before precon:behavior: no extension, no
+// column.
+TEST(ExportRoundTrip, ALogOfPlainIdsHasNoBehaviorAttribute) {
+  auto model = learn_text("a b(2)\nb a\n");
+  EXPECT_EQ(demonstrations_log(*model, LogFormat::csv),
+            "case:concept:name,concept:name,amount\n1,a,1\n1,b,2\n2,b,1\n2,a,1\n");
+  std::string xes = demonstrations_log(*model, LogFormat::xes);
+  EXPECT_EQ(xes.find("prefix=\"precon\""), std::string::npos) << xes;
+  EXPECT_EQ(xes.find("precon:behavior"), std::string::npos) << xes;
 }
 
 // A scratch file per process for xmllint.
@@ -165,6 +386,20 @@ TEST(ExportSchemas, EveryXesAndBehaviorTreeOfRandomTasksValidates) {
         schema_errors(execution_log(*model, state, LogFormat::xes), xes, scratch() + "x"),
         "")
         << seed;
+  }
+  // Logs with precon:behavior (and the precon extension) validate too.
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    auto model = std::make_shared<const Model>(Model::learn(parse_task_yaml(
+        "behaviors:\n  F: {name: Add Flour}\n  b: {name: \"a & <b>\"}\n  a: {}\n"
+        "demonstrations:\n  - F b a\n  - a F\n",
+        "t.yaml")));
+    SessionState state = execute(model, make_policy(Mode::imitate, model), seed);
+    EXPECT_EQ(
+        schema_errors(demonstrations_log(*model, LogFormat::xes), xes, scratch() + "d"),
+        "");
+    EXPECT_EQ(
+        schema_errors(execution_log(*model, state, LogFormat::xes), xes, scratch() + "x"),
+        "");
   }
   for (const char* suffix : {"t", "e", "d", "x"})
     for (const char* ext : {".xml", ".log"})

@@ -89,12 +89,16 @@ TEST_F(ExportTest, AnExecutionIsOneTraceWithItsActorsInXesAndCsv) {
   nlohmann::json json =
       nlohmann::json::parse(output("run " + task + " --helper '7: E(1)' --format json"));
   std::string csv = output("run " + task + " --helper '7: E(1)' --format csv");
-  // One row per executed step, with the robot or the helper as resource.
-  ASSERT_EQ(csv.rfind("case:concept:name,concept:name,org:resource,amount\n", 0), 0u);
+  // One row per executed step, with the robot or the helper as resource;
+  // the behaviors are named, so each row has its ID too.
+  ASSERT_EQ(
+      csv.rfind("case:concept:name,concept:name,precon:behavior,org:resource,amount\n",
+                0),
+      0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
             json["steps"].size() + 1);
-  EXPECT_NE(csv.find("1,Add Eggs,helper,1\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("1,Add Flour,robot,2\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("1,Add Eggs,E,helper,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("1,Add Flour,F,robot,2\n"), std::string::npos) << csv;
   std::string xes = output("run " + task + " --helper '7: E(1)' --format xes");
   std::size_t traces = 0;
   for (std::string::size_type at = 0; (at = xes.find("<trace>", at)) != std::string::npos;
@@ -127,6 +131,46 @@ TEST_F(ExportTest, DemonstrationsReadBackToTheSameModelFile) {
   std::string model = read_text(path("m.json"));
   EXPECT_EQ(read_text(path("x.json")), model);
   EXPECT_EQ(read_text(path("c.json")), model);
+}
+
+// Issue 18's example through the program: F named "Add Flour" in a task
+// file is exported with its ID and read back as F, named "Add Flour"; the
+// log read back is exported again byte for byte, and its model round-trips.
+TEST_F(ExportTest, ANamedBehaviorReadsBackWithItsIdAndName) {
+  std::string task =
+      write("f.yaml",
+            "name: flour\nbehaviors:\n  F: {name: Add Flour, amounts: [1, 2], "
+            "unit: cup}\n  St: {name: Stir}\n  a: {}\n"
+            "demonstrations:\n  - F(2) St a\n  - St F(1) a\n");
+  for (const char* ext : {".xes", ".csv"}) {
+    std::string log = path(std::string("d") + ext);
+    ASSERT_EQ(
+        run("learn " + task + " -o " + path("m.json") + " --export-log " + log).exit_code,
+        0);
+    std::string read_flag =
+        std::string(ext) == ".xes" ? " --amount-key amount" : " --amount amount";
+    ASSERT_EQ(run("learn " + log + read_flag + " -o " + path("b.json") +
+                  " --export-log " + path(std::string("e") + ext))
+                  .exit_code,
+              0)
+        << ext;
+    nlohmann::json back = nlohmann::json::parse(read_text(path("b.json")));
+    EXPECT_EQ(back["demonstrations"],
+              nlohmann::json::parse(R"j(["F(2) St(1) a(1)", "St(1) F(1) a(1)"])j"))
+        << ext;
+    EXPECT_EQ(back["behaviors"][0]["id"], "F");
+    EXPECT_EQ(back["behaviors"][0]["name"], "Add Flour");
+    EXPECT_EQ(back["behaviors"][1]["id"], "St");
+    EXPECT_EQ(back["behaviors"][1]["name"], "Stir");
+    EXPECT_EQ(read_text(path(std::string("e") + ext)), read_text(log)) << ext;
+    if (std::string(ext) == ".xes") expect_valid(read_text(log), kXesSchema, "named");
+    // What a log cannot carry: the catalogue's units and allowed amounts.
+    EXPECT_EQ(back["catalogue_given"], false);
+    EXPECT_EQ(back["behaviors"][0]["amounts"], nlohmann::json::parse(R"(["1", "2"])"));
+    EXPECT_EQ(
+        back["behaviors"][0].count("unit") == 0 || back["behaviors"][0]["unit"] == "",
+        true);
+  }
 }
 
 TEST_F(ExportTest, MappedActivityNamesAreExportedAsTheOriginalNames) {

@@ -68,8 +68,10 @@ TEST_P(FaultInjection, EveryFailedCallLeavesOldOrNewFilesAndExitsNonZero) {
       EXPECT_EQ(check_old_or_new(snapshot(out()), old_files, new_files), "") << what;
       // Before the rename nothing may have changed; only the folder's fsync
       // comes after it (the new file is whole there, the exit code says it
-      // may not be on disk).
-      if (std::string(call) != "fsync" && w.target != "") {
+      // may not be on disk). Files replaced together are all written before
+      // the first rename: only a later rename's failure leaves one replaced.
+      bool later_rename = std::string(call) == "rename" && n > 1;
+      if (std::string(call) != "fsync" && !later_rename && w.target != "") {
         EXPECT_EQ(snapshot(out()), old_files) << what << ": the target changed";
       }
     }

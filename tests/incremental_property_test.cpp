@@ -13,64 +13,19 @@
 #include "precon/task/task_io.hpp"
 #include "precon/tools/generate.hpp"
 #include "precon/util/error.hpp"
+#include "tests/corpus_support.hpp"
 
 namespace precon {
 namespace {
 
-// The generated task, whole, and as the sub-task of demonstrations [begin, end).
-struct Corpus {
-  TaskGenerator generator;
-  bool yaml = false;
-
-  [[nodiscard]] Task slice(std::size_t begin, std::size_t end) const {
-    std::string body;
-    for (std::size_t d = begin; d < end; ++d) {
-      body += yaml ? "  - \"" : "";
-      generator.append_demonstration(d, body);
-      body += yaml ? "\"\n" : "\n";
-    }
-    if (!yaml) return parse_task_text(body, "slice.txt");
-    std::ostringstream header;
-    header << "name: corpus\nthreshold: 1/2\nbehaviors:\n";
-    for (const auto& b : generator.behaviors()) {
-      header << "  " << b.id << ": {amounts: [";
-      for (std::size_t i = 0; i < b.amounts.size(); ++i)
-        header << (i > 0 ? ", " : "") << b.amounts[i].to_string();
-      header << "]}\n";
-    }
-    header << "demonstrations:\n";
-    return parse_task_yaml(header.str() + body, "slice.yaml");
-  }
-};
-
-Corpus random_corpus() {
-  GenerateOptions o;
-  o.behaviors = *rc::gen::inRange<std::size_t>(1, 15);
-  o.demonstrations = *rc::gen::inRange<std::size_t>(2, 25);
-  o.seed = *rc::gen::arbitrary<std::uint64_t>();
-  o.chain_percent = *rc::gen::inRange<std::size_t>(0, 60);
-  o.optional_percent = *rc::gen::inRange<std::size_t>(0, 80);
-  o.repeat_percent = *rc::gen::inRange<std::size_t>(0, 60);
-  return Corpus{TaskGenerator(o), *rc::gen::arbitrary<bool>()};
-}
-
-// Cut points 0 = c0 < c1 < ... < ck = n.
-std::vector<std::size_t> random_split(std::size_t n) {
-  auto inner =
-      *rc::gen::container<std::vector<std::size_t>>(rc::gen::inRange<std::size_t>(1, n));
-  std::vector<std::size_t> cuts{0};
-  std::sort(inner.begin(), inner.end());
-  for (std::size_t c : inner) {
-    if (c != cuts.back()) cuts.push_back(c);
-  }
-  cuts.push_back(n);
-  return cuts;
-}
+using test::Corpus;
+using test::random_corpus;
+using test::random_split;
 
 std::string saved(const Model& model) { return save_model(model); }
 
 RC_GTEST_PROP(Incremental, AddingInAnySplitEqualsLearningAtOnce, ()) {
-  Corpus corpus = random_corpus();
+  Corpus corpus = random_corpus(2, 25, false);
   const std::size_t n = corpus.generator.options().demonstrations;
   std::string at_once = saved(Model::learn(corpus.slice(0, n)));
   auto cuts = random_split(n);
@@ -84,7 +39,7 @@ RC_GTEST_PROP(Incremental, AddingInAnySplitEqualsLearningAtOnce, ()) {
 }
 
 RC_GTEST_PROP(Incremental, MergingAnySplitEqualsLearningAtOnce, ()) {
-  Corpus corpus = random_corpus();
+  Corpus corpus = random_corpus(2, 25, false);
   const std::size_t n = corpus.generator.options().demonstrations;
   std::string at_once = saved(Model::learn(corpus.slice(0, n)));
   auto cuts = random_split(n);
@@ -109,7 +64,7 @@ RC_GTEST_PROP(Incremental, MergingAnySplitEqualsLearningAtOnce, ()) {
 }
 
 RC_GTEST_PROP(Incremental, MergeOrderIsTheOrderOfTheDemonstrations, ()) {
-  Corpus corpus = random_corpus();
+  Corpus corpus = random_corpus(2, 25, false);
   const std::size_t n = corpus.generator.options().demonstrations;
   std::size_t cut = *rc::gen::inRange<std::size_t>(1, n);
   Task first = corpus.slice(0, cut);

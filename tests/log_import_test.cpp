@@ -193,6 +193,7 @@ std::string through(const std::string& text, bool expat_only, const LogReadOptio
 }
 
 TEST(XesImport, TheFastPathReadsWhatExpatReads) {
+  const char* kBehaviorF = "<string key=\"precon:behavior\" value=\"F\"/>";
   LogReadOptions o;
   o.amount_key = "n";
   const std::string e1 =
@@ -235,6 +236,36 @@ TEST(XesImport, TheFastPathReadsWhatExpatReads) {
            " <?xml version=\"1.0\"?><log/>",
            "<log><trace><event><string key=\"concept:name\" value=\"a\"/><int key=\"n\" "
            "value=\"0\"/></event></trace></log>",
+           // XML declarations the fast path must leave to expat (found by fuzzing).
+           "<?xml version=\"1.0\" encoding</trace><trace>=\"UTF-8\"?><log><trace>" +
+               event("a") + "</trace></log>",
+           "<?xml version=\"1.0\" standalone=\"YES\"?><log><trace>" + event("a") +
+               "</trace></log>",
+           "<?xml version=\"1.0\" standalone=\"no\" encoding=\"UTF-8\"?><log><trace>" +
+               event("a") + "</trace></log>",
+           "<?xml version=\"1.0\" encoding=\"utf-8\" standalone='yes' ?><log><trace>" +
+               event("a") + "</trace></log>",
+           // precon:behavior: the ID, its checks and its names' conflicts.
+           xes("<trace>" + event("Add Flour", kBehaviorF) + event("F", kBehaviorF) +
+               event("b", "<string key=\"precon:behavior\" value=\"a\"/>") + event("b") +
+               "</trace>"),
+           xes("<trace>" +
+               event("Add Flour", "<string key='precon:behavior' value='1F'/>") +
+               "</trace>"),
+           xes("<trace>" + event("Add Flour", "<string key=\"precon:behavior\"/>") +
+               "</trace>"),
+           xes("<trace>" + event("Add Flour", kBehaviorF) + event("Flour", kBehaviorF) +
+               "</trace>"),
+           xes("<trace>" + event("Add Flour", kBehaviorF) +
+               event("Add Flour", "<string key=\"precon:behavior\" value=\"G\"/>") +
+               "</trace>"),
+           xes("<trace>" + event("Add Flour") + event("Add Flour", kBehaviorF) +
+               "</trace>"),
+           xes("<trace>" +
+               event("Add Flour",
+                     std::string(kBehaviorF) +
+                         "<date key=\"time:timestamp\" value=\"2024-01-01\"/>") +
+               "</trace>"),
        }) {
     for (bool sort : {false, true}) {
       o.sort_by_time = sort;

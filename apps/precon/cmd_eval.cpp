@@ -63,7 +63,7 @@ void run_eval(const EvalOptions& opt) {
   };
   EvaluationReport report = evaluate(*model, options);
   progress.clear();
-  emit(opt.format == "json" ? eval_json(report).dump(2) + "\n"
+  emit(opt.format == "json" ? with_names(eval_json(report), *model).dump(2) + "\n"
                             : eval_text(report) + names_legend(*model));
 }
 

@@ -54,7 +54,7 @@ void run_explain(const ExplainOptions& opt) {
   Constraints c =
       Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
   if (opt.format == "json") {
-    emit(explain_json(*model, c).dump(2) + "\n");
+    emit(with_names(explain_json(*model, c), *model).dump(2) + "\n");
   } else if (opt.format == "decl") {
     emit(declare_model(*model, c));
   } else {

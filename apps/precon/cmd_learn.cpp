@@ -68,12 +68,16 @@ void run_learn(const LearnOptions& opt) {
   }
   warn_if_nothing_learned("learn", *model);
   progress.stage("writing " + opt.output);
-  write_file_atomically(opt.output, save_model(*model));
+  // The model and the log are replaced together: a failure writing either
+  // leaves both as they were.
+  std::string saved = save_model(*model);
+  std::vector<FileContent> files{{opt.output, [&](std::ostream& out) { out << saved; }}};
   if (log_format) {
-    write_file_atomically(opt.export_log, [&](std::ostream& out) {
-      write_demonstrations_log(*model, *log_format, out);
-    });
+    files.push_back({opt.export_log, [&](std::ostream& out) {
+                       write_demonstrations_log(*model, *log_format, out);
+                     }});
   }
+  write_files_atomically(files);
   progress.finish();
   report_written(opt.output, "learned " + std::to_string(model->units().size()) +
                                  " units from " +

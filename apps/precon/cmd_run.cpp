@@ -38,7 +38,7 @@ void run_run(const RunOptions& opt) {
     nlohmann::json out = execution_json(state);
     out["seed"] = opt.seed;
     out["mode"] = opt.mode;
-    emit(out.dump(2) + "\n");
+    emit(with_names(std::move(out), *model).dump(2) + "\n");
   } else if (opt.format == "xes" || opt.format == "csv") {
     emit(execution_log(*model, state,
                        opt.format == "xes" ? LogFormat::xes : LogFormat::csv));

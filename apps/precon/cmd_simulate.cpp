@@ -41,7 +41,7 @@ void run_simulate(const SimulateOptions& opt) {
     report = simulate(model, policy, options);
   }
   if (opt.format == "json") {
-    emit(simulation_json(*model, report).dump(2) + "\n");
+    emit(with_names(simulation_json(*model, report), *model).dump(2) + "\n");
   } else {
     emit(simulation_text(*model, report) + names_legend(*model));
   }

@@ -73,15 +73,31 @@ std::shared_ptr<const Model> load(const std::string& path, const LogInput& input
   return model;
 }
 
-std::string names_legend(const Model& model) {
-  std::vector<std::string> names;
+std::vector<std::pair<std::string, std::string>> mapped_names(const Model& model) {
+  std::vector<std::pair<std::string, std::string>> names;
   for (const auto& spec : model.catalogue().behaviors()) {
     if (!spec.name.empty() && is_mapped_activity_id(spec.id) &&
         activity_name_of(spec.id) == spec.name) {
-      names.push_back(spec.id + " = \"" + printable(spec.name) + "\"");
+      names.emplace_back(spec.id, spec.name);
     }
   }
+  return names;
+}
+
+std::string names_legend(const Model& model) {
+  std::vector<std::string> names;
+  for (const auto& [id, name] : mapped_names(model))
+    names.push_back(id + " = \"" + printable(name) + "\"");
   return names.empty() ? "" : "names: " + join(names, ", ") + "\n";
+}
+
+nlohmann::json with_names(nlohmann::json out, const Model& model) {
+  auto names = mapped_names(model);
+  if (names.empty()) return out;
+  nlohmann::json object = nlohmann::json::object();
+  for (auto& [id, name] : names) object[id] = std::move(name);
+  out["names"] = std::move(object);
+  return out;
 }
 
 bool check_log_file(Checker& checker, const std::string& path, const LogInput& input,

@@ -5,7 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "precon/exec/check.hpp"
 #include "precon/learn/fwd.hpp"
@@ -27,10 +30,18 @@ void add_log_options(CLI::App& command, LogInput& input);
 [[nodiscard]] std::shared_ptr<const Model> load(const std::string& path,
                                                 const LogInput& input);
 
-// The names of the behaviors whose IDs were made from event log activity
-// names (docs/formats.md, "Activity names"), as the last line of a text
-// output: `names: Add_20flour = "Add flour", ...`; "" when there are none.
+// The behaviors whose IDs were made from event log activity names
+// (docs/formats.md, "Activity names"), each with its name, in catalogue order.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> mapped_names(
+    const Model& model);
+
+// Those names as the last line of a text output:
+// `names: Add_20flour = "Add flour", ...`; "" when there are none.
 [[nodiscard]] std::string names_legend(const Model& model);
+
+// A JSON output with those names as its "names" object ({ID: name}), added
+// only when there are some, as the text legend is.
+[[nodiscard]] nlohmann::json with_names(nlohmann::json out, const Model& model);
 
 // check --file LOG: when `path` is an event log (by its name or
 // --input-format), checks each of its demonstrations as a sequence and

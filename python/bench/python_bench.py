@@ -170,14 +170,24 @@ def bench_dask(binary, work, demonstrations, workers):
             distributed.Client(cluster) as client:
         bag = db.read_text(shards, blocksize=None).map(str.rstrip).filter(None)
 
-        def sharded():
+        # The client is the default scheduler inside its `with`: learn()
+        # computes the rounds on the workers and assembles here.
+        t_dask, model = best_of(3, lambda: precon.dask.learn(bag))
+        assert model.model_file() == whole.model_file()
+        print(f"  precon.dask.learn, {len(shards)} shards read by the workers, assembled by "
+              f"the caller: {t_dask:.2f} s (speed-up {t_load / t_dask:.2f} against "
+              f"precon.load, {t_serial / t_dask:.2f} against the shards in turn)")
+
+        def on_a_worker():
             return client.compute(precon.dask.learn(bag, compute=False)).result()
 
-        t_dask, model = best_of(3, sharded)
+        t_worker, model = best_of(3, on_a_worker)
         assert model.model_file() == whole.model_file()
-        print(f"  precon.dask.learn, {len(shards)} shards read by the workers: {t_dask:.2f} s "
-              f"(speed-up {t_load / t_dask:.2f} against precon.load, "
-              f"{t_serial / t_dask:.2f} against the shards in turn)")
+        print(f"  the same, compute=False, assembled on a worker and shipped back: "
+              f"{t_worker:.2f} s (speed-up {t_load / t_worker:.2f})")
+        t_read, _ = best_of(3, lambda: client.compute(
+            bag.map_partitions(lambda p: [len(precon.Task(list(p)))])).result())
+        print(f"  of which reading the shards into tasks alone, in parallel: {t_read:.2f} s")
         t_parts, _ = best_of(3, lambda: client.compute(
             bag.map_partitions(lambda p: [precon.Task(list(p)).learn().event_count])
             ).result())

@@ -5,7 +5,6 @@ loop over rows); ``Task.to_dataframe``, ``Model.to_dataframe`` and
 ``Execution.to_dataframe`` give DataFrames back.
 """
 
-import re
 from fractions import Fraction
 from typing import Any, Dict, Optional
 
@@ -16,29 +15,25 @@ CASE = "case:concept:name"
 ACTIVITY = "concept:name"
 TIMESTAMP = "time:timestamp"
 RESOURCE = "org:resource"
+BEHAVIOR = "precon:behavior"
 
-_VALID_ID = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
-_NOT_ID = re.compile(r"[^A-Za-z0-9_]")
 _INT64_MIN = -(2**63)
 
 
 def behavior_id(label: Any) -> str:
     """The behavior ID an activity label becomes in ``from_dataframe``.
 
-    A label that is a valid ID (letters, digits and ``_``, starting with an
-    ASCII letter) stays as it is. Any other value is written with ``str()``,
-    every character other than those becomes ``_``, and an ``a`` is put in
-    front when it does not start with a letter: ``"register request"`` ->
-    ``"register_request"``, ``3`` -> ``"a3"``. The rule depends on the label
-    alone, so every shard of a log maps it the same way.
+    The mapping every precon log reader uses (docs/formats.md, "Activity
+    names"): a label that is a valid ID (letters, digits and ``_``, starting
+    with an ASCII letter) stays as it is; in any other, each byte of its
+    UTF-8 other than an ASCII letter or digit becomes ``_`` and two hex
+    digits, with ``x__`` in front when it does not start with a letter:
+    ``"register request"`` -> ``"register_20request"``, ``3`` ->
+    ``"x__3"``. It depends on the label alone (every shard of a log maps it
+    the same way) and is reversible: the label is kept as the behavior's
+    name. Values other than ``str`` are written with ``str()`` first.
     """
-    text = label if isinstance(label, str) else str(label)
-    if _VALID_ID.match(text):
-        return text
-    text = _NOT_ID.sub("_", text)
-    if not text or not ("A" <= text[0] <= "Z" or "a" <= text[0] <= "z"):
-        text = "a" + text
-    return text
+    return _precon._activity_id(label if isinstance(label, str) else str(label))
 
 
 def _column(df, name: str, what: str) -> int:
@@ -64,7 +59,8 @@ def _factorize(column):
 
 def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
                    timestamp: Optional[str] = TIMESTAMP, amount: Optional[str] = None,
-                   *, catalogue: Optional[Dict[str, Any]] = None,
+                   *, behavior: Optional[str] = BEHAVIOR,
+                   catalogue: Optional[Dict[str, Any]] = None,
                    threshold: Any = Fraction(1, 2), name: str = "") -> "_precon.Task":
     """A Task from an event log in a pandas DataFrame, one row per step.
 
@@ -75,8 +71,16 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
       the order their case first appears in the rows.
     - ``activity``: the behavior. Labels that are not behavior IDs are
       mapped by :func:`behavior_id` (``"register request"`` ->
-      ``"register_request"``, ``3`` -> ``"a3"``); two labels that map to the
-      same ID are an InputError.
+      ``"register_20request"``, ``3`` -> ``"x__3"``), as every precon log
+      reader maps them, and kept as the behavior's name; two labels that map
+      to the same ID are an InputError.
+    - ``behavior``: a column of behavior IDs, as ``to_dataframe`` and
+      precon's CSV and XES exports write it when an activity does not map to
+      its behavior's ID (F named "Add Flour"); used when the frame has it
+      (a column named other than the default must exist). A row's ID there
+      is its behavior and its activity the behavior's name; an empty one
+      (None, NaN) maps the activity. One ID with two names, or one name with
+      two IDs, is an InputError.
     - ``timestamp``: the order within a case. Rows need not be sorted: each
       case's rows are sorted by timestamp, **stably**, so rows with equal
       timestamps keep their row order. Datetimes, integers and any other
@@ -108,20 +112,31 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
     if amount is not None:
         positions["amount"] = _column(df, amount, "amount")
 
+    if behavior is not None and behavior not in df.columns and behavior == BEHAVIOR:
+        behavior = None
+    if behavior is not None:
+        _column(df, behavior, "behavior")
+
     cases, _ = _factorize(df[case])
     activities, labels = _factorize(df[activity])
-    ids = []
-    seen: Dict[str, Any] = {}
-    for label in labels.tolist() if hasattr(labels, "tolist") else list(labels):
-        bid = behavior_id(label)
-        if bid in seen:
-            raise InputError(
-                f"<dataframe>: activities {seen[bid]!r} and {label!r} are both behavior "
-                f"'{bid}'; rename one",
-                f"activities {seen[bid]!r} and {label!r} are both behavior '{bid}'",
-                "<dataframe>", None, positions["activity"])
-        seen[bid] = label
-        ids.append(bid)
+    labels = [label if isinstance(label, str) else str(label) for label in _as_list(labels)]
+    ids = None
+    if behavior is not None:
+        # One code per distinct (activity, ID) pair: the C++ side checks
+        # that each ID has one name and each name one ID.
+        given, given_ids = _factorize(df[behavior])
+        given_ids = ["" if v is None or v != v else str(v) for v in _as_list(given_ids)]
+        given_ids.append("")  # a missing ID (-1): the activity is mapped
+        given = np.where(given < 0, len(given_ids) - 1, given)
+        activities = np.asarray(activities, dtype=np.int64)
+        present = activities >= 0  # a missing activity stays missing (-1)
+        pairs = activities[present] * len(given_ids) + np.asarray(given)[present]
+        codes, uniques = pd.factorize(pairs, sort=False)
+        activities = np.full(len(present), -1, dtype=np.int64)
+        activities[present] = codes
+        uniques = np.asarray(uniques, dtype=np.int64)
+        ids = [given_ids[int(u) % len(given_ids)] for u in uniques]
+        labels = [labels[int(u) // len(given_ids)] for u in uniques]
 
     times = None
     missing_time = None
@@ -154,9 +169,13 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
              positions["amount"]]
     return _precon._task_from_codes(
         np.ascontiguousarray(cases, dtype=np.int64), times, missing_time,
-        np.ascontiguousarray(activities, dtype=np.int64), ids,
+        np.ascontiguousarray(activities, dtype=np.int64), labels, ids,
         None if amount_codes is None else np.ascontiguousarray(amount_codes, dtype=np.int64),
         amounts, catalogue, threshold, name, names, order)
+
+
+def _as_list(values) -> list:
+    return values.tolist() if hasattr(values, "tolist") else list(values)
 
 
 def _log_frame(columns, case: str, activity: str, amount: str):
@@ -168,11 +187,14 @@ def _log_frame(columns, case: str, activity: str, amount: str):
         if len(symbols) else np.zeros(0, dtype=np.int64)
     amounts = np.empty(len(columns["symbol_amount"]), dtype=object)
     amounts[:] = columns["symbol_amount"]
-    return pd.DataFrame({
+    frame = {
         case: columns["case"],
-        activity: pd.Categorical.from_codes(behaviors, categories=columns["behaviors"]),
-        amount: amounts[symbols],
-    })
+        activity: pd.Categorical.from_codes(behaviors, categories=columns["activities"]),
+    }
+    if columns["needs_id"]:
+        frame[BEHAVIOR] = pd.Categorical.from_codes(behaviors, categories=columns["behaviors"])
+    frame[amount] = amounts[symbols]
+    return pd.DataFrame(frame)
 
 
 def task_to_dataframe(self, case: str = CASE, activity: str = ACTIVITY,
@@ -180,7 +202,10 @@ def task_to_dataframe(self, case: str = CASE, activity: str = ACTIVITY,
     """The demonstrations as an event log: one row per step, in order.
 
     Columns ``case`` (the demonstration's position, 0-based), ``activity``
-    (the behavior ID, categorical) and ``amount`` (fractions.Fraction).
+    (categorical: each behavior's name, or its ID when it has none, as
+    precon's log exports write it), ``precon:behavior`` (the behavior IDs,
+    only when some activity does not map back to its ID: F named "Add
+    Flour") and ``amount`` (fractions.Fraction).
     ``precon.from_dataframe(df, amount="amount")`` reads it back into the
     same task.
     """

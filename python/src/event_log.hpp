@@ -27,7 +27,10 @@ struct Columns {
 // The demonstrations of a frame: `cases` are case codes 0..C-1 in order of
 // first appearance (-1: missing), `times` the timestamps as int64 (or none:
 // row order; `missing_time` marks a missing one), `activities` codes into
-// `behaviors` (-1: missing), `amount_codes` codes into `amounts` (none: every
+// `behaviors`, the activity labels (-1: missing), mapped to behavior IDs as
+// every log reader maps activity names (task/activity_names.hpp), or given
+// by `ids` (one per label, from a precon:behavior column; "" where that is
+// empty: mapped), `amount_codes` codes into `amounts` (none: every
 // step does 1). Rows are ordered by case (first appearance), then stably by
 // timestamp: equal timestamps keep row order. `header` has the name,
 // threshold and catalogue; without a catalogue one is built from the steps,
@@ -35,8 +38,10 @@ struct Columns {
 [[nodiscard]] LoggedTask task_from_codes(
     const Codes& cases, const std::optional<Codes>& times,
     std::optional<std::int64_t> missing_time, const Codes& activities,
-    const std::vector<std::string>& behaviors, const std::optional<Codes>& amount_codes,
-    const std::vector<Amount>& amounts, Task header, const Columns& columns);
+    const std::vector<std::string>& behaviors,
+    const std::optional<std::vector<std::string>>& ids,
+    const std::optional<Codes>& amount_codes, const std::vector<Amount>& amounts,
+    Task header, const Columns& columns);
 
 // pandas.factorize(values, sort=False) for a column of Python strings (None
 // and NaN missing: -1), as (codes, uniques), without pandas' per-row costs;
@@ -44,7 +49,10 @@ struct Columns {
 [[nodiscard]] py::object factorize_strings(const py::array& values);
 
 // {"case": int64[steps], "symbol": uint32[steps], "symbol_behavior":
-// int64[symbols], "symbol_amount": [Fraction], "behaviors": [str]}.
+// int64[symbols], "symbol_amount": [Fraction], "behaviors": [str] (IDs),
+// "activities": [str] (each behavior's activity name, as log exports write
+// it), "needs_id": bool (some activity does not map back to its ID: a
+// precon:behavior column must give them)}.
 [[nodiscard]] py::dict log_columns(const EventLog& log, const Catalogue& catalogue);
 
 }  // namespace precon::python

@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -14,7 +15,9 @@
 
 #include "convert.hpp"
 #include "event_log.hpp"
+#include "precon/learn/shard.hpp"
 #include "precon/precon.hpp"
+#include "precon/task/activity_names.hpp"
 
 namespace precon::python {
 namespace {
@@ -379,6 +382,516 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
   return py::str(out);
 }
 
+// Compact pickles (Task, Model, and the statistics of precon.dask's rounds):
+// headers and arrays as bytes, read back without parsing text or relearning.
+// A pickle is trusted input by Python's own rules, but a corrupt one raises
+// InputError and never crashes: every size, index and amount is checked.
+class PickleWriter {
+ public:
+  // Without a buffer it only counts: pickled() writes twice, first to learn
+  // the size, then into the bytes object itself (a 100 MB log is one copy,
+  // and each fresh page costs a fault on this kind of machine).
+  explicit PickleWriter(char* out = nullptr) : out_(out) {}
+
+  template <typename T>
+  void pod(T value) {
+    put(&value, sizeof value);
+  }
+  void size(std::size_t n) { pod<std::uint64_t>(n); }
+  void text(const std::string& s) {
+    size(s.size());
+    put(s.data(), s.size());
+  }
+  void amount(const Amount& a) {
+    pod<std::int64_t>(a.num());
+    pod<std::int64_t>(a.den());
+  }
+  template <typename T>
+  void array(std::span<const T> values) {
+    size(values.size());
+    put(values.data(), values.size_bytes());
+  }
+  [[nodiscard]] std::size_t written() const { return at_; }
+
+ private:
+  void put(const void* data, std::size_t n) {
+    if (out_ != nullptr && n > 0) std::memcpy(out_ + at_, data, n);
+    at_ += n;
+  }
+
+  char* out_;
+  std::size_t at_ = 0;
+};
+
+// The bytes `write(PickleWriter&)` writes.
+template <typename Write>
+py::bytes pickled(Write write) {
+  PickleWriter counter;
+  write(counter);
+  py::bytes out(nullptr, counter.written());
+  PickleWriter writer(PyBytes_AS_STRING(out.ptr()));
+  {
+    py::gil_scoped_release release;
+    write(writer);
+  }
+  return out;
+}
+
+class PickleReader {
+ public:
+  explicit PickleReader(std::string_view in) : in_(in) {}
+
+  template <typename T>
+  T pod() {
+    if (in_.size() - pos_ < sizeof(T)) corrupt("it ends early");
+    T value;
+    std::memcpy(&value, in_.data() + pos_, sizeof value);
+    pos_ += sizeof value;
+    return value;
+  }
+  // A count of things that take at least `each` bytes each: no larger than
+  // what is left can hold.
+  std::size_t size(std::size_t each) {
+    auto n = pod<std::uint64_t>();
+    if (n > (in_.size() - pos_) / each) corrupt("a count past its end");
+    return static_cast<std::size_t>(n);
+  }
+  std::string text() {
+    std::size_t n = size(1);
+    std::string out(in_.substr(pos_, n));
+    pos_ += n;
+    if (!is_utf8(out)) corrupt("a text that is not UTF-8");
+    return out;
+  }
+  Amount amount() {
+    auto num = pod<std::int64_t>();
+    auto den = pod<std::int64_t>();
+    if (den <= 0 || num < 0) corrupt("a bad amount");
+    Amount out(num, den);
+    if (out.num() != num || out.den() != den) corrupt("an amount not in lowest terms");
+    return out;
+  }
+  template <typename T>
+  std::vector<T> array() {
+    std::size_t n = size(sizeof(T));
+    std::vector<T> out(n);
+    if (n > 0) std::memcpy(out.data(), in_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return out;
+  }
+  void finish() const {
+    if (pos_ != in_.size()) corrupt("bytes after its end");
+  }
+  // Well-formed UTF-8, as Python's decoder demands it (no overlong forms,
+  // no surrogates, nothing past U+10FFFF).
+  static bool is_utf8(std::string_view text) {
+    auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+    for (std::size_t i = 0; i < text.size();) {
+      unsigned char lead = byte(i);
+      std::size_t length = lead < 0x80                   ? 1
+                           : lead >= 0xC2 && lead < 0xE0 ? 2
+                           : lead >= 0xE0 && lead < 0xF0 ? 3
+                           : lead >= 0xF0 && lead < 0xF5 ? 4
+                                                         : 0;
+      if (length == 0 || length > text.size() - i) return false;
+      for (std::size_t k = 1; k < length; ++k) {
+        if ((byte(i + k) & 0xC0) != 0x80) return false;
+      }
+      if (length > 1) {
+        unsigned char second = byte(i + 1);
+        if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0) ||
+            (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90))
+          return false;
+      }
+      i += length;
+    }
+    return true;
+  }
+  [[noreturn]] static void corrupt(const std::string& why) {
+    throw InputError("<pickle>: not a precon pickle (" + why + ")");
+  }
+
+ private:
+  std::string_view in_;
+  std::size_t pos_ = 0;
+};
+
+constexpr std::uint32_t kPickleVersion = 1;
+
+void write_header(PickleWriter& w, const Task& header) {
+  w.pod(kPickleVersion);
+  w.text(header.name);
+  w.text(header.source);
+  w.amount(header.threshold);
+  w.pod<std::uint8_t>(header.catalogue_given ? 1 : 0);
+  const auto& behaviors = header.catalogue.behaviors();
+  w.size(behaviors.size());
+  for (const auto& b : behaviors) {
+    w.text(b.id);
+    w.text(b.name);
+    w.text(b.unit);
+    w.size(b.amounts.size());
+    for (const auto& a : b.amounts) w.amount(a);
+  }
+}
+
+Task read_header(PickleReader& r) {
+  if (r.pod<std::uint32_t>() != kPickleVersion) PickleReader::corrupt("another version");
+  Task header;
+  header.name = r.text();
+  header.source = r.text();
+  header.threshold = r.amount();
+  header.catalogue_given = r.pod<std::uint8_t>() != 0;
+  std::size_t behaviors = r.size(32);
+  for (std::size_t i = 0; i < behaviors; ++i) {
+    BehaviorSpec spec;
+    spec.id = r.text();
+    spec.name = r.text();
+    spec.unit = r.text();
+    std::size_t amounts = r.size(16);
+    for (std::size_t a = 0; a < amounts; ++a) {
+      spec.amounts.push_back(r.amount());
+      if (a > 0 && !(spec.amounts[a - 1] < spec.amounts[a]))
+        PickleReader::corrupt("amounts out of order");
+    }
+    header.catalogue.add(std::move(spec));  // checks the ID
+  }
+  return header;
+}
+
+// A log's step symbols, all demonstrations back to back (they are stored so).
+template <typename Log>
+std::span<const std::uint32_t> all_steps(const Log& log) {
+  if (log.demonstration_count() == 0) return {};
+  return {log.demonstration(0).data(), log.step_count()};
+}
+
+template <typename Log>
+void write_lengths(PickleWriter& w, const Log& log) {
+  std::vector<std::uint64_t> lengths(log.demonstration_count());
+  for (std::size_t d = 0; d < lengths.size(); ++d)
+    lengths[d] = log.demonstration(d).size();
+  w.array<std::uint64_t>(lengths);
+}
+
+// Reads the lengths and steps, checking them against `symbols`; calls
+// push(step) per step and end(d) per demonstration.
+template <typename Push, typename End>
+void read_steps(PickleReader& r, std::size_t symbols, std::size_t demonstrations,
+                Push push, End end) {
+  auto lengths = r.array<std::uint64_t>();
+  auto steps = r.array<std::uint32_t>();
+  if (lengths.size() != demonstrations) PickleReader::corrupt("a demonstration count");
+  std::size_t at = 0;
+  for (std::size_t d = 0; d < lengths.size(); ++d) {
+    if (lengths[d] > steps.size() - at) PickleReader::corrupt("a demonstration's length");
+    for (std::size_t i = 0; i < lengths[d]; ++i, ++at) {
+      if (steps[at] >= symbols) PickleReader::corrupt("a step's symbol");
+      push(steps[at]);
+    }
+    end(d);
+  }
+  if (at != steps.size()) PickleReader::corrupt("steps after the last demonstration");
+}
+
+void write_event_log(PickleWriter& w, const EventLog& log) {
+  w.size(log.symbol_count());
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    w.pod(log.symbol(s).behavior);
+    w.amount(log.symbol(s).amount);
+  }
+  std::vector<std::int32_t> lines(log.demonstration_count());
+  for (std::size_t d = 0; d < lines.size(); ++d) lines[d] = log.line(d);
+  w.array<std::int32_t>(lines);
+  write_lengths(w, log);
+  w.array(all_steps(log));
+}
+
+EventLog read_event_log(PickleReader& r, const Catalogue& catalogue) {
+  EventLog log;
+  const auto& behaviors = catalogue.behaviors();
+  std::size_t symbols = r.size(20);
+  for (std::size_t s = 0; s < symbols; ++s) {
+    auto behavior = r.pod<std::uint32_t>();
+    Amount amount = r.amount();
+    if (behavior >= behaviors.size() ||
+        !catalogue.allows(behaviors[behavior].id, amount) ||
+        log.intern(behavior, amount) != s)
+      PickleReader::corrupt("a step the catalogue does not allow, or twice");
+  }
+  auto lines = r.array<std::int32_t>();
+  read_steps(
+      r, symbols, lines.size(), [&](std::uint32_t s) { log.push(s); },
+      [&](std::size_t d) { log.end_demonstration(lines[d]); });
+  return log;
+}
+
+void write_unit_log(PickleWriter& w, const UnitLog& log) {
+  w.size(log.symbol_count());
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    const UnitStep& step = log.symbol(s);
+    w.pod(step.unit);
+    w.size(step.amounts.size());
+    for (const auto& a : step.amounts) w.amount(a);
+  }
+  w.size(log.demonstration_count());
+  write_lengths(w, log);
+  w.array(all_steps(log));
+}
+
+// Unit numbers are checked against `units` (and amounts against members).
+UnitLog read_unit_log(PickleReader& r, const std::vector<Unit>& units) {
+  UnitLog log;
+  std::size_t symbols = r.size(12);
+  for (std::size_t s = 0; s < symbols; ++s) {
+    UnitStep step;
+    step.unit = r.pod<std::uint32_t>();
+    std::size_t amounts = r.size(16);
+    for (std::size_t a = 0; a < amounts; ++a) step.amounts.push_back(r.amount());
+    if (step.unit >= units.size() || amounts != units[step.unit].members.size() ||
+        log.intern(step) != s)
+      PickleReader::corrupt("a unit step");
+  }
+  std::size_t demonstrations = r.size(8);
+  read_steps(
+      r, symbols, demonstrations, [&](std::uint32_t s) { log.push(s); },
+      [&](std::size_t) { log.end_demonstration(); });
+  return log;
+}
+
+void write_units(PickleWriter& w, const std::vector<Unit>& units) {
+  w.size(units.size());
+  for (const auto& u : units) {
+    w.text(u.id);
+    w.size(u.members.size());
+    for (const auto& m : u.members) w.text(m);
+    w.size(u.demonstrations);
+  }
+}
+
+std::vector<Unit> read_units(PickleReader& r) {
+  std::vector<Unit> units(r.size(24));
+  for (auto& u : units) {
+    u.id = r.text();
+    u.members.resize(r.size(8));
+    for (auto& m : u.members) m = r.text();
+    u.demonstrations = r.pod<std::uint64_t>();
+  }
+  return units;
+}
+
+void write_removed(PickleWriter& w, const std::vector<Removal>& removed) {
+  w.size(removed.size());
+  for (const auto& x : removed) {
+    w.text(x.behavior);
+    w.size(x.demonstrations);
+    w.size(x.of);
+  }
+}
+
+std::vector<Removal> read_removed(PickleReader& r) {
+  std::vector<Removal> removed(r.size(24));
+  for (auto& x : removed) {
+    x.behavior = r.text();
+    x.demonstrations = r.pod<std::uint64_t>();
+    x.of = r.pod<std::uint64_t>();
+  }
+  return removed;
+}
+
+std::string_view bytes_view(const py::bytes& b) {
+  char* data = nullptr;
+  Py_ssize_t size = 0;
+  if (PyBytes_AsStringAndSize(b.ptr(), &data, &size) != 0) throw py::error_already_set();
+  return {data, static_cast<std::size_t>(size)};
+}
+
+py::bytes task_pickle(const LoggedTask& task) {
+  return pickled([&](PickleWriter& w) {
+    write_header(w, task.header);
+    write_event_log(w, task.log);
+  });
+}
+
+LoggedTask task_unpickle(const py::bytes& bytes) {
+  PickleReader r(bytes_view(bytes));
+  py::gil_scoped_release release;
+  LoggedTask task;
+  task.header = read_header(r);
+  task.log = read_event_log(r, task.header.catalogue);
+  r.finish();
+  return task;
+}
+
+py::bytes model_pickle(const Model& model) {
+  return pickled([&](PickleWriter& w) {
+    write_header(w, model.header());
+    write_event_log(w, model.event_log());
+    write_units(w, model.units());
+    write_removed(w, model.removed());
+    write_unit_log(w, model.unit_log());
+  });
+}
+
+std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
+  PickleReader r(bytes_view(bytes));
+  py::gil_scoped_release release;
+  LoggedTask task;
+  task.header = read_header(r);
+  task.log = read_event_log(r, task.header.catalogue);
+  CompactNormalized learned;
+  learned.units = read_units(r);
+  learned.removed = read_removed(r);
+  learned.demonstrations = std::make_shared<UnitLog>(read_unit_log(r, learned.units));
+  r.finish();
+  return std::make_shared<const Model>(
+      Model::assemble(std::move(task), std::move(learned)));
+}
+
+// The rounds of precon.dask.learn (include/precon/learn/shard.hpp), each
+// statistic as bytes.
+ShardPlan plan_unpickle(const py::bytes& bytes) {
+  PickleReader r(bytes_view(bytes));
+  ShardPlan plan;
+  plan.header = read_header(r);
+  plan.removed = read_removed(r);
+  plan.demonstrations = r.pod<std::uint64_t>();
+  r.finish();
+  return plan;
+}
+
+ShardNeighbours neighbours_unpickle(const py::bytes& bytes) {
+  PickleReader r(bytes_view(bytes));
+  ShardNeighbours out;
+  out.next = r.array<int>();
+  out.prev = r.array<int>();
+  out.seen = r.array<char>();
+  r.finish();
+  return out;
+}
+
+py::bytes neighbours_pickle(const ShardNeighbours& table) {
+  return pickled([&](PickleWriter& w) {
+    w.array<int>(table.next);
+    w.array<int>(table.prev);
+    w.array<char>(table.seen);
+  });
+}
+
+std::vector<Unit> units_unpickle(const py::bytes& bytes) {
+  PickleReader r(bytes_view(bytes));
+  std::vector<Unit> units = read_units(r);
+  r.finish();
+  return units;
+}
+
+void bind_shard_rounds(py::module_& mod) {
+  mod.def(
+      "_shard_relevance",
+      [](const PyTask& t) {
+        ShardRelevance relevance = relevance_of(t.task);
+        std::vector<std::uint64_t> containing(relevance.containing.begin(),
+                                              relevance.containing.end());
+        return pickled([&](PickleWriter& w) {
+          write_header(w, relevance.header);
+          w.size(relevance.demonstrations);
+          w.array<std::uint64_t>(containing);
+        });
+      },
+      "Internal (precon.dask): round 1 on a shard, relevance counts.");
+  mod.def(
+      "_shard_plan",
+      [](const std::vector<py::bytes>& parts) {
+        std::vector<ShardRelevance> shards;
+        for (const auto& part : parts) {
+          PickleReader r(bytes_view(part));
+          ShardRelevance s;
+          s.header = read_header(r);
+          s.demonstrations = r.pod<std::uint64_t>();
+          auto containing = r.array<std::uint64_t>();
+          s.containing.assign(containing.begin(), containing.end());
+          r.finish();
+          shards.push_back(std::move(s));
+        }
+        ShardPlan plan = plan_shards(shards);
+        return pickled([&](PickleWriter& w) {
+          write_header(w, plan.header);
+          write_removed(w, plan.removed);
+          w.size(plan.demonstrations);
+        });
+      },
+      "Internal (precon.dask): the reduction of round 1, the plan.");
+  mod.def(
+      "_shard_neighbours",
+      [](const PyTask& t, const py::bytes& plan) {
+        return neighbours_pickle(neighbours_of(t.task, plan_unpickle(plan)));
+      },
+      "Internal (precon.dask): round 2 on a shard, its neighbour table.");
+  mod.def(
+      "_shard_merge_neighbours",
+      [](const std::vector<py::bytes>& parts) {
+        if (parts.empty()) throw InputError("no neighbour tables to merge");
+        ShardNeighbours merged = neighbours_unpickle(parts.front());
+        for (std::size_t i = 1; i < parts.size(); ++i)
+          merge_neighbours(merged, neighbours_unpickle(parts[i]));
+        return neighbours_pickle(merged);
+      },
+      "Internal (precon.dask): neighbour tables merged.");
+  mod.def(
+      "_shard_units",
+      [](const py::bytes& plan, const py::bytes& neighbours) {
+        std::vector<Unit> units =
+            units_of(neighbours_unpickle(neighbours), plan_unpickle(plan));
+        return pickled([&](PickleWriter& w) { write_units(w, units); });
+      },
+      "Internal (precon.dask): the units of the merged neighbour table.");
+  mod.def(
+      "_shard_unit_log",
+      [](const PyTask& t, const py::bytes& plan, const py::bytes& units) {
+        ShardPlan p = plan_unpickle(plan);
+        std::vector<Unit> u = units_unpickle(units);
+        ShardUnitLog out;
+        {
+          py::gil_scoped_release release;
+          out = unit_log_of(t.task, p, u);
+        }
+        std::vector<std::uint64_t> containing(out.containing.begin(),
+                                              out.containing.end());
+        return pickled([&](PickleWriter& w) {
+          w.array<std::uint64_t>(containing);
+          write_unit_log(w, out.log);
+        });
+      },
+      "Internal (precon.dask): round 3 on a shard, its unit log.");
+  mod.def(
+      "_shard_assemble",
+      [](const py::bytes& plan, const py::bytes& units, const std::vector<PyTask*>& tasks,
+         const std::vector<py::bytes>& unit_logs) {
+        ShardPlan p = plan_unpickle(plan);
+        std::vector<Unit> u = units_unpickle(units);
+        std::vector<ShardUnitLog> logs;
+        std::vector<std::string_view> views;
+        for (const auto& b : unit_logs) views.push_back(bytes_view(b));
+        std::vector<const LoggedTask*> shards;
+        for (const PyTask* t : tasks) shards.push_back(&t->task);
+        py::gil_scoped_release release;
+        for (auto view : views) {
+          PickleReader r(view);
+          ShardUnitLog log;
+          auto containing = r.array<std::uint64_t>();
+          log.containing.assign(containing.begin(), containing.end());
+          log.log = read_unit_log(r, u);
+          r.finish();
+          logs.push_back(std::move(log));
+        }
+        std::vector<const ShardUnitLog*> log_ptrs;
+        for (const auto& log : logs) log_ptrs.push_back(&log);
+        return PyModel(std::make_shared<const Model>(
+            assemble_shards(p, std::move(u), shards, log_ptrs)));
+      },
+      "Internal (precon.dask): the model of the shards, in order.");
+}
+
 const char* kModuleDoc = R"doc(The C++ core of the precon package (use ``import precon``).
 
 Learn a task from demonstrations, execute it with a helper, explain and check
@@ -674,6 +1187,9 @@ place (file "<demonstrations>", line = the demonstration's position, 1-based).)d
           "The number of steps (events) in all demonstrations.")
       .def("__len__", [](const PyTask& t) { return t.task.log.demonstration_count(); })
       .def(
+          py::pickle([](const PyTask& t) { return task_pickle(t.task); },
+                     [](const py::bytes& bytes) { return PyTask{task_unpickle(bytes)}; }))
+      .def(
           "_log_columns",
           [](const PyTask& t) {
             return log_columns(t.task.log, t.task.header.catalogue);
@@ -691,7 +1207,8 @@ place (file "<demonstrations>", line = the demonstration's position, 1-based).)d
 ``run()`` executes it with scripted helper events, ``session()`` step by step;
 ``explain()``, ``check()``, ``graph()`` and ``precedence()`` say what it learned.
 ``save(path)`` writes the model file every ``precon`` command accepts. Models
-pickle (as their model file text), so Dask and multiprocessing can ship them.)doc")
+pickle compactly (their event log and what was learned as arrays, read back
+without relearning), so Dask and multiprocessing can ship them.)doc")
       .def(
           "run",
           [](PyModel& m, const py::int_& seed, const py::object& helpers,
@@ -865,11 +1382,9 @@ task (thresholds or catalogues differ).)doc")
             return log_columns(m.model->event_log(), m.model->catalogue());
           },
           "Internal: the event log as columns (to_dataframe).")
-      .def(py::pickle([](const PyModel& m) { return save_model(*m.model); },
-                      [](const std::string& text) {
-                        return PyModel(
-                            std::make_shared<const Model>(load_model(text, "<pickle>")));
-                      }))
+      .def(py::pickle(
+          [](const PyModel& m) { return model_pickle(*m.model); },
+          [](const py::bytes& bytes) { return PyModel(model_unpickle(bytes)); }))
       .def("__repr__", [](const PyModel& m) {
         return "<precon.Model '" + m.model->header().name +
                "': " + std::to_string(m.model->units().size()) + " units from " +
@@ -947,6 +1462,7 @@ name or ``input_format``; the keyword arguments are the CLI's --input-format,
       },
       py::arg("text"),
       "Steps in step notation (\"F(2) St St(1/4)\") as a list of Steps.");
+  bind_shard_rounds(mod);
   mod.def("_factorize_strings", &factorize_strings, py::arg("values"),
           "Internal: pandas.factorize(values, sort=False) for str objects, or None.");
   mod.def(
@@ -954,6 +1470,7 @@ name or ``input_format``; the keyword arguments are the CLI's --input-format,
       [](const Codes& cases, const std::optional<Codes>& times,
          std::optional<std::int64_t> missing_time, const Codes& activities,
          const std::vector<std::string>& behaviors,
+         const std::optional<std::vector<std::string>>& ids,
          const std::optional<Codes>& amount_codes, const py::list& amounts,
          const py::object& catalogue, const py::object& threshold,
          const std::string& name, const std::vector<std::string>& names,
@@ -973,7 +1490,11 @@ name or ``input_format``; the keyword arguments are the CLI's --input-format,
           values.push_back(to_amount(amounts[i], "column '" + columns.amount_name + "'",
                                      Location{"<dataframe>", 0, columns.amount_column}));
         return PyTask{task_from_codes(cases, times, missing_time, activities, behaviors,
-                                      amount_codes, values, std::move(header), columns)};
+                                      ids, amount_codes, values, std::move(header),
+                                      columns)};
       },
       "Internal: from_dataframe's one call into C++.");
+  mod.def(
+      "_activity_id", [](const std::string& label) { return activity_id(label); },
+      "Internal: the behavior ID of an activity name (behavior_id).");
 }

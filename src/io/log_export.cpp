@@ -10,18 +10,47 @@
 
 #include "precon/io/btcpp.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/activity_names.hpp"
 #include "precon/task/event_log.hpp"
 
 namespace precon {
 namespace {
 
-// One exported event; `actor` empty for a demonstrated step.
+// One exported event; `actor` empty for a demonstrated step; `behavior`
+// the ID, which `needs_id` when the activity does not give it.
 struct LogEvent {
   std::string activity;
   Amount amount;
   std::string actor;
   bool ignored = false;
+  std::string behavior;
+  bool needs_id = false;
 };
+
+// The event of `behavior` done with `amount`: its activity, and its ID when
+// the activity does not map to it (then precon:behavior carries it, so the
+// log reads back to the same behavior: F named "Add Flour" is F, not
+// Add_20Flour; a log's "Add flour" is Add_20flour by the mapping alone).
+LogEvent log_event(const Model& model, const std::string& behavior,
+                   const Amount& amount) {
+  const BehaviorSpec* spec = model.catalogue().find(behavior);
+  return LogEvent{activity_name(model, behavior),
+                  amount,
+                  "",
+                  false,
+                  behavior,
+                  spec != nullptr && activity_needs_id(*spec)};
+}
+
+// Where a log names a behavior ID, and how the file says so (XES: the
+// extension's declaration; CSV: the column).
+constexpr const char* kBehaviorKey = "precon:behavior";
+constexpr const char* kPreconExtensionUri = "urn:precon:xes:extension:precon";
+
+bool any_behavior(const std::vector<LogEvent>& events) {
+  return std::any_of(events.begin(), events.end(),
+                     [](const LogEvent& e) { return e.needs_id; });
+}
 using Trace = std::vector<LogEvent>;
 
 std::string xes_attribute(const std::string& type, const std::string& key,
@@ -36,7 +65,7 @@ std::string xes_amount(const Amount& amount) {
                        amount.to_string());
 }
 
-std::string xes_header(const std::string& name, bool with_actor) {
+std::string xes_header(const std::string& name, bool with_actor, bool with_behavior) {
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!-- precon: IEEE 1849 (XES); docs/formats.md -->\n"
@@ -47,6 +76,11 @@ std::string xes_header(const std::string& name, bool with_actor) {
     out +=
         "  <extension name=\"Organizational\" prefix=\"org\" "
         "uri=\"http://www.xes-standard.org/org.xesext\"/>\n";
+  }
+  if (with_behavior) {
+    // A prefix the log uses is declared (docs/precon.xesext defines it).
+    out += std::string("  <extension name=\"precon\" prefix=\"precon\" uri=\"") +
+           kPreconExtensionUri + "\"/>\n";
   }
   out += "  <global scope=\"trace\">\n    " +
          xes_attribute("string", "concept:name", "__INVALID__") +
@@ -68,8 +102,9 @@ constexpr const char* kXesTraceEnd = "  </trace>\n";
 
 std::string xes_event(const LogEvent& e) {
   std::string out = "    <event>\n      " +
-                    xes_attribute("string", "concept:name", e.activity) + "\n      " +
-                    xes_amount(e.amount) + "\n";
+                    xes_attribute("string", "concept:name", e.activity) + "\n      ";
+  if (e.needs_id) out += xes_attribute("string", kBehaviorKey, e.behavior) + "\n      ";
+  out += xes_amount(e.amount) + "\n";
   if (!e.actor.empty())
     out += "      " + xes_attribute("string", "org:resource", e.actor) + "\n";
   if (e.ignored) out += "      " + xes_attribute("boolean", "ignored", "true") + "\n";
@@ -77,8 +112,8 @@ std::string xes_event(const LogEvent& e) {
 }
 
 std::string xes_log(const std::string& name, const std::vector<Trace>& traces,
-                    bool with_actor) {
-  std::string out = xes_header(name, with_actor);
+                    bool with_actor, bool with_behavior) {
+  std::string out = xes_header(name, with_actor, with_behavior);
   for (std::size_t t = 0; t < traces.size(); ++t) {
     out += xes_trace_start(t);
     for (const LogEvent& e : traces[t]) out += xes_event(e);
@@ -98,31 +133,39 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-std::string csv_header(bool with_actor) {
-  return with_actor ? "case:concept:name,concept:name,org:resource,amount\n"
-                    : "case:concept:name,concept:name,amount\n";
+// The precon:behavior column is there once any behavior needs it, and then
+// gives every row's ID (a column is the file's).
+std::string csv_header(bool with_actor, bool with_behavior) {
+  std::string out = "case:concept:name,concept:name,";
+  if (with_behavior) out += std::string(kBehaviorKey) + ",";
+  if (with_actor) out += "org:resource,";
+  return out + "amount\n";
 }
 
-// A row after its case ID: ",ACTIVITY[,ACTOR],AMOUNT\n".
-std::string csv_row(const LogEvent& e) {
+// A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT\n".
+std::string csv_row(const LogEvent& e, bool with_behavior) {
   std::string out = "," + csv_field(e.activity) + ",";
+  if (with_behavior) out += e.behavior + ",";
   if (!e.actor.empty()) out += e.actor + ",";
   return out + e.amount.to_string() + "\n";
 }
 
-std::string csv_log(const std::vector<Trace>& traces, bool with_actor) {
-  std::string out = csv_header(with_actor);
+std::string csv_log(const std::vector<Trace>& traces, bool with_actor,
+                    bool with_behavior) {
+  std::string out = csv_header(with_actor, with_behavior);
   for (std::size_t t = 0; t < traces.size(); ++t) {
     std::string case_id = std::to_string(t + 1);
-    for (const LogEvent& e : traces[t]) out += case_id + csv_row(e);
+    for (const LogEvent& e : traces[t]) out += case_id + csv_row(e, with_behavior);
   }
   return out;
 }
 
 std::string write_log(const Model& model, const std::vector<Trace>& traces,
                       LogFormat format, bool with_actor) {
-  if (format == LogFormat::xes) return xes_log(model.header().name, traces, with_actor);
-  return csv_log(traces, with_actor);
+  bool with_behavior = std::any_of(traces.begin(), traces.end(), any_behavior);
+  if (format == LogFormat::xes)
+    return xes_log(model.header().name, traces, with_actor, with_behavior);
+  return csv_log(traces, with_actor, with_behavior);
 }
 
 bool ends_with_ci(const std::string& text, const std::string& suffix) {
@@ -144,8 +187,7 @@ std::optional<LogFormat> log_format_of_path(const std::string& path) {
 
 std::string activity_name(const Model& model, const std::string& behavior) {
   const BehaviorSpec* spec = model.catalogue().find(behavior);
-  if (spec != nullptr && !spec->name.empty() && spec->name != behavior) return spec->name;
-  return behavior;
+  return spec != nullptr ? activity_of(*spec) : behavior;
 }
 
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out) {
@@ -153,15 +195,20 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
   // steps is then one copy per step, streamed, never whole in memory.
   const EventLog& log = model.event_log();
   const auto& behaviors = model.catalogue().behaviors();
-  std::vector<std::string> rendered(log.symbol_count());
+  std::vector<LogEvent> events;
+  events.reserve(log.symbol_count());
   for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
     const Symbol& symbol = log.symbol(s);
-    LogEvent e{activity_name(model, behaviors.at(symbol.behavior).id), symbol.amount, "",
-               false};
-    rendered[s] = format == LogFormat::xes ? xes_event(e) : csv_row(e);
+    events.push_back(log_event(model, behaviors.at(symbol.behavior).id, symbol.amount));
   }
   bool xes = format == LogFormat::xes;
-  out << (xes ? xes_header(model.header().name, false) : csv_header(false));
+  bool with_behavior = any_behavior(events);
+  std::vector<std::string> rendered;
+  rendered.reserve(events.size());
+  for (const LogEvent& e : events)
+    rendered.push_back(xes ? xes_event(e) : csv_row(e, with_behavior));
+  out << (xes ? xes_header(model.header().name, false, with_behavior)
+              : csv_header(false, with_behavior));
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     std::string case_id = std::to_string(d + 1);
     if (xes) out << xes_trace_start(d);
@@ -184,8 +231,10 @@ std::string execution_log(const Model& model, const SessionState& state,
                           LogFormat format) {
   Trace trace;
   for (const ExecutedStep& s : state.steps) {
-    trace.push_back({activity_name(model, s.behavior), s.amount,
-                     s.actor == Actor::helper ? "helper" : "robot", s.ignored});
+    LogEvent e = log_event(model, s.behavior, s.amount);
+    e.actor = s.actor == Actor::helper ? "helper" : "robot";
+    e.ignored = s.ignored;
+    trace.push_back(std::move(e));
   }
   return write_log(model, {trace}, format, true);
 }

@@ -2,6 +2,7 @@
 
 #include "precon/io/model_io.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/shard.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
@@ -9,63 +10,6 @@
 
 namespace precon {
 namespace {
-
-constexpr std::uint32_t kNoSymbol = 0xFFFFFFFFu;
-
-std::string amounts_text(const std::vector<Amount>& amounts) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < amounts.size(); ++i)
-    out += (i > 0 ? ", " : "") + amounts[i].to_string();
-  return out + "]";
-}
-
-// The first difference between two catalogues, or "" when they are equal.
-std::string catalogue_difference(const Catalogue& a, const Catalogue& b) {
-  const auto& x = a.behaviors();
-  const auto& y = b.behaviors();
-  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
-    std::string where = "behavior " + std::to_string(i + 1) + " is ";
-    if (x[i].id != y[i].id)
-      return where + "'" + x[i].id + "' in one and '" + y[i].id + "' in the other";
-    if (x[i].amounts != y[i].amounts) {
-      return "'" + x[i].id + "' allows " + amounts_text(x[i].amounts) + " in one and " +
-             amounts_text(y[i].amounts) + " in the other";
-    }
-    if (x[i].name != y[i].name || x[i].unit != y[i].unit)
-      return "'" + x[i].id + "' has a different name or unit";
-  }
-  if (x.size() != y.size()) {
-    return "one declares " + std::to_string(x.size()) + " behaviors and the other " +
-           std::to_string(y.size());
-  }
-  return "";
-}
-
-[[noreturn]] void not_same_task(const Task& first, const Task& second,
-                                const std::string& why) {
-  throw InputError("cannot combine " +
-                   (first.source.empty() ? "the model" : first.source) + " and " +
-                   (second.source.empty() ? "the other model" : second.source) + ": " +
-                   why + "; they must be learned from the same task");
-}
-
-// Throws unless the two tasks can be combined (combine_tasks).
-void check_same_task(const Task& first, const Task& second) {
-  if (first.threshold != second.threshold) {
-    not_same_task(first, second,
-                  "their thresholds differ (" + first.threshold.to_string() + " and " +
-                      second.threshold.to_string() + ")");
-  }
-  if (first.catalogue_given != second.catalogue_given) {
-    not_same_task(first, second,
-                  "one declares a catalogue of behaviors and the other does not");
-  }
-  if (first.catalogue_given) {
-    std::string difference = catalogue_difference(first.catalogue, second.catalogue);
-    if (!difference.empty())
-      not_same_task(first, second, "their catalogues differ: " + difference);
-  }
-}
 
 // Appends `model`'s demonstrations to `out`, each step's symbol translated
 // once: what with_demonstrations' validate() and event_log_of do per step
@@ -75,40 +19,27 @@ void append_log(LoggedTask& out, const Model& model) {
   const EventLog& log = model.event_log();
   const auto& behaviors = model.catalogue().behaviors();
   Catalogue& catalogue = out.header.catalogue;
-  std::vector<std::uint32_t> symbols(log.symbol_count(), kNoSymbol);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    for (std::uint32_t s : log.demonstration(d)) {
-      std::uint32_t& symbol = symbols[s];
-      if (symbol == kNoSymbol) {
-        const Symbol& from = log.symbol(s);
-        Step step{behaviors[from.behavior].id, from.amount,
-                  Location{model.header().source, log.line(d), log.line(d) > 0 ? 1 : 0}};
-        if (out.header.catalogue_given) {
-          detail::check_against_catalogue(step, catalogue);
-        } else {
-          catalogue.allow(step.behavior, step.amount);
-        }
-        auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
-        symbol = out.log.intern(behavior, step.amount);
-      }
-      out.log.push(symbol);
+  auto translate = [&](std::uint32_t s, std::size_t d) {
+    const Symbol& from = log.symbol(s);
+    Step step{behaviors[from.behavior].id, from.amount,
+              Location{model.header().source, log.line(d), log.line(d) > 0 ? 1 : 0}};
+    if (out.header.catalogue_given) {
+      detail::check_against_catalogue(step, catalogue);
+    } else {
+      catalogue.allow(step.behavior, step.amount);
     }
-    out.log.end_demonstration(log.line(d));
-  }
+    auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
+    return out.log.intern(behavior, step.amount);
+  };
+  append_translated(out.log, log, translate,
+                    [&](std::size_t d) { out.log.end_demonstration(log.line(d)); });
 }
 
 // A catalogue rebuilt from the demonstrations, with the names its behaviors
 // had in `a` or `b` (an event log's activity names: docs/formats.md).
 Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a, const Catalogue& b) {
-  Catalogue out;
-  for (BehaviorSpec spec : rebuilt.behaviors()) {
-    for (const Catalogue* from : {&a, &b}) {
-      const BehaviorSpec* known = from->find(spec.id);
-      if (spec.name.empty() && known != nullptr) spec.name = known->name;
-    }
-    out.add(std::move(spec));
-  }
-  return out;
+  const Catalogue* from[] = {&a, &b};
+  return with_names(rebuilt, from);
 }
 
 }  // namespace

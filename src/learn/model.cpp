@@ -21,6 +21,38 @@ struct Lazy {
   std::optional<T> value;
 };
 
+[[noreturn]] void inconsistent(const std::string& what) {
+  throw InputError("a learned model that does not fit its task: " + what);
+}
+
+// What Model::assemble checks: that every index is in range and every name
+// known, so that nothing reading the model can go out of bounds.
+void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
+  const Catalogue& catalogue = task.header.catalogue;
+  StringMap<char> placed;
+  for (const auto& unit : learned.units) {
+    if (unit.members.empty()) inconsistent("a unit without members");
+    for (const auto& member : unit.members) {
+      if (catalogue.find(member) == nullptr || !placed.emplace(member, 1).second)
+        inconsistent("unit '" + unit.id + "': an unknown or repeated member");
+    }
+  }
+  for (const auto& removal : learned.removed) {
+    if (catalogue.find(removal.behavior) == nullptr || placed.contains(removal.behavior))
+      inconsistent("removed behavior '" + removal.behavior + "'");
+  }
+  if (!learned.demonstrations) inconsistent("no unit log");
+  const UnitLog& log = *learned.demonstrations;
+  if (log.demonstration_count() != task.log.demonstration_count())
+    inconsistent("the unit log's demonstrations");
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    const UnitStep& step = log.symbol(s);
+    if (step.unit >= learned.units.size() ||
+        step.amounts.size() != learned.units[step.unit].members.size())
+      inconsistent("unit step " + std::to_string(s));
+  }
+}
+
 }  // namespace
 
 struct Model::State {
@@ -58,9 +90,21 @@ Model Model::learn(LoggedTask task) {
 Model Model::learn_state(std::shared_ptr<State> state) {
   CompactNormalized compact =
       normalize_log(state->log, state->header.catalogue, state->header.threshold);
-  state->units = std::move(compact.units);
-  state->removed = std::move(compact.removed);
-  state->index = PrefixIndex(std::move(compact.demonstrations));
+  return with_learned(std::move(state), std::move(compact));
+}
+
+Model Model::assemble(LoggedTask task, CompactNormalized learned) {
+  check_learned(task, learned);
+  auto state = std::make_shared<State>();
+  state->header = std::move(task.header);
+  state->log = std::move(task.log);
+  return with_learned(std::move(state), std::move(learned));
+}
+
+Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learned) {
+  state->units = std::move(learned.units);
+  state->removed = std::move(learned.removed);
+  state->index = PrefixIndex(std::move(learned.demonstrations));
   const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
     state->unit_ids.emplace(units[u].id, u);

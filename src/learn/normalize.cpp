@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "precon/learn/shard.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/strings.hpp"
 #include "util/huge_pages.hpp"
@@ -58,7 +59,7 @@ class RunReader {
 };
 
 // The one behavior that follows (precedes) every occurrence of each behavior,
-// over behavior numbers.
+// over behavior numbers (ShardNeighbours: a shard's table, or a merge).
 class NeighbourTable {
  public:
   explicit NeighbourTable(std::size_t behaviors)
@@ -83,12 +84,17 @@ class NeighbourTable {
   // Chains x -> y where each is the other's only neighbour on that side,
   // ordered by their first behavior's number.
   [[nodiscard]] std::vector<std::vector<std::uint32_t>> chains() const {
-    const std::size_t n = next_.size();
+    return chains_of(next_, prev_);
+  }
+
+  [[nodiscard]] static std::vector<std::vector<std::uint32_t>> chains_of(
+      const std::vector<int>& next, const std::vector<int>& prev) {
+    const std::size_t n = next.size();
     std::vector<int> link(n, kNone);
     std::vector<char> has_incoming(n, 0);
     for (std::size_t x = 0; x < n; ++x) {
-      int y = next_[x];
-      if (y < 0 || y == static_cast<int>(x) || prev_[y] != static_cast<int>(x)) continue;
+      int y = next[x];
+      if (y < 0 || y == static_cast<int>(x) || prev[y] != static_cast<int>(x)) continue;
       link[x] = y;
       has_incoming[y] = 1;
     }
@@ -104,10 +110,16 @@ class NeighbourTable {
     return out;
   }
 
-  static constexpr int kNone = -1;  // occurrences disagree, or one has no neighbour
+  // The table as a shard's statistics.
+  void move_to(ShardNeighbours& out) {
+    out.next = std::move(next_);
+    out.prev = std::move(prev_);
+  }
 
+  static constexpr int kNone = ShardNeighbours::kNone;  // occurrences disagree, or one
+                                                        // has no neighbour
  private:
-  static constexpr int kUnset = -2;  // no occurrence seen yet
+  static constexpr int kUnset = ShardNeighbours::kUnset;  // no occurrence seen yet
 
   // Without branches: once behaviors disagree, which one comes next is
   // unpredictable.
@@ -175,15 +187,14 @@ std::vector<std::uint32_t> behaviors_of_symbols(const EventLog& log) {
   return behavior_of;
 }
 
-// Relevance over the log, each symbol's behavior read from `behavior_of`.
-std::vector<Removal> irrelevant_in(const EventLog& log,
-                                   const std::vector<std::uint32_t>& behavior_of,
-                                   const Catalogue& catalogue, const Amount& threshold) {
+// How many demonstrations contain each of `behaviors` behaviors, each
+// symbol's behavior read from `behavior_of` (kRemoved: none).
+std::vector<std::size_t> count_containing(const EventLog& log,
+                                          const std::vector<std::uint32_t>& behavior_of,
+                                          std::size_t behaviors) {
   const std::size_t total = log.demonstration_count();
-  const auto& behaviors = catalogue.behaviors();
-  // One pass: how many demonstrations contain each catalogue behavior.
-  std::vector<std::size_t> containing(behaviors.size(), 0);
-  std::vector<std::size_t> last_demo(behaviors.size(), total);
+  std::vector<std::size_t> containing(behaviors, 0);
+  std::vector<std::size_t> last_demo(behaviors, total);
   for (std::size_t d = 0; d < total; ++d) {
     for (std::uint32_t s : log.demonstration(d)) {
       std::uint32_t b = behavior_of[s];
@@ -192,15 +203,7 @@ std::vector<Removal> irrelevant_in(const EventLog& log,
       ++containing[b];
     }
   }
-  std::vector<Removal> removed;
-  for (std::size_t b = 0; b < behaviors.size(); ++b) {
-    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
-    if (Amount(static_cast<std::int64_t>(containing[b]),
-               static_cast<std::int64_t>(total)) < threshold) {
-      removed.push_back(Removal{behaviors[b].id, containing[b], total});
-    }
-  }
-  return removed;
+  return containing;
 }
 
 // Marks the symbols of removed behaviors kRemoved in `behavior_of`.
@@ -402,7 +405,101 @@ class UnitWriter {
   UnitStep scratch_;
 };
 
+// The kept behaviors some demonstration has.
+std::vector<char> seen_of(const std::vector<std::uint32_t>& kept, std::size_t behaviors) {
+  std::vector<char> seen(behaviors, 0);
+  for (std::uint32_t b : kept) {
+    if (b != kRemoved) seen[b] = 1;
+  }
+  return seen;
+}
+
+// Notes every demonstration's aggregated kept behaviors.
+NeighbourTable neighbours_in(const EventLog& log, const std::vector<std::uint32_t>& kept,
+                             std::size_t behaviors) {
+  NeighbourTable table(behaviors);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    note_aggregated(table, log.demonstration(d), kept);
+  return table;
+}
+
+// The log's demonstrations as unit steps, counting into `units`.
+std::shared_ptr<UnitLog> write_unit_log(const EventLog& log,
+                                        const std::vector<std::uint32_t>& kept,
+                                        std::vector<Unit>& units,
+                                        const std::vector<Membership>& membership) {
+  auto out = std::make_shared<UnitLog>();
+  out->reserve_steps(log.step_count(), log.demonstration_count());
+  UnitWriter writer(log, kept, units, membership, *out);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    try {
+      writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
+    } catch (const InputError& e) {
+      // A total that overflows (the sum of a repeat) is the demonstration's
+      // fault: say which, by its line (the file is the caller's to add).
+      if (!e.where().file.empty() || e.where().line > 0) throw;
+      throw InputError("demonstration " + std::to_string(d + 1) + ": the total of a " +
+                           "repeated behavior: " + e.message(),
+                       Location{"", log.line(d), 0});
+    }
+  }
+  return out;
+}
+
+// Each symbol of a shard's log: its behavior in the plan's catalogue, or
+// kRemoved.
+std::vector<std::uint32_t> kept_in(const LoggedTask& shard, const ShardPlan& plan) {
+  const auto& local = shard.header.catalogue.behaviors();
+  const Catalogue& catalogue = plan.header.catalogue;
+  std::vector<char> removed = removed_mask(plan.removed, catalogue);
+  std::vector<std::uint32_t> global(local.size(), kRemoved);
+  for (std::size_t b = 0; b < local.size(); ++b) {
+    auto at = catalogue.index_of(local[b].id);
+    if (!at) {
+      throw InputError("behavior '" + local[b].id +
+                       "' of a shard is not in the plan's catalogue");
+    }
+    if (removed[*at] == 0) global[b] = static_cast<std::uint32_t>(*at);
+  }
+  std::vector<std::uint32_t> kept = behaviors_of_symbols(shard.log);
+  for (std::uint32_t& b : kept) b = global[b];
+  return kept;
+}
+
+// Where each behavior sits in `units`; throws InputError when a behavior is
+// not in the catalogue or in two units.
+std::vector<Membership> membership_of(const std::vector<Unit>& units,
+                                      const Catalogue& catalogue) {
+  std::vector<Membership> membership(catalogue.behaviors().size(), Membership{});
+  for (std::uint32_t u = 0; u < units.size(); ++u) {
+    for (std::uint32_t m = 0; m < units[u].members.size(); ++m) {
+      auto at = catalogue.index_of(units[u].members[m]);
+      if (!at || membership[*at].unit != kNoSymbol) {
+        throw InputError("unit '" + units[u].id +
+                         "': a member not in the catalogue, or in two units");
+      }
+      membership[*at] = Membership{u, m};
+    }
+  }
+  return membership;
+}
+
 }  // namespace
+
+std::vector<Removal> removals_of(std::span<const std::size_t> containing,
+                                 std::size_t total, const Catalogue& catalogue,
+                                 const Amount& threshold) {
+  const auto& behaviors = catalogue.behaviors();
+  std::vector<Removal> removed;
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
+    if (Amount(static_cast<std::int64_t>(containing[b]),
+               static_cast<std::int64_t>(total)) < threshold) {
+      removed.push_back(Removal{behaviors[b].id, containing[b], total});
+    }
+  }
+  return removed;
+}
 
 std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
                                     std::vector<std::vector<Amount>>* parts) {
@@ -426,7 +523,9 @@ std::vector<Removal> irrelevant_behaviors(const Task& task) {
 
 std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
                                           const Amount& threshold) {
-  return irrelevant_in(log, behaviors_of_symbols(log), catalogue, threshold);
+  return removals_of(
+      count_containing(log, behaviors_of_symbols(log), catalogue.behaviors().size()),
+      log.demonstration_count(), catalogue, threshold);
 }
 
 std::vector<std::vector<std::string>> generalized_behaviors(
@@ -461,37 +560,73 @@ std::vector<std::vector<std::string>> generalized_behaviors(
 CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
                                 const Amount& threshold) {
   CompactNormalized out;
+  const std::size_t behaviors = catalogue.behaviors().size();
   // Each symbol's behavior, then kRemoved for those found irrelevant.
   std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
-  out.removed = irrelevant_in(log, kept, catalogue, threshold);
+  out.removed = removals_of(count_containing(log, kept, behaviors),
+                            log.demonstration_count(), catalogue, threshold);
   mark_removed(kept, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.
-  NeighbourTable neighbours(catalogue.behaviors().size());
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
-    note_aggregated(neighbours, log.demonstration(d), kept);
-  std::vector<char> seen(catalogue.behaviors().size(), 0);
-  for (std::uint32_t b : kept) {
-    if (b != kRemoved) seen[b] = 1;
-  }
   std::vector<Membership> membership;
-  out.units = make_units(neighbours.chains(), seen, catalogue, membership);
+  out.units = make_units(neighbours_in(log, kept, behaviors).chains(),
+                         seen_of(kept, behaviors), catalogue, membership);
+  out.demonstrations = write_unit_log(log, kept, out.units, membership);
+  return out;
+}
 
-  out.demonstrations = std::make_shared<UnitLog>();
-  out.demonstrations->reserve_steps(log.step_count(), log.demonstration_count());
-  UnitWriter writer(log, kept, out.units, membership, *out.demonstrations);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    try {
-      writer.write(log.demonstration(d), static_cast<std::uint32_t>(d));
-    } catch (const InputError& e) {
-      // A total that overflows (the sum of a repeat) is the demonstration's
-      // fault: say which, by its line (the file is the caller's to add).
-      if (!e.where().file.empty() || e.where().line > 0) throw;
-      throw InputError("demonstration " + std::to_string(d + 1) + ": the total of a " +
-                           "repeated behavior: " + e.message(),
-                       Location{"", log.line(d), 0});
+ShardRelevance relevance_of(const LoggedTask& shard) {
+  ShardRelevance out;
+  out.header = shard.header;
+  out.demonstrations = shard.log.demonstration_count();
+  out.containing = count_containing(shard.log, behaviors_of_symbols(shard.log),
+                                    shard.header.catalogue.behaviors().size());
+  return out;
+}
+
+ShardNeighbours neighbours_of(const LoggedTask& shard, const ShardPlan& plan) {
+  const std::size_t behaviors = plan.header.catalogue.behaviors().size();
+  std::vector<std::uint32_t> kept = kept_in(shard, plan);
+  ShardNeighbours out;
+  neighbours_in(shard.log, kept, behaviors).move_to(out);
+  out.seen = seen_of(kept, behaviors);
+  return out;
+}
+
+std::vector<Unit> units_of(const ShardNeighbours& merged, const ShardPlan& plan) {
+  const std::size_t behaviors = plan.header.catalogue.behaviors().size();
+  if (merged.next.size() != behaviors || merged.prev.size() != behaviors ||
+      merged.seen.size() != behaviors) {
+    throw InputError("a neighbour table of " + std::to_string(merged.next.size()) +
+                     " behaviors for a catalogue of " + std::to_string(behaviors));
+  }
+  for (std::size_t b = 0; b < behaviors; ++b) {
+    for (int n : {merged.next[b], merged.prev[b]}) {
+      if (n < ShardNeighbours::kUnset || n >= static_cast<int>(behaviors))
+        throw InputError("a neighbour table names behavior " + std::to_string(n));
     }
   }
+  std::vector<Membership> membership;
+  return make_units(NeighbourTable::chains_of(merged.next, merged.prev), merged.seen,
+                    plan.header.catalogue, membership);
+}
+
+ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
+                         const std::vector<Unit>& units) {
+  std::vector<std::uint32_t> kept = kept_in(shard, plan);
+  std::vector<Membership> membership = membership_of(units, plan.header.catalogue);
+  for (std::uint32_t b : kept) {
+    if (b != kRemoved && membership[b].unit == kNoSymbol) {
+      throw InputError("behavior '" + plan.header.catalogue.behaviors()[b].id +
+                       "' is in no unit");
+    }
+  }
+  std::vector<Unit> counted = units;
+  for (auto& unit : counted) unit.demonstrations = 0;
+  std::shared_ptr<UnitLog> log = write_unit_log(shard.log, kept, counted, membership);
+  ShardUnitLog out;
+  for (const auto& unit : counted) out.containing.push_back(unit.demonstrations);
+  out.log = std::move(*log);
   return out;
 }
 

@@ -77,27 +77,74 @@ bool is_mapped_activity_id(std::string_view id) {
   return name && *name != id;
 }
 
-std::size_t allow_activity(Catalogue& catalogue, std::string_view name,
-                           const Amount& amount) {
+const std::string& activity_of(const BehaviorSpec& spec) {
+  return !spec.name.empty() && spec.name != spec.id ? spec.name : spec.id;
+}
+
+bool activity_needs_id(const BehaviorSpec& spec) {
+  const std::string& activity = activity_of(spec);
+  return activity != spec.id && activity_id(activity) != spec.id;
+}
+
+void check_behavior_attribute(std::string_view id) {
+  if (is_valid_behavior_id(id)) return;
+  throw InputError(
+      "precon:behavior: expected a behavior ID (a letter, then letters, "
+      "digits or '_'), got '" +
+      printable(std::string(id)) + "'");
+}
+
+ActivityTable::ActivityTable(Catalogue& catalogue) : catalogue_(catalogue) {
+  for (const BehaviorSpec& spec : catalogue.behaviors())
+    if (!spec.name.empty() && spec.name != spec.id)
+      id_of_name_.emplace(spec.name, spec.id);
+}
+
+std::size_t ActivityTable::allow(std::string_view name, const Amount& amount) {
   std::string id = activity_id(name);
-  if (auto index = catalogue.index_of(id)) {
-    // The activity the behavior was made from: its name when that maps to
-    // its ID, else the ID (a name a task file gave it, "Add Flour" for F).
-    const BehaviorSpec& spec = catalogue.behaviors()[*index];
-    bool named =
-        !spec.name.empty() && spec.name != spec.id && activity_id(spec.name) == id;
-    std::string other = named ? spec.name : spec.id;
-    if (other != name) {
-      throw InputError("activity names '" + printable(std::string(name)) + "' and '" +
-                       printable(other) + "' both map to the behavior ID '" + id +
-                       "' (docs/formats.md, \"Activity names\"): rename one");
+  return allow_kept(id, id == name ? std::string_view() : name, name, amount);
+}
+
+std::size_t ActivityTable::allow(std::string_view name, std::string_view id,
+                                 const Amount& amount) {
+  check_behavior_attribute(id);
+  if (name.empty()) (void)activity_id(name);  // the error of an empty name
+  std::string key(id);
+  return allow_kept(key, id == name ? std::string_view() : name, name, amount);
+}
+
+std::size_t ActivityTable::allow_kept(const std::string& id, std::string_view kept,
+                                      std::string_view name, const Amount& amount) {
+  if (auto index = catalogue_.index_of(id)) {
+    const BehaviorSpec& spec = catalogue_.behaviors()[*index];
+    std::string_view has = spec.name == spec.id ? std::string_view() : spec.name;
+    if (has != kept) {
+      // What the log showed for it before: its name, or its ID.
+      std::string before(has.empty() ? std::string_view(spec.id) : has);
+      std::string now(name);
+      if (activity_id(before) == id && activity_id(now) == id) {
+        throw InputError("activity names '" + printable(now) + "' and '" +
+                         printable(before) + "' both map to the behavior ID '" + id +
+                         "' (docs/formats.md, \"Activity names\"): rename one");
+      }
+      throw InputError("behavior '" + id + "' has two names in one log, '" +
+                       printable(before) + "' and '" + printable(now) +
+                       "' (precon:behavior; docs/formats.md, \"Activity names\")");
     }
-    catalogue.allow(id, amount);
+    catalogue_.allow(id, amount);
     return *index;
   }
-  std::string kept = id == name ? std::string() : std::string(name);
-  catalogue.add(BehaviorSpec{id, kept, {amount}, ""});
-  return catalogue.behaviors().size() - 1;
+  if (!kept.empty()) {
+    auto other = id_of_name_.find(kept);
+    if (other != id_of_name_.end()) {
+      throw InputError("activity name '" + printable(std::string(kept)) +
+                       "' names two behaviors, '" + other->second + "' and '" + id +
+                       "' (precon:behavior; docs/formats.md, \"Activity names\")");
+    }
+  }
+  catalogue_.add(BehaviorSpec{id, std::string(kept), {amount}, ""});
+  if (!kept.empty()) id_of_name_.emplace(std::string(kept), id);
+  return catalogue_.behaviors().size() - 1;
 }
 
 }  // namespace precon

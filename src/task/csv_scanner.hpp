@@ -19,13 +19,34 @@ struct Field {
 
 // Reads RFC 4180 records from a text, one field at a time, without a copy
 // unless a quoted field has "" in it.
+//
+// The text may be a window of a longer input (`partial`: more follows it):
+// then a record that runs to the window's end may go on past it, and the
+// scanner stops there and says it is starved() instead of ending the record
+// or calling it unterminated; its reader reads more and scans the record
+// again from its start (rewind_to_record).
 class CsvScanner {
  public:
-  CsvScanner(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+  CsvScanner(std::string_view text, const std::string& file, bool partial = false)
+      : text_(text), file_(file), partial_(partial) {}
 
   [[nodiscard]] bool at_end() const { return pos_ >= text_.size(); }
   [[nodiscard]] int line() const { return line_; }
   [[nodiscard]] int column() const { return static_cast<int>(pos_ - line_start_) + 1; }
+  // Where the record being read starts in the window (a record starts a line).
+  [[nodiscard]] std::size_t position() const { return pos_; }
+  // Whether a record ran to the end of a partial window: what was read of it
+  // is not to be used.
+  [[nodiscard]] bool starved() const { return starved_; }
+  // Scans `text` next: the window from the record that starved (at `line`).
+  void rewind_to_record(std::string_view text, bool partial, int line) {
+    text_ = text;
+    partial_ = partial;
+    starved_ = false;
+    pos_ = 0;
+    line_start_ = 0;
+    line_ = line;
+  }
 
   // Reads the next field into `field` (its text valid until the next call
   // with the same `scratch`); true when it ended its record.
@@ -64,10 +85,13 @@ class CsvScanner {
     std::size_t begin = pos_;
     bool copied = false;
     while (true) {
-      if (pos_ >= text_.size())
+      if (pos_ >= text_.size()) {
+        if (partial_) return starve();
         throw InputError("unterminated quoted field: expected a closing '\"'", open);
+      }
       char c = text_[pos_];
       if (c == '"') {
+        if (pos_ + 1 == text_.size() && partial_) return starve();  // "" or the end?
         if (pos_ + 1 < text_.size() && text_[pos_ + 1] == '"') {
           if (!copied) scratch.assign(text_.substr(begin, pos_ - begin));
           copied = true;
@@ -92,15 +116,23 @@ class CsvScanner {
   }
 
   bool end_field() {
-    if (pos_ >= text_.size()) return true;
+    if (pos_ >= text_.size()) return partial_ ? starve() : true;
     char c = text_[pos_];
     if (c == ',') {
       ++pos_;
       return false;
     }
+    if (c == '\r' && pos_ + 1 == text_.size() && partial_) return starve();  // CR LF?
     if (c == '\r') ++pos_;
     if (pos_ < text_.size() && text_[pos_] == '\n') ++pos_;
     new_line(pos_);
+    return true;
+  }
+
+  // Ends the record where the window ends (the caller reads more).
+  bool starve() {
+    starved_ = true;
+    pos_ = text_.size();
     return true;
   }
 
@@ -114,6 +146,8 @@ class CsvScanner {
   std::size_t pos_ = 0;
   std::size_t line_start_ = 0;
   int line_ = 1;
+  bool partial_ = false;
+  bool starved_ = false;
 };
 
 }  // namespace precon::detail

@@ -16,7 +16,7 @@ namespace precon::detail {
 
 class LogBuilder {
  public:
-  explicit LogBuilder(LoggedTask& out) : out_(out) {}
+  explicit LogBuilder(LoggedTask& out) : out_(out), names_(out.header.catalogue) {}
 
   // The symbol of `activity` done once (amount 1).
   std::uint32_t symbol(std::string_view activity, const Location& where) {
@@ -31,6 +31,36 @@ class LogBuilder {
     if (amount == Amount(1)) return symbol(activity, where);
     return out_.log.intern(behavior(activity, where, amount), amount);
   }
+  // The symbol of an event that gives its behavior's ID (`precon:behavior`;
+  // `activity` is then the behavior's name): `id` is checked, and the name,
+  // once per distinct (ID, name).
+  std::uint32_t symbol(std::string_view activity, std::string_view id,
+                       const Amount& amount, const Location& where) {
+    if (amount.is_zero()) throw InputError("amount must be greater than 0, got 0", where);
+    // An ID has no NUL: ID, NUL, name is one key per pair.
+    key_.assign(id);
+    key_ += '\0';
+    key_.append(activity);
+    if (amount == Amount(1)) {
+      if (const std::uint32_t* known = named_unit_symbols_.find(key_)) return *known;
+    }
+    std::uint32_t b = 0;
+    if (const std::uint32_t* known = named_behaviors_.find(key_)) {
+      b = *known;
+      out_.header.catalogue.allow(out_.header.catalogue.behaviors()[b].id, amount);
+    } else {
+      try {
+        b = static_cast<std::uint32_t>(names_.allow(activity, id, amount));
+      } catch (const InputError& e) {
+        if (!e.where().file.empty()) throw;
+        throw InputError(e.message(), where);
+      }
+      named_behaviors_.insert(key_, b);
+    }
+    std::uint32_t s = out_.log.intern(b, amount);
+    if (amount == Amount(1)) named_unit_symbols_.insert(key_, s);
+    return s;
+  }
 
  private:
   std::uint32_t behavior(std::string_view activity, const Location& where,
@@ -41,8 +71,7 @@ class LogBuilder {
       return *known;
     }
     try {
-      auto b = static_cast<std::uint32_t>(
-          allow_activity(out_.header.catalogue, activity, amount));
+      auto b = static_cast<std::uint32_t>(names_.allow(activity, amount));
       behaviors_.insert(activity, b);
       return b;
     } catch (const InputError& e) {
@@ -52,8 +81,13 @@ class LogBuilder {
   }
 
   LoggedTask& out_;
+  ActivityTable names_;
   StepTextTable unit_symbols_;
   StepTextTable behaviors_;
+  // Events with precon:behavior, by ID, NUL, name.
+  StepTextTable named_unit_symbols_;
+  StepTextTable named_behaviors_;
+  std::string key_;
 };
 
 // Appends one demonstration's symbols to the log (none: nothing).

@@ -87,9 +87,10 @@ LoggedTask read_event_log(const std::string& path, const LogReadOptions& options
                           std::vector<LogWarning>* warnings) {
   InputFormat format = resolve_input_format(path, options);
   std::string name = path == "-" ? "<stdin>" : path;
-  // XES is read in chunks (a log may be larger than memory); the others
-  // are sorted or grouped whole.
+  // XES and CSV are read in chunks (a log may be larger than memory); the
+  // interval annotations are grouped whole.
   if (format == InputFormat::xes) return read_xes_file(path, options);
+  if (format == InputFormat::csv) return read_csv_log_file(path, options);
   if (!is_event_log_format(format)) return parse_event_log({}, name, format, options);
   return parse_event_log(read_file(path), name, format, options, warnings);
 }

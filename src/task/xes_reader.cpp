@@ -158,8 +158,11 @@ struct XesReader::State {
   std::string transition;
   std::string amount;
   std::string time;
-  bool has_name = false, has_amount = false, has_time = false;
+  // precon:behavior, the behavior's ID (precon's own exports).
+  std::string behavior;
+  bool has_name = false, has_amount = false, has_time = false, has_behavior = false;
   Location event_at;
+  Location behavior_at;
   // The trace being read.
   // With --sort-by-time an event's symbol is made once its trace is sorted
   // (the catalogue in the order of the sorted events, as for a file written
@@ -168,6 +171,8 @@ struct XesReader::State {
     Instant time;
     std::uint32_t symbol = 0;
     std::string name;
+    std::string behavior;
+    bool has_behavior = false;
     Amount amount{1};
     Location where;
   };
@@ -215,7 +220,7 @@ struct XesReader::State {
       trace_line = here().line;
     } else if (local == "event" && parent == Kind::trace) {
       kind = Kind::event;
-      has_name = has_amount = has_time = false;
+      has_name = has_amount = has_time = has_behavior = false;
       transition.clear();
       // The fast path leaves errors to expat: no place needed there.
       event_at = fast_line ? Location{file, 0, 0} : here();
@@ -252,6 +257,10 @@ struct XesReader::State {
     if (key == "concept:name") {
       name.assign(value);
       has_name = has_value;
+    } else if (key == "precon:behavior") {
+      behavior.assign(value);  // no value: an empty ID, refused as one
+      has_behavior = true;
+      behavior_at = here();
     } else if (key == "lifecycle:transition") {
       assign_lower(transition, value);
     } else if (key == "time:timestamp" && options.sort_by_time) {
@@ -289,6 +298,17 @@ struct XesReader::State {
     }
     Event event{};
     event.where = event_at;
+    if (has_behavior) {
+      // The ID is checked where it is written; so are the names it has.
+      try {
+        check_behavior_attribute(behavior);
+      } catch (const InputError& e) {
+        fail(e.message(), behavior_at);
+        return;
+      }
+      event.where = behavior_at;
+      event.has_behavior = true;
+    }
     try {
       if (!options.amount_key.empty()) {
         if (!has_amount) {
@@ -307,12 +327,15 @@ struct XesReader::State {
         }
         event.amount = *a;
       }
-      if (options.sort_by_time)
+      if (options.sort_by_time) {
         event.name = name;
-      else
-        event.symbol = builder.symbol(name, event.amount, event_at);
+        if (has_behavior) event.behavior = behavior;
+      } else {
+        event.symbol =
+            symbol_of(name, event.has_behavior, behavior, event.amount, event.where);
+      }
     } catch (const InputError& e) {
-      fail(e.message(), event_at);
+      fail(e.message(), event.where);
       return;
     }
     if (options.sort_by_time) {
@@ -332,6 +355,13 @@ struct XesReader::State {
     trace.push_back(event);
   }
 
+  std::uint32_t symbol_of(const std::string& activity, bool with_id,
+                          const std::string& id, const Amount& done,
+                          const Location& where) {
+    return with_id ? builder.symbol(activity, id, done, where)
+                   : builder.symbol(activity, done, where);
+  }
+
   void end_trace() {
     if (options.sort_by_time) {
       std::stable_sort(trace.begin(), trace.end(),
@@ -340,7 +370,8 @@ struct XesReader::State {
     if (trace.empty()) return;  // a trace with no steps is no demonstration
     try {
       for (Event& e : trace) {
-        if (options.sort_by_time) e.symbol = builder.symbol(e.name, e.amount, e.where);
+        if (options.sort_by_time)
+          e.symbol = symbol_of(e.name, e.has_behavior, e.behavior, e.amount, e.where);
       }
       for (const Event& e : trace) out.log.push(e.symbol);
       out.log.end_demonstration(trace_line);
@@ -520,22 +551,9 @@ class FastXes {
       std::size_t end = b.find("?>", p + 2);
       if (end == std::string_view::npos) return Step::more;
       std::string_view decl = b.substr(p, end + 2 - p);
-      // Only the declaration, first, of UTF-8.
-      if (consumed_base_ + p != (bom_ ? 3u : 0u) || !decl.starts_with("<?xml "))
+      // Only the declaration, first, of UTF-8, written as XML says.
+      if (consumed_base_ + p != (bom_ ? 3u : 0u) || !plain_declaration(decl))
         return Step::bail;
-      for (char d : decl)
-        if (static_cast<unsigned char>(d) >= 0x80 || (d < 0x20 && !is_space(d)))
-          return Step::bail;
-      std::size_t enc = decl.find("encoding");
-      if (enc != std::string_view::npos) {
-        std::string rest(decl.substr(enc + 8));
-        for (char& d : rest)
-          if (d >= 'A' && d <= 'Z') d = static_cast<char>(d - 'A' + 'a');
-        std::size_t q = rest.find_first_of("'\"");
-        if (q == std::string::npos || rest.compare(q + 1, 5, "utf-8") != 0 ||
-            rest[q + 6] != rest[q])
-          return Step::bail;
-      }
       pos_ = end + 2;
       return Step::done;
     }
@@ -555,6 +573,56 @@ class FastXes {
     }
     if (c == '/') return end_tag();
     return start_tag();
+  }
+
+  // Whether `decl` is `<?xml version="1.0"` with at most `encoding` UTF-8 and
+  // `standalone` after it, in that order, as XML's grammar writes them (any
+  // other declaration, well-formed or not, is expat's).
+  static bool plain_declaration(std::string_view decl) {
+    std::size_t p = 5;  // after "<?xml"
+    if (!decl.starts_with("<?xml")) return false;
+    auto spaces = [&] {
+      std::size_t start = p;
+      while (p < decl.size() && is_space(decl[p])) ++p;
+      return p > start;
+    };
+    // ` name = "value"`, the value returned; nullopt if not so.
+    auto pair = [&](std::string_view name) -> std::optional<std::string> {
+      std::size_t back = p;
+      if (!spaces() || decl.substr(p, name.size()) != name) {
+        p = back;
+        return std::nullopt;
+      }
+      p += name.size();
+      spaces();
+      if (p >= decl.size() || decl[p] != '=') return std::nullopt;
+      ++p;
+      spaces();
+      if (p >= decl.size() || (decl[p] != '"' && decl[p] != '\'')) return std::nullopt;
+      char quote = decl[p++];
+      std::size_t close = decl.find(quote, p);
+      if (close == std::string_view::npos) return std::nullopt;
+      std::string value(decl.substr(p, close - p));
+      p = close + 1;
+      return value;
+    };
+    if (pair("version") != std::optional<std::string>("1.0")) return false;
+    std::size_t back = p;
+    if (auto encoding = pair("encoding")) {
+      for (char& d : *encoding)
+        if (d >= 'A' && d <= 'Z') d = static_cast<char>(d - 'A' + 'a');
+      if (*encoding != "utf-8") return false;
+    } else if (p != back) {
+      return false;
+    }
+    back = p;
+    if (auto standalone = pair("standalone")) {
+      if (*standalone != "yes" && *standalone != "no") return false;
+    } else if (p != back) {
+      return false;
+    }
+    spaces();
+    return decl.substr(p) == "?>";
   }
 
   // A name at p (ASCII only; anything else goes to expat).

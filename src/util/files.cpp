@@ -15,6 +15,7 @@
 #include <cstring>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <set>
 
@@ -305,13 +306,10 @@ void sync_directory(const std::string& path, const std::string& target) {
     throw SystemError(path, "cannot flush the folder to disk", errno);
 }
 
-// Writes through `write_into(fd)` (which returns 0 or an errno) to where
-// `path` leads: standard output, a written-through device or FIFO, or a
-// temporary file renamed over the target (removed on any failure, an
-// exception from `write_into` included).
+// Writes through `write_into(fd)` (which returns 0 or an errno) straight to
+// standard output or a written-through device or FIFO: nothing to replace.
 template <typename WriteInto>
-void write_to(const std::string& path, WriteInto write_into) {
-  Resolved r = resolve(path);
+void write_directly(const std::string& path, const Resolved& r, WriteInto write_into) {
   if (r.target.kind == OutputKind::standard_output) {
     std::cout.flush();  // what was written before goes first
     if (!std::cout) throw stdout_write_error(EIO);
@@ -319,42 +317,101 @@ void write_to(const std::string& path, WriteInto write_into) {
       throw stdout_write_error(error);
     return;
   }
-  if (r.target.kind == OutputKind::written_through) {
-    FileDescriptor fd(::open(r.target.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC));
-    if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
-    if (int error = write_into(fd.get()); error != 0)
-      throw SystemError(path, "cannot write file", error);
-    if (int error = fd.close(); error != 0)
-      throw SystemError(path, "cannot write file", error);
-    return;
-  }
-  FileLock lock(path);
-  const std::string& target = r.target.path;
-  std::string temp;
-  int slot = -1;
-  // A replaced file's mode is set below; until then nobody else may read.
-  FileDescriptor fd =
-      create_temporary(path, target, r.exists ? S_IRUSR | S_IWUSR : 0666, temp, slot);
-  try {
-    if (r.exists) keep_owner_and_mode(fd.get(), path, r.info);
-    if (int error = write_into(fd.get()); error != 0)
-      throw SystemError(path, "cannot write file", error);
-    if (::fsync(fd.get()) != 0)
-      throw SystemError(path, "cannot flush the file to disk", errno);
-    if (int error = fd.close(); error != 0)
-      throw SystemError(path, "cannot write file", error);
-    if (::rename(temp.c_str(), target.c_str()) != 0)
-      throw SystemError(path, "cannot replace the file", errno);
-  } catch (...) {
-    SignalBlock block;
-    ::unlink(temp.c_str());
-    unregister_cleanup(slot);
-    throw;
-  }
-  unregister_cleanup(slot);
-  sync_directory(path, target);
+  FileDescriptor fd(::open(r.target.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC));
+  if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
+  if (int error = write_into(fd.get()); error != 0)
+    throw SystemError(path, "cannot write file", error);
+  if (int error = fd.close(); error != 0)
+    throw SystemError(path, "cannot write file", error);
 }
 
+// A regular file being replaced. Construction takes the target's lock and
+// writes the new content through `write_into(fd)` into a temporary file,
+// on disk when it returns; commit() renames it over the target and flushes
+// the folder. A replacement never committed removes its temporary file, so
+// any failure before the rename leaves the target as it was.
+class Replacement {
+ public:
+  template <typename WriteInto>
+  Replacement(const std::string& path, const Resolved& r, WriteInto write_into)
+      : path_(path), target_(r.target.path), lock_(path) {
+    // A replaced file's mode is set below; until then nobody else may read.
+    FileDescriptor fd = create_temporary(
+        path, target_, r.exists ? S_IRUSR | S_IWUSR : 0666, temp_, slot_);
+    try {
+      if (r.exists) keep_owner_and_mode(fd.get(), path, r.info);
+      if (int error = write_into(fd.get()); error != 0)
+        throw SystemError(path, "cannot write file", error);
+      if (::fsync(fd.get()) != 0)
+        throw SystemError(path, "cannot flush the file to disk", errno);
+      if (int error = fd.close(); error != 0)
+        throw SystemError(path, "cannot write file", error);
+    } catch (...) {
+      discard();
+      throw;
+    }
+  }
+  Replacement(const Replacement&) = delete;
+  Replacement& operator=(const Replacement&) = delete;
+  ~Replacement() {
+    if (!committed_) discard();
+  }
+
+  void commit() {
+    if (::rename(temp_.c_str(), target_.c_str()) != 0)
+      throw SystemError(path_, "cannot replace the file", errno);
+    committed_ = true;
+    unregister_cleanup(slot_);
+    sync_directory(path_, target_);
+  }
+
+ private:
+  void discard() noexcept {
+    SignalBlock block;
+    ::unlink(temp_.c_str());
+    unregister_cleanup(slot_);
+    committed_ = true;  // nothing left to remove
+  }
+
+  std::string path_;
+  std::string target_;
+  FileLock lock_;
+  std::string temp_;
+  int slot_ = -1;
+  bool committed_ = false;
+};
+
+// Writes through `write_into(fd)` to where `path` leads: standard output, a
+// written-through device or FIFO, or a temporary file renamed over the target.
+template <typename WriteInto>
+void write_to(const std::string& path, WriteInto write_into) {
+  Resolved r = resolve(path);
+  if (r.target.kind != OutputKind::replaced) {
+    write_directly(path, r, write_into);
+    return;
+  }
+  Replacement(path, r, write_into).commit();
+}
+
+// A stream writer as write_to's `write_into`: the stream throws the
+// SystemError of the first failed write.
+auto stream_into(const std::string& path,
+                 const std::function<void(std::ostream&)>& write) {
+  return [&path, &write](int fd) {
+    CheckedOutputBuffer buffer(fd, path);
+    std::ostream out(&buffer);
+    out.exceptions(std::ios::badbit);
+    try {
+      write(out);
+      out.flush();
+    } catch (const std::ios_base::failure&) {
+      // The writer's own stream went bad (a failed write throws SystemError
+      // from the buffer before this): the file is not what it meant to write.
+      throw SystemError(path, "cannot write file", EIO);
+    }
+    return 0;
+  };
+}
 CheckedOutputBuffer* g_stdout = nullptr;
 std::streambuf* g_original_stdout = nullptr;
 
@@ -423,30 +480,30 @@ void throw_input_too_large(const std::string& name) {
                    Location{name, 0, 0});
 }
 
-std::string read_file(const std::string& path) {
-  bool from_stdin = path == "-";
-  std::string name = from_stdin ? "<stdin>" : path;
-  FileDescriptor fd = from_stdin
-                          ? FileDescriptor(STDIN_FILENO, /*owned=*/false)
-                          : FileDescriptor(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
+InputFile::InputFile(const std::string& path)
+    : name_(path == "-" ? "<stdin>" : path),
+      fd_(path == "-" ? FileDescriptor(STDIN_FILENO, /*owned=*/false)
+                      : FileDescriptor(::open(path.c_str(), O_RDONLY | O_CLOEXEC))) {
+  if (fd_.get() < 0) throw SystemError(path, "cannot open file", errno);
   struct stat info {};
-  if (::fstat(fd.get(), &info) != 0) throw SystemError(name, "cannot read file", errno);
+  if (::fstat(fd_.get(), &info) != 0) throw SystemError(name_, "cannot read file", errno);
   if (S_ISDIR(info.st_mode)) {
-    throw InputError("is a directory; expected a file", Location{name, 0, 0});
+    throw InputError("is a directory; expected a file", Location{name_, 0, 0});
   }
-  std::uint64_t limit = input_limit();
-  if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > limit)
-    throw_input_too_large(name);
+  regular_ = S_ISREG(info.st_mode);
+  if (regular_) size_ = static_cast<std::uint64_t>(info.st_size);
+  if (size_ > input_limit()) throw_input_too_large(name_);
+}
+
+std::string read_file(const std::string& path) {
+  InputFile file(path);
   // Sized up front: growing the string would hold two copies of a large log.
   // Files whose size is unknown up front (pipes, /proc) are read to the end.
-  std::size_t expected = S_ISREG(info.st_mode) && info.st_size > 0
-                             ? static_cast<std::size_t>(info.st_size)
-                             : 0;
+  auto expected = static_cast<std::size_t>(file.size());
   std::string content;
   detail::reserve_on_huge_pages(content, expected);
-  if (!read_all(fd.get(), content, expected, limit, name))
-    throw SystemError(name, "cannot read file", errno);
+  if (!read_all(file.fd(), content, expected, input_limit(), file.name()))
+    throw SystemError(file.name(), "cannot read file", errno);
   return content;
 }
 
@@ -460,20 +517,22 @@ void write_file_atomically(const std::string& path, std::string_view content) {
 
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write) {
-  write_to(path, [&](int fd) {
-    CheckedOutputBuffer buffer(fd, path);
-    std::ostream out(&buffer);
-    out.exceptions(std::ios::badbit);
-    try {
-      write(out);
-      out.flush();
-    } catch (const std::ios_base::failure&) {
-      // The writer's own stream went bad (a failed write throws SystemError
-      // from the buffer before this): the file is not what it meant to write.
-      throw SystemError(path, "cannot write file", EIO);
+  write_to(path, stream_into(path, write));
+}
+
+void write_files_atomically(const std::vector<FileContent>& files) {
+  // Every replaced file is written and on disk before the first rename.
+  std::vector<std::unique_ptr<Replacement>> pending;
+  for (const FileContent& file : files) {
+    Resolved r = resolve(file.path);
+    if (r.target.kind != OutputKind::replaced) {
+      write_directly(file.path, r, stream_into(file.path, file.write));
+    } else {
+      pending.push_back(std::make_unique<Replacement>(
+          file.path, r, stream_into(file.path, file.write)));
     }
-    return 0;
-  });
+  }
+  for (auto& replacement : pending) replacement->commit();
 }
 
 FileLock::FileLock(const std::string& path) {

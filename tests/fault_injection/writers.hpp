@@ -105,6 +105,9 @@ inline std::vector<Writer> writers() {
   return {
       {"learn", "learn {in}/log.txt -o {out}/m.json", "m.json"},
       {"learn_add", "learn {out}/m.json --add {in}/more.txt -o {out}/m.json", "m.json"},
+      // Two files replaced together (the first named as the target).
+      {"learn_export", "learn {in}/log.txt -o {out}/m.json --export-log {out}/m.xes",
+       "m.json"},
       {"merge", "merge {in}/a.json {in}/b.json -o {out}/m.json", "m.json"},
       {"generate", "generate -a 20 -n 3000 -o {out}/log.txt", "log.txt"},
       {"graph", "graph {in}/log.txt --format json -o {out}/g.json", "g.json"},
@@ -249,6 +252,7 @@ class WriterTest : public ::testing::Test {
       spit(out() + "/reports/robot-1.html", "old report\n");
     } else {
       spit(out() + "/" + w.target, "old content\n");
+      if (w.name == "learn_export") spit(out() + "/m.xes", "old log\n");
     }
     for (const auto& entry : fs::recursive_directory_iterator(out())) {
       if (entry.is_regular_file())

@@ -82,3 +82,35 @@ def test_cluster_is_on_loopback(cluster):
     assert cluster.scheduler.address.startswith("tcp://127.0.0.1:")
     for worker in cluster.scheduler_info()["workers"]:
         assert worker.startswith("tcp://127.0.0.1:")
+
+
+def test_tasks_and_models_pickle_as_arrays_and_a_corrupt_pickle_raises():
+    import pickle
+
+    task = precon.Task(["A B(2) C", "A C", "B A(1/2)", "A A C"], name="t")
+    model = task.learn()
+    assert pickle.loads(pickle.dumps(task)).demonstrations == task.demonstrations
+    again = pickle.loads(pickle.dumps(model))
+    assert again.model_file() == model.model_file()
+    assert again.units == model.units and again.removed == model.removed
+    rng = random.Random(5)
+    for obj in (task, model):
+        state = obj.__getstate__()
+        for n in range(len(state)):  # every truncation is refused
+            with pytest.raises(precon.InputError, match="not a precon pickle"):
+                type(obj).__new__(type(obj)).__setstate__(state[:n])
+        for _ in range(300):  # a changed byte is refused or still a whole object
+            broken = bytearray(state)
+            broken[rng.randrange(len(broken))] = rng.randrange(256)
+            fresh = type(obj).__new__(type(obj))
+            try:
+                fresh.__setstate__(bytes(broken))
+            except precon.InputError:
+                continue
+            try:
+                repr(fresh)
+                if isinstance(fresh, precon.Model):
+                    fresh.model_file()
+                    fresh.run(seed=1)
+            except ValueError:  # a name that is no longer UTF-8, or a bad run
+                pass

@@ -1,6 +1,7 @@
 """Event logs as DataFrames: from_dataframe's ordering rules, its errors, and
 the round trip through to_dataframe."""
 
+import csv
 import random
 from fractions import Fraction
 
@@ -58,16 +59,49 @@ def test_non_string_activities_and_cases():
                        "t": [0.5, 0.25, 1.0, 2.0]})
     task = precon.from_dataframe(df, case="case", activity="act", timestamp="t")
     assert [[s.behavior for s in d] for d in task.demonstrations] == \
-        [["a7", "a3"], ["a7", "a3"]]
-    assert precon.behavior_id("register request") == "register_request"
-    assert precon.behavior_id("Stir") == "Stir" and precon.behavior_id(3) == "a3"
+        [["x__7", "x__3"], ["x__7", "x__3"]]
+    assert precon.behavior_id("register request") == "register_20request"
+    assert precon.behavior_id("Stir") == "Stir" and precon.behavior_id(3) == "x__3"
+    assert precon.behavior_id("Café") == "Caf_C3_A9"
     cat = pd.DataFrame({"case:concept:name": pd.Categorical(["k", "k", "j"]),
                         "concept:name": pd.Categorical(["pour water", "boil", "boil"])})
-    assert precon.from_dataframe(cat).learn().model_file() == \
-        task_of(["pour_water boil", "boil"])
-    clash = pd.DataFrame({"case:concept:name": [1, 1], "concept:name": ["a b", "a_b"]})
-    with pytest.raises(precon.InputError, match="are both behavior 'a_b'"):
+    model = precon.from_dataframe(cat).learn()
+    assert [[s.behavior for s in d] for d in model.task.demonstrations] == \
+        [["pour_20water", "boil"], ["boil"]]
+    clash = pd.DataFrame({"case:concept:name": [1, 1],
+                          "concept:name": ["Add butter", "Add_20butter"]})
+    with pytest.raises(precon.InputError, match="both map to the behavior ID 'Add_20butter'"):
         precon.from_dataframe(clash)
+
+
+def test_activity_names_map_and_read_back_as_the_cli_reads_them(tmp_path):
+    """The same log as a CSV file (the CLI's reader) and as a DataFrame: one
+    model, names kept; to_dataframe writes names, and the IDs beside them
+    where a name does not map to its ID, and reads back to the same model."""
+    path = tmp_path / "named.csv"
+    path.write_text("case:concept:name,concept:name,precon:behavior\n"
+                    "1,Add Flour,F\n1,stir gently,\n2,Add Flour,F\n2,Café,\n"
+                    "2,stir gently,\n", encoding="utf-8")
+    cli = precon.load(str(path))
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    model = precon.from_dataframe(frame).learn()
+    assert model.model_file() == cli.model_file()
+    out = model.to_dataframe()
+    assert out["concept:name"].tolist() == ["Add Flour", "stir gently", "Add Flour", "Café",
+                                             "stir gently"]
+    assert out["precon:behavior"].tolist() == ["F", "stir_20gently", "F", "Caf_C3_A9",
+                                               "stir_20gently"]
+    assert precon.from_dataframe(out, amount="amount").learn().model_file() == \
+        model.model_file()
+    # Names that map to their IDs need no ID column.
+    plain = precon.from_dataframe(frame.drop(columns=["precon:behavior"]).iloc[1:2]).learn()
+    assert "precon:behavior" not in plain.to_dataframe().columns
+    # One ID with two names is an error at its row.
+    bad = pd.DataFrame({"case:concept:name": [1, 1], "concept:name": ["Add Flour", "Flour"],
+                        "precon:behavior": ["F", "F"]})
+    with pytest.raises(precon.InputError, match="two names") as e:
+        precon.from_dataframe(bad)
+    assert e.value.line == 2
 
 
 def test_amounts_column_is_exact():
@@ -152,3 +186,104 @@ def test_string_factorize_is_pandas_factorize():
         assert codes.tolist() == expected_codes.tolist()
         assert uniques == list(expected_uniques)
     assert precon._precon._factorize_strings(np.array([1, "a"], dtype=object)) is None
+
+
+def _expected_demonstrations(cases, activities, times, amounts):
+    """The rules from_dataframe documents, row by row: cases in order of first
+    appearance, each case's rows stably by time (row order without times)."""
+    rows_of = {}
+    for row, case in enumerate(cases):
+        rows_of.setdefault(case, []).append(row)
+    demonstrations = []
+    for rows in rows_of.values():
+        if times is not None:
+            rows = sorted(rows, key=lambda r: times[r])  # sorted() is stable
+        demonstrations.append([(activities[r], 1 if amounts is None else amounts[r])
+                               for r in rows])
+    return demonstrations
+
+
+def _reference_model(demonstrations, tmp_path):
+    """The model file of demonstrations of (activity label, amount), read by
+    the CLI's CSV reader: one case per demonstration in order (numbered, so
+    its case order is theirs), rows in order (no timestamp column)."""
+    path = tmp_path / "reference.csv"
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        out = csv.writer(f)
+        out.writerow(["case:concept:name", "concept:name", "amount"])
+        for k, steps in enumerate(demonstrations):
+            for label, amount in steps:
+                out.writerow([k + 1, label, amount])
+    return precon.load(str(path), amount="amount").model_file()
+
+
+def test_random_frames_of_any_column_kind_give_the_task_of_their_sorted_rows(tmp_path):
+    rng = random.Random(20261218)
+    labels = ["Stir", "pour water", "ü-boil", "a" * 30, "x1", "7", "B"]
+    for trial in range(40):
+        size = rng.randint(1, 400)
+        case_names = [rng.choice(["c", "case ", "ü"]) + str(k)
+                      for k in range(rng.randint(1, 25))]
+        cases = [rng.choice(case_names) for _ in range(size)]
+        activities = [rng.choice(labels) for _ in range(size)]
+        times = [rng.randint(0, 6) for _ in range(size)]  # many ties
+        amounts = [rng.choice([1, 2, "1/2"]) for _ in range(size)]
+        # Equal strings as distinct objects (as after a join or a computation)
+        # and as one shared object (as pandas' CSV reader gives).
+        if trial % 2:
+            cases = ["".join(list(c)) for c in cases]
+            activities = [(a + ".")[:-1] for a in activities]
+        with_amounts = trial % 3 == 0
+        expected = _reference_model(_expected_demonstrations(
+            cases, activities, times, amounts if with_amounts else None), tmp_path)
+        kinds = {
+            "object": lambda v: pd.Series(v, dtype=object),
+            "category": lambda v: pd.Series(v, dtype="category"),
+        }
+        for case_kind, activity_kind in [("object", "object"), ("category", "category"),
+                                         ("object", "category"), ("int", "object")]:
+            if case_kind == "int":
+                codes = {name: rng.randint(-10**12, 10**12) for name in case_names}
+                case_column = pd.Series([codes[c] for c in cases], dtype=np.int64)
+            else:
+                case_column = kinds[case_kind](cases)
+            for time_kind in ("int", "datetime"):
+                time_column = pd.Series(times, dtype=np.int64) if time_kind == "int" else \
+                    pd.Timestamp("2024-01-01") + pd.to_timedelta(times, unit="s")
+                df = pd.DataFrame({"case:concept:name": case_column,
+                                   "concept:name": kinds[activity_kind](activities),
+                                   "time:timestamp": time_column})
+                kw = {}
+                if with_amounts:
+                    df["amount"] = pd.Series(amounts, dtype=object)
+                    kw["amount"] = "amount"
+                got = precon.from_dataframe(df, **kw).learn().model_file()
+                assert got == expected, (trial, case_kind, activity_kind, time_kind)
+
+
+def test_shuffled_rows_give_the_task_of_the_rows_sorted_by_case(tmp_path):
+    """A frame large enough that its string objects span many pages, shuffled:
+    the same task as its rows sorted by case first (timestamps kept)."""
+    rng = np.random.default_rng(7)
+    size = 60000
+    cases = np.array([f"case {k}" for k in rng.integers(0, 3000, size)], dtype=object)
+    activities = np.array([f"act {k}" for k in rng.integers(0, 40, size)], dtype=object)
+    times = rng.integers(0, 20, size)
+    df = pd.DataFrame({"case:concept:name": cases, "concept:name": activities,
+                       "time:timestamp": times})
+    shuffled = df.iloc[rng.permutation(size)].reset_index(drop=True)
+    expected = _reference_model(_expected_demonstrations(
+        shuffled["case:concept:name"].tolist(), shuffled["concept:name"].tolist(),
+        shuffled["time:timestamp"].tolist(), None), tmp_path)
+    assert precon.from_dataframe(shuffled).learn().model_file() == expected
+    # Rows grouped by case (in the shuffled frame's case order) are the same task.
+    order = pd.factorize(shuffled["case:concept:name"], sort=False)[0]
+    grouped = shuffled.iloc[np.argsort(order, kind="stable")]
+    assert precon.from_dataframe(grouped).learn().model_file() == expected
+    # The factorizer reads objects in address order when rows jump through
+    # memory, in row order when they do not: pandas' codes either way.
+    for column in (df["case:concept:name"], shuffled["case:concept:name"],
+                   shuffled["concept:name"]):
+        codes, uniques = precon._precon._factorize_strings(column.to_numpy())
+        expected_codes, expected_uniques = pd.factorize(column, sort=False)
+        assert codes.tolist() == expected_codes.tolist() and uniques == list(expected_uniques)

@@ -25,7 +25,10 @@ enum class LogFormat { xes, csv };
 
 // One trace per demonstration (concept:name "1", "2", ... in order), one
 // event per step: concept:name the activity, "amount" the step's amount.
-// Demonstrations have no actor, so no org:resource.
+// Demonstrations have no actor, so no org:resource. When an activity is not
+// its behavior's ID, "precon:behavior" gives the ID (XES: on those events,
+// with the precon extension declared; CSV: a column of every row's ID, in
+// a log where any needs it), so the log reads back to the same behaviors.
 [[nodiscard]] std::string demonstrations_log(const Model& model, LogFormat format);
 // The same written to `out` as it is made (learn --export-log of a large log).
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out);

@@ -14,6 +14,8 @@
 
 namespace precon {
 
+struct CompactNormalized;
+
 // Where a behavior sits in the learned units.
 struct MemberRef {
   UnitId unit = 0;
@@ -35,6 +37,12 @@ class Model {
   // Learns from a task held as an event log (parse_logged_text), without
   // building a Step per step.
   [[nodiscard]] static Model learn(LoggedTask task);
+  // The model of a task whose normalization was done elsewhere (the rounds
+  // of shard.hpp, a pickle): `learned` is what normalize_log gives for
+  // `task`. Checked for consistency (units and removals name catalogue
+  // behaviors, the unit log has the task's demonstrations and names only
+  // its units, with one amount per member; InputError), not relearned.
+  [[nodiscard]] static Model assemble(LoggedTask task, CompactNormalized learned);
 
   // The task with its demonstrations as steps (built on first use when the
   // model was learned from an event log).
@@ -80,6 +88,7 @@ class Model {
   struct State;  // src/learn/model.cpp
   explicit Model(std::shared_ptr<State> state);
   static Model learn_state(std::shared_ptr<State> state);
+  static Model with_learned(std::shared_ptr<State> state, CompactNormalized learned);
 
   std::shared_ptr<State> state_;
 };

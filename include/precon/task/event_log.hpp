@@ -148,4 +148,22 @@ class LogReader {
 [[nodiscard]] LoggedTask parse_logged_text(std::string_view text,
                                            const std::string& file);
 
+// Appends `log`'s demonstrations to `out` (an EventLog or a UnitLog), each of
+// `log`'s symbols translated into one of `out`'s once, where demonstration d
+// first uses it, by `translate(symbol, d)`; `end(d)` closes demonstration d
+// in `out`. What concatenating logs costs: a table lookup per step.
+template <typename Out, typename Log, typename Translate, typename End>
+void append_translated(Out& out, const Log& log, Translate translate, End end) {
+  constexpr std::uint32_t kUnseen = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> symbols(log.symbol_count(), kUnseen);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t& symbol = symbols[s];
+      if (symbol == kUnseen) symbol = translate(s, d);
+      out.push(symbol);
+    }
+    end(d);
+  }
+}
+
 }  // namespace precon

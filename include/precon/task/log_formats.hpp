@@ -46,6 +46,10 @@ struct LogReadOptions {
   std::string timestamp_column = "time:timestamp";
   std::string amount_column;
   std::string actor_column;
+  // CSV: the column of behavior IDs (precon's exports write it when a
+  // behavior's name is not its ID); optional. A row with one is that
+  // behavior, its activity column the behavior's name. Empty: no such column.
+  std::string behavior_column = "precon:behavior";
 };
 
 // Something a reader noticed that does not stop it (overlapping segments).

@@ -22,6 +22,7 @@
 #include <streambuf>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace precon {
 
@@ -55,6 +56,18 @@ void write_file_atomically(const std::string& path, std::string_view content);
 // SystemError of the first failed write, which ends `write` at once.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
+
+// Several files written as one: each replaced file's new content is written
+// and flushed to disk before the first is renamed into place, so a failure
+// while writing any of them (a full disk, a signal) leaves every target as it
+// was. Only a failing rename itself, after earlier ones succeeded, can leave
+// some replaced (the error says which). Standard output and written-through
+// targets are written in turn, as they come.
+struct FileContent {
+  std::string path;
+  std::function<void(std::ostream&)> write;
+};
+void write_files_atomically(const std::vector<FileContent>& files);
 
 // Where a write to `path` goes.
 enum class OutputKind {
@@ -108,6 +121,26 @@ class FileDescriptor {
  private:
   int fd_;
   bool owned_;
+};
+
+// An input opened for reading, checked as read_file checks it ("-" is
+// standard input, named "<stdin>"): a directory is an InputError naming the
+// path ("is a directory; expected a file"), a regular file larger than
+// input_limit() an InputError, a failing call a SystemError.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path);
+  [[nodiscard]] int fd() const { return fd_.get(); }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] bool regular() const { return regular_; }
+  // A regular file's size; 0 for others (pipes: unknown until read).
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+
+ private:
+  std::string name_;
+  FileDescriptor fd_;
+  bool regular_ = false;
+  std::uint64_t size_ = 0;
 };
 
 // Writes all of `data` to `fd`, through short writes and interruptions:

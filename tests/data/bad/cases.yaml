@@ -78,6 +78,8 @@
 - {name: XES mismatched tag, file: xes-mismatched-tag.xes, args: "learn {} -o {out}", exit: 2, error: 'xes-mismatched-tag\.xes:4:5: malformed XML: mismatched tag'}
 - {name: XES amount not a number, file: xes-bad-amount.xes, args: "learn {} --amount-key cups -o {out}", exit: 2, error: "xes-bad-amount\\.xes:1:13: attribute 'cups': expected an amount \\(2, 0\\.5 or 1/4\\), got 'lots'"}
 - {name: XES with a DOCTYPE, file: xes-doctype.xes, args: "learn {} -o {out}", exit: 2, error: 'xes-doctype\.xes:2:\d+: a DOCTYPE in an XES file'}
+- {name: XES precon:behavior not an ID, file: xes-bad-behavior-id.xes, args: "learn {} -o {out}", exit: 2, error: "xes-bad-behavior-id\\.xes:3:56: precon:behavior: expected a behavior ID .*, got 'Add Flour'"}
+- {name: XES one name for two behaviors, file: xes-name-two-behaviors.xes, args: "learn {} -o {out}", exit: 2, error: "xes-name-two-behaviors\\.xes:4:56: activity name 'Add Flour' names two behaviors, 'F' and 'G'"}
 - {name: XES gzip cut short, file: xes-truncated.xes.gz, args: "learn {} -o {out}", exit: 2, error: 'xes-truncated\.xes\.gz: truncated gzip data'}
 - {name: CSV bad timestamp, file: csv-bad-timestamp.csv, args: "learn {} -o {out}", exit: 2, error: "csv-bad-timestamp\\.csv:3:5: expected an ISO 8601 timestamp"}
 - {name: CSV unterminated quote, file: csv-unterminated-quote.csv, args: "learn {} -o {out}", exit: 2, error: 'csv-unterminated-quote\.csv:2:3: unterminated quoted field'}
