@@ -20,64 +20,58 @@ class LogBuilder {
 
   // The symbol of `activity` done once (amount 1).
   std::uint32_t symbol(std::string_view activity, const Location& where) {
-    if (const std::uint32_t* known = unit_symbols_.find(activity)) return *known;
-    std::uint32_t s = out_.log.intern(behavior(activity, where, Amount(1)), Amount(1));
-    unit_symbols_.insert(activity, s);
-    return s;
+    return symbol(activity, Amount(1), where);
   }
   // The symbol of `activity` done with `amount` (> 0).
   std::uint32_t symbol(std::string_view activity, const Amount& amount,
                        const Location& where) {
-    if (amount == Amount(1)) return symbol(activity, where);
-    return out_.log.intern(behavior(activity, where, amount), amount);
+    return cached_symbol(unit_symbols_, behaviors_, activity, amount, where,
+                         [&] { return names_.allow(activity, amount); });
   }
   // The symbol of an event that gives its behavior's ID (`precon:behavior`;
   // `activity` is then the behavior's name): `id` is checked, and the name,
   // once per distinct (ID, name).
   std::uint32_t symbol(std::string_view activity, std::string_view id,
                        const Amount& amount, const Location& where) {
-    if (amount.is_zero()) throw InputError("amount must be greater than 0, got 0", where);
     // An ID has no NUL: ID, NUL, name is one key per pair.
     key_.assign(id);
     key_ += '\0';
     key_.append(activity);
-    if (amount == Amount(1)) {
-      if (const std::uint32_t* known = named_unit_symbols_.find(key_)) return *known;
+    return cached_symbol(named_unit_symbols_, named_behaviors_, key_, amount, where,
+                         [&] { return names_.allow(activity, id, amount); });
+  }
+
+ private:
+  // The symbol of the event `key` names, done with `amount`: from `units`
+  // (amount 1) or `behaviors` (then the catalogue allows the amount) when
+  // the key was met before, else from `allow()` (the ActivityTable, which
+  // checks the names), its errors placed at `where`.
+  template <typename Allow>
+  std::uint32_t cached_symbol(StepTextTable& units, StepTextTable& behaviors,
+                              std::string_view key, const Amount& amount,
+                              const Location& where, Allow allow) {
+    bool once = amount == Amount(1);
+    if (once) {
+      if (const std::uint32_t* known = units.find(key)) return *known;
+    } else if (amount.is_zero()) {
+      throw InputError("amount must be greater than 0, got 0", where);
     }
     std::uint32_t b = 0;
-    if (const std::uint32_t* known = named_behaviors_.find(key_)) {
+    if (const std::uint32_t* known = behaviors.find(key)) {
       b = *known;
       out_.header.catalogue.allow(out_.header.catalogue.behaviors()[b].id, amount);
     } else {
       try {
-        b = static_cast<std::uint32_t>(names_.allow(activity, id, amount));
+        b = static_cast<std::uint32_t>(allow());
       } catch (const InputError& e) {
         if (!e.where().file.empty()) throw;
         throw InputError(e.message(), where);
       }
-      named_behaviors_.insert(key_, b);
+      behaviors.insert(key, b);
     }
     std::uint32_t s = out_.log.intern(b, amount);
-    if (amount == Amount(1)) named_unit_symbols_.insert(key_, s);
+    if (once) units.insert(key, s);
     return s;
-  }
-
- private:
-  std::uint32_t behavior(std::string_view activity, const Location& where,
-                         const Amount& amount) {
-    if (amount.is_zero()) throw InputError("amount must be greater than 0, got 0", where);
-    if (const std::uint32_t* known = behaviors_.find(activity)) {
-      out_.header.catalogue.allow(out_.header.catalogue.behaviors()[*known].id, amount);
-      return *known;
-    }
-    try {
-      auto b = static_cast<std::uint32_t>(names_.allow(activity, amount));
-      behaviors_.insert(activity, b);
-      return b;
-    } catch (const InputError& e) {
-      if (!e.where().file.empty()) throw;
-      throw InputError(e.message(), where);
-    }
   }
 
   LoggedTask& out_;
