@@ -56,6 +56,22 @@ class GeneralizeChecker {
                         occurrences.back().amounts.size() <
                             model_.unit(occurrences.back().unit).members.size();
     if (ends_in_unit) {
+      // Not if the members after were done on their own before its start.
+      const Occurrence& last = occurrences.back();
+      std::size_t k = 0;
+      for (const auto& o : occurrences) k += o.unit == last.unit && !o.stray ? 1 : 0;
+      bool all_done = true;
+      for (std::size_t m = last.amounts.size(); m < model_.unit(last.unit).members.size();
+           ++m) {
+        auto times =
+            std::count_if(aggregated.begin(), aggregated.end(), [&](const Aggregated& a) {
+              return a.ref.unit == last.unit && a.ref.member == m;
+            });
+        all_done = all_done && static_cast<std::size_t>(times) >= k;
+      }
+      ends_in_unit = !all_done;
+    }
+    if (ends_in_unit) {
       // Not complete, and the report says why: a generalized behavior is
       // still going on.
       const Occurrence& o = occurrences.back();
@@ -78,6 +94,7 @@ class GeneralizeChecker {
       if (!done_[i] && c_.instance(i).required)
         report_.missing.push_back(c_.instance(i).id);
     }
+    note_missing_members(aggregated, seen, ends_in_unit ? &occurrences.back() : nullptr);
     note_choices();
     note_counts(seen);
     bool pending =
@@ -132,6 +149,33 @@ class GeneralizeChecker {
     std::string out;
     for (const auto& m : model_.unit(u).members) out += (out.empty() ? "" : " → ") + m;
     return out;
+  }
+
+  // A required instance of a generalized behavior started but with a member
+  // never done (in it or on its own later): that member is missing, unless
+  // the sequence ends inside this very occurrence.
+  void note_missing_members(const std::vector<Aggregated>& agg,
+                            const std::vector<std::size_t>& seen,
+                            const Occurrence* ongoing) {
+    for (UnitId u = 0; u < model_.units().size(); ++u) {
+      const std::vector<std::string>& members = model_.unit(u).members;
+      if (members.size() < 2) continue;
+      for (std::size_t k = 1; k <= seen[u]; ++k) {
+        auto id = c_.instance_of(u, k);
+        if (!id || !c_.instance(*id).required) continue;
+        if (ongoing != nullptr && ongoing->unit == u && k == seen[u]) continue;
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          auto times = std::count_if(agg.begin(), agg.end(), [&](const Aggregated& a) {
+            return a.ref.unit == u && a.ref.member == m;
+          });
+          if (static_cast<std::size_t>(times) >= k) continue;
+          const std::string& name = c_.instance(*id).id;
+          std::string suffix =
+              name.find('#') == std::string::npos ? "" : "#" + std::to_string(k);
+          report_.missing.push_back(members[m] + suffix);
+        }
+      }
+    }
   }
 
   std::vector<Occurrence> group(const std::vector<Aggregated>& agg) {

@@ -86,6 +86,37 @@ TEST(Check, StrictSequenceBrokenInTheMiddle) {
   EXPECT_EQ(b->kind, ConstraintKind::strict_sequence);
 }
 
+// A member of a generalized behavior is a required step of its own: a
+// strict sequence too weak to be a mistake lets other steps come between its
+// members, not a member be skipped. Before, "a c d" (b never done) was
+// "consistent and complete" at any confidence above the sequence's strength.
+TEST(Check, ASkippedMemberIsMissingHoweverWeakItsSequence) {
+  auto model =
+      test::learn_text("d(1) a(1) b(1) c(1)\na(1) b(1) c(1) d(1)\nd(1) a(1) b(1) c(1)\n");
+  for (bool lenient : {false, true}) {
+    // The default confidence requires the sequence (strength 0.8); 0.95 makes
+    // breaking it a note.
+    ConstraintOptions options;
+    if (lenient) options.confidence = Amount(95, 100);
+    Constraints c = Constraints::learn(*model, options);
+    ASSERT_LT(c.sequence_strength(model->locate("a")->unit), 0.95);
+    CheckReport skipped = check_generalize(*model, c, parse_steps("a(1) c(1) d(1)"));
+    EXPECT_EQ(skipped.missing, std::vector<std::string>{"b"}) << check_text(skipped);
+    EXPECT_FALSE(skipped.complete);
+    // Interrupted but every member done: complete; a note or a mistake by
+    // the sequence's strength alone.
+    CheckReport interrupted =
+        check_generalize(*model, c, parse_steps("a(1) d(1) b(1) c(1)"));
+    EXPECT_TRUE(interrupted.missing.empty()) << check_text(interrupted);
+    EXPECT_TRUE(interrupted.complete);
+    EXPECT_EQ(interrupted.consistent, lenient) << check_text(interrupted);
+    // Ending inside the sequence: still to do, not missing.
+    CheckReport prefix = check_generalize(*model, c, parse_steps("d(1) a(1) b(1)"));
+    EXPECT_TRUE(prefix.missing.empty()) << check_text(prefix);
+    EXPECT_FALSE(prefix.complete);
+  }
+}
+
 TEST(Check, AGeneralizedBehaviorInProgressIsAPrefix) {
   CheckReport r = generalize("sim-4", "B(2) E(2)");
   EXPECT_TRUE(r.consistent) << check_text(r);

@@ -323,6 +323,46 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
   assert_obeys(*model, c, session.state().history, excused);
 }
 
+// Helpers who interrupt generalized behaviors anywhere (a step of another
+// unit, a later member, a member of a unit not yet started): the robot
+// carries on and still does every member the helpers left undone, so what it
+// calls done `check` finds complete of every required step. (Before, an
+// interrupted behavior counted as done: `run` said done with members never
+// done, which `check` reports missing.)
+RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone, ()) {
+  auto model = learn(*test::random_demonstrations());
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
+  std::vector<std::string> behaviors;
+  for (const auto& unit : model->units()) {
+    behaviors.insert(behaviors.end(), unit.members.begin(), unit.members.end());
+  }
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 300; ++guard) {
+    if (*rc::gen::inRange(0, 4) == 0) {
+      const std::string& behavior = *rc::gen::elementOf(behaviors);
+      session.record(Step{behavior, model->allowed_amounts(behavior).front(), {}},
+                     Actor::helper);
+    } else {
+      auto next = session.next();
+      RC_ASSERT(next.has_value());
+      session.record(next->step, Actor::robot);
+    }
+  }
+  RC_ASSERT(session.outcome() == Outcome::done);
+  RC_ASSERT(session.state().unfinished.empty());
+  CheckReport r =
+      check_generalize(*model, policy->constraints(), steps_of(session.state()));
+  // (A unit the planner had to do twice in a row reads as one occurrence,
+  // and its second instance as missing: that is the relaxed adjacency rule,
+  // not a member left undone.)
+  for (const std::string& missing : r.missing) {
+    const std::string behavior = missing.substr(0, missing.find('#'));
+    auto where = model->locate(behavior);
+    RC_ASSERT(!(where && model->unit(where->unit).members.size() > 1 &&
+                model->unit(where->unit).id != behavior));
+  }
+}
+
 // The search against brute force: a step is allowed exactly when some
 // completion that obeys every live constraint starts with it.
 RC_GTEST_PROP(Planner, AllowedStepsAreExactlyTheFirstStepsOfSomeCompletion, ()) {

@@ -158,10 +158,12 @@ TEST(Evaluate, TheCurveLearnsFromTheFirstNAndChecksTheLaterOnes) {
   // n = 1: 7 later ones, at most 3 checked, evenly spaced among them.
   EXPECT_EQ(r.curve[0].checked, (std::vector<std::size_t>{1, 3, 5}));
   EXPECT_EQ(r.curve[3].checked, (std::vector<std::size_t>{7}));
-  // Learned from "a b" alone, a and b are one generalized behavior: "b a"
-  // breaks it.
-  EXPECT_EQ(r.curve[0].accepted.generalize, 2u);
-  EXPECT_EQ(r.curve[0].acceptance(Mode::generalize), Amount(2, 3));
+  // Learned from "a b" alone, a and b are one generalized behavior, on the
+  // evidence of one demonstration (strength 2/3, below the default
+  // confidence): "b a" breaks it as a note, doing both. (Before, "b a" was
+  // rejected as ending inside a → b, though b had been done.)
+  EXPECT_EQ(r.curve[0].accepted.generalize, 3u);
+  EXPECT_EQ(r.curve[0].acceptance(Mode::generalize), Amount(1));
   EXPECT_EQ(r.curve[3].accepted.generalize, 1u);
 }
 

@@ -39,6 +39,14 @@ bool contains(const std::vector<std::string>& lines, const std::string& part) {
   });
 }
 
+// The executed steps, helpers' included, in step notation.
+std::string steps_text(const SessionState& state) {
+  std::string out;
+  for (const auto& s : state.steps)
+    out += (out.empty() ? "" : " ") + format_step(s.behavior, s.amount);
+  return out;
+}
+
 const Instance& instance_named(const Constraints& c, const std::string& id) {
   for (const auto& i : c.instances()) {
     if (i.id == id) return i;
@@ -231,23 +239,35 @@ TEST(Helpers, InGeneralizeModeAHelperWhoInterruptsAGeneralizedBehaviorIsWarnedAb
   ASSERT_TRUE(model->unit_by_id("P+W+R").has_value());
   // The robot starts P+W+R (the demonstrations' most common first step);
   // the helper does S after P.
+  // The robot then does what the helper left undone of it: W and R.
   std::vector<HelperEvent> events{parse_helper_event("1: S(1)")};
   SessionState g = execute(model, make_policy(Mode::generalize, model), 0, events);
   EXPECT_EQ(g.outcome, Outcome::done);
-  EXPECT_TRUE(contains(g.warnings, "helper step S(1) breaks P → W → R: W 2 short"));
+  EXPECT_TRUE(
+      contains(g.warnings, "helper step S(1) breaks P → W → R: W, R still to do"));
+  EXPECT_EQ(steps_text(g), "P(1) S(1) W(2) R(1)");
   SessionState i = execute(model, make_policy(Mode::imitate, model), 0, events);
   EXPECT_EQ(i.outcome, Outcome::diverged);
+  // A member begun and interrupted is left short; the rest still comes.
+  auto halves = learn(
+      "P(1) W(1) W(1) R(1) S(1)\nS(1) P(1) W(1) W(1) R(1)\n"
+      "P(1) W(1) W(1) R(1) S(1)\n");
+  std::vector<HelperEvent> partly{parse_helper_event("2: S(1)")};
+  SessionState p = execute(halves, make_policy(Mode::generalize, halves), 0, partly);
+  EXPECT_EQ(p.outcome, Outcome::done);
+  EXPECT_TRUE(contains(p.warnings,
+                       "helper step S(1) breaks P → W → R: W 1 short; R still to do"));
+  EXPECT_EQ(steps_text(p), "P(1) W(1) S(1) R(1)");
 }
 
 TEST(Helpers, InGeneralizeModeALaterMemberSkipsAheadInItsBehavior) {
   auto model = learn("P(1) W(2) R(1) S(1)\nS(1) P(1) W(2) R(1)\nP(1) W(2) R(1) S(1)\n");
+  // The helper does R while W is next: the robot does W after it.
   std::vector<HelperEvent> events{parse_helper_event("1: R(1)")};
   SessionState g = execute(model, make_policy(Mode::generalize, model), 0, events);
   EXPECT_EQ(g.outcome, Outcome::done);
-  EXPECT_TRUE(contains(g.warnings, "breaks P → W → R: W 2 short"));
-  std::size_t w = 0;
-  for (const auto& s : g.steps) w += s.behavior == "W" ? 1 : 0;
-  EXPECT_EQ(w, 0u);
+  EXPECT_TRUE(contains(g.warnings, "breaks P → W → R: W still to do"));
+  EXPECT_EQ(steps_text(g), "P(1) R(1) W(2) S(1)");
 }
 
 // A helper who does a unit more times than any demonstration: the extra

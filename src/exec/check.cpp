@@ -105,6 +105,8 @@ class Checker::Generalize {
     for (UnitId u = 0; u < model_.units().size(); ++u) {
       const Unit& unit = model_.unit(u);
       units_.push_back(&unit);
+      member_at_.push_back(member_done_.size());
+      member_done_.resize(member_done_.size() + unit.members.size(), 0);
       measures_.emplace_back();
       for (const auto& member : unit.members) {
         const BehaviorSpec* spec = model_.catalogue().find(member);
@@ -160,9 +162,8 @@ class Checker::Generalize {
     reported_.clear();
     aggregate(steps);
     group();
-    bool ends_in_unit =
-        !occurrences_.empty() && !occurrences_.back().stray &&
-        occurrences_.back().length < units_[occurrences_.back().unit]->members.size();
+    count_members();
+    const bool ends_in_unit = ends_inside_unit();
     if (ends_in_unit) {
       // Not complete, and the report says why: a generalized behavior is
       // still going on.
@@ -186,6 +187,7 @@ class Checker::Generalize {
         report_.missing.push_back(c_.instance(i).id);
       }
     }
+    note_missing_members(ends_in_unit);
     note_choices();
     note_counts();
     bool pending =
@@ -435,6 +437,59 @@ class Checker::Generalize {
     return two_decimals(c_.confidence().to_double());
   }
 
+  // How many times the sequence does each member (aggregated steps of it,
+  // in an occurrence of its unit or on their own).
+  void count_members() {
+    std::fill(member_done_.begin(), member_done_.end(), 0);
+    for (const Aggregated& a : aggregated_)
+      ++member_done_[member_at_[a.ref.unit] + a.ref.member];
+  }
+
+  // Whether the sequence ends inside a generalized behavior: its last
+  // occurrence stops before the end and the members after are not done
+  // already (a helper may have done them on their own before its start).
+  bool ends_inside_unit() const {
+    if (occurrences_.empty() || occurrences_.back().stray) return false;
+    const Occurrence& last = occurrences_.back();
+    const std::size_t members = units_[last.unit]->members.size();
+    if (last.length >= members) return false;
+    const std::size_t k = static_cast<std::size_t>(std::count_if(
+        occurrences_.begin(), occurrences_.end(),
+        [&](const Occurrence& o) { return o.unit == last.unit && !o.stray; }));
+    for (std::size_t m = last.length; m < members; ++m) {
+      if (member_done_[member_at_[last.unit] + m] < k) return true;
+    }
+    return false;
+  }
+
+  // A required instance of a generalized behavior is done when its first
+  // member starts it; a member the sequence never does (not in that
+  // occurrence, nor later on its own) is a required step left out. That is
+  // missing whatever the strength of the strict sequence: a weak sequence
+  // lets others come between the members, not a member be skipped. The
+  // members still to come of the occurrence the sequence ends inside are
+  // pending (its note says so), not missing.
+  void note_missing_members(bool ends_in_unit) {
+    for (UnitId u = 0; u < units_.size(); ++u) {
+      const std::vector<std::string>& members = units_[u]->members;
+      if (members.size() < 2) continue;
+      const std::vector<InstanceId>& of = instances_of_[u];
+      for (std::size_t k = 1; k <= seen_[u] && k <= of.size(); ++k) {
+        if (!c_.instance(of[k - 1]).required) continue;
+        const bool ongoing =
+            ends_in_unit && occurrences_.back().unit == u && k == seen_[u];
+        if (ongoing) continue;
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          if (member_done_[member_at_[u] + m] >= k) continue;
+          const std::string& id = c_.instance(of[k - 1]).id;
+          const auto hash = id.find('#');
+          report_.missing.push_back(members[m] +
+                                    (hash == std::string::npos ? "" : id.substr(hash)));
+        }
+      }
+    }
+  }
+
   // A required choice with no option done is missing; two options done is
   // what no demonstration did (a note).
   void note_choices() {
@@ -494,14 +549,17 @@ class Checker::Generalize {
   std::vector<std::optional<std::size_t>> fixed_of_;  // per instance: its position
   std::vector<std::vector<std::size_t>> fixed_at_;    // per position: fixed_positions()
   std::vector<const Unit*> units_;                    // model_.unit(u), without a call
+  std::vector<std::size_t>
+      member_at_;  // per unit: where its members start in member_done_
   std::vector<std::vector<const std::string*>> measures_;  // per unit, member: its unit
   std::vector<std::vector<std::string>> usual_;  // per instance, member: ", usually 2"
 
   // Per check.
   CheckReport report_;
   std::vector<Word> done_;
-  std::vector<std::size_t> started_;  // per instance: its step (when done)
-  std::vector<std::size_t> seen_;     // per unit: occurrences so far
+  std::vector<std::size_t> started_;      // per instance: its step (when done)
+  std::vector<std::size_t> seen_;         // per unit: occurrences so far
+  std::vector<std::size_t> member_done_;  // per unit and member: aggregated steps of it
   std::vector<Aggregated> aggregated_;
   std::vector<Occurrence> occurrences_;
   std::vector<Amount> totals_;             // per member done, of every occurrence

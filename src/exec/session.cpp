@@ -138,48 +138,78 @@ std::string Session::chain(UnitId unit) const {
 }
 
 // A helper's step that does not continue the generalized behavior in
-// progress (generalize only): a later member of it skips ahead; anything else
-// ends it short and starts afresh. Either way the robot carries on.
+// progress (generalize only). The member in progress, when begun, is left
+// short; the members not begun are still done, after the helper's step (a
+// member is a required step of its own: `check` would call it missing). A
+// later member of the same behavior skips ahead to it; anything else ends the
+// behavior for the policy's history and starts afresh. Either way the robot
+// carries on.
 void Session::interrupt(const Step& step, Actor actor, const MemberRef& where) {
   UnitProgress& p = *state_.in_progress;
-  const std::string& member = model_->unit(p.unit).members[p.member];
-  const BehaviorSpec* spec = model_->catalogue().find(member);
-  std::string shortfall = member + " " +
-                          format_quantity(state_.remaining(), spec ? spec->unit : "") +
-                          " short";
+  const bool begun = !p.done[p.member].is_zero();
+  std::string what;
+  if (begun) {
+    const std::string& member = model_->unit(p.unit).members[p.member];
+    const BehaviorSpec* spec = model_->catalogue().find(member);
+    what = member + " " + format_quantity(state_.remaining(), spec ? spec->unit : "") +
+           " short";
+  }
+  const bool ahead =
+      where.unit == p.unit && where.member > p.member && where.member < p.end;
+  const std::size_t from = p.member + (begun ? 1 : 0);
+  std::string later = leave_unfinished(p, from, ahead ? where.member : p.end);
+  if (!later.empty()) what += (what.empty() ? "" : "; ") + later + " still to do";
   state_.warnings.push_back(std::string(to_string(actor)) + " step " +
                             format_step(step.behavior, step.amount) + " breaks " +
-                            chain(p.unit) + ": " + shortfall);
-  if (where.unit == p.unit && where.member > p.member) {
+                            chain(p.unit) + ": " + what);
+  if (ahead) {
     p.member = where.member;
     return;
   }
+  const bool counted = p.counted;
   UnitId done = p.unit;
   state_.in_progress.reset();
-  complete_unit(done);
+  if (!counted) complete_unit(done);
+}
+
+std::string Session::leave_unfinished(const UnitProgress& p, std::size_t from,
+                                      std::size_t to) {
+  if (from >= to) return {};
+  UnitProgress rest = p;
+  rest.member = from;
+  rest.end = to;
+  rest.counted = true;
+  std::vector<std::string> names(
+      model_->unit(p.unit).members.begin() + static_cast<std::ptrdiff_t>(from),
+      model_->unit(p.unit).members.begin() + static_cast<std::ptrdiff_t>(to));
+  state_.unfinished.push_back(std::move(rest));
+  return join(names, ", ");
 }
 
 // The start of a unit: one of the options, or (when the policy carries on) a
 // helper's step out of order. False when the session diverged instead.
 bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
+  // A later member without its start (generalize only) starts its behavior
+  // there: of a planned unit, as planned; the members before it are done
+  // once this occurrence is.
+  const bool stray = where.member != 0 && cursor_.carries_on();
   // Of several options of the unit (demonstrations that did it with
   // different amounts), a helper's step goes with one whose target it is;
   // else the last.
   auto exact = [&](const Option& o) {
-    return actor == Actor::helper && !o.targets.empty() &&
-           o.targets.front() == step.amount;
+    return actor == Actor::helper && o.targets.size() > where.member &&
+           o.targets[where.member] == step.amount;
   };
   const Option* match = nullptr;
   const Option* exact_match = nullptr;
   for (const auto& option : options_) {
-    if (option.unit != where.unit || where.member != 0) continue;
+    if (option.unit != where.unit || (where.member != 0 && !stray)) continue;
     match = &option;
     if (exact(option)) exact_match = &option;
   }
   if (exact_match != nullptr) match = exact_match;
   std::optional<Option> unplanned;
   std::string broken;
-  bool stray = where.member != 0 && cursor_.carries_on();
   if (match == nullptr && (where.member == 0 || stray)) {
     unplanned = cursor_.unplanned(where.unit, broken);
   }
@@ -188,16 +218,17 @@ bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
             model_->describe(state_.history) + ": expected " + expected_now());
     return false;
   }
+  start_unit(match != nullptr ? *match : *unplanned);
   if (stray) {
-    broken = chain(where.unit) + ": started at " + step.behavior +
-             (broken.empty() ? "" : "; " + broken);
+    std::string earlier = leave_unfinished(*state_.in_progress, 0, where.member);
+    broken = chain(where.unit) + ": started at " + step.behavior + "; " + earlier +
+             " still to do" + (broken.empty() ? "" : "; " + broken);
   }
-  if (unplanned) {
+  if (unplanned || stray) {
     state_.warnings.push_back(std::string(to_string(actor)) + " step " +
                               format_step(step.behavior, step.amount) + " breaks " +
                               broken);
   }
-  start_unit(match != nullptr ? *match : *unplanned);
   state_.in_progress->member = where.member;
   return true;
 }
@@ -209,6 +240,7 @@ void Session::start_unit(const Option& option) {
   if (progress.targets.empty())
     progress.targets.assign(model_->unit(option.unit).members.size(), Amount(1));
   progress.done.assign(progress.targets.size(), Amount{});
+  progress.end = progress.targets.size();
   state_.in_progress = std::move(progress);
 }
 
@@ -238,10 +270,16 @@ void Session::settle() {
                                 ": the remaining " + remaining.to_string() +
                                 " cannot be done with its allowed amounts");
     }
-    if (++p.member == p.targets.size()) {
+    if (++p.member == p.end) {
+      const bool counted = p.counted;
       UnitId done = p.unit;
       state_.in_progress.reset();
-      complete_unit(done);
+      if (!counted) complete_unit(done);
+      // What a helper left undone comes next, the latest first.
+      if (!state_.unfinished.empty()) {
+        state_.in_progress = std::move(state_.unfinished.back());
+        state_.unfinished.pop_back();
+      }
     }
   }
   update_outcome();
@@ -273,6 +311,7 @@ Session::Checkpoint::Checkpoint(const Session& session)
       steps_size_(session.state_.steps.size()),
       warnings_size_(session.state_.warnings.size()),
       in_progress_(session.state_.in_progress),
+      unfinished_(session.state_.unfinished),
       outcome_(session.state_.outcome),
       divergence_(session.state_.divergence),
       cursor_(session.cursor_),
@@ -293,6 +332,7 @@ void Session::restore(Checkpoint checkpoint) {
       s.warnings.begin() + static_cast<std::ptrdiff_t>(checkpoint.warnings_size_),
       s.warnings.end());
   s.in_progress = std::move(checkpoint.in_progress_);
+  s.unfinished = std::move(checkpoint.unfinished_);
   s.outcome = checkpoint.outcome_;
   s.divergence = std::move(checkpoint.divergence_);
   cursor_ = std::move(checkpoint.cursor_);

@@ -331,10 +331,21 @@ json session_state_json(const Model& model, const SessionState& state) {
                    {"targets", targets},
                    {"done", done}};
   }
+  // What helpers left undone of generalized behaviors, next first.
+  json unfinished = json::array();
+  for (auto p = state.unfinished.rbegin(); p != state.unfinished.rend(); ++p) {
+    const auto& members = model.unit(p->unit).members;
+    unfinished.push_back(
+        {{"unit", model.unit(p->unit).id},
+         {"members", std::vector<std::string>(
+                         members.begin() + static_cast<std::ptrdiff_t>(p->member),
+                         members.begin() + static_cast<std::ptrdiff_t>(p->end))}});
+  }
   json steps = json::array();
   for (const auto& step : state.steps) steps.push_back(step_json(step));
   json out = {{"history", history},
               {"in_progress", in_progress},
+              {"unfinished", unfinished},
               {"remaining", amount_json(state.remaining())},
               {"outcome", std::string(to_string(state.outcome))},
               {"steps", steps},

@@ -45,6 +45,12 @@ struct UnitProgress {
   std::size_t member = 0;       // the member being done
   std::vector<Amount> targets;  // per member
   std::vector<Amount> done;     // per member
+  // The members to do are [member, end): all of them, or (for the rest of a
+  // generalized behavior a helper interrupted) the ones it left undone.
+  std::size_t end = 0;
+  // Already in the history: the unit was completed for the policy when it
+  // was interrupted, and what remains of it is done later.
+  bool counted = false;
 };
 
 struct Divergence {
@@ -55,6 +61,10 @@ struct Divergence {
 struct SessionState {
   std::vector<UnitId> history;  // units completed
   std::optional<UnitProgress> in_progress;
+  // Generalize: what helpers' steps left undone of generalized behaviors
+  // (members not started), done after the step that interrupted them, the
+  // latest first; empty otherwise.
+  std::vector<UnitProgress> unfinished;
   std::vector<ExecutedStep> steps;
   Outcome outcome = Outcome::in_progress;
   std::optional<Divergence> divergence;
@@ -108,6 +118,7 @@ class Session {
     std::size_t steps_size_;
     std::size_t warnings_size_;
     std::optional<UnitProgress> in_progress_;
+    std::vector<UnitProgress> unfinished_;
     Outcome outcome_;
     std::optional<Divergence> divergence_;
     PolicyCursor cursor_;
@@ -127,6 +138,9 @@ class Session {
   [[nodiscard]] bool continues(const MemberRef& where) const;
   [[nodiscard]] std::string chain(UnitId unit) const;
   void interrupt(const Step& step, Actor actor, const MemberRef& where);
+  // Keeps members [from, to) of `p`'s unit to do later (none done of them);
+  // returns them in words ("W, R"), empty when there are none.
+  std::string leave_unfinished(const UnitProgress& p, std::size_t from, std::size_t to);
   bool start(const Step& step, Actor actor, const MemberRef& where);
   void start_unit(const Option& option);
   void apply(const Step& step);
