@@ -721,10 +721,32 @@ def plot_data(res):
 
 
 def write_output(path, text):
+    """Replaces `path` with `text` atomically and durably: a temporary file in
+    the same directory, flushed and synced, renamed over it; never half
+    written."""
+    path = Path(path)
+    tmp = None
     try:
-        Path(path).write_text(text, encoding="utf-8")
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+        tmp = None
+        dir_fd = os.open(path.parent or ".", os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
     except OSError as e:
         raise InputError(f"{path}: cannot write: {e.strerror or e}") from e
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
 
 
 def keys_as_strings(obj):

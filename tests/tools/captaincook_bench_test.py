@@ -7,6 +7,8 @@ Without PRECON_BINARY the tests that run precon are skipped. The baselines
 are pure Python and are checked against the README's figures on the full
 development half.
 """
+import contextlib
+import io
 import json
 import os
 import stat
@@ -83,6 +85,65 @@ class Baselines(unittest.TestCase):
         graph = {"nodes": ["START", "u", "END"], "edges": [["START", "u"], ["u", "END"]],
                  "members": {"u": ["s2", "s1"]}}
         self.assertEqual(cb.precon_graph_edges(graph, 3)[0], {(0, 2), (2, 1), (1, 3)})
+
+
+import captaincook_ceiling as ceiling  # noqa: E402
+
+
+class Ceiling(unittest.TestCase):
+    """scripts/captaincook_ceiling.py on a recipe whose answer is known."""
+
+    # Steps 1 -> 2 annotated; 3 free. The recordings keep 1 before 3 (a
+    # habit) and put 2 and 3 both ways.
+    RECIPE = {"recipe": "toy", "steps": {"0": "START", "1": "a", "2": "b", "3": "c", "4": "END"},
+              "edges": [[0, 1], [1, 2], [2, 4], [0, 3], [3, 4]],
+              "normal": [{"recording": "n1", "steps": [1, 3, 2]},
+                         {"recording": "n2", "steps": [1, 2, 3]}],
+              "errors": [{"recording": "e1", "steps": [2, 1, 3], "order_error": True,
+                          "missing_step": False, "other_errors": [], "flagged_steps": [2],
+                          "missing": []},
+                         {"recording": "e2", "steps": [3, 1, 2], "order_error": False,
+                          "missing_step": False, "other_errors": ["Technique Error"],
+                          "flagged_steps": [], "missing": []}]}
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        (Path(self.dir.name) / "toy.json").write_text(json.dumps(self.RECIPE))
+        self.recipes = cb.load_data(self.dir.name, short=False)
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def test_the_habit_is_counted_with_its_gap(self):
+        h = ceiling.habits(self.recipes, "all")
+        self.assertEqual(h["total"], {"required": 1, "habit": 1})
+        # Both orders come adjacent once: 1 3 in n1, 1 2 in n2.
+        self.assertEqual(h["by_gap"]["1 (adjacent)"], {"required": 1, "habit": 1})
+        self.assertEqual(h["by_gap"]["2"], {"required": 0, "habit": 0})
+        self.assertEqual(h["by_together"], {2: {"required": 1, "habit": 1}})
+
+    def test_without_the_habit_the_graph_is_the_annotated_one(self):
+        ab, oracle = ceiling.ceiling_graph(self.recipes, "all")
+        self.assertEqual(oracle, 100.0)
+        self.assertLess(ab, 100.0)
+
+    def test_without_the_habit_a_correct_order_is_no_alarm(self):
+        d = ceiling.ceiling_detection(self.recipes)
+        # e1 breaks 1 before 2: caught by both. Learned from the other one,
+        # each normal recording breaks "2 before 3" or "3 before 2", and e2
+        # (3 first; not an order mistake) breaks the habit 1 before 3:
+        # always before flags all three, the oracle none.
+        self.assertEqual((d["without_habits"]["tp"], d["without_habits"]["fp"]), (1, 0))
+        self.assertEqual((d["always_before"]["tp"], d["always_before"]["fp"]), (1, 3))
+
+    def test_the_report_is_written_whole(self):
+        out = Path(self.dir.name) / "out.md"
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed), contextlib.redirect_stderr(io.StringIO()):
+            self.assertEqual(ceiling.main(["--data", self.dir.name, "--markdown", str(out)]), 0)
+            self.assertEqual(ceiling.main(["--data", str(Path(self.dir.name) / "none")]), 2)
+        self.assertIn("| all | 2 | 1 | 50.0 |", out.read_text())
+        self.assertEqual(printed.getvalue(), out.read_text())
 
 
 class Converter(unittest.TestCase):

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""What the orders of a few recordings can tell: habits among the orders
+always kept, and the ceilings an oracle that knew them would reach.
+
+On the CaptainCook4D development half (bench/data/captaincook4d-dev), for the
+first k normal recordings of each recipe (k = 1, 3, 5, all):
+
+1. Habits. The candidate orders ("always before": x first in every recording
+   that has both, and they co-occur) that the annotated task graph does not
+   require (not in its transitive closure), in all and by the pair's smallest
+   gap (how many positions apart the two steps ever came) and by how many
+   recordings have both. When every group is mostly required, no rule that
+   decides an order from its own counts and gaps can drop the habits without
+   dropping more required orders.
+2. Ceilings. The task-graph F1 (the README's measurement) of the candidate
+   orders with the habits removed, and the mistake detection (the README's
+   protocol) of a checker whose constraints are those candidate orders
+   without the habits, plus "a step in every training recording is
+   required": what a learner reading only orders could reach at best.
+
+Usage:
+  /usr/bin/python3 scripts/captaincook_ceiling.py [--data DIR] [--short]
+      [--markdown OUT.md]
+
+Standard library only (the data and measurement functions come from
+scripts/captaincook_bench.py). Exit 0 on success, 2 for bad input (no data,
+a malformed recipe file) or a --markdown file it cannot write.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import captaincook_bench as cb  # noqa: E402
+
+KS = [1, 3, 5, "all"]
+GAP_GROUPS = [(1, 1, "1 (adjacent)"), (2, 2, "2"), (3, 4, "3-4"), (5, 7, "5-7"), (8, None, "8+")]
+
+
+def closure(edges):
+    """The transitive closure of a set of (a, b) edges."""
+    succ = {}
+    for a, b in edges:
+        succ.setdefault(a, set()).add(b)
+    out = set()
+    for a in list(succ):
+        stack, seen = list(succ[a]), set()
+        while stack:
+            u = stack.pop()
+            if u in seen:
+                continue
+            seen.add(u)
+            out.add((a, u))
+            stack.extend(succ.get(u, ()))
+    return out
+
+
+def candidate_pairs(recordings):
+    """{(x, y): (smallest gap, recordings with both)} of the always-before
+    orders of these recordings."""
+    _, rel = cb.always_before(recordings)
+    positions = [{s: i for i, s in enumerate(r)} for r in recordings]
+    out = {}
+    for x, y in rel:
+        gaps = [p[y] - p[x] for p in positions if x in p and y in p]
+        out[(x, y)] = (min(gaps), len(gaps))
+    return out
+
+
+def first(recipe, k):
+    recs = [r["steps"] for r in recipe["normal"]]
+    return recs if k == "all" else recs[:k]
+
+
+def habits(recipes, k):
+    """Counts of candidate orders, required and habits, in all and by group."""
+    total = {"required": 0, "habit": 0}
+    by_gap = {label: {"required": 0, "habit": 0} for _, _, label in GAP_GROUPS}
+    by_together = {}
+    for recipe in recipes:
+        truth = closure(recipe["edges"])
+        for pair, (gap, together) in candidate_pairs(first(recipe, k)).items():
+            kind = "required" if pair in truth else "habit"
+            total[kind] += 1
+            for lo, hi, label in GAP_GROUPS:
+                if gap >= lo and (hi is None or gap <= hi):
+                    by_gap[label][kind] += 1
+            by_together.setdefault(together, {"required": 0, "habit": 0})[kind] += 1
+    return {"total": total, "by_gap": by_gap, "by_together": dict(sorted(by_together.items()))}
+
+
+def ceiling_graph(recipes, k):
+    """Macro F1 of always-before, and of always-before without its habits."""
+    ab, oracle = [], []
+    for recipe in recipes:
+        recs = first(recipe, k)
+        end = recipe["end"]
+        ref = set(recipe["edges"])
+        seen, rel = cb.always_before(recs)
+        kept = rel & closure(recipe["edges"])
+        ab.append(cb.prf(cb.always_before_graph(recs, end), ref)["f1"])
+        oracle.append(cb.prf(cb.with_terminals(seen, cb.transitive_reduction(kept), end), ref)["f1"])
+    return cb.mean(ab), cb.mean(oracle)
+
+
+def flags(train, steps, keep):
+    """The README's checker over the candidate orders `keep` allows: a
+    required step (in every training recording) missing, or a kept order
+    broken."""
+    required = set.intersection(*(set(t) for t in train))
+    if required - set(steps):
+        return True
+    at = {s: i for i, s in enumerate(steps)}
+    return any(x in at and y in at and at[x] > at[y]
+               for x, y in cb.always_before(train)[1] if keep((x, y)))
+
+
+def ceiling_detection(recipes):
+    """(always before, without habits): detection metrics, pooled."""
+    rows = {"always_before": [], "without_habits": []}
+    for recipe in recipes:
+        truth = closure(recipe["edges"])
+        normal = [r["steps"] for r in recipe["normal"]]
+        items = [(normal[:i] + normal[i + 1:], r["steps"], False, True)
+                 for i, r in enumerate(recipe["normal"])]
+        items += [(normal, r["steps"], r["mistake"], False) for r in recipe["errors"]]
+        for train, steps, mistake, is_normal in items:
+            if not train:
+                continue
+            rows["always_before"].append((flags(train, steps, lambda p: True), mistake, is_normal))
+            rows["without_habits"].append((flags(train, steps, lambda p: p in truth), mistake,
+                                           is_normal))
+    return {name: cb.detection_metrics(r) for name, r in rows.items()}
+
+
+def pct(part, whole):
+    return f"{100.0 * part / whole:.1f}" if whole else "-"
+
+
+def report(recipes, ks):
+    lines = ["# Habits among the orders always kept, and the ceilings of reading orders", ""]
+    lines += ["Candidate orders (always before) that the annotated graph does not require:", "",
+              "| k | candidates | habits | % habits | graph F1: always before | without the habits |",
+              "|---|---|---|---|---|---|"]
+    for k in ks:
+        h = habits(recipes, k)["total"]
+        n = h["required"] + h["habit"]
+        ab, oracle = ceiling_graph(recipes, k)
+        lines.append(f"| {k} | {n} | {h['habit']} | {pct(h['habit'], n)} | {ab:.1f} | {oracle:.1f} |")
+    for k in [k for k in ks if k in (3, "all")]:
+        h = habits(recipes, k)
+        lines += ["", f"k = {k}, by the smallest gap between the two steps:", "",
+                  "| smallest gap | candidates | % required |", "|---|---|---|"]
+        for label, c in h["by_gap"].items():
+            n = c["required"] + c["habit"]
+            lines.append(f"| {label} | {n} | {pct(c['required'], n)} |")
+        lines += ["", f"k = {k}, by the recordings that have both:", "",
+                  "| recordings | candidates | % required |", "|---|---|---|"]
+        for together, c in h["by_together"].items():
+            n = c["required"] + c["habit"]
+            lines.append(f"| {together} | {n} | {pct(c['required'], n)} |")
+    d = ceiling_detection(recipes)
+    lines += ["", "Mistake detection (the README's protocol), pooled:", "",
+              "| checker | precision | recall | false alarms |", "|---|---|---|---|"]
+    for name, label in (("always_before", "always before, all-seen steps required"),
+                        ("without_habits", "the same without the habits (an oracle)")):
+        m = d[name]
+        lines.append(f"| {label} | {cb.fmt(m['precision']).strip()} | "
+                     f"{cb.fmt(m['recall']).strip()} | {cb.fmt(m['false_alarm_rate']).strip()} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--data", default=str(cb.DEFAULT_DATA))
+    ap.add_argument("--short", action="store_true", help="one recipe")
+    ap.add_argument("--markdown", help="also write the report here")
+    args = ap.parse_args(argv)
+    try:
+        recipes = cb.load_data(args.data, args.short)
+        text = report(recipes, KS)
+        sys.stdout.write(text)
+        if args.markdown:
+            cb.write_output(args.markdown, text)
+    except cb.BenchError as e:
+        print(f"captaincook_ceiling: {e}", file=sys.stderr)
+        return e.code
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
