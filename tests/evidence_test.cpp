@@ -33,6 +33,13 @@ std::shared_ptr<const Model> learn(const std::string& text) {
   return std::make_shared<const Model>(Model::learn(parse_task_text(text, "t.txt")));
 }
 
+// With a relevance threshold other than the thesis's 50%.
+std::shared_ptr<const Model> learn(const std::string& text, const Amount& threshold) {
+  Task task = parse_task_text(text, "t.txt");
+  task.threshold = threshold;
+  return std::make_shared<const Model>(Model::learn(std::move(task)));
+}
+
 bool contains(const std::vector<std::string>& lines, const std::string& part) {
   return std::any_of(lines.begin(), lines.end(), [&](const std::string& line) {
     return line.find(part) != std::string::npos;
@@ -268,6 +275,31 @@ TEST(Helpers, InGeneralizeModeALaterMemberSkipsAheadInItsBehavior) {
   EXPECT_EQ(g.outcome, Outcome::done);
   EXPECT_TRUE(contains(g.warnings, "breaks P → W → R: W still to do"));
   EXPECT_EQ(steps_text(g), "P(1) R(1) W(2) S(1)");
+}
+
+// A helper who does an optional step the plan leaves out (m, in 2 of 5
+// demonstrations) breaks nothing: no warning. (Before, the warning said it
+// broke "the rule that m is never done twice in a row".) Doing the other
+// option of a choice already made names the choice.
+TEST(Helpers, AnOptionalStepThePlanLeftOutBreaksNothing) {
+  auto model = learn(
+      "a(1) b(1) c(1)\na(1) m(1) b(1) c(1)\na(1) b(1) c(1)\n"
+      "a(1) m(1) b(1) c(1)\na(1) b(1) c(1)\n",
+      Amount(3, 10));
+  Constraints c = Constraints::learn(*model);
+  ASSERT_FALSE(instance_named(c, "m").planned);
+  SessionState g = execute(model, make_policy(Mode::generalize, model), 0,
+                           {parse_helper_event("1: m(1)")});
+  EXPECT_EQ(g.outcome, Outcome::done);
+  EXPECT_TRUE(g.warnings.empty()) << g.warnings.front();
+  EXPECT_EQ(steps_text(g), "a(1) m(1) b(1) c(1)");
+
+  auto choice = learn("a(1) l(1) c(1)\na(1) m(1) c(1)\na(1) l(1) c(1)\n", Amount(3, 10));
+  SessionState both = execute(choice, make_policy(Mode::generalize, choice), 0,
+                              {parse_helper_event("2: m(1)")});
+  EXPECT_TRUE(
+      contains(both.warnings, "l or m (l was done; each demonstration does one of them)"))
+      << (both.warnings.empty() ? "" : both.warnings.front());
 }
 
 // A helper who does a unit more times than any demonstration: the extra

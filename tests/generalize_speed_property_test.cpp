@@ -7,6 +7,8 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <set>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -262,7 +264,28 @@ class ReferenceCursor : public PolicyCursor::State {
                                                 std::string& broken) const override {
     broken = broken_by(*model_, *c_, history_, unit);
     auto progress = reference_progress_of(*model_, *c_, history_);
-    if (broken.empty()) {
+    auto next = c_->instance_of(unit, progress.occurrences.at(unit) + 1);
+    // The instances the history did (progress.done also holds the needless).
+    std::set<InstanceId> did;
+    std::map<UnitId, std::size_t> times;
+    for (UnitId u : history_) {
+      if (auto id = c_->instance_of(u, ++times[u])) did.insert(*id);
+    }
+    auto choice = next ? c_->instance(*next).choice : std::nullopt;
+    auto made = [&](InstanceId o) { return o != *next && did.count(o) != 0; };
+    bool chosen = choice && std::any_of(c_->choices()[*choice].options.begin(),
+                                        c_->choices()[*choice].options.end(), made);
+    if (next && (!c_->instance(*next).planned || chosen)) {
+      // Not planned: nothing more is broken, unless a choice was made.
+      for (InstanceId o :
+           chosen ? c_->choices()[*choice].options : std::vector<InstanceId>{}) {
+        if (!made(o)) continue;
+        broken += (broken.empty() ? "" : "; ") + c_->describe(c_->choices()[*choice]) +
+                  " (" + c_->instance(o).id +
+                  " was done; each demonstration does one of them)";
+        break;
+      }
+    } else if (broken.empty()) {
       std::string ahead;
       for (const auto& f : reference_live_fixed(*c_, progress)) {
         ahead += (ahead.empty() ? "" : "; ") + c_->instance(f.instance).id + " always " +

@@ -549,8 +549,8 @@ class Checker::Generalize {
   std::vector<std::optional<std::size_t>> fixed_of_;  // per instance: its position
   std::vector<std::vector<std::size_t>> fixed_at_;    // per position: fixed_positions()
   std::vector<const Unit*> units_;                    // model_.unit(u), without a call
-  std::vector<std::size_t>
-      member_at_;  // per unit: where its members start in member_done_
+  // Per unit: where its members start in member_done_.
+  std::vector<std::size_t> member_at_;
   std::vector<std::vector<const std::string*>> measures_;  // per unit, member: its unit
   std::vector<std::vector<std::string>> usual_;  // per instance, member: ", usually 2"
 

@@ -482,7 +482,14 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
                                                 std::string& broken) const override {
     broken = broken_after(*model_, *c_, progress_, unit);
-    if (broken.empty()) {
+    std::size_t k = progress_.occurrences.at(unit) + 1;
+    auto id = c_->instance_of(unit, k);
+    if (id && progress_.skipped[*id]) {
+      // Left out of the plan: an optional step most demonstrations do
+      // without (that breaks nothing), or an option of a choice already made.
+      std::string choice = choice_made(*id);
+      if (!choice.empty()) broken += (broken.empty() ? "" : "; ") + choice;
+    } else if (broken.empty()) {
       // Allowed on its own, yet it leaves a learned rule unreachable.
       std::vector<std::string> ahead;
       for (const auto& f : live_fixed(*c_, progress_)) {
@@ -492,8 +499,6 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
                                    " is never done twice in a row"
                              : "what can still be reached of: " + join(ahead, "; ");
     }
-    std::size_t k = progress_.occurrences.at(unit) + 1;
-    auto id = c_->instance_of(unit, k);
     if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
     if (id) targets = c_->instance(*id).totals;
@@ -501,6 +506,20 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   }
 
  private:
+  // "L or M (L was done; ...)" when `i` is an option of a choice another
+  // option of which was done; empty otherwise.
+  [[nodiscard]] std::string choice_made(InstanceId i) const {
+    auto choice = c_->instance(i).choice;
+    if (!choice) return {};
+    for (InstanceId o : c_->choices()[*choice].options) {
+      if (o != i && progress_.done[o]) {
+        return c_->describe(c_->choices()[*choice]) + " (" + c_->instance(o).id +
+               " was done; each demonstration does one of them)";
+      }
+    }
+    return {};
+  }
+
   // Done, or not needed: a demonstration no longer waits for it.
   [[nodiscard]] bool settled(InstanceId i) const {
     return progress_.done[i] || progress_.skipped[i];

@@ -224,7 +224,9 @@ bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
     broken = chain(where.unit) + ": started at " + step.behavior + "; " + earlier +
              " still to do" + (broken.empty() ? "" : "; " + broken);
   }
-  if (unplanned || stray) {
+  // An unplanned step that breaks nothing (an optional step the plan left
+  // out) is no warning.
+  if ((unplanned || stray) && !broken.empty()) {
     state_.warnings.push_back(std::string(to_string(actor)) + " step " +
                               format_step(step.behavior, step.amount) + " breaks " +
                               broken);

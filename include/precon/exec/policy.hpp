@@ -63,8 +63,10 @@ class PolicyCursor {
   [[nodiscard]] bool complete() const { return state_->complete(); }
   // A unit that a helper started although it is not among options(). A
   // policy that can carry on returns the option to start it with and sets
-  // `broken` to the rule the step broke (the session warns); nullopt makes
-  // the session diverge. Imitate never carries on: no demonstration did this.
+  // `broken` to the rule the step broke (the session warns), or leaves it
+  // empty when the step breaks nothing (an optional step the plan left out);
+  // nullopt makes the session diverge. Imitate never carries on: no demonstration did
+  // this.
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit, std::string& broken) const {
     return state_->unplanned(unit, broken);
   }
