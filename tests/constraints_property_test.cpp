@@ -278,6 +278,19 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
   RC_ASSERT(r.complete);
 }
 
+// The helper does `behavior` once, in its first allowed amount.
+void helper_does(Session& session, const std::string& behavior) {
+  session.record(Step{behavior, session.model().allowed_amounts(behavior).front(), {}},
+                 Actor::helper);
+}
+
+// The robot does the step the session proposes.
+void robot_does(Session& session) {
+  auto next = session.next();
+  RC_ASSERT(next.has_value());
+  session.record(next->step, Actor::robot);
+}
+
 RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBreak, ()) {
   auto model = learn(*test::random_demonstrations());
   auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
@@ -310,13 +323,9 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
         }
         excused.insert("fixed");
       }
-      const std::string& behavior = model->unit(u).members.front();
-      session.record(Step{behavior, model->allowed_amounts(behavior).front(), {}},
-                     Actor::helper);
+      helper_does(session, model->unit(u).members.front());
     } else {
-      auto next = session.next();
-      RC_ASSERT(next.has_value());
-      session.record(next->step, Actor::robot);
+      robot_does(session);
     }
   }
   RC_ASSERT(session.outcome() == Outcome::done);
@@ -339,13 +348,9 @@ RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone
   }
   for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 300; ++guard) {
     if (*rc::gen::inRange(0, 4) == 0) {
-      const std::string& behavior = *rc::gen::elementOf(behaviors);
-      session.record(Step{behavior, model->allowed_amounts(behavior).front(), {}},
-                     Actor::helper);
+      helper_does(session, *rc::gen::elementOf(behaviors));
     } else {
-      auto next = session.next();
-      RC_ASSERT(next.has_value());
-      session.record(next->step, Actor::robot);
+      robot_does(session);
     }
   }
   RC_ASSERT(session.outcome() == Outcome::done);
