@@ -494,13 +494,13 @@ def annotated_flag(preds, required, steps):
     return bool(required - done)
 
 
-def always_before_flag(train, steps):
-    """Flag a pair done against "always before", or a step seen in every
-    training recording missing."""
+def always_before_flag(train, steps, keep=lambda pair: True):
+    """Flag a pair done against "always before" (of the pairs `keep` keeps),
+    or a step seen in every training recording missing."""
     _, rel = always_before(train)
     required = set(train[0]).intersection(*train[1:]) if train else set()
     pos = {s: i for i, s in enumerate(steps)}
-    if any(x in pos and y in pos and pos[y] < pos[x] for x, y in rel):
+    if any(x in pos and y in pos and pos[y] < pos[x] for x, y in rel if keep((x, y))):
         return True
     return bool(required - set(pos))
 

@@ -13,10 +13,10 @@ first k normal recordings of each recipe (k = 1, 3, 5, all):
    decides an order from its own counts and gaps can drop the habits without
    dropping more required orders.
 2. Ceilings. The task-graph F1 (the README's measurement) of the candidate
-   orders with the habits removed, and the mistake detection (the README's
-   protocol) of a checker whose constraints are those candidate orders
-   without the habits, plus "a step in every training recording is
-   required": what a learner reading only orders could reach at best.
+   orders with the habits removed, and the mistake detection of the README's
+   always-before checker (a step in every training recording required) with
+   the habits removed from its orders: what a learner reading only orders
+   could reach at best.
 
 Usage:
   /usr/bin/python3 scripts/captaincook_ceiling.py [--data DIR] [--short]
@@ -104,33 +104,20 @@ def ceiling_graph(recipes, k):
     return cb.mean(ab), cb.mean(oracle)
 
 
-def flags(train, steps, keep):
-    """The README's checker over the candidate orders `keep` allows: a
-    required step (in every training recording) missing, or a kept order
-    broken."""
-    required = set.intersection(*(set(t) for t in train))
-    if required - set(steps):
-        return True
-    at = {s: i for i, s in enumerate(steps)}
-    return any(x in at and y in at and at[x] > at[y]
-               for x, y in cb.always_before(train)[1] if keep((x, y)))
-
-
 def ceiling_detection(recipes):
-    """(always before, without habits): detection metrics, pooled."""
+    """(always before, without habits): detection metrics, pooled, by the
+    README's protocol (cb.check_items) and checker (cb.always_before_flag)."""
     rows = {"always_before": [], "without_habits": []}
     for recipe in recipes:
         truth = closure(recipe["edges"])
-        normal = [r["steps"] for r in recipe["normal"]]
-        items = [(normal[:i] + normal[i + 1:], r["steps"], False, True)
-                 for i, r in enumerate(recipe["normal"])]
-        items += [(normal, r["steps"], r["mistake"], False) for r in recipe["errors"]]
-        for train, steps, mistake, is_normal in items:
-            if not train:
-                continue
-            rows["always_before"].append((flags(train, steps, lambda p: True), mistake, is_normal))
-            rows["without_habits"].append((flags(train, steps, lambda p: p in truth), mistake,
-                                           is_normal))
+        for train, r, is_normal in cb.check_items(recipe):
+            train = [t["steps"] for t in train]
+            mistake = r.get("mistake", False)
+            rows["always_before"].append((cb.always_before_flag(train, r["steps"]), mistake,
+                                          is_normal))
+            rows["without_habits"].append(
+                (cb.always_before_flag(train, r["steps"], lambda p: p in truth), mistake,
+                 is_normal))
     return {name: cb.detection_metrics(r) for name, r in rows.items()}
 
 
@@ -143,13 +130,14 @@ def report(recipes, ks):
     lines += ["Candidate orders (always before) that the annotated graph does not require:", "",
               "| k | candidates | habits | % habits | graph F1: always before | without the habits |",
               "|---|---|---|---|---|---|"]
+    counted = {k: habits(recipes, k) for k in ks}
     for k in ks:
-        h = habits(recipes, k)["total"]
+        h = counted[k]["total"]
         n = h["required"] + h["habit"]
         ab, oracle = ceiling_graph(recipes, k)
         lines.append(f"| {k} | {n} | {h['habit']} | {pct(h['habit'], n)} | {ab:.1f} | {oracle:.1f} |")
     for k in [k for k in ks if k in (3, "all")]:
-        h = habits(recipes, k)
+        h = counted[k]
         lines += ["", f"k = {k}, by the smallest gap between the two steps:", "",
                   "| smallest gap | candidates | % required |", "|---|---|---|"]
         for label, c in h["by_gap"].items():

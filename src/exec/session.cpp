@@ -179,11 +179,11 @@ std::string Session::leave_unfinished(const UnitProgress& p, std::size_t from,
   rest.member = from;
   rest.end = to;
   rest.counted = true;
-  std::vector<std::string> names(
-      model_->unit(p.unit).members.begin() + static_cast<std::ptrdiff_t>(from),
-      model_->unit(p.unit).members.begin() + static_cast<std::ptrdiff_t>(to));
   state_.unfinished.push_back(std::move(rest));
-  return join(names, ", ");
+  std::string names;
+  for (std::size_t m = from; m < to; ++m)
+    names += (names.empty() ? "" : ", ") + model_->unit(p.unit).members[m];
+  return names;
 }
 
 // The start of a unit: one of the options, or (when the policy carries on) a
