@@ -17,6 +17,12 @@ first k normal recordings of each recipe (k = 1, 3, 5, all):
    always-before checker (a step in every training recording required) with
    the habits removed from its orders: what a learner reading only orders
    could reach at best.
+3. A rule of the kind, picked with the truth in hand. The candidates put in
+   cells by three things a learner sees (the smallest gap, how much the gap
+   varies, how much the two steps' positions vary), and every cell where
+   habits outnumber required orders dropped: of the rules that decide an
+   order by its cell, the one with the fewest wrong orders. How many of each
+   it drops, and the graph F1 left.
 
 Usage:
   /usr/bin/python3 scripts/captaincook_ceiling.py [--data DIR] [--short]
@@ -66,6 +72,50 @@ def candidate_pairs(recordings):
         gaps = [p[y] - p[x] for p in positions if x in p and y in p]
         out[(x, y)] = (min(gaps), len(gaps))
     return out
+
+
+def order_features(positions, x, y):
+    """(smallest gap, how much the gap varies, how much the positions of x and
+    y vary) over the recordings that have x (y, both)."""
+    gaps = [p[y] - p[x] for p in positions if x in p and y in p]
+
+    def spread(s):
+        at = [p[s] for p in positions if s in p]
+        return max(at) - min(at)
+
+    return min(gaps), max(gaps) - min(gaps), max(spread(x), spread(y))
+
+
+def feature_cell(features):
+    """The cell of an order: each feature capped, so that cells stay filled."""
+    gap, gap_varies, positions_vary = features
+    return min(gap, 4), min(gap_varies, 4), min(positions_vary, 6)
+
+
+def habit_majority_rule(recipes, k):
+    """Drop the candidates of every cell where habits outnumber required
+    orders (cells chosen with the annotated graphs in hand): (habits dropped,
+    required dropped, macro graph F1 left)."""
+    cells, per_recipe = {}, []
+    for recipe in recipes:
+        recs = first(recipe, k)
+        positions = [{s: i for i, s in enumerate(r)} for r in recs]
+        truth = closure(recipe["edges"])
+        seen, rel = cb.always_before(recs)
+        cell_of = {pair: feature_cell(order_features(positions, *pair)) for pair in rel}
+        for pair, c in cell_of.items():
+            cells.setdefault(c, {"required": 0, "habit": 0})[
+                "required" if pair in truth else "habit"] += 1
+        per_recipe.append((recipe, seen, cell_of, truth))
+    dropped = {c for c, n in cells.items() if n["habit"] > n["required"]}
+    habits = sum(cells[c]["habit"] for c in dropped)
+    required = sum(cells[c]["required"] for c in dropped)
+    f1 = []
+    for recipe, seen, cell_of, _ in per_recipe:
+        kept = {pair for pair, c in cell_of.items() if c not in dropped}
+        f1.append(cb.prf(cb.with_terminals(seen, cb.transitive_reduction(kept), recipe["end"]),
+                         set(recipe["edges"]))["f1"])
+    return habits, required, cb.mean(f1)
 
 
 def first(recipe, k):
@@ -148,6 +198,15 @@ def report(recipes, ks):
         for together, c in h["by_together"].items():
             n = c["required"] + c["habit"]
             lines.append(f"| {together} | {n} | {pct(c['required'], n)} |")
+    lines += ["", "The best rule reading the smallest gap, how much it varies and how much the",
+              "steps' positions vary (drop every cell where habits are the majority, chosen",
+              "with the annotated graphs in hand):", "",
+              "| k | habits dropped | required dropped | graph F1: always before | with the rule |",
+              "|---|---|---|---|---|"]
+    for k in ks:
+        habits_dropped, required_dropped, f1 = habit_majority_rule(recipes, k)
+        lines.append(f"| {k} | {habits_dropped} | {required_dropped} | "
+                     f"{ceiling_graph(recipes, k)[0]:.1f} | {f1:.1f} |")
     d = ceiling_detection(recipes)
     lines += ["", "Mistake detection (the README's protocol), pooled:", "",
               "| checker | precision | recall | false alarms |", "|---|---|---|---|"]

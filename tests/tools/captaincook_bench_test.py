@@ -136,6 +136,28 @@ class Ceiling(unittest.TestCase):
         self.assertEqual((d["without_habits"]["tp"], d["without_habits"]["fp"]), (1, 0))
         self.assertEqual((d["always_before"]["tp"], d["always_before"]["fp"]), (1, 3))
 
+    def test_a_cell_without_a_majority_of_habits_is_kept(self):
+        # 1 before 2 and the habit 1 before 3 share their cell (smallest gap
+        # 1, varying by 1, positions by 1): a tie, so nothing is dropped.
+        ab, _ = ceiling.ceiling_graph(self.recipes, "all")
+        self.assertEqual(ceiling.habit_majority_rule(self.recipes, "all"), (0, 0, ab))
+
+    def test_the_habits_alone_in_their_cells_are_dropped(self):
+        # 1 -> 2 annotated and always adjacent; 3 and 4 free. The recordings
+        # keep 1, 2 and 3 before 4, three habits, each in a cell of its own
+        # (gaps 2-3, 1-2 and 1-3): dropped, and the graph is the annotated one.
+        recipe = {"recipe": "toy2",
+                  "steps": {"0": "START", "1": "a", "2": "b", "3": "c", "4": "d", "5": "END"},
+                  "edges": [[0, 1], [1, 2], [2, 5], [0, 3], [3, 5], [0, 4], [4, 5]],
+                  "normal": [{"recording": "n1", "steps": [1, 2, 3, 4]},
+                             {"recording": "n2", "steps": [3, 1, 2, 4]}],
+                  "errors": []}
+        (Path(self.dir.name) / "toy.json").write_text(json.dumps(recipe))
+        recipes = cb.load_data(self.dir.name, short=False)
+        self.assertEqual(ceiling.habits(recipes, "all")["total"], {"required": 1, "habit": 3})
+        self.assertEqual(ceiling.habit_majority_rule(recipes, "all"), (3, 0, 100.0))
+        self.assertLess(ceiling.ceiling_graph(recipes, "all")[0], 100.0)
+
     def test_the_report_is_written_whole(self):
         out = Path(self.dir.name) / "out.md"
         printed = io.StringIO()
