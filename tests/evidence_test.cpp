@@ -302,6 +302,38 @@ TEST(Helpers, AnOptionalStepThePlanLeftOutBreaksNothing) {
       << (both.warnings.empty() ? "" : both.warnings.front());
 }
 
+// A helper's step after the task is done: generalize carries on as past any
+// step out of order, imitate diverges. (Before, both diverged: "comes after
+// the task was complete".) A step that starts a generalized behavior again
+// makes its other members more to do.
+TEST(Helpers, AStepAfterTheEndIsAWarningInGeneralizeAndDivergesInImitate) {
+  auto model = learn("a(1) b(1) c(1)\na(1) c(1) b(1)\na(1) b(1) c(1)\n");
+  SessionState g = execute(model, make_policy(Mode::generalize, model), 0,
+                           {parse_helper_event("3: c(1)")});
+  EXPECT_EQ(g.outcome, Outcome::done);
+  EXPECT_EQ(steps_text(g), "a(1) b(1) c(1) c(1)");
+  EXPECT_TRUE(contains(g.warnings, "helper step c(1) breaks c done at most once"))
+      << (g.warnings.empty() ? "" : g.warnings.front());
+  SessionState i = execute(model, make_policy(Mode::imitate, model), 0,
+                           {parse_helper_event("3: c(1)")});
+  EXPECT_EQ(i.outcome, Outcome::diverged);
+
+  auto unit = learn("p(1) w(1) r(1)\np(1) w(1) r(1)\n");
+  ASSERT_TRUE(unit->unit_by_id("p+w+r"));
+  Session session(unit, make_policy(Mode::generalize, unit), 0);
+  for (int k = 0; k < 3; ++k) session.record(session.next()->step, Actor::robot);
+  ASSERT_EQ(session.outcome(), Outcome::done);
+  EXPECT_EQ(session.record(Step{"w", Amount(1), {}}, Actor::helper),
+            Outcome::in_progress);
+  std::string rest;
+  while (auto proposal = session.next()) {
+    rest += proposal->step.behavior;
+    session.record(proposal->step, Actor::robot);
+  }
+  EXPECT_EQ(rest, "rp");
+  EXPECT_EQ(session.outcome(), Outcome::done);
+}
+
 // A helper who does a unit more times than any demonstration: the extra
 // occurrence takes the amounts of the unit's last instance (b#2: 1), not of
 // its first (b#1: 3), so each b(1) is a whole occurrence. (The planner's

@@ -106,7 +106,10 @@ Outcome Session::record(const Step& step, Actor actor) {
                               step.behavior + " " + why + "; ignored for matching");
     return state_.outcome;
   }
-  if (state_.outcome != Outcome::in_progress) {
+  // Generalize carries on past a step after the end as past any step out of
+  // order (a warning names what it breaks); imitate has no demonstration
+  // that goes on.
+  if (state_.outcome != Outcome::in_progress && !cursor_.carries_on()) {
     diverge(format_step(step.behavior, step.amount) +
             " comes after the task was complete");
     return state_.outcome;
@@ -295,8 +298,10 @@ void Session::complete_unit(UnitId unit) {
 }
 
 void Session::update_outcome() {
-  if (state_.outcome == Outcome::diverged || state_.in_progress) return;
-  if (!options_.empty()) {
+  if (state_.outcome == Outcome::diverged) return;
+  // A unit in progress is more to do, also when a step after the end (a
+  // helper's, in generalize) started it.
+  if (state_.in_progress || !options_.empty()) {
     state_.outcome = Outcome::in_progress;
   } else {
     state_.outcome = cursor_.complete() ? Outcome::done : Outcome::stuck;
