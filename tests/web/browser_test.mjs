@@ -422,6 +422,23 @@ async function generalizeMistake(context) {
     for (const w of view.state.warnings) check(warnings.some((x) => x.includes(w)), `the page shows the warning "${w}"`);
     eq((await timeline(page)).map((x) => x.actor), ['helper'], 'the helper step is in the timeline');
     await page.screenshot({ path: path.join(args.artifacts, 'sim-6-generalize-mistake.png'), fullPage: true });
+    // The robot finishes; a helper's step after the end is still taken, with
+    // its warning (generalize carries on), and the task stays done.
+    let done = 1;
+    while ((await viewOf(server, sid)).state.outcome === 'in_progress' && done < 40) {
+      await recordThroughPage(page, 'robot', '', false);
+      await waitSteps(page, ++done, `robot step ${done}`);
+    }
+    eq(await page.evaluate(() => document.body.dataset.outcome), 'done', 'the robot finishes after the helper');
+    check(!(await page.isDisabled('#btn-other')), 'a helper step can be recorded after the end in generalize mode');
+    await recordThroughPage(page, 'helper-other', 'V(1)', false);
+    await waitSteps(page, done + 1, 'after V(1) at the end');
+    const after = await viewOf(server, sid);
+    eq(after.state.outcome, 'done', 'V(1) after the end leaves the task done');
+    const last = after.state.warnings[after.state.warnings.length - 1] || '';
+    check(/^helper step V\(1\) breaks /.test(last), `the API warns about V(1) after the end (${last})`);
+    const shown = await page.$$eval('#check li.warning', (l) => l.map((x) => x.textContent));
+    check(shown.some((x) => x.includes(last)), `the page shows the warning "${last}"`);
     await page.close();
   } finally {
     await server.stop();
