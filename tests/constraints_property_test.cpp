@@ -332,6 +332,71 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
   assert_obeys(*model, c, session.state().history, excused);
 }
 
+// The warnings a helper's step gets when it breaks no learned order, count
+// or choice name their real cause: "U is never done twice in a row" alone
+// only for a unit started right after itself; "what is left cannot keep its
+// occurrences apart" only when the plan after the step must put a unit after
+// itself and the plan before it need not; "out of reach after it" only when
+// the plan after it gives up a fixed position. (Before, a step that left two
+// occurrences of another unit with nothing between them was said to break
+// "the rule that" the step's own unit "is never done twice in a row".)
+RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
+  auto model = learn(*test::random_demonstrations());
+  auto policy = std::make_shared<GeneralizePolicy>(model);
+  const Constraints& c = policy->constraints();
+  Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 200; ++guard) {
+    const std::vector<UnitId> history = session.state().history;
+    // The steps that are not offered and break no order, count or choice of
+    // their own: the ones whose warning says what else they cost.
+    std::vector<UnitId> costly;
+    if (!session.state().in_progress) {
+      const PlanStep plan = plan_next(*model, c, history);
+      Progress p = progress_of(*model, c, history);
+      for (UnitId u = 0; u < model->units().size(); ++u) {
+        auto next = c.instance_of(u, p.occurrences[u] + 1);
+        const bool offered = next && std::find(plan.allowed.begin(), plan.allowed.end(),
+                                               *next) != plan.allowed.end();
+        if (next && !p.skipped[*next] && !offered &&
+            broken_by(*model, c, history, u).empty())
+          costly.push_back(u);
+      }
+    }
+    if (costly.empty() || *rc::gen::inRange(0, 2) != 0) {
+      robot_does(session);
+      continue;
+    }
+    UnitId u = *rc::gen::elementOf(costly);
+    std::vector<UnitId> then = history;
+    then.push_back(u);
+    const PlanStep before = plan_next(*model, c, history);
+    const PlanStep after = plan_next(*model, c, then);
+    const std::size_t seen = session.state().warnings.size();
+    helper_does(session, model->unit(u).members.front());
+    const auto& warnings = session.state().warnings;
+    RC_ASSERT(warnings.size() == seen + 1);
+    const std::string itself =
+        "breaks the rule that " + model->unit(u).id + " is never done twice in a row";
+    for (std::size_t w = seen; w < warnings.size(); ++w) {
+      const std::string& text = warnings[w];
+      const auto at = text.find(itself);
+      if (at != std::string::npos && text.compare(at + itself.size(), 2, " (") != 0) {
+        RC_TAG("after itself");
+        RC_ASSERT(!history.empty() && history.back() == u);
+      }
+      if (text.find("(what is left cannot keep its occurrences apart)") !=
+          std::string::npos) {
+        RC_TAG("leaves a unit after itself");
+        RC_ASSERT(after.relaxed_adjacency && !before.relaxed_adjacency);
+      }
+      if (text.find("(out of reach after it)") != std::string::npos) {
+        RC_TAG("a fixed position out of reach");
+        RC_ASSERT(after.relaxed_fixed > 0);
+      }
+    }
+  }
+}
+
 // Helpers who interrupt generalized behaviors anywhere (a step of another
 // unit, a later member, a member of a unit not yet started): the robot
 // carries on and still does every member the helpers left undone, so what it

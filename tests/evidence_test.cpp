@@ -302,6 +302,24 @@ TEST(Helpers, AnOptionalStepThePlanLeftOutBreaksNothing) {
       << (both.warnings.empty() ? "" : both.warnings.front());
 }
 
+// A helper's step that breaks no order of its own but leaves two occurrences
+// of another unit with nothing left to put between them names that unit.
+// (Before: "breaks the rule that b2 is never done twice in a row", of the
+// helper's b2, done once.)
+TEST(Helpers, AStepThatLeavesAnotherUnitToFollowItselfNamesThatUnit) {
+  auto model = learn(
+      "b1(1) b1(1) b1(1)\nb2(1) b0(1) b0(1) b1(1) b0(1)\nb1(1) b1(1) b2(1)\n"
+      "b1(1) b0(1) b0(1) b0(1)\nb2(1) b0(1) b0(1) b1(1) b0(1)\n");
+  SessionState g = execute(model, make_policy(Mode::generalize, model), 0,
+                           {parse_helper_event("1: b2(1)")});
+  ASSERT_EQ(steps_text(g).substr(0, 11), "b1(1) b2(1)");
+  ASSERT_EQ(g.warnings.size(), 1u);
+  EXPECT_EQ(
+      g.warnings.front(),
+      "helper step b2(1) breaks the rule that b0 is never done twice in a row (what "
+      "is left cannot keep its occurrences apart)");
+}
+
 // A helper's step after the task is done: generalize carries on as past any
 // step out of order, imitate diverges. (Before, both diverged: "comes after
 // the task was complete".) A step that starts a generalized behavior again

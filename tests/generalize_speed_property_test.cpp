@@ -286,14 +286,7 @@ class ReferenceCursor : public PolicyCursor::State {
         break;
       }
     } else if (broken.empty()) {
-      std::string ahead;
-      for (const auto& f : reference_live_fixed(*c_, progress)) {
-        ahead += (ahead.empty() ? "" : "; ") + c_->instance(f.instance).id + " always " +
-                 ordinal(f.position);
-      }
-      broken = ahead.empty() ? "the rule that " + model_->unit(unit).id +
-                                   " is never done twice in a row"
-                             : "what can still be reached of: " + ahead;
+      broken = unreachable_by(*model_, *c_, history_, unit);
     }
     std::size_t k = progress.occurrences.at(unit) + 1;
     auto id = c_->instance_of(unit, k);

@@ -430,6 +430,77 @@ std::string broken_by(const Model& model, const Constraints& c,
   return broken_after(model, c, progress_of(model, c, history), unit);
 }
 
+namespace {
+
+// The fixed positions a plan from `progress` gives up: the latest
+// `plan.relaxed_fixed` of those still ahead.
+std::vector<InstanceId> given_up(const Constraints& c, const Progress& progress,
+                                 const PlanStep& plan) {
+  std::vector<FixedPosition> fixed = live_fixed(c, progress);
+  std::vector<InstanceId> out;
+  for (std::size_t k = fixed.size() - plan.relaxed_fixed; k < fixed.size(); ++k)
+    out.push_back(fixed[k].instance);
+  return out;
+}
+
+// The units whose occurrences still to do outnumber what is left to keep them
+// apart (each needs another unit between two of its occurrences, and before
+// the first when it was the last done).
+std::vector<UnitId> crowded_units(const Model& model, const Constraints& c,
+                                  const Progress& progress) {
+  std::vector<std::size_t> left(model.units().size(), 0);
+  std::size_t all = 0;
+  for (InstanceId i = 0; i < c.instances().size(); ++i) {
+    if (progress.done[i] || progress.skipped[i]) continue;
+    ++left[c.instance(i).unit];
+    ++all;
+  }
+  std::vector<UnitId> out;
+  for (UnitId u = 0; u < left.size(); ++u) {
+    const std::size_t gaps = left[u] - (progress.last == u ? 0 : 1);
+    if (left[u] > 0 && gaps > all - left[u]) out.push_back(u);
+  }
+  return out;
+}
+
+// unreachable_by for a history whose progress this is.
+std::string unreachable_after(const Model& model, const Constraints& c,
+                              const Progress& progress, UnitId unit) {
+  auto twice = [&](const std::string& who) {
+    return "the rule that " + who + " is never done twice in a row";
+  };
+  if (progress.last == unit) return twice(model.unit(unit).id);
+  Progress after = progress;
+  advance_progress(after, model, c, unit);
+  if (after.complete()) return {};
+  // Only what the step costs: what the plan had given up already is not its
+  // doing.
+  const PlanStep now = plan_from(c, progress);
+  const PlanStep then = plan_from(c, after);
+  std::vector<std::string> reasons;
+  const std::vector<InstanceId> lost = given_up(c, progress, now);
+  for (InstanceId i : given_up(c, after, then)) {
+    if (std::find(lost.begin(), lost.end(), i) != lost.end()) continue;
+    reasons.push_back(c.instance(i).id + " always " + ordinal(*c.fixed_position(i)) +
+                      " (out of reach after it)");
+  }
+  if (then.relaxed_adjacency && !now.relaxed_adjacency) {
+    std::vector<std::string> names;
+    for (UnitId u : crowded_units(model, c, after)) names.push_back(model.unit(u).id);
+    reasons.push_back((names.empty() ? "the rule that no step is done twice in a row"
+                                     : twice(join(names, ", "))) +
+                      " (what is left cannot keep its occurrences apart)");
+  }
+  return join(reasons, "; ");
+}
+
+}  // namespace
+
+std::string unreachable_by(const Model& model, const Constraints& c,
+                           const std::vector<UnitId>& history, UnitId unit) {
+  return unreachable_after(model, c, progress_of(model, c, history), unit);
+}
+
 // Where one execution stands against the constraint model. Besides the
 // progress it keeps, per demonstration, the index of its first instance not
 // done, and per instance the demonstrations whose first instance not done it
@@ -491,13 +562,7 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
       if (!choice.empty()) broken += (broken.empty() ? "" : "; ") + choice;
     } else if (broken.empty()) {
       // Allowed on its own, yet it leaves a learned rule unreachable.
-      std::vector<std::string> ahead;
-      for (const auto& f : live_fixed(*c_, progress_)) {
-        ahead.push_back(c_->instance(f.instance).id + " always " + ordinal(f.position));
-      }
-      broken = ahead.empty() ? "the rule that " + model_->unit(unit).id +
-                                   " is never done twice in a row"
-                             : "what can still be reached of: " + join(ahead, "; ");
+      broken = unreachable_after(*model_, *c_, progress_, unit);
     }
     if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;

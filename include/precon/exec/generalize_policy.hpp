@@ -58,6 +58,15 @@ struct PlanStep {
 [[nodiscard]] std::string broken_by(const Model& model, const Constraints& constraints,
                                     const std::vector<UnitId>& history, UnitId unit);
 
+// Why a step of `unit` after `history` that breaks no rule of its own
+// (broken_by is empty) is not allowed: the rules the rest can then no longer
+// keep, in words ("the rule that b0 is never done twice in a row (what is
+// left cannot keep its occurrences apart)"; "B always 5th (out of reach after
+// it)"); empty when it costs none.
+[[nodiscard]] std::string unreachable_by(const Model& model,
+                                         const Constraints& constraints,
+                                         const std::vector<UnitId>& history, UnitId unit);
+
 // The planner as a policy. Learning the constraints happens once, here;
 // each execution's cursor then keeps its own progress and votes.
 class GeneralizePolicy : public Policy {
