@@ -457,8 +457,9 @@ std::vector<UnitId> crowded_units(const Model& model, const Constraints& c,
   }
   std::vector<UnitId> out;
   for (UnitId u = 0; u < left.size(); ++u) {
-    const std::size_t gaps = left[u] - (progress.last == u ? 0 : 1);
-    if (left[u] > 0 && gaps > all - left[u]) out.push_back(u);
+    if (left[u] == 0) continue;
+    const std::size_t separators = left[u] - (progress.last == u ? 0 : 1);
+    if (separators > all - left[u]) out.push_back(u);
   }
   return out;
 }
@@ -466,7 +467,7 @@ std::vector<UnitId> crowded_units(const Model& model, const Constraints& c,
 // unreachable_by for a history whose progress this is.
 std::string unreachable_after(const Model& model, const Constraints& c,
                               const Progress& progress, UnitId unit) {
-  auto twice = [&](const std::string& who) {
+  auto twice = [](const std::string& who) {
     return "the rule that " + who + " is never done twice in a row";
   };
   if (progress.last == unit) return twice(model.unit(unit).id);
