@@ -340,45 +340,72 @@ RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBre
 // the plan after it gives up a fixed position. (Before, a step that left two
 // occurrences of another unit with nothing between them was said to break
 // "the rule that" the step's own unit "is never done twice in a row".)
+// Shuffles of b0, b1, ... and p w (kept together: a generalized behavior),
+// with x always 4th: tasks with a fixed position that a step of the wrong
+// size before it puts out of reach.
+rc::Gen<std::string> shuffles_with_a_fixed_step() {
+  return rc::gen::exec([] {
+    const int behaviors = *rc::gen::inRange(2, 6);
+    const int count = *rc::gen::inRange(2, 6);
+    std::string text;
+    for (int d = 0; d < count; ++d) {
+      std::vector<std::string> parts{"p(1) w(1)"};
+      for (int b = 0; b < behaviors; ++b)
+        parts.push_back("b" + std::to_string(b) + "(1)");
+      auto order = *rc::gen::unique<std::vector<int>>(
+          parts.size(), rc::gen::inRange(0, static_cast<int>(parts.size())));
+      for (std::size_t k = 0; k < order.size(); ++k)
+        text += (k == 3 ? "x(1) " : "") + parts[static_cast<std::size_t>(order[k])] + " ";
+      text += "\n";
+    }
+    return text;
+  });
+}
+
+// The units whose next occurrence the plan does not offer after `history`
+// though it breaks no order, count or choice of its own: the steps whose
+// warning says what else they cost.
+std::vector<UnitId> not_offered_yet_breaking_nothing(const Model& model,
+                                                     const Constraints& c,
+                                                     const std::vector<UnitId>& history) {
+  const PlanStep plan = plan_next(model, c, history);
+  Progress p = progress_of(model, c, history);
+  std::vector<UnitId> out;
+  for (UnitId u = 0; u < model.units().size(); ++u) {
+    auto next = c.instance_of(u, p.occurrences[u] + 1);
+    const bool offered = next && std::find(plan.allowed.begin(), plan.allowed.end(),
+                                           *next) != plan.allowed.end();
+    if (next && !p.skipped[*next] && !offered && broken_by(model, c, history, u).empty())
+      out.push_back(u);
+  }
+  return out;
+}
+
 RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
-  auto model = learn(*test::random_demonstrations());
+  auto model =
+      learn(*rc::gen::oneOf(test::random_demonstrations(), shuffles_with_a_fixed_step()));
   auto policy = std::make_shared<GeneralizePolicy>(model);
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 200; ++guard) {
     const std::vector<UnitId> history = session.state().history;
-    // The steps that are not offered and break no order, count or choice of
-    // their own: the ones whose warning says what else they cost.
     std::vector<UnitId> costly;
-    if (!session.state().in_progress) {
-      const PlanStep plan = plan_next(*model, c, history);
-      Progress p = progress_of(*model, c, history);
-      for (UnitId u = 0; u < model->units().size(); ++u) {
-        auto next = c.instance_of(u, p.occurrences[u] + 1);
-        const bool offered = next && std::find(plan.allowed.begin(), plan.allowed.end(),
-                                               *next) != plan.allowed.end();
-        if (next && !p.skipped[*next] && !offered &&
-            broken_by(*model, c, history, u).empty())
-          costly.push_back(u);
-      }
-    }
-    if (costly.empty() || *rc::gen::inRange(0, 2) != 0) {
-      robot_does(session);
-      continue;
-    }
-    UnitId u = *rc::gen::elementOf(costly);
-    std::vector<UnitId> then = history;
-    then.push_back(u);
-    const PlanStep before = plan_next(*model, c, history);
-    const PlanStep after = plan_next(*model, c, then);
-    const std::size_t seen = session.state().warnings.size();
-    helper_does(session, model->unit(u).members.front());
-    const auto& warnings = session.state().warnings;
-    RC_ASSERT(warnings.size() == seen + 1);
-    const std::string itself =
-        "breaks the rule that " + model->unit(u).id + " is never done twice in a row";
-    for (std::size_t w = seen; w < warnings.size(); ++w) {
-      const std::string& text = warnings[w];
+    if (!session.state().in_progress)
+      costly = not_offered_yet_breaking_nothing(*model, c, history);
+    // Each such step, tried on a copy of the session.
+    for (UnitId u : costly) {
+      std::vector<UnitId> then = history;
+      then.push_back(u);
+      const PlanStep before = plan_next(*model, c, history);
+      const PlanStep after = plan_next(*model, c, then);
+      Session trial = session;
+      const std::size_t seen = trial.state().warnings.size();
+      helper_does(trial, model->unit(u).members.front());
+      const auto& warnings = trial.state().warnings;
+      RC_ASSERT(warnings.size() == seen + 1);
+      const std::string& text = warnings.back();
+      const std::string itself =
+          "breaks the rule that " + model->unit(u).id + " is never done twice in a row";
       const auto at = text.find(itself);
       if (at != std::string::npos && text.compare(at + itself.size(), 2, " (") != 0) {
         RC_TAG("after itself");
@@ -393,6 +420,12 @@ RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
         RC_TAG("a fixed position out of reach");
         RC_ASSERT(after.relaxed_fixed > 0);
       }
+    }
+    // The session itself goes on with the robot, or now and then one of them.
+    if (!costly.empty() && *rc::gen::inRange(0, 4) == 0) {
+      helper_does(session, model->unit(*rc::gen::elementOf(costly)).members.front());
+    } else {
+      robot_does(session);
     }
   }
 }

@@ -320,6 +320,22 @@ TEST(Helpers, AStepThatLeavesAnotherUnitToFollowItselfNamesThatUnit) {
       "is left cannot keep its occurrences apart)");
 }
 
+// A helper's step that breaks no order of its own but leaves a fixed position
+// that the rest cannot fill exactly: b2 third leaves p+w (2 steps) and x for
+// positions 4 on, so x cannot be 5th.
+TEST(Helpers, AStepThatPutsAFixedPositionOutOfReachSaysSo) {
+  auto model =
+      learn("b1(1) b0(1) p(1) w(1) x(1) b2(1)\nb2(1) p(1) w(1) b0(1) x(1) b1(1)\n");
+  SessionState g =
+      execute(model, make_policy(Mode::generalize, model), 0,
+              {parse_helper_event("0: b1(1)"), parse_helper_event("1: b0(1)"),
+               parse_helper_event("2: b2(1)")});
+  EXPECT_EQ(steps_text(g), "b1(1) b0(1) b2(1) p(1) w(1) x(1)");
+  EXPECT_EQ(g.warnings,
+            std::vector<std::string>{
+                "helper step b2(1) breaks x always 5th (out of reach after it)"});
+}
+
 // A helper's step after the task is done: generalize carries on as past any
 // step out of order, imitate diverges. (Before, both diverged: "comes after
 // the task was complete".) A step that starts a generalized behavior again
