@@ -62,14 +62,24 @@ def closure(edges):
     return out
 
 
+def positions_of(recordings):
+    """Per recording, {step: its index}."""
+    return [{s: i for i, s in enumerate(r)} for r in recordings]
+
+
+def gaps_of(positions, x, y):
+    """How far y came after x, in each recording that has both."""
+    return [p[y] - p[x] for p in positions if x in p and y in p]
+
+
 def candidate_pairs(recordings):
     """{(x, y): (smallest gap, recordings with both)} of the always-before
     orders of these recordings."""
     _, rel = cb.always_before(recordings)
-    positions = [{s: i for i, s in enumerate(r)} for r in recordings]
+    positions = positions_of(recordings)
     out = {}
     for x, y in rel:
-        gaps = [p[y] - p[x] for p in positions if x in p and y in p]
+        gaps = gaps_of(positions, x, y)
         out[(x, y)] = (min(gaps), len(gaps))
     return out
 
@@ -77,7 +87,7 @@ def candidate_pairs(recordings):
 def order_features(positions, x, y):
     """(smallest gap, how much the gap varies, how much the positions of x and
     y vary) over the recordings that have x (y, both)."""
-    gaps = [p[y] - p[x] for p in positions if x in p and y in p]
+    gaps = gaps_of(positions, x, y)
 
     def spread(s):
         at = [p[s] for p in positions if s in p]
@@ -99,19 +109,19 @@ def habit_majority_rule(recipes, k):
     cells, per_recipe = {}, []
     for recipe in recipes:
         recs = first(recipe, k)
-        positions = [{s: i for i, s in enumerate(r)} for r in recs]
+        positions = positions_of(recs)
         truth = closure(recipe["edges"])
         seen, rel = cb.always_before(recs)
         cell_of = {pair: feature_cell(order_features(positions, *pair)) for pair in rel}
         for pair, c in cell_of.items():
             cells.setdefault(c, {"required": 0, "habit": 0})[
                 "required" if pair in truth else "habit"] += 1
-        per_recipe.append((recipe, seen, cell_of, truth))
+        per_recipe.append((recipe, seen, cell_of))
     dropped = {c for c, n in cells.items() if n["habit"] > n["required"]}
     habits = sum(cells[c]["habit"] for c in dropped)
     required = sum(cells[c]["required"] for c in dropped)
     f1 = []
-    for recipe, seen, cell_of, _ in per_recipe:
+    for recipe, seen, cell_of in per_recipe:
         kept = {pair for pair, c in cell_of.items() if c not in dropped}
         f1.append(cb.prf(cb.with_terminals(seen, cb.transitive_reduction(kept), recipe["end"]),
                          set(recipe["edges"]))["f1"])
@@ -181,10 +191,11 @@ def report(recipes, ks):
               "| k | candidates | habits | % habits | graph F1: always before | without the habits |",
               "|---|---|---|---|---|---|"]
     counted = {k: habits(recipes, k) for k in ks}
+    graphs = {k: ceiling_graph(recipes, k) for k in ks}
     for k in ks:
         h = counted[k]["total"]
         n = h["required"] + h["habit"]
-        ab, oracle = ceiling_graph(recipes, k)
+        ab, oracle = graphs[k]
         lines.append(f"| {k} | {n} | {h['habit']} | {pct(h['habit'], n)} | {ab:.1f} | {oracle:.1f} |")
     for k in [k for k in ks if k in (3, "all")]:
         h = counted[k]
@@ -206,7 +217,7 @@ def report(recipes, ks):
     for k in ks:
         habits_dropped, required_dropped, f1 = habit_majority_rule(recipes, k)
         lines.append(f"| {k} | {habits_dropped} | {required_dropped} | "
-                     f"{ceiling_graph(recipes, k)[0]:.1f} | {f1:.1f} |")
+                     f"{graphs[k][0]:.1f} | {f1:.1f} |")
     d = ceiling_detection(recipes)
     lines += ["", "Mistake detection (the README's protocol), pooled:", "",
               "| checker | precision | recall | false alarms |", "|---|---|---|---|"]
