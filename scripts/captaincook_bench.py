@@ -321,10 +321,15 @@ def with_terminals(nodes, edges, end):
     return out
 
 
+def positions_of(recordings):
+    """Per recording, {step: its index}."""
+    return [{s: i for i, s in enumerate(r)} for r in recordings]
+
+
 def always_before(recordings):
     """(steps seen, {(x, y)}: x came first in every recording with both; they
     co-occur at least once)."""
-    positions = [{s: i for i, s in enumerate(r)} for r in recordings]
+    positions = positions_of(recordings)
     seen = sorted({s for r in recordings for s in r})
     rel = set()
     for x in seen:

@@ -62,11 +62,6 @@ def closure(edges):
     return out
 
 
-def positions_of(recordings):
-    """Per recording, {step: its index}."""
-    return [{s: i for i, s in enumerate(r)} for r in recordings]
-
-
 def gaps_of(positions, x, y):
     """How far y came after x, in each recording that has both."""
     return [p[y] - p[x] for p in positions if x in p and y in p]
@@ -76,7 +71,7 @@ def candidate_pairs(recordings):
     """{(x, y): (smallest gap, recordings with both)} of the always-before
     orders of these recordings."""
     _, rel = cb.always_before(recordings)
-    positions = positions_of(recordings)
+    positions = cb.positions_of(recordings)
     out = {}
     for x, y in rel:
         gaps = gaps_of(positions, x, y)
@@ -109,7 +104,7 @@ def habit_majority_rule(recipes, k):
     cells, per_recipe = {}, []
     for recipe in recipes:
         recs = first(recipe, k)
-        positions = positions_of(recs)
+        positions = cb.positions_of(recs)
         truth = closure(recipe["edges"])
         seen, rel = cb.always_before(recs)
         cell_of = {pair: feature_cell(order_features(positions, *pair)) for pair in rel}
