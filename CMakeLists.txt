@@ -16,6 +16,14 @@ option(PRECON_BUILD_BENCH "Build the benchmarks" ${PRECON_TOP_LEVEL})
 option(PRECON_BUILD_EXAMPLES "Build the examples" ${PRECON_TOP_LEVEL})
 option(PRECON_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 option(PRECON_INSTALL "Generate the install rules" ${PRECON_TOP_LEVEL})
+# The tools library (web server, report, simulation, generators) serves the
+# program, the tests and the benchmarks; an embedder does not build it (nor
+# need cpp-httplib) unless asked.
+option(PRECON_BUILD_TOOLS "Build the tools library (the program, the tests and the benchmarks need it)"
+       ${PRECON_TOP_LEVEL})
+if(PRECON_BUILD_CLI OR PRECON_BUILD_TESTS OR PRECON_BUILD_BENCH)
+  set(PRECON_BUILD_TOOLS ON)
+endif()
 # The Python module (python/, docs/python.md). AUTO builds it with the tests
 # (so `make test` runs its pytest suite; a tree first made by `make demo`
 # gets it when `make test` turns the tests on); ON builds it without them.
@@ -35,6 +43,15 @@ option(PRECON_TEST_PACKAGING "Test the installed and embedded package" ON)
 
 if(PRECON_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  # Unity builds: each target's sources compiled in batches of eight, so that
+  # the heavy headers (CLI11, GoogleTest, RapidCheck, nlohmann) are parsed and
+  # their inline code generated once per batch, not once per file: a fresh
+  # build in a third of the time (docs/development.md, "Build and test
+  # times"). Every source must therefore keep its internal names apart from
+  # the other sources' of its target. OFF compiles file by file.
+  option(PRECON_UNITY_BUILD "Compile each target's sources in batches" ON)
+  set(CMAKE_UNITY_BUILD ${PRECON_UNITY_BUILD})
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
   # Reuse compiled objects across build directories when ccache is there.
   find_program(PRECON_CCACHE ccache)
   if(PRECON_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -55,7 +72,10 @@ target_compile_options(precon_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast>
   # GCC 12 reports false -Wrestrict warnings inside std::string (GCC bug 105329).
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  # -Wsubobject-linkage fires on a class of one .cpp with a member of that
+  # file's anonymous namespace once the .cpp is included in a unity batch
+  # (GCC treats an included file as a header); it means nothing there.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Wno-subobject-linkage>)
 
 # The version, written once (project(VERSION) above).
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/precon/version.hpp @ONLY)
@@ -140,47 +160,49 @@ precon_library(precon_io
 )
 target_link_libraries(precon_io PUBLIC precon_core nlohmann_json::nlohmann_json)
 
-# What the program and the tests build on: the HTML report, the simulated
-# kitchen, the task and track generators, the thesis scenarios.
-# `precon web`'s page (web/page/index.html), embedded in the program.
-set(PRECON_WEB_PAGE ${PROJECT_SOURCE_DIR}/web/page/index.html)
-set(PRECON_WEB_PAGE_CPP ${PROJECT_BINARY_DIR}/web_page.cpp)
-add_custom_command(
-  OUTPUT ${PRECON_WEB_PAGE_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${PRECON_WEB_PAGE} -DOUTPUT=${PRECON_WEB_PAGE_CPP}
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
-  DEPENDS ${PRECON_WEB_PAGE} ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
-  COMMENT "Embedding the web page"
-  VERBATIM)
-precon_library(precon_tools
-  src/tools/generate.cpp
-  src/tools/kitchen.cpp
-  src/tools/report.cpp
-  src/tools/thesis.cpp
-  src/tools/track_gen.cpp
-  src/tools/web_log.cpp
-  src/tools/web_server.cpp
-  src/tools/web_views.cpp
-  ${PRECON_WEB_PAGE_CPP}
-)
-target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
-# cpp-httplib (Debian's libcpp-httplib-dev, a compiled library) for `precon
-# web`: private to web_server.cpp. Its header must see the options the
-# library was built with (pkg-config's Cflags), or the classes differ. The
-# library is linked by its path, so the exported precon_tools needs no
-# imported target of it.
-find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
-find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
-find_package(Threads REQUIRED)
-set(PRECON_HTTPLIB_DEFINITIONS
-  CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
-set_source_files_properties(src/tools/web_server.cpp PROPERTIES
-  COMPILE_DEFINITIONS "${PRECON_HTTPLIB_DEFINITIONS}")
-target_include_directories(precon_tools SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
-# Threads only for the build: glibc has them in libc for whoever links the
-# installed library.
-target_link_libraries(precon_tools PRIVATE ${PRECON_HTTPLIB_LIBRARY}
-  $<BUILD_INTERFACE:Threads::Threads>)
+if(PRECON_BUILD_TOOLS)
+  # What the program and the tests build on: the HTML report, the simulated
+  # kitchen, the task and track generators, the thesis scenarios.
+  # `precon web`'s page (web/page/index.html), embedded in the program.
+  set(PRECON_WEB_PAGE ${PROJECT_SOURCE_DIR}/web/page/index.html)
+  set(PRECON_WEB_PAGE_CPP ${PROJECT_BINARY_DIR}/web_page.cpp)
+  add_custom_command(
+    OUTPUT ${PRECON_WEB_PAGE_CPP}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${PRECON_WEB_PAGE} -DOUTPUT=${PRECON_WEB_PAGE_CPP}
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+    DEPENDS ${PRECON_WEB_PAGE} ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
+    COMMENT "Embedding the web page"
+    VERBATIM)
+  precon_library(precon_tools
+    src/tools/generate.cpp
+    src/tools/kitchen.cpp
+    src/tools/report.cpp
+    src/tools/thesis.cpp
+    src/tools/track_gen.cpp
+    src/tools/web_log.cpp
+    src/tools/web_server.cpp
+    src/tools/web_views.cpp
+    ${PRECON_WEB_PAGE_CPP}
+  )
+  target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
+  # cpp-httplib (Debian's libcpp-httplib-dev, a compiled library) for `precon
+  # web`: private to web_server.cpp. Its header must see the options the
+  # library was built with (pkg-config's Cflags), or the classes differ. The
+  # library is linked by its path, so the exported precon_tools needs no
+  # imported target of it.
+  find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+  find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+  find_package(Threads REQUIRED)
+  set(PRECON_HTTPLIB_DEFINITIONS
+    CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
+  set_source_files_properties(src/tools/web_server.cpp PROPERTIES
+    COMPILE_DEFINITIONS "${PRECON_HTTPLIB_DEFINITIONS}")
+  target_include_directories(precon_tools SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
+  # Threads only for the build: glibc has them in libc for whoever links the
+  # installed library.
+  target_link_libraries(precon_tools PRIVATE ${PRECON_HTTPLIB_LIBRARY}
+    $<BUILD_INTERFACE:Threads::Threads>)
+endif()
 
 # What an embedder links: core + io (precon/precon.hpp).
 add_library(precon INTERFACE)
@@ -221,7 +243,11 @@ endif()
 if(PRECON_INSTALL)
   include(CMakePackageConfigHelpers)
   set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/precon)
-  install(TARGETS precon_core precon_io precon_tools precon EXPORT preconTargets
+  set(precon_installed precon_core precon_io precon)
+  if(PRECON_BUILD_TOOLS)
+    list(APPEND precon_installed precon_tools)
+  endif()
+  install(TARGETS ${precon_installed} EXPORT preconTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

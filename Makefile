@@ -2,7 +2,7 @@
 PRESET ?= default
 BUILD_DIR ?= build
 
-.PHONY: demo test build configure-demo configure-test bench bench-smoke asan clean format
+.PHONY: demo test test-fast build configure-demo configure-test bench bench-smoke asan clean format
 
 # Only what the demo needs: the build's and the demo's packages, the program.
 demo: configure-demo
@@ -12,6 +12,11 @@ demo: configure-demo
 # Everything: the test packages, every target, every test.
 test: build
 	ctest --preset $(PRESET) --output-on-failure -j2
+
+# While working: everything but the tests labelled slow (browser, packaging,
+# Python, soak, fault injection), a minute or two (docs/development.md).
+test-fast: build
+	ctest --preset fast -j2
 
 build: configure-test
 	cmake --build --preset $(PRESET)

@@ -9,13 +9,24 @@ target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(precon_test_support PUBLIC precon_core GTest::gtest)
 target_compile_definitions(precon_test_support PUBLIC PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# precon_test(NAME SOURCES... LINK TARGET [LIBS libs...] [RUNS_CLI]): a
-# GoogleTest program, its tests registered with ctest. LINK is the narrowest
-# library that covers it (precon_core, precon_io or precon_tools), so that a
-# test of a lower layer that reaches up fails to link (docs/development.md).
-# RUNS_CLI: it runs the precon program as a process (PRECON_BINARY).
+# Every test has a timeout (docs/development.md, "Tests"): a hang fails that
+# test after PRECON_TEST_TIMEOUT seconds instead of running until CI's limit.
+# Tests assert behavior, never seconds; this only bounds a hang, generously.
+set(PRECON_TEST_TIMEOUT 300)
+
+# Labels (one a test; `ctest -L`/`-LE` take a regular expression): `unit`,
+# `script`, and `slow.<kind>` (`slow.browser`, `slow.packaging`,
+# `slow.python`, `slow.soak`, `slow.faults`), which `make test-fast` and CI's
+# sanitizer pass leave out with `-LE slow` (docs/development.md, "Tests").
+#
+# precon_test(NAME SOURCES... LINK TARGET [LIBS libs...] [LABEL label]
+# [RUNS_CLI]): a GoogleTest program, its tests registered with ctest. LINK is
+# the narrowest library that covers it (precon_core, precon_io or
+# precon_tools), so that a test of a lower layer that reaches up fails to link
+# (docs/development.md). RUNS_CLI: it runs the precon program as a process
+# (PRECON_BINARY). LABEL: the label of all its tests (default `unit`).
 function(precon_test name)
-  cmake_parse_arguments(T "RUNS_CLI" "LINK" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "RUNS_CLI" "LINK;LABEL" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
@@ -23,7 +34,11 @@ function(precon_test name)
     target_compile_definitions(${name} PRIVATE PRECON_BINARY="$<TARGET_FILE:precon_cli>")
     add_dependencies(${name} precon_cli)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS ${T_LABEL})
 endfunction()
 
 # The core layers (util, task, learn, exec): no file format beyond task
@@ -80,6 +95,9 @@ precon_test(precon_tools_tests
   track_gen_test.cpp
   visual_support.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp)
+# The report in headless Chromium: one scenario's DOM, a screenshot, a PDF.
+precon_test(precon_report_browser_tests report_browser_test.cpp visual_support.cpp
+  LINK precon_tools LABEL slow.browser)
 target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
 precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
@@ -117,6 +135,9 @@ target_include_directories(precon_bounded_tests PRIVATE ${PROJECT_SOURCE_DIR}/sr
 
 precon_test(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
   serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI)
+# 100,000 requests with flat memory.
+precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
+  LABEL slow.soak RUNS_CLI)
 
 # `precon web` over HTTP on 127.0.0.1 (issue 19), with cpp-httplib's client
 # (built with the library's options, as web_server.cpp is).
@@ -132,11 +153,17 @@ target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCL
 add_library(precon_fault_shim MODULE fault_injection/fault_shim.cpp)
 set_target_properties(precon_fault_shim PROPERTIES PREFIX "")
 target_link_libraries(precon_fault_shim PRIVATE ${CMAKE_DL_LIBS})
-precon_test(precon_file_safety_tests file_safety_test.cpp fault_injection_test.cpp
-  kill_during_write_test.cpp concurrent_add_test.cpp LINK precon_core LIBS pthread RUNS_CLI)
-target_compile_definitions(precon_file_safety_tests PRIVATE
-  PRECON_FAULT_SHIM="$<TARGET_FILE:precon_fault_shim>")
-add_dependencies(precon_file_safety_tests precon_fault_shim)
+precon_test(precon_file_safety_tests file_safety_test.cpp concurrent_add_test.cpp
+  LINK precon_core LIBS pthread RUNS_CLI)
+# Every failed call and kills at random moments, for every writing command:
+# hundreds of runs of the program (label `slow`; skipped under the
+# sanitizers, whose runtime must be loaded before the shim).
+precon_test(precon_fault_tests fault_injection_test.cpp kill_during_write_test.cpp
+  LINK precon_core LIBS pthread LABEL slow.faults RUNS_CLI)
+foreach(t precon_file_safety_tests precon_fault_tests)
+  target_compile_definitions(${t} PRIVATE PRECON_FAULT_SHIM="$<TARGET_FILE:precon_fault_shim>")
+  add_dependencies(${t} precon_fault_shim)
+endforeach()
 
 # The layers: no file includes a layer above its own (scripts/check_layers.sh),
 # and the check itself fails on a wrong include.
@@ -145,6 +172,8 @@ add_test(NAME layers.CheckPasses
 add_test(NAME layers.CheckFailsOnAnIncludeThatClimbs
          COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/check_layers_test.sh
                  ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.CheckPasses layers.CheckFailsOnAnIncludeThatClimbs PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
 
 # Packaging: install, then build a small program against the installed tree
 # (find_package and pkg-config), and against the source tree (add_subdirectory).
@@ -156,7 +185,7 @@ if(PRECON_TEST_PACKAGING)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/subdirectory_test.sh
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(packaging.InstalledFindPackageAndPkgConfig packaging.AddSubdirectory
-                       PROPERTIES TIMEOUT 900)
+                       PROPERTIES TIMEOUT 900 LABELS slow.packaging)
 endif()
 
 # The CaptainCook4D benchmark (scripts/captaincook_bench.py, standard-library
@@ -169,7 +198,8 @@ add_test(NAME captaincook.ShortBenchmark
 add_test(NAME captaincook.ScriptTests
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/captaincook_bench_test.py
                  $<TARGET_FILE:precon_cli>)
-set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTIES TIMEOUT 300)
+set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
 
 # The docs' commands (issue 20, item 21): docs/cli.md's synopsis has every flag
 # of every command; every runnable command shown in README.md and docs/ exits
@@ -177,7 +207,8 @@ set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTI
 add_test(NAME docs.CommandsShownRunAsShown
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/docs_commands_test.py
                  $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.CommandsShownRunAsShown PROPERTIES TIMEOUT 300)
+set_tests_properties(docs.CommandsShownRunAsShown PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
 
 # The Python module (python/, docs/python.md): its pytest suite, against the
 # build tree's package, with the system interpreter that has the Debian
@@ -187,7 +218,8 @@ if(PRECON_PYTHON)
            COMMAND ${PRECON_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(python.pytest PROPERTIES
-    TIMEOUT 180
+    TIMEOUT 300
+    LABELS slow.python
     ENVIRONMENT "PYTHONPATH=${PRECON_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;PRECON_BINARY=$<TARGET_FILE:precon_cli>;PRECON_BUILD_DIR=${PROJECT_BINARY_DIR};PRECON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # ctest builds nothing: `make test` builds every target first.
 endif()
@@ -197,7 +229,8 @@ endif()
 add_test(NAME progress.OnATerminalOnly
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/progress_test.py
                  $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
-set_tests_properties(progress.OnATerminalOnly PROPERTIES TIMEOUT 600)
+set_tests_properties(progress.OnATerminalOnly PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
 
 # `precon web`'s page in headless Chromium (issue 19; tests/web/browser_test.mjs,
 # playwright-core from tests/web/package-lock.json, installed by
@@ -215,4 +248,4 @@ else()
   add_test(NAME web.BrowserTest
            COMMAND sh -c "echo 'web.BrowserTest: needs node and chromium (node: ${PRECON_NODE}, chromium: ${PRECON_CHROMIUM}); scripts/setup.sh test installs them' >&2; exit 1")
 endif()
-set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300)
+set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300 LABELS slow.browser)

@@ -40,9 +40,7 @@ rc::Gen<std::string> demonstrations() {
       }));
 }
 
-std::shared_ptr<const Model> learn(const std::string& text) {
-  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
-}
+using test::learn;
 
 // Sequences to check: demonstrations, their prefixes, and both with steps
 // swapped, dropped, repeated or never demonstrated.

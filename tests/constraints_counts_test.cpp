@@ -21,9 +21,6 @@
 namespace precon {
 namespace {
 
-Model learn(const std::string& text) {
-  return Model::learn(parse_task_text(text, "t.txt"));
-}
 
 void assert_counts_agree(const Model& model) {
   const Constraints c = Constraints::learn(model);
@@ -75,16 +72,16 @@ void assert_counts_agree(const Model& model) {
 }
 
 RC_GTEST_PROP(ConstraintCounts, OnePassEqualsTheOracleOnRandomText, ()) {
-  assert_counts_agree(learn(*test::random_demonstrations()));
+  assert_counts_agree(test::learn_model(*test::random_demonstrations()));
 }
 
 RC_GTEST_PROP(ConstraintCounts, OnePassEqualsTheOracleOnGeneratedTasks, ()) {
   GenerateOptions options = *test::random_generate_options(9, 12);
-  assert_counts_agree(learn(generated_text(TaskGenerator(options))));
+  assert_counts_agree(test::learn_model(generated_text(TaskGenerator(options))));
 }
 
 TEST(ConstraintCounts, CountsAWorkedExample) {
-  Model model = learn("a b c\na c b\na b c b\n");
+  Model model = test::learn_model("a b c\na c b\na b c b\n");
   Constraints c = Constraints::learn(model);
   std::vector<std::string> ids;
   for (const auto& i : c.instances()) ids.push_back(i.id);

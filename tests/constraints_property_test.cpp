@@ -122,9 +122,7 @@ rc::Gen<Generating> covering_task() {
   });
 }
 
-std::shared_ptr<const Model> learn(const std::string& text) {
-  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
-}
+using test::learn;
 
 std::vector<Step> steps_of(const SessionState& state) {
   std::vector<Step> out;

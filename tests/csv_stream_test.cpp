@@ -20,6 +20,7 @@
 #include "precon/util/error.hpp"
 
 namespace precon {
+namespace csv_stream_test {  // its own names in a unity build (CMakeLists.txt)
 namespace {
 
 using namespace std::string_literals;
@@ -380,4 +381,5 @@ RC_GTEST_PROP(CsvStream, SortedGroupedAndInterleavedRowsGiveOneModel, ()) {
 }
 
 }  // namespace
+}  // namespace csv_stream_test
 }  // namespace precon

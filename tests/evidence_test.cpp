@@ -29,9 +29,7 @@
 namespace precon {
 namespace {
 
-std::shared_ptr<const Model> learn(const std::string& text) {
-  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "t.txt")));
-}
+using test::learn;
 
 // With a relevance threshold other than the thesis's 50%.
 std::shared_ptr<const Model> learn(const std::string& text, const Amount& threshold) {

@@ -12,6 +12,7 @@
 #include "tests/test_support.hpp"
 
 namespace precon {
+namespace explain_repeats_test {  // its own names in a unity build (CMakeLists.txt)
 namespace {
 
 bool has_line(const std::string& text, const std::string& line) {
@@ -114,4 +115,5 @@ TEST(ExplainRepeats, TheThesisLinesStayAsTheyWere) {
 }
 
 }  // namespace
+}  // namespace explain_repeats_test
 }  // namespace precon

@@ -27,8 +27,8 @@ std::map<std::string, long> read_counts(const fs::path& file) {
 class FaultInjection : public ShimTest, public ::testing::WithParamInterface<Writer> {
  protected:
   [[nodiscard]] std::string shim_environment(const std::string& more) const {
-    return std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() + " " +
-           more;
+    return base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() +
+           " " + more;
   }
 };
 
@@ -51,8 +51,9 @@ TEST_P(FaultInjection, EveryFailedCallLeavesOldOrNewFilesAndExitsNonZero) {
   int runs = 0;
   for (const char* call : kCalls) {
     for (long n = 1; n <= counts[call]; ++n) {
-      // demo writes 21 reports through the same writer, 4 s a run on a busy
-      // machine: its first two, middle and last two calls of each kind.
+      // demo writes 21 reports through the same writer, each run learning
+      // and executing every scenario: its first two, middle and last two
+      // calls of each kind.
       long last = counts[call];
       if (w.name == "demo" && n > 2 && n != last / 2 && n < last - 1) continue;
       restore(out(), old_files);
@@ -92,7 +93,7 @@ TEST_F(FaultInjectionStdout, EveryFailedWriteOrCloseOfStdoutFails) {
            "run " + in() + "/small.txt", "graph " + in() + "/small.txt --format dot",
            "explain " + in() + "/log.txt", "demo"}) {
     fs::path counts_file = dir_ / "counts.txt";
-    std::string shim = std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM +
+    std::string shim = base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM +
                        " FAULT_PATH=/nowhere FAULT_STDOUT=1";
     Finished counted =
         run_precon(dir_, args, shim + " FAULT_COUNT_FILE=" + counts_file.string());

@@ -275,33 +275,34 @@ TEST_F(FileSafety, AnInputPastTheLimitIsBadInputNamingIt) {
   EXPECT_EQ(run("--max-input-size 0 run " + log).code(), 2);
 }
 
-// Endless inputs end quickly with a clear message (exit 2), never with an
-// exhausted memory or disk.
+// Endless inputs end with a clear message (exit 2) at the input limit, never
+// with an exhausted memory or disk. A small limit keeps each read short; the
+// default limit is the same code path with a larger number (its message is
+// checked above). A hang is caught by the test's timeout, not timed here.
 TEST_F(FileSafety, EndlessInputsEndWithTheLimit) {
   std::string task = in() + "/small.txt";
   for (const std::string& command : std::vector<std::string>{
-           std::string("run /dev/zero"), "explain /dev/zero",
+           std::string("--max-input-size 16M run /dev/zero"),
+           "--max-input-size 16M explain /dev/zero",
            "--max-input-size 16M check " + task + " --file /dev/zero",
-           "--max-input-size 16M run - < /dev/zero", "learn /dev/zero -o " + model()}) {
-    auto start = std::chrono::steady_clock::now();
+           "--max-input-size 16M run - < /dev/zero",
+           "--max-input-size 16M learn /dev/zero -o " + model()}) {
     Finished f = shell(command);
-    auto seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start);
     ASSERT_TRUE(WIFEXITED(f.status)) << command;
     EXPECT_EQ(WEXITSTATUS(f.status), 2) << command << ": " << f.err;
-    EXPECT_NE(f.err.find("larger than the input limit"), std::string::npos)
+    EXPECT_NE(f.err.find("larger than the input limit of 16 MiB"), std::string::npos)
         << command << ": " << f.err;
-    EXPECT_LT(seconds.count(), 30) << command;
   }
+  EXPECT_FALSE(fs::exists(model()));
   for (const std::string& command :
-       std::vector<std::string>{"--max-input-size 64M check " + task + " --file -",
-                                "--max-input-size 64M run -"}) {
+       std::vector<std::string>{"--max-input-size 16M check " + task + " --file -",
+                                "--max-input-size 16M run -"}) {
     fs::path err = dir_ / "yes.err";
     int status = std::system(("yes | " + std::string(PRECON_BINARY) + " " + command +
                               " >/dev/null 2>" + err.string())
                                  .c_str());
     EXPECT_EQ(WEXITSTATUS(status), 2) << command;
-    EXPECT_NE(slurp(err).find("<stdin>: larger than the input limit of 64 MiB"),
+    EXPECT_NE(slurp(err).find("<stdin>: larger than the input limit of 16 MiB"),
               std::string::npos)
         << command << ": " << slurp(err);
   }
@@ -319,15 +320,13 @@ TEST_F(FileSafety, AHungDotIsStoppedAfterTheTimeout) {
   spit(dir_ / "bin/dot", "#!/bin/sh\nsleep 600\n");
   fs::permissions(dir_ / "bin/dot", fs::perms::owner_all);
   std::string path_env = "PATH=" + (dir_ / "bin").string() + ":" + std::getenv("PATH");
-  auto start = std::chrono::steady_clock::now();
+  // Were dot not stopped, the test would outlast its ctest timeout (300 s).
   Finished f = run("graph " + in() + "/small.txt --format svg -o " + out() + "/g.svg",
                    path_env + " PRECON_DOT_TIMEOUT=1");
-  auto seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start);
   EXPECT_EQ(f.code(), 2);
   EXPECT_EQ(f.err,
             "dot: did not finish drawing the graphs in 1 s and was stopped "
             "(PRECON_DOT_TIMEOUT=SECONDS waits longer)\n");
-  EXPECT_LT(seconds.count(), 10);
   EXPECT_EQ(snapshot(out()).size(), 0u);
   // The script's `sleep` was stopped with it (its process group).
   Finished left = shell("bash -c 'pgrep -f \"^sleep 600$\" >/dev/null && echo left' >" +

@@ -379,9 +379,7 @@ rc::Gen<std::string> any_demonstrations() {
                         generated_demonstrations());
 }
 
-std::shared_ptr<const Model> learn(const std::string& text) {
-  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
-}
+using test::learn;
 
 // ---- comparisons -------------------------------------------------------------
 

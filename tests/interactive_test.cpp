@@ -12,6 +12,7 @@
 #include "tests/test_support.hpp"
 
 namespace precon {
+namespace interactive_test {  // its own names in a unity build (CMakeLists.txt)
 namespace {
 
 using test::ChildProcess;
@@ -357,4 +358,5 @@ TEST(Interactive, WorksUnderAPseudoTerminal) {
 }
 
 }  // namespace
+}  // namespace interactive_test
 }  // namespace precon

@@ -26,7 +26,7 @@ bool has_temporary(const fs::path& dir) {
 class KillDuringWrite : public ShimTest, public ::testing::WithParamInterface<Writer> {
  protected:
   [[nodiscard]] std::string slow() const {
-    return std::string("LD_PRELOAD=") + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() +
+    return base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM + " FAULT_PATH=" + out() +
            " FAULT_SHORT=8192 FAULT_DELAY_US=1500";
   }
 };
@@ -68,7 +68,7 @@ TEST_P(KillDuringWrite, TheTargetIsOldOrNewAndCatchableSignalsCleanUp) {
       bool locked = false;
       for (const auto& [name, file] : now) locked = locked || name.ends_with(".lock");
       if (locked) {
-        Finished next = run_precon(dir_, args_of(w));
+        Finished next = run_precon(dir_, args_of(w), base_environment());
         EXPECT_EQ(next.code(), 2) << what << ": " << next.err;
         EXPECT_NE(next.err.find(".lock: another precon"), std::string::npos) << next.err;
         EXPECT_NE(next.err.find("remove "), std::string::npos) << next.err;
@@ -79,7 +79,7 @@ TEST_P(KillDuringWrite, TheTargetIsOldOrNewAndCatchableSignalsCleanUp) {
       // From the old files (learn --add reads its target), with what the
       // killed writer left beside them.
       for (const auto& [name, file] : old_files) spit(out() + "/" + name, file.content);
-      Finished next = run_precon(dir_, args_of(w));
+      Finished next = run_precon(dir_, args_of(w), base_environment());
       EXPECT_EQ(next.code(), 0) << what << ": " << next.err;
       EXPECT_EQ(snapshot(out()), new_files) << what << ": not cleaned up";
       bool temporaries = false;

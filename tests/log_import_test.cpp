@@ -19,6 +19,7 @@
 #include "tests/cli_support.hpp"
 
 namespace precon {
+namespace log_import_test {  // its own names in a unity build (CMakeLists.txt)
 namespace {
 
 // The demonstrations as step notation, one a line ("F(2) St(1)").
@@ -578,4 +579,5 @@ TEST_F(LogImportCli, ErrorsExit2AndWriteNothing) {
 }
 
 }  // namespace
+}  // namespace log_import_test
 }  // namespace precon

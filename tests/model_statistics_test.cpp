@@ -21,9 +21,6 @@ namespace {
 
 using nlohmann::json;
 
-Model learn(const std::string& text) {
-  return Model::learn(parse_task_text(text, "t.txt"));
-}
 
 // `j` as a model file again, with a checksum made for it.
 std::string file_of(json j) {
@@ -42,7 +39,7 @@ std::string error_of(const std::string& text) {
 }
 
 RC_GTEST_PROP(ModelStatistics, ALoadedModelHasItsTasksStatisticsAndConstraints, ()) {
-  Model fresh = learn(*test::random_demonstrations());
+  Model fresh = test::learn_model(*test::random_demonstrations());
   RC_ASSERT(fresh.constraint_statistics() == nullptr);
   Model loaded = load_model(save_model(fresh), "m.json");
   RC_ASSERT(loaded.constraint_statistics() != nullptr);
@@ -54,7 +51,7 @@ RC_GTEST_PROP(ModelStatistics, ALoadedModelHasItsTasksStatisticsAndConstraints, 
 }
 
 RC_GTEST_PROP(ModelStatistics, AVersion2FileCountsThemAgainAlike, ()) {
-  Model fresh = learn(*test::random_demonstrations());
+  Model fresh = test::learn_model(*test::random_demonstrations());
   json j = json::parse(save_model(fresh));
   j.erase("constraint_statistics");
   j["version"] = 2;
@@ -65,7 +62,7 @@ RC_GTEST_PROP(ModelStatistics, AVersion2FileCountsThemAgainAlike, ()) {
 }
 
 TEST(ModelStatistics, StatisticsThatDoNotFitAreAnInputError) {
-  json j = json::parse(save_model(learn("a b c\na c b\na b c b\n")));
+  json j = json::parse(save_model(test::learn_model("a b c\na c b\na b c b\n")));
   auto tampered = [&](auto change) {
     json copy = j;
     change(copy["constraint_statistics"]);

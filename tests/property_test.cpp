@@ -37,9 +37,7 @@ bool is_demonstrated(const Model& model, const std::vector<UnitId>& history) {
   return false;
 }
 
-std::shared_ptr<const Model> learn(const std::string& text) {
-  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "random.txt")));
-}
+using test::learn;
 
 RC_GTEST_PROP(Guarantee, EveryExecutionIsADemonstrationReadAsUnits, ()) {
   auto model = learn(*demonstrations_text());

@@ -1,5 +1,5 @@
-// The HTML report: its structure as written, and as headless Chromium renders
-// it (the DOM after layout, and a screenshot compared by structure).
+// The HTML report: its structure as written (report_browser_test.cpp: as
+// headless Chromium renders it).
 #include "precon/tools/report.hpp"
 
 #include <gtest/gtest.h>
@@ -22,6 +22,7 @@
 #include "precon/tools/thesis.hpp"
 #include "precon/util/files.hpp"
 #include "tests/cli_support.hpp"
+#include "tests/report_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
 
@@ -29,51 +30,11 @@ namespace precon {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string thesis_report(const std::string& id) {
-  ThesisScenario thesis =
-      parse_thesis_scenario(test::read_text(test::example_path(id)), id + ".yaml");
-  ReportOptions options;
-  options.source = "examples/thesis/" + id + ".yaml";
-  for (const auto& h : thesis.helper) options.helpers.push_back(parse_helper_event(h));
-  return report_html(test::load_example(id), options);
-}
-
-std::size_t drawn_nodes(const Model& model) {
-  std::size_t n = 0;
-  for (const auto& g : model.graphs()) {
-    for (const auto& node : g.nodes()) n += g.points_to_root(node) ? 0 : 1;
-  }
-  return n;
-}
-
-// The part of the page in <section id="ID">.
-std::string section(const std::string& html, const std::string& id) {
-  std::size_t start = html.find("<section id=\"" + id + "\">");
-  if (start == std::string::npos) return {};
-  return html.substr(start, html.find("</section>", start) - start);
-}
-
-// The first demonstration of each variant (demonstrations done step for step
-// alike): the rows of the page.
-std::vector<std::size_t> variant_firsts(const Model& model) {
-  std::vector<std::size_t> firsts;
-  std::set<std::string> seen;
-  for (std::size_t d = 0; d < model.demonstration_count(); ++d) {
-    if (seen.insert(format_steps(model.task().demonstrations[d].steps)).second)
-      firsts.push_back(d);
-  }
-  return firsts;
-}
-
-class ReportDir : public test::TempDirTest {
- protected:
-  std::string write(const std::string& name, const std::string& html) const {
-    std::string file = path(name);
-    write_file_atomically(file, html);
-    return file;
-  }
-};
+using test::drawn_nodes;
+using test::ReportDir;
+using test::section;
+using test::thesis_report;
+using test::variant_firsts;
 
 TEST(Report, HasEverySectionAndGraph) {
   auto model = test::load_example("sim-5a");
@@ -271,61 +232,24 @@ TEST(Report, DoesNotDrawAGraphTooLargeForThePage) {
   EXPECT_EQ(drawn, model->units().size() - large.size() + 1);
 }
 
-// Chromium renders every scenario's report: every graph, with its nodes, the
-// demonstrations, and both timelines are in the DOM it built. One test per
-// scenario, so that ctest runs them in parallel.
-class ChromiumReport : public ReportDir,
-                       public ::testing::WithParamInterface<std::string> {};
+// Every scenario's report has every graph, with its nodes, the
+// demonstrations, and both timelines, as written; report_browser_test.cpp
+// checks in headless Chromium that a browser builds the same structure.
+class ReportOfEveryScenario : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(ChromiumReport, RendersEveryGraphAndTimeline) {
+TEST_P(ReportOfEveryScenario, HasEveryGraphAndTimeline) {
   const std::string id = GetParam();
   auto model = test::load_example(id);
-  std::string path = write(id + ".html", thesis_report(id));
-  std::string dom = test::chromium(path, {"--dump-dom"}, dir_.string());
-  ASSERT_NE(dom.find("</html>"), std::string::npos) << dom.substr(0, 400);
-  std::string graphs = section(dom, "graphs");
-  EXPECT_EQ(test::count(graphs, "<figure class=\"graph\""), model->units().size());
-  EXPECT_EQ(test::count(graphs, "<svg"), model->units().size());
-  EXPECT_EQ(test::count(graphs, "class=\"node"), drawn_nodes(*model));
-  EXPECT_EQ(test::count(section(dom, "requires"), "<svg"), 1u);
-  EXPECT_EQ(test::count(dom, "<tr class=\"demonstration\">"),
-            variant_firsts(*model).size());
-  EXPECT_NE(dom.find("<ol class=\"timeline\" id=\"timeline-run-alone\">"),
-            std::string::npos);
-  EXPECT_NE(dom.find("id=\"run-helper\""), std::string::npos);
-  std::size_t removed_steps = 0;
-  for (std::size_t d : variant_firsts(*model)) {
-    for (const auto& s : model->task().demonstrations[d].steps)
-      removed_steps += model->removal(s.behavior) ? 1 : 0;
-  }
-  EXPECT_EQ(test::count(dom, "<td><del class=\"removed\" title="), removed_steps);
+  test::expect_report_structure(thesis_report(id), *model);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, ChromiumReport,
+INSTANTIATE_TEST_SUITE_P(Scenarios, ReportOfEveryScenario,
                          ::testing::ValuesIn(test::example_ids()), [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name)
                              c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return name;
                          });
-
-TEST_F(ReportDir, ChromiumTakesAScreenshotOfTheReport) {
-  std::string path = write("sim-5a.html", thesis_report("sim-5a"));
-  std::string shot = (dir_ / "shot.png").string();
-  (void)test::chromium(
-      path, {"--screenshot=" + shot, "--window-size=1280,2400", "--hide-scrollbars"},
-      dir_.string());
-  auto size = test::png_size(test::read_text(shot));
-  ASSERT_TRUE(size.has_value()) << "no PNG at " << shot;
-  EXPECT_EQ(size->width, 1280u);
-  EXPECT_EQ(size->height, 2400u);
-  // Printed, the page has the same structure (print CSS keeps every graph).
-  std::string pdf = (dir_ / "print.pdf").string();
-  (void)test::chromium(path, {"--print-to-pdf=" + pdf, "--no-pdf-header-footer"},
-                       dir_.string());
-  std::string bytes = test::read_text(pdf);
-  EXPECT_EQ(bytes.rfind("%PDF-", 0), 0u);
-}
 
 }  // namespace
 }  // namespace precon

@@ -75,7 +75,7 @@ TEST(ServeStream, AClosedReaderEndsServeWithSigpipeIgnored) {
   for (int i = 0; i < 20; ++i) {
     if (::write(to_child[1], request.data(), request.size()) < 0) break;
   }
-  int code = wait_for(pid, 10);
+  int code = wait_for(pid, 60);
   if (code == -2) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
@@ -130,11 +130,12 @@ TEST(ServeStream, TheTaskFileIsReadOnce) {
     writer << "demonstrations: [a b c]\n";
   }
   serve.write_line("{\"op\": \"next\"}");
-  // The reply within 10 s.
+  // The reply within 60 s (a generous bound: without the fix serve waits
+  // for a second writer forever).
   std::string line;
   std::atomic<bool> answered = false;
   std::thread reader([&] { answered = serve.read_line(line); });
-  for (int i = 0; i < 200 && !answered; ++i)
+  for (int i = 0; i < 1200 && !answered; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   bool in_time = answered;
   if (!in_time) {

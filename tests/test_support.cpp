@@ -41,6 +41,10 @@ std::shared_ptr<const Model> learn_text(const std::string& demonstrations) {
       Model::learn(parse_task_text(demonstrations, "test.txt")));
 }
 
+Model learn_model(const std::string& demonstrations) {
+  return Model::learn(parse_task_text(demonstrations, "test.txt"));
+}
+
 std::shared_ptr<const Model> load_example(const std::string& id) {
   return std::make_shared<const Model>(Model::learn(load_task(example_path(id))));
 }

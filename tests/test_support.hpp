@@ -19,6 +19,12 @@ namespace precon::test {
 
 // Learns from plain text, one demonstration per line.
 [[nodiscard]] std::shared_ptr<const Model> learn_text(const std::string& demonstrations);
+// The same, shared (learn) or as a value (learn_model): the test files'
+// common shorthand.
+[[nodiscard]] inline std::shared_ptr<const Model> learn(const std::string& demonstrations) {
+  return learn_text(demonstrations);
+}
+[[nodiscard]] Model learn_model(const std::string& demonstrations);
 [[nodiscard]] std::shared_ptr<const Model> load_example(const std::string& id);
 
 // The execution's steps in step notation.

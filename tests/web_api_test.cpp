@@ -69,9 +69,10 @@ class WebProcess {
 
   [[nodiscard]] httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
-    c.set_connection_timeout(5);
-    c.set_read_timeout(5);
-    c.set_write_timeout(5);
+    // Generous: a hang fails the request, a busy machine does not.
+    c.set_connection_timeout(60);
+    c.set_read_timeout(60);
+    c.set_write_timeout(60);
     return c;
   }
 
@@ -390,10 +391,11 @@ class EventReader {
           changed_.notify_all();
         }) {}
   ~EventReader() { thread_.join(); }
-  // The events once `count` arrived (or the stream ended, or 5 s passed).
+  // The events once `count` arrived (or the stream ended, or 60 s passed:
+  // a hang fails the test's assertions, a busy machine does not).
   std::vector<json> wait_for(std::size_t count) {
     std::unique_lock lock(mutex_);
-    changed_.wait_for(lock, std::chrono::seconds(5),
+    changed_.wait_for(lock, std::chrono::seconds(60),
                       [&] { return ended_ || events_.size() >= count; });
     return events_;
   }

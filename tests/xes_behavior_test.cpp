@@ -11,6 +11,7 @@
 #include "precon/util/error.hpp"
 
 namespace precon {
+namespace xes_behavior_test {  // its own names in a unity build (CMakeLists.txt)
 namespace {
 
 std::string event(const std::string& name, const std::string& behavior = "") {
@@ -126,4 +127,5 @@ TEST(XesBehavior, OneIdTwoNamesOrOneNameTwoIdsIsAnError) {
 }
 
 }  // namespace
+}  // namespace xes_behavior_test
 }  // namespace precon

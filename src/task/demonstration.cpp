@@ -1,17 +1,15 @@
 #include "precon/task/demonstration.hpp"
 
-#include <cctype>
 
 #include "precon/util/strings.hpp"
+#include "util/ascii.hpp"
 
 namespace precon {
 namespace {
 
-bool is_id_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; }
-bool is_id_char(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
-}
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+using detail::is_id_char;
+using detail::is_id_start;
+using detail::is_space;
 
 // Reads steps one at a time, tracking the column for error messages.
 class StepReader {

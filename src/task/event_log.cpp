@@ -7,6 +7,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
 #include "util/huge_pages.hpp"
+#include "util/ascii.hpp"
 #include "util/text_checks.hpp"
 
 namespace precon {
@@ -14,8 +15,8 @@ namespace {
 
 constexpr std::uint64_t kMaxSymbols = std::numeric_limits<std::uint32_t>::max();
 
-bool is_id_start(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
-bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9') || c == '_'; }
+using detail::is_id_char;
+using detail::is_id_start;
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/files.hpp"
 #include "precon/util/strings.hpp"
+#include "util/ascii.hpp"
 
 namespace precon {
 namespace {
@@ -419,7 +420,7 @@ bool is_name_start(char c) {
 bool is_name_char(char c) {
   return is_name_start(c) || (c >= '0' && c <= '9') || c == '.' || c == '-';
 }
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+using detail::is_space;
 
 // Whether `text` is UTF-8 of characters XML allows (no surrogates, no
 // U+FFFE or U+FFFF, nothing past U+10FFFF, shortest forms only).

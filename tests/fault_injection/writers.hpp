@@ -233,6 +233,9 @@ class WriterTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
+  // "NAME=VALUE ..." every run of a writer has in its environment.
+  [[nodiscard]] virtual std::string base_environment() const { return ""; }
+
   [[nodiscard]] std::string in() const { return (dir_ / "in").string(); }
   [[nodiscard]] std::string out() const { return (dir_ / "out").string(); }
   [[nodiscard]] std::string args_of(const Writer& w) const {
@@ -265,7 +268,7 @@ class WriterTest : public ::testing::Test {
   // out/ after the writer ran without a fault.
   FolderState new_state(const Writer& w) {
     FolderState old = old_state(w);
-    Finished f = run_precon(dir_, args_of(w));
+    Finished f = run_precon(dir_, args_of(w), base_environment());
     EXPECT_EQ(f.code(), 0) << w.name << ": " << f.err;
     FolderState state = snapshot(out());
     restore(out(), old);
@@ -277,12 +280,24 @@ class WriterTest : public ::testing::Test {
 
 // A test that runs precon with the LD_PRELOAD fault shim: skipped under the
 // sanitizers, whose runtime must be the first library loaded.
+// Its runs find a stub `dot` first on the PATH, which prints a fixed SVG:
+// hundreds of runs test how files are written, not how Graphviz draws (that
+// is dot_test.cpp's), and each real dot run of `demo` costs seconds.
 class ShimTest : public WriterTest {
  protected:
   void SetUp() override {
     if (kSanitized)
       GTEST_SKIP() << "a preloaded shim cannot come before the sanitizer's runtime";
     WriterTest::SetUp();
+    fs::create_directories(dir_ / "bin");
+    spit(dir_ / "bin/dot",
+         "#!/bin/sh\ncat >/dev/null\n"
+         "printf '<svg xmlns=\"http://www.w3.org/2000/svg\"><g class=\"node\"/></svg>\\n'\n");
+    fs::permissions(dir_ / "bin/dot", fs::perms::owner_all);
+  }
+  [[nodiscard]] std::string base_environment() const override {
+    const char* path = std::getenv("PATH");
+    return "PATH=" + (dir_ / "bin").string() + ":" + (path ? path : "/usr/bin:/bin");
   }
 };
 
