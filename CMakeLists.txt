@@ -93,8 +93,10 @@ function(precon_library target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:precon_warnings>)
 endfunction()
 
-# util, task, learn, exec: everything a robot controller needs to learn and
-# execute. No nlohmann in its headers; yaml-cpp is private.
+# The libraries follow the layers (docs/development.md, "Layers and
+# targets"). precon_core: util, task, learn, exec: everything a robot
+# controller needs to learn demonstrations given in step notation and execute
+# or check them. It has no dependency.
 precon_library(precon_core
   src/util/error.cpp
   src/util/files.cpp
@@ -107,16 +109,11 @@ precon_library(precon_core
   src/task/decompose.cpp
   src/task/demonstration.cpp
   src/task/event_log.cpp
-  src/task/activity_names.cpp
-  src/task/log_formats.cpp
-  src/task/csv_log.cpp
-  src/task/xes_reader.cpp
-  src/task/intervals.cpp
   src/task/scene.cpp
   src/task/segment.cpp
   src/task/task.cpp
-  src/task/task_io.cpp
   src/learn/constraints.cpp
+  src/learn/merge.cpp
   src/learn/model.cpp
   src/learn/normalize.cpp
   src/learn/order_evidence.cpp
@@ -125,6 +122,7 @@ precon_library(precon_core
   src/learn/shard.cpp
   src/learn/unit_log.cpp
   src/exec/check.cpp
+  src/exec/evaluate.cpp
   src/exec/generalize_policy.cpp
   src/exec/mode.cpp
   src/exec/policy.cpp
@@ -132,38 +130,48 @@ precon_library(precon_core
   src/exec/run.cpp
   src/exec/session.cpp
   src/exec/tie_break.cpp
-  src/exec/evaluate.cpp
 )
-target_link_libraries(precon_core PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB)
 
-# File formats and protocols: JSON, model files, merging, explain and check
-# output, task graphs, DOT, the serve protocol.
-precon_library(precon_io
-  src/io/btcpp.cpp
-  src/io/check_output.cpp
-  src/io/declare.cpp
-  src/io/describe.cpp
-  src/io/dot.cpp
-  src/io/explain.cpp
-  src/io/graph_formats.cpp
-  src/io/json.cpp
-  src/io/log_export.cpp
-  src/io/merge.cpp
-  src/io/model_io.cpp
-  src/io/model_scanner.cpp
-  src/io/protocol.cpp
-  src/io/serve_check.cpp
-  src/io/serve_sensing.cpp
-  src/io/serve_undo.cpp
-  src/io/task_graph.cpp
-  src/io/eval_output.cpp
+# formats: one folder per file format, reader and writer together (task
+# files, model files, XES, CSV, interval annotations, Declare,
+# BehaviorTree.CPP, DOT, task graphs, JSON forms).
+precon_library(precon_formats
+  src/formats/btcpp/btcpp.cpp
+  src/formats/csv/csv_log.cpp
+  src/formats/declare/declare.cpp
+  src/formats/dot/dot.cpp
+  src/formats/event_log/activity_names.cpp
+  src/formats/event_log/event_log.cpp
+  src/formats/event_log/log_export.cpp
+  src/formats/intervals/intervals.cpp
+  src/formats/json/json.cpp
+  src/formats/model_file/model_file.cpp
+  src/formats/model_file/model_scanner.cpp
+  src/formats/source.cpp
+  src/formats/task_file/scene_file.cpp
+  src/formats/task_file/task_file.cpp
+  src/formats/task_file/yaml_checks.cpp
+  src/formats/task_graph/task_graph.cpp
+  src/formats/xes/xes_reader.cpp
 )
-target_link_libraries(precon_io PUBLIC precon_core nlohmann_json::nlohmann_json)
+target_link_libraries(precon_formats PUBLIC precon_core
+  PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB nlohmann_json::nlohmann_json)
+
+# present: for people (explain, describe, check and eval output, the graphs
+# of `precon graph`, the HTML report). Its public headers give JSON.
+precon_library(precon_present
+  src/present/check_output.cpp
+  src/present/describe.cpp
+  src/present/eval_output.cpp
+  src/present/explain.cpp
+  src/present/graph_formats.cpp
+  src/present/report.cpp
+)
+target_link_libraries(precon_present PUBLIC precon_formats nlohmann_json::nlohmann_json)
 
 if(PRECON_BUILD_TOOLS)
-  # What the program and the tests build on: the HTML report, the simulated
-  # kitchen, the task and track generators, the thesis scenarios.
-  # `precon web`'s page (web/page/index.html), embedded in the program.
+  # serve: the JSON-lines protocol of `precon serve` and the web server of
+  # `precon web`, with its page (web/page/index.html) embedded.
   set(PRECON_WEB_PAGE ${PROJECT_SOURCE_DIR}/web/page/index.html)
   set(PRECON_WEB_PAGE_CPP ${PROJECT_BINARY_DIR}/web_page.cpp)
   add_custom_command(
@@ -173,45 +181,51 @@ if(PRECON_BUILD_TOOLS)
     DEPENDS ${PRECON_WEB_PAGE} ${PROJECT_SOURCE_DIR}/cmake/embed_page.cmake
     COMMENT "Embedding the web page"
     VERBATIM)
-  precon_library(precon_tools
-    src/tools/generate.cpp
-    src/tools/kitchen.cpp
-    src/tools/report.cpp
-    src/tools/thesis.cpp
-    src/tools/track_gen.cpp
-    src/tools/web_log.cpp
-    src/tools/web_server.cpp
-    src/tools/web_views.cpp
+  precon_library(precon_serve
+    src/serve/protocol.cpp
+    src/serve/serve_check.cpp
+    src/serve/serve_sensing.cpp
+    src/serve/serve_undo.cpp
+    src/serve/web_log.cpp
+    src/serve/web_server.cpp
+    src/serve/web_views.cpp
     ${PRECON_WEB_PAGE_CPP}
   )
-  target_link_libraries(precon_tools PUBLIC precon_io PRIVATE yaml-cpp)
+  target_link_libraries(precon_serve PUBLIC precon_present)
   # cpp-httplib (Debian's libcpp-httplib-dev, a compiled library) for `precon
   # web`: private to web_server.cpp. Its header must see the options the
-  # library was built with (pkg-config's Cflags), or the classes differ. The
-  # library is linked by its path, so the exported precon_tools needs no
-  # imported target of it.
+  # library was built with (pkg-config's Cflags), or the classes differ.
   find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
   find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
   find_package(Threads REQUIRED)
   set(PRECON_HTTPLIB_DEFINITIONS
     CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
-  set_source_files_properties(src/tools/web_server.cpp PROPERTIES
+  set_source_files_properties(src/serve/web_server.cpp PROPERTIES
     COMPILE_DEFINITIONS "${PRECON_HTTPLIB_DEFINITIONS}")
-  target_include_directories(precon_tools SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
-  # Threads only for the build: glibc has them in libc for whoever links the
-  # installed library.
-  target_link_libraries(precon_tools PRIVATE ${PRECON_HTTPLIB_LIBRARY}
+  target_include_directories(precon_serve SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(precon_serve PRIVATE ${PRECON_HTTPLIB_LIBRARY}
     $<BUILD_INTERFACE:Threads::Threads>)
+
+  # tools: what the program, the tests and the benchmarks build on: the
+  # simulated kitchen, the task and track generators, the thesis scenarios.
+  precon_library(precon_tools
+    src/tools/generate.cpp
+    src/tools/kitchen.cpp
+    src/tools/thesis.cpp
+    src/tools/track_gen.cpp
+  )
+  target_link_libraries(precon_tools PUBLIC precon_serve PRIVATE yaml-cpp)
 endif()
 
-# What an embedder links: core + io (precon/precon.hpp).
+# What an embedder links: the public API (precon/precon.hpp).
 add_library(precon INTERFACE)
 add_library(precon::precon ALIAS precon)
-target_link_libraries(precon INTERFACE precon_core precon_io)
+target_link_libraries(precon INTERFACE precon_core precon_formats precon_present)
 # The Python module is a shared object: the static libraries it links must be
 # position-independent.
 if(PRECON_PYTHON)
-  set_target_properties(precon_core precon_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(precon_core precon_formats precon_present PROPERTIES
+                        POSITION_INDEPENDENT_CODE ON)
 endif()
 
 if(PRECON_BUILD_CLI)
@@ -243,11 +257,9 @@ endif()
 if(PRECON_INSTALL)
   include(CMakePackageConfigHelpers)
   set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/precon)
-  set(precon_installed precon_core precon_io precon)
-  if(PRECON_BUILD_TOOLS)
-    list(APPEND precon_installed precon_tools)
-  endif()
-  install(TARGETS ${precon_installed} EXPORT preconTargets
+  # The public API's libraries. serve and tools belong to the program: their
+  # headers are private, so they are not installed.
+  install(TARGETS precon_core precon_formats precon_present precon EXPORT preconTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,27 +1,28 @@
 add_executable(precon_bench bench_main.cpp)
-target_include_directories(precon_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(precon_bench PRIVATE precon::precon_core benchmark::benchmark benchmark::benchmark_main)
+target_include_directories(precon_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(precon_bench PRIVATE precon::precon_formats benchmark::benchmark benchmark::benchmark_main)
 
 # Step error rate of segmentation under noise (docs/sensing.md).
 add_executable(precon_segment_bench segment_bench.cpp)
-target_include_directories(precon_segment_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(precon_segment_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(precon_segment_bench PRIVATE PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(precon_segment_bench PRIVATE precon::precon_tools benchmark::benchmark benchmark::benchmark_main)
 
 # At scale (docs/performance.md): PRECON_BENCH_SCALE=quick|full.
 add_executable(precon_scale_bench scale_bench.cpp)
-target_include_directories(precon_scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(precon_scale_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_scale_bench PRIVATE precon::precon_tools benchmark::benchmark)
 
 # Event log readers (docs/performance.md, "Event logs"): CSV and XES throughput,
 # and --read-peak for the peak memory of reading one file.
 add_executable(precon_log_import_bench log_import_bench.cpp)
-target_link_libraries(precon_log_import_bench PRIVATE precon::precon_core ZLIB::ZLIB benchmark::benchmark)
+target_include_directories(precon_log_import_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(precon_log_import_bench PRIVATE precon::precon_formats ZLIB::ZLIB benchmark::benchmark)
 
 # `precon web`'s server side on 100,000 demonstrations (docs/performance.md,
 # "precon web"), with cpp-httplib's client built as web_server.cpp is.
 add_executable(precon_web_bench web_bench.cpp)
-target_include_directories(precon_web_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(precon_web_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(precon_web_bench SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
 target_compile_definitions(precon_web_bench PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_link_libraries(precon_web_bench PRIVATE precon::precon_tools ${PRECON_HTTPLIB_LIBRARY}

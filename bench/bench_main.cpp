@@ -6,8 +6,8 @@
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/hash.hpp"
 
 namespace {

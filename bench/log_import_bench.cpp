@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "precon/task/csv_log.hpp"
-#include "precon/task/log_formats.hpp"
-#include "precon/task/xes_reader.hpp"
+#include "formats/csv/csv_log.hpp"
+#include "formats/xes/xes_reader.hpp"
+#include "precon/formats/event_log.hpp"
 
 namespace {
 

@@ -28,20 +28,20 @@
 #include <string>
 #include <vector>
 
+#include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/io/check_output.hpp"
-#include "precon/io/protocol.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
+#include "precon/present/check_output.hpp"
 #include "precon/task/event_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
-#include "precon/util/files.hpp"
+#include "serve/protocol.hpp"
+#include "tools/generate.hpp"
+#include "util/files.hpp"
 
 namespace {
 

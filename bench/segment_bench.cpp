@@ -9,11 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/scene.hpp"
-#include "precon/task/segment.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/track_gen.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
+#include "task/scene.hpp"
+#include "task/segment.hpp"
+#include "tools/track_gen.hpp"
 
 namespace {
 

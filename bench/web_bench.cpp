@@ -18,8 +18,8 @@
 
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
-#include "precon/tools/generate.hpp"
-#include "precon/tools/web.hpp"
+#include "serve/web.hpp"
+#include "tools/generate.hpp"
 
 namespace {
 

@@ -2,7 +2,10 @@
 # Run: build-fuzz/fuzz/fuzz_task fuzz/corpus/task -max_total_time=600
 foreach(target fuzz_steps fuzz_task fuzz_model fuzz_serve fuzz_xes fuzz_csv fuzz_intervals)
   add_executable(${target} ${target}.cpp)
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${target} PRIVATE precon::precon)
+  if(target STREQUAL fuzz_serve)
+    target_link_libraries(${target} PRIVATE precon_serve)
+  endif()
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

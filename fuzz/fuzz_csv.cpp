@@ -13,13 +13,13 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/csv/csv_log.hpp"
+#include "formats/intervals/intervals.hpp"
+#include "formats/xes/xes_reader.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/csv_log.hpp"
-#include "precon/task/intervals.hpp"
-#include "precon/task/xes_reader.hpp"
 
 namespace {
 

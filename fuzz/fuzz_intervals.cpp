@@ -6,13 +6,13 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/csv/csv_log.hpp"
+#include "formats/intervals/intervals.hpp"
+#include "formats/xes/xes_reader.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/csv_log.hpp"
-#include "precon/task/intervals.hpp"
-#include "precon/task/xes_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view text(reinterpret_cast<const char*>(data), size);

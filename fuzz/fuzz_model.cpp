@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 

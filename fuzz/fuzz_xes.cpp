@@ -9,12 +9,12 @@
 #include <string>
 #include <string_view>
 
+#include "formats/xes/xes_reader.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/xes_reader.hpp"
 
 namespace {
 

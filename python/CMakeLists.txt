@@ -29,8 +29,9 @@ pybind11_add_module(precon_python MODULE
   src/module.cpp
   src/convert.cpp
   src/event_log.cpp)
-target_link_libraries(precon_python PRIVATE precon_io precon_warnings)
-target_include_directories(precon_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(precon_python PRIVATE precon_present precon_warnings)
+target_include_directories(precon_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(precon_python PROPERTIES
   OUTPUT_NAME _precon
   LIBRARY_OUTPUT_DIRECTORY ${PRECON_PYTHON_DIR}/precon)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fails when a file includes a layer above its own (docs/development.md):
-#   util < task < learn < exec < io < tools
+#   util < task < learn < exec < formats < present < serve < tools
 # Public headers are include/precon/<layer>/, implementations and private
 # headers src/<layer>/; a file may include its own layer and those below,
 # as "precon/<layer>/x.hpp" (public) or "<layer>/x.hpp" (private, src/).
@@ -15,10 +15,10 @@ cd "$root"
 
 status=0
 # Every include of a layer, as "FILE:LINE:TEXT", judged in one awk pass.
-grep -rnE '^ *#include +"(precon/)?(util|task|learn|exec|io|tools)/' \
+grep -rnE '^ *#include +"(precon/)?(util|task|learn|exec|formats|present|serve|tools)/' \
     include/precon src --include='*.hpp' --include='*.cpp' 2>/dev/null |
   awk -F: '
-    BEGIN { n = split("util task learn exec io tools", names, " ")
+    BEGIN { n = split("util task learn exec formats present serve tools", names, " ")
             for (i = 1; i <= n; ++i) rank[names[i]] = i }
     {
       file = $1
@@ -34,8 +34,8 @@ grep -rnE '^ *#include +"(precon/)?(util|task|learn|exec|io|tools)/' \
     }
     END { exit bad }' >&2 || status=1
 
-# The umbrella header (core + io), the program and the tests are above every
-# layer.
+# The umbrella header (the public API), the program and the tests are above
+# every layer.
 hits=$(grep -rnE '^ *#include +"(precon/precon\.hpp|apps/|tests/)' include/precon src \
          --include='*.hpp' --include='*.cpp' 2>/dev/null | grep -v '^include/precon/precon.hpp:' || true)
 if [ -n "$hits" ]; then

@@ -5,9 +5,11 @@
 set -euo pipefail
 seconds=${1:-600}
 cd "$(dirname "$0")/.."
+targets=(steps task model serve xes csv intervals)
 cmake --preset fuzz > /dev/null
-cmake --build --preset fuzz
-for target in steps task model serve xes csv intervals; do
+# The fuzz targets and what they link, nothing else.
+cmake --build --preset fuzz --target "${targets[@]/#/fuzz_}"
+for target in "${targets[@]}"; do
   work=$(mktemp -d)
   cp -r "fuzz/corpus/$target/." "$work/"
   echo "fuzz_$target: ${seconds}s"

@@ -3,10 +3,12 @@ find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 
-# What every test program shares (tests/test_support.hpp): core only.
+# What every test program shares (tests/test_support.hpp): the core, and the
+# task files it reads the examples from (formats).
 add_library(precon_test_support STATIC test_support.cpp)
-target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(precon_test_support PUBLIC precon_core GTest::gtest)
+target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(precon_test_support PUBLIC precon_formats GTest::gtest)
 target_compile_definitions(precon_test_support PUBLIC PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every test has a timeout (docs/development.md, "Tests"): a hang fails that
@@ -21,8 +23,9 @@ set(PRECON_TEST_TIMEOUT 300)
 #
 # precon_test(NAME SOURCES... LINK TARGET [LIBS libs...] [LABEL label]
 # [RUNS_CLI]): a GoogleTest program, its tests registered with ctest. LINK is
-# the narrowest library that covers it (precon_core, precon_io or
-# precon_tools), so that a test of a lower layer that reaches up fails to link
+# the narrowest library that covers it (precon_core, precon_formats,
+# precon_present, precon_serve or precon_tools), so that a test of a lower
+# layer that reaches up fails to link
 # (docs/development.md). RUNS_CLI: it runs the precon program as a process
 # (PRECON_BINARY). LABEL: the label of all its tests (default `unit`).
 function(precon_test name)
@@ -57,7 +60,8 @@ precon_test(precon_core_tests
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-# The io layer: explain, check and task-graph output, DOT read back by Graphviz.
+# The formats and present layers: explain, check and task-graph output, DOT
+# read back by Graphviz.
 precon_test(precon_io_tests
   check_test.cpp
   constraints_test.cpp
@@ -65,10 +69,10 @@ precon_test(precon_io_tests
   explain_repeats_test.cpp
   generalize_test.cpp
   visual_support.cpp
-  LINK precon_io LIBS rapidcheck yaml-cpp)
+  LINK precon_present LIBS rapidcheck yaml-cpp)
 # Graph labels over random IDs, and the legend of `graph --format svg`.
 precon_test(precon_graph_labels_tests graph_labels_test.cpp
-  LINK precon_io LIBS rapidcheck RUNS_CLI)
+  LINK precon_present LIBS rapidcheck RUNS_CLI)
 
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
@@ -102,22 +106,22 @@ target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
 precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
-# Sharded learning (include/precon/learn/shard.hpp) equals learning at once.
+# Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line.
 precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp
-  xes_behavior_test.cpp csv_stream_test.cpp LINK precon_io LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
+  xes_behavior_test.cpp csv_stream_test.cpp LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
 
 # The command-line program, run as a separate process: outputs, exit codes,
 # the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/
 # compare, graph pictures, scale, sensing.
-precon_test(precon_cli_tests cli_test.cpp LINK precon_io RUNS_CLI)
+precon_test(precon_cli_tests cli_test.cpp LINK precon_present RUNS_CLI)
 # Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
 # read back (issue 18).
 precon_test(precon_export_tests export_test.cpp export_property_test.cpp
-  LINK precon_io LIBS rapidcheck RUNS_CLI)
+  LINK precon_present LIBS rapidcheck RUNS_CLI)
 precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
 precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
 precon_test(precon_eval_cli_tests eval_cli_test.cpp LINK precon_core RUNS_CLI)

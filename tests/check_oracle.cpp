@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <set>
 
+#include "learn/normalize.hpp"
+#include "learn/prefix_index.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/prefix_index.hpp"
 #include "precon/task/catalogue.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon::test {
 namespace {

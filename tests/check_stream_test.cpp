@@ -13,18 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
-#include "precon/io/check_output.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
+#include "precon/present/check_output.hpp"
 #include "tests/check_oracle.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/check_output.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

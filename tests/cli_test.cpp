@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"

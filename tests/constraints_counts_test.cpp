@@ -9,18 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "tests/constraints_oracle.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {
-
 
 void assert_counts_agree(const Model& model) {
   const Constraints c = Constraints::learn(model);

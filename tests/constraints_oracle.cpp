@@ -6,9 +6,9 @@
 #include <string>
 #include <utility>
 
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
 
 namespace precon::test {
 namespace {

@@ -9,14 +9,14 @@
 #include <map>
 #include <set>
 
+#include "exec/generalize_policy.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
-#include "precon/exec/generalize_policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
 #include "tests/own_demonstrations.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"

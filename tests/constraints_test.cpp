@@ -7,9 +7,9 @@
 
 #include <algorithm>
 
-#include "precon/io/explain.hpp"
-#include "precon/io/task_graph.hpp"
+#include "formats/task_graph/task_graph.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

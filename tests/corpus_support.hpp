@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
+#include "precon/formats/task_file.hpp"
+#include "tools/generate.hpp"
 
 namespace precon::test {
 

@@ -13,10 +13,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "precon/io/model_io.hpp"
+#include "formats/csv/csv_log.hpp"
+#include "precon/formats/event_log.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/csv_log.hpp"
-#include "precon/task/log_formats.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {

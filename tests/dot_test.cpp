@@ -1,6 +1,6 @@
 // The DOT precon writes, read back by Graphviz itself (dot -Tjson) and
 // compared with what the thesis's figures show.
-#include "precon/io/dot.hpp"
+#include "formats/dot/dot.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -10,14 +10,14 @@
 #include <set>
 #include <sstream>
 
+#include "learn/precondition_graph.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/process.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
+#include "util/process.hpp"
 
 namespace precon {
 namespace {

@@ -12,11 +12,11 @@
 
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
 #include "tests/test_support.hpp"
+#include "util/files.hpp"
 
 namespace precon {
 namespace {

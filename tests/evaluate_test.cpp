@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "precon/exec/check.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
 #include "tests/random_text.hpp"
 

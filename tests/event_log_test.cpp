@@ -10,12 +10,12 @@
 #include <optional>
 #include <string>
 
-#include "precon/io/json.hpp"
-#include "precon/io/model_io.hpp"
+#include "formats/json/json.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "precon/util/error.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -10,21 +10,21 @@
 #include <string>
 #include <vector>
 
+#include "formats/task_graph/task_graph.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/io/explain.hpp"
-#include "precon/io/task_graph.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
+#include "precon/present/explain.hpp"
 #include "tests/own_demonstrations.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "precon/io/explain.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -17,16 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "formats/event_log/activity_names.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/btcpp.hpp"
-#include "precon/io/log_export.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/btcpp.hpp"
+#include "precon/formats/event_log.hpp"
+#include "precon/formats/log_export.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/activity_names.hpp"
-#include "precon/task/log_formats.hpp"
-#include "precon/task/task_io.hpp"
 #include "tests/export_support.hpp"
 #include "tests/test_support.hpp"
 

@@ -202,7 +202,7 @@ std::vector<std::string> flag_sets(const std::string& task) {
 }
 
 // The activities and constraints explain's JSON implies, by the mapping
-// docs/formats.md states (independent of src/io/declare.cpp).
+// docs/formats.md states (independent of src/formats/declare/declare.cpp).
 DeclModel expected_decl(const nlohmann::json& explain, const nlohmann::json& model) {
   std::map<std::string, std::string> names;
   for (const auto& b : model["behaviors"]) {

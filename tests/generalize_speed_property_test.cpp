@@ -13,19 +13,19 @@
 #include <unordered_set>
 #include <vector>
 
-#include "precon/exec/generalize_policy.hpp"
+#include "exec/generalize_policy.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
 #include "tests/random_text.hpp"
 #include "tests/same_state.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {

@@ -5,13 +5,13 @@
 
 #include <set>
 
+#include "exec/generalize_policy.hpp"
 #include "precon/exec/check.hpp"
-#include "precon/exec/generalize_policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/check_output.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -1,5 +1,5 @@
 // The synthetic task generator: deterministic, valid, and what it claims.
-#include "precon/tools/generate.hpp"
+#include "tools/generate.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -7,8 +7,8 @@
 #include <map>
 #include <sstream>
 
-#include "precon/learn/normalize.hpp"
-#include "precon/task/task_io.hpp"
+#include "learn/normalize.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/util/error.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"

@@ -11,13 +11,13 @@
 #include <tuple>
 #include <vector>
 
-#include "precon/io/describe.hpp"
-#include "precon/io/dot.hpp"
+#include "formats/dot/dot.hpp"
+#include "learn/precondition_graph.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/util/process.hpp"
+#include "present/describe.hpp"
 #include "tests/test_support.hpp"
+#include "util/process.hpp"
 
 namespace precon {
 namespace {

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/util/process.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
+#include "util/process.hpp"
 
 namespace precon {
 namespace {

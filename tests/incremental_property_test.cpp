@@ -6,14 +6,14 @@
 
 #include <sstream>
 
-#include "precon/io/merge.hpp"
-#include "precon/io/model_io.hpp"
+#include "learn/merge.hpp"
+#include "learn/normalize.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "precon/util/error.hpp"
 #include "tests/corpus_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

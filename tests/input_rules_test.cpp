@@ -10,12 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "precon/io/model_io.hpp"
+#include "formats/task_file/yaml_checks.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/segment.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "task/segment.hpp"
+#include "util/strings.hpp"
 #include "util/text_checks.hpp"
 
 namespace precon {

@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include "precon/task/demonstration.hpp"
-#include "precon/tools/thesis.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
+#include "tools/thesis.hpp"
 
 namespace precon {
 namespace interactive_test {  // its own names in a unity build (CMakeLists.txt)

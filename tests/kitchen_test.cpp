@@ -1,6 +1,6 @@
 // The simulated kitchen: sensing by comparing bowls, the helper model, and the
 // statistics of `precon simulate`.
-#include "precon/tools/kitchen.hpp"
+#include "tools/kitchen.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>

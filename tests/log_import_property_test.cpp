@@ -8,11 +8,11 @@
 
 #include <algorithm>
 
-#include "precon/io/model_io.hpp"
+#include "formats/csv/csv_log.hpp"
+#include "formats/event_log/activity_names.hpp"
+#include "formats/xes/xes_reader.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/activity_names.hpp"
-#include "precon/task/csv_log.hpp"
-#include "precon/task/xes_reader.hpp"
 
 namespace precon {
 namespace {

@@ -8,14 +8,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "precon/io/merge.hpp"
-#include "precon/io/model_io.hpp"
+#include "formats/csv/csv_log.hpp"
+#include "formats/event_log/activity_names.hpp"
+#include "formats/intervals/intervals.hpp"
+#include "formats/xes/xes_reader.hpp"
+#include "learn/merge.hpp"
+#include "precon/formats/event_log.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/activity_names.hpp"
-#include "precon/task/csv_log.hpp"
-#include "precon/task/intervals.hpp"
-#include "precon/task/log_formats.hpp"
-#include "precon/task/xes_reader.hpp"
 #include "tests/cli_support.hpp"
 
 namespace precon {

@@ -10,7 +10,7 @@
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/decompose.hpp"
+#include "task/decompose.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

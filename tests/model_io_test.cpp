@@ -1,17 +1,16 @@
 // Loading a model file: its demonstrations are read straight from the text
 // when they can be, and that gives exactly what reading the whole file as a
 // JSON document gives, the same model or the same error.
-#include "precon/io/model_io.hpp"
-
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
 #include <string>
 
-#include "precon/io/json.hpp"
+#include "formats/json/json.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
 #include "tests/random_text.hpp"
 

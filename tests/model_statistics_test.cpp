@@ -7,12 +7,12 @@
 
 #include <string>
 
-#include "precon/io/explain.hpp"
-#include "precon/io/json.hpp"
-#include "precon/io/model_io.hpp"
+#include "formats/json/json.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
+#include "precon/present/explain.hpp"
 #include "precon/util/error.hpp"
 #include "tests/random_text.hpp"
 
@@ -20,7 +20,6 @@ namespace precon {
 namespace {
 
 using nlohmann::json;
-
 
 // `j` as a model file again, with a checksum made for it.
 std::string file_of(json j) {

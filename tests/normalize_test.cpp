@@ -1,4 +1,4 @@
-#include "precon/learn/normalize.hpp"
+#include "learn/normalize.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -8,13 +8,13 @@
 #include <random>
 #include <set>
 
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -8,14 +8,14 @@
 #include <algorithm>
 #include <vector>
 
-#include "precon/exec/generalize_policy.hpp"
+#include "exec/generalize_policy.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/exec/tie_break.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "tests/random_text.hpp"
 #include "tests/same_state.hpp"
 #include "tests/test_support.hpp"

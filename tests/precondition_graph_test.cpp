@@ -1,14 +1,14 @@
-#include "precon/learn/precondition_graph.hpp"
+#include "learn/precondition_graph.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
 
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -1,7 +1,7 @@
 // The prefix index (include/precon/prefix_index.hpp) against the
 // demonstrations themselves: every answer it gives about a history is the
 // one a scan of every normalized demonstration gives.
-#include "precon/learn/prefix_index.hpp"
+#include "learn/prefix_index.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "learn/unit_log.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "tests/random_text.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -6,14 +6,14 @@
 
 #include <algorithm>
 
+#include "formats/json/json.hpp"
+#include "learn/normalize.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/json.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/task/task_io.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "precon/tools/generate.hpp"
+#include "tools/generate.hpp"
 
 namespace precon::test {
 

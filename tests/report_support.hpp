@@ -9,16 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "learn/precondition_graph.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/report.hpp"
-#include "precon/tools/thesis.hpp"
-#include "precon/util/files.hpp"
+#include "present/report.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
+#include "tools/thesis.hpp"
+#include "util/files.hpp"
 
 namespace precon::test {
 

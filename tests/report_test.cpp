@@ -1,6 +1,6 @@
 // The HTML report: its structure as written (report_browser_test.cpp: as
 // headless Chromium renders it).
-#include "precon/tools/report.hpp"
+#include "present/report.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,19 +12,19 @@
 #include <regex>
 #include <set>
 
+#include "learn/normalize.hpp"
+#include "learn/precondition_graph.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy_factory.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/thesis.hpp"
-#include "precon/util/files.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/report_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
+#include "tools/thesis.hpp"
+#include "util/files.hpp"
 
 namespace precon {
 namespace {

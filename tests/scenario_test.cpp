@@ -8,13 +8,13 @@
 #include <algorithm>
 #include <set>
 
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/task/demonstration.hpp"
-#include "precon/tools/thesis.hpp"
 #include "tests/test_support.hpp"
+#include "tools/thesis.hpp"
 
 namespace precon {
 namespace {

@@ -1,14 +1,15 @@
 // Segmentation of hand-tracking logs: the scene, the CSV reader, the contact
 // rules and each hand-written hazard log (tests/data/tracks/README.md).
-#include "precon/task/segment.hpp"
+#include "task/segment.hpp"
 
 #include <gtest/gtest.h>
 
-#include "precon/task/scene.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/track_gen.hpp"
-#include "precon/util/files.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/task_file.hpp"
+#include "task/scene.hpp"
 #include "tests/test_support.hpp"
+#include "tools/track_gen.hpp"
+#include "util/files.hpp"
 
 namespace precon {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "precon/task/task_io.hpp"
+#include "precon/formats/task_file.hpp"
 #include "tests/child_process.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"

@@ -8,9 +8,9 @@
 
 #include "precon/exec/run.hpp"
 #include "precon/task/demonstration.hpp"
-#include "precon/tools/thesis.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
+#include "tools/thesis.hpp"
 
 namespace precon {
 namespace {

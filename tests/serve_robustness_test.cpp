@@ -8,8 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "precon/io/protocol.hpp"
-#include "precon/task/task_io.hpp"
+#include "precon/formats/task_file.hpp"
+#include "serve/protocol.hpp"
 #include "tests/child_process.hpp"
 #include "tests/sanitizers.hpp"
 #include "tests/test_support.hpp"

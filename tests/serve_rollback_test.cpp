@@ -8,9 +8,9 @@
 
 #include <string>
 
-#include "precon/io/protocol.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
+#include "serve/protocol.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

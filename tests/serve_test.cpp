@@ -3,15 +3,15 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include "learn/normalize.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/check_output.hpp"
-#include "precon/io/protocol.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/tools/thesis.hpp"
+#include "precon/present/check_output.hpp"
+#include "serve/protocol.hpp"
 #include "tests/test_support.hpp"
+#include "tools/thesis.hpp"
 
 namespace precon {
 namespace {

@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/tie_break.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

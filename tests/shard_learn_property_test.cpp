@@ -1,4 +1,4 @@
-// Sharded learning is exact (include/precon/learn/shard.hpp): the rounds
+// Sharded learning is exact (src/learn/shard.hpp): the rounds
 // over any split into shards save the model file Model::learn saves for all
 // demonstrations at once.
 #include <gtest/gtest.h>
@@ -7,14 +7,14 @@
 #include <algorithm>
 #include <sstream>
 
-#include "precon/io/model_io.hpp"
+#include "learn/shard.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/shard.hpp"
 #include "precon/task/event_log.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/generate.hpp"
 #include "precon/util/error.hpp"
 #include "tests/corpus_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {

@@ -1,5 +1,3 @@
-#include "precon/task/task_io.hpp"
-
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -7,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "precon/formats/task_file.hpp"
 #include "precon/util/error.hpp"
 #include "util/text_checks.hpp"
 

@@ -3,11 +3,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/task_io.hpp"
 
 namespace precon::test {
 

@@ -1,18 +1,19 @@
 // The track generator, and the round trip of the thesis's robot scenarios:
 // generated tracks of each demonstration segment back to it, and learning
 // from them gives the model learned from the typed demonstrations.
-#include "precon/tools/track_gen.hpp"
+#include "tools/track_gen.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
 
-#include "precon/io/model_io.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/scene.hpp"
-#include "precon/task/segment.hpp"
-#include "precon/task/task_io.hpp"
+#include "task/scene.hpp"
+#include "task/segment.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

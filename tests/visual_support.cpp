@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "precon/util/process.hpp"
+#include "util/process.hpp"
 
 namespace precon::test {
 

@@ -17,14 +17,14 @@
 #include <regex>
 #include <thread>
 
+#include "formats/json/json.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/json.hpp"
-#include "precon/io/protocol.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/tools/thesis.hpp"
+#include "serve/protocol.hpp"
 #include "tests/child_process.hpp"
 #include "tests/test_support.hpp"
+#include "tools/thesis.hpp"
 
 namespace precon {
 namespace {

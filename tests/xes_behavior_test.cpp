@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "precon/task/xes_reader.hpp"
+#include "formats/xes/xes_reader.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {

@@ -38,7 +38,7 @@ add_executable(precon_cli
   ${embedded}
 )
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_cli PRIVATE precon::precon_tools CLI11::CLI11 precon_warnings)
 # Line editing and history for `precon interactive` at a terminal (Debian's
 # libedit-dev, scripts/setup.sh).

@@ -8,13 +8,14 @@
 #include <limits>
 #include <sstream>
 
-#include "precon/io/model_io.hpp"
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/source.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
-#include "precon/util/strings.hpp"
+#include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 

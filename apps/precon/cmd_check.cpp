@@ -23,12 +23,12 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "precon/exec/check.hpp"
-#include "precon/io/check_output.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/check_output.hpp"
 #include "precon/task/event_log.hpp"  // detail::plain_step_end
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -1,10 +1,10 @@
 // precon compare LEARNED.json REFERENCE.json: edge precision, recall and F1
 // of a task graph ({"nodes", "edges"}) against a reference one.
 #include "apps/precon/cli_common.hpp"
-#include "precon/io/json.hpp"
-#include "precon/io/task_graph.hpp"
+#include "formats/json/json.hpp"
+#include "formats/task_graph/task_graph.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -8,11 +8,11 @@
 #include "apps/precon/embedded_examples.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/io/describe.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/thesis.hpp"
-#include "precon/util/strings.hpp"
+#include "present/describe.hpp"
+#include "tools/thesis.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 namespace {

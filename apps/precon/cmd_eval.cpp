@@ -9,8 +9,8 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "precon/exec/evaluate.hpp"
-#include "precon/io/eval_output.hpp"
 #include "precon/learn/model.hpp"
+#include "present/eval_output.hpp"
 
 namespace precon::cli {
 namespace {

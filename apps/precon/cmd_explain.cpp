@@ -4,10 +4,10 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/io/declare.hpp"
-#include "precon/io/explain.hpp"
+#include "precon/formats/declare.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
 
 namespace precon::cli {
 

@@ -5,8 +5,8 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/progress_bar.hpp"
-#include "precon/tools/generate.hpp"
-#include "precon/util/files.hpp"
+#include "tools/generate.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

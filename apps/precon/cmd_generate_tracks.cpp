@@ -3,11 +3,12 @@
 #include <limits>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/task/scene.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/track_gen.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "task/scene.hpp"
+#include "tools/track_gen.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -6,12 +6,12 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/io/describe.hpp"
-#include "precon/io/graph_formats.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "present/describe.hpp"
+#include "present/graph_formats.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -20,14 +20,14 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/io/describe.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "present/describe.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 namespace {

@@ -3,11 +3,11 @@
 // once from A's demonstrations followed by B's.
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/io/merge.hpp"
-#include "precon/io/model_io.hpp"
+#include "learn/merge.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/util/files.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -2,9 +2,9 @@
 // self-contained HTML page (docs/visualization.md).
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/io/model_io.hpp"
-#include "precon/tools/report.hpp"
-#include "precon/util/files.hpp"
+#include "precon/formats/model_file.hpp"
+#include "present/report.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

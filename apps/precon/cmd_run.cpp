@@ -3,13 +3,13 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "formats/json/json.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/io/btcpp.hpp"
-#include "precon/io/describe.hpp"
-#include "precon/io/json.hpp"
-#include "precon/io/log_export.hpp"
+#include "precon/formats/btcpp.hpp"
+#include "precon/formats/log_export.hpp"
 #include "precon/learn/constraints.hpp"
+#include "present/describe.hpp"
 
 namespace precon::cli {
 namespace {

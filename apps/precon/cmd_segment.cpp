@@ -5,12 +5,13 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
-#include "precon/io/json.hpp"
-#include "precon/task/scene.hpp"
-#include "precon/task/segment.hpp"
-#include "precon/task/task_io.hpp"
+#include "formats/json/json.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "task/scene.hpp"
+#include "task/segment.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

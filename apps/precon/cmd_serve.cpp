@@ -8,15 +8,17 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/io/model_io.hpp"
-#include "precon/io/protocol.hpp"
-#include "precon/io/serve_sensing.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/source.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/scene.hpp"
-#include "precon/task/task_io.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "serve/protocol.hpp"
+#include "serve/serve_sensing.hpp"
+#include "task/scene.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -6,8 +6,8 @@
 #include "apps/precon/log_options.hpp"
 #include "apps/precon/progress_bar.hpp"
 #include "precon/exec/policy_factory.hpp"
-#include "precon/tools/kitchen.hpp"
 #include "precon/util/error.hpp"
+#include "tools/kitchen.hpp"
 
 namespace precon::cli {
 namespace {

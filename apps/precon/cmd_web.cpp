@@ -8,8 +8,8 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/tools/web.hpp"
 #include "precon/util/error.hpp"
+#include "serve/web.hpp"
 
 namespace precon::cli {
 namespace {

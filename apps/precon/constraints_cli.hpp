@@ -1,5 +1,5 @@
 // The commands of the constraint model (docs/constraints.md): explain, check,
-// compare; `graph --precedence` is in precon/io/graph_formats.hpp.
+// compare; `graph --precedence` is in src/present/graph_formats.hpp.
 #pragma once
 
 #include <CLI/CLI.hpp>

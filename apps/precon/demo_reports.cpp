@@ -4,13 +4,13 @@
 #include <vector>
 
 #include "apps/precon/embedded_examples.hpp"
-#include "precon/io/model_io.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/task_io.hpp"
-#include "precon/tools/report.hpp"
-#include "precon/tools/thesis.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
+#include "present/report.hpp"
+#include "tools/thesis.hpp"
+#include "util/files.hpp"
 
 namespace precon::cli {
 namespace {

@@ -4,12 +4,13 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
-#include "precon/io/check_output.hpp"
-#include "precon/io/merge.hpp"
-#include "precon/io/model_io.hpp"
+#include "formats/event_log/activity_names.hpp"
+#include "learn/merge.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/source.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/activity_names.hpp"
-#include "precon/util/strings.hpp"
+#include "precon/present/check_output.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "precon/exec/check.hpp"
+#include "precon/formats/event_log.hpp"
 #include "precon/learn/fwd.hpp"
-#include "precon/task/log_formats.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon::cli {

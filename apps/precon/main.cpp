@@ -12,9 +12,9 @@
 
 #include "apps/precon/cli_common.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/files.hpp"
-#include "precon/util/strings.hpp"
 #include "precon/version.hpp"
+#include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "precon/util/progress.hpp"
+#include "util/progress.hpp"
 
 namespace precon::cli {
 

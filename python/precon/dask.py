@@ -2,7 +2,7 @@
 
 ``precon.dask.learn(collection)`` reads each partition of a Dask bag of
 demonstrations or of a Dask DataFrame event log into a task where it lies,
-and learns all of them as one (include/precon/learn/shard.hpp): normalization
+and learns all of them as one (src/learn/shard.hpp): normalization
 needs three global facts, each a reduction of small per-partition
 statistics, so the partitions stay on their workers and only these travel:
 

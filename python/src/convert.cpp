@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon::python {
 namespace {

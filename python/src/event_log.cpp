@@ -14,7 +14,7 @@
 #endif
 
 #include "convert.hpp"
-#include "precon/task/activity_names.hpp"
+#include "formats/event_log/activity_names.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon::python {

@@ -15,9 +15,16 @@
 
 #include "convert.hpp"
 #include "event_log.hpp"
-#include "precon/learn/shard.hpp"
+#include "formats/event_log/activity_names.hpp"
+#include "formats/json/json.hpp"
+#include "formats/task_graph/task_graph.hpp"
+#include "learn/merge.hpp"
+#include "learn/shard.hpp"
 #include "precon/precon.hpp"
-#include "precon/task/activity_names.hpp"
+#include "present/describe.hpp"
+#include "present/graph_formats.hpp"
+#include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace precon::python {
 namespace {
@@ -748,7 +755,7 @@ std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
       Model::assemble(std::move(task), std::move(learned)));
 }
 
-// The rounds of precon.dask.learn (include/precon/learn/shard.hpp), each
+// The rounds of precon.dask.learn (src/learn/shard.hpp), each
 // statistic as bytes.
 ShardPlan plan_unpickle(const py::bytes& bytes) {
   PickleReader r(bytes_view(bytes));

@@ -4,11 +4,11 @@
 #include <map>
 #include <utility>
 
+#include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 

@@ -1,14 +1,14 @@
-#include "precon/exec/generalize_policy.hpp"
+#include "exec/generalize_policy.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <unordered_set>
 
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 

@@ -1,7 +1,7 @@
 #include "precon/exec/mode.hpp"
 
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "learn/normalize.hpp"
+#include "learn/precondition_graph.hpp"
+#include "learn/prefix_index.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/exec/tie_break.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/learn/prefix_index.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {

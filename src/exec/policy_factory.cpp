@@ -1,8 +1,8 @@
 #include "precon/exec/policy_factory.hpp"
 
-#include "precon/exec/generalize_policy.hpp"
+#include "exec/generalize_policy.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
-#include "precon/task/decompose.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "task/decompose.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <set>
 
+#include "learn/normalize.hpp"
 #include "learn/order_evidence.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {

@@ -2,11 +2,11 @@
 
 #include <mutex>
 
+#include "learn/normalize.hpp"
+#include "learn/precondition_graph.hpp"
+#include "learn/prefix_index.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/constraints.hpp"
-#include "precon/learn/normalize.hpp"
-#include "precon/learn/precondition_graph.hpp"
-#include "precon/learn/prefix_index.hpp"
-#include "precon/learn/unit_log.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"

@@ -1,12 +1,12 @@
-#include "precon/learn/normalize.hpp"
+#include "learn/normalize.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "precon/learn/shard.hpp"
+#include "learn/shard.hpp"
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
 #include "util/huge_pages.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {

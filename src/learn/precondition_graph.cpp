@@ -1,4 +1,4 @@
-#include "precon/learn/precondition_graph.hpp"
+#include "learn/precondition_graph.hpp"
 
 #include <functional>
 

@@ -1,4 +1,4 @@
-#include "precon/learn/prefix_index.hpp"
+#include "learn/prefix_index.hpp"
 
 #include <algorithm>
 #include <bit>

@@ -1,4 +1,4 @@
-#include "precon/learn/shard.hpp"
+#include "learn/shard.hpp"
 
 #include <limits>
 #include <memory>

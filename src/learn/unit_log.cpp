@@ -1,4 +1,4 @@
-#include "precon/learn/unit_log.hpp"
+#include "learn/unit_log.hpp"
 
 #include "util/huge_pages.hpp"
 

@@ -1,4 +1,4 @@
-#include "precon/task/decompose.hpp"
+#include "task/decompose.hpp"
 
 #include <algorithm>
 #include <cstdint>

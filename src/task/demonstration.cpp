@@ -1,8 +1,7 @@
 #include "precon/task/demonstration.hpp"
 
-
-#include "precon/util/strings.hpp"
 #include "util/ascii.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {

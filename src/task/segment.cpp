@@ -1,11 +1,10 @@
-#include "precon/task/segment.hpp"
+#include "task/segment.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
-#include "precon/task/task_io.hpp"
-#include "precon/util/files.hpp"
+#include "util/files.hpp"
 #include "util/text_checks.hpp"
 
 namespace precon {

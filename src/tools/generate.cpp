@@ -1,4 +1,4 @@
-#include "precon/tools/generate.hpp"
+#include "tools/generate.hpp"
 
 #include <ostream>
 #include <sstream>

@@ -1,15 +1,15 @@
-#include "precon/tools/kitchen.hpp"
+#include "tools/kitchen.hpp"
 
 #include <algorithm>
 #include <limits>
 
+#include "formats/json/json.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/io/json.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/task/decompose.hpp"
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
+#include "task/decompose.hpp"
 
 namespace precon {
 namespace {

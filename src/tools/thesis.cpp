@@ -1,4 +1,4 @@
-#include "precon/tools/thesis.hpp"
+#include "tools/thesis.hpp"
 
 #include <yaml-cpp/yaml.h>
 

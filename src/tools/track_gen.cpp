@@ -1,4 +1,4 @@
-#include "precon/tools/track_gen.hpp"
+#include "tools/track_gen.hpp"
 
 #include <cmath>
 #include <cstdio>

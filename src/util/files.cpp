@@ -1,4 +1,4 @@
-#include "precon/util/files.hpp"
+#include "util/files.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>

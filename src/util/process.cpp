@@ -1,4 +1,4 @@
-#include "precon/util/process.hpp"
+#include "util/process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,4 +1,4 @@
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 #include <algorithm>
 #include <vector>

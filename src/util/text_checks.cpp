@@ -1,9 +1,5 @@
 #include "util/text_checks.hpp"
 
-#include <yaml-cpp/anchor.h>
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -15,7 +11,7 @@
 #include <vector>
 
 #include "precon/util/error.hpp"
-#include "precon/util/strings.hpp"
+#include "util/strings.hpp"
 
 namespace precon::detail {
 namespace {
@@ -167,173 +163,6 @@ void check_nesting(std::string_view text, const std::string& file) {
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     }
-  }
-}
-
-namespace {
-
-// The size of a node as a reader walking it sees it: aliases counted as
-// copies of what they name. Saturates instead of wrapping: nested aliases
-// grow it exponentially.
-struct Extent {
-  std::size_t nodes = 0;
-  std::size_t bytes = 0;
-
-  void add(const Extent& other) {
-    constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max();
-    nodes = other.nodes > kMax - nodes ? kMax : nodes + other.nodes;
-    bytes = other.bytes > kMax - bytes ? kMax : bytes + other.bytes;
-  }
-};
-
-class StructureCheck : public YAML::EventHandler {
- public:
-  StructureCheck(const std::string& file, std::size_t text_bytes)
-      : file_(file), max_bytes_(kMaxAliasBytes + text_bytes) {}
-
-  void OnDocumentStart(const YAML::Mark& /*mark*/) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    leaf(mark, anchor, Extent{1, 0}, nullptr);
-  }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    auto it = anchors_.find(anchor);
-    Extent extent = it == anchors_.end() ? Extent{1, 0} : it->second;
-    // What the alias adds beyond the one node it is in the text.
-    aliased_.add(extent);
-    if (aliased_.nodes > kMaxAliasNodes + literal_nodes_ || aliased_.bytes > max_bytes_) {
-      fail(mark, "YAML aliases expand to more than " + std::to_string(kMaxAliasNodes) +
-                     " nodes or " + std::to_string(kMaxAliasBytes >> 20) +
-                     " MiB beyond the file itself; write the content out instead of "
-                     "repeating it with aliases");
-    }
-    key_or_value(mark, nullptr);
-    add_to_parent(extent);
-  }
-  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t anchor,
-                const std::string& value) override {
-    leaf(mark, anchor, Extent{1, value.size()}, &value);
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/,
-                       YAML::anchor_t anchor,
-                       YAML::EmitterStyle::value /*style*/) override {
-    open(mark, anchor, false);
-  }
-  void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/,
-                  YAML::anchor_t anchor, YAML::EmitterStyle::value /*style*/) override {
-    open(mark, anchor, true);
-  }
-  void OnMapEnd() override { close(); }
-
- private:
-  struct Open {
-    YAML::anchor_t anchor = 0;
-    bool is_map = false;
-    std::size_t children = 0;
-    Extent extent{1, 0};
-    std::set<std::string> keys;
-    std::string last_key;  // of a mapping: its latest scalar key
-  };
-
-  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
-    throw InputError(message, Location{file_, mark.line + 1, mark.column + 1});
-  }
-
-  // A mapping's children alternate key, value: a scalar key seen before in
-  // the same mapping is an error (yaml-cpp keeps one of them silently).
-  void key_or_value(const YAML::Mark& mark, const std::string* scalar) {
-    if (open_.empty()) return;
-    Open& top = open_.back();
-    bool is_key = top.is_map && top.children % 2 == 0;
-    ++top.children;
-    if (is_key && scalar != nullptr && !top.keys.insert(*scalar).second) {
-      // The catalogue's own words for its keys, the behavior IDs.
-      if (open_.size() == 2 && open_.front().last_key == "behaviors")
-        fail(mark, "behavior '" + printable(*scalar) + "' is declared twice");
-      fail(mark, "duplicate key '" + printable(*scalar) + "' in this mapping");
-    }
-    if (is_key) top.last_key = scalar != nullptr ? *scalar : std::string();
-  }
-
-  void add_to_parent(const Extent& extent) {
-    if (!open_.empty()) open_.back().extent.add(extent);
-  }
-
-  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const Extent& extent,
-            const std::string* scalar) {
-    ++literal_nodes_;
-    key_or_value(mark, scalar);
-    if (anchor != 0) anchors_[anchor] = extent;
-    add_to_parent(extent);
-  }
-
-  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool is_map) {
-    ++literal_nodes_;
-    key_or_value(mark, nullptr);
-    open_.push_back(Open{anchor, is_map, 0, Extent{1, 0}, {}, {}});
-  }
-
-  void close() {
-    Open done = std::move(open_.back());
-    open_.pop_back();
-    if (done.anchor != 0) anchors_[done.anchor] = done.extent;
-    add_to_parent(done.extent);
-  }
-
-  const std::string& file_;
-  std::size_t max_bytes_;
-  std::size_t literal_nodes_ = 0;
-  Extent aliased_;
-  std::map<YAML::anchor_t, Extent> anchors_;
-  std::vector<Open> open_;
-};
-
-}  // namespace
-
-void check_yaml_structure(std::string_view text, const std::string& file) {
-  std::istringstream in{std::string(text)};
-  try {
-    YAML::Parser parser(in);
-    StructureCheck check(file, text.size());
-    if (!parser.HandleNextDocument(check)) return;
-    // A second document would be ignored by the reader without a word.
-    struct Start : YAML::EventHandler {
-      std::optional<YAML::Mark> at;
-      void OnDocumentStart(const YAML::Mark& mark) override {
-        if (!at) at = mark;
-      }
-      void OnDocumentEnd() override {}
-      void OnNull(const YAML::Mark& mark, YAML::anchor_t) override {
-        OnDocumentStart(mark);
-      }
-      void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-        OnDocumentStart(mark);
-      }
-      void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
-                    const std::string&) override {
-        OnDocumentStart(mark);
-      }
-      void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
-                           YAML::EmitterStyle::value) override {
-        OnDocumentStart(mark);
-      }
-      void OnSequenceEnd() override {}
-      void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
-                      YAML::EmitterStyle::value) override {
-        OnDocumentStart(mark);
-      }
-      void OnMapEnd() override {}
-    };
-    Start second;
-    if (parser.HandleNextDocument(second)) {
-      YAML::Mark at = second.at.value_or(YAML::Mark());
-      throw InputError("a second YAML document: expected one task per file",
-                       Location{file, at.line + 1, at.column + 1});
-    }
-  } catch (const YAML::Exception& e) {
-    throw InputError("invalid YAML: " + e.msg,
-                     Location{file, e.mark.line + 1, e.mark.column + 1});
   }
 }
 

@@ -21,16 +21,6 @@ std::size_t check_text(std::string_view text, const std::string& file,
 // Rejects YAML nested deeper than the parser can safely recurse.
 void check_nesting(std::string_view text, const std::string& file);
 
-// Checks a YAML text's structure with the event parser, before a node tree
-// is built from it: exactly one document; no key twice in one mapping; and
-// aliases that expand to a bounded size (a "billion laughs" file of a few
-// KB would otherwise cost gigabytes once its aliases are walked). Aliases
-// may add at most kMaxAliasNodes nodes and kMaxAliasBytes bytes of scalars
-// beyond what the text itself holds. Errors name the line and column.
-inline constexpr std::size_t kMaxAliasNodes = 100'000;
-inline constexpr std::size_t kMaxAliasBytes = std::size_t{16} << 20;
-void check_yaml_structure(std::string_view text, const std::string& file);
-
 // `text` without a leading UTF-8 byte-order mark.
 [[nodiscard]] std::string_view without_bom(std::string_view text);
 

@@ -30,8 +30,16 @@ printf '#include "precon/exec/session.hpp"\n' >> "$work/tree/include/precon/lear
 expect_failure "a learn header including exec" "learn includes exec, a layer above it"
 
 fresh_copy
-printf '#include "io/model_scanner.hpp"\n' >> "$work/tree/src/task/amount.cpp"
-expect_failure "a task source including a private io header" "task includes io, a layer above it"
+printf '#include "formats/model_file/model_scanner.hpp"\n' >> "$work/tree/src/task/amount.cpp"
+expect_failure "a task source including a private formats header" "task includes formats, a layer above it"
+
+fresh_copy
+printf '#include "serve/protocol.hpp"\n' >> "$work/tree/src/present/explain.cpp"
+expect_failure "a present source including serve" "present includes serve, a layer above it"
+
+fresh_copy
+printf '#include "tools/generate.hpp"\n' >> "$work/tree/src/serve/protocol.cpp"
+expect_failure "a serve source including tools" "serve includes tools, a layer above it"
 
 fresh_copy
 printf '#include <nlohmann/json.hpp>\n' >> "$work/tree/include/precon/exec/session.hpp"

@@ -12,16 +12,34 @@ prefix=$work/prefix
 
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 for f in bin/precon include/precon/precon.hpp include/precon/version.hpp \
-         include/precon/learn/model.hpp lib/libprecon_core.a lib/libprecon_io.a \
-         lib/libprecon_tools.a lib/cmake/precon/preconConfig.cmake \
+         include/precon/learn/model.hpp lib/libprecon_core.a lib/libprecon_formats.a \
+         lib/libprecon_present.a lib/cmake/precon/preconConfig.cmake \
          lib/cmake/precon/preconConfigVersion.cmake lib/pkgconfig/precon.pc \
          share/doc/precon/LICENSE; do
   [ -e "$prefix/$f" ] || { echo "FAIL: the install has no $f"; cat "$work/install.log"; exit 1; }
 done
-# No private header is installed.
+# No private header or library is installed: the program's own libraries
+# (serve, tools) and their headers stay in the build.
 if find "$prefix/include" -name '*.hpp' -path '*/src/*' | grep -q .; then
   echo "FAIL: a private header was installed"; exit 1
 fi
+for f in lib/libprecon_serve.a lib/libprecon_tools.a include/precon/serve \
+         include/precon/tools include/precon/learn/prefix_index.hpp; do
+  [ ! -e "$prefix/$f" ] || { echo "FAIL: the install has $f"; exit 1; }
+done
+# The exported targets name no library by an absolute path (they would break
+# on another machine): dependencies are imported targets.
+if grep -nE '"/[^"]*\.(a|so)[";]|;/usr/' "$prefix"/lib/cmake/precon/preconTargets*.cmake; then
+  echo "FAIL: an exported target links a library by its absolute path"; exit 1
+fi
+# Every installed header compiles on its own, from the installed tree alone:
+# it includes only installed headers.
+for h in $(cd "$prefix/include" && find precon -name '*.hpp' | sort); do
+  printf '#include "%s"\n' "$h" > "$work/one.cpp"
+  "$cxx" -std=c++20 -fsyntax-only -I"$prefix/include" "$work/one.cpp" \
+    || { echo "FAIL: $h does not compile on its own against the installed headers"; exit 1; }
+done
+echo "ok: every installed header compiles on its own"
 "$prefix/bin/precon" --version | grep -q "^precon [0-9]" || { echo "FAIL: precon --version"; exit 1; }
 echo "ok: installed into $prefix"
 
@@ -42,6 +60,13 @@ if grep -q nlohmann "$work/headers"; then
   echo "FAIL: the core headers include nlohmann/json:"; grep nlohmann "$work/headers" | head; exit 1
 fi
 echo "ok: the core headers do not include nlohmann/json"
+# ... and the core library links alone: no expat, zlib, yaml-cpp, nlohmann
+# or cpp-httplib on the link line.
+"$cxx" -std=c++20 -O1 -I"$prefix/include" "$here/consumer/core_main.cpp" \
+  "$prefix/lib/libprecon_core.a" -o "$work/core_alone" \
+  || { echo "FAIL: precon_core does not link alone"; exit 1; }
+"$work/core_alone" | grep -q "\[done\]"
+echo "ok: precon_core links alone"
 
 # pkg-config
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"

@@ -1,6 +1,6 @@
 """The Python module's graph(format="btcpp") is `precon graph --format btcpp`,
 byte for byte, through the one choice of formats both use
-(include/precon/io/graph_formats.hpp)."""
+(src/present/graph_formats.hpp)."""
 
 import pytest
 

@@ -19,10 +19,10 @@ int main() {
     }
     precon::Model reloaded = precon::load_model(precon::save_model(*model), "tea.json");
     // An event log (XES, through expat): its dependencies link too.
-    precon::LoggedTask logged = precon::parse_xes(
+    precon::LoggedTask logged = precon::parse_event_log(
         "<log><trace><event><string key=\"concept:name\" value=\"Add tea\"/></event>"
         "</trace></log>",
-        "tea.xes", precon::LogReadOptions{});
+        "tea.xes", precon::InputFormat::xes, precon::LogReadOptions{});
     if (logged.log.demonstration_count() != 1) return 1;
     std::cout << "precon " << precon::kVersion << ": " << steps << " ["
               << precon::to_string(session.outcome()) << "], model file with "

@@ -1,0 +1,68 @@
+// Precondition graphs as pictures (Figures 3.1-3.5): Graphviz DOT text, and
+// SVG or PNG drawn by Graphviz's `dot` program (docs/visualization.md).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "learn/precondition_graph.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon {
+
+struct DotOptions {
+  // Prefixes every id Graphviz writes into SVG (graph, clusters, nodes,
+  // edges), so that several graphs can live in one HTML page. Empty: none.
+  std::string id_prefix;
+  // graph_dot: draw the unit's title (ID, names, support) above the graph.
+  bool title = true;
+  // Draw a legend of the shapes, colours and labels beside the graphs (for a
+  // picture on its own: `graph --format svg`).
+  bool legend = false;
+};
+
+// How the nodes of a model's precondition graphs are labelled
+// (docs/visualization.md). The thesis's "c3_1" (c at level 3, a final state
+// once) when it cannot be misread: every unit ID ends in a letter and none is
+// NULL. Otherwise, for every graph of the model, the ID and the level are
+// separated by ':', which no ID contains ("b12:1", "b12:1_2"), so that b12 at
+// level 1 and b1 at level 21 differ.
+class NodeLabels {
+ public:
+  explicit NodeLabels(const std::vector<Unit>& units);
+  [[nodiscard]] bool thesis() const { return thesis_; }
+  // The label of one node ("c3_1"; the root: its unit's ID; "NULL1_2").
+  [[nodiscard]] std::string operator()(const GraphNode& node) const;
+  // What the NULL node is called: "NULL", or "(none)" if a unit is NULL.
+  [[nodiscard]] const std::string& null_name() const { return null_name_; }
+  // A label made of these parts, in this model's notation.
+  [[nodiscard]] std::string compose(const std::string& id, std::size_t level,
+                                    std::size_t final_count) const;
+
+ private:
+  const std::vector<Unit>* units_;
+  bool thesis_ = true;
+  std::string null_name_ = "NULL";
+};
+
+// One unit's precondition graph as a DOT digraph: the root on top, one rank
+// per level, thesis labels ("c3_1"), final states with a double border, the
+// NULL node, and back edges to the root (Figure 3.4).
+[[nodiscard]] std::string graph_dot(const Model& model, UnitId unit,
+                                    const DotOptions& options = {});
+// Every unit's graph side by side, one cluster each, in catalogue order.
+[[nodiscard]] std::string graphs_dot(const Model& model, const DotOptions& options = {});
+
+// A DOT double-quoted string for arbitrary text ("a \"b\"").
+[[nodiscard]] std::string dot_quote(std::string_view text);
+
+// The output formats of render_dot.
+[[nodiscard]] bool is_render_format(std::string_view format);  // "svg" or "png"
+
+// Draws DOT text with Graphviz: runs `program -T<format>` (no shell) and
+// returns what it wrote. Throws Error when the program is missing or rejects
+// the input (with Graphviz's message).
+[[nodiscard]] std::string render_dot(std::string_view dot, std::string_view format,
+                                     const std::string& program = "dot");
+
+}  // namespace precon

@@ -1,0 +1,114 @@
+#include "formats/json/json.hpp"
+
+#include "learn/normalize.hpp"
+#include "learn/precondition_graph.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+nlohmann::json amount_json(const Amount& amount) {
+  if (amount.is_integer()) return amount.num();
+  if (amount.is_decimal()) return amount.to_double();
+  return amount.to_string();
+}
+
+Amount amount_from_json(const nlohmann::json& value) {
+  std::string text;
+  if (value.is_number_unsigned() || value.is_number_integer()) {
+    if (value.get<std::int64_t>() < 0) throw InputError("an amount cannot be negative");
+    return Amount(value.get<std::int64_t>());
+  }
+  if (value.is_number_float()) {
+    text = value.dump();  // shortest form that reads back, e.g. 0.5
+  } else if (value.is_string()) {
+    text = value.get<std::string>();
+  } else {
+    throw InputError("expected an amount (a number or a string such as \"1/3\")");
+  }
+  auto amount = Amount::parse(text);
+  if (!amount) throw InputError("invalid amount '" + text + "'");
+  return *amount;
+}
+
+namespace {
+
+nlohmann::json unit_summary_json(const Model& model, UnitId id) {
+  const Unit& unit = model.unit(id);
+  double support = static_cast<double>(unit.demonstrations) /
+                   static_cast<double>(model.demonstration_count());
+  return {{"id", unit.id},
+          {"members", unit.members},
+          {"support", support},
+          {"demonstrations", unit.demonstrations}};
+}
+
+}  // namespace
+
+nlohmann::json unit_json(const Model& model, UnitId id) {
+  nlohmann::json branches = nlohmann::json::array();
+  for (const auto& branch : model.graphs().at(id).branches()) {
+    nlohmann::json history = nlohmann::json::array();
+    for (UnitId u : branch.history) history.push_back(model.unit(u).id);
+    branches.push_back({{"history", history}, {"count", branch.count}});
+  }
+  nlohmann::json out = unit_summary_json(model, id);
+  out["branches"] = std::move(branches);
+  return out;
+}
+
+void add_removed_json(nlohmann::json& out, const Model& model) {
+  nlohmann::json removed = nlohmann::json::array();
+  nlohmann::json removed_details = nlohmann::json::array();
+  for (const auto& r : model.removed()) {
+    removed.push_back(r.behavior);
+    removed_details.push_back(
+        {{"behavior", r.behavior}, {"demonstrations", r.demonstrations}, {"of", r.of}});
+  }
+  out["removed"] = std::move(removed);
+  out["removed_details"] = std::move(removed_details);
+}
+
+namespace {
+
+template <typename UnitJson>
+nlohmann::json units_json(const Model& model, UnitJson unit) {
+  nlohmann::json units = nlohmann::json::array();
+  for (UnitId u = 0; u < model.units().size(); ++u) units.push_back(unit(model, u));
+  nlohmann::json out = {{"units", units}};
+  add_removed_json(out, model);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json graph_json(const Model& model) { return units_json(model, unit_json); }
+
+nlohmann::json learned_json(const Model& model) {
+  return units_json(model, unit_summary_json);
+}
+
+nlohmann::json step_json(const ExecutedStep& step) {
+  nlohmann::json out = {{"behavior", step.behavior},
+                        {"amount", amount_json(step.amount)},
+                        {"actor", std::string(to_string(step.actor))}};
+  if (step.ignored) out["ignored"] = true;
+  return out;
+}
+
+nlohmann::json divergence_json(const Divergence& divergence) {
+  return {{"step", divergence.step + 1}, {"message", divergence.message}};
+}
+
+nlohmann::json execution_json(const SessionState& state) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& step : state.steps) steps.push_back(step_json(step));
+  nlohmann::json out = {{"outcome", std::string(to_string(state.outcome))},
+                        {"steps", steps},
+                        {"warnings", state.warnings}};
+  if (state.divergence) out["divergence"] = divergence_json(*state.divergence);
+  return out;
+}
+
+}  // namespace precon

@@ -1,0 +1,87 @@
+// Any input a command takes as TASK: a model file, a task file (YAML or
+// text) or an event log, read by its name or as the options say.
+#include "precon/formats/source.hpp"
+
+#include <memory>
+#include <string>
+
+#include "learn/merge.hpp"
+#include "precon/formats/event_log.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/util/error.hpp"
+#include "util/files.hpp"
+
+namespace precon {
+
+std::shared_ptr<const Model> load_source(const std::string& path) {
+  return load_source_text(read_file(path), path);
+}
+
+std::shared_ptr<const Model> load_source(const std::string& path,
+                                         const LogReadOptions& options,
+                                         std::vector<LogWarning>* warnings) {
+  InputFormat format = resolve_input_format(path, options);
+  if (is_event_log_format(format)) {
+    return std::make_shared<const Model>(
+        Model::learn(read_event_log(path, options, warnings)));
+  }
+  if (options.format == InputFormat::automatic) return load_source(path);
+  // Named explicitly: the file is read as that, whatever its name.
+  std::string text = read_file(path);
+  std::string name = path == "-" ? "<stdin>" : path;
+  if (format == InputFormat::yaml)
+    return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, name)));
+  return std::make_shared<const Model>(Model::learn(parse_logged_text(text, name)));
+}
+
+std::shared_ptr<const Model> load_source_text(std::string_view text,
+                                              const std::string& path) {
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  bool is_model =
+      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  if (is_model) return std::make_shared<const Model>(load_model(text, path));
+  try {
+    if (has_yaml_extension(path))
+      return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, path)));
+    return std::make_shared<const Model>(Model::learn(parse_logged_text(text, path)));
+  } catch (const InputError& e) {
+    // Learning knows a demonstration's line, not the file's name.
+    if (!e.where().file.empty() || e.where().line == 0) throw;
+    throw InputError(e.message(), Location{path, e.where().line, e.where().column});
+  }
+}
+
+Task with_file(const Task& task, const std::string& path) {
+  std::string text = read_file(path);
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  bool is_model =
+      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  if (is_model) return combine_tasks(task, load_model(text, path).task());
+  if (has_yaml_extension(path)) return combine_tasks(task, parse_task_yaml(text, path));
+  return with_demonstrations(task, parse_task_text(text, path).demonstrations);
+}
+
+Task with_file(const Task& task, const std::string& path, const LogReadOptions& options) {
+  InputFormat format = resolve_input_format(path, options);
+  if (!is_event_log_format(format)) {
+    if (options.format == InputFormat::automatic) return with_file(task, path);
+    std::string text = read_file(path);
+    std::string name = path == "-" ? "<stdin>" : path;
+    if (format == InputFormat::yaml)
+      return combine_tasks(task, parse_task_yaml(text, name));
+    return with_demonstrations(task, parse_task_text(text, name).demonstrations);
+  }
+  // An event log carries no catalogue: its demonstrations are added as plain
+  // text's are, and its activity names kept.
+  LoggedTask logged = read_event_log(path, options);
+  Task more = task_of(logged.header, logged.log);
+  Task out = with_demonstrations(task, std::move(more.demonstrations));
+  if (!out.catalogue_given)
+    out.catalogue = detail::keep_names(out.catalogue, task.catalogue, more.catalogue);
+  return out;
+}
+
+}  // namespace precon

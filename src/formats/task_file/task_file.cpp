@@ -1,0 +1,228 @@
+#include "precon/formats/task_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "formats/task_file/yaml_checks.hpp"
+#include "formats/task_file/yaml_support.hpp"
+#include "precon/util/error.hpp"
+#include "util/files.hpp"
+#include "util/text_checks.hpp"
+
+namespace precon {
+namespace {
+
+using detail::fail_at;
+using detail::location_of;
+using detail::scalar_of;
+
+// Where the text of a scalar starts: after the opening quote when quoted.
+Location text_start(const YAML::Node& node, const std::string& file) {
+  Location where = location_of(node, file);
+  if (node.Tag() == "!" && where.column > 0) ++where.column;
+  return where;
+}
+
+Amount parse_amount_node(const YAML::Node& node, const std::string& file) {
+  std::string text = scalar_of(node, file, "an amount");
+  auto amount = Amount::parse(text);
+  if (!amount) {
+    fail_at(
+        node, file,
+        "invalid amount '" + text + "': expected a decimal (0.5) or a fraction (1/4)");
+  }
+  if (amount->is_zero()) fail_at(node, file, "amount must be greater than 0");
+  return *amount;
+}
+
+BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
+                            const std::string& file) {
+  BehaviorSpec spec;
+  spec.id = scalar_of(key, file, "a behavior ID");
+  if (!is_valid_behavior_id(spec.id)) {
+    fail_at(key, file,
+            "invalid behavior ID '" + spec.id +
+                "': expected a letter, then letters, digits or '_'");
+  }
+  if (value.IsNull()) {
+    spec.amounts = {Amount(1)};
+    return spec;
+  }
+  if (!value.IsMap()) {
+    fail_at(value, file,
+            "expected {name: ..., amounts: [...], unit: ...} for '" + spec.id + "'");
+  }
+  bool has_amounts = false;
+  for (const auto& field : value) {
+    std::string name = scalar_of(field.first, file, "a key");
+    if (name == "name") {
+      spec.name = scalar_of(field.second, file, "a name");
+    } else if (name == "unit") {
+      spec.unit = scalar_of(field.second, file, "a unit");
+    } else if (name == "amounts") {
+      has_amounts = true;
+      const YAML::Node& list = field.second;
+      // A scalar is rejected, not read as a list of one: `amounts: 1` may
+      // as well be a misspelt total as a list.
+      if (list.IsSequence() && list.size() > 0) {
+        for (const auto& item : list)
+          spec.amounts.push_back(parse_amount_node(item, file));
+      } else {
+        fail_at(list, file, "expected a non-empty list of amounts, such as [0.5, 1, 2]");
+      }
+    } else {
+      fail_at(field.first, file,
+              "unknown key '" + name + "' for behavior '" + spec.id +
+                  "' (expected name, amounts or unit)");
+    }
+  }
+  if (!has_amounts) spec.amounts = {Amount(1)};
+  return spec;
+}
+
+Demonstration parse_demonstration_node(const YAML::Node& node, const std::string& file) {
+  Demonstration demo;
+  demo.where = location_of(node, file);
+  if (node.IsScalar()) {
+    demo.steps = parse_steps(node.Scalar(), text_start(node, file));
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      std::string text = scalar_of(item, file, "a step");
+      demo.steps.push_back(parse_step(text, text_start(item, file)));
+    }
+  } else {
+    fail_at(node, file, "expected a demonstration such as \"F(2) Sa(1) St(1)\"");
+  }
+  if (demo.steps.empty())
+    fail_at(node, file, "empty demonstration: expected at least one step");
+  return demo;
+}
+
+Amount parse_threshold(const YAML::Node& node, const std::string& file) {
+  std::string text = scalar_of(node, file, "a threshold");
+  auto value = Amount::parse(text);
+  if (!value || *value > Amount(1)) {
+    fail_at(node, file, "threshold must be a number from 0 to 1, got '" + text + "'");
+  }
+  return *value;
+}
+
+}  // namespace
+
+Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
+  detail::check_text(text, file);
+  detail::check_nesting(text, file);
+  detail::check_yaml_structure(text, file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    throw InputError("invalid YAML: " + e.msg,
+                     Location{file, e.mark.line + 1, e.mark.column + 1});
+  }
+  if (!root.IsMap()) {
+    throw InputError(
+        "expected a task: a mapping with 'demonstrations' (and optionally name, "
+        "threshold, behaviors)",
+        root.IsDefined() && !root.IsNull() ? location_of(root, file)
+                                           : Location{file, 1, 1});
+  }
+  Task task;
+  task.source = file;
+  bool has_demonstrations = false;
+  bool has_scene = false;  // sensing needs no demonstrations (docs/sensing.md)
+  try {
+    for (const auto& entry : root) {
+      std::string key = scalar_of(entry.first, file, "a key");
+      const YAML::Node& value = entry.second;
+      if (key == "name") {
+        task.name = scalar_of(value, file, "a name");
+      } else if (key == "threshold") {
+        task.threshold = parse_threshold(value, file);
+      } else if (key == "behaviors") {
+        if (!value.IsMap()) fail_at(value, file, "expected a mapping of behavior IDs");
+        for (const auto& behavior : value) {
+          BehaviorSpec spec = parse_behavior(behavior.first, behavior.second, file);
+          if (task.catalogue.find(spec.id) != nullptr) {
+            fail_at(behavior.first, file, "behavior '" + spec.id + "' is declared twice");
+          }
+          task.catalogue.add(std::move(spec));
+        }
+        task.catalogue_given = true;
+      } else if (key == "demonstrations") {
+        has_demonstrations = true;
+        if (!value.IsSequence() || value.size() == 0) {
+          fail_at(value, file, "expected a non-empty list of demonstrations");
+        }
+        for (const auto& item : value) {
+          task.demonstrations.push_back(parse_demonstration_node(item, file));
+        }
+      } else if (key == "thesis" || key == "scene") {
+        has_scene = has_scene || key == "scene";
+        // Read by `precon demo` and the tests (thesis) and by sensing (scene).
+      } else {
+        fail_at(entry.first, file,
+                "unknown key '" + key +
+                    "' (expected name, threshold, behaviors, demonstrations)");
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError("invalid task file: " + e.msg,
+                     Location{file, e.mark.line + 1, e.mark.column + 1});
+  }
+  if (!has_demonstrations && has_scene && use == TaskUse::sensing) return task;
+  if (!has_demonstrations) {
+    throw InputError(has_scene ? "the task has no 'demonstrations' list (its 'scene' is "
+                                 "enough for segment and learn --tracks, not for this)"
+                               : "the task has no 'demonstrations' list",
+                     Location{file, 1, 1});
+  }
+  validate(task);
+  return task;
+}
+
+Task parse_task_text(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  Task task;
+  task.source = file;
+  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
+    auto steps = parse_steps(line, Location{file, number, 1});
+    if (steps.empty()) return false;
+    task.demonstrations.push_back(
+        Demonstration{std::move(steps), Location{file, number, 1}});
+    return true;
+  });
+  validate(task);
+  return task;
+}
+
+bool has_yaml_extension(std::string_view path) {
+  return path.ends_with(".yaml") || path.ends_with(".yml");
+}
+
+Task parse_task(std::string_view text, const std::string& file) {
+  return has_yaml_extension(file) ? parse_task_yaml(text, file)
+                                  : parse_task_text(text, file);
+}
+
+Task load_task(const std::string& path) { return parse_task(read_file(path), path); }
+
+Task load_sensing_task(const std::string& path) {
+  if (!has_yaml_extension(path)) {
+    // A model file (JSON) or a plain-text task would be read as step
+    // notation and fail on its first character: say what is needed instead.
+    bool model = path.ends_with(".json");
+    if (!model) {
+      std::string text = read_file(path);
+      std::size_t first = text.find_first_not_of(" \t\r\n");
+      model = first != std::string::npos && text[first] == '{';
+    }
+    throw InputError(
+        std::string(model ? "this is a model file" : "this is a plain-text task") +
+            "; sensing needs the YAML task (.yaml or .yml) with a 'scene:' block "
+            "(docs/sensing.md)",
+        Location{path, 0, 0});
+  }
+  return parse_task_yaml(read_file(path), path, TaskUse::sensing);
+}
+
+}  // namespace precon

@@ -1,0 +1,199 @@
+#include "formats/task_graph/task_graph.hpp"
+
+#include <map>
+#include <set>
+
+#include "formats/dot/dot.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
+#include "util/strings.hpp"
+
+namespace precon {
+
+namespace {
+
+std::vector<std::pair<std::string, std::string>> task_graph_edges(const Constraints& c) {
+  const std::size_t n = c.instances().size();
+  auto reduced = c.reduction();
+  std::vector<bool> has_pred(n, false);
+  std::vector<bool> has_succ(n, false);
+  for (const auto& p : reduced) {
+    has_succ[p.before] = true;
+    has_pred[p.after] = true;
+  }
+  std::vector<std::pair<std::string, std::string>> edges;
+  for (InstanceId i = 0; i < n; ++i) {
+    if (!has_pred[i]) edges.emplace_back("START", c.instance(i).id);
+  }
+  for (const auto& p : reduced)
+    edges.emplace_back(c.instance(p.before).id, c.instance(p.after).id);
+  for (InstanceId i = 0; i < n; ++i) {
+    if (!has_succ[i]) edges.emplace_back(c.instance(i).id, "END");
+  }
+  if (n == 0) edges.emplace_back("START", "END");
+  return edges;
+}
+
+}  // namespace
+
+nlohmann::json precedence_graph_json(const Constraints& c) {
+  nlohmann::json nodes = nlohmann::json::array({"START"});
+  for (const auto& i : c.instances()) nodes.push_back(i.id);
+  nodes.push_back("END");
+  nlohmann::json edges = nlohmann::json::array();
+  for (const auto& [a, b] : task_graph_edges(c)) edges.push_back({a, b});
+  return {{"nodes", nodes}, {"edges", edges}};
+}
+
+nlohmann::json precedence_graph_json(const Model& model, const Constraints& c) {
+  nlohmann::json out = precedence_graph_json(c);
+  nlohmann::json members = nlohmann::json::object();
+  for (const auto& i : c.instances()) {
+    const Unit& unit = model.unit(i.unit);
+    if (unit.members.size() < 2) continue;
+    // "W+T#2" is done as "W#2 T#2".
+    std::string suffix = i.id.size() > unit.id.size() ? i.id.substr(unit.id.size()) : "";
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& m : unit.members) names.push_back(m + suffix);
+    members[i.id] = names;
+  }
+  out["members"] = members;
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> expand_members(
+    const std::vector<std::pair<std::string, std::string>>& edges,
+    const std::map<std::string, std::vector<std::string>>& members) {
+  std::set<std::pair<std::string, std::string>> seen;
+  std::vector<std::pair<std::string, std::string>> out;
+  auto add = [&](const std::string& a, const std::string& b) {
+    if (seen.emplace(a, b).second) out.emplace_back(a, b);
+  };
+  auto first = [&](const std::string& node) {
+    auto it = members.find(node);
+    return it == members.end() || it->second.empty() ? node : it->second.front();
+  };
+  auto last = [&](const std::string& node) {
+    auto it = members.find(node);
+    return it == members.end() || it->second.empty() ? node : it->second.back();
+  };
+  for (const auto& [node, names] : members) {
+    for (std::size_t k = 1; k < names.size(); ++k) add(names[k - 1], names[k]);
+  }
+  for (const auto& [a, b] : edges) add(last(a), first(b));
+  return out;
+}
+
+std::map<std::string, std::vector<std::string>> read_task_graph_members(
+    const nlohmann::json& graph, const std::string& file) {
+  std::map<std::string, std::vector<std::string>> out;
+  if (!graph.is_object() || !graph.contains("members")) return out;
+  const auto& members = graph["members"];
+  auto bad = [&] {
+    throw InputError(
+        "expected \"members\" to map each node to its list of member names, such as "
+        "{\"W+T\": [\"W\", \"T\"]}",
+        Location{file, 0, 0});
+  };
+  if (!members.is_object()) bad();
+  for (const auto& [node, names] : members.items()) {
+    if (!names.is_array() || names.empty()) bad();
+    for (const auto& name : names) {
+      if (!name.is_string()) bad();
+      out[node].push_back(name.get<std::string>());
+    }
+  }
+  return out;
+}
+
+std::string precedence_graph_dot(const Constraints& c, const std::string& title) {
+  std::string out =
+      "digraph " + dot_quote(title) + " {\n  rankdir=LR;\n  node [shape=box];\n";
+  out += "  \"START\" [shape=circle];\n  \"END\" [shape=doublecircle];\n";
+  for (const auto& i : c.instances()) {
+    out += "  " + dot_quote(i.id);
+    if (auto p = c.fixed_position(&i - c.instances().data())) {
+      out += " [label=" + dot_quote(i.id + " (always " + ordinal(*p) + ")") + "]";
+    }
+    out += ";\n";
+  }
+  for (const auto& [a, b] : task_graph_edges(c)) {
+    out += "  " + dot_quote(a) + " -> " + dot_quote(b) + ";\n";
+  }
+  return out + "}\n";
+}
+
+std::string precedence_graph_text(const Constraints& c) {
+  std::string out;
+  for (const auto& [a, b] : task_graph_edges(c)) out += a + " -> " + b + "\n";
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> read_task_graph(
+    const nlohmann::json& graph, const std::string& file) {
+  Location where{file, 0, 0};
+  if (!graph.is_object() || !graph.contains("edges") || !graph["edges"].is_array()) {
+    throw InputError(
+        "expected a task graph {\"nodes\": [...], \"edges\": [[\"a\", \"b\"], ...]}",
+        where);
+  }
+  std::set<std::pair<std::string, std::string>> seen;
+  std::vector<std::pair<std::string, std::string>> edges;
+  const auto& list = graph["edges"];
+  for (std::size_t e = 0; e < list.size(); ++e) {
+    const auto& edge = list[e];
+    if (!edge.is_array() || edge.size() != 2 || !edge[0].is_string() ||
+        !edge[1].is_string()) {
+      throw InputError("edges[" + std::to_string(e) +
+                           "]: expected [\"from\", \"to\"], got " + edge.dump(),
+                       where);
+    }
+    std::pair<std::string, std::string> pair{edge[0].get<std::string>(),
+                                             edge[1].get<std::string>()};
+    if (seen.insert(pair).second) edges.push_back(std::move(pair));
+  }
+  return edges;
+}
+
+GraphComparison compare_graphs(
+    const std::vector<std::pair<std::string, std::string>>& learned,
+    const std::vector<std::pair<std::string, std::string>>& reference) {
+  std::set<std::pair<std::string, std::string>> l(learned.begin(), learned.end());
+  std::set<std::pair<std::string, std::string>> r(reference.begin(), reference.end());
+  GraphComparison out;
+  out.learned = l.size();
+  out.reference = r.size();
+  for (const auto& e : l) {
+    if (r.count(e) != 0) {
+      ++out.matched;
+    } else {
+      out.extra.push_back(e);
+    }
+  }
+  for (const auto& e : r) {
+    if (l.count(e) == 0) out.missing.push_back(e);
+  }
+  return out;
+}
+
+namespace {
+std::optional<Amount> ratio(std::size_t k, std::size_t n) {
+  if (n == 0) return std::nullopt;
+  return Amount(static_cast<std::int64_t>(k), static_cast<std::int64_t>(n));
+}
+}  // namespace
+
+std::optional<Amount> GraphComparison::precision() const {
+  return ratio(matched, learned);
+}
+std::optional<Amount> GraphComparison::recall() const {
+  return ratio(matched, reference);
+}
+// 2PR/(P+R) = 2 matched / (learned + reference), exactly.
+std::optional<Amount> GraphComparison::f1() const {
+  return ratio(2 * matched, learned + reference);
+}
+
+}  // namespace precon

@@ -1,0 +1,44 @@
+// Incremental learning and merging (docs/formats.md, "Adding and merging"):
+// a model keeps its catalogue and every demonstration, so adding
+// demonstrations or merging two models relearns from the union and gives
+// exactly the model that learning from all of them at once gives.
+//
+// Order: the first model's demonstrations, then the added (or second
+// model's) ones. Order matters only through the tie rules ("tie: earliest
+// demonstration"), so merge(A, B) equals learning A's file followed by B's.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "precon/learn/model.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// The two tasks as one: `first`'s demonstrations then `second`'s. Throws
+// Error when they are not the same task: different thresholds, one with a
+// catalogue and one without, or different catalogues. Without a catalogue
+// it is rebuilt from all the demonstrations, as learning them at once does.
+// The name is `first`'s, or `second`'s when `first` has none.
+[[nodiscard]] Task combine_tasks(const Task& first, const Task& second);
+
+// `model`'s task with `more` appended (plain-text demonstrations carry no
+// catalogue or threshold: they are checked against the model's catalogue
+// when it has one). Throws Error naming the offending step.
+[[nodiscard]] Task with_demonstrations(const Task& task, std::vector<Demonstration> more);
+
+// Learns the combined task.
+[[nodiscard]] Model merge_models(const Model& first, const Model& second);
+[[nodiscard]] Model add_demonstrations(const Model& model,
+                                       std::vector<Demonstration> more);
+
+namespace detail {
+// A catalogue rebuilt from the demonstrations, with the names its behaviors
+// had in `a` or `b` (an event log's activity names: docs/formats.md).
+[[nodiscard]] Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a,
+                                   const Catalogue& b);
+}  // namespace detail
+
+}  // namespace precon

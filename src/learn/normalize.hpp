@@ -1,0 +1,92 @@
+// Normalizing demonstrations (Chapter 3), before any graph is built:
+// repeats are aggregated (generalization 3), irrelevant behaviors removed
+// (generalization 2), and always-consecutive behaviors merged into
+// generalized behaviors (1.3.2).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "learn/unit_log.hpp"
+#include "precon/task/amount.hpp"
+#include "precon/task/demonstration.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// Consecutive steps of one behavior that became a single step (St St St).
+struct Repeat {
+  std::size_t demonstration = 0;  // 0-based
+  std::string behavior;
+  std::vector<Amount> parts;
+  Amount total;
+};
+
+// A behavior dropped for appearing in too few demonstrations.
+struct Removal {
+  std::string behavior;
+  std::size_t demonstrations = 0;  // how many contained it
+  std::size_t of = 0;              // how many there were
+};
+
+struct Normalized {
+  std::vector<Unit> units;  // ordered by the catalogue position of the first member
+  std::vector<UnitSequence> demonstrations;
+  // The demonstrations after removal and aggregation, before merging.
+  std::vector<std::vector<Step>> aggregated;
+  std::vector<Removal> removed;
+  std::vector<Repeat> repeats;
+};
+
+// What learning keeps of the normalization: everything else in Normalized
+// is derived from it and the event log on demand (normalized_view).
+struct CompactNormalized {
+  std::vector<Unit> units;
+  std::shared_ptr<UnitLog> demonstrations;  // shared with the prefix index
+  std::vector<Removal> removed;
+};
+
+// Chapter 3's normalization over an event log, in the thesis's order:
+// relevance, repeats, generalized behaviors.
+[[nodiscard]] CompactNormalized normalize_log(const EventLog& log,
+                                              const Catalogue& catalogue,
+                                              const Amount& threshold);
+
+// The behaviors some demonstration repeats back to back (the Repeats of
+// normalized_view, without building the view), in catalogue order.
+[[nodiscard]] std::vector<std::string> repeated_behaviors(
+    const std::vector<Removal>& removed, const EventLog& log, const Catalogue& catalogue);
+
+// The full Normalized of a compact one (aggregated steps, repeats).
+[[nodiscard]] Normalized normalized_view(const std::vector<Unit>& units,
+                                         const std::vector<Removal>& removed,
+                                         const UnitLog& demonstrations,
+                                         const EventLog& log, const Catalogue& catalogue);
+
+// Consecutive steps of the same behavior become one step with their total.
+[[nodiscard]] std::vector<Step> aggregate_repeats(
+    const std::vector<Step>& steps, std::vector<std::vector<Amount>>* parts = nullptr);
+
+// Behaviors that appear in fewer than `threshold` of the demonstrations.
+[[nodiscard]] std::vector<Removal> irrelevant_behaviors(const Task& task);
+[[nodiscard]] std::vector<Removal> irrelevant_behaviors(const EventLog& log,
+                                                        const Catalogue& catalogue,
+                                                        const Amount& threshold);
+
+// Chains of behaviors x -> y where every x is immediately followed by y and
+// every y immediately preceded by x. The thesis states only the first half;
+// without the second, a demonstration where x occurs without y would be
+// rewritten with a y it never had.
+[[nodiscard]] std::vector<std::vector<std::string>> generalized_behaviors(
+    const std::vector<std::vector<Step>>& demonstrations, const Catalogue& catalogue);
+
+// All of the above, in the thesis's order.
+[[nodiscard]] Normalized normalize(const Task& task);
+
+}  // namespace precon

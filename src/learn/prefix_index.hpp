@@ -1,0 +1,97 @@
+// The prefix index: every demonstrated history as a path in one tree, so that
+// the units applicable after a history are found by walking it once instead
+// of scanning every precondition graph (Section 3.4 done fast).
+//
+// A unit u is applicable after history h exactly when h is a complete branch
+// of u's graph, that is when some demonstration begins with h then u; the
+// branch's final count is the number of such demonstrations.
+//
+// Only prefixes shared by two or more demonstrations are nodes. Past the
+// point where a demonstration parts from all others, its tail is a reference
+// into the stored sequence (demonstration, position), so the index has a few
+// nodes per demonstration rather than one per step.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "learn/normalize.hpp"
+
+namespace precon {
+
+// One unit that may follow a position, with the demonstrations through it.
+struct PrefixEdge {
+  UnitId unit = 0;
+  std::size_t count = 0;  // demonstrations that continue with it
+  std::uint32_t step =
+      0;  // their most common unit step (tie: earliest); a UnitLog symbol
+};
+
+class PrefixIndex {
+ public:
+  // A position in the tree: a node, or a place in a single demonstration's tail.
+  struct Cursor {
+    std::uint32_t node = 0;
+    std::uint32_t demo = kNoDemo;  // kNoDemo at a node
+    std::uint32_t pos = 0;         // steps of `demo` walked
+    static constexpr std::uint32_t kNoDemo = 0xFFFFFFFFu;
+  };
+
+  PrefixIndex();
+  explicit PrefixIndex(std::shared_ptr<const UnitLog> demonstrations);
+
+  [[nodiscard]] static Cursor root() { return Cursor{}; }
+  // The position after `history`, or nullopt when no demonstration begins with it.
+  [[nodiscard]] std::optional<Cursor> find(std::span<const UnitId> history) const;
+  [[nodiscard]] std::optional<Cursor> step(Cursor at, UnitId unit) const;
+  // The units that may follow, in unit order.
+  [[nodiscard]] std::vector<PrefixEdge> next(Cursor at) const;
+  // Demonstrations that end exactly here.
+  [[nodiscard]] std::size_t ends(Cursor at) const;
+  // The demonstrations (0-based, ascending) that begin with the history that
+  // leads to `at`.
+  [[nodiscard]] std::vector<std::size_t> demonstrations_from(Cursor at) const;
+  // How many they are: demonstrations_from(at).size() without listing them.
+  [[nodiscard]] std::size_t count(Cursor at) const;
+  // The first `limit` of them (demonstrations_from(at) cut to `limit`),
+  // found without listing the rest: near the root a prefix is shared by most
+  // of the log, and a check reports only the first few.
+  [[nodiscard]] std::vector<std::size_t> first_demonstrations(Cursor at,
+                                                              std::size_t limit) const;
+  [[nodiscard]] const UnitLog& demonstrations() const { return *log_; }
+  // Nodes (shared prefixes) in the tree.
+  [[nodiscard]] std::size_t node_count() const { return depth_.size(); }
+
+ private:
+  // An edge to a node when count >= 2; with count 1 it starts the tail of
+  // demonstration `to` at the node's depth.
+  struct Edge {
+    UnitId unit;
+    std::uint32_t count;
+    std::uint32_t step;
+    std::uint32_t to;
+  };
+  class Builder;
+
+  [[nodiscard]] std::span<const Edge> edges(std::uint32_t node) const {
+    return {edges_.data() + first_edge_[node], edges_.data() + first_edge_[node + 1]};
+  }
+
+  std::shared_ptr<const UnitLog> log_;
+  std::vector<std::uint32_t>
+      first_edge_;           // node n's edges: [first_edge_[n], first_edge_[n+1])
+  std::vector<Edge> edges_;  // per node, ordered by unit
+  // The demonstrations that end at node n: [first_end_[n], first_end_[n+1]).
+  std::vector<std::uint32_t> first_end_;
+  std::vector<std::uint32_t> ending_;
+  std::vector<std::uint32_t> depth_;  // per node: the length of its prefix
+  // Per node: the first (smallest) demonstration through it, which orders
+  // the search of first_demonstrations.
+  std::vector<std::uint32_t> first_;
+};
+
+}  // namespace precon

@@ -1,0 +1,110 @@
+// Sharded learning: Model::learn of demonstrations split into shards, done
+// as a few map/reduce rounds over statistics that merge exactly, so that no
+// process but the last ever holds more than its shard.
+//
+// Normalization (normalize.hpp) needs three global facts, each computed
+// from the one before:
+//   1. relevance: how many demonstrations contain each behavior (sums), and
+//      from that the removed behaviors (the plan);
+//   2. the neighbour table over the kept, aggregated demonstrations (each
+//      behavior's one successor and predecessor, or a conflict: a join that
+//      is associative and commutative), and from it the units;
+//   3. each demonstration as unit steps, with how many demonstrations
+//      contain each unit (sums).
+// The root then concatenates the shards' event logs and unit logs in shard
+// order (symbols re-interned in order of first appearance, as learning all
+// at once interns them) and builds the prefix index: assemble_shards gives
+// exactly the model Model::learn gives for all demonstrations in shard
+// order (tests/shard_learn_property_test.cpp).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "learn/normalize.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon {
+
+// Round 1, on each shard: its header, and how many of its demonstrations
+// contain each behavior of its catalogue.
+struct ShardRelevance {
+  Task header;  // without demonstrations
+  std::size_t demonstrations = 0;
+  std::vector<std::size_t> containing;  // per behavior of header.catalogue
+};
+
+// What the reducer of round 1 decides: the task all shards are part of
+// (the catalogue, when none was given, in order of first appearance) and the
+// behaviors it removes.
+struct ShardPlan {
+  Task header;
+  std::vector<Removal> removed;
+  std::size_t demonstrations = 0;
+};
+
+// Round 2, on each shard: the neighbour table of its kept demonstrations,
+// over the plan's catalogue.
+struct ShardNeighbours {
+  // Per behavior: the behavior that follows (precedes) each of its
+  // occurrences, kNone when they disagree or a demonstration ends (starts)
+  // there, kUnset when it never occurs.
+  std::vector<int> next;
+  std::vector<int> prev;
+  std::vector<char> seen;  // per behavior: kept and demonstrated
+  static constexpr int kNone = -1;
+  static constexpr int kUnset = -2;
+};
+
+// Round 3, on each shard: its demonstrations as unit steps, and how many of
+// them contain each unit.
+struct ShardUnitLog {
+  std::vector<std::size_t> containing;  // per unit
+  UnitLog log;
+};
+
+// Throws InputError unless the two tasks can be learned as one: the same
+// threshold, both with a catalogue or both without, the same catalogues.
+void check_same_task(const Task& first, const Task& second);
+
+// `rebuilt` with each behavior's name taken from the first of `from` that
+// names it (a catalogue rebuilt from demonstrations keeps their names).
+[[nodiscard]] Catalogue with_names(const Catalogue& rebuilt,
+                                   std::span<const Catalogue* const> from);
+
+[[nodiscard]] ShardRelevance relevance_of(const LoggedTask& shard);
+// Relevance from the counts: the behaviors contained in fewer than
+// `threshold` of `demonstrations`, in catalogue order.
+[[nodiscard]] std::vector<Removal> removals_of(std::span<const std::size_t> containing,
+                                               std::size_t demonstrations,
+                                               const Catalogue& catalogue,
+                                               const Amount& threshold);
+// Throws InputError when the shards are not the same task, or there are none.
+[[nodiscard]] ShardPlan plan_shards(std::span<const ShardRelevance> shards);
+
+[[nodiscard]] ShardNeighbours neighbours_of(const LoggedTask& shard,
+                                            const ShardPlan& plan);
+// `into` then `later` (the join is commutative: order does not matter).
+void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later);
+// The units of the merged table (Unit::demonstrations still 0).
+[[nodiscard]] std::vector<Unit> units_of(const ShardNeighbours& merged,
+                                         const ShardPlan& plan);
+
+// Throws InputError when `units` do not cover the shard's kept behaviors
+// (units from another plan), or a repeat's total overflows.
+[[nodiscard]] ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
+                                       const std::vector<Unit>& units);
+
+// The model of all shards' demonstrations, in shard order.
+[[nodiscard]] Model assemble_shards(const ShardPlan& plan, std::vector<Unit> units,
+                                    std::span<const LoggedTask* const> shards,
+                                    std::span<const ShardUnitLog* const> unit_logs);
+
+// All rounds in one process: Model::learn of the concatenated shards.
+[[nodiscard]] Model learn_sharded(std::span<const LoggedTask> shards);
+
+}  // namespace precon

@@ -1,0 +1,467 @@
+// The output of `precon check` (docs/constraints.md): a CheckReport as JSON
+// and in words.
+#include "precon/present/check_output.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <string_view>
+
+#include "formats/json/json.hpp"
+#include "util/strings.hpp"
+
+namespace precon {
+
+namespace {
+
+double rounded_strength(double strength) { return std::round(strength * 10000) / 10000; }
+
+}  // namespace
+
+nlohmann::json check_json(const CheckReport& r) {
+  nlohmann::json out = {{"mode", std::string(to_string(r.mode))},
+                        {"steps", r.steps},
+                        {"ok", r.consistent && r.complete},
+                        {"consistent", r.consistent},
+                        {"complete", r.complete},
+                        {"notes", r.notes}};
+  out["first_error"] = r.first_error ? nlohmann::json(*r.first_error) : nlohmann::json();
+  if (r.mode == Mode::imitate) {
+    out["followed"] = r.followed;
+    out["demonstrations"] = {{"count", r.demonstrations},
+                             {"first", r.first_demonstrations}};
+    out["leaves"] = r.leaves.empty() ? nlohmann::json() : nlohmann::json(r.leaves);
+    return out;
+  }
+  nlohmann::json broken = nlohmann::json::array();
+  for (const auto& b : r.broken) {
+    broken.push_back({{"kind", std::string(to_string(b.kind))},
+                      {"constraint", b.constraint},
+                      {"step", b.step},
+                      {"message", b.message},
+                      {"strength", rounded_strength(b.strength)}});
+  }
+  nlohmann::json extra = nlohmann::json::array();
+  for (const auto& [what, step] : r.extra)
+    extra.push_back({{"instance", what}, {"step", step}});
+  nlohmann::json amounts = nlohmann::json::array();
+  for (const auto& a : r.amounts) {
+    amounts.push_back({{"instance", a.instance},
+                       {"behavior", a.behavior},
+                       {"target", amount_json(a.target)},
+                       {"actual", amount_json(a.actual)},
+                       {"step", a.step},
+                       {"pending", a.pending}});
+  }
+  out["broken"] = broken;
+  out["missing"] = r.missing;
+  out["extra"] = extra;
+  out["amounts"] = amounts;
+  return out;
+}
+
+namespace {
+
+template <typename Integer>
+void append_integer(std::string& out, Integer value) {
+  std::array<char, 24> text{};
+  auto [end, error] = std::to_chars(text.data(), text.data() + text.size(), value);
+  (void)error;  // 24 digits hold any 64-bit integer
+  out.append(text.data(), end);
+}
+
+// A JSON writer that writes what nlohmann's dump(2) writes for the same
+// value: objects' keys are given in its (sorted) order, strings escaped as
+// it escapes them, numbers as it prints them. It writes through a cursor
+// into `out`, grown ahead in large steps and cut to what was written by
+// finish(): a report is some forty short pieces, and an append each (a
+// capacity check, a size update, often a strlen) was most of the cost.
+class JsonWriter {
+ public:
+  explicit JsonWriter(std::string& out) : out_(out), size_(out.size()) {}
+
+  // '{' (or '['): the members follow at one more indent.
+  void open(char bracket) {
+    *room(1) = bracket;
+    ++depth_;
+    first_ = true;
+  }
+  // '}' (or ']'): "{}" when it had no members, else on a line of its own.
+  void close(char bracket) {
+    --depth_;
+    if (first_) {
+      *room(1) = bracket;
+    } else {
+      std::size_t spaces = 2 * depth_;
+      char* at = room(spaces + 2);
+      *at++ = '\n';
+      std::memset(at, ' ', spaces);
+      at[spaces] = bracket;
+    }
+    first_ = false;
+  }
+  // Before a member of an object: its key, which needs no escape.
+  template <std::size_t N>
+  void key(const char (&name)[N]) {
+    char* at = separator(N - 1 + 4);
+    *at++ = '"';
+    std::memcpy(at, name, N - 1);
+    at += N - 1;
+    std::memcpy(at, "\": ", 3);
+  }
+  // Before an element of an array.
+  void element() { (void)separator(0); }
+  void null() { write("null"); }
+  void boolean(bool value) {
+    if (value) {
+      write("true");
+    } else {
+      write("false");
+    }
+  }
+  template <typename Integer>
+  void integer(Integer value) {
+    char* at = room(24);  // any 64-bit integer
+    char* end = std::to_chars(at, at + 24, value).ptr;
+    size_ -= static_cast<std::size_t>(at + 24 - end);
+  }
+  // nlohmann's own shortest round-trip form (serializer::dump_float).
+  void number(double value) {
+    if (!std::isfinite(value)) {
+      write("null");
+      return;
+    }
+    std::array<char, 64> text{};
+    char* end = nlohmann::detail::to_chars(text.data(), text.data() + text.size(), value);
+    write(std::string_view(text.data(), static_cast<std::size_t>(end - text.data())));
+  }
+  void string(std::string_view value) {
+    // The common text (printable ASCII, no quote or backslash) is copied;
+    // anything else is dumped by nlohmann itself, which escapes it and
+    // rejects invalid UTF-8 as check_json(...).dump(2) does.
+    if (!plain(value)) {
+      write(nlohmann::json(std::string(value)).dump());
+      return;
+    }
+    char* at = room(value.size() + 2);
+    *at++ = '"';
+    std::memcpy(at, value.data(), value.size());
+    at[value.size()] = '"';
+  }
+  void strings(const std::vector<std::string>& values) {
+    open('[');
+    for (const auto& v : values) {
+      element();
+      string(v);
+    }
+    close(']');
+  }
+  void optional(const std::optional<std::size_t>& value) {
+    if (value) {
+      integer(*value);
+    } else {
+      null();
+    }
+  }
+  // amount_json's forms: an integer, a decimal number, else "1/3".
+  void amount(const Amount& a) {
+    if (a.is_integer()) {
+      integer(a.num());
+    } else if (a.is_decimal()) {
+      number(a.to_double());
+    } else {
+      string(a.to_string());
+    }
+  }
+  void set_depth(std::size_t depth) { depth_ = depth; }
+  // Cuts `out` to what was written.
+  void finish() { out_.resize(size_); }
+
+ private:
+  // Printable ASCII without '"' or '\\': what nlohmann writes as it is.
+  // Eight bytes at a time (a note is some thirty).
+  static bool plain(std::string_view text) {
+    constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+    constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+    std::size_t i = 0;
+    for (; i + 8 <= text.size(); i += 8) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, text.data() + i, 8);
+      // A byte under 0x20, one with its high bit, or one equal to '"' or
+      // '\\' (a zero byte after the xor) sets its high bit here.
+      std::uint64_t low = (w - kOnes * 0x20) & ~w;
+      std::uint64_t quote = w ^ (kOnes * '"');
+      std::uint64_t backslash = w ^ (kOnes * '\\');
+      std::uint64_t special =
+          low | w | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash);
+      if ((special & kHighs) != 0) return false;
+    }
+    for (; i < text.size(); ++i) {
+      auto byte = static_cast<unsigned char>(text[i]);
+      if (byte < 0x20 || byte >= 0x80 || byte == '"' || byte == '\\') return false;
+    }
+    return true;
+  }
+
+  // `n` bytes to write at the end: where they go.
+  char* room(std::size_t n) {
+    // Zeros then written over: a few hundred bytes more than the piece,
+    // so that a report takes one or two of these (the string's capacity
+    // still grows by doubling).
+    if (size_ + n > out_.size()) out_.resize(size_ + n + kAhead);
+    char* at = out_.data() + size_;
+    size_ += n;
+    return at;
+  }
+  void write(std::string_view text) {
+    std::memcpy(room(text.size()), text.data(), text.size());
+  }
+
+  // ",\n" (or "\n" first) and the indent, with room for `more` bytes after
+  // them: where those go.
+  char* separator(std::size_t more) {
+    std::size_t comma = first_ ? 0 : 1;
+    first_ = false;
+    std::size_t spaces = 2 * depth_;
+    char* at = room(comma + 1 + spaces + more);
+    if (comma != 0) *at++ = ',';
+    *at++ = '\n';
+    std::memset(at, ' ', spaces);
+    return at + spaces;
+  }
+
+  static constexpr std::size_t kAhead = 1024;
+
+  std::string& out_;
+  std::size_t size_;  // what was written: out_ beyond it is room
+  std::size_t depth_ = 0;
+  bool first_ = true;  // nothing written yet in the open object or array
+};
+
+void write_check_json(std::string& out, const CheckReport& r,
+                      std::optional<std::size_t> line, std::size_t depth) {
+  JsonWriter w(out);
+  w.set_depth(depth);
+  // The keys in nlohmann's order (std::map: byte order).
+  w.open('{');
+  if (r.mode == Mode::imitate) {
+    w.key("complete");
+    w.boolean(r.complete);
+    w.key("consistent");
+    w.boolean(r.consistent);
+    w.key("demonstrations");
+    w.open('{');
+    w.key("count");
+    w.integer(r.demonstrations);
+    w.key("first");
+    w.open('[');
+    for (std::size_t d : r.first_demonstrations) {
+      w.element();
+      w.integer(d);
+    }
+    w.close(']');
+    w.close('}');
+    w.key("first_error");
+    w.optional(r.first_error);
+    w.key("followed");
+    w.integer(r.followed);
+    w.key("leaves");
+    if (r.leaves.empty()) {
+      w.null();
+    } else {
+      w.string(r.leaves);
+    }
+  } else {
+    w.key("amounts");
+    w.open('[');
+    for (const auto& a : r.amounts) {
+      w.element();
+      w.open('{');
+      w.key("actual");
+      w.amount(a.actual);
+      w.key("behavior");
+      w.string(a.behavior);
+      w.key("instance");
+      w.string(a.instance);
+      w.key("pending");
+      w.boolean(a.pending);
+      w.key("step");
+      w.integer(a.step);
+      w.key("target");
+      w.amount(a.target);
+      w.close('}');
+    }
+    w.close(']');
+    w.key("broken");
+    w.open('[');
+    for (const auto& b : r.broken) {
+      w.element();
+      w.open('{');
+      w.key("constraint");
+      w.string(b.constraint);
+      w.key("kind");
+      w.string(to_string(b.kind));
+      w.key("message");
+      w.string(b.message);
+      w.key("step");
+      w.integer(b.step);
+      w.key("strength");
+      w.number(rounded_strength(b.strength));
+      w.close('}');
+    }
+    w.close(']');
+    w.key("complete");
+    w.boolean(r.complete);
+    w.key("consistent");
+    w.boolean(r.consistent);
+    w.key("extra");
+    w.open('[');
+    for (const auto& [what, step] : r.extra) {
+      w.element();
+      w.open('{');
+      w.key("instance");
+      w.string(what);
+      w.key("step");
+      w.integer(step);
+      w.close('}');
+    }
+    w.close(']');
+    w.key("first_error");
+    w.optional(r.first_error);
+  }
+  if (line) {
+    w.key("line");
+    w.integer(*line);
+  }
+  if (r.mode != Mode::imitate) {
+    w.key("missing");
+    w.strings(r.missing);
+  }
+  w.key("mode");
+  w.string(to_string(r.mode));
+  w.key("notes");
+  w.strings(r.notes);
+  w.key("ok");
+  w.boolean(r.consistent && r.complete);
+  w.key("steps");
+  w.integer(r.steps);
+  w.close('}');
+  w.finish();
+}
+
+}  // namespace
+
+void append_check_json(std::string& out, const CheckReport& r,
+                       std::optional<std::size_t> line, std::size_t depth) {
+  std::size_t before = out.size();
+  try {
+    write_check_json(out, r, line, depth);
+  } catch (...) {
+    out.resize(before);  // not the room written ahead (invalid UTF-8 throws)
+    throw;
+  }
+}
+
+std::string check_text(const CheckReport& r) {
+  std::string out;
+  append_check_text(out, r);
+  return out;
+}
+
+void append_check_text(std::string& out, const CheckReport& r) {
+  // Appended to one string, piece by piece (check --file writes one of
+  // these per line).
+  std::string_view verdict = !r.consistent ? "inconsistent"
+                             : r.complete  ? "consistent and complete"
+                                           : "consistent so far (a prefix: not complete)";
+  out += to_string(r.mode);
+  out += " check of ";
+  append_integer(out, r.steps);
+  out += " steps: ";
+  out += verdict;
+  out += '\n';
+  if (r.first_error) {
+    out += "first error at step ";
+    append_integer(out, *r.first_error);
+    out += '\n';
+  }
+  if (r.mode == Mode::imitate) {
+    // "follows demonstrations 1, 2, 4 for 5 steps"; past the first few,
+    // "follows demonstrations 1, 3, 6, 7, 9 and 41867 more for 5 steps".
+    out += "follows ";
+    out += plural(r.demonstrations, "demonstration");
+    out += ' ';
+    if (r.demonstrations == 0) {
+      out += "none";
+    } else {
+      for (std::size_t i = 0; i < r.first_demonstrations.size(); ++i) {
+        if (i != 0) out += ", ";
+        append_integer(out, r.first_demonstrations[i]);
+      }
+      if (r.demonstrations > r.first_demonstrations.size()) {
+        out += " and ";
+        append_integer(out, r.demonstrations - r.first_demonstrations.size());
+        out += " more";
+      }
+    }
+    out += " for ";
+    append_integer(out, r.followed);
+    out += " steps\n";
+    if (!r.leaves.empty()) {
+      out += "leaves them at ";
+      out += r.leaves;
+      out += '\n';
+    }
+  }
+  for (const auto& b : r.broken) {
+    out += "broken: ";
+    out += b.constraint;
+    out += " at step ";
+    append_integer(out, b.step);
+    out += ": ";
+    out += b.message;
+    out += '\n';
+  }
+  for (const auto& [what, step] : r.extra) {
+    out += "extra: ";
+    out += what;
+    out += " at step ";
+    append_integer(out, step);
+    out += '\n';
+  }
+  for (const auto& a : r.amounts) {
+    out += "amount: ";
+    out += a.instance;
+    if (a.instance != a.behavior) {
+      out += " (";
+      out += a.behavior;
+      out += ')';
+    }
+    out += " is ";
+    out += a.actual.to_string();
+    out += ", target ";
+    out += a.target.to_string();
+    out += " (step ";
+    append_integer(out, a.step);
+    out += ')';
+    if (a.pending) out += ", may still be in progress";
+    out += '\n';
+  }
+  if (!r.missing.empty()) {
+    out += r.consistent ? "still to do:" : "missing:";
+    for (const auto& m : r.missing) {
+      out += ' ';
+      out += m;
+    }
+    out += '\n';
+  }
+  for (const auto& n : r.notes) {
+    out += "note: ";
+    out += n;
+    out += '\n';
+  }
+}
+
+}  // namespace precon

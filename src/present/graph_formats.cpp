@@ -1,0 +1,99 @@
+#include "present/graph_formats.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "formats/dot/dot.hpp"
+#include "formats/json/json.hpp"
+#include "formats/task_graph/task_graph.hpp"
+#include "precon/formats/btcpp.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
+#include "present/describe.hpp"
+
+namespace precon {
+namespace {
+
+constexpr std::array<GraphFormat, 6> kFormats = {GraphFormat::text, GraphFormat::json,
+                                                 GraphFormat::dot,  GraphFormat::svg,
+                                                 GraphFormat::png,  GraphFormat::btcpp};
+
+std::string precedence_output(const Model& model, GraphFormat format,
+                              const GraphRequest& request) {
+  Constraints c = Constraints::learn(model, request.constraints);
+  if (format == GraphFormat::json) return precedence_graph_json(model, c).dump(2) + "\n";
+  if (format == GraphFormat::text) return precedence_graph_text(c);
+  std::string dot = precedence_graph_dot(
+      c, model.header().name.empty() ? "precedence" : model.header().name);
+  if (format == GraphFormat::dot) return dot;
+  return render_dot(dot, graph_format_name(format));
+}
+
+std::string precondition_output(const Model& model, GraphFormat format,
+                                const GraphRequest& request) {
+  const auto& only = request.only;
+  if (format == GraphFormat::json) {
+    nlohmann::json out = graph_json(model);
+    if (only) out["units"] = nlohmann::json::array({unit_json(model, *only)});
+    return out.dump(2) + "\n";
+  }
+  if (format == GraphFormat::text)
+    return only ? graph_text(model, *only) : graphs_text(model);
+  DotOptions options;
+  options.legend = request.legend && format != GraphFormat::dot;
+  std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
+  if (format == GraphFormat::dot) return dot;
+  return render_dot(dot, graph_format_name(format));
+}
+
+}  // namespace
+
+const std::vector<std::string>& graph_format_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (GraphFormat f : kFormats) out.emplace_back(graph_format_name(f));
+    return out;
+  }();
+  return names;
+}
+
+std::optional<GraphFormat> parse_graph_format(std::string_view name) {
+  for (GraphFormat f : kFormats)
+    if (graph_format_name(f) == name) return f;
+  return std::nullopt;
+}
+
+std::string_view graph_format_name(GraphFormat format) {
+  switch (format) {
+    case GraphFormat::text:
+      return "text";
+    case GraphFormat::json:
+      return "json";
+    case GraphFormat::dot:
+      return "dot";
+    case GraphFormat::svg:
+      return "svg";
+    case GraphFormat::png:
+      return "png";
+    case GraphFormat::btcpp:
+      return "btcpp";
+  }
+  return "text";
+}
+
+bool is_binary_graph_format(GraphFormat format) { return format == GraphFormat::png; }
+
+std::string graph_output(const Model& model, GraphFormat format,
+                         const GraphRequest& request) {
+  if (format == GraphFormat::btcpp) {
+    if (request.only)
+      throw InputError(
+          "format btcpp is the whole task's learned order: it shows no single "
+          "behavior's graph");
+    return btcpp_task_tree(model, Constraints::learn(model, request.constraints));
+  }
+  if (request.precedence) return precedence_output(model, format, request);
+  return precondition_output(model, format, request);
+}
+
+}  // namespace precon

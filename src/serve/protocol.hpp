@@ -1,0 +1,146 @@
+// The JSON-lines protocol of `precon serve` (docs/protocol.md): one request
+// object per line in, one reply object per line out, over one Session. Kept
+// apart from the program so that it can be tested in-process and embedded.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <istream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/exec/mode.hpp"
+#include "precon/exec/session.hpp"
+#include "precon/learn/fwd.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+// A request the protocol rejects: the reply is {"ok": false, "error": what()}.
+class ProtocolError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+class ServeSession;
+class Checker;
+
+// The longest request line `serve` reads: 1 MiB.
+inline constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 20;
+
+// An op reads the request and returns the reply's fields; "ok": true (and the
+// request's "id", if any) are added by the dispatcher. A handler throws
+// ProtocolError (or any precon::Error) for a bad request; the dispatcher then
+// restores the session as it was, so a handler need not validate first.
+using OpHandler =
+    std::function<nlohmann::json(ServeSession& serve, const nlohmann::json& request)>;
+
+// The ops every ServeSession starts with: next, record, state, reset, check, undo,
+// ops (and `frame`, added by enable_frames when the task has a scene).
+//
+// Adding an op takes two steps: write a function
+//   nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request)
+// that reads its fields with the request_* helpers below and returns the
+// reply's fields (in src/serve/protocol.cpp, or in a file of its own declared in
+// src/serve/serve_ops.hpp), and add one line {"check", op_check} to
+// default_ops(). Document it in docs/protocol.md. Code embedding a
+// ServeSession can also call add_op() at run time.
+[[nodiscard]] const std::map<std::string, OpHandler>& default_ops();
+
+class ServeSession {
+ public:
+  ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed);
+  // With the constraint options (--order-support, --confidence) of the
+  // generalize policy and of the `check` op.
+  ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed,
+               const ConstraintOptions& options);
+  ServeSession(ServeSession&&) noexcept;
+  ServeSession& operator=(ServeSession&&) noexcept;
+  ~ServeSession();
+
+  // One request line in, one reply line out (compact JSON, no newline).
+  // Never throws for any input line.
+  [[nodiscard]] std::string handle_line(std::string_view line);
+  // The same for a parsed request.
+  [[nodiscard]] nlohmann::json handle(const nlohmann::json& request);
+
+  // Adds an op, or replaces the one of that name.
+  void add_op(std::string name, OpHandler handler);
+  [[nodiscard]] std::vector<std::string> op_names() const;
+
+  // A fresh session with the given seed, same model and policy.
+  void reset(std::uint64_t seed);
+
+  // The session, to change it with record() (or replace it with reset()).
+  // During a request, the first such call keeps a checkpoint of the session
+  // (Session::Checkpoint: what record() may change, not the steps so far),
+  // which the dispatcher restores if the request is rejected: the cost of a
+  // rollback does not grow with the session. An op that only reads asks
+  // through a const ServeSession (std::as_const) and costs nothing.
+  [[nodiscard]] Session& session();
+  [[nodiscard]] const Session& session() const { return session_; }
+  [[nodiscard]] const Model& model() const { return *model_; }
+  [[nodiscard]] const std::shared_ptr<const Model>& shared_model() const {
+    return model_;
+  }
+  [[nodiscard]] Mode mode() const { return mode_; }
+  // The checker of the `check` op in `mode`, built on the first check and
+  // kept: learning the constraint model again for every request would cost
+  // far more than the check.
+  [[nodiscard]] Checker& checker(Mode mode);
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Policy> policy_;
+  Mode mode_;
+  // Keeps the session as it was before the request changes it.
+  void keep_for_rollback();
+
+  Session session_;
+  std::map<std::string, OpHandler> ops_;
+  bool in_request_ = false;
+  // The rollback of the request in progress: the session before reset()
+  // replaced it (moved, not copied), and a checkpoint of the one record()
+  // changed first.
+  std::optional<Session> replaced_;
+  std::optional<Session::Checkpoint> checkpoint_;
+  void roll_back();
+  void forget_rollback();
+  std::shared_ptr<const ConstraintOptions> options_;
+  std::unique_ptr<Constraints> constraints_;  // the generalize checker's
+  std::unique_ptr<Checker> checkers_[2];      // by Mode
+};
+
+// Reading a request's fields; each throws ProtocolError naming the field and
+// what was expected.
+[[nodiscard]] const nlohmann::json& request_field(const nlohmann::json& request,
+                                                  const std::string& key);
+[[nodiscard]] std::string request_string(const nlohmann::json& request,
+                                         const std::string& key);
+// A step as "E(1)" or as {"behavior": "E", "amount": 1} (what `next` replies).
+[[nodiscard]] Step request_step(const nlohmann::json& request, const std::string& key);
+[[nodiscard]] Actor request_actor(const nlohmann::json& request, const std::string& key);
+// A non-negative integer that fits 64 bits.
+[[nodiscard]] std::uint64_t request_seed(const nlohmann::json& request,
+                                         const std::string& key);
+// "imitate" or "generalize".
+[[nodiscard]] Mode request_mode(const nlohmann::json& request, const std::string& key);
+
+// Reads one request line of at most `limit` bytes. A longer line is skipped
+// to its end without being held in memory, and `too_long` is returned.
+enum class LineRead { line, too_long, end };
+[[nodiscard]] LineRead read_request_line(std::istream& in, std::string& line,
+                                         std::size_t limit = kMaxRequestBytes);
+
+// {"behavior": "F", "amount": 2}
+[[nodiscard]] nlohmann::json proposal_json(const Model& model, const Proposal& proposal);
+// The `state` reply's fields: history, in_progress, remaining, outcome, ...
+[[nodiscard]] nlohmann::json session_state_json(const Model& model,
+                                                const SessionState& state);
+
+}  // namespace precon

@@ -1,0 +1,30 @@
+// The `undo` op of `precon serve` (docs/protocol.md): takes back the last
+// recorded step, as `precon interactive`'s undo does, by replaying the others.
+#include <utility>
+
+#include "precon/exec/mode.hpp"
+#include "precon/exec/session.hpp"
+#include "serve/serve_ops.hpp"
+
+namespace precon::detail {
+
+using nlohmann::json;
+
+// {"op": "undo"}: the reply is the `state` reply of the session without its
+// last step. With no step recorded it is rejected, and nothing changes.
+json op_undo(ServeSession& serve, const json& /*request*/) {
+  const Session& current = std::as_const(serve).session();
+  std::size_t count = current.state().steps.size();
+  if (count == 0) throw ProtocolError("nothing to undo: no step has been recorded");
+  // The replay is built before the session is replaced: nothing can fail
+  // after the change.
+  Session previous = current.replayed(count - 1);
+  serve.session() = std::move(previous);
+  const Session& now = std::as_const(serve).session();
+  json reply = session_state_json(serve.model(), now.state());
+  reply["seed"] = now.seed();
+  reply["mode"] = std::string(to_string(serve.mode()));
+  return reply;
+}
+
+}  // namespace precon::detail

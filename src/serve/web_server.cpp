@@ -1,0 +1,577 @@
+// `precon web` (docs/protocol.md, "Over HTTP: precon web"): the serve
+// protocol over HTTP with cpp-httplib, one ServeSession per session, an
+// event stream per open page and the session log.
+#include <httplib.h>
+#include <signal.h>
+#include <sys/random.h>
+#include <sys/socket.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <iostream>
+#include <regex>
+#include <thread>
+#include <utility>
+
+#include "learn/unit_log.hpp"
+#include "precon/exec/mode.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/util/error.hpp"
+#include "serve/web.hpp"
+#include "serve/web_internal.hpp"
+
+namespace precon {
+namespace {
+
+using detail::LogEntry;
+using detail::SessionLog;
+using detail::TaskViews;
+using detail::WebSession;
+using nlohmann::json;
+
+// The ops a session takes over HTTP (POST /api/sessions/ID/OP), and those of
+// them that change it (logged, and announced to the event streams).
+const std::vector<std::string> kOps = {"next",  "record", "state",
+                                       "check", "reset",  "undo"};
+bool changes(const std::string& op) {
+  return op == "record" || op == "reset" || op == "undo";
+}
+
+// An event stream says it is alive this often, so proxies and browsers keep it.
+constexpr auto kPingInterval = std::chrono::seconds(15);
+// Open pages hold a thread each while they listen for events.
+constexpr std::size_t kThreads = 32;
+
+std::string dump(const json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string random_token() {
+  unsigned char bytes[16];
+  std::size_t got = 0;
+  while (got < sizeof bytes) {
+    ssize_t n = ::getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw SystemError("getrandom", "cannot make the access token", errno);
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  static const char* kHex = "0123456789abcdef";
+  std::string token;
+  for (unsigned char b : bytes) {
+    token += kHex[b >> 4];
+    token += kHex[b & 15];
+  }
+  return token;
+}
+
+// Compares without stopping at the first difference: how long a wrong token
+// takes to be refused says nothing about the right one.
+bool same_token(const std::string& given, const std::string& token) {
+  if (given.size() != token.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < token.size(); ++i)
+    diff |= static_cast<unsigned char>(given[i] ^ token[i]);
+  return diff == 0;
+}
+
+// cpp-httplib compresses an "application/json" reply for every browser (they
+// all accept br and gzip), which at 100,000 demonstrations made a 1.5 MB view
+// take 3.5 s instead of 0.3 s. The charset parameter is still JSON to every
+// client and keeps the library from compressing: on loopback or a lab network
+// the bytes cost less than the compressing.
+constexpr const char* kJsonType = "application/json; charset=utf-8";
+
+void reply(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(dump(body), kJsonType);
+}
+
+void error_reply(httplib::Response& res, int status, const std::string& message) {
+  reply(res, status, {{"ok", false}, {"error", message}});
+}
+
+// nlohmann's messages start with "[json.exception.parse_error.101] ", as
+// serve's do without it.
+std::string without_exception_tag(const std::string& what) {
+  auto end = what.find("] ");
+  return what.rfind("[json.exception.", 0) == 0 && end != std::string::npos
+             ? what.substr(end + 2)
+             : what;
+}
+
+// A request body: a JSON object, {} when empty. ProtocolError otherwise, with
+// serve's messages.
+json body_object(const std::string& body) {
+  if (body.find_first_not_of(" \t\r\n") == std::string::npos) return json::object();
+  if (auto nul = body.find('\0'); nul != std::string::npos) {
+    throw ProtocolError("request body has a NUL byte at column " +
+                        std::to_string(nul + 1) + "; ignored");
+  }
+  json request;
+  try {
+    request = json::parse(body);
+  } catch (const json::exception& e) {
+    throw ProtocolError("not JSON: " + without_exception_tag(e.what()));
+  }
+  if (!request.is_object())
+    throw ProtocolError(
+        "expected a JSON object such as {\"step\": \"E(1)\", \"actor\": \"robot\"}");
+  return request;
+}
+
+std::size_t size_param(const httplib::Request& req, const std::string& key,
+                       std::size_t fallback) {
+  if (!req.has_param(key.c_str())) return fallback;
+  std::string text = req.get_param_value(key.c_str());
+  if (text.empty() || text.size() > 18 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    throw ProtocolError("\"" + key + "\": expected a whole number, got \"" + text + "\"");
+  }
+  return static_cast<std::size_t>(std::stoull(text));
+}
+
+}  // namespace
+
+struct WebServer::Impl {
+  WebOptions options;
+  std::string token = random_token();
+  std::unique_ptr<TaskViews> views;
+  std::unique_ptr<SessionLog> log;
+  httplib::Server http;
+  int port = 0;
+  std::atomic<bool> stopping{false};
+
+  std::mutex create_mutex;    // one session created (and logged) at a time
+  std::mutex sessions_mutex;  // guards sessions, order and next_id
+  std::map<std::string, std::shared_ptr<WebSession>> sessions;
+  std::vector<std::string> order;  // ids in creation order
+  std::size_t next_id = 1;
+
+  explicit Impl(WebOptions o) : options(std::move(o)) {
+    if (!options.model) throw InternalError("precon web: no model");
+    views = std::make_unique<TaskViews>(options.model, options.mode, options.constraints);
+  }
+
+  // What a log's "create" lines say of the task, so that a log is not
+  // replayed into another task's sessions, where its steps would mean
+  // something else.
+  json task_identity() const {
+    return {{"name", options.model->header().name},
+            {"demonstrations", options.model->demonstration_count()},
+            {"units", options.model->units().size()}};
+  }
+
+  std::shared_ptr<WebSession> find(const std::string& id) {
+    std::lock_guard lock(sessions_mutex);
+    auto it = sessions.find(id);
+    return it == sessions.end() ? nullptr : it->second;
+  }
+
+  // A new session from {"seed"?, "mode"?, "name"?}, with the seed and mode
+  // filled in (what the log keeps); ProtocolError for a bad field.
+  std::shared_ptr<WebSession> create(json& request, const std::string& forced_id = "") {
+    std::uint64_t seed =
+        request.contains("seed") ? request_seed(request, "seed") : options.seed;
+    Mode mode = options.mode;
+    if (request.contains("mode")) mode = request_mode(request, "mode");
+    std::string name = request.contains("name") ? request_string(request, "name") : "";
+    if (name.size() > 200) throw ProtocolError("\"name\": at most 200 bytes");
+    request = {{"seed", seed}, {"mode", std::string(to_string(mode))}, {"name", name}};
+    std::lock_guard lock(sessions_mutex);
+    if (sessions.size() >= detail::kMaxSessions) {
+      throw ProtocolError("too many sessions (at most " +
+                          std::to_string(detail::kMaxSessions) + ")");
+    }
+    std::string id = forced_id.empty() ? "s" + std::to_string(next_id) : forced_id;
+    if (sessions.count(id) != 0)
+      throw ProtocolError("session \"" + id + "\" exists already");
+    auto session = std::make_shared<WebSession>(
+        id, name, ServeSession(options.model, mode, seed, options.constraints));
+    sessions[id] = session;
+    order.push_back(id);
+    // Ids continue after the highest replayed one.
+    if (id.size() > 1 && id[0] == 's' &&
+        id.find_first_not_of("0123456789", 1) == std::string::npos && id.size() < 19)
+      next_id =
+          std::max(next_id, static_cast<std::size_t>(std::stoull(id.substr(1))) + 1);
+    return session;
+  }
+
+  // One op on a session, under its lock; an accepted change is logged
+  // before the reply, and a change that cannot be logged is taken back.
+  json run_op(WebSession& session, const std::string& op, json request, bool logged) {
+    json logged_request = request;
+    request["op"] = op;
+    std::unique_lock lock(session.mutex);
+    std::optional<Session> before;
+    if (logged && log && changes(op)) before = std::as_const(session.serve).session();
+    json answer = session.serve.handle(request);
+    if (!answer.value("ok", false) || !changes(op)) return answer;
+    if (before) {
+      try {
+        log->append(session.id, op, logged_request);
+      } catch (...) {
+        session.serve.session() = std::move(*before);
+        throw;
+      }
+    }
+    ++session.version;
+    lock.unlock();
+    session.changed.notify_all();
+    return answer;
+  }
+
+  void replay(const std::vector<LogEntry>& entries, const std::string& path) {
+    for (const auto& entry : entries) {
+      Location where{path, entry.line, 1};
+      try {
+        if (entry.op == "create") {
+          json request = entry.request;
+          if (request.contains("task") && request["task"] != task_identity()) {
+            throw InputError("it was written for the task " + dump(request["task"]) +
+                             ", not " + dump(task_identity()));
+          }
+          request.erase("task");
+          static const std::regex kId("[A-Za-z0-9_-]{1,64}");
+          if (!std::regex_match(entry.session, kId))
+            throw InputError("\"" + entry.session + "\" is not a session id");
+          create(request, entry.session);
+          continue;
+        }
+        auto session = find(entry.session);
+        if (!session)
+          throw InputError("no session \"" + entry.session + "\" before this line");
+        if (!changes(entry.op)) throw InputError("not an op that is logged: " + entry.op);
+        json answer = run_op(*session, entry.op, entry.request, false);
+        if (!answer.value("ok", false))
+          throw InputError("the request was refused: " + answer.value("error", ""));
+      } catch (const InputError& e) {
+        // Another task's log, or an edited one: say where.
+        throw InputError(
+            "cannot replay the session log (was it written for this task?): " +
+                e.message(),
+            where);
+      }
+    }
+  }
+
+  json sessions_json() {
+    std::vector<std::shared_ptr<WebSession>> all;
+    {
+      std::lock_guard lock(sessions_mutex);
+      for (const auto& id : order) all.push_back(sessions[id]);
+    }
+    json list = json::array();
+    for (const auto& s : all) {
+      std::lock_guard lock(s->mutex);
+      const Session& session = std::as_const(s->serve).session();
+      list.push_back({{"id", s->id},
+                      {"name", s->name},
+                      {"outcome", std::string(to_string(session.outcome()))},
+                      {"steps", session.state().steps.size()}});
+    }
+    return {{"ok", true}, {"sessions", list}};
+  }
+
+  std::string view_line(WebSession& session) {
+    std::lock_guard lock(session.mutex);
+    return dump(views->view(session.serve));
+  }
+
+  void routes();
+  void events(WebSession& session, httplib::Response& res);
+};
+
+void WebServer::Impl::events(WebSession& session, httplib::Response& res) {
+  res.set_header("Cache-Control", "no-store");
+  // The stream holds the session alive (shared_ptr) while a page listens.
+  auto held = find(session.id);
+  auto sent = std::make_shared<std::optional<std::uint64_t>>();
+  res.set_chunked_content_provider(
+      "text/event-stream", [this, held, sent](std::size_t, httplib::DataSink& sink) {
+        std::unique_lock lock(held->mutex);
+        if (*sent) {
+          held->changed.wait_for(lock, kPingInterval, [&] {
+            return stopping.load() || held->version != **sent;
+          });
+        }
+        if (stopping.load()) {
+          sink.done();
+          return true;
+        }
+        std::string chunk;
+        if (!*sent || held->version != **sent) {
+          *sent = held->version;
+          chunk = "event: state\ndata: " + dump(views->view(held->serve)) + "\n\n";
+        } else {
+          chunk = ": ping\n\n";
+        }
+        lock.unlock();
+        // A page that went away ends its stream at the next write.
+        return sink.write(chunk.data(), chunk.size());
+      });
+}
+
+void WebServer::Impl::routes() {
+  http.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
+  http.set_payload_max_length(kMaxRequestBytes);
+  // SO_REUSEADDR only: the library's default also sets SO_REUSEPORT, with
+  // which a second server on the same port would start and share it.
+  http.set_socket_options([](int sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  http.set_keep_alive_timeout(2);
+  http.set_read_timeout(10);
+  http.set_write_timeout(10);
+  http.set_pre_routing_handler([this](const httplib::Request& req,
+                                      httplib::Response& res) {
+    std::string given = req.has_param("token") ? req.get_param_value("token")
+                                               : req.get_header_value("X-Precon-Token");
+    if (same_token(given, token)) return httplib::Server::HandlerResponse::Unhandled;
+    error_reply(res, 403,
+                "missing or wrong token: give ?token=... or the X-Precon-Token header");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  // The library's own refusals (404, 413, ...) get a JSON body too.
+  http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&,
+                                                                 httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    std::string message = res.status == 413   ? "request body larger than 1 MiB"
+                          : res.status == 404 ? "no such path"
+                          : res.status == 400
+                              ? "malformed HTTP request (a POST needs a Content-Length "
+                                "header, 0 for an empty body)"
+                              : "HTTP status " + std::to_string(res.status);
+    error_reply(res, res.status, message);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  http.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+        int status = 500;
+        std::string message = "internal error";
+        try {
+          std::rethrow_exception(error);
+        } catch (const ProtocolError& e) {
+          status = 400;
+          message = e.what();
+        } catch (const InputError& e) {
+          status = 400;
+          message = e.what();
+        } catch (const std::exception& e) {
+          message = std::string("internal error: ") + e.what();
+        }
+        error_reply(res, status, message);
+      });
+
+  http.Get("/", [](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    // Everything the page needs is in it: nothing may be fetched elsewhere.
+    res.set_header("Content-Security-Policy",
+                   "default-src 'self'; script-src 'unsafe-inline'; style-src "
+                   "'unsafe-inline'; img-src 'self' data:; connect-src 'self'");
+    res.set_content(web_page_html(), "text/html; charset=utf-8");
+  });
+  http.Get("/api/task", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(views->task_reply(), kJsonType);
+  });
+  http.Get("/api/variants", [this](const httplib::Request& req, httplib::Response& res) {
+    std::size_t offset = size_param(req, "offset", 0);
+    std::size_t limit = size_param(req, "limit", 50);
+    std::string filter = req.has_param("filter") ? req.get_param_value("filter") : "";
+    reply(res, 200, views->variants_reply(offset, limit, filter));
+  });
+  http.Get("/api/graph", [this](const httplib::Request& req, httplib::Response& res) {
+    if (!req.has_param("unit")) return error_reply(res, 400, "missing \"unit\"");
+    try {
+      reply(res, 200, views->graph_reply(req.get_param_value("unit")));
+    } catch (const InputError& e) {
+      error_reply(res, 404, e.what());
+    }
+  });
+  http.Get("/api/log", [this](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200, {{"ok", true}, {"path", log ? json(log->path()) : json(nullptr)}});
+  });
+  http.Get("/api/sessions", [this](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200, sessions_json());
+  });
+  http.Post("/api/sessions", [this](const httplib::Request& req, httplib::Response& res) {
+    json request = body_object(req.body);
+    std::shared_ptr<WebSession> session;
+    {
+      // Created and logged together: a session the log does not have
+      // would not come back on --resume.
+      std::lock_guard lock(create_mutex);
+      session = create(request);
+      if (log) {
+        try {
+          json logged = request;
+          logged["task"] = task_identity();
+          log->append(session->id, "create", logged);
+        } catch (...) {
+          std::lock_guard drop(sessions_mutex);
+          sessions.erase(session->id);
+          order.pop_back();
+          throw;
+        }
+      }
+    }
+    std::lock_guard lock(session->mutex);
+    json state = session->serve.handle({{"op", "state"}});
+    state["id"] = session->id;
+    state["name"] = session->name;
+    reply(res, 200, state);
+  });
+  const std::string id_pattern = "/api/sessions/([A-Za-z0-9_-]{1,64})";
+  http.Get(id_pattern + "/view", [this](const httplib::Request& req,
+                                        httplib::Response& res) {
+    auto session = find(req.matches[1]);
+    if (!session)
+      return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
+    res.set_content(view_line(*session), kJsonType);
+  });
+  http.Get(id_pattern + "/events", [this](const httplib::Request& req,
+                                          httplib::Response& res) {
+    auto session = find(req.matches[1]);
+    if (!session)
+      return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
+    events(*session, res);
+  });
+  std::string ops;
+  for (const auto& op : kOps) ops += (ops.empty() ? "" : "|") + op;
+  http.Post(id_pattern + "/(" + ops + ")", [this](const httplib::Request& req,
+                                                  httplib::Response& res) {
+    auto session = find(req.matches[1]);
+    if (!session)
+      return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
+    json request = body_object(req.body);
+    request.erase("op");
+    json answer = run_op(*session, req.matches[2], std::move(request), true);
+    reply(res, answer.value("ok", false) ? 200 : 400, answer);
+  });
+  // A known path asked with another method is 405; anything else 404.
+  auto refuse = [id_pattern, ops](const httplib::Request& req, httplib::Response& res) {
+    static const std::regex get_paths(
+        "/|/api/(task|variants|graph|log)|/api/sessions/[A-Za-z0-9_-]{1,64}/"
+        "(view|events)");
+    static const std::regex post_paths("/api/sessions/[A-Za-z0-9_-]{1,64}/(" + ops + ")");
+    bool get = std::regex_match(req.path, get_paths);
+    bool post = std::regex_match(req.path, post_paths);
+    if (get || post || req.path == "/api/sessions") {
+      res.set_header("Allow", req.path == "/api/sessions" ? "GET, POST"
+                              : get                       ? "GET"
+                                                          : "POST");
+      return error_reply(res, 405,
+                         "method " + req.method + " not allowed on " + req.path);
+    }
+    error_reply(res, 404, "no such path: " + req.path);
+  };
+  http.Get(".*", refuse);
+  http.Post(".*", refuse);
+  http.Put(".*", refuse);
+  http.Patch(".*", refuse);
+  http.Delete(".*", refuse);
+  http.Options(".*", refuse);
+}
+
+WebServer::WebServer(WebOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {
+  Impl& s = *impl_;
+  std::string path = s.options.resume.empty() ? s.options.log : s.options.resume;
+  if (!s.options.resume.empty() && !s.options.log.empty() &&
+      s.options.log != s.options.resume) {
+    throw InputError("--resume " + s.options.resume +
+                     " appends to that log: give --log " + s.options.log +
+                     " without --resume, or --resume alone");
+  }
+  std::vector<LogEntry> entries;
+  if (!s.options.resume.empty()) entries = detail::read_session_log(s.options.resume);
+  if (!path.empty()) s.log = std::make_unique<SessionLog>(path);
+  s.replay(entries, path);
+  s.routes();
+}
+
+WebServer::~WebServer() { stop(); }
+
+int WebServer::listen() {
+  Impl& s = *impl_;
+  errno = 0;
+  if (s.options.port == 0) {
+    s.port = s.http.bind_to_any_port(s.options.bind);
+    if (s.port < 0) s.port = 0;
+  } else if (s.http.bind_to_port(s.options.bind, s.options.port)) {
+    s.port = s.options.port;
+  }
+  if (s.port <= 0) {
+    int error = errno != 0 ? errno : EADDRNOTAVAIL;
+    throw SystemError(s.options.bind + ":" + std::to_string(s.options.port),
+                      "cannot listen", error);
+  }
+  return s.port;
+}
+
+std::string WebServer::url() const {
+  return "http://" + impl_->options.bind + ":" + std::to_string(impl_->port) +
+         "/?token=" + impl_->token;
+}
+
+const std::string& WebServer::token() const { return impl_->token; }
+
+void WebServer::serve() { impl_->http.listen_after_bind(); }
+
+void WebServer::stop() {
+  Impl& s = *impl_;
+  s.stopping = true;
+  // Wake every event stream so that its thread can end.
+  {
+    std::lock_guard lock(s.sessions_mutex);
+    for (auto& [id, session] : s.sessions) {
+      std::lock_guard held(session->mutex);
+      session->changed.notify_all();
+    }
+  }
+  s.http.stop();
+}
+
+void run_web(WebOptions options,
+             const std::function<void(const std::string&)>& print_url) {
+  bool loopback =
+      options.bind == "127.0.0.1" || options.bind == "localhost" || options.bind == "::1";
+  // SIGINT and SIGTERM are taken by a thread of their own (sigwait), not by
+  // a handler: stopping the server is not async-signal-safe. Blocked before
+  // any thread starts, so that every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigset_t previous;
+  pthread_sigmask(SIG_BLOCK, &signals, &previous);
+  struct Unblock {
+    sigset_t* previous;
+    ~Unblock() { pthread_sigmask(SIG_SETMASK, previous, nullptr); }
+  } unblock{&previous};
+  WebServer server(std::move(options));
+  server.listen();
+  if (!loopback) {
+    std::cerr
+        << "precon web: warning: listening on "
+        << server.url().substr(7, server.url().find('/', 7) - 7)
+        << ", beyond this machine: anyone there with the URL and its token can drive "
+           "the sessions\n";
+  }
+  print_url(server.url());
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    server.stop();
+  });
+  server.serve();
+  // When serve() ended without a signal (it failed), the waiter still waits.
+  pthread_kill(waiter.native_handle(), SIGTERM);
+  waiter.join();
+}
+
+}  // namespace precon

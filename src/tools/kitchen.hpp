@@ -1,0 +1,143 @@
+// A simulated kitchen (the twin of Section 4.2's NAO experiment): a bowl that
+// the robot and a helping person add to. The session learns what happened
+// only by comparing the bowl before and after (the robot's sensing), never
+// from the helper declaring it. docs/simulate.md.
+//
+// Tools layer (precon_tools): for the precon program and the tests, not part
+// of precon::precon or precon/precon.hpp; no promise of a stable interface.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "precon/exec/session.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/amount.hpp"
+#include "util/progress.hpp"
+
+namespace precon {
+
+// What the bowl holds: for each behavior, the total amount added (stirs done
+// count as Stir's amount). Behaviors never done are absent, never zero.
+using Bowl = std::map<std::string, Amount>;
+
+// The world: a bowl that only ever gains.
+class Kitchen {
+ public:
+  // A behavior's effect: the bowl holds `amount` more of it.
+  void act(const Step& step);
+  [[nodiscard]] const Bowl& bowl() const { return bowl_; }
+
+ private:
+  Bowl bowl_;
+};
+
+// What happened between two observations: one step per behavior whose amount
+// grew, in the catalogue's order (then by name for undeclared behaviors).
+// Throws Error if an amount shrank: nothing in this world takes away.
+[[nodiscard]] std::vector<Step> sense(const Model& model, const Bowl& before,
+                                      const Bowl& after);
+
+// The bowl at the end of each demonstration, in the task's order.
+[[nodiscard]] std::vector<Bowl> demonstrated_bowls(const Model& model);
+// Sum over the model's (kept) behaviors of |a - b|: how far apart two bowls
+// are. Behaviors the model removed as irrelevant are not compared.
+[[nodiscard]] Amount bowl_deviation(const Model& model, const Bowl& a, const Bowl& b);
+// "F 2, Sa 1, St 5" in the catalogue's order.
+[[nodiscard]] std::string bowl_text(const Model& model, const Bowl& bowl);
+[[nodiscard]] nlohmann::json bowl_json(const Model& model, const Bowl& bowl);
+
+// A draw with probability exactly `p` (an Amount in [0, 1]): a 64-bit value
+// v is a success when v < p * 2^64, compared in 128-bit integers.
+[[nodiscard]] bool draw_below(std::uint64_t value, const Amount& p);
+
+// SplitMix64 over precon::mix64: the simulation's only source of randomness.
+class Draws {
+ public:
+  explicit Draws(std::uint64_t seed);
+  [[nodiscard]] std::uint64_t next();
+  [[nodiscard]] bool chance(const Amount& p) { return draw_below(next(), p); }
+  // Uniform in [0, n); n > 0.
+  [[nodiscard]] std::size_t below(std::size_t n) { return scale(next(), n); }
+
+ private:
+  [[nodiscard]] static std::size_t scale(std::uint64_t value, std::size_t n);
+  std::uint64_t state_;
+};
+
+// Which steps the helper may do.
+enum class HelperChoice {
+  any,    // the robot's next step, or any behavior the recipe still lacks
+  robot,  // only the step the robot would have done (fully or partly)
+};
+
+struct SimulationOptions {
+  std::size_t trials = 100;
+  std::uint64_t seed = 0;     // trial i uses seed + i
+  Amount helper_rate{1, 4};   // per robot turn, the chance the helper acts first
+  Amount partial_rate{1, 2};  // the chance a helper step is only part of a step
+  HelperChoice helper_choice = HelperChoice::any;
+  std::size_t max_steps = 10000;  // a guard; a trial cut off is "unfinished"
+  ProgressCallback on_progress;   // after each trial, with the trials done
+};
+
+// Parses a probability "0.25" or "1/4" in [0, 1]; throws Error naming `flag`.
+[[nodiscard]] Amount parse_probability(const std::string& text, const std::string& flag);
+[[nodiscard]] std::optional<HelperChoice> parse_helper_choice(const std::string& text);
+
+struct Trial {
+  std::uint64_t seed = 0;
+  std::size_t recipe = 0;  // the demonstration the helper has in mind (0-based)
+  SessionState state;
+  Bowl bowl;
+  bool unfinished = false;  // cut off by max_steps
+  std::size_t robot_steps = 0;
+  std::size_t helper_steps = 0;
+  // The demonstrated final bowl nearest to this one, and how far it is.
+  std::size_t nearest = 0;
+  Amount deviation;
+  [[nodiscard]] bool matches() const { return deviation.is_zero(); }
+};
+
+// One run: before each of the robot's turns the helper may act; the session
+// is told both actors' steps by sense().
+[[nodiscard]] Trial run_trial(std::shared_ptr<const Model> model,
+                              std::shared_ptr<const Policy> policy,
+                              const SimulationOptions& options, std::uint64_t seed);
+
+struct SimulationReport {
+  SimulationOptions options;
+  std::string mode;  // the policy's name
+  std::size_t trials = 0;
+  std::size_t done = 0;
+  std::size_t diverged = 0;
+  std::size_t stuck = 0;
+  std::size_t unfinished = 0;
+  std::size_t robot_steps = 0;
+  std::size_t helper_steps = 0;
+  std::size_t matching_bowls = 0;  // final bowls equal to a demonstrated one
+  // The worst trial: not done before done (unfinished, then diverged, then
+  // stuck), then the largest deviation, then the most helper steps, then the
+  // first seed. Absent when there were no trials.
+  std::optional<Trial> worst;
+};
+
+// Whether `a` ranks worse than `b` by the order above (strictly).
+[[nodiscard]] bool worse_than(const Trial& a, const Trial& b);
+
+[[nodiscard]] SimulationReport simulate(std::shared_ptr<const Model> model,
+                                        std::shared_ptr<const Policy> policy,
+                                        const SimulationOptions& options);
+
+[[nodiscard]] std::string simulation_text(const Model& model,
+                                          const SimulationReport& report);
+[[nodiscard]] nlohmann::json simulation_json(const Model& model,
+                                             const SimulationReport& report);
+
+}  // namespace precon
