@@ -124,6 +124,7 @@ precon_library(precon_core
   src/exec/check.cpp
   src/exec/evaluate.cpp
   src/exec/generalize_policy.cpp
+  src/exec/learned_task.cpp
   src/exec/mode.cpp
   src/exec/policy.cpp
   src/exec/policy_factory.cpp

@@ -30,6 +30,7 @@
 
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
@@ -485,10 +486,9 @@ void BM_CheckFile(benchmark::State& state) {
     text += '\n';
   }
   precon::Task log = precon::parse_task_text(text, "log.txt");
-  std::optional<precon::Constraints> c;
-  if (generalize) c = precon::Constraints::learn(*model);
+  precon::LearnedTask task(model);
   precon::Checker checker =
-      c ? precon::Checker(model, *c, precon::Mode::generalize) : precon::Checker(model);
+      task.checker(generalize ? precon::Mode::generalize : precon::Mode::imitate);
   std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
   std::vector<std::vector<precon::LocatedStep>> located;
   std::size_t per_pass = 0;

@@ -43,7 +43,7 @@ std::shared_ptr<const precon::Model> model() {
 
 precon::WebOptions options() {
   precon::WebOptions o;
-  o.model = model();
+  o.task = std::make_shared<precon::LearnedTask>(model());
   o.port = 0;
   return o;
 }

@@ -45,7 +45,7 @@ using test::learn;
 // Sequences to check: demonstrations, their prefixes, and both with steps
 // swapped, dropped, repeated or never demonstrated.
 std::vector<std::vector<Step>> sequences_for(const Model& model) {
-  const auto& demos = model.task().demonstrations;
+  const auto& demos = model.build_task().demonstrations;
   auto count = *rc::gen::inRange<std::size_t>(1, 12);
   std::vector<std::vector<Step>> out;
   for (std::size_t i = 0; i < count; ++i) {
@@ -97,13 +97,13 @@ RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsBefore, ()) {
   auto model = learn(*demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
   for (const ConstraintOptions& options : {ConstraintOptions{}, test::always_before()}) {
-    Constraints c = Constraints::learn(*model, options);
+    auto c = test::constraints_of(*model, options);
     for (Mode mode : {Mode::imitate, Mode::generalize}) {
       Checker checker(model, c, mode);
       for (const auto& steps : sequences) {
         CheckReport streamed = checker.check(steps);
-        assert_same(streamed, check(model, c, steps, mode));
-        assert_same(streamed, test::oracle_check(model, c, steps, mode));
+        assert_same(streamed, check(model, *c, steps, mode));
+        assert_same(streamed, test::oracle_check(model, *c, steps, mode));
       }
     }
   }
@@ -159,7 +159,7 @@ void assert_written_as_dumped(const CheckReport& r) {
 RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumps, ()) {
   auto model = learn(*demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
-  Constraints c = Constraints::learn(
+  auto c = test::constraints_of(
       *model, *rc::gen::element(ConstraintOptions{}, test::always_before()));
   for (Mode mode : {Mode::imitate, Mode::generalize}) {
     Checker checker(model, c, mode);

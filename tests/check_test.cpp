@@ -45,7 +45,7 @@ TEST(Check, EveryDemonstrationOfEveryScenarioBreaksNothing) {
   for (const auto& id : test::example_ids()) {
     auto model = test::load_example(id);
     Constraints c = Constraints::learn(*model, test::always_before());
-    for (const auto& demo : model->task().demonstrations) {
+    for (const auto& demo : model->build_task().demonstrations) {
       CheckReport r = check_generalize(*model, c, demo.steps);
       EXPECT_TRUE(r.broken.empty()) << id << ": " << check_text(r);
     }

@@ -248,7 +248,7 @@ RC_GTEST_PROP(ConstraintModel, CheckAcceptsEveryDemonstrationItLearnedFrom, ()) 
 RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstraint, ()) {
   auto model = learn(*test::random_demonstrations());
   Constraints c = Constraints::learn(*model, test::always_before());
-  for (const auto& demo : model->task().demonstrations) {
+  for (const auto& demo : model->build_task().demonstrations) {
     RC_ASSERT(check_generalize(*model, c, demo.steps).broken.empty());
   }
 }
@@ -257,7 +257,8 @@ RC_GTEST_PROP(Planner, NeverDeadEndsAndObeysEverythingWithoutAHelper, ()) {
   auto model = learn(*rc::gen::oneOf(
       test::random_demonstrations(),
       rc::gen::map(covering_task(), [](const Generating& g) { return g.text; })));
-  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
+  auto policy = std::make_shared<GeneralizePolicy>(
+      model, test::constraints_of(*model, test::always_before()));
   auto seed = *rc::gen::arbitrary<std::uint64_t>();
   SessionState state = execute(model, policy, seed);
   RC_ASSERT(state.outcome == Outcome::done);
@@ -291,7 +292,8 @@ void robot_does(Session& session) {
 
 RC_GTEST_PROP(Planner, WithRandomHelpersItFinishesAndKeepsWhatTheHelperDidNotBreak, ()) {
   auto model = learn(*test::random_demonstrations());
-  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
+  auto policy = std::make_shared<GeneralizePolicy>(
+      model, test::constraints_of(*model, test::always_before()));
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   std::set<std::string> excused;
@@ -382,7 +384,7 @@ std::vector<UnitId> not_offered_yet_breaking_nothing(const Model& model,
 RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
   auto model =
       learn(*rc::gen::oneOf(test::random_demonstrations(), shuffles_with_a_fixed_step()));
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::constraints_of(*model));
   const Constraints& c = policy->constraints();
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 200; ++guard) {
@@ -436,7 +438,7 @@ RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
 // done, which `check` reports missing.)
 RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone, ()) {
   auto model = learn(*test::random_demonstrations());
-  auto policy = std::make_shared<GeneralizePolicy>(model);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::constraints_of(*model));
   Session session(model, policy, *rc::gen::arbitrary<std::uint64_t>());
   std::vector<std::string> behaviors;
   for (const auto& unit : model->units()) {

@@ -80,7 +80,7 @@ TEST(OwnDemonstrations, AreAcceptedInBothModesForEveryExample) {
     for (const ConstraintOptions& options :
          {ConstraintOptions{}, test::always_before()}) {
       Constraints c = Constraints::learn(*model, options);
-      for (const auto& demo : model->task().demonstrations) {
+      for (const auto& demo : model->build_task().demonstrations) {
         CheckReport g = check_generalize(*model, c, demo.steps);
         EXPECT_TRUE(g.consistent && g.complete);
         CheckReport i = check_imitate(model, demo.steps);
@@ -110,12 +110,13 @@ TEST(Tea, MilkIsOptionalSugarOneOrTwoAndEveryDemonstrationIsAccepted) {
   EXPECT_EQ(sugar.totals, std::vector<Amount>{Amount(1)});
   EXPECT_EQ(sugar.lowest, std::vector<Amount>{Amount(1)});
   EXPECT_EQ(sugar.highest, std::vector<Amount>{Amount(2)});
-  for (const auto& demo : model->task().demonstrations) {
+  for (const auto& demo : model->build_task().demonstrations) {
     CheckReport r = check_generalize(*model, c, demo.steps);
     EXPECT_TRUE(r.consistent && r.complete) << r.missing.size();
     EXPECT_TRUE(check_imitate(model, demo.steps).complete);
   }
-  CheckReport twice = check_generalize(*model, c, model->task().demonstrations[2].steps);
+  CheckReport twice =
+      check_generalize(*model, c, model->build_task().demonstrations[2].steps);
   EXPECT_TRUE(contains(twice.notes, "Su: 2, usually 1"));
   std::string text = explain_text(*model, c);
   EXPECT_NE(text.find("M optional: in 3 of 5 demonstrations"), std::string::npos) << text;

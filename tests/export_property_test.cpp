@@ -274,7 +274,7 @@ RC_GTEST_PROP(ExportRoundTrip, ATaskWithNamedBehaviorsKeepsItsIdsNamesAndAmounts
     // The same behaviors, in the order first done rather than declared.
     RC_ASSERT(sorted_lines(behaviors_text(*back)) ==
               sorted_lines(done_behaviors_text(*model)));
-    RC_ASSERT(!back->task().catalogue_given);
+    RC_ASSERT(!back->header().catalogue_given);
     if (format == LogFormat::xes) RC_ASSERT(back->header().name == model->header().name);
     RC_ASSERT(demonstrations_log(*back, format) == log);
     // With no catalogue section, exact (CSV: the name is not in it).

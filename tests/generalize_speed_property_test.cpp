@@ -425,8 +425,9 @@ std::vector<UnitId> random_history(const Model& model, const Constraints& c) {
 
 RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
   auto model = learn(*any_demonstrations());
-  Constraints c = Constraints::learn(*model, test::always_before());
-  GeneralizePolicy policy(model, test::always_before());
+  auto shared = test::constraints_of(*model, test::always_before());
+  const Constraints& c = *shared;
+  GeneralizePolicy policy(model, shared);
   ReferencePolicy reference(model, c, policy.warnings());
   RC_CLASSIFY(!c.fixed_positions().empty(), "fixed positions");
   RC_CLASSIFY(!policy.warnings().empty(), "constraints cannot all hold");
@@ -453,8 +454,9 @@ RC_GTEST_PROP(FastPlanner, PlansExactlyAsTheReferenceAfterAnyHistory, ()) {
 
 RC_GTEST_PROP(FastPlanner, WarnsExactlyAsTheReference, ()) {
   auto model = learn(*any_demonstrations());
-  Constraints c = Constraints::learn(*model, test::always_before());
-  GeneralizePolicy policy(model, test::always_before());
+  auto shared = test::constraints_of(*model, test::always_before());
+  const Constraints& c = *shared;
+  GeneralizePolicy policy(model, shared);
   PlanStep first = reference_plan_next(*model, c, {});
   RC_ASSERT(policy.warnings().size() ==
             static_cast<std::size_t>(first.relaxed_adjacency) +
@@ -465,7 +467,8 @@ RC_GTEST_PROP(FastPlanner, WarnsExactlyAsTheReference, ()) {
 // the reference, in lockstep: every proposal and the final state agree.
 RC_GTEST_PROP(FastPlanner, RunsSessionsExactlyAsTheReference, ()) {
   auto model = learn(*any_demonstrations());
-  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
+  auto policy = std::make_shared<GeneralizePolicy>(
+      model, test::constraints_of(*model, test::always_before()));
   auto reference =
       std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
   const int helper_rate = *rc::gen::inRange(0, 4);  // 0: no helper
@@ -507,7 +510,8 @@ TEST(FastPlanner, GeneratedTaskExecutionsMatchTheReference) {
   o.behaviors = 40;
   o.demonstrations = 60;
   auto model = learn(generated_text(TaskGenerator(o)));
-  auto policy = std::make_shared<GeneralizePolicy>(model, test::always_before());
+  auto policy = std::make_shared<GeneralizePolicy>(
+      model, test::constraints_of(*model, test::always_before()));
   auto reference =
       std::make_shared<ReferencePolicy>(model, policy->constraints(), policy->warnings());
   for (std::uint64_t seed = 0; seed < 5; ++seed) {

@@ -18,7 +18,7 @@ namespace precon::test {
 inline void assert_accepts_its_demonstrations(const std::shared_ptr<const Model>& model) {
   for (const ConstraintOptions& options : {ConstraintOptions{}, always_before()}) {
     Constraints c = Constraints::learn(*model, options);
-    for (const auto& demo : model->task().demonstrations) {
+    for (const auto& demo : model->build_task().demonstrations) {
       CheckReport g = check_generalize(*model, c, demo.steps);
       RC_ASSERT(g.consistent);
       RC_ASSERT(g.complete);

@@ -54,7 +54,7 @@ inline std::vector<std::size_t> variant_firsts(const Model& model) {
   std::vector<std::size_t> firsts;
   std::set<std::string> seen;
   for (std::size_t d = 0; d < model.demonstration_count(); ++d) {
-    if (seen.insert(format_steps(model.task().demonstrations[d].steps)).second)
+    if (seen.insert(format_steps(model.build_task().demonstrations[d].steps)).second)
       firsts.push_back(d);
   }
   return firsts;
@@ -85,7 +85,7 @@ inline void expect_report_structure(const std::string& page, const Model& model)
   EXPECT_NE(page.find("id=\"run-helper\""), std::string::npos);
   std::size_t removed_steps = 0;
   for (std::size_t d : variant_firsts(model)) {
-    for (const auto& s : model.task().demonstrations[d].steps)
+    for (const auto& s : model.build_task().demonstrations[d].steps)
       removed_steps += model.removal(s.behavior) ? 1 : 0;
   }
   EXPECT_EQ(count(page, "<td><del class=\"removed\" title="), removed_steps);

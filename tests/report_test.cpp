@@ -62,7 +62,7 @@ TEST(Report, HasEverySectionAndGraph) {
       std::string::npos);
   std::size_t n_steps = 0;
   for (std::size_t d : variant_firsts(*model)) {
-    for (const auto& s : model->task().demonstrations[d].steps)
+    for (const auto& s : model->build_task().demonstrations[d].steps)
       n_steps += s.behavior == "N" ? 1 : 0;
   }
   const Removal& r = model->normalized().removed.front();

@@ -5,6 +5,7 @@
 
 #include "learn/normalize.hpp"
 #include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -285,7 +286,8 @@ TEST(Serve, TheConstraintOptionsReachTheCheckOp) {
   const json request = {{"op", "check"}, {"steps", "CC(2) E(2)"}, {"mode", "generalize"}};
   ServeSession loose(model, Mode::generalize, 0);
   EXPECT_EQ(json::parse(loose.handle_line(request.dump()))["check"]["consistent"], true);
-  ServeSession strict(model, Mode::generalize, 0, test::always_before());
+  ServeSession strict(std::make_shared<LearnedTask>(model), Mode::generalize, 0,
+                      test::always_before());
   json reply = json::parse(strict.handle_line(request.dump()));
   EXPECT_EQ(reply["check"]["consistent"], false) << reply;
   EXPECT_EQ(reply["check"]["broken"][0]["constraint"], "Sa before E") << reply;

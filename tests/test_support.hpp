@@ -21,7 +21,8 @@ namespace precon::test {
 [[nodiscard]] std::shared_ptr<const Model> learn_text(const std::string& demonstrations);
 // The same, shared (learn) or as a value (learn_model): the test files'
 // common shorthand.
-[[nodiscard]] inline std::shared_ptr<const Model> learn(const std::string& demonstrations) {
+[[nodiscard]] inline std::shared_ptr<const Model> learn(
+    const std::string& demonstrations) {
   return learn_text(demonstrations);
 }
 [[nodiscard]] Model learn_model(const std::string& demonstrations);
@@ -42,6 +43,13 @@ inline ConstraintOptions always_before(Amount order_support = Amount(1)) {
   options.order_support = order_support;
   options.confidence = Amount(1, 1'000'000'000'000);
   return options;
+}
+
+// The constraint model of `model` under `options`, shared, as a policy or a
+// checker holds it.
+inline std::shared_ptr<const Constraints> constraints_of(
+    const Model& model, const ConstraintOptions& options = {}) {
+  return std::make_shared<const Constraints>(Constraints::learn(model, options));
 }
 
 }  // namespace precon::test

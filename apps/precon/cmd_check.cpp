@@ -23,6 +23,7 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/check_output.hpp"
@@ -485,10 +486,9 @@ void run_check(const CheckOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("check", *model);
   ConstraintOptions options = constraint_options(opt.order_support, opt.confidence);
-  // Imitate mode follows the histories: the constraint model is not needed.
-  std::optional<Constraints> c;
-  if (mode == Mode::generalize) c = Constraints::learn(*model, options);
-  Checker checker = c ? Checker(model, *c, mode) : Checker(model);
+  // Imitate mode follows the histories: the constraint model is not learned.
+  LearnedTask task(model);
+  Checker checker = task.checker(mode, options);
   if (!opt.file.empty()) {
     if (check_log_file(checker, opt.file, opt.log, opt.format == "json")) return;
     check_file(checker, opt.file, opt.format == "json");

@@ -48,7 +48,7 @@ std::string show_scenario(const EmbeddedFile& file, std::uint64_t seed, Tally& t
       "━━ " + thesis.id + " · " + name + " · Section " + thesis.section + "\n";
   if (!thesis.shows.empty()) out += "   " + thesis.shows + "\n";
   out += "demonstrations:\n";
-  const auto& demos = model->task().demonstrations;
+  const auto& demos = model->build_task().demonstrations;
   for (std::size_t d = 0; d < demos.size(); ++d) {
     out += "  " + std::to_string(d + 1) + ". " + format_steps(demos[d].steps) + "\n";
   }

@@ -9,6 +9,7 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "precon/exec/evaluate.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "present/eval_output.hpp"
 
@@ -61,7 +62,8 @@ void run_eval(const EvalOptions& opt) {
   options.progress = [&progress](std::size_t done, std::size_t total) {
     progress.show(done, total);
   };
-  EvaluationReport report = evaluate(*model, options);
+  LearnedTask task(model);
+  EvaluationReport report = evaluate(task, options);
   progress.clear();
   emit(opt.format == "json" ? with_names(eval_json(report), *model).dump(2) + "\n"
                             : eval_text(report) + names_legend(*model));

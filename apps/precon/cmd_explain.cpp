@@ -4,6 +4,7 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/formats/declare.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -51,8 +52,10 @@ struct ExplainOptions {
 void run_explain(const ExplainOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("explain", *model);
-  Constraints c =
-      Constraints::learn(*model, constraint_options(opt.order_support, opt.confidence));
+  LearnedTask task(model);
+  std::shared_ptr<const Constraints> learned =
+      task.constraints(constraint_options(opt.order_support, opt.confidence));
+  const Constraints& c = *learned;
   if (opt.format == "json") {
     emit(with_names(explain_json(*model, c), *model).dump(2) + "\n");
   } else if (opt.format == "decl") {

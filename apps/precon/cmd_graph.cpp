@@ -6,6 +6,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
@@ -56,7 +57,8 @@ void run_graph(const GraphOptions& opt) {
     if (opt.precedence) throw InputError("--precedence cannot be used with --behavior");
     request.only = find_unit(*model, opt.behavior, "--behavior");
   }
-  write_output(opt, graph_output(*model, format, request));
+  LearnedTask task(model);
+  write_output(opt, graph_output(task, format, request));
 }
 
 }  // namespace

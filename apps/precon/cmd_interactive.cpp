@@ -337,7 +337,7 @@ class Conversation {
 
   // False when Ctrl-C ended it.
   bool run() {
-    const Task& task = model_->task();
+    const Task& task = model_->build_task();
     out_ << "precon interactive: " << (task.name.empty() ? task.source : task.name)
          << "\nlearned " << model_->units().size() << " units from "
          << model_->demonstration_count() << " demonstrations. Commands:\n"

@@ -63,7 +63,7 @@ void run_learn(const LearnOptions& opt) {
     model = std::make_shared<const Model>(Model::learn(std::move(task)));
   }
   if (!opt.add.empty()) {
-    Task task = model->task();
+    Task task = model->build_task();
     for (const auto& path : opt.add) task = with_log_file(task, path, opt.log);
     model = std::make_shared<const Model>(Model::learn(std::move(task)));
   }

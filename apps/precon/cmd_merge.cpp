@@ -21,9 +21,9 @@ struct MergeOptions {
 void run_merge(const MergeOptions& opt) {
   // Before anything is read: `merge A B -o A` is a read-modify-write of A.
   FileLock lock(opt.output);
-  Task task = load(opt.sources.front(), opt.log)->task();
+  Task task = load(opt.sources.front(), opt.log)->build_task();
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
-    task = combine_tasks(task, load(opt.sources[i], opt.log)->task());
+    task = combine_tasks(task, load(opt.sources[i], opt.log)->build_task());
   Model model = Model::learn(std::move(task));
   write_file_atomically(opt.output, save_model(model));
   report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +

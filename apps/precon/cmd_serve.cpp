@@ -9,6 +9,7 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "formats/task_file/scene_file.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/source.hpp"
 #include "precon/formats/task_file.hpp"
@@ -59,8 +60,8 @@ void run_serve(const ServeOptions& opt) {
   ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
   // An event log (XES, CSV, intervals) is read by its own reader, in one pass.
   if (is_event_log_format(resolve_input_format(opt.source, opt.log.options))) {
-    ServeSession serve(load(opt.source, opt.log), mode_of(opt.mode), opt.seed,
-                       constraints);
+    ServeSession serve(std::make_shared<LearnedTask>(load(opt.source, opt.log)),
+                       mode_of(opt.mode), opt.seed, constraints);
     serve_requests(serve);
     return;
   }
@@ -68,7 +69,8 @@ void run_serve(const ServeOptions& opt) {
   // even when it is a FIFO or is replaced meanwhile.
   std::string text = read_file(opt.source);
   auto model = load_source_text(text, opt.source);
-  ServeSession serve(model, mode_of(opt.mode), opt.seed, constraints);
+  ServeSession serve(std::make_shared<LearnedTask>(model), mode_of(opt.mode), opt.seed,
+                     constraints);
   if (has_scene(text, opt.source))
     enable_frames(serve, parse_scene(text, opt.source, model->catalogue()));
   text = std::string();

@@ -30,7 +30,7 @@ struct WebCommandOptions {
 void run_web_command(const WebCommandOptions& opt) {
   WebOptions options;
   options.constraints = constraint_options(opt.order_support, opt.confidence);
-  options.model = load(opt.source, opt.input);
+  options.task = std::make_shared<LearnedTask>(load(opt.source, opt.input));
   options.mode = mode_of(opt.mode);
   options.seed = opt.seed;
   options.bind = opt.bind;

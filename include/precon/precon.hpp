@@ -35,6 +35,7 @@
 // exec: executing and checking
 #include "precon/exec/check.hpp"
 #include "precon/exec/evaluate.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"

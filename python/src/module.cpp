@@ -34,17 +34,15 @@ struct PyTask {
   LoggedTask task;
 };
 
-// A learned model and the policies made for it so far: a generalize policy
-// learns the constraint model, which a robot loop should not pay per session.
-struct Policies {
-  std::map<std::string, std::shared_ptr<const Policy>> by_key;
-  std::mutex mutex;  // Dask may call from several threads
-};
+// A learned model and what is learned of it (one LearnedTask: the constraint
+// model and the policies per option set, made once, shared by every copy of
+// the Python object and safe to ask from several threads, as Dask does).
 struct PyModel {
   std::shared_ptr<const Model> model;
-  std::shared_ptr<Policies> policies = std::make_shared<Policies>();
+  std::shared_ptr<LearnedTask> task;
 
-  explicit PyModel(std::shared_ptr<const Model> m) : model(std::move(m)) {}
+  explicit PyModel(std::shared_ptr<const Model> m)
+      : model(std::move(m)), task(std::make_shared<LearnedTask>(model)) {}
 };
 
 // What an execution (or a session so far) did, with the seed and mode that
@@ -114,15 +112,18 @@ std::shared_ptr<const Policy> policy_of(PyModel& m, const std::string& mode,
                                         const py::object& confidence) {
   Mode parsed = mode_of(mode);
   ConstraintOptions options = constraint_options(order_support, confidence);
-  std::string key = mode + "|" + options.order_support.to_string() + "|" +
-                    options.confidence.to_string();
-  // The lock is taken without the GIL: a thread waiting for it must not hold
-  // the GIL that the thread making the policy needs back.
+  // Without the GIL: a thread waiting for the task's lock must not hold the
+  // GIL that the thread learning the policy needs back.
   py::gil_scoped_release release;
-  std::lock_guard lock(m.policies->mutex);
-  auto& policy = m.policies->by_key[key];
-  if (!policy) policy = make_policy(parsed, m.model, options);
-  return policy;
+  return m.task->policy(parsed, options);
+}
+
+// The model's constraint model under `options`, learned once (without the
+// GIL, as policy_of).
+std::shared_ptr<const Constraints> constraints_of(PyModel& m,
+                                                  const ConstraintOptions& options) {
+  py::gil_scoped_release release;
+  return m.task->constraints(options);
 }
 
 py::object json_to_python(const nlohmann::json& value) {
@@ -368,7 +369,7 @@ std::string execution_json_text(const Execution& e) {
 py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
                        bool precedence, const py::object& order_support,
                        const py::object& confidence) {
-  // The same formats and output as `precon graph` (io/graph_formats.hpp).
+  // The same formats and output as `precon graph` (present/graph_formats.hpp).
   std::optional<GraphFormat> chosen = parse_graph_format(format);
   if (!chosen) {
     throw InputError("format: expected one of " + join(graph_format_names(), ", ") +
@@ -384,7 +385,7 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
     if (precedence) throw InputError("precedence=True cannot be used with behavior");
     request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
   }
-  std::string out = graph_output(model, *chosen, request);
+  std::string out = graph_output(*m.task, *chosen, request);
   if (is_binary_graph_format(*chosen)) return py::bytes(out);
   return py::str(out);
 }
@@ -1261,8 +1262,9 @@ order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
             if (format != "text" && format != "json" && format != "dict")
               throw InputError("format: expected one of text, json, dict, got '" +
                                format + "'");
-            Constraints c = Constraints::learn(
-                *m.model, constraint_options(order_support, confidence));
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            const Constraints& c = *learned;
             if (format == "text") return py::str(explain_text(*m.model, c));
             nlohmann::json j = explain_json(*m.model, c);
             if (format == "dict") return json_to_python(j);
@@ -1280,11 +1282,11 @@ byte for byte) or "dict" (that JSON parsed).)doc")
              const py::object& order_support, const py::object& confidence) {
             Mode parsed = mode_of(mode);
             auto list = to_steps(steps, Location{"STEPS", 1, 1});
-            std::optional<Constraints> c;
-            if (parsed == Mode::generalize)
-              c = Constraints::learn(*m.model,
-                                     constraint_options(order_support, confidence));
-            Checker checker = c ? Checker(m.model, *c, parsed) : Checker(m.model);
+            ConstraintOptions options = constraint_options(order_support, confidence);
+            Checker checker = [&] {
+              py::gil_scoped_release release;
+              return m.task->checker(parsed, options);
+            }();
             return Check{checker.check(list)};
           },
           py::arg("steps"), py::arg("mode") = "imitate", py::arg("order_support") = 1,
@@ -1306,9 +1308,9 @@ graph only. precedence=True: the learned precedence relation as a task graph
       .def(
           "_precedence_json",
           [](PyModel& m, const py::object& order_support, const py::object& confidence) {
-            Constraints c = Constraints::learn(
-                *m.model, constraint_options(order_support, confidence));
-            return json_to_python(precedence_graph_json(*m.model, c));
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            return json_to_python(precedence_graph_json(*m.model, *learned));
           },
           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
           "Internal: the task graph's JSON as a dict (precedence()).")

@@ -80,12 +80,18 @@ void set_bit(Word* mask, std::size_t i) {
 }  // namespace
 
 // Against the constraint model. The tables are per model and constraints;
-// the rest is the state of one check, reset by run().
+// the rest is the state of one check, reset by run(). A Checker's owns its
+// model and constraints; the one-off check_generalize's lives only during
+// the call that has them.
 class Checker::Generalize {
  public:
-  Generalize(std::shared_ptr<const Model> model, const Constraints& c)
-      : owner_(std::move(model)),
-        model_(*owner_),
+  Generalize(std::shared_ptr<const Model> model, std::shared_ptr<const Constraints> c)
+      : Generalize(*model, *c) {
+    owner_ = std::move(model);
+    c_owner_ = std::move(c);
+  }
+  Generalize(const Model& model, const Constraints& c)
+      : model_(model),
         c_(c),
         instances_(c.instances().size()),
         words_(words_for(instances_)),
@@ -534,7 +540,8 @@ class Checker::Generalize {
   }
 
   // Per model and constraints.
-  std::shared_ptr<const Model> owner_;  // null when the caller keeps the model
+  std::shared_ptr<const Model> owner_;          // null in a one-off check
+  std::shared_ptr<const Constraints> c_owner_;  // the same
   const Model& model_;
   const Constraints& c_;
   std::size_t instances_;
@@ -676,10 +683,13 @@ class Checker::Imitate {
 Checker::Checker(std::shared_ptr<const Model> model)
     : mode_(Mode::imitate), model_(model), imitate_(std::make_unique<Imitate>(model)) {}
 
-Checker::Checker(std::shared_ptr<const Model> model, const Constraints& c, Mode mode)
+Checker::Checker(std::shared_ptr<const Model> model,
+                 std::shared_ptr<const Constraints> constraints, Mode mode)
     : mode_(mode), model_(model) {
   if (mode == Mode::generalize) {
-    generalize_ = std::make_unique<Generalize>(std::move(model), c);
+    if (!constraints)
+      throw std::invalid_argument("Checker: generalize needs constraints");
+    generalize_ = std::make_unique<Generalize>(std::move(model), std::move(constraints));
   } else {
     imitate_ = std::make_unique<Imitate>(std::move(model));
   }
@@ -706,10 +716,13 @@ CheckReport Checker::check(std::span<const LocatedStep> steps) {
 
 CheckReport check_generalize(const Model& model, const Constraints& c,
                              const std::vector<Step>& steps) {
-  // The model is the caller's: an aliasing pointer that owns nothing.
-  return Checker(std::shared_ptr<const Model>(std::shared_ptr<const Model>(), &model), c,
-                 Mode::generalize)
-      .check(steps);
+  // The tables live only during this call, which has the model and `c`.
+  Checker::Generalize one_off(model, c);
+  std::vector<LocatedStep> located;
+  located.reserve(steps.size());
+  for (const Step& step : steps)
+    located.push_back(LocatedStep{&step, model.locate(step.behavior)});
+  return one_off.run(located);
 }
 
 CheckReport check_imitate(const std::shared_ptr<const Model>& model,
@@ -719,7 +732,8 @@ CheckReport check_imitate(const std::shared_ptr<const Model>& model,
 
 CheckReport check(const std::shared_ptr<const Model>& model, const Constraints& c,
                   const std::vector<Step>& steps, Mode mode) {
-  return Checker(model, c, mode).check(steps);
+  return mode == Mode::generalize ? check_generalize(*model, c, steps)
+                                  : check_imitate(model, steps);
 }
 
 }  // namespace precon

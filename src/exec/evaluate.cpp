@@ -6,6 +6,7 @@
 
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
@@ -150,21 +151,21 @@ class Fold {
   Fold(const Task& task, const std::vector<std::size_t>& keep,
        const ConstraintOptions& options)
       : model_(std::make_shared<const Model>(Model::learn(task_with(task, keep)))),
-        constraints_(Constraints::learn(*model_, options)) {}
+        constraints_(LearnedTask(model_).constraints(options)) {}
 
   [[nodiscard]] ByMode<Verdict> judge(const std::vector<Step>& steps) const {
     ByMode<Verdict> out;
     for (Mode mode : {Mode::imitate, Mode::generalize})
-      out[mode] = precon::judge(model_, constraints_, steps, mode);
+      out[mode] = precon::judge(model_, *constraints_, steps, mode);
     return out;
   }
   [[nodiscard]] ConstraintCounts counts() const {
-    return count_constraints(*model_, constraints_);
+    return count_constraints(*model_, *constraints_);
   }
 
  private:
   std::shared_ptr<const Model> model_;
-  Constraints constraints_;
+  std::shared_ptr<const Constraints> constraints_;
 };
 
 std::vector<std::size_t> all_but(std::size_t n, std::size_t left_out) {
@@ -191,11 +192,11 @@ std::vector<std::size_t> later(std::size_t total, std::size_t n, std::size_t lim
 
 class Evaluation {
  public:
-  Evaluation(const Model& model, const EvaluateOptions& options)
-      : task_(model.task()), options_(options) {
+  Evaluation(LearnedTask& learned, const EvaluateOptions& options)
+      : task_(learned.model().build_task()), options_(options) {
     report_.demonstrations = task_.demonstrations.size();
     report_.constraints =
-        count_constraints(model, Constraints::learn(model, options.constraints));
+        count_constraints(learned.model(), *learned.constraints(options.constraints));
   }
 
   EvaluationReport run() {
@@ -327,16 +328,18 @@ ModeSummary summarize(const std::vector<HeldOut>& held_out, Mode mode) {
   return out;
 }
 
-EvaluationReport evaluate(const Model& model, const EvaluateOptions& options) {
+EvaluationReport evaluate(LearnedTask& learned, const EvaluateOptions& options) {
+  const Model& model = learned.model();
   check_limits(options);
   require_two(model.demonstration_count(), model.header().source);
-  return Evaluation(model, options).run();
+  return Evaluation(learned, options).run();
 }
 
 EvaluationReport evaluate(const Task& task, const EvaluateOptions& options) {
   check_limits(options);
   require_two(task.demonstrations.size(), task.source);
-  return evaluate(Model::learn(task), options);
+  LearnedTask learned(std::make_shared<const Model>(Model::learn(task)));
+  return evaluate(learned, options);
 }
 
 }  // namespace precon

@@ -610,10 +610,9 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
 };
 
 GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
-                                   const ConstraintOptions& options)
+                                   std::shared_ptr<const Constraints> constraints)
     : Policy(std::move(model)),
-      constraints_(std::make_shared<const Constraints>(
-          Constraints::learn(*this->model(), options))),
+      constraints_(std::move(constraints)),
       start_(std::make_unique<Cursor>(this->model(), constraints_)) {
   // The search is exhaustive: if the first step needs a relaxation, no order
   // obeys every constraint, and the user should hear it before the robot starts.

@@ -71,8 +71,10 @@ struct PlanStep {
 // each execution's cursor then keeps its own progress and votes.
 class GeneralizePolicy : public Policy {
  public:
-  explicit GeneralizePolicy(std::shared_ptr<const Model> model,
-                            const ConstraintOptions& options = {});
+  // Over the constraint model of `model` (LearnedTask::policy makes one per
+  // option set).
+  GeneralizePolicy(std::shared_ptr<const Model> model,
+                   std::shared_ptr<const Constraints> constraints);
   ~GeneralizePolicy() override;
 
   [[nodiscard]] std::string_view name() const override { return "generalize"; }

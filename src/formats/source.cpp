@@ -59,7 +59,7 @@ Task with_file(const Task& task, const std::string& path) {
   std::size_t first = text.find_first_not_of(" \t\r\n");
   bool is_model =
       path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
-  if (is_model) return combine_tasks(task, load_model(text, path).task());
+  if (is_model) return combine_tasks(task, load_model(text, path).build_task());
   if (has_yaml_extension(path)) return combine_tasks(task, parse_task_yaml(text, path));
   return with_demonstrations(task, parse_task_text(text, path).demonstrations);
 }

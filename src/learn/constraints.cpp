@@ -127,12 +127,16 @@ void Constraints::check_fits(const Model& model, const ConstraintStatistics& cou
   }
 }
 
-Constraints Constraints::learn(const Model& model, const ConstraintOptions& options) {
-  if (const ConstraintStatistics* cached = model.constraint_statistics())
+Constraints Constraints::learn(const Model& model, const ConstraintOptions& options,
+                               ConstraintStatistics* counted) {
+  if (const ConstraintStatistics* cached = model.constraint_statistics()) {
+    if (counted != nullptr) *counted = *cached;
     return learn(model, *cached, options);
+  }
   Constraints c = with_options(options);
   ConstraintStatistics counts = c.count_into(model);
   c.decide(model, counts);
+  if (counted != nullptr) *counted = std::move(counts);
   return c;
 }
 

@@ -82,7 +82,7 @@ Model merge_models(const Model& first, const Model& second) {
 }
 
 Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {
-  return Model::learn(with_demonstrations(model.task(), std::move(more)));
+  return Model::learn(with_demonstrations(model.build_task(), std::move(more)));
 }
 
 }  // namespace precon

@@ -67,7 +67,6 @@ struct Model::State {
   Lazy<Task> task;
   Lazy<Normalized> normalized;
   Lazy<std::vector<PreconditionGraph>> graphs;
-  std::shared_ptr<const ConstraintStatistics> constraint_statistics;
 };
 
 Model::Model(std::shared_ptr<State> state) : state_(std::move(state)) {}
@@ -114,7 +113,7 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
   return Model(std::move(state));
 }
 
-const Task& Model::task() const {
+const Task& Model::build_task() const {
   std::call_once(state_->task.once,
                  [this] { state_->task.value = task_of(state_->header, state_->log); });
   return *state_->task.value;
@@ -130,12 +129,14 @@ const Unit& Model::unit(UnitId id) const { return state_->units.at(id); }
 const std::vector<Removal>& Model::removed() const { return state_->removed; }
 
 const ConstraintStatistics* Model::constraint_statistics() const {
-  return state_->constraint_statistics.get();
+  return statistics_.get();
 }
 
-void Model::keep_constraint_statistics(ConstraintStatistics counts) {
-  state_->constraint_statistics =
-      std::make_shared<const ConstraintStatistics>(std::move(counts));
+Model Model::with_constraint_statistics(ConstraintStatistics counts) const {
+  Constraints::check_fits(*this, counts);
+  Model out = *this;
+  out.statistics_ = std::make_shared<const ConstraintStatistics>(std::move(counts));
+  return out;
 }
 const PrefixIndex& Model::prefix_index() const { return state_->index; }
 std::size_t Model::demonstration_count() const {

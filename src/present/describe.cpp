@@ -56,7 +56,7 @@ std::string learned_text(const Model& model, const std::string& indent) {
   for (const auto& r : n.removed) {
     out += indent + "removed " + r.behavior + ": in " + std::to_string(r.demonstrations) +
            " of " + std::to_string(r.of) + " demonstrations, below the threshold " +
-           model.task().threshold.to_string() + "\n";
+           model.header().threshold.to_string() + "\n";
   }
   for (const auto& unit : n.units) {
     if (unit.members.size() > 1) {

@@ -6,6 +6,7 @@
 #include "formats/dot/dot.hpp"
 #include "formats/json/json.hpp"
 #include "formats/task_graph/task_graph.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/formats/btcpp.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
@@ -18,9 +19,11 @@ constexpr std::array<GraphFormat, 6> kFormats = {GraphFormat::text, GraphFormat:
                                                  GraphFormat::dot,  GraphFormat::svg,
                                                  GraphFormat::png,  GraphFormat::btcpp};
 
-std::string precedence_output(const Model& model, GraphFormat format,
+std::string precedence_output(LearnedTask& task, GraphFormat format,
                               const GraphRequest& request) {
-  Constraints c = Constraints::learn(model, request.constraints);
+  const Model& model = task.model();
+  std::shared_ptr<const Constraints> learned = task.constraints(request.constraints);
+  const Constraints& c = *learned;
   if (format == GraphFormat::json) return precedence_graph_json(model, c).dump(2) + "\n";
   if (format == GraphFormat::text) return precedence_graph_text(c);
   std::string dot = precedence_graph_dot(
@@ -83,17 +86,17 @@ std::string_view graph_format_name(GraphFormat format) {
 
 bool is_binary_graph_format(GraphFormat format) { return format == GraphFormat::png; }
 
-std::string graph_output(const Model& model, GraphFormat format,
+std::string graph_output(LearnedTask& task, GraphFormat format,
                          const GraphRequest& request) {
   if (format == GraphFormat::btcpp) {
     if (request.only)
       throw InputError(
           "format btcpp is the whole task's learned order: it shows no single "
           "behavior's graph");
-    return btcpp_task_tree(model, Constraints::learn(model, request.constraints));
+    return btcpp_task_tree(task.model(), *task.constraints(request.constraints));
   }
-  if (request.precedence) return precedence_output(model, format, request);
-  return precondition_output(model, format, request);
+  if (request.precedence) return precedence_output(task, format, request);
+  return precondition_output(task.model(), format, request);
 }
 
 }  // namespace precon

@@ -13,6 +13,8 @@
 
 namespace precon {
 
+class LearnedTask;
+
 enum class GraphFormat { text, json, dot, svg, png, btcpp };
 
 // "text", "json", "dot", "svg", "png", "btcpp": the default first.
@@ -33,9 +35,10 @@ struct GraphRequest {
   bool legend = true;
 };
 
-// The graphs in `format`. Throws InputError for a request the format cannot
-// show (btcpp of one unit's graph), and Error when Graphviz fails.
-[[nodiscard]] std::string graph_output(const Model& model, GraphFormat format,
+// The graphs in `format` (the constraint model's from `task`). Throws
+// InputError for a request the format cannot show (btcpp of one unit's
+// graph), and Error when Graphviz fails.
+[[nodiscard]] std::string graph_output(LearnedTask& task, GraphFormat format,
                                        const GraphRequest& request);
 
 }  // namespace precon

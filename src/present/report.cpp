@@ -9,6 +9,7 @@
 #include "learn/normalize.hpp"
 #include "learn/precondition_graph.hpp"
 #include "learn/unit_log.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -129,13 +130,13 @@ std::string step_html(const Model& model, const Step& step) {
 
 class ReportWriter {
  public:
-  ReportWriter(const std::shared_ptr<const Model>& model, const ReportOptions& options)
-      : model_(model), m_(*model), options_(options) {
+  ReportWriter(LearnedTask& task, const ReportOptions& options)
+      : task_(task), model_(task.shared_model()), m_(*model_), options_(options) {
     for (const auto& r : m_.normalized().removed) removed_.insert(r.behavior);
   }
 
   std::string write() {
-    std::string title = m_.task().name.empty() ? "precon report" : m_.task().name;
+    std::string title = m_.header().name.empty() ? "precon report" : m_.header().name;
     out_ +=
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
@@ -164,7 +165,8 @@ class ReportWriter {
       meta.push_back("<code>" + html_escape(options_.source) + "</code>");
     meta.push_back(count_of(m_.demonstration_count(), "demonstration"));
     meta.push_back(count_of(m_.units().size(), "learned unit"));
-    meta.push_back("relevance threshold " + html_escape(m_.task().threshold.to_string()));
+    meta.push_back("relevance threshold " +
+                   html_escape(m_.header().threshold.to_string()));
     meta.push_back("seed " + std::to_string(options_.seed));
     out_ += join(meta, " · ") + "</p>\n</header>\n";
     out_ +=
@@ -177,7 +179,7 @@ class ReportWriter {
 
   [[nodiscard]] std::size_t demonstrations_with(const std::string& behavior) const {
     std::size_t n = 0;
-    for (const auto& demo : m_.task().demonstrations) {
+    for (const auto& demo : m_.build_task().demonstrations) {
       n += std::any_of(demo.steps.begin(), demo.steps.end(),
                        [&](const Step& s) { return s.behavior == behavior; })
                ? 1
@@ -203,7 +205,7 @@ class ReportWriter {
 
   void write_catalogue() {
     out_ += "<section id=\"catalogue\">\n<h2>Catalogue</h2>\n";
-    if (!m_.task().catalogue_given) {
+    if (!m_.header().catalogue_given) {
       out_ +=
           "<p class=\"legend\">The task file gave no catalogue: these are the behaviors "
           "and amounts seen in the demonstrations.</p>\n";
@@ -253,7 +255,7 @@ class ReportWriter {
   // it; a generalized behavior's steps share one boxed cell, repeats one
   // underlined group with their total, removed steps are struck through.
   [[nodiscard]] std::string demonstration_cells(std::size_t d) const {
-    const std::vector<Step>& raw = m_.task().demonstrations[d].steps;
+    const std::vector<Step>& raw = m_.build_task().demonstrations[d].steps;
     const std::vector<Step>& aggregated = m_.normalized().aggregated.at(d);
     const UnitSequence& units = m_.normalized().demonstrations.at(d);
     std::string cells;
@@ -320,7 +322,7 @@ class ReportWriter {
     std::vector<Variant> out;
     std::map<std::string, std::size_t> index;
     for (std::size_t d = 0; d < m_.demonstration_count(); ++d) {
-      std::string key = format_steps(m_.task().demonstrations[d].steps);
+      std::string key = format_steps(m_.build_task().demonstrations[d].steps);
       auto [it, added] = index.emplace(std::move(key), out.size());
       if (added) out.push_back(Variant{d, {}});
       out[it->second].demonstrations.push_back(d);
@@ -385,7 +387,7 @@ class ReportWriter {
     out_ += "<h3>Removed behaviors</h3>\n";
     if (n.removed.empty()) {
       out_ += "<p class=\"none\">none: every behavior is in at least " +
-              html_escape(m_.task().threshold.to_string()) +
+              html_escape(m_.header().threshold.to_string()) +
               " of the demonstrations</p>\n";
     } else {
       out_ += "<ul class=\"findings removed-list\">\n";
@@ -394,7 +396,7 @@ class ReportWriter {
                 html_escape(r.behavior) + "</code></del>: in " +
                 std::to_string(r.demonstrations) + " of " + std::to_string(r.of) +
                 " demonstrations, below the threshold " +
-                html_escape(m_.task().threshold.to_string()) + "</li>\n";
+                html_escape(m_.header().threshold.to_string()) + "</li>\n";
       }
       out_ += "</ul>\n";
     }
@@ -440,15 +442,16 @@ class ReportWriter {
   // explain's findings (docs/constraints.md) and the precedence task graph:
   // what every demonstration shares, however many variants there are.
   void write_requirements() {
-    Constraints c = Constraints::learn(m_);
+    std::shared_ptr<const Constraints> learned = task_.constraints();
+    const Constraints& c = *learned;
     out_ += "<section id=\"requires\">\n<h2>What the demonstrations require</h2>\n";
     out_ +=
         "<p class=\"legend\">What <code>precon explain</code> finds (the constraints "
         "<code>--mode generalize</code> obeys and <code>check</code> tests), and the "
         "precedence task graph: an arrow x → y says x is required before y.</p>\n";
     out_ += "<pre class=\"explain\">" + html_escape(explain_text(m_, c)) + "</pre>\n";
-    std::string dot =
-        precedence_graph_dot(c, m_.task().name.empty() ? "precedence" : m_.task().name);
+    std::string dot = precedence_graph_dot(
+        c, m_.header().name.empty() ? "precedence" : m_.header().name);
     out_ +=
         "<figure class=\"graph\" id=\"precedence\">\n<figcaption>Precedence "
         "<span class=\"sub\">" +
@@ -557,7 +560,7 @@ class ReportWriter {
   }
 
   void write_execution() {
-    auto policy = std::make_shared<const ImitatePolicy>(model_);
+    std::shared_ptr<const Policy> policy = task_.policy(Mode::imitate);
     out_ += "<section id=\"execution\">\n<h2>Execution</h2>\n";
     out_ += "<p class=\"legend\"><span>Section 3.4, seed " +
             std::to_string(options_.seed) +
@@ -581,6 +584,7 @@ class ReportWriter {
     out_ += "</section>\n";
   }
 
+  LearnedTask& task_;
   std::shared_ptr<const Model> model_;
   const Model& m_;
   const ReportOptions& options_;
@@ -617,10 +621,15 @@ std::string html_escape(std::string_view text) {
   return out;
 }
 
+std::string report_html(LearnedTask& task, const ReportOptions& options) {
+  return ReportWriter(task, options).write();
+}
+
 std::string report_html(const std::shared_ptr<const Model>& model,
                         const ReportOptions& options) {
   if (!model) throw InputError("report_html: no model");
-  return ReportWriter(model, options).write();
+  LearnedTask task(model);
+  return report_html(task, options);
 }
 
 }  // namespace precon

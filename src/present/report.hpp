@@ -17,6 +17,8 @@
 
 namespace precon {
 
+class LearnedTask;
+
 struct ReportOptions {
   std::string source;  // the file the task came from, shown in the header
   std::uint64_t seed = 0;
@@ -26,6 +28,8 @@ struct ReportOptions {
 };
 
 // The whole page. Throws Error when the graphs cannot be drawn.
+[[nodiscard]] std::string report_html(LearnedTask& task, const ReportOptions& options);
+// The same for a model of its own.
 [[nodiscard]] std::string report_html(const std::shared_ptr<const Model>& model,
                                       const ReportOptions& options);
 

@@ -3,7 +3,7 @@
 #include "formats/json/json.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
-#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "serve/serve_ops.hpp"
@@ -98,16 +98,18 @@ const std::map<std::string, OpHandler>& default_ops() {
 
 ServeSession::ServeSession(std::shared_ptr<const Model> model, Mode mode,
                            std::uint64_t seed)
-    : ServeSession(std::move(model), mode, seed, ConstraintOptions{}) {}
+    : ServeSession(std::make_shared<LearnedTask>(std::move(model)), mode, seed,
+                   ConstraintOptions{}) {}
 
-ServeSession::ServeSession(std::shared_ptr<const Model> model, Mode mode,
+ServeSession::ServeSession(std::shared_ptr<LearnedTask> task, Mode mode,
                            std::uint64_t seed, const ConstraintOptions& options)
-    : model_(std::move(model)),
-      policy_(make_policy(mode, model_, options)),
+    : task_(std::move(task)),
+      model_(task_->shared_model()),
+      policy_(task_->policy(mode, options)),
       mode_(mode),
       session_(model_, policy_, seed),
       ops_(default_ops()),
-      options_(std::make_shared<const ConstraintOptions>(options)) {}
+      options_(options) {}
 
 ServeSession::ServeSession(ServeSession&&) noexcept = default;
 ServeSession& ServeSession::operator=(ServeSession&&) noexcept = default;
@@ -115,16 +117,7 @@ ServeSession::~ServeSession() = default;
 
 Checker& ServeSession::checker(Mode mode) {
   auto& checker = checkers_[mode == Mode::generalize ? 1 : 0];
-  if (!checker) {
-    if (mode == Mode::generalize) {
-      if (!constraints_)
-        constraints_ =
-            std::make_unique<Constraints>(Constraints::learn(*model_, *options_));
-      checker = std::make_unique<Checker>(model_, *constraints_, mode);
-    } else {
-      checker = std::make_unique<Checker>(model_);
-    }
-  }
+  if (!checker) checker = std::make_unique<Checker>(task_->checker(mode, options_));
   return *checker;
 }
 

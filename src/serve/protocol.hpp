@@ -16,6 +16,7 @@
 
 #include "precon/exec/mode.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
 #include "precon/util/error.hpp"
 
@@ -29,6 +30,7 @@ class ProtocolError : public InputError {
 
 class ServeSession;
 class Checker;
+class LearnedTask;
 
 // The longest request line `serve` reads: 1 MiB.
 inline constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 20;
@@ -54,10 +56,12 @@ using OpHandler =
 
 class ServeSession {
  public:
+  // One session over a task of its own.
   ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed);
-  // With the constraint options (--order-support, --confidence) of the
-  // generalize policy and of the `check` op.
-  ServeSession(std::shared_ptr<const Model> model, Mode mode, std::uint64_t seed,
+  // Over `task`, which other sessions may share (web's): its policy and the
+  // `check` op's checkers come from it, under the constraint options
+  // (--order-support, --confidence), so that nothing is learned again.
+  ServeSession(std::shared_ptr<LearnedTask> task, Mode mode, std::uint64_t seed,
                const ConstraintOptions& options);
   ServeSession(ServeSession&&) noexcept;
   ServeSession& operator=(ServeSession&&) noexcept;
@@ -89,12 +93,15 @@ class ServeSession {
     return model_;
   }
   [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] const std::shared_ptr<LearnedTask>& task() const { return task_; }
+  [[nodiscard]] const ConstraintOptions& constraint_options() const { return options_; }
   // The checker of the `check` op in `mode`, built on the first check and
   // kept: learning the constraint model again for every request would cost
   // far more than the check.
   [[nodiscard]] Checker& checker(Mode mode);
 
  private:
+  std::shared_ptr<LearnedTask> task_;
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Policy> policy_;
   Mode mode_;
@@ -111,9 +118,8 @@ class ServeSession {
   std::optional<Session::Checkpoint> checkpoint_;
   void roll_back();
   void forget_rollback();
-  std::shared_ptr<const ConstraintOptions> options_;
-  std::unique_ptr<Constraints> constraints_;  // the generalize checker's
-  std::unique_ptr<Checker> checkers_[2];      // by Mode
+  ConstraintOptions options_;
+  std::unique_ptr<Checker> checkers_[2];  // by Mode, made on the first check
 };
 
 // Reading a request's fields; each throws ProtocolError naming the field and

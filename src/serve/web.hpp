@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
@@ -18,7 +19,9 @@
 namespace precon {
 
 struct WebOptions {
-  std::shared_ptr<const Model> model;
+  // What every session and the page are served from: its constraint model
+  // is learned once per option set, not per session.
+  std::shared_ptr<LearnedTask> task;
   Mode mode = Mode::imitate;      // of new sessions, unless they ask for another
   std::uint64_t seed = 0;         // of new sessions, unless they ask for another
   ConstraintOptions constraints;  // the generalize policy's and the check op's

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
@@ -33,7 +34,8 @@ struct Variant {
 // the server runs.
 class TaskViews {
  public:
-  TaskViews(std::shared_ptr<const Model> model, Mode mode,
+  // Learns nothing of its own: what it shows comes from `task`.
+  TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
             const ConstraintOptions& options);
 
   // GET /api/task's reply, dumped.

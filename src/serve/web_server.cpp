@@ -151,17 +151,18 @@ struct WebServer::Impl {
   std::size_t next_id = 1;
 
   explicit Impl(WebOptions o) : options(std::move(o)) {
-    if (!options.model) throw InternalError("precon web: no model");
-    views = std::make_unique<TaskViews>(options.model, options.mode, options.constraints);
+    if (!options.task) throw InternalError("precon web: no task");
+    views = std::make_unique<TaskViews>(options.task, options.mode, options.constraints);
   }
 
   // What a log's "create" lines say of the task, so that a log is not
   // replayed into another task's sessions, where its steps would mean
   // something else.
   json task_identity() const {
-    return {{"name", options.model->header().name},
-            {"demonstrations", options.model->demonstration_count()},
-            {"units", options.model->units().size()}};
+    const Model& model = options.task->model();
+    return {{"name", model.header().name},
+            {"demonstrations", model.demonstration_count()},
+            {"units", model.units().size()}};
   }
 
   std::shared_ptr<WebSession> find(const std::string& id) {
@@ -189,7 +190,7 @@ struct WebServer::Impl {
     if (sessions.count(id) != 0)
       throw ProtocolError("session \"" + id + "\" exists already");
     auto session = std::make_shared<WebSession>(
-        id, name, ServeSession(options.model, mode, seed, options.constraints));
+        id, name, ServeSession(options.task, mode, seed, options.constraints));
     sessions[id] = session;
     order.push_back(id);
     // Ids continue after the highest replayed one.

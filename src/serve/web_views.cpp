@@ -104,13 +104,13 @@ bool starts_with(const std::vector<UnitId>& sequence, const std::vector<UnitId>&
 
 }  // namespace
 
-TaskViews::TaskViews(std::shared_ptr<const Model> model, Mode mode,
+TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
                      const ConstraintOptions& options)
-    : model_(std::move(model)) {
+    : model_(task->shared_model()) {
   const Model& m = *model_;
-  Constraints constraints = Constraints::learn(m, options);
-  precedence_ = precedence_graph_json(m, constraints);
-  json explain = explain_json(m, constraints);
+  std::shared_ptr<const Constraints> constraints = task->constraints(options);
+  precedence_ = precedence_graph_json(m, *constraints);
+  json explain = explain_json(m, *constraints);
   for (const auto& instance : explain.value("instances", json::array())) {
     if (!instance.contains("id") || !instance.contains("unit")) continue;
     auto unit = m.unit_by_id(instance["unit"].get<std::string>());
@@ -133,7 +133,7 @@ TaskViews::TaskViews(std::shared_ptr<const Model> model, Mode mode,
   // The model builds its graphs and the checker's indexes on first use: a
   // view now, before the server listens, so that the first page to open
   // does not wait for them (1.7 s at 100,000 demonstrations).
-  ServeSession warm(model_, mode, 0, options);
+  ServeSession warm(task, mode, 0, options);
   (void)view(warm);
 }
 

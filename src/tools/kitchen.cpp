@@ -121,7 +121,7 @@ std::vector<Step> sense(const Model& model, const Bowl& before, const Bowl& afte
 
 std::vector<Bowl> demonstrated_bowls(const Model& model) {
   std::vector<Bowl> bowls;
-  for (const auto& demonstration : model.task().demonstrations) {
+  for (const auto& demonstration : model.build_task().demonstrations) {
     Kitchen kitchen;
     for (const auto& step : demonstration.steps) kitchen.act(step);
     bowls.push_back(kitchen.bowl());
@@ -274,7 +274,7 @@ std::string simulation_text(const Model& model, const SimulationReport& report) 
   const SimulationOptions& o = report.options;
   std::string out =
       "simulate: " +
-      (model.task().name.empty() ? model.task().source : model.task().name) + "\n";
+      (model.header().name.empty() ? model.header().source : model.header().name) + "\n";
   out += "  " + std::to_string(report.trials) + " trials from seed " +
          std::to_string(o.seed) + "; helper rate " + o.helper_rate.to_string() +
          ", partial rate " + o.partial_rate.to_string() + ", helper choice " +

@@ -77,7 +77,7 @@ struct CheckReport {
 // How many of the demonstrations an imitate check follows it names.
 inline constexpr std::size_t kFirstDemonstrations = 5;
 
-// Against the constraint model.
+// Against the constraint model (one sequence; several: a Checker).
 [[nodiscard]] CheckReport check_generalize(const Model& model, const Constraints& c,
                                            const std::vector<Step>& steps);
 // Against the demonstrated histories (the thesis's execution, step by step).
@@ -101,15 +101,17 @@ struct LocatedStep {
 // functions above would. What depends only on the model and the constraints
 // (per instance its habits, the orders it must keep as bit masks and its
 // fixed position; the fixed positions by position) is built once, so that a
-// check costs about its steps rather than the size of the model. It keeps
-// the model and a reference to `c`, which must outlive it; check() reuses
-// scratch space, so a Checker serves one thread at a time.
+// check costs about its steps rather than the size of the model. It shares
+// the model and the constraints it checks against (LearnedTask::checker
+// makes one); check() reuses scratch space, so a Checker serves one thread
+// at a time.
 class Checker {
  public:
   // Against the demonstrated histories: no constraints needed.
   explicit Checker(std::shared_ptr<const Model> model);
-  // By mode; `c` is used in generalize mode only.
-  Checker(std::shared_ptr<const Model> model, const Constraints& c, Mode mode);
+  // By mode; `constraints` (of `model`) are needed in generalize mode only.
+  Checker(std::shared_ptr<const Model> model,
+          std::shared_ptr<const Constraints> constraints, Mode mode);
   Checker(Checker&&) noexcept;
   Checker& operator=(Checker&&) noexcept;
   ~Checker();
@@ -124,6 +126,8 @@ class Checker {
  private:
   class Generalize;
   class Imitate;
+  friend CheckReport check_generalize(const Model& model, const Constraints& c,
+                                      const std::vector<Step>& steps);
 
   Mode mode_;
   std::shared_ptr<const Model> model_;

@@ -21,6 +21,8 @@
 
 namespace precon {
 
+class LearnedTask;
+
 struct EvaluateOptions {
   // How the constraints of every model are learned (as explain and check).
   ConstraintOptions constraints;
@@ -194,8 +196,9 @@ struct EvaluationReport {
 // Throws InputError when the task has fewer than 2 demonstrations.
 [[nodiscard]] EvaluationReport evaluate(const Task& task,
                                         const EvaluateOptions& options = {});
-// The model's task, its demonstrations as it keeps them.
-[[nodiscard]] EvaluationReport evaluate(const Model& model,
+// The task a LearnedTask was learned from, its demonstrations as the model
+// keeps them (the whole model's constraints come from `learned`).
+[[nodiscard]] EvaluationReport evaluate(LearnedTask& learned,
                                         const EvaluateOptions& options = {});
 
 }  // namespace precon

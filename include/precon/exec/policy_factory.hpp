@@ -10,12 +10,15 @@
 
 namespace precon {
 
-// The policy of a mode. `constraints` matter to generalize only.
-[[nodiscard]] std::unique_ptr<Policy> make_policy(
+// The policy of a mode, for one-off use. `constraints` matter to generalize
+// only. A front end that makes several policies or checkers of one model
+// asks one LearnedTask (learned_task.hpp) for them, so that the constraint
+// model is learned once.
+[[nodiscard]] std::shared_ptr<const Policy> make_policy(
     Mode mode, std::shared_ptr<const Model> model,
     const ConstraintOptions& constraints = {});
 // The same by name; throws InputError naming the modes for an unknown one.
-[[nodiscard]] std::unique_ptr<Policy> make_policy(std::string_view mode,
-                                                  std::shared_ptr<const Model> model);
+[[nodiscard]] std::shared_ptr<const Policy> make_policy(
+    std::string_view mode, std::shared_ptr<const Model> model);
 
 }  // namespace precon

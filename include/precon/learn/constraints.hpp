@@ -149,9 +149,11 @@ class Constraints {
   // per unit, instance and pair, amounts per member, as many demonstrations.
   static void check_fits(const Model& model, const ConstraintStatistics& statistics);
   // From the model's own statistics when it has them (read from a model
-  // file), else counted.
+  // file), else counted; then the counts go to `counted` when it is given.
+  // (Front ends ask a LearnedTask, which learns once per option set.)
   [[nodiscard]] static Constraints learn(const Model& model,
-                                         const ConstraintOptions& options = {});
+                                         const ConstraintOptions& options = {},
+                                         ConstraintStatistics* counted = nullptr);
 
   [[nodiscard]] const std::vector<Instance>& instances() const { return instances_; }
   [[nodiscard]] const Instance& instance(InstanceId id) const {

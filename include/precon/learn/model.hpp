@@ -44,9 +44,11 @@ class Model {
   // its units, with one amount per member; InputError), not relearned.
   [[nodiscard]] static Model assemble(LoggedTask task, CompactNormalized learned);
 
-  // The task with its demonstrations as steps (built on first use when the
-  // model was learned from an event log).
-  [[nodiscard]] const Task& task() const;
+  // The task with its demonstrations as steps: a Step per step, built from
+  // the event log on the first call (then kept, and shared by copies). A
+  // computation, not an accessor: what needs only the name, threshold or
+  // catalogue asks header().
+  [[nodiscard]] const Task& build_task() const;
   // The task without its demonstrations (name, threshold, catalogue, source).
   [[nodiscard]] const Task& header() const;
   [[nodiscard]] const Catalogue& catalogue() const;
@@ -77,9 +79,10 @@ class Model {
   // when it was learned from a task, or its file has none):
   // Constraints::learn starts from them instead of counting.
   [[nodiscard]] const ConstraintStatistics* constraint_statistics() const;
-  // For a model file's reader, before the model is shared (copies share
-  // them): the counts of this model's demonstrations.
-  void keep_constraint_statistics(ConstraintStatistics counts);
+  // This model with `counts` (of its demonstrations: Constraints::check_fits)
+  // as its constraint statistics: what a model file's reader returns. The
+  // model itself is not changed.
+  [[nodiscard]] Model with_constraint_statistics(ConstraintStatistics counts) const;
 
   // "c d b" for a history of units.
   [[nodiscard]] std::string describe(const std::vector<UnitId>& history) const;
@@ -91,6 +94,7 @@ class Model {
   static Model with_learned(std::shared_ptr<State> state, CompactNormalized learned);
 
   std::shared_ptr<State> state_;
+  std::shared_ptr<const ConstraintStatistics> statistics_;
 };
 
 }  // namespace precon

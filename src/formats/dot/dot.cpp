@@ -340,7 +340,7 @@ std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options
 
 std::string graphs_dot(const Model& model, const DotOptions& options) {
   std::string title =
-      model.task().name.empty() ? "precondition graphs" : model.task().name;
+      model.header().name.empty() ? "precondition graphs" : model.header().name;
   std::string out = header(title, options);
   for (UnitId u = 0; u < model.units().size(); ++u) {
     out += "  subgraph " + dot_quote("cluster_u" + std::to_string(u)) + " {\n";

@@ -461,7 +461,7 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
     // Version 3 keeps what the constraint model is learned from; older
     // files count it again when a command needs it.
     if (auto it = root.find("constraint_statistics"); it != root.end())
-      model.keep_constraint_statistics(statistics_from_json(*it, model, file));
+      return model.with_constraint_statistics(statistics_from_json(*it, model, file));
     return model;
   } catch (const json::exception& e) {
     throw InputError(std::string("malformed model file: ") + e.what(),

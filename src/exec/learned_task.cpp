@@ -1,0 +1,101 @@
+#include "precon/exec/learned_task.hpp"
+
+#include <mutex>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "exec/generalize_policy.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon {
+namespace {
+
+bool same_options(const ConstraintOptions& a, const ConstraintOptions& b) {
+  return a.order_support == b.order_support && a.confidence == b.confidence;
+}
+
+}  // namespace
+
+// What was learned so far, per option set, behind one lock: learning is
+// done once, by the first thread that asks; every later request returns the
+// same immutable object.
+struct LearnedTask::Learned {
+  struct ForOptions {
+    ConstraintOptions options;
+    std::shared_ptr<const Constraints> constraints;
+    std::shared_ptr<const Policy> generalize;
+  };
+
+  std::mutex mutex;
+  // The counts every option set decides from: the model file's, or counted
+  // by the first constraint model learned here.
+  std::shared_ptr<const ConstraintStatistics> statistics;
+  std::vector<ForOptions> by_options;  // a handful: a linear search
+  std::shared_ptr<const Policy> imitate;
+  std::size_t constraint_models = 0;
+
+  ForOptions& entry(const ConstraintOptions& options) {
+    for (auto& e : by_options) {
+      if (same_options(e.options, options)) return e;
+    }
+    return by_options.emplace_back(ForOptions{options, nullptr, nullptr});
+  }
+};
+
+LearnedTask::LearnedTask(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), learned_(std::make_unique<Learned>()) {
+  if (!model_) throw std::invalid_argument("LearnedTask: no model");
+  if (const ConstraintStatistics* counts = model_->constraint_statistics())
+    learned_->statistics = std::make_shared<const ConstraintStatistics>(*counts);
+}
+
+LearnedTask::~LearnedTask() = default;
+
+std::shared_ptr<const Constraints> LearnedTask::constraints(
+    const ConstraintOptions& options) {
+  std::lock_guard lock(learned_->mutex);
+  Learned::ForOptions& e = learned_->entry(options);
+  if (e.constraints) return e.constraints;
+  if (learned_->statistics) {
+    e.constraints = std::make_shared<const Constraints>(
+        Constraints::learn(*model_, *learned_->statistics, options));
+  } else {
+    // The first: counting and learning in one pass, the counts kept for the
+    // next option set.
+    ConstraintStatistics counted;
+    e.constraints = std::make_shared<const Constraints>(
+        Constraints::learn(*model_, options, &counted));
+    learned_->statistics =
+        std::make_shared<const ConstraintStatistics>(std::move(counted));
+  }
+  ++learned_->constraint_models;
+  return e.constraints;
+}
+
+std::shared_ptr<const Policy> LearnedTask::policy(Mode mode,
+                                                  const ConstraintOptions& options) {
+  if (mode == Mode::imitate) {
+    std::lock_guard lock(learned_->mutex);
+    if (!learned_->imitate)
+      learned_->imitate = std::make_shared<const ImitatePolicy>(model_);
+    return learned_->imitate;
+  }
+  std::shared_ptr<const Constraints> c = constraints(options);
+  std::lock_guard lock(learned_->mutex);
+  Learned::ForOptions& e = learned_->entry(options);
+  if (!e.generalize) e.generalize = std::make_shared<const GeneralizePolicy>(model_, c);
+  return e.generalize;
+}
+
+Checker LearnedTask::checker(Mode mode, const ConstraintOptions& options) {
+  if (mode == Mode::imitate) return Checker(model_);
+  return Checker(model_, constraints(options), mode);
+}
+
+std::size_t LearnedTask::constraint_models_learned() const {
+  std::lock_guard lock(learned_->mutex);
+  return learned_->constraint_models;
+}
+
+}  // namespace precon

@@ -1,0 +1,173 @@
+// One owner of what is learned (docs/development.md, "What is learned, and
+// who owns it"): a LearnedTask learns each option set's constraint model
+// once, whoever asks and however many sessions share it, and what it
+// returns is what learning from scratch gives.
+#include "precon/exec/learned_task.hpp"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "precon/exec/check.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "serve/protocol.hpp"
+#include "serve/web.hpp"
+#include "tests/random_text.hpp"
+#include "tests/test_support.hpp"
+
+namespace precon {
+namespace {
+
+using nlohmann::json;
+
+// The orders and their evidence, instance by instance: two constraint
+// models that agree here decide every check and plan alike.
+bool same_orders(const std::vector<Precedence>& x, const std::vector<Precedence>& y) {
+  return std::equal(x.begin(), x.end(), y.begin(), y.end(),
+                    [](const Precedence& p, const Precedence& q) {
+                      return p.before == q.before && p.after == q.after &&
+                             p.holds == q.holds && p.together == q.together;
+                    });
+}
+
+bool same_constraints(const Constraints& a, const Constraints& b) {
+  const bool same_instances = std::equal(
+      a.instances().begin(), a.instances().end(), b.instances().begin(),
+      b.instances().end(), [](const Instance& x, const Instance& y) {
+        return x.id == y.id && x.required == y.required && x.totals == y.totals;
+      });
+  return same_instances && same_orders(a.precedence(), b.precedence()) &&
+         same_orders(a.habitual(), b.habitual()) && same_orders(a.dropped(), b.dropped());
+}
+
+const char* const kTask =
+    "F(2) Sa(1) BSo(1) E(2) E(2)\n"
+    "F(2) BSo(1) Sa(1) E(2) E(2)\n"
+    "Sa(1) F(2) BSo(1) E(2) E(2)\n"
+    "F(2) Sa(1) E(2) BSo(1) E(2)\n";
+
+TEST(LearnedTask, LearnsEachOptionSetOnceAndSharesIt) {
+  auto model = test::learn(kTask);
+  LearnedTask task(model);
+  EXPECT_EQ(task.constraint_models_learned(), 0u);
+  auto a = task.constraints();
+  EXPECT_EQ(task.constraints(), a);
+  EXPECT_EQ(task.policy(Mode::generalize), task.policy(Mode::generalize));
+  Checker one = task.checker(Mode::generalize);
+  Checker two = task.checker(Mode::generalize);
+  EXPECT_EQ(task.constraint_models_learned(), 1u);
+  auto strict = task.constraints(test::always_before());
+  EXPECT_NE(strict, a);
+  EXPECT_EQ(task.constraints(test::always_before()), strict);
+  EXPECT_EQ(task.constraint_models_learned(), 2u);
+  // Imitation learns no constraint model.
+  LearnedTask imitating(model);
+  (void)imitating.policy(Mode::imitate);
+  (void)imitating.checker(Mode::imitate);
+  EXPECT_EQ(imitating.constraint_models_learned(), 0u);
+}
+
+TEST(LearnedTask, ThreadsAskingAtOnceGetOneConstraintModel) {
+  auto model = test::learn(kTask);
+  LearnedTask task(model);
+  std::vector<std::shared_ptr<const Constraints>> got(6);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < got.size(); ++i)
+    threads.emplace_back([&, i] { got[i] = task.constraints(); });
+  for (auto& t : threads) t.join();
+  for (const auto& c : got) EXPECT_EQ(c, got.front());
+  EXPECT_EQ(task.constraint_models_learned(), 1u);
+}
+
+TEST(LearnedTask, NeedsAModel) {
+  EXPECT_THROW(LearnedTask(nullptr), std::invalid_argument);
+}
+
+// Whatever was learned first (and from a model file's counts or not), each
+// option set's constraint model is the one learned from scratch.
+RC_GTEST_PROP(LearnedTask, EveryOptionSetGivesWhatLearningFromScratchGives, ()) {
+  auto model = test::learn(*test::random_demonstrations());
+  const bool from_file = *rc::gen::arbitrary<bool>();
+  if (from_file)
+    model = std::make_shared<const Model>(load_model(save_model(*model), "model.json"));
+  LearnedTask task(model);
+  const std::vector<ConstraintOptions> options = {
+      ConstraintOptions{}, test::always_before(), test::always_before(Amount(3, 4))};
+  const auto order = *rc::gen::container<std::vector<std::size_t>>(
+      5, rc::gen::inRange<std::size_t>(0, options.size()));
+  for (std::size_t i : order) {
+    auto learned = task.constraints(options[i]);
+    RC_ASSERT(same_constraints(*learned, Constraints::learn(*model, options[i])));
+  }
+  std::vector<std::size_t> distinct(order);
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  RC_ASSERT(task.constraint_models_learned() == distinct.size());
+}
+
+// serve's sessions over one task: the generalize policy and every check op
+// come from one constraint model.
+TEST(LearnedTask, ServeSessionsShareOneConstraintModel) {
+  auto task = std::make_shared<LearnedTask>(test::learn(kTask));
+  std::vector<ServeSession> sessions;
+  for (std::uint64_t seed = 0; seed < 3; ++seed)
+    sessions.emplace_back(task, Mode::generalize, seed, ConstraintOptions{});
+  for (auto& s : sessions) {
+    json reply = json::parse(s.handle_line(json{{"op", "next"}}.dump()));
+    EXPECT_TRUE(reply.contains("next") || reply.contains("outcome")) << reply;
+    reply =
+        json::parse(s.handle_line(json{{"op", "check"}, {"steps", "F(2) Sa(1)"}}.dump()));
+    EXPECT_TRUE(reply.contains("check")) << reply;
+  }
+  EXPECT_EQ(task->constraint_models_learned(), 1u);
+}
+
+// precon web in this process: the page's task view, new generalize
+// sessions, their checks and views all use one constraint model (before
+// issue 30: one for the page, one per session, one per session's first check).
+TEST(LearnedTask, TheWebPageAndEverySessionShareOneConstraintModel) {
+  WebOptions options;
+  options.task = std::make_shared<LearnedTask>(test::learn(kTask));
+  options.mode = Mode::generalize;
+  options.port = 0;
+  std::shared_ptr<LearnedTask> task = options.task;
+  WebServer server(std::move(options));
+  const int port = server.listen();
+  std::thread serving([&] { server.serve(); });
+  httplib::Client client("127.0.0.1", port);
+  client.set_connection_timeout(60);
+  client.set_read_timeout(60);
+  const httplib::Headers headers = {{"X-Precon-Token", server.token()}};
+  auto post = [&](const std::string& path, const json& body) {
+    httplib::Result r = client.Post(path, headers, body.dump(), "application/json");
+    return r ? json::parse(r->body, nullptr, false) : json();
+  };
+  httplib::Result page = client.Get("/api/task", headers);
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  for (int i = 0; i < 3; ++i) {
+    json created = post("/api/sessions", {{"seed", i}});
+    const std::string id = created.value("id", "");
+    ASSERT_FALSE(id.empty()) << created;
+    EXPECT_TRUE(
+        post("/api/sessions/" + id + "/check", {{"steps", "F(2)"}}).contains("check"));
+    httplib::Result view = client.Get("/api/sessions/" + id + "/view", headers);
+    ASSERT_TRUE(view);
+    EXPECT_EQ(view->status, 200);
+  }
+  server.stop();
+  serving.join();
+  EXPECT_EQ(task->constraint_models_learned(), 1u);
+}
+
+}  // namespace
+}  // namespace precon
