@@ -100,6 +100,7 @@ endfunction()
 precon_library(precon_core
   src/util/error.cpp
   src/util/files.cpp
+  src/util/line_reader.cpp
   src/util/huge_pages.cpp
   src/util/process.cpp
   src/util/strings.cpp
@@ -130,6 +131,7 @@ precon_library(precon_core
   src/exec/policy_factory.cpp
   src/exec/run.cpp
   src/exec/session.cpp
+  src/exec/step_reader.cpp
   src/exec/tie_break.cpp
 )
 
@@ -162,6 +164,7 @@ target_link_libraries(precon_formats PUBLIC precon_core
 # of `precon graph`, the HTML report). Its public headers give JSON.
 precon_library(precon_present
   src/present/check_output.cpp
+  src/present/check_stream.cpp
   src/present/describe.cpp
   src/present/eval_output.cpp
   src/present/explain.cpp

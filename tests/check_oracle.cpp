@@ -41,7 +41,7 @@ class GeneralizeChecker {
  public:
   GeneralizeChecker(const Model& model, const Constraints& c)
       : model_(model), c_(c), habits_(c.instances().size()) {
-    report_.mode = Mode::generalize;
+    report_.findings = GeneralizeFindings{};
     for (const auto& h : c.habitual()) {
       habits_[h.before].push_back(h);
       habits_[h.after].push_back(h);
@@ -92,25 +92,27 @@ class GeneralizeChecker {
     }
     for (InstanceId i = 0; i < c_.instances().size(); ++i) {
       if (!done_[i] && c_.instance(i).required)
-        report_.missing.push_back(c_.instance(i).id);
+        report_.generalize().missing.push_back(c_.instance(i).id);
     }
     note_missing_members(aggregated, seen, ends_in_unit ? &occurrences.back() : nullptr);
     note_choices();
     note_counts(seen);
     bool pending =
-        ends_in_unit || std::any_of(report_.amounts.begin(), report_.amounts.end(),
+        ends_in_unit || std::any_of(report_.generalize().amounts.begin(),
+                                    report_.generalize().amounts.end(),
                                     [](const AmountDifference& a) { return a.pending; });
     report_.consistent =
-        report_.broken.empty() && report_.extra.empty() &&
-        std::none_of(report_.amounts.begin(), report_.amounts.end(),
+        report_.generalize().broken.empty() && report_.generalize().extra.empty() &&
+        std::none_of(report_.generalize().amounts.begin(),
+                     report_.generalize().amounts.end(),
                      [](const AmountDifference& a) { return !a.pending; });
-    report_.complete = report_.missing.empty() && !pending;
-    for (const auto& b : report_.broken) note_error(b.step);
-    for (const auto& e : report_.extra) note_error(e.second);
-    for (const auto& a : report_.amounts) {
+    report_.complete = report_.generalize().missing.empty() && !pending;
+    for (const auto& b : report_.generalize().broken) note_error(b.step);
+    for (const auto& e : report_.generalize().extra) note_error(e.second);
+    for (const auto& a : report_.generalize().amounts) {
       if (!a.pending) note_error(a.step);
     }
-    std::sort(report_.broken.begin(), report_.broken.end(),
+    std::sort(report_.generalize().broken.begin(), report_.generalize().broken.end(),
               [](const BrokenConstraint& a, const BrokenConstraint& b) {
                 return a.step < b.step;
               });
@@ -130,7 +132,7 @@ class GeneralizeChecker {
                                   std::to_string(r->demonstrations) + " of " +
                                   std::to_string(r->of) + " demonstrations); ignored");
         } else {
-          report_.extra.emplace_back(step.behavior, s + 1);
+          report_.generalize().extra.emplace_back(step.behavior, s + 1);
           report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
                                   " was never demonstrated");
         }
@@ -172,7 +174,7 @@ class GeneralizeChecker {
           const std::string& name = c_.instance(*id).id;
           std::string suffix =
               name.find('#') == std::string::npos ? "" : "#" + std::to_string(k);
-          report_.missing.push_back(members[m] + suffix);
+          report_.generalize().missing.push_back(members[m] + suffix);
         }
       }
     }
@@ -236,7 +238,7 @@ class GeneralizeChecker {
     const Unit& unit = model_.unit(o.unit);
     auto id = c_.instance_of(o.unit, k);
     if (!id) {
-      report_.extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
+      report_.generalize().extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
                               " is done at most " + times_word(c_.max_count(o.unit)) +
                               " in the demonstrations; this is the " + ordinal(k));
@@ -292,8 +294,8 @@ class GeneralizeChecker {
                                 format_quantity(targets[m], measure));
         continue;
       }
-      report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
-                                                 actual, o.members[m], pending});
+      report_.generalize().amounts.push_back(AmountDifference{
+          instance.id, unit.members[m], targets[m], actual, o.members[m], pending});
     }
   }
 
@@ -328,7 +330,8 @@ class GeneralizeChecker {
     for (const Choice& choice : c_.choices()) {
       std::size_t done = 0;
       for (InstanceId o : choice.options) done += done_[o] ? 1 : 0;
-      if (done == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
+      if (done == 0 && choice.required)
+        report_.generalize().missing.push_back(c_.describe(choice));
       if (done > 1) {
         report_.notes.push_back("both of " + c_.describe(choice) +
                                 " done; each demonstration does one of them");
@@ -357,7 +360,8 @@ class GeneralizeChecker {
                               " < " + confidence_text() + "); not a mistake");
       return;
     }
-    report_.broken.push_back(BrokenConstraint{kind, constraint, step, message, strength});
+    report_.generalize().broken.push_back(
+        BrokenConstraint{kind, constraint, step, message, strength});
   }
 
   void note_error(std::size_t step) {
@@ -381,7 +385,7 @@ class ImitateChecker {
  public:
   explicit ImitateChecker(const Model& model)
       : model_(model), index_(model.prefix_index()), at_(PrefixIndex::root()) {
-    report_.mode = Mode::imitate;
+    report_.findings = ImitateFindings{};
   }
 
   CheckReport run(const std::vector<Step>& steps) {
@@ -390,13 +394,13 @@ class ImitateChecker {
       if (steps[s].behavior == last_) continue;  // aggregated with the one before
       take(steps[s], s);
     }
-    if (report_.consistent) report_.followed = steps.size();
+    if (report_.consistent) report_.imitate().followed = steps.size();
     report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
     // The whole list, then cut to the report's count and first few.
     std::vector<std::size_t> from = index_.demonstrations_from(at_);
-    report_.demonstrations = from.size();
+    report_.imitate().demonstrations = from.size();
     for (std::size_t i = 0; i < from.size() && i < kFirstDemonstrations; ++i)
-      report_.first_demonstrations.push_back(from[i] + 1);
+      report_.imitate().first_demonstrations.push_back(from[i] + 1);
     return report_;
   }
 
@@ -454,9 +458,9 @@ class ImitateChecker {
 
   void leave(std::size_t s, const std::string& message) {
     report_.consistent = false;
-    report_.followed = s;
+    report_.imitate().followed = s;
     report_.first_error = s + 1;
-    report_.leaves = "step " + std::to_string(s + 1) + ": " + message;
+    report_.imitate().leaves = "step " + std::to_string(s + 1) + ": " + message;
   }
 
   const Model& model_;

@@ -8,11 +8,13 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "formats/json/json.hpp"
 #include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
@@ -109,12 +111,65 @@ RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsBefore, ()) {
   }
 }
 
-// What append_check_json(out, r, line, depth) must write: the element of
-// check_json(r) (with "line" when given) nested `depth` arrays deep, as the
-// dump(2) of those arrays writes it, or the error that dump throws.
+double rounded_to_4(double strength) { return std::round(strength * 10000) / 10000; }
+
+// A report's JSON as docs/constraints.md ("JSON") describes it, key by key.
+nlohmann::json documented_json(const CheckReport& r) {
+  nlohmann::json out = {{"mode", std::string(to_string(r.mode()))},
+                        {"steps", r.steps},
+                        {"ok", r.consistent && r.complete},
+                        {"consistent", r.consistent},
+                        {"complete", r.complete},
+                        {"notes", r.notes}};
+  out["first_error"] = r.first_error ? nlohmann::json(*r.first_error) : nlohmann::json();
+  if (r.mode() == Mode::imitate) {
+    const ImitateFindings& i = r.imitate();
+    out["followed"] = i.followed;
+    out["demonstrations"] = {{"count", i.demonstrations},
+                             {"first", i.first_demonstrations}};
+    out["leaves"] = i.leaves.empty() ? nlohmann::json() : nlohmann::json(i.leaves);
+    return out;
+  }
+  const GeneralizeFindings& g = r.generalize();
+  nlohmann::json broken = nlohmann::json::array();
+  for (const auto& b : g.broken) {
+    broken.push_back({{"kind", std::string(to_string(b.kind))},
+                      {"constraint", b.constraint},
+                      {"step", b.step},
+                      {"message", b.message},
+                      {"strength", rounded_to_4(b.strength)}});
+  }
+  nlohmann::json extra = nlohmann::json::array();
+  for (const auto& [what, step] : g.extra)
+    extra.push_back({{"instance", what}, {"step", step}});
+  nlohmann::json amounts = nlohmann::json::array();
+  for (const auto& a : g.amounts) {
+    amounts.push_back({{"instance", a.instance},
+                       {"behavior", a.behavior},
+                       {"target", amount_json(a.target)},
+                       {"actual", amount_json(a.actual)},
+                       {"step", a.step},
+                       {"pending", a.pending}});
+  }
+  out["broken"] = broken;
+  out["missing"] = g.missing;
+  out["extra"] = extra;
+  out["amounts"] = amounts;
+  return out;
+}
+
+// What append_check_json(out, r, line, depth) must write: the documented
+// JSON (with "line" when given) nested `depth` arrays deep, as the dump(2)
+// of those arrays writes it, or the error that dump throws; and
+// check_json(r) is that value.
 std::string dumped(const CheckReport& r, std::optional<std::size_t> line,
                    std::size_t depth) {
-  nlohmann::json j = check_json(r);
+  nlohmann::json j = documented_json(r);
+  try {
+    RC_ASSERT(check_json(r) == j);
+  } catch (const nlohmann::json::exception&) {
+    // Text that is not UTF-8: the writer refuses it, as dump does below.
+  }
   if (line) j["line"] = *line;
   for (std::size_t d = 0; d < depth; ++d) j = nlohmann::json::array({j});
   try {
@@ -218,7 +273,8 @@ rc::Gen<Amount> amount() {
 // escaping or is not UTF-8, any double, fractions and decimals.
 RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumpsOfAnyReport, ()) {
   CheckReport r;
-  r.mode = *rc::gen::element(Mode::imitate, Mode::generalize);
+  if (*rc::gen::element(Mode::imitate, Mode::generalize) == Mode::generalize)
+    r.findings = GeneralizeFindings{};
   r.steps = *rc::gen::arbitrary<std::size_t>();
   r.consistent = *rc::gen::arbitrary<bool>();
   r.complete = *rc::gen::arbitrary<bool>();
@@ -229,22 +285,28 @@ RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumpsOfAnyReport, ())
   };
   r.notes = *few(report_text());
   if (!r.notes.empty()) r.notes.back() = maybe_invalid(r.notes.back());
-  r.missing = *few(report_text());
-  r.followed = *rc::gen::arbitrary<std::size_t>();
-  r.demonstrations = *rc::gen::arbitrary<std::size_t>();
-  r.first_demonstrations = *few(rc::gen::arbitrary<std::size_t>());
-  r.leaves = *rc::gen::oneOf(rc::gen::just(std::string()), report_text());
+  if (r.mode() == Mode::imitate) {
+    ImitateFindings& i = r.imitate();
+    i.followed = *rc::gen::arbitrary<std::size_t>();
+    i.demonstrations = *rc::gen::arbitrary<std::size_t>();
+    i.first_demonstrations = *few(rc::gen::arbitrary<std::size_t>());
+    i.leaves = *rc::gen::oneOf(rc::gen::just(std::string()), report_text());
+    assert_written_as_dumped(r);
+    return;
+  }
+  GeneralizeFindings& g = r.generalize();
+  g.missing = *few(report_text());
   for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i) {
-    r.broken.push_back(BrokenConstraint{
+    g.broken.push_back(BrokenConstraint{
         *rc::gen::element(ConstraintKind::precedence, ConstraintKind::strict_sequence,
                           ConstraintKind::fixed_position),
         *report_text(), *rc::gen::arbitrary<std::size_t>(), maybe_invalid(*report_text()),
         *strength()});
   }
   for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i)
-    r.extra.emplace_back(*report_text(), *rc::gen::arbitrary<std::size_t>());
+    g.extra.emplace_back(*report_text(), *rc::gen::arbitrary<std::size_t>());
   for (std::size_t i = *rc::gen::inRange(0, 4); i > 0; --i) {
-    r.amounts.push_back(AmountDifference{*report_text(), *report_text(), *amount(),
+    g.amounts.push_back(AmountDifference{*report_text(), *report_text(), *amount(),
                                          *amount(), *rc::gen::arbitrary<std::size_t>(),
                                          *rc::gen::arbitrary<bool>()});
   }
@@ -307,12 +369,12 @@ RC_GTEST_PROP(CheckStream, ImitateCountsTheDemonstrationsItFollowsAndNamesTheFir
   }
   std::vector<std::size_t> expected = begin_with(history);
   CheckReport r = check_imitate(model, steps);
-  RC_ASSERT(r.followed == followed);
-  RC_ASSERT(r.demonstrations == expected.size());
+  RC_ASSERT(r.imitate().followed == followed);
+  RC_ASSERT(r.imitate().demonstrations == expected.size());
   expected.resize(std::min(expected.size(), kFirstDemonstrations));
-  RC_ASSERT(r.first_demonstrations == expected);
+  RC_ASSERT(r.imitate().first_demonstrations == expected);
   nlohmann::json j = check_json(r)["demonstrations"];
-  RC_ASSERT(j["count"] == r.demonstrations);
+  RC_ASSERT(j["count"] == r.imitate().demonstrations);
   RC_ASSERT(j["first"] == nlohmann::json(expected));
 }
 
@@ -321,8 +383,8 @@ RC_GTEST_PROP(CheckStream, ImitateCountsTheDemonstrationsItFollowsAndNamesTheFir
 TEST(CheckStream, ImitateTextNamesTheFirstFewAndCountsTheRest) {
   auto model = test::load_example("sim-3");
   CheckReport r = check_imitate(model, {});
-  EXPECT_EQ(r.demonstrations, 3u);
-  EXPECT_EQ(r.first_demonstrations, (std::vector<std::size_t>{1, 2, 3}));
+  EXPECT_EQ(r.imitate().demonstrations, 3u);
+  EXPECT_EQ(r.imitate().first_demonstrations, (std::vector<std::size_t>{1, 2, 3}));
   EXPECT_NE(check_text(r).find("follows demonstrations 1, 2, 3 for 0 steps"),
             std::string::npos)
       << check_text(r);
@@ -331,8 +393,8 @@ TEST(CheckStream, ImitateTextNamesTheFirstFewAndCountsTheRest) {
   text += "b a c\n";
   auto many = learn(text);
   CheckReport a = check_imitate(many, parse_steps("a"));
-  EXPECT_EQ(a.demonstrations, 8u);
-  EXPECT_EQ(a.first_demonstrations, (std::vector<std::size_t>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(a.imitate().demonstrations, 8u);
+  EXPECT_EQ(a.imitate().first_demonstrations, (std::vector<std::size_t>{1, 2, 3, 4, 5}));
   EXPECT_NE(
       check_text(a).find("follows demonstrations 1, 2, 3, 4, 5 and 3 more for 1 steps"),
       std::string::npos)
@@ -340,8 +402,8 @@ TEST(CheckStream, ImitateTextNamesTheFirstFewAndCountsTheRest) {
   EXPECT_EQ(check_json(a)["demonstrations"],
             (nlohmann::json{{"count", 8}, {"first", {1, 2, 3, 4, 5}}}));
   CheckReport b = check_imitate(many, parse_steps("b"));
-  EXPECT_EQ(b.demonstrations, 1u);
-  EXPECT_EQ(b.first_demonstrations, (std::vector<std::size_t>{9}));
+  EXPECT_EQ(b.imitate().demonstrations, 1u);
+  EXPECT_EQ(b.imitate().first_demonstrations, (std::vector<std::size_t>{9}));
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ CheckReport generalize(const std::string& id, const std::string& steps) {
 }
 
 const BrokenConstraint* find_broken(const CheckReport& r, const std::string& constraint) {
-  for (const auto& b : r.broken) {
+  for (const auto& b : r.generalize().broken) {
     if (b.constraint == constraint) return &b;
   }
   return nullptr;
@@ -36,7 +36,7 @@ TEST(Check, EachConstraintKindHasOneNameThatParsesBack) {
   }
   EXPECT_FALSE(parse_constraint_kind("count").has_value());
   CheckReport r = generalize("sim-3", "CC(2) E(2) Sa(1)");
-  ASSERT_FALSE(r.broken.empty());
+  ASSERT_FALSE(r.generalize().broken.empty());
   EXPECT_EQ(check_json(r)["broken"][0]["kind"], "precedence");
   EXPECT_EQ(check_json(r)["mode"], "generalize");
 }
@@ -47,7 +47,7 @@ TEST(Check, EveryDemonstrationOfEveryScenarioBreaksNothing) {
     Constraints c = Constraints::learn(*model, test::always_before());
     for (const auto& demo : model->build_task().demonstrations) {
       CheckReport r = check_generalize(*model, c, demo.steps);
-      EXPECT_TRUE(r.broken.empty()) << id << ": " << check_text(r);
+      EXPECT_TRUE(r.generalize().broken.empty()) << id << ": " << check_text(r);
     }
   }
 }
@@ -66,7 +66,7 @@ TEST(Check, AConsistentPrefixIsNotComplete) {
   CheckReport r = generalize("sim-3", "CC(2) Sa(1)");
   EXPECT_TRUE(r.consistent) << check_text(r);
   EXPECT_FALSE(r.complete);
-  EXPECT_EQ(r.missing.size(), 7u);
+  EXPECT_EQ(r.generalize().missing.size(), 7u);
   EXPECT_FALSE(r.first_error.has_value());
 }
 
@@ -101,18 +101,19 @@ TEST(Check, ASkippedMemberIsMissingHoweverWeakItsSequence) {
     Constraints c = Constraints::learn(*model, options);
     ASSERT_LT(c.sequence_strength(model->locate("a")->unit), 0.95);
     CheckReport skipped = check_generalize(*model, c, parse_steps("a(1) c(1) d(1)"));
-    EXPECT_EQ(skipped.missing, std::vector<std::string>{"b"}) << check_text(skipped);
+    EXPECT_EQ(skipped.generalize().missing, std::vector<std::string>{"b"})
+        << check_text(skipped);
     EXPECT_FALSE(skipped.complete);
     // Interrupted but every member done: complete; a note or a mistake by
     // the sequence's strength alone.
     CheckReport interrupted =
         check_generalize(*model, c, parse_steps("a(1) d(1) b(1) c(1)"));
-    EXPECT_TRUE(interrupted.missing.empty()) << check_text(interrupted);
+    EXPECT_TRUE(interrupted.generalize().missing.empty()) << check_text(interrupted);
     EXPECT_TRUE(interrupted.complete);
     EXPECT_EQ(interrupted.consistent, lenient) << check_text(interrupted);
     // Ending inside the sequence: still to do, not missing.
     CheckReport prefix = check_generalize(*model, c, parse_steps("d(1) a(1) b(1)"));
-    EXPECT_TRUE(prefix.missing.empty()) << check_text(prefix);
+    EXPECT_TRUE(prefix.generalize().missing.empty()) << check_text(prefix);
     EXPECT_FALSE(prefix.complete);
   }
 }
@@ -128,28 +129,28 @@ TEST(Check, AmountsRepeatsAndExtras) {
   CheckReport r = generalize("sim-7a",
                              "Su(0.5) Sa(1) BSo(1) F(2) CC(2) St(4) St(1) BSu(1) V(1) "
                              "B(2) E(2) St(4) N(1) St(2)");
-  ASSERT_EQ(r.extra.size(), 1u) << check_text(r);
-  EXPECT_EQ(r.extra[0].first, "N");  // never demonstrated in sim-7a
-  ASSERT_EQ(r.amounts.size(), 1u) << check_text(r);
+  ASSERT_EQ(r.generalize().extra.size(), 1u) << check_text(r);
+  EXPECT_EQ(r.generalize().extra[0].first, "N");  // never demonstrated in sim-7a
+  ASSERT_EQ(r.generalize().amounts.size(), 1u) << check_text(r);
   // N is unknown and ignored for aggregation; St(4) St(2) are one step of 6.
-  EXPECT_EQ(r.amounts[0].instance, "St#2");
-  EXPECT_EQ(r.amounts[0].actual, Amount(6));
-  EXPECT_EQ(r.amounts[0].target, Amount(5));
-  EXPECT_FALSE(r.amounts[0].pending);
-  EXPECT_TRUE(r.missing.empty());
+  EXPECT_EQ(r.generalize().amounts[0].instance, "St#2");
+  EXPECT_EQ(r.generalize().amounts[0].actual, Amount(6));
+  EXPECT_EQ(r.generalize().amounts[0].target, Amount(5));
+  EXPECT_FALSE(r.generalize().amounts[0].pending);
+  EXPECT_TRUE(r.generalize().missing.empty());
 }
 
 TEST(Check, AShortLastAmountMayStillBeInProgress) {
   CheckReport r = generalize("sim-7b", "Su(0.5) F(2)");
-  ASSERT_EQ(r.amounts.size(), 1u);
-  EXPECT_TRUE(r.amounts[0].pending);
+  ASSERT_EQ(r.generalize().amounts.size(), 1u);
+  EXPECT_TRUE(r.generalize().amounts[0].pending);
   EXPECT_TRUE(r.consistent) << check_text(r);
 }
 
 TEST(Check, AnExtraOccurrenceIsNamed) {
   CheckReport r = generalize("sim-3", "CC(2) Sa(1) CC(2)");
-  ASSERT_EQ(r.extra.size(), 1u) << check_text(r);
-  EXPECT_EQ(r.extra[0], (std::pair<std::string, std::size_t>{"CC#2", 3}));
+  ASSERT_EQ(r.generalize().extra.size(), 1u) << check_text(r);
+  EXPECT_EQ(r.generalize().extra[0], (std::pair<std::string, std::size_t>{"CC#2", 3}));
 }
 
 TEST(Check, RemovedBehaviorsAreIgnoredWithANote) {
@@ -163,16 +164,16 @@ TEST(Check, ImitateFollowsTheLongestDemonstratedPrefix) {
   auto model = test::load_example("sim-3");
   CheckReport r = check_imitate(model, parse_steps("CC(2) Sa(1) E(2)"));
   EXPECT_FALSE(r.consistent);
-  EXPECT_EQ(r.followed, 2u);
-  EXPECT_EQ(r.demonstrations, 1u);
-  EXPECT_EQ(r.first_demonstrations, std::vector<std::size_t>{1});
+  EXPECT_EQ(r.imitate().followed, 2u);
+  EXPECT_EQ(r.imitate().demonstrations, 1u);
+  EXPECT_EQ(r.imitate().first_demonstrations, std::vector<std::size_t>{1});
   EXPECT_EQ(r.first_error, 3u);
-  EXPECT_NE(r.leaves.find("step 3"), std::string::npos) << r.leaves;
+  EXPECT_NE(r.imitate().leaves.find("step 3"), std::string::npos) << r.imitate().leaves;
   CheckReport whole = check_imitate(
       model, parse_steps("BSo(1) F(2) BSu(1) Sa(1) CC(2) E(2) B(2) Su(0.5) V(1)"));
   EXPECT_TRUE(whole.consistent && whole.complete) << check_text(whole);
-  EXPECT_EQ(whole.demonstrations, 1u);
-  EXPECT_EQ(whole.first_demonstrations, std::vector<std::size_t>{2});
+  EXPECT_EQ(whole.imitate().demonstrations, 1u);
+  EXPECT_EQ(whole.imitate().first_demonstrations, std::vector<std::size_t>{2});
 }
 
 TEST(Check, JsonHasTheDocumentedKeys) {

@@ -249,7 +249,7 @@ RC_GTEST_PROP(ConstraintModel, CheckNeverBlamesARandomDemonstrationForAConstrain
   auto model = learn(*test::random_demonstrations());
   Constraints c = Constraints::learn(*model, test::always_before());
   for (const auto& demo : model->build_task().demonstrations) {
-    RC_ASSERT(check_generalize(*model, c, demo.steps).broken.empty());
+    RC_ASSERT(check_generalize(*model, c, demo.steps).generalize().broken.empty());
   }
 }
 
@@ -458,7 +458,7 @@ RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone
   // (A unit the planner had to do twice in a row reads as one occurrence,
   // and its second instance as missing: that is the relaxed adjacency rule,
   // not a member left undone.)
-  for (const std::string& missing : r.missing) {
+  for (const std::string& missing : r.generalize().missing) {
     const std::string behavior = missing.substr(0, missing.find('#'));
     auto where = model->locate(behavior);
     RC_ASSERT(!(where && model->unit(where->unit).members.size() > 1 &&
@@ -532,10 +532,11 @@ RC_GTEST_PROP(Check, ASequenceBuiltToBreakOnePrecedenceIsRejectedNamingIt, ()) {
   }
   CheckReport r = check_generalize(*model, c, steps);
   RC_ASSERT(!r.consistent);
-  bool named =
-      std::any_of(r.broken.begin(), r.broken.end(), [&](const BrokenConstraint& b) {
-        return b.constraint == c.describe(p) && b.kind == ConstraintKind::precedence;
-      });
+  bool named = std::any_of(r.generalize().broken.begin(), r.generalize().broken.end(),
+                           [&](const BrokenConstraint& b) {
+                             return b.constraint == c.describe(p) &&
+                                    b.kind == ConstraintKind::precedence;
+                           });
   RC_ASSERT(named);
 }
 

@@ -7,6 +7,8 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "task/step_text_table.hpp"
 #include "tools/generate.hpp"
 
 namespace precon {
@@ -129,6 +132,28 @@ TEST(StepTextTable, FindsEachTextInsertedAndNoOther) {
     } else {
       EXPECT_EQ(found, nullptr) << texts[i];
     }
+  }
+}
+
+// A reader that loaded a text's first 16 bytes (from a padded line) makes
+// the key key_of makes from the text alone: the two find the same slot.
+RC_GTEST_PROP(StepTextTable, AKeyFromWordsIsTheKeyOfTheText, ()) {
+  auto text = *rc::gen::container<std::string>(
+      *rc::gen::inRange<std::size_t>(0, detail::StepTextTable::kInline + 1),
+      rc::gen::arbitrary<char>());
+  std::string padded =
+      text + *rc::gen::container<std::string>(16, rc::gen::arbitrary<char>());
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  std::memcpy(&a, padded.data(), 8);
+  std::memcpy(&b, padded.data() + 8, 8);
+  if constexpr (std::endian::native == std::endian::little) {
+    detail::StepTextTable table;
+    table.insert(text, 7);
+    const std::uint32_t* found =
+        table.find(text, detail::StepTextTable::key_of_words(a, b, text.size()));
+    RC_ASSERT(found != nullptr);
+    RC_ASSERT(*found == 7u);
   }
 }
 

@@ -112,7 +112,7 @@ TEST(Tea, MilkIsOptionalSugarOneOrTwoAndEveryDemonstrationIsAccepted) {
   EXPECT_EQ(sugar.highest, std::vector<Amount>{Amount(2)});
   for (const auto& demo : model->build_task().demonstrations) {
     CheckReport r = check_generalize(*model, c, demo.steps);
-    EXPECT_TRUE(r.consistent && r.complete) << r.missing.size();
+    EXPECT_TRUE(r.consistent && r.complete) << r.generalize().missing.size();
     EXPECT_TRUE(check_imitate(model, demo.steps).complete);
   }
   CheckReport twice =
@@ -133,7 +133,7 @@ TEST(Tea, WithoutARequiredStepIsMissingItButWithoutAnOptionalOneIsNot) {
   Constraints c = Constraints::learn(*model);
   CheckReport r = check_generalize(*model, c, parse_steps("W(1) T(1) M(1) St(1)"));
   EXPECT_FALSE(r.complete);
-  EXPECT_EQ(r.missing, std::vector<std::string>{"Su"});
+  EXPECT_EQ(r.generalize().missing, std::vector<std::string>{"Su"});
 }
 
 TEST(Done, InImitateCheckASequenceThatIsAWholeDemonstrationIsComplete) {
@@ -157,7 +157,7 @@ TEST(Choice, TwoStepsThatNeverMeetInTheSamePlaceAreOneChoice) {
   EXPECT_FALSE(instance_named(c, "M").planned);
   EXPECT_TRUE(check_generalize(*model, c, parse_steps("a(1) M(1) b(1)")).complete);
   CheckReport none = check_generalize(*model, c, parse_steps("a(1) b(1)"));
-  EXPECT_EQ(none.missing, std::vector<std::string>{"L or M"});
+  EXPECT_EQ(none.generalize().missing, std::vector<std::string>{"L or M"});
   // The robot does one of them.
   SessionState run = execute(model, make_policy(Mode::generalize, model), 0);
   ASSERT_EQ(run.outcome, Outcome::done);
@@ -236,8 +236,8 @@ TEST(Check, AWeakConstraintBrokenIsANoteAndAStrongOneAMistake) {
   CheckReport strong =
       check_generalize(*model, Constraints::learn(*model, test::always_before()), steps);
   EXPECT_FALSE(strong.consistent);
-  ASSERT_FALSE(strong.broken.empty());
-  EXPECT_EQ(strong.broken.front().step, 2u);
+  ASSERT_FALSE(strong.generalize().broken.empty());
+  EXPECT_EQ(strong.generalize().broken.front().step, 2u);
 }
 
 TEST(Helpers, InGeneralizeModeAHelperWhoInterruptsAGeneralizedBehaviorIsWarnedAbout) {

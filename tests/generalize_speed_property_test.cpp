@@ -260,9 +260,8 @@ class ReferenceCursor : public PolicyCursor::State {
   [[nodiscard]] bool complete() const override {
     return reference_progress_of(*model_, *c_, history_).complete();
   }
-  [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
-                                                std::string& broken) const override {
-    broken = broken_by(*model_, *c_, history_, unit);
+  [[nodiscard]] std::optional<Unplanned> unplanned(UnitId unit) const override {
+    std::string broken = broken_by(*model_, *c_, history_, unit);
     auto progress = reference_progress_of(*model_, *c_, history_);
     auto next = c_->instance_of(unit, progress.occurrences.at(unit) + 1);
     // The instances the history did (progress.done also holds the needless).
@@ -293,7 +292,7 @@ class ReferenceCursor : public PolicyCursor::State {
     if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
     if (id) targets = c_->instance(*id).totals;
-    return Option{unit, 0, targets};
+    return Unplanned{Option{unit, 0, targets}, std::move(broken)};
   }
 
  private:

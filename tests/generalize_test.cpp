@@ -141,8 +141,8 @@ TEST(Generalize, AHelperOutOfOrderIsWarnedAboutAndTheTaskStillFinishes) {
       << state.warnings.front();
   Constraints c = Constraints::learn(*model, test::always_before());
   CheckReport r = check_generalize(*model, c, steps_of(state));
-  EXPECT_TRUE(r.missing.empty());
-  for (const auto& b : r.broken) EXPECT_EQ(b.step, 1u) << b.constraint;
+  EXPECT_TRUE(r.generalize().missing.empty());
+  for (const auto& b : r.generalize().broken) EXPECT_EQ(b.step, 1u) << b.constraint;
 }
 
 TEST(Generalize, AHelperTakingAFixedPositionRelaxesItInsteadOfGettingStuck) {

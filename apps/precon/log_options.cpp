@@ -108,26 +108,9 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
   LoggedTask logged = read_event_log(path, input.options, &warnings);
   for (const auto& w : warnings)
     warn(input.command, w.where.to_string() + ": " + w.message);
-  const auto& behaviors = logged.header.catalogue.behaviors();
   std::string out;
-  std::vector<Step> steps;
-  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
-    steps.clear();
-    Location where{logged.header.source, logged.log.line(d), 0};
-    for (std::uint32_t s : logged.log.demonstration(d)) {
-      const Symbol& symbol = logged.log.symbol(s);
-      steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, where});
-    }
-    CheckReport report = checker.check(steps);
-    if (json) {
-      out += d == 0 ? "[\n  " : ",\n  ";
-      append_check_json(out, report, static_cast<std::size_t>(logged.log.line(d)), 1);
-    } else {
-      out += "line " + std::to_string(logged.log.line(d)) + ": ";
-      append_check_text(out, report);
-    }
-  }
-  if (json) out += logged.log.demonstration_count() == 0 ? "[]\n" : "\n]\n";
+  check_log(checker, logged, json ? CheckFormat::json : CheckFormat::text,
+            [&](std::string_view text) { out += text; });
   emit(out);
   return true;
 }

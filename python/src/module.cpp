@@ -1133,7 +1133,7 @@ what ``precon check`` prints.)doc")
           "first_error", [](const Check& c) { return c.report.first_error; },
           "The first step (1-based) that broke something, or None.")
       .def_property_readonly(
-          "mode", [](const Check& c) { return std::string(to_string(c.report.mode)); },
+          "mode", [](const Check& c) { return std::string(to_string(c.report.mode())); },
           "What it was checked against: \"imitate\" or \"generalize\".")
       .def(
           "to_json", [](const Check& c) { return check_json(c.report).dump(2) + "\n"; },

@@ -163,7 +163,7 @@ class Checker::Generalize {
 
   CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
-    report_.mode = Mode::generalize;
+    report_.findings = GeneralizeFindings{};
     report_.steps = steps.size();
     reported_.clear();
     aggregate(steps);
@@ -190,26 +190,28 @@ class Checker::Generalize {
     for (std::size_t w = 0; w < words_; ++w) {
       for (Word bits = required_[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
         auto i = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        report_.missing.push_back(c_.instance(i).id);
+        report_.generalize().missing.push_back(c_.instance(i).id);
       }
     }
     note_missing_members(ends_in_unit);
     note_choices();
     note_counts();
     bool pending =
-        ends_in_unit || std::any_of(report_.amounts.begin(), report_.amounts.end(),
+        ends_in_unit || std::any_of(report_.generalize().amounts.begin(),
+                                    report_.generalize().amounts.end(),
                                     [](const AmountDifference& a) { return a.pending; });
     report_.consistent =
-        report_.broken.empty() && report_.extra.empty() &&
-        std::none_of(report_.amounts.begin(), report_.amounts.end(),
+        report_.generalize().broken.empty() && report_.generalize().extra.empty() &&
+        std::none_of(report_.generalize().amounts.begin(),
+                     report_.generalize().amounts.end(),
                      [](const AmountDifference& a) { return !a.pending; });
-    report_.complete = report_.missing.empty() && !pending;
-    for (const auto& b : report_.broken) note_error(b.step);
-    for (const auto& e : report_.extra) note_error(e.second);
-    for (const auto& a : report_.amounts) {
+    report_.complete = report_.generalize().missing.empty() && !pending;
+    for (const auto& b : report_.generalize().broken) note_error(b.step);
+    for (const auto& e : report_.generalize().extra) note_error(e.second);
+    for (const auto& a : report_.generalize().amounts) {
       if (!a.pending) note_error(a.step);
     }
-    std::sort(report_.broken.begin(), report_.broken.end(),
+    std::sort(report_.generalize().broken.begin(), report_.generalize().broken.end(),
               [](const BrokenConstraint& a, const BrokenConstraint& b) {
                 return a.step < b.step;
               });
@@ -249,7 +251,7 @@ class Checker::Generalize {
                                   std::to_string(r->demonstrations) + " of " +
                                   std::to_string(r->of) + " demonstrations); ignored");
         } else {
-          report_.extra.emplace_back(step.behavior, s + 1);
+          report_.generalize().extra.emplace_back(step.behavior, s + 1);
           report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
                                   " was never demonstrated");
         }
@@ -342,7 +344,7 @@ class Checker::Generalize {
     const std::vector<InstanceId>& of = instances_of_[o.unit];
     auto id = k <= of.size() ? std::optional<InstanceId>(of[k - 1]) : std::nullopt;
     if (!id) {
-      report_.extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
+      report_.generalize().extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
                               " is done at most " + times_word(c_.max_count(o.unit)) +
                               " in the demonstrations; this is the " + ordinal(k));
@@ -412,8 +414,8 @@ class Checker::Generalize {
         note += usual_[id][m];
         continue;
       }
-      report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
-                                                 actual, step, pending});
+      report_.generalize().amounts.push_back(AmountDifference{
+          instance.id, unit.members[m], targets[m], actual, step, pending});
     }
   }
 
@@ -489,8 +491,8 @@ class Checker::Generalize {
           if (member_done_[member_at_[u] + m] >= k) continue;
           const std::string& id = c_.instance(of[k - 1]).id;
           const auto hash = id.find('#');
-          report_.missing.push_back(members[m] +
-                                    (hash == std::string::npos ? "" : id.substr(hash)));
+          report_.generalize().missing.push_back(
+              members[m] + (hash == std::string::npos ? "" : id.substr(hash)));
         }
       }
     }
@@ -502,7 +504,8 @@ class Checker::Generalize {
     for (const Choice& choice : c_.choices()) {
       std::size_t n = 0;
       for (InstanceId o : choice.options) n += done(o) ? 1 : 0;
-      if (n == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
+      if (n == 0 && choice.required)
+        report_.generalize().missing.push_back(c_.describe(choice));
       if (n > 1) {
         report_.notes.push_back("both of " + c_.describe(choice) +
                                 " done; each demonstration does one of them");
@@ -532,7 +535,8 @@ class Checker::Generalize {
                               " < " + confidence_text() + "); not a mistake");
       return;
     }
-    report_.broken.push_back(BrokenConstraint{kind, constraint, step, message, strength});
+    report_.generalize().broken.push_back(
+        BrokenConstraint{kind, constraint, step, message, strength});
   }
 
   void note_error(std::size_t step) {
@@ -586,7 +590,6 @@ class Checker::Imitate {
 
   CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
-    report_.mode = Mode::imitate;
     at_ = PrefixIndex::root();
     history_.clear();
     unit_ = 0;
@@ -601,13 +604,14 @@ class Checker::Imitate {
         continue;
       take(*steps[s].step, where, s);
     }
-    if (report_.consistent) report_.followed = steps.size();
+    if (report_.consistent) report_.imitate().followed = steps.size();
     report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
     // A count and the first few: the tree knows both without listing every
     // demonstration through the node.
-    report_.demonstrations = index_.count(at_);
-    report_.first_demonstrations = index_.first_demonstrations(at_, kFirstDemonstrations);
-    for (std::size_t& d : report_.first_demonstrations) ++d;
+    report_.imitate().demonstrations = index_.count(at_);
+    report_.imitate().first_demonstrations =
+        index_.first_demonstrations(at_, kFirstDemonstrations);
+    for (std::size_t& d : report_.imitate().first_demonstrations) ++d;
     return std::move(report_);
   }
 
@@ -664,9 +668,9 @@ class Checker::Imitate {
 
   void leave(std::size_t s, const std::string& message) {
     report_.consistent = false;
-    report_.followed = s;
+    report_.imitate().followed = s;
     report_.first_error = s + 1;
-    report_.leaves = "step " + std::to_string(s + 1) + ": " + message;
+    report_.imitate().leaves = "step " + std::to_string(s + 1) + ": " + message;
   }
 
   std::shared_ptr<const Model> owner_;

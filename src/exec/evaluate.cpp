@@ -124,21 +124,25 @@ void add_reason(std::vector<Rejection>& reasons, RejectionKind kind, std::string
     reasons.push_back(std::move(r));
 }
 
-std::vector<Rejection> reasons_of(const CheckReport& r) {
+std::vector<Rejection> reasons_of(const CheckReport& report) {
   std::vector<Rejection> out;
-  for (const auto& b : r.broken) {
-    auto kind = kind_of(b.kind);
-    if (!kind) throw InternalError("a constraint kind without a rejection kind");
-    add_reason(out, *kind, b.constraint);
+  if (const auto* found = std::get_if<ImitateFindings>(&report.findings)) {
+    if (!report.consistent)
+      add_reason(out, RejectionKind::diverged, without_step(found->leaves));
+  } else {
+    const GeneralizeFindings& r = report.generalize();
+    for (const auto& b : r.broken) {
+      auto kind = kind_of(b.kind);
+      if (!kind) throw InternalError("a constraint kind without a rejection kind");
+      add_reason(out, *kind, b.constraint);
+    }
+    for (const auto& [what, step] : r.extra) add_reason(out, RejectionKind::extra, what);
+    for (const auto& m : r.missing) add_reason(out, RejectionKind::missing, m);
+    // Pending ones too: a whole demonstration that ends below a target is
+    // short of it.
+    for (const auto& a : r.amounts)
+      add_reason(out, RejectionKind::amount, amount_constraint(a));
   }
-  for (const auto& [what, step] : r.extra) add_reason(out, RejectionKind::extra, what);
-  for (const auto& m : r.missing) add_reason(out, RejectionKind::missing, m);
-  // Pending ones too: a whole demonstration that ends below a target is
-  // short of it.
-  for (const auto& a : r.amounts)
-    add_reason(out, RejectionKind::amount, amount_constraint(a));
-  if (r.mode == Mode::imitate && !r.consistent)
-    add_reason(out, RejectionKind::diverged, without_step(r.leaves));
   if (out.empty())
     add_reason(out, RejectionKind::incomplete, "ends before the task is complete");
   return out;

@@ -551,9 +551,8 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   [[nodiscard]] bool carries_on() const override { return true; }
 
   // A helper's out-of-order step: accepted, with what it broke.
-  [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
-                                                std::string& broken) const override {
-    broken = broken_after(*model_, *c_, progress_, unit);
+  [[nodiscard]] std::optional<Unplanned> unplanned(UnitId unit) const override {
+    std::string broken = broken_after(*model_, *c_, progress_, unit);
     std::size_t k = progress_.occurrences.at(unit) + 1;
     auto id = c_->instance_of(unit, k);
     if (id && progress_.skipped[*id]) {
@@ -568,7 +567,7 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
     if (!id) id = c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
     if (id) targets = c_->instance(*id).totals;
-    return Option{unit, 0, targets};
+    return Unplanned{Option{unit, 0, targets}, std::move(broken)};
   }
 
  private:

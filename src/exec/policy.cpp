@@ -13,8 +13,7 @@
 
 namespace precon {
 
-std::optional<Option> PolicyCursor::State::unplanned(UnitId /*unit*/,
-                                                     std::string& /*broken*/) const {
+std::optional<Unplanned> PolicyCursor::State::unplanned(UnitId /*unit*/) const {
   return std::nullopt;
 }
 

@@ -211,17 +211,16 @@ bool Session::start(const Step& step, Actor actor, const MemberRef& where) {
     if (exact(option)) exact_match = &option;
   }
   if (exact_match != nullptr) match = exact_match;
-  std::optional<Option> unplanned;
-  std::string broken;
-  if (match == nullptr && (where.member == 0 || stray)) {
-    unplanned = cursor_.unplanned(where.unit, broken);
-  }
+  std::optional<Unplanned> unplanned;
+  if (match == nullptr && (where.member == 0 || stray))
+    unplanned = cursor_.unplanned(where.unit);
   if (match == nullptr && !unplanned) {
     diverge(format_step(step.behavior, step.amount) + " fits no demonstration after " +
             model_->describe(state_.history) + ": expected " + expected_now());
     return false;
   }
-  start_unit(match != nullptr ? *match : *unplanned);
+  start_unit(match != nullptr ? *match : unplanned->start);
+  std::string broken = unplanned ? std::move(unplanned->broken) : std::string();
   if (stray) {
     std::string earlier = leave_unfinished(*state_.in_progress, 0, where.member);
     broken = chain(where.unit) + ": started at " + step.behavior + "; " + earlier +

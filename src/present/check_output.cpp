@@ -20,48 +20,6 @@ double rounded_strength(double strength) { return std::round(strength * 10000) /
 
 }  // namespace
 
-nlohmann::json check_json(const CheckReport& r) {
-  nlohmann::json out = {{"mode", std::string(to_string(r.mode))},
-                        {"steps", r.steps},
-                        {"ok", r.consistent && r.complete},
-                        {"consistent", r.consistent},
-                        {"complete", r.complete},
-                        {"notes", r.notes}};
-  out["first_error"] = r.first_error ? nlohmann::json(*r.first_error) : nlohmann::json();
-  if (r.mode == Mode::imitate) {
-    out["followed"] = r.followed;
-    out["demonstrations"] = {{"count", r.demonstrations},
-                             {"first", r.first_demonstrations}};
-    out["leaves"] = r.leaves.empty() ? nlohmann::json() : nlohmann::json(r.leaves);
-    return out;
-  }
-  nlohmann::json broken = nlohmann::json::array();
-  for (const auto& b : r.broken) {
-    broken.push_back({{"kind", std::string(to_string(b.kind))},
-                      {"constraint", b.constraint},
-                      {"step", b.step},
-                      {"message", b.message},
-                      {"strength", rounded_strength(b.strength)}});
-  }
-  nlohmann::json extra = nlohmann::json::array();
-  for (const auto& [what, step] : r.extra)
-    extra.push_back({{"instance", what}, {"step", step}});
-  nlohmann::json amounts = nlohmann::json::array();
-  for (const auto& a : r.amounts) {
-    amounts.push_back({{"instance", a.instance},
-                       {"behavior", a.behavior},
-                       {"target", amount_json(a.target)},
-                       {"actual", amount_json(a.actual)},
-                       {"step", a.step},
-                       {"pending", a.pending}});
-  }
-  out["broken"] = broken;
-  out["missing"] = r.missing;
-  out["extra"] = extra;
-  out["amounts"] = amounts;
-  return out;
-}
-
 namespace {
 
 template <typename Integer>
@@ -246,7 +204,7 @@ void write_check_json(std::string& out, const CheckReport& r,
   w.set_depth(depth);
   // The keys in nlohmann's order (std::map: byte order).
   w.open('{');
-  if (r.mode == Mode::imitate) {
+  if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -254,10 +212,10 @@ void write_check_json(std::string& out, const CheckReport& r,
     w.key("demonstrations");
     w.open('{');
     w.key("count");
-    w.integer(r.demonstrations);
+    w.integer(found->demonstrations);
     w.key("first");
     w.open('[');
-    for (std::size_t d : r.first_demonstrations) {
+    for (std::size_t d : found->first_demonstrations) {
       w.element();
       w.integer(d);
     }
@@ -266,17 +224,18 @@ void write_check_json(std::string& out, const CheckReport& r,
     w.key("first_error");
     w.optional(r.first_error);
     w.key("followed");
-    w.integer(r.followed);
+    w.integer(found->followed);
     w.key("leaves");
-    if (r.leaves.empty()) {
+    if (found->leaves.empty()) {
       w.null();
     } else {
-      w.string(r.leaves);
+      w.string(found->leaves);
     }
   } else {
+    const GeneralizeFindings& g = r.generalize();
     w.key("amounts");
     w.open('[');
-    for (const auto& a : r.amounts) {
+    for (const auto& a : g.amounts) {
       w.element();
       w.open('{');
       w.key("actual");
@@ -296,7 +255,7 @@ void write_check_json(std::string& out, const CheckReport& r,
     w.close(']');
     w.key("broken");
     w.open('[');
-    for (const auto& b : r.broken) {
+    for (const auto& b : g.broken) {
       w.element();
       w.open('{');
       w.key("constraint");
@@ -318,7 +277,7 @@ void write_check_json(std::string& out, const CheckReport& r,
     w.boolean(r.consistent);
     w.key("extra");
     w.open('[');
-    for (const auto& [what, step] : r.extra) {
+    for (const auto& [what, step] : g.extra) {
       w.element();
       w.open('{');
       w.key("instance");
@@ -335,12 +294,12 @@ void write_check_json(std::string& out, const CheckReport& r,
     w.key("line");
     w.integer(*line);
   }
-  if (r.mode != Mode::imitate) {
+  if (r.mode() != Mode::imitate) {
     w.key("missing");
-    w.strings(r.missing);
+    w.strings(r.generalize().missing);
   }
   w.key("mode");
-  w.string(to_string(r.mode));
+  w.string(to_string(r.mode()));
   w.key("notes");
   w.strings(r.notes);
   w.key("ok");
@@ -352,6 +311,14 @@ void write_check_json(std::string& out, const CheckReport& r,
 }
 
 }  // namespace
+
+// The value of the one writer's text: serve's replies and Python's dicts
+// embed it, and it dumps back to the same bytes.
+nlohmann::json check_json(const CheckReport& report) {
+  std::string text;
+  append_check_json(text, report);
+  return nlohmann::json::parse(text);
+}
 
 void append_check_json(std::string& out, const CheckReport& r,
                        std::optional<std::size_t> line, std::size_t depth) {
@@ -370,13 +337,18 @@ std::string check_text(const CheckReport& r) {
   return out;
 }
 
+namespace {
+void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
+                                bool consistent);
+}  // namespace
+
 void append_check_text(std::string& out, const CheckReport& r) {
   // Appended to one string, piece by piece (check --file writes one of
   // these per line).
   std::string_view verdict = !r.consistent ? "inconsistent"
                              : r.complete  ? "consistent and complete"
                                            : "consistent so far (a prefix: not complete)";
-  out += to_string(r.mode);
+  out += to_string(r.mode());
   out += " check of ";
   append_integer(out, r.steps);
   out += " steps: ";
@@ -387,34 +359,47 @@ void append_check_text(std::string& out, const CheckReport& r) {
     append_integer(out, *r.first_error);
     out += '\n';
   }
-  if (r.mode == Mode::imitate) {
+  if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
     // "follows demonstrations 1, 2, 4 for 5 steps"; past the first few,
     // "follows demonstrations 1, 3, 6, 7, 9 and 41867 more for 5 steps".
     out += "follows ";
-    out += plural(r.demonstrations, "demonstration");
+    out += plural(found->demonstrations, "demonstration");
     out += ' ';
-    if (r.demonstrations == 0) {
+    if (found->demonstrations == 0) {
       out += "none";
     } else {
-      for (std::size_t i = 0; i < r.first_demonstrations.size(); ++i) {
+      for (std::size_t i = 0; i < found->first_demonstrations.size(); ++i) {
         if (i != 0) out += ", ";
-        append_integer(out, r.first_demonstrations[i]);
+        append_integer(out, found->first_demonstrations[i]);
       }
-      if (r.demonstrations > r.first_demonstrations.size()) {
+      if (found->demonstrations > found->first_demonstrations.size()) {
         out += " and ";
-        append_integer(out, r.demonstrations - r.first_demonstrations.size());
+        append_integer(out, found->demonstrations - found->first_demonstrations.size());
         out += " more";
       }
     }
     out += " for ";
-    append_integer(out, r.followed);
+    append_integer(out, found->followed);
     out += " steps\n";
-    if (!r.leaves.empty()) {
+    if (!found->leaves.empty()) {
       out += "leaves them at ";
-      out += r.leaves;
+      out += found->leaves;
       out += '\n';
     }
+  } else {
+    append_generalize_findings(out, r.generalize(), r.consistent);
   }
+  for (const auto& n : r.notes) {
+    out += "note: ";
+    out += n;
+    out += '\n';
+  }
+}
+
+namespace {
+
+void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
+                                bool consistent) {
   for (const auto& b : r.broken) {
     out += "broken: ";
     out += b.constraint;
@@ -450,18 +435,15 @@ void append_check_text(std::string& out, const CheckReport& r) {
     out += '\n';
   }
   if (!r.missing.empty()) {
-    out += r.consistent ? "still to do:" : "missing:";
+    out += consistent ? "still to do:" : "missing:";
     for (const auto& m : r.missing) {
       out += ' ';
       out += m;
     }
     out += '\n';
   }
-  for (const auto& n : r.notes) {
-    out += "note: ";
-    out += n;
-    out += '\n';
-  }
 }
+
+}  // namespace
 
 }  // namespace precon

@@ -6,8 +6,9 @@
 
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
-#include "util/huge_pages.hpp"
+#include "task/step_text_table.hpp"
 #include "util/ascii.hpp"
+#include "util/huge_pages.hpp"
 #include "util/text_checks.hpp"
 
 namespace precon {
@@ -55,70 +56,6 @@ void EventLog::end_demonstration(int line) {
 
 namespace detail {
 
-namespace {
-
-std::uint64_t load8(const char* p) {
-  std::uint64_t word = 0;
-  std::memcpy(&word, p, 8);
-  return word;
-}
-
-std::uint64_t load4(const char* p) {
-  std::uint32_t word = 0;
-  std::memcpy(&word, p, 4);
-  return word;
-}
-
-}  // namespace
-
-StepTextTable::Key StepTextTable::key_of(std::string_view text) {
-  // Fixed-size loads that stay inside the text and overlap where they must:
-  // for a given length, they determine every byte.
-  const char* p = text.data();
-  const std::size_t n = text.size();
-  Key key;
-  key.length = static_cast<std::uint32_t>(n);
-  if (n >= 8 && n <= kInline) {
-    key.a = load8(p);
-    key.b = load8(p + n - 8);
-  } else if (n >= 4 && n < 8) {
-    key.a = load4(p) | (load4(p + n - 4) << 32);
-  } else if (n > 0 && n < 4) {
-    auto byte = [&](std::size_t i) {
-      return static_cast<std::uint64_t>(static_cast<unsigned char>(p[i]));
-    };
-    key.a = byte(0) | (byte(n / 2) << 8) | (byte(n - 1) << 16);
-  } else if (n > kInline) {
-    std::uint64_t h = mix64(n);
-    for (std::size_t i = 0; i + 8 <= n; i += 8) h = mix64(h ^ load8(p + i));
-    key.a = mix64(h ^ load8(p + n - 8));
-  }
-  return key;
-}
-
-std::size_t StepTextTable::first_probe(const Key& key) const {
-  return mix64(key.a ^ mix64(key.b ^ key.length)) & (slots_.size() - 1);
-}
-
-std::size_t StepTextTable::slot_of(std::string_view text, const Key& key) const {
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t i = first_probe(key);; i = (i + 1) & mask) {
-    const Slot& slot = slots_[i];
-    if (slot.symbol == kEmpty) return i;
-    if (slot.key.a != key.a || slot.key.b != key.b || slot.key.length != key.length)
-      continue;
-    if (text.size() <= kInline ||
-        std::memcmp(texts_.data() + slot.offset, text.data(), text.size()) == 0) {
-      return i;
-    }
-  }
-}
-
-const std::uint32_t* StepTextTable::find(std::string_view text) const {
-  const Slot& slot = slots_[slot_of(text, key_of(text))];
-  return slot.symbol == kEmpty ? nullptr : &slot.symbol;
-}
-
 void StepTextTable::insert(std::string_view text, std::uint32_t symbol) {
   // Only the texts of distinct steps come here; past 4 GB of long ones, the
   // rest are read without the table.
@@ -165,6 +102,10 @@ std::size_t plain_step_end(std::string_view line, std::size_t begin) {
 
 }  // namespace detail
 
+LogReader::LogReader(LoggedTask& out)
+    : out_(out), by_text_(std::make_unique<detail::StepTextTable>()) {}
+LogReader::~LogReader() = default;
+
 bool LogReader::read(std::string_view text, const Location& start) {
   std::size_t pos = 0;
   std::size_t before = out_.log.step_count();
@@ -184,7 +125,7 @@ std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
   std::size_t end = detail::plain_step_end(text, begin);
   std::string_view plain = text.substr(begin, end - begin);
   if (end != 0) {
-    if (const std::uint32_t* known = by_text_.find(plain)) {
+    if (const std::uint32_t* known = by_text_->find(plain)) {
       pos = end;
       return *known;
     }
@@ -199,7 +140,7 @@ std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
   }
   auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
   std::uint32_t symbol = out_.log.intern(behavior, step.amount);
-  if (end != 0) by_text_.insert(plain, symbol);
+  if (end != 0) by_text_->insert(plain, symbol);
   return symbol;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "precon/exec/mode.hpp"
@@ -50,21 +51,16 @@ struct AmountDifference {
   bool pending = false;  // the last step, below target: may still be going on
 };
 
-struct CheckReport {
-  Mode mode = Mode::imitate;               // what it was checked against
-  std::size_t steps = 0;                   // primitive steps checked
-  bool consistent = true;                  // nothing broken (a prefix may be fine)
-  bool complete = false;                   // a whole execution, nothing missing
-  std::optional<std::size_t> first_error;  // the first step that broke something
-
-  // generalize
+// What a check against the constraint model found (generalize mode).
+struct GeneralizeFindings {
   std::vector<BrokenConstraint> broken;
   std::vector<std::string> missing;                        // instances not done
   std::vector<std::pair<std::string, std::size_t>> extra;  // instance or behavior, step
   std::vector<AmountDifference> amounts;
-  std::vector<std::string> notes;  // removed behaviors ignored, and the like
+};
 
-  // imitate
+// What a check against the demonstrated histories found (imitate mode).
+struct ImitateFindings {
   std::size_t followed = 0;  // steps that follow a demonstration
   // How many demonstrations it follows that far, and the first few of them
   // (at most kFirstDemonstrations, 1-based, ascending). Not the whole list:
@@ -72,6 +68,35 @@ struct CheckReport {
   std::size_t demonstrations = 0;
   std::vector<std::size_t> first_demonstrations;
   std::string leaves;  // where and how it leaves them
+};
+
+// The verdict on one sequence: what every check says, and the findings of
+// the mode it was checked in (a type per mode: an imitate report has no
+// broken constraints to forget to look at).
+struct CheckReport {
+  std::size_t steps = 0;                   // primitive steps checked
+  bool consistent = true;                  // nothing broken (a prefix may be fine)
+  bool complete = false;                   // a whole execution, nothing missing
+  std::optional<std::size_t> first_error;  // the first step that broke something
+  std::vector<std::string> notes;          // removed behaviors ignored, and the like
+  std::variant<ImitateFindings, GeneralizeFindings> findings;
+
+  // What it was checked against.
+  [[nodiscard]] Mode mode() const {
+    return std::holds_alternative<GeneralizeFindings>(findings) ? Mode::generalize
+                                                                : Mode::imitate;
+  }
+  // The findings of its mode (std::bad_variant_access for the other).
+  [[nodiscard]] const GeneralizeFindings& generalize() const {
+    return std::get<GeneralizeFindings>(findings);
+  }
+  [[nodiscard]] GeneralizeFindings& generalize() {
+    return std::get<GeneralizeFindings>(findings);
+  }
+  [[nodiscard]] const ImitateFindings& imitate() const {
+    return std::get<ImitateFindings>(findings);
+  }
+  [[nodiscard]] ImitateFindings& imitate() { return std::get<ImitateFindings>(findings); }
 };
 
 // How many of the demonstrations an imitate check follows it names.

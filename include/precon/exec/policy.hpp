@@ -31,6 +31,12 @@ struct Option {
   std::vector<Amount> targets;
 };
 
+// A helper's step the plan did not offer, taken on (PolicyCursor::unplanned).
+struct Unplanned {
+  Option start;        // the option to start it with
+  std::string broken;  // the rule it broke (the session warns); empty: none
+};
+
 // The position of one execution, for the policy that made it.
 class PolicyCursor {
  public:
@@ -42,8 +48,7 @@ class PolicyCursor {
     virtual void advance(UnitId unit) = 0;
     [[nodiscard]] virtual std::vector<Option> options() const = 0;
     [[nodiscard]] virtual bool complete() const = 0;
-    [[nodiscard]] virtual std::optional<Option> unplanned(UnitId unit,
-                                                          std::string& broken) const;
+    [[nodiscard]] virtual std::optional<Unplanned> unplanned(UnitId unit) const;
     [[nodiscard]] virtual bool carries_on() const { return false; }
   };
 
@@ -62,13 +67,12 @@ class PolicyCursor {
   // Whether the history so far is a complete execution of the task.
   [[nodiscard]] bool complete() const { return state_->complete(); }
   // A unit that a helper started although it is not among options(). A
-  // policy that can carry on returns the option to start it with and sets
-  // `broken` to the rule the step broke (the session warns), or leaves it
-  // empty when the step breaks nothing (an optional step the plan left out);
-  // nullopt makes the session diverge. Imitate never carries on: no demonstration did
-  // this.
-  [[nodiscard]] std::optional<Option> unplanned(UnitId unit, std::string& broken) const {
-    return state_->unplanned(unit, broken);
+  // policy that can carry on returns the option to start it with and the
+  // rule the step broke (the session warns), none when the step breaks
+  // nothing (an optional step the plan left out); nullopt makes the session
+  // diverge. Imitate never carries on: no demonstration did this.
+  [[nodiscard]] std::optional<Unplanned> unplanned(UnitId unit) const {
+    return state_->unplanned(unit);
   }
   // Whether a helper may interrupt a generalized behavior in progress: the
   // session then warns, counts the behavior as done short and carries on.

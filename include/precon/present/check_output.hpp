@@ -3,28 +3,53 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "precon/exec/check.hpp"
+#include "precon/task/event_log.hpp"
 
 namespace precon {
 
 // docs/constraints.md: {"mode", "ok", "consistent", "complete", "first_error",
-// "broken", "missing", "extra", "amounts", ...}.
+// "broken", "missing", "extra", "amounts", ...}: the value of what
+// append_check_json writes (the one writer of a report's JSON).
 [[nodiscard]] nlohmann::json check_json(const CheckReport& report);
 [[nodiscard]] std::string check_text(const CheckReport& report);
 
-// Appends what check_json(report).dump(2) writes, byte for byte (with a
-// "line" key when `line` is given, as j["line"] = *line would add), as an
-// element `depth` levels deep in arrays that are dumped with indent 2 (its
-// lines after the first indented by 2 * depth more spaces), without building
-// the JSON value: check --file writes one per sequence.
+// Appends the report's JSON as nlohmann's dump(2) lays it out (keys in byte
+// order; with a "line" key when `line` is given), as an element `depth`
+// levels deep in arrays that are dumped with indent 2 (its lines after the
+// first indented by 2 * depth more spaces), without building a JSON value:
+// check --file writes one per sequence.
 void append_check_json(std::string& out, const CheckReport& report,
                        std::optional<std::size_t> line = std::nullopt,
                        std::size_t depth = 0);
 // Appends check_text(report).
 void append_check_text(std::string& out, const CheckReport& report);
+
+enum class CheckFormat { text, json };
+
+// `precon check --file`: every sequence of the file at `path` ("-": standard
+// input), one per line (blank lines and '#' comments skipped), checked by
+// `checker` in turn. Every line is read first, so that bad input is an
+// InputError (file, line, column) before anything is written; then each
+// report goes to `write` as it is made, in pieces of about 64 KiB: text
+// ("line N: " and check_text) or JSON (the dump(2) of the array of reports,
+// each with its "line"; "[]" when there are none). Memory stays that of the
+// longest line whatever the number of lines; more than `input_limit` bytes
+// is an InputError. A non-regular input (a pipe) is spooled to an unnamed
+// temporary file to be read twice.
+void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
+                     std::uint64_t input_limit,
+                     const std::function<void(std::string_view)>& write);
+// The same for the demonstrations of an event log read whole (XES, CSV,
+// intervals), each report with its demonstration's line.
+void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
+               const std::function<void(std::string_view)>& write);
 
 }  // namespace precon

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -83,39 +84,7 @@ struct LoggedTask {
 
 namespace detail {
 
-// Step texts already read, and their symbols: an open-addressing table over
-// the short texts of a log's distinct steps, looked up once per step (a
-// std::unordered_map's string hashing, bucket division and comparison cost
-// more than the rest of reading a step).
-class StepTextTable {
- public:
-  [[nodiscard]] const std::uint32_t* find(std::string_view text) const;
-  void insert(std::string_view text, std::uint32_t symbol);
-
- private:
-  // A text of up to 16 bytes is its length and two words that hold all of
-  // its bytes; a longer one is a hash and a place in texts_.
-  struct Key {
-    std::uint64_t a = 0;
-    std::uint64_t b = 0;
-    std::uint32_t length = 0;
-  };
-  struct Slot {
-    Key key;
-    std::uint32_t offset = 0;  // a long text's place in texts_
-    std::uint32_t symbol = kEmpty;
-  };
-  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
-  static constexpr std::size_t kInline = 16;
-  [[nodiscard]] static Key key_of(std::string_view text);
-  [[nodiscard]] std::size_t first_probe(const Key& key) const;
-  // The slot holding `text`, or the empty one where it would go.
-  [[nodiscard]] std::size_t slot_of(std::string_view text, const Key& key) const;
-
-  std::vector<Slot> slots_ = std::vector<Slot>(64);
-  std::size_t used_ = 0;
-  std::string texts_;
-};
+class StepTextTable;  // src/task/step_text_table.hpp
 
 // The end of the step starting at `begin` when it is written the common way,
 // "F", "F(2)" or "F(1/2)": then equal texts are equal steps and the text can
@@ -130,7 +99,10 @@ class StepTextTable {
 // header says it was given, else added to it (as validate() does).
 class LogReader {
  public:
-  explicit LogReader(LoggedTask& out) : out_(out) {}
+  explicit LogReader(LoggedTask& out);
+  LogReader(const LogReader&) = delete;
+  LogReader& operator=(const LogReader&) = delete;
+  ~LogReader();
   // Reads one demonstration's text, which starts at `start` in its file
   // (errors point into it); false when it has no steps.
   bool read(std::string_view text, const Location& start);
@@ -139,7 +111,7 @@ class LogReader {
   std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
 
   LoggedTask& out_;
-  detail::StepTextTable by_text_;
+  std::unique_ptr<detail::StepTextTable> by_text_;
 };
 
 // Parses a plain-text task (one demonstration a line, as parse_task_text)

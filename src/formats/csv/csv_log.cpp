@@ -15,6 +15,7 @@
 #include "formats/event_log/activity_names.hpp"
 #include "formats/event_log/log_builder.hpp"
 #include "precon/util/error.hpp"
+#include "task/step_text_table.hpp"
 #include "util/files.hpp"
 #include "util/huge_pages.hpp"
 #include "util/strings.hpp"

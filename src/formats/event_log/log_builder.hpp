@@ -11,6 +11,7 @@
 #include "precon/task/amount.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
+#include "task/step_text_table.hpp"
 
 namespace precon::detail {
 

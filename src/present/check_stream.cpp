@@ -1,0 +1,111 @@
+// check --file: the sequences of a file, checked one line at a time from the
+// input to the output (include/precon/present/check_output.hpp).
+#include <array>
+#include <charconv>
+#include <span>
+#include <vector>
+
+#include "exec/step_reader.hpp"
+#include "precon/present/check_output.hpp"
+#include "precon/task/event_log.hpp"
+#include "util/line_reader.hpp"
+
+namespace precon {
+namespace {
+
+constexpr std::size_t kWriteChunk = std::size_t{1} << 16;
+
+// A sequence line: not blank, not a comment ('#').
+bool is_sequence(std::string_view line) {
+  auto first = line.find_first_not_of(" \t\r");
+  return first != std::string_view::npos && line[first] != '#';
+}
+
+void append_line_number(std::string& out, std::size_t number) {
+  std::array<char, 24> text{};
+  out.append(text.data(),
+             std::to_chars(text.data(), text.data() + text.size(), number).ptr);
+}
+
+// The reports of many sequences as one output, a report at a time: text
+// ("line N: " and check_text) or the JSON array, in pieces of about
+// kWriteChunk bytes.
+class ReportStream {
+ public:
+  ReportStream(CheckFormat format, const std::function<void(std::string_view)>& write)
+      : json_(format == CheckFormat::json), write_(write) {
+    out_.reserve(kWriteChunk + 4096);
+  }
+
+  void add(const CheckReport& report, std::size_t line) {
+    // Written straight into the buffer: the JSON as the dump(2) of the
+    // array of the reports, each with its "line", would write it.
+    if (json_) {
+      out_ += first_ ? "[\n  " : ",\n  ";
+      append_check_json(out_, report, line, 1);
+    } else {
+      out_ += "line ";
+      append_line_number(out_, line);
+      out_ += ": ";
+      append_check_text(out_, report);
+    }
+    first_ = false;
+    if (out_.size() >= kWriteChunk) {
+      write_(out_);
+      out_.clear();
+    }
+  }
+
+  void finish() {
+    if (json_) out_ += first_ ? "[]\n" : "\n]\n";
+    write_(out_);
+    out_.clear();
+  }
+
+ private:
+  bool json_;
+  const std::function<void(std::string_view)>& write_;
+  std::string out_;
+  bool first_ = true;
+};
+
+}  // namespace
+
+void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
+                     std::uint64_t input_limit,
+                     const std::function<void(std::string_view)>& write) {
+  detail::LocatingStepReader reader(path == "-" ? "<stdin>" : path, checker);
+  detail::RereadableInput input(path, input_limit, [&](detail::LineReader& lines) {
+    for (std::string_view line; lines.next(line);) {
+      if (is_sequence(line)) reader.validate(line, lines.number(), /*padded=*/true);
+    }
+  });
+  detail::LineReader lines = input.lines();
+  ReportStream out(format, write);
+  std::vector<LocatedStep> steps;
+  for (std::string_view line; lines.next(line);) {
+    if (!is_sequence(line)) continue;
+    reader.read(line, lines.number(), steps, /*padded=*/true);
+    out.add(checker.check(std::span<const LocatedStep>(steps)), lines.number());
+  }
+  out.finish();
+}
+
+void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
+               const std::function<void(std::string_view)>& write) {
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  ReportStream out(format, write);
+  std::vector<Step> steps;
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    steps.clear();
+    const Location where{logged.header.source, logged.log.line(d), 0};
+    for (std::uint32_t s : logged.log.demonstration(d)) {
+      const Symbol& symbol = logged.log.symbol(s);
+      steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, where});
+    }
+    out.add(checker.check(steps), static_cast<std::size_t>(logged.log.line(d)));
+  }
+  out.finish();
+}
+
+}  // namespace precon
