@@ -1,480 +1,422 @@
-// The check as it was before it streamed (issue 16), kept as the oracle of
-// Checker: it builds its tables per call, tests every instance at every
-// step and lists every demonstration an imitate check follows (cut here to
-// the report's count and first few).
+// precon check from its specification (docs/constraints.md): the sequence
+// normalized as a demonstration is, then every learned constraint tested on
+// the whole of it, one at a time, in the most direct way. Slow on purpose:
+// it is quadratic where the Checker is linear.
 #include "tests/check_oracle.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <set>
+#include <sstream>
+#include <tuple>
 
 #include "learn/normalize.hpp"
-#include "learn/prefix_index.hpp"
-#include "precon/learn/constraints.hpp"
-#include "precon/learn/model.hpp"
-#include "precon/task/catalogue.hpp"
+#include "learn/unit_log.hpp"
 #include "util/strings.hpp"
 
 namespace precon::test {
 namespace {
 
-// A step after removal and aggregation, as a normalizer would see it.
-struct Aggregated {
-  std::string behavior;
+// ---- the sequence, normalized ("read as a normalizer reads it") ------------
+
+// One aggregated step: removed and undemonstrated behaviors left out, then
+// consecutive steps of one behavior added into one.
+struct Piece {
+  MemberRef where;
   Amount total;
-  std::size_t step = 0;  // 1-based, the first primitive step
-  MemberRef ref;
+  std::size_t step = 0;  // 1-based: its first primitive step
 };
 
-// One occurrence of a unit in the checked sequence.
+struct Normalized {
+  std::vector<Piece> pieces;
+  std::vector<std::pair<std::string, std::size_t>> never_demonstrated;
+};
+
+Normalized oracle_normalize(const Model& model, const std::vector<Step>& steps) {
+  Normalized out;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    auto where = model.locate(steps[s].behavior);
+    if (!where) {
+      if (model.removal(steps[s].behavior) == nullptr)
+        out.never_demonstrated.emplace_back(steps[s].behavior, s + 1);
+      continue;
+    }
+    if (!out.pieces.empty() && out.pieces.back().where.unit == where->unit &&
+        out.pieces.back().where.member == where->member) {
+      out.pieces.back().total += steps[s].amount;
+    } else {
+      out.pieces.push_back(Piece{*where, steps[s].amount, s + 1});
+    }
+  }
+  return out;
+}
+
+// The pieces grouped into units: a unit starts at its first member and takes
+// the members that follow it in order; a later member without its start
+// stands alone (`started` false).
 struct Occurrence {
   UnitId unit = 0;
-  std::vector<Amount> amounts;       // per member done
-  std::vector<std::size_t> members;  // per member done: its first step
-  std::size_t step = 0;
-  std::size_t position = 0;  // aggregated, 1-based
-  std::size_t length = 0;    // aggregated steps it took
-  bool stray = false;        // a later member without its start
+  std::size_t first = 0;    // index of its first piece
+  std::size_t members = 0;  // pieces (members) it took
+  bool started = false;
+  std::size_t k = 0;                   // started: the how-manieth of its unit
+  std::optional<InstanceId> instance;  // started and k within the count range
+  std::size_t position() const { return first + 1; }
 };
 
-class GeneralizeChecker {
- public:
-  GeneralizeChecker(const Model& model, const Constraints& c)
-      : model_(model), c_(c), habits_(c.instances().size()) {
-    report_.mode = Mode::generalize;
-    for (const auto& h : c.habitual()) {
-      habits_[h.before].push_back(h);
-      habits_[h.after].push_back(h);
+std::vector<Occurrence> group(const Model& model, const Constraints& c,
+                              const std::vector<Piece>& pieces) {
+  std::vector<Occurrence> out;
+  std::vector<std::size_t> started(model.units().size(), 0);
+  for (std::size_t i = 0; i < pieces.size();) {
+    Occurrence o{pieces[i].where.unit, i, 1, pieces[i].where.member == 0};
+    if (o.started) {
+      const std::size_t size = model.unit(o.unit).members.size();
+      while (o.members < size && i + o.members < pieces.size() &&
+             pieces[i + o.members].where.unit == o.unit &&
+             pieces[i + o.members].where.member == o.members)
+        ++o.members;
+      o.k = ++started[o.unit];
+      o.instance = c.instance_of(o.unit, o.k);
     }
+    i += o.members;
+    out.push_back(o);
   }
+  return out;
+}
 
-  CheckReport run(const std::vector<Step>& steps) {
-    report_.steps = steps.size();
-    std::vector<Aggregated> aggregated = aggregate(steps);
-    std::vector<Occurrence> occurrences = group(aggregated);
-    bool ends_in_unit = !occurrences.empty() && !occurrences.back().stray &&
-                        occurrences.back().amounts.size() <
-                            model_.unit(occurrences.back().unit).members.size();
-    if (ends_in_unit) {
-      // Not if the members after were done on their own before its start.
-      const Occurrence& last = occurrences.back();
-      std::size_t k = 0;
-      for (const auto& o : occurrences) k += o.unit == last.unit && !o.stray ? 1 : 0;
-      bool all_done = true;
-      for (std::size_t m = last.amounts.size(); m < model_.unit(last.unit).members.size();
-           ++m) {
-        auto times =
-            std::count_if(aggregated.begin(), aggregated.end(), [&](const Aggregated& a) {
-              return a.ref.unit == last.unit && a.ref.member == m;
-            });
-        all_done = all_done && static_cast<std::size_t>(times) >= k;
-      }
-      ends_in_unit = !all_done;
+// Everything the rules below look at.
+struct Sequence {
+  const Model& model;
+  const Constraints& c;
+  Normalized normalized;
+  std::vector<Occurrence> occurrences;
+
+  const std::vector<Piece>& pieces() const { return normalized.pieces; }
+  std::size_t step_of(const Occurrence& o) const { return pieces()[o.first].step; }
+  // The occurrence that did instance i, if any.
+  const Occurrence* done(InstanceId i) const {
+    for (const auto& o : occurrences) {
+      if (o.instance == i) return &o;
     }
-    if (ends_in_unit) {
-      // Not complete, and the report says why: a generalized behavior is
-      // still going on.
-      const Occurrence& o = occurrences.back();
-      report_.notes.push_back("the sequence ends inside " + chain(o.unit) + ": " +
-                              model_.unit(o.unit).members[o.amounts.size()] +
-                              " still to do");
-    }
-    done_.assign(c_.instances().size(), false);
-    started_.assign(c_.instances().size(), 0);
-    std::vector<std::size_t> seen(model_.units().size(), 0);
-    for (std::size_t o = 0; o < occurrences.size(); ++o) {
-      const Occurrence& occurrence = occurrences[o];
-      if (occurrence.stray) {
-        cover(occurrence.position, occurrence.length, occurrence.step, std::nullopt);
-      } else {
-        place(occurrence, ++seen[occurrence.unit], o + 1 == occurrences.size());
-      }
-    }
-    for (InstanceId i = 0; i < c_.instances().size(); ++i) {
-      if (!done_[i] && c_.instance(i).required)
-        report_.missing.push_back(c_.instance(i).id);
-    }
-    note_missing_members(aggregated, seen, ends_in_unit ? &occurrences.back() : nullptr);
-    note_choices();
-    note_counts(seen);
-    bool pending =
-        ends_in_unit || std::any_of(report_.amounts.begin(), report_.amounts.end(),
-                                    [](const AmountDifference& a) { return a.pending; });
-    report_.consistent =
-        report_.broken.empty() && report_.extra.empty() &&
-        std::none_of(report_.amounts.begin(), report_.amounts.end(),
-                     [](const AmountDifference& a) { return !a.pending; });
-    report_.complete = report_.missing.empty() && !pending;
-    for (const auto& b : report_.broken) note_error(b.step);
-    for (const auto& e : report_.extra) note_error(e.second);
-    for (const auto& a : report_.amounts) {
-      if (!a.pending) note_error(a.step);
-    }
-    std::sort(report_.broken.begin(), report_.broken.end(),
-              [](const BrokenConstraint& a, const BrokenConstraint& b) {
-                return a.step < b.step;
-              });
-    return report_;
+    return nullptr;
   }
-
- private:
-  std::vector<Aggregated> aggregate(const std::vector<Step>& steps) {
-    std::vector<Aggregated> out;
-    for (std::size_t s = 0; s < steps.size(); ++s) {
-      const Step& step = steps[s];
-      auto where = model_.locate(step.behavior);
-      if (!where) {
-        if (const Removal* r = model_.removal(step.behavior)) {
-          report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
-                                  " was removed as irrelevant (in " +
-                                  std::to_string(r->demonstrations) + " of " +
-                                  std::to_string(r->of) + " demonstrations); ignored");
-        } else {
-          report_.extra.emplace_back(step.behavior, s + 1);
-          report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
-                                  " was never demonstrated");
-        }
-        continue;
-      }
-      if (!out.empty() && out.back().behavior == step.behavior) {
-        out.back().total += step.amount;
-      } else {
-        out.push_back(Aggregated{step.behavior, step.amount, s + 1, *where});
-      }
-    }
-    return out;
+  // How many times member m of unit u was done, in its unit or alone.
+  std::size_t times(UnitId u, std::size_t m) const {
+    return static_cast<std::size_t>(std::count_if(
+        pieces().begin(), pieces().end(),
+        [&](const Piece& p) { return p.where.unit == u && p.where.member == m; }));
   }
-
+  std::size_t started(UnitId u) const {
+    return static_cast<std::size_t>(
+        std::count_if(occurrences.begin(), occurrences.end(),
+                      [&](const Occurrence& o) { return o.started && o.unit == u; }));
+  }
   std::string chain(UnitId u) const {
     std::string out;
-    for (const auto& m : model_.unit(u).members) out += (out.empty() ? "" : " → ") + m;
+    for (const auto& m : model.unit(u).members) out += (out.empty() ? "" : " → ") + m;
     return out;
   }
+};
 
-  // A required instance of a generalized behavior started but with a member
-  // never done (in it or on its own later): that member is missing, unless
-  // the sequence ends inside this very occurrence.
-  void note_missing_members(const std::vector<Aggregated>& agg,
-                            const std::vector<std::size_t>& seen,
-                            const Occurrence* ongoing) {
-    for (UnitId u = 0; u < model_.units().size(); ++u) {
-      const std::vector<std::string>& members = model_.unit(u).members;
-      if (members.size() < 2) continue;
-      for (std::size_t k = 1; k <= seen[u]; ++k) {
-        auto id = c_.instance_of(u, k);
-        if (!id || !c_.instance(*id).required) continue;
-        if (ongoing != nullptr && ongoing->unit == u && k == seen[u]) continue;
-        for (std::size_t m = 0; m < members.size(); ++m) {
-          auto times = std::count_if(agg.begin(), agg.end(), [&](const Aggregated& a) {
-            return a.ref.unit == u && a.ref.member == m;
-          });
-          if (static_cast<std::size_t>(times) >= k) continue;
-          const std::string& name = c_.instance(*id).id;
-          std::string suffix =
-              name.find('#') == std::string::npos ? "" : "#" + std::to_string(k);
-          report_.missing.push_back(members[m] + suffix);
-        }
+// ---- each rule, over the whole sequence ------------------------------------
+
+// A constraint broken counts as a finding only when its strength reaches the
+// confidence; below it, it is a note.
+void report_broken(const Sequence& s, CheckFindings& f, ConstraintKind kind,
+                   std::string constraint, std::size_t step, double strength) {
+  if (strength < s.c.confidence().to_double()) return;
+  f.broken.push_back(OracleBroken{kind, std::move(constraint), step, strength});
+}
+
+// x before y, required: broken at y's step when x (required) was not done
+// before y, or at x's step when x (optional) arrives after y.
+void check_precedence(const Sequence& s, CheckFindings& f) {
+  for (const Precedence& p : s.c.precedence()) {
+    const Occurrence* y = s.done(p.after);
+    if (y == nullptr) continue;
+    const Occurrence* x = s.done(p.before);
+    bool late = x == nullptr || x->first > y->first;
+    if (!late) continue;
+    std::optional<std::size_t> step;
+    if (s.c.instance(p.before).required)
+      step = s.step_of(*y);
+    else if (x != nullptr)
+      step = s.step_of(*x);
+    if (!step) continue;
+    report_broken(s, f, ConstraintKind::precedence,
+                  s.c.instance(p.before).id + " before " + s.c.instance(p.after).id,
+                  *step, p.strength);
+  }
+}
+
+// X always p-th: broken at the first step that takes position p before X is
+// done (whatever it is), or at X done at another position.
+void check_fixed_positions(const Sequence& s, CheckFindings& f) {
+  for (const FixedPosition& fixed : s.c.fixed_positions()) {
+    const std::string rule =
+        s.c.instance(fixed.instance).id + " always " + ordinal(fixed.position);
+    for (const Occurrence& o : s.occurrences) {
+      bool self = o.instance == fixed.instance;
+      bool takes =
+          o.position() <= fixed.position && fixed.position < o.position() + o.members;
+      if ((self && o.position() != fixed.position) || (!self && takes)) {
+        report_broken(s, f, ConstraintKind::fixed_position, rule, s.step_of(o),
+                      s.c.fixed_strength());
       }
+      if (self || (!self && takes)) break;
     }
   }
+}
 
-  std::vector<Occurrence> group(const std::vector<Aggregated>& agg) {
-    std::vector<Occurrence> out;
-    for (std::size_t i = 0; i < agg.size();) {
-      const Aggregated& a = agg[i];
-      const Unit& unit = model_.unit(a.ref.unit);
-      if (a.ref.member != 0) {
-        // A later member without its start: outside its strict sequence.
-        broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
-              a.behavior + " is only ever done right after " +
-                  unit.members[a.ref.member - 1],
-              c_.sequence_strength(a.ref.unit));
-        out.push_back(
-            Occurrence{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, true});
-        ++i;
-        continue;
-      }
-      Occurrence o{a.ref.unit, {a.total}, {a.step}, a.step, i + 1, 1, false};
-      std::size_t j = i + 1;
-      while (o.amounts.size() < unit.members.size() && j < agg.size() &&
-             agg[j].ref.unit == a.ref.unit && agg[j].ref.member == o.amounts.size()) {
-        o.amounts.push_back(agg[j].total);
-        o.members.push_back(agg[j].step);
-        ++o.length;
-        ++j;
-      }
-      if (o.amounts.size() < unit.members.size() && j < agg.size()) {
-        broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
-              agg[j].behavior + " where " + unit.members[o.amounts.size()] +
-                  " always follows " + unit.members[o.amounts.size() - 1],
-              c_.sequence_strength(a.ref.unit));
-      }
-      out.push_back(std::move(o));
-      i = j;
-    }
-    return out;
-  }
-
-  // Fixed positions another step took: position..position+length-1.
-  void cover(std::size_t position, std::size_t length, std::size_t step,
-             std::optional<InstanceId> self) {
-    for (const auto& f : c_.fixed_positions()) {
-      if (done_[f.instance] || f.instance == self) continue;
-      if (f.position >= position && f.position < position + length) {
-        const std::string rule =
-            c_.instance(f.instance).id + " always " + ordinal(f.position);
-        broke(ConstraintKind::fixed_position, rule, step,
-              "step " + std::to_string(step) + " takes position " +
-                  std::to_string(f.position) + " before " + c_.instance(f.instance).id +
-                  " was done",
-              c_.fixed_strength());
-      }
+// A generalized behavior's members back to back: broken at the first step
+// that interrupts a started occurrence, or at a later member done alone.
+void check_strict_sequences(const Sequence& s, CheckFindings& f) {
+  for (UnitId u = 0; u < s.model.units().size(); ++u) {
+    const std::size_t size = s.model.unit(u).members.size();
+    if (size < 2) continue;
+    for (const Occurrence& o : s.occurrences) {
+      if (o.unit != u) continue;
+      std::optional<std::size_t> step;
+      if (!o.started)
+        step = s.step_of(o);
+      else if (o.members < size && o.first + o.members < s.pieces().size())
+        step = s.pieces()[o.first + o.members].step;
+      if (!step) continue;
+      report_broken(s, f, ConstraintKind::strict_sequence, s.chain(u), *step,
+                    s.c.sequence_strength(u));
+      break;
     }
   }
+}
 
-  void place(const Occurrence& o, std::size_t k, bool last) {
-    const Unit& unit = model_.unit(o.unit);
-    auto id = c_.instance_of(o.unit, k);
-    if (!id) {
-      report_.extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
-      report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
-                              " is done at most " + times_word(c_.max_count(o.unit)) +
-                              " in the demonstrations; this is the " + ordinal(k));
-      cover(o.position, o.length, o.step, std::nullopt);
-      return;
-    }
-    const std::string& name = c_.instance(*id).id;
-    note_habits(*id, o.step);
-    for (InstanceId x = 0; x < c_.instances().size(); ++x) {
-      if (x == *id) continue;
-      if (!done_[x] && c_.precedes(x, *id) && c_.instance(x).required) {
-        // x is in every demonstration, so it must still come: too late now.
-        broke(
-            ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
-            name + " at step " + std::to_string(o.step) + " before " + c_.instance(x).id,
-            c_.pair(x, *id).strength);
-      }
-      if (done_[x] && c_.precedes(*id, x)) {
-        // An optional instance breaks the order only by arriving late.
-        broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
-              name + " at step " + std::to_string(o.step) + " after " +
-                  c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
-              c_.pair(*id, x).strength);
-      }
-    }
-    if (auto p = c_.fixed_position(*id); p && *p != o.position) {
-      broke(ConstraintKind::fixed_position, name + " always " + ordinal(*p), o.step,
-            name + " is " + ordinal(o.position) + " here", c_.fixed_strength());
-    }
-    cover(o.position, o.length, o.step, id);
-    done_[*id] = true;
-    started_[*id] = o.step;
-    check_amounts(o, c_.instance(*id), last);
+// Beyond the most any demonstration did (U#k), or never demonstrated.
+void check_extra(const Sequence& s, CheckFindings& f) {
+  f.extra = s.normalized.never_demonstrated;
+  for (const Occurrence& o : s.occurrences) {
+    if (o.started && !o.instance)
+      f.extra.emplace_back(s.model.unit(o.unit).id + "#" + std::to_string(o.k),
+                           s.step_of(o));
   }
+}
 
-  // Any total the demonstrations reached is accepted (a note when it is not
-  // the usual one); beyond that range it is a difference, at the member's step.
-  void check_amounts(const Occurrence& o, const Instance& instance, bool last) {
-    const Unit& unit = model_.unit(o.unit);
-    const auto& targets = instance.totals;
-    for (std::size_t m = 0; m < o.amounts.size() && m < targets.size(); ++m) {
-      const Amount& actual = o.amounts[m];
-      if (actual == targets[m]) continue;
-      // Below every total seen, the last step may still be going on.
-      bool pending = last && m + 1 == o.amounts.size() && actual < instance.lowest[m];
+// The sequence ends inside a generalized behavior: its last occurrence
+// started, took fewer members than the unit has, and some member after those
+// has not been done (alone, earlier) as many times as the unit was started.
+bool ends_inside(const Sequence& s) {
+  if (s.occurrences.empty()) return false;
+  const Occurrence& last = s.occurrences.back();
+  const std::size_t size = s.model.unit(last.unit).members.size();
+  if (!last.started || last.members == size) return false;
+  for (std::size_t m = last.members; m < size; ++m) {
+    if (s.times(last.unit, m) < s.started(last.unit)) return true;
+  }
+  return false;
+}
+
+// Required instances and choices not done; and of a required generalized
+// behavior's k-th occurrence, a member done fewer than k times (unless the
+// sequence ends inside that very occurrence: then it is still to do).
+void check_missing(const Sequence& s, CheckFindings& f, bool inside) {
+  for (InstanceId i = 0; i < s.c.instances().size(); ++i) {
+    if (s.c.instance(i).required && s.done(i) == nullptr)
+      f.missing.push_back(s.c.instance(i).id);
+  }
+  for (const Choice& choice : s.c.choices()) {
+    bool made = std::any_of(choice.options.begin(), choice.options.end(),
+                            [&](InstanceId o) { return s.done(o) != nullptr; });
+    if (choice.required && !made) f.missing.push_back(s.c.describe(choice));
+  }
+  for (std::size_t n = 0; n < s.occurrences.size(); ++n) {
+    const Occurrence& o = s.occurrences[n];
+    const auto& members = s.model.unit(o.unit).members;
+    if (!o.instance || members.size() < 2 || !s.c.instance(*o.instance).required)
+      continue;
+    if (inside && n + 1 == s.occurrences.size()) continue;
+    const bool numbered = s.c.instance(*o.instance).id.find('#') != std::string::npos;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      if (s.times(o.unit, m) < o.k)
+        f.missing.push_back(members[m] + (numbered ? "#" + std::to_string(o.k) : ""));
+    }
+  }
+}
+
+// Each member's total against the range the demonstrations reached; the
+// last step below every total seen is pending.
+void check_amounts(const Sequence& s, CheckFindings& f) {
+  for (const Occurrence& o : s.occurrences) {
+    if (!o.instance) continue;
+    const Instance& instance = s.c.instance(*o.instance);
+    for (std::size_t m = 0; m < o.members; ++m) {
+      const Piece& piece = s.pieces()[o.first + m];
+      const Amount& actual = piece.total;
+      if (actual == instance.totals[m]) continue;
+      bool last = o.first + m + 1 == s.pieces().size();
+      bool pending = last && actual < instance.lowest[m];
       bool seen = instance.lowest[m] <= actual && actual <= instance.highest[m];
-      if (seen && !pending) {
-        const BehaviorSpec* spec = model_.catalogue().find(unit.members[m]);
-        const std::string measure = spec != nullptr ? spec->unit : "";
-        report_.notes.push_back("step " + std::to_string(o.members[m]) + ": " +
-                                unit.members[m] + ": " +
-                                format_quantity(actual, measure) + ", usually " +
-                                format_quantity(targets[m], measure));
-        continue;
-      }
-      report_.amounts.push_back(AmountDifference{instance.id, unit.members[m], targets[m],
-                                                 actual, o.members[m], pending});
+      if (seen && !pending) continue;  // a note: "usually ..."
+      f.amounts.push_back(OracleAmount{instance.id, s.model.unit(o.unit).members[m],
+                                       instance.totals[m], actual, piece.step, pending});
     }
   }
+}
 
-  // A habitual order the step does not keep: a note, not a mistake.
-  void note_habits(InstanceId id, std::size_t step) {
-    for (const Precedence& h : habits_[id]) {
-      bool broken =
-          (h.after == id && !done_[h.before] && c_.instance(h.before).required) ||
-          (h.before == id && done_[h.after]);
-      if (!broken) continue;
-      const std::string strength = two_decimals(h.strength);
-      report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
-                              c_.describe(h) + ", a habit (" + std::to_string(h.holds) +
-                              " of " + std::to_string(h.together) + ", strength " +
-                              strength + " < " + confidence_text() + "); not a mistake");
+void note_error(CheckFindings& f, std::size_t step) {
+  if (!f.first_error || step < *f.first_error) f.first_error = step;
+}
+
+CheckFindings generalize(const Model& model, const Constraints& c,
+                         const std::vector<Step>& steps) {
+  Sequence s{model, c, oracle_normalize(model, steps), {}};
+  s.occurrences = group(model, c, s.pieces());
+  CheckFindings f;
+  f.mode = Mode::generalize;
+  f.steps = steps.size();
+  check_precedence(s, f);
+  check_fixed_positions(s, f);
+  check_strict_sequences(s, f);
+  check_extra(s, f);
+  const bool inside = ends_inside(s);
+  check_missing(s, f, inside);
+  check_amounts(s, f);
+  bool pending = inside || std::any_of(f.amounts.begin(), f.amounts.end(),
+                                       [](const OracleAmount& a) { return a.pending; });
+  f.consistent = f.broken.empty() && f.extra.empty() &&
+                 std::all_of(f.amounts.begin(), f.amounts.end(),
+                             [](const OracleAmount& a) { return a.pending; });
+  f.complete = f.missing.empty() && !pending;
+  for (const auto& b : f.broken) note_error(f, b.step);
+  for (const auto& e : f.extra) note_error(f, e.second);
+  for (const auto& a : f.amounts) {
+    if (!a.pending) note_error(f, a.step);
+  }
+  return f;
+}
+
+// ---- imitate: the longest prefix some demonstration starts with ------------
+
+CheckFindings imitate(const Model& model, const std::vector<Step>& steps) {
+  CheckFindings f;
+  f.mode = Mode::imitate;
+  f.steps = steps.size();
+  std::vector<std::vector<UnitId>> demos;
+  for (const UnitSequence& d : model.normalized().demonstrations) {
+    std::vector<UnitId> units;
+    for (const UnitStep& step : d) units.push_back(step.unit);
+    demos.push_back(std::move(units));
+  }
+  auto begin_with = [&](const std::vector<UnitId>& history) {
+    std::vector<std::size_t> out;
+    for (std::size_t d = 0; d < demos.size(); ++d) {
+      if (demos[d].size() >= history.size() &&
+          std::equal(history.begin(), history.end(), demos[d].begin()))
+        out.push_back(d + 1);
     }
-  }
-
-  static std::string two_decimals(double value) {
-    char text[16];
-    std::snprintf(text, sizeof text, "%.2f", value);
-    return text;
-  }
-
-  std::string confidence_text() const {
-    return two_decimals(c_.confidence().to_double());
-  }
-
-  // A required choice with no option done is missing; two options done is
-  // what no demonstration did (a note).
-  void note_choices() {
-    for (const Choice& choice : c_.choices()) {
-      std::size_t done = 0;
-      for (InstanceId o : choice.options) done += done_[o] ? 1 : 0;
-      if (done == 0 && choice.required) report_.missing.push_back(c_.describe(choice));
-      if (done > 1) {
-        report_.notes.push_back("both of " + c_.describe(choice) +
-                                " done; each demonstration does one of them");
-      }
-    }
-  }
-
-  // A count the demonstrations had but not the usual one: a note.
-  void note_counts(const std::vector<std::size_t>& seen) {
-    for (UnitId u = 0; u < seen.size(); ++u) {
-      if (seen[u] == 0 || seen[u] == c_.count(u) || seen[u] > c_.max_count(u)) continue;
-      if (c_.count(u) == 0) continue;
-      report_.notes.push_back(model_.unit(u).id + " done " + times_word(seen[u]) +
-                              ", usually " + times_word(c_.count(u)));
-    }
-  }
-
-  // A constraint broken: a mistake when its strength reaches the confidence,
-  // else a note.
-  void broke(ConstraintKind kind, const std::string& constraint, std::size_t step,
-             const std::string& message, double strength) {
-    if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
-    if (strength < c_.confidence().to_double()) {
-      report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
-                              constraint + ", strength " + two_decimals(strength) +
-                              " < " + confidence_text() + "); not a mistake");
-      return;
-    }
-    report_.broken.push_back(BrokenConstraint{kind, constraint, step, message, strength});
-  }
-
-  void note_error(std::size_t step) {
-    if (!report_.first_error || step < *report_.first_error) report_.first_error = step;
-  }
-
-  const Model& model_;
-  const Constraints& c_;
-  CheckReport report_;
-  std::vector<bool> done_;
-  std::vector<std::size_t> started_;             // per instance: its step
-  std::vector<std::vector<Precedence>> habits_;  // per instance: its habitual pairs
-  std::set<std::string> reported_;
-};
-
-// The thesis's histories, read the way a normalizer reads the sequence:
-// removed behaviors ignored, repeats aggregated, members grouped into units,
-// then the units followed down the demonstrations' prefix tree. Amounts are
-// not compared: the histories are sequences of units (Section 3.4).
-class ImitateChecker {
- public:
-  explicit ImitateChecker(const Model& model)
-      : model_(model), index_(model.prefix_index()), at_(PrefixIndex::root()) {
-    report_.mode = Mode::imitate;
-  }
-
-  CheckReport run(const std::vector<Step>& steps) {
-    report_.steps = steps.size();
-    for (std::size_t s = 0; s < steps.size() && report_.consistent; ++s) {
-      if (steps[s].behavior == last_) continue;  // aggregated with the one before
-      take(steps[s], s);
-    }
-    if (report_.consistent) report_.followed = steps.size();
-    report_.complete = report_.consistent && !member_ && index_.ends(at_) > 0;
-    // The whole list, then cut to the report's count and first few.
-    std::vector<std::size_t> from = index_.demonstrations_from(at_);
-    report_.demonstrations = from.size();
-    for (std::size_t i = 0; i < from.size() && i < kFirstDemonstrations; ++i)
-      report_.first_demonstrations.push_back(from[i] + 1);
-    return report_;
-  }
-
- private:
-  void take(const Step& step, std::size_t s) {
-    auto where = model_.locate(step.behavior);
-    if (!where) {
-      const Removal* r = model_.removal(step.behavior);
-      report_.notes.push_back(
-          "step " + std::to_string(s + 1) + ": " + step.behavior +
-          (r != nullptr
-               ? " was removed as irrelevant (in " + std::to_string(r->demonstrations) +
-                     " of " + std::to_string(r->of) + " demonstrations); ignored"
-               : " was never demonstrated; ignored"));
-      return;
-    }
-    last_ = step.behavior;
-    if (member_) {
-      const Unit& unit = model_.unit(unit_);
-      if (where->unit != unit_ || where->member != *member_) {
-        leave(s, step.behavior + " does not continue " + unit.id +
-                     ", which is in progress: "
-                     "expected " +
-                     unit.members[*member_]);
-        return;
-      }
-      next_member();
-      return;
-    }
-    auto next = where->member == 0 ? index_.step(at_, where->unit) : std::nullopt;
-    if (!next) {
-      leave(s, step.behavior + " fits no demonstration after " +
-                   model_.describe(history_) + ": expected " + expected());
-      return;
-    }
-    at_ = *next;
-    history_.push_back(where->unit);
-    unit_ = where->unit;
-    member_ = 0;
-    next_member();
-  }
-
-  void next_member() {
-    if (++*member_ == model_.unit(unit_).members.size()) member_.reset();
-  }
-
-  std::string expected() const {
-    std::vector<PrefixEdge> edges = index_.next(at_);
-    if (edges.empty()) return "nothing more (the task is complete)";
-    std::string out = edges.size() == 1 ? "" : "one of ";
-    for (std::size_t i = 0; i < edges.size(); ++i)
-      out += (i == 0 ? "" : ", ") + model_.unit(edges[i].unit).members.front();
     return out;
+  };
+  // Removed and undemonstrated behaviors are ignored alike here.
+  const std::vector<Piece> pieces = oracle_normalize(model, steps).pieces;
+  std::vector<UnitId> history;
+  std::size_t in_unit = 0;  // members of the last unit still expected
+  f.followed = steps.size();
+  for (const Piece& p : pieces) {
+    bool fits = false;
+    if (in_unit > 0) {
+      const std::size_t size = model.unit(history.back()).members.size();
+      fits = p.where.unit == history.back() && p.where.member == size - in_unit;
+      if (fits) --in_unit;
+    } else if (p.where.member == 0) {
+      history.push_back(p.where.unit);
+      fits = !begin_with(history).empty();
+      if (!fits)
+        history.pop_back();
+      else
+        in_unit = model.unit(p.where.unit).members.size() - 1;
+    }
+    if (!fits) {
+      f.consistent = false;
+      f.leaves = true;
+      f.followed = p.step - 1;
+      f.first_error = p.step;
+      break;
+    }
   }
-
-  void leave(std::size_t s, const std::string& message) {
-    report_.consistent = false;
-    report_.followed = s;
-    report_.first_error = s + 1;
-    report_.leaves = "step " + std::to_string(s + 1) + ": " + message;
-  }
-
-  const Model& model_;
-  const PrefixIndex& index_;
-  PrefixIndex::Cursor at_;
-  std::vector<UnitId> history_;
-  UnitId unit_ = 0;
-  std::optional<std::size_t> member_;  // the member expected next, in a unit
-  std::string last_;                   // the behavior of the last step matched
-  CheckReport report_;
-};
+  std::vector<std::size_t> following = begin_with(history);
+  f.demonstrations = following.size();
+  following.resize(std::min(following.size(), kFirstDemonstrations));
+  f.first_demonstrations = following;
+  f.complete = f.consistent && in_unit == 0 &&
+               std::any_of(demos.begin(), demos.end(),
+                           [&](const std::vector<UnitId>& d) { return d == history; });
+  return f;
+}
 
 }  // namespace
 
-CheckReport oracle_check(const std::shared_ptr<const Model>& model, const Constraints& c,
-                         const std::vector<Step>& steps, Mode mode) {
-  return mode == Mode::generalize ? GeneralizeChecker(*model, c).run(steps)
-                                  : ImitateChecker(*model).run(steps);
+void CheckFindings::normalize() {
+  std::sort(broken.begin(), broken.end(),
+            [](const OracleBroken& a, const OracleBroken& b) {
+              return std::tie(a.step, a.kind, a.constraint) <
+                     std::tie(b.step, b.kind, b.constraint);
+            });
+  std::sort(missing.begin(), missing.end());
+  std::sort(extra.begin(), extra.end());
+  std::sort(amounts.begin(), amounts.end(),
+            [](const OracleAmount& a, const OracleAmount& b) {
+              return std::tie(a.step, a.instance, a.behavior) <
+                     std::tie(b.step, b.instance, b.behavior);
+            });
+}
+
+CheckFindings oracle_check(const std::shared_ptr<const Model>& model,
+                           const Constraints& c, const std::vector<Step>& steps,
+                           Mode mode) {
+  CheckFindings f =
+      mode == Mode::generalize ? generalize(*model, c, steps) : imitate(*model, steps);
+  f.normalize();
+  return f;
+}
+
+CheckFindings findings_of(const CheckReport& r) {
+  CheckFindings f{.mode = r.mode,
+                  .steps = r.steps,
+                  .consistent = r.consistent,
+                  .complete = r.complete,
+                  .first_error = r.first_error};
+  if (r.mode == Mode::generalize) {
+    for (const auto& b : r.broken)
+      f.broken.push_back(OracleBroken{b.kind, b.constraint, b.step, b.strength});
+    f.missing = r.missing;
+    f.extra = r.extra;
+    for (const auto& a : r.amounts)
+      f.amounts.push_back(
+          OracleAmount{a.instance, a.behavior, a.target, a.actual, a.step, a.pending});
+  } else {
+    f.followed = r.followed;
+    f.demonstrations = r.demonstrations;
+    f.first_demonstrations = r.first_demonstrations;
+    f.leaves = !r.leaves.empty();
+  }
+  f.normalize();
+  return f;
+}
+
+std::string describe(const CheckFindings& f) {
+  std::ostringstream out;
+  out << (f.mode == Mode::generalize ? "generalize" : "imitate") << " steps " << f.steps
+      << " consistent " << f.consistent << " complete " << f.complete << " first_error "
+      << (f.first_error ? std::to_string(*f.first_error) : "-");
+  for (const auto& b : f.broken)
+    out << "\n  broken " << to_string(b.kind) << " '" << b.constraint << "' at " << b.step
+        << " (" << b.strength << ")";
+  for (const auto& m : f.missing) out << "\n  missing " << m;
+  for (const auto& e : f.extra) out << "\n  extra " << e.first << " at " << e.second;
+  for (const auto& a : f.amounts)
+    out << "\n  amount " << a.instance << " " << a.behavior << " " << a.target.to_string()
+        << " -> " << a.actual.to_string() << " at " << a.step
+        << (a.pending ? " pending" : "");
+  if (f.mode == Mode::imitate)
+    out << "\n  followed " << f.followed << " of " << f.demonstrations << " leaves "
+        << f.leaves;
+  return out.str();
 }
 
 }  // namespace precon::test

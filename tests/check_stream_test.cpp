@@ -1,6 +1,6 @@
 // A Checker checks sequence after sequence (precon check --file): each
-// report is the one checking that sequence alone gives, and the one the
-// check before it streamed gave (tests/check_oracle.cpp); an imitate
+// report is the one checking that sequence alone gives, and finds what the
+// specification says it finds (tests/check_oracle.cpp); an imitate
 // check counts the demonstrations it follows and names the first few; the
 // JSON writer of check --file writes what check_json(...).dump(2) writes.
 #include <gtest/gtest.h>
@@ -90,10 +90,19 @@ void assert_same(const CheckReport& a, const CheckReport& b) {
   RC_ASSERT(check_text(a) == check_text(b));
 }
 
-// One Checker for all the sequences, one per sequence, and the check before
-// it streamed: the same reports, in both modes, at the default confidence
-// and with every candidate order required.
-RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsBefore, ()) {
+// The report states what the oracle (written from docs/constraints.md)
+// finds: the same constraints broken at the same steps, missing, extra and
+// amounts, the same verdicts (the wording of messages and notes aside).
+void assert_finds(const CheckReport& report, const test::CheckFindings& expected) {
+  test::CheckFindings found = test::findings_of(report);
+  if (!(found == expected))
+    RC_FAIL("found " + test::describe(found) + "\nexpected " + test::describe(expected));
+}
+
+// One Checker for all the sequences and one per sequence give the same
+// reports, and each finds what the oracle finds, in both modes, at the
+// default confidence and with every candidate order required.
+RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsSpecified, ()) {
   auto model = learn(*demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
   for (const ConstraintOptions& options : {ConstraintOptions{}, test::always_before()}) {
@@ -103,7 +112,7 @@ RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsBefore, ()) {
       for (const auto& steps : sequences) {
         CheckReport streamed = checker.check(steps);
         assert_same(streamed, check(model, *c, steps, mode));
-        assert_same(streamed, test::oracle_check(model, *c, steps, mode));
+        assert_finds(streamed, test::oracle_check(model, *c, steps, mode));
       }
     }
   }
