@@ -1,7 +1,9 @@
 #include "tests/constraints_oracle.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -25,8 +27,6 @@ std::vector<Amount> most_common(const std::vector<std::vector<Amount>>& seen) {
   }
   return {};
 }
-
-using Place = std::pair<std::size_t, std::size_t>;
 
 void learn_instances(const Model& model, ConstraintCountsOracle& c,
                      std::vector<std::vector<InstanceId>>& by_unit) {
@@ -96,55 +96,75 @@ void learn_instances(const Model& model, ConstraintCountsOracle& c,
   }
 }
 
+// The required instances right before and right after instance i in
+// demonstration d (nullopt: the start, the end), read off d directly.
+struct Surroundings {
+  std::optional<InstanceId> before;
+  std::optional<InstanceId> after;
+  friend bool operator==(const Surroundings&, const Surroundings&) = default;
+};
+
+std::optional<Surroundings> surroundings(const ConstraintCountsOracle& c,
+                                         const std::vector<InstanceId>& demo,
+                                         InstanceId i) {
+  auto at = std::find(demo.begin(), demo.end(), i);
+  if (at == demo.end()) return std::nullopt;
+  auto required = [&](InstanceId j) { return c.instances[j].required; };
+  Surroundings s;
+  auto before = std::find_if(std::make_reverse_iterator(at), demo.rend(), required);
+  if (before != demo.rend()) s.before = *before;
+  auto after = std::find_if(std::next(at), demo.end(), required);
+  if (after != demo.end()) s.after = *after;
+  return s;
+}
+
+// docs/constraints.md, "exclusive choices": optional units done once that
+// never occur in the same demonstration and fill the same place (the same
+// required instances right around them in some demonstration of each).
+bool exclusive(const ConstraintCountsOracle& c, InstanceId a, InstanceId b) {
+  std::vector<Surroundings> places_of_a;
+  for (const auto& demo : c.demonstrations) {
+    auto sa = surroundings(c, demo, a);
+    auto sb = surroundings(c, demo, b);
+    if (sa && sb) return false;  // together in one demonstration
+    if (sa) places_of_a.push_back(*sa);
+  }
+  for (const auto& demo : c.demonstrations) {
+    auto sb = surroundings(c, demo, b);
+    if (sb && std::find(places_of_a.begin(), places_of_a.end(), *sb) != places_of_a.end())
+      return true;
+  }
+  return false;
+}
+
+// In the instances' order, each candidate not yet in a choice opens one and
+// takes every later candidate exclusive with all the options it has; a
+// choice needs two options.
 void learn_choices(ConstraintCountsOracle& c,
                    const std::vector<std::vector<InstanceId>>& by_unit) {
-  const auto& demos = c.demonstrations;
-  const std::size_t n = c.instances.size();
-  auto single = [&](InstanceId i) {
-    return !c.instances[i].required && by_unit[c.instances[i].unit].size() == 1 &&
-           c.instances[i].demonstrations > 0;
-  };
-  std::vector<std::set<Place>> places(n);
-  std::vector<std::vector<bool>> together(n, std::vector<bool>(n, false));
-  for (const auto& demo : demos) {
-    std::vector<std::size_t> previous(demo.size(), kAbsent);
-    std::size_t last = kAbsent;
-    for (std::size_t j = 0; j < demo.size(); ++j) {
-      previous[j] = last;
-      if (c.instances[demo[j]].required) last = demo[j];
-    }
-    std::size_t following = kAbsent;
-    for (std::size_t j = demo.size(); j-- > 0;) {
-      if (single(demo[j])) places[demo[j]].insert({previous[j], following});
-      if (c.instances[demo[j]].required) following = demo[j];
-    }
-    for (InstanceId a : demo) {
-      for (InstanceId b : demo) together[a][b] = true;
-    }
+  std::vector<InstanceId> candidates;
+  for (InstanceId i = 0; i < c.instances.size(); ++i) {
+    const Instance& instance = c.instances[i];
+    if (!instance.required && by_unit[instance.unit].size() == 1) candidates.push_back(i);
   }
-  auto compatible = [&](InstanceId a, InstanceId b) {
-    if (together[a][b]) return false;
-    return std::any_of(places[a].begin(), places[a].end(),
-                       [&](const Place& p) { return places[b].count(p) != 0; });
-  };
-  std::vector<bool> grouped(n, false);
-  for (InstanceId i = 0; i < n; ++i) {
-    if (!single(i) || grouped[i]) continue;
+  std::set<InstanceId> taken;
+  for (InstanceId opener : candidates) {
+    if (taken.count(opener) != 0) continue;
     Choice choice;
-    choice.options.push_back(i);
-    for (InstanceId j = i + 1; j < n; ++j) {
-      if (!single(j) || grouped[j]) continue;
-      if (std::all_of(choice.options.begin(), choice.options.end(),
-                      [&](InstanceId o) { return compatible(o, j); }))
-        choice.options.push_back(j);
+    choice.options = {opener};
+    for (InstanceId other : candidates) {
+      bool joins = other > opener && taken.count(other) == 0 &&
+                   std::all_of(choice.options.begin(), choice.options.end(),
+                               [&](InstanceId o) { return exclusive(c, o, other); });
+      if (joins) choice.options.push_back(other);
     }
-    if (choice.options.size() < 2) continue;
+    if (choice.options.size() == 1) continue;
     for (InstanceId o : choice.options) {
-      grouped[o] = true;
+      taken.insert(o);
       c.instances[o].choice = c.choices.size();
       choice.demonstrations += c.instances[o].demonstrations;
     }
-    choice.required = choice.demonstrations == demos.size();
+    choice.required = choice.demonstrations == c.demonstrations.size();
     c.choices.push_back(std::move(choice));
   }
 }

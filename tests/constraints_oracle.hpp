@@ -2,6 +2,8 @@
 // demonstration by demonstration over the normalized view, with a matrix per
 // demonstration. Kept as the test oracle of the one-pass counting in
 // src/learn/constraints.cpp (issue 16): the two must agree on every task.
+// The exclusive choices are found as docs/constraints.md states the rule
+// (each pair's places read off the demonstrations), not as the code does.
 #pragma once
 
 #include <cstddef>
