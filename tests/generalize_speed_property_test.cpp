@@ -1,16 +1,16 @@
 // The fast generalize planner (bitset search, reused completions, a memo of
-// the last history) against the planner it replaced, kept here word for word
-// as the reference: same allowed steps, same relaxations, same options and
-// votes, same sessions, whatever the demonstrations and the history.
+// the last history) against a reference planner written from
+// docs/constraints.md ("--mode generalize"): same allowed steps, same
+// relaxations, same options and votes, same sessions, whatever the
+// demonstrations and the history.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
-#include <map>
 #include <set>
 #include <string>
-#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "exec/generalize_policy.hpp"
@@ -30,201 +30,186 @@
 namespace precon {
 namespace {
 
-// ---- the reference: the planner before the speed-up ------------------------
+// ---- the reference: the planner as docs/constraints.md states it ----------
+//
+// Written from "--mode generalize" (not from src/exec): what the history
+// did, the rules a next unit must keep (brute force over the constraint
+// list), "no dead ends" as a plain search for a completion, the relaxations
+// in the documented order, and each demonstration's vote.
 
+// What a history did: the k-th occurrence of U is instance U#k; what the
+// plan does not need (not planned, or another option of a choice made) is
+// settled too, for nobody waits for it.
+struct ReferenceState {
+  std::vector<bool> did;                 // per instance
+  std::vector<bool> settled;             // did, or not needed
+  std::vector<std::size_t> started_at;   // per instance done: its position
+  std::vector<std::size_t> occurrences;  // per unit
+  std::size_t position = 1;              // 1-based, in aggregated steps
+  std::optional<UnitId> last;
+};
+
+ReferenceState reference_state(const Model& model, const Constraints& c,
+                               const std::vector<UnitId>& history) {
+  const std::size_t n = c.instances().size();
+  ReferenceState s{std::vector<bool>(n, false), std::vector<bool>(n, false),
+                   std::vector<std::size_t>(n, 0),
+                   std::vector<std::size_t>(model.units().size(), 0)};
+  for (UnitId u : history) {
+    if (auto i = c.instance_of(u, ++s.occurrences[u])) {
+      s.did[*i] = true;
+      s.started_at[*i] = s.position;
+    }
+    s.position += model.unit(u).members.size();
+    s.last = u;
+  }
+  for (InstanceId i = 0; i < n; ++i) {
+    const Instance& instance = c.instance(i);
+    bool other_option_done = false;
+    if (instance.choice) {
+      for (InstanceId o : c.choices()[*instance.choice].options)
+        other_option_done = other_option_done || (o != i && s.did[o]);
+    }
+    s.settled[i] = s.did[i] || !instance.planned || other_option_done;
+  }
+  return s;
+}
+
+// The same in the planner's own terms, to compare with progress_of.
 Progress reference_progress_of(const Model& model, const Constraints& c,
                                const std::vector<UnitId>& history) {
+  ReferenceState s = reference_state(model, c, history);
   Progress p;
-  p.done.assign(c.instances().size(), false);
-  p.started_at.assign(c.instances().size(), 0);
-  p.occurrences.assign(model.units().size(), 0);
-  for (UnitId u : history) {
-    std::size_t k = ++p.occurrences.at(u);
-    if (auto id = c.instance_of(u, k)) {
-      p.done[*id] = true;
-      p.started_at[*id] = p.position;
-    }
-    p.position += model.unit(u).members.size();
-  }
-  if (!history.empty()) p.last = history.back();
-  // What the plan does not need counts as done here: the unplanned
-  // instances, and the other options of a choice the history made.
-  std::vector<bool> needless(c.instances().size(), false);
-  for (InstanceId i = 0; i < c.instances().size(); ++i)
-    needless[i] = !c.instance(i).planned;
-  for (const auto& choice : c.choices()) {
-    for (InstanceId o : choice.options) {
-      if (!p.done[o]) continue;
-      for (InstanceId other : choice.options) needless[other] = other != o;
-    }
-  }
-  for (InstanceId i = 0; i < c.instances().size(); ++i) {
-    if (needless[i]) p.done[i] = true;
-  }
-  p.skipped.assign(c.instances().size(), false);
-  p.remaining = static_cast<std::size_t>(std::count(p.done.begin(), p.done.end(), false));
+  p.done = s.settled;
+  p.skipped.assign(s.settled.size(), false);
+  p.started_at = s.started_at;
+  p.occurrences = s.occurrences;
+  p.position = s.position;
+  p.last = s.last;
+  p.remaining =
+      static_cast<std::size_t>(std::count(s.settled.begin(), s.settled.end(), false));
   return p;
 }
 
-class ReferenceSearch {
- public:
-  ReferenceSearch(const Constraints& c, const Progress& progress,
-                  const std::vector<FixedPosition>& fixed, bool no_adjacent)
-      : no_adjacent_(no_adjacent),
-        base_position_(progress.position),
-        base_last_(progress.last) {
-    for (InstanceId i = 0; i < c.instances().size(); ++i) {
-      if (progress.done[i]) continue;
-      local_.push_back(i);
-      size_.push_back(c.size(i));
-      unit_.push_back(c.instance(i).unit);
-    }
-    const std::size_t m = local_.size();
-    fixed_.assign(m, 0);
-    for (const auto& f : fixed) {
-      for (std::size_t a = 0; a < m; ++a) {
-        if (local_[a] == f.instance) fixed_[a] = f.position;
-      }
-    }
-    before_.assign(m, std::vector<bool>(m, false));
-    for (std::size_t a = 0; a < m; ++a) {
-      for (std::size_t b = 0; b < m; ++b) {
-        if (a != b && c.precedes(local_[a], local_[b])) before_[b][a] = true;
-      }
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      for (std::size_t b = 0; b < m; ++b) {
-        if (!before_[b][k]) continue;
-        for (std::size_t a = 0; a < m; ++a) {
-          if (before_[k][a]) before_[b][a] = true;
-        }
-      }
-    }
-  }
+// The rules a plan keeps: the required orders always; the fixed positions
+// kept (after a relaxation, not all); the back-to-back rule or not.
+struct ReferenceRules {
+  std::vector<FixedPosition> fixed;
+  bool apart = true;  // two occurrences of a unit never back to back
+};
 
+class ReferenceCompletion {
+ public:
+  ReferenceCompletion(const Constraints& c, const ReferenceState& state,
+                      ReferenceRules rules)
+      : c_(c), state_(state), rules_(std::move(rules)) {}
+
+  // The next instances from which the rest can still be completed.
   std::vector<InstanceId> allowed() {
-    std::vector<bool> mask(local_.size(), false);
+    std::vector<bool> left(state_.settled.size());
+    for (std::size_t i = 0; i < left.size(); ++i) left[i] = !state_.settled[i];
     std::vector<InstanceId> out;
-    for (std::size_t a = 0; a < local_.size(); ++a) {
-      if (!can_start(mask, base_position_, base_last_, a)) continue;
-      mask[a] = true;
-      if (feasible(mask, base_position_ + size_[a], unit_[a], local_.size() - 1))
-        out.push_back(local_[a]);
-      mask[a] = false;
+    for (InstanceId i = 0; i < left.size(); ++i) {
+      if (!left[i] || !may_start(left, state_.position, state_.last, i)) continue;
+      left[i] = false;
+      if (completes(left, state_.position + c_.size(i), c_.instance(i).unit))
+        out.push_back(i);
+      left[i] = true;
     }
     return out;
   }
 
  private:
-  bool can_start(const std::vector<bool>& mask, std::size_t position,
-                 std::optional<UnitId> last, std::size_t a) const {
-    if (mask[a]) return false;
-    if (no_adjacent_ && last == unit_[a]) return false;
-    for (std::size_t b = 0; b < local_.size(); ++b) {
-      if (before_[a][b] && !mask[b]) return false;
+  // Instance i may start here: no order, fixed position or back-to-back rule
+  // broken (what is settled waits for nothing and is waited for by none).
+  bool may_start(const std::vector<bool>& left, std::size_t position,
+                 std::optional<UnitId> last, InstanceId i) const {
+    if (rules_.apart && last == c_.instance(i).unit) return false;
+    for (InstanceId j = 0; j < left.size(); ++j) {
+      if (j != i && left[j] && c_.precedes(j, i)) return false;
     }
-    if (fixed_[a] != 0 && fixed_[a] != position) return false;
-    for (std::size_t b = 0; b < local_.size(); ++b) {
-      if (b == a || mask[b] || fixed_[b] == 0) continue;
-      if (fixed_[b] >= position && fixed_[b] < position + size_[a]) return false;
+    for (const FixedPosition& f : rules_.fixed) {
+      if (f.instance == i && f.position != position) return false;
+      bool covered = position <= f.position && f.position < position + c_.size(i);
+      if (f.instance != i && left[f.instance] && covered) return false;
     }
     return true;
   }
 
-  bool hopeless(const std::vector<bool>& mask, std::size_t position) const {
-    for (std::size_t j = 0; j < local_.size(); ++j) {
-      if (mask[j] || fixed_[j] == 0) continue;
-      if (fixed_[j] < position) return true;
-      std::size_t gap = fixed_[j] - position;
-      std::size_t needed = 0;
-      std::size_t available = 0;
-      for (std::size_t a = 0; a < local_.size(); ++a) {
-        if (mask[a] || a == j) continue;
-        if (before_[j][a]) needed += size_[a];
-        if (!before_[a][j]) available += size_[a];
-      }
-      if (needed > gap || available < gap) return true;
-    }
-    return false;
-  }
-
-  std::string key(const std::vector<bool>& mask, std::optional<UnitId> last) const {
-    std::string k((mask.size() + 7) / 8 + sizeof(UnitId) + 1, '\0');
-    for (std::size_t a = 0; a < mask.size(); ++a) {
-      if (mask[a]) k[a / 8] = static_cast<char>(k[a / 8] | (1 << (a % 8)));
-    }
-    if (no_adjacent_ && last) {
-      std::size_t at = (mask.size() + 7) / 8;
-      k[at] = 1;
-      for (std::size_t b = 0; b < sizeof(UnitId); ++b)
-        k[at + 1 + b] = static_cast<char>((*last >> (8 * b)) & 0xFF);
-    }
-    return k;
-  }
-
-  bool feasible(std::vector<bool>& mask, std::size_t position, std::optional<UnitId> last,
-                std::size_t left) {
-    if (left == 0) return true;
-    if (hopeless(mask, position)) return false;
-    std::string k = key(mask, last);
-    if (failed_.count(k) != 0) return false;
-    for (std::size_t a = 0; a < local_.size(); ++a) {
-      if (!can_start(mask, position, last, a)) continue;
-      mask[a] = true;
-      bool ok = feasible(mask, position + size_[a], unit_[a], left - 1);
-      mask[a] = false;
+  // Some order of what is left keeps every rule: tried one by one, with the
+  // states known to fail remembered. (No step can pass a kept fixed position
+  // while its instance is left: may_start forbids covering it.)
+  bool completes(std::vector<bool>& left, std::size_t position,
+                 std::optional<UnitId> last) {
+    if (std::none_of(left.begin(), left.end(), [](bool b) { return b; })) return true;
+    // Only the back-to-back rule reads the last unit.
+    auto key = std::make_pair(left, rules_.apart ? last : std::nullopt);
+    if (failed_.count(key) != 0) return false;
+    for (InstanceId i = 0; i < left.size(); ++i) {
+      if (!left[i] || !may_start(left, position, last, i)) continue;
+      left[i] = false;
+      bool ok = completes(left, position + c_.size(i), c_.instance(i).unit);
+      left[i] = true;
       if (ok) return true;
     }
-    failed_.insert(std::move(k));
+    failed_.insert(std::move(key));
     return false;
   }
 
-  bool no_adjacent_;
-  std::size_t base_position_;
-  std::optional<UnitId> base_last_;
-  std::vector<InstanceId> local_;
-  std::vector<std::size_t> size_;
-  std::vector<UnitId> unit_;
-  std::vector<std::size_t> fixed_;
-  std::vector<std::vector<bool>> before_;
-  std::unordered_set<std::string> failed_;
+  const Constraints& c_;
+  const ReferenceState& state_;
+  ReferenceRules rules_;
+  std::set<std::pair<std::vector<bool>, std::optional<UnitId>>> failed_;
 };
 
-std::vector<FixedPosition> reference_live_fixed(const Constraints& c,
-                                                const Progress& progress) {
-  std::vector<FixedPosition> out;
-  for (const auto& f : c.fixed_positions()) {
-    if (!progress.done[f.instance] && f.position >= progress.position) out.push_back(f);
-  }
-  std::sort(out.begin(), out.end(), [](const FixedPosition& a, const FixedPosition& b) {
-    return a.position < b.position;
-  });
-  return out;
-}
-
+// Relaxing as little as it can, in the documented order: every rule; then
+// without the back-to-back rule; then without the latest fixed position, with
+// the back-to-back rule and without it; and so on. Fixed positions of settled
+// instances, or already passed, are given up first.
 PlanStep reference_plan_next(const Model& model, const Constraints& c,
                              const std::vector<UnitId>& history) {
+  ReferenceState state = reference_state(model, c, history);
   PlanStep out;
-  Progress progress = reference_progress_of(model, c, history);
-  if (progress.complete()) return out;
-  std::vector<FixedPosition> fixed = reference_live_fixed(c, progress);
-  for (std::size_t keep = fixed.size() + 1; keep-- > 0;) {
-    std::vector<FixedPosition> kept(fixed.begin(),
-                                    fixed.begin() + static_cast<std::ptrdiff_t>(keep));
-    for (bool no_adjacent : {true, false}) {
-      out.allowed = ReferenceSearch(c, progress, kept, no_adjacent).allowed();
-      if (!out.allowed.empty()) {
-        out.relaxed_fixed = fixed.size() - keep;
-        out.relaxed_adjacency = !no_adjacent;
-        return out;
-      }
+  if (std::all_of(state.settled.begin(), state.settled.end(), [](bool b) { return b; }))
+    return out;
+  std::vector<FixedPosition> live;
+  for (const FixedPosition& f : c.fixed_positions()) {
+    if (!state.settled[f.instance] && f.position >= state.position) live.push_back(f);
+  }
+  std::stable_sort(live.begin(), live.end(),
+                   [](const FixedPosition& a, const FixedPosition& b) {
+                     return a.position < b.position;
+                   });
+  for (std::size_t given_up = 0; given_up <= live.size(); ++given_up) {
+    std::vector<FixedPosition> kept(live.begin(),
+                                    live.end() - static_cast<std::ptrdiff_t>(given_up));
+    for (bool apart : {true, false}) {
+      out.allowed = ReferenceCompletion(c, state, ReferenceRules{kept, apart}).allowed();
+      if (out.allowed.empty()) continue;
+      out.relaxed_fixed = given_up;
+      out.relaxed_adjacency = !apart;
+      return out;
     }
   }
   throw InternalError("the precedence relation has no completion");
 }
 
-// GeneralizePolicy as it was: everything recomputed from the whole history,
-// which the reference cursor keeps.
+// Among the allowed steps, each demonstration votes for its first instance
+// not settled.
+std::size_t reference_votes(const Constraints& c, const ReferenceState& state,
+                            InstanceId i) {
+  std::size_t votes = 0;
+  for (std::size_t d = 0; d < c.demonstrations().size(); ++d) {
+    auto demo = c.demonstrations()[d];
+    auto first = std::find_if(demo.begin(), demo.end(),
+                              [&](std::uint32_t j) { return !state.settled[j]; });
+    votes += first != demo.end() && *first == i ? 1 : 0;
+  }
+  return votes;
+}
+
+// GeneralizePolicy as the documentation states it: everything recomputed
+// from the whole history, which the reference cursor keeps.
 class ReferenceCursor : public PolicyCursor::State {
  public:
   ReferenceCursor(std::shared_ptr<const Model> model,
@@ -235,22 +220,14 @@ class ReferenceCursor : public PolicyCursor::State {
     return std::make_unique<ReferenceCursor>(*this);
   }
   void advance(UnitId unit) override { history_.push_back(unit); }
+  // The options in unit order (the seeded tie-break reads them in order).
   [[nodiscard]] std::vector<Option> options() const override {
-    PlanStep plan = reference_plan_next(*model_, *c_, history_);
-    Progress progress = reference_progress_of(*model_, *c_, history_);
-    std::vector<std::size_t> votes(c_->instances().size(), 0);
-    for (std::size_t d = 0; d < c_->demonstrations().size(); ++d) {
-      for (InstanceId i : c_->demonstrations()[d]) {
-        if (!progress.done[i]) {
-          ++votes[i];
-          break;
-        }
-      }
-    }
+    ReferenceState state = reference_state(*model_, *c_, history_);
     std::vector<Option> out;
-    for (InstanceId i : plan.allowed) {
+    for (InstanceId i : reference_plan_next(*model_, *c_, history_).allowed) {
       const Instance& instance = c_->instance(i);
-      out.push_back(Option{instance.unit, votes[i], instance.totals});
+      out.push_back(
+          Option{instance.unit, reference_votes(*c_, state, i), instance.totals});
     }
     std::sort(out.begin(), out.end(),
               [](const Option& a, const Option& b) { return a.unit < b.unit; });
@@ -258,41 +235,39 @@ class ReferenceCursor : public PolicyCursor::State {
   }
   [[nodiscard]] bool carries_on() const override { return true; }
   [[nodiscard]] bool complete() const override {
-    return reference_progress_of(*model_, *c_, history_).complete();
+    ReferenceState state = reference_state(*model_, *c_, history_);
+    return std::all_of(state.settled.begin(), state.settled.end(),
+                       [](bool b) { return b; });
   }
+  // A helper's step: the warning's wording is the policy's (broken_by,
+  // unreachable_by); what is reference here is when each applies. An
+  // instance the plan left out breaks nothing, unless it is an option of a
+  // choice already made, which the warning names.
   [[nodiscard]] std::optional<Option> unplanned(UnitId unit,
                                                 std::string& broken) const override {
     broken = broken_by(*model_, *c_, history_, unit);
-    auto progress = reference_progress_of(*model_, *c_, history_);
-    auto next = c_->instance_of(unit, progress.occurrences.at(unit) + 1);
-    // The instances the history did (progress.done also holds the needless).
-    std::set<InstanceId> did;
-    std::map<UnitId, std::size_t> times;
-    for (UnitId u : history_) {
-      if (auto id = c_->instance_of(u, ++times[u])) did.insert(*id);
-    }
-    auto choice = next ? c_->instance(*next).choice : std::nullopt;
-    auto made = [&](InstanceId o) { return o != *next && did.count(o) != 0; };
-    bool chosen = choice && std::any_of(c_->choices()[*choice].options.begin(),
-                                        c_->choices()[*choice].options.end(), made);
-    if (next && (!c_->instance(*next).planned || chosen)) {
-      // Not planned: nothing more is broken, unless a choice was made.
-      for (InstanceId o :
-           chosen ? c_->choices()[*choice].options : std::vector<InstanceId>{}) {
-        if (!made(o)) continue;
-        broken += (broken.empty() ? "" : "; ") + c_->describe(c_->choices()[*choice]) +
-                  " (" + c_->instance(o).id +
+    ReferenceState state = reference_state(*model_, *c_, history_);
+    const std::size_t k = state.occurrences[unit] + 1;
+    auto next = c_->instance_of(unit, k);
+    if (next && state.settled[*next]) {
+      std::optional<InstanceId> made;
+      if (auto choice = c_->instance(*next).choice) {
+        for (InstanceId o : c_->choices()[*choice].options) {
+          if (o != *next && state.did[o] && !made) made = o;
+        }
+      }
+      if (made) {
+        broken += (broken.empty() ? "" : "; ") +
+                  c_->describe(c_->choices()[*c_->instance(*next).choice]) + " (" +
+                  c_->instance(*made).id +
                   " was done; each demonstration does one of them)";
-        break;
       }
     } else if (broken.empty()) {
       broken = unreachable_by(*model_, *c_, history_, unit);
     }
-    std::size_t k = progress.occurrences.at(unit) + 1;
-    auto id = c_->instance_of(unit, k);
-    if (!id) id = c_->instance_of(unit, c_->max_count(unit));
+    auto target = next ? next : c_->instance_of(unit, c_->max_count(unit));
     std::vector<Amount> targets;
-    if (id) targets = c_->instance(*id).totals;
+    if (target) targets = c_->instance(*target).totals;
     return Option{unit, 0, targets};
   }
 
