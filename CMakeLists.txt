@@ -137,6 +137,7 @@ precon_library(precon_core
 # files, model files, XES, CSV, interval annotations, Declare,
 # BehaviorTree.CPP, DOT, task graphs, JSON forms).
 precon_library(precon_formats
+  src/formats/binary/binary.cpp
   src/formats/btcpp/btcpp.cpp
   src/formats/csv/csv_log.cpp
   src/formats/declare/declare.cpp

@@ -5,7 +5,7 @@
 set -euo pipefail
 seconds=${1:-600}
 cd "$(dirname "$0")/.."
-targets=(steps task model serve xes csv intervals)
+targets=(steps task model serve xes csv intervals binary)
 cmake --preset fuzz > /dev/null
 # The fuzz targets and what they link, nothing else.
 cmake --build --preset fuzz --target "${targets[@]/#/fuzz_}"

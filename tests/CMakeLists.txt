@@ -109,6 +109,10 @@ precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
+# The compact binary format of pickles and precon.dask's rounds
+# (src/formats/binary/): round trips, pickles of earlier builds, corruption.
+precon_test(precon_binary_format_tests binary_format_test.cpp
+  LINK precon_tools LIBS rapidcheck)
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line.
 precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp

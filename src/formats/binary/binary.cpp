@@ -1,0 +1,387 @@
+#include "formats/binary/binary.hpp"
+
+#include <memory>
+#include <utility>
+
+#include "learn/normalize.hpp"
+#include "precon/task/catalogue.hpp"
+#include "precon/util/error.hpp"
+
+namespace precon::detail {
+
+namespace {
+
+// Well-formed UTF-8, as Python's decoder demands it (no overlong forms, no
+// surrogates, nothing past U+10FFFF): a pickle's texts become str objects.
+bool binary_text_is_utf8(std::string_view text) {
+  auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    unsigned char lead = byte(i);
+    std::size_t length = lead < 0x80                   ? 1
+                         : lead >= 0xC2 && lead < 0xE0 ? 2
+                         : lead >= 0xE0 && lead < 0xF0 ? 3
+                         : lead >= 0xF0 && lead < 0xF5 ? 4
+                                                       : 0;
+    if (length == 0 || length > text.size() - i) return false;
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return false;
+    }
+    if (length > 1) {
+      unsigned char second = byte(i + 1);
+      if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0) ||
+          (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90))
+        return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::size_t BinaryReader::size(std::size_t each) {
+  auto n = pod<std::uint64_t>();
+  if (n > (in_.size() - pos_) / each) corrupt("a count past its end");
+  return static_cast<std::size_t>(n);
+}
+
+std::string BinaryReader::text() {
+  std::size_t n = size(1);
+  std::string out(in_.substr(pos_, n));
+  pos_ += n;
+  if (!binary_text_is_utf8(out)) corrupt("a text that is not UTF-8");
+  return out;
+}
+
+Amount BinaryReader::amount() {
+  auto num = pod<std::int64_t>();
+  auto den = pod<std::int64_t>();
+  if (den <= 0 || num < 0) corrupt("a bad amount");
+  Amount out(num, den);
+  if (out.num() != num || out.den() != den) corrupt("an amount not in lowest terms");
+  return out;
+}
+
+void BinaryReader::finish() const {
+  if (pos_ != in_.size()) corrupt("bytes after its end");
+}
+
+void BinaryReader::corrupt(const std::string& why) {
+  throw InputError("<pickle>: not a precon pickle (" + why + ")");
+}
+
+namespace {
+
+constexpr std::uint32_t kBinaryVersion = 1;
+
+// A log's step symbols, all demonstrations back to back (they are stored so).
+template <typename Log>
+std::span<const std::uint32_t> binary_all_steps(const Log& log) {
+  if (log.demonstration_count() == 0) return {};
+  return {log.demonstration(0).data(), log.step_count()};
+}
+
+template <typename Log>
+void binary_write_lengths(BinaryWriter& w, const Log& log) {
+  std::vector<std::uint64_t> lengths(log.demonstration_count());
+  for (std::size_t d = 0; d < lengths.size(); ++d)
+    lengths[d] = log.demonstration(d).size();
+  w.array<std::uint64_t>(lengths);
+}
+
+// Reads the lengths and steps, checking them against `symbols`; calls
+// push(step) per step and end(d) per demonstration.
+template <typename Push, typename End>
+void binary_read_steps(BinaryReader& r, std::size_t symbols, std::size_t demonstrations,
+                       Push push, End end) {
+  auto lengths = r.array<std::uint64_t>();
+  auto steps = r.array<std::uint32_t>();
+  if (lengths.size() != demonstrations) BinaryReader::corrupt("a demonstration count");
+  std::size_t at = 0;
+  for (std::size_t d = 0; d < lengths.size(); ++d) {
+    if (lengths[d] > steps.size() - at) BinaryReader::corrupt("a demonstration's length");
+    for (std::size_t i = 0; i < lengths[d]; ++i, ++at) {
+      if (steps[at] >= symbols) BinaryReader::corrupt("a step's symbol");
+      push(steps[at]);
+    }
+    end(d);
+  }
+  if (at != steps.size()) BinaryReader::corrupt("steps after the last demonstration");
+}
+
+// Counts as the rounds write them: 64-bit whatever size_t is.
+std::vector<std::uint64_t> binary_counts_of(const std::vector<std::size_t>& counts) {
+  return {counts.begin(), counts.end()};
+}
+
+std::vector<std::size_t> binary_counts_from(const std::vector<std::uint64_t>& counts) {
+  return {counts.begin(), counts.end()};
+}
+
+void binary_write_header(BinaryWriter& w, const Task& header) {
+  w.pod(kBinaryVersion);
+  w.text(header.name);
+  w.text(header.source);
+  w.amount(header.threshold);
+  w.pod<std::uint8_t>(header.catalogue_given ? 1 : 0);
+  const auto& behaviors = header.catalogue.behaviors();
+  w.size(behaviors.size());
+  for (const auto& b : behaviors) {
+    w.text(b.id);
+    w.text(b.name);
+    w.text(b.unit);
+    w.size(b.amounts.size());
+    for (const auto& a : b.amounts) w.amount(a);
+  }
+}
+
+Task binary_read_header(BinaryReader& r) {
+  if (r.pod<std::uint32_t>() != kBinaryVersion) BinaryReader::corrupt("another version");
+  Task header;
+  header.name = r.text();
+  header.source = r.text();
+  header.threshold = r.amount();
+  auto given = r.pod<std::uint8_t>();
+  if (given > 1) BinaryReader::corrupt("a bad flag");  // one byte, one meaning
+  header.catalogue_given = given == 1;
+  std::size_t behaviors = r.size(32);
+  for (std::size_t i = 0; i < behaviors; ++i) {
+    BehaviorSpec spec;
+    spec.id = r.text();
+    spec.name = r.text();
+    spec.unit = r.text();
+    std::size_t amounts = r.size(16);
+    for (std::size_t a = 0; a < amounts; ++a) {
+      spec.amounts.push_back(r.amount());
+      if (a > 0 && !(spec.amounts[a - 1] < spec.amounts[a]))
+        BinaryReader::corrupt("amounts out of order");
+    }
+    header.catalogue.add(std::move(spec));  // checks the ID
+  }
+  return header;
+}
+
+void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
+  w.size(log.symbol_count());
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    w.pod(log.symbol(s).behavior);
+    w.amount(log.symbol(s).amount);
+  }
+  std::vector<std::int32_t> lines(log.demonstration_count());
+  for (std::size_t d = 0; d < lines.size(); ++d) lines[d] = log.line(d);
+  w.array<std::int32_t>(lines);
+  binary_write_lengths(w, log);
+  w.array(binary_all_steps(log));
+}
+
+EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue) {
+  EventLog log;
+  const auto& behaviors = catalogue.behaviors();
+  std::size_t symbols = r.size(20);
+  for (std::size_t s = 0; s < symbols; ++s) {
+    auto behavior = r.pod<std::uint32_t>();
+    Amount amount = r.amount();
+    if (behavior >= behaviors.size() ||
+        !catalogue.allows(behaviors[behavior].id, amount) ||
+        log.intern(behavior, amount) != s)
+      BinaryReader::corrupt("a step the catalogue does not allow, or twice");
+  }
+  auto lines = r.array<std::int32_t>();
+  binary_read_steps(
+      r, symbols, lines.size(), [&](std::uint32_t s) { log.push(s); },
+      [&](std::size_t d) { log.end_demonstration(lines[d]); });
+  return log;
+}
+
+void binary_write_unit_log(BinaryWriter& w, const UnitLog& log) {
+  w.size(log.symbol_count());
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    const UnitStep& step = log.symbol(s);
+    w.pod(step.unit);
+    w.size(step.amounts.size());
+    for (const auto& a : step.amounts) w.amount(a);
+  }
+  w.size(log.demonstration_count());
+  binary_write_lengths(w, log);
+  w.array(binary_all_steps(log));
+}
+
+UnitLog binary_read_unit_log(BinaryReader& r, const std::vector<Unit>& units) {
+  UnitLog log;
+  std::size_t symbols = r.size(12);
+  for (std::size_t s = 0; s < symbols; ++s) {
+    UnitStep step;
+    step.unit = r.pod<std::uint32_t>();
+    std::size_t amounts = r.size(16);
+    for (std::size_t a = 0; a < amounts; ++a) step.amounts.push_back(r.amount());
+    if (step.unit >= units.size() || amounts != units[step.unit].members.size() ||
+        log.intern(step) != s)
+      BinaryReader::corrupt("a unit step");
+  }
+  std::size_t demonstrations = r.size(8);
+  binary_read_steps(
+      r, symbols, demonstrations, [&](std::uint32_t s) { log.push(s); },
+      [&](std::size_t) { log.end_demonstration(); });
+  return log;
+}
+
+void binary_write_units(BinaryWriter& w, const std::vector<Unit>& units) {
+  w.size(units.size());
+  for (const auto& u : units) {
+    w.text(u.id);
+    w.size(u.members.size());
+    for (const auto& m : u.members) w.text(m);
+    w.size(u.demonstrations);
+  }
+}
+
+std::vector<Unit> binary_read_units(BinaryReader& r) {
+  std::vector<Unit> units(r.size(24));
+  for (auto& u : units) {
+    u.id = r.text();
+    u.members.resize(r.size(8));
+    for (auto& m : u.members) m = r.text();
+    u.demonstrations = r.pod<std::uint64_t>();
+  }
+  return units;
+}
+
+void binary_write_removed(BinaryWriter& w, const std::vector<Removal>& removed) {
+  w.size(removed.size());
+  for (const auto& x : removed) {
+    w.text(x.behavior);
+    w.size(x.demonstrations);
+    w.size(x.of);
+  }
+}
+
+std::vector<Removal> binary_read_removed(BinaryReader& r) {
+  std::vector<Removal> removed(r.size(24));
+  for (auto& x : removed) {
+    x.behavior = r.text();
+    x.demonstrations = r.pod<std::uint64_t>();
+    x.of = r.pod<std::uint64_t>();
+  }
+  return removed;
+}
+
+}  // namespace
+
+void write_task_binary(BinaryWriter& w, const LoggedTask& task) {
+  binary_write_header(w, task.header);
+  binary_write_event_log(w, task.log);
+}
+
+std::string save_task_binary(const LoggedTask& task) {
+  return binary_of([&](BinaryWriter& w) { write_task_binary(w, task); });
+}
+
+LoggedTask load_task_binary(std::string_view bytes) {
+  BinaryReader r(bytes);
+  LoggedTask task;
+  task.header = binary_read_header(r);
+  task.log = binary_read_event_log(r, task.header.catalogue);
+  r.finish();
+  return task;
+}
+
+void write_model_binary(BinaryWriter& w, const Model& model) {
+  binary_write_header(w, model.header());
+  binary_write_event_log(w, model.event_log());
+  binary_write_units(w, model.units());
+  binary_write_removed(w, model.removed());
+  binary_write_unit_log(w, model.unit_log());
+}
+
+std::string save_model_binary(const Model& model) {
+  return binary_of([&](BinaryWriter& w) { write_model_binary(w, model); });
+}
+
+Model load_model_binary(std::string_view bytes) {
+  BinaryReader r(bytes);
+  LoggedTask task;
+  task.header = binary_read_header(r);
+  task.log = binary_read_event_log(r, task.header.catalogue);
+  CompactNormalized learned;
+  learned.units = binary_read_units(r);
+  learned.removed = binary_read_removed(r);
+  learned.demonstrations =
+      std::make_shared<UnitLog>(binary_read_unit_log(r, learned.units));
+  r.finish();
+  return Model::assemble(std::move(task), std::move(learned));
+}
+
+void write_shard_relevance(BinaryWriter& w, const ShardRelevance& relevance) {
+  binary_write_header(w, relevance.header);
+  w.size(relevance.demonstrations);
+  w.array<std::uint64_t>(binary_counts_of(relevance.containing));
+}
+
+ShardRelevance load_shard_relevance(std::string_view bytes) {
+  BinaryReader r(bytes);
+  ShardRelevance s;
+  s.header = binary_read_header(r);
+  s.demonstrations = r.pod<std::uint64_t>();
+  s.containing = binary_counts_from(r.array<std::uint64_t>());
+  r.finish();
+  return s;
+}
+
+void write_shard_plan(BinaryWriter& w, const ShardPlan& plan) {
+  binary_write_header(w, plan.header);
+  binary_write_removed(w, plan.removed);
+  w.size(plan.demonstrations);
+}
+
+ShardPlan load_shard_plan(std::string_view bytes) {
+  BinaryReader r(bytes);
+  ShardPlan plan;
+  plan.header = binary_read_header(r);
+  plan.removed = binary_read_removed(r);
+  plan.demonstrations = r.pod<std::uint64_t>();
+  r.finish();
+  return plan;
+}
+
+void write_shard_neighbours(BinaryWriter& w, const ShardNeighbours& table) {
+  w.array<int>(table.next);
+  w.array<int>(table.prev);
+  w.array<char>(table.seen);
+}
+
+ShardNeighbours load_shard_neighbours(std::string_view bytes) {
+  BinaryReader r(bytes);
+  ShardNeighbours out;
+  out.next = r.array<int>();
+  out.prev = r.array<int>();
+  out.seen = r.array<char>();
+  r.finish();
+  return out;
+}
+
+void write_units_binary(BinaryWriter& w, const std::vector<Unit>& units) {
+  binary_write_units(w, units);
+}
+
+std::vector<Unit> load_units_binary(std::string_view bytes) {
+  BinaryReader r(bytes);
+  std::vector<Unit> units = binary_read_units(r);
+  r.finish();
+  return units;
+}
+
+void write_shard_unit_log(BinaryWriter& w, const ShardUnitLog& log) {
+  w.array<std::uint64_t>(binary_counts_of(log.containing));
+  binary_write_unit_log(w, log.log);
+}
+
+ShardUnitLog load_shard_unit_log(std::string_view bytes, const std::vector<Unit>& units) {
+  BinaryReader r(bytes);
+  ShardUnitLog log;
+  log.containing = binary_counts_from(r.array<std::uint64_t>());
+  log.log = binary_read_unit_log(r, units);
+  r.finish();
+  return log;
+}
+
+}  // namespace precon::detail

@@ -1,0 +1,143 @@
+// The compact binary format of tasks, models and the statistics of sharded
+// learning's rounds (src/learn/shard.hpp): headers and arrays as raw bytes
+// in the machine's byte order, read back without parsing text or
+// relearning. It is what the Python module's pickles and precon.dask's
+// rounds carry between processes of one machine or cluster
+// (docs/python.md); the model file (docs/formats.md) stays the format for
+// files. Private: only the Python module and the tests use it.
+//
+// A buffer is trusted input by Python's own rules, but a corrupt one throws
+// InputError "<pickle>: not a precon pickle (...)" and never crashes: every
+// size, index, amount and text is checked. The bytes of version 1 are
+// fixed: pickles written by earlier builds load (tests/data/binary/).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "learn/shard.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/amount.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/task/task.hpp"
+
+namespace precon::detail {
+
+// Appends values to a buffer. Without a buffer it only counts: a caller
+// writes twice, first to learn the size, then into a buffer of that size
+// (a 100 MB log is one copy, and each fresh page costs a fault).
+class BinaryWriter {
+ public:
+  explicit BinaryWriter(char* out = nullptr) : out_(out) {}
+
+  template <typename T>
+  void pod(T value) {
+    put(&value, sizeof value);
+  }
+  void size(std::size_t n) { pod<std::uint64_t>(n); }
+  void text(const std::string& s) {
+    size(s.size());
+    put(s.data(), s.size());
+  }
+  void amount(const Amount& a) {
+    pod<std::int64_t>(a.num());
+    pod<std::int64_t>(a.den());
+  }
+  template <typename T>
+  void array(std::span<const T> values) {
+    size(values.size());
+    put(values.data(), values.size_bytes());
+  }
+  [[nodiscard]] std::size_t written() const { return at_; }
+
+ private:
+  void put(const void* data, std::size_t n) {
+    if (out_ != nullptr && n > 0) std::memcpy(out_ + at_, data, n);
+    at_ += n;
+  }
+
+  char* out_;
+  std::size_t at_ = 0;
+};
+
+// Reads what BinaryWriter wrote, checking every read against the buffer's
+// end.
+class BinaryReader {
+ public:
+  explicit BinaryReader(std::string_view in) : in_(in) {}
+
+  template <typename T>
+  T pod() {
+    if (in_.size() - pos_ < sizeof(T)) corrupt("it ends early");
+    T value;
+    std::memcpy(&value, in_.data() + pos_, sizeof value);
+    pos_ += sizeof value;
+    return value;
+  }
+  // A count of things that take at least `each` bytes each: no larger than
+  // what is left can hold (so that a corrupt count allocates nothing).
+  std::size_t size(std::size_t each);
+  std::string text();  // UTF-8, as Python's decoder demands it
+  Amount amount();     // positive denominator, not negative, in lowest terms
+  template <typename T>
+  std::vector<T> array() {
+    std::size_t n = size(sizeof(T));
+    std::vector<T> out(n);
+    if (n > 0) std::memcpy(out.data(), in_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return out;
+  }
+  // Throws unless the whole buffer was read.
+  void finish() const;
+
+  // Throws InputError "<pickle>: not a precon pickle (why)".
+  [[noreturn]] static void corrupt(const std::string& why);
+
+ private:
+  std::string_view in_;
+  std::size_t pos_ = 0;
+};
+
+// The bytes `write(BinaryWriter&)` writes, counted first.
+template <typename Write>
+std::string binary_of(Write write) {
+  BinaryWriter counter;
+  write(counter);
+  std::string out(counter.written(), '\0');
+  BinaryWriter writer(out.data());
+  write(writer);
+  return out;
+}
+
+// A task: its header and event log.
+void write_task_binary(BinaryWriter& w, const LoggedTask& task);
+[[nodiscard]] std::string save_task_binary(const LoggedTask& task);
+[[nodiscard]] LoggedTask load_task_binary(std::string_view bytes);
+
+// A model: its task, then what was learned (units, removed behaviors, the
+// unit log), assembled without relearning (Model::assemble checks it).
+void write_model_binary(BinaryWriter& w, const Model& model);
+[[nodiscard]] std::string save_model_binary(const Model& model);
+[[nodiscard]] Model load_model_binary(std::string_view bytes);
+
+// The statistics of precon.dask's rounds (src/learn/shard.hpp).
+void write_shard_relevance(BinaryWriter& w, const ShardRelevance& relevance);
+[[nodiscard]] ShardRelevance load_shard_relevance(std::string_view bytes);
+void write_shard_plan(BinaryWriter& w, const ShardPlan& plan);
+[[nodiscard]] ShardPlan load_shard_plan(std::string_view bytes);
+void write_shard_neighbours(BinaryWriter& w, const ShardNeighbours& table);
+[[nodiscard]] ShardNeighbours load_shard_neighbours(std::string_view bytes);
+void write_units_binary(BinaryWriter& w, const std::vector<Unit>& units);
+[[nodiscard]] std::vector<Unit> load_units_binary(std::string_view bytes);
+void write_shard_unit_log(BinaryWriter& w, const ShardUnitLog& log);
+// Unit steps are checked against `units`.
+[[nodiscard]] ShardUnitLog load_shard_unit_log(std::string_view bytes,
+                                               const std::vector<Unit>& units);
+
+}  // namespace precon::detail
