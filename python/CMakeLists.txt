@@ -25,10 +25,22 @@ if(NOT pybind11_FOUND)
 endif()
 
 set(PRECON_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
+# One file per bound class or group (src/bindings.hpp); module.cpp only
+# calls them.
 pybind11_add_module(precon_python MODULE
   src/module.cpp
+  src/checker.cpp
   src/convert.cpp
-  src/event_log.cpp)
+  src/dask.cpp
+  src/dataframe.cpp
+  src/event_log.cpp
+  src/execution.cpp
+  src/loading.cpp
+  src/model.cpp
+  src/options.cpp
+  src/session.cpp
+  src/steps.cpp
+  src/task.cpp)
 target_link_libraries(precon_python PRIVATE precon_present precon_warnings)
 target_include_directories(precon_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/src)

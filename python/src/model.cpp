@@ -1,0 +1,280 @@
+// Model: what precon learned, run, explained, checked and drawn.
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "event_log.hpp"
+#include "formats/task_graph/task_graph.hpp"
+#include "learn/merge.hpp"
+#include "present/describe.hpp"
+#include "present/graph_formats.hpp"
+#include "util/files.hpp"
+#include "util/strings.hpp"
+
+namespace precon::python {
+
+namespace {
+
+py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
+                       bool precedence, const py::object& order_support,
+                       const py::object& confidence) {
+  // The same formats and output as `precon graph` (present/graph_formats.hpp).
+  std::optional<GraphFormat> chosen = parse_graph_format(format);
+  if (!chosen) {
+    throw InputError("format: expected one of " + join(graph_format_names(), ", ") +
+                     ", got '" + format + "'");
+  }
+  const Model& model = *m.model;
+  GraphRequest request;
+  request.precedence = precedence;
+  request.legend = false;  // as graph() has always drawn them
+  if (precedence || *chosen == GraphFormat::btcpp)
+    request.constraints = constraint_options(order_support, confidence);
+  if (!behavior.is_none()) {
+    if (precedence) throw InputError("precedence=True cannot be used with behavior");
+    request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
+  }
+  std::string out = graph_output(*m.task, *chosen, request);
+  if (is_binary_graph_format(*chosen)) return py::bytes(out);
+  return py::str(out);
+}
+
+// A Model pickles as the binary format (src/formats/binary/): its task and
+// what was learned, read back without relearning.
+py::bytes model_pickle(const Model& model) {
+  return pickled([&](detail::BinaryWriter& w) { detail::write_model_binary(w, model); });
+}
+
+std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
+  std::string_view view = bytes_view(bytes);
+  py::gil_scoped_release release;
+  return std::make_shared<const Model>(detail::load_model_binary(view));
+}
+
+// run and session.
+void bind_model_execution(py::class_<PyModel>& model) {
+  model
+      .def(
+          "run",
+          [](PyModel& m, const py::int_& seed, const py::object& helpers,
+             const std::string& mode, const py::object& order_support,
+             const py::object& confidence) {
+            std::uint64_t s = seed_of(seed);
+            auto events = to_helpers(helpers);
+            auto policy = policy_of(m, mode, order_support, confidence);
+            Execution e;
+            e.seed = s;
+            e.mode = mode;
+            {
+              py::gil_scoped_release release;
+              e.state = execute(m.model, policy, s, std::move(events));
+            }
+            return e;
+          },
+          py::arg("seed") = 0, py::arg("helpers") = py::none(),
+          py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(Executes the task to its end (``precon run``): an Execution.
+
+seed: breaks ties between equally likely steps (same seed, same execution).
+helpers: scripted helper events, [(7, "E(1)")] or ["7: E(1)"]: once 7 steps are
+done in total the helper does E(1). mode: "imitate" (follow a demonstrated
+history) or "generalize" (any order the learned constraints allow).
+order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
+      .def(
+          "session",
+          [](PyModel& m, const py::int_& seed, const std::string& mode,
+             const py::object& order_support, const py::object& confidence) {
+            auto policy = policy_of(m, mode, order_support, confidence);
+            return PySession{m.model, policy, Session(m.model, policy, seed_of(seed)),
+                             mode};
+          },
+          py::arg("seed") = 0, py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          "A Session: next() and record() until it is over (a robot's control loop).");
+}
+
+// explain and check.
+void bind_model_questions(py::class_<PyModel>& model) {
+  model
+      .def(
+          "explain",
+          [](PyModel& m, const std::string& format, const py::object& order_support,
+             const py::object& confidence) -> py::object {
+            if (format != "text" && format != "json" && format != "dict")
+              throw InputError("format: expected one of text, json, dict, got '" +
+                               format + "'");
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            const Constraints& c = *learned;
+            if (format == "text") return py::str(explain_text(*m.model, c));
+            nlohmann::json j = explain_json(*m.model, c);
+            if (format == "dict") return json_to_python(j);
+            return py::str(j.dump(2) + "\n");
+          },
+          py::arg("format") = "text", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(What the demonstrations require, in words (``precon explain``).
+
+format "text" (plain words), "json" (the JSON text of ``explain --format json``,
+byte for byte) or "dict" (that JSON parsed).)doc")
+      .def(
+          "check",
+          [](PyModel& m, const py::object& steps, const std::string& mode,
+             const py::object& order_support, const py::object& confidence) {
+            Mode parsed = mode_of(mode);
+            auto list = to_steps(steps, Location{"STEPS", 1, 1});
+            ConstraintOptions options = constraint_options(order_support, confidence);
+            Checker checker = [&] {
+              py::gil_scoped_release release;
+              return m.task->checker(parsed, options);
+            }();
+            return Check{checker.check(list)};
+          },
+          py::arg("steps"), py::arg("mode") = "imitate", py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
+          R"doc(Is a sequence (complete, or a prefix in progress) consistent with the model?
+
+steps: "CC(2) E(2)" or a list of steps. mode "imitate" (against the demonstrated
+histories) or "generalize" (against the learned constraints). A CheckResult.)doc");
+}
+
+// graph, the model file and merge.
+void bind_model_files(py::class_<PyModel>& model) {
+  model
+      .def("graph", &model_graph, py::arg("format") = "text",
+           py::arg("behavior") = py::none(), py::arg("precedence") = false,
+           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+           R"doc(The precondition graphs (``precon graph``) as text.
+
+format "text", "json" (``graph --format json``, byte for byte), "dot", "svg"
+(drawn by Graphviz's ``dot`` program), "png" (bytes) or "btcpp" (the learned
+order as a BehaviorTree.CPP v4 tree, ``graph --format btcpp``). behavior: one unit's
+graph only. precedence=True: the learned precedence relation as a task graph
+(``graph --precedence``).)doc")
+      .def(
+          "_precedence_json",
+          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            return json_to_python(precedence_graph_json(*m.model, *learned));
+          },
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          "Internal: the task graph's JSON as a dict (precedence()).")
+      .def(
+          "save",
+          [](const PyModel& m, const std::string& path) {
+            write_file_atomically(path, save_model(*m.model));
+          },
+          py::arg("path"),
+          "Writes the model file (atomically: the old file stays whole on failure).")
+      .def(
+          "model_file", [](const PyModel& m) { return save_model(*m.model); },
+          "The model file's text (what save() writes, ``precon learn -o`` too).")
+      .def(
+          "merge",
+          [](const PyModel& m, const PyModel& other) {
+            std::shared_ptr<const Model> merged;
+            {
+              py::gil_scoped_release release;
+              merged =
+                  std::make_shared<const Model>(merge_models(*m.model, *other.model));
+            }
+            return PyModel(merged);
+          },
+          py::arg("other"),
+          R"doc(This model's demonstrations then other's, learned: exactly the model learned
+from all of them at once (``precon merge``). InputError if they are not the same
+task (thresholds or catalogues differ).)doc");
+}
+
+void bind_model_properties(py::class_<PyModel>& model) {
+  model
+      .def_property_readonly(
+          "name", [](const PyModel& m) { return m.model->header().name; },
+          "The task's name.")
+      .def_property_readonly(
+          "threshold", [](const PyModel& m) { return to_fraction(m.model->threshold()); },
+          "The relevance threshold (a Fraction).")
+      .def_property_readonly(
+          "catalogue",
+          [](const PyModel& m) { return catalogue_dict(m.model->catalogue()); },
+          "{behavior: {\"name\", \"amounts\" (Fractions), \"unit\"}}.")
+      .def_property_readonly(
+          "units",
+          [](const PyModel& m) {
+            py::list out;
+            for (const auto& u : m.model->units())
+              out.append(py::make_tuple(u.id, u.members, u.demonstrations));
+            return out;
+          },
+          "The learned units, in order: (id, members, demonstrations containing it). A "
+          "generalized behavior's id joins its members: \"B+E+V\".")
+      .def_property_readonly(
+          "removed",
+          [](const PyModel& m) {
+            py::list out;
+            for (const auto& r : m.model->removed())
+              out.append(py::make_tuple(r.behavior, r.demonstrations, r.of));
+            return out;
+          },
+          "Behaviors removed as irrelevant: (behavior, demonstrations with it, of).")
+      .def_property_readonly(
+          "demonstration_count",
+          [](const PyModel& m) { return m.model->demonstration_count(); },
+          "How many demonstrations it was learned from.")
+      .def_property_readonly(
+          "event_count",
+          [](const PyModel& m) { return m.model->event_log().step_count(); },
+          "How many steps (events) those demonstrations have.")
+      .def_property_readonly(
+          "task",
+          [](const PyModel& m) {
+            return PyTask{LoggedTask{m.model->header(), m.model->event_log()}};
+          },
+          "The task it was learned from (a Task).");
+}
+
+void bind_model_rest(py::class_<PyModel>& model) {
+  model
+      .def(
+          "describe", [](const PyModel& m) { return learned_text(*m.model); },
+          "What normalization found: removed behaviors, generalized behaviors, repeats.")
+      .def(
+          "_log_columns",
+          [](const PyModel& m) {
+            return log_columns(m.model->event_log(), m.model->catalogue());
+          },
+          "Internal: the event log as columns (to_dataframe).")
+      .def(py::pickle(
+          [](const PyModel& m) { return model_pickle(*m.model); },
+          [](const py::bytes& bytes) { return PyModel(model_unpickle(bytes)); }))
+      .def("__repr__", [](const PyModel& m) {
+        return "<precon.Model '" + m.model->header().name +
+               "': " + std::to_string(m.model->units().size()) + " units from " +
+               std::to_string(m.model->demonstration_count()) + " demonstrations>";
+      });
+}
+
+}  // namespace
+
+py::class_<PyModel> declare_model(py::module_& mod) {
+  return py::class_<PyModel>(mod, "Model",
+                             R"doc(What precon learned from a task (immutable).
+
+``precon.load(path)``, ``task.learn()`` or ``precon.load_model(path)`` make one.
+``run()`` executes it with scripted helper events, ``session()`` step by step;
+``explain()``, ``check()``, ``graph()`` and ``precedence()`` say what it learned.
+``save(path)`` writes the model file every ``precon`` command accepts. Models
+pickle compactly (their event log and what was learned as arrays, read back
+without relearning), so Dask and multiprocessing can ship them.)doc");
+}
+
+void bind_model(py::class_<PyModel>& model) {
+  bind_model_execution(model);
+  bind_model_questions(model);
+  bind_model_files(model);
+  bind_model_properties(model);
+  bind_model_rest(model);
+}
+
+}  // namespace precon::python
