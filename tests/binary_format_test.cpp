@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,24 +55,19 @@ std::string demonstrations_text(const LoggedTask& task) {
   return out;
 }
 
-void expect_same_header(const Task& a, const Task& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.source, b.source);
-  EXPECT_EQ(a.threshold, b.threshold);
-  EXPECT_EQ(a.catalogue_given, b.catalogue_given);
-  ASSERT_EQ(a.catalogue.behaviors().size(), b.catalogue.behaviors().size());
-  for (std::size_t i = 0; i < a.catalogue.behaviors().size(); ++i) {
-    const auto& x = a.catalogue.behaviors()[i];
-    const auto& y = b.catalogue.behaviors()[i];
-    EXPECT_EQ(x.id, y.id);
-    EXPECT_EQ(x.name, y.name);
-    EXPECT_EQ(x.unit, y.unit);
-    EXPECT_EQ(x.amounts, y.amounts);
-  }
+bool same_header(const Task& a, const Task& b) {
+  auto same_behavior = [](const BehaviorSpec& x, const BehaviorSpec& y) {
+    return x.id == y.id && x.name == y.name && x.unit == y.unit && x.amounts == y.amounts;
+  };
+  return a.name == b.name && a.source == b.source && a.threshold == b.threshold &&
+         a.catalogue_given == b.catalogue_given &&
+         std::equal(a.catalogue.behaviors().begin(), a.catalogue.behaviors().end(),
+                    b.catalogue.behaviors().begin(), b.catalogue.behaviors().end(),
+                    same_behavior);
 }
 
-// What `precon run --format json` prints for the model, per mode and seed,
-// with a helper event: the oracle of "the same model" besides its file.
+// What `precon run --format json` prints for the model, per mode and seed:
+// the oracle of "the same model" besides its file.
 std::string executions(std::shared_ptr<const Model> model) {
   LearnedTask learned(model);
   std::string out;
@@ -156,7 +152,7 @@ RC_GTEST_PROP(BinaryFormat, TaskRoundTripIsTheSameTask, ()) {
   LoggedTask task = logged(corpus.slice(0, n));
   std::string bytes = save_task_binary(task);
   LoggedTask back = load_task_binary(bytes);
-  expect_same_header(back.header, task.header);
+  RC_ASSERT(same_header(back.header, task.header));
   RC_ASSERT(demonstrations_text(back) == demonstrations_text(task));
   RC_ASSERT(save_task_binary(back) == bytes);
 }
