@@ -181,6 +181,74 @@ TEST_F(Cli, ConstraintFlagsInImitateModeAreWarnedAbout) {
   }
 }
 
+// An enumerated flag takes its spellings only: not the number of the enum it
+// is parsed into, nor a spelling another command offers; the message lists
+// what it takes (CLI11's, as for any choice).
+TEST_F(Cli, EnumeratedFlagsTakeTheirSpellingsOnly) {
+  std::string task = example("sim-1");
+  struct Bad {
+    std::string args;
+    std::string error;
+  };
+  for (const Bad& bad : std::vector<Bad>{
+           {"run " + task + " --format 1",
+            "--format: 1 not in {text,json,xes,csv,btcpp}"},
+           {"run " + task + " --format decl",
+            "--format: decl not in {text,json,xes,csv,btcpp}"},
+           {"explain " + task + " --format xes", "--format: xes not in {text,json,decl}"},
+           {"graph " + task + " --format 0",
+            "--format: 0 not in {text,json,dot,svg,png,btcpp}"},
+           {"run " + task + " --mode 1", "--mode: 1 not in {imitate,generalize}"},
+           {"check " + task + " 'F(2)' --mode Imitate",
+            "--mode: Imitate not in {imitate,generalize}"},
+           {"simulate " + task + " --helper-choice 0",
+            "--helper-choice: 0 not in {any,robot}"},
+           {"run " + task + " --lifecycle 2",
+            "--lifecycle: 2 not in {start,complete,all}"},
+           {"run " + task + " --input-format 1",
+            "--input-format: 1 not in {automatic,text,yaml,xes,csv,intervals}"}}) {
+    Result r = run(bad.args);
+    EXPECT_EQ(r.exit_code, 2) << bad.args;
+    EXPECT_EQ(r.out, "") << bad.args;
+    EXPECT_NE(r.err.find(bad.error), std::string::npos) << bad.args << ": " << r.err;
+  }
+  // Each spelling reaches its value: the outputs differ as the values do.
+  Result text = run("run " + task + " --format text");
+  Result json = run("run " + task + " --format json --mode generalize");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_EQ(text.out, run("run " + task).out);
+  EXPECT_EQ(nlohmann::json::parse(json.out)["mode"], "generalize");
+}
+
+// --order-support and --confidence are one group, under its own heading in
+// every command that has them, and still flags of the command (a typo of one
+// gets the nearest; a bad value is the parser's message).
+TEST_F(Cli, TheConstraintOptionsAreOneGroup) {
+  for (std::string command :
+       {"run", "serve", "interactive", "web", "graph", "explain", "check", "eval"}) {
+    Result help = run(command + " --help");
+    ASSERT_EQ(help.exit_code, 0) << command;
+    std::size_t heading = help.out.find("\nConstraint options:\n");
+    ASSERT_NE(heading, std::string::npos) << command << ": " << help.out;
+    EXPECT_GT(help.out.find("--order-support", heading), heading) << command;
+    EXPECT_GT(help.out.find("--confidence", heading), heading) << command;
+    EXPECT_EQ(help.out.find("--order-support"), help.out.find("--order-support", heading))
+        << command << ": listed once, in the group";
+  }
+  Result typo = run("explain " + example("sim-1") + " --confidense 0.5");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("unknown flag '--confidense'; did you mean '--confidence'?"),
+            std::string::npos)
+      << typo.err;
+  Result bad = run("explain " + example("sim-1") + " --confidence 2");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.out, "");
+  EXPECT_EQ(bad.err,
+            "precon: --confidence: expected a probability C with 0 < C <= 1 (such as "
+            "0.95 or 19/20), got '2'\n");
+}
+
 TEST_F(Cli, AModelWithEveryBehaviorDroppedIsWarnedAbout) {
   std::string task = write(
       "nothing.yaml", "threshold: 1\ndemonstrations:\n  - A(1) B(1)\n  - C(1) D(1)\n");

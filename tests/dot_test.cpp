@@ -5,7 +5,12 @@
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -297,6 +302,34 @@ TEST(Dot, QuotesAnyTextSafely) {
   std::string svg = render_dot(dot, "svg");
   EXPECT_NE(svg.find("Say &quot;hi&quot; &amp; &lt;b&gt;go&lt;/b&gt; \\ }"),
             std::string::npos);
+}
+
+// The caller decides how long Graphviz may take and how its user waits
+// longer (the program: PRECON_DOT_TIMEOUT); a library caller that says
+// nothing gets no hint at an environment variable.
+TEST(Dot, RenderStopsAHungProgramAfterTheCallersTimeout) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("precon-dot-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::path hung = dir / "dot";
+  std::ofstream(hung) << "#!/bin/sh\nexec sleep 600\n";
+  std::filesystem::permissions(hung, std::filesystem::perms::owner_all);
+  DotRendering rendering;
+  rendering.program = hung.string();
+  rendering.timeout = std::chrono::milliseconds(200);
+  for (std::string hint : {"", "WAIT=LONGER works"}) {
+    rendering.wait_longer = hint;
+    try {
+      (void)render_dot("digraph { a }", "svg", rendering);
+      ADD_FAILURE() << "a hung program was not stopped";
+    } catch (const SystemError& e) {
+      EXPECT_EQ(e.code().value(), ETIMEDOUT);
+      EXPECT_EQ(e.message(),
+                "did not finish drawing the graphs in 0.2 s and was stopped" +
+                    (hint.empty() ? "" : " (" + hint + ")"));
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Dot, RenderReportsAMissingProgramAndBadInputAsErrors) {

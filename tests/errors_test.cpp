@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "precon/exec/policy_factory.hpp"
@@ -151,6 +152,89 @@ TEST(Files, WritingIntoAMissingDirectoryIsASystemError) {
     // The first file a write creates is its lock, beside the target.
     EXPECT_EQ(e.path(), dir / "no/such/dir/out.json.lock");
   }
+}
+
+// "-" is the caller's standard output: the library writes into the stream it
+// is given, and never picks one itself (the program gives std::cout).
+TEST(Files, StandardOutputIsTheStreamTheCallerGives) {
+  std::ostringstream out;
+  out << "before ";
+  write_file_atomically("-", "content\n", &out);
+  write_file_atomically(
+      "-", [](std::ostream& o) { o << "streamed\n"; }, &out);
+  write_files_atomically({{"-", [](std::ostream& o) { o << "one of many\n"; }}}, &out);
+  EXPECT_EQ(out.str(), "before content\nstreamed\none of many\n");
+  EXPECT_EQ(out.exceptions(), std::ios::goodbit) << "the caller's mask is restored";
+  try {
+    write_file_atomically("-", "content\n");
+    FAIL() << "wrote '-' without a stream";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(), "'-' (standard output) is not an output here; give a file");
+  }
+}
+
+// A stream that fails: the write is a SystemError for standard output, and
+// the stream stays bad (its owner sees it too) with its own exception mask.
+TEST(Files, AFailedWriteToTheGivenStandardOutputIsASystemError) {
+  std::ostringstream bad;
+  bad.setstate(std::ios::badbit);
+  try {
+    write_file_atomically("-", "content\n", &bad);
+    FAIL() << "wrote into a bad stream";
+  } catch (const SystemError& e) {
+    EXPECT_EQ(e.code().value(), EIO);
+    EXPECT_NE(std::string(e.what()).find("write error on standard output"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(bad.bad());
+  EXPECT_EQ(bad.exceptions(), std::ios::goodbit);
+  std::ostringstream failing;
+  EXPECT_THROW(write_file_atomically(
+                   "-", [](std::ostream& o) { o.setstate(std::ios::badbit); }, &failing),
+               SystemError);
+  EXPECT_TRUE(failing.bad());
+  EXPECT_EQ(failing.exceptions(), std::ios::goodbit);
+}
+
+// What a signal handler calls: every lock and temporary file being written
+// now is removed (the program's handlers then re-raise).
+TEST(Files, RemovePendingFilesRemovesTheLocksBeingHeld) {
+  TempDir dir;
+  {
+    FileLock lock(dir / "m.json");
+    EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.json.lock"}));
+    detail::remove_pending_files();
+    EXPECT_TRUE(dir.entries().empty());
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  write_file_atomically(dir / "m.json", "{}\n");  // the lock is free again
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.json"}));
+}
+
+// The input limit is what the front end set, and the message names only the
+// ways of raising it that the front end told (none by default).
+TEST(Files, TheInputLimitIsWhatTheFrontEndSet) {
+  TempDir dir;
+  write_file_atomically(dir / "big.txt", std::string(2048, 'x'));
+  set_default_input_limit(InputLimit{1024, ""});
+  try {
+    (void)read_file(dir / "big.txt");
+    ADD_FAILURE() << "read past the limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(), "larger than the input limit of 1 KiB");
+    EXPECT_EQ(e.where().file, dir / "big.txt");
+  }
+  set_default_input_limit(InputLimit{1024, "--flag"});
+  try {
+    (void)read_file(dir / "big.txt");
+    ADD_FAILURE() << "read past the limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(), "larger than the input limit of 1 KiB (raise it with --flag)");
+  }
+  set_default_input_limit(InputLimit{});
+  EXPECT_EQ(input_limit(), std::uint64_t{1} << 30);
+  EXPECT_EQ(read_file(dir / "big.txt").size(), 2048u);
 }
 
 TEST(Errors, MisusingTheApiIsAnInvalidArgument) {

@@ -16,6 +16,7 @@ add_executable(precon_cli
   cli_common.cpp
   cli_warnings.cpp
   log_options.cpp
+  process.cpp
   progress_bar.cpp
   cmd_demo.cpp
   cmd_explain.cpp

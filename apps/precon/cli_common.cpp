@@ -33,12 +33,36 @@ std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
   return events;
 }
 
-CLI::Option* add_format_option(CLI::App& command, std::string& format,
-                               const std::vector<std::string>& choices) {
-  format = choices.front();
-  return command.add_option("--format", format, "Output format: " + join(choices, "|"))
-      ->check(CLI::IsMember(choices))
-      ->capture_default_str();
+std::string_view format_name(Format format) {
+  switch (format) {
+    case Format::text:
+      return "text";
+    case Format::json:
+      return "json";
+    case Format::decl:
+      return "decl";
+    case Format::yaml:
+      return "yaml";
+    case Format::xes:
+      return "xes";
+    case Format::csv:
+      return "csv";
+    case Format::btcpp:
+      return "btcpp";
+  }
+  return "text";
+}
+
+CLI::Option* add_format_option(CLI::App& command, Format& format,
+                               const std::vector<Format>& choices) {
+  Choices<Format> named;
+  std::vector<std::string> names;
+  for (Format f : choices) {
+    named.emplace_back(std::string(format_name(f)), f);
+    names.emplace_back(format_name(f));
+  }
+  return add_choice_option(command, "--format", format, named,
+                           "Output format: " + join(names, "|"));
 }
 
 CLI::Option* add_source_option(CLI::App& command, std::string& source) {
@@ -92,26 +116,19 @@ CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-CLI::Option* add_mode_option(CLI::App& command, std::string& mode) {
-  mode = std::string(to_string(Mode::imitate));
-  return command
-      .add_option(
-          "--mode", mode,
-          "How to choose steps: imitate (Section 3.4: follow a demonstrated history); "
-          "generalize (obey the learned constraints - precedence, strict sequences, "
-          "fixed positions, counts - in any order they allow, carrying on past a "
-          "helper's out-of-order step; docs/constraints.md)")
-      ->check(CLI::IsMember(mode_names()))
-      ->capture_default_str();
+CLI::Option* add_mode_option(CLI::App& command, Mode& mode, const std::string& help) {
+  // mode_names() lists imitate first: the default.
+  return add_choice_option(command, "--mode", mode,
+                           choices_of<Mode>(mode_names(), parse_mode), help);
 }
 
-Mode mode_of(const std::string& mode) {
-  auto parsed = parse_mode(mode);
-  if (!parsed) {
-    throw InputError("--mode: expected one of " + join(mode_names(), ", ") + ", got '" +
-                     mode + "'");
-  }
-  return *parsed;
+CLI::Option* add_mode_option(CLI::App& command, Mode& mode) {
+  return add_mode_option(
+      command, mode,
+      "How to choose steps: imitate (Section 3.4: follow a demonstrated history); "
+      "generalize (obey the learned constraints - precedence, strict sequences, "
+      "fixed positions, counts - in any order they allow, carrying on past a "
+      "helper's out-of-order step; docs/constraints.md)");
 }
 
 void emit(const std::string& text) {
@@ -119,7 +136,7 @@ void emit(const std::string& text) {
   std::cout << text;
   std::cout.flush();
   // A full disk or a closed pipe: an error, not a silently short output.
-  if (!std::cout) throw stdout_write_error(errno != 0 ? errno : EIO);
+  if (!std::cout) throw standard_output_error(errno != 0 ? errno : EIO);
 }
 
 void report_written(const std::string& output, const std::string& summary) {

@@ -9,6 +9,9 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "precon/exec/mode.hpp"
@@ -43,9 +46,63 @@ class Failure : public std::runtime_error {
 [[nodiscard]] std::vector<HelperEvent> parse_helpers(
     const std::vector<std::string>& texts);
 
+// The spellings of an enumerated flag's values, each with its value; the
+// first is the default.
+template <typename E>
+using Choices = std::vector<std::pair<std::string, E>>;
+
+// Adds the option `names` whose value is one of `choices`, parsed straight
+// into `target` by CLI11's CheckedTransformer (spelling to the enum's
+// number), which keeps its value when the option is not given. CLI::IsMember
+// runs first, so that a bad value (a number too, which CheckedTransformer
+// would take) is "--flag: VALUE not in {a,b}" and --help shows
+// "TEXT:{a,b}", as for a plain string choice.
+template <typename E>
+CLI::Option* add_enum_option(CLI::App& command, const std::string& names, E& target,
+                             const Choices<E>& choices, const std::string& help) {
+  using Number = std::underlying_type_t<E>;
+  std::vector<std::string> spellings;
+  std::vector<std::pair<std::string, Number>> numbers;
+  for (const auto& [spelling, value] : choices) {
+    spellings.push_back(spelling);
+    numbers.emplace_back(spelling, static_cast<Number>(value));
+  }
+  // transform() puts a validator first: IsMember, added last, runs first.
+  return command
+      .add_option_function<Number>(
+          names, [&target](const Number& number) { target = static_cast<E>(number); },
+          help)
+      ->transform(CLI::CheckedTransformer(numbers).description(""))
+      ->transform(CLI::IsMember(spellings))
+      ->type_name("TEXT");
+}
+
+// The same with the first choice as the default, shown in --help
+// ("TEXT:{a,b}=a").
+template <typename E>
+CLI::Option* add_choice_option(CLI::App& command, const std::string& names, E& target,
+                               const Choices<E>& choices, const std::string& help) {
+  target = choices.front().second;
+  return add_enum_option(command, names, target, choices, help)
+      ->default_str(choices.front().first);
+}
+
+// The choices of `names`, each parsed by `parse` (which knows every one).
+template <typename E, typename Parse>
+[[nodiscard]] Choices<E> choices_of(const std::vector<std::string>& names, Parse parse) {
+  Choices<E> choices;
+  for (const auto& name : names) choices.emplace_back(name, *parse(name));
+  return choices;
+}
+
+// What the commands' --format offers, each command some of them.
+enum class Format { text, json, decl, yaml, xes, csv, btcpp };
+// "text", "json", ...
+[[nodiscard]] std::string_view format_name(Format format);
+
 // Adds --format with the given choices; the default is the first.
-CLI::Option* add_format_option(CLI::App& command, std::string& format,
-                               const std::vector<std::string>& choices);
+CLI::Option* add_format_option(CLI::App& command, Format& format,
+                               const std::vector<Format>& choices);
 // Adds the required TASK positional: a task file or a model file.
 CLI::Option* add_source_option(CLI::App& command, std::string& source);
 // Adds --seed.
@@ -57,14 +114,14 @@ CLI::Option* add_source_option(CLI::App& command, std::string& source);
 [[nodiscard]] CLI::Validator real_number(double low, double high, bool open_low = false);
 
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed);
-// Adds --mode (the policy).
-CLI::Option* add_mode_option(CLI::App& command, std::string& mode);
-// The Mode of a --mode value (add_mode_option only lets mode_names() through).
-[[nodiscard]] Mode mode_of(const std::string& mode);
+// Adds --mode (the policy) with `help`; the default is imitate.
+CLI::Option* add_mode_option(CLI::App& command, Mode& mode, const std::string& help);
+// The same, with the help of the commands that run a policy.
+CLI::Option* add_mode_option(CLI::App& command, Mode& mode);
 
 // Writes to stdout only once everything is computed: an error leaves nothing
 // half-printed. A failed write is a SystemError ("write error on standard
-// output: REASON", precon::stdout_write_error); main checks every other
+// output: REASON", precon::standard_output_error); main checks every other
 // write to std::cout when it flushes and closes stdout at exit.
 void emit(const std::string& text);
 

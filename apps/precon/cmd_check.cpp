@@ -39,10 +39,9 @@ struct CheckOptions {
   std::string source;
   std::string steps;
   std::string file;
-  std::string mode;
-  std::string format;
-  std::string order_support;
-  std::string confidence;
+  Mode mode = Mode::imitate;
+  Format format = Format::text;
+  ConstraintOptions constraints;
 };
 
 constexpr std::size_t kChunk = std::size_t{1} << 16;
@@ -185,7 +184,7 @@ class Output {
   }
   void flush() {
     if (int error = write_all(STDOUT_FILENO, buffer_); error != 0)
-      throw stdout_write_error(error);
+      throw standard_output_error(error);
     buffer_.clear();
   }
 
@@ -482,21 +481,21 @@ void run_check(const CheckOptions& opt) {
   if (opt.steps.empty() == opt.file.empty()) {
     throw InputError("check: give either STEPS or --file FILE (one of them)");
   }
-  Mode mode = mode_of(opt.mode);
+  Mode mode = opt.mode;
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("check", *model);
-  ConstraintOptions options = constraint_options(opt.order_support, opt.confidence);
+  const ConstraintOptions& options = opt.constraints;
   // Imitate mode follows the histories: the constraint model is not learned.
   LearnedTask task(model);
   Checker checker = task.checker(mode, options);
   if (!opt.file.empty()) {
-    if (check_log_file(checker, opt.file, opt.log, opt.format == "json")) return;
-    check_file(checker, opt.file, opt.format == "json");
+    if (check_log_file(checker, opt.file, opt.log, opt.format == Format::json)) return;
+    check_file(checker, opt.file, opt.format == Format::json);
     return;
   }
   CheckReport report = checker.check(parse_steps(opt.steps, Location{"STEPS", 1, 1}));
-  emit(opt.format == "json" ? check_json(report).dump(2) + "\n"
-                            : check_text(report) + names_legend(*model));
+  emit(opt.format == Format::json ? check_json(report).dump(2) + "\n"
+                                  : check_text(report) + names_legend(*model));
 }
 
 }  // namespace
@@ -511,19 +510,15 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("STEPS", opt->steps, "The steps done so far, e.g. \"F(2) Sa(1) E(2)\"");
   cmd->add_option("--file", opt->file,
                   "Check every sequence in this file, one per line; '-' reads stdin");
-  opt->mode = std::string(to_string(Mode::imitate));
-  cmd->add_option(
-         "--mode", opt->mode,
-         "imitate: against the demonstrated histories (Section 3.4); generalize: "
-         "against the learned constraints (precedence, strict sequences, fixed "
-         "positions, counts, amounts)")
-      ->check(CLI::IsMember(mode_names()))
-      ->capture_default_str();
-  add_format_option(*cmd, opt->format, {"text", "json"});
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_mode_option(
+      *cmd, opt->mode,
+      "imitate: against the demonstrated histories (Section 3.4); generalize: "
+      "against the learned constraints (precedence, strict sequences, fixed "
+      "positions, counts, amounts)");
+  add_format_option(*cmd, opt->format, {Format::text, Format::json});
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt, cmd] {
-    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_check(*opt);
   });
 }

@@ -53,7 +53,7 @@ nlohmann::json edges_json(const std::vector<std::pair<std::string, std::string>>
 struct CompareOptions {
   std::string learned;
   std::string reference;
-  std::string format;
+  Format format = Format::text;
   bool no_terminals = false;
   bool no_expand = false;
 };
@@ -62,7 +62,7 @@ void run_compare(const CompareOptions& opt) {
   auto learned = load_graph(opt.learned, !opt.no_terminals, !opt.no_expand);
   auto reference = load_graph(opt.reference, !opt.no_terminals, !opt.no_expand);
   GraphComparison r = compare_graphs(learned, reference);
-  if (opt.format == "json") {
+  if (opt.format == Format::json) {
     auto exact = [](const std::optional<Amount>& v) {
       return v ? nlohmann::json(v->to_string()) : nlohmann::json();
     };
@@ -107,7 +107,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_flag("--no-expand", opt->no_expand,
                 "Compare generalized behaviors as single nodes instead of the chains of "
                 "their members (the graph's \"members\")");
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_format_option(*cmd, opt->format, {Format::text, Format::json});
   cmd->callback([opt] { run_compare(*opt); });
 }
 

@@ -19,9 +19,8 @@ namespace {
 struct EvalOptions {
   LogInput log;
   std::string source;
-  std::string format;
-  std::string order_support;
-  std::string confidence;
+  Format format = Format::text;
+  ConstraintOptions constraints;
 };
 
 // "eval: 12/71 models learned" on one line of stderr, overwritten, and
@@ -57,7 +56,7 @@ class Progress {
 void run_eval(const EvalOptions& opt) {
   auto model = load(opt.source, opt.log);
   EvaluateOptions options;
-  options.constraints = constraint_options(opt.order_support, opt.confidence);
+  options.constraints = opt.constraints;
   Progress progress;
   options.progress = [&progress](std::size_t done, std::size_t total) {
     progress.show(done, total);
@@ -65,8 +64,8 @@ void run_eval(const EvalOptions& opt) {
   LearnedTask task(model);
   EvaluationReport report = evaluate(task, options);
   progress.clear();
-  emit(opt.format == "json" ? with_names(eval_json(report), *model).dump(2) + "\n"
-                            : eval_text(report) + names_legend(*model));
+  emit(opt.format == Format::json ? with_names(eval_json(report), *model).dump(2) + "\n"
+                                  : eval_text(report) + names_legend(*model));
 }
 
 }  // namespace
@@ -79,9 +78,8 @@ void add_eval_command(CLI::App& app) {
       "(per mode), what rejected it, and a learning curve: have you shown enough?");
   add_source_option(*cmd, opt->source);
   add_log_options(*cmd, opt->log);
-  add_format_option(*cmd, opt->format, {"text", "json"});
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_format_option(*cmd, opt->format, {Format::text, Format::json});
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt] { run_eval(*opt); });
 }
 

@@ -12,31 +12,30 @@
 
 namespace precon::cli {
 
-CLI::Option* add_order_support_option(CLI::App& command, std::string& text) {
-  text = "1";
-  return command
-      .add_option("--order-support", text,
-                  "Fraction S (0 < S <= 1) of the demonstrations containing both x and y "
-                  "that must have x first for 'x before y' (relaxes 'every', for noisy "
-                  "demonstrations)")
-      ->capture_default_str();
-}
-
-CLI::Option* add_confidence_option(CLI::App& command, std::string& text) {
-  text = kDefaultConfidence.to_string();
-  return command
-      .add_option("--confidence", text,
-                  "Probability C (0 < C <= 1) an order needs of being required rather "
-                  "than a habit; weaker orders are habits (notes in check)")
-      ->capture_default_str();
-}
-
-ConstraintOptions constraint_options(const std::string& order_support,
-                                     const std::string& confidence) {
-  ConstraintOptions options;
-  options.order_support = parse_order_support(order_support);
-  if (!confidence.empty()) options.confidence = parse_confidence(confidence);
-  return options;
+void add_constraint_options(CLI::App& command, ConstraintOptions& options) {
+  const std::string group = "Constraint options";
+  options = ConstraintOptions{};
+  command
+      .add_option_function<std::string>(
+          "--order-support",
+          [&options](const std::string& text) {
+            options.order_support = parse_order_support(text);
+          },
+          "Fraction S (0 < S <= 1) of the demonstrations containing both x and y "
+          "that must have x first for 'x before y' (relaxes 'every', for noisy "
+          "demonstrations)")
+      ->default_str(options.order_support.to_string())
+      ->group(group);
+  command
+      .add_option_function<std::string>(
+          "--confidence",
+          [&options](const std::string& text) {
+            options.confidence = parse_confidence(text);
+          },
+          "Probability C (0 < C <= 1) an order needs of being required rather "
+          "than a habit; weaker orders are habits (notes in check)")
+      ->default_str(options.confidence.to_string())
+      ->group(group);
 }
 
 namespace {
@@ -44,21 +43,19 @@ namespace {
 struct ExplainOptions {
   LogInput log;
   std::string source;
-  std::string format;
-  std::string order_support;
-  std::string confidence;
+  Format format = Format::text;
+  ConstraintOptions constraints;
 };
 
 void run_explain(const ExplainOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("explain", *model);
   LearnedTask task(model);
-  std::shared_ptr<const Constraints> learned =
-      task.constraints(constraint_options(opt.order_support, opt.confidence));
+  std::shared_ptr<const Constraints> learned = task.constraints(opt.constraints);
   const Constraints& c = *learned;
-  if (opt.format == "json") {
+  if (opt.format == Format::json) {
     emit(with_names(explain_json(*model, c), *model).dump(2) + "\n");
-  } else if (opt.format == "decl") {
+  } else if (opt.format == Format::decl) {
     emit(declare_model(*model, c));
   } else {
     emit(explain_text(*model, c) + names_legend(*model));
@@ -75,9 +72,8 @@ void add_explain_command(CLI::App& app) {
                          "positions, dropped steps, repeats");
   add_source_option(*cmd, opt->source);
   add_log_options(*cmd, opt->log);
-  add_format_option(*cmd, opt->format, {"text", "json", "decl"});
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_format_option(*cmd, opt->format, {Format::text, Format::json, Format::decl});
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt] { run_explain(*opt); });
 }
 

@@ -13,14 +13,14 @@ namespace {
 
 struct GenerateCommandOptions {
   GenerateOptions generate;
-  std::string format;
+  Format format = Format::text;
   std::string output;
   bool quiet = false;
 };
 
-void write_generated(const TaskGenerator& generator, const std::string& format,
-                     std::ostream& out, const ProgressCallback& progress) {
-  if (format == "yaml") {
+void write_generated(const TaskGenerator& generator, Format format, std::ostream& out,
+                     const ProgressCallback& progress) {
+  if (format == Format::yaml) {
     write_generated_yaml(generator, out, progress);
   } else {
     write_generated_text(generator, out, progress);
@@ -34,9 +34,12 @@ void run_generate(const GenerateCommandOptions& opt) {
   std::string output = opt.output.empty() ? "-" : opt.output;
   {
     ProgressBar bar("generate", "demonstrations", opt.generate.demonstrations, opt.quiet);
-    write_file_atomically(output, [&](std::ostream& out) {
-      write_generated(generator, opt.format, out, bar.callback());
-    });
+    write_file_atomically(
+        output,
+        [&](std::ostream& out) {
+          write_generated(generator, opt.format, out, bar.callback());
+        },
+        &std::cout);
   }
   if (output == "-") return;
   report_written(opt.output, "generated " + std::to_string(opt.generate.demonstrations) +
@@ -78,7 +81,7 @@ void add_generate_command(CLI::App& app) {
                   "At most this many behaviors each behavior must follow")
       ->check(whole_number(0, 100000))
       ->capture_default_str();
-  add_format_option(*cmd, opt->format, {"text", "yaml"});
+  add_format_option(*cmd, opt->format, {Format::text, Format::yaml});
   add_quiet_option(*cmd, opt->quiet);
   cmd->add_option("-o,--output", opt->output, "File to write (default: stdout)");
   cmd->callback([opt] { run_generate(*opt); });

@@ -1,5 +1,6 @@
 // precon generate-tracks TASK "STEPS" -o TRACK.csv: a synthetic hand-tracking
 // log of a teacher doing STEPS in the task's scene.
+#include <iostream>
 #include <limits>
 
 #include "apps/precon/cli_common.hpp"
@@ -28,7 +29,7 @@ void run_generate_tracks(const GenerateTracksOptions& opt) {
     throw InputError("STEPS is empty: expected steps such as \"F(1) St(1)\"");
   }
   std::vector<Frame> frames = generate_track(scene, steps, opt.track);
-  write_file_atomically(opt.output, format_track(frames));
+  write_file_atomically(opt.output, format_track(frames), &std::cout);
   double seconds = frames.empty() ? 0.0 : frames.back().t;
   report_written(opt.output, "generated " + std::to_string(frames.size()) + " frames (" +
                                  std::to_string(static_cast<long long>(seconds + 0.5)) +

@@ -3,9 +3,12 @@
 // BehaviorTree.CPP tree (btcpp).
 #include <unistd.h>
 
+#include <iostream>
+
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "apps/precon/process.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
@@ -13,6 +16,7 @@
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
 #include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 namespace {
@@ -21,38 +25,34 @@ struct GraphOptions {
   LogInput log;
   std::string source;
   std::string behavior;
-  std::string format;
+  GraphFormat format = GraphFormat::text;
   std::string output;
   bool precedence = false;  // the constraint model's task graph (issue 5)
-  std::string order_support;
-  std::string confidence;
+  ConstraintOptions constraints;
 };
-
-GraphFormat format_of(const std::string& name) {
-  // add_format_option lets only graph_format_names() through.
-  return parse_graph_format(name).value_or(GraphFormat::text);
-}
 
 void write_output(const GraphOptions& opt, const std::string& content) {
   if (opt.output.empty() || opt.output == "-") {
     // Binary data on a terminal is only noise: ask for a file instead.
-    if (is_binary_graph_format(format_of(opt.format)) && ::isatty(STDOUT_FILENO) == 1) {
+    if (is_binary_graph_format(opt.format) && ::isatty(STDOUT_FILENO) == 1) {
       throw InputError("--format png: give -o FILE (or redirect stdout), not a terminal");
     }
     emit(content);
     return;
   }
-  write_file_atomically(opt.output, content);
+  write_file_atomically(opt.output, content, &std::cout);
 }
 
 void run_graph(const GraphOptions& opt) {
   auto model = load(opt.source, opt.log);
-  GraphFormat format = format_of(opt.format);
+  GraphFormat format = opt.format;
   GraphRequest request;
   request.precedence = opt.precedence;
   // Only the constraint model's outputs read the flags (as before btcpp).
   if (opt.precedence || format == GraphFormat::btcpp)
-    request.constraints = constraint_options(opt.order_support, opt.confidence);
+    request.constraints = opt.constraints;
+  if (format == GraphFormat::svg || format == GraphFormat::png)
+    request.rendering = dot_rendering();
   if (!opt.behavior.empty()) {
     if (opt.precedence) throw InputError("--precedence cannot be used with --behavior");
     request.only = find_unit(*model, opt.behavior, "--behavior");
@@ -71,14 +71,15 @@ void add_graph_command(CLI::App& app) {
   cmd->add_option(
       "--behavior", opt->behavior,
       "Only this unit's graph (a behavior ID, or a generalized one like B+E+V)");
-  add_format_option(*cmd, opt->format, graph_format_names());
+  add_choice_option(*cmd, "--format", opt->format,
+                    choices_of<GraphFormat>(graph_format_names(), parse_graph_format),
+                    "Output format: " + join(graph_format_names(), "|"));
   cmd->add_option("-o,--output", opt->output,
                   "Write to this file (atomically) instead of stdout");
   cmd->add_flag("--precedence", opt->precedence,
                 "The learned precedence relation as a task graph (START/END, transitive "
                 "reduction over instances; docs/constraints.md)");
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt] { run_graph(*opt); });
 }
 

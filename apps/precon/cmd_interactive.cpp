@@ -554,15 +554,14 @@ struct InteractiveOptions {
   LogInput log;
   std::string source;
   std::uint64_t seed = 0;
-  std::string mode;
-  std::string order_support;
-  std::string confidence;
+  Mode mode = Mode::imitate;
+  ConstraintOptions constraints;
 };
 
 void run_interactive(const InteractiveOptions& opt) {
-  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
+  ConstraintOptions constraints = opt.constraints;
   auto model = load(opt.source, opt.log);
-  Mode mode = mode_of(opt.mode);
+  Mode mode = opt.mode;
   InterruptHandler interrupts;
   bool finished = false;
   {
@@ -589,10 +588,9 @@ void add_interactive_command(CLI::App& app) {
   add_log_options(*cmd, opt->log);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt, cmd] {
-    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_interactive(*opt);
   });
 }

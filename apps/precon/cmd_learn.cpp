@@ -78,7 +78,7 @@ void run_learn(const LearnOptions& opt) {
                        write_demonstrations_log(*model, *log_format, out);
                      }});
   }
-  write_files_atomically(files);
+  write_files_atomically(files, &std::cout);
   progress.finish();
   report_written(opt.output, "learned " + std::to_string(model->units().size()) +
                                  " units from " +

@@ -1,6 +1,8 @@
 // precon merge A.json B.json -o C.json: one model from models learned from
 // disjoint sets of demonstrations of the same task, exactly as if learned at
 // once from A's demonstrations followed by B's.
+#include <iostream>
+
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/log_options.hpp"
 #include "learn/merge.hpp"
@@ -25,7 +27,7 @@ void run_merge(const MergeOptions& opt) {
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
     task = combine_tasks(task, load(opt.sources[i], opt.log)->build_task());
   Model model = Model::learn(std::move(task));
-  write_file_atomically(opt.output, save_model(model));
+  write_file_atomically(opt.output, save_model(model), &std::cout);
   report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +
                                  " models: " + std::to_string(model.units().size()) +
                                  " units from " +

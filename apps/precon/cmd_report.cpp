@@ -1,7 +1,10 @@
 // precon report TASK|MODEL -o report.html: the whole learning run on one
 // self-contained HTML page (docs/visualization.md).
+#include <iostream>
+
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/log_options.hpp"
+#include "apps/precon/process.hpp"
 #include "precon/formats/model_file.hpp"
 #include "present/report.hpp"
 #include "util/files.hpp"
@@ -24,7 +27,8 @@ void run_report(const ReportCommandOptions& opt) {
   options.source = opt.source;
   options.seed = opt.seed;
   options.helpers = parse_helpers(opt.helpers);
-  write_file_atomically(opt.output, report_html(model, options));
+  options.rendering = dot_rendering();
+  write_file_atomically(opt.output, report_html(model, options), &std::cout);
   report_written(opt.output, "report: " + opt.output + "\n");
 }
 

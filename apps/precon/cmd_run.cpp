@@ -19,30 +19,28 @@ struct RunOptions {
   std::string source;
   std::uint64_t seed = 0;
   std::vector<std::string> helpers;
-  std::string format;
-  std::string mode;
-  std::string order_support;
-  std::string confidence;
+  Format format = Format::text;
+  Mode mode = Mode::imitate;
+  ConstraintOptions constraints;
 };
 
 void run_run(const RunOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("run", *model);
   auto helpers = parse_helpers(opt.helpers);
-  // Checked in any mode, though only generalize uses it.
-  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
-  std::shared_ptr<const Policy> policy =
-      make_policy(mode_of(opt.mode), model, constraints);
+  // Checked when parsed, in any mode, though only generalize uses it.
+  const ConstraintOptions& constraints = opt.constraints;
+  std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
   SessionState state = execute(model, policy, opt.seed, helpers);
-  if (opt.format == "json") {
+  if (opt.format == Format::json) {
     nlohmann::json out = execution_json(state);
     out["seed"] = opt.seed;
-    out["mode"] = opt.mode;
+    out["mode"] = std::string(to_string(opt.mode));
     emit(with_names(std::move(out), *model).dump(2) + "\n");
-  } else if (opt.format == "xes" || opt.format == "csv") {
+  } else if (opt.format == Format::xes || opt.format == Format::csv) {
     emit(execution_log(*model, state,
-                       opt.format == "xes" ? LogFormat::xes : LogFormat::csv));
-  } else if (opt.format == "btcpp") {
+                       opt.format == Format::xes ? LogFormat::xes : LogFormat::csv));
+  } else if (opt.format == Format::btcpp) {
     emit(btcpp_execution_tree(*model, state));
   } else {
     emit(execution_text(state) + names_legend(*model));
@@ -60,12 +58,13 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--helper", opt->helpers,
                   "\"K: STEP\": once K steps are done in total, the helper does STEP "
                   "(repeatable)");
-  add_format_option(*cmd, opt->format, {"text", "json", "xes", "csv", "btcpp"});
+  add_format_option(
+      *cmd, opt->format,
+      {Format::text, Format::json, Format::xes, Format::csv, Format::btcpp});
   add_mode_option(*cmd, opt->mode);
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_constraint_options(*cmd, opt->constraints);
   cmd->callback([opt, cmd] {
-    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_run(*opt);
   });
 }

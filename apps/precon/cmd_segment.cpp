@@ -32,11 +32,10 @@ std::string steps_text(const std::vector<SensedStep>& steps) {
   return format_steps(plain);
 }
 
-void segment_offline(const Scene& scene, const std::string& path,
-                     const std::string& format) {
+void segment_offline(const Scene& scene, const std::string& path, Format format) {
   std::vector<Frame> frames = read_track(read_file(path), path);
   std::vector<SensedStep> steps = segment(scene, frames);
-  if (format == "json") {
+  if (format == Format::json) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : steps) list.push_back(sensed_step_json(s));
     nlohmann::json out = {{"track", path},
@@ -50,10 +49,10 @@ void segment_offline(const Scene& scene, const std::string& path,
 }
 
 // One line per step, flushed at once: a text step, or a JSON object per line.
-void print_live(const std::vector<SensedStep>& steps, const std::string& format) {
+void print_live(const std::vector<SensedStep>& steps, Format format) {
   for (const auto& s : steps) {
-    std::cout << (format == "json" ? sensed_step_json(s).dump()
-                                   : format_step(s.step.behavior, s.step.amount))
+    std::cout << (format == Format::json ? sensed_step_json(s).dump()
+                                         : format_step(s.step.behavior, s.step.amount))
               << '\n';
   }
   if (!steps.empty()) emit("");  // flushed, and checked
@@ -77,7 +76,7 @@ bool read_frame_line(std::istream& in, std::string& line, std::size_t number) {
   return !line.empty();
 }
 
-void segment_live(const Scene& scene, const std::string& format) {
+void segment_live(const Scene& scene, Format format) {
   TrackReader reader("<stdin>");
   Segmenter segmenter(scene);
   std::size_t number = 1;
@@ -91,7 +90,7 @@ void segment_live(const Scene& scene, const std::string& format) {
 struct SegmentOptions {
   std::string track;
   std::string task;
-  std::string format;
+  Format format = Format::text;
 };
 
 void run_segment(const SegmentOptions& opt) {
@@ -115,7 +114,7 @@ void add_segment_command(CLI::App& app) {
       ->required();
   cmd->add_option("--task", opt->task, "YAML task file with the catalogue and the scene")
       ->required();
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_format_option(*cmd, opt->format, {Format::text, Format::json});
   cmd->callback([opt] { run_segment(*opt); });
 }
 

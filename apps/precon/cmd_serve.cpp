@@ -43,9 +43,8 @@ void check_written(std::ostream& out) {
 struct ServeOptions {
   std::string source;
   std::uint64_t seed = 0;
-  std::string mode;
-  std::string order_support;
-  std::string confidence;
+  Mode mode = Mode::imitate;
+  ConstraintOptions constraints;
   LogInput log;
 };
 
@@ -57,11 +56,11 @@ void run_serve(const ServeOptions& opt) {
   // (main's install_checked_stdout), and a failed reply would then be an
   // "iostream error" instead of the system's reason. stdin is still read
   // through stdio's own buffer.
-  ConstraintOptions constraints = constraint_options(opt.order_support, opt.confidence);
+  ConstraintOptions constraints = opt.constraints;
   // An event log (XES, CSV, intervals) is read by its own reader, in one pass.
   if (is_event_log_format(resolve_input_format(opt.source, opt.log.options))) {
-    ServeSession serve(std::make_shared<LearnedTask>(load(opt.source, opt.log)),
-                       mode_of(opt.mode), opt.seed, constraints);
+    ServeSession serve(std::make_shared<LearnedTask>(load(opt.source, opt.log)), opt.mode,
+                       opt.seed, constraints);
     serve_requests(serve);
     return;
   }
@@ -69,7 +68,7 @@ void run_serve(const ServeOptions& opt) {
   // even when it is a FIFO or is replaced meanwhile.
   std::string text = read_file(opt.source);
   auto model = load_source_text(text, opt.source);
-  ServeSession serve(std::make_shared<LearnedTask>(model), mode_of(opt.mode), opt.seed,
+  ServeSession serve(std::make_shared<LearnedTask>(model), opt.mode, opt.seed,
                      constraints);
   if (has_scene(text, opt.source))
     enable_frames(serve, parse_scene(text, opt.source, model->catalogue()));
@@ -103,11 +102,10 @@ void add_serve_command(CLI::App& app) {
   add_source_option(*cmd, opt->source);
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_constraint_options(*cmd, opt->constraints);
   add_log_options(*cmd, opt->log);
   cmd->callback([opt, cmd] {
-    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_serve(*opt);
   });
 }

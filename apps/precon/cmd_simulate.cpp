@@ -19,9 +19,9 @@ struct SimulateOptions {
   std::uint64_t seed = 0;
   std::string helper_rate = "0.25";
   std::string partial_rate = "0.5";
-  std::string helper_choice = "any";
-  std::string format;
-  std::string mode;
+  HelperChoice helper_choice = HelperChoice::any;
+  Format format = Format::text;
+  Mode mode = Mode::imitate;
   bool quiet = false;
 };
 
@@ -31,16 +31,16 @@ void run_simulate(const SimulateOptions& opt) {
   options.seed = opt.seed;
   options.helper_rate = parse_probability(opt.helper_rate, "--helper-rate");
   options.partial_rate = parse_probability(opt.partial_rate, "--partial-rate");
-  options.helper_choice = *parse_helper_choice(opt.helper_choice);
+  options.helper_choice = opt.helper_choice;
   auto model = load(opt.source, opt.log);
-  std::shared_ptr<const Policy> policy = make_policy(mode_of(opt.mode), model);
+  std::shared_ptr<const Policy> policy = make_policy(opt.mode, model);
   SimulationReport report;
   {
     ProgressBar progress("simulate", "trials", opt.trials, opt.quiet);
     options.on_progress = progress.callback();
     report = simulate(model, policy, options);
   }
-  if (opt.format == "json") {
+  if (opt.format == Format::json) {
     emit(with_names(simulation_json(*model, report), *model).dump(2) + "\n");
   } else {
     emit(simulation_text(*model, report) + names_legend(*model));
@@ -69,12 +69,11 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--partial-rate", opt->partial_rate,
                   "Chance (0..1) that a helper step is only part of a step")
       ->capture_default_str();
-  cmd->add_option("--helper-choice", opt->helper_choice,
-                  "What the helper may do: any (the robot's next step or anything "
-                  "the recipe still lacks) or robot (only the robot's next step)")
-      ->check(CLI::IsMember({"any", "robot"}))
-      ->capture_default_str();
-  add_format_option(*cmd, opt->format, {"text", "json"});
+  add_choice_option(*cmd, "--helper-choice", opt->helper_choice,
+                    choices_of<HelperChoice>({"any", "robot"}, parse_helper_choice),
+                    "What the helper may do: any (the robot's next step or anything "
+                    "the recipe still lacks) or robot (only the robot's next step)");
+  add_format_option(*cmd, opt->format, {Format::text, Format::json});
   add_mode_option(*cmd, opt->mode);
   add_quiet_option(*cmd, opt->quiet);
   cmd->callback([opt] { run_simulate(*opt); });

@@ -19,19 +19,18 @@ struct WebCommandOptions {
   int port = 8080;
   std::string bind = "127.0.0.1";
   std::uint64_t seed = 0;
-  std::string mode;
+  Mode mode = Mode::imitate;
   std::string resume;
   std::string log;
-  std::string order_support;
-  std::string confidence;
+  ConstraintOptions constraints;
   LogInput input;
 };
 
 void run_web_command(const WebCommandOptions& opt) {
   WebOptions options;
-  options.constraints = constraint_options(opt.order_support, opt.confidence);
+  options.constraints = opt.constraints;
   options.task = std::make_shared<LearnedTask>(load(opt.source, opt.input));
-  options.mode = mode_of(opt.mode);
+  options.mode = opt.mode;
   options.seed = opt.seed;
   options.bind = opt.bind;
   options.port = opt.port;
@@ -65,11 +64,10 @@ void add_web_command(CLI::App& app) {
                   "Replay this session log, then go on appending to it");
   cmd->add_option("--log", opt->log,
                   "Append every accepted change to this session log (JSON lines)");
-  add_order_support_option(*cmd, opt->order_support);
-  add_confidence_option(*cmd, opt->confidence);
+  add_constraint_options(*cmd, opt->constraints);
   add_log_options(*cmd, opt->input);
   cmd->callback([opt, cmd] {
-    warn_if_constraint_flags_unused(*cmd, mode_of(opt->mode));
+    warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_web_command(*opt);
   });
 }

@@ -10,12 +10,11 @@
 
 namespace precon::cli {
 
-// Adds --order-support S (default 1).
-CLI::Option* add_order_support_option(CLI::App& command, std::string& text);
-// Adds --confidence C (default kDefaultConfidence).
-CLI::Option* add_confidence_option(CLI::App& command, std::string& text);
-// From the two flags' text; an empty confidence is the default.
-[[nodiscard]] ConstraintOptions constraint_options(const std::string& order_support,
-                                                   const std::string& confidence = "");
+// Adds the options of the constraint model to `command`, under the heading
+// "Constraint options" in its --help: --order-support S (default 1) and
+// --confidence C (default kDefaultConfidence), each parsed into `options` as
+// it is read (parse_order_support, parse_confidence: a bad value is their
+// InputError, exit 2). `options` must outlive the parse.
+void add_constraint_options(CLI::App& command, ConstraintOptions& options);
 
 }  // namespace precon::cli

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "apps/precon/embedded_examples.hpp"
+#include "apps/precon/process.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
@@ -51,6 +52,7 @@ std::string write_demo_reports(const std::string& dir, std::uint64_t seed) {
     ThesisScenario thesis = parse_thesis_scenario(file.content, path);
     std::string title = task.name;
     ReportOptions options;
+    options.rendering = dot_rendering();
     options.source = path;
     options.seed = seed;
     for (const auto& h : thesis.helper) options.helpers.push_back(parse_helper_event(h));

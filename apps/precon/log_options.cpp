@@ -19,13 +19,11 @@ void add_log_options(CLI::App& command, LogInput& input) {
   LogReadOptions& o = input.options;
   const std::string group = "Event logs (docs/formats.md)";
   std::vector<std::string> formats = input_format_names();
-  command
-      .add_option_function<std::string>(
-          "--input-format",
-          [&o](const std::string& name) { o.format = *parse_input_format(name); },
-          "Read TASK (and learn --add, check --file) as " + join(formats, "|") +
-              " (default: automatic, by its extension: .xes, .xes.gz, .csv, .yaml)")
-      ->check(CLI::IsMember(formats))
+  add_enum_option(
+      command, "--input-format", o.format,
+      choices_of<InputFormat>(formats, parse_input_format),
+      "Read TASK (and learn --add, check --file) as " + join(formats, "|") +
+          " (default: automatic, by its extension: .xes, .xes.gz, .csv, .yaml)")
       ->group(group);
   command
       .add_option("--amount-key", o.amount_key,
@@ -36,12 +34,10 @@ void add_log_options(CLI::App& command, LogInput& input) {
       .add_flag("--sort-by-time", o.sort_by_time,
                 "XES: order each trace's events by time:timestamp (stable)")
       ->group(group);
-  command
-      .add_option_function<std::string>(
-          "--lifecycle",
-          [&o](const std::string& name) { o.lifecycle = *parse_lifecycle(name); },
-          "XES: the events that are steps, by lifecycle:transition (default: complete)")
-      ->check(CLI::IsMember({"start", "complete", "all"}))
+  add_enum_option(command, "--lifecycle", o.lifecycle,
+                  choices_of<Lifecycle>({"start", "complete", "all"}, parse_lifecycle),
+                  "XES: the events that are steps, by lifecycle:transition (default: "
+                  "complete)")
       ->group(group);
   command.add_option("--case", o.case_column, "CSV: the case (demonstration) column")
       ->capture_default_str()

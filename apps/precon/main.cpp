@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/process.hpp"
 #include "precon/util/error.hpp"
 #include "precon/version.hpp"
 #include "util/files.hpp"
@@ -121,13 +122,19 @@ int run_precon(int argc, char** argv) {
       "then perform it, alone or with a helper"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("precon ") + precon::kVersion);
-  app.add_option("--max-input-size",
-                 "The most bytes one input (a file, stdin) may have; default 1G, or "
-                 "PRECON_MAX_INPUT_BYTES (docs/robustness.md)")
-      ->check(byte_size())
-      ->each([](const std::string& text) {
-        precon::set_input_limit(*precon::parse_byte_size(text));
-      });
+  CLI::Option* max_input_size =
+      app.add_option("--max-input-size",
+                     "The most bytes one input (a file, stdin) may have; default 1G, or "
+                     "PRECON_MAX_INPUT_BYTES (docs/robustness.md)")
+          ->check(byte_size())
+          ->each([](const std::string& text) {
+            set_input_limit(*precon::parse_byte_size(text));
+          });
+  // Before any command runs (and only then, so that --help and a mistyped
+  // flag never read it): the environment's limit, unless the flag set one.
+  app.parse_complete_callback([max_input_size] {
+    if (max_input_size->count() == 0) set_input_limit_from_environment();
+  });
   add_run_command(app);
   add_serve_command(app);
   add_web_command(app);
@@ -204,8 +211,9 @@ int main(int argc, char** argv) {
   using namespace precon::cli;
   // A signal ends the program without leaving temporary files or locks;
   // every write to std::cout is checked (docs/robustness.md).
-  precon::install_cleanup_on_signals();
-  precon::install_checked_stdout();
+  install_cleanup_on_signals();
+  install_checked_stdout();
+  set_input_limit(precon::InputLimit{}.bytes);
   int code = kExitOk;
   try {
     code = run_precon(argc, argv);
@@ -216,8 +224,8 @@ int main(int argc, char** argv) {
   }
   // Output still buffered, and close()'s own report: a full disk or a
   // closed pipe fails the command instead of a silently short output.
-  if (int error = precon::finish_stdout(); error != 0 && code == kExitOk) {
-    print_error(precon::stdout_write_error(error));
+  if (int error = finish_stdout(); error != 0 && code == kExitOk) {
+    print_error(precon::standard_output_error(error));
     code = kExitSystem;
   }
   return code;

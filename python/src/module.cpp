@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -916,6 +917,11 @@ PYBIND11_MODULE(_precon, mod) {
   mod.attr("__version__") = std::string(kVersion);
   mod.attr("MODEL_FORMAT_VERSION") = kModelFormatVersion;
   register_errors();
+  // The module's input limit is the library's default (1 GiB): it reads no
+  // environment (PRECON_MAX_INPUT_BYTES is the program's) and installs no
+  // signal handlers (a KeyboardInterrupt unwinds, which removes an
+  // interrupted write's files; util/files.hpp).
+  set_default_input_limit(InputLimit{});
 
   py::class_<Step>(mod, "Step",
                    R"doc(One primitive step: a behavior done once with an amount.
@@ -1317,7 +1323,7 @@ graph only. precedence=True: the learned precedence relation as a task graph
       .def(
           "save",
           [](const PyModel& m, const std::string& path) {
-            write_file_atomically(path, save_model(*m.model));
+            write_file_atomically(path, save_model(*m.model), &std::cout);
           },
           py::arg("path"),
           "Writes the model file (atomically: the old file stays whole on failure).")

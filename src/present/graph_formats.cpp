@@ -29,7 +29,7 @@ std::string precedence_output(LearnedTask& task, GraphFormat format,
   std::string dot = precedence_graph_dot(
       c, model.header().name.empty() ? "precedence" : model.header().name);
   if (format == GraphFormat::dot) return dot;
-  return render_dot(dot, graph_format_name(format));
+  return render_dot(dot, graph_format_name(format), request.rendering);
 }
 
 std::string precondition_output(const Model& model, GraphFormat format,
@@ -46,7 +46,7 @@ std::string precondition_output(const Model& model, GraphFormat format,
   options.legend = request.legend && format != GraphFormat::dot;
   std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
   if (format == GraphFormat::dot) return dot;
-  return render_dot(dot, graph_format_name(format));
+  return render_dot(dot, graph_format_name(format), request.rendering);
 }
 
 }  // namespace

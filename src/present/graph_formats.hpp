@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/dot/dot.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
 
@@ -33,6 +34,8 @@ struct GraphRequest {
   ConstraintOptions constraints;
   // A picture on its own (svg, png) explains its shapes and labels.
   bool legend = true;
+  // How svg and png are drawn (Graphviz's program and its timeout).
+  DotRendering rendering;
 };
 
 // The graphs in `format` (the constraint model's from `task`). Throws

@@ -457,7 +457,7 @@ class ReportWriter {
         "<span class=\"sub\">" +
         count_of(c.precedence().size(), "required order") + "</span></figcaption>\n" +
         inline_svg(options_.render_svg ? options_.render_svg(dot)
-                                       : render_dot(dot, "svg")) +
+                                       : render_dot(dot, "svg", options_.rendering)) +
         "</figure>\n</section>\n";
   }
 
@@ -495,9 +495,10 @@ class ReportWriter {
                   " --behavior " + html_escape(unit.id) + " --format svg -o " +
                   html_escape(unit.id) + ".svg</code> draws it alone.</p>\n";
       } else {
-        drawing = inline_svg(options_.render_svg
-                                 ? options_.render_svg(graph_dot(m_, u, dot_options))
-                                 : render_dot(graph_dot(m_, u, dot_options), "svg"));
+        drawing = inline_svg(
+            options_.render_svg
+                ? options_.render_svg(graph_dot(m_, u, dot_options))
+                : render_dot(graph_dot(m_, u, dot_options), "svg", options_.rendering));
       }
       std::string sub = "in " + std::to_string(unit.demonstrations) + " of " +
                         std::to_string(m_.demonstration_count()) + " demonstrations";

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/dot/dot.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
 
@@ -23,8 +24,10 @@ struct ReportOptions {
   std::string source;  // the file the task came from, shown in the header
   std::uint64_t seed = 0;
   std::vector<HelperEvent> helpers;  // the run "with the helper"
-  // Draws DOT as SVG; the default runs Graphviz's `dot` (render_dot).
+  // Draws DOT as SVG; the default runs Graphviz's `dot` (render_dot) as
+  // `rendering` says.
   std::function<std::string(std::string_view dot)> render_svg;
+  DotRendering rendering;
 };
 
 // The whole page. Throws Error when the graphs cannot be drawn.

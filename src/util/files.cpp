@@ -17,6 +17,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <ostream>
 #include <set>
 
 #include "precon/util/error.hpp"
@@ -26,13 +27,13 @@
 namespace precon {
 namespace {
 
-constexpr std::uint64_t kDefaultInputLimit = std::uint64_t{1} << 30;  // 1 GiB
 constexpr std::size_t kChunk = std::size_t{1} << 16;
 
 // --- input limit -----------------------------------------------------------
 
-std::optional<std::uint64_t>& limit_override() {
-  static std::optional<std::uint64_t> limit;
+// Process state, set by the front end (set_default_input_limit).
+InputLimit& default_limit() {
+  static InputLimit limit;
   return limit;
 }
 
@@ -75,29 +76,15 @@ bool read_all(int fd, std::string& out, std::size_t expected, std::uint64_t limi
 
 // --- signal cleanup ----------------------------------------------------------
 
-// Paths to remove if SIGINT, SIGTERM or SIGHUP ends the program. Fixed
-// storage and atomic states, because the handler may only read memory and
-// call unlink(): 0 free, 1 being filled, 2 armed.
+// Paths to remove if a signal ends the program (remove_pending_files). Fixed
+// storage and atomic states, because a signal handler may only read memory
+// and call unlink(): 0 free, 1 being filled, 2 armed.
 struct CleanupSlot {
   std::atomic<int> state{0};
   char path[PATH_MAX];
 };
 constexpr int kCleanupSlots = 64;
 CleanupSlot g_cleanup[kCleanupSlots];
-constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
-
-extern "C" void cleanup_and_reraise(int signal_number) {
-  for (auto& slot : g_cleanup) {
-    if (slot.state.load() == 2) ::unlink(slot.path);
-  }
-  // The default action, once this handler returns and the signal is
-  // unblocked: the program ends as that signal says (its exit status too).
-  struct sigaction fallback {};
-  fallback.sa_handler = SIG_DFL;
-  sigemptyset(&fallback.sa_mask);
-  ::sigaction(signal_number, &fallback, nullptr);
-  ::raise(signal_number);
-}
 
 int register_cleanup(const std::string& path) {
   if (path.size() >= PATH_MAX) return -1;
@@ -124,7 +111,7 @@ class SignalBlock {
   SignalBlock() {
     sigset_t set;
     sigemptyset(&set);
-    for (int s : kCleanupSignals) sigaddset(&set, s);
+    for (int s : detail::kCleanupSignals) sigaddset(&set, s);
     ::pthread_sigmask(SIG_BLOCK, &set, &old_);
   }
   SignalBlock(const SignalBlock&) = delete;
@@ -307,16 +294,9 @@ void sync_directory(const std::string& path, const std::string& target) {
 }
 
 // Writes through `write_into(fd)` (which returns 0 or an errno) straight to
-// standard output or a written-through device or FIFO: nothing to replace.
+// a written-through device or FIFO: nothing to replace.
 template <typename WriteInto>
 void write_directly(const std::string& path, const Resolved& r, WriteInto write_into) {
-  if (r.target.kind == OutputKind::standard_output) {
-    std::cout.flush();  // what was written before goes first
-    if (!std::cout) throw stdout_write_error(EIO);
-    if (int error = write_into(STDOUT_FILENO); error != 0)
-      throw stdout_write_error(error);
-    return;
-  }
   FileDescriptor fd(::open(r.target.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC));
   if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
   if (int error = write_into(fd.get()); error != 0)
@@ -381,16 +361,48 @@ class Replacement {
   bool committed_ = false;
 };
 
-// Writes through `write_into(fd)` to where `path` leads: standard output, a
-// written-through device or FIFO, or a temporary file renamed over the target.
-template <typename WriteInto>
-void write_to(const std::string& path, WriteInto write_into) {
-  Resolved r = resolve(path);
-  if (r.target.kind != OutputKind::replaced) {
-    write_directly(path, r, write_into);
-    return;
+// Turns badbit exceptions on for a stream while it lives, then gives the
+// stream its own mask back (with the state it has then).
+class BadbitThrows {
+ public:
+  explicit BadbitThrows(std::ostream& out) : out_(out), mask_(out.exceptions()) {
+    out_.exceptions(mask_ | std::ios::badbit);
   }
-  Replacement(path, r, write_into).commit();
+  BadbitThrows(const BadbitThrows&) = delete;
+  BadbitThrows& operator=(const BadbitThrows&) = delete;
+  ~BadbitThrows() {
+    std::ios::iostate state = out_.rdstate();
+    out_.clear();
+    out_.exceptions(mask_);
+    try {
+      out_.clear(state);  // throws only when the caller's own mask says so
+    } catch (const std::ios_base::failure&) {
+    }
+  }
+
+ private:
+  std::ostream& out_;
+  std::ios::iostate mask_;
+};
+
+// Writes `write` into the caller's standard output stream (what "-" names).
+// A buffer that throws on a failed write (the program's checked std::cout,
+// apps/precon/process.cpp) ends it with its SystemError; a stream that goes
+// bad otherwise is standard_output_error(EIO).
+void write_standard_output(std::ostream* standard_output,
+                           const std::function<void(std::ostream&)>& write) {
+  if (standard_output == nullptr) {
+    throw InputError("'-' (standard output) is not an output here; give a file");
+  }
+  std::ostream& out = *standard_output;
+  if (!out) throw standard_output_error(EIO);
+  BadbitThrows guard(out);
+  try {
+    write(out);
+    out.flush();
+  } catch (const std::ios_base::failure&) {
+    throw standard_output_error(EIO);
+  }
 }
 
 // A stream writer as write_to's `write_into`: the stream throws the
@@ -412,31 +424,29 @@ auto stream_into(const std::string& path,
     return 0;
   };
 }
-CheckedOutputBuffer* g_stdout = nullptr;
-std::streambuf* g_original_stdout = nullptr;
+
+// Writes `write` to where `path` leads: standard output (the caller's
+// stream), a written-through device or FIFO, or a temporary file renamed over
+// the target.
+void write_to(const std::string& path, const std::function<void(std::ostream&)>& write,
+              std::ostream* standard_output) {
+  Resolved r = resolve(path);
+  if (r.target.kind == OutputKind::standard_output) {
+    write_standard_output(standard_output, write);
+  } else if (r.target.kind == OutputKind::written_through) {
+    write_directly(path, r, stream_into(path, write));
+  } else {
+    Replacement(path, r, stream_into(path, write)).commit();
+  }
+}
 
 }  // namespace
 
 // --- input -------------------------------------------------------------------
 
-std::uint64_t input_limit() {
-  if (limit_override()) return *limit_override();
-  static const std::optional<std::uint64_t> from_environment =
-      []() -> std::optional<std::uint64_t> {
-    const char* text = std::getenv("PRECON_MAX_INPUT_BYTES");
-    if (text == nullptr || *text == '\0') return std::nullopt;
-    return parse_byte_size(text);
-  }();
-  if (const char* text = std::getenv("PRECON_MAX_INPUT_BYTES");
-      text != nullptr && *text != '\0' && !from_environment) {
-    throw InputError(std::string("PRECON_MAX_INPUT_BYTES: expected a size such as "
-                                 "1048576, 512M or 2G, got '") +
-                     text + "'");
-  }
-  return from_environment.value_or(kDefaultInputLimit);
-}
+std::uint64_t input_limit() { return default_limit().bytes; }
 
-void set_input_limit(std::uint64_t bytes) { limit_override() = bytes; }
+void set_default_input_limit(InputLimit limit) { default_limit() = std::move(limit); }
 
 std::optional<std::uint64_t> parse_byte_size(std::string_view text) {
   std::uint64_t unit = 1;
@@ -475,8 +485,10 @@ std::optional<std::uint64_t> parse_byte_size(std::string_view text) {
 }
 
 void throw_input_too_large(const std::string& name) {
-  throw InputError("larger than the input limit of " + size_text(input_limit()) +
-                       " (raise it with --max-input-size or PRECON_MAX_INPUT_BYTES)",
+  const InputLimit& limit = default_limit();
+  std::string how =
+      limit.raised_with.empty() ? "" : " (raise it with " + limit.raised_with + ")";
+  throw InputError("larger than the input limit of " + size_text(limit.bytes) + how,
                    Location{name, 0, 0});
 }
 
@@ -511,21 +523,36 @@ std::string read_file(const std::string& path) {
 
 OutputTarget resolve_output(const std::string& path) { return resolve(path).target; }
 
-void write_file_atomically(const std::string& path, std::string_view content) {
-  write_to(path, [&](int fd) { return write_all(fd, content); });
+void write_file_atomically(const std::string& path, std::string_view content,
+                           std::ostream* standard_output) {
+  Resolved r = resolve(path);
+  auto write_content = [&](int fd) { return write_all(fd, content); };
+  if (r.target.kind == OutputKind::standard_output) {
+    write_standard_output(standard_output, [&](std::ostream& out) {
+      out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    });
+  } else if (r.target.kind == OutputKind::written_through) {
+    write_directly(path, r, write_content);
+  } else {
+    Replacement(path, r, write_content).commit();
+  }
 }
 
 void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write) {
-  write_to(path, stream_into(path, write));
+                           const std::function<void(std::ostream&)>& write,
+                           std::ostream* standard_output) {
+  write_to(path, write, standard_output);
 }
 
-void write_files_atomically(const std::vector<FileContent>& files) {
+void write_files_atomically(const std::vector<FileContent>& files,
+                            std::ostream* standard_output) {
   // Every replaced file is written and on disk before the first rename.
   std::vector<std::unique_ptr<Replacement>> pending;
   for (const FileContent& file : files) {
     Resolved r = resolve(file.path);
-    if (r.target.kind != OutputKind::replaced) {
+    if (r.target.kind == OutputKind::standard_output) {
+      write_standard_output(standard_output, file.write);
+    } else if (r.target.kind == OutputKind::written_through) {
       write_directly(file.path, r, stream_into(file.path, file.write));
     } else {
       pending.push_back(std::make_unique<Replacement>(
@@ -591,18 +618,15 @@ FileLock::~FileLock() {
   unregister_cleanup(slot_);
 }
 
-void install_cleanup_on_signals() {
-  for (int s : kCleanupSignals) {
-    struct sigaction old {};
-    if (::sigaction(s, nullptr, &old) != 0) continue;
-    if (old.sa_handler == SIG_IGN) continue;  // nohup: stay immune
-    struct sigaction action {};
-    action.sa_handler = cleanup_and_reraise;
-    sigemptyset(&action.sa_mask);
-    for (int other : kCleanupSignals) sigaddset(&action.sa_mask, other);
-    ::sigaction(s, &action, nullptr);
+namespace detail {
+
+void remove_pending_files() noexcept {
+  for (auto& slot : g_cleanup) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
   }
 }
+
+}  // namespace detail
 
 // --- descriptors ---------------------------------------------------------------
 
@@ -631,8 +655,11 @@ int write_all(int fd, std::string_view data) {
   return 0;
 }
 
-CheckedOutputBuffer::CheckedOutputBuffer(int fd, std::string name)
-    : fd_(fd), name_(std::move(name)), buffer_(new char[kChunk]) {
+CheckedOutputBuffer::CheckedOutputBuffer(int fd, std::string name, std::string failure)
+    : fd_(fd),
+      name_(std::move(name)),
+      failure_(std::move(failure)),
+      buffer_(new char[kChunk]) {
   setp(buffer_, buffer_ + kChunk);
 }
 
@@ -651,10 +678,7 @@ int CheckedOutputBuffer::drain() noexcept {
   return error_;
 }
 
-void CheckedOutputBuffer::fail(int error) {
-  if (fd_ == STDOUT_FILENO) throw stdout_write_error(error);
-  throw SystemError(name_, "cannot write file", error);
-}
+void CheckedOutputBuffer::fail(int error) { throw SystemError(name_, failure_, error); }
 
 CheckedOutputBuffer::int_type CheckedOutputBuffer::overflow(int_type c) {
   if (int error = drain(); error != 0) fail(error);
@@ -689,40 +713,8 @@ int CheckedOutputBuffer::sync() {
   return 0;
 }
 
-SystemError stdout_write_error(int error) {
+SystemError standard_output_error(int error) {
   return SystemError("", "write error on standard output", error);
-}
-
-void install_checked_stdout() {
-  if (g_stdout != nullptr) return;
-  std::cout.flush();
-  // Never deleted: std::cout may be flushed after main returns.
-  g_stdout = new CheckedOutputBuffer(STDOUT_FILENO, "<stdout>");
-  // No exceptions(badbit) on std::cout: code that checks the stream itself
-  // (serve, emit) keeps working, and a failed write sets badbit as ever.
-  g_original_stdout = std::cout.rdbuf(g_stdout);
-}
-
-int finish_stdout() noexcept {
-  int error = 0;
-  bool used = false;
-  if (g_stdout != nullptr && std::cout.rdbuf() == g_stdout) {
-    error = g_stdout->drain();
-    used = g_stdout->used();
-    std::cout.rdbuf(g_original_stdout);
-    std::cout.clear();
-  } else {
-    // Someone replaced the buffer (sync_with_stdio(false) does): its state.
-    std::cout.flush();
-    used = true;
-    if (!std::cout) error = EIO;
-    std::cout.clear();
-  }
-  // The last chance to hear of a failed write (NFS reports it at close).
-  // Nothing written and no stdout at all (`precon ... >&-`) is no error.
-  if (::close(STDOUT_FILENO) != 0 && error == 0 && !(errno == EBADF && !used))
-    error = errno;
-  return error;
 }
 
 }  // namespace precon

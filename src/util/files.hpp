@@ -7,13 +7,21 @@
 //     crash;
 //   - while it writes, precon holds TARGET.lock (created with O_EXCL), so
 //     that two writers of one file fail clearly instead of losing one's work;
-//   - SIGINT, SIGTERM and SIGHUP remove the temporary file and the lock;
+//   - every temporary file and lock is in a registry that a signal handler
+//     may empty (detail::remove_pending_files): the program's handlers of
+//     SIGINT, SIGTERM and SIGHUP do (apps/precon/process.cpp), so that an
+//     interrupted write leaves nothing behind;
 //   - the replaced file keeps its mode (and owner, where the system allows);
 //   - "-" is standard output; a FIFO or a character device (/dev/null) is
 //     written through, never replaced; a symbolic link is followed and its
 //     final target replaced (the link stays);
 //   - every input is at most input_limit() bytes.
+// Nothing here reads the environment, installs a signal handler or touches
+// the process's standard output stream: the front end (apps/precon/, the
+// Python module) owns the process and passes what it decides in.
 #pragma once
+
+#include <signal.h>
 
 #include <cstdint>
 #include <functional>
@@ -28,11 +36,22 @@ namespace precon {
 
 class SystemError;
 
-// The most bytes one input may have: 1 GiB, or PRECON_MAX_INPUT_BYTES from
-// the environment, or what set_input_limit() said last. A larger input is an
-// InputError naming it (exit 2), found before it is held in memory.
+// The most bytes one input may have, and how the front end lets its user
+// raise it (the error message says, when it is not empty).
+struct InputLimit {
+  std::uint64_t bytes = std::uint64_t{1} << 30;  // 1 GiB
+  std::string raised_with;  // "--max-input-size or PRECON_MAX_INPUT_BYTES"
+};
+// The input limit is process state, set once at start-up by the front end
+// (the program from --max-input-size or PRECON_MAX_INPUT_BYTES, the Python
+// module from PRECON_MAX_INPUT_BYTES): every reader of every format checks
+// it (read_file, InputFile, the XES and CSV streaming readers), and a limit
+// passed down would have to thread through every loader's signature for a
+// value that one run never changes. Not thread-safe to set while inputs are
+// read. Until it is set: 1 GiB, and no hint in the message.
+void set_default_input_limit(InputLimit limit);
+// The bytes of the limit in force.
 [[nodiscard]] std::uint64_t input_limit();
-void set_input_limit(std::uint64_t bytes);
 // "1048576", "64K", "512M", "2G", "1T" (powers of 1024) from 1 byte up:
 // nullopt when it is not such a size.
 [[nodiscard]] std::optional<std::uint64_t> parse_byte_size(std::string_view text);
@@ -49,13 +68,22 @@ void set_input_limit(std::uint64_t bytes);
 // SystemError with the path and the system's reason when any step fails, and
 // an InputError for a target that cannot be written as a file (a directory, a
 // block device, a socket).
-void write_file_atomically(const std::string& path, std::string_view content);
+//
+// "-" is the caller's `standard_output` stream (the library never picks
+// one): written into it and flushed, its exceptions(badbit) on for the
+// write, so that a buffer that throws on a failed write (the program's
+// checked standard output) ends the write with its SystemError; a stream that goes
+// bad otherwise is standard_output_error(EIO). Without a stream, "-" is an
+// InputError.
+void write_file_atomically(const std::string& path, std::string_view content,
+                           std::ostream* standard_output = nullptr);
 
 // The same, for content written piece by piece into a stream (a generated
 // log that should never sit whole in memory). The stream throws the
 // SystemError of the first failed write, which ends `write` at once.
 void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write);
+                           const std::function<void(std::ostream&)>& write,
+                           std::ostream* standard_output = nullptr);
 
 // Several files written as one: each replaced file's new content is written
 // and flushed to disk before the first is renamed into place, so a failure
@@ -67,7 +95,8 @@ struct FileContent {
   std::string path;
   std::function<void(std::ostream&)> write;
 };
-void write_files_atomically(const std::vector<FileContent>& files);
+void write_files_atomically(const std::vector<FileContent>& files,
+                            std::ostream* standard_output = nullptr);
 
 // Where a write to `path` goes.
 enum class OutputKind {
@@ -101,10 +130,23 @@ class FileLock {
   int slot_ = -1;     // its entry in the signal cleanup registry
 };
 
-// Installs handlers of SIGINT, SIGTERM and SIGHUP (unless ignored) that
-// remove the temporary files and locks being written, then end the program
-// with the same signal. Call once at start-up; async-signal-safe inside.
-void install_cleanup_on_signals();
+namespace detail {
+
+// The signals whose handlers may call remove_pending_files(): blocked on the
+// writing thread while a file is created and registered (or removed and
+// unregistered), so that a handler never sees half an entry.
+inline constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+// Removes every temporary file and lock being written now (unlink() only:
+// async-signal-safe). For a signal handler that then ends the process: the
+// files stay registered. The program installs such handlers
+// (apps/precon/process.cpp, install_cleanup_on_signals); the Python module
+// does not (Python's own SIGINT is a KeyboardInterrupt, which unwinds and so
+// removes them). Another embedder that wants the cleanup on a signal calls
+// this from its handler of one of kCleanupSignals, then re-raises.
+void remove_pending_files() noexcept;
+
+}  // namespace detail
 
 // Owns a file descriptor: closes it when it goes out of scope, on the error
 // paths too. One made with `owned` false (standard input, say) is only used.
@@ -148,12 +190,13 @@ class InputFile {
 [[nodiscard]] int write_all(int fd, std::string_view data);
 
 // A stream buffer over a descriptor whose every write is checked: the first
-// failure throws (SystemError for `name` and "cannot write file", or for
-// standard output stdout_write_error), and an ostream with
-// exceptions(badbit) passes that on to its writer. Flushes on sync().
+// failure throws SystemError(name, failure, errno) ("NAME: cannot write
+// file: REASON"), and an ostream with exceptions(badbit) passes that on to
+// its writer. Flushes on sync().
 class CheckedOutputBuffer : public std::streambuf {
  public:
-  CheckedOutputBuffer(int fd, std::string name);
+  CheckedOutputBuffer(int fd, std::string name,
+                      std::string failure = "cannot write file");
   CheckedOutputBuffer(const CheckedOutputBuffer&) = delete;
   CheckedOutputBuffer& operator=(const CheckedOutputBuffer&) = delete;
   ~CheckedOutputBuffer() override;
@@ -171,22 +214,14 @@ class CheckedOutputBuffer : public std::streambuf {
   [[noreturn]] void fail(int error);
   int fd_;
   std::string name_;
+  std::string failure_;
   int error_ = 0;
   bool used_ = false;
   char* buffer_;
 };
 
 // "write error on standard output: REASON" (exit 2): the one message for a
-// failed write to stdout, from any command.
-[[nodiscard]] SystemError stdout_write_error(int error);
-
-// Makes std::cout write through a CheckedOutputBuffer on descriptor 1 (a
-// failed write sets its badbit, as any stream's, and is remembered), and
-// finish_stdout() flush and close it: 0, or the errno of the first failure
-// (close()'s included). Nothing written and a closed stdout is no failure.
-// A long stream to stdout (generate) goes through write_file_atomically("-",
-// ...), whose stream throws at the first failed write.
-void install_checked_stdout();
-[[nodiscard]] int finish_stdout() noexcept;
+// failed write to standard output, from any command.
+[[nodiscard]] SystemError standard_output_error(int error);
 
 }  // namespace precon

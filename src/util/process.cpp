@@ -207,21 +207,4 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
   return result;
 }
 
-std::chrono::milliseconds seconds_from_environment(const char* name,
-                                                   std::chrono::milliseconds fallback) {
-  const char* text = std::getenv(name);
-  if (text == nullptr || *text == '\0') return fallback;
-  char* end = nullptr;
-  errno = 0;
-  double seconds = std::strtod(text, &end);
-  if (*end != '\0' || errno != 0 || !(seconds > 0) || seconds > 1e6) {
-    throw InputError(std::string(name) +
-                     ": expected a number of seconds above 0 (at most "
-                     "1000000), got '" +
-                     text + "'");
-  }
-  return std::chrono::milliseconds(
-      std::max<std::int64_t>(1, static_cast<std::int64_t>(seconds * 1000)));
-}
-
 }  // namespace precon

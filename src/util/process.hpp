@@ -30,10 +30,4 @@ inline constexpr std::chrono::milliseconds kNoTimeout{0};
                                         std::string_view input,
                                         std::chrono::milliseconds timeout = kNoTimeout);
 
-// A duration in seconds (a number above 0 such as "60" or "0.5") from the
-// environment variable `name`, or `fallback` when it is unset. Any other
-// value is an InputError naming the variable.
-[[nodiscard]] std::chrono::milliseconds seconds_from_environment(
-    const char* name, std::chrono::milliseconds fallback);
-
 }  // namespace precon

@@ -369,13 +369,19 @@ bool is_render_format(std::string_view format) {
 
 std::string render_dot(std::string_view dot, std::string_view format,
                        const std::string& program) {
+  DotRendering rendering;
+  rendering.program = program;
+  return render_dot(dot, format, rendering);
+}
+
+std::string render_dot(std::string_view dot, std::string_view format,
+                       const DotRendering& rendering) {
   if (!is_render_format(format)) {
     throw InputError("cannot draw graphs as '" + std::string(format) +
                      "' (expected svg or png)");
   }
-  // A hung `dot` must not hang precon: PRECON_DOT_TIMEOUT seconds, 60 unset.
-  std::chrono::milliseconds timeout =
-      seconds_from_environment("PRECON_DOT_TIMEOUT", std::chrono::seconds(60));
+  const std::string& program = rendering.program;
+  std::chrono::milliseconds timeout = rendering.timeout;
   ProcessResult result;
   try {
     result = run_process({program, "-T" + std::string(format)}, dot, timeout);
@@ -388,10 +394,11 @@ std::string render_dot(std::string_view dot, std::string_view format,
   if (result.timed_out) {
     std::ostringstream seconds;
     seconds << static_cast<double>(timeout.count()) / 1000;
-    throw SystemError(program,
-                      "did not finish drawing the graphs in " + seconds.str() +
-                          " s and was stopped (PRECON_DOT_TIMEOUT=SECONDS waits longer)",
-                      std::error_code(ETIMEDOUT, std::system_category()));
+    throw SystemError(
+        program,
+        "did not finish drawing the graphs in " + seconds.str() + " s and was stopped" +
+            (rendering.wait_longer.empty() ? "" : " (" + rendering.wait_longer + ")"),
+        std::error_code(ETIMEDOUT, std::system_category()));
   }
   if (result.exit_code != 0 || result.out.empty()) {
     std::string why = result.err.empty() ? "no output" : result.err;

@@ -2,6 +2,7 @@
 // SVG or PNG drawn by Graphviz's `dot` program (docs/visualization.md).
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <string_view>
 
@@ -64,5 +65,17 @@ class NodeLabels {
 // the input (with Graphviz's message).
 [[nodiscard]] std::string render_dot(std::string_view dot, std::string_view format,
                                      const std::string& program = "dot");
+
+// How Graphviz is run: which program, and how long it may take before it
+// (and all it started) is stopped: a hung `dot` must not hang precon. The
+// front end decides (the program: PRECON_DOT_TIMEOUT); `wait_longer`, when
+// not empty, ends the timeout's message with how its user waits longer.
+struct DotRendering {
+  std::string program = "dot";
+  std::chrono::milliseconds timeout = std::chrono::seconds(60);
+  std::string wait_longer;  // "PRECON_DOT_TIMEOUT=SECONDS waits longer"
+};
+[[nodiscard]] std::string render_dot(std::string_view dot, std::string_view format,
+                                     const DotRendering& rendering);
 
 }  // namespace precon
