@@ -1,4 +1,5 @@
 // Model: what precon learned, run, explained, checked and drawn.
+#include <iostream>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
@@ -163,7 +164,7 @@ graph only. precedence=True: the learned precedence relation as a task graph
       .def(
           "save",
           [](const PyModel& m, const std::string& path) {
-            write_file_atomically(path, save_model(*m.model));
+            write_file_atomically(path, save_model(*m.model), &std::cout);
           },
           py::arg("path"),
           "Writes the model file (atomically: the old file stays whole on failure).")

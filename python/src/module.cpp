@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "util/files.hpp"
 
 namespace {
 
@@ -27,6 +28,11 @@ PYBIND11_MODULE(_precon, mod) {
   mod.attr("__version__") = std::string(kVersion);
   mod.attr("MODEL_FORMAT_VERSION") = kModelFormatVersion;
   register_errors();
+  // The module's input limit is the library's default (1 GiB): it reads no
+  // environment (PRECON_MAX_INPUT_BYTES is the program's) and installs no
+  // signal handlers (a KeyboardInterrupt unwinds, which removes an
+  // interrupted write's files; util/files.hpp).
+  set_default_input_limit(InputLimit{});
   bind_steps(mod);
   bind_execution(mod);
   bind_session(mod);
