@@ -55,6 +55,7 @@ precon_test(precon_core_tests
   precondition_graph_test.cpp
   session_test.cpp
   task_io_test.cpp
+  utf8_test.cpp
   evaluate_test.cpp
   LINK precon_core LIBS rapidcheck)
 # task_io_test checks a private header of the util layer against its oracle.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "util/utf8.hpp"
+
 namespace precon {
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator) {
@@ -41,24 +43,10 @@ namespace {
 // Bytes in the valid UTF-8 sequence at text[i] that is not a control
 // character; 0 when it is not one.
 std::size_t printable_length(std::string_view text, std::size_t i) {
-  auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  unsigned char c = byte(i);
-  if (c < 0x80) return c >= 0x20 && c != 0x7F ? 1 : 0;
-  std::size_t length = (c & 0xE0) == 0xC0   ? 2
-                       : (c & 0xF0) == 0xE0 ? 3
-                       : (c & 0xF8) == 0xF0 ? 4
-                                            : 0;
-  if (length == 0 || i + length > text.size()) return 0;
-  unsigned int code = c & (0x7F >> length);
-  for (std::size_t k = 1; k < length; ++k) {
-    if ((byte(i + k) & 0xC0) != 0x80) return 0;
-    code = (code << 6) | (byte(i + k) & 0x3F);
-  }
-  static constexpr unsigned int kMin[] = {0, 0, 0x80, 0x800, 0x10000};
-  if (code < kMin[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
-    return 0;
-  if (code >= 0x80 && code < 0xA0) return 0;  // C1 controls
-  return length;
+  detail::Utf8Char c = detail::decode_utf8(text, i);
+  if (c.code < 0x20 || c.code == 0x7F) return 0;  // C0 controls and DEL (or invalid)
+  if (c.code >= 0x80 && c.code < 0xA0) return 0;  // C1 controls
+  return c.length;
 }
 
 void append_escaped(std::string& out, unsigned char c) {

@@ -12,41 +12,13 @@
 
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
+#include "util/utf8.hpp"
 
 namespace precon::detail {
 namespace {
 
 constexpr int kMaxFlowDepth = 200;
 constexpr std::size_t kMaxBlockIndent = 2000;
-
-// Length of the UTF-8 sequence starting at text[i], or 0 if it is invalid.
-std::size_t utf8_length(std::string_view text, std::size_t i) {
-  auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  unsigned char c = byte(i);
-  if (c < 0x80) return 1;
-  std::size_t length = 0;
-  unsigned int min = 0;
-  if ((c & 0xE0) == 0xC0) {
-    length = 2;
-    min = 0x80;
-  } else if ((c & 0xF0) == 0xE0) {
-    length = 3;
-    min = 0x800;
-  } else if ((c & 0xF8) == 0xF0) {
-    length = 4;
-    min = 0x10000;
-  } else {
-    return 0;
-  }
-  if (i + length > text.size()) return 0;
-  unsigned int code = c & (0x7F >> length);
-  for (std::size_t k = 1; k < length; ++k) {
-    if ((byte(i + k) & 0xC0) != 0x80) return 0;
-    code = (code << 6) | (byte(i + k) & 0x3F);
-  }
-  if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return 0;
-  return length;
-}
 
 // True when the eight bytes at text[i] are ASCII characters other than NUL
 // and newline: each moves the column by one. Event logs are millions of
@@ -85,7 +57,7 @@ std::size_t check_text(std::string_view text, const std::string& file,
     if (text[i] == '\0') {
       throw InputError("binary data (a NUL byte): expected a text file", at());
     }
-    std::size_t length = utf8_length(text, i);
+    std::size_t length = decode_utf8(text, i).length;
     if (length == 0) throw InputError("invalid UTF-8", at());
     // A CR alone ends a line too (old Mac files), as for_each_line reads it.
     if (text[i] == '\n' ||
