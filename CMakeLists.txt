@@ -104,6 +104,7 @@ precon_library(precon_core
   src/util/process.cpp
   src/util/strings.cpp
   src/util/text_checks.cpp
+  src/util/markup.cpp
   src/util/utf8.cpp
   src/task/amount.cpp
   src/task/catalogue.cpp

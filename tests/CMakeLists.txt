@@ -55,6 +55,7 @@ precon_test(precon_core_tests
   precondition_graph_test.cpp
   session_test.cpp
   task_io_test.cpp
+  markup_test.cpp
   utf8_test.cpp
   evaluate_test.cpp
   LINK precon_core LIBS rapidcheck)

@@ -15,6 +15,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
 #include "precon/util/error.hpp"
+#include "util/markup.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
@@ -593,33 +594,6 @@ class ReportWriter {
 };
 
 }  // namespace
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string report_html(LearnedTask& task, const ReportOptions& options) {
   return ReportWriter(task, options).write();

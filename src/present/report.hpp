@@ -14,6 +14,7 @@
 
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
+#include "util/markup.hpp"  // html_escape, for the report and its callers
 
 namespace precon {
 
@@ -32,8 +33,5 @@ struct ReportOptions {
 // The same for a model of its own.
 [[nodiscard]] std::string report_html(const std::shared_ptr<const Model>& model,
                                       const ReportOptions& options);
-
-// Text made safe for HTML element content and attribute values.
-[[nodiscard]] std::string html_escape(std::string_view text);
 
 }  // namespace precon

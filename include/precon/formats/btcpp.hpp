@@ -24,7 +24,4 @@ namespace precon {
 [[nodiscard]] std::string btcpp_execution_tree(const Model& model,
                                                const SessionState& state);
 
-// XML-escapes text for an attribute value or a comment-free text node.
-[[nodiscard]] std::string xml_escape(const std::string& text);
-
 }  // namespace precon

@@ -10,6 +10,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
+#include "util/markup.hpp"
 
 namespace precon {
 namespace {
@@ -219,47 +220,6 @@ std::string title(const Model& model) {
 }
 
 }  // namespace
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;
-      case '\t':
-        out += "&#9;";
-        break;
-      default:
-        // XML 1.0 has no way to write the other control characters.
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          out += "\xEF\xBF\xBD";
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out;
-}
 
 std::string btcpp_task_tree(const Model& model, const Constraints& c) {
   std::vector<InstanceId> planned;

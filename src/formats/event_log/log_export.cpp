@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "formats/event_log/activity_names.hpp"
-#include "precon/formats/btcpp.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
+#include "util/markup.hpp"
 
 namespace precon {
 namespace {
