@@ -141,6 +141,7 @@ precon_library(precon_core
 precon_library(precon_formats
   src/formats/btcpp/btcpp.cpp
   src/formats/csv/csv_log.cpp
+  src/formats/csv/csv_writer.cpp
   src/formats/declare/declare.cpp
   src/formats/dot/dot.cpp
   src/formats/event_log/activity_names.cpp
@@ -156,6 +157,7 @@ precon_library(precon_formats
   src/formats/task_file/yaml_checks.cpp
   src/formats/task_graph/task_graph.cpp
   src/formats/xes/xes_reader.cpp
+  src/formats/xes/xes_writer.cpp
 )
 target_link_libraries(precon_formats PUBLIC precon_core
   PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB nlohmann_json::nlohmann_json)

@@ -1,0 +1,22 @@
+// CSV event logs out (RFC 4180, PM4Py's column names), next to their reader:
+// the pieces of an exported log (formats/event_log/log_export.cpp puts them
+// together). Private to the formats layer.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "formats/event_log/log_export.hpp"
+
+namespace precon::detail {
+
+// The precon:behavior column is there once any behavior needs it, and then
+// gives every row's ID (a column is the file's).
+[[nodiscard]] std::string csv_header(bool with_actor, bool with_behavior);
+// A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT\n".
+[[nodiscard]] std::string csv_row(const LogEvent& e, bool with_behavior);
+// A whole log of `traces`, case IDs from 1.
+[[nodiscard]] std::string csv_log(const std::vector<LogTrace>& traces, bool with_actor,
+                                  bool with_behavior);
+
+}  // namespace precon::detail

@@ -1,0 +1,79 @@
+#include "formats/xes/xes_writer.hpp"
+
+#include "util/markup.hpp"
+
+namespace precon::detail {
+namespace {
+
+// The precon extension (docs/precon.xesext), declared when a log uses it.
+constexpr const char* kPreconExtensionUri = "urn:precon:xes:extension:precon";
+
+std::string xes_attribute(const std::string& type, const std::string& key,
+                          const std::string& value) {
+  return "<" + type + " key=\"" + key + "\" value=\"" + xml_escape(value) + "\"/>";
+}
+
+// Exact: a decimal amount is a float's exact text; "1/3" has none, so it is
+// a string, which precon reads back exactly too.
+std::string xes_amount(const Amount& amount) {
+  return xes_attribute(amount.is_decimal() ? "float" : "string", "amount",
+                       amount.to_string());
+}
+
+}  // namespace
+
+std::string xes_header(const std::string& name, bool with_actor, bool with_behavior) {
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<!-- precon: IEEE 1849 (XES); docs/formats.md -->\n"
+      "<log xes.version=\"2.0\" xmlns=\"http://www.xes-standard.org/\">\n"
+      "  <extension name=\"Concept\" prefix=\"concept\" "
+      "uri=\"http://www.xes-standard.org/concept.xesext\"/>\n";
+  if (with_actor) {
+    out +=
+        "  <extension name=\"Organizational\" prefix=\"org\" "
+        "uri=\"http://www.xes-standard.org/org.xesext\"/>\n";
+  }
+  if (with_behavior) {
+    // A prefix the log uses is declared (docs/precon.xesext defines it).
+    out += std::string("  <extension name=\"precon\" prefix=\"precon\" uri=\"") +
+           kPreconExtensionUri + "\"/>\n";
+  }
+  out += "  <global scope=\"trace\">\n    " +
+         xes_attribute("string", "concept:name", "__INVALID__") +
+         "\n  </global>\n  <global scope=\"event\">\n    " +
+         xes_attribute("string", "concept:name", "__INVALID__") + "\n  </global>\n" +
+         "  <classifier name=\"Activity\" keys=\"concept:name\"/>\n";
+  if (!name.empty()) out += "  " + xes_attribute("string", "concept:name", name) + "\n";
+  return out;
+}
+
+std::string xes_trace_start(std::size_t index) {
+  return "  <trace>\n    " +
+         xes_attribute("string", "concept:name", std::to_string(index + 1)) + "\n";
+}
+
+std::string xes_event(const LogEvent& e) {
+  std::string out = "    <event>\n      " +
+                    xes_attribute("string", "concept:name", e.activity) + "\n      ";
+  if (e.needs_id) out += xes_attribute("string", kBehaviorKey, e.behavior) + "\n      ";
+  out += xes_amount(e.amount) + "\n";
+  if (!e.actor.empty())
+    out += "      " + xes_attribute("string", "org:resource", e.actor) + "\n";
+  if (e.ignored) out += "      " + xes_attribute("boolean", "ignored", "true") + "\n";
+  return out + "    </event>\n";
+}
+
+std::string xes_log(const std::string& name, const std::vector<LogTrace>& traces,
+                    bool with_actor, bool with_behavior) {
+  std::string out = xes_header(name, with_actor, with_behavior);
+  for (std::size_t t = 0; t < traces.size(); ++t) {
+    out += xes_trace_start(t);
+    for (const LogEvent& e : traces[t]) out += xes_event(e);
+    out += kXesTraceEnd;
+  }
+  out += kXesFooter;
+  return out;
+}
+
+}  // namespace precon::detail

@@ -1,0 +1,29 @@
+// XES (IEEE 1849) out, next to its reader: the pieces of an exported log
+// (formats/event_log/log_export.cpp puts them together, streaming the
+// demonstrations of a large model). Private to the formats layer.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/event_log/log_export.hpp"
+
+namespace precon::detail {
+
+// The declaration, the extensions (Organizational when `with_actor`, precon's
+// when `with_behavior`), the globals and classifier, and the log's name.
+[[nodiscard]] std::string xes_header(const std::string& name, bool with_actor,
+                                     bool with_behavior);
+// `<trace>` with concept:name the index from 1.
+[[nodiscard]] std::string xes_trace_start(std::size_t index);
+inline constexpr std::string_view kXesTraceEnd = "  </trace>\n";
+inline constexpr std::string_view kXesFooter = "</log>\n";
+[[nodiscard]] std::string xes_event(const LogEvent& e);
+// A whole log of `traces`.
+[[nodiscard]] std::string xes_log(const std::string& name,
+                                  const std::vector<LogTrace>& traces, bool with_actor,
+                                  bool with_behavior);
+
+}  // namespace precon::detail
