@@ -134,6 +134,53 @@ TEST(XesImport, AmountKeyIsReadExactly) {
   }
 }
 
+// The library names the option an error is about as a field ("amount
+// key"), as data, and never a front end's flag; a front end respells it.
+TEST(LogOptions, ErrorsNameTheFieldNotAFlag) {
+  LogReadOptions o;
+  o.amount_key = "litres";
+  std::string text = xes("<trace>" + event("F") + "</trace>");
+  try {
+    (void)parse_xes(text, "a.xes", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "amount key");
+    EXPECT_EQ(parse_log_option(e.field()), LogOption::amount_key);
+    EXPECT_EQ(e.message(), "an event without the amount attribute 'litres' (amount key)");
+    InputError cli = e.respelled("--amount-key");
+    EXPECT_EQ(cli.message(),
+              "an event without the amount attribute 'litres' (--amount-key)");
+    EXPECT_EQ(std::string(cli.what()), "a.xes:4:8: " + cli.message());
+    EXPECT_EQ(cli.field(), "amount key");
+    EXPECT_EQ(cli.respelled("amount_key=").message(),
+              "an event without the amount attribute 'litres' (amount_key=)");
+  }
+  o = LogReadOptions{};
+  o.sort_by_time = true;
+  try {
+    (void)parse_xes(text, "a.xes", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "sort by time");
+    EXPECT_EQ(e.message(), "an event without time:timestamp, with sort by time");
+  }
+  try {
+    (void)parse_csv_log("case,activity\n1,F\n", "c.csv", LogReadOptions{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "case column");
+    EXPECT_EQ(e.where().to_string(), "c.csv:1:1");
+  }
+  for (LogOption option :
+       {LogOption::input_format, LogOption::amount_key, LogOption::sort_by_time,
+        LogOption::lifecycle, LogOption::case_column, LogOption::activity_column,
+        LogOption::timestamp_column, LogOption::amount_column, LogOption::actor_column}) {
+    EXPECT_EQ(parse_log_option(log_option_name(option)), option);
+    EXPECT_EQ(std::string(log_option_name(option)).find("--"), std::string::npos);
+  }
+  EXPECT_EQ(InputError("plain").respelled("--x").message(), "plain");
+}
+
 TEST(XesImport, SortByTimeIsStable) {
   auto at = [](const std::string& name, const std::string& time) {
     return event(name, "<date key=\"time:timestamp\" value=\"" + time + "\"/>");
@@ -353,7 +400,9 @@ TEST(CsvImport, ColumnsCanBeRenamed) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().to_string(), "c.csv:1:1");
-    EXPECT_NE(e.message().find("--actor"), std::string::npos);
+    // The library names the field; the CLI says --actor (cli tests).
+    EXPECT_EQ(e.field(), "actor column");
+    EXPECT_TRUE(e.message().ends_with("name the column with actor column"));
   }
 }
 

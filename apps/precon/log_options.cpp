@@ -13,6 +13,45 @@
 #include "util/strings.hpp"
 
 namespace precon::cli {
+namespace {
+
+// The flag of each option the readers' errors name (InputError::field()).
+std::string_view flag_of(LogOption option) {
+  switch (option) {
+    case LogOption::input_format:
+      return "--input-format";
+    case LogOption::amount_key:
+      return "--amount-key";
+    case LogOption::sort_by_time:
+      return "--sort-by-time";
+    case LogOption::lifecycle:
+      return "--lifecycle";
+    case LogOption::case_column:
+      return "--case";
+    case LogOption::activity_column:
+      return "--activity";
+    case LogOption::timestamp_column:
+      return "--timestamp";
+    case LogOption::amount_column:
+      return "--amount";
+    case LogOption::actor_column:
+      return "--actor";
+  }
+  return "";
+}
+
+// What `read` gives, its errors about an option spelled as the option's flag.
+template <class Read>
+auto with_flags(Read read) {
+  try {
+    return read();
+  } catch (const InputError& e) {
+    if (auto option = parse_log_option(e.field())) throw e.respelled(flag_of(*option));
+    throw;
+  }
+}
+
+}  // namespace
 
 void add_log_options(CLI::App& command, LogInput& input) {
   input.command = command.get_name();
@@ -65,7 +104,7 @@ void add_log_options(CLI::App& command, LogInput& input) {
 
 std::shared_ptr<const Model> load(const std::string& path, const LogInput& input) {
   std::vector<LogWarning> warnings;
-  auto model = load_source(path, input.options, &warnings);
+  auto model = with_flags([&] { return load_source(path, input.options, &warnings); });
   for (const auto& w : warnings) {
     std::string where = w.where.to_string();
     warn(input.command.empty() ? "load" : input.command,
@@ -105,7 +144,8 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
                     bool json) {
   if (!is_event_log_format(resolve_input_format(path, input.options))) return false;
   std::vector<LogWarning> warnings;
-  LoggedTask logged = read_event_log(path, input.options, &warnings);
+  LoggedTask logged =
+      with_flags([&] { return read_event_log(path, input.options, &warnings); });
   for (const auto& w : warnings)
     warn(input.command, w.where.to_string() + ": " + w.message);
   const auto& behaviors = logged.header.catalogue.behaviors();
@@ -133,7 +173,7 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
 }
 
 Task with_log_file(const Task& task, const std::string& path, const LogInput& input) {
-  return with_file(task, path, input.options);
+  return with_flags([&] { return with_file(task, path, input.options); });
 }
 
 }  // namespace precon::cli

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "precon/formats/event_log.hpp"
 #include "util/strings.hpp"
 
 namespace precon::python {
@@ -202,6 +203,42 @@ std::vector<HelperEvent> to_helpers(py::handle value) {
   return events;
 }
 
+namespace {
+
+// The keyword argument of load() and load_task() for each option the
+// readers' errors name (InputError::field()).
+std::string_view keyword_of(LogOption option) {
+  switch (option) {
+    case LogOption::input_format:
+      return "input_format=";
+    case LogOption::amount_key:
+      return "amount_key=";
+    case LogOption::sort_by_time:
+      return "sort_by_time=True";
+    case LogOption::lifecycle:
+      return "lifecycle=";
+    case LogOption::case_column:
+      return "case=";
+    case LogOption::activity_column:
+      return "activity=";
+    case LogOption::timestamp_column:
+      return "timestamp=";
+    case LogOption::amount_column:
+      return "amount=";
+    case LogOption::actor_column:
+      return "actor=";
+  }
+  return "";
+}
+
+// `e` with the option it names spelled as Python's keyword argument.
+InputError in_python_terms(const InputError& e) {
+  auto option = parse_log_option(e.field());
+  return option ? e.respelled(keyword_of(*option)) : e;
+}
+
+}  // namespace
+
 void register_errors() {
   py::register_exception_translator([](std::exception_ptr p) {
     if (!p) return;
@@ -212,7 +249,8 @@ void register_errors() {
           cached("precon._errors", "PreconSystemError"));
       py::object error = cls(e.code().value(), e.what(), e.path());
       PyErr_SetObject(cls.ptr(), error.ptr());
-    } catch (const InputError& e) {
+    } catch (const InputError& raised) {
+      InputError e = in_python_terms(raised);
       py::object cls =
           py::reinterpret_borrow<py::object>(cached("precon._errors", "InputError"));
       const Location& at = e.where();

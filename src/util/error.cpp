@@ -28,6 +28,25 @@ Error::Error(std::string message, Location where)
 InputError::InputError(std::string message, Location where)
     : Error(std::move(message), std::move(where)) {}
 
+InputError::InputError(const std::string& before, FieldName field,
+                       const std::string& after, Location where)
+    : InputError(before + field.name + after, std::move(where), field.name, before.size(),
+                 field.name.size()) {}
+
+InputError::InputError(std::string message, Location where, std::string field,
+                       std::size_t at, std::size_t size)
+    : Error(std::move(message), std::move(where)),
+      field_(std::move(field)),
+      field_at_(at),
+      field_size_(size) {}
+
+InputError InputError::respelled(std::string_view spelling) const {
+  if (field_.empty()) return *this;
+  std::string text = message();
+  text.replace(field_at_, field_size_, spelling);
+  return InputError(std::move(text), where(), field_, field_at_, spelling.size());
+}
+
 SystemError::SystemError(std::string path, const std::string& doing, int error_number)
     : Error(doing + ": " + std::strerror(error_number), Location{std::move(path), 0, 0}),
       code_(error_number, std::system_category()) {}

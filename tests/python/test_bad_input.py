@@ -85,6 +85,12 @@ def test_bad_input_raises_with_the_cli_location(case, tmp_path):
         model = precon.load(str(path), **options)
         model.run()  # some (amounts too large to plan) fail only when executed
     error = e.value
+    # An error about an event log option names the CLI's flag there, the
+    # keyword argument here (docs/python.md).
+    pattern = re.sub(r"--(input-format|amount-key|sort-by-time|lifecycle|case|activity|"
+                     r"timestamp|amount|actor)(?![-\w])",
+                     lambda m: m.group(1).replace("-", "_") +
+                     ("=True" if m.group(1) == "sort-by-time" else "="), pattern)
     assert re.search(pattern, str(error)), (pattern, str(error))
     # The location apart, as the message has it.
     where = re.match(r"(.*?):(\d+):(\d+): ", str(error))

@@ -30,6 +30,21 @@ def test_xes_with_the_cli_options_learns_what_the_cli_learns(tmp_path):
         tmp_path, str(LOGS / "dough.xes"), "--amount-key", "cups", "--sort-by-time")
 
 
+def test_an_error_about_an_option_names_the_keyword_argument(tmp_path):
+    # The library names the field ("amount key"), the CLI its flag
+    # (--amount-key), Python the keyword argument.
+    with pytest.raises(precon.InputError) as e:
+        precon.load(str(LOGS / "dough.xes"), amount_key="litres")
+    assert "(amount_key=)" in str(e.value), str(e.value)
+    assert "--amount-key" not in str(e.value)
+    assert e.value.message in str(e.value)
+    csv = tmp_path / "no-case.csv"
+    csv.write_text("case,activity\n1,F\n")
+    with pytest.raises(precon.InputError) as e:
+        precon.load(str(csv))
+    assert str(e.value).endswith("name the column with case="), str(e.value)
+
+
 def test_gzipped_xes_and_the_lifecycle(tmp_path):
     packed = tmp_path / "dough.xes.gz"
     packed.write_bytes(gzip.compress((LOGS / "dough.xes").read_bytes()))

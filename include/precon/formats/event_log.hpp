@@ -52,6 +52,27 @@ struct LogReadOptions {
   std::string behavior_column = "precon:behavior";
 };
 
+// The fields of LogReadOptions as errors name them: an InputError about one
+// has its name as field() ("amount key"), which each front end spells its
+// own way (the CLI's --amount-key, Python's amount_key=).
+enum class LogOption {
+  input_format,
+  amount_key,
+  sort_by_time,
+  lifecycle,
+  case_column,
+  activity_column,
+  timestamp_column,
+  amount_column,
+  actor_column,
+};
+// "input format", "amount key", "sort by time", "lifecycle", "case column", ...
+[[nodiscard]] const char* log_option_name(LogOption option);
+// The option of that name (InputError::field()); nullopt for any other.
+[[nodiscard]] std::optional<LogOption> parse_log_option(std::string_view name);
+// An error's FieldName for `option`.
+[[nodiscard]] FieldName field_of(LogOption option);
+
 // Something a reader noticed that does not stop it (overlapping segments).
 struct LogWarning {
   Location where;

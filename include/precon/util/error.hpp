@@ -8,8 +8,10 @@
 // Outcomes a caller expects (stuck, diverged, done) are values, never errors.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 namespace precon {
@@ -39,11 +41,36 @@ class Error : public std::runtime_error {
   std::string message_;
 };
 
+// A field of a request (an option of the library's: "amount key") that a
+// message names: the library writes its name in words, and each front end
+// spells it its own way (the CLI's --amount-key, Python's amount_key=).
+struct FieldName {
+  std::string name;
+};
+
 // Bad input or a bad request: a file, a flag, a step, a call that the model
-// cannot take. Carries where the input is wrong when that is known.
+// cannot take. Carries where the input is wrong when that is known, and the
+// field of the request it is about, when it is about one.
 class InputError : public Error {
  public:
   explicit InputError(std::string message, Location where = {});
+  // The message `before` + the field's name + `after`, the field kept as data.
+  InputError(const std::string& before, FieldName field, const std::string& after,
+             Location where = {});
+
+  // The name of the field the message names ("amount key"); "" for none.
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+  // The same error with the field written as `spelling` ("--amount-key")
+  // where the message names it; field() stays its name.
+  [[nodiscard]] InputError respelled(std::string_view spelling) const;
+
+ private:
+  InputError(std::string message, Location where, std::string field, std::size_t at,
+             std::size_t size);
+
+  std::string field_;
+  std::size_t field_at_ = 0;    // where message() writes the field
+  std::size_t field_size_ = 0;  // in how many bytes
 };
 
 // A system call failed: keeps errno (code()) and the path it was about.

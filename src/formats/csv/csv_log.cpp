@@ -445,15 +445,15 @@ class CsvLogReader {
     struct Wanted {
       Role role;
       const std::string* name;
-      const char* flag;
+      std::optional<LogOption> option;  // none: the column is optional
     };
     const std::vector<Wanted> wanted = {
-        {Role::case_id, &options_.case_column, "--case"},
-        {Role::activity, &options_.activity_column, "--activity"},
-        {Role::timestamp, &options_.timestamp_column, "--timestamp"},
-        {Role::amount, &options_.amount_column, "--amount"},
-        {Role::actor, &options_.actor_column, "--actor"},
-        {Role::behavior, &options_.behavior_column, nullptr},
+        {Role::case_id, &options_.case_column, LogOption::case_column},
+        {Role::activity, &options_.activity_column, LogOption::activity_column},
+        {Role::timestamp, &options_.timestamp_column, LogOption::timestamp_column},
+        {Role::amount, &options_.amount_column, LogOption::amount_column},
+        {Role::actor, &options_.actor_column, LogOption::actor_column},
+        {Role::behavior, &options_.behavior_column, std::nullopt},
     };
     while (!input_.complete() && input_.text().empty()) read_more();
     if (scanner_.at_end())
@@ -484,8 +484,8 @@ class CsvLogReader {
         std::vector<std::string> shown;
         for (const auto& n : names) shown.push_back("'" + printable(n) + "'");
         throw InputError("no column '" + printable(*w.name) + "' in the header (it has " +
-                             join(shown, ", ") + "): name the column with " + w.flag,
-                         Location{file_, 1, 1});
+                             join(shown, ", ") + "): name the column with ",
+                         field_of(*w.option), "", Location{file_, 1, 1});
       }
       columns_.roles[static_cast<std::size_t>(it - names.begin())] = w.role;
     }

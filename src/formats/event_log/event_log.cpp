@@ -53,6 +53,24 @@ std::optional<Lifecycle> parse_lifecycle(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+constexpr std::array<const char*, 9> kLogOptionNames = {
+    "input format",    "amount key",       "sort by time",  "lifecycle",   "case column",
+    "activity column", "timestamp column", "amount column", "actor column"};
+}  // namespace
+
+const char* log_option_name(LogOption option) {
+  return kLogOptionNames[static_cast<std::size_t>(option)];
+}
+
+std::optional<LogOption> parse_log_option(std::string_view name) {
+  for (std::size_t i = 0; i < kLogOptionNames.size(); ++i)
+    if (kLogOptionNames[i] == name) return static_cast<LogOption>(i);
+  return std::nullopt;
+}
+
+FieldName field_of(LogOption option) { return FieldName{log_option_name(option)}; }
+
 InputFormat resolve_input_format(const std::string& path, const LogReadOptions& options) {
   if (options.format != InputFormat::automatic) return options.format;
   if (ends_with_ignoring_case(path, ".xes") || ends_with_ignoring_case(path, ".xes.gz"))
@@ -78,8 +96,9 @@ LoggedTask parse_event_log(std::string_view text, const std::string& file,
     case InputFormat::intervals:
       return parse_intervals(text, file, options, warnings);
     default:
-      throw InputError("--input-format " + std::string(input_format_name(format)) +
-                       " is not an event log format (xes, csv, intervals)");
+      throw InputError("", field_of(LogOption::input_format),
+                       " " + std::string(input_format_name(format)) +
+                           " is not an event log format (xes, csv, intervals)");
   }
 }
 

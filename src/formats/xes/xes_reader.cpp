@@ -197,7 +197,10 @@ struct XesReader::State {
   }
 
   void fail(const std::string& message, const Location& where) {
-    if (!error) error.emplace(message, where);
+    fail(InputError(message, where));
+  }
+  void fail(const InputError& e) {
+    if (!error) error.emplace(e);
     if (parser != nullptr) XML_StopParser(parser, XML_FALSE);
   }
 
@@ -314,9 +317,9 @@ struct XesReader::State {
     try {
       if (!options.amount_key.empty()) {
         if (!has_amount) {
-          fail("an event without the amount attribute '" + printable(options.amount_key) +
-                   "' (--amount-key)",
-               event_at);
+          fail(InputError("an event without the amount attribute '" +
+                              printable(options.amount_key) + "' (",
+                          field_of(LogOption::amount_key), ")", event_at));
           return;
         }
         auto a = Amount::parse(amount);
@@ -342,7 +345,8 @@ struct XesReader::State {
     }
     if (options.sort_by_time) {
       if (!has_time) {
-        fail("an event without time:timestamp, with --sort-by-time", event_at);
+        fail(InputError("an event without time:timestamp, with ",
+                        field_of(LogOption::sort_by_time), "", event_at));
         return;
       }
       auto t = detail::parse_iso8601(time);
@@ -807,8 +811,8 @@ LoggedTask XesReader::finish() {
     throw InputError(
         "no demonstrations: expected <trace> elements with <event>s whose lifecycle is "
         "'" +
-            std::string(lifecycle_name(state_->options.lifecycle)) + "' (--lifecycle)",
-        Location{state_->file, 0, 0});
+            std::string(lifecycle_name(state_->options.lifecycle)) + "' (",
+        field_of(LogOption::lifecycle), ")", Location{state_->file, 0, 0});
   }
   return std::move(state_->out);
 }
