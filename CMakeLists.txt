@@ -105,6 +105,8 @@ precon_library(precon_core
   src/util/process.cpp
   src/util/strings.cpp
   src/util/text_checks.cpp
+  src/util/markup.cpp
+  src/util/utf8.cpp
   src/task/amount.cpp
   src/task/catalogue.cpp
   src/task/decompose.cpp
@@ -142,6 +144,7 @@ precon_library(precon_formats
   src/formats/binary/binary.cpp
   src/formats/btcpp/btcpp.cpp
   src/formats/csv/csv_log.cpp
+  src/formats/csv/csv_writer.cpp
   src/formats/declare/declare.cpp
   src/formats/dot/dot.cpp
   src/formats/event_log/activity_names.cpp
@@ -157,6 +160,7 @@ precon_library(precon_formats
   src/formats/task_file/yaml_checks.cpp
   src/formats/task_graph/task_graph.cpp
   src/formats/xes/xes_reader.cpp
+  src/formats/xes/xes_writer.cpp
 )
 target_link_libraries(precon_formats PUBLIC precon_core
   PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB nlohmann_json::nlohmann_json)

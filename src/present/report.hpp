@@ -15,6 +15,7 @@
 #include "formats/dot/dot.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
+#include "util/markup.hpp"  // html_escape, for the report and its callers
 
 namespace precon {
 
@@ -35,8 +36,5 @@ struct ReportOptions {
 // The same for a model of its own.
 [[nodiscard]] std::string report_html(const std::shared_ptr<const Model>& model,
                                       const ReportOptions& options);
-
-// Text made safe for HTML element content and attribute values.
-[[nodiscard]] std::string html_escape(std::string_view text);
 
 }  // namespace precon
