@@ -6,21 +6,28 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <optional>
 #include <string>
 
 namespace precon {
 namespace {
 
-// XML 1.0: the five predefined entities (section 4.6) and decimal character
-// references (section 4.1) of the characters below U+0080, as an attribute
-// value in either quote reads them. nullopt: the value is not well-formed
-// (a raw '<', '&' or quote, or a raw tab or newline, which attribute-value
-// normalization, section 3.3.3, would turn into a space).
-std::optional<std::string> read_xml_attribute(const std::string& value) {
+// What an attribute value in either quote reads as, by one language's
+// rules: its named references, decimal character references (of the
+// characters below U+0080), and the raw characters it does not allow.
+// nullopt: the value is not well-formed.
+struct MarkupRules {
+  bool apos_entity;        // XML has &apos;, HTML 4 does not
+  bool raw_whitespace_ok;  // XML's attribute-value normalization (3.3.3)
+                           // would turn a raw tab or newline into a space
+};
+
+std::optional<std::string> read_attribute(const std::string& value, MarkupRules rules) {
   std::string out;
   for (std::size_t i = 0; i < value.size(); ++i) {
     char c = value[i];
-    if (c == '<' || c == '"' || c == '\'' || c == '\t' || c == '\n' || c == '\r')
+    if (c == '<' || c == '"' || c == '\'') return std::nullopt;
+    if (!rules.raw_whitespace_ok && (c == '\t' || c == '\n' || c == '\r'))
       return std::nullopt;
     if (c != '&') {
       out += c;
@@ -37,7 +44,7 @@ std::optional<std::string> read_xml_attribute(const std::string& value) {
       out += '>';
     else if (ref == "quot")
       out += '"';
-    else if (ref == "apos")
+    else if (ref == "apos" && rules.apos_entity)
       out += '\'';
     else if (ref.size() > 1 && ref[0] == '#' && ref[1] != 'x')
       out += static_cast<char>(std::stoi(ref.substr(1)));
@@ -48,35 +55,18 @@ std::optional<std::string> read_xml_attribute(const std::string& value) {
   return out;
 }
 
-// HTML: the named references amp, lt, gt, quot and numeric ones; `'` and `"`
-// raw would end an attribute value, `<` and `&` may open markup.
+// XML 1.0: the five predefined entities (section 4.6) and decimal character
+// references (section 4.1); a raw tab or newline is not kept.
+std::optional<std::string> read_xml_attribute(const std::string& value) {
+  return read_attribute(value,
+                        MarkupRules{.apos_entity = true, .raw_whitespace_ok = false});
+}
+
+// HTML 4: amp, lt, gt, quot and numeric references; `'` and `"` raw would
+// end an attribute value, `<` and `&` may open markup.
 std::optional<std::string> read_html(const std::string& value) {
-  std::string out;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    char c = value[i];
-    if (c == '<' || c == '"' || c == '\'') return std::nullopt;
-    if (c != '&') {
-      out += c;
-      continue;
-    }
-    std::size_t semi = value.find(';', i);
-    if (semi == std::string::npos) return std::nullopt;
-    std::string ref = value.substr(i + 1, semi - i - 1);
-    if (ref == "amp")
-      out += '&';
-    else if (ref == "lt")
-      out += '<';
-    else if (ref == "gt")
-      out += '>';
-    else if (ref == "quot")
-      out += '"';
-    else if (ref.size() > 1 && ref[0] == '#' && ref[1] != 'x')
-      out += static_cast<char>(std::stoi(ref.substr(1)));
-    else
-      return std::nullopt;  // &apos; is not HTML 4's
-    i = semi;
-  }
-  return out;
+  return read_attribute(value,
+                        MarkupRules{.apos_entity = false, .raw_whitespace_ok = true});
 }
 
 // Printable ASCII with the markup characters and whitespace, often.

@@ -2,26 +2,41 @@
 
 namespace precon {
 
+namespace {
+
+// What both languages write the same way: the characters that open markup
+// or end an attribute value, apostrophe aside (its entity is each
+// language's own). True when `ch` was one of them.
+bool append_markup_entity(std::string& out, char ch, std::string_view apostrophe) {
+  switch (ch) {
+    case '&':
+      out += "&amp;";
+      return true;
+    case '<':
+      out += "&lt;";
+      return true;
+    case '>':
+      out += "&gt;";
+      return true;
+    case '"':
+      out += "&quot;";
+      return true;
+    case '\'':
+      out += apostrophe;
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
 std::string xml_escape(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (char ch : text) {
+    if (append_markup_entity(out, ch, "&apos;")) continue;
     switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
       case '\n':
         out += "&#10;";
         break;
@@ -47,25 +62,8 @@ std::string html_escape(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += ch;
-    }
+    // HTML 4 has no &apos;: a numeric reference.
+    if (!append_markup_entity(out, ch, "&#39;")) out += ch;
   }
   return out;
 }
