@@ -123,6 +123,10 @@ class Model:
     def check(self, steps: StepsLike, mode: ModeName = "imitate",
               order_support: AmountLike = 1,
               confidence: Optional[AmountLike] = None) -> CheckResult: ...
+    def check_file(self, path: str, mode: ModeName = "imitate",
+                   format: Literal["text", "json"] = "text",
+                   order_support: AmountLike = 1,
+                   confidence: Optional[AmountLike] = None) -> str: ...
     def graph(self, format: Literal["text", "json", "dot", "svg", "png", "btcpp"] = "text",
               behavior: Optional[str] = None, precedence: bool = False,
               order_support: AmountLike = 1,

@@ -1,11 +1,13 @@
 // Model: what precon learned, run, explained, checked and drawn.
-#include <iostream>
 #include <pybind11/stl.h>
+
+#include <iostream>
 
 #include "bindings.hpp"
 #include "event_log.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "learn/merge.hpp"
+#include "precon/present/check_output.hpp"
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
 #include "util/files.hpp"
@@ -136,7 +138,36 @@ byte for byte) or "dict" (that JSON parsed).)doc")
           R"doc(Is a sequence (complete, or a prefix in progress) consistent with the model?
 
 steps: "CC(2) E(2)" or a list of steps. mode "imitate" (against the demonstrated
-histories) or "generalize" (against the learned constraints). A CheckResult.)doc");
+histories) or "generalize" (against the learned constraints). A CheckResult.)doc")
+      .def(
+          "check_file",
+          [](PyModel& m, const std::string& path, const std::string& mode,
+             const std::string& format, const py::object& order_support,
+             const py::object& confidence) {
+            Mode parsed = mode_of(mode);
+            if (format != "text" && format != "json")
+              throw InputError("format: expected one of text, json, got '" + format +
+                               "'");
+            ConstraintOptions options = constraint_options(order_support, confidence);
+            std::string out;
+            {
+              py::gil_scoped_release release;
+              Checker checker = m.task->checker(parsed, options);
+              // The library's streaming check, as `precon check --file`.
+              check_sequences(checker, path,
+                              format == "json" ? CheckFormat::json : CheckFormat::text,
+                              input_limit(), [&](std::string_view text) { out += text; });
+            }
+            return out;
+          },
+          py::arg("path"), py::arg("mode") = "imitate", py::arg("format") = "text",
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          R"doc(Checks every sequence of a file, one per line (``precon check --file``).
+
+Blank lines and '#' comments are skipped; every line is read first, so a bad
+one raises InputError (file, line, column) before anything is checked. The
+report of each line, as text ("line N: ...") or as the JSON array of
+``precon check --file --format json``, byte for byte.)doc");
 }
 
 // graph, the model file and merge.

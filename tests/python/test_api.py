@@ -183,6 +183,20 @@ def test_explain_check_graph_precedence():
     assert sorted(map(tuple, j["edges"])) == sorted(g.edges)
 
 
+def test_check_file_is_the_cli_check_file(tmp_path, cli):
+    model = precon.load(SIM7A)
+    lines = [str(model.run(seed=s)) for s in range(3)] + ["", "# a comment", "St(4) St(4)"]
+    path = tmp_path / "seqs.txt"
+    path.write_text("\n".join(lines) + "\n")
+    for mode in ("imitate", "generalize"):
+        for fmt in ("text", "json"):
+            assert model.check_file(str(path), mode=mode, format=fmt) == cli(
+                "check", SIM7A, "--file", str(path), "--mode", mode, "--format", fmt)
+    (tmp_path / "bad.txt").write_text("F(1)\nF(x\n")
+    with pytest.raises(precon.InputError, match="bad.txt:2:"):
+        model.check_file(str(tmp_path / "bad.txt"))
+
+
 def test_stubs_match_the_module():
     stub = Path(precon.__file__).with_name("_precon.pyi")
     tree = ast.parse(stub.read_text())
