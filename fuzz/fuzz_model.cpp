@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "formats/model_file/model_file_detail.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "formats/model_file/model_file_detail.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/cli_support.hpp"

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "formats/model_file/model_file_detail.hpp"
 #include "formats/task_file/yaml_checks.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"

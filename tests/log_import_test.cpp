@@ -10,6 +10,7 @@
 
 #include "formats/csv/csv_log.hpp"
 #include "formats/event_log/activity_names.hpp"
+#include "formats/event_log/iso8601.hpp"
 #include "formats/intervals/intervals.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "learn/merge.hpp"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "formats/json/json.hpp"
+#include "formats/model_file/model_file_detail.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"

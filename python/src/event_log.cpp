@@ -16,6 +16,7 @@
 #include "convert.hpp"
 #include "formats/event_log/activity_names.hpp"
 #include "precon/task/task.hpp"
+#include "task/step_reading.hpp"
 
 namespace precon::python {
 namespace {

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "precon/util/error.hpp"
+#include "task/step_reading.hpp"
 
 namespace precon::detail {
 namespace {

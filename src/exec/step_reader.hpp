@@ -16,6 +16,7 @@
 
 #include "precon/exec/check.hpp"
 #include "precon/task/demonstration.hpp"
+#include "task/step_reading.hpp"
 #include "task/step_text_table.hpp"
 #include "util/line_reader.hpp"  // kLineSlack
 

@@ -4,6 +4,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
+#include "task/step_reading.hpp"
 
 namespace precon {
 namespace {

@@ -1,5 +1,6 @@
 #include "precon/task/demonstration.hpp"
 
+#include "task/step_reading.hpp"
 #include "util/ascii.hpp"
 #include "util/strings.hpp"
 

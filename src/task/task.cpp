@@ -1,6 +1,7 @@
 #include "precon/task/task.hpp"
 
 #include "precon/util/error.hpp"
+#include "task/step_reading.hpp"
 
 namespace precon {
 namespace {

@@ -35,12 +35,6 @@ struct Demonstration {
 [[nodiscard]] std::vector<Step> parse_steps(std::string_view text,
                                             const Location& start = {});
 
-namespace detail {
-// Reads the step at or after `pos` in `text` (which starts at `start` in its
-// file) and moves `pos` past it; false when only whitespace is left.
-bool read_step(std::string_view text, std::size_t& pos, const Location& start, Step& out);
-}  // namespace detail
-
 // Parses exactly one step ("E(1)"); throws Error otherwise.
 [[nodiscard]] Step parse_step(std::string_view text, const Location& start = {});
 

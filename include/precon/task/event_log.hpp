@@ -83,15 +83,7 @@ struct LoggedTask {
 [[nodiscard]] Task task_of(const Task& header, const EventLog& log);
 
 namespace detail {
-
 class StepTextTable;  // src/task/step_text_table.hpp
-
-// The end of the step starting at `begin` when it is written the common way,
-// "F", "F(2)" or "F(1/2)": then equal texts are equal steps and the text can
-// be looked up whole. 0 for anything else (spaces inside, errors), which the
-// full step reader handles.
-[[nodiscard]] std::size_t plain_step_end(std::string_view line, std::size_t begin);
-
 }  // namespace detail
 
 // Reads demonstrations in step notation into a LoggedTask's event log. Each

@@ -31,9 +31,4 @@ struct Task {
 // the catalogue from them). Throws Error with the step's location.
 void validate(Task& task);
 
-namespace detail {
-// Throws Error at the step's location unless the catalogue allows it.
-void check_against_catalogue(const Step& step, const Catalogue& catalogue);
-}  // namespace detail
-
 }  // namespace precon

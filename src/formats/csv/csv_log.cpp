@@ -13,6 +13,7 @@
 
 #include "formats/csv/csv_scanner.hpp"
 #include "formats/event_log/activity_names.hpp"
+#include "formats/event_log/iso8601.hpp"
 #include "formats/event_log/log_builder.hpp"
 #include "precon/util/error.hpp"
 #include "task/step_text_table.hpp"

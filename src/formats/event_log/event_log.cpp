@@ -3,6 +3,7 @@
 #include <array>
 
 #include "formats/csv/csv_log.hpp"
+#include "formats/event_log/iso8601.hpp"
 #include "formats/intervals/intervals.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "precon/formats/task_file.hpp"

@@ -8,6 +8,7 @@
 #include <streambuf>
 
 #include "formats/json/json.hpp"
+#include "formats/model_file/model_file_detail.hpp"
 #include "formats/model_file/model_scanner.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"

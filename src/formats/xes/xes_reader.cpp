@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "formats/event_log/iso8601.hpp"
 #include "formats/event_log/log_builder.hpp"
 #include "precon/util/error.hpp"
 #include "util/ascii.hpp"
