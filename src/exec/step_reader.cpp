@@ -24,6 +24,16 @@ std::uint64_t blank_bytes(std::uint64_t word) {
          zeros(word ^ (kOnes * '\r'));
 }
 
+// The offset of the first blank among the 16 bytes of `a` then `b`; 16 when
+// there is none.
+std::size_t first_blank(std::uint64_t a, std::uint64_t b) {
+  if (std::uint64_t m = blank_bytes(a); m != 0)
+    return static_cast<std::size_t>(std::countr_zero(m)) / 8;
+  if (std::uint64_t m = blank_bytes(b); m != 0)
+    return 8 + static_cast<std::size_t>(std::countr_zero(m)) / 8;
+  return 16;
+}
+
 // Where the text from `pos` to the next blank ends. Sixteen bytes at a time
 // (a branch per byte would be mispredicted at the end of every step) where
 // the line has them, or has kLineSlack readable bytes after it (`padded`);
@@ -35,16 +45,9 @@ std::size_t text_end(std::string_view line, std::size_t pos, bool padded) {
       std::uint64_t b = 0;
       std::memcpy(&a, line.data() + pos, 8);
       std::memcpy(&b, line.data() + pos + 8, 8);
-      std::size_t end = 0;
-      if (std::uint64_t m = blank_bytes(a); m != 0) {
-        end = pos + static_cast<std::size_t>(std::countr_zero(m)) / 8;
-      } else if (m = blank_bytes(b); m != 0) {
-        end = pos + 8 + static_cast<std::size_t>(std::countr_zero(m)) / 8;
-      } else {
-        pos += 16;
-        continue;
-      }
-      return std::min(end, line.size());
+      if (std::size_t blank = first_blank(a, b); blank < 16)
+        return std::min(pos + blank, line.size());
+      pos += 16;
     }
     if (pos >= line.size()) return line.size();
   }
@@ -96,14 +99,9 @@ std::uint32_t LocatingStepReader::read_one(std::string_view line, std::size_t nu
     std::uint64_t b = 0;
     std::memcpy(&a, line.data() + pos, 8);
     std::memcpy(&b, line.data() + pos + 8, 8);
-    if (std::uint64_t m = blank_bytes(a); m != 0) {
-      end = pos + static_cast<std::size_t>(std::countr_zero(m)) / 8;
-    } else if (m = blank_bytes(b); m != 0) {
-      end = pos + 8 + static_cast<std::size_t>(std::countr_zero(m)) / 8;
-    } else {
-      end = text_end(line, pos + 16, padded);
-    }
-    end = std::min(end, line.size());
+    const std::size_t blank = first_blank(a, b);
+    end = std::min(blank < 16 ? pos + blank : text_end(line, pos + 16, padded),
+                   line.size());
     if (end - pos <= StepTextTable::kInline)
       key = StepTextTable::key_of_words(a, b, end - pos);
   } else {
