@@ -115,7 +115,9 @@ precon_library(precon_core
   src/task/scene.cpp
   src/task/segment.cpp
   src/task/task.cpp
+  src/task/told.cpp
   src/learn/constraints.cpp
+  src/learn/questions.cpp
   src/learn/merge.cpp
   src/learn/model.cpp
   src/learn/normalize.cpp
@@ -173,6 +175,7 @@ precon_library(precon_present
   src/present/describe.cpp
   src/present/eval_output.cpp
   src/present/explain.cpp
+  src/present/questions.cpp
   src/present/graph_formats.cpp
   src/present/report.cpp
 )

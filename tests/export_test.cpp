@@ -347,7 +347,12 @@ TEST_F(ExportTest, TheTaskTreeKeepsEveryLearnedOrder) {
       expect_tree_keeps_order(
           tree,
           nlohmann::json::parse(
-              output("graph " + task + " --precedence --format json" + flags)),
+              // The tree is the plan, at the check's confidence; the task
+              // graph's own default is 1/2 (docs/constraints.md).
+              output("graph " + task + " --precedence --format json" + flags +
+                     (flags.find("--confidence") == std::string::npos
+                          ? " --confidence 19/25"
+                          : ""))),
           nlohmann::json::parse(output("explain " + task + " --format json" + flags)),
           task + flags);
     }

@@ -20,6 +20,8 @@ add_executable(precon_cli
   progress_bar.cpp
   cmd_demo.cpp
   cmd_explain.cpp
+  cmd_ask.cpp
+  ask_terminal.cpp
   cmd_check.cpp
   cmd_compare.cpp
   cmd_graph.cpp

@@ -130,6 +130,7 @@ void emit(const std::string& text);
 void report_written(const std::string& output, const std::string& summary);
 
 // The subcommands, one file each.
+void add_ask_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

@@ -80,7 +80,18 @@ void add_graph_command(CLI::App& app) {
                 "The learned precedence relation as a task graph (START/END, transitive "
                 "reduction over instances; docs/constraints.md)");
   add_constraint_options(*cmd, opt->constraints);
-  cmd->callback([opt] { run_graph(*opt); });
+  cmd->get_option("--confidence")
+      ->description(
+          "Probability C (0 < C <= 1) an order needs of being required rather than a "
+          "habit. The task graph (--precedence) is the best estimate, the orders more "
+          "likely required than not: default 1/2; otherwise (btcpp) the check's 19/25")
+      ->default_str("");
+  cmd->callback([opt, cmd] {
+    // Two decisions, two defaults (docs/constraints.md, "Two decisions").
+    if (opt->precedence && cmd->count("--confidence") == 0)
+      opt->constraints.confidence = kGraphConfidence;
+    run_graph(*opt);
+  });
 }
 
 }  // namespace precon::cli

@@ -8,6 +8,7 @@
 #include "learn/merge.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/source.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/check_output.hpp"
 #include "util/strings.hpp"
@@ -55,6 +56,11 @@ auto with_flags(Read read) {
 
 void add_log_options(CLI::App& command, LogInput& input) {
   input.command = command.get_name();
+  command
+      .add_option("--told", input.told,
+                  "Told facts (preconditions, required, optional: a YAML file as "
+                  "docs/formats.md, \"Told facts\", says) added to the task's own")
+      ->group("Told facts");
   LogReadOptions& o = input.options;
   const std::string group = "Event logs (docs/formats.md)";
   std::vector<std::string> formats = input_format_names();
@@ -101,6 +107,10 @@ void add_log_options(CLI::App& command, LogInput& input) {
 std::shared_ptr<const Model> load(const std::string& path, const LogInput& input) {
   std::vector<LogWarning> warnings;
   auto model = with_flags([&] { return load_source(path, input.options, &warnings); });
+  if (!input.told.empty()) {
+    ToldFacts told = merge_told(model->told(), load_told(input.told));
+    model = std::make_shared<const Model>(model->with_told(std::move(told)));
+  }
   for (const auto& w : warnings) {
     std::string where = w.where.to_string();
     warn(input.command.empty() ? "load" : input.command,

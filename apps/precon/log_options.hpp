@@ -19,6 +19,8 @@ namespace precon::cli {
 
 struct LogInput {
   LogReadOptions options;
+  // --told FILE: told facts added to the task's own (docs/formats.md, "Told facts").
+  std::string told;
   std::string command;  // for warnings: "precon COMMAND: warning: ..."
 };
 

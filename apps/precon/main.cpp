@@ -148,6 +148,7 @@ int run_precon(int argc, char** argv) {
   add_graph_command(app);
   add_explain_command(app);
   add_check_command(app);
+  add_ask_command(app);
   add_compare_command(app);
   add_eval_command(app);
   add_report_command(app);

@@ -61,6 +61,10 @@ struct Check {
 [[nodiscard]] Mode mode_of(const std::string& mode);
 [[nodiscard]] std::uint64_t seed_of(const py::int_& seed);
 // --order-support and --confidence (a Python amount is written out first).
+// The task graph's (graph(precedence=True), precedence()): confidence
+// None is kGraphConfidence, the best estimate (docs/constraints.md).
+[[nodiscard]] ConstraintOptions graph_constraint_options(const py::object& order_support,
+                                                         const py::object& confidence);
 [[nodiscard]] ConstraintOptions constraint_options(const py::object& order_support,
                                                    const py::object& confidence);
 // The model's policy of `mode` and its constraint model under `options`,

@@ -30,7 +30,9 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
   GraphRequest request;
   request.precedence = precedence;
   request.legend = false;  // as graph() has always drawn them
-  if (precedence || *chosen == GraphFormat::btcpp)
+  if (precedence)
+    request.constraints = graph_constraint_options(order_support, confidence);
+  else if (*chosen == GraphFormat::btcpp)
     request.constraints = constraint_options(order_support, confidence);
   if (!behavior.is_none()) {
     if (precedence) throw InputError("precedence=True cannot be used with behavior");
@@ -187,7 +189,7 @@ graph only. precedence=True: the learned precedence relation as a task graph
           "_precedence_json",
           [](PyModel& m, const py::object& order_support, const py::object& confidence) {
             auto learned =
-                constraints_of(m, constraint_options(order_support, confidence));
+                constraints_of(m, graph_constraint_options(order_support, confidence));
             return json_to_python(precedence_graph_json(*m.model, *learned));
           },
           py::arg("order_support") = 1, py::arg("confidence") = py::none(),

@@ -53,6 +53,13 @@ ConstraintOptions constraint_options(const py::object& order_support,
   return options;
 }
 
+ConstraintOptions graph_constraint_options(const py::object& order_support,
+                                           const py::object& confidence) {
+  ConstraintOptions options = constraint_options(order_support, confidence);
+  if (confidence.is_none()) options.confidence = kGraphConfidence;
+  return options;
+}
+
 std::shared_ptr<const Policy> policy_of(PyModel& m, const std::string& mode,
                                         const py::object& order_support,
                                         const py::object& confidence) {

@@ -93,6 +93,10 @@ Checker LearnedTask::checker(Mode mode, const ConstraintOptions& options) {
   return Checker(model_, constraints(options), mode);
 }
 
+std::vector<Question> LearnedTask::questions(const ConstraintOptions& options) {
+  return precon::questions(*model_, *constraints(options));
+}
+
 std::size_t LearnedTask::constraint_models_learned() const {
   std::lock_guard lock(learned_->mutex);
   return learned_->constraint_models;

@@ -178,6 +178,8 @@ ConstraintStatistics Constraints::count_into(const Model& model) {
 // Everything else follows from the counts.
 void Constraints::decide(const Model& model, const ConstraintStatistics& counts) {
   learn_amounts(counts);
+  apply_told_requirements(model);
+  collect_told_orders(model);
   learn_fixed_positions(counts);
   learn_pairs(counts);
   learn_choices();
@@ -351,9 +353,62 @@ void Constraints::learn_amounts(const ConstraintStatistics& counts) {
   }
 }
 
+// Told required or optional (docs/constraints.md, "Told facts"): the first
+// occurrence of the behavior's unit is required or not as told, whatever
+// the demonstrations counted. A behavior the model has no unit for (never
+// demonstrated, or removed as irrelevant) has no instance to tell about.
+void Constraints::apply_told_requirements(const Model& model) {
+  const ToldFacts& told = model.told();
+  auto first_instance = [&](const std::string& behavior) -> Instance* {
+    auto where = model.locate(behavior);
+    if (!where || by_unit_[where->unit].empty()) return nullptr;
+    return &instances_[by_unit_[where->unit].front()];
+  };
+  for (const auto& r : told.required) {
+    if (Instance* i = first_instance(r.id)) {
+      i->required = true;
+      i->required_told = true;
+    }
+  }
+  for (const auto& o : told.optional) {
+    if (Instance* i = first_instance(o.id)) {
+      i->required = false;
+      i->required_told = true;
+    }
+  }
+}
+
+// "Y needs X" as an order of first occurrences, unit(X)#1 before unit(Y)#1;
+// Y's first occurrence is then complete. Within one unit the strict sequence
+// already orders the members.
+void Constraints::collect_told_orders(const Model& model) {
+  auto first_instance = [&](const std::string& behavior) -> std::optional<InstanceId> {
+    auto where = model.locate(behavior);
+    if (!where || by_unit_[where->unit].empty()) return std::nullopt;
+    return by_unit_[where->unit].front();
+  };
+  for (const auto& p : model.told().preconditions) {
+    auto y = first_instance(p.behavior.id);
+    if (!y) continue;
+    // What must come before a unit is what must come before its first
+    // member; a later member's told needs are orders into the unit too.
+    if (model.locate(p.behavior.id)->member == 0)
+      instances_[*y].preconditions_told = true;
+    for (const auto& need : p.needs) {
+      auto x = first_instance(need.id);
+      if (!x || *x == *y) continue;
+      if (std::find(told_orders_.begin(), told_orders_.end(), std::pair{*x, *y}) ==
+          told_orders_.end())
+        told_orders_.emplace_back(*x, *y);
+    }
+  }
+}
+
 // An instance every demonstration has at the same position (1.3.3).
 void Constraints::learn_fixed_positions(const ConstraintStatistics& counts) {
   for (InstanceId i = 0; i < instances_.size(); ++i) {
+    // Told preconditions are complete: a position they do not imply is a habit.
+    if (instances_[i].preconditions_told) continue;
     const auto& at = counts.instances[i];
     if (at.position && at.same_position == counts.demonstrations)
       fixed_.push_back(FixedPosition{i, *at.position});
@@ -498,6 +553,16 @@ void Constraints::close_consistently(std::vector<Precedence> candidates) {
     const Precedence& p = pairs_[a][b];
     return p.together > 0 && p.support() < order_support_;
   };
+  // The told orders first, whatever the demonstrations did: the teacher
+  // knows. Only a cycle through a strict sequence's members can refuse one
+  // (two behaviors of one unit told the other way round across units).
+  std::vector<Precedence> told;
+  for (const auto& [x, y] : told_orders_) {
+    Precedence p = pairs_[x][y];
+    p.told = true;
+    told.push_back(p);
+  }
+  candidates.insert(candidates.begin(), told.begin(), told.end());
   for (const Precedence& p : candidates) {
     if (order_[p.before][p.after]) continue;
     std::vector<InstanceId> down{p.before};
@@ -509,7 +574,8 @@ void Constraints::close_consistently(std::vector<Precedence> candidates) {
     bool ok = !order_[p.after][p.before];
     for (std::size_t i = 0; i < down.size() && ok; ++i) {
       for (std::size_t j = 0; j < up.size() && ok; ++j) {
-        ok = down[i] != up[j] && (same_unit(p) || !contradicted(down[i], up[j]));
+        ok =
+            down[i] != up[j] && (same_unit(p) || p.told || !contradicted(down[i], up[j]));
       }
     }
     if (!ok) {
@@ -544,6 +610,9 @@ void Constraints::weigh_evidence() {
         strength[x][y] = 1;
         continue;
       }
+      // Into a told instance only the told orders (and what they imply
+      // through the chains below) are required.
+      if (instances_[y].preconditions_told) continue;
       // The rest of the order: the pair taken out for the count, then back.
       order_[x][y] = false;
       double p = detail::fraction_before(order_, x, y, extensions);
@@ -552,6 +621,9 @@ void Constraints::weigh_evidence() {
       strength[x][y] = detail::order_strength(pair.holds, pair.together - pair.holds, p,
                                               order_support_);
     }
+  }
+  for (const auto& [x, y] : told_orders_) {
+    if (order_[x][y]) strength[x][y] = 1;
   }
   // Strongest chains: the max-min closure (Floyd-Warshall over a DAG).
   for (InstanceId z = 0; z < n; ++z) {
@@ -570,6 +642,8 @@ void Constraints::weigh_evidence() {
     for (InstanceId y = 0; y < n; ++y) {
       if (!order_[x][y]) continue;
       pairs_[x][y].strength = strength[x][y];
+      pairs_[x][y].told = std::find(told_orders_.begin(), told_orders_.end(),
+                                    std::pair{x, y}) != told_orders_.end();
       Precedence p = pairs_[x][y];
       if (p.strength >= confidence) {
         precedence_.push_back(p);

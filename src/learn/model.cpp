@@ -87,8 +87,8 @@ Model Model::learn(LoggedTask task) {
 }
 
 Model Model::learn_state(std::shared_ptr<State> state) {
-  CompactNormalized compact =
-      normalize_log(state->log, state->header.catalogue, state->header.threshold);
+  CompactNormalized compact = normalize_log(state->log, state->header.catalogue,
+                                            state->header.threshold, state->header.told);
   return with_learned(std::move(state), std::move(compact));
 }
 
@@ -120,6 +120,18 @@ const Task& Model::build_task() const {
 }
 
 const Task& Model::header() const { return state_->header; }
+const ToldFacts& Model::told() const { return state_->header.told; }
+
+// Learned again: a told precondition can cut a generalized behavior, and
+// the constraint statistics are counted over the units.
+Model Model::with_told(ToldFacts told) const {
+  validate_told(told, state_->header.catalogue);
+  auto state = std::make_shared<State>();
+  state->header = state_->header;
+  state->header.told = std::move(told);
+  state->log = state_->log;
+  return learn_state(std::move(state));
+}
 const Catalogue& Model::catalogue() const { return state_->header.catalogue; }
 const Amount& Model::threshold() const { return state_->header.threshold; }
 const EventLog& Model::event_log() const { return state_->log; }

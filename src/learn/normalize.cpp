@@ -146,9 +146,33 @@ struct Membership {
 
 // The units: the generalized behaviors, and every other kept behavior seen
 // on its own, in catalogue order of their first member.
-std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& chains,
+// The chains cut before every member whose preconditions were told.
+std::vector<std::vector<std::uint32_t>> cut_by_told(
+    const std::vector<std::vector<std::uint32_t>>& chains, const Catalogue& catalogue,
+    const ToldFacts& told) {
+  if (told.preconditions.empty()) return chains;
+  const auto& behaviors = catalogue.behaviors();
+  std::vector<std::vector<std::uint32_t>> out;
+  for (const auto& chain : chains) {
+    out.emplace_back();
+    for (std::size_t m = 0; m < chain.size(); ++m) {
+      if (m > 0) {
+        // Told preconditions say what comes before, never "right after":
+        // a told member starts a unit of its own.
+        if (told.preconditions_of(behaviors[chain[m]].id) != nullptr) out.emplace_back();
+      }
+      out.back().push_back(chain[m]);
+    }
+  }
+  std::erase_if(out, [](const auto& c) { return c.size() < 2; });
+  return out;
+}
+
+std::vector<Unit> make_units(const std::vector<std::vector<std::uint32_t>>& all_chains,
                              const std::vector<char>& seen, const Catalogue& catalogue,
-                             std::vector<Membership>& membership) {
+                             const ToldFacts& told, std::vector<Membership>& membership) {
+  const std::vector<std::vector<std::uint32_t>> chains =
+      cut_by_told(all_chains, catalogue, told);
   const auto& behaviors = catalogue.behaviors();
   std::vector<int> chain_of(behaviors.size(), -1);
   for (std::size_t c = 0; c < chains.size(); ++c) {
@@ -558,7 +582,7 @@ std::vector<std::vector<std::string>> generalized_behaviors(
 }
 
 CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
-                                const Amount& threshold) {
+                                const Amount& threshold, const ToldFacts& told) {
   CompactNormalized out;
   const std::size_t behaviors = catalogue.behaviors().size();
   // Each symbol's behavior, then kRemoved for those found irrelevant.
@@ -570,7 +594,7 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   // Generalized behaviors are found on the aggregated demonstrations.
   std::vector<Membership> membership;
   out.units = make_units(neighbours_in(log, kept, behaviors).chains(),
-                         seen_of(kept, behaviors), catalogue, membership);
+                         seen_of(kept, behaviors), catalogue, told, membership);
   out.demonstrations = write_unit_log(log, kept, out.units, membership);
   return out;
 }
@@ -608,7 +632,7 @@ std::vector<Unit> units_of(const ShardNeighbours& merged, const ShardPlan& plan)
   }
   std::vector<Membership> membership;
   return make_units(NeighbourTable::chains_of(merged.next, merged.prev), merged.seen,
-                    plan.header.catalogue, membership);
+                    plan.header.catalogue, plan.header.told, membership);
 }
 
 ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
@@ -677,7 +701,8 @@ std::vector<std::string> repeated_behaviors(const std::vector<Removal>& removed,
 
 Normalized normalize(const Task& task) {
   EventLog log = event_log_of(task);
-  CompactNormalized compact = normalize_log(log, task.catalogue, task.threshold);
+  CompactNormalized compact =
+      normalize_log(log, task.catalogue, task.threshold, task.told);
   return normalized_view(compact.units, compact.removed, *compact.demonstrations, log,
                          task.catalogue);
 }

@@ -15,6 +15,7 @@
 #include "learn/unit_log.hpp"
 #include "precon/task/amount.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/told.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/task.hpp"
 
@@ -53,10 +54,14 @@ struct CompactNormalized {
 };
 
 // Chapter 3's normalization over an event log, in the thesis's order:
-// relevance, repeats, generalized behaviors.
+// relevance, repeats, generalized behaviors. A generalized behavior is cut
+// before every member Y whose preconditions were told (docs/constraints.md,
+// "Told facts"): the teacher said what must come before Y, and "right
+// after the member before" is not among it.
 [[nodiscard]] CompactNormalized normalize_log(const EventLog& log,
                                               const Catalogue& catalogue,
-                                              const Amount& threshold);
+                                              const Amount& threshold,
+                                              const ToldFacts& told = {});
 
 // The behaviors some demonstration repeats back to back (the Repeats of
 // normalized_view, without building the view), in catalogue order.

@@ -53,6 +53,7 @@ void validate(Task& task) {
       }
     }
   }
+  validate_told(task.told, task.catalogue);
 }
 
 Task header_of(const Task& task) {
@@ -61,6 +62,7 @@ Task header_of(const Task& task) {
   header.threshold = task.threshold;
   header.catalogue = task.catalogue;
   header.catalogue_given = task.catalogue_given;
+  header.told = task.told;
   header.source = task.source;
   return header;
 }

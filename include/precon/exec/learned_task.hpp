@@ -15,12 +15,14 @@
 
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 #include "precon/exec/check.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/learn/questions.hpp"
 
 namespace precon {
 
@@ -50,6 +52,9 @@ class LearnedTask {
   // constraints(options)). Each call gives a checker of its own: a checker
   // keeps scratch space and serves one thread at a time.
   [[nodiscard]] Checker checker(Mode mode, const ConstraintOptions& options = {});
+
+  // What to ask the teacher under `options`, best first (learn/questions.hpp).
+  [[nodiscard]] std::vector<Question> questions(const ConstraintOptions& options = {});
 
   // How many constraint models this task has learned so far: one per option
   // set asked for (what the tests count).

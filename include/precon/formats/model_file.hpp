@@ -12,8 +12,12 @@
 
 namespace precon {
 
-// 2: "learned" without the graphs' branches (version 1 files still load).
-inline constexpr int kModelFormatVersion = 3;
+// 2: "learned" without the graphs' branches (version 1 files still load);
+// 3: constraint statistics; 4: told facts ("told").
+inline constexpr int kModelFormatVersion = 4;
+// The version written for a model without told facts (its layout did not
+// change), so that an older precon still reads it.
+inline constexpr int kModelFormatVersionWithoutTold = 3;
 
 [[nodiscard]] std::string save_model(const Model& model);
 // Throws InputError for a malformed, newer or inconsistent model file.

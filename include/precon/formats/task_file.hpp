@@ -28,6 +28,13 @@ enum class TaskUse { learning, sensing };
 [[nodiscard]] Task load_task(const std::string& path);
 [[nodiscard]] Task parse_task(std::string_view text, const std::string& file);
 
+// Told facts on their own (for an event log: --told FILE): a YAML mapping
+// with the task file's keys preconditions, required and optional
+// (docs/formats.md, "Told facts"). Not validated: validate_told needs the
+// task's catalogue.
+[[nodiscard]] ToldFacts parse_told_yaml(std::string_view text, const std::string& file);
+[[nodiscard]] ToldFacts load_told(const std::string& path);
+
 // The task of the sensing commands: a YAML task file (TaskUse::sensing). A
 // model file or a plain-text task is refused with what is needed.
 [[nodiscard]] Task load_sensing_task(const std::string& path);

@@ -31,6 +31,10 @@ struct Instance {
   std::size_t demonstrations = 0;     // how many demonstrations contain it (its support)
   bool required = false;              // every demonstration contains it
   bool planned = false;               // the planner does it (docs/constraints.md)
+  // Told (docs/constraints.md, "Told facts"): `required` was told, not
+  // counted; `preconditions_told`: what must come before it is complete.
+  bool required_told = false;
+  bool preconditions_told = false;
   std::optional<std::size_t> choice;  // index into Constraints::choices()
 };
 
@@ -51,8 +55,11 @@ struct Precedence {
   std::size_t together = 0;  // demonstrations containing both
   std::size_t adjacent = 0;  // demonstrations where before is immediately before
   // The posterior probability that the order is required rather than a
-  // habit (docs/constraints.md, "Evidence"); 1 for U#1 before U#2.
+  // habit (docs/constraints.md, "Evidence"); 1 for U#1 before U#2 and for
+  // a told order, 0 for an order into a told instance the told ones do not
+  // imply.
   double strength = 1;
+  bool told = false;  // the teacher said so (Y needs X)
 
   [[nodiscard]] Amount support() const;  // holds / together
 };
@@ -66,6 +73,9 @@ struct FixedPosition {
 // The default --confidence: an order is required when the posterior
 // probability that it is more than a habit is at least this.
 inline const Amount kDefaultConfidence{19, 25};
+// The task graph's default: the best estimate of the graph draws the orders
+// more likely required than not (docs/constraints.md, "Two decisions").
+inline const Amount kGraphConfidence{1, 2};
 
 struct ConstraintOptions {
   // The fraction of co-occurring demonstrations that must agree on an order
@@ -230,6 +240,11 @@ class Constraints {
 
   // "Sa before E".
   [[nodiscard]] std::string describe(const Precedence& p) const;
+  // The told orders that are in the model (both ends demonstrated), as
+  // (before, after) instances, in the order told.
+  [[nodiscard]] const std::vector<std::pair<InstanceId, InstanceId>>& told_orders() const {
+    return told_orders_;
+  }
 
  private:
   [[nodiscard]] static Constraints with_options(const ConstraintOptions& options);
@@ -239,6 +254,8 @@ class Constraints {
   void make_instances(const Model& model, const ConstraintStatistics& counts);
   void count_demonstrations(const UnitLog& log, ConstraintStatistics* counts);
   void learn_amounts(const ConstraintStatistics& counts);
+  void apply_told_requirements(const Model& model);
+  void collect_told_orders(const Model& model);
   void learn_fixed_positions(const ConstraintStatistics& counts);
   void learn_pairs(const ConstraintStatistics& counts);
   void learn_choices();
@@ -264,6 +281,9 @@ class Constraints {
   std::vector<std::vector<InstanceId>> predecessors_;  // per instance, ascending
   std::vector<std::vector<InstanceId>> successors_;    // per instance, ascending
   std::vector<FixedPosition> fixed_;
+  // The told orders as (before, after) instances, and the told facts that
+  // name an instance this model has not (never demonstrated, removed).
+  std::vector<std::pair<InstanceId, InstanceId>> told_orders_;
   InstanceLog demonstrations_;
   std::string class_;
   std::vector<std::string> parts_;

@@ -84,6 +84,14 @@ class Model {
   // model itself is not changed.
   [[nodiscard]] Model with_constraint_statistics(ConstraintStatistics counts) const;
 
+  // What the teacher told (header().told): the facts the constraint model
+  // takes as given (docs/constraints.md, "Told facts").
+  [[nodiscard]] const ToldFacts& told() const;
+  // This model with `told` as its told facts (validated against the
+  // catalogue: InputError), the demonstrations and what was learned from
+  // them the same. The model itself is not changed.
+  [[nodiscard]] Model with_told(ToldFacts told) const;
+
   // "c d b" for a history of units.
   [[nodiscard]] std::string describe(const std::vector<UnitId>& history) const;
 

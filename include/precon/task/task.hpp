@@ -7,6 +7,7 @@
 #include "precon/task/amount.hpp"
 #include "precon/task/catalogue.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/told.hpp"
 
 namespace precon {
 
@@ -21,14 +22,18 @@ struct Task {
   // declared, with the amounts seen as its allowed amounts.
   bool catalogue_given = false;
   std::vector<Demonstration> demonstrations;
+  // What the teacher told beyond the demonstrations (told.hpp).
+  ToldFacts told;
   std::string source;  // the file it came from, for messages
 };
 
-// The task without its demonstrations: name, threshold, catalogue, source.
+// The task without its demonstrations: name, threshold, catalogue, told
+// facts, source.
 [[nodiscard]] Task header_of(const Task& task);
 
 // Checks the demonstrations against the catalogue (or, without one, builds
-// the catalogue from them). Throws Error with the step's location.
+// the catalogue from them), then the told facts against it. Throws Error
+// with the step's (or the fact's) location.
 void validate(Task& task);
 
 }  // namespace precon

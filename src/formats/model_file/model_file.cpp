@@ -308,6 +308,63 @@ ConstraintStatistics statistics_from_json(const json& j, const Model& model,
 
 }  // namespace
 
+namespace {
+
+// The told facts (docs/formats.md, "Told facts"), in the order told.
+json told_json(const ToldFacts& told) {
+  auto names = [](const std::vector<ToldName>& list) {
+    json out = json::array();
+    for (const auto& n : list) out.push_back(n.id);
+    return out;
+  };
+  json preconditions = json::array();
+  for (const auto& p : told.preconditions)
+    preconditions.push_back({{"behavior", p.behavior.id}, {"needs", names(p.needs)}});
+  return {{"preconditions", preconditions},
+          {"required", names(told.required)},
+          {"optional", names(told.optional)}};
+}
+
+ToldFacts told_from_json(const json& value, const std::string& file) {
+  const Location where{file, 0, 0};
+  auto bad = [&](const std::string& what) {
+    throw InputError("malformed model file: \"told\": " + what, where);
+  };
+  if (!value.is_object()) bad("expected an object");
+  auto names = [&](const json& list, const char* key) {
+    std::vector<ToldName> out;
+    if (!list.is_array()) bad(std::string(key) + ": expected a list of behavior IDs");
+    for (const auto& n : list) {
+      if (!n.is_string()) bad(std::string(key) + ": expected a behavior ID");
+      out.push_back(ToldName{n.get<std::string>(), where});
+    }
+    return out;
+  };
+  ToldFacts told;
+  for (const auto& [key, item] : value.items()) {
+    if (key == "preconditions") {
+      if (!item.is_array()) bad("preconditions: expected a list");
+      for (const auto& p : item) {
+        if (!p.is_object() || !p.contains("behavior") || !p["behavior"].is_string() ||
+            !p.contains("needs"))
+          bad("preconditions: expected {\"behavior\": ..., \"needs\": [...]}");
+        told.preconditions.push_back(
+            ToldPreconditions{ToldName{p["behavior"].get<std::string>(), where},
+                              names(p["needs"], "needs")});
+      }
+    } else if (key == "required") {
+      told.required = names(item, "required");
+    } else if (key == "optional") {
+      told.optional = names(item, "optional");
+    } else {
+      bad("unknown key '" + printable(key) + "'");
+    }
+  }
+  return told;
+}
+
+}  // namespace
+
 std::string save_model(const Model& model) {
   const Task& task = model.header();
   json behaviors = json::array();
@@ -327,6 +384,14 @@ std::string save_model(const Model& model) {
               {"behaviors", behaviors},
               {"learned", learned_json(model)},
               {"constraint_statistics", statistics_json(Constraints::count(model))}};
+  // A model with told facts needs a reader that knows them (version 4): an
+  // older one would refuse it rather than drop what the teacher said.
+  if (!task.told.empty()) {
+    out["version"] = kModelFormatVersion;
+    out["told"] = told_json(task.told);
+  } else {
+    out["version"] = kModelFormatVersionWithoutTold;
+  }
   DemonstrationTexts demonstrations(model);
   Fnv1a hash;
   write_model_object(hash, out, demonstrations, /*pretty=*/false);
@@ -431,6 +496,10 @@ Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
         spec.amounts.push_back(amount);
       }
       task.catalogue.add(std::move(spec));
+    }
+    if (auto it = root.find("told"); it != root.end()) {
+      task.told = told_from_json(*it, file);
+      validate_told(task.told, task.catalogue);
     }
     LogReader reader(logged);
     std::size_t index = 0;

@@ -106,19 +106,104 @@ Amount parse_threshold(const YAML::Node& node, const std::string& file) {
   return *value;
 }
 
-}  // namespace
+ToldName told_name(const YAML::Node& node, const std::string& file) {
+  return ToldName{scalar_of(node, file, "a behavior ID"), text_start(node, file)};
+}
 
-Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
+std::vector<ToldName> told_list(const YAML::Node& node, const std::string& file,
+                                const char* key) {
+  std::vector<ToldName> out;
+  if (node.IsNull()) return out;
+  if (!node.IsSequence())
+    fail_at(
+        node, file,
+        std::string("expected '") + key + "' as a list of behavior IDs, such as [P, T]");
+  for (const auto& item : node) out.push_back(told_name(item, file));
+  return out;
+}
+
+// preconditions: {P: [Bo, T], T: []}: each behavior with everything that
+// must come before it (docs/formats.md, "Told facts").
+std::vector<ToldPreconditions> told_preconditions(const YAML::Node& node,
+                                                  const std::string& file) {
+  std::vector<ToldPreconditions> out;
+  if (node.IsNull()) return out;
+  if (!node.IsMap())
+    fail_at(node, file,
+            "expected 'preconditions' as a mapping of behavior IDs to lists, such as "
+            "{P: [Bo, T], T: []}");
+  for (const auto& entry : node) {
+    ToldPreconditions p{told_name(entry.first, file), {}};
+    const YAML::Node& needs = entry.second;
+    if (needs.IsSequence()) {
+      for (const auto& item : needs) p.needs.push_back(told_name(item, file));
+    } else if (!needs.IsNull() && !(needs.IsScalar() && needs.Scalar() == "none")) {
+      fail_at(needs, file,
+              "expected the behaviors that must come before '" + p.behavior.id +
+                  "' as a list, such as [Bo, T] (or [] for none)");
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// One of the told-fact keys into `told`; false for any other key.
+bool read_told_key(const std::string& key, const YAML::Node& value,
+                   const std::string& file, ToldFacts& told) {
+  if (key == "preconditions") {
+    told.preconditions = told_preconditions(value, file);
+  } else if (key == "required") {
+    told.required = told_list(value, file, "required");
+  } else if (key == "optional") {
+    told.optional = told_list(value, file, "optional");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+YAML::Node load_checked_yaml(std::string_view text, const std::string& file) {
   detail::check_text(text, file);
   detail::check_nesting(text, file);
   detail::check_yaml_structure(text, file);
-  YAML::Node root;
   try {
-    root = YAML::Load(std::string(text));
+    return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw InputError("invalid YAML: " + e.msg,
                      Location{file, e.mark.line + 1, e.mark.column + 1});
   }
+}
+
+}  // namespace
+
+ToldFacts parse_told_yaml(std::string_view text, const std::string& file) {
+  YAML::Node root = load_checked_yaml(text, file);
+  ToldFacts told;
+  if (root.IsNull() || !root.IsDefined()) return told;
+  if (!root.IsMap())
+    throw InputError(
+        "expected told facts: a mapping with preconditions, required, optional",
+        location_of(root, file));
+  try {
+    for (const auto& entry : root) {
+      std::string key = scalar_of(entry.first, file, "a key");
+      if (!read_told_key(key, entry.second, file, told))
+        fail_at(entry.first, file,
+                "unknown key '" + key + "' (expected preconditions, required, optional)");
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError("invalid told facts: " + e.msg,
+                     Location{file, e.mark.line + 1, e.mark.column + 1});
+  }
+  return told;
+}
+
+ToldFacts load_told(const std::string& path) {
+  return parse_told_yaml(read_file(path), path);
+}
+
+Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
+  YAML::Node root = load_checked_yaml(text, file);
   if (!root.IsMap()) {
     throw InputError(
         "expected a task: a mapping with 'demonstrations' (and optionally name, "
@@ -159,10 +244,11 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
       } else if (key == "thesis" || key == "scene") {
         has_scene = has_scene || key == "scene";
         // Read by `precon demo` and the tests (thesis) and by sensing (scene).
-      } else {
+      } else if (!read_told_key(key, value, file, task.told)) {
         fail_at(entry.first, file,
                 "unknown key '" + key +
-                    "' (expected name, threshold, behaviors, demonstrations)");
+                    "' (expected name, threshold, behaviors, demonstrations, "
+                    "preconditions, required, optional)");
       }
     }
   } catch (const YAML::Exception& e) {

@@ -1,0 +1,75 @@
+// What precon asks the teacher (issue 31; docs/constraints.md, "Questions"):
+// the questions whose answers decide the most of what the demonstrations
+// leave open, best first.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/fwd.hpp"
+
+namespace precon {
+
+enum class QuestionKind {
+  preconditions,  // "What must be done before Y?": Y's told preconditions
+  required,       // "Is Y needed every time?": required or optional
+};
+
+[[nodiscard]] const char* question_kind_name(QuestionKind kind);
+
+// One candidate order "X before Y" a preconditions question would decide,
+// with its evidence.
+struct QuestionCandidate {
+  std::string behavior;      // X: the last member of its unit (what is done just before)
+  std::string instance;      // X's instance ("Sa", "St#2", "W+T")
+  std::size_t holds = 0;     // demonstrations where X came first
+  std::size_t together = 0;  // demonstrations with both
+  double strength = 0;       // the order's posterior (Precedence::strength)
+  bool required = false;     // at least the confidence
+  // No other candidate between X and Y: an edge of the task graph. The
+  // score counts these; the others are implied through them.
+  bool covering = false;
+  // X is the member right before Y in Y's generalized behavior (the link
+  // of a strict sequence).
+  bool in_sequence = false;
+};
+
+struct Question {
+  QuestionKind kind = QuestionKind::preconditions;
+  std::string behavior;  // Y: a catalogue behavior (its unit's first member)
+  std::string instance;  // Y's instance ("P", "W+T")
+  // The candidate orders into Y, strongest first (preconditions); empty for
+  // a required question.
+  std::vector<QuestionCandidate> candidates;
+  // required: the demonstrations with Y, of all.
+  std::size_t demonstrations = 0;
+  std::size_t of = 0;
+  // How many constraints the answer decides (candidate orders, or 1), and
+  // the same count weighted by how unsure each is: the ranking's score.
+  std::size_t decides = 0;
+  double score = 0;
+
+  // "What must be done before P?", "Is Bo needed every time?"
+  [[nodiscard]] std::string text() const;
+  // A line of evidence per candidate (or the count), for `?` and explain.
+  [[nodiscard]] std::vector<std::string> evidence() const;
+};
+
+// How unsure a probability p leaves its constraint: 1 - |2p - 1| (1 at 1/2,
+// 0 when decided either way).
+[[nodiscard]] double doubt(double p);
+
+// The score: a precondition question sums the doubt of the covering
+// candidates into Y (the edges the task graph draws into Y or leaves out:
+// doubt(p) is twice the chance that the graph's call on one is wrong, so
+// the score is twice the edges the answer is expected to correct); a later
+// member of a generalized behavior, the doubt of its link; a required
+// question, the doubt of (s + 1) / (n + 2) for s of n demonstrations.
+// Every question whose answer would decide something, by score (highest
+// first; ties by behavior ID, then kind): deterministic. What is told
+// already is not asked again.
+[[nodiscard]] std::vector<Question> questions(const Model& model, const Constraints& c);
+
+}  // namespace precon

@@ -1,0 +1,178 @@
+#include "precon/learn/questions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "learn/unit_log.hpp"
+#include "precon/learn/model.hpp"
+
+namespace precon {
+
+const char* question_kind_name(QuestionKind kind) {
+  switch (kind) {
+    case QuestionKind::preconditions:
+      return "preconditions";
+    case QuestionKind::required:
+      return "required";
+  }
+  return "preconditions";
+}
+
+double doubt(double p) { return std::max(0.0, 1 - std::abs(2 * p - 1)); }
+
+std::string Question::text() const {
+  if (kind == QuestionKind::required) return "Is " + behavior + " needed every time?";
+  return "What must be done before " + behavior + "?";
+}
+
+namespace {
+
+std::string fixed(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", value);
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> Question::evidence() const {
+  std::vector<std::string> out;
+  if (kind == QuestionKind::required) {
+    out.push_back(behavior + " is in " + std::to_string(demonstrations) + " of " +
+                  std::to_string(of) + " demonstrations");
+    return out;
+  }
+  if (candidates.empty())
+    out.push_back("no demonstration did anything before " + behavior);
+  for (const auto& c : candidates) {
+    if (c.in_sequence) {
+      out.push_back(c.behavior + " right before " + behavior + " in all " +
+                    std::to_string(c.holds) + " demonstrations with " + instance +
+                    " (a strict sequence, strength " + fixed(c.strength) + ")");
+      continue;
+    }
+    out.push_back(c.instance + " before " + instance + " in " + std::to_string(c.holds) +
+                  " of " + std::to_string(c.together) + " demonstrations with both (" +
+                  (c.required ? "required" : "a habit") + ", strength " +
+                  fixed(c.strength) + ")");
+  }
+  return out;
+}
+
+namespace {
+
+// A later member Y of a generalized behavior: always done right after the
+// member before it, which may be a habit. The answer decides that link
+// (its strength is the strict sequence's) and, if it is cut, every order
+// into the unit for Y too: the first member's candidates.
+void inner_member_questions(const Model& model, const Constraints& c, InstanceId y,
+                            const Question& first, std::vector<Question>& out) {
+  const Instance& instance = c.instance(y);
+  const Unit& unit = model.unit(instance.unit);
+  const double link = c.sequence_strength(instance.unit);
+  for (std::size_t m = 1; m < unit.members.size(); ++m) {
+    if (model.told().preconditions_of(unit.members[m]) != nullptr) continue;
+    Question q = first;
+    q.behavior = unit.members[m];
+    q.candidates.insert(
+        q.candidates.begin(),
+        QuestionCandidate{unit.members[m - 1], instance.id, instance.demonstrations,
+                          instance.demonstrations, link,
+                          link >= c.confidence().to_double(), true, true});
+    q.score = doubt(link);
+    q.decides = 1;
+    out.push_back(std::move(q));
+  }
+}
+
+// "What must be done before Y?" for Y's first occurrence: it decides every
+// candidate order into it, each weighted by its doubt. Orders within Y's
+// unit are its strict sequence, decided already.
+std::vector<Question> precondition_questions(const Model& model, const Constraints& c) {
+  const std::size_t n = c.instances().size();
+  std::vector<std::vector<const Precedence*>> into(n);
+  for (const auto* list : {&c.precedence(), &c.habitual()}) {
+    for (const Precedence& p : *list) {
+      if (c.instance(p.before).unit != c.instance(p.after).unit)
+        into[p.after].push_back(&p);
+    }
+  }
+  // The candidate order, as a matrix: which candidates cover (no candidate
+  // between them) is what the task graph draws.
+  std::vector<std::vector<bool>> order(n, std::vector<bool>(n, false));
+  for (InstanceId y = 0; y < n; ++y) {
+    for (const Precedence* p : into[y]) order[p->before][y] = true;
+  }
+  auto covering = [&](InstanceId x, InstanceId y) {
+    for (const Precedence* p : into[y]) {
+      if (p->before != x && order[x][p->before]) return false;
+    }
+    return true;
+  };
+  std::vector<Question> out;
+  for (InstanceId y = 0; y < n; ++y) {
+    const Instance& instance = c.instance(y);
+    if (instance.occurrence != 1 || instance.demonstrations == 0) continue;
+    Question q;
+    q.kind = QuestionKind::preconditions;
+    q.behavior = model.unit(instance.unit).members.front();
+    q.instance = instance.id;
+    std::vector<const Precedence*> candidates = into[y];
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Precedence* a, const Precedence* b) {
+                       return a->strength > b->strength;
+                     });
+    for (const Precedence* p : candidates) {
+      const Instance& x = c.instance(p->before);
+      const bool covers = covering(p->before, y);
+      q.candidates.push_back(QuestionCandidate{
+          model.unit(x.unit).members.back(), x.id, p->holds, p->together, p->strength,
+          p->strength >= c.confidence().to_double(), covers});
+      if (covers) q.score += doubt(p->strength);
+      if (p->strength < 1) ++q.decides;
+    }
+    if (q.decides > 0 && !instance.preconditions_told) out.push_back(q);
+    inner_member_questions(model, c, y, q, out);
+  }
+  return out;
+}
+
+// "Is Y needed every time?": the probability that it is, by the rule of
+// succession over the demonstrations that have it, (s + 1) / (n + 2).
+std::vector<Question> required_questions(const Model& model, const Constraints& c) {
+  const std::size_t everyone = c.demonstrations().size();
+  std::vector<Question> out;
+  for (const Instance& instance : c.instances()) {
+    if (instance.occurrence != 1 || instance.required_told ||
+        instance.demonstrations == 0)
+      continue;
+    Question q;
+    q.kind = QuestionKind::required;
+    q.behavior = model.unit(instance.unit).members.front();
+    q.instance = instance.id;
+    q.demonstrations = instance.demonstrations;
+    q.of = everyone;
+    q.decides = 1;
+    q.score = doubt(static_cast<double>(instance.demonstrations + 1) /
+                    static_cast<double>(everyone + 2));
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Question> questions(const Model& model, const Constraints& c) {
+  std::vector<Question> out = precondition_questions(model, c);
+  std::vector<Question> required = required_questions(model, c);
+  out.insert(out.end(), std::make_move_iterator(required.begin()),
+             std::make_move_iterator(required.end()));
+  std::stable_sort(out.begin(), out.end(), [](const Question& a, const Question& b) {
+    if (a.score != b.score) return a.score > b.score;
+    if (a.behavior != b.behavior) return a.behavior < b.behavior;
+    return a.kind < b.kind;
+  });
+  return out;
+}
+
+}  // namespace precon
