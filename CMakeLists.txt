@@ -62,8 +62,8 @@ endif()
 include(GNUInstallDirs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# Event logs: XES read as a stream (expat), .xes.gz inflated as it is read (zlib).
-find_package(EXPAT REQUIRED)
+# Event logs: XES read as a stream (its own XML tokenizer), .xes.gz inflated
+# as it is read (zlib).
 find_package(ZLIB REQUIRED)
 
 # Warnings as a private interface target: they apply to precon's own code only.
@@ -163,7 +163,7 @@ precon_library(precon_formats
   src/formats/xes/xes_writer.cpp
 )
 target_link_libraries(precon_formats PUBLIC precon_core
-  PRIVATE yaml-cpp EXPAT::EXPAT ZLIB::ZLIB nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json)
 
 # present: for people (explain, describe, check and eval output, the graphs
 # of `precon graph`, the HTML report). Its public headers give JSON.
@@ -286,9 +286,9 @@ if(PRECON_INSTALL)
   # pkg-config: static libraries need their dependencies on every link line.
   if(BUILD_SHARED_LIBS)
     set(PRECON_PC_REQUIRES "nlohmann_json >= 3")
-    set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp, expat, zlib")
+    set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp, zlib")
   else()
-    set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp, expat, zlib")
+    set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp, zlib")
     set(PRECON_PC_REQUIRES_PRIVATE "")
   endif()
   file(RELATIVE_PATH PRECON_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")

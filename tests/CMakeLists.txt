@@ -119,7 +119,7 @@ precon_test(precon_binary_format_tests binary_format_test.cpp
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line.
 precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp
-  xes_behavior_test.cpp csv_stream_test.cpp LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
+  xes_behavior_test.cpp xes_wellformed_property_test.cpp csv_stream_test.cpp LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
 
 # The command-line program, run as a separate process: outputs, exit codes,
 # the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/

@@ -219,108 +219,208 @@ TEST(XesImport, ErrorsNameTheElement) {
   EXPECT_NE(error_at(xes("")).find("no demonstrations"), std::string::npos);
 }
 
-// parse_xes reads most files without expat; what it gives must be what the
-// expat reader gives (XesReader), result or error, for any text.
-std::string through(const std::string& text, bool expat_only, const LogReadOptions& o) {
+// XML 1.0's well-formedness, case by case (the rules of the specification;
+// tests/xes_wellformed_property_test.cpp checks them over random documents):
+// what is read, or the error's place and the start of its message. Among
+// them the texts fuzzing found when the reader had two parsers.
+std::string outcome_of(const std::string& text) {
   try {
-    LoggedTask logged;
-    if (expat_only) {
-      XesReader reader("d.xes", o);
-      reader.feed(text);
-      logged = reader.finish();
-    } else {
-      logged = parse_xes(text, "d.xes", o);
+    LoggedTask logged = parse_xes(text, "d.xes", LogReadOptions{});
+    std::string out = "ok ";
+    const auto& behaviors = logged.header.catalogue.behaviors();
+    for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+      for (std::uint32_t s : logged.log.demonstration(d))
+        out += "[" + activity_of(behaviors[logged.log.symbol(s).behavior]) + "]";
+      out += "\n";
     }
-    std::string lines;
-    for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d)
-      lines += std::to_string(logged.log.line(d)) + " ";
-    return logged.header.name + "\n" + lines + "\n" +
-           save_model(Model::learn(std::move(logged)));
+    out.pop_back();
+    return out;
   } catch (const InputError& e) {
-    return std::string("error ") + e.what();
+    return e.what();
   }
 }
 
-TEST(XesImport, TheFastPathReadsWhatExpatReads) {
+TEST(XesImport, WellFormedXmlAsTheSpecificationSays) {
+  auto log = [](const std::string& inner) {
+    return "<log><trace>" + inner + "</trace></log>";
+  };
+  const std::string a = event("a");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"\xEF\xBB\xBF<?xml version='1.0' encoding='utf-8'?>\n<!-- a comment -->\n<xes:log "
+       "xmlns:xes=\"http://www.xes-standard.org/\"><xes:trace>\n<xes:event><xes:string "
+       "key='concept:name' value='caf&#xE9; &#233; "
+       "&lt;&gt;&quot;&apos;'/></xes:event></xes:trace></xes:log>\n",
+       "ok [caf\xC3\xA9 \xC3\xA9 <>\"']"},
+      {log("<event><string key=\"concept:name\" value=\"line&#10;two\"/></event>"),
+       "ok [line\ntwo]"},
+      {log("<event><string key=\"concept:name\" "
+           "value=\"tab\there\r\nand\rthere\"/></event>"),
+       "ok [tab here and there]"},
+      {log("<event><string key=\"concept:name\" value=\"a\"/><![CDATA[x]]>text &amp; "
+           "more</event>"),
+       "ok [a]"},
+      {log("<event><string key=\"concept:name\" value=\"a\"></string></event>"),
+       "ok [a]"},
+      {"<?xml version=\"1.1\" standalone=\"no\"?><?pi data?><log><?pi?><trace>" + a +
+           "</trace></log><!-- end --><?x?>\n",
+       "ok [a]"},
+      {"<?xml version=\"1.0\" encoding=\"utf-8\" standalone='yes' ?><log><trace>" + a +
+           "</trace></log>",
+       "ok [a]"},
+      {log("<event><string key=\"concept:name\" value=\"&#0000065;&#x00042;\"/></event>"),
+       "ok [AB]"},
+      {"<\xC3\xA9l><trace>" + a + "</trace></\xC3\xA9l>",
+       "d.xes:1:1: expected an XES log: the root element must be <log>, got <\xC3\xA9"},
+      {log("<event><string key=\"concept:name\" value=\"\xF0\x9F\x98\x80\"/></event>"),
+       "ok [\xF0\x9F\x98\x80]"},
+      {log("<event><string key=\"concept:name\" value=\"x\" value=\"y\"/></event>"),
+       "d.xes:1:57: malformed XML: the attribute 'value' twice in <string>: an"},
+      {log(a) + "<log/>",
+       "d.xes:1:80: malformed XML: a second root element <log>: an XML documen"},
+      {log("<event><string key=\"concept:name\" value=\"&bogus;\"/></event>"),
+       "d.xes:1:54: malformed XML: the entity &bogus; is not defined: XML defi"},
+      {log("<event><string key=\"concept:name\" value=\"&#0;\"/></event>"),
+       "d.xes:1:54: malformed XML: a character reference to U+0000, which is n"},
+      {log("<event><string key=\"concept:name\" value=\"&#xD800;\"/></event>"),
+       "d.xes:1:54: malformed XML: a character reference to U+D800, which is n"},
+      {log("<event><string key=\"concept:name\" value=\"a & b\"/></event>"),
+       "d.xes:1:56: malformed XML: '&' begins a reference (&amp; &lt; &gt; &qu"},
+      {log("<event><string key=\"concept:name\" value=\"a<b\"/></event>"),
+       "d.xes:1:55: malformed XML: '<' in the value of attribute 'value' (writ"},
+      {log("<event><string key=\"concept:name\" value=\"\xC3\x28\"/></event>"),
+       "d.xes:1:54: malformed XML: invalid UTF-8 (byte 0xC3): XES is UTF-8"},
+      {log("<event><string key=\"concept:name\" value=\"\xEF\xBF\xBF\"/></event>"),
+       "d.xes:1:54: malformed XML: U+FFFF is not a character XML 1.0 allows"},
+      {log("<event><string key=\"concept:name\" value=\"\x01\"/></event>"),
+       "d.xes:1:54: malformed XML: the control character U+0001 in the value o"},
+      {log("<event><string key=\"concept:name\" value='a\"/></event>"),
+       "d.xes:1:58: malformed XML: '<' in the value of attribute 'value' (writ"},
+      {log("<event><string key=concept:name/></event>"),
+       "d.xes:1:32: malformed XML: expected the value of attribute 'key' in qu"},
+      {log("<event><string key=\"concept:name\"value=\"a\"/></event>"),
+       "d.xes:1:46: malformed XML: expected white space, '>' or '/>' in <strin"},
+      {"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>" + log(a),
+       "d.xes:1:21: malformed XML: encoding 'ISO-8859-1': precon reads XES in "},
+      {"<?xml version=\"2.0\"?>" + log(a),
+       "d.xes:1:7: malformed XML: XML version '2.0': precon reads XML 1.0 (ver"},
+      {"<?xml encoding=\"UTF-8\"?>" + log(a),
+       "d.xes:1:7: malformed XML: the XML declaration begins with the version:"},
+      {"<?xml version=\"1.0\" encoding</trace><trace>=\"UTF-8\"?>" + log(a),
+       "d.xes:1:29: malformed XML: expected '=' after encoding in the XML decl"},
+      {"<?xml version=\"1.0\" standalone=\"YES\"?>" + log(a),
+       "d.xes:1:21: malformed XML: standalone is 'yes' or 'no', got 'YES'"},
+      {"<?xml version=\"1.0\" standalone=\"no\" encoding=\"UTF-8\"?>" + log(a),
+       "d.xes:1:37: malformed XML: expected encoding, standalone (in that orde"},
+      {" <?xml version=\"1.0\"?><log/>",
+       "d.xes:1:2: malformed XML: an XML declaration here: it may only begin t"},
+      {"<log><?xml version=\"1.0\"?></log>",
+       "d.xes:1:6: malformed XML: an XML declaration here: it may only begin t"},
+      {"<log><?XML x?></log>",
+       "d.xes:1:8: malformed XML: the processing instruction target 'XML' is r"},
+      {"\xFF\xFE<\0l\0o\0g\0>\0",
+       "d.xes:1:1: UTF-16 text (its byte-order mark): precon reads XES in UTF-"},
+      {"<!DOCTYPE log [<!ENTITY a \"b\">]><log/>",
+       "d.xes:1:1: a DOCTYPE in an XES file: XES has none, and precon reads no"},
+      {"<log>\n<trace>" + a + "</trace></lg>",
+       "d.xes:2:71: malformed XML: mismatched tag: expected </log> (opened at "},
+      {"<log><trace>" + a + "</log>",
+       "d.xes:1:68: malformed XML: mismatched tag: expected </trace> (opened a"},
+      {"</log>", "d.xes:1:3: malformed XML: </log> ends no element"},
+      {"<log/></log>",
+       "d.xes:1:9: malformed XML: </log> ends no element: the root element end"},
+      {"text<log/>",
+       "d.xes:1:1: malformed XML: text before the root element: expected '<' ("},
+      {"<log/>text",
+       "d.xes:1:7: malformed XML: text after the root element ended: only whit"},
+      {"<![CDATA[x]]><log/>",
+       "d.xes:1:1: malformed XML: a CDATA section outside the root element"},
+      {"<log>]]></log>",
+       "d.xes:1:6: malformed XML: ']]>' in text: it may only end a CDATA secti"},
+      {"<log><!-- -- --></log>",
+       "d.xes:1:11: malformed XML: '--' inside a comment: a comment ends at it"},
+      {"<log><!-- x ---></log>",
+       "d.xes:1:13: malformed XML: '--' inside a comment: a comment ends at it"},
+      {"<log><!BOGUS></log>",
+       "d.xes:1:6: malformed XML: expected '<!--' (a comment) or '<![CDATA[' a"},
+      {"<log><trace><event>",
+       "d.xes:1:20: malformed XML: no element end: the text ends inside <event"},
+      {"<log><trace><event><string key=\"concept:name\" value=\"a",
+       "d.xes:1:20: malformed XML: the text ends inside the start tag <string>"},
+      {"<log><trace><!-- open",
+       "d.xes:1:13: malformed XML: the text ends inside a comment"},
+      {"< log/>",
+       "d.xes:1:2: malformed XML: expected an element name after '<' (write a "},
+      {"<log><1trace/></log>",
+       "d.xes:1:7: malformed XML: expected an element name after '<' (write a "},
+      {"", "d.xes:1:1: empty XES file: expected a <log> element"},
+      {"  \n<!-- only -->\n",
+       "d.xes:3:1: no root element: expected a <log> element after the comment"},
+      {"<log x='1' x='2'/>",
+       "d.xes:1:12: malformed XML: the attribute 'x' twice in <log>: an elemen"},
+      {"<log>&#x1F;</log>",
+       "d.xes:1:6: malformed XML: a character reference to U+001F, which is no"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::string got = outcome_of(text);
+    if (expected.starts_with("ok "))
+      EXPECT_EQ(got, expected) << text;
+    else
+      EXPECT_EQ(got.substr(0, expected.size()), expected) << text;
+  }
+}
+
+// The texts fuzzing found when the reader had two parsers, with the options
+// they were found with: XML declarations, and precon:behavior's checks.
+TEST(XesImport, DeclarationsAndBehaviorIdsFoundByFuzzing) {
   const char* kBehaviorF = "<string key=\"precon:behavior\" value=\"F\"/>";
   LogReadOptions o;
   o.amount_key = "n";
-  const std::string e1 =
-      "<event><string key=\"concept:name\" value=\"a &amp; b\"/></event>";
-  for (const std::string& text : std::vector<std::string>{
-           xes("<trace>" + e1 + "</trace>"),
-           "\xEF\xBB\xBF<?xml version='1.0' encoding='utf-8'?>\n<!-- a comment "
-           "-->\n<xes:log "
-           "xmlns:xes=\"http://www.xes-standard.org/"
-           "\"><xes:trace>\n<xes:event><xes:string "
-           "key='concept:name' value='caf&#xE9; &#233; &lt;&gt;&quot;&apos;'/><xes:int "
-           "key='n' "
-           "value='2'/></xes:event></xes:trace></xes:log>\n",
-           "<log><trace><event><string key=\"concept:name\" value=\"line&#10;two\"/>"
-           "<int key=\"n\" value=\"3\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" value=\"tab\there\"/>"
-           "<int key=\"n\" value=\"1\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" value=\"x\" "
-           "value=\"y\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"a\"/><![CDATA[x]]></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"a\"/></event></trace></log><log/>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"&bogus;\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"&#0;\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"\xC3\x28\"/></event></trace></log>",
-           "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><log><trace><event><string "
-           "key=\"concept:name\" value=\"\xE9\"/><int key=\"n\" "
-           "value=\"1\"/></event></trace></log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"a\"></string></event></trace>"
-           "</log>",
-           "<log><trace><event><string key=\"concept:name\" "
-           "value=\"a\"/></event></trace></lg>",
-           "<log>text<trace/></log>",
-           "<log><!-- -- --></log>",
-           " <?xml version=\"1.0\"?><log/>",
-           "<log><trace><event><string key=\"concept:name\" value=\"a\"/><int key=\"n\" "
-           "value=\"0\"/></event></trace></log>",
-           // XML declarations the fast path must leave to expat (found by fuzzing).
-           "<?xml version=\"1.0\" encoding</trace><trace>=\"UTF-8\"?><log><trace>" +
-               event("a") + "</trace></log>",
-           "<?xml version=\"1.0\" standalone=\"YES\"?><log><trace>" + event("a") +
-               "</trace></log>",
-           "<?xml version=\"1.0\" standalone=\"no\" encoding=\"UTF-8\"?><log><trace>" +
-               event("a") + "</trace></log>",
-           "<?xml version=\"1.0\" encoding=\"utf-8\" standalone='yes' ?><log><trace>" +
-               event("a") + "</trace></log>",
-           // precon:behavior: the ID, its checks and its names' conflicts.
-           xes("<trace>" + event("Add Flour", kBehaviorF) + event("F", kBehaviorF) +
-               event("b", "<string key=\"precon:behavior\" value=\"a\"/>") + event("b") +
-               "</trace>"),
-           xes("<trace>" +
-               event("Add Flour", "<string key='precon:behavior' value='1F'/>") +
-               "</trace>"),
-           xes("<trace>" + event("Add Flour", "<string key=\"precon:behavior\"/>") +
-               "</trace>"),
-           xes("<trace>" + event("Add Flour", kBehaviorF) + event("Flour", kBehaviorF) +
-               "</trace>"),
-           xes("<trace>" + event("Add Flour", kBehaviorF) +
-               event("Add Flour", "<string key=\"precon:behavior\" value=\"G\"/>") +
-               "</trace>"),
-           xes("<trace>" + event("Add Flour") + event("Add Flour", kBehaviorF) +
-               "</trace>"),
-           xes("<trace>" +
-               event("Add Flour",
-                     std::string(kBehaviorF) +
-                         "<date key=\"time:timestamp\" value=\"2024-01-01\"/>") +
-               "</trace>"),
-       }) {
-    for (bool sort : {false, true}) {
-      o.sort_by_time = sort;
-      EXPECT_EQ(through(text, false, o), through(text, true, o)) << text;
+  auto error_of = [&](const std::string& text) {
+    try {
+      (void)parse_xes(text, "d.xes", o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
     }
-  }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      error_of("<?xml version=\"1.0\" encoding</trace><trace>=\"UTF-8\"?><log><trace>" +
+               event("a") + "</trace></log>"),
+      "d.xes:1:29: malformed XML: expected '=' after encoding in the XML declaration, "
+      "got '<'");
+  EXPECT_EQ(
+      error_of(
+          "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><log><trace><event><string "
+          "key=\"concept:name\" value=\"\xE9\"/><int key=\"n\" "
+          "value=\"1\"/></event></trace></log>")
+          .substr(0, 69),
+      "d.xes:1:21: malformed XML: encoding 'ISO-8859-1': precon reads XES in");
+  EXPECT_EQ(
+      error_of(
+          "<log><trace><event><string key=\"concept:name\" value=\"a\"/><int key=\"n\" "
+          "value=\"0\"/></event></trace></log>"),
+      "d.xes:1:13: amount must be greater than 0, got 0");
+  EXPECT_EQ(
+      error_of(xes("<trace>" +
+                   event("Add Flour", "<string key='precon:behavior' value='1F'/>") +
+                   "</trace>")),
+      "d.xes:4:61: precon:behavior: expected a behavior ID (a letter, then letters, "
+      "digits or '_'), got '1F'");
+  EXPECT_EQ(
+      error_of(xes("<trace>" + event("Add Flour", "<string key=\"precon:behavior\"/>") +
+                   "</trace>")),
+      "d.xes:4:61: precon:behavior: expected a behavior ID (a letter, then letters, "
+      "digits or '_'), got ''");
+  o.amount_key.clear();
+  EXPECT_EQ(
+      error_of(xes("<trace>" + event("Add Flour", kBehaviorF) +
+                   event("Add Flour", "<string key=\"precon:behavior\" value=\"G\"/>") +
+                   "</trace>"))
+          .substr(0, 64),
+      "d.xes:4:163: activity name 'Add Flour' names two behaviors, 'F' ");
+  o.sort_by_time = true;
+  EXPECT_EQ(error_of(xes("<trace>" + event("F") + "</trace>")),
+            "d.xes:4:8: an event without time:timestamp, with sort by time");
 }
 
 TEST(CsvImport, QuotingFollowsRfc4180) {

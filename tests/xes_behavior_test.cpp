@@ -1,8 +1,8 @@
 // XES events that give their behavior's ID (issue 18, "Round trips"):
 // `precon:behavior` is the ID, `concept:name` its name; the ID is checked
 // where it is written, and within a log each ID has one name and each name
-// one ID. The fast path reads these as expat does (log_import_test.cpp,
-// XesImport.TheFastPathReadsWhatExpatReads).
+// one ID (log_import_test.cpp, XesImport.DeclarationsAndBehaviorIdsFoundByFuzzing,
+// has more of their errors).
 #include <gtest/gtest.h>
 
 #include <string>

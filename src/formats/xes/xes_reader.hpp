@@ -27,7 +27,7 @@ class XesReader {
   // Ends the text: the log read.
   [[nodiscard]] LoggedTask finish();
 
-  struct State;  // src/formats/xes/xes_reader.cpp (also its fast path's)
+  struct State;  // src/formats/xes/xes_reader.cpp (the XML tokenizer's handler)
 
  private:
   std::unique_ptr<State> state_;
