@@ -223,9 +223,12 @@ TEST(XesImport, ErrorsNameTheElement) {
 // tests/xes_wellformed_property_test.cpp checks them over random documents):
 // what is read, or the error's place and the start of its message. Among
 // them the texts fuzzing found when the reader had two parsers.
-std::string outcome_of(const std::string& text) {
+// "ok " and the demonstrations' activities ("[a][b]", one a line), or the
+// error; `read` reads the log.
+template <typename Read>
+std::string outcome_of(Read read) {
   try {
-    LoggedTask logged = parse_xes(text, "d.xes", LogReadOptions{});
+    LoggedTask logged = read();
     std::string out = "ok ";
     const auto& behaviors = logged.header.catalogue.behaviors();
     for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
@@ -240,12 +243,16 @@ std::string outcome_of(const std::string& text) {
   }
 }
 
-TEST(XesImport, WellFormedXmlAsTheSpecificationSays) {
+std::string outcome_of(const std::string& text) {
+  return outcome_of([&] { return parse_xes(text, "d.xes", LogReadOptions{}); });
+}
+
+std::vector<std::pair<std::string, std::string>> xml_cases() {
   auto log = [](const std::string& inner) {
     return "<log><trace>" + inner + "</trace></log>";
   };
   const std::string a = event("a");
-  const std::vector<std::pair<std::string, std::string>> cases = {
+  return {
       {"\xEF\xBB\xBF<?xml version='1.0' encoding='utf-8'?>\n<!-- a comment -->\n<xes:log "
        "xmlns:xes=\"http://www.xes-standard.org/\"><xes:trace>\n<xes:event><xes:string "
        "key='concept:name' value='caf&#xE9; &#233; "
@@ -359,13 +366,36 @@ TEST(XesImport, WellFormedXmlAsTheSpecificationSays) {
        "d.xes:1:12: malformed XML: the attribute 'x' twice in <log>: an elemen"},
       {"<log>&#x1F;</log>",
        "d.xes:1:6: malformed XML: a character reference to U+001F, which is no"},
+      // A character cut by the end of a chunk, in a message (found by fuzzing).
+      {"\xC4\xA8",
+       "d.xes:1:1: malformed XML: text before the root element: expected '<'"},
   };
-  for (const auto& [text, expected] : cases) {
+}
+
+TEST(XesImport, WellFormedXmlAsTheSpecificationSays) {
+  for (const auto& [text, expected] : xml_cases()) {
     std::string got = outcome_of(text);
     if (expected.starts_with("ok "))
       EXPECT_EQ(got, expected) << text;
     else
       EXPECT_EQ(got.substr(0, expected.size()), expected) << text;
+  }
+}
+
+// The text in two chunks, cut anywhere: what reading it at once gives, the
+// log or the same error at the same place.
+TEST(XesImport, TwoChunksCutAnywhereReadAsTheWholeText) {
+  for (const auto& [text, expected] : xml_cases()) {
+    std::string whole = outcome_of(text);
+    for (std::size_t cut = 0; cut <= text.size(); ++cut) {
+      std::string parts = outcome_of([&] {
+        XesReader reader("d.xes", LogReadOptions{});
+        reader.feed(std::string_view(text).substr(0, cut));
+        reader.feed(std::string_view(text).substr(cut));
+        return reader.finish();
+      });
+      EXPECT_EQ(parts, whole) << text << " cut at " << cut;
+    }
   }
 }
 

@@ -24,6 +24,7 @@
 #include "formats/event_log/activity_names.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "precon/util/error.hpp"
+#include "util/utf8.hpp"
 
 namespace precon {
 namespace xes_wellformed_test {  // its own names in a unity build (CMakeLists.txt)
@@ -45,14 +46,11 @@ const std::vector<std::string> kFiller = {
     "a", "Zz", "0", " ", "\n", "\t",  "\xC3\xA9", "\xE6\x97\xA5", "\xF0\x9F\x98\x80",
     "&", "<",  ">", "'", "\"", "x y", "\xC2\x85"};
 
+// The character at text[i] (valid UTF-8), i moved past it.
 std::uint32_t decode(const std::string& text, std::size_t& i) {
-  auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  unsigned char lead = b(i);
-  std::size_t length = lead < 0x80 ? 1 : lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : 4;
-  std::uint32_t cp = length == 1 ? lead : lead & (0x7F >> length);
-  for (std::size_t k = 1; k < length; ++k) cp = (cp << 6) | (b(i + k) & 0x3F);
-  i += length;
-  return cp;
+  detail::Utf8Char c = detail::decode_utf8(text, i);
+  i += c.length;
+  return c.code;
 }
 
 std::string hex(std::uint32_t cp, bool upper) {

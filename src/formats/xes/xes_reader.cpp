@@ -289,6 +289,8 @@ class XmlStream {
 
  private:
   enum class Step : std::uint8_t { done, more };
+  // An error's message needs text that has not come yet.
+  struct NeedMore {};
   struct Open {
     std::string name;
     int line = 0;
@@ -343,8 +345,15 @@ class XmlStream {
   }
 
   // What view_[at] is, quoted for a message ("'x'", or "the end").
+  // A character cut by the chunk's end is waited for (NeedMore), so that
+  // the message is the same however the text came.
   std::string shown(std::size_t at) const {
-    if (at >= view_.size()) return "the end of the text";
+    if (at >= view_.size()) {
+      if (!last_) throw NeedMore{};
+      return "the end of the text";
+    }
+    if (!last_ && view_.size() - at < 4 && detail::decode_utf8(view_, at).length == 0)
+      throw NeedMore{};
     return "'" + character_at(view_, at) + "'";
   }
 
@@ -364,9 +373,15 @@ class XmlStream {
 
   void process() {
     const std::string_view b = view_;
-    while (pos_ < b.size()) {
-      Step step = b[pos_] == '<' ? markup() : text();
-      if (step == Step::more) return;
+    std::size_t restart = pos_;  // where the construct being read begins
+    try {
+      while (pos_ < b.size()) {
+        restart = pos_;
+        Step step = b[pos_] == '<' ? markup() : text();
+        if (step == Step::more) return;
+      }
+    } catch (const NeedMore&) {
+      pos_ = restart;  // read again once more text came
     }
   }
 
