@@ -99,6 +99,7 @@ precon_test(precon_tools_tests
   segment_test.cpp
   serve_test.cpp
   step_reader_test.cpp
+  told_test.cpp
   track_gen_test.cpp
   visual_support.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp)

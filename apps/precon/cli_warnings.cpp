@@ -4,6 +4,7 @@
 #include <string>
 
 #include "precon/learn/model.hpp"
+#include "precon/learn/questions.hpp"
 
 namespace precon::cli {
 
@@ -30,6 +31,21 @@ void warn_if_nothing_learned(std::string_view command, const Model& model) {
                     model.threshold().to_string() +
                     "): the model has nothing to do; lower the task's threshold to "
                     "keep the behaviors that some demonstrations leave out");
+}
+
+void warn_about_told_breaks(std::string_view command, const Model& model) {
+  constexpr std::size_t kShown = 10;
+  std::size_t total = 0;
+  std::vector<ToldBreak> breaks = told_breaks(model, kShown, &total);
+  const std::string& file = model.header().source;
+  for (const auto& b : breaks) {
+    std::string where = Location{file, b.line, 0}.to_string();
+    warn(command, (where.empty() ? "" : where + ": ") + "demonstration " +
+                      std::to_string(b.demonstration + 1) +
+                      " breaks what the teacher said (" + b.fact + "): " + b.what);
+  }
+  if (total > breaks.size())
+    warn(command, std::to_string(total - breaks.size()) + " more breaks of told facts");
 }
 
 }  // namespace precon::cli

@@ -22,4 +22,8 @@ void warn_if_constraint_flags_unused(const CLI::App& command, Mode mode);
 // it runs as "done (0 steps)" and its constraints hold trivially.
 void warn_if_nothing_learned(std::string_view command, const Model& model);
 
+// Demonstrations that break a told fact: kept (a model accepts the data it
+// learned from), each named with its line and the fact, the first few.
+void warn_about_told_breaks(std::string_view command, const Model& model);
+
 }  // namespace precon::cli

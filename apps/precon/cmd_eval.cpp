@@ -6,6 +6,7 @@
 #include <string>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "precon/exec/evaluate.hpp"
@@ -55,6 +56,7 @@ class Progress {
 
 void run_eval(const EvalOptions& opt) {
   auto model = load(opt.source, opt.log);
+  warn_about_told_breaks("eval", *model);
   EvaluateOptions options;
   options.constraints = opt.constraints;
   Progress progress;

@@ -68,6 +68,7 @@ void run_learn(const LearnOptions& opt) {
     model = std::make_shared<const Model>(Model::learn(std::move(task)));
   }
   warn_if_nothing_learned("learn", *model);
+  warn_about_told_breaks("learn", *model);
   progress.stage("writing " + opt.output);
   // The model and the log are replaced together: a failure writing either
   // leaves both as they were.

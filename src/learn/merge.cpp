@@ -45,10 +45,15 @@ using detail::keep_names;
 
 Task combine_tasks(const Task& first, const Task& second) {
   check_same_task(first, second);
+  // Told facts are kept and merged; two answers to one question that differ
+  // are an error naming both (before any demonstration is copied).
+  ToldFacts told = merge_told(first.told, second.told);
   Task out = with_demonstrations(first, second.demonstrations);
   if (!out.catalogue_given)
     out.catalogue = keep_names(out.catalogue, first.catalogue, second.catalogue);
   if (out.name.empty()) out.name = second.name;
+  out.told = std::move(told);
+  validate_told(out.told, out.catalogue);
   return out;
 }
 
@@ -68,6 +73,7 @@ Model merge_models(const Model& first, const Model& second) {
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
   check_same_task(first.header(), second.header());
+  ToldFacts told = merge_told(first.told(), second.told());
   LoggedTask out{first.header(), EventLog{}};
   if (!out.header.catalogue_given) out.header.catalogue = Catalogue{};
   if (out.header.name.empty()) out.header.name = second.header().name;
@@ -79,6 +85,8 @@ Model merge_models(const Model& first, const Model& second) {
     out.header.catalogue =
         keep_names(out.header.catalogue, first.catalogue(), second.catalogue());
   }
+  out.header.told = std::move(told);
+  validate_told(out.header.told, out.header.catalogue);
   return Model::learn(std::move(out));
 }
 

@@ -1,6 +1,7 @@
 #include "learn/normalize.hpp"
 
 #include <algorithm>
+#include <set>
 #include <limits>
 
 #include "learn/shard.hpp"
@@ -146,21 +147,27 @@ struct Membership {
 
 // The units: the generalized behaviors, and every other kept behavior seen
 // on its own, in catalogue order of their first member.
-// The chains cut before every member whose preconditions were told.
+// The chains cut before every member whose preconditions were told and
+// after every member a told precondition needs.
 std::vector<std::vector<std::uint32_t>> cut_by_told(
     const std::vector<std::vector<std::uint32_t>>& chains, const Catalogue& catalogue,
     const ToldFacts& told) {
   if (told.preconditions.empty()) return chains;
   const auto& behaviors = catalogue.behaviors();
+  std::set<std::string> needed;
+  for (const auto& p : told.preconditions) {
+    for (const auto& x : p.needs) needed.insert(x.id);
+  }
   std::vector<std::vector<std::uint32_t>> out;
   for (const auto& chain : chains) {
     out.emplace_back();
     for (std::size_t m = 0; m < chain.size(); ++m) {
-      if (m > 0) {
-        // Told preconditions say what comes before, never "right after":
-        // a told member starts a unit of its own.
-        if (told.preconditions_of(behaviors[chain[m]].id) != nullptr) out.emplace_back();
-      }
+      // Told preconditions say what comes before, never "right after": a
+      // told member starts a unit of its own, and a told need ends one (what
+      // needs it may come right after it).
+      if (m > 0 && (told.preconditions_of(behaviors[chain[m]].id) != nullptr ||
+                    needed.count(behaviors[chain[m - 1]].id) != 0))
+        out.emplace_back();
       out.back().push_back(chain[m]);
     }
   }

@@ -55,9 +55,9 @@ struct CompactNormalized {
 
 // Chapter 3's normalization over an event log, in the thesis's order:
 // relevance, repeats, generalized behaviors. A generalized behavior is cut
-// before every member Y whose preconditions were told (docs/constraints.md,
-// "Told facts"): the teacher said what must come before Y, and "right
-// after the member before" is not among it.
+// before every member Y whose preconditions were told and after every member
+// a told precondition needs (docs/constraints.md, "Told facts"): the
+// teacher named them on their own, and "right after" is never told.
 [[nodiscard]] CompactNormalized normalize_log(const EventLog& log,
                                               const Catalogue& catalogue,
                                               const Amount& threshold,

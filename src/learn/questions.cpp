@@ -5,6 +5,7 @@
 
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
 
 namespace precon {
 
@@ -131,7 +132,7 @@ std::vector<Question> precondition_questions(const Model& model, const Constrain
       if (covers) q.score += doubt(p->strength);
       if (p->strength < 1) ++q.decides;
     }
-    if (q.decides > 0 && !instance.preconditions_told) out.push_back(q);
+    if (!instance.preconditions_told) out.push_back(q);
     inner_member_questions(model, c, y, q, out);
   }
   return out;
@@ -169,9 +170,55 @@ std::vector<Question> questions(const Model& model, const Constraints& c) {
              std::make_move_iterator(required.end()));
   std::stable_sort(out.begin(), out.end(), [](const Question& a, const Question& b) {
     if (a.score != b.score) return a.score > b.score;
-    if (a.behavior != b.behavior) return a.behavior < b.behavior;
-    return a.kind < b.kind;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.behavior < b.behavior;
   });
+  return out;
+}
+
+std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
+                                   std::size_t* total) {
+  const ToldFacts& told = model.told();
+  std::vector<ToldBreak> out;
+  std::size_t count = 0;
+  if (total != nullptr) *total = 0;
+  if (told.preconditions.empty() && told.required.empty()) return out;
+  const Catalogue& catalogue = model.catalogue();
+  const EventLog& log = model.event_log();
+  constexpr std::size_t kNever = static_cast<std::size_t>(-1);
+  // Per behavior (catalogue index), the first step of this demonstration
+  // that does it.
+  std::vector<std::size_t> first(catalogue.behaviors().size(), kNever);
+  auto index = [&](const std::string& id) { return *catalogue.index_of(id); };
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    auto steps = log.demonstration(d);
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      std::uint32_t b = log.symbol(steps[i]).behavior;
+      if (first[b] == kNever) first[b] = i;
+    }
+    auto report = [&](std::string fact, std::string what) {
+      ++count;
+      if (out.size() < limit)
+        out.push_back(ToldBreak{d, log.line(d), std::move(fact), std::move(what)});
+    };
+    for (const auto& p : told.preconditions) {
+      const std::size_t y = first[index(p.behavior.id)];
+      if (y == kNever) continue;
+      for (const auto& x : p.needs) {
+        const std::size_t at = first[index(x.id)];
+        if (at == kNever || at > y)
+          report(p.behavior.id + " needs " + x.id, p.behavior.id + " at step " +
+                                                       std::to_string(y + 1) +
+                                                       " with no " + x.id + " before it");
+      }
+    }
+    for (const auto& r : told.required) {
+      if (first[index(r.id)] == kNever)
+        report(r.id + " is needed every time", "no " + r.id);
+    }
+    for (std::uint32_t s : steps) first[log.symbol(s).behavior] = kNever;
+  }
+  if (total != nullptr) *total = count;
   return out;
 }
 

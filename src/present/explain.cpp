@@ -11,6 +11,8 @@
 #include "learn/unit_log.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/questions.hpp"
+#include "precon/present/questions.hpp"
 #include "precon/task/catalogue.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/task/event_log.hpp"
@@ -51,6 +53,10 @@ std::string strength_text(double strength) {
 std::string verdict(const Constraints& c, const Precedence& p) {
   bool within_unit = c.instance(p.before).unit == c.instance(p.after).unit;
   if (within_unit) return "by definition";
+  if (p.told) return "told";
+  const Instance& after = c.instance(p.after);
+  if (after.preconditions_told && p.strength < c.confidence().to_double())
+    return "a habit (" + after.id + "'s preconditions were told)";
   bool required = p.strength >= c.confidence().to_double();
   return std::string(required ? "likely required (" : "habitual (") +
          strength_text(p.strength) + ")";
@@ -89,7 +95,8 @@ std::string settle_line(const Constraints& c, const Precedence& p) {
 
 // "M optional: in 3 of 5 demonstrations, done by the planner".
 std::string optional_line(const Constraints& c, const Instance& i) {
-  std::string out = i.id + " optional: in " + std::to_string(i.demonstrations) + " of " +
+  std::string out = i.id + " optional" + (i.required_told ? " (told)" : "") + ": in " +
+                    std::to_string(i.demonstrations) + " of " +
                     std::to_string(c.demonstrations().size()) + " demonstrations";
   return out + (i.planned ? ", done by the planner" : ", not done by the planner");
 }
@@ -255,6 +262,24 @@ std::vector<std::string> repeat_lines(const Model& model, const Constraints& c) 
   return lines;
 }
 
+// What the teacher told, as told: "P needs Bo and T (told)".
+std::vector<std::string> told_lines(const Model& model) {
+  const ToldFacts& told = model.told();
+  std::vector<std::string> lines;
+  for (const auto& p : told.preconditions) lines.push_back(describe(p));
+  auto list = [&](const std::vector<ToldName>& names, const char* what) {
+    if (names.empty()) return;
+    std::string line;
+    for (const auto& n : names) line += (line.empty() ? "" : ", ") + n.id;
+    lines.push_back(line + " " + what + " (told)");
+  };
+  list(told.required, "needed every time");
+  list(told.optional, "may be left out");
+  return lines;
+}
+
+constexpr std::size_t kQuestionsShown = 3;
+
 void section(std::string& out, const std::string& title,
              const std::vector<std::string>& lines) {
   out += title + "\n";
@@ -266,7 +291,9 @@ void section(std::string& out, const std::string& title,
 
 std::string explain_text(const Model& model, const Constraints& c) {
   std::string out = class_line(c);
-  std::vector<std::string> lines;
+  std::vector<std::string> lines = told_lines(model);
+  if (!lines.empty()) section(out, "told by the teacher:", lines);
+  lines.clear();
   for (const auto& p : c.reduction()) lines.push_back(precedence_line(c, p));
   section(out,
           "1.3.1 precedence (what must come before what, at confidence " +
@@ -282,6 +309,15 @@ std::string explain_text(const Model& model, const Constraints& c) {
   lines.clear();
   for (const auto& p : c.uncertain()) lines.push_back(settle_line(c, p));
   if (!lines.empty()) section(out, "least sure:", lines);
+  lines.clear();
+  // The questions that would settle the most (docs/constraints.md, "Questions").
+  std::vector<Question> asked = questions(model, c);
+  for (std::size_t i = 0; i < asked.size() && i < kQuestionsShown; ++i)
+    lines.push_back(asked[i].text() + " (precon ask; it decides " +
+                    std::to_string(asked[i].decides) +
+                    (asked[i].kind == QuestionKind::required ? " constraint" : " order") +
+                    (asked[i].decides == 1 ? "" : "s") + ")");
+  if (!lines.empty()) section(out, "or ask the teacher:", lines);
   lines.clear();
   for (const auto& i : c.instances()) {
     if (!i.required && !i.choice) lines.push_back(optional_line(c, i));
@@ -339,7 +375,22 @@ nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
           {"holds", p.holds},
           {"together", p.together},
           {"adjacent", p.adjacent},
-          {"strength", rounded(p.strength)}};
+          {"strength", rounded(p.strength)},
+          {"told", p.told}};
+}
+
+// The told facts as the model file keeps them (docs/formats.md).
+nlohmann::json told_json(const ToldFacts& told) {
+  auto names = [](const std::vector<ToldName>& list) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& n : list) out.push_back(n.id);
+    return out;
+  };
+  nlohmann::json preconditions = nlohmann::json::object();
+  for (const auto& p : told.preconditions) preconditions[p.behavior.id] = names(p.needs);
+  return {{"preconditions", preconditions},
+          {"required", names(told.required)},
+          {"optional", names(told.optional)}};
 }
 
 nlohmann::json amounts_json(const std::vector<Amount>& amounts) {
@@ -373,6 +424,8 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
                          {"highest", amounts_json(i.highest)},
                          {"demonstrations", i.demonstrations},
                          {"required", i.required},
+                         {"required_told", i.required_told},
+                         {"preconditions_told", i.preconditions_told},
                          {"planned", i.planned}});
     if (i.choice) instances.back()["choice"] = *i.choice;
   }
@@ -400,19 +453,22 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
   }
   nlohmann::json dropped = nlohmann::json::array();
   for (const auto& p : c.dropped()) dropped.push_back(precedence_detail(c, p));
-  nlohmann::json out = {{"class", c.task_class()},
-                        {"class_parts", c.class_parts()},
-                        {"units", units},
-                        {"instances", instances},
-                        {"precedence", precedence},
-                        {"precedence_details", details},
-                        {"fixed_positions", fixed},
-                        {"dropped", dropped},
-                        {"order_support", amount_json(c.order_support())},
-                        {"confidence", amount_json(c.confidence())},
-                        {"choices", choices},
-                        {"habitual", habitual},
-                        {"uncertain", uncertain}};
+  nlohmann::json out = {
+      {"class", c.task_class()},
+      {"class_parts", c.class_parts()},
+      {"units", units},
+      {"instances", instances},
+      {"precedence", precedence},
+      {"precedence_details", details},
+      {"fixed_positions", fixed},
+      {"dropped", dropped},
+      {"order_support", amount_json(c.order_support())},
+      {"confidence", amount_json(c.confidence())},
+      {"choices", choices},
+      {"habitual", habitual},
+      {"uncertain", uncertain},
+      {"told", told_json(model.told())},
+      {"questions", questions_json(questions(model, c), kQuestionsShown)}};
   // Back-to-back repeats of each behavior, inside generalized behaviors too.
   nlohmann::json repeats = nlohmann::json::array();
   std::vector<RepeatEvidence> evidence = repeat_evidence(model);

@@ -68,8 +68,23 @@ struct Question {
 // member of a generalized behavior, the doubt of its link; a required
 // question, the doubt of (s + 1) / (n + 2) for s of n demonstrations.
 // Every question whose answer would decide something, by score (highest
-// first; ties by behavior ID, then kind): deterministic. What is told
+// first; ties: preconditions before required questions, then by behavior
+// ID): deterministic. What is told
 // already is not asked again.
 [[nodiscard]] std::vector<Question> questions(const Model& model, const Constraints& c);
+
+// A demonstration that breaks what the teacher said (learn and eval warn;
+// the demonstration is kept: a model accepts the data it learned from).
+struct ToldBreak {
+  std::size_t demonstration = 0;  // 0-based
+  int line = 0;                   // where it starts in its file (0: unknown)
+  std::string fact;               // "P needs Bo", "T is needed every time"
+  std::string what;               // "P at step 2 with no Bo before it", "no T"
+};
+
+// Every break of a told precondition or a told "required", by
+// demonstration, at most `limit` (the count of all is `*total` when given).
+[[nodiscard]] std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
+                                                 std::size_t* total = nullptr);
 
 }  // namespace precon

@@ -1,5 +1,8 @@
 #include "formats/task_graph/task_graph.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -36,6 +39,31 @@ std::vector<std::pair<std::string, std::string>> task_graph_edges(const Constrai
   return edges;
 }
 
+// The habits the graph leaves out: orders the demonstrations kept that are
+// not required, between units, with no other candidate order between them.
+std::vector<Precedence> drawn_habits(const Constraints& c) {
+  const std::size_t n = c.instances().size();
+  std::vector<std::vector<bool>> order(n, std::vector<bool>(n, false));
+  for (const auto* list : {&c.precedence(), &c.habitual()}) {
+    for (const auto& p : *list) order[p.before][p.after] = true;
+  }
+  std::vector<Precedence> out;
+  for (const auto& p : c.habitual()) {
+    if (c.instance(p.before).unit == c.instance(p.after).unit) continue;
+    bool covering = true;
+    for (InstanceId z = 0; z < n && covering; ++z)
+      covering = !(order[p.before][z] && order[z][p.after]);
+    if (covering) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end(), [](const Precedence& a, const Precedence& b) {
+    return std::pair(a.before, a.after) < std::pair(b.before, b.after);
+  });
+  return out;
+}
+
+// Strengths rounded to 4 places, as explain shows them.
+double rounded_strength(double s) { return std::round(s * 10000) / 10000; }
+
 }  // namespace
 
 nlohmann::json precedence_graph_json(const Constraints& c) {
@@ -43,8 +71,36 @@ nlohmann::json precedence_graph_json(const Constraints& c) {
   for (const auto& i : c.instances()) nodes.push_back(i.id);
   nodes.push_back("END");
   nlohmann::json edges = nlohmann::json::array();
-  for (const auto& [a, b] : task_graph_edges(c)) edges.push_back({a, b});
-  return {{"nodes", nodes}, {"edges", edges}};
+  // Per edge, in the same order: its evidence (START and END edges hold by
+  // definition: strength 1, required, not told).
+  nlohmann::json evidence = nlohmann::json::array();
+  std::map<std::pair<std::string, std::string>, const Precedence*> by_ids;
+  const auto reduced = c.reduction();
+  for (const auto& p : reduced)
+    by_ids[{c.instance(p.before).id, c.instance(p.after).id}] = &p;
+  for (const auto& [a, b] : task_graph_edges(c)) {
+    edges.push_back({a, b});
+    auto it = by_ids.find({a, b});
+    const Precedence* p = it == by_ids.end() ? nullptr : it->second;
+    evidence.push_back({{"from", a},
+                        {"to", b},
+                        {"strength", p != nullptr ? rounded_strength(p->strength) : 1.0},
+                        {"required", true},
+                        {"told", p != nullptr && p->told}});
+  }
+  nlohmann::json habits = nlohmann::json::array();
+  for (const auto& p : drawn_habits(c)) {
+    habits.push_back({{"from", c.instance(p.before).id},
+                      {"to", c.instance(p.after).id},
+                      {"strength", rounded_strength(p.strength)},
+                      {"required", false},
+                      {"told", false}});
+  }
+  return {{"nodes", nodes},
+          {"edges", edges},
+          {"edge_evidence", evidence},
+          {"habits", habits},
+          {"confidence", c.confidence().to_string()}};
 }
 
 nlohmann::json precedence_graph_json(const Model& model, const Constraints& c) {
@@ -108,6 +164,16 @@ std::map<std::string, std::vector<std::string>> read_task_graph_members(
   return out;
 }
 
+namespace {
+
+std::string strength_label(double strength) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", strength);
+  return text;
+}
+
+}  // namespace
+
 std::string precedence_graph_dot(const Constraints& c, const std::string& title) {
   std::string out =
       "digraph " + dot_quote(title) + " {\n  rankdir=LR;\n  node [shape=box];\n";
@@ -119,8 +185,26 @@ std::string precedence_graph_dot(const Constraints& c, const std::string& title)
     }
     out += ";\n";
   }
+  std::set<std::pair<InstanceId, InstanceId>> told;
+  for (const auto& p : c.reduction()) {
+    if (p.told) told.emplace(p.before, p.after);
+  }
+  std::map<std::string, InstanceId> id_of;
+  for (InstanceId i = 0; i < c.instances().size(); ++i) id_of[c.instance(i).id] = i;
   for (const auto& [a, b] : task_graph_edges(c)) {
-    out += "  " + dot_quote(a) + " -> " + dot_quote(b) + ";\n";
+    out += "  " + dot_quote(a) + " -> " + dot_quote(b);
+    auto ia = id_of.find(a), ib = id_of.find(b);
+    if (ia != id_of.end() && ib != id_of.end() && told.count({ia->second, ib->second}))
+      out += " [penwidth=2, label=\"told\"]";
+    out += ";\n";
+  }
+  // Habits: kept by the demonstrations, not required; dashed, with their
+  // strength (docs/constraints.md, "Two decisions").
+  for (const auto& p : drawn_habits(c)) {
+    out += "  " + dot_quote(c.instance(p.before).id) + " -> " +
+           dot_quote(c.instance(p.after).id) +
+           " [style=dashed, constraint=false, label=" +
+           dot_quote(strength_label(p.strength)) + "];\n";
   }
   return out + "}\n";
 }

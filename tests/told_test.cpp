@@ -1,0 +1,293 @@
+// Told facts and the teacher's questions (issue 31; docs/constraints.md,
+// "Told facts" and "Questions"): answering every question from the
+// generating order gives exactly that order; told facts are kept through
+// model files, --add and merge; bad told facts are refused with their
+// location.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "learn/merge.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/questions.hpp"
+#include "tests/test_support.hpp"
+#include "tools/generate.hpp"
+
+namespace precon {
+namespace {
+
+// The generating order's closure over behavior indices: a before b.
+std::vector<std::vector<bool>> generating_closure(const TaskGenerator& g) {
+  const auto& bs = g.behaviors();
+  const std::size_t n = bs.size();
+  std::vector<std::vector<bool>> before(n, std::vector<bool>(n, false));
+  for (std::size_t b = 0; b < n; ++b) {
+    for (std::size_t a : bs[b].after) before[a][b] = true;
+    if (bs[b].chained && b > 0) before[b - 1][b] = true;
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (before[i][k] && before[k][j]) before[i][j] = true;
+  return before;
+}
+
+// The teacher who knows the generating order: Y's preconditions are every
+// behavior done every time that the order puts before it (that the task
+// has; an optional one is before Y only when both are done, which "Y needs
+// X" does not say), Y is required when every demonstration has it.
+ToldFacts answer(const ToldFacts& told, const Question& q, const TaskGenerator& g,
+                 const std::vector<std::vector<bool>>& before,
+                 const Catalogue& catalogue) {
+  const auto& bs = g.behaviors();
+  std::size_t y = 0;
+  while (bs[y].id != q.behavior) ++y;
+  ToldFacts more;
+  if (q.kind == QuestionKind::preconditions) {
+    ToldPreconditions p{ToldName{q.behavior, {}}, {}};
+    for (std::size_t x = 0; x < bs.size(); ++x) {
+      if (before[x][y] && bs[x].presence == 100 && catalogue.find(bs[x].id) != nullptr)
+        p.needs.push_back(ToldName{bs[x].id, {}});
+    }
+    more.preconditions.push_back(std::move(p));
+  } else {
+    (bs[y].presence == 100 ? more.required : more.optional)
+        .push_back(ToldName{q.behavior, {}});
+  }
+  return merge_told(told, more);
+}
+
+GenerateOptions random_options() {
+  GenerateOptions o;
+  o.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
+  o.demonstrations = *rc::gen::inRange<std::size_t>(1, 7);
+  o.seed = *rc::gen::arbitrary<std::uint64_t>();
+  o.chain_percent = *rc::gen::element<std::size_t>(0, 20, 50);
+  o.optional_percent = *rc::gen::element<std::size_t>(0, 20, 50);
+  o.repeat_percent = *rc::gen::element<std::size_t>(0, 20);
+  o.max_predecessors = *rc::gen::inRange<std::size_t>(1, 4);
+  return o;
+}
+
+std::string demonstrations_of(const TaskGenerator& g) {
+  std::string text;
+  for (std::size_t d = 0; d < g.options().demonstrations; ++d)
+    text += g.demonstration_text(d) + "\n";
+  return text;
+}
+
+// Learned "a before b" over behaviors: within a unit, by member order;
+// else between the units' first occurrences.
+bool learned_before(const Model& model, const Constraints& c, const std::string& a,
+                    const std::string& b) {
+  auto wa = *model.locate(a);
+  auto wb = *model.locate(b);
+  if (wa.unit == wb.unit) return wa.member < wb.member;
+  return c.precedes(*c.instance_of(wa.unit, 1), *c.instance_of(wb.unit, 1));
+}
+
+RC_GTEST_PROP(Teacher, AnsweringEveryQuestionFromTheGeneratingOrderGivesExactlyThatOrder,
+              ()) {
+  TaskGenerator g(random_options());
+  const auto before = generating_closure(g);
+  Model model = Model::learn(parse_task_text(demonstrations_of(g), "generated.txt"));
+  const ConstraintOptions options;
+  std::size_t asked = 0;
+  for (;;) {
+    Constraints c = Constraints::learn(model, options);
+    std::vector<Question> qs = questions(model, c);
+    // The ranking is a function of the model: the same list twice.
+    RC_ASSERT(qs.size() == questions(model, Constraints::learn(model, options)).size());
+    if (qs.empty()) break;
+    RC_ASSERT(++asked <= 4 * g.behaviors().size());
+    model =
+        model.with_told(answer(model.told(), qs.front(), g, before, model.catalogue()));
+  }
+  Constraints c = Constraints::learn(model, options);
+  const auto& bs = g.behaviors();
+  for (std::size_t a = 0; a < bs.size(); ++a) {
+    for (std::size_t b = 0; b < bs.size(); ++b) {
+      if (a == b || bs[a].presence != 100 || !model.locate(bs[a].id) ||
+          !model.locate(bs[b].id))
+        continue;
+      RC_ASSERT(learned_before(model, c, bs[a].id, bs[b].id) == before[a][b]);
+    }
+  }
+  // A told order is required, never a habit.
+  for (const auto& p : c.habitual()) RC_ASSERT(!p.told);
+  for (const auto& [x, y] : c.told_orders()) RC_ASSERT(c.precedes(x, y));
+  // The robot, planning alone, never breaks what it was told.
+  auto shared = std::make_shared<const Model>(model);
+  auto policy = make_policy(Mode::generalize, shared, options);
+  SessionState state = execute(shared, policy, *rc::gen::arbitrary<std::uint64_t>());
+  std::map<std::string, std::size_t> first;
+  for (std::size_t i = 0; i < state.steps.size(); ++i)
+    first.emplace(state.steps[i].behavior, i);
+  for (const auto& p : model.told().preconditions) {
+    auto y = first.find(p.behavior.id);
+    if (y == first.end()) continue;
+    for (const auto& x : p.needs) {
+      if (!model.locate(x.id)) continue;
+      auto at = first.find(x.id);
+      RC_ASSERT(at != first.end());
+      RC_ASSERT(at->second < y->second);
+    }
+  }
+}
+
+RC_GTEST_PROP(Teacher, TheQuestionsAreTheSameForTheSameTask, ()) {
+  TaskGenerator g(random_options());
+  std::string text = demonstrations_of(g);
+  Model a = Model::learn(parse_task_text(text, "a.txt"));
+  Model b = Model::learn(parse_task_text(text, "b.txt"));
+  auto qa = questions(a, Constraints::learn(a));
+  auto qb = questions(b, Constraints::learn(b));
+  RC_ASSERT(qa.size() == qb.size());
+  for (std::size_t i = 0; i < qa.size(); ++i) {
+    RC_ASSERT(qa[i].text() == qb[i].text());
+    RC_ASSERT(qa[i].score == qb[i].score);
+  }
+  for (std::size_t i = 1; i < qa.size(); ++i) RC_ASSERT(qa[i - 1].score >= qa[i].score);
+}
+
+const char* kTea = R"(# tea
+name: tea
+demonstrations:
+  - "W Bo T P"
+  - "T W Bo P"
+  - "W T Bo P"
+)";
+
+Task tea_with(const std::string& told) {
+  return parse_task_yaml(std::string(kTea) + told, "tea.yaml");
+}
+
+TEST(Told, APreconditionIsRequiredAndTheOtherOrdersIntoItAreHabits) {
+  Model model = Model::learn(tea_with("preconditions: {P: [Bo]}\n"));
+  Constraints c = Constraints::learn(model);
+  auto id = [&](const std::string& b) {
+    return *c.instance_of(model.locate(b)->unit, 1);
+  };
+  EXPECT_TRUE(c.precedes(id("Bo"), id("P")));
+  EXPECT_TRUE(c.pair(id("Bo"), id("P")).told);
+  EXPECT_EQ(c.pair(id("Bo"), id("P")).strength, 1);
+  // W before P is implied (W before Bo, learned), T before P is a habit now.
+  EXPECT_FALSE(c.precedes(id("T"), id("P")));
+  EXPECT_EQ(c.pair(id("T"), id("P")).strength, 0);
+  // Without the told fact, T before P is a candidate like the others.
+  Model plain = Model::learn(tea_with(""));
+  Constraints p = Constraints::learn(plain);
+  EXPECT_GT(p.pair(*p.instance_of(plain.locate("T")->unit, 1),
+                   *p.instance_of(plain.locate("P")->unit, 1))
+                .strength,
+            0.5);
+}
+
+TEST(Told, ATaskFilesToldFactsSurviveTheModelFileAddAndMerge) {
+  Task task =
+      tea_with("preconditions:\n  P: [Bo, T]\n  T: []\nrequired: [W]\noptional: [Bo]\n");
+  Model model = Model::learn(task);
+  Model loaded = load_model(save_model(model), "tea.json");
+  EXPECT_EQ(loaded.told(), task.told);
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersion);
+  // --add keeps them (the task rebuilt from the model, more demonstrations).
+  Model added = add_demonstrations(
+      loaded, parse_task_text("W T Bo P\n", "more.txt").demonstrations);
+  EXPECT_EQ(added.told(), task.told);
+  // merge: the union; the same fact twice is kept once.
+  Model other = Model::learn(tea_with("preconditions: {Bo: [W]}\nrequired: [W]\n"));
+  Model merged = merge_models(loaded, other);
+  EXPECT_NE(merged.told().preconditions_of("Bo"), nullptr);
+  EXPECT_NE(merged.told().preconditions_of("P"), nullptr);
+  EXPECT_EQ(merged.told().required.size(), 1u);
+  Task combined = combine_tasks(task, tea_with("preconditions: {Bo: [W]}\n"));
+  EXPECT_NE(combined.told.preconditions_of("Bo"), nullptr);
+}
+
+TEST(Told, TwoFilesThatDisagreeAreAnErrorNamingBoth) {
+  Task a = tea_with("preconditions: {P: [Bo]}\n");
+  Task b = parse_task_yaml(std::string(kTea) + "preconditions: {P: [T]}\n", "other.yaml");
+  try {
+    (void)combine_tasks(a, b);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    std::string what = e.what();
+    EXPECT_NE(what.find("tea.yaml:7"), std::string::npos) << what;
+    EXPECT_NE(what.find("other.yaml:7"), std::string::npos) << what;
+  }
+  Task r = tea_with("required: [P]\n");
+  Task o = parse_task_yaml(std::string(kTea) + "optional: [P]\n", "other.yaml");
+  EXPECT_THROW((void)merge_models(Model::learn(r), Model::learn(o)), InputError);
+}
+
+struct BadTold {
+  std::string told;
+  int line;
+  int column;
+  std::string message;
+};
+
+TEST(Told, BadToldFactsAreRefusedWithTheirPlace) {
+  const std::vector<BadTold> cases = {
+      {"preconditions: {P: [X]}\n", 7, 21, "'X', which is not a behavior"},
+      {"preconditions: {Z: [W]}\n", 7, 17, "'Z', which is not a behavior"},
+      {"preconditions: {P: [T], T: [P]}\n", 7, 29, "close a cycle"},
+      {"preconditions: {P: [P]}\n", 7, 21, "cannot need itself"},
+      {"preconditions: {P: [T, T]}\n", 7, 24, "listed twice"},
+      {"required: [W, W]\n", 7, 15, "told twice"},
+      {"required: [W]\noptional: [W]\n", 8, 12, "both required"},
+      {"preconditions: [P]\n", 7, 16, "mapping of behavior IDs"},
+      {"required: W\n", 7, 11, "list of behavior IDs"},
+      {"preconditions: {P: Bo}\n", 7, 20, "as a list"},
+  };
+  for (const auto& bad : cases) {
+    try {
+      (void)tea_with(bad.told);
+      ADD_FAILURE() << "accepted: " << bad.told;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().line, bad.line) << bad.told << e.what();
+      EXPECT_EQ(e.where().column, bad.column) << bad.told << e.what();
+      EXPECT_NE(std::string(e.what()).find(bad.message), std::string::npos)
+          << bad.told << e.what();
+    }
+  }
+}
+
+TEST(Told, ADemonstrationThatBreaksAToldFactIsNamedNotDropped) {
+  Model model =
+      Model::learn(parse_task_yaml("demonstrations:\n  - \"W Bo T P\"\n  - \"T W P Bo\"\n"
+                                   "behaviors: {W: , Bo: , T: , P: , M: }\n"
+                                   "preconditions: {P: [Bo]}\nrequired: [M]\n",
+                                   "t.yaml"));
+  std::size_t total = 0;
+  auto breaks = told_breaks(model, 10, &total);
+  ASSERT_EQ(total, 3u);
+  EXPECT_EQ(breaks[0].demonstration, 0u);
+  EXPECT_EQ(breaks[0].fact, "M is needed every time");
+  EXPECT_EQ(breaks[1].line, 3);
+  EXPECT_EQ(breaks[1].fact, "P needs Bo");
+  EXPECT_EQ(breaks[1].what, "P at step 3 with no Bo before it");
+  EXPECT_EQ(model.demonstration_count(), 2u);
+  EXPECT_EQ(told_breaks(model, 1, &total).size(), 1u);
+  EXPECT_EQ(total, 3u);
+}
+
+TEST(Told, ATaskFileWithoutToldFactsWritesTheOldModelVersion) {
+  Model model = Model::learn(tea_with(""));
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"],
+            kModelFormatVersionWithoutTold);
+  EXPECT_FALSE(nlohmann::json::parse(save_model(model)).contains("told"));
+}
+
+}  // namespace
+}  // namespace precon
