@@ -847,6 +847,28 @@ def markdown_report(res):
         out.append(f"| {dl.get(n, n)} | {fmt(row['precision'], 0)} | {fmt(row['recall'], 0)} | "
                    f"{fmt(row['f1'], 0)} | {fmt(row['false_alarm_rate'], 0)} "
                    f"({row['flagged_normal']}/{row['normal']}) |")
+    t = res.get("teacher")
+    if t:
+        counts = [str(c) for c in ANSWER_COUNTS]
+        out += ["", "With the simulated teacher: task-graph F1 after n answers per recipe "
+                    "(mean answers given, when fewer than n; %):", "",
+                "| k | " + " | ".join(f"{c} answers" for c in counts) + " |",
+                "|---|" + "---|" * len(counts)]
+        for k in res["ks"]:
+            row = t["graph"][str(k)]
+            out.append(f"| {k} | " + " | ".join(
+                fmt(row[c]["f1"], 0) + ("" if c == "all" or row[c]["answers"] >= float(c)
+                                        else f" ({row[c]['answers']:.1f})")
+                + (f" ({row[c]['answers']:.1f})" if c == "all" else "")
+                for c in counts) + " |")
+        out += ["", "Mistake detection (`check --mode generalize`, default confidence) after n "
+                    "answers per recipe (asked by the model of all correct recordings; %):", "",
+                "| answers | precision | recall | F1 | false alarms |", "|---|---|---|---|---|"]
+        for c in counts:
+            row = t["detection"][c]
+            out.append(f"| {c} | {fmt(row['precision'], 0)} | {fmt(row['recall'], 0)} | "
+                       f"{fmt(row['f1'], 0)} | {fmt(row['false_alarm_rate'], 0)} "
+                       f"({row['flagged_normal']}/{row['normal']}) |")
     last = str(res["ks"][-1])
     out += ["", f"Task graph F1 per recipe at k = {last}:", "",
             "| recipe | " + " | ".join(label.get(n, n) for n in names) + " |",
