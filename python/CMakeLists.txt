@@ -40,7 +40,8 @@ pybind11_add_module(precon_python MODULE
   src/options.cpp
   src/session.cpp
   src/steps.cpp
-  src/task.cpp)
+  src/task.cpp
+  src/told.cpp)
 target_link_libraries(precon_python PRIVATE precon_present precon_warnings)
 target_include_directories(precon_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/src)

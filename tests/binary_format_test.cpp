@@ -19,6 +19,7 @@
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
+#include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 #include "tests/corpus_support.hpp"
 #include "util/files.hpp"
@@ -59,11 +60,52 @@ bool same_header(const Task& a, const Task& b) {
   auto same_behavior = [](const BehaviorSpec& x, const BehaviorSpec& y) {
     return x.id == y.id && x.name == y.name && x.unit == y.unit && x.amounts == y.amounts;
   };
+  // Told facts compare by ID; where each was told must come back too.
+  auto places = [](const ToldFacts& t) {
+    std::string out;
+    auto add = [&](const ToldName& n) { out += n.id + "@" + n.where.to_string() + " "; };
+    for (const auto& p : t.preconditions) {
+      add(p.behavior);
+      for (const auto& x : p.needs) add(x);
+      out += "; ";
+    }
+    for (const auto& x : t.required) add(x);
+    out += "; ";
+    for (const auto& x : t.optional) add(x);
+    return out;
+  };
   return a.name == b.name && a.source == b.source && a.threshold == b.threshold &&
-         a.catalogue_given == b.catalogue_given &&
+         a.catalogue_given == b.catalogue_given && a.told == b.told &&
+         places(a.told) == places(b.told) &&
          std::equal(a.catalogue.behaviors().begin(), a.catalogue.behaviors().end(),
                     b.catalogue.behaviors().begin(), b.catalogue.behaviors().end(),
                     same_behavior);
+}
+
+// Random told facts about the catalogue's behaviors (issue 31), valid:
+// a behavior needs only behaviors before it in the catalogue (no cycle),
+// and none is told both required and optional. Often none at all.
+ToldFacts random_told(const Catalogue& catalogue) {
+  ToldFacts told;
+  if (*rc::gen::inRange(0, 3) == 0) return told;
+  const auto& behaviors = catalogue.behaviors();
+  int line = 0;
+  auto name = [&](std::size_t i) {
+    return ToldName{behaviors[i].id, Location{"told.yaml", ++line, 3}};
+  };
+  for (std::size_t i = 0; i < behaviors.size(); ++i) {
+    if (*rc::gen::inRange(0, 3) == 0) {
+      ToldPreconditions p{name(i), {}};
+      for (std::size_t j = 0; j < i; ++j)
+        if (*rc::gen::inRange(0, 3) == 0) p.needs.push_back(name(j));
+      told.preconditions.push_back(std::move(p));
+    }
+    int kind = *rc::gen::inRange(0, 4);
+    if (kind == 0) told.required.push_back(name(i));
+    if (kind == 1) told.optional.push_back(name(i));
+  }
+  validate_told(told, catalogue);
+  return told;
 }
 
 // What `precon run --format json` prints for the model, per mode and seed:
@@ -122,7 +164,7 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 2;  // the version
+  other[0] = 3;  // the version (2 is 1 with told facts)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
   EXPECT_EQ(load_error(task, ""), "<pickle>: not a precon pickle (it ends early)");
 }
@@ -143,6 +185,29 @@ TEST(BinaryFormat, TheCatalogueFlagIsZeroOrOne) {
             "<pickle>: not a precon pickle (a bad flag)");
 }
 
+// Told facts (issue 31) make version 2; without them the bytes are version
+// 1's, and version 2 without told facts is not what the writer writes.
+TEST(BinaryFormat, ToldFactsAreVersionTwo) {
+  std::string bytes = fixture("task.bin");
+  LoggedTask task = load_task_binary(bytes);
+  const auto& behaviors = task.header.catalogue.behaviors();
+  ASSERT_GE(behaviors.size(), 2U);
+  Location where{"told.yaml", 2, 5};
+  task.header.told.preconditions.push_back(ToldPreconditions{
+      ToldName{behaviors[1].id, where}, {ToldName{behaviors[0].id, where}}});
+  task.header.told.required.push_back(ToldName{behaviors[0].id, where});
+  std::string told = save_task_binary(task);
+  EXPECT_EQ(told[0], 2);
+  LoggedTask back = load_task_binary(told);
+  EXPECT_EQ(back.header.told, task.header.told);
+  EXPECT_EQ(back.header.told.required[0].where.to_string(), "told.yaml:2:5");
+  EXPECT_EQ(save_task_binary(back), told);
+  std::string other = bytes;
+  other[0] = 2;
+  EXPECT_NE(load_error([](std::string_view b) { return load_task_binary(b); }, other),
+            "");
+}
+
 // --- Round trips over random tasks.
 
 RC_GTEST_PROP(BinaryFormat, TaskRoundTripIsTheSameTask, ()) {
@@ -150,6 +215,8 @@ RC_GTEST_PROP(BinaryFormat, TaskRoundTripIsTheSameTask, ()) {
   const auto n =
       *rc::gen::inRange<std::size_t>(1, corpus.generator.options().demonstrations + 1);
   LoggedTask task = logged(corpus.slice(0, n));
+  task.header.told = random_told(task.header.catalogue);
+  RC_TAG(task.header.told.empty() ? "version 1" : "version 2 (told facts)");
   std::string bytes = save_task_binary(task);
   LoggedTask back = load_task_binary(bytes);
   RC_ASSERT(same_header(back.header, task.header));
@@ -159,10 +226,13 @@ RC_GTEST_PROP(BinaryFormat, TaskRoundTripIsTheSameTask, ()) {
 
 RC_GTEST_PROP(BinaryFormat, ModelRoundTripSavesAndRunsAsTheModel, ()) {
   auto corpus = random_corpus(1, 20, true);
-  auto model = std::make_shared<const Model>(
-      Model::learn(corpus.slice(0, corpus.generator.options().demonstrations)));
+  Task task = corpus.slice(0, corpus.generator.options().demonstrations);
+  task.told = random_told(task.catalogue);
+  RC_TAG(task.told.empty() ? "version 1" : "version 2 (told facts)");
+  auto model = std::make_shared<const Model>(Model::learn(logged(task)));
   std::string bytes = save_model_binary(*model);
   auto back = std::make_shared<const Model>(load_model_binary(bytes));
+  RC_ASSERT(same_header(back->header(), model->header()));
   RC_ASSERT(save_model(*back) == save_model(*model));
   RC_ASSERT(executions(back) == executions(model));
   RC_ASSERT(save_model_binary(*back) == bytes);
@@ -222,6 +292,7 @@ struct Buffer {
 Buffer random_buffer() {
   auto corpus = random_corpus(1, 8, true);
   Task task = corpus.slice(0, corpus.generator.options().demonstrations);
+  task.told = random_told(task.catalogue);
   if (*rc::gen::arbitrary<bool>()) return {save_task_binary(logged(task)), false};
   return {save_model_binary(Model::learn(task)), true};
 }

@@ -82,6 +82,19 @@ struct Check {
 [[nodiscard]] Catalogue catalogue_of(const py::dict& specs);
 [[nodiscard]] Amount threshold_of(const py::object& value);
 
+// Told facts as Python values (told.cpp): tell()'s keyword arguments
+// ({behavior: [needs]}, [required], [optional]; each ID told at "<told>:N",
+// N counting the IDs given, for messages), validated on their own against
+// the catalogue, and the told dict; Model.questions (`precon ask --format
+// json`'s list, the first `max`).
+[[nodiscard]] ToldFacts told_of(const Catalogue& catalogue,
+                                const py::object& preconditions,
+                                const py::object& required, const py::object& optional);
+[[nodiscard]] py::dict told_dict(const ToldFacts& told);
+[[nodiscard]] py::object questions_of(PyModel& m, const py::object& max,
+                                      const py::object& order_support,
+                                      const py::object& confidence);
+
 // The binary format (src/formats/binary/) as Python bytes: the bytes that
 // `write(BinaryWriter&)` writes, counted first, then written without the
 // GIL into the bytes object itself (a 100 MB log is one copy).

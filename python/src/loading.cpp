@@ -90,7 +90,7 @@ void bind_load(py::module_& mod) {
          const std::string& amount_key, bool sort_by_time, const std::string& lifecycle,
          const std::string& case_column, const std::string& activity_column,
          const std::string& timestamp_column, const std::string& amount_column,
-         const std::string& actor_column) {
+         const std::string& actor_column, const std::optional<std::string>& told) {
         LogArgs args{input_format,     amount_key,    sort_by_time,
                      lifecycle,        case_column,   activity_column,
                      timestamp_column, amount_column, actor_column};
@@ -100,6 +100,10 @@ void bind_load(py::module_& mod) {
         {
           py::gil_scoped_release release;
           model = load_source(path, options, &warnings);
+          if (told) {  // as the CLI's --told FILE (apps/precon/log_options.cpp)
+            ToldFacts merged = merge_told(model->told(), load_told(*told));
+            model = std::make_shared<const Model>(model->with_told(std::move(merged)));
+          }
         }
         warn_all(warnings);
         return PyModel(model);
@@ -108,13 +112,15 @@ void bind_load(py::module_& mod) {
       py::arg("amount_key") = "", py::arg("sort_by_time") = false,
       py::arg("lifecycle") = "complete", py::arg("case") = "case:concept:name",
       py::arg("activity") = "concept:name", py::arg("timestamp") = "time:timestamp",
-      py::arg("amount") = "", py::arg("actor") = "",
+      py::arg("amount") = "", py::arg("actor") = "", py::arg("told") = py::none(),
       R"doc(Loads a task file (YAML, or text with one demonstration a line) and learns it,
 or loads a model file (.json): the Model every ``precon`` command would use.
 Event logs too (XES, CSV, interval annotations; docs/formats.md), chosen by the
 name or ``input_format``; the keyword arguments are the CLI's --input-format,
 --amount-key, --sort-by-time, --lifecycle, --case, --activity, --timestamp,
---amount and --actor. A reader's warnings are UserWarnings.)doc");
+--amount and --actor. told: a told-facts file (YAML ``preconditions``,
+``required``, ``optional``) added to the task's, as ``--told FILE``. A
+reader's warnings are UserWarnings.)doc");
 }
 
 void bind_model_loading(py::module_& mod) {
@@ -141,19 +147,26 @@ void bind_task_loading(py::module_& mod) {
          const std::string& amount_key, bool sort_by_time, const std::string& lifecycle,
          const std::string& case_column, const std::string& activity_column,
          const std::string& timestamp_column, const std::string& amount_column,
-         const std::string& actor_column) {
-        return task_from_file(
-            path,
-            LogArgs{input_format, amount_key, sort_by_time, lifecycle, case_column,
-                    activity_column, timestamp_column, amount_column, actor_column});
+         const std::string& actor_column, const std::optional<std::string>& told) {
+        PyTask task =
+            task_from_file(path, LogArgs{input_format, amount_key, sort_by_time,
+                                         lifecycle, case_column, activity_column,
+                                         timestamp_column, amount_column, actor_column});
+        if (told) {  // as the CLI's --told FILE
+          Task& header = task.task.header;
+          header.told = merge_told(header.told, load_told(*told));
+          validate_told(header.told, header.catalogue);
+        }
+        return task;
       },
       py::arg("path"), py::kw_only(), py::arg("input_format") = "automatic",
       py::arg("amount_key") = "", py::arg("sort_by_time") = false,
       py::arg("lifecycle") = "complete", py::arg("case") = "case:concept:name",
       py::arg("activity") = "concept:name", py::arg("timestamp") = "time:timestamp",
-      py::arg("amount") = "", py::arg("actor") = "",
+      py::arg("amount") = "", py::arg("actor") = "", py::arg("told") = py::none(),
       "Loads a task file (YAML, or text with one demonstration a line) or an event "
-      "log (XES, CSV, interval annotations; docs/formats.md) without learning it.");
+      "log (XES, CSV, interval annotations; docs/formats.md) without learning it. "
+      "told: a told-facts file added to the task's (``--told FILE``).");
   mod.def(
       "parse_steps",
       [](const std::string& text) {

@@ -172,6 +172,50 @@ report of each line, as text ("line N: ...") or as the JSON array of
 ``precon check --file --format json``, byte for byte.)doc");
 }
 
+// questions and tell (issue 31): what to ask the teacher, and the answers.
+void bind_model_asking(py::class_<PyModel>& model) {
+  model
+      .def(
+          "questions", &questions_of, py::arg("max") = py::none(),
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          R"doc(What to ask the teacher, best question first (``precon ask --format json``).
+
+A list of dicts, exactly that command's JSON list: "kind" ("preconditions":
+"What must be done before Y?", or "required": "Is Y needed every time?"),
+"behavior", "instance", "text", "score", "decides", "candidates",
+"demonstrations", "of", "evidence". max: the first N only (``--max N``);
+order_support, confidence: as ``--order-support`` and ``--confidence``. What
+is told is not asked again.)doc")
+      .def(
+          "tell",
+          [](const PyModel& m, const py::object& preconditions,
+             const py::object& required, const py::object& optional) {
+            ToldFacts told = merge_told(
+                m.model->told(),
+                told_of(m.model->catalogue(), preconditions, required, optional));
+            std::shared_ptr<const Model> out;
+            {
+              py::gil_scoped_release release;
+              out = std::make_shared<const Model>(m.model->with_told(std::move(told)));
+            }
+            return PyModel(out);
+          },
+          py::kw_only(), py::arg("preconditions") = py::none(),
+          py::arg("required") = py::none(), py::arg("optional") = py::none(),
+          R"doc(A new Model: this one with the teacher's answers added to its told facts, learned again.
+
+preconditions: {"P": ["Bo", "T"], "T": []}: everything that must be done
+before P (a complete list; [] is "nothing"); required: behaviors done every
+time; optional: behaviors that may be left out. As a task file's keys of the
+same names (and ``--told FILE``). A behavior not in the catalogue, a fact
+told twice or differently from before, a behavior needing itself or a cycle
+raise InputError with the place "<told>:N" (N counts the IDs given).)doc")
+      .def_property_readonly(
+          "told", [](const PyModel& m) { return told_dict(m.model->told()); },
+          R"doc(The told facts: {"preconditions": {behavior: [needs]}, "required": [...],
+"optional": [...]}, in the order told.)doc");
+}
+
 // graph, the model file and merge.
 void bind_model_files(py::class_<PyModel>& model) {
   model
@@ -306,6 +350,7 @@ without relearning), so Dask and multiprocessing can ship them.)doc");
 void bind_model(py::class_<PyModel>& model) {
   bind_model_execution(model);
   bind_model_questions(model);
+  bind_model_asking(model);
   bind_model_files(model);
   bind_model_properties(model);
   bind_model_rest(model);

@@ -5,6 +5,7 @@
 
 #include "learn/normalize.hpp"
 #include "precon/task/catalogue.hpp"
+#include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon::detail {
@@ -72,7 +73,12 @@ void BinaryReader::corrupt(const std::string& why) {
 
 namespace {
 
+// Version 1: no told facts. Version 2 (issue 31): the header's told facts
+// follow the catalogue. A header without told facts is still written as
+// version 1, byte for byte, so that pickles of earlier builds and of this
+// one are the same bytes and load in either; version 2 always has some.
 constexpr std::uint32_t kBinaryVersion = 1;
+constexpr std::uint32_t kBinaryToldVersion = 2;
 
 // A log's step symbols, all demonstrations back to back (they are stored so).
 template <typename Log>
@@ -118,8 +124,66 @@ std::vector<std::size_t> binary_counts_from(const std::vector<std::uint64_t>& co
   return {counts.begin(), counts.end()};
 }
 
+// A told behavior ID and where it was told (for messages after a load).
+void binary_write_told_name(BinaryWriter& w, const ToldName& name) {
+  w.text(name.id);
+  w.text(name.where.file);
+  w.pod<std::int32_t>(name.where.line);
+  w.pod<std::int32_t>(name.where.column);
+}
+
+ToldName binary_read_told_name(BinaryReader& r) {
+  ToldName name;
+  name.id = r.text();
+  name.where.file = r.text();
+  name.where.line = r.pod<std::int32_t>();
+  name.where.column = r.pod<std::int32_t>();
+  return name;
+}
+
+void binary_write_told_names(BinaryWriter& w, const std::vector<ToldName>& names) {
+  w.size(names.size());
+  for (const auto& n : names) binary_write_told_name(w, n);
+}
+
+std::vector<ToldName> binary_read_told_names(BinaryReader& r) {
+  std::vector<ToldName> names(r.size(24));  // two lengths, line, column
+  for (auto& n : names) n = binary_read_told_name(r);
+  return names;
+}
+
+void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
+  w.size(told.preconditions.size());
+  for (const auto& p : told.preconditions) {
+    binary_write_told_name(w, p.behavior);
+    binary_write_told_names(w, p.needs);
+  }
+  binary_write_told_names(w, told.required);
+  binary_write_told_names(w, told.optional);
+}
+
+// Read, then checked as a task file's are (validate_told); what it refuses
+// is a corrupt buffer.
+ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
+  ToldFacts told;
+  told.preconditions.resize(r.size(32));  // a name and a count
+  for (auto& p : told.preconditions) {
+    p.behavior = binary_read_told_name(r);
+    p.needs = binary_read_told_names(r);
+  }
+  told.required = binary_read_told_names(r);
+  told.optional = binary_read_told_names(r);
+  if (told.empty()) BinaryReader::corrupt("version 2 without told facts");
+  try {
+    validate_told(told, catalogue);
+  } catch (const InputError& e) {
+    BinaryReader::corrupt(std::string("told facts the task refuses: ") + e.what());
+  }
+  return told;
+}
+
 void binary_write_header(BinaryWriter& w, const Task& header) {
-  w.pod(kBinaryVersion);
+  w.pod(header.told.empty() ? kBinaryVersion : kBinaryToldVersion);
   w.text(header.name);
   w.text(header.source);
   w.amount(header.threshold);
@@ -133,10 +197,13 @@ void binary_write_header(BinaryWriter& w, const Task& header) {
     w.size(b.amounts.size());
     for (const auto& a : b.amounts) w.amount(a);
   }
+  if (!header.told.empty()) binary_write_told(w, header.told);
 }
 
 Task binary_read_header(BinaryReader& r) {
-  if (r.pod<std::uint32_t>() != kBinaryVersion) BinaryReader::corrupt("another version");
+  auto version = r.pod<std::uint32_t>();
+  if (version != kBinaryVersion && version != kBinaryToldVersion)
+    BinaryReader::corrupt("another version");
   Task header;
   header.name = r.text();
   header.source = r.text();
@@ -158,6 +225,7 @@ Task binary_read_header(BinaryReader& r) {
     }
     header.catalogue.add(std::move(spec));  // checks the ID
   }
+  if (version == kBinaryToldVersion) header.told = binary_read_told(r, header.catalogue);
   return header;
 }
 

@@ -10,6 +10,9 @@
 // InputError "<pickle>: not a precon pickle (...)" and never crashes: every
 // size, index, amount and text is checked. The bytes of version 1 are
 // fixed: pickles written by earlier builds load (tests/data/binary/).
+// Version 2 adds the task header's told facts (issue 31) after the
+// catalogue, with where each was told; a header without told facts is
+// written as version 1, the same bytes as before.
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,154 @@
+"""Asking and telling (issue 31): Model.questions is `precon ask --format json`,
+told facts (Model.tell, Task.tell, load(told=...)) change what is asked,
+explained and checked, bad facts raise InputError, and pickles, model files
+and loads keep them."""
+
+import json
+import pickle
+from pathlib import Path
+
+import pytest
+
+import precon
+from conftest import SOURCE, THESIS
+
+SIM7A = str(SOURCE / "examples" / "thesis" / "sim-7a.yaml")
+# V needs E: the demonstrations leave it open (E before V in one of three).
+TOLD_YAML = "preconditions:\n  V: [E]\nrequired: [B]\noptional: [N]\n"
+TOLD = {"preconditions": {"V": ["E"]}, "required": ["B"], "optional": ["N"]}
+EMPTY = {"preconditions": {}, "required": [], "optional": []}
+
+
+def ask_json(cli, *args):
+    return json.loads(cli("ask", *args, "--format", "json"))
+
+
+@pytest.mark.parametrize("path", [str(p) for p in THESIS[:6]] + [SIM7A],
+                         ids=lambda p: Path(p).stem)
+def test_questions_are_the_cli_ask_json(path, cli):
+    model = precon.load(str(path))
+    assert model.questions() == ask_json(cli, str(path))
+    assert model.questions(max=2) == ask_json(cli, str(path), "--max", "2")
+
+
+def test_questions_take_the_constraint_options(cli):
+    model = precon.load(SIM7A)
+    assert model.questions(confidence="0.9", order_support="2/3") == ask_json(
+        cli, SIM7A, "--confidence", "0.9", "--order-support", "2/3")
+    first = model.questions()[0]
+    assert set(first) >= {"kind", "behavior", "instance", "text", "score", "decides",
+                          "candidates", "demonstrations", "of", "evidence"}
+    for bad in (0, -1):
+        with pytest.raises(precon.InputError, match="max: expected a positive number"):
+            model.questions(max=bad)
+    with pytest.raises(TypeError, match="max"):
+        model.questions(max="3")
+
+
+def test_told_facts_are_not_asked_again_and_match_the_cli_told(tmp_path, cli):
+    model = precon.load(SIM7A)
+    assert model.told == EMPTY
+    asked = {(q["kind"], q["behavior"]) for q in model.questions()}
+    assert ("required", "B") in asked
+    told = model.tell(preconditions={"V": ["E"]}, required=["B"], optional=["N"])
+    assert told is not model and model.told == EMPTY  # a new model; this one unchanged
+    assert told.told == TOLD
+    again = {(q["kind"], q["behavior"]) for q in told.questions()}
+    assert ("required", "B") not in again and ("preconditions", "V") not in again
+    # The same as the CLI's --told FILE, for every command that reads a task.
+    path = tmp_path / "told.yaml"
+    path.write_text(TOLD_YAML)
+    assert told.questions() == ask_json(cli, SIM7A, "--told", str(path))
+    assert told.explain(format="json") == cli("explain", SIM7A, "--told", str(path),
+                                              "--format", "json")
+    assert told.explain() != model.explain()
+    assert any("E before V" in line and "required (1.00)" in line
+               for line in told.explain().splitlines())  # told: strength 1
+    assert told.model_file() == precon.load(SIM7A, told=str(path)).model_file()
+    assert precon.load_task(SIM7A, told=str(path)).told == TOLD
+
+
+def test_told_preconditions_are_checked():
+    model = precon.load(SIM7A)
+    assert model.check("V(1)", mode="generalize").consistent
+    told = model.tell(preconditions={"V": ["E"]})
+    assert not told.check("V(1)", mode="generalize").consistent
+    assert told.check("E(2) V(1)", mode="generalize").consistent
+
+
+def test_telling_adds_to_what_was_told():
+    model = precon.load(SIM7A).tell(required=["B"])
+    both = model.tell(preconditions={"V": ["E"]}, optional=["N"])
+    assert both.told == {"preconditions": {"V": ["E"]}, "required": ["B"],
+                         "optional": ["N"]}
+    assert both.tell(required=["B"]).told == both.told  # the same fact once
+    assert both.tell().model_file() == both.model_file()
+    assert both.tell(preconditions={"CC": []}).told["preconditions"] == {"V": ["E"],
+                                                                          "CC": []}
+
+
+def test_bad_facts_raise_input_error_with_the_message():
+    model = precon.load(SIM7A)
+    cases = [
+        (dict(required=["X"]),
+         "<told>:1: required names 'X', which is not a behavior of the task"),
+        (dict(required=["B", "B"]), "<told>:2: required: 'B' is told twice"),
+        (dict(required=["B"], optional=["B"]), "'B' is told both required"),
+        (dict(preconditions={"V": ["V"]}), "'V' cannot need itself"),
+        (dict(preconditions={"V": ["E"], "E": ["V"]}),
+         "the told preconditions close a cycle"),
+        (dict(preconditions={"Q": []}), "names 'Q', which is not a behavior"),
+    ]
+    for kwargs, message in cases:
+        with pytest.raises(precon.InputError) as error:
+            model.tell(**kwargs)
+        assert message in str(error.value), (kwargs, str(error.value))
+        assert error.value.file == "<told>"
+        with pytest.raises(precon.InputError):
+            model.task.tell(**kwargs)
+    # An answer that differs from one told before.
+    with pytest.raises(precon.InputError, match="told required at <told>:1 and optional"):
+        model.tell(required=["B"]).tell(optional=["B"])
+    with pytest.raises(precon.InputError, match="the told preconditions of 'V' disagree"):
+        model.tell(preconditions={"V": ["E"]}).tell(preconditions={"V": []})
+    for kwargs in (dict(required="B"), dict(required=[1]), dict(preconditions=["V"]),
+                   dict(preconditions={"V": "E"}), dict(preconditions={1: []})):
+        with pytest.raises(TypeError):
+            model.tell(**kwargs)
+
+
+def test_told_facts_survive_pickles_model_files_and_tasks(tmp_path):
+    model = precon.load(SIM7A).tell(**TOLD)
+    again = pickle.loads(pickle.dumps(model))
+    assert again.told == TOLD
+    assert again.model_file() == model.model_file()
+    assert again.questions() == model.questions()
+    path = tmp_path / "model.json"
+    model.save(str(path))
+    for loaded in (precon.load_model(str(path)), precon.load(str(path)),
+                   precon.loads_model(model.model_file())):
+        assert loaded.told == TOLD
+        assert loaded.questions() == model.questions()
+    # A Task's told facts: kept by tell, pickles and learn.
+    task = precon.load_task(SIM7A).tell(**TOLD)
+    assert task.told == TOLD and precon.load_task(SIM7A).told == EMPTY
+    assert pickle.loads(pickle.dumps(task)).told == TOLD
+    assert task.learn().model_file() == model.model_file()
+    assert model.task.told == TOLD
+    assert pickle.loads(pickle.dumps(model.task)).learn().model_file() == model.model_file()
+    # Without told facts a pickle is the earlier format's bytes (version 1).
+    assert pickle.dumps(precon.load(SIM7A)) == pickle.dumps(
+        pickle.loads(pickle.dumps(precon.load(SIM7A))))
+
+
+def test_a_task_file_s_told_facts_are_read(tmp_path, cli):
+    text = open(SIM7A).read().replace("demonstrations:", TOLD_YAML + "demonstrations:", 1)
+    path = tmp_path / "told-task.yaml"
+    path.write_text(text)
+    model = precon.load(str(path))
+    assert model.told == TOLD
+    assert model.questions() == ask_json(cli, str(path))
+    other = tmp_path / "other.yaml"
+    other.write_text("optional: [B]\n")
+    with pytest.raises(precon.InputError, match="'B' is told required at .*optional at"):
+        precon.load(str(path), told=str(other))
