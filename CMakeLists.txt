@@ -195,6 +195,7 @@ if(PRECON_BUILD_TOOLS)
     VERBATIM)
   precon_library(precon_serve
     src/serve/protocol.cpp
+    src/serve/serve_ask.cpp
     src/serve/serve_check.cpp
     src/serve/serve_sensing.cpp
     src/serve/serve_undo.cpp

@@ -98,6 +98,7 @@ precon_test(precon_tools_tests
   scenario_test.cpp
   segment_test.cpp
   serve_test.cpp
+  serve_ask_test.cpp
   step_reader_test.cpp
   track_gen_test.cpp
   visual_support.cpp

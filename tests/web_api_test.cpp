@@ -486,6 +486,74 @@ TEST(WebApi, TheSessionLogReplaysToTheSameSessionsAndStates) {
   std::remove(err.c_str());
 }
 
+// Asking the teacher (issue 31): the questions, one answer for every
+// session, the told facts to save, and the answer kept by the session log.
+TEST(WebApi, AnAnswerChangesTheModelForEverySessionAndIsLogged) {
+  std::string log = temp_path("answers.jsonl");
+  std::remove(log.c_str());
+  std::string task = test::example_path("robot-3");
+  json told;
+  json state;
+  {
+    WebProcess web({task, "--log", log});
+    ASSERT_TRUE(web.started());
+    json questions = web.get("/api/questions");
+    ASSERT_EQ(questions["ok"], true) << questions;
+    EXPECT_EQ(questions["model"], 0);
+    ASSERT_FALSE(questions["questions"].empty());
+    EXPECT_EQ(questions["questions"][0]["text"], "What must be done before CC?");
+    EXPECT_EQ(web.get("/api/questions?max=1")["questions"].size(), 1u);
+    json session = web.post("/api/sessions");
+    std::string path = "/api/sessions/" + session["id"].get<std::string>();
+    ASSERT_EQ(web.post(path + "/record", {{"step", "Su(1)"}, {"actor", "robot"}})["ok"], true);
+    json steps = web.state(session["id"])["steps"];
+    EXPECT_EQ(web.get(path + "/view")["model"], 0);
+
+    // A bad answer: 400, nothing changed.
+    auto [status, refused] = web.call(
+        "POST", "/api/answer",
+        json{{"kind", "preconditions"}, {"behavior", "CC"}, {"needs", {"Nope"}}}.dump());
+    EXPECT_EQ(status, 400);
+    EXPECT_EQ(refused["ok"], false);
+    EXPECT_NE(refused.value("error", "").find("Nope"), std::string::npos) << refused;
+    EXPECT_EQ(web.get("/api/questions"), questions);
+    EXPECT_EQ(web.call("GET", "/api/answer").first, 405);
+
+    json answer = web.post("/api/answer",
+                           {{"kind", "preconditions"}, {"behavior", "CC"}, {"needs", {"St"}}});
+    ASSERT_EQ(answer["ok"], true) << answer;
+    EXPECT_EQ(answer["model"], 1);
+    EXPECT_EQ(answer["told"]["preconditions"], (json{{"CC", {"St"}}}));
+    json after = web.get("/api/questions");
+    EXPECT_EQ(after["model"], 1);
+    for (const auto& q : after["questions"])
+      EXPECT_FALSE(q["kind"] == "preconditions" && q["behavior"] == "CC") << q;
+    ASSERT_FALSE(after["questions"].empty());
+    EXPECT_EQ(after["questions"][0], answer["questions"][0]);
+    // The open session continues under the new model, its steps kept.
+    json view = web.get(path + "/view");
+    EXPECT_EQ(view["model"], 1);
+    EXPECT_EQ(view["state"]["steps"], steps);
+    told = web.get("/api/told")["told"];
+    EXPECT_EQ(told, answer["told"]);
+    ASSERT_EQ(web.post("/api/answer", {{"kind", "required"}, {"behavior", "F"}, {"required", true}})
+                  ["ok"],
+              true);
+    told = web.get("/api/told")["told"];
+    EXPECT_EQ(told["required"], json::array({"F"}));
+    state = web.state(session["id"]);
+    EXPECT_EQ(web.stop(), 0);
+  }
+  // --resume replays the answers in order with the sessions.
+  WebProcess resumed({task, "--resume", log});
+  ASSERT_TRUE(resumed.started());
+  EXPECT_EQ(resumed.get("/api/told")["told"], told);
+  EXPECT_EQ(resumed.state("s1"), state);
+  EXPECT_EQ(resumed.get("/api/questions")["model"], 2);
+  EXPECT_EQ(resumed.stop(), 0);
+  std::remove(log.c_str());
+}
+
 TEST(WebApi, APortInUseIsAClearErrorAndSignalsStopTheServerCleanly) {
   WebProcess first({test::example_path("sim-1")});
   ASSERT_TRUE(first.started());

@@ -92,6 +92,9 @@ const std::map<std::string, OpHandler>& default_ops() {
       {"next", op_next},         {"record", op_record}, {"state", op_state},
       {"reset", op_reset},       {"ops", op_ops},       {"check", detail::op_check},
       {"undo", detail::op_undo},
+      {"questions", detail::op_questions},
+      {"answer", detail::op_answer},
+      {"told", detail::op_told},
   };
   return ops;
 }
@@ -137,6 +140,25 @@ void ServeSession::reset(std::uint64_t seed) {
     replaced_ = std::move(session_);
   }
   session_ = std::move(fresh);
+}
+
+void ServeSession::change_task(std::shared_ptr<LearnedTask> task) {
+  if (!task) throw InternalError("ServeSession::change_task: no task");
+  auto model = task->shared_model();
+  auto policy = task->policy(mode_, options_);
+  Session replay(model, policy, session_.seed());
+  for (const auto& step : session_.state().steps)
+    replay.record(Step{step.behavior, step.amount, {}}, step.actor);
+  // Nothing throws from here on. A rollback keeps task and session together:
+  // what it kept of the old session no longer applies.
+  replaced_.reset();
+  checkpoint_.reset();
+  task_ = std::move(task);
+  model_ = std::move(model);
+  policy_ = std::move(policy);
+  session_ = std::move(replay);
+  checkers_[0].reset();
+  checkers_[1].reset();
 }
 
 Session& ServeSession::session() {

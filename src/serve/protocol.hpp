@@ -43,7 +43,7 @@ using OpHandler =
     std::function<nlohmann::json(ServeSession& serve, const nlohmann::json& request)>;
 
 // The ops every ServeSession starts with: next, record, state, reset, check, undo,
-// ops (and `frame`, added by enable_frames when the task has a scene).
+// questions, answer, told, ops (and `frame`, added by enable_frames when the task has a scene).
 //
 // Adding an op takes two steps: write a function
 //   nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request)
@@ -79,6 +79,14 @@ class ServeSession {
 
   // A fresh session with the given seed, same model and policy.
   void reset(std::uint64_t seed);
+
+  // Continues under `task` (the model with something told, the `answer`
+  // op): the session keeps its seed, mode and steps, which are replayed
+  // under the new model and policy, as if they had been recorded there; the
+  // checkers are made again. Throws (and changes nothing) when the policy
+  // cannot be made; after it, nothing of the request may fail, since the
+  // rollback of a rejected request restores the session, not the task.
+  void change_task(std::shared_ptr<LearnedTask> task);
 
   // The session, to change it with record() (or replace it with reset()).
   // During a request, the first such call keeps a checkpoint of the session

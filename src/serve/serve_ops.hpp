@@ -2,7 +2,11 @@
 // default_ops() in protocol.cpp (docs/protocol.md). Private to the serve layer.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <nlohmann/json.hpp>
+
+#include "precon/task/told.hpp"
 
 #include "serve/protocol.hpp"
 
@@ -15,5 +19,39 @@ namespace precon::detail {
 // {"op": "undo"}: the last recorded step taken back, by replaying the others
 // (serve_undo.cpp).
 [[nodiscard]] nlohmann::json op_undo(ServeSession& serve, const nlohmann::json& request);
+
+}  // namespace precon::detail
+
+// Asking the teacher (issue 31; serve_ask.cpp).
+namespace precon::detail {
+
+// {"op": "questions"[, "max": N]}: {"questions": [question_json...], "count"}.
+[[nodiscard]] nlohmann::json op_questions(ServeSession& serve,
+                                          const nlohmann::json& request);
+// {"op": "answer", "kind": "preconditions", "behavior": "P", "needs": [..]} or
+// {"op": "answer", "kind": "required", "behavior": "P", "required": true}:
+// the session continues under the model with that fact told.
+[[nodiscard]] nlohmann::json op_answer(ServeSession& serve, const nlohmann::json& request);
+// {"op": "told"}: {"told": told_facts_json(...)}.
+[[nodiscard]] nlohmann::json op_told(ServeSession& serve, const nlohmann::json& request);
+
+// The told facts as the YAML task file writes them (so a controller can save
+// them as a --told file: JSON is YAML): {"preconditions": {"P": ["Bo", "T"]},
+// "required": [..], "optional": [..]}.
+[[nodiscard]] nlohmann::json told_facts_json(const ToldFacts& told);
+// The one fact an answer request tells; ProtocolError for a malformed one.
+[[nodiscard]] ToldFacts answer_fact(const nlohmann::json& request);
+// `task` with `fact` told besides what it was told: a new LearnedTask over
+// the new model. ProtocolError (nothing changed) when the fact names a
+// behavior the catalogue does not have, contradicts an earlier answer or
+// closes a cycle of preconditions.
+[[nodiscard]] std::shared_ptr<LearnedTask> answered_task(const LearnedTask& task,
+                                                         const ToldFacts& fact);
+// The "max" of a questions request (0: all).
+[[nodiscard]] std::size_t request_max(const nlohmann::json& request);
+// {"questions": [...], "count"} of `task` under `options`.
+[[nodiscard]] nlohmann::json questions_reply(LearnedTask& task,
+                                             const ConstraintOptions& options,
+                                             std::size_t max);
 
 }  // namespace precon::detail

@@ -73,6 +73,11 @@ struct WebSession {
   std::condition_variable changed;
   ServeSession serve;
   std::uint64_t version = 0;
+  // What its view is shown with: the views of the model it runs under
+  // (changed with it by an answer), and how many answers that model has had
+  // in this server ("model" in the view, for the page to fetch the task again).
+  std::shared_ptr<const TaskViews> views;
+  std::uint64_t model_version = 0;
 };
 
 // The append-only session log: one JSON line per accepted change, written

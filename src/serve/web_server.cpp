@@ -18,6 +18,7 @@
 #include "precon/exec/mode.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "serve/serve_ops.hpp"
 #include "serve/web.hpp"
 #include "serve/web_internal.hpp"
 
@@ -138,7 +139,11 @@ std::size_t size_param(const httplib::Request& req, const std::string& key,
 struct WebServer::Impl {
   WebOptions options;
   std::string token = random_token();
-  std::unique_ptr<TaskViews> views;
+  // The task and its views, replaced together by an answer (under
+  // task_mutex); a session keeps the views of the model it runs under.
+  std::mutex task_mutex;
+  std::shared_ptr<const TaskViews> views;
+  std::uint64_t model_version = 0;
   std::unique_ptr<SessionLog> log;
   httplib::Server http;
   int port = 0;
@@ -152,14 +157,25 @@ struct WebServer::Impl {
 
   explicit Impl(WebOptions o) : options(std::move(o)) {
     if (!options.task) throw InternalError("precon web: no task");
-    views = std::make_unique<TaskViews>(options.task, options.mode, options.constraints);
+    views = std::make_shared<const TaskViews>(options.task, options.mode,
+                                              options.constraints);
+  }
+
+  std::shared_ptr<LearnedTask> current_task() {
+    std::lock_guard lock(task_mutex);
+    return options.task;
+  }
+  std::shared_ptr<const TaskViews> current_views() {
+    std::lock_guard lock(task_mutex);
+    return views;
   }
 
   // What a log's "create" lines say of the task, so that a log is not
   // replayed into another task's sessions, where its steps would mean
   // something else.
-  json task_identity() const {
-    const Model& model = options.task->model();
+  json task_identity() {
+    auto task = current_task();
+    const Model& model = task->model();
     return {{"name", model.header().name},
             {"demonstrations", model.demonstration_count()},
             {"units", model.units().size()}};
@@ -189,8 +205,18 @@ struct WebServer::Impl {
     std::string id = forced_id.empty() ? "s" + std::to_string(next_id) : forced_id;
     if (sessions.count(id) != 0)
       throw ProtocolError("session \"" + id + "\" exists already");
+    std::shared_ptr<LearnedTask> task;
+    {
+      std::lock_guard task_lock(task_mutex);
+      task = options.task;
+    }
     auto session = std::make_shared<WebSession>(
-        id, name, ServeSession(options.task, mode, seed, options.constraints));
+        id, name, ServeSession(task, mode, seed, options.constraints));
+    {
+      std::lock_guard task_lock(task_mutex);
+      session->views = views;
+      session->model_version = model_version;
+    }
     sessions[id] = session;
     order.push_back(id);
     // Ids continue after the highest replayed one.
@@ -229,6 +255,10 @@ struct WebServer::Impl {
     for (const auto& entry : entries) {
       Location where{path, entry.line, 1};
       try {
+        if (entry.op == "answer") {
+          answer(entry.request, false);
+          continue;
+        }
         if (entry.op == "create") {
           json request = entry.request;
           if (request.contains("task") && request["task"] != task_identity()) {
@@ -277,9 +307,65 @@ struct WebServer::Impl {
     return {{"ok", true}, {"sessions", list}};
   }
 
+  // GET /api/sessions/ID/view's reply; the caller holds session.mutex.
+  static json session_view(WebSession& session) {
+    json view = session.views->view(session.serve);
+    view["model"] = session.model_version;
+    return view;
+  }
+
   std::string view_line(WebSession& session) {
     std::lock_guard lock(session.mutex);
-    return dump(views->view(session.serve));
+    return dump(session_view(session));
+  }
+
+  // POST /api/answer: the told fact added to the task for every session
+  // (docs/protocol.md, "Asking the teacher"): a new model and LearnedTask;
+  // each session continues under it, its steps replayed, and its event
+  // stream sends the new view. ProtocolError, nothing changed, for a bad
+  // answer. Logged before any session changes.
+  json answer(json request, bool logged) {
+    request.erase("op");
+    ToldFacts fact = detail::answer_fact(request);
+    // No session is created meanwhile under the model being replaced.
+    std::lock_guard create_lock(create_mutex);
+    auto task = detail::answered_task(*current_task(), fact);
+    auto new_views =
+        std::make_shared<const TaskViews>(task, options.mode, options.constraints);
+    json out = detail::questions_reply(*task, options.constraints, 1);
+    out["told"] = detail::told_facts_json(task->model().told());
+    std::vector<std::shared_ptr<WebSession>> all;
+    {
+      std::lock_guard lock(sessions_mutex);
+      for (const auto& id : order) all.push_back(sessions[id]);
+    }
+    // Every policy the sessions need, learned before anything changes.
+    (void)task->policy(Mode::imitate, options.constraints);
+    for (const auto& s : all) {
+      std::lock_guard lock(s->mutex);
+      (void)task->policy(s->serve.mode(), options.constraints);
+    }
+    if (logged && log) log->append("", "answer", request);
+    std::uint64_t version = 0;
+    {
+      std::lock_guard lock(task_mutex);
+      options.task = task;
+      views = new_views;
+      version = ++model_version;
+    }
+    for (const auto& s : all) {
+      {
+        std::lock_guard lock(s->mutex);
+        s->serve.change_task(task);
+        s->views = new_views;
+        s->model_version = version;
+        ++s->version;
+      }
+      s->changed.notify_all();
+    }
+    out["model"] = version;
+    out["ok"] = true;
+    return out;
   }
 
   void routes();
@@ -306,7 +392,7 @@ void WebServer::Impl::events(WebSession& session, httplib::Response& res) {
         std::string chunk;
         if (!*sent || held->version != **sent) {
           *sent = held->version;
-          chunk = "event: state\ndata: " + dump(views->view(held->serve)) + "\n\n";
+          chunk = "event: state\ndata: " + dump(session_view(*held)) + "\n\n";
         } else {
           chunk = ": ping\n\n";
         }
@@ -377,21 +463,38 @@ void WebServer::Impl::routes() {
     res.set_content(web_page_html(), "text/html; charset=utf-8");
   });
   http.Get("/api/task", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(views->task_reply(), kJsonType);
+    res.set_content(current_views()->task_reply(), kJsonType);
   });
   http.Get("/api/variants", [this](const httplib::Request& req, httplib::Response& res) {
     std::size_t offset = size_param(req, "offset", 0);
     std::size_t limit = size_param(req, "limit", 50);
     std::string filter = req.has_param("filter") ? req.get_param_value("filter") : "";
-    reply(res, 200, views->variants_reply(offset, limit, filter));
+    reply(res, 200, current_views()->variants_reply(offset, limit, filter));
   });
   http.Get("/api/graph", [this](const httplib::Request& req, httplib::Response& res) {
     if (!req.has_param("unit")) return error_reply(res, 400, "missing \"unit\"");
     try {
-      reply(res, 200, views->graph_reply(req.get_param_value("unit")));
+      reply(res, 200, current_views()->graph_reply(req.get_param_value("unit")));
     } catch (const InputError& e) {
       error_reply(res, 404, e.what());
     }
+  });
+  http.Get("/api/questions", [this](const httplib::Request& req, httplib::Response& res) {
+    std::size_t max = size_param(req, "max", 0);
+    json out = detail::questions_reply(*current_task(), options.constraints, max);
+    {
+      std::lock_guard lock(task_mutex);
+      out["model"] = model_version;
+    }
+    out["ok"] = true;
+    reply(res, 200, out);
+  });
+  http.Get("/api/told", [this](const httplib::Request&, httplib::Response& res) {
+    reply(res, 200,
+          {{"ok", true}, {"told", detail::told_facts_json(current_task()->model().told())}});
+  });
+  http.Post("/api/answer", [this](const httplib::Request& req, httplib::Response& res) {
+    reply(res, 200, answer(body_object(req.body), true));
   });
   http.Get("/api/log", [this](const httplib::Request&, httplib::Response& res) {
     reply(res, 200, {{"ok", true}, {"path", log ? json(log->path()) : json(nullptr)}});
@@ -456,11 +559,12 @@ void WebServer::Impl::routes() {
   // A known path asked with another method is 405; anything else 404.
   auto refuse = [id_pattern, ops](const httplib::Request& req, httplib::Response& res) {
     static const std::regex get_paths(
-        "/|/api/(task|variants|graph|log)|/api/sessions/[A-Za-z0-9_-]{1,64}/"
+        "/|/api/(task|variants|graph|log|questions|told)|/api/sessions/[A-Za-z0-9_-]{1,64}/"
         "(view|events)");
     static const std::regex post_paths("/api/sessions/[A-Za-z0-9_-]{1,64}/(" + ops + ")");
     bool get = std::regex_match(req.path, get_paths);
     bool post = std::regex_match(req.path, post_paths);
+    if (req.path == "/api/answer") post = true;
     if (get || post || req.path == "/api/sessions") {
       res.set_header("Allow", req.path == "/api/sessions" ? "GET, POST"
                               : get                       ? "GET"

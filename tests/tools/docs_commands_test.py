@@ -193,6 +193,7 @@ class ShownOutput(unittest.TestCase):
         self.assertGreaterEqual(seen, 2)
 
     def test_the_serve_transcript(self):
+        seen = 0
         for doc in doc_files():
             for language, lines in code_blocks(doc.read_text()):
                 if not lines or not lines[0].startswith("$ precon serve "):
@@ -208,8 +209,8 @@ class ShownOutput(unittest.TestCase):
                 for request, shown, printed in zip(requests, replies, got):
                     with self.subTest(doc=doc.name, request=request):
                         self.assertEqual(json.loads(printed), json.loads(shown))
-                return
-        self.fail("no serve transcript in the docs")
+                seen += 1
+        self.assertGreaterEqual(seen, 2, "the serve transcripts in the docs")
 
 
 if __name__ == "__main__":

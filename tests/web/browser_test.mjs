@@ -445,6 +445,72 @@ async function generalizeMistake(context) {
   }
 }
 
+// Asking the teacher (issue 31): robot-3's first question, "What must be
+// done before CC?", answered through the panel (one toggle changed, Done);
+// the server is told exactly the pressed behaviors, and this page and a
+// second open page then show the next question.
+async function askTheTeacher(context) {
+  console.log('ask: the robot is not sure');
+  const server = await startServer(path.join(args.root, 'examples', 'thesis', 'robot-3.yaml'));
+  try {
+    const page = await context.newPage();
+    await page.setViewportSize({ width: 1280, height: 800 });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const other = await context.newPage();
+    await other.goto(server.url);
+    await other.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const first = (await server.api('GET', '/api/questions')).questions;
+    eq(await page.textContent('#ask-h'), 'The robot is not sure', 'the panel is titled');
+    eq(await page.evaluate(() => document.body.dataset.question), first[0].text, 'the panel shows the top question');
+    check((await page.textContent('#ask-text')).startsWith('What must be done before'), 'the question is in words');
+    // Every other behavior is a toggle; the candidates at strength >= 1/2 start pressed.
+    const task = await server.api('GET', '/api/task');
+    const toggles = await page.$$eval('#ask-choices button', (b) => b.map((x) => ({ id: x.dataset.behavior, pressed: x.getAttribute('aria-pressed') })));
+    eq(toggles.map((t) => t.id).sort(), task.behaviors.map((b) => b.id).filter((id) => id !== first[0].behavior).sort(), 'every other behavior is a toggle');
+    const strong = first[0].candidates.filter((c) => c.strength >= 0.5).map((c) => c.behavior).sort();
+    eq(toggles.filter((t) => t.pressed === 'true').map((t) => t.id).sort(), strong, 'the strong candidates start pressed');
+    // Unpress one candidate, press F, Done.
+    const dropped = strong[strong.length - 1];
+    await page.click(`#ask-choices button[data-behavior="${dropped}"]`);
+    await page.click('#ask-choices button[data-behavior="F"]');
+    const told = strong.filter((id) => id !== dropped).concat(['F']).sort();
+    await page.click('#ask-done');
+    const next = first.find((q) => !(q.kind === 'preconditions' && q.behavior === first[0].behavior));
+    try {
+      await page.waitForFunction((t) => document.body.dataset.question !== t, first[0].text, { timeout: 15000 });
+    } catch (e) { /* reported below */ }
+    const after = await server.api('GET', '/api/questions');
+    const toldNow = await server.api('GET', '/api/told');
+    eq((toldNow.told.preconditions[first[0].behavior] || []).slice().sort(), told, 'the server was told the pressed behaviors');
+    check(!after.questions.some((q) => q.kind === 'preconditions' && q.behavior === first[0].behavior), 'the answered question is not asked again');
+    eq(await page.evaluate(() => document.body.dataset.question), after.questions[0].text, 'the page shows the next question');
+    check(!!next, 'robot-3 has a second question');
+    // The page drew the new model's task graph (/api/task after the answer).
+    const taskAfter = await server.api('GET', '/api/task');
+    check(JSON.stringify(taskAfter.precedence) !== JSON.stringify(task.precedence), 'the answer changed the task graph');
+    eq(await page.evaluate(() => JSON.stringify(window.preconApp.task.precedence)), JSON.stringify(taskAfter.precedence),
+      'the page shows the new task graph');
+    // The other page sees the new model on its next view.
+    try {
+      await other.waitForFunction((t) => document.body.dataset.question === t, after.questions[0].text, { timeout: 15000 });
+    } catch (e) { /* reported below */ }
+    eq(await other.evaluate(() => document.body.dataset.question), after.questions[0].text, 'a second open page shows the next question');
+    eq(await other.evaluate(() => JSON.stringify(window.preconApp.task.precedence)), JSON.stringify(taskAfter.precedence),
+      'a second open page shows the new task graph');
+    if (after.questions[0].kind === 'required') {
+      check(await page.isVisible('#ask-yes') && await page.isVisible('#ask-no') && await page.isVisible('#ask-skip'), 'a required question has Yes, No and Skip');
+    }
+    await page.click('#ask-skip');
+    check(await page.evaluate(() => document.body.dataset.question) !== after.questions[0].text, 'Skip shows another question');
+    await page.screenshot({ path: path.join(args.artifacts, 'robot-3-ask.png'), fullPage: true });
+    await other.close();
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
 async function main() {
   const major = Number(process.versions.node.split('.')[0]);
   if (major < 20) { console.error(`browser_test: needs Node 20 or later (playwright-core), this is ${process.version}`); process.exit(1); }
@@ -470,9 +536,13 @@ async function main() {
   });
   try {
     for (const p of context.pages()) await p.close();
-    await scenarioRun(context, expected, 'sim-4');
-    await keyboardAndLayout(context);
-    await generalizeMistake(context);
+    // --only ask runs the last one alone (while working on it).
+    if (!args.only) {
+      await scenarioRun(context, expected, 'sim-4');
+      await keyboardAndLayout(context);
+      await generalizeMistake(context);
+    }
+    if (!args.only || args.only === 'ask') await askTheTeacher(context);
   } catch (e) {
     check(false, 'the test ran to its end: ' + (e && e.stack || e));
   } finally {

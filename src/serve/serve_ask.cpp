@@ -1,0 +1,139 @@
+// Asking the teacher over `precon serve` (issue 31; docs/protocol.md,
+// "Asking the teacher"): the `questions`, `answer` and `told` ops. An answer
+// is a told fact: the model becomes the model with it told (learned again,
+// validated), and the session continues under it, its steps replayed.
+#include <utility>
+
+#include "precon/exec/learned_task.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/present/questions.hpp"
+#include "precon/task/told.hpp"
+#include "serve/serve_ops.hpp"
+
+namespace precon::detail {
+namespace {
+
+using nlohmann::json;
+
+std::string json_text(const std::string& text) {
+  return json(text).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string dumped(const json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// Where an answer's names come from, for the messages of validate_told and
+// merge_told: the request, not a file.
+ToldName answer_name(const std::string& id) { return ToldName{id, Location{}}; }
+
+json names_json(const std::vector<ToldName>& names) {
+  json out = json::array();
+  for (const auto& n : names) out.push_back(n.id);
+  return out;
+}
+
+}  // namespace
+
+json told_facts_json(const ToldFacts& told) {
+  json preconditions = json::object();
+  for (const auto& p : told.preconditions) preconditions[p.behavior.id] = names_json(p.needs);
+  return {{"preconditions", preconditions},
+          {"required", names_json(told.required)},
+          {"optional", names_json(told.optional)}};
+}
+
+ToldFacts answer_fact(const json& request) {
+  std::string kind = request_string(request, "kind");
+  std::string behavior = request_string(request, "behavior");
+  ToldFacts fact;
+  if (kind == "preconditions") {
+    const json& needs = request_field(request, "needs");
+    if (!needs.is_array()) {
+      throw ProtocolError("\"needs\": expected a list of behavior IDs such as [\"Bo\", "
+                          "\"T\"] ([] for none), got " +
+                          dumped(needs));
+    }
+    ToldPreconditions told{answer_name(behavior), {}};
+    for (const auto& need : needs) {
+      if (!need.is_string())
+        throw ProtocolError("\"needs\": expected behavior IDs (strings), got " +
+                            dumped(need));
+      ToldName name = answer_name(need.get<std::string>());
+      for (const auto& earlier : told.needs)
+        if (earlier == name)
+          throw ProtocolError("\"needs\": " + json_text(name.id) + " is named twice");
+      told.needs.push_back(std::move(name));
+    }
+    fact.preconditions.push_back(std::move(told));
+  } else if (kind == "required") {
+    const json& required = request_field(request, "required");
+    if (!required.is_boolean())
+      throw ProtocolError("\"required\": expected true or false, got " + dumped(required));
+    (required.get<bool>() ? fact.required : fact.optional)
+        .push_back(answer_name(behavior));
+  } else {
+    throw ProtocolError("\"kind\" must be \"preconditions\" or \"required\", got " +
+                        json_text(kind));
+  }
+  return fact;
+}
+
+std::shared_ptr<LearnedTask> answered_task(const LearnedTask& task,
+                                           const ToldFacts& answer) {
+  // The answer's names are placed as "answer N" (the Nth fact told), so that
+  // a contradiction names both answers.
+  ToldFacts fact = answer;
+  Location where{"answer " + std::to_string(task.model().told().size() + 1), 0, 0};
+  for (auto& p : fact.preconditions) {
+    p.behavior.where = where;
+    for (auto& n : p.needs) n.where = where;
+  }
+  for (auto& n : fact.required) n.where = where;
+  for (auto& n : fact.optional) n.where = where;
+  try {
+    ToldFacts told = merge_told(task.model().told(), fact);
+    auto model = std::make_shared<const Model>(task.model().with_told(std::move(told)));
+    return std::make_shared<LearnedTask>(std::move(model));
+  } catch (const InputError& e) {
+    throw ProtocolError("answer refused, nothing changed: " + e.message());
+  }
+}
+
+std::size_t request_max(const json& request) {
+  if (!request.contains("max")) return 0;
+  const json& value = request["max"];
+  if (value.is_number_unsigned()) return value.get<std::size_t>();
+  if (value.is_number_integer() && value.get<std::int64_t>() >= 0)
+    return static_cast<std::size_t>(value.get<std::int64_t>());
+  throw ProtocolError("\"max\": expected a whole number (0: all), got " + dumped(value));
+}
+
+json questions_reply(LearnedTask& task, const ConstraintOptions& options,
+                     std::size_t max) {
+  auto asked = task.questions(options);
+  return {{"questions", questions_json(asked, max)}, {"count", asked.size()}};
+}
+
+json op_questions(ServeSession& serve, const json& request) {
+  std::size_t max = request_max(request);
+  return questions_reply(*serve.task(), serve.constraint_options(), max);
+}
+
+json op_answer(ServeSession& serve, const json& request) {
+  ToldFacts fact = answer_fact(request);
+  auto task = answered_task(*serve.task(), fact);
+  // The reply is made first: the change is the last thing the request does,
+  // and nothing may fail after it.
+  json reply = questions_reply(*task, serve.constraint_options(), 1);
+  reply["told"] = told_facts_json(task->model().told());
+  serve.change_task(task);
+  reply["outcome"] = std::string(to_string(std::as_const(serve).session().outcome()));
+  return reply;
+}
+
+json op_told(ServeSession& serve, const json& /*request*/) {
+  return {{"told", told_facts_json(serve.model().told())}};
+}
+
+}  // namespace precon::detail
