@@ -205,18 +205,20 @@ struct WebServer::Impl {
     std::string id = forced_id.empty() ? "s" + std::to_string(next_id) : forced_id;
     if (sessions.count(id) != 0)
       throw ProtocolError("session \"" + id + "\" exists already");
+    // The task, its views and their version, read together.
     std::shared_ptr<LearnedTask> task;
+    std::shared_ptr<const TaskViews> task_views;
+    std::uint64_t version = 0;
     {
       std::lock_guard task_lock(task_mutex);
       task = options.task;
+      task_views = views;
+      version = model_version;
     }
     auto session = std::make_shared<WebSession>(
         id, name, ServeSession(task, mode, seed, options.constraints));
-    {
-      std::lock_guard task_lock(task_mutex);
-      session->views = views;
-      session->model_version = model_version;
-    }
+    session->views = std::move(task_views);
+    session->model_version = version;
     sessions[id] = session;
     order.push_back(id);
     // Ids continue after the highest replayed one.
