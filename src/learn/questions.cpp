@@ -6,6 +6,7 @@
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 
@@ -26,16 +27,6 @@ std::string Question::text() const {
   return "What must be done before " + behavior + "?";
 }
 
-namespace {
-
-std::string fixed(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", value);
-  return text;
-}
-
-}  // namespace
-
 std::vector<std::string> Question::evidence() const {
   std::vector<std::string> out;
   if (kind == QuestionKind::required) {
@@ -49,13 +40,13 @@ std::vector<std::string> Question::evidence() const {
     if (c.in_sequence) {
       out.push_back(c.behavior + " right before " + behavior + " in all " +
                     std::to_string(c.holds) + " demonstrations with " + instance +
-                    " (a strict sequence, strength " + fixed(c.strength) + ")");
+                    " (a strict sequence, strength " + strength_text(c.strength) + ")");
       continue;
     }
     out.push_back(c.instance + " before " + instance + " in " + std::to_string(c.holds) +
                   " of " + std::to_string(c.together) + " demonstrations with both (" +
                   (c.required ? "required" : "a habit") + ", strength " +
-                  fixed(c.strength) + ")");
+                  strength_text(c.strength) + ")");
   }
   return out;
 }

@@ -14,11 +14,7 @@
 
 namespace precon {
 
-namespace {
-
-double rounded_strength(double strength) { return std::round(strength * 10000) / 10000; }
-
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 

@@ -43,12 +43,6 @@ std::string class_line(const Constraints& c) {
   return "class 1.3: some orders are required (" + parts + ")\n";
 }
 
-std::string strength_text(double strength) {
-  char text[16];
-  std::snprintf(text, sizeof text, "%.2f", strength);
-  return text;
-}
-
 // "likely required (0.97)" or "habitual (0.62)": the evidence of an order.
 std::string verdict(const Constraints& c, const Precedence& p) {
   bool within_unit = c.instance(p.before).unit == c.instance(p.after).unit;
@@ -367,7 +361,6 @@ nlohmann::json pair_json(const Constraints& c, const Precedence& p) {
 }
 
 // Four decimals: the same text on every machine.
-double rounded(double strength) { return std::round(strength * 10000) / 10000; }
 
 nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
   return {{"before", c.instance(p.before).id},
@@ -375,7 +368,7 @@ nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
           {"holds", p.holds},
           {"together", p.together},
           {"adjacent", p.adjacent},
-          {"strength", rounded(p.strength)},
+          {"strength", rounded_strength(p.strength)},
           {"told", p.told}};
 }
 

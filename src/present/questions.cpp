@@ -2,14 +2,10 @@
 
 #include <cmath>
 
+#include "util/strings.hpp"
+
 namespace precon {
-namespace {
-
-// Scores and strengths rounded to 4 places: the same everywhere, and
-// readable.
-double rounded4(double value) { return std::round(value * 1e4) / 1e4; }
-
-}  // namespace
+namespace {}  // namespace
 
 nlohmann::json question_json(const Question& q) {
   nlohmann::json candidates = nlohmann::json::array();
@@ -18,14 +14,14 @@ nlohmann::json question_json(const Question& q) {
                           {"instance", c.instance},
                           {"holds", c.holds},
                           {"together", c.together},
-                          {"strength", rounded4(c.strength)},
+                          {"strength", rounded_strength(c.strength)},
                           {"required", c.required}});
   }
   nlohmann::json out = {{"kind", question_kind_name(q.kind)},
                         {"behavior", q.behavior},
                         {"instance", q.instance},
                         {"text", q.text()},
-                        {"score", rounded4(q.score)},
+                        {"score", rounded_strength(q.score)},
                         {"decides", q.decides},
                         {"candidates", candidates},
                         {"evidence", q.evidence()}};

@@ -1,6 +1,8 @@
 #include "util/strings.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "util/utf8.hpp"
@@ -98,6 +100,14 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     }
   }
   return d[a.size()][b.size()];
+}
+
+double rounded_strength(double strength) { return std::round(strength * 10000) / 10000; }
+
+std::string strength_text(double strength) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", strength);
+  return text;
 }
 
 }  // namespace precon

@@ -46,6 +46,11 @@ template <typename Enum>
 // The number of single-character edits (insert, delete, substitute, swap
 // of neighbours) from a to b: how far a typo is from what was meant (the
 // suggestions of the CLI and of `interactive`).
+// A strength (a probability) as the outputs show it: rounded to 4 places in
+// JSON, "0.80" (2 places) in text.
+[[nodiscard]] double rounded_strength(double strength);
+[[nodiscard]] std::string strength_text(double strength);
+
 [[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
 
 }  // namespace precon

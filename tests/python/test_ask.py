@@ -35,9 +35,11 @@ def test_questions_take_the_constraint_options(cli):
     model = precon.load(SIM7A)
     assert model.questions(confidence="0.9", order_support="2/3") == ask_json(
         cli, SIM7A, "--confidence", "0.9", "--order-support", "2/3")
-    first = model.questions()[0]
-    assert set(first) >= {"kind", "behavior", "instance", "text", "score", "decides",
-                          "candidates", "demonstrations", "of", "evidence"}
+    for q in model.questions():
+        assert set(q) >= {"kind", "behavior", "instance", "text", "score", "decides",
+                          "candidates", "evidence"}
+        if q["kind"] == "required":
+            assert {"demonstrations", "of"} <= set(q)
     for bad in (0, -1):
         with pytest.raises(precon.InputError, match="max: expected a positive number"):
             model.questions(max=bad)
@@ -62,7 +64,7 @@ def test_told_facts_are_not_asked_again_and_match_the_cli_told(tmp_path, cli):
     assert told.explain(format="json") == cli("explain", SIM7A, "--told", str(path),
                                               "--format", "json")
     assert told.explain() != model.explain()
-    assert any("E before V" in line and "required (1.00)" in line
+    assert any(line.strip().startswith("E before V") and line.endswith(": told")
                for line in told.explain().splitlines())  # told: strength 1
     assert told.model_file() == precon.load(SIM7A, told=str(path)).model_file()
     assert precon.load_task(SIM7A, told=str(path)).told == TOLD

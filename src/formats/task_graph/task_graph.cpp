@@ -61,9 +61,6 @@ std::vector<Precedence> drawn_habits(const Constraints& c) {
   return out;
 }
 
-// Strengths rounded to 4 places, as explain shows them.
-double rounded_strength(double s) { return std::round(s * 10000) / 10000; }
-
 }  // namespace
 
 nlohmann::json precedence_graph_json(const Constraints& c) {
@@ -164,16 +161,6 @@ std::map<std::string, std::vector<std::string>> read_task_graph_members(
   return out;
 }
 
-namespace {
-
-std::string strength_label(double strength) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", strength);
-  return text;
-}
-
-}  // namespace
-
 std::string precedence_graph_dot(const Constraints& c, const std::string& title) {
   std::string out =
       "digraph " + dot_quote(title) + " {\n  rankdir=LR;\n  node [shape=box];\n";
@@ -204,7 +191,7 @@ std::string precedence_graph_dot(const Constraints& c, const std::string& title)
     out += "  " + dot_quote(c.instance(p.before).id) + " -> " +
            dot_quote(c.instance(p.after).id) +
            " [style=dashed, constraint=false, label=" +
-           dot_quote(strength_label(p.strength)) + "];\n";
+           dot_quote(strength_text(p.strength)) + "];\n";
   }
   return out + "}\n";
 }
