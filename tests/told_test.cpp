@@ -15,6 +15,7 @@
 #include "learn/merge.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/declare.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
@@ -280,6 +281,22 @@ TEST(Told, ADemonstrationThatBreaksAToldFactIsNamedNotDropped) {
   EXPECT_EQ(model.demonstration_count(), 2u);
   EXPECT_EQ(told_breaks(model, 1, &total).size(), 1u);
   EXPECT_EQ(total, 3u);
+}
+
+TEST(Told, TheDeclareExportHasTheToldOrdersAsTold) {
+  // T before P in 2 of 3 demonstrations: no candidate, but told.
+  Model model = Model::learn(parse_task_yaml(
+      "demonstrations:\n  - \"W T P\"\n  - \"T W P\"\n  - \"W P T\"\n"
+      "preconditions: {P: [T]}\n",
+      "t.yaml"));
+  std::string decl = declare_model(model, Constraints::learn(model));
+  EXPECT_NE(decl.find("# T before P (told by the teacher; in 2 of 3"), std::string::npos)
+      << decl;
+  EXPECT_NE(decl.find("Precedence[T, P]"), std::string::npos) << decl;
+  Model plain = Model::learn(parse_task_yaml(
+      "demonstrations:\n  - \"W T P\"\n  - \"T W P\"\n  - \"W P T\"\n", "t.yaml"));
+  EXPECT_EQ(declare_model(plain, Constraints::learn(plain)).find("Precedence[T, P]"),
+            std::string::npos);
 }
 
 TEST(Told, ATaskFileWithoutToldFactsWritesTheOldModelVersion) {

@@ -152,7 +152,8 @@ class DeclWriter {
       for (std::size_t w = 0; w < words && !implied; ++w)
         implied = (succ[e.first][w] & pred[e.second][w]) != 0;
       if (implied) continue;
-      comment(c_.describe(*p) + " (in " + std::to_string(p->holds) + " of " +
+      comment(c_.describe(*p) + (p->told ? " (told by the teacher; in " : " (in ") +
+              std::to_string(p->holds) + " of " +
               std::to_string(p->together) + " demonstrations with both)");
       line("Precedence[" + name(activities[e.first]) + ", " + name(activities[e.second]) +
            "] | | |");
