@@ -730,6 +730,34 @@ std::vector<Precedence> Constraints::reduction() const {
   return out;
 }
 
+std::vector<Precedence> Constraints::covering_candidates() const {
+  const std::size_t n = instances_.size();
+  const std::size_t words = (n + 63) / 64;
+  // succ[x] and pred[y] as bit rows: x -> y covers when no z has x -> z -> y.
+  std::vector<std::uint64_t> succ(n * words, 0);
+  std::vector<std::uint64_t> pred(n * words, 0);
+  std::vector<const Precedence*> candidates;
+  for (const auto* list : {&precedence_, &habitual_}) {
+    for (const Precedence& p : *list) {
+      if (instances_[p.before].unit == instances_[p.after].unit) continue;
+      succ[p.before * words + p.after / 64] |= std::uint64_t{1} << (p.after % 64);
+      pred[p.after * words + p.before / 64] |= std::uint64_t{1} << (p.before % 64);
+      candidates.push_back(&p);
+    }
+  }
+  std::vector<Precedence> out;
+  for (const Precedence* p : candidates) {
+    bool covering = true;
+    for (std::size_t w = 0; w < words && covering; ++w)
+      covering = (succ[p->before * words + w] & pred[p->after * words + w]) == 0;
+    if (covering) out.push_back(*p);
+  }
+  std::sort(out.begin(), out.end(), [](const Precedence& a, const Precedence& b) {
+    return std::pair(a.before, a.after) < std::pair(b.before, b.after);
+  });
+  return out;
+}
+
 double Constraints::pattern_strength(std::size_t kept_by) {
   return detail::order_strength(kept_by, 0, 0.5, Amount(1));
 }

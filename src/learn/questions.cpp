@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
@@ -89,18 +90,10 @@ std::vector<Question> precondition_questions(const Model& model, const Constrain
         into[p.after].push_back(&p);
     }
   }
-  // The candidate order, as a matrix: which candidates cover (no candidate
-  // between them) is what the task graph draws.
-  std::vector<std::vector<bool>> order(n, std::vector<bool>(n, false));
-  for (InstanceId y = 0; y < n; ++y) {
-    for (const Precedence* p : into[y]) order[p->before][y] = true;
-  }
-  auto covering = [&](InstanceId x, InstanceId y) {
-    for (const Precedence* p : into[y]) {
-      if (p->before != x && order[x][p->before]) return false;
-    }
-    return true;
-  };
+  // The task graph's edges (drawn or left out): what the score counts.
+  std::set<std::pair<InstanceId, InstanceId>> covers;
+  for (const Precedence& p : c.covering_candidates()) covers.emplace(p.before, p.after);
+  auto covering = [&](InstanceId x, InstanceId y) { return covers.count({x, y}) != 0; };
   std::vector<Question> out;
   for (InstanceId y = 0; y < n; ++y) {
     const Instance& instance = c.instance(y);

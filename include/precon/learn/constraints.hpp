@@ -196,6 +196,10 @@ class Constraints {
   // The candidates whose strength is least decided (closest to 1/2 among
   // those between 1 - C and C), least sure first; at most `limit`.
   [[nodiscard]] std::vector<Precedence> uncertain(std::size_t limit = 5) const;
+  // The candidate orders between units (required and habits) with no other
+  // candidate between them: the edges a task graph draws or leaves out,
+  // ordered by (before, after). O(n^2 / 64) words per candidate.
+  [[nodiscard]] std::vector<Precedence> covering_candidates() const;
   // The transitive reduction of precedence(): what explain and graph show.
   [[nodiscard]] std::vector<Precedence> reduction() const;
   // Candidates left out because, with the stronger ones, they would close a

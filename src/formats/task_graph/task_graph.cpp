@@ -42,22 +42,8 @@ std::vector<std::pair<std::string, std::string>> task_graph_edges(const Constrai
 // The habits the graph leaves out: orders the demonstrations kept that are
 // not required, between units, with no other candidate order between them.
 std::vector<Precedence> drawn_habits(const Constraints& c) {
-  const std::size_t n = c.instances().size();
-  std::vector<std::vector<bool>> order(n, std::vector<bool>(n, false));
-  for (const auto* list : {&c.precedence(), &c.habitual()}) {
-    for (const auto& p : *list) order[p.before][p.after] = true;
-  }
-  std::vector<Precedence> out;
-  for (const auto& p : c.habitual()) {
-    if (c.instance(p.before).unit == c.instance(p.after).unit) continue;
-    bool covering = true;
-    for (InstanceId z = 0; z < n && covering; ++z)
-      covering = !(order[p.before][z] && order[z][p.after]);
-    if (covering) out.push_back(p);
-  }
-  std::sort(out.begin(), out.end(), [](const Precedence& a, const Precedence& b) {
-    return std::pair(a.before, a.after) < std::pair(b.before, b.after);
-  });
+  std::vector<Precedence> out = c.covering_candidates();
+  std::erase_if(out, [&](const Precedence& p) { return c.precedes(p.before, p.after); });
   return out;
 }
 
