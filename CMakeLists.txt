@@ -159,6 +159,7 @@ precon_library(precon_formats
   src/formats/source.cpp
   src/formats/task_file/scene_file.cpp
   src/formats/task_file/task_file.cpp
+  src/formats/task_file/told_writer.cpp
   src/formats/task_file/yaml_checks.cpp
   src/formats/task_graph/task_graph.cpp
   src/formats/xes/xes_reader.cpp

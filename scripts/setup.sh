@@ -8,7 +8,7 @@
 set -euo pipefail
 
 build=(cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-       libedit-dev   # line editing in `precon interactive`
+       libedit-dev   # line editing in `precon interactive` and `precon ask`
        zlib1g-dev  # XES event logs, gzipped
        libcpp-httplib-dev)  # the HTTP server of `precon web`
 demo=(graphviz)  # precon demo --reports draws the graphs with Graphviz

@@ -43,8 +43,8 @@ add_executable(precon_cli
 set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_cli PRIVATE precon::precon_tools CLI11::CLI11 precon_warnings)
-# Line editing and history for `precon interactive` at a terminal (Debian's
-# libedit-dev, scripts/setup.sh).
+# Line editing and history for `precon interactive` and `precon ask` at a
+# terminal (Debian's libedit-dev, scripts/setup.sh).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(precon_cli PRIVATE PkgConfig::LIBEDIT)

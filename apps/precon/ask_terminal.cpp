@@ -1,12 +1,376 @@
+// precon ask in a terminal (docs/cli.md, "precon ask"): one question at a
+// time, best first; each answer is checked (a cycle, an unknown behavior are
+// refused and the question asked again), written into the task file (or the
+// --told file) atomically, and the questions are chosen again.
 #include "apps/precon/ask_terminal.hpp"
 
+#include <histedit.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <clocale>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "precon/exec/learned_task.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/questions.hpp"
+#include "precon/task/catalogue.hpp"
+#include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
+#include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
+namespace {
 
-void ask_in_terminal(const AskOptions&, std::shared_ptr<const Model>) {
-  throw InputError(
-      "precon ask: asking in the terminal is being built; use --format json or --list");
+constexpr const char* kAnswers =
+    "  answer with the behaviors that must come first (IDs or names, separated by\n"
+    "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\"; `skip`,\n"
+    "  `?` (the evidence), `quit` (or Ctrl-D)\n";
+
+std::string trim(std::string_view text) {
+  auto begin = text.find_first_not_of(" \t\r\n");
+  if (begin == std::string_view::npos) return "";
+  auto end = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(begin, end - begin + 1));
+}
+
+std::string lower(std::string text) {
+  for (char& c : text)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return text;
+}
+
+// Where the teacher's lines come from.
+class Answers {
+ public:
+  virtual ~Answers() = default;
+  // One line without its end; false at the end of input.
+  virtual bool read(const std::string& prompt, std::string& line) = 0;
+};
+
+class PlainAnswers : public Answers {
+ public:
+  bool read(const std::string& prompt, std::string& line) override {
+    std::cout << prompt << std::flush;
+    if (!std::getline(std::cin, line)) {
+      std::cout << "\n";
+      return false;
+    }
+    std::cout << line << "\n";  // echoed: what was answered shows in a transcript
+    return true;
+  }
+};
+
+// A terminal: libedit's line editing, history, and Tab completing behavior
+// IDs and names.
+class EditAnswers : public Answers {
+ public:
+  explicit EditAnswers(std::vector<std::string> words) : words_(std::move(words)) {
+    std::setlocale(LC_CTYPE, "");
+    history_ = ::history_init();
+    editor_ = ::el_init("precon", stdin, stdout, stderr);
+    if (history_ == nullptr || editor_ == nullptr) {
+      release();
+      throw SystemError("<terminal>", "cannot start line editing", errno != 0 ? errno : EIO);
+    }
+    HistEvent event;
+    ::history(history_, &event, H_SETSIZE, 200);
+    ::el_set(editor_, EL_CLIENTDATA, this);
+    ::el_set(editor_, EL_EDITOR, "emacs");
+    ::el_set(editor_, EL_SIGNAL, 1);
+    ::el_set(editor_, EL_HIST, ::history, history_);
+    ::el_set(editor_, EL_PROMPT, &EditAnswers::prompt_of);
+    ::el_set(editor_, EL_ADDFN, "precon-complete", "Complete a behavior",
+             &EditAnswers::complete);
+    ::el_set(editor_, EL_BIND, "^I", "precon-complete", nullptr);
+  }
+  EditAnswers(const EditAnswers&) = delete;
+  EditAnswers& operator=(const EditAnswers&) = delete;
+  ~EditAnswers() override { release(); }
+
+  bool read(const std::string& prompt, std::string& line) override {
+    prompt_ = prompt;
+    std::cout.flush();
+    int count = 0;
+    const char* text = ::el_gets(editor_, &count);
+    if (text == nullptr || count <= 0) {
+      std::cout << "\n";
+      return false;
+    }
+    line.assign(text, static_cast<std::size_t>(count));
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    if (!trim(line).empty()) {
+      HistEvent event;
+      ::history(history_, &event, H_ENTER, line.c_str());
+    }
+    return true;
+  }
+
+ private:
+  void release() {
+    if (editor_ != nullptr) ::el_end(editor_);
+    if (history_ != nullptr) ::history_end(history_);
+    editor_ = nullptr;
+    history_ = nullptr;
+  }
+
+  static EditAnswers* self_of(EditLine* editor) {
+    void* self = nullptr;
+    ::el_get(editor, EL_CLIENTDATA, &self);
+    return static_cast<EditAnswers*>(self);
+  }
+
+  static char* prompt_of(EditLine* editor) { return self_of(editor)->prompt_.data(); }
+
+  // Tab: the word before the cursor completed to the one behavior (or
+  // answer word) it starts, to their common prefix, or the candidates listed.
+  static unsigned char complete(EditLine* editor, int /*key*/) {
+    EditAnswers* self = self_of(editor);
+    const LineInfo* info = ::el_line(editor);
+    const char* start = info->cursor;
+    while (start > info->buffer && std::strchr(" \t,", start[-1]) == nullptr) --start;
+    std::string word(start, info->cursor);
+    std::vector<std::string> matches;
+    for (const auto& candidate : self->words_)
+      if (candidate.starts_with(word)) matches.push_back(candidate);
+    if (matches.empty()) return CC_ERROR;
+    std::string common = matches.front();
+    for (const auto& m : matches) {
+      std::size_t n = 0;
+      while (n < common.size() && n < m.size() && common[n] == m[n]) ++n;
+      common.resize(n);
+    }
+    if (matches.size() == 1) common += " ";
+    if (common.size() > word.size()) {
+      ::el_insertstr(editor, common.substr(word.size()).c_str());
+      return CC_REFRESH;
+    }
+    std::cout << "\n";
+    for (const auto& m : matches) std::cout << m << "  ";
+    std::cout << "\n" << std::flush;
+    return CC_REDISPLAY;
+  }
+
+  std::vector<std::string> words_;
+  EditLine* editor_ = nullptr;
+  History* history_ = nullptr;
+  std::string prompt_;
+};
+
+// Where the answers go: the YAML task file itself, or the --told file.
+struct Destination {
+  std::string path;
+  std::string text;  // its content now ("" for a --told file not there yet)
+  ToldFacts told;    // the told facts it holds
+};
+
+bool is_yaml_task_file(const std::string& path, const LogInput& log) {
+  if (log.options.format != InputFormat::automatic && log.options.format != InputFormat::yaml)
+    return false;
+  if (!has_yaml_extension(path) || path == "-") return false;
+  std::string text = read_file(path);
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  return first == std::string::npos || text[first] != '{';
+}
+
+Destination destination_of(const AskOptions& options) {
+  Destination d;
+  if (!options.log.told.empty()) {
+    d.path = options.log.told;
+    std::error_code error;
+    if (std::filesystem::exists(d.path, error)) {
+      d.text = read_file(d.path);
+      d.told = parse_told_yaml(d.text, d.path);
+    }
+    return d;
+  }
+  if (!is_yaml_task_file(options.source, options.log))
+    throw InputError(
+        "give --told FILE to record answers for a LOG/MODEL: only a YAML task file "
+        "(.yaml, .yml) takes them itself",
+        Location{options.source, 0, 0});
+  d.path = options.source;
+  d.text = read_file(d.path);
+  d.told = parse_task_yaml(d.text, d.path).told;
+  return d;
+}
+
+std::string key_of(const Question& q) {
+  return std::string(question_kind_name(q.kind)) + " " + q.behavior;
+}
+
+// The behavior a word of an answer names: its ID, or its name.
+const BehaviorSpec* behavior_named(const Catalogue& catalogue, const std::string& word) {
+  if (const BehaviorSpec* spec = catalogue.find(word)) return spec;
+  for (const auto& spec : catalogue.behaviors())
+    if (!spec.name.empty() && lower(spec.name) == lower(word)) return &spec;
+  return nullptr;
+}
+
+// "s3 s5", "Bo, T", "Add flour, T": the behaviors named, in order, distinct.
+// An unknown word is an InputError naming it.
+std::vector<ToldName> parse_needs(const Catalogue& catalogue, const std::string& answer) {
+  std::vector<ToldName> needs;
+  auto add = [&](const BehaviorSpec& spec) {
+    ToldName name{spec.id, Location{"<answer>", 1, 1}};
+    if (std::find(needs.begin(), needs.end(), name) == needs.end()) needs.push_back(name);
+  };
+  std::size_t at = 0;
+  while (at <= answer.size()) {
+    std::size_t comma = answer.find(',', at);
+    if (comma == std::string::npos) comma = answer.size();
+    std::string piece = trim(std::string_view(answer).substr(at, comma - at));
+    at = comma + 1;
+    if (piece.empty()) continue;
+    if (const BehaviorSpec* spec = behavior_named(catalogue, piece)) {
+      add(*spec);
+      continue;
+    }
+    std::size_t w = 0;
+    while (w < piece.size()) {
+      std::size_t begin = piece.find_first_not_of(" \t", w);
+      if (begin == std::string::npos) break;
+      std::size_t end = piece.find_first_of(" \t", begin);
+      if (end == std::string::npos) end = piece.size();
+      std::string word = piece.substr(begin, end - begin);
+      w = end;
+      const BehaviorSpec* spec = behavior_named(catalogue, word);
+      if (spec == nullptr)
+        throw InputError("unknown behavior '" + word +
+                         "' (expected behavior IDs or names of the task, or none)");
+      add(*spec);
+    }
+  }
+  return needs;
+}
+
+void show(const Question& q, std::size_t number, const Catalogue& catalogue) {
+  std::cout << "\n" << number << ". " << q.text() << "\n";
+  if (q.kind == QuestionKind::preconditions && !q.candidates.empty()) {
+    std::cout << "   candidates:";
+    for (const auto& c : q.candidates) {
+      std::cout << " " << c.behavior;
+      const BehaviorSpec* spec = catalogue.find(c.behavior);
+      if (spec != nullptr && !spec->name.empty()) std::cout << " (" << spec->name << ")";
+    }
+    std::cout << "\n";
+  } else if (q.kind == QuestionKind::required) {
+    std::cout << "   in " << q.demonstrations << " of " << q.of
+              << " demonstrations (yes: required, no: optional)\n";
+  }
+}
+
+}  // namespace
+
+void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> model) {
+  Destination dest = destination_of(options);
+  const Catalogue& catalogue = model->catalogue();
+
+  std::vector<std::string> words = {"none", "skip", "quit", "yes", "no"};
+  for (const auto& spec : catalogue.behaviors()) {
+    words.push_back(spec.id);
+    if (!spec.name.empty() && spec.name.find_first_of(" \t,") == std::string::npos)
+      words.push_back(spec.name);
+  }
+  std::unique_ptr<Answers> in;
+  if (::isatty(STDIN_FILENO) != 0 && ::isatty(STDOUT_FILENO) != 0)
+    in = std::make_unique<EditAnswers>(words);
+  else
+    in = std::make_unique<PlainAnswers>();
+
+  std::cout << "Answers are written into " << dest.path << " after each one.\n" << kAnswers;
+  std::set<std::string> skipped;
+  std::size_t recorded = 0;
+  std::size_t asked = 0;
+  bool stop = false;
+  while (!stop && (options.max == 0 || recorded < options.max)) {
+    std::vector<Question> list = LearnedTask(model).questions(options.constraints);
+    const Question* q = nullptr;
+    for (const auto& candidate : list)
+      if (skipped.count(key_of(candidate)) == 0) {
+        q = &candidate;
+        break;
+      }
+    if (q == nullptr) {
+      std::cout << (list.empty() ? "\nNothing left to ask: the demonstrations and the told "
+                                   "facts decide every candidate.\n"
+                                 : "\nNo more questions this time (the rest were skipped).\n");
+      break;
+    }
+    show(*q, ++asked, catalogue);
+    while (true) {
+      std::string line;
+      if (!in->read("answer> ", line)) {
+        stop = true;
+        break;
+      }
+      std::string answer = trim(line);
+      std::string word = lower(answer);
+      if (word.empty()) {
+        std::cout << kAnswers;
+        continue;
+      }
+      if (word == "quit" || word == "exit" || word == "q") {
+        stop = true;
+        break;
+      }
+      if (word == "skip") {
+        skipped.insert(key_of(*q));
+        break;
+      }
+      if (word == "?" || word == "help") {
+        for (const auto& e : q->evidence()) std::cout << "   " << e << "\n";
+        continue;
+      }
+      ToldFacts answered;
+      try {
+        ToldName y{q->behavior, Location{"<answer>", 1, 1}};
+        if (q->kind == QuestionKind::required) {
+          if (word == "yes" || word == "y") {
+            answered.required.push_back(y);
+          } else if (word == "no" || word == "n") {
+            answered.optional.push_back(y);
+          } else {
+            throw InputError("expected yes (needed every time) or no (may be left out)");
+          }
+        } else {
+          ToldPreconditions p{y, {}};
+          if (word != "none") p.needs = parse_needs(catalogue, answer);
+          answered.preconditions.push_back(std::move(p));
+        }
+        ToldFacts all = merge_told(model->told(), answered);
+        auto next = std::make_shared<const Model>(model->with_told(all));
+        ToldFacts file_told = merge_told(dest.told, answered);
+        std::string text = with_told_facts(dest.text, file_told, dest.path);
+        write_file_atomically(dest.path, text);
+        dest.text = std::move(text);
+        dest.told = std::move(file_told);
+        model = std::move(next);
+      } catch (const InputError& e) {
+        std::cout << "refused: " << e.message() << "\n";
+        continue;
+      }
+      ++recorded;
+      std::cout << "recorded: "
+                << (q->kind == QuestionKind::required
+                        ? q->behavior + (answered.required.empty() ? " is optional"
+                                                                   : " is required")
+                        : describe(answered.preconditions.front()))
+                << "\n";
+      break;
+    }
+  }
+  std::cout << "\n" << recorded << (recorded == 1 ? " answer" : " answers")
+            << " recorded in " << dest.path << "\n";
 }
 
 }  // namespace precon::cli

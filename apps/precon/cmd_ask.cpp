@@ -3,6 +3,9 @@
 // --format json (or --list) they are listed; otherwise they are asked one
 // at a time in the terminal and the answers written into the task file
 // (ask_terminal.cpp).
+#include <filesystem>
+#include <system_error>
+
 #include "apps/precon/ask_terminal.hpp"
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/constraints_cli.hpp"
@@ -16,8 +19,14 @@ namespace precon::cli {
 namespace {
 
 void run_ask(const AskOptions& opt) {
-  auto model = load(opt.source, opt.log);
-  if (opt.format == Format::json || opt.list) {
+  const bool listing = opt.format == Format::json || opt.list;
+  // Asking, a --told FILE not there yet is where the first answer creates it.
+  LogInput log = opt.log;
+  std::error_code error;
+  if (!listing && !log.told.empty() && !std::filesystem::exists(log.told, error))
+    log.told.clear();
+  auto model = load(opt.source, log);
+  if (listing) {
     LearnedTask task(model);
     auto asked = task.questions(opt.constraints);
     if (opt.format == Format::json) {

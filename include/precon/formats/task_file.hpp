@@ -35,6 +35,18 @@ enum class TaskUse { learning, sensing };
 [[nodiscard]] ToldFacts parse_told_yaml(std::string_view text, const std::string& file);
 [[nodiscard]] ToldFacts load_told(const std::string& path);
 
+// `yaml_text` (a YAML task file, or a told-facts file: possibly empty) with
+// `told` as its told facts (precon ask): the top-level preconditions,
+// required and optional entries (block or flow style) are replaced where
+// they are, a key with nothing told is dropped, and the keys that were not
+// there are appended after the last entry. Every other line (order,
+// comments, blank lines, formatting) stays byte for byte. The told names
+// are not validated (validate_told). `file` names the text in errors: an
+// InputError for text that is not YAML or whose top level is not a block
+// mapping.
+[[nodiscard]] std::string with_told_facts(std::string_view yaml_text,
+                                          const ToldFacts& told, const std::string& file);
+
 // The task of the sensing commands: a YAML task file (TaskUse::sensing). A
 // model file or a plain-text task is refused with what is needed.
 [[nodiscard]] Task load_sensing_task(const std::string& path);
