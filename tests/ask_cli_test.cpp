@@ -3,8 +3,8 @@
 // its comments; what is told is not asked again.
 #include <fcntl.h>
 #include <poll.h>
-#include <signal.h>
 #include <pty.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,15 +49,16 @@ TEST_F(AskCliTest, PipedAnswersAreWrittenIntoTheTaskFileWithItsComments) {
   // s4 first (the best question), then s5; `?` shows the evidence, `skip`
   // leaves s6 for later, a bad answer is refused and asked again.
   CliResult r = ask(task + " --max 3",
-                    "s1 s3\n"          // s4: s1 and s3 first
-                    "?\n"              // s5: the evidence
-                    "none\n"           // s5: nothing first
-                    "skip\n"           // s6: not now
-                    "s9\n"             // s4 required?: not an answer
+                    "s1 s3\n"  // s4: s1 and s3 first
+                    "?\n"      // s5: the evidence
+                    "none\n"   // s5: nothing first
+                    "skip\n"   // s6: not now
+                    "s9\n"     // s4 required?: not an answer
                     "yes\n");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("1. What must be done before s4?"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("s1 before s5 in 3 of 3 demonstrations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("s1 before s5 in 3 of 3 demonstrations"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("refused: expected yes"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("3 answers recorded in " + task), std::string::npos) << r.out;
 
@@ -81,9 +82,10 @@ TEST_F(AskCliTest, PipedAnswersAreWrittenIntoTheTaskFileWithItsComments) {
   EXPECT_NE(json.out.find("What must be done before s6?"), std::string::npos) << json.out;
   CliResult explain = run("explain " + task);
   ASSERT_EQ(explain.exit_code, 0) << explain.err;
-  EXPECT_NE(explain.out.find("s3 always before s4 (2 of 2), immediately before in 1: likely "
-                             "required (1.00)"),
-            std::string::npos)
+  EXPECT_NE(
+      explain.out.find("s3 always before s4 (2 of 2), immediately before in 1: likely "
+                       "required (1.00)"),
+      std::string::npos)
       << explain.out;
   EXPECT_EQ(explain.out.find("s4 optional"), std::string::npos) << explain.out;
 }
@@ -96,16 +98,20 @@ TEST_F(AskCliTest, ACycleOrAnUnknownBehaviorIsRefusedAndAskedAgain) {
                     "quit\n");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("2 answers recorded"), std::string::npos) << r.out;
-  EXPECT_NE(read_text(task).find("  s5: [s1, s4]\n"), std::string::npos) << read_text(task);
+  EXPECT_NE(read_text(task).find("  s5: [s1, s4]\n"), std::string::npos)
+      << read_text(task);
 
   // The required questions come first now; then s3, where s5 would close a
   // cycle (s4 needs s3, s5 needs s4).
-  CliResult again = ask(task + " --max 1", "skip\nskip\nskip\ns5\nnothing_like_this\ns1\n");
+  CliResult again =
+      ask(task + " --max 1", "skip\nskip\nskip\ns5\nnothing_like_this\ns1\n");
   ASSERT_EQ(again.exit_code, 0) << again.err << again.out;
-  EXPECT_NE(again.out.find("What must be done before s3?"), std::string::npos) << again.out;
-  EXPECT_NE(again.out.find("refused: the told preconditions close a cycle: s4 needs s3 needs "
-                           "s5 needs s4"),
-            std::string::npos)
+  EXPECT_NE(again.out.find("What must be done before s3?"), std::string::npos)
+      << again.out;
+  EXPECT_NE(
+      again.out.find("refused: the told preconditions close a cycle: s4 needs s3 needs "
+                     "s5 needs s4"),
+      std::string::npos)
       << again.out;
   EXPECT_NE(again.out.find("refused: unknown behavior 'nothing_like_this'"),
             std::string::npos)
@@ -144,7 +150,8 @@ TEST_F(AskCliTest, AnUnwritableFileIsAnErrorAndNothingIsHalfWritten) {
   // The --told file's folder is missing, or is a file: the first answer
   // cannot be written (exit 2), and nothing is left behind.
   write("not_a_folder", "x\n");
-  for (const std::string told : {path("missing/told.yaml"), path("not_a_folder/told.yaml")}) {
+  for (const std::string& told :
+       {path("missing/told.yaml"), path("not_a_folder/told.yaml")}) {
     CliResult r = ask(task + " --told " + told, "s1 s3\nnone\n");
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
     EXPECT_NE(r.err.find(told), std::string::npos) << r.err;
@@ -169,12 +176,13 @@ TEST_F(AskCliTest, AModelFileNeedsToldFileToo) {
   EXPECT_NE(r.err.find("give --told FILE to record answers for a LOG/MODEL"),
             std::string::npos)
       << r.err;
-  CliResult told = ask(path("m.json") + " --told " + path("told.yaml") + " --max 1",
-                       "s1 s3\n");
+  CliResult told =
+      ask(path("m.json") + " --told " + path("told.yaml") + " --max 1", "s1 s3\n");
   ASSERT_EQ(told.exit_code, 0) << told.err << told.out;
   EXPECT_EQ(read_text(path("told.yaml")), "preconditions:\n  s4: [s1, s3]\n");
   // The next session reads it back with --told: s4 is not asked again.
-  CliResult next = run("ask " + path("m.json") + " --told " + path("told.yaml") + " --list");
+  CliResult next =
+      run("ask " + path("m.json") + " --told " + path("told.yaml") + " --list");
   ASSERT_EQ(next.exit_code, 0) << next.err;
   EXPECT_EQ(next.out.find("What must be done before s4?"), std::string::npos) << next.out;
 }
@@ -222,7 +230,8 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
   ASSERT_TRUE(recorded) << seen;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen;
   EXPECT_NE(seen.find("1 answer recorded"), std::string::npos) << seen;
-  EXPECT_NE(read_text(task).find("  s4: [s1, s3]\n"), std::string::npos) << read_text(task);
+  EXPECT_NE(read_text(task).find("  s4: [s1, s3]\n"), std::string::npos)
+      << read_text(task);
 }
 
 }  // namespace

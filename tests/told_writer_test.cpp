@@ -58,8 +58,9 @@ struct Chunk {
 };
 
 std::string random_comment() {
-  return *rc::gen::arbitrary<bool>() ? "   # a comment " + std::to_string(*rc::gen::inRange(0, 99))
-                                     : "";
+  return *rc::gen::arbitrary<bool>()
+             ? "   # a comment " + std::to_string(*rc::gen::inRange(0, 99))
+             : "";
 }
 
 std::vector<Chunk> told_chunks(const ToldFacts& told) {
@@ -208,8 +209,9 @@ TEST(ToldWriter, ANewToldFileHoldsOnlyTheThreeKeys) {
   told.preconditions.push_back({name("y"), {name("x"), name("z")}});
   EXPECT_EQ(with_told_facts("", told, "told.yaml"),
             "preconditions:\n  y: [x, z]\noptional: [x]\n");
-  EXPECT_EQ(parse_told_yaml(with_told_facts("# answers\n", told, "told.yaml"), "told.yaml"),
-            told);
+  EXPECT_EQ(
+      parse_told_yaml(with_told_facts("# answers\n", told, "told.yaml"), "told.yaml"),
+      told);
   // No line end at the end of the file: one is added before what is appended.
   EXPECT_EQ(with_told_facts("required: [a]", told, "told.yaml"),
             "preconditions:\n  y: [x, z]\noptional: [x]\n");
@@ -228,8 +230,9 @@ TEST(ToldWriter, QuotesNamesYamlWouldReadAsSomethingElse) {
 
 TEST(ToldWriter, RefusesWhatIsNotABlockMapping) {
   EXPECT_THROW((void)with_told_facts("- a\n- b\n", ToldFacts{}, "t.yaml"), InputError);
-  EXPECT_THROW((void)with_told_facts("{name: t, demonstrations: [a]}\n", ToldFacts{}, "t.yaml"),
-               InputError);
+  EXPECT_THROW(
+      (void)with_told_facts("{name: t, demonstrations: [a]}\n", ToldFacts{}, "t.yaml"),
+      InputError);
   EXPECT_THROW((void)with_told_facts("name: [\n", ToldFacts{}, "t.yaml"), InputError);
 }
 

@@ -80,7 +80,8 @@ class EditAnswers : public Answers {
     editor_ = ::el_init("precon", stdin, stdout, stderr);
     if (history_ == nullptr || editor_ == nullptr) {
       release();
-      throw SystemError("<terminal>", "cannot start line editing", errno != 0 ? errno : EIO);
+      throw SystemError("<terminal>", "cannot start line editing",
+                        errno != 0 ? errno : EIO);
     }
     HistEvent event;
     ::history(history_, &event, H_SETSIZE, 200);
@@ -174,7 +175,8 @@ struct Destination {
 };
 
 bool is_yaml_task_file(const std::string& path, const LogInput& log) {
-  if (log.options.format != InputFormat::automatic && log.options.format != InputFormat::yaml)
+  if (log.options.format != InputFormat::automatic &&
+      log.options.format != InputFormat::yaml)
     return false;
   if (!has_yaml_extension(path) || path == "-") return false;
   std::string text = read_file(path);
@@ -287,7 +289,8 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
   else
     in = std::make_unique<PlainAnswers>();
 
-  std::cout << "Answers are written into " << dest.path << " after each one.\n" << kAnswers;
+  std::cout << "Answers are written into " << dest.path << " after each one.\n"
+            << kAnswers;
   std::set<std::string> skipped;
   std::size_t recorded = 0;
   std::size_t asked = 0;
@@ -301,9 +304,10 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
         break;
       }
     if (q == nullptr) {
-      std::cout << (list.empty() ? "\nNothing left to ask: the demonstrations and the told "
-                                   "facts decide every candidate.\n"
-                                 : "\nNo more questions this time (the rest were skipped).\n");
+      std::cout << (list.empty()
+                        ? "\nNothing left to ask: the demonstrations and the told "
+                          "facts decide every candidate.\n"
+                        : "\nNo more questions this time (the rest were skipped).\n");
       break;
     }
     show(*q, ++asked, catalogue);
@@ -369,8 +373,9 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
       break;
     }
   }
-  std::cout << "\n" << recorded << (recorded == 1 ? " answer" : " answers")
-            << " recorded in " << dest.path << "\n";
+  std::cout << "\n"
+            << recorded << (recorded == 1 ? " answer" : " answers") << " recorded in "
+            << dest.path << "\n";
 }
 
 }  // namespace precon::cli

@@ -21,15 +21,15 @@ namespace precon {
 namespace {
 
 constexpr std::array<std::string_view, 3> kToldWriterKeys = {"preconditions", "required",
-                                                       "optional"};
+                                                             "optional"};
 
 // A behavior ID as YAML reads it back: plain unless YAML would read it as
 // something else (null, a boolean word) or it is not a plain identifier.
 std::string told_yaml_name(const std::string& id) {
   static const std::array<std::string_view, 22> special = {
-      "null", "Null", "NULL", "true", "True", "TRUE", "false", "False",
-      "FALSE", "yes", "Yes", "YES", "no", "No", "NO", "on", "On", "ON",
-      "off", "Off", "OFF", "none"};
+      "null",  "Null", "NULL", "true", "True", "TRUE", "false", "False",
+      "FALSE", "yes",  "Yes",  "YES",  "no",   "No",   "NO",    "on",
+      "On",    "ON",   "off",  "Off",  "OFF",  "none"};
   bool plain = !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
            c == '_';
@@ -55,13 +55,14 @@ std::string told_flow_list(const std::vector<ToldName>& names) {
 
 // The lines of one told key (empty when there is nothing to tell).
 std::string told_key_block(std::string_view key, const ToldFacts& told,
-                       const std::string& indent, const std::string& eol) {
+                           const std::string& indent, const std::string& eol) {
   std::string out;
   if (key == "preconditions") {
     if (told.preconditions.empty()) return out;
     out = indent + "preconditions:" + eol;
     for (const auto& p : told.preconditions)
-      out += indent + "  " + told_yaml_name(p.behavior.id) + ": " + told_flow_list(p.needs) + eol;
+      out += indent + "  " + told_yaml_name(p.behavior.id) + ": " +
+             told_flow_list(p.needs) + eol;
   } else {
     const auto& names = key == "required" ? told.required : told.optional;
     if (names.empty()) return out;
@@ -82,7 +83,8 @@ std::vector<ToldTextLine> told_text_lines(std::string_view text) {
   while (at < text.size()) {
     std::size_t nl = text.find('\n', at);
     std::size_t end = nl == std::string_view::npos ? text.size() : nl + 1;
-    std::string_view body = text.substr(at, (nl == std::string_view::npos ? end : nl) - at);
+    std::string_view body =
+        text.substr(at, (nl == std::string_view::npos ? end : nl) - at);
     if (!body.empty() && body.back() == '\r') body.remove_suffix(1);
     lines.push_back(ToldTextLine{at, end, body});
     at = end;
@@ -124,7 +126,8 @@ std::string with_told_facts(std::string_view yaml_text, const ToldFacts& told,
         detail::location_of(root, file));
 
   const std::vector<ToldTextLine> lines = told_text_lines(yaml_text);
-  const std::string eol = yaml_text.find("\r\n") != std::string_view::npos ? "\r\n" : "\n";
+  const std::string eol =
+      yaml_text.find("\r\n") != std::string_view::npos ? "\r\n" : "\n";
 
   // The top-level entries: their key's line and name, in the text's order.
   struct Entry {
@@ -160,7 +163,9 @@ std::string with_told_facts(std::string_view yaml_text, const ToldFacts& told,
     spans.push_back(Span{first, last});
   }
 
-  auto block_of = [&](std::string_view key) { return told_key_block(key, told, indent, eol); };
+  auto block_of = [&](std::string_view key) {
+    return told_key_block(key, told, indent, eol);
+  };
   std::string out;
   std::size_t at = 0;  // bytes of yaml_text copied so far
   std::vector<bool> written(kToldWriterKeys.size(), false);
