@@ -219,6 +219,17 @@ TEST(ToldWriter, ANewToldFileHoldsOnlyTheThreeKeys) {
             "name: t\npreconditions:\n  y: [x, z]\noptional: [x]\n");
 }
 
+TEST(ToldWriter, KeepsWindowsLineEndsAndAnIndentedTopLevel) {
+  ToldFacts told;
+  told.required.push_back(name("a"));
+  EXPECT_EQ(with_told_facts("name: t\r\noptional: [b]\r\n# end\r\n", told, "t.yaml"),
+            "name: t\r\nrequired: [a]\r\n# end\r\n");
+  std::string indented = "  name: t\n  demonstrations: [a]\n";
+  std::string written = with_told_facts(indented, told, "t.yaml");
+  EXPECT_EQ(written, "  name: t\n  demonstrations: [a]\n  required: [a]\n");
+  EXPECT_EQ(parse_task_yaml(written, "t.yaml").told, told);
+}
+
 TEST(ToldWriter, QuotesNamesYamlWouldReadAsSomethingElse) {
   ToldFacts told;
   told.required.push_back(name("null"));

@@ -31,19 +31,22 @@
 namespace precon::cli {
 namespace {
 
+// A longer answer is refused, not read (as in precon interactive).
+constexpr std::size_t kMaxAnswerLine = 64 * 1024;
+
 constexpr const char* kAnswers =
     "  answer with the behaviors that must come first (IDs or names, separated by\n"
     "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\"; `skip`,\n"
     "  `?` (the evidence), `quit` (or Ctrl-D)\n";
 
-std::string trim(std::string_view text) {
+std::string trim_answer(std::string_view text) {
   auto begin = text.find_first_not_of(" \t\r\n");
   if (begin == std::string_view::npos) return "";
   auto end = text.find_last_not_of(" \t\r\n");
   return std::string(text.substr(begin, end - begin + 1));
 }
 
-std::string lower(std::string text) {
+std::string lower_answer(std::string text) {
   for (char& c : text)
     if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   return text;
@@ -109,7 +112,7 @@ class EditAnswers : public Answers {
     }
     line.assign(text, static_cast<std::size_t>(count));
     while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-    if (!trim(line).empty()) {
+    if (!trim_answer(line).empty()) {
       HistEvent event;
       ::history(history_, &event, H_ENTER, line.c_str());
     }
@@ -168,7 +171,7 @@ class EditAnswers : public Answers {
 };
 
 // Where the answers go: the YAML task file itself, or the --told file.
-struct Destination {
+struct AnswerFile {
   std::string path;
   std::string text;  // its content now ("" for a --told file not there yet)
   ToldFacts told;    // the told facts it holds
@@ -184,8 +187,8 @@ bool is_yaml_task_file(const std::string& path, const LogInput& log) {
   return first == std::string::npos || text[first] != '{';
 }
 
-Destination destination_of(const AskOptions& options) {
-  Destination d;
+AnswerFile answer_file_of(const AskOptions& options) {
+  AnswerFile d;
   if (!options.log.told.empty()) {
     d.path = options.log.told;
     std::error_code error;
@@ -206,7 +209,7 @@ Destination destination_of(const AskOptions& options) {
   return d;
 }
 
-std::string key_of(const Question& q) {
+std::string question_key(const Question& q) {
   return std::string(question_kind_name(q.kind)) + " " + q.behavior;
 }
 
@@ -214,7 +217,7 @@ std::string key_of(const Question& q) {
 const BehaviorSpec* behavior_named(const Catalogue& catalogue, const std::string& word) {
   if (const BehaviorSpec* spec = catalogue.find(word)) return spec;
   for (const auto& spec : catalogue.behaviors())
-    if (!spec.name.empty() && lower(spec.name) == lower(word)) return &spec;
+    if (!spec.name.empty() && lower_answer(spec.name) == lower_answer(word)) return &spec;
   return nullptr;
 }
 
@@ -230,7 +233,7 @@ std::vector<ToldName> parse_needs(const Catalogue& catalogue, const std::string&
   while (at <= answer.size()) {
     std::size_t comma = answer.find(',', at);
     if (comma == std::string::npos) comma = answer.size();
-    std::string piece = trim(std::string_view(answer).substr(at, comma - at));
+    std::string piece = trim_answer(std::string_view(answer).substr(at, comma - at));
     at = comma + 1;
     if (piece.empty()) continue;
     if (const BehaviorSpec* spec = behavior_named(catalogue, piece)) {
@@ -255,7 +258,7 @@ std::vector<ToldName> parse_needs(const Catalogue& catalogue, const std::string&
   return needs;
 }
 
-void show(const Question& q, std::size_t number, const Catalogue& catalogue) {
+void show_question(const Question& q, std::size_t number, const Catalogue& catalogue) {
   std::cout << "\n" << number << ". " << q.text() << "\n";
   if (q.kind == QuestionKind::preconditions && !q.candidates.empty()) {
     std::cout << "   candidates:";
@@ -274,7 +277,7 @@ void show(const Question& q, std::size_t number, const Catalogue& catalogue) {
 }  // namespace
 
 void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> model) {
-  Destination dest = destination_of(options);
+  AnswerFile dest = answer_file_of(options);
   const Catalogue& catalogue = model->catalogue();
 
   std::vector<std::string> words = {"none", "skip", "quit", "yes", "no"};
@@ -299,7 +302,7 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
     std::vector<Question> list = LearnedTask(model).questions(options.constraints);
     const Question* q = nullptr;
     for (const auto& candidate : list)
-      if (skipped.count(key_of(candidate)) == 0) {
+      if (skipped.count(question_key(candidate)) == 0) {
         q = &candidate;
         break;
       }
@@ -310,15 +313,19 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
                         : "\nNo more questions this time (the rest were skipped).\n");
       break;
     }
-    show(*q, ++asked, catalogue);
+    show_question(*q, ++asked, catalogue);
     while (true) {
       std::string line;
       if (!in->read("answer> ", line)) {
         stop = true;
         break;
       }
-      std::string answer = trim(line);
-      std::string word = lower(answer);
+      if (line.size() > kMaxAnswerLine) {
+        std::cout << "refused: a line longer than 64 KiB\n";
+        continue;
+      }
+      std::string answer = trim_answer(line);
+      std::string word = lower_answer(answer);
       if (word.empty()) {
         std::cout << kAnswers;
         continue;
@@ -328,7 +335,7 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
         break;
       }
       if (word == "skip") {
-        skipped.insert(key_of(*q));
+        skipped.insert(question_key(*q));
         break;
       }
       if (word == "?" || word == "help") {
