@@ -143,6 +143,12 @@ TEST_F(AskCliTest, APlainTextTaskNeedsToldFile) {
   std::string written = read_text(path("told.yaml"));
   EXPECT_EQ(parse_told_yaml(written, "told.yaml").size(), 1U) << written;
   EXPECT_EQ(read_text(task), "s1 s2 s3\ns2 s1 s3\n");
+
+  // A YAML task file of another name, read as one with --input-format yaml.
+  std::string yaml = write("t.task", kTask);
+  CliResult named = ask(yaml + " --input-format yaml --max 1", "s1 s3\n");
+  ASSERT_EQ(named.exit_code, 0) << named.err << named.out;
+  EXPECT_NE(read_text(yaml).find("preconditions:\n  s4: [s1, s3]\n"), std::string::npos);
 }
 
 TEST_F(AskCliTest, AnUnwritableFileIsAnErrorAndNothingIsHalfWritten) {

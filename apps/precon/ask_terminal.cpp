@@ -177,11 +177,15 @@ struct AnswerFile {
   ToldFacts told;    // the told facts it holds
 };
 
+// A YAML task file: by its name (.yaml, .yml), or by --input-format yaml;
+// not a model file (JSON) of either name.
 bool is_yaml_task_file(const std::string& path, const LogInput& log) {
-  if (log.options.format != InputFormat::automatic &&
-      log.options.format != InputFormat::yaml)
+  if (path == "-") return false;
+  if (log.options.format == InputFormat::automatic) {
+    if (!has_yaml_extension(path)) return false;
+  } else if (log.options.format != InputFormat::yaml) {
     return false;
-  if (!has_yaml_extension(path) || path == "-") return false;
+  }
   std::string text = read_file(path);
   std::size_t first = text.find_first_not_of(" \t\r\n");
   return first == std::string::npos || text[first] != '{';
