@@ -144,6 +144,14 @@ TEST_F(AskCliTest, APlainTextTaskNeedsToldFile) {
   EXPECT_EQ(parse_told_yaml(written, "told.yaml").size(), 1U) << written;
   EXPECT_EQ(read_text(task), "s1 s2 s3\ns2 s1 s3\n");
 
+  // A task file written as one flow mapping cannot take the answers in place.
+  std::string flow =
+      write("flow.yaml", "# one flow mapping\n{demonstrations: [s1 s2, s2 s1]}\n");
+  CliResult refused = ask(flow, "none\n");
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_NE(refused.err.find("top-level flow mapping"), std::string::npos) << refused.err;
+  EXPECT_EQ(refused.out.find("What must be done"), std::string::npos) << refused.out;
+
   // A YAML task file of another name, read as one with --input-format yaml.
   std::string yaml = write("t.task", kTask);
   CliResult named = ask(yaml + " --input-format yaml --max 1", "s1 s3\n");
@@ -193,10 +201,25 @@ TEST_F(AskCliTest, AModelFileNeedsToldFileToo) {
   EXPECT_EQ(next.out.find("What must be done before s4?"), std::string::npos) << next.out;
 }
 
-// Reads the pseudo-terminal until `text` shows (or 30 s pass).
-bool read_until(int fd, std::string& seen, const std::string& text) {
+// The output of a program on a pseudo-terminal, read as it comes.
+struct Terminal {
+  int fd = -1;
+  std::string seen;    // everything read
+  std::size_t at = 0;  // past the last text waited for
+};
+
+// Reads until `text` shows past `terminal.at` (or 30 s pass), and moves
+// `at` past it.
+bool read_until(Terminal& terminal, const std::string& text) {
+  const int fd = terminal.fd;
+  std::string& seen = terminal.seen;
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (seen.find(text) == std::string::npos) {
+  while (true) {
+    std::size_t found = seen.find(text, terminal.at);
+    if (found != std::string::npos) {
+      terminal.at = found + text.size();
+      return true;
+    }
     if (std::chrono::steady_clock::now() > deadline) return false;
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 1000) <= 0) continue;
@@ -205,7 +228,6 @@ bool read_until(int fd, std::string& seen, const std::string& text) {
     if (n <= 0) return false;
     seen.append(buffer, static_cast<std::size_t>(n));
   }
-  return true;
 }
 
 TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
@@ -217,17 +239,22 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
     ::execl(PRECON_BINARY, "precon", "ask", task.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::string seen;
-  bool asked = read_until(master, seen, "answer> ");
+  Terminal terminal;
+  terminal.fd = master;
+  const std::string& seen = terminal.seen;
+  bool asked = read_until(terminal, "answer> ");
   if (asked) {
     // "Op" completed by Tab to "Open " (s1's name), then s3.
     std::string typed = "Op\ts3\r";
     (void)::write(master, typed.data(), typed.size());
   }
-  bool recorded = asked && read_until(master, seen, "recorded: ");
-  if (recorded) recorded = read_until(master, seen, "answer> ");
-  (void)::write(master, "\x04", 1);  // Ctrl-D
-  bool ended = read_until(master, seen, "recorded in ");
+  bool recorded = asked && read_until(terminal, "recorded: ");
+  // The next question's prompt: libedit reads again (the terminal raw).
+  if (recorded) recorded = read_until(terminal, "answer> ");
+  // quit, not Ctrl-D: a Ctrl-D typed before libedit has the terminal raw
+  // again is the line discipline's end of file, lost when it switches.
+  (void)::write(master, "quit\r", 5);
+  bool ended = read_until(terminal, "recorded in ");
   if (!ended) ::kill(child, SIGKILL);  // a hang fails here, not at the timeout
   int status = 0;
   ::waitpid(child, &status, 0);

@@ -210,6 +210,9 @@ AnswerFile answer_file_of(const AskOptions& options) {
   d.path = options.source;
   d.text = read_file(d.path);
   d.told = parse_task_yaml(d.text, d.path).told;
+  // A file the answers cannot be written into (a top-level flow mapping) is
+  // refused before anything is asked.
+  (void)with_told_facts(d.text, d.told, d.path);
   return d;
 }
 
