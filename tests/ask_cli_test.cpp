@@ -82,10 +82,10 @@ TEST_F(AskCliTest, PipedAnswersAreWrittenIntoTheTaskFileWithItsComments) {
   EXPECT_NE(json.out.find("What must be done before s6?"), std::string::npos) << json.out;
   CliResult explain = run("explain " + task);
   ASSERT_EQ(explain.exit_code, 0) << explain.err;
-  EXPECT_NE(
-      explain.out.find("s3 always before s4 (2 of 2), immediately before in 1: likely "
-                       "required (1.00)"),
-      std::string::npos)
+  EXPECT_NE(explain.out.find(
+                "told by the teacher:\n  s4 needs s1 and s3 (told)\n"
+                "  s5 needs nothing first (told)\n  s4 needed every time (told)\n"),
+            std::string::npos)
       << explain.out;
   EXPECT_EQ(explain.out.find("s4 optional"), std::string::npos) << explain.out;
 }
@@ -101,10 +101,18 @@ TEST_F(AskCliTest, ACycleOrAnUnknownBehaviorIsRefusedAndAskedAgain) {
   EXPECT_NE(read_text(task).find("  s5: [s1, s4]\n"), std::string::npos)
       << read_text(task);
 
-  // The required questions come first now; then s3, where s5 would close a
-  // cycle (s4 needs s3, s5 needs s4).
-  CliResult again =
-      ask(task + " --max 1", "skip\nskip\nskip\ns5\nnothing_like_this\ns1\n");
+  // Skipped up to the question about s3 (its place in --list), where s5
+  // would close a cycle (s4 needs s3, s5 needs s4).
+  CliResult listed = run("ask " + task + " --list");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  std::size_t place = listed.out.find(". What must be done before s3?");
+  ASSERT_NE(place, std::string::npos) << listed.out;
+  std::size_t line_start = listed.out.rfind('\n', place);
+  line_start = line_start == std::string::npos ? 0 : line_start + 1;
+  int number = std::stoi(listed.out.substr(line_start, place - line_start));
+  std::string skips;
+  for (int i = 1; i < number; ++i) skips += "skip\n";
+  CliResult again = ask(task + " --max 1", skips + "s5\nnothing_like_this\ns1\n");
   ASSERT_EQ(again.exit_code, 0) << again.err << again.out;
   EXPECT_NE(again.out.find("What must be done before s3?"), std::string::npos)
       << again.out;
