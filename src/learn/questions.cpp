@@ -91,9 +91,12 @@ std::vector<Question> precondition_questions(const Model& model, const Constrain
     }
   }
   // The task graph's edges (drawn or left out): what the score counts.
-  std::set<std::pair<InstanceId, InstanceId>> covers;
-  for (const Precedence& p : c.covering_candidates()) covers.emplace(p.before, p.after);
-  auto covering = [&](InstanceId x, InstanceId y) { return covers.count({x, y}) != 0; };
+  std::set<std::pair<InstanceId, InstanceId>> graph_edges;
+  for (const Precedence& p : c.covering_candidates())
+    graph_edges.emplace(p.before, p.after);
+  auto covering = [&](InstanceId x, InstanceId y) {
+    return graph_edges.count({x, y}) != 0;
+  };
   std::vector<Question> out;
   for (InstanceId y = 0; y < n; ++y) {
     const Instance& instance = c.instance(y);
