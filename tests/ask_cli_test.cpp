@@ -14,6 +14,7 @@
 
 #include "precon/formats/task_file.hpp"
 #include "tests/cli_support.hpp"
+#include "tests/sanitizers.hpp"
 
 namespace precon::test {
 namespace {
@@ -244,6 +245,10 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
   pid_t child = ::forkpty(&master, nullptr, nullptr, nullptr);
   ASSERT_GE(child, 0);
   if (child == 0) {
+    // libedit keeps its terminal state (terminfo's) allocated at exit: under
+    // a sanitizer, the leak check of that third-party state would make the
+    // exit status nonzero. Everything else the sanitizer checks still runs.
+    if (test::kSanitized) ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
     ::execl(PRECON_BINARY, "precon", "ask", task.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -264,6 +269,8 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
   (void)::write(master, "quit\r", 5);
   bool ended = read_until(terminal, "recorded in ");
   if (!ended) ::kill(child, SIGKILL);  // a hang fails here, not at the timeout
+  // What the program still writes (a sanitizer's report) goes into `seen`.
+  if (ended) (void)read_until(terminal, "\x04 never printed");
   int status = 0;
   ::waitpid(child, &status, 0);
   ::close(master);
