@@ -276,11 +276,7 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
   ::close(master);
   ASSERT_TRUE(asked) << seen;
   ASSERT_TRUE(recorded) << seen;
-  // The exit status of the sanitized build's child under a pseudo-terminal
-  // is not asserted (it was nonzero once in CI after a complete session, the
-  // cause not yet found: see the closing note of stop 39); the plain build
-  // asserts it, and both assert what was asked and recorded.
-  if (!test::kSanitized) EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen;
   EXPECT_NE(seen.find("1 answer recorded"), std::string::npos) << seen;
   EXPECT_NE(read_text(task).find("  s4: [s1, s3]\n"), std::string::npos)
       << read_text(task);
