@@ -430,12 +430,143 @@ RC_GTEST_PROP(Helpers, AStepThatBreaksNoOrderIsWarnedAboutForItsRealCause, ()) {
   }
 }
 
+// ---- helpers interrupting generalized behaviors: examples -------------------
+
+// One session of `demonstrations` (seed 0) over a script of steps: a
+// behavior is the helper doing it once, "r" the robot doing what it
+// proposes; then the robot alone until the task is done.
+SessionState interrupted_session(const std::string& demonstrations,
+                                 const std::vector<std::string>& script) {
+  auto model = learn(demonstrations);
+  auto policy = std::make_shared<GeneralizePolicy>(model, test::constraints_of(*model));
+  Session session(model, policy, 0);
+  auto robot = [&] {
+    auto next = session.next();
+    if (next) session.record(next->step, Actor::robot);
+  };
+  for (const std::string& who : script) {
+    if (who == "r") {
+      robot();
+    } else {
+      session.record(Step{who, model->allowed_amounts(who).front(), {}}, Actor::helper);
+    }
+  }
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 100; ++guard)
+    robot();
+  return session.state();
+}
+
+std::string script_steps(const SessionState& state) {
+  std::string out;
+  for (const auto& s : state.steps)
+    out += (out.empty() ? "" : " ") + format_step(s.behavior, s.amount);
+  return out;
+}
+
+// What `check` says of a session's steps: the missing, or "complete".
+std::string check_missing(const std::string& demonstrations, const SessionState& state) {
+  auto model = learn(demonstrations);
+  CheckReport r =
+      check_generalize(*model, *test::constraints_of(*model), steps_of(state));
+  std::string out;
+  for (const auto& m : r.generalize().missing) out += (out.empty() ? "" : " ") + m;
+  return r.complete ? "complete" : "missing: " + out;
+}
+
+bool has_warning(const SessionState& state, const std::string& part) {
+  return std::any_of(state.warnings.begin(), state.warnings.end(), [&](const auto& w) {
+    return w.find(part) != std::string::npos;
+  });
+}
+
+// The property's failing case (RapidCheck, 1 run in about 40): b3 → b1 → b0
+// twice. A helper's b1 starts the first at b1 (b3 still to do); a helper's
+// b3 then does that b3, which used to start the behavior again instead; the
+// robot's b3, the rest of it; another helper's b3, right after it, reads as
+// one step with it, and used to open a third occurrence. Before, the session
+// said done after "b1 b3 b1 b3 b1 b0 b0 b0 b3(2)": the three b0 read as one,
+// and `check` found b0#2 missing.
+TEST(Helpers, AHelperWhoDoesAMemberStillToDoDoesItForTheRobot) {
+  const std::string task = "b3(2) b1(1) b0(1) b3(1) b1(1) b0(1)\n";
+  SessionState s = interrupted_session(task, {"b1", "b3", "r", "b3"});
+  EXPECT_EQ(s.outcome, Outcome::done);
+  EXPECT_TRUE(s.unfinished.empty());
+  EXPECT_EQ(script_steps(s), "b1(1) b3(1) b3(1) b3(1) b0(1) b3(1) b1(1) b0(1)");
+  EXPECT_FALSE(has_warning(s, "3rd time"));
+  EXPECT_TRUE(has_warning(s, "helper step b3(1) right after b3 is more of that step"));
+  EXPECT_EQ(check_missing(task, s), "complete");
+}
+
+// A helper's b2 right after the robot's b2 (b1 → b2 twice, then b0): one
+// step with it, as `check` reads it. (Before: it started the second b1 → b2
+// at b2, and the robot did b1 after it; `check`, reading b2(2) b2(1) as one
+// step, found b2#2 missing.)
+TEST(Helpers, AHelpersStepOfTheBehaviorJustDoneIsMoreOfThatStep) {
+  const std::string task = "b1(1) b2(2) b1(1) b2(1) b0(1)\n";
+  SessionState s = interrupted_session(task, {"r", "r", "b2"});
+  EXPECT_EQ(s.outcome, Outcome::done);
+  EXPECT_EQ(script_steps(s), "b1(1) b2(2) b2(1) b1(1) b2(1) b0(1)");
+  EXPECT_EQ(check_missing(task, s), "complete");
+}
+
+// What a helper left undone waits when it would come right after a step of
+// its own behavior and a planned step can come between: a → b → c twice and
+// d; the helper's a after a b starts the second a → b → c, whose c would be
+// followed by the first's c. (Before: "a b a b c c d", and `check`, reading
+// c c as one step, found c#2 missing.)
+TEST(Helpers, WhatAHelperLeftUndoneIsKeptApartFromItsOwnBehavior) {
+  const std::string task =
+      "a(1) b(1) c(1) a(1) b(1) c(1) d(1)\na(1) b(1) c(1) d(1) a(1) b(1) c(1)\n";
+  SessionState s = interrupted_session(task, {"r", "r", "a"});
+  EXPECT_EQ(s.outcome, Outcome::done);
+  EXPECT_EQ(script_steps(s), "a(1) b(1) a(1) b(1) c(1) d(1) c(1)");
+  EXPECT_EQ(check_missing(task, s), "complete");
+}
+
+// The behavior of the last step the session matched (nullopt when none).
+std::optional<std::string> last_behavior(const SessionState& state) {
+  for (auto s = state.steps.rbegin(); s != state.steps.rend(); ++s) {
+    if (!s->ignored) return s->behavior;
+  }
+  return std::nullopt;
+}
+
+// When the session is about to do a member right after a step of the same
+// behavior (the two read as one step, so `check` counts the member once
+// fewer), nothing else may be possible: every rest left undone and every
+// planned unit starts with that behavior. Returns that behavior, which the
+// caller excuses; nullopt when the next step is no such repeat.
+std::optional<std::string> forced_repeat(const Session& session, const Policy& policy) {
+  const SessionState& state = session.state();
+  const Model& model = session.model();
+  auto last = last_behavior(state);
+  if (!last) return std::nullopt;
+  if (state.in_progress) {
+    const UnitProgress& p = *state.in_progress;
+    // More of a member begun is the same step.
+    if (!p.done[p.member].is_zero() || model.unit(p.unit).members[p.member] != *last)
+      return std::nullopt;
+  } else {
+    auto next = session.next();
+    if (!next || next->step.behavior != *last) return std::nullopt;
+  }
+  for (const UnitProgress& rest : state.unfinished)
+    RC_ASSERT(model.unit(rest.unit).members[rest.member] == *last);
+  for (const Option& o : cursor_after(policy, state.history).options())
+    RC_ASSERT(model.unit(o.unit).members.front() == *last);
+  return last;
+}
+
 // Helpers who interrupt generalized behaviors anywhere (a step of another
-// unit, a later member, a member of a unit not yet started): the robot
-// carries on and still does every member the helpers left undone, so what it
-// calls done `check` finds complete of every required step. (Before, an
-// interrupted behavior counted as done: `run` said done with members never
-// done, which `check` reports missing.)
+// unit, a later member, a member of a unit not yet started, the behavior
+// just done again): the robot carries on and still does every member the
+// helpers left undone, so what it calls done `check` finds complete of every
+// required step. (Before, an interrupted behavior counted as done: `run`
+// said done with members never done, which `check` reports missing. Later, a
+// helper's step of the behavior just done started it afresh, though it reads
+// as one step with the one before; and what a helper left undone was done
+// right after a step of its behavior when something else could come
+// between: both left `check` a member short.)
 RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone, ()) {
   auto model = learn(*test::random_demonstrations());
   auto policy = std::make_shared<GeneralizePolicy>(model, test::constraints_of(*model));
@@ -444,12 +575,23 @@ RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone
   for (const auto& unit : model->units()) {
     behaviors.insert(behaviors.end(), unit.members.begin(), unit.members.end());
   }
+  std::set<std::string> forced;
+  auto note_forced = [&] {
+    if (auto b = forced_repeat(session, *policy)) forced.insert(*b);
+  };
+  // Helpers now and then for a while; then the robot alone finishes (helpers
+  // who never stop would keep any task going).
   for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 300; ++guard) {
+    note_forced();
     if (*rc::gen::inRange(0, 4) == 0) {
       helper_does(session, *rc::gen::elementOf(behaviors));
     } else {
       robot_does(session);
     }
+  }
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 1000; ++guard) {
+    note_forced();
+    robot_does(session);
   }
   RC_ASSERT(session.outcome() == Outcome::done);
   RC_ASSERT(session.state().unfinished.empty());
@@ -457,10 +599,15 @@ RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone
       check_generalize(*model, policy->constraints(), steps_of(session.state()));
   // (A unit the planner had to do twice in a row reads as one occurrence,
   // and its second instance as missing: that is the relaxed adjacency rule,
-  // not a member left undone.)
+  // not a member left undone; so is a member that nothing could keep apart
+  // from a step of its own behavior.)
   for (const std::string& missing : r.generalize().missing) {
     const std::string behavior = missing.substr(0, missing.find('#'));
     auto where = model->locate(behavior);
+    if (forced.count(behavior) != 0) {
+      RC_TAG("a member done right after its own behavior, by necessity");
+      continue;
+    }
     RC_ASSERT(!(where && model->unit(where->unit).members.size() > 1 &&
                 model->unit(where->unit).id != behavior));
   }

@@ -52,6 +52,78 @@ const Policy& checked(const std::shared_ptr<const Model>& model,
   return *policy;
 }
 
+// The behavior of the last step matched against the model (ignored steps
+// leave the sequence as the normalizer reads it); nullptr when there is none.
+// `skip` leaves out that many steps at the end (the one being recorded).
+const std::string* last_behavior(const std::vector<ExecutedStep>& steps,
+                                 std::size_t skip) {
+  for (std::size_t k = steps.size() - std::min(skip, steps.size()); k-- > 0;) {
+    if (!steps[k].ignored) return &steps[k].behavior;
+  }
+  return nullptr;
+}
+
+// The first member still to do of a unit's progress.
+const std::string& next_member(const Model& model, const UnitProgress& p) {
+  return model.unit(p.unit).members[p.member];
+}
+
+// Of the members a helper left undone, the latest rest that does not start
+// with `last` (a step right after a step of the same behavior would read as
+// one step with it); nullopt when every rest does.
+std::optional<std::size_t> rest_apart_from(const Model& model,
+                                           const std::vector<UnitProgress>& unfinished,
+                                           const std::string* last) {
+  for (std::size_t k = unfinished.size(); k-- > 0;) {
+    if (last == nullptr || next_member(model, unfinished[k]) != *last) return k;
+  }
+  return std::nullopt;
+}
+
+// Whether some option starts with another behavior than `last`.
+bool option_apart_from(const Model& model, const std::vector<Option>& options,
+                       const std::string* last) {
+  return std::any_of(options.begin(), options.end(), [&](const Option& o) {
+    return last == nullptr || model.unit(o.unit).members.front() != *last;
+  });
+}
+
+// A helper's step of the behavior of the step just before it that does not
+// continue the member in progress: the normalizer (and so `check`) reads the
+// two as one step, so the session does too, instead of starting the member
+// (or its behavior) afresh. Only for generalized behaviors: a behavior of its
+// own done twice in a row is a second occurrence of its unit, which the
+// planner's back-to-back rule names. True when it took the step so.
+bool repeat_of_last_step(SessionState& state, const Model& model, const Step& step,
+                         const MemberRef& where) {
+  if (model.unit(where.unit).members.size() < 2) return false;
+  const std::string* last = last_behavior(state.steps, 1);
+  if (last == nullptr || *last != step.behavior) return false;
+  if (state.in_progress && state.in_progress->unit == where.unit &&
+      state.in_progress->member == where.member)
+    return false;
+  state.warnings.push_back("helper step " + format_step(step.behavior, step.amount) +
+                           " right after " + step.behavior +
+                           " is more of that step (the two read as one): counted "
+                           "with it, not as " +
+                           step.behavior + " again");
+  return true;
+}
+
+// A helper's step that does the first member still to do of what a helper
+// left undone (thesis 3.2: the robot notices what another did for it): that
+// rest goes on from the step, instead of the step starting its behavior
+// again (an occurrence more than planned). The latest such rest.
+void resume_owed(SessionState& state, const MemberRef& where) {
+  auto& unfinished = state.unfinished;
+  for (std::size_t k = unfinished.size(); k-- > 0;) {
+    if (unfinished[k].unit != where.unit || unfinished[k].member != where.member) continue;
+    state.in_progress = std::move(unfinished[k]);
+    unfinished.erase(unfinished.begin() + static_cast<std::ptrdiff_t>(k));
+    return;
+  }
+}
+
 }  // namespace
 
 Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
@@ -77,7 +149,17 @@ std::optional<Proposal> Session::next() const {
     remaining = state_.remaining();
   } else {
     if (options_.empty()) return std::nullopt;
-    const Option& chosen = options_[choose(options_, tie_)];
+    // Never a unit that starts with the behavior just done when another is
+    // possible: the two steps would read as one (a member a helper left
+    // undone, done last, can be the first member of a planned unit).
+    const std::string* last = last_behavior(state_.steps, 0);
+    std::vector<Option> apart;
+    for (const Option& o : options_) {
+      if (last == nullptr || model_->unit(o.unit).members.front() != *last)
+        apart.push_back(o);
+    }
+    const std::vector<Option>& among = apart.empty() ? options_ : apart;
+    const Option& chosen = among[choose(among, tie_)];
     unit = chosen.unit;
     remaining = chosen.targets.empty() ? Amount(1) : chosen.targets.front();
   }
@@ -114,6 +196,9 @@ Outcome Session::record(const Step& step, Actor actor) {
             " comes after the task was complete");
     return state_.outcome;
   }
+  if (actor == Actor::helper && cursor_.carries_on() &&
+      repeat_of_last_step(state_, *model_, step, *where))
+    return state_.outcome;
   if (state_.in_progress && !continues(*where)) {
     if (!cursor_.carries_on()) {
       const UnitProgress& p = *state_.in_progress;
@@ -125,6 +210,8 @@ Outcome Session::record(const Step& step, Actor actor) {
     }
     interrupt(step, actor, *where);
   }
+  if (!state_.in_progress && actor == Actor::helper && cursor_.carries_on())
+    resume_owed(state_, *where);
   if (!state_.in_progress && !start(step, actor, *where)) return state_.outcome;
   apply(step);
   settle();
@@ -279,10 +366,19 @@ void Session::settle() {
       UnitId done = p.unit;
       state_.in_progress.reset();
       if (!counted) complete_unit(done);
-      // What a helper left undone comes next, the latest first.
-      if (!state_.unfinished.empty()) {
-        state_.in_progress = std::move(state_.unfinished.back());
-        state_.unfinished.pop_back();
+      // What a helper left undone comes next, the latest first, but not a
+      // rest that starts with the behavior just done while something else
+      // can come between (the two would read as one step): then a planned
+      // unit goes first (next() takes one that starts otherwise).
+      const std::string* last = last_behavior(state_.steps, 0);
+      std::optional<std::size_t> rest = rest_apart_from(*model_, state_.unfinished, last);
+      if (!rest && !state_.unfinished.empty() &&
+          !option_apart_from(*model_, options_, last))
+        rest = state_.unfinished.size() - 1;
+      if (rest) {
+        state_.in_progress = std::move(state_.unfinished[*rest]);
+        state_.unfinished.erase(state_.unfinished.begin() +
+                                static_cast<std::ptrdiff_t>(*rest));
       }
     }
   }
