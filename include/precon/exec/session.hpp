@@ -63,7 +63,9 @@ struct SessionState {
   std::optional<UnitProgress> in_progress;
   // Generalize: what helpers' steps left undone of generalized behaviors
   // (members not started), done after the step that interrupted them, the
-  // latest first; empty otherwise.
+  // latest first -- except a rest that would come right after a step of its
+  // own behavior (the two would read as one step), which waits while
+  // something else can come between; empty otherwise.
   std::vector<UnitProgress> unfinished;
   std::vector<ExecutedStep> steps;
   Outcome outcome = Outcome::in_progress;
