@@ -15,11 +15,18 @@ the README's figures):
    is false; a mistake when `order_error` or `missing_step`. Precision,
    recall, F1 and the false-alarm rate (flagged normal recordings / normal
    recordings), pooled over all recordings of all recipes.
+3. The simulated teacher (issue 31): the annotation answers `precon ask`'s
+   questions in precon's order, one at a time; the task-graph F1 and the
+   mistake detection after n answers per recipe. With --oracle-order, the
+   same teacher and questions also in the order an oracle that knows the
+   annotated graph picks (greedy by the F1 gain of each answer): the ceiling
+   of any ranking of these questions, against precon's ranking.
 
 Usage:
   /usr/bin/python3 scripts/captaincook_bench.py --precon build/precon
       [--data DIR] [--short] [--confidence C ...] [--modes imitate generalize]
       [--json OUT.json] [--markdown OUT.md] [--plot-data OUT.dat] [--workdir DIR]
+      [--no-teacher | --oracle-order]
 
 Standard library only. Exit 0 on success, 2 for bad input (no binary, no
 data, a malformed recipe file, a --confidence precon rejects), 1 when a precon
@@ -734,6 +741,89 @@ def measure_teacher(recipes, ks, precon, counts):
     return {"graph": graph, "detection": detection, "asked": asked}
 
 
+
+# ----------------------------------------------------------------------------
+# The oracle order: the ceiling of any ranking of precon's questions
+
+ORACLE_COUNTS = [0, 1, 2, 3, 5, 8]
+
+
+def teacher_options(questions, preds, annotated, answered):
+    """The answers the teacher can give to precon's questions (the ones it
+    would skip left out, each question once), in precon's order."""
+    out, seen = [], set(answered)
+    for q in questions:
+        key = (q["kind"], q["behavior"])
+        if key in seen:
+            continue
+        seen.add(key)
+        answer = teacher_answer(q, preds, annotated)
+        if answer is not None:
+            out.append(answer)
+    return out
+
+
+def told_graph_f1(precon, recipe, train, told, relpath, what):
+    """The task graph's F1 against the annotation, learned from `train` with
+    the told facts `told`."""
+    task = precon.write(relpath, task_yaml(recipe, train, recipe["recipe"], told))
+    g = precon.json(["graph", task, "--precedence", "--format", "json"], what)
+    edges, _ = precon_graph_edges(g, recipe["end"])
+    return prf(edges, set(recipe["edges"]))["f1"]
+
+
+def oracle_teacher(precon, recipe, train, tag, limit):
+    """The same teacher and the same questions as ask_teacher, in the order
+    an oracle that knows the annotated graph picks: after each answer, the
+    question whose answer raises the task graph's F1 most (ties: precon's
+    order), up to `limit` answers. Greedy, so a lower bound on the best
+    order's F1 after n answers: [F1 after 0, after 1, ...]."""
+    preds, annotated = annotated_predecessors(recipe)
+    name = recipe["recipe"]
+    told = {"preconditions": {}, "required": [], "optional": []}
+    answered = set()
+    f1 = told_graph_f1(precon, recipe, train, told, f"{name}/oracle_{tag}_0.yaml",
+                       f"{name}: precon graph (oracle, no answers)")
+    curve = [f1]
+    while len(curve) - 1 < limit:
+        task = precon.write(f"{name}/oracle_{tag}_ask.yaml", task_yaml(recipe, train, name, told))
+        questions = precon.json(["ask", task, "--format", "json"], f"{name}: precon ask (oracle)")
+        best = None
+        for i, answer in enumerate(teacher_options(questions, preds, annotated, answered)):
+            trial = json.loads(json.dumps(told))
+            add_answer(trial, answer)
+            f = told_graph_f1(precon, recipe, train, trial, f"{name}/oracle_{tag}_try.yaml",
+                              f"{name}: precon graph (oracle, trying an answer)")
+            if best is None or f > best[0] + 1e-9:
+                best = (f, answer, trial)
+        if best is None:
+            break
+        curve.append(best[0])
+        told = best[2]
+        answered.add((best[1][0], behavior(best[1][1])))
+    return curve
+
+
+def curve_at(curve, n):
+    return curve[min(n, len(curve) - 1)]
+
+
+def measure_oracle(recipes, ks, precon, counts):
+    """Task-graph F1 after n answers per recipe in the oracle's order, per k:
+    {k: {n: {"f1", "answers", "recipes": {recipe: F1}}}}."""
+    out = {}
+    for k in ks:
+        curves = {}
+        for recipe in recipes:
+            n = len(recipe["normal"]) if k == "all" else min(k, len(recipe["normal"]))
+            curves[recipe["recipe"]] = oracle_teacher(precon, recipe, recipe["normal"][:n],
+                                                      f"k{k}", max(counts))
+        out[k] = {c: {"f1": mean(curve_at(v, c) for v in curves.values()),
+                      "answers": mean(min(c, len(v) - 1) for v in curves.values()),
+                      "recipes": {r: curve_at(v, c) for r, v in curves.items()}}
+                  for c in counts}
+    return out
+
 # ----------------------------------------------------------------------------
 # Output
 
@@ -805,6 +895,8 @@ def text_report(res):
                 r = row[str(c)]
                 cells.append(f"{fmt(r['f1'])} ({r['answers']:4.1f})")
             out.append(f"  {str(k):>4}  " + " ".join(f"{c:>12}" for c in cells))
+        if t.get("oracle"):
+            out += oracle_text(res["ks"], t)
         out.append("   mistake detection (generalize, default confidence) after n answers:")
         out.append(f"  {'answers':>8} {'P':>5} {'R':>5} {'F1':>5} {'FA':>5}   TP  FP  FN")
         for c in ANSWER_COUNTS:
@@ -820,6 +912,32 @@ def text_report(res):
     out.append(f"{res['run']['precon_calls']} precon calls, {res['run']['precon_seconds']:.1f} s in precon, "
                f"{res['run']['seconds']:.1f} s in all")
     return "\n".join(out) + "\n"
+
+
+def oracle_text(ks, teacher):
+    """The oracle's order against precon's, per k: F1 after n answers."""
+    out = ["   the same teacher in the oracle's order (greedy by true F1 gain), against precon's order:",
+           f"  {'k':>4}  " + " ".join(f"{str(c):>13}" for c in ORACLE_COUNTS) + "   (precon / oracle)"]
+    for k in ks:
+        ours, best = teacher["graph"][str(k)], teacher["oracle"][str(k)]
+        out.append(f"  {str(k):>4}  " + " ".join(
+            f"{fmt(ours[str(c)]['f1'])}/{fmt(best[str(c)]['f1'])}".rjust(13) for c in ORACLE_COUNTS))
+    return out
+
+
+def oracle_markdown(ks, teacher):
+    out = ["", "The same teacher and questions in the order an oracle that knows the annotated "
+               "graph picks (greedy: after each answer, the question whose answer raises the "
+               "task-graph F1 most): precon's order / the oracle's, task-graph F1 after n answers "
+               "per recipe (%):", "",
+           "| k | " + " | ".join(f"{c} answers" for c in ORACLE_COUNTS) + " |",
+           "|---|" + "---|" * len(ORACLE_COUNTS)]
+    for k in ks:
+        ours, best = teacher["graph"][str(k)], teacher["oracle"][str(k)]
+        out.append(f"| {k} | " + " | ".join(
+            f"{fmt(ours[str(c)]['f1'], 0)} / {fmt(best[str(c)]['f1'], 0)}" for c in ORACLE_COUNTS)
+            + " |")
+    return out
 
 
 def markdown_report(res):
@@ -861,6 +979,8 @@ def markdown_report(res):
                                         else f" ({row[c]['answers']:.1f})")
                 + (f" ({row[c]['answers']:.1f})" if c == "all" else "")
                 for c in counts) + " |")
+        if t.get("oracle"):
+            out += oracle_markdown(res["ks"], t)
         out += ["", "Mistake detection (`check --mode generalize`, default confidence) after n "
                     "answers per recipe (asked by the model of all correct recordings; %):", "",
                 "| answers | precision | recall | F1 | false alarms |", "|---|---|---|---|---|"]
@@ -968,9 +1088,15 @@ def main(argv=None):
                     help="write label, false-alarm rate, recall (for scripts/plot_learning.sh)")
     ap.add_argument("--no-teacher", action="store_true",
                     help="leave out measurement 3, the simulated teacher")
+    ap.add_argument("--oracle-order", action="store_true",
+                    help="also measure the ceiling of any ranking of precon's questions: the same "
+                         "teacher answering them in the order an oracle that knows the annotated "
+                         "graph picks (greedy by F1 gain); with the teacher only")
     ap.add_argument("--workdir", help="keep the generated task files here (default: a temporary "
                                       "directory, removed at the end)")
     args = ap.parse_args(argv)
+    if args.oracle_order and args.no_teacher:
+        ap.error("--oracle-order measures the teacher's questions: not with --no-teacher")
     t0 = time.monotonic()
 
     binary = Path(args.precon)
@@ -1008,6 +1134,8 @@ def main(argv=None):
                 detection[setting_name(mode, c)] = detect_precon(recipes, precon, mode, c)
         detection.update(detect_baselines(recipes))
         teacher = None if args.no_teacher else measure_teacher(recipes, ks, precon, ANSWER_COUNTS)
+        if teacher is not None and args.oracle_order:
+            teacher["oracle"] = measure_oracle(recipes, ks, precon, ORACLE_COUNTS)
     finally:
         if cleanup:
             shutil.rmtree(workdir, ignore_errors=True)

@@ -23,6 +23,8 @@ first k normal recordings of each recipe (k = 1, 3, 5, all):
    habits outnumber required orders dropped: of the rules that decide an
    order by its cell, the one with the fewest wrong orders. How many of each
    it drops, and the graph F1 left.
+   The same cells (chosen on all normal recordings) dropped from the
+   README's always-before checker: what these features buy the check.
 
 Usage:
   /usr/bin/python3 scripts/captaincook_ceiling.py [--data DIR] [--short]
@@ -176,6 +178,43 @@ def ceiling_detection(recipes):
     return {name: cb.detection_metrics(r) for name, r in rows.items()}
 
 
+def dropped_cells(recipes):
+    """The cells (feature_cell) where habits outnumber required orders among
+    the always-before orders of all normal recordings of every recipe,
+    chosen with the annotated graphs in hand."""
+    cells = {}
+    for recipe in recipes:
+        recs = first(recipe, "all")
+        positions = cb.positions_of(recs)
+        truth = closure(recipe["edges"])
+        _, rel = cb.always_before(recs)
+        for pair in rel:
+            c = feature_cell(order_features(positions, *pair))
+            cells.setdefault(c, {"required": 0, "habit": 0})[
+                "required" if pair in truth else "habit"] += 1
+    return {c for c, n in cells.items() if n["habit"] > n["required"]}
+
+
+def cell_rule_detection(recipes):
+    """The README's always-before checker without the orders of the dropped
+    cells (each order's cell read from the checked model's own training
+    recordings): the best the gaps and position variation can do for the
+    check, pooled."""
+    dropped = dropped_cells(recipes)
+    rows = []
+    for recipe in recipes:
+        for train, r, is_normal in cb.check_items(recipe):
+            train = [t["steps"] for t in train]
+            positions = cb.positions_of(train)
+
+            def keep(pair, positions=positions):
+                return feature_cell(order_features(positions, *pair)) not in dropped
+
+            rows.append((cb.always_before_flag(train, r["steps"], keep),
+                         r.get("mistake", False), is_normal))
+    return cb.detection_metrics(rows)
+
+
 def pct(part, whole):
     return f"{100.0 * part / whole:.1f}" if whole else "-"
 
@@ -216,7 +255,9 @@ def report(recipes, ks):
     d = ceiling_detection(recipes)
     lines += ["", "Mistake detection (the README's protocol), pooled:", "",
               "| checker | precision | recall | false alarms |", "|---|---|---|---|"]
+    d["cell_rule"] = cell_rule_detection(recipes)
     for name, label in (("always_before", "always before, all-seen steps required"),
+                        ("cell_rule", "the same without the cells of habits (gaps, positions)"),
                         ("without_habits", "the same without the habits (an oracle)")):
         m = d[name]
         lines.append(f"| {label} | {cb.fmt(m['precision']).strip()} | "

@@ -136,6 +136,12 @@ class Ceiling(unittest.TestCase):
         self.assertEqual((d["without_habits"]["tp"], d["without_habits"]["fp"]), (1, 0))
         self.assertEqual((d["always_before"]["tp"], d["always_before"]["fp"]), (1, 3))
 
+    def test_a_check_without_a_cell_of_habits_is_always_before(self):
+        # The habit's cell is no majority (the test below): the checker that
+        # drops the cells of habits checks as always before does.
+        self.assertEqual(ceiling.cell_rule_detection(self.recipes),
+                         ceiling.ceiling_detection(self.recipes)["always_before"])
+
     def test_a_cell_without_a_majority_of_habits_is_kept(self):
         # 1 before 2 and the habit 1 before 3 share their cell (smallest gap
         # 1, varying by 1, positions by 1): a tie, so nothing is dropped.
@@ -197,6 +203,46 @@ class Converter(unittest.TestCase):
                          {s: d for s, d in recipe["steps"].items() if 0 < s < recipe["end"]})
         demos = [[cb.step_of(t.split("(")[0]) for t in d.split()] for d in m["demonstrations"]]
         self.assertEqual(demos, [r["steps"] for r in recipe["normal"]])
+
+
+class OracleOrder(unittest.TestCase):
+    QUESTIONS = [{"kind": "preconditions", "behavior": "s3"},
+                 {"kind": "required", "behavior": "s3"},
+                 {"kind": "preconditions", "behavior": "s3"},
+                 {"kind": "preconditions", "behavior": "s2"},
+                 {"kind": "choice", "behavior": "s2"}]
+
+    def test_the_options_are_the_teachers_answers_once_each_in_precons_order(self):
+        preds, annotated = {3: {1, 2}, 2: set()}, {1, 2, 3}
+        self.assertEqual(cb.teacher_options(self.QUESTIONS, preds, annotated, set()),
+                         [("preconditions", 3, [1, 2]), ("required", 3, True),
+                          ("preconditions", 2, [])])
+        self.assertEqual(cb.teacher_options(self.QUESTIONS, preds, annotated,
+                                            {("preconditions", "s3")}),
+                         [("required", 3, True), ("preconditions", 2, [])])
+
+    def test_not_without_the_teacher(self):
+        p = run_script("--precon", sys.executable, "--short", "--no-teacher", "--oracle-order")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--oracle-order", p.stderr)
+
+    @unittest.skipUnless(PRECON, "no precon binary given")
+    def test_the_oracles_first_answer_is_at_least_precons(self):
+        # The oracle tries every answer precon's order could give first,
+        # precon's own among them.
+        recipe = cb.load_data(DATA, short=True)[0]
+        train = recipe["normal"][:3]
+        with tempfile.TemporaryDirectory() as tmp:
+            precon = cb.Precon(PRECON, tmp)
+            curve = cb.oracle_teacher(precon, recipe, train, "t", 2)
+            history = cb.ask_teacher(precon, recipe, train, "t", 1)
+            ours = [cb.told_graph_f1(precon, recipe, train, told, f"t{i}.yaml", "graph")
+                    for i, told in enumerate(history)]
+        self.assertEqual(len(curve), 3)
+        self.assertEqual(curve[0], ours[0])
+        self.assertGreaterEqual(curve[1], ours[1])
+        for f in curve:
+            in_range(self, f)
 
 
 class Failures(unittest.TestCase):
