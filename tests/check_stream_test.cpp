@@ -22,6 +22,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/check_output.hpp"
+#include "present/graph_formats.hpp"
 #include "tests/check_oracle.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"
@@ -413,6 +414,30 @@ TEST(CheckStream, ImitateTextNamesTheFirstFewAndCountsTheRest) {
   CheckReport b = check_imitate(many, parse_steps("b"));
   EXPECT_EQ(b.imitate().demonstrations, 1u);
   EXPECT_EQ(b.imitate().first_demonstrations, (std::vector<std::size_t>{9}));
+}
+
+// One parse per format enum, whose error lists what it takes, for the front
+// ends that get a format as text (Python's format=; issue 30, item 7).
+TEST(CheckStream, AFormatByNameIsOneOfTheListedOrAnErrorListingThem) {
+  EXPECT_EQ(check_format_names(), (std::vector<std::string>{"text", "json"}));
+  for (const auto& name : check_format_names())
+    EXPECT_EQ(check_format_name(check_format_from_name(name)), name);
+  for (const auto& name : graph_format_names())
+    EXPECT_EQ(graph_format_name(graph_format_from_name(name)), name);
+  try {
+    (void)check_format_from_name("JSON");
+    FAIL() << "took JSON";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(), "format: expected one of text, json, got 'JSON'");
+    EXPECT_EQ(e.field(), "format");
+  }
+  try {
+    (void)graph_format_from_name("pdf");
+    FAIL() << "took pdf";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(),
+              "format: expected one of text, json, dot, svg, png, btcpp, got 'pdf'");
+  }
 }
 
 }  // namespace

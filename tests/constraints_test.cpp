@@ -128,6 +128,32 @@ TEST(Constraints, OrderSupportMustBeAFractionOfAtMostOne) {
   EXPECT_THROW((void)parse_order_support("x"), Error);
 }
 
+// The library names the option in words, not as a flag (issue 30, item 5):
+// the CLI spells it --order-support, Python order_support.
+TEST(Constraints, ABadOptionIsAnInputErrorAboutItsField) {
+  try {
+    (void)parse_order_support("2");
+    FAIL() << "took an order support of 2";
+  } catch (const InputError& e) {
+    EXPECT_EQ(
+        e.message(),
+        "order support: expected a fraction S with 0 < S <= 1 (such as 0.8 or 4/5), "
+        "got '2'");
+    EXPECT_EQ(e.field(), kOrderSupportField);
+    EXPECT_EQ(
+        e.respelled("--order-support").message().rfind("--order-support: expected", 0),
+        0u);
+  }
+  try {
+    (void)parse_confidence("0");
+    FAIL() << "took a confidence of 0";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message().rfind("confidence: expected a probability C", 0), 0u)
+        << e.message();
+    EXPECT_EQ(e.field(), kConfidenceField);
+  }
+}
+
 // ---- the thesis scenarios --------------------------------------------------
 
 TEST(ThesisConstraints, Sim3SaAlwaysBeforeE) {

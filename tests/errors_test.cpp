@@ -56,6 +56,37 @@ TEST(Errors, AnInputErrorSaysWhereTheInputIsWrong) {
   EXPECT_EQ(base.where().file, "task.txt");
 }
 
+// The library names a field in words; each front end spells it (issue 30,
+// item 5): every field of a message, each its own way, the rest as it was.
+TEST(Errors, AnInputErrorKeepsTheFieldsItNamesForEachFrontEndToSpell) {
+  InputError e(std::vector<MessagePart>{FieldName{"resume log"}, " a.jsonl: give ",
+                                        FieldName{"session log"}, " b.jsonl without ",
+                                        FieldName{"resume log"}, " or alone"},
+               Location{"web", 0, 0});
+  EXPECT_EQ(e.message(),
+            "resume log a.jsonl: give session log b.jsonl without resume log or alone");
+  EXPECT_EQ(e.field(), "resume log");
+  EXPECT_EQ(e.fields(),
+            (std::vector<std::string>{"resume log", "session log", "resume log"}));
+  auto flag = [](std::string_view name) -> std::string {
+    return name == "resume log" ? "--resume" : "";  // no spelling: kept as written
+  };
+  InputError cli = e.respelled_by(flag);
+  EXPECT_EQ(cli.message(),
+            "--resume a.jsonl: give session log b.jsonl without --resume or alone");
+  EXPECT_STREQ(cli.what(), ("web: " + cli.message()).c_str());
+  EXPECT_EQ(cli.fields(), e.fields());
+  // Spelled again from the spelled error: the spans moved with the text.
+  InputError python = cli.respelled_by([](std::string_view name) {
+    return std::string(name == "resume log" ? "resume=" : "log=");
+  });
+  EXPECT_EQ(python.message(),
+            "resume= a.jsonl: give log= b.jsonl without resume= or alone");
+  EXPECT_EQ(InputError("no field").respelled_by(flag).message(), "no field");
+  EXPECT_TRUE(InputError("no field").fields().empty());
+  EXPECT_EQ(InputError("no field").field(), "");
+}
+
 TEST(Errors, ASystemErrorKeepsErrnoAndThePath) {
   SystemError e("/no/such/file", "cannot open file", ENOENT);
   EXPECT_EQ(e.code(), std::error_code(ENOENT, std::system_category()));
@@ -254,8 +285,11 @@ TEST(Errors, AnUnknownModeIsAnInputErrorListingTheModes) {
     (void)make_policy("literal", model);
     FAIL() << "made a policy for an unknown mode";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown mode 'literal' (expected: imitate, generalize)");
+    EXPECT_STREQ(e.what(), "mode: expected one of imitate, generalize, got 'literal'");
+    EXPECT_EQ(e.field(), "mode");
   }
+  EXPECT_EQ(mode_from_name("generalize"), Mode::generalize);
+  EXPECT_THROW((void)mode_from_name("Imitate"), InputError);
   EXPECT_EQ(mode_names(), (std::vector<std::string>{"imitate", "generalize"}));
   for (const auto& name : mode_names()) {
     ASSERT_TRUE(parse_mode(name).has_value());

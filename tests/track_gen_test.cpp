@@ -110,6 +110,31 @@ TEST(GenerateTrack, RejectsStepsWithoutAnObjectAndBadOptions) {
                Error);
 }
 
+// A bad option's error names it as a field, in words: the CLI spells it as
+// its flag (issue 30, item 5).
+TEST(GenerateTrack, ABadOptionIsAnInputErrorAboutItsField) {
+  Task task = load_task(kitchen_path());
+  Scene scene = kitchen_scene(task.catalogue);
+  auto field_of = [&](const TrackOptions& o) -> std::string {
+    try {
+      (void)generate_track(scene, parse_steps("F(1)"), o);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.message().rfind(e.field() + " must be", 0), 0u) << e.message();
+      return e.field();
+    }
+    return "";
+  };
+  TrackOptions o;
+  o.noise = -1;
+  EXPECT_EQ(field_of(o), kNoiseField);
+  o = TrackOptions{};
+  o.dropout = 1;
+  EXPECT_EQ(field_of(o), kDropoutField);
+  o = TrackOptions{};
+  o.rate = 5000;
+  EXPECT_EQ(field_of(o), kRateField);
+}
+
 // Sugar to the mixing bowl crosses the flour and chocolate bowls: those
 // pass-overs are no steps.
 TEST(GenerateTrack, PassingOverOtherBowlsMakesNoStep) {

@@ -10,16 +10,69 @@
 
 #include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
+#include "precon/formats/event_log.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/source.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "serve/web.hpp"
+#include "tools/track_gen.hpp"
 #include "util/files.hpp"
 #include "util/strings.hpp"
 
 namespace precon::cli {
 
 std::shared_ptr<const Model> load(const std::string& path) { return load_source(path); }
+
+namespace {
+
+// The flag of each option the log readers' errors name.
+std::string_view flag_of(LogOption option) {
+  switch (option) {
+    case LogOption::input_format:
+      return "--input-format";
+    case LogOption::amount_key:
+      return "--amount-key";
+    case LogOption::sort_by_time:
+      return "--sort-by-time";
+    case LogOption::lifecycle:
+      return "--lifecycle";
+    case LogOption::case_column:
+      return "--case";
+    case LogOption::activity_column:
+      return "--activity";
+    case LogOption::timestamp_column:
+      return "--timestamp";
+    case LogOption::amount_column:
+      return "--amount";
+    case LogOption::actor_column:
+      return "--actor";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string flag_of_field(std::string_view field) {
+  if (auto option = parse_log_option(field)) return std::string(flag_of(*option));
+  static const std::vector<std::pair<std::string_view, std::string_view>> kFlags{
+      {kOrderSupportField, "--order-support"},
+      {kConfidenceField, "--confidence"},
+      {"mode", "--mode"},
+      {"format", "--format"},
+      {kNoiseField, "--noise"},
+      {kDropoutField, "--dropout"},
+      {kRateField, "--rate"},
+      {kSessionLogField, "--log"},
+      {kResumeLogField, "--resume"},
+  };
+  for (const auto& [name, flag] : kFlags)
+    if (name == field) return std::string(flag);
+  return "";
+}
+
+InputError spelled_as_flags(const InputError& e) { return e.respelled_by(flag_of_field); }
 
 std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
   std::vector<HelperEvent> events;

@@ -17,6 +17,7 @@
 #include "precon/exec/mode.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/util/error.hpp"
 
 namespace precon::cli {
 
@@ -41,6 +42,14 @@ class Failure : public std::runtime_error {
 
 // Loads a task or model file given on the command line.
 [[nodiscard]] std::shared_ptr<const Model> load(const std::string& path);
+
+// The flag that sets the field an InputError names (InputError::field():
+// "amount key" is --amount-key, "order support" --order-support); "" for a
+// field no flag sets. The library names fields in words; the program spells
+// them as its flags.
+[[nodiscard]] std::string flag_of_field(std::string_view field);
+// `e` with every field it names spelled as its flag: what the program prints.
+[[nodiscard]] InputError spelled_as_flags(const InputError& e);
 
 // Parses every --helper "K: STEP".
 [[nodiscard]] std::vector<HelperEvent> parse_helpers(

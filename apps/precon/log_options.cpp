@@ -16,39 +16,14 @@
 namespace precon::cli {
 namespace {
 
-// The flag of each option the readers' errors name (InputError::field()).
-std::string_view flag_of(LogOption option) {
-  switch (option) {
-    case LogOption::input_format:
-      return "--input-format";
-    case LogOption::amount_key:
-      return "--amount-key";
-    case LogOption::sort_by_time:
-      return "--sort-by-time";
-    case LogOption::lifecycle:
-      return "--lifecycle";
-    case LogOption::case_column:
-      return "--case";
-    case LogOption::activity_column:
-      return "--activity";
-    case LogOption::timestamp_column:
-      return "--timestamp";
-    case LogOption::amount_column:
-      return "--amount";
-    case LogOption::actor_column:
-      return "--actor";
-  }
-  return "";
-}
-
-// What `read` gives, its errors about an option spelled as the option's flag.
+// What `read` gives, its errors about an option spelled as the option's flag
+// (for the commands that print an error and go on, as main does for the rest).
 template <class Read>
 auto with_flags(Read read) {
   try {
     return read();
   } catch (const InputError& e) {
-    if (auto option = parse_log_option(e.field())) throw e.respelled(flag_of(*option));
-    throw;
+    throw spelled_as_flags(e);
   }
 }
 

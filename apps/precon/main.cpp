@@ -185,7 +185,8 @@ int run_precon(int argc, char** argv) {
     std::cerr << "precon: " << e.what() << " (see '" << help << "')\n";
     return kExitBadInput;
   } catch (const precon::InputError& e) {
-    print_error(e);
+    // The library names a field in words ("order support"): here, its flag.
+    print_error(spelled_as_flags(e));
     return kExitBadInput;
   } catch (const precon::SystemError& e) {
     print_error(e);

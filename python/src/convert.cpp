@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "precon/formats/event_log.hpp"
+#include "precon/learn/constraints.hpp"
 #include "util/strings.hpp"
 
 namespace precon::python {
@@ -231,10 +232,17 @@ std::string_view keyword_of(LogOption option) {
   return "";
 }
 
-// `e` with the option it names spelled as Python's keyword argument.
+// The keyword argument that sets the field an InputError names; "" where
+// the field's name is already how Python spells it ("mode", "confidence").
+std::string keyword_of_field(std::string_view field) {
+  if (auto option = parse_log_option(field)) return std::string(keyword_of(*option));
+  if (field == kOrderSupportField) return "order_support";
+  return "";
+}
+
+// `e` with every field it names spelled as Python's keyword argument.
 InputError in_python_terms(const InputError& e) {
-  auto option = parse_log_option(e.field());
-  return option ? e.respelled(keyword_of(*option)) : e;
+  return e.respelled_by(keyword_of_field);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
 #include "util/files.hpp"
+#include "util/choice.hpp"
 #include "util/strings.hpp"
 
 namespace precon::python {
@@ -21,26 +22,56 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
                        bool precedence, const py::object& order_support,
                        const py::object& confidence) {
   // The same formats and output as `precon graph` (present/graph_formats.hpp).
-  std::optional<GraphFormat> chosen = parse_graph_format(format);
-  if (!chosen) {
-    throw InputError("format: expected one of " + join(graph_format_names(), ", ") +
-                     ", got '" + format + "'");
-  }
+  const GraphFormat chosen = graph_format_from_name(format);
   const Model& model = *m.model;
   GraphRequest request;
   request.precedence = precedence;
   request.legend = false;  // as graph() has always drawn them
   if (precedence)
     request.constraints = graph_constraint_options(order_support, confidence);
-  else if (*chosen == GraphFormat::btcpp)
+  else if (chosen == GraphFormat::btcpp)
     request.constraints = constraint_options(order_support, confidence);
   if (!behavior.is_none()) {
     if (precedence) throw InputError("precedence=True cannot be used with behavior");
     request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
   }
-  std::string out = graph_output(*m.task, *chosen, request);
-  if (is_binary_graph_format(*chosen)) return py::bytes(out);
+  std::string out = graph_output(*m.task, chosen, request);
+  if (is_binary_graph_format(chosen)) return py::bytes(out);
   return py::str(out);
+}
+
+// What explain() gives: explain's text, its JSON text, or that JSON parsed.
+enum class ExplainFormat { text, json, dict };
+constexpr ExplainFormat kExplainFormats[] = {ExplainFormat::text, ExplainFormat::json,
+                                             ExplainFormat::dict};
+
+std::string_view explain_format_name(ExplainFormat format) {
+  switch (format) {
+    case ExplainFormat::text:
+      return "text";
+    case ExplainFormat::json:
+      return "json";
+    case ExplainFormat::dict:
+      return "dict";
+  }
+  return "text";
+}
+
+const std::vector<std::string>& explain_format_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (ExplainFormat f : kExplainFormats) out.emplace_back(explain_format_name(f));
+    return out;
+  }();
+  return names;
+}
+
+ExplainFormat explain_format_from_name(std::string_view name) {
+  return parse_choice(name, "format", explain_format_names(), [](std::string_view text) {
+    for (ExplainFormat f : kExplainFormats)
+      if (explain_format_name(f) == text) return std::optional<ExplainFormat>(f);
+    return std::optional<ExplainFormat>();
+  });
 }
 
 // A Model pickles as the binary format (src/formats/binary/): its task and
@@ -105,15 +136,13 @@ void bind_model_questions(py::class_<PyModel>& model) {
           "explain",
           [](PyModel& m, const std::string& format, const py::object& order_support,
              const py::object& confidence) -> py::object {
-            if (format != "text" && format != "json" && format != "dict")
-              throw InputError("format: expected one of text, json, dict, got '" +
-                               format + "'");
+            const ExplainFormat chosen = explain_format_from_name(format);
             auto learned =
                 constraints_of(m, constraint_options(order_support, confidence));
             const Constraints& c = *learned;
-            if (format == "text") return py::str(explain_text(*m.model, c));
+            if (chosen == ExplainFormat::text) return py::str(explain_text(*m.model, c));
             nlohmann::json j = explain_json(*m.model, c);
-            if (format == "dict") return json_to_python(j);
+            if (chosen == ExplainFormat::dict) return json_to_python(j);
             return py::str(j.dump(2) + "\n");
           },
           py::arg("format") = "text", py::arg("order_support") = 1,
@@ -147,18 +176,15 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
              const std::string& format, const py::object& order_support,
              const py::object& confidence) {
             Mode parsed = mode_of(mode);
-            if (format != "text" && format != "json")
-              throw InputError("format: expected one of text, json, got '" + format +
-                               "'");
+            const CheckFormat chosen = check_format_from_name(format);
             ConstraintOptions options = constraint_options(order_support, confidence);
             std::string out;
             {
               py::gil_scoped_release release;
               Checker checker = m.task->checker(parsed, options);
               // The library's streaming check, as `precon check --file`.
-              check_sequences(checker, path,
-                              format == "json" ? CheckFormat::json : CheckFormat::text,
-                              input_limit(), [&](std::string_view text) { out += text; });
+              check_sequences(checker, path, chosen, input_limit(),
+                              [&](std::string_view text) { out += text; });
             }
             return out;
           },

@@ -17,14 +17,7 @@ std::string option_text(const py::object& value, const char* what) {
 
 }  // namespace
 
-Mode mode_of(const std::string& mode) {
-  auto parsed = parse_mode(mode);
-  if (!parsed) {
-    throw InputError("mode: expected one of " + join(mode_names(), ", ") + ", got '" +
-                     mode + "'");
-  }
-  return *parsed;
-}
+Mode mode_of(const std::string& mode) { return mode_from_name(mode); }
 
 std::uint64_t seed_of(const py::int_& seed) {
   if (PyBool_Check(seed.ptr())) throw py::type_error("seed: expected an int, got a bool");

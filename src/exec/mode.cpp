@@ -1,6 +1,7 @@
 #include "precon/exec/mode.hpp"
 
 #include "precon/util/error.hpp"
+#include "util/choice.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
@@ -22,6 +23,10 @@ std::optional<Mode> parse_mode(std::string_view text) {
 std::vector<std::string> mode_names() {
   return {std::string(to_string(Mode::imitate)),
           std::string(to_string(Mode::generalize))};
+}
+
+Mode mode_from_name(std::string_view text) {
+  return parse_choice(text, "mode", mode_names(), parse_mode);
 }
 
 }  // namespace precon

@@ -4,7 +4,6 @@
 
 #include "precon/exec/learned_task.hpp"
 #include "precon/util/error.hpp"
-#include "util/strings.hpp"
 
 namespace precon {
 
@@ -18,12 +17,7 @@ std::shared_ptr<const Policy> make_policy(Mode mode, std::shared_ptr<const Model
 
 std::shared_ptr<const Policy> make_policy(std::string_view mode,
                                           std::shared_ptr<const Model> model) {
-  auto parsed = parse_mode(mode);
-  if (!parsed) {
-    throw InputError("unknown mode '" + std::string(mode) +
-                     "' (expected: " + join(mode_names(), ", ") + ")");
-  }
-  return make_policy(*parsed, std::move(model));
+  return make_policy(mode_from_name(mode), std::move(model));
 }
 
 }  // namespace precon

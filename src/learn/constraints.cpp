@@ -9,6 +9,7 @@
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {
@@ -46,12 +47,14 @@ Amount Precedence::support() const {
 
 namespace {
 
-// A flag's value in (0, 1]; `expected` names it for the message.
-Amount parse_unit_fraction(const std::string& text, const std::string& flag,
+// An option's value in (0, 1]; `expected` says what it is for the message,
+// which names the option as its field (each front end spells it).
+Amount parse_unit_fraction(const std::string& text, const char* field,
                            const std::string& expected) {
   auto value = Amount::parse(text);
   if (!value || value->is_zero() || *value > Amount(1)) {
-    throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
+    throw InputError("", FieldName{field},
+                     ": expected " + expected + ", got '" + printable(text) + "'");
   }
   return *value;
 }
@@ -59,12 +62,12 @@ Amount parse_unit_fraction(const std::string& text, const std::string& flag,
 }  // namespace
 
 Amount parse_order_support(const std::string& text) {
-  return parse_unit_fraction(text, "--order-support",
+  return parse_unit_fraction(text, kOrderSupportField,
                              "a fraction S with 0 < S <= 1 (such as 0.8 or 4/5)");
 }
 
 Amount parse_confidence(const std::string& text) {
-  return parse_unit_fraction(text, "--confidence",
+  return parse_unit_fraction(text, kConfidenceField,
                              "a probability C with 0 < C <= 1 (such as 0.95 or 19/20)");
 }
 

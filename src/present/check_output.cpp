@@ -10,6 +10,8 @@
 #include <string_view>
 
 #include "formats/json/json.hpp"
+#include "precon/util/error.hpp"
+#include "util/choice.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
@@ -441,5 +443,32 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
 }
 
 }  // namespace
+
+std::string_view check_format_name(CheckFormat format) {
+  switch (format) {
+    case CheckFormat::text:
+      return "text";
+    case CheckFormat::json:
+      return "json";
+  }
+  throw InternalError("unknown check format");
+}
+
+const std::vector<std::string>& check_format_names() {
+  static const std::vector<std::string> names{
+      std::string(check_format_name(CheckFormat::text)),
+      std::string(check_format_name(CheckFormat::json))};
+  return names;
+}
+
+std::optional<CheckFormat> parse_check_format(std::string_view name) {
+  for (CheckFormat f : {CheckFormat::text, CheckFormat::json})
+    if (check_format_name(f) == name) return f;
+  return std::nullopt;
+}
+
+CheckFormat check_format_from_name(std::string_view name) {
+  return parse_choice(name, "format", check_format_names(), parse_check_format);
+}
 
 }  // namespace precon

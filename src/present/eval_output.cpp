@@ -123,7 +123,7 @@ std::string rejections_text(const ModeSummary& s, Mode mode) {
   }
   if (s.rejected_by.size() > kTextReasons) {
     out += "  ... and " + std::to_string(s.rejected_by.size() - kTextReasons) +
-           " more (--format json lists them all)\n";
+           " more (the JSON output lists them all)\n";
   }
   return out;
 }

@@ -11,6 +11,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "present/describe.hpp"
+#include "util/choice.hpp"
 
 namespace precon {
 namespace {
@@ -64,6 +65,10 @@ std::optional<GraphFormat> parse_graph_format(std::string_view name) {
   for (GraphFormat f : kFormats)
     if (graph_format_name(f) == name) return f;
   return std::nullopt;
+}
+
+GraphFormat graph_format_from_name(std::string_view name) {
+  return parse_choice(name, "format", graph_format_names(), parse_graph_format);
 }
 
 std::string_view graph_format_name(GraphFormat format) {

@@ -22,6 +22,10 @@ enum class GraphFormat { text, json, dot, svg, png, btcpp };
 [[nodiscard]] const std::vector<std::string>& graph_format_names();
 [[nodiscard]] std::optional<GraphFormat> parse_graph_format(std::string_view name);
 [[nodiscard]] std::string_view graph_format_name(GraphFormat format);
+// The format named `name`, for a front end that takes it as text (Python's
+// format=); otherwise InputError "format: expected one of text, json, ...,
+// got 'NAME'" about the field "format" (field()).
+[[nodiscard]] GraphFormat graph_format_from_name(std::string_view name);
 // Binary output (PNG), which a terminal cannot show.
 [[nodiscard]] bool is_binary_graph_format(GraphFormat format);
 

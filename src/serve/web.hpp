@@ -18,6 +18,11 @@
 
 namespace precon {
 
+// The options' names as errors name them (InputError::field()), each front
+// end spelling them its own way (the CLI's --log, --resume).
+inline constexpr const char* kSessionLogField = "session log";
+inline constexpr const char* kResumeLogField = "resume log";
+
 struct WebOptions {
   // What every session and the page are served from: its constraint model
   // is learned once per option set, not per session.

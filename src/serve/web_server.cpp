@@ -590,9 +590,11 @@ WebServer::WebServer(WebOptions options)
   std::string path = s.options.resume.empty() ? s.options.log : s.options.resume;
   if (!s.options.resume.empty() && !s.options.log.empty() &&
       s.options.log != s.options.resume) {
-    throw InputError("--resume " + s.options.resume +
-                     " appends to that log: give --log " + s.options.log +
-                     " without --resume, or --resume alone");
+    const FieldName resume{kResumeLogField};
+    throw InputError(std::vector<MessagePart>{
+        resume, " " + s.options.resume + " appends to that log: give ",
+        FieldName{kSessionLogField}, " " + s.options.log + " without ", resume, ", or ",
+        resume, " alone"});
   }
   std::vector<LogEntry> entries;
   if (!s.options.resume.empty()) entries = detail::read_session_log(s.options.resume);

@@ -46,12 +46,14 @@ class PathBuilder {
 
 void check_options(const TrackOptions& o) {
   if (!(o.noise >= 0) || !std::isfinite(o.noise))
-    throw InputError("--noise must be a standard deviation >= 0 (metres)");
+    throw InputError("", FieldName{kNoiseField},
+                     " must be a standard deviation >= 0 (metres)");
   if (!(o.dropout >= 0 && o.dropout < 1))
-    throw InputError("--dropout must be a probability in [0, 1)");
+    throw InputError("", FieldName{kDropoutField}, " must be a probability in [0, 1)");
   // The log keeps time to 0.1 ms: faster rates would repeat timestamps.
   if (!(o.rate > 0 && o.rate <= 1000))
-    throw InputError("--rate must be in (0, 1000] frames per second");
+    throw InputError("", FieldName{kRateField},
+                     " must be in (0, 1000] frames per second");
   if (!(o.speed > 0) || !std::isfinite(o.speed))
     throw InputError("the hand speed must be greater than 0");
   if (!(o.dwell >= 0) || !std::isfinite(o.dwell))

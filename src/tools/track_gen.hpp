@@ -17,6 +17,12 @@
 
 namespace precon {
 
+// The options' names as errors name them (InputError::field()), each front
+// end spelling them its own way (the CLI's --noise, --dropout, --rate).
+inline constexpr const char* kNoiseField = "noise";
+inline constexpr const char* kDropoutField = "dropout";
+inline constexpr const char* kRateField = "frame rate";
+
 struct TrackOptions {
   double noise = 0;    // standard deviation of the Gaussian jitter per axis (m)
   double dropout = 0;  // probability that a frame is dropped, in [0, 1)

@@ -30,21 +30,75 @@ InputError::InputError(std::string message, Location where)
 
 InputError::InputError(const std::string& before, FieldName field,
                        const std::string& after, Location where)
-    : InputError(before + field.name + after, std::move(where), field.name, before.size(),
-                 field.name.size()) {}
+    : InputError(std::vector<MessagePart>{before, std::move(field), after},
+                 std::move(where)) {}
 
-InputError::InputError(std::string message, Location where, std::string field,
-                       std::size_t at, std::size_t size)
-    : Error(std::move(message), std::move(where)),
-      field_(std::move(field)),
-      field_at_(at),
-      field_size_(size) {}
+namespace {
+
+std::string text_of(const std::vector<MessagePart>& parts) {
+  std::string text;
+  for (const MessagePart& part : parts) {
+    const auto* field = std::get_if<FieldName>(&part);
+    text += field ? field->name : std::get<std::string>(part);
+  }
+  return text;
+}
+
+// Where text_of(parts) writes each field (Span: InputError's private FieldSpan).
+template <typename Span>
+std::vector<Span> spans_of(const std::vector<MessagePart>& parts) {
+  std::vector<Span> spans;
+  std::size_t at = 0;
+  for (const MessagePart& part : parts) {
+    if (const auto* field = std::get_if<FieldName>(&part)) {
+      spans.push_back(Span{field->name, at, field->name.size()});
+      at += field->name.size();
+    } else {
+      at += std::get<std::string>(part).size();
+    }
+  }
+  return spans;
+}
+
+}  // namespace
+
+InputError::InputError(const std::vector<MessagePart>& parts, Location where)
+    : InputError(text_of(parts), std::move(where), spans_of<FieldSpan>(parts)) {}
+
+InputError::InputError(std::string message, Location where, std::vector<FieldSpan> fields)
+    : Error(std::move(message), std::move(where)), fields_(std::move(fields)) {}
+
+const std::string& InputError::field() const noexcept {
+  static const std::string none;
+  return fields_.empty() ? none : fields_.front().name;
+}
+
+std::vector<std::string> InputError::fields() const {
+  std::vector<std::string> names;
+  for (const FieldSpan& f : fields_) names.push_back(f.name);
+  return names;
+}
 
 InputError InputError::respelled(std::string_view spelling) const {
-  if (field_.empty()) return *this;
-  std::string text = message();
-  text.replace(field_at_, field_size_, spelling);
-  return InputError(std::move(text), where(), field_, field_at_, spelling.size());
+  return respelled_by([spelling](std::string_view) { return std::string(spelling); });
+}
+
+InputError InputError::respelled_by(
+    const std::function<std::string(std::string_view name)>& spelling) const {
+  const std::string& old = message();
+  std::string text;
+  std::vector<FieldSpan> fields;
+  std::size_t done = 0;
+  for (const FieldSpan& f : fields_) {
+    std::string spelled = spelling(f.name);
+    if (spelled.empty()) spelled = old.substr(f.at, f.size);
+    text.append(old, done, f.at - done);
+    fields.push_back(FieldSpan{f.name, text.size(), spelled.size()});
+    text += spelled;
+    done = f.at + f.size;
+  }
+  text.append(old, done);
+  return InputError(std::move(text), where(), std::move(fields));
 }
 
 SystemError::SystemError(std::string path, const std::string& doing, int error_number)

@@ -157,8 +157,26 @@ def test_run_arguments_are_checked():
         model.run(helpers="7: E(1)")
     with pytest.raises(precon.InputError, match="helper 1: expected a whole number"):
         model.run(helpers=[(-1, "E(1)")])
-    with pytest.raises(precon.InputError, match="order-support"):
+    # The library names the option in words; Python spells it as its keyword
+    # argument, never as the CLI's flag (issue 30, item 5).
+    with pytest.raises(precon.InputError, match="^order_support: expected a fraction"):
         model.run(mode="generalize", order_support=2)
+    with pytest.raises(precon.InputError, match="^confidence: expected a probability"):
+        model.explain(confidence="0")
+
+
+def test_format_arguments_list_what_they_take():
+    # One library parse per format, its ValueError listing the formats (item 7).
+    model = precon.load(SIM7A)
+    with pytest.raises(ValueError, match=r"^format: expected one of text, json, dict, got 'yaml'$"):
+        model.explain(format="yaml")
+    with pytest.raises(ValueError, match=r"^format: expected one of text, json, got 'dict'$"):
+        model.check_file(str(SIM7A), format="dict")
+    with pytest.raises(ValueError,
+                       match=r"^format: expected one of text, json, dot, svg, png, btcpp, got 'pdf'$"):
+        model.graph(format="pdf")
+    with pytest.raises(ValueError, match=r"^mode: expected one of imitate, generalize, got 'x'$"):
+        model.check("F(1)", mode="x")
 
 
 def test_explain_check_graph_precedence():

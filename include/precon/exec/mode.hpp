@@ -19,5 +19,9 @@ enum class Mode {
 [[nodiscard]] std::optional<Mode> parse_mode(std::string_view text);
 // "imitate", "generalize": in the order of the enum.
 [[nodiscard]] std::vector<std::string> mode_names();
+// The mode named `text`, for a front end that takes it as text (Python's
+// mode=, the serve protocol); otherwise InputError "mode: expected one of
+// imitate, generalize, got 'TEXT'" about the field "mode" (field()).
+[[nodiscard]] Mode mode_from_name(std::string_view text);
 
 }  // namespace precon

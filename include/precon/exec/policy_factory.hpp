@@ -17,7 +17,7 @@ namespace precon {
 [[nodiscard]] std::shared_ptr<const Policy> make_policy(
     Mode mode, std::shared_ptr<const Model> model,
     const ConstraintOptions& constraints = {});
-// The same by name; throws InputError naming the modes for an unknown one.
+// The same by name (mode_from_name: an unknown one is its InputError).
 [[nodiscard]] std::shared_ptr<const Policy> make_policy(
     std::string_view mode, std::shared_ptr<const Model> model);
 

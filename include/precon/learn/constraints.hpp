@@ -86,9 +86,17 @@ struct ConstraintOptions {
   Amount confidence = kDefaultConfidence;
 };
 
-// Parses --order-support ("0.8", "4/5"); throws Error unless 0 < S <= 1.
+// The options' names as errors name them (InputError::field()), for each
+// front end to spell its own way (the CLI's --order-support, Python's
+// order_support).
+inline constexpr const char* kOrderSupportField = "order support";
+inline constexpr const char* kConfidenceField = "confidence";
+
+// Parses an order support ("0.8", "4/5"); throws InputError "order support:
+// expected ..." (the field kOrderSupportField) unless 0 < S <= 1.
 [[nodiscard]] Amount parse_order_support(const std::string& text);
-// Parses --confidence ("0.95", "19/20"); throws Error unless 0 < C <= 1.
+// Parses a confidence ("0.95", "19/20"); throws InputError "confidence:
+// expected ..." (the field kConfidenceField) unless 0 < C <= 1.
 [[nodiscard]] Amount parse_confidence(const std::string& text);
 
 // The normalized demonstrations as instances, flat: 4 bytes a step.

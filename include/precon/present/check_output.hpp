@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "precon/exec/check.hpp"
 #include "precon/task/event_log.hpp"
@@ -33,6 +34,16 @@ void append_check_json(std::string& out, const CheckReport& report,
 void append_check_text(std::string& out, const CheckReport& report);
 
 enum class CheckFormat { text, json };
+
+// "text", "json": the default first.
+[[nodiscard]] std::string_view check_format_name(CheckFormat format);
+[[nodiscard]] const std::vector<std::string>& check_format_names();
+// nullopt for anything but a name check_format_names() lists.
+[[nodiscard]] std::optional<CheckFormat> parse_check_format(std::string_view name);
+// The format named `name`, for a front end that takes it as text (Python's
+// format=); otherwise InputError "format: expected one of text, json, got
+// 'NAME'" about the field "format" (field()).
+[[nodiscard]] CheckFormat check_format_from_name(std::string_view name);
 
 // `precon check --file`: every sequence of the file at `path` ("-": standard
 // input), one per line (blank lines and '#' comments skipped), checked by

@@ -9,10 +9,13 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <variant>
+#include <vector>
 
 namespace precon {
 
@@ -48,29 +51,43 @@ struct FieldName {
   std::string name;
 };
 
+// A piece of a message: text as it is, or a field of the request.
+using MessagePart = std::variant<std::string, FieldName>;
+
 // Bad input or a bad request: a file, a flag, a step, a call that the model
 // cannot take. Carries where the input is wrong when that is known, and the
-// field of the request it is about, when it is about one.
+// fields of the request it is about, when it is about some.
 class InputError : public Error {
  public:
   explicit InputError(std::string message, Location where = {});
   // The message `before` + the field's name + `after`, the field kept as data.
   InputError(const std::string& before, FieldName field, const std::string& after,
              Location where = {});
+  // The message of `parts` in order, every field kept as data (a message
+  // naming two fields: {FieldName{"resume log"}, " X: give ", FieldName{...}}).
+  explicit InputError(const std::vector<MessagePart>& parts, Location where = {});
 
-  // The name of the field the message names ("amount key"); "" for none.
-  [[nodiscard]] const std::string& field() const noexcept { return field_; }
-  // The same error with the field written as `spelling` ("--amount-key")
+  // The name of the first field the message names ("amount key"); "" for none.
+  [[nodiscard]] const std::string& field() const noexcept;
+  // The names of every field the message names, in its order (repeats too).
+  [[nodiscard]] std::vector<std::string> fields() const;
+  // The same error with every field written as `spelling` ("--amount-key")
   // where the message names it; field() stays its name.
   [[nodiscard]] InputError respelled(std::string_view spelling) const;
+  // The same error with each field written as `spelling(name)`, or kept as
+  // written where that is "" (a field the front end has no spelling for).
+  [[nodiscard]] InputError respelled_by(
+      const std::function<std::string(std::string_view name)>& spelling) const;
 
  private:
-  InputError(std::string message, Location where, std::string field, std::size_t at,
-             std::size_t size);
+  struct FieldSpan {
+    std::string name;
+    std::size_t at = 0;    // where message() writes the field
+    std::size_t size = 0;  // in how many bytes
+  };
+  InputError(std::string message, Location where, std::vector<FieldSpan> fields);
 
-  std::string field_;
-  std::size_t field_at_ = 0;    // where message() writes the field
-  std::size_t field_size_ = 0;  // in how many bytes
+  std::vector<FieldSpan> fields_;
 };
 
 // A system call failed: keeps errno (code()) and the path it was about.

@@ -229,7 +229,7 @@ std::string btcpp_task_tree(const Model& model, const Constraints& c) {
   std::string main =
       planned.empty() ? std::string("    <Sequence/>\n") : writer.node(planned, 2);
   return document("precon: the learned order of " + title(model) +
-                      " (precon graph, format btcpp; docs/formats.md)",
+                      " as a BehaviorTree.CPP tree (docs/formats.md)",
                   main, writer.subtrees());
 }
 
@@ -248,7 +248,7 @@ std::string btcpp_execution_tree(const Model& model, const SessionState& state) 
   }
   main += "    </Sequence>\n";
   return document("precon: one execution of " + title(model) +
-                      " (precon run, format btcpp; docs/formats.md)",
+                      " as a BehaviorTree.CPP tree (docs/formats.md)",
                   main, "");
 }
 

@@ -56,7 +56,7 @@ class DeclWriter {
   void header() {
     std::string title = model_.header().name.empty() ? "task" : model_.header().name;
     comment("precon: the learned constraints of " + title +
-            " (explain --format decl; docs/formats.md, \"Declare\")");
+            " in Declare (docs/formats.md, \"Declare\")");
     comment("learned from " + std::to_string(n_) + " " + plural(n_, "demonstration") +
             "; each constraint's support is the comment above it");
   }

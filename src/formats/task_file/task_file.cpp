@@ -258,7 +258,7 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
   if (!has_demonstrations && has_scene && use == TaskUse::sensing) return task;
   if (!has_demonstrations) {
     throw InputError(has_scene ? "the task has no 'demonstrations' list (its 'scene' is "
-                                 "enough for segment and learn --tracks, not for this)"
+                                 "enough for reading tracking logs, not for this)"
                                : "the task has no 'demonstrations' list",
                      Location{file, 1, 1});
   }

@@ -49,11 +49,15 @@
 - {name: percent above 100, file: good.yaml, args: "generate --chains 101 -o {out}", exit: 2, error: "--chains: expected a whole number from 0 to 100"}
 - {name: hand speed near zero, file: good.yaml, args: "generate-tracks {} 'F(1)' --speed 1e-9 -o {out}", exit: 2, error: "--speed: expected a number in \\[0.01, 100\\]"}
 - {name: dwell of a year, file: good.yaml, args: "generate-tracks {} 'F(1)' --dwell 3e7 -o {out}", exit: 2, error: "--dwell: expected a number in \\[0, 600\\]"}
+# The library names these options in words ("frame rate", "resume log"); the
+# program prints each as its flag (issue 30, item 5).
+- {name: frame rate above 1000, file: scene-no-demonstrations.yaml, args: "generate-tracks {} 'F(1)' --rate 5000 -o {out}", exit: 2, error: "^precon: --rate must be in \\(0, 1000\\] frames per second"}
+- {name: resume one log and append to another, file: good.yaml, args: "web {} --port 0 --resume {out} --log {out}.other", exit: 2, error: "^precon: --resume \\S+ appends to that log: give --log \\S+ without --resume, or --resume alone"}
 # Sensing takes a YAML task with a scene, whose demonstrations may be left
 # out; everything else needs them (issue 20, item 18).
 - {name: model file as sensing task, file: model-edited.json, args: "segment {} --task {}", exit: 2, error: "model-edited\\.json: this is a model file; sensing needs the YAML task \\(\\.yaml or \\.yml\\) with a 'scene:' block"}
 - {name: plain-text task for learn --tracks, file: plain-task.txt, args: "learn {} --tracks {} -o {out}", exit: 2, error: "plain-task\\.txt: this is a plain-text task; sensing needs the YAML task"}
-- {name: scene without demonstrations to run, file: scene-no-demonstrations.yaml, args: "run {}", exit: 2, error: "scene-no-demonstrations\\.yaml:1:1: the task has no 'demonstrations' list \\(its 'scene' is enough for segment and learn --tracks"}
+- {name: scene without demonstrations to run, file: scene-no-demonstrations.yaml, args: "run {}", exit: 2, error: "scene-no-demonstrations\\.yaml:1:1: the task has no 'demonstrations' list \\(its 'scene' is enough for reading tracking logs, not for this\\)"}
 - {name: scene without demonstrations to learn, file: scene-no-demonstrations.yaml, args: "learn {} -o {out}", exit: 2, error: "scene-no-demonstrations\\.yaml:1:1: the task has no 'demonstrations' list \\(its 'scene'"}
 # Bounded cost and consistent input rules (issue 20, items 7 and 14).
 - {name: YAML aliases expand past the budget, file: yaml-billion-laughs.yaml, args: "learn {} -o {out}", exit: 2, error: 'yaml-billion-laughs\.yaml:3367:5: YAML aliases expand to more than 100000 nodes or 16 MiB'}
