@@ -14,7 +14,6 @@
 
 #include "precon/formats/task_file.hpp"
 #include "tests/cli_support.hpp"
-#include "tests/sanitizers.hpp"
 
 namespace precon::test {
 namespace {
@@ -245,10 +244,6 @@ TEST_F(AskCliTest, AtATerminalLibeditAsksAndRecords) {
   pid_t child = ::forkpty(&master, nullptr, nullptr, nullptr);
   ASSERT_GE(child, 0);
   if (child == 0) {
-    // libedit keeps its terminal state (terminfo's) allocated at exit: under
-    // a sanitizer, the leak check of that third-party state would make the
-    // exit status nonzero. Everything else the sanitizer checks still runs.
-    if (test::kSanitized) ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
     ::execl(PRECON_BINARY, "precon", "ask", task.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }

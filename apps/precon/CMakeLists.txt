@@ -22,6 +22,7 @@ add_executable(precon_cli
   cmd_explain.cpp
   cmd_ask.cpp
   ask_terminal.cpp
+  line_editor.cpp
   cmd_check.cpp
   cmd_compare.cpp
   cmd_graph.cpp

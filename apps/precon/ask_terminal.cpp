@@ -4,13 +4,9 @@
 // --told file) atomically, and the questions are chosen again.
 #include "apps/precon/ask_terminal.hpp"
 
-#include <histedit.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <clocale>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -18,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/precon/line_editor.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
@@ -73,101 +70,31 @@ class PlainAnswers : public Answers {
   }
 };
 
-// A terminal: libedit's line editing, history, and Tab completing behavior
-// IDs and names.
+// A terminal: line editing, history, and Tab completing behavior IDs and
+// names (and the answer words); libedit handles Ctrl-C (the terminal is put
+// back before the program ends).
 class EditAnswers : public Answers {
  public:
-  explicit EditAnswers(std::vector<std::string> words) : words_(std::move(words)) {
-    std::setlocale(LC_CTYPE, "");
-    history_ = ::history_init();
-    editor_ = ::el_init("precon", stdin, stdout, stderr);
-    if (history_ == nullptr || editor_ == nullptr) {
-      release();
-      throw SystemError("<terminal>", "cannot start line editing",
-                        errno != 0 ? errno : EIO);
-    }
-    HistEvent event;
-    ::history(history_, &event, H_SETSIZE, 200);
-    ::el_set(editor_, EL_CLIENTDATA, this);
-    ::el_set(editor_, EL_EDITOR, "emacs");
-    ::el_set(editor_, EL_SIGNAL, 1);
-    ::el_set(editor_, EL_HIST, ::history, history_);
-    ::el_set(editor_, EL_PROMPT, &EditAnswers::prompt_of);
-    ::el_set(editor_, EL_ADDFN, "precon-complete", "Complete a behavior",
-             &EditAnswers::complete);
-    ::el_set(editor_, EL_BIND, "^I", "precon-complete", nullptr);
-  }
-  EditAnswers(const EditAnswers&) = delete;
-  EditAnswers& operator=(const EditAnswers&) = delete;
-  ~EditAnswers() override { release(); }
+  explicit EditAnswers(std::vector<std::string> words)
+      : editor_(LineEditorOptions{.history_size = 200,
+                                  .unique_history = false,
+                                  .editor_handles_signals = true,
+                                  .completions = std::move(words),
+                                  .interrupted = nullptr}) {}
 
   bool read(const std::string& prompt, std::string& line) override {
-    prompt_ = prompt;
-    std::cout.flush();
-    int count = 0;
-    const char* text = ::el_gets(editor_, &count);
-    if (text == nullptr || count <= 0) {
+    EditedLine read = editor_.read(prompt);
+    if (read.status != EditedLine::Status::line) {
       std::cout << "\n";
       return false;
     }
-    line.assign(text, static_cast<std::size_t>(count));
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-    if (!trim_answer(line).empty()) {
-      HistEvent event;
-      ::history(history_, &event, H_ENTER, line.c_str());
-    }
+    line = std::move(read.text);
+    if (!trim_answer(line).empty()) editor_.remember(line);
     return true;
   }
 
  private:
-  void release() {
-    if (editor_ != nullptr) ::el_end(editor_);
-    if (history_ != nullptr) ::history_end(history_);
-    editor_ = nullptr;
-    history_ = nullptr;
-  }
-
-  static EditAnswers* self_of(EditLine* editor) {
-    void* self = nullptr;
-    ::el_get(editor, EL_CLIENTDATA, &self);
-    return static_cast<EditAnswers*>(self);
-  }
-
-  static char* prompt_of(EditLine* editor) { return self_of(editor)->prompt_.data(); }
-
-  // Tab: the word before the cursor completed to the one behavior (or
-  // answer word) it starts, to their common prefix, or the candidates listed.
-  static unsigned char complete(EditLine* editor, int /*key*/) {
-    EditAnswers* self = self_of(editor);
-    const LineInfo* info = ::el_line(editor);
-    const char* start = info->cursor;
-    while (start > info->buffer && std::strchr(" \t,", start[-1]) == nullptr) --start;
-    std::string word(start, info->cursor);
-    std::vector<std::string> matches;
-    for (const auto& candidate : self->words_)
-      if (candidate.starts_with(word)) matches.push_back(candidate);
-    if (matches.empty()) return CC_ERROR;
-    std::string common = matches.front();
-    for (const auto& m : matches) {
-      std::size_t n = 0;
-      while (n < common.size() && n < m.size() && common[n] == m[n]) ++n;
-      common.resize(n);
-    }
-    if (matches.size() == 1) common += " ";
-    if (common.size() > word.size()) {
-      ::el_insertstr(editor, common.substr(word.size()).c_str());
-      return CC_REFRESH;
-    }
-    std::cout << "\n";
-    for (const auto& m : matches) std::cout << m << "  ";
-    std::cout << "\n" << std::flush;
-    return CC_REDISPLAY;
-  }
-
-  std::vector<std::string> words_;
-  EditLine* editor_ = nullptr;
-  History* history_ = nullptr;
-  std::string prompt_;
+  LineEditor editor_;
 };
 
 // Where the answers go: the YAML task file itself, or the --told file.

@@ -1,24 +1,23 @@
 // precon interactive TASK|MODEL: the serve loop for a person at a terminal.
 // precon proposes the next step; the person says the robot did it, or types
 // what the helper did, asks for the state, takes a step back, or quits.
-#include <histedit.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <clocale>
 #include <csignal>
-#include <cwchar>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
+#include "apps/precon/line_editor.hpp"
 #include "apps/precon/log_options.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/policy_factory.hpp"
@@ -151,104 +150,36 @@ class PlainSource : public LineSource {
   bool eof_ = false;
 };
 
-// Lines typed at a terminal, with line editing and history (libedit).
+// Lines typed at a terminal, with line editing and history; Ctrl-C gives
+// up the read (the flag InterruptHandler sets).
 class EditSource : public LineSource {
  public:
-  EditSource() {
-    // Multibyte characters (UTF-8) are read in the user's encoding.
-    std::setlocale(LC_CTYPE, "");
-    history_ = ::history_init();
-    editor_ = ::el_init("precon", stdin, stdout, stderr);
-    if (history_ == nullptr || editor_ == nullptr) {
-      release();
-      throw SystemError("<terminal>", "cannot start line editing",
-                        errno != 0 ? errno : EIO);
-    }
-    HistEvent event;
-    ::history(history_, &event, H_SETSIZE, static_cast<int>(kHistory));
-    ::history(history_, &event, H_SETUNIQUE, 1);
-    ::el_set(editor_, EL_CLIENTDATA, this);
-    ::el_set(editor_, EL_EDITOR, "emacs");
-    ::el_set(editor_, EL_HIST, ::history, history_);
-    ::el_set(editor_, EL_PROMPT, &EditSource::prompt_of);
-    ::el_set(editor_, EL_GETCFN, &EditSource::read_char);
-  }
-  EditSource(const EditSource&) = delete;
-  EditSource& operator=(const EditSource&) = delete;
-  ~EditSource() override { release(); }
+  EditSource()
+      : editor_(LineEditorOptions{.history_size = kHistory,
+                                  .unique_history = true,
+                                  .editor_handles_signals = false,
+                                  .completions = {},
+                                  .interrupted = &g_interrupted}) {}
 
   Read read(const std::string& prompt, std::string& line) override {
-    prompt_ = prompt;
-    std::cout.flush();
     if (g_interrupted != 0) return Read::interrupted;
-    int count = 0;
-    errno = 0;
-    const char* text = ::el_gets(editor_, &count);
+    EditedLine read = editor_.read(prompt);
     if (g_interrupted != 0) return Read::interrupted;
-    if (text == nullptr || count <= 0) {
-      if (count < 0 && errno != 0 && errno != EINTR)
-        throw SystemError("<stdin>", "cannot read", errno);
-      return Read::end;
-    }
-    line.assign(text, static_cast<std::size_t>(count));
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    if (read.status == EditedLine::Status::failed)
+      throw SystemError("<stdin>", "cannot read", read.error);
+    if (read.status == EditedLine::Status::end) return Read::end;
+    line = std::move(read.text);
     return line.size() > kMaxLine ? Read::too_long : Read::line;
   }
 
   [[nodiscard]] bool echoes() const override { return true; }
 
   void remember(const std::string& line) override {
-    if (line.empty() || line.size() > kMaxLine) return;
-    HistEvent event;
-    ::history(history_, &event, H_ENTER, line.c_str());
+    if (line.size() <= kMaxLine) editor_.remember(line);
   }
 
  private:
-  void release() {
-    // el_end puts the terminal back as it was.
-    if (editor_ != nullptr) ::el_end(editor_);
-    if (history_ != nullptr) ::history_end(history_);
-    editor_ = nullptr;
-    history_ = nullptr;
-  }
-
-  static char* prompt_of(EditLine* editor) {
-    void* self = nullptr;
-    ::el_get(editor, EL_CLIENTDATA, &self);
-    return static_cast<EditSource*>(self)->prompt_.data();
-  }
-
-  // One character for libedit. Its own reader retries a read that a signal
-  // interrupted; this one gives up when it was Ctrl-C.
-  static int read_char(EditLine* editor, wchar_t* out) {
-    void* self_data = nullptr;
-    ::el_get(editor, EL_CLIENTDATA, &self_data);
-    auto* self = static_cast<EditSource*>(self_data);
-    while (true) {
-      if (g_interrupted != 0) return -1;
-      char byte = 0;
-      ssize_t n = ::read(STDIN_FILENO, &byte, 1);
-      if (n == 0) return 0;
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return -1;
-      }
-      wchar_t wide = 0;
-      std::size_t used = std::mbrtowc(&wide, &byte, 1, &self->shift_);
-      if (used == static_cast<std::size_t>(-2)) continue;  // more bytes to come
-      if (used == static_cast<std::size_t>(-1)) {
-        self->shift_ = std::mbstate_t{};
-        continue;  // not a character: dropped
-      }
-      *out = wide;
-      return 1;
-    }
-  }
-
-  EditLine* editor_ = nullptr;
-  History* history_ = nullptr;
-  std::string prompt_;
-  std::mbstate_t shift_{};
+  LineEditor editor_;
 };
 
 std::string trim(const std::string& text) {
