@@ -10,7 +10,6 @@
 //                                                          events and peak RSS
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include "formats/csv/csv_log.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "precon/formats/event_log.hpp"
+#include "tests/gzip_support.hpp"
 
 namespace {
 
@@ -91,21 +91,6 @@ std::string xes_log(std::size_t events) {
   return out;
 }
 
-std::string gzipped(const std::string& text) {
-  uLongf size = compressBound(static_cast<uLong>(text.size())) + 32;
-  std::string out(size, '\0');
-  z_stream s{};
-  deflateInit2(&s, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  s.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  s.avail_in = static_cast<uInt>(text.size());
-  s.next_out = reinterpret_cast<Bytef*>(out.data());
-  s.avail_out = static_cast<uInt>(out.size());
-  deflate(&s, Z_FINISH);
-  out.resize(s.total_out);
-  deflateEnd(&s);
-  return out;
-}
-
 void read_csv(benchmark::State& state, bool shuffled) {
   const std::string text = csv_log(kEvents, shuffled);
   for (auto _ : state) {
@@ -122,7 +107,7 @@ void BM_CsvReadShuffled(benchmark::State& state) { read_csv(state, true); }
 void read_xes(benchmark::State& state, bool gz, bool sort_by_time) {
   std::string text = xes_log(kEvents);
   std::size_t plain = text.size();
-  if (gz) text = gzipped(text);
+  if (gz) text = precon::test::gzipped(text);
   precon::LogReadOptions options;
   options.sort_by_time = sort_by_time;
   for (auto _ : state) {

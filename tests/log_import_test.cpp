@@ -252,6 +252,10 @@ std::vector<std::pair<std::string, std::string>> xml_cases() {
     return "<log><trace>" + inner + "</trace></log>";
   };
   const std::string a = event("a");
+  // A log of one event `a` after the XML declaration <?xml DECLARATION?>.
+  auto declared = [&](const std::string& declaration) {
+    return "<?xml " + declaration + "?>" + log(a);
+  };
   return {
       {"\xEF\xBB\xBF<?xml version='1.0' encoding='utf-8'?>\n<!-- a comment -->\n<xes:log "
        "xmlns:xes=\"http://www.xes-standard.org/\"><xes:trace>\n<xes:event><xes:string "
@@ -306,17 +310,17 @@ std::vector<std::pair<std::string, std::string>> xml_cases() {
        "d.xes:1:32: malformed XML: expected the value of attribute 'key' in qu"},
       {log("<event><string key=\"concept:name\"value=\"a\"/></event>"),
        "d.xes:1:46: malformed XML: expected white space, '>' or '/>' in <strin"},
-      {"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>" + log(a),
+      {declared("version=\"1.0\" encoding=\"ISO-8859-1\""),
        "d.xes:1:21: malformed XML: encoding 'ISO-8859-1': precon reads XES in "},
-      {"<?xml version=\"2.0\"?>" + log(a),
+      {declared("version=\"2.0\""),
        "d.xes:1:7: malformed XML: XML version '2.0': precon reads XML 1.0 (ver"},
-      {"<?xml encoding=\"UTF-8\"?>" + log(a),
+      {declared("encoding=\"UTF-8\""),
        "d.xes:1:7: malformed XML: the XML declaration begins with the version:"},
-      {"<?xml version=\"1.0\" encoding</trace><trace>=\"UTF-8\"?>" + log(a),
+      {declared("version=\"1.0\" encoding</trace><trace>=\"UTF-8\""),
        "d.xes:1:29: malformed XML: expected '=' after encoding in the XML decl"},
-      {"<?xml version=\"1.0\" standalone=\"YES\"?>" + log(a),
+      {declared("version=\"1.0\" standalone=\"YES\""),
        "d.xes:1:21: malformed XML: standalone is 'yes' or 'no', got 'YES'"},
-      {"<?xml version=\"1.0\" standalone=\"no\" encoding=\"UTF-8\"?>" + log(a),
+      {declared("version=\"1.0\" standalone=\"no\" encoding=\"UTF-8\""),
        "d.xes:1:37: malformed XML: expected encoding, standalone (in that orde"},
       {" <?xml version=\"1.0\"?><log/>",
        "d.xes:1:2: malformed XML: an XML declaration here: it may only begin t"},

@@ -15,7 +15,6 @@
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <string>
@@ -24,6 +23,7 @@
 #include "formats/event_log/activity_names.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "precon/util/error.hpp"
+#include "tests/gzip_support.hpp"
 #include "util/utf8.hpp"
 
 namespace precon {
@@ -158,40 +158,24 @@ class Generator {
         "?>");
   }
   // Comments, PIs and white space: what may come before and after the root.
-  void misc() {
-    int n = *rc::gen::inRange(0, 3);
-    for (int i = 0; i < n; ++i) {
-      switch (*rc::gen::inRange(0, 3)) {
-        case 0:
-          comment();
-          break;
-        case 1:
-          instruction();
-          break;
-        default:
-          put(space(true));
-      }
-    }
-  }
+  void misc() { pieces(false); }
   // What may come between elements: misc, CDATA, character data.
-  void content() {
+  void content() { pieces(true); }
+  // Up to two pieces of misc, or of content when `in_element`.
+  void pieces(bool in_element) {
     int n = *rc::gen::inRange(0, 3);
     for (int i = 0; i < n; ++i) {
-      switch (*rc::gen::inRange(0, 6)) {
-        case 0:
-          comment();
-          break;
-        case 1:
-          instruction();
-          break;
-        case 2:
-          put("<![CDATA[" + filler() + "]]>");
-          break;
-        case 3:
-          put(text(filler()));
-          break;
-        default:
-          put(space(true));
+      int kind = *rc::gen::inRange(0, in_element ? 6 : 3);
+      if (kind == 0) {
+        comment();
+      } else if (kind == 1) {
+        instruction();
+      } else if (in_element && kind == 2) {
+        put("<![CDATA[" + filler() + "]]>");
+      } else if (in_element && kind == 3) {
+        put(text(filler()));
+      } else {
+        put(space(true));
       }
     }
   }
@@ -361,20 +345,6 @@ std::string read(const std::string& text, std::size_t chunk = 0) {
   }
 }
 
-std::string gzipped(const std::string& text) {
-  std::string out(compressBound(static_cast<uLong>(text.size())) + 32, '\0');
-  z_stream s{};
-  deflateInit2(&s, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  s.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  s.avail_in = static_cast<uInt>(text.size());
-  s.next_out = reinterpret_cast<Bytef*>(out.data());
-  s.avail_out = static_cast<uInt>(out.size());
-  deflate(&s, Z_FINISH);
-  out.resize(s.total_out);
-  deflateEnd(&s);
-  return out;
-}
-
 rc::Gen<Doc> documents() {
   return rc::gen::exec([] { return Generator().make(); });
 }
@@ -384,7 +354,7 @@ RC_GTEST_PROP(XesWellFormed, AWellFormedDocumentGivesTheTracesItWasWrittenWith, 
   RC_ASSERT(read(doc.text) == doc.expected);
   auto chunk = static_cast<std::size_t>(*rc::gen::inRange(1, 40));
   RC_ASSERT(read(doc.text, chunk) == doc.expected);
-  RC_ASSERT(read(gzipped(doc.text)) == doc.expected);
+  RC_ASSERT(read(test::gzipped(doc.text)) == doc.expected);
 }
 
 // The line and column (in characters) of text[at].

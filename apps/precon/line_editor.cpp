@@ -53,7 +53,8 @@ LineEditor::LineEditor(LineEditorOptions options) : options_(std::move(options))
   history_.reset(::history_init());
   if (history_ != nullptr) editor_.reset(::el_init("precon", stdin, stdout, stderr));
   if (history_ == nullptr || editor_ == nullptr)
-    throw SystemError("<terminal>", "cannot start line editing", errno != 0 ? errno : EIO);
+    throw SystemError("<terminal>", "cannot start line editing",
+                      errno != 0 ? errno : EIO);
   EditLine* editor = editor_.get();
   HistEvent event;
   ::history(history_.get(), &event, H_SETSIZE, static_cast<int>(options_.history_size));
@@ -63,7 +64,8 @@ LineEditor::LineEditor(LineEditorOptions options) : options_(std::move(options))
   if (options_.editor_handles_signals) ::el_set(editor, EL_SIGNAL, 1);
   ::el_set(editor, EL_HIST, ::history, history_.get());
   ::el_set(editor, EL_PROMPT, &LineEditor::prompt_of);
-  if (options_.interrupted != nullptr) ::el_set(editor, EL_GETCFN, &LineEditor::read_char);
+  if (options_.interrupted != nullptr)
+    ::el_set(editor, EL_GETCFN, &LineEditor::read_char);
   if (!options_.completions.empty()) {
     ::el_wset(editor, EL_ADDFN, kCompleteName, kCompleteHelp, &LineEditor::complete);
     ::el_set(editor, EL_BIND, "^I", "precon-complete", nullptr);

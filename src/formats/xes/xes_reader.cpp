@@ -363,6 +363,20 @@ class XmlStream {
     fail_at(tag_start_, "the text ends inside " + what);
   }
 
+  // The end of the name that must begin at `at` (an element's, a processing
+  // instruction's target). None there: the error `expected`, ", got" and
+  // what is there. npos when the text may go on with the name: the
+  // construct (`inside`) waits for more text, or at the end is cut short.
+  std::size_t required_name_end(std::size_t at, const char* expected,
+                                const char* inside) {
+    std::size_t e = name_end(at);
+    if (e == std::string_view::npos)
+      fail_at(at, std::string(expected) + ", got " + shown(at));
+    if (e < view_.size()) return e;
+    (void)incomplete(inside);
+    return std::string_view::npos;
+  }
+
   enum class Match : std::uint8_t { no, yes, partial };
   Match match(std::size_t at, std::string_view literal) const {
     std::string_view rest = view_.substr(at);
@@ -634,11 +648,10 @@ class XmlStream {
   Step instruction() {
     const std::string_view b = view_;
     std::size_t p = pos_ + 2;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p, "expected a processing instruction's target (a name) after '<?', got " +
-                     shown(p));
-    if (e >= b.size()) return incomplete("a processing instruction");
+    std::size_t e = required_name_end(
+        p, "expected a processing instruction's target (a name) after '<?'",
+        "a processing instruction");
+    if (e == std::string_view::npos) return Step::more;
     std::string_view target = b.substr(p, e - p);
     if (target == "xml") {
       if (base_ + pos_ != declaration_at_)
@@ -759,10 +772,9 @@ class XmlStream {
   Step end_tag() {
     const std::string_view b = view_;
     std::size_t p = pos_ + 2;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p, "expected an element name after '</', got " + shown(p));
-    if (e >= b.size()) return incomplete("an end tag");
+    std::size_t e =
+        required_name_end(p, "expected an element name after '</'", "an end tag");
+    if (e == std::string_view::npos) return Step::more;
     std::size_t q = e;
     while (q < b.size() && is_space(b[q])) ++q;
     if (q >= b.size()) return incomplete("an end tag");
@@ -785,12 +797,10 @@ class XmlStream {
   Step start_tag() {
     const std::string_view b = view_;
     std::size_t p = pos_ + 1;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p,
-              "expected an element name after '<' (write a literal '<' as &lt;), got " +
-                  shown(p));
-    if (e >= b.size()) return incomplete("a start tag");
+    std::size_t e = required_name_end(
+        p, "expected an element name after '<' (write a literal '<' as &lt;)",
+        "a start tag");
+    if (e == std::string_view::npos) return Step::more;
     std::string_view name = b.substr(p, e - p);
     if (depth_ == 0 && root_seen_)
       fail_at(pos_, "a second root element <" + printable(name) +
