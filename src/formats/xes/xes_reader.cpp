@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -51,6 +52,13 @@ using detail::Instant;
 using detail::is_space;
 
 constexpr std::size_t kChunk = std::size_t{1} << 16;
+
+// What must follow '<?', '</' and '<' (the errors name what is there instead).
+constexpr const char* kNoTarget =
+    "expected a processing instruction's target (a name) after '<?'";
+constexpr const char* kNoEndTagName = "expected an element name after '</'";
+constexpr const char* kNoStartTagName =
+    "expected an element name after '<' (write a literal '<' as &lt;)";
 
 enum class Kind : std::uint8_t { log, trace, event, global, attribute, other };
 
@@ -363,18 +371,29 @@ class XmlStream {
     fail_at(tag_start_, "the text ends inside " + what);
   }
 
-  // The end of the name that must begin at `at` (an element's, a processing
-  // instruction's target). None there: the error `expected`, ", got" and
-  // what is there. npos when the text may go on with the name: the
-  // construct (`inside`) waits for more text, or at the end is cut short.
-  std::size_t required_name_end(std::size_t at, const char* expected,
-                                const char* inside) {
-    std::size_t e = name_end(at);
-    if (e == std::string_view::npos)
-      fail_at(at, std::string(expected) + ", got " + shown(at));
-    if (e < view_.size()) return e;
-    (void)incomplete(inside);
-    return std::string_view::npos;
+  // A name in the text: view_[begin, end).
+  struct Name {
+    std::size_t begin;
+    std::size_t end;
+    std::string_view text;
+  };
+
+  // The name after the markup's first `lead` characters ('<', '</', '<?'):
+  // an element's, a processing instruction's target. None there: the error
+  // `expected`, ", got" and what is there instead. nullopt when the text may
+  // go on with the name: the construct (`inside`) waits for more text, or at
+  // the end is cut short.
+  std::optional<Name> name_after(std::size_t lead, const char* expected,
+                                 const char* inside) {
+    const std::size_t begin = pos_ + lead;
+    const std::size_t end = name_end(begin);
+    if (end == std::string_view::npos)
+      fail_at(begin, std::string(expected) + ", got " + shown(begin));
+    if (end >= view_.size()) {
+      (void)incomplete(inside);
+      return std::nullopt;
+    }
+    return Name{begin, end, view_.substr(begin, end - begin)};
   }
 
   enum class Match : std::uint8_t { no, yes, partial };
@@ -647,12 +666,9 @@ class XmlStream {
   // <?target ...?>, or the XML declaration.
   Step instruction() {
     const std::string_view b = view_;
-    std::size_t p = pos_ + 2;
-    std::size_t e = required_name_end(
-        p, "expected a processing instruction's target (a name) after '<?'",
-        "a processing instruction");
-    if (e == std::string_view::npos) return Step::more;
-    std::string_view target = b.substr(p, e - p);
+    std::optional<Name> name = name_after(2, kNoTarget, "a processing instruction");
+    if (!name) return Step::more;
+    auto [p, e, target] = *name;
     if (target == "xml") {
       if (base_ + pos_ != declaration_at_)
         fail_at(pos_,
@@ -770,15 +786,13 @@ class XmlStream {
   }
 
   Step end_tag() {
+    std::optional<Name> end_name = name_after(2, kNoEndTagName, "an end tag");
+    if (!end_name) return Step::more;
+    auto [p, e, name] = *end_name;
     const std::string_view b = view_;
-    std::size_t p = pos_ + 2;
-    std::size_t e =
-        required_name_end(p, "expected an element name after '</'", "an end tag");
-    if (e == std::string_view::npos) return Step::more;
     std::size_t q = e;
     while (q < b.size() && is_space(b[q])) ++q;
     if (q >= b.size()) return incomplete("an end tag");
-    std::string_view name = b.substr(p, e - p);
     if (b[q] != '>')
       fail_at(q, "expected '>' to end </" + printable(name) + ">, got " + shown(q));
     if (depth_ == 0)
@@ -796,12 +810,9 @@ class XmlStream {
 
   Step start_tag() {
     const std::string_view b = view_;
-    std::size_t p = pos_ + 1;
-    std::size_t e = required_name_end(
-        p, "expected an element name after '<' (write a literal '<' as &lt;)",
-        "a start tag");
-    if (e == std::string_view::npos) return Step::more;
-    std::string_view name = b.substr(p, e - p);
+    std::optional<Name> start_name = name_after(1, kNoStartTagName, "a start tag");
+    if (!start_name) return Step::more;
+    auto [p, e, name] = *start_name;
     if (depth_ == 0 && root_seen_)
       fail_at(pos_, "a second root element <" + printable(name) +
                         ">: an XML document has one, and <" + printable(root_) +
