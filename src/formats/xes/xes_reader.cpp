@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -52,13 +51,6 @@ using detail::Instant;
 using detail::is_space;
 
 constexpr std::size_t kChunk = std::size_t{1} << 16;
-
-// What must follow '<?', '</' and '<' (the errors name what is there instead).
-constexpr const char* kNoTarget =
-    "expected a processing instruction's target (a name) after '<?'";
-constexpr const char* kNoEndTagName = "expected an element name after '</'";
-constexpr const char* kNoStartTagName =
-    "expected an element name after '<' (write a literal '<' as &lt;)";
 
 enum class Kind : std::uint8_t { log, trace, event, global, attribute, other };
 
@@ -206,6 +198,24 @@ constexpr std::array<std::uint8_t, 256> make_classes() {
 constexpr std::array<std::uint8_t, 256> kClass = make_classes();
 
 std::uint8_t class_of(char c) { return kClass[static_cast<unsigned char>(c)]; }
+
+// The markup '<' and `c` begin, when a name follows (all but '<!'): how
+// many characters come before the name, the error when none does, and what
+// the text ends inside when it is cut short.
+struct NamedMarkup {
+  std::size_t lead;
+  const char* expected;
+  const char* inside;
+};
+
+constexpr NamedMarkup named_markup(char c) {
+  if (c == '/') return {2, "expected an element name after '</'", "an end tag"};
+  if (c == '?')
+    return {2, "expected a processing instruction's target (a name) after '<?'",
+            "a processing instruction"};
+  return {1, "expected an element name after '<' (write a literal '<' as &lt;)",
+          "a start tag"};
+}
 
 // XML's NameStartChar and NameChar beyond ASCII (productions [4], [4a]).
 bool name_start_code(char32_t c) {
@@ -369,31 +379,6 @@ class XmlStream {
   Step incomplete(const std::string& what) {
     if (!last_) return Step::more;
     fail_at(tag_start_, "the text ends inside " + what);
-  }
-
-  // A name in the text: view_[begin, end).
-  struct Name {
-    std::size_t begin;
-    std::size_t end;
-    std::string_view text;
-  };
-
-  // The name after the markup's first `lead` characters ('<', '</', '<?'):
-  // an element's, a processing instruction's target. None there: the error
-  // `expected`, ", got" and what is there instead. nullopt when the text may
-  // go on with the name: the construct (`inside`) waits for more text, or at
-  // the end is cut short.
-  std::optional<Name> name_after(std::size_t lead, const char* expected,
-                                 const char* inside) {
-    const std::size_t begin = pos_ + lead;
-    const std::size_t end = name_end(begin);
-    if (end == std::string_view::npos)
-      fail_at(begin, std::string(expected) + ", got " + shown(begin));
-    if (end >= view_.size()) {
-      (void)incomplete(inside);
-      return std::nullopt;
-    }
-    return Name{begin, end, view_.substr(begin, end - begin)};
   }
 
   enum class Match : std::uint8_t { no, yes, partial };
@@ -619,10 +604,16 @@ class XmlStream {
     markup_seen_ = true;
     if (pos_ + 1 >= b.size()) return incomplete("markup ('<' at the end)");
     char c = b[pos_ + 1];
-    if (c == '/') return end_tag();
-    if (c == '?') return instruction();
     if (c == '!') return declaration();
-    return start_tag();
+    const NamedMarkup named = named_markup(c);
+    const std::size_t p = pos_ + named.lead;
+    const std::size_t e = name_end(p);
+    if (e == std::string_view::npos)
+      fail_at(p, std::string(named.expected) + ", got " + shown(p));
+    if (e >= b.size()) return incomplete(named.inside);
+    if (c == '/') return end_tag(p, e);
+    if (c == '?') return instruction(p, e);
+    return start_tag(p, e);
   }
 
   // <!-- -->, <![CDATA[ ]]>, or a DOCTYPE (refused).
@@ -664,11 +655,10 @@ class XmlStream {
   }
 
   // <?target ...?>, or the XML declaration.
-  Step instruction() {
+  // The target is view_[p, e).
+  Step instruction(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
-    std::optional<Name> name = name_after(2, kNoTarget, "a processing instruction");
-    if (!name) return Step::more;
-    auto [p, e, target] = *name;
+    std::string_view target = b.substr(p, e - p);
     if (target == "xml") {
       if (base_ + pos_ != declaration_at_)
         fail_at(pos_,
@@ -785,14 +775,13 @@ class XmlStream {
     return Step::done;
   }
 
-  Step end_tag() {
-    std::optional<Name> end_name = name_after(2, kNoEndTagName, "an end tag");
-    if (!end_name) return Step::more;
-    auto [p, e, name] = *end_name;
+  // The name is view_[p, e).
+  Step end_tag(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
     std::size_t q = e;
     while (q < b.size() && is_space(b[q])) ++q;
     if (q >= b.size()) return incomplete("an end tag");
+    std::string_view name = b.substr(p, e - p);
     if (b[q] != '>')
       fail_at(q, "expected '>' to end </" + printable(name) + ">, got " + shown(q));
     if (depth_ == 0)
@@ -808,11 +797,10 @@ class XmlStream {
     return Step::done;
   }
 
-  Step start_tag() {
+  // The name is view_[p, e).
+  Step start_tag(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
-    std::optional<Name> start_name = name_after(1, kNoStartTagName, "a start tag");
-    if (!start_name) return Step::more;
-    auto [p, e, name] = *start_name;
+    std::string_view name = b.substr(p, e - p);
     if (depth_ == 0 && root_seen_)
       fail_at(pos_, "a second root element <" + printable(name) +
                         ">: an XML document has one, and <" + printable(root_) +
