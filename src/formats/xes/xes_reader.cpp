@@ -199,6 +199,24 @@ constexpr std::array<std::uint8_t, 256> kClass = make_classes();
 
 std::uint8_t class_of(char c) { return kClass[static_cast<unsigned char>(c)]; }
 
+// The markup '<' and `c` begin, when a name follows (all but '<!'): how
+// many characters come before the name, the error when none does, and what
+// the text ends inside when it is cut short.
+struct NamedMarkup {
+  std::size_t lead;
+  const char* expected;
+  const char* inside;
+};
+
+constexpr NamedMarkup named_markup(char c) {
+  if (c == '/') return {2, "expected an element name after '</'", "an end tag"};
+  if (c == '?')
+    return {2, "expected a processing instruction's target (a name) after '<?'",
+            "a processing instruction"};
+  return {1, "expected an element name after '<' (write a literal '<' as &lt;)",
+          "a start tag"};
+}
+
 // XML's NameStartChar and NameChar beyond ASCII (productions [4], [4a]).
 bool name_start_code(char32_t c) {
   return (c >= 0xC0 && c <= 0xD6) || (c >= 0xD8 && c <= 0xF6) ||
@@ -586,10 +604,16 @@ class XmlStream {
     markup_seen_ = true;
     if (pos_ + 1 >= b.size()) return incomplete("markup ('<' at the end)");
     char c = b[pos_ + 1];
-    if (c == '/') return end_tag();
-    if (c == '?') return instruction();
     if (c == '!') return declaration();
-    return start_tag();
+    const NamedMarkup named = named_markup(c);
+    const std::size_t p = pos_ + named.lead;
+    const std::size_t e = name_end(p);
+    if (e == std::string_view::npos)
+      fail_at(p, std::string(named.expected) + ", got " + shown(p));
+    if (e >= b.size()) return incomplete(named.inside);
+    if (c == '/') return end_tag(p, e);
+    if (c == '?') return instruction(p, e);
+    return start_tag(p, e);
   }
 
   // <!-- -->, <![CDATA[ ]]>, or a DOCTYPE (refused).
@@ -631,14 +655,9 @@ class XmlStream {
   }
 
   // <?target ...?>, or the XML declaration.
-  Step instruction() {
+  // The target is view_[p, e).
+  Step instruction(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
-    std::size_t p = pos_ + 2;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p, "expected a processing instruction's target (a name) after '<?', got " +
-                     shown(p));
-    if (e >= b.size()) return incomplete("a processing instruction");
     std::string_view target = b.substr(p, e - p);
     if (target == "xml") {
       if (base_ + pos_ != declaration_at_)
@@ -756,13 +775,9 @@ class XmlStream {
     return Step::done;
   }
 
-  Step end_tag() {
+  // The name is view_[p, e).
+  Step end_tag(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
-    std::size_t p = pos_ + 2;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p, "expected an element name after '</', got " + shown(p));
-    if (e >= b.size()) return incomplete("an end tag");
     std::size_t q = e;
     while (q < b.size() && is_space(b[q])) ++q;
     if (q >= b.size()) return incomplete("an end tag");
@@ -782,15 +797,9 @@ class XmlStream {
     return Step::done;
   }
 
-  Step start_tag() {
+  // The name is view_[p, e).
+  Step start_tag(std::size_t p, std::size_t e) {
     const std::string_view b = view_;
-    std::size_t p = pos_ + 1;
-    std::size_t e = name_end(p);
-    if (e == std::string_view::npos)
-      fail_at(p,
-              "expected an element name after '<' (write a literal '<' as &lt;), got " +
-                  shown(p));
-    if (e >= b.size()) return incomplete("a start tag");
     std::string_view name = b.substr(p, e - p);
     if (depth_ == 0 && root_seen_)
       fail_at(pos_, "a second root element <" + printable(name) +
