@@ -15,11 +15,11 @@
 #include <string>
 #include <string_view>
 
+#include "formats/event_log/log_export.hpp"
 #include "formats/xes/xes_reader.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/formats/log_export.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 

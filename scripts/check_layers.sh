@@ -6,8 +6,10 @@
 # as "precon/<layer>/x.hpp" (public) or "<layer>/x.hpp" (private, src/).
 # Also: no layer includes the umbrella header, the program or the tests; the
 # core layers' public headers (util..exec) never include nlohmann/json, so
-# that an embedder of precon_core does not compile it; and no source or
-# header sits outside the layer folders.
+# that an embedder of precon_core does not compile it; every installed
+# header is public (the umbrella includes it) or marked private for a public
+# one, and includes no private header; and no source or header sits outside
+# the layer folders.
 # Usage: scripts/check_layers.sh [ROOT]   (ROOT: the source tree; default: ..)
 set -euo pipefail
 root=${1:-$(dirname "$0")/..}
@@ -53,6 +55,34 @@ for layer in util task learn exec; do
   fi
 done
 
+# The installed headers: the public ones are what the umbrella includes;
+# every other one says which public header to include instead (CLI11's
+# `// IWYU pragma: private, include "precon/..."`), and none includes a
+# private header of src/, which is not installed.
+public=$(sed -n 's|^#include "\(precon/[a-z_/]*\.hpp\)"$|\1|p' include/precon/precon.hpp 2>/dev/null || true)
+for header in $(find include/precon -mindepth 2 -name '*.hpp' 2>/dev/null | sort); do
+  name=${header#include/}
+  pragma=$(sed -n 's|^// IWYU pragma: private, include "\(precon/[a-z_/]*\.hpp\)"$|\1|p' "$header")
+  if grep -qxF "$name" <<<"$public"; then
+    if [ -n "$pragma" ]; then
+      echo "check_layers: $header: public (precon.hpp includes it) but marked private" >&2
+      status=1
+    fi
+  elif [ -z "$pragma" ]; then
+    echo "check_layers: $header: not public (precon.hpp does not include it) and not marked private" >&2
+    status=1
+  elif ! grep -qxF "$pragma" <<<"$public"; then
+    echo "check_layers: $header: marked private for $pragma, which is not public" >&2
+    status=1
+  fi
+done
+hits=$(grep -rnE '^ *#include +"(util|task|learn|exec|formats|present|serve|tools)/' include/precon \
+         2>/dev/null || true)
+if [ -n "$hits" ]; then
+  sed 's/^/check_layers: /; s/$/: an installed header includes a private one (src\/)/' <<<"$hits" >&2
+  status=1
+fi
+
 for stray in include/precon/*.hpp src/*.cpp src/*.hpp; do
   [ -e "$stray" ] || continue
   [ "$stray" = include/precon/precon.hpp ] && continue
@@ -61,7 +91,7 @@ for stray in include/precon/*.hpp src/*.cpp src/*.hpp; do
 done
 
 if [ "$status" -ne 0 ]; then
-  echo "check_layers: an include climbs a layer (see above)" >&2
+  echo "check_layers: an include climbs a layer or leaves the public API (see above)" >&2
   exit 1
 fi
 echo "check_layers: every include stays in its layer or below"

@@ -21,7 +21,7 @@
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "tests/check_oracle.hpp"
 #include "tests/random_generate.hpp"
 #include "tests/random_text.hpp"

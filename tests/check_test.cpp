@@ -6,7 +6,7 @@
 
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {

@@ -2,7 +2,7 @@
 // what rejected them, the learning curve's points, the limits, and a
 // property that every verdict is what learning from the others and checking
 // gives.
-#include "precon/exec/evaluate.hpp"
+#include "exec/evaluate.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidcheck.h>

@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "formats/btcpp/btcpp.hpp"
 #include "formats/event_log/activity_names.hpp"
+#include "formats/event_log/log_export.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/formats/btcpp.hpp"
 #include "precon/formats/event_log.hpp"
-#include "precon/formats/log_export.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"

@@ -9,7 +9,7 @@
 #include "precon/exec/run.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "serve/protocol.hpp"
 #include "tests/test_support.hpp"
 #include "tools/thesis.hpp"

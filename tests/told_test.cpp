@@ -13,10 +13,10 @@
 #include <set>
 #include <sstream>
 
+#include "formats/declare/declare.hpp"
 #include "learn/merge.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
-#include "precon/formats/declare.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"

@@ -13,7 +13,7 @@
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/questions.hpp"
-#include "precon/present/questions.hpp"
+#include "present/questions.hpp"
 
 namespace precon::cli {
 namespace {

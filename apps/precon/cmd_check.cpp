@@ -14,8 +14,8 @@
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
 #include "precon/util/error.hpp"
+#include "present/check_output.hpp"
 #include "util/files.hpp"
 
 namespace precon::cli {

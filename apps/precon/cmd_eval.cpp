@@ -9,7 +9,7 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
-#include "precon/exec/evaluate.hpp"
+#include "exec/evaluate.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "present/eval_output.hpp"

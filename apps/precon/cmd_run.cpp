@@ -3,11 +3,11 @@
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
+#include "formats/btcpp/btcpp.hpp"
+#include "formats/event_log/log_export.hpp"
 #include "formats/json/json.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
-#include "precon/formats/btcpp.hpp"
-#include "precon/formats/log_export.hpp"
 #include "precon/learn/constraints.hpp"
 #include "present/describe.hpp"
 

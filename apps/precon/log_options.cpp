@@ -10,7 +10,7 @@
 #include "precon/formats/source.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "util/strings.hpp"
 
 namespace precon::cli {

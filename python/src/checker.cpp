@@ -3,6 +3,7 @@
 
 #include "bindings.hpp"
 #include "formats/json/json.hpp"
+#include "present/check_output.hpp"
 #include "present/describe.hpp"
 
 namespace precon::python {

@@ -7,7 +7,7 @@
 #include "event_log.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "learn/merge.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
 #include "util/files.hpp"

@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "event_log.hpp"
+#include "task/log_reader.hpp"
 
 namespace precon::python {
 

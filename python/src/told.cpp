@@ -4,7 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "precon/present/questions.hpp"
+#include "present/questions.hpp"
 
 namespace precon::python {
 

@@ -1,4 +1,4 @@
-#include "precon/exec/evaluate.hpp"
+#include "exec/evaluate.hpp"
 
 #include <algorithm>
 #include <map>

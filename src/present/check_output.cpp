@@ -1,6 +1,6 @@
 // The output of `precon check` (docs/constraints.md): a CheckReport as JSON
 // and in words.
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,13 +1,13 @@
 // check --file: the sequences of a file, checked one line at a time from the
-// input to the output (include/precon/present/check_output.hpp).
+// input to the output (src/present/check_output.hpp).
 #include <array>
 #include <charconv>
 #include <span>
 #include <vector>
 
 #include "exec/step_reader.hpp"
-#include "precon/present/check_output.hpp"
 #include "precon/task/event_log.hpp"
+#include "present/check_output.hpp"
 #include "util/line_reader.hpp"
 
 namespace precon {

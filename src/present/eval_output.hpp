@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "precon/exec/evaluate.hpp"
+#include "exec/evaluate.hpp"
 
 namespace precon {
 

@@ -12,10 +12,10 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/questions.hpp"
-#include "precon/present/questions.hpp"
 #include "precon/task/catalogue.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/task/event_log.hpp"
+#include "present/questions.hpp"
 #include "task/decompose.hpp"
 #include "util/strings.hpp"
 

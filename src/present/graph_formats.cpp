@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <array>
 
+#include "formats/btcpp/btcpp.hpp"
 #include "formats/dot/dot.hpp"
 #include "formats/json/json.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "precon/exec/learned_task.hpp"
-#include "precon/formats/btcpp.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "present/describe.hpp"

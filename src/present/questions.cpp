@@ -1,4 +1,4 @@
-#include "precon/present/questions.hpp"
+#include "present/questions.hpp"
 
 #include <cmath>
 

@@ -6,8 +6,8 @@
 
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/questions.hpp"
 #include "precon/task/told.hpp"
+#include "present/questions.hpp"
 #include "serve/serve_ops.hpp"
 
 namespace precon::detail {

@@ -5,7 +5,7 @@
 #include "precon/exec/check.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
-#include "precon/present/check_output.hpp"
+#include "present/check_output.hpp"
 #include "serve/serve_ops.hpp"
 
 namespace precon::detail {

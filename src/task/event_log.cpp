@@ -6,6 +6,7 @@
 
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
+#include "task/log_reader.hpp"
 #include "task/step_reading.hpp"
 #include "task/step_text_table.hpp"
 #include "util/ascii.hpp"

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # scripts/check_layers.sh fails on an include that climbs a layer, on the
-# umbrella header in a layer, on nlohmann in a core header and on a file
-# outside the layer folders, and passes on the tree as it is. Usage: check_layers_test.sh SOURCE_DIR
+# umbrella header in a layer, on nlohmann in a core header, on an installed
+# header that is neither public nor marked private (or includes a private
+# one), and on a file outside the layer folders, and passes on the tree as
+# it is. Usage: check_layers_test.sh SOURCE_DIR
 set -euo pipefail
 source_dir=${1:?usage: check_layers_test.sh SOURCE_DIR}
 check=$source_dir/scripts/check_layers.sh
@@ -52,3 +54,21 @@ expect_failure "a source including the umbrella header" "includes the umbrella h
 fresh_copy
 touch "$work/tree/src/stray.cpp"
 expect_failure "a source outside the layer folders" "not in a layer folder"
+
+fresh_copy
+sed -i '/IWYU pragma: private/d' "$work/tree/include/precon/exec/tie_break.hpp"
+expect_failure "an installed header neither public nor private" "not marked private"
+
+fresh_copy
+sed -i 's|IWYU pragma: private, include "precon/exec/session.hpp"|IWYU pragma: private, include "precon/exec/policy.hpp"|' \
+  "$work/tree/include/precon/exec/tie_break.hpp"
+expect_failure "a private header naming a private one" "which is not public"
+
+fresh_copy
+printf '// IWYU pragma: private, include "precon/learn/model.hpp"\n' \
+  >> "$work/tree/include/precon/exec/session.hpp"
+expect_failure "a public header marked private" "public (precon.hpp includes it) but marked private"
+
+fresh_copy
+printf '#include "learn/normalize.hpp"\n' >> "$work/tree/include/precon/learn/model.hpp"
+expect_failure "an installed header including a private one" "an installed header includes a private one"

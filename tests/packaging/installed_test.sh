@@ -24,7 +24,8 @@ if find "$prefix/include" -name '*.hpp' -path '*/src/*' | grep -q .; then
   echo "FAIL: a private header was installed"; exit 1
 fi
 for f in lib/libprecon_serve.a lib/libprecon_tools.a include/precon/serve \
-         include/precon/tools include/precon/learn/prefix_index.hpp; do
+         include/precon/tools include/precon/learn/prefix_index.hpp \
+         include/precon/exec/evaluate.hpp include/precon/present/check_output.hpp; do
   [ ! -e "$prefix/$f" ] || { echo "FAIL: the install has $f"; exit 1; }
 done
 # The exported targets name no library by an absolute path (they would break
@@ -32,14 +33,46 @@ done
 if grep -nE '"/[^"]*\.(a|so)[";]|;/usr/' "$prefix"/lib/cmake/precon/preconTargets*.cmake; then
   echo "FAIL: an exported target links a library by its absolute path"; exit 1
 fi
+# The public API is the umbrella header and what it includes (the one list:
+# include/precon/precon.hpp; docs/development.md, "The public API").
+public=$(printf '%s\n' precon/precon.hpp
+         sed -n 's|^#include "\(precon/[a-z_/]*\.hpp\)"$|\1|p' "$prefix/include/precon/precon.hpp")
+is_public() { grep -qxF "$1" <<<"$public"; }
 # Every installed header compiles on its own, from the installed tree alone:
-# it includes only installed headers.
+# it includes only installed headers. (-H: the headers each one includes.)
 for h in $(cd "$prefix/include" && find precon -name '*.hpp' | sort); do
   printf '#include "%s"\n' "$h" > "$work/one.cpp"
-  "$cxx" -std=c++20 -fsyntax-only -I"$prefix/include" "$work/one.cpp" \
-    || { echo "FAIL: $h does not compile on its own against the installed headers"; exit 1; }
+  "$cxx" -std=c++20 -fsyntax-only -H -I"$prefix/include" "$work/one.cpp" \
+    2> "$work/includes.${h//\//_}" \
+    || { cat "$work/includes.${h//\//_}"
+         echo "FAIL: $h does not compile on its own against the installed headers"; exit 1; }
 done
 echo "ok: every installed header compiles on its own"
+# Every other installed header is private: it says so for IWYU and names the
+# public header that includes it, which does.
+for h in $(cd "$prefix/include" && find precon -name '*.hpp' | sort); do
+  pragma=$(grep -m1 '^// IWYU pragma: private' "$prefix/include/$h" || true)
+  if is_public "$h"; then
+    [ -z "$pragma" ] || { echo "FAIL: $h is public (precon.hpp includes it) but says: $pragma"; exit 1; }
+    continue
+  fi
+  owner=$(sed -n 's|^// IWYU pragma: private, include "\(precon/[a-z_/]*\.hpp\)"$|\1|p' \
+            <<<"$pragma")
+  [ -n "$owner" ] || {
+    echo "FAIL: $h is installed, not public (precon/precon.hpp does not include it), and has no"
+    echo '      // IWYU pragma: private, include "precon/<public header>.hpp"'; exit 1; }
+  is_public "$owner" || { echo "FAIL: $h: $owner is not a public header"; exit 1; }
+  grep -q "/include/$h\$" "$work/includes.${owner//\//_}" \
+    || { echo "FAIL: $h names $owner, which does not include it"; exit 1; }
+done
+echo "ok: $(wc -l <<<"$public") public headers; every other installed header is marked private"
+# The consumers include only public headers.
+for src in "$here"/consumer/*.cpp; do
+  while read -r h; do
+    is_public "$h" || { echo "FAIL: $(basename "$src") includes $h, which is not public"; exit 1; }
+  done < <(sed -n 's|^#include [<"]\(precon/[^">]*\)[">]$|\1|p' "$src")
+done
+echo "ok: the consumers include only public headers"
 "$prefix/bin/precon" --version | grep -q "^precon [0-9]" || { echo "FAIL: precon --version"; exit 1; }
 echo "ok: installed into $prefix"
 

@@ -20,6 +20,7 @@
 #include "precon/exec/check.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/exec/policy.hpp"
+#include "precon/exec/policy_factory.hpp"  // make_policy, for one-off use
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
 #include "precon/learn/questions.hpp"

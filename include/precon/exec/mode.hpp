@@ -1,6 +1,10 @@
 // The modes of execution and of checking (--mode, and "mode" in the serve
 // protocol): one enum, one parse, one name each.
+//
+// Private: include "precon/exec/learned_task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/learned_task.hpp"
 
 #include <optional>
 #include <string>

@@ -7,7 +7,11 @@
 // cursor, start(), which holds where that execution stands and moves on one
 // completed unit at a time, advance(). A cursor is a value: copying it
 // copies the position, so a session copied for rollback keeps its own.
+//
+// Private: include "precon/exec/session.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/session.hpp"
 
 #include <cstddef>
 #include <cstdint>

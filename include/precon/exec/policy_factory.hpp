@@ -1,5 +1,9 @@
 // The one factory that knows every policy: one per mode (mode.hpp).
+//
+// Private: include "precon/exec/learned_task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/learned_task.hpp"
 
 #include <memory>
 #include <string_view>

@@ -1,6 +1,10 @@
 // Deterministic tie-breaking: the same seed and history give the same choice
 // on every platform and compiler (no std::uniform_int_distribution).
+//
+// Private: include "precon/exec/session.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/session.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -3,7 +3,11 @@
 // beyond the demonstrated histories and anyone can check a sequence against
 // it. Built on the thesis's normalization (repeats, relevance, generalized
 // behaviors); see docs/constraints.md for each rule.
+//
+// Private: include "precon/exec/learned_task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/learned_task.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,11 @@
 // Declarations of the learning layer's types without their definitions (as
 // <iosfwd> does for streams): a header that only names them includes this,
 // and the file that uses them includes the header that defines them.
+//
+// Private: include "precon/learn/model.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/learn/model.hpp"
 
 #include <cstdint>
 

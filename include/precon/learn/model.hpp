@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "precon/learn/fwd.hpp"
+#include "precon/task/event_log.hpp"  // LoggedTask, parse_logged_text
 #include "precon/task/task.hpp"
 
 namespace precon {
@@ -27,9 +28,11 @@ struct MemberRef {
 // Normalized and graph views are built on first use, once, and shared by
 // copies: a copy of a Model is cheap, and all of it is immutable.
 //
-// The types it returns are defined in their own headers: unit_log.hpp
-// (Unit, UnitLog), normalize.hpp (Normalized, Removal),
-// precondition_graph.hpp, prefix_index.hpp, and task/event_log.hpp.
+// The types it returns are defined in their own headers: the event log in
+// task/event_log.hpp (included here: an embedder learns from a LoggedTask),
+// and, private to precon (src/learn/), unit_log.hpp (Unit, UnitLog),
+// normalize.hpp (Normalized, Removal), precondition_graph.hpp and
+// prefix_index.hpp.
 class Model {
  public:
   // Learns from a validated task (Chapter 3).

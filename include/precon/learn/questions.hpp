@@ -1,7 +1,11 @@
 // What precon asks the teacher (issue 31; docs/constraints.md, "Questions"):
 // the questions whose answers decide the most of what the demonstrations
 // leave open, best first.
+//
+// Private: include "precon/exec/learned_task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/exec/learned_task.hpp"
 
 #include <cstddef>
 #include <string>

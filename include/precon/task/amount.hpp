@@ -1,5 +1,9 @@
 // Exact amounts: how much of a behavior a step does (cups, teaspoons, stirs).
+//
+// Private: include "precon/task/task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/task/task.hpp"
 
 #include <compare>
 #include <cstdint>

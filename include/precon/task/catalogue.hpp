@@ -1,6 +1,10 @@
 // The catalogue: which behaviors the robot has and what amounts each can do
 // in one step (Table 4.1: flour 0.5, 1 or 2 cups; stir 1-4 times).
+//
+// Private: include "precon/task/task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/task/task.hpp"
 
 #include <cstddef>
 #include <optional>

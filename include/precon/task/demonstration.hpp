@@ -1,5 +1,9 @@
 // Steps and demonstrations in step notation: "F(2) Sa(1) St St (1/4)".
+//
+// Private: include "precon/task/task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/task/task.hpp"
 
 #include <string>
 #include <string_view>

@@ -5,11 +5,14 @@
 // number of a distinct (behavior, amount) pair, its symbol, so a log costs 4
 // bytes a step plus 12 a demonstration. Learning (normalize.hpp) reads this
 // form; a `Task` is made from it only when a caller asks for one.
+//
+// Private: include "precon/learn/model.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/learn/model.hpp"
 
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -81,30 +84,6 @@ struct LoggedTask {
 // The task back with its demonstrations as steps: `header` with the log's
 // demonstrations. A step's location is its demonstration's line (no column).
 [[nodiscard]] Task task_of(const Task& header, const EventLog& log);
-
-namespace detail {
-class StepTextTable;  // src/task/step_text_table.hpp
-}  // namespace detail
-
-// Reads demonstrations in step notation into a LoggedTask's event log. Each
-// distinct step text is read once: checked against the catalogue when the
-// header says it was given, else added to it (as validate() does).
-class LogReader {
- public:
-  explicit LogReader(LoggedTask& out);
-  LogReader(const LogReader&) = delete;
-  LogReader& operator=(const LogReader&) = delete;
-  ~LogReader();
-  // Reads one demonstration's text, which starts at `start` in its file
-  // (errors point into it); false when it has no steps.
-  bool read(std::string_view text, const Location& start);
-
- private:
-  std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
-
-  LoggedTask& out_;
-  std::unique_ptr<detail::StepTextTable> by_text_;
-};
 
 // Parses a plain-text task (one demonstration a line, as parse_task_text)
 // straight into an event log: same errors, same catalogue, without building a

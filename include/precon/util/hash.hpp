@@ -1,7 +1,11 @@
 // Hashing with fixed, platform-independent results: precon's own mapping
 // from seeds to choices (no std::uniform_int_distribution, whose results
 // differ between standard libraries), and the hashes of its file formats.
+//
+// Private: include "precon/task/task.hpp", which includes this
+// (docs/development.md, "The public API").
 #pragma once
+// IWYU pragma: private, include "precon/task/task.hpp"
 
 #include <cstddef>
 #include <cstdint>

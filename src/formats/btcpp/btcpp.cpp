@@ -1,4 +1,4 @@
-#include "precon/formats/btcpp.hpp"
+#include "formats/btcpp/btcpp.hpp"
 
 #include <algorithm>
 #include <cstddef>

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "formats/event_log/log_export.hpp"
+#include "formats/event_log/log_event.hpp"
 
 namespace precon::detail {
 

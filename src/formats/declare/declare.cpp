@@ -1,4 +1,4 @@
-#include "precon/formats/declare.hpp"
+#include "formats/declare/declare.hpp"
 
 #include <cstdint>
 #include <map>
@@ -6,9 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include "formats/event_log/log_export.hpp"
 #include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
-#include "precon/formats/log_export.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "util/strings.hpp"

@@ -1,4 +1,4 @@
-#include "precon/formats/log_export.hpp"
+#include "formats/event_log/log_export.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +10,7 @@
 
 #include "formats/csv/csv_writer.hpp"
 #include "formats/event_log/activity_names.hpp"
-#include "formats/event_log/log_export.hpp"
+#include "formats/event_log/log_event.hpp"
 #include "formats/xes/xes_writer.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"

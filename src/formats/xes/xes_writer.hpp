@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "formats/event_log/log_export.hpp"
+#include "formats/event_log/log_event.hpp"
 
 namespace precon::detail {
 

@@ -1,6 +1,7 @@
 // The teacher's questions (learn/questions.hpp) as JSON and as text: what
 // `precon ask --format json`, serve's `questions` op, the web page and
 // Python show (docs/constraints.md, "Questions").
+// Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <cstddef>

@@ -3,6 +3,7 @@
 // (`run --format btcpp`). Every tree calls one action, `Step`, with the input
 // ports `behavior` (a precon behavior ID) and `amount` (exact text, "1/3"),
 // declared in a <TreeNodesModel> so that Groot2 shows them.
+// Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <string>

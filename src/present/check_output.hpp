@@ -1,5 +1,6 @@
 // The output of `precon check`: a CheckReport (exec/check.hpp) as JSON and
 // as text.
+// Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <cstddef>

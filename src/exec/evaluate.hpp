@@ -3,6 +3,7 @@
 // which constraints rejected those it did not, and how acceptance and the
 // number of constraints grow with the number of demonstrations: whether the
 // user has shown enough (docs/cli.md, "precon eval").
+// Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <cstddef>

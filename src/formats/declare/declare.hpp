@@ -1,6 +1,7 @@
 // The constraint model (learn/constraints.hpp) as a Declare model in the
 // .decl text of Declare4Py and RuM (`explain --format decl`;
 // docs/formats.md, "Declare"): what process-mining tools check logs with.
+// Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <string>
