@@ -208,10 +208,27 @@ std::optional<std::size_t> maybe_number() {
   return *rc::gen::arbitrary<std::size_t>();
 }
 
+// check_json builds its value from the description the text writer writes
+// (no text parsed back): the value dumps to that text, and it is refused
+// when it is made exactly when the text writer refuses it (not UTF-8).
+void assert_value_is_the_text(const CheckReport& r) {
+  const std::string text = written(r, std::nullopt, 0);
+  const bool refused = text.starts_with("error: ");
+  try {
+    nlohmann::json value = check_json(r);
+    RC_ASSERT(!refused);
+    RC_ASSERT(value.dump(2) == text);
+  } catch (const nlohmann::json::exception& e) {
+    RC_ASSERT(refused);
+    RC_ASSERT(text == std::string("error: ") + e.what());
+  }
+}
+
 void assert_written_as_dumped(const CheckReport& r) {
   std::optional<std::size_t> line = maybe_number();
   auto depth = *rc::gen::inRange<std::size_t>(0, 4);
   RC_ASSERT(written(r, line, depth) == dumped(r, line, depth));
+  assert_value_is_the_text(r);
   std::string text = "before ";
   append_check_text(text, r);
   RC_ASSERT(text == "before " + check_text(r));

@@ -10,6 +10,8 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
@@ -140,6 +142,37 @@ TEST(Files, AFailedWriteLeavesTheOldFileAndNoTemporaryFile) {
                SystemError);
   EXPECT_EQ(read_file(dir / "keep.txt"), "old\n");
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"keep.txt"}));
+}
+
+// The library removes what a killed writer left and tells the front end
+// (the program says it on stderr: FileSafety.ATemporaryFileLeftByAKilled...);
+// it writes nothing to the process's streams itself, told or not.
+TEST(Files, ATemporaryFileAKilledWriterLeftIsReportedToTheFrontEndNotPrinted) {
+  TempDir dir;
+  const std::string target = dir / "m.json";
+  const std::string stale = target + ".tmp.0123456789abcdef";
+  std::vector<std::pair<std::string, std::string>> reported;
+  set_removed_temporary_report([&](const std::string& removed, const std::string& of) {
+    reported.emplace_back(removed, of);
+  });
+  std::ofstream(stale) << "half a model";
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  write_file_atomically(target, "{}\n");
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(reported,
+            (std::vector<std::pair<std::string, std::string>>{{stale, target}}));
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.json"}));
+
+  // Without a report (the default), removed without a word.
+  set_removed_temporary_report(nullptr);
+  std::ofstream(stale) << "half a model";
+  testing::internal::CaptureStderr();
+  write_file_atomically(target, "{}\n");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"m.json"}));
+  EXPECT_EQ(reported.size(), 1u);
 }
 
 TEST(Files, WritingIntoAMissingDirectoryIsASystemError) {

@@ -88,6 +88,47 @@ TEST(LearnedTask, ThreadsAskingAtOnceGetOneConstraintModel) {
   EXPECT_EQ(task.constraint_models_learned(), 1u);
 }
 
+// Policies, checkers and constraint models asked for at once, over several
+// option sets, from many threads: each option set is learned once (one lock
+// over the check and the learning: no window in which two threads both find
+// it missing), and everyone gets the same objects.
+TEST(LearnedTask, ThreadsAskingForPoliciesAndCheckersAtOnceLearnEachOptionSetOnce) {
+  const std::vector<ConstraintOptions> options = {
+      ConstraintOptions{}, test::always_before(), test::always_before(Amount(3, 4))};
+  for (int round = 0; round < 20; ++round) {
+    LearnedTask task(test::learn(kTask));
+    constexpr std::size_t kThreads = 8;
+    std::vector<std::shared_ptr<const Policy>> policies(kThreads);
+    std::vector<std::shared_ptr<const Constraints>> constraints(kThreads);
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < kThreads; ++i) {
+      threads.emplace_back([&, i] {
+        const ConstraintOptions& o = options[i % options.size()];
+        switch (i % 3) {
+          case 0:
+            policies[i] = task.policy(Mode::generalize, o);
+            break;
+          case 1:
+            (void)task.checker(Mode::generalize, o);
+            break;
+          default:
+            constraints[i] = task.constraints(o);
+            break;
+        }
+        if (!policies[i]) policies[i] = task.policy(Mode::generalize, o);
+      });
+    }
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(task.constraint_models_learned(), options.size());
+    for (std::size_t i = 0; i < kThreads; ++i) {
+      const ConstraintOptions& o = options[i % options.size()];
+      EXPECT_EQ(policies[i], task.policy(Mode::generalize, o));
+      if (constraints[i]) EXPECT_EQ(constraints[i], task.constraints(o));
+    }
+    EXPECT_EQ(task.constraint_models_learned(), options.size());
+  }
+}
+
 TEST(LearnedTask, NeedsAModel) {
   EXPECT_THROW(LearnedTask(nullptr), std::invalid_argument);
 }
@@ -166,6 +207,48 @@ TEST(LearnedTask, TheWebPageAndEverySessionShareOneConstraintModel) {
   }
   server.stop();
   serving.join();
+  EXPECT_EQ(task->constraint_models_learned(), 1u);
+}
+
+// Many browsers at once: sessions created and checked concurrently (the
+// server's threads asking the one LearnedTask together) still learn the
+// page's option set once.
+TEST(LearnedTask, SessionsCreatedAtOnceOnTheWebShareOneConstraintModel) {
+  WebOptions options;
+  options.task = std::make_shared<LearnedTask>(test::learn(kTask));
+  options.mode = Mode::generalize;
+  options.port = 0;
+  std::shared_ptr<LearnedTask> task = options.task;
+  WebServer server(std::move(options));
+  const int port = server.listen();
+  std::thread serving([&] { server.serve(); });
+  const httplib::Headers headers = {{"X-Precon-Token", server.token()}};
+  constexpr int kBrowsers = 4;
+  std::vector<int> checked(kBrowsers, 0);
+  std::vector<std::thread> browsers;
+  for (int b = 0; b < kBrowsers; ++b) {
+    browsers.emplace_back([&, b] {
+      httplib::Client client("127.0.0.1", port);
+      client.set_connection_timeout(60);
+      client.set_read_timeout(60);
+      auto post = [&](const std::string& path, const json& body) {
+        httplib::Result r = client.Post(path, headers, body.dump(), "application/json");
+        return r ? json::parse(r->body, nullptr, false) : json();
+      };
+      for (int i = 0; i < 2; ++i) {
+        json created = post("/api/sessions", {{"seed", b * 10 + i}});
+        const std::string id = created.value("id", "");
+        if (id.empty()) continue;
+        if (post("/api/sessions/" + id + "/check", {{"steps", "F(2)"}}).contains("check"))
+          ++checked[static_cast<std::size_t>(b)];
+      }
+    });
+  }
+  for (auto& b : browsers) b.join();
+  server.stop();
+  serving.join();
+  for (int b = 0; b < kBrowsers; ++b)
+    EXPECT_EQ(checked[static_cast<std::size_t>(b)], 2) << b;
   EXPECT_EQ(task->constraint_models_learned(), 1u);
 }
 

@@ -41,10 +41,9 @@ TEST(ServeAsk, QuestionsAreTheCurrentQuestionsBestFirst) {
   ASSERT_EQ(one["questions"].size(), 1u);
   EXPECT_EQ(one["questions"][0], all["questions"][0]);
   EXPECT_EQ(one["count"], all["count"]);
-  EXPECT_EQ(ask(serve, {{"op", "told"}})["told"],
-            (json{{"preconditions", json::object()},
-                  {"required", json::array()},
-                  {"optional", json::array()}}));
+  EXPECT_EQ(ask(serve, {{"op", "told"}})["told"], (json{{"preconditions", json::array()},
+                                                        {"required", json::array()},
+                                                        {"optional", json::array()}}));
 }
 
 TEST(ServeAsk, AnAnswerIsToldAndNotAskedAgain) {
@@ -55,7 +54,8 @@ TEST(ServeAsk, AnAnswerIsToldAndNotAskedAgain) {
                             {"behavior", "CC"},
                             {"needs", {"St"}}});
   ASSERT_EQ(answer["ok"], true) << answer;
-  EXPECT_EQ(answer["told"]["preconditions"], (json{{"CC", {"St"}}}));
+  EXPECT_EQ(answer["told"]["preconditions"],
+            (json::array({{{"behavior", "CC"}, {"needs", {"St"}}}})));
   // The reply names the next question, which is the next of the old list.
   ASSERT_EQ(answer["questions"].size(), 1u);
   EXPECT_NE(answer["questions"][0]["text"], "What must be done before CC?");
@@ -72,7 +72,8 @@ TEST(ServeAsk, AnAnswerIsToldAndNotAskedAgain) {
                               {"required", false}});
   ASSERT_EQ(required["ok"], true) << required;
   EXPECT_EQ(required["told"]["optional"], json::array({"F"}));
-  EXPECT_EQ(required["told"]["preconditions"], (json{{"CC", {"St"}}}));
+  EXPECT_EQ(required["told"]["preconditions"],
+            (json::array({{{"behavior", "CC"}, {"needs", {"St"}}}})));
   EXPECT_FALSE(asks(ask(serve, {{"op", "questions"}})["questions"], "required", "F"));
 }
 

@@ -12,7 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
 
+#include "formats/json/json.hpp"
 #include "learn/merge.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
@@ -22,6 +26,8 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/questions.hpp"
+#include "precon/present/explain.hpp"
+#include "precon/task/catalogue.hpp"
 #include "tests/test_support.hpp"
 #include "tools/generate.hpp"
 
@@ -248,7 +254,14 @@ TEST(Told, BadToldFactsAreRefusedWithTheirPlace) {
       {"preconditions: {P: [T, T]}\n", 7, 24, "listed twice"},
       {"required: [W, W]\n", 7, 15, "told twice"},
       {"required: [W]\noptional: [W]\n", 8, 12, "both required"},
-      {"preconditions: [P]\n", 7, 16, "mapping of behavior IDs"},
+      {"preconditions: [P]\n", 7, 17, "mapping of behavior IDs"},
+      {"preconditions: [{behavior: P, need: [Bo]}]\n", 7, 31, "unknown key 'need'"},
+      {"preconditions: [{behavior: P, needs: Bo}]\n", 7, 38, "as a list"},
+      {"preconditions: [{needs: [Bo]}]\n", 7, 17, "{behavior: P, needs: [Bo, T]}"},
+      {"preconditions: [{behavior: P, needs: [X]}]\n", 7, 39,
+       "'X', which is not a behavior"},
+      {"preconditions: [{behavior: P, needs: []}, {behavior: P, needs: [T]}]\n", 7, 54,
+       "told twice"},
       {"required: W\n", 7, 11, "list of behavior IDs"},
       {"preconditions: {P: Bo}\n", 7, 20, "as a list"},
   };
@@ -298,6 +311,193 @@ TEST(Told, TheDeclareExportHasTheToldOrdersAsTold) {
       "demonstrations:\n  - \"W T P\"\n  - \"T W P\"\n  - \"W P T\"\n", "t.yaml"));
   EXPECT_EQ(declare_model(plain, Constraints::learn(plain)).find("Precedence[T, P]"),
             std::string::npos);
+}
+
+// --- the index of ToldFacts -------------------------------------------------
+
+// The lookups as docs/constraints.md states them, by a plain scan over the
+// facts in the order told: the first entry about a behavior.
+const ToldPreconditions* scanned_preconditions_of(const ToldFacts& t,
+                                                  std::string_view y) {
+  for (const auto& p : t.preconditions.entries()) {
+    if (p.behavior.id == y) return &p;
+  }
+  return nullptr;
+}
+bool scanned_in(const ToldList<ToldName>& list, std::string_view y) {
+  return std::any_of(list.entries().begin(), list.entries().end(),
+                     [&](const ToldName& n) { return n.id == y; });
+}
+// x before y through the told preconditions: the closure, by rounds.
+bool scanned_needs(const ToldFacts& t, std::string_view y, std::string_view x) {
+  std::set<std::string> reached{std::string(y)};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& p : t.preconditions.entries()) {
+      if (reached.count(p.behavior.id) == 0 ||
+          scanned_preconditions_of(t, p.behavior.id) != &p)
+        continue;
+      for (const auto& n : p.needs) {
+        if (n.id == x) return true;
+        grew = reached.insert(n.id).second || grew;
+      }
+    }
+  }
+  return false;
+}
+
+const std::vector<std::string> kIds = {"a", "b", "c", "d", "e", "f", "g", "h"};
+
+ToldName random_name() { return ToldName{*rc::gen::elementOf(kIds), {}}; }
+
+ToldPreconditions random_preconditions() {
+  ToldPreconditions p{random_name(), {}};
+  for (std::size_t n = *rc::gen::inRange<std::size_t>(0, 4); n > 0; --n)
+    p.needs.push_back(random_name());
+  return p;
+}
+
+// Facts made by every way of changing them (duplicates and cycles too: the
+// lookups are defined on any facts, valid or not).
+void change_randomly(ToldFacts& t) {
+  switch (*rc::gen::inRange(0, 8)) {
+    case 0:
+      t.preconditions.push_back(random_preconditions());
+      break;
+    case 1:
+      t.preconditions.emplace_back(random_name(), std::vector<ToldName>{random_name()});
+      break;
+    case 2:
+      t.required.push_back(random_name());
+      break;
+    case 3:
+      t.optional.emplace_back(random_name());
+      break;
+    case 4: {
+      std::vector<ToldName> names;
+      for (std::size_t n = *rc::gen::inRange<std::size_t>(0, 5); n > 0; --n)
+        names.push_back(random_name());
+      (*rc::gen::arbitrary<bool>() ? t.required : t.optional) = names;
+      break;
+    }
+    case 5: {
+      std::vector<ToldPreconditions> all;
+      for (std::size_t n = *rc::gen::inRange<std::size_t>(0, 5); n > 0; --n)
+        all.push_back(random_preconditions());
+      t.preconditions = std::move(all);
+      break;
+    }
+    case 6:
+      t.required.clear();
+      break;
+    default: {
+      ToldFacts copy = t;  // through a copy and a move, then the original dies
+      t = ToldFacts{};
+      t = std::move(copy);
+      break;
+    }
+  }
+}
+
+void assert_lookups_are_the_scans(const ToldFacts& t) {
+  std::vector<std::string> ids = kIds;
+  ids.push_back("none of them");
+  for (const auto& y : ids) {
+    RC_ASSERT(t.preconditions_of(y) == scanned_preconditions_of(t, y));
+    RC_ASSERT(t.is_required(y) == scanned_in(t.required, y));
+    RC_ASSERT(t.is_optional(y) == scanned_in(t.optional, y));
+    for (const auto& x : ids) RC_ASSERT(t.needs(y, x) == scanned_needs(t, y, x));
+  }
+}
+
+RC_GTEST_PROP(Told, TheIndexedLookupsAreThePlainScans, ()) {
+  ToldFacts t;
+  for (std::size_t n = *rc::gen::inRange<std::size_t>(0, 30); n > 0; --n) {
+    change_randomly(t);
+    assert_lookups_are_the_scans(t);
+  }
+  // A copy is a value: its own entries, equal, and its lookups point into it,
+  // whatever happens to the original afterwards.
+  ToldFacts copy = t;
+  RC_ASSERT(copy == t);
+  for (const auto& y : kIds) {
+    const ToldPreconditions* p = copy.preconditions_of(y);
+    RC_ASSERT(p == nullptr ||
+              (p >= copy.preconditions.entries().data() &&
+               p < copy.preconditions.entries().data() + copy.preconditions.size()));
+  }
+  const ToldFacts before = copy;
+  change_randomly(t);
+  t.preconditions.push_back(random_preconditions());
+  t = ToldFacts{};
+  RC_ASSERT(copy == before);
+  assert_lookups_are_the_scans(copy);
+}
+
+// Thousands of facts: validating, merging and looking them all up stay
+// linear (a scan per lookup made this quadratic); a count of steps, not a
+// clock: every lookup is answered and the facts are those told.
+TEST(Told, ThousandsOfFactsAreValidatedAndLookedUpByTheIndex) {
+  constexpr std::size_t kBehaviors = 5000;
+  Catalogue catalogue;
+  ToldFacts told;
+  for (std::size_t i = 0; i < kBehaviors; ++i) {
+    std::string id = "b" + std::to_string(i);
+    catalogue.add(BehaviorSpec{id, {}, {Amount(1)}, {}});
+    ToldPreconditions p{ToldName{id, {}}, {}};
+    if (i > 0) p.needs.push_back(ToldName{"b" + std::to_string(i - 1), {}});
+    told.preconditions.push_back(std::move(p));
+    (i % 2 == 0 ? told.required : told.optional).push_back(ToldName{id, {}});
+  }
+  validate_told(told, catalogue);
+  ToldFacts merged = merge_told(told, told);
+  EXPECT_EQ(merged, told);
+  for (std::size_t i = 0; i < kBehaviors; ++i) {
+    std::string id = "b" + std::to_string(i);
+    ASSERT_NE(merged.preconditions_of(id), nullptr);
+    EXPECT_EQ(merged.preconditions_of(id)->behavior.id, id);
+    EXPECT_EQ(merged.is_required(id), i % 2 == 0);
+    EXPECT_EQ(merged.is_optional(id), i % 2 == 1);
+  }
+  EXPECT_TRUE(merged.needs("b" + std::to_string(kBehaviors - 1), "b0"));
+  EXPECT_FALSE(merged.needs("b0", "b1"));
+}
+
+// --- the JSON of told facts -------------------------------------------------
+
+// One writer (formats/json: told_json), the model file's layout, for the
+// model file, explain and serve; read back as a --told file it is the facts.
+TEST(Told, TheModelFileExplainAndATaskFileReadTheOneJsonLayout) {
+  Task task =
+      tea_with("preconditions:\n  P: [Bo, T]\n  T: []\nrequired: [W]\noptional: [Bo]\n");
+  Model model = Model::learn(task);
+  const nlohmann::json expected = {
+      {"preconditions",
+       nlohmann::json::array({{{"behavior", "P"}, {"needs", {"Bo", "T"}}},
+                              {{"behavior", "T"}, {"needs", nlohmann::json::array()}}})},
+      {"required", {"W"}},
+      {"optional", {"Bo"}}};
+  EXPECT_EQ(told_json(model.told()), expected);
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["told"], expected);
+  EXPECT_EQ(explain_json(model, Constraints::learn(model))["told"], expected);
+  EXPECT_EQ(parse_told_yaml(expected.dump(), "told.json"), task.told);
+  EXPECT_EQ(parse_told_yaml(expected.dump(2), "told.json"), task.told);
+}
+
+RC_GTEST_PROP(Told, ToldJsonReadsBackAsAToldFile, ()) {
+  ToldFacts t;
+  for (std::size_t n = *rc::gen::inRange<std::size_t>(0, 12); n > 0; --n)
+    change_randomly(t);
+  RC_ASSERT(parse_told_yaml(told_json(t).dump(), "told.json") == t);
+}
+
+TEST(Told, ATaskFilesToldFactsInTheJsonLayoutAreTheSameFacts) {
+  Task listed = tea_with(
+      "preconditions:\n  - {behavior: P, needs: [Bo, T]}\n  - behavior: T\n    needs: "
+      "[]\n");
+  Task mapped = tea_with("preconditions:\n  P: [Bo, T]\n  T: []\n");
+  EXPECT_EQ(listed.told, mapped.told);
+  EXPECT_EQ(listed.told.preconditions[1].behavior.where.line, 9);
 }
 
 TEST(Told, ATaskFileWithoutToldFactsWritesTheOldModelVersion) {

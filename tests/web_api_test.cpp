@@ -523,7 +523,8 @@ TEST(WebApi, AnAnswerChangesTheModelForEverySessionAndIsLogged) {
                            {{"kind", "preconditions"}, {"behavior", "CC"}, {"needs", {"St"}}});
     ASSERT_EQ(answer["ok"], true) << answer;
     EXPECT_EQ(answer["model"], 1);
-    EXPECT_EQ(answer["told"]["preconditions"], (json{{"CC", {"St"}}}));
+    EXPECT_EQ(answer["told"]["preconditions"],
+              (json::array({{{"behavior", "CC"}, {"needs", {"St"}}}})));
     json after = web.get("/api/questions");
     EXPECT_EQ(after["model"], 1);
     for (const auto& q : after["questions"])

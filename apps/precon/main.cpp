@@ -210,9 +210,11 @@ int run_precon(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace precon::cli;
-  // A signal ends the program without leaving temporary files or locks;
-  // every write to std::cout is checked (docs/robustness.md).
+  // A signal ends the program without leaving temporary files or locks (and
+  // what a killed one left is removed and said); every write to std::cout
+  // is checked (docs/robustness.md).
   install_cleanup_on_signals();
+  report_removed_temporaries_on_stderr();
   install_checked_stdout();
   set_input_limit(precon::InputLimit{}.bytes);
   int code = kExitOk;

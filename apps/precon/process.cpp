@@ -96,6 +96,13 @@ int finish_stdout() noexcept {
   return error;
 }
 
+void report_removed_temporaries_on_stderr() {
+  set_removed_temporary_report([](const std::string& removed, const std::string& target) {
+    std::cerr << "precon: removed " << removed << ", left by an interrupted write of "
+              << target << "\n";
+  });
+}
+
 void set_input_limit(std::uint64_t bytes) {
   set_default_input_limit(
       InputLimit{bytes, std::string("--max-input-size or ") + kInputLimitVariable});

@@ -27,6 +27,11 @@ void install_cleanup_on_signals();
 void install_checked_stdout();
 [[nodiscard]] int finish_stdout() noexcept;
 
+// Says each temporary file a killed writer left that the library removes
+// (RemovedTemporaryReport, util/files.hpp) on stderr: "precon: removed PATH,
+// left by an interrupted write of TARGET". Call once at start-up.
+void report_removed_temporaries_on_stderr();
+
 // The input limit of --max-input-size SIZE (a size parse_byte_size takes),
 // with the message's hint at both ways of raising it.
 void set_input_limit(std::uint64_t bytes);

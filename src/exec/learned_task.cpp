@@ -41,6 +41,27 @@ struct LearnedTask::Learned {
     }
     return by_options.emplace_back(ForOptions{options, nullptr, nullptr});
   }
+
+  // The constraint model of `e`, learned now if it is not yet. The caller
+  // holds `mutex`: one acquisition covers the check, the learning and
+  // whatever the caller makes from it, so no two threads learn one set.
+  const std::shared_ptr<const Constraints>& constraints_locked(const Model& model,
+                                                               ForOptions& e) {
+    if (e.constraints) return e.constraints;
+    if (statistics) {
+      e.constraints = std::make_shared<const Constraints>(
+          Constraints::learn(model, *statistics, e.options));
+    } else {
+      // The first: counting and learning in one pass, the counts kept for
+      // the next option set.
+      ConstraintStatistics counted;
+      e.constraints = std::make_shared<const Constraints>(
+          Constraints::learn(model, e.options, &counted));
+      statistics = std::make_shared<const ConstraintStatistics>(std::move(counted));
+    }
+    ++constraint_models;
+    return e.constraints;
+  }
 };
 
 LearnedTask::LearnedTask(std::shared_ptr<const Model> model)
@@ -55,36 +76,22 @@ LearnedTask::~LearnedTask() = default;
 std::shared_ptr<const Constraints> LearnedTask::constraints(
     const ConstraintOptions& options) {
   std::lock_guard lock(learned_->mutex);
-  Learned::ForOptions& e = learned_->entry(options);
-  if (e.constraints) return e.constraints;
-  if (learned_->statistics) {
-    e.constraints = std::make_shared<const Constraints>(
-        Constraints::learn(*model_, *learned_->statistics, options));
-  } else {
-    // The first: counting and learning in one pass, the counts kept for the
-    // next option set.
-    ConstraintStatistics counted;
-    e.constraints = std::make_shared<const Constraints>(
-        Constraints::learn(*model_, options, &counted));
-    learned_->statistics =
-        std::make_shared<const ConstraintStatistics>(std::move(counted));
-  }
-  ++learned_->constraint_models;
-  return e.constraints;
+  return learned_->constraints_locked(*model_, learned_->entry(options));
 }
 
 std::shared_ptr<const Policy> LearnedTask::policy(Mode mode,
                                                   const ConstraintOptions& options) {
+  std::lock_guard lock(learned_->mutex);
   if (mode == Mode::imitate) {
-    std::lock_guard lock(learned_->mutex);
     if (!learned_->imitate)
       learned_->imitate = std::make_shared<const ImitatePolicy>(model_);
     return learned_->imitate;
   }
-  std::shared_ptr<const Constraints> c = constraints(options);
-  std::lock_guard lock(learned_->mutex);
   Learned::ForOptions& e = learned_->entry(options);
-  if (!e.generalize) e.generalize = std::make_shared<const GeneralizePolicy>(model_, c);
+  if (!e.generalize) {
+    e.generalize = std::make_shared<const GeneralizePolicy>(
+        model_, learned_->constraints_locked(*model_, e));
+  }
   return e.generalize;
 }
 

@@ -8,22 +8,40 @@
 #include <cmath>
 #include <cstring>
 #include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "formats/json/json.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
 
-namespace {}  // namespace
-
 namespace {
 
-template <typename Integer>
-void append_integer(std::string& out, Integer value) {
-  std::array<char, 24> text{};
-  auto [end, error] = std::to_chars(text.data(), text.data() + text.size(), value);
-  (void)error;  // 24 digits hold any 64-bit integer
-  out.append(text.data(), end);
+// Printable ASCII without '"' or '\\': what nlohmann writes as it is.
+// Eight bytes at a time (a note is some thirty).
+bool plain_json_text(std::string_view text) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+  constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+  std::size_t i = 0;
+  for (; i + 8 <= text.size(); i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, text.data() + i, 8);
+    // A byte under 0x20, one with its high bit, or one equal to '"' or
+    // '\\' (a zero byte after the xor) sets its high bit here.
+    std::uint64_t low = (w - kOnes * 0x20) & ~w;
+    std::uint64_t quote = w ^ (kOnes * '"');
+    std::uint64_t backslash = w ^ (kOnes * '\\');
+    std::uint64_t special =
+        low | w | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash);
+    if ((special & kHighs) != 0) return false;
+  }
+  for (; i < text.size(); ++i) {
+    auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x20 || byte >= 0x80 || byte == '"' || byte == '\\') return false;
+  }
+  return true;
 }
 
 // A JSON writer that writes what nlohmann's dump(2) writes for the same
@@ -34,7 +52,9 @@ void append_integer(std::string& out, Integer value) {
 // capacity check, a size update, often a strlen) was most of the cost.
 class JsonWriter {
  public:
-  explicit JsonWriter(std::string& out) : out_(out), size_(out.size()) {}
+  // The value starts `depth` levels deep (see append_check_json).
+  JsonWriter(std::string& out, std::size_t depth)
+      : out_(out), size_(out.size()), depth_(depth) {}
 
   // '{' (or '['): the members follow at one more indent.
   void open(char bracket) {
@@ -95,7 +115,7 @@ class JsonWriter {
     // The common text (printable ASCII, no quote or backslash) is copied;
     // anything else is dumped by nlohmann itself, which escapes it and
     // rejects invalid UTF-8 as check_json(...).dump(2) does.
-    if (!plain(value)) {
+    if (!plain_json_text(value)) {
       write(nlohmann::json(std::string(value)).dump());
       return;
     }
@@ -129,36 +149,10 @@ class JsonWriter {
       string(a.to_string());
     }
   }
-  void set_depth(std::size_t depth) { depth_ = depth; }
   // Cuts `out` to what was written.
   void finish() { out_.resize(size_); }
 
  private:
-  // Printable ASCII without '"' or '\\': what nlohmann writes as it is.
-  // Eight bytes at a time (a note is some thirty).
-  static bool plain(std::string_view text) {
-    constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
-    constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
-    std::size_t i = 0;
-    for (; i + 8 <= text.size(); i += 8) {
-      std::uint64_t w = 0;
-      std::memcpy(&w, text.data() + i, 8);
-      // A byte under 0x20, one with its high bit, or one equal to '"' or
-      // '\\' (a zero byte after the xor) sets its high bit here.
-      std::uint64_t low = (w - kOnes * 0x20) & ~w;
-      std::uint64_t quote = w ^ (kOnes * '"');
-      std::uint64_t backslash = w ^ (kOnes * '\\');
-      std::uint64_t special =
-          low | w | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash);
-      if ((special & kHighs) != 0) return false;
-    }
-    for (; i < text.size(); ++i) {
-      auto byte = static_cast<unsigned char>(text[i]);
-      if (byte < 0x20 || byte >= 0x80 || byte == '"' || byte == '\\') return false;
-    }
-    return true;
-  }
-
   // `n` bytes to write at the end: where they go.
   char* room(std::size_t n) {
     // Zeros then written over: a few hundred bytes more than the piece,
@@ -194,10 +188,97 @@ class JsonWriter {
   bool first_ = true;  // nothing written yet in the open object or array
 };
 
-void write_check_json(std::string& out, const CheckReport& r,
-                      std::optional<std::size_t> line, std::size_t depth) {
-  JsonWriter w(out);
-  w.set_depth(depth);
+// The same calls, building the JSON value itself: what check_json gives
+// (serve's replies and Python's dicts embed it) without writing text to
+// parse back. Numbers and strings are held as nlohmann's parse of the text
+// writer's output would hold them, so both sinks give the same value.
+class JsonValueWriter {
+ public:
+  void open(char bracket) {
+    stack_.push_back(
+        &place(bracket == '{' ? nlohmann::json::object() : nlohmann::json::array()));
+  }
+  void close(char /*bracket*/) { stack_.pop_back(); }
+  template <std::size_t N>
+  void key(const char (&name)[N]) {
+    key_ = name;
+  }
+  void element() {}
+  void null() { place(nullptr); }
+  void boolean(bool value) { place(value); }
+  template <typename Integer>
+  void integer(Integer value) {
+    // A parsed non-negative integer is unsigned, a negative one signed.
+    if constexpr (std::is_unsigned_v<Integer>) {
+      place(static_cast<std::uint64_t>(value));
+    } else if (value >= 0) {
+      place(static_cast<std::uint64_t>(value));
+    } else {
+      place(static_cast<std::int64_t>(value));
+    }
+  }
+  void number(double value) {
+    if (std::isfinite(value)) {
+      place(value);
+    } else {
+      null();
+    }
+  }
+  void string(std::string_view value) {
+    // Dumped once when it is not plain: text that is not UTF-8 throws here,
+    // as it does in the text writer, not later in whoever dumps the value.
+    if (!plain_json_text(value)) (void)nlohmann::json(std::string(value)).dump();
+    place(std::string(value));
+  }
+  void strings(const std::vector<std::string>& values) {
+    open('[');
+    for (const auto& v : values) string(v);
+    close(']');
+  }
+  void optional(const std::optional<std::size_t>& value) {
+    if (value) {
+      integer(*value);
+    } else {
+      null();
+    }
+  }
+  void amount(const Amount& a) {
+    if (a.is_integer()) {
+      integer(a.num());
+    } else if (a.is_decimal()) {
+      number(a.to_double());
+    } else {
+      string(a.to_string());
+    }
+  }
+  [[nodiscard]] nlohmann::json take() { return std::move(root_); }
+
+ private:
+  // The value as the next member (under the last key) or element of the
+  // innermost open object or array, or as the root: where it now is.
+  nlohmann::json& place(nlohmann::json value) {
+    if (stack_.empty()) {
+      root_ = std::move(value);
+      return root_;
+    }
+    nlohmann::json& into = *stack_.back();
+    if (into.is_object()) return into[key_] = std::move(value);
+    into.push_back(std::move(value));
+    return into.back();
+  }
+
+  nlohmann::json root_;
+  // The open objects and arrays, innermost last: only the innermost grows,
+  // so the pointers to the outer ones stay valid.
+  std::vector<nlohmann::json*> stack_;
+  const char* key_ = "";
+};
+
+// The one description of a report's JSON (docs/constraints.md), into either
+// writer: the text of check --file, or check_json's value.
+template <typename Writer>
+void describe_check_json(Writer& w, const CheckReport& r,
+                         std::optional<std::size_t> line) {
   // The keys in nlohmann's order (std::map: byte order).
   w.open('{');
   if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
@@ -303,17 +384,21 @@ void write_check_json(std::string& out, const CheckReport& r,
   w.key("steps");
   w.integer(r.steps);
   w.close('}');
+}
+
+void write_check_json(std::string& out, const CheckReport& r,
+                      std::optional<std::size_t> line, std::size_t depth) {
+  JsonWriter w(out, depth);
+  describe_check_json(w, r, line);
   w.finish();
 }
 
 }  // namespace
 
-// The value of the one writer's text: serve's replies and Python's dicts
-// embed it, and it dumps back to the same bytes.
 nlohmann::json check_json(const CheckReport& report) {
-  std::string text;
-  append_check_json(text, report);
-  return nlohmann::json::parse(text);
+  JsonValueWriter w;
+  describe_check_json(w, report, std::nullopt);
+  return w.take();
 }
 
 void append_check_json(std::string& out, const CheckReport& r,
@@ -346,13 +431,13 @@ void append_check_text(std::string& out, const CheckReport& r) {
                                            : "consistent so far (a prefix: not complete)";
   out += to_string(r.mode());
   out += " check of ";
-  append_integer(out, r.steps);
+  append_decimal(out, r.steps);
   out += " steps: ";
   out += verdict;
   out += '\n';
   if (r.first_error) {
     out += "first error at step ";
-    append_integer(out, *r.first_error);
+    append_decimal(out, *r.first_error);
     out += '\n';
   }
   if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
@@ -366,16 +451,16 @@ void append_check_text(std::string& out, const CheckReport& r) {
     } else {
       for (std::size_t i = 0; i < found->first_demonstrations.size(); ++i) {
         if (i != 0) out += ", ";
-        append_integer(out, found->first_demonstrations[i]);
+        append_decimal(out, found->first_demonstrations[i]);
       }
       if (found->demonstrations > found->first_demonstrations.size()) {
         out += " and ";
-        append_integer(out, found->demonstrations - found->first_demonstrations.size());
+        append_decimal(out, found->demonstrations - found->first_demonstrations.size());
         out += " more";
       }
     }
     out += " for ";
-    append_integer(out, found->followed);
+    append_decimal(out, found->followed);
     out += " steps\n";
     if (!found->leaves.empty()) {
       out += "leaves them at ";
@@ -400,7 +485,7 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
     out += "broken: ";
     out += b.constraint;
     out += " at step ";
-    append_integer(out, b.step);
+    append_decimal(out, b.step);
     out += ": ";
     out += b.message;
     out += '\n';
@@ -409,7 +494,7 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
     out += "extra: ";
     out += what;
     out += " at step ";
-    append_integer(out, step);
+    append_decimal(out, step);
     out += '\n';
   }
   for (const auto& a : r.amounts) {
@@ -425,7 +510,7 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
     out += ", target ";
     out += a.target.to_string();
     out += " (step ";
-    append_integer(out, a.step);
+    append_decimal(out, a.step);
     out += ')';
     if (a.pending) out += ", may still be in progress";
     out += '\n';

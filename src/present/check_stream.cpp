@@ -1,7 +1,5 @@
 // check --file: the sequences of a file, checked one line at a time from the
 // input to the output (include/precon/present/check_output.hpp).
-#include <array>
-#include <charconv>
 #include <span>
 #include <vector>
 
@@ -9,6 +7,7 @@
 #include "precon/present/check_output.hpp"
 #include "precon/task/event_log.hpp"
 #include "util/line_reader.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {
@@ -19,12 +18,6 @@ constexpr std::size_t kWriteChunk = std::size_t{1} << 16;
 bool is_sequence(std::string_view line) {
   auto first = line.find_first_not_of(" \t\r");
   return first != std::string_view::npos && line[first] != '#';
-}
-
-void append_line_number(std::string& out, std::size_t number) {
-  std::array<char, 24> text{};
-  out.append(text.data(),
-             std::to_chars(text.data(), text.data() + text.size(), number).ptr);
 }
 
 // The reports of many sequences as one output, a report at a time: text
@@ -45,7 +38,7 @@ class ReportStream {
       append_check_json(out_, report, line, 1);
     } else {
       out_ += "line ";
-      append_line_number(out_, line);
+      append_decimal(out_, line);
       out_ += ": ";
       append_check_text(out_, report);
     }

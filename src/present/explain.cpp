@@ -372,20 +372,6 @@ nlohmann::json precedence_detail(const Constraints& c, const Precedence& p) {
           {"told", p.told}};
 }
 
-// The told facts as the model file keeps them (docs/formats.md).
-nlohmann::json told_json(const ToldFacts& told) {
-  auto names = [](const std::vector<ToldName>& list) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& n : list) out.push_back(n.id);
-    return out;
-  };
-  nlohmann::json preconditions = nlohmann::json::object();
-  for (const auto& p : told.preconditions) preconditions[p.behavior.id] = names(p.needs);
-  return {{"preconditions", preconditions},
-          {"required", names(told.required)},
-          {"optional", names(told.optional)}};
-}
-
 nlohmann::json amounts_json(const std::vector<Amount>& amounts) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& a : amounts) out.push_back(amount_json(a));

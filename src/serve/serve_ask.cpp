@@ -4,6 +4,7 @@
 // validated), and the session continues under it, its steps replayed.
 #include <utility>
 
+#include "formats/json/json.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/questions.hpp"
@@ -27,21 +28,7 @@ std::string dumped(const json& value) {
 // merge_told: the request, not a file.
 ToldName answer_name(const std::string& id) { return ToldName{id, Location{}}; }
 
-json names_json(const std::vector<ToldName>& names) {
-  json out = json::array();
-  for (const auto& n : names) out.push_back(n.id);
-  return out;
-}
-
 }  // namespace
-
-json told_facts_json(const ToldFacts& told) {
-  json preconditions = json::object();
-  for (const auto& p : told.preconditions) preconditions[p.behavior.id] = names_json(p.needs);
-  return {{"preconditions", preconditions},
-          {"required", names_json(told.required)},
-          {"optional", names_json(told.optional)}};
-}
 
 ToldFacts answer_fact(const json& request) {
   std::string kind = request_string(request, "kind");
@@ -83,14 +70,19 @@ std::shared_ptr<LearnedTask> answered_task(const LearnedTask& task,
                                            const ToldFacts& answer) {
   // The answer's names are placed as "answer N" (the Nth fact told), so that
   // a contradiction names both answers.
-  ToldFacts fact = answer;
-  Location where{"answer " + std::to_string(task.model().told().size() + 1), 0, 0};
-  for (auto& p : fact.preconditions) {
-    p.behavior.where = where;
-    for (auto& n : p.needs) n.where = where;
+  const Location where{"answer " + std::to_string(task.model().told().size() + 1), 0, 0};
+  auto placed = [&](ToldName name) {
+    name.where = where;
+    return name;
+  };
+  ToldFacts fact;
+  for (const auto& p : answer.preconditions) {
+    ToldPreconditions told{placed(p.behavior), {}};
+    for (const auto& n : p.needs) told.needs.push_back(placed(n));
+    fact.preconditions.push_back(std::move(told));
   }
-  for (auto& n : fact.required) n.where = where;
-  for (auto& n : fact.optional) n.where = where;
+  for (const auto& n : answer.required) fact.required.push_back(placed(n));
+  for (const auto& n : answer.optional) fact.optional.push_back(placed(n));
   try {
     ToldFacts told = merge_told(task.model().told(), fact);
     auto model = std::make_shared<const Model>(task.model().with_told(std::move(told)));
@@ -126,14 +118,14 @@ json op_answer(ServeSession& serve, const json& request) {
   // The reply is made first: the change is the last thing the request does,
   // and nothing may fail after it.
   json reply = questions_reply(*task, serve.constraint_options(), 1);
-  reply["told"] = told_facts_json(task->model().told());
+  reply["told"] = told_json(task->model().told());
   serve.change_task(task);
   reply["outcome"] = std::string(to_string(std::as_const(serve).session().outcome()));
   return reply;
 }
 
 json op_told(ServeSession& serve, const json& /*request*/) {
-  return {{"told", told_facts_json(serve.model().told())}};
+  return {{"told", told_json(serve.model().told())}};
 }
 
 }  // namespace precon::detail

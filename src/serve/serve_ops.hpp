@@ -32,13 +32,9 @@ namespace precon::detail {
 // {"op": "answer", "kind": "required", "behavior": "P", "required": true}:
 // the session continues under the model with that fact told.
 [[nodiscard]] nlohmann::json op_answer(ServeSession& serve, const nlohmann::json& request);
-// {"op": "told"}: {"told": told_facts_json(...)}.
+// {"op": "told"}: {"told": told_json(...)} (formats/json/json.hpp).
 [[nodiscard]] nlohmann::json op_told(ServeSession& serve, const nlohmann::json& request);
 
-// The told facts as the YAML task file writes them (so a controller can save
-// them as a --told file: JSON is YAML): {"preconditions": {"P": ["Bo", "T"]},
-// "required": [..], "optional": [..]}.
-[[nodiscard]] nlohmann::json told_facts_json(const ToldFacts& told);
 // The one fact an answer request tells; ProtocolError for a malformed one.
 [[nodiscard]] ToldFacts answer_fact(const nlohmann::json& request);
 // `task` with `fact` told besides what it was told: a new LearnedTask over

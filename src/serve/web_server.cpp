@@ -14,6 +14,7 @@
 #include <thread>
 #include <utility>
 
+#include "formats/json/json.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/learn/model.hpp"
@@ -335,7 +336,7 @@ struct WebServer::Impl {
     auto new_views =
         std::make_shared<const TaskViews>(task, options.mode, options.constraints);
     json out = detail::questions_reply(*task, options.constraints, 1);
-    out["told"] = detail::told_facts_json(task->model().told());
+    out["told"] = told_json(task->model().told());
     std::vector<std::shared_ptr<WebSession>> all;
     {
       std::lock_guard lock(sessions_mutex);
@@ -492,8 +493,7 @@ void WebServer::Impl::routes() {
     reply(res, 200, out);
   });
   http.Get("/api/told", [this](const httplib::Request&, httplib::Response& res) {
-    reply(res, 200,
-          {{"ok", true}, {"told", detail::told_facts_json(current_task()->model().told())}});
+    reply(res, 200, {{"ok", true}, {"told", told_json(current_task()->model().told())}});
   });
   http.Post("/api/answer", [this](const httplib::Request& req, httplib::Response& res) {
     reply(res, 200, answer(body_object(req.body), true));

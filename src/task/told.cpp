@@ -9,13 +9,6 @@
 namespace precon {
 namespace {
 
-const ToldName* find_name(const std::vector<ToldName>& list, std::string_view id) {
-  for (const auto& n : list) {
-    if (n.id == id) return &n;
-  }
-  return nullptr;
-}
-
 void check_known(const ToldName& name, const Catalogue& catalogue, const char* what) {
   if (catalogue.find(name.id) == nullptr)
     throw InputError(std::string(what) + " names '" + name.id +
@@ -23,34 +16,30 @@ void check_known(const ToldName& name, const Catalogue& catalogue, const char* w
                      name.where);
 }
 
-void check_list(const std::vector<ToldName>& list, const Catalogue& catalogue,
+// The index finds an ID's first entry: any other entry of it is a second.
+void check_list(const ToldList<ToldName>& list, const Catalogue& catalogue,
                 const char* key) {
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    check_known(list[i], catalogue, key);
-    for (std::size_t j = 0; j < i; ++j) {
-      if (list[j].id == list[i].id)
-        throw InputError(std::string(key) + ": '" + list[i].id +
-                             "' is told twice (first at " + list[j].where.to_string() +
-                             ")",
-                         list[i].where);
-    }
+  for (const ToldName& name : list) {
+    check_known(name, catalogue, key);
+    const ToldName* first = list.find(name.id);
+    if (first != &name)
+      throw InputError(std::string(key) + ": '" + name.id + "' is told twice (first at " +
+                           first->where.to_string() + ")",
+                       name.where);
   }
 }
 
 // A told cycle: depth-first over "Y needs X" from every behavior; the first
 // edge back to the path closes it.
 void check_acyclic(const ToldFacts& told) {
-  std::map<std::string, const ToldPreconditions*> by_behavior;
-  for (const auto& p : told.preconditions) by_behavior[p.behavior.id] = &p;
   enum class Mark { none, open, done };
   std::map<std::string, Mark> mark;
   std::vector<std::string> path;
   auto visit = [&](auto&& self, const std::string& y) -> void {
     mark[y] = Mark::open;
     path.push_back(y);
-    auto it = by_behavior.find(y);
-    if (it != by_behavior.end()) {
-      for (const auto& x : it->second->needs) {
+    if (const ToldPreconditions* told_y = told.preconditions_of(y)) {
+      for (const auto& x : told_y->needs) {
         Mark m = mark[x.id];
         if (m == Mark::open) {
           std::string cycle;
@@ -72,13 +61,6 @@ void check_acyclic(const ToldFacts& told) {
 
 }  // namespace
 
-const ToldPreconditions* ToldFacts::preconditions_of(std::string_view y) const {
-  for (const auto& p : preconditions) {
-    if (p.behavior.id == y) return &p;
-  }
-  return nullptr;
-}
-
 bool ToldFacts::needs(std::string_view y, std::string_view x) const {
   std::vector<std::string_view> stack{y};
   std::set<std::string_view> seen;
@@ -96,42 +78,29 @@ bool ToldFacts::needs(std::string_view y, std::string_view x) const {
   return false;
 }
 
-bool ToldFacts::is_required(std::string_view y) const {
-  return find_name(required, y) != nullptr;
-}
-
-bool ToldFacts::is_optional(std::string_view y) const {
-  return find_name(optional, y) != nullptr;
-}
-
 void validate_told(const ToldFacts& told, const Catalogue& catalogue) {
-  for (std::size_t i = 0; i < told.preconditions.size(); ++i) {
-    const ToldPreconditions& p = told.preconditions[i];
+  for (const ToldPreconditions& p : told.preconditions) {
     check_known(p.behavior, catalogue, "preconditions");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (told.preconditions[j].behavior.id == p.behavior.id)
-        throw InputError("preconditions: '" + p.behavior.id +
-                             "' is told twice (first at " +
-                             told.preconditions[j].behavior.where.to_string() + ")",
-                         p.behavior.where);
-    }
-    for (std::size_t k = 0; k < p.needs.size(); ++k) {
-      const ToldName& x = p.needs[k];
+    const ToldPreconditions* first = told.preconditions_of(p.behavior.id);
+    if (first != &p)
+      throw InputError("preconditions: '" + p.behavior.id + "' is told twice (first at " +
+                           first->behavior.where.to_string() + ")",
+                       p.behavior.where);
+    std::set<std::string_view> listed;
+    for (const ToldName& x : p.needs) {
       check_known(x, catalogue, "preconditions");
       if (x.id == p.behavior.id)
         throw InputError("preconditions: '" + x.id + "' cannot need itself", x.where);
-      for (std::size_t j = 0; j < k; ++j) {
-        if (p.needs[j].id == x.id)
-          throw InputError(
-              "preconditions of '" + p.behavior.id + "': '" + x.id + "' is listed twice",
-              x.where);
-      }
+      if (!listed.insert(x.id).second)
+        throw InputError(
+            "preconditions of '" + p.behavior.id + "': '" + x.id + "' is listed twice",
+            x.where);
     }
   }
   check_list(told.required, catalogue, "required");
   check_list(told.optional, catalogue, "optional");
   for (const auto& r : told.required) {
-    if (const ToldName* o = find_name(told.optional, r.id))
+    if (const ToldName* o = told.optional.find(r.id))
       throw InputError("'" + r.id + "' is told both required (at " + r.where.to_string() +
                            ") and optional",
                        o->where);
@@ -147,9 +116,9 @@ std::set<std::string> ids_of(const std::vector<ToldName>& names) {
   return out;
 }
 
-void add_names(std::vector<ToldName>& into, const std::vector<ToldName>& from) {
+void add_names(ToldList<ToldName>& into, const ToldList<ToldName>& from) {
   for (const auto& n : from) {
-    if (find_name(into, n.id) == nullptr) into.push_back(n);
+    if (into.find(n.id) == nullptr) into.push_back(n);
   }
 }
 
@@ -174,10 +143,10 @@ ToldFacts merge_told(const ToldFacts& a, const ToldFacts& b) {
                      y.where);
   };
   for (const auto& r : a.required) {
-    if (const ToldName* o = find_name(b.optional, r.id)) conflict(r, *o);
+    if (const ToldName* o = b.optional.find(r.id)) conflict(r, *o);
   }
   for (const auto& r : b.required) {
-    if (const ToldName* o = find_name(a.optional, r.id)) conflict(r, *o);
+    if (const ToldName* o = a.optional.find(r.id)) conflict(r, *o);
   }
   add_names(out.required, b.required);
   add_names(out.optional, b.optional);

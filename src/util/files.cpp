@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <iostream>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -124,6 +123,12 @@ class SignalBlock {
 
 // --- locks -----------------------------------------------------------------
 
+// Process state, set by the front end (set_removed_temporary_report).
+RemovedTemporaryReport& removed_temporary_report() {
+  static RemovedTemporaryReport report;
+  return report;
+}
+
 std::mutex g_locks_mutex;
 std::set<std::string>& held_locks() {
   static std::set<std::string> locks;
@@ -156,7 +161,7 @@ bool is_temporary_of(std::string_view entry, std::string_view base) {
 
 // With the target's lock held, a temporary file of it is one whose writer
 // was killed (SIGKILL, a crash, a power cut): every writer holds the lock
-// while its temporary file exists. Removed, and said.
+// while its temporary file exists. Removed, and reported.
 void remove_stale_temporaries(const std::string& target) {
   std::string dir = directory_of(target);
   std::string base = base_name(target);
@@ -169,10 +174,8 @@ void remove_stale_temporaries(const std::string& target) {
   ::closedir(listing);
   for (const auto& name : stale) {
     std::string path = target.find('/') == std::string::npos ? name : dir + "/" + name;
-    if (::unlink(path.c_str()) == 0) {
-      std::cerr << "precon: removed " << path << ", left by an interrupted write of "
-                << target << "\n";
-    }
+    if (::unlink(path.c_str()) == 0 && removed_temporary_report())
+      removed_temporary_report()(path, target);
   }
 }
 
@@ -447,6 +450,10 @@ void write_to(const std::string& path, const std::function<void(std::ostream&)>&
 std::uint64_t input_limit() { return default_limit().bytes; }
 
 void set_default_input_limit(InputLimit limit) { default_limit() = std::move(limit); }
+
+void set_removed_temporary_report(RemovedTemporaryReport report) {
+  removed_temporary_report() = std::move(report);
+}
 
 std::optional<std::uint64_t> parse_byte_size(std::string_view text) {
   std::uint64_t unit = 1;

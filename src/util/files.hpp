@@ -58,6 +58,17 @@ void set_default_input_limit(InputLimit limit);
 // The error for `name` (a file, "<stdin>") past the limit.
 [[noreturn]] void throw_input_too_large(const std::string& name);
 
+// Told of each temporary file that FileLock removes because a killed writer
+// left it: the file removed and the target it was a temporary of. The front
+// end says it its own way (the program: "precon: removed PATH, left by an
+// interrupted write of TARGET" on stderr); the library writes to no stream
+// of the process. Process state like the input limit: set once at start-up,
+// before files are written (not thread-safe to set while they are). Until it
+// is set, or when it is empty, the files are removed without a word.
+using RemovedTemporaryReport =
+    std::function<void(const std::string& removed, const std::string& target)>;
+void set_removed_temporary_report(RemovedTemporaryReport report);
+
 // A file's bytes; "-" is standard input. A directory (also as stdin) is an
 // InputError naming the path ("is a directory; expected a file"); more than
 // input_limit() bytes is an InputError; a failing system call is a
@@ -115,9 +126,10 @@ struct OutputTarget {
 // safe against a second writer. A lock held by another process is a
 // SystemError naming the lock file and what to do if it is stale. Taking it
 // also removes temporary files of the target left by a writer that was
-// killed (they cannot be in use: their writer held this lock), saying so on
-// stderr. write_file_atomically takes it unless this process holds it. For
-// standard output and written-through targets it does nothing.
+// killed (they cannot be in use: their writer held this lock), each told to
+// the front end's RemovedTemporaryReport. write_file_atomically takes it
+// unless this process holds it. For standard output and written-through
+// targets it does nothing.
 class FileLock {
  public:
   explicit FileLock(const std::string& path);

@@ -1,6 +1,9 @@
 // Words and lists for messages: the pieces every text output builds from.
 #pragma once
 
+#include <array>
+#include <charconv>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -32,8 +35,16 @@ template <typename Enum>
   return std::nullopt;
 }
 
-// Rounded percentage of k/n in integers (no floating point): "67%"; "0%"
-// when n is 0.
+// Appends `value` in decimal ("42", "-7"): the numbers of the outputs that
+// are built a piece at a time (check text, check --file's "line N: "),
+// without the temporary string of std::to_string.
+template <std::integral Integer>
+void append_decimal(std::string& out, Integer value) {
+  std::array<char, 24> text{};  // any 64-bit integer, with its sign
+  out.append(text.data(),
+             std::to_chars(text.data(), text.data() + text.size(), value).ptr);
+}
+
 // `text` made safe to quote in a one-line message: whole UTF-8 characters
 // as they are, control characters and bytes that are not UTF-8 as \xNN
 // (a terminal shows neither raw).
@@ -41,16 +52,18 @@ template <typename Enum>
 // The character at text[pos] (all of its UTF-8 bytes), as printable() shows it.
 [[nodiscard]] std::string character_at(std::string_view text, std::size_t pos);
 
+// Rounded percentage of k/n in integers (no floating point): "67%"; "0%"
+// when n is 0.
 [[nodiscard]] std::string percent(std::int64_t k, std::int64_t n);
 
-// The number of single-character edits (insert, delete, substitute, swap
-// of neighbours) from a to b: how far a typo is from what was meant (the
-// suggestions of the CLI and of `interactive`).
 // A strength (a probability) as the outputs show it: rounded to 4 places in
 // JSON, "0.80" (2 places) in text.
 [[nodiscard]] double rounded_strength(double strength);
 [[nodiscard]] std::string strength_text(double strength);
 
+// The number of single-character edits (insert, delete, substitute, swap
+// of neighbours) from a to b: how far a typo is from what was meant (the
+// suggestions of the CLI and of `interactive`).
 [[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
 
 }  // namespace precon

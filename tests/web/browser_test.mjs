@@ -482,7 +482,8 @@ async function askTheTeacher(context) {
     } catch (e) { /* reported below */ }
     const after = await server.api('GET', '/api/questions');
     const toldNow = await server.api('GET', '/api/told');
-    eq((toldNow.told.preconditions[first[0].behavior] || []).slice().sort(), told, 'the server was told the pressed behaviors');
+    const toldEntry = toldNow.told.preconditions.find((p) => p.behavior === first[0].behavior);
+    eq((toldEntry ? toldEntry.needs : []).slice().sort(), told, 'the server was told the pressed behaviors');
     check(!after.questions.some((q) => q.kind === 'preconditions' && q.behavior === first[0].behavior), 'the answered question is not asked again');
     eq(await page.evaluate(() => document.body.dataset.question), after.questions[0].text, 'the page shows the next question');
     check(!!next, 'robot-3 has a second question');

@@ -16,8 +16,9 @@
 namespace precon {
 
 // docs/constraints.md: {"mode", "ok", "consistent", "complete", "first_error",
-// "broken", "missing", "extra", "amounts", ...}: the value of what
-// append_check_json writes (the one writer of a report's JSON).
+// "broken", "missing", "extra", "amounts", ...}: built from the same
+// description of a report's JSON as append_check_json's text (one writer,
+// two sinks), so that its dump(2) is that text; no text is parsed back.
 [[nodiscard]] nlohmann::json check_json(const CheckReport& report);
 [[nodiscard]] std::string check_text(const CheckReport& report);
 

@@ -7,11 +7,14 @@
 #pragma once
 
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
 
 namespace precon {
 
@@ -32,21 +35,113 @@ struct ToldPreconditions {
   friend bool operator==(const ToldPreconditions&, const ToldPreconditions&) = default;
 };
 
+// The behavior a told entry is about.
+[[nodiscard]] inline const std::string& told_id(const ToldName& name) { return name.id; }
+[[nodiscard]] inline const std::string& told_id(const ToldPreconditions& told) {
+  return told.behavior.id;
+}
+
+// Told entries in the order told, indexed by behavior: find() is a hash
+// lookup, not a scan, so that learning (a lookup per chain member and per
+// behavior) stays linear with thousands of facts. It reads as a const
+// std::vector and changes only through what keeps the index in step
+// (construction and assignment from a vector, push_back, emplace_back,
+// clear): an entry cannot be changed in place. A value: a copy has its own
+// index (positions, not pointers), and equality is the entries'.
+template <typename Entry>
+class ToldList {
+ public:
+  using value_type = Entry;
+  using const_iterator = typename std::vector<Entry>::const_iterator;
+
+  ToldList() = default;
+  // Implicit: a list of entries is a ToldList (told.required = names).
+  ToldList(std::vector<Entry> entries)  // NOLINT(google-explicit-constructor)
+      : entries_(std::move(entries)) {
+    reindex();
+  }
+  ToldList(std::initializer_list<Entry> entries) : entries_(entries) { reindex(); }
+
+  [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
+  // NOLINTNEXTLINE(google-explicit-constructor): reads as the vector it is.
+  operator const std::vector<Entry>&() const { return entries_; }
+  [[nodiscard]] const_iterator begin() const { return entries_.begin(); }
+  [[nodiscard]] const_iterator end() const { return entries_.end(); }
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+  [[nodiscard]] bool empty() const { return entries_.empty(); }
+  [[nodiscard]] const Entry& operator[](std::size_t i) const { return entries_[i]; }
+  [[nodiscard]] const Entry& front() const { return entries_.front(); }
+  [[nodiscard]] const Entry& back() const { return entries_.back(); }
+
+  // The first entry about `id` (the one validate_told keeps: a second is an
+  // error), nullptr when there is none.
+  [[nodiscard]] const Entry* find(std::string_view id) const {
+    auto it = index_.find(id);
+    return it == index_.end() ? nullptr : &entries_[it->second];
+  }
+
+  void push_back(Entry entry) {
+    entries_.push_back(std::move(entry));
+    index_last();
+  }
+  template <typename... Args>
+  const Entry& emplace_back(Args&&... args) {
+    entries_.emplace_back(std::forward<Args>(args)...);
+    index_last();
+    return entries_.back();
+  }
+  void clear() {
+    entries_.clear();
+    index_.clear();
+  }
+
+  friend bool operator==(const ToldList& a, const ToldList& b) {
+    return a.entries_ == b.entries_;
+  }
+
+ private:
+  void index_last() {
+    try {
+      index_.emplace(told_id(entries_.back()), entries_.size() - 1);  // keeps the first
+    } catch (...) {
+      entries_.pop_back();  // neither changes
+      throw;
+    }
+  }
+  void reindex() {
+    index_.clear();
+    index_.reserve(entries_.size());
+    for (std::size_t i = 0; i < entries_.size(); ++i)
+      index_.emplace(told_id(entries_[i]), i);
+  }
+
+  std::vector<Entry> entries_;
+  StringMap<std::size_t> index_;  // each behavior's first entry
+};
+
 struct ToldFacts {
-  std::vector<ToldPreconditions> preconditions;  // one per behavior, in the order told
-  std::vector<ToldName> required;                // done every time
-  std::vector<ToldName> optional;                // may be left out
+  ToldList<ToldPreconditions> preconditions;  // one per behavior, in the order told
+  ToldList<ToldName> required;                // done every time
+  ToldList<ToldName> optional;                // may be left out
 
   [[nodiscard]] bool empty() const {
     return preconditions.empty() && required.empty() && optional.empty();
   }
   // Y's told preconditions, nullptr when nothing was told about them.
-  [[nodiscard]] const ToldPreconditions* preconditions_of(std::string_view y) const;
+  // These lookups are hash lookups (ToldList's index).
+  [[nodiscard]] const ToldPreconditions* preconditions_of(std::string_view y) const {
+    return preconditions.find(y);
+  }
   // Whether the told preconditions say x must come before y, directly or
-  // through other told preconditions.
+  // through other told preconditions: a walk over what y needs (each told
+  // behavior once).
   [[nodiscard]] bool needs(std::string_view y, std::string_view x) const;
-  [[nodiscard]] bool is_required(std::string_view y) const;
-  [[nodiscard]] bool is_optional(std::string_view y) const;
+  [[nodiscard]] bool is_required(std::string_view y) const {
+    return required.find(y) != nullptr;
+  }
+  [[nodiscard]] bool is_optional(std::string_view y) const {
+    return optional.find(y) != nullptr;
+  }
   // How many answers these facts are: one per told behavior and list entry.
   [[nodiscard]] std::size_t size() const {
     return preconditions.size() + required.size() + optional.size();

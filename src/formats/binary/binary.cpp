@@ -166,11 +166,12 @@ void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
 // is a corrupt buffer.
 ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
   ToldFacts told;
-  told.preconditions.resize(r.size(32));  // a name and a count
-  for (auto& p : told.preconditions) {
+  std::vector<ToldPreconditions> preconditions(r.size(32));  // a name and a count
+  for (auto& p : preconditions) {
     p.behavior = binary_read_told_name(r);
     p.needs = binary_read_told_names(r);
   }
+  told.preconditions = std::move(preconditions);
   told.required = binary_read_told_names(r);
   told.optional = binary_read_told_names(r);
   if (told.empty()) BinaryReader::corrupt("version 2 without told facts");

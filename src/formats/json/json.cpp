@@ -1,9 +1,12 @@
 #include "formats/json/json.hpp"
 
+#include <utility>
+
 #include "learn/normalize.hpp"
 #include "learn/precondition_graph.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {
@@ -95,6 +98,20 @@ nlohmann::json step_json(const ExecutedStep& step) {
                         {"actor", std::string(to_string(step.actor))}};
   if (step.ignored) out["ignored"] = true;
   return out;
+}
+
+nlohmann::json told_json(const ToldFacts& told) {
+  auto names = [](const auto& list) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const ToldName& n : list) out.push_back(n.id);
+    return out;
+  };
+  nlohmann::json preconditions = nlohmann::json::array();
+  for (const ToldPreconditions& p : told.preconditions)
+    preconditions.push_back({{"behavior", p.behavior.id}, {"needs", names(p.needs)}});
+  return {{"preconditions", std::move(preconditions)},
+          {"required", names(told.required)},
+          {"optional", names(told.optional)}};
 }
 
 nlohmann::json divergence_json(const Divergence& divergence) {

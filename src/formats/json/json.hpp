@@ -26,6 +26,11 @@ void add_removed_json(nlohmann::json& out, const Model& model);
 [[nodiscard]] nlohmann::json learned_json(const Model& model);
 // {"behavior": "F", "amount": 2, "actor": "robot"}
 [[nodiscard]] nlohmann::json step_json(const ExecutedStep& step);
+// The told facts in the order told (docs/formats.md, "Told facts"):
+// {"preconditions": [{"behavior": "P", "needs": ["Bo", "T"]}], "required":
+// [...], "optional": [...]}: the model file's "told", explain's and serve's
+// (a --told file may have this layout too).
+[[nodiscard]] nlohmann::json told_json(const ToldFacts& told);
 // {"step", "message"}: "step" counts from 1, as every step number in
 // precon's JSON does (the first step is step 1; docs/formats.md).
 [[nodiscard]] nlohmann::json divergence_json(const Divergence& divergence);

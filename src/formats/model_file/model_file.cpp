@@ -310,21 +310,6 @@ ConstraintStatistics statistics_from_json(const json& j, const Model& model,
 
 namespace {
 
-// The told facts (docs/formats.md, "Told facts"), in the order told.
-json told_json(const ToldFacts& told) {
-  auto names = [](const std::vector<ToldName>& list) {
-    json out = json::array();
-    for (const auto& n : list) out.push_back(n.id);
-    return out;
-  };
-  json preconditions = json::array();
-  for (const auto& p : told.preconditions)
-    preconditions.push_back({{"behavior", p.behavior.id}, {"needs", names(p.needs)}});
-  return {{"preconditions", preconditions},
-          {"required", names(told.required)},
-          {"optional", names(told.optional)}};
-}
-
 ToldFacts told_from_json(const json& value, const std::string& file) {
   const Location where{file, 0, 0};
   auto bad = [&](const std::string& what) {

@@ -6,6 +6,7 @@
 #include "formats/task_file/yaml_support.hpp"
 #include "precon/util/error.hpp"
 #include "util/files.hpp"
+#include "util/strings.hpp"
 #include "util/text_checks.hpp"
 
 namespace precon {
@@ -122,26 +123,61 @@ std::vector<ToldName> told_list(const YAML::Node& node, const std::string& file,
   return out;
 }
 
+// Y's needs: [Bo, T], [] (or none, or nothing) for none.
+std::vector<ToldName> told_needs(const YAML::Node& needs, const std::string& behavior,
+                                 const std::string& file) {
+  std::vector<ToldName> out;
+  if (needs.IsSequence()) {
+    for (const auto& item : needs) out.push_back(told_name(item, file));
+  } else if (needs.IsDefined() && !needs.IsNull() &&
+             !(needs.IsScalar() && needs.Scalar() == "none")) {
+    fail_at(needs, file,
+            "expected the behaviors that must come before '" + behavior +
+                "' as a list, such as [Bo, T] (or [] for none)");
+  }
+  return out;
+}
+
+// [{behavior: P, needs: [Bo, T]}]: the layout of precon's JSON (the model
+// file's, explain's and serve's "told"), so that a saved reply is a --told
+// file.
+ToldPreconditions told_precondition_entry(const YAML::Node& entry,
+                                          const std::string& file) {
+  if (!entry.IsMap() || !entry["behavior"] || !entry["behavior"].IsScalar())
+    fail_at(entry, file,
+            "expected 'preconditions' as a mapping of behavior IDs to lists, such as "
+            "{P: [Bo, T], T: []}, or as a list of entries such as {behavior: P, needs: "
+            "[Bo, T]}");
+  for (const auto& key : entry) {
+    const std::string name = key.first.IsScalar() ? key.first.Scalar() : "";
+    if (name != "behavior" && name != "needs")
+      fail_at(key.first, file,
+              "unknown key '" + printable(name) +
+                  "' in a 'preconditions' entry: expected behavior and needs");
+  }
+  ToldPreconditions p{told_name(entry["behavior"], file), {}};
+  p.needs = told_needs(entry["needs"], p.behavior.id, file);
+  return p;
+}
+
 // preconditions: {P: [Bo, T], T: []}: each behavior with everything that
-// must come before it (docs/formats.md, "Told facts").
+// must come before it (docs/formats.md, "Told facts"); or precon's JSON
+// layout, a list of {behavior, needs}.
 std::vector<ToldPreconditions> told_preconditions(const YAML::Node& node,
                                                   const std::string& file) {
   std::vector<ToldPreconditions> out;
   if (node.IsNull()) return out;
+  if (node.IsSequence()) {
+    for (const auto& entry : node) out.push_back(told_precondition_entry(entry, file));
+    return out;
+  }
   if (!node.IsMap())
     fail_at(node, file,
             "expected 'preconditions' as a mapping of behavior IDs to lists, such as "
             "{P: [Bo, T], T: []}");
   for (const auto& entry : node) {
     ToldPreconditions p{told_name(entry.first, file), {}};
-    const YAML::Node& needs = entry.second;
-    if (needs.IsSequence()) {
-      for (const auto& item : needs) p.needs.push_back(told_name(item, file));
-    } else if (!needs.IsNull() && !(needs.IsScalar() && needs.Scalar() == "none")) {
-      fail_at(needs, file,
-              "expected the behaviors that must come before '" + p.behavior.id +
-                  "' as a list, such as [Bo, T] (or [] for none)");
-    }
+    p.needs = told_needs(entry.second, p.behavior.id, file);
     out.push_back(std::move(p));
   }
   return out;
