@@ -155,7 +155,8 @@ precon_library(precon_formats
   src/formats/intervals/intervals.cpp
   src/formats/json/json.cpp
   src/formats/model_file/model_file.cpp
-  src/formats/model_file/model_scanner.cpp
+  src/formats/model_file/model_reader.cpp
+  src/formats/json/json_reader.cpp
   src/formats/source.cpp
   src/formats/task_file/scene_file.cpp
   src/formats/task_file/task_file.cpp

@@ -27,3 +27,8 @@ target_include_directories(precon_web_bench SYSTEM PRIVATE ${PRECON_HTTPLIB_INCL
 target_compile_definitions(precon_web_bench PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_link_libraries(precon_web_bench PRIVATE precon::precon_tools ${PRECON_HTTPLIB_LIBRARY}
   benchmark::benchmark pthread)
+
+# Reading a model file against learning its log (docs/formats.md, "Model file").
+add_executable(precon_model_file_bench model_file_bench.cpp)
+target_include_directories(precon_model_file_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(precon_model_file_bench PRIVATE precon::precon_tools benchmark::benchmark benchmark::benchmark_main)

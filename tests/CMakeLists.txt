@@ -88,6 +88,7 @@ precon_test(precon_tools_tests
   event_log_test.cpp
   generate_test.cpp
   incremental_property_test.cpp
+  json_reader_property_test.cpp
   kitchen_test.cpp
   model_io_test.cpp
   model_statistics_test.cpp

@@ -162,6 +162,21 @@ TEST(Messages, PrintableKeepsUtf8AndEscapesTheRest) {
   EXPECT_EQ(printable("\xC2\x85"), "\\xC2\\x85");  // U+0085, a C1 control
 }
 
+// Where `needle` first is in `text`, as "LINE:COLUMN".
+std::string position_in(const std::string& text, const std::string& needle) {
+  std::size_t at = text.find(needle);
+  if (at == std::string::npos) return "(" + needle + " not found)";
+  std::size_t line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
+}
+
 // A model file as `learn` writes it, with one field's text replaced.
 std::string edited_model(const std::string& from, const std::string& to) {
   std::string saved = save_model(Model::learn(parse_task_text("F G\nG F\n", "m.txt")));
@@ -173,7 +188,8 @@ std::string edited_model(const std::string& from, const std::string& to) {
 TEST(ModelRules, AVersionThatIsNotAWholeNumberIsRejected) {
   std::string text = edited_model("\"version\": 3", "\"version\": 2.9");
   EXPECT_EQ(error_of([&] { (void)load_model(text, "v.json"); }),
-            "v.json: model format version must be a whole number, got 2.9");
+            "v.json:" + position_in(text, "2.9") +
+                ": model format version must be a whole number, got 2.9");
 }
 
 TEST(ModelRules, ACatalogueAmountOfZeroIsRejected) {
@@ -181,9 +197,10 @@ TEST(ModelRules, ACatalogueAmountOfZeroIsRejected) {
   nlohmann::json j = nlohmann::json::parse(saved);
   j["behaviors"][0]["amounts"][0] = "0";
   j["checksum"] = detail::model_checksum(j.dump());  // resealed: only the 0 is wrong
-  std::string message = error_of([&] { (void)load_model(j.dump(2), "z.json"); });
-  EXPECT_EQ(message,
-            "z.json: behavior 'F': an allowed amount must be greater than 0, got 0");
+  std::string text = j.dump(2);
+  std::string message = error_of([&] { (void)load_model(text, "z.json"); });
+  EXPECT_EQ(message, "z.json:" + position_in(text, "\"0\"") +
+                         ": behavior 'F': an allowed amount must be greater than 0, got 0");
 }
 
 // Item 6: a demonstration longer than the text line limit, learned from

@@ -1,6 +1,7 @@
-// Loading a model file: its demonstrations are read straight from the text
-// when they can be, and that gives exactly what reading the whole file as a
-// JSON document gives, the same model or the same error.
+// Loading a model file with the one JSON reader: what `learn` writes reads
+// back identically; the same content laid out otherwise (compact,
+// reordered, escaped, a byte-order mark) gives the same model; and every
+// damaged file gives an InputError at file:line:column.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -15,25 +16,24 @@
 #include "precon/util/error.hpp"
 #include "tests/random_text.hpp"
 
-namespace precon {
+namespace precon::model_io_test {
 namespace {
 
 using nlohmann::json;
 
-// What loading `text` gives: the saved model, or the error's message.
-std::string outcome(std::string_view text, bool whole_document) {
+// What loading `text` gives: the saved model, or the error's message. An
+// error without a line and column fails the property.
+std::string outcome(std::string_view text) {
   try {
-    Model model = whole_document ? detail::load_model_document(text, "model.json")
-                                 : load_model(text, "model.json");
-    return save_model(model);
-  } catch (const Error& e) {
+    return save_model(load_model(text, "model.json"));
+  } catch (const InputError& e) {
+    RC_ASSERT(e.where().line > 0);
+    RC_ASSERT(e.where().column > 0);
     return std::string("error: ") + e.what();
   }
 }
 
-void expect_both_ways_alike(const std::string& text) {
-  RC_ASSERT(outcome(text, false) == outcome(text, true));
-}
+bool is_error(const std::string& outcome) { return outcome.rfind("error: ", 0) == 0; }
 
 std::string saved_model() {
   std::string text = *test::random_demonstrations(
@@ -48,29 +48,35 @@ std::size_t demonstration_start(const std::string& saved, std::size_t d) {
   return at + 1;
 }
 
-RC_GTEST_PROP(ModelFileText, ASavedModelIsReadFromItsText, ()) {
-  std::string saved = saved_model();
-  RC_ASSERT(detail::reads_demonstrations_from_text(saved));
-  RC_ASSERT(outcome(saved, false) == saved);
-  expect_both_ways_alike(saved);
+// The file's checksum made again for its text as it now is.
+std::string with_checksum(std::string text) {
+  std::size_t at = text.find("fnv1a64:");
+  if (at == std::string::npos) return text;
+  text.replace(at, std::string("fnv1a64:0123456789abcdef").size(),
+               detail::model_checksum(text));
+  return text;
 }
 
-// Written another way with the same content: compact, or with the
-// demonstrations first, or a demonstration's letter as an escape.
+RC_GTEST_PROP(ModelFileText, ASavedModelReadsBackIdentically, ()) {
+  std::string saved = saved_model();
+  RC_ASSERT(outcome(saved) == saved);
+  RC_ASSERT(detail::model_checksum(saved) == json::parse(saved)["checksum"]);
+}
+
+// Written another way with the same content: compact, with the
+// demonstrations first, a demonstration's letter as an escape, a
+// byte-order mark and other whitespace.
 RC_GTEST_PROP(ModelFileText, TheSameContentWrittenOtherwiseLoadsAlike, ()) {
   std::string saved = saved_model();
   json root = json::parse(saved);
-  std::string compact = root.dump();
-  RC_ASSERT(detail::reads_demonstrations_from_text(compact));
-  RC_ASSERT(outcome(compact, false) == saved);
+  RC_ASSERT(outcome(root.dump()) == saved);
 
   std::string reordered = "{\"demonstrations\": " + root["demonstrations"].dump();
   for (const auto& [key, value] : root.items()) {
     if (key != "demonstrations") reordered += ", \"" + key + "\": " + value.dump(1);
   }
   reordered += "}";
-  RC_ASSERT(detail::reads_demonstrations_from_text(reordered));
-  RC_ASSERT(outcome(reordered, false) == saved);
+  RC_ASSERT(outcome(reordered) == saved);
 
   std::string escaped = saved;
   std::size_t d = *rc::gen::inRange<std::size_t>(0, root["demonstrations"].size());
@@ -78,21 +84,16 @@ RC_GTEST_PROP(ModelFileText, TheSameContentWrittenOtherwiseLoadsAlike, ()) {
   escaped.replace(at, 1,
                   "\\u00" + std::string(1, "0123456789abcdef"[saved[at] >> 4]) +
                       "0123456789abcdef"[saved[at] & 0xF]);
-  RC_ASSERT(detail::reads_demonstrations_from_text(escaped));
-  RC_ASSERT(outcome(escaped, false) == saved);
-}
+  RC_ASSERT(outcome(escaped) == saved);
 
-// The file's checksum made again for its text as it now is.
-std::string with_checksum(std::string text) {
-  std::size_t at = text.find("fnv1a64:");
-  text.replace(at, std::string("fnv1a64:0123456789abcdef").size(),
-               detail::model_checksum(text));
-  return text;
+  std::string spaced = "\xEF\xBB\xBF\r\n" + root.dump(*rc::gen::inRange(0, 5)) + "\t\n";
+  RC_ASSERT(outcome(spaced) == saved);
 }
 
 // A demonstration written with a character that nlohmann::json escapes (a
-// tab between two steps), under a checksum made for it: loaded, and alike.
-RC_GTEST_PROP(ModelFileText, ADemonstrationWithAnEscapedTabLoadsAlike, ()) {
+// tab between two steps), under a checksum made for it: loaded, as a model
+// whose demonstration has a tab.
+RC_GTEST_PROP(ModelFileText, ADemonstrationWithAnEscapedTabLoads, ()) {
   std::string saved = saved_model();
   std::size_t count = json::parse(saved)["demonstrations"].size();
   std::size_t d = *rc::gen::inRange<std::size_t>(0, count);
@@ -100,15 +101,14 @@ RC_GTEST_PROP(ModelFileText, ADemonstrationWithAnEscapedTabLoadsAlike, ()) {
   std::size_t space = saved.find(' ', at);
   RC_PRE(space < saved.find('"', at));  // two steps or more
   std::string tabbed = with_checksum(saved.replace(space, 1, "\\t"));
-  RC_ASSERT(detail::reads_demonstrations_from_text(tabbed));
-  RC_ASSERT(outcome(tabbed, false).rfind("error: ", 0) != 0);
-  expect_both_ways_alike(tabbed);
+  RC_ASSERT(!is_error(outcome(tabbed)));
 }
 
 // A changed demonstration, a demonstration that is not a string, a second
-// "demonstrations", a key with an escape, a broken document: each is read
-// as a whole document, or gives the error that reading does.
-RC_GTEST_PROP(ModelFileText, DamagedFilesGiveTheDocumentsError, ()) {
+// "demonstrations", a broken or cut document, a byte changed anywhere:
+// each is an error at file:line:column (outcome checks it), never a crash
+// or a model that saves otherwise than it read.
+RC_GTEST_PROP(ModelFileText, DamagedFilesGiveAnErrorThatSaysWhere, ()) {
   std::string saved = saved_model();
   std::size_t count = json::parse(saved)["demonstrations"].size();
   std::size_t d = *rc::gen::inRange<std::size_t>(0, count);
@@ -116,28 +116,133 @@ RC_GTEST_PROP(ModelFileText, DamagedFilesGiveTheDocumentsError, ()) {
 
   std::string changed = saved;
   changed[at] = changed[at] == 'b' ? 'c' : 'b';
-  RC_ASSERT(outcome(changed, false).rfind("error: ", 0) == 0);
-  expect_both_ways_alike(changed);
+  RC_ASSERT(is_error(outcome(changed)));
+  RC_ASSERT(is_error(outcome(with_checksum(changed))));
 
   std::string number = saved;
   number.replace(at - 1, number.find('"', at) - at + 2, "7");
-  RC_ASSERT(!detail::reads_demonstrations_from_text(number));
-  expect_both_ways_alike(number);
+  RC_ASSERT(is_error(outcome(number)));
 
   std::string twice = saved;
   twice.insert(saved.find("\"format\""), "\"demonstrations\": [\"b0\"], ");
-  RC_ASSERT(!detail::reads_demonstrations_from_text(twice));
-  expect_both_ways_alike(twice);
-
-  std::string escaped_key = saved;
-  // The top-level "name" (indented by two), not a behavior's.
-  escaped_key.replace(escaped_key.find("\n  \"name\"") + 3, 6, "\"n\\u0061me\"");
-  RC_ASSERT(!detail::reads_demonstrations_from_text(escaped_key));
-  expect_both_ways_alike(escaped_key);
+  RC_ASSERT(outcome(twice).find("the key 'demonstrations' is given twice") !=
+            std::string::npos);
 
   std::string cut = saved.substr(0, *rc::gen::inRange<std::size_t>(0, saved.size()));
-  expect_both_ways_alike(cut);
+  RC_ASSERT(is_error(outcome(cut)));
+
+  std::string mutated = saved;
+  std::size_t where = *rc::gen::inRange<std::size_t>(0, saved.size());
+  mutated[where] = *rc::gen::element('{', '}', '[', ']', ',', ':', '"', '\\', '0', '9',
+                                     'x', ' ', '\n', '\0', '\x80', '\xFF');
+  std::string result = outcome(mutated);
+  if (!is_error(result)) RC_ASSERT(outcome(result) == result);
+  std::string resealed;
+  try {
+    resealed = outcome(with_checksum(mutated));
+  } catch (const InputError& e) {
+    RC_ASSERT(e.where().line > 0);  // not JSON any more: no checksum to make
+    return;
+  }
+  if (!is_error(resealed)) RC_ASSERT(outcome(resealed) == resealed);
+}
+
+// The error of `text`, loaded as "m.json".
+std::string error_of(const std::string& text) {
+  try {
+    (void)load_model(text, "m.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+// The model of "F G\nG F\n" as `learn` writes it, with `from` replaced by
+// `to` (and the checksum made again when `reseal`).
+std::string edited(const std::string& from, const std::string& to, bool reseal = true) {
+  std::string saved = save_model(Model::learn(parse_task_text("F G\nG F\n", "m.txt")));
+  auto at = saved.find(from);
+  if (at == std::string::npos) return "(" + from + " not found)";
+  saved.replace(at, from.size(), to);
+  return reseal ? with_checksum(saved) : saved;
+}
+
+// Where `needle` is in `text`, as "LINE:COLUMN".
+std::string position_of(const std::string& text, const std::string& needle) {
+  std::size_t at = text.find(needle);
+  if (at == std::string::npos) return "(" + needle + " not found)";
+  std::size_t line_start = text.rfind('\n', at);
+  line_start = line_start == std::string::npos ? 0 : line_start + 1;
+  std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                             text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
+}
+
+TEST(ModelFileErrors, SayWhereAndWhatWasExpected) {
+  std::string text = edited("\"catalogue_given\": false", "\"catalogue_given\": 1");
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "1,\n") +
+                ": malformed model file: \"catalogue_given\": expected true "
+                "or false, got a number");
+
+  text = edited("\"name\": \"\"", "\"name\": []");  // the first behavior's
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "[],") +
+                ": malformed model file: \"behaviors\": \"name\": expected a "
+                "string, got a list");
+
+  text = edited("\"threshold\": \"0.5\"", "\"threshold\": \"2\"");
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "\"2\"") + ": invalid threshold in model file");
+
+  text = edited("\"id\": \"G\"", "\"id\": \"G\", \"id\": \"H\"", false);
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "\"id\": \"H\"") +
+                ": invalid JSON: the key 'id' is given twice in one object");
+
+  text = edited("\"demonstrations\": [", "\"demonstrations\": [\"\", ");
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "\"\", ") + ": empty demonstration");
+
+  text = edited("\"F(1) G(1)\"", "\"F(1) G(\"");
+  // The demonstration's closing quote: its text ends there.
+  EXPECT_EQ(error_of(text),
+            "m.json:" + position_of(text, "\",\n    \"G(1) F(1)") +
+                ": expected ')' to close the amount, found the end of the line");
+
+  text = edited(",\n  \"version\"", ",\n  \"version\"", false);
+  text.replace(text.find("\"format\""), 0, "\"extra\": [1,], ");
+  EXPECT_EQ(error_of(text), "m.json:" + position_of(text, "], ") +
+                                ": invalid JSON: expected a value, got ']'");
+
+  text = edited("\"format\": \"precon-model\"", "\"format\": \"precon-mode\"");
+  EXPECT_EQ(error_of(text), "m.json:" + position_of(text, "\"precon-mode\"") +
+                                ": not a precon model file (expected \"format\": "
+                                "\"precon-model\")");
+
+  text = edited("\"learned\": {", "\"learned\": {\"x\": 1, ");
+  EXPECT_NE(error_of(text).find("m.json:" + position_of(text, "{\"x\"") +
+                                ": model file is inconsistent"),
+            std::string::npos)
+      << error_of(text);
+
+  text = edited("\"checksum\": \"fnv1a64:", "\"checksum\": \"fnv1a64:0", false);
+  EXPECT_NE(error_of(text).find("m.json:" + position_of(text, "\"fnv1a64:") +
+                                ": model file checksum does not match"),
+            std::string::npos)
+      << error_of(text);
+}
+
+TEST(ModelFileErrors, NotAnObjectIsNotAModelFile) {
+  EXPECT_EQ(error_of("  [1, 2]"),
+            "m.json:1:3: not a precon model file (expected an object with \"format\": "
+            "\"precon-model\")");
+  EXPECT_EQ(error_of("[1, 2"),
+            "m.json:1:6: invalid JSON: expected ',' or ']', got the end "
+            "of the text");
+  EXPECT_EQ(error_of("{\"format\": \"precon-model\"}"),
+            "m.json:1:1: model file has no 'version'");
 }
 
 }  // namespace
-}  // namespace precon
+}  // namespace precon::model_io_test

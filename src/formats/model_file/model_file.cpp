@@ -1,16 +1,12 @@
+// Writing a model file (docs/formats.md, "Model file"); model_reader.cpp
+// reads it.
 #include "precon/formats/model_file.hpp"
 
 #include <algorithm>
 #include <cstdint>
-#include <optional>
-#include <ostream>
 #include <span>
-#include <streambuf>
 
 #include "formats/json/json.hpp"
-#include "formats/model_file/model_file_detail.hpp"
-#include "formats/model_file/model_scanner.hpp"
-#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
@@ -19,83 +15,11 @@
 #include "util/files.hpp"
 #include "util/huge_pages.hpp"
 #include "util/strings.hpp"
-#include "util/text_checks.hpp"
 
 namespace precon {
 namespace {
 
-using detail::DemonstrationSpans;
 using nlohmann::json;
-
-Location position_to_location(std::string_view text, std::size_t byte,
-                              const std::string& file) {
-  int line = 1;
-  int column = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return Location{file, line, column};
-}
-
-// An output stream's buffer that feeds an Fnv1a: nlohmann::json dumps into
-// it without building the text.
-class HashingBuffer : public std::streambuf {
- public:
-  explicit HashingBuffer(Fnv1a& hash) : hash_(hash) {}
-
- protected:
-  int_type overflow(int_type c) override {
-    if (c != traits_type::eof()) hash_ += static_cast<char>(c);
-    return traits_type::not_eof(c);
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    hash_ += std::string_view(s, static_cast<std::size_t>(n));
-    return n;
-  }
-
- private:
-  Fnv1a& hash_;
-};
-
-// FNV-1a over the compact dump of everything but the checksum itself: any
-// change to the content changes it. `object` has no "checksum".
-std::string content_checksum(const json& object) {
-  Fnv1a hash;
-  HashingBuffer buffer(hash);
-  std::ostream out(&buffer);
-  out << object;
-  return hash.hex();
-}
-
-}  // namespace
-
-namespace detail {
-std::string model_checksum(std::string_view model_json) {
-  json object = json::parse(model_json);
-  object.erase("checksum");
-  return content_checksum(object);
-}
-}  // namespace detail
-
-namespace {
-
-const json& field(const json& object, const char* key, const std::string& file) {
-  auto it = object.find(key);
-  if (it == object.end()) {
-    throw InputError(std::string("model file has no '") + key + "'",
-                     Location{file, 0, 0});
-  }
-  return *it;
-}
-
-}  // namespace
-
-namespace {
 
 // True when nlohmann::json writes `text` as it is, between quotes.
 bool is_plain(std::string_view text) {
@@ -254,58 +178,6 @@ json statistics_json(const ConstraintStatistics& st) {
           {"pairs", pairs}};
 }
 
-// Reads what statistics_json writes, and checks that it fits `model` (its
-// counts are not recounted: docs/formats.md).
-ConstraintStatistics statistics_from_json(const json& j, const Model& model,
-                                          const std::string& file) {
-  auto fail = [&](const std::string& what) {
-    throw InputError("model file: constraint_statistics: " + what, Location{file, 0, 0});
-  };
-  if (!j.is_object()) fail("expected an object");
-  ConstraintStatistics st;
-  st.demonstrations = j.at("demonstrations").get<std::size_t>();
-  st.count_votes = j.at("count_votes").get<std::vector<std::vector<std::size_t>>>();
-  for (const auto& i : j.at("instances")) {
-    ConstraintStatistics::InstanceCounts counts;
-    counts.support = i.at("support").get<std::size_t>();
-    if (!i.at("position").is_null())
-      counts.position = i.at("position").get<std::size_t>();
-    counts.same_position = i.at("same_position").get<std::size_t>();
-    if (counts.support > st.demonstrations || counts.same_position > counts.support)
-      fail("an instance counted in more demonstrations than there are");
-    for (const auto& vote : i.at("amounts")) {
-      ConstraintStatistics::AmountVote v;
-      for (const auto& a : vote.at("amounts")) v.amounts.push_back(amount_from_json(a));
-      v.count = vote.at("count").get<std::size_t>();
-      v.first = vote.at("first").get<std::size_t>();
-      counts.amounts.push_back(std::move(v));
-    }
-    st.instances.push_back(std::move(counts));
-  }
-  const std::size_t n = st.instances.size();
-  st.holds.assign(n * n, 0);
-  st.adjacent.assign(n * n, 0);
-  for (const auto& pair : j.at("pairs")) {
-    if (!pair.is_array() || pair.size() != 4)
-      fail("a pair is [before, after, holds, adjacent]");
-    auto before = pair[0].get<std::size_t>();
-    auto after = pair[1].get<std::size_t>();
-    auto holds = pair[2].get<std::uint32_t>();
-    auto adjacent = pair[3].get<std::uint32_t>();
-    if (before >= n || after >= n || before == after) fail("a pair of unknown instances");
-    if (holds > st.demonstrations || adjacent > holds)
-      fail("a pair counted in more demonstrations than there are");
-    st.holds[after * n + before] = holds;
-    st.adjacent[after * n + before] = adjacent;
-  }
-  try {
-    Constraints::check_fits(model, st);
-  } catch (const InputError& e) {
-    fail(e.what());
-  }
-  return st;
-}
-
 }  // namespace
 
 namespace {
@@ -323,44 +195,6 @@ json told_json(const ToldFacts& told) {
   return {{"preconditions", preconditions},
           {"required", names(told.required)},
           {"optional", names(told.optional)}};
-}
-
-ToldFacts told_from_json(const json& value, const std::string& file) {
-  const Location where{file, 0, 0};
-  auto bad = [&](const std::string& what) {
-    throw InputError("malformed model file: \"told\": " + what, where);
-  };
-  if (!value.is_object()) bad("expected an object");
-  auto names = [&](const json& list, const char* key) {
-    std::vector<ToldName> out;
-    if (!list.is_array()) bad(std::string(key) + ": expected a list of behavior IDs");
-    for (const auto& n : list) {
-      if (!n.is_string()) bad(std::string(key) + ": expected a behavior ID");
-      out.push_back(ToldName{n.get<std::string>(), where});
-    }
-    return out;
-  };
-  ToldFacts told;
-  for (const auto& [key, item] : value.items()) {
-    if (key == "preconditions") {
-      if (!item.is_array()) bad("preconditions: expected a list");
-      for (const auto& p : item) {
-        if (!p.is_object() || !p.contains("behavior") || !p["behavior"].is_string() ||
-            !p.contains("needs"))
-          bad("preconditions: expected {\"behavior\": ..., \"needs\": [...]}");
-        told.preconditions.push_back(
-            ToldPreconditions{ToldName{p["behavior"].get<std::string>(), where},
-                              names(p["needs"], "needs")});
-      }
-    } else if (key == "required") {
-      told.required = names(item, "required");
-    } else if (key == "optional") {
-      told.optional = names(item, "optional");
-    } else {
-      bad("unknown key '" + printable(key) + "'");
-    }
-  }
-  return told;
 }
 
 }  // namespace
@@ -406,186 +240,6 @@ std::string save_model(const Model& model) {
   write_model_object(text, out, demonstrations, /*pretty=*/true);
   text += '\n';
   return text;
-}
-
-namespace {
-
-json parse_model_json(std::string_view text, const std::string& file) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    auto colon = what.find("parse error");
-    throw InputError(
-        "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon)),
-        position_to_location(text, e.byte > 0 ? e.byte - 1 : 0, file));
-  } catch (const json::exception& e) {
-    // Not a syntax error but still unreadable, e.g. a number too large to hold.
-    std::string what = e.what();
-    auto bracket = what.find("] ");
-    throw InputError("invalid JSON: " +
-                         (bracket == std::string::npos ? what : what.substr(bracket + 2)),
-                     Location{file, 0, 0});
-  }
-}
-
-// The model in `root`, a model file's JSON document. `demonstrations`, when
-// given, holds the file's demonstrations, read from its text, and `root` has
-// none (its "demonstrations" key is removed); else they are in `root`.
-Model model_from_json(json& root, const DemonstrationSpans* demonstrations,
-                      const std::string& file) {
-  try {
-    if (!root.is_object() || root.value("format", "") != "precon-model") {
-      throw InputError("not a precon model file (expected \"format\": \"precon-model\")",
-                       Location{file, 1, 1});
-    }
-    // As strictly as a task file: 2.9 is not version 2.
-    const json& version_field = field(root, "version", file);
-    if (!version_field.is_number_integer())
-      throw InputError("model format version must be a whole number, got " +
-                           printable(version_field.dump()),
-                       Location{file, 0, 0});
-    int version = version_field.get<int>();
-    if (version > kModelFormatVersion) {
-      throw InputError("model format version " + std::to_string(version) +
-                           " is newer than this precon reads (" +
-                           std::to_string(kModelFormatVersion) + "); upgrade precon",
-                       Location{file, 0, 0});
-    }
-    if (version < 1)
-      throw InputError("invalid model format version", Location{file, 0, 0});
-    std::string checksum;
-    if (auto it = root.find("checksum"); it != root.end() && it->is_string()) {
-      checksum = it->get<std::string>();
-      root.erase(it);
-    }
-    std::string content;
-    if (demonstrations != nullptr) {
-      Fnv1a hash;
-      write_model_object(hash, root, *demonstrations, /*pretty=*/false);
-      content = hash.hex();
-    } else {
-      content = content_checksum(root);
-    }
-    if (checksum.empty() || checksum != content) {
-      throw InputError(
-          "model file checksum does not match its content: the file was modified or "
-          "corrupted; relearn it with 'precon learn'",
-          Location{file, 0, 0});
-    }
-    LoggedTask logged;
-    Task& task = logged.header;
-    task.source = file;
-    task.name = root.value("name", "");
-    auto threshold = Amount::parse(field(root, "threshold", file).get<std::string>());
-    if (!threshold || *threshold > Amount(1)) {
-      throw InputError("invalid threshold in model file", Location{file, 0, 0});
-    }
-    task.threshold = *threshold;
-    task.catalogue_given = field(root, "catalogue_given", file).get<bool>();
-    for (const auto& b : field(root, "behaviors", file)) {
-      BehaviorSpec spec{
-          b.at("id").get<std::string>(), b.value("name", ""), {}, b.value("unit", "")};
-      for (const auto& a : b.at("amounts")) {
-        Amount amount = amount_from_json(a);
-        if (amount.is_zero()) {
-          throw InputError("behavior '" + printable(spec.id) +
-                               "': an allowed amount must be greater than 0, got 0",
-                           Location{file, 0, 0});
-        }
-        spec.amounts.push_back(amount);
-      }
-      task.catalogue.add(std::move(spec));
-    }
-    if (auto it = root.find("told"); it != root.end()) {
-      task.told = told_from_json(*it, file);
-      validate_told(task.told, task.catalogue);
-    }
-    LogReader reader(logged);
-    std::size_t index = 0;
-    auto read = [&](std::string_view demonstration) {
-      ++index;
-      Location where{file + " (demonstration " + std::to_string(index) + ")", 0, 0};
-      if (!reader.read(demonstration, where))
-        throw InputError("empty demonstration", where);
-    };
-    if (demonstrations != nullptr) {
-      for (std::size_t d = 0; d < demonstrations->size(); ++d)
-        read(demonstrations->text(d));
-    } else {
-      for (const auto& d : field(root, "demonstrations", file))
-        read(d.get_ref<const std::string&>());
-    }
-    if (index == 0)
-      throw InputError("the task has no demonstrations", Location{file, 0, 0});
-    Model model = Model::learn(std::move(logged));
-    bool consistent =
-        !root.contains("learned") ||
-        root["learned"] == (version == 1 ? graph_json(model) : learned_json(model));
-    if (!consistent) {
-      throw InputError(
-          "model file is inconsistent: what it says was learned does not match its "
-          "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
-          Location{file, 0, 0});
-    }
-    // Version 3 keeps what the constraint model is learned from; older
-    // files count it again when a command needs it.
-    if (auto it = root.find("constraint_statistics"); it != root.end())
-      return model.with_constraint_statistics(statistics_from_json(*it, model, file));
-    return model;
-  } catch (const json::exception& e) {
-    throw InputError(std::string("malformed model file: ") + e.what(),
-                     Location{file, 0, 0});
-  }
-}
-
-// A model file read without a JSON value per demonstration: its
-// demonstrations from the text, the rest as a JSON document without them (a
-// model's demonstrations are most of its size, and a JSON value each costs
-// several times what learning them does). nullopt when the file is laid out
-// otherwise; reading it as one document then also says what is wrong.
-struct ReadFromText {
-  DemonstrationSpans demonstrations;
-  json root;  // without "demonstrations"
-};
-std::optional<ReadFromText> read_from_text(std::string_view text) {
-  auto demonstrations = DemonstrationSpans::scan(text);
-  if (!demonstrations) return std::nullopt;
-  json root;
-  try {
-    root = json::parse(demonstrations->without_array(text));
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-  root.erase("demonstrations");
-  return ReadFromText{std::move(*demonstrations), std::move(root)};
-}
-
-// A model file read as one JSON document, its text already checked.
-Model model_from_document(std::string_view text, const std::string& file) {
-  json root = parse_model_json(text, file);
-  return model_from_json(root, nullptr, file);
-}
-
-}  // namespace
-
-namespace detail {
-Model load_model_document(std::string_view text, const std::string& file) {
-  detail::check_text(text, file, detail::kUnlimitedLine);
-  detail::check_nesting(text, file);
-  return model_from_document(text, file);
-}
-bool reads_demonstrations_from_text(std::string_view text) {
-  return read_from_text(text).has_value();
-}
-}  // namespace detail
-
-Model load_model(std::string_view text, const std::string& file) {
-  detail::check_text(text, file, detail::kUnlimitedLine);
-  detail::check_nesting(text, file);
-  if (auto read = read_from_text(text))
-    return model_from_json(read->root, &read->demonstrations, file);
-  return model_from_document(text, file);
 }
 
 }  // namespace precon

@@ -23,9 +23,9 @@
 - {name: invalid UTF-8, file: invalid-utf8.txt, args: "learn {} -o {out}", exit: 2, error: 'invalid-utf8\.txt:2:8: invalid UTF-8'}
 - {name: binary file, file: binary.txt, args: "learn {} -o {out}", exit: 2, error: 'binary\.txt:1:8: binary data'}
 - {name: truncated model, file: model-truncated.json, args: "run {}", exit: 2, error: 'model-truncated\.json:\d+:\d+: invalid JSON'}
-- {name: newer model, file: model-newer-version.json, args: "learn {} -o {out}", exit: 2, error: 'model-newer-version\.json: model format version 5 is newer'}
-- {name: edited model, file: model-edited.json, args: "run {}", exit: 2, error: 'model-edited\.json: model file checksum does not match'}
-- {name: inconsistent model, file: model-inconsistent.json, args: "run {}", exit: 2, error: 'model-inconsistent\.json: model file is inconsistent'}
+- {name: newer model, file: model-newer-version.json, args: "learn {} -o {out}", exit: 2, error: 'model-newer-version\.json:\d+:\d+: model format version 5 is newer'}
+- {name: edited model, file: model-edited.json, args: "run {}", exit: 2, error: 'model-edited\.json:\d+:\d+: model file checksum does not match'}
+- {name: inconsistent model, file: model-inconsistent.json, args: "run {}", exit: 2, error: 'model-inconsistent\.json:\d+:\d+: model file is inconsistent'}
 - {name: YAML nested 100000 deep, generate: deep-flow, file: deep.yaml, args: "learn {} -o {out}", exit: 2, error: 'deep\.yaml:1:\d+: nested too deeply'}
 - {name: YAML block nested 100000 deep, generate: deep-block, file: deep-block.yaml, args: "learn {} -o {out}", exit: 2, error: 'deep-block\.yaml:\d+:\d+: nested too deeply'}
 - {name: 100 MB line, generate: long-line, file: long.txt, args: "learn {} -o {out}", exit: 2, error: 'long\.txt:1:1048577: line longer than 1 MiB'}
@@ -35,7 +35,7 @@
 - {name: unknown flag, file: good.yaml, args: "run {} --frobnicate", exit: 2, error: 'frobnicate'}
 - {name: missing file, file: does-not-exist.yaml, args: "learn {} -o {out}", exit: 2, error: 'does-not-exist\.yaml: cannot open file'}
 # Found by fuzz_model: a number too large to hold escaped as a raw exception.
-- {name: model number overflow, file: model-number-overflow.json, args: "run {}", exit: 2, error: 'model-number-overflow\.json: invalid JSON: number overflow'}
+- {name: model number overflow, file: model-number-overflow.json, args: "run {}", exit: 2, error: 'model-number-overflow\.json:1:2: invalid JSON: number out of range'}
 - {name: model nested too deeply, generate: deep-json, file: deep.json, args: "run {}", exit: 2, error: 'deep\.json:1:\d+: nested too deeply'}
 # Found by fuzz_task: amounts whose common denominator overflows 64 bits
 # escaped as std::length_error while planning the steps (here the target
@@ -61,7 +61,7 @@
 - {name: YAML duplicate key, file: yaml-duplicate-key.yaml, args: "learn {} -o {out}", exit: 2, error: "yaml-duplicate-key\\.yaml:3:1: duplicate key 'threshold' in this mapping"}
 - {name: YAML second document, file: yaml-second-document.yaml, args: "learn {} -o {out}", exit: 2, error: 'yaml-second-document\.yaml:2:1: a second YAML document'}
 - {name: amounts a scalar, file: amounts-scalar.yaml, args: "learn {} -o {out}", exit: 2, error: 'amounts-scalar\.yaml:2:33: expected a non-empty list of amounts'}
-- {name: model version not whole, file: model-version-fraction.json, args: "run {}", exit: 2, error: 'model-version-fraction\.json: model format version must be a whole number, got 2\.9'}
+- {name: model version not whole, file: model-version-fraction.json, args: "run {}", exit: 2, error: 'model-version-fraction\.json:1:39: model format version must be a whole number, got 2\.9'}
 - {name: control character in a step, file: control-character.txt, args: "learn {} -o {out}", exit: 2, error: "control-character\\.txt:1:6: expected a behavior ID .*, found '\\\\x01'"}
 - {name: whole UTF-8 character in a message, file: utf8-character.txt, args: "learn {} -o {out}", exit: 2, error: "utf8-character\\.txt:1:6: expected a behavior ID .*, found 'é'"}
 # Inputs without end or of the wrong kind, and outputs that are no file

@@ -1,0 +1,66 @@
+// Reading a model file (docs/formats.md, "Model file"): load_model on what
+// `precon learn` writes for a generated log of A = 20 behaviors and N
+// demonstrations, beside learning the same log from its text, so that what
+// reading the JSON costs on top of learning shows as the difference.
+#include <benchmark/benchmark.h>
+
+#include <cstddef>
+#include <map>
+#include <string>
+
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/model.hpp"
+#include "tools/generate.hpp"
+
+namespace {
+
+const std::string& log_text(std::size_t n) {
+  static std::map<std::size_t, std::string> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    precon::GenerateOptions options;
+    options.behaviors = 20;
+    options.demonstrations = n;
+    options.seed = 1;
+    it = cache.emplace(n, precon::generated_text(precon::TaskGenerator(options))).first;
+  }
+  return it->second;
+}
+
+const std::string& model_text(std::size_t n) {
+  static std::map<std::size_t, std::string> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    precon::Model model =
+        precon::Model::learn(precon::parse_logged_text(log_text(n), "b.txt"));
+    it = cache.emplace(n, precon::save_model(model)).first;
+  }
+  return it->second;
+}
+
+void BM_LoadModelFile(benchmark::State& state) {
+  const std::string& text = model_text(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(precon::load_model(text, "bench.json"));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+}
+
+void BM_LearnLogText(benchmark::State& state) {
+  const std::string& text = log_text(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        precon::Model::learn(precon::parse_logged_text(text, "bench.txt")));
+}
+
+void BM_SaveModelFile(benchmark::State& state) {
+  precon::Model model = precon::load_model(
+      model_text(static_cast<std::size_t>(state.range(0))), "bench.json");
+  for (auto _ : state) benchmark::DoNotOptimize(precon::save_model(model));
+}
+
+}  // namespace
+
+BENCHMARK(BM_LoadModelFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LearnLogText)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);

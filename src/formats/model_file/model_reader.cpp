@@ -1,0 +1,794 @@
+// Reading a model file (docs/formats.md, "Model file") with the one JSON
+// reader (formats/json/json_reader.hpp). The text is read once: the
+// demonstrations (most of a model's bytes) are kept as views of their
+// strings, every other top-level member as its canonical text (what
+// nlohmann::json's compact dump writes for it, which the checksum covers).
+// The members are then read key by key, each from its place in the text,
+// into the Model, in the order the checks have always been made: format,
+// version, checksum, then the content. Every error names file:line:column.
+#include <algorithm>
+#include <charconv>
+#include <cstdint>
+#include <cstdlib>
+#include <deque>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/json/json.hpp"
+#include "formats/json/json_reader.hpp"
+#include "formats/model_file/model_file_detail.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
+#include "precon/task/told.hpp"
+#include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
+#include "util/strings.hpp"
+
+namespace precon {
+namespace model_reading {
+namespace {
+
+using detail::JsonPosition;
+using detail::JsonReader;
+using detail::JsonToken;
+
+// A JSON string as nlohmann::json writes it (ensure_ascii off): quotes,
+// backslashes and control characters escaped, everything else as it is.
+template <class Out>
+void write_escaped(Out& out, std::string_view text) {
+  constexpr std::string_view kHex = "0123456789abcdef";
+  out += '"';
+  std::size_t plain = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c != '"' && c != '\\') continue;
+    out += text.substr(plain, i - plain);
+    plain = i + 1;
+    switch (c) {
+      case '"':
+        out += std::string_view("\\\"");
+        break;
+      case '\\':
+        out += std::string_view("\\\\");
+        break;
+      case '\b':
+        out += std::string_view("\\b");
+        break;
+      case '\f':
+        out += std::string_view("\\f");
+        break;
+      case '\n':
+        out += std::string_view("\\n");
+        break;
+      case '\r':
+        out += std::string_view("\\r");
+        break;
+      case '\t':
+        out += std::string_view("\\t");
+        break;
+      default:
+        out += std::string_view("\\u00");
+        out += kHex[c >> 4];
+        out += kHex[c & 0xF];
+    }
+  }
+  out += text.substr(plain);
+  out += '"';
+}
+
+bool is_integer_form(std::string_view number) {
+  return number.find_first_of(".eE") == std::string_view::npos;
+}
+
+// A number as nlohmann::json reads and writes it: an integer that fits 64
+// bits as itself (-0 as 0), anything else as the shortest double.
+std::string canonical_number(std::string_view number) {
+  if (is_integer_form(number)) {
+    if (number == "-0") return "0";
+    const char* end = number.data() + number.size();
+    if (number.front() == '-') {
+      std::int64_t value = 0;
+      if (std::from_chars(number.data(), end, value).ec == std::errc())
+        return std::string(number);
+    } else {
+      std::uint64_t value = 0;
+      if (std::from_chars(number.data(), end, value).ec == std::errc())
+        return std::string(number);
+    }
+  }
+  std::string copy(number);
+  return nlohmann::json(std::strtod(copy.c_str(), nullptr)).dump();
+}
+
+// The canonical text of the value `reader` is at: compact, members sorted
+// by key, as nlohmann::json dumps what it parsed. A key given twice is an
+// error (nlohmann would keep the last silently).
+void write_canonical(JsonReader& reader, std::string& out) {
+  std::string scratch;
+  switch (reader.next()) {
+    case JsonToken::begin_object: {
+      struct Member {
+        std::string key;
+        JsonPosition at;
+        std::string value;
+      };
+      std::vector<Member> members;
+      while (reader.next() == JsonToken::key) {
+        Member member{std::string(reader.text(scratch)), reader.position(), {}};
+        write_canonical(reader, member.value);
+        members.push_back(std::move(member));
+      }
+      std::stable_sort(members.begin(), members.end(),
+                       [](const Member& a, const Member& b) { return a.key < b.key; });
+      out += '{';
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        if (m > 0 && members[m].key == members[m - 1].key) {
+          const Member& later = members[m].at.offset > members[m - 1].at.offset
+                                    ? members[m]
+                                    : members[m - 1];
+          throw InputError("invalid JSON: the key '" + printable(later.key) +
+                               "' is given twice in one object",
+                           reader.location(later.at));
+        }
+        if (m > 0) out += ',';
+        write_escaped(out, members[m].key);
+        out += ':';
+        out += members[m].value;
+      }
+      out += '}';
+      return;
+    }
+    case JsonToken::begin_array:
+      out += '[';
+      for (bool first = true; reader.peek() != JsonToken::end_array; first = false) {
+        if (!first) out += ',';
+        write_canonical(reader, out);
+      }
+      reader.next();
+      out += ']';
+      return;
+    case JsonToken::string:
+      write_escaped(out, reader.text(scratch));
+      return;
+    case JsonToken::number:
+      out += canonical_number(reader.raw());
+      return;
+    case JsonToken::true_value:
+      out += "true";
+      return;
+    case JsonToken::false_value:
+      out += "false";
+      return;
+    case JsonToken::null_value:
+      out += "null";
+      return;
+    default:
+      reader.fail("expected a value");
+  }
+}
+
+// One demonstration: its text (a view of the file, or of its decoded copy
+// when it has escapes) and where its string starts.
+struct DemonstrationText {
+  std::string_view text;
+  JsonPosition at;
+  bool escaped = false;
+};
+
+// A top-level member of the file, as the first reading left it.
+struct Member {
+  std::string key;
+  JsonPosition key_at;
+  JsonPosition value_at;
+  std::string canonical;  // but for "demonstrations"
+};
+
+// What a model file's text holds after one reading.
+class ModelText {
+ public:
+  ModelText(std::string_view text, const std::string& file) : text_(text), file_(file) {
+    JsonReader reader(text, file);
+    if (reader.peek() != JsonToken::begin_object) {
+      JsonPosition at = reader.position();
+      reader.skip_value();
+      reader.next();  // and the end of the text: the syntax is checked first
+      throw InputError(
+          "not a precon model file (expected an object with \"format\": "
+          "\"precon-model\")",
+          reader.location(at));
+    }
+    object_at_ = reader.position();
+    reader.next();
+    std::string scratch;
+    while (reader.next() == JsonToken::key) {
+      Member member{std::string(reader.text(scratch)), reader.position(), {}, {}};
+      reader.peek();
+      member.value_at = reader.position();
+      if (member.key == "demonstrations" && !demonstrations_read_) {
+        demonstrations_read_ = true;
+        read_demonstrations(reader);
+      } else {
+        write_canonical(reader, member.canonical);
+      }
+      members_.push_back(std::move(member));
+    }
+    reader.next();  // the end of the text
+    check_keys_once(reader);
+    for (const Member& m : members_)
+      if (m.key == "demonstrations") demonstrations_ = &m;
+  }
+
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] Location location(JsonPosition at) const {
+    return detail::json_location(file_, at);
+  }
+  [[nodiscard]] Location object_location() const { return location(object_at_); }
+  [[nodiscard]] const Member* find(std::string_view key) const {
+    for (const Member& m : members_)
+      if (m.key == key) return &m;
+    return nullptr;
+  }
+  // A reader of member `m`'s value.
+  [[nodiscard]] JsonReader read(const Member& m) const {
+    return JsonReader(text_, file_, m.value_at);
+  }
+  [[nodiscard]] const Member* demonstrations_member() const { return demonstrations_; }
+  [[nodiscard]] const std::vector<DemonstrationText>& demonstrations() const {
+    return texts_;
+  }
+  [[nodiscard]] const std::optional<InputError>& demonstrations_error() const {
+    return demonstrations_error_;
+  }
+
+  // FNV-1a over the compact, key-sorted JSON of every member but
+  // "checksum": what save_model computes over what it writes.
+  [[nodiscard]] std::string checksum() const {
+    std::vector<const Member*> sorted;
+    for (const Member& m : members_)
+      if (m.key != "checksum") sorted.push_back(&m);
+    std::sort(sorted.begin(), sorted.end(),
+              [](const Member* a, const Member* b) { return a->key < b->key; });
+    Fnv1a hash;
+    hash += '{';
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      if (i > 0) hash += ',';
+      write_escaped(hash, sorted[i]->key);
+      hash += ':';
+      if (sorted[i] == demonstrations_) {
+        write_demonstrations(hash);
+      } else {
+        hash += std::string_view(sorted[i]->canonical);
+      }
+    }
+    hash += '}';
+    return hash.hex();
+  }
+
+ private:
+  // The array of strings of "demonstrations", kept as views; anything else
+  // there is an error kept for its turn (after format and version).
+  void read_demonstrations(JsonReader& reader) {
+    if (reader.peek() != JsonToken::begin_array) {
+      demonstrations_error_ = InputError(
+          "malformed model file: \"demonstrations\": expected a list of strings, got " +
+              JsonReader::describe(reader.peek()),
+          reader.location());
+      reader.skip_value();
+      return;
+    }
+    reader.next();
+    while (reader.peek() != JsonToken::end_array) {
+      if (JsonToken got = reader.peek(); got != JsonToken::string) {
+        if (!demonstrations_error_)
+          demonstrations_error_ = InputError(
+              "malformed model file: \"demonstrations\": expected a string (a "
+              "demonstration in step notation), got " +
+                  JsonReader::describe(got),
+              reader.location());
+        reader.skip_value();
+        continue;
+      }
+      reader.next();
+      DemonstrationText d{reader.raw(), reader.position(), reader.escaped()};
+      if (d.escaped) {
+        decoded_.emplace_back();
+        JsonReader::decode(reader.raw(), decoded_.back());
+        d.text = decoded_.back();
+      }
+      texts_.push_back(d);
+    }
+    reader.next();
+  }
+
+  template <class Out>
+  void write_demonstrations(Out& out) const {
+    out += '[';
+    for (std::size_t d = 0; d < texts_.size(); ++d) {
+      if (d > 0) out += ',';
+      if (texts_[d].escaped) {
+        write_escaped(out, texts_[d].text);
+      } else {
+        out += '"';
+        out += texts_[d].text;
+        out += '"';
+      }
+    }
+    out += ']';
+  }
+
+  void check_keys_once(const JsonReader& reader) const {
+    std::vector<const Member*> sorted;
+    for (const Member& m : members_) sorted.push_back(&m);
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const Member* a, const Member* b) { return a->key < b->key; });
+    for (std::size_t i = 1; i < sorted.size(); ++i) {
+      if (sorted[i]->key == sorted[i - 1]->key)
+        throw InputError("invalid JSON: the key '" + printable(sorted[i]->key) +
+                             "' is given twice in one object",
+                         reader.location(sorted[i]->key_at));
+    }
+  }
+
+  std::string_view text_;
+  std::string file_;
+  JsonPosition object_at_;
+  std::vector<Member> members_;
+  const Member* demonstrations_ = nullptr;
+  bool demonstrations_read_ = false;
+  std::vector<DemonstrationText> texts_;
+  std::deque<std::string> decoded_;
+  std::optional<InputError> demonstrations_error_;
+};
+
+// Typed reading of one value, each failure at its place: "malformed model
+// file: WHAT: expected X, got Y".
+class Fields {
+ public:
+  Fields(JsonReader& reader, std::string what)
+      : reader_(reader), what_(std::move(what)) {}
+
+  [[noreturn]] void fail(const std::string& message) const {
+    reader_.fail("malformed model file: " + what_ + ": " + message);
+  }
+  [[noreturn]] void expected(const std::string& what, JsonToken got) const {
+    fail("expected " + what + ", got " + JsonReader::describe(got));
+  }
+  void take(JsonToken token, const std::string& what) const {
+    if (JsonToken got = reader_.next(); got != token) expected(what, got);
+  }
+  std::string string() const {
+    take(JsonToken::string, "a string");
+    std::string scratch;
+    return std::string(reader_.text(scratch));
+  }
+  bool boolean() const {
+    JsonToken got = reader_.next();
+    if (got != JsonToken::true_value && got != JsonToken::false_value)
+      expected("true or false", got);
+    return got == JsonToken::true_value;
+  }
+  std::uint64_t count() const {
+    JsonToken got = reader_.next();
+    std::uint64_t value = 0;
+    std::string_view raw = reader_.raw();
+    if (got != JsonToken::number || !is_integer_form(raw) ||
+        std::from_chars(raw.data(), raw.data() + raw.size(), value).ec != std::errc())
+      fail("expected a whole number of 0 or more, got " +
+           (got == JsonToken::number ? printable(raw) : JsonReader::describe(got)));
+    return value;
+  }
+  std::uint32_t count32() const {
+    std::uint64_t value = count();
+    if (value > 0xFFFFFFFFu)
+      fail("expected a count below 2^32, got " + std::to_string(value));
+    return static_cast<std::uint32_t>(value);
+  }
+  Amount amount() const {
+    JsonToken got = reader_.next();
+    std::string text;
+    if (got == JsonToken::string) {
+      std::string scratch;
+      text = std::string(reader_.text(scratch));
+    } else if (got == JsonToken::number) {
+      text = canonical_number(reader_.raw());
+      if (text.front() == '-') fail("an amount cannot be negative");
+    } else {
+      expected("an amount (a number or a string such as \"1/3\")", got);
+    }
+    auto amount = Amount::parse(text);
+    if (!amount) fail("invalid amount '" + printable(text) + "'");
+    return *amount;
+  }
+  // Calls `member(key)` for each member of an object, which reads the value.
+  template <class F>
+  void object(F member) const {
+    take(JsonToken::begin_object, "an object");
+    std::string scratch;
+    while (reader_.next() == JsonToken::key) member(std::string(reader_.text(scratch)));
+  }
+  // Calls `element()` for each element of a list, which reads it.
+  template <class F>
+  void list(F element) const {
+    take(JsonToken::begin_array, "a list");
+    while (reader_.peek() != JsonToken::end_array) element();
+    reader_.next();
+  }
+  [[nodiscard]] JsonReader& reader() const { return reader_; }
+
+ private:
+  JsonReader& reader_;
+  std::string what_;
+};
+
+std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
+  std::vector<BehaviorSpec> out;
+  Fields behaviors(reader, "\"behaviors\"");
+  behaviors.list([&] {
+    reader.peek();
+    JsonPosition at = reader.position();
+    BehaviorSpec spec;
+    bool has_id = false;
+    bool has_amounts = false;
+    std::optional<JsonPosition> zero_at;  // named once the ID is known
+    behaviors.object([&](const std::string& key) {
+      Fields value(reader, "\"behaviors\": \"" + printable(key) + "\"");
+      if (key == "id") {
+        spec.id = value.string();
+        has_id = true;
+      } else if (key == "name") {
+        spec.name = value.string();
+      } else if (key == "unit") {
+        spec.unit = value.string();
+      } else if (key == "amounts") {
+        has_amounts = true;
+        value.list([&] {
+          reader.peek();
+          JsonPosition amount_at = reader.position();
+          Amount amount = value.amount();
+          if (amount.is_zero() && !zero_at) zero_at = amount_at;
+          spec.amounts.push_back(amount);
+        });
+      } else {
+        reader.skip_value();  // covered by the checksum, read by no one
+      }
+    });
+    if (!has_id || !has_amounts)
+      throw InputError(
+          std::string("malformed model file: \"behaviors\": a behavior without ") +
+              (has_id ? "\"amounts\"" : "\"id\""),
+          reader.location(at));
+    if (zero_at)
+      throw InputError("behavior '" + printable(spec.id) +
+                           "': an allowed amount must be greater than 0, got 0",
+                       reader.location(*zero_at));
+    out.push_back(std::move(spec));
+  });
+  return out;
+}
+
+ToldFacts read_told(JsonReader& reader) {
+  ToldFacts told;
+  Fields facts(reader, "\"told\"");
+  auto names = [&](const std::string& key) {
+    std::vector<ToldName> out;
+    Fields list(reader, "\"told\": " + key);
+    list.list([&] {
+      reader.peek();
+      Location where = reader.location();
+      if (reader.peek() != JsonToken::string)
+        list.expected("a behavior ID", reader.next());
+      out.push_back(ToldName{list.string(), where});
+    });
+    return out;
+  };
+  facts.object([&](const std::string& key) {
+    if (key == "preconditions") {
+      Fields list(reader, "\"told\": preconditions");
+      list.list([&] {
+        reader.peek();
+        JsonPosition at = reader.position();
+        std::optional<ToldName> behavior;
+        std::optional<std::vector<ToldName>> needs;
+        list.object([&](const std::string& field) {
+          if (field == "behavior") {
+            reader.peek();
+            Location where = reader.location();
+            behavior = ToldName{
+                Fields(reader, "\"told\": preconditions: behavior").string(), where};
+          } else if (field == "needs") {
+            needs = names("needs");
+          } else {
+            reader.skip_value();
+          }
+        });
+        if (!behavior || !needs)
+          throw InputError(
+              "malformed model file: \"told\": preconditions: expected {\"behavior\": "
+              "..., \"needs\": [...]}",
+              reader.location(at));
+        told.preconditions.push_back(ToldPreconditions{*behavior, std::move(*needs)});
+      });
+    } else if (key == "required") {
+      told.required = names("required");
+    } else if (key == "optional") {
+      told.optional = names("optional");
+    } else {
+      facts.fail("unknown key '" + printable(key) + "'");
+    }
+  });
+  return told;
+}
+
+// What the model file keeps as "constraint_statistics" (statistics_json),
+// checked against `model`: its counts within its demonstrations, its shape
+// that of the model's (docs/formats.md).
+ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
+  const std::string kWhat = "constraint_statistics";
+  Fields stats(reader, kWhat);
+  reader.peek();
+  const Location where = reader.location();
+  auto fail_at = [&](const std::string& what, const Location& at) {
+    throw InputError("model file: constraint_statistics: " + what, at);
+  };
+  ConstraintStatistics st;
+  struct Pair {
+    std::uint64_t before = 0, after = 0;
+    std::uint32_t holds = 0, adjacent = 0;
+    Location at;
+  };
+  std::vector<Pair> pairs;
+  std::vector<Location> instance_at;
+  std::vector<std::string> seen;
+  stats.object([&](const std::string& key) {
+    Fields value(reader, kWhat + ": " + printable(key));
+    seen.push_back(key);
+    if (key == "demonstrations") {
+      st.demonstrations = value.count();
+    } else if (key == "count_votes") {
+      st.count_votes.clear();
+      value.list([&] {
+        st.count_votes.emplace_back();
+        value.list([&] { st.count_votes.back().push_back(value.count()); });
+      });
+    } else if (key == "instances") {
+      value.list([&] {
+        reader.peek();
+        instance_at.push_back(reader.location());
+        ConstraintStatistics::InstanceCounts counts;
+        value.object([&](const std::string& field) {
+          Fields item(reader, kWhat + ": instances: " + printable(field));
+          if (field == "support") {
+            counts.support = item.count();
+          } else if (field == "same_position") {
+            counts.same_position = item.count();
+          } else if (field == "position") {
+            if (reader.peek() == JsonToken::null_value) {
+              reader.next();
+            } else {
+              counts.position = item.count();
+            }
+          } else if (field == "amounts") {
+            item.list([&] {
+              ConstraintStatistics::AmountVote vote;
+              item.object([&](const std::string& part) {
+                Fields vote_field(reader,
+                                  kWhat + ": instances: amounts: " + printable(part));
+                if (part == "amounts") {
+                  vote_field.list([&] { vote.amounts.push_back(vote_field.amount()); });
+                } else if (part == "count") {
+                  vote.count = vote_field.count();
+                } else if (part == "first") {
+                  vote.first = vote_field.count();
+                } else {
+                  reader.skip_value();
+                }
+              });
+              counts.amounts.push_back(std::move(vote));
+            });
+          } else {
+            reader.skip_value();
+          }
+        });
+        st.instances.push_back(std::move(counts));
+      });
+    } else if (key == "pairs") {
+      value.list([&] {
+        reader.peek();
+        Pair pair{.at = reader.location()};
+        value.take(JsonToken::begin_array, "a pair [before, after, holds, adjacent]");
+        std::size_t n = 0;
+        while (reader.peek() != JsonToken::end_array) {
+          if (n == 4) fail_at("a pair is [before, after, holds, adjacent]", pair.at);
+          if (n == 0) pair.before = value.count();
+          if (n == 1) pair.after = value.count();
+          if (n == 2) pair.holds = value.count32();
+          if (n == 3) pair.adjacent = value.count32();
+          ++n;
+        }
+        reader.next();
+        if (n != 4) fail_at("a pair is [before, after, holds, adjacent]", pair.at);
+        pairs.push_back(pair);
+      });
+    } else {
+      reader.skip_value();
+    }
+  });
+  for (const char* key : {"count_votes", "demonstrations", "instances", "pairs"})
+    if (std::find(seen.begin(), seen.end(), key) == seen.end())
+      fail_at(std::string("expected a key '") + key + "'", where);
+  for (std::size_t i = 0; i < st.instances.size(); ++i) {
+    const auto& counts = st.instances[i];
+    if (counts.support > st.demonstrations || counts.same_position > counts.support)
+      fail_at("an instance counted in more demonstrations than there are",
+              instance_at[i]);
+  }
+  const std::size_t n = st.instances.size();
+  st.holds.assign(n * n, 0);
+  st.adjacent.assign(n * n, 0);
+  for (const Pair& pair : pairs) {
+    if (pair.before >= n || pair.after >= n || pair.before == pair.after)
+      fail_at("a pair of unknown instances", pair.at);
+    if (pair.holds > st.demonstrations || pair.adjacent > pair.holds)
+      fail_at("a pair counted in more demonstrations than there are", pair.at);
+    st.holds[pair.after * n + pair.before] = pair.holds;
+    st.adjacent[pair.after * n + pair.before] = pair.adjacent;
+  }
+  try {
+    Constraints::check_fits(model, st);
+  } catch (const InputError& e) {
+    fail_at(e.message(), where);
+  }
+  return st;
+}
+
+// The checks before the content: a precon model file, of a version this
+// precon reads, whose checksum matches. Returns the version.
+int check_header(const ModelText& file) {
+  const Member* format = file.find("format");
+  if (format == nullptr || format->canonical != "\"precon-model\"")
+    throw InputError(
+        "not a precon model file (expected \"format\": \"precon-model\")",
+        format != nullptr ? file.location(format->value_at) : file.object_location());
+  const Member* version_field = file.find("version");
+  if (version_field == nullptr)
+    throw InputError("model file has no 'version'", file.object_location());
+  // As strictly as a task file: 2.9 is not version 2.
+  const std::string& text = version_field->canonical;
+  Location at = file.location(version_field->value_at);
+  int version = 0;
+  bool whole = !text.empty() &&
+               (text.front() == '-' || (text.front() >= '0' && text.front() <= '9')) &&
+               is_integer_form(text);
+  if (!whole)
+    throw InputError(
+        "model format version must be a whole number, got " + printable(text), at);
+  if (std::from_chars(text.data(), text.data() + text.size(), version).ec != std::errc())
+    version = text.front() == '-' ? 0 : kModelFormatVersion + 1;
+  if (version > kModelFormatVersion)
+    throw InputError("model format version " + text +
+                         " is newer than this precon reads (" +
+                         std::to_string(kModelFormatVersion) + "); upgrade precon",
+                     at);
+  if (version < 1) throw InputError("invalid model format version", at);
+  if (const auto& error = file.demonstrations_error()) throw *error;
+  const Member* checksum = file.find("checksum");
+  if (checksum == nullptr || checksum->canonical != "\"" + file.checksum() + "\"")
+    throw InputError(
+        "model file checksum does not match its content: the file was modified or "
+        "corrupted; relearn it with 'precon learn'",
+        checksum != nullptr ? file.location(checksum->value_at) : file.object_location());
+  return version;
+}
+
+// The member `key` of `file`, read by `read(reader)`; a missing one is an
+// error when `required`.
+template <class F>
+void read_member(const ModelText& file, const char* key, bool required, F read) {
+  const Member* member = file.find(key);
+  if (member == nullptr) {
+    if (required)
+      throw InputError(std::string("model file has no '") + key + "'",
+                       file.object_location());
+    return;
+  }
+  JsonReader reader = file.read(*member);
+  read(reader);
+}
+
+constexpr std::size_t kMaxColumn = 0x7FFFFFFE;
+
+void read_demonstrations(const ModelText& file, LoggedTask& logged) {
+  const Member* member = file.demonstrations_member();
+  if (member == nullptr)
+    throw InputError("model file has no 'demonstrations'", file.object_location());
+  LogReader reader(logged);
+  // Read at line 0, as a model's demonstrations have always been (the log
+  // keeps the line, and outputs show it); an error gets the file's line.
+  Location start{file.file(), 0, 0};
+  for (const DemonstrationText& d : file.demonstrations()) {
+    // The quote's column (a demonstration's steps are never 2^31 bytes in).
+    const auto column = static_cast<int>(
+        std::min<std::size_t>(d.at.offset - d.at.line_start + 1, kMaxColumn));
+    start.column = column + 1;
+    bool read = false;
+    try {
+      read = reader.read(d.text, start);
+    } catch (const InputError& e) {
+      Location at = file.location(d.at);
+      at.column = std::max(e.where().column, column);
+      throw InputError(e.message(), at);  // at the line of the file
+    }
+    if (!read) throw InputError("empty demonstration", file.location(d.at));
+  }
+  if (file.demonstrations().empty())
+    throw InputError("the task has no demonstrations", file.location(member->value_at));
+}
+
+Model read_model(const ModelText& file) {
+  const int version = check_header(file);
+  LoggedTask logged;
+  Task& task = logged.header;
+  task.source = file.file();
+  read_member(file, "name", false,
+              [&](JsonReader& r) { task.name = Fields(r, "\"name\"").string(); });
+  read_member(file, "threshold", true, [&](JsonReader& r) {
+    r.peek();
+    Location at = r.location();
+    auto threshold = Amount::parse(Fields(r, "\"threshold\"").string());
+    if (!threshold || *threshold > Amount(1))
+      throw InputError("invalid threshold in model file", at);
+    task.threshold = *threshold;
+  });
+  read_member(file, "catalogue_given", true, [&](JsonReader& r) {
+    task.catalogue_given = Fields(r, "\"catalogue_given\"").boolean();
+  });
+  read_member(file, "behaviors", true, [&](JsonReader& r) {
+    for (BehaviorSpec& spec : read_behaviors(r)) {
+      try {
+        task.catalogue.add(std::move(spec));
+      } catch (const InputError& e) {
+        throw InputError(e.message(), file.location(file.find("behaviors")->value_at));
+      }
+    }
+  });
+  read_member(file, "told", false, [&](JsonReader& r) {
+    task.told = read_told(r);
+    validate_told(task.told, task.catalogue);
+  });
+  read_demonstrations(file, logged);
+  Model model = Model::learn(std::move(logged));
+  if (const Member* learned = file.find("learned")) {
+    nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
+    if (learned->canonical != expected.dump())
+      throw InputError(
+          "model file is inconsistent: what it says was learned does not match its "
+          "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
+          file.location(learned->value_at));
+  }
+  // Version 3 keeps what the constraint model is learned from; older
+  // files count it again when a command needs it.
+  std::optional<ConstraintStatistics> statistics;
+  read_member(file, "constraint_statistics", false,
+              [&](JsonReader& r) { statistics = read_statistics(r, model); });
+  if (statistics) return model.with_constraint_statistics(std::move(*statistics));
+  return model;
+}
+
+}  // namespace
+}  // namespace model_reading
+
+namespace detail {
+std::string model_checksum(std::string_view model_json) {
+  return model_reading::ModelText(model_json, "model.json").checksum();
+}
+}  // namespace detail
+
+Model load_model(std::string_view text, const std::string& file) {
+  return model_reading::read_model(model_reading::ModelText(text, file));
+}
+
+}  // namespace precon
