@@ -171,14 +171,6 @@ void write_canonical(JsonReader& reader, std::string& out) {
   }
 }
 
-// One demonstration: its text (a view of the file, or of its decoded copy
-// when it has escapes) and where its string starts.
-struct DemonstrationText {
-  std::string_view text;
-  JsonPosition at;
-  bool escaped = false;
-};
-
 // A top-level member of the file, as the first reading left it.
 struct Member {
   std::string key;
@@ -237,8 +229,30 @@ class ModelText {
     return JsonReader(text_, file_, m.value_at);
   }
   [[nodiscard]] const Member* demonstrations_member() const { return demonstrations_; }
-  [[nodiscard]] const std::vector<DemonstrationText>& demonstrations() const {
+  // The demonstrations' texts in step notation (decoded when escaped).
+  [[nodiscard]] const std::vector<std::string_view>& demonstrations() const {
     return texts_;
+  }
+  [[nodiscard]] bool escaped(std::size_t d) const {
+    return std::binary_search(escaped_.begin(), escaped_.end(), Escaped{d, 0});
+  }
+  // Where demonstration d's bytes start in the file, just past its quote.
+  [[nodiscard]] std::size_t offset(std::size_t d) const {
+    auto it = std::lower_bound(escaped_.begin(), escaped_.end(), Escaped{d, 0});
+    if (it != escaped_.end() && it->index == d) return it->offset;
+    return static_cast<std::size_t>(texts_[d].data() - text_.data());
+  }
+  // The line and column of a byte of the file: counted from the start,
+  // which only an error needs (the demonstrations keep no position each).
+  [[nodiscard]] Location location_of_offset(std::size_t at) const {
+    JsonPosition position{at, 1, 0};
+    for (std::size_t i = 0; i < at; ++i) {
+      if (text_[i] == '\n') {
+        ++position.line;
+        position.line_start = i + 1;
+      }
+    }
+    return location(position);
   }
   [[nodiscard]] const std::optional<InputError>& demonstrations_error() const {
     return demonstrations_error_;
@@ -293,13 +307,14 @@ class ModelText {
         continue;
       }
       reader.next();
-      DemonstrationText d{reader.raw(), reader.position(), reader.escaped()};
-      if (d.escaped) {
+      if (reader.escaped()) {
         decoded_.emplace_back();
         JsonReader::decode(reader.raw(), decoded_.back());
-        d.text = decoded_.back();
+        escaped_.push_back(Escaped{texts_.size(), reader.position().offset + 1});
+        texts_.push_back(decoded_.back());
+      } else {
+        texts_.push_back(reader.raw());
       }
-      texts_.push_back(d);
     }
     reader.next();
   }
@@ -307,13 +322,15 @@ class ModelText {
   template <class Out>
   void write_demonstrations(Out& out) const {
     out += '[';
+    auto next_escaped = escaped_.begin();
     for (std::size_t d = 0; d < texts_.size(); ++d) {
       if (d > 0) out += ',';
-      if (texts_[d].escaped) {
-        write_escaped(out, texts_[d].text);
+      if (next_escaped != escaped_.end() && next_escaped->index == d) {
+        write_escaped(out, texts_[d]);
+        ++next_escaped;
       } else {
         out += '"';
-        out += texts_[d].text;
+        out += texts_[d];
         out += '"';
       }
     }
@@ -339,7 +356,17 @@ class ModelText {
   std::vector<Member> members_;
   const Member* demonstrations_ = nullptr;
   bool demonstrations_read_ = false;
-  std::vector<DemonstrationText> texts_;
+  // Per demonstration a view of its text: into the file, or, for the few
+  // with escapes, into decoded_ (escaped_ says which, by index).
+  std::vector<std::string_view> texts_;
+  struct Escaped {
+    std::size_t index;
+    std::size_t offset;  // of its bytes in the file
+    friend bool operator<(const Escaped& a, const Escaped& b) {
+      return a.index < b.index;
+    }
+  };
+  std::vector<Escaped> escaped_;
   std::deque<std::string> decoded_;
   std::optional<InputError> demonstrations_error_;
 };
@@ -699,30 +726,30 @@ void read_member(const ModelText& file, const char* key, bool required, F read) 
   read(reader);
 }
 
-constexpr std::size_t kMaxColumn = 0x7FFFFFFE;
-
 void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   const Member* member = file.demonstrations_member();
   if (member == nullptr)
     throw InputError("model file has no 'demonstrations'", file.object_location());
   LogReader reader(logged);
   // Read at line 0, as a model's demonstrations have always been (the log
-  // keeps the line, and outputs show it); an error gets the file's line.
-  Location start{file.file(), 0, 0};
-  for (const DemonstrationText& d : file.demonstrations()) {
-    // The quote's column (a demonstration's steps are never 2^31 bytes in).
-    const auto column = static_cast<int>(
-        std::min<std::size_t>(d.at.offset - d.at.line_start + 1, kMaxColumn));
-    start.column = column + 1;
+  // keeps the line, and outputs show it), and column 1: an error's column
+  // is then 1 + its offset in the text, which gives its place in the file.
+  const Location start{file.file(), 0, 1};
+  const auto& texts = file.demonstrations();
+  for (std::size_t d = 0; d < texts.size(); ++d) {
     bool read = false;
     try {
-      read = reader.read(d.text, start);
+      read = reader.read(texts[d], start);
     } catch (const InputError& e) {
-      Location at = file.location(d.at);
-      at.column = std::max(e.where().column, column);
-      throw InputError(e.message(), at);  // at the line of the file
+      // An escaped text's offsets are not the file's: its start, then.
+      std::size_t within =
+          file.escaped(d) ? 0
+                          : static_cast<std::size_t>(std::max(e.where().column - 1, 0));
+      throw InputError(e.message(), file.location_of_offset(file.offset(d) + within));
     }
-    if (!read) throw InputError("empty demonstration", file.location(d.at));
+    if (!read)
+      throw InputError("empty demonstration",
+                       file.location_of_offset(file.offset(d) - 1));
   }
   if (file.demonstrations().empty())
     throw InputError("the task has no demonstrations", file.location(member->value_at));
