@@ -233,6 +233,33 @@ TEST(ModelFileErrors, SayWhereAndWhatWasExpected) {
       << error_of(text);
 }
 
+// More instances than the reader takes on trust (it checks their number
+// against the model before making their table): the model loads back.
+TEST(ModelFileText, AModelWithManyInstancesReadsBackIdentically) {
+  std::string line;
+  for (int i = 0; i < 520; ++i) line += "A B ";  // 1,040 instances
+  std::string saved = save_model(Model::learn(parse_task_text(line + "\nB A\n", "many.txt")));
+  ASSERT_GT(json::parse(saved)["constraint_statistics"]["instances"].size(), 1024U);
+  EXPECT_EQ(save_model(load_model(saved, "many.json")), saved);
+}
+
+// A file that claims more instances than its model has is refused before
+// their table (instances squared) is made.
+TEST(ModelFileErrors, TooManyInstancesAreRefusedBeforeTheirTable) {
+  json root = json::parse(save_model(Model::learn(parse_task_text("A B\n", "m.txt"))));
+  json& stats = root["constraint_statistics"];
+  for (int i = 0; i < 3000; ++i) stats["instances"].push_back(stats["instances"][0]);
+  stats["count_votes"][0] = json::array();
+  for (int i = 0; i < 3003; ++i) stats["count_votes"][0].push_back(0);
+  root.erase("checksum");
+  root["checksum"] = detail::model_checksum(root.dump());
+  std::string message = error_of(root.dump());
+  EXPECT_NE(message.find("constraint_statistics: the constraint statistics do not fit the "
+                         "model: one entry per instance expected"),
+            std::string::npos)
+      << message;
+}
+
 TEST(ModelFileErrors, NotAnObjectIsNotAModelFile) {
   EXPECT_EQ(error_of("  [1, 2]"),
             "m.json:1:3: not a precon model file (expected an object with \"format\": "

@@ -19,6 +19,7 @@
 #include "formats/json/json.hpp"
 #include "formats/json/json_reader.hpp"
 #include "formats/model_file/model_file_detail.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -550,6 +551,24 @@ ToldFacts read_told(JsonReader& reader) {
   return told;
 }
 
+// How many instances the model's units have: per unit, the most times one
+// demonstration does it.
+std::size_t instance_count(const Model& model) {
+  const UnitLog& log = model.unit_log();
+  std::vector<std::size_t> most(model.units().size(), 0);
+  std::vector<std::size_t> here(model.units().size(), 0);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::size_t& count = here[log.unit_of(s)];
+      most[log.unit_of(s)] = std::max(most[log.unit_of(s)], ++count);
+    }
+    for (std::uint32_t s : log.demonstration(d)) here[log.unit_of(s)] = 0;
+  }
+  std::size_t total = 0;
+  for (std::size_t m : most) total += m;
+  return total;
+}
+
 // What the model file keeps as "constraint_statistics" (statistics_json),
 // checked against `model`: its counts within its demonstrations, its shape
 // that of the model's (docs/formats.md).
@@ -654,6 +673,13 @@ ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
               instance_at[i]);
   }
   const std::size_t n = st.instances.size();
+  // n instances make an n-by-n table: more than the model has is refused
+  // before the table is made, so that a small file cannot ask for a huge one.
+  constexpr std::size_t kFewInstances = 1024;
+  if (n > kFewInstances && n != instance_count(model))
+    fail_at(
+        "the constraint statistics do not fit the model: one entry per instance expected",
+        where);
   st.holds.assign(n * n, 0);
   st.adjacent.assign(n * n, 0);
   for (const Pair& pair : pairs) {
