@@ -32,7 +32,7 @@ printf '#include "precon/exec/session.hpp"\n' >> "$work/tree/include/precon/lear
 expect_failure "a learn header including exec" "learn includes exec, a layer above it"
 
 fresh_copy
-printf '#include "formats/model_file/model_scanner.hpp"\n' >> "$work/tree/src/task/amount.cpp"
+printf '#include "formats/model_file/model_file_detail.hpp"\n' >> "$work/tree/src/task/amount.cpp"
 expect_failure "a task source including a private formats header" "task includes formats, a layer above it"
 
 fresh_copy
