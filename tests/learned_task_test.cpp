@@ -123,7 +123,9 @@ TEST(LearnedTask, ThreadsAskingForPoliciesAndCheckersAtOnceLearnEachOptionSetOnc
     for (std::size_t i = 0; i < kThreads; ++i) {
       const ConstraintOptions& o = options[i % options.size()];
       EXPECT_EQ(policies[i], task.policy(Mode::generalize, o));
-      if (constraints[i]) EXPECT_EQ(constraints[i], task.constraints(o));
+      if (constraints[i]) {
+        EXPECT_EQ(constraints[i], task.constraints(o));
+      }
     }
     EXPECT_EQ(task.constraint_models_learned(), options.size());
   }
@@ -172,84 +174,106 @@ TEST(LearnedTask, ServeSessionsShareOneConstraintModel) {
   EXPECT_EQ(task->constraint_models_learned(), 1u);
 }
 
+// A web server on 127.0.0.1 over one LearnedTask of kTask, generalize
+// mode, serving on its own thread until the end of the scope.
+class RunningWeb {
+ public:
+  RunningWeb() : task_(std::make_shared<LearnedTask>(test::learn(kTask))) {
+    WebOptions options;
+    options.task = task_;
+    options.mode = Mode::generalize;
+    options.port = 0;
+    server_ = std::make_unique<WebServer>(std::move(options));
+    port_ = server_->listen();
+    serving_ = std::thread([this] { server_->serve(); });
+  }
+  RunningWeb(const RunningWeb&) = delete;
+  RunningWeb& operator=(const RunningWeb&) = delete;
+  ~RunningWeb() {
+    server_->stop();
+    serving_.join();
+  }
+  [[nodiscard]] const LearnedTask& task() const { return *task_; }
+  [[nodiscard]] int port() const { return port_; }
+  [[nodiscard]] httplib::Headers headers() const {
+    return {{"X-Precon-Token", server_->token()}};
+  }
+  // A client with the tests' timeouts.
+  [[nodiscard]] std::unique_ptr<httplib::Client> client() const {
+    auto c = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    c->set_connection_timeout(60);
+    c->set_read_timeout(60);
+    return c;
+  }
+
+ private:
+  std::shared_ptr<LearnedTask> task_;
+  std::unique_ptr<WebServer> server_;
+  int port_ = 0;
+  std::thread serving_;
+};
+
+// POSTs `body` as JSON; the reply's JSON, or null when there is none.
+json post_json(httplib::Client& client, const httplib::Headers& headers,
+               const std::string& path, const json& body) {
+  httplib::Result r = client.Post(path, headers, body.dump(), "application/json");
+  return r ? json::parse(r->body, nullptr, false) : json();
+}
+
 // precon web in this process: the page's task view, new generalize
 // sessions, their checks and views all use one constraint model (before
 // issue 30: one for the page, one per session, one per session's first check).
 TEST(LearnedTask, TheWebPageAndEverySessionShareOneConstraintModel) {
-  WebOptions options;
-  options.task = std::make_shared<LearnedTask>(test::learn(kTask));
-  options.mode = Mode::generalize;
-  options.port = 0;
-  std::shared_ptr<LearnedTask> task = options.task;
-  WebServer server(std::move(options));
-  const int port = server.listen();
-  std::thread serving([&] { server.serve(); });
-  httplib::Client client("127.0.0.1", port);
-  client.set_connection_timeout(60);
-  client.set_read_timeout(60);
-  const httplib::Headers headers = {{"X-Precon-Token", server.token()}};
-  auto post = [&](const std::string& path, const json& body) {
-    httplib::Result r = client.Post(path, headers, body.dump(), "application/json");
-    return r ? json::parse(r->body, nullptr, false) : json();
-  };
-  httplib::Result page = client.Get("/api/task", headers);
-  ASSERT_TRUE(page);
-  EXPECT_EQ(page->status, 200);
-  for (int i = 0; i < 3; ++i) {
-    json created = post("/api/sessions", {{"seed", i}});
-    const std::string id = created.value("id", "");
-    ASSERT_FALSE(id.empty()) << created;
-    EXPECT_TRUE(
-        post("/api/sessions/" + id + "/check", {{"steps", "F(2)"}}).contains("check"));
-    httplib::Result view = client.Get("/api/sessions/" + id + "/view", headers);
-    ASSERT_TRUE(view);
-    EXPECT_EQ(view->status, 200);
+  std::size_t learned = 0;
+  {
+    RunningWeb web;
+    auto client = web.client();
+    const httplib::Headers headers = web.headers();
+    httplib::Result page = client->Get("/api/task", headers);
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    for (int i = 0; i < 3; ++i) {
+      json created = post_json(*client, headers, "/api/sessions", {{"seed", i}});
+      const std::string id = created.value("id", "");
+      ASSERT_FALSE(id.empty()) << created;
+      EXPECT_TRUE(post_json(*client, headers, "/api/sessions/" + id + "/check",
+                            {{"steps", "F(2)"}})
+                      .contains("check"));
+      httplib::Result view = client->Get("/api/sessions/" + id + "/view", headers);
+      ASSERT_TRUE(view);
+      EXPECT_EQ(view->status, 200);
+    }
+    learned = web.task().constraint_models_learned();
   }
-  server.stop();
-  serving.join();
-  EXPECT_EQ(task->constraint_models_learned(), 1u);
+  EXPECT_EQ(learned, 1u);
 }
 
 // Many browsers at once: sessions created and checked concurrently (the
 // server's threads asking the one LearnedTask together) still learn the
 // page's option set once.
 TEST(LearnedTask, SessionsCreatedAtOnceOnTheWebShareOneConstraintModel) {
-  WebOptions options;
-  options.task = std::make_shared<LearnedTask>(test::learn(kTask));
-  options.mode = Mode::generalize;
-  options.port = 0;
-  std::shared_ptr<LearnedTask> task = options.task;
-  WebServer server(std::move(options));
-  const int port = server.listen();
-  std::thread serving([&] { server.serve(); });
-  const httplib::Headers headers = {{"X-Precon-Token", server.token()}};
+  RunningWeb web;
+  const httplib::Headers headers = web.headers();
   constexpr int kBrowsers = 4;
   std::vector<int> checked(kBrowsers, 0);
   std::vector<std::thread> browsers;
   for (int b = 0; b < kBrowsers; ++b) {
     browsers.emplace_back([&, b] {
-      httplib::Client client("127.0.0.1", port);
-      client.set_connection_timeout(60);
-      client.set_read_timeout(60);
-      auto post = [&](const std::string& path, const json& body) {
-        httplib::Result r = client.Post(path, headers, body.dump(), "application/json");
-        return r ? json::parse(r->body, nullptr, false) : json();
-      };
+      auto client = web.client();
       for (int i = 0; i < 2; ++i) {
-        json created = post("/api/sessions", {{"seed", b * 10 + i}});
+        json created = post_json(*client, headers, "/api/sessions", {{"seed", b * 10 + i}});
         const std::string id = created.value("id", "");
         if (id.empty()) continue;
-        if (post("/api/sessions/" + id + "/check", {{"steps", "F(2)"}}).contains("check"))
+        if (post_json(*client, headers, "/api/sessions/" + id + "/check", {{"steps", "F(2)"}})
+                .contains("check"))
           ++checked[static_cast<std::size_t>(b)];
       }
     });
   }
   for (auto& b : browsers) b.join();
-  server.stop();
-  serving.join();
   for (int b = 0; b < kBrowsers; ++b)
     EXPECT_EQ(checked[static_cast<std::size_t>(b)], 2) << b;
-  EXPECT_EQ(task->constraint_models_learned(), 1u);
+  EXPECT_EQ(web.task().constraint_models_learned(), 1u);
 }
 
 }  // namespace

@@ -46,13 +46,51 @@ bool plain_json_text(std::string_view text) {
   return true;
 }
 
+// The forms both JSON sinks build from their primitives (open, element,
+// string, integer, number, null, close): one definition, so the text and the
+// value of a report cannot differ in how a list, an optional count or an
+// amount is written.
+template <class Sink>
+class JsonForms {
+ public:
+  void strings(const std::vector<std::string>& values) {
+    Sink& sink = self();
+    sink.open('[');
+    for (const auto& v : values) {
+      sink.element();
+      sink.string(v);
+    }
+    sink.close(']');
+  }
+  void optional(const std::optional<std::size_t>& value) {
+    if (value) {
+      self().integer(*value);
+    } else {
+      self().null();
+    }
+  }
+  // amount_json's forms: an integer, a decimal number, else "1/3".
+  void amount(const Amount& a) {
+    if (a.is_integer()) {
+      self().integer(a.num());
+    } else if (a.is_decimal()) {
+      self().number(a.to_double());
+    } else {
+      self().string(a.to_string());
+    }
+  }
+
+ private:
+  Sink& self() { return static_cast<Sink&>(*this); }
+};
+
 // A JSON writer that writes what nlohmann's dump(2) writes for the same
 // value: objects' keys are given in its (sorted) order, strings escaped as
 // it escapes them, numbers as it prints them. It writes through a cursor
 // into `out`, grown ahead in large steps and cut to what was written by
 // finish(): a report is some forty short pieces, and an append each (a
 // capacity check, a size update, often a strlen) was most of the cost.
-class JsonWriter {
+class JsonWriter : public JsonForms<JsonWriter> {
  public:
   // The value starts `depth` levels deep (see append_check_json).
   JsonWriter(std::string& out, std::size_t depth)
@@ -126,31 +164,6 @@ class JsonWriter {
     std::memcpy(at, value.data(), value.size());
     at[value.size()] = '"';
   }
-  void strings(const std::vector<std::string>& values) {
-    open('[');
-    for (const auto& v : values) {
-      element();
-      string(v);
-    }
-    close(']');
-  }
-  void optional(const std::optional<std::size_t>& value) {
-    if (value) {
-      integer(*value);
-    } else {
-      null();
-    }
-  }
-  // amount_json's forms: an integer, a decimal number, else "1/3".
-  void amount(const Amount& a) {
-    if (a.is_integer()) {
-      integer(a.num());
-    } else if (a.is_decimal()) {
-      number(a.to_double());
-    } else {
-      string(a.to_string());
-    }
-  }
   // Cuts `out` to what was written.
   void finish() { out_.resize(size_); }
 
@@ -194,7 +207,7 @@ class JsonWriter {
 // (serve's replies and Python's dicts embed it) without writing text to
 // parse back. Numbers and strings are held as nlohmann's parse of the text
 // writer's output would hold them, so both sinks give the same value.
-class JsonValueWriter {
+class JsonValueWriter : public JsonForms<JsonValueWriter> {
  public:
   void open(char bracket) {
     stack_.push_back(
@@ -231,27 +244,6 @@ class JsonValueWriter {
     // as it does in the text writer, not later in whoever dumps the value.
     if (!plain_json_text(value)) (void)nlohmann::json(std::string(value)).dump();
     place(std::string(value));
-  }
-  void strings(const std::vector<std::string>& values) {
-    open('[');
-    for (const auto& v : values) string(v);
-    close(']');
-  }
-  void optional(const std::optional<std::size_t>& value) {
-    if (value) {
-      integer(*value);
-    } else {
-      null();
-    }
-  }
-  void amount(const Amount& a) {
-    if (a.is_integer()) {
-      integer(a.num());
-    } else if (a.is_decimal()) {
-      number(a.to_double());
-    } else {
-      string(a.to_string());
-    }
   }
   [[nodiscard]] nlohmann::json take() { return std::move(root_); }
 
