@@ -1,8 +1,13 @@
 // precon web TASK|MODEL: the serve protocol over HTTP, with a page for the
 // people beside the robot (docs/protocol.md, "Over HTTP: precon web";
 // docs/web.md).
+#include <pthread.h>
+#include <signal.h>
+
+#include <functional>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/cli_warnings.hpp"
@@ -13,6 +18,47 @@
 
 namespace precon::cli {
 namespace {
+
+// The process around the server: SIGINT and SIGTERM stop it, a warning on
+// stderr when it listens beyond this machine, the URL on stdout
+// (`print_url`). Returns normally after a signal.
+void serve_until_signal(WebOptions options,
+                        const std::function<void(const std::string&)>& print_url) {
+  bool loopback =
+      options.bind == "127.0.0.1" || options.bind == "localhost" || options.bind == "::1";
+  // SIGINT and SIGTERM are taken by a thread of their own (sigwait), not by
+  // a handler: stopping the server is not async-signal-safe. Blocked before
+  // any thread starts, so that every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigset_t previous;
+  pthread_sigmask(SIG_BLOCK, &signals, &previous);
+  struct Unblock {
+    sigset_t* previous;
+    ~Unblock() { pthread_sigmask(SIG_SETMASK, previous, nullptr); }
+  } unblock{&previous};
+  WebServer server(std::move(options));
+  server.listen();
+  if (!loopback) {
+    std::cerr
+        << "precon web: warning: listening on "
+        << server.url().substr(7, server.url().find('/', 7) - 7)
+        << ", beyond this machine: anyone there with the URL and its token can drive "
+           "the sessions\n";
+  }
+  print_url(server.url());
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    server.stop();
+  });
+  server.serve();
+  // When serve() ended without a signal (it failed), the waiter still waits.
+  pthread_kill(waiter.native_handle(), SIGTERM);
+  waiter.join();
+}
 
 struct WebCommandOptions {
   std::string source;
@@ -37,7 +83,7 @@ void run_web_command(const WebCommandOptions& opt) {
   options.log = opt.log;
   options.resume = opt.resume;
   // The one line on stdout: tests and scripts read the URL from it.
-  run_web(std::move(options), [](const std::string& url) {
+  serve_until_signal(std::move(options), [](const std::string& url) {
     std::cout << "precon web: " << url << "\n" << std::flush;
     if (!std::cout)
       throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 
@@ -62,11 +61,6 @@ class WebServer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// The whole command: listens, prints "precon web: URL" through `print_url`,
-// serves until SIGINT or SIGTERM, then stops and returns normally.
-void run_web(WebOptions options,
-             const std::function<void(const std::string&)>& print_url);
 
 // The page, embedded in the program at build time (web/page/index.html).
 [[nodiscard]] const std::string& web_page_html();

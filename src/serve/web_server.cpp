@@ -2,14 +2,12 @@
 // protocol over HTTP with cpp-httplib, one ServeSession per session, an
 // event stream per open page and the session log.
 #include <httplib.h>
-#include <signal.h>
 #include <sys/random.h>
 #include <sys/socket.h>
 
 #include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <iostream>
 #include <regex>
 #include <thread>
 #include <utility>
@@ -643,44 +641,6 @@ void WebServer::stop() {
     }
   }
   s.http.stop();
-}
-
-void run_web(WebOptions options,
-             const std::function<void(const std::string&)>& print_url) {
-  bool loopback =
-      options.bind == "127.0.0.1" || options.bind == "localhost" || options.bind == "::1";
-  // SIGINT and SIGTERM are taken by a thread of their own (sigwait), not by
-  // a handler: stopping the server is not async-signal-safe. Blocked before
-  // any thread starts, so that every thread inherits the mask.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  sigset_t previous;
-  pthread_sigmask(SIG_BLOCK, &signals, &previous);
-  struct Unblock {
-    sigset_t* previous;
-    ~Unblock() { pthread_sigmask(SIG_SETMASK, previous, nullptr); }
-  } unblock{&previous};
-  WebServer server(std::move(options));
-  server.listen();
-  if (!loopback) {
-    std::cerr
-        << "precon web: warning: listening on "
-        << server.url().substr(7, server.url().find('/', 7) - 7)
-        << ", beyond this machine: anyone there with the URL and its token can drive "
-           "the sessions\n";
-  }
-  print_url(server.url());
-  std::thread waiter([&] {
-    int signal = 0;
-    sigwait(&signals, &signal);
-    server.stop();
-  });
-  server.serve();
-  // When serve() ended without a signal (it failed), the waiter still waits.
-  pthread_kill(waiter.native_handle(), SIGTERM);
-  waiter.join();
 }
 
 }  // namespace precon

@@ -389,8 +389,8 @@ class BadbitThrows {
 };
 
 // Writes `write` into the caller's standard output stream (what "-" names).
-// A buffer that throws on a failed write (the program's checked std::cout,
-// apps/precon/process.cpp) ends it with its SystemError; a stream that goes
+// A buffer that throws on a failed write (the checked standard output that
+// apps/precon/process.cpp installs) ends it with its SystemError; a stream that goes
 // bad otherwise is standard_output_error(EIO).
 void write_standard_output(std::ostream* standard_output,
                            const std::function<void(std::ostream&)>& write) {
