@@ -8,8 +8,10 @@
 # core layers' public headers (util..exec) never include nlohmann/json, so
 # that an embedder of precon_core does not compile it; every installed
 # header is public (the umbrella includes it) or marked private for a public
-# one, and includes no private header; and no source or header sits outside
-# the layer folders.
+# one, and includes no private header; no library file reads the
+# environment, waits for a signal or writes to std::cout/std::cerr (the
+# process is the program's); and no source or header sits outside the layer
+# folders.
 # Usage: scripts/check_layers.sh [ROOT]   (ROOT: the source tree; default: ..)
 set -euo pipefail
 root=${1:-$(dirname "$0")/..}
@@ -80,6 +82,16 @@ hits=$(grep -rnE '^ *#include +"(util|task|learn|exec|formats|present|serve|tool
          2>/dev/null || true)
 if [ -n "$hits" ]; then
   sed 's/^/check_layers: /; s/$/: an installed header includes a private one (src\/)/' <<<"$hits" >&2
+  status=1
+fi
+
+# The process belongs to the program (docs/development.md): the library reads
+# no environment variable, waits for no signal and writes to neither of the
+# process's streams.
+hits=$(grep -rnE 'getenv|sigwait|std::(cout|cerr|clog)' src include 2>/dev/null || true)
+if [ -n "$hits" ]; then
+  sed 's/^/check_layers: /; s/$/: the process (environment, signals, stdout, stderr) belongs to apps\//' \
+    <<<"$hits" >&2
   status=1
 fi
 

@@ -2,7 +2,8 @@
 # scripts/check_layers.sh fails on an include that climbs a layer, on the
 # umbrella header in a layer, on nlohmann in a core header, on an installed
 # header that is neither public nor marked private (or includes a private
-# one), and on a file outside the layer folders, and passes on the tree as
+# one), on the library touching the process (environment, signals, stdout,
+# stderr), and on a file outside the layer folders, and passes on the tree as
 # it is. Usage: check_layers_test.sh SOURCE_DIR
 set -euo pipefail
 source_dir=${1:?usage: check_layers_test.sh SOURCE_DIR}
@@ -34,6 +35,14 @@ expect_failure "a learn header including exec" "learn includes exec, a layer abo
 fresh_copy
 printf '#include "formats/model_file/model_file_detail.hpp"\n' >> "$work/tree/src/task/amount.cpp"
 expect_failure "a task source including a private formats header" "task includes formats, a layer above it"
+
+fresh_copy
+printf 'void f() { std::cerr << "x"; }\n' >> "$work/tree/src/learn/model.cpp"
+expect_failure "a library source writing to stderr" "belongs to apps/"
+
+fresh_copy
+printf 'const char* f() { return getenv("X"); }\n' >> "$work/tree/src/util/strings.cpp"
+expect_failure "a library source reading the environment" "belongs to apps/"
 
 fresh_copy
 printf '#include "serve/protocol.hpp"\n' >> "$work/tree/src/present/explain.cpp"
