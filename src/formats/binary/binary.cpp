@@ -7,38 +7,9 @@
 #include "precon/task/catalogue.hpp"
 #include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
+#include "util/utf8.hpp"
 
 namespace precon::detail {
-
-namespace {
-
-// Well-formed UTF-8, as Python's decoder demands it (no overlong forms, no
-// surrogates, nothing past U+10FFFF): a pickle's texts become str objects.
-bool binary_text_is_utf8(std::string_view text) {
-  auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
-  for (std::size_t i = 0; i < text.size();) {
-    unsigned char lead = byte(i);
-    std::size_t length = lead < 0x80                   ? 1
-                         : lead >= 0xC2 && lead < 0xE0 ? 2
-                         : lead >= 0xE0 && lead < 0xF0 ? 3
-                         : lead >= 0xF0 && lead < 0xF5 ? 4
-                                                       : 0;
-    if (length == 0 || length > text.size() - i) return false;
-    for (std::size_t k = 1; k < length; ++k) {
-      if ((byte(i + k) & 0xC0) != 0x80) return false;
-    }
-    if (length > 1) {
-      unsigned char second = byte(i + 1);
-      if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0) ||
-          (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90))
-        return false;
-    }
-    i += length;
-  }
-  return true;
-}
-
-}  // namespace
 
 std::size_t BinaryReader::size(std::size_t each) {
   auto n = pod<std::uint64_t>();
@@ -50,7 +21,8 @@ std::string BinaryReader::text() {
   std::size_t n = size(1);
   std::string out(in_.substr(pos_, n));
   pos_ += n;
-  if (!binary_text_is_utf8(out)) corrupt("a text that is not UTF-8");
+  // A pickle's texts become Python str objects: RFC 3629 UTF-8, as valid_utf8 checks it.
+  if (!valid_utf8(out)) corrupt("a text that is not UTF-8");
   return out;
 }
 
