@@ -45,6 +45,16 @@ TEST_F(Cli, HelpAnswersAndTyposGetTheNearestName) {
   EXPECT_NE(typo.err.find("unknown command 'explian'; did you mean 'explain'?"),
             std::string::npos)
       << typo.err;
+  // "precon --hlep" is a typo of --help, not a missing command (issue 34).
+  auto program_flag = run("--hlep");
+  EXPECT_EQ(program_flag.exit_code, 2);
+  EXPECT_NE(program_flag.err.find("unknown flag '--hlep'; did you mean '--help'?"),
+            std::string::npos)
+      << program_flag.err;
+  // "precon help help" explains help instead of calling help a command.
+  auto help_help = run("help help");
+  EXPECT_EQ(help_help.exit_code, 0) << help_help.err;
+  EXPECT_NE(help_help.out.find("precon help COMMAND"), std::string::npos) << help_help.out;
   auto flag = run("run " + example("sim-3") + " --sed 3");
   EXPECT_EQ(flag.exit_code, 2);
   EXPECT_NE(flag.err.find(

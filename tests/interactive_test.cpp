@@ -8,6 +8,7 @@
 
 #include "precon/task/demonstration.hpp"
 #include "tests/child_process.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/test_support.hpp"
 #include "tools/thesis.hpp"
 
@@ -170,6 +171,66 @@ TEST(Interactive, TyposAreQuestionsAndNeverRecordedAsSteps) {
   EXPECT_FALSE(contains(s.out, "\nhelper did ")) << s.out;
   EXPECT_TRUE(contains(s.out, "outcome: in_progress")) << s.out;
   EXPECT_FALSE(contains(s.out, "warning: ")) << s.out;
+}
+
+Session converse_task(const std::string& task, const std::vector<std::string>& lines) {
+  ChildProcess child({"interactive", task});
+  for (const auto& line : lines) child.write_line(line);
+  child.close_input();
+  Session s;
+  s.out = child.read_all();
+  s.exit_code = child.wait();
+  return s;
+}
+
+// The tea task of issue 34: behaviors of its own, none named E or F.
+class InteractiveTea : public test::TempDirTest {
+ protected:
+  std::string tea() const {
+    return write("tea.yaml",
+                 "name: making tea\n"
+                 "threshold: 0.5\n"
+                 "behaviors:\n"
+                 "  Bo: {name: Boil water, amounts: [1], unit: kettle}\n"
+                 "  T:  {name: Add tea bag, amounts: [1], unit: bag}\n"
+                 "  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}\n"
+                 "  W:  {name: Wait, amounts: [1, 2], unit: minute}\n"
+                 "  R:  {name: Remove tea bag, amounts: [1], unit: bag}\n"
+                 "  M:  {name: Add milk, amounts: [1], unit: splash}\n"
+                 "  Su: {name: Add sugar, amounts: [1], unit: spoon}\n"
+                 "  L:  {name: Add lemon, amounts: [1], unit: slice}\n"
+                 "demonstrations:\n"
+                 "  - Bo T P W(1) W(1) W(1) R M Su\n"
+                 "  - T Bo P W(2) W(1) R Su M\n"
+                 "  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su\n"
+                 "  - Bo T P W(2) W(1) R M\n"
+                 "  - T Bo P W(1) W(1) W(1) R L Su\n");
+  }
+};
+
+// "help run", "quit now": a command with a word after it is answered as
+// that command's misuse, never "did you mean help?" (issue 34, item 9).
+TEST_F(InteractiveTea, ACommandWithAnExtraWordSaysItTakesNone) {
+  Session s = converse_task(tea(), {"help run", "quit now", "undo it", "Bo"});
+  EXPECT_EQ(s.exit_code, 0);
+  EXPECT_FALSE(contains(s.out, "did you mean")) << s.out;
+  EXPECT_TRUE(contains(s.out, "'help' takes no word after it; the commands:\n  Enter or y"))
+      << s.out;
+  EXPECT_TRUE(contains(s.out, "'quit' takes no word after it; nothing done")) << s.out;
+  EXPECT_TRUE(contains(s.out, "'undo' takes no word after it; nothing done")) << s.out;
+  // "quit now" did not quit: the step after it is recorded.
+  EXPECT_TRUE(contains(s.out, "helper did Bo(1)")) << s.out;
+}
+
+// The help's examples are steps of the task at hand, not the cookie task's
+// E(1) and F(2) (issue 34, item 9).
+TEST_F(InteractiveTea, TheHelpShowsExamplesOfThisTasksBehaviors) {
+  Session s = converse_task(tea(), {"help"});
+  EXPECT_EQ(s.exit_code, 0);
+  EXPECT_TRUE(contains(s.out, "(several steps: Bo(1) T(1))")) << s.out;
+  EXPECT_TRUE(contains(s.out, "  robot T(1) ")) << s.out;
+  EXPECT_FALSE(contains(s.out, "E(1)")) << s.out;
+  EXPECT_FALSE(contains(s.out, "F(")) << s.out;
 }
 
 TEST(Interactive, UndoRestoresTheStateBeforeTheStepExactly) {

@@ -24,6 +24,7 @@
 #include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/catalogue.hpp"
 #include "precon/util/error.hpp"
 #include "present/describe.hpp"
 #include "util/strings.hpp"
@@ -38,15 +39,45 @@ constexpr int kExitInterrupted = 130;
 constexpr std::size_t kMaxLine = 64 * 1024;
 constexpr std::size_t kHistory = 500;
 
-constexpr const char* kHelp =
-    "  Enter or y      the robot did the proposed step\n"
-    "  E(1)            what the helper did (several steps: E(1) F(2))\n"
-    "  robot F(1)      the robot did something else than proposed\n"
-    "  undo            take back the last recorded step (robot's or helper's)\n"
-    "  generalize      carry on in generalize mode (the learned constraints)\n"
-    "  state           what is done, what is in progress, warnings\n"
-    "  help            this list\n"
-    "  quit            stop here (so do the end of input and Ctrl-C)\n";
+// One line of the command list: the example padded to its column.
+std::string help_line(const std::string& example, const std::string& what) {
+  constexpr std::size_t kColumn = 16;
+  std::string padding(example.size() + 2 > kColumn ? 2 : kColumn - example.size(), ' ');
+  return "  " + example + padding + what + "\n";
+}
+
+// A step of the task's own catalogue ("Bo(1)"), for the examples of the
+// help: the behavior at `index`, else the last one, else a placeholder.
+std::string catalogue_step(const Catalogue& catalogue, std::size_t index,
+                           const std::string& placeholder) {
+  const auto& behaviors = catalogue.behaviors();
+  if (behaviors.empty()) return placeholder;
+  const BehaviorSpec& spec = behaviors[std::min(index, behaviors.size() - 1)];
+  return format_step(spec.id, spec.amounts.empty() ? Amount(1) : spec.amounts.front());
+}
+
+// The commands, with examples made of this task's behaviors.
+std::string help_text(const Catalogue& catalogue) {
+  std::string first = catalogue_step(catalogue, 0, "E(1)");
+  std::string second = catalogue_step(catalogue, 1, "F(2)");
+  return help_line("Enter or y", "the robot did the proposed step") +
+         help_line(first, "what the helper did (several steps: " + first + " " + second +
+                              ")") +
+         help_line("robot " + second, "the robot did something else than proposed") +
+         help_line("undo", "take back the last recorded step (robot's or helper's)") +
+         help_line("generalize", "carry on in generalize mode (the learned constraints)") +
+         help_line("state", "what is done, what is in progress, warnings") +
+         help_line("help", "this list") +
+         help_line("quit", "stop here (so do the end of input and Ctrl-C)");
+}
+
+// The commands that take no word after them ("quit now" is not a step).
+bool is_bare_command(const std::string& word) {
+  static const std::vector<std::string> words = {
+      "quit", "q", "exit", "state", "s", "help", "h", "?", "undo", "generalize",
+      "y",    "yes", "n", "no"};
+  return std::find(words.begin(), words.end(), word) != words.end();
+}
 
 // The words that are commands (for "did you mean ...?").
 const std::vector<std::string>& command_words() {
@@ -272,7 +303,7 @@ class Conversation {
     out_ << "precon interactive: " << (task.name.empty() ? task.source : task.name)
          << "\nlearned " << model_->units().size() << " units from "
          << model_->demonstration_count() << " demonstrations. Commands:\n"
-         << kHelp;
+         << help_text(model_->catalogue());
     bool interrupted = false;
     while (true) {
       std::optional<Proposal> proposal = session_.next();
@@ -343,11 +374,25 @@ class Conversation {
   // False when the person quits.
   bool answer(const std::string& line, const std::optional<Proposal>& proposal) {
     std::string command = lower(line);
+    std::string first_word = command.substr(0, command.find_first_of(" \t"));
+    // "S T" is two steps when the task has a behavior S, not "state".
+    bool is_behavior =
+        model_->catalogue().find(line.substr(0, first_word.size())) != nullptr;
+    if (first_word != command && is_bare_command(first_word) && !is_behavior) {
+      out_ << "'" << first_word << "' takes no word after it";
+      if (first_word == "help" || first_word == "h" || first_word == "?") {
+        out_ << "; the commands:\n" << help_text(model_->catalogue());
+      } else {
+        out_ << "; nothing done. Type " << first_word
+             << " alone to do it, or help for the commands.\n";
+      }
+      return true;
+    }
     if (command == "quit" || command == "q" || command == "exit") return false;
     if (command == "state" || command == "s") {
       out_ << state_text(*model_, session_.state());
     } else if (command == "help" || command == "h" || command == "?") {
-      out_ << kHelp;
+      out_ << help_text(model_->catalogue());
     } else if (command == "undo") {
       undo();
     } else if (command == "generalize") {
@@ -406,6 +451,8 @@ class Conversation {
     std::vector<std::string> names = command_words();
     for (const auto& spec : model_->catalogue().behaviors()) names.push_back(spec.id);
     std::string guess = nearest(word, names);
+    // A suggestion of the very word typed would say nothing.
+    if (guess == word) guess.clear();
     std::string out = "unknown command or behavior '" + shown(word) + "'";
     if (!guess.empty()) return out + " — did you mean " + guess + "? Nothing recorded.";
     out += "; nothing recorded. The behaviors:";

@@ -79,10 +79,30 @@ std::vector<std::string> flag_names(CLI::App& app) {
   return names;
 }
 
+constexpr const char* kHelpOfHelp =
+    "Usage: precon help [COMMAND]\n"
+    "  precon help           the commands (as precon --help)\n"
+    "  precon help COMMAND   the flags of COMMAND (as precon COMMAND --help)\n";
+
+// "precon --hlep": before a command, CLI11 would only say that a command is
+// required. An unknown program flag gets the nearest one. nullopt: parse.
+std::optional<int> answer_flag_typo(CLI::App& app, std::string_view arg) {
+  if (!arg.starts_with("--")) return std::nullopt;
+  std::string flag(arg.substr(0, arg.find('=')));
+  std::vector<std::string> flags = flag_names(app);
+  if (std::find(flags.begin(), flags.end(), flag) != flags.end()) return std::nullopt;
+  std::string guess = nearest(flag, flags);
+  std::cerr << "precon: unknown flag '" << flag << "'"
+            << (guess.empty() ? "" : "; did you mean '" + guess + "'?")
+            << " (see 'precon --help')\n";
+  return precon::cli::kExitBadInput;
+}
+
 // `precon help [CMD]`, and a word that is no command: answered before CLI11
 // parses (it would only say that a subcommand is required). nullopt: parse.
 std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
-  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  if (argc < 2) return std::nullopt;
+  if (argv[1][0] == '-') return answer_flag_typo(app, argv[1]);
   std::string word = argv[1];
   std::vector<std::string> names = command_names(app);
   if (std::find(names.begin(), names.end(), word) != names.end()) return std::nullopt;
@@ -92,6 +112,10 @@ std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
       return precon::cli::kExitOk;
     }
     std::string topic = argv[2];
+    if (topic == "help") {
+      std::cout << kHelpOfHelp;
+      return precon::cli::kExitOk;
+    }
     if (std::find(names.begin(), names.end(), topic) != names.end()) {
       std::cout << app.get_subcommand(topic)->help();
       return precon::cli::kExitOk;
