@@ -37,8 +37,33 @@ TEST_F(EvalCli, TextNamesWhatRejectedAHeldOutDemonstration) {
   EXPECT_NE(r.out.find("  extra x: rejected 1 held-out demonstration (4)\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("verdict: show more demonstrations: "), std::string::npos)
+  // The curve falls (67%, 50%, 0%), and the verdict says so.
+  EXPECT_NE(r.out.find("verdict: more of the same will not settle it: 1 of 4 held-out "
+                       "demonstrations is not what the others taught (demonstration "
+                       "4 does x), but generalize acceptance falls along the curve "
+                       "(50% learned from the first 2, 0% from the first 3)"),
+            std::string::npos)
       << r.out;
+}
+
+// Issue 34, item 8: the verdict said "0% learned from the first 1, 67% from
+// all but one" over a curve whose rows read 0% then 100%.
+TEST_F(EvalCli, TheVerdictQuotesTheCurveItPrints) {
+  std::string task =
+      write("demos.txt", "F(2) St(1)\nF(2) St(1) CC(2)\nSt(1) F(2) CC(2)\n");
+  Result r = run("eval " + task);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("  1  1/2 50%  0/2 0%      2\n  2  0/1 0%   1/1 100%    2\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("(demonstration 1 does no CC); generalize acceptance still "
+                       "rises along the curve (0% learned from the first 1, 100% "
+                       "from the first 2)"),
+            std::string::npos)
+      << r.out;
+  auto j = nlohmann::json::parse(run("eval " + task + " --format json").out);
+  EXPECT_EQ(j["trend"], "rises");
+  EXPECT_EQ(j["held_out"][0]["generalize"]["reasons"][0]["did"], "does no CC");
 }
 
 TEST_F(EvalCli, JsonHasTheDocumentedKeys) {
@@ -83,7 +108,8 @@ TEST_F(EvalCli, JsonListsEachRejectingReasonWithItsDemonstrations) {
   EXPECT_TRUE(found) << j["modes"].dump();
   EXPECT_EQ(j["held_out"][3]["generalize"]["accepted"], false);
   EXPECT_EQ(j["held_out"][3]["generalize"]["first_error"], 2);
-  EXPECT_EQ(j["verdict"], "show_more");
+  EXPECT_EQ(j["trend"], "falls");
+  EXPECT_EQ(j["verdict"], "plateau");
 }
 
 TEST_F(EvalCli, FewerThanTwoDemonstrationsIsBadInput) {

@@ -68,7 +68,56 @@ TEST(Evaluate, ABehaviorNoOtherDemonstrationHasIsNamedAsRejecting) {
   EXPECT_EQ(x->demonstrations, std::vector<std::size_t>{3});
   EXPECT_FALSE(r.held_out[3].verdicts.generalize.accepted);
   EXPECT_EQ(r.held_out[3].verdicts.generalize.first_error, 2u);
-  EXPECT_EQ(r.sufficiency, Sufficiency::show_more);
+  EXPECT_EQ(r.held_out[3].verdicts.generalize.reasons.at(0).did, "does x");
+  // The curve falls, 67% → 50% → 0% (each later one checked includes x's):
+  // more of the same will not teach x.
+  EXPECT_EQ(r.trend, Trend::falls);
+  EXPECT_EQ(r.sufficiency, Sufficiency::plateau);
+}
+
+// Issue 34, item 8: the trend was leave-one-out's acceptance against the
+// half point's, a number the curve does not print, so the verdict said
+// "rises" over a curve that falls, and "67% from all but one" over one
+// whose last row is 100%.
+TEST(Evaluate, TheTrendIsReadOffTheCurveRowsAsPrinted) {
+  EvaluationReport r = evaluate(task("F(2) St(1)\nF(2) St(1) CC(2)\nSt(1) F(2) CC(2)\n"));
+  ASSERT_EQ(r.curve.size(), 2u);
+  EXPECT_EQ(r.curve[r.half].acceptance(Mode::generalize), Amount(0));
+  EXPECT_EQ(r.curve.back().acceptance(Mode::generalize), Amount(1));
+  EXPECT_EQ(r.modes.generalize.acceptance(), Amount(2, 3));
+  EXPECT_EQ(r.trend, Trend::rises);
+  EXPECT_TRUE(r.still_rising);
+
+  r = evaluate(task(repeat("a(1) b(1) c(1)", 3) + "a(1) x(1) b(1) c(1)\n"));
+  ASSERT_EQ(r.curve.size(), 3u);
+  EXPECT_EQ(r.curve[r.half].acceptance(Mode::generalize), Amount(1, 2));
+  EXPECT_EQ(r.curve.back().acceptance(Mode::generalize), Amount(0));
+  EXPECT_EQ(r.modes.generalize.acceptance(), Amount(3, 4));  // above 1/2
+  EXPECT_EQ(r.trend, Trend::falls);
+  EXPECT_FALSE(r.still_rising);
+
+  r = evaluate(task(repeat("a(1) b(2) c(1)", 4)));
+  EXPECT_EQ(r.trend, Trend::flat);
+}
+
+// Each reason says what the held-out demonstration did, not only the rule.
+TEST(Evaluate, AReasonSaysWhatTheDemonstrationDid) {
+  EvaluationReport r = evaluate(task("F(2) St(1)\nF(2) St(1)\nSt(1) F(2)\nF(2) St(3)\n"));
+  const Verdict& swapped = r.held_out[2].verdicts.generalize;
+  ASSERT_FALSE(swapped.accepted);
+  EXPECT_EQ(swapped.reasons.at(0).kind, RejectionKind::strict_sequence);
+  EXPECT_EQ(swapped.reasons.at(0).constraint, "F → St");
+  EXPECT_EQ(swapped.reasons.at(0).did, "does St at step 1 without F right before it");
+  const Verdict& more = r.held_out[3].verdicts.generalize;
+  ASSERT_FALSE(more.accepted);
+  EXPECT_EQ(more.reasons.at(0).kind, RejectionKind::amount);
+  EXPECT_EQ(more.reasons.at(0).did, "does St in total 3 where the others did 1");
+
+  r = evaluate(task("F(2) St(1)\nF(2) St(1) CC(2)\nSt(1) F(2) CC(2)\n"));
+  const Verdict& short_of = r.held_out[0].verdicts.generalize;
+  ASSERT_FALSE(short_of.accepted);
+  EXPECT_EQ(short_of.reasons.at(0).kind, RejectionKind::missing);
+  EXPECT_EQ(short_of.reasons.at(0).did, "does no CC");
 }
 
 TEST(Evaluate, AnOrderTheOthersAgreeOnRejectsTheOneThatBreaksIt) {
@@ -97,9 +146,10 @@ TEST(Evaluate, MostRejectingReasonsComeFirstThenInKindOrder) {
     h.verdicts.imitate.accepted = true;
     return h;
   };
-  const Rejection x{RejectionKind::extra, "x"};
-  const Rejection order{RejectionKind::precedence, "a before b"};
-  const Rejection total{RejectionKind::amount, "a total 1"};
+  const Rejection x{RejectionKind::extra, "x", "does x"};
+  const Rejection order{RejectionKind::precedence, "a before b", "does b before a"};
+  const Rejection total{RejectionKind::amount, "a total 1",
+                        "does a in total 2 where the others did 1"};
   std::vector<HeldOut> held = {rejected(0, {x}), rejected(2, {total, order}),
                                rejected(3, {total})};
   held.insert(held.begin() + 1,
@@ -108,10 +158,15 @@ TEST(Evaluate, MostRejectingReasonsComeFirstThenInKindOrder) {
   EXPECT_EQ(g.accepted, 1u);
   EXPECT_EQ(g.of, 4u);
   ASSERT_EQ(g.rejected_by.size(), 3u);
-  EXPECT_EQ(g.rejected_by[0].reason, total);
+  // A count is of a rule: what each demonstration did may differ.
+  auto rule = [](Rejection r) {
+    r.did.clear();
+    return r;
+  };
+  EXPECT_EQ(g.rejected_by[0].reason, rule(total));
   EXPECT_EQ(g.rejected_by[0].demonstrations, (std::vector<std::size_t>{2, 3}));
-  EXPECT_EQ(g.rejected_by[1].reason, order);  // precedence before extra
-  EXPECT_EQ(g.rejected_by[2].reason, x);
+  EXPECT_EQ(g.rejected_by[1].reason, rule(order));  // precedence before extra
+  EXPECT_EQ(g.rejected_by[2].reason, rule(x));
   ModeSummary i = summarize(held, Mode::imitate);
   EXPECT_EQ(i.accepted, 4u);
   EXPECT_TRUE(i.rejected_by.empty());

@@ -54,6 +54,18 @@ std::string_view to_string(Sufficiency s) {
   throw InternalError("unknown sufficiency");
 }
 
+std::string_view to_string(Trend t) {
+  switch (t) {
+    case Trend::rises:
+      return "rises";
+    case Trend::flat:
+      return "flat";
+    case Trend::falls:
+      return "falls";
+  }
+  throw InternalError("unknown trend");
+}
+
 Amount ModeSummary::acceptance() const {
   return Amount(static_cast<std::int64_t>(accepted), static_cast<std::int64_t>(of));
 }
@@ -118,33 +130,105 @@ std::string without_step(const std::string& leaves) {
   return colon == std::string::npos ? leaves : leaves.substr(colon + 2);
 }
 
-void add_reason(std::vector<Rejection>& reasons, RejectionKind kind, std::string what) {
-  Rejection r{kind, std::move(what)};
+// "does E before Sa" for the broken "Sa before E"; "does not do B 5th" for
+// "B always 5th": what the demonstration did, not the rule it broke.
+std::string did_instead(RejectionKind kind, const std::string& constraint) {
+  constexpr std::string_view kBefore = " before ";
+  constexpr std::string_view kAlways = " always ";
+  if (kind == RejectionKind::precedence) {
+    auto at = constraint.find(kBefore);
+    if (at != std::string::npos)
+      return "does " + constraint.substr(at + kBefore.size()) + " before " +
+             constraint.substr(0, at);
+  }
+  if (kind == RejectionKind::fixed_position) {
+    auto at = constraint.find(kAlways);
+    if (at != std::string::npos)
+      return "does not do " + constraint.substr(0, at) + " " +
+             constraint.substr(at + kAlways.size());
+  }
+  return "breaks " + constraint;
+}
+
+std::vector<std::string> split_on(const std::string& text, std::string_view separator) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  for (auto at = text.find(separator); at != std::string::npos;
+       at = text.find(separator, from)) {
+    out.push_back(text.substr(from, at - from));
+    from = at + separator.size();
+  }
+  out.push_back(text.substr(from));
+  return out;
+}
+
+// Whether `part` ("P+W+R", "St", "St#2") names `behavior`.
+bool names(const std::string& part, const std::string& behavior) {
+  for (const auto& member : split_on(part, "+")) {
+    if (member == behavior || member.starts_with(behavior + "#")) return true;
+  }
+  return false;
+}
+
+// "does St at step 1 without F right before it" for "F → St" broken there,
+// "does X at step 2 inside A → B" for an interruption by another behavior.
+std::string did_in_sequence(const BrokenConstraint& b, const std::vector<Step>& steps) {
+  if (b.step == 0 || b.step > steps.size()) return "breaks " + b.constraint;
+  const std::string& done = steps[b.step - 1].behavior;
+  const std::string at = "does " + done + " at step " + std::to_string(b.step);
+  std::vector<std::string> parts = split_on(b.constraint, " → ");
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    if (names(parts[i], done))
+      return at + " without " + parts[i - 1] + " right before it";
+  }
+  return at + " inside " + b.constraint;
+}
+
+// "does St in total 3 where the others did 1".
+std::string did_amount(const AmountDifference& a) {
+  bool own = a.instance == a.behavior || a.instance.starts_with(a.behavior + "#");
+  return "does " + (own ? a.instance : a.behavior + " (in " + a.instance + ")") +
+         " in total " + a.actual.to_string() + " where the others did " +
+         a.target.to_string();
+}
+
+void add_reason(std::vector<Rejection>& reasons, RejectionKind kind, std::string what,
+                std::string did) {
+  Rejection r{kind, std::move(what), std::move(did)};
   if (std::find(reasons.begin(), reasons.end(), r) == reasons.end())
     reasons.push_back(std::move(r));
 }
 
-std::vector<Rejection> reasons_of(const CheckReport& report) {
+std::vector<Rejection> reasons_of(const CheckReport& report,
+                                  const std::vector<Step>& steps) {
   std::vector<Rejection> out;
   if (const auto* found = std::get_if<ImitateFindings>(&report.findings)) {
     if (!report.consistent)
-      add_reason(out, RejectionKind::diverged, without_step(found->leaves));
+      add_reason(out, RejectionKind::diverged, without_step(found->leaves),
+                 "leaves the demonstrated histories");
   } else {
     const GeneralizeFindings& r = report.generalize();
     for (const auto& b : r.broken) {
       auto kind = kind_of(b.kind);
       if (!kind) throw InternalError("a constraint kind without a rejection kind");
-      add_reason(out, *kind, b.constraint);
+      add_reason(out, *kind, b.constraint,
+                 *kind == RejectionKind::strict_sequence
+                     ? did_in_sequence(b, steps)
+                     : did_instead(*kind, b.constraint));
     }
-    for (const auto& [what, step] : r.extra) add_reason(out, RejectionKind::extra, what);
-    for (const auto& m : r.missing) add_reason(out, RejectionKind::missing, m);
+    for (const auto& [what, step] : r.extra)
+      add_reason(out, RejectionKind::extra, what, "does " + what);
+    for (const auto& m : r.missing)
+      add_reason(out, RejectionKind::missing, m, "does no " + m);
     // Pending ones too: a whole demonstration that ends below a target is
     // short of it.
     for (const auto& a : r.amounts)
-      add_reason(out, RejectionKind::amount, amount_constraint(a));
+      add_reason(out, RejectionKind::amount, amount_constraint(a), did_amount(a));
   }
-  if (out.empty())
-    add_reason(out, RejectionKind::incomplete, "ends before the task is complete");
+  if (out.empty()) {
+    add_reason(out, RejectionKind::incomplete, "ends before the task is complete",
+               "ends before the task is complete");
+  }
   return out;
 }
 
@@ -254,8 +338,10 @@ class Evaluation {
            curve[report_.half + 1].demonstrations <= n / 2)
       ++report_.half;
     const ModeSummary& g = report_.modes.generalize;
-    report_.still_rising =
-        g.acceptance() > curve[report_.half].acceptance(Mode::generalize);
+    const Amount from = curve[report_.half].acceptance(Mode::generalize);
+    const Amount to = curve.back().acceptance(Mode::generalize);
+    report_.trend = to > from ? Trend::rises : to < from ? Trend::falls : Trend::flat;
+    report_.still_rising = report_.trend == Trend::rises;
     report_.changed_by_last = curve.back().constraints != report_.constraints;
     if (g.accepted == g.of && !report_.changed_by_last) {
       report_.sufficiency = Sufficiency::enough;
@@ -295,7 +381,7 @@ Verdict judge(const std::shared_ptr<const Model>& model, const Constraints& c,
   Verdict v;
   v.accepted = r.consistent && r.complete;
   v.first_error = r.first_error;
-  if (!v.accepted) v.reasons = reasons_of(r);
+  if (!v.accepted) v.reasons = reasons_of(r, steps);
   return v;
 }
 
@@ -323,7 +409,9 @@ ModeSummary summarize(const std::vector<HeldOut>& held_out, Mode mode) {
       by_reason[{r.kind, r.constraint}].push_back(h.demonstration);
   }
   for (auto& [key, demonstrations] : by_reason)
-    out.rejected_by.push_back(RejectionCount{{key.first, key.second}, demonstrations});
+    // What each one did may differ (its own amount): a count has none.
+    out.rejected_by.push_back(
+        RejectionCount{{key.first, key.second, {}}, demonstrations});
   // The map's order breaks ties (kind, then constraint): stable_sort keeps it.
   std::stable_sort(out.rejected_by.begin(), out.rejected_by.end(),
                    [](const RejectionCount& a, const RejectionCount& b) {

@@ -61,6 +61,9 @@ enum class RejectionKind {
 struct Rejection {
   RejectionKind kind = RejectionKind::precedence;
   std::string constraint;
+  // What the held-out demonstration did, as its author would say it: "does
+  // E before Sa", "does no CC", "does St in total 3 (the others 1)".
+  std::string did;
 
   friend bool operator==(const Rejection&, const Rejection&) = default;
 };
@@ -137,7 +140,8 @@ enum class Sufficiency {
   // every held-out demonstration is accepted, and the last demonstration
   // did not change the constraint counts
   enough,
-  // acceptance still rises (leave-one-out above the curve's half point), or
+  // acceptance still rises along the curve (its last point above its half
+  // point), or
   // the last demonstration changed the constraint counts
   show_more,
   // some are rejected, but acceptance no longer rises: the rejected ones
@@ -148,6 +152,13 @@ enum class Sufficiency {
 // "enough", "show_more", "plateau".
 [[nodiscard]] std::string_view to_string(Sufficiency s);
 
+// Generalize acceptance along the learning curve as printed: from its half
+// point to its last point (n = N-1).
+enum class Trend { rises, flat, falls };
+
+// "rises", "flat", "falls".
+[[nodiscard]] std::string_view to_string(Trend t);
+
 struct EvaluationReport {
   std::size_t demonstrations = 0;  // N
   // In increasing order; every demonstration unless N > max_held_out.
@@ -156,12 +167,14 @@ struct EvaluationReport {
   std::vector<CurvePoint> curve;  // n increasing
   ConstraintCounts constraints;   // of the model learned from all N
   Sufficiency sufficiency = Sufficiency::show_more;
-  // Index into curve: the point with the largest n <= N/2, what leave-one-out
-  // (n = N-1) is compared with. Twice the demonstrations is a step large
-  // enough to see a trend, and both sides are checked on up to max_held_out
-  // demonstrations, where the curve's last points check only a few.
+  // Index into curve: the point with the largest n <= N/2, what the curve's
+  // last point is compared with. Twice the demonstrations is a step large
+  // enough to see a trend. Both are rows of the printed curve, so that the
+  // verdict says what the table shows.
   std::size_t half = 0;
-  // Generalize acceptance: leave-one-out's is above the half point's.
+  // Generalize acceptance from the half point to the last point.
+  Trend trend = Trend::flat;
+  // trend == Trend::rises.
   bool still_rising = false;
   // The constraint counts learned from the first N-1 differ from all N's.
   bool changed_by_last = false;

@@ -32,7 +32,10 @@ std::string numbers(const std::vector<std::size_t>& demonstrations, std::size_t 
 }
 
 nlohmann::json reason_json(const Rejection& r) {
-  return {{"kind", std::string(to_string(r.kind))}, {"constraint", r.constraint}};
+  nlohmann::json out = {{"kind", std::string(to_string(r.kind))},
+                        {"constraint", r.constraint}};
+  if (!r.did.empty()) out["did"] = r.did;
+  return out;
 }
 
 nlohmann::json verdict_json(const Verdict& v) {
@@ -165,31 +168,65 @@ std::string curve_text(const EvaluationReport& r) {
   return out;
 }
 
-// "80% learned from the first 95, 84% from all but one".
+// "0% learned from the first 1, 100% from the first 2": the two rows of the
+// curve the trend is read from.
 std::string trend(const EvaluationReport& r) {
+  auto at = [](const CurvePoint& p) {
+    return percent(static_cast<std::int64_t>(p.accepted.generalize),
+                   static_cast<std::int64_t>(p.checked.size()));
+  };
   const CurvePoint& half = r.curve[r.half];
-  const ModeSummary& g = r.modes.generalize;
-  return percent(static_cast<std::int64_t>(half.accepted.generalize),
-                 static_cast<std::int64_t>(half.checked.size())) +
-         " learned from the first " + std::to_string(half.demonstrations) + ", " +
-         percent(static_cast<std::int64_t>(g.accepted), static_cast<std::int64_t>(g.of)) +
-         " from all but one";
+  const CurvePoint& last = r.curve.back();
+  return at(half) + " learned from the first " + std::to_string(half.demonstrations) +
+         ", " + at(last) + " from the first " + std::to_string(last.demonstrations);
 }
 
-std::string rejected_text(const ModeSummary& g) {
+std::string trend_text(const EvaluationReport& r) {
+  switch (r.trend) {
+    case Trend::rises:
+      return "generalize acceptance still rises along the curve (" + trend(r) + ")";
+    case Trend::flat:
+      return "generalize acceptance no longer rises along the curve (" + trend(r) + ")";
+    case Trend::falls:
+      return "generalize acceptance falls along the curve (" + trend(r) + ")";
+  }
+  return "";
+}
+
+// Text names at most this many rejected demonstrations in the verdict.
+constexpr std::size_t kVerdictDemonstrations = 3;
+
+// "demonstration 3 does St before F, demonstration 4 does x": what the
+// rejected ones did (generalize), each by its first reason.
+std::string what_they_did(const EvaluationReport& r) {
+  std::vector<std::string> parts;
+  std::size_t rejected = 0;
+  for (const auto& h : r.held_out) {
+    const Verdict& v = h.verdicts.generalize;
+    if (v.accepted || v.reasons.empty()) continue;
+    if (++rejected <= kVerdictDemonstrations) {
+      parts.push_back("demonstration " + std::to_string(h.demonstration + 1) + " " +
+                      v.reasons.front().did);
+    }
+  }
+  if (rejected > kVerdictDemonstrations) parts.emplace_back("...");
+  return join(parts, ", ");
+}
+
+std::string rejected_text(const EvaluationReport& r) {
+  const ModeSummary& g = r.modes.generalize;
   const std::size_t rejected = g.of - g.accepted;
   return std::to_string(rejected) + " of " + std::to_string(g.of) +
          " held-out demonstrations " + (rejected == 1 ? "is" : "are") +
-         " not what the others taught";
+         " not what the others taught (" + what_they_did(r) + ")";
 }
 
 // Why one more demonstration may still change the model.
 std::vector<std::string> open_questions(const EvaluationReport& r) {
   std::vector<std::string> out;
   const ModeSummary& g = r.modes.generalize;
-  if (g.accepted < g.of) out.push_back(rejected_text(g));
-  if (r.still_rising)
-    out.push_back("generalize acceptance still rises (" + trend(r) + ")");
+  if (g.accepted < g.of) out.push_back(rejected_text(r));
+  if (r.still_rising) out.push_back(trend_text(r));
   if (r.changed_by_last) {
     out.push_back("the last demonstration changed the constraints (" +
                   std::to_string(r.curve.back().constraints.total()) + " → " +
@@ -206,9 +243,8 @@ std::string advice(const EvaluationReport& r) {
     case Sufficiency::show_more:
       return "show more demonstrations: " + join(open_questions(r), "; ");
     case Sufficiency::plateau:
-      return "more of the same will not settle it: " + rejected_text(r.modes.generalize) +
-             ", but acceptance no longer rises (" + trend(r) +
-             "); they vary in ways the others do not (above)";
+      return "more of the same will not settle it: " + rejected_text(r) + ", but " +
+             trend_text(r) + "; they vary in ways the others do not (above)";
   }
   return "";
 }
@@ -246,6 +282,7 @@ nlohmann::json eval_json(const EvaluationReport& r) {
           {"constraint_details", details_json(r.constraints)},
           {"half", r.curve[r.half].demonstrations},
           {"still_rising", r.still_rising},
+          {"trend", std::string(to_string(r.trend))},
           {"changed_by_last", r.changed_by_last},
           {"verdict", std::string(to_string(r.sufficiency))},
           {"advice", advice(r)}};
