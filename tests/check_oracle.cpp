@@ -23,6 +23,7 @@ struct Piece {
   MemberRef where;
   Amount total;
   std::size_t step = 0;  // 1-based: its first primitive step
+  std::vector<std::pair<std::size_t, Amount>> parts;  // its primitive steps, amounts
 };
 
 struct Normalized {
@@ -43,8 +44,9 @@ Normalized oracle_normalize(const Model& model, const std::vector<Step>& steps) 
         out.pieces.back().where.member == where->member) {
       out.pieces.back().total += steps[s].amount;
     } else {
-      out.pieces.push_back(Piece{*where, steps[s].amount, s + 1});
+      out.pieces.push_back(Piece{*where, steps[s].amount, s + 1, {}});
     }
+    out.pieces.back().parts.emplace_back(s + 1, steps[s].amount);
   }
   return out;
 }
@@ -239,8 +241,20 @@ void check_missing(const Sequence& s, CheckFindings& f, bool inside) {
   }
 }
 
+// The primitive step whose amount took the piece beyond `highest`: the
+// sequence was right until then.
+std::size_t step_over(const Piece& piece, const Amount& highest) {
+  Amount total;
+  for (const auto& [step, amount] : piece.parts) {
+    total += amount;
+    if (total > highest) return step;
+  }
+  return piece.parts.back().first;
+}
+
 // Each member's total against the range the demonstrations reached; the
-// last step below every total seen is pending.
+// last step below every total seen is pending. A total over the range is
+// wrong from the step that went over it.
 void check_amounts(const Sequence& s, CheckFindings& f) {
   for (const Occurrence& o : s.occurrences) {
     if (!o.instance) continue;
@@ -254,7 +268,11 @@ void check_amounts(const Sequence& s, CheckFindings& f) {
       bool seen = instance.lowest[m] <= actual && actual <= instance.highest[m];
       if (seen && !pending) continue;  // a note: "usually ..."
       f.amounts.push_back(OracleAmount{instance.id, s.model.unit(o.unit).members[m],
-                                       instance.totals[m], actual, piece.step, pending});
+                                       instance.totals[m], actual,
+                                       actual > instance.highest[m]
+                                           ? step_over(piece, instance.highest[m])
+                                           : piece.step,
+                                       pending});
     }
   }
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "present/check_output.hpp"
@@ -136,8 +137,59 @@ TEST(Check, AmountsRepeatsAndExtras) {
   EXPECT_EQ(r.generalize().amounts[0].instance, "St#2");
   EXPECT_EQ(r.generalize().amounts[0].actual, Amount(6));
   EXPECT_EQ(r.generalize().amounts[0].target, Amount(5));
+  EXPECT_EQ(r.generalize().amounts[0].step, 14u);  // St(2) took it over 5
   EXPECT_FALSE(r.generalize().amounts[0].pending);
   EXPECT_TRUE(r.generalize().missing.empty());
+}
+
+// The tea task of issue 34: W is waited 2 to 3 minutes in all, P+W+R a
+// strict sequence, "Bo before P+W+R" a habit (5 of 5, below the confidence).
+CheckReport check_tea(const std::string& steps) {
+  const Model model = Model::learn(parse_task_yaml(R"(name: making tea
+threshold: 0.5
+behaviors:
+  Bo: {name: Boil water, amounts: [1], unit: kettle}
+  T:  {name: Add tea bag, amounts: [1], unit: bag}
+  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}
+  W:  {name: Wait, amounts: [1, 2], unit: minute}
+  R:  {name: Remove tea bag, amounts: [1], unit: bag}
+  M:  {name: Add milk, amounts: [1], unit: splash}
+  Su: {name: Add sugar, amounts: [1], unit: spoon}
+  L:  {name: Add lemon, amounts: [1], unit: slice}
+demonstrations:
+  - Bo T P W(1) W(1) W(1) R M Su
+  - T Bo P W(2) W(1) R Su M
+  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su
+  - Bo T P W(2) W(1) R M
+  - T Bo P W(1) W(1) W(1) R L Su
+)",
+                                                   "tea.yaml"));
+  return check_generalize(model, Constraints::learn(model, ConstraintOptions{}),
+                          parse_steps(steps));
+}
+
+// W(2) W(1) is 3 minutes, as demonstrated; the second W(1) (step 6) is the
+// one that goes over, so that is where the sequence became wrong.
+TEST(Check, AnAmountOverTheRangeIsWrongFromTheStepThatWentOver) {
+  CheckReport r = check_tea("Bo T P W(2) W(1) W(1) R M Su");
+  ASSERT_EQ(r.generalize().amounts.size(), 1u) << check_text(r);
+  EXPECT_EQ(r.generalize().amounts[0].actual, Amount(4));
+  EXPECT_EQ(r.generalize().amounts[0].step, 6u);
+  EXPECT_EQ(r.first_error, 6u);
+}
+
+// Each constraint is reported once (docs/constraints.md), a habit too: P+W+R
+// before Bo breaks it at step 2, and Bo after P+W+R would again at step 6.
+TEST(Check, ABrokenHabitIsNotedOnce) {
+  CheckReport r = check_tea("T P W(2) W(1) R Bo M Su");
+  std::size_t habit_notes = 0;
+  for (const std::string& note : r.notes) {
+    if (note.find("a habit") != std::string::npos) {
+      ++habit_notes;
+      EXPECT_EQ(note.rfind("step 2: ", 0), 0u) << note;
+    }
+  }
+  EXPECT_EQ(habit_notes, 1u) << check_text(r);
 }
 
 TEST(Check, AShortLastAmountMayStillBeInProgress) {

@@ -40,6 +40,7 @@ struct Aggregated {
   Amount total;
   std::size_t step = 0;  // 1-based, the first primitive step
   MemberRef ref;
+  std::size_t last = 0;  // 1-based, the last primitive step added into it
 };
 
 // One occurrence of a unit in the checked sequence. Its members' totals and
@@ -166,6 +167,7 @@ class Checker::Generalize {
     report_.findings = GeneralizeFindings{};
     report_.steps = steps.size();
     reported_.clear();
+    steps_ = steps;
     aggregate(steps);
     group();
     count_members();
@@ -259,8 +261,9 @@ class Checker::Generalize {
       }
       if (!aggregated_.empty() && same_place(aggregated_.back().ref, *where)) {
         aggregated_.back().total += step.amount;
+        aggregated_.back().last = s + 1;
       } else {
-        aggregated_.push_back(Aggregated{&step.behavior, step.amount, s + 1, *where});
+        aggregated_.push_back(Aggregated{&step.behavior, step.amount, s + 1, *where, s + 1});
       }
     }
   }
@@ -275,7 +278,7 @@ class Checker::Generalize {
   Occurrence start(const Aggregated& a, std::size_t i, bool stray) {
     Occurrence o{a.ref.unit, totals_.size(), 1, a.step, i + 1, stray};
     totals_.push_back(a.total);
-    member_steps_.push_back(a.step);
+    member_pieces_.push_back(i);
     return o;
   }
 
@@ -283,7 +286,7 @@ class Checker::Generalize {
     const std::vector<Aggregated>& agg = aggregated_;
     occurrences_.clear();
     totals_.clear();
-    member_steps_.clear();
+    member_pieces_.clear();
     for (std::size_t i = 0; i < agg.size();) {
       const Aggregated& a = agg[i];
       const Unit& unit = *units_[a.ref.unit];
@@ -302,7 +305,7 @@ class Checker::Generalize {
       while (o.length < unit.members.size() && j < agg.size() &&
              agg[j].ref.unit == a.ref.unit && agg[j].ref.member == o.length) {
         totals_.push_back(agg[j].total);
-        member_steps_.push_back(agg[j].step);
+        member_pieces_.push_back(j);
         ++o.length;
         ++j;
       }
@@ -401,7 +404,8 @@ class Checker::Generalize {
       // Below every total seen, the last step may still be going on.
       bool pending = last && m + 1 == o.length && less(actual, instance.lowest[m]);
       bool seen = !less(actual, instance.lowest[m]) && !less(instance.highest[m], actual);
-      std::size_t step = member_steps_[o.first + m];
+      const Aggregated& piece = aggregated_[member_pieces_[o.first + m]];
+      std::size_t step = piece.step;
       if (seen && !pending) {
         // One string, appended to: a report of a long log has many such
         // notes ("usually 2" made once per instance).
@@ -414,19 +418,37 @@ class Checker::Generalize {
         note += usual_[id][m];
         continue;
       }
+      if (less(instance.highest[m], actual)) step = step_over(piece, instance.highest[m]);
       report_.generalize().amounts.push_back(AmountDifference{
           instance.id, unit.members[m], targets[m], actual, step, pending});
     }
   }
 
-  // A habitual order the step does not keep: a note, not a mistake.
+  // The step whose amount took the piece's running total beyond `highest`:
+  // the steps before it were still within what the demonstrations did, so
+  // that is where the sequence went wrong.
+  std::size_t step_over(const Aggregated& piece, const Amount& highest) const {
+    Amount total;
+    for (std::size_t s = piece.step; s <= piece.last; ++s) {
+      const LocatedStep& located = steps_[s - 1];
+      if (!located.where || !same_place(*located.where, piece.ref)) continue;
+      total += located.step->amount;
+      if (less(highest, total)) return s;
+    }
+    return piece.last;
+  }
+
+  // A habitual order the step does not keep: a note, not a mistake, at the
+  // first step that breaks it.
   void note_habits(InstanceId id, std::size_t step) {
     if (!breaks_any(habit_follow_, habit_precede_, id)) return;
     for (const Precedence& h : habits_[id]) {
       bool broken =
           (h.after == id && !done(h.before) && c_.instance(h.before).required) ||
           (h.before == id && done(h.after));
-      if (!broken) continue;
+      // Once per habit, like a broken constraint: its two ends may each
+      // break it (the later one done first, then the earlier one after it).
+      if (!broken || !reported_.insert("habit:" + c_.describe(h)).second) continue;
       const std::string strength = two_decimals(h.strength);
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
                               c_.describe(h) + ", a habit (" + std::to_string(h.holds) +
@@ -574,7 +596,8 @@ class Checker::Generalize {
   std::vector<Aggregated> aggregated_;
   std::vector<Occurrence> occurrences_;
   std::vector<Amount> totals_;             // per member done, of every occurrence
-  std::vector<std::size_t> member_steps_;  // the same members' first steps
+  std::vector<std::size_t> member_pieces_;  // the same members' aggregated_ index
+  std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
   std::set<std::string> reported_;
 };
