@@ -23,14 +23,19 @@ struct Session {
   std::string out;
 };
 
-Session converse(const std::string& example, const std::vector<std::string>& lines) {
-  ChildProcess child({"interactive", test::example_path(example)});
+// `precon interactive TASK` given `lines` on its standard input.
+Session converse_task(const std::string& task, const std::vector<std::string>& lines) {
+  ChildProcess child({"interactive", task});
   for (const auto& line : lines) child.write_line(line);
   child.close_input();
   Session s;
   s.out = child.read_all();
   s.exit_code = child.wait();
   return s;
+}
+
+Session converse(const std::string& example, const std::vector<std::string>& lines) {
+  return converse_task(test::example_path(example), lines);
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -171,16 +176,6 @@ TEST(Interactive, TyposAreQuestionsAndNeverRecordedAsSteps) {
   EXPECT_FALSE(contains(s.out, "\nhelper did ")) << s.out;
   EXPECT_TRUE(contains(s.out, "outcome: in_progress")) << s.out;
   EXPECT_FALSE(contains(s.out, "warning: ")) << s.out;
-}
-
-Session converse_task(const std::string& task, const std::vector<std::string>& lines) {
-  ChildProcess child({"interactive", task});
-  for (const auto& line : lines) child.write_line(line);
-  child.close_input();
-  Session s;
-  s.out = child.read_all();
-  s.exit_code = child.wait();
-  return s;
 }
 
 // The tea task of issue 34: behaviors of its own, none named E or F.
