@@ -71,12 +71,22 @@ std::string help_text(const Catalogue& catalogue) {
          help_line("quit", "stop here (so do the end of input and Ctrl-C)");
 }
 
-// The commands that take no word after them ("quit now" is not a step).
-bool is_bare_command(const std::string& word) {
-  static const std::vector<std::string> words = {
-      "quit", "q", "exit", "state", "s", "help", "h", "?", "undo", "generalize",
-      "y",    "yes", "n", "no"};
-  return std::find(words.begin(), words.end(), word) != words.end();
+// The commands that take no word after them ("quit now" is not a step),
+// each with its short spellings; the first spelling is its name.
+const std::vector<std::vector<std::string>>& bare_commands() {
+  static const std::vector<std::vector<std::string>> commands = {
+      {"yes", "y"},    {"no", "n"},    {"quit", "q", "exit"}, {"state", "s"},
+      {"help", "h", "?"}, {"undo"}, {"generalize"}};
+  return commands;
+}
+
+// The name of the bare command `word` spells ("q" -> "quit"), else "".
+std::string bare_command(const std::string& word) {
+  for (const auto& spellings : bare_commands()) {
+    if (std::find(spellings.begin(), spellings.end(), word) != spellings.end())
+      return spellings.front();
+  }
+  return "";
 }
 
 // The words that are commands (for "did you mean ...?").
@@ -378,9 +388,10 @@ class Conversation {
     // "S T" is two steps when the task has a behavior S, not "state".
     bool is_behavior =
         model_->catalogue().find(line.substr(0, first_word.size())) != nullptr;
-    if (first_word != command && is_bare_command(first_word) && !is_behavior) {
+    const std::string bare = bare_command(first_word);
+    if (first_word != command && !bare.empty() && !is_behavior) {
       out_ << "'" << first_word << "' takes no word after it";
-      if (first_word == "help" || first_word == "h" || first_word == "?") {
+      if (bare == "help") {
         out_ << "; the commands:\n" << help_text(model_->catalogue());
       } else {
         out_ << "; nothing done. Type " << first_word
@@ -388,10 +399,11 @@ class Conversation {
       }
       return true;
     }
-    if (command == "quit" || command == "q" || command == "exit") return false;
-    if (command == "state" || command == "s") {
+    const std::string named = bare_command(command);
+    if (named == "quit") return false;
+    if (named == "state") {
       out_ << state_text(*model_, session_.state());
-    } else if (command == "help" || command == "h" || command == "?") {
+    } else if (named == "help") {
       out_ << help_text(model_->catalogue());
     } else if (command == "undo") {
       undo();
