@@ -18,6 +18,7 @@
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/cli_support.hpp"
+#include "util/files.hpp"
 
 namespace precon {
 namespace log_import_test {  // its own names in a unity build (CMakeLists.txt)
@@ -403,6 +404,53 @@ TEST(XesImport, TwoChunksCutAnywhereReadAsTheWholeText) {
   }
 }
 
+// One construct longer than the markup limit (issue 35, item 8: a small
+// .xes.gz held one 64 MB attribute and took 17 s and 651 MB): an error at
+// its start, the same whether the text came whole or in parts, before the
+// reader holds more than about the limit of it; within the limit, read.
+TEST(XesImport, AConstructPastTheMarkupLimitIsAnErrorAtItsStart) {
+  const MarkupLimit saved = markup_limit();
+  set_default_markup_limit(MarkupLimit{128, "--max-markup-size"});
+  const std::string fits(30, 'v');
+  const std::string long_value(200, 'v');
+  struct Case {
+    std::string text;
+    std::string where;
+  };
+  const std::vector<Case> cases = {
+      {xes("<trace>" + event("F", "<string key=\"note\" value=\"" + long_value + "\"/>") +
+           "</trace>"),
+       "d.xes:4:53: "},
+      {xes("<trace><!--" + long_value + "-->" + event("F") + "</trace>"), "d.xes:4:8: "},
+      {xes("<trace><![CDATA[" + long_value + "]]>" + event("F") + "</trace>"),
+       "d.xes:4:8: "},
+      {xes("<trace><?pi " + long_value + "?>" + event("F") + "</trace>"), "d.xes:4:8: "},
+  };
+  for (const Case& c : cases) {
+    std::string whole = outcome_of([&] { return parse_xes(c.text, "d.xes", options()); });
+    EXPECT_EQ(whole.find(c.where), 0u) << whole;
+    EXPECT_NE(whole.find("longer than the markup limit of 128 bytes (raise it with "
+                         "--max-markup-size)"),
+              std::string::npos)
+        << whole;
+    for (std::size_t cut = 0; cut <= c.text.size(); cut += 7) {
+      std::string parts = outcome_of([&] {
+        XesReader reader("d.xes", LogReadOptions{});
+        reader.feed(std::string_view(c.text).substr(0, cut));
+        reader.feed(std::string_view(c.text).substr(cut));
+        return reader.finish();
+      });
+      EXPECT_EQ(parts, whole) << c.text << " cut at " << cut;
+    }
+  }
+  EXPECT_EQ(demos(parse_xes(
+                xes("<trace><!--" + fits + "-->" +
+                    event("F", "<string key=\"n\" value=\"" + fits + "\"/>") + "</trace>"),
+                "d.xes", options())),
+            "F(1)\n");
+  set_default_markup_limit(saved);
+}
+
 // The texts fuzzing found when the reader had two parsers, with the options
 // they were found with: XML declarations, and precon:behavior's checks.
 TEST(XesImport, DeclarationsAndBehaviorIdsFoundByFuzzing) {
@@ -735,6 +783,33 @@ TEST_F(LogImportCli, OverlapsAreWarnedOnStderr) {
   EXPECT_NE(r.err.find("precon run: warning: " + path("v.csv") + ":3:1: recording 'v'"),
             std::string::npos)
       << r.err;
+}
+
+// A small .xes.gz that inflates to one value past the markup limit: exit 2
+// at the value's tag, nothing written; raised with the flag, it loads.
+TEST_F(LogImportCli, AHugeValueEndsAtTheMarkupLimit) {
+  std::string text = xes("<trace>" +
+                         event("F", "<string key=\"note\" value=\"" +
+                                        std::string((std::size_t{3} << 20), 'v') + "\"/>") +
+                         "</trace>");
+  const std::string gz = path("huge.xes.gz");
+  gzFile out = gzopen(gz.c_str(), "wb");
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(gzwrite(out, text.data(), static_cast<unsigned>(text.size())),
+            static_cast<int>(text.size()));
+  ASSERT_EQ(gzclose(out), Z_OK);
+  CliResult r = run("learn " + gz + " -o " + path("huge.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(gz + ":4:53: a tag, comment, CDATA section or processing "
+                            "instruction longer than the markup limit of 1 MiB (raise it "
+                            "with --max-markup-size)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("huge.json")));
+  r = run("--max-markup-size 4M learn " + gz + " -o " + path("huge.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(run("--max-markup-size 1X learn " + gz + " -o " + path("huge.json")).exit_code,
+            2);
 }
 
 TEST_F(LogImportCli, ErrorsExit2AndWriteNothing) {

@@ -154,6 +154,14 @@ int run_precon(int argc, char** argv) {
           ->each([](const std::string& text) {
             set_input_limit(*precon::parse_byte_size(text));
           });
+  app.add_option("--max-markup-size",
+                 "The most bytes one tag (with its attribute values), comment, CDATA "
+                 "section or processing instruction of an XES file may have; default 1M "
+                 "(docs/robustness.md)")
+      ->check(byte_size())
+      ->each([](const std::string& text) {
+        set_markup_limit(*precon::parse_byte_size(text));
+      });
   // Before any command runs (and only then, so that --help and a mistyped
   // flag never read it): the environment's limit, unless the flag set one.
   app.parse_complete_callback([max_input_size] {
@@ -242,6 +250,7 @@ int main(int argc, char** argv) {
   report_removed_temporaries_on_stderr();
   install_checked_stdout();
   set_input_limit(precon::InputLimit{}.bytes);
+  set_markup_limit(precon::MarkupLimit{}.bytes);
   int code = kExitOk;
   try {
     code = run_precon(argc, argv);

@@ -108,6 +108,10 @@ void set_input_limit(std::uint64_t bytes) {
       InputLimit{bytes, std::string("--max-input-size or ") + kInputLimitVariable});
 }
 
+void set_markup_limit(std::uint64_t bytes) {
+  set_default_markup_limit(MarkupLimit{bytes, "--max-markup-size"});
+}
+
 void set_input_limit_from_environment() {
   const char* text = environment_value(kInputLimitVariable);
   if (text == nullptr) {

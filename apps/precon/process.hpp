@@ -38,6 +38,9 @@ void set_input_limit(std::uint64_t bytes);
 // PRECON_MAX_INPUT_BYTES as the input limit, when it is set and not empty;
 // any other value than a size is an InputError naming the variable.
 void set_input_limit_from_environment();
+// The markup limit of --max-markup-size SIZE (XES: one tag, comment, CDATA
+// section or processing instruction), with the flag as the message's hint.
+void set_markup_limit(std::uint64_t bytes);
 
 // How svg and png are drawn: Graphviz's `dot`, stopped after
 // PRECON_DOT_TIMEOUT seconds (a number above 0 such as "60" or "0.5"; 60

@@ -36,14 +36,9 @@ InputLimit& default_limit() {
   return limit;
 }
 
-std::string size_text(std::uint64_t bytes) {
-  static constexpr const char* kUnits[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
-  std::size_t unit = 0;
-  while (unit + 1 < std::size(kUnits) && bytes % 1024 == 0 && bytes >= 1024) {
-    bytes /= 1024;
-    ++unit;
-  }
-  return std::to_string(bytes) + " " + kUnits[unit];
+MarkupLimit& default_markup_limit() {
+  static MarkupLimit limit;
+  return limit;
 }
 
 // Reads what `fd` holds into `out`: first the `expected` bytes that a
@@ -451,6 +446,22 @@ std::uint64_t input_limit() { return default_limit().bytes; }
 
 void set_default_input_limit(InputLimit limit) { default_limit() = std::move(limit); }
 
+void set_default_markup_limit(MarkupLimit limit) {
+  default_markup_limit() = std::move(limit);
+}
+
+const MarkupLimit& markup_limit() { return default_markup_limit(); }
+
+std::string byte_size_text(std::uint64_t bytes) {
+  static constexpr const char* kUnits[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  std::size_t unit = 0;
+  while (unit + 1 < std::size(kUnits) && bytes % 1024 == 0 && bytes >= 1024) {
+    bytes /= 1024;
+    ++unit;
+  }
+  return std::to_string(bytes) + " " + kUnits[unit];
+}
+
 void set_removed_temporary_report(RemovedTemporaryReport report) {
   removed_temporary_report() = std::move(report);
 }
@@ -495,7 +506,7 @@ void throw_input_too_large(const std::string& name) {
   const InputLimit& limit = default_limit();
   std::string how =
       limit.raised_with.empty() ? "" : " (raise it with " + limit.raised_with + ")";
-  throw InputError("larger than the input limit of " + size_text(limit.bytes) + how,
+  throw InputError("larger than the input limit of " + byte_size_text(limit.bytes) + how,
                    Location{name, 0, 0});
 }
 

@@ -58,6 +58,20 @@ void set_default_input_limit(InputLimit limit);
 // The error for `name` (a file, "<stdin>") past the limit.
 [[noreturn]] void throw_input_too_large(const std::string& name);
 
+// The most bytes one construct of an XML file (a tag with its attribute
+// values, a comment, a CDATA section, a processing instruction) may have:
+// the XES reader holds one construct whole until it ends, so this bounds its
+// memory on a file whose gzip hides one huge value. Process state like the
+// input limit (the program sets it from --max-markup-size).
+struct MarkupLimit {
+  std::uint64_t bytes = std::uint64_t{1} << 20;  // 1 MiB
+  std::string raised_with;                       // "--max-markup-size"
+};
+void set_default_markup_limit(MarkupLimit limit);
+[[nodiscard]] const MarkupLimit& markup_limit();
+// "1 MiB", "512 KiB", "1000 bytes".
+[[nodiscard]] std::string byte_size_text(std::uint64_t bytes);
+
 // Told of each temporary file that FileLock removes because a killed writer
 // left it: the file removed and the target it was a temporary of. The front
 // end says it its own way (the program: "precon: removed PATH, left by an

@@ -376,9 +376,23 @@ class XmlStream {
   }
 
   // The construct begun at tag_start_ needs more text; at the end, an error.
+  // One longer than the markup limit is an error as soon as that much of it
+  // is here, so that one huge value is never held whole.
   Step incomplete(const std::string& what) {
+    if (view_.size() - tag_start_ > markup_limit_) fail_too_long(tag_start_);
     if (!last_) return Step::more;
     fail_at(tag_start_, "the text ends inside " + what);
+  }
+
+  [[noreturn]] void fail_too_long(std::size_t at) {
+    const MarkupLimit& limit = markup_limit();
+    throw InputError(
+        "a tag, comment, CDATA section or processing instruction longer than the "
+        "markup limit of " +
+            byte_size_text(markup_limit_) +
+            (limit.raised_with.empty() ? std::string()
+                                       : " (raise it with " + limit.raised_with + ")"),
+        location_of(at));
   }
 
   enum class Match : std::uint8_t { no, yes, partial };
@@ -395,8 +409,11 @@ class XmlStream {
     try {
       while (pos_ < b.size()) {
         restart = pos_;
-        Step step = b[pos_] == '<' ? markup() : text();
+        const bool is_markup = b[pos_] == '<';
+        Step step = is_markup ? markup() : text();
         if (step == Step::more) return;
+        // The same limit when the construct came whole in one chunk.
+        if (is_markup && pos_ - restart > markup_limit_) fail_too_long(restart);
       }
     } catch (const NeedMore&) {
       pos_ = restart;  // read again once more text came
@@ -938,6 +955,7 @@ class XmlStream {
 
   const std::string& file_;
   Handler& handler_;
+  const std::uint64_t markup_limit_ = markup_limit().bytes;
   std::string buffer_;         // what was not read yet, when the text came in parts
   std::string_view view_;      // the text being read: buffer_, or a chunk as it came
   std::size_t pos_ = 0;        // in view_
