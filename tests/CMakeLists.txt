@@ -251,7 +251,9 @@ set_tests_properties(progress.OnATerminalOnly PROPERTIES
 
 # `precon web`'s page in headless Chromium (issue 19; tests/web/browser_test.mjs,
 # playwright-core from tests/web/package-lock.json, installed by
-# `scripts/setup.sh test`). Screenshots go to web-artifacts/ in the build tree.
+# `scripts/setup.sh test`; Node 18 or later, so Debian 12's nodejs; the node
+# found here, or -DPRECON_NODE=PATH). Screenshots go to web-artifacts/ in the
+# build tree.
 # Without node or chromium the test is still there, and fails saying so: CI
 # installs both, so a missing one is a broken setup, not a skip.
 find_program(PRECON_NODE node)
@@ -266,3 +268,9 @@ else()
            COMMAND sh -c "echo 'web.BrowserTest: needs node and chromium (node: ${PRECON_NODE}, chromium: ${PRECON_CHROMIUM}); scripts/setup.sh test installs them' >&2; exit 1")
 endif()
 set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300 LABELS slow.browser)
+# scripts/setup.sh's check of node and chromium, with fakes of both, and the
+# pinned playwright-core's Node agreeing with it and with Debian 12's (issue 34).
+add_test(NAME web.SetupChecksNodeAndChromium
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/setup_versions_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(web.SetupChecksNodeAndChromium PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)

@@ -1,6 +1,6 @@
 // Browser tests of `precon web`'s page (issue 19), in headless Chromium (the
 // system's /usr/bin/chromium, driven by playwright-core from
-// tests/web/package-lock.json):
+// tests/web/package-lock.json; Node 18 or later, so Debian 12's nodejs):
 //
 //   node tests/web/browser_test.mjs --precon build/precon [--root .] [--artifacts build/web-artifacts]
 //
@@ -514,7 +514,9 @@ async function askTheTeacher(context) {
 
 async function main() {
   const major = Number(process.versions.node.split('.')[0]);
-  if (major < 20) { console.error(`browser_test: needs Node 20 or later (playwright-core), this is ${process.version}`); process.exit(1); }
+  // playwright-core is pinned (package.json) at 1.61.1, its last release for
+  // Node 18: Debian 12's nodejs. Later releases need Node 20.
+  if (major < 18) { console.error(`browser_test: needs Node 18 or later (playwright-core 1.61), this is ${process.version}`); process.exit(1); }
   fs.mkdirSync(args.artifacts, { recursive: true });
   if (!fs.existsSync(args.chromium)) { console.error(`browser_test: no Chromium at ${args.chromium} (scripts/setup.sh test installs it)`); process.exit(1); }
   const { chromium } = await loadPlaywright();
