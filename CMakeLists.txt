@@ -158,6 +158,7 @@ precon_library(precon_formats
   src/formats/model_file/model_reader.cpp
   src/formats/json/json_reader.cpp
   src/formats/source.cpp
+  src/formats/task_file/plain_demonstrations.cpp
   src/formats/task_file/scene_file.cpp
   src/formats/task_file/task_file.cpp
   src/formats/task_file/told_writer.cpp

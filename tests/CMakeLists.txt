@@ -130,6 +130,7 @@ precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test
 precon_test(precon_cli_tests cli_test.cpp LINK precon_present RUNS_CLI)
 # precon ask: told facts written into a task file's text, and the terminal.
 precon_test(precon_told_writer_tests told_writer_test.cpp LINK precon_formats LIBS rapidcheck)
+precon_test(precon_plain_demonstrations_tests plain_demonstrations_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_ask_cli_tests ask_cli_test.cpp LINK precon_formats RUNS_CLI)
 # Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
 # read back (issue 18).

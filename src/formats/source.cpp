@@ -33,7 +33,7 @@ std::shared_ptr<const Model> load_source(const std::string& path,
   std::string text = read_file(path);
   std::string name = path == "-" ? "<stdin>" : path;
   if (format == InputFormat::yaml)
-    return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, name)));
+    return std::make_shared<const Model>(Model::learn(parse_logged_yaml(text, name)));
   return std::make_shared<const Model>(Model::learn(parse_logged_text(text, name)));
 }
 
@@ -45,7 +45,7 @@ std::shared_ptr<const Model> load_source_text(std::string_view text,
   if (is_model) return std::make_shared<const Model>(load_model(text, path));
   try {
     if (has_yaml_extension(path))
-      return std::make_shared<const Model>(Model::learn(parse_task_yaml(text, path)));
+      return std::make_shared<const Model>(Model::learn(parse_logged_yaml(text, path)));
     return std::make_shared<const Model>(Model::learn(parse_logged_text(text, path)));
   } catch (const InputError& e) {
     // Learning knows a demonstration's line, not the file's name.

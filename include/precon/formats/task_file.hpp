@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "precon/task/event_log.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon {
@@ -16,6 +17,12 @@ enum class TaskUse { learning, sensing };
 // Parses a YAML task file (see docs/formats.md). `file` names it in errors.
 [[nodiscard]] Task parse_task_yaml(std::string_view text, const std::string& file,
                                    TaskUse use = TaskUse::learning);
+
+// The same task as parse_task_yaml, held as an event log (what
+// Model::learn takes fastest): a plain `demonstrations:` list (one `- STEPS`
+// a line, unquoted; docs/formats.md) is read without yaml-cpp and without a
+// Step per step, at the speed of the plain text form.
+[[nodiscard]] LoggedTask parse_logged_yaml(std::string_view text, const std::string& file);
 
 // Parses plain text: one demonstration per line, '#' starts a comment.
 [[nodiscard]] Task parse_task_text(std::string_view text, const std::string& file);

@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "formats/task_file/plain_demonstrations.hpp"
 #include "formats/task_file/yaml_checks.hpp"
 #include "formats/task_file/yaml_support.hpp"
 #include "precon/util/error.hpp"
+#include "task/log_reader.hpp"
 #include "util/files.hpp"
 #include "util/strings.hpp"
 #include "util/text_checks.hpp"
@@ -238,9 +240,34 @@ ToldFacts load_told(const std::string& path) {
   return parse_told_yaml(read_file(path), path);
 }
 
-Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
-  YAML::Node root = load_checked_yaml(text, file);
+namespace {
+
+// The items of the plain list (plain_demonstrations.hpp) as demonstrations,
+// where yaml-cpp would have put them.
+void add_plain_demonstrations(const detail::PlainDemonstrations& plain,
+                              const std::string& file, Task& task) {
+  task.demonstrations.reserve(plain.items.size());
+  for (const detail::PlainItem& item : plain.items) {
+    Location where{file, item.line, item.column};
+    Demonstration demo;
+    demo.where = where;
+    demo.steps = parse_steps(item.text, where);
+    if (demo.steps.empty())
+      throw InputError("empty demonstration: expected at least one step", where);
+    task.demonstrations.push_back(std::move(demo));
+  }
+}
+
+// The task of a YAML document; with `plain`, the document is its `rest` and
+// the list is its items: nullopt when the document does not have the list's
+// key where the split put it (then the text is read whole).
+// With `header_only`, the plain list's items are left to the caller and the
+// task is not validated (parse_logged_yaml reads them into an event log).
+std::optional<Task> task_of_yaml(const YAML::Node& root, const std::string& file,
+                                 TaskUse use, const detail::PlainDemonstrations* plain,
+                                 bool header_only = false) {
   if (!root.IsMap()) {
+    if (plain != nullptr) return std::nullopt;
     throw InputError(
         "expected a task: a mapping with 'demonstrations' (and optionally name, "
         "threshold, behaviors)",
@@ -271,6 +298,13 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
         task.catalogue_given = true;
       } else if (key == "demonstrations") {
         has_demonstrations = true;
+        if (plain != nullptr) {
+          if (!value.IsSequence() || value.size() != 0 ||
+              entry.first.Mark().line + 1 != plain->key_line)
+            return std::nullopt;
+          if (!header_only) add_plain_demonstrations(*plain, file, task);
+          continue;
+        }
         if (!value.IsSequence() || value.size() == 0) {
           fail_at(value, file, "expected a non-empty list of demonstrations");
         }
@@ -291,6 +325,8 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
     throw InputError("invalid task file: " + e.msg,
                      Location{file, e.mark.line + 1, e.mark.column + 1});
   }
+  if (plain != nullptr && !has_demonstrations) return std::nullopt;
+  if (header_only) return task;
   if (!has_demonstrations && has_scene && use == TaskUse::sensing) return task;
   if (!has_demonstrations) {
     throw InputError(has_scene ? "the task has no 'demonstrations' list (its 'scene' is "
@@ -300,6 +336,81 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
   }
   validate(task);
   return task;
+}
+
+}  // namespace
+
+namespace {
+
+// `read` of the plain list when the text has one (plain_demonstrations.hpp):
+// nullopt when it has none, or when it is not the document's list, or when
+// reading it failed in a text small enough for yaml-cpp to say what its
+// reading says (the same error where the split and the document agree:
+// every file but a contrived one); beyond that size the error stands.
+template <class Read>
+auto read_plain(std::string_view text, const std::string& file, Read read)
+    -> decltype(read(std::declval<const detail::PlainDemonstrations&>())) {
+  std::optional<detail::PlainDemonstrations> plain = detail::split_plain_demonstrations(text);
+  if (!plain) return std::nullopt;
+  detail::check_text(text, file);  // the lines the list held too
+  try {
+    return read(*plain);
+  } catch (const InputError&) {
+    if (text.size() > detail::kMaxYamlTreeBytes) throw;
+    return std::nullopt;
+  }
+}
+
+// The text through yaml-cpp's node tree, within the size that is read so.
+Task tree_task(std::string_view text, const std::string& file, TaskUse use) {
+  if (text.size() > detail::kMaxYamlTreeBytes)
+    throw InputError(
+        "a YAML task file of more than " + byte_size_text(detail::kMaxYamlTreeBytes) +
+            " whose demonstrations are not a plain list (one `- STEPS` a line, "
+            "unquoted): write them so, or use the text form or an event log "
+            "(docs/formats.md)",
+        Location{file, 1, 1});
+  return detail::parse_task_yaml_tree(text, file, use);
+}
+
+}  // namespace
+
+Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
+  std::optional<Task> task = read_plain(text, file, [&](const auto& plain) {
+    return task_of_yaml(load_checked_yaml(plain.rest, file), file, use, &plain);
+  });
+  return task ? std::move(*task) : tree_task(text, file, use);
+}
+
+LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
+  std::optional<LoggedTask> logged =
+      read_plain(text, file, [&](const auto& plain) -> std::optional<LoggedTask> {
+        std::optional<Task> header = task_of_yaml(load_checked_yaml(plain.rest, file),
+                                                  file, TaskUse::learning, &plain, true);
+        if (!header) return std::nullopt;
+        LoggedTask out;
+        out.header = std::move(*header);
+        // A step takes at least two bytes; an item is a demonstration.
+        std::size_t bytes = 0;
+        for (const detail::PlainItem& item : plain.items) bytes += item.text.size();
+        out.log.reserve_steps(bytes / 2 + 1, plain.items.size());
+        LogReader reader(out);
+        for (const detail::PlainItem& item : plain.items)
+          reader.read(item.text, Location{file, item.line, item.column});
+        validate_told(out.header.told, out.header.catalogue);
+        return out;
+      });
+  if (logged) return std::move(*logged);
+  Task task = tree_task(text, file, TaskUse::learning);
+  LoggedTask out;
+  out.log = event_log_of(task);
+  out.header = header_of(task);
+  return out;
+}
+
+Task detail::parse_task_yaml_tree(std::string_view text, const std::string& file,
+                                  TaskUse use) {
+  return *task_of_yaml(load_checked_yaml(text, file), file, use, nullptr);
 }
 
 Task parse_task_text(std::string_view text, const std::string& file) {

@@ -17,4 +17,10 @@ inline constexpr std::size_t kMaxAliasNodes = 100'000;
 inline constexpr std::size_t kMaxAliasBytes = std::size_t{16} << 20;
 void check_yaml_structure(std::string_view text, const std::string& file);
 
+// The largest YAML task file read through yaml-cpp's node tree (about 0.8 MB
+// a second, 40 bytes of memory a byte of text): a larger one must write its
+// demonstrations as the plain list that is read without it
+// (plain_demonstrations.hpp), or be a text file or an event log.
+inline constexpr std::size_t kMaxYamlTreeBytes = std::size_t{4} << 20;
+
 }  // namespace precon::detail

@@ -1,0 +1,119 @@
+#include "formats/task_file/plain_demonstrations.hpp"
+
+#include <cstddef>
+
+namespace precon::detail {
+namespace {
+
+constexpr std::string_view kKey = "demonstrations:";
+
+bool is_letter_or_digit(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
+// A character of an item's text whose YAML meaning is itself wherever it is
+// (no indicator, no comment, no mapping, no quote).
+bool is_plain(char c) {
+  return is_letter_or_digit(c) || c == ' ' || c == '_' || c == '(' || c == ')' ||
+         c == '.' || c == '/' || c == '+' || c == '-';
+}
+
+std::size_t leading_spaces(std::string_view line) {
+  std::size_t n = 0;
+  while (n < line.size() && line[n] == ' ') ++n;
+  return n;
+}
+
+// The key alone on its line: `demonstrations:` and nothing but spaces after.
+bool is_key_line(std::string_view line) {
+  if (!line.starts_with(kKey)) return false;
+  return leading_spaces(line.substr(kKey.size())) == line.size() - kKey.size();
+}
+
+enum class LineKind : std::uint8_t { blank, comment, item, next_key, other };
+
+LineKind kind_of(std::string_view line) {
+  const std::size_t indent = leading_spaces(line);
+  if (indent == line.size()) return LineKind::blank;
+  const char first = line[indent];
+  if (first == '#') return LineKind::comment;
+  if (first == '-' && indent + 1 < line.size() && line[indent + 1] == ' ')
+    return LineKind::item;
+  // A new key at column 1 ends the list; anything else at column 1 (a
+  // document marker, another sequence) or deeper (a text continued) is left
+  // to yaml-cpp.
+  if (indent == 0 && (is_letter_or_digit(first) || first == '_' || first == '"' ||
+                      first == '\''))
+    return LineKind::next_key;
+  return LineKind::other;
+}
+
+// The item's text at [from, end of line), trailing spaces dropped: when it is
+// plain, its length; else 0.
+std::size_t plain_text_length(std::string_view line, std::size_t from) {
+  std::size_t end = line.size();
+  while (end > from && line[end - 1] == ' ') --end;
+  if (end == from) return 0;
+  const char first = line[from];
+  if (!is_letter_or_digit(first) && first != '_') return 0;
+  for (std::size_t i = from; i < end; ++i)
+    if (!is_plain(line[i])) return 0;
+  const std::string_view text = line.substr(from, end - from);
+  if (text == "null" || text == "Null" || text == "NULL") return 0;
+  return end - from;
+}
+
+}  // namespace
+
+std::optional<PlainDemonstrations> split_plain_demonstrations(std::string_view text) {
+  if (text.find('\r') != std::string_view::npos || text.find('\t') != std::string_view::npos)
+    return std::nullopt;
+  PlainDemonstrations out;
+  out.rest.reserve(text.size() / 8 + 64);
+  std::size_t copied = 0;  // text[0, copied) is in out.rest
+  std::size_t indent = std::string_view::npos;
+  bool in_list = false;
+  bool list_done = false;
+  int line_number = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(at, end - at);
+    ++line_number;
+    if (!in_list) {
+      if (is_key_line(line)) {
+        if (list_done) return std::nullopt;  // the key twice: yaml-cpp says so
+        out.rest.append(text.substr(copied, at - copied));
+        out.rest.append("demonstrations: []");
+        copied = end;
+        out.key_line = line_number;
+        in_list = true;
+      }
+    } else {
+      const LineKind kind = kind_of(line);
+      if (kind == LineKind::item) {
+        const std::size_t dash = leading_spaces(line);
+        if (indent == std::string_view::npos) indent = dash;
+        if (dash != indent) return std::nullopt;
+        const std::size_t from = dash + 1 + leading_spaces(line.substr(dash + 1));
+        const std::size_t length = plain_text_length(line, from);
+        if (length == 0) return std::nullopt;
+        out.items.push_back(PlainItem{line.substr(from, length), line_number,
+                                      static_cast<int>(from) + 1});
+        out.rest.append(text.substr(copied, at - copied));
+        copied = end;  // the item's line stays, empty
+      } else if (kind == LineKind::next_key) {
+        in_list = false;
+        list_done = true;
+      } else if (kind == LineKind::other) {
+        return std::nullopt;
+      }
+    }
+    at = end + 1;
+  }
+  if (out.items.empty()) return std::nullopt;
+  out.rest.append(text.substr(copied));
+  return out;
+}
+
+}  // namespace precon::detail
