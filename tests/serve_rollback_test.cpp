@@ -67,6 +67,8 @@ RC_GTEST_PROP(ServeRollback, ARejectedRequestLeavesTheSessionAsItWas, ()) {
     bool rejected = false;
     if (kind == 0) {
       request = {{"op", "record"}, {"step", *step_text()}, {"actor", "helper"}};
+      // A diverged session takes no more steps (issue 34, item 5).
+      rejected = serve.handle(json{{"op", "state"}})["outcome"] == "diverged";
     } else if (kind == 1) {
       request = {{"op", "next"}};
       json next = serve.handle(request);

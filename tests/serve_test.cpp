@@ -6,6 +6,7 @@
 #include "learn/normalize.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
+#include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -97,6 +98,57 @@ TEST(Serve, AStepTheModelCannotPlaceIsAValidRequestThatDiverges) {
   EXPECT_NE(reply["divergence"]["message"].get<std::string>().find("expected F"),
             std::string::npos)
       << reply;
+}
+
+// Issue 34, item 5: once diverged, a record is refused (nothing stored, the
+// reply says why and what to do), and undo takes back the step that diverged.
+TEST(Serve, ADivergedSessionRefusesRecordsAndUndoTakesBackTheStepThatDiverged) {
+  ServeSession serve(test::learn("Br Ha Ch Le To Br Cu\nBr Tu Ch Le To Br Cu\n"),
+                     Mode::imitate, 0);
+  json diverged = ask(serve, R"j({"op": "record", "step": "Cu", "actor": "helper"})j");
+  ASSERT_EQ(diverged["ok"], true);
+  ASSERT_EQ(diverged["outcome"], "diverged");
+  json before = ask(serve, R"j({"op": "state"})j");
+  for (int i = 0; i < 2; ++i) {
+    json refused =
+        ask(serve, R"j({"op": "record", "step": "Ch(3)", "actor": "helper"})j");
+    EXPECT_EQ(refused["ok"], false);
+    EXPECT_EQ(refused["error"],
+              "the session diverged at step 1 (Cu(1) fits no demonstration after "
+              "(nothing yet): expected Br); nothing recorded: undo takes back step 1, "
+              "reset starts over");
+    EXPECT_EQ(ask(serve, R"j({"op": "state"})j"), before);
+  }
+  json undone = ask(serve, R"j({"op": "undo"})j");
+  ASSERT_EQ(undone["ok"], true);
+  EXPECT_EQ(undone["steps"], json::array());
+  EXPECT_EQ(undone["outcome"], "in_progress");
+  EXPECT_FALSE(undone.contains("divergence"));
+  EXPECT_EQ(ask(serve, R"j({"op": "record", "step": "Br", "actor": "helper"})j")["ok"],
+            true);
+}
+
+// Steps after the one that diverged can still be in a session when an answer
+// replays it under a new model; undo then goes back to before the divergence.
+TEST(Serve, UndoAfterADivergenceGoesBackToBeforeTheStepThatDiverged) {
+  auto model = test::learn("a b c\na b c\n");
+  auto policy = make_policy("imitate", model);
+  std::vector<ExecutedStep> steps = {{"a", Amount(1), Actor::robot, false},
+                                     {"c", Amount(1), Actor::helper, false},
+                                     {"b", Amount(1), Actor::helper, false}};
+  Session session = replay(model, policy, 0, steps);
+  ASSERT_EQ(session.outcome(), Outcome::diverged);
+  ASSERT_EQ(session.state().steps.size(), 3u);
+  ServeSession serve(model, Mode::imitate, 0);
+  ASSERT_EQ(ask(serve, R"j({"op": "record", "step": "a", "actor": "robot"})j")["ok"], true);
+  ASSERT_EQ(ask(serve, R"j({"op": "record", "step": "c", "actor": "helper"})j")["outcome"],
+            "diverged");
+  serve.session() = session;
+  json undone = ask(serve, R"j({"op": "undo"})j");
+  ASSERT_EQ(undone["ok"], true);
+  EXPECT_EQ(undone["outcome"], "in_progress");
+  EXPECT_EQ(undone["steps"],
+            (json::array({{{"behavior", "a"}, {"amount", 1}, {"actor", "robot"}}})));
 }
 
 TEST(Serve, ARemovedBehaviorIsReportedAndIgnored) {

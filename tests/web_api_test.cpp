@@ -282,12 +282,21 @@ TEST_F(WebSim1, UndoRestoresThePreviousStateExactly) {
   std::string path = "/api/sessions/" + id;
   EXPECT_EQ(web_.call("POST", path + "/undo").first, 400) << "nothing to undo";
   std::vector<json> states = {web_.state(id)};
-  for (const char* step : {"F(2)", "Sa(1)", "E(1)", "BSo(1)", "B(2)"}) {
+  for (const char* step : {"F(2)", "Sa(1)", "E(1)"}) {
     web_.post(path + "/record", {{"step", step}, {"actor", "helper"}});
     states.push_back(web_.state(id));
   }
-  // The third step diverged; undo goes back through it too.
+  // The third step diverged: nothing more is recorded (issue 34, item 5)...
   EXPECT_EQ(states[3]["outcome"], "diverged");
+  for (const char* step : {"BSo(1)", "B(2)"}) {
+    auto [status, body] = web_.call(
+        "POST", path + "/record", json{{"step", step}, {"actor", "helper"}}.dump());
+    EXPECT_EQ(status, 400);
+    EXPECT_NE(body.value("error", "").find("diverged at step 3"), std::string::npos)
+        << body;
+    EXPECT_EQ(web_.state(id), states[3]);
+  }
+  // ...and undo goes back through the step that diverged.
   for (std::size_t i = states.size() - 1; i > 0; --i) {
     json undone = web_.post(path + "/undo");
     ASSERT_EQ(undone["ok"], true);
@@ -295,6 +304,118 @@ TEST_F(WebSim1, UndoRestoresThePreviousStateExactly) {
     EXPECT_EQ(undone, expected);
     EXPECT_EQ(web_.state(id), expected);
   }
+}
+
+// The two tasks of issue 34, as a new user wrote them.
+constexpr const char* kTeaTask = R"y(name: making tea
+threshold: 0.5
+behaviors:
+  Bo: {name: Boil water, amounts: [1], unit: kettle}
+  T:  {name: Add tea bag, amounts: [1], unit: bag}
+  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}
+  W:  {name: Wait, amounts: [1, 2], unit: minute}
+  R:  {name: Remove tea bag, amounts: [1], unit: bag}
+  M:  {name: Add milk, amounts: [1], unit: splash}
+  Su: {name: Add sugar, amounts: [1], unit: spoon}
+  L:  {name: Add lemon, amounts: [1], unit: slice}
+demonstrations:
+  - Bo T P W(1) W(1) W(1) R M Su
+  - T Bo P W(2) W(1) R Su M
+  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su
+  - Bo T P W(2) W(1) R M
+  - T Bo P W(1) W(1) W(1) R L Su
+)y";
+constexpr const char* kSandwichTask = R"y(name: cheese sandwich
+threshold: 0.5
+behaviors:
+  Br: {name: Lay bread slice, amounts: [1], unit: slice}
+  Bu: {name: Spread butter, amounts: [1], unit: knife}
+  Ha: {name: Add ham, amounts: [1], unit: slice}
+  Tu: {name: Add tuna, amounts: [1], unit: spoon}
+  Ch: {name: Add cheese, amounts: [1, 2], unit: slice}
+  Le: {name: Add lettuce, amounts: [1], unit: leaf}
+  To: {name: Add tomato, amounts: [1, 2], unit: slice}
+  Sa: {name: Add salt, amounts: [1], unit: pinch}
+  Cu: {name: Cut in half, amounts: [1], unit: cut}
+demonstrations:
+  - Br Bu Ha Ch Le To Br Cu
+  - Br Ha Ch(2) Le To Br Cu
+  - Br Bu Tu Ch Ch Le To(2) Br Cu
+  - Br Tu Ch Le To Br Cu
+  - Br Bu Ha Ch To Le Br Cu
+  - Br Ha Ch Le To Sa Br Cu
+)y";
+
+std::string written_task(const std::string& name, const char* text) {
+  std::string path = temp_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Records `helper`'s steps, then lets the robot finish; the session's view.
+json finished_view(const WebProcess& web, const std::string& id,
+                   const std::vector<std::string>& helper) {
+  std::string path = "/api/sessions/" + id;
+  for (const auto& step : helper)
+    EXPECT_EQ(web.post(path + "/record", {{"step", step}, {"actor", "helper"}})["ok"], true)
+        << step;
+  for (int guard = 0; guard < 100; ++guard) {
+    json next = web.post(path + "/next");
+    if (next["step"].is_null()) break;
+    EXPECT_EQ(web.post(path + "/record", {{"step", next["step"]}, {"actor", "robot"}})["ok"],
+              true);
+  }
+  return web.get(path + "/view");
+}
+
+// Issue 34, item 6: tea in generalize mode, the helper removes the tea bag
+// before the water is poured. The robot finishes, but not as demonstrated:
+// done with mistakes, a state of its own.
+TEST(WebApi, ADoneSessionWithAMistakeIsDoneWithMistakesNotDone) {
+  std::string task = written_task("tea.yaml", kTeaTask);
+  WebProcess web({task, "--mode", "generalize"});
+  ASSERT_TRUE(web.started());
+  std::string id = web.post("/api/sessions")["id"];
+  json view = finished_view(web, id, {"Bo", "T", "R"});
+  EXPECT_EQ(view["state"]["outcome"], "done");
+  EXPECT_EQ(view["check"]["consistent"], false);
+  EXPECT_EQ(view["check"]["first_error"], 3);
+  EXPECT_EQ(view["status"], "done_with_mistakes");
+  for (const auto& [node, state] : view["precedence_states"].items())
+    EXPECT_NE(state, "allowed") << node;
+  json listed = web.get("/api/sessions")["sessions"][0];
+  EXPECT_EQ(listed["outcome"], "done");
+  EXPECT_EQ(listed["status"], "done_with_mistakes");
+  // Done as demonstrated is plain done.
+  std::string clean = web.post("/api/sessions")["id"];
+  json right = finished_view(web, clean, {});
+  EXPECT_EQ(right["check"]["consistent"], true);
+  EXPECT_EQ(right["status"], "done");
+  EXPECT_EQ(web.get("/api/sessions")["sessions"][1]["status"], "done");
+  EXPECT_EQ(web.stop(), 0);
+  std::remove(task.c_str());
+}
+
+// Issue 34, item 6: the sandwich done without butter (an optional step):
+// after the end, butter is left out, not "allowed now".
+TEST(WebApi, AfterTheEndWhatWasNotDoneIsSkippedNotAllowed) {
+  std::string task = written_task("sandwich.yaml", kSandwichTask);
+  WebProcess web({task, "--mode", "generalize"});
+  ASSERT_TRUE(web.started());
+  std::string id = web.post("/api/sessions")["id"];
+  json view = finished_view(web, id, {"Br", "Ha", "Ch", "Le", "To", "Br", "Cu"});
+  EXPECT_EQ(view["status"], "done");
+  ASSERT_TRUE(view["precedence_states"].contains("Bu"));
+  EXPECT_EQ(view["precedence_states"]["Bu"], "skipped");
+  for (const auto& [node, state] : view["precedence_states"].items())
+    EXPECT_TRUE(state == "done" || state == "skipped") << node << ": " << state;
+  // While in progress, it is allowed.
+  std::string other = web.post("/api/sessions")["id"];
+  web.post("/api/sessions/" + other + "/record", {{"step", "Br"}, {"actor", "helper"}});
+  EXPECT_EQ(web.get("/api/sessions/" + other + "/view")["precedence_states"]["Bu"],
+            "allowed");
+  EXPECT_EQ(web.stop(), 0);
+  std::remove(task.c_str());
 }
 
 TEST_F(WebSim1, TheTaskTheGraphAndTheViewDescribeTheSession) {
@@ -486,6 +607,32 @@ TEST(WebApi, TheSessionLogReplaysToTheSameSessionsAndStates) {
   std::remove(err.c_str());
 }
 
+// A log of a server before issue 34 can hold steps recorded after a
+// divergence; this server refuses those, so the replay leaves them out.
+TEST(WebApi, AResumedLogSkipsStepsRecordedAfterADivergence) {
+  std::string log = temp_path("diverged.jsonl");
+  std::remove(log.c_str());
+  std::string task = test::example_path("sim-1");
+  json state;
+  {
+    WebProcess web({task, "--log", log});
+    ASSERT_TRUE(web.started());
+    std::string id = web.post("/api/sessions")["id"];
+    web.post("/api/sessions/" + id + "/record", {{"step", "E(2)"}, {"actor", "helper"}});
+    state = web.state(id);
+    ASSERT_EQ(state["outcome"], "diverged");
+    EXPECT_EQ(web.stop(SIGINT), 0);
+  }
+  std::ofstream(log, std::ios::app)
+      << R"j({"op":"record","request":{"actor":"robot","step":"F(2)"},"session":"s1"})j"
+      << "\n";
+  WebProcess resumed({task, "--resume", log});
+  ASSERT_TRUE(resumed.started());
+  EXPECT_EQ(resumed.state("s1"), state);
+  EXPECT_EQ(resumed.stop(), 0);
+  std::remove(log.c_str());
+}
+
 // Asking the teacher (issue 31): the questions, one answer for every
 // session, the told facts to save, and the answer kept by the session log.
 TEST(WebApi, AnAnswerChangesTheModelForEverySessionAndIsLogged) {
@@ -607,10 +754,16 @@ RC_GTEST_PROP(WebUndo, UndoAfterRecordGivesTheStateBefore, ()) {
       step = *rc::gen::elementOf(behaviors) + "(" +
              std::to_string(*rc::gen::inRange(1, 3)) + ")";
     }
+    json before = states.back();
     json recorded = serve.handle(
         {{"op", "record"}, {"step", step}, {"actor", choice == 1 ? "robot" : "helper"}});
+    if (before["outcome"] == "diverged") {
+      // Refused, and nothing changed (issue 34, item 5).
+      RC_ASSERT(recorded["ok"] == false);
+      RC_ASSERT(serve.handle({{"op", "state"}}) == before);
+      continue;
+    }
     RC_ASSERT(recorded["ok"] == true);
-    json before = states.back();
     json after = serve.handle({{"op", "state"}});
     json undone = serve.handle({{"op", "undo"}});
     RC_ASSERT(undone["ok"] == true);

@@ -49,6 +49,7 @@ json op_next(ServeSession& serve, const json& /*request*/) {
 json op_record(ServeSession& serve, const json& request) {
   Step step = request_step(request, "step");
   Actor actor = request_actor(request, "actor");
+  detail::refuse_after_divergence(std::as_const(serve).session());
   Session& session = serve.session();
   std::size_t warnings_before = session.state().warnings.size();
   Outcome outcome = session.record(step, actor);
@@ -85,6 +86,21 @@ json op_ops(ServeSession& serve, const json& /*request*/) {
 }
 
 }  // namespace
+
+namespace detail {
+
+void refuse_after_divergence(const Session& session) {
+  const auto& divergence = session.state().divergence;
+  if (!divergence) return;
+  // Taken after the divergence, a step would be one the model never placed,
+  // and undo would take it back instead of the step that diverged.
+  const std::string step = std::to_string(divergence->step + 1);
+  throw ProtocolError("the session diverged at step " + step + " (" + divergence->message +
+                      "); nothing recorded: undo takes back step " + step +
+                      ", reset starts over");
+}
+
+}  // namespace detail
 
 const std::map<std::string, OpHandler>& default_ops() {
   // One line per op; see protocol.hpp for how to add one.

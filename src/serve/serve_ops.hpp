@@ -16,9 +16,13 @@ namespace precon::detail {
 // (serve_check.cpp).
 [[nodiscard]] nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request);
 
-// {"op": "undo"}: the last recorded step taken back, by replaying the others
-// (serve_undo.cpp).
+// {"op": "undo"}: the last recorded step taken back, by replaying the others;
+// after a divergence, back to before the step that diverged (serve_undo.cpp).
 [[nodiscard]] nlohmann::json op_undo(ServeSession& serve, const nlohmann::json& request);
+
+// ProtocolError when `session` has diverged: it takes no more steps (record,
+// or a frame that recognizes one) until undo or reset (protocol.cpp).
+void refuse_after_divergence(const Session& session);
 
 }  // namespace precon::detail
 

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "formats/json/json.hpp"
+#include "serve/serve_ops.hpp"
 #include "task/segment.hpp"
 
 namespace precon {
@@ -22,6 +23,7 @@ double request_coordinate(const json& request, const std::string& key) {
 
 // Records what the segmenter recognized and describes it in the reply.
 json record_sensed(ServeSession& serve, const std::vector<SensedStep>& sensed) {
+  if (!sensed.empty()) detail::refuse_after_divergence(std::as_const(serve).session());
   json steps = json::array();
   for (const auto& s : sensed) {
     serve.session().record(s.step, Actor::helper);

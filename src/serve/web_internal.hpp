@@ -32,6 +32,12 @@ struct Variant {
 
 // What the page shows of the task, computed once: it never changes while
 // the server runs.
+// What the page says of a session: its outcome, except that a session done
+// whose steps the online check finds wrong (a step out of order, an amount
+// over, one more than demonstrated) is "done_with_mistakes", not "done".
+// `check` is the check op's "check" for its steps (null when there is none).
+[[nodiscard]] std::string session_status(Outcome outcome, const nlohmann::json& check);
+
 class TaskViews {
  public:
   // Learns nothing of its own: what it shows comes from `task`.

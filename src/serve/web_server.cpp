@@ -252,6 +252,11 @@ struct WebServer::Impl {
     return answer;
   }
 
+  static bool diverged(WebSession& session) {
+    std::lock_guard lock(session.mutex);
+    return std::as_const(session.serve).session().outcome() == Outcome::diverged;
+  }
+
   void replay(const std::vector<LogEntry>& entries, const std::string& path) {
     for (const auto& entry : entries) {
       Location where{path, entry.line, 1};
@@ -277,6 +282,9 @@ struct WebServer::Impl {
         if (!session)
           throw InputError("no session \"" + entry.session + "\" before this line");
         if (!changes(entry.op)) throw InputError("not an op that is logged: " + entry.op);
+        // A server before issue 34 took steps after a divergence; this one
+        // refuses them, so the session is as a live one would be.
+        if (entry.op == "record" && diverged(*session)) continue;
         json answer = run_op(*session, entry.op, entry.request, false);
         if (!answer.value("ok", false))
           throw InputError("the request was refused: " + answer.value("error", ""));
@@ -300,9 +308,14 @@ struct WebServer::Impl {
     for (const auto& s : all) {
       std::lock_guard lock(s->mutex);
       const Session& session = std::as_const(s->serve).session();
+      // Only a session that is done needs its check to say how it ended.
+      json check = session.outcome() == Outcome::done
+                       ? s->serve.handle({{"op", "check"}}).value("check", json(nullptr))
+                       : json(nullptr);
       list.push_back({{"id", s->id},
                       {"name", s->name},
                       {"outcome", std::string(to_string(session.outcome()))},
+                      {"status", detail::session_status(session.outcome(), check)},
                       {"steps", session.state().steps.size()}});
     }
     return {{"ok", true}, {"sessions", list}};

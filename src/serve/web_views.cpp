@@ -102,7 +102,24 @@ bool starts_with(const std::vector<UnitId>& sequence, const std::vector<UnitId>&
          std::equal(prefix.begin(), prefix.end(), sequence.begin());
 }
 
+// A node of the task graph not done: allowed when everything before it is
+// done -- only while the session is in progress. Once it has ended, nothing
+// is allowed any more: what a done session did not do was left out (an
+// optional step, the option not taken), and a diverged or stuck one can do
+// nothing.
+std::string_view open_node_state(Outcome outcome, bool ready) {
+  if (outcome == Outcome::done) return "skipped";
+  if (outcome != Outcome::in_progress) return "waiting";
+  return ready ? "allowed" : "waiting";
+}
+
 }  // namespace
+
+std::string session_status(Outcome outcome, const json& check) {
+  if (outcome == Outcome::done && check.is_object() && !check.value("consistent", true))
+    return "done_with_mistakes";
+  return std::string(to_string(outcome));
+}
 
 TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
                      const ConstraintOptions& options)
@@ -196,6 +213,7 @@ json TaskViews::view(ServeSession& serve) const {
                {"graph", nullptr},
                {"matched", json::array()},
                {"check", check.value("check", json(nullptr))}};
+  view["status"] = session_status(s.outcome, view["check"]);
   if (unit) {
     view["unit"] = model_->unit(*unit).id;
     view["graph"] = unit_json(*model_, *unit);
@@ -230,7 +248,7 @@ json TaskViews::view(ServeSession& serve) const {
   }
   json states = json::object();
   for (const auto& [id, is_done] : done)
-    states[id] = is_done ? "done" : ready[id] ? "allowed" : "waiting";
+    states[id] = is_done ? std::string_view("done") : open_node_state(s.outcome, ready[id]);
   view["precedence_states"] = std::move(states);
   // The demonstrations that agree with what was done so far.
   std::vector<UnitId> so_far = units_so_far(s);

@@ -5,6 +5,13 @@ Usage: docs_commands_test.py PRECON_BINARY [SOURCE_DIR]
 
 - docs/cli.md's synopsis names every flag of every command, and no flag a
   command does not have (each `precon CMD --help` is the reference).
+- Every other synopsis (a `precon CMD ...` line with placeholders, in any
+  block of README.md and docs/*.md: docs/protocol.md's serve and web,
+  docs/simulate.md's, docs/sensing.md's, README's tour) names only flags the
+  command has and only choices (`--mode imitate|generalize`) its `--help`
+  lists; one in a reference block of docs/ (not a ```sh example) also names
+  every flag of the docs/cli.md line it repeats (of the same command, the one
+  sharing the most flags with it), so it cannot fall behind the CLI.
 - Every `precon ...` line of a ```sh block in README.md and docs/*.md whose
   arguments are all real (no placeholder such as TASK or FILE, no "...") runs
   and exits 0, the lines of one file in order in one folder (so a file one
@@ -133,6 +140,101 @@ class Synopsis(unittest.TestCase):
                 real = set().union(*flags) if flags else set()
                 self.assertFalse(documented - real - {"-h", "--help", "--version"},
                                  f"{command}: the synopsis names flags the command lacks")
+
+
+def command_names():
+    help_text = subprocess.run([PRECON, "--help"], capture_output=True, text=True).stdout
+    return re.findall(r"^  (\S+)\s", help_text.split("Subcommands:")[-1], re.M)
+
+
+def help_flags(command):
+    """{flag name: set of choices (empty when free)} of `precon CMD --help`."""
+    usage = subprocess.run([PRECON, command, "--help"], capture_output=True, text=True).stdout
+    options = usage.split("Options:")[-1] if "Options:" in usage else ""
+    flags = {}
+    for names, rest in re.findall(r"^  (-\S+)(.*)$", options, re.M):
+        m = re.match(r"\s+\w+:\{([^}]*)\}", rest)
+        choices = set(m.group(1).split(",")) if m else set()
+        for name in names.split(","):
+            flags[name] = choices
+    return flags
+
+
+def synopsis_flags(line):
+    """The flags a synopsis line names, each with the choices it shows."""
+    named = {}
+    for flag, value in re.findall(r"(?<![\w-])(--?[a-z][\w-]*)(?:[ =]([^\s\]\[]+))?", line):
+        alternatives = value.split("|") if value else []
+        words = alternatives and all(re.fullmatch(r"[a-z]+", a) for a in alternatives)
+        named[flag] = set(alternatives) if words else set()
+    return named
+
+
+def synopses(commands):
+    """(doc, kind, command, line) of every synopsis outside docs/cli.md: kind
+    "reference" in a plain block of docs/, "example" otherwise. A line
+    indented under a synopsis continues it."""
+    for doc in doc_files():
+        if doc.name == "cli.md":
+            continue
+        for language, lines in code_blocks(doc.read_text()):
+            merged = []
+            for line in lines:
+                if merged and line.startswith(" ") and line.strip().startswith("["):
+                    merged[-1] += " " + line.strip()
+                else:
+                    merged.append(line)
+            for line in merged:
+                line = without_comment(line)
+                m = re.match(r"^precon (\S+) (.*)$", line)
+                if not m or m.group(1) not in commands or not PLACEHOLDER.search(m.group(2)):
+                    continue
+                kind = "reference" if language in ("", "text") and doc.parent.name == "docs" \
+                    else "example"
+                yield doc.name, kind, m.group(1), line
+
+
+class Synopses(unittest.TestCase):
+    def test_every_synopsis_in_the_docs_is_the_commands(self):
+        commands = [c for c in command_names() if c != "help"]
+        cli = [l for l in code_blocks((ROOT / "docs" / "cli.md").read_text())[0][1]
+               if not re.match(r"^precon \S+ LOG ", l)]
+        helps = {}
+        for line in cli:
+            command = line.split()[1]
+            if command not in commands:
+                continue
+            real = helps.setdefault(command, help_flags(command))
+            for flag, choices in synopsis_flags(line).items():
+                with self.subTest(doc="cli.md", line=line, flag=flag):
+                    self.assertFalse(choices - real.get(flag, choices),
+                                     f"cli.md: {flag} has no such choice")
+        seen = 0
+        for doc, kind, command, line in synopses(commands):
+            with self.subTest(doc=doc, line=line):
+                seen += 1
+                real = helps.setdefault(command, help_flags(command))
+                named = synopsis_flags(line)
+                self.assertFalse(set(named) - set(real) - {"-h", "--help"},
+                                 f"{doc}: flags {command} does not have")
+                for flag, choices in named.items():
+                    if flag in real and real[flag]:
+                        self.assertFalse(choices - real[flag],
+                                         f"{doc}: {flag} has no such choice")
+                if kind != "reference":
+                    continue
+                # The docs/cli.md line it repeats: of the same command, the
+                # one sharing the most flags with it.
+                candidates = [synopsis_flags(l) for l in cli
+                              if l.startswith("precon " + command + " ")]
+                self.assertTrue(candidates, f"{doc}: no line for {command} in docs/cli.md")
+                best = max(candidates, key=lambda flags: len(set(flags) & set(named)))
+                self.assertFalse(set(best) - set(named),
+                                 f"{doc}: flags of docs/cli.md's {command} synopsis missing")
+                for flag, choices in best.items():
+                    self.assertFalse(choices - named.get(flag, choices),
+                                     f"{doc}: {flag} lacks choices docs/cli.md shows")
+        self.assertGreaterEqual(seen, 8, "the synopses outside docs/cli.md")
 
 
 class CommandsRun(unittest.TestCase):

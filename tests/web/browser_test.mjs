@@ -445,6 +445,69 @@ async function generalizeMistake(context) {
   }
 }
 
+// Issue 34, item 6: tea in generalize mode, the helper removes the tea bag
+// before the water is poured, the robot finishes. Done with mistakes is not
+// the green "complete", and once done nothing of the task graph is allowed.
+const TEA_TASK = `name: making tea
+threshold: 0.5
+behaviors:
+  Bo: {name: Boil water, amounts: [1], unit: kettle}
+  T:  {name: Add tea bag, amounts: [1], unit: bag}
+  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}
+  W:  {name: Wait, amounts: [1, 2], unit: minute}
+  R:  {name: Remove tea bag, amounts: [1], unit: bag}
+  M:  {name: Add milk, amounts: [1], unit: splash}
+  Su: {name: Add sugar, amounts: [1], unit: spoon}
+  L:  {name: Add lemon, amounts: [1], unit: slice}
+demonstrations:
+  - Bo T P W(1) W(1) W(1) R M Su
+  - T Bo P W(2) W(1) R Su M
+  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su
+  - Bo T P W(2) W(1) R M
+  - T Bo P W(1) W(1) W(1) R L Su
+`;
+async function doneWithMistakes(context) {
+  console.log('generalize: done with mistakes');
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'precon-web-tea-'));
+  const task = path.join(dir, 'tea.yaml');
+  fs.writeFileSync(task, TEA_TASK);
+  const server = await startServer(task, ['--mode', 'generalize']);
+  try {
+    const page = await context.newPage();
+    await page.setViewportSize({ width: 1280, height: 800 });
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const sid = new URL(page.url()).hash.slice(1);
+    let count = 0;
+    for (const step of ['Bo(1)', 'T(1)', 'R(1)']) {
+      await recordThroughPage(page, 'helper-other', step, false);
+      await waitSteps(page, ++count, `after ${step}`);
+    }
+    while ((await viewOf(server, sid)).state.outcome === 'in_progress' && count < 40) {
+      await recordThroughPage(page, 'robot', '', false);
+      await waitSteps(page, ++count, `robot step ${count}`);
+    }
+    const view = await viewOf(server, sid);
+    eq([view.state.outcome, view.status], ['done', 'done_with_mistakes'], 'the API: done, with mistakes');
+    eq(await page.evaluate(() => document.body.dataset.status), 'done_with_mistakes', 'the page knows it is done with mistakes');
+    const shown = (await page.textContent('#next-step')).trim();
+    eq(shown, 'Done, with mistakes', 'the page does not say the task is complete');
+    check(!(await page.$eval('#next-box', (b) => b.classList.contains('finished'))), 'the next box is not the green "finished" one');
+    eq((await page.textContent('#outcome')).trim(), 'done, with mistakes', 'the outcome badge says done, with mistakes');
+    check(await page.$eval('#outcome', (b) => getComputedStyle(b).backgroundColor) !==
+      await page.evaluate(() => { const x = document.createElement('span'); x.className = 'badge done'; document.body.append(x);
+        const c = getComputedStyle(x).backgroundColor; x.remove(); return c; }), 'the badge is not coloured as done');
+    check((await page.textContent('#next-detail')).includes('step ' + view.check.first_error), 'the first mistake is named');
+    const states = await page.$$eval('#tg-box .g-node', (n) => n.map((x) => x.dataset.state));
+    check(states.length > 0 && !states.includes('allowed'), `after the end nothing is allowed now (${states.join(' ')})`);
+    await page.screenshot({ path: path.join(args.artifacts, 'tea-done-with-mistakes.png'), fullPage: true });
+    await page.close();
+  } finally {
+    await server.stop();
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+}
+
 // Asking the teacher (issue 31): robot-3's first question, "What must be
 // done before CC?", answered through the panel (one toggle changed, Done);
 // the server is told exactly the pressed behaviors, and this page and a
@@ -542,6 +605,7 @@ async function main() {
       await scenarioRun(context, expected, 'sim-4');
       await keyboardAndLayout(context);
       await generalizeMistake(context);
+      await doneWithMistakes(context);
     }
     if (!args.only || args.only === 'ask') await askTheTeacher(context);
   } catch (e) {
