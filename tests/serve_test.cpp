@@ -11,7 +11,10 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "present/check_output.hpp"
+#include "formats/task_file/scene_file.hpp"
+#include "precon/formats/source.hpp"
 #include "serve/protocol.hpp"
+#include "serve/serve_sensing.hpp"
 #include "tests/test_support.hpp"
 #include "tools/thesis.hpp"
 
@@ -149,6 +152,38 @@ TEST(Serve, UndoAfterADivergenceGoesBackToBeforeTheStepThatDiverged) {
   EXPECT_EQ(undone["outcome"], "in_progress");
   EXPECT_EQ(undone["steps"],
             (json::array({{{"behavior", "a"}, {"amount", 1}, {"actor", "robot"}}})));
+}
+
+// A frame that recognizes a step is a record too: refused once diverged,
+// with nothing recorded; frames that recognize nothing still go through.
+TEST(Serve, ADivergedSessionRefusesAFrameThatRecognizesAStep) {
+  std::string path = test::source_dir() + "/examples/nao-kitchen.yaml";
+  std::string text = test::read_text(path);
+  auto model = load_source_text(text, path);
+  ServeSession serve(std::make_shared<LearnedTask>(model), Mode::imitate, 0,
+                     ConstraintOptions{});
+  enable_frames(serve, parse_scene(text, path, model->catalogue()));
+  // No demonstration begins with stirring.
+  ASSERT_EQ(ask(serve, R"j({"op": "record", "step": "St", "actor": "helper"})j")["outcome"],
+            "diverged");
+  json before = ask(serve, R"j({"op": "state"})j");
+  std::size_t refused = 0;
+  for (int i = 0; i <= 22; ++i) {
+    // At the sugar bowl for 2 s (a frame every 0.1 s), then back home.
+    json frame = {{"op", "frame"}, {"t", 0.1 * i}, {"x", i <= 20 ? -0.30 : 0.0},
+                  {"y", i <= 20 ? 0.25 : -0.10}};
+    json reply = ask_json(serve, frame);
+    if (reply["ok"] == false) {
+      ++refused;
+      EXPECT_NE(reply["error"].get<std::string>().find("the session diverged at step 1"),
+                std::string::npos)
+          << reply;
+    }
+  }
+  json done = ask(serve, R"j({"op": "frames_end"})j");
+  if (done["ok"] == false) ++refused;
+  EXPECT_GE(refused, 1u) << "the contact with the sugar bowl made no step";
+  EXPECT_EQ(ask(serve, R"j({"op": "state"})j"), before);
 }
 
 TEST(Serve, ARemovedBehaviorIsReportedAndIgnored) {
