@@ -157,8 +157,9 @@ precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
   LABEL slow.soak RUNS_CLI)
 
 # `precon web` over HTTP on 127.0.0.1 (issue 19), with cpp-httplib's client
-# (built with the library's options, as web_server.cpp is).
-precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp
+# (built with the library's options, as web_server.cpp is); its session log
+# under the fault shim (issue 35).
+precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp web_log_test.cpp
   LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
 target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
@@ -177,7 +178,7 @@ precon_test(precon_file_safety_tests file_safety_test.cpp concurrent_add_test.cp
 # sanitizers, whose runtime must be loaded before the shim).
 precon_test(precon_fault_tests fault_injection_test.cpp kill_during_write_test.cpp
   LINK precon_core LIBS pthread LABEL slow.faults RUNS_CLI)
-foreach(t precon_file_safety_tests precon_fault_tests)
+foreach(t precon_file_safety_tests precon_fault_tests precon_web_tests)
   target_compile_definitions(${t} PRIVATE PRECON_FAULT_SHIM="$<TARGET_FILE:precon_fault_shim>")
   add_dependencies(${t} precon_fault_shim)
 endforeach()

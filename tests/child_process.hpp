@@ -10,20 +10,44 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace precon::test {
 
 class ChildProcess {
  public:
-  // Runs PRECON_BINARY with `args`; stderr goes to `stderr_path` (or is kept).
+  // Runs PRECON_BINARY with `args`; stderr goes to `stderr_path` (or is kept),
+  // with the variables of `environment` ("NAME=VALUE") set besides ours.
   explicit ChildProcess(const std::vector<std::string>& args,
-                        const std::string& stderr_path = "/dev/null") {
+                        const std::string& stderr_path = "/dev/null",
+                        const std::vector<std::string>& environment = {}) {
     // A child that died must fail the test, not kill it with SIGPIPE.
     ::signal(SIGPIPE, SIG_IGN);
     int in[2];
     int out[2];
     if (::pipe(in) != 0 || ::pipe(out) != 0) throw std::runtime_error("pipe failed");
+    // Made before the fork: the child of a process with threads may only
+    // make async-signal-safe calls until it execs.
+    std::vector<std::string> variables = environment;
+    auto named = [](const std::string& variable, const char* other) {
+      std::string name = variable.substr(0, variable.find('=') + 1);
+      return std::string_view(other).starts_with(name);
+    };
+    for (char** e = environ; *e != nullptr; ++e) {
+      bool replaced = false;
+      for (const auto& v : environment) replaced = replaced || named(v, *e);
+      if (!replaced) variables.emplace_back(*e);
+    }
+    std::vector<char*> envp;
+    for (auto& v : variables) envp.push_back(v.data());
+    envp.push_back(nullptr);
+    std::vector<std::string> copies = args;
+    std::string binary = PRECON_BINARY;
+    std::vector<char*> argv;
+    argv.push_back(binary.data());
+    for (auto& a : copies) argv.push_back(a.data());
+    argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
@@ -35,13 +59,7 @@ class ChildProcess {
       ::close(in[1]);
       ::close(out[0]);
       ::close(out[1]);
-      std::vector<char*> argv;
-      std::string binary = PRECON_BINARY;
-      argv.push_back(binary.data());
-      std::vector<std::string> copies = args;
-      for (auto& a : copies) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(binary.c_str(), argv.data());
+      ::execve(binary.c_str(), argv.data(), envp.data());
       ::_exit(127);
     }
     ::close(in[0]);

@@ -40,6 +40,8 @@ void serve_until_signal(WebOptions options,
     ~Unblock() { pthread_sigmask(SIG_SETMASK, previous, nullptr); }
   } unblock{&previous};
   WebServer server(std::move(options));
+  // Torn entries of the resumed log, left out: said before serving.
+  for (const auto& warning : server.warnings()) warn("web", warning);
   server.listen();
   if (!loopback) {
     std::cerr
@@ -107,9 +109,11 @@ void add_web_command(CLI::App& app) {
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
   cmd->add_option("--resume", opt->resume,
-                  "Replay this session log, then go on appending to it");
+                  "Replay this session log, then go on appending to it (an entry torn "
+                  "by a crash or a full disk is left out, with a warning)");
   cmd->add_option("--log", opt->log,
-                  "Append every accepted change to this session log (JSON lines)");
+                  "Append every accepted change to this session log (JSON lines): a new "
+                  "or empty file; continue one with --resume");
   add_constraint_options(*cmd, opt->constraints);
   add_log_options(*cmd, opt->input);
   cmd->callback([opt, cmd] {

@@ -1,5 +1,7 @@
 #include "serve/protocol.hpp"
 
+#include <exception>
+
 #include "formats/json/json.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
@@ -135,11 +137,14 @@ std::vector<std::string> ServeSession::op_names() const {
 }
 
 void ServeSession::reset(std::uint64_t seed) {
-  Session fresh(model_, policy_, seed);
-  if (in_request_ && !replaced_) {
-    replaced_ = std::move(session_);
-  }
-  session_ = std::move(fresh);
+  replace_session(Session(model_, policy_, seed));
+}
+
+void ServeSession::replace_session(Session session) {
+  // A checkpoint taken before belongs to the session kept here: the
+  // rollback puts it back, then restores the checkpoint onto it.
+  if (in_request_ && !replaced_) replaced_ = std::move(session_);
+  session_ = std::move(session);
 }
 
 void ServeSession::change_task(std::shared_ptr<LearnedTask> task) {
@@ -206,8 +211,11 @@ std::string ServeSession::handle_line(std::string_view line) {
   return dump_line(handle(request));
 }
 
-json ServeSession::handle(const json& request) {
+json ServeSession::handle(const json& request) { return handle(request, nullptr); }
+
+json ServeSession::handle(const json& request, const std::function<void()>& keep) {
   json reply;
+  std::exception_ptr not_kept;
   try {
     if (!request.is_object())
       throw ProtocolError("expected a JSON object such as {\"op\": \"next\"}");
@@ -229,6 +237,14 @@ json ServeSession::handle(const json& request) {
       roll_back();
       throw;
     }
+    if (keep) {
+      try {
+        keep();
+      } catch (...) {
+        roll_back();
+        not_kept = std::current_exception();
+      }
+    }
     forget_rollback();
     if (!reply.is_object()) reply = json::object();
     reply["ok"] = true;
@@ -238,6 +254,8 @@ json ServeSession::handle(const json& request) {
     reply = {{"ok", false},
              {"error", "internal error: " + without_exception_tag(e.what())}};
   }
+  // Not a reply: the caller's own failure, raised past the dispatcher.
+  if (not_kept) std::rethrow_exception(not_kept);
   if (request.is_object() && request.contains("id")) reply["id"] = request["id"];
   return reply;
 }

@@ -43,7 +43,8 @@ using OpHandler =
     std::function<nlohmann::json(ServeSession& serve, const nlohmann::json& request)>;
 
 // The ops every ServeSession starts with: next, record, state, reset, check, undo,
-// questions, answer, told, ops (and `frame`, added by enable_frames when the task has a scene).
+// questions, answer, told, ops (and `frame`, added by enable_frames when the task has a
+// scene).
 //
 // Adding an op takes two steps: write a function
 //   nlohmann::json op_check(ServeSession& serve, const nlohmann::json& request)
@@ -72,6 +73,12 @@ class ServeSession {
   [[nodiscard]] std::string handle_line(std::string_view line);
   // The same for a parsed request.
   [[nodiscard]] nlohmann::json handle(const nlohmann::json& request);
+  // The same, with `keep` called once the op has succeeded, before its change
+  // is kept (the web server logs it there). When `keep` throws, the session
+  // is rolled back as for a rejected request, at the same cost, and the
+  // exception propagates.
+  [[nodiscard]] nlohmann::json handle(const nlohmann::json& request,
+                                      const std::function<void()>& keep);
 
   // Adds an op, or replaces the one of that name.
   void add_op(std::string name, OpHandler handler);
@@ -79,6 +86,9 @@ class ServeSession {
 
   // A fresh session with the given seed, same model and policy.
   void reset(std::uint64_t seed);
+  // Replaces the session (undo's replay); during a request, the one before
+  // is kept (moved, not copied) for the rollback.
+  void replace_session(Session session);
 
   // Continues under `task` (the model with something told, the `answer`
   // op): the session keeps its seed, mode and steps, which are replayed

@@ -17,9 +17,8 @@ json op_undo(ServeSession& serve, const json& /*request*/) {
   std::size_t count = current.state().steps.size();
   if (count == 0) throw ProtocolError("nothing to undo: no step has been recorded");
   // The replay is built before the session is replaced: nothing can fail
-  // after the change.
-  Session previous = current.replayed(count - 1);
-  serve.session() = std::move(previous);
+  // after the change, and a rollback gets the session before it back whole.
+  serve.replace_session(current.replayed(count - 1));
   const Session& now = std::as_const(serve).session();
   json reply = session_state_json(serve.model(), now.state());
   reply["seed"] = now.seed();

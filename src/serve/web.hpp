@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "precon/exec/learned_task.hpp"
 #include "precon/exec/mode.hpp"
@@ -52,6 +53,9 @@ class WebServer {
   // "http://127.0.0.1:PORT/?token=TOKEN", once listening.
   [[nodiscard]] std::string url() const;
   [[nodiscard]] const std::string& token() const;
+  // What replaying the log found to warn about: torn entries, left out
+  // ("PATH:LINE:1: ..."), for the program to print.
+  [[nodiscard]] const std::vector<std::string>& warnings() const;
   // Serves until stop(); the requests in progress are finished.
   void serve();
   // Thread-safe; also ends every open event stream.

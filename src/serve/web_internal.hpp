@@ -2,6 +2,9 @@
 // web_log.cpp). Private to the tools layer; no HTTP library here.
 #pragma once
 
+#include <sys/types.h>
+
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -11,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "precon/exec/learned_task.hpp"
@@ -78,29 +82,9 @@ struct WebSession {
   // in this server ("model" in the view, for the page to fetch the task again).
   std::shared_ptr<const TaskViews> views;
   std::uint64_t model_version = 0;
-};
-
-// The append-only session log: one JSON line per accepted change, written
-// and flushed to the disk before the reply.
-class SessionLog {
- public:
-  // Opens (creates) `path` for appending, with an flock() that a second
-  // server on the same log is refused (and that a crash releases). A last
-  // line without its newline (a server stopped while writing it) is cut off.
-  explicit SessionLog(const std::string& path);
-  SessionLog(const SessionLog&) = delete;
-  SessionLog& operator=(const SessionLog&) = delete;
-  ~SessionLog();
-  // {"session", "op", "request"}; throws SystemError when it cannot be
-  // written whole and flushed.
-  void append(const std::string& session, const std::string& op,
-              const nlohmann::json& request);
-  [[nodiscard]] const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  std::mutex mutex_;
+  // Ended (POST .../end): no op is taken any more, its event streams end.
+  // Set under mutex; read without it by the lookups, which then miss it.
+  std::atomic<bool> ended{false};
 };
 
 // One line of a session log, read back.
@@ -110,9 +94,65 @@ struct LogEntry {
   nlohmann::json request;
   int line = 0;
 };
-// The entries of the log at `path`; InputError (PATH:LINE) for a line that is
-// not an entry, except an incomplete last line, which is left out. A missing
-// file has no entries.
-[[nodiscard]] std::vector<LogEntry> read_session_log(const std::string& path);
+
+// What a session log holds: its entries, and what reading it found to warn
+// about ("PATH:LINE:1: ..."): entries torn by a write that never finished.
+struct SessionLogContents {
+  std::vector<LogEntry> entries;
+  std::vector<std::string> warnings;
+  // The bytes of `text` that are whole entries; past it, a torn last entry
+  // (cut off before appending).
+  std::size_t whole_length = 0;
+  // The last line is a whole entry without its newline (added before appending).
+  bool needs_newline = false;
+};
+// The entries of a session log's text, read from `path`: InputError
+// (PATH:LINE:1) for a line that is not an entry. A torn entry (the start of
+// one, where a write stopped) is left out with a warning: as the last line,
+// and glued before a whole entry on one line (a failed write of an older
+// precon). Anything else is refused, so that a file that is not a session
+// log is never taken for one.
+[[nodiscard]] SessionLogContents parse_session_log(std::string_view text,
+                                                   const std::string& path);
+
+// The append-only session log: one JSON line per accepted change, written
+// and flushed to the disk before the reply. A write that fails is taken back
+// (the file cut to its last whole entry), so that the log always reads back.
+class SessionLog {
+ public:
+  // `fresh`: a log to start (--log); `resume`: a log to continue (--resume).
+  enum class Start { fresh, resume };
+  // Opens (creates) `path`, with an flock() that a second server on the same
+  // log is refused (and that a crash releases). Fresh, it refuses a file that
+  // is not empty (InputError): two runs' sessions in one log cannot be
+  // replayed, and a file of anything else must not be written to. Resumed, it
+  // reads the entries (parse_session_log). Nothing is written yet.
+  SessionLog(const std::string& path, Start start);
+  SessionLog(const SessionLog&) = delete;
+  SessionLog& operator=(const SessionLog&) = delete;
+  ~SessionLog();
+  // What a resumed log holds (empty for a fresh one).
+  [[nodiscard]] const SessionLogContents& contents() const { return contents_; }
+  // Once the entries are replayed: cuts off a torn last entry (or ends a
+  // last whole one with its newline), and appends from there.
+  void start_appending();
+  // {"session", "op", "request"}, written whole and flushed to the disk, or
+  // SystemError with the log as it was before (the change must not be kept).
+  void append(const std::string& session, const std::string& op,
+              const nlohmann::json& request);
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  // The checks and the reading of the constructor, on the open fd_.
+  void open_checked(Start start);
+  // Cuts the file back to end_; false when it cannot (it is tried again).
+  bool cut_to_end() noexcept;
+  std::string path_;
+  int fd_ = -1;
+  SessionLogContents contents_;
+  std::mutex mutex_;
+  off_t end_ = 0;      // where the whole entries end
+  bool torn_ = false;  // past end_ is a failed write's part, not yet cut off
+};
 
 }  // namespace precon::detail

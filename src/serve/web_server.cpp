@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <functional>
+#include <optional>
 #include <regex>
 #include <thread>
 #include <utility>
@@ -180,10 +182,18 @@ struct WebServer::Impl {
             {"units", model.units().size()}};
   }
 
+  // A session that has not ended; nullptr for another id.
   std::shared_ptr<WebSession> find(const std::string& id) {
     std::lock_guard lock(sessions_mutex);
     auto it = sessions.find(id);
-    return it == sessions.end() ? nullptr : it->second;
+    return it == sessions.end() || it->second->ended ? nullptr : it->second;
+  }
+
+  // Takes a session off the list (its id is never given again).
+  void drop(const std::string& id) {
+    std::lock_guard lock(sessions_mutex);
+    sessions.erase(id);
+    std::erase(order, id);
   }
 
   // A new session from {"seed"?, "mode"?, "name"?}, with the seed and mode
@@ -228,28 +238,45 @@ struct WebServer::Impl {
     return session;
   }
 
-  // One op on a session, under its lock; an accepted change is logged
-  // before the reply, and a change that cannot be logged is taken back.
-  json run_op(WebSession& session, const std::string& op, json request, bool logged) {
+  // One op on a session, under its lock; nullopt when the session has
+  // ended. An accepted change is logged before the reply; one that cannot be
+  // logged is rolled back by the session's own rollback, whose cost does not
+  // grow with the session (a copy of it did: issue 35), and the error thrown.
+  std::optional<json> run_op(WebSession& session, const std::string& op, json request,
+                             bool logged) {
     json logged_request = request;
     request["op"] = op;
     std::unique_lock lock(session.mutex);
-    std::optional<Session> before;
-    if (logged && log && changes(op)) before = std::as_const(session.serve).session();
-    json answer = session.serve.handle(request);
+    if (session.ended) return std::nullopt;
+    std::function<void()> keep;
+    if (logged && log && changes(op))
+      keep = [&] { log->append(session.id, op, logged_request); };
+    json answer = session.serve.handle(request, keep);
     if (!answer.value("ok", false) || !changes(op)) return answer;
-    if (before) {
-      try {
-        log->append(session.id, op, logged_request);
-      } catch (...) {
-        session.serve.session() = std::move(*before);
-        throw;
-      }
-    }
     ++session.version;
     lock.unlock();
     session.changed.notify_all();
     return answer;
+  }
+
+  // Ends a session (POST /api/sessions/ID/end): logged, then its event
+  // streams end and it leaves the list, making room under kMaxSessions.
+  // False when there is no such session.
+  bool end(const std::string& id, bool logged) {
+    // Not while a session is created: its "create" line must come first.
+    std::lock_guard create_lock(create_mutex);
+    auto session = find(id);
+    if (!session) return false;
+    {
+      std::lock_guard lock(session->mutex);
+      if (session->ended) return false;
+      if (logged && log) log->append(id, "end", json::object());
+      session->ended = true;
+      ++session->version;
+    }
+    session->changed.notify_all();
+    drop(id);
+    return true;
   }
 
   void replay(const std::vector<LogEntry>& entries, const std::string& path) {
@@ -276,8 +303,12 @@ struct WebServer::Impl {
         auto session = find(entry.session);
         if (!session)
           throw InputError("no session \"" + entry.session + "\" before this line");
+        if (entry.op == "end") {
+          end(entry.session, false);
+          continue;
+        }
         if (!changes(entry.op)) throw InputError("not an op that is logged: " + entry.op);
-        json answer = run_op(*session, entry.op, entry.request, false);
+        json answer = *run_op(*session, entry.op, entry.request, false);
         if (!answer.value("ok", false))
           throw InputError("the request was refused: " + answer.value("error", ""));
       } catch (const InputError& e) {
@@ -370,21 +401,27 @@ struct WebServer::Impl {
   }
 
   void routes();
-  void events(WebSession& session, httplib::Response& res);
+  void events(std::shared_ptr<WebSession> held, httplib::Response& res);
 };
 
-void WebServer::Impl::events(WebSession& session, httplib::Response& res) {
+// The stream holds the session alive (shared_ptr) while a page listens.
+void WebServer::Impl::events(std::shared_ptr<WebSession> held, httplib::Response& res) {
   res.set_header("Cache-Control", "no-store");
-  // The stream holds the session alive (shared_ptr) while a page listens.
-  auto held = find(session.id);
   auto sent = std::make_shared<std::optional<std::uint64_t>>();
   res.set_chunked_content_provider(
       "text/event-stream", [this, held, sent](std::size_t, httplib::DataSink& sink) {
         std::unique_lock lock(held->mutex);
         if (*sent) {
           held->changed.wait_for(lock, kPingInterval, [&] {
-            return stopping.load() || held->version != **sent;
+            return stopping.load() || held->ended || held->version != **sent;
           });
+        }
+        if (held->ended) {
+          // The page learns it, then the stream ends.
+          std::string chunk = "event: ended\ndata: " + dump({{"id", held->id}}) + "\n\n";
+          lock.unlock();
+          if (sink.write(chunk.data(), chunk.size())) sink.done();
+          return true;
         }
         if (stopping.load()) {
           sink.done();
@@ -448,6 +485,11 @@ void WebServer::Impl::routes() {
           message = e.what();
         } catch (const InputError& e) {
           status = 400;
+          message = e.what();
+        } catch (const SystemError& e) {
+          // The session log cannot be written (a full disk): the change was
+          // not kept; the request may be sent again.
+          status = 503;
           message = e.what();
         } catch (const std::exception& e) {
           message = std::string("internal error: ") + e.what();
@@ -516,9 +558,7 @@ void WebServer::Impl::routes() {
           logged["task"] = task_identity();
           log->append(session->id, "create", logged);
         } catch (...) {
-          std::lock_guard drop(sessions_mutex);
-          sessions.erase(session->id);
-          order.pop_back();
+          drop(session->id);
           throw;
         }
       }
@@ -542,7 +582,7 @@ void WebServer::Impl::routes() {
     auto session = find(req.matches[1]);
     if (!session)
       return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
-    events(*session, res);
+    events(std::move(session), res);
   });
   std::string ops;
   for (const auto& op : kOps) ops += (ops.empty() ? "" : "|") + op;
@@ -553,15 +593,26 @@ void WebServer::Impl::routes() {
       return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
     json request = body_object(req.body);
     request.erase("op");
-    json answer = run_op(*session, req.matches[2], std::move(request), true);
-    reply(res, answer.value("ok", false) ? 200 : 400, answer);
+    std::optional<json> answer =
+        run_op(*session, req.matches[2], std::move(request), true);
+    if (!answer)
+      return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
+    reply(res, answer->value("ok", false) ? 200 : 400, *answer);
   });
+  http.Post(id_pattern + "/end",
+            [this](const httplib::Request& req, httplib::Response& res) {
+              std::string id = req.matches[1];
+              if (!end(id, true))
+                return error_reply(res, 404, "no session \"" + id + "\"");
+              reply(res, 200, {{"ok", true}, {"id", id}, {"ended", true}});
+            });
   // A known path asked with another method is 405; anything else 404.
   auto refuse = [id_pattern, ops](const httplib::Request& req, httplib::Response& res) {
     static const std::regex get_paths(
         "/|/api/(task|variants|graph|log|questions|told)|/api/sessions/[A-Za-z0-9_-]{1,64}/"
         "(view|events)");
-    static const std::regex post_paths("/api/sessions/[A-Za-z0-9_-]{1,64}/(" + ops + ")");
+    static const std::regex post_paths("/api/sessions/[A-Za-z0-9_-]{1,64}/(" + ops +
+                                       "|end)");
     bool get = std::regex_match(req.path, get_paths);
     bool post = std::regex_match(req.path, post_paths);
     if (req.path == "/api/answer") post = true;
@@ -594,10 +645,13 @@ WebServer::WebServer(WebOptions options)
         FieldName{kSessionLogField}, " " + s.options.log + " without ", resume, ", or ",
         resume, " alone"});
   }
-  std::vector<LogEntry> entries;
-  if (!s.options.resume.empty()) entries = detail::read_session_log(s.options.resume);
-  if (!path.empty()) s.log = std::make_unique<SessionLog>(path);
-  s.replay(entries, path);
+  if (!path.empty()) {
+    s.log = std::make_unique<SessionLog>(path, s.options.resume.empty()
+                                                   ? SessionLog::Start::fresh
+                                                   : SessionLog::Start::resume);
+    s.replay(s.log->contents().entries, path);
+    s.log->start_appending();
+  }
   s.routes();
 }
 
@@ -626,6 +680,11 @@ std::string WebServer::url() const {
 }
 
 const std::string& WebServer::token() const { return impl_->token; }
+
+const std::vector<std::string>& WebServer::warnings() const {
+  static const std::vector<std::string> kNone;
+  return impl_->log ? impl_->log->contents().warnings : kNone;
+}
 
 void WebServer::serve() { impl_->http.listen_after_bind(); }
 

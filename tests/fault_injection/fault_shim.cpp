@@ -1,10 +1,10 @@
 // An LD_PRELOAD library that makes the n-th call of one system call fail,
 // for the fault-injection tests (tests/fault_injection_test.cpp) and slows
 // writes down for the kill-during-write tests. Only calls on files under
-// FAULT_PATH count: descriptors opened there for writing (write, fsync,
-// fdatasync, close), folders opened there (fsync), creations there (open and
-// openat with O_CREAT), and renames and links into it; with FAULT_STDOUT=1
-// also writes to and the close of descriptor 1.
+// FAULT_PATH count: descriptors opened there for writing and their
+// duplicates (write, fsync, fdatasync, close), folders opened there (fsync), creations
+// there (open and openat with O_CREAT), and renames and links into it; with
+// FAULT_STDOUT=1 also writes to and the close of descriptor 1.
 //   FAULT_CALL=write|fsync|fdatasync|close|rename|open|link  the call to fail
 //   FAULT_N=n          fail its n-th counted call (0 or unset: only count)
 //   FAULT_ERRNO=e      the errno it fails with (default ENOSPC)
@@ -149,6 +149,24 @@ ssize_t write(int fd, const void* data, size_t size) {
       size = static_cast<size_t>(g_short);
   }
   return REAL("write", ssize_t(*)(int, const void*, size_t))(fd, data, size);
+}
+
+// A duplicate is the same open file: its writes count as the original's.
+static int after_dup(int fd, int copy) {
+  if (fd >= 0 && fd < kMaxFd && copy >= 0 && copy < kMaxFd) g_kind[copy] = g_kind[fd];
+  return copy;
+}
+int dup(int fd) {
+  setup();
+  return after_dup(fd, REAL("dup", int (*)(int))(fd));
+}
+int dup2(int fd, int to) {
+  setup();
+  return after_dup(fd, REAL("dup2", int (*)(int, int))(fd, to));
+}
+int dup3(int fd, int to, int flags) {
+  setup();
+  return after_dup(fd, REAL("dup3", int (*)(int, int, int))(fd, to, flags));
 }
 
 static int sync_any(const char* name, int call, int fd) {
