@@ -4,9 +4,13 @@
 // the log as it was, --resume recovers every whole entry of a torn log, a
 // file that is not a new log is never written to, and sessions can be ended.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -15,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "precon/util/error.hpp"
@@ -175,6 +180,68 @@ TEST_F(WebLogFaults, AFailedWriteIsAnErrorLeavesTheLogWholeAndTheRestResumes) {
     }
   }
   EXPECT_GE(runs, 20);
+}
+
+// The same on a file system that is really full: a tmpfs of 64 KiB, where
+// the machine lets the test mount one (as root), else skipped.
+TEST(WebLogFullDisk, AFullFileSystemRefusesTheChangeAndTheLogStaysWhole) {
+  std::string dir = web_temp_path("tmpfs");
+  ::mkdir(dir.c_str(), 0700);
+  if (::mount("precon-test", dir.c_str(), "tmpfs", 0, "size=64k") != 0) {
+    int error = errno;
+    ::rmdir(dir.c_str());
+    GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(error);
+  }
+  struct Unmount {
+    std::string dir;
+    ~Unmount() {
+      ::umount2(dir.c_str(), MNT_DETACH);
+      ::rmdir(dir.c_str());
+    }
+  } unmount{dir};
+  std::string log = dir + "/sessions.jsonl";
+  std::string fill = dir + "/fill";
+  json record = {{"step", "Zz(1)"}, {"actor", "helper"}};
+  int accepted = 0;
+  {
+    WebProcess web({example_path("sim-3"), "--log", log});
+    ASSERT_TRUE(web.started());
+    ASSERT_EQ(web.post("/api/sessions").first, 200);
+    // Everything but what the log has already taken.
+    {
+      std::ofstream out(fill, std::ios::binary);
+      std::string block(4096, '\0');
+      while (out.write(block.data(), static_cast<std::streamsize>(block.size())) &&
+             out.flush()) {
+      }
+    }
+    int status = 200;
+    json reply;
+    json before;
+    while (accepted < 1000) {
+      before = web.state("s1");
+      std::tie(status, reply) = web.post("/api/sessions/s1/record", record);
+      if (status != 200) break;
+      ++accepted;
+    }
+    ASSERT_NE(status, 200) << "the file system never filled";
+    expect_whole_log(log);
+    EXPECT_EQ(status, 503) << reply;
+    EXPECT_NE(reply.value("error", "").find("No space left on device"), std::string::npos)
+        << reply;
+    EXPECT_EQ(web.state("s1"), before);
+    EXPECT_EQ(lines_of(read_text(log)).size(), static_cast<std::size_t>(accepted) + 1);
+    // With room again, the next change is logged on a line of its own.
+    std::remove(fill.c_str());
+    EXPECT_EQ(web.post("/api/sessions/s1/record", record).first, 200);
+    ++accepted;
+    EXPECT_EQ(web.stop(), 0);
+  }
+  expect_whole_log(log);
+  WebProcess resumed({example_path("sim-3"), "--resume", log});
+  ASSERT_TRUE(resumed.started());
+  EXPECT_EQ(resumed.state("s1")["steps"].size(), static_cast<std::size_t>(accepted));
+  EXPECT_EQ(resumed.stop(), 0);
 }
 
 // --resume keeps every whole entry of a log that a write left torn, and says
