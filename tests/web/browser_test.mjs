@@ -445,6 +445,39 @@ async function generalizeMistake(context) {
   }
 }
 
+// Ending a session (issue 35): the button asks first, the session leaves the
+// server's list, and this page and a second one following it go on with
+// another session.
+async function endASession(context) {
+  console.log('ending a session');
+  const server = await startServer(path.join(args.root, 'examples', 'thesis', 'sim-1.yaml'));
+  try {
+    eq((await server.api('POST', '/api/sessions', {})).id, 's1', 'the session to end is s1');
+    const other = await server.api('POST', '/api/sessions', {});
+    const page = await context.newPage();
+    await page.goto(server.url + '#s1');
+    await page.waitForFunction(() => document.body.dataset.ready === 'true' && location.hash === '#s1', null, { timeout: 15000 });
+    const second = await context.newPage();
+    await second.goto(server.url + '#s1');
+    await second.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    let asked = '';
+    page.once('dialog', (d) => { asked = d.message(); d.accept(); });
+    await page.click('#end-session');
+    await page.waitForFunction(() => location.hash !== '#s1', null, { timeout: 10000 });
+    check(asked.includes('End session s1'), `the button asks first ("${asked}")`);
+    const list = (await server.api('GET', '/api/sessions')).sessions.map((x) => x.id);
+    eq(list, [other.id], 'the ended session leaves the list');
+    eq(new URL(page.url()).hash, '#' + other.id, 'the page goes on with another session');
+    await second.waitForFunction(() => location.hash !== '#s1', null, { timeout: 10000 });
+    eq(new URL(second.url()).hash, '#' + other.id, 'a second page following it goes on too (event "ended")');
+    eq(await page.$$eval('#session-picker option', (o) => o.map((x) => x.value)), [other.id], 'the picker no longer offers it');
+    await second.close();
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
 // Asking the teacher (issue 31): robot-3's first question, "What must be
 // done before CC?", answered through the panel (one toggle changed, Done);
 // the server is told exactly the pressed behaviors, and this page and a
@@ -537,13 +570,14 @@ async function main() {
   });
   try {
     for (const p of context.pages()) await p.close();
-    // --only ask runs the last one alone (while working on it).
+    // --only ask (or end) runs that one alone (while working on it).
     if (!args.only) {
       await scenarioRun(context, expected, 'sim-4');
       await keyboardAndLayout(context);
       await generalizeMistake(context);
     }
     if (!args.only || args.only === 'ask') await askTheTeacher(context);
+    if (!args.only || args.only === 'end') await endASession(context);
   } catch (e) {
     check(false, 'the test ran to its end: ' + (e && e.stack || e));
   } finally {
