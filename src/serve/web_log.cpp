@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 
 #include "precon/util/error.hpp"
 #include "serve/web.hpp"
@@ -51,6 +52,19 @@ std::optional<LogEntry> entry_of(std::string_view body, const std::string& path,
   if (request == entry.end() || !request->is_object())
     bad_entry(path, line, "no \"request\" object");
   return LogEntry{session->get<std::string>(), op->get<std::string>(), *request, line};
+}
+
+// A new log's first entry is durable only once the folder holding its name
+// is on the disk too.
+void sync_folder_of(const std::string& path) {
+  std::string folder = std::filesystem::path(path).parent_path().string();
+  int fd =
+      ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw SystemError(path, "cannot flush its folder to disk", errno);
+  // EINVAL: a file system that cannot sync folders (it has nothing to do).
+  int error = ::fsync(fd) != 0 && errno != EINVAL ? errno : 0;
+  ::close(fd);
+  if (error != 0) throw SystemError(path, "cannot flush its folder to disk", error);
 }
 
 std::string torn_warning(const std::string& path, int line, const std::string& what) {
@@ -146,6 +160,7 @@ void SessionLog::open_checked(Start start) {
             " bytes): continue a session log with ",
         FieldName{kResumeLogField}, " " + path_ + ", or give a new file"});
   }
+  if (info.st_size == 0) sync_folder_of(path_);  // perhaps made just now
   if (start == Start::resume) {
     contents_ = parse_session_log(read_file(path_), path_);
     end_ = static_cast<off_t>(contents_.whole_length);
