@@ -22,9 +22,8 @@ json op_undo(ServeSession& serve, const json& /*request*/) {
   const auto& divergence = current.state().divergence;
   std::size_t kept = divergence ? std::min(divergence->step, count - 1) : count - 1;
   // The replay is built before the session is replaced: nothing can fail
-  // after the change.
-  Session previous = current.replayed(kept);
-  serve.session() = std::move(previous);
+  // after the change, and a rollback gets the session before it back whole.
+  serve.replace_session(current.replayed(kept));
   const Session& now = std::as_const(serve).session();
   json reply = session_state_json(serve.model(), now.state());
   reply["seed"] = now.seed();
