@@ -98,7 +98,7 @@ std::string graph_output(LearnedTask& task, GraphFormat format,
       throw InputError(
           "format btcpp is the whole task's learned order: it shows no single "
           "behavior's graph");
-    return btcpp_task_tree(task.model(), *task.constraints(request.constraints));
+    return btcpp_task_tree(task, request.constraints);
   }
   if (request.precedence) return precedence_output(task, format, request);
   return precondition_output(task.model(), format, request);

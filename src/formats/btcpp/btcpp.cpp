@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <numeric>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "learn/unit_log.hpp"
+#include "precon/exec/run.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
@@ -15,7 +16,7 @@
 namespace precon {
 namespace {
 
-constexpr const char* kMainTree = "Task";  // no unit ID: generalized ones have '+'
+constexpr const char* kMainTree = "Task";
 
 // The <TreeNodesModel> that declares Step and its ports (what Groot2 shows).
 constexpr const char* kNodesModel = R"(  <TreeNodesModel>
@@ -48,130 +49,157 @@ std::string step_element(const Model& model, const std::string& behavior,
   return out;
 }
 
-// The series-parallel decomposition of the planned instances' order.
-class TreeWriter {
+// The plan's instances and the order every tree must keep, by plan index
+// (0 = done first): the learned precedence, closed, with each fixed-position
+// instance after everything the plan does before it and before everything
+// after it. All planned instances are done, so any order that keeps these
+// puts a fixed instance where the plan put it.
+class PlanOrder {
  public:
-  TreeWriter(const Model& model, const Constraints& c) : model_(model), c_(c) {}
-
-  std::string node(const std::vector<InstanceId>& set, std::size_t depth) {
-    if (set.size() == 1) return leaf(set.front(), depth);
-    auto parts = components(set, /*related=*/true);
-    if (parts.size() > 1) return block("Parallel", parts, depth);
-    parts = components(set, /*related=*/false);
-    if (parts.size() > 1) {
-      order_series(parts, set);
-      return block("Sequence", parts, depth);
+  PlanOrder(const Constraints& c, const std::vector<UnitId>& plan) {
+    std::vector<std::size_t> occurrences;
+    for (UnitId unit : plan) {
+      if (unit >= occurrences.size()) occurrences.resize(unit + 1, 0);
+      if (auto id = c.instance_of(unit, ++occurrences[unit])) instances_.push_back(*id);
     }
-    return layers(set, depth);
+    std::size_t n = instances_.size();
+    words_ = (n + 63) / 64;
+    before_.assign(n, std::vector<std::uint64_t>(words_, 0));
+    std::vector<bool> fixed(n);
+    for (std::size_t i = 0; i < n; ++i) fixed[i] = c.fixed_position(instances_[i]).has_value();
+    // In plan order, so that each instance's predecessors are closed first.
+    // An edge the plan goes against (a relaxed plan) is left out: the tree
+    // is the plan.
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (!fixed[i] && !fixed[j] && !c.precedes(instances_[j], instances_[i])) continue;
+        set(j, i);
+        for (std::size_t w = 0; w < words_; ++w) before_[i][w] |= before_[j][w];
+      }
+    }
   }
 
-  [[nodiscard]] std::string subtrees() const {
-    std::string out;
-    for (UnitId unit : generalized_) {
-      const Unit& u = model_.unit(unit);
-      out += "  <BehaviorTree ID=\"" + xml_escape(u.id) + "\">\n    <Sequence>\n";
-      for (std::size_t m = 0; m < u.members.size(); ++m) {
-        out +=
-            "      " +
-            step_element(model_, u.members[m], "{amount_" + std::to_string(m + 1) + "}") +
-            "\n";
-      }
-      out += "    </Sequence>\n  </BehaviorTree>\n";
-    }
-    return out;
+  [[nodiscard]] std::size_t size() const { return instances_.size(); }
+  [[nodiscard]] InstanceId instance(std::size_t i) const { return instances_[i]; }
+  [[nodiscard]] bool precedes(std::size_t a, std::size_t b) const {
+    return ((before_[b][a / 64] >> (a % 64)) & 1U) != 0;
   }
 
  private:
-  [[nodiscard]] bool related(InstanceId a, InstanceId b) const {
-    return c_.precedes(a, b) || c_.precedes(b, a);
+  void set(std::size_t a, std::size_t b) {
+    before_[b][a / 64] |= std::uint64_t{1} << (a % 64);
   }
 
-  // The connected components of the comparability graph (`related`) or of
-  // its complement, each ascending, in the order of their first instance.
-  [[nodiscard]] std::vector<std::vector<InstanceId>> components(
-      const std::vector<InstanceId>& set, bool related_edges) const {
-    std::vector<int> part(set.size(), -1);
-    std::vector<std::vector<InstanceId>> out;
-    for (std::size_t start = 0; start < set.size(); ++start) {
-      if (part[start] >= 0) continue;
-      int id = static_cast<int>(out.size());
-      out.emplace_back();
-      std::vector<std::size_t> stack{start};
-      part[start] = id;
-      while (!stack.empty()) {
-        std::size_t x = stack.back();
-        stack.pop_back();
-        out.back().push_back(set[x]);
-        for (std::size_t y = 0; y < set.size(); ++y) {
-          if (part[y] >= 0 || related(set[x], set[y]) != related_edges) continue;
-          part[y] = id;
-          stack.push_back(y);
+  std::vector<InstanceId> instances_;
+  std::size_t words_ = 0;
+  std::vector<std::vector<std::uint64_t>> before_;  // [b]: the bits of every a before b
+};
+
+// The plan as a tree whose left-to-right order is the plan, by contiguous
+// stretches of it (plan indices [first, last)): a Sequence where every step
+// of a stretch precedes every step after it, a Parallel of stretches no
+// order relates, and otherwise a Sequence of layers, each a Parallel of
+// consecutive steps no order relates. Every order the tree allows keeps
+// PlanOrder.
+class TreeWriter {
+ public:
+  TreeWriter(const Model& model, const Constraints& c, const PlanOrder& order)
+      : model_(model), c_(c), order_(order) {}
+
+  std::string node(std::size_t first, std::size_t last, std::size_t depth) {
+    if (last - first == 1) return leaf(first, depth);
+    std::vector<std::size_t> cuts = series_cuts(first, last);
+    if (!cuts.empty()) return block("Sequence", pieces(first, last, cuts), depth);
+    cuts = parallel_cuts(first, last);
+    if (!cuts.empty()) return block("Parallel", pieces(first, last, cuts), depth);
+    return layers(first, last, depth);
+  }
+
+ private:
+  using Stretch = std::pair<std::size_t, std::size_t>;
+
+  // The cuts m in (first, last) with every step before m preceding every
+  // step from m on: no step b >= m has an unrelated step in [first, m).
+  [[nodiscard]] std::vector<std::size_t> series_cuts(std::size_t first,
+                                                     std::size_t last) const {
+    std::vector<std::size_t> lowest(last - first, last);  // lowest unrelated before b
+    for (std::size_t b = first; b < last; ++b)
+      for (std::size_t a = first; a < b; ++a)
+        if (!order_.precedes(a, b)) {
+          lowest[b - first] = a;
+          break;
         }
-      }
-      std::sort(out.back().begin(), out.back().end());
+    return cuts_where(first, last, lowest);
+  }
+
+  // The cuts m with no order between a step before m and one from m on.
+  [[nodiscard]] std::vector<std::size_t> parallel_cuts(std::size_t first,
+                                                       std::size_t last) const {
+    std::vector<std::size_t> lowest(last - first, last);  // lowest related before b
+    for (std::size_t b = first; b < last; ++b)
+      for (std::size_t a = first; a < b; ++a)
+        if (order_.precedes(a, b)) {
+          lowest[b - first] = a;
+          break;
+        }
+    return cuts_where(first, last, lowest);
+  }
+
+  // The cuts m that no step b >= m reaches across: lowest[b] >= m for all.
+  [[nodiscard]] static std::vector<std::size_t> cuts_where(
+      std::size_t first, std::size_t last, const std::vector<std::size_t>& lowest) {
+    std::vector<std::size_t> cuts;
+    std::size_t reach = last;  // the minimum of lowest[b] over b >= m
+    for (std::size_t m = last - 1; m > first; --m) {
+      reach = std::min(reach, lowest[m - first]);
+      if (reach >= m) cuts.push_back(m);
     }
+    std::reverse(cuts.begin(), cuts.end());
+    return cuts;
+  }
+
+  [[nodiscard]] static std::vector<Stretch> pieces(std::size_t first, std::size_t last,
+                                                   const std::vector<std::size_t>& cuts) {
+    std::vector<Stretch> out;
+    std::size_t from = first;
+    for (std::size_t m : cuts) {
+      out.emplace_back(from, m);
+      from = m;
+    }
+    out.emplace_back(from, last);
     return out;
   }
 
-  // Series parts are totally ordered: every instance of an earlier part
-  // precedes every one of a later part, so the fewest predecessors decide.
-  void order_series(std::vector<std::vector<InstanceId>>& parts,
-                    const std::vector<InstanceId>& set) const {
-    auto fewest = [&](const std::vector<InstanceId>& part) {
-      std::size_t best = set.size();
-      for (InstanceId x : part) best = std::min(best, predecessors_in(x, set));
-      return best;
-    };
-    std::vector<std::pair<std::size_t, std::size_t>> keys;
-    for (std::size_t i = 0; i < parts.size(); ++i) keys.emplace_back(fewest(parts[i]), i);
-    std::sort(keys.begin(), keys.end());
-    std::vector<std::vector<InstanceId>> sorted;
-    for (const auto& key : keys) sorted.push_back(std::move(parts[key.second]));
-    parts = std::move(sorted);
-  }
-
-  [[nodiscard]] std::size_t predecessors_in(InstanceId x,
-                                            const std::vector<InstanceId>& set) const {
-    return static_cast<std::size_t>(std::count_if(
-        set.begin(), set.end(), [&](InstanceId y) { return c_.precedes(y, x); }));
-  }
-
-  // Not series-parallel (an "N": a before c, b before c and d): a Sequence of
-  // layers by the longest chain of predecessors, each layer an antichain.
-  std::string layers(const std::vector<InstanceId>& set, std::size_t depth) {
-    std::vector<std::size_t> level(set.size(), 0);
-    // `set` is ascending by instance, not topological: relax until stable
-    // (at most |set| rounds, the longest chain).
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (std::size_t i = 0; i < set.size(); ++i)
-        for (std::size_t j = 0; j < set.size(); ++j)
-          if (c_.precedes(set[j], set[i]) && level[i] < level[j] + 1) {
-            level[i] = level[j] + 1;
-            changed = true;
-          }
+  // Neither cut exists (an "N": a before c, b before c and d; or an order the
+  // plan interleaves): a Sequence of layers, each the longest run of
+  // consecutive steps no order relates.
+  std::string layers(std::size_t first, std::size_t last, std::size_t depth) {
+    std::vector<Stretch> runs;
+    for (std::size_t b = first; b < last; ++b) {
+      bool joins = !runs.empty();
+      for (std::size_t a = joins ? runs.back().first : b; joins && a < b; ++a)
+        joins = !order_.precedes(a, b);
+      if (joins)
+        runs.back().second = b + 1;
+      else
+        runs.emplace_back(b, b + 1);
     }
-    std::size_t top = *std::max_element(level.begin(), level.end());
-    std::vector<std::vector<InstanceId>> parts(top + 1);
-    for (std::size_t i = 0; i < set.size(); ++i) parts[level[i]].push_back(set[i]);
-    std::string out = indent(depth) +
-                      "<!-- not series-parallel: layers by longest chain of predecessors "
-                      "(docs/formats.md) -->\n";
+    std::string out =
+        indent(depth) + "<!-- layers in the plan's order (docs/formats.md) -->\n";
     out += indent(depth) + "<Sequence>\n";
-    for (const auto& part : parts) {
-      if (part.size() == 1) {
-        out += leaf(part.front(), depth + 1);
-      } else {
-        std::vector<std::vector<InstanceId>> singles;
-        for (InstanceId x : part) singles.push_back({x});
-        out += block("Parallel", singles, depth + 1);
+    for (const auto& [from, to] : runs) {
+      if (to - from == 1) {
+        out += leaf(from, depth + 1);
+        continue;
       }
+      std::vector<Stretch> singles;
+      for (std::size_t x = from; x < to; ++x) singles.emplace_back(x, x + 1);
+      out += block("Parallel", singles, depth + 1);
     }
     return out + indent(depth) + "</Sequence>\n";
   }
 
-  std::string block(const std::string& kind,
-                    const std::vector<std::vector<InstanceId>>& parts,
+  std::string block(const std::string& kind, const std::vector<Stretch>& parts,
                     std::size_t depth) {
     std::string out = indent(depth) + "<" + kind;
     // Every child must succeed, and one failure fails the block.
@@ -179,40 +207,38 @@ class TreeWriter {
       out +=
           " success_count=\"" + std::to_string(parts.size()) + "\" failure_count=\"1\"";
     out += ">\n";
-    for (const auto& part : parts) out += node(part, depth + 1);
+    for (const auto& [from, to] : parts) out += node(from, to, depth + 1);
     return out + indent(depth) + "</" + kind + ">\n";
   }
 
-  std::string leaf(InstanceId id, std::size_t depth) {
-    const Instance& instance = c_.instance(id);
+  // A Step, or a generalized behavior's members as a Sequence named by its
+  // unit, each amount a literal: nothing passes through a SubTree port.
+  std::string leaf(std::size_t i, std::size_t depth) {
+    const Instance& instance = c_.instance(order_.instance(i));
     const Unit& unit = model_.unit(instance.unit);
     if (unit.members.size() == 1)
       return indent(depth) +
              step_element(model_, unit.members.front(),
                           instance.totals.front().to_string()) +
              "\n";
-    if (std::find(generalized_.begin(), generalized_.end(), instance.unit) ==
-        generalized_.end()) {
-      generalized_.push_back(instance.unit);
+    std::string out = indent(depth) + "<Sequence name=\"" + xml_escape(unit.id) + "\">\n";
+    for (std::size_t m = 0; m < unit.members.size(); ++m) {
+      out += indent(depth + 1) +
+             step_element(model_, unit.members[m], instance.totals[m].to_string()) + "\n";
     }
-    std::string out = indent(depth) + "<SubTree ID=\"" + xml_escape(unit.id) + "\"";
-    for (std::size_t m = 0; m < unit.members.size(); ++m)
-      out += " amount_" + std::to_string(m + 1) + "=\"" + instance.totals[m].to_string() +
-             "\"";
-    return out + "/>\n";
+    return out + indent(depth) + "</Sequence>\n";
   }
 
   const Model& model_;
   const Constraints& c_;
-  std::vector<UnitId> generalized_;  // in order of first use
+  const PlanOrder& order_;
 };
 
-std::string document(const std::string& comment, const std::string& main,
-                     const std::string& subtrees) {
+std::string document(const std::string& comment, const std::string& main) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- " + comment_text(comment) +
          " -->\n<root BTCPP_format=\"4\" main_tree_to_execute=\"" + kMainTree +
          "\">\n  <BehaviorTree ID=\"" + kMainTree + "\">\n" + main +
-         "  </BehaviorTree>\n" + subtrees + kNodesModel + "</root>\n";
+         "  </BehaviorTree>\n" + kNodesModel + "</root>\n";
 }
 
 std::string title(const Model& model) {
@@ -221,16 +247,21 @@ std::string title(const Model& model) {
 
 }  // namespace
 
-std::string btcpp_task_tree(const Model& model, const Constraints& c) {
-  std::vector<InstanceId> planned;
-  for (InstanceId id = 0; id < c.instances().size(); ++id)
-    if (c.instance(id).planned) planned.push_back(id);
-  TreeWriter writer(model, c);
-  std::string main =
-      planned.empty() ? std::string("    <Sequence/>\n") : writer.node(planned, 2);
+std::string btcpp_task_tree(const Model& model, const Constraints& c,
+                            const std::vector<UnitId>& plan) {
+  PlanOrder order(c, plan);
+  std::string main = order.size() == 0
+                         ? std::string("    <Sequence/>\n")
+                         : TreeWriter(model, c, order).node(0, order.size(), 2);
   return document("precon: the learned order of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
-                  main, writer.subtrees());
+                  main);
+}
+
+std::string btcpp_task_tree(LearnedTask& task, const ConstraintOptions& options) {
+  SessionState plan =
+      execute(task.shared_model(), task.policy(Mode::generalize, options), 0);
+  return btcpp_task_tree(task.model(), *task.constraints(options), plan.history);
 }
 
 std::string btcpp_execution_tree(const Model& model, const SessionState& state) {
@@ -249,7 +280,7 @@ std::string btcpp_execution_tree(const Model& model, const SessionState& state) 
   main += "    </Sequence>\n";
   return document("precon: one execution of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
-                  main, "");
+                  main);
 }
 
 }  // namespace precon

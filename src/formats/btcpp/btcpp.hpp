@@ -2,24 +2,41 @@
 // order as a tree (`graph --format btcpp`) and one execution as a Sequence
 // (`run --format btcpp`). Every tree calls one action, `Step`, with the input
 // ports `behavior` (a precon behavior ID) and `amount` (exact text, "1/3"),
-// declared in a <TreeNodesModel> so that Groot2 shows them.
+// declared in a <TreeNodesModel> so that Groot2 shows them; every port value
+// is a literal on a Step, never passed through a SubTree.
 // Private to precon (src/): not installed, not part of the public API.
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/learn/fwd.hpp"
 
 namespace precon {
 
-// The planned instances of the constraint model (learn/constraints.hpp) in
-// their learned partial order: a Sequence where the order is total, a
-// Parallel (success_count = every child) of the parts no order relates,
-// and, where the order is not series-parallel, a Sequence of layers (each a
-// Parallel of the instances whose predecessors are all in earlier layers).
-// A generalized behavior is a SubTree of its members' Steps.
-[[nodiscard]] std::string btcpp_task_tree(const Model& model, const Constraints& c);
+// The plan -- the units in the order `run --mode generalize` does them
+// (SessionState::history) -- as a tree whose left-to-right order keeps every
+// required constraint: a Sequence where the order is total, a Parallel
+// (success_count = every child) of the parts no order relates, and, where
+// the order is not series-parallel, a Sequence of layers (each a Parallel of
+// the instances whose predecessors are all in earlier layers). The order is
+// the learned precedence with each fixed-position instance placed between
+// what the plan does before and after it, so that every order the tree
+// allows keeps its position; children come in the plan's order. A
+// generalized behavior is a Sequence (named by its unit) of its members'
+// Steps, each amount a literal on the Step (BehaviorTree.CPP 4.9.1 and later
+// type a numeric literal passed through a SubTree port as a number, which a
+// std::string port then refuses). When the tree's left-to-right order would
+// put a behavior right after itself (two steps that read as one), the tree
+// is the plan as one Sequence.
+[[nodiscard]] std::string btcpp_task_tree(const Model& model, const Constraints& c,
+                                          const std::vector<UnitId>& plan);
+// That tree for the plan `run --mode generalize` makes with `options` (seed
+// 0, no helper): what `graph --format btcpp` writes.
+[[nodiscard]] std::string btcpp_task_tree(LearnedTask& task,
+                                          const ConstraintOptions& options);
 // One execution: a Sequence of the robot's Steps; the helper's steps (and
 // ignored ones) as XML comments, since the tree does not do them.
 [[nodiscard]] std::string btcpp_execution_tree(const Model& model,

@@ -1,28 +1,49 @@
 #include "formats/declare/declare.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "formats/event_log/log_export.hpp"
-#include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/event_log.hpp"
 #include "util/strings.hpp"
+#include "util/utf8.hpp"
 
 namespace precon {
 namespace {
 
-// The name Declare sees: the exported logs' activity name, unless the .decl
-// syntax cannot hold it (brackets, commas and bars delimit; lines end).
-std::string decl_name(const Model& model, const std::string& behavior) {
-  std::string name = activity_name(model, behavior);
-  bool unsafe = name.find_first_of("[],|#\r\n") != std::string::npos || name.empty() ||
-                name.front() == ' ' || name.back() == ' ';
-  return unsafe ? behavior : name;
+// A character of an activity name that Declare4Py's .decl parser keeps: its
+// `activity` line must match ^\w+ [\w ]+$ (Python's \w: letters, digits and
+// '_'). A conservative part of \w: ASCII letters and digits, '_', and the
+// letters of Latin-1 Supplement and Latin Extended-A and -B (U+00C0 to
+// U+024F but for the signs x and /).
+bool declare_word_char(char32_t c) {
+  if (c < 0x80) {
+    char ch = static_cast<char>(c);
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+           ch == '_';
+  }
+  return c >= 0xC0 && c <= 0x24F && c != 0xD7 && c != 0xF7;
+}
+
+// Whether Declare4Py reads `activity NAME` as that activity: word characters
+// and single spaces inside, none at the ends.
+bool declare_name(const std::string& name) {
+  if (name.empty() || name.front() == ' ' || name.back() == ' ') return false;
+  for (std::size_t i = 0; i < name.size();) {
+    detail::Utf8Char ch = detail::decode_utf8(name, i);
+    if (ch.length == 0) return false;
+    if (ch.code != U' ' && !declare_word_char(ch.code)) return false;
+    i += ch.length;
+  }
+  return true;
 }
 
 std::string of_demonstrations(std::size_t k, std::size_t n) {
@@ -30,10 +51,128 @@ std::string of_demonstrations(std::size_t k, std::size_t n) {
          plural(n, "demonstration");
 }
 
+enum class Template {
+  existence,
+  absence,
+  exactly,
+  init,
+  precedence,
+  response,
+  chain_response,
+  chain_precedence
+};
+
+// One Declare constraint over activities (indices into DeclLog::names).
+struct DeclConstraint {
+  Template kind = Template::existence;
+  std::size_t n = 0;  // cardinality templates' number
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+};
+
+// The demonstrations as the exported logs give them to Declare: one trace a
+// demonstration, one event a step (a run of steps of one behavior is as many
+// events), named by activity.
+class DeclLog {
+ public:
+  explicit DeclLog(const Model& model) {
+    const auto& behaviors = model.catalogue().behaviors();
+    std::map<std::string, std::uint32_t> index;
+    for (const BehaviorSpec& spec : behaviors) {
+      auto [it, added] = index.emplace(activity_name(model, spec.id),
+                                       static_cast<std::uint32_t>(names_.size()));
+      if (added) names_.push_back(it->first);
+      of_behavior_.emplace(spec.id, it->second);
+    }
+    const EventLog& log = model.event_log();
+    std::vector<std::uint32_t> of_symbol(log.symbol_count());
+    for (std::uint32_t s = 0; s < log.symbol_count(); ++s)
+      of_symbol[s] = of_behavior_.at(behaviors.at(log.symbol(s).behavior).id);
+    traces_.resize(log.demonstration_count());
+    for (std::size_t d = 0; d < traces_.size(); ++d)
+      for (std::uint32_t s : log.demonstration(d)) traces_[d].push_back(of_symbol[s]);
+  }
+
+  [[nodiscard]] std::uint32_t activity(const std::string& behavior) const {
+    return of_behavior_.at(behavior);
+  }
+  [[nodiscard]] const std::string& name(std::uint32_t activity) const {
+    return names_.at(activity);
+  }
+  [[nodiscard]] std::size_t activities() const { return names_.size(); }
+  [[nodiscard]] const std::vector<std::vector<std::uint32_t>>& traces() const {
+    return traces_;
+  }
+
+  // The first demonstration (0-based) whose trace breaks `c` by the
+  // templates' LTLf semantics; nullopt when every one satisfies it.
+  [[nodiscard]] std::optional<std::size_t> first_breaking(const DeclConstraint& c) const {
+    for (std::size_t d = 0; d < traces_.size(); ++d)
+      if (!holds(c, traces_[d])) return d;
+    return std::nullopt;
+  }
+
+  // Each activity's fewest and most events in a trace.
+  [[nodiscard]] std::pair<std::vector<std::size_t>, std::vector<std::size_t>> counts()
+      const {
+    std::vector<std::size_t> low(names_.size(), SIZE_MAX), high(names_.size(), 0);
+    std::vector<std::size_t> count(names_.size(), 0);
+    for (const auto& trace : traces_) {
+      std::fill(count.begin(), count.end(), 0);
+      for (std::uint32_t a : trace) ++count[a];
+      for (std::size_t a = 0; a < names_.size(); ++a) {
+        low[a] = std::min(low[a], count[a]);
+        high[a] = std::max(high[a], count[a]);
+      }
+    }
+    if (traces_.empty()) std::fill(low.begin(), low.end(), 0);
+    return {low, high};
+  }
+
+ private:
+  static bool holds(const DeclConstraint& c, const std::vector<std::uint32_t>& t) {
+    auto count = static_cast<std::size_t>(std::count(t.begin(), t.end(), c.a));
+    auto first = [&](std::uint32_t x) {
+      return static_cast<std::size_t>(std::find(t.begin(), t.end(), x) - t.begin());
+    };
+    auto last = [&](std::uint32_t x) {
+      auto it = std::find(t.rbegin(), t.rend(), x);
+      return it == t.rend() ? t.size() : static_cast<std::size_t>(t.rend() - it - 1);
+    };
+    switch (c.kind) {
+      case Template::existence:
+        return count >= c.n;
+      case Template::absence:
+        return count < c.n;
+      case Template::exactly:
+        return count == c.n;
+      case Template::init:
+        return !t.empty() && t.front() == c.a;
+      case Template::precedence:  // no b before the first a
+        return first(c.b) == t.size() || first(c.a) < first(c.b);
+      case Template::response:  // every a eventually followed by b
+        return last(c.a) == t.size() || (last(c.b) != t.size() && last(c.b) > last(c.a));
+      case Template::chain_response:  // every a directly followed by b
+        for (std::size_t i = 0; i < t.size(); ++i)
+          if (t[i] == c.a && (i + 1 == t.size() || t[i + 1] != c.b)) return false;
+        return true;
+      case Template::chain_precedence:  // every b directly after an a
+        for (std::size_t i = 0; i < t.size(); ++i)
+          if (t[i] == c.b && (i == 0 || t[i - 1] != c.a)) return false;
+        return true;
+    }
+    return false;
+  }
+
+  std::vector<std::string> names_;
+  std::map<std::string, std::uint32_t> of_behavior_;
+  std::vector<std::vector<std::uint32_t>> traces_;
+};
+
 class DeclWriter {
  public:
   DeclWriter(const Model& model, const Constraints& c)
-      : model_(model), c_(c), n_(model.demonstration_count()) {}
+      : model_(model), c_(c), log_(model), n_(model.demonstration_count()) {}
 
   std::string write() {
     header();
@@ -42,6 +181,7 @@ class DeclWriter {
     counts();
     init();
     precedence();
+    not_written();
     inexpressible();
     return out_;
   }
@@ -49,8 +189,50 @@ class DeclWriter {
  private:
   void line(const std::string& text) { out_ += text + "\n"; }
   void comment(const std::string& text) { line("# " + text); }
-  std::string name(const std::string& behavior) const {
-    return decl_name(model_, behavior);
+
+  [[nodiscard]] std::string text(const DeclConstraint& k) const {
+    const std::string& a = log_.name(k.a);
+    switch (k.kind) {
+      case Template::existence:
+        return "Existence" + std::to_string(k.n) + "[" + a + "] | |";
+      case Template::absence:
+        return "Absence" + std::to_string(k.n) + "[" + a + "] | |";
+      case Template::exactly:
+        return "Exactly" + std::to_string(k.n) + "[" + a + "] | |";
+      case Template::init:
+        return "Init[" + a + "] | |";
+      case Template::precedence:
+        return "Precedence[" + a + ", " + log_.name(k.b) + "] | | |";
+      case Template::response:
+        return "Response[" + a + ", " + log_.name(k.b) + "] | | |";
+      case Template::chain_response:
+        return "Chain Response[" + a + ", " + log_.name(k.b) + "] | | |";
+      case Template::chain_precedence:
+        return "Chain Precedence[" + a + ", " + log_.name(k.b) + "] | | |";
+    }
+    return "";
+  }
+
+  [[nodiscard]] bool writable(std::uint32_t activity) const {
+    return declare_name(log_.name(activity));
+  }
+
+  // Writes `k` when every demonstration's trace satisfies it, else
+  // `fallback` (when given and satisfied, after a note why), else records
+  // it for not_written().
+  void emit(const DeclConstraint& k, const DeclConstraint* fallback = nullptr) {
+    auto broken = log_.first_breaking(k);
+    if (!broken) {
+      line(text(k));
+      return;
+    }
+    if (fallback != nullptr && !log_.first_breaking(*fallback)) {
+      comment(text(k) + " is broken event by event (demonstration " +
+              std::to_string(*broken + 1) + "); what holds:");
+      line(text(*fallback));
+      return;
+    }
+    skipped_.emplace_back(text(k), *broken);
   }
 
   void header() {
@@ -58,50 +240,77 @@ class DeclWriter {
     comment("precon: the learned constraints of " + title +
             " in Declare (docs/formats.md, \"Declare\")");
     comment("learned from " + std::to_string(n_) + " " + plural(n_, "demonstration") +
-            "; each constraint's support is the comment above it");
+            "; each constraint's support is the comment above it; every");
+    comment("demonstration, as the exported logs give it (one event a step), satisfies each");
   }
 
   void activities() {
-    for (const Unit& unit : model_.units())
-      for (const std::string& member : unit.members) line("activity " + name(member));
+    std::vector<bool> listed(log_.activities(), false);
+    for (const Unit& unit : model_.units()) {
+      for (const std::string& member : unit.members) {
+        std::uint32_t a = log_.activity(member);
+        if (listed[a]) continue;
+        listed[a] = true;
+        if (writable(a)) {
+          line("activity " + log_.name(a));
+        } else {
+          comment("not an activity Declare4Py reads (letters, digits, _ and spaces): " +
+                  log_.name(a) + " (" + member + "); its constraints are left out");
+        }
+      }
+    }
     for (const Removal& r : model_.removed()) {
       comment("removed as irrelevant, not an activity here: " + r.behavior + " (in " +
               of_demonstrations(r.demonstrations, r.of) + ")");
     }
   }
 
-  // A generalized behavior: each member directly followed by the next.
+  // A generalized behavior: each member's events directly followed by the
+  // next member's (Chain Response) and each next member's directly after
+  // one (Chain Precedence), together what Chain Succession says (which
+  // Declare4Py cannot check). A member done in several steps in a row
+  // breaks the chain event by event; then Response and Precedence.
   void sequences() {
     for (const Unit& unit : model_.units()) {
       if (unit.members.size() < 2) continue;
-      comment(unit.id + ": its members always together, in this order (in " +
-              of_demonstrations(unit.demonstrations, n_) + ")");
+      bool any = false;
       for (std::size_t m = 0; m + 1 < unit.members.size(); ++m) {
-        line("Chain Succession[" + name(unit.members[m]) + ", " +
-             name(unit.members[m + 1]) + "] | | |");
+        std::uint32_t a = log_.activity(unit.members[m]);
+        std::uint32_t b = log_.activity(unit.members[m + 1]);
+        if (!writable(a) || !writable(b) || a == b) continue;
+        if (!any)
+          comment(unit.id + ": its members always together, in this order (in " +
+                  of_demonstrations(unit.demonstrations, n_) + ")");
+        any = true;
+        DeclConstraint response{Template::response, 0, a, b};
+        DeclConstraint after{Template::precedence, 0, a, b};
+        emit({Template::chain_response, 0, a, b}, &response);
+        emit({Template::chain_precedence, 0, a, b}, &after);
       }
     }
   }
 
-  // How many times: the fewest and most any demonstration does the unit.
+  // How many events of each activity a trace has: the fewest and most of
+  // the demonstrations (a unit done once in "St(1) St(2)" is two events).
   void counts() {
-    for (UnitId u = 0; u < model_.units().size(); ++u) {
-      const Unit& unit = model_.unit(u);
-      std::size_t low = c_.min_count(u);
-      std::size_t high = c_.max_count(u);
-      if (high == 0) continue;
-      std::string times =
-          low == high ? std::to_string(low) + " " + plural(low, "time")
-                      : std::to_string(low) + " to " + std::to_string(high) + " times";
+    auto [low, high] = log_.counts();
+    std::vector<bool> done(log_.activities(), false);
+    for (const Unit& unit : model_.units()) {
       for (const std::string& member : unit.members) {
-        comment(name(member) + ": " + times + " (in " + of_demonstrations(n_, n_) + ")");
-        std::string arg = "[" + name(member) + "] | |";
-        if (low == high) {
-          line("Exactly" + std::to_string(low) + arg);
+        std::uint32_t a = log_.activity(member);
+        if (done[a] || !writable(a) || high[a] == 0) continue;
+        done[a] = true;
+        std::string times = low[a] == high[a]
+                                ? std::to_string(low[a]) + " " + plural(low[a], "event")
+                                : std::to_string(low[a]) + " to " +
+                                      std::to_string(high[a]) + " events";
+        comment(log_.name(a) + ": " + times + " (in " + of_demonstrations(n_, n_) + ")");
+        if (low[a] == high[a]) {
+          emit({Template::exactly, low[a], a, 0});
           continue;
         }
-        if (low > 0) line("Existence" + std::to_string(low) + arg);
-        line("Absence" + std::to_string(high + 1) + arg);
+        if (low[a] > 0) emit({Template::existence, low[a], a, 0});
+        emit({Template::absence, high[a] + 1, a, 0});
       }
     }
   }
@@ -110,8 +319,10 @@ class DeclWriter {
     for (const FixedPosition& f : c_.fixed_positions()) {
       if (f.position != 1) continue;
       const Instance& instance = c_.instance(f.instance);
+      std::uint32_t a = log_.activity(model_.unit(instance.unit).members.front());
+      if (!writable(a)) continue;
       comment(instance.id + " always first (in " + of_demonstrations(n_, n_) + ")");
-      line("Init[" + name(model_.unit(instance.unit).members.front()) + "] | |");
+      emit({Template::init, 0, a, 0});
     }
   }
 
@@ -119,11 +330,11 @@ class DeclWriter {
   // first A before the first B", and implied by "the k-th A before the first
   // B". Orders onto a later occurrence have no Declare equivalent.
   void precedence() {
-    std::vector<std::string> activities;
-    std::map<std::string, std::size_t> index;
-    auto id_of = [&](const std::string& behavior) {
-      auto [it, added] = index.emplace(behavior, activities.size());
-      if (added) activities.push_back(behavior);
+    std::vector<std::uint32_t> activities;
+    std::map<std::uint32_t, std::size_t> index;
+    auto id_of = [&](std::uint32_t activity) {
+      auto [it, added] = index.emplace(activity, activities.size());
+      if (added) activities.push_back(activity);
       return it->second;
     };
     std::vector<std::pair<std::pair<std::size_t, std::size_t>, const Precedence*>> edges;
@@ -132,8 +343,11 @@ class DeclWriter {
       const Instance& before = c_.instance(p.before);
       const Instance& after = c_.instance(p.after);
       if (after.occurrence != 1 || before.unit == after.unit) continue;
-      std::size_t x = id_of(model_.unit(before.unit).members.back());
-      std::size_t y = id_of(model_.unit(after.unit).members.front());
+      std::uint32_t a = log_.activity(model_.unit(before.unit).members.back());
+      std::uint32_t b = log_.activity(model_.unit(after.unit).members.front());
+      if (a == b || !writable(a) || !writable(b)) continue;
+      std::size_t x = id_of(a);
+      std::size_t y = id_of(b);
       if (seen.emplace(std::make_pair(x, y), edges.size()).second)
         edges.push_back({{x, y}, &p});
     }
@@ -155,9 +369,18 @@ class DeclWriter {
       comment(c_.describe(*p) + (p->told ? " (told by the teacher; in " : " (in ") +
               std::to_string(p->holds) + " of " +
               std::to_string(p->together) + " demonstrations with both)");
-      line("Precedence[" + name(activities[e.first]) + ", " + name(activities[e.second]) +
-           "] | | |");
+      emit({Template::precedence, 0, activities[e.first], activities[e.second]});
     }
+  }
+
+  // What precon learned but the log breaks event by event (a step of a
+  // removed behavior between two members, say): not written, so that every
+  // constraint written holds on the demonstrations.
+  void not_written() {
+    if (skipped_.empty()) return;
+    comment("Not written, broken by a demonstration counted event by event:");
+    for (const auto& [constraint, d] : skipped_)
+      comment("  " + constraint + " (demonstration " + std::to_string(d + 1) + ")");
   }
 
   void inexpressible() {
@@ -191,7 +414,9 @@ class DeclWriter {
 
   const Model& model_;
   const Constraints& c_;
+  DeclLog log_;
   std::size_t n_;
+  std::vector<std::pair<std::string, std::size_t>> skipped_;  // text, demonstration
   std::string out_;
 };
 
