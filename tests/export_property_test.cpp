@@ -18,13 +18,17 @@
 #include <vector>
 
 #include "formats/btcpp/btcpp.hpp"
+#include "formats/declare/declare.hpp"
+#include "learn/unit_log.hpp"
 #include "formats/event_log/activity_names.hpp"
 #include "formats/event_log/log_export.hpp"
+#include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/formats/event_log.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
+#include "precon/task/demonstration.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/export_support.hpp"
@@ -337,6 +341,132 @@ TEST(ExportRoundTrip, ALogOfPlainIdsHasNoBehaviorAttribute) {
   EXPECT_EQ(xes.find("precon:behavior"), std::string::npos) << xes;
 }
 
+// ---- Trees and Declare models over tasks with repeats and generalized
+// behaviors (issue 33) ---------------------------------------------------------
+
+// Demonstrations made of blocks (1 to 3 behaviors each, always together and
+// in order: generalized behaviors), in random orders, some left out; each
+// behavior a run of 1 to 3 steps (a repeat: one step for precon, as many
+// events for Declare); now and then a stray step of z (removed, or between
+// members).
+rc::Gen<std::string> random_block_task() {
+  return rc::gen::exec([] {
+    const std::vector<std::string> pool = {"a", "b", "c", "d", "e", "f", "g", "h"};
+    std::vector<std::vector<std::string>> blocks;
+    std::size_t used = 0;
+    for (std::size_t k = *rc::gen::inRange<std::size_t>(1, 5); k > 0 && used < pool.size();
+         --k) {
+      std::size_t size = std::min(*rc::gen::inRange<std::size_t>(1, 4), pool.size() - used);
+      blocks.emplace_back(pool.begin() + static_cast<std::ptrdiff_t>(used),
+                          pool.begin() + static_cast<std::ptrdiff_t>(used + size));
+      used += size;
+    }
+    const std::vector<std::string> amounts = {"1", "1", "0.5", "1/3", "2"};
+    std::string text;
+    for (std::size_t d = *rc::gen::inRange<std::size_t>(1, 7); d > 0; --d) {
+      std::vector<std::size_t> order(blocks.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      for (std::size_t i = order.size(); i > 1; --i)
+        std::swap(order[i - 1], order[*rc::gen::inRange<std::size_t>(0, i)]);
+      std::string line;
+      for (std::size_t b : order) {
+        if (*rc::gen::inRange(0, 8) == 0) continue;  // left out
+        for (const std::string& behavior : blocks[b]) {
+          if (*rc::gen::inRange(0, 12) == 0) line += "z ";
+          for (std::size_t run = *rc::gen::inRange<std::size_t>(1, 4); run > 0; --run)
+            line += behavior + "(" + *rc::gen::elementOf(amounts) + ") ";
+        }
+      }
+      if (line.empty()) line = blocks.front().front() + " ";
+      text += line + "\n";
+    }
+    return text;
+  });
+}
+
+ConstraintOptions random_options() {
+  ConstraintOptions options;
+  if (*rc::gen::arbitrary<bool>()) options.confidence = Amount(1, 100);  // more orders
+  return options;
+}
+
+void expect_declare_holds_on_its_log(const Model& model, const ConstraintOptions& options) {
+  std::string decl = declare_model(model, Constraints::learn(model, options));
+  RC_LOG() << decl;
+  std::vector<ltlf::Trace> traces = csv_traces(demonstrations_log(model, LogFormat::csv));
+  std::vector<std::string> problems = model_of_log_problems(decl, traces);
+  RC_ASSERT(problems.empty());
+}
+
+RC_GTEST_PROP(DeclareOnItsLog, EveryDemonstrationSatisfiesEveryConstraintWritten, ()) {
+  std::string text = *random_block_task();
+  RC_LOG() << text;
+  expect_declare_holds_on_its_log(*learn_text(text), random_options());
+}
+
+// Names Declare4Py cannot read, names that are other behaviors' IDs, Unicode.
+RC_GTEST_PROP(DeclareOnItsLog, NamedBehaviorsAreTheLogsActivitiesOrLeftOut, ()) {
+  CatalogueTask task = *random_catalogue_task();
+  std::string yaml = yaml_of(task);
+  RC_LOG() << yaml;
+  Model model = Model::learn(parse_task_yaml(yaml, "t.yaml"));
+  expect_declare_holds_on_its_log(model, random_options());
+}
+
+// The plan's steps: each unit's members with their targets, in order.
+std::string plan_steps(const Model& model, const Constraints& c,
+                       const std::vector<UnitId>& plan) {
+  std::vector<std::size_t> occurrences(model.units().size(), 0);
+  std::string out;
+  for (UnitId unit : plan) {
+    auto id = c.instance_of(unit, ++occurrences.at(unit));
+    RC_ASSERT(id.has_value());
+    const Instance& instance = c.instance(*id);
+    const Unit& u = model.unit(unit);
+    for (std::size_t m = 0; m < u.members.size(); ++m)
+      out += (out.empty() ? "" : " ") + u.members[m] + "(" +
+             instance.totals[m].to_string() + ")";
+  }
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& steps) {
+  std::string out;
+  for (const std::string& step : steps) out += (out.empty() ? "" : " ") + step;
+  return out;
+}
+
+// Run left to right, the task tree does the plan (`run --mode generalize`);
+// with every Parallel's children the other way round it still keeps every
+// required constraint (the checker finds it consistent and complete); and
+// BehaviorTree.CPP's port type rules load it.
+RC_GTEST_PROP(TaskTreeOrder, LeftToRightIsThePlanAndEveryAllowedOrderKeepsTheConstraints,
+              ()) {
+  std::string text = *random_block_task();
+  RC_LOG() << text;
+  auto model = learn_text(text);
+  ConstraintOptions options = random_options();
+  auto c = std::make_shared<const Constraints>(Constraints::learn(*model, options));
+  SessionState plan = execute(model, make_policy(Mode::generalize, model, options), 0);
+  std::string xml = btcpp_task_tree(*model, *c, plan.history);
+  RC_LOG() << xml;
+  RC_ASSERT(btcpp_load_errors(xml).empty());
+  BtNode document = read_xml(xml);
+  const BtNode* main = tree_by_id(document, "Task");
+  RC_ASSERT(main != nullptr);
+  std::vector<std::string> left_to_right, reversed;
+  tree_steps(*main, false, left_to_right);
+  tree_steps(*main, true, reversed);
+  RC_ASSERT(joined(left_to_right) == plan_steps(*model, *c, plan.history));
+  Checker checker(model, c, Mode::generalize);
+  for (const auto& order : {left_to_right, reversed}) {
+    CheckReport report = checker.check(parse_steps(joined(order)));
+    RC_LOG() << joined(order);
+    RC_ASSERT(report.consistent);
+    RC_ASSERT(report.complete);
+  }
+}
+
 // A scratch file per process for xmllint.
 std::string scratch() {
   return (std::filesystem::temp_directory_path() /
@@ -367,7 +497,7 @@ RandomLog seeded_log(std::uint64_t seed) {
 TEST(ExportSchemas, EveryXesAndBehaviorTreeOfRandomTasksValidates) {
   if (!have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
   const std::string bt = shared_schema("behaviortree-cpp-4.10-step.xsd");
-  const std::string xes = shared_schema("xes-ieee-1849-2016.xsd");
+  const std::string xes = xes_schema();
   for (std::uint64_t seed = 0; seed < 24; ++seed) {
     auto model = read_back(csv_of(seeded_log(seed)), InputFormat::csv);
     ConstraintOptions options;
@@ -375,7 +505,11 @@ TEST(ExportSchemas, EveryXesAndBehaviorTreeOfRandomTasksValidates) {
     Constraints c = Constraints::learn(*model, options);
     SessionState state =
         execute(model, make_policy(Mode::generalize, model, options), seed);
-    EXPECT_EQ(schema_errors(btcpp_task_tree(*model, c), bt, scratch() + "t"), "") << seed;
+    SessionState plan =
+        execute(model, make_policy(Mode::generalize, model, options), 0);
+    EXPECT_EQ(schema_errors(btcpp_task_tree(*model, c, plan.history), bt, scratch() + "t"),
+              "")
+        << seed;
     EXPECT_EQ(schema_errors(btcpp_execution_tree(*model, state), bt, scratch() + "e"), "")
         << seed;
     EXPECT_EQ(

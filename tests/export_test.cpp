@@ -9,18 +9,21 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tests/cli_support.hpp"
+#include "tests/declare_oracle.hpp"
 #include "tests/export_support.hpp"
 
 namespace precon::test {
 namespace {
 
 const std::string kBtSchema = shared_schema("behaviortree-cpp-4.10-step.xsd");
-const std::string kXesSchema = shared_schema("xes-ieee-1849-2016.xsd");
+const std::string kXesSchema = xes_schema();
 
 class ExportTest : public CliTest {
  protected:
@@ -82,6 +85,36 @@ TEST_F(ExportTest, EveryThesisLogValidatesAgainstTheXesSchema) {
         0);
     expect_valid(read_text(path("d.xes")), kXesSchema, id + " demonstrations");
   }
+}
+
+// Issue 33: the XES documents name the XES namespace, which IEEE 1849's
+// schema has not as its target: they validate as written against the
+// namespaced copy, which differs from IEEE's file only in its xs:schema
+// element (and a comment saying so), and not against IEEE's own.
+TEST_F(ExportTest, XesValidatesAsWrittenAgainstTheNamespacedCopyOfTheSchema) {
+  std::string xes = output("run " + example("sim-1") + " --format xes");
+  ASSERT_NE(xes.find("<log xes.version=\"2.0\" xmlns=\"http://www.xes-standard.org/\">"),
+            std::string::npos);
+  expect_valid(xes, kXesSchema, "as written");
+  EXPECT_NE(schema_errors(xes, shared_schema("xes-ieee-1849-2016.xsd"), path("ieee")), "");
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  std::vector<std::string> ieee = lines(read_text(shared_schema("xes-ieee-1849-2016.xsd")));
+  std::vector<std::string> copy = lines(read_text(kXesSchema));
+  ASSERT_EQ(copy.size(), ieee.size() + 1);
+  EXPECT_EQ(copy[1].rfind("<!-- precon:", 0), 0u) << copy[1];
+  EXPECT_EQ(copy[2],
+            "<xs:schema xmlns:xs=\"http://www.w3.org/2001/XMLSchema\" "
+            "xmlns=\"http://www.xes-standard.org/\" "
+            "targetNamespace=\"http://www.xes-standard.org/\" "
+            "elementFormDefault=\"qualified\">");
+  copy.erase(copy.begin() + 1, copy.begin() + 3);
+  ieee.erase(ieee.begin() + 1);
+  EXPECT_EQ(copy, ieee);
 }
 
 TEST_F(ExportTest, AnExecutionIsOneTraceWithItsActorsInXesAndCsv) {
@@ -201,93 +234,140 @@ std::vector<std::string> flag_sets(const std::string& task) {
   return {"", " --confidence 0.01"};
 }
 
-// The activities and constraints explain's JSON implies, by the mapping
-// docs/formats.md states (independent of src/formats/declare/declare.cpp).
-DeclModel expected_decl(const nlohmann::json& explain, const nlohmann::json& model) {
-  std::map<std::string, std::string> names;
-  for (const auto& b : model["behaviors"]) {
-    std::string id = b["id"].get<std::string>();
-    std::string name = b.value("name", std::string());
-    bool usable = !name.empty() && name.find_first_of("[],|#\r\n") == std::string::npos &&
-                  name.front() != ' ' && name.back() != ' ';
-    names[id] = usable ? name : id;
-  }
-  DeclModel out;
-  std::map<std::string, std::vector<std::string>> members;  // by unit
-  for (const auto& u : explain["units"]) {
-    std::vector<std::string> m;
-    for (const auto& id : u["members"]) m.push_back(names.at(id.get<std::string>()));
-    members[u["id"].get<std::string>()] = m;
-    for (const auto& a : m) out.activities.push_back(a);
-    for (std::size_t i = 0; i + 1 < m.size(); ++i)
-      out.constraints.insert({"Chain Succession", {m[i], m[i + 1]}});
-    std::size_t low = u["min_count"].get<std::size_t>();
-    std::size_t high = u["max_count"].get<std::size_t>();
-    if (high == 0) continue;
-    for (const auto& a : m) {
-      if (low == high) {
-        out.constraints.insert({"Exactly" + std::to_string(low), {a}});
-        continue;
-      }
-      if (low > 0) out.constraints.insert({"Existence" + std::to_string(low), {a}});
-      out.constraints.insert({"Absence" + std::to_string(high + 1), {a}});
+// Issue 33: with repeats counted as Declare counts (events), every
+// demonstration satisfies the model learned from it -- the 22 example tasks,
+// the XES example, and tasks with repeats, generalized behaviors, removed
+// behaviors and names Declare4Py cannot read.
+TEST_F(ExportTest, EveryDeclareModelHoldsOnTheLogItWasLearnedFrom) {
+  std::vector<std::string> tasks;
+  for (const std::string& id : example_ids()) tasks.push_back(example(id));
+  tasks.push_back(source_dir() + "/examples/chapter3.txt");
+  tasks.push_back(source_dir() + "/examples/nao-kitchen.yaml");
+  tasks.push_back(source_dir() + "/examples/logs/dough.xes");
+  tasks.push_back(write("r.txt", "a b a c\na a b c\nb a c a\n"));
+  tasks.push_back(write("g.txt", "x St(1) St(2) y z\nx y z St(3)\nSt(1) St(1) y z x\n"));
+  tasks.push_back(write("n.yaml",
+                        "behaviors:\n  a: {name: \"it's <a>\"}\n  b: {name: Add-On}\n"
+                        "  c: {name: Caf\xC3\xA9 au lait}\n"
+                        "demonstrations:\n  - a b c\n  - a c b\n  - a b c\n"));
+  for (const std::string& task : tasks) {
+    ASSERT_EQ(run("learn " + task + " -o " + path("m.json") + " --export-log " +
+                  path("d.csv"))
+                  .exit_code,
+              0)
+        << task;
+    std::vector<ltlf::Trace> traces = csv_traces(read_text(path("d.csv")));
+    for (const std::string& flags : flag_sets(task)) {
+      std::string decl = output("explain " + task + " --format decl" + flags);
+      std::vector<std::string> problems = model_of_log_problems(decl, traces);
+      EXPECT_TRUE(problems.empty()) << task << flags << ": " << problems.front() << "\n"
+                                    << decl;
     }
   }
-  std::map<std::string, std::pair<std::string, std::size_t>>
-      instances;  // unit, occurrence
-  std::vector<std::string> ids;
-  for (const auto& i : explain["instances"]) {
-    instances[i["id"].get<std::string>()] = {i["unit"].get<std::string>(),
-                                             i["occurrence"].get<std::size_t>()};
-    ids.push_back(i["id"].get<std::string>());
-  }
-  for (const auto& f : explain["fixed_positions"])
-    if (f["position"].get<std::size_t>() == 1) {
-      const std::string& unit = instances.at(f["instance"].get<std::string>()).first;
-      out.constraints.insert({"Init", {members.at(unit).front()}});
-    }
-  // The closure of the reduced relation, then Declare's reading of it.
-  std::set<std::pair<std::string, std::string>> closure;
-  for (const auto& p : explain["precedence"])
-    closure.insert({p[0].get<std::string>(), p[1].get<std::string>()});
-  for (const auto& k : ids)
-    for (const auto& i : ids)
-      for (const auto& j : ids)
-        if (closure.count({i, k}) && closure.count({k, j})) closure.insert({i, j});
-  std::set<std::pair<std::string, std::string>> pairs;
-  for (const auto& [a, b] : closure) {
-    const auto& [unit_a, occ_a] = instances.at(a);
-    const auto& [unit_b, occ_b] = instances.at(b);
-    if (occ_b != 1 || unit_a == unit_b) continue;
-    pairs.insert({members.at(unit_a).back(), members.at(unit_b).front()});
-  }
-  for (const auto& [x, z] : pairs) {
-    bool implied = false;
-    for (const auto& [y, w] : pairs)
-      if (y == x && pairs.count({w, z})) implied = true;
-    if (!implied) out.constraints.insert({"Precedence", {x, z}});
-  }
-  return out;
 }
 
-TEST_F(ExportTest, DeclareReadBackAgreesWithExplainJson) {
+// What a repeat and a generalized behavior become, counted in events.
+TEST_F(ExportTest, DeclareCountsEventsAndChainsMembersWhereTheLogDoes) {
+  // dough.xes: "Add flour" twice in a row in demonstration 2, then Stir.
+  std::string decl = output("explain " + source_dir() + "/examples/logs/dough.xes" +
+                            " --format decl");
+  EXPECT_NE(decl.find("Existence1[Add flour] | |\nAbsence3[Add flour] | |\n"),
+            std::string::npos)
+      << decl;
+  EXPECT_NE(decl.find("Response[Add flour, Stir] | | |\n"), std::string::npos) << decl;
+  EXPECT_NE(decl.find("\nChain Precedence[Add flour, Stir] | | |\n"), std::string::npos)
+      << decl;
+  EXPECT_EQ(decl.find("\nChain Response[Add flour, Stir] | | |\n"), std::string::npos)
+      << decl;
+  EXPECT_EQ(decl.find("Chain Succession"), std::string::npos) << decl;
+  // A name Declare4Py drops is no activity, and no constraint names its ID.
+  std::string named = write("q.yaml",
+                            "behaviors:\n  a: {name: \"it's\"}\n  b: {name: Stir}\n"
+                            "demonstrations:\n  - a b\n  - a b\n");
+  decl = output("explain " + named + " --format decl");
+  EXPECT_NE(decl.find("# not an activity Declare4Py reads"), std::string::npos) << decl;
+  EXPECT_EQ(decl.find("activity a\n"), std::string::npos) << decl;
+  EXPECT_EQ(decl.find("[a]"), std::string::npos) << decl;
+  EXPECT_NE(decl.find("Exactly1[Stir] | |"), std::string::npos) << decl;
+}
+
+// The orders and first positions explain's JSON gives are in the model as
+// Declare's Precedence and Init (the mapping docs/formats.md states;
+// independent of src/formats/declare/declare.cpp).
+TEST_F(ExportTest, DeclarePrecedenceAndInitAgreeWithExplainJson) {
   std::vector<std::string> tasks;
   for (const std::string& id : example_ids()) tasks.push_back(example(id));
   tasks.push_back(
       write("n.txt", "a b c d\nb d a c\nb a c d\nb a d c\na b d c\nb d a c\na b c d\n"));
-  tasks.push_back(write("r.txt", "a b a c\na a b c\nb a c a\n"));
   for (const std::string& task : tasks) {
     ASSERT_EQ(run("learn " + task + " -o " + path("m.json")).exit_code, 0);
     nlohmann::json model = nlohmann::json::parse(read_text(path("m.json")));
+    std::map<std::string, std::string> names;
+    for (const auto& b : model["behaviors"]) {
+      std::string id = b["id"].get<std::string>();
+      names[id] = b.value("name", id).empty() ? id : b.value("name", id);
+    }
     for (const std::string& flags : flag_sets(task)) {
-      DeclModel got = read_decl(output("explain " + task + " --format decl" + flags));
+      std::string decl = output("explain " + task + " --format decl" + flags);
+      DeclModel got = read_decl(decl);
       nlohmann::json explain =
           nlohmann::json::parse(output("explain " + task + " --format json" + flags));
-      DeclModel want = expected_decl(explain, model);
-      EXPECT_TRUE(got.errors.empty()) << task << ": not .decl: " << got.errors.front();
-      EXPECT_EQ(got.unsupported, 0u) << task;
-      EXPECT_EQ(got.activities, want.activities) << task;
-      EXPECT_EQ(got.constraints, want.constraints) << task << flags;
+      std::map<std::string, std::vector<std::string>> members;  // by unit
+      for (const auto& u : explain["units"])
+        for (const auto& id : u["members"])
+          members[u["id"].get<std::string>()].push_back(names.at(id.get<std::string>()));
+      std::map<std::string, std::pair<std::string, std::size_t>> instances;
+      std::vector<std::string> ids;
+      for (const auto& i : explain["instances"]) {
+        instances[i["id"].get<std::string>()] = {i["unit"].get<std::string>(),
+                                                 i["occurrence"].get<std::size_t>()};
+        ids.push_back(i["id"].get<std::string>());
+      }
+      std::set<std::pair<std::string, std::vector<std::string>>> want;
+      for (const auto& f : explain["fixed_positions"])
+        if (f["position"].get<std::size_t>() == 1)
+          want.insert({"Init", {members.at(instances.at(f["instance"].get<std::string>()).first).front()}});
+      std::set<std::pair<std::string, std::string>> closure;
+      for (const auto& p : explain["precedence"])
+        closure.insert({p[0].get<std::string>(), p[1].get<std::string>()});
+      for (const auto& k : ids)
+        for (const auto& i : ids)
+          for (const auto& j : ids)
+            if (closure.count({i, k}) && closure.count({k, j})) closure.insert({i, j});
+      std::set<std::pair<std::string, std::string>> pairs;
+      for (const auto& [a, b] : closure) {
+        const auto& [unit_a, occ_a] = instances.at(a);
+        const auto& [unit_b, occ_b] = instances.at(b);
+        if (occ_b != 1 || unit_a == unit_b) continue;
+        pairs.insert({members.at(unit_a).back(), members.at(unit_b).front()});
+      }
+      for (const auto& [x, z] : pairs) {
+        bool implied = false;
+        for (const auto& [y, w] : pairs)
+          if (y == x && pairs.count({w, z})) implied = true;
+        if (!implied) want.insert({"Precedence", {x, z}});
+      }
+      // Each is written, or listed as broken event by event.
+      for (const auto& [name, args] : want) {
+        std::string text = name + "[" + args.front() +
+                           (args.size() > 1 ? ", " + args.back() : std::string()) + "]";
+        EXPECT_TRUE(got.constraints.count({name, args}) != 0 ||
+                    decl.find("#   " + text) != std::string::npos)
+            << task << flags << ": " << text << "\n"
+            << decl;
+      }
+      // Generalized behaviors' members: chained, or in order where a member
+      // repeats.
+      for (const auto& [unit, m] : members)
+        for (std::size_t i = 0; i + 1 < m.size(); ++i) {
+          EXPECT_TRUE(got.constraints.count({"Chain Response", {m[i], m[i + 1]}}) != 0 ||
+                      got.constraints.count({"Response", {m[i], m[i + 1]}}) != 0)
+              << task << ": " << unit;
+          EXPECT_TRUE(
+              got.constraints.count({"Chain Precedence", {m[i], m[i + 1]}}) != 0 ||
+              got.constraints.count({"Precedence", {m[i], m[i + 1]}}) != 0)
+              << task << ": " << unit;
+        }
     }
   }
 }
@@ -358,11 +438,11 @@ TEST_F(ExportTest, TheTaskTreeKeepsEveryLearnedOrder) {
     }
   }
   std::string n = output("graph " + path("n.txt") + " --format btcpp --confidence 0.01");
-  EXPECT_NE(n.find("not series-parallel"), std::string::npos) << n;
+  EXPECT_NE(n.find("layers in the plan's order"), std::string::npos) << n;
 }
 
-TEST_F(ExportTest, GeneralizedBehaviorsBecomeSubTreesOfTheirMembers) {
-  // sim-4 generalizes B+E+V (docs/learning.md).
+TEST_F(ExportTest, GeneralizedBehaviorsBecomeNamedSequencesOfTheirMembers) {
+  // ch3-generalized-behavior generalizes a+b (docs/learning.md).
   std::string tree =
       output("graph " + example("ch3-generalized-behavior") + " --format btcpp");
   BtNode document = read_xml(tree);
@@ -371,19 +451,138 @@ TEST_F(ExportTest, GeneralizedBehaviorsBecomeSubTreesOfTheirMembers) {
   std::vector<BtLeaf> leaves;
   std::vector<std::pair<std::string, std::size_t>> path;
   collect_leaves(*main, path, leaves);
-  std::size_t subtrees = 0;
-  for (const BtLeaf& leaf : leaves) {
-    if (leaf.key.find('+') == std::string::npos) continue;
-    ++subtrees;
-    const BtNode* sub = tree_by_id(document, leaf.key);
-    ASSERT_NE(sub, nullptr) << leaf.key;
-    std::vector<BtLeaf> steps;
-    collect_leaves(*sub, path, steps);
-    std::string joined;
-    for (const BtLeaf& s : steps) joined += (joined.empty() ? "" : "+") + s.key;
-    EXPECT_EQ(joined, leaf.key);
+  std::size_t units = 0;
+  std::function<void(const BtNode&)> visit = [&](const BtNode& node) {
+    if (node.kind == "Sequence" && node.attributes.count("name") != 0) {
+      ++units;
+      std::string joined;
+      for (const BtNode& step : node.children) {
+        EXPECT_EQ(step.kind, "Step");
+        joined += (joined.empty() ? "" : "+") + step.attributes.at("behavior");
+      }
+      EXPECT_EQ(joined, node.attributes.at("name"));
+    }
+    for (const BtNode& child : node.children) visit(child);
+  };
+  visit(*main);
+  EXPECT_GT(units, 0u) << tree;
+  // No SubTree: BehaviorTree.CPP types a SubTree's numeric literal ports.
+  EXPECT_EQ(tree.find("<SubTree"), std::string::npos) << tree;
+  EXPECT_EQ(tree_by_id(document, "a+b"), nullptr);
+}
+
+// Issue 33: BehaviorTree.CPP 4.10 refused the trees with a SubTree
+// ("... initially created with type [int] and, later type [std::string]
+// ..."); the rule as tests/export_support.hpp states it flags that tree,
+// and no tree precon writes.
+TEST_F(ExportTest, EveryTreeLoadsByBehaviorTreeCppsPortTypeRules) {
+  const std::string old_tree = R"(<?xml version="1.0" encoding="UTF-8"?>
+<root BTCPP_format="4" main_tree_to_execute="Task">
+  <BehaviorTree ID="Task">
+    <Parallel success_count="2" failure_count="1">
+      <SubTree ID="a+b" amount_1="1" amount_2="0.5"/>
+      <Step behavior="e" amount="1"/>
+    </Parallel>
+  </BehaviorTree>
+  <BehaviorTree ID="a+b">
+    <Sequence>
+      <Step behavior="a" amount="{amount_1}"/>
+      <Step behavior="b" amount="{amount_2}"/>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <Action ID="Step">
+      <input_port name="behavior" type="std::string"/>
+      <input_port name="amount" type="std::string"/>
+    </Action>
+  </TreeNodesModel>
+</root>
+)";
+  std::vector<std::string> errors = btcpp_load_errors(old_tree);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("port [amount_1] was initially created with type [int] and, "
+                           "later type [std::string]"),
+            std::string::npos)
+      << errors[0];
+  EXPECT_NE(errors[1].find("[amount_2] was initially created with type [double]"),
+            std::string::npos)
+      << errors[1];
+  // Text that is no number stays text, which converts.
+  std::string text_literals = old_tree;
+  text_literals.replace(text_literals.find("\"0.5\""), 5, "\"1/3\"");
+  text_literals.replace(text_literals.find("amount_1=\"1\""), 12, "amount_1=\"x\"");
+  EXPECT_TRUE(btcpp_load_errors(text_literals).empty());
+  for (const std::string& id : example_ids()) {
+    for (const std::string& args : {"graph " + example(id) + " --format btcpp",
+                                    "run " + example(id) + " --format btcpp"}) {
+      std::vector<std::string> found = btcpp_load_errors(output(args));
+      EXPECT_TRUE(found.empty()) << args << ": " << found.front();
+    }
   }
-  EXPECT_GT(subtrees, 0u) << tree;
+}
+
+// The steps of a tree, left to right (or with each Parallel's children
+// reversed), as step notation.
+std::string tree_order(const std::string& xml, bool reverse_parallel) {
+  BtNode document = read_xml(xml);
+  std::vector<std::string> steps;
+  tree_steps(*tree_by_id(document, "Task"), reverse_parallel, steps);
+  std::string out;
+  for (const std::string& step : steps) out += (out.empty() ? "" : " ") + step;
+  return out;
+}
+
+// The behaviors of a sequence in step notation, a run of one behavior once.
+std::string behaviors_of(const std::string& steps) {
+  std::string out, last;
+  std::istringstream in(steps);
+  for (std::string step; in >> step;) {
+    std::string behavior = step.substr(0, step.find('('));
+    if (behavior != last) out += (out.empty() ? "" : " ") + behavior;
+    last = behavior;
+  }
+  return out;
+}
+
+// Issue 33: run left to right, a tree did a step before one the plan put
+// first (a sandwich cut before the ham went in). The tree's order is the
+// plan's (`run --mode generalize`), and the other orders it allows (its
+// Parallels' children reversed) still keep every required constraint.
+TEST_F(ExportTest, TheTaskTreeRunsLeftToRightInThePlansOrder) {
+  std::string sandwich =
+      write("sandwich.yaml",
+            "name: sandwich\nbehaviors:\n  H: {name: Add ham}\n  C: {name: Cut}\n"
+            "  B: {name: Bread}\n  S: {name: Add cheese}\n"
+            "demonstrations:\n  - B S H C\n  - B H S C\n");
+  std::string tree = output("graph " + sandwich + " --format btcpp");
+  EXPECT_EQ(tree_order(tree, false), "B(1) S(1) H(1) C(1)") << tree;
+  EXPECT_EQ(tree_order(tree, true), "B(1) H(1) S(1) C(1)") << tree;
+  std::vector<std::string> tasks{sandwich};
+  for (const std::string& id : example_ids()) tasks.push_back(example(id));
+  tasks.push_back(
+      write("n.txt", "a b c d\nb d a c\nb a c d\nb a d c\na b d c\nb d a c\na b c d\n"));
+  for (const std::string& task : tasks) {
+    for (const std::string& flags : flag_sets(task)) {
+      tree = output("graph " + task + " --format btcpp" + flags);
+      nlohmann::json run =
+          nlohmann::json::parse(output("run " + task + " --mode generalize --format json" + flags));
+      std::string planned;
+      for (const auto& step : run["steps"])
+        planned += (planned.empty() ? "" : " ") + step["behavior"].get<std::string>();
+      EXPECT_EQ(behaviors_of(tree_order(tree, false)), behaviors_of(planned))
+          << task << flags << "\n"
+          << tree;
+      for (bool reverse : {false, true}) {
+        std::string order = tree_order(tree, reverse);
+        std::string verdict =
+            output("check " + task + " '" + order + "' --mode generalize" + flags);
+        EXPECT_EQ(verdict.rfind("generalize check of", 0), 0u) << verdict;
+        EXPECT_NE(verdict.find("consistent and complete"), std::string::npos)
+            << task << flags << ": " << order << "\n"
+            << verdict << tree;
+      }
+    }
+  }
 }
 
 TEST_F(ExportTest, TheBehaviorTreeDeclaresStepAndItsPorts) {
