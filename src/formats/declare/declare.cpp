@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "formats/event_log/log_export.hpp"
+#include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
