@@ -221,9 +221,13 @@ class DeclWriter {
   // Writes `k` when every demonstration's trace satisfies it, else
   // `fallback` (when given and satisfied, after a note why), else records
   // it for not_written().
-  void emit(const DeclConstraint& k, const DeclConstraint* fallback = nullptr) {
+  // `group`, when given, is the comment the constraint is written under
+  // (written only with it).
+  void emit(const DeclConstraint& k, const DeclConstraint* fallback = nullptr,
+            const std::string& group = "") {
     auto broken = log_.first_breaking(k);
     if (!broken) {
+      if (!group.empty()) comment(group);
       line(text(k));
       return;
     }
@@ -241,8 +245,9 @@ class DeclWriter {
     comment("precon: the learned constraints of " + title +
             " in Declare (docs/formats.md, \"Declare\")");
     comment("learned from " + std::to_string(n_) + " " + plural(n_, "demonstration") +
-            "; each constraint's support is the comment above it; every");
-    comment("demonstration, as the exported logs give it (one event a step), satisfies each");
+            "; each constraint's support is the comment above it");
+    comment("counted as Declare counts, one event a step as in the exported logs: "
+            "every demonstration satisfies every constraint written");
   }
 
   void activities() {
@@ -322,8 +327,8 @@ class DeclWriter {
       const Instance& instance = c_.instance(f.instance);
       std::uint32_t a = log_.activity(model_.unit(instance.unit).members.front());
       if (!writable(a)) continue;
-      comment(instance.id + " always first (in " + of_demonstrations(n_, n_) + ")");
-      emit({Template::init, 0, a, 0});
+      emit({Template::init, 0, a, 0}, nullptr,
+           instance.id + " always first (in " + of_demonstrations(n_, n_) + ")");
     }
   }
 
@@ -367,10 +372,10 @@ class DeclWriter {
       for (std::size_t w = 0; w < words && !implied; ++w)
         implied = (succ[e.first][w] & pred[e.second][w]) != 0;
       if (implied) continue;
-      comment(c_.describe(*p) + (p->told ? " (told by the teacher; in " : " (in ") +
-              std::to_string(p->holds) + " of " +
-              std::to_string(p->together) + " demonstrations with both)");
-      emit({Template::precedence, 0, activities[e.first], activities[e.second]});
+      emit({Template::precedence, 0, activities[e.first], activities[e.second]}, nullptr,
+           c_.describe(*p) + (p->told ? " (told by the teacher; in " : " (in ") +
+               std::to_string(p->holds) + " of " + std::to_string(p->together) +
+               " demonstrations with both)");
     }
   }
 
