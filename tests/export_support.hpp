@@ -160,7 +160,7 @@ inline void tree_steps(const BtNode& node, bool reverse_parallel,
 }
 
 // What BehaviorTree.CPP 4.10's createTreeFromText says of the ports' types,
-// by the rules it follows (src/xml_parsing.cpp, src/blackboard.cpp; the
+// by the rules it follows (src/xml_parsing.cpp, blackboard.h; the
 // rule on SubTree literals since 4.9.1, its pull request 1121): each
 // <SubTree> runs on a blackboard of its own, where a literal attribute
 // (not "{key}") is stored typed by what it looks like -- the whole text an
