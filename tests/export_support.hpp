@@ -170,7 +170,8 @@ inline void tree_steps(const BtNode& node, bool reverse_parallel,
 // finds it: a key created with another type than the port's fails the
 // load ("the port [key] was initially created with type [int] and, later
 // type [std::string] was used somewhere else"), unless the key is a
-// std::string (which converts) or either is untyped. Empty when it loads.
+// std::string (which converts) or either is untyped. And a Sequence or a
+// Parallel needs a child (its VerifyXML). Empty when it loads.
 inline std::vector<std::string> btcpp_load_errors(const std::string& xml) {
   BtNode document = read_xml(xml);
   if (document.children.empty()) return {"no root element"};
@@ -218,6 +219,9 @@ inline std::vector<std::string> btcpp_load_errors(const std::string& xml) {
       instantiate(node.attributes.at("ID"), inner, depth + 1);
       return;
     }
+    // Its XML check (VerifyXML): a control node has at least one child.
+    if ((node.kind == "Sequence" || node.kind == "Parallel") && node.children.empty())
+      errors.push_back("The node '" + node.kind + "' must have 1 or more children");
     auto model = ports.find(node.kind);
     if (model != ports.end()) {
       for (const auto& [name, value] : node.attributes) {

@@ -512,12 +512,25 @@ TEST_F(ExportTest, EveryTreeLoadsByBehaviorTreeCppsPortTypeRules) {
   text_literals.replace(text_literals.find("\"0.5\""), 5, "\"1/3\"");
   text_literals.replace(text_literals.find("amount_1=\"1\""), 12, "amount_1=\"x\"");
   EXPECT_TRUE(btcpp_load_errors(text_literals).empty());
+  EXPECT_EQ(btcpp_load_errors("<root main_tree_to_execute=\"T\"><BehaviorTree ID=\"T\">"
+                              "<Sequence/></BehaviorTree></root>"),
+            std::vector<std::string>{"The node 'Sequence' must have 1 or more children"});
+  // Nothing to do: every behavior removed, or every step the helper's.
+  std::string removed = write("removed.txt", "a\nb\nc\nd\n");
+  std::vector<std::string> commands{
+      "graph " + removed + " --format btcpp", "run " + removed + " --format btcpp",
+      "run " + example("robot-2a") +
+          " --format btcpp --helper '0: Su(1)' --helper '1: F(1)' --helper '2: CC(1)' "
+          "--helper '3: St(1)'"};
   for (const std::string& id : example_ids()) {
-    for (const std::string& args : {"graph " + example(id) + " --format btcpp",
-                                    "run " + example(id) + " --format btcpp"}) {
-      std::vector<std::string> found = btcpp_load_errors(output(args));
-      EXPECT_TRUE(found.empty()) << args << ": " << found.front();
-    }
+    commands.push_back("graph " + example(id) + " --format btcpp");
+    commands.push_back("run " + example(id) + " --format btcpp");
+  }
+  for (const std::string& args : commands) {
+    std::string tree = output(args);
+    std::vector<std::string> found = btcpp_load_errors(tree);
+    EXPECT_TRUE(found.empty()) << args << ": " << found.front();
+    expect_valid(tree, kBtSchema, args);
   }
 }
 

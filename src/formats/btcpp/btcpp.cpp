@@ -28,6 +28,10 @@ constexpr const char* kNodesModel = R"(  <TreeNodesModel>
   </TreeNodesModel>
 )";
 
+// A tree with no step: BehaviorTree.CPP refuses a control node without a
+// child, so the tree succeeds at once instead.
+constexpr const char* kNothingToDo = R"(    <AlwaysSuccess name="nothing to do"/>)";
+
 std::string indent(std::size_t depth) { return std::string(2 * depth, ' '); }
 
 // A comment's text may not contain "--"; IDs and amounts never do, names may.
@@ -251,7 +255,7 @@ std::string btcpp_task_tree(const Model& model, const Constraints& c,
                             const std::vector<UnitId>& plan) {
   PlanOrder order(c, plan);
   std::string main = order.size() == 0
-                         ? std::string("    <Sequence/>\n")
+                         ? std::string(kNothingToDo) + "\n"
                          : TreeWriter(model, c, order).node(0, order.size(), 2);
   return document("precon: the learned order of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
@@ -266,6 +270,7 @@ std::string btcpp_task_tree(LearnedTask& task, const ConstraintOptions& options)
 
 std::string btcpp_execution_tree(const Model& model, const SessionState& state) {
   std::string main = "    <Sequence>\n";
+  bool robot = false;
   for (const ExecutedStep& step : state.steps) {
     std::string text = format_step(step.behavior, step.amount);
     if (step.actor == Actor::helper) {
@@ -273,10 +278,12 @@ std::string btcpp_execution_tree(const Model& model, const SessionState& state) 
     } else if (step.ignored) {
       main += "      <!-- ignored: " + comment_text(text) + " -->\n";
     } else {
+      robot = true;
       main +=
           "      " + step_element(model, step.behavior, step.amount.to_string()) + "\n";
     }
   }
+  if (!robot) main += "  " + std::string(kNothingToDo) + "\n";
   main += "    </Sequence>\n";
   return document("precon: one execution of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
