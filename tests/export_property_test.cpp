@@ -4,7 +4,10 @@
 // named "Add Flour": precon:behavior carries the ID); a task file's
 // catalogue is not in a log, so such a task keeps its IDs, names, amounts
 // and order, and the log is a fixed point; every XES and BehaviorTree.CPP
-// document validates.
+// document validates. Issue 33: over tasks with repeats and generalized
+// behaviors, every Declare model holds on the log it was learned from, and
+// a task tree is, left to right, the plan, every order it allows keeping
+// the required constraints.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>

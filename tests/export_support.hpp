@@ -1,6 +1,7 @@
 // What the export tests share: schema validation with xmllint, a small
-// reader of the BehaviorTree.CPP trees precon writes, and a small reader of
-// Declare's .decl text (written for the tests, independent of src/io).
+// reader of the BehaviorTree.CPP trees precon writes and BehaviorTree.CPP's
+// port type rule over them, a small reader of Declare's .decl text and of a
+// CSV log's traces (written for the tests, independent of src/formats).
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,8 +1,11 @@
-// The exports through the program (issue 18, part 2): XES and CSV event
-// logs, Declare, BehaviorTree.CPP trees. Every XES and BT document is
-// validated with xmllint against the schemas in tests/data/schemas; Declare
-// is read back by a parser of the test's own and compared with explain's
-// JSON; logs are read back to the same model.
+// The exports through the program (issue 18, part 2; issue 33): XES and CSV
+// event logs, Declare, BehaviorTree.CPP trees. Every XES and BT document is
+// validated, as written, with xmllint against the schemas in
+// tests/data/schemas; every BT tree loads by BehaviorTree.CPP's port type
+// rule and runs left to right in the plan's order; Declare is read back by a
+// parser of the test's own, compared with explain's JSON and checked on the
+// log it was learned from by the templates' LTLf semantics; logs are read
+// back to the same model.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -289,6 +292,15 @@ TEST_F(ExportTest, DeclareCountsEventsAndChainsMembersWhereTheLogDoes) {
   EXPECT_EQ(decl.find("activity a\n"), std::string::npos) << decl;
   EXPECT_EQ(decl.find("[a]"), std::string::npos) << decl;
   EXPECT_NE(decl.find("Exactly1[Stir] | |"), std::string::npos) << decl;
+  // a is always first once z (removed) is left out; the log's first event is
+  // z in demonstration 1, so Declare's Init[a] is not written.
+  std::string stray = write("z.txt", "z a b c\na b c\na c b\na b c\n");
+  decl = output("explain " + stray + " --format decl");
+  EXPECT_EQ(decl.find("\nInit[a]"), std::string::npos) << decl;
+  EXPECT_NE(decl.find("# Not written, broken by a demonstration counted event by event:\n"
+                      "#   Init[a] | | (demonstration 1)\n"),
+            std::string::npos)
+      << decl;
 }
 
 // The orders and first positions explain's JSON gives are in the model as
