@@ -17,20 +17,19 @@
 namespace precon {
 
 // The plan -- the units in the order `run --mode generalize` does them
-// (SessionState::history) -- as a tree whose left-to-right order keeps every
-// required constraint: a Sequence where the order is total, a Parallel
-// (success_count = every child) of the parts no order relates, and, where
-// the order is not series-parallel, a Sequence of layers (each a Parallel of
-// the instances whose predecessors are all in earlier layers). The order is
-// the learned precedence with each fixed-position instance placed between
-// what the plan does before and after it, so that every order the tree
-// allows keeps its position; children come in the plan's order. A
-// generalized behavior is a Sequence (named by its unit) of its members'
-// Steps, each amount a literal on the Step (BehaviorTree.CPP 4.9.1 and later
-// type a numeric literal passed through a SubTree port as a number, which a
-// std::string port then refuses). When the tree's left-to-right order would
-// put a behavior right after itself (two steps that read as one), the tree
-// is the plan as one Sequence.
+// (SessionState::history) -- as a tree that, ticked left to right, does the
+// plan, and whose other orders keep every required constraint. By
+// contiguous stretches of the plan: a Sequence where every step of one
+// stretch precedes every step after it, a Parallel (success_count = every
+// child) of stretches no order relates, and otherwise a Sequence of layers
+// (each a Parallel of consecutive steps no order relates). The order is the
+// learned precedence with each fixed-position instance placed between what
+// the plan does before and after it, so that every order the tree allows
+// keeps its position. A generalized behavior is a Sequence (named by its
+// unit) of its members' Steps, each amount a literal on the Step
+// (BehaviorTree.CPP 4.9.1 and later type a numeric literal passed through a
+// SubTree port as a number, which a std::string port then refuses). No
+// step: an AlwaysSuccess.
 [[nodiscard]] std::string btcpp_task_tree(const Model& model, const Constraints& c,
                                           const std::vector<UnitId>& plan);
 // That tree for the plan `run --mode generalize` makes with `options` (seed
@@ -38,7 +37,8 @@ namespace precon {
 [[nodiscard]] std::string btcpp_task_tree(LearnedTask& task,
                                           const ConstraintOptions& options);
 // One execution: a Sequence of the robot's Steps; the helper's steps (and
-// ignored ones) as XML comments, since the tree does not do them.
+// ignored ones) as XML comments, since the tree does not do them (and an
+// AlwaysSuccess when the robot did none).
 [[nodiscard]] std::string btcpp_execution_tree(const Model& model,
                                                const SessionState& state);
 
