@@ -440,9 +440,10 @@ std::string joined(const std::vector<std::string>& steps) {
 }
 
 // Run left to right, the task tree does the plan (`run --mode generalize`);
-// with every Parallel's children the other way round it still keeps every
-// required constraint (the checker finds it consistent and complete); and
-// BehaviorTree.CPP's port type rules load it.
+// with every Parallel's children the other way round, and interleaved at
+// random (an asynchronous Step), it still keeps every required constraint
+// (the checker finds it consistent and complete, when the constraints can
+// all hold); and BehaviorTree.CPP's port type rules load it.
 RC_GTEST_PROP(TaskTreeOrder, LeftToRightIsThePlanAndEveryAllowedOrderKeepsTheConstraints,
               ()) {
   std::string text = *random_block_task();
@@ -450,7 +451,8 @@ RC_GTEST_PROP(TaskTreeOrder, LeftToRightIsThePlanAndEveryAllowedOrderKeepsTheCon
   auto model = learn_text(text);
   ConstraintOptions options = random_options();
   auto c = std::make_shared<const Constraints>(Constraints::learn(*model, options));
-  SessionState plan = execute(model, make_policy(Mode::generalize, model, options), 0);
+  auto policy = make_policy(Mode::generalize, model, options);
+  SessionState plan = execute(model, policy, 0);
   std::string xml = btcpp_task_tree(*model, *c, plan.history);
   RC_LOG() << xml;
   RC_ASSERT(btcpp_load_errors(xml).empty());
@@ -461,8 +463,15 @@ RC_GTEST_PROP(TaskTreeOrder, LeftToRightIsThePlanAndEveryAllowedOrderKeepsTheCon
   tree_steps(*main, false, left_to_right);
   tree_steps(*main, true, reversed);
   RC_ASSERT(joined(left_to_right) == plan_steps(*model, *c, plan.history));
+  // When the learned constraints cannot all hold, the plan relaxes some
+  // (its warning says which), and so does the tree, which is the plan.
+  RC_CLASSIFY(!policy->warnings().empty(), "constraints that cannot all hold");
+  if (!policy->warnings().empty()) return;
   Checker checker(model, c, Mode::generalize);
-  for (const auto& order : {left_to_right, reversed}) {
+  std::mt19937_64 random(*rc::gen::arbitrary<std::uint64_t>());
+  std::vector<std::vector<std::string>> orders{left_to_right, reversed};
+  for (int k = 0; k < 3; ++k) orders.push_back(allowed_order(*main, random));
+  for (const auto& order : orders) {
     CheckReport report = checker.check(parse_steps(joined(order)));
     RC_LOG() << joined(order);
     RC_ASSERT(report.consistent);

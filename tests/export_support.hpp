@@ -160,6 +160,37 @@ inline void tree_steps(const BtNode& node, bool reverse_parallel,
   for (const BtNode* child : children) tree_steps(*child, reverse_parallel, out);
 }
 
+// One order a tree allows, at random: a Sequence's children in turn, a
+// Parallel's children interleaved (an asynchronous Step), a named Sequence
+// (a generalized behavior) as one block. Each element one step.
+template <class Random>
+std::vector<std::string> allowed_order(const BtNode& node, Random& random) {
+  if (node.kind == "Step" ||
+      (node.kind == "Sequence" && node.attributes.count("name") != 0)) {
+    std::vector<std::string> steps;
+    tree_steps(node, false, steps);
+    std::string block;
+    for (const std::string& step : steps) block += (block.empty() ? "" : " ") + step;
+    return {block};
+  }
+  std::vector<std::vector<std::string>> children;
+  for (const BtNode& child : node.children) children.push_back(allowed_order(child, random));
+  std::vector<std::string> out;
+  if (node.kind != "Parallel") {
+    for (const auto& child : children) out.insert(out.end(), child.begin(), child.end());
+    return out;
+  }
+  std::vector<std::size_t> next(children.size(), 0);
+  for (;;) {
+    std::vector<std::size_t> open;
+    for (std::size_t k = 0; k < children.size(); ++k)
+      if (next[k] < children[k].size()) open.push_back(k);
+    if (open.empty()) return out;
+    std::size_t k = open[static_cast<std::size_t>(random() % open.size())];
+    out.push_back(children[k][next[k]++]);
+  }
+}
+
 // What BehaviorTree.CPP 4.10's createTreeFromText says of the ports' types,
 // by the rules it follows (src/xml_parsing.cpp, blackboard.h; the
 // rule on SubTree literals since 4.9.1, its pull request 1121): each

@@ -71,11 +71,13 @@ class PlanOrder {
     before_.assign(n, std::vector<std::uint64_t>(words_, 0));
     std::vector<bool> fixed(n);
     for (std::size_t i = 0; i < n; ++i) fixed[i] = c.fixed_position(instances_[i]).has_value();
-    // In plan order, so that each instance's predecessors are closed first.
-    // An edge the plan goes against (a relaxed plan) is left out: the tree
-    // is the plan.
+    // In plan order, so that each instance's predecessors are closed first;
+    // the latest first, so that a predecessor already implied adds nothing
+    // (a chain costs one merge a step). An edge the plan goes against (a
+    // relaxed plan) is left out: the tree is the plan.
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < i; ++j) {
+      for (std::size_t j = i; j-- > 0;) {
+        if (precedes(j, i)) continue;
         if (!fixed[i] && !fixed[j] && !c.precedes(instances_[j], instances_[i])) continue;
         set(j, i);
         for (std::size_t w = 0; w < words_; ++w) before_[i][w] |= before_[j][w];
@@ -110,17 +112,49 @@ class TreeWriter {
   TreeWriter(const Model& model, const Constraints& c, const PlanOrder& order)
       : model_(model), c_(c), order_(order) {}
 
-  std::string node(std::size_t first, std::size_t last, std::size_t depth) {
-    if (last - first == 1) return leaf(first, depth);
+  // The steps a node can start and end with, in some order it allows.
+  struct Ends {
+    std::vector<std::size_t> first;
+    std::vector<std::size_t> last;
+  };
+
+  std::string node(std::size_t first, std::size_t last, std::size_t depth, Ends& ends) {
+    if (last - first == 1) return leaf(first, depth, ends);
     std::vector<std::size_t> cuts = series_cuts(first, last);
-    if (!cuts.empty()) return block("Sequence", pieces(first, last, cuts), depth);
+    if (!cuts.empty()) return block("Sequence", pieces(first, last, cuts), depth, ends);
     cuts = parallel_cuts(first, last);
-    if (!cuts.empty()) return block("Parallel", pieces(first, last, cuts), depth);
-    return layers(first, last, depth);
+    if (!cuts.empty()) return block("Parallel", pieces(first, last, cuts), depth, ends);
+    return layers(first, last, depth, ends);
   }
+
+  // The plan itself, one Sequence.
+  std::string sequence(std::size_t depth) {
+    std::string out = indent(depth) + "<Sequence>\n";
+    Ends ends;
+    for (std::size_t i = 0; i < order_.size(); ++i) out += leaf(i, depth + 1, ends);
+    return out + indent(depth) + "</Sequence>\n";
+  }
+
+  // Whether some order the tree allows puts a behavior right after itself
+  // (two steps that read as one, which the planner avoids): the tree is then
+  // the plan as one Sequence.
+  [[nodiscard]] bool repeats_a_behavior() const { return repeats_; }
 
  private:
   using Stretch = std::pair<std::size_t, std::size_t>;
+
+  // Whether `b` done right after `a` would continue a's last behavior.
+  [[nodiscard]] bool touching(std::size_t a, std::size_t b) const {
+    return unit_of(a).members.back() == unit_of(b).members.front();
+  }
+  // What keeps two steps out of one Parallel: an order, or the risk of
+  // touching in either order.
+  [[nodiscard]] bool bound(std::size_t a, std::size_t b) const {
+    return order_.precedes(a, b) || touching(a, b) || touching(b, a);
+  }
+  [[nodiscard]] const Unit& unit_of(std::size_t i) const {
+    return model_.unit(c_.instance(order_.instance(i)).unit);
+  }
 
   // The cuts m in (first, last) with every step before m preceding every
   // step from m on: no step b >= m has an unrelated step in [first, m).
@@ -136,13 +170,13 @@ class TreeWriter {
     return cuts_where(first, last, lowest);
   }
 
-  // The cuts m with no order between a step before m and one from m on.
+  // The cuts m with nothing binding a step before m to one from m on.
   [[nodiscard]] std::vector<std::size_t> parallel_cuts(std::size_t first,
                                                        std::size_t last) const {
-    std::vector<std::size_t> lowest(last - first, last);  // lowest related before b
+    std::vector<std::size_t> lowest(last - first, last);  // lowest bound before b
     for (std::size_t b = first; b < last; ++b)
       for (std::size_t a = first; a < b; ++a)
-        if (order_.precedes(a, b)) {
+        if (bound(a, b)) {
           lowest[b - first] = a;
           break;
         }
@@ -176,13 +210,13 @@ class TreeWriter {
 
   // Neither cut exists (an "N": a before c, b before c and d; or an order the
   // plan interleaves): a Sequence of layers, each the longest run of
-  // consecutive steps no order relates.
-  std::string layers(std::size_t first, std::size_t last, std::size_t depth) {
+  // consecutive steps nothing binds.
+  std::string layers(std::size_t first, std::size_t last, std::size_t depth, Ends& ends) {
     std::vector<Stretch> runs;
     for (std::size_t b = first; b < last; ++b) {
       bool joins = !runs.empty();
       for (std::size_t a = joins ? runs.back().first : b; joins && a < b; ++a)
-        joins = !order_.precedes(a, b);
+        joins = !bound(a, b);
       if (joins)
         runs.back().second = b + 1;
       else
@@ -190,34 +224,62 @@ class TreeWriter {
     }
     std::string out =
         indent(depth) + "<!-- layers in the plan's order (docs/formats.md) -->\n";
+    // Each run a leaf, or a Parallel of its single steps (no cut needed:
+    // nothing binds them).
     out += indent(depth) + "<Sequence>\n";
+    std::vector<Ends> parts;
     for (const auto& [from, to] : runs) {
+      parts.emplace_back();
       if (to - from == 1) {
-        out += leaf(from, depth + 1);
+        out += leaf(from, depth + 1, parts.back());
         continue;
       }
       std::vector<Stretch> singles;
       for (std::size_t x = from; x < to; ++x) singles.emplace_back(x, x + 1);
-      out += block("Parallel", singles, depth + 1);
+      out += block("Parallel", singles, depth + 1, parts.back());
     }
+    join_in_sequence(parts, ends);
     return out + indent(depth) + "</Sequence>\n";
   }
 
   std::string block(const std::string& kind, const std::vector<Stretch>& parts,
-                    std::size_t depth) {
+                    std::size_t depth, Ends& ends) {
     std::string out = indent(depth) + "<" + kind;
     // Every child must succeed, and one failure fails the block.
     if (kind == "Parallel")
       out +=
           " success_count=\"" + std::to_string(parts.size()) + "\" failure_count=\"1\"";
     out += ">\n";
-    for (const auto& [from, to] : parts) out += node(from, to, depth + 1);
+    std::vector<Ends> children(parts.size());
+    for (std::size_t k = 0; k < parts.size(); ++k)
+      out += node(parts[k].first, parts[k].second, depth + 1, children[k]);
+    if (kind == "Parallel") {
+      // Any child may start or end it (with an asynchronous Step, interleaved).
+      for (const Ends& child : children) {
+        ends.first.insert(ends.first.end(), child.first.begin(), child.first.end());
+        ends.last.insert(ends.last.end(), child.last.begin(), child.last.end());
+      }
+    } else {
+      join_in_sequence(children, ends);
+    }
     return out + indent(depth) + "</" + kind + ">\n";
+  }
+
+  // The ends of a Sequence of parts, noting when a part's possible last step
+  // and the next part's possible first one touch.
+  void join_in_sequence(const std::vector<Ends>& parts, Ends& ends) {
+    for (std::size_t k = 0; k + 1 < parts.size(); ++k)
+      for (std::size_t a : parts[k].last)
+        for (std::size_t b : parts[k + 1].first) repeats_ = repeats_ || touching(a, b);
+    ends.first = parts.front().first;
+    ends.last = parts.back().last;
   }
 
   // A Step, or a generalized behavior's members as a Sequence named by its
   // unit, each amount a literal: nothing passes through a SubTree port.
-  std::string leaf(std::size_t i, std::size_t depth) {
+  std::string leaf(std::size_t i, std::size_t depth, Ends& ends) {
+    ends.first = {i};
+    ends.last = {i};
     const Instance& instance = c_.instance(order_.instance(i));
     const Unit& unit = model_.unit(instance.unit);
     if (unit.members.size() == 1)
@@ -236,6 +298,7 @@ class TreeWriter {
   const Model& model_;
   const Constraints& c_;
   const PlanOrder& order_;
+  bool repeats_ = false;
 };
 
 std::string document(const std::string& comment, const std::string& main) {
@@ -254,9 +317,13 @@ std::string title(const Model& model) {
 std::string btcpp_task_tree(const Model& model, const Constraints& c,
                             const std::vector<UnitId>& plan) {
   PlanOrder order(c, plan);
-  std::string main = order.size() == 0
-                         ? std::string(kNothingToDo) + "\n"
-                         : TreeWriter(model, c, order).node(0, order.size(), 2);
+  std::string main = std::string(kNothingToDo) + "\n";
+  if (order.size() > 0) {
+    TreeWriter writer(model, c, order);
+    TreeWriter::Ends ends;
+    main = writer.node(0, order.size(), 2, ends);
+    if (writer.repeats_a_behavior()) main = writer.sequence(2);
+  }
   return document("precon: the learned order of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
                   main);
