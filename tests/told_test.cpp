@@ -304,7 +304,11 @@ TEST(Told, TheDeclareExportHasTheToldOrdersAsTold) {
       "preconditions: {P: [T]}\n",
       "t.yaml"));
   std::string decl = declare_model(model, Constraints::learn(model));
-  EXPECT_NE(decl.find("# T before P (told by the teacher; in 2 of 3"), std::string::npos)
+  // Written though demonstration 3 breaks it: a told fact is never hidden.
+  EXPECT_NE(decl.find("# T before P (told by the teacher; in 2 of 3 demonstrations with "
+                      "both); demonstration 3 breaks it, and it is written as told\n"
+                      "Precedence[T, P] | | |\n"),
+            std::string::npos)
       << decl;
   EXPECT_NE(decl.find("Precedence[T, P]"), std::string::npos) << decl;
   Model plain = Model::learn(parse_task_yaml(
