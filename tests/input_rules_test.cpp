@@ -203,6 +203,57 @@ TEST(ModelRules, ACatalogueAmountOfZeroIsRejected) {
                          ": behavior 'F': an allowed amount must be greater than 0, got 0");
 }
 
+// The model file's text with its checksum made again for it.
+std::string resealed(std::string text) {
+  const std::string sample = "fnv1a64:0123456789abcdef";
+  text.replace(text.find("fnv1a64:"), sample.size(), detail::model_checksum(text));
+  return text;
+}
+
+// Issue 35, item 15: a version past 2^32 is not the version it would wrap
+// to (4294967298 was read as 2), nor, past 2^64, a fraction; resealed, so
+// that only the version is wrong.
+TEST(ModelRules, AVersionPastAnyIntIsNewerNotWrapped) {
+  for (std::string version : {"4294967298", "4294967299", "18446744073709551618"}) {
+    std::string text = resealed(edited_model("\"version\": 3", "\"version\": " + version));
+    EXPECT_EQ(error_of([&] { (void)load_model(text, "v.json"); }),
+              "v.json:" + position_in(text, version) + ": model format version " +
+                  version + " is newer than this precon reads (" +
+                  std::to_string(kModelFormatVersion) + "); upgrade precon");
+  }
+}
+
+// Issue 35, item 15: a behavior's amounts are a list of at least one amount;
+// an empty list or a lone amount is refused where it stands.
+TEST(ModelRules, ABehaviorsAmountsMustBeANonEmptyList) {
+  std::string saved = save_model(Model::learn(parse_task_text("F G\nG F\n", "m.txt")));
+  struct Case {
+    nlohmann::json amounts;
+    std::string at;
+    std::string message;
+  };
+  for (const Case& c : {Case{nlohmann::json::array(), "[]",
+                             "behavior 'F': \"amounts\" is empty: expected at least "
+                             "one allowed amount"},
+                        Case{"1", "\"1\"",
+                             "malformed model file: \"behaviors\": \"amounts\": "
+                             "expected a list, got a string"}}) {
+    nlohmann::json j = nlohmann::json::parse(saved);
+    j["behaviors"][0]["amounts"] = c.amounts;
+    j["checksum"] = detail::model_checksum(j.dump());
+    std::string text = j.dump(2);
+    // The value's place: past the key, on the key's line.
+    const std::string key = "\"amounts\": ";
+    std::string where = position_in(text, key + c.at);
+    std::size_t colon = where.find(':');
+    std::string value_at = where.substr(0, colon + 1) +
+                           std::to_string(std::stoul(where.substr(colon + 1)) + key.size());
+    EXPECT_EQ(error_of([&] { (void)load_model(text, "a.json"); }),
+              "a.json:" + value_at + ": " + c.message)
+        << c.at;
+  }
+}
+
 // Item 6: a demonstration longer than the text line limit, learned from
 // YAML (a list of steps over many lines), is written on one line of the
 // model file, and that file loads.

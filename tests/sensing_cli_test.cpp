@@ -193,6 +193,26 @@ TEST_F(SensingCli, GenerateTracksRejectsAStepWithoutAnObject) {
   EXPECT_FALSE(fs::exists(path("t.csv")));
 }
 
+// Issue 35, item 10: exit 2 with the flags that lower the count (it ended in
+// "internal error: out of memory", exit 1); --max-frames raises the limit.
+TEST_F(SensingCli, GenerateTracksRefusesATrackPastTheFrameLimit) {
+  Result r = run("generate-tracks " + kitchen() +
+                 " \"F(1) Su(1) St(1) CC(1)\" --rate 1000 --dwell 600 -o " + path("t.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("frames per second), more than the limit of 2000000: lower the "
+                       "--rate, the dwell time or the steps, or raise the --max-frames"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(path("t.csv")));
+  r = run("generate-tracks " + kitchen() + " \"F(1) Su(1)\" --max-frames 10 -o " +
+          path("t.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("more than the limit of 10:"), std::string::npos) << r.err;
+  r = run("generate-tracks " + kitchen() + " \"F(1) Su(1)\" --max-frames 1000 -o " +
+          path("t.csv"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST_F(SensingCli, GenerateTracksIsDeterministic) {
   std::string a = generate("F(1) Su(1)", "a.csv");
   std::string b = generate("F(1) Su(1)", "b.csv");

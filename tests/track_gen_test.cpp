@@ -7,6 +7,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "formats/task_file/scene_file.hpp"
 #include "precon/formats/model_file.hpp"
@@ -133,6 +134,53 @@ TEST(GenerateTrack, ABadOptionIsAnInputErrorAboutItsField) {
   o = TrackOptions{};
   o.rate = 5000;
   EXPECT_EQ(field_of(o), kRateField);
+}
+
+// Issue 35, item 10: 5,000 steps of 600 s at 1000 frames per second (three
+// billion frames) ran out of memory; the count is refused before any frame
+// is made, naming the limit and what lowers the count.
+TEST(GenerateTrack, ATrackPastTheFrameLimitIsRefusedBeforeAnyFrameIsMade) {
+  Task task = load_task(kitchen_path());
+  Scene scene = kitchen_scene(task.catalogue);
+  std::string demonstration;
+  for (int i = 0; i < 5000; ++i) demonstration += i % 2 ? " Su(1)" : " F(1)";
+  TrackOptions o;
+  o.rate = 1000;
+  o.dwell = 600;
+  try {
+    (void)generate_track(scene, parse_steps(demonstration), o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.fields(), (std::vector<std::string>{kRateField, kMaxFramesField}));
+    EXPECT_EQ(e.message().rfind("the track would have ", 0), 0u) << e.message();
+    EXPECT_NE(e.message().find("frames per second), more than the limit of 2000000: "
+                               "lower the frame rate, the dwell time or the steps, or "
+                               "raise the frame limit"),
+              std::string::npos)
+        << e.message();
+  }
+}
+
+// The limit is the frames made, dropped ones included (they are drawn): a
+// track of exactly the limit is made, one frame more is refused.
+TEST(GenerateTrack, TheFrameLimitCountsEveryFrameOfTheTrack) {
+  Task task = load_task(kitchen_path());
+  Scene scene = kitchen_scene(task.catalogue);
+  auto steps = parse_steps("F(1) Su(1)");
+  TrackOptions o;
+  o.dropout = 0.5;
+  o.max_frames = std::numeric_limits<std::uint64_t>::max();
+  std::size_t kept = generate_track(scene, steps, o).size();
+  o.dropout = 0;
+  const std::uint64_t frames = generate_track(scene, steps, o).size();
+  EXPECT_LT(kept, frames);
+  o.dropout = 0.5;
+  o.max_frames = frames;
+  EXPECT_EQ(generate_track(scene, steps, o).size(), kept);
+  o.max_frames = frames - 1;
+  EXPECT_THROW((void)generate_track(scene, steps, o), InputError);
+  o.max_frames = 0;
+  EXPECT_THROW((void)generate_track(scene, steps, o), InputError);
 }
 
 // Sugar to the mixing bowl crosses the flour and chocolate bowls: those

@@ -64,6 +64,7 @@ std::string flag_of_field(std::string_view field) {
       {kNoiseField, "--noise"},
       {kDropoutField, "--dropout"},
       {kRateField, "--rate"},
+      {kMaxFramesField, "--max-frames"},
       {kSessionLogField, "--log"},
       {kResumeLogField, "--resume"},
   };

@@ -14,6 +14,10 @@
 namespace precon::cli {
 namespace {
 
+// The most --max-frames may raise the limit to: a billion frames are some
+// 40 GB of frames, past any machine precon runs on, but not past a count.
+constexpr std::uint64_t kMaxFramesCeiling = 1'000'000'000;
+
 struct GenerateTracksOptions {
   std::string task;
   std::string steps;
@@ -64,6 +68,10 @@ void add_generate_tracks_command(CLI::App& app) {
   cmd->add_option("--dwell", opt->track.dwell,
                   "Seconds at each object (0: twice the scene's min_contact)")
       ->check(real_number(0, 600))
+      ->capture_default_str();
+  cmd->add_option("--max-frames", opt->track.max_frames,
+                  "Refuse a track of more frames than this (counted before any is made)")
+      ->check(whole_number(1, kMaxFramesCeiling))
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "Tracking log to write (CSV)")->required();
   cmd->callback([opt] { run_generate_tracks(*opt); });

@@ -58,6 +58,8 @@ void check_options(const TrackOptions& o) {
     throw InputError("the hand speed must be greater than 0");
   if (!(o.dwell >= 0) || !std::isfinite(o.dwell))
     throw InputError("the dwell time must be >= 0");
+  if (o.max_frames == 0)
+    throw InputError("", FieldName{kMaxFramesField}, " must be at least 1 frame");
 }
 
 std::vector<Leg> plan(const Scene& scene, const std::vector<Step>& steps,
@@ -101,6 +103,36 @@ Point position_at(const std::vector<Leg>& legs, double t) {
   return legs.empty() ? Point{} : legs.back().to;
 }
 
+// A count or a duration in whole units, however large (a double's %.0f
+// has at most 309 digits).
+std::string whole_text(double value) {
+  char text[320];
+  std::snprintf(text, sizeof text, "%.0f", value);
+  return text;
+}
+
+std::string rate_text(double rate) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", rate);
+  return text;
+}
+
+// The frames of a track `total` seconds long: refused past the limit while
+// it is still a number (a long track ran out of memory frame by frame).
+std::uint64_t frame_count(double total, const TrackOptions& options) {
+  double frames = std::floor(total * options.rate) + 1;
+  if (!(frames <= static_cast<double>(options.max_frames))) {
+    throw InputError(std::vector<MessagePart>{
+        "the track would have " + whole_text(frames) + " frames (" +
+            whole_text(total) + " s at " + rate_text(options.rate) +
+            " frames per second), more than the limit of " +
+            std::to_string(options.max_frames) + ": lower the ",
+        FieldName{kRateField}, ", the dwell time or the steps, or raise the ",
+        FieldName{kMaxFramesField}});
+  }
+  return static_cast<std::uint64_t>(frames);
+}
+
 }  // namespace
 
 double uniform01(std::uint64_t seed, std::uint64_t k) {
@@ -124,8 +156,9 @@ std::vector<Frame> generate_track(const Scene& scene, const std::vector<Step>& s
   // Each frame k draws from its own slots of the stream: 0 for the dropout,
   // 1-6 for the jitter of the three axes (two uniforms each).
   constexpr std::uint64_t kSlots = 8;
+  const std::uint64_t count = frame_count(total, options);
   std::vector<Frame> frames;
-  const auto count = static_cast<std::uint64_t>(std::floor(total * options.rate)) + 1;
+  frames.reserve(static_cast<std::size_t>(count));
   for (std::uint64_t k = 0; k < count; ++k) {
     const std::uint64_t base = k * kSlots;
     if (options.dropout > 0 && uniform01(options.seed, base) < options.dropout) continue;

@@ -22,6 +22,13 @@ namespace precon {
 inline constexpr const char* kNoiseField = "noise";
 inline constexpr const char* kDropoutField = "dropout";
 inline constexpr const char* kRateField = "frame rate";
+inline constexpr const char* kMaxFramesField = "frame limit";
+
+// The most frames a track may have unless the caller raises it: 2,000,000
+// is over 18 hours at 30 frames per second, half an hour at 1000, and about
+// 80 MB of frames and 60 MB of CSV. A longer track is refused before any
+// frame is made (it ran out of memory).
+inline constexpr std::uint64_t kDefaultMaxFrames = 2'000'000;
 
 struct TrackOptions {
   double noise = 0;    // standard deviation of the Gaussian jitter per axis (m)
@@ -30,13 +37,15 @@ struct TrackOptions {
   double rate = 30;    // frames per second (a Kinect's)
   double speed = 0.5;  // hand speed between objects (m/s)
   double dwell = 0;    // seconds at each object; 0: 2 * min_contact
+  std::uint64_t max_frames = kDefaultMaxFrames;
 };
 
 // The path: from the scene's home, straight to each step's object (passing
 // over whatever lies in the way), dwelling at its center; back to home in
 // between two steps on the same object, so that they are two contacts; and
-// home at the end. Throws Error when a step has no object in the scene or an
-// option is out of range.
+// home at the end. Throws InputError when a step has no object in the
+// scene, an option is out of range, or the track would have more than
+// `max_frames` frames (counted before any is made).
 [[nodiscard]] std::vector<Frame> generate_track(const Scene& scene,
                                                 const std::vector<Step>& steps,
                                                 const TrackOptions& options);

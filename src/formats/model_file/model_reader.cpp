@@ -463,6 +463,7 @@ std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
     bool has_id = false;
     bool has_amounts = false;
     std::optional<JsonPosition> zero_at;  // named once the ID is known
+    std::optional<JsonPosition> empty_at;
     behaviors.object([&](const std::string& key) {
       Fields value(reader, "\"behaviors\": \"" + printable(key) + "\"");
       if (key == "id") {
@@ -474,6 +475,8 @@ std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
         spec.unit = value.string();
       } else if (key == "amounts") {
         has_amounts = true;
+        reader.peek();
+        JsonPosition list_at = reader.position();
         value.list([&] {
           reader.peek();
           JsonPosition amount_at = reader.position();
@@ -481,6 +484,9 @@ std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
           if (amount.is_zero() && !zero_at) zero_at = amount_at;
           spec.amounts.push_back(amount);
         });
+        // A task file's catalogue refuses it too: a behavior with no
+        // allowed amount could never be a step.
+        if (spec.amounts.empty()) empty_at = list_at;
       } else {
         reader.skip_value();  // covered by the checksum, read by no one
       }
@@ -490,6 +496,10 @@ std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
           std::string("malformed model file: \"behaviors\": a behavior without ") +
               (has_id ? "\"amounts\"" : "\"id\""),
           reader.location(at));
+    if (empty_at)
+      throw InputError("behavior '" + printable(spec.id) +
+                           "': \"amounts\" is empty: expected at least one allowed amount",
+                       reader.location(*empty_at));
     if (zero_at)
       throw InputError("behavior '" + printable(spec.id) +
                            "': an allowed amount must be greater than 0, got 0",
@@ -699,6 +709,30 @@ ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
   return st;
 }
 
+// The version as the file writes it (not its canonical form, which writes
+// a whole number past 2^64 as a double), as strictly as a task file reads
+// one: 2.9 is not version 2, and a whole number past any int (4294967298)
+// is newer than this precon reads, never the int it would wrap to.
+int read_version(const ModelText& file, const Member& field) {
+  JsonReader reader = file.read(field);
+  bool number = reader.next() == JsonToken::number;
+  std::string text(number ? reader.raw() : std::string_view(field.canonical));
+  Location at = file.location(field.value_at);
+  if (!number || !is_integer_form(text))
+    throw InputError(
+        "model format version must be a whole number, got " + printable(text), at);
+  int version = 0;
+  if (std::from_chars(text.data(), text.data() + text.size(), version).ec != std::errc())
+    version = text.front() == '-' ? 0 : kModelFormatVersion + 1;
+  if (version > kModelFormatVersion)
+    throw InputError("model format version " + text +
+                         " is newer than this precon reads (" +
+                         std::to_string(kModelFormatVersion) + "); upgrade precon",
+                     at);
+  if (version < 1) throw InputError("invalid model format version", at);
+  return version;
+}
+
 // The checks before the content: a precon model file, of a version this
 // precon reads, whose checksum matches. Returns the version.
 int check_header(const ModelText& file) {
@@ -710,24 +744,7 @@ int check_header(const ModelText& file) {
   const Member* version_field = file.find("version");
   if (version_field == nullptr)
     throw InputError("model file has no 'version'", file.object_location());
-  // As strictly as a task file: 2.9 is not version 2.
-  const std::string& text = version_field->canonical;
-  Location at = file.location(version_field->value_at);
-  int version = 0;
-  bool whole = !text.empty() &&
-               (text.front() == '-' || (text.front() >= '0' && text.front() <= '9')) &&
-               is_integer_form(text);
-  if (!whole)
-    throw InputError(
-        "model format version must be a whole number, got " + printable(text), at);
-  if (std::from_chars(text.data(), text.data() + text.size(), version).ec != std::errc())
-    version = text.front() == '-' ? 0 : kModelFormatVersion + 1;
-  if (version > kModelFormatVersion)
-    throw InputError("model format version " + text +
-                         " is newer than this precon reads (" +
-                         std::to_string(kModelFormatVersion) + "); upgrade precon",
-                     at);
-  if (version < 1) throw InputError("invalid model format version", at);
+  const int version = read_version(file, *version_field);
   if (const auto& error = file.demonstrations_error()) throw *error;
   const Member* checksum = file.find("checksum");
   if (checksum == nullptr || checksum->canonical != "\"" + file.checksum() + "\"")
