@@ -188,6 +188,19 @@ TEST(CsvStream, ALineLongerThanTheLimitIsFoundAcrossChunks) {
     EXPECT_EQ(error_of([&] { return chunked(text, chunk, false); }), expected);
 }
 
+// Issue 35, item 16: the limit counts bytes across chunks too: a line of
+// 2-byte characters is refused at half a million characters, at the column
+// of the character past the limit ("1," and 524,287 of them fit).
+TEST(CsvStream, TheLineLimitCountsBytesAcrossChunks) {
+  std::string line = "1,";
+  while (line.size() <= (std::size_t{1} << 20)) line += "\xC3\xA9";
+  std::string text = "case:concept:name,concept:name\n1,a\n" + line + "\n";
+  std::string expected = error_of([&] { return parse_csv_log(text, "c.csv", {}); });
+  EXPECT_EQ(expected.rfind("c.csv:3:524290: line longer than 1 MiB", 0), 0U) << expected;
+  for (std::size_t chunk : {std::size_t{999}, std::size_t{4096}, std::size_t{65536}})
+    EXPECT_EQ(error_of([&] { return chunked(text, chunk, false); }), expected);
+}
+
 TEST(CsvStream, AFileReadsAsItsText) {
   auto path = std::filesystem::temp_directory_path() /
               ("precon_csv_stream_" + std::to_string(::getpid()) + ".csv");

@@ -213,8 +213,10 @@ TEST(Files, WritingIntoAMissingDirectoryIsASystemError) {
     FAIL() << "wrote into a missing directory";
   } catch (const SystemError& e) {
     EXPECT_EQ(e.code().value(), ENOENT);
-    // The first file a write creates is its lock, beside the target.
-    EXPECT_EQ(e.path(), dir / "no/such/dir/out.json.lock");
+    // The target's folder is opened first (every later call is relative to it).
+    EXPECT_EQ(e.path(), dir / "no/such/dir/out.json");
+    EXPECT_NE(std::string(e.what()).find(": cannot open its folder: "), std::string::npos)
+        << e.what();
   }
 }
 

@@ -6,7 +6,9 @@
 // a damaged file, a temporary file or a lock behind, or exit 0.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <sstream>
+#include <thread>
 
 #include "tests/fault_injection/writers.hpp"
 
@@ -117,6 +119,79 @@ TEST_F(FaultInjectionStdout, EveryFailedWriteOrCloseOfStdoutFails) {
       }
     }
   }
+}
+
+// Links and long names, with the shim: it refuses to follow a link as a
+// kernel with fs.protected_symlinks does, and slows a write down to see its
+// temporary file.
+class LinksAndNames : public ShimTest {};
+
+// Issue 35, item 2: precon has the kernel follow a symbolic link (an O_PATH
+// open), never follows one itself, so the kernel's refusal is the answer:
+// here the shim's, as a kernel with fs.protected_symlinks refuses root
+// another user's link in a shared sticky folder (this machine may have the
+// rule off: FileSafety.AnotherUsersLinkInASharedStickyFolderIsNotFollowed).
+TEST_F(LinksAndNames, TheKernelsRefusalToFollowALinkIsTheAnswer) {
+  std::string shared = out() + "/shared";
+  fs::create_directories(shared);
+  fs::permissions(shared, fs::perms::all | fs::perms::sticky_bit);
+  std::string victim = in() + "/victim.txt";
+  spit(victim, "precious\n");
+  std::string link = shared + "/m.json";
+  fs::create_symlink(victim, link);
+  bool planted = ::geteuid() == 0 && ::lchown(link.c_str(), 65534, 65534) == 0;
+  Finished f = run_precon(dir_, "learn " + in() + "/small.txt -o " + link,
+                          base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM +
+                              " FAULT_PATH=" + out() + " FAULT_CALL=follow FAULT_N=1" +
+                              " FAULT_ERRNO=" + std::to_string(EACCES));
+  EXPECT_EQ(f.code(), 2);
+  EXPECT_EQ(f.err,
+            link + ": cannot follow the symbolic link" +
+                (planted ? " (another user's link in a shared sticky folder, which "
+                           "the system refuses to follow: fs.protected_symlinks)"
+                         : "") +
+                ": Permission denied\n");
+  EXPECT_EQ(slurp(victim), "precious\n");
+  EXPECT_TRUE(fs::is_symlink(link));
+  // The link alone (a snapshot follows it):
+  EXPECT_EQ(std::distance(fs::directory_iterator(shared), fs::directory_iterator()), 1)
+      << "a temporary file or lock was left";
+  // Where the kernel follows it, the link's target is what is replaced.
+  Finished followed = run_precon(dir_, "learn " + in() + "/small.txt -o " + link, "");
+  EXPECT_EQ(followed.code(), 0) << followed.err;
+  EXPECT_NE(slurp(victim), "precious\n");
+  EXPECT_TRUE(fs::is_symlink(link));
+}
+
+// A temporary file of a long name left by a killed writer is known by its
+// fitted name, and removed by the next writer of that name only.
+TEST_F(LinksAndNames, ALongNamesLeftTemporaryIsRemovedByItsNextWriter) {
+  std::string target = out() + "/" + std::string(250, 'm') + ".json";
+  // What a writer killed while writing leaves: its temporary, by the name
+  // a writer makes (read from the one this writer makes, slowed down).
+  Precon slow(dir_, "learn " + in() + "/small.txt -o " + target,
+              base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM +
+                  " FAULT_PATH=" + out() + " FAULT_DELAY_US=200000");
+  std::string temporary;
+  for (int tries = 0; tries < 400 && temporary.empty(); ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (const auto& entry : fs::directory_iterator(out())) {
+      std::string entry_name = entry.path().filename().string();
+      if (entry_name.find(".tmp.") != std::string::npos) temporary = entry_name;
+    }
+  }
+  ASSERT_FALSE(temporary.empty()) << "no temporary file seen";
+  ::kill(slow.pid(), SIGKILL);
+  (void)slow.wait();
+  EXPECT_LE(temporary.size(), 255u);
+  ASSERT_TRUE(fs::exists(out() + "/" + temporary));
+  for (const auto& entry : fs::directory_iterator(out()))
+    if (entry.path().filename().string().ends_with(".lock")) fs::remove(entry.path());
+  Finished next = run_precon(dir_, "learn " + in() + "/small.txt -o " + target, "");
+  ASSERT_EQ(next.code(), 0) << next.err;
+  EXPECT_EQ(next.err, "precon: removed " + out() + "/" + temporary +
+                          ", left by an interrupted write of " + target + "\n");
+  EXPECT_EQ(snapshot(out()).size(), 1u);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <atomic>
 
 #include "tests/fault_injection/writers.hpp"
+#include "util/files.hpp"
 
 namespace precon::test {
 namespace {
@@ -156,6 +157,129 @@ TEST_F(FileSafety, APlantedSymbolicLinkCannotRedirectTheWrite) {
   ASSERT_EQ(run(learn_args()).code(), 0);
   EXPECT_EQ(slurp(victim), "precious\n");
   EXPECT_FALSE(fs::is_symlink(model()));
+}
+
+// Issue 35, item 2: in a shared sticky folder, another user's link is not
+// followed when the system says so (fs.protected_symlinks), root or not:
+// precon has the kernel follow links, so the kernel's rule holds (followed
+// by hand, `learn -o shared/m.json` as root overwrote the link's target).
+// Only where the machine has the rule on: it is global (a user namespace
+// does not keep it apart), and a test must not change it for everyone. The
+// fault shim refuses as such a kernel would everywhere
+// (FollowRefused.TheKernelsRefusalToFollowIsTheAnswer).
+TEST_F(FileSafety, AnotherUsersLinkInASharedStickyFolderIsNotFollowed) {
+  if (::geteuid() != 0) GTEST_SKIP() << "planting another user's link needs root";
+  if (slurp("/proc/sys/fs/protected_symlinks") != "1\n")
+    GTEST_SKIP() << "fs.protected_symlinks is off on this machine";
+  std::string shared = out() + "/shared";
+  fs::create_directories(shared);
+  fs::permissions(shared, fs::perms::all | fs::perms::sticky_bit);
+  std::string victim = in() + "/victim.txt";
+  spit(victim, "precious\n");
+  std::string link = shared + "/m.json";
+  fs::create_symlink(victim, link);
+  ASSERT_EQ(::lchown(link.c_str(), 65534, 65534), 0);
+  // What the shell's own write meets:
+  ASSERT_NE(std::system(("echo overwritten 2>/dev/null > " + link).c_str()), 0);
+  Finished f = run("learn " + in() + "/small.txt -o " + link);
+  EXPECT_EQ(f.code(), 2);
+  EXPECT_EQ(f.err, link +
+                       ": cannot follow the symbolic link (another user's link in a "
+                       "shared sticky folder, which the system refuses to follow: "
+                       "fs.protected_symlinks): Permission denied\n");
+  EXPECT_EQ(slurp(victim), "precious\n");
+  EXPECT_TRUE(fs::is_symlink(link));
+  // The link alone (a snapshot follows it):
+  EXPECT_EQ(std::distance(fs::directory_iterator(shared), fs::directory_iterator()), 1)
+      << "a temporary file or lock was left";
+}
+
+// --- descriptors named by path ---------------------------------------------------
+
+// Issue 35, item 5: a descriptor named by path is written as it is, never
+// replaced: `-o /dev/stdout >> a.log` appends to a.log (it replaced it,
+// exit 0), /dev/stderr, /dev/fd/N and /proc/self/fd/N alike; the summary
+// stays out of it; into a pipe it goes into the pipe (it failed on a lock
+// file in /proc); a closed descriptor is the system's error.
+TEST_F(FileSafety, ADescriptorNamedByPathIsWrittenInPlaceNeverReplaced) {
+  const std::string model_text = run("learn " + in() + "/small.txt -o -").out;
+  ASSERT_FALSE(model_text.empty());
+  const std::string log = out() + "/a.log";
+  const std::string err = dir_.string() + "/err.txt";
+  struct Case {
+    std::string target;
+    std::string redirections;
+  };
+  for (const Case& c : {Case{"/dev/stdout", ">> " + log + " 2> " + err},
+                        Case{"/dev/stderr", "2>> " + log + " > " + err},
+                        Case{"/dev/fd/3", "3>> " + log + " > " + err + " 2>&1"},
+                        Case{"/proc/self/fd/1", ">> " + log + " 2> " + err}}) {
+    spit(log, "before\n");
+    struct stat before {};
+    ASSERT_EQ(::stat(log.c_str(), &before), 0);
+    std::string command = std::string(PRECON_BINARY) + " learn " + in() +
+                          "/small.txt -o " + c.target + " " + c.redirections;
+    int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << c.target;
+    EXPECT_EQ(WEXITSTATUS(status), 0) << c.target << ": " << slurp(err);
+    EXPECT_EQ(slurp(log), "before\n" + model_text) << c.target;
+    struct stat after {};
+    ASSERT_EQ(::stat(log.c_str(), &after), 0);
+    EXPECT_EQ(after.st_ino, before.st_ino) << c.target << ": a.log was replaced";
+    EXPECT_NE(slurp(err).find("learned"), std::string::npos) << c.target;
+    EXPECT_EQ(snapshot(out()).size(), 1u) << c.target << ": a temporary file or lock";
+  }
+  std::string piped = dir_.string() + "/piped.txt";
+  std::string status_file = dir_.string() + "/status.txt";
+  std::string command = "{ " + std::string(PRECON_BINARY) + " learn " + in() +
+                        "/small.txt -o /dev/stdout 2> " + err + "; echo $? > " +
+                        status_file + "; } | cat > " + piped;
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(slurp(status_file), "0\n") << slurp(err);
+  EXPECT_EQ(slurp(piped), model_text);
+  Finished closed = shell("learn " + in() + "/small.txt -o /dev/fd/9 9>&-");
+  EXPECT_EQ(WEXITSTATUS(closed.status), 2);
+  EXPECT_EQ(closed.err, "/dev/fd/9: cannot write file: Bad file descriptor\n");
+}
+
+// --- long names --------------------------------------------------------------------
+
+// Issue 35, item 16: a name as long as the file system takes (255 bytes) is
+// written; the temporary file's and the lock's names keep the name's start
+// and a hash of all of it (they were 21 and 5 bytes longer: over 234 bytes
+// the write failed). Two long names with one start have two locks.
+TEST_F(FileSafety, ANameAsLongAsTheFileSystemTakesIsWritten) {
+  const std::string model_text = run("learn " + in() + "/small.txt -o -").out;
+  for (std::size_t length : {234u, 235u, 250u, 251u, 255u}) {
+    std::string target = out() + "/" + std::string(length - 5, 'm') + ".json";
+    Finished f = run("learn " + in() + "/small.txt -o " + target);
+    ASSERT_EQ(f.code(), 0) << length << ": " << f.err;
+    EXPECT_EQ(slurp(target), model_text) << length;
+    EXPECT_EQ(snapshot(out()).size(), 1u) << length << ": a temporary file or lock";
+    // Its lock, held, is found by the next writer (a fitted name is stable).
+    FileLock held(target);
+    std::size_t locks = 0;
+    for (const auto& entry : fs::directory_iterator(out())) {
+      std::string name = entry.path().filename().string();
+      if (!name.ends_with(".lock")) continue;
+      ++locks;
+      EXPECT_LE(name.size(), 255u);
+      EXPECT_EQ(name.substr(0, 200), std::string(200, 'm'));
+    }
+    EXPECT_EQ(locks, 1u) << length;
+    Finished second = run("learn " + in() + "/small.txt -o " + target);
+    EXPECT_EQ(second.code(), 2) << length;
+    EXPECT_NE(second.err.find(".lock: another precon (process "), std::string::npos)
+        << second.err;
+    // Another long name with the same first 240 bytes: another lock.
+    if (length == 255) {
+      std::string sibling =
+          out() + "/" + std::string(length - 5, 'm').replace(245, 5, "nnnnn") + ".json";
+      Finished other = run("learn " + in() + "/small.txt -o " + sibling);
+      EXPECT_EQ(other.code(), 0) << other.err;
+    }
+    fs::remove(target);
+  }
 }
 
 // Many writers of one file at once: each either writes its whole output or

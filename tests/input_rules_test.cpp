@@ -143,6 +143,34 @@ TEST(TextRules, ATrackingLogTakesABomAndCrLineEndsToo) {
             0U);
 }
 
+// Issue 35, item 16: the 1 MiB line limit counts bytes, not characters (a
+// line of 4-byte characters passed at 4 MiB): a line of exactly 1 MiB
+// passes, one byte more is refused at the column of the character past it,
+// which counts characters.
+TEST(TextRules, TheLineLimitCountsBytesNotCharacters) {
+  const std::string message =
+      ": line longer than 1 MiB: expected one demonstration or setting per line";
+  std::string ascii(detail::kMaxLineBytes, 'F');
+  EXPECT_EQ(detail::check_text(ascii + "\nG\n", "a.txt"), 3U);
+  EXPECT_EQ(error_of([&] { (void)detail::check_text(ascii + "F\n", "a.txt"); }),
+            "a.txt:1:" + std::to_string(detail::kMaxLineBytes + 1) + message);
+  for (std::string character : {"\xC3\xA9", "\xE6\x97\xA5", "\xF0\x9F\x8D\xB0"}) {
+    std::string line;
+    const std::size_t fit = detail::kMaxLineBytes / character.size();
+    for (std::size_t i = 0; i < fit; ++i) line += character;
+    EXPECT_NO_THROW((void)detail::check_text("G\n" + line + "\nG", "u.txt"));
+    line += character;
+    EXPECT_EQ(error_of([&] { (void)detail::check_text("G\n" + line, "u.txt"); }),
+              "u.txt:2:" + std::to_string(fit + 1) + message)
+        << character.size() << " bytes a character";
+  }
+  // As a task: the demonstration's line.
+  std::string steps = "F ";
+  while (steps.size() <= detail::kMaxLineBytes) steps += "\xC3\xA9\xC3\xA9 ";
+  EXPECT_NE(error_of([&] { (void)parse_task_text(steps, "t.txt"); }).find(message),
+            std::string::npos);
+}
+
 TEST(Messages, AWholeCharacterIsShownNotItsFirstByte) {
   std::string message = error_of([] { (void)parse_task_text("F é\n", "u.txt"); });
   EXPECT_NE(message.find("found 'é'"), std::string::npos) << message;

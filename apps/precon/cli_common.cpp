@@ -194,8 +194,11 @@ void emit(const std::string& text) {
 }
 
 void report_written(const std::string& output, const std::string& summary) {
-  // With `-o -` the file is stdout: the summary must not end up inside it.
-  if (resolve_output(output).kind == OutputKind::standard_output) {
+  // With `-o -` (or `-o /dev/stdout`) the file is stdout: the summary must
+  // not end up inside it.
+  OutputTarget target = resolve_output(output);
+  if (target.kind == OutputKind::standard_output ||
+      (target.kind == OutputKind::descriptor && target.descriptor == STDOUT_FILENO)) {
     std::cerr << summary;
     return;
   }

@@ -121,7 +121,7 @@ class SignalBlock {
   sigset_t old_{};
 };
 
-// --- locks -----------------------------------------------------------------
+// --- names -----------------------------------------------------------------
 
 // Process state, set by the front end (set_removed_temporary_report).
 RemovedTemporaryReport& removed_temporary_report() {
@@ -147,41 +147,308 @@ std::string base_name(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-// "NAME.tmp." and 16 hex digits: what create_temporary names a file.
-bool is_temporary_of(std::string_view entry, std::string_view base) {
-  constexpr std::string_view kInfix = ".tmp.";
-  if (entry.size() != base.size() + kInfix.size() + 16) return false;
-  if (entry.substr(0, base.size()) != base) return false;
-  if (entry.substr(base.size(), kInfix.size()) != kInfix) return false;
-  for (char c : entry.substr(base.size() + kInfix.size())) {
+bool all_digits(std::string_view text) {
+  return !text.empty() && text.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+// The longest name the folder's file system takes (255 bytes on most).
+std::size_t name_limit(int folder) {
+  long limit = ::fpathconf(folder, _PC_NAME_MAX);
+  return limit > 0 ? static_cast<std::size_t>(limit) : NAME_MAX;
+}
+
+// `name` cut to at most `room` bytes for a name made from it (TARGET.lock,
+// TARGET.tmp.…): as it is when it fits; else its first bytes (whole UTF-8
+// characters) and "~" and a hash of all of it, so that two long names with
+// one start keep apart and a long name that the file system takes can be
+// written (its temporary file's name was 21 bytes longer, and refused).
+std::string fitted(const std::string& name, std::size_t room) {
+  if (name.size() <= room) return name;
+  constexpr std::size_t kHashPart = 17;  // "~" and 16 hex digits
+  std::size_t keep = room > kHashPart ? room - kHashPart : 0;
+  while (keep > 0 && (static_cast<unsigned char>(name[keep]) & 0xC0) == 0x80) --keep;
+  Fnv1a hash;
+  hash += name;
+  return name.substr(0, keep) + "~" +
+         hash.hex().substr(std::string_view("fnv1a64:").size());
+}
+
+constexpr std::string_view kTemporaryInfix = ".tmp.";
+constexpr std::size_t kTemporarySuffix = kTemporaryInfix.size() + 16;  // 16 hex digits
+constexpr std::string_view kLockSuffix = ".lock";
+
+// "STEM.tmp." and 16 hex digits: what create_temporary names a file.
+bool is_temporary_of(std::string_view entry, std::string_view stem) {
+  if (entry.size() != stem.size() + kTemporarySuffix) return false;
+  if (entry.substr(0, stem.size()) != stem) return false;
+  if (entry.substr(stem.size(), kTemporaryInfix.size()) != kTemporaryInfix) return false;
+  for (char c : entry.substr(stem.size() + kTemporaryInfix.size())) {
     if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
   }
   return true;
 }
 
+// The symbolic link `at` points to ("" when it is none or cannot be read).
+std::string read_link(const std::string& at) {
+  std::string link(PATH_MAX, '\0');
+  ssize_t n = ::readlink(at.c_str(), link.data(), link.size());
+  if (n <= 0 || static_cast<std::size_t>(n) == link.size()) return {};
+  link.resize(static_cast<std::size_t>(n));
+  return link;
+}
+
+// --- descriptors named by path -------------------------------------------------
+
+// A descriptor that a path names through /proc.
+struct NamedDescriptor {
+  int fd = -1;
+  bool own = false;  // this process's (/proc/self/fd/N and its aliases)
+};
+
+// The process whose descriptor folder `folder` (a path without links) is:
+// /proc/PID/fd or /proc/PID/task/TID/fd.
+std::optional<long> descriptor_folder_process(std::string_view folder) {
+  constexpr std::string_view kProc = "/proc/";
+  constexpr std::string_view kFd = "/fd";
+  if (!folder.starts_with(kProc) || !folder.ends_with(kFd)) return std::nullopt;
+  std::string_view middle =
+      folder.substr(kProc.size(), folder.size() - kProc.size() - kFd.size());
+  std::string_view pid = middle.substr(0, middle.find('/'));
+  std::string_view rest = middle.substr(pid.size());
+  constexpr std::string_view kTask = "/task/";
+  if (!all_digits(pid) || pid.size() > 9) return std::nullopt;
+  if (!rest.empty() &&
+      !(rest.starts_with(kTask) && all_digits(rest.substr(kTask.size()))))
+    return std::nullopt;
+  return std::stol(std::string(pid));
+}
+
+// The descriptor `at` is, when it is an entry of a descriptor folder.
+std::optional<NamedDescriptor> descriptor_entry(const std::string& at) {
+  std::string name = base_name(at);
+  if (!all_digits(name) || name.size() > 9) return std::nullopt;
+  char folder[PATH_MAX];
+  if (::realpath(directory_of(at).c_str(), folder) == nullptr) return std::nullopt;
+  std::optional<long> process = descriptor_folder_process(folder);
+  if (!process) return std::nullopt;
+  return NamedDescriptor{std::stoi(name), *process == static_cast<long>(::getpid())};
+}
+
+// The descriptor `path` names: an entry of /proc/PID/fd (or of /dev/fd, a
+// link to /proc/self/fd), or a link that leads to one (/dev/stdout). Links
+// are read here only to recognize such a name: what is then written is the
+// descriptor itself, or a file the kernel opens, never a path found here.
+std::optional<NamedDescriptor> named_descriptor(const std::string& path) {
+  std::string at = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat info {};
+    int status = ::lstat(at.c_str(), &info);
+    if (status == 0 && !S_ISLNK(info.st_mode)) return std::nullopt;
+    if (status != 0 && errno != ENOENT) return std::nullopt;
+    // A closed descriptor's entry is not there, and is still one.
+    if (auto named = descriptor_entry(at)) return named;
+    if (status != 0) return std::nullopt;
+    std::string link = read_link(at);
+    if (link.empty()) return std::nullopt;
+    at = link.front() == '/' ? link : directory_of(at) + "/" + link;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// --- targets ---------------------------------------------------------------
+
+namespace detail {
+
+// Where a write goes, found by the kernel's path walk (its rules for
+// symbolic links, fs.protected_symlinks, apply). A replaced file is a name
+// in a folder held open: the temporary file, the rename and the lock are
+// made relative to it (openat, renameat), never by a path walked again.
+struct OutputPlace {
+  OutputTarget target;
+  FileDescriptor folder{-1};
+  std::string folder_path;  // "" for the current folder of a bare name
+  std::string name;         // the file's name in `folder`
+  bool exists = false;      // a file to replace (its stat in `info`)
+  // A link to nothing: its target is made (through the link, by the kernel)
+  // when the write starts; until then `folder` and `name` are the link's.
+  bool dangling = false;
+  bool created = false;  // that target, made empty: removed if the write fails
+  struct stat info {};
+
+  // The file's stat, not following a link (false with errno on failure).
+  bool look(struct stat& found) const {
+    return ::fstatat(folder.get(), name.c_str(), &found, AT_SYMLINK_NOFOLLOW) == 0;
+  }
+  // The path of an entry of the folder, for messages and the signal registry.
+  [[nodiscard]] std::string path_of(const std::string& entry) const {
+    if (folder_path.empty()) return entry;
+    return folder_path == "/" ? "/" + entry : folder_path + "/" + entry;
+  }
+};
+
+}  // namespace detail
+
+namespace {
+
+using detail::OutputPlace;
+
+// The folder `folder` of `path`, opened by the kernel's path walk.
+FileDescriptor open_folder(const std::string& path, const std::string& folder) {
+  FileDescriptor fd(
+      ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (fd.get() < 0) throw SystemError(path, "cannot open its folder", errno);
+  return fd;
+}
+
+bool same_file(const struct stat& a, const struct stat& b) {
+  return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+[[noreturn]] void throw_changed(const std::string& path) {
+  throw SystemError(path, "changed while precon opened it; try again",
+                    std::error_code(ESTALE, std::system_category()));
+}
+
+// The kernel would not follow the link at `place`: its reason, and for
+// EACCES from another user's link in a shared sticky folder, why.
+[[noreturn]] void throw_unfollowed(const std::string& path, const OutputPlace& place,
+                                   int error) {
+  std::string doing = "cannot follow the symbolic link";
+  struct stat link {};
+  struct stat folder {};
+  if (error == EACCES && place.look(link) && ::fstat(place.folder.get(), &folder) == 0 &&
+      (folder.st_mode & S_ISVTX) != 0 && link.st_uid != ::geteuid() &&
+      link.st_uid != folder.st_uid) {
+    doing +=
+        " (another user's link in a shared sticky folder, which the system refuses to "
+        "follow: fs.protected_symlinks)";
+  }
+  throw SystemError(path, doing, error);
+}
+
+// What kind of file `info` is, for a write to `path`: a regular file is
+// replaced, a FIFO or a character device written through, anything else
+// refused.
+OutputKind kind_of(const std::string& path, const struct stat& info) {
+  if (S_ISREG(info.st_mode)) return OutputKind::replaced;
+  if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode)) return OutputKind::written_through;
+  if (S_ISDIR(info.st_mode))
+    throw InputError("is a directory; expected a file", Location{path, 0, 0});
+  throw InputError(S_ISBLK(info.st_mode)
+                       ? "is a block device; precon writes only files, FIFOs "
+                         "and character devices"
+                       : "is a socket; expected a file",
+                   Location{path, 0, 0});
+}
+
+// Moves `place` to the file `fd` is open on (which the kernel reached
+// through a link): its folder opened, and checked to hold that very file
+// under that name, so that the rename replaces what the kernel reached.
+void move_to_file_of(const std::string& path, int fd, const struct stat& info,
+                     OutputPlace& place) {
+  std::string final_path = read_link("/proc/self/fd/" + std::to_string(fd));
+  if (final_path.empty() || final_path.front() != '/')
+    throw SystemError(path,
+                      "cannot follow the symbolic link (its target is found in /proc)",
+                      errno != 0 ? errno : ENOENT);
+  place.folder_path = directory_of(final_path);
+  place.name = base_name(final_path);
+  place.folder = open_folder(path, place.folder_path);
+  struct stat there {};
+  if (!place.look(there) || !same_file(there, info)) throw_changed(path);
+  place.target.path = final_path;
+}
+
+// `place` is a symbolic link: the kernel follows it (O_PATH opens without
+// touching the file), and says what it reached, or that it may not.
+void follow_link(const std::string& path, OutputPlace& place) {
+  FileDescriptor reached(
+      ::openat(place.folder.get(), place.name.c_str(), O_PATH | O_CLOEXEC));
+  if (reached.get() < 0) {
+    int error = errno;
+    if (error != ENOENT) throw_unfollowed(path, place, error);
+    place.dangling = true;  // made when the write starts (Replacement)
+    place.target.kind = OutputKind::replaced;
+    return;
+  }
+  struct stat info {};
+  if (::fstat(reached.get(), &info) != 0)
+    throw SystemError(path, "cannot open file", errno);
+  place.target.kind = kind_of(path, info);
+  // A FIFO or a device is opened through the link when written.
+  if (place.target.kind != OutputKind::replaced) return;
+  move_to_file_of(path, reached.get(), info, place);
+  place.exists = true;
+  place.info = info;
+}
+
+// Where a write to `path` goes (see files.hpp): its folder opened by the
+// kernel, and what its last component is, looked at without following it.
+OutputPlace resolve(const std::string& path) {
+  OutputPlace place;
+  place.target.path = path;
+  if (path == "-") {
+    place.target.kind = OutputKind::standard_output;
+    return place;
+  }
+  if (auto named = named_descriptor(path)) {
+    place.target.kind = OutputKind::descriptor;
+    place.target.descriptor = named->own ? named->fd : -1;
+    return place;
+  }
+  place.folder_path = path.find('/') == std::string::npos ? "" : directory_of(path);
+  place.name = base_name(path);
+  place.folder = open_folder(path, place.folder_path);
+  if (place.name.empty())  // "out/": the folder itself
+    throw InputError("is a directory; expected a file", Location{path, 0, 0});
+  struct stat info {};
+  if (!place.look(info)) {
+    if (errno != ENOENT) throw SystemError(path, "cannot open file", errno);
+    place.target.kind = OutputKind::replaced;  // a new file
+    return place;
+  }
+  if (S_ISLNK(info.st_mode)) {
+    follow_link(path, place);
+    return place;
+  }
+  place.target.kind = kind_of(path, info);
+  place.exists = place.target.kind == OutputKind::replaced;
+  place.info = info;
+  return place;
+}
+
 // With the target's lock held, a temporary file of it is one whose writer
 // was killed (SIGKILL, a crash, a power cut): every writer holds the lock
 // while its temporary file exists. Removed, and reported.
-void remove_stale_temporaries(const std::string& target) {
-  std::string dir = directory_of(target);
-  std::string base = base_name(target);
-  DIR* listing = ::opendir(dir.c_str());
-  if (listing == nullptr) return;
+void remove_stale_temporaries(const OutputPlace& place) {
+  int copy = ::fcntl(place.folder.get(), F_DUPFD_CLOEXEC, 0);
+  if (copy < 0) return;
+  DIR* listing = ::fdopendir(copy);
+  if (listing == nullptr) {
+    ::close(copy);
+    return;
+  }
+  ::rewinddir(listing);  // the copy shares the folder's reading position
+  std::string stem =
+      fitted(place.name, name_limit(place.folder.get()) - kTemporarySuffix);
   std::vector<std::string> stale;
   while (dirent* entry = ::readdir(listing)) {
-    if (is_temporary_of(entry->d_name, base)) stale.emplace_back(entry->d_name);
+    if (is_temporary_of(entry->d_name, stem)) stale.emplace_back(entry->d_name);
   }
   ::closedir(listing);
+  std::string target = place.path_of(place.name);
   for (const auto& name : stale) {
-    std::string path = target.find('/') == std::string::npos ? name : dir + "/" + name;
-    if (::unlink(path.c_str()) == 0 && removed_temporary_report())
-      removed_temporary_report()(path, target);
+    if (::unlinkat(place.folder.get(), name.c_str(), 0) == 0 &&
+        removed_temporary_report())
+      removed_temporary_report()(place.path_of(name), target);
   }
 }
 
 // The process that made a lock file, when it says.
-std::string lock_owner(const std::string& lock) {
-  FileDescriptor fd(::open(lock.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
+std::string lock_owner(int folder, const std::string& name) {
+  FileDescriptor fd(::openat(folder, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
   if (fd.get() < 0) return {};
   char text[32] = {};
   ssize_t n = ::read(fd.get(), text, sizeof text - 1);
@@ -192,63 +459,13 @@ std::string lock_owner(const std::string& lock) {
   return pid;
 }
 
-// --- targets ---------------------------------------------------------------
-
-struct Resolved {
-  OutputTarget target;
-  bool exists = false;
-  struct stat info {};
-};
-
-// Follows symbolic links to the file they finally name (which may not
-// exist yet), and says what kind of file that is.
-Resolved resolve(const std::string& path) {
-  Resolved r;
-  if (path == "-") {
-    r.target = {OutputKind::standard_output, path};
-    return r;
-  }
-  std::string at = path;
-  for (int hops = 0;; ++hops) {
-    struct stat info {};
-    if (::lstat(at.c_str(), &info) != 0) {
-      if (errno != ENOENT) throw SystemError(path, "cannot open file", errno);
-      r.target = {OutputKind::replaced, at};
-      return r;
-    }
-    if (S_ISLNK(info.st_mode)) {
-      if (hops == 40) throw SystemError(path, "cannot follow the symbolic link", ELOOP);
-      std::string link(PATH_MAX, '\0');
-      ssize_t n = ::readlink(at.c_str(), link.data(), link.size());
-      if (n < 0) throw SystemError(path, "cannot follow the symbolic link", errno);
-      link.resize(static_cast<std::size_t>(n));
-      at = link.front() == '/' ? link : directory_of(at) + "/" + link;
-      continue;
-    }
-    r.exists = true;
-    r.info = info;
-    if (S_ISREG(info.st_mode)) {
-      r.target = {OutputKind::replaced, at};
-    } else if (S_ISFIFO(info.st_mode) || S_ISCHR(info.st_mode)) {
-      r.target = {OutputKind::written_through, at};
-    } else if (S_ISDIR(info.st_mode)) {
-      throw InputError("is a directory; expected a file", Location{path, 0, 0});
-    } else {
-      throw InputError(S_ISBLK(info.st_mode)
-                           ? "is a block device; precon writes only files, FIFOs "
-                             "and character devices"
-                           : "is a socket; expected a file",
-                       Location{path, 0, 0});
-    }
-    return r;
-  }
-}
-
-// A new file beside `target` that nobody else can have opened: an
-// unpredictable name, created exclusively, never through a symbolic link,
-// registered for removal on a signal.
-FileDescriptor create_temporary(const std::string& path, const std::string& target,
+// A new file beside the target that nobody else can have opened: an
+// unpredictable name, created exclusively in the target's folder, never
+// through a symbolic link, registered for removal on a signal.
+FileDescriptor create_temporary(const std::string& path, const OutputPlace& place,
                                 mode_t mode, std::string& temp, int& slot) {
+  std::string stem =
+      fitted(place.name, name_limit(place.folder.get()) - kTemporarySuffix);
   for (int attempt = 0; attempt < 100; ++attempt) {
     std::uint64_t bits = 0;
     if (getrandom(&bits, sizeof bits, 0) != static_cast<ssize_t>(sizeof bits)) {
@@ -259,12 +476,12 @@ FileDescriptor create_temporary(const std::string& path, const std::string& targ
     char suffix[17];
     std::snprintf(suffix, sizeof suffix, "%016llx",
                   static_cast<unsigned long long>(bits));
-    temp = target + ".tmp." + suffix;
+    temp = stem + std::string(kTemporaryInfix) + suffix;
     SignalBlock block;
-    int fd =
-        ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+    int fd = ::openat(place.folder.get(), temp.c_str(),
+                      O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
     if (fd >= 0) {
-      slot = register_cleanup(temp);
+      slot = register_cleanup(place.path_of(temp));
       return FileDescriptor(fd);
     }
     if (errno != EEXIST) throw SystemError(path, "cannot create a temporary file", errno);
@@ -286,22 +503,33 @@ void keep_owner_and_mode(int fd, const std::string& path, const struct stat& old
     throw SystemError(path, "cannot keep the file's mode", errno);
 }
 
-// A rename is durable once the folder that holds it is on disk.
-void sync_directory(const std::string& path, const std::string& target) {
-  std::string dir = directory_of(target);
-  FileDescriptor fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (fd.get() < 0) throw SystemError(path, "cannot flush the folder to disk", errno);
-  // EINVAL: a file system that cannot sync folders (it has nothing to do).
-  if (::fsync(fd.get()) != 0 && errno != EINVAL)
-    throw SystemError(path, "cannot flush the folder to disk", errno);
-}
-
-// Writes through `write_into(fd)` (which returns 0 or an errno) straight to
-// a written-through device or FIFO: nothing to replace.
+// Writes through `write_into(fd)` (which returns 0 or an errno) to a target
+// that is written in place, never replaced: a FIFO or a device (opened
+// through a link by the kernel, and checked to be one still), or a
+// descriptor named by path: this process's own written as it is (a
+// shell's `>> a.log` appends; /dev/stdout after what `standard_output`
+// holds), another's file opened by the kernel and appended to.
 template <typename WriteInto>
-void write_directly(const std::string& path, const Resolved& r, WriteInto write_into) {
-  FileDescriptor fd(::open(r.target.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC));
+void write_in_place(const std::string& path, const OutputPlace& place,
+                    WriteInto write_into, std::ostream* standard_output) {
+  if (place.target.kind == OutputKind::descriptor && place.target.descriptor >= 0) {
+    if (place.target.descriptor == STDOUT_FILENO && standard_output != nullptr)
+      standard_output->flush();
+    if (int error = write_into(place.target.descriptor); error != 0)
+      throw SystemError(path, "cannot write file", error);
+    return;
+  }
+  FileDescriptor fd(place.target.kind == OutputKind::descriptor
+                        ? ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC)
+                        : ::openat(place.folder.get(), place.name.c_str(),
+                                   O_WRONLY | O_NOCTTY | O_CLOEXEC));
   if (fd.get() < 0) throw SystemError(path, "cannot open file", errno);
+  struct stat info {};
+  if (::fstat(fd.get(), &info) != 0) throw SystemError(path, "cannot open file", errno);
+  // A regular file put there since: written in place it would be neither
+  // old nor new (and another process's descriptor may be one, appended to).
+  if (place.target.kind == OutputKind::written_through && S_ISREG(info.st_mode))
+    throw_changed(path);
   if (int error = write_into(fd.get()); error != 0)
     throw SystemError(path, "cannot write file", error);
   if (int error = fd.close(); error != 0)
@@ -311,18 +539,20 @@ void write_directly(const std::string& path, const Resolved& r, WriteInto write_
 // A regular file being replaced. Construction takes the target's lock and
 // writes the new content through `write_into(fd)` into a temporary file,
 // on disk when it returns; commit() renames it over the target and flushes
-// the folder. A replacement never committed removes its temporary file, so
-// any failure before the rename leaves the target as it was.
+// the folder. A replacement never committed removes its temporary file
+// (and a dangling link's target it made), so any failure before the rename
+// leaves the target as it was.
 class Replacement {
  public:
   template <typename WriteInto>
-  Replacement(const std::string& path, const Resolved& r, WriteInto write_into)
-      : path_(path), target_(r.target.path), lock_(path) {
+  Replacement(const std::string& path, OutputPlace place, WriteInto write_into)
+      : path_(path), place_(std::move(place)), lock_(place_, path) {
+    if (place_.dangling) make_link_target();
     // A replaced file's mode is set below; until then nobody else may read.
     FileDescriptor fd = create_temporary(
-        path, target_, r.exists ? S_IRUSR | S_IWUSR : 0666, temp_, slot_);
+        path, place_, place_.exists ? S_IRUSR | S_IWUSR : 0666, temp_, slot_);
     try {
-      if (r.exists) keep_owner_and_mode(fd.get(), path, r.info);
+      if (place_.exists) keep_owner_and_mode(fd.get(), path, place_.info);
       if (int error = write_into(fd.get()); error != 0)
         throw SystemError(path, "cannot write file", error);
       if (::fsync(fd.get()) != 0)
@@ -341,23 +571,51 @@ class Replacement {
   }
 
   void commit() {
-    if (::rename(temp_.c_str(), target_.c_str()) != 0)
+    if (::renameat(place_.folder.get(), temp_.c_str(), place_.folder.get(),
+                   place_.name.c_str()) != 0)
       throw SystemError(path_, "cannot replace the file", errno);
     committed_ = true;
     unregister_cleanup(slot_);
-    sync_directory(path_, target_);
+    // A rename is durable once the folder that holds it is on disk. EINVAL:
+    // a file system that cannot sync folders (it has nothing to do).
+    if (::fsync(place_.folder.get()) != 0 && errno != EINVAL)
+      throw SystemError(path_, "cannot flush the folder to disk", errno);
   }
 
  private:
+  // The target a dangling link names, made empty through the link by the
+  // kernel (which may refuse it), so that the file it made is the one
+  // replaced: precon never follows the link itself.
+  void make_link_target() {
+    FileDescriptor made(::openat(place_.folder.get(), place_.name.c_str(),
+                                 O_WRONLY | O_CREAT | O_NOCTTY | O_NONBLOCK | O_CLOEXEC,
+                                 0666));
+    if (made.get() < 0) throw_unfollowed(path_, place_, errno);
+    struct stat info {};
+    if (::fstat(made.get(), &info) != 0)
+      throw SystemError(path_, "cannot open file", errno);
+    if (!S_ISREG(info.st_mode)) throw_changed(path_);
+    move_to_file_of(path_, made.get(), info, place_);
+    place_.dangling = false;
+    place_.info = info;
+    // Empty: made now (or just before by another, and empty still).
+    place_.created = info.st_size == 0;
+    place_.exists = !place_.created;
+  }
+
   void discard() noexcept {
     SignalBlock block;
-    ::unlink(temp_.c_str());
+    if (!temp_.empty()) ::unlinkat(place_.folder.get(), temp_.c_str(), 0);
     unregister_cleanup(slot_);
     committed_ = true;  // nothing left to remove
+    struct stat now {};
+    if (place_.created && place_.look(now) && same_file(now, place_.info) &&
+        now.st_size == 0)
+      ::unlinkat(place_.folder.get(), place_.name.c_str(), 0);
   }
 
   std::string path_;
-  std::string target_;
+  OutputPlace place_;
   FileLock lock_;
   std::string temp_;
   int slot_ = -1;
@@ -408,8 +666,8 @@ void write_standard_output(std::ostream* standard_output,
   }
 }
 
-// A stream writer as write_to's `write_into`: the stream throws the
-// SystemError of the first failed write.
+// A stream writer as a `write_into`: the stream throws the SystemError of
+// the first failed write.
 auto stream_into(const std::string& path,
                  const std::function<void(std::ostream&)>& write) {
   return [&path, &write](int fd) {
@@ -429,17 +687,17 @@ auto stream_into(const std::string& path,
 }
 
 // Writes `write` to where `path` leads: standard output (the caller's
-// stream), a written-through device or FIFO, or a temporary file renamed over
-// the target.
+// stream), a target written in place, or a temporary file renamed over the
+// target.
 void write_to(const std::string& path, const std::function<void(std::ostream&)>& write,
               std::ostream* standard_output) {
-  Resolved r = resolve(path);
-  if (r.target.kind == OutputKind::standard_output) {
+  OutputPlace place = resolve(path);
+  if (place.target.kind == OutputKind::standard_output) {
     write_standard_output(standard_output, write);
-  } else if (r.target.kind == OutputKind::written_through) {
-    write_directly(path, r, stream_into(path, write));
+  } else if (place.target.kind == OutputKind::replaced) {
+    Replacement(path, std::move(place), stream_into(path, write)).commit();
   } else {
-    Replacement(path, r, stream_into(path, write)).commit();
+    write_in_place(path, place, stream_into(path, write), standard_output);
   }
 }
 
@@ -532,16 +790,16 @@ OutputTarget resolve_output(const std::string& path) { return resolve(path).targ
 
 void write_file_atomically(const std::string& path, std::string_view content,
                            std::ostream* standard_output) {
-  Resolved r = resolve(path);
+  OutputPlace place = resolve(path);
   auto write_content = [&](int fd) { return write_all(fd, content); };
-  if (r.target.kind == OutputKind::standard_output) {
+  if (place.target.kind == OutputKind::standard_output) {
     write_standard_output(standard_output, [&](std::ostream& out) {
       out.write(content.data(), static_cast<std::streamsize>(content.size()));
     });
-  } else if (r.target.kind == OutputKind::written_through) {
-    write_directly(path, r, write_content);
+  } else if (place.target.kind == OutputKind::replaced) {
+    Replacement(path, std::move(place), write_content).commit();
   } else {
-    Replacement(path, r, write_content).commit();
+    write_in_place(path, place, write_content, standard_output);
   }
 }
 
@@ -556,35 +814,52 @@ void write_files_atomically(const std::vector<FileContent>& files,
   // Every replaced file is written and on disk before the first rename.
   std::vector<std::unique_ptr<Replacement>> pending;
   for (const FileContent& file : files) {
-    Resolved r = resolve(file.path);
-    if (r.target.kind == OutputKind::standard_output) {
+    OutputPlace place = resolve(file.path);
+    if (place.target.kind == OutputKind::standard_output) {
       write_standard_output(standard_output, file.write);
-    } else if (r.target.kind == OutputKind::written_through) {
-      write_directly(file.path, r, stream_into(file.path, file.write));
-    } else {
+    } else if (place.target.kind == OutputKind::replaced) {
       pending.push_back(std::make_unique<Replacement>(
-          file.path, r, stream_into(file.path, file.write)));
+          file.path, std::move(place), stream_into(file.path, file.write)));
+    } else {
+      write_in_place(file.path, place, stream_into(file.path, file.write),
+                     standard_output);
     }
   }
   for (auto& replacement : pending) replacement->commit();
 }
 
-FileLock::FileLock(const std::string& path) {
-  Resolved r = resolve(path);
-  if (r.target.kind != OutputKind::replaced) return;
-  std::string lock = r.target.path + ".lock";
+FileLock::FileLock(const std::string& path) { take(resolve(path), path); }
+
+FileLock::FileLock(const detail::OutputPlace& place, const std::string& path) {
+  take(place, path);
+}
+
+void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
+  if (place.target.kind != OutputKind::replaced) return;
+  const int folder = place.folder.get();
+  std::string name = fitted(place.name, name_limit(folder) - kLockSuffix.size()) +
+                     std::string(kLockSuffix);
+  std::string lock = place.path_of(name);
+  // Which locks this process holds: by the folder itself, however named.
+  struct stat folder_info {};
+  if (::fstat(folder, &folder_info) != 0)
+    throw SystemError(lock, "cannot create the lock file", errno);
+  std::string key = std::to_string(folder_info.st_dev) + ":" +
+                    std::to_string(folder_info.st_ino) + "/" + name;
   {
     std::lock_guard<std::mutex> guard(g_locks_mutex);
-    if (held_locks().count(lock) != 0) return;  // this process holds it already
+    if (held_locks().count(key) != 0) return;  // this process holds it already
   }
+  FileDescriptor copy(::fcntl(folder, F_DUPFD_CLOEXEC, 0));
+  if (copy.get() < 0) throw SystemError(lock, "cannot create the lock file", errno);
   {
     SignalBlock block;
-    int fd =
-        ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    int fd = ::openat(folder, name.c_str(),
+                      O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
       int error = errno;
       if (error != EEXIST) throw SystemError(lock, "cannot create the lock file", error);
-      std::string owner = lock_owner(lock);
+      std::string owner = lock_owner(folder, name);
       throw SystemError(lock,
                         "another precon" +
                             (owner.empty() ? "" : " (process " + owner + ")") +
@@ -596,32 +871,35 @@ FileLock::FileLock(const std::string& path) {
     }
     FileDescriptor owned(fd);
     slot_ = register_cleanup(lock);
-    lock_ = lock;
     std::string pid = std::to_string(::getpid()) + "\n";
     int error = write_all(fd, pid);
     if (error == 0) error = owned.close();
     if (error != 0) {
-      ::unlink(lock.c_str());
+      ::unlinkat(folder, name.c_str(), 0);
       unregister_cleanup(slot_);
-      lock_.clear();
       throw SystemError(lock, "cannot write the lock file", error);
     }
   }
+  lock_ = std::move(lock);
+  name_ = std::move(name);
+  key_ = std::move(key);
+  folder_ = std::move(copy);
   {
     std::lock_guard<std::mutex> guard(g_locks_mutex);
-    held_locks().insert(lock_);
+    held_locks().insert(key_);
   }
-  remove_stale_temporaries(r.target.path);
+  // A dangling link's lock is beside the link: no temporaries of its target there.
+  if (!place.dangling) remove_stale_temporaries(place);
 }
 
 FileLock::~FileLock() {
   if (lock_.empty()) return;
   {
     std::lock_guard<std::mutex> guard(g_locks_mutex);
-    held_locks().erase(lock_);
+    held_locks().erase(key_);
   }
   SignalBlock block;
-  ::unlink(lock_.c_str());
+  ::unlinkat(folder_.get(), name_.c_str(), 0);
   unregister_cleanup(slot_);
 }
 
@@ -636,6 +914,16 @@ void remove_pending_files() noexcept {
 }  // namespace detail
 
 // --- descriptors ---------------------------------------------------------------
+
+FileDescriptor& FileDescriptor::operator=(FileDescriptor&& other) noexcept {
+  if (this != &other) {
+    if (owned_ && fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    owned_ = other.owned_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
 
 FileDescriptor::~FileDescriptor() {
   if (owned_ && fd_ >= 0) ::close(fd_);

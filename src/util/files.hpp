@@ -13,8 +13,16 @@
 //     interrupted write leaves nothing behind;
 //   - the replaced file keeps its mode (and owner, where the system allows);
 //   - "-" is standard output; a FIFO or a character device (/dev/null) is
-//     written through, never replaced; a symbolic link is followed and its
-//     final target replaced (the link stays);
+//     written through, never replaced; so is a descriptor of the process
+//     named through /proc (/dev/stdout, /dev/stderr, /dev/fd/N): written as
+//     it is, so that a shell's `>> a.log` appends;
+//   - a symbolic link is followed by the kernel, never by precon, so that
+//     the system's rules apply (fs.protected_symlinks refuses another user's
+//     link in a shared sticky folder), and the file it reached is replaced
+//     (the link stays); every later call is relative to that file's folder,
+//     opened once (openat, renameat);
+//   - the temporary file's and the lock's names fit the folder's name limit
+//     (a long target name keeps its start and a hash of the whole);
 //   - every input is at most input_limit() bytes.
 // Nothing here reads the environment, installs a signal handler or touches
 // the process's standard output stream: the front end (apps/precon/, the
@@ -114,12 +122,45 @@ enum class OutputKind {
   standard_output,  // "-"
   replaced,         // a regular file, or none yet: replaced atomically
   written_through,  // a FIFO or a character device: opened and written
+  descriptor,       // /dev/stdout, /dev/fd/N, /proc/PID/fd/N: written in place
 };
 struct OutputTarget {
   OutputKind kind = OutputKind::replaced;
-  std::string path;  // with symbolic links followed to the final target
+  // A replaced file's final path (past symbolic links, as the kernel
+  // followed them); otherwise the path as given.
+  std::string path;
+  // This process's descriptor that a `descriptor` target names (1 for
+  // /dev/stdout); -1 for another process's (/proc/PID/fd/N: the kernel
+  // opens its file, which is appended to).
+  int descriptor = -1;
 };
 [[nodiscard]] OutputTarget resolve_output(const std::string& path);
+
+// Owns a file descriptor: closes it when it goes out of scope, on the error
+// paths too. One made with `owned` false (standard input, say) is only used.
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd, bool owned = true) : fd_(fd), owned_(owned) {}
+  FileDescriptor(FileDescriptor&& other) noexcept : fd_(other.fd_), owned_(other.owned_) {
+    other.fd_ = -1;
+  }
+  FileDescriptor& operator=(FileDescriptor&& other) noexcept;
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor();
+  [[nodiscard]] int get() const { return fd_; }
+  // Closes it now: close()'s errno, 0 when it succeeded.
+  int close();
+
+ private:
+  int fd_;
+  bool owned_;
+};
+
+namespace detail {
+// A resolved output target (files.cpp): the folder open, the name in it.
+struct OutputPlace;
+}  // namespace detail
 
 // TARGET.lock beside the (resolved) target of `path`, held from construction
 // to destruction: what makes a read-modify-write (`learn M --add X -o M`)
@@ -128,18 +169,26 @@ struct OutputTarget {
 // also removes temporary files of the target left by a writer that was
 // killed (they cannot be in use: their writer held this lock), each told to
 // the front end's RemovedTemporaryReport. write_file_atomically takes it
-// unless this process holds it. For standard output and written-through
-// targets it does nothing.
+// unless this process holds it. For standard output, written-through and
+// descriptor targets it does nothing. A dangling symbolic link's lock is
+// beside the link (its target's folder is known only once it exists).
 class FileLock {
  public:
   explicit FileLock(const std::string& path);
+  // The lock of a target resolved already (by its writer: not looked up again).
+  FileLock(const detail::OutputPlace& place, const std::string& path);
   FileLock(const FileLock&) = delete;
   FileLock& operator=(const FileLock&) = delete;
   ~FileLock();
 
  private:
-  std::string lock_;  // empty: nothing to release
-  int slot_ = -1;     // its entry in the signal cleanup registry
+  void take(const detail::OutputPlace& place, const std::string& path);
+
+  std::string lock_;  // its path; empty: nothing to release
+  std::string name_;  // its name in the folder
+  std::string key_;   // the folder's device and inode, and the name
+  FileDescriptor folder_{-1};
+  int slot_ = -1;  // its entry in the signal cleanup registry
 };
 
 namespace detail {
@@ -159,23 +208,6 @@ inline constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
 void remove_pending_files() noexcept;
 
 }  // namespace detail
-
-// Owns a file descriptor: closes it when it goes out of scope, on the error
-// paths too. One made with `owned` false (standard input, say) is only used.
-class FileDescriptor {
- public:
-  explicit FileDescriptor(int fd, bool owned = true) : fd_(fd), owned_(owned) {}
-  FileDescriptor(const FileDescriptor&) = delete;
-  FileDescriptor& operator=(const FileDescriptor&) = delete;
-  ~FileDescriptor();
-  [[nodiscard]] int get() const { return fd_; }
-  // Closes it now: close()'s errno, 0 when it succeeded.
-  int close();
-
- private:
-  int fd_;
-  bool owned_;
-};
 
 // An input opened for reading, checked as read_file checks it ("-" is
 // standard input, named "<stdin>"): a directory is an InputError naming the

@@ -40,8 +40,11 @@ bool is_plain_word(std::string_view text, std::size_t i) {
 std::size_t check_text(std::string_view text, const std::string& file,
                        std::size_t max_line_bytes) {
   int line = 1;
-  // Counted in 64 bits: a model file's line may pass 2^31 bytes.
+  // Counted in 64 bits: a model file's line may pass 2^31 bytes. The column
+  // counts characters (what an editor shows); the limit counts bytes (what
+  // memory holds: a line of 4-byte characters is no longer allowed 4 MiB).
   std::size_t column = 1;
+  std::size_t line_start = 0;
   auto at = [&] {
     return Location{
         file, line,
@@ -49,7 +52,7 @@ std::size_t check_text(std::string_view text, const std::string& file,
             column, static_cast<std::size_t>(std::numeric_limits<int>::max())))};
   };
   for (std::size_t i = 0; i < text.size();) {
-    if (column + 8 <= max_line_bytes && is_plain_word(text, i)) {
+    if (i + 8 - line_start <= max_line_bytes && is_plain_word(text, i)) {
       column += 8;
       i += 8;
       continue;
@@ -64,9 +67,12 @@ std::size_t check_text(std::string_view text, const std::string& file,
         (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) {
       ++line;
       column = 1;
-    } else if (++column > max_line_bytes) {
+      line_start = i + length;
+    } else if (i + length - line_start > max_line_bytes) {
       throw InputError(
           "line longer than 1 MiB: expected one demonstration or setting per line", at());
+    } else {
+      ++column;
     }
     i += length;
   }

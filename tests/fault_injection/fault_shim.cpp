@@ -3,9 +3,13 @@
 // writes down for the kill-during-write tests. Only calls on files under
 // FAULT_PATH count: descriptors opened there for writing (write, fsync,
 // fdatasync, close), folders opened there (fsync), creations there (open and
-// openat with O_CREAT), and renames and links into it; with FAULT_STDOUT=1
-// also writes to and the close of descriptor 1.
-//   FAULT_CALL=write|fsync|fdatasync|close|rename|open|link  the call to fail
+// openat with O_CREAT), renames and links into it, and opens that follow a
+// symbolic link there (O_PATH, as precon has the kernel follow one); a name
+// opened relative to a folder opened there (openat, renameat) is there too;
+// with FAULT_STDOUT=1 also writes to and the close of descriptor 1.
+//   FAULT_CALL=write|fsync|fdatasync|close|rename|open|link|follow  the call
+//                      to fail (follow: as the kernel refuses to follow a
+//                      link, fs.protected_symlinks, with FAULT_ERRNO=13)
 //   FAULT_N=n          fail its n-th counted call (0 or unset: only count)
 //   FAULT_ERRNO=e      the errno it fails with (default ENOSPC)
 //   FAULT_COUNT_FILE=f at exit, "CALL COUNT" lines of the counted calls
@@ -13,6 +17,7 @@
 //   FAULT_DELAY_US=u   sleep u microseconds before each counted write
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -22,9 +27,9 @@
 #include <cstdlib>
 #include <cstring>
 
-enum { kWrite, kFsync, kFdatasync, kClose, kRename, kOpen, kLink, kCalls };
+enum { kWrite, kFsync, kFdatasync, kClose, kRename, kOpen, kLink, kFollow, kCalls };
 const char* const kNames[kCalls] = {"write",  "fsync", "fdatasync", "close",
-                                    "rename", "open",  "link"};
+                                    "rename", "open",  "link",      "follow"};
 enum { kMaxFd = 65536 };
 // 1: opened under FAULT_PATH for writing; 2: a folder there.
 static unsigned char g_kind[kMaxFd];
@@ -61,6 +66,13 @@ static bool under(const char* path) {
          strstr(path, g_path) != nullptr;
 }
 
+// A name relative to `dirfd` (openat, renameat): there when the folder is.
+static bool under_at(int dirfd, const char* path) {
+  if (under(path)) return true;
+  return path != nullptr && path[0] != '/' && dirfd >= 0 && dirfd < kMaxFd &&
+         g_kind[dirfd] == 2;
+}
+
 // Counts a call; 1 when this one must fail.
 static bool fails(int call) {
   ++g_count[call];
@@ -73,10 +85,10 @@ F real(const char* name) {
 }
 #define REAL(name, type) real<type>(name)
 
-static int after_open(int fd, const char* path, int flags) {
+static int after_open(int fd, bool there, int flags) {
   if (fd >= 0 && fd < kMaxFd) {
     g_kind[fd] = 0;
-    if (under(path)) {
+    if (there) {
       if ((flags & O_DIRECTORY) != 0)
         g_kind[fd] = 2;
       else if ((flags & O_ACCMODE) != O_RDONLY)
@@ -86,10 +98,24 @@ static int after_open(int fd, const char* path, int flags) {
   return fd;
 }
 
+// Whether `path` (relative to `dirfd` when `at`) is a symbolic link.
+static bool is_link(int dirfd, int at, const char* path) {
+  struct stat info;
+  int status = at ? fstatat(dirfd, path, &info, AT_SYMLINK_NOFOLLOW)
+                  : fstatat(AT_FDCWD, path, &info, AT_SYMLINK_NOFOLLOW);
+  return status == 0 && S_ISLNK(info.st_mode);
+}
+
 static int open_any(const char* name, int dirfd, int at, const char* path, int flags,
                     mode_t mode) {
   setup();
-  if ((flags & O_CREAT) != 0 && under(path) && fails(kOpen)) {
+  bool there = at ? under_at(dirfd, path) : under(path);
+  if ((flags & O_CREAT) != 0 && there && fails(kOpen)) {
+    errno = g_errno;
+    return -1;
+  }
+  if ((flags & O_PATH) != 0 && (flags & O_NOFOLLOW) == 0 && there &&
+      is_link(dirfd, at, path) && fails(kFollow)) {
     errno = g_errno;
     return -1;
   }
@@ -99,7 +125,7 @@ static int open_any(const char* name, int dirfd, int at, const char* path, int f
   } else {
     fd = REAL(name, int (*)(const char*, int, ...))(path, flags, mode);
   }
-  return after_open(fd, path, flags);
+  return after_open(fd, there, flags);
 }
 
 extern "C" {
@@ -185,7 +211,7 @@ int rename(const char* from, const char* to) {
 }
 int renameat(int from_dir, const char* from, int to_dir, const char* to) {
   setup();
-  if ((under(from) || under(to)) && fails(kRename)) {
+  if ((under_at(from_dir, from) || under_at(to_dir, to)) && fails(kRename)) {
     errno = g_errno;
     return -1;
   }

@@ -101,7 +101,8 @@ class TextChecker {
     std::size_t before = column_ - 1;  // characters of its first line already checked
     std::size_t lines = 0;
     try {
-      lines = detail::check_text(piece, *file_, detail::kMaxLineBytes - before);
+      // The limit is in bytes: what is left of it after the line's bytes so far.
+      lines = detail::check_text(piece, *file_, detail::kMaxLineBytes - line_bytes_);
     } catch (const InputError& e) {
       Location at = e.where();
       if (at.line == 1) at.column += static_cast<int>(before);
@@ -117,11 +118,13 @@ class TextChecker {
           return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
         }));
     column_ = (last_end == std::string_view::npos ? column_ : 1) + characters;
+    line_bytes_ = (last_end == std::string_view::npos ? line_bytes_ : 0) + tail.size();
   }
 
   const std::string* file_;
   int line_ = 1;
-  std::size_t column_ = 1;  // of the next character
+  std::size_t column_ = 1;      // of the next character
+  std::size_t line_bytes_ = 0;  // of the line so far
 };
 
 // Where a checked piece may end in bytes read so far (the input goes on):
