@@ -163,6 +163,24 @@ TEST_F(LinksAndNames, TheKernelsRefusalToFollowALinkIsTheAnswer) {
   EXPECT_TRUE(fs::is_symlink(link));
 }
 
+// A dangling link's target is made through the link, by the kernel, when
+// the write starts; a write that then fails removes it again: the link
+// dangles as it did.
+TEST_F(LinksAndNames, AFailedWriteThroughADanglingLinkRemovesTheTargetItMade) {
+  fs::create_directories(out() + "/real");
+  std::string link = out() + "/m.json";
+  fs::create_symlink("real/new.json", link);
+  Finished f = run_precon(dir_, "learn " + in() + "/small.txt -o " + link,
+                          base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM +
+                              " FAULT_PATH=" + out() + " FAULT_CALL=fsync FAULT_N=1");
+  EXPECT_EQ(f.code(), 2);
+  EXPECT_EQ(f.err, link + ": cannot flush the file to disk: No space left on device\n");
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_FALSE(fs::exists(out() + "/real/new.json")) << "the target made was left";
+  EXPECT_TRUE(fs::is_empty(out() + "/real")) << "a temporary file was left";
+  EXPECT_FALSE(fs::exists(link + ".lock"));
+}
+
 // A temporary file of a long name left by a killed writer is known by its
 // fitted name, and removed by the next writer of that name only.
 TEST_F(LinksAndNames, ALongNamesLeftTemporaryIsRemovedByItsNextWriter) {
