@@ -143,6 +143,34 @@ TEST(TextRules, ATrackingLogTakesABomAndCrLineEndsToo) {
             0U);
 }
 
+// Issue 35, item 16: the 1 MiB line limit counts bytes, not characters (a
+// line of 4-byte characters passed at 4 MiB): a line of exactly 1 MiB
+// passes, one byte more is refused at the column of the character past it,
+// which counts characters.
+TEST(TextRules, TheLineLimitCountsBytesNotCharacters) {
+  const std::string message =
+      ": line longer than 1 MiB: expected one demonstration or setting per line";
+  std::string ascii(detail::kMaxLineBytes, 'F');
+  EXPECT_EQ(detail::check_text(ascii + "\nG\n", "a.txt"), 3U);
+  EXPECT_EQ(error_of([&] { (void)detail::check_text(ascii + "F\n", "a.txt"); }),
+            "a.txt:1:" + std::to_string(detail::kMaxLineBytes + 1) + message);
+  for (std::string character : {"\xC3\xA9", "\xE6\x97\xA5", "\xF0\x9F\x8D\xB0"}) {
+    std::string line;
+    const std::size_t fit = detail::kMaxLineBytes / character.size();
+    for (std::size_t i = 0; i < fit; ++i) line += character;
+    EXPECT_NO_THROW((void)detail::check_text("G\n" + line + "\nG", "u.txt"));
+    line += character;
+    EXPECT_EQ(error_of([&] { (void)detail::check_text("G\n" + line, "u.txt"); }),
+              "u.txt:2:" + std::to_string(fit + 1) + message)
+        << character.size() << " bytes a character";
+  }
+  // As a task: the demonstration's line.
+  std::string steps = "F ";
+  while (steps.size() <= detail::kMaxLineBytes) steps += "\xC3\xA9\xC3\xA9 ";
+  EXPECT_NE(error_of([&] { (void)parse_task_text(steps, "t.txt"); }).find(message),
+            std::string::npos);
+}
+
 TEST(Messages, AWholeCharacterIsShownNotItsFirstByte) {
   std::string message = error_of([] { (void)parse_task_text("F é\n", "u.txt"); });
   EXPECT_NE(message.find("found 'é'"), std::string::npos) << message;
@@ -201,6 +229,57 @@ TEST(ModelRules, ACatalogueAmountOfZeroIsRejected) {
   std::string message = error_of([&] { (void)load_model(text, "z.json"); });
   EXPECT_EQ(message, "z.json:" + position_in(text, "\"0\"") +
                          ": behavior 'F': an allowed amount must be greater than 0, got 0");
+}
+
+// The model file's text with its checksum made again for it.
+std::string resealed(std::string text) {
+  const std::string sample = "fnv1a64:0123456789abcdef";
+  text.replace(text.find("fnv1a64:"), sample.size(), detail::model_checksum(text));
+  return text;
+}
+
+// Issue 35, item 15: a version past 2^32 is not the version it would wrap
+// to (4294967298 was read as 2), nor, past 2^64, a fraction; resealed, so
+// that only the version is wrong.
+TEST(ModelRules, AVersionPastAnyIntIsNewerNotWrapped) {
+  for (std::string version : {"4294967298", "4294967299", "18446744073709551618"}) {
+    std::string text = resealed(edited_model("\"version\": 3", "\"version\": " + version));
+    EXPECT_EQ(error_of([&] { (void)load_model(text, "v.json"); }),
+              "v.json:" + position_in(text, version) + ": model format version " +
+                  version + " is newer than this precon reads (" +
+                  std::to_string(kModelFormatVersion) + "); upgrade precon");
+  }
+}
+
+// Issue 35, item 15: a behavior's amounts are a list of at least one amount;
+// an empty list or a lone amount is refused where it stands.
+TEST(ModelRules, ABehaviorsAmountsMustBeANonEmptyList) {
+  std::string saved = save_model(Model::learn(parse_task_text("F G\nG F\n", "m.txt")));
+  struct Case {
+    nlohmann::json amounts;
+    std::string at;
+    std::string message;
+  };
+  for (const Case& c : {Case{nlohmann::json::array(), "[]",
+                             "behavior 'F': \"amounts\" is empty: expected at least "
+                             "one allowed amount"},
+                        Case{"1", "\"1\"",
+                             "malformed model file: \"behaviors\": \"amounts\": "
+                             "expected a list, got a string"}}) {
+    nlohmann::json j = nlohmann::json::parse(saved);
+    j["behaviors"][0]["amounts"] = c.amounts;
+    j["checksum"] = detail::model_checksum(j.dump());
+    std::string text = j.dump(2);
+    // The value's place: past the key, on the key's line.
+    const std::string key = "\"amounts\": ";
+    std::string where = position_in(text, key + c.at);
+    std::size_t colon = where.find(':');
+    std::string value_at = where.substr(0, colon + 1) +
+                           std::to_string(std::stoul(where.substr(colon + 1)) + key.size());
+    EXPECT_EQ(error_of([&] { (void)load_model(text, "a.json"); }),
+              "a.json:" + value_at + ": " + c.message)
+        << c.at;
+  }
 }
 
 // Item 6: a demonstration longer than the text line limit, learned from
