@@ -201,6 +201,7 @@ if(PRECON_BUILD_TOOLS)
     src/serve/serve_check.cpp
     src/serve/serve_sensing.cpp
     src/serve/serve_undo.cpp
+    src/serve/web_http.cpp
     src/serve/web_log.cpp
     src/serve/web_server.cpp
     src/serve/web_views.cpp
@@ -208,14 +209,15 @@ if(PRECON_BUILD_TOOLS)
   )
   target_link_libraries(precon_serve PUBLIC precon_present)
   # cpp-httplib (Debian's libcpp-httplib-dev, a compiled library) for `precon
-  # web`: private to web_server.cpp. Its header must see the options the
-  # library was built with (pkg-config's Cflags), or the classes differ.
+  # web`: private to web_server.cpp and web_http.cpp. Its header must see
+  # the options the library was built with (pkg-config's Cflags), or the
+  # classes differ.
   find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
   find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
   find_package(Threads REQUIRED)
   set(PRECON_HTTPLIB_DEFINITIONS
     CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
-  set_source_files_properties(src/serve/web_server.cpp PROPERTIES
+  set_source_files_properties(src/serve/web_server.cpp src/serve/web_http.cpp PROPERTIES
     COMPILE_DEFINITIONS "${PRECON_HTTPLIB_DEFINITIONS}")
   target_include_directories(precon_serve SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
   target_link_libraries(precon_serve PRIVATE ${PRECON_HTTPLIB_LIBRARY}

@@ -158,10 +158,14 @@ precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
 
 # `precon web` over HTTP on 127.0.0.1 (issue 19), with cpp-httplib's client
 # (built with the library's options, as web_server.cpp is).
-precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp
+precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp web_limits_test.cpp
   LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
 target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
+# 64 slow connections, 64 event streams and 2,000 malformed requests at once
+# (issue 35): every normal request answered, memory flat.
+precon_test(precon_web_soak_tests web_soak_test.cpp LINK precon_tools LIBS pthread
+  LABEL slow.soak RUNS_CLI)
 
 # Files written safely (issue 20, items 1-5, 10, 12; docs/robustness.md,
 # "Files"): special targets, locks, limits, and with a preloaded shim that

@@ -7,6 +7,7 @@
 #include <rapidcheck/gtest.h>
 
 #include "precon/exec/policy.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
@@ -122,6 +123,23 @@ TEST(Kitchen, StatisticsAreDeterministicForASeed) {
   SimulationReport single = simulate_example("sim-7a", one);
   EXPECT_EQ(single.robot_steps, second.robot_steps);
   EXPECT_EQ(single.helper_steps, second.helper_steps);
+}
+
+// A task's name is the task file's: its control characters (a terminal's
+// escapes, which could retitle or clear it) are shown as \xNN (issue 35).
+TEST(Kitchen, TheReportShowsNoControlCharacterOfTheTaskRaw) {
+  auto model = std::make_shared<const Model>(Model::learn(parse_task_yaml(
+      "name: \"evil \\e[31mred\\e]0;title\\a\"\n"
+      "behaviors:\n  A: {name: A, amounts: [1]}\n  B: {name: B, amounts: [1]}\n"
+      "demonstrations:\n  - A(1) B(1)\n  - B(1) A(1)\n",
+      "evil.yaml")));
+  SimulationOptions options;
+  options.trials = 3;
+  std::string text =
+      simulation_text(*model, simulate(model, make_policy("imitate", model), options));
+  EXPECT_EQ(text.find('\x1b'), std::string::npos) << text;
+  EXPECT_EQ(text.find('\a'), std::string::npos) << text;
+  EXPECT_EQ(text.rfind("simulate: evil \\x1B[31mred\\x1B]0;title\\x07\n", 0), 0u) << text;
 }
 
 TEST(Kitchen, TheWorstCaseRanksOutcomeThenDeviation) {

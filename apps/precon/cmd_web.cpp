@@ -6,6 +6,8 @@
 
 #include <functional>
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -19,6 +21,74 @@
 namespace precon::cli {
 namespace {
 
+// Who takes SIGINT and SIGTERM: a thread of its own (sigwait), not a
+// handler, since stopping the server is not async-signal-safe. The
+// signals are blocked before any thread starts, so that every thread
+// inherits the mask, and they stay blocked to the end of the process: a
+// second signal while the server stops is one more request to stop (exit
+// 0), not a kill. Before the server is made (a task still loading, a
+// --resume log still being read, from a FIFO that no one writes) there is
+// nothing to stop: the signal ends the process as it ends any command.
+class SignalWaiter {
+ public:
+  SignalWaiter() {
+    sigemptyset(&signals_);
+    sigaddset(&signals_, SIGINT);
+    sigaddset(&signals_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals_, nullptr);
+    thread_ = std::thread([this] { wait(); });
+  }
+  SignalWaiter(const SignalWaiter&) = delete;
+  SignalWaiter& operator=(const SignalWaiter&) = delete;
+  ~SignalWaiter() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+      server_ = nullptr;
+    }
+    // A signal of its own to end its sigwait (the mask stays as it is).
+    pthread_kill(thread_.native_handle(), SIGTERM);
+    thread_.join();
+  }
+
+  // From now on a signal stops `server` (before, one ends the process).
+  void serve(WebServer& server) {
+    std::lock_guard lock(mutex_);
+    server_ = &server;
+  }
+
+ private:
+  void wait() {
+    for (;;) {
+      int signal = 0;
+      if (sigwait(&signals_, &signal) != 0) continue;
+      std::lock_guard lock(mutex_);
+      if (done_) return;
+      if (server_ == nullptr) {
+        end_process(signal);
+        continue;  // it was ignored
+      }
+      server_->stop();
+    }
+  }
+
+  // As the program's handlers end it (process.cpp): with the signal,
+  // after removing what an interrupted write leaves.
+  void end_process(int signal) {
+    sigset_t one;
+    sigemptyset(&one);
+    sigaddset(&one, signal);
+    pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+    ::raise(signal);
+  }
+
+  sigset_t signals_{};
+  std::mutex mutex_;
+  WebServer* server_ = nullptr;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 // The process around the server: SIGINT and SIGTERM stop it, a warning on
 // stderr when it listens beyond this machine, the URL on stdout
 // (`print_url`). Returns normally after a signal.
@@ -26,38 +96,22 @@ void serve_until_signal(WebOptions options,
                         const std::function<void(const std::string&)>& print_url) {
   bool loopback =
       options.bind == "127.0.0.1" || options.bind == "localhost" || options.bind == "::1";
-  // SIGINT and SIGTERM are taken by a thread of their own (sigwait), not by
-  // a handler: stopping the server is not async-signal-safe. Blocked before
-  // any thread starts, so that every thread inherits the mask.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  sigset_t previous;
-  pthread_sigmask(SIG_BLOCK, &signals, &previous);
-  struct Unblock {
-    sigset_t* previous;
-    ~Unblock() { pthread_sigmask(SIG_SETMASK, previous, nullptr); }
-  } unblock{&previous};
-  WebServer server(std::move(options));
-  server.listen();
+  std::optional<WebServer> server;
+  SignalWaiter waiter;
+  server.emplace(std::move(options));
+  server->listen();
+  // After listen(): a stop() before it would be undone by the binding.
+  waiter.serve(*server);
   if (!loopback) {
+    std::string url = server->url();
     std::cerr
-        << "precon web: warning: listening on "
-        << server.url().substr(7, server.url().find('/', 7) - 7)
+        << "precon web: warning: listening on " << url.substr(7, url.find('/', 7) - 7)
         << ", beyond this machine: anyone there with the URL and its token can drive "
            "the sessions\n";
   }
-  print_url(server.url());
-  std::thread waiter([&] {
-    int signal = 0;
-    sigwait(&signals, &signal);
-    server.stop();
-  });
-  server.serve();
-  // When serve() ended without a signal (it failed), the waiter still waits.
-  pthread_kill(waiter.native_handle(), SIGTERM);
-  waiter.join();
+  print_url(server->url());
+  // Returns at once when a signal came before it.
+  server->serve();
 }
 
 struct WebCommandOptions {

@@ -6,6 +6,8 @@
 // library (cpp-httplib) is private to src/serve/web_server.cpp.
 #pragma once
 
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,6 +24,29 @@ namespace precon {
 inline constexpr const char* kSessionLogField = "session log";
 inline constexpr const char* kResumeLogField = "resume log";
 
+// What the HTTP side of the server allows, so that slow or many clients
+// cannot stop it answering the others (docs/robustness.md, "The web
+// server"). Each connection has a thread of its own while it is open.
+struct WebLimits {
+  // A request (its head and its body) is read whole within this time of its
+  // first byte, however slowly it trickles in: 408, and the connection closed.
+  std::chrono::milliseconds request_timeout{10000};
+  // How long an open connection may wait for a request's first byte.
+  std::chrono::milliseconds idle_timeout{2000};
+  // How long one write of a reply may wait for a client that does not read.
+  std::chrono::milliseconds write_timeout{10000};
+  // How long replies still being written get once the server stops.
+  std::chrono::milliseconds stop_grace{1000};
+  // The request line and headers together; past it, 431 and closed.
+  std::size_t max_head_bytes = 64 * 1024;
+  // Connections open at once; past it, 503 at once and closed.
+  std::size_t max_connections = 256;
+  // Event streams (open pages) at once, from all clients and from one
+  // address; past them, 503 and 429.
+  std::size_t max_event_streams = 128;
+  std::size_t max_event_streams_per_client = 64;
+};
+
 struct WebOptions {
   // What every session and the page are served from: its constraint model
   // is learned once per option set, not per session.
@@ -33,6 +58,7 @@ struct WebOptions {
   int port = 8080;     // 0: a free port
   std::string log;     // the session log to append to; empty: none
   std::string resume;  // a session log to replay first, then append to
+  WebLimits limits;
 };
 
 // The server: made (and the log replayed) by the constructor, bound by
@@ -49,12 +75,16 @@ class WebServer {
   // Binds the address and port: SystemError (with the system's reason)
   // when they are in use or cannot be bound. Returns the port.
   int listen();
-  // "http://127.0.0.1:PORT/?token=TOKEN", once listening.
+  // "http://127.0.0.1:PORT/?token=TOKEN", once listening; an IPv6 address
+  // in brackets ("http://[::1]:PORT/...").
   [[nodiscard]] std::string url() const;
   [[nodiscard]] const std::string& token() const;
-  // Serves until stop(); the requests in progress are finished.
+  // Serves until stop(); the requests in progress are finished (their
+  // replies get WebLimits::stop_grace to be written), a request not yet
+  // read whole is dropped. Returns at once when stop() came first.
   void serve();
-  // Thread-safe; also ends every open event stream.
+  // Thread-safe, at any time (before serve() too); also ends every open
+  // event stream.
   void stop();
 
  private:

@@ -1,6 +1,7 @@
 // `precon web` (docs/protocol.md, "Over HTTP: precon web"): the serve
 // protocol over HTTP with cpp-httplib, one ServeSession per session, an
-// event stream per open page and the session log.
+// event stream per open page and the session log. The connections and their
+// limits are web_http.cpp's.
 #include <httplib.h>
 #include <sys/random.h>
 #include <sys/socket.h>
@@ -13,12 +14,14 @@
 #include <utility>
 
 #include "formats/json/json.hpp"
+#include "formats/json/json_reader.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/mode.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "serve/serve_ops.hpp"
 #include "serve/web.hpp"
+#include "serve/web_http.hpp"
 #include "serve/web_internal.hpp"
 
 namespace precon {
@@ -38,10 +41,14 @@ bool changes(const std::string& op) {
   return op == "record" || op == "reset" || op == "undo";
 }
 
-// An event stream says it is alive this often, so proxies and browsers keep it.
+// The longest path routed: the library matches each route's std::regex
+// against the path, which recurses once per byte (an 8,000-byte path took
+// 7 MB of a thread's stack, kept by the thread). The API's longest is 85.
+constexpr std::size_t kMaxPathBytes = 256;
+
+// An event stream says it is alive this often, so proxies and browsers keep
+// it (and a page that went away is found out, its slot given back).
 constexpr auto kPingInterval = std::chrono::seconds(15);
-// Open pages hold a thread each while they listen for events.
-constexpr std::size_t kThreads = 32;
 
 std::string dump(const json& value) {
   return value.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -93,6 +100,34 @@ void error_reply(httplib::Response& res, int status, const std::string& message)
   reply(res, status, {{"ok", false}, {"error", message}});
 }
 
+// What the library's own refusals say. A form-encoded body has the
+// library's smaller limit (it parses the body as parameters).
+std::string refusal_message(const httplib::Request& req, int status,
+                            const WebLimits& limits) {
+  if (status == 413) {
+    bool form = req.get_header_value("Content-Type")
+                    .rfind("application/x-www-form-urlencoded", 0) == 0;
+    if (form) {
+      return "form-encoded request body larger than " +
+             std::to_string(CPPHTTPLIB_FORM_URL_ENCODED_PAYLOAD_MAX_LENGTH / 1024) +
+             " KiB (the API takes JSON: Content-Type application/json, up to " +
+             std::to_string(kMaxRequestBytes >> 20) + " MiB)";
+    }
+    return "request body larger than " + std::to_string(kMaxRequestBytes >> 20) + " MiB";
+  }
+  if (status == 408) return detail::request_timeout_message(limits);
+  if (status == 431) {
+    return "request line and headers larger than " +
+           std::to_string(limits.max_head_bytes / 1024) + " KiB";
+  }
+  if (status == 404) return "no such path";
+  if (status == 400) {
+    return "malformed HTTP request (a POST needs a Content-Length header, 0 for an "
+           "empty body)";
+  }
+  return "HTTP status " + std::to_string(status);
+}
+
 // nlohmann's messages start with "[json.exception.parse_error.101] ", as
 // serve's do without it.
 std::string without_exception_tag(const std::string& what) {
@@ -100,6 +135,20 @@ std::string without_exception_tag(const std::string& what) {
   return what.rfind("[json.exception.", 0) == 0 && end != std::string::npos
              ? what.substr(end + 2)
              : what;
+}
+
+// Nesting past JsonReader::kMaxDepth is refused before nlohmann builds
+// the value: a value 200,000 levels deep parses, but copying or freeing it
+// recurses once per level, and 400 KB of brackets ended the server (SIGSEGV).
+// The strict reader checks the whole body, bounded, with its column.
+void check_json_text(const std::string& body) {
+  try {
+    detail::JsonReader reader(body, "request body");
+    reader.skip_value();
+    (void)reader.next();
+  } catch (const InputError& e) {
+    throw ProtocolError("not JSON: " + std::string(e.what()));
+  }
 }
 
 // A request body: a JSON object, {} when empty. ProtocolError otherwise, with
@@ -110,6 +159,7 @@ json body_object(const std::string& body) {
     throw ProtocolError("request body has a NUL byte at column " +
                         std::to_string(nul + 1) + "; ignored");
   }
+  check_json_text(body);
   json request;
   try {
     request = json::parse(body);
@@ -144,7 +194,9 @@ struct WebServer::Impl {
   std::shared_ptr<const TaskViews> views;
   std::uint64_t model_version = 0;
   std::unique_ptr<SessionLog> log;
-  httplib::Server http;
+  detail::HttpServer http{options.limits};
+  detail::StreamSlots stream_slots{options.limits.max_event_streams,
+                                   options.limits.max_event_streams_per_client};
   int port = 0;
   std::atomic<bool> stopping{false};
 
@@ -370,16 +422,20 @@ struct WebServer::Impl {
   }
 
   void routes();
-  void events(WebSession& session, httplib::Response& res);
+  void events(WebSession& session, std::shared_ptr<void> slot, httplib::Response& res);
 };
 
-void WebServer::Impl::events(WebSession& session, httplib::Response& res) {
+// `slot` is the stream's place among StreamSlots, given back when the
+// library drops the provider (the stream ended).
+void WebServer::Impl::events(WebSession& session, std::shared_ptr<void> slot,
+                             httplib::Response& res) {
   res.set_header("Cache-Control", "no-store");
   // The stream holds the session alive (shared_ptr) while a page listens.
   auto held = find(session.id);
   auto sent = std::make_shared<std::optional<std::uint64_t>>();
   res.set_chunked_content_provider(
-      "text/event-stream", [this, held, sent](std::size_t, httplib::DataSink& sink) {
+      "text/event-stream",
+      [this, held, sent, slot = std::move(slot)](std::size_t, httplib::DataSink& sink) {
         std::unique_lock lock(held->mutex);
         if (*sent) {
           held->changed.wait_for(lock, kPingInterval, [&] {
@@ -404,7 +460,6 @@ void WebServer::Impl::events(WebSession& session, httplib::Response& res) {
 }
 
 void WebServer::Impl::routes() {
-  http.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
   http.set_payload_max_length(kMaxRequestBytes);
   // SO_REUSEADDR only: the library's default also sets SO_REUSEPORT, with
   // which a second server on the same port would start and share it.
@@ -412,11 +467,15 @@ void WebServer::Impl::routes() {
     int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  http.set_keep_alive_timeout(2);
-  http.set_read_timeout(10);
-  http.set_write_timeout(10);
+  // Timeouts are options.limits, which the connections read (web_http.cpp).
   http.set_pre_routing_handler([this](const httplib::Request& req,
                                       httplib::Response& res) {
+    if (req.path.size() > kMaxPathBytes) {
+      error_reply(res, 414,
+                  "path longer than " + std::to_string(kMaxPathBytes) +
+                      " bytes: no path of this API is");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     std::string given = req.has_param("token") ? req.get_param_value("token")
                                                : req.get_header_value("X-Precon-Token");
     if (same_token(given, token)) return httplib::Server::HandlerResponse::Unhandled;
@@ -425,18 +484,15 @@ void WebServer::Impl::routes() {
     return httplib::Server::HandlerResponse::Handled;
   });
   // The library's own refusals (404, 413, ...) get a JSON body too.
-  http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&,
-                                                                 httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    std::string message = res.status == 413   ? "request body larger than 1 MiB"
-                          : res.status == 404 ? "no such path"
-                          : res.status == 400
-                              ? "malformed HTTP request (a POST needs a Content-Length "
-                                "header, 0 for an empty body)"
-                              : "HTTP status " + std::to_string(res.status);
-    error_reply(res, res.status, message);
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [this](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        if (res.status == 400 && detail::HttpServer::request_timed_out()) res.status = 408;
+        if (res.status == 400 && detail::HttpServer::request_too_large()) res.status = 431;
+        error_reply(res, res.status,
+                    refusal_message(req, res.status, options.limits));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   http.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
         int status = 500;
@@ -542,7 +598,9 @@ void WebServer::Impl::routes() {
     auto session = find(req.matches[1]);
     if (!session)
       return error_reply(res, 404, "no session \"" + std::string(req.matches[1]) + "\"");
-    events(*session, res);
+    auto taken = stream_slots.take(req.remote_addr);
+    if (!taken.slot) return error_reply(res, taken.status, taken.refusal);
+    events(*session, std::move(taken.slot), res);
   });
   std::string ops;
   for (const auto& op : kOps) ops += (ops.empty() ? "" : "|") + op;
@@ -617,12 +675,17 @@ int WebServer::listen() {
     throw SystemError(s.options.bind + ":" + std::to_string(s.options.port),
                       "cannot listen", error);
   }
+  s.http.widen_backlog();
   return s.port;
 }
 
 std::string WebServer::url() const {
-  return "http://" + impl_->options.bind + ":" + std::to_string(impl_->port) +
-         "/?token=" + impl_->token;
+  const std::string& host = impl_->options.bind;
+  // An IPv6 address is written in brackets (RFC 3986): "http://::1:8080"
+  // is no URL a browser opens.
+  bool ipv6 = host.find(':') != std::string::npos && host.front() != '[';
+  return "http://" + (ipv6 ? "[" + host + "]" : host) + ":" +
+         std::to_string(impl_->port) + "/?token=" + impl_->token;
 }
 
 const std::string& WebServer::token() const { return impl_->token; }
@@ -640,7 +703,7 @@ void WebServer::stop() {
       session->changed.notify_all();
     }
   }
-  s.http.stop();
+  s.http.shut_down();
 }
 
 }  // namespace precon

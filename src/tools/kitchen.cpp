@@ -10,6 +10,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
 #include "task/decompose.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {
@@ -270,11 +271,16 @@ SimulationReport simulate(std::shared_ptr<const Model> model,
   return report;
 }
 
+// What the task file says (its name, and names in messages) goes to a
+// terminal through printable(): a control character in a name is shown as
+// \xNN, never sent to the terminal raw.
 std::string simulation_text(const Model& model, const SimulationReport& report) {
   const SimulationOptions& o = report.options;
   std::string out =
       "simulate: " +
-      (model.header().name.empty() ? model.header().source : model.header().name) + "\n";
+      printable(model.header().name.empty() ? model.header().source
+                                            : model.header().name) +
+      "\n";
   out += "  " + std::to_string(report.trials) + " trials from seed " +
          std::to_string(o.seed) + "; helper rate " + o.helper_rate.to_string() +
          ", partial rate " + o.partial_rate.to_string() + ", helper choice " +
@@ -294,9 +300,11 @@ std::string simulation_text(const Model& model, const SimulationReport& report) 
          std::to_string(w.nearest + 1) + "'s bowl (the helper's recipe: demonstration " +
          std::to_string(w.recipe + 1) + ")\n";
   out += "  sequence: " + format_execution(w.state.steps, true) + "\n";
-  if (w.state.divergence) out += "  divergence: " + w.state.divergence->message + "\n";
+  if (w.state.divergence)
+    out += "  divergence: " + printable(w.state.divergence->message) + "\n";
   out += "  bowl: " + bowl_text(model, w.bowl) + "\n";
-  for (const auto& warning : w.state.warnings) out += "  warning: " + warning + "\n";
+  for (const auto& warning : w.state.warnings)
+    out += "  warning: " + printable(warning) + "\n";
   return out;
 }
 
