@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "formats/model_file/model_file_detail.hpp"
 #include "precon/formats/model_file.hpp"
@@ -162,6 +165,101 @@ TEST_F(Cli, CheckFileTakesAByteOrderMarkAndCrLineEnds) {
         run("check " + example("sim-1") + " --file - --format json", path(name));
     EXPECT_EQ(piped.out, plain.out) << name << " on stdin";
   }
+}
+
+// With a catalogue, a step it does not allow is an input error at every
+// front end that takes steps: a typo is never checked or recorded as a step
+// (issue 34, item 2).
+const char kCatalogueTask[] =
+    "behaviors:\n"
+    "  Br: {name: Lay bread slice, amounts: [1], unit: slice}\n"
+    "  Ch: {name: Add cheese, amounts: [1, 2], unit: slice}\n"
+    "demonstrations:\n"
+    "  - Br Ch Br\n"
+    "  - Br Ch(2) Br\n";
+
+TEST_F(Cli, StepsTheCatalogueDoesNotAllowAreErrorsWhereTheyAre) {
+  std::string task = write("task.yaml", kCatalogueTask);
+  Result file = run("check " + task + " --file " +
+                    write("steps.txt", "Br Ch Br\n# a comment\nBr Ch(3) Br\n"));
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_EQ(file.out, "");
+  EXPECT_EQ(file.err, path("steps.txt") +
+                          ":3:4: behavior 'Ch' cannot do 3 in one step (allowed: 1, 2)\n");
+  Result unknown = run("check " + task + " 'Br Qq Br' --mode generalize");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.err,
+            "STEPS:1:4: unknown behavior 'Qq' (the catalogue has: Br, Ch)\n");
+  Result helper = run("run " + task + " --helper '2: Ch(3)'");
+  EXPECT_EQ(helper.exit_code, 2);
+  EXPECT_EQ(helper.err,
+            "--helper \"2: Ch(3)\": behavior 'Ch' cannot do 3 in one step (allowed: 1, "
+            "2)\n");
+  // interactive says so, records nothing of the line and goes on.
+  Result talk = run("interactive " + task,
+                    write("talk.txt", "Br\nBr Ch(3)\nCh(2)\nquit\n"));
+  EXPECT_EQ(talk.exit_code, 0) << talk.err;
+  EXPECT_NE(talk.out.find("not recorded: behavior 'Ch' cannot do 3 in one step "
+                          "(allowed: 1, 2); nothing of the line is recorded"),
+            std::string::npos)
+      << talk.out;
+  EXPECT_NE(talk.out.find("[Br(1)] [Ch(2)]"), std::string::npos) << talk.out;
+  // serve answers an error, records nothing, and takes the next request.
+  Result serve = run("serve " + task,
+                     write("requests.txt",
+                           "{\"op\": \"record\", \"step\": \"Qq\", \"actor\": "
+                           "\"helper\"}\n"
+                           "{\"op\": \"record\", \"step\": {\"behavior\": \"Ch\", "
+                           "\"amount\": 3}, \"actor\": \"helper\"}\n"
+                           "{\"op\": \"check\", \"steps\": \"Br Ch(3)\"}\n"
+                           "{\"op\": \"state\"}\n"));
+  EXPECT_EQ(serve.exit_code, 0) << serve.err;
+  std::istringstream replies(serve.out);
+  std::vector<nlohmann::json> answers;
+  for (std::string line; std::getline(replies, line);)
+    answers.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(answers.size(), 4u) << serve.out;
+  EXPECT_EQ(answers[0]["error"],
+            "\"step\": unknown behavior 'Qq' (the catalogue has: Br, Ch)");
+  EXPECT_EQ(answers[1]["error"],
+            "\"step\": behavior 'Ch' cannot do 3 in one step (allowed: 1, 2)");
+  EXPECT_EQ(answers[2]["error"],
+            "\"steps\": behavior 'Ch' cannot do 3 in one step (allowed: 1, 2)");
+  EXPECT_EQ(answers[3]["steps"], nlohmann::json::array());
+}
+
+// Without a catalogue, the demonstrations are all that is known of the
+// amounts: one they never did is a note on stderr, once, and the command
+// goes on as before.
+TEST_F(Cli, WithoutACatalogueAnAmountNeverDemonstratedIsANote) {
+  std::string task = write("task.txt", "Br Ch Br\nBr Ch(2) Br\n");
+  const std::string said =
+      "Ch(3): the demonstrations did Ch only in steps of 1, 2; the task declares no "
+      "catalogue (behaviors:), so Ch(3) is taken as given\n";
+  Result check = run("check " + task + " 'Br Ch(3) Br'");
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_EQ(check.err, "precon check: note: STEPS:1:4: " + said);
+  EXPECT_NE(check.out.find("consistent"), std::string::npos) << check.out;
+  Result file = run("check " + task + " --file " +
+                    write("steps.txt", "Br Ch(3) Br\nBr Ch Br\n Br Ch(3) Br\n"));
+  EXPECT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(file.err, "precon check: note: " + path("steps.txt") + ":1:4: " + said);
+  EXPECT_NE(file.out.find("line 3: "), std::string::npos) << file.out;
+  Result helper = run("run " + task + " --helper '1: Ch(3)'");
+  EXPECT_EQ(helper.exit_code, 0) << helper.err;
+  EXPECT_EQ(helper.err, "precon run: note: --helper \"1: Ch(3)\": " + said);
+  EXPECT_NE(helper.out.find("[Ch(3)]"), std::string::npos) << helper.out;
+  Result talk = run("interactive " + task, write("talk.txt", "Br\nCh(3)\nquit\n"));
+  EXPECT_EQ(talk.exit_code, 0) << talk.err;
+  EXPECT_NE(talk.out.find("note: " + said + "helper did Ch(3)"), std::string::npos)
+      << talk.out;
+  Result serve = run("serve " + task,
+                     write("requests.txt",
+                           "{\"op\": \"record\", \"step\": \"Ch(3)\", \"actor\": "
+                           "\"helper\"}\n"));
+  auto reply = nlohmann::json::parse(serve.out);
+  EXPECT_EQ(reply["ok"], true) << serve.out;
+  EXPECT_EQ(reply["note"], said.substr(0, said.size() - 1));
 }
 
 TEST_F(Cli, SimulateRatesAreAlwaysNumbers) {

@@ -222,6 +222,24 @@ TEST_F(WebSim1, MalformedRequestsGetA4xxJsonErrorAndLeaveTheSessionAsItWas) {
   EXPECT_EQ(web_.get("/api/sessions")["sessions"].size(), 1u);
 }
 
+// A step the task's catalogue does not allow is refused with serve's message
+// (issue 34, item 2): 400, and the session is as it was.
+TEST_F(WebSim1, AStepTheCatalogueDoesNotAllowIsA400) {
+  std::string path = "/api/sessions/" + web_.post("/api/sessions")["id"].get<std::string>();
+  json before = web_.state(path.substr(path.rfind('/') + 1));
+  auto [status, body] =
+      web_.call("POST", path + "/record", R"j({"step": "E(3)", "actor": "helper"})j");
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(body["error"], "\"step\": behavior 'E' cannot do 3 in one step (allowed: 1, 2)");
+  auto [unknown_status, unknown] =
+      web_.call("POST", path + "/record", R"j({"step": "Qq", "actor": "helper"})j");
+  EXPECT_EQ(unknown_status, 400);
+  EXPECT_EQ(unknown["error"].get<std::string>().rfind("\"step\": unknown behavior 'Qq'", 0),
+            0u)
+      << unknown;
+  EXPECT_EQ(web_.state(path.substr(path.rfind('/') + 1)), before);
+}
+
 TEST_F(WebSim1, EveryRequestNeedsTheToken) {
   httplib::Client c = web_.client();
   for (const std::string path : {"/", "/api/task", "/api/sessions", "/api/variants"}) {

@@ -79,6 +79,7 @@ std::vector<HelperEvent> parse_helpers(const std::vector<std::string>& texts) {
   for (const auto& text : texts) {
     try {
       events.push_back(parse_helper_event(text));
+      events.back().step.where = Location{"--helper \"" + text + "\"", 0, 0};
     } catch (const InputError& e) {
       throw InputError("--helper: " + e.message());
     }

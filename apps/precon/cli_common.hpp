@@ -51,7 +51,8 @@ class Failure : public std::runtime_error {
 // `e` with every field it names spelled as its flag: what the program prints.
 [[nodiscard]] InputError spelled_as_flags(const InputError& e);
 
-// Parses every --helper "K: STEP".
+// Parses every --helper "K: STEP", each step located as its argument
+// (`--helper "2: Qq"`) for validate_steps.
 [[nodiscard]] std::vector<HelperEvent> parse_helpers(
     const std::vector<std::string>& texts);
 

@@ -5,6 +5,7 @@
 
 #include "precon/learn/model.hpp"
 #include "precon/learn/questions.hpp"
+#include "precon/task/task.hpp"
 
 namespace precon::cli {
 
@@ -12,6 +13,18 @@ void warn(std::string_view command, std::string_view text) {
   // A warning that cannot be written is not worth failing the command for:
   // its output (and the failure to write it, if any) is on stdout.
   std::cerr << "precon " << command << ": warning: " << text << "\n" << std::flush;
+}
+
+void note(std::string_view command, std::string_view text) {
+  std::cerr << "precon " << command << ": note: " << text << "\n" << std::flush;
+}
+
+void validate_steps(std::string_view command, const Model& model,
+                    const std::vector<Step>& steps) {
+  for (const Step& step : steps) {
+    if (auto said = validate_step(model.header(), step))
+      note(command, step.where.to_string() + ": " + *said);
+  }
 }
 
 void warn_if_constraint_flags_unused(const CLI::App& command, Mode mode) {

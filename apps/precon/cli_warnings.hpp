@@ -5,14 +5,24 @@
 
 #include <CLI/CLI.hpp>
 #include <string_view>
+#include <vector>
 
 #include "precon/exec/mode.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/task/demonstration.hpp"
 
 namespace precon::cli {
 
 // Prints "precon COMMAND: warning: TEXT" on stderr.
 void warn(std::string_view command, std::string_view text);
+// Prints "precon COMMAND: note: TEXT" on stderr: something to know that
+// changes nothing (validate_step's note on an amount never demonstrated).
+void note(std::string_view command, std::string_view text);
+
+// validate_step for each of `steps`: an InputError for a step the task's
+// catalogue does not allow; each note without a catalogue printed.
+void validate_steps(std::string_view command, const Model& model,
+                    const std::vector<Step>& steps);
 
 // --order-support and --confidence shape the constraint model, which only
 // --mode generalize uses: given with imitate mode they change nothing.

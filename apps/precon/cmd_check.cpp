@@ -54,10 +54,13 @@ void run_check(const CheckOptions& opt) {
     std::cout.flush();  // anything written through emit() goes first
     check_sequences(checker, opt.file,
                     opt.format == Format::json ? CheckFormat::json : CheckFormat::text,
-                    input_limit(), write_stdout);
+                    input_limit(), write_stdout,
+                    [](const std::string& text) { note("check", text); });
     return;
   }
-  CheckReport report = checker.check(parse_steps(opt.steps, Location{"STEPS", 1, 1}));
+  std::vector<Step> steps = parse_steps(opt.steps, Location{"STEPS", 1, 1});
+  validate_steps("check", *model, steps);
+  CheckReport report = checker.check(steps);
   emit(opt.format == Format::json ? check_json(report).dump(2) + "\n"
                                   : check_text(report) + names_legend(*model));
 }

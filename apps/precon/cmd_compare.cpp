@@ -2,6 +2,7 @@
 // of a task graph ({"nodes", "edges"}) against a reference one.
 #include "apps/precon/cli_common.hpp"
 #include "formats/json/json.hpp"
+#include "formats/json/json_reader.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "precon/util/error.hpp"
 #include "util/files.hpp"
@@ -9,15 +10,35 @@
 namespace precon::cli {
 namespace {
 
+bool is_task_file_name(std::string_view path) {
+  return path.ends_with(".yaml") || path.ends_with(".yml") || path.ends_with(".txt");
+}
+
+// The task graph JSON of `path`. Its syntax is checked by precon's own JSON
+// reader first, so that an error is "FILE:LINE:COLUMN: what", never the
+// parser library's message; a task file instead of its graph is named so.
+nlohmann::json read_graph_json(const std::string& path) {
+  std::string text = read_file(path);
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  const bool json_like =
+      first != std::string::npos && (text[first] == '{' || text[first] == '[');
+  if (is_task_file_name(path) || !json_like) {
+    throw InputError(
+        "expected a task graph (JSON), got " +
+            std::string(is_task_file_name(path) ? "a task file" : "something else") +
+            "; a task's graph is what 'precon graph TASK --precedence --format json' "
+            "prints",
+        Location{path, 1, first == std::string::npos ? 1 : static_cast<int>(first) + 1});
+  }
+  detail::JsonReader reader(text, path);
+  reader.skip_value();
+  reader.next();  // the end of the text: anything after the value is an error
+  return nlohmann::json::parse(text);
+}
+
 std::vector<std::pair<std::string, std::string>> load_graph(const std::string& path,
                                                             bool terminals, bool expand) {
-  std::string text = read_file(path);
-  nlohmann::json graph;
-  try {
-    graph = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(std::string("not valid JSON: ") + e.what(), Location{path, 0, 0});
-  }
+  nlohmann::json graph = read_graph_json(path);
   auto edges = read_task_graph(graph, path);
   // Annotated graphs are over single steps: a generalized behavior's node is
   // compared as the chain of its members.

@@ -25,6 +25,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/catalogue.hpp"
+#include "precon/task/task.hpp"
 #include "precon/util/error.hpp"
 #include "present/describe.hpp"
 #include "util/strings.hpp"
@@ -456,6 +457,17 @@ class Conversation {
       out_ << unknown_text(step.behavior) << "\n";
       return;
     }
+    // Nor is an amount the catalogue says the behavior cannot do.
+    std::vector<std::string> notes;
+    for (const auto& step : steps) {
+      try {
+        if (auto said = validate_step(model_->header(), step)) notes.push_back(*said);
+      } catch (const InputError& e) {
+        out_ << "not recorded: " << e.message() << "; nothing of the line is recorded\n";
+        return;
+      }
+    }
+    for (const auto& said : notes) out_ << "note: " << said << "\n";
     record(steps, actor);
   }
 

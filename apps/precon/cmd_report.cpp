@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/log_options.hpp"
 #include "apps/precon/process.hpp"
 #include "precon/formats/model_file.hpp"
@@ -27,6 +28,8 @@ void run_report(const ReportCommandOptions& opt) {
   options.source = opt.source;
   options.seed = opt.seed;
   options.helpers = parse_helpers(opt.helpers);
+  for (const HelperEvent& event : options.helpers)
+    validate_steps("report", *model, {event.step});
   options.rendering = dot_rendering();
   write_file_atomically(opt.output, report_html(model, options), &std::cout);
   report_written(opt.output, "report: " + opt.output + "\n");

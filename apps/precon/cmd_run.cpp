@@ -28,6 +28,7 @@ void run_run(const RunOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("run", *model);
   auto helpers = parse_helpers(opt.helpers);
+  for (const HelperEvent& event : helpers) validate_steps("run", *model, {event.step});
   // Checked when parsed, in any mode, though only generalize uses it.
   const ConstraintOptions& constraints = opt.constraints;
   std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);

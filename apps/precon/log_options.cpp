@@ -130,8 +130,10 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
   for (const auto& w : warnings)
     warn(input.command, w.where.to_string() + ": " + w.message);
   std::string out;
-  check_log(checker, logged, json ? CheckFormat::json : CheckFormat::text,
-            [&](std::string_view text) { out += text; });
+  check_log(
+      checker, logged, json ? CheckFormat::json : CheckFormat::text,
+      [&](std::string_view text) { out += text; },
+      [&](const std::string& text) { note(input.command, text); });
   emit(out);
   return true;
 }

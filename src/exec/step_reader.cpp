@@ -6,6 +6,8 @@
 #include <optional>
 #include <utility>
 
+#include "precon/learn/model.hpp"
+#include "precon/task/task.hpp"
 #include "precon/util/error.hpp"
 #include "task/step_reading.hpp"
 
@@ -57,8 +59,23 @@ std::size_t text_end(std::string_view line, std::size_t pos, bool padded) {
 
 }  // namespace
 
-LocatingStepReader::LocatingStepReader(std::string name, const Checker& checker)
-    : name_(std::move(name)), checker_(checker) {}
+LocatingStepReader::LocatingStepReader(std::string name, const Checker& checker,
+                                       Note note)
+    : name_(std::move(name)), checker_(checker), note_(std::move(note)) {}
+
+void LocatingStepReader::check_catalogue(const Step& step, std::size_t number) {
+  std::optional<std::string> said = validate_step(checker_.model().header(), step);
+  if (!said || !note_ || noted_.size() > kMaxNotes) return;
+  std::string text = format_step(step.behavior, step.amount);
+  if (std::find(noted_.begin(), noted_.end(), text) != noted_.end()) return;
+  noted_.push_back(std::move(text));
+  if (noted_.size() > kMaxNotes) {
+    note_(name_ + ": more steps the demonstrations never did so; not noted each");
+    return;
+  }
+  note_(Location{name_, static_cast<int>(number), step.where.column}.to_string() + ": " +
+        *said);
+}
 
 void LocatingStepReader::read(std::string_view line, std::size_t number,
                               std::vector<LocatedStep>& steps, bool padded) {
@@ -125,6 +142,7 @@ std::uint32_t LocatingStepReader::read_one(std::string_view line, std::size_t nu
   Step step;
   try {
     read_step(line, pos, at, step);
+    check_catalogue(step, number);
   } catch (const InputError& e) {
     Location where = e.where();
     where.file = name_;

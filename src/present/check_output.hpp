@@ -56,13 +56,18 @@ enum class CheckFormat { text, json };
 // each with its "line"; "[]" when there are none). Memory stays that of the
 // longest line whatever the number of lines; more than `input_limit` bytes
 // is an InputError. A non-regular input (a pipe) is spooled to an unnamed
-// temporary file to be read twice.
+// temporary file to be read twice. A step the checked task's catalogue does
+// not allow is an InputError at its place like a step that does not read
+// (validate_step); without a catalogue, its notes go to `note` before any
+// report, each once.
 void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
                      std::uint64_t input_limit,
-                     const std::function<void(std::string_view)>& write);
+                     const std::function<void(std::string_view)>& write,
+                     const std::function<void(const std::string&)>& note = {});
 // The same for the demonstrations of an event log read whole (XES, CSV,
 // intervals), each report with its demonstration's line.
 void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
-               const std::function<void(std::string_view)>& write);
+               const std::function<void(std::string_view)>& write,
+               const std::function<void(const std::string&)>& note = {});
 
 }  // namespace precon

@@ -4,7 +4,9 @@
 #include <vector>
 
 #include "exec/step_reader.hpp"
+#include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
+#include "precon/task/task.hpp"
 #include "present/check_output.hpp"
 #include "util/line_reader.hpp"
 #include "util/strings.hpp"
@@ -62,12 +64,32 @@ class ReportStream {
   bool first_ = true;
 };
 
+// validate_step for each distinct step of the log (a symbol), at its first
+// demonstration, before anything is checked.
+void validate_symbols(const Task& task, const LoggedTask& logged,
+                      const std::function<void(const std::string&)>& note) {
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  std::vector<char> seen(logged.log.symbol_count(), 0);
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    for (std::uint32_t s : logged.log.demonstration(d)) {
+      if (seen[s] != 0) continue;
+      seen[s] = 1;
+      const Symbol& symbol = logged.log.symbol(s);
+      const Step step{behaviors[symbol.behavior].id, symbol.amount,
+                      Location{logged.header.source, logged.log.line(d), 0}};
+      if (auto said = validate_step(task, step); said && note)
+        note(step.where.to_string() + ": " + *said);
+    }
+  }
+}
+
 }  // namespace
 
 void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
                      std::uint64_t input_limit,
-                     const std::function<void(std::string_view)>& write) {
-  detail::LocatingStepReader reader(path == "-" ? "<stdin>" : path, checker);
+                     const std::function<void(std::string_view)>& write,
+                     const std::function<void(const std::string&)>& note) {
+  detail::LocatingStepReader reader(path == "-" ? "<stdin>" : path, checker, note);
   detail::RereadableInput input(path, input_limit, [&](detail::LineReader& lines) {
     for (std::string_view line; lines.next(line);) {
       if (is_sequence(line)) reader.validate(line, lines.number(), /*padded=*/true);
@@ -85,8 +107,10 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
 }
 
 void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
-               const std::function<void(std::string_view)>& write) {
+               const std::function<void(std::string_view)>& write,
+               const std::function<void(const std::string&)>& note) {
   const auto& behaviors = logged.header.catalogue.behaviors();
+  validate_symbols(checker.model().header(), logged, note);
   ReportStream out(format, write);
   std::vector<Step> steps;
   for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {

@@ -6,6 +6,7 @@
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/task/task.hpp"
 #include "serve/serve_ops.hpp"
 
 namespace precon {
@@ -48,6 +49,7 @@ json op_next(ServeSession& serve, const json& /*request*/) {
 
 json op_record(ServeSession& serve, const json& request) {
   Step step = request_step(request, "step");
+  std::optional<std::string> note = validate_request_step(serve.model(), step, "step");
   Actor actor = request_actor(request, "actor");
   Session& session = serve.session();
   std::size_t warnings_before = session.state().warnings.size();
@@ -59,6 +61,7 @@ json op_record(ServeSession& serve, const json& request) {
   json reply = {{"outcome", std::string(to_string(outcome))},
                 {"warnings", warnings},
                 {"remaining", amount_json(state.remaining())}};
+  if (note) reply["note"] = *note;
   if (state.steps.back().ignored) reply["ignored"] = true;
   if (state.divergence) reply["divergence"] = divergence_json(*state.divergence);
   return reply;
@@ -292,6 +295,15 @@ Step request_step(const json& request, const std::string& key) {
                       ": expected a step such as \"E(1)\" or {\"behavior\": \"E\", "
                       "\"amount\": 1}, got " +
                       dump_line(value));
+}
+
+std::optional<std::string> validate_request_step(const Model& model, const Step& step,
+                                                 const std::string& key) {
+  try {
+    return validate_step(model.header(), step);
+  } catch (const InputError& e) {
+    throw ProtocolError(json_quote(key) + ": " + e.message());
+  }
 }
 
 Actor request_actor(const json& request, const std::string& key) {

@@ -138,6 +138,12 @@ class ServeSession {
                                          const std::string& key);
 // A step as "E(1)" or as {"behavior": "E", "amount": 1} (what `next` replies).
 [[nodiscard]] Step request_step(const nlohmann::json& request, const std::string& key);
+// validate_step for a step of a request's field `key`: a step the task's
+// catalogue does not allow is a ProtocolError naming the field; without a
+// catalogue, what it notes is returned.
+[[nodiscard]] std::optional<std::string> validate_request_step(const Model& model,
+                                                               const Step& step,
+                                                               const std::string& key);
 [[nodiscard]] Actor request_actor(const nlohmann::json& request, const std::string& key);
 // A non-negative integer that fits 64 bits.
 [[nodiscard]] std::uint64_t request_seed(const nlohmann::json& request,

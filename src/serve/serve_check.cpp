@@ -17,6 +17,7 @@ using nlohmann::json;
 // "mode", the session's own.
 json op_check(ServeSession& serve, const json& request) {
   std::vector<Step> steps;
+  json notes = json::array();
   if (request.contains("steps")) {
     try {
       steps = parse_steps(request_string(request, "steps"));
@@ -25,6 +26,10 @@ json op_check(ServeSession& serve, const json& request) {
     } catch (const Error& e) {
       throw ProtocolError("\"steps\": " + e.message());
     }
+    for (const Step& step : steps) {
+      if (auto note = validate_request_step(serve.model(), step, "steps"))
+        notes.push_back(*note);
+    }
   } else {
     for (const auto& s : std::as_const(serve).session().state().steps) {
       steps.push_back(Step{s.behavior, s.amount, {}});
@@ -32,7 +37,9 @@ json op_check(ServeSession& serve, const json& request) {
   }
   Mode mode = serve.mode();
   if (request.contains("mode")) mode = request_mode(request, "mode");
-  return {{"check", check_json(serve.checker(mode).check(steps))}};
+  json reply = {{"check", check_json(serve.checker(mode).check(steps))}};
+  if (!notes.empty()) reply["notes"] = std::move(notes);
+  return reply;
 }
 
 }  // namespace precon::detail

@@ -56,6 +56,20 @@ void validate(Task& task) {
   validate_told(task.told, task.catalogue);
 }
 
+std::optional<std::string> validate_step(const Task& task, const Step& step) {
+  if (task.catalogue_given) {
+    detail::check_against_catalogue(step, task.catalogue);
+    return std::nullopt;
+  }
+  const BehaviorSpec* spec = task.catalogue.find(step.behavior);
+  if (spec == nullptr || task.catalogue.allows(step.behavior, step.amount))
+    return std::nullopt;
+  const std::string text = format_step(step.behavior, step.amount);
+  return text + ": the demonstrations did " + step.behavior + " only in steps of " +
+         allowed_list(*spec) + "; the task declares no catalogue (behaviors:), so " +
+         text + " is taken as given";
+}
+
 Task header_of(const Task& task) {
   Task header;
   header.name = task.name;

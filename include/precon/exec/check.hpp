@@ -142,6 +142,8 @@ class Checker {
   ~Checker();
 
   [[nodiscard]] Mode mode() const { return mode_; }
+  // The model it checks against (its header has the task's catalogue).
+  [[nodiscard]] const Model& model() const { return *model_; }
   [[nodiscard]] CheckReport check(const std::vector<Step>& steps);
   // The same, each step's `where` as locate() gives it.
   [[nodiscard]] CheckReport check(std::span<const LocatedStep> steps);

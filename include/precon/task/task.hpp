@@ -1,6 +1,7 @@
 // A task as the teacher gave it: the catalogue and the demonstrations.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,5 +36,16 @@ struct Task {
 // the catalogue from them), then the told facts against it. Throws Error
 // with the step's (or the fact's) location.
 void validate(Task& task);
+
+// A step someone gives a front end to check or to record (check's STEPS and
+// --file, run --helper, serve's and the web's record, interactive), against
+// the task's catalogue as validate() checks a demonstration's steps. When
+// the task file declares the catalogue (catalogue_given), a behavior it does
+// not have or an amount the behavior cannot do in one step is an InputError
+// at the step's `where`: a typo, never a step. Without one, the catalogue is
+// only what the demonstrations did, so an amount they never did is returned
+// as a note and the step goes on as given (a behavior they never did is
+// noted by the check and the session themselves: nullopt).
+[[nodiscard]] std::optional<std::string> validate_step(const Task& task, const Step& step);
 
 }  // namespace precon

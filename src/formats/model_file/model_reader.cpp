@@ -581,6 +581,18 @@ ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
   auto fail_at = [&](const std::string& what, const Location& at) {
     throw InputError("model file: constraint_statistics: " + what, at);
   };
+  // No member's total can be more than every step of the demonstrations
+  // at the largest amount: one that is (a planner would be asked for a
+  // billion steps) is not of these demonstrations.
+  std::optional<Amount> reachable;
+  try {
+    Amount largest{0};
+    for (const BehaviorSpec& spec : model.catalogue().behaviors())
+      if (!spec.amounts.empty()) largest = std::max(largest, spec.amounts.back());
+    reachable = largest * static_cast<std::int64_t>(model.event_log().step_count());
+  } catch (const InputError&) {
+    // Too large to add up exactly: then no total of a vote is beyond it.
+  }
   ConstraintStatistics st;
   struct Pair {
     std::uint64_t before = 0, after = 0;
@@ -625,7 +637,15 @@ ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
                 Fields vote_field(reader,
                                   kWhat + ": instances: amounts: " + printable(part));
                 if (part == "amounts") {
-                  vote_field.list([&] { vote.amounts.push_back(vote_field.amount()); });
+                  vote_field.list([&] {
+                    reader.peek();
+                    const Location at = reader.location();
+                    vote.amounts.push_back(vote_field.amount());
+                    if (reachable && vote.amounts.back() > *reachable)
+                      fail_at("an amount more than the demonstrations can add up to (" +
+                                  vote.amounts.back().to_string() + ")",
+                              at);
+                  });
                 } else if (part == "count") {
                   vote.count = vote_field.count();
                 } else if (part == "first") {
@@ -782,6 +802,19 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
     throw InputError("the task has no demonstrations", file.location(member->value_at));
 }
 
+// Model::learn over the file's demonstrations. What learning finds wrong
+// with them (a repeat whose total overflows) names the demonstration but no
+// file, since a model's demonstrations have no line of their own: the
+// error is put at the file's demonstrations.
+Model learn_located(const ModelText& file, LoggedTask logged) {
+  try {
+    return Model::learn(std::move(logged));
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    throw InputError(e.message(), file.location(file.demonstrations_member()->value_at));
+  }
+}
+
 Model read_model(const ModelText& file) {
   const int version = check_header(file);
   LoggedTask logged;
@@ -814,7 +847,7 @@ Model read_model(const ModelText& file) {
     validate_told(task.told, task.catalogue);
   });
   read_demonstrations(file, logged);
-  Model model = Model::learn(std::move(logged));
+  Model model = learn_located(file, std::move(logged));
   if (const Member* learned = file.find("learned")) {
     nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
     if (learned->canonical != expected.dump())

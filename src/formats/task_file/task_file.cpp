@@ -80,15 +80,60 @@ BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
   return spec;
 }
 
-Demonstration parse_demonstration_node(const YAML::Node& node, const std::string& file) {
+// The steps of a demonstration written as one scalar. A plain scalar that
+// goes on over several lines is one line to the step reader: each place it
+// names (a step's, an error's) is moved to its own line and column, and an
+// error on a line after the first says that YAML read that line as more of
+// the demonstration (an indentation mistake, mostly: "   - B A" under
+// "  - A B").
+std::vector<Step> parse_scalar_steps(const YAML::Node& node, std::string_view text,
+                                     const std::string& file) {
+  const Location start = text_start(node, file);
+  const std::string& value = node.Scalar();
+  const YAML::Mark mark = node.Mark();
+  if (node.Tag() == "!" || mark.pos < 0 || static_cast<std::size_t>(mark.pos) > text.size())
+    return parse_steps(value, start);
+  // Folded where the file and the value first differ at a line's end.
+  const std::string_view source = text.substr(static_cast<std::size_t>(mark.pos));
+  std::size_t same = 0;
+  while (same < value.size() && same < source.size() && source[same] == value[same]) ++same;
+  const bool folded = same < value.size() && same < source.size() &&
+                      (source[same] == '\n' || source[same] == ' ' ||
+                       source[same] == '\t' || source[same] == '\r');
+  if (!folded) return parse_steps(value, start);
+  auto place = [&](const Location& where) {
+    if (where.line != start.line || where.column < start.column) return where;
+    auto offset = static_cast<std::size_t>(where.column - start.column);
+    if (offset < value.size()) return detail::plain_scalar_place(text, mark, offset, file);
+    Location end = detail::plain_scalar_place(text, mark, value.size() - 1, file);
+    ++end.column;
+    return end;
+  };
+  try {
+    std::vector<Step> steps = parse_steps(value, start);
+    for (Step& step : steps) step.where = place(step.where);
+    return steps;
+  } catch (const InputError& e) {
+    const Location where = place(e.where());
+    if (where.line == start.line) throw InputError(e.message(), where);
+    throw InputError(e.message() + " (line " + std::to_string(where.line) +
+                         " goes on with the demonstration of line " +
+                         std::to_string(start.line) +
+                         ": a new one starts with '- ' in the column of the others)",
+                     where);
+  }
+}
+
+Demonstration parse_demonstration_node(const YAML::Node& node, std::string_view text,
+                                       const std::string& file) {
   Demonstration demo;
   demo.where = location_of(node, file);
   if (node.IsScalar()) {
-    demo.steps = parse_steps(node.Scalar(), text_start(node, file));
+    demo.steps = parse_scalar_steps(node, text, file);
   } else if (node.IsSequence()) {
     for (const auto& item : node) {
-      std::string text = scalar_of(item, file, "a step");
-      demo.steps.push_back(parse_step(text, text_start(item, file)));
+      std::string step_text = scalar_of(item, file, "a step");
+      demo.steps.push_back(parse_step(step_text, text_start(item, file)));
     }
   } else {
     fail_at(node, file, "expected a demonstration such as \"F(2) Sa(1) St(1)\"");
@@ -205,8 +250,7 @@ YAML::Node load_checked_yaml(std::string_view text, const std::string& file) {
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw InputError("invalid YAML: " + e.msg,
-                     Location{file, e.mark.line + 1, e.mark.column + 1});
+    throw detail::yaml_syntax_error(e, text, file);
   }
 }
 
@@ -275,7 +319,7 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
           fail_at(value, file, "expected a non-empty list of demonstrations");
         }
         for (const auto& item : value) {
-          task.demonstrations.push_back(parse_demonstration_node(item, file));
+          task.demonstrations.push_back(parse_demonstration_node(item, text, file));
         }
       } else if (key == "thesis" || key == "scene") {
         has_scene = has_scene || key == "scene";

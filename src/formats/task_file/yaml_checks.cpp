@@ -4,6 +4,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -179,9 +180,134 @@ void check_yaml_structure(std::string_view text, const std::string& file) {
                        Location{file, at.line + 1, at.column + 1});
     }
   } catch (const YAML::Exception& e) {
-    throw InputError("invalid YAML: " + e.msg,
-                     Location{file, e.mark.line + 1, e.mark.column + 1});
+    throw yaml_syntax_error(e, text, file);
   }
+}
+
+namespace {
+
+bool is_yaml_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The line of `text` that starts at `begin`, without its line break.
+std::string_view line_at(std::string_view text, std::size_t begin) {
+  std::size_t end = text.find('\n', begin);
+  return text.substr(begin, end == std::string_view::npos ? text.size() - begin
+                                                          : end - begin);
+}
+
+// The start of line `line` (0-based) of `text`; npos past the end.
+std::size_t line_start(std::string_view text, int line) {
+  std::size_t at = 0;
+  for (int l = 0; l < line; ++l) {
+    at = text.find('\n', at);
+    if (at == std::string_view::npos) return at;
+    ++at;
+  }
+  return at;
+}
+
+std::size_t indentation(std::string_view line) {
+  std::size_t n = 0;
+  while (n < line.size() && line[n] == ' ') ++n;
+  return n;
+}
+
+bool is_content(std::string_view line) {
+  std::size_t n = indentation(line);
+  return n < line.size() && line[n] != '#' && line[n] != '\r';
+}
+
+// "illegal map value" at the ':' of `key:` on a line indented more than the
+// line with content before it: YAML read the key as more of that line's
+// value. The key's place and a message, or nullopt for another cause.
+std::optional<InputError> over_indented_key(const YAML::Mark& mark, std::string_view text,
+                                            const std::string& file) {
+  if (mark.line <= 0) return std::nullopt;
+  std::size_t begin = line_start(text, mark.line);
+  if (begin == std::string_view::npos) return std::nullopt;
+  std::string_view line = line_at(text, begin);
+  std::size_t indent = indentation(line);
+  const auto colon = static_cast<std::size_t>(mark.column);
+  if (colon <= indent || colon >= line.size() || line[colon] != ':') return std::nullopt;
+  std::string_view key = line.substr(indent, colon - indent);
+  if (key.find(':') != std::string_view::npos || key.front() == '-') return std::nullopt;
+  for (int l = mark.line - 1; l >= 0; --l) {
+    std::string_view before = line_at(text, line_start(text, l));
+    if (!is_content(before)) continue;
+    if (indentation(before) >= indent) return std::nullopt;
+    return InputError("invalid YAML: '" + printable(std::string(key)) +
+                          ":' is indented more than line " + std::to_string(l + 1) +
+                          ", so YAML reads it as more of that line's value; start it in "
+                          "the column of the keys it belongs with",
+                      Location{file, mark.line + 1, static_cast<int>(indent) + 1});
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+InputError yaml_syntax_error(const YAML::Exception& e, std::string_view text,
+                             const std::string& file) {
+  const Location at{file, e.mark.line + 1, e.mark.column + 1};
+  if (e.msg == "illegal map value") {
+    if (auto key = over_indented_key(e.mark, text, file)) return *key;
+    return InputError("invalid YAML: illegal map value (a value with ': ' in it needs "
+                      "quotes, and the keys of one mapping start in one column)",
+                      at);
+  }
+  if (e.msg == "end of map not found" || e.msg == "end of sequence not found") {
+    return InputError("invalid YAML: " + e.msg + ": this line is not in the column of " +
+                          "the entries before it (the keys of one mapping, and the '- ' " +
+                          "of one list, start in one column)",
+                      at);
+  }
+  return InputError("invalid YAML: " + e.msg, at);
+}
+
+Location plain_scalar_place(std::string_view text, const YAML::Mark& start,
+                            std::size_t offset, const std::string& file) {
+  auto p = static_cast<std::size_t>(std::max(start.pos, 0));
+  int line = start.line;
+  int column = start.column;
+  auto place = [&] { return Location{file, line + 1, column + 1}; };
+  std::size_t i = 0;  // the offset in the value that text[p] gives
+  while (p < text.size()) {
+    const char c = text[p];
+    if (c == '\n') {
+      // A fold: the line break, blank lines and the indentation after them
+      // are one space, or a line break per blank line.
+      std::size_t breaks = 0;
+      while (p < text.size() && (text[p] == '\n' || is_yaml_blank(text[p]))) {
+        if (text[p] == '\n') {
+          ++breaks;
+          ++line;
+          column = 0;
+        } else {
+          ++column;
+        }
+        ++p;
+      }
+      const std::size_t folded = breaks <= 1 ? 1 : breaks - 1;
+      if (offset < i + folded) return place();
+      i += folded;
+      continue;
+    }
+    if (is_yaml_blank(c)) {
+      // Blanks at the end of a line are not in the value.
+      std::size_t q = p;
+      while (q < text.size() && is_yaml_blank(text[q])) ++q;
+      if (q == text.size() || text[q] == '\n') {
+        column += static_cast<int>(q - p);
+        p = q;
+        continue;
+      }
+    }
+    if (i == offset) return place();
+    ++i;
+    ++p;
+    ++column;
+  }
+  return place();
 }
 
 }  // namespace precon::detail

@@ -94,3 +94,21 @@
 # Exports (issue 18): a log name with no log format, and btcpp of one unit.
 - {name: export log extension, file: good.yaml, args: "learn {} -o {out} --export-log {out}.txt", exit: 2, error: '--export-log .*: expected a file name ending in \.xes or \.csv'}
 - {name: btcpp of one behavior, file: good.yaml, args: "graph {} --format btcpp --behavior F -o {out}", exit: 2, error: 'format btcpp is the whole task'}
+# With a catalogue, a step it does not allow is a typo, never a step: check's
+# STEPS and run --helper say where (issue 34, item 2).
+- {name: check an amount the catalogue forbids, file: catalogue-task.yaml, args: "check {} 'Br Ch(3) Br'", exit: 2, error: "^STEPS:1:4: behavior 'Ch' cannot do 3 in one step \\(allowed: 1, 2\\)"}
+- {name: check an unknown behavior, file: catalogue-task.yaml, args: "check {} 'Br Qq Br' --mode generalize", exit: 2, error: "^STEPS:1:4: unknown behavior 'Qq' \\(the catalogue has: Br, Ch\\)"}
+- {name: helper of an unknown behavior, file: catalogue-task.yaml, args: "run {} --helper '2: Qq'", exit: 2, error: "^--helper \"2: Qq\": unknown behavior 'Qq' \\(the catalogue has: Br, Ch\\)"}
+- {name: helper amount the catalogue forbids, file: catalogue-task.yaml, args: "run {} --helper '1: Ch(1/2)' --format json", exit: 2, error: "^--helper \"1: Ch\\(1/2\\)\": behavior 'Ch' cannot do 0\\.5 in one step \\(allowed: 1, 2\\)"}
+# YAML indentation mistakes at the line that has them (issue 34, item 10): an
+# over-indented list item is more of the demonstration above it.
+- {name: YAML list item indented into the one above, file: yaml-continued-demonstration.yaml, args: "learn {} -o {out}", exit: 2, error: "yaml-continued-demonstration\\.yaml:4:4: expected a behavior ID .*, found '-' \\(line 4 goes on with the demonstration of line 3: a new one starts with '- ' in the column of the others\\)"}
+- {name: YAML key indented more than the one above, file: yaml-indented-key.yaml, args: "learn {} -o {out}", exit: 2, error: "yaml-indented-key\\.yaml:2:2: invalid YAML: 'demonstrations:' is indented more than line 1"}
+# compare reads task graphs with precon's JSON reader: no parser library's
+# message (issue 34, item 10; issue 35, item 14).
+- {name: compare a YAML task, file: good.yaml, args: "compare {} {}", exit: 2, error: "good\\.yaml:1:1: expected a task graph \\(JSON\\), got a task file; a task's graph is what 'precon graph TASK --precedence --format json' prints"}
+- {name: compare a truncated graph, file: graph-truncated.json, args: "compare {} {}", exit: 2, error: "graph-truncated\\.json:3:1: invalid JSON: expected ',' or '\\]', got the end of the text"}
+# Model errors found while learning its demonstrations or planning its
+# amounts name the file (issue 35, item 14).
+- {name: model demonstration total overflows, file: model-total-overflow.json, args: "run {}", exit: 2, error: "model-total-overflow\\.json:\\d+:\\d+: demonstration 1: the total of a repeated behavior: amount too large"}
+- {name: model statistics amount past the demonstrations, file: model-statistics-amount.json, args: "explain {}", exit: 2, error: "model-statistics-amount\\.json:55:15: model file: constraint_statistics: an amount more than the demonstrations can add up to \\(4294967298\\)"}

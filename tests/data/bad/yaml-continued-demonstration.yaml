@@ -1,0 +1,4 @@
+name: x
+demonstrations:
+  - A B
+   - B A

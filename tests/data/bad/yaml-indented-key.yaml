@@ -1,0 +1,3 @@
+name: x
+ demonstrations:
+  - A B
