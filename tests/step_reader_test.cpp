@@ -7,10 +7,13 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "precon/exec/check.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/util/error.hpp"
 #include "tests/test_support.hpp"
@@ -73,6 +76,35 @@ TEST(StepReader, AnErrorNamesTheFileLineAndColumn) {
     EXPECT_EQ(e.where().line, 2);
     EXPECT_GT(e.where().column, 1);
   }
+}
+
+// Each distinct step is checked against the catalogue when first read: with
+// one, a step it does not allow is an error at its place; without one, an
+// amount never demonstrated is noted once, however often it comes.
+TEST(StepReader, ChecksEachStepAgainstTheCatalogue) {
+  auto given = std::make_shared<const Model>(Model::learn(parse_task_yaml(
+      "behaviors:\n  a: {amounts: [1, 2]}\n  b: {}\ndemonstrations:\n  - a b\n",
+      "t.yaml")));
+  Checker strict(given);
+  detail::LocatingStepReader reader("f.txt", strict);
+  std::vector<LocatedStep> steps;
+  reader.read("a(2) b", 1, steps);
+  try {
+    reader.read("b  a(3)", 2, steps);
+    FAIL() << "a(3) accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "f.txt:2:4: behavior 'a' cannot do 3 in one step (allowed: 1, 2)");
+  }
+  Checker loose(test::learn("a b\na(2) b\n"));
+  std::vector<std::string> notes;
+  detail::LocatingStepReader noting("f.txt", loose,
+                                    [&](const std::string& note) { notes.push_back(note); });
+  noting.read("a(3) b a(3)", 1, steps);
+  noting.read("b a(3) zz", 2, steps);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0].rfind("f.txt:1:1: a(3): the demonstrations did a only in steps of 1, 2", 0),
+            0u)
+      << notes[0];
 }
 
 }  // namespace

@@ -3,9 +3,11 @@
 #include <rapidcheck/gtest.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "precon/formats/task_file.hpp"
+#include "precon/task/task.hpp"
 #include "precon/util/error.hpp"
 #include "util/text_checks.hpp"
 
@@ -110,6 +112,23 @@ INSTANTIATE_TEST_SUITE_P(
                 "behaviors:\n  F: {amounts: [0.5, nan]}\ndemonstrations:\n  - F\n", 2, 22,
                 "invalid amount"},
         BadTask{"invalid yaml", "demonstrations: [F\n", 2, 0, "invalid YAML"},
+        // Indentation mistakes, at the line and column that has them (issue
+        // 34, item 10): a list item indented into the one above it is more
+        // of that demonstration; a key indented more than the line above it.
+        BadTask{"list item indented into the one above",
+                "demonstrations:\n  - A B\n   - B A\n", 3, 4,
+                "(line 3 goes on with the demonstration of line 2"},
+        BadTask{"continued demonstration after a blank line",
+                "demonstrations:\n  - A B\n\n     C(x\n", 4, 9, "')'"},
+        BadTask{"unknown behavior on a continued line",
+                "behaviors:\n  A: {}\ndemonstrations:\n  - A   \n      A Q\n", 5, 9,
+                "unknown behavior 'Q'"},
+        BadTask{"key indented more than the line above",
+                "name: x\n   demonstrations:\n  - A B\n", 2, 4,
+                "'demonstrations:' is indented more than line 1"},
+        BadTask{"mapping entry out of its column",
+                "behaviors:\n  A: {}\n   B: {}\ndemonstrations:\n  - A B\n", 3, 4,
+                "not in the column of the entries before it"},
         BadTask{"flow nesting",
                 "demonstrations: "
                 "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
@@ -117,6 +136,41 @@ INSTANTIATE_TEST_SUITE_P(
                 "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
                 "[[[[[[[[[[[[[\n",
                 1, 0, "nested too deeply"}));
+
+// A demonstration that goes on over several lines (a plain scalar YAML
+// folds) has each step at its own line and column.
+TEST(TaskYaml, AFoldedDemonstrationHasEachStepWhereItIs) {
+  Task task = parse_task_yaml("demonstrations:\n  - A B(2)  \n\n     C\n  - B\n", "t.yaml");
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  const auto& steps = task.demonstrations[0].steps;
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0].where.to_string(), "t.yaml:2:5");
+  EXPECT_EQ(steps[1].where.to_string(), "t.yaml:2:7");
+  EXPECT_EQ(steps[2].where.to_string(), "t.yaml:4:6");
+}
+
+// validate_step: with a catalogue, an error at the step; without one, a note
+// for an amount never demonstrated, nothing for an unknown behavior (the
+// check and the session note that themselves).
+TEST(TaskValidateStep, ErrorWithACatalogueNoteWithout) {
+  Task given = parse_task_yaml(
+      "behaviors:\n  Ch: {amounts: [1, 2]}\ndemonstrations:\n  - Ch\n", "t.yaml");
+  const Location at{"STEPS", 1, 4};
+  EXPECT_EQ(validate_step(given, Step{"Ch", Amount(2), at}), std::nullopt);
+  try {
+    (void)validate_step(given, Step{"Ch", Amount(3), at});
+    FAIL() << "Ch(3) accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "STEPS:1:4: behavior 'Ch' cannot do 3 in one step (allowed: 1, 2)");
+  }
+  EXPECT_THROW((void)validate_step(given, Step{"Qq", Amount(1), at}), InputError);
+  Task seen = parse_task_text("Ch Ch(2)\n", "t.txt");
+  EXPECT_EQ(validate_step(seen, Step{"Qq", Amount(1), at}), std::nullopt);
+  EXPECT_EQ(validate_step(seen, Step{"Ch", Amount(2), at}), std::nullopt);
+  EXPECT_EQ(validate_step(seen, Step{"Ch", Amount(3), at}),
+            "Ch(3): the demonstrations did Ch only in steps of 1, 2; the task declares no "
+            "catalogue (behaviors:), so Ch(3) is taken as given");
+}
 
 TEST(TaskYaml, DeepNestingIsRejectedBeforeTheParserRecurses) {
   std::string deep(100000, '[');

@@ -70,7 +70,7 @@ void LocatingStepReader::check_catalogue(const Step& step, std::size_t number) {
   if (std::find(noted_.begin(), noted_.end(), text) != noted_.end()) return;
   noted_.push_back(std::move(text));
   if (noted_.size() > kMaxNotes) {
-    note_(name_ + ": more steps the demonstrations never did so; not noted each");
+    note_(name_ + ": more amounts the demonstrations never did; not noted each");
     return;
   }
   note_(Location{name_, static_cast<int>(number), step.where.column}.to_string() + ": " +

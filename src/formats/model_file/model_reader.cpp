@@ -692,6 +692,10 @@ ConstraintStatistics read_statistics(JsonReader& reader, const Model& model) {
     if (counts.support > st.demonstrations || counts.same_position > counts.support)
       fail_at("an instance counted in more demonstrations than there are",
               instance_at[i]);
+    // Every instance is some demonstration's: one of none has no amounts to
+    // say what it does (explain and the planner read its commonest).
+    if (counts.support == 0)
+      fail_at("an instance counted in no demonstration", instance_at[i]);
   }
   const std::size_t n = st.instances.size();
   // n instances make an n-by-n table: more than the model has is refused

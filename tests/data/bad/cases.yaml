@@ -112,3 +112,6 @@
 # amounts name the file (issue 35, item 14).
 - {name: model demonstration total overflows, file: model-total-overflow.json, args: "run {}", exit: 2, error: "model-total-overflow\\.json:\\d+:\\d+: demonstration 1: the total of a repeated behavior: amount too large"}
 - {name: model statistics amount past the demonstrations, file: model-statistics-amount.json, args: "explain {}", exit: 2, error: "model-statistics-amount\\.json:55:15: model file: constraint_statistics: an amount more than the demonstrations can add up to \\(4294967298\\)"}
+# Found with the same probe: an instance counted in no demonstration crashed
+# explain (exit 139).
+- {name: model statistics instance of no demonstration, file: model-statistics-empty-instance.json, args: "explain {}", exit: 2, error: "model-statistics-empty-instance\\.json:51:7: model file: constraint_statistics: an instance counted in no demonstration"}
