@@ -112,6 +112,9 @@ target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
 precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
+# Issue 34: relevance judges a choice's options together; habits agree with
+# fixed positions and say why they are weak.
+precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_tools)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

@@ -100,6 +100,63 @@ struct PlainNormalized {
   std::vector<std::vector<std::pair<std::string, std::vector<Amount>>>> demonstrations;
 };
 
+// The exclusive choices among behaviors, written plainly: behaviors some
+// demonstration lacks, in one run wherever done, never together, with the
+// same runs right before and after them ("" the start or end) in some
+// demonstration of each; grouped greedily in catalogue order.
+std::vector<std::vector<std::string>> plain_choices(
+    const Task& task, const std::map<std::string, std::size_t>& containing) {
+  const std::size_t total = task.demonstrations.size();
+  std::map<std::string, std::set<std::pair<std::string, std::string>>> places;
+  std::set<std::string> repeated;
+  std::set<std::pair<std::string, std::string>> together;
+  for (const auto& demo : task.demonstrations) {
+    std::vector<std::string> runs;
+    for (const auto& step : demo.steps) {
+      if (runs.empty() || runs.back() != step.behavior) runs.push_back(step.behavior);
+    }
+    std::map<std::string, int> times;
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      places[runs[j]].insert({j > 0 ? runs[j - 1] : "", j + 1 < runs.size() ? runs[j + 1] : ""});
+      if (++times[runs[j]] > 1) repeated.insert(runs[j]);
+    }
+    for (auto a = times.begin(); a != times.end(); ++a) {
+      for (auto b = times.begin(); b != times.end(); ++b) together.insert({a->first, b->first});
+    }
+  }
+  auto candidate = [&](const std::string& b) {
+    auto it = containing.find(b);
+    return it != containing.end() && it->second > 0 && it->second < total &&
+           repeated.count(b) == 0;
+  };
+  auto exclusive = [&](const std::string& a, const std::string& b) {
+    if (together.count({a, b}) != 0) return false;
+    for (const auto& place : places[a]) {
+      if (places[b].count(place) != 0) return true;
+    }
+    return false;
+  };
+  std::vector<std::vector<std::string>> out;
+  std::set<std::string> grouped;
+  const auto& behaviors = task.catalogue.behaviors();
+  for (std::size_t i = 0; i < behaviors.size(); ++i) {
+    const std::string& b = behaviors[i].id;
+    if (!candidate(b) || grouped.count(b) != 0) continue;
+    std::vector<std::string> options{b};
+    for (std::size_t k = i + 1; k < behaviors.size(); ++k) {
+      const std::string& c = behaviors[k].id;
+      if (!candidate(c) || grouped.count(c) != 0) continue;
+      bool all = true;
+      for (const auto& o : options) all = all && exclusive(o, c);
+      if (all) options.push_back(c);
+    }
+    if (options.size() < 2) continue;
+    grouped.insert(options.begin(), options.end());
+    out.push_back(options);
+  }
+  return out;
+}
+
 PlainNormalized plain_normalize(const Task& task) {
   const std::size_t total = task.demonstrations.size();
   // Relevance: in fewer than the threshold's share of the demonstrations.
@@ -109,8 +166,16 @@ PlainNormalized plain_normalize(const Task& task) {
     for (const auto& step : demo.steps) in.insert(step.behavior);
     for (const auto& b : in) ++containing[b];
   }
+  // An option of an exclusive choice is judged by the demonstrations that
+  // make the choice (docs/constraints.md, "Relevance and choices").
+  std::map<std::string, std::size_t> judged = containing;
+  for (const auto& options : plain_choices(task, containing)) {
+    std::size_t made = 0;
+    for (const auto& o : options) made += containing[o];
+    for (const auto& o : options) judged[o] = made;
+  }
   auto kept = [&](const std::string& b) {
-    return !(Amount(static_cast<std::int64_t>(containing[b]),
+    return !(Amount(static_cast<std::int64_t>(judged[b]),
                     static_cast<std::int64_t>(total)) < task.threshold);
   };
   // Repeats: consecutive kept steps of one behavior become their total.

@@ -449,11 +449,10 @@ class Checker::Generalize {
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
       if (!broken || !reported_.insert("habit:" + c_.describe(h)).second) continue;
-      const std::string strength = two_decimals(h.strength);
+      // Why a habit kept every time is still weak, in the teacher's terms.
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
-                              c_.describe(h) + ", a habit (" + std::to_string(h.holds) +
-                              " of " + std::to_string(h.together) + ", strength " +
-                              strength + " < " + confidence_text() + "); not a mistake");
+                              c_.describe(h) + ", a habit, not a mistake: " +
+                              c_.why_habit(h));
     }
   }
 

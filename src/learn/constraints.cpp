@@ -602,6 +602,8 @@ void Constraints::weigh_evidence() {
   // The extensions of the whole order, counted once for every pair.
   const std::optional<double> extensions =
       detail::count_linear_extensions(order_, detail::kMaxDownsets);
+  std::vector<std::vector<std::optional<double>>> chance(
+      n, std::vector<std::optional<double>>(n));
   for (InstanceId x = 0; x < n; ++x) {
     for (InstanceId y = 0; y < n; ++y) {
       if (!order_[x][y]) continue;
@@ -623,10 +625,18 @@ void Constraints::weigh_evidence() {
       const Precedence& pair = pairs_[x][y];
       strength[x][y] = detail::order_strength(pair.holds, pair.together - pair.holds, p,
                                               order_support_);
+      chance[x][y] = p;
     }
   }
   for (const auto& [x, y] : told_orders_) {
     if (order_[x][y]) strength[x][y] = 1;
+  }
+  const std::vector<std::vector<bool>> by_position = orders_of_positions();
+  for (InstanceId x = 0; x < n; ++x) {
+    for (InstanceId y = 0; y < n; ++y) {
+      if (order_[x][y] && by_position[x][y])
+        strength[x][y] = std::max(strength[x][y], fixed_strength());
+    }
   }
   // Strongest chains: the max-min closure (Floyd-Warshall over a DAG).
   for (InstanceId z = 0; z < n; ++z) {
@@ -645,6 +655,8 @@ void Constraints::weigh_evidence() {
     for (InstanceId y = 0; y < n; ++y) {
       if (!order_[x][y]) continue;
       pairs_[x][y].strength = strength[x][y];
+      pairs_[x][y].chance = chance[x][y];
+      pairs_[x][y].by_position = by_position[x][y];
       pairs_[x][y].told = std::find(told_orders_.begin(), told_orders_.end(),
                                     std::pair{x, y}) != told_orders_.end();
       Precedence p = pairs_[x][y];
@@ -659,6 +671,29 @@ void Constraints::weigh_evidence() {
   std::stable_sort(
       habitual_.begin(), habitual_.end(),
       [](const Precedence& a, const Precedence& b) { return a.strength > b.strength; });
+}
+
+// The orders fixed positions imply: nothing comes before an instance always
+// 1st, and one fixed at p comes before one fixed at q > p. The planner keeps
+// them whatever the orders' own evidence, so their strength is at least the
+// positions'. Not into an instance whose preconditions were told: they are
+// complete.
+std::vector<std::vector<bool>> Constraints::orders_of_positions() const {
+  const std::size_t n = instances_.size();
+  std::vector<std::vector<bool>> out(n, std::vector<bool>(n, false));
+  for (const FixedPosition& x : fixed_) {
+    if (x.position == 1) {
+      for (InstanceId y = 0; y < n; ++y) out[x.instance][y] = y != x.instance;
+    }
+    for (const FixedPosition& y : fixed_) {
+      if (x.position < y.position) out[x.instance][y.instance] = true;
+    }
+  }
+  for (InstanceId y = 0; y < n; ++y) {
+    if (!instances_[y].preconditions_told) continue;
+    for (InstanceId x = 0; x < n; ++x) out[x][y] = false;
+  }
+  return out;
 }
 
 void Constraints::index_precedence() {
@@ -772,6 +807,67 @@ double Constraints::sequence_strength(UnitId unit) const {
 double Constraints::fixed_strength() const {
   // Every fixed position is kept by every demonstration.
   return pattern_strength(demonstrations_.size());
+}
+
+std::optional<std::size_t> Constraints::more_to_require(const Precedence& p) const {
+  constexpr std::size_t kMost = 1000;
+  if (!p.chance || p.told) return std::nullopt;
+  const double confidence = confidence_.to_double();
+  const std::size_t against = p.together - p.holds;
+  for (std::size_t more = 1; more <= kMost; ++more) {
+    if (detail::order_strength(p.holds + more, against, *p.chance, order_support_) >=
+        confidence)
+      return more;
+  }
+  return std::nullopt;
+}
+
+std::string Constraints::why_habit(const Precedence& p) const {
+  const std::string& x = instances_.at(p.before).id;
+  const std::string kept = p.holds == p.together
+                               ? "kept in " + std::to_string(p.holds) + " of " +
+                                     std::to_string(p.together)
+                               : "kept in only " + std::to_string(p.holds) + " of " +
+                                     std::to_string(p.together);
+  const std::string strength = "strength " + strength_text(p.strength) + " < " +
+                               strength_text(confidence_.to_double());
+  const Instance& after = instances_.at(p.after);
+  if (after.preconditions_told) {
+    return kept + ", but " + after.id +
+           "'s preconditions were told and do not imply it (" + strength + ")";
+  }
+  if (!p.chance) {
+    // Implied through other orders: its strength is their strongest chain's
+    // weakest link; name the step between them.
+    std::optional<InstanceId> through;
+    double best = -1;
+    for (InstanceId z = 0; z < instances_.size(); ++z) {
+      if (!order_[p.before][z] || !order_[z][p.after]) continue;
+      double link = std::min(pairs_[p.before][z].strength, pairs_[z][p.after].strength);
+      if (link > best) {
+        best = link;
+        through = z;
+      }
+    }
+    if (!through) return kept + " (" + strength + ")";
+    const std::string& z = instances_[*through].id;
+    return kept + ", but it follows from " + x + " before " + z + " and " + z +
+           " before " + after.id + ", and is no surer than the weaker of them (" +
+           strength + ")";
+  }
+  // p in whole percent, as a person reads a chance.
+  const auto chance_permille = static_cast<std::int64_t>(std::lround(*p.chance * 1000));
+  const std::string by_chance =
+      chance_permille == 500
+          ? "either order is as likely by chance"
+          : "the other orders alone put " + x + " first " + percent(chance_permille, 1000) +
+                " of the time";
+  std::string out = kept + ", but " + by_chance + ", so " + std::to_string(p.together) +
+                    (p.together == 1 ? " is" : " are") +
+                    " too few to call it required (" + strength;
+  if (auto more = more_to_require(p))
+    out += "; " + std::to_string(*more) + " more keeping it would be enough";
+  return out + ")";
 }
 
 std::vector<Precedence> Constraints::uncertain(std::size_t limit) const {

@@ -1,8 +1,9 @@
 #include "learn/normalize.hpp"
 
 #include <algorithm>
-#include <set>
+#include <array>
 #include <limits>
+#include <set>
 
 #include "learn/shard.hpp"
 #include "precon/util/error.hpp"
@@ -515,17 +516,171 @@ std::vector<Membership> membership_of(const std::vector<Unit>& units,
   return membership;
 }
 
+// A flat list of K-tuples as tuples, and back: sets of places and pairs.
+template <std::size_t K>
+std::vector<std::array<std::uint32_t, K>> tuples_of(const std::vector<std::uint32_t>& flat) {
+  std::vector<std::array<std::uint32_t, K>> out(flat.size() / K);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    std::copy_n(flat.begin() + static_cast<std::ptrdiff_t>(i * K), K, out[i].begin());
+  return out;
+}
+
+template <std::size_t K>
+std::vector<std::uint32_t> flat_of(std::vector<std::array<std::uint32_t, K>> tuples) {
+  std::sort(tuples.begin(), tuples.end());
+  tuples.erase(std::unique(tuples.begin(), tuples.end()), tuples.end());
+  std::vector<std::uint32_t> out;
+  out.reserve(tuples.size() * K);
+  for (const auto& t : tuples) out.insert(out.end(), t.begin(), t.end());
+  return out;
+}
+
+template <std::size_t K>
+std::vector<std::uint32_t> union_of(const std::vector<std::uint32_t>& a,
+                                    const std::vector<std::uint32_t>& b) {
+  auto tuples = tuples_of<K>(a);
+  auto more = tuples_of<K>(b);
+  tuples.insert(tuples.end(), more.begin(), more.end());
+  return flat_of<K>(std::move(tuples));
+}
+
+// The exclusive choices among behaviors, as the constraint model finds them
+// among units (docs/constraints.md, "Relevance and choices"): behaviors some
+// demonstration lacks, done in one run wherever they are done, never in one
+// demonstration and in the same place (the same behaviors right before and
+// after them in some demonstration of each). In catalogue order, each opens
+// a choice and takes every later one exclusive with all it took.
+std::vector<std::vector<std::uint32_t>> exclusive_choices(
+    std::span<const std::size_t> containing, std::size_t total,
+    const ChoiceEvidence& evidence) {
+  const std::size_t n = containing.size();
+  std::vector<char> candidate = choice_candidates(containing, total);
+  for (std::uint32_t b : evidence.repeated) {
+    if (b < n) candidate[b] = 0;
+  }
+  std::vector<std::vector<std::array<std::uint32_t, 2>>> places(n);
+  for (const auto& [b, before, after] : tuples_of<3>(evidence.places)) {
+    if (b < n && candidate[b] != 0) places[b].push_back({before, after});
+  }
+  const auto together = tuples_of<2>(evidence.together);
+  auto exclusive = [&](std::uint32_t a, std::uint32_t b) {
+    if (std::binary_search(together.begin(), together.end(),
+                           std::array{std::min(a, b), std::max(a, b)}))
+      return false;
+    return std::any_of(places[a].begin(), places[a].end(), [&](const auto& place) {
+      return std::binary_search(places[b].begin(), places[b].end(), place);
+    });
+  };
+  std::vector<std::vector<std::uint32_t>> out;
+  std::vector<char> grouped(n, 0);
+  for (std::uint32_t b = 0; b < n; ++b) {
+    if (candidate[b] == 0 || grouped[b] != 0 || places[b].empty()) continue;
+    std::vector<std::uint32_t> options{b};
+    for (std::uint32_t c = b + 1; c < n; ++c) {
+      if (candidate[c] == 0 || grouped[c] != 0) continue;
+      if (std::all_of(options.begin(), options.end(),
+                      [&](std::uint32_t o) { return exclusive(o, c); }))
+        options.push_back(c);
+    }
+    if (options.size() < 2) continue;
+    for (std::uint32_t o : options) grouped[o] = 1;
+    out.push_back(std::move(options));
+  }
+  return out;
+}
+
+// Relevance over a whole log: the plain rule, and when it removes something,
+// again with the choices (their evidence read only then).
+std::vector<Removal> relevance_removals(const EventLog& log,
+                                        const std::vector<std::uint32_t>& behavior_of,
+                                        const Catalogue& catalogue,
+                                        const Amount& threshold) {
+  const std::size_t total = log.demonstration_count();
+  std::vector<std::size_t> containing =
+      count_containing(log, behavior_of, catalogue.behaviors().size());
+  std::vector<Removal> removed = removals_of(containing, total, catalogue, threshold);
+  if (removed.empty()) return removed;
+  std::vector<char> candidates = choice_candidates(containing, total);
+  ChoiceEvidence evidence = choice_evidence(log, candidates, candidates);
+  return removals_of(containing, total, catalogue, threshold, &evidence);
+}
+
 }  // namespace
+
+void ChoiceEvidence::merge(const ChoiceEvidence& other) {
+  repeated = union_of<1>(repeated, other.repeated);
+  places = union_of<3>(places, other.places);
+  together = union_of<2>(together, other.together);
+}
+
+std::vector<char> choice_candidates(std::span<const std::size_t> containing,
+                                    std::size_t demonstrations) {
+  std::vector<char> out(containing.size(), 0);
+  for (std::size_t b = 0; b < containing.size(); ++b)
+    out[b] = static_cast<char>(containing[b] > 0 && containing[b] < demonstrations);
+  return out;
+}
+
+ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& counted,
+                               const std::vector<char>& paired) {
+  const std::vector<std::uint32_t> behavior_of = behaviors_of_symbols(log);
+  std::set<std::array<std::uint32_t, 3>> places;
+  std::set<std::array<std::uint32_t, 2>> together;
+  std::set<std::array<std::uint32_t, 1>> repeated;
+  std::vector<std::uint32_t> runs;
+  std::vector<char> seen(counted.size(), 0);
+  std::vector<std::uint32_t> present;  // the paired behaviors of one demonstration
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    runs.clear();
+    for (std::uint32_t s : log.demonstration(d)) {
+      if (runs.empty() || runs.back() != behavior_of[s]) runs.push_back(behavior_of[s]);
+    }
+    present.clear();
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      const std::uint32_t b = runs[j];
+      if (counted[b] == 0) continue;
+      places.insert({b, j > 0 ? runs[j - 1] : ChoiceEvidence::kEnd,
+                     j + 1 < runs.size() ? runs[j + 1] : ChoiceEvidence::kEnd});
+      if (seen[b] != 0) {
+        repeated.insert({b});
+        continue;
+      }
+      seen[b] = 1;
+      if (paired[b] != 0) present.push_back(b);
+    }
+    std::sort(present.begin(), present.end());
+    for (std::size_t i = 0; i < present.size(); ++i) {
+      for (std::size_t k = i + 1; k < present.size(); ++k)
+        together.insert({present[i], present[k]});
+    }
+    for (std::size_t j = 0; j < runs.size(); ++j) seen[runs[j]] = 0;
+  }
+  ChoiceEvidence out;
+  out.repeated = flat_of<1>({repeated.begin(), repeated.end()});
+  out.places = flat_of<3>({places.begin(), places.end()});
+  out.together = flat_of<2>({together.begin(), together.end()});
+  return out;
+}
 
 std::vector<Removal> removals_of(std::span<const std::size_t> containing,
                                  std::size_t total, const Catalogue& catalogue,
-                                 const Amount& threshold) {
+                                 const Amount& threshold, const ChoiceEvidence* choices) {
   const auto& behaviors = catalogue.behaviors();
+  // The demonstrations each behavior is judged by: its own, or for an option
+  // of a choice, those that make the choice (never two options in one).
+  std::vector<std::size_t> judged(containing.begin(), containing.end());
+  if (choices != nullptr) {
+    for (const auto& options : exclusive_choices(containing, total, *choices)) {
+      std::size_t made = 0;
+      for (std::uint32_t o : options) made += containing[o];
+      for (std::uint32_t o : options) judged[o] = made;
+    }
+  }
   std::vector<Removal> removed;
   for (std::size_t b = 0; b < behaviors.size(); ++b) {
     if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
-    if (Amount(static_cast<std::int64_t>(containing[b]),
-               static_cast<std::int64_t>(total)) < threshold) {
+    if (Amount(static_cast<std::int64_t>(judged[b]), static_cast<std::int64_t>(total)) <
+        threshold) {
       removed.push_back(Removal{behaviors[b].id, containing[b], total});
     }
   }
@@ -554,9 +709,7 @@ std::vector<Removal> irrelevant_behaviors(const Task& task) {
 
 std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
                                           const Amount& threshold) {
-  return removals_of(
-      count_containing(log, behaviors_of_symbols(log), catalogue.behaviors().size()),
-      log.demonstration_count(), catalogue, threshold);
+  return relevance_removals(log, behaviors_of_symbols(log), catalogue, threshold);
 }
 
 std::vector<std::vector<std::string>> generalized_behaviors(
@@ -594,8 +747,7 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   const std::size_t behaviors = catalogue.behaviors().size();
   // Each symbol's behavior, then kRemoved for those found irrelevant.
   std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
-  out.removed = removals_of(count_containing(log, kept, behaviors),
-                            log.demonstration_count(), catalogue, threshold);
+  out.removed = relevance_removals(log, kept, catalogue, threshold);
   mark_removed(kept, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.
@@ -612,6 +764,13 @@ ShardRelevance relevance_of(const LoggedTask& shard) {
   out.demonstrations = shard.log.demonstration_count();
   out.containing = count_containing(shard.log, behaviors_of_symbols(shard.log),
                                     shard.header.catalogue.behaviors().size());
+  // Any behavior may lack from another shard's demonstration: places for
+  // all; pairs with one every demonstration here has are implied.
+  std::vector<char> demonstrated(out.containing.size(), 0);
+  for (std::size_t b = 0; b < demonstrated.size(); ++b)
+    demonstrated[b] = static_cast<char>(out.containing[b] > 0);
+  out.choices = choice_evidence(shard.log, demonstrated,
+                                choice_candidates(out.containing, out.demonstrations));
   return out;
 }
 

@@ -36,6 +36,27 @@ struct Removal {
   std::size_t of = 0;              // how many there were
 };
 
+// What relevance reads to find exclusive choices among behaviors
+// (docs/constraints.md, "Relevance and choices"), over behavior numbers.
+// Runs are the demonstrations' steps with repeats aggregated. Every part is
+// a sorted set, so shards' evidence merges exactly (merge: the unions).
+struct ChoiceEvidence {
+  static constexpr std::uint32_t kEnd = 0xffffffffU;  // no run before (after) it
+  std::vector<std::uint32_t> repeated;  // behaviors in two runs of one demonstration
+  std::vector<std::uint32_t> places;    // (behavior, before, after) triples of runs
+  std::vector<std::uint32_t> together;  // (a, b) pairs, a < b, in one demonstration
+
+  void merge(const ChoiceEvidence& other);
+  friend bool operator==(const ChoiceEvidence&, const ChoiceEvidence&) = default;
+};
+
+// The evidence about the behaviors `counted` marks (per behavior number):
+// their runs' places and whether one is in two runs; and the pairs of those
+// `paired` marks that are in one demonstration.
+[[nodiscard]] ChoiceEvidence choice_evidence(const EventLog& log,
+                                             const std::vector<char>& counted,
+                                             const std::vector<char>& paired);
+
 struct Normalized {
   std::vector<Unit> units;  // ordered by the catalogue position of the first member
   std::vector<UnitSequence> demonstrations;

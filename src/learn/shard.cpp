@@ -1,5 +1,6 @@
 #include "learn/shard.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 
@@ -94,6 +95,62 @@ std::vector<std::uint32_t> plan_behaviors(const Catalogue& shard, const Catalogu
   return out;
 }
 
+// A shard's choice evidence over the plan's catalogue, with the pairs its
+// counts imply: a behavior every one of its demonstrations has is together
+// with each behavior it has.
+ChoiceEvidence choices_in_plan(const ShardRelevance& shard, const Catalogue& catalogue,
+                               const std::vector<char>& candidates) {
+  const auto& behaviors = shard.header.catalogue.behaviors();
+  std::vector<std::uint32_t> global(behaviors.size());
+  for (std::size_t b = 0; b < behaviors.size(); ++b)
+    global[b] = static_cast<std::uint32_t>(*catalogue.index_of(behaviors[b].id));
+  auto to_global = [&](std::uint32_t b) {
+    if (b == ChoiceEvidence::kEnd) return b;
+    if (b >= global.size()) throw InputError("a shard's choice evidence names behavior " +
+                                             std::to_string(b));
+    return global[b];
+  };
+  const ChoiceEvidence& local = shard.choices;
+  if (local.places.size() % 3 != 0 || local.together.size() % 2 != 0)
+    throw InputError("a shard's choice evidence is cut short");
+  std::vector<std::uint32_t> repeated;
+  for (std::uint32_t b : local.repeated) repeated.push_back(to_global(b));
+  std::vector<std::uint32_t> places;
+  for (std::uint32_t b : local.places) places.push_back(to_global(b));
+  std::vector<std::uint32_t> together;
+  auto add_pair = [&](std::uint32_t a, std::uint32_t b) {
+    together.push_back(std::min(a, b));
+    together.push_back(std::max(a, b));
+  };
+  for (std::size_t i = 0; i < local.together.size(); i += 2)
+    add_pair(to_global(local.together[i]), to_global(local.together[i + 1]));
+  for (std::size_t u = 0; u < behaviors.size(); ++u) {
+    if (shard.containing[u] != shard.demonstrations || candidates[global[u]] == 0)
+      continue;
+    for (std::size_t b = 0; b < behaviors.size(); ++b) {
+      if (b != u && shard.containing[b] > 0 && candidates[global[b]] != 0)
+        add_pair(global[u], global[b]);
+    }
+  }
+  ChoiceEvidence mapped;
+  mapped.repeated = std::move(repeated);
+  mapped.places = std::move(places);
+  mapped.together = std::move(together);
+  ChoiceEvidence out;
+  out.merge(mapped);  // sorted, without duplicates
+  return out;
+}
+
+ChoiceEvidence merged_choices(std::span<const ShardRelevance> shards,
+                              const Catalogue& catalogue,
+                              std::span<const std::size_t> containing,
+                              std::size_t demonstrations) {
+  const std::vector<char> candidates = choice_candidates(containing, demonstrations);
+  ChoiceEvidence out;
+  for (const auto& shard : shards) out.merge(choices_in_plan(shard, catalogue, candidates));
+  return out;
+}
+
 }  // namespace
 
 void check_same_task(const Task& first, const Task& second) {
@@ -146,6 +203,14 @@ ShardPlan plan_shards(std::span<const ShardRelevance> shards) {
   }
   plan.removed =
       removals_of(containing, plan.demonstrations, catalogue, plan.header.threshold);
+  // As learning all at once: the choices are read only when the plain rule
+  // removes something.
+  if (!plan.removed.empty()) {
+    ChoiceEvidence choices = merged_choices(shards, catalogue, containing,
+                                            plan.demonstrations);
+    plan.removed = removals_of(containing, plan.demonstrations, catalogue,
+                               plan.header.threshold, &choices);
+  }
   return plan;
 }
 

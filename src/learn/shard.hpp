@@ -36,6 +36,9 @@ struct ShardRelevance {
   Task header;  // without demonstrations
   std::size_t demonstrations = 0;
   std::vector<std::size_t> containing;  // per behavior of header.catalogue
+  // Over header.catalogue's numbers; pairs with a behavior every one of the
+  // shard's demonstrations has are left out (implied by `containing`).
+  ChoiceEvidence choices;
 };
 
 // What the reducer of round 1 decides: the task all shards are part of
@@ -78,11 +81,18 @@ void check_same_task(const Task& first, const Task& second);
 
 [[nodiscard]] ShardRelevance relevance_of(const LoggedTask& shard);
 // Relevance from the counts: the behaviors contained in fewer than
-// `threshold` of `demonstrations`, in catalogue order.
+// `threshold` of `demonstrations`, in catalogue order; with `choices`, an
+// option of an exclusive choice is judged by the demonstrations that make
+// the choice (docs/constraints.md, "Relevance and choices").
 [[nodiscard]] std::vector<Removal> removals_of(std::span<const std::size_t> containing,
                                                std::size_t demonstrations,
                                                const Catalogue& catalogue,
-                                               const Amount& threshold);
+                                               const Amount& threshold,
+                                               const ChoiceEvidence* choices = nullptr);
+// The behaviors a ShardRelevance's evidence must cover, and what relevance
+// reads: every demonstrated behavior some demonstration lacks.
+[[nodiscard]] std::vector<char> choice_candidates(std::span<const std::size_t> containing,
+                                                  std::size_t demonstrations);
 // Throws InputError when the shards are not the same task, or there are none.
 [[nodiscard]] ShardPlan plan_shards(std::span<const ShardRelevance> shards);
 

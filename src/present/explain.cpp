@@ -43,6 +43,16 @@ std::string class_line(const Constraints& c) {
   return "class 1.3: some orders are required (" + parts + ")\n";
 }
 
+// "Br#1 always 1st" or "B always 2nd, E always 5th": the fixed positions
+// that imply an order.
+std::string positions_implying(const Constraints& c, const Precedence& p) {
+  auto at = [&](InstanceId i) {
+    return c.instance(i).id + " always " + ordinal(*c.fixed_position(i));
+  };
+  if (c.fixed_position(p.before) == 1) return at(p.before);
+  return at(p.before) + ", " + at(p.after);
+}
+
 // "likely required (0.97)" or "habitual (0.62)": the evidence of an order.
 std::string verdict(const Constraints& c, const Precedence& p) {
   bool within_unit = c.instance(p.before).unit == c.instance(p.after).unit;
@@ -52,8 +62,10 @@ std::string verdict(const Constraints& c, const Precedence& p) {
   if (after.preconditions_told && p.strength < c.confidence().to_double())
     return "a habit (" + after.id + "'s preconditions were told)";
   bool required = p.strength >= c.confidence().to_double();
-  return std::string(required ? "likely required (" : "habitual (") +
-         strength_text(p.strength) + ")";
+  std::string out = std::string(required ? "likely required (" : "habitual (") +
+                    strength_text(p.strength);
+  if (p.by_position) out += ", " + positions_implying(c, p);
+  return out + ")";
 }
 
 std::string precedence_line(const Constraints& c, const Precedence& p) {
@@ -77,14 +89,13 @@ std::string precedence_line(const Constraints& c, const Precedence& p) {
   return out + ": " + verdict(c, p);
 }
 
-// "to tell whether Bo must come before T, demonstrate T before Bo once".
+// "Bo before T: kept in 3 of 3, but ... (why it is weak); to tell whether Bo
+// must come before T, demonstrate T before Bo once".
 std::string settle_line(const Constraints& c, const Precedence& p) {
   const std::string& x = c.instance(p.before).id;
   const std::string& y = c.instance(p.after).id;
-  return x + " before " + y + " (" + std::to_string(p.holds) + " of " +
-         std::to_string(p.together) + ", " + strength_text(p.strength) +
-         "): to tell whether " + x + " must come before " + y + ", demonstrate " + y +
-         " before " + x + " once";
+  return x + " before " + y + ": " + c.why_habit(p) + "; to tell whether " + x +
+         " must come before " + y + ", demonstrate " + y + " before " + x + " once";
 }
 
 // "M optional: in 3 of 5 demonstrations, done by the planner".

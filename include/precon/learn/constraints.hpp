@@ -64,6 +64,13 @@ struct Precedence {
   // imply.
   double strength = 1;
   bool told = false;  // the teacher said so (Y needs X)
+  // For a covering pair weighed by its evidence: p, the chance that
+  // `before` comes first when only the rest of the order constrains the two
+  // (what makes an order kept every time still weak).
+  std::optional<double> chance;
+  // Fixed positions imply it (`before` always 1st, or fixed before a later
+  // fixed `after`): its strength is at least theirs.
+  bool by_position = false;
 
   [[nodiscard]] Amount support() const;  // holds / together
 };
@@ -230,6 +237,14 @@ class Constraints {
   // and a fixed position are each one such pattern.
   [[nodiscard]] double sequence_strength(UnitId unit) const;
   [[nodiscard]] double fixed_strength() const;
+  // How many more demonstrations keeping a habit would make it required
+  // (its chance unchanged); none for a pair without a chance, or past 1000.
+  [[nodiscard]] std::optional<std::size_t> more_to_require(const Precedence& p) const;
+  // Why a habit is not required, for the person who demonstrated it:
+  // "kept in 5 of 5, but Bo comes first in 67% of orders by chance, given
+  // the other orders: 5 are too few to call it required (strength 0.75 <
+  // 0.76; 1 more keeping it would be enough)".
+  [[nodiscard]] std::string why_habit(const Precedence& p) const;
   // The same relation as adjacency lists, ascending: the instances that must
   // come directly before (after) `id`. The planner walks these instead of
   // testing every pair with precedes().
@@ -279,6 +294,7 @@ class Constraints {
   void learn_precedence();
   void close_consistently(std::vector<Precedence> candidates);
   void weigh_evidence();
+  [[nodiscard]] std::vector<std::vector<bool>> orders_of_positions() const;
   void index_precedence();
   void classify(const Model& model);
 

@@ -356,6 +356,9 @@ void write_shard_relevance(BinaryWriter& w, const ShardRelevance& relevance) {
   binary_write_header(w, relevance.header);
   w.size(relevance.demonstrations);
   w.array<std::uint64_t>(binary_counts_of(relevance.containing));
+  w.array<std::uint32_t>(relevance.choices.repeated);
+  w.array<std::uint32_t>(relevance.choices.places);
+  w.array<std::uint32_t>(relevance.choices.together);
 }
 
 ShardRelevance load_shard_relevance(std::string_view bytes) {
@@ -364,6 +367,9 @@ ShardRelevance load_shard_relevance(std::string_view bytes) {
   s.header = binary_read_header(r);
   s.demonstrations = r.pod<std::uint64_t>();
   s.containing = binary_counts_from(r.array<std::uint64_t>());
+  s.choices.repeated = r.array<std::uint32_t>();
+  s.choices.places = r.array<std::uint32_t>();
+  s.choices.together = r.array<std::uint32_t>();
   r.finish();
   return s;
 }
