@@ -112,6 +112,25 @@ demonstrations:
   EXPECT_EQ(removed_ids(Model::learn(task)), (std::vector<std::string>{"x", "y"}));
 }
 
+// Steps of its own at the end of every other demonstration, a different one
+// each time, are noise, not a choice made in 4 of 8: no option recurs.
+TEST(ChoiceRelevance, OneOffStepsAtOnePlaceAreNoChoice) {
+  Task task = parse_task_yaml(R"(threshold: 0.5
+demonstrations:
+  - a b
+  - a b x1
+  - a b
+  - a b x3
+  - a b
+  - a b x5
+  - a b
+  - a b x7
+)",
+                              "noise.yaml");
+  EXPECT_EQ(removed_ids(Model::learn(task)),
+            (std::vector<std::string>{"x1", "x3", "x5", "x7"}));
+}
+
 // Only options that fill the same place make a choice: x and y never
 // together but with different neighbours are judged each on its own.
 TEST(ChoiceRelevance, OptionsInDifferentPlacesAreNoChoice) {

@@ -103,7 +103,8 @@ struct PlainNormalized {
 // The exclusive choices among behaviors, written plainly: behaviors some
 // demonstration lacks, in one run wherever done, never together, with the
 // same runs right before and after them ("" the start or end) in some
-// demonstration of each; grouped greedily in catalogue order.
+// demonstration of each; grouped greedily in catalogue order; a group of
+// one-offs (each in one demonstration) is no choice.
 std::vector<std::vector<std::string>> plain_choices(
     const Task& task, const std::map<std::string, std::size_t>& containing) {
   const std::size_t total = task.demonstrations.size();
@@ -152,7 +153,9 @@ std::vector<std::vector<std::string>> plain_choices(
     }
     if (options.size() < 2) continue;
     grouped.insert(options.begin(), options.end());
-    out.push_back(options);
+    bool recurs = false;
+    for (const auto& o : options) recurs = recurs || containing.at(o) >= 2;
+    if (recurs) out.push_back(options);
   }
   return out;
 }

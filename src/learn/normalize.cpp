@@ -549,7 +549,8 @@ std::vector<std::uint32_t> union_of(const std::vector<std::uint32_t>& a,
 // demonstration lacks, done in one run wherever they are done, never in one
 // demonstration and in the same place (the same behaviors right before and
 // after them in some demonstration of each). In catalogue order, each opens
-// a choice and takes every later one exclusive with all it took.
+// a choice and takes every later one exclusive with all it took; a choice
+// of one-offs only (each option in one demonstration) is none.
 std::vector<std::vector<std::uint32_t>> exclusive_choices(
     std::span<const std::size_t> containing, std::size_t total,
     const ChoiceEvidence& evidence) {
@@ -584,6 +585,11 @@ std::vector<std::vector<std::uint32_t>> exclusive_choices(
     }
     if (options.size() < 2) continue;
     for (std::uint32_t o : options) grouped[o] = 1;
+    // One-off steps at one place (a different one each time) are noise, not
+    // alternatives: some option must recur.
+    if (std::none_of(options.begin(), options.end(),
+                     [&](std::uint32_t o) { return containing[o] >= 2; }))
+      continue;
     out.push_back(std::move(options));
   }
   return out;
