@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "learn/order_evidence.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
@@ -78,6 +79,16 @@ void inner_member_questions(const Model& model, const Constraints& c, InstanceId
   }
 }
 
+// What the answer about Y decides of the order x before Y: its own
+// evidence. An order that fixed positions imply (x always 1st) is as strong
+// as they are, but not into an instance whose preconditions were told, so
+// the answer overrides that strength; its doubt is that of the order's own
+// counts and chance.
+double decided_strength(const Constraints& c, const Precedence& p) {
+  if (!p.by_position || !p.chance) return p.strength;
+  return detail::order_strength(p.holds, p.together - p.holds, *p.chance, c.order_support());
+}
+
 // "What must be done before Y?" for Y's first occurrence: it decides every
 // candidate order into it, each weighted by its doubt. Orders within Y's
 // unit are its strict sequence, decided already.
@@ -116,7 +127,7 @@ std::vector<Question> precondition_questions(const Model& model, const Constrain
       q.candidates.push_back(QuestionCandidate{
           model.unit(x.unit).members.back(), x.id, p->holds, p->together, p->strength,
           p->strength >= c.confidence().to_double(), covers});
-      if (covers) q.score += doubt(p->strength);
+      if (covers) q.score += doubt(decided_strength(c, *p));
       if (p->strength < 1) ++q.decides;
     }
     if (!instance.preconditions_told) out.push_back(q);
