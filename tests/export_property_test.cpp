@@ -416,20 +416,12 @@ RC_GTEST_PROP(DeclareOnItsLog, NamedBehaviorsAreTheLogsActivitiesOrLeftOut, ()) 
   expect_declare_holds_on_its_log(model, random_options());
 }
 
-// The plan's steps: each unit's members with their targets, in order.
-std::string plan_steps(const Model& model, const Constraints& c,
-                       const std::vector<UnitId>& plan) {
-  std::vector<std::size_t> occurrences(model.units().size(), 0);
+// The steps the plan does, as it does them (a total in the fewest amounts
+// one step may do: St(4) St(1) for 5).
+std::string plan_steps(const SessionState& plan) {
   std::string out;
-  for (UnitId unit : plan) {
-    auto id = c.instance_of(unit, ++occurrences.at(unit));
-    RC_ASSERT(id.has_value());
-    const Instance& instance = c.instance(*id);
-    const Unit& u = model.unit(unit);
-    for (std::size_t m = 0; m < u.members.size(); ++m)
-      out += (out.empty() ? "" : " ") + u.members[m] + "(" +
-             instance.totals[m].to_string() + ")";
-  }
+  for (const ExecutedStep& step : plan.steps)
+    out += (out.empty() ? "" : " ") + format_step(step.behavior, step.amount);
   return out;
 }
 
@@ -462,7 +454,7 @@ RC_GTEST_PROP(TaskTreeOrder, LeftToRightIsThePlanAndEveryAllowedOrderKeepsTheCon
   std::vector<std::string> left_to_right, reversed;
   tree_steps(*main, false, left_to_right);
   tree_steps(*main, true, reversed);
-  RC_ASSERT(joined(left_to_right) == plan_steps(*model, *c, plan.history));
+  RC_ASSERT(joined(left_to_right) == plan_steps(plan));
   // When the learned constraints cannot all hold, the plan relaxes some
   // (its warning says which), and so does the tree, which is the plan.
   RC_CLASSIFY(!policy->warnings().empty(), "constraints that cannot all hold");

@@ -325,49 +325,8 @@ TEST_F(WebSim1, UndoRestoresThePreviousStateExactly) {
 }
 
 // The two tasks of issue 34, as a new user wrote them.
-constexpr const char* kTeaTask = R"y(name: making tea
-threshold: 0.5
-behaviors:
-  Bo: {name: Boil water, amounts: [1], unit: kettle}
-  T:  {name: Add tea bag, amounts: [1], unit: bag}
-  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}
-  W:  {name: Wait, amounts: [1, 2], unit: minute}
-  R:  {name: Remove tea bag, amounts: [1], unit: bag}
-  M:  {name: Add milk, amounts: [1], unit: splash}
-  Su: {name: Add sugar, amounts: [1], unit: spoon}
-  L:  {name: Add lemon, amounts: [1], unit: slice}
-demonstrations:
-  - Bo T P W(1) W(1) W(1) R M Su
-  - T Bo P W(2) W(1) R Su M
-  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su
-  - Bo T P W(2) W(1) R M
-  - T Bo P W(1) W(1) W(1) R L Su
-)y";
-constexpr const char* kSandwichTask = R"y(name: cheese sandwich
-threshold: 0.5
-behaviors:
-  Br: {name: Lay bread slice, amounts: [1], unit: slice}
-  Bu: {name: Spread butter, amounts: [1], unit: knife}
-  Ha: {name: Add ham, amounts: [1], unit: slice}
-  Tu: {name: Add tuna, amounts: [1], unit: spoon}
-  Ch: {name: Add cheese, amounts: [1, 2], unit: slice}
-  Le: {name: Add lettuce, amounts: [1], unit: leaf}
-  To: {name: Add tomato, amounts: [1, 2], unit: slice}
-  Sa: {name: Add salt, amounts: [1], unit: pinch}
-  Cu: {name: Cut in half, amounts: [1], unit: cut}
-demonstrations:
-  - Br Bu Ha Ch Le To Br Cu
-  - Br Ha Ch(2) Le To Br Cu
-  - Br Bu Tu Ch Ch Le To(2) Br Cu
-  - Br Tu Ch Le To Br Cu
-  - Br Bu Ha Ch To Le Br Cu
-  - Br Ha Ch Le To Sa Br Cu
-)y";
-
-std::string written_task(const std::string& name, const char* text) {
-  std::string path = temp_path(name);
-  std::ofstream(path) << text;
-  return path;
+std::string data_task(const std::string& name) {
+  return test::source_dir() + "/tests/data/" + name;
 }
 
 // Records `helper`'s steps, then lets the robot finish; the session's view.
@@ -390,7 +349,7 @@ json finished_view(const WebProcess& web, const std::string& id,
 // before the water is poured. The robot finishes, but not as demonstrated:
 // done with mistakes, a state of its own.
 TEST(WebApi, ADoneSessionWithAMistakeIsDoneWithMistakesNotDone) {
-  std::string task = written_task("tea.yaml", kTeaTask);
+  std::string task = data_task("tea.yaml");
   WebProcess web({task, "--mode", "generalize"});
   ASSERT_TRUE(web.started());
   std::string id = web.post("/api/sessions")["id"];
@@ -411,13 +370,12 @@ TEST(WebApi, ADoneSessionWithAMistakeIsDoneWithMistakesNotDone) {
   EXPECT_EQ(right["status"], "done");
   EXPECT_EQ(web.get("/api/sessions")["sessions"][1]["status"], "done");
   EXPECT_EQ(web.stop(), 0);
-  std::remove(task.c_str());
 }
 
 // Issue 34, item 6: the sandwich done without butter (an optional step):
 // after the end, butter is left out, not "allowed now".
 TEST(WebApi, AfterTheEndWhatWasNotDoneIsSkippedNotAllowed) {
-  std::string task = written_task("sandwich.yaml", kSandwichTask);
+  std::string task = data_task("sandwich.yaml");
   WebProcess web({task, "--mode", "generalize"});
   ASSERT_TRUE(web.started());
   std::string id = web.post("/api/sessions")["id"];
@@ -433,7 +391,6 @@ TEST(WebApi, AfterTheEndWhatWasNotDoneIsSkippedNotAllowed) {
   EXPECT_EQ(web.get("/api/sessions/" + other + "/view")["precedence_states"]["Bu"],
             "allowed");
   EXPECT_EQ(web.stop(), 0);
-  std::remove(task.c_str());
 }
 
 TEST_F(WebSim1, TheTaskTheGraphAndTheViewDescribeTheSession) {
@@ -742,11 +699,14 @@ TEST(WebApi, APortInUseIsAClearErrorAndSignalsStopTheServerCleanly) {
 // before it, and the session goes on from there as if the step never was.
 RC_GTEST_PROP(WebUndo, UndoAfterRecordGivesTheStateBefore, ()) {
   static const auto model = test::load_example("sim-7a");
-  static const std::vector<std::string> behaviors = [] {
-    std::vector<std::string> ids;
-    for (const auto& b : model->catalogue().behaviors()) ids.push_back(b.id);
-    ids.push_back("Zz");  // never demonstrated: ignored, still undone
-    return ids;
+  // Each behavior with an amount its catalogue allows, and "Zz(1)", which
+  // the catalogue does not have: refused, nothing changes (issue 34, item 2).
+  static const std::vector<std::string> steps = [] {
+    std::vector<std::string> out;
+    for (const auto& b : model->catalogue().behaviors())
+      for (const auto& a : b.amounts) out.push_back(b.id + "(" + a.to_string() + ")");
+    out.push_back("Zz(1)");
+    return out;
   }();
   ServeSession serve(model, *rc::gen::element(Mode::imitate, Mode::generalize),
                      *rc::gen::inRange<std::uint64_t>(0, 5));
@@ -769,13 +729,12 @@ RC_GTEST_PROP(WebUndo, UndoAfterRecordGivesTheStateBefore, ()) {
       step = serve.handle({{"op", "next"}})["step"];
       if (step.is_null()) continue;
     } else {
-      step = *rc::gen::elementOf(behaviors) + "(" +
-             std::to_string(*rc::gen::inRange(1, 3)) + ")";
+      step = *rc::gen::elementOf(steps);
     }
     json before = states.back();
     json recorded = serve.handle(
         {{"op", "record"}, {"step", step}, {"actor", choice == 1 ? "robot" : "helper"}});
-    if (before["outcome"] == "diverged") {
+    if (before["outcome"] == "diverged" || step == "Zz(1)") {
       // Refused, and nothing changed (issue 34, item 5).
       RC_ASSERT(recorded["ok"] == false);
       RC_ASSERT(serve.handle({{"op", "state"}}) == before);

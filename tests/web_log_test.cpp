@@ -204,12 +204,14 @@ TEST(WebLogFullDisk, AFullFileSystemRefusesTheChangeAndTheLogStaysWhole) {
   } unmount{dir};
   std::string log = dir + "/sessions.jsonl";
   std::string fill = dir + "/fill";
-  json record = {{"step", "Zz(1)"}, {"actor", "helper"}};
+  // A step of the catalogue that a generalize session takes again and again
+  // (neither refused as unknown nor after a divergence).
+  json record = {{"step", "N(1)"}, {"actor", "helper"}};
   int accepted = 0;
   {
     WebProcess web({example_path("sim-3"), "--log", log});
     ASSERT_TRUE(web.started());
-    ASSERT_EQ(web.post("/api/sessions").first, 200);
+    ASSERT_EQ(web.post("/api/sessions", {{"mode", "generalize"}}).first, 200);
     // Everything but what the log has already taken.
     {
       std::ofstream out(fill, std::ios::binary);

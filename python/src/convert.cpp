@@ -171,11 +171,15 @@ std::vector<HelperEvent> to_helpers(py::handle value) {
     ++index;
     std::string what = "helper " + std::to_string(index);
     if (PyUnicode_Check(item.ptr())) {
+      const std::string text = item.cast<std::string>();
       try {
-        events.push_back(parse_helper_event(item.cast<std::string>()));
+        events.push_back(parse_helper_event(text));
       } catch (const InputError& e) {
         throw InputError(what + ": " + e.message(), e.where());
       }
+      // Where a later error about the step (the catalogue's) says it is, as
+      // the program's --helper "K: STEP" does.
+      events.back().step.where = Location{what + " \"" + text + "\"", 0, 0};
       continue;
     }
     py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
@@ -195,7 +199,7 @@ std::vector<HelperEvent> to_helpers(py::handle value) {
     HelperEvent event;
     event.after = static_cast<std::size_t>(after);
     try {
-      event.step = to_step(pair[1], Location{});
+      event.step = to_step(pair[1], Location{what, 0, 0});
     } catch (const InputError& e) {
       throw InputError(what + ": " + e.message(), e.where());
     }

@@ -96,6 +96,10 @@ void bind_model_execution(py::class_<PyModel>& model) {
              const py::object& confidence) {
             std::uint64_t s = seed_of(seed);
             auto events = to_helpers(helpers);
+            // A step the catalogue does not allow is an error, as for the
+            // program's --helper (issue 34, item 2).
+            for (const HelperEvent& event : events)
+              (void)validate_step(m.model->header(), event.step);
             auto policy = policy_of(m, mode, order_support, confidence);
             Execution e;
             e.seed = s;

@@ -448,29 +448,9 @@ async function generalizeMistake(context) {
 // Issue 34, item 6: tea in generalize mode, the helper removes the tea bag
 // before the water is poured, the robot finishes. Done with mistakes is not
 // the green "complete", and once done nothing of the task graph is allowed.
-const TEA_TASK = `name: making tea
-threshold: 0.5
-behaviors:
-  Bo: {name: Boil water, amounts: [1], unit: kettle}
-  T:  {name: Add tea bag, amounts: [1], unit: bag}
-  P:  {name: Pour water, amounts: [0.5, 1], unit: cup}
-  W:  {name: Wait, amounts: [1, 2], unit: minute}
-  R:  {name: Remove tea bag, amounts: [1], unit: bag}
-  M:  {name: Add milk, amounts: [1], unit: splash}
-  Su: {name: Add sugar, amounts: [1], unit: spoon}
-  L:  {name: Add lemon, amounts: [1], unit: slice}
-demonstrations:
-  - Bo T P W(1) W(1) W(1) R M Su
-  - T Bo P W(2) W(1) R Su M
-  - Bo T P(0.5) P(0.5) W(1) W(2) R Su Su
-  - Bo T P W(2) W(1) R M
-  - T Bo P W(1) W(1) W(1) R L Su
-`;
 async function doneWithMistakes(context) {
   console.log('generalize: done with mistakes');
-  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'precon-web-tea-'));
-  const task = path.join(dir, 'tea.yaml');
-  fs.writeFileSync(task, TEA_TASK);
+  const task = path.join(args.root, 'tests', 'data', 'tea.yaml');
   const server = await startServer(task, ['--mode', 'generalize']);
   try {
     const page = await context.newPage();
@@ -504,7 +484,6 @@ async function doneWithMistakes(context) {
     await page.close();
   } finally {
     await server.stop();
-    fs.rmSync(dir, { recursive: true, force: true });
   }
 }
 

@@ -11,6 +11,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
+#include "task/decompose.hpp"
 #include "util/markup.hpp"
 
 namespace precon {
@@ -275,23 +276,39 @@ class TreeWriter {
     ends.last = parts.back().last;
   }
 
-  // A Step, or a generalized behavior's members as a Sequence named by its
-  // unit, each amount a literal: nothing passes through a SubTree port.
+  // A member's total as the steps that do it: the fewest amounts it may do
+  // in one step (Model::allowed_amounts), larger first, as the planner does them
+  // (St 5 with 1-4 allowed: St(4) St(1)); a Step never asks for more than
+  // one step can do.
+  [[nodiscard]] std::vector<std::string> step_elements(const std::string& behavior,
+                                                       const Amount& total) const {
+    std::vector<std::string> out;
+    std::vector<Amount> parts{total};
+    const std::vector<Amount>& allowed = model_.allowed_amounts(behavior);
+    if (!allowed.empty()) {
+      Decomposition d = decompose(total, allowed);
+      if (!d.parts.empty()) parts = std::move(d.parts);
+    }
+    for (const Amount& part : parts)
+      out.push_back(step_element(model_, behavior, part.to_string()));
+    return out;
+  }
+
+  // A Step, or the steps of a unit (a generalized behavior's members, a
+  // total done in more than one step) as a Sequence named by the unit, each
+  // amount a literal: nothing passes through a SubTree port.
   std::string leaf(std::size_t i, std::size_t depth, Ends& ends) {
     ends.first = {i};
     ends.last = {i};
     const Instance& instance = c_.instance(order_.instance(i));
     const Unit& unit = model_.unit(instance.unit);
-    if (unit.members.size() == 1)
-      return indent(depth) +
-             step_element(model_, unit.members.front(),
-                          instance.totals.front().to_string()) +
-             "\n";
+    std::vector<std::string> steps;
+    for (std::size_t m = 0; m < unit.members.size(); ++m)
+      for (std::string& step : step_elements(unit.members[m], instance.totals[m]))
+        steps.push_back(std::move(step));
+    if (steps.size() == 1) return indent(depth) + steps.front() + "\n";
     std::string out = indent(depth) + "<Sequence name=\"" + xml_escape(unit.id) + "\">\n";
-    for (std::size_t m = 0; m < unit.members.size(); ++m) {
-      out += indent(depth + 1) +
-             step_element(model_, unit.members[m], instance.totals[m].to_string()) + "\n";
-    }
+    for (const std::string& step : steps) out += indent(depth + 1) + step + "\n";
     return out + indent(depth) + "</Sequence>\n";
   }
 
