@@ -23,6 +23,7 @@
 #include "precon/learn/model.hpp"
 #include "serve/protocol.hpp"
 #include "tests/child_process.hpp"
+#include "tests/web_process.hpp"
 #include "tests/test_support.hpp"
 #include "tools/thesis.hpp"
 
@@ -31,75 +32,8 @@ namespace {
 
 using nlohmann::json;
 
-std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "/precon-web-" + std::to_string(::getpid()) + "-" + name;
-}
-
-// `precon web ARGS --port 0` until the test ends (SIGKILL if it did not stop it).
-class WebProcess {
- public:
-  explicit WebProcess(std::vector<std::string> args,
-                      const std::string& stderr_path = "/dev/null") {
-    args.insert(args.begin(), "web");
-    args.push_back("--port");
-    args.push_back("0");
-    child_ = std::make_unique<test::ChildProcess>(args, stderr_path);
-    std::string line;
-    if (!child_->read_line(line)) return;  // it failed: url() stays empty
-    std::smatch m;
-    static const std::regex url(
-        "^precon web: (http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]{32}))$");
-    if (std::regex_match(line, m, url)) {
-      url_ = m[1];
-      port_ = std::stoi(m[2]);
-      token_ = m[3];
-    }
-  }
-  [[nodiscard]] bool started() const { return port_ > 0; }
-  [[nodiscard]] int port() const { return port_; }
-  [[nodiscard]] const std::string& token() const { return token_; }
-  [[nodiscard]] const std::string& url() const { return url_; }
-
-  // Stops it with `signal`; its exit code. One that did not start is only
-  // waited for.
-  int stop(int signal = SIGTERM) {
-    if (started()) ::kill(child_->pid(), signal);
-    return child_->wait();
-  }
-
-  [[nodiscard]] httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    // Generous: a hang fails the request, a busy machine does not.
-    c.set_connection_timeout(60);
-    c.set_read_timeout(60);
-    c.set_write_timeout(60);
-    return c;
-  }
-
-  // A JSON request with the token; {status, body}.
-  std::pair<int, json> call(const std::string& method, const std::string& path,
-                            const std::string& body = "") const {
-    httplib::Client c = client();
-    httplib::Headers headers = {{"X-Precon-Token", token_}};
-    httplib::Result r = method == "GET" ? c.Get(path, headers)
-                                        : c.Post(path, headers, body, "application/json");
-    if (!r) return {0, nullptr};
-    return {r->status, json::parse(r->body, nullptr, false)};
-  }
-  json post(const std::string& path, const json& body = json::object()) const {
-    return call("POST", path, body.dump()).second;
-  }
-  json get(const std::string& path) const { return call("GET", path).second; }
-  json state(const std::string& id) const {
-    return post("/api/sessions/" + id + "/state");
-  }
-
- private:
-  std::unique_ptr<test::ChildProcess> child_;
-  std::string url_;
-  std::string token_;
-  int port_ = 0;
-};
+using test::WebProcess;
+using test::web_temp_path;
 
 std::string steps_text(const json& state) {
   std::vector<ExecutedStep> steps;
@@ -430,7 +364,7 @@ TEST_F(WebSim1, TheTaskTheGraphAndTheViewDescribeTheSession) {
 }
 
 TEST(WebApi, VariantsGroupCountFilterAndPage) {
-  std::string task = temp_path("variants.txt");
+  std::string task = web_temp_path("variants.txt");
   std::ofstream(task)
       << "a(1) b(1) c(1)\nb(1) a(1) c(1)\na(1) b(1) c(1)\nc(1) a(1) b(1)\n"
          "b(1) a(1) c(1)\na(1) b(1) c(1)\n";
@@ -530,7 +464,7 @@ TEST_F(WebSim1, TheEventStreamDeliversAViewOnEveryChange) {
 }
 
 TEST(WebApi, TheSessionLogReplaysToTheSameSessionsAndStates) {
-  std::string log = temp_path("sessions.jsonl");
+  std::string log = web_temp_path("sessions.jsonl");
   std::remove(log.c_str());
   std::string task = test::example_path("sim-3");
   json sessions;
@@ -572,7 +506,7 @@ TEST(WebApi, TheSessionLogReplaysToTheSameSessionsAndStates) {
   EXPECT_EQ(again.get("/api/sessions")["sessions"].size(), 3u);
   EXPECT_EQ(again.stop(), 0);
   // Another task's log cannot be replayed: a clear error, exit 2.
-  std::string err = temp_path("resume.err");
+  std::string err = web_temp_path("resume.err");
   WebProcess wrong({test::example_path("sim-1"), "--resume", log}, err);
   EXPECT_FALSE(wrong.started());
   EXPECT_EQ(wrong.stop(), 2);
@@ -585,7 +519,7 @@ TEST(WebApi, TheSessionLogReplaysToTheSameSessionsAndStates) {
 // A log of a server before issue 34 can hold steps recorded after a
 // divergence; this server refuses those, so the replay leaves them out.
 TEST(WebApi, AResumedLogSkipsStepsRecordedAfterADivergence) {
-  std::string log = temp_path("diverged.jsonl");
+  std::string log = web_temp_path("diverged.jsonl");
   std::remove(log.c_str());
   std::string task = test::example_path("sim-1");
   json state;
@@ -611,7 +545,7 @@ TEST(WebApi, AResumedLogSkipsStepsRecordedAfterADivergence) {
 // Asking the teacher (issue 31): the questions, one answer for every
 // session, the told facts to save, and the answer kept by the session log.
 TEST(WebApi, AnAnswerChangesTheModelForEverySessionAndIsLogged) {
-  std::string log = temp_path("answers.jsonl");
+  std::string log = web_temp_path("answers.jsonl");
   std::remove(log.c_str());
   std::string task = test::example_path("robot-3");
   json told;
@@ -680,7 +614,7 @@ TEST(WebApi, AnAnswerChangesTheModelForEverySessionAndIsLogged) {
 TEST(WebApi, APortInUseIsAClearErrorAndSignalsStopTheServerCleanly) {
   WebProcess first({test::example_path("sim-1")});
   ASSERT_TRUE(first.started());
-  std::string err = temp_path("port.err");
+  std::string err = web_temp_path("port.err");
   test::ChildProcess second(
       {"web", test::example_path("sim-1"), "--port", std::to_string(first.port())}, err);
   std::string line;

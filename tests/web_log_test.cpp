@@ -134,7 +134,7 @@ TEST_F(WebLogFaults, AFailedWriteIsAnErrorLeavesTheLogWholeAndTheRestResumes) {
                    shim({"FAULT_COUNT_FILE=" + counts_}));
     ASSERT_TRUE(web.started());
     for (const auto& r : script())
-      EXPECT_EQ(web.post(r.path, r.body).first, 200) << r.path;
+      EXPECT_EQ(web.request(r.path, r.body).first, 200) << r.path;
     EXPECT_EQ(web.stop(), 0);
     counts = read_counts(counts_);
   }
@@ -154,7 +154,7 @@ TEST_F(WebLogFaults, AFailedWriteIsAnErrorLeavesTheLogWholeAndTheRestResumes) {
         int refused = 0;
         for (const auto& r : script()) {
           json before = r.session.empty() ? json() : web.state(r.session);
-          auto [status, reply] = web.post(r.path, r.body);
+          auto [status, reply] = web.request(r.path, r.body);
           if (status == 404) continue;  // its session's creation was refused
           if (status == 200) continue;
           ++refused;
@@ -211,7 +211,7 @@ TEST(WebLogFullDisk, AFullFileSystemRefusesTheChangeAndTheLogStaysWhole) {
   {
     WebProcess web({example_path("sim-3"), "--log", log});
     ASSERT_TRUE(web.started());
-    ASSERT_EQ(web.post("/api/sessions", {{"mode", "generalize"}}).first, 200);
+    ASSERT_EQ(web.request("/api/sessions", {{"mode", "generalize"}}).first, 200);
     // Everything but what the log has already taken.
     {
       std::ofstream out(fill, std::ios::binary);
@@ -225,7 +225,7 @@ TEST(WebLogFullDisk, AFullFileSystemRefusesTheChangeAndTheLogStaysWhole) {
     json before;
     while (accepted < 1000) {
       before = web.state("s1");
-      std::tie(status, reply) = web.post("/api/sessions/s1/record", record);
+      std::tie(status, reply) = web.request("/api/sessions/s1/record", record);
       if (status != 200) break;
       ++accepted;
     }
@@ -238,7 +238,7 @@ TEST(WebLogFullDisk, AFullFileSystemRefusesTheChangeAndTheLogStaysWhole) {
     EXPECT_EQ(lines_of(read_text(log)).size(), static_cast<std::size_t>(accepted) + 1);
     // With room again, the next change is logged on a line of its own.
     std::remove(fill.c_str());
-    EXPECT_EQ(web.post("/api/sessions/s1/record", record).first, 200);
+    EXPECT_EQ(web.request("/api/sessions/s1/record", record).first, 200);
     ++accepted;
     EXPECT_EQ(web.stop(), 0);
   }
@@ -258,7 +258,7 @@ class WebLogResume : public ::testing::Test {
     WebProcess web({task_, "--log", log_});
     ASSERT_TRUE(web.started());
     for (const auto& r : script())
-      ASSERT_EQ(web.post(r.path, r.body).first, 200) << r.path;
+      ASSERT_EQ(web.request(r.path, r.body).first, 200) << r.path;
     expected_ = everything(web);
     ASSERT_EQ(web.stop(), 0);
     whole_ = read_text(log_);
@@ -273,7 +273,7 @@ class WebLogResume : public ::testing::Test {
     EXPECT_TRUE(web.started()) << read_text(err_);
     json shown = everything(web);
     EXPECT_EQ(
-        web.post("/api/sessions/s1/record", {{"step", "F(2)"}, {"actor", "robot"}}).first,
+        web.request("/api/sessions/s1/record", {{"step", "F(2)"}, {"actor", "robot"}}).first,
         200);
     after_ = everything(web);
     EXPECT_EQ(web.stop(), 0);
@@ -376,9 +376,9 @@ TEST(WebLog, ASecondRunOnTheSameLogIsRefusedAndTheLogStillResumes) {
   {
     WebProcess web({task, "--log", log});
     ASSERT_TRUE(web.started());
-    ASSERT_EQ(web.post("/api/sessions").first, 200);
+    ASSERT_EQ(web.request("/api/sessions").first, 200);
     ASSERT_EQ(
-        web.post("/api/sessions/s1/record", {{"step", "BSo(1)"}, {"actor", "helper"}})
+        web.request("/api/sessions/s1/record", {{"step", "BSo(1)"}, {"actor", "helper"}})
             .first,
         200);
     first = everything(web);
@@ -415,8 +415,8 @@ TEST(WebLog, EndingASessionIsLoggedEndsItsStreamAndMakesRoom) {
   {
     WebProcess web({task, "--log", log});
     ASSERT_TRUE(web.started());
-    ASSERT_EQ(web.post("/api/sessions").first, 200);
-    ASSERT_EQ(web.post("/api/sessions").first, 200);
+    ASSERT_EQ(web.request("/api/sessions").first, 200);
+    ASSERT_EQ(web.request("/api/sessions").first, 200);
     // A page listening to s1 hears that it ended, and its stream ends.
     std::mutex mutex;
     std::condition_variable heard;
@@ -441,7 +441,7 @@ TEST(WebLog, EndingASessionIsLoggedEndsItsStreamAndMakesRoom) {
         return streamed || events.find("event: state") != std::string::npos;
       });
     }
-    auto [status, ended] = web.post("/api/sessions/s1/end");
+    auto [status, ended] = web.request("/api/sessions/s1/end");
     EXPECT_EQ(status, 200) << ended;
     EXPECT_EQ(ended, (json{{"ok", true}, {"id", "s1"}, {"ended", true}}));
     page.join();
@@ -450,12 +450,12 @@ TEST(WebLog, EndingASessionIsLoggedEndsItsStreamAndMakesRoom) {
     // Gone: not listed, no op, no second end; its id is not given again.
     EXPECT_EQ(web.get("/api/sessions")["sessions"].size(), 1u);
     EXPECT_EQ(
-        web.post("/api/sessions/s1/record", {{"step", "F(2)"}, {"actor", "robot"}}).first,
+        web.request("/api/sessions/s1/record", {{"step", "F(2)"}, {"actor", "robot"}}).first,
         404);
     EXPECT_EQ(web.call("GET", "/api/sessions/s1/view").first, 404);
-    EXPECT_EQ(web.post("/api/sessions/s1/end").first, 404);
+    EXPECT_EQ(web.request("/api/sessions/s1/end").first, 404);
     EXPECT_EQ(web.call("GET", "/api/sessions/s2/end").first, 405);
-    EXPECT_EQ(web.post("/api/sessions").second["id"], "s3");
+    EXPECT_EQ(web.request("/api/sessions").second["id"], "s3");
     EXPECT_EQ(web.stop(), 0);
     create_line = lines_of(read_text(log))[0];
   }
@@ -473,12 +473,12 @@ TEST(WebLog, EndingASessionIsLoggedEndsItsStreamAndMakesRoom) {
   {
     WebProcess web({task, "--resume", log});
     ASSERT_TRUE(web.started());
-    auto [status, refused] = web.post("/api/sessions");
+    auto [status, refused] = web.request("/api/sessions");
     EXPECT_EQ(status, 400);
     EXPECT_NE(refused.value("error", "").find("too many sessions"), std::string::npos)
         << refused;
-    EXPECT_EQ(web.post("/api/sessions/s5/end").first, 200);
-    EXPECT_EQ(web.post("/api/sessions").second["id"], "s1001");
+    EXPECT_EQ(web.request("/api/sessions/s5/end").first, 200);
+    EXPECT_EQ(web.request("/api/sessions").second["id"], "s1001");
     EXPECT_EQ(web.stop(), 0);
   }
   WebProcess resumed({task, "--resume", log});
@@ -486,7 +486,7 @@ TEST(WebLog, EndingASessionIsLoggedEndsItsStreamAndMakesRoom) {
   json list = resumed.get("/api/sessions")["sessions"];
   EXPECT_EQ(list.size(), 1000u);
   for (const auto& s : list) EXPECT_NE(s["id"], "s5");
-  EXPECT_EQ(resumed.post("/api/sessions").first, 400);
+  EXPECT_EQ(resumed.request("/api/sessions").first, 400);
   EXPECT_EQ(resumed.stop(), 0);
   std::remove(log.c_str());
 }

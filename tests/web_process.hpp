@@ -1,6 +1,6 @@
 // `precon web` as a child process on a free port of 127.0.0.1, talked to
 // with cpp-httplib's client, every read with a timeout (the session log
-// tests; web_api_test.cpp keeps a copy of its own).
+// tests, the API tests).
 #pragma once
 
 #include <httplib.h>
@@ -37,13 +37,17 @@ class WebProcess {
     if (!child_->read_line(line)) return;  // it failed: started() is false
     std::smatch m;
     static const std::regex url(
-        "^precon web: http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]{32})$");
+        "^precon web: (http://127\\.0\\.0\\.1:([0-9]+)/\\?token=([0-9a-f]{32}))$");
     if (std::regex_match(line, m, url)) {
-      port_ = std::stoi(m[1]);
-      token_ = m[2];
+      url_ = m[1];
+      port_ = std::stoi(m[2]);
+      token_ = m[3];
     }
   }
   [[nodiscard]] bool started() const { return port_ > 0; }
+  [[nodiscard]] int port() const { return port_; }
+  [[nodiscard]] const std::string& token() const { return token_; }
+  [[nodiscard]] const std::string& url() const { return url_; }
 
   // Stops it with `signal`; its exit code. One that did not start is only
   // waited for.
@@ -72,20 +76,26 @@ class WebProcess {
     if (!r) return {0, nullptr};
     return {r->status, nlohmann::json::parse(r->body, nullptr, false)};
   }
-  std::pair<int, nlohmann::json> post(
+  std::pair<int, nlohmann::json> request(
       const std::string& path,
       const nlohmann::json& body = nlohmann::json::object()) const {
     return call("POST", path, body.dump());
+  }
+  // The reply's body alone.
+  nlohmann::json post(const std::string& path,
+                      const nlohmann::json& body = nlohmann::json::object()) const {
+    return request(path, body).second;
   }
   [[nodiscard]] nlohmann::json get(const std::string& path) const {
     return call("GET", path).second;
   }
   [[nodiscard]] nlohmann::json state(const std::string& id) const {
-    return post("/api/sessions/" + id + "/state").second;
+    return post("/api/sessions/" + id + "/state");
   }
 
  private:
   std::unique_ptr<ChildProcess> child_;
+  std::string url_;
   std::string token_;
   int port_ = 0;
 };
