@@ -9,16 +9,33 @@ targets=(steps task model serve xes csv intervals binary)
 cmake --preset fuzz > /dev/null
 # The fuzz targets and what they link, nothing else.
 cmake --build --preset fuzz --target "${targets[@]/#/fuzz_}"
-for target in "${targets[@]}"; do
+# Two targets at a time (the machine has two cores; each fuzzer is one
+# process): the same seconds per target, half the wall time. Each one's
+# summary is printed whole, in the targets' order.
+jobs=${FUZZ_JOBS:-$(nproc)}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+run_one() {
+  local target=$1 work
   work=$(mktemp -d)
   cp -r "fuzz/corpus/$target/." "$work/"
-  echo "fuzz_$target: ${seconds}s"
   ./build-fuzz/fuzz/fuzz_$target "$work" -max_total_time="$seconds" -max_len=4096 \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="build-fuzz/" 2>&1 \
     | grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|==|SUMMARY)|Done [0-9]+ runs" || true
   rm -rf "$work"
-  if ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* >/dev/null 2>&1; then
-    echo "fuzz_$target found a problem: $(ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* 2>/dev/null)" >&2
-    exit 1
-  fi
+}
+running=0
+for target in "${targets[@]}"; do
+  run_one "$target" > "$out/$target" &
+  running=$((running + 1))
+  if (( running >= jobs )); then wait -n || true; running=$((running - 1)); fi
 done
+wait
+for target in "${targets[@]}"; do
+  echo "fuzz_$target: ${seconds}s"
+  cat "$out/$target"
+done
+if ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* >/dev/null 2>&1; then
+  echo "fuzzing found a problem: $(ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* 2>/dev/null)" >&2
+  exit 1
+fi

@@ -18,7 +18,7 @@ set(PRECON_TEST_TIMEOUT 300)
 
 # Labels (one a test; `ctest -L`/`-LE` take a regular expression): `unit`,
 # `script`, and `slow.<kind>` (`slow.browser`, `slow.packaging`,
-# `slow.python`, `slow.soak`, `slow.faults`), which `make test-fast` and CI's
+# `slow.python`, `slow.soak`, `slow.faults`, `slow.bench`), which `make test-fast` and CI's
 # sanitizer pass leave out with `-LE slow` (docs/development.md, "Tests").
 #
 # precon_test(NAME SOURCES... LINK TARGET [LIBS libs...] [LABEL label]
@@ -225,8 +225,13 @@ add_test(NAME captaincook.ShortBenchmark
 add_test(NAME captaincook.ScriptTests
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/captaincook_bench_test.py
                  $<TARGET_FILE:precon_cli>)
-set_tests_properties(captaincook.ShortBenchmark captaincook.ScriptTests PROPERTIES
+set_tests_properties(captaincook.ScriptTests PROPERTIES
                      TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
+# The short benchmark measures (the figures of the script's --short run); the
+# sanitizer pass leaves it out as it does the other slow tests: the same
+# commands on the same data run under it in captaincook.ScriptTests.
+set_tests_properties(captaincook.ShortBenchmark PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS slow.bench)
 
 # The docs' commands (issue 20, item 21): docs/cli.md's synopsis has every flag
 # of every command; every runnable command shown in README.md and docs/ exits
