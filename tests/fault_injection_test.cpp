@@ -132,25 +132,14 @@ class LinksAndNames : public ShimTest {};
 // another user's link in a shared sticky folder (this machine may have the
 // rule off: FileSafety.AnotherUsersLinkInASharedStickyFolderIsNotFollowed).
 TEST_F(LinksAndNames, TheKernelsRefusalToFollowALinkIsTheAnswer) {
-  std::string shared = out() + "/shared";
-  fs::create_directories(shared);
-  fs::permissions(shared, fs::perms::all | fs::perms::sticky_bit);
   std::string victim = in() + "/victim.txt";
-  spit(victim, "precious\n");
-  std::string link = shared + "/m.json";
-  fs::create_symlink(victim, link);
-  bool planted = ::geteuid() == 0 && ::lchown(link.c_str(), 65534, 65534) == 0;
+  auto [shared, link, planted] = plant_sticky_link(out(), victim);
   Finished f = run_precon(dir_, "learn " + in() + "/small.txt -o " + link,
                           base_environment() + " LD_PRELOAD=" + PRECON_FAULT_SHIM +
                               " FAULT_PATH=" + out() + " FAULT_CALL=follow FAULT_N=1" +
                               " FAULT_ERRNO=" + std::to_string(EACCES));
   EXPECT_EQ(f.code(), 2);
-  EXPECT_EQ(f.err,
-            link + ": cannot follow the symbolic link" +
-                (planted ? " (another user's link in a shared sticky folder, which "
-                           "the system refuses to follow: fs.protected_symlinks)"
-                         : "") +
-                ": Permission denied\n");
+  EXPECT_EQ(f.err, refused_link_message(link, planted));
   EXPECT_EQ(slurp(victim), "precious\n");
   EXPECT_TRUE(fs::is_symlink(link));
   // The link alone (a snapshot follows it):

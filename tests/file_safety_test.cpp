@@ -171,22 +171,14 @@ TEST_F(FileSafety, AnotherUsersLinkInASharedStickyFolderIsNotFollowed) {
   if (::geteuid() != 0) GTEST_SKIP() << "planting another user's link needs root";
   if (slurp("/proc/sys/fs/protected_symlinks") != "1\n")
     GTEST_SKIP() << "fs.protected_symlinks is off on this machine";
-  std::string shared = out() + "/shared";
-  fs::create_directories(shared);
-  fs::permissions(shared, fs::perms::all | fs::perms::sticky_bit);
   std::string victim = in() + "/victim.txt";
-  spit(victim, "precious\n");
-  std::string link = shared + "/m.json";
-  fs::create_symlink(victim, link);
-  ASSERT_EQ(::lchown(link.c_str(), 65534, 65534), 0);
+  auto [shared, link, planted] = plant_sticky_link(out(), victim);
+  ASSERT_TRUE(planted);
   // What the shell's own write meets:
   ASSERT_NE(std::system(("echo overwritten 2>/dev/null > " + link).c_str()), 0);
   Finished f = run("learn " + in() + "/small.txt -o " + link);
   EXPECT_EQ(f.code(), 2);
-  EXPECT_EQ(f.err, link +
-                       ": cannot follow the symbolic link (another user's link in a "
-                       "shared sticky folder, which the system refuses to follow: "
-                       "fs.protected_symlinks): Permission denied\n");
+  EXPECT_EQ(f.err, refused_link_message(link, true));
   EXPECT_EQ(slurp(victim), "precious\n");
   EXPECT_TRUE(fs::is_symlink(link));
   // The link alone (a snapshot follows it):

@@ -204,6 +204,35 @@ inline Finished run_precon(const fs::path& scratch, const std::string& args,
   return p.wait();
 }
 
+// A shared sticky folder (shared/ below `out`) holding `shared/m.json`, a
+// symbolic link to `victim` (written "precious\n" first), and, as root,
+// owned by another user (nobody, 65534): what fs.protected_symlinks
+// refuses to follow. `planted` says whether the link is another user's.
+struct StickyLink {
+  std::string shared;
+  std::string link;
+  bool planted = false;
+};
+
+inline StickyLink plant_sticky_link(const std::string& out, const std::string& victim) {
+  StickyLink made{out + "/shared", out + "/shared/m.json", false};
+  fs::create_directories(made.shared);
+  fs::permissions(made.shared, fs::perms::all | fs::perms::sticky_bit);
+  spit(victim, "precious\n");
+  fs::create_symlink(victim, made.link);
+  made.planted = ::geteuid() == 0 && ::lchown(made.link.c_str(), 65534, 65534) == 0;
+  return made;
+}
+
+// The message precon gives when the kernel refuses to follow `link`.
+inline std::string refused_link_message(const std::string& link, bool planted) {
+  return link + ": cannot follow the symbolic link" +
+         (planted ? " (another user's link in a shared sticky folder, which "
+                    "the system refuses to follow: fs.protected_symlinks)"
+                  : "") +
+         ": Permission denied\n";
+}
+
 // A scratch folder with the inputs every writer needs: in/log.txt (a
 // generated log, large enough that writing its model takes a while),
 // in/more.txt, in/a.json and in/b.json (models), in/small.txt.
