@@ -11,6 +11,7 @@
 #include "precon/exec/policy_factory.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
 
 namespace precon {
 namespace {
@@ -155,6 +156,112 @@ TEST(Kitchen, TheWorstCaseRanksOutcomeThenDeviation) {
   Trial cut = done;
   cut.unfinished = true;
   EXPECT_TRUE(worse_than(cut, diverged));
+}
+
+// The old path, kept as the oracle: every demonstration's bowl from the
+// task's steps, and the first nearest by scanning them all.
+std::vector<Bowl> bowls_by_steps(const Model& model) {
+  std::vector<Bowl> bowls;
+  for (const auto& demonstration : model.build_task().demonstrations) {
+    Kitchen kitchen;
+    for (const auto& step : demonstration.steps) kitchen.act(step);
+    bowls.push_back(kitchen.bowl());
+  }
+  return bowls;
+}
+
+DemonstratedBowls::Nearest nearest_by_scan(const Model& model,
+                                           const std::vector<Bowl>& bowls,
+                                           const Bowl& bowl) {
+  DemonstratedBowls::Nearest best;
+  for (std::size_t i = 0; i < bowls.size(); ++i) {
+    Amount deviation = bowl_deviation(model, bowl, bowls[i]);
+    if (i == 0 || deviation < best.deviation) best = {i, deviation};
+  }
+  return best;
+}
+
+std::shared_ptr<const Model> generated_model(std::uint64_t seed, std::size_t behaviors,
+                                             std::size_t demonstrations) {
+  GenerateOptions options;
+  options.seed = seed;
+  options.behaviors = behaviors;
+  options.demonstrations = demonstrations;
+  options.optional_percent = 40;
+  options.repeat_percent = 40;
+  TaskGenerator generator(options);
+  std::string text;
+  for (std::size_t d = 0; d < demonstrations; ++d) {
+    generator.append_demonstration(d, text);
+    text += "\n";
+  }
+  return test::learn(text);
+}
+
+TEST(Kitchen, ADemonstrationsBowlFromTheLogIsTheSumOfItsSteps) {
+  for (const auto& id : test::example_ids()) {
+    auto model = test::load_example(id);
+    EXPECT_EQ(demonstrated_bowls(*model), bowls_by_steps(*model)) << id;
+  }
+}
+
+// A bowl near a demonstrated one: some behaviors changed by an amount the
+// model allows, or (odd) by a third, which no generated amount divides.
+Bowl perturbed(const Model& model, Bowl bowl, std::uint64_t seed) {
+  Draws draws(seed);
+  const auto& behaviors = model.catalogue().behaviors();
+  for (std::size_t changes = draws.below(4); changes > 0; --changes) {
+    const std::string& id = behaviors[draws.below(behaviors.size())].id;
+    const auto& allowed = model.allowed_amounts(id);
+    Amount by = draws.chance(Amount(1, 5)) ? Amount(1, 3) : allowed[draws.below(allowed.size())];
+    Amount& have = bowl[id];
+    have = draws.chance(Amount(1, 2)) || have < by ? have + by : have - by;
+  }
+  if (draws.chance(Amount(1, 10))) bowl["never-demonstrated"] = Amount(2);
+  return bowl;
+}
+
+// The distinct bowls, the exact match, the cut-off sums and the integer
+// table give what scanning every demonstration gives: the first nearest
+// and its deviation.
+RC_GTEST_PROP(KitchenProperty, NearestBowlIsTheFirstNearestOfAllDemonstrations,
+              (std::uint64_t seed)) {
+  auto model = generated_model(seed, 3 + seed % 10, 1 + seed % 60);
+  const std::vector<Bowl> bowls = bowls_by_steps(*model);
+  const DemonstratedBowls distinct(*model);
+  RC_ASSERT(distinct.size() == bowls.size());
+  for (std::uint64_t probe = 0; probe < 20; ++probe) {
+    const Bowl& from = bowls[Draws(seed + probe).below(bowls.size())];
+    Bowl bowl = probe == 0 ? from : perturbed(*model, from, seed * 31 + probe);
+    auto expected = nearest_by_scan(*model, bowls, bowl);
+    auto found = distinct.nearest(bowl);
+    RC_ASSERT(found.demonstration == expected.demonstration);
+    RC_ASSERT(found.deviation == expected.deviation);
+  }
+  RC_ASSERT(distinct.bowl(bowls.size() - 1) == bowls.back());
+}
+
+// One Simulation serves every trial: each is the trial a fresh run_trial
+// gives, with the recipe and the nearest bowl of the old per-trial scan.
+TEST(Kitchen, TrialsOfOneSimulationAreTheTrialsOfTheOldPath) {
+  SimulationOptions options;
+  options.helper_rate = Amount(2, 5);
+  for (const auto& id : test::example_ids()) {
+    auto model = test::load_example(id);
+    auto policy = make_policy("imitate", model);
+    const Simulation simulation(model, policy);
+    const std::vector<Bowl> bowls = bowls_by_steps(*model);
+    for (std::uint64_t seed = 0; seed < 12; ++seed) {
+      Trial trial = simulation.run_trial(options, seed);
+      Trial fresh = run_trial(model, policy, options, seed);
+      EXPECT_EQ(trial.state.steps.size(), fresh.state.steps.size()) << id;
+      EXPECT_EQ(trial.bowl, fresh.bowl) << id << " seed " << seed;
+      EXPECT_EQ(trial.recipe, Draws(seed).below(bowls.size())) << id;
+      auto expected = nearest_by_scan(*model, bowls, trial.bowl);
+      EXPECT_EQ(trial.nearest, expected.demonstration) << id << " seed " << seed;
+      EXPECT_EQ(trial.deviation, expected.deviation) << id << " seed " << seed;
+    }
+  }
 }
 
 // The session hears only what sensing tells it, and sensing misses nothing:

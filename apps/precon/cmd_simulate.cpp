@@ -5,7 +5,7 @@
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/log_options.hpp"
 #include "apps/precon/progress_bar.hpp"
-#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/util/error.hpp"
 #include "tools/kitchen.hpp"
 
@@ -33,12 +33,15 @@ void run_simulate(const SimulateOptions& opt) {
   options.partial_rate = parse_probability(opt.partial_rate, "--partial-rate");
   options.helper_choice = opt.helper_choice;
   auto model = load(opt.source, opt.log);
-  std::shared_ptr<const Policy> policy = make_policy(opt.mode, model);
+  // What the trials share is made once: the policy (by the task's one
+  // owner of what is learned) and the demonstrated bowls.
+  LearnedTask task(model);
+  const Simulation simulation(model, task.policy(opt.mode));
   SimulationReport report;
   {
     ProgressBar progress("simulate", "trials", opt.trials, opt.quiet);
     options.on_progress = progress.callback();
-    report = simulate(model, policy, options);
+    report = simulation.run(options);
   }
   if (opt.format == Format::json) {
     emit(with_names(simulation_json(*model, report), *model).dump(2) + "\n");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <numeric>
 
 #include "formats/json/json.hpp"
 #include "precon/exec/policy.hpp"
@@ -14,6 +15,8 @@
 
 namespace precon {
 namespace {
+
+constexpr std::size_t kNotKept = std::numeric_limits<std::size_t>::max();
 
 // Keeps the helper's draws apart from the policy's tie-breaks on the same seed.
 constexpr std::uint64_t kKitchenSalt = 0x6B697463'68656E21ULL;  // "kitchen!"
@@ -120,14 +123,171 @@ std::vector<Step> sense(const Model& model, const Bowl& before, const Bowl& afte
   return steps;
 }
 
+Bowl demonstrated_bowl(const Model& model, std::size_t d) {
+  const EventLog& log = model.event_log();
+  const auto& behaviors = model.catalogue().behaviors();
+  Bowl bowl;
+  for (std::uint32_t s : log.demonstration(d)) {
+    const Symbol& symbol = log.symbol(s);
+    bowl[behaviors[symbol.behavior].id] += symbol.amount;
+  }
+  return bowl;
+}
+
 std::vector<Bowl> demonstrated_bowls(const Model& model) {
   std::vector<Bowl> bowls;
-  for (const auto& demonstration : model.build_task().demonstrations) {
-    Kitchen kitchen;
-    for (const auto& step : demonstration.steps) kitchen.act(step);
-    bowls.push_back(kitchen.bowl());
-  }
+  bowls.reserve(model.demonstration_count());
+  for (std::size_t d = 0; d < model.demonstration_count(); ++d)
+    bowls.push_back(demonstrated_bowl(model, d));
   return bowls;
+}
+
+DemonstratedBowls::DemonstratedBowls(const Model& model) : model_(&model) {
+  const auto& behaviors = model.catalogue().behaviors();
+  // Kept: the behaviors bowl_deviation compares (located in a unit).
+  std::vector<std::size_t> place(behaviors.size(), kNotKept);
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    if (!model.locate(behaviors[b].id)) continue;
+    place[b] = kept_.size();
+    kept_.emplace(behaviors[b].id, kept_.size());
+  }
+  const EventLog& log = model.event_log();
+  bowl_of_.reserve(log.demonstration_count());
+  Kept bowl(kept_.size());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    std::fill(bowl.begin(), bowl.end(), Amount{});
+    for (std::uint32_t s : log.demonstration(d)) {
+      const Symbol& symbol = log.symbol(s);
+      if (place[symbol.behavior] != kNotKept) bowl[place[symbol.behavior]] += symbol.amount;
+    }
+    auto [at, added] = index_.try_emplace(bowl, static_cast<std::uint32_t>(distinct_.size()));
+    if (added) {
+      distinct_.push_back(bowl);
+      first_.push_back(d);
+    }
+    bowl_of_.push_back(at->second);
+  }
+  scale_distinct();
+}
+
+namespace {
+
+// lcm(a, b), or nullopt past 64 bits.
+std::optional<std::int64_t> lcm_of(std::int64_t a, std::int64_t b) {
+  std::int64_t out = 0;
+  if (__builtin_mul_overflow(a / std::gcd(a, b), b, &out)) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+void DemonstratedBowls::scale_distinct() {
+  const std::size_t k = kept_.size();
+  std::int64_t denominator = 1;
+  auto fold_in = [&denominator](const Amount& amount) {
+    auto lcm = lcm_of(denominator, amount.den());
+    if (lcm) denominator = *lcm;
+    return lcm.has_value();
+  };
+  for (const Kept& bowl : distinct_) {
+    for (const Amount& amount : bowl) {
+      if (!fold_in(amount)) return;
+    }
+  }
+  for (const auto& [behavior, place] : kept_) {
+    for (const Amount& amount : model_->allowed_amounts(behavior)) {
+      if (!fold_in(amount)) return;
+    }
+  }
+  denominator_ = denominator;
+  scaled_.reserve(distinct_.size() * k);
+  std::vector<std::int64_t> row;
+  for (const Kept& bowl : distinct_) {
+    if (!scaled(bowl, row)) {
+      denominator_ = 0;
+      scaled_.clear();
+      return;
+    }
+    scaled_.insert(scaled_.end(), row.begin(), row.end());
+  }
+}
+
+// Every value at most INT64_MAX / (2 (K + 1)): a sum of K differences of
+// two of them never overflows.
+bool DemonstratedBowls::scaled(const Kept& kept, std::vector<std::int64_t>& out) const {
+  if (denominator_ == 0) return false;
+  const std::int64_t limit =
+      std::numeric_limits<std::int64_t>::max() /
+      (2 * static_cast<std::int64_t>(kept.size() + 1));
+  out.resize(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Amount& amount = kept[i];
+    if (denominator_ % amount.den() != 0) return false;
+    std::int64_t value = 0;
+    if (__builtin_mul_overflow(amount.num(), denominator_ / amount.den(), &value) ||
+        value > limit)
+      return false;
+    out[i] = value;
+  }
+  return true;
+}
+
+DemonstratedBowls::Kept DemonstratedBowls::kept_part(const Bowl& bowl) const {
+  Kept out(kept_.size());
+  for (const auto& [behavior, amount] : bowl) {
+    auto at = kept_.find(behavior);
+    if (at != kept_.end()) out[at->second] = amount;
+  }
+  return out;
+}
+
+// Over the distinct bowls in order of their first demonstration, which is
+// the order a scan of every demonstration would first meet each: the first
+// nearest distinct bowl's first demonstration is the first nearest one. A
+// bowl equal to a demonstrated one is found at once; otherwise a sum is cut
+// off as soon as it exceeds the best so far (it could only grow).
+DemonstratedBowls::Nearest DemonstratedBowls::nearest(const Bowl& bowl) const {
+  if (distinct_.empty()) throw InputError("the task has no demonstrations to compare with");
+  const Kept kept = kept_part(bowl);
+  if (auto same = index_.find(kept); same != index_.end())
+    return Nearest{first_[same->second], Amount{}};
+  std::vector<std::int64_t> row;
+  return scaled(kept, row) ? nearest_scaled(row) : nearest_exact(kept);
+}
+
+DemonstratedBowls::Nearest DemonstratedBowls::nearest_scaled(
+    const std::vector<std::int64_t>& bowl) const {
+  const std::size_t k = bowl.size();
+  std::size_t best = 0;
+  std::int64_t best_total = 0;
+  for (std::size_t i = 0; i < distinct_.size(); ++i) {
+    const std::int64_t* other = scaled_.data() + i * k;
+    std::int64_t total = 0;
+    bool beyond = false;
+    for (std::size_t m = 0; m < k && !beyond; ++m) {
+      total += bowl[m] < other[m] ? other[m] - bowl[m] : bowl[m] - other[m];
+      beyond = i > 0 && total > best_total;
+    }
+    if (i == 0 || (!beyond && total < best_total)) {
+      best = i;
+      best_total = total;
+    }
+  }
+  return Nearest{first_[best], Amount(best_total, denominator_)};
+}
+
+DemonstratedBowls::Nearest DemonstratedBowls::nearest_exact(const Kept& kept) const {
+  Nearest best;
+  for (std::size_t i = 0; i < distinct_.size(); ++i) {
+    Amount total;
+    bool beyond = false;
+    for (std::size_t m = 0; m < kept.size() && !beyond; ++m) {
+      total += distance(kept[m], distinct_[i][m]);
+      beyond = i > 0 && total > best.deviation;
+    }
+    if (i == 0 || (!beyond && total < best.deviation)) best = Nearest{first_[i], total};
+  }
+  return best;
 }
 
 Amount bowl_deviation(const Model& model, const Bowl& a, const Bowl& b) {
@@ -188,23 +348,26 @@ std::optional<HelperChoice> parse_helper_choice(const std::string& text) {
   return std::nullopt;
 }
 
-Trial run_trial(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
-                const SimulationOptions& options, std::uint64_t seed) {
+Simulation::Simulation(std::shared_ptr<const Model> model,
+                       std::shared_ptr<const Policy> policy)
+    : model_(std::move(model)), policy_(std::move(policy)), bowls_(*model_) {}
+
+Trial Simulation::run_trial(const SimulationOptions& options, std::uint64_t seed) const {
+  const Model& model = *model_;
   Trial trial;
   trial.seed = seed;
   Draws draws(seed);
-  std::vector<Bowl> recipes = demonstrated_bowls(*model);
-  if (recipes.empty()) throw InputError("the task has no demonstrations to simulate");
-  trial.recipe = draws.below(recipes.size());
-  const Bowl& recipe = recipes[trial.recipe];
+  if (bowls_.size() == 0) throw InputError("the task has no demonstrations to simulate");
+  trial.recipe = draws.below(bowls_.size());
+  const Bowl recipe = bowls_.bowl(trial.recipe);
 
-  Session session(model, policy, seed);
+  Session session(model_, policy_, seed);
   Kitchen kitchen;
   // The session hears of an action only through what changed in the bowl.
   auto act = [&](const Step& step, Actor actor) {
     Bowl before = kitchen.bowl();
     kitchen.act(step);
-    for (const auto& sensed : sense(*model, before, kitchen.bowl()))
+    for (const auto& sensed : sense(model, before, kitchen.bowl()))
       session.record(sensed, actor);
   };
   while (true) {
@@ -215,7 +378,7 @@ Trial run_trial(std::shared_ptr<const Model> model, std::shared_ptr<const Policy
     auto proposal = session.next();
     if (!proposal) break;
     if (draws.chance(options.helper_rate)) {
-      act(helper_step(*model, options, *proposal, recipe, kitchen.bowl(), draws),
+      act(helper_step(model, options, *proposal, recipe, kitchen.bowl(), draws),
           Actor::helper);
     } else {
       act(proposal->step, Actor::robot);
@@ -225,14 +388,15 @@ Trial run_trial(std::shared_ptr<const Model> model, std::shared_ptr<const Policy
   trial.bowl = kitchen.bowl();
   for (const auto& step : trial.state.steps)
     ++(step.actor == Actor::robot ? trial.robot_steps : trial.helper_steps);
-  for (std::size_t i = 0; i < recipes.size(); ++i) {
-    Amount deviation = bowl_deviation(*model, trial.bowl, recipes[i]);
-    if (i == 0 || deviation < trial.deviation) {
-      trial.deviation = deviation;
-      trial.nearest = i;
-    }
-  }
+  DemonstratedBowls::Nearest nearest = bowls_.nearest(trial.bowl);
+  trial.nearest = nearest.demonstration;
+  trial.deviation = nearest.deviation;
   return trial;
+}
+
+Trial run_trial(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+                const SimulationOptions& options, std::uint64_t seed) {
+  return Simulation(std::move(model), std::move(policy)).run_trial(options, seed);
 }
 
 bool worse_than(const Trial& a, const Trial& b) {
@@ -241,16 +405,14 @@ bool worse_than(const Trial& a, const Trial& b) {
   return a.helper_steps > b.helper_steps;
 }
 
-SimulationReport simulate(std::shared_ptr<const Model> model,
-                          std::shared_ptr<const Policy> policy,
-                          const SimulationOptions& options) {
+SimulationReport Simulation::run(const SimulationOptions& options) const {
   SimulationReport report;
   report.options = options;
   // The report outlives whoever showed the progress.
   report.options.on_progress = nullptr;
-  report.mode = std::string(policy->name());
+  report.mode = std::string(policy_->name());
   for (std::size_t i = 0; i < options.trials; ++i) {
-    Trial trial = run_trial(model, policy, options, options.seed + i);
+    Trial trial = run_trial(options, options.seed + i);
     ++report.trials;
     if (trial.unfinished) {
       ++report.unfinished;
@@ -269,6 +431,12 @@ SimulationReport simulate(std::shared_ptr<const Model> model,
     if (options.on_progress) options.on_progress(report.trials);
   }
   return report;
+}
+
+SimulationReport simulate(std::shared_ptr<const Model> model,
+                          std::shared_ptr<const Policy> policy,
+                          const SimulationOptions& options) {
+  return Simulation(std::move(model), std::move(policy)).run(options);
 }
 
 // What the task file says (its name, and names in messages) goes to a

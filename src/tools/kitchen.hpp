@@ -46,6 +46,9 @@ class Kitchen {
 
 // The bowl at the end of each demonstration, in the task's order.
 [[nodiscard]] std::vector<Bowl> demonstrated_bowls(const Model& model);
+// The bowl at the end of demonstration `d` (0-based), summed from the
+// model's event log: what one demonstration's steps cost, never the task's.
+[[nodiscard]] Bowl demonstrated_bowl(const Model& model, std::size_t d);
 // Sum over the model's (kept) behaviors of |a - b|: how far apart two bowls
 // are. Behaviors the model removed as irrelevant are not compared.
 [[nodiscard]] Amount bowl_deviation(const Model& model, const Bowl& a, const Bowl& b);
@@ -105,8 +108,53 @@ struct Trial {
   [[nodiscard]] bool matches() const { return deviation.is_zero(); }
 };
 
-// One run: before each of the robot's turns the helper may act; the session
-// is told both actors' steps by sense().
+// The demonstrated final bowls as every trial needs them, made once per
+// model in one pass over its event log: which demonstration ends in which
+// bowl, and the distinct bowls on the kept behaviors (a log of 100,000
+// demonstrations has a few hundred), so that a trial's nearest bowl costs
+// what the distinct bowls cost and its recipe what one demonstration costs.
+class DemonstratedBowls {
+ public:
+  // `model` must outlive it.
+  explicit DemonstratedBowls(const Model& model);
+
+  // Demonstrations.
+  [[nodiscard]] std::size_t size() const { return bowl_of_.size(); }
+  // The final bowl of demonstration `d` (0-based), every behavior included.
+  [[nodiscard]] Bowl bowl(std::size_t d) const { return demonstrated_bowl(*model_, d); }
+
+  struct Nearest {
+    std::size_t demonstration = 0;  // the first one nearest
+    Amount deviation;
+  };
+  // The first demonstration (in the task's order) whose bowl is nearest to
+  // `bowl` by bowl_deviation, and that deviation: what scanning every
+  // demonstration's bowl gives. Throws Error when there are none.
+  [[nodiscard]] Nearest nearest(const Bowl& bowl) const;
+
+ private:
+  using Kept = std::vector<Amount>;  // per kept behavior, in catalogue order
+  [[nodiscard]] Kept kept_part(const Bowl& bowl) const;
+  // The distinct bowls as integers over one common denominator, when they
+  // and every allowed amount fit one: a trial's nearest bowl is then found
+  // in integer sums, exactly, and its Amount made once.
+  void scale_distinct();
+  [[nodiscard]] bool scaled(const Kept& kept, std::vector<std::int64_t>& out) const;
+  [[nodiscard]] Nearest nearest_scaled(const std::vector<std::int64_t>& bowl) const;
+  [[nodiscard]] Nearest nearest_exact(const Kept& bowl) const;
+
+  const Model* model_;
+  std::map<std::string, std::size_t, std::less<>> kept_;  // behavior -> its place in Kept
+  std::vector<std::uint32_t> bowl_of_;  // per demonstration: into distinct_
+  std::vector<Kept> distinct_;          // in order of their first demonstration
+  std::vector<std::size_t> first_;      // per distinct bowl: its first demonstration
+  std::map<Kept, std::uint32_t> index_;  // a distinct bowl's place in distinct_
+  std::int64_t denominator_ = 0;         // 0: no scaled table
+  std::vector<std::int64_t> scaled_;     // distinct bowl i is [i * K, (i + 1) * K)
+};
+
+// One trial of a Simulation made for it (which costs a pass over the log:
+// many trials share one Simulation).
 [[nodiscard]] Trial run_trial(std::shared_ptr<const Model> model,
                               std::shared_ptr<const Policy> policy,
                               const SimulationOptions& options, std::uint64_t seed);
@@ -128,9 +176,31 @@ struct SimulationReport {
   std::optional<Trial> worst;
 };
 
+// What depends only on the model and the policy, made once for all trials:
+// a trial then costs what its session's steps cost (docs/simulate.md,
+// "Costs"). The model and policy are shared, never copied.
+class Simulation {
+ public:
+  // Throws InputError when the task has no demonstrations.
+  Simulation(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy);
+
+  // One run: before each of the robot's turns the helper may act; the
+  // session is told both actors' steps by sense().
+  [[nodiscard]] Trial run_trial(const SimulationOptions& options,
+                                std::uint64_t seed) const;
+  // options.trials runs from options.seed.
+  [[nodiscard]] SimulationReport run(const SimulationOptions& options) const;
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Policy> policy_;
+  DemonstratedBowls bowls_;
+};
+
 // Whether `a` ranks worse than `b` by the order above (strictly).
 [[nodiscard]] bool worse_than(const Trial& a, const Trial& b);
 
+// Simulation(model, policy).run(options).
 [[nodiscard]] SimulationReport simulate(std::shared_ptr<const Model> model,
                                         std::shared_ptr<const Policy> policy,
                                         const SimulationOptions& options);
