@@ -335,5 +335,86 @@ RC_GTEST_PROP(Evaluate, EveryVerdictIsLearningFromTheOthersAndCheckingAndCountsA
   RC_ASSERT(r.constraints == count_constraints(whole, Constraints::learn(whole)));
 }
 
+// The old path, kept as the oracle of the report: every fold relearned from
+// a Task of its demonstrations (task_with), each checked demonstration
+// judged as the task's steps.
+struct OracleReport {
+  std::vector<HeldOut> held_out;
+  std::vector<CurvePoint> curve;
+};
+
+OracleReport evaluate_by_relearning(const Task& full, const EvaluateOptions& options) {
+  const std::size_t n = full.demonstrations.size();
+  auto fold = [&](const std::vector<std::size_t>& keep) {
+    auto model = std::make_shared<const Model>(Model::learn(task_with(full, keep)));
+    return std::make_pair(model, Constraints::learn(*model, options.constraints));
+  };
+  OracleReport out;
+  for (std::size_t d : evenly_spaced(n, options.max_held_out)) {
+    std::vector<std::size_t> keep;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k != d) keep.push_back(k);
+    }
+    auto [model, c] = fold(keep);
+    HeldOut h{d, {}};
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      h.verdicts[mode] = judge(model, c, full.demonstrations[d].steps, mode);
+    out.held_out.push_back(std::move(h));
+  }
+  for (std::size_t size : curve_sizes(n, options.max_curve_points)) {
+    std::vector<std::size_t> keep(size);
+    for (std::size_t k = 0; k < size; ++k) keep[k] = k;
+    auto [model, c] = fold(keep);
+    CurvePoint point;
+    point.demonstrations = size;
+    for (std::size_t d : evenly_spaced(n - size, options.max_held_out)) {
+      point.checked.push_back(d + size);
+      for (Mode mode : {Mode::imitate, Mode::generalize}) {
+        if (judge(model, c, full.demonstrations[d + size].steps, mode).accepted)
+          ++point.accepted[mode];
+      }
+    }
+    point.constraints = count_constraints(*model, c);
+    out.curve.push_back(std::move(point));
+  }
+  return out;
+}
+
+bool same_verdict(const Verdict& a, const Verdict& b) {
+  return a.accepted == b.accepted && a.first_error == b.first_error &&
+         a.reasons == b.reasons;
+}
+
+// eval learns each fold from the model's event log, never from a Task, and
+// builds only the checked demonstrations' steps: its report is the old
+// path's, verdict for verdict and point for point, with the held-out and
+// curve limits sampling (or not) and the constraint options varied.
+RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
+  Task full = task(*test::random_demonstrations({7, 14, 9, 4}));
+  RC_PRE(full.demonstrations.size() >= 2);
+  EvaluateOptions options;
+  options.max_held_out = *rc::gen::inRange<std::size_t>(1, 16);
+  options.max_curve_points = *rc::gen::inRange<std::size_t>(2, 16);
+  if (*rc::gen::arbitrary<bool>()) options.constraints.order_support = Amount(3, 4);
+  if (*rc::gen::arbitrary<bool>()) options.constraints.confidence = Amount(19, 20);
+  EvaluationReport r = evaluate(full, options);
+  OracleReport oracle = evaluate_by_relearning(full, options);
+  RC_ASSERT(r.held_out.size() == oracle.held_out.size());
+  for (std::size_t i = 0; i < r.held_out.size(); ++i) {
+    RC_ASSERT(r.held_out[i].demonstration == oracle.held_out[i].demonstration);
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      RC_ASSERT(same_verdict(r.held_out[i].verdicts[mode],
+                             oracle.held_out[i].verdicts[mode]));
+  }
+  RC_ASSERT(r.curve.size() == oracle.curve.size());
+  for (std::size_t i = 0; i < r.curve.size(); ++i) {
+    RC_ASSERT(r.curve[i].demonstrations == oracle.curve[i].demonstrations);
+    RC_ASSERT(r.curve[i].checked == oracle.curve[i].checked);
+    RC_ASSERT(r.curve[i].constraints == oracle.curve[i].constraints);
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      RC_ASSERT(r.curve[i].accepted[mode] == oracle.curve[i].accepted[mode]);
+  }
+}
+
 }  // namespace
 }  // namespace precon

@@ -232,13 +232,54 @@ std::vector<Rejection> reasons_of(const CheckReport& report,
   return out;
 }
 
+// The model's demonstrations `keep` (0-based, in that order) as a task of
+// its own, straight from the event log: the whole task's header (so that a
+// behavior only a left-out demonstration has is still known, and its
+// amounts allowed) and each symbol interned where it is first used, as
+// event_log_of interns the task's steps. Learning it is learning
+// task_with(model.build_task(), keep), without a Step per step.
+LoggedTask logged_with(const Model& model, const std::vector<std::size_t>& keep) {
+  const EventLog& log = model.event_log();
+  LoggedTask out{model.header(), {}};
+  std::size_t steps = 0;
+  for (std::size_t d : keep) steps += log.demonstration(d).size();
+  out.log.reserve_steps(steps, keep.size());
+  constexpr std::uint32_t kUnseen = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> symbols(log.symbol_count(), kUnseen);
+  for (std::size_t d : keep) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      std::uint32_t& symbol = symbols[s];
+      if (symbol == kUnseen)
+        symbol = out.log.intern(log.symbol(s).behavior, log.symbol(s).amount);
+      out.log.push(symbol);
+    }
+    out.log.end_demonstration(log.line(d));
+  }
+  return out;
+}
+
+// Demonstration d as steps, located as Model::build_task locates them:
+// only the ones checked are ever built.
+std::vector<Step> steps_of(const Model& model, std::size_t d) {
+  const EventLog& log = model.event_log();
+  const auto& behaviors = model.catalogue().behaviors();
+  std::vector<Step> steps;
+  steps.reserve(log.demonstration(d).size());
+  for (std::uint32_t s : log.demonstration(d)) {
+    const Symbol& symbol = log.symbol(s);
+    steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount,
+                         Location{model.header().source, log.line(d), 0}});
+  }
+  return steps;
+}
+
 // A model learned from some of the demonstrations (`keep`), and its
 // constraints: what the others are judged against.
 class Fold {
  public:
-  Fold(const Task& task, const std::vector<std::size_t>& keep,
+  Fold(const Model& model, const std::vector<std::size_t>& keep,
        const ConstraintOptions& options)
-      : model_(std::make_shared<const Model>(Model::learn(task_with(task, keep)))),
+      : model_(std::make_shared<const Model>(Model::learn(logged_with(model, keep)))),
         constraints_(LearnedTask(model_).constraints(options)) {}
 
   [[nodiscard]] ByMode<Verdict> judge(const std::vector<Step>& steps) const {
@@ -281,8 +322,8 @@ std::vector<std::size_t> later(std::size_t total, std::size_t n, std::size_t lim
 class Evaluation {
  public:
   Evaluation(LearnedTask& learned, const EvaluateOptions& options)
-      : task_(learned.model().build_task()), options_(options) {
-    report_.demonstrations = task_.demonstrations.size();
+      : model_(learned.model()), options_(options) {
+    report_.demonstrations = model_.demonstration_count();
     report_.constraints =
         count_constraints(learned.model(), *learned.constraints(options.constraints));
   }
@@ -307,19 +348,19 @@ class Evaluation {
   }
 
   void leave_out(std::size_t d) {
-    Fold fold(task_, all_but(report_.demonstrations, d), options_.constraints);
-    report_.held_out.push_back(HeldOut{d, fold.judge(task_.demonstrations[d].steps)});
+    Fold fold(model_, all_but(report_.demonstrations, d), options_.constraints);
+    report_.held_out.push_back(HeldOut{d, fold.judge(steps_of(model_, d))});
     ++done_;
     tick();
   }
 
   void add_point(std::size_t size) {
-    Fold fold(task_, first(size), options_.constraints);
+    Fold fold(model_, first(size), options_.constraints);
     CurvePoint point;
     point.demonstrations = size;
     point.checked = later(report_.demonstrations, size, options_.max_held_out);
     for (std::size_t d : point.checked) {
-      ByMode<Verdict> v = fold.judge(task_.demonstrations[d].steps);
+      ByMode<Verdict> v = fold.judge(steps_of(model_, d));
       for (Mode mode : {Mode::imitate, Mode::generalize})
         point.accepted[mode] += v[mode].accepted ? 1 : 0;
     }
@@ -352,7 +393,7 @@ class Evaluation {
     }
   }
 
-  const Task& task_;
+  const Model& model_;
   const EvaluateOptions& options_;
   EvaluationReport report_;
   std::size_t done_ = 0;
