@@ -403,8 +403,8 @@ RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
   for (std::size_t i = 0; i < r.held_out.size(); ++i) {
     RC_ASSERT(r.held_out[i].demonstration == oracle.held_out[i].demonstration);
     for (Mode mode : {Mode::imitate, Mode::generalize})
-      RC_ASSERT(same_verdict(r.held_out[i].verdicts[mode],
-                             oracle.held_out[i].verdicts[mode]));
+      RC_ASSERT(
+          same_verdict(r.held_out[i].verdicts[mode], oracle.held_out[i].verdicts[mode]));
   }
   RC_ASSERT(r.curve.size() == oracle.curve.size());
   for (std::size_t i = 0; i < r.curve.size(); ++i) {

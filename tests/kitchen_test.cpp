@@ -7,8 +7,8 @@
 #include <rapidcheck/gtest.h>
 
 #include "precon/exec/policy.hpp"
-#include "precon/formats/task_file.hpp"
 #include "precon/exec/policy_factory.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 #include "tools/generate.hpp"
@@ -213,7 +213,8 @@ Bowl perturbed(const Model& model, Bowl bowl, std::uint64_t seed) {
   for (std::size_t changes = draws.below(4); changes > 0; --changes) {
     const std::string& id = behaviors[draws.below(behaviors.size())].id;
     const auto& allowed = model.allowed_amounts(id);
-    Amount by = draws.chance(Amount(1, 5)) ? Amount(1, 3) : allowed[draws.below(allowed.size())];
+    Amount by =
+        draws.chance(Amount(1, 5)) ? Amount(1, 3) : allowed[draws.below(allowed.size())];
     Amount& have = bowl[id];
     have = draws.chance(Amount(1, 2)) || have < by ? have + by : have - by;
   }

@@ -152,20 +152,19 @@ DemonstratedBowls::DemonstratedBowls(const Model& model) : model_(&model) {
     kept_.emplace(behaviors[b].id, kept_.size());
   }
   const EventLog& log = model.event_log();
-  bowl_of_.reserve(log.demonstration_count());
+  demonstrations_ = log.demonstration_count();
   Kept bowl(kept_.size());
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     std::fill(bowl.begin(), bowl.end(), Amount{});
     for (std::uint32_t s : log.demonstration(d)) {
       const Symbol& symbol = log.symbol(s);
-      if (place[symbol.behavior] != kNotKept) bowl[place[symbol.behavior]] += symbol.amount;
+      if (place[symbol.behavior] != kNotKept)
+        bowl[place[symbol.behavior]] += symbol.amount;
     }
-    auto [at, added] = index_.try_emplace(bowl, static_cast<std::uint32_t>(distinct_.size()));
-    if (added) {
+    if (index_.try_emplace(bowl, static_cast<std::uint32_t>(distinct_.size())).second) {
       distinct_.push_back(bowl);
       first_.push_back(d);
     }
-    bowl_of_.push_back(at->second);
   }
   scale_distinct();
 }
@@ -216,9 +215,8 @@ void DemonstratedBowls::scale_distinct() {
 // two of them never overflows.
 bool DemonstratedBowls::scaled(const Kept& kept, std::vector<std::int64_t>& out) const {
   if (denominator_ == 0) return false;
-  const std::int64_t limit =
-      std::numeric_limits<std::int64_t>::max() /
-      (2 * static_cast<std::int64_t>(kept.size() + 1));
+  const std::int64_t limit = std::numeric_limits<std::int64_t>::max() /
+                             (2 * static_cast<std::int64_t>(kept.size() + 1));
   out.resize(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const Amount& amount = kept[i];
@@ -247,7 +245,8 @@ DemonstratedBowls::Kept DemonstratedBowls::kept_part(const Bowl& bowl) const {
 // bowl equal to a demonstrated one is found at once; otherwise a sum is cut
 // off as soon as it exceeds the best so far (it could only grow).
 DemonstratedBowls::Nearest DemonstratedBowls::nearest(const Bowl& bowl) const {
-  if (distinct_.empty()) throw InputError("the task has no demonstrations to compare with");
+  if (distinct_.empty())
+    throw InputError("the task has no demonstrations to compare with");
   const Kept kept = kept_part(bowl);
   if (auto same = index_.find(kept); same != index_.end())
     return Nearest{first_[same->second], Amount{}};

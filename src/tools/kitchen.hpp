@@ -109,17 +109,17 @@ struct Trial {
 };
 
 // The demonstrated final bowls as every trial needs them, made once per
-// model in one pass over its event log: which demonstration ends in which
-// bowl, and the distinct bowls on the kept behaviors (a log of 100,000
-// demonstrations has a few hundred), so that a trial's nearest bowl costs
-// what the distinct bowls cost and its recipe what one demonstration costs.
+// model in one pass over its event log: the distinct bowls on the kept
+// behaviors (a log of 100,000 demonstrations has a few hundred) and each
+// one's first demonstration, so that a trial's nearest bowl costs what the
+// distinct bowls cost and its recipe what one demonstration costs.
 class DemonstratedBowls {
  public:
   // `model` must outlive it.
   explicit DemonstratedBowls(const Model& model);
 
   // Demonstrations.
-  [[nodiscard]] std::size_t size() const { return bowl_of_.size(); }
+  [[nodiscard]] std::size_t size() const { return demonstrations_; }
   // The final bowl of demonstration `d` (0-based), every behavior included.
   [[nodiscard]] Bowl bowl(std::size_t d) const { return demonstrated_bowl(*model_, d); }
 
@@ -145,9 +145,9 @@ class DemonstratedBowls {
 
   const Model* model_;
   std::map<std::string, std::size_t, std::less<>> kept_;  // behavior -> its place in Kept
-  std::vector<std::uint32_t> bowl_of_;  // per demonstration: into distinct_
-  std::vector<Kept> distinct_;          // in order of their first demonstration
-  std::vector<std::size_t> first_;      // per distinct bowl: its first demonstration
+  std::size_t demonstrations_ = 0;
+  std::vector<Kept> distinct_;           // in order of their first demonstration
+  std::vector<std::size_t> first_;       // per distinct bowl: its first demonstration
   std::map<Kept, std::uint32_t> index_;  // a distinct bowl's place in distinct_
   std::int64_t denominator_ = 0;         // 0: no scaled table
   std::vector<std::int64_t> scaled_;     // distinct bowl i is [i * K, (i + 1) * K)
@@ -181,11 +181,11 @@ struct SimulationReport {
 // "Costs"). The model and policy are shared, never copied.
 class Simulation {
  public:
-  // Throws InputError when the task has no demonstrations.
   Simulation(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy);
 
   // One run: before each of the robot's turns the helper may act; the
-  // session is told both actors' steps by sense().
+  // session is told both actors' steps by sense(). Throws InputError when
+  // the task has no demonstrations.
   [[nodiscard]] Trial run_trial(const SimulationOptions& options,
                                 std::uint64_t seed) const;
   // options.trials runs from options.seed.
