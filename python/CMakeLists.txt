@@ -55,6 +55,7 @@ set(PRECON_PYTHON_FILES
   precon/__init__.py
   precon/_errors.py
   precon/_frames.py
+  precon/_mining.py
   precon/dask.py
   precon/_precon.pyi
   precon/py.typed)

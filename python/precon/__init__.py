@@ -27,7 +27,10 @@ A robot's control loop::
 
 What was learned: ``model.explain()``, ``model.check("F(2) St(1)")``,
 ``model.graph(format="dot")``, ``model.precedence()`` (a networkx.DiGraph).
-Event logs: ``precon.from_dataframe(df)`` and ``model.to_dataframe()``.
+Event logs: ``precon.learn(df_or_path)`` (PM4Py's column names),
+``precon.from_dataframe(df)``, ``model.to_dataframe()``, ``model.to_xes(path)``,
+``model.to_csv(path)``, ``model.to_decl()`` (Declare) and
+``model.check_log(df_or_path)``, a DataFrame of one conformance row per case.
 Sharded learning on Dask: ``precon.dask.learn(bag_or_dataframe)``.
 
 Amounts are exact: fractions.Fraction in and out, never float ("1/4" and
@@ -57,12 +60,13 @@ from ._precon import (
     parse_steps,
 )
 from ._frames import behavior_id, execution_to_dataframe, from_dataframe, task_to_dataframe
+from ._mining import check_log as _check_log, learn
 
 __all__ = [
     "CheckResult", "ExecutedStep", "Execution", "InputError", "InternalError",
     "MODEL_FORMAT_VERSION", "Model", "PreconSystemError", "Session", "Step", "Task",
-    "__version__", "behavior_id", "from_dataframe", "load", "load_model", "load_task",
-    "loads_model", "merge", "parse_steps",
+    "__version__", "behavior_id", "from_dataframe", "learn", "load", "load_model",
+    "load_task", "loads_model", "merge", "parse_steps",
 ]
 
 
@@ -102,11 +106,12 @@ def _precedence(self, order_support=1, confidence=None):
 
 
 Model.precedence = _precedence
+Model.check_log = _check_log
 Model.to_dataframe = task_to_dataframe
 Task.to_dataframe = task_to_dataframe
 Execution.to_dataframe = execution_to_dataframe
 
-del _precedence
+del _precedence, _check_log
 
 
 def __getattr__(name):
@@ -119,13 +124,11 @@ def __getattr__(name):
     raise AttributeError(f"module 'precon' has no attribute {name!r}")
 
 
-# help() and repr() say precon.Model, not precon._precon.Model.
-for _cls in (CheckResult, ExecutedStep, Execution, Model, Session, Step, Task, InputError,
-             InternalError, PreconSystemError):
+# help() and repr() say precon.InputError, not precon._errors.InputError (the
+# extension's classes and functions are made in module "precon" already:
+# python/src/module.cpp).
+for _cls in (InputError, InternalError, PreconSystemError):
     _cls.__module__ = __name__
-for _function in (load, load_model, load_task, loads_model, parse_steps):
-    try:
-        _function.__module__ = __name__
-    except (AttributeError, TypeError):
-        pass
+for _function in (learn, merge):
+    _function.__module__ = __name__
 del _cls, _function

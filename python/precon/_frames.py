@@ -16,6 +16,7 @@ ACTIVITY = "concept:name"
 TIMESTAMP = "time:timestamp"
 RESOURCE = "org:resource"
 BEHAVIOR = "precon:behavior"
+EXACT_AMOUNT = "precon:amount"
 
 _INT64_MIN = -(2**63)
 
@@ -61,7 +62,7 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
                    timestamp: Optional[str] = TIMESTAMP, amount: Optional[str] = None,
                    *, behavior: Optional[str] = BEHAVIOR,
                    catalogue: Optional[Dict[str, Any]] = None,
-                   threshold: Any = Fraction(1, 2), name: str = "") -> "_precon.Task":
+                   threshold: Any = Fraction(1, 2), name: str = "") -> _precon.Task:
     """A Task from an event log in a pandas DataFrame, one row per step.
 
     Column names follow process mining's conventions (XES, pm4py) and can all
@@ -161,8 +162,7 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
     amount_codes = None
     amounts: list = []
     if amount is not None:
-        amount_codes, uniques = pd.factorize(df[amount], sort=False)
-        amounts = uniques.tolist() if hasattr(uniques, "tolist") else list(uniques)
+        amount_codes, amounts = _amount_codes(df, amount)
 
     names = [str(case), str(activity), str(timestamp or ""), str(amount or "")]
     order = [positions["case"], positions["activity"], positions["timestamp"],
@@ -172,6 +172,75 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
         np.ascontiguousarray(activities, dtype=np.int64), labels, ids,
         None if amount_codes is None else np.ascontiguousarray(amount_codes, dtype=np.int64),
         amounts, catalogue, threshold, name, names, order)
+
+
+def _amount_codes(df, amount: str):
+    """The amount column as codes and its distinct values, exactly.
+
+    The exact text of ``precon:amount`` (to_dataframe's, beside a float that
+    is not its amount: 1/3) wins where the frame has it. A float column is
+    read by each value's shortest decimal text, as the XES reader reads a
+    float attribute (0.1 is 1/10): what pandas and PM4Py make of a file's
+    decimals, and what to_dataframe writes.
+    """
+    import pandas as pd
+
+    column = df[amount]
+    if EXACT_AMOUNT in df.columns and amount != EXACT_AMOUNT:
+        exact = df[EXACT_AMOUNT]
+        column = exact.where(exact.notna(), column)
+    codes, uniques = pd.factorize(column, sort=False)
+    values = _as_list(uniques)
+    if pd.api.types.is_float_dtype(column):
+        values = [_decimal_text(v) for v in values]
+    return codes, values
+
+
+def _decimal_text(value) -> str:
+    """A float's shortest decimal text without an exponent (1e-05 is
+    "0.00001"): the step notation's decimal; NaN stays NaN (missing)."""
+    import numpy as np
+
+    if value != value:
+        return value
+    return np.format_float_positional(float(value), unique=True, trim="-")
+
+
+def _amount_text(amount: Fraction) -> str:
+    """An amount as the step notation writes it: a decimal when it has one
+    ("0.1", "2"), else a fraction ("1/3")."""
+    from decimal import Decimal, localcontext
+
+    rest, places = amount.denominator, 0
+    for factor in (2, 5):
+        count = 0
+        while rest % factor == 0:
+            rest //= factor
+            count += 1
+        places = max(places, count)
+    if rest != 1:
+        return f"{amount.numerator}/{amount.denominator}"
+    with localcontext() as context:
+        # numerator * 10**places / denominator is an integer: exact at this
+        # precision.
+        context.prec = len(str(amount.numerator)) + places + 1
+        quotient = Decimal(amount.numerator) / Decimal(amount.denominator)
+    return format(quotient.normalize(), "f")
+
+
+def _amount_columns(amounts: list, amount: str) -> dict:
+    """Amounts as PM4Py reads them: a float column, one type; and when some
+    amount is not the float's shortest decimal text (1/3), the exact text of
+    every amount beside it as ``precon:amount``, which from_dataframe reads."""
+    import numpy as np
+
+    floats = np.array([float(a) for a in amounts], dtype=np.float64)
+    out = {amount: floats}
+    if any(Fraction(_decimal_text(f)) != a for f, a in zip(floats.tolist(), amounts)):
+        texts = np.empty(len(amounts), dtype=object)
+        texts[:] = [_amount_text(a) for a in amounts]
+        out[EXACT_AMOUNT] = texts
+    return out
 
 
 def _as_list(values) -> list:
@@ -185,15 +254,14 @@ def _log_frame(columns, case: str, activity: str, amount: str):
     symbols = columns["symbol"]
     behaviors = np.asarray(columns["symbol_behavior"], dtype=np.int64)[symbols] \
         if len(symbols) else np.zeros(0, dtype=np.int64)
-    amounts = np.empty(len(columns["symbol_amount"]), dtype=object)
-    amounts[:] = columns["symbol_amount"]
     frame = {
         case: columns["case"],
         activity: pd.Categorical.from_codes(behaviors, categories=columns["activities"]),
     }
     if columns["needs_id"]:
         frame[BEHAVIOR] = pd.Categorical.from_codes(behaviors, categories=columns["behaviors"])
-    frame[amount] = amounts[symbols]
+    for key, values in _amount_columns(columns["symbol_amount"], amount).items():
+        frame[key] = values[symbols]
     return pd.DataFrame(frame)
 
 
@@ -205,7 +273,9 @@ def task_to_dataframe(self, case: str = CASE, activity: str = ACTIVITY,
     (categorical: each behavior's name, or its ID when it has none, as
     precon's log exports write it), ``precon:behavior`` (the behavior IDs,
     only when some activity does not map back to its ID: F named "Add
-    Flour") and ``amount`` (fractions.Fraction).
+    Flour") and ``amount`` (float64, as PM4Py reads amounts; with
+    ``precon:amount``, each amount's exact text such as ``"1/3"``, only
+    when some amount is not its float's shortest decimal).
     ``precon.from_dataframe(df, amount="amount")`` reads it back into the
     same task.
     """
@@ -216,16 +286,17 @@ def execution_to_dataframe(self, activity: str = ACTIVITY, amount: str = "amount
                            resource: str = RESOURCE):
     """The steps done as a DataFrame, one row per step, in order.
 
-    Columns ``activity`` (behavior ID), ``amount`` (fractions.Fraction),
-    ``resource`` (who did it: "robot" or "helper", process mining's
-    ``org:resource``) and ``ignored`` (a step the model did not place).
+    Columns ``activity`` (behavior ID), ``amount`` (float64; with
+    ``precon:amount``, the exact texts, when some amount is not its float's
+    shortest decimal, as in ``Task.to_dataframe``), ``resource`` (who did
+    it: "robot" or "helper", process mining's ``org:resource``) and
+    ``ignored`` (a step the model did not place).
     """
     import pandas as pd
 
     steps = self.steps
-    return pd.DataFrame({
-        activity: [s.behavior for s in steps],
-        amount: pd.Series([s.amount for s in steps], dtype=object),
-        resource: [s.actor for s in steps],
-        "ignored": [s.ignored for s in steps],
-    })
+    frame = {activity: [s.behavior for s in steps]}
+    frame.update(_amount_columns([s.amount for s in steps], amount))
+    frame[resource] = [s.actor for s in steps]
+    frame["ignored"] = [s.ignored for s in steps]
+    return pd.DataFrame(frame)

@@ -1,5 +1,6 @@
 """Type stubs of precon's C++ extension (re-exported by ``precon``)."""
 
+import os
 from fractions import Fraction
 from typing import Any, Dict, Iterable, List, Literal, Optional, Sequence, Tuple, Union
 
@@ -11,6 +12,9 @@ StepLike = Union["Step", str, Tuple[str], Tuple[str, AmountLike]]
 StepsLike = Union[str, Iterable[StepLike]]
 HelperLike = Union[str, Tuple[int, StepLike]]
 ModeName = Literal["imitate", "generalize"]
+# What precon.learn and Model.check_log read: a pandas DataFrame (PM4Py's
+# column names), the path of a task file or event log, or a Task.
+LogLike = Union[pandas.DataFrame, str, "os.PathLike[str]", "Task"]
 # Told facts (issue 31): {"preconditions": {behavior: [needs]}, "required": [...],
 # "optional": [...]}.
 ToldDict = Dict[str, Any]
@@ -135,6 +139,21 @@ class Model:
                    format: Literal["text", "json"] = "text",
                    order_support: AmountLike = 1,
                    confidence: Optional[AmountLike] = None) -> str: ...
+    def _check_log(self, task: Task, mode: ModeName = "imitate",
+                   order_support: AmountLike = 1,
+                   confidence: Optional[AmountLike] = None) -> str: ...
+    def check_log(self, log: LogLike, mode: ModeName = "imitate", *,
+                  order_support: AmountLike = 1, confidence: Optional[AmountLike] = None,
+                  case: str = "case:concept:name", activity: str = "concept:name",
+                  timestamp: Optional[str] = "time:timestamp", amount: Optional[str] = None,
+                  behavior: Optional[str] = None, input_format: Optional[str] = None,
+                  amount_key: Optional[str] = None, sort_by_time: Optional[bool] = None,
+                  lifecycle: Optional[str] = None,
+                  actor: Optional[str] = None) -> pandas.DataFrame: ...
+    def to_decl(self, order_support: AmountLike = 1,
+                confidence: Optional[AmountLike] = None) -> str: ...
+    def to_xes(self, path: str) -> None: ...
+    def to_csv(self, path: str) -> None: ...
     def graph(self, format: Literal["text", "json", "dot", "svg", "png", "btcpp"] = "text",
               behavior: Optional[str] = None, precedence: bool = False,
               order_support: AmountLike = 1,

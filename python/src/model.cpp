@@ -5,6 +5,8 @@
 
 #include "bindings.hpp"
 #include "event_log.hpp"
+#include "formats/declare/declare.hpp"
+#include "formats/event_log/log_export.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "learn/merge.hpp"
 #include "present/check_output.hpp"
@@ -84,6 +86,40 @@ std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
   std::string_view view = bytes_view(bytes);
   py::gil_scoped_release release;
   return std::make_shared<const Model>(detail::load_model_binary(view));
+}
+
+// The demonstrations as the event log `precon learn --export-log` writes,
+// replaced atomically (the old file stays whole on failure), written as it
+// is made and without the GIL (a large log is written while Python runs on).
+void write_demonstrations(const PyModel& m, LogFormat format, const std::string& path) {
+  py::gil_scoped_release release;
+  write_files_atomically({FileContent{path, [&](std::ostream& out) {
+                                        write_demonstrations_log(*m.model, format, out);
+                                      }}},
+                         &std::cout);
+}
+
+// check_log's one call: every demonstration of `logged` checked by one
+// Checker, as `precon check --file LOG --format json` does (the same
+// function): the JSON array of the reports, each with its "line". The
+// checker's notes (a step past a catalogue-less task's amounts) come back
+// as UserWarnings, each once.
+std::string check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
+                         const py::object& order_support, const py::object& confidence) {
+  Mode parsed = mode_of(mode);
+  ConstraintOptions options = constraint_options(order_support, confidence);
+  std::string out;
+  std::vector<std::string> notes;
+  {
+    py::gil_scoped_release release;
+    Checker checker = m.task->checker(parsed, options);
+    check_log(
+        checker, logged.task, CheckFormat::json, [&](std::string_view text) { out += text; },
+        [&](const std::string& note) { notes.push_back(note); });
+  }
+  for (const auto& note : notes)
+    if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+  return out;
 }
 
 // run and session.
@@ -199,7 +235,11 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
 Blank lines and '#' comments are skipped; every line is read first, so a bad
 one raises InputError (file, line, column) before anything is checked. The
 report of each line, as text ("line N: ...") or as the JSON array of
-``precon check --file --format json``, byte for byte.)doc");
+``precon check --file --format json``, byte for byte.)doc")
+      .def("_check_log", &check_logged, py::arg("task"), py::arg("mode") = "imitate",
+           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+           "Internal: check_log's reports of a Task's demonstrations, as the JSON of "
+           "``precon check --file LOG --format json``.");
 }
 
 // questions and tell (issue 31): what to ask the teacher, and the answers.
@@ -275,6 +315,42 @@ graph only. precedence=True: the learned precedence relation as a task graph
           },
           py::arg("path"),
           "Writes the model file (atomically: the old file stays whole on failure).")
+      .def(
+          "to_decl",
+          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            return declare_model(*m.model, *learned);
+          },
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          R"doc(The learned constraints as a Declare model: the .decl text of
+``precon explain --format decl``, byte for byte (Declare4Py and RuM read it).
+
+Counted as Declare counts, in events (``St(1) St(2)`` is two events of St), with
+activities named as ``to_xes`` and ``to_csv`` name them; what Declare cannot
+say is in ``#`` comments. order_support, confidence: as ``--order-support`` and
+``--confidence``.)doc")
+      .def(
+          "to_xes",
+          [](const PyModel& m, const std::string& path) {
+            write_demonstrations(m, LogFormat::xes, path);
+          },
+          py::arg("path"),
+          R"doc(Writes the demonstrations as an XES event log (``precon learn --export-log
+FILE.xes``), atomically: one trace a demonstration, one event a step.
+
+``precon.load(path, amount_key="amount")`` reads it back to the same model
+(a catalogue's units and allowed amounts are not in a log).)doc")
+      .def(
+          "to_csv",
+          [](const PyModel& m, const std::string& path) {
+            write_demonstrations(m, LogFormat::csv, path);
+          },
+          py::arg("path"),
+          R"doc(Writes the demonstrations as a CSV event log with PM4Py's column names
+(``precon learn --export-log FILE.csv``), atomically.
+
+``precon.load(path, amount="amount")`` reads it back to the same model.)doc")
       .def(
           "model_file", [](const PyModel& m) { return save_model(*m.model); },
           "The model file's text (what save() writes, ``precon learn -o`` too).")

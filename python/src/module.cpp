@@ -33,6 +33,13 @@ PYBIND11_MODULE(_precon, mod) {
   // signal handlers (a KeyboardInterrupt unwinds, which removes an
   // interrupted write's files; util/files.hpp).
   set_default_input_limit(InputLimit{});
+  // help() names the classes as they are imported, precon.Model rather than
+  // precon._precon.Model: a class takes its __module__ from the module's
+  // __name__ when it is made, and a signature names a class by that
+  // __module__ when the function is defined. The module's own name is put
+  // back before the import machinery sees it.
+  py::object own_name = mod.attr("__name__");
+  mod.attr("__name__") = "precon";
   bind_steps(mod);
   bind_execution(mod);
   bind_session(mod);
@@ -43,4 +50,5 @@ PYBIND11_MODULE(_precon, mod) {
   bind_loading(mod);
   bind_dask(mod);
   bind_dataframe(mod);
+  mod.attr("__name__") = own_name;
 }

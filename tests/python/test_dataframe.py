@@ -148,7 +148,7 @@ def test_round_trip_and_equality_with_lists_on_random_logs():
         df = model.to_dataframe()
         assert list(df.columns) == ["case:concept:name", "concept:name", "amount"]
         assert len(df) == model.event_count
-        assert all(isinstance(a, Fraction) for a in df["amount"])
+        assert df["amount"].dtype == np.float64  # numeric, as PM4Py reads amounts
         again = precon.from_dataframe(df, amount="amount").learn()
         assert again.model_file() == model.model_file()
         # Shuffled rows with timestamps give the same task back.
