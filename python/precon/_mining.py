@@ -3,8 +3,8 @@ file, as PM4Py's ``discover_*`` take one, and ``Model.check_log(log)``, a
 conformance check of every case at once that returns a DataFrame, as PM4Py's
 conformance checks do (docs/python.md, "Process mining")."""
 
-import json
 import os
+import warnings
 from typing import Any, Dict, Optional
 
 from . import _frames
@@ -136,9 +136,10 @@ def check_log(self, log, mode: str = "imitate", *, order_support: Any = 1,
     as precon's exports number traces), ``consistent`` (nothing broken),
     ``complete`` (a whole execution, nothing missing), ``first_error`` (the
     first step, 1-based, that broke something, or missing: pandas' Int64)
-    and ``reports`` (per case the dict of ``precon check --format json``:
-    ``broken``, ``missing``, ``extra``, ``amounts``, ``notes``, ...; its
-    ``line`` is where the case starts in a file).
+    and ``reports`` (per case the JSON text of ``precon check --format
+    json``, as ``check(steps).to_json()`` gives it: ``json.loads`` it for
+    ``broken``, ``missing``, ``extra``, ``amounts``, ``notes``, ...; left as
+    text, the check runs at the CLI's speed).
 
     log and the column and file options are as in :func:`learn`; mode,
     order_support, confidence as in :meth:`check`. The cases are checked by
@@ -158,14 +159,17 @@ def check_log(self, log, mode: str = "imitate", *, order_support: Any = 1,
     elif not isinstance(log, Task):
         _refuse("check_log", options, _FILE_OPTIONS)
     task, labels = _logged_task(log, "check_log", columns, options)
-    reports = json.loads(self._check_log(task, mode, order_support, confidence))
-    cases = pd.Series(range(1, len(reports) + 1) if labels is None else labels)
-    if len(cases) != len(reports):
-        raise InternalError(f"check_log: {len(reports)} reports of {len(cases)} cases")
+    checked = self._check_log(task, mode, order_support, confidence)
+    for note in checked["notes"]:
+        warnings.warn(note, UserWarning, stacklevel=2)
+    count = len(checked["reports"])
+    cases = pd.Series(range(1, count + 1) if labels is None else labels)
+    if len(cases) != count:
+        raise InternalError(f"check_log: {count} reports of {len(cases)} cases")
     return pd.DataFrame({
         "case": cases,
-        "consistent": pd.Series([r["consistent"] for r in reports], dtype=bool),
-        "complete": pd.Series([r["complete"] for r in reports], dtype=bool),
-        "first_error": pd.array([r["first_error"] for r in reports], dtype="Int64"),
-        "reports": pd.Series(reports, dtype=object),
+        "consistent": pd.Series(checked["consistent"], dtype=bool),
+        "complete": pd.Series(checked["complete"], dtype=bool),
+        "first_error": pd.array(checked["first_error"], dtype="Int64"),
+        "reports": pd.Series(checked["reports"], dtype=object),
     })

@@ -99,26 +99,73 @@ void write_demonstrations(const PyModel& m, LogFormat format, const std::string&
                          &std::cout);
 }
 
+// Every distinct step of `logged` (a symbol) through validate_step at its
+// first demonstration, as `precon check --file LOG` does before it checks:
+// a step the catalogue does not allow is an InputError at its place, and
+// the notes about a catalogue-less task's amounts are returned, each once.
+std::vector<std::string> validate_logged_steps(const Task& checked, const LoggedTask& logged) {
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  std::vector<std::string> notes;
+  std::vector<char> seen(logged.log.symbol_count(), 0);
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    for (std::uint32_t s : logged.log.demonstration(d)) {
+      if (seen[s] != 0) continue;
+      seen[s] = 1;
+      const Symbol& symbol = logged.log.symbol(s);
+      const Step step{behaviors[symbol.behavior].id, symbol.amount,
+                      Location{logged.header.source, logged.log.line(d), 0}};
+      if (auto said = validate_step(checked, step))
+        notes.push_back(step.where.to_string() + ": " + *said);
+    }
+  }
+  return notes;
+}
+
 // check_log's one call: every demonstration of `logged` checked by one
-// Checker, as `precon check --file LOG --format json` does (the same
-// function): the JSON array of the reports, each with its "line". The
-// checker's notes (a step past a catalogue-less task's amounts) come back
-// as UserWarnings, each once.
-std::string check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
-                         const py::object& order_support, const py::object& confidence) {
+// Checker, without the GIL, as `precon check --file LOG` checks them. As
+// columns: consistent, complete, first_error (None when nothing broke),
+// reports (each the text of `precon check --format json` for its case,
+// CheckResult.to_json()'s) and the notes, which the caller warns of.
+py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
+                      const py::object& order_support, const py::object& confidence) {
   Mode parsed = mode_of(mode);
   ConstraintOptions options = constraint_options(order_support, confidence);
-  std::string out;
+  const LoggedTask& log = logged.task;
   std::vector<std::string> notes;
+  std::vector<CheckReport> reports;
   {
     py::gil_scoped_release release;
     Checker checker = m.task->checker(parsed, options);
-    check_log(
-        checker, logged.task, CheckFormat::json, [&](std::string_view text) { out += text; },
-        [&](const std::string& note) { notes.push_back(note); });
+    notes = validate_logged_steps(checker.model().header(), log);
+    const auto& behaviors = log.header.catalogue.behaviors();
+    reports.reserve(log.log.demonstration_count());
+    std::vector<Step> steps;
+    for (std::size_t d = 0; d < log.log.demonstration_count(); ++d) {
+      steps.clear();
+      for (std::uint32_t s : log.log.demonstration(d)) {
+        const Symbol& symbol = log.log.symbol(s);
+        steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, {}});
+      }
+      reports.push_back(checker.check(steps));
+    }
   }
-  for (const auto& note : notes)
-    if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+  py::list consistent, complete, first_error, texts;
+  std::string text;
+  for (const CheckReport& report : reports) {
+    consistent.append(report.consistent);
+    complete.append(report.complete);
+    first_error.append(report.first_error ? py::cast(*report.first_error) : py::none());
+    text.clear();
+    append_check_json(text, report);
+    text += '\n';
+    texts.append(py::str(text));
+  }
+  py::dict out;
+  out["consistent"] = consistent;
+  out["complete"] = complete;
+  out["first_error"] = first_error;
+  out["reports"] = texts;
+  out["notes"] = py::cast(notes);
   return out;
 }
 

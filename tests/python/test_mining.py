@@ -101,9 +101,10 @@ def test_check_log_finds_the_broken_cases(mode):
                for row in result.itertuples()}
         assert got == EXPECTED[mode], seed
         for row in result.itertuples():
-            assert row.reports["mode"] == mode and row.reports["first_error"] == (
+            report = json.loads(row.reports)
+            assert report["mode"] == mode and report["first_error"] == (
                 None if pd.isna(row.first_error) else int(row.first_error))
-    broken = result.set_index("case").loc["swapped", "reports"]
+    broken = json.loads(result.set_index("case").loc["swapped", "reports"])
     if mode == "generalize":
         assert [b["constraint"] for b in broken["broken"]] == ["C always 3rd"]
     else:
@@ -120,7 +121,9 @@ def test_check_log_of_a_file_is_the_cli_check_file(tmp_path, cli):
         result = model.check_log(str(log), mode=mode)
         expected = json.loads(cli("check", str(model_path), "--file", str(log), "--mode", mode,
                                   "--format", "json"))
-        assert list(result["reports"]) == expected
+        for report in expected:
+            del report["line"]
+        assert [json.loads(r) for r in result["reports"]] == expected
         assert list(result["case"]) == [1, 2, 3, 4]
         assert [bool(c) for c in result["consistent"]] == [e["consistent"] for e in expected]
 
@@ -137,7 +140,17 @@ def test_check_log_of_many_cases_matches_check():
         one = model.check(steps, mode="generalize")
         assert row.case == f"case {k}"
         assert (row.consistent, row.complete) == (one.consistent, one.complete)
-        assert {key: v for key, v in row.reports.items() if key != "line"} == one.to_dict()
+        assert row.reports == one.to_json()
+
+
+def test_check_log_warns_of_amounts_a_task_without_catalogue_never_did():
+    model = known_model()
+    df = pd.DataFrame({"case:concept:name": [1, 1, 1], "concept:name": ["A", "B", "C"],
+                       "amount": [2, 1, 1]})
+    with pytest.warns(UserWarning, match=r"A\(2\)") as caught:
+        result = model.check_log(df, amount="amount")
+    assert caught[0].filename == __file__  # the caller's line, not precon's
+    assert len(result) == 1
 
 
 def test_check_log_refuses_a_step_the_catalogue_does_not_allow():
