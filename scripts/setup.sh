@@ -29,6 +29,7 @@ test=(
   pybind11-dev python3-dev python3-pandas python3-numpy
   python3-dask python3-distributed python3-pytest python3-networkx
   python3-yaml                                   # its test reads tests/data/bad/cases.yaml
+  python3-venv python3-setuptools python3-wheel  # pip install --no-build-isolation . (pyproject.toml)
 )
 plot=(gnuplot-nox)
 
