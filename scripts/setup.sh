@@ -30,6 +30,7 @@ test=(
   python3-dask python3-distributed python3-pytest python3-networkx
   python3-yaml                                   # its test reads tests/data/bad/cases.yaml
   python3-venv python3-setuptools python3-wheel  # pip install --no-build-isolation . (pyproject.toml)
+  python3-mypy                                   # stubtest of the module's stubs
 )
 plot=(gnuplot-nox)
 

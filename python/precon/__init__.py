@@ -35,6 +35,9 @@ Sharded learning on Dask: ``precon.dask.learn(bag_or_dataframe)``.
 
 Amounts are exact: fractions.Fraction in and out, never float ("1/4" and
 ints are accepted; a float only when it is exactly the decimal it prints as).
+Event logs as DataFrames are the exception, as PM4Py reads them: a float64
+``amount`` column, with the exact text as ``precon:amount`` where a float is
+not its amount (1/3).
 Errors: :class:`InputError` (bad input, with ``file``, ``line``, ``column``),
 :class:`PreconSystemError` (an OSError), :class:`InternalError` (a bug).
 """
@@ -105,11 +108,13 @@ def _precedence(self, order_support=1, confidence=None):
     return g
 
 
-Model.precedence = _precedence
-Model.check_log = _check_log
-Model.to_dataframe = task_to_dataframe
-Task.to_dataframe = task_to_dataframe
-Execution.to_dataframe = execution_to_dataframe
+# The Python half of the classes (the stubs declare these methods, so mypy
+# takes the assignments for replacing a method).
+Model.precedence = _precedence  # type: ignore[assignment]
+Model.check_log = _check_log  # type: ignore[assignment]
+Model.to_dataframe = task_to_dataframe  # type: ignore[assignment]
+Task.to_dataframe = task_to_dataframe  # type: ignore[assignment]
+Execution.to_dataframe = execution_to_dataframe  # type: ignore[assignment]
 
 del _precedence, _check_log
 
