@@ -244,8 +244,10 @@ if(PRECON_PYTHON)
   add_test(NAME python.pytest
            COMMAND ${PRECON_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python)
+  # 1.5 minutes on a quiet machine, 3.5 at load average 13 (its stubtest
+  # and pip install runs are the slow ones).
   set_tests_properties(python.pytest PROPERTIES
-    TIMEOUT 300
+    TIMEOUT 600
     LABELS slow.python
     ENVIRONMENT "PYTHONPATH=${PRECON_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;PRECON_BINARY=$<TARGET_FILE:precon_cli>;PRECON_BUILD_DIR=${PROJECT_BINARY_DIR};PRECON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # ctest builds nothing: `make test` builds every target first.
