@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "signatures.hpp"
 #include "formats/json/json.hpp"
 #include "present/check_output.hpp"
 #include "present/describe.hpp"
@@ -34,7 +35,8 @@ what ``precon check`` prints.)doc")
           "to_json", [](const Check& c) { return check_json(c.report).dump(2) + "\n"; },
           "As JSON text, byte for byte ``precon check --format json``.")
       .def(
-          "to_dict", [](const Check& c) { return json_to_python(check_json(c.report)); },
+          "to_dict",
+          [](const Check& c) { return JsonDict(json_to_python(check_json(c.report))); },
           "The JSON as a dict: broken constraints, missing, extra, amounts, notes...")
       .def_property_readonly(
           "text", [](const Check& c) { return check_text(c.report); },

@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "event_log.hpp"
+#include "signatures.hpp"
 #include "formats/declare/declare.hpp"
 #include "formats/event_log/log_export.hpp"
 #include "formats/task_graph/task_graph.hpp"
@@ -20,9 +21,10 @@ namespace precon::python {
 
 namespace {
 
-py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
-                       bool precedence, const py::object& order_support,
-                       const py::object& confidence) {
+TextOrBytes model_graph(PyModel& m, const std::string& format,
+                        const std::optional<std::string>& behavior,
+                       bool precedence, const AmountArg& order_support,
+                       const OptionalAmountArg& confidence) {
   // The same formats and output as `precon graph` (present/graph_formats.hpp).
   const GraphFormat chosen = graph_format_from_name(format);
   const Model& model = *m.model;
@@ -33,13 +35,13 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
     request.constraints = graph_constraint_options(order_support, confidence);
   else if (chosen == GraphFormat::btcpp)
     request.constraints = constraint_options(order_support, confidence);
-  if (!behavior.is_none()) {
+  if (behavior) {
     if (precedence) throw InputError("precedence=True cannot be used with behavior");
-    request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
+    request.only = find_unit(model, *behavior, "behavior");
   }
   std::string out = graph_output(*m.task, chosen, request);
-  if (is_binary_graph_format(chosen)) return py::bytes(out);
-  return py::str(out);
+  if (is_binary_graph_format(chosen)) return TextOrBytes(py::bytes(out));
+  return TextOrBytes(py::str(out));
 }
 
 // What explain() gives: explain's text, its JSON text, or that JSON parsed.
@@ -127,7 +129,7 @@ std::vector<std::string> validate_logged_steps(const Task& checked, const Logged
 // reports (each the text of `precon check --format json` for its case,
 // CheckResult.to_json()'s) and the notes, which the caller warns of.
 py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
-                      const py::object& order_support, const py::object& confidence) {
+                      const AmountArg& order_support, const OptionalAmountArg& confidence) {
   Mode parsed = mode_of(mode);
   ConstraintOptions options = constraint_options(order_support, confidence);
   const LoggedTask& log = logged.task;
@@ -174,9 +176,9 @@ void bind_model_execution(py::class_<PyModel>& model) {
   model
       .def(
           "run",
-          [](PyModel& m, const py::int_& seed, const py::object& helpers,
-             const std::string& mode, const py::object& order_support,
-             const py::object& confidence) {
+          [](PyModel& m, const py::int_& seed, const HelpersArg& helpers,
+             const std::string& mode, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             std::uint64_t s = seed_of(seed);
             auto events = to_helpers(helpers);
             // A step the catalogue does not allow is an error, as for the
@@ -206,7 +208,7 @@ order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
       .def(
           "session",
           [](PyModel& m, const py::int_& seed, const std::string& mode,
-             const py::object& order_support, const py::object& confidence) {
+             const AmountArg& order_support, const OptionalAmountArg& confidence) {
             auto policy = policy_of(m, mode, order_support, confidence);
             return PySession{m.model, policy, Session(m.model, policy, seed_of(seed)),
                              mode};
@@ -221,16 +223,17 @@ void bind_model_questions(py::class_<PyModel>& model) {
   model
       .def(
           "explain",
-          [](PyModel& m, const std::string& format, const py::object& order_support,
-             const py::object& confidence) -> py::object {
+          [](PyModel& m, const std::string& format, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) -> TextOrDict {
             const ExplainFormat chosen = explain_format_from_name(format);
             auto learned =
                 constraints_of(m, constraint_options(order_support, confidence));
             const Constraints& c = *learned;
-            if (chosen == ExplainFormat::text) return py::str(explain_text(*m.model, c));
+            if (chosen == ExplainFormat::text)
+              return TextOrDict(py::str(explain_text(*m.model, c)));
             nlohmann::json j = explain_json(*m.model, c);
-            if (chosen == ExplainFormat::dict) return json_to_python(j);
-            return py::str(j.dump(2) + "\n");
+            if (chosen == ExplainFormat::dict) return TextOrDict(json_to_python(j));
+            return TextOrDict(py::str(j.dump(2) + "\n"));
           },
           py::arg("format") = "text", py::arg("order_support") = 1,
           py::arg("confidence") = py::none(),
@@ -240,8 +243,8 @@ format "text" (plain words), "json" (the JSON text of ``explain --format json``,
 byte for byte) or "dict" (that JSON parsed).)doc")
       .def(
           "check",
-          [](PyModel& m, const py::object& steps, const std::string& mode,
-             const py::object& order_support, const py::object& confidence) {
+          [](PyModel& m, const StepsArg& steps, const std::string& mode,
+             const AmountArg& order_support, const OptionalAmountArg& confidence) {
             Mode parsed = mode_of(mode);
             auto list = to_steps(steps, Location{"STEPS", 1, 1});
             ConstraintOptions options = constraint_options(order_support, confidence);
@@ -260,8 +263,8 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
       .def(
           "check_file",
           [](PyModel& m, const std::string& path, const std::string& mode,
-             const std::string& format, const py::object& order_support,
-             const py::object& confidence) {
+             const std::string& format, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             Mode parsed = mode_of(mode);
             const CheckFormat chosen = check_format_from_name(format);
             ConstraintOptions options = constraint_options(order_support, confidence);
@@ -293,7 +296,12 @@ report of each line, as text ("line N: ...") or as the JSON array of
 void bind_model_asking(py::class_<PyModel>& model) {
   model
       .def(
-          "questions", &questions_of, py::arg("max") = py::none(),
+          "questions",
+          [](PyModel& m, const OptionalIntArg& max, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
+            return JsonDicts(questions_of(m, max, order_support, confidence));
+          },
+          py::arg("max") = py::none(),
           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
           R"doc(What to ask the teacher, best question first (``precon ask --format json``).
 
@@ -305,8 +313,8 @@ order_support, confidence: as ``--order-support`` and ``--confidence``. What
 is told is not asked again.)doc")
       .def(
           "tell",
-          [](const PyModel& m, const py::object& preconditions,
-             const py::object& required, const py::object& optional) {
+          [](const PyModel& m, const PreconditionsArg& preconditions,
+             const BehaviorsArg& required, const BehaviorsArg& optional) {
             ToldFacts told = merge_told(
                 m.model->told(),
                 told_of(m.model->catalogue(), preconditions, required, optional));
@@ -348,10 +356,10 @@ graph only. precedence=True: the learned precedence relation as a task graph
 (``graph --precedence``).)doc")
       .def(
           "_precedence_json",
-          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+          [](PyModel& m, const AmountArg& order_support, const OptionalAmountArg& confidence) {
             auto learned =
                 constraints_of(m, graph_constraint_options(order_support, confidence));
-            return json_to_python(precedence_graph_json(*m.model, *learned));
+            return JsonDict(json_to_python(precedence_graph_json(*m.model, *learned)));
           },
           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
           "Internal: the task graph's JSON as a dict (precedence()).")
@@ -364,7 +372,7 @@ graph only. precedence=True: the learned precedence relation as a task graph
           "Writes the model file (atomically: the old file stays whole on failure).")
       .def(
           "to_decl",
-          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+          [](PyModel& m, const AmountArg& order_support, const OptionalAmountArg& confidence) {
             auto learned =
                 constraints_of(m, constraint_options(order_support, confidence));
             return declare_model(*m.model, *learned);

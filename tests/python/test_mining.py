@@ -244,5 +244,12 @@ def test_help_has_no_cxx_or_private_names():
     for bad in ("precon::", "std::", "_precon.", "PyModel", "PyTask"):
         assert bad not in text, (bad, [line for line in text.splitlines() if bad in line][:3])
     assert "learn(self: precon.Task) -> precon.Model" in text
+    # Model's and CheckResult's arguments and results are named by what they
+    # hold (python/src/signatures.hpp), not as any object.
+    for cls in (precon.Model, precon.CheckResult):
+        signatures = pydoc.render_doc(cls, renderer=pydoc.plaintext)
+        assert ": object" not in signatures and "-> object" not in signatures, [
+            line for line in signatures.splitlines() if "object" in line][:3]
+    assert "order_support: Union[int, Fraction, str] = 1" in text
     for name in ("check_log", "to_decl", "to_xes", "to_csv", "learn(log"):
         assert name in text, name
