@@ -90,7 +90,11 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
       order; a column named explicitly must exist.
     - ``amount``: the amount of each step (int, Fraction, a string such as
       ``"1/4"``, or a float only when exactly the decimal it prints as:
-      TypeError otherwise). None (the default): every step does 1.
+      TypeError otherwise). A float64 column (what pandas reads a file's
+      decimals into, and ``to_dataframe`` writes) is read by each value's
+      shortest decimal text instead: 0.1 is 1/10. A ``precon:amount``
+      column of exact texts, when the frame has one, wins over it. None
+      (the default): every step does 1.
 
     ``catalogue``, ``threshold`` and ``name`` are as in :class:`Task`. A
     missing value (NaN, None, NaT) is an InputError whose ``file`` is

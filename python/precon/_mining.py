@@ -25,11 +25,12 @@ def _given(options: Dict[str, Any], names) -> Dict[str, Any]:
     return {k: v for k, v in options.items() if k in names and v is not None}
 
 
-def _refuse(what: str, options: Dict[str, Any], names) -> None:
+def _refuse(what: str, options: Dict[str, Any], names, log: str) -> None:
+    """TypeError for the options among `names` that were given: options of
+    another kind of log than `log` ("a file", "a DataFrame", "a Task")."""
     wrong = sorted(_given(options, names))
     if wrong:
-        raise TypeError(f"{what}: {', '.join(wrong)} cannot be used with this log "
-                        f"({'a file' if names is _FRAME_OPTIONS else 'a DataFrame'})")
+        raise TypeError(f"{what}: {', '.join(wrong)} cannot be used with {log}")
 
 
 def _columns(case, activity, timestamp, amount) -> Dict[str, Any]:
@@ -46,11 +47,11 @@ def _file_columns(columns: Dict[str, Any]) -> Dict[str, Any]:
 
 
 def _frame_of(log, what: str):
+    if type(log).__module__.split(".")[0] == "dask":  # partitions, not rows
+        raise TypeError(f"{what}: a Dask collection is learned by precon.dask.learn")
     if not hasattr(log, "columns"):
         raise TypeError(f"{what}: expected a pandas DataFrame, a Task or the path of a "
                         f"task file or event log, got {type(log).__name__}")
-    if not hasattr(log, "iloc"):  # a Dask DataFrame: partitions, not rows
-        raise TypeError(f"{what}: a Dask DataFrame is learned by precon.dask.learn")
     return log
 
 
@@ -67,7 +68,8 @@ def learn(log, *, case: str = _frames.CASE, activity: str = _frames.ACTIVITY,
     :func:`from_dataframe` reads it), the path of any file precon reads (a
     task file, a model file, an XES, CSV or interval log: as
     :func:`load` reads it), or a :class:`Task`. ``learn(df)`` and
-    ``learn("log.csv")`` of the same rows give the same model.
+    ``learn("log.csv")`` of the same rows, cases in the same order, give
+    the same model.
 
     Column names, for both: ``case`` (``"case:concept:name"``), ``activity``
     (``"concept:name"``), ``timestamp`` (``"time:timestamp"``, used when
@@ -84,14 +86,13 @@ def learn(log, *, case: str = _frames.CASE, activity: str = _frames.ACTIVITY,
                "told": told}
     columns = _columns(case, activity, timestamp, amount)
     if isinstance(log, Task):
-        _refuse("learn", options, _FILE_OPTIONS)
-        _refuse("learn", options, _FRAME_OPTIONS)
+        _refuse("learn", options, _FILE_OPTIONS + _FRAME_OPTIONS, "a Task")
         return log.learn()
     if _is_path(log):
-        _refuse("learn", options, _FRAME_OPTIONS)
+        _refuse("learn", options, _FRAME_OPTIONS, "a file")
         return load(os.fsdecode(log), **_file_columns(columns),
                     **_given(options, _FILE_OPTIONS))
-    _refuse("learn", options, _FILE_OPTIONS)
+    _refuse("learn", options, _FILE_OPTIONS, "a DataFrame")
     frame = _frame_of(log, "learn")
     return _frames.from_dataframe(frame, **columns,
                                   **_given(options, _FRAME_OPTIONS)).learn()
@@ -154,10 +155,12 @@ def check_log(self, log, mode: str = "imitate", *, order_support: Any = 1,
     options = {"behavior": behavior, "input_format": input_format,
                "amount_key": amount_key, "sort_by_time": sort_by_time,
                "lifecycle": lifecycle, "actor": actor}
-    if _is_path(log):
-        _refuse("check_log", options, ("behavior",))
-    elif not isinstance(log, Task):
-        _refuse("check_log", options, _FILE_OPTIONS)
+    if isinstance(log, Task):
+        _refuse("check_log", options, _FILE_OPTIONS + ("behavior",), "a Task")
+    elif _is_path(log):
+        _refuse("check_log", options, ("behavior",), "a file")
+    else:
+        _refuse("check_log", options, _FILE_OPTIONS, "a DataFrame")
     task, labels = _logged_task(log, "check_log", columns, options)
     checked = self._check_log(task, mode, order_support, confidence)
     for note in checked["notes"]:

@@ -57,7 +57,14 @@ def test_learn_refuses_options_of_the_other_kind_of_log(tmp_path):
         precon.learn(SIM7A, catalogue={"A": [1]})
     with pytest.raises(TypeError, match="expected a pandas DataFrame"):
         precon.learn(["A B"])
+    with pytest.raises(TypeError, match="behavior cannot be used with a file"):
+        known_model().check_log(SIM7A, behavior="precon:behavior")
+    with pytest.raises(TypeError, match="told cannot be used with a Task"):
+        precon.learn(precon.load_task(SIM7A), told="told.yaml")
     assert precon.learn(df, name="two", threshold="1/3").name == "two"
+    dd = pytest.importorskip("dask.dataframe")
+    with pytest.raises(TypeError, match="precon.dask.learn"):
+        precon.learn(dd.from_pandas(df, npartitions=1))
 
 
 # The log of known results, from the semantics of docs/constraints.md: the
