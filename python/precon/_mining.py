@@ -48,7 +48,8 @@ def _file_columns(columns: Dict[str, Any]) -> Dict[str, Any]:
 
 def _frame_of(log, what: str):
     if type(log).__module__.split(".")[0] == "dask":  # partitions, not rows
-        raise TypeError(f"{what}: a Dask collection is learned by precon.dask.learn")
+        raise TypeError(f"{what}: a Dask collection, not a pandas DataFrame "
+                        f"(precon.dask.learn learns one; compute() gives the frame)")
     if not hasattr(log, "columns"):
         raise TypeError(f"{what}: expected a pandas DataFrame, a Task or the path of a "
                         f"task file or event log, got {type(log).__name__}")

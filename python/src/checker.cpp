@@ -2,10 +2,10 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "signatures.hpp"
 #include "formats/json/json.hpp"
 #include "present/check_output.hpp"
 #include "present/describe.hpp"
+#include "signatures.hpp"
 
 namespace precon::python {
 

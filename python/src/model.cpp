@@ -5,7 +5,6 @@
 
 #include "bindings.hpp"
 #include "event_log.hpp"
-#include "signatures.hpp"
 #include "formats/declare/declare.hpp"
 #include "formats/event_log/log_export.hpp"
 #include "formats/task_graph/task_graph.hpp"
@@ -13,8 +12,9 @@
 #include "present/check_output.hpp"
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
-#include "util/files.hpp"
+#include "signatures.hpp"
 #include "util/choice.hpp"
+#include "util/files.hpp"
 #include "util/strings.hpp"
 
 namespace precon::python {
@@ -22,9 +22,9 @@ namespace precon::python {
 namespace {
 
 TextOrBytes model_graph(PyModel& m, const std::string& format,
-                        const std::optional<std::string>& behavior,
-                       bool precedence, const AmountArg& order_support,
-                       const OptionalAmountArg& confidence) {
+                        const std::optional<std::string>& behavior, bool precedence,
+                        const AmountArg& order_support,
+                        const OptionalAmountArg& confidence) {
   // The same formats and output as `precon graph` (present/graph_formats.hpp).
   const GraphFormat chosen = graph_format_from_name(format);
   const Model& model = *m.model;
@@ -95,17 +95,17 @@ std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
 // is made and without the GIL (a large log is written while Python runs on).
 void write_demonstrations(const PyModel& m, LogFormat format, const std::string& path) {
   py::gil_scoped_release release;
-  write_files_atomically({FileContent{path, [&](std::ostream& out) {
-                                        write_demonstrations_log(*m.model, format, out);
-                                      }}},
-                         &std::cout);
+  write_file_atomically(
+      path, [&](std::ostream& out) { write_demonstrations_log(*m.model, format, out); },
+      &std::cout);
 }
 
 // Every distinct step of `logged` (a symbol) through validate_step at its
 // first demonstration, as `precon check --file LOG` does before it checks:
 // a step the catalogue does not allow is an InputError at its place, and
 // the notes about a catalogue-less task's amounts are returned, each once.
-std::vector<std::string> validate_logged_steps(const Task& checked, const LoggedTask& logged) {
+std::vector<std::string> validate_logged_steps(const Task& checked,
+                                               const LoggedTask& logged) {
   const auto& behaviors = logged.header.catalogue.behaviors();
   std::vector<std::string> notes;
   std::vector<char> seen(logged.log.symbol_count(), 0);
@@ -129,7 +129,8 @@ std::vector<std::string> validate_logged_steps(const Task& checked, const Logged
 // reports (each the text of `precon check --format json` for its case,
 // CheckResult.to_json()'s) and the notes, which the caller warns of.
 py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
-                      const AmountArg& order_support, const OptionalAmountArg& confidence) {
+                      const AmountArg& order_support,
+                      const OptionalAmountArg& confidence) {
   Mode parsed = mode_of(mode);
   ConstraintOptions options = constraint_options(order_support, confidence);
   const LoggedTask& log = logged.task;
@@ -301,8 +302,8 @@ void bind_model_asking(py::class_<PyModel>& model) {
              const OptionalAmountArg& confidence) {
             return JsonDicts(questions_of(m, max, order_support, confidence));
           },
-          py::arg("max") = py::none(),
-          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          py::arg("max") = py::none(), py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
           R"doc(What to ask the teacher, best question first (``precon ask --format json``).
 
 A list of dicts, exactly that command's JSON list: "kind" ("preconditions":
@@ -356,7 +357,8 @@ graph only. precedence=True: the learned precedence relation as a task graph
 (``graph --precedence``).)doc")
       .def(
           "_precedence_json",
-          [](PyModel& m, const AmountArg& order_support, const OptionalAmountArg& confidence) {
+          [](PyModel& m, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             auto learned =
                 constraints_of(m, graph_constraint_options(order_support, confidence));
             return JsonDict(json_to_python(precedence_graph_json(*m.model, *learned)));
@@ -372,7 +374,8 @@ graph only. precedence=True: the learned precedence relation as a task graph
           "Writes the model file (atomically: the old file stays whole on failure).")
       .def(
           "to_decl",
-          [](PyModel& m, const AmountArg& order_support, const OptionalAmountArg& confidence) {
+          [](PyModel& m, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             auto learned =
                 constraints_of(m, constraint_options(order_support, confidence));
             return declare_model(*m.model, *learned);

@@ -29,7 +29,8 @@ struct OptionalAmount {
   static constexpr auto name = pyd::const_name("Optional[Union[int, Fraction, str]]");
 };
 struct Steps {
-  static constexpr auto name = pyd::const_name("Union[str, Iterable[Union[Step, str, tuple]]]");
+  static constexpr auto name =
+      pyd::const_name("Union[str, Iterable[Union[Step, str, tuple]]]");
 };
 struct Helpers {
   static constexpr auto name = pyd::const_name("Optional[Iterable[Union[tuple, str]]]");
