@@ -5,22 +5,26 @@
 
 #include "bindings.hpp"
 #include "event_log.hpp"
+#include "formats/declare/declare.hpp"
+#include "formats/event_log/log_export.hpp"
 #include "formats/task_graph/task_graph.hpp"
 #include "learn/merge.hpp"
 #include "present/check_output.hpp"
 #include "present/describe.hpp"
 #include "present/graph_formats.hpp"
-#include "util/files.hpp"
+#include "signatures.hpp"
 #include "util/choice.hpp"
+#include "util/files.hpp"
 #include "util/strings.hpp"
 
 namespace precon::python {
 
 namespace {
 
-py::object model_graph(PyModel& m, const std::string& format, const py::object& behavior,
-                       bool precedence, const py::object& order_support,
-                       const py::object& confidence) {
+TextOrBytes model_graph(PyModel& m, const std::string& format,
+                        const std::optional<std::string>& behavior, bool precedence,
+                        const AmountArg& order_support,
+                        const OptionalAmountArg& confidence) {
   // The same formats and output as `precon graph` (present/graph_formats.hpp).
   const GraphFormat chosen = graph_format_from_name(format);
   const Model& model = *m.model;
@@ -31,13 +35,13 @@ py::object model_graph(PyModel& m, const std::string& format, const py::object& 
     request.constraints = graph_constraint_options(order_support, confidence);
   else if (chosen == GraphFormat::btcpp)
     request.constraints = constraint_options(order_support, confidence);
-  if (!behavior.is_none()) {
+  if (behavior) {
     if (precedence) throw InputError("precedence=True cannot be used with behavior");
-    request.only = find_unit(model, behavior.cast<std::string>(), "behavior");
+    request.only = find_unit(model, *behavior, "behavior");
   }
   std::string out = graph_output(*m.task, chosen, request);
-  if (is_binary_graph_format(chosen)) return py::bytes(out);
-  return py::str(out);
+  if (is_binary_graph_format(chosen)) return TextOrBytes(py::bytes(out));
+  return TextOrBytes(py::str(out));
 }
 
 // What explain() gives: explain's text, its JSON text, or that JSON parsed.
@@ -86,14 +90,96 @@ std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
   return std::make_shared<const Model>(detail::load_model_binary(view));
 }
 
+// The demonstrations as the event log `precon learn --export-log` writes,
+// replaced atomically (the old file stays whole on failure), written as it
+// is made and without the GIL (a large log is written while Python runs on).
+void write_demonstrations(const PyModel& m, LogFormat format, const std::string& path) {
+  py::gil_scoped_release release;
+  write_file_atomically(
+      path, [&](std::ostream& out) { write_demonstrations_log(*m.model, format, out); },
+      &std::cout);
+}
+
+// Every distinct step of `logged` (a symbol) through validate_step at its
+// first demonstration, as `precon check --file LOG` does before it checks:
+// a step the catalogue does not allow is an InputError at its place, and
+// the notes about a catalogue-less task's amounts are returned, each once.
+std::vector<std::string> validate_logged_steps(const Task& checked,
+                                               const LoggedTask& logged) {
+  const auto& behaviors = logged.header.catalogue.behaviors();
+  std::vector<std::string> notes;
+  std::vector<char> seen(logged.log.symbol_count(), 0);
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    for (std::uint32_t s : logged.log.demonstration(d)) {
+      if (seen[s] != 0) continue;
+      seen[s] = 1;
+      const Symbol& symbol = logged.log.symbol(s);
+      const Step step{behaviors[symbol.behavior].id, symbol.amount,
+                      Location{logged.header.source, logged.log.line(d), 0}};
+      if (auto said = validate_step(checked, step))
+        notes.push_back(step.where.to_string() + ": " + *said);
+    }
+  }
+  return notes;
+}
+
+// check_log's one call: every demonstration of `logged` checked by one
+// Checker, without the GIL, as `precon check --file LOG` checks them. As
+// columns: consistent, complete, first_error (None when nothing broke),
+// reports (each the text of `precon check --format json` for its case,
+// CheckResult.to_json()'s) and the notes, which the caller warns of.
+py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
+                      const AmountArg& order_support,
+                      const OptionalAmountArg& confidence) {
+  Mode parsed = mode_of(mode);
+  ConstraintOptions options = constraint_options(order_support, confidence);
+  const LoggedTask& log = logged.task;
+  std::vector<std::string> notes;
+  std::vector<CheckReport> reports;
+  {
+    py::gil_scoped_release release;
+    Checker checker = m.task->checker(parsed, options);
+    notes = validate_logged_steps(checker.model().header(), log);
+    const auto& behaviors = log.header.catalogue.behaviors();
+    reports.reserve(log.log.demonstration_count());
+    std::vector<Step> steps;
+    for (std::size_t d = 0; d < log.log.demonstration_count(); ++d) {
+      steps.clear();
+      for (std::uint32_t s : log.log.demonstration(d)) {
+        const Symbol& symbol = log.log.symbol(s);
+        steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, {}});
+      }
+      reports.push_back(checker.check(steps));
+    }
+  }
+  py::list consistent, complete, first_error, texts;
+  std::string text;
+  for (const CheckReport& report : reports) {
+    consistent.append(report.consistent);
+    complete.append(report.complete);
+    first_error.append(report.first_error ? py::cast(*report.first_error) : py::none());
+    text.clear();
+    append_check_json(text, report);
+    text += '\n';
+    texts.append(py::str(text));
+  }
+  py::dict out;
+  out["consistent"] = consistent;
+  out["complete"] = complete;
+  out["first_error"] = first_error;
+  out["reports"] = texts;
+  out["notes"] = py::cast(notes);
+  return out;
+}
+
 // run and session.
 void bind_model_execution(py::class_<PyModel>& model) {
   model
       .def(
           "run",
-          [](PyModel& m, const py::int_& seed, const py::object& helpers,
-             const std::string& mode, const py::object& order_support,
-             const py::object& confidence) {
+          [](PyModel& m, const py::int_& seed, const HelpersArg& helpers,
+             const std::string& mode, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             std::uint64_t s = seed_of(seed);
             auto events = to_helpers(helpers);
             // A step the catalogue does not allow is an error, as for the
@@ -123,7 +209,7 @@ order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
       .def(
           "session",
           [](PyModel& m, const py::int_& seed, const std::string& mode,
-             const py::object& order_support, const py::object& confidence) {
+             const AmountArg& order_support, const OptionalAmountArg& confidence) {
             auto policy = policy_of(m, mode, order_support, confidence);
             return PySession{m.model, policy, Session(m.model, policy, seed_of(seed)),
                              mode};
@@ -138,16 +224,17 @@ void bind_model_questions(py::class_<PyModel>& model) {
   model
       .def(
           "explain",
-          [](PyModel& m, const std::string& format, const py::object& order_support,
-             const py::object& confidence) -> py::object {
+          [](PyModel& m, const std::string& format, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) -> TextOrDict {
             const ExplainFormat chosen = explain_format_from_name(format);
             auto learned =
                 constraints_of(m, constraint_options(order_support, confidence));
             const Constraints& c = *learned;
-            if (chosen == ExplainFormat::text) return py::str(explain_text(*m.model, c));
+            if (chosen == ExplainFormat::text)
+              return TextOrDict(py::str(explain_text(*m.model, c)));
             nlohmann::json j = explain_json(*m.model, c);
-            if (chosen == ExplainFormat::dict) return json_to_python(j);
-            return py::str(j.dump(2) + "\n");
+            if (chosen == ExplainFormat::dict) return TextOrDict(json_to_python(j));
+            return TextOrDict(py::str(j.dump(2) + "\n"));
           },
           py::arg("format") = "text", py::arg("order_support") = 1,
           py::arg("confidence") = py::none(),
@@ -157,8 +244,8 @@ format "text" (plain words), "json" (the JSON text of ``explain --format json``,
 byte for byte) or "dict" (that JSON parsed).)doc")
       .def(
           "check",
-          [](PyModel& m, const py::object& steps, const std::string& mode,
-             const py::object& order_support, const py::object& confidence) {
+          [](PyModel& m, const StepsArg& steps, const std::string& mode,
+             const AmountArg& order_support, const OptionalAmountArg& confidence) {
             Mode parsed = mode_of(mode);
             auto list = to_steps(steps, Location{"STEPS", 1, 1});
             ConstraintOptions options = constraint_options(order_support, confidence);
@@ -177,8 +264,8 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
       .def(
           "check_file",
           [](PyModel& m, const std::string& path, const std::string& mode,
-             const std::string& format, const py::object& order_support,
-             const py::object& confidence) {
+             const std::string& format, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             Mode parsed = mode_of(mode);
             const CheckFormat chosen = check_format_from_name(format);
             ConstraintOptions options = constraint_options(order_support, confidence);
@@ -199,15 +286,24 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
 Blank lines and '#' comments are skipped; every line is read first, so a bad
 one raises InputError (file, line, column) before anything is checked. The
 report of each line, as text ("line N: ...") or as the JSON array of
-``precon check --file --format json``, byte for byte.)doc");
+``precon check --file --format json``, byte for byte.)doc")
+      .def("_check_log", &check_logged, py::arg("task"), py::arg("mode") = "imitate",
+           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+           "Internal: check_log's reports of a Task's demonstrations, as the JSON of "
+           "``precon check --file LOG --format json``.");
 }
 
 // questions and tell (issue 31): what to ask the teacher, and the answers.
 void bind_model_asking(py::class_<PyModel>& model) {
   model
       .def(
-          "questions", &questions_of, py::arg("max") = py::none(),
-          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          "questions",
+          [](PyModel& m, const OptionalIntArg& max, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
+            return JsonDicts(questions_of(m, max, order_support, confidence));
+          },
+          py::arg("max") = py::none(), py::arg("order_support") = 1,
+          py::arg("confidence") = py::none(),
           R"doc(What to ask the teacher, best question first (``precon ask --format json``).
 
 A list of dicts, exactly that command's JSON list: "kind" ("preconditions":
@@ -218,8 +314,8 @@ order_support, confidence: as ``--order-support`` and ``--confidence``. What
 is told is not asked again.)doc")
       .def(
           "tell",
-          [](const PyModel& m, const py::object& preconditions,
-             const py::object& required, const py::object& optional) {
+          [](const PyModel& m, const PreconditionsArg& preconditions,
+             const BehaviorsArg& required, const BehaviorsArg& optional) {
             ToldFacts told = merge_told(
                 m.model->told(),
                 told_of(m.model->catalogue(), preconditions, required, optional));
@@ -261,10 +357,11 @@ graph only. precedence=True: the learned precedence relation as a task graph
 (``graph --precedence``).)doc")
       .def(
           "_precedence_json",
-          [](PyModel& m, const py::object& order_support, const py::object& confidence) {
+          [](PyModel& m, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
             auto learned =
                 constraints_of(m, graph_constraint_options(order_support, confidence));
-            return json_to_python(precedence_graph_json(*m.model, *learned));
+            return JsonDict(json_to_python(precedence_graph_json(*m.model, *learned)));
           },
           py::arg("order_support") = 1, py::arg("confidence") = py::none(),
           "Internal: the task graph's JSON as a dict (precedence()).")
@@ -275,6 +372,43 @@ graph only. precedence=True: the learned precedence relation as a task graph
           },
           py::arg("path"),
           "Writes the model file (atomically: the old file stays whole on failure).")
+      .def(
+          "to_decl",
+          [](PyModel& m, const AmountArg& order_support,
+             const OptionalAmountArg& confidence) {
+            auto learned =
+                constraints_of(m, constraint_options(order_support, confidence));
+            return declare_model(*m.model, *learned);
+          },
+          py::arg("order_support") = 1, py::arg("confidence") = py::none(),
+          R"doc(The learned constraints as a Declare model: the .decl text of
+``precon explain --format decl``, byte for byte (Declare4Py and RuM read it).
+
+Counted as Declare counts, in events (``St(1) St(2)`` is two events of St), with
+activities named as ``to_xes`` and ``to_csv`` name them; what Declare cannot
+say is in ``#`` comments. order_support, confidence: as ``--order-support`` and
+``--confidence``.)doc")
+      .def(
+          "to_xes",
+          [](const PyModel& m, const std::string& path) {
+            write_demonstrations(m, LogFormat::xes, path);
+          },
+          py::arg("path"),
+          R"doc(Writes the demonstrations as an XES event log (``precon learn --export-log
+FILE.xes``), atomically: one trace a demonstration, one event a step.
+
+``precon.load(path, amount_key="amount")`` reads it back to the same model
+(a catalogue's units and allowed amounts are not in a log).)doc")
+      .def(
+          "to_csv",
+          [](const PyModel& m, const std::string& path) {
+            write_demonstrations(m, LogFormat::csv, path);
+          },
+          py::arg("path"),
+          R"doc(Writes the demonstrations as a CSV event log with PM4Py's column names
+(``precon learn --export-log FILE.csv``), atomically.
+
+``precon.load(path, amount="amount")`` reads it back to the same model.)doc")
       .def(
           "model_file", [](const PyModel& m) { return save_model(*m.model); },
           "The model file's text (what save() writes, ``precon learn -o`` too).")
