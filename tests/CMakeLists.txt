@@ -115,6 +115,9 @@ precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
 # Issue 34: relevance judges a choice's options together; habits agree with
 # fixed positions and say why they are weak.
 precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_tools)
+# What the outputs say (issue 34, "Confusing"): words, the report, a model
+# with nothing left, the task graph's font.
+precon_test(precon_wording_tests wording_test.cpp LINK precon_tools RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

@@ -6,6 +6,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/questions.hpp"
 #include "precon/task/task.hpp"
+#include "present/describe.hpp"
 
 namespace precon::cli {
 
@@ -39,11 +40,9 @@ void warn_if_constraint_flags_unused(const CLI::App& command, Mode mode) {
 }
 
 void warn_if_nothing_learned(std::string_view command, const Model& model) {
-  if (!model.units().empty() || model.demonstration_count() == 0) return;
-  warn(command, "every behavior was dropped as irrelevant (threshold " +
-                    model.threshold().to_string() +
-                    "): the model has nothing to do; lower the task's threshold to "
-                    "keep the behaviors that some demonstrations leave out");
+  if (model.demonstration_count() == 0) return;
+  // The same words as explain's and graph's output (present/describe.hpp).
+  if (std::string why = nothing_learned_text(model); !why.empty()) warn(command, why);
 }
 
 void warn_about_told_breaks(std::string_view command, const Model& model) {

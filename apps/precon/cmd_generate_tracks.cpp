@@ -10,6 +10,7 @@
 #include "task/scene.hpp"
 #include "tools/track_gen.hpp"
 #include "util/files.hpp"
+#include "util/strings.hpp"
 
 namespace precon::cli {
 namespace {
@@ -37,8 +38,8 @@ void run_generate_tracks(const GenerateTracksOptions& opt) {
   double seconds = frames.empty() ? 0.0 : frames.back().t;
   report_written(opt.output, "generated " + std::to_string(frames.size()) + " frames (" +
                                  std::to_string(static_cast<long long>(seconds + 0.5)) +
-                                 " s) of " + std::to_string(steps.size()) +
-                                 " steps: " + opt.output + "\n");
+                                 " s) of " + count_noun(steps.size(), "step") + ": " +
+                                 opt.output + "\n");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "apps/precon/process.hpp"
@@ -45,6 +46,7 @@ void write_output(const GraphOptions& opt, const std::string& content) {
 
 void run_graph(const GraphOptions& opt) {
   auto model = load(opt.source, opt.log);
+  warn_if_nothing_learned("graph", *model);
   GraphFormat format = opt.format;
   GraphRequest request;
   request.precedence = opt.precedence;

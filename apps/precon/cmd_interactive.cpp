@@ -266,24 +266,26 @@ std::string nearest(const std::string& typed, const std::vector<std::string>& na
   return best;
 }
 
-// "F(2)  (Add Flour, 2 cup)"
+// "F(2)  (Add Flour, 2 cups)"
 std::string describe_step(const Model& model, const Step& step) {
   std::string out = format_step(step.behavior, step.amount);
   const BehaviorSpec* spec = model.catalogue().find(step.behavior);
   if (spec == nullptr || spec->name.empty()) return out;
-  out += "  (" + spec->name + ", " + step.amount.to_string();
-  if (!spec->unit.empty()) out += " " + spec->unit;
-  return out + ")";
+  return out + "  (" + spec->name + ", " + format_quantity(step.amount, spec->unit) + ")";
 }
 
 std::string state_text(const Model& model, const SessionState& state) {
   std::string out = "  done: " + model.describe(state.history) + "\n";
   if (state.in_progress) {
     const UnitProgress& p = *state.in_progress;
-    out += "  in progress: " + model.unit(p.unit).id + ", " +
-           model.unit(p.unit).members[p.member] + " " + p.done[p.member].to_string() +
-           " of " + p.targets[p.member].to_string() + " (" +
-           state.remaining().to_string() + " remaining)\n";
+    const std::string& member = model.unit(p.unit).members[p.member];
+    const BehaviorSpec* spec = model.catalogue().find(member);
+    const std::string unit = spec != nullptr ? spec->unit : "";
+    // "W 2 of 3 minutes (1 minute remaining)"
+    out += "  in progress: " + model.unit(p.unit).id + ", " + member + " " +
+           p.done[p.member].to_string() + " of " +
+           format_quantity(p.targets[p.member], unit) + " (" +
+           format_quantity(state.remaining(), unit) + " remaining)\n";
   } else {
     out += "  in progress: nothing\n";
   }

@@ -18,6 +18,7 @@ struct ReportCommandOptions {
   std::string source;
   std::string output;
   std::uint64_t seed = 0;
+  Mode mode = Mode::imitate;
   std::vector<std::string> helpers;
 };
 
@@ -27,6 +28,7 @@ void run_report(const ReportCommandOptions& opt) {
   ReportOptions options;
   options.source = opt.source;
   options.seed = opt.seed;
+  options.mode = opt.mode;
   options.helpers = parse_helpers(opt.helpers);
   for (const HelperEvent& event : options.helpers)
     validate_steps("report", *model, {event.step});
@@ -45,6 +47,10 @@ void add_report_command(CLI::App& app) {
   add_log_options(*cmd, opt->log);
   cmd->add_option("-o,--output", opt->output, "HTML file to write")->required();
   add_seed_option(*cmd, opt->seed);
+  add_mode_option(*cmd, opt->mode,
+                  "The policy of the runs under Execution (alone and with the helper): "
+                  "imitate (follow a demonstrated history) or generalize (obey the "
+                  "learned constraints); the rest of the page is the same");
   cmd->add_option(
       "--helper", opt->helpers,
       "\"K: STEP\": the helper event of the run with the helper (repeatable)");

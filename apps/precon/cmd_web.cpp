@@ -132,6 +132,8 @@ void run_web_command(const WebCommandOptions& opt) {
   WebOptions options;
   options.constraints = opt.constraints;
   options.task = std::make_shared<LearnedTask>(load(opt.source, opt.input));
+  // The page would show an empty task graph without a word: say why first.
+  warn_if_nothing_learned("web", options.task->model());
   options.mode = opt.mode;
   options.seed = opt.seed;
   options.bind = opt.bind;

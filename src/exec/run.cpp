@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "precon/util/error.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 
@@ -64,7 +65,7 @@ SessionState execute(std::shared_ptr<const Model> model,
     state.warnings.push_back("helper event \"" +
                              format_helper_event(helpers[next_event]) +
                              "\" was never reached: the execution ended after " +
-                             std::to_string(state.steps.size()) + " steps");
+                             count_noun(state.steps.size(), "step"));
   }
   return state;
 }

@@ -74,13 +74,35 @@ std::string learned_text(const Model& model, const std::string& indent) {
   return out;
 }
 
+std::string nothing_learned_text(const Model& model) {
+  if (!model.units().empty()) return "";
+  const std::vector<Removal>& removed = model.removed();
+  if (removed.empty()) return "no behavior is left: the demonstrations have no steps";
+  // The first few, so that a log of thousands of behaviors stays one line.
+  constexpr std::size_t kNamed = 6;
+  std::vector<std::string> support;
+  for (std::size_t i = 0; i < removed.size() && i < kNamed; ++i)
+    support.push_back(removed[i].behavior + " in " +
+                      std::to_string(removed[i].demonstrations));
+  if (removed.size() > kNamed)
+    support.push_back("and " + std::to_string(removed.size() - kNamed) + " more");
+  const Amount& threshold = model.threshold();
+  return "every behavior was dropped as irrelevant, so no behavior is left: " +
+         std::string(removed.size() == 1 ? "it is" : "each is") +
+         " in fewer demonstrations than the threshold " + threshold.to_string() +
+         " asks (" + percent(threshold.num(), threshold.den()) + " of " +
+         std::to_string(model.demonstration_count()) + "): " + join(support, ", ") +
+         "; a lower threshold (the task's threshold:) keeps the behaviors that some "
+         "demonstrations leave out";
+}
+
 std::string execution_text(const SessionState& state) {
   std::string out = format_execution(state.steps, true) + "\n";
   std::size_t helper = 0;
   for (const auto& s : state.steps) helper += s.actor == Actor::helper ? 1 : 0;
   out += "outcome: " + std::string(to_string(state.outcome)) + " (" +
-         std::to_string(state.steps.size()) +
-         " steps: " + std::to_string(state.steps.size() - helper) + " by the robot, " +
+         count_noun(state.steps.size(), "step") + ": " +
+         std::to_string(state.steps.size() - helper) + " by the robot, " +
          std::to_string(helper) + " by the helper" +
          (helper > 0 ? ", in [brackets]" : "") + ")\n";
   if (state.divergence) {

@@ -19,6 +19,12 @@ namespace precon {
 [[nodiscard]] std::string learned_text(const Model& model,
                                        const std::string& indent = "");
 
+// Why a model has nothing to learn or do, or "" when it has a unit: "every
+// behavior was dropped as irrelevant, so no behavior is left: each is in
+// fewer demonstrations than the threshold 1 asks (100% of 3): A in 2, B in 2;
+// a lower threshold ...". explain, graph, web and the warnings say it.
+[[nodiscard]] std::string nothing_learned_text(const Model& model);
+
 // The sequence ([X] marks helper steps), the outcome and the warnings.
 [[nodiscard]] std::string execution_text(const SessionState& state);
 

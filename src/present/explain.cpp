@@ -15,6 +15,7 @@
 #include "precon/task/catalogue.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/task/event_log.hpp"
+#include "present/describe.hpp"
 #include "present/questions.hpp"
 #include "task/decompose.hpp"
 #include "util/strings.hpp"
@@ -31,7 +32,11 @@ std::string decomposition_text(const Model& model, const std::string& behavior,
   return out;
 }
 
-std::string class_line(const Constraints& c) {
+// The generalization class (Section 3.2); a model with no behavior left has
+// none: its demonstrations are not "the same sequence", they were all dropped.
+std::string class_line(const Model& model, const Constraints& c) {
+  if (std::string why = nothing_learned_text(model); !why.empty())
+    return "no class: " + why + "\n";
   if (c.task_class() == "1.1") {
     return "class 1.1: every demonstration is the same sequence\n";
   }
@@ -295,7 +300,7 @@ void section(std::string& out, const std::string& title,
 }  // namespace
 
 std::string explain_text(const Model& model, const Constraints& c) {
-  std::string out = class_line(c);
+  std::string out = class_line(model, c);
   std::vector<std::string> lines = told_lines(model);
   if (!lines.empty()) section(out, "told by the teacher:", lines);
   lines.clear();
@@ -318,10 +323,11 @@ std::string explain_text(const Model& model, const Constraints& c) {
   // The questions that would settle the most (docs/constraints.md, "Questions").
   std::vector<Question> asked = questions(model, c);
   for (std::size_t i = 0; i < asked.size() && i < kQuestionsShown; ++i)
-    lines.push_back(asked[i].text() + " (precon ask; it decides " +
-                    std::to_string(asked[i].decides) +
-                    (asked[i].kind == QuestionKind::required ? " constraint" : " order") +
-                    (asked[i].decides == 1 ? "" : "s") + ")");
+    lines.push_back(
+        asked[i].text() + " (precon ask; it decides " +
+        count_noun(asked[i].decides,
+                   asked[i].kind == QuestionKind::required ? "constraint" : "order") +
+        ")");
   if (!lines.empty()) section(out, "or ask the teacher:", lines);
   lines.clear();
   for (const auto& i : c.instances()) {
@@ -443,8 +449,9 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
   }
   nlohmann::json dropped = nlohmann::json::array();
   for (const auto& p : c.dropped()) dropped.push_back(precedence_detail(c, p));
+  std::string nothing_learned = nothing_learned_text(model);
   nlohmann::json out = {
-      {"class", c.task_class()},
+      {"class", nothing_learned.empty() ? c.task_class() : "none"},
       {"class_parts", c.class_parts()},
       {"units", units},
       {"instances", instances},
@@ -474,6 +481,7 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
     }
   }
   out["repeats"] = repeats;
+  if (!nothing_learned.empty()) out["nothing_learned"] = nothing_learned;
   add_removed_json(out, model);
   return out;
 }

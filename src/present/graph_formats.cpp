@@ -27,8 +27,10 @@ std::string precedence_output(LearnedTask& task, GraphFormat format,
   const Constraints& c = *learned;
   if (format == GraphFormat::json) return precedence_graph_json(model, c).dump(2) + "\n";
   if (format == GraphFormat::text) return precedence_graph_text(c);
+  std::string nothing = nothing_learned_text(model);
   std::string dot = precedence_graph_dot(
-      c, model.header().name.empty() ? "precedence" : model.header().name);
+      c, model.header().name.empty() ? "precedence" : model.header().name,
+      nothing.empty() ? "" : "no task graph: " + nothing);
   if (format == GraphFormat::dot) return dot;
   return render_dot(dot, graph_format_name(format), request.rendering);
 }
@@ -41,10 +43,16 @@ std::string precondition_output(const Model& model, GraphFormat format,
     if (only) out["units"] = nlohmann::json::array({unit_json(model, *only)});
     return out.dump(2) + "\n";
   }
-  if (format == GraphFormat::text)
+  // A model with no unit has no graph: the text says why, a picture says it
+  // in its label (JSON stays {"units": []} with its "removed").
+  std::string nothing = nothing_learned_text(model);
+  if (format == GraphFormat::text) {
+    if (!nothing.empty()) return "no precondition graphs: " + nothing + "\n";
     return only ? graph_text(model, *only) : graphs_text(model);
+  }
   DotOptions options;
   options.legend = request.legend && format != GraphFormat::dot;
+  if (!nothing.empty()) options.note = "no precondition graphs: " + nothing;
   std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
   if (format == GraphFormat::dot) return dot;
   return render_dot(dot, graph_format_name(format), request.rendering);

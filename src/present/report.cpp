@@ -15,6 +15,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
 #include "precon/util/error.hpp"
+#include "present/describe.hpp"
 #include "util/markup.hpp"
 #include "util/strings.hpp"
 
@@ -114,11 +115,6 @@ footer { margin-top: 40px; color: var(--muted); font-size: .85em; }
 }
 )CSS";
 
-// "3 demonstrations", "1 step".
-std::string count_of(std::size_t n, std::string_view thing) {
-  return std::to_string(n) + " " + plural(n, thing);
-}
-
 // "F(2)" in a step box, with the behavior's catalogue name as its tooltip.
 std::string step_html(const Model& model, const Step& step) {
   const BehaviorSpec* spec = model.catalogue().find(step.behavior);
@@ -164,10 +160,11 @@ class ReportWriter {
     std::vector<std::string> meta;
     if (!options_.source.empty())
       meta.push_back("<code>" + html_escape(options_.source) + "</code>");
-    meta.push_back(count_of(m_.demonstration_count(), "demonstration"));
-    meta.push_back(count_of(m_.units().size(), "learned unit"));
+    meta.push_back(count_noun(m_.demonstration_count(), "demonstration"));
+    meta.push_back(count_noun(m_.units().size(), "learned unit"));
     meta.push_back("relevance threshold " +
                    html_escape(m_.header().threshold.to_string()));
+    meta.push_back("mode " + std::string(to_string(options_.mode)));
     meta.push_back("seed " + std::to_string(options_.seed));
     out_ += join(meta, " · ") + "</p>\n</header>\n";
     out_ +=
@@ -189,22 +186,44 @@ class ReportWriter {
     return n;
   }
 
-  [[nodiscard]] std::string status(const std::string& behavior) const {
+  // What the constraint model makes of a behavior, in explain's words:
+  // "required", "optional", "one of Ha or Tu" (a choice), per occurrence
+  // when they differ ("Br#1 required, Br#2 optional").
+  [[nodiscard]] std::string status(const Constraints& c,
+                                   const std::string& behavior) const {
     if (const Removal* r = m_.removal(behavior)) {
       return "<del class=\"removed\">removed</del> (in " +
              std::to_string(r->demonstrations) + " of " + std::to_string(r->of) + ")";
     }
-    if (auto where = m_.locate(behavior)) {
-      const Unit& unit = m_.unit(where->unit);
-      if (unit.members.size() > 1) {
-        return "in the generalized behavior <b>" + html_escape(unit.id) + "</b>";
-      }
-      return "kept";
+    auto where = m_.locate(behavior);
+    if (!where) return "<span class=\"none\">never demonstrated</span>";
+    const Unit& unit = m_.unit(where->unit);
+    std::vector<std::pair<std::string, std::string>> kinds;  // instance, kind
+    for (const Instance& i : c.instances()) {
+      if (i.unit != where->unit) continue;
+      std::string kind = i.required ? "required" : "optional";
+      if (i.choice) kind = "one of " + c.describe(c.choices()[*i.choice]);
+      kinds.emplace_back(i.id, std::move(kind));
     }
-    return "<span class=\"none\">never demonstrated</span>";
+    std::string out;
+    bool alike = std::all_of(kinds.begin(), kinds.end(),
+                             [&](const auto& k) { return k.second == kinds.front().second; });
+    if (kinds.empty()) {
+      out = "optional";
+    } else if (alike) {
+      out = html_escape(kinds.front().second);
+    } else {
+      std::vector<std::string> parts;
+      for (const auto& [id, kind] : kinds) parts.push_back(html_escape(id + " " + kind));
+      out = join(parts, ", ");
+    }
+    if (unit.members.size() > 1)
+      out += ", in the generalized behavior <b>" + html_escape(unit.id) + "</b>";
+    return out;
   }
 
   void write_catalogue() {
+    std::shared_ptr<const Constraints> learned = task_.constraints();
     out_ += "<section id=\"catalogue\">\n<h2>Catalogue</h2>\n";
     if (!m_.header().catalogue_given) {
       out_ +=
@@ -225,10 +244,17 @@ class ReportWriter {
               html_escape(spec.name) + "</td><td>" + join(amounts, ", ") + "</td><td>" +
               html_escape(spec.unit) + "</td><td>" +
               std::to_string(demonstrations_with(spec.id)) + " of " +
-              std::to_string(m_.demonstration_count()) + "</td><td>" + status(spec.id) +
+              std::to_string(m_.demonstration_count()) + "</td><td>" +
+              status(*learned, spec.id) +
               "</td></tr>\n";
     }
-    out_ += "</tbody>\n</table>\n</section>\n";
+    out_ += "</tbody>\n</table>\n";
+    out_ +=
+        "<p class=\"legend\">Learned as: <i>required</i> (in every demonstration), "
+        "<i>optional</i> (some demonstrations leave it out: <code>check</code> never "
+        "asks for it), <i>one of</i> a choice (exactly one option is done), or "
+        "<i>removed</i> as irrelevant (in fewer demonstrations than the threshold); as "
+        "<code>precon explain</code> says.</p>\n</section>\n";
   }
 
   [[nodiscard]] bool is_removed(const Step& step) const {
@@ -358,8 +384,8 @@ class ReportWriter {
         "class=\"count\">×3</span> a variant done in 3 demonstrations</span></p>\n";
     std::vector<Variant> all = variants();
     if (all.size() < m_.demonstration_count()) {
-      out_ += "<p class=\"meta\">" + count_of(m_.demonstration_count(), "demonstration") +
-              " in " + count_of(all.size(), "variant") +
+      out_ += "<p class=\"meta\">" + count_noun(m_.demonstration_count(), "demonstration") +
+              " in " + count_noun(all.size(), "variant") +
               " (demonstrations done step for step alike), each shown once with its "
               "first demonstration and how many did it.</p>\n";
     }
@@ -374,8 +400,8 @@ class ReportWriter {
       for (std::size_t v = kShownVariants; v < all.size(); ++v)
         rest += all[v].demonstrations.size();
       out_ += "<p class=\"none\">and " +
-              count_of(all.size() - kShownVariants, "more variant") + " (" +
-              count_of(rest, "demonstration") +
+              count_noun(all.size() - kShownVariants, "more variant") + " (" +
+              count_noun(rest, "demonstration") +
               "), not shown: what they share is under <a href=\"#requires\">What the "
               "demonstrations require</a>.</p>\n";
     }
@@ -385,6 +411,8 @@ class ReportWriter {
   void write_learned() {
     const Normalized& n = m_.normalized();
     out_ += "<section id=\"learned\">\n<h2>What was learned</h2>\n";
+    if (std::string why = nothing_learned_text(m_); !why.empty())
+      out_ += "<p class=\"warning nothing-learned\">" + html_escape(why) + "</p>\n";
     out_ += "<h3>Removed behaviors</h3>\n";
     if (n.removed.empty()) {
       out_ += "<p class=\"none\">none: every behavior is in at least " +
@@ -433,7 +461,7 @@ class ReportWriter {
       out_ += "</ul>\n";
       if (n.repeats.size() > kShownRepeats) {
         out_ += "<p class=\"none\">and " +
-                count_of(n.repeats.size() - kShownRepeats, "more repeat") +
+                count_noun(n.repeats.size() - kShownRepeats, "more repeat") +
                 " (<code>precon explain</code> sums them up per behavior)</p>\n";
       }
     }
@@ -449,17 +477,34 @@ class ReportWriter {
     out_ +=
         "<p class=\"legend\">What <code>precon explain</code> finds (the constraints "
         "<code>--mode generalize</code> obeys and <code>check</code> tests), and the "
-        "precedence task graph: an arrow x → y says x is required before y.</p>\n";
+        "precedence task graph: an arrow x → y says x is required before y. The "
+        "graph is the transitive reduction: an order that follows from a chain of "
+        "arrows (x → y → z gives x before z) is required but not drawn; a dashed "
+        "arrow is a habit, kept by the demonstrations but not required.</p>\n";
     out_ += "<pre class=\"explain\">" + html_escape(explain_text(m_, c)) + "</pre>\n";
     std::string dot = precedence_graph_dot(
         c, m_.header().name.empty() ? "precedence" : m_.header().name);
     out_ +=
         "<figure class=\"graph\" id=\"precedence\">\n<figcaption>Precedence "
         "<span class=\"sub\">" +
-        count_of(c.precedence().size(), "required order") + "</span></figcaption>\n" +
+        precedence_caption(c) + "</span></figcaption>\n" +
         inline_svg(options_.render_svg ? options_.render_svg(dot)
                                        : render_dot(dot, "svg", options_.rendering)) +
         "</figure>\n</section>\n";
+  }
+
+  // "17 required orders, drawn as their transitive reduction: 9 arrows; 8
+  // implied by chains of arrows, not drawn":
+  // the count is of the whole relation, the drawing leaves out what a chain
+  // of arrows implies, so the two numbers differ.
+  [[nodiscard]] static std::string precedence_caption(const Constraints& c) {
+    std::size_t all = c.precedence().size();
+    std::size_t drawn = c.reduction().size();
+    std::string out = count_noun(all, "required order");
+    if (all == 0) return out;
+    if (drawn == all) return out + ", each drawn as an arrow";
+    return out + ", drawn as their transitive reduction: " + count_noun(drawn, "arrow") +
+           "; " + std::to_string(all - drawn) + " implied by chains of arrows, not drawn";
   }
 
   // Graphviz's SVG without its XML prolog and doctype, ready to inline.
@@ -490,7 +535,7 @@ class ReportWriter {
       std::size_t states = m_.graphs().at(u).nodes().size();
       std::string drawing;
       if (states > kDrawnStates) {
-        drawing = "<p class=\"none\">" + count_of(states, "state") +
+        drawing = "<p class=\"none\">" + count_noun(states, "state") +
                   ": too many to draw on this page. <code>precon graph " +
                   html_escape(options_.source.empty() ? "TASK" : options_.source) +
                   " --behavior " + html_escape(unit.id) + " --format svg -o " +
@@ -547,7 +592,7 @@ class ReportWriter {
     std::string out = "<div class=\"execution-run\" id=\"" + id + "\">\n<h3>" + heading +
                       "</h3>\n" + timeline(state, "timeline-" + id);
     out += "<p class=\"outcome\"><span class=\"badge " + outcome + "\">" + outcome +
-           "</span> " + count_of(state.steps.size(), "step") + ": " +
+           "</span> " + count_noun(state.steps.size(), "step") + ": " +
            std::to_string(state.steps.size() - helper) + " by the robot, " +
            std::to_string(helper) + " by the helper</p>\n";
     if (state.divergence) {
@@ -562,10 +607,15 @@ class ReportWriter {
   }
 
   void write_execution() {
-    std::shared_ptr<const Policy> policy = task_.policy(Mode::imitate);
+    std::shared_ptr<const Policy> policy = task_.policy(options_.mode);
     out_ += "<section id=\"execution\">\n<h2>Execution</h2>\n";
-    out_ += "<p class=\"legend\"><span>Section 3.4, seed " +
-            std::to_string(options_.seed) +
+    out_ += std::string("<p class=\"legend\"><span>") +
+            (options_.mode == Mode::imitate
+                 ? "Section 3.4, <code>--mode imitate</code>: the robot follows the "
+                   "demonstrations' histories"
+                 : "<code>--mode generalize</code>: the robot executes what the "
+                   "demonstrations require (above), not one demonstrated history") +
+            ", seed " + std::to_string(options_.seed) +
             ".</span><span style=\"color:var(--robot)\">■ robot step</span><span "
             "style=\"color:var(--helper)\">▨ helper step (dashed)</span></p>\n";
     SessionState alone = execute(model_, policy, options_.seed);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "formats/dot/dot.hpp"
+#include "precon/exec/mode.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/learn/model.hpp"
 #include "util/markup.hpp"  // html_escape, for the report and its callers
@@ -24,6 +25,9 @@ class LearnedTask;
 struct ReportOptions {
   std::string source;  // the file the task came from, shown in the header
   std::uint64_t seed = 0;
+  // The policy of the runs shown under "Execution": imitate replays the
+  // demonstrations' histories, generalize executes the constraint model.
+  Mode mode = Mode::imitate;
   std::vector<HelperEvent> helpers;  // the run "with the helper"
   // Draws DOT as SVG; the default runs Graphviz's `dot` (render_dot) as
   // `rendering` says.

@@ -4,6 +4,7 @@
 
 #include "precon/task/demonstration.hpp"
 #include "precon/util/error.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 namespace {
@@ -53,11 +54,29 @@ bool Catalogue::allows(std::string_view id, const Amount& amount) const {
          std::binary_search(spec->amounts.begin(), spec->amounts.end(), amount);
 }
 
+namespace {
+
+// Units written the same for any amount: abbreviations ("2 tsp", "3 min")
+// and symbols. A unit with no vowel or under three letters is one too.
+bool is_abbreviation(const std::string& unit) {
+  if (unit.size() < 3 || unit.find_first_of("aeiouAEIOU") == std::string::npos ||
+      unit.back() == '.')
+    return true;
+  for (const char* a : {"tsp", "tbsp", "min", "sec", "pcs", "lbs"}) {
+    if (unit == a) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::string format_quantity(const Amount& amount, const std::string& unit) {
   if (unit.empty()) return amount.to_string();
-  bool word = unit.find_first_of("aeiouAEIOU") != std::string::npos && unit.size() >= 3;
-  bool plural = word && amount != Amount(1) && unit.back() != 's';
-  return amount.to_string() + " " + unit + (plural ? "s" : "");
+  // Up to one of a unit reads as one ("1 minute", "0.5 cup"); more, or
+  // none, is plural ("2 minutes", "1.5 cups").
+  bool singular = amount > Amount(0) && amount <= Amount(1);
+  bool plural = !singular && !is_abbreviation(unit);
+  return amount.to_string() + " " + (plural ? plural_noun(unit) : unit);
 }
 
 }  // namespace precon

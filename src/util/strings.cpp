@@ -34,10 +34,50 @@ std::string times_word(std::size_t n) {
   return std::to_string(n) + " times";
 }
 
+namespace {
+
+bool is_vowel(char c) {
+  return c == 'a' || c == 'e' || c == 'i' || c == 'o' || c == 'u' || c == 'A' ||
+         c == 'E' || c == 'I' || c == 'O' || c == 'U';
+}
+
+// Nouns in -f and -fe that keep the f in the plural ("roofs", "chefs").
+bool keeps_f(std::string_view noun) {
+  for (std::string_view word : {"roof", "proof", "chef", "chief", "belief", "brief",
+                                "reef", "safe", "cafe", "giraffe"}) {
+    if (noun.size() >= word.size() && noun.substr(noun.size() - word.size()) == word)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string plural_noun(std::string_view noun) {
+  std::string out(noun);
+  if (out.empty()) return out;
+  auto ends_with = [&](std::string_view tail) { return out.ends_with(tail); };
+  if (ends_with("ss") || ends_with("sh") || ends_with("ch") || ends_with("x") ||
+      ends_with("z"))
+    return out + "es";
+  if (ends_with("s")) return out;  // a plural already, or a unit like "grams"
+  std::size_t n = out.size();
+  if (out[n - 1] == 'y' && n >= 2 && !is_vowel(out[n - 2]))
+    return out.substr(0, n - 1) + "ies";  // berry: berries
+  if (!keeps_f(out)) {
+    if (ends_with("fe")) return out.substr(0, n - 2) + "ves";  // knife: knives
+    if (ends_with("f") && !ends_with("ff"))
+      return out.substr(0, n - 1) + "ves";  // leaf: leaves
+  }
+  return out + "s";
+}
+
 std::string plural(std::size_t n, std::string_view word) {
-  std::string out(word);
-  if (n != 1) out += 's';
-  return out;
+  return n == 1 ? std::string(word) : plural_noun(word);
+}
+
+std::string count_noun(std::size_t n, std::string_view noun) {
+  return std::to_string(n) + " " + plural(n, noun);
 }
 
 namespace {

@@ -22,8 +22,16 @@ namespace precon {
 [[nodiscard]] std::string ordinal(std::size_t n);
 // "once", "twice", "3 times".
 [[nodiscard]] std::string times_word(std::size_t n);
-// `word` with an "s" unless n is 1: plural(1, "step") is "step".
+// `word` in the plural unless n is 1: plural(1, "step") is "step",
+// plural(2, "pinch") is "pinches".
 [[nodiscard]] std::string plural(std::size_t n, std::string_view word);
+// A count and what it counts, the one way every text output writes them:
+// count_noun(0, "step") is "0 steps", count_noun(1, "step") "1 step".
+[[nodiscard]] std::string count_noun(std::size_t n, std::string_view noun);
+// An English noun's plural by the regular rules: "steps", "pinches",
+// "berries", "leaves", "knives"; a word already ending in one s is kept
+// ("minutes", "grams").
+[[nodiscard]] std::string plural_noun(std::string_view noun);
 // The one of `values` whose name, to_string(value), is `text`: the parse of
 // an enum that has a to_string (found by argument-dependent lookup).
 template <typename Enum>

@@ -43,8 +43,9 @@ class Catalogue {
   StringMap<std::size_t> index_;
 };
 
-// "5 times", "2.5 cups", "1 tsp": an amount in a behavior's unit;
-// abbreviations (no vowel, or under three letters) stay as they are.
+// "5 times", "2.5 cups", "1 minute", "0.5 cup", "2 tsp": an amount in a
+// behavior's unit, in the plural above 1 (English rules: "2 pinches");
+// abbreviations (no vowel, under three letters, tsp, min, ...) stay as they are.
 [[nodiscard]] std::string format_quantity(const Amount& amount, const std::string& unit);
 
 }  // namespace precon

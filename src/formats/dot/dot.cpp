@@ -214,14 +214,12 @@ class GraphWriter {
 };
 
 std::string header(const std::string& title, const DotOptions& options) {
-  std::string out = "digraph " + dot_quote(title) + " {\n";
-  out +=
-      "  graph [fontname=\"Helvetica\", fontsize=12, nodesep=0.3, ranksep=0.45, "
-      "ordering=out";
+  std::string out = "digraph " + dot_quote(title) + " {\n" + dot_font_attributes();
+  out += "  graph [nodesep=0.3, ranksep=0.45, ordering=out";
   if (!options.id_prefix.empty()) out += ", id=" + dot_quote(options.id_prefix);
   out += "];\n";
-  out += "  node [fontname=\"Helvetica\", fontsize=12, shape=ellipse, height=0.35];\n";
-  out += "  edge [fontname=\"Helvetica\", fontsize=10, arrowsize=0.7];\n";
+  out += "  node [shape=ellipse, height=0.35];\n";
+  out += "  edge [arrowsize=0.7];\n";
   return out;
 }
 
@@ -301,6 +299,36 @@ std::string NodeLabels::operator()(const GraphNode& node) const {
   return compose(id, node.level, node.final_count);
 }
 
+std::string dot_font_attributes(std::string_view indent) {
+  std::string font = dot_quote(kDotFont);
+  std::string in(indent);
+  return in + "graph [fontname=" + font + ", fontsize=12];\n" + in +
+         "node [fontname=" + font + ", fontsize=12];\n" + in + "edge [fontname=" + font +
+         ", fontsize=10];\n";
+}
+
+std::string wrapped_label(std::string_view text, std::size_t width) {
+  std::string out;
+  std::size_t line = 0;  // characters on the current line
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view word = text.substr(start, end - start);
+    if (line > 0 && line + 1 + word.size() > width) {
+      out += '\n';
+      line = 0;
+    } else if (line > 0) {
+      out += ' ';
+      ++line;
+    }
+    out += word;
+    line += word.size();
+    start = end + 1;
+  }
+  return out;
+}
+
 std::string dot_quote(std::string_view text) {
   std::string out = "\"";
   for (char c : text) {
@@ -360,6 +388,9 @@ std::string graphs_dot(const Model& model, const DotOptions& options) {
            "n0\" [style=invis, constraint=false];\n";
   }
   if (options.legend && !model.units().empty()) out += legend_dot(model, "u0n0", "  ");
+  if (!options.note.empty())
+    out += "  graph [label=" + dot_quote(label_text(wrapped_label(options.note))) +
+           ", labelloc=t];\n";
   return out + "}\n";
 }
 

@@ -20,7 +20,20 @@ struct DotOptions {
   // Draw a legend of the shapes, colours and labels beside the graphs (for a
   // picture on its own: `graph --format svg`).
   bool legend = false;
+  // graphs_dot: the picture's label, wrapped; says why a model with no unit
+  // has no graph (otherwise Graphviz draws an empty, silent picture).
+  std::string note;
 };
+
+// The font of every picture precon draws: the precondition graphs and the
+// task graph (`graph --precedence`, the report's) alike.
+inline constexpr std::string_view kDotFont = "Helvetica";
+// `graph [...]`, `node [...]` and `edge [...]` lines setting kDotFont (12
+// points, 10 on edges), each starting with `indent`.
+[[nodiscard]] std::string dot_font_attributes(std::string_view indent = "  ");
+// `text` as a DOT label of lines of about `width` characters, broken at
+// spaces: a long note stays readable in a picture.
+[[nodiscard]] std::string wrapped_label(std::string_view text, std::size_t width = 72);
 
 // How the nodes of a model's precondition graphs are labelled
 // (docs/visualization.md). The thesis's "c3_1" (c at level 3, a final state

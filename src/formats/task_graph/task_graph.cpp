@@ -147,9 +147,12 @@ std::map<std::string, std::vector<std::string>> read_task_graph_members(
   return out;
 }
 
-std::string precedence_graph_dot(const Constraints& c, const std::string& title) {
-  std::string out =
-      "digraph " + dot_quote(title) + " {\n  rankdir=LR;\n  node [shape=box];\n";
+std::string precedence_graph_dot(const Constraints& c, const std::string& title,
+                                 std::string_view note) {
+  // The font of every other picture (dot.hpp), not Graphviz's serif default.
+  std::string out = "digraph " + dot_quote(title) + " {\n" + dot_font_attributes() +
+                    "  rankdir=LR;\n  node [shape=box];\n";
+  if (!note.empty()) out += "  label=" + dot_quote(wrapped_label(note)) + ";\n  labelloc=t;\n";
   out += "  \"START\" [shape=circle];\n  \"END\" [shape=doublecircle];\n";
   for (const auto& i : c.instances()) {
     out += "  " + dot_quote(i.id);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -25,9 +26,12 @@ namespace precon {
 // compared over single steps (expand_members).
 [[nodiscard]] nlohmann::json precedence_graph_json(const Model& model,
                                                    const Constraints& c);
-// The same graph in Graphviz DOT (render it with `dot -Tsvg`).
+// The same graph in Graphviz DOT (render it with `dot -Tsvg`), in the font
+// of every picture (kDotFont); `note`, when given, is its label (why it is
+// only START -> END).
 [[nodiscard]] std::string precedence_graph_dot(const Constraints& c,
-                                               const std::string& title);
+                                               const std::string& title,
+                                               std::string_view note = {});
 // The same graph as text: one "a -> b" line per edge.
 [[nodiscard]] std::string precedence_graph_text(const Constraints& c);
 
