@@ -18,6 +18,7 @@
 #include "precon/task/catalogue.hpp"
 #include "present/describe.hpp"
 #include "present/report.hpp"
+#include "tests/child_process.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/report_support.hpp"
 #include "tests/test_support.hpp"
@@ -294,6 +295,21 @@ TEST_F(WordingCli, GraphSaysWhyThereIsNoGraphInEachFormat) {
     ASSERT_EQ(svg.exit_code, 0) << svg.err;
     EXPECT_TRUE(contains(svg.out, ">" + first + " was dropped as irrelevant")) << svg.out;
   }
+}
+
+// web says it on stderr before its URL: the page would show an empty task.
+TEST_F(WordingCli, WebWarnsBeforeServingAModelWithNothingLeft) {
+  std::string task = write("none.yaml", kNothingLeft);
+  test::ChildProcess web({"web", task, "--port", "0"}, path("web.err"));
+  std::string url;
+  ASSERT_TRUE(web.read_line(url)) << test::read_text(path("web.err"));
+  EXPECT_EQ(url.rfind("precon web: http://127.0.0.1:", 0), 0u) << url;
+  ::kill(web.pid(), SIGTERM);
+  EXPECT_EQ(web.wait(), 0);
+  EXPECT_TRUE(contains(test::read_text(path("web.err")),
+                       "precon web: warning: every behavior was dropped as irrelevant, so "
+                       "no behavior is left"))
+      << test::read_text(path("web.err"));
 }
 
 // ---- the task graph's font ---------------------------------------------
