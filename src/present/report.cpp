@@ -198,28 +198,31 @@ class ReportWriter {
     auto where = m_.locate(behavior);
     if (!where) return "<span class=\"none\">never demonstrated</span>";
     const Unit& unit = m_.unit(where->unit);
+    std::string out = html_escape(occurrences_status(c, where->unit));
+    if (unit.members.size() > 1)
+      out += ", in the generalized behavior <b>" + html_escape(unit.id) + "</b>";
+    return out;
+  }
+
+  // "required" when every occurrence of the unit is; otherwise each
+  // occurrence with its own ("Br#1 required, Br#2 optional").
+  [[nodiscard]] static std::string occurrences_status(const Constraints& c, UnitId unit) {
     std::vector<std::pair<std::string, std::string>> kinds;  // instance, kind
     for (const Instance& i : c.instances()) {
-      if (i.unit != where->unit) continue;
+      if (i.unit != unit) continue;
       std::string kind = i.required ? "required" : "optional";
       if (i.choice) kind = "one of " + c.describe(c.choices()[*i.choice]);
       kinds.emplace_back(i.id, std::move(kind));
     }
-    std::string out;
-    bool alike = std::all_of(kinds.begin(), kinds.end(),
-                             [&](const auto& k) { return k.second == kinds.front().second; });
-    if (kinds.empty()) {
-      out = "optional";
-    } else if (alike) {
-      out = html_escape(kinds.front().second);
-    } else {
-      std::vector<std::string> parts;
-      for (const auto& [id, kind] : kinds) parts.push_back(html_escape(id + " " + kind));
-      out = join(parts, ", ");
-    }
-    if (unit.members.size() > 1)
-      out += ", in the generalized behavior <b>" + html_escape(unit.id) + "</b>";
-    return out;
+    // Without an instance, nothing of the unit is ever asked for.
+    if (kinds.empty()) return "optional";
+    bool alike = std::all_of(kinds.begin(), kinds.end(), [&](const auto& k) {
+      return k.second == kinds.front().second;
+    });
+    if (alike) return kinds.front().second;
+    std::vector<std::string> parts;
+    for (const auto& [id, kind] : kinds) parts.push_back(id + " " + kind);
+    return join(parts, ", ");
   }
 
   void write_catalogue() {
