@@ -194,14 +194,42 @@ TEST(Evidence, AnOrderOtherStepsMakeLikelyAnywayIsWeakerThanAFreeOne) {
   EXPECT_GT(strength_of_x_before_y(learn(kFree)), strength_of_x_before_y(likely));
 }
 
+// The case the property below found: three one-off options are noise and
+// removed (threshold 1/2); the same demonstrations twice make each recur,
+// and they are kept as a choice.
+TEST(Evidence, DoublingAChoiceOfOneOffsKeepsItsOptions) {
+  const std::string text = "b0\nb2 b2\nb1\n";
+  auto once = learn(text);
+  auto twice = learn(text + text);
+  EXPECT_EQ(once->removed().size(), 3u);
+  EXPECT_TRUE(twice->removed().empty());
+  Constraints c = Constraints::learn(*twice, test::always_before());
+  ASSERT_EQ(c.choices().size(), 1u);
+  EXPECT_EQ(c.choices().front().options.size(), 3u);
+}
+
 RC_GTEST_PROP(Evidence, RepeatingTheDemonstrationsNeverWeakensAnOrder, ()) {
   std::string text = *test::random_demonstrations();
   auto once = learn(text);
   auto twice = learn(text + text);
   Constraints c1 = Constraints::learn(*once, test::always_before());
   Constraints c2 = Constraints::learn(*twice, test::always_before());
-  // The same demonstrations twice: the same units and instances, the same
-  // candidates, twice the evidence for each.
+  auto removed_ids = [](const Model& model) {
+    std::vector<std::string> ids;
+    for (const auto& removal : model.removed()) ids.push_back(removal.behavior);
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  };
+  const std::vector<std::string> removed_once = removed_ids(*once);
+  const std::vector<std::string> removed_twice = removed_ids(*twice);
+  // Doubling can only keep more: a choice whose every option was done once
+  // is noise (docs/constraints.md, "Relevance and choices"), and done twice
+  // it recurs, so its options are kept (b0 / b2 b2 / b1 at threshold 1/2).
+  RC_ASSERT(std::includes(removed_once.begin(), removed_once.end(), removed_twice.begin(),
+                          removed_twice.end()));
+  if (removed_once != removed_twice) return;
+  // The same demonstrations twice, the same behaviors kept: the same units
+  // and instances, the same candidates, twice the evidence for each.
   RC_ASSERT(c1.instances().size() == c2.instances().size());
   for (const auto& p : c1.precedence()) {
     if (c1.instance(p.before).unit == c1.instance(p.after).unit) continue;
