@@ -33,8 +33,8 @@ constexpr std::size_t kMaxAnswerLine = 64 * 1024;
 
 constexpr const char* kAnswers =
     "  answer with the behaviors that must come first (IDs or names, separated by\n"
-    "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\"; `skip`,\n"
-    "  `?` (the evidence), `quit` (or Ctrl-D)\n";
+    "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\" and for\n"
+    "  \"alternatives?\"; `skip`, `?` (the evidence), `quit` (or Ctrl-D)\n";
 
 std::string trim_answer(std::string_view text) {
   auto begin = text.find_first_not_of(" \t\r\n");
@@ -144,7 +144,16 @@ AnswerFile answer_file_of(const AskOptions& options) {
 }
 
 std::string question_key(const Question& q) {
-  return std::string(question_kind_name(q.kind)) + " " + q.behavior;
+  std::string key = std::string(question_kind_name(q.kind)) + " " + q.behavior;
+  for (const auto& o : q.options) key += " " + o;
+  return key;
+}
+
+// The options of an alternatives question as a told group.
+ToldGroup options_group(const Question& q) {
+  ToldGroup group{{}, Location{"<answer>", 1, 1}};
+  for (const auto& o : q.options) group.behaviors.push_back(ToldName{o, group.where});
+  return group;
 }
 
 // The behavior a word of an answer names: its ID, or its name.
@@ -192,6 +201,21 @@ std::vector<ToldName> parse_needs(const Catalogue& catalogue, const std::string&
   return needs;
 }
 
+// "P needs Bo (told)", "Bo is required", "Ha or Tu (told)".
+std::string recorded_text(const Question& q, const ToldFacts& answered) {
+  switch (q.kind) {
+    case QuestionKind::required:
+      return q.behavior + (answered.required.empty() ? " is optional" : " is required");
+    case QuestionKind::alternatives:
+      return answered.alternatives.empty()
+                 ? describe_not_alternatives(answered.not_alternatives.front())
+                 : describe_alternatives(answered.alternatives.front());
+    case QuestionKind::preconditions:
+      break;
+  }
+  return describe(answered.preconditions.front());
+}
+
 void show_question(const Question& q, std::size_t number, const Catalogue& catalogue) {
   std::cout << "\n" << number << ". " << q.text() << "\n";
   if (q.kind == QuestionKind::preconditions && !q.candidates.empty()) {
@@ -205,6 +229,8 @@ void show_question(const Question& q, std::size_t number, const Catalogue& catal
   } else if (q.kind == QuestionKind::required) {
     std::cout << "   in " << q.demonstrations << " of " << q.of
               << " demonstrations (yes: required, no: optional)\n";
+  } else if (q.kind == QuestionKind::alternatives) {
+    std::cout << "   yes: one of them each time, never two; no: each judged alone\n";
   }
 }
 
@@ -287,6 +313,15 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
           } else {
             throw InputError("expected yes (needed every time) or no (may be left out)");
           }
+        } else if (q->kind == QuestionKind::alternatives) {
+          if (word == "yes" || word == "y") {
+            answered.alternatives.push_back(options_group(*q));
+          } else if (word == "no" || word == "n") {
+            answered.not_alternatives.push_back(options_group(*q));
+          } else {
+            throw InputError(
+                "expected yes (one of them each time, never two) or no (each judged alone)");
+          }
         } else {
           ToldPreconditions p{y, {}};
           if (word != "none") p.needs = parse_needs(catalogue, answer);
@@ -305,12 +340,7 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
         continue;
       }
       ++recorded;
-      std::cout << "recorded: "
-                << (q->kind == QuestionKind::required
-                        ? q->behavior + (answered.required.empty() ? " is optional"
-                                                                   : " is required")
-                        : describe(answered.preconditions.front()))
-                << "\n";
+      std::cout << "recorded: " << recorded_text(*q, answered) << "\n";
       break;
     }
   }

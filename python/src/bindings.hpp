@@ -83,13 +83,16 @@ struct Check {
 [[nodiscard]] Amount threshold_of(const py::object& value);
 
 // Told facts as Python values (told.cpp): tell()'s keyword arguments
-// ({behavior: [needs]}, [required], [optional]; each ID told at "<told>:N",
+// ({behavior: [needs]}, [required], [optional], [[alternatives]],
+// [[not_alternatives]]; each ID told at "<told>:N",
 // N counting the IDs given, for messages), validated on their own against
 // the catalogue, and the told dict; Model.questions (`precon ask --format
 // json`'s list, the first `max`).
 [[nodiscard]] ToldFacts told_of(const Catalogue& catalogue,
                                 const py::object& preconditions,
-                                const py::object& required, const py::object& optional);
+                                const py::object& required, const py::object& optional,
+                                const py::object& alternatives,
+                                const py::object& not_alternatives);
 [[nodiscard]] py::dict told_dict(const ToldFacts& told);
 [[nodiscard]] py::object questions_of(PyModel& m, const py::object& max,
                                       const py::object& order_support,

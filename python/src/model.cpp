@@ -219,10 +219,12 @@ is told is not asked again.)doc")
       .def(
           "tell",
           [](const PyModel& m, const py::object& preconditions,
-             const py::object& required, const py::object& optional) {
+             const py::object& required, const py::object& optional,
+             const py::object& alternatives, const py::object& not_alternatives) {
             ToldFacts told = merge_told(
                 m.model->told(),
-                told_of(m.model->catalogue(), preconditions, required, optional));
+                told_of(m.model->catalogue(), preconditions, required, optional,
+                        alternatives, not_alternatives));
             std::shared_ptr<const Model> out;
             {
               py::gil_scoped_release release;
@@ -232,18 +234,22 @@ is told is not asked again.)doc")
           },
           py::kw_only(), py::arg("preconditions") = py::none(),
           py::arg("required") = py::none(), py::arg("optional") = py::none(),
+          py::arg("alternatives") = py::none(), py::arg("not_alternatives") = py::none(),
           R"doc(A new Model: this one with the teacher's answers added to its told facts, learned again.
 
 preconditions: {"P": ["Bo", "T"], "T": []}: everything that must be done
 before P (a complete list; [] is "nothing"); required: behaviors done every
-time; optional: behaviors that may be left out. As a task file's keys of the
+time; optional: behaviors that may be left out; alternatives: [["Ha", "Tu"]],
+groups of which each demonstration does one and never two; not_alternatives:
+[["L", "M"]], groups of which none excludes another. As a task file's keys of the
 same names (and ``--told FILE``). A behavior not in the catalogue, a fact
 told twice or differently from before, a behavior needing itself or a cycle
 raise InputError with the place "<told>:N" (N counts the IDs given).)doc")
       .def_property_readonly(
           "told", [](const PyModel& m) { return told_dict(m.model->told()); },
           R"doc(The told facts: {"preconditions": {behavior: [needs]}, "required": [...],
-"optional": [...]}, in the order told.)doc");
+"optional": [...], "alternatives": [[...]], "not_alternatives": [[...]]}, in the
+order told.)doc");
 }
 
 // graph, the model file and merge.

@@ -222,23 +222,27 @@ place (file "<demonstrations>", line = the demonstration's position, 1-based).)d
       .def(
           "tell",
           [](const PyTask& t, const py::object& preconditions, const py::object& required,
-             const py::object& optional) {
+             const py::object& optional, const py::object& alternatives,
+             const py::object& not_alternatives) {
             PyTask out = t;
             out.task.header.told = merge_told(
                 t.task.header.told,
-                told_of(t.task.header.catalogue, preconditions, required, optional));
+                told_of(t.task.header.catalogue, preconditions, required, optional,
+                        alternatives, not_alternatives));
             validate_told(out.task.header.told, out.task.header.catalogue);
             return out;
           },
           py::kw_only(), py::arg("preconditions") = py::none(),
           py::arg("required") = py::none(), py::arg("optional") = py::none(),
+          py::arg("alternatives") = py::none(), py::arg("not_alternatives") = py::none(),
           R"doc(A new Task: this one with the teacher's answers added to its told facts.
 
 The same arguments and errors as Model.tell; learn() then uses them.)doc")
       .def_property_readonly(
           "told", [](const PyTask& t) { return told_dict(t.task.header.told); },
           R"doc(The told facts: {"preconditions": {behavior: [needs]}, "required": [...],
-"optional": [...]}, in the order told.)doc")
+"optional": [...], "alternatives": [[...]], "not_alternatives": [[...]]}, in the
+order told.)doc")
       .def_property_readonly(
           "event_count", [](const PyTask& t) { return t.task.log.step_count(); },
           "The number of steps (events) in all demonstrations.")

@@ -25,6 +25,21 @@ std::vector<ToldName> told_names(const py::handle& value, const std::string& wha
   return out;
 }
 
+// A list of groups of behavior IDs: [["Ha", "Tu"]].
+std::vector<ToldGroup> told_groups(const py::handle& value, const std::string& what,
+                                   int& answer) {
+  if (PyUnicode_Check(value.ptr()))
+    throw py::type_error(what + ": expected a list of lists of behavior IDs, got a string");
+  std::vector<ToldGroup> out;
+  for (py::handle item : py::iter(value)) {
+    ToldGroup group;
+    group.where = Location{"<told>", answer + 1, 0};
+    group.behaviors = told_names(item, what, answer);
+    out.push_back(std::move(group));
+  }
+  return out;
+}
+
 py::list id_list(const std::vector<ToldName>& names) {
   py::list out;
   for (const auto& n : names) out.append(n.id);
@@ -34,7 +49,8 @@ py::list id_list(const std::vector<ToldName>& names) {
 }  // namespace
 
 ToldFacts told_of(const Catalogue& catalogue, const py::object& preconditions,
-                  const py::object& required, const py::object& optional) {
+                  const py::object& required, const py::object& optional,
+                  const py::object& alternatives, const py::object& not_alternatives) {
   ToldFacts told;
   int answer = 0;  // the place of each fact: "<told>:N", N counting every ID given
   if (!preconditions.is_none()) {
@@ -53,6 +69,10 @@ ToldFacts told_of(const Catalogue& catalogue, const py::object& preconditions,
   }
   if (!required.is_none()) told.required = told_names(required, "required", answer);
   if (!optional.is_none()) told.optional = told_names(optional, "optional", answer);
+  if (!alternatives.is_none())
+    told.alternatives = told_groups(alternatives, "alternatives", answer);
+  if (!not_alternatives.is_none())
+    told.not_alternatives = told_groups(not_alternatives, "not_alternatives", answer);
   validate_told(told,
                 catalogue);  // on their own, as a task file's: B told twice is an error
   return told;
@@ -66,6 +86,13 @@ py::dict told_dict(const ToldFacts& told) {
   out["preconditions"] = preconditions;
   out["required"] = id_list(told.required);
   out["optional"] = id_list(told.optional);
+  auto groups = [](const std::vector<ToldGroup>& list) {
+    py::list g;
+    for (const auto& group : list) g.append(id_list(group.behaviors));
+    return g;
+  };
+  out["alternatives"] = groups(told.alternatives);
+  out["not_alternatives"] = groups(told.not_alternatives);
   return out;
 }
 

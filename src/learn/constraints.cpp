@@ -185,7 +185,7 @@ void Constraints::decide(const Model& model, const ConstraintStatistics& counts)
   collect_told_orders(model);
   learn_fixed_positions(counts);
   learn_pairs(counts);
-  learn_choices();
+  learn_choices(model);
   plan_instances();
   learn_precedence();
   weigh_evidence();
@@ -426,13 +426,58 @@ using Place = std::pair<std::size_t, std::size_t>;
 
 }  // namespace
 
+// A choice's options become one choice: its demonstrations are those with
+// any option (a told choice's options may have been done together).
+void Constraints::add_choice(Choice choice, std::vector<bool>& grouped) {
+  for (InstanceId o : choice.options) {
+    grouped[o] = true;
+    instances_[o].choice = choices_.size();
+  }
+  for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
+    const auto demo = demonstrations_[d];
+    if (std::any_of(demo.begin(), demo.end(), [&](InstanceId i) {
+          return std::binary_search(choice.options.begin(), choice.options.end(), i);
+        }))
+      ++choice.demonstrations;
+  }
+  choice.required = choice.demonstrations == demonstrations_.size();
+  choices_.push_back(std::move(choice));
+}
+
+// Told alternatives (docs/constraints.md, "Told facts"): the first
+// occurrences of their units are one choice, whatever the demonstrations
+// did, and optional (one of them each time, never all). Options the model
+// has no unit for are left out; fewer than two left make no choice.
+void Constraints::add_told_choices(const Model& model, std::vector<bool>& grouped) {
+  for (const ToldGroup& group : model.told().alternatives) {
+    Choice choice;
+    choice.told = true;
+    for (const ToldName& name : group.behaviors) {
+      auto where = model.locate(name.id);
+      if (!where || by_unit_[where->unit].empty()) continue;
+      InstanceId i = by_unit_[where->unit].front();
+      if (grouped[i]) continue;  // two of its behaviors in one unit
+      grouped[i] = true;
+      choice.options.push_back(i);
+    }
+    for (InstanceId o : choice.options) grouped[o] = false;
+    if (choice.options.size() < 2) continue;
+    std::sort(choice.options.begin(), choice.options.end());
+    for (InstanceId o : choice.options) instances_[o].required = false;
+    add_choice(std::move(choice), grouped);
+  }
+}
+
 // Two optional units done once, never in the same demonstration, at the
-// same place: the demonstrations chose between them.
-void Constraints::learn_choices() {
+// same place: the demonstrations chose between them. Told alternatives
+// come first; a told not_alternatives pair is never grouped.
+void Constraints::learn_choices(const Model& model) {
   const std::size_t n = instances_.size();
+  std::vector<bool> grouped(n, false);
+  add_told_choices(model, grouped);
   auto single = [&](InstanceId i) {
     return !instances_[i].required && by_unit_[instances_[i].unit].size() == 1 &&
-           instances_[i].demonstrations > 0;
+           instances_[i].demonstrations > 0 && !grouped[i];
   };
   if (std::none_of(
           instances_.begin(), instances_.end(),
@@ -454,30 +499,44 @@ void Constraints::learn_choices() {
       if (instances_[demo[j]].required) following = demo[j];
     }
   }
+  const ToldFacts& told = model.told();
+  auto told_apart = [&](InstanceId a, InstanceId b) {
+    if (told.not_alternatives.empty()) return false;
+    const auto& ma = model.unit(instances_[a].unit).members;
+    const auto& mb = model.unit(instances_[b].unit).members;
+    return std::any_of(ma.begin(), ma.end(), [&](const std::string& x) {
+      return std::any_of(mb.begin(), mb.end(), [&](const std::string& y) {
+        return told.told_not_alternatives(x, y);
+      });
+    });
+  };
   auto compatible = [&](InstanceId a, InstanceId b) {
     if (pairs_[a][b].together > 0) return false;
     return std::any_of(places[a].begin(), places[a].end(),
-                       [&](const Place& p) { return places[b].count(p) != 0; });
+                       [&](const Place& p) { return places[b].count(p) != 0; }) &&
+           !told_apart(a, b);
   };
-  std::vector<bool> grouped(n, false);
+  for (InstanceId a = 0; a < n; ++a) {
+    if (!single(a)) continue;
+    for (InstanceId b = a + 1; b < n; ++b)
+      if (single(b) && compatible(a, b)) exclusive_pairs_.emplace_back(a, b);
+  }
+  auto exclusive = [&](InstanceId a, InstanceId b) {
+    return std::binary_search(exclusive_pairs_.begin(), exclusive_pairs_.end(),
+                              std::pair{std::min(a, b), std::max(a, b)});
+  };
   for (InstanceId i = 0; i < n; ++i) {
-    if (!single(i) || grouped[i]) continue;
+    if (!single(i)) continue;
     Choice choice;
     choice.options.push_back(i);
     for (InstanceId j = i + 1; j < n; ++j) {
-      if (!single(j) || grouped[j]) continue;
+      if (!single(j)) continue;
       if (std::all_of(choice.options.begin(), choice.options.end(),
-                      [&](InstanceId o) { return compatible(o, j); }))
+                      [&](InstanceId o) { return exclusive(o, j); }))
         choice.options.push_back(j);
     }
     if (choice.options.size() < 2) continue;
-    for (InstanceId o : choice.options) {
-      grouped[o] = true;
-      instances_[o].choice = choices_.size();
-      choice.demonstrations += instances_[o].demonstrations;
-    }
-    choice.required = choice.demonstrations == demonstrations_.size();
-    choices_.push_back(std::move(choice));
+    add_choice(std::move(choice), grouped);
   }
 }
 

@@ -18,14 +18,32 @@ const char* question_kind_name(QuestionKind kind) {
       return "preconditions";
     case QuestionKind::required:
       return "required";
+    case QuestionKind::alternatives:
+      return "alternatives";
   }
   return "preconditions";
 }
 
 double doubt(double p) { return std::max(0.0, 1 - std::abs(2 * p - 1)); }
 
+namespace {
+
+// "Ha and Tu", "L, M and N".
+std::string listed(const std::vector<std::string>& names, const char* last) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += i + 1 == names.size() ? last : ", ";
+    out += names[i];
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string Question::text() const {
   if (kind == QuestionKind::required) return "Is " + behavior + " needed every time?";
+  if (kind == QuestionKind::alternatives)
+    return "Are " + listed(options, " and ") + " alternatives?";
   return "What must be done before " + behavior + "?";
 }
 
@@ -34,6 +52,22 @@ std::vector<std::string> Question::evidence() const {
   if (kind == QuestionKind::required) {
     out.push_back(behavior + " is in " + std::to_string(demonstrations) + " of " +
                   std::to_string(of) + " demonstrations");
+    return out;
+  }
+  if (kind == QuestionKind::alternatives) {
+    std::string counts;
+    for (std::size_t i = 0; i < option_instances.size(); ++i) {
+      counts += i == 0 ? "" : i + 1 == option_instances.size() ? " and " : ", ";
+      counts += option_instances[i] + " in " + std::to_string(option_demonstrations[i]);
+    }
+    out.push_back(counts + " of " + std::to_string(of) +
+                  " demonstrations, never two of them in one, in the same place");
+    out.push_back(learned_choice ? "the demonstrations make them a choice (" +
+                                       listed(option_instances, " or ") + ")"
+                                 : "not a choice of the model (an option is in another "
+                                   "choice)");
+    out.push_back("alternatives with probability " + strength_text(probability) +
+                  ", independent with " + strength_text(1 - probability));
     return out;
   }
   if (candidates.empty())
@@ -145,6 +179,8 @@ std::vector<Question> required_questions(const Model& model, const Constraints& 
     if (instance.occurrence != 1 || instance.required_told ||
         instance.demonstrations == 0)
       continue;
+    // An option of told alternatives is optional: one of them each time.
+    if (instance.choice && c.choices()[*instance.choice].told) continue;
     Question q;
     q.kind = QuestionKind::required;
     q.behavior = model.unit(instance.unit).members.front();
@@ -159,17 +195,76 @@ std::vector<Question> required_questions(const Model& model, const Constraints& 
   return out;
 }
 
+// "Are L and M alternatives?" about the options (instances, ascending).
+Question alternatives_question(const Model& model, const Constraints& c,
+                               const std::vector<InstanceId>& options, bool learned) {
+  Question q;
+  q.kind = QuestionKind::alternatives;
+  q.of = c.demonstrations().size();
+  q.learned_choice = learned;
+  for (InstanceId o : options) {
+    const Instance& instance = c.instance(o);
+    q.options.push_back(model.unit(instance.unit).members.front());
+    q.option_instances.push_back(instance.id);
+    q.option_demonstrations.push_back(instance.demonstrations);
+    q.demonstrations += instance.demonstrations;  // never two in one
+  }
+  q.behavior = q.options.front();
+  q.instance = q.option_instances.front();
+  q.probability = alternatives_probability(q.option_demonstrations, q.of);
+  q.decides = 1;
+  q.score = doubt(q.probability);
+  return q;
+}
+
+// Every choice the demonstrations make (not told), and every other pair
+// that could be one (Constraints::exclusive_pairs: never together, a place
+// in common) outside a common learned choice. What was told is no longer a
+// candidate: a told choice's options are in no pair, a told not_alternatives
+// pair is not exclusive.
+std::vector<Question> alternatives_questions(const Model& model, const Constraints& c) {
+  std::vector<Question> out;
+  for (const Choice& choice : c.choices())
+    if (!choice.told) out.push_back(alternatives_question(model, c, choice.options, true));
+  for (const auto& [a, b] : c.exclusive_pairs()) {
+    const auto& ca = c.instance(a).choice;
+    if (ca && ca == c.instance(b).choice) continue;
+    out.push_back(alternatives_question(model, c, {a, b}, false));
+  }
+  return out;
+}
+
 }  // namespace
+
+double alternatives_probability(const std::vector<std::size_t>& counts, std::size_t n) {
+  std::size_t with = 0;
+  for (std::size_t k : counts) with += k;
+  if (with > n || counts.empty()) return 0;
+  auto lg = [](std::size_t x) { return std::lgamma(static_cast<double>(x)); };
+  const std::size_t k = counts.size();
+  // Exclusive: Gamma(k + 1) / Gamma(n + k + 1) * prod Gamma(n_i + 1) * Gamma(none + 1).
+  double exclusive = lg(k + 1) - lg(n + k + 1) + lg(n - with + 1);
+  // Independent: prod Beta(n_i + 1, n - n_i + 1).
+  double independent = 0;
+  for (std::size_t ni : counts) {
+    exclusive += lg(ni + 1);
+    independent += lg(ni + 1) + lg(n - ni + 1) - lg(n + 2);
+  }
+  return 1 / (1 + std::exp(independent - exclusive));
+}
 
 std::vector<Question> questions(const Model& model, const Constraints& c) {
   std::vector<Question> out = precondition_questions(model, c);
-  std::vector<Question> required = required_questions(model, c);
-  out.insert(out.end(), std::make_move_iterator(required.begin()),
-             std::make_move_iterator(required.end()));
+  for (auto* more : {&required_questions, &alternatives_questions}) {
+    std::vector<Question> asked = (*more)(model, c);
+    out.insert(out.end(), std::make_move_iterator(asked.begin()),
+               std::make_move_iterator(asked.end()));
+  }
   std::stable_sort(out.begin(), out.end(), [](const Question& a, const Question& b) {
     if (a.score != b.score) return a.score > b.score;
     if (a.kind != b.kind) return a.kind < b.kind;
-    return a.behavior < b.behavior;
+    if (a.behavior != b.behavior) return a.behavior < b.behavior;
+    return a.options < b.options;
   });
   return out;
 }
@@ -180,7 +275,8 @@ std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
   std::vector<ToldBreak> out;
   std::size_t count = 0;
   if (total != nullptr) *total = 0;
-  if (told.preconditions.empty() && told.required.empty()) return out;
+  if (told.preconditions.empty() && told.required.empty() && told.alternatives.empty())
+    return out;
   const Catalogue& catalogue = model.catalogue();
   const EventLog& log = model.event_log();
   constexpr std::size_t kNever = static_cast<std::size_t>(-1);
@@ -213,6 +309,16 @@ std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
     for (const auto& r : told.required) {
       if (first[index(r.id)] == kNever)
         report(r.id + " is needed every time", "no " + r.id);
+    }
+    for (const auto& group : told.alternatives) {
+      std::vector<std::string> done;
+      for (const auto& b : group.behaviors)
+        if (first[index(b.id)] != kNever) done.push_back(b.id);
+      if (done.size() < 2) continue;
+      std::vector<std::string> all;
+      for (const auto& b : group.behaviors) all.push_back(b.id);
+      report(listed(all, " or ") + " are alternatives",
+             (done.size() == 2 ? "both " : "") + listed(done, " and "));
     }
     for (std::uint32_t s : steps) first[log.symbol(s).behavior] = kNever;
   }

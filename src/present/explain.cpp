@@ -107,7 +107,9 @@ std::string optional_line(const Constraints& c, const Instance& i) {
 }
 
 std::string choice_line(const Constraints& c, const Choice& choice) {
-  std::string out = c.describe(choice) + ": never together, in the same place (";
+  std::string out = c.describe(choice) + (choice.told
+                                              ? " (told): one of them, never two ("
+                                              : ": never together, in the same place (");
   for (std::size_t k = 0; k < choice.options.size(); ++k) {
     const Instance& i = c.instance(choice.options[k]);
     out += (k == 0 ? "" : ", ") + i.id + " in " + std::to_string(i.demonstrations);
@@ -280,6 +282,9 @@ std::vector<std::string> told_lines(const Model& model) {
   };
   list(told.required, "needed every time");
   list(told.optional, "may be left out");
+  for (const auto& g : told.alternatives)
+    lines.push_back(describe_alternatives(g) + ": one of them, never two");
+  for (const auto& g : told.not_alternatives) lines.push_back(describe_not_alternatives(g));
   return lines;
 }
 
@@ -320,7 +325,7 @@ std::string explain_text(const Model& model, const Constraints& c) {
   for (std::size_t i = 0; i < asked.size() && i < kQuestionsShown; ++i)
     lines.push_back(asked[i].text() + " (precon ask; it decides " +
                     std::to_string(asked[i].decides) +
-                    (asked[i].kind == QuestionKind::required ? " constraint" : " order") +
+                    (asked[i].kind == QuestionKind::preconditions ? " order" : " constraint") +
                     (asked[i].decides == 1 ? "" : "s") + ")");
   if (!lines.empty()) section(out, "or ask the teacher:", lines);
   lines.clear();
@@ -426,6 +431,7 @@ nlohmann::json explain_json(const Model& model, const Constraints& c) {
     choices.push_back({{"options", options},
                        {"demonstrations", choice.demonstrations},
                        {"required", choice.required}});
+    if (choice.told) choices.back()["told"] = true;
   }
   nlohmann::json habitual = nlohmann::json::array();
   for (const auto& p : c.habitual()) habitual.push_back(precedence_detail(c, p));

@@ -25,9 +25,19 @@ nlohmann::json question_json(const Question& q) {
                         {"decides", q.decides},
                         {"candidates", candidates},
                         {"evidence", q.evidence()}};
-  if (q.kind == QuestionKind::required) {
+  if (q.kind == QuestionKind::required || q.kind == QuestionKind::alternatives) {
     out["demonstrations"] = q.demonstrations;
     out["of"] = q.of;
+  }
+  if (q.kind == QuestionKind::alternatives) {
+    nlohmann::json options = nlohmann::json::array();
+    for (std::size_t i = 0; i < q.options.size(); ++i)
+      options.push_back({{"behavior", q.options[i]},
+                         {"instance", q.option_instances[i]},
+                         {"demonstrations", q.option_demonstrations[i]}});
+    out["options"] = std::move(options);
+    out["choice"] = q.learned_choice;
+    out["probability"] = rounded_strength(q.probability);
   }
   return out;
 }
@@ -45,7 +55,7 @@ std::string questions_text(const std::vector<Question>& questions, std::size_t m
     const Question& q = questions[i];
     out += std::to_string(i + 1) + ". " + q.text() + " (decides " +
            std::to_string(q.decides) +
-           (q.kind == QuestionKind::required ? " constraint" : " candidate order") +
+           (q.kind == QuestionKind::preconditions ? " candidate order" : " constraint") +
            (q.decides == 1 ? "" : "s") + ")\n";
     for (const auto& line : q.evidence()) out += "   " + line + "\n";
   }

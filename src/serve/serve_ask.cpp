@@ -28,6 +28,39 @@ std::string dumped(const json& value) {
 // merge_told: the request, not a file.
 ToldName answer_name(const std::string& id) { return ToldName{id, Location{}}; }
 
+// {"kind": "alternatives", "behavior": "Ha", "options": ["Ha", "Tu"],
+// "alternatives": true}: the options asked about (the question's, behavior
+// first) told a choice (true) or not (false).
+ToldFacts alternatives_answer(const json& request, const std::string& behavior) {
+  const json& options = request_field(request, "options");
+  if (!options.is_array())
+    throw ProtocolError("\"options\": expected a list of behavior IDs such as [\"Ha\", "
+                        "\"Tu\"], got " +
+                        dumped(options));
+  ToldGroup group;
+  for (const auto& option : options) {
+    if (!option.is_string())
+      throw ProtocolError("\"options\": expected behavior IDs (strings), got " +
+                          dumped(option));
+    ToldName name = answer_name(option.get<std::string>());
+    for (const auto& earlier : group.behaviors)
+      if (earlier == name)
+        throw ProtocolError("\"options\": " + json_text(name.id) + " is named twice");
+    group.behaviors.push_back(std::move(name));
+  }
+  if (group.behaviors.size() < 2)
+    throw ProtocolError("\"options\": expected two behavior IDs or more");
+  if (!(group.behaviors.front() == answer_name(behavior)))
+    throw ProtocolError("\"options\": expected " + json_text(behavior) +
+                        " (the question's behavior) first");
+  const json& answer = request_field(request, "alternatives");
+  if (!answer.is_boolean())
+    throw ProtocolError("\"alternatives\": expected true or false, got " + dumped(answer));
+  ToldFacts fact;
+  (answer.get<bool>() ? fact.alternatives : fact.not_alternatives).push_back(std::move(group));
+  return fact;
+}
+
 }  // namespace
 
 ToldFacts answer_fact(const json& request) {
@@ -59,9 +92,12 @@ ToldFacts answer_fact(const json& request) {
       throw ProtocolError("\"required\": expected true or false, got " + dumped(required));
     (required.get<bool>() ? fact.required : fact.optional)
         .push_back(answer_name(behavior));
+  } else if (kind == "alternatives") {
+    fact = alternatives_answer(request, behavior);
   } else {
-    throw ProtocolError("\"kind\" must be \"preconditions\" or \"required\", got " +
-                        json_text(kind));
+    throw ProtocolError(
+        "\"kind\" must be \"preconditions\", \"required\" or \"alternatives\", got " +
+        json_text(kind));
   }
   return fact;
 }
@@ -83,6 +119,15 @@ std::shared_ptr<LearnedTask> answered_task(const LearnedTask& task,
   }
   for (const auto& n : answer.required) fact.required.push_back(placed(n));
   for (const auto& n : answer.optional) fact.optional.push_back(placed(n));
+  auto placed_groups = [&](const std::vector<ToldGroup>& from, std::vector<ToldGroup>& to) {
+    for (const auto& g : from) {
+      ToldGroup group{{}, where};
+      for (const auto& n : g.behaviors) group.behaviors.push_back(placed(n));
+      to.push_back(std::move(group));
+    }
+  };
+  placed_groups(answer.alternatives, fact.alternatives);
+  placed_groups(answer.not_alternatives, fact.not_alternatives);
   try {
     ToldFacts told = merge_told(task.model().told(), fact);
     auto model = std::make_shared<const Model>(task.model().with_told(std::move(told)));

@@ -59,7 +59,94 @@ void check_acyclic(const ToldFacts& told) {
   }
 }
 
+std::set<std::string> ids_of(const std::vector<ToldName>& names) {
+  std::set<std::string> out;
+  for (const auto& n : names) out.insert(n.id);
+  return out;
+}
+
+bool has_id(const ToldGroup& group, std::string_view id) {
+  return std::any_of(group.behaviors.begin(), group.behaviors.end(),
+                     [&](const ToldName& n) { return n.id == id; });
+}
+
+const ToldName* name_in(const ToldGroup& group, std::string_view id) {
+  for (const auto& n : group.behaviors)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+// A group's own shape: known behaviors, two or more, each once.
+void check_group(const ToldGroup& group, const Catalogue& catalogue, const char* key) {
+  if (group.behaviors.size() < 2)
+    throw InputError(std::string(key) + ": a group needs two behaviors or more, such as " +
+                         "[L, M]",
+                     group.where);
+  std::set<std::string_view> listed;
+  for (const ToldName& n : group.behaviors) {
+    check_known(n, catalogue, key);
+    if (!listed.insert(n.id).second)
+      throw InputError(std::string(key) + ": '" + n.id + "' is listed twice in one group",
+                       n.where);
+  }
+}
+
+// What the alternatives say with each other and with the rest, without the
+// catalogue (merge_told checks it too): a behavior in one alternatives group
+// at most, a not_alternatives group told once, no pair told both ways, no
+// alternative told required. Each message names both places.
+void check_alternatives(const ToldFacts& told) {
+  for (std::size_t g = 0; g < told.alternatives.size(); ++g) {
+    for (const ToldName& n : told.alternatives[g].behaviors) {
+      for (std::size_t h = 0; h < g; ++h) {
+        if (const ToldName* first = name_in(told.alternatives[h], n.id))
+          throw InputError("alternatives: '" + n.id + "' is in two groups, " +
+                               describe_alternatives(told.alternatives[h]) + " at " +
+                               first->where.to_string() + " and " +
+                               describe_alternatives(told.alternatives[g]),
+                           n.where);
+      }
+      if (const ToldName* r = told.required.find(n.id))
+        throw InputError("'" + n.id + "' is told required (at " + r->where.to_string() +
+                             ") and one of alternatives, which are never all done",
+                         n.where);
+    }
+  }
+  for (std::size_t g = 0; g < told.not_alternatives.size(); ++g) {
+    const ToldGroup& group = told.not_alternatives[g];
+    for (std::size_t h = 0; h < g; ++h) {
+      if (ids_of(told.not_alternatives[h].behaviors) == ids_of(group.behaviors))
+        throw InputError("not_alternatives: " + describe_not_alternatives(group) +
+                             " is told twice (first at " +
+                             told.not_alternatives[h].where.to_string() + ")",
+                         group.where);
+    }
+    for (std::size_t i = 0; i < group.behaviors.size(); ++i) {
+      const ToldGroup* choice = told.alternatives_of(group.behaviors[i].id);
+      if (choice == nullptr) continue;
+      for (std::size_t j = 0; j < group.behaviors.size(); ++j) {
+        if (j != i && has_id(*choice, group.behaviors[j].id))
+          throw InputError("'" + group.behaviors[i].id + "' and '" +
+                               group.behaviors[j].id + "' are told alternatives (at " +
+                               choice->where.to_string() + ") and not alternatives",
+                           group.where);
+      }
+    }
+  }
+}
+
 }  // namespace
+
+const ToldGroup* ToldFacts::alternatives_of(std::string_view id) const {
+  for (const auto& group : alternatives)
+    if (has_id(group, id)) return &group;
+  return nullptr;
+}
+
+bool ToldFacts::told_not_alternatives(std::string_view a, std::string_view b) const {
+  return std::any_of(not_alternatives.begin(), not_alternatives.end(),
+                     [&](const ToldGroup& g) { return a != b && has_id(g, a) && has_id(g, b); });
+}
 
 bool ToldFacts::needs(std::string_view y, std::string_view x) const {
   std::vector<std::string_view> stack{y};
@@ -106,15 +193,13 @@ void validate_told(const ToldFacts& told, const Catalogue& catalogue) {
                        o->where);
   }
   check_acyclic(told);
+  for (const auto& group : told.alternatives) check_group(group, catalogue, "alternatives");
+  for (const auto& group : told.not_alternatives)
+    check_group(group, catalogue, "not_alternatives");
+  check_alternatives(told);
 }
 
 namespace {
-
-std::set<std::string> ids_of(const std::vector<ToldName>& names) {
-  std::set<std::string> out;
-  for (const auto& n : names) out.insert(n.id);
-  return out;
-}
 
 void add_names(ToldList<ToldName>& into, const ToldList<ToldName>& from) {
   for (const auto& n : from) {
@@ -150,6 +235,31 @@ ToldFacts merge_told(const ToldFacts& a, const ToldFacts& b) {
   }
   add_names(out.required, b.required);
   add_names(out.optional, b.optional);
+  // Alternatives: the same group (as a set) is kept once; a group sharing a
+  // behavior with a different one is a disagreement.
+  for (const auto& group : b.alternatives) {
+    const ToldGroup* same = nullptr;
+    for (const auto& mine : a.alternatives) {
+      const bool shares = std::any_of(group.behaviors.begin(), group.behaviors.end(),
+                                      [&](const ToldName& n) { return has_id(mine, n.id); });
+      if (!shares) continue;
+      if (ids_of(mine.behaviors) != ids_of(group.behaviors))
+        throw InputError("the told alternatives disagree: " + describe_alternatives(mine) +
+                             " at " + mine.where.to_string() + ", " +
+                             describe_alternatives(group) + " at " +
+                             group.where.to_string(),
+                         group.where);
+      same = &mine;
+    }
+    if (same == nullptr) out.alternatives.push_back(group);
+  }
+  for (const auto& group : b.not_alternatives) {
+    const bool known = std::any_of(
+        a.not_alternatives.begin(), a.not_alternatives.end(),
+        [&](const ToldGroup& mine) { return ids_of(mine.behaviors) == ids_of(group.behaviors); });
+    if (!known) out.not_alternatives.push_back(group);
+  }
+  check_alternatives(out);
   return out;
 }
 
@@ -161,6 +271,27 @@ std::string describe(const ToldPreconditions& told) {
     out += told.needs[i].id;
   }
   return out + " (told)";
+}
+
+namespace {
+
+std::string joined(const ToldGroup& group, const char* last) {
+  std::string out;
+  for (std::size_t i = 0; i < group.behaviors.size(); ++i) {
+    if (i > 0) out += i + 1 == group.behaviors.size() ? last : ", ";
+    out += group.behaviors[i].id;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string describe_alternatives(const ToldGroup& group) {
+  return joined(group, " or ") + " (told)";
+}
+
+std::string describe_not_alternatives(const ToldGroup& group) {
+  return joined(group, " and ") + " are not alternatives (told)";
 }
 
 }  // namespace precon

@@ -45,10 +45,13 @@ struct Instance {
 // An exclusive choice, "L or M": optional units done once that never occur
 // in the same demonstration and fill the same place (the same required
 // instances around them). The planner does the most common one.
+// A told choice (alternatives: [[L, M]]) is one whatever the demonstrations
+// did; a told not_alternatives pair is never in one.
 struct Choice {
   std::vector<InstanceId> options;  // ascending
   std::size_t demonstrations = 0;   // demonstrations with one of them
   bool required = false;            // every demonstration has one of them
+  bool told = false;                // the teacher said so (alternatives)
 };
 
 // `before` must come before `after` (generalization 1.3.1).
@@ -198,6 +201,14 @@ class Constraints {
     return by_unit_.at(unit).size();
   }
   [[nodiscard]] const std::vector<Choice>& choices() const { return choices_; }
+  // Every pair of optional single instances that could be a choice: never
+  // together, a place in common, not told otherwise (a learned choice's
+  // options pairwise, and pairs the greedy grouping left apart), ascending.
+  // What "Are L and M alternatives?" asks about (learn/questions.cpp).
+  [[nodiscard]] const std::vector<std::pair<InstanceId, InstanceId>>& exclusive_pairs()
+      const {
+    return exclusive_pairs_;
+  }
   // "L or M".
   [[nodiscard]] std::string describe(const Choice& choice) const;
   // The k-th (1-based) occurrence of a unit, when it is a kept instance.
@@ -289,7 +300,9 @@ class Constraints {
   void collect_told_orders(const Model& model);
   void learn_fixed_positions(const ConstraintStatistics& counts);
   void learn_pairs(const ConstraintStatistics& counts);
-  void learn_choices();
+  void learn_choices(const Model& model);
+  void add_told_choices(const Model& model, std::vector<bool>& grouped);
+  void add_choice(Choice choice, std::vector<bool>& grouped);
   void plan_instances();
   void learn_precedence();
   void close_consistently(std::vector<Precedence> candidates);
@@ -302,6 +315,7 @@ class Constraints {
   std::vector<std::size_t> counts_;      // per unit
   std::vector<std::size_t> min_counts_;  // per unit
   std::vector<Choice> choices_;
+  std::vector<std::pair<InstanceId, InstanceId>> exclusive_pairs_;
   std::vector<std::vector<InstanceId>> by_unit_;  // per unit, by occurrence
   std::vector<std::size_t> unit_sizes_;           // per unit
   std::vector<Precedence> precedence_;

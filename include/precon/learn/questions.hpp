@@ -19,6 +19,7 @@ namespace precon {
 enum class QuestionKind {
   preconditions,  // "What must be done before Y?": Y's told preconditions
   required,       // "Is Y needed every time?": required or optional
+  alternatives,   // "Are L and M alternatives?": a choice or independent
 };
 
 [[nodiscard]] const char* question_kind_name(QuestionKind kind);
@@ -47,15 +48,26 @@ struct Question {
   // The candidate orders into Y, strongest first (preconditions); empty for
   // a required question.
   std::vector<QuestionCandidate> candidates;
-  // required: the demonstrations with Y, of all.
+  // required: the demonstrations with Y, of all; alternatives: with any of
+  // the options, of all.
   std::size_t demonstrations = 0;
   std::size_t of = 0;
+  // alternatives: the behaviors asked about (two or more, `behavior` first),
+  // their instances and the demonstrations with each (never two of them in
+  // one), and whether the demonstrations made them a choice already.
+  std::vector<std::string> options;
+  std::vector<std::string> option_instances;
+  std::vector<std::size_t> option_demonstrations;
+  bool learned_choice = false;
+  // alternatives: the posterior that they are alternatives.
+  double probability = 0;
   // How many constraints the answer decides (candidate orders, or 1), and
   // the same count weighted by how unsure each is: the ranking's score.
   std::size_t decides = 0;
   double score = 0;
 
-  // "What must be done before P?", "Is Bo needed every time?"
+  // "What must be done before P?", "Is Bo needed every time?", "Are Ha and
+  // Tu alternatives?"
   [[nodiscard]] std::string text() const;
   // A line of evidence per candidate (or the count), for `?` and explain.
   [[nodiscard]] std::vector<std::string> evidence() const;
@@ -70,12 +82,22 @@ struct Question {
 // doubt(p) is twice the chance that the graph's call on one is wrong, so
 // the score is twice the edges the answer is expected to correct); a later
 // member of a generalized behavior, the doubt of its link; a required
-// question, the doubt of (s + 1) / (n + 2) for s of n demonstrations.
+// question, the doubt of (s + 1) / (n + 2) for s of n demonstrations; an
+// alternatives question, the doubt of alternatives_probability.
 // Every question whose answer would decide something, by score (highest
-// first; ties: preconditions before required questions, then by behavior
-// ID): deterministic. What is told
+// first; ties: preconditions, then required, then alternatives questions,
+// then by behavior ID and options): deterministic. What is told
 // already is not asked again.
 [[nodiscard]] std::vector<Question> questions(const Model& model, const Constraints& c);
+
+// The posterior that options done in counts[i] of n demonstrations, never
+// two in one, are alternatives (exclusive: each demonstration does one of
+// them or none, Dirichlet(1, ..., 1) over the k + 1 outcomes) rather than
+// independent (each option in a demonstration with its own rate, uniform
+// priors), the two equally likely a priori (docs/constraints.md,
+// "Questions"). 0 when the counts sum past n (two in one).
+[[nodiscard]] double alternatives_probability(const std::vector<std::size_t>& counts,
+                                              std::size_t n);
 
 // A demonstration that breaks what the teacher said (learn and eval warn;
 // the demonstration is kept: a model accepts the data it learned from).
@@ -86,7 +108,8 @@ struct ToldBreak {
   std::string what;               // "P at step 2 with no Bo before it", "no T"
 };
 
-// Every break of a told precondition or a told "required", by
+// Every break of a told precondition, a told "required" or told alternatives
+// (two of them done), by
 // demonstration, at most `limit` (the count of all is `*total` when given).
 [[nodiscard]] std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
                                                  std::size_t* total = nullptr);

@@ -119,13 +119,28 @@ class ToldList {
   StringMap<std::size_t> index_;  // each behavior's first entry
 };
 
+// "Are L and M alternatives?" answered, for a group of two or more
+// behaviors: in `alternatives`, one of them each time and never two of them
+// (an exclusive choice); in `not_alternatives`, none of them excludes
+// another (each judged alone, never a choice).
+struct ToldGroup {
+  std::vector<ToldName> behaviors;  // in the order told, distinct, two or more
+  Location where;                   // where the group starts
+  friend bool operator==(const ToldGroup& a, const ToldGroup& b) {
+    return a.behaviors == b.behaviors;
+  }
+};
+
 struct ToldFacts {
   ToldList<ToldPreconditions> preconditions;  // one per behavior, in the order told
   ToldList<ToldName> required;                // done every time
   ToldList<ToldName> optional;                // may be left out
+  std::vector<ToldGroup> alternatives;        // exclusive choices; a behavior in one
+  std::vector<ToldGroup> not_alternatives;    // groups of which no two are a choice
 
   [[nodiscard]] bool empty() const {
-    return preconditions.empty() && required.empty() && optional.empty();
+    return preconditions.empty() && required.empty() && optional.empty() &&
+           alternatives.empty() && not_alternatives.empty();
   }
   // Y's told preconditions, nullptr when nothing was told about them.
   // These lookups are hash lookups (ToldList's index).
@@ -142,25 +157,39 @@ struct ToldFacts {
   [[nodiscard]] bool is_optional(std::string_view y) const {
     return optional.find(y) != nullptr;
   }
-  // How many answers these facts are: one per told behavior and list entry.
+  // The told alternatives `id` is one of, nullptr when none (a scan: the
+  // groups are few, one per told choice).
+  [[nodiscard]] const ToldGroup* alternatives_of(std::string_view id) const;
+  // Whether a told not_alternatives group has both a and b.
+  [[nodiscard]] bool told_not_alternatives(std::string_view a, std::string_view b) const;
+  // How many answers these facts are: one per told behavior, list entry and
+  // group.
   [[nodiscard]] std::size_t size() const {
-    return preconditions.size() + required.size() + optional.size();
+    return preconditions.size() + required.size() + optional.size() +
+           alternatives.size() + not_alternatives.size();
   }
   friend bool operator==(const ToldFacts&, const ToldFacts&) = default;
 };
 
 // Throws InputError (with the fact's location) unless every named behavior
 // is in the catalogue, no behavior is told twice (in one list, or required
-// and optional), no behavior needs itself, and the told preconditions close
-// no cycle ("P needs T, T needs P").
+// and optional), no behavior needs itself, the told preconditions close
+// no cycle ("P needs T, T needs P"), every alternatives group has two or more
+// distinct behaviors, no behavior is in two alternatives groups or told
+// required and one of alternatives, no group is told twice, and no pair is
+// told both alternatives and not.
 void validate_told(const ToldFacts& told, const Catalogue& catalogue);
 
 // The facts of both; the same fact twice is kept once. Two answers to one
 // question that differ (Y's preconditions, Y required in one and optional in
-// the other) are an InputError naming both places.
+// the other; L and M alternatives in one and not in the other; L one of two
+// different alternatives groups) are an InputError naming both places.
 [[nodiscard]] ToldFacts merge_told(const ToldFacts& a, const ToldFacts& b);
 
 // "P needs Bo and T (told)", "P needs nothing first (told)".
 [[nodiscard]] std::string describe(const ToldPreconditions& told);
+// "Ha or Tu (told)", "L and M are not alternatives (told)".
+[[nodiscard]] std::string describe_alternatives(const ToldGroup& group);
+[[nodiscard]] std::string describe_not_alternatives(const ToldGroup& group);
 
 }  // namespace precon

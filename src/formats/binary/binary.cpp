@@ -49,8 +49,12 @@ namespace {
 // follow the catalogue. A header without told facts is still written as
 // version 1, byte for byte, so that pickles of earlier builds and of this
 // one are the same bytes and load in either; version 2 always has some.
+// Version 3: version 2's told facts and then the told alternatives and
+// not_alternatives (groups); written only when some are told, so that
+// every other pickle stays version 1 or 2.
 constexpr std::uint32_t kBinaryVersion = 1;
 constexpr std::uint32_t kBinaryToldVersion = 2;
+constexpr std::uint32_t kBinaryGroupsVersion = 3;
 
 // A log's step symbols, all demonstrations back to back (they are stored so).
 template <typename Log>
@@ -124,6 +128,27 @@ std::vector<ToldName> binary_read_told_names(BinaryReader& r) {
   return names;
 }
 
+void binary_write_told_groups(BinaryWriter& w, const std::vector<ToldGroup>& groups) {
+  w.size(groups.size());
+  for (const auto& g : groups) {
+    binary_write_told_name(w, ToldName{"", g.where});
+    binary_write_told_names(w, g.behaviors);
+  }
+}
+
+std::vector<ToldGroup> binary_read_told_groups(BinaryReader& r) {
+  std::vector<ToldGroup> groups(r.size(32));  // a place and a count
+  for (auto& g : groups) {
+    g.where = binary_read_told_name(r).where;
+    g.behaviors = binary_read_told_names(r);
+  }
+  return groups;
+}
+
+bool binary_has_groups(const ToldFacts& told) {
+  return !told.alternatives.empty() || !told.not_alternatives.empty();
+}
+
 void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
   w.size(told.preconditions.size());
   for (const auto& p : told.preconditions) {
@@ -132,11 +157,15 @@ void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
   }
   binary_write_told_names(w, told.required);
   binary_write_told_names(w, told.optional);
+  if (binary_has_groups(told)) {
+    binary_write_told_groups(w, told.alternatives);
+    binary_write_told_groups(w, told.not_alternatives);
+  }
 }
 
 // Read, then checked as a task file's are (validate_told); what it refuses
 // is a corrupt buffer.
-ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
+ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool groups) {
   ToldFacts told;
   std::vector<ToldPreconditions> preconditions(r.size(32));  // a name and a count
   for (auto& p : preconditions) {
@@ -146,6 +175,11 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
   told.preconditions = std::move(preconditions);
   told.required = binary_read_told_names(r);
   told.optional = binary_read_told_names(r);
+  if (groups) {
+    told.alternatives = binary_read_told_groups(r);
+    told.not_alternatives = binary_read_told_groups(r);
+    if (!binary_has_groups(told)) BinaryReader::corrupt("version 3 without told groups");
+  }
   if (told.empty()) BinaryReader::corrupt("version 2 without told facts");
   try {
     validate_told(told, catalogue);
@@ -156,7 +190,9 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
 }
 
 void binary_write_header(BinaryWriter& w, const Task& header) {
-  w.pod(header.told.empty() ? kBinaryVersion : kBinaryToldVersion);
+  w.pod(header.told.empty()                ? kBinaryVersion
+        : binary_has_groups(header.told) ? kBinaryGroupsVersion
+                                         : kBinaryToldVersion);
   w.text(header.name);
   w.text(header.source);
   w.amount(header.threshold);
@@ -175,7 +211,8 @@ void binary_write_header(BinaryWriter& w, const Task& header) {
 
 Task binary_read_header(BinaryReader& r) {
   auto version = r.pod<std::uint32_t>();
-  if (version != kBinaryVersion && version != kBinaryToldVersion)
+  if (version != kBinaryVersion && version != kBinaryToldVersion &&
+      version != kBinaryGroupsVersion)
     BinaryReader::corrupt("another version");
   Task header;
   header.name = r.text();
@@ -198,7 +235,9 @@ Task binary_read_header(BinaryReader& r) {
     }
     header.catalogue.add(std::move(spec));  // checks the ID
   }
-  if (version == kBinaryToldVersion) header.told = binary_read_told(r, header.catalogue);
+  if (version != kBinaryVersion)
+    header.told =
+        binary_read_told(r, header.catalogue, version == kBinaryGroupsVersion);
   return header;
 }
 

@@ -109,9 +109,19 @@ nlohmann::json told_json(const ToldFacts& told) {
   nlohmann::json preconditions = nlohmann::json::array();
   for (const ToldPreconditions& p : told.preconditions)
     preconditions.push_back({{"behavior", p.behavior.id}, {"needs", names(p.needs)}});
-  return {{"preconditions", std::move(preconditions)},
-          {"required", names(told.required)},
-          {"optional", names(told.optional)}};
+  nlohmann::json out = {{"preconditions", std::move(preconditions)},
+                        {"required", names(told.required)},
+                        {"optional", names(told.optional)}};
+  // Only when told: the JSON of facts without them stays as it was.
+  auto groups = [&](const std::vector<ToldGroup>& list) {
+    nlohmann::json g = nlohmann::json::array();
+    for (const ToldGroup& group : list) g.push_back(names(group.behaviors));
+    return g;
+  };
+  if (!told.alternatives.empty()) out["alternatives"] = groups(told.alternatives);
+  if (!told.not_alternatives.empty())
+    out["not_alternatives"] = groups(told.not_alternatives);
+  return out;
 }
 
 nlohmann::json divergence_json(const Divergence& divergence) {

@@ -28,7 +28,8 @@ void add_removed_json(nlohmann::json& out, const Model& model);
 [[nodiscard]] nlohmann::json step_json(const ExecutedStep& step);
 // The told facts in the order told (docs/formats.md, "Told facts"):
 // {"preconditions": [{"behavior": "P", "needs": ["Bo", "T"]}], "required":
-// [...], "optional": [...]}: the model file's "told", explain's and serve's
+// [...], "optional": [...]}, and "alternatives" and "not_alternatives" ([["Ha",
+// "Tu"]]) when told: the model file's "told", explain's and serve's
 // (a --told file may have this layout too).
 [[nodiscard]] nlohmann::json told_json(const ToldFacts& told);
 // {"step", "message"}: "step" counts from 1, as every step number in

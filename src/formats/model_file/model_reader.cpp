@@ -555,6 +555,17 @@ ToldFacts read_told(JsonReader& reader) {
       told.required = names("required");
     } else if (key == "optional") {
       told.optional = names("optional");
+    } else if (key == "alternatives" || key == "not_alternatives") {
+      std::vector<ToldGroup> groups;
+      Fields list(reader, "\"told\": " + key);
+      list.list([&] {
+        reader.peek();
+        ToldGroup group;
+        group.where = reader.location();
+        group.behaviors = names(key);
+        groups.push_back(std::move(group));
+      });
+      (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
     } else {
       facts.fail("unknown key '" + printable(key) + "'");
     }

@@ -170,6 +170,27 @@ std::vector<ToldName> told_list(const YAML::Node& node, const std::string& file,
   return out;
 }
 
+// alternatives: [[Ha, Tu], [L, M, N]]: groups of behavior IDs.
+std::vector<ToldGroup> told_groups(const YAML::Node& node, const std::string& file,
+                                   const char* key) {
+  std::vector<ToldGroup> out;
+  if (node.IsNull()) return out;
+  auto expected = [&](const YAML::Node& at) {
+    fail_at(at, file,
+            std::string("expected '") + key +
+                "' as a list of groups of behavior IDs, such as [[Ha, Tu]]");
+  };
+  if (!node.IsSequence()) expected(node);
+  for (const auto& group : node) {
+    if (!group.IsSequence()) expected(group);
+    ToldGroup g;
+    g.where = text_start(group, file);
+    for (const auto& item : group) g.behaviors.push_back(told_name(item, file));
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 // Y's needs: [Bo, T], [] (or none, or nothing) for none.
 std::vector<ToldName> told_needs(const YAML::Node& needs, const std::string& behavior,
                                  const std::string& file) {
@@ -239,6 +260,10 @@ bool read_told_key(const std::string& key, const YAML::Node& value,
     told.required = told_list(value, file, "required");
   } else if (key == "optional") {
     told.optional = told_list(value, file, "optional");
+  } else if (key == "alternatives") {
+    told.alternatives = told_groups(value, file, "alternatives");
+  } else if (key == "not_alternatives") {
+    told.not_alternatives = told_groups(value, file, "not_alternatives");
   } else {
     return false;
   }
@@ -264,14 +289,16 @@ ToldFacts parse_told_yaml(std::string_view text, const std::string& file) {
   if (root.IsNull() || !root.IsDefined()) return told;
   if (!root.IsMap())
     throw InputError(
-        "expected told facts: a mapping with preconditions, required, optional",
+        "expected told facts: a mapping with preconditions, required, optional, "
+        "alternatives, not_alternatives",
         location_of(root, file));
   try {
     for (const auto& entry : root) {
       std::string key = scalar_of(entry.first, file, "a key");
       if (!read_told_key(key, entry.second, file, told))
         fail_at(entry.first, file,
-                "unknown key '" + key + "' (expected preconditions, required, optional)");
+                "unknown key '" + key + "' (expected preconditions, required, optional, alternatives, "
+                "not_alternatives)");
     }
   } catch (const YAML::Exception& e) {
     throw InputError("invalid told facts: " + e.msg,
@@ -365,7 +392,7 @@ std::optional<Task> task_of_yaml(const YAML::Node& root, std::string_view text,
         fail_at(entry.first, file,
                 "unknown key '" + key +
                     "' (expected name, threshold, behaviors, demonstrations, "
-                    "preconditions, required, optional)");
+                    "preconditions, required, optional, alternatives, not_alternatives)");
       }
     }
   } catch (const YAML::Exception& e) {

@@ -1,5 +1,5 @@
 // Told facts written into a YAML text (precon ask): the top-level
-// preconditions, required and optional entries are replaced where they are,
+// preconditions, required, optional, alternatives and not_alternatives entries are replaced where they are,
 // or appended after the last entry; every other line stays byte for byte.
 #include <yaml-cpp/yaml.h>
 
@@ -20,8 +20,8 @@
 namespace precon {
 namespace {
 
-constexpr std::array<std::string_view, 3> kToldWriterKeys = {"preconditions", "required",
-                                                             "optional"};
+constexpr std::array<std::string_view, 5> kToldWriterKeys = {
+    "preconditions", "required", "optional", "alternatives", "not_alternatives"};
 
 // A behavior ID as YAML reads it back: plain unless YAML would read it as
 // something else (null, a boolean word) or it is not a plain identifier.
@@ -63,6 +63,13 @@ std::string told_key_block(std::string_view key, const ToldFacts& told,
     for (const auto& p : told.preconditions)
       out += indent + "  " + told_yaml_name(p.behavior.id) + ": " +
              told_flow_list(p.needs) + eol;
+  } else if (key == "alternatives" || key == "not_alternatives") {
+    const auto& groups = key == "alternatives" ? told.alternatives : told.not_alternatives;
+    if (groups.empty()) return out;
+    out = indent + std::string(key) + ": [";
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      out += (g == 0 ? "" : ", ") + told_flow_list(groups[g].behaviors);
+    out += "]" + eol;
   } else {
     const auto& names = key == "required" ? told.required : told.optional;
     if (names.empty()) return out;
