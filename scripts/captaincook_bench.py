@@ -183,7 +183,8 @@ def task_yaml(recipe, recordings, title, told=None):
 
 def told_yaml(told):
     """The told facts as the task file's keys (docs/formats.md, "Told
-    facts"): told = {"preconditions": {step: [steps]}, "required": [steps]}."""
+    facts"): told = {"preconditions": {step: [steps]}, "required": [steps],
+    "alternatives": [[steps]], ...}."""
     lines = []
     if told["preconditions"]:
         lines.append("preconditions:")
@@ -192,6 +193,10 @@ def told_yaml(told):
     for key in ("required", "optional"):
         if told.get(key):
             lines.append(f"{key}: [{', '.join(behavior(x) for x in told[key])}]")
+    for key in ("alternatives", "not_alternatives"):
+        if told.get(key):
+            groups = ", ".join("[" + ", ".join(behavior(x) for x in g) + "]" for g in told[key])
+            lines.append(f"{key}: [{groups}]")
     return "\n".join(lines) + ("\n" if lines else "")
 
 
@@ -206,7 +211,8 @@ def parse_task_yaml(text):
         if not line.startswith(" "):
             key, _, value = line.partition(":")
             section = key
-            if key in ("preconditions", "required", "optional"):
+            if key in ("preconditions", "required", "optional", "alternatives",
+                       "not_alternatives"):
                 break
             if key == "threshold":
                 threshold = value.strip()
@@ -645,23 +651,52 @@ ANSWER_COUNTS = [0, 1, 2, 3, 5, 8, "all"]
 MAX_QUESTIONS = 200  # a recipe has at most 2 questions per step
 
 
-def teacher_answer(question, preds, annotated):
+def teacher_answer(question, preds, annotated, recordings=()):
     """The annotation's answer to one of precon's questions: "what must be
     done before Y?" is Y's annotated direct predecessors (START left out,
     steps nobody did bridged); "is Y needed every time?" is yes for a step
-    of the annotated graph. None: the annotation cannot say (skip)."""
+    of the annotated graph; "are L and M alternatives?" is no when two of
+    them are steps of the annotated graph done together in one of the
+    recipe's `recordings` (the annotation has no choices, so it never says
+    yes). None: the annotation cannot say (skip)."""
     y = step_of(question["behavior"])
     if question["kind"] == "preconditions":
         return ("preconditions", y, sorted(preds.get(y, set())))
     if question["kind"] == "required":
         return ("required", y, y in annotated)
+    if question["kind"] == "alternatives":
+        options = [step_of(o["behavior"]) for o in question["options"]]
+        known = [o for o in options if o in annotated]
+        for r in recordings:
+            if len(set(known) & set(r["steps"])) >= 2:
+                return ("not_alternatives", y, options)
     return None
+
+
+def question_key(q):
+    """A question once: its kind, behavior and (alternatives) options."""
+    return (q["kind"], q["behavior"], tuple(o["behavior"] for o in q.get("options", [])))
+
+
+def answer_key(answer):
+    """The question_key of the question an answer answers."""
+    kind, y, value = answer
+    if kind == "not_alternatives":
+        return ("alternatives", behavior(y), tuple(behavior(o) for o in value))
+    return (kind, behavior(y), ())
+
+
+def new_told():
+    return {"preconditions": {}, "required": [], "optional": [], "alternatives": [],
+            "not_alternatives": []}
 
 
 def add_answer(told, answer):
     kind, y, value = answer
     if kind == "preconditions":
         told["preconditions"][y] = value
+    elif kind in ("alternatives", "not_alternatives"):
+        told[kind].append(value)
     else:
         told["required" if value else "optional"].append(y)
 
@@ -671,7 +706,7 @@ def ask_teacher(precon, recipe, train, tag, limit):
     annotation, one at a time, up to `limit` answers (None: all it asks).
     The told facts after each answer: [told after 0, after 1, ...]."""
     preds, annotated = annotated_predecessors(recipe)
-    told = {"preconditions": {}, "required": [], "optional": []}
+    told = new_told()
     history = [json.loads(json.dumps(told))]
     skipped = set()
     while limit is None or len(history) - 1 < limit:
@@ -683,10 +718,10 @@ def ask_teacher(precon, recipe, train, tag, limit):
                                 f"{recipe['recipe']}: precon ask")
         answer = None
         for q in questions:
-            key = (q["kind"], q["behavior"])
+            key = question_key(q)
             if key in skipped:
                 continue
-            answer = teacher_answer(q, preds, annotated)
+            answer = teacher_answer(q, preds, annotated, recipe["normal"])
             if answer is not None:
                 break
             skipped.add(key)
@@ -748,16 +783,16 @@ def measure_teacher(recipes, ks, precon, counts):
 ORACLE_COUNTS = [0, 1, 2, 3, 5, 8]
 
 
-def teacher_options(questions, preds, annotated, answered):
+def teacher_options(questions, preds, annotated, answered, recordings=()):
     """The answers the teacher can give to precon's questions (the ones it
     would skip left out, each question once), in precon's order."""
     out, seen = [], set(answered)
     for q in questions:
-        key = (q["kind"], q["behavior"])
+        key = question_key(q)
         if key in seen:
             continue
         seen.add(key)
-        answer = teacher_answer(q, preds, annotated)
+        answer = teacher_answer(q, preds, annotated, recordings)
         if answer is not None:
             out.append(answer)
     return out
@@ -780,7 +815,7 @@ def oracle_teacher(precon, recipe, train, tag, limit):
     order's F1 after n answers: [F1 after 0, after 1, ...]."""
     preds, annotated = annotated_predecessors(recipe)
     name = recipe["recipe"]
-    told = {"preconditions": {}, "required": [], "optional": []}
+    told = new_told()
     answered = set()
     f1 = told_graph_f1(precon, recipe, train, told, f"{name}/oracle_{tag}_0.yaml",
                        f"{name}: precon graph (oracle, no answers)")
@@ -789,7 +824,8 @@ def oracle_teacher(precon, recipe, train, tag, limit):
         task = precon.write(f"{name}/oracle_{tag}_ask.yaml", task_yaml(recipe, train, name, told))
         questions = precon.json(["ask", task, "--format", "json"], f"{name}: precon ask (oracle)")
         best = None
-        for i, answer in enumerate(teacher_options(questions, preds, annotated, answered)):
+        for i, answer in enumerate(teacher_options(questions, preds, annotated, answered,
+                                                   recipe["normal"])):
             trial = json.loads(json.dumps(told))
             add_answer(trial, answer)
             f = told_graph_f1(precon, recipe, train, trial, f"{name}/oracle_{tag}_try.yaml",
@@ -800,7 +836,7 @@ def oracle_teacher(precon, recipe, train, tag, limit):
             break
         curve.append(best[0])
         told = best[2]
-        answered.add((best[1][0], behavior(best[1][1])))
+        answered.add(answer_key(best[1]))
     return curve
 
 

@@ -115,6 +115,8 @@ precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
 # Issue 34: relevance judges a choice's options together; habits agree with
 # fixed positions and say why they are weak.
 precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_tools)
+# Issue 31: "Are L and M alternatives?", told alternatives and not_alternatives.
+precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LIBS rapidcheck)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

@@ -90,6 +90,44 @@ TEST_F(AskCliTest, PipedAnswersAreWrittenIntoTheTaskFileWithItsComments) {
   EXPECT_EQ(explain.out.find("s4 optional"), std::string::npos) << explain.out;
 }
 
+// x and y are never done together, in one place: "Are x and y
+// alternatives?" answered yes (after skipping what comes before it) is
+// written as alternatives: [[x, y]]; no, as not_alternatives.
+TEST_F(AskCliTest, AnAlternativesAnswerIsWrittenIntoTheTaskFile) {
+  const std::string choice =
+      "# a choice\n"
+      "demonstrations:\n"
+      "  - a x c\n"
+      "  - a y c\n"
+      "  - a x c\n"
+      "  - a y c\n"
+      "  - a x c\n";
+  for (const std::string word : {"yes", "no"}) {
+    std::string task = write("choice.yaml", choice);
+    CliResult list = run("ask " + task + " --list");
+    ASSERT_EQ(list.exit_code, 0) << list.err;
+    std::size_t at = list.out.find(". Are x and y alternatives?");
+    ASSERT_NE(at, std::string::npos) << list.out;
+    const std::size_t number =
+        std::stoul(list.out.substr(list.out.rfind('\n', at) + 1, at));
+    std::string answers;
+    for (std::size_t i = 1; i < number; ++i) answers += "skip\n";
+    CliResult r = ask(task + " --max 1", answers + "?\n" + word + "\n");
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    EXPECT_NE(r.out.find("never two of them in one"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(word == "yes" ? "recorded: x or y (told)"
+                                       : "recorded: x and y are not alternatives (told)"),
+              std::string::npos)
+        << r.out;
+    const std::string written = read_text(task);
+    EXPECT_EQ(written, choice + (word == "yes" ? "alternatives: [[x, y]]\n"
+                                               : "not_alternatives: [[x, y]]\n"));
+    CliResult json = run("ask " + task + " --format json");
+    ASSERT_EQ(json.exit_code, 0) << json.err;
+    EXPECT_EQ(json.out.find("alternatives?"), std::string::npos) << json.out;
+  }
+}
+
 TEST_F(AskCliTest, ACycleOrAnUnknownBehaviorIsRefusedAndAskedAgain) {
   std::string task = write("t.yaml", kTask);
   CliResult r = ask(task + " --max 2",

@@ -164,7 +164,7 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 3;  // the version (2 is 1 with told facts)
+  other[0] = 4;  // the version (2 is 1 with told facts, 3 with told alternatives)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
   EXPECT_EQ(load_error(task, ""), "<pickle>: not a precon pickle (it ends early)");
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "precon/exec/learned_task.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "serve/protocol.hpp"
 #include "tests/test_support.hpp"
@@ -77,6 +78,51 @@ TEST(ServeAsk, AnAnswerIsToldAndNotAskedAgain) {
   EXPECT_FALSE(asks(ask(serve, {{"op", "questions"}})["questions"], "required", "F"));
 }
 
+// The sandwich (tests/data): "Are Ha and Tu alternatives?" answered yes is
+// a told choice; answered no on its own session, told not alternatives.
+// Either way the question is not asked again.
+TEST(ServeAsk, AnAlternativesAnswerIsToldAndNotAskedAgain) {
+  for (bool yes : {true, false}) {
+    auto model = std::make_shared<const Model>(
+        Model::learn(load_task(test::source_dir() + "/tests/data/sandwich.yaml")));
+    ServeSession serve(model, Mode::generalize, 0);
+    json before = ask(serve, {{"op", "questions"}});
+    ASSERT_TRUE(asks(before["questions"], "alternatives", "Ha")) << before;
+    json q;
+    for (const auto& each : before["questions"])
+      if (each["kind"] == "alternatives") q = each;
+    EXPECT_EQ(q["text"], "Are Ha and Tu alternatives?");
+    EXPECT_EQ(q["options"][1]["behavior"], "Tu");
+    EXPECT_EQ(q["choice"], true);
+    json answer = ask(serve, {{"op", "answer"},
+                              {"kind", "alternatives"},
+                              {"behavior", "Ha"},
+                              {"options", {"Ha", "Tu"}},
+                              {"alternatives", yes}});
+    ASSERT_EQ(answer["ok"], true) << answer;
+    EXPECT_EQ(answer["told"][yes ? "alternatives" : "not_alternatives"],
+              json::array({json::array({"Ha", "Tu"})}));
+    EXPECT_FALSE(asks(ask(serve, {{"op", "questions"}})["questions"], "alternatives", "Ha"));
+    EXPECT_EQ(serve.model().told().alternatives.size(), yes ? 1u : 0u);
+  }
+  // Refused: one option, the question's behavior not first, not a boolean.
+  auto model = std::make_shared<const Model>(
+      Model::learn(load_task(test::source_dir() + "/tests/data/sandwich.yaml")));
+  ServeSession serve(model, Mode::generalize, 0);
+  for (const json& bad :
+       {json{{"options", {"Ha"}}, {"alternatives", true}},
+        json{{"options", {"Tu", "Ha"}}, {"alternatives", true}},
+        json{{"options", {"Ha", "Tu"}}, {"alternatives", "yes"}},
+        json{{"options", {"Ha", "Xx"}}, {"alternatives", true}}}) {
+    json request = bad;
+    request["op"] = "answer";
+    request["kind"] = "alternatives";
+    request["behavior"] = "Ha";
+    EXPECT_EQ(ask(serve, request)["ok"], false) << request;
+  }
+  EXPECT_TRUE(serve.model().told().empty());
+}
+
 TEST(ServeAsk, ABadAnswerIsRefusedAndNothingChanges) {
   auto serve = robot3();
   ASSERT_EQ(ask(serve, {{"op", "record"}, {"step", "Su(1)"}, {"actor", "robot"}})["ok"],
@@ -96,7 +142,7 @@ TEST(ServeAsk, ABadAnswerIsRefusedAndNothingChanges) {
   json base = {{"op", "answer"}, {"kind", "preconditions"}, {"behavior", "CC"}};
   refused({{"op", "answer"}, {"behavior", "CC"}, {"needs", json::array()}}, "missing \"kind\"");
   refused({{"op", "answer"}, {"kind", "maybe"}, {"behavior", "CC"}},
-          "\"kind\" must be \"preconditions\" or \"required\"");
+          "\"kind\" must be \"preconditions\", \"required\" or \"alternatives\"");
   refused(base, "missing \"needs\"");
   json bad = base;
   bad["needs"] = "St";

@@ -68,6 +68,11 @@ ToldFacts answer(const ToldFacts& told, const Question& q, const TaskGenerator& 
         p.needs.push_back(ToldName{bs[x].id, {}});
     }
     more.preconditions.push_back(std::move(p));
+  } else if (q.kind == QuestionKind::alternatives) {
+    // The generator makes no choices: its optional behaviors are independent.
+    ToldGroup group;
+    for (const auto& o : q.options) group.behaviors.push_back(ToldName{o, {}});
+    more.not_alternatives.push_back(std::move(group));
   } else {
     (bs[y].presence == 100 ? more.required : more.optional)
         .push_back(ToldName{q.behavior, {}});

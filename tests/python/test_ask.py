@@ -15,8 +15,11 @@ from conftest import SOURCE, THESIS
 SIM7A = str(SOURCE / "examples" / "thesis" / "sim-7a.yaml")
 # V needs E: the demonstrations leave it open (E before V in one of three).
 TOLD_YAML = "preconditions:\n  V: [E]\nrequired: [B]\noptional: [N]\n"
-TOLD = {"preconditions": {"V": ["E"]}, "required": ["B"], "optional": ["N"]}
-EMPTY = {"preconditions": {}, "required": [], "optional": []}
+TOLD = {"preconditions": {"V": ["E"]}, "required": ["B"], "optional": ["N"],
+        "alternatives": [], "not_alternatives": []}
+EMPTY = {"preconditions": {}, "required": [], "optional": [], "alternatives": [],
+         "not_alternatives": []}
+SANDWICH = str(SOURCE / "tests" / "data" / "sandwich.yaml")
 
 
 def ask_json(cli, *args):
@@ -82,7 +85,7 @@ def test_telling_adds_to_what_was_told():
     model = precon.load(SIM7A).tell(required=["B"])
     both = model.tell(preconditions={"V": ["E"]}, optional=["N"])
     assert both.told == {"preconditions": {"V": ["E"]}, "required": ["B"],
-                         "optional": ["N"]}
+                         "optional": ["N"], "alternatives": [], "not_alternatives": []}
     assert both.tell(required=["B"]).told == both.told  # the same fact once
     assert both.tell().model_file() == both.model_file()
     assert both.tell(preconditions={"CC": []}).told["preconditions"] == {"V": ["E"],
@@ -154,3 +157,33 @@ def test_a_task_file_s_told_facts_are_read(tmp_path, cli):
     other.write_text("optional: [B]\n")
     with pytest.raises(precon.InputError, match="'B' is told required at .*optional at"):
         precon.load(str(path), told=str(other))
+
+
+def test_alternatives_are_asked_told_and_kept(tmp_path, cli):
+    """"Are Ha and Tu alternatives?" (the sandwich's filling): asked as the
+    CLI asks it; told yes, a told choice that is not asked again and is kept
+    by pickles, model files and tasks; told no, no choice."""
+    model = precon.load(SANDWICH)
+    assert model.questions() == ask_json(cli, SANDWICH)
+    asked = [q for q in model.questions() if q["kind"] == "alternatives"]
+    assert asked[0]["text"] == "Are Ha and Tu alternatives?"
+    assert asked[0]["choice"] and [o["behavior"] for o in asked[0]["options"]] == ["Ha", "Tu"]
+    told = model.tell(alternatives=[["Ha", "Tu"]])
+    assert told.told["alternatives"] == [["Ha", "Tu"]]
+    assert not any(q["kind"] == "alternatives" for q in told.questions())
+    assert "Ha or Tu (told): one of them, never two" in told.explain()
+    assert pickle.loads(pickle.dumps(told)).told == told.told
+    path = tmp_path / "sandwich.json"
+    told.save(str(path))
+    assert precon.load_model(str(path)).told == told.told
+    assert precon.load_task(SANDWICH).tell(alternatives=[["Ha", "Tu"]]).learn().model_file() \
+        == told.model_file()
+    no = model.tell(not_alternatives=[["Tu", "Ha"]])
+    assert json.loads(no.explain(format="json"))["choices"] == []
+    assert not any(q["kind"] == "alternatives" for q in no.questions())
+    with pytest.raises(precon.InputError, match="two behaviors or more"):
+        model.tell(alternatives=[["Ha"]])
+    with pytest.raises(precon.InputError, match="are told alternatives"):
+        told.tell(not_alternatives=[["Ha", "Tu"]])
+    with pytest.raises(TypeError):
+        model.tell(alternatives=["Ha", "Tu"])
