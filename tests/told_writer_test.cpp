@@ -203,6 +203,32 @@ TEST(ToldWriter, ReplacesInPlaceAndAppendsTheRest) {
             "# the end\n");
 }
 
+// Told alternatives and not_alternatives: a told group replaced where it is
+// (its comment line kept), the other appended; both read back.
+TEST(ToldWriter, WritesAlternativesInPlaceAndAppendsNotAlternatives) {
+  const std::string text =
+      "demonstrations:\n"
+      "  - a x c\n"
+      "  - a y c\n"
+      "# the filling\n"
+      "alternatives: [[x, z]]   # told before\n"
+      "name: t\n";
+  ToldFacts told;
+  told.alternatives.push_back(ToldGroup{{name("x"), name("y")}, {}});
+  told.not_alternatives.push_back(ToldGroup{{name("a"), name("c")}, {}});
+  told.not_alternatives.push_back(ToldGroup{{name("c"), name("y"), name("x")}, {}});
+  const std::string written = with_told_facts(text, told, "t.yaml");
+  EXPECT_EQ(written,
+            "demonstrations:\n"
+            "  - a x c\n"
+            "  - a y c\n"
+            "# the filling\n"
+            "alternatives: [[x, y]]\n"
+            "name: t\n"
+            "not_alternatives: [[a, c], [c, y, x]]\n");
+  EXPECT_EQ(parse_told_yaml(with_told_facts("", told, "told.yaml"), "told.yaml"), told);
+}
+
 TEST(ToldWriter, ANewToldFileHoldsOnlyTheThreeKeys) {
   ToldFacts told;
   told.optional.push_back(name("x"));

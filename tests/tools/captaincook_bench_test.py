@@ -218,8 +218,23 @@ class OracleOrder(unittest.TestCase):
                          [("preconditions", 3, [1, 2]), ("required", 3, True),
                           ("preconditions", 2, [])])
         self.assertEqual(cb.teacher_options(self.QUESTIONS, preds, annotated,
-                                            {("preconditions", "s3")}),
+                                            {("preconditions", "s3", ())}),
                          [("required", 3, True), ("preconditions", 2, [])])
+
+    def test_alternatives_are_no_when_a_recording_does_two_annotated_options(self):
+        q = {"kind": "alternatives", "behavior": "s4",
+             "options": [{"behavior": "s4"}, {"behavior": "s5"}]}
+        preds, annotated = {}, {4, 5}
+        self.assertEqual(cb.teacher_answer(q, preds, annotated, [{"steps": [1, 4, 5]}]),
+                         ("not_alternatives", 4, [4, 5]))
+        # Never together, or one option outside the annotated graph: skipped.
+        self.assertIsNone(cb.teacher_answer(q, preds, annotated, [{"steps": [4]}, {"steps": [5]}]))
+        self.assertIsNone(cb.teacher_answer(q, preds, {4}, [{"steps": [4, 5]}]))
+        told = cb.new_told()
+        cb.add_answer(told, ("not_alternatives", 4, [4, 5]))
+        self.assertEqual(cb.told_yaml(told),
+                         f"not_alternatives: [[{cb.behavior(4)}, {cb.behavior(5)}]]\n")
+        self.assertEqual(cb.answer_key(("not_alternatives", 4, [4, 5])), cb.question_key(q))
 
     def test_not_without_the_teacher(self):
         p = run_script("--precon", sys.executable, "--short", "--no-teacher", "--oracle-order")
