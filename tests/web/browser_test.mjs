@@ -587,6 +587,35 @@ async function askTheTeacher(context) {
   }
 }
 
+// "Are Ha and Tu alternatives?" (the sandwich's filling): Skip up to it,
+// Yes; the server is told the choice and does not ask it again.
+async function askAlternatives(context) {
+  console.log('ask: alternatives');
+  const server = await startServer(path.join(args.root, 'tests', 'data', 'sandwich.yaml'));
+  try {
+    const page = await context.newPage();
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const asked = (await server.api('GET', '/api/questions')).questions;
+    const at = asked.findIndex((q) => q.kind === 'alternatives');
+    check(at >= 0, 'the sandwich asks whether Ha and Tu are alternatives');
+    for (let i = 0; i < at; ++i) await page.click('#ask-skip');
+    eq(await page.evaluate(() => document.body.dataset.question), 'Are Ha and Tu alternatives?', 'Skip leads to the alternatives question');
+    check(await page.isVisible('#ask-yes') && await page.isVisible('#ask-no'), 'an alternatives question has Yes and No');
+    await page.click('#ask-yes');
+    try {
+      await page.waitForFunction(() => document.body.dataset.question !== 'Are Ha and Tu alternatives?', null, { timeout: 15000 });
+    } catch (e) { /* reported below */ }
+    const told = await server.api('GET', '/api/told');
+    eq(JSON.stringify(told.told.alternatives), JSON.stringify([['Ha', 'Tu']]), 'the server was told Ha and Tu are alternatives');
+    const after = (await server.api('GET', '/api/questions')).questions;
+    check(!after.some((q) => q.kind === 'alternatives'), 'the answered alternatives question is not asked again');
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
 async function main() {
   const major = Number(process.versions.node.split('.')[0]);
   // playwright-core is pinned (package.json) at 1.61.1, its last release for
@@ -622,6 +651,7 @@ async function main() {
       await doneWithMistakes(context);
     }
     if (!args.only || args.only === 'ask') await askTheTeacher(context);
+    if (!args.only || args.only === 'ask') await askAlternatives(context);
     if (!args.only || args.only === 'end') await endASession(context);
   } catch (e) {
     check(false, 'the test ran to its end: ' + (e && e.stack || e));
