@@ -36,15 +36,16 @@ enum class TaskUse { learning, sensing };
 [[nodiscard]] Task parse_task(std::string_view text, const std::string& file);
 
 // Told facts on their own (for an event log: --told FILE): a YAML mapping
-// with the task file's keys preconditions, required and optional
-// (docs/formats.md, "Told facts"). Not validated: validate_told needs the
+// with the task file's keys preconditions, required, optional, alternatives
+// and not_alternatives (docs/formats.md, "Told facts"). Not validated: validate_told needs the
 // task's catalogue.
 [[nodiscard]] ToldFacts parse_told_yaml(std::string_view text, const std::string& file);
 [[nodiscard]] ToldFacts load_told(const std::string& path);
 
 // `yaml_text` (a YAML task file, or a told-facts file: possibly empty) with
 // `told` as its told facts (precon ask): the top-level preconditions,
-// required and optional entries (block or flow style) are replaced where
+// required, optional, alternatives and not_alternatives entries (block or
+// flow style) are replaced where
 // they are, a key with nothing told is dropped, and the keys that were not
 // there are appended after the last entry. Every other line (order,
 // comments, blank lines, formatting) stays byte for byte. The told names
