@@ -118,6 +118,8 @@ precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_
 # What the outputs say (issue 34, "Confusing"): words, the report, a model
 # with nothing left, the task graph's font.
 precon_test(precon_wording_tests wording_test.cpp LINK precon_tools RUNS_CLI)
+# Issue 31: "Are L and M alternatives?", told alternatives and not_alternatives.
+precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LIBS rapidcheck)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

@@ -44,6 +44,9 @@ struct Preconditions {
 struct Behaviors {
   static constexpr auto name = pyd::const_name("Optional[Iterable[str]]");
 };
+struct Groups {
+  static constexpr auto name = pyd::const_name("Optional[Iterable[Iterable[str]]]");
+};
 struct TextOrDict {
   static constexpr auto name = pyd::const_name("Union[str, dict]");
 };
@@ -65,6 +68,7 @@ using HelpersArg = Typed<spelling::Helpers>;
 using OptionalIntArg = Typed<spelling::OptionalInt>;
 using PreconditionsArg = Typed<spelling::Preconditions>;
 using BehaviorsArg = Typed<spelling::Behaviors>;
+using GroupsArg = Typed<spelling::Groups>;
 using TextOrDict = Typed<spelling::TextOrDict>;
 using TextOrBytes = Typed<spelling::TextOrBytes>;
 using JsonDict = Typed<spelling::Dict>;
