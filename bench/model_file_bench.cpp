@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "formats/binary/binary.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
@@ -46,6 +47,16 @@ void BM_LoadModelFile(benchmark::State& state) {
                           static_cast<std::int64_t>(text.size()));
 }
 
+// The binary form of the same model (formats/binary: Python's pickles),
+// for the decision in docs/formats.md on a binary model file.
+void BM_LoadModelBinary(benchmark::State& state) {
+  const std::string bytes = precon::detail::save_model_binary(precon::load_model(
+      model_text(static_cast<std::size_t>(state.range(0))), "bench.json"));
+  for (auto _ : state) benchmark::DoNotOptimize(precon::detail::load_model_binary(bytes));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
+}
+
 void BM_LearnLogText(benchmark::State& state) {
   const std::string& text = log_text(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state)
@@ -62,5 +73,6 @@ void BM_SaveModelFile(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_LoadModelFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoadModelBinary)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LearnLogText)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);

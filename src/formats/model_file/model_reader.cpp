@@ -19,6 +19,8 @@
 #include "formats/json/json.hpp"
 #include "formats/json/json_reader.hpp"
 #include "formats/model_file/model_file_detail.hpp"
+#include "learn/normalize.hpp"
+#include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/constraints.hpp"
@@ -798,6 +800,12 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   const Member* member = file.demonstrations_member();
   if (member == nullptr)
     throw InputError("model file has no 'demonstrations'", file.object_location());
+  // Reserved as parse_logged_text does (a step takes at least two bytes):
+  // growing the log copies it at every doubling; pages never written cost
+  // nothing.
+  std::size_t bytes = 0;
+  for (std::string_view text : file.demonstrations()) bytes += text.size();
+  logged.log.reserve_steps(bytes / 2 + 1, file.demonstrations().size());
   LogReader reader(logged);
   // Read at line 0, as a model's demonstrations have always been (the log
   // keeps the line, and outputs show it), and column 1: an error's column
@@ -836,6 +844,142 @@ Model learn_located(const ModelText& file, LoggedTask logged) {
   }
 }
 
+[[noreturn]] void inconsistent_learned(const ModelText& file, const Member& learned) {
+  throw InputError(
+      "model file is inconsistent: what it says was learned does not match its "
+      "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
+      file.location(learned.value_at));
+}
+
+// What "learned" keeps (version 2 and later): the units, with how many
+// demonstrations contain each, and the removed behaviors. With the
+// demonstrations that is the whole model; the unit log and the prefix index
+// are rebuilt from them in one pass each.
+struct StoredLearned {
+  std::vector<Unit> units;
+  std::vector<Removal> removed;
+};
+
+Unit read_unit(JsonReader& reader) {
+  Unit unit;
+  Fields(reader, "\"learned\": units").object([&](const std::string& key) {
+    Fields value(reader, "\"learned\": units: " + printable(key));
+    if (key == "id") {
+      unit.id = value.string();
+    } else if (key == "members") {
+      value.list([&] { unit.members.push_back(value.string()); });
+    } else if (key == "demonstrations") {
+      unit.demonstrations = value.count();
+    } else {
+      reader.skip_value();  // "support": compared with the rest below
+    }
+  });
+  return unit;
+}
+
+Removal read_removal(JsonReader& reader) {
+  Removal removal;
+  Fields(reader, "\"learned\": removed_details").object([&](const std::string& key) {
+    Fields value(reader, "\"learned\": removed_details: " + printable(key));
+    if (key == "behavior") {
+      removal.behavior = value.string();
+    } else if (key == "demonstrations") {
+      removal.demonstrations = value.count();
+    } else if (key == "of") {
+      removal.of = value.count();
+    } else {
+      reader.skip_value();
+    }
+  });
+  return removal;
+}
+
+StoredLearned read_learned(JsonReader& reader) {
+  StoredLearned out;
+  Fields(reader, "\"learned\"").object([&](const std::string& key) {
+    Fields value(reader, "\"learned\": " + printable(key));
+    if (key == "units") {
+      value.list([&] { out.units.push_back(read_unit(reader)); });
+    } else if (key == "removed_details") {
+      value.list([&] { out.removed.push_back(read_removal(reader)); });
+    } else {
+      reader.skip_value();  // "removed": compared with the rest below
+    }
+  });
+  return out;
+}
+
+// Per behavior of the catalogue, how many demonstrations contain it.
+std::vector<std::size_t> containing_counts(const LoggedTask& logged) {
+  const EventLog& log = logged.log;
+  const std::size_t behaviors = logged.header.catalogue.behaviors().size();
+  std::vector<std::size_t> containing(behaviors, 0);
+  std::vector<std::size_t> last(behaviors, log.demonstration_count());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      const std::uint32_t b = log.symbol(s).behavior;
+      if (last[b] == d) continue;
+      last[b] = d;
+      ++containing[b];
+    }
+  }
+  return containing;
+}
+
+// What learning would have said of the stored units and removals, as far as
+// their structure and counts show without learning again: units in
+// catalogue order of their first member, each named by its members, and
+// every count of demonstrations the one the demonstrations give.
+bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
+                const ShardUnitLog& rebuilt) {
+  const Catalogue& catalogue = logged.header.catalogue;
+  const std::size_t demonstrations = logged.log.demonstration_count();
+  std::optional<std::size_t> previous;
+  for (std::size_t u = 0; u < learned.units.size(); ++u) {
+    const Unit& unit = learned.units[u];
+    if (unit.members.empty() || unit.id != join(unit.members, "+") ||
+        unit.demonstrations == 0 || unit.demonstrations != rebuilt.containing[u])
+      return false;
+    auto first = catalogue.index_of(unit.members.front());
+    if (!first || (previous && *first <= *previous)) return false;
+    previous = first;
+  }
+  std::vector<std::size_t> containing = containing_counts(logged);
+  for (const Removal& removal : learned.removed) {
+    auto at = catalogue.index_of(removal.behavior);
+    if (!at || removal.of != demonstrations || removal.demonstrations != containing[*at])
+      return false;
+  }
+  return true;
+}
+
+// The model the file says was learned, put together from its parts without
+// learning again (docs/formats.md, "Loading without relearning"): nullopt
+// when the parts do not fit the demonstrations, for the caller to learn
+// them and report what differs, as loading always has.
+std::optional<Model> assemble_stored(const ModelText& file, const Member& learned_member,
+                                     LoggedTask& logged) {
+  bool handed_over = false;
+  try {
+    JsonReader reader = file.read(learned_member);
+    StoredLearned learned = read_learned(reader);
+    ShardPlan plan{logged.header, learned.removed, logged.log.demonstration_count()};
+    ShardUnitLog rebuilt = unit_log_of(logged, plan, learned.units);
+    if (!counts_fit(learned, logged, rebuilt)) return std::nullopt;
+    auto unit_log = std::make_shared<UnitLog>(std::move(rebuilt.log));
+    handed_over = true;
+    return Model::assemble(
+        std::move(logged),
+        CompactNormalized{std::move(learned.units), std::move(unit_log),
+                          std::move(learned.removed)});
+  } catch (const Error&) {
+    // A unit cut short or split in a demonstration, a behavior in no unit
+    // or in two, a malformed member: not what learning gave.
+    if (handed_over) inconsistent_learned(file, learned_member);
+    return std::nullopt;
+  }
+}
+
 Model read_model(const ModelText& file) {
   const int version = check_header(file);
   LoggedTask logged;
@@ -868,14 +1012,15 @@ Model read_model(const ModelText& file) {
     validate_told(task.told, task.catalogue);
   });
   read_demonstrations(file, logged);
-  Model model = learn_located(file, std::move(logged));
-  if (const Member* learned = file.find("learned")) {
+  // Version 1's "learned" lists every graph branch: only learning again
+  // gives them to compare.
+  const Member* learned = file.find("learned");
+  std::optional<Model> assembled;
+  if (learned != nullptr && version >= 2) assembled = assemble_stored(file, *learned, logged);
+  Model model = assembled ? std::move(*assembled) : learn_located(file, std::move(logged));
+  if (learned != nullptr) {
     nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
-    if (learned->canonical != expected.dump())
-      throw InputError(
-          "model file is inconsistent: what it says was learned does not match its "
-          "demonstrations (was it edited by hand?); relearn it with 'precon learn'",
-          file.location(learned->value_at));
+    if (learned->canonical != expected.dump()) inconsistent_learned(file, *learned);
   }
   // Version 3 keeps what the constraint model is learned from; older
   // files count it again when a command needs it.
