@@ -91,6 +91,7 @@ precon_test(precon_tools_tests
   json_reader_property_test.cpp
   kitchen_test.cpp
   model_io_test.cpp
+  model_load_property_test.cpp
   model_statistics_test.cpp
   normalize_test.cpp
   prefix_index_test.cpp

@@ -23,10 +23,11 @@ struct MergeOptions {
 void run_merge(const MergeOptions& opt) {
   // Before anything is read: `merge A B -o A` is a read-modify-write of A.
   FileLock lock(opt.output);
-  Task task = load(opt.sources.front(), opt.log)->build_task();
+  // Left to right from what each learned (merge_models: exact, and without
+  // learning the union again when the statistics add up).
+  Model model = *load(opt.sources.front(), opt.log);
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
-    task = combine_tasks(task, load(opt.sources[i], opt.log)->build_task());
-  Model model = Model::learn(std::move(task));
+    model = merge_models(model, *load(opt.sources[i], opt.log));
   write_file_atomically(opt.output, save_model(model), &std::cout);
   report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +
                                  " models: " + std::to_string(model.units().size()) +

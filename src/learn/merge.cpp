@@ -1,6 +1,13 @@
 #include "learn/merge.hpp"
 
+#include <algorithm>
+#include <memory>
+#include <optional>
+
+#include "learn/normalize.hpp"
 #include "learn/shard.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
@@ -31,6 +38,271 @@ void append_log(LoggedTask& out, const Model& model) {
   };
   append_translated(out.log, log, translate,
                     [&](std::size_t d) { out.log.end_demonstration(log.line(d)); });
+}
+
+// The two models' demonstrations as one task: `first`'s then `second`'s,
+// told facts merged, the catalogue rebuilt when none was given.
+LoggedTask combined_log(const Model& first, const Model& second) {
+  check_same_task(first.header(), second.header());
+  ToldFacts told = merge_told(first.told(), second.told());
+  LoggedTask out{first.header(), EventLog{}};
+  if (!out.header.catalogue_given) out.header.catalogue = Catalogue{};
+  if (out.header.name.empty()) out.header.name = second.header().name;
+  out.log.reserve_steps(first.event_log().step_count() + second.event_log().step_count(),
+                        first.demonstration_count() + second.demonstration_count());
+  append_log(out, first);
+  append_log(out, second);
+  if (!out.header.catalogue_given) {
+    out.header.catalogue =
+        detail::keep_names(out.header.catalogue, first.catalogue(), second.catalogue());
+  }
+  out.header.told = std::move(told);
+  validate_told(out.header.told, out.header.catalogue);
+  return out;
+}
+
+// The neighbour table (shard.hpp) that `model`'s units imply over
+// `catalogue`: within a unit each member's neighbours, kNone at its ends.
+// Where the demonstrations' own table has a neighbour at a unit's end, that
+// neighbour has another on its side too, in this model and so in any union:
+// the units of two tables joined are those of the two models' tables joined.
+ShardNeighbours neighbours_of_units(const Model& model, const Catalogue& catalogue) {
+  const std::size_t n = catalogue.behaviors().size();
+  ShardNeighbours table{std::vector<int>(n, ShardNeighbours::kUnset),
+                        std::vector<int>(n, ShardNeighbours::kUnset),
+                        std::vector<char>(n, 0)};
+  for (const Unit& unit : model.units()) {
+    std::vector<int> at;
+    for (const std::string& member : unit.members)
+      at.push_back(static_cast<int>(*catalogue.index_of(member)));
+    for (std::size_t m = 0; m < at.size(); ++m) {
+      const auto b = static_cast<std::size_t>(at[m]);
+      table.seen[b] = 1;
+      table.prev[b] = m > 0 ? at[m - 1] : ShardNeighbours::kNone;
+      table.next[b] = m + 1 < at.size() ? at[m + 1] : ShardNeighbours::kNone;
+    }
+  }
+  return table;
+}
+
+// Per unit of `model`, its place among `units`; nullopt when one is not
+// there (the union splits or joins it: its unit log must be rewritten).
+std::optional<std::vector<UnitId>> places_of_units(const Model& model,
+                                                   const std::vector<Unit>& units) {
+  std::vector<UnitId> places;
+  for (const Unit& unit : model.units()) {
+    auto it = std::find_if(units.begin(), units.end(),
+                           [&](const Unit& u) { return u.id == unit.id; });
+    if (it == units.end()) return std::nullopt;
+    places.push_back(static_cast<UnitId>(it - units.begin()));
+  }
+  return places;
+}
+
+// One of the merged models, with where its units and demonstrations go.
+struct Part {
+  const Model* model;
+  std::vector<UnitId> units;  // per unit of the part: the union's
+  ConstraintStatistics statistics;
+  std::size_t first_demonstration;  // in the union
+};
+
+// The parts' unit logs one after the other, each symbol's unit translated:
+// what normalizing the combined demonstrations writes, since no unit step
+// crosses a demonstration's end.
+std::shared_ptr<UnitLog> concatenated_unit_log(const std::vector<Part>& parts) {
+  auto out = std::make_shared<UnitLog>();
+  std::size_t steps = 0;
+  std::size_t demonstrations = 0;
+  for (const Part& part : parts) {
+    steps += part.model->unit_log().step_count();
+    demonstrations += part.model->demonstration_count();
+  }
+  out->reserve_steps(steps, demonstrations);
+  for (const Part& part : parts) {
+    const UnitLog& log = part.model->unit_log();
+    append_translated(
+        *out, log,
+        [&](std::uint32_t s, std::size_t) {
+          UnitStep step = log.symbol(s);
+          step.unit = part.units[step.unit];
+          return out->intern(step);
+        },
+        [&](std::size_t) { out->end_demonstration(); });
+  }
+  return out;
+}
+
+// Where each unit's instances start among the union's (units in order, an
+// instance per time some demonstration does the unit), and how many it has.
+struct InstanceLayout {
+  std::vector<std::size_t> start;  // per unit of the union
+  std::vector<std::size_t> most;   // per unit of the union
+  std::size_t count = 0;
+};
+
+InstanceLayout union_layout(std::size_t units, const std::vector<Part>& parts) {
+  InstanceLayout layout{std::vector<std::size_t>(units, 0),
+                        std::vector<std::size_t>(units, 0), 0};
+  for (const Part& part : parts) {
+    const auto& votes = part.statistics.count_votes;
+    for (std::size_t u = 0; u < votes.size(); ++u) {
+      std::size_t& most = layout.most[part.units[u]];
+      most = std::max(most, votes[u].empty() ? 0 : votes[u].size() - 1);
+    }
+  }
+  for (std::size_t u = 0; u < units; ++u) {
+    layout.start[u] = layout.count;
+    layout.count += layout.most[u];
+  }
+  return layout;
+}
+
+// Per instance of a part, the union's.
+std::vector<std::size_t> instance_places(const Part& part, const InstanceLayout& layout) {
+  std::vector<std::size_t> places;
+  const auto& votes = part.statistics.count_votes;
+  for (std::size_t u = 0; u < votes.size(); ++u) {
+    for (std::size_t k = 1; k < votes[u].size(); ++k)
+      places.push_back(layout.start[part.units[u]] + k - 1);
+  }
+  return places;
+}
+
+// How many of `part`'s demonstrations have each union instance at
+// `position` (aggregated, 1-based; 0 for none): the one count of the
+// statistics that does not add up, as a demonstration's own position is
+// not kept. One pass over the part's unit log.
+std::vector<std::size_t> at_positions(const Part& part, const InstanceLayout& layout,
+                                      const std::vector<std::size_t>& position) {
+  const UnitLog& log = part.model->unit_log();
+  const auto& units = part.model->units();
+  std::vector<std::size_t> out(layout.count, 0);
+  std::vector<std::size_t> done(units.size(), 0);
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    std::size_t at = 1;
+    auto steps = log.demonstration(d);
+    for (std::uint32_t s : steps) {
+      const UnitId u = log.unit_of(s);
+      const std::size_t instance = layout.start[part.units[u]] + done[u]++;
+      if (position[instance] == at) ++out[instance];
+      at += units[u].members.size();
+    }
+    for (std::uint32_t s : steps) done[log.unit_of(s)] = 0;
+  }
+  return out;
+}
+
+// The constraint statistics of the union from the parts': every count adds
+// up (the amounts' first demonstration moved by the part's start, holds and
+// adjacency over the union's instances), and the position in the first
+// demonstration is the first part's.
+ConstraintStatistics merged_statistics(std::size_t units, const std::vector<Part>& parts) {
+  const InstanceLayout layout = union_layout(units, parts);
+  const std::size_t n = layout.count;
+  ConstraintStatistics out;
+  out.count_votes.assign(units, {});
+  for (std::size_t u = 0; u < units; ++u) out.count_votes[u].assign(layout.most[u] + 1, 0);
+  out.instances.assign(n, {});
+  out.holds.assign(n * n, 0);
+  out.adjacent.assign(n * n, 0);
+  std::vector<std::size_t> position(n, 0);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const Part& part = parts[p];
+    const ConstraintStatistics& st = part.statistics;
+    out.demonstrations += st.demonstrations;
+    for (std::size_t u = 0; u < st.count_votes.size(); ++u) {
+      for (std::size_t k = 0; k < st.count_votes[u].size(); ++k)
+        out.count_votes[part.units[u]][k] += st.count_votes[u][k];
+    }
+    const std::vector<std::size_t> places = instance_places(part, layout);
+    std::vector<char> same_known(n, 1);
+    for (std::size_t i = 0; i < places.size(); ++i) {
+      const auto& from = st.instances[i];
+      auto& into = out.instances[places[i]];
+      if (p == 0 && from.position) {
+        into.position = from.position;
+        position[places[i]] = *from.position;
+      }
+      into.support += from.support;
+      // The part's own count is of its first demonstration's position.
+      if (position[places[i]] != 0 && from.position == into.position) {
+        into.same_position += from.same_position;
+      } else {
+        same_known[places[i]] = 0;
+      }
+      for (ConstraintStatistics::AmountVote vote : from.amounts) {
+        vote.first += part.first_demonstration;
+        auto same = std::find_if(into.amounts.begin(), into.amounts.end(),
+                                 [&](const auto& v) { return v.amounts == vote.amounts; });
+        if (same != into.amounts.end()) {
+          same->count += vote.count;
+        } else {
+          into.amounts.push_back(std::move(vote));  // later than every earlier part's
+        }
+      }
+      for (std::size_t j = 0; j < places.size(); ++j) {
+        out.holds[places[i] * n + places[j]] += st.holds[i * places.size() + j];
+        out.adjacent[places[i] * n + places[j]] += st.adjacent[i * places.size() + j];
+      }
+    }
+    const bool recount = std::any_of(places.begin(), places.end(), [&](std::size_t i) {
+      return position[i] != 0 && same_known[i] == 0;
+    });
+    if (!recount) continue;
+    const std::vector<std::size_t> counted = at_positions(part, layout, position);
+    for (std::size_t i : places) {
+      if (position[i] != 0 && same_known[i] == 0)
+        out.instances[i].same_position += counted[i];
+    }
+  }
+  return out;
+}
+
+// merge_models from what the models learned, without normalizing their
+// demonstrations again: the relevance counts are the units' and removals'
+// counts, the generalized behaviors those of the units' neighbour tables
+// joined, the unit logs concatenated and the constraint statistics added.
+// nullopt where that is not exact: when a behavior is or becomes irrelevant
+// (relevance then reads choices only demonstrations give), or the union's
+// units are not the parts' (their unit logs would be rewritten).
+std::optional<Model> merged_from_statistics(const Model& first, const Model& second,
+                                            LoggedTask& combined) {
+  if (!first.removed().empty() || !second.removed().empty()) return std::nullopt;
+  const Catalogue& catalogue = combined.header.catalogue;
+  const std::size_t demonstrations =
+      first.demonstration_count() + second.demonstration_count();
+  std::vector<std::size_t> containing(catalogue.behaviors().size(), 0);
+  for (const Model* model : {&first, &second}) {
+    for (const Unit& unit : model->units()) {
+      for (const std::string& member : unit.members)
+        containing[*catalogue.index_of(member)] += unit.demonstrations;
+    }
+  }
+  if (!removals_of(containing, demonstrations, catalogue, combined.header.threshold)
+           .empty())
+    return std::nullopt;
+  ShardPlan plan{combined.header, {}, demonstrations};
+  ShardNeighbours table = neighbours_of_units(first, catalogue);
+  merge_neighbours(table, neighbours_of_units(second, catalogue));
+  std::vector<Unit> units = units_of(table, plan);
+  std::vector<Part> parts;
+  std::size_t start = 0;
+  for (const Model* model : {&first, &second}) {
+    std::optional<std::vector<UnitId>> places = places_of_units(*model, units);
+    if (!places) return std::nullopt;
+    parts.push_back(Part{model, std::move(*places), Constraints::count(*model), start});
+    start += model->demonstration_count();
+  }
+  for (const Part& part : parts) {
+    for (std::size_t u = 0; u < part.units.size(); ++u)
+      units[part.units[u]].demonstrations += part.model->units()[u].demonstrations;
+  }
+  ConstraintStatistics statistics = merged_statistics(units.size(), parts);
+  std::shared_ptr<UnitLog> unit_log = concatenated_unit_log(parts);
+  Model merged = Model::assemble(std::move(combined),
+                                 CompactNormalized{std::move(units), std::move(unit_log), {}});
+  return merged.with_constraint_statistics(std::move(statistics));
 }
 
 }  // namespace
@@ -72,23 +344,18 @@ Task with_demonstrations(const Task& task, std::vector<Demonstration> more) {
 Model merge_models(const Model& first, const Model& second) {
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
-  check_same_task(first.header(), second.header());
-  ToldFacts told = merge_told(first.told(), second.told());
-  LoggedTask out{first.header(), EventLog{}};
-  if (!out.header.catalogue_given) out.header.catalogue = Catalogue{};
-  if (out.header.name.empty()) out.header.name = second.header().name;
-  out.log.reserve_steps(first.event_log().step_count() + second.event_log().step_count(),
-                        first.demonstration_count() + second.demonstration_count());
-  append_log(out, first);
-  append_log(out, second);
-  if (!out.header.catalogue_given) {
-    out.header.catalogue =
-        keep_names(out.header.catalogue, first.catalogue(), second.catalogue());
-  }
-  out.header.told = std::move(told);
-  validate_told(out.header.told, out.header.catalogue);
-  return Model::learn(std::move(out));
+  LoggedTask combined = combined_log(first, second);
+  if (std::optional<Model> merged = merged_from_statistics(first, second, combined))
+    return std::move(*merged);
+  return Model::learn(std::move(combined));
 }
+
+namespace detail {
+std::optional<Model> merge_from_statistics(const Model& first, const Model& second) {
+  LoggedTask combined = combined_log(first, second);
+  return merged_from_statistics(first, second, combined);
+}
+}  // namespace detail
 
 Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {
   return Model::learn(with_demonstrations(model.build_task(), std::move(more)));

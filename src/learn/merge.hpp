@@ -1,13 +1,15 @@
 // Incremental learning and merging (docs/formats.md, "Adding and merging"):
 // a model keeps its catalogue and every demonstration, so adding
-// demonstrations or merging two models relearns from the union and gives
-// exactly the model that learning from all of them at once gives.
+// demonstrations or merging two models gives exactly the model that
+// learning from all of them at once gives: merging adds up what the two
+// learned when that is exact, and relearns the union otherwise.
 //
 // Order: the first model's demonstrations, then the added (or second
 // model's) ones. Order matters only through the tie rules ("tie: earliest
 // demonstration"), so merge(A, B) equals learning A's file followed by B's.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,11 @@ namespace precon {
 // when it has one). Throws Error naming the offending step.
 [[nodiscard]] Task with_demonstrations(const Task& task, std::vector<Demonstration> more);
 
-// Learns the combined task.
+// The model of the combined task: from what the two learned when that is
+// exact (no behavior removed in either or in the union, and the union's
+// generalized behaviors the parts': the relevance counts, units, unit logs
+// and constraint statistics add up), else learned from the combined
+// demonstrations. Either way the model learning them at once gives.
 [[nodiscard]] Model merge_models(const Model& first, const Model& second);
 [[nodiscard]] Model add_demonstrations(const Model& model,
                                        std::vector<Demonstration> more);
@@ -39,6 +45,10 @@ namespace detail {
 // had in `a` or `b` (an event log's activity names: docs/formats.md).
 [[nodiscard]] Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a,
                                    const Catalogue& b);
+// merge_models' path from the statistics alone: nullopt where it is not
+// exact (for tests: which merges take it).
+[[nodiscard]] std::optional<Model> merge_from_statistics(const Model& first,
+                                                         const Model& second);
 }  // namespace detail
 
 }  // namespace precon

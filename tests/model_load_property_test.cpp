@@ -1,0 +1,178 @@
+// Issue 32: a model file loads without relearning (the units and removals it
+// keeps, with its demonstrations, rebuild the model in one pass), and
+// merging adds up what two models learned. Both must be exactly what
+// learning gives: the same model, the same file byte for byte, the same
+// outputs of run, check and explain; and a file edited by hand is refused
+// where it was edited.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "formats/model_file/model_file_detail.hpp"
+#include "learn/merge.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
+#include "precon/util/error.hpp"
+#include "present/check_output.hpp"
+#include "tests/corpus_support.hpp"
+
+namespace precon {
+namespace {
+
+using test::Corpus;
+using test::random_corpus;
+
+// What a user sees of a model: a run in each mode, the check of every
+// demonstration in each mode, and explain.
+std::string outputs(const std::shared_ptr<const Model>& model) {
+  LearnedTask learned(model);
+  std::string out;
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    SessionState run = execute(model, learned.policy(mode), 7);
+    out += format_execution(run.steps, true) + "\n";
+    Checker checker = learned.checker(mode);
+    const Task& task = model->build_task();
+    for (const auto& demonstration : task.demonstrations)
+      out += check_text(checker.check(demonstration.steps)) + "\n";
+  }
+  out += explain_text(*model, *learned.constraints());
+  return out;
+}
+
+bool same_unit_logs(const UnitLog& a, const UnitLog& b) {
+  if (a.demonstration_count() != b.demonstration_count() ||
+      a.symbol_count() != b.symbol_count())
+    return false;
+  for (std::uint32_t s = 0; s < a.symbol_count(); ++s)
+    if (!(a.symbol(s) == b.symbol(s))) return false;
+  for (std::size_t d = 0; d < a.demonstration_count(); ++d) {
+    auto x = a.demonstration(d);
+    auto y = b.demonstration(d);
+    if (!std::equal(x.begin(), x.end(), y.begin(), y.end())) return false;
+  }
+  return true;
+}
+
+RC_GTEST_PROP(ModelLoad, LoadingIsLearning, ()) {
+  Corpus corpus = random_corpus(1, 30, true);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  auto learned = std::make_shared<const Model>(Model::learn(corpus.slice(0, n)));
+  const std::string file = save_model(*learned);
+  auto loaded = std::make_shared<const Model>(load_model(file, "m.json"));
+  RC_ASSERT(save_model(*loaded) == file);
+  RC_ASSERT(same_unit_logs(loaded->unit_log(), learned->unit_log()));
+  RC_ASSERT(loaded->removed().size() == learned->removed().size());
+  RC_ASSERT(outputs(loaded) == outputs(learned));
+}
+
+// The error load_model gives for `text`, or "" when it loads.
+std::string load_error(const std::string& text) {
+  try {
+    (void)load_model(text, "m.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Where load_model puts an error about the member `key`'s value: the line
+// and column of its first byte in the compact dump `text`.
+std::string place_of(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\":") + key.size() + 3;
+  return "m.json:1:" + std::to_string(at + 1) + ": ";
+}
+
+RC_GTEST_PROP(ModelLoad, AnEditedUnitIsRefusedWhereItIs, ()) {
+  Corpus corpus = random_corpus(2, 30, false);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  auto j = nlohmann::json::parse(save_model(Model::learn(corpus.slice(0, n))));
+  auto& units = j["learned"]["units"];
+  const std::size_t u = *rc::gen::inRange<std::size_t>(0, units.size());
+  switch (*rc::gen::inRange(0, 4)) {
+    case 0: {  // one demonstration more or fewer
+      const auto was = units[u]["demonstrations"].get<std::size_t>();
+      units[u]["demonstrations"] = was < n ? was + 1 : was - 1;
+      break;
+    }
+    case 1:  // two units as one, or one member left out
+      if (units.size() > 1) {
+        for (const auto& m : units[u + 1 < units.size() ? u + 1 : u - 1]["members"])
+          units[u]["members"].push_back(m);
+      } else {
+        units[u]["members"].push_back("nobody");
+      }
+      break;
+    case 2:  // the units in another order
+      if (units.size() < 2) units[u]["id"] = "renamed";
+      else std::swap(units[0], units[units.size() - 1]);
+      break;
+    default:  // a behavior said to be removed
+      j["learned"]["removed_details"].push_back(
+          {{"behavior", units[u]["members"][0]}, {"demonstrations", 1}, {"of", n}});
+      j["learned"]["removed"].push_back(units[u]["members"][0]);
+  }
+  // Without a new checksum, the checksum says so; with one, "learned" does.
+  std::string edited = j.dump();
+  std::string error = load_error(edited);
+  RC_ASSERT(error.find(place_of(edited, "checksum") +
+                       "model file checksum does not match") == 0);
+  j["checksum"] = detail::model_checksum(j.dump());
+  const std::string resealed = j.dump();
+  error = load_error(resealed);
+  RC_ASSERT(error.find(place_of(resealed, "learned") + "model file is inconsistent") == 0);
+}
+
+RC_GTEST_PROP(ModelLoad, EditedStatisticsAreRefusedByTheChecksum, ()) {
+  Corpus corpus = random_corpus(2, 30, false);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  auto j = nlohmann::json::parse(save_model(Model::learn(corpus.slice(0, n))));
+  auto& instances = j["constraint_statistics"]["instances"];
+  const std::size_t i = *rc::gen::inRange<std::size_t>(0, instances.size());
+  instances[i]["same_position"] = 0;
+  instances[i]["support"] = instances[i]["support"].get<std::size_t>() == 1 ? 2 : 1;
+  const std::string edited = j.dump();
+  RC_ASSERT(load_error(edited).find(place_of(edited, "checksum") +
+                                    "model file checksum does not match") == 0);
+}
+
+RC_GTEST_PROP(ModelMerge, MergingTwoFilesIsLearningTheirUnion, ()) {
+  Corpus corpus = random_corpus(2, 40, true);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  const std::size_t cut = *rc::gen::inRange<std::size_t>(1, n);
+  const std::string at_once = save_model(Model::learn(corpus.slice(0, n)));
+  Model first = load_model(save_model(Model::learn(corpus.slice(0, cut))), "a.json");
+  Model second = load_model(save_model(Model::learn(corpus.slice(cut, n))), "b.json");
+  std::optional<Model> from_statistics = detail::merge_from_statistics(first, second);
+  RC_CLASSIFY(from_statistics.has_value(), "from the statistics");
+  if (from_statistics) RC_ASSERT(save_model(*from_statistics) == at_once);
+  RC_ASSERT(save_model(merge_models(first, second)) == at_once);
+  // Models learned here, without a file's statistics, merge alike.
+  RC_ASSERT(save_model(merge_models(Model::learn(corpus.slice(0, cut)),
+                                    Model::learn(corpus.slice(cut, n)))) == at_once);
+}
+
+// The statistics path is the one taken when nothing is removed and no
+// generalized behavior changes: the common case of shards of one log.
+TEST(ModelMerge, ShardsOfOneLogMergeFromTheirStatistics) {
+  GenerateOptions options;
+  options.behaviors = 12;
+  options.demonstrations = 400;
+  options.optional_percent = 0;
+  const Corpus corpus{TaskGenerator(options), false, "1/2"};
+  Model first = Model::learn(corpus.slice(0, 150));
+  Model second = Model::learn(corpus.slice(150, 400));
+  std::optional<Model> merged = detail::merge_from_statistics(first, second);
+  ASSERT_TRUE(merged.has_value());
+  EXPECT_EQ(save_model(*merged), save_model(Model::learn(corpus.slice(0, 400))));
+}
+
+}  // namespace
+}  // namespace precon
