@@ -159,19 +159,24 @@ RC_GTEST_PROP(ModelMerge, MergingTwoFilesIsLearningTheirUnion, ()) {
                                     Model::learn(corpus.slice(cut, n)))) == at_once);
 }
 
-// The statistics path is the one taken when nothing is removed and no
-// generalized behavior changes: the common case of shards of one log.
+// The statistics path is the one taken when the parts remove what the union
+// removes and no generalized behavior changes: the common case of shards of
+// one log.
 TEST(ModelMerge, ShardsOfOneLogMergeFromTheirStatistics) {
-  GenerateOptions options;
-  options.behaviors = 12;
-  options.demonstrations = 400;
-  options.optional_percent = 0;
-  const Corpus corpus{TaskGenerator(options), false, "1/2"};
-  Model first = Model::learn(corpus.slice(0, 150));
-  Model second = Model::learn(corpus.slice(150, 400));
-  std::optional<Model> merged = detail::merge_from_statistics(first, second);
-  ASSERT_TRUE(merged.has_value());
-  EXPECT_EQ(save_model(*merged), save_model(Model::learn(corpus.slice(0, 400))));
+  for (std::size_t optional : {0, 40}) {
+    GenerateOptions options;
+    options.behaviors = 12;
+    options.demonstrations = 400;
+    options.optional_percent = optional;
+    const Corpus corpus{TaskGenerator(options), false, "1/2"};
+    Model first = Model::learn(corpus.slice(0, 150));
+    Model second = Model::learn(corpus.slice(150, 400));
+    Model at_once = Model::learn(corpus.slice(0, 400));
+    EXPECT_EQ(at_once.removed().empty(), optional == 0);
+    std::optional<Model> merged = detail::merge_from_statistics(first, second);
+    ASSERT_TRUE(merged.has_value()) << optional;
+    EXPECT_EQ(save_model(*merged), save_model(at_once));
+  }
 }
 
 }  // namespace

@@ -259,30 +259,61 @@ ConstraintStatistics merged_statistics(std::size_t units, const std::vector<Part
   return out;
 }
 
-// merge_models from what the models learned, without normalizing their
-// demonstrations again: the relevance counts are the units' and removals'
-// counts, the generalized behaviors those of the units' neighbour tables
-// joined, the unit logs concatenated and the constraint statistics added.
-// nullopt where that is not exact: when a behavior is or becomes irrelevant
-// (relevance then reads choices only demonstrations give), or the union's
-// units are not the parts' (their unit logs would be rewritten).
-std::optional<Model> merged_from_statistics(const Model& first, const Model& second,
-                                            LoggedTask& combined) {
-  if (!first.removed().empty() || !second.removed().empty()) return std::nullopt;
+// The union's removed behaviors: from the parts' counts when the plain rule
+// removes none; else, as relevance then reads which demonstrations make
+// each choice, which no count keeps, from the parts' relevance (one pass
+// over each event log, as sharded learning's first round).
+std::vector<Removal> union_removals(const Model& first, const Model& second,
+                                    const LoggedTask& combined) {
   const Catalogue& catalogue = combined.header.catalogue;
-  const std::size_t demonstrations =
-      first.demonstration_count() + second.demonstration_count();
   std::vector<std::size_t> containing(catalogue.behaviors().size(), 0);
   for (const Model* model : {&first, &second}) {
     for (const Unit& unit : model->units()) {
       for (const std::string& member : unit.members)
         containing[*catalogue.index_of(member)] += unit.demonstrations;
     }
+    for (const Removal& removal : model->removed())
+      containing[*catalogue.index_of(removal.behavior)] += removal.demonstrations;
   }
-  if (!removals_of(containing, demonstrations, catalogue, combined.header.threshold)
-           .empty())
+  const std::size_t demonstrations =
+      first.demonstration_count() + second.demonstration_count();
+  std::vector<Removal> removed =
+      removals_of(containing, demonstrations, catalogue, combined.header.threshold);
+  if (removed.empty()) return removed;
+  std::vector<ShardRelevance> relevance;
+  for (const Model* model : {&first, &second})
+    relevance.push_back(relevance_of(LoggedTask{model->header(), model->event_log()}));
+  return plan_shards(relevance).removed;
+}
+
+// True when `model` keeps what the union keeps: it removed the behaviors
+// the union removes that it demonstrates, and no other.
+bool keeps_the_same(const Model& model, const std::vector<Removal>& removed) {
+  auto in_union = [&](const std::string& behavior) {
+    return std::any_of(removed.begin(), removed.end(),
+                       [&](const Removal& r) { return r.behavior == behavior; });
+  };
+  for (const Removal& r : model.removed())
+    if (!in_union(r.behavior)) return false;
+  return std::all_of(removed.begin(), removed.end(),
+                     [&](const Removal& r) { return !model.locate(r.behavior); });
+}
+
+// merge_models from what the models learned, without normalizing their
+// demonstrations again: the relevance counts are the units' and removals'
+// counts, the generalized behaviors those of the units' neighbour tables
+// joined, the unit logs concatenated and the constraint statistics added.
+// nullopt where that is not exact: when the union removes other behaviors
+// than a part (the part's runs would change), or the union's units are not
+// the parts' (their unit logs would be rewritten).
+std::optional<Model> merged_from_statistics(const Model& first, const Model& second,
+                                            LoggedTask& combined) {
+  std::vector<Removal> removed = union_removals(first, second, combined);
+  if (!keeps_the_same(first, removed) || !keeps_the_same(second, removed))
     return std::nullopt;
-  ShardPlan plan{combined.header, {}, demonstrations};
+  const Catalogue& catalogue = combined.header.catalogue;
+  ShardPlan plan{combined.header, removed,
+                 first.demonstration_count() + second.demonstration_count()};
   ShardNeighbours table = neighbours_of_units(first, catalogue);
   merge_neighbours(table, neighbours_of_units(second, catalogue));
   std::vector<Unit> units = units_of(table, plan);
@@ -300,8 +331,9 @@ std::optional<Model> merged_from_statistics(const Model& first, const Model& sec
   }
   ConstraintStatistics statistics = merged_statistics(units.size(), parts);
   std::shared_ptr<UnitLog> unit_log = concatenated_unit_log(parts);
-  Model merged = Model::assemble(std::move(combined),
-                                 CompactNormalized{std::move(units), std::move(unit_log), {}});
+  Model merged = Model::assemble(
+      std::move(combined),
+      CompactNormalized{std::move(units), std::move(unit_log), std::move(removed)});
   return merged.with_constraint_statistics(std::move(statistics));
 }
 

@@ -32,9 +32,9 @@ namespace precon {
 [[nodiscard]] Task with_demonstrations(const Task& task, std::vector<Demonstration> more);
 
 // The model of the combined task: from what the two learned when that is
-// exact (no behavior removed in either or in the union, and the union's
-// generalized behaviors the parts': the relevance counts, units, unit logs
-// and constraint statistics add up), else learned from the combined
+// exact (the union removes what each part removed, and its generalized
+// behaviors are the parts': the relevance counts, units, unit logs and
+// constraint statistics add up), else learned from the combined
 // demonstrations. Either way the model learning them at once gives.
 [[nodiscard]] Model merge_models(const Model& first, const Model& second);
 [[nodiscard]] Model add_demonstrations(const Model& model,
