@@ -9,6 +9,7 @@
 #include <string>
 
 #include "formats/binary/binary.hpp"
+#include "learn/merge.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
@@ -57,6 +58,26 @@ void BM_LoadModelBinary(benchmark::State& state) {
                           static_cast<std::int64_t>(bytes.size()));
 }
 
+// `precon merge` of the two halves' model files (docs/performance.md,
+// "Loading a model file and merging"): merge_models and the file written,
+// the models already loaded.
+void BM_MergeModelFiles(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const std::string& text = log_text(n);
+  std::size_t half = 0;  // past the generator's comment and n / 2 lines
+  for (std::size_t line = 0; line < n / 2 + 1; ++line) half = text.find('\n', half) + 1;
+  precon::Model first = precon::load_model(
+      precon::save_model(precon::Model::learn(precon::parse_logged_text(
+          text.substr(0, half), "a.txt"))),
+      "a.json");
+  precon::Model second = precon::load_model(
+      precon::save_model(precon::Model::learn(precon::parse_logged_text(
+          text.substr(half), "b.txt"))),
+      "b.json");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(precon::save_model(precon::merge_models(first, second)));
+}
+
 void BM_LearnLogText(benchmark::State& state) {
   const std::string& text = log_text(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state)
@@ -75,4 +96,5 @@ void BM_SaveModelFile(benchmark::State& state) {
 BENCHMARK(BM_LoadModelFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinary)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LearnLogText)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MergeModelFiles)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);
