@@ -11,6 +11,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
 #include "task/step_reading.hpp"
 
 namespace precon {
@@ -85,18 +86,18 @@ ShardNeighbours neighbours_of_units(const Model& model, const Catalogue& catalog
   return table;
 }
 
-// Per unit of `model`, its place among `units`; nullopt when one is not
-// there (the union splits or joins it: its unit log must be rewritten).
+// Per unit of `model`, its place among the union's units (`places`: by
+// ID, which is the members joined); nullopt when one is not there (the
+// union splits or joins it: its unit log would be rewritten).
 std::optional<std::vector<UnitId>> places_of_units(const Model& model,
-                                                   const std::vector<Unit>& units) {
-  std::vector<UnitId> places;
+                                                   const StringMap<UnitId>& places) {
+  std::vector<UnitId> out;
   for (const Unit& unit : model.units()) {
-    auto it = std::find_if(units.begin(), units.end(),
-                           [&](const Unit& u) { return u.id == unit.id; });
-    if (it == units.end()) return std::nullopt;
-    places.push_back(static_cast<UnitId>(it - units.begin()));
+    auto it = places.find(unit.id);
+    if (it == places.end()) return std::nullopt;
+    out.push_back(it->second);
   }
-  return places;
+  return out;
 }
 
 // One of the merged models, with where its units and demonstrations go.
@@ -289,12 +290,10 @@ std::vector<Removal> union_removals(const Model& first, const Model& second,
 // True when `model` keeps what the union keeps: it removed the behaviors
 // the union removes that it demonstrates, and no other.
 bool keeps_the_same(const Model& model, const std::vector<Removal>& removed) {
-  auto in_union = [&](const std::string& behavior) {
-    return std::any_of(removed.begin(), removed.end(),
-                       [&](const Removal& r) { return r.behavior == behavior; });
-  };
+  StringMap<char> in_union;
+  for (const Removal& r : removed) in_union.emplace(r.behavior, 1);
   for (const Removal& r : model.removed())
-    if (!in_union(r.behavior)) return false;
+    if (!in_union.contains(r.behavior)) return false;
   return std::all_of(removed.begin(), removed.end(),
                      [&](const Removal& r) { return !model.locate(r.behavior); });
 }
@@ -317,10 +316,12 @@ std::optional<Model> merged_from_statistics(const Model& first, const Model& sec
   ShardNeighbours table = neighbours_of_units(first, catalogue);
   merge_neighbours(table, neighbours_of_units(second, catalogue));
   std::vector<Unit> units = units_of(table, plan);
+  StringMap<UnitId> unit_places;
+  for (UnitId u = 0; u < units.size(); ++u) unit_places.emplace(units[u].id, u);
   std::vector<Part> parts;
   std::size_t start = 0;
   for (const Model* model : {&first, &second}) {
-    std::optional<std::vector<UnitId>> places = places_of_units(*model, units);
+    std::optional<std::vector<UnitId>> places = places_of_units(*model, unit_places);
     if (!places) return std::nullopt;
     parts.push_back(Part{model, std::move(*places), Constraints::count(*model), start});
     start += model->demonstration_count();
