@@ -66,7 +66,9 @@ RC_GTEST_PROP(ModelLoad, LoadingIsLearning, ()) {
   const std::size_t n = corpus.generator.options().demonstrations;
   auto learned = std::make_shared<const Model>(Model::learn(corpus.slice(0, n)));
   const std::string file = save_model(*learned);
+  const std::size_t relearned = detail::models_relearned_on_load();
   auto loaded = std::make_shared<const Model>(load_model(file, "m.json"));
+  RC_ASSERT(detail::models_relearned_on_load() == relearned);  // put together, not learned
   RC_ASSERT(save_model(*loaded) == file);
   RC_ASSERT(same_unit_logs(loaded->unit_log(), learned->unit_log()));
   RC_ASSERT(loaded->removed().size() == learned->removed().size());

@@ -7,6 +7,7 @@
 // into the Model, in the order the checks have always been made: format,
 // version, checksum, then the content. Every error names file:line:column.
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
@@ -928,8 +929,9 @@ std::vector<std::size_t> containing_counts(const LoggedTask& logged) {
 
 // What learning would have said of the stored units and removals, as far as
 // their structure and counts show without learning again: units in
-// catalogue order of their first member, each named by its members, and
-// every count of demonstrations the one the demonstrations give.
+// catalogue order of their first member, each named by its members,
+// removals in catalogue order, and every count of demonstrations the one
+// the demonstrations give.
 bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
                 const ShardUnitLog& rebuilt) {
   const Catalogue& catalogue = logged.header.catalogue;
@@ -945,10 +947,14 @@ bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
     previous = first;
   }
   std::vector<std::size_t> containing = containing_counts(logged);
+  previous.reset();
   for (const Removal& removal : learned.removed) {
     auto at = catalogue.index_of(removal.behavior);
     if (!at || removal.of != demonstrations || removal.demonstrations != containing[*at])
       return false;
+    // In catalogue order, as relevance lists them: each once.
+    if (previous && *at <= *previous) return false;
+    previous = at;
   }
   return true;
 }
@@ -979,6 +985,8 @@ std::optional<Model> assemble_stored(const ModelText& file, const Member& learne
     return std::nullopt;
   }
 }
+
+std::atomic<std::size_t> relearned_on_load{0};
 
 Model read_model(const ModelText& file) {
   const int version = check_header(file);
@@ -1016,7 +1024,10 @@ Model read_model(const ModelText& file) {
   // gives them to compare.
   const Member* learned = file.find("learned");
   std::optional<Model> assembled;
-  if (learned != nullptr && version >= 2) assembled = assemble_stored(file, *learned, logged);
+  if (learned != nullptr && version >= 2) {
+    assembled = assemble_stored(file, *learned, logged);
+    if (!assembled) ++relearned_on_load;
+  }
   Model model = assembled ? std::move(*assembled) : learn_located(file, std::move(logged));
   if (learned != nullptr) {
     nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
@@ -1038,6 +1049,7 @@ namespace detail {
 std::string model_checksum(std::string_view model_json) {
   return model_reading::ModelText(model_json, "model.json").checksum();
 }
+std::size_t models_relearned_on_load() { return model_reading::relearned_on_load.load(); }
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
