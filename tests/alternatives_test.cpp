@@ -113,6 +113,32 @@ TEST(Alternatives, ToldAlternativesAreAToldChoiceAndNotAlternativesNone) {
             std::string::npos);
 }
 
+// Relevance judges a told choice's options together, as a found one's
+// (issue 34, item 1): X and Y, one-offs (1 of 3 each), are noise to the
+// demonstrations alone and removed at threshold 1/2; told alternatives, the
+// choice is made in 2 of 3 and they are kept. Told not alternatives, the
+// sandwich's tuna (2 of 6) is judged alone and removed.
+TEST(Alternatives, RelevanceJudgesAToldChoicesOptionsTogether) {
+  const std::string task =
+      "threshold: 0.5\n"
+      "demonstrations:\n  - A X B\n  - A Y B\n  - A B\n";
+  Model alone = Model::learn(parse_task_yaml(task, "xy.yaml"));
+  EXPECT_NE(alone.removal("X"), nullptr);
+  EXPECT_NE(alone.removal("Y"), nullptr);
+  Model told = Model::learn(parse_task_yaml(task + "alternatives: [[X, Y]]\n", "xy.yaml"));
+  EXPECT_EQ(told.removal("X"), nullptr);
+  EXPECT_EQ(told.removal("Y"), nullptr);
+  Constraints c = Constraints::learn(told);
+  ASSERT_EQ(c.choices().size(), 1u);
+  EXPECT_EQ(ids_of(c, c.choices()[0]), (std::vector<std::string>{"X", "Y"}));
+  EXPECT_FALSE(c.choices()[0].required);
+
+  EXPECT_EQ(Model::learn(sandwich_with("")).removal("Tu"), nullptr);
+  Model no = Model::learn(sandwich_with("not_alternatives: [[Ha, Tu]]\n"));
+  ASSERT_NE(no.removal("Tu"), nullptr);
+  EXPECT_EQ(no.removal("Tu")->demonstrations, 2u);
+}
+
 // Ham and cheese are done together in 4 sandwiches: told alternatives, they
 // are a choice all the same, and each of those demonstrations is reported.
 TEST(Alternatives, AToldChoiceTheDemonstrationsBreakIsReportedNotDropped) {

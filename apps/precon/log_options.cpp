@@ -33,7 +33,8 @@ void add_log_options(CLI::App& command, LogInput& input) {
   input.command = command.get_name();
   command
       .add_option("--told", input.told,
-                  "Told facts (preconditions, required, optional: a YAML file as "
+                  "Told facts (preconditions, required, optional, alternatives, "
+                  "not_alternatives: a YAML file as "
                   "docs/formats.md, \"Told facts\", says) added to the task's own")
       ->group("Told facts");
   LogReadOptions& o = input.options;

@@ -279,7 +279,8 @@ std::vector<Removal> union_removals(const Model& first, const Model& second,
   const std::size_t demonstrations =
       first.demonstration_count() + second.demonstration_count();
   std::vector<Removal> removed =
-      removals_of(containing, demonstrations, catalogue, combined.header.threshold);
+      removals_of(containing, demonstrations, catalogue, combined.header.threshold, nullptr,
+                  &combined.header.told);
   if (removed.empty()) return removed;
   std::vector<ShardRelevance> relevance;
   for (const Model* model : {&first, &second})

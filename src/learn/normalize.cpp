@@ -551,9 +551,10 @@ std::vector<std::uint32_t> union_of(const std::vector<std::uint32_t>& a,
 // after them in some demonstration of each). In catalogue order, each opens
 // a choice and takes every later one exclusive with all it took; a choice
 // of one-offs only (each option in one demonstration) is none.
+// A told not_alternatives pair is never one (the teacher said no).
 std::vector<std::vector<std::uint32_t>> exclusive_choices(
     std::span<const std::size_t> containing, std::size_t total,
-    const ChoiceEvidence& evidence) {
+    const ChoiceEvidence& evidence, const Catalogue& catalogue, const ToldFacts* told) {
   const std::size_t n = containing.size();
   std::vector<char> candidate = choice_candidates(containing, total);
   for (std::uint32_t b : evidence.repeated) {
@@ -564,7 +565,11 @@ std::vector<std::vector<std::uint32_t>> exclusive_choices(
     if (b < n && candidate[b] != 0) places[b].push_back({before, after});
   }
   const auto together = tuples_of<2>(evidence.together);
+  const auto& behaviors = catalogue.behaviors();
   auto exclusive = [&](std::uint32_t a, std::uint32_t b) {
+    if (told != nullptr && a < behaviors.size() && b < behaviors.size() &&
+        told->told_not_alternatives(behaviors[a].id, behaviors[b].id))
+      return false;
     if (std::binary_search(together.begin(), together.end(),
                            std::array{std::min(a, b), std::max(a, b)}))
       return false;
@@ -600,15 +605,37 @@ std::vector<std::vector<std::uint32_t>> exclusive_choices(
 std::vector<Removal> relevance_removals(const EventLog& log,
                                         const std::vector<std::uint32_t>& behavior_of,
                                         const Catalogue& catalogue,
-                                        const Amount& threshold) {
+                                        const Amount& threshold,
+                                        const ToldFacts* told = nullptr) {
   const std::size_t total = log.demonstration_count();
   std::vector<std::size_t> containing =
       count_containing(log, behavior_of, catalogue.behaviors().size());
-  std::vector<Removal> removed = removals_of(containing, total, catalogue, threshold);
+  std::vector<Removal> removed =
+      removals_of(containing, total, catalogue, threshold, nullptr, told);
   if (removed.empty()) return removed;
   std::vector<char> candidates = choice_candidates(containing, total);
   ChoiceEvidence evidence = choice_evidence(log, candidates, candidates);
-  return removals_of(containing, total, catalogue, threshold, &evidence);
+  return removals_of(containing, total, catalogue, threshold, &evidence, told);
+}
+
+// The demonstrations that make each told choice, for its options: the sum
+// of its options' (a demonstration that does two of them breaks what was
+// told and is reported, told_breaks; counted for each, at most all).
+void judge_told_choices(std::span<const std::size_t> containing, std::size_t total,
+                        const Catalogue& catalogue, const ToldFacts& told,
+                        std::vector<std::size_t>& judged) {
+  for (const ToldGroup& group : told.alternatives) {
+    std::vector<std::size_t> options;
+    std::size_t made = 0;
+    for (const ToldName& name : group.behaviors) {
+      const auto index = catalogue.index_of(name.id);
+      if (!index || *index >= containing.size()) continue;
+      options.push_back(*index);
+      made += containing[*index];
+    }
+    made = std::min(made, total);
+    for (std::size_t o : options) judged[o] = std::max(judged[o], made);
+  }
 }
 
 }  // namespace
@@ -670,18 +697,21 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
 
 std::vector<Removal> removals_of(std::span<const std::size_t> containing,
                                  std::size_t total, const Catalogue& catalogue,
-                                 const Amount& threshold, const ChoiceEvidence* choices) {
+                                 const Amount& threshold, const ChoiceEvidence* choices,
+                                 const ToldFacts* told) {
   const auto& behaviors = catalogue.behaviors();
   // The demonstrations each behavior is judged by: its own, or for an option
   // of a choice, those that make the choice (never two options in one).
   std::vector<std::size_t> judged(containing.begin(), containing.end());
   if (choices != nullptr) {
-    for (const auto& options : exclusive_choices(containing, total, *choices)) {
+    for (const auto& options :
+         exclusive_choices(containing, total, *choices, catalogue, told)) {
       std::size_t made = 0;
       for (std::uint32_t o : options) made += containing[o];
       for (std::uint32_t o : options) judged[o] = made;
     }
   }
+  if (told != nullptr) judge_told_choices(containing, total, catalogue, *told, judged);
   std::vector<Removal> removed;
   for (std::size_t b = 0; b < behaviors.size(); ++b) {
     if (containing[b] == 0) continue;  // never demonstrated: nothing to remove
@@ -753,7 +783,7 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   const std::size_t behaviors = catalogue.behaviors().size();
   // Each symbol's behavior, then kRemoved for those found irrelevant.
   std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
-  out.removed = relevance_removals(log, kept, catalogue, threshold);
+  out.removed = relevance_removals(log, kept, catalogue, threshold, &told);
   mark_removed(kept, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.

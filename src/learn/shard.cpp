@@ -201,15 +201,15 @@ ShardPlan plan_shards(std::span<const ShardRelevance> shards) {
       containing[*catalogue.index_of(behaviors[b].id)] += shard.containing[b];
     plan.demonstrations += shard.demonstrations;
   }
-  plan.removed =
-      removals_of(containing, plan.demonstrations, catalogue, plan.header.threshold);
+  plan.removed = removals_of(containing, plan.demonstrations, catalogue,
+                             plan.header.threshold, nullptr, &plan.header.told);
   // As learning all at once: the choices are read only when the plain rule
   // removes something.
   if (!plan.removed.empty()) {
     ChoiceEvidence choices = merged_choices(shards, catalogue, containing,
                                             plan.demonstrations);
     plan.removed = removals_of(containing, plan.demonstrations, catalogue,
-                               plan.header.threshold, &choices);
+                               plan.header.threshold, &choices, &plan.header.told);
   }
   return plan;
 }

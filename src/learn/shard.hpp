@@ -83,12 +83,16 @@ void check_same_task(const Task& first, const Task& second);
 // Relevance from the counts: the behaviors contained in fewer than
 // `threshold` of `demonstrations`, in catalogue order; with `choices`, an
 // option of an exclusive choice is judged by the demonstrations that make
-// the choice (docs/constraints.md, "Relevance and choices").
+// the choice (docs/constraints.md, "Relevance and choices"). With `told`, a
+// told choice (`alternatives`) is judged the same way, by the
+// demonstrations that do one of its options, and a told `not_alternatives`
+// pair is never a choice.
 [[nodiscard]] std::vector<Removal> removals_of(std::span<const std::size_t> containing,
                                                std::size_t demonstrations,
                                                const Catalogue& catalogue,
                                                const Amount& threshold,
-                                               const ChoiceEvidence* choices = nullptr);
+                                               const ChoiceEvidence* choices = nullptr,
+                                               const ToldFacts* told = nullptr);
 // The behaviors a ShardRelevance's evidence must cover, and what relevance
 // reads: every demonstrated behavior some demonstration lacks.
 [[nodiscard]] std::vector<char> choice_candidates(std::span<const std::size_t> containing,

@@ -947,25 +947,28 @@ bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
                 const ShardUnitLog& rebuilt) {
   const Catalogue& catalogue = logged.header.catalogue;
   const std::size_t demonstrations = logged.log.demonstration_count();
-  std::optional<std::size_t> previous;
+  // The catalogue index of the entry before, plus one (0: none yet): a
+  // plain count, where an optional's "may be used uninitialized" false
+  // alarm of g++ 12 fails the -Werror builds.
+  std::size_t after = 0;
   for (std::size_t u = 0; u < learned.units.size(); ++u) {
     const Unit& unit = learned.units[u];
     if (unit.members.empty() || unit.id != join(unit.members, "+") ||
         unit.demonstrations == 0 || unit.demonstrations != rebuilt.containing[u])
       return false;
     auto first = catalogue.index_of(unit.members.front());
-    if (!first || (previous && *first <= *previous)) return false;
-    previous = first;
+    if (!first || *first < after) return false;
+    after = *first + 1;
   }
   std::vector<std::size_t> containing = containing_counts(logged);
-  previous.reset();
+  after = 0;
   for (const Removal& removal : learned.removed) {
     auto at = catalogue.index_of(removal.behavior);
     if (!at || removal.of != demonstrations || removal.demonstrations != containing[*at])
       return false;
     // In catalogue order, as relevance lists them: each once.
-    if (previous && *at <= *previous) return false;
-    previous = at;
+    if (*at < after) return false;
+    after = *at + 1;
   }
   return true;
 }
