@@ -175,6 +175,27 @@ TEST(Check, ABrokenHabitIsNotedOnce) {
   EXPECT_EQ(habit_notes, 1u) << check_text(r);
 }
 
+// A Checker works out a habit's explanation and a sequence's strength once
+// and keeps them for the sequences after (issue 32: a file of sequences that
+// break many orders): each report of a reused checker is the one-off's.
+TEST(Check, AReusedCheckerReportsWhatOneOffChecksDo) {
+  auto model = std::make_shared<const Model>(
+      Model::learn(load_task(test::source_dir() + "/tests/data/tea.yaml")));
+  auto c = std::make_shared<const Constraints>(Constraints::learn(*model));
+  Checker checker(model, c, Mode::generalize);
+  const std::vector<std::string> sequences = {
+      "T P W(2) W(1) R Bo M Su", "Su M R W(1) W(2) P T Bo", "T P W(2) W(1) R Bo M Su",
+      "W(2) P R Bo T", "Su M R W(1) W(2) P T Bo"};
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& text : sequences) {
+      const std::vector<Step> steps = parse_steps(text);
+      EXPECT_EQ(check_text(checker.check(steps)),
+                check_text(check_generalize(*model, *c, steps)))
+          << text;
+    }
+  }
+}
+
 TEST(Check, AShortLastAmountMayStillBeInProgress) {
   CheckReport r = generalize("sim-7b", "Su(0.5) F(2)");
   ASSERT_EQ(r.generalize().amounts.size(), 1u);

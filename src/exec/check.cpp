@@ -4,7 +4,8 @@
 #include <bit>
 #include <cstdint>
 #include <cstdio>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "learn/normalize.hpp"
 #include "learn/prefix_index.hpp"
@@ -103,6 +104,8 @@ class Checker::Generalize {
         must_precede_(instances_ * words_, 0),
         required_(words_, 0),
         fixed_of_(instances_),
+        fixed_strength_(c.fixed_strength()),
+        sequence_strength_(model.units().size()),
         done_(words_, 0),
         started_(instances_, 0) {
     for (const auto& h : c.habitual()) {
@@ -295,7 +298,7 @@ class Checker::Generalize {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
               *a.behavior + " is only ever done right after " +
                   unit.members[a.ref.member - 1],
-              c_.sequence_strength(a.ref.unit));
+              sequence_strength(a.ref.unit));
         occurrences_.push_back(start(a, i, true));
         ++i;
         continue;
@@ -313,7 +316,7 @@ class Checker::Generalize {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
               *agg[j].behavior + " where " + unit.members[o.length] + " always follows " +
                   unit.members[o.length - 1],
-              c_.sequence_strength(a.ref.unit));
+              sequence_strength(a.ref.unit));
       }
       occurrences_.push_back(o);
       i = j;
@@ -338,7 +341,7 @@ class Checker::Generalize {
             "step " + std::to_string(step) + " takes position " +
                 std::to_string(f.position) + " before " + c_.instance(f.instance).id +
                 " was done",
-            c_.fixed_strength());
+            fixed_strength_);
     }
   }
 
@@ -384,7 +387,7 @@ class Checker::Generalize {
       broke(ConstraintKind::fixed_position,
             c_.instance(*id).id + " always " + ordinal(*p), o.step,
             c_.instance(*id).id + " is " + ordinal(o.position) + " here",
-            c_.fixed_strength());
+            fixed_strength_);
     }
     cover(o.position, o.length, o.step, id);
     set_bit(done_.data(), *id);
@@ -452,8 +455,24 @@ class Checker::Generalize {
       // Why a habit kept every time is still weak, in the teacher's terms.
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
                               c_.describe(h) + ", a habit, not a mistake: " +
-                              c_.why_habit(h));
+                              why_habit(h));
     }
+  }
+
+  // Constraints::why_habit depends on the habit only, and may weigh up to a
+  // thousand more demonstrations to say how many would make it required:
+  // worked out once per habit and checker, not once per sequence breaking it.
+  const std::string& why_habit(const Precedence& h) {
+    const std::uint64_t key = std::uint64_t{h.before} * instances_ + h.after;
+    auto it = why_habit_.find(key);
+    if (it == why_habit_.end()) it = why_habit_.emplace(key, c_.why_habit(h)).first;
+    return it->second;
+  }
+
+  // The strength of unit u's strict sequence, once per unit and checker.
+  double sequence_strength(UnitId u) {
+    if (!sequence_strength_[u]) sequence_strength_[u] = c_.sequence_strength(u);
+    return *sequence_strength_[u];
   }
 
   static std::string two_decimals(double value) {
@@ -585,6 +604,10 @@ class Checker::Generalize {
   std::vector<std::size_t> member_at_;
   std::vector<std::vector<const std::string*>> measures_;  // per unit, member: its unit
   std::vector<std::vector<std::string>> usual_;  // per instance, member: ", usually 2"
+  double fixed_strength_;                        // c_.fixed_strength()
+  // Memos of what depends on the constraints only, filled as checks ask.
+  std::vector<std::optional<double>> sequence_strength_;  // per unit
+  std::unordered_map<std::uint64_t, std::string> why_habit_;  // per habit
 
   // Per check.
   CheckReport report_;
@@ -598,7 +621,7 @@ class Checker::Generalize {
   std::vector<std::size_t> member_pieces_;  // the same members' aggregated_ index
   std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
-  std::set<std::string> reported_;
+  std::unordered_set<std::string> reported_;  // what was reported once: order unused
 };
 
 // The thesis's histories, read the way a normalizer reads the sequence:
