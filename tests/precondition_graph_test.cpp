@@ -1,6 +1,7 @@
 #include "learn/precondition_graph.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
 #include <algorithm>
 #include <map>
@@ -8,7 +9,9 @@
 #include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/formats/task_file.hpp"
+#include "learn/prefix_index.hpp"
 #include "precon/learn/model.hpp"
+#include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -22,6 +25,54 @@ std::vector<std::string> labels(const Model& model, UnitId unit) {
     out.push_back(graph.label(graph.nodes()[i], model.units()));
   }
   return out;
+}
+
+// Two graphs alike node for node: unit, level, final count and children.
+bool same_graph(const PreconditionGraph& a, const PreconditionGraph& b) {
+  if (a.nodes().size() != b.nodes().size()) return false;
+  for (std::size_t i = 0; i < a.nodes().size(); ++i) {
+    const GraphNode& x = a.nodes()[i];
+    const GraphNode& y = b.nodes()[i];
+    if (x.unit != y.unit || x.level != y.level || x.final_count != y.final_count ||
+        x.children != y.children)
+      return false;
+  }
+  return true;
+}
+
+// The units whose graph alone (build_graph) or whose size counted on the
+// prefix index (graph_sizes) differs from build_graphs': none.
+std::vector<std::string> disagreeing(const Model& model) {
+  const auto& graphs = model.graphs();
+  std::vector<std::size_t> sizes = graph_sizes(model.prefix_index(), model.units().size());
+  std::vector<std::string> out;
+  for (UnitId u = 0; u < graphs.size(); ++u) {
+    if (u >= sizes.size() || sizes[u] != graphs[u].nodes().size())
+      out.push_back(model.unit(u).id + " (size)");
+    if (!same_graph(build_graph(model.unit_log(), u), graphs[u]))
+      out.push_back(model.unit(u).id + " (graph)");
+  }
+  if (sizes.size() != graphs.size()) out.push_back("(count)");
+  return out;
+}
+
+// What the report and the web page read instead of every graph (issue 32)
+// agrees with build_graphs on random logs (shared prefixes, repeats, long
+// tails, identical demonstrations) and on every thesis scenario.
+RC_GTEST_PROP(PreconditionGraph, OneGraphAndTheSizesAgreeWithBuildingThemAll, ()) {
+  const std::string text = *test::random_demonstrations({5, 30, 12, 3});
+  // Or every demonstration twice, so that the index has deep nodes.
+  auto model = test::learn_text(text + (*rc::gen::arbitrary<bool>() ? text : ""));
+  RC_ASSERT(disagreeing(*model).empty());
+}
+
+TEST(PreconditionGraph, OneGraphAndTheSizesAgreeOnEveryScenario) {
+  for (const auto& id : test::example_ids())
+    EXPECT_TRUE(disagreeing(*test::load_example(id)).empty()) << id;
+  // A long shared prefix, then tails that repeat a unit.
+  EXPECT_TRUE(
+      disagreeing(*test::learn_text("a b c d e a b\na b c d e f a f\na b c d e\nf e a\n"))
+          .empty());
 }
 
 TEST(PreconditionGraph, FigureThreeOneAfterTheFirstDemonstration) {

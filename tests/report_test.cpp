@@ -23,6 +23,7 @@
 #include "tests/report_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/visual_support.hpp"
+#include "tools/generate.hpp"
 #include "tools/thesis.hpp"
 #include "util/files.hpp"
 
@@ -194,6 +195,50 @@ TEST(Report, ALargeLogIsItsVariantsWithCounts) {
   std::string page = report_html(wide, options);
   EXPECT_EQ(test::count(page, "<tr class=\"demonstration\">"), 200u);
   EXPECT_NE(page.find("and 50 more variants (50 demonstrations)"), std::string::npos);
+}
+
+// Issue 32: the page of a large log is bounded in size (the first variants,
+// repeats and graphs, with counts of the rest), whatever the number of
+// demonstrations, and its counts add up to the log.
+TEST(Report, ThePageOfALargeLogIsBoundedAndCountsTheRest) {
+  GenerateOptions generate;
+  generate.behaviors = 20;
+  generate.demonstrations = 10'000;
+  auto model = std::make_shared<const Model>(
+      Model::learn(parse_logged_text(generated_text(TaskGenerator(generate)), "g.txt")));
+  ReportOptions options;
+  options.source = "g.txt";
+  options.render_svg = [](std::string_view) { return std::string("<svg></svg>"); };
+  const std::string html = report_html(model, options);
+  EXPECT_LE(html.size(), 2'000'000u);
+  // 200 rows, each a variant's first demonstration with its count; the
+  // rest counted in one line. Together they are every demonstration.
+  EXPECT_EQ(test::count(html, "<tr class=\"demonstration\">"), 200u);
+  std::size_t shown = 0;
+  std::regex row("<tr class=\"demonstration\"><th>(?:<span title=\"[^\"]*\">\\d+ "
+                 "<span class=\"count\">×(\\d+)</span></span>|\\d+)</th>");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row);
+       it != std::sregex_iterator(); ++it)
+    shown += (*it)[1].matched ? std::stoul((*it)[1].str()) : 1;
+  std::smatch rest;
+  ASSERT_TRUE(std::regex_search(html, rest,
+                                std::regex("and ([0-9]+) more variants \\(([0-9]+) "
+                                           "demonstrations\\)")));
+  EXPECT_EQ(shown + std::stoul(rest[2].str()), 10'000u);
+  // A graph not drawn says how many states it has: what build_graphs gives.
+  std::smatch states;
+  std::string::const_iterator from = html.begin();
+  std::size_t named = 0;
+  const std::regex too_many("([0-9]+) states: too many to draw on this page\\. "
+                            "<code>precon graph g\\.txt --behavior ([^ ]+) ");
+  while (std::regex_search(from, html.end(), states, too_many)) {
+    auto unit = model->unit_by_id(states[2].str());
+    ASSERT_TRUE(unit.has_value()) << states[2].str();
+    EXPECT_EQ(std::stoul(states[1].str()), model->graphs().at(*unit).nodes().size());
+    ++named;
+    from = states.suffix().first;
+  }
+  EXPECT_GT(named, 0u);
 }
 
 // A graph of thousands of states is not handed to Graphviz (minutes); the

@@ -60,5 +60,16 @@ class PreconditionGraph {
 
 // One graph per unit, built from the normalized demonstrations.
 [[nodiscard]] std::vector<PreconditionGraph> build_graphs(const Normalized& normalized);
+// One unit's graph alone, from the unit log: build_graphs(...)[unit] node for
+// node, without the others. Together a large log's graphs are most of its
+// memory (a gigabyte at 100,000 demonstrations of 17 units), and a page
+// shows one or a few of them.
+[[nodiscard]] PreconditionGraph build_graph(const UnitLog& log, UnitId unit);
+// The number of states of each of the `units` graphs
+// (build_graphs(...)[u].nodes().size()), counted on the prefix index of the
+// same demonstrations without building a graph: one pass over the index's
+// nodes and the demonstrations' tails.
+[[nodiscard]] std::vector<std::size_t> graph_sizes(const PrefixIndex& index,
+                                                   std::size_t units);
 
 }  // namespace precon

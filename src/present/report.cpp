@@ -1,8 +1,11 @@
 #include "present/report.hpp"
 
 #include <algorithm>
-#include <map>
+#include <cstdint>
 #include <set>
+#include <span>
+#include <unordered_map>
+#include <utility>
 
 #include "formats/dot/dot.hpp"
 #include "formats/task_graph/task_graph.hpp"
@@ -14,6 +17,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
+#include "precon/util/hash.hpp"
 #include "precon/util/error.hpp"
 #include "util/markup.hpp"
 #include "util/strings.hpp"
@@ -129,11 +133,176 @@ std::string step_html(const Model& model, const Step& step) {
          html_escape(format_step(step.behavior, step.amount)) + "</span>";
 }
 
+// What the page computes reads the compact logs (4 bytes a step) and the
+// prefix index, never a Step, a UnitStep or a precondition graph per
+// demonstration: at 100,000 demonstrations those cost a gigabyte and
+// seconds, and the page shows a few hundred rows (issue 32).
+
+// Per catalogue behavior: whether it was removed as irrelevant.
+std::vector<char> removed_mask(const Model& m) {
+  std::vector<char> mask(m.catalogue().behaviors().size(), 0);
+  for (const auto& r : m.removed()) {
+    if (auto b = m.catalogue().index_of(r.behavior)) mask[*b] = 1;
+  }
+  return mask;
+}
+
+// Demonstration d as the teacher did it.
+std::vector<Step> raw_steps(const Model& m, std::size_t d) {
+  const EventLog& log = m.event_log();
+  const auto& behaviors = m.catalogue().behaviors();
+  std::vector<Step> steps;
+  for (std::uint32_t s : log.demonstration(d)) {
+    const Symbol& symbol = log.symbol(s);
+    steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, {}});
+  }
+  return steps;
+}
+
+// Normalization's runs (learn/normalize.cpp): a demonstration's kept steps,
+// consecutive steps of one behavior joined into one of their total. A run
+// of two or more steps is a repeat; the runs are the aggregated steps.
+class RunReader {
+ public:
+  struct Run {
+    std::uint32_t behavior = 0;
+    Amount total;
+    std::size_t first_part = 0;  // into parts()
+    std::size_t parts = 0;
+  };
+
+  RunReader(const EventLog& log, std::vector<char> removed)
+      : log_(log), removed_(std::move(removed)) {}
+
+  const std::vector<Run>& read(std::size_t d) {
+    runs_.clear();
+    parts_.clear();
+    for (std::uint32_t s : log_.demonstration(d)) {
+      const Symbol& symbol = log_.symbol(s);
+      if (removed_[symbol.behavior] != 0) continue;
+      if (!runs_.empty() && runs_.back().behavior == symbol.behavior) {
+        runs_.back().total += symbol.amount;
+        ++runs_.back().parts;
+      } else {
+        runs_.push_back(Run{symbol.behavior, symbol.amount, parts_.size(), 1});
+      }
+      parts_.push_back(s);
+    }
+    return runs_;
+  }
+
+  // The steps (symbols) of a run of the last read.
+  [[nodiscard]] std::span<const std::uint32_t> parts(const Run& run) const {
+    return {parts_.data() + run.first_part, run.parts};
+  }
+
+ private:
+  const EventLog& log_;
+  std::vector<char> removed_;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> parts_;
+};
+
+// Demonstration d after removal and aggregation (Normalized::aggregated).
+std::vector<Step> aggregated_steps(const Model& m, std::size_t d) {
+  RunReader reader(m.event_log(), removed_mask(m));
+  std::vector<Step> out;
+  for (const auto& run : reader.read(d))
+    out.push_back(Step{m.catalogue().behaviors()[run.behavior].id, run.total, {}});
+  return out;
+}
+
+// The first `limit` repeats of the log in demonstration order
+// (Normalized::repeats cut to `limit`), and how many there are in all.
+struct Repeats {
+  std::vector<Repeat> first;
+  std::size_t count = 0;
+};
+
+Repeats repeats_of(const Model& m, std::size_t limit) {
+  const EventLog& log = m.event_log();
+  RunReader reader(log, removed_mask(m));
+  Repeats out;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (const auto& run : reader.read(d)) {
+      if (run.parts < 2) continue;
+      if (out.count++ >= limit) continue;
+      Repeat repeat{d, m.catalogue().behaviors()[run.behavior].id, {}, run.total};
+      for (std::uint32_t s : reader.parts(run)) repeat.parts.push_back(log.symbol(s).amount);
+      out.first.push_back(std::move(repeat));
+    }
+  }
+  return out;
+}
+
+// Per catalogue behavior: how many demonstrations have it, in one pass.
+std::vector<std::size_t> demonstrations_per_behavior(const Model& m) {
+  const EventLog& log = m.event_log();
+  const std::size_t behaviors = m.catalogue().behaviors().size();
+  std::vector<std::size_t> count(behaviors, 0);
+  std::vector<std::size_t> last_seen(behaviors, 0);  // demonstration + 1
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      const std::uint32_t b = log.symbol(s).behavior;
+      if (last_seen[b] == d + 1) continue;
+      last_seen[b] = d + 1;
+      ++count[b];
+    }
+  }
+  return count;
+}
+
+// Demonstrations done step for step alike, in the order each first
+// appears: a log of 100,000 runs of a few variants is a few rows. Only the
+// first few of each variant's demonstrations are kept (its tooltip lists
+// them), and its count.
+struct Variant {
+  std::size_t first = 0;  // its first demonstration
+  std::size_t count = 0;  // demonstrations of it
+  // The next ones, ascending, up to kListedDemonstrations with the first
+  // (empty for the many variants done once: no allocation each).
+  std::vector<std::size_t> more;
+};
+
+// A demonstration's steps (event-log symbols: a distinct behavior and
+// amount each) as a key, viewed in the model's log.
+struct StepsHash {
+  std::size_t operator()(std::span<const std::uint32_t> steps) const noexcept {
+    std::uint64_t h = mix64(steps.size());
+    for (std::uint32_t s : steps) h = mix64(h ^ s);
+    return static_cast<std::size_t>(h);
+  }
+};
+struct StepsEqual {
+  bool operator()(std::span<const std::uint32_t> a,
+                  std::span<const std::uint32_t> b) const noexcept {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end());
+  }
+};
+
+std::vector<Variant> variants_of(const Model& m) {
+  const EventLog& log = m.event_log();
+  std::vector<Variant> out;
+  std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
+      index;
+  index.reserve(log.demonstration_count());
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    auto [it, added] = index.emplace(log.demonstration(d), out.size());
+    if (added) {
+      out.push_back(Variant{d, 1, {}});
+      continue;
+    }
+    Variant& v = out[it->second];
+    if (v.count++ < kListedDemonstrations) v.more.push_back(d);
+  }
+  return out;
+}
+
 class ReportWriter {
  public:
   ReportWriter(LearnedTask& task, const ReportOptions& options)
       : task_(task), model_(task.shared_model()), m_(*model_), options_(options) {
-    for (const auto& r : m_.normalized().removed) removed_.insert(r.behavior);
+    for (const auto& r : m_.removed()) removed_.insert(r.behavior);
   }
 
   std::string write() {
@@ -178,17 +347,6 @@ class ReportWriter {
         "Execution</a></nav>\n";
   }
 
-  [[nodiscard]] std::size_t demonstrations_with(const std::string& behavior) const {
-    std::size_t n = 0;
-    for (const auto& demo : m_.build_task().demonstrations) {
-      n += std::any_of(demo.steps.begin(), demo.steps.end(),
-                       [&](const Step& s) { return s.behavior == behavior; })
-               ? 1
-               : 0;
-    }
-    return n;
-  }
-
   [[nodiscard]] std::string status(const std::string& behavior) const {
     if (const Removal* r = m_.removal(behavior)) {
       return "<del class=\"removed\">removed</del> (in " +
@@ -217,14 +375,16 @@ class ReportWriter {
         "one step</th><th>Unit</th><th>Demonstrations</th><th>Learned "
         "as</th></tr></thead>\n"
         "<tbody>\n";
-    for (const auto& spec : m_.catalogue().behaviors()) {
+    const std::vector<std::size_t> with = demonstrations_per_behavior(m_);
+    for (std::size_t b = 0; b < m_.catalogue().behaviors().size(); ++b) {
+      const BehaviorSpec& spec = m_.catalogue().behaviors()[b];
       std::vector<std::string> amounts;
       for (const auto& a : spec.amounts) amounts.push_back(html_escape(a.to_string()));
       out_ += "<tr class=\"behavior\" data-behavior=\"" + html_escape(spec.id) +
               "\"><td><code>" + html_escape(spec.id) + "</code></td><td>" +
               html_escape(spec.name) + "</td><td>" + join(amounts, ", ") + "</td><td>" +
               html_escape(spec.unit) + "</td><td>" +
-              std::to_string(demonstrations_with(spec.id)) + " of " +
+              std::to_string(with[b]) + " of " +
               std::to_string(m_.demonstration_count()) + "</td><td>" + status(spec.id) +
               "</td></tr>\n";
     }
@@ -256,9 +416,9 @@ class ReportWriter {
   // it; a generalized behavior's steps share one boxed cell, repeats one
   // underlined group with their total, removed steps are struck through.
   [[nodiscard]] std::string demonstration_cells(std::size_t d) const {
-    const std::vector<Step>& raw = m_.build_task().demonstrations[d].steps;
-    const std::vector<Step>& aggregated = m_.normalized().aggregated.at(d);
-    const UnitSequence& units = m_.normalized().demonstrations.at(d);
+    const std::vector<Step> raw = raw_steps(m_, d);
+    const std::vector<Step> aggregated = aggregated_steps(m_, d);
+    const UnitSequence units = m_.unit_log().sequence(d);
     std::string cells;
     std::size_t i = 0;
     std::size_t a = 0;
@@ -312,35 +472,15 @@ class ReportWriter {
     return cells;
   }
 
-  // Demonstrations done step for step alike, in the order each first
-  // appears: a log of 100,000 runs of a few variants is a few rows.
-  struct Variant {
-    std::size_t first = 0;                    // its first demonstration
-    std::vector<std::size_t> demonstrations;  // all of them, ascending
-  };
-
-  [[nodiscard]] std::vector<Variant> variants() const {
-    std::vector<Variant> out;
-    std::map<std::string, std::size_t> index;
-    for (std::size_t d = 0; d < m_.demonstration_count(); ++d) {
-      std::string key = format_steps(m_.build_task().demonstrations[d].steps);
-      auto [it, added] = index.emplace(std::move(key), out.size());
-      if (added) out.push_back(Variant{d, {}});
-      out[it->second].demonstrations.push_back(d);
-    }
-    return out;
-  }
-
   // "1", or "2 ×3" with the demonstrations in its tooltip (the first few).
   [[nodiscard]] static std::string variant_heading(const Variant& v) {
-    if (v.demonstrations.size() == 1) return std::to_string(v.first + 1);
-    std::vector<std::string> which;
-    for (std::size_t i = 0; i < v.demonstrations.size() && i < kListedDemonstrations; ++i)
-      which.push_back(std::to_string(v.demonstrations[i] + 1));
-    if (v.demonstrations.size() > kListedDemonstrations) which.push_back("...");
+    if (v.count == 1) return std::to_string(v.first + 1);
+    std::vector<std::string> which{std::to_string(v.first + 1)};
+    for (std::size_t d : v.more) which.push_back(std::to_string(d + 1));
+    if (v.count > kListedDemonstrations) which.push_back("...");
     return "<span title=\"demonstrations " + join(which, ", ") + "\">" +
            std::to_string(v.first + 1) + " <span class=\"count\">×" +
-           std::to_string(v.demonstrations.size()) + "</span></span>";
+           std::to_string(v.count) + "</span></span>";
   }
 
   void write_demonstrations() {
@@ -356,7 +496,7 @@ class ReportWriter {
         "class=\"total\">"
         "= St(3)</span></span> a repeat, done as one total</span><span><span "
         "class=\"count\">×3</span> a variant done in 3 demonstrations</span></p>\n";
-    std::vector<Variant> all = variants();
+    std::vector<Variant> all = variants_of(m_);
     if (all.size() < m_.demonstration_count()) {
       out_ += "<p class=\"meta\">" + count_of(m_.demonstration_count(), "demonstration") +
               " in " + count_of(all.size(), "variant") +
@@ -372,7 +512,7 @@ class ReportWriter {
     if (all.size() > kShownVariants) {
       std::size_t rest = 0;
       for (std::size_t v = kShownVariants; v < all.size(); ++v)
-        rest += all[v].demonstrations.size();
+        rest += all[v].count;
       out_ += "<p class=\"none\">and " +
               count_of(all.size() - kShownVariants, "more variant") + " (" +
               count_of(rest, "demonstration") +
@@ -383,16 +523,15 @@ class ReportWriter {
   }
 
   void write_learned() {
-    const Normalized& n = m_.normalized();
     out_ += "<section id=\"learned\">\n<h2>What was learned</h2>\n";
     out_ += "<h3>Removed behaviors</h3>\n";
-    if (n.removed.empty()) {
+    if (m_.removed().empty()) {
       out_ += "<p class=\"none\">none: every behavior is in at least " +
               html_escape(m_.header().threshold.to_string()) +
               " of the demonstrations</p>\n";
     } else {
       out_ += "<ul class=\"findings removed-list\">\n";
-      for (const auto& r : n.removed) {
+      for (const auto& r : m_.removed()) {
         out_ += "<li class=\"removed-behavior\"><del class=\"removed\"><code>" +
                 html_escape(r.behavior) + "</code></del>: in " +
                 std::to_string(r.demonstrations) + " of " + std::to_string(r.of) +
@@ -403,7 +542,7 @@ class ReportWriter {
     }
     out_ += "<h3>Generalized behaviors</h3>\n";
     std::string generalized;
-    for (const auto& unit : n.units) {
+    for (const auto& unit : m_.units()) {
       if (unit.members.size() < 2) continue;
       std::vector<std::string> members;
       for (const auto& m : unit.members)
@@ -416,12 +555,12 @@ class ReportWriter {
     out_ += generalized.empty() ? "<p class=\"none\">none</p>\n"
                                 : "<ul class=\"findings\">\n" + generalized + "</ul>\n";
     out_ += "<h3>Repeated behaviors</h3>\n";
-    if (n.repeats.empty()) {
+    const Repeats repeats = repeats_of(m_, kShownRepeats);
+    if (repeats.count == 0) {
       out_ += "<p class=\"none\">none</p>\n";
     } else {
       out_ += "<ul class=\"findings\">\n";
-      for (std::size_t i = 0; i < n.repeats.size() && i < kShownRepeats; ++i) {
-        const auto& r = n.repeats[i];
+      for (const Repeat& r : repeats.first) {
         std::vector<std::string> parts;
         for (const auto& p : r.parts)
           parts.push_back(html_escape(format_step(r.behavior, p)));
@@ -431,9 +570,9 @@ class ReportWriter {
                 html_escape(r.total.to_string()) + "</li>\n";
       }
       out_ += "</ul>\n";
-      if (n.repeats.size() > kShownRepeats) {
+      if (repeats.count > kShownRepeats) {
         out_ += "<p class=\"none\">and " +
-                count_of(n.repeats.size() - kShownRepeats, "more repeat") +
+                count_of(repeats.count - kShownRepeats, "more repeat") +
                 " (<code>precon explain</code> sums them up per behavior)</p>\n";
       }
     }
@@ -482,12 +621,13 @@ class ReportWriter {
         "arrow</span> goes back to the root when it occurred earlier in the same "
         "history (Figure 3.4), and what followed continues from the root.</p>\n";
     out_ += "<div class=\"graphs\">\n";
+    const std::vector<std::size_t> sizes = graph_sizes(m_.prefix_index(), m_.units().size());
     for (UnitId u = 0; u < m_.units().size(); ++u) {
       const Unit& unit = m_.unit(u);
       DotOptions dot_options;
       dot_options.id_prefix = "g" + std::to_string(u);
       dot_options.title = false;  // the figure's caption says it
-      std::size_t states = m_.graphs().at(u).nodes().size();
+      std::size_t states = sizes[u];
       std::string drawing;
       if (states > kDrawnStates) {
         drawing = "<p class=\"none\">" + count_of(states, "state") +
@@ -496,10 +636,9 @@ class ReportWriter {
                   " --behavior " + html_escape(unit.id) + " --format svg -o " +
                   html_escape(unit.id) + ".svg</code> draws it alone.</p>\n";
       } else {
-        drawing = inline_svg(
-            options_.render_svg
-                ? options_.render_svg(graph_dot(m_, u, dot_options))
-                : render_dot(graph_dot(m_, u, dot_options), "svg", options_.rendering));
+        const std::string dot = graph_dot(m_, build_graph(m_.unit_log(), u), dot_options);
+        drawing = inline_svg(options_.render_svg ? options_.render_svg(dot)
+                                                 : render_dot(dot, "svg", options_.rendering));
       }
       std::string sub = "in " + std::to_string(unit.demonstrations) + " of " +
                         std::to_string(m_.demonstration_count()) + " demonstrations";

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "learn/precondition_graph.hpp"
 #include "learn/unit_log.hpp"
@@ -68,9 +69,12 @@ class GraphWriter {
  public:
   GraphWriter(const Model& model, UnitId unit, const DotOptions& options,
               std::string indent)
+      : GraphWriter(model, model.graphs().at(unit), options, std::move(indent)) {}
+  GraphWriter(const Model& model, const PreconditionGraph& graph,
+              const DotOptions& options, std::string indent)
       : model_(model),
-        unit_(unit),
-        graph_(model.graphs().at(unit)),
+        unit_(graph.root()),
+        graph_(graph),
         options_(options),
         labels_(model.units()),
         indent_(std::move(indent)) {}
@@ -328,12 +332,19 @@ std::string dot_quote(std::string_view text) {
 
 std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options) {
   if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
+  return graph_dot(model, model.graphs().at(unit), options);
+}
+
+std::string graph_dot(const Model& model, const PreconditionGraph& graph,
+                      const DotOptions& options) {
+  const UnitId unit = graph.root();
+  if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
   std::string out = header(model.unit(unit).id, options);
   if (options.title) {
     out += "  graph [label=" + dot_quote(label_text(unit_title(model, unit))) +
            ", labelloc=t];\n";
   }
-  out += GraphWriter(model, unit, options, "  ").write();
+  out += GraphWriter(model, graph, options, "  ").write();
   if (options.legend) out += legend_dot(model, "u" + std::to_string(unit) + "n0", "  ");
   return out + "}\n";
 }

@@ -51,6 +51,11 @@ class NodeLabels {
 // NULL node, and back edges to the root (Figure 3.4).
 [[nodiscard]] std::string graph_dot(const Model& model, UnitId unit,
                                     const DotOptions& options = {});
+// The same for a graph of one of the model's units built by the caller (as
+// build_graphs builds it): a page that draws a few small graphs of a large
+// model need not build every graph.
+[[nodiscard]] std::string graph_dot(const Model& model, const PreconditionGraph& graph,
+                                    const DotOptions& options = {});
 // Every unit's graph side by side, one cluster each, in catalogue order.
 [[nodiscard]] std::string graphs_dot(const Model& model, const DotOptions& options = {});
 

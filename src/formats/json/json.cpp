@@ -50,8 +50,13 @@ nlohmann::json unit_summary_json(const Model& model, UnitId id) {
 }  // namespace
 
 nlohmann::json unit_json(const Model& model, UnitId id) {
+  return unit_json(model, model.graphs().at(id));
+}
+
+nlohmann::json unit_json(const Model& model, const PreconditionGraph& graph) {
+  const UnitId id = graph.root();
   nlohmann::json branches = nlohmann::json::array();
-  for (const auto& branch : model.graphs().at(id).branches()) {
+  for (const auto& branch : graph.branches()) {
     nlohmann::json history = nlohmann::json::array();
     for (UnitId u : branch.history) history.push_back(model.unit(u).id);
     branches.push_back({{"history", history}, {"count", branch.count}});
@@ -86,7 +91,9 @@ nlohmann::json units_json(const Model& model, UnitJson unit) {
 
 }  // namespace
 
-nlohmann::json graph_json(const Model& model) { return units_json(model, unit_json); }
+nlohmann::json graph_json(const Model& model) {
+  return units_json(model, [](const Model& m, UnitId u) { return unit_json(m, u); });
+}
 
 nlohmann::json learned_json(const Model& model) {
   return units_json(model, unit_summary_json);

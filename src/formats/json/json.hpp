@@ -22,6 +22,9 @@ void add_removed_json(nlohmann::json& out, const Model& model);
 // the demonstrations' length).
 [[nodiscard]] nlohmann::json graph_json(const Model& model);
 [[nodiscard]] nlohmann::json unit_json(const Model& model, UnitId unit);
+// The same for a graph of one of the model's units built by the caller
+// (build_graph), without the model building every graph.
+[[nodiscard]] nlohmann::json unit_json(const Model& model, const PreconditionGraph& graph);
 // graph_json without "branches": what the model file keeps as "learned".
 [[nodiscard]] nlohmann::json learned_json(const Model& model);
 // {"behavior": "F", "amount": 2, "actor": "robot"}
