@@ -13,6 +13,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,10 +28,12 @@ namespace precon::detail {
 
 // One distinct demonstrated sequence and how often it was shown.
 struct Variant {
-  std::string steps;                     // "F(2) Sa(1) ..."
-  std::size_t count = 0;                 // demonstrations
-  std::size_t first = 0;                 // the first of them, 1-based
-  std::vector<UnitId> units;             // its normalized unit sequence
+  std::string steps;      // "F(2) Sa(1) ..."
+  std::size_t count = 0;  // demonstrations
+  std::size_t first = 0;  // the first of them, 1-based
+  // Its normalized unit sequence: the first's unit steps, viewed in the
+  // model's unit log (UnitLog::unit_of gives each unit).
+  std::span<const std::uint32_t> unit_steps;
   std::vector<std::uint32_t> behaviors;  // the catalogue behaviors it uses
 };
 
@@ -41,6 +44,22 @@ struct Variant {
 // over, one more than demonstrated) is "done_with_mistakes", not "done".
 // `check` is the check op's "check" for its steps (null when there is none).
 [[nodiscard]] std::string session_status(Outcome outcome, const nlohmann::json& check);
+
+// The precondition graphs the page shows, one unit at a time: a unit's is
+// built (build_graph, from the unit log) on its first request and shared,
+// unchanged, after. Building every graph at start-up cost seconds and a
+// gigabyte at 100,000 demonstrations (issue 32), and a view shows one.
+// Thread-safe.
+class UnitGraphs {
+ public:
+  explicit UnitGraphs(std::shared_ptr<const Model> model);
+  [[nodiscard]] const PreconditionGraph& graph(UnitId unit);
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::vector<std::once_flag> built_;  // per unit
+  std::vector<std::unique_ptr<const PreconditionGraph>> graphs_;
+};
 
 class TaskViews {
  public:
@@ -67,6 +86,8 @@ class TaskViews {
   // Each precedence node's unit and occurrence (START and END have none).
   std::map<std::string, std::pair<UnitId, std::size_t>> instances_;
   std::string task_reply_;
+  // Shared by every session's views of this model; built as they ask.
+  std::shared_ptr<UnitGraphs> graphs_;
 };
 
 inline constexpr std::size_t kMaxVariants = 500;

@@ -2,6 +2,8 @@
 // task graph), its demonstrations grouped into variants, one unit's graph,
 // and one session's view (docs/protocol.md, "Over HTTP: precon web").
 #include <algorithm>
+#include <cstdint>
+#include <span>
 #include <string_view>
 #include <unordered_map>
 #include <utility>
@@ -13,6 +15,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
 #include "precon/task/event_log.hpp"
+#include "precon/util/hash.hpp"
 #include "present/describe.hpp"
 #include "serve/web_internal.hpp"
 
@@ -38,21 +41,44 @@ json behaviors_json(const Model& model) {
   return out;
 }
 
+// A demonstration's steps (event-log symbols) as a key, viewed in the log.
+struct StepsHash {
+  std::size_t operator()(std::span<const std::uint32_t> steps) const noexcept {
+    std::uint64_t h = mix64(steps.size());
+    for (std::uint32_t s : steps) h = mix64(h ^ s);
+    return static_cast<std::size_t>(h);
+  }
+};
+struct StepsEqual {
+  bool operator()(std::span<const std::uint32_t> a,
+                  std::span<const std::uint32_t> b) const noexcept {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end());
+  }
+};
+
 // The demonstrations grouped by their exact sequence of steps: a model of
 // 100,000 demonstrations usually has far fewer variants, and the page shows
-// those.
+// those. Made before the server listens, so it reads the compact logs: keys
+// are views of the event log, each distinct step's text is made once, and
+// the unit sequence is a view of the unit log.
 std::vector<Variant> group_variants(const Model& model) {
   const EventLog& log = model.event_log();
   const UnitLog& units = model.unit_log();
   const auto& catalogue = model.catalogue().behaviors();
   bool aligned = units.demonstration_count() == log.demonstration_count();
+  std::vector<std::string> text(log.symbol_count());
+  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
+    const Symbol& symbol = log.symbol(s);
+    text[s] = format_step(catalogue.at(symbol.behavior).id, symbol.amount);
+  }
+  std::vector<std::size_t> used_by(catalogue.size(), 0);  // the variant + 1
   std::vector<Variant> variants;
-  std::unordered_map<std::string, std::size_t> index;
+  std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
+      index;
+  index.reserve(log.demonstration_count());
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     auto steps = log.demonstration(d);
-    std::string key(reinterpret_cast<const char*>(steps.data()),
-                    steps.size() * sizeof(std::uint32_t));
-    auto [it, added] = index.emplace(std::move(key), variants.size());
+    auto [it, added] = index.emplace(steps, variants.size());
     if (!added) {
       ++variants[it->second].count;
       continue;
@@ -60,16 +86,18 @@ std::vector<Variant> group_variants(const Model& model) {
     Variant v;
     v.count = 1;
     v.first = d + 1;
+    std::size_t length = steps.empty() ? 0 : steps.size() - 1;
+    for (std::uint32_t s : steps) length += text[s].size();
+    v.steps.reserve(length);
     for (std::uint32_t s : steps) {
-      const Symbol& symbol = log.symbol(s);
       if (!v.steps.empty()) v.steps += ' ';
-      v.steps += format_step(catalogue.at(symbol.behavior).id, symbol.amount);
-      if (std::find(v.behaviors.begin(), v.behaviors.end(), symbol.behavior) ==
-          v.behaviors.end())
-        v.behaviors.push_back(symbol.behavior);
+      v.steps += text[s];
+      const std::uint32_t b = log.symbol(s).behavior;
+      if (used_by[b] == variants.size() + 1) continue;
+      used_by[b] = variants.size() + 1;
+      v.behaviors.push_back(b);
     }
-    if (aligned)
-      for (std::uint32_t s : units.demonstration(d)) v.units.push_back(units.unit_of(s));
+    if (aligned) v.unit_steps = units.demonstration(d);
     variants.push_back(std::move(v));
   }
   // Most frequent first; stable, so ties keep the order they were first shown.
@@ -80,7 +108,8 @@ std::vector<Variant> group_variants(const Model& model) {
 
 json variant_json(const Model& model, const Variant& v) {
   json units = json::array();
-  for (UnitId u : v.units) units.push_back(model.unit(u).id);
+  for (std::uint32_t s : v.unit_steps)
+    units.push_back(model.unit(model.unit_log().unit_of(s)).id);
   return {{"steps", v.steps}, {"count", v.count}, {"units", units}, {"first", v.first}};
 }
 
@@ -102,6 +131,16 @@ bool starts_with(const std::vector<UnitId>& sequence, const std::vector<UnitId>&
          std::equal(prefix.begin(), prefix.end(), sequence.begin());
 }
 
+// A variant's unit sequence begins with `prefix`.
+bool starts_with(const UnitLog& log, std::span<const std::uint32_t> unit_steps,
+                 const std::vector<UnitId>& prefix) {
+  if (unit_steps.size() < prefix.size()) return false;
+  for (std::size_t i = 0; i < prefix.size(); ++i) {
+    if (log.unit_of(unit_steps[i]) != prefix[i]) return false;
+  }
+  return true;
+}
+
 // A node of the task graph not done: allowed when everything before it is
 // done -- only while the session is in progress. Once it has ended, nothing
 // is allowed any more: what a done session did not do was left out (an
@@ -115,6 +154,18 @@ std::string_view open_node_state(Outcome outcome, bool ready) {
 
 }  // namespace
 
+UnitGraphs::UnitGraphs(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), built_(model_->units().size()), graphs_(built_.size()) {}
+
+const PreconditionGraph& UnitGraphs::graph(UnitId unit) {
+  if (unit >= graphs_.size()) throw InternalError("UnitGraphs: no such unit");
+  std::call_once(built_[unit], [&] {
+    graphs_[unit] = std::make_unique<const PreconditionGraph>(
+        build_graph(model_->unit_log(), unit));
+  });
+  return *graphs_[unit];
+}
+
 std::string session_status(Outcome outcome, const json& check) {
   if (outcome == Outcome::done && check.is_object() && !check.value("consistent", true))
     return "done_with_mistakes";
@@ -123,7 +174,7 @@ std::string session_status(Outcome outcome, const json& check) {
 
 TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
                      const ConstraintOptions& options)
-    : model_(task->shared_model()) {
+    : model_(task->shared_model()), graphs_(std::make_shared<UnitGraphs>(model_)) {
   const Model& m = *model_;
   std::shared_ptr<const Constraints> constraints = task->constraints(options);
   precedence_ = precedence_graph_json(m, *constraints);
@@ -147,9 +198,9 @@ TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
                 {"explain", std::move(explain)},
                 {"precedence", precedence_}};
   task_reply_ = reply.dump(-1, ' ', false, json::error_handler_t::replace);
-  // The model builds its graphs and the checker's indexes on first use: a
-  // view now, before the server listens, so that the first page to open
-  // does not wait for them (1.7 s at 100,000 demonstrations).
+  // A view now, before the server listens, builds what a first page would
+  // wait for: the checker's indexes and the first unit's graph (one graph,
+  // not every unit's: UnitGraphs).
   ServeSession warm(task, mode, 0, options);
   (void)view(warm);
 }
@@ -191,7 +242,7 @@ json TaskViews::variants_reply(std::size_t offset, std::size_t limit,
 
 json TaskViews::graph_reply(const std::string& unit) const {
   UnitId id = find_unit(*model_, unit, "unit");
-  return {{"ok", true}, {"unit", unit_json(*model_, id)}};
+  return {{"ok", true}, {"unit", unit_json(*model_, graphs_->graph(id))}};
 }
 
 json TaskViews::view(ServeSession& serve) const {
@@ -216,8 +267,9 @@ json TaskViews::view(ServeSession& serve) const {
   view["status"] = session_status(s.outcome, view["check"]);
   if (unit) {
     view["unit"] = model_->unit(*unit).id;
-    view["graph"] = unit_json(*model_, *unit);
-    std::vector<Branch> branches = model_->graphs().at(*unit).branches();
+    const PreconditionGraph& graph = graphs_->graph(*unit);
+    view["graph"] = unit_json(*model_, graph);
+    std::vector<Branch> branches = graph.branches();
     for (std::size_t i = 0; i < branches.size(); ++i)
       if (starts_with(branches[i].history, s.history)) view["matched"].push_back(i);
   }
@@ -255,7 +307,7 @@ json TaskViews::view(ServeSession& serve) const {
   std::size_t agreeing = 0;
   json first = json::array();
   for (const auto& v : variants_) {
-    if (!starts_with(v.units, so_far)) continue;
+    if (!starts_with(model_->unit_log(), v.unit_steps, so_far)) continue;
     agreeing += v.count;
     if (first.size() < kAgreeingShown) first.push_back(v.steps);
   }
