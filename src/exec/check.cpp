@@ -170,6 +170,7 @@ class Checker::Generalize {
     report_.findings = GeneralizeFindings{};
     report_.steps = steps.size();
     reported_.clear();
+    reported_orders_.clear();
     steps_ = steps;
     aggregate(steps);
     group();
@@ -369,6 +370,11 @@ class Checker::Generalize {
       Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
       for (; bits != 0; bits &= bits - 1) {
         auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        // Each order once (as broke() keeps it), told apart before its text is
+        // made: a sequence that breaks many orders breaks each many times.
+        const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
+                                            : std::uint64_t{x} * instances_ + *id;
+        if (!reported_orders_.insert(order).second) continue;
         const std::string& name = c_.instance(*id).id;
         if (!done(x)) {
           broke(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
@@ -622,6 +628,7 @@ class Checker::Generalize {
   std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
   std::unordered_set<std::string> reported_;  // what was reported once: order unused
+  std::unordered_set<std::uint64_t> reported_orders_;  // precedences among them
 };
 
 // The thesis's histories, read the way a normalizer reads the sequence:
