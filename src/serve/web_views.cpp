@@ -89,6 +89,8 @@ std::vector<Variant> group_variants(const Model& model) {
     std::size_t length = steps.empty() ? 0 : steps.size() - 1;
     for (std::uint32_t s : steps) length += text[s].size();
     v.steps.reserve(length);
+    // At most one allocation each: a log of 100,000 variants had six.
+    v.behaviors.reserve(std::min(steps.size(), catalogue.size()));
     for (std::uint32_t s : steps) {
       if (!v.steps.empty()) v.steps += ' ';
       v.steps += text[s];
