@@ -171,6 +171,7 @@ class Checker::Generalize {
     report_.steps = steps.size();
     reported_.clear();
     reported_orders_.clear();
+    reported_habits_.clear();
     steps_ = steps;
     aggregate(steps);
     group();
@@ -370,19 +371,20 @@ class Checker::Generalize {
       Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
       for (; bits != 0; bits &= bits - 1) {
         auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        // Each order once (as broke() keeps it), told apart before its text is
-        // made: a sequence that breaks many orders breaks each many times.
+        // Each order once (what broke() does for the other kinds), told apart
+        // before its text is made: a sequence that breaks many orders breaks
+        // each many times.
         const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
                                             : std::uint64_t{x} * instances_ + *id;
         if (!reported_orders_.insert(order).second) continue;
         const std::string& name = c_.instance(*id).id;
         if (!done(x)) {
-          broke(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
+          record(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
                 name + " at step " + std::to_string(o.step) + " before " +
                     c_.instance(x).id,
                 c_.pair(x, *id).strength);
         } else {
-          broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
+          record(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
                 name + " at step " + std::to_string(o.step) + " after " +
                     c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
                 c_.pair(*id, x).strength);
@@ -457,7 +459,9 @@ class Checker::Generalize {
           (h.before == id && done(h.after));
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
-      if (!broken || !reported_.insert("habit:" + c_.describe(h)).second) continue;
+      if (!broken ||
+          !reported_habits_.insert(std::uint64_t{h.before} * instances_ + h.after).second)
+        continue;
       // Why a habit kept every time is still weak, in the teacher's terms.
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
                               c_.describe(h) + ", a habit, not a mistake: " +
@@ -575,6 +579,12 @@ class Checker::Generalize {
   void broke(ConstraintKind kind, const std::string& constraint, std::size_t step,
              const std::string& message, double strength) {
     if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
+    record(kind, constraint, step, message, strength);
+  }
+
+  // broke() for a constraint known to be reported for the first time.
+  void record(ConstraintKind kind, const std::string& constraint, std::size_t step,
+              const std::string& message, double strength) {
     if (strength < c_.confidence().to_double()) {
       report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
                               constraint + ", strength " + two_decimals(strength) +
@@ -628,7 +638,9 @@ class Checker::Generalize {
   std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
   std::unordered_set<std::string> reported_;  // what was reported once: order unused
-  std::unordered_set<std::uint64_t> reported_orders_;  // precedences among them
+  // Precedences (broken orders) and habits among them, by their instances.
+  std::unordered_set<std::uint64_t> reported_orders_;
+  std::unordered_set<std::uint64_t> reported_habits_;
 };
 
 // The thesis's histories, read the way a normalizer reads the sequence:
