@@ -4,7 +4,8 @@
 #include <bit>
 #include <cstdint>
 #include <cstdio>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "learn/normalize.hpp"
 #include "learn/prefix_index.hpp"
@@ -103,6 +104,8 @@ class Checker::Generalize {
         must_precede_(instances_ * words_, 0),
         required_(words_, 0),
         fixed_of_(instances_),
+        fixed_strength_(c.fixed_strength()),
+        sequence_strength_(model.units().size()),
         done_(words_, 0),
         started_(instances_, 0) {
     for (const auto& h : c.habitual()) {
@@ -167,6 +170,8 @@ class Checker::Generalize {
     report_.findings = GeneralizeFindings{};
     report_.steps = steps.size();
     reported_.clear();
+    reported_orders_.clear();
+    reported_habits_.clear();
     steps_ = steps;
     aggregate(steps);
     group();
@@ -295,7 +300,7 @@ class Checker::Generalize {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
               *a.behavior + " is only ever done right after " +
                   unit.members[a.ref.member - 1],
-              c_.sequence_strength(a.ref.unit));
+              sequence_strength(a.ref.unit));
         occurrences_.push_back(start(a, i, true));
         ++i;
         continue;
@@ -313,7 +318,7 @@ class Checker::Generalize {
         broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
               *agg[j].behavior + " where " + unit.members[o.length] + " always follows " +
                   unit.members[o.length - 1],
-              c_.sequence_strength(a.ref.unit));
+              sequence_strength(a.ref.unit));
       }
       occurrences_.push_back(o);
       i = j;
@@ -338,7 +343,7 @@ class Checker::Generalize {
             "step " + std::to_string(step) + " takes position " +
                 std::to_string(f.position) + " before " + c_.instance(f.instance).id +
                 " was done",
-            c_.fixed_strength());
+            fixed_strength_);
     }
   }
 
@@ -366,14 +371,20 @@ class Checker::Generalize {
       Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
       for (; bits != 0; bits &= bits - 1) {
         auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        // Each order once (what broke() does for the other kinds), told apart
+        // before its text is made: a sequence that breaks many orders breaks
+        // each many times.
+        const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
+                                            : std::uint64_t{x} * instances_ + *id;
+        if (!reported_orders_.insert(order).second) continue;
         const std::string& name = c_.instance(*id).id;
         if (!done(x)) {
-          broke(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
+          record(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
                 name + " at step " + std::to_string(o.step) + " before " +
                     c_.instance(x).id,
                 c_.pair(x, *id).strength);
         } else {
-          broke(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
+          record(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
                 name + " at step " + std::to_string(o.step) + " after " +
                     c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
                 c_.pair(*id, x).strength);
@@ -384,7 +395,7 @@ class Checker::Generalize {
       broke(ConstraintKind::fixed_position,
             c_.instance(*id).id + " always " + ordinal(*p), o.step,
             c_.instance(*id).id + " is " + ordinal(o.position) + " here",
-            c_.fixed_strength());
+            fixed_strength_);
     }
     cover(o.position, o.length, o.step, id);
     set_bit(done_.data(), *id);
@@ -448,12 +459,30 @@ class Checker::Generalize {
           (h.before == id && done(h.after));
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
-      if (!broken || !reported_.insert("habit:" + c_.describe(h)).second) continue;
+      if (!broken ||
+          !reported_habits_.insert(std::uint64_t{h.before} * instances_ + h.after).second)
+        continue;
       // Why a habit kept every time is still weak, in the teacher's terms.
       report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
                               c_.describe(h) + ", a habit, not a mistake: " +
-                              c_.why_habit(h));
+                              why_habit(h));
     }
+  }
+
+  // Constraints::why_habit depends on the habit only, and may weigh up to a
+  // thousand more demonstrations to say how many would make it required:
+  // worked out once per habit and checker, not once per sequence breaking it.
+  const std::string& why_habit(const Precedence& h) {
+    const std::uint64_t key = std::uint64_t{h.before} * instances_ + h.after;
+    auto it = why_habit_.find(key);
+    if (it == why_habit_.end()) it = why_habit_.emplace(key, c_.why_habit(h)).first;
+    return it->second;
+  }
+
+  // The strength of unit u's strict sequence, once per unit and checker.
+  double sequence_strength(UnitId u) {
+    if (!sequence_strength_[u]) sequence_strength_[u] = c_.sequence_strength(u);
+    return *sequence_strength_[u];
   }
 
   static std::string two_decimals(double value) {
@@ -550,6 +579,12 @@ class Checker::Generalize {
   void broke(ConstraintKind kind, const std::string& constraint, std::size_t step,
              const std::string& message, double strength) {
     if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
+    record(kind, constraint, step, message, strength);
+  }
+
+  // broke() for a constraint known to be reported for the first time.
+  void record(ConstraintKind kind, const std::string& constraint, std::size_t step,
+              const std::string& message, double strength) {
     if (strength < c_.confidence().to_double()) {
       report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
                               constraint + ", strength " + two_decimals(strength) +
@@ -585,6 +620,10 @@ class Checker::Generalize {
   std::vector<std::size_t> member_at_;
   std::vector<std::vector<const std::string*>> measures_;  // per unit, member: its unit
   std::vector<std::vector<std::string>> usual_;  // per instance, member: ", usually 2"
+  double fixed_strength_;                        // c_.fixed_strength()
+  // Memos of what depends on the constraints only, filled as checks ask.
+  std::vector<std::optional<double>> sequence_strength_;  // per unit
+  std::unordered_map<std::uint64_t, std::string> why_habit_;  // per habit
 
   // Per check.
   CheckReport report_;
@@ -598,7 +637,10 @@ class Checker::Generalize {
   std::vector<std::size_t> member_pieces_;  // the same members' aggregated_ index
   std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
-  std::set<std::string> reported_;
+  std::unordered_set<std::string> reported_;  // what was reported once: order unused
+  // Precedences (broken orders) and habits among them, by their instances.
+  std::unordered_set<std::uint64_t> reported_orders_;
+  std::unordered_set<std::uint64_t> reported_habits_;
 };
 
 // The thesis's histories, read the way a normalizer reads the sequence:
