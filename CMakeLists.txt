@@ -125,6 +125,7 @@ precon_library(precon_core
   src/learn/precondition_graph.cpp
   src/learn/prefix_index.cpp
   src/learn/shard.cpp
+  src/learn/shard_order.cpp
   src/learn/unit_log.cpp
   src/exec/check.cpp
   src/exec/evaluate.cpp

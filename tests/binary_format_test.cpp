@@ -164,8 +164,10 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 3;  // the version (2 is 1 with told facts)
+  other[0] = 5;  // the version (2 is 1 with told facts, 3 and 4 with case IDs)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
+  other[0] = 3;  // version 1 with case IDs after the steps, and no bytes of them
+  EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (it ends early)");
   EXPECT_EQ(load_error(task, ""), "<pickle>: not a precon pickle (it ends early)");
 }
 

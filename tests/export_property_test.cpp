@@ -25,6 +25,7 @@
 #include "learn/unit_log.hpp"
 #include "formats/event_log/activity_names.hpp"
 #include "formats/event_log/log_export.hpp"
+#include "formats/json/json.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
@@ -109,10 +110,23 @@ std::shared_ptr<const Model> read_back(const std::string& text, InputFormat form
       Model::learn(parse_event_log(text, "export", format, read_options())));
 }
 
+// A model file without its "cases" (issue 33): what a log's case IDs add.
+std::string without_case_ids(const std::string& model_file) {
+  auto file = nlohmann::json::parse(model_file);
+  file.erase("cases");
+  file.erase("checksum");
+  return file.dump(2);
+}
+
+// The log reads back to the model, its demonstrations named by the case IDs
+// the export gave them (a task file's numbered from 1); that model's log
+// reads back to it byte for byte.
 void expect_round_trip(const Model& model, LogFormat format) {
   InputFormat input = format == LogFormat::xes ? InputFormat::xes : InputFormat::csv;
   auto back = read_back(demonstrations_log(model, format), input);
-  RC_ASSERT(save_model(*back) == save_model(model));
+  RC_ASSERT(without_case_ids(save_model(*back)) == without_case_ids(save_model(model)));
+  RC_ASSERT(save_model(*read_back(demonstrations_log(*back, format), input)) ==
+            save_model(*back));
 }
 
 // Both formats; CSV has no place for the task's name, so `model` has none.

@@ -164,9 +164,26 @@ TEST_F(ExportTest, DemonstrationsReadBackToTheSameModelFile) {
   ASSERT_EQ(
       run("learn " + path("d.csv") + " --amount amount -o " + path("c.json")).exit_code,
       0);
-  std::string model = read_text(path("m.json"));
-  EXPECT_EQ(read_text(path("x.json")), model);
-  EXPECT_EQ(read_text(path("c.json")), model);
+  // The same model, its demonstrations named as the export numbered them
+  // (issue 33: "cases"; the task file's had no case IDs).
+  auto without_cases = [](const std::string& text) {
+    auto file = nlohmann::json::parse(text);
+    EXPECT_EQ(file.value("cases", nlohmann::json()),
+              nlohmann::json::array({"1", "2", "3"}));
+    file.erase("cases");
+    file.erase("checksum");
+    return file;
+  };
+  auto model = nlohmann::json::parse(read_text(path("m.json")));
+  model.erase("checksum");
+  EXPECT_EQ(without_cases(read_text(path("x.json"))), model);
+  EXPECT_EQ(without_cases(read_text(path("c.json"))), model);
+  // That model's log is the log it was read from, byte for byte.
+  ASSERT_EQ(run("learn " + path("x.json") + " -o " + path("x2.json") + " --export-log " +
+                path("d2.xes"))
+                .exit_code,
+            0);
+  EXPECT_EQ(read_text(path("d2.xes")), read_text(path("d.xes")));
 }
 
 // Issue 18's example through the program: F named "Add Flour" in a task

@@ -93,7 +93,9 @@ std::string xes(const std::vector<Event>& events) {
   int max = 0;
   for (const Event& e : events) max = std::max(max, e.demonstration);
   for (int d = 0; d <= max; ++d) {
-    out += "<trace>\n";
+    // Named as the CSV names the case: both logs keep the same case IDs.
+    out += "<trace><string key=\"concept:name\" value=\"" + std::to_string(d) +
+           "\"/>\n";
     for (const Event& e : events) {
       if (e.demonstration != d) continue;
       out += "<event><string key=\"concept:name\" value=\"" + xml_escaped(e.name) +

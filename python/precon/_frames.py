@@ -67,8 +67,14 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
     Column names follow process mining's conventions (XES, pm4py) and can all
     be overridden:
 
-    - ``case``: which demonstration a row belongs to. Demonstrations are in
-      the order their case first appears in the rows.
+    - ``case``: which demonstration a row belongs to, its case ID (kept:
+      ``to_dataframe`` and the model file give it back). Demonstrations are
+      in the order of their case IDs, as precon's CSV reader and
+      :func:`precon.dask.learn` order them, so that the same rows in any
+      order give the same model (docs/formats.md, "Case order"): IDs of
+      digits only first, by their number (``"2"`` before ``"10"``), then the
+      others by their UTF-8 bytes. A label that is not a ``str`` is its
+      ``str()`` (``7`` is ``"7"``).
     - ``activity``: the behavior. Labels that are not behavior IDs are
       mapped by :func:`behavior_id` (``"register request"`` ->
       ``"register_20request"``, ``3`` -> ``"x__3"``), as every precon log
@@ -117,7 +123,9 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
     if behavior is not None:
         _column(df, behavior, "behavior")
 
-    cases, _ = _factorize(df[case])
+    cases, case_labels = _factorize(df[case])
+    case_ids = [label if isinstance(label, str) else str(label)
+                for label in _as_list(case_labels)]
     activities, labels = _factorize(df[activity])
     labels = [label if isinstance(label, str) else str(label) for label in _as_list(labels)]
     ids = None
@@ -168,7 +176,7 @@ def from_dataframe(df, case: str = CASE, activity: str = ACTIVITY,
     order = [positions["case"], positions["activity"], positions["timestamp"],
              positions["amount"]]
     return _precon._task_from_codes(
-        np.ascontiguousarray(cases, dtype=np.int64), times, missing_time,
+        np.ascontiguousarray(cases, dtype=np.int64), case_ids, times, missing_time,
         np.ascontiguousarray(activities, dtype=np.int64), labels, ids,
         None if amount_codes is None else np.ascontiguousarray(amount_codes, dtype=np.int64),
         amounts, catalogue, threshold, name, names, order)
@@ -187,8 +195,14 @@ def _log_frame(columns, case: str, activity: str, amount: str):
         if len(symbols) else np.zeros(0, dtype=np.int64)
     amounts = np.empty(len(columns["symbol_amount"]), dtype=object)
     amounts[:] = columns["symbol_amount"]
+    cases = columns["case"]
+    if columns["case_ids"] is not None:
+        # The case IDs read from a log, as str (PM4Py's type for them).
+        ids = np.empty(len(columns["case_ids"]), dtype=object)
+        ids[:] = columns["case_ids"]
+        cases = ids[cases]
     frame = {
-        case: columns["case"],
+        case: cases,
         activity: pd.Categorical.from_codes(behaviors, categories=columns["activities"]),
     }
     if columns["needs_id"]:
@@ -201,7 +215,8 @@ def task_to_dataframe(self, case: str = CASE, activity: str = ACTIVITY,
                       amount: str = "amount"):
     """The demonstrations as an event log: one row per step, in order.
 
-    Columns ``case`` (the demonstration's position, 0-based), ``activity``
+    Columns ``case`` (the demonstration's case ID when it was read from a log,
+    a DataFrame or a CSV or XES file, else its position, 0-based), ``activity``
     (categorical: each behavior's name, or its ID when it has none, as
     precon's log exports write it), ``precon:behavior`` (the behavior IDs,
     only when some activity does not map back to its ID: F named "Add

@@ -14,11 +14,14 @@ statistics, so the partitions stay on their workers and only these travel:
    join), gives the generalized behaviors (the units);
 3. unit logs: each partition rewrites its demonstrations as unit steps.
 
-The last step concatenates the partitions' event logs and unit logs in
-partition order and builds the prefix index: on the caller's process
-(``compute=True``), or on a worker. The result is byte-identical
-(``model_file()``) to learning all demonstrations at once, in partition
-order. Tasks and models pickle as arrays (no text is parsed on the way).
+The last step merges the partitions' event logs and unit logs and builds
+the prefix index: on the caller's process (``compute=True``), or on a
+worker. A DataFrame's demonstrations are merged in case order (the order
+of their case IDs, as ``precon.from_dataframe`` and the CSV reader order
+them; docs/formats.md, "Case order"), so the result is byte-identical
+(``model_file()``) to ``from_dataframe(ddf.compute()).learn()`` and to
+learning the same rows as a CSV file, however the rows are shuffled and
+partitioned; a bag's demonstrations are concatenated in partition order. Tasks and models pickle as arrays (no text is parsed on the way).
 docs/python.md has the measured speed-up.
 """
 
@@ -56,7 +59,9 @@ def _frame_cases(frame, case):
 
 
 def _relevance(task):
-    return None if task is None else _precon._shard_relevance(task)
+    if task is None:
+        return None
+    return _precon._shard_relevance(task), _precon._shard_first_cases(task)
 
 
 def _check_cases(cases, case):
@@ -81,7 +86,7 @@ def _plan(relevance, cases, case):
         raise InputError(f"{_NO_DEMONSTRATIONS} (every partition is empty)",
                          _NO_DEMONSTRATIONS)
     _check_cases(cases, case)
-    return _precon._shard_plan(relevance)
+    return _precon._shard_plan([r for r, _ in relevance], [f for _, f in relevance])
 
 
 def _neighbours(task, plan):
@@ -121,8 +126,10 @@ def learn(collection, *, case: str = _frames.CASE, activity: str = _frames.ACTIV
     ``ddf.shuffle(case)`` or ``ddf.set_index(case)`` arrange it).
 
     The partitions' neighbour tables are merged ``split_every`` at a time.
-    The result is byte-identical (``model_file()``) to learning the
-    concatenated partitions at once. ``compute=False`` returns a
+    The result is byte-identical (``model_file()``) to learning all the
+    demonstrations at once: a DataFrame's in case order (by case ID, as
+    :func:`precon.from_dataframe` reads them, whatever the partitioning),
+    a bag's in partition order. ``compute=False`` returns a
     ``dask.delayed`` object instead of the Model, whose last step assembles
     the model on a worker (compute it, or combine it with other work, on any
     scheduler or ``distributed.Client``); ``compute=True`` assembles it in

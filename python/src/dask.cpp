@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "learn/shard.hpp"
+#include "learn/shard_order.hpp"
 
 namespace precon::python {
 
@@ -35,12 +36,17 @@ void bind_relevance_rounds(py::module_& mod) {
       },
       "Internal (precon.dask): round 1 on a shard, relevance counts.");
   mod.def(
+      "_shard_first_cases",
+      [](const PyTask& t) { return first_cases_of(t.task); },
+      "Internal (precon.dask): round 1 on a shard, each behavior's first case.");
+  mod.def(
       "_shard_plan",
-      [](const std::vector<py::bytes>& parts) {
+      [](const std::vector<py::bytes>& parts,
+         const std::vector<std::optional<std::vector<std::string>>>& first_cases) {
         std::vector<ShardRelevance> shards;
         for (const auto& part : parts)
           shards.push_back(detail::load_shard_relevance(bytes_view(part)));
-        ShardPlan plan = plan_shards(shards);
+        ShardPlan plan = plan_shards_in_case_order(shards, first_cases);
         return pickled([&](BinaryWriter& w) { detail::write_shard_plan(w, plan); });
       },
       "Internal (precon.dask): the reduction of round 1, the plan.");
@@ -81,7 +87,7 @@ Model assemble_from_bytes(const ShardPlan& plan, std::vector<Unit> units,
   for (auto view : unit_logs) logs.push_back(detail::load_shard_unit_log(view, units));
   std::vector<const ShardUnitLog*> log_ptrs;
   for (const auto& log : logs) log_ptrs.push_back(&log);
-  return assemble_shards(plan, std::move(units), shards, log_ptrs);
+  return assemble_shards_in_case_order(plan, std::move(units), shards, log_ptrs);
 }
 
 // Round 3 and the model: unit logs, then the model of the shards.
@@ -113,7 +119,7 @@ void bind_unit_rounds(py::module_& mod) {
         return PyModel(std::make_shared<const Model>(
             assemble_from_bytes(p, std::move(u), shards, views)));
       },
-      "Internal (precon.dask): the model of the shards, in order.");
+      "Internal (precon.dask): the model of the shards, in case order.");
 }
 
 }  // namespace

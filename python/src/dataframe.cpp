@@ -13,7 +13,8 @@ void bind_dataframe(py::module_& mod) {
           "Internal: pandas.factorize(values, sort=False) for str objects, or None.");
   mod.def(
       "_task_from_codes",
-      [](const Codes& cases, const std::optional<Codes>& times,
+      [](const Codes& cases, const std::vector<std::string>& case_ids,
+         const std::optional<Codes>& times,
          std::optional<std::int64_t> missing_time, const Codes& activities,
          const std::vector<std::string>& behaviors,
          const std::optional<std::vector<std::string>>& ids,
@@ -35,7 +36,8 @@ void bind_dataframe(py::module_& mod) {
         for (std::size_t i = 0; i < amounts.size(); ++i)
           values.push_back(to_amount(amounts[i], "column '" + columns.amount_name + "'",
                                      Location{"<dataframe>", 0, columns.amount_column}));
-        return PyTask{task_from_codes(cases, times, missing_time, activities, behaviors,
+        return PyTask{task_from_codes(cases, case_ids, times, missing_time, activities,
+                                      behaviors,
                                       ids, amount_codes, values, std::move(header),
                                       columns)};
       },

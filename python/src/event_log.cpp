@@ -15,6 +15,7 @@
 
 #include "convert.hpp"
 #include "formats/event_log/activity_names.hpp"
+#include "task/case_order.hpp"
 #include "precon/task/task.hpp"
 #include "task/step_reading.hpp"
 
@@ -156,6 +157,17 @@ void sort_cases_by_time(const std::vector<std::uint64_t>& start, Scratch<Event>&
 
 const Amount kOne(1);
 
+// The first `cases` case codes in case order (by their IDs).
+std::vector<std::uint32_t> case_order(const std::vector<std::string>& case_ids,
+                                      std::size_t cases) {
+  std::vector<std::uint32_t> order(cases);
+  for (std::size_t k = 0; k < cases; ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return detail::case_before(case_ids[a], case_ids[b]);
+  });
+  return order;
+}
+
 // The behavior of each activity label (and, with a precon:behavior column,
 // the ID it gives), mapped as every log reader maps activity names
 // (task/activity_names.hpp): the catalogue grows in order of first use, or
@@ -207,7 +219,8 @@ class LabelBehaviors {
 
 }  // namespace
 
-LoggedTask task_from_codes(const Codes& cases, const std::optional<Codes>& times,
+LoggedTask task_from_codes(const Codes& cases, const std::vector<std::string>& case_ids,
+                           const std::optional<Codes>& times,
                            std::optional<std::int64_t> missing_time,
                            const Codes& activities,
                            const std::vector<std::string>& behaviors,
@@ -255,19 +268,25 @@ LoggedTask task_from_codes(const Codes& cases, const std::optional<Codes>& times
         missing(i, columns.timestamp_column, columns.timestamp_name);
       case_count = std::max(case_count, c[i] + 1);
     }
+    if (static_cast<std::size_t>(case_count) > case_ids.size())
+      throw py::value_error("from_dataframe: a case code without its case ID");
+    // Each case code's place in case order: what the rows are sorted by.
+    const auto cases_n = static_cast<std::size_t>(case_count);
+    const std::vector<std::uint32_t> order = case_order(case_ids, cases_n);
+    std::vector<std::uint32_t> rank(cases_n);
+    for (std::size_t k = 0; k < cases_n; ++k) rank[order[k]] = static_cast<std::uint32_t>(k);
     // By case, keeping row order (a radix sort: stable), then stably by
     // timestamp within each case. Each row's time and activity travel with
     // it (one scatter), so sorting a case and building its demonstration
     // read memory in order: gathering them by row afterwards would cost a
     // cache miss a row on shuffled frames.
-    const auto cases_n = static_cast<std::size_t>(case_count);
     std::vector<std::uint64_t> start(cases_n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++start[static_cast<std::size_t>(c[i]) + 1];
+    for (std::size_t i = 0; i < n; ++i) ++start[rank[static_cast<std::size_t>(c[i])] + 1];
     for (std::size_t k = 0; k < cases_n; ++k) start[k + 1] += start[k];
     Scratch<Event> events = sort_by_case(n, cases_n, [&](std::size_t i) {
       return Event{
           t ? t[i] : 0, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(a[i]),
-          m ? static_cast<std::uint32_t>(m[i]) : 0, static_cast<std::uint32_t>(c[i])};
+          m ? static_cast<std::uint32_t>(m[i]) : 0, rank[static_cast<std::size_t>(c[i])]};
     });
     if (t) sort_cases_by_time(start, events);
 
@@ -292,8 +311,10 @@ LoggedTask task_from_codes(const Codes& cases, const std::optional<Codes>& times
         }
         log.push(symbol);
       }
-      log.end_demonstration(static_cast<int>(std::min<std::uint64_t>(
-          std::uint64_t{events[start[k]].row} + 1, std::numeric_limits<int>::max())));
+      log.end_demonstration(
+          static_cast<int>(std::min<std::uint64_t>(std::uint64_t{events[start[k]].row} + 1,
+                                                   std::numeric_limits<int>::max())),
+          case_ids[order[k]]);
     }
   }
   return out;
@@ -538,7 +559,15 @@ py::dict log_columns(const EventLog& log, const Catalogue& catalogue) {
     activities.append(activity_of(b));
     needs_id = needs_id || activity_needs_id(b);
   }
+  py::object case_ids = py::none();
+  if (log.has_case_ids()) {
+    py::list ids_of_cases;
+    for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+      ids_of_cases.append(py::str(std::string(log.case_id(d))));
+    case_ids = ids_of_cases;
+  }
   py::dict out;
+  out["case_ids"] = case_ids;
   out["activities"] = activities;
   out["needs_id"] = needs_id;
   out["case"] = case_index;

@@ -24,19 +24,22 @@ struct Columns {
   int case_column = 0, activity_column = 0, timestamp_column = 0, amount_column = 0;
 };
 
-// The demonstrations of a frame: `cases` are case codes 0..C-1 in order of
-// first appearance (-1: missing), `times` the timestamps as int64 (or none:
+// The demonstrations of a frame: `cases` are case codes 0..C-1 (-1:
+// missing) into `case_ids`, the case labels as text, `times` the timestamps as int64 (or none:
 // row order; `missing_time` marks a missing one), `activities` codes into
 // `behaviors`, the activity labels (-1: missing), mapped to behavior IDs as
 // every log reader maps activity names (task/activity_names.hpp), or given
 // by `ids` (one per label, from a precon:behavior column; "" where that is
 // empty: mapped), `amount_codes` codes into `amounts` (none: every
-// step does 1). Rows are ordered by case (first appearance), then stably by
-// timestamp: equal timestamps keep row order. `header` has the name,
+// step does 1). Rows are ordered by case, in the order of case IDs every
+// log reader uses (task/case_order.hpp: numbers first, by
+// value), then stably by timestamp: equal timestamps keep row order; each
+// demonstration keeps its case ID. `header` has the name,
 // threshold and catalogue; without a catalogue one is built from the steps,
 // as validate() does. Throws InputError naming the row.
 [[nodiscard]] LoggedTask task_from_codes(
-    const Codes& cases, const std::optional<Codes>& times,
+    const Codes& cases, const std::vector<std::string>& case_ids,
+    const std::optional<Codes>& times,
     std::optional<std::int64_t> missing_time, const Codes& activities,
     const std::vector<std::string>& behaviors,
     const std::optional<std::vector<std::string>>& ids,
@@ -48,7 +51,8 @@ struct Columns {
 // None when some value is neither (then pandas.factorize is used).
 [[nodiscard]] py::object factorize_strings(const py::array& values);
 
-// {"case": int64[steps], "symbol": uint32[steps], "symbol_behavior":
+// {"case": int64[steps], "case_ids": [str] (per demonstration) or None,
+// "symbol": uint32[steps], "symbol_behavior":
 // int64[symbols], "symbol_amount": [Fraction], "behaviors": [str] (IDs),
 // "activities": [str] (each behavior's activity name, as log exports write
 // it), "needs_id": bool (some activity does not map back to its ID: a

@@ -30,7 +30,7 @@ void append_log(LoggedTask& out, const Model& model) {
     return out.log.intern(behavior, step.amount);
   };
   append_translated(out.log, log, translate,
-                    [&](std::size_t d) { out.log.end_demonstration(log.line(d)); });
+                    [&](std::size_t d) { out.log.end_demonstration(log.line(d), log.case_id(d)); });
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ void append_events(EventLog& out, const EventLog& log,
         const Symbol& from = log.symbol(s);
         return out.intern(behaviors[from.behavior], from.amount);
       },
-      [&](std::size_t d) { out.end_demonstration(log.line(d)); });
+      [&](std::size_t d) { out.end_demonstration(log.line(d), log.case_id(d)); });
 }
 
 // The same for unit logs, whose unit numbers are already the plan's.

@@ -49,11 +49,40 @@ void EventLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {
   detail::reserve_on_huge_pages(lines_, demonstrations);
 }
 
-void EventLog::end_demonstration(int line) {
+void EventLog::end_demonstration(int line, std::string_view case_id) {
   if (lines_.size() >= kMaxSymbols)
     throw InputError("too many demonstrations in one task");
+  // The first case ID gives the demonstrations before it empty ones.
+  const bool keep = !case_id.empty() || !case_ends_.empty();
+  if (keep && case_ends_.empty()) case_ends_.assign(lines_.size(), 0);
   starts_.push_back(steps_.size());
   lines_.push_back(line);
+  if (keep) {
+    case_bytes_.append(case_id);
+    case_ends_.push_back(case_bytes_.size());
+  }
+}
+
+void EventLog::set_case_ids(std::span<const std::string> case_ids) {
+  if (case_ids.size() != lines_.size())
+    throw InputError("expected one case ID per demonstration (" +
+                     std::to_string(lines_.size()) + "), got " +
+                     std::to_string(case_ids.size()));
+  case_bytes_.clear();
+  case_ends_.clear();
+  bool any = std::any_of(case_ids.begin(), case_ids.end(),
+                         [](const std::string& id) { return !id.empty(); });
+  if (!any) return;
+  for (const std::string& id : case_ids) {
+    case_bytes_ += id;
+    case_ends_.push_back(case_bytes_.size());
+  }
+}
+
+std::string_view EventLog::case_id(std::size_t d) const {
+  if (case_ends_.empty()) return {};
+  std::uint64_t begin = d == 0 ? 0 : case_ends_[d - 1];
+  return std::string_view(case_bytes_).substr(begin, case_ends_[d] - begin);
 }
 
 namespace detail {
@@ -158,7 +187,7 @@ EventLog event_log_of(const Task& task) {
         throw InputError("unknown behavior '" + step.behavior + "'", step.where);
       log.push(log.intern(static_cast<std::uint32_t>(*behavior), step.amount));
     }
-    log.end_demonstration(demo.where.line);
+    log.end_demonstration(demo.where.line, demo.case_id);
   }
   return log;
 }
@@ -169,7 +198,7 @@ Task task_of(const Task& header, const EventLog& log) {
   task.demonstrations.reserve(log.demonstration_count());
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     Location where{task.source, log.line(d), log.line(d) > 0 ? 1 : 0};
-    Demonstration demo{{}, where};
+    Demonstration demo{{}, where, std::string(log.case_id(d))};
     demo.steps.reserve(log.demonstration(d).size());
     for (std::uint32_t s : log.demonstration(d)) {
       const Symbol& symbol = log.symbol(s);

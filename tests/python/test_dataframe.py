@@ -2,6 +2,7 @@
 the round trip through to_dataframe."""
 
 import csv
+import json
 import random
 from fractions import Fraction
 
@@ -12,8 +13,30 @@ import pytest
 import precon
 
 
+def without_cases(model_file):
+    """A model file without its demonstrations' case IDs ("cases"), which a
+    Task of lists has none of: the rest is compared."""
+    content = json.loads(model_file)
+    content.pop("cases", None)
+    content.pop("checksum")
+    return content
+
+
 def task_of(demonstrations, **kw):
-    return precon.Task(demonstrations=demonstrations, **kw).learn().model_file()
+    return without_cases(precon.Task(demonstrations=demonstrations, **kw).learn()
+                         .model_file())
+
+
+def learned(task):
+    return without_cases(task.learn().model_file())
+
+
+def case_key(case_id):
+    """docs/formats.md, "Case order": digits only first, by number, then
+    the other IDs by their UTF-8 bytes."""
+    if case_id.isascii() and case_id.isdigit():
+        return (0, int(case_id), case_id.encode())
+    return (1, 0, case_id.encode())
 
 
 def test_unsorted_rows_are_sorted_by_timestamp_within_each_case():
@@ -25,10 +48,11 @@ def test_unsorted_rows_are_sorted_by_timestamp_within_each_case():
                                           "2024-01-01 09:03", "2024-01-01 10:00"]),
     })
     task = precon.from_dataframe(df)
-    # Cases in order of first appearance (b, then a); steps by time.
+    # Cases in case order (a, then b: not first appearance); steps by time.
     assert [[str(s) for s in d] for d in task.demonstrations] == \
-        [["E(1)", "F(1)", "St(1)"], ["St(1)", "E(1)", "F(1)"]]
-    assert task.learn().model_file() == task_of(["E F St", "St E F"])
+        [["St(1)", "E(1)", "F(1)"], ["E(1)", "F(1)", "St(1)"]]
+    assert learned(task) == task_of(["St E F", "E F St"])
+    assert task.to_dataframe()["case:concept:name"].tolist() == ["a"] * 3 + ["b"] * 3
 
 
 def test_equal_timestamps_keep_row_order():
@@ -45,11 +69,10 @@ def test_equal_timestamps_keep_row_order():
 
 def test_without_a_timestamp_column_row_order_is_the_order():
     df = pd.DataFrame({"case:concept:name": ["x", "y", "x"], "concept:name": ["B", "A", "A"]})
-    assert precon.from_dataframe(df).learn().model_file() == task_of(["B A", "A"])
+    assert learned(precon.from_dataframe(df)) == task_of(["B A", "A"])
     df["time:timestamp"] = [2, 0, 1]
-    assert precon.from_dataframe(df, timestamp=None).learn().model_file() == \
-        task_of(["B A", "A"])
-    assert precon.from_dataframe(df).learn().model_file() == task_of(["A B", "A"])
+    assert learned(precon.from_dataframe(df, timestamp=None)) == task_of(["B A", "A"])
+    assert learned(precon.from_dataframe(df)) == task_of(["A B", "A"])
     with pytest.raises(precon.InputError, match="no timestamp column 'when'"):
         precon.from_dataframe(df, timestamp="when")
 
@@ -67,7 +90,7 @@ def test_non_string_activities_and_cases():
                         "concept:name": pd.Categorical(["pour water", "boil", "boil"])})
     model = precon.from_dataframe(cat).learn()
     assert [[s.behavior for s in d] for d in model.task.demonstrations] == \
-        [["pour_20water", "boil"], ["boil"]]
+        [["boil"], ["pour_20water", "boil"]]  # case j before k
     clash = pd.DataFrame({"case:concept:name": [1, 1],
                           "concept:name": ["Add butter", "Add_20butter"]})
     with pytest.raises(precon.InputError, match="both map to the behavior ID 'Add_20butter'"):
@@ -149,14 +172,14 @@ def test_round_trip_and_equality_with_lists_on_random_logs():
         assert list(df.columns) == ["case:concept:name", "concept:name", "amount"]
         assert len(df) == model.event_count
         assert all(isinstance(a, Fraction) for a in df["amount"])
-        again = precon.from_dataframe(df, amount="amount").learn()
-        assert again.model_file() == model.model_file()
+        again = precon.from_dataframe(df, amount="amount")
+        assert learned(again) == without_cases(model.model_file())
         # Shuffled rows with timestamps give the same task back.
         df["time:timestamp"] = df.groupby("case:concept:name").cumcount()
         first = df.drop_duplicates("case:concept:name").index
         shuffled = pd.concat([df.loc[first], df.drop(first).sample(frac=1, random_state=1)])
-        assert precon.from_dataframe(shuffled, amount="amount").learn().model_file() == \
-            model.model_file()
+        assert learned(precon.from_dataframe(shuffled, amount="amount")) == \
+            without_cases(model.model_file())
 
 
 def test_catalogue_round_trip_of_a_thesis_task(source_dir):
@@ -164,8 +187,12 @@ def test_catalogue_round_trip_of_a_thesis_task(source_dir):
     task = precon.from_dataframe(model.to_dataframe(), amount="amount",
                                  catalogue=model.catalogue, threshold=model.threshold,
                                  name=model.name)
-    assert task.learn().model_file() == model.model_file()
-    assert task.to_dataframe().equals(model.to_dataframe())
+    assert learned(task) == without_cases(model.model_file())
+    # The task's demonstrations, numbered from 0, are case IDs "0", "1", ...
+    assert task.to_dataframe().drop(columns="case:concept:name").equals(
+        model.to_dataframe().drop(columns="case:concept:name"))
+    assert task.to_dataframe()["case:concept:name"].tolist() == \
+        [str(c) for c in model.to_dataframe()["case:concept:name"]]
 
 
 def test_execution_to_dataframe(source_dir):
@@ -189,31 +216,33 @@ def test_string_factorize_is_pandas_factorize():
 
 
 def _expected_demonstrations(cases, activities, times, amounts):
-    """The rules from_dataframe documents, row by row: cases in order of first
-    appearance, each case's rows stably by time (row order without times)."""
+    """The rules from_dataframe documents, row by row: cases in case order
+    (of their IDs as text), each case's rows stably by time (row order
+    without times); as (case ID, steps)."""
     rows_of = {}
     for row, case in enumerate(cases):
-        rows_of.setdefault(case, []).append(row)
+        rows_of.setdefault(str(case), []).append(row)
     demonstrations = []
-    for rows in rows_of.values():
+    for case in sorted(rows_of, key=case_key):
+        rows = rows_of[case]
         if times is not None:
             rows = sorted(rows, key=lambda r: times[r])  # sorted() is stable
-        demonstrations.append([(activities[r], 1 if amounts is None else amounts[r])
-                               for r in rows])
+        demonstrations.append((case, [(activities[r], 1 if amounts is None else amounts[r])
+                                      for r in rows]))
     return demonstrations
 
 
 def _reference_model(demonstrations, tmp_path):
-    """The model file of demonstrations of (activity label, amount), read by
-    the CLI's CSV reader: one case per demonstration in order (numbered, so
-    its case order is theirs), rows in order (no timestamp column)."""
+    """The model file of demonstrations, (case ID, [(activity label,
+    amount)]), read by the CLI's CSV reader, rows in order (no timestamp
+    column)."""
     path = tmp_path / "reference.csv"
     with open(path, "w", newline="", encoding="utf-8") as f:
         out = csv.writer(f)
         out.writerow(["case:concept:name", "concept:name", "amount"])
-        for k, steps in enumerate(demonstrations):
+        for case, steps in demonstrations:
             for label, amount in steps:
-                out.writerow([k + 1, label, amount])
+                out.writerow([case, label, amount])
     return precon.load(str(path), amount="amount").model_file()
 
 
@@ -234,8 +263,11 @@ def test_random_frames_of_any_column_kind_give_the_task_of_their_sorted_rows(tmp
             cases = ["".join(list(c)) for c in cases]
             activities = [(a + ".")[:-1] for a in activities]
         with_amounts = trial % 3 == 0
-        expected = _reference_model(_expected_demonstrations(
-            cases, activities, times, amounts if with_amounts else None), tmp_path)
+        def reference(case_ids):
+            return _reference_model(_expected_demonstrations(
+                case_ids, activities, times, amounts if with_amounts else None), tmp_path)
+
+        expected = reference(cases)
         kinds = {
             "object": lambda v: pd.Series(v, dtype=object),
             "category": lambda v: pd.Series(v, dtype="category"),
@@ -245,7 +277,9 @@ def test_random_frames_of_any_column_kind_give_the_task_of_their_sorted_rows(tmp
             if case_kind == "int":
                 codes = {name: rng.randint(-10**12, 10**12) for name in case_names}
                 case_column = pd.Series([codes[c] for c in cases], dtype=np.int64)
+                expected_here = reference([codes[c] for c in cases])  # their str()
             else:
+                expected_here = expected
                 case_column = kinds[case_kind](cases)
             for time_kind in ("int", "datetime"):
                 time_column = pd.Series(times, dtype=np.int64) if time_kind == "int" else \
@@ -258,7 +292,7 @@ def test_random_frames_of_any_column_kind_give_the_task_of_their_sorted_rows(tmp
                     df["amount"] = pd.Series(amounts, dtype=object)
                     kw["amount"] = "amount"
                 got = precon.from_dataframe(df, **kw).learn().model_file()
-                assert got == expected, (trial, case_kind, activity_kind, time_kind)
+                assert got == expected_here, (trial, case_kind, activity_kind, time_kind)
 
 
 def test_shuffled_rows_give_the_task_of_the_rows_sorted_by_case(tmp_path):

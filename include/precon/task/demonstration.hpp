@@ -29,6 +29,7 @@ struct Step {
 struct Demonstration {
   std::vector<Step> steps;
   Location where;
+  std::string case_id{};  // the log's case it was read from ("" for none)
 };
 
 // True for letters, digits and '_' starting with a letter.

@@ -37,8 +37,9 @@ class EventLog {
   // Appends a step to the demonstration being written.
   void push(std::uint32_t symbol) { steps_.push_back(symbol); }
   // Closes the demonstration being written; `line` is where it starts in its
-  // file (0 when it has no line).
-  void end_demonstration(int line);
+  // file (0 when it has no line), `case_id` the case it was read from (a
+  // log's case ID, the trace's concept:name; empty when it has none).
+  void end_demonstration(int line, std::string_view case_id = {});
   // Room for this many steps and demonstrations. Pages reserved but never
   // written cost no memory, so upper bounds are fine; growing a large buffer
   // instead costs fresh pages for each copy.
@@ -50,6 +51,13 @@ class EventLog {
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
   [[nodiscard]] int line(std::size_t d) const { return lines_[d]; }
+  // Demonstration d's case ID ("" when it has none).
+  [[nodiscard]] std::string_view case_id(std::size_t d) const;
+  // Gives the demonstrations these case IDs, one each (a file that keeps
+  // them apart from the steps: the model file's "cases").
+  void set_case_ids(std::span<const std::string> case_ids);
+  // Whether some demonstration has a case ID.
+  [[nodiscard]] bool has_case_ids() const { return !case_ends_.empty(); }
   [[nodiscard]] const Symbol& symbol(std::uint32_t s) const { return symbols_[s]; }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
 
@@ -67,6 +75,10 @@ class EventLog {
   std::vector<std::uint32_t> steps_;
   std::vector<std::uint64_t> starts_{0};  // demonstration d is [starts_[d], starts_[d+1])
   std::vector<int> lines_;
+  // The case IDs back to back, case_ends_[d] the end of demonstration d's;
+  // both empty while no demonstration has one (a task file's log).
+  std::string case_bytes_;
+  std::vector<std::uint64_t> case_ends_;
   std::vector<Symbol> symbols_;
   std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
 };

@@ -51,6 +51,10 @@ namespace {
 // one are the same bytes and load in either; version 2 always has some.
 constexpr std::uint32_t kBinaryVersion = 1;
 constexpr std::uint32_t kBinaryToldVersion = 2;
+// Versions 3 and 4 (issue 33) are 1 and 2 whose event log ends with its
+// demonstrations' case IDs; a log without case IDs is written as before.
+constexpr std::uint32_t kBinaryCaseIdsStep = 2;
+constexpr std::uint32_t kBinaryLastVersion = kBinaryToldVersion + kBinaryCaseIdsStep;
 
 // A log's step symbols, all demonstrations back to back (they are stored so).
 template <typename Log>
@@ -155,8 +159,10 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue) {
   return told;
 }
 
-void binary_write_header(BinaryWriter& w, const Task& header) {
-  w.pod(header.told.empty() ? kBinaryVersion : kBinaryToldVersion);
+// `case_ids`: the event log that follows ends with case IDs.
+void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = false) {
+  std::uint32_t version = header.told.empty() ? kBinaryVersion : kBinaryToldVersion;
+  w.pod(version + (case_ids ? kBinaryCaseIdsStep : 0));
   w.text(header.name);
   w.text(header.source);
   w.amount(header.threshold);
@@ -173,10 +179,18 @@ void binary_write_header(BinaryWriter& w, const Task& header) {
   if (!header.told.empty()) binary_write_told(w, header.told);
 }
 
-Task binary_read_header(BinaryReader& r) {
+// `case_ids` (null where no event log follows) says whether the event log
+// that follows ends with case IDs.
+Task binary_read_header(BinaryReader& r, bool* case_ids = nullptr) {
   auto version = r.pod<std::uint32_t>();
-  if (version != kBinaryVersion && version != kBinaryToldVersion)
+  if (version < kBinaryVersion || version > kBinaryLastVersion)
     BinaryReader::corrupt("another version");
+  const bool with_case_ids = version > kBinaryToldVersion;
+  if (with_case_ids) {
+    if (case_ids == nullptr) BinaryReader::corrupt("case IDs without an event log");
+    version -= kBinaryCaseIdsStep;
+  }
+  if (case_ids != nullptr) *case_ids = with_case_ids;
   Task header;
   header.name = r.text();
   header.source = r.text();
@@ -202,6 +216,35 @@ Task binary_read_header(BinaryReader& r) {
   return header;
 }
 
+// The case IDs back to back, then where each ends.
+void binary_write_case_ids(BinaryWriter& w, const EventLog& log) {
+  std::string bytes;
+  std::vector<std::uint64_t> ends(log.demonstration_count());
+  for (std::size_t d = 0; d < ends.size(); ++d) {
+    bytes += log.case_id(d);
+    ends[d] = bytes.size();
+  }
+  w.text(bytes);
+  w.array<std::uint64_t>(ends);
+}
+
+void binary_read_case_ids(BinaryReader& r, EventLog& log) {
+  std::string bytes = r.text();
+  auto ends = r.array<std::uint64_t>();
+  if (ends.size() != log.demonstration_count())
+    BinaryReader::corrupt("not one case ID per demonstration");
+  std::vector<std::string> ids;
+  ids.reserve(ends.size());
+  std::uint64_t begin = 0;
+  for (std::uint64_t end : ends) {
+    if (end < begin || end > bytes.size()) BinaryReader::corrupt("a case ID out of range");
+    ids.push_back(bytes.substr(begin, end - begin));
+    begin = end;
+  }
+  if (begin != bytes.size()) BinaryReader::corrupt("case ID bytes after the last");
+  log.set_case_ids(ids);
+}
+
 void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
   w.size(log.symbol_count());
   for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
@@ -213,9 +256,11 @@ void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
   w.array<std::int32_t>(lines);
   binary_write_lengths(w, log);
   w.array(binary_all_steps(log));
+  if (log.has_case_ids()) binary_write_case_ids(w, log);
 }
 
-EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue) {
+EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue,
+                               bool case_ids) {
   EventLog log;
   const auto& behaviors = catalogue.behaviors();
   std::size_t symbols = r.size(20);
@@ -231,6 +276,7 @@ EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue) {
   binary_read_steps(
       r, symbols, lines.size(), [&](std::uint32_t s) { log.push(s); },
       [&](std::size_t d) { log.end_demonstration(lines[d]); });
+  if (case_ids) binary_read_case_ids(r, log);
   return log;
 }
 
@@ -309,7 +355,7 @@ std::vector<Removal> binary_read_removed(BinaryReader& r) {
 }  // namespace
 
 void write_task_binary(BinaryWriter& w, const LoggedTask& task) {
-  binary_write_header(w, task.header);
+  binary_write_header(w, task.header, task.log.has_case_ids());
   binary_write_event_log(w, task.log);
 }
 
@@ -320,14 +366,15 @@ std::string save_task_binary(const LoggedTask& task) {
 LoggedTask load_task_binary(std::string_view bytes) {
   BinaryReader r(bytes);
   LoggedTask task;
-  task.header = binary_read_header(r);
-  task.log = binary_read_event_log(r, task.header.catalogue);
+  bool case_ids = false;
+  task.header = binary_read_header(r, &case_ids);
+  task.log = binary_read_event_log(r, task.header.catalogue, case_ids);
   r.finish();
   return task;
 }
 
 void write_model_binary(BinaryWriter& w, const Model& model) {
-  binary_write_header(w, model.header());
+  binary_write_header(w, model.header(), model.event_log().has_case_ids());
   binary_write_event_log(w, model.event_log());
   binary_write_units(w, model.units());
   binary_write_removed(w, model.removed());
@@ -341,8 +388,9 @@ std::string save_model_binary(const Model& model) {
 Model load_model_binary(std::string_view bytes) {
   BinaryReader r(bytes);
   LoggedTask task;
-  task.header = binary_read_header(r);
-  task.log = binary_read_event_log(r, task.header.catalogue);
+  bool case_ids = false;
+  task.header = binary_read_header(r, &case_ids);
+  task.log = binary_read_event_log(r, task.header.catalogue, case_ids);
   CompactNormalized learned;
   learned.units = binary_read_units(r);
   learned.removed = binary_read_removed(r);

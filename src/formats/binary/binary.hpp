@@ -12,7 +12,9 @@
 // fixed: pickles written by earlier builds load (tests/data/binary/).
 // Version 2 adds the task header's told facts (issue 31) after the
 // catalogue, with where each was told; a header without told facts is
-// written as version 1, the same bytes as before.
+// written as version 1, the same bytes as before. Versions 3 and 4 are 1
+// and 2 with the event log's case IDs after its steps (issue 33); a log
+// without case IDs is written as before.
 #pragma once
 
 #include <cstddef>

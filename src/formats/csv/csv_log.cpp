@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "formats/csv/csv_scanner.hpp"
+#include "task/case_order.hpp"
 #include "formats/event_log/activity_names.hpp"
 #include "formats/event_log/iso8601.hpp"
 #include "formats/event_log/log_builder.hpp"
@@ -25,6 +26,7 @@
 namespace precon {
 namespace {
 
+using detail::case_before;
 using detail::CsvScanner;
 using detail::Field;
 using detail::Instant;
@@ -349,26 +351,6 @@ struct RawStepHash {
   }
 };
 
-bool all_digits(std::string_view text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(),
-                                      [](char c) { return c >= '0' && c <= '9'; });
-}
-
-// Case IDs in order: made of digits by their number, digits first, the
-// rest byte by byte (ties, "01" and "1", by bytes). A strict total order.
-bool case_before(std::string_view a, std::string_view b) {
-  bool da = all_digits(a);
-  bool db = all_digits(b);
-  if (da != db) return da;
-  if (da) {
-    std::string_view na = a.substr(std::min(a.find_first_not_of('0'), a.size()));
-    std::string_view nb = b.substr(std::min(b.find_first_not_of('0'), b.size()));
-    if (na.size() != nb.size()) return na.size() < nb.size();
-    if (na != nb) return na < nb;
-  }
-  return a < b;
-}
-
 struct Columns {
   std::vector<Role> roles;  // by column
   std::size_t count = 0;
@@ -647,7 +629,7 @@ class CsvLogReader {
         std::stable_sort(case_rows_.begin(), case_rows_.end(), earlier);
       try {
         for (const CaseRow& row : case_rows_) out_.log.push(symbol_of(row.step));
-        out_.log.end_demonstration(case_line_);
+        out_.log.end_demonstration(case_line_, case_name_);
       } catch (const InputError& e) {
         emit_error_ = e;
       }
@@ -681,6 +663,7 @@ class CsvLogReader {
         case_rows_.push_back(CaseRow{row.seconds(), row.nanos, row.step});
       }
       case_line_ = case_lines_[c];
+      case_name_ = case_ids_[c];
       emit_case();
     }
   }

@@ -19,7 +19,8 @@ namespace precon {
 // first row is the header. Rows may come in any order: they are sorted,
 // stably, by case (case IDs made of digits by their number, the others byte
 // by byte, digits first), then by timestamp, then by row; without a
-// timestamp column, by case then row.
+// timestamp column, by case then row (docs/formats.md, "Case order").
+// Each demonstration keeps its case ID (EventLog::case_id).
 [[nodiscard]] LoggedTask parse_csv_log(std::string_view text, const std::string& file,
                                        const LogReadOptions& options);
 

@@ -1,9 +1,7 @@
 #include "formats/csv/csv_writer.hpp"
 
 namespace precon::detail {
-namespace {
 
-// RFC 4180: quoted when it holds a comma, a quote or a line break.
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string out = "\"";
@@ -13,8 +11,6 @@ std::string csv_field(const std::string& text) {
   }
   return out + "\"";
 }
-
-}  // namespace
 
 std::string csv_header(bool with_actor, bool with_behavior) {
   std::string out = "case:concept:name,concept:name,";

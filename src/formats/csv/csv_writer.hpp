@@ -13,6 +13,9 @@ namespace precon::detail {
 // The precon:behavior column is there once any behavior needs it, and then
 // gives every row's ID (a column is the file's).
 [[nodiscard]] std::string csv_header(bool with_actor, bool with_behavior);
+// A field as RFC 4180 writes it: quoted when it holds a comma, a quote or a
+// line break.
+[[nodiscard]] std::string csv_field(const std::string& text);
 // A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT\n".
 [[nodiscard]] std::string csv_row(const LogEvent& e, bool with_behavior);
 // A whole log of `traces`, case IDs from 1.

@@ -91,8 +91,14 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
   out << (xes ? detail::xes_header(model.header().name, false, with_behavior)
               : detail::csv_header(false, with_behavior));
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    std::string case_id = std::to_string(d + 1);
-    if (xes) out << detail::xes_trace_start(d);
+    // The case ID read from a log; else the demonstration's number from 1.
+    std::string case_id(log.case_id(d));
+    if (case_id.empty()) case_id = std::to_string(d + 1);
+    if (xes) {
+      out << detail::xes_named_trace_start(case_id);
+    } else {
+      case_id = detail::csv_field(case_id);
+    }
     for (std::uint32_t s : log.demonstration(d)) {
       if (!xes) out << case_id;
       out << rendered[s];

@@ -24,7 +24,8 @@ enum class LogFormat { xes, csv };
 // from a log keeps the log's name there), else the ID.
 [[nodiscard]] std::string activity_name(const Model& model, const std::string& behavior);
 
-// One trace per demonstration (concept:name "1", "2", ... in order), one
+// One trace per demonstration (concept:name its case ID when it was read
+// from a log, else "1", "2", ... by its place), one
 // event per step: concept:name the activity, "amount" the step's amount.
 // Demonstrations have no actor, so no org:resource. When an activity is not
 // its behavior's ID, "precon:behavior" gives the ID (XES: on those events,

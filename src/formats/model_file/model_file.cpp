@@ -207,6 +207,16 @@ std::string save_model(const Model& model) {
   } else {
     out["version"] = kModelFormatVersionWithoutTold;
   }
+  // The case IDs of a log's demonstrations, in their order: optional, and
+  // read by no older precon (it ignores a key it does not know, which the
+  // checksum still covers), which learns the same model without them.
+  const EventLog& log = model.event_log();
+  if (log.has_case_ids()) {
+    json cases = json::array();
+    for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+      cases.push_back(std::string(log.case_id(d)));
+    out["cases"] = std::move(cases);
+  }
   DemonstrationTexts demonstrations(model);
   Fnv1a hash;
   write_model_object(hash, out, demonstrations, /*pretty=*/false);

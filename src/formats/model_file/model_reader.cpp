@@ -823,6 +823,21 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
     throw InputError("the task has no demonstrations", file.location(member->value_at));
 }
 
+// "cases": the demonstrations' case IDs, a string each, in their order.
+void read_cases(JsonReader& reader, EventLog& log) {
+  reader.peek();
+  Location at = reader.location();
+  std::vector<std::string> cases;
+  Fields list(reader, "\"cases\"");
+  list.list([&] { cases.push_back(list.string()); });
+  if (cases.size() != log.demonstration_count())
+    throw InputError("malformed model file: \"cases\": expected one case ID per "
+                     "demonstration (" + std::to_string(log.demonstration_count()) +
+                         "), got " + std::to_string(cases.size()),
+                     at);
+  log.set_case_ids(cases);
+}
+
 // Model::learn over the file's demonstrations. What learning finds wrong
 // with them (a repeat whose total overflows) names the demonstration but no
 // file, since a model's demonstrations have no line of their own: the
@@ -868,6 +883,7 @@ Model read_model(const ModelText& file) {
     validate_told(task.told, task.catalogue);
   });
   read_demonstrations(file, logged);
+  read_member(file, "cases", false, [&](JsonReader& r) { read_cases(r, logged.log); });
   Model model = learn_located(file, std::move(logged));
   if (const Member* learned = file.find("learned")) {
     nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);

@@ -1011,6 +1011,7 @@ struct XesReader::State {
     int line = 0, column = 0;
   };
   std::vector<Event> trace;
+  std::string trace_name;  // its concept:name, the demonstration's case ID
   int trace_line = 0;
   // The place of an event being made a step (its line and column set).
   Location where;
@@ -1046,6 +1047,7 @@ struct XesReader::State {
     } else if (local == "trace" && parent == Kind::log) {
       kind = Kind::trace;
       trace.clear();
+      trace_name.clear();
       int column = 0;
       xml.place_here(trace_line, column);
     } else if (local == "event" && parent == Kind::trace) {
@@ -1057,7 +1059,8 @@ struct XesReader::State {
       kind = Kind::global;  // defaults and stray events: not steps
     } else if (is_attribute_element(local)) {
       kind = Kind::attribute;
-      if (parent == Kind::event || parent == Kind::log) attribute(parent, attributes);
+      if (parent == Kind::event || parent == Kind::log || parent == Kind::trace)
+        attribute(parent, attributes);
     }
     stack.push_back(kind);
   }
@@ -1075,9 +1078,16 @@ struct XesReader::State {
         has_value = true;
       }
     }
-    if (!has_key) fail("an XES attribute without 'key'", here());
+    if (!has_key) {
+      if (parent == Kind::trace) return;  // a trace's attributes are not read but this one
+      fail("an XES attribute without 'key'", here());
+    }
     if (parent == Kind::log) {
       if (key == "concept:name" && has_value) out.header.name = std::string(value);
+      return;
+    }
+    if (parent == Kind::trace) {  // the trace's concept:name is its case ID
+      if (key == "concept:name" && has_value) trace_name.assign(value);
       return;
     }
     if (key == "concept:name") {
@@ -1197,7 +1207,7 @@ struct XesReader::State {
                                at(e.line, e.column));
       }
       for (const Event& e : trace) out.log.push(e.symbol);
-      out.log.end_demonstration(trace_line);
+      out.log.end_demonstration(trace_line, trace_name);
     } catch (const InputError& e) {
       fail(e.message(),
            e.where().file.empty() ? Location{file, trace_line, 1} : e.where());

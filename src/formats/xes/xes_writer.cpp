@@ -49,8 +49,11 @@ std::string xes_header(const std::string& name, bool with_actor, bool with_behav
 }
 
 std::string xes_trace_start(std::size_t index) {
-  return "  <trace>\n    " +
-         xes_attribute("string", "concept:name", std::to_string(index + 1)) + "\n";
+  return xes_named_trace_start(std::to_string(index + 1));
+}
+
+std::string xes_named_trace_start(const std::string& case_id) {
+  return "  <trace>\n    " + xes_attribute("string", "concept:name", case_id) + "\n";
 }
 
 std::string xes_event(const LogEvent& e) {

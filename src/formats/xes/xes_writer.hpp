@@ -18,6 +18,8 @@ namespace precon::detail {
                                      bool with_behavior);
 // `<trace>` with concept:name the index from 1.
 [[nodiscard]] std::string xes_trace_start(std::size_t index);
+// `<trace>` with concept:name `case_id`.
+[[nodiscard]] std::string xes_named_trace_start(const std::string& case_id);
 inline constexpr std::string_view kXesTraceEnd = "  </trace>\n";
 inline constexpr std::string_view kXesFooter = "</log>\n";
 [[nodiscard]] std::string xes_event(const LogEvent& e);
