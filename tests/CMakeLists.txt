@@ -122,8 +122,10 @@ precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
 # (src/formats/binary/): round trips, pickles of earlier builds, corruption.
 precon_test(precon_binary_format_tests binary_format_test.cpp
   LINK precon_tools LIBS rapidcheck)
-# One case order for every log reader, case IDs kept (issue 33).
-precon_test(precon_case_ids_tests case_ids_test.cpp LINK precon_tools LIBS rapidcheck)
+# One case order for every log reader, case IDs kept; behaviors by name in
+# serve and check JSON (issue 33).
+precon_test(precon_case_ids_tests case_ids_test.cpp behavior_names_test.cpp
+  LINK precon_tools LIBS rapidcheck)
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line.
 precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp

@@ -156,6 +156,7 @@ nlohmann::json documented_json(const CheckReport& r) {
   for (const auto& a : g.amounts) {
     amounts.push_back({{"instance", a.instance},
                        {"behavior", a.behavior},
+                       {"name", a.name},
                        {"target", amount_json(a.target)},
                        {"actual", amount_json(a.actual)},
                        {"step", a.step},

@@ -204,7 +204,7 @@ TEST(ServeProcess, ADivergingStepIsAnsweredWithTheReason) {
   EXPECT_EQ(reset["ok"], true);
   EXPECT_EQ(reset["seed"], 3);
   EXPECT_EQ(ask(serve, R"j({"op": "next"})j")["step"],
-            (json{{"behavior", "F"}, {"amount", 2}}));
+            (json{{"behavior", "F"}, {"name", "Add Flour"}, {"amount", 2}}));
   EXPECT_EQ(serve.wait(), 0);
 }
 

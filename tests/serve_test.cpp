@@ -39,13 +39,14 @@ TEST(Serve, NextGivesTheStepAndRecordAdvances) {
   auto serve = example("sim-1");
   json next = ask(serve, R"j({"op": "next"})j");
   EXPECT_EQ(next["ok"], true);
-  EXPECT_EQ(next["step"], (json{{"behavior", "F"}, {"amount", 2}}));
+  // The ID, and the catalogue's name beside it (issue 33).
+  EXPECT_EQ(next["step"], (json{{"behavior", "F"}, {"name", "Add Flour"}, {"amount", 2}}));
   EXPECT_EQ(next["outcome"], "in_progress");
   json recorded = ask(serve, R"j({"op": "record", "step": "F(2)", "actor": "robot"})j");
   EXPECT_EQ(recorded["ok"], true);
   EXPECT_EQ(recorded["outcome"], "in_progress");
   EXPECT_EQ(ask(serve, R"j({"op": "next"})j")["step"],
-            (json{{"behavior", "Sa"}, {"amount", 1}}));
+            (json{{"behavior", "Sa"}, {"name", "Add Salt"}, {"amount", 1}}));
 }
 
 TEST(Serve, ARunToTheEndRepliesANullStepAndDone) {
@@ -82,14 +83,15 @@ TEST(Serve, StateTellsHistoryUnitInProgressRemainingOutcomeAndWarnings) {
   EXPECT_EQ(state["ok"], true);
   EXPECT_TRUE(state["history"].is_array());
   EXPECT_EQ(state["in_progress"]["behavior"], "E");
+  EXPECT_EQ(state["in_progress"]["name"], "Add Eggs");
   EXPECT_EQ(state["remaining"], 1);
   EXPECT_EQ(state["outcome"], "in_progress");
   EXPECT_TRUE(state["warnings"].is_array());
   EXPECT_EQ(state["steps"].size(), 8u);
   EXPECT_EQ(state["steps"][7],
-            (json{{"behavior", "E"}, {"amount", 1}, {"actor", "helper"}}));
+            (json{{"behavior", "E"}, {"amount", 1}, {"actor", "helper"}, {"name", "Add Eggs"}}));
   EXPECT_EQ(ask(serve, R"j({"op": "next"})j")["step"],
-            (json{{"behavior", "E"}, {"amount", 1}}));
+            (json{{"behavior", "E"}, {"name", "Add Eggs"}, {"amount", 1}}));
 }
 
 TEST(Serve, AStepTheModelCannotPlaceIsAValidRequestThatDiverges) {
@@ -151,7 +153,8 @@ TEST(Serve, UndoAfterADivergenceGoesBackToBeforeTheStepThatDiverged) {
   ASSERT_EQ(undone["ok"], true);
   EXPECT_EQ(undone["outcome"], "in_progress");
   EXPECT_EQ(undone["steps"],
-            (json::array({{{"behavior", "a"}, {"amount", 1}, {"actor", "robot"}}})));
+            (json::array(
+                {{{"behavior", "a"}, {"amount", 1}, {"actor", "robot"}, {"name", "a"}}})));
 }
 
 // A frame that recognizes a step is a record too: refused once diverged,

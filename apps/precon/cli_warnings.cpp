@@ -53,8 +53,11 @@ void warn_about_told_breaks(std::string_view command, const Model& model) {
   const std::string& file = model.header().source;
   for (const auto& b : breaks) {
     std::string where = Location{file, b.line, 0}.to_string();
+    // A log's demonstration is named by its case ID too (issue 33).
+    std::string_view case_id = model.event_log().case_id(b.demonstration);
     warn(command, (where.empty() ? "" : where + ": ") + "demonstration " +
                       std::to_string(b.demonstration + 1) +
+                      (case_id.empty() ? "" : " (case '" + std::string(case_id) + "')") +
                       " breaks what the teacher said (" + b.fact + "): " + b.what);
   }
   if (total > breaks.size())

@@ -419,8 +419,10 @@ class Checker::Generalize {
         continue;
       }
       if (less(instance.highest[m], actual)) step = step_over(piece, instance.highest[m]);
+      const BehaviorSpec* spec = model_.catalogue().find(unit.members[m]);
       report_.generalize().amounts.push_back(AmountDifference{
-          instance.id, unit.members[m], targets[m], actual, step, pending});
+          instance.id, unit.members[m], targets[m], actual, step, pending,
+          spec != nullptr && !spec->name.empty() ? spec->name : unit.members[m]});
     }
   }
 

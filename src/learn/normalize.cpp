@@ -470,8 +470,10 @@ std::shared_ptr<UnitLog> write_unit_log(const EventLog& log,
       // A total that overflows (the sum of a repeat) is the demonstration's
       // fault: say which, by its line (the file is the caller's to add).
       if (!e.where().file.empty() || e.where().line > 0) throw;
-      throw InputError("demonstration " + std::to_string(d + 1) + ": the total of a " +
-                           "repeated behavior: " + e.message(),
+      std::string_view case_id = log.case_id(d);
+      throw InputError("demonstration " + std::to_string(d + 1) +
+                           (case_id.empty() ? "" : " (case '" + std::string(case_id) + "')") +
+                           ": the total of a repeated behavior: " + e.message(),
                        Location{"", log.line(d), 0});
     }
   }

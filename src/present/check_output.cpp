@@ -315,6 +315,8 @@ void describe_check_json(Writer& w, const CheckReport& r,
       w.string(a.behavior);
       w.key("instance");
       w.string(a.instance);
+      w.key("name");
+      w.string(a.name);
       w.key("pending");
       w.boolean(a.pending);
       w.key("step");

@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "formats/event_log/log_export.hpp"
 #include "formats/json/json.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
@@ -371,8 +372,9 @@ std::uint64_t request_seed(const json& request, const std::string& key) {
                       dump_line(value));
 }
 
-json proposal_json(const Model& /*model*/, const Proposal& proposal) {
+json proposal_json(const Model& model, const Proposal& proposal) {
   return {{"behavior", proposal.step.behavior},
+          {"name", activity_name(model, proposal.step.behavior)},
           {"amount", amount_json(proposal.step.amount)}};
 }
 
@@ -386,9 +388,11 @@ json session_state_json(const Model& model, const SessionState& state) {
     json done = json::array();
     for (const auto& t : p.targets) targets.push_back(amount_json(t));
     for (const auto& d : p.done) done.push_back(amount_json(d));
+    const std::string& behavior = model.unit(p.unit).members[p.member];
     in_progress = {{"unit", model.unit(p.unit).id},
                    {"member", p.member},
-                   {"behavior", model.unit(p.unit).members[p.member]},
+                   {"behavior", behavior},
+                   {"name", activity_name(model, behavior)},
                    {"targets", targets},
                    {"done", done}};
   }
@@ -403,7 +407,10 @@ json session_state_json(const Model& model, const SessionState& state) {
                          members.begin() + static_cast<std::ptrdiff_t>(p->end))}});
   }
   json steps = json::array();
-  for (const auto& step : state.steps) steps.push_back(step_json(step));
+  for (const auto& step : state.steps) {
+    steps.push_back(step_json(step));
+    steps.back()["name"] = activity_name(model, step.behavior);
+  }
   json out = {{"history", history},
               {"in_progress", in_progress},
               {"unfinished", unfinished},

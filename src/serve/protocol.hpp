@@ -167,7 +167,8 @@ enum class LineRead { line, too_long, end };
 [[nodiscard]] LineRead read_request_line(std::istream& in, std::string& line,
                                          std::size_t limit = kMaxRequestBytes);
 
-// {"behavior": "F", "amount": 2}
+// {"behavior": "F", "name": "Add Flour", "amount": 2}: `name` the catalogue's
+// name of the behavior, or its ID when it has none (as exported logs name it).
 [[nodiscard]] nlohmann::json proposal_json(const Model& model, const Proposal& proposal);
 // The `state` reply's fields: history, in_progress, remaining, outcome, ...
 [[nodiscard]] nlohmann::json session_state_json(const Model& model,

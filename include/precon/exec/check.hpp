@@ -49,6 +49,7 @@ struct AmountDifference {
   Amount actual;
   std::size_t step = 0;  // where the instance started
   bool pending = false;  // the last step, below target: may still be going on
+  std::string name{};    // the behavior's catalogue name, or its ID without one
 };
 
 // What a check against the constraint model found (generalize mode).

@@ -239,6 +239,8 @@ void binary_read_case_ids(BinaryReader& r, EventLog& log) {
   for (std::uint64_t end : ends) {
     if (end < begin || end > bytes.size()) BinaryReader::corrupt("a case ID out of range");
     ids.push_back(bytes.substr(begin, end - begin));
+    // Each becomes a Python str: whole characters, not a cut through one.
+    if (!valid_utf8(ids.back())) BinaryReader::corrupt("a case ID that is not UTF-8");
     begin = end;
   }
   if (begin != bytes.size()) BinaryReader::corrupt("case ID bytes after the last");
