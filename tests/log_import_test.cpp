@@ -3,6 +3,8 @@
 // activity-name mapping, and the errors of each, in the library and through
 // the command line (exit 2, FILE:LINE:COL, nothing written).
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <zlib.h>
 
 #include <filesystem>
@@ -750,16 +752,25 @@ TEST_F(LogImportCli, EveryFormatThroughTheCommands) {
   EXPECT_EQ(merged.exit_code, 0) << merged.err;
   CliResult explained = run("explain " + path("b.xes") + " --format json");
   EXPECT_EQ(explained.exit_code, 0) << explained.err;
-  // check --file LOG: each demonstration of the log, under its line.
+  // check --file LOG: each demonstration of the log, under its line and
+  // its case ID (issue 33).
   write("d.csv",
-        "case:concept:name,concept:name\n1,Add flour\n1,Stir\n2,Stir\n2,Add flour\n");
+        "case:concept:name,concept:name\n1,Add flour\n1,Stir\nc2,Stir\nc2,Add flour\n");
   CliResult checked = run("check " + path("a.csv") + " --file " + path("d.csv"));
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
-  EXPECT_EQ(checked.out.substr(0, 58),
-            "line 2: imitate check of 2 steps: consistent and complete\n");
-  EXPECT_NE(checked.out.find("line 4: imitate check of 2 steps: inconsistent"),
+  EXPECT_EQ(checked.out.substr(0, 69),
+            "line 2 (case '1'): imitate check of 2 steps: consistent and complete\n");
+  EXPECT_NE(checked.out.find("line 4 (case 'c2'): imitate check of 2 steps: inconsistent"),
             std::string::npos)
       << checked.out;
+  CliResult json =
+      run("check " + path("a.csv") + " --file " + path("d.csv") + " --format json");
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  auto reports = nlohmann::json::parse(json.out);
+  ASSERT_EQ(reports.size(), 2u) << json.out;
+  EXPECT_EQ(reports[0]["case"], "1");
+  EXPECT_EQ(reports[0]["line"], 2);
+  EXPECT_EQ(reports[1]["case"], "c2");
 }
 
 // serve and web read TASK in their own way (serve: once, for a scene); a log

@@ -271,11 +271,17 @@ class JsonValueWriter : public JsonForms<JsonValueWriter> {
 // The one description of a report's JSON (docs/constraints.md), into either
 // writer: the text of check --file, or check_json's value.
 template <typename Writer>
-void describe_check_json(Writer& w, const CheckReport& r,
-                         std::optional<std::size_t> line) {
+void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::size_t> line,
+                         std::string_view case_id = {}) {
   // The keys in nlohmann's order (std::map: byte order).
+  auto write_case = [&] {
+    if (case_id.empty()) return;
+    w.key("case");
+    w.string(case_id);
+  };
   w.open('{');
   if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
+    write_case();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -344,6 +350,7 @@ void describe_check_json(Writer& w, const CheckReport& r,
       w.close('}');
     }
     w.close(']');
+    write_case();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -383,9 +390,10 @@ void describe_check_json(Writer& w, const CheckReport& r,
 }
 
 void write_check_json(std::string& out, const CheckReport& r,
-                      std::optional<std::size_t> line, std::size_t depth) {
+                      std::optional<std::size_t> line, std::size_t depth,
+                      std::string_view case_id) {
   JsonWriter w(out, depth);
-  describe_check_json(w, r, line);
+  describe_check_json(w, r, line, case_id);
   w.finish();
 }
 
@@ -398,10 +406,11 @@ nlohmann::json check_json(const CheckReport& report) {
 }
 
 void append_check_json(std::string& out, const CheckReport& r,
-                       std::optional<std::size_t> line, std::size_t depth) {
+                       std::optional<std::size_t> line, std::size_t depth,
+                       std::string_view case_id) {
   std::size_t before = out.size();
   try {
-    write_check_json(out, r, line, depth);
+    write_check_json(out, r, line, depth, case_id);
   } catch (...) {
     out.resize(before);  // not the room written ahead (invalid UTF-8 throws)
     throw;

@@ -25,13 +25,14 @@ namespace precon {
 [[nodiscard]] std::string check_text(const CheckReport& report);
 
 // Appends the report's JSON as nlohmann's dump(2) lays it out (keys in byte
-// order; with a "line" key when `line` is given), as an element `depth`
+// order; with a "line" key when `line` is given, and a "case" key, the
+// log's case ID of the sequence, when `case_id` is not empty), as an element `depth`
 // levels deep in arrays that are dumped with indent 2 (its lines after the
 // first indented by 2 * depth more spaces), without building a JSON value:
 // check --file writes one per sequence.
 void append_check_json(std::string& out, const CheckReport& report,
                        std::optional<std::size_t> line = std::nullopt,
-                       std::size_t depth = 0);
+                       std::size_t depth = 0, std::string_view case_id = {});
 // Appends check_text(report).
 void append_check_text(std::string& out, const CheckReport& report);
 

@@ -32,15 +32,21 @@ class ReportStream {
     out_.reserve(kWriteChunk + 4096);
   }
 
-  void add(const CheckReport& report, std::size_t line) {
+  // `case_id`: the log's case ID of the sequence (none for a file of lines).
+  void add(const CheckReport& report, std::size_t line, std::string_view case_id = {}) {
     // Written straight into the buffer: the JSON as the dump(2) of the
     // array of the reports, each with its "line", would write it.
     if (json_) {
       out_ += first_ ? "[\n  " : ",\n  ";
-      append_check_json(out_, report, line, 1);
+      append_check_json(out_, report, line, 1, case_id);
     } else {
       out_ += "line ";
       append_decimal(out_, line);
+      if (!case_id.empty()) {
+        out_ += " (case '";
+        out_ += case_id;
+        out_ += "')";
+      }
       out_ += ": ";
       append_check_text(out_, report);
     }
@@ -120,7 +126,8 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
       const Symbol& symbol = logged.log.symbol(s);
       steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, where});
     }
-    out.add(checker.check(steps), static_cast<std::size_t>(logged.log.line(d)));
+    out.add(checker.check(steps), static_cast<std::size_t>(logged.log.line(d)),
+            logged.log.case_id(d));
   }
   out.finish();
 }
