@@ -164,8 +164,10 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 4;  // the version (2 is 1 with told facts, 3 with told alternatives)
+  other[0] = 7;  // the version (2: 1 with told facts, 3 with told alternatives; 4-6 with case IDs)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
+  other[0] = 4;  // version 1 with case IDs after the steps, and no bytes of them
+  EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (it ends early)");
   EXPECT_EQ(load_error(task, ""), "<pickle>: not a precon pickle (it ends early)");
 }
 
