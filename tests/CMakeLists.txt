@@ -131,6 +131,8 @@ precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test
 # the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/
 # compare, graph pictures, scale, sensing.
 precon_test(precon_cli_tests cli_test.cpp LINK precon_present RUNS_CLI)
+# What the program says when used a little wrong (issue 34, "Confusing").
+precon_test(precon_cli_messages_tests cli_messages_test.cpp LINK precon_core RUNS_CLI)
 # precon ask: told facts written into a task file's text, and the terminal.
 precon_test(precon_told_writer_tests told_writer_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_plain_demonstrations_tests plain_demonstrations_test.cpp LINK precon_formats LIBS rapidcheck)

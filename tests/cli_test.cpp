@@ -531,8 +531,8 @@ TEST_F(Cli, ASystemErrorNamesThePathAndTheReason) {
   Result unwritable =
       run("learn " + example("sim-1") + " -o " + path("no/such/dir/m.json"));
   EXPECT_EQ(unwritable.exit_code, 2);
-  EXPECT_EQ(unwritable.err, path("no/such/dir/m.json") +
-                                ": cannot open its folder: No such file or directory\n");
+  EXPECT_EQ(unwritable.err, path("no/such/dir/m.json") + ": its folder " +
+                                path("no/such/dir/") + " does not exist\n");
   EXPECT_TRUE(unwritable.out.empty());
   Result injected = run_with_env("PRECON_TEST_FAULT=system", "run " + example("sim-1"));
   EXPECT_EQ(injected.exit_code, 2);

@@ -215,7 +215,9 @@ TEST(Files, WritingIntoAMissingDirectoryIsASystemError) {
     EXPECT_EQ(e.code().value(), ENOENT);
     // The target's folder is opened first (every later call is relative to it).
     EXPECT_EQ(e.path(), dir / "no/such/dir/out.json");
-    EXPECT_NE(std::string(e.what()).find(": cannot open its folder: "), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(": its folder " + (dir / "no/such/dir/") +
+                                         " does not exist"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -340,12 +340,15 @@ TEST_F(FileSafety, AReplacedFileKeepsItsOwnerWhenRunAsRoot) {
 
 // --- locks and what a killed writer left ----------------------------------------
 
+// Held by a process that is running (this test's: a lock whose process is
+// gone is taken over, tests/cli_messages_test.cpp).
 TEST_F(FileSafety, AHeldLockIsAClearErrorAndIsNotBroken) {
   spit(model(), "old\n");
-  spit(model() + ".lock", "999999\n");
+  const std::string pid = std::to_string(::getpid());
+  spit(model() + ".lock", pid + "\n");
   Finished f = run(learn_args());
   EXPECT_EQ(f.code(), 2);
-  EXPECT_EQ(f.err, model() + ".lock: another precon (process 999999) is writing " +
+  EXPECT_EQ(f.err, model() + ".lock: another precon (process " + pid + ") is writing " +
                        model() +
                        "; if none is running, one was killed while writing: remove " +
                        model() + ".lock and try again\n");

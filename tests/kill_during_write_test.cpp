@@ -63,25 +63,21 @@ TEST_P(KillDuringWrite, TheTargetIsOldOrNewAndCatchableSignalsCleanUp) {
       FolderState now = snapshot(out());
       EXPECT_EQ(check_old_or_new(now, old_files, new_files, sig == SIGKILL), "") << what;
       if (sig != SIGKILL) continue;
-      // The next run: a lock left by the killed writer is reported, not
-      // broken; removed, the run cleans up and writes the new files.
+      // The next run: a lock left by the killed writer (whose flock went
+      // with it) is taken over and said; the run cleans up and writes the
+      // new files.
       bool locked = false;
       for (const auto& [name, file] : now) locked = locked || name.ends_with(".lock");
-      if (locked) {
-        Finished next = run_precon(dir_, args_of(w), base_environment());
-        EXPECT_EQ(next.code(), 2) << what << ": " << next.err;
-        EXPECT_NE(next.err.find(".lock: another precon"), std::string::npos) << next.err;
-        EXPECT_NE(next.err.find("remove "), std::string::npos) << next.err;
-        for (const auto& [name, file] : now) {
-          if (name.ends_with(".lock")) fs::remove(out() + "/" + name);
-        }
-      }
       // From the old files (learn --add reads its target), with what the
       // killed writer left beside them.
       for (const auto& [name, file] : old_files) spit(out() + "/" + name, file.content);
       Finished next = run_precon(dir_, args_of(w), base_environment());
       EXPECT_EQ(next.code(), 0) << what << ": " << next.err;
       EXPECT_EQ(snapshot(out()), new_files) << what << ": not cleaned up";
+      if (locked) {
+        EXPECT_NE(next.err.find("this write takes the lock over"), std::string::npos)
+            << what << ": " << next.err;
+      }
       bool temporaries = false;
       for (const auto& [name, file] : now)
         temporaries = temporaries || name.find(".tmp.") != std::string::npos;

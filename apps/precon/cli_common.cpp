@@ -166,7 +166,10 @@ CLI::Validator real_number(double low, double high, bool open_low) {
 
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed) {
   return command
-      .add_option("--seed", seed, "Seed for breaking ties between equally likely steps")
+      .add_option(
+          "--seed", seed,
+          "Seed for breaking ties between equally likely steps (default 0, as for every "
+          "command that runs the task; docs/cli.md, \"Seeds\")")
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
 }

@@ -62,7 +62,10 @@ void add_generate_command(CLI::App& app) {
                   "Number of demonstrations (N)")
       ->check(whole_number(1, 1000000000))
       ->capture_default_str();
-  cmd->add_option("--seed", opt->generate.seed, "Seed of the order and the runs")
+  cmd->add_option(
+         "--seed", opt->generate.seed,
+         "Seed of the order and the runs (default 1, the seed of the benchmarks' "
+         "tasks; docs/cli.md, \"Seeds\")")
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--chains", opt->generate.chain_percent,

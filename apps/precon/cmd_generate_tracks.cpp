@@ -58,7 +58,9 @@ void add_generate_tracks_command(CLI::App& app) {
   cmd->add_option("--dropout", opt->track.dropout,
                   "Probability that a frame is dropped, in [0, 1)")
       ->capture_default_str();
-  cmd->add_option("--seed", opt->track.seed, "Seed of the jitter and the dropped frames")
+  cmd->add_option(
+         "--seed", opt->track.seed,
+         "Seed of the jitter and the dropped frames (default 0; docs/cli.md, \"Seeds\")")
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--rate", opt->track.rate, "Frames per second")->capture_default_str();

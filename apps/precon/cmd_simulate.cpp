@@ -58,8 +58,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--trials", opt->trials, "How many runs")
       ->check(whole_number(1, 1000000000))
       ->capture_default_str();
-  cmd->add_option("--seed", opt->seed,
-                  "Seed of the first run; run i uses seed + i (ties and the helper)")
+  cmd->add_option(
+         "--seed", opt->seed,
+         "Seed of the first run; run i uses seed + i (ties and the helper; default 0, "
+         "docs/cli.md, \"Seeds\")")
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--helper-rate", opt->helper_rate,

@@ -125,8 +125,11 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
                     bool json) {
   if (!is_event_log_format(resolve_input_format(path, input.options))) return false;
   std::vector<LogWarning> warnings;
+  // Each report names its trace or case, not only an XML or CSV line.
+  LogReadOptions options = input.options;
+  options.keep_cases = true;
   LoggedTask logged =
-      with_flags([&] { return read_event_log(path, input.options, &warnings); });
+      with_flags([&] { return read_event_log(path, options, &warnings); });
   for (const auto& w : warnings)
     warn(input.command, w.where.to_string() + ": " + w.message);
   std::string out;

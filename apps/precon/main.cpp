@@ -51,9 +51,11 @@ std::string nearest(std::string_view typed, const std::vector<std::string>& name
   return best;
 }
 
+// The commands, and `help` (answered before CLI11 parses: not one of them).
 std::vector<std::string> command_names(CLI::App& app) {
   std::vector<std::string> names;
   for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  names.emplace_back("help");
   return names;
 }
 
@@ -70,13 +72,42 @@ std::string help_of(CLI::App& app) {
   return command == &app ? "precon --help" : "precon " + command->get_name() + " --help";
 }
 
-// The long flags of the command being parsed (or of the program).
+// The flags of the command being parsed (or of the program), long and short.
 std::vector<std::string> flag_names(CLI::App& app) {
   std::vector<std::string> names;
   for (const CLI::Option* option : parsed_command(app)->get_options()) {
     for (const auto& name : option->get_lnames()) names.push_back("--" + name);
+    for (const auto& name : option->get_snames()) names.push_back("-" + name);
   }
   return names;
+}
+
+// An argument written as a flag: "--x", "-x", not "-" (stdin), "--" or a
+// negative number.
+bool looks_like_flag(std::string_view arg) {
+  if (arg.size() < 2 || arg[0] != '-' || arg == "--") return false;
+  char next = arg[1] == '-' && arg.size() > 2 ? arg[2] : arg[1];
+  return !(next >= '0' && next <= '9') && next != '.';
+}
+
+// "unknown flag '--sed'; did you mean '--seed'?" for the first argument that
+// is a flag the command being parsed does not have; "" when there is none.
+// CLI11 reports a missing TASK or -o first: a mistyped flag is the cause
+// then, and the more useful thing to say.
+std::string unknown_flag_hint(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> flags = flag_names(app);
+  for (int i = 1; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    if (arg == "--") break;  // the rest are values
+    if (!looks_like_flag(arg)) continue;
+    std::string flag(arg.substr(0, arg.find('=')));
+    if (!flag.starts_with("--") && flag.size() > 2) flag.resize(2);  // -o3: -o
+    if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
+    std::string guess = nearest(flag, flags);
+    return "unknown flag '" + flag + "'" +
+           (guess.empty() ? "" : "; did you mean '" + guess + "'?");
+  }
+  return "";
 }
 
 constexpr const char* kHelpOfHelp =
@@ -105,14 +136,15 @@ std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
   if (argv[1][0] == '-') return answer_flag_typo(app, argv[1]);
   std::string word = argv[1];
   std::vector<std::string> names = command_names(app);
-  if (std::find(names.begin(), names.end(), word) != names.end()) return std::nullopt;
+  if (word != "help" && std::find(names.begin(), names.end(), word) != names.end())
+    return std::nullopt;
   if (word == "help") {
     if (argc == 2) {
       std::cout << app.help();
       return precon::cli::kExitOk;
     }
     std::string topic = argv[2];
-    if (topic == "help") {
+    if (topic == "help" || topic == "--help" || topic == "-h") {
       std::cout << kHelpOfHelp;
       return precon::cli::kExitOk;
     }
@@ -129,6 +161,30 @@ std::optional<int> answer_help_or_typo(CLI::App& app, int argc, char** argv) {
   return precon::cli::kExitBadInput;
 }
 
+// The names of a required option, as its help lists them: "-o/--output
+// FILE", "TASK".
+std::string option_names(const CLI::Option& option) {
+  if (option.get_lnames().empty() && option.get_snames().empty())
+    return option.get_name();
+  std::vector<std::string> names;
+  for (const auto& name : option.get_snames()) names.push_back("-" + name);
+  for (const auto& name : option.get_lnames()) names.push_back("--" + name);
+  std::string type = option.get_type_name();
+  if (type.empty() || type == "TEXT") type = "FILE";
+  return precon::join(names, "/") + " " + type;
+}
+
+// CLI11's "--output is required" names one spelling of the flag and not its
+// value: "-o/--output FILE is required", as --help lists the flag. nullopt
+// when every required option was given (a count, not a missing flag).
+std::optional<std::string> missing_option(CLI::App& app) {
+  for (const CLI::Option* option : parsed_command(app)->get_options()) {
+    if (option->get_required() && option->count() == 0)
+      return option_names(*option) + " is required";
+  }
+  return std::nullopt;
+}
+
 // --max-input-size: a size such as 512M (precon::parse_byte_size).
 CLI::Validator byte_size() {
   return CLI::Validator(
@@ -136,7 +192,41 @@ CLI::Validator byte_size() {
         if (precon::parse_byte_size(text)) return {};
         return "expected a size in bytes such as 1048576, 512M or 2G, got '" + text + "'";
       },
-      "SIZE");
+      "");
+}
+
+// The commands that read no input: generate writes a task from its flags,
+// demo's scenarios are built in.
+bool reads_input(const CLI::App& command) {
+  return command.get_name() != "generate" && command.get_name() != "demo";
+}
+
+// --max-input-size and --max-markup-size on `where` (the program, before a
+// command, or a command that reads input, after it: one place, so that every
+// such command takes them). Each given --max-input-size is added to `given`.
+void add_input_limit_options(CLI::App& where, std::vector<CLI::Option*>& given) {
+  const std::string group = "Input limits (docs/robustness.md)";
+  given.push_back(
+      where
+          .add_option("--max-input-size",
+                      "The most bytes one input (a file, stdin) may have; default 1G, or "
+                      "PRECON_MAX_INPUT_BYTES")
+          ->type_name("SIZE")
+          ->check(byte_size())
+          ->each([](const std::string& text) {
+            precon::cli::set_input_limit(*precon::parse_byte_size(text));
+          })
+          ->group(group));
+  where
+      .add_option("--max-markup-size",
+                  "The most bytes one tag (with its attribute values), comment, CDATA "
+                  "section or processing instruction of an XES file may have; default 1M")
+      ->type_name("SIZE")
+      ->check(byte_size())
+      ->each([](const std::string& text) {
+        precon::cli::set_markup_limit(*precon::parse_byte_size(text));
+      })
+      ->group(group);
 }
 
 int run_precon(int argc, char** argv) {
@@ -146,27 +236,6 @@ int run_precon(int argc, char** argv) {
       "then perform it, alone or with a helper"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("precon ") + precon::kVersion);
-  CLI::Option* max_input_size =
-      app.add_option("--max-input-size",
-                     "The most bytes one input (a file, stdin) may have; default 1G, or "
-                     "PRECON_MAX_INPUT_BYTES (docs/robustness.md)")
-          ->check(byte_size())
-          ->each([](const std::string& text) {
-            set_input_limit(*precon::parse_byte_size(text));
-          });
-  app.add_option("--max-markup-size",
-                 "The most bytes one tag (with its attribute values), comment, CDATA "
-                 "section or processing instruction of an XES file may have; default 1M "
-                 "(docs/robustness.md)")
-      ->check(byte_size())
-      ->each([](const std::string& text) {
-        set_markup_limit(*precon::parse_byte_size(text));
-      });
-  // Before any command runs (and only then, so that --help and a mistyped
-  // flag never read it): the environment's limit, unless the flag set one.
-  app.parse_complete_callback([max_input_size] {
-    if (max_input_size->count() == 0) set_input_limit_from_environment();
-  });
   add_run_command(app);
   add_serve_command(app);
   add_web_command(app);
@@ -185,6 +254,17 @@ int run_precon(int argc, char** argv) {
   add_eval_command(app);
   add_report_command(app);
   add_demo_command(app);
+  std::vector<CLI::Option*> input_size_given;
+  add_input_limit_options(app, input_size_given);
+  for (CLI::App* command : app.get_subcommands({}))
+    if (reads_input(*command)) add_input_limit_options(*command, input_size_given);
+  // Before any command runs (and only then, so that --help and a mistyped
+  // flag never read it): the environment's limit, unless a flag set one.
+  app.parse_complete_callback([input_size_given] {
+    bool given = std::any_of(input_size_given.begin(), input_size_given.end(),
+                             [](const CLI::Option* o) { return o->count() != 0; });
+    if (!given) set_input_limit_from_environment();
+  });
   try {
     inject_test_fault();
     if (auto answered = answer_help_or_typo(app, argc, argv)) return *answered;
@@ -195,26 +275,15 @@ int run_precon(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
-  } catch (const CLI::ExtrasError& e) {
-    // "--sed 3": say which flag was meant, and where its help is.
-    std::string hint;
-    for (int i = 1; i < argc && hint.empty(); ++i) {
-      std::string_view arg = argv[i];
-      if (!arg.starts_with("--")) continue;
-      std::vector<std::string> flags = flag_names(app);
-      std::string flag(arg.substr(0, arg.find('=')));
-      if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
-      std::string guess = nearest(flag, flags);
-      hint = "unknown flag '" + flag + "'" +
-             (guess.empty() ? "" : "; did you mean '" + guess + "'?");
-    }
-    std::string help = help_of(app);
-    std::cerr << "precon: " << (hint.empty() ? e.what() : hint) << " (see '" << help
-              << "')\n";
-    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
+    // A mistyped flag first ("--sed 3"; CLI11 would say that TASK is
+    // missing), then a missing flag as --help spells it.
+    std::string said = unknown_flag_hint(app, argc, argv);
+    if (said.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
+      said = missing_option(app).value_or("");
     std::string help = help_of(app);
-    std::cerr << "precon: " << e.what() << " (see '" << help << "')\n";
+    std::cerr << "precon: " << (said.empty() ? std::string(e.what()) : said) << " (see '"
+              << help << "')\n";
     return kExitBadInput;
   } catch (const precon::InputError& e) {
     // The library names a field in words ("order support"): here, its flag.

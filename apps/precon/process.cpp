@@ -98,8 +98,13 @@ int finish_stdout() noexcept {
 
 void report_removed_temporaries_on_stderr() {
   set_removed_temporary_report([](const std::string& removed, const std::string& target) {
+    // A lock (its name ends in .lock; a temporary file's in .tmp.HEX) is
+    // removed only when its writer is gone: this write takes it over.
+    bool lock = removed.ends_with(".lock");
     std::cerr << "precon: removed " << removed << ", left by an interrupted write of "
-              << target << "\n";
+              << target
+              << (lock ? " (its writer is gone: this write takes the lock over)" : "")
+              << "\n";
   });
 }
 

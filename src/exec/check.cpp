@@ -184,7 +184,7 @@ class Checker::Generalize {
     for (std::size_t o = 0; o < occurrences_.size(); ++o) {
       const Occurrence& occurrence = occurrences_[o];
       if (occurrence.stray) {
-        cover(occurrence.position, occurrence.length, occurrence.step, std::nullopt);
+        cover(occurrence, std::nullopt, *aggregated_[occurrence.position - 1].behavior);
       } else {
         place(occurrence, ++seen_[occurrence.unit], o + 1 == occurrences_.size());
       }
@@ -320,10 +320,48 @@ class Checker::Generalize {
     }
   }
 
-  // Fixed positions another step took: position..position+length-1, in the
-  // order of fixed_positions().
-  void cover(std::size_t position, std::size_t length, std::size_t step,
-             std::optional<InstanceId> self) {
+  // How the places of fixed positions count, where the `position`-th place
+  // is not step `position` of the sequence: as the demonstrations were
+  // normalized, a behavior done back to back is one place and an ignored
+  // step none. "" where they agree, so that a message never puts a step
+  // number and a place side by side without saying why they differ.
+  std::string counting(std::size_t position) const {
+    const std::size_t step = aggregated_[position - 1].step;
+    if (step == position) return "";
+    std::vector<std::string> repeated;
+    std::size_t steps_before = 0;
+    for (std::size_t i = 0; i + 1 < position; ++i) {
+      const Aggregated& a = aggregated_[i];
+      steps_before += a.last - a.step + 1;
+      if (a.last != a.step &&
+          std::find(repeated.begin(), repeated.end(), *a.behavior) == repeated.end())
+        repeated.push_back(*a.behavior);
+    }
+    std::vector<std::string> why;
+    if (!repeated.empty()) {
+      why.push_back(join(repeated, ", ") +
+                    (repeated.size() == 1 ? ", done back to back, counts as one step"
+                                          : ", each done back to back, count as one step "
+                                            "each"));
+    }
+    if (steps_before < step - 1 || repeated.empty())
+      why.emplace_back("ignored steps do not count");
+    return " (" + join(why, "; ") + ")";
+  }
+
+  // "3rd", or "3rd to 5th" for a generalized behavior's places.
+  static std::string places(std::size_t position, std::size_t length) {
+    return length <= 1 ? ordinal(position)
+                       : ordinal(position) + " to " + ordinal(position + length - 1);
+  }
+
+  // Fixed positions that occurrence `o` (of `what`) took, o.position to
+  // o.position + o.length - 1, in the order of fixed_positions().
+  void cover(const Occurrence& o, std::optional<InstanceId> self,
+             const std::string& what) {
+    const std::size_t position = o.position;
+    const std::size_t length = o.length;
+    const std::size_t step = o.step;
     if (position >= fixed_at_.size()) return;
     covered_.clear();
     for (std::size_t p = position; p < position + length && p < fixed_at_.size(); ++p)
@@ -334,10 +372,12 @@ class Checker::Generalize {
       if (done(f.instance) || f.instance == self) continue;
       const std::string rule =
           c_.instance(f.instance).id + " always " + ordinal(f.position);
+      // In places only, as the rule counts (with why they are not the step
+      // numbers, when they are not).
+      const std::string& fixed = c_.instance(f.instance).id;
       broke(ConstraintKind::fixed_position, rule, step,
-            "step " + std::to_string(step) + " takes position " +
-                std::to_string(f.position) + " before " + c_.instance(f.instance).id +
-                " was done",
+            what + " is " + places(position, length) + " here" + counting(position) +
+                ", taking " + fixed + "'s place before " + fixed + " was done",
             c_.fixed_strength());
     }
   }
@@ -351,7 +391,7 @@ class Checker::Generalize {
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
                               " is done at most " + times_word(c_.max_count(o.unit)) +
                               " in the demonstrations; this is the " + ordinal(k));
-      cover(o.position, o.length, o.step, std::nullopt);
+      cover(o, std::nullopt, unit.id + "#" + std::to_string(k));
       return;
     }
     note_habits(*id, o.step);
@@ -383,10 +423,11 @@ class Checker::Generalize {
     if (auto p = fixed_of_[*id]; p && *p != o.position) {
       broke(ConstraintKind::fixed_position,
             c_.instance(*id).id + " always " + ordinal(*p), o.step,
-            c_.instance(*id).id + " is " + ordinal(o.position) + " here",
+            c_.instance(*id).id + " is " + ordinal(o.position) + " here" +
+                counting(o.position),
             c_.fixed_strength());
     }
-    cover(o.position, o.length, o.step, id);
+    cover(o, id, c_.instance(*id).id);
     set_bit(done_.data(), *id);
     started_[*id] = o.step;
     check_amounts(o, *id, last);

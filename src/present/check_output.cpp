@@ -271,11 +271,18 @@ class JsonValueWriter : public JsonForms<JsonValueWriter> {
 // The one description of a report's JSON (docs/constraints.md), into either
 // writer: the text of check --file, or check_json's value.
 template <typename Writer>
-void describe_check_json(Writer& w, const CheckReport& r,
-                         std::optional<std::size_t> line) {
+void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::size_t> line,
+                         const LoggedCase* logged = nullptr) {
   // The keys in nlohmann's order (std::map: byte order).
   w.open('{');
+  // "case", of an event log's sequence: between "broken" and "complete".
+  auto case_name = [&] {
+    if (logged == nullptr || logged->name.empty()) return;
+    w.key("case");
+    w.string(logged->name);
+  };
   if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
+    case_name();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -342,6 +349,7 @@ void describe_check_json(Writer& w, const CheckReport& r,
       w.close('}');
     }
     w.close(']');
+    case_name();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -377,13 +385,18 @@ void describe_check_json(Writer& w, const CheckReport& r,
   w.boolean(r.consistent && r.complete);
   w.key("steps");
   w.integer(r.steps);
+  if (logged != nullptr && logged->trace != 0) {
+    w.key("trace");
+    w.integer(logged->trace);
+  }
   w.close('}');
 }
 
 void write_check_json(std::string& out, const CheckReport& r,
-                      std::optional<std::size_t> line, std::size_t depth) {
+                      std::optional<std::size_t> line, std::size_t depth,
+                      const LoggedCase* logged) {
   JsonWriter w(out, depth);
-  describe_check_json(w, r, line);
+  describe_check_json(w, r, line, logged);
   w.finish();
 }
 
@@ -397,9 +410,15 @@ nlohmann::json check_json(const CheckReport& report) {
 
 void append_check_json(std::string& out, const CheckReport& r,
                        std::optional<std::size_t> line, std::size_t depth) {
+  append_check_json(out, r, line, depth, nullptr);
+}
+
+void append_check_json(std::string& out, const CheckReport& r,
+                       std::optional<std::size_t> line, std::size_t depth,
+                       const LoggedCase* logged) {
   std::size_t before = out.size();
   try {
-    write_check_json(out, r, line, depth);
+    write_check_json(out, r, line, depth, logged);
   } catch (...) {
     out.resize(before);  // not the room written ahead (invalid UTF-8 throws)
     throw;

@@ -32,6 +32,12 @@ namespace precon {
 void append_check_json(std::string& out, const CheckReport& report,
                        std::optional<std::size_t> line = std::nullopt,
                        std::size_t depth = 0);
+// The same for a sequence of an event log, with what the log calls it
+// (`logged`, may be null): "case" (its name, when it has one) and "trace"
+// (XES: its number in the file).
+void append_check_json(std::string& out, const CheckReport& report,
+                       std::optional<std::size_t> line, std::size_t depth,
+                       const LoggedCase* logged);
 // Appends check_text(report).
 void append_check_text(std::string& out, const CheckReport& report);
 
@@ -52,8 +58,9 @@ enum class CheckFormat { text, json };
 // `checker` in turn. Every line is read first, so that bad input is an
 // InputError (file, line, column) before anything is written; then each
 // report goes to `write` as it is made, in pieces of about 64 KiB: text
-// ("line N: " and check_text) or JSON (the dump(2) of the array of reports,
-// each with its "line"; "[]" when there are none). Memory stays that of the
+// ("line N: " and check_text; "no sequences in FILE (...)" when there are
+// none) or JSON (the dump(2) of the array of reports, each with its "line";
+// "[]" when there are none). Memory stays that of the
 // longest line whatever the number of lines; more than `input_limit` bytes
 // is an InputError. A non-regular input (a pipe) is spooled to an unnamed
 // temporary file to be read twice. A step the checked task's catalogue does
@@ -65,7 +72,10 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
                      const std::function<void(std::string_view)>& write,
                      const std::function<void(const std::string&)>& note = {});
 // The same for the demonstrations of an event log read whole (XES, CSV,
-// intervals), each report with its demonstration's line.
+// intervals), each report with its demonstration's line and, when the log
+// was read with LogReadOptions::keep_cases, what the log calls it: text
+// `trace 2 "tea 2" (line 30): ` for XES (`trace 2 (line 30): ` without a
+// concept:name), `case "c1" (line 2): ` for CSV; JSON "trace" and "case".
 void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                const std::function<void(std::string_view)>& write,
                const std::function<void(const std::string&)>& note = {});

@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -289,12 +290,23 @@ namespace {
 
 using detail::OutputPlace;
 
-// The folder `folder` of `path`, opened by the kernel's path walk.
+// The folder `folder` of `path`, opened by the kernel's path walk. Its
+// failure names the path given and the folder: "out/m.json: its folder out/
+// does not exist", not a file precon would have made there (its lock).
 FileDescriptor open_folder(const std::string& path, const std::string& folder) {
   FileDescriptor fd(
       ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (fd.get() < 0) throw SystemError(path, "cannot open its folder", errno);
-  return fd;
+  if (fd.get() >= 0) return fd;
+  int error = errno;
+  std::string named = folder.ends_with('/') ? folder : folder + "/";
+  std::error_code code(error, std::system_category());
+  if (error == ENOENT)
+    throw SystemError(path, "its folder " + named + " does not exist", code);
+  if (error == ENOTDIR) {
+    throw SystemError(
+        path, "its folder " + named + " is not a folder (a part of it is a file)", code);
+  }
+  throw SystemError(path, "cannot open its folder " + named, error);
 }
 
 bool same_file(const struct stat& a, const struct stat& b) {
@@ -441,17 +453,55 @@ void remove_stale_temporaries(const OutputPlace& place) {
   }
 }
 
-// The process that made a lock file, when it says.
-std::string lock_owner(int folder, const std::string& name) {
-  FileDescriptor fd(::openat(folder, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
-  if (fd.get() < 0) return {};
+// The process that made the lock file open at `fd`, when it says.
+std::string lock_owner(int fd) {
   char text[32] = {};
-  ssize_t n = ::read(fd.get(), text, sizeof text - 1);
+  ssize_t n = ::pread(fd, text, sizeof text - 1, 0);
   if (n <= 0) return {};
   std::string pid(text, static_cast<std::size_t>(n));
   while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
   if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) return {};
   return pid;
+}
+
+// Whether process `pid` (a lock's owner) is gone: kill(pid, 0) finds no such
+// process. Another user's process (EPERM) is there; so is any pid that is
+// not a plain positive number here.
+bool process_gone(const std::string& pid) {
+  if (pid.empty() || pid.size() > 9) return false;
+  long number = std::strtol(pid.c_str(), nullptr, 10);
+  if (number <= 0) return false;
+  return ::kill(static_cast<pid_t>(number), 0) != 0 && errno == ESRCH;
+}
+
+// What is at `name` in `folder` when an exclusive create of the lock found
+// one there.
+enum class HeldLock { busy, stale, gone };
+
+// A lock file left by a writer that is gone: nobody holds its flock (every
+// writer holds it while it writes, and the kernel releases it whatever ends
+// the process) and the process it names does not exist. `owner` is set to
+// the process it names. With the flock held, the stale file is removed (the
+// name checked to be that file still), so that the caller's next exclusive
+// create takes the lock over; a second process that looked at the same file
+// finds the flock taken, or the name gone. `gone`: the name went away
+// meanwhile (its writer finished): try again.
+HeldLock look_at_held_lock(int folder, const std::string& name, std::string& owner) {
+  FileDescriptor fd(::openat(folder, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
+  if (fd.get() < 0) return errno == ENOENT ? HeldLock::gone : HeldLock::busy;
+  owner = lock_owner(fd.get());
+  if (::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) return HeldLock::busy;
+  struct stat held {};
+  struct stat there {};
+  if (::fstat(fd.get(), &held) != 0) return HeldLock::busy;
+  if (::fstatat(folder, name.c_str(), &there, AT_SYMLINK_NOFOLLOW) != 0)
+    return errno == ENOENT ? HeldLock::gone : HeldLock::busy;
+  if (held.st_dev != there.st_dev || held.st_ino != there.st_ino) return HeldLock::gone;
+  owner = lock_owner(fd.get());  // read again under the flock
+  // No pid yet: its writer is between creating it and writing the pid.
+  if (!process_gone(owner)) return HeldLock::busy;
+  if (::unlinkat(folder, name.c_str(), 0) != 0) return HeldLock::busy;
+  return HeldLock::stale;
 }
 
 // A new file beside the target that nobody else can have opened: an
@@ -851,10 +901,11 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
   std::string name = fitted(place.name, name_limit(folder) - kLockSuffix.size()) +
                      std::string(kLockSuffix);
   std::string lock = place.path_of(name);
+  // A failure names the path given first: the lock is precon's, not the user's.
+  const std::string cannot_create = "cannot create its lock file " + lock;
   // Which locks this process holds: by the folder itself, however named.
   struct stat folder_info {};
-  if (::fstat(folder, &folder_info) != 0)
-    throw SystemError(lock, "cannot create the lock file", errno);
+  if (::fstat(folder, &folder_info) != 0) throw SystemError(path, cannot_create, errno);
   std::string key = std::to_string(folder_info.st_dev) + ":" +
                     std::to_string(folder_info.st_ino) + "/" + name;
   {
@@ -862,15 +913,22 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
     if (held_locks().count(key) != 0) return;  // this process holds it already
   }
   FileDescriptor copy(::fcntl(folder, F_DUPFD_CLOEXEC, 0));
-  if (copy.get() < 0) throw SystemError(lock, "cannot create the lock file", errno);
-  {
+  if (copy.get() < 0) throw SystemError(path, cannot_create, errno);
+  // A few rounds: a lock whose writer is gone is removed and created again,
+  // and one that went away as it was looked at is created again.
+  for (int round = 0;; ++round) {
     SignalBlock block;
     int fd = ::openat(folder, name.c_str(),
                       O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
       int error = errno;
-      if (error != EEXIST) throw SystemError(lock, "cannot create the lock file", error);
-      std::string owner = lock_owner(folder, name);
+      if (error != EEXIST) throw SystemError(path, cannot_create, error);
+      std::string owner;
+      HeldLock held = round < 4 ? look_at_held_lock(folder, name, owner) : HeldLock::busy;
+      // Taken over: said as a killed writer's temporary file is.
+      if (held == HeldLock::stale && removed_temporary_report())
+        removed_temporary_report()(lock, path);
+      if (held != HeldLock::busy) continue;
       throw SystemError(lock,
                         "another precon" +
                             (owner.empty() ? "" : " (process " + owner + ")") +
@@ -882,14 +940,17 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
     }
     FileDescriptor owned(fd);
     slot_ = register_cleanup(lock);
-    std::string pid = std::to_string(::getpid()) + "\n";
-    int error = write_all(fd, pid);
-    if (error == 0) error = owned.close();
+    // The flock first, then the pid: a lock with a pid and no flock is one
+    // whose writer is gone (look_at_held_lock).
+    int error = ::flock(fd, LOCK_EX) == 0 ? 0 : errno;
+    if (error == 0) error = write_all(fd, std::to_string(::getpid()) + "\n");
     if (error != 0) {
       ::unlinkat(folder, name.c_str(), 0);
       unregister_cleanup(slot_);
-      throw SystemError(lock, "cannot write the lock file", error);
+      throw SystemError(path, "cannot write its lock file " + lock, error);
     }
+    lock_fd_ = std::move(owned);
+    break;
   }
   lock_ = std::move(lock);
   name_ = std::move(name);
@@ -910,6 +971,8 @@ FileLock::~FileLock() {
     held_locks().erase(key_);
   }
   SignalBlock block;
+  // Removed before its flock is released (lock_fd_ closes after this):
+  // whoever takes the flock next finds the name gone.
   ::unlinkat(folder_.get(), name_.c_str(), 0);
   unregister_cleanup(slot_);
 }

@@ -179,7 +179,10 @@ struct OutputPlace;
 // TARGET.lock beside the (resolved) target of `path`, held from construction
 // to destruction: what makes a read-modify-write (`learn M --add X -o M`)
 // safe against a second writer. A lock held by another process is a
-// SystemError naming the lock file and what to do if it is stale. Taking it
+// SystemError naming the lock file and what to do if it is stale. A lock
+// left by a writer that is gone (no process holds its flock, and the process
+// it names does not exist) is removed, told to the RemovedTemporaryReport,
+// and taken over. Taking it
 // also removes temporary files of the target left by a writer that was
 // killed (they cannot be in use: their writer held this lock), each told to
 // the front end's RemovedTemporaryReport. write_file_atomically takes it
@@ -202,6 +205,10 @@ class FileLock {
   std::string name_;  // its name in the folder
   std::string key_;   // the folder's device and inode, and the name
   FileDescriptor folder_{-1};
+  // The lock file, open with its flock held while the lock is: the kernel
+  // releases it when the process ends, however it ends, which tells a lock
+  // left by a killed writer from a held one.
+  FileDescriptor lock_fd_{-1};
   int slot_ = -1;  // its entry in the signal cleanup registry
 };
 

@@ -50,6 +50,9 @@ struct LogReadOptions {
   // behavior's name is not its ID); optional. A row with one is that
   // behavior, its activity column the behavior's name. Empty: no such column.
   std::string behavior_column = "precon:behavior";
+  // XES and CSV: keep what the file calls each demonstration
+  // (LoggedTask::cases: the trace's number and the case's name).
+  bool keep_cases = false;
 };
 
 // The fields of LogReadOptions as errors name them: an InputError about one

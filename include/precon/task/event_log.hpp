@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "precon/task/amount.hpp"
@@ -28,6 +29,15 @@ namespace precon {
 struct Symbol {
   std::uint32_t behavior = 0;
   Amount amount{1};
+};
+
+// What an event log calls one of its demonstrations: XES's trace number
+// (1-based, every <trace> of the file counted, those with no step too; 0 for
+// CSV) and its case's name (the trace's concept:name, CSV's case ID; empty
+// when it has none).
+struct LoggedCase {
+  std::uint32_t trace = 0;
+  std::string name;
 };
 
 class EventLog {
@@ -50,6 +60,15 @@ class EventLog {
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
   [[nodiscard]] int line(std::size_t d) const { return lines_[d]; }
+  // What the file calls each demonstration, in order, when its reader was
+  // asked (LogReadOptions::keep_cases: what check --file names in its
+  // reports); otherwise none is kept: a log of a million cases does not keep
+  // names nobody reads.
+  void add_case(LoggedCase logged) { cases_.push_back(std::move(logged)); }
+  // Demonstration d's, or null when none was kept.
+  [[nodiscard]] const LoggedCase* logged_case(std::size_t d) const {
+    return d < cases_.size() ? &cases_[d] : nullptr;
+  }
   [[nodiscard]] const Symbol& symbol(std::uint32_t s) const { return symbols_[s]; }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
 
@@ -67,6 +86,7 @@ class EventLog {
   std::vector<std::uint32_t> steps_;
   std::vector<std::uint64_t> starts_{0};  // demonstration d is [starts_[d], starts_[d+1])
   std::vector<int> lines_;
+  std::vector<LoggedCase> cases_;
   std::vector<Symbol> symbols_;
   std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
 };

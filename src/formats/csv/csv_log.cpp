@@ -648,6 +648,7 @@ class CsvLogReader {
       try {
         for (const CaseRow& row : case_rows_) out_.log.push(symbol_of(row.step));
         out_.log.end_demonstration(case_line_);
+        if (options_.keep_cases) out_.log.add_case(LoggedCase{0, case_name_});
       } catch (const InputError& e) {
         emit_error_ = e;
       }
@@ -681,6 +682,7 @@ class CsvLogReader {
         case_rows_.push_back(CaseRow{row.seconds(), row.nanos, row.step});
       }
       case_line_ = case_lines_[c];
+      case_name_ = case_ids_[c];
       emit_case();
     }
   }

@@ -1012,6 +1012,9 @@ struct XesReader::State {
   };
   std::vector<Event> trace;
   int trace_line = 0;
+  // Its number in the file and its concept:name (kept with keep_cases).
+  std::uint32_t trace_number = 0;
+  std::string trace_name;
   // The place of an event being made a step (its line and column set).
   Location where;
 
@@ -1046,6 +1049,8 @@ struct XesReader::State {
     } else if (local == "trace" && parent == Kind::log) {
       kind = Kind::trace;
       trace.clear();
+      ++trace_number;
+      trace_name.clear();
       int column = 0;
       xml.place_here(trace_line, column);
     } else if (local == "event" && parent == Kind::trace) {
@@ -1057,7 +1062,9 @@ struct XesReader::State {
       kind = Kind::global;  // defaults and stray events: not steps
     } else if (is_attribute_element(local)) {
       kind = Kind::attribute;
-      if (parent == Kind::event || parent == Kind::log) attribute(parent, attributes);
+      if (parent == Kind::event || parent == Kind::log ||
+          (parent == Kind::trace && options.keep_cases))
+        attribute(parent, attributes);
     }
     stack.push_back(kind);
   }
@@ -1078,6 +1085,10 @@ struct XesReader::State {
     if (!has_key) fail("an XES attribute without 'key'", here());
     if (parent == Kind::log) {
       if (key == "concept:name" && has_value) out.header.name = std::string(value);
+      return;
+    }
+    if (parent == Kind::trace) {
+      if (key == "concept:name" && has_value) trace_name.assign(value);
       return;
     }
     if (key == "concept:name") {
@@ -1198,6 +1209,7 @@ struct XesReader::State {
       }
       for (const Event& e : trace) out.log.push(e.symbol);
       out.log.end_demonstration(trace_line);
+      if (options.keep_cases) out.log.add_case(LoggedCase{trace_number, trace_name});
     } catch (const InputError& e) {
       fail(e.message(),
            e.where().file.empty() ? Location{file, trace_line, 1} : e.where());
