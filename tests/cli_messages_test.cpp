@@ -344,6 +344,11 @@ TEST_F(CliMessages, AMistypedHelpGetsHelp) {
   EXPECT_EQ(of_help.exit_code, 0);
   EXPECT_EQ(of_help.out.rfind("Usage: precon help [COMMAND]\n", 0), 0u) << of_help.out;
   EXPECT_EQ(run("help --help").out, of_help.out);
+  // A program flag before the command is the program's, not the command's typo.
+  Result before = run("--max-markup-size 1K generate --seedx 3");
+  EXPECT_EQ(before.err,
+            "precon: unknown flag '--seedx'; did you mean '--seed'? (see 'precon generate "
+            "--help')\n");
   // A short flag no command has is named too, not "argument not expected".
   Result letter = run("run " + data("tea.yaml") + " -x");
   EXPECT_EQ(letter.err, "precon: unknown flag '-x' (see 'precon run --help')\n");

@@ -146,14 +146,15 @@ TEST_F(ExplainCli, CheckFileGivesEachLineAsCheckedAlone) {
       EXPECT_EQ(streamed.out, all.dump(2) + "\n") << mode;
     }
   }
-  // No sequence at all: an empty array, as dump(2) writes it; no text.
+  // No sequence at all: an empty array, as dump(2) writes it; the text says
+  // so (issue 34: silence looked like a check that never ran).
   std::string none = write("none.txt", "# nothing\n\n");
   Result r = run("check " + example("sim-3") + " --file " + none + " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "[]\n");
   r = run("check " + example("sim-3") + " --file " + none);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.out, "no sequences in " + none + " (only blank lines and # comments)\n");
 }
 
 // Every line is read before anything is checked: a bad line far down is

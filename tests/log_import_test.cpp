@@ -750,14 +750,14 @@ TEST_F(LogImportCli, EveryFormatThroughTheCommands) {
   EXPECT_EQ(merged.exit_code, 0) << merged.err;
   CliResult explained = run("explain " + path("b.xes") + " --format json");
   EXPECT_EQ(explained.exit_code, 0) << explained.err;
-  // check --file LOG: each demonstration of the log, under its line.
+  // check --file LOG: each demonstration of the log, under its case and line.
   write("d.csv",
         "case:concept:name,concept:name\n1,Add flour\n1,Stir\n2,Stir\n2,Add flour\n");
   CliResult checked = run("check " + path("a.csv") + " --file " + path("d.csv"));
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
-  EXPECT_EQ(checked.out.substr(0, 58),
-            "line 2: imitate check of 2 steps: consistent and complete\n");
-  EXPECT_NE(checked.out.find("line 4: imitate check of 2 steps: inconsistent"),
+  EXPECT_EQ(checked.out.substr(0, 69),
+            "case \"1\" (line 2): imitate check of 2 steps: consistent and complete\n");
+  EXPECT_NE(checked.out.find("case \"2\" (line 4): imitate check of 2 steps: inconsistent"),
             std::string::npos)
       << checked.out;
 }

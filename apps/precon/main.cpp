@@ -96,7 +96,11 @@ bool looks_like_flag(std::string_view arg) {
 // then, and the more useful thing to say.
 std::string unknown_flag_hint(CLI::App& app, int argc, char** argv) {
   std::vector<std::string> flags = flag_names(app);
-  for (int i = 1; i < argc; ++i) {
+  // The command's own arguments: those before its name are the program's.
+  CLI::App* command = parsed_command(app);
+  int first = 1;
+  while (command != &app && first < argc && argv[first] != command->get_name()) ++first;
+  for (int i = first; i < argc; ++i) {
     std::string_view arg = argv[i];
     if (arg == "--") break;  // the rest are values
     if (!looks_like_flag(arg)) continue;
