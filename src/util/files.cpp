@@ -474,13 +474,23 @@ bool process_gone(const std::string& pid) {
   return ::kill(static_cast<pid_t>(number), 0) != 0 && errno == ESRCH;
 }
 
+// Whether `name` in `folder` is still the file open at `fd`.
+bool still_named(int fd, int folder, const std::string& name) {
+  struct stat opened {};
+  struct stat named {};
+  return ::fstat(fd, &opened) == 0 &&
+         ::fstatat(folder, name.c_str(), &named, AT_SYMLINK_NOFOLLOW) == 0 &&
+         opened.st_dev == named.st_dev && opened.st_ino == named.st_ino;
+}
+
 // What is at `name` in `folder` when an exclusive create of the lock found
 // one there.
 enum class HeldLock { busy, stale, gone };
 
 // A lock file left by a writer that is gone: nobody holds its flock (every
 // writer holds it while it writes, and the kernel releases it whatever ends
-// the process) and the process it names does not exist. `owner` is set to
+// the process) and the process it names does not exist (or it names none:
+// its writer was killed before it wrote its pid). `owner` is set to
 // the process it names. With the flock held, the stale file is removed (the
 // name checked to be that file still), so that the caller's next exclusive
 // create takes the lock over; a second process that looked at the same file
@@ -498,8 +508,10 @@ HeldLock look_at_held_lock(int folder, const std::string& name, std::string& own
     return errno == ENOENT ? HeldLock::gone : HeldLock::busy;
   if (held.st_dev != there.st_dev || held.st_ino != there.st_ino) return HeldLock::gone;
   owner = lock_owner(fd.get());  // read again under the flock
-  // No pid yet: its writer is between creating it and writing the pid.
-  if (!process_gone(owner)) return HeldLock::busy;
+  // No pid, and no flock: its writer was killed between creating it and
+  // writing the pid, or is between creating it and taking the flock, and
+  // then finds its name gone once it has the flock, and starts again.
+  if (!owner.empty() && !process_gone(owner)) return HeldLock::busy;
   if (::unlinkat(folder, name.c_str(), 0) != 0) return HeldLock::busy;
   return HeldLock::stale;
 }
@@ -940,9 +952,14 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
     }
     FileDescriptor owned(fd);
     slot_ = register_cleanup(lock);
-    // The flock first, then the pid: a lock with a pid and no flock is one
-    // whose writer is gone (look_at_held_lock).
+    // The flock first, then the pid: a lock without its flock is one whose
+    // writer is gone (look_at_held_lock). One taken over between the
+    // create and the flock is no longer at the name: start again.
     int error = ::flock(fd, LOCK_EX) == 0 ? 0 : errno;
+    if (error == 0 && !still_named(fd, folder, name)) {
+      unregister_cleanup(slot_);
+      continue;
+    }
     if (error == 0) error = write_all(fd, std::to_string(::getpid()) + "\n");
     if (error != 0) {
       ::unlinkat(folder, name.c_str(), 0);
