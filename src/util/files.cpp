@@ -955,12 +955,15 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
     // The flock first, then the pid: a lock without its flock is one whose
     // writer is gone (look_at_held_lock). One taken over between the
     // create and the flock is no longer at the name: start again.
-    int error = ::flock(fd, LOCK_EX) == 0 ? 0 : errno;
-    if (error == 0 && !still_named(fd, folder, name)) {
+    // A file system without flock (NFS without its lock manager) refuses
+    // it to every writer alike: its locks are then never taken over.
+    bool flocked = ::flock(fd, LOCK_EX) == 0;
+    if (flocked && !still_named(fd, folder, name)) {
       unregister_cleanup(slot_);
-      continue;
+      if (round < 8) continue;
+      throw SystemError(path, cannot_create, EAGAIN);
     }
-    if (error == 0) error = write_all(fd, std::to_string(::getpid()) + "\n");
+    int error = write_all(fd, std::to_string(::getpid()) + "\n");
     if (error != 0) {
       ::unlinkat(folder, name.c_str(), 0);
       unregister_cleanup(slot_);
