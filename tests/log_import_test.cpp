@@ -752,15 +752,14 @@ TEST_F(LogImportCli, EveryFormatThroughTheCommands) {
   EXPECT_EQ(merged.exit_code, 0) << merged.err;
   CliResult explained = run("explain " + path("b.xes") + " --format json");
   EXPECT_EQ(explained.exit_code, 0) << explained.err;
-  // check --file LOG: each demonstration of the log, under its line and
-  // its case ID (issue 33).
+  // check --file LOG: each demonstration of the log, under its case and line.
   write("d.csv",
         "case:concept:name,concept:name\n1,Add flour\n1,Stir\nc2,Stir\nc2,Add flour\n");
   CliResult checked = run("check " + path("a.csv") + " --file " + path("d.csv"));
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
   EXPECT_EQ(checked.out.substr(0, 69),
-            "line 2 (case '1'): imitate check of 2 steps: consistent and complete\n");
-  EXPECT_NE(checked.out.find("line 4 (case 'c2'): imitate check of 2 steps: inconsistent"),
+            "case \"1\" (line 2): imitate check of 2 steps: consistent and complete\n");
+  EXPECT_NE(checked.out.find("case \"c2\" (line 4): imitate check of 2 steps: inconsistent"),
             std::string::npos)
       << checked.out;
   CliResult json =

@@ -12,7 +12,7 @@
 namespace precon {
 namespace {
 
-constexpr std::uint32_t kUnseen = 0xFFFFFFFFu;
+constexpr std::uint32_t kNotYetInterned = 0xFFFFFFFFu;
 
 bool all_have_case_ids(const EventLog& log) {
   if (!log.has_case_ids()) return false;
@@ -171,8 +171,8 @@ Model assemble_shards_in_case_order(const ShardPlan& plan, std::vector<Unit> uni
       places.push_back(static_cast<std::uint32_t>(*at));
     }
     behaviors.push_back(std::move(places));
-    symbols.emplace_back(shards[i]->log.symbol_count(), kUnseen);
-    unit_symbols.emplace_back(part.log.symbol_count(), kUnseen);
+    symbols.emplace_back(shards[i]->log.symbol_count(), kNotYetInterned);
+    unit_symbols.emplace_back(part.log.symbol_count(), kNotYetInterned);
   }
   const auto order = merged_order(shards);
   all.log.reserve_steps(steps, order.size());
@@ -181,7 +181,7 @@ Model assemble_shards_in_case_order(const ShardPlan& plan, std::vector<Unit> uni
     const EventLog& log = shards[i]->log;
     for (std::uint32_t s : log.demonstration(d)) {
       std::uint32_t& symbol = symbols[i][s];
-      if (symbol == kUnseen)
+      if (symbol == kNotYetInterned)
         symbol = all.log.intern(behaviors[i][log.symbol(s).behavior], log.symbol(s).amount);
       all.log.push(symbol);
     }
@@ -189,7 +189,7 @@ Model assemble_shards_in_case_order(const ShardPlan& plan, std::vector<Unit> uni
     const UnitLog& unit_log = unit_logs[i]->log;
     for (std::uint32_t s : unit_log.demonstration(d)) {
       std::uint32_t& symbol = unit_symbols[i][s];
-      if (symbol == kUnseen) symbol = all_units.log.intern(unit_log.symbol(s));
+      if (symbol == kNotYetInterned) symbol = all_units.log.intern(unit_log.symbol(s));
       all_units.log.push(symbol);
     }
     all_units.log.end_demonstration();

@@ -272,16 +272,17 @@ class JsonValueWriter : public JsonForms<JsonValueWriter> {
 // writer: the text of check --file, or check_json's value.
 template <typename Writer>
 void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::size_t> line,
-                         std::string_view case_id = {}) {
+                         const LoggedCase* logged = nullptr) {
   // The keys in nlohmann's order (std::map: byte order).
-  auto write_case = [&] {
-    if (case_id.empty()) return;
-    w.key("case");
-    w.string(case_id);
-  };
   w.open('{');
+  // "case", of an event log's sequence: between "broken" and "complete".
+  auto case_name = [&] {
+    if (logged == nullptr || logged->name.empty()) return;
+    w.key("case");
+    w.string(logged->name);
+  };
   if (const auto* found = std::get_if<ImitateFindings>(&r.findings)) {
-    write_case();
+    case_name();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -350,7 +351,7 @@ void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::siz
       w.close('}');
     }
     w.close(']');
-    write_case();
+    case_name();
     w.key("complete");
     w.boolean(r.complete);
     w.key("consistent");
@@ -386,14 +387,18 @@ void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::siz
   w.boolean(r.consistent && r.complete);
   w.key("steps");
   w.integer(r.steps);
+  if (logged != nullptr && logged->trace != 0) {
+    w.key("trace");
+    w.integer(logged->trace);
+  }
   w.close('}');
 }
 
 void write_check_json(std::string& out, const CheckReport& r,
                       std::optional<std::size_t> line, std::size_t depth,
-                      std::string_view case_id) {
+                      const LoggedCase* logged) {
   JsonWriter w(out, depth);
-  describe_check_json(w, r, line, case_id);
+  describe_check_json(w, r, line, logged);
   w.finish();
 }
 
@@ -406,11 +411,16 @@ nlohmann::json check_json(const CheckReport& report) {
 }
 
 void append_check_json(std::string& out, const CheckReport& r,
+                       std::optional<std::size_t> line, std::size_t depth) {
+  append_check_json(out, r, line, depth, nullptr);
+}
+
+void append_check_json(std::string& out, const CheckReport& r,
                        std::optional<std::size_t> line, std::size_t depth,
-                       std::string_view case_id) {
+                       const LoggedCase* logged) {
   std::size_t before = out.size();
   try {
-    write_check_json(out, r, line, depth, case_id);
+    write_check_json(out, r, line, depth, logged);
   } catch (...) {
     out.resize(before);  // not the room written ahead (invalid UTF-8 throws)
     throw;

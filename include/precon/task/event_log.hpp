@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "precon/task/amount.hpp"
@@ -28,6 +29,15 @@ namespace precon {
 struct Symbol {
   std::uint32_t behavior = 0;
   Amount amount{1};
+};
+
+// What an event log calls one of its demonstrations: XES's trace number
+// (1-based, every <trace> of the file counted, those with no step too; 0 for
+// CSV) and its case's name (the trace's concept:name, CSV's case ID; empty
+// when it has none).
+struct LoggedCase {
+  std::uint32_t trace = 0;
+  std::string name;
 };
 
 class EventLog {
@@ -58,6 +68,15 @@ class EventLog {
   void set_case_ids(std::span<const std::string> case_ids);
   // Whether some demonstration has a case ID.
   [[nodiscard]] bool has_case_ids() const { return !case_ends_.empty(); }
+  // What the file calls each demonstration, in order, when its reader was
+  // asked (LogReadOptions::keep_cases: what check --file names in its
+  // reports); otherwise none is kept: a log of a million cases does not keep
+  // names nobody reads.
+  void add_case(LoggedCase logged) { cases_.push_back(std::move(logged)); }
+  // Demonstration d's, or null when none was kept.
+  [[nodiscard]] const LoggedCase* logged_case(std::size_t d) const {
+    return d < cases_.size() ? &cases_[d] : nullptr;
+  }
   [[nodiscard]] const Symbol& symbol(std::uint32_t s) const { return symbols_[s]; }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
 
@@ -79,6 +98,7 @@ class EventLog {
   // both empty while no demonstration has one (a task file's log).
   std::string case_bytes_;
   std::vector<std::uint64_t> case_ends_;
+  std::vector<LoggedCase> cases_;
   std::vector<Symbol> symbols_;
   std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
 };

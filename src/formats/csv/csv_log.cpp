@@ -630,6 +630,7 @@ class CsvLogReader {
       try {
         for (const CaseRow& row : case_rows_) out_.log.push(symbol_of(row.step));
         out_.log.end_demonstration(case_line_, case_name_);
+        if (options_.keep_cases) out_.log.add_case(LoggedCase{0, case_name_});
       } catch (const InputError& e) {
         emit_error_ = e;
       }

@@ -1013,6 +1013,8 @@ struct XesReader::State {
   std::vector<Event> trace;
   std::string trace_name;  // its concept:name, the demonstration's case ID
   int trace_line = 0;
+  // Its number in the file (with its name, kept with keep_cases).
+  std::uint32_t trace_number = 0;
   // The place of an event being made a step (its line and column set).
   Location where;
 
@@ -1047,6 +1049,7 @@ struct XesReader::State {
     } else if (local == "trace" && parent == Kind::log) {
       kind = Kind::trace;
       trace.clear();
+      ++trace_number;
       trace_name.clear();
       int column = 0;
       xml.place_here(trace_line, column);
@@ -1208,6 +1211,7 @@ struct XesReader::State {
       }
       for (const Event& e : trace) out.log.push(e.symbol);
       out.log.end_demonstration(trace_line, trace_name);
+      if (options.keep_cases) out.log.add_case(LoggedCase{trace_number, trace_name});
     } catch (const InputError& e) {
       fail(e.message(),
            e.where().file.empty() ? Location{file, trace_line, 1} : e.where());
