@@ -423,8 +423,11 @@ TEST(CheckStream, ImitateTextNamesTheFirstFewAndCountsTheRest) {
   CheckReport a = check_imitate(many, parse_steps("a"));
   EXPECT_EQ(a.imitate().demonstrations, 8u);
   EXPECT_EQ(a.imitate().first_demonstrations, (std::vector<std::size_t>{1, 2, 3, 4, 5}));
+  // One step, one noun (issue 34, "Confusing": "1 steps").
+  EXPECT_NE(check_text(a).find("imitate check of 1 step: "), std::string::npos)
+      << check_text(a);
   EXPECT_NE(
-      check_text(a).find("follows demonstrations 1, 2, 3, 4, 5 and 3 more for 1 steps"),
+      check_text(a).find("follows demonstrations 1, 2, 3, 4, 5 and 3 more for 1 step"),
       std::string::npos)
       << check_text(a);
   EXPECT_EQ(check_json(a)["demonstrations"],

@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -118,12 +120,100 @@ std::string without_case_ids(const std::string& model_file) {
   return file.dump(2);
 }
 
+// Whether `text` is a number PM4Py (pandas, XES's xs:double) reads as one:
+// a decimal float, the whole text.
+bool is_float_text(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  (void)std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
+// RFC 4180's records of `text`, each its fields (quotes undone).
+std::vector<std::vector<std::string>> csv_records(const std::string& text) {
+  std::vector<std::vector<std::string>> out(1, std::vector<std::string>(1));
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char ch = text[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        out.back().back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        out.back().back() += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.back().emplace_back();
+    } else if (ch == '\n') {
+      out.emplace_back(1);
+    } else {
+      out.back().back() += ch;
+    }
+  }
+  if (out.back().size() == 1 && out.back()[0].empty()) out.pop_back();
+  return out;
+}
+
+// Issue 33: `amount` is numeric everywhere, as PM4Py reads it (a float
+// attribute in XES, a number in CSV's column), and precon:amount beside it
+// has the exact text where the float is not exact (1/3), and only there.
+void expect_numeric_amounts(const std::string& log, LogFormat format) {
+  if (format == LogFormat::xes) {
+    RC_ASSERT(log.find("<string key=\"amount\"") == std::string::npos);
+    const std::string attribute = "<float key=\"amount\" value=\"";
+    for (std::size_t at = log.find(attribute); at != std::string::npos;
+         at = log.find(attribute, at + 1)) {
+      std::size_t start = at + attribute.size();
+      std::string value = log.substr(start, log.find('"', start) - start);
+      RC_ASSERT(is_float_text(value));
+      const std::size_t next = log.find_first_not_of(' ', log.find('\n', start) + 1);
+      const std::string exact_attribute = "<string key=\"precon:amount\" value=\"";
+      if (log.compare(next, exact_attribute.size(), exact_attribute) == 0) {
+        std::size_t from = next + exact_attribute.size();
+        auto exact = Amount::parse(log.substr(from, log.find('"', from) - from));
+        RC_ASSERT(exact.has_value());
+        RC_ASSERT(!exact->is_decimal());
+        RC_ASSERT(std::abs(exact->to_double() - std::strtod(value.c_str(), nullptr)) < 1e-12);
+      } else {
+        RC_ASSERT(Amount::parse(value).has_value());  // a decimal: the amount itself
+      }
+    }
+    return;
+  }
+  auto records = csv_records(log);
+  RC_ASSERT(!records.empty());
+  const auto& header = records.front();
+  auto column = [&](const std::string& name) {
+    return std::find(header.begin(), header.end(), name) - header.begin();
+  };
+  const auto amount = static_cast<std::size_t>(column("amount"));
+  const auto exact = static_cast<std::size_t>(column("precon:amount"));
+  RC_ASSERT(amount < header.size());
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    RC_ASSERT(records[r].size() == header.size());
+    RC_ASSERT(is_float_text(records[r][amount]));
+    if (exact < header.size() && !records[r][exact].empty()) {
+      auto a = Amount::parse(records[r][exact]);
+      RC_ASSERT(a.has_value());
+      RC_ASSERT(!a->is_decimal());
+      RC_ASSERT(std::abs(a->to_double() - std::strtod(records[r][amount].c_str(), nullptr)) <
+                1e-12);
+    }
+  }
+}
+
 // The log reads back to the model, its demonstrations named by the case IDs
 // the export gave them (a task file's numbered from 1); that model's log
 // reads back to it byte for byte.
 void expect_round_trip(const Model& model, LogFormat format) {
   InputFormat input = format == LogFormat::xes ? InputFormat::xes : InputFormat::csv;
-  auto back = read_back(demonstrations_log(model, format), input);
+  const std::string exported = demonstrations_log(model, format);
+  expect_numeric_amounts(exported, format);
+  auto back = read_back(exported, input);
   RC_ASSERT(without_case_ids(save_model(*back)) == without_case_ids(save_model(model)));
   RC_ASSERT(save_model(*read_back(demonstrations_log(*back, format), input)) ==
             save_model(*back));

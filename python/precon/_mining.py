@@ -134,8 +134,9 @@ def check_log(self, log, mode: str = "imitate", *, order_support: Any = 1,
     """Checks every case of an event log against the model: a DataFrame.
 
     One row per case, in the log's order: ``case`` (the case's label in a
-    DataFrame; for a file or a Task, the demonstration's position, 1-based,
-    as precon's exports number traces), ``consistent`` (nothing broken),
+    DataFrame; for a file or a Task, its case ID when it was read from a log,
+    else the demonstration's position, 1-based, as precon's exports number
+    traces), ``consistent`` (nothing broken),
     ``complete`` (a whole execution, nothing missing), ``first_error`` (the
     first step, 1-based, that broke something, or missing: pandas' Int64)
     and ``reports`` (per case the JSON text of ``precon check --format
@@ -167,6 +168,8 @@ def check_log(self, log, mode: str = "imitate", *, order_support: Any = 1,
     for note in checked["notes"]:
         warnings.warn(note, UserWarning, stacklevel=2)
     count = len(checked["reports"])
+    if labels is None and checked["case_ids"] is not None:
+        labels = checked["case_ids"]  # a file's (or a Task's) case IDs
     cases = pd.Series(range(1, count + 1) if labels is None else labels)
     if len(cases) != count:
         raise InternalError(f"check_log: {count} reports of {len(cases)} cases")

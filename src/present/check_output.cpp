@@ -447,7 +447,7 @@ void append_check_text(std::string& out, const CheckReport& r) {
   out += to_string(r.mode());
   out += " check of ";
   append_decimal(out, r.steps);
-  out += " steps: ";
+  out += r.steps == 1 ? " step: " : " steps: ";
   out += verdict;
   out += '\n';
   if (r.first_error) {
@@ -476,7 +476,7 @@ void append_check_text(std::string& out, const CheckReport& r) {
     }
     out += " for ";
     append_decimal(out, found->followed);
-    out += " steps\n";
+    out += found->followed == 1 ? " step\n" : " steps\n";
     if (!found->leaves.empty()) {
       out += "leaves them at ";
       out += found->leaves;

@@ -964,12 +964,22 @@ void FileLock::take(const detail::OutputPlace& place, const std::string& path) {
       throw SystemError(path, cannot_create, EAGAIN);
     }
     int error = write_all(fd, std::to_string(::getpid()) + "\n");
+    // The pid written, the file is closed as every written file is, its
+    // close checked (a file system may report a failed write only there),
+    // and the flock held on a read-only descriptor of it. In the moment
+    // between, the lock names a running writer: nobody takes it over.
+    FileDescriptor held(-1);
+    if (error == 0) {
+      held = FileDescriptor(::openat(folder, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
+      error = held.get() < 0 ? errno : owned.close();
+    }
+    if (error == 0 && flocked && ::flock(held.get(), LOCK_EX) != 0) error = errno;
     if (error != 0) {
       ::unlinkat(folder, name.c_str(), 0);
       unregister_cleanup(slot_);
       throw SystemError(path, "cannot write its lock file " + lock, error);
     }
-    lock_fd_ = std::move(owned);
+    lock_fd_ = std::move(held);
     break;
   }
   lock_ = std::move(lock);

@@ -21,6 +21,15 @@ from conftest import THESIS
 SIM7A = next(str(p) for p in THESIS if p.stem == "sim-7a")
 
 
+
+def without_cases(model_file):
+    """A model file without its case IDs ("cases") and checksum: what a frame
+    of case numbers adds to a Task's model."""
+    content = json.loads(model_file)
+    content.pop("cases", None)
+    content.pop("checksum")
+    return content
+
 def random_frame(rng):
     """A random log of cases numbered in order of first appearance (so every
     case order precon has is the rows' order), rows in that order."""
@@ -128,10 +137,12 @@ def test_check_log_of_a_file_is_the_cli_check_file(tmp_path, cli):
         result = model.check_log(str(log), mode=mode)
         expected = json.loads(cli("check", str(model_path), "--file", str(log), "--mode", mode,
                                   "--format", "json"))
+        cases = []
         for report in expected:
             del report["line"]
+            cases.append(report.pop("case"))  # the frame's own column
         assert [json.loads(r) for r in result["reports"]] == expected
-        assert list(result["case"]) == [1, 2, 3, 4]
+        assert list(result["case"]) == cases  # the file's case IDs
         assert [bool(c) for c in result["consistent"]] == [e["consistent"] for e in expected]
 
 
@@ -226,15 +237,17 @@ def test_amounts_are_numeric_in_every_frame_and_exact_through_them():
     assert list(df["amount"]) == [1 / 3, 2.0, 0.1, 1.0, 2.0]
     # 1/3 is no float's decimal: its exact text is beside it.
     assert list(df["precon:amount"]) == ["1/3", "2", "0.1", "1", "2"]
-    assert precon.from_dataframe(df, amount="amount").learn().model_file() == \
-        model.model_file()
+    # The same model, the frame's case numbers (0, 1) kept as case IDs.
+    assert without_cases(precon.from_dataframe(df, amount="amount").learn().model_file()) == \
+        without_cases(model.model_file())
     # Without it, a float column reads as each float's decimal text: 0.1 is 1/10.
     plain = precon.Task(demonstrations=["F(0.1) St(2)", "St(0.5)"]).learn()
     frame = plain.to_dataframe()
     assert "precon:amount" not in frame.columns and frame["amount"].dtype == np.float64
     assert precon.from_dataframe(frame, amount="amount").demonstrations[0][0].amount == \
         Fraction(1, 10)
-    assert precon.learn(frame, amount="amount").model_file() == plain.model_file()
+    assert without_cases(precon.learn(frame, amount="amount").model_file()) == \
+        without_cases(plain.model_file())
     execution = plain.run().to_dataframe()
     assert execution["amount"].dtype == np.float64
     assert list(execution.columns) == ["concept:name", "amount", "org:resource", "ignored"]

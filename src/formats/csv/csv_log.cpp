@@ -16,6 +16,7 @@
 #include "formats/event_log/activity_names.hpp"
 #include "formats/event_log/iso8601.hpp"
 #include "formats/event_log/log_builder.hpp"
+#include "formats/event_log/log_event.hpp"
 #include "precon/util/error.hpp"
 #include "task/step_text_table.hpp"
 #include "util/files.hpp"
@@ -258,9 +259,10 @@ enum class Role : std::uint8_t {
   timestamp,
   amount,
   actor,
-  behavior
+  behavior,
+  exact_amount  // precon:amount, an amount's exact text beside its float
 };
-constexpr std::size_t kRoles = 7;
+constexpr std::size_t kRoles = 8;
 
 // An event once its row is read: its text is gone. 20 bytes (an Instant
 // would align it to 24): what a log whose rows must be sorted keeps a row.
@@ -379,6 +381,7 @@ class CsvLogReader {
     read_header();
     has_time_ = has(Role::timestamp);
     has_behavior_ = has(Role::behavior);
+    has_exact_amount_ = has(Role::exact_amount);
     while (true) {
       if (scanner_.at_end()) {
         if (input_.complete()) break;
@@ -429,6 +432,7 @@ class CsvLogReader {
   void read_more() { read_more(scanner_.position(), scanner_.line()); }
 
   void read_header() {
+    static const std::string exact_amount_column = detail::kExactAmountKey;
     struct Wanted {
       Role role;
       const std::string* name;
@@ -441,6 +445,7 @@ class CsvLogReader {
         {Role::amount, &options_.amount_column, LogOption::amount_column},
         {Role::actor, &options_.actor_column, LogOption::actor_column},
         {Role::behavior, &options_.behavior_column, std::nullopt},
+        {Role::exact_amount, &exact_amount_column, std::nullopt},
     };
     while (!input_.complete() && input_.text().empty()) read_more();
     if (scanner_.at_end())
@@ -465,7 +470,7 @@ class CsvLogReader {
       auto it = std::find(names.begin(), names.end(), *w.name);
       bool optional =
           (w.role == Role::timestamp && *w.name == LogReadOptions{}.timestamp_column) ||
-          w.role == Role::behavior;
+          w.role == Role::behavior || w.role == Role::exact_amount;
       if (it == names.end()) {
         if (optional) continue;  // no timestamp column: the rows' order
         std::vector<std::string> shown;
@@ -574,7 +579,11 @@ class CsvLogReader {
     }
     step = *unit_step;
     if (options_.amount_column.empty()) return step;
-    const Field& amount_field = get(Role::amount);
+    // An amount a float cannot hold (1/3) has its exact text beside it
+    // (docs/formats.md, "Event logs"): that one is the amount.
+    const Field& amount_field = has_exact_amount_ && !get(Role::exact_amount).text.empty()
+                                    ? get(Role::exact_amount)
+                                    : get(Role::amount);
     if (amount_field.text == "1") return step;
     auto amount = Amount::parse(amount_field.text);
     if (!amount) {
@@ -681,6 +690,7 @@ class CsvLogReader {
   Columns columns_;
   bool has_time_ = false;
   bool has_behavior_ = false;
+  bool has_exact_amount_ = false;
 
   std::array<std::string, kRoles> scratch_;
   std::string ignored_scratch_;

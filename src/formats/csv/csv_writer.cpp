@@ -12,26 +12,30 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-std::string csv_header(bool with_actor, bool with_behavior) {
+std::string csv_header(const LogColumns& columns) {
   std::string out = "case:concept:name,concept:name,";
-  if (with_behavior) out += std::string(kBehaviorKey) + ",";
-  if (with_actor) out += "org:resource,";
-  return out + "amount\n";
+  if (columns.behavior) out += std::string(kBehaviorKey) + ",";
+  if (columns.actor) out += "org:resource,";
+  out += "amount";
+  if (columns.exact_amount) out += std::string(",") + kExactAmountKey;
+  return out + "\n";
 }
 
-std::string csv_row(const LogEvent& e, bool with_behavior) {
+std::string csv_row(const LogEvent& e, const LogColumns& columns) {
   std::string out = "," + csv_field(e.activity) + ",";
-  if (with_behavior) out += e.behavior + ",";
+  if (columns.behavior) out += e.behavior + ",";
   if (!e.actor.empty()) out += e.actor + ",";
-  return out + e.amount.to_string() + "\n";
+  const bool exact = e.amount.is_decimal();
+  out += exact ? e.amount.to_string() : float_text(e.amount);
+  if (columns.exact_amount) out += exact ? std::string(",") : "," + e.amount.to_string();
+  return out + "\n";
 }
 
-std::string csv_log(const std::vector<LogTrace>& traces, bool with_actor,
-                    bool with_behavior) {
-  std::string out = csv_header(with_actor, with_behavior);
+std::string csv_log(const std::vector<LogTrace>& traces, const LogColumns& columns) {
+  std::string out = csv_header(columns);
   for (std::size_t t = 0; t < traces.size(); ++t) {
     std::string case_id = std::to_string(t + 1);
-    for (const LogEvent& e : traces[t]) out += case_id + csv_row(e, with_behavior);
+    for (const LogEvent& e : traces[t]) out += case_id + csv_row(e, columns);
   }
   return out;
 }

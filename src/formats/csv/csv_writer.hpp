@@ -11,15 +11,17 @@
 namespace precon::detail {
 
 // The precon:behavior column is there once any behavior needs it, and then
-// gives every row's ID (a column is the file's).
-[[nodiscard]] std::string csv_header(bool with_actor, bool with_behavior);
+// gives every row's ID; precon:amount once an amount's float is not exact,
+// and then gives those amounts' exact text (a column is the file's).
+[[nodiscard]] std::string csv_header(const LogColumns& columns);
 // A field as RFC 4180 writes it: quoted when it holds a comma, a quote or a
 // line break.
 [[nodiscard]] std::string csv_field(const std::string& text);
-// A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT\n".
-[[nodiscard]] std::string csv_row(const LogEvent& e, bool with_behavior);
+// A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT[,EXACT]\n",
+// AMOUNT a number always (1/3 as its nearest float, EXACT "1/3").
+[[nodiscard]] std::string csv_row(const LogEvent& e, const LogColumns& columns);
 // A whole log of `traces`, case IDs from 1.
-[[nodiscard]] std::string csv_log(const std::vector<LogTrace>& traces, bool with_actor,
-                                  bool with_behavior);
+[[nodiscard]] std::string csv_log(const std::vector<LogTrace>& traces,
+                                  const LogColumns& columns);
 
 }  // namespace precon::detail

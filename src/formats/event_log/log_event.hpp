@@ -4,7 +4,9 @@
 // Private to the formats layer.
 #pragma once
 
+#include <charconv>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "precon/task/amount.hpp"
@@ -23,8 +25,31 @@ struct LogEvent {
 };
 using LogTrace = std::vector<LogEvent>;
 
+// What an exported log writes beside each event's activity and amount:
+// the actor (org:resource), the behavior ID (precon:behavior) once any
+// behavior needs it, and the exact amount (precon:amount) once any amount's
+// float is not exact. A column is the file's: present for every row.
+// An amount's nearest float, as the shortest text that reads back to it
+// (0.3333333333333333): what `amount` holds where the amount has no
+// finite decimal.
+[[nodiscard]] inline std::string float_text(const Amount& amount) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, amount.to_double());
+  return ec == std::errc() ? std::string(buffer, end) : amount.to_string();
+}
+
+struct LogColumns {
+  bool actor = false;
+  bool behavior = false;
+  bool exact_amount = false;
+};
+
 // Where a log names a behavior ID (XES: an event attribute of the precon
 // extension; CSV: a column).
 inline constexpr const char* kBehaviorKey = "precon:behavior";
+// Where a log keeps an amount's exact text when its float is not exact
+// (1/3: the float 0.3333333333333333 beside "1/3"), so that `amount` is
+// numeric everywhere (PM4Py's type) and reads back exactly.
+inline constexpr const char* kExactAmountKey = "precon:amount";
 
 }  // namespace precon::detail

@@ -36,17 +36,21 @@ LogEvent log_event(const Model& model, const std::string& behavior,
                   spec != nullptr && activity_needs_id(*spec)};
 }
 
-bool any_behavior(const std::vector<LogEvent>& events) {
-  return std::any_of(events.begin(), events.end(),
-                     [](const LogEvent& e) { return e.needs_id; });
+// The columns `events` need (LogColumns), adding to `columns`.
+void add_columns(const std::vector<LogEvent>& events, detail::LogColumns& columns) {
+  for (const LogEvent& e : events) {
+    columns.behavior = columns.behavior || e.needs_id;
+    columns.exact_amount = columns.exact_amount || !e.amount.is_decimal();
+  }
 }
 
 std::string write_log(const Model& model, const std::vector<LogTrace>& traces,
                       LogFormat format, bool with_actor) {
-  bool with_behavior = std::any_of(traces.begin(), traces.end(), any_behavior);
-  if (format == LogFormat::xes)
-    return detail::xes_log(model.header().name, traces, with_actor, with_behavior);
-  return detail::csv_log(traces, with_actor, with_behavior);
+  detail::LogColumns columns;
+  columns.actor = with_actor;
+  for (const LogTrace& trace : traces) add_columns(trace, columns);
+  if (format == LogFormat::xes) return detail::xes_log(model.header().name, traces, columns);
+  return detail::csv_log(traces, columns);
 }
 
 bool ends_with_ci(const std::string& text, const std::string& suffix) {
@@ -83,13 +87,14 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
     events.push_back(log_event(model, behaviors.at(symbol.behavior).id, symbol.amount));
   }
   bool xes = format == LogFormat::xes;
-  bool with_behavior = any_behavior(events);
+  detail::LogColumns columns;
+  add_columns(events, columns);
   std::vector<std::string> rendered;
   rendered.reserve(events.size());
   for (const LogEvent& e : events)
-    rendered.push_back(xes ? detail::xes_event(e) : detail::csv_row(e, with_behavior));
-  out << (xes ? detail::xes_header(model.header().name, false, with_behavior)
-              : detail::csv_header(false, with_behavior));
+    rendered.push_back(xes ? detail::xes_event(e) : detail::csv_row(e, columns));
+  out << (xes ? detail::xes_header(model.header().name, columns)
+              : detail::csv_header(columns));
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     // The case ID read from a log; else the demonstration's number from 1.
     std::string case_id(log.case_id(d));

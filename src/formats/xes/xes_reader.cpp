@@ -16,6 +16,7 @@
 
 #include "formats/event_log/iso8601.hpp"
 #include "formats/event_log/log_builder.hpp"
+#include "formats/event_log/log_event.hpp"
 #include "precon/util/error.hpp"
 #include "util/ascii.hpp"
 #include "util/files.hpp"
@@ -991,10 +992,14 @@ struct XesReader::State {
   std::string name;
   std::string transition;
   std::string amount;
+  // precon:amount, the exact text of an amount whose float is not exact
+  // (the writer's 1/3): read in its place.
+  std::string exact_amount;
   std::string time;
   // precon:behavior, the behavior's ID (precon's own exports).
   std::string behavior;
   bool has_name = false, has_amount = false, has_time = false, has_behavior = false;
+  bool has_exact_amount = false;
   int event_line = 0, event_column = 0;
   Location behavior_at;
   // The trace being read.
@@ -1055,7 +1060,7 @@ struct XesReader::State {
       xml.place_here(trace_line, column);
     } else if (local == "event" && parent == Kind::trace) {
       kind = Kind::event;
-      has_name = has_amount = has_time = has_behavior = false;
+      has_name = has_amount = has_time = has_behavior = has_exact_amount = false;
       transition.clear();
       xml.place_here(event_line, event_column);
     } else if (local == "global" || (local == "event" && parent != Kind::trace)) {
@@ -1109,6 +1114,9 @@ struct XesReader::State {
     if (!options.amount_key.empty() && key == options.amount_key) {
       amount.assign(value);
       has_amount = has_value;
+    } else if (key == detail::kExactAmountKey && has_value) {
+      exact_amount.assign(value);
+      has_exact_amount = true;
     }
   }
 
@@ -1154,7 +1162,7 @@ struct XesReader::State {
                              printable(options.amount_key) + "' (",
                          field_of(LogOption::amount_key), ")", event_at);
       }
-      auto a = Amount::parse(amount);
+      auto a = Amount::parse(has_exact_amount ? exact_amount : amount);
       if (!a) {
         fail("attribute '" + printable(options.amount_key) +
                  "': expected an amount (2, 0.5 or 1/4), got '" + printable(amount) + "'",

@@ -13,28 +13,30 @@ std::string xes_attribute(const std::string& type, const std::string& key,
   return "<" + type + " key=\"" + key + "\" value=\"" + xml_escape(value) + "\"/>";
 }
 
-// Exact: a decimal amount is a float's exact text; "1/3" has none, so it is
-// a string, which precon reads back exactly too.
+// A float always: a decimal amount as its exact text; "1/3" has none, so
+// its nearest float, and its exact text as precon:amount, which precon
+// reads back (the reader prefers it).
 std::string xes_amount(const Amount& amount) {
-  return xes_attribute(amount.is_decimal() ? "float" : "string", "amount",
-                       amount.to_string());
+  if (amount.is_decimal()) return xes_attribute("float", "amount", amount.to_string());
+  return xes_attribute("float", "amount", float_text(amount)) + "\n      " +
+         xes_attribute("string", kExactAmountKey, amount.to_string());
 }
 
 }  // namespace
 
-std::string xes_header(const std::string& name, bool with_actor, bool with_behavior) {
+std::string xes_header(const std::string& name, const LogColumns& columns) {
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!-- precon: IEEE 1849 (XES); docs/formats.md -->\n"
       "<log xes.version=\"2.0\" xmlns=\"http://www.xes-standard.org/\">\n"
       "  <extension name=\"Concept\" prefix=\"concept\" "
       "uri=\"http://www.xes-standard.org/concept.xesext\"/>\n";
-  if (with_actor) {
+  if (columns.actor) {
     out +=
         "  <extension name=\"Organizational\" prefix=\"org\" "
         "uri=\"http://www.xes-standard.org/org.xesext\"/>\n";
   }
-  if (with_behavior) {
+  if (columns.behavior || columns.exact_amount) {
     // A prefix the log uses is declared (docs/precon.xesext defines it).
     out += std::string("  <extension name=\"precon\" prefix=\"precon\" uri=\"") +
            kPreconExtensionUri + "\"/>\n";
@@ -68,8 +70,8 @@ std::string xes_event(const LogEvent& e) {
 }
 
 std::string xes_log(const std::string& name, const std::vector<LogTrace>& traces,
-                    bool with_actor, bool with_behavior) {
-  std::string out = xes_header(name, with_actor, with_behavior);
+                    const LogColumns& columns) {
+  std::string out = xes_header(name, columns);
   for (std::size_t t = 0; t < traces.size(); ++t) {
     out += xes_trace_start(t);
     for (const LogEvent& e : traces[t]) out += xes_event(e);
