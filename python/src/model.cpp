@@ -100,28 +100,6 @@ void write_demonstrations(const PyModel& m, LogFormat format, const std::string&
       &std::cout);
 }
 
-// Every distinct step of `logged` (a symbol) through validate_step at its
-// first demonstration, as `precon check --file LOG` does before it checks:
-// a step the catalogue does not allow is an InputError at its place, and
-// the notes about a catalogue-less task's amounts are returned, each once.
-std::vector<std::string> validate_logged_steps(const Task& checked,
-                                               const LoggedTask& logged) {
-  const auto& behaviors = logged.header.catalogue.behaviors();
-  std::vector<std::string> notes;
-  std::vector<char> seen(logged.log.symbol_count(), 0);
-  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
-    for (std::uint32_t s : logged.log.demonstration(d)) {
-      if (seen[s] != 0) continue;
-      seen[s] = 1;
-      const Symbol& symbol = logged.log.symbol(s);
-      const Step step{behaviors[symbol.behavior].id, symbol.amount,
-                      Location{logged.header.source, logged.log.line(d), 0}};
-      if (auto said = validate_step(checked, step))
-        notes.push_back(step.where.to_string() + ": " + *said);
-    }
-  }
-  return notes;
-}
 
 // check_log's one call: every demonstration of `logged` checked by one
 // Checker, without the GIL, as `precon check --file LOG` checks them. As
@@ -139,7 +117,8 @@ py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
   {
     py::gil_scoped_release release;
     Checker checker = m.task->checker(parsed, options);
-    notes = validate_logged_steps(checker.model().header(), log);
+    validate_symbols(checker.model().header(), log,
+                     [&](const std::string& note) { notes.push_back(note); });
     const auto& behaviors = log.header.catalogue.behaviors();
     reports.reserve(log.log.demonstration_count());
     std::vector<Step> steps;

@@ -115,4 +115,57 @@ struct CompactNormalized {
 // All of the above, in the thesis's order.
 [[nodiscard]] Normalized normalize(const Task& task);
 
+namespace detail {
+
+// One aggregated step: consecutive kept steps of one behavior (generalization
+// 3). Removed behaviors are dropped first, so a run may span one.
+struct Run {
+  std::uint32_t behavior = 0;
+  std::uint32_t first = 0;        // the symbol of its first step
+  std::uint32_t parts_begin = 0;  // into RunReader::parts
+  std::uint32_t parts = 0;        // how many steps it aggregates
+  Amount total;                   // their sum
+};
+
+// Turns a demonstration into its runs, reusing its buffers between calls
+// (normalization, and the report's repeats and aggregated steps).
+class RunReader {
+ public:
+  // `removed`: per behavior, whether relevance removed it (kept as a
+  // reference: it outlives the reader).
+  RunReader(const EventLog& log, const std::vector<char>& removed)
+      : log_(log), removed_(removed) {}
+  const std::vector<Run>& read(std::size_t d) { return read(log_.demonstration(d)); }
+
+  const std::vector<Run>& read(std::span<const std::uint32_t> demo) {
+    runs_.clear();
+    parts_.clear();
+    for (std::uint32_t s : demo) {
+      const Symbol& symbol = log_.symbol(s);
+      if (removed_[symbol.behavior] != 0) continue;
+      if (!runs_.empty() && runs_.back().behavior == symbol.behavior) {
+        runs_.back().total += symbol.amount;
+        ++runs_.back().parts;
+      } else {
+        runs_.push_back(Run{symbol.behavior, s, static_cast<std::uint32_t>(parts_.size()),
+                            1, symbol.amount});
+      }
+      parts_.push_back(s);
+    }
+    return runs_;
+  }
+
+  [[nodiscard]] std::span<const std::uint32_t> parts(const Run& run) const {
+    return {parts_.data() + run.parts_begin, run.parts};
+  }
+
+ private:
+  const EventLog& log_;
+  const std::vector<char>& removed_;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> parts_;
+};
+
+}  // namespace detail
+
 }  // namespace precon

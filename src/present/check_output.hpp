@@ -41,6 +41,13 @@ void append_check_json(std::string& out, const CheckReport& report,
 // Appends check_text(report).
 void append_check_text(std::string& out, const CheckReport& report);
 
+// validate_step (exec/check.hpp) for each distinct step of the log (a
+// symbol) at its first demonstration, before anything is checked: a step
+// the catalogue does not allow is an InputError at its place; each note
+// (a catalogue-less task's amount never seen) goes to `note` once.
+void validate_symbols(const Task& task, const LoggedTask& logged,
+                      const std::function<void(const std::string&)>& note);
+
 enum class CheckFormat { text, json };
 
 // "text", "json": the default first.

@@ -100,8 +100,9 @@ class ReportStream {
   bool first_ = true;
 };
 
-// validate_step for each distinct step of the log (a symbol), at its first
-// demonstration, before anything is checked.
+
+}  // namespace
+
 void validate_symbols(const Task& task, const LoggedTask& logged,
                       const std::function<void(const std::string&)>& note) {
   const auto& behaviors = logged.header.catalogue.behaviors();
@@ -118,8 +119,6 @@ void validate_symbols(const Task& task, const LoggedTask& logged,
     }
   }
 }
-
-}  // namespace
 
 void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
                      std::uint64_t input_limit,

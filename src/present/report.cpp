@@ -22,6 +22,7 @@
 #include "present/describe.hpp"
 #include "util/markup.hpp"
 #include "util/strings.hpp"
+#include "util/symbols_key.hpp"
 
 namespace precon {
 namespace {
@@ -155,53 +156,16 @@ std::vector<Step> raw_steps(const Model& m, std::size_t d) {
   return steps;
 }
 
-// Normalization's runs (learn/normalize.cpp): a demonstration's kept steps,
-// consecutive steps of one behavior joined into one of their total. A run
-// of two or more steps is a repeat; the runs are the aggregated steps.
-class RunReader {
- public:
-  struct Run {
-    std::uint32_t behavior = 0;
-    Amount total;
-    std::size_t first_part = 0;  // into parts()
-    std::size_t parts = 0;
-  };
-
-  RunReader(const EventLog& log, std::vector<char> removed)
-      : log_(log), removed_(std::move(removed)) {}
-
-  const std::vector<Run>& read(std::size_t d) {
-    runs_.clear();
-    parts_.clear();
-    for (std::uint32_t s : log_.demonstration(d)) {
-      const Symbol& symbol = log_.symbol(s);
-      if (removed_[symbol.behavior] != 0) continue;
-      if (!runs_.empty() && runs_.back().behavior == symbol.behavior) {
-        runs_.back().total += symbol.amount;
-        ++runs_.back().parts;
-      } else {
-        runs_.push_back(Run{symbol.behavior, symbol.amount, parts_.size(), 1});
-      }
-      parts_.push_back(s);
-    }
-    return runs_;
-  }
-
-  // The steps (symbols) of a run of the last read.
-  [[nodiscard]] std::span<const std::uint32_t> parts(const Run& run) const {
-    return {parts_.data() + run.first_part, run.parts};
-  }
-
- private:
-  const EventLog& log_;
-  std::vector<char> removed_;
-  std::vector<Run> runs_;
-  std::vector<std::uint32_t> parts_;
-};
+// Normalization's runs (learn/normalize.hpp, RunReader): a demonstration's
+// kept steps, consecutive steps of one behavior joined into one of their
+// total. A run of two or more steps is a repeat; the runs are the
+// aggregated steps.
+using detail::RunReader;
 
 // Demonstration d after removal and aggregation (Normalized::aggregated).
 std::vector<Step> aggregated_steps(const Model& m, std::size_t d) {
-  RunReader reader(m.event_log(), removed_mask(m));
+  const std::vector<char> removed = removed_mask(m);
+  RunReader reader(m.event_log(), removed);
   std::vector<Step> out;
   for (const auto& run : reader.read(d))
     out.push_back(Step{m.catalogue().behaviors()[run.behavior].id, run.total, {}});
@@ -217,7 +181,8 @@ struct Repeats {
 
 Repeats repeats_of(const Model& m, std::size_t limit) {
   const EventLog& log = m.event_log();
-  RunReader reader(log, removed_mask(m));
+  const std::vector<char> removed = removed_mask(m);
+  RunReader reader(log, removed);
   Repeats out;
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     for (const auto& run : reader.read(d)) {
@@ -262,19 +227,8 @@ struct Variant {
 
 // A demonstration's steps (event-log symbols: a distinct behavior and
 // amount each) as a key, viewed in the model's log.
-struct StepsHash {
-  std::size_t operator()(std::span<const std::uint32_t> steps) const noexcept {
-    std::uint64_t h = mix64(steps.size());
-    for (std::uint32_t s : steps) h = mix64(h ^ s);
-    return static_cast<std::size_t>(h);
-  }
-};
-struct StepsEqual {
-  bool operator()(std::span<const std::uint32_t> a,
-                  std::span<const std::uint32_t> b) const noexcept {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end());
-  }
-};
+using StepsHash = detail::SymbolsHash;
+using StepsEqual = detail::SymbolsEqual;
 
 std::vector<Variant> variants_of(const Model& m) {
   const EventLog& log = m.event_log();

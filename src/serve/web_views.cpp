@@ -18,6 +18,7 @@
 #include "precon/util/hash.hpp"
 #include "present/describe.hpp"
 #include "serve/web_internal.hpp"
+#include "util/symbols_key.hpp"
 
 namespace precon::detail {
 namespace {
@@ -42,19 +43,8 @@ json behaviors_json(const Model& model) {
 }
 
 // A demonstration's steps (event-log symbols) as a key, viewed in the log.
-struct StepsHash {
-  std::size_t operator()(std::span<const std::uint32_t> steps) const noexcept {
-    std::uint64_t h = mix64(steps.size());
-    for (std::uint32_t s : steps) h = mix64(h ^ s);
-    return static_cast<std::size_t>(h);
-  }
-};
-struct StepsEqual {
-  bool operator()(std::span<const std::uint32_t> a,
-                  std::span<const std::uint32_t> b) const noexcept {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end());
-  }
-};
+using StepsHash = detail::SymbolsHash;
+using StepsEqual = detail::SymbolsEqual;
 
 // The demonstrations grouped by their exact sequence of steps: a model of
 // 100,000 demonstrations usually has far fewer variants, and the page shows
