@@ -2,7 +2,10 @@
 // "Asking the teacher"): the `questions`, `answer` and `told` ops. An answer
 // is a told fact: the model becomes the model with it told (learned again,
 // validated), and the session continues under it, its steps replayed.
+#include <algorithm>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "formats/json/json.hpp"
 #include "precon/exec/learned_task.hpp"
@@ -28,26 +31,33 @@ std::string dumped(const json& value) {
 // merge_told: the request, not a file.
 ToldName answer_name(const std::string& id) { return ToldName{id, Location{}}; }
 
+// The request's `key`, a list of distinct behavior IDs (`example` shows one
+// in the message when it is not), as told names.
+std::vector<ToldName> distinct_names(const json& request, const char* key,
+                                     const std::string& example) {
+  const std::string field = std::string("\"") + key + "\": ";
+  const json& list = request_field(request, key);
+  if (!list.is_array())
+    throw ProtocolError(field + "expected a list of behavior IDs such as " + example +
+                        ", got " + dumped(list));
+  std::vector<ToldName> names;
+  for (const auto& item : list) {
+    if (!item.is_string())
+      throw ProtocolError(field + "expected behavior IDs (strings), got " + dumped(item));
+    ToldName name = answer_name(item.get<std::string>());
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      throw ProtocolError(field + json_text(name.id) + " is named twice");
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
 // {"kind": "alternatives", "behavior": "Ha", "options": ["Ha", "Tu"],
 // "alternatives": true}: the options asked about (the question's, behavior
 // first) told a choice (true) or not (false).
 ToldFacts alternatives_answer(const json& request, const std::string& behavior) {
-  const json& options = request_field(request, "options");
-  if (!options.is_array())
-    throw ProtocolError("\"options\": expected a list of behavior IDs such as [\"Ha\", "
-                        "\"Tu\"], got " +
-                        dumped(options));
   ToldGroup group;
-  for (const auto& option : options) {
-    if (!option.is_string())
-      throw ProtocolError("\"options\": expected behavior IDs (strings), got " +
-                          dumped(option));
-    ToldName name = answer_name(option.get<std::string>());
-    for (const auto& earlier : group.behaviors)
-      if (earlier == name)
-        throw ProtocolError("\"options\": " + json_text(name.id) + " is named twice");
-    group.behaviors.push_back(std::move(name));
-  }
+  group.behaviors = distinct_names(request, "options", "[\"Ha\", \"Tu\"]");
   if (group.behaviors.size() < 2)
     throw ProtocolError("\"options\": expected two behavior IDs or more");
   if (!(group.behaviors.front() == answer_name(behavior)))
@@ -68,24 +78,9 @@ ToldFacts answer_fact(const json& request) {
   std::string behavior = request_string(request, "behavior");
   ToldFacts fact;
   if (kind == "preconditions") {
-    const json& needs = request_field(request, "needs");
-    if (!needs.is_array()) {
-      throw ProtocolError("\"needs\": expected a list of behavior IDs such as [\"Bo\", "
-                          "\"T\"] ([] for none), got " +
-                          dumped(needs));
-    }
-    ToldPreconditions told{answer_name(behavior), {}};
-    for (const auto& need : needs) {
-      if (!need.is_string())
-        throw ProtocolError("\"needs\": expected behavior IDs (strings), got " +
-                            dumped(need));
-      ToldName name = answer_name(need.get<std::string>());
-      for (const auto& earlier : told.needs)
-        if (earlier == name)
-          throw ProtocolError("\"needs\": " + json_text(name.id) + " is named twice");
-      told.needs.push_back(std::move(name));
-    }
-    fact.preconditions.push_back(std::move(told));
+    fact.preconditions.push_back(ToldPreconditions{
+        answer_name(behavior),
+        distinct_names(request, "needs", "[\"Bo\", \"T\"] ([] for none)")});
   } else if (kind == "required") {
     const json& required = request_field(request, "required");
     if (!required.is_boolean())
