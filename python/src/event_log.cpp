@@ -527,6 +527,14 @@ py::object factorize_strings(const py::array& values) {
   return py::make_tuple(codes, uniques);
 }
 
+py::object case_ids_of(const EventLog& log) {
+  if (!log.has_case_ids()) return py::none();
+  py::list ids;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    ids.append(py::str(std::string(log.case_id(d))));
+  return ids;
+}
+
 py::dict log_columns(const EventLog& log, const Catalogue& catalogue) {
   const std::size_t steps = log.step_count();
   py::array_t<std::int64_t> case_index(static_cast<py::ssize_t>(steps));
@@ -559,15 +567,8 @@ py::dict log_columns(const EventLog& log, const Catalogue& catalogue) {
     activities.append(activity_of(b));
     needs_id = needs_id || activity_needs_id(b);
   }
-  py::object case_ids = py::none();
-  if (log.has_case_ids()) {
-    py::list ids_of_cases;
-    for (std::size_t d = 0; d < log.demonstration_count(); ++d)
-      ids_of_cases.append(py::str(std::string(log.case_id(d))));
-    case_ids = ids_of_cases;
-  }
   py::dict out;
-  out["case_ids"] = case_ids;
+  out["case_ids"] = case_ids_of(log);
   out["activities"] = activities;
   out["needs_id"] = needs_id;
   out["case"] = case_index;

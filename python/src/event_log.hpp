@@ -59,4 +59,8 @@ struct Columns {
 // precon:behavior column must give them)}.
 [[nodiscard]] py::dict log_columns(const EventLog& log, const Catalogue& catalogue);
 
+// The log's case IDs, one str per demonstration, or None when it has none
+// (a task file's log).
+[[nodiscard]] py::object case_ids_of(const EventLog& log);
+
 }  // namespace precon::python

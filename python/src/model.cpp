@@ -148,15 +148,7 @@ py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
   out["first_error"] = first_error;
   out["reports"] = texts;
   out["notes"] = py::cast(notes);
-  // The log's case IDs (issue 33: kept from the file), else None.
-  py::object case_ids = py::none();
-  if (log.log.has_case_ids()) {
-    py::list ids;
-    for (std::size_t d = 0; d < log.log.demonstration_count(); ++d)
-      ids.append(py::str(std::string(log.log.case_id(d))));
-    case_ids = ids;
-  }
-  out["case_ids"] = case_ids;
+  out["case_ids"] = case_ids_of(log.log);  // issue 33: kept from the file, else None
   return out;
 }
 
