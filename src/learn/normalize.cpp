@@ -177,25 +177,6 @@ std::vector<std::uint32_t> behaviors_of_symbols(const EventLog& log) {
   return behavior_of;
 }
 
-// How many demonstrations contain each of `behaviors` behaviors, each
-// symbol's behavior read from `behavior_of` (kRemoved: none).
-std::vector<std::size_t> count_containing(const EventLog& log,
-                                          const std::vector<std::uint32_t>& behavior_of,
-                                          std::size_t behaviors) {
-  const std::size_t total = log.demonstration_count();
-  std::vector<std::size_t> containing(behaviors, 0);
-  std::vector<std::size_t> last_demo(behaviors, total);
-  for (std::size_t d = 0; d < total; ++d) {
-    for (std::uint32_t s : log.demonstration(d)) {
-      std::uint32_t b = behavior_of[s];
-      if (last_demo[b] == d) continue;
-      last_demo[b] = d;
-      ++containing[b];
-    }
-  }
-  return containing;
-}
-
 // Marks the symbols of removed behaviors kRemoved in `behavior_of`.
 void mark_removed(std::vector<std::uint32_t>& behavior_of,
                   const std::vector<char>& removed) {
@@ -562,14 +543,12 @@ std::vector<std::vector<std::uint32_t>> exclusive_choices(
 
 // Relevance over a whole log: the plain rule, and when it removes something,
 // again with the choices (their evidence read only then).
-std::vector<Removal> relevance_removals(const EventLog& log,
-                                        const std::vector<std::uint32_t>& behavior_of,
-                                        const Catalogue& catalogue,
+std::vector<Removal> relevance_removals(const EventLog& log, const Catalogue& catalogue,
                                         const Amount& threshold,
                                         const ToldFacts* told = nullptr) {
   const std::size_t total = log.demonstration_count();
   std::vector<std::size_t> containing =
-      count_containing(log, behavior_of, catalogue.behaviors().size());
+      demonstrations_containing(log, catalogue.behaviors().size());
   std::vector<Removal> removed =
       removals_of(containing, total, catalogue, threshold, nullptr, told);
   if (removed.empty()) return removed;
@@ -699,13 +678,29 @@ std::vector<Step> aggregate_repeats(const std::vector<Step>& steps,
   return out;
 }
 
+std::vector<std::size_t> demonstrations_containing(const EventLog& log,
+                                                   std::size_t behaviors) {
+  const std::size_t total = log.demonstration_count();
+  std::vector<std::size_t> containing(behaviors, 0);
+  std::vector<std::size_t> last_demo(behaviors, total);
+  for (std::size_t d = 0; d < total; ++d) {
+    for (std::uint32_t s : log.demonstration(d)) {
+      const std::uint32_t b = log.symbol(s).behavior;
+      if (last_demo[b] == d) continue;
+      last_demo[b] = d;
+      ++containing[b];
+    }
+  }
+  return containing;
+}
+
 std::vector<Removal> irrelevant_behaviors(const Task& task) {
   return irrelevant_behaviors(event_log_of(task), task.catalogue, task.threshold);
 }
 
 std::vector<Removal> irrelevant_behaviors(const EventLog& log, const Catalogue& catalogue,
                                           const Amount& threshold) {
-  return relevance_removals(log, behaviors_of_symbols(log), catalogue, threshold);
+  return relevance_removals(log, catalogue, threshold);
 }
 
 std::vector<std::vector<std::string>> generalized_behaviors(
@@ -743,7 +738,7 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   const std::size_t behaviors = catalogue.behaviors().size();
   // Each symbol's behavior, then kRemoved for those found irrelevant.
   std::vector<std::uint32_t> kept = behaviors_of_symbols(log);
-  out.removed = relevance_removals(log, kept, catalogue, threshold, &told);
+  out.removed = relevance_removals(log, catalogue, threshold, &told);
   mark_removed(kept, removed_mask(out.removed, catalogue));
 
   // Generalized behaviors are found on the aggregated demonstrations.
@@ -758,8 +753,8 @@ ShardRelevance relevance_of(const LoggedTask& shard) {
   ShardRelevance out;
   out.header = shard.header;
   out.demonstrations = shard.log.demonstration_count();
-  out.containing = count_containing(shard.log, behaviors_of_symbols(shard.log),
-                                    shard.header.catalogue.behaviors().size());
+  out.containing =
+      demonstrations_containing(shard.log, shard.header.catalogue.behaviors().size());
   // Any behavior may lack from another shard's demonstration: places for
   // all; pairs with one every demonstration here has are implied.
   std::vector<char> demonstrated(out.containing.size(), 0);

@@ -115,6 +115,12 @@ struct CompactNormalized {
 // All of the above, in the thesis's order.
 [[nodiscard]] Normalized normalize(const Task& task);
 
+// Per behavior of a catalogue of `behaviors`, how many demonstrations of
+// `log` contain it (what relevance counts; the report's and the model
+// file's check read it too).
+[[nodiscard]] std::vector<std::size_t> demonstrations_containing(const EventLog& log,
+                                                                 std::size_t behaviors);
+
 namespace detail {
 
 // One aggregated step: consecutive kept steps of one behavior (generalization

@@ -196,23 +196,6 @@ Repeats repeats_of(const Model& m, std::size_t limit) {
   return out;
 }
 
-// Per catalogue behavior: how many demonstrations have it, in one pass.
-std::vector<std::size_t> demonstrations_per_behavior(const Model& m) {
-  const EventLog& log = m.event_log();
-  const std::size_t behaviors = m.catalogue().behaviors().size();
-  std::vector<std::size_t> count(behaviors, 0);
-  std::vector<std::size_t> last_seen(behaviors, 0);  // demonstration + 1
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    for (std::uint32_t s : log.demonstration(d)) {
-      const std::uint32_t b = log.symbol(s).behavior;
-      if (last_seen[b] == d + 1) continue;
-      last_seen[b] = d + 1;
-      ++count[b];
-    }
-  }
-  return count;
-}
-
 // Demonstrations done step for step alike, in the order each first
 // appears: a log of 100,000 runs of a few variants is a few rows. Only the
 // first few of each variant's demonstrations are kept (its tooltip lists
@@ -351,7 +334,8 @@ class ReportWriter {
         "one step</th><th>Unit</th><th>Demonstrations</th><th>Learned "
         "as</th></tr></thead>\n"
         "<tbody>\n";
-    const std::vector<std::size_t> with = demonstrations_per_behavior(m_);
+    const std::vector<std::size_t> with =
+        demonstrations_containing(m_.event_log(), m_.catalogue().behaviors().size());
     for (std::size_t b = 0; b < m_.catalogue().behaviors().size(); ++b) {
       const BehaviorSpec& spec = m_.catalogue().behaviors()[b];
       std::vector<std::string> amounts;

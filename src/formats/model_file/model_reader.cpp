@@ -936,23 +936,6 @@ StoredLearned read_learned(JsonReader& reader) {
   return out;
 }
 
-// Per behavior of the catalogue, how many demonstrations contain it.
-std::vector<std::size_t> containing_counts(const LoggedTask& logged) {
-  const EventLog& log = logged.log;
-  const std::size_t behaviors = logged.header.catalogue.behaviors().size();
-  std::vector<std::size_t> containing(behaviors, 0);
-  std::vector<std::size_t> last(behaviors, log.demonstration_count());
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    for (std::uint32_t s : log.demonstration(d)) {
-      const std::uint32_t b = log.symbol(s).behavior;
-      if (last[b] == d) continue;
-      last[b] = d;
-      ++containing[b];
-    }
-  }
-  return containing;
-}
-
 // What learning would have said of the stored units and removals, as far as
 // their structure and counts show without learning again: units in
 // catalogue order of their first member, each named by its members,
@@ -975,7 +958,8 @@ bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
     if (!first || *first < after) return false;
     after = *first + 1;
   }
-  std::vector<std::size_t> containing = containing_counts(logged);
+  const std::vector<std::size_t> containing =
+      demonstrations_containing(logged.log, logged.header.catalogue.behaviors().size());
   after = 0;
   for (const Removal& removal : learned.removed) {
     auto at = catalogue.index_of(removal.behavior);
