@@ -112,6 +112,7 @@ precon_library(precon_core
   src/task/decompose.cpp
   src/task/demonstration.cpp
   src/task/event_log.cpp
+  src/task/parameters.cpp
   src/task/scene.cpp
   src/task/segment.cpp
   src/task/task.cpp

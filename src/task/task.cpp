@@ -77,6 +77,7 @@ Task header_of(const Task& task) {
   header.catalogue = task.catalogue;
   header.catalogue_given = task.catalogue_given;
   header.told = task.told;
+  header.objects = task.objects;
   header.source = task.source;
   return header;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "precon/task/amount.hpp"
+#include "precon/task/parameters.hpp"
 #include "precon/util/hash.hpp"
 
 namespace precon {
@@ -22,6 +23,9 @@ struct BehaviorSpec {
   std::string name;             // "Add Flour" (may be empty)
   std::vector<Amount> amounts;  // allowed in one step, ascending, distinct
   std::string unit;             // "cup" (may be empty)
+  // The parameters its steps give values to, in declaration order
+  // (parameters.hpp); none for a behavior of the thesis.
+  std::vector<ParameterSpec> parameters{};
 };
 
 class Catalogue {

@@ -10,18 +10,22 @@
 #include <vector>
 
 #include "precon/task/amount.hpp"
+#include "precon/task/parameters.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {
 
-// One primitive step: a behavior done once with an amount.
+// One primitive step: a behavior done once with an amount, and the
+// behavior's parameters given values ("Clean(1, toy=blue_toy)"; none for a
+// behavior without parameters, parameters.hpp).
 struct Step {
   std::string behavior;
   Amount amount{1};
   Location where;  // where it was written, for error messages
+  std::vector<Argument> arguments{};  // in the order written
 
   friend bool operator==(const Step& a, const Step& b) {
-    return a.behavior == b.behavior && a.amount == b.amount;
+    return a.behavior == b.behavior && a.amount == b.amount && a.arguments == b.arguments;
   }
 };
 
@@ -30,6 +34,9 @@ struct Demonstration {
   std::vector<Step> steps;
   Location where;
   std::string case_id{};  // the log's case it was read from ("" for none)
+  // The states recorded before its steps (parameters.hpp), by step; empty
+  // when none was recorded.
+  std::vector<StepState> states{};
 };
 
 // True for letters, digits and '_' starting with a letter.

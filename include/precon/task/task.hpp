@@ -8,6 +8,7 @@
 #include "precon/task/amount.hpp"
 #include "precon/task/catalogue.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/parameters.hpp"
 #include "precon/task/told.hpp"
 
 namespace precon {
@@ -25,11 +26,14 @@ struct Task {
   std::vector<Demonstration> demonstrations;
   // What the teacher told beyond the demonstrations (told.hpp).
   ToldFacts told;
+  // The objects of the world the behaviors' parameters are about, in
+  // declaration order (parameters.hpp); empty for a task of the thesis.
+  std::vector<WorldObject> objects{};
   std::string source;  // the file it came from, for messages
 };
 
 // The task without its demonstrations: name, threshold, catalogue, told
-// facts, source.
+// facts, objects, source.
 [[nodiscard]] Task header_of(const Task& task);
 
 // Checks the demonstrations against the catalogue (or, without one, builds
