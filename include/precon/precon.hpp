@@ -32,10 +32,12 @@
 
 // learn: what is learned
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 
 // exec: executing and checking
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
+#include "precon/exec/parameters.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
 
