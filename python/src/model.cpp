@@ -478,8 +478,8 @@ void bind_model_rest(py::class_<PyModel>& model) {
           [](const py::bytes& bytes) { return PyModel(model_unpickle(bytes)); }))
       .def("__repr__", [](const PyModel& m) {
         return "<precon.Model '" + m.model->header().name +
-               "': " + std::to_string(m.model->units().size()) + " units from " +
-               std::to_string(m.model->demonstration_count()) + " demonstrations>";
+               "': " + count_noun(m.model->units().size(), "unit") + " from " +
+               count_noun(m.model->demonstration_count(), "demonstration") + ">";
       });
 }
 

@@ -247,3 +247,10 @@ def test_help_reads_well():
     for function in (precon.load, precon.load_model, precon.load_task, precon.from_dataframe,
                      precon.merge, precon.dask.learn):
         assert function.__doc__
+
+
+def test_model_repr_counts_in_words():
+    one = precon.Task(demonstrations=["F(1)"]).learn()
+    assert repr(one) == "<precon.Model '': 1 unit from 1 demonstration>"
+    two = precon.Task(demonstrations=["F(1) St(1)", "St(1) F(1)"]).learn()
+    assert repr(two) == "<precon.Model '': 2 units from 2 demonstrations>"
