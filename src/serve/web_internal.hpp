@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -80,14 +81,23 @@ class TaskViews {
   [[nodiscard]] const Model& model() const { return *model_; }
 
  private:
+  // The variants, most frequent first, ties by first shown; grouped on a
+  // thread of their own while the server starts listening (a log of 100,000
+  // variants takes 0.2 s), waited for by the first request that needs them.
+  [[nodiscard]] const std::vector<Variant>& variants() const { return variants_.get(); }
+
   std::shared_ptr<const Model> model_;
-  std::vector<Variant> variants_;  // most frequent first, ties by first shown
-  nlohmann::json precedence_;      // graph --precedence --format json
+  std::shared_future<std::vector<Variant>> variants_;
+  nlohmann::json precedence_;  // graph --precedence --format json
   // Each precedence node's unit and occurrence (START and END have none).
   std::map<std::string, std::pair<UnitId, std::size_t>> instances_;
   std::string task_reply_;
   // Shared by every session's views of this model; built as they ask.
   std::shared_ptr<UnitGraphs> graphs_;
+  // The warm-up view (below), made after the variants on its own thread.
+  // Last, so that it is destroyed first: its future waits for the thread,
+  // which reads the members above.
+  std::future<void> warm_;
 };
 
 inline constexpr std::size_t kMaxVariants = 500;

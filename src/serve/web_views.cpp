@@ -178,7 +178,8 @@ TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
     instances_[instance["id"].get<std::string>()] = {
         *unit, instance.value("occurrence", std::size_t{1})};
   }
-  variants_ = group_variants(m);
+  variants_ = std::async(std::launch::async, [model = model_] { return group_variants(*model); })
+                  .share();
   json units = json::array();
   for (const auto& u : m.units()) units.push_back(u.id);
   json reply = {{"ok", true},
@@ -190,11 +191,18 @@ TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
                 {"explain", std::move(explain)},
                 {"precedence", precedence_}};
   task_reply_ = reply.dump(-1, ' ', false, json::error_handler_t::replace);
-  // A view now, before the server listens, builds what a first page would
-  // wait for: the checker's indexes and the first unit's graph (one graph,
-  // not every unit's: UnitGraphs).
-  ServeSession warm(task, mode, 0, options);
-  (void)view(warm);
+  // A view now, while the server starts listening, builds what a first page
+  // would wait for: the checker's indexes and the first unit's graph (one
+  // graph, not every unit's: UnitGraphs). Only a warm-up: a request finds
+  // the same objects built or builds them itself, so a failure here (no
+  // memory) is left to that request to report.
+  warm_ = std::async(std::launch::async, [this, task, mode, options] {
+    try {
+      ServeSession warm(task, mode, 0, options);
+      (void)view(warm);
+    } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): see above
+    }
+  });
 }
 
 json TaskViews::variants_reply(std::size_t offset, std::size_t limit,
@@ -217,7 +225,7 @@ json TaskViews::variants_reply(std::size_t offset, std::size_t limit,
   };
   json items = json::array();
   std::size_t matching = 0;
-  for (const auto& v : variants_) {
+  for (const auto& v : variants()) {
     if (!keeps(v)) continue;
     if (matching >= offset && items.size() < limit)
       items.push_back(variant_json(*model_, v));
@@ -225,7 +233,7 @@ json TaskViews::variants_reply(std::size_t offset, std::size_t limit,
   }
   return {{"ok", true},
           {"total_demonstrations", model_->demonstration_count()},
-          {"distinct", variants_.size()},
+          {"distinct", variants().size()},
           {"offset", offset},
           {"limit", limit},
           {"matching", matching},
@@ -298,7 +306,7 @@ json TaskViews::view(ServeSession& serve) const {
   std::vector<UnitId> so_far = units_so_far(s);
   std::size_t agreeing = 0;
   json first = json::array();
-  for (const auto& v : variants_) {
+  for (const auto& v : variants()) {
     if (!starts_with(model_->unit_log(), v.unit_steps, so_far)) continue;
     agreeing += v.count;
     if (first.size() < kAgreeingShown) first.push_back(v.steps);
