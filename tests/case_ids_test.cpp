@@ -103,26 +103,7 @@ std::vector<std::string> case_ids_of(const EventLog& log) {
 
 // precon.dask's rounds over these shards, in case order (python/precon/dask.py).
 Model learn_in_case_order(const std::vector<LoggedTask>& shards) {
-  std::vector<ShardRelevance> relevance;
-  std::vector<std::optional<std::vector<std::string>>> first_cases;
-  for (const auto& shard : shards) {
-    relevance.push_back(relevance_of(shard));
-    first_cases.push_back(first_cases_of(shard));
-  }
-  ShardPlan plan = plan_shards_in_case_order(relevance, first_cases);
-  ShardNeighbours neighbours = neighbours_of(shards.front(), plan);
-  for (std::size_t i = 1; i < shards.size(); ++i)
-    merge_neighbours(neighbours, neighbours_of(shards[i], plan));
-  std::vector<Unit> units = units_of(neighbours, plan);
-  std::vector<ShardUnitLog> unit_logs;
-  for (const auto& shard : shards) unit_logs.push_back(unit_log_of(shard, plan, units));
-  std::vector<const LoggedTask*> shard_ptrs;
-  std::vector<const ShardUnitLog*> log_ptrs;
-  for (std::size_t i = 0; i < shards.size(); ++i) {
-    shard_ptrs.push_back(&shards[i]);
-    log_ptrs.push_back(&unit_logs[i]);
-  }
-  return assemble_shards_in_case_order(plan, std::move(units), shard_ptrs, log_ptrs);
+  return learn_sharded_in_case_order(shards);
 }
 
 TEST(CaseOrder, NumbersFirstByValueThenBytes) {

@@ -262,23 +262,27 @@ Model assemble_shards(const ShardPlan& plan, std::vector<Unit> units,
   return Model::assemble(std::move(all), std::move(learned));
 }
 
+ShardRounds run_shard_rounds(std::span<const LoggedTask> shards, const ShardPlan& plan) {
+  ShardNeighbours neighbours = neighbours_of(shards.front(), plan);
+  for (const auto& shard : shards.subspan(1))
+    merge_neighbours(neighbours, neighbours_of(shard, plan));
+  ShardRounds rounds;
+  rounds.units = units_of(neighbours, plan);
+  for (const auto& shard : shards)
+    rounds.unit_logs.push_back(unit_log_of(shard, plan, rounds.units));
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    rounds.shards.push_back(&shards[i]);
+    rounds.unit_log_ptrs.push_back(&rounds.unit_logs[i]);
+  }
+  return rounds;
+}
+
 Model learn_sharded(std::span<const LoggedTask> shards) {
   std::vector<ShardRelevance> relevance;
   for (const auto& shard : shards) relevance.push_back(relevance_of(shard));
   ShardPlan plan = plan_shards(relevance);
-  ShardNeighbours neighbours = neighbours_of(shards.front(), plan);
-  for (const auto& shard : shards.subspan(1))
-    merge_neighbours(neighbours, neighbours_of(shard, plan));
-  std::vector<Unit> units = units_of(neighbours, plan);
-  std::vector<ShardUnitLog> unit_logs;
-  for (const auto& shard : shards) unit_logs.push_back(unit_log_of(shard, plan, units));
-  std::vector<const LoggedTask*> shard_ptrs;
-  std::vector<const ShardUnitLog*> log_ptrs;
-  for (std::size_t i = 0; i < shards.size(); ++i) {
-    shard_ptrs.push_back(&shards[i]);
-    log_ptrs.push_back(&unit_logs[i]);
-  }
-  return assemble_shards(plan, std::move(units), shard_ptrs, log_ptrs);
+  ShardRounds rounds = run_shard_rounds(shards, plan);
+  return assemble_shards(plan, std::move(rounds.units), rounds.shards, rounds.unit_log_ptrs);
 }
 
 }  // namespace precon

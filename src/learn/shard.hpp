@@ -118,6 +118,18 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later);
                                     std::span<const LoggedTask* const> shards,
                                     std::span<const ShardUnitLog* const> unit_logs);
 
+// The rounds after the plan, in one process: the neighbour tables merged,
+// the units, and each shard's unit log (with the pointers the assembly
+// takes).
+struct ShardRounds {
+  std::vector<Unit> units;
+  std::vector<ShardUnitLog> unit_logs;
+  std::vector<const LoggedTask*> shards;
+  std::vector<const ShardUnitLog*> unit_log_ptrs;
+};
+[[nodiscard]] ShardRounds run_shard_rounds(std::span<const LoggedTask> shards,
+                                           const ShardPlan& plan);
+
 // All rounds in one process: Model::learn of the concatenated shards.
 [[nodiscard]] Model learn_sharded(std::span<const LoggedTask> shards);
 

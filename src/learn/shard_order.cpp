@@ -199,4 +199,17 @@ Model assemble_shards_in_case_order(const ShardPlan& plan, std::vector<Unit> uni
   return assemble_shards(plan, std::move(units), one, one_log);
 }
 
+Model learn_sharded_in_case_order(std::span<const LoggedTask> shards) {
+  std::vector<ShardRelevance> relevance;
+  std::vector<std::optional<std::vector<std::string>>> first_cases;
+  for (const auto& shard : shards) {
+    relevance.push_back(relevance_of(shard));
+    first_cases.push_back(first_cases_of(shard));
+  }
+  ShardPlan plan = plan_shards_in_case_order(relevance, first_cases);
+  ShardRounds rounds = run_shard_rounds(shards, plan);
+  return assemble_shards_in_case_order(plan, std::move(rounds.units), rounds.shards,
+                                       rounds.unit_log_ptrs);
+}
+
 }  // namespace precon

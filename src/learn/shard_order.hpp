@@ -37,4 +37,9 @@ namespace precon {
     std::span<const LoggedTask* const> shards,
     std::span<const ShardUnitLog* const> unit_logs);
 
+// All rounds in one process, in case order: what precon.dask's rounds give
+// (python/precon/dask.py), Model::learn of the shards' demonstrations in
+// case order.
+[[nodiscard]] Model learn_sharded_in_case_order(std::span<const LoggedTask> shards);
+
 }  // namespace precon
