@@ -391,8 +391,27 @@ TEST(WebApi, VariantsGroupCountFilterAndPage) {
   EXPECT_EQ(filtered["items"][1]["steps"], "c(1) a(1) b(1)");
   EXPECT_EQ(web.get("/api/variants?filter=x")["matching"], 0);
   EXPECT_EQ(web.get("/api/variants?limit=100000")["limit"], 500);
+  // A text task has no case IDs: no first_case.
+  EXPECT_FALSE(all["items"][0].contains("first_case"));
   EXPECT_EQ(web.stop(), 0);
   std::remove(task.c_str());
+}
+
+TEST(WebApi, VariantsNameTheirFirstCaseByItsCaseId) {
+  // CSV cases, in case order (numeric-aware: 2 before 10).
+  std::string log = web_temp_path("variants.csv");
+  std::ofstream(log) << "case:concept:name,concept:name\n10,a\n10,b\n2,b\n2,a\n7,a\n7,b\n";
+  WebProcess web({log});
+  ASSERT_TRUE(web.started());
+  json all = web.get("/api/variants");
+  ASSERT_EQ(all["items"].size(), 2u);
+  EXPECT_EQ(all["items"][0]["steps"], "a(1) b(1)");
+  EXPECT_EQ(all["items"][0]["count"], 2);
+  EXPECT_EQ(all["items"][0]["first"], 2);
+  EXPECT_EQ(all["items"][0]["first_case"], "7");
+  EXPECT_EQ(all["items"][1]["first_case"], "2");
+  EXPECT_EQ(web.stop(), 0);
+  std::remove(log.c_str());
 }
 
 // Reads `event: state` events from the stream until `want` arrived or 5 s

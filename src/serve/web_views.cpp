@@ -102,7 +102,12 @@ json variant_json(const Model& model, const Variant& v) {
   json units = json::array();
   for (std::uint32_t s : v.unit_steps)
     units.push_back(model.unit(model.unit_log().unit_of(s)).id);
-  return {{"steps", v.steps}, {"count", v.count}, {"units", units}, {"first", v.first}};
+  json out = {{"steps", v.steps}, {"count", v.count}, {"units", units}, {"first", v.first}};
+  // The case ID beside the index, when the log has them (a CSV's, an XES
+  // trace's concept:name): what the user's own tools call it.
+  if (std::string_view id = model.event_log().case_id(v.first - 1); !id.empty())
+    out["first_case"] = id;
+  return out;
 }
 
 std::string lower(std::string text) {
