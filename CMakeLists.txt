@@ -133,6 +133,7 @@ precon_library(precon_core
   src/exec/generalize_policy.cpp
   src/exec/learned_task.cpp
   src/exec/mode.cpp
+  src/exec/parameters.cpp
   src/exec/policy.cpp
   src/exec/policy_factory.cpp
   src/exec/run.cpp

@@ -62,6 +62,11 @@ precon_test(precon_core_tests
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+# Issue 36: the next step's arguments, "every toy" in a new world, behavior
+# choices by the world, and check's argument problems (exec/parameters.hpp).
+precon_test(precon_parameters_exec_tests parameters_exec_test.cpp
+  LINK precon_core LIBS rapidcheck)
+
 # The formats and present layers: explain, check and task-graph output, DOT
 # read back by Graphviz.
 precon_test(precon_io_tests

@@ -80,8 +80,16 @@ struct ArgumentProblem {
 };
 
 // The problems of `steps` done in the world of `states` (as a demonstration's).
+// By step, then the behavior's parameters in declaration order; the objects
+// left out last, by quantifier, then by name. Arguments of parameters the
+// behavior does not declare are validation's (validate_step), not these.
 [[nodiscard]] std::vector<ArgumentProblem> check_arguments(
     const ParameterModel& model, const Task& header, const std::vector<Step>& steps,
     const std::vector<StepState>& states);
+
+// A problem as check writes its notes: "step 3: Clean's toy red_toy is not a
+// toy that is blue or yellow" (the step 1-based); one left out has no step
+// ("yellow_toy_3 was left out: Put is done for every yellow toy").
+[[nodiscard]] std::string format_argument_problem(const ArgumentProblem& problem);
 
 }  // namespace precon
