@@ -2,8 +2,6 @@
 // exec/parameters.hpp): the next step's arguments, "every toy" in a new
 // world, behavior choices by the world, and what check reports. The tasks
 // and ParameterModels are built in code, as the learner would give them.
-#include "precon/exec/parameters.hpp"
-
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -13,6 +11,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "precon/exec/parameters.hpp"
 
 namespace precon::parameters_exec_test {
 namespace {
@@ -56,7 +56,8 @@ Argument argument(const std::string& name, const std::string& value) {
   return a;
 }
 
-Step step(const std::string& b, std::vector<std::pair<std::string, std::string>> arguments = {}) {
+Step step(const std::string& b,
+          std::vector<std::pair<std::string, std::string>> arguments = {}) {
   Step s;
   s.behavior = b;
   for (auto& [name, value] : arguments) s.arguments.push_back(argument(name, value));
@@ -75,9 +76,10 @@ Task tidy_header(std::vector<WorldObject> objects) {
   Task t;
   t.name = "tidy";
   t.catalogue.add(behavior("Clean", {object_parameter("toy", {{"kind", "toy"}})}));
-  t.catalogue.add(behavior("Put", {object_parameter("toy", {{"kind", "toy"}}),
-                                   object_parameter("place")}));
-  t.catalogue.add(behavior("Push", {object_parameter("chair"), number_parameter("distance", "cm")}));
+  t.catalogue.add(behavior(
+      "Put", {object_parameter("toy", {{"kind", "toy"}}), object_parameter("place")}));
+  t.catalogue.add(
+      behavior("Push", {object_parameter("chair"), number_parameter("distance", "cm")}));
   t.catalogue.add(behavior("Tu", {}));
   t.catalogue.add(behavior("Ha", {}));
   t.catalogue.add(behavior("Wait", {}));
@@ -87,7 +89,9 @@ Task tidy_header(std::vector<WorldObject> objects) {
 }
 
 Category toys() { return Category{{{"kind", "toy"}}, "", {}, {}}; }
-Category blue_or_yellow_toys() { return Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}; }
+Category blue_or_yellow_toys() {
+  return Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}};
+}
 
 // The same without "Put every toy", for checks of single steps.
 ParameterModel tidy_model();
@@ -116,7 +120,8 @@ ParameterModel tidy_model() {
   place.behavior = "Put";
   place.name = "place";
   place.seen = {"box", "shelf"};
-  place.rule = DecisionList{{DecisionCase{{test("toy", "color", "yellow")}, "box", 3}}, "shelf", 6, 6};
+  place.rule = DecisionList{
+      {DecisionCase{{test("toy", "color", "yellow")}, "box", 3}}, "shelf", 6, 6};
   m.parameters.push_back(place);
 
   LearnedParameter chair;
@@ -137,18 +142,25 @@ ParameterModel tidy_model() {
 
   m.quantifiers.push_back(Quantifier{"Put", "toy", toys(), 3, {2, 3, 4}});
   m.choices.push_back(BehaviorChoice{
-      {"Tu", "Ha"}, DecisionList{{DecisionCase{{test("bread", "toasted", "false")}, "Tu", 2}}, "Ha", 4, 4}});
+      {"Tu", "Ha"},
+      DecisionList{
+          {DecisionCase{{test("bread", "toasted", "false")}, "Tu", 2}}, "Ha", 4, 4}});
   return m;
 }
 
 std::vector<WorldObject> fixed_objects() {
-  return {object("blue_toy", {{"kind", "toy"}, {"color", "blue"}, {"dirty", "true"}, {"distance", "3"}}),
-          object("red_toy", {{"kind", "toy"}, {"color", "red"}, {"dirty", "true"}, {"distance", "1"}}),
-          object("yellow_toy", {{"kind", "toy"}, {"color", "yellow"}, {"dirty", "true"}, {"distance", "2"}}),
-          object("box", {{"kind", "container"}}),
-          object("shelf", {{"kind", "furniture"}}),
-          object("chair_1", {{"kind", "chair"}}),
-          object("bread", {{"toasted", "false"}})};
+  return {
+      object("blue_toy",
+             {{"kind", "toy"}, {"color", "blue"}, {"dirty", "true"}, {"distance", "3"}}),
+      object("red_toy",
+             {{"kind", "toy"}, {"color", "red"}, {"dirty", "true"}, {"distance", "1"}}),
+      object(
+          "yellow_toy",
+          {{"kind", "toy"}, {"color", "yellow"}, {"dirty", "true"}, {"distance", "2"}}),
+      object("box", {{"kind", "container"}}),
+      object("shelf", {{"kind", "furniture"}}),
+      object("chair_1", {{"kind", "chair"}}),
+      object("bread", {{"toasted", "false"}})};
 }
 
 std::string value_of(const std::vector<Argument>& arguments, const std::string& name) {
@@ -184,10 +196,10 @@ TEST(ChooseArguments, AConstantARuleAndANumberTarget) {
   EXPECT_EQ(put[0].value, "blue_toy");  // the first by name not done yet
   EXPECT_EQ(put[1].name, "place");
   EXPECT_EQ(put[1].value, "shelf");
-  auto put_yellow = choose_arguments(
-      model, header, "Put", world,
-      {step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}}),
-       step("Put", {{"toy", "red_toy"}, {"place", "shelf"}})});
+  auto put_yellow =
+      choose_arguments(model, header, "Put", world,
+                       {step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}}),
+                        step("Put", {{"toy", "red_toy"}, {"place", "shelf"}})});
   EXPECT_EQ(value_of(put_yellow, "toy"), "yellow_toy");
   EXPECT_EQ(value_of(put_yellow, "place"), "box");
   EXPECT_TRUE(choose_arguments(model, header, "Wait", world, {}).empty());
@@ -198,15 +210,19 @@ TEST(ChooseArguments, TheLearnedChoiceTakesTheNearestDirtyToyOfItsCategory) {
   const ParameterModel model = tidy_model();
   WorldState world = initial_state(header.objects, {});
   // red_toy is nearer, but not blue or yellow.
-  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"), "yellow_toy");
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"),
+            "yellow_toy");
   world["yellow_toy"]["dirty"] = "false";
-  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"), "blue_toy");
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"),
+            "blue_toy");
   world["blue_toy"]["dirty"] = "false";  // none dirty: the nearest
-  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"), "yellow_toy");
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Clean", world, {}), "toy"),
+            "yellow_toy");
 }
 
 TEST(ChooseArguments, NoObjectToGiveIsLeftOutAndMissingArgumentsSaysSo) {
-  const Task header = tidy_header({object("red_toy", {{"kind", "toy"}, {"color", "red"}})});
+  const Task header =
+      tidy_header({object("red_toy", {{"kind", "toy"}, {"color", "red"}})});
   const WorldState world = initial_state(header.objects, {});
   const ParameterModel model = tidy_model();
   auto clean = choose_arguments(model, header, "Clean", world, {});
@@ -225,11 +241,13 @@ TEST(ChooseArguments, WithoutAnythingLearnedTheFirstObjectOfTheCatalogueCategory
   const WorldState world = initial_state(header.objects, {});
   auto clean = choose_arguments(ParameterModel{}, header, "Clean", world, {});
   EXPECT_EQ(value_of(clean, "toy"), "blue_toy");
-  auto again = choose_arguments(ParameterModel{}, header, "Clean", world, {step("Clean", {{"toy", "blue_toy"}})});
+  auto again = choose_arguments(ParameterModel{}, header, "Clean", world,
+                                {step("Clean", {{"toy", "blue_toy"}})});
   EXPECT_EQ(value_of(again, "toy"), "red_toy");  // the first not used
   // A number with nothing learned has no value to give.
   auto push = choose_arguments(ParameterModel{}, header, "Push", world, {});
-  EXPECT_EQ(missing_arguments(header, "Push", push), std::vector<std::string>{"distance"});
+  EXPECT_EQ(missing_arguments(header, "Push", push),
+            std::vector<std::string>{"distance"});
 }
 
 // --- quantifiers in a new world -------------------------------------------------------
@@ -239,7 +257,8 @@ TEST(Quantified, CountIsTheObjectsOfItsCategoryPresent) {
   const ParameterModel model = tidy_model();
   EXPECT_EQ(quantified_count(model, "Put", initial_state(header.objects, {})), 3u);
   EXPECT_EQ(quantified_count(model, "Put", WorldState{}), 0u);
-  EXPECT_EQ(quantified_count(model, "Clean", initial_state(header.objects, {})), std::nullopt);
+  EXPECT_EQ(quantified_count(model, "Clean", initial_state(header.objects, {})),
+            std::nullopt);
 }
 
 std::string behaviors_of(const std::vector<Step>& steps) {
@@ -252,7 +271,8 @@ TEST(ParameterizePlan, ARunOfAQuantifiedBehaviorIsOneStepPerObject) {
   const Task header = tidy_header(fixed_objects());
   const WorldState world = initial_state(header.objects, {});
   const ParameterModel model = tidy_model();
-  auto plan = parameterize_plan(model, header, {step("Wait"), step("Put"), step("Put"), step("Wait")}, world);
+  auto plan = parameterize_plan(
+      model, header, {step("Wait"), step("Put"), step("Put"), step("Wait")}, world);
   EXPECT_EQ(behaviors_of(plan), "Wait Put Put Put Wait");
   EXPECT_EQ(value_of(plan[1].arguments, "toy"), "blue_toy");
   EXPECT_EQ(value_of(plan[1].arguments, "place"), "shelf");
@@ -260,10 +280,12 @@ TEST(ParameterizePlan, ARunOfAQuantifiedBehaviorIsOneStepPerObject) {
   EXPECT_EQ(value_of(plan[3].arguments, "toy"), "yellow_toy");
   EXPECT_EQ(value_of(plan[3].arguments, "place"), "box");
   // A single Put is done again after itself.
-  EXPECT_EQ(behaviors_of(parameterize_plan(model, header, {step("Put"), step("Wait")}, world)),
-            "Put Put Put Wait");
+  EXPECT_EQ(
+      behaviors_of(parameterize_plan(model, header, {step("Put"), step("Wait")}, world)),
+      "Put Put Put Wait");
   // No toy: no Put.
-  EXPECT_EQ(behaviors_of(parameterize_plan(model, header, {step("Wait"), step("Put"), step("Wait")},
+  EXPECT_EQ(behaviors_of(parameterize_plan(model, header,
+                                           {step("Wait"), step("Put"), step("Wait")},
                                            WorldState{{"box", {}}})),
             "Wait Wait");
 }
@@ -273,12 +295,14 @@ TEST(ParameterizePlan, ARepeatedBlockWithTheQuantifiedBehaviorIsRepeatedPerObjec
   const WorldState world = initial_state(header.objects, {});
   const ParameterModel model = tidy_model();
   auto plan = parameterize_plan(
-      model, header, {step("Wait"), step("Put"), step("Tu"), step("Put"), step("Tu"), step("Ha")},
+      model, header,
+      {step("Wait"), step("Put"), step("Tu"), step("Put"), step("Tu"), step("Ha")},
       world);
   EXPECT_EQ(behaviors_of(plan), "Wait Put Tu Put Tu Put Tu Ha");
   WorldState one{{"yellow_toy", {{"kind", "toy"}, {"color", "yellow"}}}, {"box", {}}};
   EXPECT_EQ(behaviors_of(parameterize_plan(
-                model, header, {step("Put"), step("Tu"), step("Put"), step("Tu"), step("Ha")}, one)),
+                model, header,
+                {step("Put"), step("Tu"), step("Put"), step("Tu"), step("Ha")}, one)),
             "Put Tu Ha");
 }
 
@@ -296,7 +320,8 @@ TEST(ChooseBehavior, TheDecisionListOverTheWorldChooses) {
   EXPECT_EQ(choose_behavior(model, {"Ha", "Tu"}, world), "Tu");
   world["bread"]["toasted"] = "true";
   EXPECT_EQ(choose_behavior(model, {"Ha", "Tu", "Wait"}, world), "Ha");
-  EXPECT_EQ(choose_behavior(model, {"Tu", "Wait"}, world), std::nullopt);  // not a choice between them
+  EXPECT_EQ(choose_behavior(model, {"Tu", "Wait"}, world),
+            std::nullopt);  // not a choice between them
   EXPECT_EQ(choose_behavior(ParameterModel{}, {"Ha", "Tu"}, world), std::nullopt);
   // Without state (no bread): the case does not hold, the list's otherwise.
   EXPECT_EQ(choose_behavior(model, {"Ha", "Tu"}, WorldState{}), "Ha");
@@ -322,19 +347,21 @@ TEST(CheckArguments, AValueOutsideTheCategoryInWords) {
 
 TEST(CheckArguments, AQuantifiedObjectLeftOutOrDoneTwice) {
   Task header = tidy_header(fixed_objects());
-  header.objects.push_back(object("yellow_toy_3", {{"kind", "toy"}, {"color", "yellow"}}));
+  header.objects.push_back(
+      object("yellow_toy_3", {{"kind", "toy"}, {"color", "yellow"}}));
   ParameterModel model = tidy_model();
   model.quantifiers[0].category.shared["color"] = "yellow";  // every yellow toy
-  auto problems = check_arguments(
-      model, header,
-      {step("Put", {{"toy", "yellow_toy"}, {"place", "box"}}),
-       step("Put", {{"toy", "yellow_toy"}, {"place", "box"}})},
-      {});
+  auto problems =
+      check_arguments(model, header,
+                      {step("Put", {{"toy", "yellow_toy"}, {"place", "box"}}),
+                       step("Put", {{"toy", "yellow_toy"}, {"place", "box"}})},
+                      {});
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_EQ(problems[0].kind, ArgumentProblemKind::done_twice);
   EXPECT_EQ(problems[0].step, 1u);
   EXPECT_EQ(format_argument_problem(problems[0]),
-            "step 2: Put's toy yellow_toy was done already at step 1: Put is done once for every "
+            "step 2: Put's toy yellow_toy was done already at step 1: Put is done once "
+            "for every "
             "yellow toy");
   EXPECT_EQ(problems[1].kind, ArgumentProblemKind::left_out);
   EXPECT_EQ(problems[1].step, 2u);
@@ -342,18 +369,22 @@ TEST(CheckArguments, AQuantifiedObjectLeftOutOrDoneTwice) {
   EXPECT_EQ(format_argument_problem(problems[1]),
             "yellow_toy_3 was left out: Put is done for every yellow toy");
   // "the other toys": not yellow.
-  model.quantifiers[0].category = Category{{{"kind", "toy"}}, "", {}, {{"color", "yellow"}}};
-  problems = check_arguments(model, header, {step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}})}, {});
+  model.quantifiers[0].category =
+      Category{{{"kind", "toy"}}, "", {}, {{"color", "yellow"}}};
+  problems = check_arguments(
+      model, header, {step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}})}, {});
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].message, "red_toy was left out: Put is done for every toy that is not yellow");
+  EXPECT_EQ(problems[0].message,
+            "red_toy was left out: Put is done for every toy that is not yellow");
 }
 
 TEST(CheckArguments, ANumberOutsideTheRangeSeen) {
   const Task header = tidy_header(fixed_objects());
-  auto problems = check_arguments(unquantified_model(), header,
-                                  {step("Push", {{"chair", "chair_1"}, {"distance", "30"}}),
-                                   step("Push", {{"chair", "chair_1"}, {"distance", "12"}})},
-                                  {});
+  auto problems =
+      check_arguments(unquantified_model(), header,
+                      {step("Push", {{"chair", "chair_1"}, {"distance", "30"}}),
+                       step("Push", {{"chair", "chair_1"}, {"distance", "12"}})},
+                      {});
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].kind, ArgumentProblemKind::out_of_range);
   EXPECT_EQ(format_argument_problem(problems[0]),
@@ -362,22 +393,25 @@ TEST(CheckArguments, ANumberOutsideTheRangeSeen) {
 
 TEST(CheckArguments, AnotherAllowedValueIsANoteAgainstTheRule) {
   const Task header = tidy_header(fixed_objects());
-  auto problems = check_arguments(tidy_model(), header,
-                                  {step("Put", {{"toy", "yellow_toy"}, {"place", "shelf"}}),
-                                   step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}}),
-                                   step("Put", {{"toy", "red_toy"}, {"place", "shelf"}}),
-                                   step("Clean", {{"toy", "blue_toy"}})},
-                                  {});
+  auto problems =
+      check_arguments(tidy_model(), header,
+                      {step("Put", {{"toy", "yellow_toy"}, {"place", "shelf"}}),
+                       step("Put", {{"toy", "blue_toy"}, {"place", "shelf"}}),
+                       step("Put", {{"toy", "red_toy"}, {"place", "shelf"}}),
+                       step("Clean", {{"toy", "blue_toy"}})},
+                      {});
   ASSERT_EQ(kinds(problems), (std::vector{ArgumentProblemKind::against_rule,
                                           ArgumentProblemKind::against_rule}));
   EXPECT_FALSE(problems[0].breaks());
-  EXPECT_EQ(problems[0].message,
-            "Put's place shelf, not box as the learned rule gives here (allowed: shelf is an "
-            "object)");
+  EXPECT_EQ(
+      problems[0].message,
+      "Put's place shelf, not box as the learned rule gives here (allowed: shelf is an "
+      "object)");
   EXPECT_EQ(problems[1].step, 3u);
-  EXPECT_EQ(problems[1].message,
-            "Clean's toy blue_toy, not yellow_toy as the learned choice takes here (allowed: "
-            "blue_toy is a toy that is blue or yellow)");
+  EXPECT_EQ(
+      problems[1].message,
+      "Clean's toy blue_toy, not yellow_toy as the learned choice takes here (allowed: "
+      "blue_toy is a toy that is blue or yellow)");
 }
 
 TEST(CheckArguments, TheWorldOfEachStepIsItsRecordedState) {
@@ -389,10 +423,10 @@ TEST(CheckArguments, TheWorldOfEachStepIsItsRecordedState) {
   clean.object = "yellow_toy";
   clean.attributes = {{"dirty", "false"}};
   before_1.objects = {clean};
-  auto problems = check_arguments(unquantified_model(), header,
-                                  {step("Clean", {{"toy", "yellow_toy"}}),
-                                   step("Clean", {{"toy", "blue_toy"}})},
-                                  {before_1});
+  auto problems = check_arguments(
+      unquantified_model(), header,
+      {step("Clean", {{"toy", "yellow_toy"}}), step("Clean", {{"toy", "blue_toy"}})},
+      {before_1});
   EXPECT_TRUE(problems.empty());
   // A scene without the other toys: Put is done for the one present.
   StepState scene;
@@ -401,7 +435,8 @@ TEST(CheckArguments, TheWorldOfEachStepIsItsRecordedState) {
   toy.object = "red_toy";
   scene.objects = {toy, ObjectState{"shelf", {}, {}}};
   EXPECT_TRUE(check_arguments(tidy_model(), header,
-                              {step("Put", {{"toy", "red_toy"}, {"place", "shelf"}})}, {scene})
+                              {step("Put", {{"toy", "red_toy"}, {"place", "shelf"}})},
+                              {scene})
                   .empty());
 }
 
@@ -468,11 +503,12 @@ std::string expected_clean(const WorldState& world) {
                [&](const std::string& n) { return world.at(n).at("dirty") == "true"; });
   if (!dirty.empty()) names = dirty;
   if (names.empty()) return "";
-  return *std::min_element(names.begin(), names.end(), [&](const std::string& a, const std::string& b) {
-    const auto da = world.at(a).at("distance");
-    const auto db = world.at(b).at("distance");
-    return da != db ? da < db : a < b;
-  });
+  return *std::min_element(names.begin(), names.end(),
+                           [&](const std::string& a, const std::string& b) {
+                             const auto da = world.at(a).at("distance");
+                             const auto db = world.at(b).at("distance");
+                             return da != db ? da < db : a < b;
+                           });
 }
 
 struct Scene {
@@ -499,10 +535,12 @@ std::vector<Step> steps_of(const std::vector<Step>& plan, const std::string& b) 
 RC_GTEST_PROP(ParametersExec, AQuantifiedBehaviorDoesEachObjectOfItsCategoryOnce, ()) {
   const Scene s = random_scene();
   std::multiset<std::string> done;
-  for (const auto& put : steps_of(s.plan, "Put")) done.insert(value_of(put.arguments, "toy"));
+  for (const auto& put : steps_of(s.plan, "Put"))
+    done.insert(value_of(put.arguments, "toy"));
   std::multiset<std::string> toys_present;
   for (const auto& [name, attributes] : s.world) {
-    if (attributes.count("kind") && attributes.at("kind") == "toy") toys_present.insert(name);
+    if (attributes.count("kind") && attributes.at("kind") == "toy")
+      toys_present.insert(name);
   }
   RC_ASSERT(done == toys_present);
   RC_ASSERT(quantified_count(s.model, "Put", s.world) == toys_present.size());
@@ -589,7 +627,8 @@ RC_GTEST_PROP(ParametersExec, AValueOutsideTheCategoryIsOutsideCategory, ()) {
   // Clean a red toy, or something that is no toy.
   std::vector<std::string> outside{"box", "shelf", "chair_1"};
   for (const auto& [name, attributes] : s.world) {
-    if (attributes.count("color") && attributes.at("color") == "red") outside.push_back(name);
+    if (attributes.count("color") && attributes.at("color") == "red")
+      outside.push_back(name);
   }
   const std::string value = *rc::gen::elementOf(outside);
   for (auto& st : s.plan) {
@@ -614,7 +653,8 @@ RC_GTEST_PROP(ParametersExec, ANumberOutsideTheRangeIsOutOfRange, ()) {
   RC_ASSERT(kinds(problems) == std::vector{ArgumentProblemKind::out_of_range});
   RC_ASSERT(problems[0].parameter == "distance");
   for (auto& st : s.plan) {
-    if (st.behavior == "Push") st.arguments[1] = argument("distance", std::to_string(inside));
+    if (st.behavior == "Push")
+      st.arguments[1] = argument("distance", std::to_string(inside));
   }
   RC_ASSERT(check_arguments(s.model, s.header, s.plan, {}).empty());
 }
@@ -625,7 +665,8 @@ RC_GTEST_PROP(ParametersExec, ChooseBehaviorFollowsTheDecisionList, ()) {
   ParameterModel model = tidy_model();
   model.choices[0].options.push_back("Wait");
   auto& cases = model.choices[0].rule.cases;
-  cases.insert(cases.begin(), DecisionCase{{test("bread", "present", "false")}, "Wait", 1});
+  cases.insert(cases.begin(),
+               DecisionCase{{test("bread", "present", "false")}, "Wait", 1});
   WorldState world;
   const int bread = uniform(0, 3);  // 0: absent, 1: not toasted, 2: toasted
   world["bread"] = {{"present", bread == 0 ? "false" : "true"},

@@ -55,7 +55,8 @@ const ParameterSpec* spec_of(const BehaviorSpec& behavior, std::string_view name
   return nullptr;
 }
 
-const Argument* argument_named(const std::vector<Argument>& arguments, std::string_view name) {
+const Argument* argument_named(const std::vector<Argument>& arguments,
+                               std::string_view name) {
   for (const auto& a : arguments) {
     if (a.name == name) return &a;
   }
@@ -93,7 +94,8 @@ bool holds(const AttributeTest& test, const TestContext& context) {
     if (context.candidate == nullptr) return test.negated;
     object = *context.candidate;
   } else if (context.arguments != nullptr) {
-    if (const Argument* a = argument_named(*context.arguments, test.subject)) object = a->value;
+    if (const Argument* a = argument_named(*context.arguments, test.subject))
+      object = a->value;
   }
   const Attributes* attributes = attributes_now(context.header, context.world, object);
   bool equal = false;
@@ -124,7 +126,8 @@ std::set<std::string, std::less<>> used_by(const std::vector<Step>& done,
   std::set<std::string, std::less<>> used;
   for (const auto& step : done) {
     if (step.behavior != behavior) continue;
-    if (const Argument* a = argument_named(step.arguments, parameter)) used.insert(a->value);
+    if (const Argument* a = argument_named(step.arguments, parameter))
+      used.insert(a->value);
   }
   return used;
 }
@@ -170,7 +173,8 @@ bool has_content(const ObjectChoice& choice) {
 // when none does: a preference, not a requirement), then the least (or most)
 // `order_by`; an object without that number comes after those with it; ties
 // by name.
-std::string choose_object(const ObjectChoice& choice, const std::vector<std::string>& names,
+std::string choose_object(const ObjectChoice& choice,
+                          const std::vector<std::string>& names,
                           const TestContext& context) {
   std::vector<std::string> preferred;
   for (const auto& name : names) {
@@ -225,10 +229,11 @@ std::optional<RuleValue> rule_value(const ObjectRule& rule, const TestContext& c
       }
     }
   }
-  if (rule.spec->kind == ParameterKind::object && lp->choice && has_content(*lp->choice)) {
-    auto names = candidates(rule, context.world,
-                            rule.quantifier != nullptr ? done
-                                                       : std::set<std::string, std::less<>>{});
+  if (rule.spec->kind == ParameterKind::object && lp->choice &&
+      has_content(*lp->choice)) {
+    auto names = candidates(
+        rule, context.world,
+        rule.quantifier != nullptr ? done : std::set<std::string, std::less<>>{});
     if (!names.empty()) {
       return RuleValue{choose_object(*lp->choice, names, context),
                        "the learned choice takes here"};
@@ -246,7 +251,8 @@ Argument make_argument(const ParameterSpec& spec, std::string value) {
 }
 
 // A number parameter's value without a rule: its target (else the least seen).
-std::optional<Argument> number_value(const ParameterSpec& spec, const LearnedParameter* lp) {
+std::optional<Argument> number_value(const ParameterSpec& spec,
+                                     const LearnedParameter* lp) {
   if (lp == nullptr) return std::nullopt;
   std::optional<Amount> number = lp->target ? lp->target : lp->low;
   if (!number) return std::nullopt;
@@ -327,8 +333,9 @@ std::string category_words(const Task& header, const Category& category,
     }
   }
   if (!category.varying.empty()) {
-    const bool words = std::all_of(category.values.begin(), category.values.end(),
-                                   [&](const std::string& v) { return adjectival(header, v); });
+    const bool words =
+        std::all_of(category.values.begin(), category.values.end(),
+                    [&](const std::string& v) { return adjectival(header, v); });
     clauses.push_back((words ? "that is " : "whose " + category.varying + " is ") +
                       either(category.values));
   }
@@ -344,7 +351,8 @@ std::string category_words(const Task& header, const Category& category,
   std::string out;
   for (const auto& a : adjectives) out += a + " ";
   out += noun;
-  for (std::size_t i = 0; i < clauses.size(); ++i) out += (i ? " and " : " ") + clauses[i];
+  for (std::size_t i = 0; i < clauses.size(); ++i)
+    out += (i ? " and " : " ") + clauses[i];
   return out;
 }
 
@@ -383,7 +391,8 @@ std::optional<ArgumentProblem> check_number(const ParameterSpec& spec,
   const std::string what = subject_words(step.behavior, a.name) + " " + a.value;
   std::optional<Amount> number = a.number ? a.number : attribute_number(a.value);
   if (!number) {
-    return problem(ArgumentProblemKind::out_of_range, i, step, a, what + " is not a number");
+    return problem(ArgumentProblemKind::out_of_range, i, step, a,
+                   what + " is not a number");
   }
   if (lp == nullptr) return std::nullopt;
   if (lp->low && lp->high) {
@@ -402,10 +411,10 @@ std::optional<ArgumentProblem> check_number(const ParameterSpec& spec,
 }
 
 // The object argument `a` against its category and the learned rule.
-std::optional<ArgumentProblem> check_object(const ObjectRule& rule, const TestContext& context,
-                                            const std::set<std::string, std::less<>>& done,
-                                            std::size_t i, const Step& step,
-                                            const Argument& a) {
+std::optional<ArgumentProblem> check_object(
+    const ObjectRule& rule, const TestContext& context,
+    const std::set<std::string, std::less<>>& done, std::size_t i, const Step& step,
+    const Argument& a) {
   const std::string what = subject_words(step.behavior, a.name) + " " + a.value;
   const Task& header = *context.header;
   const Attributes* attributes = attributes_now(&header, context.world, a.value);
@@ -445,8 +454,8 @@ std::string ordinal_step(std::size_t step) { return "step " + std::to_string(ste
 
 // How many objects a quantified behavior is done for in `world` (its
 // category with the catalogue's and the learned parameter's).
-std::size_t objects_for(const ParameterModel& model, const Task& header, const Quantifier& q,
-                        const WorldState& world) {
+std::size_t objects_for(const ParameterModel& model, const Task& header,
+                        const Quantifier& q, const WorldState& world) {
   const BehaviorSpec* spec = header.catalogue.find(q.behavior);
   const ParameterSpec* p = spec != nullptr ? spec_of(*spec, q.parameter) : nullptr;
   if (p == nullptr) return 0;
@@ -477,9 +486,11 @@ std::size_t repeats(const std::vector<Step>& plan, std::size_t i, std::size_t bl
 // step beyond n is dropped; and one short of n is done again right after
 // its last occurrence.
 std::vector<Step> shape_quantified(const ParameterModel& model, const Task& header,
-                                   const std::vector<Step>& plan, const WorldState& world) {
+                                   const std::vector<Step>& plan,
+                                   const WorldState& world) {
   std::map<std::string, std::size_t, std::less<>> wanted;
-  for (const auto& q : model.quantifiers) wanted[q.behavior] = objects_for(model, header, q, world);
+  for (const auto& q : model.quantifiers)
+    wanted[q.behavior] = objects_for(model, header, q, world);
   std::map<std::string, std::size_t, std::less<>> emitted;
   std::vector<Step> out;
   auto emit = [&](const Step& step) {
@@ -596,9 +607,9 @@ std::optional<std::size_t> quantified_count(const ParameterModel& model,
   using namespace parameters_exec;
   const Quantifier* q = quantifier_of(model, behavior);
   if (q == nullptr) return std::nullopt;
-  return static_cast<std::size_t>(
-      std::count_if(world.begin(), world.end(),
-                    [&](const auto& object) { return belongs(object.second, q->category); }));
+  return static_cast<std::size_t>(std::count_if(
+      world.begin(), world.end(),
+      [&](const auto& object) { return belongs(object.second, q->category); }));
 }
 
 std::optional<std::string> choose_behavior(const ParameterModel& model,
@@ -606,20 +617,23 @@ std::optional<std::string> choose_behavior(const ParameterModel& model,
                                            const WorldState& world) {
   using namespace parameters_exec;
   auto allowed = [&](const std::string& b) {
-    return std::find(candidates_now.begin(), candidates_now.end(), b) != candidates_now.end();
+    return std::find(candidates_now.begin(), candidates_now.end(), b) !=
+           candidates_now.end();
   };
   for (const auto& choice : model.choices) {
     // About them: two or more of its options are allowed now.
-    if (std::count_if(choice.options.begin(), choice.options.end(), allowed) < 2) continue;
-    const std::string& taken = decide(choice.rule, TestContext{nullptr, world, nullptr, nullptr});
+    if (std::count_if(choice.options.begin(), choice.options.end(), allowed) < 2)
+      continue;
+    const std::string& taken =
+        decide(choice.rule, TestContext{nullptr, world, nullptr, nullptr});
     if (allowed(taken)) return taken;
   }
   return std::nullopt;
 }
 
-
 std::vector<Step> parameterize_plan(const ParameterModel& model, const Task& header,
-                                    const std::vector<Step>& plan, const WorldState& world) {
+                                    const std::vector<Step>& plan,
+                                    const WorldState& world) {
   using namespace parameters_exec;
   std::vector<Step> out;
   for (Step step : shape_quantified(model, header, plan, world)) {
@@ -629,7 +643,8 @@ std::vector<Step> parameterize_plan(const ParameterModel& model, const Task& hea
   return out;
 }
 
-std::vector<ArgumentProblem> check_arguments(const ParameterModel& model, const Task& header,
+std::vector<ArgumentProblem> check_arguments(const ParameterModel& model,
+                                             const Task& header,
                                              const std::vector<Step>& steps,
                                              const std::vector<StepState>& states) {
   using namespace parameters_exec;
@@ -638,7 +653,8 @@ std::vector<ArgumentProblem> check_arguments(const ParameterModel& model, const 
   for (const auto& q : model.quantifiers) {
     const BehaviorSpec* spec = header.catalogue.find(q.behavior);
     const ParameterSpec* p = spec != nullptr ? spec_of(*spec, q.parameter) : nullptr;
-    if (p != nullptr) records.push_back(QuantifiedRecord{&q, object_rule(model, *p, q.behavior)});
+    if (p != nullptr)
+      records.push_back(QuantifiedRecord{&q, object_rule(model, *p, q.behavior)});
   }
   // The objects each behavior gave each parameter so far.
   std::map<std::pair<std::string, std::string>, std::set<std::string, std::less<>>> used;
@@ -674,22 +690,21 @@ std::vector<ArgumentProblem> check_arguments(const ParameterModel& model, const 
       if (a == nullptr) continue;
       auto [it, first] = record.first_done.emplace(a->value, i);
       if (first) continue;
-      out.push_back(problem(
-          ArgumentProblemKind::done_twice, i, step, *a,
-          subject_words(step.behavior, a->name) + " " + a->value + " was done already at " +
-              ordinal_step(it->second) + ": " + step.behavior + " is done once for every " +
-              rule_category_words(header, record.rule)));
+      out.push_back(problem(ArgumentProblemKind::done_twice, i, step, *a,
+                            subject_words(step.behavior, a->name) + " " + a->value +
+                                " was done already at " + ordinal_step(it->second) +
+                                ": " + step.behavior + " is done once for every " +
+                                rule_category_words(header, record.rule)));
     }
   }
   for (const auto& record : records) {
     for (const auto& object : record.expected) {
       if (record.first_done.contains(object)) continue;
-      out.push_back(ArgumentProblem{ArgumentProblemKind::left_out, steps.size(),
-                                    record.quantifier->behavior, record.quantifier->parameter,
-                                    object,
-                                    object + " was left out: " + record.quantifier->behavior +
-                                        " is done for every " +
-                                        rule_category_words(header, record.rule)});
+      out.push_back(ArgumentProblem{
+          ArgumentProblemKind::left_out, steps.size(), record.quantifier->behavior,
+          record.quantifier->parameter, object,
+          object + " was left out: " + record.quantifier->behavior +
+              " is done for every " + rule_category_words(header, record.rule)});
     }
   }
   return out;
