@@ -205,6 +205,23 @@ TEST(ChooseArguments, AConstantARuleAndANumberTarget) {
   EXPECT_TRUE(choose_arguments(model, header, "Wait", world, {}).empty());
 }
 
+TEST(ChooseArguments, ARuleOnTheWorldWithANegatedTest) {
+  Task header = tidy_header(fixed_objects());
+  header.objects.push_back(object("bin", {{"kind", "container"}, {"full", "false"}}));
+  ParameterModel model = unquantified_model();
+  // Put's place: the bin unless it is full, else the shelf.
+  model.parameters[2].rule = DecisionList{
+      {DecisionCase{{test("bin", "full", "true", true)}, "bin", 2}}, "shelf", 3, 3};
+  WorldState world = initial_state(header.objects, {});
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Put", world, {}), "place"), "bin");
+  world["bin"]["full"] = "true";
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Put", world, {}), "place"),
+            "shelf");
+  world.erase("bin");  // gone: the test on it holds, but the bin is not present
+  EXPECT_EQ(value_of(choose_arguments(model, header, "Put", world, {}), "place"),
+            "blue_toy");
+}
+
 TEST(ChooseArguments, TheLearnedChoiceTakesTheNearestDirtyToyOfItsCategory) {
   Task header = tidy_header(fixed_objects());
   const ParameterModel model = tidy_model();

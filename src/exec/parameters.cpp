@@ -207,7 +207,7 @@ bool present(const WorldState& world, std::string_view object) {
 // step's others (a rule may test them).
 struct RuleValue {
   std::string value;
-  std::string why;  // "every demonstration gave it", for check's words
+  std::string why;  // "every demonstration gave", for check's words
 };
 
 std::optional<RuleValue> rule_value(const ObjectRule& rule, const TestContext& context,
@@ -607,9 +607,10 @@ std::optional<std::size_t> quantified_count(const ParameterModel& model,
   using namespace parameters_exec;
   const Quantifier* q = quantifier_of(model, behavior);
   if (q == nullptr) return std::nullopt;
-  return static_cast<std::size_t>(std::count_if(
-      world.begin(), world.end(),
-      [&](const auto& object) { return belongs(object.second, q->category); }));
+  // The quantifier's category and the learned parameter's (the catalogue's
+  // is in both: they were learned from validated steps).
+  const ObjectRule rule{nullptr, learned(model, behavior, q->parameter), q};
+  return candidates(rule, world, {}).size();
 }
 
 std::optional<std::string> choose_behavior(const ParameterModel& model,
