@@ -149,6 +149,56 @@ Step to_step(py::handle value, const Location& where) {
       py::repr(value).cast<std::string>());
 }
 
+std::vector<Argument> to_arguments(py::handle value, const std::string& behavior) {
+  std::vector<Argument> out;
+  if (value.is_none()) return out;
+  if (!PyDict_Check(value.ptr())) {
+    throw py::type_error("Step('" + behavior +
+                         "', ...): arguments are a dict {name: value}, got " +
+                         py::repr(value).cast<std::string>());
+  }
+  for (auto [key, item] : py::reinterpret_borrow<py::dict>(value)) {
+    if (!PyUnicode_Check(key.ptr()) || !is_valid_behavior_id(key.cast<std::string>())) {
+      throw py::value_error("Step('" + behavior + "', ...): a parameter's name is an ID " +
+                            "(letters, digits and '_', starting with a letter), got " +
+                            py::repr(key).cast<std::string>());
+    }
+    Argument argument{key.cast<std::string>(), {}};
+    if (PyUnicode_Check(item.ptr())) {
+      argument.value = item.cast<std::string>();
+      argument.number = Amount::parse(argument.value);
+      if (!argument.number && !is_valid_behavior_id(argument.value)) {
+        throw py::value_error("Step('" + behavior + "', ...): " + argument.name +
+                              "'s value is an object's name (letters, digits and '_', " +
+                              "starting with a letter) or a number, got " +
+                              py::repr(item).cast<std::string>());
+      }
+    } else {
+      argument.number = to_amount(item, behavior + "'s " + argument.name, Location{});
+      argument.value = argument.number->to_string();
+    }
+    for (const auto& seen : out) {
+      if (seen.name == argument.name)
+        throw py::value_error("Step('" + behavior + "', ...): " + argument.name + " twice");
+    }
+    out.push_back(std::move(argument));
+  }
+  return out;
+}
+
+py::dict arguments_dict(const std::vector<Argument>& arguments) {
+  py::dict out;
+  for (const auto& a : arguments) {
+    std::optional<Amount> number = a.number ? a.number : Amount::parse(a.value);
+    if (number) {
+      out[py::str(a.name)] = to_fraction(*number);
+    } else {
+      out[py::str(a.name)] = py::str(a.value);
+    }
+  }
+  return out;
+}
+
 std::vector<Step> to_steps(py::handle value, const Location& where) {
   if (PyUnicode_Check(value.ptr())) return parse_steps(value.cast<std::string>(), where);
   std::vector<Step> steps;

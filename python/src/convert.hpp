@@ -30,6 +30,12 @@ namespace py = pybind11;
 // A step from a precon.Step, a step string ("E(1)") or a (behavior, amount)
 // pair (amount optional: ("E",) is E(1)).
 [[nodiscard]] Step to_step(py::handle value, const Location& where);
+// A step's arguments from Python: None or a dict {name: value}, a value an
+// object's name (str) or a number (int, Fraction, or a str such as "1/2").
+[[nodiscard]] std::vector<Argument> to_arguments(py::handle value,
+                                                 const std::string& behavior);
+// {name: value}: an object's name as str, a number as fractions.Fraction.
+[[nodiscard]] py::dict arguments_dict(const std::vector<Argument>& arguments);
 // Steps from a string in step notation, or an iterable of steps as above.
 [[nodiscard]] std::vector<Step> to_steps(py::handle value, const Location& where);
 // Helper events from "K: STEP" strings or (K, step) pairs.

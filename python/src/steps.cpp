@@ -14,22 +14,31 @@ void bind_step(py::module_& mod) {
 ``Step("E", 2)``, ``Step("F", "1/2")``, ``Step("F", Fraction(1, 2))``. Unpacks as
 ``behavior, amount = step``; ``str(step)`` is the step notation ``E(2)``; equal to
 another Step, or to a ``(behavior, amount)`` tuple, with the same behavior and amount.)doc")
-      .def(py::init([](const std::string& behavior, const py::object& amount) {
+      .def(py::init([](const std::string& behavior, const py::object& amount,
+                       const py::object& arguments) {
              Step step = to_step(py::make_tuple(behavior, amount), Location{});
+             step.arguments = to_arguments(arguments, step.behavior);
              return step;
            }),
-           py::arg("behavior"), py::arg("amount") = 1)
+           py::arg("behavior"), py::arg("amount") = 1, py::arg("arguments") = py::none())
       .def_readonly("behavior", &Step::behavior, "The behavior's ID (\"E\").")
       .def_property_readonly(
           "amount", [](const Step& s) { return to_fraction(s.amount); },
           "The amount, exact (fractions.Fraction).")
-      .def("__str__", [](const Step& s) { return format_step(s.behavior, s.amount); })
+      .def_property_readonly(
+          "arguments", [](const Step& s) { return arguments_dict(s.arguments); },
+          "The behavior's parameters given values, in the order written: {name: "
+          "value}, an object's name (str) or a number (fractions.Fraction); {} for a "
+          "behavior without parameters (docs/parameters.md).")
+      .def("__str__", [](const Step& s) { return format_steps({s}); })
       .def("__repr__",
            [](const Step& s) {
-             return "Step('" + s.behavior + "', " +
-                    (s.amount.is_integer() ? s.amount.to_string()
-                                           : "'" + s.amount.to_string() + "'") +
-                    ")";
+             std::string out = "Step('" + s.behavior + "', " +
+                               (s.amount.is_integer() ? s.amount.to_string()
+                                                      : "'" + s.amount.to_string() + "'");
+             if (!s.arguments.empty())
+               out += ", " + py::repr(arguments_dict(s.arguments)).cast<std::string>();
+             return out + ")";
            })
       .def("__eq__",
            [](const Step& s, const py::object& other) {
@@ -45,7 +54,12 @@ another Step, or to a ``(behavior, amount)`` tuple, with the same behavior and a
            })
       .def("__hash__",
            [](const Step& s) {
-             return py::hash(py::make_tuple(s.behavior, to_fraction(s.amount)));
+             if (s.arguments.empty())
+               return py::hash(py::make_tuple(s.behavior, to_fraction(s.amount)));
+             py::list pairs;
+             for (const auto& a : s.arguments) pairs.append(py::make_tuple(a.name, a.value));
+             return py::hash(
+                 py::make_tuple(s.behavior, to_fraction(s.amount), py::tuple(pairs)));
            })
       .def("__len__", [](const Step&) { return 2; })
       .def("__getitem__",
@@ -55,9 +69,22 @@ another Step, or to a ``(behavior, amount)`` tuple, with the same behavior and a
              throw py::index_error("a Step is (behavior, amount)");
            })
       .def(py::pickle(
-          [](const Step& s) { return py::make_tuple(s.behavior, s.amount.to_string()); },
+          [](const Step& s) {
+            if (s.arguments.empty()) return py::make_tuple(s.behavior, s.amount.to_string());
+            py::list pairs;
+            for (const auto& a : s.arguments) pairs.append(py::make_tuple(a.name, a.value));
+            return py::make_tuple(s.behavior, s.amount.to_string(), pairs);
+          },
           [](const py::tuple& t) {
-            return to_step(py::make_tuple(t[0], t[1]), Location{});
+            Step step = to_step(py::make_tuple(t[0], t[1]), Location{});
+            if (t.size() > 2) {
+              for (py::handle pair : t[2]) {
+                auto item = py::reinterpret_borrow<py::tuple>(pair);
+                step.arguments.push_back(
+                    Argument{item[0].cast<std::string>(), item[1].cast<std::string>()});
+              }
+            }
+            return step;
           }));
 }
 

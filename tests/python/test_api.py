@@ -254,3 +254,23 @@ def test_model_repr_counts_in_words():
     assert repr(one) == "<precon.Model '': 1 unit from 1 demonstration>"
     two = precon.Task(demonstrations=["F(1) St(1)", "St(1) F(1)"]).learn()
     assert repr(two) == "<precon.Model '': 2 units from 2 demonstrations>"
+
+
+def test_step_arguments_are_a_dict_and_part_of_the_step():
+    step = precon.Step("Push", 1, {"chair": "chair_1", "distance": 10})
+    assert step.arguments == {"chair": "chair_1", "distance": Fraction(10)}
+    assert step.behavior == "Push" and step.amount == 1
+    assert step != precon.Step("Push", 1, {"chair": "chair_2", "distance": 10})
+    assert step != ("Push", 1)
+    assert step == precon.Step("Push", 1, {"chair": "chair_1", "distance": "10"})
+    assert hash(step) == hash(precon.Step("Push", 1, {"chair": "chair_1", "distance": "10"}))
+    assert pickle.loads(pickle.dumps(step)) == step
+    assert repr(step) == "Step('Push', 1, {'chair': 'chair_1', 'distance': Fraction(10, 1)})"
+    assert precon.Step("F", 2).arguments == {}
+    assert repr(precon.Step("F", 2)) == "Step('F', 2)"
+    with pytest.raises(ValueError, match="object's name"):
+        precon.Step("Push", 1, {"chair": "a chair"})
+    with pytest.raises(ValueError, match="parameter's name"):
+        precon.Step("Push", 1, {"2x": "chair_1"})
+    with pytest.raises(TypeError, match="dict"):
+        precon.Step("Push", 1, ["chair_1"])
