@@ -123,6 +123,7 @@ precon_library(precon_core
   src/learn/model.cpp
   src/learn/normalize.cpp
   src/learn/order_evidence.cpp
+  src/learn/parameters.cpp
   src/learn/precondition_graph.cpp
   src/learn/prefix_index.cpp
   src/learn/shard.cpp

@@ -150,7 +150,9 @@ struct ParameterModel {
 
 // Learns from a validated task's demonstrations (their arguments and
 // states) over its catalogue's parameters and its objects. Deterministic;
-// empty for a task whose catalogue declares no parameter.
+// empty for a task whose catalogue declares no parameter and whose
+// demonstrations record no state (choices between behaviors need only
+// states). docs/parameters.md, "What is learned", states each rule.
 [[nodiscard]] ParameterModel learn_parameters(const Task& task);
 
 // What was learned, in words, a line each ("Clean's toy: a toy that is blue

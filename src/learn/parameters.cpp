@@ -1,0 +1,940 @@
+// What the demonstrations say of the behaviors' parameters, the world's
+// state and "all of them" (learn/parameters.hpp; docs/parameters.md, "What
+// is learned", states each principle below in words).
+//
+// Deterministic: everything is kept in ordered containers or sorted before a
+// choice, and every tie is broken by a stated order. Exact: numbers are
+// Amounts. Bounded: each learner walks the demonstrations once with one
+// running world (O(steps + states + objects per demonstration)), and the
+// searches are over the attributes present (their bounds are said where they
+// are made).
+#include "precon/learn/parameters.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <tuple>
+#include <utility>
+
+#include "precon/util/error.hpp"
+
+namespace precon {
+
+bool in_category(const Attributes& attributes, const Category& category) {
+  if (!matches(attributes, category.shared)) return false;
+  if (!category.varying.empty()) {
+    auto it = attributes.find(category.varying);
+    if (it == attributes.end()) return false;
+    if (std::find(category.values.begin(), category.values.end(), it->second) ==
+        category.values.end()) {
+      return false;
+    }
+  }
+  for (const auto& [key, value] : category.excluded) {
+    auto it = attributes.find(key);
+    if (it != attributes.end() && it->second == value) return false;
+  }
+  return true;
+}
+
+const LearnedParameter* ParameterModel::find(std::string_view behavior,
+                                             std::string_view parameter) const {
+  for (const auto& learned : parameters) {
+    if (learned.behavior == behavior && learned.name == parameter) return &learned;
+  }
+  return nullptr;
+}
+
+const Quantifier* ParameterModel::quantifier(std::string_view behavior) const {
+  for (const auto& q : quantifiers) {
+    if (q.behavior == behavior) return &q;
+  }
+  return nullptr;
+}
+
+// Internal names kept apart from the other sources of a unity batch.
+namespace parameter_learning {
+
+using ObjectTable = std::map<std::string, Attributes, std::less<>>;
+
+const Argument* argument_of(const Step& step, std::string_view name) {
+  for (const auto& argument : step.arguments) {
+    if (argument.name == name) return &argument;
+  }
+  return nullptr;
+}
+
+std::optional<Amount> number_of(const Argument& argument) {
+  return argument.number ? argument.number : attribute_number(argument.value);
+}
+
+// Calls visit(step index, world before that step) for every step of `demo`,
+// with one running world: the scene, then each recorded state applied
+// before its step (as state_before() computes it, without a copy a step).
+template <typename Visit>
+void walk(const Task& task, const Demonstration& demo, Visit&& visit) {
+  WorldState world = initial_state(task.objects, demo.states);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+    while (next < demo.states.size() && demo.states[next].step <= i) {
+      if (demo.states[next].step != 0) apply_state(world, task.objects, demo.states[next]);
+      ++next;
+    }
+    visit(i, world);
+  }
+}
+
+bool has_states(const Task& task) {
+  return std::any_of(task.demonstrations.begin(), task.demonstrations.end(),
+                     [](const Demonstration& d) { return !d.states.empty(); });
+}
+
+// The objects a category is judged against: the task's declared ones, or,
+// without a declaration, every object of the scenes and recorded states
+// (with the attributes first recorded for it).
+ObjectTable universe_of(const Task& task) {
+  ObjectTable table;
+  if (!task.objects.empty()) {
+    for (const auto& object : task.objects) table.emplace(object.name, object.attributes);
+    return table;
+  }
+  for (const auto& demo : task.demonstrations) {
+    for (const auto& state : demo.states) {
+      for (const auto& recorded : state.objects) table.emplace(recorded.object, recorded.attributes);
+    }
+  }
+  // An object only named by a step: no attribute known.
+  for (const auto& behavior : task.catalogue.behaviors()) {
+    for (const auto& spec : behavior.parameters) {
+      if (spec.kind != ParameterKind::object) continue;
+      for (const auto& demo : task.demonstrations) {
+        for (const auto& step : demo.steps) {
+          if (step.behavior != behavior.id) continue;
+          if (const Argument* given = argument_of(step, spec.name)) table.try_emplace(given->value);
+        }
+      }
+    }
+  }
+  return table;
+}
+
+const Attributes& attributes_in(const ObjectTable& table, std::string_view name) {
+  static const Attributes kNone;
+  auto it = table.find(name);
+  return it == table.end() ? kNone : it->second;
+}
+
+// ---------------------------------------------------------------------------
+// Categories. The values seen share some attributes (`shared`). When objects
+// with those attributes exist that were never given, and exactly one
+// attribute (every seen value has it, with values that differ) leaves some
+// of them out, the category is narrowed to the values seen of it ("a toy
+// that is blue or yellow"). Two or more such attributes: the demonstrations
+// do not say which, so none (the category stays `shared`).
+
+Attributes shared_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
+  Attributes shared = attributes_in(universe, seen.front());
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    const Attributes& next = attributes_in(universe, seen[i]);
+    for (auto it = shared.begin(); it != shared.end();) {
+      auto other = next.find(it->first);
+      it = (other == next.end() || other->second != it->second) ? shared.erase(it) : std::next(it);
+    }
+  }
+  return shared;
+}
+
+Category category_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
+  Category category;
+  category.shared = shared_of(seen, universe);
+  const std::set<std::string, std::less<>> seen_set(seen.begin(), seen.end());
+  std::vector<const Attributes*> unseen;
+  for (const auto& [name, attributes] : universe) {
+    if (!seen_set.contains(name) && matches(attributes, category.shared)) {
+      unseen.push_back(&attributes);
+    }
+  }
+  if (unseen.empty() || seen.size() < 2) return category;
+  std::vector<std::pair<std::string, std::vector<std::string>>> narrowing;
+  for (const auto& entry : attributes_in(universe, seen.front())) {
+    const std::string& key = entry.first;
+    if (category.shared.contains(key)) continue;
+    std::set<std::string> values;
+    bool everyone = true;
+    for (const auto& name : seen) {
+      const Attributes& attributes = attributes_in(universe, name);
+      auto it = attributes.find(key);
+      if (it == attributes.end()) {
+        everyone = false;
+        break;
+      }
+      values.insert(it->second);
+    }
+    if (!everyone) continue;
+    const bool leaves_out = std::any_of(unseen.begin(), unseen.end(), [&](const Attributes* a) {
+      auto it = a->find(key);
+      return it == a->end() || !values.contains(it->second);
+    });
+    if (leaves_out) narrowing.emplace_back(key, std::vector<std::string>(values.begin(), values.end()));
+  }
+  if (narrowing.size() == 1) {
+    category.varying = narrowing.front().first;
+    category.values = narrowing.front().second;
+  }
+  return category;
+}
+
+std::size_t count_in(const ObjectTable& universe, const Category& category) {
+  return static_cast<std::size_t>(
+      std::count_if(universe.begin(), universe.end(),
+                    [&](const auto& entry) { return in_category(entry.second, category); }));
+}
+
+// ---------------------------------------------------------------------------
+// Decision lists, over tests numbered in the order docs/parameters.md states:
+// tests of the step's own arguments before tests of the world, then by
+// subject, attribute and value.
+
+struct Decision {
+  std::vector<std::uint32_t> holds;  // the tests true here, ascending
+  std::uint32_t target = 0;
+};
+
+class TestTable {
+ public:
+  std::uint32_t id(bool world, const std::string& subject, const std::string& attribute,
+                   const std::string& value) {
+    return ids_.try_emplace(Key{world, subject, attribute, value},
+                            static_cast<std::uint32_t>(ids_.size()))
+        .first->second;
+  }
+  // Renumbers every decision's tests by the stated order; the tests, in it.
+  std::vector<AttributeTest> order(std::vector<Decision>& decisions) const {
+    std::vector<std::uint32_t> rank(ids_.size());
+    std::vector<AttributeTest> tests;
+    tests.reserve(ids_.size());
+    for (const auto& [key, id] : ids_) {
+      rank[id] = static_cast<std::uint32_t>(tests.size());
+      tests.push_back(AttributeTest{std::get<1>(key), std::get<2>(key), std::get<3>(key), false});
+    }
+    for (auto& decision : decisions) {
+      for (auto& test : decision.holds) test = rank[test];
+      std::sort(decision.holds.begin(), decision.holds.end());
+      decision.holds.erase(std::unique(decision.holds.begin(), decision.holds.end()),
+                           decision.holds.end());
+    }
+    return tests;
+  }
+
+ private:
+  using Key = std::tuple<bool, std::string, std::string, std::string>;
+  std::map<Key, std::uint32_t> ids_;
+};
+
+// Targets numbered by first appearance.
+class Targets {
+ public:
+  std::uint32_t id(const std::string& value) {
+    auto [it, added] = ids_.try_emplace(value, static_cast<std::uint32_t>(names_.size()));
+    if (added) names_.push_back(value);
+    return it->second;
+  }
+  [[nodiscard]] const std::string& name(std::uint32_t id) const { return names_[id]; }
+  [[nodiscard]] std::size_t size() const { return names_.size(); }
+
+ private:
+  std::map<std::string, std::uint32_t, std::less<>> ids_;
+  std::vector<std::string> names_;
+};
+
+// Greedy, a case at a time, each case one test: the first test (in the
+// stated order) whose decisions all have one target and whose removal leaves
+// one target for the rest (the list ends there: `otherwise`); else the test
+// with one target covering the most decisions. Kept only when it reproduces
+// every decision, has fewer cases than targets, and has fewer entries (cases
+// and `otherwise`) than decisions: simpler than listing them. Cost: at most
+// targets - 1 rounds, each O(tests true over the decisions left + tests).
+std::optional<DecisionList> learn_list(const std::vector<Decision>& decisions,
+                                       const std::vector<AttributeTest>& tests,
+                                       const Targets& targets) {
+  if (decisions.size() < 3 || targets.size() < 2) return std::nullopt;
+  constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
+  constexpr std::uint32_t kNoTarget = kMixed - 1;
+  std::vector<char> alive(decisions.size(), 1);
+  std::vector<std::size_t> left(targets.size(), 0);
+  for (const auto& d : decisions) ++left[d.target];
+  DecisionList list;
+  list.decisions = decisions.size();
+  std::vector<std::size_t> covered(tests.size());
+  std::vector<std::uint32_t> target_of(tests.size());
+  while (true) {
+    const auto remaining = static_cast<std::size_t>(
+        std::count_if(left.begin(), left.end(), [](std::size_t n) { return n > 0; }));
+    if (remaining == 1) {
+      const auto last = static_cast<std::size_t>(
+          std::find_if(left.begin(), left.end(), [](std::size_t n) { return n > 0; }) -
+          left.begin());
+      list.otherwise = targets.name(static_cast<std::uint32_t>(last));
+      break;
+    }
+    if (list.cases.size() + 1 >= targets.size()) return std::nullopt;
+    std::fill(covered.begin(), covered.end(), 0);
+    std::fill(target_of.begin(), target_of.end(), kNoTarget);
+    for (std::size_t i = 0; i < decisions.size(); ++i) {
+      if (!alive[i]) continue;
+      for (std::uint32_t t : decisions[i].holds) {
+        ++covered[t];
+        if (target_of[t] == kNoTarget) {
+          target_of[t] = decisions[i].target;
+        } else if (target_of[t] != decisions[i].target) {
+          target_of[t] = kMixed;
+        }
+      }
+    }
+    std::optional<std::uint32_t> best;
+    for (std::uint32_t t = 0; t < tests.size(); ++t) {
+      if (covered[t] == 0 || target_of[t] >= kNoTarget) continue;
+      const bool finishes = remaining == 2 && covered[t] == left[target_of[t]];
+      if (finishes) {
+        best = t;
+        break;
+      }
+      if (!best || covered[t] > covered[*best]) best = t;
+    }
+    if (!best) return std::nullopt;
+    const std::uint32_t chosen = *best;
+    list.cases.push_back(DecisionCase{{tests[chosen]}, targets.name(target_of[chosen]),
+                                      covered[chosen]});
+    for (std::size_t i = 0; i < decisions.size(); ++i) {
+      if (alive[i] && std::binary_search(decisions[i].holds.begin(), decisions[i].holds.end(),
+                                         chosen)) {
+        alive[i] = 0;
+        --left[decisions[i].target];
+      }
+    }
+  }
+  if (list.cases.size() + 1 >= decisions.size()) return std::nullopt;
+  list.correct = decisions.size();
+  return list;
+}
+
+// ---------------------------------------------------------------------------
+// One behavior's parameter: its uses across the demonstrations.
+
+struct Use {
+  std::size_t demo = 0;
+  std::size_t step = 0;
+  std::string value;
+};
+
+std::vector<Use> uses_of(const Task& task, std::string_view behavior, std::string_view name) {
+  std::vector<Use> uses;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const auto& steps = task.demonstrations[d].steps;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      if (steps[i].behavior != behavior) continue;
+      if (const Argument* argument = argument_of(steps[i], name)) {
+        uses.push_back(Use{d, i, argument->value});
+      }
+    }
+  }
+  return uses;
+}
+
+std::vector<std::string> distinct_in_order(const std::vector<Use>& uses) {
+  std::vector<std::string> seen;
+  std::set<std::string, std::less<>> known;
+  for (const auto& use : uses) {
+    if (known.insert(use.value).second) seen.push_back(use.value);
+  }
+  return seen;
+}
+
+void learn_number(LearnedParameter& learned, const std::vector<Use>& uses,
+                  const ParameterSpec& spec) {
+  learned.unit = spec.unit;
+  Amount sum;
+  std::int64_t count = 0;
+  for (const auto& use : uses) {
+    std::optional<Amount> value = attribute_number(use.value);
+    if (!value) continue;  // validate() rejects it; nothing to learn of it
+    if (!learned.low || *value < *learned.low) learned.low = *value;
+    if (!learned.high || *value > *learned.high) learned.high = *value;
+    sum += *value;
+    ++count;
+  }
+  if (count == 0) return;
+  // The mean, exactly: sum / count.
+  const std::int64_t g = std::gcd(sum.num(), count);
+  std::int64_t den = 0;
+  if (__builtin_mul_overflow(sum.den(), count / g, &den)) {
+    throw InputError("the mean of the numbers given to " + learned.behavior + "'s " +
+                     learned.name + " does not fit 64 bits");
+  }
+  learned.target = Amount(sum.num() / g, den);
+}
+
+// The decisions of one object or number parameter for a rule: the tests
+// true at each step (of the arguments declared before it, and, with
+// `world`, of every object present) and the value given.
+std::vector<Decision> rule_decisions(const Task& task, const BehaviorSpec& behavior,
+                                     std::size_t parameter, bool world, TestTable& tests,
+                                     Targets& targets) {
+  std::vector<Decision> decisions;
+  const std::string& name = behavior.parameters[parameter].name;
+  for (const auto& demo : task.demonstrations) {
+    walk(task, demo, [&](std::size_t i, const WorldState& state) {
+      const Step& step = demo.steps[i];
+      if (step.behavior != behavior.id) return;
+      const Argument* given = argument_of(step, name);
+      if (!given) return;
+      Decision decision;
+      decision.target = targets.id(given->value);
+      for (std::size_t q = 0; q < parameter; ++q) {
+        const ParameterSpec& earlier = behavior.parameters[q];
+        if (earlier.kind != ParameterKind::object) continue;
+        const Argument* other = argument_of(step, earlier.name);
+        if (!other) continue;
+        auto object = state.find(other->value);
+        if (object == state.end()) continue;
+        for (const auto& [key, value] : object->second) {
+          decision.holds.push_back(tests.id(false, earlier.name, key, value));
+        }
+      }
+      if (world) {
+        for (const auto& [object, attributes] : state) {
+          for (const auto& [key, value] : attributes) {
+            decision.holds.push_back(tests.id(true, object, key, value));
+          }
+        }
+      }
+      decisions.push_back(std::move(decision));
+    });
+  }
+  return decisions;
+}
+
+std::optional<DecisionList> learn_rule(const Task& task, const BehaviorSpec& behavior,
+                                       std::size_t parameter, bool world) {
+  TestTable table;
+  Targets targets;
+  std::vector<Decision> decisions = rule_decisions(task, behavior, parameter, world, table, targets);
+  const std::vector<AttributeTest> tests = table.order(decisions);
+  return learn_list(decisions, tests, targets);
+}
+
+// ---------------------------------------------------------------------------
+// Object choices: which of the objects of the category present the teacher
+// took, where two or more were.
+
+struct ChoiceDecision {
+  // The candidates' attributes, by name (copied: the running world changes).
+  std::vector<Attributes> copies;
+  std::size_t chosen = 0;  // index in copies
+  std::size_t first_not_used = 0;
+};
+
+struct Preference {
+  std::optional<std::pair<std::string, std::string>> prefer;
+  std::string order_by;
+  bool descending = false;
+  [[nodiscard]] int parts() const { return (prefer ? 1 : 0) + (order_by.empty() ? 0 : 1); }
+};
+
+// The candidate `preference` takes, or nullopt when it takes none for
+// certain: none meets the test, several are left with no order, an order
+// attribute missing or not a number, or a tie. (So a learned choice never
+// relies on a tie-break.)
+std::optional<std::size_t> predict(const ChoiceDecision& decision, const Preference& preference) {
+  std::optional<std::size_t> best;
+  std::optional<Amount> best_key;
+  std::size_t left = 0;
+  bool tie = false;
+  for (std::size_t c = 0; c < decision.copies.size(); ++c) {
+    const Attributes& attributes = decision.copies[c];
+    if (preference.prefer) {
+      auto it = attributes.find(preference.prefer->first);
+      if (it == attributes.end() || it->second != preference.prefer->second) continue;
+    }
+    ++left;
+    if (preference.order_by.empty()) {
+      best = c;
+      continue;
+    }
+    auto it = attributes.find(preference.order_by);
+    if (it == attributes.end()) return std::nullopt;
+    std::optional<Amount> key = attribute_number(it->second);
+    if (!key) return std::nullopt;
+    if (!best_key || (preference.descending ? *key > *best_key : *key < *best_key)) {
+      best = c;
+      best_key = key;
+      tie = false;
+    } else if (*key == *best_key) {
+      tie = true;
+    }
+  }
+  if (left == 0 || tie || (preference.order_by.empty() && left != 1)) return std::nullopt;
+  return best;
+}
+
+std::vector<ChoiceDecision> choice_decisions(const Task& task, const std::string& behavior,
+                                             const std::string& name, const Category& category,
+                                             bool quantified) {
+  std::vector<ChoiceDecision> decisions;
+  for (const auto& demo : task.demonstrations) {
+    std::set<std::string, std::less<>> used;
+    walk(task, demo, [&](std::size_t i, const WorldState& state) {
+      const Step& step = demo.steps[i];
+      if (step.behavior != behavior) return;
+      const Argument* given = argument_of(step, name);
+      if (!given) return;
+      ChoiceDecision decision;
+      std::optional<std::size_t> chosen;
+      std::optional<std::size_t> first_not_used;
+      for (const auto& [object, attributes] : state) {
+        if (!in_category(attributes, category)) continue;
+        if (quantified && used.contains(object) && object != given->value) continue;
+        if (object == given->value) chosen = decision.copies.size();
+        if (!first_not_used && !used.contains(object)) first_not_used = decision.copies.size();
+        decision.copies.push_back(attributes);
+      }
+      used.insert(given->value);
+      if (!chosen || decision.copies.size() < 2) return;
+      decision.chosen = *chosen;
+      decision.first_not_used = first_not_used.value_or(0);
+      decisions.push_back(std::move(decision));
+    });
+  }
+  return decisions;
+}
+
+// The simplest preference (fewest parts; then the stated order: no test
+// before a test, tests by attribute and value, then the order attribute by
+// name, least before most) that reproduces every choice, kept when it
+// reproduces more than taking the first object not used (by name) does.
+// Search: (1 + tests on the candidates' non-number attributes) x (1 + 2 x
+// their number attributes) preferences, each over every decision's
+// candidates.
+std::optional<ObjectChoice> learn_choice(const Task& task, const std::string& behavior,
+                                         const std::string& name, const Category& category,
+                                         bool quantified) {
+  const std::vector<ChoiceDecision> decisions =
+      choice_decisions(task, behavior, name, category, quantified);
+  if (decisions.empty()) return std::nullopt;
+  std::set<std::pair<std::string, std::string>> tests;
+  std::set<std::string> orders;
+  for (const auto& decision : decisions) {
+    for (const auto& attributes : decision.copies) {
+      for (const auto& [key, value] : attributes) {
+        if (attribute_number(value)) {
+          orders.insert(key);
+        } else if (!category.shared.contains(key)) {
+          tests.emplace(key, value);
+        }
+      }
+    }
+  }
+  std::vector<Preference> preferences;
+  std::vector<std::optional<std::pair<std::string, std::string>>> prefers{std::nullopt};
+  for (const auto& test : tests) prefers.emplace_back(test);
+  for (const auto& prefer : prefers) {
+    if (prefer) preferences.push_back(Preference{prefer, "", false});
+    for (const auto& order : orders) {
+      preferences.push_back(Preference{prefer, order, false});
+      preferences.push_back(Preference{prefer, order, true});
+    }
+  }
+  std::stable_sort(preferences.begin(), preferences.end(),
+                   [](const Preference& a, const Preference& b) { return a.parts() < b.parts(); });
+  std::size_t baseline = 0;
+  for (const auto& decision : decisions) {
+    if (decision.first_not_used == decision.chosen) ++baseline;
+  }
+  if (baseline == decisions.size()) return std::nullopt;
+  for (const auto& preference : preferences) {
+    const bool all = std::all_of(decisions.begin(), decisions.end(), [&](const ChoiceDecision& d) {
+      return predict(d, preference) == d.chosen;
+    });
+    if (!all) continue;
+    ObjectChoice choice;
+    if (preference.prefer) {
+      choice.prefer.push_back(
+          AttributeTest{"", preference.prefer->first, preference.prefer->second, false});
+    }
+    choice.order_by = preference.order_by;
+    choice.descending = preference.descending;
+    choice.correct = decisions.size();
+    choice.decisions = decisions.size();
+    return choice;
+  }
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------
+// Quantifiers: in every demonstration the behavior was done once for each
+// object of a category present in its scene, and for no other.
+
+// "the others": a category narrowed to several values of its varying
+// attribute, where one other value exists among the objects with its shared
+// attributes, reads shorter as excluding that one.
+Category as_exclusion(Category category, const ObjectTable& universe) {
+  if (category.varying.empty() || category.values.size() < 2) return category;
+  std::set<std::string> others;
+  for (const auto& [name, attributes] : universe) {
+    if (!matches(attributes, category.shared)) continue;
+    auto it = attributes.find(category.varying);
+    if (it == attributes.end()) return category;  // "not yellow" would take it in
+    if (std::find(category.values.begin(), category.values.end(), it->second) ==
+        category.values.end()) {
+      others.insert(it->second);
+    }
+  }
+  if (others.size() != 1) return category;
+  category.excluded.emplace(category.varying, *others.begin());
+  category.varying.clear();
+  category.values.clear();
+  return category;
+}
+
+std::optional<Quantifier> learn_quantifier(const Task& task, const std::string& behavior,
+                                           const std::string& name, const ObjectTable& universe) {
+  std::vector<std::set<std::string, std::less<>>> done(task.demonstrations.size());
+  std::vector<std::string> seen;
+  std::set<std::string, std::less<>> known;
+  std::size_t showing = 0;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    for (const auto& step : task.demonstrations[d].steps) {
+      if (step.behavior != behavior) continue;
+      const Argument* given = argument_of(step, name);
+      if (!given || !done[d].insert(given->value).second) return std::nullopt;  // twice
+      if (known.insert(given->value).second) seen.push_back(given->value);
+    }
+    if (!done[d].empty()) ++showing;
+  }
+  if (showing < 2 || seen.size() < 2) return std::nullopt;
+  // The objects of the scenes: what "every" is judged against.
+  ObjectTable scenes = universe;
+  std::vector<WorldState> worlds;
+  worlds.reserve(task.demonstrations.size());
+  for (const auto& demo : task.demonstrations) {
+    worlds.push_back(initial_state(task.objects, demo.states));
+    for (const auto& [object, attributes] : worlds.back()) scenes.emplace(object, attributes);
+  }
+  Category category = as_exclusion(category_of(seen, scenes), scenes);
+  Quantifier quantifier{behavior, name, category, task.demonstrations.size(), {}};
+  for (std::size_t d = 0; d < worlds.size(); ++d) {
+    std::size_t present = 0;
+    for (const auto& [object, attributes] : worlds[d]) {
+      if (!in_category(attributes, category)) continue;
+      if (!done[d].contains(object)) return std::nullopt;  // one left out
+      ++present;
+    }
+    if (present != done[d].size()) return std::nullopt;  // one not of the category, or absent
+    quantifier.counts.push_back(present);
+  }
+  return quantifier;
+}
+
+// ---------------------------------------------------------------------------
+// Behavior choices: behaviors never done in the same demonstration, chosen
+// by the world before the first step of the one done.
+
+std::vector<std::vector<std::string>> exclusive_groups(const Task& task) {
+  const auto& behaviors = task.catalogue.behaviors();
+  const std::size_t n = behaviors.size();
+  std::vector<char> together(n * n, 0);
+  std::vector<char> occurs(n, 0);
+  std::vector<std::size_t> present;
+  for (const auto& demo : task.demonstrations) {
+    std::set<std::size_t> in_demo;
+    for (const auto& step : demo.steps) {
+      if (auto index = task.catalogue.index_of(step.behavior)) in_demo.insert(*index);
+    }
+    present.assign(in_demo.begin(), in_demo.end());
+    for (std::size_t a : present) {
+      occurs[a] = 1;
+      for (std::size_t b : present) together[a * n + b] = 1;
+    }
+  }
+  // Greedy in catalogue order: a behavior joins the first group none of
+  // whose members it was ever done with.
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!occurs[a]) continue;
+    bool placed = false;
+    for (auto& group : groups) {
+      if (std::none_of(group.begin(), group.end(),
+                       [&](std::size_t b) { return together[a * n + b]; })) {
+        group.push_back(a);
+        placed = true;
+        break;
+      }
+    }
+    if (!placed) groups.push_back({a});
+  }
+  std::vector<std::vector<std::string>> named;
+  for (const auto& group : groups) {
+    if (group.size() < 2) continue;
+    std::vector<std::string> ids;
+    for (std::size_t b : group) ids.push_back(behaviors[b].id);
+    named.push_back(std::move(ids));
+  }
+  return named;
+}
+
+std::optional<BehaviorChoice> learn_behavior_choice(const Task& task,
+                                                    const std::vector<std::string>& options) {
+  TestTable table;
+  Targets targets;
+  std::vector<Decision> decisions;
+  for (const auto& demo : task.demonstrations) {
+    bool decided = false;
+    walk(task, demo, [&](std::size_t i, const WorldState& state) {
+      if (decided) return;
+      const std::string& behavior = demo.steps[i].behavior;
+      if (std::find(options.begin(), options.end(), behavior) == options.end()) return;
+      decided = true;
+      Decision decision;
+      decision.target = targets.id(behavior);
+      for (const auto& [object, attributes] : state) {
+        for (const auto& [key, value] : attributes) {
+          decision.holds.push_back(table.id(true, object, key, value));
+        }
+      }
+      decisions.push_back(std::move(decision));
+    });
+  }
+  const std::vector<AttributeTest> tests = table.order(decisions);
+  std::optional<DecisionList> rule = learn_list(decisions, tests, targets);
+  if (!rule) return std::nullopt;
+  return BehaviorChoice{options, *rule};
+}
+
+// ---------------------------------------------------------------------------
+
+LearnedParameter learn_one(const Task& task, const BehaviorSpec& behavior, std::size_t parameter,
+                           const std::vector<Use>& uses, const ObjectTable& universe,
+                           const Quantifier* quantifier) {
+  const ParameterSpec& spec = behavior.parameters[parameter];
+  LearnedParameter learned;
+  learned.behavior = behavior.id;
+  learned.name = spec.name;
+  learned.kind = spec.kind;
+  learned.uses = uses.size();
+  learned.seen = distinct_in_order(uses);
+  if (learned.seen.size() == 1) learned.constant = learned.seen.front();
+  if (spec.kind == ParameterKind::number) {
+    learn_number(learned, uses, spec);
+    if (!learned.constant) learned.rule = learn_rule(task, behavior, parameter, false);
+    if (!learned.constant && !learned.rule) {
+      learned.rule = learn_rule(task, behavior, parameter, true);
+    }
+    return learned;
+  }
+  learned.category = category_of(learned.seen, universe);
+  // Evidence: how many of the objects with the shared attributes were seen.
+  learned.available = count_in(universe, Category{learned.category.shared, {}, {}, {}});
+  learned.any = learned.available == learned.seen.size();
+  if (learned.constant) return learned;
+  // What the step itself says (an earlier argument), then which of the
+  // qualifying objects, then the world naming the value; a quantified
+  // parameter's value is "each one": no rule names it.
+  learned.rule = learn_rule(task, behavior, parameter, false);
+  if (!learned.rule) {
+    learned.choice = learn_choice(task, behavior.id, spec.name, learned.category,
+                                  quantifier != nullptr);
+  }
+  if (!learned.rule && !learned.choice && !quantifier) {
+    learned.rule = learn_rule(task, behavior, parameter, true);
+  }
+  return learned;
+}
+
+ParameterModel learn(const Task& task) {
+  ParameterModel model;
+  const bool any_parameter =
+      std::any_of(task.catalogue.behaviors().begin(), task.catalogue.behaviors().end(),
+                  [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+  if (any_parameter) {
+    const ObjectTable universe = universe_of(task);
+    for (const auto& behavior : task.catalogue.behaviors()) {
+      for (const auto& spec : behavior.parameters) {
+        if (spec.kind != ParameterKind::object) continue;
+        if (auto q = learn_quantifier(task, behavior.id, spec.name, universe)) {
+          model.quantifiers.push_back(std::move(*q));
+          break;  // one quantifier a behavior
+        }
+      }
+      for (std::size_t p = 0; p < behavior.parameters.size(); ++p) {
+        std::vector<Use> uses = uses_of(task, behavior.id, behavior.parameters[p].name);
+        if (uses.empty()) continue;
+        const Quantifier* q = model.quantifier(behavior.id);
+        if (q && q->parameter != behavior.parameters[p].name) q = nullptr;
+        model.parameters.push_back(learn_one(task, behavior, p, uses, universe, q));
+      }
+    }
+  }
+  if (has_states(task)) {
+    for (const auto& options : exclusive_groups(task)) {
+      if (auto choice = learn_behavior_choice(task, options)) {
+        model.choices.push_back(std::move(*choice));
+      }
+    }
+  }
+  return model;
+}
+
+// ---------------------------------------------------------------------------
+// Words (docs/parameters.md, "In words").
+
+std::string plural(const std::string& noun) {
+  auto ends = [&](std::string_view end) {
+    return noun.size() >= end.size() && noun.compare(noun.size() - end.size(), end.size(), end) == 0;
+  };
+  if (ends("s") || ends("x") || ends("ch") || ends("sh")) return noun + "es";
+  return noun + "s";
+}
+
+std::string article(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string_view("aeiouAEIOU").find(noun[0]) != std::string_view::npos;
+  return vowel ? "an " : "a ";
+}
+
+std::string noun_of(const Category& category) {
+  auto kind = category.shared.find("kind");
+  return kind == category.shared.end() ? "object" : kind->second;
+}
+
+std::string either(const std::vector<std::string>& values, std::string_view word) {
+  std::string text;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) text += i + 1 == values.size() ? " " + std::string(word) + " " : ", ";
+    text += values[i];
+  }
+  return text;
+}
+
+// "toy whose size is small that is blue or yellow": the noun and what
+// narrows it.
+std::string described(const Category& category) {
+  std::string text = noun_of(category);
+  std::vector<std::string> whose;
+  for (const auto& [key, value] : category.shared) {
+    if (key != "kind") whose.push_back(key + " is " + value);
+  }
+  if (!whose.empty()) text += " whose " + either(whose, "and");
+  if (!category.varying.empty()) text += " that is " + either(category.values, "or");
+  for (const auto& [key, value] : category.excluded) text += " that is not " + value;
+  return text;
+}
+
+std::string steps_words(std::size_t n) {
+  return "in " + std::to_string(n) + (n == 1 ? " step" : " steps");
+}
+
+bool is_parameter(const Task& header, std::string_view behavior, std::string_view name) {
+  const BehaviorSpec* spec = header.catalogue.find(behavior);
+  if (!spec) return false;
+  return std::any_of(spec->parameters.begin(), spec->parameters.end(),
+                     [&](const ParameterSpec& p) { return p.name == name; });
+}
+
+std::string test_words(const AttributeTest& test, bool argument) {
+  std::string subject = argument ? "the " + test.subject : test.subject;
+  return subject + "'s " + test.attribute + (test.negated ? " is not " : " is ") + test.value;
+}
+
+std::string list_words(const DecisionList& list, const Task& header, std::string_view behavior) {
+  std::string text;
+  for (const auto& item : list.cases) {
+    std::vector<std::string> tests;
+    for (const auto& test : item.when) {
+      tests.push_back(test_words(test, is_parameter(header, behavior, test.subject)));
+    }
+    text += item.then + " when " + either(tests, "and") + ", ";
+  }
+  text += "else " + list.otherwise;
+  text += " (" + std::to_string(list.correct) + " of " + std::to_string(list.decisions) +
+          " choices)";
+  return text;
+}
+
+std::string choice_words(const ObjectChoice& choice, const Category& category) {
+  std::string before;
+  std::vector<std::string> after;
+  for (const auto& test : choice.prefer) {
+    if (test.value == "true" && !test.negated) {
+      before += test.attribute + " ";
+    } else {
+      after.push_back(test.attribute + (test.negated ? " is not " : " is ") + test.value);
+    }
+  }
+  std::string text = "the " + before + noun_of(category);
+  if (!after.empty()) text += " whose " + either(after, "and");
+  if (!choice.order_by.empty()) {
+    text += std::string(" with the ") + (choice.descending ? "most " : "least ") + choice.order_by;
+  }
+  return text + " (" + std::to_string(choice.correct) + " of " + std::to_string(choice.decisions) +
+         " choices)";
+}
+
+std::string number_words(const LearnedParameter& learned) {
+  if (learned.constant && learned.target) {
+    return "always " + format_quantity(*learned.target, learned.unit) + " (" +
+           steps_words(learned.uses) + ")";
+  }
+  if (!learned.target) return either(learned.seen, "or") + " (" + steps_words(learned.uses) + ")";
+  return format_quantity(*learned.target, learned.unit) + " (seen " + learned.low->to_string() +
+         "\u2013" + format_quantity(*learned.high, learned.unit) + ", " +
+         steps_words(learned.uses) + ")";
+}
+
+std::string object_words(const LearnedParameter& learned) {
+  if (learned.constant) return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
+  const std::string noun = described(learned.category);
+  const std::string head = learned.any ? "any " + noun : article(noun) + noun;
+  return head + " (" + std::to_string(learned.seen.size()) + " of " +
+         std::to_string(learned.available) + " " + plural(noun_of(learned.category)) + " seen, " +
+         steps_words(learned.uses) + ")";
+}
+
+std::string quantifier_words(const Quantifier& q) {
+  std::set<std::size_t> distinct(q.counts.begin(), q.counts.end());
+  distinct.erase(0);
+  const auto showing = static_cast<std::size_t>(
+      std::count_if(q.counts.begin(), q.counts.end(), [](std::size_t c) { return c > 0; }));
+  std::vector<std::string> counts;
+  for (std::size_t c : distinct) counts.push_back(std::to_string(c));
+  const std::string noun = noun_of(q.category);
+  const bool one = distinct.size() == 1 && *distinct.begin() == 1;
+  return q.behavior + ": every " + described(q.category) + " (in " + std::to_string(showing) +
+         " of " + std::to_string(q.demonstrations) + " demonstrations: " + either(counts, "and") +
+         " " + (one ? noun : plural(noun)) + ")";
+}
+
+std::vector<std::string> describe(const ParameterModel& model, const Task& header) {
+  std::vector<std::string> lines;
+  for (const auto& learned : model.parameters) {
+    const std::string head = learned.behavior + "'s " + learned.name + ": ";
+    lines.push_back(head + (learned.kind == ParameterKind::number ? number_words(learned)
+                                                                  : object_words(learned)));
+    if (learned.rule) lines.push_back(head + list_words(*learned.rule, header, learned.behavior));
+    if (learned.choice) lines.push_back(head + choice_words(*learned.choice, learned.category));
+  }
+  for (const auto& q : model.quantifiers) lines.push_back(quantifier_words(q));
+  for (const auto& choice : model.choices) lines.push_back(list_words(choice.rule, header, ""));
+  return lines;
+}
+
+}  // namespace parameter_learning
+
+ParameterModel learn_parameters(const Task& task) { return parameter_learning::learn(task); }
+
+std::vector<std::string> describe_parameters(const ParameterModel& model, const Task& header) {
+  return parameter_learning::describe(model, header);
+}
+
+}  // namespace precon
