@@ -154,6 +154,10 @@ TEST(ParametersLearn, TheTargetIsTheExactMean) {
   ASSERT_NE(distance, nullptr);
   EXPECT_EQ(distance->target, Amount(31, 3));
   EXPECT_FALSE(distance->constant);
+  // In words, to the hundredth; the model keeps it exact.
+  EXPECT_EQ(describe_parameters(model, task),
+            (std::vector<std::string>{
+                "Push's distance: about 10.33 cm (seen 10\u201311 cm, in 3 steps)"}));
 }
 
 // "Put all the yellow toys in the box and put all the other toys on the shelf."

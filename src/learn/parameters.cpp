@@ -4,10 +4,10 @@
 //
 // Deterministic: everything is kept in ordered containers or sorted before a
 // choice, and every tie is broken by a stated order. Exact: numbers are
-// Amounts. Bounded: each learner walks the demonstrations once with one
-// running world (O(steps + states + objects per demonstration)), and the
-// searches are over the attributes present (their bounds are said where they
-// are made).
+// Amounts. Bounded: the worlds before the steps are made once (a copy where
+// a state is recorded, Worlds), each learner reads the steps once, and the
+// searches are over the attributes present (their bounds are said where
+// they are made).
 #include "precon/learn/parameters.hpp"
 
 #include <algorithm>
@@ -67,25 +67,90 @@ const Argument* argument_of(const Step& step, std::string_view name) {
   return nullptr;
 }
 
-std::optional<Amount> number_of(const Argument& argument) {
-  return argument.number ? argument.number : attribute_number(argument.value);
-}
-
-// Calls visit(step index, world before that step) for every step of `demo`,
-// with one running world: the scene, then each recorded state applied
-// before its step (as state_before() computes it, without a copy a step).
-template <typename Visit>
-void walk(const Task& task, const Demonstration& demo, Visit&& visit) {
-  WorldState world = initial_state(task.objects, demo.states);
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < demo.steps.size(); ++i) {
-    while (next < demo.states.size() && demo.states[next].step <= i) {
-      if (demo.states[next].step != 0) apply_state(world, task.objects, demo.states[next]);
-      ++next;
+// The worlds before the steps (as state_before() computes them), made once
+// for every learner: one world a stretch of steps between two recorded
+// states, so a world is copied only where a state is recorded. Memory: the
+// scenes and the states, as objects x attributes.
+class Worlds {
+ public:
+  explicit Worlds(const Task& task) {
+    for (const auto& demo : task.demonstrations) {
+      offsets_.push_back(at_.size());
+      scenes_.push_back(worlds_.size());
+      worlds_.push_back(initial_state(task.objects, demo.states));
+      std::size_t next = 0;
+      for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+        bool copied = false;
+        while (next < demo.states.size() && demo.states[next].step <= i) {
+          if (demo.states[next].step != 0) {
+            if (!copied) {
+              WorldState copy = worlds_.back();
+              worlds_.push_back(std::move(copy));
+              copied = true;
+            }
+            apply_state(worlds_.back(), task.objects, demo.states[next]);
+          }
+          ++next;
+        }
+        at_.push_back(worlds_.size() - 1);
+      }
     }
-    visit(i, world);
   }
-}
+  // The number of the world before step `step` of demonstration `demo`.
+  [[nodiscard]] std::size_t index(std::size_t demo, std::size_t step) const {
+    return at_[offsets_[demo] + step];
+  }
+  [[nodiscard]] const WorldState& world(std::size_t index) const { return worlds_[index]; }
+  [[nodiscard]] const WorldState& scene(std::size_t demo) const {
+    return worlds_[scenes_[demo]];
+  }
+  [[nodiscard]] std::size_t size() const { return worlds_.size(); }
+
+  // The facts of world `index` ("bowl_2's empty is true"), numbered in the
+  // stated order of tests (object, attribute, value) over every world: made
+  // once, the first time a learner tests the world.
+  [[nodiscard]] const std::vector<std::uint32_t>& facts(std::size_t index) const {
+    if (fact_tests_.empty() && !worlds_.empty()) number_facts();
+    return facts_[index];
+  }
+  [[nodiscard]] const std::vector<AttributeTest>& fact_tests() const {
+    if (fact_tests_.empty() && !worlds_.empty()) number_facts();
+    return fact_tests_;
+  }
+
+ private:
+  void number_facts() const {
+    using Fact = std::tuple<std::string_view, std::string_view, std::string_view>;
+    std::map<Fact, std::uint32_t> ids;
+    facts_.assign(worlds_.size(), {});
+    for (std::size_t w = 0; w < worlds_.size(); ++w) {
+      for (const auto& [object, attributes] : worlds_[w]) {
+        for (const auto& [key, value] : attributes) {
+          auto it = ids.try_emplace(Fact{object, key, value}, static_cast<std::uint32_t>(ids.size()));
+          facts_[w].push_back(it.first->second);
+        }
+      }
+    }
+    std::vector<std::uint32_t> rank(ids.size());
+    for (const auto& [fact, id] : ids) {
+      rank[id] = static_cast<std::uint32_t>(fact_tests_.size());
+      fact_tests_.push_back(AttributeTest{std::string(std::get<0>(fact)),
+                                          std::string(std::get<1>(fact)),
+                                          std::string(std::get<2>(fact)), false});
+    }
+    for (auto& facts : facts_) {
+      for (auto& id : facts) id = rank[id];
+      std::sort(facts.begin(), facts.end());
+    }
+  }
+
+  std::vector<WorldState> worlds_;
+  mutable std::vector<std::vector<std::uint32_t>> facts_;
+  mutable std::vector<AttributeTest> fact_tests_;
+  std::vector<std::size_t> scenes_;   // by demonstration
+  std::vector<std::size_t> offsets_;  // by demonstration, into at_
+  std::vector<std::size_t> at_;       // by step
+};
 
 bool has_states(const Task& task) {
   return std::any_of(task.demonstrations.begin(), task.demonstrations.end(),
@@ -198,21 +263,41 @@ std::size_t count_in(const ObjectTable& universe, const Category& category) {
 // tests of the step's own arguments before tests of the world, then by
 // subject, attribute and value.
 
+constexpr std::size_t kNoWorld = std::numeric_limits<std::size_t>::max();
+
+class TestTable;
+
+// One decision: the tests true of its own step (`holds`), those of its
+// world (Worlds::facts of world `world`, shared by the decisions made in
+// it), and the value chosen.
 struct Decision {
-  std::vector<std::uint32_t> holds;  // the tests true here, ascending
+  std::vector<std::uint32_t> holds;  // ascending
+  std::size_t world = kNoWorld;
   std::uint32_t target = 0;
+};
+
+// The tests are the argument tests, then the world's facts (numbered from
+// `offset` on: the stated order puts the world after the arguments).
+struct Decisions {
+  std::vector<Decision> items;
+  const Worlds* worlds = nullptr;
+  std::uint32_t offset = 0;
 };
 
 class TestTable {
  public:
-  std::uint32_t id(bool world, const std::string& subject, const std::string& attribute,
-                   const std::string& value) {
-    return ids_.try_emplace(Key{world, subject, attribute, value},
-                            static_cast<std::uint32_t>(ids_.size()))
-        .first->second;
+  std::uint32_t id(bool world, std::string_view subject, std::string_view attribute,
+                   std::string_view value) {
+    const std::tuple<bool, std::string_view, std::string_view, std::string_view> wanted{
+        world, subject, attribute, value};
+    auto it = ids_.find(wanted);
+    if (it != ids_.end()) return it->second;
+    const auto id = static_cast<std::uint32_t>(ids_.size());
+    ids_.emplace(Key{world, std::string(subject), std::string(attribute), std::string(value)}, id);
+    return id;
   }
   // Renumbers every decision's tests by the stated order; the tests, in it.
-  std::vector<AttributeTest> order(std::vector<Decision>& decisions) const {
+  std::vector<AttributeTest> order(Decisions& decisions) const {
     std::vector<std::uint32_t> rank(ids_.size());
     std::vector<AttributeTest> tests;
     tests.reserve(ids_.size());
@@ -220,19 +305,31 @@ class TestTable {
       rank[id] = static_cast<std::uint32_t>(tests.size());
       tests.push_back(AttributeTest{std::get<1>(key), std::get<2>(key), std::get<3>(key), false});
     }
-    for (auto& decision : decisions) {
-      for (auto& test : decision.holds) test = rank[test];
-      std::sort(decision.holds.begin(), decision.holds.end());
-      decision.holds.erase(std::unique(decision.holds.begin(), decision.holds.end()),
-                           decision.holds.end());
-    }
+    auto renumber = [&](std::vector<std::uint32_t>& holds) {
+      for (auto& test : holds) test = rank[test];
+      std::sort(holds.begin(), holds.end());
+      holds.erase(std::unique(holds.begin(), holds.end()), holds.end());
+    };
+    for (auto& decision : decisions.items) renumber(decision.holds);
     return tests;
   }
 
  private:
   using Key = std::tuple<bool, std::string, std::string, std::string>;
-  std::map<Key, std::uint32_t> ids_;
+  std::map<Key, std::uint32_t, std::less<>> ids_;
 };
+
+// The tests of `decisions`, in the stated order: its argument tests (of
+// `table`), then, when it tests the world, every world fact.
+std::vector<AttributeTest> tests_of(Decisions& decisions, const TestTable& table) {
+  std::vector<AttributeTest> tests = table.order(decisions);
+  decisions.offset = static_cast<std::uint32_t>(tests.size());
+  if (decisions.worlds) {
+    const auto& facts = decisions.worlds->fact_tests();
+    tests.insert(tests.end(), facts.begin(), facts.end());
+  }
+  return tests;
+}
 
 // Targets numbered by first appearance.
 class Targets {
@@ -257,9 +354,14 @@ class Targets {
 // every decision, has fewer cases than targets, and has fewer entries (cases
 // and `otherwise`) than decisions: simpler than listing them. Cost: at most
 // targets - 1 rounds, each O(tests true over the decisions left + tests).
-std::optional<DecisionList> learn_list(const std::vector<Decision>& decisions,
+std::optional<DecisionList> learn_list(const Decisions& all,
                                        const std::vector<AttributeTest>& tests,
                                        const Targets& targets) {
+  const std::vector<Decision>& decisions = all.items;
+  static const std::vector<std::uint32_t> kNone;
+  auto world_of = [&](const Decision& d) -> const std::vector<std::uint32_t>& {
+    return d.world == kNoWorld ? kNone : all.worlds->facts(d.world);
+  };
   if (decisions.size() < 3 || targets.size() < 2) return std::nullopt;
   constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
   constexpr std::uint32_t kNoTarget = kMixed - 1;
@@ -285,14 +387,16 @@ std::optional<DecisionList> learn_list(const std::vector<Decision>& decisions,
     std::fill(target_of.begin(), target_of.end(), kNoTarget);
     for (std::size_t i = 0; i < decisions.size(); ++i) {
       if (!alive[i]) continue;
-      for (std::uint32_t t : decisions[i].holds) {
+      auto count = [&](std::uint32_t t) {
         ++covered[t];
         if (target_of[t] == kNoTarget) {
           target_of[t] = decisions[i].target;
         } else if (target_of[t] != decisions[i].target) {
           target_of[t] = kMixed;
         }
-      }
+      };
+      for (std::uint32_t t : decisions[i].holds) count(t);
+      for (std::uint32_t t : world_of(decisions[i])) count(all.offset + t);
     }
     std::optional<std::uint32_t> best;
     for (std::uint32_t t = 0; t < tests.size(); ++t) {
@@ -309,8 +413,11 @@ std::optional<DecisionList> learn_list(const std::vector<Decision>& decisions,
     list.cases.push_back(DecisionCase{{tests[chosen]}, targets.name(target_of[chosen]),
                                       covered[chosen]});
     for (std::size_t i = 0; i < decisions.size(); ++i) {
-      if (alive[i] && std::binary_search(decisions[i].holds.begin(), decisions[i].holds.end(),
-                                         chosen)) {
+      if (!alive[i]) continue;
+      const auto& own = decisions[i].holds;
+      const auto& world = world_of(decisions[i]);
+      if (chosen < all.offset ? std::binary_search(own.begin(), own.end(), chosen)
+                              : std::binary_search(world.begin(), world.end(), chosen - all.offset)) {
         alive[i] = 0;
         --left[decisions[i].target];
       }
@@ -380,17 +487,20 @@ void learn_number(LearnedParameter& learned, const std::vector<Use>& uses,
 // The decisions of one object or number parameter for a rule: the tests
 // true at each step (of the arguments declared before it, and, with
 // `world`, of every object present) and the value given.
-std::vector<Decision> rule_decisions(const Task& task, const BehaviorSpec& behavior,
-                                     std::size_t parameter, bool world, TestTable& tests,
-                                     Targets& targets) {
-  std::vector<Decision> decisions;
+Decisions rule_decisions(const Task& task, const Worlds& worlds, const BehaviorSpec& behavior,
+                         std::size_t parameter, bool world, TestTable& tests, Targets& targets) {
+  Decisions decisions;
+  if (world) decisions.worlds = &worlds;
   const std::string& name = behavior.parameters[parameter].name;
-  for (const auto& demo : task.demonstrations) {
-    walk(task, demo, [&](std::size_t i, const WorldState& state) {
-      const Step& step = demo.steps[i];
-      if (step.behavior != behavior.id) return;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const auto& steps = task.demonstrations[d].steps;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const Step& step = steps[i];
+      if (step.behavior != behavior.id) continue;
       const Argument* given = argument_of(step, name);
-      if (!given) return;
+      if (!given) continue;
+      const std::size_t index = worlds.index(d, i);
+      const WorldState& state = worlds.world(index);
       Decision decision;
       decision.target = targets.id(given->value);
       for (std::size_t q = 0; q < parameter; ++q) {
@@ -404,25 +514,20 @@ std::vector<Decision> rule_decisions(const Task& task, const BehaviorSpec& behav
           decision.holds.push_back(tests.id(false, earlier.name, key, value));
         }
       }
-      if (world) {
-        for (const auto& [object, attributes] : state) {
-          for (const auto& [key, value] : attributes) {
-            decision.holds.push_back(tests.id(true, object, key, value));
-          }
-        }
-      }
-      decisions.push_back(std::move(decision));
-    });
+      if (world) decision.world = index;
+      decisions.items.push_back(std::move(decision));
+    }
   }
   return decisions;
 }
 
-std::optional<DecisionList> learn_rule(const Task& task, const BehaviorSpec& behavior,
-                                       std::size_t parameter, bool world) {
+std::optional<DecisionList> learn_rule(const Task& task, const Worlds& worlds,
+                                       const BehaviorSpec& behavior, std::size_t parameter,
+                                       bool world) {
   TestTable table;
   Targets targets;
-  std::vector<Decision> decisions = rule_decisions(task, behavior, parameter, world, table, targets);
-  const std::vector<AttributeTest> tests = table.order(decisions);
+  Decisions decisions = rule_decisions(task, worlds, behavior, parameter, world, table, targets);
+  const std::vector<AttributeTest> tests = tests_of(decisions, table);
   return learn_list(decisions, tests, targets);
 }
 
@@ -431,8 +536,8 @@ std::optional<DecisionList> learn_rule(const Task& task, const BehaviorSpec& beh
 // took, where two or more were.
 
 struct ChoiceDecision {
-  // The candidates' attributes, by name (copied: the running world changes).
-  std::vector<Attributes> copies;
+  // The candidates' attributes, by name (in Worlds, which outlive them).
+  std::vector<const Attributes*> copies;
   std::size_t chosen = 0;  // index in copies
   std::size_t first_not_used = 0;
 };
@@ -454,7 +559,7 @@ std::optional<std::size_t> predict(const ChoiceDecision& decision, const Prefere
   std::size_t left = 0;
   bool tie = false;
   for (std::size_t c = 0; c < decision.copies.size(); ++c) {
-    const Attributes& attributes = decision.copies[c];
+    const Attributes& attributes = *decision.copies[c];
     if (preference.prefer) {
       auto it = attributes.find(preference.prefer->first);
       if (it == attributes.end() || it->second != preference.prefer->second) continue;
@@ -480,33 +585,35 @@ std::optional<std::size_t> predict(const ChoiceDecision& decision, const Prefere
   return best;
 }
 
-std::vector<ChoiceDecision> choice_decisions(const Task& task, const std::string& behavior,
+std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& worlds,
+                                             const std::string& behavior,
                                              const std::string& name, const Category& category,
                                              bool quantified) {
   std::vector<ChoiceDecision> decisions;
-  for (const auto& demo : task.demonstrations) {
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const auto& steps = task.demonstrations[d].steps;
     std::set<std::string, std::less<>> used;
-    walk(task, demo, [&](std::size_t i, const WorldState& state) {
-      const Step& step = demo.steps[i];
-      if (step.behavior != behavior) return;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const Step& step = steps[i];
+      if (step.behavior != behavior) continue;
       const Argument* given = argument_of(step, name);
-      if (!given) return;
+      if (!given) continue;
       ChoiceDecision decision;
       std::optional<std::size_t> chosen;
       std::optional<std::size_t> first_not_used;
-      for (const auto& [object, attributes] : state) {
+      for (const auto& [object, attributes] : worlds.world(worlds.index(d, i))) {
         if (!in_category(attributes, category)) continue;
         if (quantified && used.contains(object) && object != given->value) continue;
         if (object == given->value) chosen = decision.copies.size();
         if (!first_not_used && !used.contains(object)) first_not_used = decision.copies.size();
-        decision.copies.push_back(attributes);
+        decision.copies.push_back(&attributes);
       }
       used.insert(given->value);
-      if (!chosen || decision.copies.size() < 2) return;
+      if (!chosen || decision.copies.size() < 2) continue;
       decision.chosen = *chosen;
       decision.first_not_used = first_not_used.value_or(0);
       decisions.push_back(std::move(decision));
-    });
+    }
   }
   return decisions;
 }
@@ -518,17 +625,17 @@ std::vector<ChoiceDecision> choice_decisions(const Task& task, const std::string
 // Search: (1 + tests on the candidates' non-number attributes) x (1 + 2 x
 // their number attributes) preferences, each over every decision's
 // candidates.
-std::optional<ObjectChoice> learn_choice(const Task& task, const std::string& behavior,
-                                         const std::string& name, const Category& category,
-                                         bool quantified) {
+std::optional<ObjectChoice> learn_choice(const Task& task, const Worlds& worlds,
+                                         const std::string& behavior, const std::string& name,
+                                         const Category& category, bool quantified) {
   const std::vector<ChoiceDecision> decisions =
-      choice_decisions(task, behavior, name, category, quantified);
+      choice_decisions(task, worlds, behavior, name, category, quantified);
   if (decisions.empty()) return std::nullopt;
   std::set<std::pair<std::string, std::string>> tests;
   std::set<std::string> orders;
   for (const auto& decision : decisions) {
-    for (const auto& attributes : decision.copies) {
-      for (const auto& [key, value] : attributes) {
+    for (const Attributes* attributes : decision.copies) {
+      for (const auto& [key, value] : *attributes) {
         if (attribute_number(value)) {
           orders.insert(key);
         } else if (!category.shared.contains(key)) {
@@ -599,8 +706,9 @@ Category as_exclusion(Category category, const ObjectTable& universe) {
   return category;
 }
 
-std::optional<Quantifier> learn_quantifier(const Task& task, const std::string& behavior,
-                                           const std::string& name, const ObjectTable& universe) {
+std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& worlds,
+                                           const std::string& behavior, const std::string& name,
+                                           const ObjectTable& universe) {
   std::vector<std::set<std::string, std::less<>>> done(task.demonstrations.size());
   std::vector<std::string> seen;
   std::set<std::string, std::less<>> known;
@@ -617,17 +725,14 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const std::string& 
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // The objects of the scenes: what "every" is judged against.
   ObjectTable scenes = universe;
-  std::vector<WorldState> worlds;
-  worlds.reserve(task.demonstrations.size());
-  for (const auto& demo : task.demonstrations) {
-    worlds.push_back(initial_state(task.objects, demo.states));
-    for (const auto& [object, attributes] : worlds.back()) scenes.emplace(object, attributes);
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    for (const auto& [object, attributes] : worlds.scene(d)) scenes.emplace(object, attributes);
   }
   Category category = as_exclusion(category_of(seen, scenes), scenes);
   Quantifier quantifier{behavior, name, category, task.demonstrations.size(), {}};
-  for (std::size_t d = 0; d < worlds.size(); ++d) {
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     std::size_t present = 0;
-    for (const auto& [object, attributes] : worlds[d]) {
+    for (const auto& [object, attributes] : worlds.scene(d)) {
       if (!in_category(attributes, category)) continue;
       if (!done[d].contains(object)) return std::nullopt;  // one left out
       ++present;
@@ -685,29 +790,25 @@ std::vector<std::vector<std::string>> exclusive_groups(const Task& task) {
   return named;
 }
 
-std::optional<BehaviorChoice> learn_behavior_choice(const Task& task,
+std::optional<BehaviorChoice> learn_behavior_choice(const Task& task, const Worlds& worlds,
                                                     const std::vector<std::string>& options) {
   TestTable table;
   Targets targets;
-  std::vector<Decision> decisions;
-  for (const auto& demo : task.demonstrations) {
-    bool decided = false;
-    walk(task, demo, [&](std::size_t i, const WorldState& state) {
-      if (decided) return;
-      const std::string& behavior = demo.steps[i].behavior;
-      if (std::find(options.begin(), options.end(), behavior) == options.end()) return;
-      decided = true;
+  Decisions decisions;
+  decisions.worlds = &worlds;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const auto& steps = task.demonstrations[d].steps;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const std::string& behavior = steps[i].behavior;
+      if (std::find(options.begin(), options.end(), behavior) == options.end()) continue;
       Decision decision;
       decision.target = targets.id(behavior);
-      for (const auto& [object, attributes] : state) {
-        for (const auto& [key, value] : attributes) {
-          decision.holds.push_back(table.id(true, object, key, value));
-        }
-      }
-      decisions.push_back(std::move(decision));
-    });
+      decision.world = worlds.index(d, i);
+      decisions.items.push_back(std::move(decision));
+      break;  // the first step of the one done
+    }
   }
-  const std::vector<AttributeTest> tests = table.order(decisions);
+  const std::vector<AttributeTest> tests = tests_of(decisions, table);
   std::optional<DecisionList> rule = learn_list(decisions, tests, targets);
   if (!rule) return std::nullopt;
   return BehaviorChoice{options, *rule};
@@ -715,7 +816,8 @@ std::optional<BehaviorChoice> learn_behavior_choice(const Task& task,
 
 // ---------------------------------------------------------------------------
 
-LearnedParameter learn_one(const Task& task, const BehaviorSpec& behavior, std::size_t parameter,
+LearnedParameter learn_one(const Task& task, const Worlds& worlds, const BehaviorSpec& behavior,
+                           std::size_t parameter,
                            const std::vector<Use>& uses, const ObjectTable& universe,
                            const Quantifier* quantifier) {
   const ParameterSpec& spec = behavior.parameters[parameter];
@@ -728,9 +830,9 @@ LearnedParameter learn_one(const Task& task, const BehaviorSpec& behavior, std::
   if (learned.seen.size() == 1) learned.constant = learned.seen.front();
   if (spec.kind == ParameterKind::number) {
     learn_number(learned, uses, spec);
-    if (!learned.constant) learned.rule = learn_rule(task, behavior, parameter, false);
+    if (!learned.constant) learned.rule = learn_rule(task, worlds, behavior, parameter, false);
     if (!learned.constant && !learned.rule) {
-      learned.rule = learn_rule(task, behavior, parameter, true);
+      learned.rule = learn_rule(task, worlds, behavior, parameter, true);
     }
     return learned;
   }
@@ -742,13 +844,13 @@ LearnedParameter learn_one(const Task& task, const BehaviorSpec& behavior, std::
   // What the step itself says (an earlier argument), then which of the
   // qualifying objects, then the world naming the value; a quantified
   // parameter's value is "each one": no rule names it.
-  learned.rule = learn_rule(task, behavior, parameter, false);
+  learned.rule = learn_rule(task, worlds, behavior, parameter, false);
   if (!learned.rule) {
-    learned.choice = learn_choice(task, behavior.id, spec.name, learned.category,
+    learned.choice = learn_choice(task, worlds, behavior.id, spec.name, learned.category,
                                   quantifier != nullptr);
   }
   if (!learned.rule && !learned.choice && !quantifier) {
-    learned.rule = learn_rule(task, behavior, parameter, true);
+    learned.rule = learn_rule(task, worlds, behavior, parameter, true);
   }
   return learned;
 }
@@ -758,12 +860,15 @@ ParameterModel learn(const Task& task) {
   const bool any_parameter =
       std::any_of(task.catalogue.behaviors().begin(), task.catalogue.behaviors().end(),
                   [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+  const bool states = has_states(task);
+  if (!any_parameter && !states) return model;
+  const Worlds worlds(task);
   if (any_parameter) {
     const ObjectTable universe = universe_of(task);
     for (const auto& behavior : task.catalogue.behaviors()) {
       for (const auto& spec : behavior.parameters) {
         if (spec.kind != ParameterKind::object) continue;
-        if (auto q = learn_quantifier(task, behavior.id, spec.name, universe)) {
+        if (auto q = learn_quantifier(task, worlds, behavior.id, spec.name, universe)) {
           model.quantifiers.push_back(std::move(*q));
           break;  // one quantifier a behavior
         }
@@ -773,13 +878,13 @@ ParameterModel learn(const Task& task) {
         if (uses.empty()) continue;
         const Quantifier* q = model.quantifier(behavior.id);
         if (q && q->parameter != behavior.parameters[p].name) q = nullptr;
-        model.parameters.push_back(learn_one(task, behavior, p, uses, universe, q));
+        model.parameters.push_back(learn_one(task, worlds, behavior, p, uses, universe, q));
       }
     }
   }
-  if (has_states(task)) {
+  if (states) {
     for (const auto& options : exclusive_groups(task)) {
-      if (auto choice = learn_behavior_choice(task, options)) {
+      if (auto choice = learn_behavior_choice(task, worlds, options)) {
         model.choices.push_back(std::move(*choice));
       }
     }
@@ -881,13 +986,33 @@ std::string choice_words(const ObjectChoice& choice, const Category& category) {
          " choices)";
 }
 
+// The target in words: exact when it has two decimals or fewer, else
+// "about" it to the hundredth (the model keeps it exact).
+std::string target_words(const Amount& target, const std::string& unit) {
+  const std::int64_t den = target.den();
+  const std::int64_t whole = target.num() / den;
+  std::int64_t part = 0;
+  std::int64_t rounded = 0;
+  if (__builtin_mul_overflow(target.num() % den, std::int64_t{100}, &part) ||
+      part % den == 0) {
+    return format_quantity(target, unit);  // two decimals or fewer (or too fine to round)
+  }
+  const std::int64_t rest = part % den;
+  const std::int64_t hundredths = part / den + (rest >= den - rest ? 1 : 0);
+  if (__builtin_mul_overflow(whole, std::int64_t{100}, &rounded) ||
+      __builtin_add_overflow(rounded, hundredths, &rounded)) {
+    return format_quantity(target, unit);
+  }
+  return "about " + format_quantity(Amount(rounded, 100), unit);
+}
+
 std::string number_words(const LearnedParameter& learned) {
   if (learned.constant && learned.target) {
     return "always " + format_quantity(*learned.target, learned.unit) + " (" +
            steps_words(learned.uses) + ")";
   }
   if (!learned.target) return either(learned.seen, "or") + " (" + steps_words(learned.uses) + ")";
-  return format_quantity(*learned.target, learned.unit) + " (seen " + learned.low->to_string() +
+  return target_words(*learned.target, learned.unit) + " (seen " + learned.low->to_string() +
          "\u2013" + format_quantity(*learned.high, learned.unit) + ", " +
          steps_words(learned.uses) + ")";
 }
