@@ -11,43 +11,6 @@
 // in a batch with others (docs/development.md, "Build and test times").
 namespace precon::parameters_exec {
 namespace {
-// Whether `attributes` belong to `category`: the same test as
-// learn/parameters.hpp's in_category (helper b's, merged at the same time:
-// fold this into it then). Kept here so that execution links without it.
-bool belongs(const Attributes& attributes, const Category& category) {
-  if (!matches(attributes, category.shared)) return false;
-  if (!category.varying.empty()) {
-    auto it = attributes.find(category.varying);
-    if (it == attributes.end()) return false;
-    if (std::find(category.values.begin(), category.values.end(), it->second) ==
-        category.values.end()) {
-      return false;
-    }
-  }
-  for (const auto& [key, value] : category.excluded) {
-    auto it = attributes.find(key);
-    if (it != attributes.end() && it->second == value) return false;
-  }
-  return true;
-}
-
-// ParameterModel::find and ::quantifier (learn/parameters.cpp's, helper b's):
-// the same linear look-ups, for the same reason as belongs().
-const LearnedParameter* learned(const ParameterModel& model, std::string_view behavior,
-                                std::string_view parameter) {
-  for (const auto& p : model.parameters) {
-    if (p.behavior == behavior && p.name == parameter) return &p;
-  }
-  return nullptr;
-}
-
-const Quantifier* quantifier_of(const ParameterModel& model, std::string_view behavior) {
-  for (const auto& q : model.quantifiers) {
-    if (q.behavior == behavior) return &q;
-  }
-  return nullptr;
-}
-
 const ParameterSpec* spec_of(const BehaviorSpec& behavior, std::string_view name) {
   for (const auto& p : behavior.parameters) {
     if (p.name == name) return &p;
@@ -141,15 +104,15 @@ struct ObjectRule {
 
   [[nodiscard]] bool admits(const Attributes& attributes) const {
     if (spec != nullptr && !matches(attributes, spec->category)) return false;
-    if (learned != nullptr && !belongs(attributes, learned->category)) return false;
-    return quantifier == nullptr || belongs(attributes, quantifier->category);
+    if (learned != nullptr && !in_category(attributes, learned->category)) return false;
+    return quantifier == nullptr || in_category(attributes, quantifier->category);
   }
 };
 
 ObjectRule object_rule(const ParameterModel& model, const ParameterSpec& spec,
                        std::string_view behavior) {
-  ObjectRule rule{&spec, learned(model, behavior, spec.name), nullptr};
-  const Quantifier* q = quantifier_of(model, behavior);
+  ObjectRule rule{&spec, model.find(behavior, spec.name), nullptr};
+  const Quantifier* q = model.quantifier(behavior);
   if (q != nullptr && q->parameter == spec.name) rule.quantifier = q;
   return rule;
 }
@@ -605,11 +568,11 @@ std::optional<std::size_t> quantified_count(const ParameterModel& model,
                                             std::string_view behavior,
                                             const WorldState& world) {
   using namespace parameters_exec;
-  const Quantifier* q = quantifier_of(model, behavior);
+  const Quantifier* q = model.quantifier(behavior);
   if (q == nullptr) return std::nullopt;
   // The quantifier's category and the learned parameter's (the catalogue's
   // is in both: they were learned from validated steps).
-  const ObjectRule rule{nullptr, learned(model, behavior, q->parameter), q};
+  const ObjectRule rule{nullptr, model.find(behavior, q->parameter), q};
   return candidates(rule, world, {}).size();
 }
 
