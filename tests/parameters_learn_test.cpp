@@ -24,7 +24,8 @@
 namespace precon {
 namespace {
 
-Step step(const std::string& behavior, std::vector<std::pair<std::string, std::string>> args = {}) {
+Step step(const std::string& behavior,
+          std::vector<std::pair<std::string, std::string>> args = {}) {
   Step s;
   s.behavior = behavior;
   for (auto& [name, value] : args) s.arguments.push_back(Argument{name, value, {}, {}});
@@ -59,7 +60,8 @@ BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> paramete
 StepState scene(std::vector<std::pair<std::string, Attributes>> objects) {
   StepState state;
   state.step = 0;
-  for (auto& [name, attributes] : objects) state.objects.push_back(ObjectState{name, attributes, {}});
+  for (auto& [name, attributes] : objects)
+    state.objects.push_back(ObjectState{name, attributes, {}});
   return state;
 }
 
@@ -112,9 +114,10 @@ TEST(ParametersLearn, CleanUpTheBlueOrYellowToy) {
   EXPECT_FALSE(toy->any);
   EXPECT_FALSE(toy->rule);
   EXPECT_FALSE(toy->choice);
-  EXPECT_EQ(describe_parameters(model, task),
-            (std::vector<std::string>{
-                "Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 3 steps)"}));
+  EXPECT_EQ(
+      describe_parameters(model, task),
+      (std::vector<std::string>{
+          "Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 3 steps)"}));
 }
 
 TEST(ParametersLearn, AnyToyWhenEveryToyWasSeen) {
@@ -122,8 +125,9 @@ TEST(ParametersLearn, AnyToyWhenEveryToyWasSeen) {
                               {demonstration({step("Clean", {{"toy", "blue_toy"}})}),
                                demonstration({step("Clean", {{"toy", "yellow_toy"}})}),
                                demonstration({step("Clean", {{"toy", "red_toy"}})})});
-  EXPECT_EQ(lines_of(task), (std::vector<std::string>{
-                                "Clean's toy: any toy (3 of 3 toys seen, in 3 steps)"}));
+  EXPECT_EQ(
+      lines_of(task),
+      (std::vector<std::string>{"Clean's toy: any toy (3 of 3 toys seen, in 3 steps)"}));
 }
 
 TEST(ParametersLearn, PushThisChairTenCentimetresAway) {
@@ -140,15 +144,17 @@ TEST(ParametersLearn, PushThisChairTenCentimetresAway) {
   EXPECT_EQ(distance->high, Amount(12));
   EXPECT_EQ(distance->target, Amount(10));
   EXPECT_EQ(describe_parameters(model, task),
-            (std::vector<std::string>{"Push's chair: always chair_1 (in 3 steps)",
-                                      "Push's distance: 10 cm (seen 8\u201312 cm, in 3 steps)"}));
+            (std::vector<std::string>{
+                "Push's chair: always chair_1 (in 3 steps)",
+                "Push's distance: 10 cm (seen 8\u201312 cm, in 3 steps)"}));
 }
 
 TEST(ParametersLearn, TheTargetIsTheExactMean) {
-  const Task task = make_task({behavior("Push", {number_parameter("distance", "cm")})}, {},
-                              {demonstration({step("Push", {{"distance", "10"}})}),
-                               demonstration({step("Push", {{"distance", "10"}})}),
-                               demonstration({step("Push", {{"distance", "11"}})})});
+  const Task task =
+      make_task({behavior("Push", {number_parameter("distance", "cm")})}, {},
+                {demonstration({step("Push", {{"distance", "10"}})}),
+                 demonstration({step("Push", {{"distance", "10"}})}),
+                 demonstration({step("Push", {{"distance", "11"}})})});
   const ParameterModel model = learn_parameters(task);
   const LearnedParameter* distance = model.find("Push", "distance");
   ASSERT_NE(distance, nullptr);
@@ -177,11 +183,17 @@ TEST(ParametersLearn, AllTheYellowToysInTheBoxAndTheOthersOnTheShelf) {
       {behavior("Put", {object_parameter("toy"), object_parameter("place")})}, objects,
       {demonstration({put("t2", "shelf"), put("t1", "box")},
                      {scene({{"t1", {}}, {"t2", {}}, {"box", {}}, {"shelf", {}}})}),
-       demonstration({put("t3", "box"), put("t4", "shelf"), put("t1", "box")},
-                     {scene({{"t1", {}}, {"t3", {}}, {"t4", {}}, {"box", {}}, {"shelf", {}}})}),
-       demonstration({put("t5", "shelf"), put("t3", "box"), put("t2", "shelf"), put("t4", "shelf")},
-                     {scene({{"t2", {}}, {"t3", {}}, {"t4", {}}, {"t5", {}}, {"box", {}},
-                             {"shelf", {}}})})});
+       demonstration(
+           {put("t3", "box"), put("t4", "shelf"), put("t1", "box")},
+           {scene({{"t1", {}}, {"t3", {}}, {"t4", {}}, {"box", {}}, {"shelf", {}}})}),
+       demonstration(
+           {put("t5", "shelf"), put("t3", "box"), put("t2", "shelf"), put("t4", "shelf")},
+           {scene({{"t2", {}},
+                   {"t3", {}},
+                   {"t4", {}},
+                   {"t5", {}},
+                   {"box", {}},
+                   {"shelf", {}}})})});
   const ParameterModel model = learn_parameters(task);
   const Quantifier* every = model.quantifier("Put");
   ASSERT_NE(every, nullptr);
@@ -194,12 +206,13 @@ TEST(ParametersLearn, AllTheYellowToysInTheBoxAndTheOthersOnTheShelf) {
   EXPECT_EQ(place->rule->cases,
             (std::vector<DecisionCase>{{{{"toy", "color", "yellow", false}}, "box", 4}}));
   EXPECT_EQ(place->rule->otherwise, "shelf");
-  EXPECT_EQ(describe_parameters(model, task),
-            (std::vector<std::string>{
-                "Put's toy: any toy (5 of 5 toys seen, in 9 steps)",
-                "Put's place: any place (2 of 2 places seen, in 9 steps)",
-                "Put's place: box when the toy's color is yellow, else shelf (9 of 9 choices)",
-                "Put: every toy (in 3 of 3 demonstrations: 2, 3 and 4 toys)"}));
+  EXPECT_EQ(
+      describe_parameters(model, task),
+      (std::vector<std::string>{
+          "Put's toy: any toy (5 of 5 toys seen, in 9 steps)",
+          "Put's place: any place (2 of 2 places seen, in 9 steps)",
+          "Put's place: box when the toy's color is yellow, else shelf (9 of 9 choices)",
+          "Put: every toy (in 3 of 3 demonstrations: 2, 3 and 4 toys)"}));
 }
 
 // Two behaviors, each for its share of the toys: "the other toys" are the
@@ -211,7 +224,8 @@ TEST(ParametersLearn, TheOtherToysAreTheOnesNotYellow) {
       object("t3", {{"kind", "toy"}, {"color", "yellow"}}),
       object("t4", {{"kind", "toy"}, {"color", "red"}})};
   const Task task = make_task(
-      {behavior("Box", {object_parameter("toy")}), behavior("Shelve", {object_parameter("toy")})},
+      {behavior("Box", {object_parameter("toy")}),
+       behavior("Shelve", {object_parameter("toy")})},
       objects,
       {demonstration({step("Box", {{"toy", "t1"}}), step("Shelve", {{"toy", "t2"}})},
                      {scene({{"t1", {}}, {"t2", {}}})}),
@@ -226,11 +240,13 @@ TEST(ParametersLearn, TheOtherToysAreTheOnesNotYellow) {
   EXPECT_EQ(model.quantifier("Shelve")->category,
             (Category{{{"kind", "toy"}}, "", {}, {{"color", "yellow"}}}));
   const auto lines = describe_parameters(model, task);
+  EXPECT_NE(
+      std::find(lines.begin(), lines.end(),
+                "Box: every toy whose color is yellow (in 2 of 2 demonstrations: 1 toy)"),
+      lines.end());
   EXPECT_NE(std::find(lines.begin(), lines.end(),
-                      "Box: every toy whose color is yellow (in 2 of 2 demonstrations: 1 toy)"),
-            lines.end());
-  EXPECT_NE(std::find(lines.begin(), lines.end(),
-                      "Shelve: every toy that is not yellow (in 2 of 2 demonstrations: 1 and 2 toys)"),
+                      "Shelve: every toy that is not yellow (in 2 of 2 demonstrations: 1 "
+                      "and 2 toys)"),
             lines.end());
 }
 
@@ -272,19 +288,22 @@ TEST(ParametersLearn, TheNearestEmptyBowl) {
 // The thesis's other use of the state: "to choose a behavior in the case
 // where two or more behaviors qualify".
 TEST(ParametersLearn, ABehaviorChosenByTheState) {
-  auto bread = [](const std::string& toasted) { return scene({{"bread", {{"toasted", toasted}}}}); };
-  const Task task = make_task(
-      {behavior("E"), behavior("Tu"), behavior("Ha")}, {object("bread", {{"kind", "bread"}})},
-      {demonstration({step("E"), step("Tu")}, {bread("false")}),
-       demonstration({step("E"), step("Ha")}, {bread("true")}),
-       demonstration({step("E"), step("Tu")}, {bread("false")}),
-       demonstration({step("E"), step("Ha")}, {bread("true")})});
+  auto bread = [](const std::string& toasted) {
+    return scene({{"bread", {{"toasted", toasted}}}});
+  };
+  const Task task = make_task({behavior("E"), behavior("Tu"), behavior("Ha")},
+                              {object("bread", {{"kind", "bread"}})},
+                              {demonstration({step("E"), step("Tu")}, {bread("false")}),
+                               demonstration({step("E"), step("Ha")}, {bread("true")}),
+                               demonstration({step("E"), step("Tu")}, {bread("false")}),
+                               demonstration({step("E"), step("Ha")}, {bread("true")})});
   const ParameterModel model = learn_parameters(task);
   EXPECT_TRUE(model.parameters.empty());
   ASSERT_EQ(model.choices.size(), 1U);
   EXPECT_EQ(model.choices[0].options, (std::vector<std::string>{"Tu", "Ha"}));
   EXPECT_EQ(describe_parameters(model, task),
-            (std::vector<std::string>{"Tu when bread's toasted is false, else Ha (4 of 4 choices)"}));
+            (std::vector<std::string>{
+                "Tu when bread's toasted is false, else Ha (4 of 4 choices)"}));
 }
 
 TEST(ParametersLearn, NoRuleFromTooFewChoices) {
@@ -300,9 +319,9 @@ TEST(ParametersLearn, NoRuleFromTooFewChoices) {
 }
 
 TEST(ParametersLearn, ATaskWithoutParametersHasAnEmptyModel) {
-  const Task task = make_task({behavior("F"), behavior("S")}, {},
-                              {demonstration({step("F"), step("S")}),
-                               demonstration({step("S"), step("F")})});
+  const Task task = make_task(
+      {behavior("F"), behavior("S")}, {},
+      {demonstration({step("F"), step("S")}), demonstration({step("S"), step("F")})});
   EXPECT_TRUE(learn_parameters(task).empty());
   EXPECT_TRUE(lines_of(task).empty());
 }
@@ -339,10 +358,11 @@ std::vector<WorldObject> random_toys(std::size_t colors) {
   const auto n = *rc::gen::inRange<std::size_t>(colors, colors + 6);
   std::vector<WorldObject> objects;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string color = i < colors ? kColors[i] : kColors[*rc::gen::inRange<std::size_t>(0, colors)];
-    objects.push_back(object(toy_name(i), {{"kind", "toy"},
-                                           {"color", color},
-                                           {"size", *rc::gen::elementOf(kSizes)}}));
+    const std::string color =
+        i < colors ? kColors[i] : kColors[*rc::gen::inRange<std::size_t>(0, colors)];
+    objects.push_back(object(
+        toy_name(i),
+        {{"kind", "toy"}, {"color", color}, {"size", *rc::gen::elementOf(kSizes)}}));
   }
   return objects;
 }
@@ -353,7 +373,8 @@ std::vector<WorldObject> random_toys(std::size_t colors) {
 RC_GTEST_PROP(ParametersLearn, TheHiddenCategoryIsLearned, ()) {
   const auto colors = *rc::gen::inRange<std::size_t>(3, kColors.size() + 1);
   const std::vector<WorldObject> objects = random_toys(colors);
-  std::vector<std::string> palette(kColors.begin(), kColors.begin() + static_cast<long>(colors));
+  std::vector<std::string> palette(kColors.begin(),
+                                   kColors.begin() + static_cast<long>(colors));
   const auto hidden_count = *rc::gen::inRange<std::size_t>(2, colors);
   std::vector<std::string> hidden = *rc::gen::unique<std::vector<std::string>>(
       hidden_count, rc::gen::elementOf(palette));
@@ -372,8 +393,8 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenCategoryIsLearned, ()) {
     seen.insert(toy);
     demonstrations.push_back(demonstration({step("Clean", {{"toy", toy}})}));
   }
-  const Task task = make_task({behavior("Clean", {object_parameter("toy")})}, objects,
-                              demonstrations);
+  const Task task =
+      make_task({behavior("Clean", {object_parameter("toy")})}, objects, demonstrations);
   const ParameterModel model = learn_parameters(task);
   const LearnedParameter* learned = model.find("Clean", "toy");
   RC_ASSERT(learned != nullptr);
@@ -390,9 +411,10 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenCategoryIsLearned, ()) {
       sizes_seen.insert(o.attributes.at("size"));
     }
   }
-  const bool sizes_cover = std::all_of(objects.begin(), objects.end(), [&](const WorldObject& o) {
-    return seen.contains(o.name) || sizes_seen.contains(o.attributes.at("size"));
-  });
+  const bool sizes_cover =
+      std::all_of(objects.begin(), objects.end(), [&](const WorldObject& o) {
+        return seen.contains(o.name) || sizes_seen.contains(o.attributes.at("size"));
+      });
   const bool determined =
       colors_seen.size() == hidden.size() && sizes_seen.size() >= 2 && sizes_cover;
   RC_TAG(determined);
@@ -417,8 +439,8 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenRangeIsLearned, ()) {
     demonstrations.push_back(
         demonstration({step("Push", {{"distance", Amount(twice, 2).to_string()}})}));
   }
-  const Task task = make_task({behavior("Push", {number_parameter("distance", "cm")})}, {},
-                              demonstrations);
+  const Task task = make_task({behavior("Push", {number_parameter("distance", "cm")})},
+                              {}, demonstrations);
   const ParameterModel model = learn_parameters(task);
   const LearnedParameter* learned = model.find("Push", "distance");
   RC_ASSERT(learned != nullptr);
@@ -469,15 +491,16 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenQuantifierIsLearned, ()) {
     for (const auto& other : kColors) {
       if (other == x) continue;
       for (std::size_t i = 0; i < per_color; ++i) {
-        if (*rc::gen::inRange(0, 3) == 0) present.emplace_back(other + "_" + std::to_string(i), Attributes{});
+        if (*rc::gen::inRange(0, 3) == 0)
+          present.emplace_back(other + "_" + std::to_string(i), Attributes{});
       }
     }
     counts.push_back(k);
     demonstrations.push_back(demonstration(steps, {scene(present)}));
   }
-  const Task task = make_task(
-      {behavior("Put", {object_parameter("toy"), object_parameter("place")})}, objects,
-      demonstrations);
+  const Task task =
+      make_task({behavior("Put", {object_parameter("toy"), object_parameter("place")})},
+                objects, demonstrations);
   const ParameterModel model = learn_parameters(task);
   const bool determined = n >= 2 && done.size() >= 2;
   RC_TAG(determined);
@@ -521,9 +544,10 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenStateChoiceIsLearned, ()) {
     std::optional<std::size_t> chosen;
     std::optional<std::size_t> first_empty;
     for (std::size_t i = 0; i < count; ++i) {
-      present.emplace_back("bowl_" + std::to_string(i),
-                           Attributes{{"empty", empty[i] ? "true" : "false"},
-                                      {"distance", Amount(distances[i], 10).to_string()}});
+      present.emplace_back(
+          "bowl_" + std::to_string(i),
+          Attributes{{"empty", empty[i] ? "true" : "false"},
+                     {"distance", Amount(distances[i], 10).to_string()}});
       if (distances[i] < distances[nearest]) nearest = i;
       if (empty[i] && (!chosen || distances[i] < distances[*chosen])) chosen = i;
       if (empty[i] && !first_empty) first_empty = i;
@@ -534,8 +558,8 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenStateChoiceIsLearned, ()) {
     demonstrations.push_back(demonstration(
         {step("Take", {{"bowl", "bowl_" + std::to_string(*chosen)}})}, {scene(present)}));
   }
-  const Task task = make_task({behavior("Take", {object_parameter("bowl")})}, objects,
-                              demonstrations);
+  const Task task =
+      make_task({behavior("Take", {object_parameter("bowl")})}, objects, demonstrations);
   const ParameterModel model = learn_parameters(task);
   const LearnedParameter* learned = model.find("Take", "bowl");
   RC_ASSERT(learned != nullptr);
@@ -570,7 +594,8 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenArgumentRuleIsLearned, ()) {
       const auto t = *rc::gen::inRange<std::size_t>(0, objects.size() - 2);
       const std::string& color = objects[t].attributes.at("color");
       const bool box = color == x;
-      steps.push_back(step("Put", {{"toy", objects[t].name}, {"place", box ? "box" : "shelf"}}));
+      steps.push_back(
+          step("Put", {{"toy", objects[t].name}, {"place", box ? "box" : "shelf"}}));
       ++choices;
       if (box) {
         ++boxed;
@@ -580,9 +605,9 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenArgumentRuleIsLearned, ()) {
     }
     demonstrations.push_back(demonstration(steps));
   }
-  const Task task = make_task(
-      {behavior("Put", {object_parameter("toy"), object_parameter("place")})}, objects,
-      demonstrations);
+  const Task task =
+      make_task({behavior("Put", {object_parameter("toy"), object_parameter("place")})},
+                objects, demonstrations);
   const ParameterModel model = learn_parameters(task);
   const LearnedParameter* place = model.find("Put", "place");
   RC_ASSERT(place != nullptr);
@@ -591,8 +616,10 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenArgumentRuleIsLearned, ()) {
   RC_TAG(determined);
   if (determined) {
     const DecisionList hidden{
-        {DecisionCase{{AttributeTest{"toy", "color", x, false}}, "box", boxed}}, "shelf",
-        choices, choices};
+        {DecisionCase{{AttributeTest{"toy", "color", x, false}}, "box", boxed}},
+        "shelf",
+        choices,
+        choices};
     RC_ASSERT(place->rule == hidden);
   }
 }
@@ -612,9 +639,10 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenBehaviorChoiceIsLearned, ()) {
         {scene({{"bread", {{"toasted", is_toasted ? "true" : "false"}}},
                 {"cup", {{"full", *rc::gen::arbitrary<bool>() ? "true" : "false"}}}})}));
   }
-  const Task task = make_task({behavior("E"), behavior("Tu"), behavior("Ha")},
-                              {object("bread", {{"kind", "bread"}}), object("cup", {{"kind", "cup"}})},
-                              demonstrations);
+  const Task task =
+      make_task({behavior("E"), behavior("Tu"), behavior("Ha")},
+                {object("bread", {{"kind", "bread"}}), object("cup", {{"kind", "cup"}})},
+                demonstrations);
   const ParameterModel model = learn_parameters(task);
   const bool determined = n >= 3 && toasted > 0 && toasted < n;
   RC_TAG(determined);
@@ -623,8 +651,11 @@ RC_GTEST_PROP(ParametersLearn, TheHiddenBehaviorChoiceIsLearned, ()) {
     const auto& choice = model.choices.front();
     RC_ASSERT(choice.options == (std::vector<std::string>{"Tu", "Ha"}));
     const DecisionList hidden{
-        {DecisionCase{{AttributeTest{"bread", "toasted", "false", false}}, "Tu", n - toasted}},
-        "Ha", n, n};
+        {DecisionCase{
+            {AttributeTest{"bread", "toasted", "false", false}}, "Tu", n - toasted}},
+        "Ha",
+        n,
+        n};
     RC_ASSERT(choice.rule == hidden);
   }
 }
@@ -644,15 +675,17 @@ RC_GTEST_PROP(ParametersLearn, LearningIsDeterministic, ()) {
     std::vector<std::pair<std::string, Attributes>> present{{"box", {}}, {"shelf", {}}};
     for (std::size_t i = 0; i < k; ++i) {
       const auto t = *rc::gen::inRange<std::size_t>(0, objects.size() - 2);
-      present.emplace_back(objects[t].name, Attributes{{"near", *rc::gen::elementOf(kSizes)}});
-      steps.push_back(step("Put", {{"toy", objects[t].name},
-                                   {"place", *rc::gen::arbitrary<bool>() ? "box" : "shelf"}}));
+      present.emplace_back(objects[t].name,
+                           Attributes{{"near", *rc::gen::elementOf(kSizes)}});
+      steps.push_back(
+          step("Put", {{"toy", objects[t].name},
+                       {"place", *rc::gen::arbitrary<bool>() ? "box" : "shelf"}}));
     }
     demonstrations.push_back(demonstration(steps, {scene(present)}));
   }
-  const Task task = make_task(
-      {behavior("Put", {object_parameter("toy"), object_parameter("place")})}, objects,
-      demonstrations);
+  const Task task =
+      make_task({behavior("Put", {object_parameter("toy"), object_parameter("place")})},
+                objects, demonstrations);
   const ParameterModel model = learn_parameters(task);
   RC_ASSERT(learn_parameters(task) == model);
   Task reordered = task;
@@ -666,14 +699,16 @@ RC_GTEST_PROP(ParametersLearn, LearningIsDeterministic, ()) {
 RC_GTEST_PROP(ParametersLearn, WithoutParametersTheModelIsEmpty, ()) {
   const auto behaviors = *rc::gen::inRange<std::size_t>(1, 6);
   std::vector<BehaviorSpec> specs;
-  for (std::size_t b = 0; b < behaviors; ++b) specs.push_back(behavior("B" + std::to_string(b)));
+  for (std::size_t b = 0; b < behaviors; ++b)
+    specs.push_back(behavior("B" + std::to_string(b)));
   const auto n = *rc::gen::inRange<std::size_t>(1, 6);
   std::vector<Demonstration> demonstrations;
   for (std::size_t d = 0; d < n; ++d) {
     std::vector<Step> steps;
     const auto k = *rc::gen::inRange<std::size_t>(1, 8);
     for (std::size_t i = 0; i < k; ++i) {
-      steps.push_back(step("B" + std::to_string(*rc::gen::inRange<std::size_t>(0, behaviors))));
+      steps.push_back(
+          step("B" + std::to_string(*rc::gen::inRange<std::size_t>(0, behaviors))));
     }
     demonstrations.push_back(demonstration(steps));
   }

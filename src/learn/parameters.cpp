@@ -100,7 +100,9 @@ class Worlds {
   [[nodiscard]] std::size_t index(std::size_t demo, std::size_t step) const {
     return at_[offsets_[demo] + step];
   }
-  [[nodiscard]] const WorldState& world(std::size_t index) const { return worlds_[index]; }
+  [[nodiscard]] const WorldState& world(std::size_t index) const {
+    return worlds_[index];
+  }
   [[nodiscard]] const WorldState& scene(std::size_t demo) const {
     return worlds_[scenes_[demo]];
   }
@@ -126,7 +128,8 @@ class Worlds {
     for (std::size_t w = 0; w < worlds_.size(); ++w) {
       for (const auto& [object, attributes] : worlds_[w]) {
         for (const auto& [key, value] : attributes) {
-          auto it = ids.try_emplace(Fact{object, key, value}, static_cast<std::uint32_t>(ids.size()));
+          auto it = ids.try_emplace(Fact{object, key, value},
+                                    static_cast<std::uint32_t>(ids.size()));
           facts_[w].push_back(it.first->second);
         }
       }
@@ -168,7 +171,8 @@ ObjectTable universe_of(const Task& task) {
   }
   for (const auto& demo : task.demonstrations) {
     for (const auto& state : demo.states) {
-      for (const auto& recorded : state.objects) table.emplace(recorded.object, recorded.attributes);
+      for (const auto& recorded : state.objects)
+        table.emplace(recorded.object, recorded.attributes);
     }
   }
   // An object only named by a step: no attribute known.
@@ -178,7 +182,8 @@ ObjectTable universe_of(const Task& task) {
       for (const auto& demo : task.demonstrations) {
         for (const auto& step : demo.steps) {
           if (step.behavior != behavior.id) continue;
-          if (const Argument* given = argument_of(step, spec.name)) table.try_emplace(given->value);
+          if (const Argument* given = argument_of(step, spec.name))
+            table.try_emplace(given->value);
         }
       }
     }
@@ -206,7 +211,8 @@ Attributes shared_of(const std::vector<std::string>& seen, const ObjectTable& un
     const Attributes& next = attributes_in(universe, seen[i]);
     for (auto it = shared.begin(); it != shared.end();) {
       auto other = next.find(it->first);
-      it = (other == next.end() || other->second != it->second) ? shared.erase(it) : std::next(it);
+      it = (other == next.end() || other->second != it->second) ? shared.erase(it)
+                                                                : std::next(it);
     }
   }
   return shared;
@@ -239,11 +245,13 @@ Category category_of(const std::vector<std::string>& seen, const ObjectTable& un
       values.insert(it->second);
     }
     if (!everyone) continue;
-    const bool leaves_out = std::any_of(unseen.begin(), unseen.end(), [&](const Attributes* a) {
-      auto it = a->find(key);
-      return it == a->end() || !values.contains(it->second);
-    });
-    if (leaves_out) narrowing.emplace_back(key, std::vector<std::string>(values.begin(), values.end()));
+    const bool leaves_out =
+        std::any_of(unseen.begin(), unseen.end(), [&](const Attributes* a) {
+          auto it = a->find(key);
+          return it == a->end() || !values.contains(it->second);
+        });
+    if (leaves_out)
+      narrowing.emplace_back(key, std::vector<std::string>(values.begin(), values.end()));
   }
   if (narrowing.size() == 1) {
     category.varying = narrowing.front().first;
@@ -253,15 +261,15 @@ Category category_of(const std::vector<std::string>& seen, const ObjectTable& un
 }
 
 std::size_t count_in(const ObjectTable& universe, const Category& category) {
-  return static_cast<std::size_t>(
-      std::count_if(universe.begin(), universe.end(),
-                    [&](const auto& entry) { return in_category(entry.second, category); }));
+  return static_cast<std::size_t>(std::count_if(
+      universe.begin(), universe.end(),
+      [&](const auto& entry) { return in_category(entry.second, category); }));
 }
 
 // ---------------------------------------------------------------------------
 // Decision lists, over tests numbered in the order docs/parameters.md states:
-// tests of the step's own arguments before tests of the world, then by
-// subject, attribute and value.
+// tests of the step's own arguments (TestTable) before tests of the world
+// (Worlds::facts), each by subject, attribute and value.
 
 constexpr std::size_t kNoWorld = std::numeric_limits<std::size_t>::max();
 
@@ -286,14 +294,15 @@ struct Decisions {
 
 class TestTable {
  public:
-  std::uint32_t id(bool world, std::string_view subject, std::string_view attribute,
+  std::uint32_t id(std::string_view subject, std::string_view attribute,
                    std::string_view value) {
-    const std::tuple<bool, std::string_view, std::string_view, std::string_view> wanted{
-        world, subject, attribute, value};
+    const std::tuple<std::string_view, std::string_view, std::string_view> wanted{
+        subject, attribute, value};
     auto it = ids_.find(wanted);
     if (it != ids_.end()) return it->second;
     const auto id = static_cast<std::uint32_t>(ids_.size());
-    ids_.emplace(Key{world, std::string(subject), std::string(attribute), std::string(value)}, id);
+    ids_.emplace(Key{std::string(subject), std::string(attribute), std::string(value)},
+                 id);
     return id;
   }
   // Renumbers every decision's tests by the stated order; the tests, in it.
@@ -303,7 +312,8 @@ class TestTable {
     tests.reserve(ids_.size());
     for (const auto& [key, id] : ids_) {
       rank[id] = static_cast<std::uint32_t>(tests.size());
-      tests.push_back(AttributeTest{std::get<1>(key), std::get<2>(key), std::get<3>(key), false});
+      tests.push_back(
+          AttributeTest{std::get<0>(key), std::get<1>(key), std::get<2>(key), false});
     }
     auto renumber = [&](std::vector<std::uint32_t>& holds) {
       for (auto& test : holds) test = rank[test];
@@ -315,7 +325,7 @@ class TestTable {
   }
 
  private:
-  using Key = std::tuple<bool, std::string, std::string, std::string>;
+  using Key = std::tuple<std::string, std::string, std::string>;
   std::map<Key, std::uint32_t, std::less<>> ids_;
 };
 
@@ -410,14 +420,15 @@ std::optional<DecisionList> learn_list(const Decisions& all,
     }
     if (!best) return std::nullopt;
     const std::uint32_t chosen = *best;
-    list.cases.push_back(DecisionCase{{tests[chosen]}, targets.name(target_of[chosen]),
-                                      covered[chosen]});
+    list.cases.push_back(
+        DecisionCase{{tests[chosen]}, targets.name(target_of[chosen]), covered[chosen]});
     for (std::size_t i = 0; i < decisions.size(); ++i) {
       if (!alive[i]) continue;
       const auto& own = decisions[i].holds;
       const auto& world = world_of(decisions[i]);
-      if (chosen < all.offset ? std::binary_search(own.begin(), own.end(), chosen)
-                              : std::binary_search(world.begin(), world.end(), chosen - all.offset)) {
+      if (chosen < all.offset
+              ? std::binary_search(own.begin(), own.end(), chosen)
+              : std::binary_search(world.begin(), world.end(), chosen - all.offset)) {
         alive[i] = 0;
         --left[decisions[i].target];
       }
@@ -437,7 +448,8 @@ struct Use {
   std::string value;
 };
 
-std::vector<Use> uses_of(const Task& task, std::string_view behavior, std::string_view name) {
+std::vector<Use> uses_of(const Task& task, std::string_view behavior,
+                         std::string_view name) {
   std::vector<Use> uses;
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     const auto& steps = task.demonstrations[d].steps;
@@ -487,8 +499,9 @@ void learn_number(LearnedParameter& learned, const std::vector<Use>& uses,
 // The decisions of one object or number parameter for a rule: the tests
 // true at each step (of the arguments declared before it, and, with
 // `world`, of every object present) and the value given.
-Decisions rule_decisions(const Task& task, const Worlds& worlds, const BehaviorSpec& behavior,
-                         std::size_t parameter, bool world, TestTable& tests, Targets& targets) {
+Decisions rule_decisions(const Task& task, const Worlds& worlds,
+                         const BehaviorSpec& behavior, std::size_t parameter, bool world,
+                         TestTable& tests, Targets& targets) {
   Decisions decisions;
   if (world) decisions.worlds = &worlds;
   const std::string& name = behavior.parameters[parameter].name;
@@ -511,7 +524,7 @@ Decisions rule_decisions(const Task& task, const Worlds& worlds, const BehaviorS
         auto object = state.find(other->value);
         if (object == state.end()) continue;
         for (const auto& [key, value] : object->second) {
-          decision.holds.push_back(tests.id(false, earlier.name, key, value));
+          decision.holds.push_back(tests.id(earlier.name, key, value));
         }
       }
       if (world) decision.world = index;
@@ -522,11 +535,12 @@ Decisions rule_decisions(const Task& task, const Worlds& worlds, const BehaviorS
 }
 
 std::optional<DecisionList> learn_rule(const Task& task, const Worlds& worlds,
-                                       const BehaviorSpec& behavior, std::size_t parameter,
-                                       bool world) {
+                                       const BehaviorSpec& behavior,
+                                       std::size_t parameter, bool world) {
   TestTable table;
   Targets targets;
-  Decisions decisions = rule_decisions(task, worlds, behavior, parameter, world, table, targets);
+  Decisions decisions =
+      rule_decisions(task, worlds, behavior, parameter, world, table, targets);
   const std::vector<AttributeTest> tests = tests_of(decisions, table);
   return learn_list(decisions, tests, targets);
 }
@@ -546,14 +560,17 @@ struct Preference {
   std::optional<std::pair<std::string, std::string>> prefer;
   std::string order_by;
   bool descending = false;
-  [[nodiscard]] int parts() const { return (prefer ? 1 : 0) + (order_by.empty() ? 0 : 1); }
+  [[nodiscard]] int parts() const {
+    return (prefer ? 1 : 0) + (order_by.empty() ? 0 : 1);
+  }
 };
 
 // The candidate `preference` takes, or nullopt when it takes none for
 // certain: none meets the test, several are left with no order, an order
 // attribute missing or not a number, or a tie. (So a learned choice never
 // relies on a tie-break.)
-std::optional<std::size_t> predict(const ChoiceDecision& decision, const Preference& preference) {
+std::optional<std::size_t> predict(const ChoiceDecision& decision,
+                                   const Preference& preference) {
   std::optional<std::size_t> best;
   std::optional<Amount> best_key;
   std::size_t left = 0;
@@ -587,8 +604,8 @@ std::optional<std::size_t> predict(const ChoiceDecision& decision, const Prefere
 
 std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& worlds,
                                              const std::string& behavior,
-                                             const std::string& name, const Category& category,
-                                             bool quantified) {
+                                             const std::string& name,
+                                             const Category& category, bool quantified) {
   std::vector<ChoiceDecision> decisions;
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     const auto& steps = task.demonstrations[d].steps;
@@ -605,7 +622,8 @@ std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& wor
         if (!in_category(attributes, category)) continue;
         if (quantified && used.contains(object) && object != given->value) continue;
         if (object == given->value) chosen = decision.copies.size();
-        if (!first_not_used && !used.contains(object)) first_not_used = decision.copies.size();
+        if (!first_not_used && !used.contains(object))
+          first_not_used = decision.copies.size();
         decision.copies.push_back(&attributes);
       }
       used.insert(given->value);
@@ -626,7 +644,8 @@ std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& wor
 // their number attributes) preferences, each over every decision's
 // candidates.
 std::optional<ObjectChoice> learn_choice(const Task& task, const Worlds& worlds,
-                                         const std::string& behavior, const std::string& name,
+                                         const std::string& behavior,
+                                         const std::string& name,
                                          const Category& category, bool quantified) {
   const std::vector<ChoiceDecision> decisions =
       choice_decisions(task, worlds, behavior, name, category, quantified);
@@ -654,17 +673,18 @@ std::optional<ObjectChoice> learn_choice(const Task& task, const Worlds& worlds,
       preferences.push_back(Preference{prefer, order, true});
     }
   }
-  std::stable_sort(preferences.begin(), preferences.end(),
-                   [](const Preference& a, const Preference& b) { return a.parts() < b.parts(); });
+  std::stable_sort(
+      preferences.begin(), preferences.end(),
+      [](const Preference& a, const Preference& b) { return a.parts() < b.parts(); });
   std::size_t baseline = 0;
   for (const auto& decision : decisions) {
     if (decision.first_not_used == decision.chosen) ++baseline;
   }
   if (baseline == decisions.size()) return std::nullopt;
   for (const auto& preference : preferences) {
-    const bool all = std::all_of(decisions.begin(), decisions.end(), [&](const ChoiceDecision& d) {
-      return predict(d, preference) == d.chosen;
-    });
+    const bool all = std::all_of(
+        decisions.begin(), decisions.end(),
+        [&](const ChoiceDecision& d) { return predict(d, preference) == d.chosen; });
     if (!all) continue;
     ObjectChoice choice;
     if (preference.prefer) {
@@ -707,7 +727,8 @@ Category as_exclusion(Category category, const ObjectTable& universe) {
 }
 
 std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& worlds,
-                                           const std::string& behavior, const std::string& name,
+                                           const std::string& behavior,
+                                           const std::string& name,
                                            const ObjectTable& universe) {
   std::vector<std::set<std::string, std::less<>>> done(task.demonstrations.size());
   std::vector<std::string> seen;
@@ -723,12 +744,8 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& world
     if (!done[d].empty()) ++showing;
   }
   if (showing < 2 || seen.size() < 2) return std::nullopt;
-  // The objects of the scenes: what "every" is judged against.
-  ObjectTable scenes = universe;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    for (const auto& [object, attributes] : worlds.scene(d)) scenes.emplace(object, attributes);
-  }
-  Category category = as_exclusion(category_of(seen, scenes), scenes);
+  // Judged against the universe, which holds every object of the scenes.
+  Category category = as_exclusion(category_of(seen, universe), universe);
   Quantifier quantifier{behavior, name, category, task.demonstrations.size(), {}};
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     std::size_t present = 0;
@@ -737,7 +754,8 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& world
       if (!done[d].contains(object)) return std::nullopt;  // one left out
       ++present;
     }
-    if (present != done[d].size()) return std::nullopt;  // one not of the category, or absent
+    if (present != done[d].size())
+      return std::nullopt;  // one not of the category, or absent
     quantifier.counts.push_back(present);
   }
   return quantifier;
@@ -790,8 +808,8 @@ std::vector<std::vector<std::string>> exclusive_groups(const Task& task) {
   return named;
 }
 
-std::optional<BehaviorChoice> learn_behavior_choice(const Task& task, const Worlds& worlds,
-                                                    const std::vector<std::string>& options) {
+std::optional<BehaviorChoice> learn_behavior_choice(
+    const Task& task, const Worlds& worlds, const std::vector<std::string>& options) {
   TestTable table;
   Targets targets;
   Decisions decisions;
@@ -816,8 +834,8 @@ std::optional<BehaviorChoice> learn_behavior_choice(const Task& task, const Worl
 
 // ---------------------------------------------------------------------------
 
-LearnedParameter learn_one(const Task& task, const Worlds& worlds, const BehaviorSpec& behavior,
-                           std::size_t parameter,
+LearnedParameter learn_one(const Task& task, const Worlds& worlds,
+                           const BehaviorSpec& behavior, std::size_t parameter,
                            const std::vector<Use>& uses, const ObjectTable& universe,
                            const Quantifier* quantifier) {
   const ParameterSpec& spec = behavior.parameters[parameter];
@@ -830,7 +848,8 @@ LearnedParameter learn_one(const Task& task, const Worlds& worlds, const Behavio
   if (learned.seen.size() == 1) learned.constant = learned.seen.front();
   if (spec.kind == ParameterKind::number) {
     learn_number(learned, uses, spec);
-    if (!learned.constant) learned.rule = learn_rule(task, worlds, behavior, parameter, false);
+    if (!learned.constant)
+      learned.rule = learn_rule(task, worlds, behavior, parameter, false);
     if (!learned.constant && !learned.rule) {
       learned.rule = learn_rule(task, worlds, behavior, parameter, true);
     }
@@ -878,7 +897,8 @@ ParameterModel learn(const Task& task) {
         if (uses.empty()) continue;
         const Quantifier* q = model.quantifier(behavior.id);
         if (q && q->parameter != behavior.parameters[p].name) q = nullptr;
-        model.parameters.push_back(learn_one(task, worlds, behavior, p, uses, universe, q));
+        model.parameters.push_back(
+            learn_one(task, worlds, behavior, p, uses, universe, q));
       }
     }
   }
@@ -897,14 +917,16 @@ ParameterModel learn(const Task& task) {
 
 std::string plural(const std::string& noun) {
   auto ends = [&](std::string_view end) {
-    return noun.size() >= end.size() && noun.compare(noun.size() - end.size(), end.size(), end) == 0;
+    return noun.size() >= end.size() &&
+           noun.compare(noun.size() - end.size(), end.size(), end) == 0;
   };
   if (ends("s") || ends("x") || ends("ch") || ends("sh")) return noun + "es";
   return noun + "s";
 }
 
 std::string article(const std::string& noun) {
-  const bool vowel = !noun.empty() && std::string_view("aeiouAEIOU").find(noun[0]) != std::string_view::npos;
+  const bool vowel = !noun.empty() && std::string_view("aeiouAEIOU").find(noun[0]) !=
+                                          std::string_view::npos;
   return vowel ? "an " : "a ";
 }
 
@@ -949,10 +971,12 @@ bool is_parameter(const Task& header, std::string_view behavior, std::string_vie
 
 std::string test_words(const AttributeTest& test, bool argument) {
   std::string subject = argument ? "the " + test.subject : test.subject;
-  return subject + "'s " + test.attribute + (test.negated ? " is not " : " is ") + test.value;
+  return subject + "'s " + test.attribute + (test.negated ? " is not " : " is ") +
+         test.value;
 }
 
-std::string list_words(const DecisionList& list, const Task& header, std::string_view behavior) {
+std::string list_words(const DecisionList& list, const Task& header,
+                       std::string_view behavior) {
   std::string text;
   for (const auto& item : list.cases) {
     std::vector<std::string> tests;
@@ -980,10 +1004,11 @@ std::string choice_words(const ObjectChoice& choice, const Category& category) {
   std::string text = "the " + before + noun_of(category);
   if (!after.empty()) text += " whose " + either(after, "and");
   if (!choice.order_by.empty()) {
-    text += std::string(" with the ") + (choice.descending ? "most " : "least ") + choice.order_by;
+    text += std::string(" with the ") + (choice.descending ? "most " : "least ") +
+            choice.order_by;
   }
-  return text + " (" + std::to_string(choice.correct) + " of " + std::to_string(choice.decisions) +
-         " choices)";
+  return text + " (" + std::to_string(choice.correct) + " of " +
+         std::to_string(choice.decisions) + " choices)";
 }
 
 // The target in words: exact when it has two decimals or fewer, else
@@ -1011,54 +1036,65 @@ std::string number_words(const LearnedParameter& learned) {
     return "always " + format_quantity(*learned.target, learned.unit) + " (" +
            steps_words(learned.uses) + ")";
   }
-  if (!learned.target) return either(learned.seen, "or") + " (" + steps_words(learned.uses) + ")";
-  return target_words(*learned.target, learned.unit) + " (seen " + learned.low->to_string() +
-         "\u2013" + format_quantity(*learned.high, learned.unit) + ", " +
-         steps_words(learned.uses) + ")";
+  if (!learned.target)
+    return either(learned.seen, "or") + " (" + steps_words(learned.uses) + ")";
+  return target_words(*learned.target, learned.unit) + " (seen " +
+         learned.low->to_string() + "\u2013" +
+         format_quantity(*learned.high, learned.unit) + ", " + steps_words(learned.uses) +
+         ")";
 }
 
 std::string object_words(const LearnedParameter& learned) {
-  if (learned.constant) return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
+  if (learned.constant)
+    return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
   const std::string noun = described(learned.category);
   const std::string head = learned.any ? "any " + noun : article(noun) + noun;
   return head + " (" + std::to_string(learned.seen.size()) + " of " +
-         std::to_string(learned.available) + " " + plural(noun_of(learned.category)) + " seen, " +
-         steps_words(learned.uses) + ")";
+         std::to_string(learned.available) + " " + plural(noun_of(learned.category)) +
+         " seen, " + steps_words(learned.uses) + ")";
 }
 
 std::string quantifier_words(const Quantifier& q) {
   std::set<std::size_t> distinct(q.counts.begin(), q.counts.end());
   distinct.erase(0);
-  const auto showing = static_cast<std::size_t>(
-      std::count_if(q.counts.begin(), q.counts.end(), [](std::size_t c) { return c > 0; }));
+  const auto showing = static_cast<std::size_t>(std::count_if(
+      q.counts.begin(), q.counts.end(), [](std::size_t c) { return c > 0; }));
   std::vector<std::string> counts;
   for (std::size_t c : distinct) counts.push_back(std::to_string(c));
   const std::string noun = noun_of(q.category);
   const bool one = distinct.size() == 1 && *distinct.begin() == 1;
-  return q.behavior + ": every " + described(q.category) + " (in " + std::to_string(showing) +
-         " of " + std::to_string(q.demonstrations) + " demonstrations: " + either(counts, "and") +
-         " " + (one ? noun : plural(noun)) + ")";
+  return q.behavior + ": every " + described(q.category) + " (in " +
+         std::to_string(showing) + " of " + std::to_string(q.demonstrations) +
+         " demonstrations: " + either(counts, "and") + " " + (one ? noun : plural(noun)) +
+         ")";
 }
 
 std::vector<std::string> describe(const ParameterModel& model, const Task& header) {
   std::vector<std::string> lines;
   for (const auto& learned : model.parameters) {
     const std::string head = learned.behavior + "'s " + learned.name + ": ";
-    lines.push_back(head + (learned.kind == ParameterKind::number ? number_words(learned)
-                                                                  : object_words(learned)));
-    if (learned.rule) lines.push_back(head + list_words(*learned.rule, header, learned.behavior));
-    if (learned.choice) lines.push_back(head + choice_words(*learned.choice, learned.category));
+    lines.push_back(head + (learned.kind == ParameterKind::number
+                                ? number_words(learned)
+                                : object_words(learned)));
+    if (learned.rule)
+      lines.push_back(head + list_words(*learned.rule, header, learned.behavior));
+    if (learned.choice)
+      lines.push_back(head + choice_words(*learned.choice, learned.category));
   }
   for (const auto& q : model.quantifiers) lines.push_back(quantifier_words(q));
-  for (const auto& choice : model.choices) lines.push_back(list_words(choice.rule, header, ""));
+  for (const auto& choice : model.choices)
+    lines.push_back(list_words(choice.rule, header, ""));
   return lines;
 }
 
 }  // namespace parameter_learning
 
-ParameterModel learn_parameters(const Task& task) { return parameter_learning::learn(task); }
+ParameterModel learn_parameters(const Task& task) {
+  return parameter_learning::learn(task);
+}
 
-std::vector<std::string> describe_parameters(const ParameterModel& model, const Task& header) {
+std::vector<std::string> describe_parameters(const ParameterModel& model,
+                                             const Task& header) {
   return parameter_learning::describe(model, header);
 }
 

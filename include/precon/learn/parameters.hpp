@@ -91,8 +91,10 @@ struct LearnedParameter {
   // Always the same value: that value (then nothing below is used to choose).
   std::optional<std::string> constant{};
 
-  // kind object: the set the values were drawn from, how many of the task's
-  // objects belong to it, and whether every one of them was seen ("any").
+  // kind object: the set the values were drawn from, how many objects (of
+  // the task, or of its scenes and states) have its shared attributes (the
+  // evidence: `seen` of `available`), and whether every one of them was
+  // seen ("any").
   Category category{};
   std::size_t available = 0;
   bool any = false;
