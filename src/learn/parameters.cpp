@@ -74,8 +74,20 @@ const Argument* argument_of(const Step& step, std::string_view name) {
 class Worlds {
  public:
   explicit Worlds(const Task& task) {
+    // Every demonstration that records no state has the same world: every
+    // declared object, made once.
+    std::optional<std::size_t> unrecorded;
     for (const auto& demo : task.demonstrations) {
       offsets_.push_back(at_.size());
+      if (demo.states.empty()) {
+        if (!unrecorded) {
+          unrecorded = worlds_.size();
+          worlds_.push_back(initial_state(task.objects, demo.states));
+        }
+        scenes_.push_back(*unrecorded);
+        at_.insert(at_.end(), demo.steps.size(), *unrecorded);
+        continue;
+      }
       scenes_.push_back(worlds_.size());
       worlds_.push_back(initial_state(task.objects, demo.states));
       std::size_t next = 0;
