@@ -306,6 +306,35 @@ TEST(ParametersLearn, ABehaviorChosenByTheState) {
                 "Tu when bread's toasted is false, else Ha (4 of 4 choices)"}));
 }
 
+TEST(ParametersLearn, WithoutStateNoBehaviorChoice) {
+  const Task task = make_task(
+      {behavior("E"), behavior("Tu"), behavior("Ha")}, {},
+      {demonstration({step("E"), step("Tu")}), demonstration({step("E"), step("Ha")}),
+       demonstration({step("E"), step("Tu")})});
+  EXPECT_TRUE(learn_parameters(task).empty());
+}
+
+// Nothing in the step says which drink, no test on the drinks picks one:
+// the world's state does.
+TEST(ParametersLearn, AValueChosenByTheWorld) {
+  auto world = [](const std::string& hot) {
+    return scene({{"tea", {}}, {"juice", {}}, {"kettle", {{"hot", hot}}}});
+  };
+  const Task task =
+      make_task({behavior("Serve", {object_parameter("drink")})},
+                {object("tea", {{"kind", "drink"}}), object("juice", {{"kind", "drink"}}),
+                 object("kettle", {{"kind", "kettle"}})},
+                {demonstration({step("Serve", {{"drink", "tea"}})}, {world("true")}),
+                 demonstration({step("Serve", {{"drink", "juice"}})}, {world("false")}),
+                 demonstration({step("Serve", {{"drink", "tea"}})}, {world("true")}),
+                 demonstration({step("Serve", {{"drink", "juice"}})}, {world("false")})});
+  EXPECT_EQ(
+      lines_of(task),
+      (std::vector<std::string>{
+          "Serve's drink: any drink (2 of 2 drinks seen, in 4 steps)",
+          "Serve's drink: juice when kettle's hot is false, else tea (4 of 4 choices)"}));
+}
+
 TEST(ParametersLearn, NoRuleFromTooFewChoices) {
   // Two choices, two values: a rule would be as long as listing them.
   const Task task = make_task(
