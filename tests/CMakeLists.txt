@@ -146,6 +146,8 @@ precon_test(precon_cli_messages_tests cli_messages_test.cpp LINK precon_core RUN
 # precon ask: told facts written into a task file's text, and the terminal.
 precon_test(precon_told_writer_tests told_writer_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_plain_demonstrations_tests plain_demonstrations_test.cpp LINK precon_formats LIBS rapidcheck)
+# The notation of parameters, objects and states, in every reader and writer (issue 36).
+precon_test(precon_parameters_format_tests parameters_format_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_ask_cli_tests ask_cli_test.cpp LINK precon_formats RUNS_CLI)
 # Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
 # read back (issue 18).

@@ -37,6 +37,12 @@ void Catalogue::allow(std::string_view id, const Amount& amount) {
   insert_sorted(behaviors_[*index].amounts, amount);
 }
 
+void Catalogue::set_parameters(std::string_view id, std::vector<ParameterSpec> parameters) {
+  auto index = index_of(id);
+  if (!index) throw InternalError("set_parameters: behavior '" + std::string(id) + "' is not declared");
+  behaviors_[*index].parameters = std::move(parameters);
+}
+
 const BehaviorSpec* Catalogue::find(std::string_view id) const {
   auto index = index_of(id);
   return index ? &behaviors_[*index] : nullptr;

@@ -19,6 +19,20 @@ class StepReader {
 
   [[nodiscard]] std::size_t position() const { return pos_; }
 
+  // The whole text as arguments, "toy=t1, distance=10" (a log's
+  // precon:arguments): none for a blank text.
+  std::vector<Argument> read_argument_list() {
+    std::vector<Argument> arguments;
+    if (at_end()) return arguments;
+    arguments.push_back(read_named_argument());
+    while (pos_ < text_.size() && text_[pos_] == ',') {
+      ++pos_;
+      arguments.push_back(read_named_argument());
+    }
+    if (pos_ < text_.size()) fail(describe_unexpected("',' or the end after the argument"));
+    return arguments;
+  }
+
   [[nodiscard]] bool at_end() {
     skip_space();
     return pos_ >= text_.size();
@@ -43,7 +57,7 @@ class StepReader {
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '(') {
       ++pos_;
-      step.amount = read_amount();
+      read_parenthesis(step);
     } else {
       pos_ = after_id;
       if (pos_ < text_.size() && !is_space(text_[pos_])) {
@@ -54,22 +68,82 @@ class StepReader {
   }
 
  private:
-  Amount read_amount() {
+  // What is between a step's parentheses, the '(' read: "2", "toy=t1",
+  // "2, toy=t1, distance=10". The first item is the amount unless it is an
+  // argument (a name and '='); an amount alone reads as it always did.
+  void read_parenthesis(Step& step) {
     skip_space();
     Location where = here();
-    std::size_t begin = pos_;
-    while (pos_ < text_.size() && text_[pos_] != ')' && text_[pos_] != '(' &&
-           !is_space(text_[pos_])) {
-      ++pos_;
-    }
-    std::string_view token = text_.substr(begin, pos_ - begin);
+    std::string_view token = read_token();
     skip_space();
+    if (pos_ < text_.size() && text_[pos_] == '=') {
+      step.arguments.push_back(read_argument(token, where));
+    } else {
+      if (pos_ >= text_.size() || (text_[pos_] != ')' && text_[pos_] != ',')) {
+        fail(describe_unexpected("')' to close the amount"));
+      }
+      if (token.empty())
+        throw InputError("expected an amount between the parentheses", where);
+      step.amount = parse_amount(token, where);
+    }
+    while (pos_ < text_.size() && text_[pos_] == ',') {
+      ++pos_;
+      step.arguments.push_back(read_named_argument());
+    }
     if (pos_ >= text_.size() || text_[pos_] != ')') {
-      fail(describe_unexpected("')' to close the amount"));
+      fail(describe_unexpected("',' or ')' after the argument"));
     }
     ++pos_;
-    if (token.empty())
-      throw InputError("expected an amount between the parentheses", where);
+  }
+
+  // "name=value", spaces around it skipped.
+  Argument read_named_argument() {
+    skip_space();
+    Location at = here();
+    std::string_view name = read_token();
+    skip_space();
+    if (pos_ >= text_.size() || text_[pos_] != '=') {
+      if (name.empty()) fail(describe_unexpected("an argument such as toy=blue_toy"));
+      throw InputError("expected an argument NAME=VALUE such as toy=blue_toy, found '" +
+                           printable(name) + "'",
+                       at);
+    }
+    return read_argument(name, at);
+  }
+
+  // The characters up to a delimiter of the parentheses' items.
+  std::string_view read_token() {
+    std::size_t begin = pos_;
+    while (pos_ < text_.size() && text_[pos_] != ')' && text_[pos_] != '(' &&
+           text_[pos_] != ',' && text_[pos_] != '=' && !is_space(text_[pos_])) {
+      ++pos_;
+    }
+    return text_.substr(begin, pos_ - begin);
+  }
+
+  // "name=value", the name read and pos_ at the '='.
+  Argument read_argument(std::string_view name, const Location& where) {
+    if (!is_valid_behavior_id(name)) {
+      throw InputError("invalid parameter name '" + printable(name) +
+                           "': expected a letter, then letters, digits or '_'",
+                       where);
+    }
+    ++pos_;  // '='
+    skip_space();
+    Location value_at = here();
+    std::string_view value = read_token();
+    if (value.empty()) fail(describe_unexpected("a value after '" + std::string(name) + "='"));
+    if (!is_valid_behavior_id(value) && !Amount::parse(value)) {
+      throw InputError("invalid value '" + printable(value) + "' for '" + std::string(name) +
+                           "': expected an object's name (a letter, then letters, digits "
+                           "or '_') or a number (10, 0.5, 1/2)",
+                       value_at);
+    }
+    skip_space();
+    return Argument{std::string(name), std::string(value), std::nullopt, where};
+  }
+
+  static Amount parse_amount(std::string_view token, const Location& where) {
     auto amount = Amount::parse(token);
     if (!amount) {
       throw InputError("invalid amount '" + std::string(token) +
@@ -140,6 +214,59 @@ std::vector<Step> parse_steps(std::string_view text, const Location& start) {
   return steps;
 }
 
+namespace {
+
+// Where text[offset] is, `text` starting at `start`.
+Location shifted(const Location& start, std::size_t offset) {
+  Location where = start;
+  if (where.column > 0) where.column += static_cast<int>(offset);
+  return where;
+}
+
+// The state in brackets at text[open] ('['), pos moved past its ']'.
+StepState read_bracketed_state(std::string_view text, std::size_t& pos,
+                               const Location& start, std::size_t step) {
+  const std::size_t open = pos;
+  const std::size_t close = text.find(']', open);
+  if (close == std::string_view::npos)
+    throw InputError("expected ']' to close the state opened here", shifted(start, open));
+  StepState state;
+  state.step = step;
+  state.where = shifted(start, open);
+  state.objects =
+      parse_state(text.substr(open + 1, close - open - 1), shifted(start, open + 1));
+  pos = close + 1;
+  if (pos < text.size() && !is_space(text[pos]))
+    throw InputError("expected a space after the state's ']', found '" +
+                         character_at(text, pos) + "'",
+                     shifted(start, pos));
+  return state;
+}
+
+}  // namespace
+
+Demonstration parse_demonstration(std::string_view text, const Location& start) {
+  Demonstration demo;
+  demo.where = start;
+  std::size_t pos = 0;
+  while (true) {
+    while (pos < text.size() && is_space(text[pos])) ++pos;
+    if (pos >= text.size()) break;
+    if (text[pos] == '[') {
+      const std::size_t step = demo.steps.size();
+      if (!demo.states.empty() && demo.states.back().step == step)
+        throw InputError("two states before one step: write them as one [...]",
+                         shifted(start, pos));
+      demo.states.push_back(read_bracketed_state(text, pos, start, step));
+      continue;
+    }
+    Step step;
+    detail::read_step(text, pos, start, step);
+    demo.steps.push_back(std::move(step));
+  }
+  return demo;
+}
+
 Step parse_step(std::string_view text, const Location& start) {
   auto steps = parse_steps(text, start);
   if (steps.size() != 1) {
@@ -150,16 +277,59 @@ Step parse_step(std::string_view text, const Location& start) {
   return steps.front();
 }
 
+std::vector<Argument> parse_arguments(std::string_view text, const Location& start) {
+  StepReader reader(text, start);
+  return reader.read_argument_list();
+}
+
+std::string format_arguments(const std::vector<Argument>& arguments) {
+  std::string out;
+  for (const auto& argument : arguments) {
+    if (!out.empty()) out += ", ";
+    out += argument.name;
+    out += '=';
+    out += argument.value;
+  }
+  return out;
+}
+
 std::string format_step(std::string_view behavior, const Amount& amount) {
   return std::string(behavior) + "(" + amount.to_string() + ")";
+}
+
+std::string format_step(const Step& step) {
+  if (step.arguments.empty()) return format_step(step.behavior, step.amount);
+  return step.behavior + "(" + step.amount.to_string() + ", " +
+         format_arguments(step.arguments) + ")";
 }
 
 std::string format_steps(const std::vector<Step>& steps) {
   std::string out;
   for (const auto& step : steps) {
     if (!out.empty()) out += ' ';
-    out += format_step(step.behavior, step.amount);
+    out += format_step(step);
   }
+  return out;
+}
+
+std::string format_demonstration(const Demonstration& demo) {
+  std::string out;
+  std::size_t next_state = 0;
+  auto states_before = [&](std::size_t step) {
+    while (next_state < demo.states.size() && demo.states[next_state].step <= step) {
+      if (!out.empty()) out += ' ';
+      out += '[';
+      out += format_state(demo.states[next_state].objects);
+      out += ']';
+      ++next_state;
+    }
+  };
+  for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+    states_before(i);
+    if (!out.empty()) out += ' ';
+    out += format_step(demo.steps[i]);
+  }
+  states_before(demo.steps.size());
   return out;
 }
 

@@ -117,8 +117,10 @@ std::size_t plain_step_end(std::string_view line, std::size_t begin) {
   if (pos == line.size()) return pos;
   if (line[pos] == '(') {
     std::size_t open = pos++;
-    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
-           !is_blank(line[pos])) {
+    // Arguments ("F(1, toy=t1)") are the full reader's: a step's text then
+    // is more than its symbol.
+    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' && line[pos] != '=' &&
+           line[pos] != ',' && !is_blank(line[pos])) {
       ++pos;
     }
     if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
@@ -140,18 +142,37 @@ LogReader::~LogReader() = default;
 bool LogReader::read(std::string_view text, const Location& start) {
   std::size_t pos = 0;
   std::size_t before = out_.log.step_count();
+  if (text.find('[') != std::string_view::npos) {
+    // A line with states is read whole by the full reader.
+    read_with_states(text, start);
+    pos = text.size();
+  }
   while (true) {
     while (pos < text.size() && is_blank(text[pos])) ++pos;
     if (pos == text.size()) break;
-    out_.log.push(read_step(text, pos, start));
+    out_.log.push(read_step(text, pos, start, out_.log.step_count() - before));
   }
-  if (out_.log.step_count() == before) return false;
+  if (out_.log.step_count() == before) {
+    if (!out_.parameters.states.empty() &&
+        out_.parameters.states.back().demonstration == out_.log.demonstration_count())
+      throw InputError("a demonstration with states and no step", start);
+    return false;
+  }
   out_.log.end_demonstration(start.line);
   return true;
 }
 
+void LogReader::read_with_states(std::string_view text, const Location& start) {
+  const std::size_t demonstration = out_.log.demonstration_count();
+  Demonstration demo = parse_demonstration(text, start);
+  for (std::size_t i = 0; i < demo.steps.size(); ++i) out_.log.push(intern_step(demo.steps[i], i));
+  if (!demo.states.empty())
+    out_.parameters.states.push_back(
+        LogParameters::DemonstrationStates{demonstration, std::move(demo.states)});
+}
+
 std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
-                                   const Location& start) {
+                                   const Location& start, std::size_t index) {
   std::size_t begin = pos;
   std::size_t end = detail::plain_step_end(text, begin);
   std::string_view plain = text.substr(begin, end - begin);
@@ -163,6 +184,16 @@ std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
   }
   Step step;
   detail::read_step(text, pos, start, step);
+  std::uint32_t symbol = intern_step(step, index);
+  if (end != 0) by_text_->insert(plain, symbol);
+  return symbol;
+}
+
+std::uint32_t LogReader::intern_step(Step& step, std::size_t index) {
+  if (!step.arguments.empty()) {
+    out_.parameters.arguments.push_back(LogParameters::StepArguments{
+        out_.log.demonstration_count(), index, std::move(step.arguments)});
+  }
   Catalogue& catalogue = out_.header.catalogue;
   if (out_.header.catalogue_given) {
     detail::check_against_catalogue(step, catalogue);
@@ -170,9 +201,7 @@ std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
     catalogue.allow(step.behavior, step.amount);
   }
   auto behavior = static_cast<std::uint32_t>(*catalogue.index_of(step.behavior));
-  std::uint32_t symbol = out_.log.intern(behavior, step.amount);
-  if (end != 0) by_text_->insert(plain, symbol);
-  return symbol;
+  return out_.log.intern(behavior, step.amount);
 }
 
 EventLog event_log_of(const Task& task) {
@@ -210,6 +239,73 @@ Task task_of(const Task& header, const EventLog& log) {
   return task;
 }
 
+Task detail::read_text_task(std::string_view text, const std::string& file) {
+  detail::check_text(text, file);
+  Task task;
+  task.source = file;
+  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
+    Demonstration demo = parse_demonstration(line, Location{file, number, 1});
+    if (demo.steps.empty()) {
+      if (!demo.states.empty())
+        throw InputError("a demonstration with states and no step", demo.where);
+      return false;
+    }
+    task.demonstrations.push_back(std::move(demo));
+    return true;
+  });
+  validate(task);
+  return task;
+}
+
+LogParameters parameters_of(const Task& task) {
+  LogParameters out;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const Demonstration& demo = task.demonstrations[d];
+    for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+      if (!demo.steps[i].arguments.empty())
+        out.arguments.push_back(LogParameters::StepArguments{d, i, demo.steps[i].arguments});
+    }
+    if (!demo.states.empty())
+      out.states.push_back(LogParameters::DemonstrationStates{d, demo.states});
+  }
+  return out;
+}
+
+void apply_parameters(Task& task, const LogParameters& parameters) {
+  auto& demos = task.demonstrations;
+  for (const auto& given : parameters.arguments) {
+    if (given.demonstration >= demos.size() ||
+        given.step >= demos[given.demonstration].steps.size())
+      throw InternalError("apply_parameters: arguments of a step the log does not have");
+    demos[given.demonstration].steps[given.step].arguments = given.arguments;
+  }
+  for (const auto& given : parameters.states) {
+    if (given.demonstration >= demos.size())
+      throw InternalError("apply_parameters: states of a demonstration the log does not have");
+    demos[given.demonstration].states = given.states;
+  }
+}
+
+Task task_of(const LoggedTask& logged) {
+  Task task = task_of(logged.header, logged.log);
+  apply_parameters(task, logged.parameters);
+  return task;
+}
+
+void validate_parameters(LoggedTask& logged) {
+  if (logged.parameters.empty() && logged.header.objects.empty()) {
+    bool declared = std::any_of(
+        logged.header.catalogue.behaviors().begin(), logged.header.catalogue.behaviors().end(),
+        [](const BehaviorSpec& spec) { return !spec.parameters.empty(); });
+    if (!declared) return;
+  }
+  if (logged.log.demonstration_count() == 0) return;
+  Task task = task_of(logged);
+  validate(task);
+  logged.header.catalogue = task.catalogue;
+  logged.parameters = parameters_of(task);
+}
+
 LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
   std::size_t lines = detail::check_text(text, file);
   LoggedTask out;
@@ -221,6 +317,12 @@ LoggedTask parse_logged_text(std::string_view text, const std::string& file) {
   detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
     return reader.read(line, Location{file, number, 1});
   });
+  if (!out.parameters.empty()) {
+    // Arguments or states: read again by the full reader, whose checks
+    // place each error at its argument's column.
+    Task task = detail::read_text_task(text, file);
+    return LoggedTask{header_of(task), event_log_of(task), parameters_of(task)};
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "precon/task/event_log.hpp"
@@ -15,11 +16,18 @@ namespace precon {
 
 namespace detail {
 class StepTextTable;  // task/step_text_table.hpp
+
+// A plain-text task (one demonstration a line, with states in brackets)
+// read into Steps and validated: parse_task_text, and parse_logged_text for
+// a text with arguments or states.
+[[nodiscard]] Task read_text_task(std::string_view text, const std::string& file);
 }  // namespace detail
 
 // Reads demonstrations in step notation into a LoggedTask's event log. Each
 // distinct step text is read once: checked against the catalogue when the
-// header says it was given, else added to it (as validate() does).
+// header says it was given, else added to it (as validate() does). Steps'
+// arguments and states in brackets go to the task's `parameters`, which
+// validate_parameters then checks.
 class LogReader {
  public:
   explicit LogReader(LoggedTask& out);
@@ -31,7 +39,13 @@ class LogReader {
   bool read(std::string_view text, const Location& start);
 
  private:
-  std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start);
+  // The step at `pos`, the `index`th of its demonstration.
+  std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start,
+                          std::size_t index);
+  // The symbol of a step read, its arguments kept in the task's parameters.
+  std::uint32_t intern_step(Step& step, std::size_t index);
+  // A demonstration's text with states ("[t1 box] Put(toy=t1)") read whole.
+  void read_with_states(std::string_view text, const Location& start);
 
   LoggedTask& out_;
   std::unique_ptr<detail::StepTextTable> by_text_;

@@ -1,5 +1,10 @@
 #include "precon/task/parameters.hpp"
 
+#include <algorithm>
+
+#include "util/ascii.hpp"
+#include "util/strings.hpp"
+
 namespace precon {
 
 std::optional<Amount> attribute_number(std::string_view value) {
@@ -69,6 +74,115 @@ bool matches(const Attributes& attributes, const Attributes& category) {
     if (it == attributes.end() || it->second != value) return false;
   }
   return true;
+}
+
+bool is_valid_object_name(std::string_view name) {
+  if (name.empty() || !detail::is_id_start(name.front())) return false;
+  for (char c : name) {
+    if (!detail::is_id_char(c)) return false;
+  }
+  return true;
+}
+
+bool is_valid_attribute_value(std::string_view value) {
+  if (value.empty()) return false;
+  for (char c : value) {
+    if (!detail::is_id_char(c) && c != '.' && c != '/' && c != '+' && c != '-') return false;
+  }
+  return true;
+}
+
+namespace {
+
+Location at_offset(const Location& start, std::size_t offset) {
+  Location where = start;
+  if (where.column > 0) where.column += static_cast<int>(offset);
+  return where;
+}
+
+std::size_t identifier_end(std::string_view text, std::size_t pos) {
+  if (pos >= text.size() || !detail::is_id_start(text[pos])) return pos;
+  while (pos < text.size() && detail::is_id_char(text[pos])) ++pos;
+  return pos;
+}
+
+// One item "OBJ" or "OBJ.ATTR=VALUE" at text[begin, end) into `out`.
+void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
+                     const Location& start, std::vector<ObjectState>& out) {
+  const std::string_view item = text.substr(begin, end - begin);
+  auto fail = [&](std::size_t at, const std::string& message) {
+    throw InputError(message, at_offset(start, begin + at));
+  };
+  const std::size_t name_end = identifier_end(item, 0);
+  if (name_end == 0)
+    fail(0, "expected an object's name (a letter, then letters, digits or '_') in the "
+            "state, found '" + character_at(item, 0) + "'");
+  const std::string_view object = item.substr(0, name_end);
+  auto known = std::find_if(out.begin(), out.end(),
+                            [&](const ObjectState& o) { return o.object == object; });
+  if (known == out.end()) {
+    out.push_back(ObjectState{std::string(object), {}, at_offset(start, begin)});
+    known = out.end() - 1;
+  }
+  if (name_end == item.size()) return;
+  if (item[name_end] != '.')
+    fail(name_end, "expected '.' and an attribute (" + std::string(object) +
+                       ".ATTR=VALUE) or a space after the object's name, found '" +
+                       character_at(item, name_end) + "'");
+  const std::size_t attribute_end = identifier_end(item, name_end + 1);
+  if (attribute_end == name_end + 1)
+    fail(name_end + 1, "expected an attribute's name after '" + std::string(object) + ".'");
+  const std::string_view attribute =
+      item.substr(name_end + 1, attribute_end - name_end - 1);
+  if (attribute_end == item.size() || item[attribute_end] != '=')
+    fail(attribute_end, "expected '=' and a value after '" + std::string(object) + "." +
+                            std::string(attribute) + "'");
+  const std::string_view value = item.substr(attribute_end + 1);
+  if (!is_valid_attribute_value(value))
+    fail(attribute_end + 1,
+         "invalid value '" + printable(value) + "' for " + std::string(object) + "." +
+             std::string(attribute) +
+             ": expected letters, digits or '_ . / + -' (true, blue, 0.4, box)");
+  if (known->attributes.count(attribute) != 0)
+    fail(0, std::string(object) + "." + std::string(attribute) +
+                " is given twice in one state");
+  known->attributes.emplace(std::string(attribute), std::string(value));
+}
+
+}  // namespace
+
+std::vector<ObjectState> parse_state(std::string_view text, const Location& start) {
+  std::vector<ObjectState> out;
+  std::size_t pos = 0;
+  while (true) {
+    while (pos < text.size() && detail::is_space(text[pos])) ++pos;
+    if (pos >= text.size()) break;
+    std::size_t end = pos;
+    while (end < text.size() && !detail::is_space(text[end])) ++end;
+    read_state_item(text, pos, end, start, out);
+    pos = end;
+  }
+  return out;
+}
+
+std::string format_state(const std::vector<ObjectState>& objects) {
+  std::string out;
+  for (const auto& object : objects) {
+    if (object.attributes.empty()) {
+      if (!out.empty()) out += ' ';
+      out += object.object;
+      continue;
+    }
+    for (const auto& [key, value] : object.attributes) {
+      if (!out.empty()) out += ' ';
+      out += object.object;
+      out += '.';
+      out += key;
+      out += '=';
+      out += value;
+    }
+  }
+  return out;
 }
 
 }  // namespace precon

@@ -34,6 +34,9 @@ class Catalogue {
   void add(BehaviorSpec spec);
   // Adds an amount to a behavior's allowed set, declaring it if needed.
   void allow(std::string_view id, const Amount& amount);
+  // Gives a declared behavior these parameters (the ones validate() infers
+  // for a task without a catalogue); throws InternalError if it is not declared.
+  void set_parameters(std::string_view id, std::vector<ParameterSpec> parameters);
 
   [[nodiscard]] const BehaviorSpec* find(std::string_view id) const;
   [[nodiscard]] std::optional<std::size_t> index_of(std::string_view id) const;

@@ -50,8 +50,27 @@ struct Demonstration {
 // Parses exactly one step ("E(1)"); throws Error otherwise.
 [[nodiscard]] Step parse_step(std::string_view text, const Location& start = {});
 
+// Parses a demonstration of the plain-text form: steps with the states
+// recorded before them in brackets, "[t1 t2 box] Put(toy=t1, place=box)
+// [box.full=true] Put(toy=t2, place=shelf)" (docs/formats.md). A state after
+// the last step is the one after it (StepState::step == the step count).
+// `where` is `start`; without brackets it has parse_steps's steps.
+[[nodiscard]] Demonstration parse_demonstration(std::string_view text,
+                                                const Location& start = {});
+
+// The arguments of a step as written after its amount, "toy=t1, distance=10"
+// (a log's precon:arguments attribute); none for a blank text.
+[[nodiscard]] std::vector<Argument> parse_arguments(std::string_view text,
+                                                    const Location& start = {});
+// "toy=t1, distance=10": what parse_arguments reads back.
+[[nodiscard]] std::string format_arguments(const std::vector<Argument>& arguments);
+
 // "F(2)"; a step notation that parse_step reads back.
 [[nodiscard]] std::string format_step(std::string_view behavior, const Amount& amount);
+// "F(2)" without arguments (as above), "Clean(1, toy=blue_toy)" with them.
+[[nodiscard]] std::string format_step(const Step& step);
 [[nodiscard]] std::string format_steps(const std::vector<Step>& steps);
+// The steps with their states in brackets: what parse_demonstration reads back.
+[[nodiscard]] std::string format_demonstration(const Demonstration& demo);
 
 }  // namespace precon

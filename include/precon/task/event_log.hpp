@@ -103,12 +103,49 @@ class EventLog {
   std::unordered_map<SymbolKey, std::uint32_t, SymbolKeyHash> symbol_ids_;
 };
 
+// What a log's symbols do not hold (parameters.hpp): the arguments of each
+// step that has some and the states of each demonstration that records
+// some, both in the log's order. Empty for a task without them, which costs
+// nothing more than it did.
+struct LogParameters {
+  struct StepArguments {
+    std::size_t demonstration = 0;
+    std::size_t step = 0;  // within the demonstration
+    std::vector<Argument> arguments;
+  };
+  struct DemonstrationStates {
+    std::size_t demonstration = 0;
+    std::vector<StepState> states;
+  };
+  std::vector<StepArguments> arguments;
+  std::vector<DemonstrationStates> states;
+
+  [[nodiscard]] bool empty() const { return arguments.empty() && states.empty(); }
+};
+
 // A task whose demonstrations are held as an event log: `header` has the
-// name, threshold, catalogue and source, and no demonstrations.
+// name, threshold, catalogue, objects and source, and no demonstrations.
 struct LoggedTask {
   Task header;
   EventLog log;
+  LogParameters parameters{};
 };
+
+// The arguments and states of a task's demonstrations (none for a task of
+// the thesis).
+[[nodiscard]] LogParameters parameters_of(const Task& task);
+
+// Gives the demonstrations of `task` (task_of's) their arguments and states.
+void apply_parameters(Task& task, const LogParameters& parameters);
+
+// task_of(logged.header, logged.log) with the arguments and states.
+[[nodiscard]] Task task_of(const LoggedTask& logged);
+
+// A logged task with arguments or states checked as validate() checks a
+// task (the catalogue's parameters, or inferred ones without it; objects;
+// states), each number argument's number set; nothing is done for one
+// without them.
+void validate_parameters(LoggedTask& logged);
 
 // The compact form of a validated task's demonstrations (against its catalogue).
 [[nodiscard]] EventLog event_log_of(const Task& task);
@@ -119,7 +156,10 @@ struct LoggedTask {
 
 // Parses a plain-text task (one demonstration a line, as parse_task_text)
 // straight into an event log: same errors, same catalogue, without building a
-// Step per step. The catalogue is made from the steps seen.
+// Step per step. The catalogue is made from the steps seen. A text whose
+// steps have arguments or states (docs/formats.md) is read again by
+// parse_task_text's reader, to check them, and they are kept in
+// `parameters`.
 [[nodiscard]] LoggedTask parse_logged_text(std::string_view text,
                                            const std::string& file);
 

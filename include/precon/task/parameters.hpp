@@ -127,4 +127,23 @@ void apply_state(WorldState& world, const std::vector<WorldObject>& objects,
 // Whether `attributes` include every pair of `category`.
 [[nodiscard]] bool matches(const Attributes& attributes, const Attributes& category);
 
+// The state notation (docs/formats.md), without its brackets:
+// "t1 t2 box.open=true bowl_2.empty=false". Items are separated by spaces;
+// `OBJ` alone says the object is present, `OBJ.ATTR=VALUE` gives one of its
+// attributes. The items of one object make one ObjectState, in the order
+// objects are first named. `start` is where the text begins in its file;
+// errors (InputError) point at the offending item.
+[[nodiscard]] std::vector<ObjectState> parse_state(std::string_view text,
+                                                   const Location& start = {});
+// What parse_state reads back: each object in order, as `OBJ` when it has no
+// attribute, else as `OBJ.ATTR=VALUE` for each attribute.
+[[nodiscard]] std::string format_state(const std::vector<ObjectState>& objects);
+
+// Whether `name` is an object's or an attribute's name: a letter, then
+// letters, digits or '_'.
+[[nodiscard]] bool is_valid_object_name(std::string_view name);
+// Whether `value` can be an attribute's value in the state notation: one or
+// more letters, digits or `_ . / + -`.
+[[nodiscard]] bool is_valid_attribute_value(std::string_view value);
+
 }  // namespace precon

@@ -37,8 +37,12 @@ struct Task {
 [[nodiscard]] Task header_of(const Task& task);
 
 // Checks the demonstrations against the catalogue (or, without one, builds
-// the catalogue from them), then the told facts against it. Throws Error
-// with the step's (or the fact's) location.
+// the catalogue from them), their arguments and states against the
+// behaviors' parameters and the task's objects (without a catalogue, the
+// parameters are inferred from the arguments as amounts are; each number
+// argument gets its Argument::number), then the told facts against it.
+// Throws Error with the step's (argument's, state's, fact's) location
+// (docs/formats.md, "What is checked").
 void validate(Task& task);
 
 // A step someone gives a front end to check or to record (check's STEPS and
@@ -49,7 +53,11 @@ void validate(Task& task);
 // at the step's `where`: a typo, never a step. Without one, the catalogue is
 // only what the demonstrations did, so an amount they never did is returned
 // as a note and the step goes on as given (a behavior they never did is
-// noted by the check and the session themselves: nullopt).
+// noted by the check and the session themselves: nullopt). Its arguments
+// are checked as a demonstration's (parameters.hpp; docs/formats.md, "What
+// is checked": each one declared, given once, of its parameter's kind, a
+// declared object in the parameter's category), but a parameter it leaves
+// out is not an error here: choosing it is execution's (exec/parameters.hpp).
 [[nodiscard]] std::optional<std::string> validate_step(const Task& task, const Step& step);
 
 }  // namespace precon

@@ -260,9 +260,11 @@ enum class Role : std::uint8_t {
   amount,
   actor,
   behavior,
-  exact_amount  // precon:amount, an amount's exact text beside its float
+  exact_amount,  // precon:amount, an amount's exact text beside its float
+  arguments,     // precon:arguments, a step's arguments (docs/formats.md)
+  state          // precon:state, the state recorded before the step
 };
-constexpr std::size_t kRoles = 8;
+constexpr std::size_t kRoles = 10;
 
 // An event once its row is read: its text is gone. 20 bytes (an Instant
 // would align it to 24): what a log whose rows must be sorted keeps a row.
@@ -336,6 +338,17 @@ struct RawStep {
   std::uint32_t activity;  // into the activities
   Amount amount;
   Location where;  // its first row
+  // A row with arguments or a state is a RawStep of its own, with them
+  // here (into the reader's row_parameters_): its symbol is its activity's
+  // and amount's, as any step's. kNone (all ones) for the others.
+  std::uint32_t parameters = 0xFFFFFFFFu;
+};
+
+// A row's precon:arguments and precon:state, read.
+struct RowParameters {
+  std::vector<Argument> arguments;
+  std::vector<ObjectState> state;
+  Location state_at;
 };
 
 struct RawStepKey {
@@ -382,6 +395,7 @@ class CsvLogReader {
     has_time_ = has(Role::timestamp);
     has_behavior_ = has(Role::behavior);
     has_exact_amount_ = has(Role::exact_amount);
+    has_parameters_ = has(Role::arguments) || has(Role::state);
     while (true) {
       if (scanner_.at_end()) {
         if (input_.complete()) break;
@@ -411,6 +425,7 @@ class CsvLogReader {
       emit_kept();
     }
     if (emit_error_) throw *emit_error_;
+    validate_parameters(out_);
     return std::move(out_);
   }
 
@@ -433,6 +448,8 @@ class CsvLogReader {
 
   void read_header() {
     static const std::string exact_amount_column = detail::kExactAmountKey;
+    static const std::string arguments_column = detail::kArgumentsKey;
+    static const std::string state_column = detail::kStateKey;
     struct Wanted {
       Role role;
       const std::string* name;
@@ -446,6 +463,8 @@ class CsvLogReader {
         {Role::actor, &options_.actor_column, LogOption::actor_column},
         {Role::behavior, &options_.behavior_column, std::nullopt},
         {Role::exact_amount, &exact_amount_column, std::nullopt},
+        {Role::arguments, &arguments_column, std::nullopt},
+        {Role::state, &state_column, std::nullopt},
     };
     while (!input_.complete() && input_.text().empty()) read_more();
     if (scanner_.at_end())
@@ -470,7 +489,8 @@ class CsvLogReader {
       auto it = std::find(names.begin(), names.end(), *w.name);
       bool optional =
           (w.role == Role::timestamp && *w.name == LogReadOptions{}.timestamp_column) ||
-          w.role == Role::behavior || w.role == Role::exact_amount;
+          w.role == Role::behavior || w.role == Role::exact_amount ||
+          w.role == Role::arguments || w.role == Role::state;
       if (it == names.end()) {
         if (optional) continue;  // no timestamp column: the rows' order
         std::vector<std::string> shown;
@@ -510,6 +530,7 @@ class CsvLogReader {
                        Location{file_, case_field.line, case_field.column});
     }
     std::uint32_t step = step_of_row();
+    if (has_parameters_) step = with_parameters(step);
     Instant time = has_time_ ? time_of_row() : Instant{};
     ++events_;
     if (mode_ == Mode::kept) {
@@ -602,6 +623,44 @@ class CsvLogReader {
     return it->second;
   }
 
+  // The row's step, a RawStep of its own when the row has arguments or a state.
+  std::uint32_t with_parameters(std::uint32_t step) {
+    const Field* arguments = has(Role::arguments) ? &get(Role::arguments) : nullptr;
+    const Field* state = has(Role::state) ? &get(Role::state) : nullptr;
+    const bool any = (arguments != nullptr && !arguments->text.empty()) ||
+                     (state != nullptr && !state->text.empty());
+    if (!any) return step;
+    RowParameters read;
+    if (arguments != nullptr && !arguments->text.empty())
+      read.arguments = parse_arguments(arguments->text,
+                                       Location{file_, arguments->line, arguments->column});
+    if (state != nullptr && !state->text.empty()) {
+      read.state_at = Location{file_, state->line, state->column};
+      read.state = parse_state(state->text, read.state_at);
+    }
+    RawStep own = steps_[step];
+    own.parameters = static_cast<std::uint32_t>(row_parameters_.size());
+    row_parameters_.push_back(std::move(read));
+    steps_.push_back(own);
+    return static_cast<std::uint32_t>(steps_.size() - 1);
+  }
+
+  // The case's rows' arguments and states into the task's parameters.
+  void keep_parameters() {
+    const std::size_t d = out_.log.demonstration_count();
+    LogParameters::DemonstrationStates states{d, {}};
+    for (std::size_t i = 0; i < case_rows_.size(); ++i) {
+      const std::uint32_t p = steps_[case_rows_[i].step].parameters;
+      if (p == kNone) continue;
+      RowParameters& row = row_parameters_[p];
+      if (!row.arguments.empty())
+        out_.parameters.arguments.push_back({d, i, std::move(row.arguments)});
+      if (!row.state.empty())
+        states.states.push_back(StepState{i, std::move(row.state), row.state_at});
+    }
+    if (!states.states.empty()) out_.parameters.states.push_back(std::move(states));
+  }
+
   Instant time_of_row() const {
     const Field& t = get(Role::timestamp);
     auto parsed = detail::parse_iso8601(t.text);
@@ -638,6 +697,7 @@ class CsvLogReader {
         std::stable_sort(case_rows_.begin(), case_rows_.end(), earlier);
       try {
         for (const CaseRow& row : case_rows_) out_.log.push(symbol_of(row.step));
+        if (has_parameters_) keep_parameters();
         out_.log.end_demonstration(case_line_, case_name_);
         if (options_.keep_cases) out_.log.add_case(LoggedCase{0, case_name_});
       } catch (const InputError& e) {
@@ -691,6 +751,8 @@ class CsvLogReader {
   bool has_time_ = false;
   bool has_behavior_ = false;
   bool has_exact_amount_ = false;
+  bool has_parameters_ = false;  // a precon:arguments or precon:state column
+  std::vector<RowParameters> row_parameters_;
 
   std::array<std::string, kRoles> scratch_;
   std::string ignored_scratch_;

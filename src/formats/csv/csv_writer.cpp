@@ -18,6 +18,8 @@ std::string csv_header(const LogColumns& columns) {
   if (columns.actor) out += "org:resource,";
   out += "amount";
   if (columns.exact_amount) out += std::string(",") + kExactAmountKey;
+  if (columns.arguments) out += std::string(",") + kArgumentsKey;
+  if (columns.state) out += std::string(",") + kStateKey;
   return out + "\n";
 }
 
@@ -28,6 +30,8 @@ std::string csv_row(const LogEvent& e, const LogColumns& columns) {
   const bool exact = e.amount.is_decimal();
   out += exact ? e.amount.to_string() : float_text(e.amount);
   if (columns.exact_amount) out += exact ? std::string(",") : "," + e.amount.to_string();
+  if (columns.arguments) out += "," + csv_field(e.arguments);
+  if (columns.state) out += "," + csv_field(e.state);
   return out + "\n";
 }
 

@@ -17,7 +17,8 @@ namespace precon::detail {
 // A field as RFC 4180 writes it: quoted when it holds a comma, a quote or a
 // line break.
 [[nodiscard]] std::string csv_field(const std::string& text);
-// A row after its case ID: ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT[,EXACT]\n",
+// A row after its case ID:
+// ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT[,EXACT][,ARGUMENTS][,STATE]\n",
 // AMOUNT a number always (1/3 as its nearest float, EXACT "1/3").
 [[nodiscard]] std::string csv_row(const LogEvent& e, const LogColumns& columns);
 // A whole log of `traces`, case IDs from 1.

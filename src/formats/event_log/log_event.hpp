@@ -22,6 +22,9 @@ struct LogEvent {
   bool ignored = false;
   std::string behavior;
   bool needs_id = false;
+  // precon:arguments and precon:state (docs/formats.md): "" for none.
+  std::string arguments{};
+  std::string state{};
 };
 using LogTrace = std::vector<LogEvent>;
 
@@ -42,6 +45,8 @@ struct LogColumns {
   bool actor = false;
   bool behavior = false;
   bool exact_amount = false;
+  bool arguments = false;  // precon:arguments, once any step has arguments
+  bool state = false;      // precon:state, once any step has a state before it
 };
 
 // Where a log names a behavior ID (XES: an event attribute of the precon
@@ -51,5 +56,11 @@ inline constexpr const char* kBehaviorKey = "precon:behavior";
 // (1/3: the float 0.3333333333333333 beside "1/3"), so that `amount` is
 // numeric everywhere (PM4Py's type) and reads back exactly.
 inline constexpr const char* kExactAmountKey = "precon:amount";
+// A step's arguments as the step notation writes them after its amount
+// ("toy=blue_toy, distance=10"), and the state recorded before it in the
+// state notation without brackets ("t1 box.open=true"): absent when empty,
+// so a log without parameters is what it was.
+inline constexpr const char* kArgumentsKey = "precon:arguments";
+inline constexpr const char* kStateKey = "precon:state";
 
 }  // namespace precon::detail

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdint>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,6 +63,21 @@ bool ends_with_ci(const std::string& text, const std::string& suffix) {
                     });
 }
 
+// Where the export is in a LogParameters, which is in the log's order.
+struct ParameterCursor {
+  std::size_t arguments = 0;
+  std::size_t states = 0;
+};
+
+// One demonstration's events with their arguments and states: a step
+// without either is its symbol's rendered event, as without parameters.
+void write_parameterized(std::span<const std::uint32_t> steps, std::size_t d,
+                         const std::vector<LogEvent>& events,
+                         const std::vector<std::string>& rendered,
+                         const LogParameters& parameters, bool xes,
+                         const detail::LogColumns& columns, const std::string& case_id,
+                         ParameterCursor& cursor, std::ostream& out);
+
 }  // namespace
 
 std::optional<LogFormat> log_format_of_path(const std::string& path) {
@@ -76,6 +92,29 @@ std::string activity_name(const Model& model, const std::string& behavior) {
 }
 
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out) {
+  write_demonstrations_log(model, format, out, LogParameters{});
+}
+
+namespace {
+
+// Demonstration d's states by step, from `parameters` (empty for none).
+std::vector<std::string> states_by_step(const LogParameters& parameters, std::size_t d,
+                                        std::size_t steps, std::size_t& next) {
+  std::vector<std::string> out;
+  while (next < parameters.states.size() && parameters.states[next].demonstration < d) ++next;
+  if (next == parameters.states.size() || parameters.states[next].demonstration != d) return out;
+  out.resize(steps);
+  // A state after the last step has no event to go on: it is not exported.
+  for (const StepState& state : parameters.states[next].states) {
+    if (state.step < steps) out[state.step] = format_state(state.objects);
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out,
+                              const LogParameters& parameters) {
   // Each distinct (behavior, amount) is rendered once: a log of millions of
   // steps is then one copy per step, streamed, never whole in memory.
   const EventLog& log = model.event_log();
@@ -89,6 +128,9 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
   bool xes = format == LogFormat::xes;
   detail::LogColumns columns;
   add_columns(events, columns);
+  columns.arguments = !parameters.arguments.empty();
+  columns.state = !parameters.states.empty();
+  ParameterCursor cursor;
   std::vector<std::string> rendered;
   rendered.reserve(events.size());
   for (const LogEvent& e : events)
@@ -104,14 +146,51 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
     } else {
       case_id = detail::csv_field(case_id);
     }
-    for (std::uint32_t s : log.demonstration(d)) {
-      if (!xes) out << case_id;
-      out << rendered[s];
+    if (parameters.empty()) {
+      for (std::uint32_t s : log.demonstration(d)) {
+        if (!xes) out << case_id;
+        out << rendered[s];
+      }
+    } else {
+      write_parameterized(log.demonstration(d), d, events, rendered, parameters, xes,
+                          columns, case_id, cursor, out);
     }
     if (xes) out << detail::kXesTraceEnd;
   }
   if (xes) out << detail::kXesFooter;
 }
+
+namespace {
+
+void write_parameterized(std::span<const std::uint32_t> steps, std::size_t d,
+                         const std::vector<LogEvent>& events,
+                         const std::vector<std::string>& rendered,
+                         const LogParameters& parameters, bool xes,
+                         const detail::LogColumns& columns, const std::string& case_id,
+                         ParameterCursor& cursor, std::ostream& out) {
+  const std::vector<std::string> states =
+      states_by_step(parameters, d, steps.size(), cursor.states);
+  const auto& arguments = parameters.arguments;
+  while (cursor.arguments < arguments.size() && arguments[cursor.arguments].demonstration < d)
+    ++cursor.arguments;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (!xes) out << case_id;
+    const bool has_arguments = cursor.arguments < arguments.size() &&
+                               arguments[cursor.arguments].demonstration == d &&
+                               arguments[cursor.arguments].step == i;
+    const bool has_state = !states.empty() && !states[i].empty();
+    if (!has_arguments && !has_state && xes) {
+      out << rendered[steps[i]];
+      continue;
+    }
+    LogEvent e = events[steps[i]];
+    if (has_arguments) e.arguments = format_arguments(arguments[cursor.arguments++].arguments);
+    if (has_state) e.state = states[i];
+    out << (xes ? detail::xes_event(e) : detail::csv_row(e, columns));
+  }
+}
+
+}  // namespace
 
 std::string demonstrations_log(const Model& model, LogFormat format) {
   std::ostringstream out;

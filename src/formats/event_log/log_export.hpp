@@ -11,6 +11,7 @@
 
 #include "precon/exec/session.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/task/event_log.hpp"
 
 namespace precon {
 
@@ -34,6 +35,11 @@ enum class LogFormat { xes, csv };
 [[nodiscard]] std::string demonstrations_log(const Model& model, LogFormat format);
 // The same written to `out` as it is made (learn --export-log of a large log).
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out);
+// With the steps' arguments and states (precon:arguments, precon:state:
+// docs/formats.md), `parameters` being the model's demonstrations' (empty:
+// the log above, byte for byte).
+void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out,
+                              const LogParameters& parameters);
 // One trace, the execution: every step with org:resource "robot" or
 // "helper" (and "precon:ignored" true for a step the model did not match).
 [[nodiscard]] std::string execution_log(const Model& model, const SessionState& state,

@@ -12,10 +12,12 @@ bool is_letter_or_digit(char c) {
 }
 
 // A character of an item's text whose YAML meaning is itself wherever it is
-// (no indicator, no comment, no mapping, no quote).
+// after the first (no comment, no mapping, no quote; `[ ] ,` are flow
+// indicators only in a flow collection, and an item here is a block one).
 bool is_plain(char c) {
   return is_letter_or_digit(c) || c == ' ' || c == '_' || c == '(' || c == ')' ||
-         c == '.' || c == '/' || c == '+' || c == '-';
+         c == '.' || c == '/' || c == '+' || c == '-' || c == '=' || c == ',' ||
+         c == '[' || c == ']';
 }
 
 std::size_t leading_spaces(std::string_view line) {

@@ -33,7 +33,8 @@ struct PlainDemonstrations {
 // top-level key `demonstrations:` alone on its line at column 1, then only
 // items `- TEXT` at one indentation, blank lines and comment lines, up to a
 // line at column 1 that starts a new key (or the end); each TEXT one line of
-// ASCII letters, digits, spaces and `_ ( ) . / + -`, starting with a letter,
+// ASCII letters, digits, spaces and `_ ( ) . / + - = , [ ]` (steps with
+// arguments, states in brackets), starting with a letter,
 // digit or `_`, and no null (`~`, `null`). Anything else (quotes, flow
 // lists, a step list per item, comments after an item, tabs, carriage
 // returns, a text continued on the next line, non-ASCII names): nullopt, and

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+
 #include "formats/task_file/plain_demonstrations.hpp"
 #include "formats/task_file/yaml_checks.hpp"
 #include "formats/task_file/yaml_support.hpp"
@@ -37,6 +39,113 @@ Amount parse_amount_node(const YAML::Node& node, const std::string& file) {
   return *amount;
 }
 
+// An attribute's value in a mapping: `color: blue`, `empty: true`, `distance: 0.4`.
+std::string attribute_value(const YAML::Node& node, const std::string& key,
+                            const std::string& file) {
+  std::string value = scalar_of(node, file, "the value of '" + key + "'");
+  if (!is_valid_attribute_value(value))
+    fail_at(node, file,
+            "invalid value '" + printable(value) + "' for '" + key +
+                "': expected letters, digits or '_ . / + -' (true, blue, 0.4, box)");
+  return value;
+}
+
+// {kind: toy, color: blue}: an object's attributes, or a category.
+Attributes parse_attributes(const YAML::Node& node, const std::string& file,
+                            const std::string& what) {
+  Attributes out;
+  if (node.IsNull()) return out;
+  if (!node.IsMap())
+    fail_at(node, file, "expected " + what + " as a mapping such as {kind: toy, color: blue}");
+  for (const auto& entry : node) {
+    std::string key = scalar_of(entry.first, file, "an attribute's name");
+    if (!is_valid_object_name(key))
+      fail_at(entry.first, file,
+              "invalid attribute name '" + printable(key) +
+                  "': expected a letter, then letters, digits or '_'");
+    if (out.count(key) != 0) fail_at(entry.first, file, "attribute '" + key + "' is given twice");
+    out.emplace(key, attribute_value(entry.second, key, file));
+  }
+  return out;
+}
+
+// One parameter: `object`, `number`, `{object: {kind: toy}}`, `{number: cm}`.
+ParameterSpec parse_parameter(const YAML::Node& key, const YAML::Node& value,
+                              const std::string& behavior, const std::string& file) {
+  ParameterSpec spec;
+  spec.name = scalar_of(key, file, "a parameter's name");
+  spec.where = location_of(key, file);
+  if (!is_valid_object_name(spec.name))
+    fail_at(key, file,
+            "invalid parameter name '" + printable(spec.name) +
+                "': expected a letter, then letters, digits or '_'");
+  const std::string expected =
+      "expected " + behavior + "'s parameter '" + spec.name +
+      "' as object, {object: {kind: toy}}, number or {number: cm}";
+  if (value.IsScalar()) {
+    if (value.Scalar() == "object") return spec;
+    if (value.Scalar() == "number") {
+      spec.kind = ParameterKind::number;
+      return spec;
+    }
+    fail_at(value, file, expected);
+  }
+  if (!value.IsMap() || value.size() != 1) fail_at(value, file, expected);
+  const auto entry = *value.begin();
+  const std::string kind = entry.first.IsScalar() ? entry.first.Scalar() : "";
+  if (kind == "object") {
+    spec.category = parse_attributes(entry.second, file, "the category of '" + spec.name + "'");
+  } else if (kind == "number") {
+    spec.kind = ParameterKind::number;
+    if (!entry.second.IsNull()) spec.unit = scalar_of(entry.second, file, "a unit");
+  } else {
+    fail_at(entry.first, file, expected);
+  }
+  return spec;
+}
+
+std::vector<ParameterSpec> parse_parameters(const YAML::Node& node, const std::string& behavior,
+                                            const std::string& file) {
+  std::vector<ParameterSpec> out;
+  if (node.IsNull()) return out;
+  if (!node.IsMap())
+    fail_at(node, file,
+            "expected " + behavior +
+                "'s parameters as a mapping such as {toy: object, distance: {number: cm}}");
+  for (const auto& entry : node) {
+    ParameterSpec spec = parse_parameter(entry.first, entry.second, behavior, file);
+    for (const auto& other : out) {
+      if (other.name == spec.name)
+        fail_at(entry.first, file,
+                behavior + "'s parameter '" + spec.name + "' is declared twice");
+    }
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+// objects: {blue_toy: {kind: toy, color: blue}, box: {kind: container}}.
+std::vector<WorldObject> parse_objects(const YAML::Node& node, const std::string& file) {
+  std::vector<WorldObject> out;
+  if (!node.IsMap())
+    fail_at(node, file,
+            "expected 'objects' as a mapping of names to attributes, such as "
+            "{blue_toy: {kind: toy, color: blue}}");
+  for (const auto& entry : node) {
+    WorldObject object;
+    object.name = scalar_of(entry.first, file, "an object's name");
+    object.where = location_of(entry.first, file);
+    if (!is_valid_object_name(object.name))
+      fail_at(entry.first, file,
+              "invalid object name '" + printable(object.name) +
+                  "': expected a letter, then letters, digits or '_'");
+    object.attributes =
+        parse_attributes(entry.second, file, "the attributes of '" + object.name + "'");
+    out.push_back(std::move(object));
+  }
+  return out;
+}
+
 BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
                             const std::string& file) {
   BehaviorSpec spec;
@@ -52,7 +161,8 @@ BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
   }
   if (!value.IsMap()) {
     fail_at(value, file,
-            "expected {name: ..., amounts: [...], unit: ...} for '" + spec.id + "'");
+            "expected {name: ..., amounts: [...], unit: ..., parameters: {...}} for '" +
+                spec.id + "'");
   }
   bool has_amounts = false;
   for (const auto& field : value) {
@@ -61,6 +171,8 @@ BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
       spec.name = scalar_of(field.second, file, "a name");
     } else if (name == "unit") {
       spec.unit = scalar_of(field.second, file, "a unit");
+    } else if (name == "parameters") {
+      spec.parameters = parse_parameters(field.second, spec.id, file);
     } else if (name == "amounts") {
       has_amounts = true;
       const YAML::Node& list = field.second;
@@ -75,26 +187,39 @@ BehaviorSpec parse_behavior(const YAML::Node& key, const YAML::Node& value,
     } else {
       fail_at(field.first, file,
               "unknown key '" + name + "' for behavior '" + spec.id +
-                  "' (expected name, amounts or unit)");
+                  "' (expected name, amounts, unit or parameters)");
     }
   }
   if (!has_amounts) spec.amounts = {Amount(1)};
   return spec;
 }
 
-// The steps of a demonstration written as one scalar. A plain scalar that
-// goes on over several lines is one line to the step reader: each place it
-// names (a step's, an error's) is moved to its own line and column, and an
-// error on a line after the first says that YAML read that line as more of
-// the demonstration (an indentation mistake, mostly: "   - B A" under
-// "  - A B").
-std::vector<Step> parse_scalar_steps(const YAML::Node& node, std::string_view text,
-                                     const std::string& file) {
+// Every place a demonstration names (its steps', arguments', states') moved by `place`.
+template <class Place>
+void move_places(Demonstration& demo, const Place& place) {
+  for (Step& step : demo.steps) {
+    step.where = place(step.where);
+    for (Argument& argument : step.arguments) argument.where = place(argument.where);
+  }
+  for (StepState& state : demo.states) {
+    state.where = place(state.where);
+    for (ObjectState& object : state.objects) object.where = place(object.where);
+  }
+}
+
+// The steps (and states in brackets) of a demonstration written as one
+// scalar. A plain scalar that goes on over several lines is one line to the
+// step reader: each place it names (a step's, an error's) is moved to its
+// own line and column, and an error on a line after the first says that
+// YAML read that line as more of the demonstration (an indentation mistake,
+// mostly: "   - B A" under "  - A B").
+Demonstration parse_scalar_demonstration(const YAML::Node& node, std::string_view text,
+                                         const std::string& file) {
   const Location start = text_start(node, file);
   const std::string& value = node.Scalar();
   const YAML::Mark mark = node.Mark();
   if (node.Tag() == "!" || mark.pos < 0 || static_cast<std::size_t>(mark.pos) > text.size())
-    return parse_steps(value, start);
+    return parse_demonstration(value, start);
   // Folded where the file and the value first differ at a line's end.
   const std::string_view source = text.substr(static_cast<std::size_t>(mark.pos));
   std::size_t same = 0;
@@ -102,7 +227,7 @@ std::vector<Step> parse_scalar_steps(const YAML::Node& node, std::string_view te
   const bool folded = same < value.size() && same < source.size() &&
                       (source[same] == '\n' || source[same] == ' ' ||
                        source[same] == '\t' || source[same] == '\r');
-  if (!folded) return parse_steps(value, start);
+  if (!folded) return parse_demonstration(value, start);
   auto place = [&](const Location& where) {
     if (where.line != start.line || where.column < start.column) return where;
     auto offset = static_cast<std::size_t>(where.column - start.column);
@@ -112,9 +237,9 @@ std::vector<Step> parse_scalar_steps(const YAML::Node& node, std::string_view te
     return end;
   };
   try {
-    std::vector<Step> steps = parse_steps(value, start);
-    for (Step& step : steps) step.where = place(step.where);
-    return steps;
+    Demonstration demo = parse_demonstration(value, start);
+    move_places(demo, place);
+    return demo;
   } catch (const InputError& e) {
     const Location where = place(e.where());
     if (where.line == start.line) throw InputError(e.message(), where);
@@ -126,19 +251,109 @@ std::vector<Step> parse_scalar_steps(const YAML::Node& node, std::string_view te
   }
 }
 
+// A state: a mapping {bowl_1: {empty: false}, box: null} or the state
+// notation "bowl_1.empty=false box".
+std::vector<ObjectState> parse_state_node(const YAML::Node& node, const std::string& file) {
+  if (node.IsScalar()) return parse_state(node.Scalar(), text_start(node, file));
+  if (!node.IsMap())
+    fail_at(node, file,
+            "expected a state as a mapping such as {bowl_1: {empty: false}} or as text "
+            "such as \"bowl_1.empty=false box\"");
+  std::vector<ObjectState> out;
+  for (const auto& entry : node) {
+    ObjectState object;
+    object.object = scalar_of(entry.first, file, "an object's name");
+    object.where = location_of(entry.first, file);
+    if (!is_valid_object_name(object.object))
+      fail_at(entry.first, file,
+              "invalid object name '" + printable(object.object) +
+                  "': expected a letter, then letters, digits or '_'");
+    object.attributes =
+        parse_attributes(entry.second, file, "the state of '" + object.object + "'");
+    out.push_back(std::move(object));
+  }
+  return out;
+}
+
+StepState state_at(const YAML::Node& node, std::size_t step, const std::string& file) {
+  return StepState{step, parse_state_node(node, file), location_of(node, file)};
+}
+
+// One item of a demonstration's step list: "Take(bowl=bowl_1)", or
+// {step: Fill(bowl=bowl_1), state: {...}} with the state before it.
+void parse_step_item(const YAML::Node& item, const std::string& file, Demonstration& demo) {
+  if (!item.IsMap()) {
+    std::string step_text = scalar_of(item, file, "a step");
+    demo.steps.push_back(parse_step(step_text, text_start(item, file)));
+    return;
+  }
+  // Nodes are handles: kept by value, past the iteration that gave them.
+  std::optional<YAML::Node> step;
+  std::optional<YAML::Node> state;
+  for (const auto& entry : item) {
+    const std::string key = scalar_of(entry.first, file, "a key");
+    if (key == "step") {
+      step = entry.second;
+    } else if (key == "state") {
+      state = entry.second;
+    } else {
+      fail_at(entry.first, file,
+              "unknown key '" + printable(key) + "' in a step (expected step and state)");
+    }
+  }
+  if (!step) fail_at(item, file, "expected {step: STEP, state: {...}}");
+  if (state && !state->IsNull())
+    demo.states.push_back(state_at(*state, demo.steps.size(), file));
+  demo.steps.push_back(parse_step(scalar_of(*step, file, "a step"), text_start(*step, file)));
+}
+
+void parse_steps_node(const YAML::Node& node, std::string_view text, const std::string& file,
+                      Demonstration& demo) {
+  if (node.IsScalar()) {
+    Demonstration read = parse_scalar_demonstration(node, text, file);
+    demo.steps = std::move(read.steps);
+    demo.states = std::move(read.states);
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) parse_step_item(item, file, demo);
+  } else {
+    fail_at(node, file, "expected a demonstration such as \"F(2) Sa(1) St(1)\"");
+  }
+}
+
+// {steps: ..., state: {...}}: the steps with the scene before step 0.
+void parse_demonstration_mapping(const YAML::Node& node, std::string_view text,
+                                 const std::string& file, Demonstration& demo) {
+  std::optional<YAML::Node> steps;
+  std::optional<YAML::Node> state;
+  for (const auto& entry : node) {
+    const std::string key = scalar_of(entry.first, file, "a key");
+    if (key == "steps") {
+      steps = entry.second;
+    } else if (key == "state") {
+      state = entry.second;
+    } else {
+      fail_at(entry.first, file,
+              "unknown key '" + printable(key) +
+                  "' in a demonstration (expected steps and state)");
+    }
+  }
+  if (!steps) fail_at(node, file, "expected {steps: STEPS, state: {...}}");
+  parse_steps_node(*steps, text, file, demo);
+  if (!state || state->IsNull()) return;
+  if (!demo.states.empty() && demo.states.front().step == 0)
+    fail_at(*state, file,
+            "two states before step 1: the demonstration's state and the first step's");
+  demo.states.insert(demo.states.begin(), state_at(*state, 0, file));
+}
+
 Demonstration parse_demonstration_node(const YAML::Node& node, std::string_view text,
                                        const std::string& file) {
   Demonstration demo;
   demo.where = location_of(node, file);
-  if (node.IsScalar()) {
-    demo.steps = parse_scalar_steps(node, text, file);
-  } else if (node.IsSequence()) {
-    for (const auto& item : node) {
-      std::string step_text = scalar_of(item, file, "a step");
-      demo.steps.push_back(parse_step(step_text, text_start(item, file)));
-    }
+  if (node.IsMap()) {
+    parse_demonstration_mapping(node, text, file, demo);
   } else {
-    fail_at(node, file, "expected a demonstration such as \"F(2) Sa(1) St(1)\"");
+    parse_steps_node(node, text, file, demo);
   }
   if (demo.steps.empty())
     fail_at(node, file, "empty demonstration: expected at least one step");
@@ -320,9 +535,7 @@ void add_plain_demonstrations(const detail::PlainDemonstrations& plain,
   task.demonstrations.reserve(plain.items.size());
   for (const detail::PlainItem& item : plain.items) {
     Location where{file, item.line, item.column};
-    Demonstration demo;
-    demo.where = where;
-    demo.steps = parse_steps(item.text, where);
+    Demonstration demo = parse_demonstration(item.text, where);
     if (demo.steps.empty())
       throw InputError("empty demonstration: expected at least one step", where);
     task.demonstrations.push_back(std::move(demo));
@@ -385,13 +598,15 @@ std::optional<Task> task_of_yaml(const YAML::Node& root, std::string_view text,
         for (const auto& item : value) {
           task.demonstrations.push_back(parse_demonstration_node(item, text, file));
         }
+      } else if (key == "objects") {
+        task.objects = parse_objects(value, file);
       } else if (key == "thesis" || key == "scene") {
         has_scene = has_scene || key == "scene";
         // Read by `precon demo` and the tests (thesis) and by sensing (scene).
       } else if (!read_told_key(key, value, file, task.told)) {
         fail_at(entry.first, file,
                 "unknown key '" + key +
-                    "' (expected name, threshold, behaviors, demonstrations, "
+                    "' (expected name, threshold, behaviors, objects, demonstrations, "
                     "preconditions, required, optional, alternatives, not_alternatives)");
       }
     }
@@ -435,6 +650,23 @@ auto read_plain(std::string_view text, const std::string& file, Read read)
   }
 }
 
+// Whether a task's header declares parameters or objects, which its
+// demonstrations' steps are checked against.
+bool declares_parameters(const Task& header) {
+  if (!header.objects.empty()) return true;
+  const auto& behaviors = header.catalogue.behaviors();
+  return std::any_of(behaviors.begin(), behaviors.end(),
+                     [](const BehaviorSpec& spec) { return !spec.parameters.empty(); });
+}
+
+// Whether some item gives arguments or states (`=` and `[` are nowhere else
+// in a plain item).
+bool has_parameters(const detail::PlainDemonstrations& plain) {
+  return std::any_of(plain.items.begin(), plain.items.end(), [](const detail::PlainItem& item) {
+    return item.text.find_first_of("=[") != std::string_view::npos;
+  });
+}
+
 // The text through yaml-cpp's node tree, within the size that is read so.
 Task tree_task(std::string_view text, const std::string& file, TaskUse use) {
   if (text.size() > detail::kMaxYamlTreeBytes)
@@ -464,6 +696,16 @@ LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
                          TaskUse::learning, &plain, true);
         if (!header) return std::nullopt;
         LoggedTask out;
+        if (declares_parameters(*header) || has_parameters(plain)) {
+          // Steps that must give arguments: read as Steps, located to the column.
+          Task task = std::move(*header);
+          add_plain_demonstrations(plain, file, task);
+          validate(task);
+          out.log = event_log_of(task);
+          out.parameters = parameters_of(task);
+          out.header = header_of(task);
+          return out;
+        }
         out.header = std::move(*header);
         // A step takes at least two bytes; an item is a demonstration.
         std::size_t bytes = 0;
@@ -479,6 +721,7 @@ LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
   Task task = tree_task(text, file, TaskUse::learning);
   LoggedTask out;
   out.log = event_log_of(task);
+  out.parameters = parameters_of(task);
   out.header = header_of(task);
   return out;
 }
@@ -489,18 +732,7 @@ Task detail::parse_task_yaml_tree(std::string_view text, const std::string& file
 }
 
 Task parse_task_text(std::string_view text, const std::string& file) {
-  detail::check_text(text, file);
-  Task task;
-  task.source = file;
-  detail::for_each_demonstration_line(text, file, [&](std::string_view line, int number) {
-    auto steps = parse_steps(line, Location{file, number, 1});
-    if (steps.empty()) return false;
-    task.demonstrations.push_back(
-        Demonstration{std::move(steps), Location{file, number, 1}});
-    return true;
-  });
-  validate(task);
-  return task;
+  return detail::read_text_task(text, file);
 }
 
 bool has_yaml_extension(std::string_view path) {

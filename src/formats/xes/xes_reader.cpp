@@ -1002,6 +1002,9 @@ struct XesReader::State {
   bool has_exact_amount = false;
   int event_line = 0, event_column = 0;
   Location behavior_at;
+  // precon:arguments and precon:state (docs/formats.md), read at the event's end.
+  std::string arguments_text, state_text;
+  Location arguments_at, state_at;
   // The trace being read.
   // With --sort-by-time an event's symbol is made once its trace is sorted
   // (the catalogue in the order of the sorted events, as for a file written
@@ -1014,6 +1017,9 @@ struct XesReader::State {
     bool has_behavior = false;
     Amount amount{1};
     int line = 0, column = 0;
+    std::vector<Argument> arguments{};
+    std::vector<ObjectState> state{};
+    Location state_at{};
   };
   std::vector<Event> trace;
   std::string trace_name;  // its concept:name, the demonstration's case ID
@@ -1062,6 +1068,8 @@ struct XesReader::State {
       kind = Kind::event;
       has_name = has_amount = has_time = has_behavior = has_exact_amount = false;
       transition.clear();
+      arguments_text.clear();
+      state_text.clear();
       xml.place_here(event_line, event_column);
     } else if (local == "global" || (local == "event" && parent != Kind::trace)) {
       kind = Kind::global;  // defaults and stray events: not steps
@@ -1105,6 +1113,12 @@ struct XesReader::State {
       behavior.assign(value);  // no value: an empty ID, refused as one
       has_behavior = true;
       behavior_at = here();
+    } else if (key == detail::kArgumentsKey) {
+      arguments_text.assign(value);
+      arguments_at = here();
+    } else if (key == detail::kStateKey) {
+      state_text.assign(value);
+      state_at = here();
     } else if (key == "lifecycle:transition") {
       assign_lower(transition, value);
     } else if (key == "time:timestamp" && options.sort_by_time) {
@@ -1170,6 +1184,7 @@ struct XesReader::State {
       }
       event.amount = *a;
     }
+    read_parameters(event);
     if (options.sort_by_time) {
       event.name = name;
       if (has_behavior) event.behavior = behavior;
@@ -1198,11 +1213,45 @@ struct XesReader::State {
     trace.push_back(std::move(event));
   }
 
+  // The event's precon:arguments and precon:state, errors at their attributes.
+  void read_parameters(Event& event) {
+    // Each one placed at its attribute's element: a column inside an XML
+    // attribute's value, after its escapes, would mislead.
+    try {
+      if (!arguments_text.empty()) event.arguments = parse_arguments(arguments_text);
+    } catch (const InputError& e) {
+      fail(std::string(detail::kArgumentsKey) + ": " + e.message(), arguments_at);
+    }
+    for (Argument& argument : event.arguments) argument.where = arguments_at;
+    try {
+      if (!state_text.empty()) event.state = parse_state(state_text);
+    } catch (const InputError& e) {
+      fail(std::string(detail::kStateKey) + ": " + e.message(), state_at);
+    }
+    for (ObjectState& object : event.state) object.where = state_at;
+    event.state_at = state_at;
+  }
+
   std::uint32_t symbol_of(const std::string& activity, bool with_id,
                           const std::string& id, const Amount& done,
                           const Location& place) {
     return with_id ? builder.symbol(activity, id, done, place)
                    : builder.symbol(activity, done, place);
+  }
+
+  // The trace's arguments and states into the task's parameters (nothing
+  // for a log without them).
+  void keep_parameters() {
+    const std::size_t d = out.log.demonstration_count();
+    LogParameters::DemonstrationStates states{d, {}};
+    for (std::size_t i = 0; i < trace.size(); ++i) {
+      Event& e = trace[i];
+      if (!e.arguments.empty())
+        out.parameters.arguments.push_back({d, i, std::move(e.arguments)});
+      if (!e.state.empty())
+        states.states.push_back(StepState{i, std::move(e.state), e.state_at});
+    }
+    if (!states.states.empty()) out.parameters.states.push_back(std::move(states));
   }
 
   void end_trace() {
@@ -1218,6 +1267,7 @@ struct XesReader::State {
                                at(e.line, e.column));
       }
       for (const Event& e : trace) out.log.push(e.symbol);
+      keep_parameters();
       out.log.end_demonstration(trace_line, trace_name);
       if (options.keep_cases) out.log.add_case(LoggedCase{trace_number, trace_name});
     } catch (const InputError& e) {
@@ -1243,6 +1293,7 @@ LoggedTask XesReader::finish() {
             std::string(lifecycle_name(state_->options.lifecycle)) + "' (",
         field_of(LogOption::lifecycle), ")", Location{state_->file, 0, 0});
   }
+  validate_parameters(state_->out);
   return std::move(state_->out);
 }
 

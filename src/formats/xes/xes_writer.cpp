@@ -36,7 +36,7 @@ std::string xes_header(const std::string& name, const LogColumns& columns) {
         "  <extension name=\"Organizational\" prefix=\"org\" "
         "uri=\"http://www.xes-standard.org/org.xesext\"/>\n";
   }
-  if (columns.behavior || columns.exact_amount) {
+  if (columns.behavior || columns.exact_amount || columns.arguments || columns.state) {
     // A prefix the log uses is declared (docs/precon.xesext defines it).
     out += std::string("  <extension name=\"precon\" prefix=\"precon\" uri=\"") +
            kPreconExtensionUri + "\"/>\n";
@@ -63,6 +63,9 @@ std::string xes_event(const LogEvent& e) {
                     xes_attribute("string", "concept:name", e.activity) + "\n      ";
   if (e.needs_id) out += xes_attribute("string", kBehaviorKey, e.behavior) + "\n      ";
   out += xes_amount(e.amount) + "\n";
+  if (!e.arguments.empty())
+    out += "      " + xes_attribute("string", kArgumentsKey, e.arguments) + "\n";
+  if (!e.state.empty()) out += "      " + xes_attribute("string", kStateKey, e.state) + "\n";
   if (!e.actor.empty())
     out += "      " + xes_attribute("string", "org:resource", e.actor) + "\n";
   if (e.ignored) out += "      " + xes_attribute("boolean", "ignored", "true") + "\n";
