@@ -230,6 +230,7 @@ if(PRECON_BUILD_TOOLS)
   # simulated kitchen, the task and track generators, the thesis scenarios.
   precon_library(precon_tools
     src/tools/generate.cpp
+    src/tools/generate_parameters.cpp
     src/tools/kitchen.cpp
     src/tools/thesis.cpp
     src/tools/track_gen.cpp

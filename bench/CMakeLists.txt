@@ -32,3 +32,11 @@ target_link_libraries(precon_web_bench PRIVATE precon::precon_tools ${PRECON_HTT
 add_executable(precon_model_file_bench model_file_bench.cpp)
 target_include_directories(precon_model_file_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_model_file_bench PRIVATE precon::precon_tools benchmark::benchmark benchmark::benchmark_main)
+
+# Issue 36 (docs/learning.md, "Parameters: how many demonstrations"): the
+# hidden rules of `precon generate --parameters` tasks learned exactly, per
+# number of demonstrations (--accuracy), and learning's speed per event with
+# and without arguments; PRECON_BENCH_SCALE=quick|full.
+add_executable(precon_parameters_bench parameters_bench.cpp)
+target_include_directories(precon_parameters_bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(precon_parameters_bench PRIVATE precon::precon_tools benchmark::benchmark)

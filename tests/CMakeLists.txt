@@ -121,6 +121,10 @@ precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_
 precon_test(precon_wording_tests wording_test.cpp LINK precon_tools RUNS_CLI)
 # Issue 31: "Are L and M alternatives?", told alternatives and not_alternatives.
 precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LIBS rapidcheck)
+# Issue 36: `precon generate --parameters`, its demonstrations against an
+# oracle of their hidden rules, its flags, and generate's outputs unchanged.
+precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
+  LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

@@ -5,21 +5,12 @@
 
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
+#include "tools/generate_stream.hpp"
 
 namespace precon {
 namespace {
 
-// A small deterministic stream over mix64: the n-th value of stream `key`.
-class Stream {
- public:
-  explicit Stream(std::uint64_t key) : state_(mix64(key)) {}
-  std::uint64_t next() { return state_ = mix64(state_); }
-  std::size_t below(std::size_t n) { return scale_to(next(), n); }
-  bool percent(std::size_t p) { return below(100) < p; }
-
- private:
-  std::uint64_t state_;
-};
+using Stream = detail::GenerateStream;
 
 // Keys that separate the streams of the order and of each demonstration.
 constexpr std::uint64_t kOrderKey = 0x6f72646572ULL;
