@@ -6,8 +6,9 @@
 //   precon_parameters_bench --accuracy
 //       for 1 to 8 demonstrations, on a grid of items (8, 16, 32) and
 //       attributes (2, 3, 4) with 3 values each: the share of tasks (seeds
-//       1..T) whose learned rule equals the hidden one, for each rule and
-//       for all five at once, then the fewest demonstrations that reach 90%.
+//       1..T) whose learned rule equals the hidden one, for each rule, for
+//       all five at once, and for all five giving the same answers on the
+//       task's objects; then the fewest demonstrations that reach 90%.
 //   precon_parameters_bench [Google Benchmark flags]
 //       learning's speed per event on the generated logs (Model::learn and
 //       learn_parameters), against the same logs without arguments, states
@@ -38,6 +39,7 @@
 
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
+#include "precon/task/amount.hpp"
 #include "tools/generate_parameters.hpp"
 
 namespace {
@@ -198,7 +200,165 @@ std::array<bool, kRules> rules_learned(const ParameterTaskGenerator& g,
   return out;
 }
 
+// Whether every rule gives the same answers on the task's own objects (its
+// scenes are drawn from them): a learned category may name an attribute
+// that the hidden one does not but that every object of it has.
+bool same_on_objects(const ParameterTaskGenerator& g, const ParameterModel& learned,
+                     const std::array<bool, kRules>& exact) {
+  const ParameterModel& hidden = g.hidden();
+  const auto& objects = g.header().objects;
+  auto same_members = [&](const Category& a, const Category& b) {
+    return std::all_of(objects.begin(), objects.end(), [&](const precon::WorldObject& o) {
+      return precon::in_category(o.attributes, a) == precon::in_category(o.attributes, b);
+    });
+  };
+  const LearnedParameter* push = find(learned, "Push", "item");
+  bool category = exact[1] || (push != nullptr &&
+                               same_members(push->category, find(hidden, "Push", "item")->category));
+  bool quantifier = exact[3];
+  for (const auto& q : learned.quantifiers) {
+    if (q.behavior == "Put" && q.parameter == "item")
+      quantifier = quantifier || same_members(q.category, hidden.quantifiers.at(0).category);
+  }
+  const LearnedParameter* place = find(learned, "Sort", "place");
+  bool argument = exact[4];
+  if (!argument && place != nullptr && place->rule) {
+    const DecisionList& rule = *find(hidden, "Sort", "place")->rule;
+    bool only_items = true;
+    for (const auto& c : place->rule->cases) {
+      for (const auto& t : c.when) only_items = only_items && t.subject == "item";
+    }
+    argument = only_items && std::all_of(objects.begin(), objects.end() - 2,
+                                         [&](const precon::WorldObject& o) {
+                                           return decide(*place->rule, o.attributes) ==
+                                                  decide(rule, o.attributes);
+                                         });
+  }
+  return exact[0] && category && exact[2] && quantifier && argument;
+}
+
+// ----- What the demonstrations determine: an upper bound for any learner.
+
+Attributes common_attributes(const std::vector<const Attributes*>& objects) {
+  if (objects.empty()) return {};
+  Attributes common = *objects.front();
+  for (const Attributes* o : objects) {
+    for (auto it = common.begin(); it != common.end();) {
+      auto found = o->find(it->first);
+      it = found != o->end() && found->second == it->second ? std::next(it) : common.erase(it);
+    }
+  }
+  return common;
+}
+
+const std::string& argument_value(const precon::Step& step, const std::string& name) {
+  for (const auto& a : step.arguments) {
+    if (a.name == name) return a.value;
+  }
+  static const std::string kNone;
+  return kNone;
+}
+
+// Whether the demonstrations leave one rule of each kind (Push's category
+// and Put's quantifier; all five): Push's items seen
+// share exactly the category's attributes (and show its colors), both ends
+// of the distance seen, Put's objects share exactly its category (and were
+// done a different number of times in two demonstrations), a choice where the nearest candidate was not
+// empty and one among two empty ones, and Sort's places told apart by the
+// item's color and by no other single test.
+struct Determined {
+  bool category_and_quantifier = false;
+  bool all = false;
+};
+
+Determined determined(const ParameterTaskGenerator& g, const precon::Task& task) {
+  const ParameterModel& hidden = g.hidden();
+  std::map<std::string, const Attributes*> declared;
+  for (const auto& o : task.objects) declared[o.name] = &o.attributes;
+  std::vector<const Attributes*> pushed;
+  std::vector<const Attributes*> put;
+  std::set<std::size_t> put_counts;  // "every", not a count: counts that differ
+  std::set<std::string> colors;
+  std::set<precon::Amount> distances;
+  bool needs_test = false;
+  bool needs_order = false;
+  std::vector<const Attributes*> boxed;
+  std::vector<const Attributes*> shelved;
+  for (const auto& demo : task.demonstrations) {
+    std::size_t empty = 0;
+    std::optional<precon::Amount> nearest;
+    bool nearest_empty = false;
+    for (const auto& o : demo.states.at(0).objects) {
+      auto it = o.attributes.find("distance");
+      if (it == o.attributes.end()) continue;
+      const bool is_empty = o.attributes.at("empty") == "true";
+      empty += is_empty ? 1 : 0;
+      const precon::Amount d = *precon::attribute_number(it->second);
+      if (!nearest || d < *nearest) {
+        nearest = d;
+        nearest_empty = is_empty;
+      }
+    }
+    needs_test = needs_test || !nearest_empty;
+    needs_order = needs_order || empty >= 2;
+    put_counts.insert(static_cast<std::size_t>(
+        std::count_if(demo.steps.begin(), demo.steps.end(),
+                      [](const precon::Step& step) { return step.behavior == "Put"; })));
+    for (const auto& step : demo.steps) {
+      const Attributes* item = declared.at(argument_value(step, "item"));
+      if (step.behavior == "Push") {
+        pushed.push_back(item);
+        colors.insert(item->at("color"));
+        distances.insert(*step.arguments.at(1).number);
+      } else if (step.behavior == "Put") {
+        put.push_back(item);
+      } else if (step.behavior == "Sort") {
+        (argument_value(step, "place") == "box" ? boxed : shelved).push_back(item);
+      }
+    }
+  }
+  const LearnedParameter& push = *find(hidden, "Push", "item");
+  const std::set<std::string> push_colors(push.category.values.begin(),
+                                          push.category.values.end());
+  const bool category = common_attributes(pushed) == push.category.shared &&
+                        (push_colors.empty() || colors == push_colors);
+  const LearnedParameter& distance = *find(hidden, "Push", "distance");
+  const bool number = *distances.begin() == *distance.low && *distances.rbegin() == *distance.high;
+  const bool quantifier = put_counts.size() >= 2 &&
+                          common_attributes(put) == hidden.quantifiers.at(0).category.shared;
+  // One test "attribute = value" that holds for every object of `yes` and
+  // none of `no`, other than the hidden one.
+  const AttributeTest& color = find(hidden, "Sort", "place")->rule->cases.at(0).when.at(0);
+  auto other_test = [&](const std::vector<const Attributes*>& yes,
+                        const std::vector<const Attributes*>& no) {
+    for (const auto& [key, value] : common_attributes(yes)) {
+      if (key == color.attribute && value == color.value) continue;
+      bool separates = std::none_of(no.begin(), no.end(), [&](const Attributes* o) {
+        auto it = o->find(key);
+        return it != o->end() && it->second == value;
+      });
+      if (separates) return true;
+    }
+    return false;
+  };
+  const bool argument = !boxed.empty() && !shelved.empty() && !other_test(boxed, shelved) &&
+                        !other_test(shelved, boxed);
+  return {category && quantifier,
+          category && number && quantifier && needs_test && needs_order && argument};
+}
+
 // ----- The accuracy table.
+
+// Its columns: the five rules, then Push's category and Put's quantifier
+// together (issue 36's goal), all five, all five on the task's objects, and
+// the tasks whose demonstrations determine the category and the quantifier,
+// and all five (what any learner could reach).
+constexpr std::size_t kObjectRules = kRules;
+constexpr std::size_t kAll = kRules + 1;
+constexpr std::size_t kAllOnObjects = kRules + 2;
+constexpr std::size_t kObjectRulesDetermined = kRules + 3;
+constexpr std::size_t kAllDetermined = kRules + 4;
+constexpr std::size_t kColumns = kRules + 5;
 
 int run_accuracy() {
   const std::size_t tasks = full_scale() ? 100 : 10;
@@ -211,15 +371,18 @@ int run_accuracy() {
               tasks, tasks, kValues);
   std::printf("| items | attributes | demonstrations |");
   for (const char* name : kRuleNames) std::printf(" %s |", name);
-  std::printf(" all |\n|---|---|---|");
-  for (std::size_t r = 0; r <= kRules; ++r) std::printf("---|");
+  std::printf(" category and quantifier | all | all, on the task's objects |"
+              " determined: category and quantifier | determined: all |\n"
+              "|---|---|---|");
+  for (std::size_t r = 0; r < kColumns; ++r) std::printf("---|");
   std::printf("\n");
   std::vector<std::string> fewest;
   for (std::size_t n_objects : objects) {
     for (std::size_t n_attributes : attributes) {
       std::optional<std::size_t> first_ninety;
+      std::optional<std::size_t> first_ninety_objects;
       for (std::size_t demos = 1; demos <= kMaxDemonstrations; ++demos) {
-        std::array<std::size_t, kRules + 1> exact{};
+        std::array<std::size_t, kColumns> exact{};
         for (std::size_t seed = 1; seed <= tasks; ++seed) {
           ParameterGenerateOptions o;
           o.objects = n_objects;
@@ -230,26 +393,36 @@ int run_accuracy() {
           ParameterTaskGenerator g(o);
           precon::Task task = g.task();
           precon::validate(task);
-          auto learned = rules_learned(g, precon::learn_parameters(task));
+          const ParameterModel model = precon::learn_parameters(task);
+          const auto learned = rules_learned(g, model);
           bool all = true;
           for (std::size_t r = 0; r < kRules; ++r) {
             exact[r] += learned[r] ? 1 : 0;
             all = all && learned[r];
           }
-          exact[kRules] += all ? 1 : 0;
+          exact[kObjectRules] += learned[1] && learned[3] ? 1 : 0;
+          exact[kAll] += all ? 1 : 0;
+          exact[kAllOnObjects] += same_on_objects(g, model, learned) ? 1 : 0;
+          const Determined shown = determined(g, task);
+          exact[kObjectRulesDetermined] += shown.category_and_quantifier ? 1 : 0;
+          exact[kAllDetermined] += shown.all ? 1 : 0;
         }
         std::printf("| %zu | %zu | %zu |", n_objects, n_attributes, demos);
         for (std::size_t count : exact) std::printf(" %zu |", count * 100 / tasks);
         std::printf("\n");
-        if (!first_ninety && exact[kRules] * 10 >= tasks * 9) first_ninety = demos;
+        auto ninety = [&](std::size_t column) { return exact[column] * 10 >= tasks * 9; };
+        if (!first_ninety && ninety(kAll)) first_ninety = demos;
+        if (!first_ninety_objects && ninety(kObjectRules)) first_ninety_objects = demos;
       }
+      auto count = [&](const std::optional<std::size_t>& d) {
+        return d ? std::to_string(*d) : "more than " + std::to_string(kMaxDemonstrations);
+      };
       fewest.push_back(std::to_string(n_objects) + " items, " + std::to_string(n_attributes) +
-                       " attributes: " +
-                       (first_ninety ? std::to_string(*first_ninety)
-                                     : "more than " + std::to_string(kMaxDemonstrations)));
+                       " attributes: " + count(first_ninety_objects) +
+                       " (category and quantifier), " + count(first_ninety) + " (all five)");
     }
   }
-  std::printf("\nFewest demonstrations with all five rules exact in >= 90%% of tasks:\n");
+  std::printf("\nFewest demonstrations with the rules exact in >= 90%% of tasks:\n");
   for (const auto& line : fewest) std::printf("- %s\n", line.c_str());
   return 0;
 }

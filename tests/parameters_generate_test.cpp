@@ -309,9 +309,10 @@ RC_GTEST_PROP(ParametersGenerate, RandomTasksObeyTheirHiddenRules, ()) {
 // The world shows every rule: two Take candidates, two items Put must do,
 // an item of Push's kind outside its colors, Sort's both answers possible.
 RC_GTEST_PROP(ParametersGenerate, TheWorldShowsEveryRule, ()) {
+  const auto attributes = *rc::gen::inRange<std::size_t>(2, 7);
   const auto values = *rc::gen::inRange<std::size_t>(2, 11);
   const auto seed = *rc::gen::arbitrary<std::uint64_t>();
-  ParameterTaskGenerator g(options(8, 2, values, 1, seed));
+  ParameterTaskGenerator g(options(8, attributes, values, 1, seed));
   auto count = [&](const Category& c) {
     return std::count_if(g.header().objects.begin(), g.header().objects.end(),
                          [&](const WorldObject& o) { return belongs(o.attributes, c); });
@@ -329,6 +330,24 @@ RC_GTEST_PROP(ParametersGenerate, TheWorldShowsEveryRule, ()) {
   const auto items = static_cast<long>(g.options().objects);
   RC_ASSERT(count(sort_color) >= 1);
   RC_ASSERT(count(sort_color) < items);
+  // What the members of each category share is what it says, no more.
+  auto shared = [&](const Category& c) {
+    std::optional<Attributes> common;
+    for (const auto& o : g.header().objects) {
+      if (!belongs(o.attributes, c)) continue;
+      if (!common) {
+        common = o.attributes;
+        continue;
+      }
+      for (auto it = common->begin(); it != common->end();)
+        it = has(o.attributes, it->first, it->second) ? std::next(it) : common->erase(it);
+    }
+    return common.value_or(Attributes{});
+  };
+  RC_ASSERT(shared(take.category) == take.category.shared);
+  RC_ASSERT(shared(push.category) == push.category.shared);
+  RC_ASSERT(shared(g.hidden().quantifiers.at(0).category) ==
+            g.hidden().quantifiers.at(0).category.shared);
   // Take's, Push's and Put's kinds differ where there are three kinds.
   const std::string& put_kind = g.hidden().quantifiers.at(0).category.shared.at("kind");
   RC_ASSERT(take.category.shared.at("kind") != push_kind.shared.at("kind"));

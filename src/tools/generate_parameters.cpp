@@ -172,11 +172,10 @@ void ParameterTaskGenerator::build_world() {
   const ParameterGenerateOptions& o = options_;
   Stream rng(o.seed ^ kWorldKey);
   const std::size_t v = o.values;
-  std::vector<WorldObject> items(o.objects);
-  for (std::size_t i = 0; i < o.objects; ++i) {
-    items[i].name = "item_" + std::to_string(i + 1);
-    for (std::size_t a = 0; a < o.attributes; ++a)
-      items[i].attributes[kAttributeNames[a]] = vocabulary_word(a, rng.below(v));
+  // Each item's value of each attribute, as an index into its vocabulary.
+  std::vector<std::vector<std::size_t>> values(o.objects, std::vector<std::size_t>(o.attributes));
+  for (auto& item : values) {
+    for (auto& value : item) value = rng.below(v);
   }
   // The hidden rules, as value indices.
   // Take's, Push's and Put's kinds differ (Put's is Take's when V = 2), so
@@ -202,29 +201,50 @@ void ParameterTaskGenerator::build_world() {
   rules_.distance_target = 8 + rng.below(5);  // 8..12 cm
 
   // Eight items, at random places, made to show every rule: two Take
-  // candidates, Push's colors and one outside them, two items Put must do,
-  // one of Sort's color (and Push's two colors differ, so one is not).
+  // candidates, Push's colors and one outside them (with two values: two of
+  // its color and one of the other), two items Put must do,
+  // one of Sort's color (and Push's two colors differ, so one is not). The
+  // two items of each pair differ in every attribute their rule does not
+  // name, so that what they share is what the rule says.
   std::vector<std::size_t> slots(o.objects);
   for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = i;
   shuffle(slots, rng);
   auto set = [&](std::size_t slot, std::size_t attribute, std::size_t value) {
-    items[slots[slot]].attributes[kAttributeNames[attribute]] = vocabulary_word(attribute, value);
+    values[slots[slot]][attribute] = value;
+  };
+  auto differ = [&](std::size_t first, std::size_t second, std::size_t from_attribute) {
+    for (std::size_t a = from_attribute; a < o.attributes; ++a)
+      set(second, a, (values[slots[first]][a] + 1) % v);
   };
   set(0, kKind, take_kind);
   set(1, kKind, take_kind);
+  differ(0, 1, kColor);
   set(2, kKind, push_kind);
   set(2, kColor, push_color);
   set(3, kKind, push_kind);
   set(3, kColor, push_color_2);
+  differ(2, 3, kColor + 1);
+  set(4, kKind, push_kind);
   if (v >= 3) {
-    set(4, kKind, push_kind);
     set(4, kColor, other_color);
+  } else {
+    // One color only: a second item of it (slot 3 is of the other color).
+    set(4, kColor, push_color);
+    differ(2, 4, kColor + 1);
   }
   set(5, kKind, put_kind);
   set(5, kColor, put_color);
   set(6, kKind, put_kind);
   set(6, kColor, put_color);
+  differ(5, 6, kColor + 1);
   set(7, kColor, sort_color);
+
+  std::vector<WorldObject> items(o.objects);
+  for (std::size_t i = 0; i < o.objects; ++i) {
+    items[i].name = "item_" + std::to_string(i + 1);
+    for (std::size_t a = 0; a < o.attributes; ++a)
+      items[i].attributes[kAttributeNames[a]] = vocabulary_word(a, values[i][a]);
+  }
 
   rules_.take_kind = vocabulary_word(kKind, take_kind);
   rules_.push_kind = vocabulary_word(kKind, push_kind);
@@ -311,9 +331,14 @@ Demonstration ParameterTaskGenerator::demonstration(std::size_t index) const {
 
   std::vector<bool> present(item_count);
   for (std::size_t i = 0; i < item_count; ++i) present[i] = rng.percent(50);
+  // Put's items: from one to all of them, each count as likely, so that
+  // "every one" shows in counts that differ between scenes.
+  std::vector<std::size_t> put_items = r.put_items;
+  shuffle(put_items, rng);
+  const std::size_t put_count = 1 + rng.below(put_items.size());
+  for (std::size_t k = 0; k < put_items.size(); ++k) present[put_items[k]] = k < put_count;
   ensure_present(r.take_items, 2, present, rng);
   ensure_present(r.push_items, 1, present, rng);
-  ensure_present(r.put_items, 1, present, rng);
 
   // Take's candidates: distinct distances, at least one of them empty.
   const std::vector<std::size_t> candidates = present_members(r.take_items, present);
