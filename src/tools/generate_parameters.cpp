@@ -168,44 +168,65 @@ ParameterTaskGenerator::ParameterTaskGenerator(ParameterGenerateOptions options)
   build_hidden();
 }
 
-void ParameterTaskGenerator::build_world() {
-  const ParameterGenerateOptions& o = options_;
-  Stream rng(o.seed ^ kWorldKey);
-  const std::size_t v = o.values;
-  // Each item's value of each attribute, as an index into its vocabulary.
-  std::vector<std::vector<std::size_t>> values(o.objects, std::vector<std::size_t>(o.attributes));
+namespace {
+
+// Each item's value of each attribute, as an index into its vocabulary.
+using ValueTable = std::vector<std::vector<std::size_t>>;
+
+// The hidden rules' values, as indices into the vocabularies.
+struct RuleValues {
+  std::size_t take_kind = 0;
+  std::size_t push_kind = 0;
+  std::size_t put_kind = 0;
+  std::size_t push_color = 0;
+  std::size_t push_color_2 = 0;  // differs from push_color
+  std::size_t other_color = 0;   // with three values or more: neither of Push's
+  std::size_t put_color = 0;
+  std::size_t sort_color = 0;
+};
+
+ValueTable draw_values(const ParameterGenerateOptions& o, Stream& rng) {
+  ValueTable values(o.objects, std::vector<std::size_t>(o.attributes));
   for (auto& item : values) {
-    for (auto& value : item) value = rng.below(v);
+    for (auto& value : item) value = rng.below(o.values);
   }
-  // The hidden rules, as value indices.
+  return values;
+}
+
+RuleValues draw_rules(std::size_t v, Stream& rng) {
+  RuleValues r;
   // Take's, Push's and Put's kinds differ (Put's is Take's when V = 2), so
   // that each rule is about items of its own.
   std::vector<std::size_t> kinds(v);
   for (std::size_t k = 0; k < v; ++k) kinds[k] = k;
   shuffle(kinds, rng);
-  const std::size_t take_kind = kinds[0];
-  const std::size_t push_kind = kinds[1];
-  const std::size_t put_kind = kinds[2 % v];
-  const std::size_t push_color = rng.below(v);
+  r.take_kind = kinds[0];
+  r.push_kind = kinds[1];
+  r.put_kind = kinds[2 % v];
   // With three colors or more, Push takes one of two ("red or blue"), and a
   // third exists to tell that apart from any color.
-  const std::size_t push_color_2 = (push_color + 1 + rng.below(v - 1)) % v;
-  std::size_t other_color = push_color_2;
+  r.push_color = rng.below(v);
+  r.push_color_2 = (r.push_color + 1 + rng.below(v - 1)) % v;
+  r.other_color = r.push_color_2;
   if (v >= 3) {
-    other_color = rng.below(v);
-    while (other_color == push_color || other_color == push_color_2)
-      other_color = (other_color + 1) % v;
+    r.other_color = rng.below(v);
+    while (r.other_color == r.push_color || r.other_color == r.push_color_2)
+      r.other_color = (r.other_color + 1) % v;
   }
-  const std::size_t put_color = rng.below(v);
-  const std::size_t sort_color = rng.below(v);
-  rules_.distance_target = 8 + rng.below(5);  // 8..12 cm
+  r.put_color = rng.below(v);
+  r.sort_color = rng.below(v);
+  return r;
+}
 
-  // Eight items, at random places, made to show every rule: two Take
-  // candidates, Push's colors and one outside them (with two values: two of
-  // its color and one of the other), two items Put must do,
-  // one of Sort's color (and Push's two colors differ, so one is not). The
-  // two items of each pair differ in every attribute their rule does not
-  // name, so that what they share is what the rule says.
+// Eight items, at random places, made to show every rule: two Take
+// candidates, Push's colors and one outside them (with two values: two of
+// its color and one of the other), two items Put must do, one of Sort's
+// color (and Push's two colors differ, so one is not). The two items of
+// each pair differ in every attribute their rule does not name, so that
+// what they share is what the rule says.
+void show_every_rule(const RuleValues& r, const ParameterGenerateOptions& o, Stream& rng,
+                     ValueTable& values) {
+  const std::size_t v = o.values;
   std::vector<std::size_t> slots(o.objects);
   for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = i;
   shuffle(slots, rng);
@@ -216,72 +237,94 @@ void ParameterTaskGenerator::build_world() {
     for (std::size_t a = from_attribute; a < o.attributes; ++a)
       set(second, a, (values[slots[first]][a] + 1) % v);
   };
-  set(0, kKind, take_kind);
-  set(1, kKind, take_kind);
+  set(0, kKind, r.take_kind);
+  set(1, kKind, r.take_kind);
   differ(0, 1, kColor);
-  set(2, kKind, push_kind);
-  set(2, kColor, push_color);
-  set(3, kKind, push_kind);
-  set(3, kColor, push_color_2);
+  set(2, kKind, r.push_kind);
+  set(2, kColor, r.push_color);
+  set(3, kKind, r.push_kind);
+  set(3, kColor, r.push_color_2);
   differ(2, 3, kColor + 1);
-  set(4, kKind, push_kind);
+  set(4, kKind, r.push_kind);
   if (v >= 3) {
-    set(4, kColor, other_color);
+    set(4, kColor, r.other_color);
   } else {
     // One color only: a second item of it (slot 3 is of the other color).
-    set(4, kColor, push_color);
+    set(4, kColor, r.push_color);
     differ(2, 4, kColor + 1);
   }
-  set(5, kKind, put_kind);
-  set(5, kColor, put_color);
-  set(6, kKind, put_kind);
-  set(6, kColor, put_color);
+  set(5, kKind, r.put_kind);
+  set(5, kColor, r.put_color);
+  set(6, kKind, r.put_kind);
+  set(6, kColor, r.put_color);
   differ(5, 6, kColor + 1);
-  set(7, kColor, sort_color);
+  set(7, kColor, r.sort_color);
+}
 
-  std::vector<WorldObject> items(o.objects);
-  for (std::size_t i = 0; i < o.objects; ++i) {
+std::vector<WorldObject> name_items(const ValueTable& values, std::size_t attributes) {
+  std::vector<WorldObject> items(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
     items[i].name = "item_" + std::to_string(i + 1);
-    for (std::size_t a = 0; a < o.attributes; ++a)
+    for (std::size_t a = 0; a < attributes; ++a)
       items[i].attributes[kAttributeNames[a]] = vocabulary_word(a, values[i][a]);
   }
+  return items;
+}
 
-  rules_.take_kind = vocabulary_word(kKind, take_kind);
-  rules_.push_kind = vocabulary_word(kKind, push_kind);
-  if (v >= 3) {
-    rules_.push_colors = {vocabulary_word(kColor, std::min(push_color, push_color_2)),
-                          vocabulary_word(kColor, std::max(push_color, push_color_2))};
-  } else {
-    rules_.push_colors = {vocabulary_word(kColor, push_color)};
-  }
-  rules_.put_kind = vocabulary_word(kKind, put_kind);
-  rules_.put_color = vocabulary_word(kColor, put_color);
-  rules_.sort_color = vocabulary_word(kColor, sort_color);
-  rules_.take_items = members(items, {{"kind", rules_.take_kind}});
-  for (std::size_t i : members(items, {{"kind", rules_.push_kind}})) {
-    const std::string& color = items[i].attributes.at("color");
-    const auto& colors = rules_.push_colors;
-    if (std::find(colors.begin(), colors.end(), color) != colors.end())
-      rules_.push_items.push_back(i);
-  }
-  rules_.put_items = members(items, {{"kind", rules_.put_kind}, {"color", rules_.put_color}});
-
-  Task& h = header_;
-  h.name = "generated-parameters-o" + std::to_string(o.objects) + "-k" +
-           std::to_string(o.attributes) + "-v" + std::to_string(o.values) + "-n" +
-           std::to_string(o.demonstrations) + "-s" + std::to_string(o.seed);
-  h.catalogue_given = true;
-  h.catalogue.add(behavior("Take", {object_parameter("item")}));
+// The four behaviors, every parameter any object (or a number in cm): the
+// catalogue does not give the rules away.
+Catalogue generated_catalogue() {
+  Catalogue catalogue;
+  catalogue.add(behavior("Take", {object_parameter("item")}));
   ParameterSpec distance;
   distance.name = "distance";
   distance.kind = ParameterKind::number;
   distance.unit = kDistanceUnit;
-  h.catalogue.add(behavior("Push", {object_parameter("item"), distance}));
-  h.catalogue.add(behavior("Put", {object_parameter("item")}));
-  h.catalogue.add(behavior("Sort", {object_parameter("item"), object_parameter("place")}));
-  h.objects = std::move(items);
-  h.objects.push_back(WorldObject{kBox, {{"kind", kPlaceKind}}});
-  h.objects.push_back(WorldObject{kShelf, {{"kind", kPlaceKind}}});
+  catalogue.add(behavior("Push", {object_parameter("item"), distance}));
+  catalogue.add(behavior("Put", {object_parameter("item")}));
+  catalogue.add(behavior("Sort", {object_parameter("item"), object_parameter("place")}));
+  return catalogue;
+}
+
+}  // namespace
+
+void ParameterTaskGenerator::build_world() {
+  const ParameterGenerateOptions& o = options_;
+  Stream rng(o.seed ^ kWorldKey);
+  ValueTable values = draw_values(o, rng);
+  const RuleValues picked = draw_rules(o.values, rng);
+  rules_.distance_target = 8 + rng.below(5);  // 8..12 cm
+  show_every_rule(picked, o, rng, values);
+  std::vector<WorldObject> items = name_items(values, o.attributes);
+
+  Rules& r = rules_;
+  r.take_kind = vocabulary_word(kKind, picked.take_kind);
+  r.push_kind = vocabulary_word(kKind, picked.push_kind);
+  r.push_colors = {vocabulary_word(kColor, picked.push_color)};
+  if (o.values >= 3) {
+    r.push_colors = {
+        vocabulary_word(kColor, std::min(picked.push_color, picked.push_color_2)),
+        vocabulary_word(kColor, std::max(picked.push_color, picked.push_color_2))};
+  }
+  r.put_kind = vocabulary_word(kKind, picked.put_kind);
+  r.put_color = vocabulary_word(kColor, picked.put_color);
+  r.sort_color = vocabulary_word(kColor, picked.sort_color);
+  r.take_items = members(items, {{"kind", r.take_kind}});
+  for (std::size_t i : members(items, {{"kind", r.push_kind}})) {
+    const std::string& color = items[i].attributes.at("color");
+    if (std::find(r.push_colors.begin(), r.push_colors.end(), color) != r.push_colors.end())
+      r.push_items.push_back(i);
+  }
+  r.put_items = members(items, {{"kind", r.put_kind}, {"color", r.put_color}});
+
+  header_.name = "generated-parameters-o" + std::to_string(o.objects) + "-k" +
+                 std::to_string(o.attributes) + "-v" + std::to_string(o.values) + "-n" +
+                 std::to_string(o.demonstrations) + "-s" + std::to_string(o.seed);
+  header_.catalogue_given = true;
+  header_.catalogue = generated_catalogue();
+  header_.objects = std::move(items);
+  header_.objects.push_back(WorldObject{kBox, {{"kind", kPlaceKind}}});
+  header_.objects.push_back(WorldObject{kShelf, {{"kind", kPlaceKind}}});
 }
 
 void ParameterTaskGenerator::build_hidden() {
@@ -321,16 +364,66 @@ void ParameterTaskGenerator::build_hidden() {
   m.quantifiers.push_back(Quantifier{"Put", "item", put_category});
 }
 
-Demonstration ParameterTaskGenerator::demonstration(std::size_t index) const {
-  Stream rng(mix64(options_.seed ^ kSceneKey) + index);
-  const Rules& r = rules_;
-  const std::vector<WorldObject>& objects = header_.objects;
-  const std::size_t item_count = options_.objects;
-  // The items come first, then the places.
-  auto name_of = [&](std::size_t item) -> const std::string& { return objects[item].name; };
+namespace {
 
-  std::vector<bool> present(item_count);
-  for (std::size_t i = 0; i < item_count; ++i) present[i] = rng.percent(50);
+// Take's candidates in one scene: the items of its kind present, each with
+// a distance (distinct) and whether it is empty (one at least), and the one
+// the teacher takes.
+struct Candidates {
+  std::vector<std::size_t> items;
+  std::vector<std::size_t> distances;
+  std::vector<bool> empty;
+  std::size_t taken = 0;  // index into items
+};
+
+Candidates draw_candidates(std::vector<std::size_t> items, Stream& rng) {
+  Candidates c;
+  c.items = std::move(items);
+  for (std::size_t k = 0; k < c.items.size(); ++k) {
+    std::size_t d = 1 + rng.below(kMaxCandidateDistance);
+    while (std::find(c.distances.begin(), c.distances.end(), d) != c.distances.end())
+      d = d % kMaxCandidateDistance + 1;
+    c.distances.push_back(d);
+    c.empty.push_back(rng.percent(50));
+  }
+  if (std::find(c.empty.begin(), c.empty.end(), true) == c.empty.end())
+    c.empty[rng.below(c.items.size())] = true;
+  c.taken = c.items.size();
+  for (std::size_t k = 0; k < c.items.size(); ++k) {
+    if (c.empty[k] && (c.taken == c.items.size() || c.distances[k] < c.distances[c.taken]))
+      c.taken = k;
+  }
+  return c;
+}
+
+// The scene before step 0: the items present (the candidates with their
+// distance and emptiness), then the places.
+StepState scene_of(const std::vector<WorldObject>& objects, const std::vector<bool>& present,
+                   const Candidates& candidates) {
+  StepState scene;
+  scene.step = 0;
+  for (std::size_t i = 0; i < present.size(); ++i) {
+    if (!present[i]) continue;
+    ObjectState state{objects[i].name};
+    auto at = std::find(candidates.items.begin(), candidates.items.end(), i);
+    if (at != candidates.items.end()) {
+      auto k = static_cast<std::size_t>(at - candidates.items.begin());
+      state.attributes["distance"] = std::to_string(candidates.distances[k]);
+      state.attributes["empty"] = candidates.empty[k] ? "true" : "false";
+    }
+    scene.objects.push_back(std::move(state));
+  }
+  scene.objects.push_back(ObjectState{kBox});
+  scene.objects.push_back(ObjectState{kShelf});
+  return scene;
+}
+
+}  // namespace
+
+std::vector<bool> ParameterTaskGenerator::draw_present(Stream& rng) const {
+  const Rules& r = rules_;
+  std::vector<bool> present(options_.objects);
+  for (std::size_t i = 0; i < present.size(); ++i) present[i] = rng.percent(50);
   // Put's items: from one to all of them, each count as likely, so that
   // "every one" shows in counts that differ between scenes.
   std::vector<std::size_t> put_items = r.put_items;
@@ -339,44 +432,21 @@ Demonstration ParameterTaskGenerator::demonstration(std::size_t index) const {
   for (std::size_t k = 0; k < put_items.size(); ++k) present[put_items[k]] = k < put_count;
   ensure_present(r.take_items, 2, present, rng);
   ensure_present(r.push_items, 1, present, rng);
+  return present;
+}
 
-  // Take's candidates: distinct distances, at least one of them empty.
-  const std::vector<std::size_t> candidates = present_members(r.take_items, present);
-  std::vector<std::size_t> distances;
-  std::vector<bool> empty;
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    std::size_t d = 1 + rng.below(kMaxCandidateDistance);
-    while (std::find(distances.begin(), distances.end(), d) != distances.end())
-      d = d % kMaxCandidateDistance + 1;
-    distances.push_back(d);
-    empty.push_back(rng.percent(50));
-  }
-  if (std::find(empty.begin(), empty.end(), true) == empty.end())
-    empty[rng.below(candidates.size())] = true;
-  std::size_t taken = candidates.size();
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    if (empty[k] && (taken == candidates.size() || distances[k] < distances[taken])) taken = k;
-  }
+Demonstration ParameterTaskGenerator::demonstration(std::size_t index) const {
+  Stream rng(mix64(options_.seed ^ kSceneKey) + index);
+  const Rules& r = rules_;
+  const std::vector<WorldObject>& objects = header_.objects;  // the items, then the places
+  auto name_of = [&](std::size_t item) -> const std::string& { return objects[item].name; };
 
+  const std::vector<bool> present = draw_present(rng);
+  const Candidates candidates = draw_candidates(present_members(r.take_items, present), rng);
   Demonstration demo;
-  StepState scene;
-  scene.step = 0;
-  for (std::size_t i = 0; i < item_count; ++i) {
-    if (!present[i]) continue;
-    ObjectState state{name_of(i)};
-    auto at = std::find(candidates.begin(), candidates.end(), i);
-    if (at != candidates.end()) {
-      auto k = static_cast<std::size_t>(at - candidates.begin());
-      state.attributes["distance"] = std::to_string(distances[k]);
-      state.attributes["empty"] = empty[k] ? "true" : "false";
-    }
-    scene.objects.push_back(std::move(state));
-  }
-  scene.objects.push_back(ObjectState{kBox});
-  scene.objects.push_back(ObjectState{kShelf});
-  demo.states.push_back(std::move(scene));
-
-  demo.steps.push_back(make_step("Take", {object_argument("item", name_of(candidates[taken]))}));
+  demo.states.push_back(scene_of(objects, present, candidates));
+  demo.steps.push_back(
+      make_step("Take", {object_argument("item", name_of(candidates.items[candidates.taken]))}));
 
   const std::vector<std::size_t> pushable = present_members(r.push_items, present);
   const std::size_t pushed = pushable[rng.below(pushable.size())];
@@ -392,7 +462,7 @@ Demonstration ParameterTaskGenerator::demonstration(std::size_t index) const {
     demo.steps.push_back(make_step("Put", {object_argument("item", name_of(i))}));
 
   std::vector<std::size_t> sortable;
-  for (std::size_t i = 0; i < item_count; ++i) {
+  for (std::size_t i = 0; i < present.size(); ++i) {
     if (present[i]) sortable.push_back(i);
   }
   shuffle(sortable, rng);

@@ -31,6 +31,7 @@
 
 #include "precon/learn/parameters.hpp"
 #include "precon/task/task.hpp"
+#include "tools/generate_stream.hpp"
 #include "util/progress.hpp"
 
 namespace precon {
@@ -94,6 +95,9 @@ class ParameterTaskGenerator {
   };
   void build_world();
   void build_hidden();
+  // Which items are in one scene: each with even odds, then as many of
+  // Put's as a uniform count, two of Take's and one of Push's at least.
+  [[nodiscard]] std::vector<bool> draw_present(detail::GenerateStream& rng) const;
 
   ParameterGenerateOptions options_;
   Rules rules_;
