@@ -35,10 +35,15 @@ configure-test:
 bench: build
 	./$(BUILD_DIR)/bench/precon_bench
 	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_scale_bench
+	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_parameters_bench --accuracy
+	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_parameters_bench
 
-# The scale benchmarks with N <= 1,000 (CI, under two minutes): docs/performance.md.
+# The scale benchmarks with N <= 1,000 (CI, under two minutes): docs/performance.md;
+# the parameters benchmark's quick table and speed (docs/learning.md).
 bench-smoke: build
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_scale_bench --benchmark_min_time=0.05
+	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_parameters_bench --accuracy
+	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_parameters_bench --benchmark_min_time=0.05
 
 asan:
 	@./scripts/setup.sh test
