@@ -266,6 +266,35 @@ const std::string& argument_value(const precon::Step& step, const std::string& n
 // done a different number of times in two demonstrations), a choice where the nearest candidate was not
 // empty and one among two empty ones, and Sort's places told apart by the
 // item's color and by no other single test.
+// Whether an attribute other than the varying one describes Push's items
+// seen as well: the values seen of it leave out every object of the shared
+// attributes that the hidden category leaves out ("a ball that is large or
+// small" as good as "a ball that is red or blue").
+bool other_description(const precon::Task& task, const LearnedParameter& push,
+                       const std::vector<const Attributes*>& seen) {
+  std::vector<const Attributes*> outside;
+  for (const auto& o : task.objects) {
+    if (precon::matches(o.attributes, push.category.shared) &&
+        !precon::in_category(o.attributes, push.category))
+      outside.push_back(&o.attributes);
+  }
+  std::set<std::string> attributes;
+  for (const Attributes* o : seen) {
+    for (const auto& [key, value] : *o) attributes.insert(key);
+  }
+  for (const auto& a : attributes) {
+    if (a == push.category.varying || push.category.shared.count(a) != 0) continue;
+    std::set<std::string> values;
+    for (const Attributes* o : seen) values.insert(o->count(a) != 0 ? o->at(a) : "");
+    if (values.size() < 2) continue;
+    const bool leaves_out = std::all_of(outside.begin(), outside.end(), [&](const Attributes* o) {
+      return values.count(o->count(a) != 0 ? o->at(a) : "") == 0;
+    });
+    if (leaves_out) return true;
+  }
+  return false;
+}
+
 struct Determined {
   bool category_and_quantifier = false;
   bool all = false;
@@ -321,7 +350,8 @@ Determined determined(const ParameterTaskGenerator& g, const precon::Task& task)
   const std::set<std::string> push_colors(push.category.values.begin(),
                                           push.category.values.end());
   const bool category = common_attributes(pushed) == push.category.shared &&
-                        (push_colors.empty() || colors == push_colors);
+                        (push_colors.empty() || (colors == push_colors &&
+                                                 !other_description(task, push, pushed)));
   const LearnedParameter& distance = *find(hidden, "Push", "distance");
   const bool number = *distances.begin() == *distance.low && *distances.rbegin() == *distance.high;
   const bool quantifier = put_counts.size() >= 2 &&

@@ -348,6 +348,24 @@ RC_GTEST_PROP(ParametersGenerate, TheWorldShowsEveryRule, ()) {
   RC_ASSERT(shared(push.category) == push.category.shared);
   RC_ASSERT(shared(g.hidden().quantifiers.at(0).category) ==
             g.hidden().quantifiers.at(0).category.shared);
+  // Push's kind has an item outside its colors that only its color tells
+  // apart from one inside them.
+  if (values >= 3) {
+    bool twin = false;
+    for (const auto& outside : g.header().objects) {
+      if (!belongs(outside.attributes, push_kind) || belongs(outside.attributes, push.category))
+        continue;
+      for (const auto& inside : g.header().objects) {
+        if (!belongs(inside.attributes, push.category)) continue;
+        Attributes a = outside.attributes;
+        Attributes b = inside.attributes;
+        a.erase("color");
+        b.erase("color");
+        twin = twin || a == b;
+      }
+    }
+    RC_ASSERT(twin);
+  }
   // Take's, Push's and Put's kinds differ where there are three kinds.
   const std::string& put_kind = g.hidden().quantifiers.at(0).category.shared.at("kind");
   RC_ASSERT(take.category.shared.at("kind") != push_kind.shared.at("kind"));

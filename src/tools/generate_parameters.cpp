@@ -219,11 +219,12 @@ RuleValues draw_rules(std::size_t v, Stream& rng) {
 }
 
 // Eight items, at random places, made to show every rule: two Take
-// candidates, Push's colors and one outside them (with two values: two of
-// its color and one of the other), two items Put must do, one of Sort's
-// color (and Push's two colors differ, so one is not). The two items of
-// each pair differ in every attribute their rule does not name, so that
-// what they share is what the rule says.
+// candidates, Push's colors and one outside them that differs from the
+// first only in color (with two values: two of its color and one of the
+// other), two items Put must do, one of Sort's color (and Push's two colors
+// differ, so one is not). The two items of each pair differ in every
+// attribute their rule does not name, so that what they share is what the
+// rule says.
 void show_every_rule(const RuleValues& r, const ParameterGenerateOptions& o, Stream& rng,
                      ValueTable& values) {
   const std::size_t v = o.values;
@@ -247,6 +248,9 @@ void show_every_rule(const RuleValues& r, const ParameterGenerateOptions& o, Str
   differ(2, 3, kColor + 1);
   set(4, kKind, r.push_kind);
   if (v >= 3) {
+    // Slot 2's twin but for its color: only the color tells it apart, so
+    // that "red or blue" is the one description that leaves it out.
+    for (std::size_t a = kColor + 1; a < o.attributes; ++a) set(4, a, values[slots[2]][a]);
     set(4, kColor, r.other_color);
   } else {
     // One color only: a second item of it (slot 3 is of the other color).
