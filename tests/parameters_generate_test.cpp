@@ -449,8 +449,14 @@ TEST(ParametersGenerate, RulesInWordsAndJson) {
   EXPECT_EQ(kinds, (std::vector<std::string>{"choice", "category", "number", "category",
                                              "argument", "quantifier"}));
   const std::string take_kind = hidden_parameter(g, "Take", "item").category.shared.at("kind");
-  EXPECT_EQ(words[0], "Take's item: the " + take_kind +
-                          " with empty = true and the least distance");
+  EXPECT_EQ(words[0], "Take's item: the empty " + take_kind + " with the least distance");
+  const LearnedParameter& distance = hidden_parameter(g, "Push", "distance");
+  EXPECT_EQ(words[2], "Push's distance: " + distance.target->to_string() + " cm (" +
+                          distance.low->to_string() + "\u2013" + distance.high->to_string() +
+                          " cm)");
+  const Category& put = g.hidden().quantifiers.at(0).category;
+  EXPECT_EQ(words[5], "Put: every " + put.shared.at("kind") + " whose color is " +
+                          put.shared.at("color"));
   EXPECT_EQ(rules["rules"][0]["prefer"][0]["attribute"], "empty");
   EXPECT_EQ(rules["rules"][5]["category"]["shared"]["kind"],
             g.hidden().quantifiers.at(0).category.shared.at("kind"));

@@ -605,54 +605,68 @@ nlohmann::ordered_json test_json(const AttributeTest& test) {
   return out;
 }
 
-// "a toy that is red or blue", "every toy that is red".
+// "a, b or c".
+std::string either(const std::vector<std::string>& values, const char* word) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out += i + 1 == values.size() ? std::string(" ") + word + " " : ", ";
+    out += values[i];
+  }
+  return out;
+}
+
+// In the words explain uses for what is learned (docs/parameters.md):
+// "toy that is red or blue", "cup whose color is yellow".
 std::string category_words(const Category& category) {
   std::string out = category.shared.count("kind") != 0 ? category.shared.at("kind") : "object";
-  std::vector<std::string> traits;
+  std::vector<std::string> whose;
   for (const auto& [key, value] : category.shared) {
-    if (key != "kind") traits.push_back(value);
+    if (key != "kind") whose.push_back(key + " is " + value);
   }
-  if (!category.varying.empty()) {
-    std::string either;
-    for (std::size_t i = 0; i < category.values.size(); ++i) {
-      if (i > 0) either += i + 1 == category.values.size() ? " or " : ", ";
-      either += category.values[i];
-    }
-    traits.push_back(either);
-  }
-  for (std::size_t i = 0; i < traits.size(); ++i) out += (i == 0 ? " that is " : " and ") + traits[i];
+  if (!whose.empty()) out += " whose " + either(whose, "and");
+  if (!category.varying.empty()) out += " that is " + either(category.values, "or");
   return out;
+}
+
+std::string test_words(const AttributeTest& t) {
+  return t.attribute + (t.negated ? " is not " : " is ") + t.value;
+}
+
+// "the empty cup with the least distance".
+std::string choice_words(const ObjectChoice& choice, const Category& category) {
+  std::string before;
+  std::vector<std::string> whose;
+  for (const auto& t : choice.prefer) {
+    if (t.value == "true" && !t.negated) {
+      before += t.attribute + " ";
+    } else {
+      whose.push_back(test_words(t));
+    }
+  }
+  std::string out = "the " + before + category_words(category);
+  if (!whose.empty()) out += " whose " + either(whose, "and");
+  return out + " with the " + (choice.descending ? "most " : "least ") + choice.order_by;
+}
+
+// "box when the item's color is red, else shelf".
+std::string list_words(const DecisionList& list) {
+  std::string out;
+  for (const auto& c : list.cases) {
+    std::vector<std::string> tests;
+    for (const auto& t : c.when) tests.push_back("the " + t.subject + "'s " + test_words(t));
+    out += c.then + " when " + either(tests, "and") + ", ";
+  }
+  return out + "else " + list.otherwise;
 }
 
 std::string rule_sentence(const LearnedParameter& p) {
   std::string head = p.behavior + "'s " + p.name + ": ";
   if (p.kind == ParameterKind::number) {
-    return head + p.low->to_string() + "\u2013" + p.high->to_string() + " " + p.unit +
-           " (target " + p.target->to_string() + ")";
+    return head + format_quantity(*p.target, p.unit) + " (" + p.low->to_string() + "\u2013" +
+           p.high->to_string() + " " + p.unit + ")";
   }
-  if (p.choice) {
-    std::string out = head + "the " + category_words(p.category);
-    for (std::size_t i = 0; i < p.choice->prefer.size(); ++i) {
-      const AttributeTest& t = p.choice->prefer[i];
-      out += (i == 0 ? " with " : " and ") + t.attribute + (t.negated ? " \u2260 " : " = ") +
-             t.value;
-    }
-    return out + (p.choice->prefer.empty() ? " with" : " and") + " the " +
-           (p.choice->descending ? "most " : "least ") + p.choice->order_by;
-  }
-  if (p.rule) {
-    std::string out = head;
-    for (const auto& c : p.rule->cases) {
-      out += c.then + " when";
-      for (std::size_t i = 0; i < c.when.size(); ++i) {
-        const AttributeTest& t = c.when[i];
-        out += (i == 0 ? " the " : " and the ") + t.subject + "'s " + t.attribute +
-               (t.negated ? " is not " : " is ") + t.value;
-      }
-      out += ", else ";
-    }
-    return out + p.rule->otherwise;
-  }
+  if (p.choice) return head + choice_words(*p.choice, p.category);
+  if (p.rule) return head + list_words(*p.rule);
   return head + "a " + category_words(p.category);
 }
 

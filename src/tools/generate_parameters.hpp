@@ -131,7 +131,7 @@ void write_parameter_task_yaml(const ParameterTaskGenerator& generator, std::ost
 [[nodiscard]] std::string hidden_rules_json(const ParameterTaskGenerator& generator);
 
 // The sentence of each hidden rule, in the order of the JSON ("Take's item:
-// the cup with empty = true and the least distance").
+// the empty cup with the least distance").
 [[nodiscard]] std::vector<std::string> describe_hidden_rules(
     const ParameterTaskGenerator& generator);
 
