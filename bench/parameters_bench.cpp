@@ -12,7 +12,8 @@
 //   precon_parameters_bench [Google Benchmark flags]
 //       learning's speed per event on the generated logs (Model::learn and
 //       learn_parameters), against the same logs without arguments, states
-//       or objects: BM_LearnParameterized/N and BM_LearnWithoutArguments/N.
+//       or objects: BM_LearnParameterized/N and BM_LearnWithoutArguments/N
+//       (and BM_LearnParametersOnly/N, learn_parameters' share).
 //
 // PRECON_BENCH_SCALE=quick (the default; CI, seconds) has T = 10 and
 // N = 1,000 demonstrations; PRECON_BENCH_SCALE=full, T = 100 and N up to
@@ -493,14 +494,18 @@ std::size_t events(const precon::Task& task) {
   return count;
 }
 
-void learn_each_iteration(benchmark::State& state, const precon::Task& task) {
+// What learning a task costs: the precondition graphs and constraints
+// (Model::learn) and what learn_parameters adds. Should Model::learn come to
+// call learn_parameters itself, the second call here counts it twice.
+void learn_each_iteration(benchmark::State& state, const precon::Task& task,
+                          bool graphs = true) {
   for (auto _ : state) {
     state.PauseTiming();
     precon::Task copy = task;
     state.ResumeTiming();
     precon::ParameterModel parameters = precon::learn_parameters(copy);
     benchmark::DoNotOptimize(parameters);
-    benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
+    if (graphs) benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
                           static_cast<std::int64_t>(events(task)));
@@ -516,6 +521,12 @@ void BM_LearnWithoutArguments(benchmark::State& state) {
       state, without_arguments(parameterized_task(static_cast<std::size_t>(state.range(0)))));
 }
 
+// learn_parameters alone, on the parameterized logs: its share of the above.
+void BM_LearnParametersOnly(benchmark::State& state) {
+  learn_each_iteration(state, parameterized_task(static_cast<std::size_t>(state.range(0))),
+                       false);
+}
+
 void register_speed() {
   std::vector<std::int64_t> sizes = {1000};
   if (full_scale()) sizes.push_back(10000);
@@ -524,6 +535,9 @@ void register_speed() {
         ->Arg(n)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_LearnWithoutArguments", BM_LearnWithoutArguments)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_LearnParametersOnly", BM_LearnParametersOnly)
         ->Arg(n)
         ->Unit(benchmark::kMillisecond);
   }
