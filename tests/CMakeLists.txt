@@ -130,6 +130,10 @@ precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LI
 # learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
 precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
   LINK precon_core LIBS rapidcheck)
+# Issue 36: `precon generate --parameters`, its demonstrations against an
+# oracle of their hidden rules, its flags, and generate's outputs unchanged.
+precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
+  LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
