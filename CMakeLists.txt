@@ -182,6 +182,7 @@ precon_library(precon_present
   src/present/describe.cpp
   src/present/eval_output.cpp
   src/present/explain.cpp
+  src/present/parameters_json.cpp
   src/present/questions.cpp
   src/present/graph_formats.cpp
   src/present/report.cpp

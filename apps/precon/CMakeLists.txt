@@ -15,6 +15,7 @@ add_executable(precon_cli
   main.cpp
   cli_common.cpp
   cli_warnings.cpp
+  world_option.cpp
   log_options.cpp
   process.cpp
   progress_bar.cpp

@@ -7,6 +7,8 @@
 #include <string_view>
 
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/world_option.hpp"
+#include "precon/exec/parameters.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
@@ -29,6 +31,7 @@ struct CheckOptions {
   Mode mode = Mode::imitate;
   Format format = Format::text;
   ConstraintOptions constraints;
+  std::string world;  // --world: the scene the steps were done in
 };
 
 // Standard output, every write checked: a full disk or a closed pipe is an
@@ -58,9 +61,23 @@ void run_check(const CheckOptions& opt) {
                     [](const std::string& text) { note("check", text); });
     return;
   }
-  std::vector<Step> steps = parse_steps(opt.steps, Location{"STEPS", 1, 1});
+  // Steps in the plain-text notation: with arguments, and with the states
+  // recorded before them in brackets (docs/parameters.md).
+  Demonstration done = parse_demonstration(opt.steps, Location{"STEPS", 1, 1});
+  const std::vector<Step>& steps = done.steps;
   validate_steps("check", *model, steps);
   CheckReport report = checker.check(steps);
+  if (!opt.world.empty() && !model->has_parameters())
+    throw InputError("--world: the task has no parameters or objects (docs/parameters.md)");
+  if (model->has_parameters()) {
+    std::vector<StepState> states = done.states;
+    if (states.empty() || states.front().step != 0) {
+      std::vector<StepState> scene = world_states(opt.world, model->header());
+      states.insert(states.begin(), scene.begin(), scene.end());
+    }
+    add_argument_problems(report, check_arguments(*task.parameters(), model->header(), steps,
+                                                  states));
+  }
   emit(opt.format == Format::json ? check_json(report).dump(2) + "\n"
                                   : check_text(report) + names_legend(*model));
 }
@@ -84,6 +101,11 @@ void add_check_command(CLI::App& app) {
       "positions, counts, amounts)");
   add_format_option(*cmd, opt->format, {Format::text, Format::json});
   add_constraint_options(*cmd, opt->constraints);
+  cmd->add_option("--world", opt->world,
+                  "The scene STEPS were done in, for a task with parameters: the objects "
+                  "present and their attributes, \"[t1 t2 box.open=true]\" or a file "
+                  "holding it (default: the task's objects; a [state] before STEPS' first "
+                  "step wins)");
   cmd->callback([opt, cmd] {
     warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_check(*opt);

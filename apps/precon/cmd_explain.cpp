@@ -9,6 +9,7 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
+#include "present/parameters_json.hpp"
 
 namespace precon::cli {
 
@@ -53,12 +54,25 @@ void run_explain(const ExplainOptions& opt) {
   LearnedTask task(model);
   std::shared_ptr<const Constraints> learned = task.constraints(opt.constraints);
   const Constraints& c = *learned;
+  // What was learned of parameters (docs/parameters.md): nothing for a task
+  // without them, so its output is what it always was.
+  std::shared_ptr<const ParameterModel> parameters = task.parameters();
   if (opt.format == Format::json) {
-    emit(with_names(explain_json(*model, c), *model).dump(2) + "\n");
+    nlohmann::json out = explain_json(*model, c);
+    if (model->has_parameters())
+      out["parameters"] = detail::parameters_json(*parameters, model->header());
+    emit(with_names(std::move(out), *model).dump(2) + "\n");
   } else if (opt.format == Format::decl) {
     emit(declare_model(*model, c));
   } else {
-    emit(explain_text(*model, c) + names_legend(*model));
+    std::string text = explain_text(*model, c);
+    if (model->has_parameters()) {
+      text += "parameters, the world and \"all of them\":\n";
+      std::vector<std::string> lines = describe_parameters(*parameters, model->header());
+      if (lines.empty()) text += "  none\n";
+      for (const auto& line : lines) text += "  " + line + "\n";
+    }
+    emit(text + names_legend(*model));
   }
 }
 

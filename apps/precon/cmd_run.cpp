@@ -1,5 +1,8 @@
 // precon run TASK|MODEL: execute the learned task, with scripted helper events.
 #include "apps/precon/cli_common.hpp"
+#include "apps/precon/world_option.hpp"
+#include "precon/exec/learned_task.hpp"
+#include "precon/exec/parameters.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
@@ -22,7 +25,23 @@ struct RunOptions {
   Format format = Format::text;
   Mode mode = Mode::imitate;
   ConstraintOptions constraints;
+  std::string world;  // --world: the scene (docs/parameters.md)
 };
+
+// The run's steps given their arguments in the world (the task's objects
+// all present without --world): what parameters.hpp's rules choose, and a
+// quantified behavior done once per object of its category present.
+std::vector<Step> parameterized_steps(const std::shared_ptr<const Model>& model,
+                                      const SessionState& state, const std::string& world) {
+  LearnedTask task(model);
+  std::vector<Step> plan;
+  for (const auto& step : state.steps) {
+    if (!step.ignored) plan.push_back(Step{step.behavior, step.amount, {}});
+  }
+  const std::vector<StepState> scene = world_states(world, model->header());
+  return parameterize_plan(*task.parameters(), model->header(), plan,
+                           initial_state(model->header().objects, scene));
+}
 
 void run_run(const RunOptions& opt) {
   auto model = load(opt.source, opt.log);
@@ -33,10 +52,19 @@ void run_run(const RunOptions& opt) {
   const ConstraintOptions& constraints = opt.constraints;
   std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
   SessionState state = execute(model, policy, opt.seed, helpers);
+  if (!opt.world.empty() && !model->has_parameters())
+    throw InputError("--world: the task has no parameters or objects (docs/parameters.md)");
+  std::optional<std::vector<Step>> with_arguments;
+  if (model->has_parameters()) with_arguments = parameterized_steps(model, state, opt.world);
   if (opt.format == Format::json) {
     nlohmann::json out = execution_json(state);
     out["seed"] = opt.seed;
     out["mode"] = std::string(to_string(opt.mode));
+    if (with_arguments) {
+      nlohmann::json steps = nlohmann::json::array();
+      for (const auto& step : *with_arguments) steps.push_back(format_step(step));
+      out["with_arguments"] = std::move(steps);
+    }
     emit(with_names(std::move(out), *model).dump(2) + "\n");
   } else if (opt.format == Format::xes || opt.format == Format::csv) {
     emit(execution_log(*model, state,
@@ -44,7 +72,9 @@ void run_run(const RunOptions& opt) {
   } else if (opt.format == Format::btcpp) {
     emit(btcpp_execution_tree(*model, state));
   } else {
-    emit(execution_text(state) + names_legend(*model));
+    std::string text = execution_text(state);
+    if (with_arguments) text = "with arguments: " + format_steps(*with_arguments) + "\n" + text;
+    emit(text + names_legend(*model));
   }
 }
 
@@ -64,6 +94,10 @@ void add_run_command(CLI::App& app) {
       {Format::text, Format::json, Format::xes, Format::csv, Format::btcpp});
   add_mode_option(*cmd, opt->mode);
   add_constraint_options(*cmd, opt->constraints);
+  cmd->add_option("--world", opt->world,
+                  "The scene to run in, for a task with parameters: the objects present "
+                  "and their attributes, \"[t1 t2 box.open=true]\" or a file holding it "
+                  "(default: the task's objects)");
   cmd->callback([opt, cmd] {
     warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_run(*opt);

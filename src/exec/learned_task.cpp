@@ -33,6 +33,7 @@ struct LearnedTask::Learned {
   std::shared_ptr<const ConstraintStatistics> statistics;
   std::vector<ForOptions> by_options;  // a handful: a linear search
   std::shared_ptr<const Policy> imitate;
+  std::shared_ptr<const ParameterModel> parameters;
   std::size_t constraint_models = 0;
 
   ForOptions& entry(const ConstraintOptions& options) {
@@ -102,6 +103,16 @@ Checker LearnedTask::checker(Mode mode, const ConstraintOptions& options) {
 
 std::vector<Question> LearnedTask::questions(const ConstraintOptions& options) {
   return precon::questions(*model_, *constraints(options));
+}
+
+std::shared_ptr<const ParameterModel> LearnedTask::parameters() {
+  std::lock_guard lock(learned_->mutex);
+  if (!learned_->parameters) {
+    learned_->parameters = std::make_shared<const ParameterModel>(
+        model_->has_parameters() ? learn_parameters(model_->build_task())
+                                 : ParameterModel{});
+  }
+  return learned_->parameters;
 }
 
 std::size_t LearnedTask::constraint_models_learned() const {

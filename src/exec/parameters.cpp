@@ -601,6 +601,24 @@ std::vector<Step> parameterize_plan(const ParameterModel& model, const Task& hea
   using namespace parameters_exec;
   std::vector<Step> out;
   for (Step step : shape_quantified(model, header, plan, world)) {
+    // A step that is an option of a choice learned from the world is the
+    // option the world asks for (the policy chose without it).
+    for (const auto& choice : model.choices) {
+      if (std::find(choice.options.begin(), choice.options.end(), step.behavior) ==
+          choice.options.end())
+        continue;
+      if (auto chosen = choose_behavior(model, choice.options, world)) {
+        if (*chosen != step.behavior) {
+          const BehaviorSpec* spec = header.catalogue.find(*chosen);
+          if (spec != nullptr && !spec->amounts.empty() &&
+              std::find(spec->amounts.begin(), spec->amounts.end(), step.amount) ==
+                  spec->amounts.end())
+            step.amount = spec->amounts.front();
+          step.behavior = *chosen;
+        }
+      }
+      break;
+    }
     step.arguments = choose_arguments(model, header, step.behavior, world, out);
     out.push_back(std::move(step));
   }
@@ -678,6 +696,28 @@ std::string format_argument_problem(const ArgumentProblem& problem) {
   using namespace parameters_exec;
   if (problem.kind == ArgumentProblemKind::left_out) return problem.message;
   return ordinal_step(problem.step) + ": " + problem.message;
+}
+
+void add_argument_problems(CheckReport& report, const std::vector<ArgumentProblem>& problems) {
+  for (const auto& problem : problems) {
+    std::string text = format_argument_problem(problem);
+    if (problem.kind == ArgumentProblemKind::against_rule) {
+      report.notes.push_back(std::move(text));
+    } else if (problem.kind == ArgumentProblemKind::left_out) {
+      report.complete = false;
+      if (report.mode() == Mode::generalize) {
+        report.generalize().missing.push_back(std::move(text));
+      } else {
+        report.notes.push_back(std::move(text));
+      }
+    } else {
+      report.consistent = false;
+      report.complete = false;
+      const std::size_t step = problem.step + 1;
+      if (!report.first_error || step < *report.first_error) report.first_error = step;
+      report.parameters.push_back(std::move(text));
+    }
+  }
 }
 
 }  // namespace precon

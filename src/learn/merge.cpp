@@ -375,7 +375,21 @@ Task with_demonstrations(const Task& task, std::vector<Demonstration> more) {
   return out;
 }
 
+// Merging what parameters need (objects, arguments, states) is not built:
+// refused rather than merged without them (a model never hides what it was
+// given).
+namespace {
+void refuse_parameters(const Model& first, const Model& second) {
+  if (first.has_parameters() || second.has_parameters()) {
+    throw InputError(
+        "merging models whose tasks have parameters, objects or states is not supported "
+        "yet (docs/parameters.md): learn the demonstrations together instead");
+  }
+}
+}  // namespace
+
 Model merge_models(const Model& first, const Model& second) {
+  refuse_parameters(first, second);
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
   LoggedTask combined = combined_log(first, second);
@@ -392,6 +406,7 @@ std::optional<Model> merge_from_statistics(const Model& first, const Model& seco
 }  // namespace detail
 
 Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {
+  refuse_parameters(model, model);
   return Model::learn(with_demonstrations(model.build_task(), std::move(more)));
 }
 

@@ -1,5 +1,7 @@
 #include "precon/learn/model.hpp"
 
+#include <algorithm>
+
 #include <mutex>
 
 #include "learn/normalize.hpp"
@@ -58,6 +60,7 @@ void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
 struct Model::State {
   Task header;  // everything but the demonstrations
   EventLog log;
+  LogParameters parameters;  // the demonstrations' arguments and states
   std::vector<Unit> units;
   std::vector<Removal> removed;
   PrefixIndex index;
@@ -75,6 +78,7 @@ Model Model::learn(Task task) {
   auto state = std::make_shared<State>();
   state->header = header_of(task);
   state->log = event_log_of(task);
+  state->parameters = parameters_of(task);
   std::call_once(state->task.once, [&] { state->task.value = std::move(task); });
   return learn_state(std::move(state));
 }
@@ -83,6 +87,7 @@ Model Model::learn(LoggedTask task) {
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
+  state->parameters = std::move(task.parameters);
   return learn_state(std::move(state));
 }
 
@@ -97,6 +102,7 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned) {
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
+  state->parameters = std::move(task.parameters);
   return with_learned(std::move(state), std::move(learned));
 }
 
@@ -115,8 +121,20 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
 
 const Task& Model::build_task() const {
   std::call_once(state_->task.once,
-                 [this] { state_->task.value = task_of(state_->header, state_->log); });
+                 [this] {
+                   state_->task.value = task_of(state_->header, state_->log);
+                   apply_parameters(*state_->task.value, state_->parameters);
+                 });
   return *state_->task.value;
+}
+
+const LogParameters& Model::parameters() const { return state_->parameters; }
+
+bool Model::has_parameters() const {
+  if (!state_->parameters.empty() || !state_->header.objects.empty()) return true;
+  const auto& behaviors = state_->header.catalogue.behaviors();
+  return std::any_of(behaviors.begin(), behaviors.end(),
+                     [](const BehaviorSpec& b) { return !b.parameters.empty(); });
 }
 
 const Task& Model::header() const { return state_->header; }
@@ -130,6 +148,7 @@ Model Model::with_told(ToldFacts told) const {
   state->header = state_->header;
   state->header.told = std::move(told);
   state->log = state_->log;
+  state->parameters = state_->parameters;
   return learn_state(std::move(state));
 }
 const Catalogue& Model::catalogue() const { return state_->header.catalogue; }

@@ -385,6 +385,10 @@ void describe_check_json(Writer& w, const CheckReport& r, std::optional<std::siz
   w.strings(r.notes);
   w.key("ok");
   w.boolean(r.consistent && r.complete);
+  if (!r.parameters.empty()) {
+    w.key("parameters");
+    w.strings(r.parameters);
+  }
   w.key("steps");
   w.integer(r.steps);
   if (logged != nullptr && logged->trace != 0) {
@@ -484,6 +488,11 @@ void append_check_text(std::string& out, const CheckReport& r) {
     }
   } else {
     append_generalize_findings(out, r.generalize(), r.consistent);
+  }
+  for (const auto& p : r.parameters) {
+    out += "broken: ";
+    out += p;
+    out += '\n';
   }
   for (const auto& n : r.notes) {
     out += "note: ";

@@ -81,6 +81,11 @@ struct CheckReport {
   std::optional<std::size_t> first_error;  // the first step that broke something
   std::vector<std::string> notes;          // removed behaviors ignored, and the like
   std::variant<ImitateFindings, GeneralizeFindings> findings;
+  // What the steps' arguments break of what was learned of parameters
+  // (exec/parameters.hpp's check_arguments: a value outside its category,
+  // an object left out of "every ..."), in words; empty for a task without
+  // parameters.
+  std::vector<std::string> parameters{};
 
   // What it was checked against.
   [[nodiscard]] Mode mode() const {

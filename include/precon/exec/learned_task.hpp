@@ -23,6 +23,7 @@
 #include "precon/exec/policy_factory.hpp"  // make_policy, for one-off use
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/learn/questions.hpp"
 
 namespace precon {
@@ -56,6 +57,12 @@ class LearnedTask {
 
   // What to ask the teacher under `options`, best first (learn/questions.hpp).
   [[nodiscard]] std::vector<Question> questions(const ConstraintOptions& options = {});
+
+  // What the demonstrations say of parameters, the world and "all of them"
+  // (learn/parameters.hpp): learned on the first request, the same object
+  // afterwards; empty for a task without parameters, objects or states
+  // (nothing is built for it).
+  [[nodiscard]] std::shared_ptr<const ParameterModel> parameters();
 
   // How many constraint models this task has learned so far: one per option
   // set asked for (what the tests count).

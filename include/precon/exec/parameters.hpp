@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "precon/exec/check.hpp"
 #include "precon/learn/parameters.hpp"
 #include "precon/task/task.hpp"
 
@@ -51,8 +52,10 @@ namespace precon {
     const WorldState& world);
 
 // A plan's steps (the policy's, without arguments) given their arguments in
-// `world`, and the run of each quantified behavior made one step per object
-// of its category present (more or fewer steps than the plan had).
+// `world`, the run of each quantified behavior made one step per object of
+// its category present (more or fewer steps than the plan had), and a step
+// that is an option of a learned behavior choice made the option the world
+// asks for (choose_behavior over that choice's options).
 [[nodiscard]] std::vector<Step> parameterize_plan(const ParameterModel& model,
                                                   const Task& header,
                                                   const std::vector<Step>& plan,
@@ -91,5 +94,12 @@ struct ArgumentProblem {
 // toy that is blue or yellow" (the step 1-based); one left out has no step
 // ("yellow_toy_3 was left out: Put is done for every yellow toy").
 [[nodiscard]] std::string format_argument_problem(const ArgumentProblem& problem);
+
+// Adds `problems` to a check's report: a breaking one makes the sequence
+// inconsistent (its step the first error when it is earlier) and is listed
+// in `parameters`; an object left out makes it incomplete (a prefix may do
+// it later: listed with what is missing in generalize mode, as a note in
+// imitate mode); a value against the rule is a note.
+void add_argument_problems(CheckReport& report, const std::vector<ArgumentProblem>& problems);
 
 }  // namespace precon

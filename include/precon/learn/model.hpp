@@ -87,6 +87,14 @@ class Model {
   // model itself is not changed.
   [[nodiscard]] Model with_constraint_statistics(ConstraintStatistics counts) const;
 
+  // The demonstrations' arguments and states (parameters.hpp; empty for a
+  // task without them): what learn/parameters.hpp learns from, kept beside
+  // the event log, whose symbols are behaviors and amounts only.
+  [[nodiscard]] const LogParameters& parameters() const;
+  // Whether the task has anything of parameters: a behavior that declares
+  // some, an object, an argument or a state.
+  [[nodiscard]] bool has_parameters() const;
+
   // What the teacher told (header().told): the facts the constraint model
   // takes as given (docs/constraints.md, "Told facts").
   [[nodiscard]] const ToldFacts& told() const;

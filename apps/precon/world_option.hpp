@@ -1,0 +1,19 @@
+// --world: the scene a run or a check happens in (docs/parameters.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "precon/task/task.hpp"
+
+namespace precon::cli {
+
+// The world given as `option`: the state notation with or without its
+// brackets ("[t1 t2 box.open=true]"), or a file holding it ('#' lines are
+// comments). The objects named are the ones present; with the task's
+// `objects:` declared, each must be one of them (InputError naming it).
+// Empty option: no world given (the task's objects all present).
+[[nodiscard]] std::vector<StepState> world_states(const std::string& option,
+                                                  const Task& header);
+
+}  // namespace precon::cli
