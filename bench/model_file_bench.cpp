@@ -58,6 +58,17 @@ void BM_LoadModelBinary(benchmark::State& state) {
                           static_cast<std::int64_t>(bytes.size()));
 }
 
+// The binary model file (docs/formats.md, "Binary model file": `precon
+// learn -o m.bin`), read by load_model as any model file is: checksum,
+// arrays, the prefix index as stored, the constraint statistics.
+void BM_LoadModelBinaryFile(benchmark::State& state) {
+  const std::string bytes = precon::save_model_binary_file(precon::load_model(
+      model_text(static_cast<std::size_t>(state.range(0))), "bench.json"));
+  for (auto _ : state) benchmark::DoNotOptimize(precon::load_model(bytes, "bench.bin"));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(bytes.size()));
+}
+
 // `precon merge` of the two halves' model files (docs/performance.md,
 // "Loading a model file and merging"): merge_models and the file written,
 // the models already loaded.
@@ -95,6 +106,13 @@ void BM_SaveModelFile(benchmark::State& state) {
 
 BENCHMARK(BM_LoadModelFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinary)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoadModelBinaryFile)
+    ->Arg(1000)
+    ->Arg(12500)
+    ->Arg(25000)
+    ->Arg(50000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LearnLogText)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeModelFiles)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);

@@ -72,7 +72,7 @@ void run_learn(const LearnOptions& opt) {
   progress.stage("writing " + opt.output);
   // The model and the log are replaced together: a failure writing either
   // leaves both as they were.
-  std::string saved = save_model(*model);
+  std::string saved = save_model_as(*model, opt.output);
   std::vector<FileContent> files{{opt.output, [&](std::ostream& out) { out << saved; }}};
   if (log_format) {
     files.push_back({opt.export_log, [&](std::ostream& out) {
@@ -94,7 +94,7 @@ void add_learn_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("learn", "Learn a task and save the model file");
   add_source_option(*cmd, opt->source);
   add_log_options(*cmd, opt->log);
-  cmd->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
+  cmd->add_option("-o,--output", opt->output, "Model file to write (JSON; binary for a name ending in .bin)")->required();
   cmd->add_option("--tracks", opt->tracks,
                   "Hand-tracking logs (CSV), one per demonstration: they replace the "
                   "task's typed demonstrations, segmented with its scene "

@@ -28,7 +28,7 @@ void run_merge(const MergeOptions& opt) {
   Model model = *load(opt.sources.front(), opt.log);
   for (std::size_t i = 1; i < opt.sources.size(); ++i)
     model = merge_models(model, *load(opt.sources[i], opt.log));
-  write_file_atomically(opt.output, save_model(model), &std::cout);
+  write_file_atomically(opt.output, save_model_as(model, opt.output), &std::cout);
   report_written(opt.output, "merged " + std::to_string(opt.sources.size()) +
                                  " models: " + std::to_string(model.units().size()) +
                                  " units from " +

@@ -354,10 +354,11 @@ graph only. precedence=True: the learned precedence relation as a task graph
       .def(
           "save",
           [](const PyModel& m, const std::string& path) {
-            write_file_atomically(path, save_model(*m.model), &std::cout);
+            write_file_atomically(path, save_model_as(*m.model, path), &std::cout);
           },
           py::arg("path"),
-          "Writes the model file (atomically: the old file stays whole on failure).")
+          "Writes the model file (atomically: the old file stays whole on failure): "
+          "the binary form for a name ending in .bin, else JSON.")
       .def(
           "to_decl",
           [](PyModel& m, const AmountArg& order_support,

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "formats/binary/binary.hpp"
 #include "learn/merge.hpp"
 #include "precon/formats/event_log.hpp"
 #include "precon/formats/model_file.hpp"
@@ -15,6 +16,17 @@
 #include "util/files.hpp"
 
 namespace precon {
+namespace {
+
+// A model file: named .json, or JSON's first brace, or the binary form's
+// first bytes (whatever its name).
+bool looks_like_model_file(std::string_view text, const std::string& path) {
+  if (path.ends_with(".json") || detail::is_binary_model_file(text)) return true;
+  std::size_t first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
+}  // namespace
 
 std::shared_ptr<const Model> load_source(const std::string& path) {
   return load_source_text(read_file(path), path);
@@ -39,9 +51,7 @@ std::shared_ptr<const Model> load_source(const std::string& path,
 
 std::shared_ptr<const Model> load_source_text(std::string_view text,
                                               const std::string& path) {
-  std::size_t first = text.find_first_not_of(" \t\r\n");
-  bool is_model =
-      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  bool is_model = looks_like_model_file(text, path);
   if (is_model) return std::make_shared<const Model>(load_model(text, path));
   try {
     if (has_yaml_extension(path))
@@ -56,9 +66,7 @@ std::shared_ptr<const Model> load_source_text(std::string_view text,
 
 Task with_file(const Task& task, const std::string& path) {
   std::string text = read_file(path);
-  std::size_t first = text.find_first_not_of(" \t\r\n");
-  bool is_model =
-      path.ends_with(".json") || (first != std::string::npos && text[first] == '{');
+  bool is_model = looks_like_model_file(text, path);
   if (is_model) return combine_tasks(task, load_model(text, path).build_task());
   if (has_yaml_extension(path)) return combine_tasks(task, parse_task_yaml(text, path));
   return with_demonstrations(task, parse_task_text(text, path).demonstrations);

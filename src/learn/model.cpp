@@ -100,10 +100,22 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned) {
   return with_learned(std::move(state), std::move(learned));
 }
 
-Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learned) {
+Model Model::assemble(LoggedTask task, CompactNormalized learned, PrefixIndex index) {
+  check_learned(task, learned);
+  if (&index.demonstrations() != learned.demonstrations.get())
+    inconsistent("a prefix index over another unit log");
+  auto state = std::make_shared<State>();
+  state->header = std::move(task.header);
+  state->log = std::move(task.log);
+  return with_learned(std::move(state), std::move(learned), &index);
+}
+
+Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learned,
+                          PrefixIndex* index) {
   state->units = std::move(learned.units);
   state->removed = std::move(learned.removed);
-  state->index = PrefixIndex(std::move(learned.demonstrations));
+  state->index =
+      index != nullptr ? std::move(*index) : PrefixIndex(std::move(learned.demonstrations));
   const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
     state->unit_ids.emplace(units[u].id, u);

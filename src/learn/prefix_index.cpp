@@ -4,6 +4,7 @@
 #include <bit>
 #include <limits>
 
+#include "precon/util/error.hpp"
 #include "util/huge_pages.hpp"
 
 namespace precon {
@@ -238,6 +239,106 @@ PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations)
     : log_(std::move(demonstrations)) {
   Builder(*log_, *this).build();
+}
+
+PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked)
+    : log_(std::move(demonstrations)) {}
+
+PrefixIndex::Stored PrefixIndex::stored() const {
+  Stored out{first_edge_, {}, first_end_, ending_, depth_, first_};
+  out.edges.reserve(4 * edges_.size());
+  for (const Edge& e : edges_) out.edges.insert(out.edges.end(), {e.unit, e.count, e.step, e.to});
+  return out;
+}
+
+PrefixIndex PrefixIndex::from_stored(std::shared_ptr<const UnitLog> demonstrations,
+                                     Stored stored) {
+  if (stored.edges.size() % 4 != 0)
+    throw InputError("the prefix index: an edge is four words");
+  PrefixIndex index(std::move(demonstrations), Unchecked{});
+  index.first_edge_ = std::move(stored.first_edge);
+  index.first_end_ = std::move(stored.first_end);
+  index.ending_ = std::move(stored.ending);
+  index.depth_ = std::move(stored.depth);
+  index.first_ = std::move(stored.first);
+  index.edges_.resize(stored.edges.size() / 4);
+  for (std::size_t e = 0; e < index.edges_.size(); ++e) {
+    const std::uint32_t* word = stored.edges.data() + 4 * e;
+    index.edges_[e] = Edge{word[0], word[1], word[2], word[3]};
+  }
+  index.check_structure();
+  return index;
+}
+
+namespace {
+
+[[noreturn]] void bad_index(const std::string& what) {
+  throw InputError("the prefix index does not fit the demonstrations: " + what);
+}
+
+// Marks demonstration d as placed by the index: each exactly once.
+void place(std::vector<char>& placed, std::uint32_t d) {
+  if (d >= placed.size() || placed[d] != 0) bad_index("a demonstration placed twice or unknown");
+  placed[d] = 1;
+}
+
+}  // namespace
+
+// What the walks of this class rely on, each in one pass: linear in the
+// nodes, edges and demonstrations (a tail's first step is one read each).
+void PrefixIndex::check_structure() const {
+  const UnitLog& log = *log_;
+  const std::size_t nodes = depth_.size();
+  const std::size_t demos = log.demonstration_count();
+  if (nodes == 0 || depth_[0] != 0) bad_index("no root");
+  if (first_edge_.size() != nodes + 1 || first_end_.size() != nodes + 1 ||
+      first_.size() != nodes)
+    bad_index("one entry per node expected");
+  auto ascending_from_zero = [](const std::vector<std::uint32_t>& starts, std::size_t end) {
+    return starts.front() == 0 && starts.back() == end &&
+           std::is_sorted(starts.begin(), starts.end());
+  };
+  if (!ascending_from_zero(first_edge_, edges_.size()) ||
+      !ascending_from_zero(first_end_, ending_.size()))
+    bad_index("the edges or ends of a node out of order");
+  std::vector<char> placed(demos, 0);
+  std::vector<char> has_parent(nodes, 0);
+  // Per node: the demonstrations through it, summed children first (a
+  // child comes after its parent).
+  std::vector<std::size_t> through(nodes, 0);
+  for (std::size_t n = nodes; n-- > 0;) {
+    const std::uint32_t depth = depth_[n];
+    if (first_[n] >= demos && !(demos == 0 && first_[n] == Cursor::kNoDemo))
+      bad_index("a node's first demonstration");
+    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e) {
+      place(placed, ending_[e]);
+      if (log.demonstration(ending_[e]).size() != depth) bad_index("an end at another depth");
+    }
+    std::size_t total = first_end_[n + 1] - first_end_[n];
+    const Edge* previous = nullptr;
+    for (const Edge& e : edges(static_cast<std::uint32_t>(n))) {
+      if (e.step >= log.symbol_count() || log.unit_of(e.step) != e.unit || e.count == 0 ||
+          (previous != nullptr && previous->unit >= e.unit))
+        bad_index("an edge");
+      previous = &e;
+      total += e.count;
+      if (e.count == 1) {
+        place(placed, e.to);
+        auto steps = log.demonstration(e.to);
+        if (steps.size() <= depth || steps[depth] != e.step) bad_index("a tail");
+        continue;
+      }
+      if (e.to <= n || e.to >= nodes || has_parent[e.to] != 0 ||
+          depth_[e.to] != depth + 1 || through[e.to] != e.count)
+        bad_index("an edge to a node");
+      has_parent[e.to] = 1;
+    }
+    through[n] = total;
+  }
+  if (through[0] != demos || std::find(placed.begin(), placed.end(), 0) != placed.end())
+    bad_index("not every demonstration placed");
+  for (std::size_t n = 1; n < nodes; ++n)
+    if (has_parent[n] == 0) bad_index("a node without a parent");
 }
 
 std::optional<PrefixIndex::Cursor> PrefixIndex::step(Cursor at, UnitId unit) const {

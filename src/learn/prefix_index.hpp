@@ -66,6 +66,28 @@ class PrefixIndex {
   // Nodes (shared prefixes) in the tree.
   [[nodiscard]] std::size_t node_count() const { return depth_.size(); }
 
+  // The index's arrays as a binary model file stores them (docs/formats.md,
+  // "Binary model file"): per node its first edge, first end, depth and first
+  // demonstration (plus one past the last for the two firsts), and each edge
+  // as four words: unit, count, step, to.
+  struct Stored {
+    std::vector<std::uint32_t> first_edge;
+    std::vector<std::uint32_t> edges;
+    std::vector<std::uint32_t> first_end;
+    std::vector<std::uint32_t> ending;
+    std::vector<std::uint32_t> depth;
+    std::vector<std::uint32_t> first;
+  };
+  [[nodiscard]] Stored stored() const;
+  // The index `stored` describes over `demonstrations`, not built again.
+  // Its structure is checked (InputError "the prefix index ...") so that no
+  // walk can leave it: a tree whose nodes come after their parents, every
+  // index in range, edges in unit order and each demonstration once, ending
+  // at a node or in a tail; whether it is the index of these demonstrations
+  // is the checksum's to say.
+  [[nodiscard]] static PrefixIndex from_stored(
+      std::shared_ptr<const UnitLog> demonstrations, Stored stored);
+
  private:
   // An edge to a node when count >= 2; with count 1 it starts the tail of
   // demonstration `to` at the node's depth.
@@ -76,6 +98,10 @@ class PrefixIndex {
     std::uint32_t to;
   };
   class Builder;
+  struct Unchecked {};
+  // Empty arrays over `demonstrations`, for from_stored to fill.
+  PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked);
+  void check_structure() const;
 
   [[nodiscard]] std::span<const Edge> edges(std::uint32_t node) const {
     return {edges_.data() + first_edge_[node], edges_.data() + first_edge_[node + 1]};

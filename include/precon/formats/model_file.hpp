@@ -20,7 +20,15 @@ inline constexpr int kModelFormatVersion = 4;
 inline constexpr int kModelFormatVersionWithoutTold = 3;
 
 [[nodiscard]] std::string save_model(const Model& model);
+// The binary model file of `model` (docs/formats.md, "Binary model file"):
+// the same model, loaded without reading text or building its index.
+[[nodiscard]] std::string save_model_binary_file(const Model& model);
+// What a model file named `path` holds: the binary form for a name ending
+// in ".bin", the JSON (save_model) for any other.
+[[nodiscard]] std::string save_model_as(const Model& model, std::string_view path);
 // Throws InputError for a malformed, newer or inconsistent model file.
+// Reads either form: the JSON, or the binary model file (docs/formats.md,
+// "Binary model file"), known by its first bytes.
 [[nodiscard]] Model load_model(std::string_view text, const std::string& file);
 
 }  // namespace precon

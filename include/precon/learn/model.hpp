@@ -46,6 +46,10 @@ class Model {
   // behaviors, the unit log has the task's demonstrations and names only
   // its units, with one amount per member; InputError), not relearned.
   [[nodiscard]] static Model assemble(LoggedTask task, CompactNormalized learned);
+  // The same with the prefix index over `learned`'s unit log read too (a
+  // binary model file's, PrefixIndex::from_stored), not built again.
+  [[nodiscard]] static Model assemble(LoggedTask task, CompactNormalized learned,
+                                      PrefixIndex index);
 
   // The task with its demonstrations as steps: a Step per step, built from
   // the event log on the first call (then kept, and shared by copies). A
@@ -102,7 +106,9 @@ class Model {
   struct State;  // src/learn/model.cpp
   explicit Model(std::shared_ptr<State> state);
   static Model learn_state(std::shared_ptr<State> state);
-  static Model with_learned(std::shared_ptr<State> state, CompactNormalized learned);
+  // `index`: the prefix index over `learned`, moved from (built when null).
+  static Model with_learned(std::shared_ptr<State> state, CompactNormalized learned,
+                            PrefixIndex* index = nullptr);
 
   std::shared_ptr<State> state_;
   std::shared_ptr<const ConstraintStatistics> statistics_;

@@ -1,9 +1,14 @@
 #include "formats/binary/binary.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "learn/normalize.hpp"
+#include "learn/prefix_index.hpp"
+#include "precon/learn/constraints.hpp"
 #include "precon/task/catalogue.hpp"
 #include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
@@ -33,6 +38,13 @@ Amount BinaryReader::amount() {
   Amount out(num, den);
   if (out.num() != num || out.den() != den) corrupt("an amount not in lowest terms");
   return out;
+}
+
+const char* BinaryReader::take(std::size_t n) {
+  if (in_.size() - pos_ < n) corrupt("it ends early");
+  const char* at = in_.data() + pos_;
+  pos_ += n;
+  return at;
 }
 
 void BinaryReader::finish() const {
@@ -75,24 +87,33 @@ void binary_write_lengths(BinaryWriter& w, const Log& log) {
   w.array<std::uint64_t>(lengths);
 }
 
-// Reads the lengths and steps, checking them against `symbols`; calls
-// push(step) per step and end(d) per demonstration.
-template <typename Push, typename End>
+// Reads the lengths and steps into `log` (an EventLog or a UnitLog),
+// checking them against `symbols`; calls end(d) per demonstration. The
+// steps are read in place, checked in one pass and pushed into room
+// reserved up front: a model's steps are most of its bytes.
+template <typename Log, typename End>
 void binary_read_steps(BinaryReader& r, std::size_t symbols, std::size_t demonstrations,
-                       Push push, End end) {
+                       Log& log, End end) {
   auto lengths = r.array<std::uint64_t>();
-  auto steps = r.array<std::uint32_t>();
+  const std::size_t count = r.size(sizeof(std::uint32_t));
+  const char* bytes = r.take(count * sizeof(std::uint32_t));
   if (lengths.size() != demonstrations) BinaryReader::corrupt("a demonstration count");
+  auto step_at = [&](std::size_t i) {
+    std::uint32_t s = 0;
+    std::memcpy(&s, bytes + i * sizeof s, sizeof s);
+    return s;
+  };
+  std::uint32_t top = 0;
+  for (std::size_t i = 0; i < count; ++i) top = std::max(top, step_at(i));
+  if (count > 0 && top >= symbols) BinaryReader::corrupt("a step's symbol");
+  log.reserve_steps(count, demonstrations);
   std::size_t at = 0;
   for (std::size_t d = 0; d < lengths.size(); ++d) {
-    if (lengths[d] > steps.size() - at) BinaryReader::corrupt("a demonstration's length");
-    for (std::size_t i = 0; i < lengths[d]; ++i, ++at) {
-      if (steps[at] >= symbols) BinaryReader::corrupt("a step's symbol");
-      push(steps[at]);
-    }
+    if (lengths[d] > count - at) BinaryReader::corrupt("a demonstration's length");
+    for (const std::size_t stop = at + lengths[d]; at < stop; ++at) log.push(step_at(at));
     end(d);
   }
-  if (at != steps.size()) BinaryReader::corrupt("steps after the last demonstration");
+  if (at != count) BinaryReader::corrupt("steps after the last demonstration");
 }
 
 // Counts as the rounds write them: 64-bit whatever size_t is.
@@ -285,12 +306,16 @@ void binary_read_case_ids(BinaryReader& r, EventLog& log) {
   log.set_case_ids(ids);
 }
 
-void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
+void binary_write_symbols(BinaryWriter& w, const EventLog& log) {
   w.size(log.symbol_count());
   for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
     w.pod(log.symbol(s).behavior);
     w.amount(log.symbol(s).amount);
   }
+}
+
+void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
+  binary_write_symbols(w, log);
   std::vector<std::int32_t> lines(log.demonstration_count());
   for (std::size_t d = 0; d < lines.size(); ++d) lines[d] = log.line(d);
   w.array<std::int32_t>(lines);
@@ -299,9 +324,8 @@ void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
   if (log.has_case_ids()) binary_write_case_ids(w, log);
 }
 
-EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue,
-                               bool case_ids) {
-  EventLog log;
+// Returns how many were read.
+std::size_t binary_read_symbols(BinaryReader& r, const Catalogue& catalogue, EventLog& log) {
   const auto& behaviors = catalogue.behaviors();
   std::size_t symbols = r.size(20);
   for (std::size_t s = 0; s < symbols; ++s) {
@@ -312,10 +336,16 @@ EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue,
         log.intern(behavior, amount) != s)
       BinaryReader::corrupt("a step the catalogue does not allow, or twice");
   }
+  return symbols;
+}
+
+EventLog binary_read_event_log(BinaryReader& r, const Catalogue& catalogue,
+                               bool case_ids) {
+  EventLog log;
+  const std::size_t symbols = binary_read_symbols(r, catalogue, log);
   auto lines = r.array<std::int32_t>();
-  binary_read_steps(
-      r, symbols, lines.size(), [&](std::uint32_t s) { log.push(s); },
-      [&](std::size_t d) { log.end_demonstration(lines[d]); });
+  binary_read_steps(r, symbols, lines.size(), log,
+                    [&](std::size_t d) { log.end_demonstration(lines[d]); });
   if (case_ids) binary_read_case_ids(r, log);
   return log;
 }
@@ -346,9 +376,8 @@ UnitLog binary_read_unit_log(BinaryReader& r, const std::vector<Unit>& units) {
       BinaryReader::corrupt("a unit step");
   }
   std::size_t demonstrations = r.size(8);
-  binary_read_steps(
-      r, symbols, demonstrations, [&](std::uint32_t s) { log.push(s); },
-      [&](std::size_t) { log.end_demonstration(); });
+  binary_read_steps(r, symbols, demonstrations, log,
+                    [&](std::size_t) { log.end_demonstration(); });
   return log;
 }
 
@@ -517,6 +546,298 @@ ShardUnitLog load_shard_unit_log(std::string_view bytes, const std::vector<Unit>
   log.log = binary_read_unit_log(r, units);
   r.finish();
   return log;
+}
+
+
+// --- the binary model file (docs/formats.md, "Binary model file") ----------
+
+std::uint64_t xxh64(std::string_view bytes) {
+  constexpr std::uint64_t kP1 = 0x9E3779B185EBCA87ULL;
+  constexpr std::uint64_t kP2 = 0xC2B2AE3D27D4EB4FULL;
+  constexpr std::uint64_t kP3 = 0x165667B19E3779F9ULL;
+  constexpr std::uint64_t kP4 = 0x85EBCA77C2B2AE63ULL;
+  constexpr std::uint64_t kP5 = 0x27D4EB2F165667C5ULL;
+  auto word = [](const char* at) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, at, sizeof w);
+    return w;
+  };
+  auto round = [](std::uint64_t acc, std::uint64_t input) {
+    return std::rotl(acc + input * kP2, 31) * kP1;
+  };
+  const char* p = bytes.data();
+  const char* const end = p + bytes.size();
+  std::uint64_t h = 0;
+  if (bytes.size() >= 32) {
+    // Four independent lanes: four multiplications in flight at once.
+    std::uint64_t v1 = kP1 + kP2;
+    std::uint64_t v2 = kP2;
+    std::uint64_t v3 = 0;
+    std::uint64_t v4 = 0 - kP1;
+    for (; end - p >= 32; p += 32) {
+      v1 = round(v1, word(p));
+      v2 = round(v2, word(p + 8));
+      v3 = round(v3, word(p + 16));
+      v4 = round(v4, word(p + 24));
+    }
+    h = std::rotl(v1, 1) + std::rotl(v2, 7) + std::rotl(v3, 12) + std::rotl(v4, 18);
+    for (std::uint64_t v : {v1, v2, v3, v4}) h = (h ^ round(0, v)) * kP1 + kP4;
+  } else {
+    h = kP5;
+  }
+  h += bytes.size();
+  for (; end - p >= 8; p += 8) h = std::rotl(h ^ round(0, word(p)), 27) * kP1 + kP4;
+  if (end - p >= 4) {
+    std::uint32_t half = 0;
+    std::memcpy(&half, p, sizeof half);
+    h = std::rotl(h ^ (std::uint64_t{half} * kP1), 23) * kP2 + kP3;
+    p += 4;
+  }
+  for (; p < end; ++p)
+    h = std::rotl(h ^ (std::uint64_t{static_cast<unsigned char>(*p)} * kP5), 11) * kP1;
+  h ^= h >> 33;
+  h *= kP2;
+  h ^= h >> 29;
+  h *= kP3;
+  h ^= h >> 32;
+  return h;
+}
+
+bool is_binary_model_file(std::string_view bytes) {
+  return bytes.starts_with(kBinaryModelMagic);
+}
+
+namespace {
+
+constexpr std::uint32_t kByteOrderMark = 0x01020304u;
+// The header: magic, version, byte-order mark, payload size, checksum.
+constexpr std::size_t kBinaryModelHeader = 32;
+constexpr std::size_t kPayloadSizeAt = 16;
+constexpr std::size_t kChecksumAt = 24;
+
+// The event log as a model file keeps it: no line numbers (a model file's
+// demonstrations are read at line 0, as from the JSON).
+void model_file_write_event_log(BinaryWriter& w, const EventLog& log) {
+  binary_write_symbols(w, log);
+  w.size(log.demonstration_count());
+  binary_write_lengths(w, log);
+  w.array(binary_all_steps(log));
+  if (log.has_case_ids()) binary_write_case_ids(w, log);
+}
+
+EventLog model_file_read_event_log(BinaryReader& r, const Catalogue& catalogue,
+                                   bool case_ids) {
+  EventLog log;
+  const std::size_t symbols = binary_read_symbols(r, catalogue, log);
+  // A demonstration takes at least its length's 8 bytes.
+  const std::size_t demonstrations = r.size(8);
+  binary_read_steps(r, symbols, demonstrations, log,
+                    [&](std::size_t) { log.end_demonstration(0); });
+  if (case_ids) binary_read_case_ids(r, log);
+  return log;
+}
+
+void model_file_write_index(BinaryWriter& w, const PrefixIndex& index) {
+  PrefixIndex::Stored stored = index.stored();
+  for (const auto* part : {&stored.first_edge, &stored.edges, &stored.first_end,
+                           &stored.ending, &stored.depth, &stored.first})
+    w.array<std::uint32_t>(*part);
+}
+
+PrefixIndex::Stored model_file_read_index(BinaryReader& r) {
+  PrefixIndex::Stored stored;
+  for (auto* part : {&stored.first_edge, &stored.edges, &stored.first_end, &stored.ending,
+                     &stored.depth, &stored.first})
+    *part = r.array<std::uint32_t>();
+  return stored;
+}
+
+void model_file_write_statistics(BinaryWriter& w, const ConstraintStatistics& st) {
+  w.size(st.demonstrations);
+  w.size(st.count_votes.size());
+  for (const auto& votes : st.count_votes) w.array<std::uint64_t>(binary_counts_of(votes));
+  w.size(st.instances.size());
+  for (const auto& i : st.instances) {
+    w.size(i.support);
+    w.pod<std::uint8_t>(i.position ? 1 : 0);
+    w.size(i.position.value_or(0));
+    w.size(i.same_position);
+    w.size(i.amounts.size());
+    for (const auto& vote : i.amounts) {
+      w.size(vote.amounts.size());
+      for (const Amount& a : vote.amounts) w.amount(a);
+      w.size(vote.count);
+      w.size(vote.first);
+    }
+  }
+  w.array<std::uint32_t>(st.holds);
+  w.array<std::uint32_t>(st.adjacent);
+}
+
+// The largest total an instance's amounts can reach in `model`'s
+// demonstrations: every step at the largest amount (nullopt when that is
+// too large to add up exactly, as the JSON's reader has it).
+std::optional<Amount> reachable_total(const Model& model) {
+  try {
+    Amount largest{0};
+    for (const BehaviorSpec& spec : model.catalogue().behaviors())
+      if (!spec.amounts.empty()) largest = std::max(largest, spec.amounts.back());
+    return largest * static_cast<std::int64_t>(model.event_log().step_count());
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+// Read and checked as the JSON's "constraint_statistics" are: counts
+// within the demonstrations, then their shape (Constraints::check_fits).
+ConstraintStatistics model_file_read_statistics(BinaryReader& r, const Model& model) {
+  ConstraintStatistics st;
+  st.demonstrations = r.pod<std::uint64_t>();
+  st.count_votes.resize(r.size(8));
+  for (auto& votes : st.count_votes) votes = binary_counts_from(r.array<std::uint64_t>());
+  const std::optional<Amount> reachable = reachable_total(model);
+  st.instances.resize(r.size(33));  // four counts and a flag
+  for (auto& i : st.instances) {
+    i.support = r.pod<std::uint64_t>();
+    auto has_position = r.pod<std::uint8_t>();
+    if (has_position > 1) BinaryReader::corrupt("a bad flag");
+    auto position = r.pod<std::uint64_t>();
+    if (has_position == 1) i.position = position;
+    i.same_position = r.pod<std::uint64_t>();
+    if (i.support == 0 || i.support > st.demonstrations || i.same_position > i.support)
+      BinaryReader::corrupt("an instance counted in more demonstrations than there are");
+    i.amounts.resize(r.size(24));
+    for (auto& vote : i.amounts) {
+      vote.amounts.resize(r.size(16));
+      for (Amount& a : vote.amounts) {
+        a = r.amount();
+        if (reachable && a > *reachable)
+          BinaryReader::corrupt("an amount more than the demonstrations can add up to");
+      }
+      vote.count = r.pod<std::uint64_t>();
+      vote.first = r.pod<std::uint64_t>();
+    }
+  }
+  st.holds = r.array<std::uint32_t>();
+  st.adjacent = r.array<std::uint32_t>();
+  const std::size_t n = st.instances.size();
+  if (st.holds.size() != n * n || st.adjacent.size() != n * n)
+    BinaryReader::corrupt("one pair count per pair of instances expected");
+  for (std::size_t at = 0; at < st.holds.size(); ++at) {
+    if (st.holds[at] > st.demonstrations || st.adjacent[at] > st.holds[at] ||
+        (at % (n + 1) == 0 && st.holds[at] != 0))
+      BinaryReader::corrupt("a pair counted in more demonstrations than there are");
+  }
+  Constraints::check_fits(model, st);
+  return st;
+}
+
+void model_file_write_payload(BinaryWriter& w, const Model& model) {
+  // The source is the file's own name once loaded, as from the JSON.
+  Task header = model.header();
+  header.source.clear();
+  binary_write_header(w, header, model.event_log().has_case_ids());
+  model_file_write_event_log(w, model.event_log());
+  binary_write_units(w, model.units());
+  binary_write_removed(w, model.removed());
+  binary_write_unit_log(w, model.unit_log());
+  model_file_write_index(w, model.prefix_index());
+  model_file_write_statistics(w, Constraints::count(model));
+}
+
+Model model_file_read_payload(std::string_view payload, const std::string& file) {
+  BinaryReader r(payload);
+  LoggedTask task;
+  bool case_ids = false;
+  task.header = binary_read_header(r, &case_ids);
+  task.header.source = file;
+  task.log = model_file_read_event_log(r, task.header.catalogue, case_ids);
+  CompactNormalized learned;
+  learned.units = binary_read_units(r);
+  learned.removed = binary_read_removed(r);
+  auto unit_log = std::make_shared<UnitLog>(binary_read_unit_log(r, learned.units));
+  learned.demonstrations = unit_log;
+  PrefixIndex index = PrefixIndex::from_stored(unit_log, model_file_read_index(r));
+  Model model = Model::assemble(std::move(task), std::move(learned), std::move(index));
+  ConstraintStatistics statistics = model_file_read_statistics(r, model);
+  r.finish();
+  return model.with_constraint_statistics(std::move(statistics));
+}
+
+template <typename T>
+T header_field(std::string_view bytes, std::size_t at) {
+  T value;
+  std::memcpy(&value, bytes.data() + at, sizeof value);
+  return value;
+}
+
+[[noreturn]] void refuse_model_file(const std::string& file, const std::string& why) {
+  throw InputError(why, Location{file, 0, 0});
+}
+
+// A pickle's reason ("<pickle>: not a precon pickle (why)") without its
+// words for pickles; any other message as it is.
+std::string reason_of(const InputError& e) {
+  const std::string prefix = "<pickle>: not a precon pickle (";
+  std::string message = e.message();
+  if (message.starts_with(prefix) && message.ends_with(")"))
+    return message.substr(prefix.size(), message.size() - prefix.size() - 1);
+  return message;
+}
+
+}  // namespace
+
+std::string save_model_file_binary(const Model& model) {
+  std::string out = binary_of([&](BinaryWriter& w) {
+    w.put_bytes(kBinaryModelMagic);
+    w.pod<std::uint32_t>(kBinaryModelVersion);
+    w.pod<std::uint32_t>(kByteOrderMark);
+    w.pod<std::uint64_t>(0);  // the payload's size and checksum, filled in below
+    w.pod<std::uint64_t>(0);
+    model_file_write_payload(w, model);
+  });
+  std::string_view payload = std::string_view(out).substr(kBinaryModelHeader);
+  const std::uint64_t size = payload.size();
+  const std::uint64_t checksum = xxh64(payload);
+  std::memcpy(out.data() + kPayloadSizeAt, &size, sizeof size);
+  std::memcpy(out.data() + kChecksumAt, &checksum, sizeof checksum);
+  return out;
+}
+
+Model load_model_file_binary(std::string_view bytes, const std::string& file) {
+  if (!is_binary_model_file(bytes))
+    refuse_model_file(file, "not a precon binary model file (its first bytes are not "
+                            "the format's)");
+  if (bytes.size() < kBinaryModelHeader)
+    refuse_model_file(file, "the binary model file ends within its header: it was cut "
+                            "short; save it again with 'precon learn'");
+  const auto version = header_field<std::uint32_t>(bytes, kBinaryModelMagic.size());
+  if (version == 0 || version > kBinaryModelVersion)
+    refuse_model_file(file, "binary model format version " + std::to_string(version) +
+                                " is newer than this precon reads (" +
+                                std::to_string(kBinaryModelVersion) +
+                                "); upgrade precon");
+  if (header_field<std::uint32_t>(bytes, 12) != kByteOrderMark)
+    refuse_model_file(file, "the binary model file was written on a machine of another "
+                            "byte order; save it as JSON there (precon learn -o m.json)");
+  const auto size = header_field<std::uint64_t>(bytes, kPayloadSizeAt);
+  std::string_view payload = bytes.substr(kBinaryModelHeader);
+  if (size != payload.size())
+    refuse_model_file(file, "the binary model file has " + std::to_string(payload.size()) +
+                                " bytes after its header, and its header says " +
+                                std::to_string(size) +
+                                ": it was cut short or added to; save it again with "
+                                "'precon learn'");
+  if (xxh64(payload) != header_field<std::uint64_t>(bytes, kChecksumAt))
+    refuse_model_file(file, "model file checksum does not match its content: the file "
+                            "was modified or corrupted; relearn it with 'precon learn'");
+  try {
+    return model_file_read_payload(payload, file);
+  } catch (const InputError& e) {
+    // Only a file written so on purpose gets here: its checksum matched.
+    refuse_model_file(file, "binary model file is inconsistent (" + reason_of(e) +
+                                "); relearn it with 'precon learn'");
+  }
 }
 
 }  // namespace precon::detail

@@ -59,6 +59,7 @@ class BinaryWriter {
     size(values.size());
     put(values.data(), values.size_bytes());
   }
+  void put_bytes(std::string_view bytes) { put(bytes.data(), bytes.size()); }
   [[nodiscard]] std::size_t written() const { return at_; }
 
  private:
@@ -98,6 +99,8 @@ class BinaryReader {
     pos_ += n * sizeof(T);
     return out;
   }
+  // The next n bytes, in place (InputError when fewer are left).
+  const char* take(std::size_t n);
   // Throws unless the whole buffer was read.
   void finish() const;
 
@@ -130,6 +133,22 @@ void write_task_binary(BinaryWriter& w, const LoggedTask& task);
 void write_model_binary(BinaryWriter& w, const Model& model);
 [[nodiscard]] std::string save_model_binary(const Model& model);
 [[nodiscard]] Model load_model_binary(std::string_view bytes);
+
+// The binary model file (docs/formats.md, "Binary model file"): what a
+// model file holds, and its prefix index, as one checksummed file that
+// loads without parsing text or building the index. `precon learn -o
+// m.bin` writes it; load_model reads it wherever a model file is read,
+// known by its first bytes.
+inline constexpr std::string_view kBinaryModelMagic = "\x89PRECON\n";
+inline constexpr std::uint32_t kBinaryModelVersion = 1;
+[[nodiscard]] bool is_binary_model_file(std::string_view bytes);
+[[nodiscard]] std::string save_model_file_binary(const Model& model);
+// Throws InputError at `file` for a file cut short, of another version or
+// byte order, whose checksum does not match, or whose parts do not fit.
+[[nodiscard]] Model load_model_file_binary(std::string_view bytes, const std::string& file);
+// XXH64 with seed 0 (Yann Collet's xxHash, 64 bits): the binary model
+// file's checksum of its payload, 32 bytes a round in four lanes.
+[[nodiscard]] std::uint64_t xxh64(std::string_view bytes);
 
 // The statistics of precon.dask's rounds (src/learn/shard.hpp).
 void write_shard_relevance(BinaryWriter& w, const ShardRelevance& relevance);

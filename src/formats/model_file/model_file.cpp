@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "formats/binary/binary.hpp"
 #include "formats/json/json.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -231,6 +232,14 @@ std::string save_model(const Model& model) {
   write_model_object(text, out, demonstrations, /*pretty=*/true);
   text += '\n';
   return text;
+}
+
+std::string save_model_binary_file(const Model& model) {
+  return detail::save_model_file_binary(model);
+}
+
+std::string save_model_as(const Model& model, std::string_view path) {
+  return path.ends_with(".bin") ? save_model_binary_file(model) : save_model(model);
 }
 
 }  // namespace precon

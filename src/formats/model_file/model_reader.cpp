@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "formats/binary/binary.hpp"
 #include "formats/json/json.hpp"
 #include "formats/json/json_reader.hpp"
 #include "formats/model_file/model_file_detail.hpp"
@@ -1067,6 +1068,8 @@ std::size_t models_relearned_on_load() { return model_reading::relearned_on_load
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
+  // Known by its first bytes, whatever its name (docs/formats.md).
+  if (detail::is_binary_model_file(text)) return detail::load_model_file_binary(text, file);
   return model_reading::read_model(model_reading::ModelText(text, file));
 }
 

@@ -1,0 +1,196 @@
+// The binary model file (docs/formats.md, "Binary model file"; issue 32): a
+// model loaded from it is the model its JSON gives, output for output (run,
+// check and explain, as text and JSON), without relearning or building the
+// prefix index; any file cut short or changed is an InputError that names
+// the file, never a crash; and load_model knows the form by its first bytes.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "formats/binary/binary.hpp"
+#include "formats/json/json.hpp"
+#include "formats/model_file/model_file_detail.hpp"
+#include "learn/prefix_index.hpp"
+#include "learn/unit_log.hpp"
+#include "precon/exec/check.hpp"
+#include "precon/exec/learned_task.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/source.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
+#include "precon/util/error.hpp"
+#include "present/check_output.hpp"
+#include "tests/corpus_support.hpp"
+
+namespace precon {
+namespace {
+
+using detail::is_binary_model_file;
+using detail::xxh64;
+using test::Corpus;
+using test::random_corpus;
+
+// What a user sees of a model: a run in each mode (text and JSON), the
+// check of every demonstration (text and JSON), and explain (text and
+// JSON), the constraint model learned from the model's own statistics.
+std::string outputs(const std::shared_ptr<const Model>& model) {
+  LearnedTask learned(model);
+  std::string out;
+  for (Mode mode : {Mode::imitate, Mode::generalize}) {
+    SessionState run = execute(model, learned.policy(mode), 7);
+    out += format_execution(run.steps, true) + "\n" + execution_json(run).dump() + "\n";
+    Checker checker = learned.checker(mode);
+    for (const auto& demonstration : model->build_task().demonstrations) {
+      CheckReport report = checker.check(demonstration.steps);
+      out += check_text(report) + "\n" + check_json(report).dump() + "\n";
+    }
+  }
+  out += explain_text(*model, *learned.constraints());
+  out += explain_json(*model, *learned.constraints()).dump();
+  return out;
+}
+
+// The error load_model gives for `bytes`, or "" when they load.
+std::string load_error(std::string_view bytes) {
+  try {
+    (void)load_model(bytes, "m.bin");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+RC_GTEST_PROP(BinaryModelFile, LoadingItIsLoadingItsJson, ()) {
+  Corpus corpus = random_corpus(1, 30, true);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  const Model learned = Model::learn(corpus.slice(0, n));
+  const std::string json = save_model(learned);
+  const std::string binary = save_model_binary_file(learned);
+  RC_ASSERT(is_binary_model_file(binary));
+  const std::size_t relearned = detail::models_relearned_on_load();
+  auto from_json = std::make_shared<const Model>(load_model(json, "m"));
+  auto from_binary = std::make_shared<const Model>(load_model(binary, "m"));
+  RC_ASSERT(detail::models_relearned_on_load() == relearned);
+  // The same model: the same files of either form, the same index and
+  // statistics, the same outputs.
+  RC_ASSERT(save_model(*from_binary) == json);
+  RC_ASSERT(save_model_binary_file(*from_binary) == binary);
+  RC_ASSERT(from_binary->prefix_index().node_count() ==
+            from_json->prefix_index().node_count());
+  RC_ASSERT(from_binary->constraint_statistics() != nullptr);
+  RC_ASSERT(*from_binary->constraint_statistics() == Constraints::count(learned));
+  RC_ASSERT(outputs(from_binary) == outputs(from_json));
+  RC_ASSERT(outputs(from_binary) ==
+            outputs(std::make_shared<const Model>(load_model(json, "m"))));
+}
+
+// Cut anywhere, the file is refused as cut short; a byte changed anywhere
+// after the magic is refused (by its header's checks or its checksum).
+RC_GTEST_PROP(BinaryModelFile, ACutOrChangedFileIsAnInputError, ()) {
+  Corpus corpus = random_corpus(1, 12, false);
+  const std::string binary = save_model_binary_file(
+      Model::learn(corpus.slice(0, corpus.generator.options().demonstrations)));
+  const auto cut = *rc::gen::inRange<std::size_t>(8, binary.size());
+  RC_ASSERT(load_error(binary.substr(0, cut)).starts_with("m.bin: "));
+  std::string changed = binary;
+  const auto at = *rc::gen::inRange<std::size_t>(8, binary.size());
+  changed[at] = static_cast<char>(changed[at] ^ *rc::gen::inRange(1, 256));
+  RC_ASSERT(load_error(changed).starts_with("m.bin: "));
+}
+
+// A file whose checksum was made to match what was changed reaches the
+// structure's checks: still an InputError, never a crash, whatever byte.
+RC_GTEST_PROP(BinaryModelFile, AChangeWithItsChecksumIsStillChecked, ()) {
+  Corpus corpus = random_corpus(1, 12, false);
+  std::string binary = save_model_binary_file(
+      Model::learn(corpus.slice(0, corpus.generator.options().demonstrations)));
+  const auto at = *rc::gen::inRange<std::size_t>(32, binary.size());
+  binary[at] = static_cast<char>(binary[at] ^ *rc::gen::inRange(1, 256));
+  const std::uint64_t checksum = xxh64(std::string_view(binary).substr(32));
+  std::memcpy(binary.data() + 24, &checksum, sizeof checksum);
+  try {
+    (void)load_model(binary, "m.bin");
+  } catch (const InputError& e) {
+    RC_ASSERT(std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
+  }
+}
+
+Model thesis_model() {
+  return Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "t.txt"));
+}
+
+TEST(BinaryModelFile, TheChecksumIsXxh64) {
+  // The reference implementation's values (xxhsum -H64).
+  EXPECT_EQ(xxh64(""), 0xEF46DB3751D8E999ULL);
+  EXPECT_EQ(xxh64("abc"), 0x44BC2CF5AD770999ULL);
+}
+
+TEST(BinaryModelFile, TheHeaderIsChecked) {
+  const std::string binary = save_model_binary_file(thesis_model());
+  EXPECT_EQ(binary.substr(0, 8), "\x89PRECON\n");
+  EXPECT_EQ(load_error(binary.substr(0, 20)),
+            "m.bin: the binary model file ends within its header: it was cut short; save "
+            "it again with 'precon learn'");
+  std::string newer = binary;
+  newer[8] = 2;
+  EXPECT_EQ(load_error(newer),
+            "m.bin: binary model format version 2 is newer than this precon reads (1); "
+            "upgrade precon");
+  std::string swapped = binary;
+  std::swap(swapped[12], swapped[15]);
+  EXPECT_NE(load_error(swapped).find("another byte order"), std::string::npos);
+  EXPECT_NE(load_error(binary + "x").find("it was cut short or added to"), std::string::npos);
+  std::string changed = binary;
+  changed.back() = static_cast<char>(changed.back() ^ 1);
+  EXPECT_EQ(load_error(changed),
+            "m.bin: model file checksum does not match its content: the file was modified "
+            "or corrupted; relearn it with 'precon learn'");
+}
+
+TEST(BinaryModelFile, AnyNameLoadsEitherForm) {
+  const Model model = thesis_model();
+  const std::string json = save_model(model);
+  EXPECT_EQ(save_model_as(model, "m.bin"), save_model_binary_file(model));
+  EXPECT_EQ(save_model_as(model, "m.json"), json);
+  EXPECT_EQ(save_model_as(model, "model"), json);
+  // As a command's TASK: by its bytes, whatever the name says.
+  for (const char* name : {"m.bin", "m.json", "model.txt"}) {
+    auto loaded = load_source_text(save_model_binary_file(model), name);
+    EXPECT_EQ(save_model(*loaded), save_model(*load_source_text(json, name))) << name;
+  }
+}
+
+// A prefix index that is not a tree over the demonstrations is refused
+// before anything walks it.
+TEST(BinaryModelFile, AStoredPrefixIndexIsCheckedForStructure) {
+  const Model model = thesis_model();
+  auto log = std::make_shared<const UnitLog>(model.unit_log());
+  const PrefixIndex::Stored good = model.prefix_index().stored();
+  EXPECT_EQ(PrefixIndex::from_stored(log, good).node_count(),
+            model.prefix_index().node_count());
+  auto refused = [&](auto change) {
+    PrefixIndex::Stored bad = good;
+    change(bad);
+    try {
+      (void)PrefixIndex::from_stored(log, bad);
+    } catch (const InputError& e) {
+      return std::string(e.what()).starts_with("the prefix index");
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused([](auto& s) { s.edges.pop_back(); }));
+  EXPECT_TRUE(refused([](auto& s) { s.depth.clear(); }));
+  EXPECT_TRUE(refused([](auto& s) { s.first_edge.back() += 1; }));
+  EXPECT_TRUE(refused([](auto& s) { s.edges[3] = 1000; }));  // the first edge's target
+  EXPECT_TRUE(refused([](auto& s) { s.edges[2] = 1000; }));  // its step
+  EXPECT_TRUE(refused([](auto& s) { s.edges[1] += 1; }));    // its count
+  EXPECT_TRUE(refused([](auto& s) { s.ending.push_back(0); s.first_end.back() += 1; }));
+}
+
+}  // namespace
+}  // namespace precon
