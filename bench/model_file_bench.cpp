@@ -104,7 +104,13 @@ void BM_SaveModelFile(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_LoadModelFile)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoadModelFile)
+    ->Arg(1000)
+    ->Arg(12500)
+    ->Arg(25000)
+    ->Arg(50000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinary)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinaryFile)
     ->Arg(1000)
@@ -113,6 +119,12 @@ BENCHMARK(BM_LoadModelBinaryFile)
     ->Arg(50000)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_LearnLogText)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LearnLogText)
+    ->Arg(1000)
+    ->Arg(12500)
+    ->Arg(25000)
+    ->Arg(50000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeModelFiles)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);

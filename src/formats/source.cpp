@@ -2,8 +2,12 @@
 // text) or an event log, read by its name or as the options say.
 #include "precon/formats/source.hpp"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "formats/binary/binary.hpp"
 #include "learn/merge.hpp"
@@ -26,9 +30,51 @@ bool looks_like_model_file(std::string_view text, const std::string& path) {
   return first != std::string::npos && text[first] == '{';
 }
 
+// A regular file mapped into memory, read-only, all its pages at once: a
+// binary model file is read where it lies instead of copied first.
+class MappedFile {
+ public:
+  explicit MappedFile(const InputFile& file) : size_(static_cast<std::size_t>(file.size())) {
+    if (size_ == 0) return;
+    void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd(), 0);
+    if (at != MAP_FAILED) data_ = at;
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(data_, size_);
+  }
+  // Empty when it could not be mapped (then the file is read as any other).
+  [[nodiscard]] std::string_view bytes() const {
+    return data_ == nullptr ? std::string_view() : std::string_view(static_cast<const char*>(data_), size_);
+  }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_;
+};
+
+// The model of a binary model file at `path`, loaded from its mapping;
+// nullptr for any other file (or one that cannot be mapped: a pipe).
+std::shared_ptr<const Model> load_mapped_binary_model(const std::string& path) {
+  if (path == "-") return nullptr;
+  InputFile file(path);
+  if (!file.regular()) return nullptr;
+  // Its first bytes first: a log or a JSON file is read as before, unmapped.
+  std::string magic(detail::kBinaryModelMagic.size(), '\0');
+  if (::pread(file.fd(), magic.data(), magic.size(), 0) !=
+          static_cast<::ssize_t>(magic.size()) ||
+      !detail::is_binary_model_file(magic))
+    return nullptr;
+  MappedFile mapped(file);
+  if (!detail::is_binary_model_file(mapped.bytes())) return nullptr;
+  return std::make_shared<const Model>(load_model(mapped.bytes(), path));
+}
+
 }  // namespace
 
 std::shared_ptr<const Model> load_source(const std::string& path) {
+  if (auto model = load_mapped_binary_model(path)) return model;
   return load_source_text(read_file(path), path);
 }
 

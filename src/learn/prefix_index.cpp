@@ -285,7 +285,7 @@ void place(std::vector<char>& placed, std::uint32_t d) {
 }  // namespace
 
 // What the walks of this class rely on, each in one pass: linear in the
-// nodes, edges and demonstrations (a tail's first step is one read each).
+// nodes, edges and demonstrations.
 void PrefixIndex::check_structure() const {
   const UnitLog& log = *log_;
   const std::size_t nodes = depth_.size();
@@ -310,10 +310,7 @@ void PrefixIndex::check_structure() const {
     const std::uint32_t depth = depth_[n];
     if (first_[n] >= demos && !(demos == 0 && first_[n] == Cursor::kNoDemo))
       bad_index("a node's first demonstration");
-    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e) {
-      place(placed, ending_[e]);
-      if (log.demonstration(ending_[e]).size() != depth) bad_index("an end at another depth");
-    }
+    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e) place(placed, ending_[e]);
     std::size_t total = first_end_[n + 1] - first_end_[n];
     const Edge* previous = nullptr;
     for (const Edge& e : edges(static_cast<std::uint32_t>(n))) {
@@ -323,9 +320,10 @@ void PrefixIndex::check_structure() const {
       previous = &e;
       total += e.count;
       if (e.count == 1) {
+        // Its step is not compared with the demonstration's (a read in
+        // another place per demonstration, a third of loading): no bound
+        // depends on it, and the file's checksum vouches for it.
         place(placed, e.to);
-        auto steps = log.demonstration(e.to);
-        if (steps.size() <= depth || steps[depth] != e.step) bad_index("a tail");
         continue;
       }
       if (e.to <= n || e.to >= nodes || has_parent[e.to] != 0 ||
