@@ -126,7 +126,7 @@ precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
 # The compact binary format of pickles and precon.dask's rounds
 # (src/formats/binary/): round trips, pickles of earlier builds, corruption.
-precon_test(precon_binary_format_tests binary_format_test.cpp model_binary_file_test.cpp
+precon_test(precon_binary_format_tests binary_format_test.cpp model_binary_file_test.cpp RUNS_CLI
   LINK precon_tools LIBS rapidcheck)
 # One case order for every log reader, case IDs kept; behaviors by name in
 # serve and check JSON (issue 33).

@@ -25,6 +25,7 @@
 #include "precon/present/explain.hpp"
 #include "precon/util/error.hpp"
 #include "present/check_output.hpp"
+#include "tests/cli_support.hpp"
 #include "tests/corpus_support.hpp"
 
 namespace precon {
@@ -32,6 +33,7 @@ namespace {
 
 using detail::is_binary_model_file;
 using detail::xxh64;
+using test::CliResult;
 using test::Corpus;
 using test::random_corpus;
 
@@ -190,6 +192,41 @@ TEST(BinaryModelFile, AStoredPrefixIndexIsCheckedForStructure) {
   EXPECT_TRUE(refused([](auto& s) { s.edges[2] = 1000; }));  // its step
   EXPECT_TRUE(refused([](auto& s) { s.edges[1] += 1; }));    // its count
   EXPECT_TRUE(refused([](auto& s) { s.ending.push_back(0); s.first_end.back() += 1; }));
+}
+
+// The commands: `learn -o m.bin` writes the binary form, every command
+// reads it as the JSON, whatever its name, and a file cut short is exit 2.
+class BinaryModelFileCli : public test::CliTest {};
+
+TEST_F(BinaryModelFileCli, CommandsReadItAsTheJson) {
+  const std::string log = write("log.txt", "F(1) St(2)\nSt(1) F(1)\nF(1) F(1) St(2)\n");
+  ASSERT_EQ(run("learn " + log + " -o " + path("m.json") + " --quiet").exit_code, 0);
+  ASSERT_EQ(run("learn " + log + " -o " + path("m.bin") + " --quiet").exit_code, 0);
+  const std::string binary = test::read_text(path("m.bin"));
+  ASSERT_TRUE(is_binary_model_file(binary));
+  write("model", binary);  // no extension: known by its bytes
+  for (const char* command : {"run", "explain", "explain --format json", "graph"}) {
+    CliResult json = run(std::string(command) + " " + path("m.json"));
+    EXPECT_EQ(json.exit_code, 0) << command;
+    for (const char* name : {"m.bin", "model"}) {
+      CliResult bin = run(std::string(command) + " " + path(name));
+      EXPECT_EQ(bin.exit_code, 0) << command << " " << name;
+      EXPECT_EQ(bin.out, json.out) << command << " " << name;
+    }
+  }
+  // merge writes the binary form for .bin, the same model.
+  ASSERT_EQ(run("merge " + path("m.bin") + " " + path("m.json") + " -o " + path("mm.bin"))
+                .exit_code,
+            0);
+  ASSERT_EQ(run("merge " + path("m.json") + " " + path("m.json") + " -o " + path("mm.json"))
+                .exit_code,
+            0);
+  EXPECT_EQ(save_model(load_model(test::read_text(path("mm.bin")), "mm")),
+            save_model(load_model(test::read_text(path("mm.json")), "mm")));
+  write("cut.bin", binary.substr(0, binary.size() / 2));
+  CliResult cut = run("run " + path("cut.bin"));
+  EXPECT_EQ(cut.exit_code, 2);
+  EXPECT_NE(cut.err.find("cut.bin: the binary model file has"), std::string::npos) << cut.err;
 }
 
 }  // namespace
