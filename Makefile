@@ -40,9 +40,11 @@ bench: build
 bench-smoke: build
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_scale_bench --benchmark_min_time=0.05
 
+# The sanitizer pass as CI runs it (scripts/sanitizers.sh): the plain build's
+# test times, when it has them, order its tests.
 asan:
 	@./scripts/setup.sh test
-	cmake --preset asan && cmake --build --preset asan && ctest --preset asan -j2
+	./scripts/sanitizers.sh $(wildcard $(BUILD_DIR)/Testing/Temporary/CTestCostData.txt)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

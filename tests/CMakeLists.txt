@@ -223,8 +223,11 @@ if(PRECON_TEST_PACKAGING)
   add_test(NAME packaging.AddSubdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/subdirectory_test.sh
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  # COST (seconds, 2 cores): on a fresh build directory, which has no record
+  # of the tests' times, ctest starts the longest tests first instead of
+  # leaving them to run alone at the end (docs/development.md, "CI times").
   set_tests_properties(packaging.InstalledFindPackageAndPkgConfig packaging.AddSubdirectory
-                       PROPERTIES TIMEOUT 900 LABELS slow.packaging)
+                       PROPERTIES TIMEOUT 900 LABELS slow.packaging COST 50)
 endif()
 
 # The CaptainCook4D benchmark (scripts/captaincook_bench.py, standard-library
@@ -266,6 +269,7 @@ if(PRECON_PYTHON)
   set_tests_properties(python.pytest PROPERTIES
     TIMEOUT 600
     LABELS slow.python
+    COST 35
     ENVIRONMENT "PYTHONPATH=${PRECON_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;PRECON_BINARY=$<TARGET_FILE:precon_cli>;PRECON_BUILD_DIR=${PROJECT_BINARY_DIR};PRECON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # ctest builds nothing: `make test` builds every target first.
 endif()
@@ -276,6 +280,15 @@ add_test(NAME progress.OnATerminalOnly
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/progress_test.py
                  $<TARGET_FILE:precon_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(progress.OnATerminalOnly PROPERTIES
+                     TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
+
+# scripts/batched_ctest.py (the sanitizer pass's runner): a fake test program
+# that passes, fails, skips, crashes, hangs and fails at exit gets ctest's
+# verdicts.
+add_test(NAME scripts.BatchedCtestGivesCtestsVerdicts
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/batched_ctest_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.BatchedCtestGivesCtestsVerdicts PROPERTIES
                      TIMEOUT ${PRECON_TEST_TIMEOUT} LABELS script)
 
 # `precon web`'s page in headless Chromium (issue 19; tests/web/browser_test.mjs,
@@ -296,7 +309,7 @@ else()
   add_test(NAME web.BrowserTest
            COMMAND sh -c "echo 'web.BrowserTest: needs node and chromium (node: ${PRECON_NODE}, chromium: ${PRECON_CHROMIUM}); scripts/setup.sh test installs them' >&2; exit 1")
 endif()
-set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300 LABELS slow.browser)
+set_tests_properties(web.BrowserTest PROPERTIES TIMEOUT 300 LABELS slow.browser COST 65)
 # scripts/setup.sh's check of node and chromium, with fakes of both, and the
 # pinned playwright-core's Node agreeing with it and with Debian 12's (issue 34).
 add_test(NAME web.SetupChecksNodeAndChromium

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (the
+# `asan` preset: g++, -Werror), but for the tests labelled slow.*: CI's
+# second stage and `make asan`.
+#
+#   scripts/sanitizers.sh [COST_HINTS]
+#
+# COST_HINTS: a CTestCostData.txt (the plain build's) that orders the tests,
+# longest first, in a fresh build-asan (docs/development.md, "CI times").
+#
+# Three things keep it short without leaving a test out:
+# - the programs are linked without PIE: a sanitized program's 1.4 million
+#   relative relocations cost half of its 0.25 s start, and every test and
+#   every precon the CLI tests run pays that start;
+# - scripts/batched_ctest.py runs each test program's cases in a few
+#   processes rather than one a case (the same tests, timeouts and skips);
+# - the RapidCheck properties try 25 random cases instead of 100 (unless
+#   RC_PARAMS names max_success): memory errors show on the first cases of
+#   a property as well as on the last; `make test` tries all 100.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+hints="${1:-}"
+
+cmake --preset asan -DCMAKE_EXE_LINKER_FLAGS=-no-pie > /dev/null
+cmake --build --preset asan
+
+rc_params="${RC_PARAMS:-}"
+case " $rc_params " in
+  *" max_success="*) ;;
+  *) rc_params="${rc_params:+$rc_params }max_success=25" ;;
+esac
+RC_PARAMS="$rc_params" ./scripts/batched_ctest.py -j2 ${hints:+--cost-hints "$hints"} -- --preset asan
