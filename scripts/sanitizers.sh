@@ -18,7 +18,9 @@
 #   processes rather than one a case (the same tests, timeouts and skips);
 # - the RapidCheck properties try 25 random cases instead of 100 (unless
 #   RC_PARAMS names max_success): memory errors show on the first cases of
-#   a property as well as on the last; `make test` tries all 100.
+#   a property as well as on the last; `make test` tries all 100. A
+#   property may still discard 1,000 cases before it gives up, as with 100
+#   (max_discard_ratio 40 instead of 10): some discard many small ones.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hints="${1:-}"
@@ -29,6 +31,6 @@ cmake --build --preset asan
 rc_params="${RC_PARAMS:-}"
 case " $rc_params " in
   *" max_success="*) ;;
-  *) rc_params="${rc_params:+$rc_params }max_success=25" ;;
+  *) rc_params="${rc_params:+$rc_params }max_success=25 max_discard_ratio=40" ;;
 esac
 RC_PARAMS="$rc_params" ./scripts/batched_ctest.py -j2 ${hints:+--cost-hints "$hints"} -- --preset asan
