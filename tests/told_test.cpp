@@ -212,7 +212,7 @@ TEST(Told, ATaskFilesToldFactsSurviveTheModelFileAddAndMerge) {
   Model model = Model::learn(task);
   Model loaded = load_model(save_model(model), "tea.json");
   EXPECT_EQ(loaded.told(), task.told);
-  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersion);
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersionWithTold);
   // --add keeps them (the task rebuilt from the model, more demonstrations).
   Model added = add_demonstrations(
       loaded, parse_task_text("W T Bo P\n", "more.txt").demonstrations);

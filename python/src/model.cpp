@@ -80,13 +80,18 @@ ExplainFormat explain_format_from_name(std::string_view name) {
 
 // A Model pickles as the binary format (src/formats/binary/): its task and
 // what was learned, read back without relearning.
+// A model with parameters, objects or states pickles as its model file's
+// JSON (the binary format has none of them yet), told apart by its '{'.
 py::bytes model_pickle(const Model& model) {
+  if (model.has_parameters()) return py::bytes(save_model(model));
   return pickled([&](detail::BinaryWriter& w) { detail::write_model_binary(w, model); });
 }
 
 std::shared_ptr<const Model> model_unpickle(const py::bytes& bytes) {
   std::string_view view = bytes_view(bytes);
   py::gil_scoped_release release;
+  if (!view.empty() && view.front() == '{')
+    return std::make_shared<const Model>(load_model(view, "pickle"));
   return std::make_shared<const Model>(detail::load_model_binary(view));
 }
 

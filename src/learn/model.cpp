@@ -113,6 +113,7 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned, PrefixIndex in
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
+  state->parameters = std::move(task.parameters);
   return with_learned(std::move(state), std::move(learned), &index);
 }
 

@@ -13,10 +13,13 @@
 namespace precon {
 
 // 2: "learned" without the graphs' branches (version 1 files still load);
-// 3: constraint statistics; 4: told facts ("told").
-inline constexpr int kModelFormatVersion = 4;
-// The version written for a model without told facts (its layout did not
-// change), so that an older precon still reads it.
+// 3: constraint statistics; 4: told facts ("told"); 5: parameters, objects
+// and states ("parameters", docs/parameters.md).
+inline constexpr int kModelFormatVersion = 5;
+// The version written for a model with told facts and no parameters.
+inline constexpr int kModelFormatVersionWithTold = 4;
+// The version written for a model without told facts or parameters (its
+// layout did not change), so that an older precon still reads it.
 inline constexpr int kModelFormatVersionWithoutTold = 3;
 
 [[nodiscard]] std::string save_model(const Model& model);

@@ -179,6 +179,51 @@ json statistics_json(const ConstraintStatistics& st) {
           {"pairs", pairs}};
 }
 
+// "parameters" (version 5): each behavior's declared parameters, the
+// objects, and the demonstrations that have arguments or states, each in the
+// plain-text notation with its index (docs/parameters.md).
+json parameter_spec_json(const ParameterSpec& spec) {
+  json out = {{"name", spec.name},
+              {"kind", spec.kind == ParameterKind::object ? "object" : "number"}};
+  if (spec.kind == ParameterKind::object) {
+    json category = json::object();
+    for (const auto& [key, value] : spec.category) category[key] = value;
+    out["category"] = std::move(category);
+  } else {
+    out["unit"] = spec.unit;
+  }
+  return out;
+}
+
+json parameters_json(const Model& model) {
+  const Task& header = model.header();
+  json behaviors = json::object();
+  for (const auto& spec : header.catalogue.behaviors()) {
+    if (spec.parameters.empty()) continue;
+    json list = json::array();
+    for (const auto& p : spec.parameters) list.push_back(parameter_spec_json(p));
+    behaviors[spec.id] = std::move(list);
+  }
+  json objects = json::array();
+  for (const auto& object : header.objects) {
+    json attributes = json::object();
+    for (const auto& [key, value] : object.attributes) attributes[key] = value;
+    objects.push_back({{"name", object.name}, {"attributes", std::move(attributes)}});
+  }
+  std::vector<std::size_t> which;
+  for (const auto& a : model.parameters().arguments) which.push_back(a.demonstration);
+  for (const auto& s : model.parameters().states) which.push_back(s.demonstration);
+  std::sort(which.begin(), which.end());
+  which.erase(std::unique(which.begin(), which.end()), which.end());
+  json demonstrations = json::array();
+  const Task& task = which.empty() ? header : model.build_task();
+  for (std::size_t d : which)
+    demonstrations.push_back({d, format_demonstration(task.demonstrations.at(d))});
+  return {{"behaviors", std::move(behaviors)},
+          {"objects", std::move(objects)},
+          {"demonstrations", std::move(demonstrations)}};
+}
+
 }  // namespace
 
 std::string save_model(const Model& model) {
@@ -203,10 +248,16 @@ std::string save_model(const Model& model) {
   // A model with told facts needs a reader that knows them (version 4): an
   // older one would refuse it rather than drop what the teacher said.
   if (!task.told.empty()) {
-    out["version"] = kModelFormatVersion;
+    out["version"] = kModelFormatVersionWithTold;
     out["told"] = told_json(task.told);
   } else {
     out["version"] = kModelFormatVersionWithoutTold;
+  }
+  // Parameters, objects and states need a reader that knows them (version
+  // 5): an older one refuses the file rather than drop them.
+  if (model.has_parameters()) {
+    out["version"] = kModelFormatVersion;
+    out["parameters"] = parameters_json(model);
   }
   // The case IDs of a log's demonstrations, in their order: optional, and
   // read by no older precon (it ignores a key it does not know, which the
@@ -239,6 +290,11 @@ std::string save_model_binary_file(const Model& model) {
 }
 
 std::string save_model_as(const Model& model, std::string_view path) {
+  if (path.ends_with(".bin") && model.has_parameters()) {
+    throw InputError(std::string(path) +
+                     ": the binary model file has no parameters, objects or states yet: "
+                     "save this model as JSON (docs/parameters.md)");
+  }
   return path.ends_with(".bin") ? save_model_binary_file(model) : save_model(model);
 }
 

@@ -29,6 +29,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/told.hpp"
+#include <nlohmann/json.hpp>
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
 #include "task/log_reader.hpp"
@@ -1000,6 +1001,87 @@ std::optional<Model> assemble_stored(const ModelText& file, const Member& learne
   }
 }
 
+// "parameters" (version 5, docs/parameters.md): the behaviors' declared
+// parameters and the objects go into the header; each listed
+// demonstration's text must have the steps of its event-log demonstration,
+// and gives it its arguments and states. Then checked as a task's are.
+void read_parameters(const ModelText& file, const Member& member, LoggedTask& logged) {
+  const Location at = file.location(member.value_at);
+  auto malformed = [&](const std::string& what) -> InputError {
+    return InputError("malformed model file: \"parameters\": " + what, at);
+  };
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(member.canonical);
+  } catch (const nlohmann::json::exception&) {
+    throw malformed("not JSON");
+  }
+  if (!value.is_object()) throw malformed("expected an object");
+  Task& task = logged.header;
+  try {
+    // The catalogue again, each behavior with its parameters.
+    const nlohmann::json& behaviors = value.at("behaviors");
+    Catalogue catalogue;
+    for (BehaviorSpec spec : task.catalogue.behaviors()) {
+      if (behaviors.contains(spec.id)) {
+        for (const auto& p : behaviors.at(spec.id)) {
+          ParameterSpec parameter;
+          parameter.name = p.at("name").get<std::string>();
+          const std::string kind = p.at("kind").get<std::string>();
+          if (kind != "object" && kind != "number") throw malformed("unknown kind '" + kind + "'");
+          parameter.kind = kind == "object" ? ParameterKind::object : ParameterKind::number;
+          if (p.contains("category")) {
+            for (const auto& [key, v] : p.at("category").items())
+              parameter.category[key] = v.get<std::string>();
+          }
+          if (p.contains("unit")) parameter.unit = p.at("unit").get<std::string>();
+          parameter.where = at;
+          spec.parameters.push_back(std::move(parameter));
+        }
+      }
+      catalogue.add(std::move(spec));
+    }
+    for (const auto& [id, list] : behaviors.items()) {
+      if (catalogue.find(id) == nullptr) throw malformed("unknown behavior '" + id + "'");
+    }
+    task.catalogue = std::move(catalogue);
+    for (const auto& o : value.at("objects")) {
+      WorldObject object;
+      object.name = o.at("name").get<std::string>();
+      for (const auto& [key, v] : o.at("attributes").items())
+        object.attributes[key] = v.get<std::string>();
+      object.where = at;
+      task.objects.push_back(std::move(object));
+    }
+    const EventLog& log = logged.log;
+    const auto& specs = task.catalogue.behaviors();
+    for (const auto& entry : value.at("demonstrations")) {
+      const std::size_t d = entry.at(0).get<std::size_t>();
+      if (d >= log.demonstration_count()) throw malformed("no demonstration " + std::to_string(d));
+      Demonstration demo = parse_demonstration(entry.at(1).get<std::string>(), at);
+      auto steps = log.demonstration(d);
+      bool same = steps.size() == demo.steps.size();
+      for (std::size_t i = 0; same && i < steps.size(); ++i) {
+        const Symbol& symbol = log.symbol(steps[i]);
+        same = specs[symbol.behavior].id == demo.steps[i].behavior &&
+               symbol.amount == demo.steps[i].amount;
+      }
+      if (!same)
+        throw malformed("demonstration " + std::to_string(d) +
+                        " does not have the steps of the file's demonstration");
+      for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+        if (!demo.steps[i].arguments.empty())
+          logged.parameters.arguments.push_back({d, i, std::move(demo.steps[i].arguments)});
+      }
+      if (!demo.states.empty()) logged.parameters.states.push_back({d, std::move(demo.states)});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw malformed(std::string("expected behaviors, objects and demonstrations (") +
+                    e.what() + ")");
+  }
+  validate_parameters(logged);
+}
+
 std::atomic<std::size_t> relearned_on_load{0};
 
 Model read_model(const ModelText& file) {
@@ -1035,6 +1117,8 @@ Model read_model(const ModelText& file) {
   });
   read_demonstrations(file, logged);
   read_member(file, "cases", false, [&](JsonReader& r) { read_cases(r, logged.log); });
+  if (const Member* parameters = file.find("parameters"); parameters != nullptr)
+    read_parameters(file, *parameters, logged);
   // Version 1's "learned" lists every graph branch: only learning again
   // gives them to compare.
   const Member* learned = file.find("learned");
