@@ -130,6 +130,11 @@ precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LI
 # learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
 precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
   LINK precon_core LIBS rapidcheck)
+# Issue 36: the thesis's Chapter 5 sentences (examples/future-work/)
+# learned as they say and executed in random new scenes; the CLI's
+# parameters (explain, run --world, check, the model file).
+precon_test(precon_future_work_tests future_work_test.cpp parameters_cli_test.cpp
+  LINK precon_present LIBS rapidcheck RUNS_CLI)
 # Issue 36: `precon generate --parameters`, its demonstrations against an
 # oracle of their hidden rules, its flags, and generate's outputs unchanged.
 precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
