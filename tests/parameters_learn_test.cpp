@@ -166,6 +166,35 @@ TEST(ParametersLearn, TheTargetIsTheExactMean) {
                 "Push's distance: about 10.33 cm (seen 10\u201311 cm, in 3 steps)"}));
 }
 
+// One wording of a category for every saying of parameters: an adjective
+// before the noun ("yellow", "empty" for empty = true), a clause for a
+// value that is not a word about the object (false, a number, the name of
+// another object: a relation), the declaration's attributes read as shared.
+TEST(ParametersLearn, OneWordingOfACategory) {
+  const Task header = make_task({}, {object("box", {{"kind", "place"}})}, {});
+  const Attributes toy{{"kind", "toy"}};
+  EXPECT_EQ(describe_category(
+                header, Category{{{"kind", "toy"}, {"color", "yellow"}}, "", {}, {}}),
+            "yellow toy");
+  EXPECT_EQ(describe_category(
+                header, Category{{{"kind", "bowl"}, {"empty", "true"}}, "", {}, {}}),
+            "empty bowl");
+  EXPECT_EQ(describe_category(
+                header, Category{{{"kind", "bowl"}, {"empty", "false"}}, "", {}, {}}),
+            "bowl that is not empty");
+  EXPECT_EQ(describe_category(header, Category{toy, "color", {"blue", "yellow"}, {}}),
+            "toy that is blue or yellow");
+  EXPECT_EQ(describe_category(header, Category{toy, "", {}, {{"color", "yellow"}}}),
+            "toy that is not yellow");
+  EXPECT_EQ(describe_category(header,
+                              Category{{{"kind", "toy"}, {"place", "box"}}, "", {}, {}}),
+            "toy whose place is box");
+  EXPECT_EQ(describe_category(header, Category{toy, "size", {"1", "2"}, {}}),
+            "toy whose size is 1 or 2");
+  EXPECT_EQ(describe_category(header, Category{}, toy), "toy");
+  EXPECT_EQ(describe_category(header, Category{}), "object");
+}
+
 // "Put all the yellow toys in the box and put all the other toys on the shelf."
 TEST(ParametersLearn, AllTheYellowToysInTheBoxAndTheOthersOnTheShelf) {
   const std::vector<WorldObject> objects{
@@ -240,10 +269,9 @@ TEST(ParametersLearn, TheOtherToysAreTheOnesNotYellow) {
   EXPECT_EQ(model.quantifier("Shelve")->category,
             (Category{{{"kind", "toy"}}, "", {}, {{"color", "yellow"}}}));
   const auto lines = describe_parameters(model, task);
-  EXPECT_NE(
-      std::find(lines.begin(), lines.end(),
-                "Box: every toy whose color is yellow (in 2 of 2 demonstrations: 1 toy)"),
-      lines.end());
+  EXPECT_NE(std::find(lines.begin(), lines.end(),
+                      "Box: every yellow toy (in 2 of 2 demonstrations: 1 toy)"),
+            lines.end());
   EXPECT_NE(std::find(lines.begin(), lines.end(),
                       "Shelve: every toy that is not yellow (in 2 of 2 demonstrations: 1 "
                       "and 2 toys)"),

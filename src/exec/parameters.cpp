@@ -5,6 +5,7 @@
 #include <set>
 #include <utility>
 
+#include "learn/parameter_words.hpp"
 #include "precon/task/catalogue.hpp"
 
 // The helpers have a namespace of their own: the unity build puts this file
@@ -247,78 +248,6 @@ bool rule_reads_arguments(const LearnedParameter* lp, const BehaviorSpec& behavi
   return false;
 }
 
-std::string article(const std::string& phrase) {
-  if (phrase.empty()) return phrase;
-  const char c = phrase.front();
-  const bool vowel = c == 'a' || c == 'e' || c == 'i' || c == 'o' || c == 'u';
-  return (vowel ? "an " : "a ") + phrase;
-}
-
-bool is_true(const std::string& v) { return v == "true"; }
-bool is_false(const std::string& v) { return v == "false"; }
-
-// Whether a value reads as a word about its object ("blue", "big") rather
-// than as a number or the name of another object ("box": a relation).
-bool adjectival(const Task& header, const std::string& value) {
-  return !attribute_number(value) && declared_attributes(header, value) == nullptr &&
-         !is_true(value) && !is_false(value);
-}
-
-std::string either(const std::vector<std::string>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) out += i + 1 == values.size() ? " or " : ", ";
-    out += values[i];
-  }
-  return out;
-}
-
-// A category in words, without its article: "toy that is blue or yellow",
-// "yellow toy", "toy that is not yellow", "empty bowl", "object".
-std::string category_words(const Task& header, const Category& category,
-                           const Attributes& declared) {
-  Attributes shared = declared;
-  for (const auto& [key, value] : category.shared) shared[key] = value;
-  std::string noun = "object";
-  std::vector<std::string> adjectives;
-  std::vector<std::string> clauses;
-  for (const auto& [key, value] : shared) {
-    if (key == "kind") {
-      noun = value;
-    } else if (is_true(value)) {
-      adjectives.push_back(key);
-    } else if (is_false(value)) {
-      clauses.push_back("that is not " + key);
-    } else if (adjectival(header, value)) {
-      adjectives.push_back(value);
-    } else {
-      clauses.push_back("whose " + key + " is " + value);
-    }
-  }
-  if (!category.varying.empty()) {
-    const bool words =
-        std::all_of(category.values.begin(), category.values.end(),
-                    [&](const std::string& v) { return adjectival(header, v); });
-    clauses.push_back((words ? "that is " : "whose " + category.varying + " is ") +
-                      either(category.values));
-  }
-  for (const auto& [key, value] : category.excluded) {
-    if (is_true(value)) {
-      clauses.push_back("that is not " + key);
-    } else if (adjectival(header, value)) {
-      clauses.push_back("that is not " + value);
-    } else {
-      clauses.push_back("whose " + key + " is not " + value);
-    }
-  }
-  std::string out;
-  for (const auto& a : adjectives) out += a + " ";
-  out += noun;
-  for (std::size_t i = 0; i < clauses.size(); ++i)
-    out += (i ? " and " : " ") + clauses[i];
-  return out;
-}
-
 std::string rule_category_words(const Task& header, const ObjectRule& rule) {
   Category category = rule.learned != nullptr ? rule.learned->category : Category{};
   if (rule.quantifier != nullptr) {
@@ -330,7 +259,7 @@ std::string rule_category_words(const Task& header, const ObjectRule& rule) {
       category.values = q.values;
     }
   }
-  return category_words(header, category, rule.spec->category);
+  return describe_category(header, category, rule.spec->category);
 }
 
 std::string range_words(const LearnedParameter& lp, const std::string& unit) {
@@ -386,15 +315,16 @@ std::optional<ArgumentProblem> check_object(
                    what + " is not an object of this world");
   }
   if (!rule.admits(*attributes)) {
-    return problem(ArgumentProblemKind::outside_category, i, step, a,
-                   what + " is not " + article(rule_category_words(header, rule)));
+    return problem(
+        ArgumentProblemKind::outside_category, i, step, a,
+        what + " is not " + detail::with_article(rule_category_words(header, rule)));
   }
   auto expected = rule_value(rule, context, done);
   if (expected && expected->value != a.value) {
     return problem(ArgumentProblemKind::against_rule, i, step, a,
                    what + ", not " + expected->value + " as " + expected->why +
                        " (allowed: " + a.value + " is " +
-                       article(rule_category_words(header, rule)) + ")");
+                       detail::with_article(rule_category_words(header, rule)) + ")");
   }
   return std::nullopt;
 }

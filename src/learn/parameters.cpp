@@ -19,7 +19,9 @@
 #include <tuple>
 #include <utility>
 
+#include "learn/parameter_words.hpp"
 #include "precon/util/error.hpp"
+#include "util/strings.hpp"
 
 namespace precon {
 
@@ -57,6 +59,9 @@ const Quantifier* ParameterModel::quantifier(std::string_view behavior) const {
 
 // Internal names kept apart from the other sources of a unity batch.
 namespace parameter_learning {
+
+using detail::either;
+using detail::with_article;
 
 using ObjectTable = std::map<std::string, Attributes, std::less<>>;
 
@@ -927,47 +932,9 @@ ParameterModel learn(const Task& task) {
 // ---------------------------------------------------------------------------
 // Words (docs/parameters.md, "In words").
 
-std::string plural(const std::string& noun) {
-  auto ends = [&](std::string_view end) {
-    return noun.size() >= end.size() &&
-           noun.compare(noun.size() - end.size(), end.size(), end) == 0;
-  };
-  if (ends("s") || ends("x") || ends("ch") || ends("sh")) return noun + "es";
-  return noun + "s";
-}
-
-std::string article(const std::string& noun) {
-  const bool vowel = !noun.empty() && std::string_view("aeiouAEIOU").find(noun[0]) !=
-                                          std::string_view::npos;
-  return vowel ? "an " : "a ";
-}
-
 std::string noun_of(const Category& category) {
   auto kind = category.shared.find("kind");
   return kind == category.shared.end() ? "object" : kind->second;
-}
-
-std::string either(const std::vector<std::string>& values, std::string_view word) {
-  std::string text;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) text += i + 1 == values.size() ? " " + std::string(word) + " " : ", ";
-    text += values[i];
-  }
-  return text;
-}
-
-// "toy whose size is small that is blue or yellow": the noun and what
-// narrows it.
-std::string described(const Category& category) {
-  std::string text = noun_of(category);
-  std::vector<std::string> whose;
-  for (const auto& [key, value] : category.shared) {
-    if (key != "kind") whose.push_back(key + " is " + value);
-  }
-  if (!whose.empty()) text += " whose " + either(whose, "and");
-  if (!category.varying.empty()) text += " that is " + either(category.values, "or");
-  for (const auto& [key, value] : category.excluded) text += " that is not " + value;
-  return text;
 }
 
 std::string steps_words(std::size_t n) {
@@ -1056,17 +1023,18 @@ std::string number_words(const LearnedParameter& learned) {
          ")";
 }
 
-std::string object_words(const LearnedParameter& learned) {
+std::string object_words(const LearnedParameter& learned, const Task& header) {
   if (learned.constant)
     return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
-  const std::string noun = described(learned.category);
-  const std::string head = learned.any ? "any " + noun : article(noun) + noun;
+  const std::string noun = describe_category(header, learned.category);
+  const std::string head = learned.any ? "any " + noun : with_article(noun);
   return head + " (" + std::to_string(learned.seen.size()) + " of " +
-         std::to_string(learned.available) + " " + plural(noun_of(learned.category)) +
-         " seen, " + steps_words(learned.uses) + ")";
+         std::to_string(learned.available) + " " +
+         plural_noun(noun_of(learned.category)) + " seen, " + steps_words(learned.uses) +
+         ")";
 }
 
-std::string quantifier_words(const Quantifier& q) {
+std::string quantifier_words(const Quantifier& q, const Task& header) {
   std::set<std::size_t> distinct(q.counts.begin(), q.counts.end());
   distinct.erase(0);
   const auto showing = static_cast<std::size_t>(std::count_if(
@@ -1075,10 +1043,10 @@ std::string quantifier_words(const Quantifier& q) {
   for (std::size_t c : distinct) counts.push_back(std::to_string(c));
   const std::string noun = noun_of(q.category);
   const bool one = distinct.size() == 1 && *distinct.begin() == 1;
-  return q.behavior + ": every " + described(q.category) + " (in " +
+  return q.behavior + ": every " + describe_category(header, q.category) + " (in " +
          std::to_string(showing) + " of " + std::to_string(q.demonstrations) +
-         " demonstrations: " + either(counts, "and") + " " + (one ? noun : plural(noun)) +
-         ")";
+         " demonstrations: " + either(counts, "and") + " " +
+         (one ? noun : plural_noun(noun)) + ")";
 }
 
 std::vector<std::string> describe(const ParameterModel& model, const Task& header) {
@@ -1087,13 +1055,13 @@ std::vector<std::string> describe(const ParameterModel& model, const Task& heade
     const std::string head = learned.behavior + "'s " + learned.name + ": ";
     lines.push_back(head + (learned.kind == ParameterKind::number
                                 ? number_words(learned)
-                                : object_words(learned)));
+                                : object_words(learned, header)));
     if (learned.rule)
       lines.push_back(head + list_words(*learned.rule, header, learned.behavior));
     if (learned.choice)
       lines.push_back(head + choice_words(*learned.choice, learned.category));
   }
-  for (const auto& q : model.quantifiers) lines.push_back(quantifier_words(q));
+  for (const auto& q : model.quantifiers) lines.push_back(quantifier_words(q, header));
   for (const auto& choice : model.choices)
     lines.push_back(list_words(choice.rule, header, ""));
   return lines;
@@ -1108,6 +1076,87 @@ ParameterModel learn_parameters(const Task& task) {
 std::vector<std::string> describe_parameters(const ParameterModel& model,
                                              const Task& header) {
   return parameter_learning::describe(model, header);
+}
+
+namespace detail {
+
+std::string with_article(const std::string& phrase) {
+  const bool vowel = !phrase.empty() && std::string_view("aeiouAEIOU").find(phrase[0]) !=
+                                            std::string_view::npos;
+  return (vowel ? "an " : "a ") + phrase;
+}
+
+std::string either(const std::vector<std::string>& values, std::string_view word) {
+  std::string text;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) text += i + 1 == values.size() ? " " + std::string(word) + " " : ", ";
+    text += values[i];
+  }
+  return text;
+}
+
+}  // namespace detail
+
+namespace parameter_learning {
+
+bool names_object(const Task& header, std::string_view value) {
+  return std::any_of(header.objects.begin(), header.objects.end(),
+                     [&](const WorldObject& o) { return o.name == value; });
+}
+
+// Whether a value reads as a word about its object ("blue", "big") rather
+// than as a number, a truth value or the name of another object ("box": a
+// relation).
+bool adjectival(const Task& header, const std::string& value) {
+  return !attribute_number(value) && !names_object(header, value) && value != "true" &&
+         value != "false";
+}
+
+}  // namespace parameter_learning
+
+std::string describe_category(const Task& header, const Category& category,
+                              const Attributes& declared) {
+  using parameter_learning::adjectival;
+  Attributes shared = declared;
+  for (const auto& [key, value] : category.shared) shared[key] = value;
+  std::string noun = "object";
+  std::vector<std::string> adjectives;
+  std::vector<std::string> clauses;
+  for (const auto& [key, value] : shared) {
+    if (key == "kind") {
+      noun = value;
+    } else if (value == "true") {
+      adjectives.push_back(key);
+    } else if (value == "false") {
+      clauses.push_back("that is not " + key);
+    } else if (adjectival(header, value)) {
+      adjectives.push_back(value);
+    } else {
+      clauses.push_back("whose " + key + " is " + value);
+    }
+  }
+  if (!category.varying.empty()) {
+    const bool words =
+        std::all_of(category.values.begin(), category.values.end(),
+                    [&](const std::string& v) { return adjectival(header, v); });
+    clauses.push_back((words ? "that is " : "whose " + category.varying + " is ") +
+                      detail::either(category.values, "or"));
+  }
+  for (const auto& [key, value] : category.excluded) {
+    if (value == "true") {
+      clauses.push_back("that is not " + key);
+    } else if (adjectival(header, value)) {
+      clauses.push_back("that is not " + value);
+    } else {
+      clauses.push_back("whose " + key + " is not " + value);
+    }
+  }
+  std::string text;
+  for (const auto& adjective : adjectives) text += adjective + " ";
+  text += noun;
+  for (std::size_t i = 0; i < clauses.size(); ++i)
+    text += (i ? " and " : " ") + clauses[i];
+  return text;
 }
 
 }  // namespace precon

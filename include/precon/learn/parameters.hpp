@@ -122,7 +122,7 @@ struct Quantifier {
   std::string behavior;
   std::string parameter;
   Category category{};
-  std::size_t demonstrations = 0;  // the demonstrations that show it (all)
+  std::size_t demonstrations = 0;     // the demonstrations that show it (all)
   std::vector<std::size_t> counts{};  // objects done, per demonstration
   friend bool operator==(const Quantifier&, const Quantifier&) = default;
 };
@@ -137,7 +137,8 @@ struct BehaviorChoice {
 };
 
 struct ParameterModel {
-  std::vector<LearnedParameter> parameters{};  // by behavior (catalogue order), then parameter
+  std::vector<LearnedParameter>
+      parameters{};  // by behavior (catalogue order), then parameter
   std::vector<Quantifier> quantifiers{};
   std::vector<BehaviorChoice> choices{};
 
@@ -156,6 +157,15 @@ struct ParameterModel {
 // demonstrations record no state (choices between behaviors need only
 // states). docs/parameters.md, "What is learned", states each rule.
 [[nodiscard]] ParameterModel learn_parameters(const Task& task);
+
+// A category in words, without its article, the one wording of every
+// saying of parameters (describe_parameters, check's messages): "yellow
+// toy", "empty bowl", "toy that is blue or yellow", "toy that is not
+// yellow", "toy whose place is box" (a value naming an object of `header` is
+// a relation), "object". `declared`: attributes the parameter's declaration
+// requires, read as if shared.
+[[nodiscard]] std::string describe_category(const Task& header, const Category& category,
+                                            const Attributes& declared = {});
 
 // What was learned, in words, a line each ("Clean's toy: a toy that is blue
 // or yellow (2 of 3 toys seen, in 4 steps)", "Put: every toy (in 3 of 3
