@@ -624,19 +624,31 @@ std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& wor
                                              const std::string& name,
                                              const Category& category, bool quantified) {
   std::vector<ChoiceDecision> decisions;
+  // The objects of the category in a world, found once for the steps that
+  // share the world (a stretch between two recorded states; every
+  // demonstration that records none).
+  std::size_t members_of = kNoWorld;
+  std::vector<const WorldState::value_type*> members;
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     const auto& steps = task.demonstrations[d].steps;
-    std::set<std::string, std::less<>> used;
+    std::set<std::string_view, std::less<>> used;
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const Step& step = steps[i];
       if (step.behavior != behavior) continue;
       const Argument* given = argument_of(step, name);
       if (!given) continue;
+      if (const std::size_t index = worlds.index(d, i); index != members_of) {
+        members.clear();
+        for (const auto& entry : worlds.world(index)) {
+          if (in_category(entry.second, category)) members.push_back(&entry);
+        }
+        members_of = index;
+      }
       ChoiceDecision decision;
       std::optional<std::size_t> chosen;
       std::optional<std::size_t> first_not_used;
-      for (const auto& [object, attributes] : worlds.world(worlds.index(d, i))) {
-        if (!in_category(attributes, category)) continue;
+      for (const auto* member : members) {
+        const auto& [object, attributes] = *member;
         if (quantified && used.contains(object) && object != given->value) continue;
         if (object == given->value) chosen = decision.copies.size();
         if (!first_not_used && !used.contains(object))
@@ -669,8 +681,10 @@ std::optional<ObjectChoice> learn_choice(const Task& task, const Worlds& worlds,
   if (decisions.empty()) return std::nullopt;
   std::set<std::pair<std::string, std::string>> tests;
   std::set<std::string> orders;
+  std::set<const Attributes*> read;  // candidates shared by the steps of one world
   for (const auto& decision : decisions) {
     for (const Attributes* attributes : decision.copies) {
+      if (!read.insert(attributes).second) continue;
       for (const auto& [key, value] : *attributes) {
         if (attribute_number(value)) {
           orders.insert(key);
@@ -747,7 +761,7 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& world
                                            const std::string& behavior,
                                            const std::string& name,
                                            const ObjectTable& universe) {
-  std::vector<std::set<std::string, std::less<>>> done(task.demonstrations.size());
+  std::vector<std::set<std::string_view, std::less<>>> done(task.demonstrations.size());
   std::vector<std::string> seen;
   std::set<std::string, std::less<>> known;
   std::size_t showing = 0;
