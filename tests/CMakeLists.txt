@@ -58,6 +58,7 @@ precon_test(precon_core_tests
   markup_test.cpp
   utf8_test.cpp
   evaluate_test.cpp
+  order_evidence_test.cpp
   LINK precon_core LIBS rapidcheck)
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <utility>
 
 #include "precon/util/hash.hpp"
@@ -105,8 +107,8 @@ double log_beta(double a, double b) {
 
 }  // namespace
 
-std::optional<double> count_linear_extensions(const Relation& order,
-                                              std::size_t max_downsets) {
+std::optional<double> count_linear_extensions_by_layers(const Relation& order,
+                                                        std::size_t max_downsets) {
   const std::size_t n = order.size();
   if (n > 64) return std::nullopt;
   std::vector<std::uint64_t> pred = predecessor_masks(order);
@@ -136,6 +138,146 @@ std::optional<double> count_linear_extensions(const Relation& order,
     if (seen > max_downsets) return std::nullopt;
   }
   return layer.empty() ? 0.0 : layer.front().second;
+}
+
+namespace {
+
+// What counting in integers found.
+struct IntegerCount {
+  enum class Outcome { exact, unaffordable, too_large } outcome = Outcome::exact;
+  double value = 0;
+};
+
+// Every integer up to 2^53 is a double; the layered count's sums are exact
+// below it.
+constexpr std::uint64_t kExactInDouble = std::uint64_t{1} << 53;
+
+// The layered count in 64-bit integers, each layer's downsets found by an
+// open-addressing table instead of a sort. Exact, and equal to the layered
+// count in doubles whenever the count is at most 2^53: every partial sum
+// there is at most the number of extensions of its downset S, which is at
+// most the whole count (an extension of S followed by one of the rest is
+// one of the whole order, S being a downset), so each double addition is of
+// integers with an integer result below 2^53, exact in any order. Above
+// 2^53 (or on overflow) the doubles' rounding depends on the order of the
+// sums: too_large, and the caller counts in doubles. unaffordable exactly
+// when the layered count gives up: more than max_downsets downsets in all.
+IntegerCount count_in_integers(const std::vector<std::uint64_t>& pred,
+                               std::size_t max_downsets) {
+  const std::size_t n = pred.size();
+  std::vector<std::uint64_t> sets{0};
+  std::vector<std::uint64_t> ways{1};
+  std::size_t seen = 1;
+  // The table: keys 0 for free slots (the empty set is only in layer 0).
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> slot_of;  // index into the next layer
+  std::vector<std::uint64_t> next_sets;
+  std::vector<std::uint64_t> next_ways;
+  std::vector<std::size_t> used;
+  for (std::size_t k = 0; k < n && !sets.empty(); ++k) {
+    const std::size_t room = std::min(sets.size() * (n - k), max_downsets) + 1;
+    const std::size_t capacity = std::bit_ceil(2 * room + 2);
+    if (keys.size() < capacity) {
+      keys.assign(capacity, 0);
+      slot_of.assign(capacity, 0);
+    }
+    const std::size_t mask = keys.size() - 1;
+    next_sets.clear();
+    next_ways.clear();
+    used.clear();
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      const std::uint64_t set = sets[i];
+      for (std::size_t a = 0; a < n; ++a) {
+        const std::uint64_t bit = std::uint64_t{1} << a;
+        if ((set & bit) != 0 || (pred[a] & ~set) != 0) continue;
+        const std::uint64_t key = set | bit;
+        std::size_t at = static_cast<std::size_t>(mix64(key)) & mask;
+        while (keys[at] != 0 && keys[at] != key) at = (at + 1) & mask;
+        if (keys[at] == 0) {
+          if (seen + next_sets.size() + 1 > max_downsets)
+            return {IntegerCount::Outcome::unaffordable, 0};
+          keys[at] = key;
+          slot_of[at] = static_cast<std::uint32_t>(next_sets.size());
+          used.push_back(at);
+          next_sets.push_back(key);
+          next_ways.push_back(ways[i]);
+        } else {
+          std::uint64_t& sum = next_ways[slot_of[at]];
+          if (__builtin_add_overflow(sum, ways[i], &sum))
+            return {IntegerCount::Outcome::too_large, 0};
+        }
+      }
+    }
+    for (std::size_t at : used) keys[at] = 0;
+    seen += next_sets.size();
+    sets.swap(next_sets);
+    ways.swap(next_ways);
+  }
+  if (sets.empty()) return {IntegerCount::Outcome::exact, 0.0};
+  if (ways.front() > kExactInDouble) return {IntegerCount::Outcome::too_large, 0};
+  return {IntegerCount::Outcome::exact, static_cast<double>(ways.front())};
+}
+
+// The counts asked for, by relation: learning a model weighs each covering
+// pair with a count of the order without it, and eval learns up to 70
+// models, most of them with the whole model's order. Bounded: cleared when
+// full (a count is at most milliseconds to redo).
+class ExtensionCounts {
+ public:
+  std::optional<std::optional<double>> find(const std::vector<std::uint64_t>& key) {
+    std::lock_guard lock(mutex_);
+    auto it = counts_.find(key);
+    if (it == counts_.end()) return std::nullopt;
+    return it->second;
+  }
+  void add(std::vector<std::uint64_t> key, std::optional<double> count) {
+    std::lock_guard lock(mutex_);
+    if (counts_.size() >= kMaxEntries) counts_.clear();
+    counts_.emplace(std::move(key), count);
+  }
+
+ private:
+  static constexpr std::size_t kMaxEntries = 4096;
+  std::mutex mutex_;
+  std::map<std::vector<std::uint64_t>, std::optional<double>> counts_;
+};
+
+ExtensionCounts& extension_counts() {
+  static ExtensionCounts counts;
+  return counts;
+}
+
+std::optional<double> count_uncached(const Relation& order,
+                                     const std::vector<std::uint64_t>& pred,
+                                     std::size_t max_downsets) {
+  const IntegerCount count = count_in_integers(pred, max_downsets);
+  switch (count.outcome) {
+    case IntegerCount::Outcome::exact:
+      return count.value;
+    case IntegerCount::Outcome::unaffordable:
+      return std::nullopt;
+    case IntegerCount::Outcome::too_large:
+      break;
+  }
+  return count_linear_extensions_by_layers(order, max_downsets);
+}
+
+}  // namespace
+
+std::optional<double> count_linear_extensions(const Relation& order,
+                                              std::size_t max_downsets) {
+  const std::size_t n = order.size();
+  if (n > 64) return std::nullopt;
+  // The key: the size, the limit, then each element's predecessors (which
+  // are the relation).
+  std::vector<std::uint64_t> key{n, max_downsets};
+  const std::vector<std::uint64_t> pred = predecessor_masks(order);
+  key.insert(key.end(), pred.begin(), pred.end());
+  ExtensionCounts& counts = extension_counts();
+  if (auto known = counts.find(key)) return *known;
+  std::optional<double> count = count_uncached(order, pred, max_downsets);
+  counts.add(std::move(key), count);
+  return count;
 }
 
 double fraction_before(const Relation& order, std::size_t x, std::size_t y,

@@ -20,9 +20,18 @@ using Relation = std::vector<std::vector<bool>>;
 // has, counted exactly by dynamic programming over its downsets (the sets of
 // elements that can be done first). nullopt when there are more than 64
 // elements or more than `max_downsets` downsets: the count is then not
-// affordable. A double: the counts reach n!.
+// affordable. A double: the counts reach n!. Counted in integers (and in
+// doubles, as count_linear_extensions_by_layers does, only above 2^53, where
+// the doubles round) and kept by relation: the same relation is counted
+// once in a process.
 [[nodiscard]] std::optional<double> count_linear_extensions(const Relation& order,
                                                             std::size_t max_downsets);
+
+// The same count layer by layer in doubles, each layer sorted by mask: the
+// definition count_linear_extensions keeps to the bit (its oracle in the
+// tests), and what it uses above 2^53.
+[[nodiscard]] std::optional<double> count_linear_extensions_by_layers(
+    const Relation& order, std::size_t max_downsets);
 
 // Downsets above this many make the exact count too costly.
 inline constexpr std::size_t kMaxDownsets = std::size_t{1} << 16;
