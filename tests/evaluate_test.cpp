@@ -385,18 +385,8 @@ bool same_verdict(const Verdict& a, const Verdict& b) {
          a.reasons == b.reasons;
 }
 
-// eval learns each fold from the model's event log, never from a Task, and
-// builds only the checked demonstrations' steps: its report is the old
-// path's, verdict for verdict and point for point, with the held-out and
-// curve limits sampling (or not) and the constraint options varied.
-RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
-  Task full = task(*test::random_demonstrations({7, 14, 9, 4}));
-  RC_PRE(full.demonstrations.size() >= 2);
-  EvaluateOptions options;
-  options.max_held_out = *rc::gen::inRange<std::size_t>(1, 16);
-  options.max_curve_points = *rc::gen::inRange<std::size_t>(2, 16);
-  if (*rc::gen::arbitrary<bool>()) options.constraints.order_support = Amount(3, 4);
-  if (*rc::gen::arbitrary<bool>()) options.constraints.confidence = Amount(19, 20);
+// Every verdict, reason and curve point of eval is relearning's.
+void expect_the_oracle(const Task& full, const EvaluateOptions& options) {
   EvaluationReport r = evaluate(full, options);
   OracleReport oracle = evaluate_by_relearning(full, options);
   RC_ASSERT(r.held_out.size() == oracle.held_out.size());
@@ -414,6 +404,58 @@ RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
     for (Mode mode : {Mode::imitate, Mode::generalize})
       RC_ASSERT(r.curve[i].accepted[mode] == oracle.curve[i].accepted[mode]);
   }
+}
+
+// eval learns each fold from the model's event log, never from a Task, and
+// builds only the checked demonstrations' steps: its report is the old
+// path's, verdict for verdict and point for point, with the held-out and
+// curve limits sampling (or not) and the constraint options varied.
+RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
+  Task full = task(*test::random_demonstrations({7, 14, 9, 4}));
+  RC_PRE(full.demonstrations.size() >= 2);
+  EvaluateOptions options;
+  options.max_held_out = *rc::gen::inRange<std::size_t>(1, 16);
+  options.max_curve_points = *rc::gen::inRange<std::size_t>(2, 16);
+  if (*rc::gen::arbitrary<bool>()) options.constraints.order_support = Amount(3, 4);
+  if (*rc::gen::arbitrary<bool>()) options.constraints.confidence = Amount(19, 20);
+  expect_the_oracle(full, options);
+}
+
+// eval learns each fold by assembling blocks of demonstrations (cut at the
+// held-out ones and the curve sizes) as shards, counting a block's
+// neighbours and unit log again only when the fold removes other behaviors
+// or finds other units: the same report as relearning, over tasks whose
+// folds do that (a threshold that removes behaviors or not, a declared
+// catalogue with a behavior nobody does, told facts, few behaviors and
+// many demonstrations per block).
+RC_GTEST_PROP(Evaluate, TheBlocksOfAFoldAreRelearningIt, ()) {
+  const int behaviors = *rc::gen::inRange(1, 5);
+  const std::string demonstrations =
+      *test::random_demonstrations({behaviors + 1, 40, 7, 3});
+  std::string yaml = "threshold: " +
+                     *rc::gen::element<std::string>("0", "0.25", "0.5", "0.75", "1") +
+                     "\n";
+  const bool catalogue = *rc::gen::arbitrary<bool>();
+  if (catalogue) {
+    yaml += "behaviors:\n";
+    for (int b = 0; b < behaviors; ++b)
+      yaml += "  b" + std::to_string(b) + ": {amounts: [1, 2], unit: cup}\n";
+    yaml += "  z: {name: Never done}\n";
+    if (*rc::gen::arbitrary<bool>()) yaml += "optional: [b0]\n";
+  }
+  yaml += "demonstrations:\n";
+  std::size_t from = 0;
+  for (auto to = demonstrations.find('\n'); to != std::string::npos;
+       to = demonstrations.find('\n', from)) {
+    yaml += "  - " + demonstrations.substr(from, to - from) + "\n";
+    from = to + 1;
+  }
+  Task full = parse_task_yaml(yaml, "test.yaml");
+  RC_PRE(full.demonstrations.size() >= 2);
+  EvaluateOptions options;
+  options.max_held_out = *rc::gen::inRange<std::size_t>(1, 6);
+  options.max_curve_points = *rc::gen::inRange<std::size_t>(2, 6);
+  expect_the_oracle(full, options);
 }
 
 }  // namespace

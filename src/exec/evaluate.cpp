@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
@@ -273,13 +274,156 @@ std::vector<Step> steps_of(const Model& model, std::size_t d) {
   return steps;
 }
 
-// A model learned from some of the demonstrations (`keep`), and its
-// constraints: what the others are judged against.
+// Demonstrations [from, to) of the model as a task of their own (see
+// logged_with).
+LoggedTask logged_range(const Model& model, std::size_t from, std::size_t to) {
+  std::vector<std::size_t> keep;
+  for (std::size_t d = from; d < to; ++d) keep.push_back(d);
+  return logged_with(model, keep);
+}
+
+std::vector<std::string> removed_behaviors(const std::vector<Removal>& removed) {
+  std::vector<std::string> out;
+  for (const auto& r : removed) out.push_back(r.behavior);
+  return out;
+}
+
+// What a unit log is written from: each unit's ID and members (the counts
+// of demonstrations are the log's, not its input).
+bool same_units(const std::vector<Unit>& a, const std::vector<Unit>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const Unit& x, const Unit& y) {
+                      return x.id == y.id && x.members == y.members;
+                    });
+}
+
+bool same_behaviors(const Catalogue& a, const Catalogue& b) {
+  return std::equal(
+      a.behaviors().begin(), a.behaviors().end(), b.behaviors().begin(),
+      b.behaviors().end(),
+      [](const BehaviorSpec& x, const BehaviorSpec& y) { return x.id == y.id; });
+}
+
+// The model's demonstrations cut into blocks (at every held-out
+// demonstration and every size of the learning curve), each learned as a
+// shard of learn/shard.hpp: a fold is a run of whole blocks, and learning
+// it is assembling their shards (assemble_shards gives exactly what
+// Model::learn gives for the blocks' demonstrations in order), so what a
+// block contributes to normalization is found once, not once per fold:
+// relevance's counts and choice evidence always; its neighbour table and
+// unit log under the plan and units of all the demonstrations, which are
+// the fold's unless the fold removes other behaviors or finds other units
+// (a behavior at relevance's threshold, a generalized behavior only the
+// held-out demonstration broke), when the fold's blocks are counted again
+// under its own. What is left per fold is the concatenation, the prefix
+// index and the constraints.
+class Blocks {
+ public:
+  // `cuts`: increasing, the first 0 and the last the number of
+  // demonstrations; block i is [cuts[i], cuts[i+1]).
+  Blocks(const Model& model, std::vector<std::size_t> cuts)
+      : model_(model), cuts_(std::move(cuts)) {
+    for (std::size_t i = 0; i + 1 < cuts_.size(); ++i) {
+      shards_.push_back(logged_range(model, cuts_[i], cuts_[i + 1]));
+      relevance_.push_back(relevance_of(shards_.back()));
+    }
+    all_ = plan_of(relevance_);
+    if (!all_) return;
+    for (const auto& shard : shards_) neighbours_.push_back(neighbours_of(shard, *all_));
+    ShardNeighbours merged = neighbours_.front();
+    for (std::size_t i = 1; i < neighbours_.size(); ++i)
+      merge_neighbours(merged, neighbours_[i]);
+    units_ = units_of(merged, *all_);
+    for (const auto& shard : shards_)
+      unit_logs_.push_back(unit_log_of(shard, *all_, units_));
+  }
+
+  // The block that starts at demonstration d.
+  [[nodiscard]] std::size_t starting_at(std::size_t d) const {
+    auto at = std::lower_bound(cuts_.begin(), cuts_.end(), d);
+    if (at == cuts_.end() || *at != d) throw InternalError("no block starts there");
+    return static_cast<std::size_t>(at - cuts_.begin());
+  }
+
+  // The model Model::learn gives for the demonstrations of blocks `chosen`
+  // (increasing) in order, as eval learned each fold before (logged_with).
+  [[nodiscard]] Model learn(const std::vector<std::size_t>& chosen) const {
+    std::vector<ShardRelevance> relevance;
+    for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
+    std::optional<ShardPlan> plan = plan_of(relevance);
+    if (!plan || !all_) return Model::learn(logged_with(model_, demonstrations_of(chosen)));
+    const bool same_removed =
+        removed_behaviors(plan->removed) == removed_behaviors(all_->removed);
+    std::vector<ShardNeighbours> own_neighbours;
+    own_neighbours.reserve(same_removed ? 0 : chosen.size());  // references are kept
+    auto neighbours = [&](std::size_t b) -> const ShardNeighbours& {
+      if (same_removed) return neighbours_[b];
+      own_neighbours.push_back(neighbours_of(shards_[b], *plan));
+      return own_neighbours.back();
+    };
+    ShardNeighbours merged = neighbours(chosen.front());
+    for (std::size_t i = 1; i < chosen.size(); ++i)
+      merge_neighbours(merged, neighbours(chosen[i]));
+    std::vector<Unit> units = units_of(merged, *plan);
+    const bool reuse = same_removed && same_units(units, units_);
+    std::vector<ShardUnitLog> own_logs;
+    own_logs.reserve(reuse ? 0 : chosen.size());  // pointers into it are kept
+    std::vector<const LoggedTask*> shards;
+    std::vector<const ShardUnitLog*> logs;
+    for (std::size_t b : chosen) {
+      shards.push_back(&shards_[b]);
+      if (reuse) {
+        logs.push_back(&unit_logs_[b]);
+      } else {
+        own_logs.push_back(unit_log_of(shards_[b], *plan, units));
+        logs.push_back(&own_logs.back());
+      }
+    }
+    return assemble_shards(*plan, std::move(units), shards, logs);
+  }
+
+  [[nodiscard]] std::size_t size() const { return shards_.size(); }
+
+ private:
+  // The plan of round 1 with the model's own header: every block has the
+  // model's catalogue, which a catalogue rebuilt from the blocks lists in
+  // the same order (checked) but without what only the model's keeps (the
+  // units of measure, the parameters). nullopt if it were another order:
+  // then the fold is learned at once.
+  [[nodiscard]] std::optional<ShardPlan> plan_of(
+      const std::vector<ShardRelevance>& relevance) const {
+    ShardPlan plan = plan_shards(relevance);
+    if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
+    plan.header = model_.header();
+    return plan;
+  }
+
+  [[nodiscard]] std::vector<std::size_t> demonstrations_of(
+      const std::vector<std::size_t>& chosen) const {
+    std::vector<std::size_t> out;
+    for (std::size_t b : chosen) {
+      for (std::size_t d = cuts_[b]; d < cuts_[b + 1]; ++d) out.push_back(d);
+    }
+    return out;
+  }
+
+  const Model& model_;
+  std::vector<std::size_t> cuts_;
+  std::vector<LoggedTask> shards_;
+  std::vector<ShardRelevance> relevance_;
+  // Rounds 2 and 3 of every block under the plan of all of them.
+  std::optional<ShardPlan> all_;
+  std::vector<Unit> units_;
+  std::vector<ShardNeighbours> neighbours_;
+  std::vector<ShardUnitLog> unit_logs_;
+};
+
+// A model learned from some of the demonstrations, and its constraints:
+// what the others are judged against.
 class Fold {
  public:
-  Fold(const Model& model, const std::vector<std::size_t>& keep,
-       const ConstraintOptions& options)
-      : model_(std::make_shared<const Model>(Model::learn(logged_with(model, keep)))),
+  Fold(Model learned, const ConstraintOptions& options)
+      : model_(std::make_shared<const Model>(std::move(learned))),
         constraints_(LearnedTask(model_).constraints(options)) {}
 
   [[nodiscard]] ByMode<Verdict> judge(const std::vector<Step>& steps) const {
@@ -297,18 +441,18 @@ class Fold {
   std::shared_ptr<const Constraints> constraints_;
 };
 
-std::vector<std::size_t> all_but(std::size_t n, std::size_t left_out) {
-  std::vector<std::size_t> out;
-  out.reserve(n - 1);
-  for (std::size_t d = 0; d < n; ++d) {
-    if (d != left_out) out.push_back(d);
+// Where the blocks are cut: at each held-out demonstration and after it,
+// and at each curve size.
+std::vector<std::size_t> cuts_for(std::size_t n, const std::vector<std::size_t>& held,
+                                  const std::vector<std::size_t>& sizes) {
+  std::vector<std::size_t> out{0, n};
+  for (std::size_t d : held) {
+    out.push_back(d);
+    out.push_back(d + 1);
   }
-  return out;
-}
-
-std::vector<std::size_t> first(std::size_t n) {
-  std::vector<std::size_t> out(n);
-  for (std::size_t d = 0; d < n; ++d) out[d] = d;
+  out.insert(out.end(), sizes.begin(), sizes.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -334,6 +478,7 @@ class Evaluation {
     std::vector<std::size_t> sizes = curve_sizes(n, options_.max_curve_points);
     total_ = held.size() + sizes.size();
     tick();
+    blocks_.emplace(model_, cuts_for(n, held, sizes));
     for (std::size_t d : held) leave_out(d);
     for (Mode mode : {Mode::imitate, Mode::generalize})
       report_.modes[mode] = summarize(report_.held_out, mode);
@@ -348,14 +493,23 @@ class Evaluation {
   }
 
   void leave_out(std::size_t d) {
-    Fold fold(model_, all_but(report_.demonstrations, d), options_.constraints);
+    // Every block but d's own.
+    const std::size_t own = blocks_->starting_at(d);
+    std::vector<std::size_t> chosen;
+    for (std::size_t b = 0; b < blocks_->size(); ++b) {
+      if (b != own) chosen.push_back(b);
+    }
+    Fold fold(blocks_->learn(chosen), options_.constraints);
     report_.held_out.push_back(HeldOut{d, fold.judge(steps_of(model_, d))});
     ++done_;
     tick();
   }
 
   void add_point(std::size_t size) {
-    Fold fold(model_, first(size), options_.constraints);
+    // The blocks before the one that starts at `size`.
+    std::vector<std::size_t> chosen(blocks_->starting_at(size));
+    for (std::size_t b = 0; b < chosen.size(); ++b) chosen[b] = b;
+    Fold fold(blocks_->learn(chosen), options_.constraints);
     CurvePoint point;
     point.demonstrations = size;
     point.checked = later(report_.demonstrations, size, options_.max_held_out);
@@ -395,6 +549,7 @@ class Evaluation {
 
   const Model& model_;
   const EvaluateOptions& options_;
+  std::optional<Blocks> blocks_;
   EvaluationReport report_;
   std::size_t done_ = 0;
   std::size_t total_ = 0;
