@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "exec/evaluate.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
@@ -314,6 +315,33 @@ void BM_ConstraintsDoubling(benchmark::State& state) {
     benchmark::DoNotOptimize(c);
     return models[i].event_log().step_count();
   });
+}
+
+// `precon eval` in process (parse, learn, leave-one-out and the learning
+// curve with the default limits: 50 held out, 20 points) on the logs of
+// N / 8 ... N demonstrations, per event; eval_over_learn: its median time
+// at N over learning that log's (issue 32's target: 2).
+void BM_EvalDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
+                              static_cast<std::size_t>(state.range(1)));
+  std::vector<double> learn_times;
+  measure_doubling(state, [&](std::size_t i) {
+    auto start = Clock::now();
+    auto model = std::make_shared<const precon::Model>(
+        precon::Model::learn(precon::parse_logged_text(texts[i], "bench.txt")));
+    if (i == texts.size() - 1)
+      learn_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    precon::LearnedTask learned(model);
+    precon::EvaluationReport report = precon::evaluate(learned, {});
+    benchmark::DoNotOptimize(report);
+    return model->event_log().step_count();
+  });
+  std::sort(learn_times.begin(), learn_times.end());
+  const double events = static_cast<double>(
+      precon::parse_logged_text(texts.back(), "bench.txt").log.step_count());
+  const double eval_time = state.counters["ns_per_event_N"] * events / 1e9;
+  state.counters["eval_over_learn"] = eval_time / learn_times[learn_times.size() / 2];
 }
 
 // Constraints::learn on a learned model, per event of the log.
@@ -603,6 +631,11 @@ void register_all() {
         ->Iterations(full ? 21 : 3)
         ->Unit(benchmark::kMillisecond);
   }
+  // Issue 32: eval at A = 20, N = 100,000 (quick: 1,000).
+  benchmark::RegisterBenchmark("BM_EvalDoubling", BM_EvalDoubling)
+      ->Args({20, full ? 100000 : 1000})
+      ->Iterations(full ? 5 : 3)
+      ->Unit(benchmark::kMillisecond);
   // next(): imitate over every size; generalize up to A = 200 instances.
   for (auto a : sizes_a) {
     for (auto n : sizes_n) {

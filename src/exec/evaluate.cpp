@@ -1,9 +1,11 @@
 #include "exec/evaluate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <utility>
 
+#include "learn/merge.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
@@ -336,6 +338,12 @@ class Blocks {
     units_ = units_of(merged, *all_);
     for (const auto& shard : shards_)
       unit_logs_.push_back(unit_log_of(shard, *all_, units_));
+    for (std::size_t b = 0; b < shards_.size(); ++b) {
+      const std::array<const LoggedTask*, 1> shard{&shards_[b]};
+      const std::array<const ShardUnitLog*, 1> log{&unit_logs_[b]};
+      block_models_.push_back(assemble_shards(*all_, units_, shard, log));
+      statistics_.push_back(Constraints::count(block_models_.back()));
+    }
   }
 
   // The block that starts at demonstration d.
@@ -379,7 +387,9 @@ class Blocks {
         logs.push_back(&own_logs.back());
       }
     }
-    return assemble_shards(*plan, std::move(units), shards, logs);
+    Model fold = assemble_shards(*plan, std::move(units), shards, logs);
+    if (!reuse) return fold;
+    return fold.with_constraint_statistics(statistics_of(chosen));
   }
 
   [[nodiscard]] std::size_t size() const { return shards_.size(); }
@@ -396,6 +406,23 @@ class Blocks {
     if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
     plan.header = model_.header();
     return plan;
+  }
+
+  // The constraint statistics of blocks `chosen` with the units of all the
+  // demonstrations: their blocks' added up (detail::statistics_of_union,
+  // what merging two models from their statistics does), which is counting
+  // them at once.
+  [[nodiscard]] ConstraintStatistics statistics_of(
+      const std::vector<std::size_t>& chosen) const {
+    std::vector<UnitId> same(units_.size());
+    for (UnitId u = 0; u < same.size(); ++u) same[u] = u;
+    std::vector<detail::StatisticsPart> parts;
+    std::size_t start = 0;
+    for (std::size_t b : chosen) {
+      parts.push_back({&block_models_[b], same, statistics_[b], start});
+      start += cuts_[b + 1] - cuts_[b];
+    }
+    return detail::statistics_of_union(units_.size(), parts);
   }
 
   [[nodiscard]] std::vector<std::size_t> demonstrations_of(
@@ -416,6 +443,10 @@ class Blocks {
   std::vector<Unit> units_;
   std::vector<ShardNeighbours> neighbours_;
   std::vector<ShardUnitLog> unit_logs_;
+  // Each block learned alone with those units, and its constraint
+  // statistics.
+  std::vector<Model> block_models_;
+  std::vector<ConstraintStatistics> statistics_;
 };
 
 // A model learned from some of the demonstrations, and its constraints:

@@ -101,12 +101,7 @@ std::optional<std::vector<UnitId>> places_of_units(const Model& model,
 }
 
 // One of the merged models, with where its units and demonstrations go.
-struct Part {
-  const Model* model;
-  std::vector<UnitId> units;  // per unit of the part: the union's
-  ConstraintStatistics statistics;
-  std::size_t first_demonstration;  // in the union
-};
+using Part = detail::StatisticsPart;
 
 // The parts' unit logs one after the other, each symbol's unit translated:
 // what normalizing the combined demonstrations writes, since no unit step
@@ -342,6 +337,11 @@ std::optional<Model> merged_from_statistics(const Model& first, const Model& sec
 }  // namespace
 
 namespace detail {
+ConstraintStatistics statistics_of_union(std::size_t units,
+                                         const std::vector<StatisticsPart>& parts) {
+  return precon::merged_statistics(units, parts);
+}
+
 Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a, const Catalogue& b) {
   const Catalogue* from[] = {&a, &b};
   return with_names(rebuilt, from);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
 #include "precon/task/task.hpp"
@@ -49,6 +50,21 @@ namespace detail {
 // exact (for tests: which merges take it).
 [[nodiscard]] std::optional<Model> merge_from_statistics(const Model& first,
                                                          const Model& second);
+
+// One of the models whose constraint statistics are added up, with where
+// its units and demonstrations go in the union.
+struct StatisticsPart {
+  const Model* model;
+  std::vector<UnitId> units;  // per unit of the part: the union's
+  ConstraintStatistics statistics;
+  std::size_t first_demonstration;  // in the union
+};
+// The constraint statistics of the union of `parts` (in order, over `units`
+// units) from theirs: what Constraints::count gives for the union, when the
+// union's units are the parts' (merge_models' path from the statistics; eval
+// adds up blocks of demonstrations with it).
+[[nodiscard]] ConstraintStatistics statistics_of_union(
+    std::size_t units, const std::vector<StatisticsPart>& parts);
 }  // namespace detail
 
 }  // namespace precon
