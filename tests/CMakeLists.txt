@@ -156,6 +156,7 @@ precon_test(precon_ask_cli_tests ask_cli_test.cpp LINK precon_formats RUNS_CLI)
 # read back (issue 18).
 precon_test(precon_export_tests export_test.cpp export_property_test.cpp
   LINK precon_present LIBS rapidcheck RUNS_CLI)
+precon_test(precon_parameters_export_tests parameters_export_test.cpp LINK precon_formats)
 precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
 precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
 precon_test(precon_eval_cli_tests eval_cli_test.cpp LINK precon_core RUNS_CLI)

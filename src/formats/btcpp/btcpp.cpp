@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "learn/unit_log.hpp"
@@ -19,14 +20,19 @@ namespace {
 
 constexpr const char* kMainTree = "Task";
 
-// The <TreeNodesModel> that declares Step and its ports (what Groot2 shows).
+// The <TreeNodesModel> that declares Step and its ports (what Groot2 shows),
+// then the actions of behaviors with parameters, then its end.
 constexpr const char* kNodesModel = R"(  <TreeNodesModel>
     <Action ID="Step">
       <input_port name="behavior" type="std::string">The precon behavior ID to do</input_port>
       <input_port name="amount" type="std::string">How much: exact text ("2", "0.5", "1/3")</input_port>
       <description>One precon step (docs/formats.md, "BehaviorTree.CPP")</description>
     </Action>
-  </TreeNodesModel>
+)";
+constexpr const char* kNodesModelEnd = "  </TreeNodesModel>\n";
+constexpr const char* kStepPorts =
+    R"(      <input_port name="behavior" type="std::string">The precon behavior ID to do</input_port>
+      <input_port name="amount" type="std::string">How much: exact text ("2", "0.5", "1/3")</input_port>
 )";
 
 // A tree with no step: BehaviorTree.CPP refuses a control node without a
@@ -43,16 +49,156 @@ std::string comment_text(std::string text) {
   return text;
 }
 
-std::string step_element(const Model& model, const std::string& behavior,
-                         const std::string& amount) {
-  std::string out = "<Step";
-  const BehaviorSpec* spec = model.catalogue().find(behavior);
-  if (spec != nullptr && !spec->name.empty())
-    out += " name=\"" + xml_escape(spec->name) + "\"";
-  out += " behavior=\"" + xml_escape(behavior) + "\" amount=\"" + xml_escape(amount) +
-         "\"/>";
-  return out;
+// Kept apart from the other sources of a unity batch.
+namespace btcpp_parameters {
+
+// The learned parameter, the quantifier (folded onto ParameterModel::find
+// and ::quantifier once learn/parameters.cpp is linked with this).
+const LearnedParameter* learned_parameter(const ParameterModel& model,
+                                          std::string_view behavior,
+                                          std::string_view parameter) {
+  for (const LearnedParameter& p : model.parameters)
+    if (p.behavior == behavior && p.name == parameter) return &p;
+  return nullptr;
 }
+const Quantifier* quantifier_of(const ParameterModel& model, std::string_view behavior) {
+  for (const Quantifier& q : model.quantifiers)
+    if (q.behavior == behavior) return &q;
+  return nullptr;
+}
+
+// A port named as the parameter, but for the names BehaviorTree.CPP keeps
+// for itself on a node (ID, name, _skipIf...) and Step's own ports.
+std::string port_name(const std::string& parameter) {
+  bool reserved = parameter == "ID" || parameter == "name" || parameter == "behavior" ||
+                  parameter == "amount" ||
+                  (!parameter.empty() && parameter.front() == '_');
+  return reserved ? "arg_" + parameter : parameter;
+}
+
+std::string blackboard_entry(const std::string& key) { return "{" + key + "}"; }
+
+// The actions the steps are: Step, or for a behavior with parameters
+// (issue 36) Step_<behavior>, with a port per parameter. Made without a
+// ParameterModel, or over a catalogue without parameters, every step is a
+// Step, as before parameters existed.
+class StepActions {
+ public:
+  StepActions() = default;
+  StepActions(const ParameterModel& parameters, const Task& header)
+      : parameters_(&parameters), header_(&header) {}
+
+  // The behavior's spec when its steps are a Step_<behavior>, else nullptr.
+  [[nodiscard]] const BehaviorSpec* parameterized(const std::string& behavior) const {
+    if (header_ == nullptr) return nullptr;
+    const BehaviorSpec* spec = header_->catalogue.find(behavior);
+    return spec != nullptr && !spec->parameters.empty() ? spec : nullptr;
+  }
+
+  // The quantifier whose loop a behavior's steps run in ("every toy"), when
+  // the behavior declares its parameter.
+  [[nodiscard]] const Quantifier* loop(const std::string& behavior) const {
+    const BehaviorSpec* spec = parameterized(behavior);
+    if (spec == nullptr) return nullptr;
+    const Quantifier* q = quantifier_of(*parameters_, behavior);
+    if (q == nullptr) return nullptr;
+    for (const ParameterSpec& p : spec->parameters)
+      if (p.name == q->parameter) return q;
+    return nullptr;
+  }
+
+  // One step as an element; `given`, when not null, the step's own
+  // arguments (an execution's).
+  [[nodiscard]] std::string element(const Model& model, const std::string& behavior,
+                                    const std::string& amount,
+                                    const std::vector<Argument>* given) const {
+    const BehaviorSpec* spec = parameterized(behavior);
+    std::string out = spec == nullptr ? "<Step" : "<Step_" + behavior;
+    const BehaviorSpec* named = model.catalogue().find(behavior);
+    if (named != nullptr && !named->name.empty())
+      out += " name=\"" + xml_escape(named->name) + "\"";
+    out += " behavior=\"" + xml_escape(behavior) + "\" amount=\"" + xml_escape(amount) +
+           "\"";
+    if (spec != nullptr)
+      for (const ParameterSpec& p : spec->parameters)
+        out += " " + port_name(p.name) + "=\"" +
+               xml_escape(value(behavior, p, given, given == nullptr)) + "\"";
+    return out + "/>";
+  }
+
+  // A quantified behavior's step (lines, indented from the leaf's depth)
+  // inside the loop over its queue: once per object in it.
+  [[nodiscard]] static std::vector<std::string> looped(const Quantifier& q,
+                                                       const std::string& step) {
+    return {"<LoopString queue=\"" + xml_escape(blackboard_entry(queue_key(q))) +
+                "\" value=\"" + xml_escape(blackboard_entry(q.parameter)) +
+                "\" if_empty=\"SUCCESS\">",
+            "  " + step, "</LoopString>"};
+  }
+
+  // The <TreeNodesModel>: Step, then each behavior with parameters in
+  // catalogue order.
+  [[nodiscard]] std::string nodes_model() const {
+    std::string out = kNodesModel;
+    if (header_ != nullptr)
+      for (const BehaviorSpec& spec : header_->catalogue.behaviors())
+        if (!spec.parameters.empty()) out += action_model(spec);
+    return out + kNodesModelEnd;
+  }
+
+ private:
+  [[nodiscard]] static std::string queue_key(const Quantifier& q) {
+    return q.behavior + "_" + q.parameter + "_queue";
+  }
+
+  // A port's value: the step's own argument; else, in the task tree, the
+  // loop's entry for a quantified parameter; a constant; a number's
+  // target; else the blackboard entry the controller fills.
+  [[nodiscard]] std::string value(const std::string& behavior, const ParameterSpec& p,
+                                  const std::vector<Argument>* given,
+                                  bool in_plan) const {
+    if (given != nullptr)
+      for (const Argument& a : *given)
+        if (a.name == p.name) return a.value;
+    const Quantifier* q = in_plan ? loop(behavior) : nullptr;
+    if (q != nullptr && q->parameter == p.name) return blackboard_entry(p.name);
+    if (const LearnedParameter* learned =
+            learned_parameter(*parameters_, behavior, p.name)) {
+      if (learned->constant) return *learned->constant;
+      if (p.kind == ParameterKind::number && learned->target)
+        return learned->target->to_string();
+    }
+    return blackboard_entry(p.name);
+  }
+
+  [[nodiscard]] static std::string port_description(const ParameterSpec& p) {
+    if (p.kind == ParameterKind::number)
+      return p.unit.empty() ? "A number" : "A number in " + p.unit;
+    std::string category;
+    for (const auto& [key, value] : p.category)
+      category += (category.empty() ? "" : ", ") + key + ": " + value;
+    return category.empty() ? "An object" : "An object with " + category;
+  }
+
+  [[nodiscard]] static std::string action_model(const BehaviorSpec& spec) {
+    std::string out =
+        "    <Action ID=\"Step_" + xml_escape(spec.id) + "\">\n" + kStepPorts;
+    for (const ParameterSpec& p : spec.parameters)
+      out += "      <input_port name=\"" + xml_escape(port_name(p.name)) +
+             "\" type=\"std::string\">" + xml_escape(port_description(p)) +
+             "</input_port>\n";
+    return out + "      <description>One precon step of " + xml_escape(spec.id) +
+           " with its parameters (docs/interop.md, "
+           "\"BehaviorTree.CPP\")</description>\n" +
+           "    </Action>\n";
+  }
+
+  const ParameterModel* parameters_ = nullptr;
+  const Task* header_ = nullptr;
+};
+
+}  // namespace btcpp_parameters
+using btcpp_parameters::StepActions;
 
 // The plan's instances and the order every tree must keep, by plan index
 // (0 = done first): the learned precedence, closed, with each fixed-position
@@ -71,7 +217,8 @@ class PlanOrder {
     words_ = (n + 63) / 64;
     before_.assign(n, std::vector<std::uint64_t>(words_, 0));
     std::vector<bool> fixed(n);
-    for (std::size_t i = 0; i < n; ++i) fixed[i] = c.fixed_position(instances_[i]).has_value();
+    for (std::size_t i = 0; i < n; ++i)
+      fixed[i] = c.fixed_position(instances_[i]).has_value();
     // In plan order, so that each instance's predecessors are closed first;
     // the latest first, so that a predecessor already implied adds nothing
     // (a chain costs one merge a step). An edge the plan goes against (a
@@ -110,8 +257,9 @@ class PlanOrder {
 // PlanOrder.
 class TreeWriter {
  public:
-  TreeWriter(const Model& model, const Constraints& c, const PlanOrder& order)
-      : model_(model), c_(c), order_(order) {}
+  TreeWriter(const Model& model, const Constraints& c, const PlanOrder& order,
+             const StepActions& actions)
+      : model_(model), c_(c), order_(order), actions_(actions) {}
 
   // The steps a node can start and end with, in some order it allows.
   struct Ends {
@@ -290,7 +438,7 @@ class TreeWriter {
       if (!d.parts.empty()) parts = std::move(d.parts);
     }
     for (const Amount& part : parts)
-      out.push_back(step_element(model_, behavior, part.to_string()));
+      out.push_back(actions_.element(model_, behavior, part.to_string(), nullptr));
     return out;
   }
 
@@ -302,48 +450,104 @@ class TreeWriter {
     ends.last = {i};
     const Instance& instance = c_.instance(order_.instance(i));
     const Unit& unit = model_.unit(instance.unit);
-    std::vector<std::string> steps;
-    for (std::size_t m = 0; m < unit.members.size(); ++m)
-      for (std::string& step : step_elements(unit.members[m], instance.totals[m]))
-        steps.push_back(std::move(step));
-    if (steps.size() == 1) return indent(depth) + steps.front() + "\n";
+    // Each step one line, but a quantified member: a loop doing its first
+    // step once per object (the plan's other steps of it were its
+    // demonstrations' other objects).
+    std::vector<std::vector<std::string>> blocks;
+    for (std::size_t m = 0; m < unit.members.size(); ++m) {
+      std::vector<std::string> steps = step_elements(unit.members[m], instance.totals[m]);
+      if (const Quantifier* q = actions_.loop(unit.members[m])) {
+        blocks.push_back(StepActions::looped(*q, steps.front()));
+        continue;
+      }
+      for (std::string& step : steps) blocks.push_back({std::move(step)});
+    }
+    auto lines = [](const std::vector<std::string>& block, std::size_t at) {
+      std::string text;
+      for (const std::string& line : block) text += indent(at) + line + "\n";
+      return text;
+    };
+    if (blocks.size() == 1) return lines(blocks.front(), depth);
     std::string out = indent(depth) + "<Sequence name=\"" + xml_escape(unit.id) + "\">\n";
-    for (const std::string& step : steps) out += indent(depth + 1) + step + "\n";
+    for (const auto& block : blocks) out += lines(block, depth + 1);
     return out + indent(depth) + "</Sequence>\n";
   }
 
   const Model& model_;
   const Constraints& c_;
   const PlanOrder& order_;
+  const StepActions& actions_;
   bool repeats_ = false;
 };
 
-std::string document(const std::string& comment, const std::string& main) {
+std::string document(const std::string& comment, const std::string& main,
+                     const StepActions& actions) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- " + comment_text(comment) +
          " -->\n<root BTCPP_format=\"4\" main_tree_to_execute=\"" + kMainTree +
          "\">\n  <BehaviorTree ID=\"" + kMainTree + "\">\n" + main +
-         "  </BehaviorTree>\n" + kNodesModel + "</root>\n";
+         "  </BehaviorTree>\n" + actions.nodes_model() + "</root>\n";
 }
 
 std::string title(const Model& model) {
   return model.header().name.empty() ? std::string("task") : model.header().name;
 }
 
-}  // namespace
-
-std::string btcpp_task_tree(const Model& model, const Constraints& c,
-                            const std::vector<UnitId>& plan) {
+std::string task_tree(const Model& model, const Constraints& c,
+                      const std::vector<UnitId>& plan, const StepActions& actions) {
   PlanOrder order(c, plan);
   std::string main = std::string(kNothingToDo) + "\n";
   if (order.size() > 0) {
-    TreeWriter writer(model, c, order);
+    TreeWriter writer(model, c, order, actions);
     TreeWriter::Ends ends;
     main = writer.node(0, order.size(), 2, ends);
     if (writer.repeats_a_behavior()) main = writer.sequence(2);
   }
   return document("precon: the learned order of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
-                  main);
+                  main, actions);
+}
+
+std::string execution_tree(const Model& model, const SessionState& state,
+                           const StepActions& actions,
+                           const std::vector<std::vector<Argument>>* arguments) {
+  std::string main = "    <Sequence>\n";
+  bool robot = false;
+  for (std::size_t i = 0; i < state.steps.size(); ++i) {
+    const ExecutedStep& step = state.steps[i];
+    std::string text = format_step(step.behavior, step.amount);
+    if (step.actor == Actor::helper) {
+      main += "      <!-- helper: " + comment_text(text) + " -->\n";
+    } else if (step.ignored) {
+      main += "      <!-- ignored: " + comment_text(text) + " -->\n";
+    } else {
+      robot = true;
+      const std::vector<Argument>* given =
+          arguments != nullptr && i < arguments->size() ? &(*arguments)[i] : nullptr;
+      static const std::vector<Argument> kNone;
+      if (arguments != nullptr && given == nullptr) given = &kNone;
+      main += "      " +
+              actions.element(model, step.behavior, step.amount.to_string(), given) +
+              "\n";
+    }
+  }
+  if (!robot) main += "  " + std::string(kNothingToDo) + "\n";
+  main += "    </Sequence>\n";
+  return document("precon: one execution of " + title(model) +
+                      " as a BehaviorTree.CPP tree (docs/formats.md)",
+                  main, actions);
+}
+
+}  // namespace
+
+std::string btcpp_task_tree(const Model& model, const Constraints& c,
+                            const std::vector<UnitId>& plan) {
+  return task_tree(model, c, plan, StepActions{});
+}
+
+std::string btcpp_task_tree(const Model& model, const Constraints& c,
+                            const std::vector<UnitId>& plan,
+                            const ParameterModel& parameters, const Task& header) {
+  return task_tree(model, c, plan, StepActions(parameters, header));
 }
 
 std::string btcpp_task_tree(LearnedTask& task, const ConstraintOptions& options) {
@@ -353,25 +557,13 @@ std::string btcpp_task_tree(LearnedTask& task, const ConstraintOptions& options)
 }
 
 std::string btcpp_execution_tree(const Model& model, const SessionState& state) {
-  std::string main = "    <Sequence>\n";
-  bool robot = false;
-  for (const ExecutedStep& step : state.steps) {
-    std::string text = format_step(step.behavior, step.amount);
-    if (step.actor == Actor::helper) {
-      main += "      <!-- helper: " + comment_text(text) + " -->\n";
-    } else if (step.ignored) {
-      main += "      <!-- ignored: " + comment_text(text) + " -->\n";
-    } else {
-      robot = true;
-      main +=
-          "      " + step_element(model, step.behavior, step.amount.to_string()) + "\n";
-    }
-  }
-  if (!robot) main += "  " + std::string(kNothingToDo) + "\n";
-  main += "    </Sequence>\n";
-  return document("precon: one execution of " + title(model) +
-                      " as a BehaviorTree.CPP tree (docs/formats.md)",
-                  main);
+  return execution_tree(model, state, StepActions{}, nullptr);
+}
+
+std::string btcpp_execution_tree(const Model& model, const SessionState& state,
+                                 const ParameterModel& parameters, const Task& header,
+                                 const std::vector<std::vector<Argument>>& arguments) {
+  return execution_tree(model, state, StepActions(parameters, header), &arguments);
 }
 
 }  // namespace precon

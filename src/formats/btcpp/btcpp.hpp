@@ -13,6 +13,8 @@
 #include "precon/exec/learned_task.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/learn/parameters.hpp"
+#include "precon/task/task.hpp"
 
 namespace precon {
 
@@ -32,6 +34,23 @@ namespace precon {
 // step: an AlwaysSuccess.
 [[nodiscard]] std::string btcpp_task_tree(const Model& model, const Constraints& c,
                                           const std::vector<UnitId>& plan);
+// With parameters (issue 36; docs/interop.md, "BehaviorTree.CPP"): a step of
+// a behavior `header`'s catalogue gives parameters is the action
+// `Step_<behavior>`, declared in the <TreeNodesModel> with the ports
+// `behavior`, `amount` and one input port per parameter, each a literal
+// when `parameters` knows its value (a constant; a number's target) and
+// else the blackboard entry named by the parameter ("{toy}"), which the
+// controller fills with the object it chose. A quantified behavior's steps
+// ("every toy") each run inside a LoopString over the blackboard queue
+// "{<behavior>_<parameter>_queue}" that writes "{<parameter>}": the
+// controller puts the objects in the queue, the first loop takes every one
+// (it pops the shared queue) and any later one finds it empty and
+// succeeds. Without parameters in the catalogue: the tree above, byte for
+// byte.
+[[nodiscard]] std::string btcpp_task_tree(const Model& model, const Constraints& c,
+                                          const std::vector<UnitId>& plan,
+                                          const ParameterModel& parameters,
+                                          const Task& header);
 // That tree for the plan `run --mode generalize` makes with `options` (seed
 // 0, no helper): what `graph --format btcpp` writes.
 [[nodiscard]] std::string btcpp_task_tree(LearnedTask& task,
@@ -41,5 +60,13 @@ namespace precon {
 // AlwaysSuccess when the robot did none).
 [[nodiscard]] std::string btcpp_execution_tree(const Model& model,
                                                const SessionState& state);
+// That execution with parameters: each robot step of a behavior with
+// parameters is its `Step_<behavior>` action, its ports the values
+// `arguments` gives it (by step index, as state.steps; a step without an
+// entry, or a parameter it leaves out, takes the value as in the task tree
+// but for the loop: a quantified parameter is its blackboard entry).
+[[nodiscard]] std::string btcpp_execution_tree(
+    const Model& model, const SessionState& state, const ParameterModel& parameters,
+    const Task& header, const std::vector<std::vector<Argument>>& arguments);
 
 }  // namespace precon

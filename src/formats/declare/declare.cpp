@@ -1,10 +1,12 @@
 #include "formats/declare/declare.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,8 +30,8 @@ namespace {
 bool declare_word_char(char32_t c) {
   if (c < 0x80) {
     char ch = static_cast<char>(c);
-    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-           ch == '_';
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+           (ch >= '0' && ch <= '9') || ch == '_';
   }
   return c >= 0xC0 && c <= 0x24F && c != 0xD7 && c != 0xF7;
 }
@@ -170,18 +172,286 @@ class DeclLog {
   std::vector<std::vector<std::uint32_t>> traces_;
 };
 
+// Kept apart from the other sources of a unity batch.
+namespace declare_parameters {
+
+// learn/parameters.hpp's in_category and ParameterModel::find (folded onto
+// them once learn/parameters.cpp is linked with this).
+bool object_in(const Attributes& attributes, const Category& category) {
+  if (!matches(attributes, category.shared)) return false;
+  if (!category.varying.empty()) {
+    auto it = attributes.find(category.varying);
+    if (it == attributes.end() ||
+        std::find(category.values.begin(), category.values.end(), it->second) ==
+            category.values.end())
+      return false;
+  }
+  for (const auto& [key, value] : category.excluded) {
+    auto it = attributes.find(key);
+    if (it != attributes.end() && it->second == value) return false;
+  }
+  return true;
+}
+const LearnedParameter* learned_parameter(const ParameterModel& model,
+                                          std::string_view behavior,
+                                          std::string_view parameter) {
+  for (const LearnedParameter& p : model.parameters)
+    if (p.behavior == behavior && p.name == parameter) return &p;
+  return nullptr;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+// One Absence1 constraint: no event of `activity` outside what was learned.
+struct DataCondition {
+  std::string activity;
+  std::string condition;  // Declare4Py's activation condition
+  std::string words;      // the comment above it
+};
+
+// "A.toy is not blue_toy": the events whose attribute is not `value`.
+// Declare4Py reads the words after "is not" up to an "and" or "or" that
+// starts one, so a value starting so (orange_toy) is a list instead, of
+// two items: one item in parentheses would be a Python string, and "in" a
+// test of its substrings.
+std::string other_than(const std::string& attribute, const std::string& value) {
+  auto starts = [&](std::string_view word) {
+    if (value.size() < word.size()) return false;
+    for (std::size_t i = 0; i < word.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(value[i])) != word[i]) return false;
+    return true;
+  };
+  if (starts("and") || starts("or"))
+    return "A." + attribute + " not in (" + value + ", " + value + ")";
+  return "A." + attribute + " is not " + value;
+}
+
+// A number as Declare4Py's condition reads it: the text is evaluated as
+// Python, where "21/2" is 10.5 (the float an XES attribute holds).
+std::string number_text(const Amount& a) { return a.to_string(); }
+
+// The behaviors with parameters, their activities, and what each
+// parameter's events may hold.
+class DeclParameters {
+ public:
+  DeclParameters(const Model& model, const DeclLog& log, const ParameterModel* parameters,
+                 const Task* header)
+      : parameters_(parameters), header_(header) {
+    if (parameters == nullptr || header == nullptr) return;
+    std::vector<bool> kept(log.activities(), false);
+    for (const Unit& unit : model.units())
+      for (const std::string& member : unit.members) kept[log.activity(member)] = true;
+    for (const BehaviorSpec& spec : header->catalogue.behaviors()) {
+      if (spec.parameters.empty() || model.catalogue().find(spec.id) == nullptr) continue;
+      std::uint32_t a = log.activity(spec.id);
+      if (!kept[a] || !declare_name(log.name(a))) continue;
+      behaviors_.push_back({&spec, log.name(a)});
+    }
+  }
+
+  // `bind ACTIVITY: p, q` for each, then each attribute's domain: the
+  // objects its category admits (an enumeration), a number's range.
+  [[nodiscard]] std::string bindings() const {
+    std::string out;
+    // By attribute, in first-bound order: Declare4Py's attributes are
+    // global, one domain each, so a name two behaviors bind has the union.
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<std::string>> objects;
+    std::map<std::string, std::pair<Amount, Amount>> ranges;
+    std::map<std::string, bool> mixed;
+    for (const auto& [spec, activity] : behaviors_) {
+      std::vector<std::string> names;
+      for (const ParameterSpec& p : spec->parameters) {
+        names.push_back(p.name);
+        if (std::find(order.begin(), order.end(), p.name) == order.end())
+          order.push_back(p.name);
+        const LearnedParameter* learned =
+            learned_parameter(*parameters_, spec->id, p.name);
+        if (p.kind == ParameterKind::object) {
+          mixed[p.name] = mixed[p.name] || ranges.count(p.name) != 0;
+          std::vector<std::string>& values = objects[p.name];
+          for (const std::string& v : domain(p, learned))
+            if (std::find(values.begin(), values.end(), v) == values.end())
+              values.push_back(v);
+          continue;
+        }
+        mixed[p.name] = mixed[p.name] || objects.count(p.name) != 0;
+        if (learned == nullptr || !learned->low || !learned->high) continue;
+        auto [it, added] =
+            ranges.emplace(p.name, std::make_pair(*learned->low, *learned->high));
+        if (!added) {
+          it->second.first = std::min(it->second.first, *learned->low);
+          it->second.second = std::max(it->second.second, *learned->high);
+        }
+      }
+      out += "bind " + activity + ": " + joined(names) + "\n";
+    }
+    for (const std::string& name : order) {
+      if (mixed[name]) continue;  // an object for one behavior, a number for another
+      if (auto it = objects.find(name); it != objects.end() && !it->second.empty()) {
+        out += name + ": " + joined(it->second) + "\n";
+      } else if (auto r = ranges.find(name); r != ranges.end()) {
+        std::string range = range_domain(r->second.first, r->second.second);
+        if (!range.empty()) out += name + ": " + range + "\n";
+      }
+    }
+    return out;
+  }
+
+  // An Absence1 of the events outside what was learned, per parameter
+  // learned, in catalogue order.
+  [[nodiscard]] std::vector<DataCondition> conditions() const {
+    std::vector<DataCondition> out;
+    for (const auto& [spec, activity] : behaviors_) {
+      for (const ParameterSpec& p : spec->parameters) {
+        const LearnedParameter* learned =
+            learned_parameter(*parameters_, spec->id, p.name);
+        if (learned == nullptr) continue;
+        std::string subject = spec->id + "'s " + p.name;
+        std::string steps =
+            "in " + std::to_string(learned->uses) + " " + plural(learned->uses, "step");
+        std::string evidence = " (" + steps + ")";
+        if (learned->constant) {
+          out.push_back({activity,
+                         p.kind == ParameterKind::number
+                             ? "A." + p.name + " != " + *learned->constant
+                             : other_than(p.name, *learned->constant),
+                         subject + ": always " + *learned->constant + evidence});
+          continue;
+        }
+        if (p.kind == ParameterKind::number) {
+          if (!learned->low || !learned->high) continue;
+          std::string low = number_text(*learned->low);
+          std::string high = number_text(*learned->high);
+          out.push_back({activity,
+                         "A." + p.name + " < " + low + " or A." + p.name + " > " + high,
+                         subject + ": from " + low + " to " + high +
+                             (p.unit.empty() ? "" : " " + p.unit) + evidence});
+          continue;
+        }
+        std::vector<std::string> values = domain_of_category(*learned);
+        if (values.empty()) continue;
+        out.push_back({activity,
+                       values.size() == 1
+                           ? other_than(p.name, values.front())
+                           : "A." + p.name + " not in (" + joined(values) + ")",
+                       subject + ": one of " + joined(values) + " (" +
+                           std::to_string(learned->seen.size()) + " of " +
+                           std::to_string(values.size()) + " seen, " + steps + ")"});
+      }
+    }
+    return out;
+  }
+
+  // What Declare cannot say of them: a value another argument or the world
+  // chooses, which object is taken, "every", a behavior the world chooses.
+  [[nodiscard]] std::vector<std::string> inexpressible() const {
+    std::vector<std::string> notes;
+    if (parameters_ == nullptr || behaviors_.empty()) return notes;
+    for (const LearnedParameter& p : parameters_->parameters) {
+      if (!listed(p.behavior)) continue;
+      if (p.rule)
+        notes.push_back("a rule: " + p.behavior + "'s " + p.name +
+                        " chosen by the step's other arguments or the world (" +
+                        std::to_string(p.rule->correct) + " of " +
+                        std::to_string(p.rule->decisions) + " choices)");
+      if (p.choice)
+        notes.push_back("a choice of object: " + p.behavior + "'s " + p.name +
+                        " taken by the objects' state (" +
+                        std::to_string(p.choice->correct) + " of " +
+                        std::to_string(p.choice->decisions) + " choices)");
+    }
+    for (const Quantifier& q : parameters_->quantifiers) {
+      if (!listed(q.behavior)) continue;
+      std::vector<std::string> counts;
+      for (std::size_t k : q.counts) counts.push_back(std::to_string(k));
+      notes.push_back("every: " + q.behavior + " once per " + q.parameter +
+                      " of its category present, however many (" + joined(counts) +
+                      " in the demonstrations: the counts above are theirs)");
+    }
+    for (const BehaviorChoice& choice : parameters_->choices)
+      notes.push_back("a choice of behavior by the world: " + joined(choice.options) +
+                      " (" + std::to_string(choice.rule.correct) + " of " +
+                      std::to_string(choice.rule.decisions) + " choices)");
+    return notes;
+  }
+
+ private:
+  struct Bound {
+    const BehaviorSpec* spec;
+    std::string activity;
+  };
+
+  [[nodiscard]] bool listed(const std::string& behavior) const {
+    return std::any_of(behaviors_.begin(), behaviors_.end(),
+                       [&](const Bound& b) { return b.spec->id == behavior; });
+  }
+
+  // The objects a parameter may name: the task's objects in its declared
+  // category; without objects, the values learned (or none).
+  [[nodiscard]] std::vector<std::string> domain(const ParameterSpec& p,
+                                                const LearnedParameter* learned) const {
+    std::vector<std::string> out;
+    for (const WorldObject& o : header_->objects)
+      if (matches(o.attributes, p.category)) out.push_back(o.name);
+    if (header_->objects.empty() && learned != nullptr) out = learned->seen;
+    return out;
+  }
+
+  // The objects of the category learned: the task's objects in it; without
+  // objects, the values seen.
+  [[nodiscard]] std::vector<std::string> domain_of_category(
+      const LearnedParameter& learned) const {
+    if (header_->objects.empty()) return learned.seen;
+    std::vector<std::string> out;
+    for (const WorldObject& o : header_->objects)
+      if (object_in(o.attributes, learned.category)) out.push_back(o.name);
+    return out;
+  }
+
+  // "integer between 8 and 12", "float between 0.5 and 2.25"; "" for a
+  // range Declare4Py's domain line cannot hold (a fraction like 1/3).
+  [[nodiscard]] static std::string range_domain(const Amount& low, const Amount& high) {
+    if (low.is_integer() && high.is_integer())
+      return "integer between " + low.to_string() + " and " + high.to_string();
+    std::string a = low.to_string();
+    std::string b = high.to_string();
+    if (a.find('/') != std::string::npos || b.find('/') != std::string::npos) return "";
+    return "float between " + a + " and " + b;
+  }
+
+  const ParameterModel* parameters_ = nullptr;
+  const Task* header_ = nullptr;
+  std::vector<Bound> behaviors_;
+};
+
+}  // namespace declare_parameters
+using declare_parameters::DataCondition;
+using declare_parameters::DeclParameters;
+
 class DeclWriter {
  public:
-  DeclWriter(const Model& model, const Constraints& c)
-      : model_(model), c_(c), log_(model), n_(model.demonstration_count()) {}
+  DeclWriter(const Model& model, const Constraints& c, const ParameterModel* parameters,
+             const Task* header)
+      : model_(model),
+        c_(c),
+        log_(model),
+        n_(model.demonstration_count()),
+        parameters_(model, log_, parameters, header) {}
 
   std::string write() {
     header();
     activities();
+    out_ += parameters_.bindings();
     sequences();
     counts();
     init();
     precedence();
+    data_conditions();
     not_written();
     inexpressible();
     return out_;
@@ -252,9 +522,10 @@ class DeclWriter {
             " in Declare (docs/formats.md, \"Declare\")");
     comment("learned from " + std::to_string(n_) + " " + plural(n_, "demonstration") +
             "; each constraint's support is the comment above it");
-    comment("counted as Declare counts, one event a step as in the exported logs: "
-            "every demonstration satisfies every constraint written, but a told one "
-            "it breaks (said above it)");
+    comment(
+        "counted as Declare counts, one event a step as in the exported logs: "
+        "every demonstration satisfies every constraint written, but a told one "
+        "it breaks (said above it)");
   }
 
   void activities() {
@@ -313,10 +584,10 @@ class DeclWriter {
         std::uint32_t a = log_.activity(member);
         if (done[a] || !writable(a) || high[a] == 0) continue;
         done[a] = true;
-        std::string times = low[a] == high[a]
-                                ? std::to_string(low[a]) + " " + plural(low[a], "event")
-                                : std::to_string(low[a]) + " to " +
-                                      std::to_string(high[a]) + " events";
+        std::string times =
+            low[a] == high[a]
+                ? std::to_string(low[a]) + " " + plural(low[a], "event")
+                : std::to_string(low[a]) + " to " + std::to_string(high[a]) + " events";
         comment(log_.name(a) + ": " + times + " (in " + of_demonstrations(n_, n_) + ")");
         if (low[a] == high[a]) {
           emit({Template::exactly, low[a], a, 0});
@@ -397,6 +668,17 @@ class DeclWriter {
       comment("  " + constraint + " (demonstration " + std::to_string(d + 1) + ")");
   }
 
+  // What was learned of each parameter, as the events outside it: none.
+  void data_conditions() {
+    std::vector<DataCondition> conditions = parameters_.conditions();
+    if (conditions.empty()) return;
+    comment("Parameters, as conditions on the events' attributes (docs/interop.md):");
+    for (const DataCondition& d : conditions) {
+      comment(d.words);
+      line("Absence1[" + d.activity + "] | " + d.condition + " |");
+    }
+  }
+
   void inexpressible() {
     std::vector<std::string> notes;
     for (const Precedence& p : c_.reduction()) {
@@ -421,6 +703,8 @@ class DeclWriter {
       amounts += (amounts.empty() ? "" : ", ") + instance.id + " " + totals;
     }
     if (!amounts.empty()) notes.push_back("the amounts (totals per member): " + amounts);
+    for (std::string& note : parameters_.inexpressible())
+      notes.push_back(std::move(note));
     if (notes.empty()) return;
     comment("No Declare equivalent (docs/formats.md, \"Declare\"):");
     for (const std::string& note : notes) comment("  " + note);
@@ -430,6 +714,7 @@ class DeclWriter {
   const Constraints& c_;
   DeclLog log_;
   std::size_t n_;
+  DeclParameters parameters_;
   std::vector<std::pair<std::string, std::size_t>> skipped_;  // text, demonstration
   std::string out_;
 };
@@ -437,7 +722,12 @@ class DeclWriter {
 }  // namespace
 
 std::string declare_model(const Model& model, const Constraints& c) {
-  return DeclWriter(model, c).write();
+  return DeclWriter(model, c, nullptr, nullptr).write();
+}
+
+std::string declare_model(const Model& model, const Constraints& c,
+                          const ParameterModel& parameters, const Task& header) {
+  return DeclWriter(model, c, &parameters, &header).write();
 }
 
 }  // namespace precon

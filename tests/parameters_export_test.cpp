@@ -1,0 +1,667 @@
+// The exports with parameters (issue 36, item 4; docs/interop.md): a
+// BehaviorTree.CPP tree whose steps of a behavior with parameters are an
+// action with a port per parameter (and "every toy" a LoopString over a
+// queue), and a Declare model whose activities are bound to their
+// parameters with MP-Declare data conditions. The tasks and ParameterModels
+// are built in code, as the learner would give them; a task without
+// parameters exports byte for byte as before.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "formats/btcpp/btcpp.hpp"
+#include "formats/declare/declare.hpp"
+#include "precon/exec/policy_factory.hpp"
+#include "precon/exec/run.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
+#include "tests/export_support.hpp"
+
+namespace precon::parameters_export_test {
+namespace {
+
+using test::BtNode;
+using test::read_xml;
+
+ParameterSpec object_parameter(const std::string& name, Attributes category = {}) {
+  ParameterSpec p;
+  p.name = name;
+  p.kind = ParameterKind::object;
+  p.category = std::move(category);
+  return p;
+}
+
+ParameterSpec number_parameter(const std::string& name, const std::string& unit) {
+  ParameterSpec p;
+  p.name = name;
+  p.kind = ParameterKind::number;
+  p.unit = unit;
+  return p;
+}
+
+BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters = {}) {
+  BehaviorSpec b;
+  b.id = id;
+  b.amounts = {Amount(1)};
+  b.parameters = std::move(parameters);
+  return b;
+}
+
+WorldObject object(const std::string& name, Attributes attributes) {
+  WorldObject o;
+  o.name = name;
+  o.attributes = std::move(attributes);
+  return o;
+}
+
+Demonstration demonstration(const std::vector<std::string>& behaviors) {
+  Demonstration d;
+  for (const std::string& b : behaviors) {
+    Step s;
+    s.behavior = b;
+    d.steps.push_back(s);
+  }
+  return d;
+}
+
+// Clean up one toy, push the chair, put every toy away, close the box; the
+// thesis's Chapter 5 sentences in one task.
+Task toy_task() {
+  Task task;
+  task.name = "tidy up";
+  task.catalogue_given = true;
+  task.catalogue.add(behavior("Clean", {object_parameter("toy", {{"kind", "toy"}})}));
+  task.catalogue.add(behavior("Push", {object_parameter("chair", {{"kind", "chair"}}),
+                                       number_parameter("distance", "cm")}));
+  task.catalogue.add(
+      behavior("Put", {object_parameter("toy", {{"kind", "toy"}}),
+                       object_parameter("place", {{"kind", "container"}})}));
+  task.catalogue.add(behavior("Close"));
+  task.objects = {object("blue_toy", {{"kind", "toy"}, {"color", "blue"}}),
+                  object("yellow_toy", {{"kind", "toy"}, {"color", "yellow"}}),
+                  object("red_toy", {{"kind", "toy"}, {"color", "red"}}),
+                  object("chair_1", {{"kind", "chair"}}),
+                  object("box", {{"kind", "container"}}),
+                  object("shelf", {{"kind", "container"}})};
+  task.demonstrations = {demonstration({"Clean", "Push", "Put", "Put", "Close"}),
+                         demonstration({"Clean", "Push", "Put", "Put", "Close"})};
+  return task;
+}
+
+LearnedParameter learned(const std::string& behavior, const std::string& name,
+                         ParameterKind kind, std::vector<std::string> seen) {
+  LearnedParameter p;
+  p.behavior = behavior;
+  p.name = name;
+  p.kind = kind;
+  p.uses = 2;
+  p.seen = std::move(seen);
+  return p;
+}
+
+// What the learner says of toy_task's demonstrations (with their arguments):
+// Clean's toy a toy that is blue or yellow; Push's chair always chair_1, its
+// distance 10 cm (seen 8-12); Put every toy, its place by the toy's color.
+ParameterModel toy_parameters() {
+  ParameterModel model;
+  LearnedParameter clean =
+      learned("Clean", "toy", ParameterKind::object, {"blue_toy", "yellow_toy"});
+  clean.category = Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}};
+  clean.available = 2;
+  clean.any = true;
+  LearnedParameter chair = learned("Push", "chair", ParameterKind::object, {"chair_1"});
+  chair.constant = "chair_1";
+  chair.category = Category{{{"kind", "chair"}}, "", {}, {}};
+  LearnedParameter distance =
+      learned("Push", "distance", ParameterKind::number, {"8", "12"});
+  distance.low = Amount(8);
+  distance.high = Amount(12);
+  distance.target = Amount(10);
+  distance.unit = "cm";
+  LearnedParameter toy =
+      learned("Put", "toy", ParameterKind::object, {"blue_toy", "yellow_toy"});
+  toy.category = Category{{{"kind", "toy"}}, "", {}, {}};
+  toy.available = 3;
+  toy.uses = 4;
+  LearnedParameter place =
+      learned("Put", "place", ParameterKind::object, {"box", "shelf"});
+  place.category = Category{{{"kind", "container"}}, "", {}, {}};
+  place.available = 2;
+  place.any = true;
+  place.uses = 4;
+  DecisionList rule;
+  rule.cases.push_back(
+      DecisionCase{{AttributeTest{"toy", "color", "yellow", false}}, "box", 2});
+  rule.otherwise = "shelf";
+  rule.correct = 4;
+  rule.decisions = 4;
+  place.rule = rule;
+  model.parameters = {clean, chair, distance, toy, place};
+  model.quantifiers.push_back(
+      Quantifier{"Put", "toy", Category{{{"kind", "toy"}}, "", {}, {}}, 2, {2, 2}});
+  return model;
+}
+
+struct Learned {
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const Constraints> constraints;
+  SessionState plan;
+};
+
+Learned learn_task(const Task& task) {
+  Learned out;
+  out.model = std::make_shared<const Model>(Model::learn(task));
+  out.constraints = std::make_shared<const Constraints>(Constraints::learn(*out.model));
+  out.plan = execute(out.model, make_policy(Mode::generalize, out.model), 0);
+  return out;
+}
+
+const BtNode* find_node(const BtNode& node, const std::string& kind) {
+  if (node.kind == kind) return &node;
+  for (const BtNode& child : node.children)
+    if (const BtNode* found = find_node(child, kind)) return found;
+  return nullptr;
+}
+
+void collect(const BtNode& node, const std::string& kind,
+             std::vector<const BtNode*>& out) {
+  if (node.kind == kind) out.push_back(&node);
+  for (const BtNode& child : node.children) collect(child, kind, out);
+}
+
+// The tree ticked as BehaviorTree.CPP 4 does where it matters here: a
+// Sequence's or Parallel's children in order (every Step succeeds at
+// once), a LoopString popping the shared queue on the blackboard into its
+// `value` entry until it is empty; each Step as "B(port=value, ...)", its
+// "{key}" ports read from the blackboard.
+struct Ticker {
+  std::map<std::string, std::string> blackboard;
+  std::map<std::string, std::deque<std::string>> queues;
+  std::vector<std::string> done;
+
+  static std::string key(const std::string& entry) {
+    return entry.size() >= 2 && entry.front() == '{' ? entry.substr(1, entry.size() - 2)
+                                                     : "";
+  }
+
+  void tick(const BtNode& node) {
+    if (node.kind == "LoopString") {
+      std::deque<std::string>& queue = queues[key(node.attributes.at("queue"))];
+      while (!queue.empty()) {
+        blackboard[key(node.attributes.at("value"))] = queue.front();
+        queue.pop_front();
+        for (const BtNode& child : node.children) tick(child);
+      }
+      return;
+    }
+    if (node.kind == "Step" || node.kind.rfind("Step_", 0) == 0) {
+      std::string ports;
+      for (const auto& [name, value] : node.attributes) {
+        if (name == "behavior" || name == "amount" || name == "name") continue;
+        std::string k = key(value);
+        std::string v =
+            k.empty() ? value : (blackboard.count(k) != 0 ? blackboard.at(k) : "?");
+        ports += (ports.empty() ? "" : ", ") + name + "=" + v;
+      }
+      done.push_back(node.attributes.at("behavior") +
+                     (ports.empty() ? "" : "(" + ports + ")"));
+      return;
+    }
+    for (const BtNode& child : node.children) tick(child);
+  }
+};
+
+const BtNode& main_tree(const BtNode& document) {
+  const BtNode* tree = find_node(document, "BehaviorTree");
+  EXPECT_NE(tree, nullptr);
+  return *tree;
+}
+
+// The schema BehaviorTree.CPP 4.10's writeTreeXSD writes for a factory that
+// registers, beside Step, each of `actions` (ID -> its ports, every one a
+// std::string input without default): each an element of oneNodeGroup,
+// and a complexType with the common attributes and one required
+// stringOrBlackboardType attribute per port, as it writes StepType.
+std::string schema_with_actions(
+    const std::map<std::string, std::vector<std::string>>& actions,
+    const std::string& path) {
+  std::string xsd =
+      test::read_text(test::shared_schema("behaviortree-cpp-4.10-step.xsd"));
+  const std::string step_element = R"(<xs:element name="Step" type="StepType"/>)";
+  std::string elements;
+  std::string types;
+  for (const auto& [id, ports] : actions) {
+    elements += "\n            <xs:element name=\"" + id + "\" type=\"" + id + "Type\"/>";
+    types += "    <xs:complexType name=\"" + id + "Type\">\n" +
+             "        <xs:attributeGroup ref=\"commonAttributeGroup\"/>\n";
+    for (const std::string& port : ports)
+      types += "        <xs:attribute name=\"" + port +
+               "\" type=\"stringOrBlackboardType\" use=\"required\"/>\n";
+    types += "    </xs:complexType>\n";
+  }
+  std::size_t at = xsd.find(step_element);
+  EXPECT_NE(at, std::string::npos);
+  xsd.insert(at + step_element.size(), elements);
+  xsd.insert(xsd.rfind("</xs:schema>"), types);
+  test::write_text(path, xsd);
+  return path;
+}
+
+std::string scratch(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("precon_parameters_export_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+// ---- BehaviorTree.CPP ---------------------------------------------------------
+
+TEST(ParametersBtcpp, ATaskWithoutParametersIsTheTreeOfBefore) {
+  for (const std::string& id : test::example_ids()) {
+    std::shared_ptr<const Model> model = test::load_example(id);
+    Constraints c = Constraints::learn(*model);
+    SessionState plan = execute(model, make_policy(Mode::generalize, model), 0);
+    const Task& header = model->header();
+    // Even with something learned: only a catalogue's parameters change a step.
+    ParameterModel parameters = toy_parameters();
+    EXPECT_EQ(btcpp_task_tree(*model, c, plan.history, parameters, header),
+              btcpp_task_tree(*model, c, plan.history))
+        << id;
+    SessionState run = execute(model, make_policy(Mode::generalize, model), 1);
+    EXPECT_EQ(btcpp_execution_tree(*model, run, parameters, header, {}),
+              btcpp_execution_tree(*model, run))
+        << id;
+  }
+}
+
+TEST(ParametersBtcpp, EachParameterIsAPortWithItsLiteralOrItsBlackboardEntry) {
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  std::string xml =
+      btcpp_task_tree(*l.model, *l.constraints, l.plan.history, toy_parameters(), task);
+  BtNode document = read_xml(xml);
+  const BtNode* clean = find_node(document, "Step_Clean");
+  ASSERT_NE(clean, nullptr) << xml;
+  EXPECT_EQ(clean->attributes.at("behavior"), "Clean");
+  EXPECT_EQ(clean->attributes.at("amount"), "1");
+  EXPECT_EQ(clean->attributes.at("toy"), "{toy}");  // chosen by the controller
+  const BtNode* push = find_node(document, "Step_Push");
+  ASSERT_NE(push, nullptr) << xml;
+  EXPECT_EQ(push->attributes.at("chair"), "chair_1");  // a constant
+  EXPECT_EQ(push->attributes.at("distance"), "10");    // the target
+  const BtNode* close = find_node(document, "Step");
+  ASSERT_NE(close, nullptr) << xml;
+  EXPECT_EQ(close->attributes.at("behavior"), "Close");  // no parameters: a Step
+  EXPECT_EQ(close->attributes.size(), 2U);
+
+  // Declared in the nodes model, in catalogue order, Step first.
+  const BtNode* models = find_node(document, "TreeNodesModel");
+  ASSERT_NE(models, nullptr);
+  std::vector<std::string> ids;
+  std::map<std::string, std::vector<std::string>> ports;
+  for (const BtNode& action : models->children) {
+    ids.push_back(action.attributes.at("ID"));
+    for (const BtNode& port : action.children)
+      if (port.kind == "input_port") {
+        EXPECT_EQ(port.attributes.at("type"), "std::string");
+        ports[action.attributes.at("ID")].push_back(port.attributes.at("name"));
+      }
+  }
+  EXPECT_EQ(ids,
+            (std::vector<std::string>{"Step", "Step_Clean", "Step_Push", "Step_Put"}));
+  EXPECT_EQ(ports["Step_Push"],
+            (std::vector<std::string>{"behavior", "amount", "chair", "distance"}));
+  EXPECT_EQ(ports["Step_Put"],
+            (std::vector<std::string>{"behavior", "amount", "toy", "place"}));
+  EXPECT_TRUE(test::btcpp_load_errors(xml).empty());
+}
+
+TEST(ParametersBtcpp, EveryToyRunsOncePerObjectTheControllerPutsInTheQueue) {
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  std::string xml =
+      btcpp_task_tree(*l.model, *l.constraints, l.plan.history, toy_parameters(), task);
+  BtNode document = read_xml(xml);
+  std::vector<const BtNode*> loops;
+  collect(document, "LoopString", loops);
+  ASSERT_FALSE(loops.empty()) << xml;
+  for (const BtNode* loop : loops) {
+    EXPECT_EQ(loop->attributes.at("queue"), "{Put_toy_queue}");
+    EXPECT_EQ(loop->attributes.at("value"), "{toy}");
+    EXPECT_EQ(loop->attributes.at("if_empty"), "SUCCESS");
+    ASSERT_EQ(loop->children.size(), 1U);
+    EXPECT_EQ(loop->children.front().kind, "Step_Put");
+    EXPECT_EQ(loop->children.front().attributes.at("toy"), "{toy}");
+    EXPECT_EQ(loop->children.front().attributes.at("place"), "{place}");
+  }
+  // The demonstrations put two toys away; a new scene has three, then one.
+  for (const std::vector<std::string>& toys :
+       {std::vector<std::string>{"t1", "t2", "t3"}, std::vector<std::string>{"t1"},
+        std::vector<std::string>{}}) {
+    Ticker ticker;
+    ticker.blackboard = {{"toy", "blue_toy"}, {"place", "box"}};
+    ticker.queues["Put_toy_queue"] = {toys.begin(), toys.end()};
+    ticker.tick(main_tree(document));
+    std::vector<std::string> expected{"Clean(toy=blue_toy)",
+                                      "Push(chair=chair_1, distance=10)"};
+    for (const std::string& toy : toys)
+      expected.push_back("Put(place=box, toy=" + toy + ")");
+    expected.emplace_back("Close");
+    EXPECT_EQ(ticker.done, expected) << xml;
+  }
+}
+
+TEST(ParametersBtcpp, TheTreeValidatesAgainstTheSchemaOfAFactoryWithTheActions) {
+  if (!test::have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  std::string schema =
+      schema_with_actions({{"Step_Clean", {"amount", "behavior", "toy"}},
+                           {"Step_Push", {"amount", "behavior", "chair", "distance"}},
+                           {"Step_Put", {"amount", "behavior", "place", "toy"}}},
+                          scratch("schema.xsd"));
+  ParameterModel parameters = toy_parameters();
+  std::string tree =
+      btcpp_task_tree(*l.model, *l.constraints, l.plan.history, parameters, task);
+  EXPECT_EQ(test::schema_errors(tree, schema, scratch("tree")), "") << tree;
+  std::vector<std::vector<Argument>> arguments(l.plan.steps.size());
+  std::string run = btcpp_execution_tree(*l.model, l.plan, parameters, task, arguments);
+  EXPECT_EQ(test::schema_errors(run, schema, scratch("run")), "") << run;
+  // The schema of today's factory (Step only) refuses the actions: the
+  // check above is not vacuous.
+  EXPECT_NE(
+      test::schema_errors(tree, test::shared_schema("behaviortree-cpp-4.10-step.xsd"),
+                          scratch("plain")),
+      "");
+}
+
+TEST(ParametersBtcpp, AnExecutionGivesEachStepItsOwnArguments) {
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  ASSERT_EQ(l.plan.steps.size(), 5U);
+  auto arg = [](const std::string& name, const std::string& value) {
+    Argument a;
+    a.name = name;
+    a.value = value;
+    return a;
+  };
+  std::vector<std::vector<Argument>> arguments = {
+      {arg("toy", "yellow_toy")},
+      {},
+      {arg("toy", "red_toy"), arg("place", "shelf")},
+      {arg("toy", "yellow_toy"), arg("place", "box")}};  // the last step: none given
+  std::string xml =
+      btcpp_execution_tree(*l.model, l.plan, toy_parameters(), task, arguments);
+  Ticker ticker;
+  ticker.tick(main_tree(read_xml(xml)));
+  EXPECT_EQ(ticker.done, (std::vector<std::string>{
+                             "Clean(toy=yellow_toy)", "Push(chair=chair_1, distance=10)",
+                             "Put(place=shelf, toy=red_toy)",
+                             "Put(place=box, toy=yellow_toy)", "Close"}))
+      << xml;
+  EXPECT_EQ(find_node(read_xml(xml), "LoopString"), nullptr);  // steps done, not a plan
+}
+
+TEST(ParametersBtcpp, AParameterNamedAsANodesOwnAttributeGetsAPortOfItsOwn) {
+  Task task;
+  task.catalogue_given = true;
+  task.catalogue.add(behavior("Label", {object_parameter("name"), object_parameter("_x"),
+                                        number_parameter("amount", "")}));
+  task.demonstrations = {demonstration({"Label"}), demonstration({"Label"})};
+  Learned l = learn_task(task);
+  std::string xml =
+      btcpp_task_tree(*l.model, *l.constraints, l.plan.history, ParameterModel{}, task);
+  const BtNode* label = find_node(read_xml(xml), "Step_Label");
+  ASSERT_NE(label, nullptr) << xml;
+  EXPECT_EQ(label->attributes.at("arg_name"), "{name}");
+  EXPECT_EQ(label->attributes.at("arg__x"), "{_x}");
+  EXPECT_EQ(label->attributes.at("arg_amount"), "{amount}");
+  EXPECT_EQ(label->attributes.at("amount"), "1");
+  EXPECT_EQ(label->attributes.count("name"), 0U);
+}
+
+// ---- Declare ------------------------------------------------------------------
+
+TEST(ParametersDeclare, ATaskWithoutParametersIsTheModelOfBefore) {
+  for (const std::string& id : test::example_ids()) {
+    std::shared_ptr<const Model> model = test::load_example(id);
+    Constraints c = Constraints::learn(*model);
+    const Task& header = model->header();
+    EXPECT_EQ(declare_model(*model, c, toy_parameters(), header),
+              declare_model(*model, c))
+        << id;
+  }
+}
+
+std::vector<std::string> decl_lines(const std::string& decl) {
+  std::vector<std::string> out;
+  std::istringstream in(decl);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line.front() != '#') out.push_back(line);
+  return out;
+}
+
+TEST(ParametersDeclare, ActivitiesAreBoundToTheirParametersWithTheirDomains) {
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  std::string decl = declare_model(*l.model, *l.constraints, toy_parameters(), task);
+  std::vector<std::string> lines = decl_lines(decl);
+  auto has = [&](const std::string& line) {
+    return std::find(lines.begin(), lines.end(), line) != lines.end();
+  };
+  EXPECT_TRUE(has("bind Clean: toy")) << decl;
+  EXPECT_TRUE(has("bind Push: chair, distance")) << decl;
+  EXPECT_TRUE(has("bind Put: toy, place")) << decl;
+  EXPECT_FALSE(decl.find("bind Close") != std::string::npos) << decl;
+  // One domain per attribute (Declare4Py's are global): Clean's and Put's toy.
+  EXPECT_TRUE(has("toy: blue_toy, yellow_toy, red_toy")) << decl;
+  EXPECT_TRUE(has("chair: chair_1")) << decl;
+  EXPECT_TRUE(has("distance: integer between 8 and 12")) << decl;
+  EXPECT_TRUE(has("place: box, shelf")) << decl;
+  EXPECT_TRUE(has("Absence1[Clean] | A.toy not in (blue_toy, yellow_toy) |")) << decl;
+  EXPECT_TRUE(has("Absence1[Push] | A.chair is not chair_1 |")) << decl;
+  EXPECT_TRUE(has("Absence1[Push] | A.distance < 8 or A.distance > 12 |")) << decl;
+  EXPECT_TRUE(has("Absence1[Put] | A.toy not in (blue_toy, yellow_toy, red_toy) |"))
+      << decl;
+  EXPECT_TRUE(has("Absence1[Put] | A.place not in (box, shelf) |")) << decl;
+  // What Declare cannot say: the rule and "every".
+  EXPECT_NE(decl.find("#   a rule: Put's place chosen by"), std::string::npos) << decl;
+  EXPECT_NE(decl.find("#   every: Put once per toy"), std::string::npos) << decl;
+  // The constraints without data conditions are today's.
+  std::string plain = declare_model(*l.model, *l.constraints);
+  for (const std::string& line : decl_lines(plain)) EXPECT_TRUE(has(line)) << line;
+}
+
+// The lines of Declare4Py's .decl format (its DeclareModel.parse, as its
+// documentation and source describe it): an activity line, `bind A: x, y`
+// after A's activity line, `x, y: values` (an enumeration, "integer between
+// L and H", "float between L and H"), or a constraint
+// `Template[A, B] |activation |correlation |time` of a known template with
+// at most three conditions, each an activation condition in its grammar.
+std::vector<std::string> declare4py_grammar_problems(const std::string& decl) {
+  static const std::regex kActivity(R"(^\w+ [\w ]+$)");
+  static const std::regex kBind(R"(^bind (.+?): (.+)$)");
+  static const std::regex kValues(
+      R"(^(?!bind)([a-zA-Z_,0-9.?:\- ]+) *(: *[\w,.? \-]+)$)");
+  static const std::regex kConstraint(R"(^(.*)\[(.*)\]\s*(.*)$)");
+  static const std::regex kTemplate(
+      R"(^(Existence|Absence|Exactly|Init|Precedence|Response|Chain Response|Chain Precedence)\d*$)");
+  // The condition forms precon writes, by Declare4Py's condition grammar:
+  // A.attr, then "is not" a word, "not in (a, b, ...)", or a comparison
+  // with a number, joined by "or".
+  static const std::regex kCondition(
+      R"(^A\.\w+ (is not \w+|not in \(\w+(, \w+)+\)|(<|>|!=) [0-9./]+)( or A\.\w+ (<|>) [0-9./]+)?$)");
+  std::vector<std::string> problems;
+  std::vector<std::string> activities;
+  for (const std::string& line : decl_lines(decl)) {
+    std::smatch m;
+    if (line.find('[') == std::string::npos && std::regex_match(line, kActivity)) {
+      activities.push_back(line.substr(line.find(' ') + 1));
+    } else if (std::regex_match(line, m, kBind)) {
+      std::string activity = m[1].str().substr(0);
+      if (std::find(activities.begin(), activities.end(), activity) == activities.end())
+        problems.push_back("bound before its activity line: " + line);
+    } else if (std::regex_match(line, kValues)) {
+      continue;
+    } else if (std::regex_match(line, m, kConstraint)) {
+      std::string name = m[1].str();
+      if (!std::regex_match(name, kTemplate)) problems.push_back("template: " + line);
+      std::string rest = m[3].str();
+      if (rest.empty() || rest.front() != '|') {
+        problems.push_back("conditions: " + line);
+        continue;
+      }
+      std::vector<std::string> conditions;
+      std::string current;
+      for (char ch : rest.substr(1)) {
+        if (ch == '|') {
+          conditions.push_back(current);
+          current.clear();
+        } else {
+          current += ch;
+        }
+      }
+      conditions.push_back(current);
+      if (conditions.size() > 3) problems.push_back("more than 3 conditions: " + line);
+      std::string activation = conditions.front();
+      activation.erase(0, activation.find_first_not_of(' '));
+      activation.erase(activation.find_last_not_of(' ') + 1);
+      if (!activation.empty() && !std::regex_match(activation, kCondition))
+        problems.push_back("activation condition: " + line);
+    } else {
+      problems.push_back("not a .decl line: " + line);
+    }
+  }
+  return problems;
+}
+
+// An activation condition as Declare4Py's checker evaluates it on one
+// event's attributes (an attribute absent: false); numbers compared as
+// numbers.
+bool activates(const std::string& condition,
+               const std::map<std::string, std::string>& event) {
+  static const std::regex kIsNot(R"(^A\.(\w+) is not (\w+)$)");
+  static const std::regex kNotIn(R"(^A\.(\w+) not in \((.*)\)$)");
+  static const std::regex kCompare(R"(^A\.(\w+) (<|>|!=) ([0-9./]+)$)");
+  auto value = [&](const std::string& name) -> const std::string* {
+    auto it = event.find(name);
+    return it == event.end() ? nullptr : &it->second;
+  };
+  if (std::size_t at = condition.find(" or "); at != std::string::npos)
+    return activates(condition.substr(0, at), event) ||
+           activates(condition.substr(at + 4), event);
+  std::smatch m;
+  if (std::regex_match(condition, m, kIsNot)) {
+    const std::string* v = value(m[1]);
+    return v != nullptr && *v != m[2].str();
+  }
+  if (std::regex_match(condition, m, kNotIn)) {
+    const std::string* v = value(m[1]);
+    if (v == nullptr) return false;
+    std::string items = m[2].str() + ", ";
+    return items.find(*v + ", ") != 0 &&
+           items.find(", " + *v + ", ") == std::string::npos;
+  }
+  if (std::regex_match(condition, m, kCompare)) {
+    const std::string* v = value(m[1]);
+    if (v == nullptr) return false;
+    std::optional<Amount> a = attribute_number(*v);
+    std::optional<Amount> b = attribute_number(m[3].str());
+    EXPECT_TRUE(a && b) << condition;
+    if (!a || !b) return false;
+    return m[2] == "<" ? *a < *b : m[2] == ">" ? *b < *a : !(*a == *b);
+  }
+  ADD_FAILURE() << "not a condition precon writes: " << condition;
+  return false;
+}
+
+// The Absence1 data constraints: activity -> conditions.
+std::multimap<std::string, std::string> data_constraints(const std::string& decl) {
+  static const std::regex kAbsence(R"(^Absence1\[(.+)\] \| (.+) \|$)");
+  std::multimap<std::string, std::string> out;
+  for (const std::string& line : decl_lines(decl)) {
+    std::smatch m;
+    if (std::regex_match(line, m, kAbsence)) out.emplace(m[1], m[2]);
+  }
+  return out;
+}
+
+// Whether an event of `activity` with these attributes breaks the model's
+// Absence1 data constraints (one it activates).
+bool breaks(const std::multimap<std::string, std::string>& constraints,
+            const std::string& activity,
+            const std::map<std::string, std::string>& event) {
+  auto [from, to] = constraints.equal_range(activity);
+  for (auto it = from; it != to; ++it)
+    if (activates(it->second, event)) return true;
+  return false;
+}
+
+TEST(ParametersDeclare,
+     TheModelReadsByDeclare4PysGrammarAndItsConditionsHoldOnTheDemonstrations) {
+  Task task = toy_task();
+  Learned l = learn_task(task);
+  std::string decl = declare_model(*l.model, *l.constraints, toy_parameters(), task);
+  EXPECT_EQ(declare4py_grammar_problems(decl), std::vector<std::string>{}) << decl;
+  auto constraints = data_constraints(decl);
+  ASSERT_EQ(constraints.size(), 5U) << decl;
+  // The demonstrations' own events (their arguments as event attributes).
+  EXPECT_FALSE(breaks(constraints, "Clean", {{"toy", "blue_toy"}}));
+  EXPECT_FALSE(breaks(constraints, "Clean", {{"toy", "yellow_toy"}}));
+  EXPECT_FALSE(breaks(constraints, "Push", {{"chair", "chair_1"}, {"distance", "8"}}));
+  EXPECT_FALSE(breaks(constraints, "Push", {{"chair", "chair_1"}, {"distance", "12"}}));
+  EXPECT_FALSE(breaks(constraints, "Put", {{"toy", "red_toy"}, {"place", "shelf"}}));
+  // Outside what was learned.
+  EXPECT_TRUE(breaks(constraints, "Clean", {{"toy", "red_toy"}}));
+  EXPECT_TRUE(breaks(constraints, "Push", {{"chair", "chair_2"}, {"distance", "10"}}));
+  EXPECT_TRUE(breaks(constraints, "Push", {{"chair", "chair_1"}, {"distance", "12.5"}}));
+  EXPECT_TRUE(breaks(constraints, "Push", {{"chair", "chair_1"}, {"distance", "15/2"}}));
+  EXPECT_TRUE(breaks(constraints, "Put", {{"toy", "blue_toy"}, {"place", "floor"}}));
+  // An event without the attribute is not activated (Declare4Py: "toy" in A).
+  EXPECT_FALSE(breaks(constraints, "Clean", {}));
+}
+
+TEST(ParametersDeclare, OneValueIsAnIsNotAndAValueStartingWithOrIsAList) {
+  Task task;
+  task.catalogue_given = true;
+  task.catalogue.add(
+      behavior("Paint", {object_parameter("color"), number_parameter("coats", "")}));
+  task.demonstrations = {demonstration({"Paint"}), demonstration({"Paint"})};
+  ParameterModel parameters;
+  LearnedParameter color = learned("Paint", "color", ParameterKind::object, {"orange"});
+  color.constant = "orange";
+  LearnedParameter coats = learned("Paint", "coats", ParameterKind::number, {"1/2"});
+  coats.constant = "1/2";
+  coats.low = coats.high = coats.target = Amount(1, 2);
+  parameters.parameters = {color, coats};
+  Learned l = learn_task(task);
+  std::string decl = declare_model(*l.model, *l.constraints, parameters, task);
+  std::vector<std::string> lines = decl_lines(decl);
+  auto has = [&](const std::string& line) {
+    return std::find(lines.begin(), lines.end(), line) != lines.end();
+  };
+  // "is not orange" would end at "or": Declare4Py reads a list instead.
+  EXPECT_TRUE(has("Absence1[Paint] | A.color not in (orange, orange) |")) << decl;
+  EXPECT_TRUE(has("Absence1[Paint] | A.coats != 1/2 |")) << decl;
+  EXPECT_TRUE(has("color: orange")) << decl;  // no objects: the values seen
+  EXPECT_TRUE(has("coats: float between 0.5 and 0.5")) << decl;
+  EXPECT_EQ(declare4py_grammar_problems(decl), std::vector<std::string>{}) << decl;
+  auto constraints = data_constraints(decl);
+  EXPECT_FALSE(breaks(constraints, "Paint", {{"color", "orange"}, {"coats", "0.5"}}));
+  EXPECT_TRUE(breaks(constraints, "Paint", {{"color", "or"}, {"coats", "0.5"}}));
+  EXPECT_TRUE(breaks(constraints, "Paint", {{"color", "orange"}, {"coats", "1"}}));
+}
+
+}  // namespace
+}  // namespace precon::parameters_export_test
