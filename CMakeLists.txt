@@ -123,6 +123,7 @@ precon_library(precon_core
   src/learn/model.cpp
   src/learn/normalize.cpp
   src/learn/order_evidence.cpp
+  src/learn/parameters.cpp
   src/learn/precondition_graph.cpp
   src/learn/prefix_index.cpp
   src/learn/shard.cpp
@@ -231,6 +232,7 @@ if(PRECON_BUILD_TOOLS)
   # simulated kitchen, the task and track generators, the thesis scenarios.
   precon_library(precon_tools
     src/tools/generate.cpp
+    src/tools/generate_parameters.cpp
     src/tools/kitchen.cpp
     src/tools/thesis.cpp
     src/tools/track_gen.cpp

@@ -126,6 +126,14 @@ precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_
 precon_test(precon_wording_tests wording_test.cpp LINK precon_tools RUNS_CLI)
 # Issue 31: "Are L and M alternatives?", told alternatives and not_alternatives.
 precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LIBS rapidcheck)
+# Issue 36: parameters, choices by the world's state and "all of them",
+# learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
+precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
+  LINK precon_core LIBS rapidcheck)
+# Issue 36: `precon generate --parameters`, its demonstrations against an
+# oracle of their hidden rules, its flags, and generate's outputs unchanged.
+precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
+  LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)
@@ -151,6 +159,8 @@ precon_test(precon_cli_messages_tests cli_messages_test.cpp LINK precon_core RUN
 # precon ask: told facts written into a task file's text, and the terminal.
 precon_test(precon_told_writer_tests told_writer_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_plain_demonstrations_tests plain_demonstrations_test.cpp LINK precon_formats LIBS rapidcheck)
+# The notation of parameters, objects and states, in every reader and writer (issue 36).
+precon_test(precon_parameters_format_tests parameters_format_test.cpp LINK precon_formats LIBS rapidcheck)
 precon_test(precon_ask_cli_tests ask_cli_test.cpp LINK precon_formats RUNS_CLI)
 # Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
 # read back (issue 18).

@@ -91,8 +91,10 @@ struct LearnedParameter {
   // Always the same value: that value (then nothing below is used to choose).
   std::optional<std::string> constant{};
 
-  // kind object: the set the values were drawn from, how many of the task's
-  // objects belong to it, and whether every one of them was seen ("any").
+  // kind object: the set the values were drawn from, how many objects (of
+  // the task, or of its scenes and states) have its shared attributes (the
+  // evidence: `seen` of `available`), and whether every one of them was
+  // seen ("any").
   Category category{};
   std::size_t available = 0;
   bool any = false;
@@ -150,7 +152,9 @@ struct ParameterModel {
 
 // Learns from a validated task's demonstrations (their arguments and
 // states) over its catalogue's parameters and its objects. Deterministic;
-// empty for a task whose catalogue declares no parameter.
+// empty for a task whose catalogue declares no parameter and whose
+// demonstrations record no state (choices between behaviors need only
+// states). docs/parameters.md, "What is learned", states each rule.
 [[nodiscard]] ParameterModel learn_parameters(const Task& task);
 
 // What was learned, in words, a line each ("Clean's toy: a toy that is blue

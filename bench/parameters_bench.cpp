@@ -1,0 +1,556 @@
+// Learning the hidden rules of generated tasks (issue 36; docs/learning.md,
+// "Parameters: how many demonstrations"): tasks of `precon generate
+// --parameters` (tools/generate_parameters.hpp), learned by
+// learn_parameters, compared with the rules they were made with.
+//
+//   precon_parameters_bench --accuracy
+//       for 1 to 8 demonstrations, on a grid of items (8, 16, 32) and
+//       attributes (2, 3, 4) with 3 values each: the share of tasks (seeds
+//       1..T) whose learned rule equals the hidden one, for each rule, for
+//       all five at once, and for all five giving the same answers on the
+//       task's objects; then the fewest demonstrations that reach 90%.
+//   precon_parameters_bench [Google Benchmark flags]
+//       learning's speed per event on the generated logs (Model::learn and
+//       learn_parameters), against the same logs without arguments, states
+//       or objects: BM_LearnParameterized/N and BM_LearnWithoutArguments/N
+//       (and BM_LearnParametersOnly/N, learn_parameters' share).
+//
+// PRECON_BENCH_SCALE=quick (the default; CI, seconds) has T = 10 and
+// N = 1,000 demonstrations; PRECON_BENCH_SCALE=full, T = 100 and N up to
+// 10,000.
+//
+// "Equal" is equal in meaning over the attributes' values (the generator's
+// vocabulary, the values the rules name, and none): a category that admits
+// exactly the same attribute values, a decision list that gives the same
+// answer for every item, a choice with the same tests and order, a number's
+// range with the same ends.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
+#include "precon/task/amount.hpp"
+#include "tools/generate_parameters.hpp"
+
+namespace {
+
+using precon::Attributes;
+using precon::AttributeTest;
+using precon::Category;
+using precon::DecisionList;
+using precon::LearnedParameter;
+using precon::ParameterGenerateOptions;
+using precon::ParameterModel;
+using precon::ParameterTaskGenerator;
+
+bool full_scale() {
+  const char* scale = std::getenv("PRECON_BENCH_SCALE");
+  return scale != nullptr && std::strcmp(scale, "full") == 0;
+}
+
+// ----- Equal in meaning.
+
+// The values each attribute may take in a comparison: the generator's
+// vocabulary for it, the values either side names, and "" (absent).
+using Space = std::map<std::string, std::vector<std::string>>;
+
+void add_value(Space& space, const std::string& attribute, const std::string& value,
+               std::size_t values) {
+  auto [it, fresh] = space.try_emplace(attribute);
+  if (fresh) {
+    it->second.push_back("");
+    for (std::size_t a = 0; a < precon::kMaxGeneratedAttributes; ++a) {
+      if (precon::generated_attribute_name(a) != attribute) continue;
+      for (const auto& v : precon::generated_attribute_values(a, values))
+        it->second.push_back(v);
+    }
+  }
+  if (std::find(it->second.begin(), it->second.end(), value) == it->second.end())
+    it->second.push_back(value);
+}
+
+void add_category(Space& space, const Category& c, std::size_t values) {
+  for (const auto& [key, value] : c.shared) add_value(space, key, value, values);
+  for (const auto& [key, value] : c.excluded) add_value(space, key, value, values);
+  for (const auto& value : c.values) add_value(space, c.varying, value, values);
+}
+
+// Calls `visit` with every combination of the space's values (absent ones
+// left out of the attributes).
+void for_each_combination(const Space& space,
+                          const std::function<void(const Attributes&)>& visit) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes(space.begin(),
+                                                                     space.end());
+  std::vector<std::size_t> at(axes.size(), 0);
+  while (true) {
+    Attributes attributes;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      const std::string& value = axes[i].second[at[i]];
+      if (!value.empty()) attributes[axes[i].first] = value;
+    }
+    visit(attributes);
+    std::size_t i = 0;
+    while (i < axes.size() && ++at[i] == axes[i].second.size()) at[i++] = 0;
+    if (i == axes.size()) return;
+  }
+}
+
+bool same_category(const Category& a, const Category& b, std::size_t values) {
+  if (a == b) return true;
+  Space space;
+  add_category(space, a, values);
+  add_category(space, b, values);
+  bool same = true;
+  for_each_combination(space, [&](const Attributes& attributes) {
+    same = same && precon::in_category(attributes, a) == precon::in_category(attributes, b);
+  });
+  return same;
+}
+
+bool test_holds(const AttributeTest& t, const Attributes& attributes) {
+  auto it = attributes.find(t.attribute);
+  return (it != attributes.end() && it->second == t.value) != t.negated;
+}
+
+// The answer of a decision list whose tests are all on the step's `item`.
+std::string decide(const DecisionList& list, const Attributes& item) {
+  for (const auto& c : list.cases) {
+    bool all = true;
+    for (const auto& t : c.when) all = all && test_holds(t, item);
+    if (all) return c.then;
+  }
+  return list.otherwise;
+}
+
+bool same_decisions(const DecisionList& a, const DecisionList& b, std::size_t values) {
+  Space space;
+  for (const DecisionList* list : {&a, &b}) {
+    for (const auto& c : list->cases) {
+      for (const auto& t : c.when) {
+        if (t.subject != "item") return false;  // the hidden rule reads the item only
+        add_value(space, t.attribute, t.value, values);
+      }
+    }
+  }
+  bool same = true;
+  for_each_combination(space, [&](const Attributes& item) {
+    same = same && decide(a, item) == decide(b, item);
+  });
+  return same;
+}
+
+bool same_tests(std::vector<AttributeTest> a, std::vector<AttributeTest> b) {
+  auto key = [](const AttributeTest& t) {
+    return t.subject + '\n' + t.attribute + '\n' + t.value + (t.negated ? "!" : "");
+  };
+  auto order = [&](const AttributeTest& x, const AttributeTest& y) { return key(x) < key(y); };
+  std::sort(a.begin(), a.end(), order);
+  std::sort(b.begin(), b.end(), order);
+  return a == b;
+}
+
+const LearnedParameter* find(const ParameterModel& model, const std::string& behavior,
+                             const std::string& name) {
+  for (const auto& p : model.parameters) {
+    if (p.behavior == behavior && p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+// The five hidden rules, in the order of the table's columns.
+constexpr std::size_t kRules = 5;
+const char* const kRuleNames[kRules] = {"choice", "category", "number", "quantifier",
+                                        "argument"};
+
+std::array<bool, kRules> rules_learned(const ParameterTaskGenerator& g,
+                                       const ParameterModel& learned) {
+  const ParameterModel& hidden = g.hidden();
+  const std::size_t v = g.options().values;
+  std::array<bool, kRules> out{};
+  const LearnedParameter* take = find(learned, "Take", "item");
+  const LearnedParameter* hidden_take = find(hidden, "Take", "item");
+  out[0] = take != nullptr && take->choice && take->choice->order_by == hidden_take->choice->order_by &&
+           take->choice->descending == hidden_take->choice->descending &&
+           same_tests(take->choice->prefer, hidden_take->choice->prefer);
+  const LearnedParameter* push = find(learned, "Push", "item");
+  out[1] = push != nullptr &&
+           same_category(push->category, find(hidden, "Push", "item")->category, v);
+  const LearnedParameter* distance = find(learned, "Push", "distance");
+  const LearnedParameter* hidden_distance = find(hidden, "Push", "distance");
+  out[2] = distance != nullptr && distance->low == hidden_distance->low &&
+           distance->high == hidden_distance->high;
+  const precon::Quantifier* put = nullptr;
+  for (const auto& q : learned.quantifiers) {
+    if (q.behavior == "Put" && q.parameter == "item") put = &q;
+  }
+  out[3] = put != nullptr && same_category(put->category, hidden.quantifiers.at(0).category, v);
+  const LearnedParameter* place = find(learned, "Sort", "place");
+  out[4] = place != nullptr && place->rule &&
+           same_decisions(*place->rule, *find(hidden, "Sort", "place")->rule, v);
+  return out;
+}
+
+// Whether every rule gives the same answers on the task's own objects (its
+// scenes are drawn from them): a learned category may name an attribute
+// that the hidden one does not but that every object of it has.
+bool same_on_objects(const ParameterTaskGenerator& g, const ParameterModel& learned,
+                     const std::array<bool, kRules>& exact) {
+  const ParameterModel& hidden = g.hidden();
+  const auto& objects = g.header().objects;
+  auto same_members = [&](const Category& a, const Category& b) {
+    return std::all_of(objects.begin(), objects.end(), [&](const precon::WorldObject& o) {
+      return precon::in_category(o.attributes, a) == precon::in_category(o.attributes, b);
+    });
+  };
+  const LearnedParameter* push = find(learned, "Push", "item");
+  bool category = exact[1] || (push != nullptr &&
+                               same_members(push->category, find(hidden, "Push", "item")->category));
+  bool quantifier = exact[3];
+  for (const auto& q : learned.quantifiers) {
+    if (q.behavior == "Put" && q.parameter == "item")
+      quantifier = quantifier || same_members(q.category, hidden.quantifiers.at(0).category);
+  }
+  const LearnedParameter* place = find(learned, "Sort", "place");
+  bool argument = exact[4];
+  if (!argument && place != nullptr && place->rule) {
+    const DecisionList& rule = *find(hidden, "Sort", "place")->rule;
+    bool only_items = true;
+    for (const auto& c : place->rule->cases) {
+      for (const auto& t : c.when) only_items = only_items && t.subject == "item";
+    }
+    argument = only_items && std::all_of(objects.begin(), objects.end() - 2,
+                                         [&](const precon::WorldObject& o) {
+                                           return decide(*place->rule, o.attributes) ==
+                                                  decide(rule, o.attributes);
+                                         });
+  }
+  return exact[0] && category && exact[2] && quantifier && argument;
+}
+
+// ----- What the demonstrations determine: an upper bound for any learner.
+
+Attributes common_attributes(const std::vector<const Attributes*>& objects) {
+  if (objects.empty()) return {};
+  Attributes common = *objects.front();
+  for (const Attributes* o : objects) {
+    for (auto it = common.begin(); it != common.end();) {
+      auto found = o->find(it->first);
+      it = found != o->end() && found->second == it->second ? std::next(it) : common.erase(it);
+    }
+  }
+  return common;
+}
+
+const std::string& argument_value(const precon::Step& step, const std::string& name) {
+  for (const auto& a : step.arguments) {
+    if (a.name == name) return a.value;
+  }
+  static const std::string kNone;
+  return kNone;
+}
+
+// Whether the demonstrations leave one rule of each kind (Push's category
+// and Put's quantifier; all five): Push's items seen
+// share exactly the category's attributes (and show its colors), both ends
+// of the distance seen, Put's objects share exactly its category (and were
+// done a different number of times in two demonstrations), a choice where the nearest candidate was not
+// empty and one among two empty ones, and Sort's places told apart by the
+// item's color and by no other single test.
+// Whether an attribute other than the varying one describes Push's items
+// seen as well: the values seen of it leave out every object of the shared
+// attributes that the hidden category leaves out ("a ball that is large or
+// small" as good as "a ball that is red or blue").
+bool other_description(const precon::Task& task, const LearnedParameter& push,
+                       const std::vector<const Attributes*>& seen) {
+  std::vector<const Attributes*> outside;
+  for (const auto& o : task.objects) {
+    if (precon::matches(o.attributes, push.category.shared) &&
+        !precon::in_category(o.attributes, push.category))
+      outside.push_back(&o.attributes);
+  }
+  std::set<std::string> attributes;
+  for (const Attributes* o : seen) {
+    for (const auto& [key, value] : *o) attributes.insert(key);
+  }
+  for (const auto& a : attributes) {
+    if (a == push.category.varying || push.category.shared.count(a) != 0) continue;
+    std::set<std::string> values;
+    for (const Attributes* o : seen) values.insert(o->count(a) != 0 ? o->at(a) : "");
+    if (values.size() < 2) continue;
+    const bool leaves_out = std::all_of(outside.begin(), outside.end(), [&](const Attributes* o) {
+      return values.count(o->count(a) != 0 ? o->at(a) : "") == 0;
+    });
+    if (leaves_out) return true;
+  }
+  return false;
+}
+
+struct Determined {
+  bool category_and_quantifier = false;
+  bool all = false;
+};
+
+Determined determined(const ParameterTaskGenerator& g, const precon::Task& task) {
+  const ParameterModel& hidden = g.hidden();
+  std::map<std::string, const Attributes*> declared;
+  for (const auto& o : task.objects) declared[o.name] = &o.attributes;
+  std::vector<const Attributes*> pushed;
+  std::vector<const Attributes*> put;
+  std::set<std::size_t> put_counts;  // "every", not a count: counts that differ
+  std::set<std::string> colors;
+  std::set<precon::Amount> distances;
+  bool needs_test = false;
+  bool needs_order = false;
+  std::vector<const Attributes*> boxed;
+  std::vector<const Attributes*> shelved;
+  for (const auto& demo : task.demonstrations) {
+    std::size_t empty = 0;
+    std::optional<precon::Amount> nearest;
+    bool nearest_empty = false;
+    for (const auto& o : demo.states.at(0).objects) {
+      auto it = o.attributes.find("distance");
+      if (it == o.attributes.end()) continue;
+      const bool is_empty = o.attributes.at("empty") == "true";
+      empty += is_empty ? 1 : 0;
+      const precon::Amount d = *precon::attribute_number(it->second);
+      if (!nearest || d < *nearest) {
+        nearest = d;
+        nearest_empty = is_empty;
+      }
+    }
+    needs_test = needs_test || !nearest_empty;
+    needs_order = needs_order || empty >= 2;
+    put_counts.insert(static_cast<std::size_t>(
+        std::count_if(demo.steps.begin(), demo.steps.end(),
+                      [](const precon::Step& step) { return step.behavior == "Put"; })));
+    for (const auto& step : demo.steps) {
+      const Attributes* item = declared.at(argument_value(step, "item"));
+      if (step.behavior == "Push") {
+        pushed.push_back(item);
+        colors.insert(item->at("color"));
+        distances.insert(*step.arguments.at(1).number);
+      } else if (step.behavior == "Put") {
+        put.push_back(item);
+      } else if (step.behavior == "Sort") {
+        (argument_value(step, "place") == "box" ? boxed : shelved).push_back(item);
+      }
+    }
+  }
+  const LearnedParameter& push = *find(hidden, "Push", "item");
+  const std::set<std::string> push_colors(push.category.values.begin(),
+                                          push.category.values.end());
+  const bool category = common_attributes(pushed) == push.category.shared &&
+                        (push_colors.empty() || (colors == push_colors &&
+                                                 !other_description(task, push, pushed)));
+  const LearnedParameter& distance = *find(hidden, "Push", "distance");
+  const bool number = *distances.begin() == *distance.low && *distances.rbegin() == *distance.high;
+  const bool quantifier = put_counts.size() >= 2 &&
+                          common_attributes(put) == hidden.quantifiers.at(0).category.shared;
+  // One test "attribute = value" that holds for every object of `yes` and
+  // none of `no`, other than the hidden one.
+  const AttributeTest& color = find(hidden, "Sort", "place")->rule->cases.at(0).when.at(0);
+  auto other_test = [&](const std::vector<const Attributes*>& yes,
+                        const std::vector<const Attributes*>& no) {
+    for (const auto& [key, value] : common_attributes(yes)) {
+      if (key == color.attribute && value == color.value) continue;
+      bool separates = std::none_of(no.begin(), no.end(), [&](const Attributes* o) {
+        auto it = o->find(key);
+        return it != o->end() && it->second == value;
+      });
+      if (separates) return true;
+    }
+    return false;
+  };
+  const bool argument = !boxed.empty() && !shelved.empty() && !other_test(boxed, shelved) &&
+                        !other_test(shelved, boxed);
+  return {category && quantifier,
+          category && number && quantifier && needs_test && needs_order && argument};
+}
+
+// ----- The accuracy table.
+
+// Its columns: the five rules, then Push's category and Put's quantifier
+// together (issue 36's goal), all five, all five on the task's objects, and
+// the tasks whose demonstrations determine the category and the quantifier,
+// and all five (what any learner could reach).
+constexpr std::size_t kObjectRules = kRules;
+constexpr std::size_t kAll = kRules + 1;
+constexpr std::size_t kAllOnObjects = kRules + 2;
+constexpr std::size_t kObjectRulesDetermined = kRules + 3;
+constexpr std::size_t kAllDetermined = kRules + 4;
+constexpr std::size_t kColumns = kRules + 5;
+
+int run_accuracy() {
+  const std::size_t tasks = full_scale() ? 100 : 10;
+  const std::size_t objects[] = {8, 16, 32};
+  const std::size_t attributes[] = {2, 3, 4};
+  constexpr std::size_t kValues = 3;
+  constexpr std::size_t kMaxDemonstrations = 8;
+  std::printf("Hidden rules learned exactly, %% of %zu tasks (seeds 1..%zu), %zu values "
+              "per attribute\n\n",
+              tasks, tasks, kValues);
+  std::printf("| items | attributes | demonstrations |");
+  for (const char* name : kRuleNames) std::printf(" %s |", name);
+  std::printf(" category and quantifier | all | all, on the task's objects |"
+              " determined: category and quantifier | determined: all |\n"
+              "|---|---|---|");
+  for (std::size_t r = 0; r < kColumns; ++r) std::printf("---|");
+  std::printf("\n");
+  std::vector<std::string> fewest;
+  for (std::size_t n_objects : objects) {
+    for (std::size_t n_attributes : attributes) {
+      std::optional<std::size_t> first_ninety;
+      std::optional<std::size_t> first_ninety_objects;
+      for (std::size_t demos = 1; demos <= kMaxDemonstrations; ++demos) {
+        std::array<std::size_t, kColumns> exact{};
+        for (std::size_t seed = 1; seed <= tasks; ++seed) {
+          ParameterGenerateOptions o;
+          o.objects = n_objects;
+          o.attributes = n_attributes;
+          o.values = kValues;
+          o.demonstrations = demos;
+          o.seed = seed;
+          ParameterTaskGenerator g(o);
+          precon::Task task = g.task();
+          precon::validate(task);
+          const ParameterModel model = precon::learn_parameters(task);
+          const auto learned = rules_learned(g, model);
+          bool all = true;
+          for (std::size_t r = 0; r < kRules; ++r) {
+            exact[r] += learned[r] ? 1 : 0;
+            all = all && learned[r];
+          }
+          exact[kObjectRules] += learned[1] && learned[3] ? 1 : 0;
+          exact[kAll] += all ? 1 : 0;
+          exact[kAllOnObjects] += same_on_objects(g, model, learned) ? 1 : 0;
+          const Determined shown = determined(g, task);
+          exact[kObjectRulesDetermined] += shown.category_and_quantifier ? 1 : 0;
+          exact[kAllDetermined] += shown.all ? 1 : 0;
+        }
+        std::printf("| %zu | %zu | %zu |", n_objects, n_attributes, demos);
+        for (std::size_t count : exact) std::printf(" %zu |", count * 100 / tasks);
+        std::printf("\n");
+        auto ninety = [&](std::size_t column) { return exact[column] * 10 >= tasks * 9; };
+        if (!first_ninety && ninety(kAll)) first_ninety = demos;
+        if (!first_ninety_objects && ninety(kObjectRules)) first_ninety_objects = demos;
+      }
+      auto count = [&](const std::optional<std::size_t>& d) {
+        return d ? std::to_string(*d) : "more than " + std::to_string(kMaxDemonstrations);
+      };
+      fewest.push_back(std::to_string(n_objects) + " items, " + std::to_string(n_attributes) +
+                       " attributes: " + count(first_ninety_objects) +
+                       " (category and quantifier), " + count(first_ninety) + " (all five)");
+    }
+  }
+  std::printf("\nFewest demonstrations with the rules exact in >= 90%% of tasks:\n");
+  for (const auto& line : fewest) std::printf("- %s\n", line.c_str());
+  return 0;
+}
+
+// ----- Learning's speed per event.
+
+precon::Task parameterized_task(std::size_t n) {
+  ParameterGenerateOptions o;
+  o.objects = 16;
+  o.attributes = 3;
+  o.demonstrations = n;
+  o.seed = 1;
+  precon::Task task = ParameterTaskGenerator(o).task();
+  precon::validate(task);
+  return task;
+}
+
+// The same demonstrations with no argument, state or object, over a
+// catalogue without parameters: what learning saw before issue 36.
+precon::Task without_arguments(const precon::Task& task) {
+  precon::Task out = precon::header_of(task);
+  out.objects.clear();
+  out.catalogue = precon::Catalogue();
+  for (const auto& spec : task.catalogue.behaviors())
+    out.catalogue.add(precon::BehaviorSpec{spec.id, spec.name, spec.amounts, spec.unit});
+  out.demonstrations = task.demonstrations;
+  for (auto& demo : out.demonstrations) {
+    demo.states.clear();
+    for (auto& step : demo.steps) step.arguments.clear();
+  }
+  precon::validate(out);
+  return out;
+}
+
+std::size_t events(const precon::Task& task) {
+  std::size_t count = 0;
+  for (const auto& demo : task.demonstrations) count += demo.steps.size();
+  return count;
+}
+
+// What learning a task costs: the precondition graphs and constraints
+// (Model::learn) and what learn_parameters adds. Should Model::learn come to
+// call learn_parameters itself, the second call here counts it twice.
+void learn_each_iteration(benchmark::State& state, const precon::Task& task,
+                          bool graphs = true) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    precon::Task copy = task;
+    state.ResumeTiming();
+    precon::ParameterModel parameters = precon::learn_parameters(copy);
+    benchmark::DoNotOptimize(parameters);
+    if (graphs) benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(events(task)));
+  state.counters["events"] = static_cast<double>(events(task));
+}
+
+void BM_LearnParameterized(benchmark::State& state) {
+  learn_each_iteration(state, parameterized_task(static_cast<std::size_t>(state.range(0))));
+}
+
+void BM_LearnWithoutArguments(benchmark::State& state) {
+  learn_each_iteration(
+      state, without_arguments(parameterized_task(static_cast<std::size_t>(state.range(0)))));
+}
+
+// learn_parameters alone, on the parameterized logs: its share of the above.
+void BM_LearnParametersOnly(benchmark::State& state) {
+  learn_each_iteration(state, parameterized_task(static_cast<std::size_t>(state.range(0))),
+                       false);
+}
+
+void register_speed() {
+  std::vector<std::int64_t> sizes = {1000};
+  if (full_scale()) sizes.push_back(10000);
+  for (std::int64_t n : sizes) {
+    benchmark::RegisterBenchmark("BM_LearnParameterized", BM_LearnParameterized)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_LearnWithoutArguments", BM_LearnWithoutArguments)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_LearnParametersOnly", BM_LearnParametersOnly)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "--accuracy") == 0) return run_accuracy();
+  register_speed();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
