@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -37,6 +38,7 @@
 #include "precon/task/demonstration.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "tests/export_support.hpp"
 #include "tests/test_support.hpp"
 
@@ -644,6 +646,62 @@ TEST(ExportSchemas, EveryXesAndBehaviorTreeOfRandomTasksValidates) {
         "");
   }
   for (const char* suffix : {"t", "e", "d", "x"})
+    for (const char* ext : {".xml", ".log"})
+      std::filesystem::remove(scratch() + suffix + ext);
+}
+
+// With parameters (issue 36): random behaviors of random tasks given one to
+// three parameters, each learned as a constant, a number's target or
+// nothing (the controller's blackboard entry), some quantified: the task
+// tree and an execution validate against the schema of a factory that
+// registers their Step_<behavior> actions, and load by the port type rules.
+TEST(ExportSchemas, EveryBehaviorTreeWithParametersOfRandomTasksValidates) {
+  if (!have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    auto model = read_back(csv_of(seeded_log(seed)), InputFormat::csv);
+    std::mt19937_64 engine(seed);
+    Task header = header_of(model->header());
+    Catalogue catalogue;
+    ParameterModel parameters;
+    std::map<std::string, std::vector<std::string>> actions;
+    for (BehaviorSpec spec : header.catalogue.behaviors()) {
+      if (engine() % 2 == 0) {
+        std::vector<std::string> ports{"amount", "behavior"};
+        for (std::size_t k = 0, n = 1 + engine() % 3; k < n; ++k) {
+          ParameterSpec p;
+          p.name = "p" + std::to_string(k);
+          p.kind = engine() % 2 == 0 ? ParameterKind::object : ParameterKind::number;
+          LearnedParameter learned;
+          learned.behavior = spec.id;
+          learned.name = p.name;
+          learned.kind = p.kind;
+          std::uint64_t how = engine() % 3;
+          if (how == 0)
+            learned.constant = p.kind == ParameterKind::number ? "2.5" : "thing_1";
+          if (how == 1 && p.kind == ParameterKind::number) learned.target = Amount(7, 3);
+          parameters.parameters.push_back(learned);
+          spec.parameters.push_back(p);
+          ports.push_back(p.name);
+        }
+        if (engine() % 3 == 0 && spec.parameters.front().kind == ParameterKind::object)
+          parameters.quantifiers.push_back(
+              Quantifier{spec.id, spec.parameters.front().name, {}, 2, {1, 2}});
+        actions["Step_" + spec.id] = ports;
+      }
+      catalogue.add(spec);
+    }
+    header.catalogue = catalogue;
+    Constraints c = Constraints::learn(*model);
+    SessionState plan = execute(model, make_policy(Mode::generalize, model), 0);
+    std::string schema = btcpp_schema_with_actions(actions, scratch() + "s.xsd");
+    std::string tree = btcpp_task_tree(*model, c, plan.history, parameters, header);
+    EXPECT_EQ(schema_errors(tree, schema, scratch() + "p"), "") << seed << "\n" << tree;
+    EXPECT_TRUE(btcpp_load_errors(tree).empty()) << seed << "\n" << tree;
+    std::string run = btcpp_execution_tree(*model, plan, parameters, header, {});
+    EXPECT_EQ(schema_errors(run, schema, scratch() + "r"), "") << seed << "\n" << run;
+  }
+  std::filesystem::remove(scratch() + "s.xsd");
+  for (const char* suffix : {"p", "r"})
     for (const char* ext : {".xml", ".log"})
       std::filesystem::remove(scratch() + suffix + ext);
 }

@@ -56,6 +56,35 @@ inline bool have_xmllint() {
   return std::system("xmllint --version >/dev/null 2>&1") == 0;
 }
 
+// The schema BehaviorTree.CPP 4.10's writeTreeXSD writes for a factory that
+// registers, beside Step, each of `actions` (ID -> its ports, every one a
+// std::string input without default): each an element of oneNodeGroup,
+// and a complexType with the common attributes and one required
+// stringOrBlackboardType attribute per port, as it writes StepType.
+inline std::string btcpp_schema_with_actions(
+    const std::map<std::string, std::vector<std::string>>& actions,
+    const std::string& path) {
+  std::string xsd = read_text(shared_schema("behaviortree-cpp-4.10-step.xsd"));
+  const std::string step_element = R"(<xs:element name="Step" type="StepType"/>)";
+  std::string elements;
+  std::string types;
+  for (const auto& [id, ports] : actions) {
+    elements += "\n            <xs:element name=\"" + id + "\" type=\"" + id + "Type\"/>";
+    types += "    <xs:complexType name=\"" + id + "Type\">\n" +
+             "        <xs:attributeGroup ref=\"commonAttributeGroup\"/>\n";
+    for (const std::string& port : ports)
+      types += "        <xs:attribute name=\"" + port +
+               "\" type=\"stringOrBlackboardType\" use=\"required\"/>\n";
+    types += "    </xs:complexType>\n";
+  }
+  std::size_t at = xsd.find(step_element);
+  EXPECT_NE(at, std::string::npos);
+  xsd.insert(at + step_element.size(), elements);
+  xsd.insert(xsd.rfind("</xs:schema>"), types);
+  write_text(path, xsd);
+  return path;
+}
+
 // ---- BehaviorTree.CPP trees -------------------------------------------------
 
 struct BtNode {

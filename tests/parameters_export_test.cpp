@@ -229,36 +229,6 @@ const BtNode& main_tree(const BtNode& document) {
   return *tree;
 }
 
-// The schema BehaviorTree.CPP 4.10's writeTreeXSD writes for a factory that
-// registers, beside Step, each of `actions` (ID -> its ports, every one a
-// std::string input without default): each an element of oneNodeGroup,
-// and a complexType with the common attributes and one required
-// stringOrBlackboardType attribute per port, as it writes StepType.
-std::string schema_with_actions(
-    const std::map<std::string, std::vector<std::string>>& actions,
-    const std::string& path) {
-  std::string xsd =
-      test::read_text(test::shared_schema("behaviortree-cpp-4.10-step.xsd"));
-  const std::string step_element = R"(<xs:element name="Step" type="StepType"/>)";
-  std::string elements;
-  std::string types;
-  for (const auto& [id, ports] : actions) {
-    elements += "\n            <xs:element name=\"" + id + "\" type=\"" + id + "Type\"/>";
-    types += "    <xs:complexType name=\"" + id + "Type\">\n" +
-             "        <xs:attributeGroup ref=\"commonAttributeGroup\"/>\n";
-    for (const std::string& port : ports)
-      types += "        <xs:attribute name=\"" + port +
-               "\" type=\"stringOrBlackboardType\" use=\"required\"/>\n";
-    types += "    </xs:complexType>\n";
-  }
-  std::size_t at = xsd.find(step_element);
-  EXPECT_NE(at, std::string::npos);
-  xsd.insert(at + step_element.size(), elements);
-  xsd.insert(xsd.rfind("</xs:schema>"), types);
-  test::write_text(path, xsd);
-  return path;
-}
-
 std::string scratch(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
           ("precon_parameters_export_" + std::to_string(::getpid()) + "_" + name))
@@ -366,11 +336,11 @@ TEST(ParametersBtcpp, TheTreeValidatesAgainstTheSchemaOfAFactoryWithTheActions) 
   if (!test::have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
   Task task = toy_task();
   Learned l = learn_task(task);
-  std::string schema =
-      schema_with_actions({{"Step_Clean", {"amount", "behavior", "toy"}},
-                           {"Step_Push", {"amount", "behavior", "chair", "distance"}},
-                           {"Step_Put", {"amount", "behavior", "place", "toy"}}},
-                          scratch("schema.xsd"));
+  std::string schema = test::btcpp_schema_with_actions(
+      {{"Step_Clean", {"amount", "behavior", "toy"}},
+       {"Step_Push", {"amount", "behavior", "chair", "distance"}},
+       {"Step_Put", {"amount", "behavior", "place", "toy"}}},
+      scratch("schema.xsd"));
   ParameterModel parameters = toy_parameters();
   std::string tree =
       btcpp_task_tree(*l.model, *l.constraints, l.plan.history, parameters, task);
@@ -630,6 +600,43 @@ TEST(ParametersDeclare,
   EXPECT_TRUE(breaks(constraints, "Put", {{"toy", "blue_toy"}, {"place", "floor"}}));
   // An event without the attribute is not activated (Declare4Py: "toy" in A).
   EXPECT_FALSE(breaks(constraints, "Clean", {}));
+}
+
+TEST(ParametersDeclare, AConditionADemonstrationBreaksIsNotWritten) {
+  Task task = toy_task();
+  // The demonstrations as given, with their arguments: the first cleans the
+  // red toy, which the (wrong) model below leaves out of Clean's toy.
+  auto give = [](Step& s, const std::string& name, const std::string& value) {
+    Argument a;
+    a.name = name;
+    a.value = value;
+    a.number = attribute_number(value);
+    s.arguments.push_back(a);
+  };
+  give(task.demonstrations[0].steps[0], "toy", "red_toy");
+  give(task.demonstrations[1].steps[0], "toy", "blue_toy");
+  for (Demonstration& d : task.demonstrations) {
+    give(d.steps[1], "chair", "chair_1");
+    give(d.steps[1], "distance", "12");
+  }
+  Task plain = toy_task();
+  Learned l = learn_task(plain);
+  std::string decl = declare_model(*l.model, *l.constraints, toy_parameters(), task);
+  std::vector<std::string> lines = decl_lines(decl);
+  EXPECT_EQ(std::count(lines.begin(), lines.end(),
+                       "Absence1[Clean] | A.toy not in (blue_toy, yellow_toy) |"),
+            0)
+      << decl;
+  EXPECT_NE(decl.find("#   Absence1[Clean] | A.toy not in (blue_toy, yellow_toy) | "
+                      "(demonstration 1)"),
+            std::string::npos)
+      << decl;
+  // The others hold on the demonstrations' arguments, and are written.
+  EXPECT_EQ(std::count(lines.begin(), lines.end(),
+                       "Absence1[Push] | A.distance < 8 or A.distance > 12 |"),
+            1)
+      << decl;
+  EXPECT_EQ(data_constraints(decl).size(), 4U) << decl;
 }
 
 TEST(ParametersDeclare, OneValueIsAnIsNotAndAValueStartingWithOrIsAList) {

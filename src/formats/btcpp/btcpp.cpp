@@ -4,7 +4,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "learn/unit_log.hpp"
@@ -52,21 +51,6 @@ std::string comment_text(std::string text) {
 // Kept apart from the other sources of a unity batch.
 namespace btcpp_parameters {
 
-// The learned parameter, the quantifier (folded onto ParameterModel::find
-// and ::quantifier once learn/parameters.cpp is linked with this).
-const LearnedParameter* learned_parameter(const ParameterModel& model,
-                                          std::string_view behavior,
-                                          std::string_view parameter) {
-  for (const LearnedParameter& p : model.parameters)
-    if (p.behavior == behavior && p.name == parameter) return &p;
-  return nullptr;
-}
-const Quantifier* quantifier_of(const ParameterModel& model, std::string_view behavior) {
-  for (const Quantifier& q : model.quantifiers)
-    if (q.behavior == behavior) return &q;
-  return nullptr;
-}
-
 // A port named as the parameter, but for the names BehaviorTree.CPP keeps
 // for itself on a node (ID, name, _skipIf...) and Step's own ports.
 std::string port_name(const std::string& parameter) {
@@ -100,7 +84,7 @@ class StepActions {
   [[nodiscard]] const Quantifier* loop(const std::string& behavior) const {
     const BehaviorSpec* spec = parameterized(behavior);
     if (spec == nullptr) return nullptr;
-    const Quantifier* q = quantifier_of(*parameters_, behavior);
+    const Quantifier* q = parameters_->quantifier(behavior);
     if (q == nullptr) return nullptr;
     for (const ParameterSpec& p : spec->parameters)
       if (p.name == q->parameter) return q;
@@ -162,8 +146,7 @@ class StepActions {
         if (a.name == p.name) return a.value;
     const Quantifier* q = in_plan ? loop(behavior) : nullptr;
     if (q != nullptr && q->parameter == p.name) return blackboard_entry(p.name);
-    if (const LearnedParameter* learned =
-            learned_parameter(*parameters_, behavior, p.name)) {
+    if (const LearnedParameter* learned = parameters_->find(behavior, p.name)) {
       if (learned->constant) return *learned->constant;
       if (p.kind == ParameterKind::number && learned->target)
         return learned->target->to_string();

@@ -175,42 +175,30 @@ class DeclLog {
 // Kept apart from the other sources of a unity batch.
 namespace declare_parameters {
 
-// learn/parameters.hpp's in_category and ParameterModel::find (folded onto
-// them once learn/parameters.cpp is linked with this).
-bool object_in(const Attributes& attributes, const Category& category) {
-  if (!matches(attributes, category.shared)) return false;
-  if (!category.varying.empty()) {
-    auto it = attributes.find(category.varying);
-    if (it == attributes.end() ||
-        std::find(category.values.begin(), category.values.end(), it->second) ==
-            category.values.end())
-      return false;
-  }
-  for (const auto& [key, value] : category.excluded) {
-    auto it = attributes.find(key);
-    if (it != attributes.end() && it->second == value) return false;
-  }
-  return true;
-}
-const LearnedParameter* learned_parameter(const ParameterModel& model,
-                                          std::string_view behavior,
-                                          std::string_view parameter) {
-  for (const LearnedParameter& p : model.parameters)
-    if (p.behavior == behavior && p.name == parameter) return &p;
-  return nullptr;
-}
-
 std::string joined(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
   return out;
 }
 
-// One Absence1 constraint: no event of `activity` outside what was learned.
+// One Absence1 constraint: no event of `activity` outside what was learned
+// of one parameter: one of `values`, or (a number) from `low` to `high`.
 struct DataCondition {
   std::string activity;
   std::string condition;  // Declare4Py's activation condition
   std::string words;      // the comment above it
+  std::string behavior;
+  std::string parameter;
+  std::vector<std::string> values{};
+  std::optional<Amount> low{};
+  std::optional<Amount> high{};
+
+  // Whether an argument's value is outside it (what activates it).
+  [[nodiscard]] bool outside(const Argument& a) const {
+    if (!low) return std::find(values.begin(), values.end(), a.value) == values.end();
+    std::optional<Amount> n = a.number ? a.number : attribute_number(a.value);
+    return !n || *n < *low || *high < *n;
+  }
 };
 
 // "A.toy is not blue_toy": the events whose attribute is not `value`.
@@ -269,8 +257,7 @@ class DeclParameters {
         names.push_back(p.name);
         if (std::find(order.begin(), order.end(), p.name) == order.end())
           order.push_back(p.name);
-        const LearnedParameter* learned =
-            learned_parameter(*parameters_, spec->id, p.name);
+        const LearnedParameter* learned = parameters_->find(spec->id, p.name);
         if (p.kind == ParameterKind::object) {
           mixed[p.name] = mixed[p.name] || ranges.count(p.name) != 0;
           std::vector<std::string>& values = objects[p.name];
@@ -308,43 +295,66 @@ class DeclParameters {
     std::vector<DataCondition> out;
     for (const auto& [spec, activity] : behaviors_) {
       for (const ParameterSpec& p : spec->parameters) {
-        const LearnedParameter* learned =
-            learned_parameter(*parameters_, spec->id, p.name);
+        const LearnedParameter* learned = parameters_->find(spec->id, p.name);
         if (learned == nullptr) continue;
         std::string subject = spec->id + "'s " + p.name;
         std::string steps =
             "in " + std::to_string(learned->uses) + " " + plural(learned->uses, "step");
         std::string evidence = " (" + steps + ")";
+        DataCondition d;
+        d.activity = activity;
+        d.behavior = spec->id;
+        d.parameter = p.name;
         if (learned->constant) {
-          out.push_back({activity,
-                         p.kind == ParameterKind::number
-                             ? "A." + p.name + " != " + *learned->constant
-                             : other_than(p.name, *learned->constant),
-                         subject + ": always " + *learned->constant + evidence});
+          d.words = subject + ": always " + *learned->constant + evidence;
+          if (p.kind == ParameterKind::number) {
+            d.condition = "A." + p.name + " != " + *learned->constant;
+            d.low = d.high = attribute_number(*learned->constant);
+            if (!d.low) continue;  // not a number Declare4Py can compare
+          } else {
+            d.condition = other_than(p.name, *learned->constant);
+            d.values = {*learned->constant};
+          }
+          out.push_back(std::move(d));
           continue;
         }
         if (p.kind == ParameterKind::number) {
           if (!learned->low || !learned->high) continue;
           std::string low = number_text(*learned->low);
           std::string high = number_text(*learned->high);
-          out.push_back({activity,
-                         "A." + p.name + " < " + low + " or A." + p.name + " > " + high,
-                         subject + ": from " + low + " to " + high +
-                             (p.unit.empty() ? "" : " " + p.unit) + evidence});
+          d.condition = "A." + p.name + " < " + low + " or A." + p.name + " > " + high;
+          d.words = subject + ": from " + low + " to " + high +
+                    (p.unit.empty() ? "" : " " + p.unit) + evidence;
+          d.low = learned->low;
+          d.high = learned->high;
+          out.push_back(std::move(d));
           continue;
         }
         std::vector<std::string> values = domain_of_category(*learned);
         if (values.empty()) continue;
-        out.push_back({activity,
-                       values.size() == 1
-                           ? other_than(p.name, values.front())
-                           : "A." + p.name + " not in (" + joined(values) + ")",
-                       subject + ": one of " + joined(values) + " (" +
-                           std::to_string(learned->seen.size()) + " of " +
-                           std::to_string(values.size()) + " seen, " + steps + ")"});
+        d.condition = values.size() == 1
+                          ? other_than(p.name, values.front())
+                          : "A." + p.name + " not in (" + joined(values) + ")";
+        d.words = subject + ": one of " + joined(values) + " (" +
+                  std::to_string(learned->seen.size()) + " of " +
+                  std::to_string(values.size()) + " seen, " + steps + ")";
+        d.values = std::move(values);
+        out.push_back(std::move(d));
       }
     }
     return out;
+  }
+
+  // The first demonstration (0-based) of the header's, when it has them,
+  // with a step `d` activates: one whose argument is outside it.
+  [[nodiscard]] std::optional<std::size_t> first_breaking(const DataCondition& d) const {
+    for (std::size_t k = 0; k < header_->demonstrations.size(); ++k)
+      for (const Step& step : header_->demonstrations[k].steps) {
+        if (step.behavior != d.behavior) continue;
+        for (const Argument& a : step.arguments)
+          if (a.name == d.parameter && d.outside(a)) return k;
+      }
+    return std::nullopt;
   }
 
   // What Declare cannot say of them: a value another argument or the world
@@ -409,7 +419,7 @@ class DeclParameters {
     if (header_->objects.empty()) return learned.seen;
     std::vector<std::string> out;
     for (const WorldObject& o : header_->objects)
-      if (object_in(o.attributes, learned.category)) out.push_back(o.name);
+      if (in_category(o.attributes, learned.category)) out.push_back(o.name);
     return out;
   }
 
@@ -672,10 +682,20 @@ class DeclWriter {
   void data_conditions() {
     std::vector<DataCondition> conditions = parameters_.conditions();
     if (conditions.empty()) return;
-    comment("Parameters, as conditions on the events' attributes (docs/interop.md):");
+    bool any = false;
     for (const DataCondition& d : conditions) {
+      std::string text = "Absence1[" + d.activity + "] | " + d.condition + " |";
+      // Learned from the demonstrations, it holds on them; checked all the
+      // same, like every constraint written.
+      if (auto broken = parameters_.first_breaking(d)) {
+        skipped_.emplace_back(text, *broken);
+        continue;
+      }
+      if (!any)
+        comment("Parameters, as conditions on the events' attributes (docs/interop.md):");
+      any = true;
       comment(d.words);
-      line("Absence1[" + d.activity + "] | " + d.condition + " |");
+      line(text);
     }
   }
 
