@@ -24,6 +24,7 @@
 #include "formats/declare/declare.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
@@ -668,6 +669,57 @@ TEST(ParametersDeclare, OneValueIsAnIsNotAndAValueStartingWithOrIsAList) {
   EXPECT_FALSE(breaks(constraints, "Paint", {{"color", "orange"}, {"coats", "0.5"}}));
   EXPECT_TRUE(breaks(constraints, "Paint", {{"color", "or"}, {"coats", "0.5"}}));
   EXPECT_TRUE(breaks(constraints, "Paint", {{"color", "orange"}, {"coats", "1"}}));
+}
+
+// The whole way: a task file with parameters (helper a's notation), what
+// learn_parameters makes of it, and both exports, each checked as above.
+TEST(ParametersExports, ALearnedTaskFileExportsItsParameters) {
+  Task task = parse_task_yaml(
+      "behaviors:\n"
+      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "  Push: {parameters: {distance: {number: cm}}}\n"
+      "objects:\n"
+      "  blue_toy: {kind: toy, color: blue}\n"
+      "  yellow_toy: {kind: toy, color: yellow}\n"
+      "  red_toy: {kind: toy, color: red}\n"
+      "demonstrations:\n"
+      "  - Clean(toy=blue_toy) Push(distance=8)\n"
+      "  - Clean(toy=yellow_toy) Push(distance=12)\n"
+      "  - Clean(toy=blue_toy) Push(distance=10)\n",
+      "tidy.yaml");
+  ParameterModel parameters = learn_parameters(task);
+  ASSERT_NE(parameters.find("Clean", "toy"), nullptr);
+  ASSERT_NE(parameters.find("Push", "distance"), nullptr);
+  Learned l = learn_task(task);
+  std::string tree =
+      btcpp_task_tree(*l.model, *l.constraints, l.plan.history, parameters, task);
+  BtNode document = read_xml(tree);
+  const BtNode* clean = find_node(document, "Step_Clean");
+  const BtNode* push = find_node(document, "Step_Push");
+  ASSERT_TRUE(clean != nullptr && push != nullptr) << tree;
+  EXPECT_EQ(clean->attributes.at("toy"), "{toy}") << tree;
+  EXPECT_EQ(push->attributes.at("distance"), "10") << tree;  // the mean of 8, 12, 10
+  if (test::have_xmllint()) {
+    std::string schema = test::btcpp_schema_with_actions(
+        {{"Step_Clean", {"amount", "behavior", "toy"}},
+         {"Step_Push", {"amount", "behavior", "distance"}}},
+        scratch("learned.xsd"));
+    EXPECT_EQ(test::schema_errors(tree, schema, scratch("learned")), "") << tree;
+  }
+  std::string decl = declare_model(*l.model, *l.constraints, parameters, task);
+  EXPECT_EQ(declare4py_grammar_problems(decl), std::vector<std::string>{}) << decl;
+  auto constraints = data_constraints(decl);
+  EXPECT_FALSE(constraints.empty()) << decl;
+  // Every demonstration's step is inside what was learned, and so none
+  // was left out as broken.
+  for (const Demonstration& d : task.demonstrations)
+    for (const Step& step : d.steps) {
+      std::map<std::string, std::string> event;
+      for (const Argument& a : step.arguments) event[a.name] = a.value;
+      EXPECT_FALSE(breaks(constraints, step.behavior, event)) << step.behavior << decl;
+    }
+  EXPECT_EQ(decl.find("Not written"), std::string::npos) << decl;
+  EXPECT_TRUE(breaks(constraints, "Push", {{"distance", "13"}})) << decl;
 }
 
 }  // namespace
