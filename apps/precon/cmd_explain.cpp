@@ -63,7 +63,9 @@ void run_explain(const ExplainOptions& opt) {
       out["parameters"] = detail::parameters_json(*parameters, model->header());
     emit(with_names(std::move(out), *model).dump(2) + "\n");
   } else if (opt.format == Format::decl) {
-    emit(declare_model(*model, c));
+    // With parameters: their data conditions, checked on the demonstrations.
+    emit(model->has_parameters() ? declare_model(*model, c, *parameters, model->build_task())
+                                 : declare_model(*model, c));
   } else {
     std::string text = explain_text(*model, c);
     if (model->has_parameters()) {

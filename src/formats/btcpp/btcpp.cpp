@@ -536,6 +536,10 @@ std::string btcpp_task_tree(const Model& model, const Constraints& c,
 std::string btcpp_task_tree(LearnedTask& task, const ConstraintOptions& options) {
   SessionState plan =
       execute(task.shared_model(), task.policy(Mode::generalize, options), 0);
+  // With parameters, their ports (nothing is learned for a task without).
+  if (task.model().has_parameters())
+    return btcpp_task_tree(task.model(), *task.constraints(options), plan.history,
+                           *task.parameters(), task.model().header());
   return btcpp_task_tree(task.model(), *task.constraints(options), plan.history);
 }
 

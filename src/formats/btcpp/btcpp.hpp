@@ -52,7 +52,8 @@ namespace precon {
                                           const ParameterModel& parameters,
                                           const Task& header);
 // That tree for the plan `run --mode generalize` makes with `options` (seed
-// 0, no helper): what `graph --format btcpp` writes.
+// 0, no helper): what `graph --format btcpp` writes; with the ports of the
+// parameters when the task has some (task.parameters()).
 [[nodiscard]] std::string btcpp_task_tree(LearnedTask& task,
                                           const ConstraintOptions& options);
 // One execution: a Sequence of the robot's Steps; the helper's steps (and
