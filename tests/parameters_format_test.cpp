@@ -556,6 +556,56 @@ TEST(ParametersFormat, CsvKeepsArgumentsAndStates) {
   expect_same_demonstrations(exported_and_read(LogFormat::csv), original);
 }
 
+// A random task text whose arguments validate without a catalogue: `toy`
+// and `place` are always objects, `n` always a number.
+std::string random_logged_text() {
+  std::string text;
+  const auto demonstrations = *rc::gen::inRange(1, 4);
+  for (int d = 0; d < demonstrations; ++d) {
+    Demonstration demo;
+    const auto steps = *rc::gen::inRange<std::size_t>(1, 5);
+    for (std::size_t i = 0; i < steps; ++i) {
+      if (*rc::gen::arbitrary<bool>()) demo.states.push_back(StepState{i, random_state(), {}});
+      Step step;
+      step.behavior = *rc::gen::element<std::string>("A", "Bb", "C");
+      step.amount = random_amount();
+      for (const char* name : {"toy", "n", "place"}) {
+        if (*rc::gen::arbitrary<bool>()) continue;
+        const bool number = std::string(name) == "n";
+        step.arguments.push_back(
+            Argument{name, number ? random_number() : random_name("bcot"), std::nullopt, {}});
+      }
+      demo.steps.push_back(step);
+    }
+    text += format_demonstration(demo) + "\n";
+  }
+  return text;
+}
+
+RC_GTEST_PROP(ParametersFormat, LogsReadBackTheirArgumentsAndStates, ()) {
+  const std::string text = random_logged_text();
+  const Task original = parse_task_text(text, "t.txt");
+  const LoggedTask logged = parse_logged_text(text, "t.txt");
+  const Model model = Model::learn(logged);
+  for (LogFormat format : {LogFormat::xes, LogFormat::csv}) {
+    std::ostringstream out;
+    write_demonstrations_log(model, format, out, logged.parameters);
+    LogReadOptions options;
+    options.amount_key = "amount";
+    options.amount_column = "amount";
+    const bool xes = format == LogFormat::xes;
+    const Task back = task_of(parse_event_log(out.str(), xes ? "t.xes" : "t.csv",
+                                              xes ? InputFormat::xes : InputFormat::csv,
+                                              options));
+    RC_ASSERT(back.demonstrations.size() == original.demonstrations.size());
+    for (std::size_t d = 0; d < original.demonstrations.size(); ++d) {
+      RC_ASSERT(back.demonstrations[d].steps == original.demonstrations[d].steps);
+      RC_ASSERT(same_step_states(back.demonstrations[d].states,
+                                 original.demonstrations[d].states));
+    }
+  }
+}
+
 TEST(ParametersFormat, LogAttributesAreWrittenOnlyWhenThereAreSome) {
   const LoggedTask plain = parse_logged_text("F(2) S\nS F\n", "t.txt");
   const Model model = Model::learn(plain);
