@@ -632,6 +632,23 @@ TEST(ParametersFormat, LogAttributesAreWrittenOnlyWhenThereAreSome) {
   EXPECT_EQ(detail::csv_row(event, columns), ",Put,1,\"toy=t1, place=box\",t1 box.open=true\n");
 }
 
+TEST(ParametersFormat, CsvRowsOutOfOrderKeepTheirArgumentsAndStates) {
+  // Case b before case a, and rows out of time order: the rows are kept and
+  // sorted, each with its own arguments and state.
+  const std::string csv =
+      "case:concept:name,concept:name,time:timestamp,precon:arguments,precon:state\n"
+      "b,Put,2024-01-01T10:02:00Z,\"toy=t2, place=box\",\n"
+      "a,Put,2024-01-01T10:01:00Z,toy=t1,t1 box.open=true\n"
+      "b,Take,2024-01-01T10:01:00Z,,t2\n"
+      "a,Take,2024-01-01T10:00:00Z,,\n";
+  const Task task = task_of(parse_event_log(csv, "t.csv", InputFormat::csv, LogReadOptions{}));
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  EXPECT_EQ(format_demonstration(task.demonstrations[0]),
+            "Take(1) [t1 box.open=true] Put(1, toy=t1)");
+  EXPECT_EQ(format_demonstration(task.demonstrations[1]),
+            "[t2] Take(1) Put(1, toy=t2, place=box)");
+}
+
 TEST(ParametersFormat, BadLogAttributesAreLocated) {
   const std::string csv =
       "case:concept:name,concept:name,precon:arguments\n1,Put,toy=\n1,Put,toy=t1\n";
