@@ -262,6 +262,27 @@ TEST(ParametersFormat, PlainTextWithStates) {
   EXPECT_EQ(put->parameters[1].name, "place");
 }
 
+std::string text_error(const std::string& text) {
+  try {
+    (void)parse_task_text(text, "t.txt");
+  } catch (const InputError& e) {
+    return e.where().to_string() + ": " + e.message();
+  }
+  return "no error";
+}
+
+TEST(ParametersFormat, BadStatesInTextAreLocated) {
+  EXPECT_EQ(text_error("A [t1] [t2] B\n"),
+            "t.txt:1:8: two states before one step: write them as one [...]");
+  EXPECT_EQ(text_error("A [t1 B\n"), "t.txt:1:3: expected ']' to close the state opened here");
+  EXPECT_EQ(text_error("A [t1]B\n"), "t.txt:1:7: expected a space after the state's ']', found 'B'");
+  EXPECT_EQ(text_error("A\n[t1]\n"), "t.txt:2:1: a demonstration with states and no step");
+  // A state after the last step is the one after it.
+  const Task task = parse_task_text("A [t1.done=true]\n", "t.txt");
+  EXPECT_EQ(task.demonstrations[0].states[0].step, 1u);
+  EXPECT_EQ(format_demonstration(task.demonstrations[0]), "A(1) [t1.done=true]");
+}
+
 TEST(ParametersFormat, InferredNumbersAndObjects) {
   const Task task =
       parse_task_text("Push(chair=c1, distance=10)\nPush(chair=c2, distance=1/2)\n", "t.txt");
@@ -441,6 +462,11 @@ TEST(ParametersFormat, ValidationErrorsAreLocated) {
             "number or {number: cm}");
   EXPECT_EQ(yaml_error("steps: [Take(bowl=bowl_2)]", "stepz: [Take(bowl=bowl_2)]"),
             "t.yaml:24:5: unknown key 'stepz' in a demonstration (expected steps and state)");
+  EXPECT_EQ(yaml_error("  - steps:\n      - Take(bowl=bowl_1)",
+                       "  - state: {bowl_1: {empty: true}}\n    steps:\n"
+                       "      - {step: Take(bowl=bowl_1), state: bowl_1}"),
+            "t.yaml:21:12: two states before step 1: the demonstration's state and the first "
+            "step's");
   EXPECT_EQ(yaml_error("state: \"bowl_1 bowl_2.empty=true\"", "state: \"bowl_1 bowl_2.empty\""),
             "t.yaml:25:32: expected '=' and a value after 'bowl_2.empty'");
 }
