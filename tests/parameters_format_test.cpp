@@ -262,6 +262,27 @@ TEST(ParametersFormat, PlainTextWithStates) {
   EXPECT_EQ(put->parameters[1].name, "place");
 }
 
+std::string text_error(const std::string& text) {
+  try {
+    (void)parse_task_text(text, "t.txt");
+  } catch (const InputError& e) {
+    return e.where().to_string() + ": " + e.message();
+  }
+  return "no error";
+}
+
+TEST(ParametersFormat, BadStatesInTextAreLocated) {
+  EXPECT_EQ(text_error("A [t1] [t2] B\n"),
+            "t.txt:1:8: two states before one step: write them as one [...]");
+  EXPECT_EQ(text_error("A [t1 B\n"), "t.txt:1:3: expected ']' to close the state opened here");
+  EXPECT_EQ(text_error("A [t1]B\n"), "t.txt:1:7: expected a space after the state's ']', found 'B'");
+  EXPECT_EQ(text_error("A\n[t1]\n"), "t.txt:2:1: a demonstration with states and no step");
+  // A state after the last step is the one after it.
+  const Task task = parse_task_text("A [t1.done=true]\n", "t.txt");
+  EXPECT_EQ(task.demonstrations[0].states[0].step, 1u);
+  EXPECT_EQ(format_demonstration(task.demonstrations[0]), "A(1) [t1.done=true]");
+}
+
 TEST(ParametersFormat, InferredNumbersAndObjects) {
   const Task task =
       parse_task_text("Push(chair=c1, distance=10)\nPush(chair=c2, distance=1/2)\n", "t.txt");
@@ -441,6 +462,11 @@ TEST(ParametersFormat, ValidationErrorsAreLocated) {
             "number or {number: cm}");
   EXPECT_EQ(yaml_error("steps: [Take(bowl=bowl_2)]", "stepz: [Take(bowl=bowl_2)]"),
             "t.yaml:24:5: unknown key 'stepz' in a demonstration (expected steps and state)");
+  EXPECT_EQ(yaml_error("  - steps:\n      - Take(bowl=bowl_1)",
+                       "  - state: {bowl_1: {empty: true}}\n    steps:\n"
+                       "      - {step: Take(bowl=bowl_1), state: bowl_1}"),
+            "t.yaml:21:12: two states before step 1: the demonstration's state and the first "
+            "step's");
   EXPECT_EQ(yaml_error("state: \"bowl_1 bowl_2.empty=true\"", "state: \"bowl_1 bowl_2.empty\""),
             "t.yaml:25:32: expected '=' and a value after 'bowl_2.empty'");
 }
@@ -556,6 +582,56 @@ TEST(ParametersFormat, CsvKeepsArgumentsAndStates) {
   expect_same_demonstrations(exported_and_read(LogFormat::csv), original);
 }
 
+// A random task text whose arguments validate without a catalogue: `toy`
+// and `place` are always objects, `n` always a number.
+std::string random_logged_text() {
+  std::string text;
+  const auto demonstrations = *rc::gen::inRange(1, 4);
+  for (int d = 0; d < demonstrations; ++d) {
+    Demonstration demo;
+    const auto steps = *rc::gen::inRange<std::size_t>(1, 5);
+    for (std::size_t i = 0; i < steps; ++i) {
+      if (*rc::gen::arbitrary<bool>()) demo.states.push_back(StepState{i, random_state(), {}});
+      Step step;
+      step.behavior = *rc::gen::element<std::string>("A", "Bb", "C");
+      step.amount = random_amount();
+      for (const char* name : {"toy", "n", "place"}) {
+        if (*rc::gen::arbitrary<bool>()) continue;
+        const bool number = std::string(name) == "n";
+        step.arguments.push_back(
+            Argument{name, number ? random_number() : random_name("bcot"), std::nullopt, {}});
+      }
+      demo.steps.push_back(step);
+    }
+    text += format_demonstration(demo) + "\n";
+  }
+  return text;
+}
+
+RC_GTEST_PROP(ParametersFormat, LogsReadBackTheirArgumentsAndStates, ()) {
+  const std::string text = random_logged_text();
+  const Task original = parse_task_text(text, "t.txt");
+  const LoggedTask logged = parse_logged_text(text, "t.txt");
+  const Model model = Model::learn(logged);
+  for (LogFormat format : {LogFormat::xes, LogFormat::csv}) {
+    std::ostringstream out;
+    write_demonstrations_log(model, format, out, logged.parameters);
+    LogReadOptions options;
+    options.amount_key = "amount";
+    options.amount_column = "amount";
+    const bool xes = format == LogFormat::xes;
+    const Task back = task_of(parse_event_log(out.str(), xes ? "t.xes" : "t.csv",
+                                              xes ? InputFormat::xes : InputFormat::csv,
+                                              options));
+    RC_ASSERT(back.demonstrations.size() == original.demonstrations.size());
+    for (std::size_t d = 0; d < original.demonstrations.size(); ++d) {
+      RC_ASSERT(back.demonstrations[d].steps == original.demonstrations[d].steps);
+      RC_ASSERT(same_step_states(back.demonstrations[d].states,
+                                 original.demonstrations[d].states));
+    }
+  }
+}
+
 TEST(ParametersFormat, LogAttributesAreWrittenOnlyWhenThereAreSome) {
   const LoggedTask plain = parse_logged_text("F(2) S\nS F\n", "t.txt");
   const Model model = Model::learn(plain);
@@ -580,6 +656,23 @@ TEST(ParametersFormat, LogAttributesAreWrittenOnlyWhenThereAreSome) {
   EXPECT_EQ(detail::csv_header(columns),
             "case:concept:name,concept:name,amount,precon:arguments,precon:state\n");
   EXPECT_EQ(detail::csv_row(event, columns), ",Put,1,\"toy=t1, place=box\",t1 box.open=true\n");
+}
+
+TEST(ParametersFormat, CsvRowsOutOfOrderKeepTheirArgumentsAndStates) {
+  // Case b before case a, and rows out of time order: the rows are kept and
+  // sorted, each with its own arguments and state.
+  const std::string csv =
+      "case:concept:name,concept:name,time:timestamp,precon:arguments,precon:state\n"
+      "b,Put,2024-01-01T10:02:00Z,\"toy=t2, place=box\",\n"
+      "a,Put,2024-01-01T10:01:00Z,toy=t1,t1 box.open=true\n"
+      "b,Take,2024-01-01T10:01:00Z,,t2\n"
+      "a,Take,2024-01-01T10:00:00Z,,\n";
+  const Task task = task_of(parse_event_log(csv, "t.csv", InputFormat::csv, LogReadOptions{}));
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  EXPECT_EQ(format_demonstration(task.demonstrations[0]),
+            "Take(1) [t1 box.open=true] Put(1, toy=t1)");
+  EXPECT_EQ(format_demonstration(task.demonstrations[1]),
+            "[t2] Take(1) Put(1, toy=t2, place=box)");
 }
 
 TEST(ParametersFormat, BadLogAttributesAreLocated) {
