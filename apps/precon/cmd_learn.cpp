@@ -76,7 +76,7 @@ void run_learn(const LearnOptions& opt) {
   std::vector<FileContent> files{{opt.output, [&](std::ostream& out) { out << saved; }}};
   if (log_format) {
     files.push_back({opt.export_log, [&](std::ostream& out) {
-                       write_demonstrations_log(*model, *log_format, out);
+                       write_demonstrations_log(*model, *log_format, out, model->parameters());
                      }});
   }
   write_files_atomically(files, &std::cout);
