@@ -9,7 +9,6 @@
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/present/explain.hpp"
-#include "present/parameters_json.hpp"
 
 namespace precon::cli {
 
@@ -58,23 +57,13 @@ void run_explain(const ExplainOptions& opt) {
   // without them, so its output is what it always was.
   std::shared_ptr<const ParameterModel> parameters = task.parameters();
   if (opt.format == Format::json) {
-    nlohmann::json out = explain_json(*model, c);
-    if (model->has_parameters())
-      out["parameters"] = detail::parameters_json(*parameters, model->header());
-    emit(with_names(std::move(out), *model).dump(2) + "\n");
+    emit(with_names(explain_json(*model, c, *parameters), *model).dump(2) + "\n");
   } else if (opt.format == Format::decl) {
     // With parameters: their data conditions, checked on the demonstrations.
     emit(model->has_parameters() ? declare_model(*model, c, *parameters, model->build_task())
                                  : declare_model(*model, c));
   } else {
-    std::string text = explain_text(*model, c);
-    if (model->has_parameters()) {
-      text += "parameters, the world and \"all of them\":\n";
-      std::vector<std::string> lines = describe_parameters(*parameters, model->header());
-      if (lines.empty()) text += "  none\n";
-      for (const auto& line : lines) text += "  " + line + "\n";
-    }
-    emit(text + names_legend(*model));
+    emit(explain_text(*model, c, *parameters) + names_legend(*model));
   }
 }
 

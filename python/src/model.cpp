@@ -216,8 +216,8 @@ void bind_model_questions(py::class_<PyModel>& model) {
                 constraints_of(m, constraint_options(order_support, confidence));
             const Constraints& c = *learned;
             if (chosen == ExplainFormat::text)
-              return TextOrDict(py::str(explain_text(*m.model, c)));
-            nlohmann::json j = explain_json(*m.model, c);
+              return TextOrDict(py::str(explain_text(*m.model, c, *m.task->parameters())));
+            nlohmann::json j = explain_json(*m.model, c, *m.task->parameters());
             if (chosen == ExplainFormat::dict) return TextOrDict(json_to_python(j));
             return TextOrDict(py::str(j.dump(2) + "\n"));
           },

@@ -1,5 +1,8 @@
 #include "present/parameters_json.hpp"
 
+#include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
+
 namespace precon::detail {
 namespace {
 
@@ -95,3 +98,25 @@ nlohmann::json parameters_json(const ParameterModel& model, const Task& header) 
 }
 
 }  // namespace precon::detail
+
+namespace precon {
+
+std::string explain_text(const Model& model, const Constraints& c,
+                         const ParameterModel& parameters) {
+  std::string text = explain_text(model, c);
+  if (!model.has_parameters()) return text;
+  text += "parameters, the world and \"all of them\":\n";
+  std::vector<std::string> lines = describe_parameters(parameters, model.header());
+  if (lines.empty()) text += "  none\n";
+  for (const auto& line : lines) text += "  " + line + "\n";
+  return text;
+}
+
+nlohmann::json explain_json(const Model& model, const Constraints& c,
+                            const ParameterModel& parameters) {
+  nlohmann::json out = explain_json(model, c);
+  if (model.has_parameters()) out["parameters"] = detail::parameters_json(parameters, model.header());
+  return out;
+}
+
+}  // namespace precon

@@ -274,3 +274,16 @@ def test_step_arguments_are_a_dict_and_part_of_the_step():
         precon.Step("Push", 1, {"2x": "chair_1"})
     with pytest.raises(TypeError, match="dict"):
         precon.Step("Push", 1, ["chair_1"])
+
+
+def test_a_task_with_parameters_explains_them_and_pickles_with_them():
+    path = str(SOURCE / "examples" / "future-work" / "toys-box-shelf.yaml")
+    model = precon.load(path)
+    found = model.explain(format="dict")["parameters"]
+    assert [q["behavior"] for q in found["quantifiers"]] == ["Put"]
+    assert found["quantifiers"][0]["counts"] == [2, 3, 4]
+    assert "every toy" in model.explain()
+    again = pickle.loads(pickle.dumps(model))
+    assert again.explain(format="dict")["parameters"] == found
+    assert str(precon.Step("Push", 1, {"chair": "chair_1", "distance": 10})) == \
+        "Push(1, chair=chair_1, distance=10)"

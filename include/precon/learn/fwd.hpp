@@ -28,6 +28,7 @@ class Constraints;
 struct ConstraintStatistics;
 struct ConstraintOptions;
 struct MemberRef;
+struct ParameterModel;
 
 // From the task layer, which learning reads.
 class EventLog;

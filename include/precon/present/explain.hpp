@@ -15,4 +15,14 @@ namespace precon {
 //  "dropped", ...}; docs/constraints.md.
 [[nodiscard]] nlohmann::json explain_json(const Model& model, const Constraints& c);
 
+// The same, with what was learned of parameters, the world and "all of
+// them" (learn/parameters.hpp) for a task that has any (Model::
+// has_parameters): a section `parameters, the world and "all of them":`
+// after the rest, and "parameters" in the JSON (docs/parameters.md). For a
+// task without, what the two above give.
+[[nodiscard]] std::string explain_text(const Model& model, const Constraints& c,
+                                       const ParameterModel& parameters);
+[[nodiscard]] nlohmann::json explain_json(const Model& model, const Constraints& c,
+                                          const ParameterModel& parameters);
+
 }  // namespace precon
