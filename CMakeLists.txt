@@ -168,6 +168,7 @@ precon_library(precon_formats
   src/formats/task_file/told_writer.cpp
   src/formats/task_file/yaml_checks.cpp
   src/formats/task_graph/task_graph.cpp
+  src/formats/world/world_file.cpp
   src/formats/xes/xes_reader.cpp
   src/formats/xes/xes_writer.cpp
 )

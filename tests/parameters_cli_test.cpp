@@ -70,6 +70,22 @@ TEST_F(ParametersCli, RunPutsEveryToyOfANewSceneWhereItsColorSays) {
   EXPECT_EQ(steps.find("car"), std::string::npos) << steps;
 }
 
+TEST_F(ParametersCli, TheWorldMayBeAYamlFileOrAStateFile) {
+  const std::string yaml = write("world.yaml", "banana:\nfrog:\nbox:\nshelf:\n");
+  const std::string text = write("world.txt", "[banana frog box shelf]\n");
+  const std::string task = future_work("toys-box-shelf.yaml");
+  auto from_yaml = run("run " + task + " --mode generalize --world " + yaml);
+  ASSERT_EQ(from_yaml.exit_code, 0) << from_yaml.err;
+  EXPECT_NE(from_yaml.out.find("Put(1, toy=banana, place=box)"), std::string::npos)
+      << from_yaml.out;
+  EXPECT_NE(from_yaml.out.find("Put(1, toy=frog, place=shelf)"), std::string::npos);
+  EXPECT_EQ(from_yaml.out, run("run " + task + " --mode generalize --world " + text).out);
+  const std::string bad = write("bad.yaml", "banana:\nteddy:\n");
+  auto refused = run("run " + task + " --world " + bad);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("bad.yaml:2:1"), std::string::npos) << refused.err;
+}
+
 TEST_F(ParametersCli, RunRefusesAnUnknownObjectInTheWorld) {
   auto r = run("run " + future_work("toys-box-shelf.yaml") + " --world \"[teddy box]\"");
   EXPECT_EQ(r.exit_code, 2);

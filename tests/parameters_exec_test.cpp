@@ -12,26 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/parameters_support.hpp"
 #include "precon/exec/parameters.hpp"
 
 namespace precon::parameters_exec_test {
 namespace {
 
-ParameterSpec object_parameter(const std::string& name, Attributes category = {}) {
-  ParameterSpec p;
-  p.name = name;
-  p.kind = ParameterKind::object;
-  p.category = std::move(category);
-  return p;
-}
-
-ParameterSpec number_parameter(const std::string& name, const std::string& unit) {
-  ParameterSpec p;
-  p.name = name;
-  p.kind = ParameterKind::number;
-  p.unit = unit;
-  return p;
-}
+using test::number_parameter;
+using test::object_parameter;
 
 BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters) {
   BehaviorSpec b;

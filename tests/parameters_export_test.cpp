@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/parameters_support.hpp"
 #include "formats/btcpp/btcpp.hpp"
 #include "formats/declare/declare.hpp"
 #include "precon/exec/policy_factory.hpp"
@@ -36,21 +37,8 @@ namespace {
 using test::BtNode;
 using test::read_xml;
 
-ParameterSpec object_parameter(const std::string& name, Attributes category = {}) {
-  ParameterSpec p;
-  p.name = name;
-  p.kind = ParameterKind::object;
-  p.category = std::move(category);
-  return p;
-}
-
-ParameterSpec number_parameter(const std::string& name, const std::string& unit) {
-  ParameterSpec p;
-  p.name = name;
-  p.kind = ParameterKind::number;
-  p.unit = unit;
-  return p;
-}
+using test::number_parameter;
+using test::object_parameter;
 
 BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters = {}) {
   BehaviorSpec b;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/parameters_support.hpp"
 #include "precon/learn/parameters.hpp"
 #include "precon/task/task.hpp"
 
@@ -32,20 +33,8 @@ Step step(const std::string& behavior,
   return s;
 }
 
-ParameterSpec object_parameter(const std::string& name) {
-  ParameterSpec spec;
-  spec.name = name;
-  spec.kind = ParameterKind::object;
-  return spec;
-}
-
-ParameterSpec number_parameter(const std::string& name, const std::string& unit) {
-  ParameterSpec spec;
-  spec.name = name;
-  spec.kind = ParameterKind::number;
-  spec.unit = unit;
-  return spec;
-}
+using test::number_parameter;
+using test::object_parameter;
 
 BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters = {}) {
   BehaviorSpec spec;

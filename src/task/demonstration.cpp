@@ -216,12 +216,7 @@ std::vector<Step> parse_steps(std::string_view text, const Location& start) {
 
 namespace {
 
-// Where text[offset] is, `text` starting at `start`.
-Location shifted(const Location& start, std::size_t offset) {
-  Location where = start;
-  if (where.column > 0) where.column += static_cast<int>(offset);
-  return where;
-}
+using detail::shifted;
 
 // The state in brackets at text[open] ('['), pos moved past its ']'.
 StepState read_bracketed_state(std::string_view text, std::size_t& pos,

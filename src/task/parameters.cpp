@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "task/step_reading.hpp"
 #include "util/ascii.hpp"
 #include "util/strings.hpp"
 
@@ -94,12 +95,6 @@ bool is_valid_attribute_value(std::string_view value) {
 
 namespace {
 
-Location at_offset(const Location& start, std::size_t offset) {
-  Location where = start;
-  if (where.column > 0) where.column += static_cast<int>(offset);
-  return where;
-}
-
 std::size_t identifier_end(std::string_view text, std::size_t pos) {
   if (pos >= text.size() || !detail::is_id_start(text[pos])) return pos;
   while (pos < text.size() && detail::is_id_char(text[pos])) ++pos;
@@ -111,7 +106,7 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
                      const Location& start, std::vector<ObjectState>& out) {
   const std::string_view item = text.substr(begin, end - begin);
   auto fail = [&](std::size_t at, const std::string& message) {
-    throw InputError(message, at_offset(start, begin + at));
+    throw InputError(message, detail::shifted(start, begin + at));
   };
   const std::size_t name_end = identifier_end(item, 0);
   if (name_end == 0)
@@ -121,7 +116,7 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
   auto known = std::find_if(out.begin(), out.end(),
                             [&](const ObjectState& o) { return o.object == object; });
   if (known == out.end()) {
-    out.push_back(ObjectState{std::string(object), {}, at_offset(start, begin)});
+    out.push_back(ObjectState{std::string(object), {}, detail::shifted(start, begin)});
     known = out.end() - 1;
   }
   if (name_end == item.size()) return;

@@ -23,4 +23,12 @@ void check_against_catalogue(const Step& step, const Catalogue& catalogue);
 // full step reader handles.
 [[nodiscard]] std::size_t plain_step_end(std::string_view line, std::size_t begin);
 
+// Where text[offset] is, for a text starting at `start` in its file (the
+// column moves; an unknown column stays unknown).
+[[nodiscard]] inline Location shifted(const Location& start, std::size_t offset) {
+  Location where = start;
+  if (where.column > 0) where.column += static_cast<int>(offset);
+  return where;
+}
+
 }  // namespace precon::detail

@@ -125,6 +125,16 @@ std::vector<ParameterSpec> parse_parameters(const YAML::Node& node, const std::s
 }
 
 // objects: {blue_toy: {kind: toy, color: blue}, box: {kind: container}}.
+// An object's name as a mapping's key ("blue_toy:"), checked where it is.
+std::string object_name_of(const YAML::Node& key, const std::string& file) {
+  std::string name = scalar_of(key, file, "an object's name");
+  if (!is_valid_object_name(name))
+    fail_at(key, file,
+            "invalid object name '" + printable(name) +
+                "': expected a letter, then letters, digits or '_'");
+  return name;
+}
+
 std::vector<WorldObject> parse_objects(const YAML::Node& node, const std::string& file) {
   std::vector<WorldObject> out;
   if (!node.IsMap())
@@ -133,12 +143,8 @@ std::vector<WorldObject> parse_objects(const YAML::Node& node, const std::string
             "{blue_toy: {kind: toy, color: blue}}");
   for (const auto& entry : node) {
     WorldObject object;
-    object.name = scalar_of(entry.first, file, "an object's name");
+    object.name = object_name_of(entry.first, file);
     object.where = location_of(entry.first, file);
-    if (!is_valid_object_name(object.name))
-      fail_at(entry.first, file,
-              "invalid object name '" + printable(object.name) +
-                  "': expected a letter, then letters, digits or '_'");
     object.attributes =
         parse_attributes(entry.second, file, "the attributes of '" + object.name + "'");
     out.push_back(std::move(object));
@@ -262,12 +268,8 @@ std::vector<ObjectState> parse_state_node(const YAML::Node& node, const std::str
   std::vector<ObjectState> out;
   for (const auto& entry : node) {
     ObjectState object;
-    object.object = scalar_of(entry.first, file, "an object's name");
+    object.object = object_name_of(entry.first, file);
     object.where = location_of(entry.first, file);
-    if (!is_valid_object_name(object.object))
-      fail_at(entry.first, file,
-              "invalid object name '" + printable(object.object) +
-                  "': expected a letter, then letters, digits or '_'");
     object.attributes =
         parse_attributes(entry.second, file, "the state of '" + object.object + "'");
     out.push_back(std::move(object));
