@@ -381,7 +381,8 @@ TEST(ParametersBtcpp, AParameterNamedAsANodesOwnAttributeGetsAPortOfItsOwn) {
   Learned l = learn_task(task);
   std::string xml =
       btcpp_task_tree(*l.model, *l.constraints, l.plan.history, ParameterModel{}, task);
-  const BtNode* label = find_node(read_xml(xml), "Step_Label");
+  const BtNode document = read_xml(xml);  // find_node points into it
+  const BtNode* label = find_node(document, "Step_Label");
   ASSERT_NE(label, nullptr) << xml;
   EXPECT_EQ(label->attributes.at("arg_name"), "{name}");
   EXPECT_EQ(label->attributes.at("arg__x"), "{_x}");
