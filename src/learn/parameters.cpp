@@ -343,7 +343,20 @@ class TestTable {
 
  private:
   using Key = std::tuple<std::string, std::string, std::string>;
-  std::map<Key, std::uint32_t, std::less<>> ids_;
+  using View = std::tuple<std::string_view, std::string_view, std::string_view>;
+  // Keys and views compared as views: the same order, and a lookup by view
+  // without a string made (std::less<> would compare a tuple of strings with
+  // one of views, which clang's libstdc++ tuple comparison does not take).
+  struct KeyLess {
+    using is_transparent = void;
+    static View view(const Key& k) { return {std::get<0>(k), std::get<1>(k), std::get<2>(k)}; }
+    static const View& view(const View& v) { return v; }
+    template <typename A, typename B>
+    bool operator()(const A& a, const B& b) const {
+      return view(a) < view(b);
+    }
+  };
+  std::map<Key, std::uint32_t, KeyLess> ids_;
 };
 
 // The tests of `decisions`, in the stated order: its argument tests (of
