@@ -346,6 +346,31 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
   return ok;
 }
 
+namespace {
+
+// After refusing a request whose body is too large, read (and drop) what the
+// client is still sending before closing: closing with unread bytes makes
+// the kernel reset the connection, and a client still writing its body then
+// loses the 413 it was sent ("lingering close", as web servers do). Bounded:
+// at most kLingerBytes, for at most kLingerTime, a short wait per read.
+void linger_before_close(socket_t sock) {
+  constexpr std::size_t kLingerBytes = std::size_t{8} << 20;
+  constexpr auto kLingerTime = std::chrono::seconds(2);
+  ::shutdown(sock, SHUT_WR);  // the reply is complete: the client sees its end
+  const auto deadline = std::chrono::steady_clock::now() + kLingerTime;
+  std::vector<char> buffer(std::size_t{64} << 10);
+  std::size_t drained = 0;
+  while (drained < kLingerBytes && std::chrono::steady_clock::now() < deadline) {
+    pollfd fd{sock, POLLIN, 0};
+    if (::poll(&fd, 1, 100) <= 0) break;  // nothing more within 100 ms, or an error
+    const ssize_t got = ::recv(sock, buffer.data(), buffer.size(), 0);
+    if (got <= 0) break;  // the client is done, or gone
+    drained += static_cast<std::size_t>(got);
+  }
+}
+
+}  // namespace
+
 bool HttpServer::serve_connection(socket_t sock) {
   ConnectionStream stream(sock, limits_, payload_max_length_, stopping_);
   struct Current {
@@ -358,7 +383,10 @@ bool HttpServer::serve_connection(socket_t sock) {
     stream.start_request();
     bool closed = false;
     ok = process_request(stream, left == 1 || stopping(), closed, nullptr);
-    if (stream.too_large()) break;
+    if (stream.too_large()) {
+      linger_before_close(sock);
+      break;
+    }
     if (stream.timed_out()) {
       // Past the request line the library answered (400, made 408 by the
       // error handler); before it, nothing was.
