@@ -40,20 +40,8 @@ using test::read_xml;
 using test::number_parameter;
 using test::object_parameter;
 
-BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters = {}) {
-  BehaviorSpec b;
-  b.id = id;
-  b.amounts = {Amount(1)};
-  b.parameters = std::move(parameters);
-  return b;
-}
-
-WorldObject object(const std::string& name, Attributes attributes) {
-  WorldObject o;
-  o.name = name;
-  o.attributes = std::move(attributes);
-  return o;
-}
+using test::behavior;
+using test::object;
 
 Demonstration demonstration(const std::vector<std::string>& behaviors) {
   Demonstration d;

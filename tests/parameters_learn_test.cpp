@@ -36,13 +36,7 @@ Step step(const std::string& behavior,
 using test::number_parameter;
 using test::object_parameter;
 
-BehaviorSpec behavior(const std::string& id, std::vector<ParameterSpec> parameters = {}) {
-  BehaviorSpec spec;
-  spec.id = id;
-  spec.amounts = {Amount(1)};
-  spec.parameters = std::move(parameters);
-  return spec;
-}
+using test::behavior;
 
 // The scene (the state before step 0): exactly these objects present, with
 // these attributes over their declared ones.
@@ -72,9 +66,7 @@ Task make_task(std::vector<BehaviorSpec> behaviors, std::vector<WorldObject> obj
   return task;
 }
 
-WorldObject object(const std::string& name, Attributes attributes) {
-  return WorldObject{name, std::move(attributes), {}};
-}
+using test::object;
 
 std::vector<std::string> lines_of(const Task& task) {
   return describe_parameters(learn_parameters(task), task);
