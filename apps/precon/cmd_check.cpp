@@ -48,6 +48,7 @@ void run_check(const CheckOptions& opt) {
   Mode mode = opt.mode;
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("check", *model);
+  check_world_option(opt.world, *model);
   const ConstraintOptions& options = opt.constraints;
   // Imitate mode follows the histories: the constraint model is not learned.
   LearnedTask task(model);
@@ -67,8 +68,6 @@ void run_check(const CheckOptions& opt) {
   const std::vector<Step>& steps = done.steps;
   validate_steps("check", *model, steps);
   CheckReport report = checker.check(steps);
-  if (!opt.world.empty() && !model->has_parameters())
-    throw InputError("--world: the task has no parameters or objects (docs/parameters.md)");
   if (model->has_parameters()) {
     std::vector<StepState> states = done.states;
     if (states.empty() || states.front().step != 0) {

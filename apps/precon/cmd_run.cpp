@@ -46,14 +46,13 @@ std::vector<Step> parameterized_steps(const std::shared_ptr<const Model>& model,
 void run_run(const RunOptions& opt) {
   auto model = load(opt.source, opt.log);
   warn_if_nothing_learned("run", *model);
+  check_world_option(opt.world, *model);
   auto helpers = parse_helpers(opt.helpers);
   for (const HelperEvent& event : helpers) validate_steps("run", *model, {event.step});
   // Checked when parsed, in any mode, though only generalize uses it.
   const ConstraintOptions& constraints = opt.constraints;
   std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
   SessionState state = execute(model, policy, opt.seed, helpers);
-  if (!opt.world.empty() && !model->has_parameters())
-    throw InputError("--world: the task has no parameters or objects (docs/parameters.md)");
   std::optional<std::vector<Step>> with_arguments;
   if (model->has_parameters()) with_arguments = parameterized_steps(model, state, opt.world);
   if (opt.format == Format::json) {

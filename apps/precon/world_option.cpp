@@ -19,4 +19,9 @@ std::vector<StepState> world_states(const std::string& option, const Task& heade
   return {parse_world(text, "--world", header)};
 }
 
+void check_world_option(const std::string& option, const Model& model) {
+  if (!option.empty() && !model.has_parameters())
+    throw InputError("--world: the task has no parameters or objects (docs/parameters.md)");
+}
+
 }  // namespace precon::cli

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "precon/learn/model.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon::cli {
@@ -19,5 +20,9 @@ namespace precon::cli {
 // given (the task's objects all present).
 [[nodiscard]] std::vector<StepState> world_states(const std::string& option,
                                                   const Task& header);
+
+// Refuses --world for a task without parameters or objects, before any
+// work: there is no world for it to be about.
+void check_world_option(const std::string& option, const Model& model);
 
 }  // namespace precon::cli
