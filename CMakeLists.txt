@@ -131,6 +131,7 @@ precon_library(precon_core
   src/learn/unit_log.cpp
   src/exec/check.cpp
   src/exec/evaluate.cpp
+  src/exec/evaluate_parameters.cpp
   src/exec/generalize_policy.cpp
   src/exec/learned_task.cpp
   src/exec/mode.cpp

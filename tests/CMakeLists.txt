@@ -136,6 +136,11 @@ precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
 # parameters (explain, run --world, check, the model file).
 precon_test(precon_future_work_tests future_work_test.cpp parameters_cli_test.cpp
   LINK precon_present LIBS rapidcheck RUNS_CLI)
+# Issue 36: check --file and logs checked with their arguments and states,
+# the quantified count left to the quantifier, eval's predictions of the
+# held-out choices (against an oracle of the generator's hidden rules).
+precon_test(precon_parameters_check_eval_tests parameters_check_eval_test.cpp
+  LINK precon_tools LIBS rapidcheck RUNS_CLI)
 # Issue 36: `precon generate --parameters`, its demonstrations against an
 # oracle of their hidden rules, its flags, and generate's outputs unchanged.
 precon_test(precon_parameters_generate_tests parameters_generate_test.cpp

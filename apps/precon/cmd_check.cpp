@@ -54,12 +54,22 @@ void run_check(const CheckOptions& opt) {
   LearnedTask task(model);
   Checker checker = task.checker(mode, options);
   if (!opt.file.empty()) {
-    if (check_log_file(checker, opt.file, opt.log, opt.format == Format::json)) return;
+    // A task with parameters has its arguments and states checked as STEPS'
+    // are; one without pays nothing for them.
+    ArgumentCheck arguments;
+    std::shared_ptr<const ParameterModel> parameters;
+    if (model->has_parameters()) {
+      parameters = task.parameters();
+      arguments.model = parameters.get();
+      arguments.world = world_states(opt.world, model->header());
+    }
+    if (check_log_file(checker, opt.file, opt.log, opt.format == Format::json, arguments))
+      return;
     std::cout.flush();  // anything written through emit() goes first
     check_sequences(checker, opt.file,
                     opt.format == Format::json ? CheckFormat::json : CheckFormat::text,
                     input_limit(), write_stdout,
-                    [](const std::string& text) { note("check", text); });
+                    [](const std::string& text) { note("check", text); }, arguments);
     return;
   }
   // Steps in the plain-text notation: with arguments, and with the states
@@ -69,13 +79,10 @@ void run_check(const CheckOptions& opt) {
   validate_steps("check", *model, steps);
   CheckReport report = checker.check(steps);
   if (model->has_parameters()) {
-    std::vector<StepState> states = done.states;
-    if (states.empty() || states.front().step != 0) {
-      std::vector<StepState> scene = world_states(opt.world, model->header());
-      states.insert(states.begin(), scene.begin(), scene.end());
-    }
-    add_argument_problems(report, check_arguments(*task.parameters(), model->header(), steps,
-                                                  states));
+    const std::shared_ptr<const ParameterModel> parameters = task.parameters();
+    add_argument_check(report,
+                       ArgumentCheck{parameters.get(), world_states(opt.world, model->header())},
+                       model->header(), steps, done.states);
   }
   emit(opt.format == Format::json ? check_json(report).dump(2) + "\n"
                                   : check_text(report) + names_legend(*model));

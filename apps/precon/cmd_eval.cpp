@@ -10,6 +10,7 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
 #include "exec/evaluate.hpp"
+#include "exec/evaluate_parameters.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/learn/model.hpp"
 #include "present/eval_output.hpp"
@@ -65,9 +66,22 @@ void run_eval(const EvalOptions& opt) {
   };
   LearnedTask task(model);
   EvaluationReport report = evaluate(task, options);
+  // What was learned of parameters, judged on the same held-out
+  // demonstrations (nothing for a task without them: the output is as it was).
+  ParameterEvaluation parameters;
+  if (model->has_parameters()) {
+    std::vector<std::size_t> held;
+    for (const HeldOut& h : report.held_out) held.push_back(h.demonstration);
+    parameters = evaluate_parameters(model->build_task(), *task.parameters(), held);
+  }
   progress.clear();
-  emit(opt.format == Format::json ? with_names(eval_json(report), *model).dump(2) + "\n"
-                                  : eval_text(report) + names_legend(*model));
+  if (opt.format == Format::json) {
+    nlohmann::json out = eval_json(report);
+    if (!parameters.empty()) out["parameters"] = eval_parameters_json(parameters);
+    emit(with_names(std::move(out), *model).dump(2) + "\n");
+  } else {
+    emit(eval_text(report) + eval_parameters_text(parameters) + names_legend(*model));
+  }
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ nlohmann::json with_names(nlohmann::json out, const Model& model) {
 }
 
 bool check_log_file(Checker& checker, const std::string& path, const LogInput& input,
-                    bool json) {
+                    bool json, const ArgumentCheck& arguments) {
   if (!is_event_log_format(resolve_input_format(path, input.options))) return false;
   std::vector<LogWarning> warnings;
   // Each report names its trace or case, not only an XML or CSV line.
@@ -137,7 +137,7 @@ bool check_log_file(Checker& checker, const std::string& path, const LogInput& i
   check_log(
       checker, logged, json ? CheckFormat::json : CheckFormat::text,
       [&](std::string_view text) { out += text; },
-      [&](const std::string& text) { note(input.command, text); });
+      [&](const std::string& text) { note(input.command, text); }, arguments);
   emit(out);
   return true;
 }

@@ -14,6 +14,7 @@
 #include "precon/formats/event_log.hpp"
 #include "precon/learn/fwd.hpp"
 #include "precon/task/task.hpp"
+#include "present/check_output.hpp"
 
 namespace precon::cli {
 
@@ -49,8 +50,10 @@ void add_log_options(CLI::App& command, LogInput& input);
 // --input-format), checks each of its demonstrations as a sequence and
 // writes the reports as check --file does for lines, each under the line
 // where its demonstration starts; false (nothing done) for anything else.
+// With `arguments` active (a task with parameters), their arguments and
+// states are checked too.
 bool check_log_file(Checker& checker, const std::string& path, const LogInput& input,
-                    bool json);
+                    bool json, const ArgumentCheck& arguments = {});
 
 // `task` with the demonstrations of the file at `path` (learn --add).
 [[nodiscard]] Task with_log_file(const Task& task, const std::string& path,

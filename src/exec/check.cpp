@@ -11,6 +11,7 @@
 #include "learn/prefix_index.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/task/catalogue.hpp"
 #include "util/strings.hpp"
 
@@ -165,6 +166,23 @@ class Checker::Generalize {
     }
   }
 
+  // The members that are a quantified behavior, and the units that have
+  // one: their amounts and counts are the world's (Checker::quantify).
+  void quantify(const ParameterModel& parameters) {
+    for (UnitId u = 0; u < units_.size(); ++u) {
+      const std::vector<std::string>& members = units_[u]->members;
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        if (parameters.quantifier(members[m]) == nullptr) continue;
+        if (quantified_member_.empty()) {
+          quantified_member_.assign(member_done_.size(), 0);
+          quantified_unit_.assign(units_.size(), 0);
+        }
+        quantified_member_[member_at_[u] + m] = 1;
+        quantified_unit_[u] = 1;
+      }
+    }
+  }
+
   CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
     report_.findings = GeneralizeFindings{};
@@ -197,6 +215,7 @@ class Checker::Generalize {
     for (std::size_t w = 0; w < words_; ++w) {
       for (Word bits = required_[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
         auto i = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        if (counted_by_world(i)) continue;
         report_.generalize().missing.push_back(c_.instance(i).id);
       }
     }
@@ -227,6 +246,20 @@ class Checker::Generalize {
 
  private:
   bool done(InstanceId i) const { return test_bit(done_.data(), i); }
+
+  bool quantified(UnitId u) const {
+    return !quantified_unit_.empty() && quantified_unit_[u] != 0;
+  }
+  bool quantified(UnitId u, std::size_t member) const {
+    return !quantified_member_.empty() && quantified_member_[member_at_[u] + member] != 0;
+  }
+  // A second or later occurrence of a unit with a quantified behavior: as
+  // many as the world has objects, however many the demonstrations did.
+  bool counted_by_world(InstanceId i) const {
+    const Instance& instance = c_.instance(i);
+    return quantified(instance.unit) && !instances_of_[instance.unit].empty() &&
+           instances_of_[instance.unit].front() != i;
+  }
 
   // Whether doing `id` now leaves out one of its `follow` (not done yet) or
   // comes after one of its `precede` (done already).
@@ -391,6 +424,8 @@ class Checker::Generalize {
     const Unit& unit = *units_[o.unit];
     const std::vector<InstanceId>& of = instances_of_[o.unit];
     auto id = k <= of.size() ? std::optional<InstanceId>(of[k - 1]) : std::nullopt;
+    // One more object than any demonstration had: the quantifier's to judge.
+    if (!id && quantified(o.unit)) return;
     if (!id) {
       report_.generalize().extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
       report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
@@ -451,6 +486,8 @@ class Checker::Generalize {
     const Instance& instance = c_.instance(id);
     const auto& targets = instance.totals;
     for (std::size_t m = 0; m < o.length && m < targets.size(); ++m) {
+      // Its steps are one per object present: its total is a count.
+      if (quantified(o.unit, m)) continue;
       const Amount& actual = totals_[o.first + m];
       if (actual == targets[m]) continue;
       // Below every total seen, the last step may still be going on.
@@ -609,7 +646,8 @@ class Checker::Generalize {
   // A count the demonstrations had but not the usual one: a note.
   void note_counts() {
     for (UnitId u = 0; u < seen_.size(); ++u) {
-      if (seen_[u] == 0 || seen_[u] == c_.count(u) || seen_[u] > c_.max_count(u))
+      if (seen_[u] == 0 || seen_[u] == c_.count(u) || seen_[u] > c_.max_count(u) ||
+          quantified(u))
         continue;
       if (c_.count(u) == 0) continue;
       report_.notes.push_back(model_.unit(u).id + " done " + times_word(seen_[u]) +
@@ -667,6 +705,9 @@ class Checker::Generalize {
   // Memos of what depends on the constraints only, filled as checks ask.
   std::vector<std::optional<double>> sequence_strength_;  // per unit
   std::unordered_map<std::uint64_t, std::string> why_habit_;  // per habit
+  // Checker::quantify's, per unit and member as member_done_ (empty: none).
+  std::vector<char> quantified_member_;
+  std::vector<char> quantified_unit_;  // per unit (empty: none)
 
   // Per check.
   CheckReport report_;
@@ -812,6 +853,10 @@ Checker::~Checker() = default;
 
 std::optional<MemberRef> Checker::locate(std::string_view behavior) const {
   return model_->locate(behavior);
+}
+
+void Checker::quantify(const ParameterModel& parameters) {
+  if (generalize_ && !parameters.quantifiers.empty()) generalize_->quantify(parameters);
 }
 
 CheckReport Checker::check(const std::vector<Step>& steps) {

@@ -98,7 +98,9 @@ std::shared_ptr<const Policy> LearnedTask::policy(Mode mode,
 
 Checker LearnedTask::checker(Mode mode, const ConstraintOptions& options) {
   if (mode == Mode::imitate) return Checker(model_);
-  return Checker(model_, constraints(options), mode);
+  Checker out(model_, constraints(options), mode);
+  if (model_->has_parameters()) out.quantify(*parameters());
+  return out;
 }
 
 std::vector<Question> LearnedTask::questions(const ConstraintOptions& options) {

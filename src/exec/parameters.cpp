@@ -482,6 +482,30 @@ std::vector<Argument> choose_arguments(const ParameterModel& model, const Task& 
   return out;
 }
 
+std::optional<std::string> predict_argument(const ParameterModel& model, const Task& header,
+                                            const Step& step, std::string_view parameter,
+                                            const WorldState& world,
+                                            const std::vector<Step>& done) {
+  using namespace parameters_exec;
+  const BehaviorSpec* spec = header.catalogue.find(step.behavior);
+  const ParameterSpec* p = spec != nullptr ? spec_of(*spec, parameter) : nullptr;
+  if (p == nullptr) return std::nullopt;
+  // choose_arguments's order of preference for one parameter, the others
+  // the step's own.
+  const ObjectRule rule = object_rule(model, *p, step.behavior);
+  const auto used = used_by(done, step.behavior, p->name);
+  const TestContext context{&header, world, &step.arguments, nullptr};
+  std::optional<Argument> value;
+  if (auto ruled = rule_value(rule, context, used)) return ruled->value;
+  if (p->kind == ParameterKind::number) {
+    value = number_value(*p, rule.learned);
+  } else {
+    value = object_value(rule, world, used);
+  }
+  if (!value) return std::nullopt;
+  return value->value;
+}
+
 std::vector<std::string> missing_arguments(const Task& header, std::string_view behavior,
                                            const std::vector<Argument>& arguments) {
   using namespace parameters_exec;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "precon/exec/check.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/task/event_log.hpp"
 
 namespace precon {
@@ -50,6 +51,26 @@ void validate_symbols(const Task& task, const LoggedTask& logged,
 
 enum class CheckFormat { text, json };
 
+// What check --file and a log's check add for a task with parameters, as
+// `check "STEPS"` does (exec/parameters.hpp's check_arguments, then
+// add_argument_problems): the learned model, and the scene a sequence that
+// records none before its first step was done in (--world's; empty: the
+// task's objects). Without a model (a task without parameters) nothing is
+// read or checked of arguments and states: its check costs what it did.
+struct ArgumentCheck {
+  const ParameterModel* model = nullptr;
+  std::vector<StepState> world{};
+
+  [[nodiscard]] bool active() const { return model != nullptr; }
+};
+
+// The steps' argument problems added to `report`, the steps done in the
+// world of `states` (the scene of `arguments` first when `states` has none
+// before step 0).
+void add_argument_check(CheckReport& report, const ArgumentCheck& arguments,
+                        const Task& header, const std::vector<Step>& steps,
+                        const std::vector<StepState>& states);
+
 // "text", "json": the default first.
 [[nodiscard]] std::string_view check_format_name(CheckFormat format);
 [[nodiscard]] const std::vector<std::string>& check_format_names();
@@ -73,18 +94,24 @@ enum class CheckFormat { text, json };
 // temporary file to be read twice. A step the checked task's catalogue does
 // not allow is an InputError at its place like a step that does not read
 // (validate_step); without a catalogue, its notes go to `note` before any
-// report, each once.
+// report, each once. With `arguments` active, a line is a demonstration in
+// the plain-text notation (states in brackets, docs/formats.md) and its
+// arguments are checked (ArgumentCheck).
 void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
                      std::uint64_t input_limit,
                      const std::function<void(std::string_view)>& write,
-                     const std::function<void(const std::string&)>& note = {});
+                     const std::function<void(const std::string&)>& note = {},
+                     const ArgumentCheck& arguments = {});
 // The same for the demonstrations of an event log read whole (XES, CSV,
 // intervals), each report with its demonstration's line and, when the log
 // was read with LogReadOptions::keep_cases, what the log calls it: text
 // `trace 2 "tea 2" (line 30): ` for XES (`trace 2 (line 30): ` without a
 // concept:name), `case "c1" (line 2): ` for CSV; JSON "trace" and "case".
+// With `arguments` active, each demonstration's arguments and states (the
+// log's LogParameters) are checked too.
 void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                const std::function<void(std::string_view)>& write,
-               const std::function<void(const std::string&)>& note = {});
+               const std::function<void(const std::string&)>& note = {},
+               const ArgumentCheck& arguments = {});
 
 }  // namespace precon

@@ -1,11 +1,14 @@
 // check --file: the sequences of a file, checked one line at a time from the
 // input to the output (src/present/check_output.hpp).
+#include <algorithm>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "exec/step_reader.hpp"
+#include "precon/exec/parameters.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/task.hpp"
@@ -100,8 +103,89 @@ class ReportStream {
   bool first_ = true;
 };
 
+// check --file's lines for a task with parameters: each line a demonstration
+// in the plain-text notation (steps with their arguments, states in
+// brackets), read whole and each step validated as the step reader does
+// (the fast path of plain steps is for tasks without parameters).
+class DemonstrationLines {
+ public:
+  DemonstrationLines(std::string name, const Checker& checker,
+                     const std::function<void(const std::string&)>& note)
+      : name_(std::move(name)), checker_(checker), note_(note) {}
+
+  // The demonstration of line `number`; an InputError at its place when it
+  // does not read or the catalogue does not allow one of its steps.
+  Demonstration read(std::string_view line, std::size_t number) {
+    Demonstration demo =
+        parse_demonstration(line, Location{name_, static_cast<int>(number), 1});
+    for (const Step& step : demo.steps) {
+      std::optional<std::string> said = validate_step(checker_.model().header(), step);
+      if (!said || !note_ || noted_.size() > kMaxNotes) continue;
+      if (!noted_.insert(format_step(step.behavior, step.amount)).second) continue;
+      note_(noted_.size() > kMaxNotes
+                ? name_ + ": more amounts the demonstrations never did; not noted each"
+                : step.where.to_string() + ": " + *said);
+    }
+    return demo;
+  }
+
+  // The same steps located in the checked model, for Checker::check.
+  std::span<const LocatedStep> locate(const std::vector<Step>& steps) {
+    located_.clear();
+    for (const Step& step : steps)
+      located_.push_back(LocatedStep{&step, checker_.locate(step.behavior)});
+    return located_;
+  }
+
+ private:
+  static constexpr std::size_t kMaxNotes = 10;  // as the step reader's
+
+  std::string name_;
+  const Checker& checker_;
+  const std::function<void(const std::string&)>& note_;
+  std::set<std::string> noted_;
+  std::vector<LocatedStep> located_;
+};
+
+// check_sequences for a task with parameters: every line read first (bad
+// input is an error before anything is written), then each checked.
+void check_demonstration_lines(Checker& checker, const std::string& path,
+                               std::uint64_t input_limit, ReportStream& out,
+                               const std::function<void(const std::string&)>& note,
+                               const ArgumentCheck& arguments) {
+  DemonstrationLines reader(path == "-" ? "<stdin>" : path, checker, note);
+  detail::RereadableInput input(path, input_limit, [&](detail::LineReader& lines) {
+    for (std::string_view line; lines.next(line);) {
+      if (is_sequence(line)) (void)reader.read(line, lines.number());
+    }
+  });
+  detail::LineReader lines = input.lines();
+  for (std::string_view line; lines.next(line);) {
+    if (!is_sequence(line)) continue;
+    const Demonstration demo = reader.read(line, lines.number());
+    CheckReport report = checker.check(reader.locate(demo.steps));
+    add_argument_check(report, arguments, checker.model().header(), demo.steps,
+                       demo.states);
+    out.add(report, lines.number());
+  }
+}
 
 }  // namespace
+
+void add_argument_check(CheckReport& report, const ArgumentCheck& arguments,
+                        const Task& header, const std::vector<Step>& steps,
+                        const std::vector<StepState>& states) {
+  if (!arguments.active()) return;
+  // The scene goes first, as a demonstration's state before step 0.
+  if (!arguments.world.empty() && (states.empty() || states.front().step != 0)) {
+    std::vector<StepState> with_scene = arguments.world;
+    with_scene.insert(with_scene.end(), states.begin(), states.end());
+    add_argument_problems(report,
+                          check_arguments(*arguments.model, header, steps, with_scene));
+    return;
+  }
+  add_argument_problems(report, check_arguments(*arguments.model, header, steps, states));
+}
 
 void validate_symbols(const Task& task, const LoggedTask& logged,
                       const std::function<void(const std::string&)>& note) {
@@ -123,8 +207,16 @@ void validate_symbols(const Task& task, const LoggedTask& logged,
 void check_sequences(Checker& checker, const std::string& path, CheckFormat format,
                      std::uint64_t input_limit,
                      const std::function<void(std::string_view)>& write,
-                     const std::function<void(const std::string&)>& note) {
+                     const std::function<void(const std::string&)>& note,
+                     const ArgumentCheck& arguments) {
   const std::string name = path == "-" ? "<stdin>" : path;
+  if (arguments.active()) {
+    ReportStream out(
+        format, "no sequences in " + name + " (only blank lines and # comments)\n", write);
+    check_demonstration_lines(checker, path, input_limit, out, note, arguments);
+    out.finish();
+    return;
+  }
   detail::LocatingStepReader reader(name, checker, note);
   detail::RereadableInput input(path, input_limit, [&](detail::LineReader& lines) {
     for (std::string_view line; lines.next(line);) {
@@ -145,9 +237,15 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
 
 void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                const std::function<void(std::string_view)>& write,
-               const std::function<void(const std::string&)>& note) {
+               const std::function<void(const std::string&)>& note,
+               const ArgumentCheck& arguments) {
   const auto& behaviors = logged.header.catalogue.behaviors();
   validate_symbols(checker.model().header(), logged, note);
+  // The log's arguments and states are in its order: one cursor each.
+  const LogParameters& given = logged.parameters;
+  auto next_arguments = given.arguments.begin();
+  auto next_states = given.states.begin();
+  const std::vector<StepState> no_states;
   ReportStream out(format,
                    "no sequences in " + logged.header.source + " (no case with a step)\n",
                    write);
@@ -159,7 +257,19 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
       const Symbol& symbol = logged.log.symbol(s);
       steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, where});
     }
-    out.add(checker.check(steps), static_cast<std::size_t>(logged.log.line(d)),
+    CheckReport report = checker.check(steps);
+    if (arguments.active()) {
+      for (; next_arguments != given.arguments.end() && next_arguments->demonstration == d;
+           ++next_arguments) {
+        if (next_arguments->step < steps.size())
+          steps[next_arguments->step].arguments = next_arguments->arguments;
+      }
+      const bool has_states = next_states != given.states.end() && next_states->demonstration == d;
+      add_argument_check(report, arguments, checker.model().header(), steps,
+                         has_states ? next_states->states : no_states);
+      if (has_states) ++next_states;
+    }
+    out.add(report, static_cast<std::size_t>(logged.log.line(d)),
             logged.log.logged_case(d));
   }
   out.finish();

@@ -249,7 +249,57 @@ std::string advice(const EvaluationReport& r) {
   return "";
 }
 
+std::string prediction_text(const PredictionCount& c) {
+  const bool count = c.kind == PredictionKind::quantifier;
+  return "predicted " + std::string(count ? "the count in " : "") + std::to_string(c.predicted) +
+         " of " + std::to_string(c.of) + " held-out " +
+         (count ? plural(c.of, "demonstration") : plural(c.of, "choice")) +
+         " (most frequent " + (count ? "count" : "value") + ": " +
+         std::to_string(c.baseline) + ")";
+}
+
+nlohmann::json prediction_figures(const PredictionCount& c) {
+  return {{"of", c.of}, {"predicted", c.predicted}, {"most_frequent", c.baseline}};
+}
+
 }  // namespace
+
+std::string eval_parameters_text(const ParameterEvaluation& p) {
+  if (p.empty()) return "";
+  std::string out =
+      "parameters, predicted in each held-out demonstration's world by what the others "
+      "taught:\n";
+  for (const auto& c : p.counts) {
+    out += "  " + c.subject() + " (" + std::string(to_string(c.kind)) +
+           "): " + prediction_text(c) + "\n";
+  }
+  std::vector<std::string> kinds;
+  for (const auto& c : p.by_kind) {
+    kinds.push_back(std::string(to_string(c.kind)) + " " + std::to_string(c.predicted) + "/" +
+                    std::to_string(c.of) + " (most frequent " + std::to_string(c.baseline) +
+                    "/" + std::to_string(c.of) + ")");
+  }
+  out += "  by kind: " + join(kinds, ", ") + "\n";
+  return out;
+}
+
+nlohmann::json eval_parameters_json(const ParameterEvaluation& p) {
+  nlohmann::json predictions = nlohmann::json::array();
+  for (const auto& c : p.counts) {
+    nlohmann::json j = prediction_figures(c);
+    j["kind"] = std::string(to_string(c.kind));
+    j["subject"] = c.subject();
+    if (!c.behavior.empty()) j["behavior"] = c.behavior;
+    if (!c.parameter.empty()) j["parameter"] = c.parameter;
+    if (!c.options.empty()) j["options"] = c.options;
+    predictions.push_back(std::move(j));
+  }
+  nlohmann::json by_kind = nlohmann::json::object();
+  for (const auto& c : p.by_kind) by_kind[std::string(to_string(c.kind))] = prediction_figures(c);
+  return {{"held_out", one_based(p.held_out)},
+          {"predictions", predictions},
+          {"by_kind", by_kind}};
+}
 
 std::string eval_text(const EvaluationReport& r) {
   std::string out = headline(r);

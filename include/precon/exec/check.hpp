@@ -21,6 +21,8 @@
 
 namespace precon {
 
+struct ParameterModel;  // learn/parameters.hpp
+
 // The kinds of learned constraint a sequence can break (docs/constraints.md).
 enum class ConstraintKind {
   precedence,       // x before y (1.3.1)
@@ -155,6 +157,13 @@ class Checker {
   [[nodiscard]] CheckReport check(std::span<const LocatedStep> steps);
   // Model::locate: where the checked model has `behavior`.
   [[nodiscard]] std::optional<MemberRef> locate(std::string_view behavior) const;
+  // The behaviors `parameters` quantifies ("Put every toy"): how many times
+  // each is done is the number of objects present, not a demonstrated
+  // amount, so generalize mode no longer compares their amounts or their
+  // counts with the demonstrations' (check_arguments judges them: an object
+  // left out, one done twice). Their first occurrence is still the
+  // constraints': required, ordered. LearnedTask::checker calls it.
+  void quantify(const ParameterModel& parameters);
 
  private:
   class Generalize;

@@ -61,6 +61,18 @@ namespace precon {
                                                   const std::vector<Step>& plan,
                                                   const WorldState& world);
 
+// The value choose_arguments would give `parameter` of `step` in `world`,
+// `done` the steps before it, the step's other arguments as given (a rule
+// may test them) rather than chosen: how eval asks whether what was learned
+// predicts a value a demonstration gave. nullopt when nothing is given (no
+// object of its category present, or a number with nothing learned).
+[[nodiscard]] std::optional<std::string> predict_argument(const ParameterModel& model,
+                                                          const Task& header,
+                                                          const Step& step,
+                                                          std::string_view parameter,
+                                                          const WorldState& world,
+                                                          const std::vector<Step>& done);
+
 // What a sequence of steps does against what was learned of parameters.
 enum class ArgumentProblemKind {
   outside_category,  // a value not in the set learned ("a red toy: learned blue or yellow")
