@@ -485,9 +485,10 @@ class Checker::Generalize {
     const Unit& unit = *units_[o.unit];
     const Instance& instance = c_.instance(id);
     const auto& targets = instance.totals;
+    const bool counted = quantified(o.unit);  // once per occurrence, not per member
     for (std::size_t m = 0; m < o.length && m < targets.size(); ++m) {
       // Its steps are one per object present: its total is a count.
-      if (quantified(o.unit, m)) continue;
+      if (counted && quantified(o.unit, m)) continue;
       const Amount& actual = totals_[o.first + m];
       if (actual == targets[m]) continue;
       // Below every total seen, the last step may still be going on.
