@@ -150,13 +150,16 @@ RC_GTEST_PROP(CheckFileProperty, ALogWithArgumentsReportsAsSteps, ()) {
       arguments);
   const json logs = json::parse(text);
   RC_ASSERT(logs.size() == g.log.size());
+  bool broken = false;  // some sequence has an argument outside what was learned
   for (std::size_t i = 0; i < g.log.size(); ++i) {
     const json expected = steps_json(checker, *parameters, header, g.log[i]);
+    broken = broken || expected.contains("parameters");
     RC_LOG() << format_demonstration(g.log[i]) << "\n" << expected.dump(2);
     RC_ASSERT(lines[i]["line"] == i + 1);
     RC_ASSERT(without_place(lines[i]) == expected);
     RC_ASSERT(without_place(logs[i]) == expected);
   }
+  RC_CLASSIFY(broken, "with a broken argument");
 }
 
 TEST_F(CheckFile, ALineReportsAnObjectLeftOut) {
@@ -397,6 +400,21 @@ TEST_F(CheckEvalCli, CheckFileReportsAsSteps) {
     got[0].erase("line");
     EXPECT_EQ(got[0], expected);
   }
+}
+
+TEST_F(CheckEvalCli, ABadLineIsAnErrorAtItsPlaceBeforeAnyOutput) {
+  const std::string file = write("seq.txt",
+                                 "[duck car box shelf] Open Put(toy=duck, place=box) Close\n"
+                                 "[duck box shelf] Open Put(toy=duck, place=car) Close\n");
+  auto r = run("check " + future_work("toys-box-shelf.yaml") + " --file " + file);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("seq.txt:2:37: car is not kind: place"), std::string::npos) << r.err;
+  const std::string unread = write("bad.txt", "[duck box Open\n");
+  auto u = run("check " + future_work("toys-box-shelf.yaml") + " --file " + unread);
+  EXPECT_EQ(u.exit_code, 2);
+  EXPECT_EQ(u.out, "");
+  EXPECT_NE(u.err.find("bad.txt:1:"), std::string::npos) << u.err;
 }
 
 TEST_F(CheckEvalCli, CheckFileTakesTheWorld) {
