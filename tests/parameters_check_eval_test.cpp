@@ -248,6 +248,51 @@ TEST_F(QuantifiedCount, MoreToysThanAnyDemonstrationHadAreAllAccepted) {
   EXPECT_TRUE(r.notes.empty()) << check_text(r);
 }
 
+// Pick and Put every toy, a generalized behavior done once per toy: its
+// second and later occurrences are the world's, neither required nor fixed
+// at a place (it said "Pick+Put#2 always 4th" of a world of one toy, and
+// "extra: Pick+Put#4" of one of four).
+TEST(QuantifiedUnit, ItsOccurrencesAreAsManyAsTheToys) {
+  const Task task = parse_task(
+      "name: pick and put every toy\n"
+      "behaviors:\n"
+      "  Open: {}\n"
+      "  Pick: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "  Put:  {parameters: {toy: {object: {kind: toy}}}}\n"
+      "  Close: {}\n"
+      "objects: {a: {kind: toy}, b: {kind: toy}, c: {kind: toy}, d: {kind: toy}, "
+      "e: {kind: toy}, box: {kind: place}}\n"
+      "demonstrations:\n"
+      "  - \"[a b box] Open Pick(toy=a) Put(toy=a) Pick(toy=b) Put(toy=b) Close\"\n"
+      "  - \"[a c d box] Open Pick(toy=c) Put(toy=c) Pick(toy=a) Put(toy=a) Pick(toy=d) "
+      "Put(toy=d) Close\"\n"
+      "  - \"[b e box] Open Pick(toy=e) Put(toy=e) Pick(toy=b) Put(toy=b) Close\"\n",
+      "pick.yaml");
+  auto model = std::make_shared<const Model>(Model::learn(task));
+  LearnedTask learned(model);
+  auto check = [&](const std::string& text) {
+    Demonstration demo = parse_demonstration(text);
+    Checker checker = learned.checker(Mode::generalize);
+    CheckReport report = checker.check(demo.steps);
+    add_argument_check(report, ArgumentCheck{learned.parameters().get(), {}},
+                       model->header(), demo.steps, demo.states);
+    return report;
+  };
+  for (const char* text :
+       {"[a box] Open Pick(toy=a) Put(toy=a) Close",
+        "[a b c d e box] Open Pick(toy=a) Put(toy=a) Pick(toy=b) Put(toy=b) Pick(toy=c) "
+        "Put(toy=c) Pick(toy=d) Put(toy=d) Pick(toy=e) Put(toy=e) Close"}) {
+    const CheckReport r = check(text);
+    EXPECT_TRUE(r.consistent && r.complete) << text << "\n" << check_text(r);
+  }
+  const CheckReport left_out = check("[a b box] Open Pick(toy=a) Put(toy=a) Close");
+  EXPECT_TRUE(left_out.consistent) << check_text(left_out);
+  EXPECT_NE(check_text(left_out).find("still to do: b was left out: Pick is done for every "
+                                      "toy; b was left out: Put is done for every toy\n"),
+            std::string::npos)
+      << check_text(left_out);
+}
+
 TEST_F(QuantifiedCount, ATaskWithoutAQuantifierStillComparesAmounts) {
   const Task task = parse_task_text("A(1) B(2)\nA(1) B(2)\n", "t.txt");
   auto model = std::make_shared<const Model>(Model::learn(task));

@@ -181,6 +181,13 @@ class Checker::Generalize {
         quantified_unit_[u] = 1;
       }
     }
+    if (quantified_unit_.empty()) return;
+    counted_by_world_.assign(words_, 0);
+    for (UnitId u = 0; u < units_.size(); ++u) {
+      if (!quantified(u)) continue;
+      for (std::size_t k = 1; k < instances_of_[u].size(); ++k)
+        count_by_world(instances_of_[u][k]);
+    }
   }
 
   CheckReport run(std::span<const LocatedStep> steps) {
@@ -215,7 +222,6 @@ class Checker::Generalize {
     for (std::size_t w = 0; w < words_; ++w) {
       for (Word bits = required_[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
         auto i = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        if (counted_by_world(i)) continue;
         report_.generalize().missing.push_back(c_.instance(i).id);
       }
     }
@@ -247,18 +253,38 @@ class Checker::Generalize {
  private:
   bool done(InstanceId i) const { return test_bit(done_.data(), i); }
 
+  // The second and later occurrences of a unit with a quantified behavior
+  // are as many as the world has objects, however many the demonstrations
+  // did: none of them is required, or must come before another while it is
+  // not done, or has a fixed position (a world of one toy has no second
+  // Pick+Put to put 4th). Done, each keeps its orders with the others.
+  // Taken out of the tables, so that the checks of a task without a
+  // quantifier are the same work as before.
+  void count_by_world(InstanceId i) {
+    set_bit(counted_by_world_.data(), i);
+    required_[i / kWordBits] &= ~(Word{1} << (i % kWordBits));
+    for (InstanceId y = 0; y < instances_; ++y) {
+      must_follow_[y * words_ + i / kWordBits] &= ~(Word{1} << (i % kWordBits));
+      habit_follow_[y * words_ + i / kWordBits] &= ~(Word{1} << (i % kWordBits));
+    }
+    fixed_of_[i].reset();
+    for (auto& at : fixed_at_) {
+      at.erase(std::remove_if(at.begin(), at.end(),
+                              [&](std::size_t f) {
+                                return c_.fixed_positions()[f].instance == i;
+                              }),
+               at.end());
+    }
+  }
+  bool counted_by_world(InstanceId i) const {
+    return !counted_by_world_.empty() && test_bit(counted_by_world_.data(), i);
+  }
+
   bool quantified(UnitId u) const {
     return !quantified_unit_.empty() && quantified_unit_[u] != 0;
   }
   bool quantified(UnitId u, std::size_t member) const {
     return !quantified_member_.empty() && quantified_member_[member_at_[u] + member] != 0;
-  }
-  // A second or later occurrence of a unit with a quantified behavior: as
-  // many as the world has objects, however many the demonstrations did.
-  bool counted_by_world(InstanceId i) const {
-    const Instance& instance = c_.instance(i);
-    return quantified(instance.unit) && !instances_of_[instance.unit].empty() &&
-           instances_of_[instance.unit].front() != i;
   }
 
   // Whether doing `id` now leaves out one of its `follow` (not done yet) or
@@ -536,7 +562,8 @@ class Checker::Generalize {
     if (!breaks_any(habit_follow_, habit_precede_, id)) return;
     for (const Precedence& h : habits_[id]) {
       bool broken =
-          (h.after == id && !done(h.before) && c_.instance(h.before).required) ||
+          (h.after == id && !done(h.before) && c_.instance(h.before).required &&
+           !counted_by_world(h.before)) ||
           (h.before == id && done(h.after));
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
@@ -706,9 +733,6 @@ class Checker::Generalize {
   // Memos of what depends on the constraints only, filled as checks ask.
   std::vector<std::optional<double>> sequence_strength_;  // per unit
   std::unordered_map<std::uint64_t, std::string> why_habit_;  // per habit
-  // Checker::quantify's, per unit and member as member_done_ (empty: none).
-  std::vector<char> quantified_member_;
-  std::vector<char> quantified_unit_;  // per unit (empty: none)
 
   // Per check.
   CheckReport report_;
@@ -726,6 +750,12 @@ class Checker::Generalize {
   // Precedences (broken orders) and habits among them, by their instances.
   std::unordered_set<std::uint64_t> reported_orders_;
   std::unordered_set<std::uint64_t> reported_habits_;
+
+  // Per model and constraints, last: Checker::quantify's, per unit and
+  // member as member_done_ (empty: none).
+  std::vector<char> quantified_member_;
+  std::vector<char> quantified_unit_;   // per unit (empty: none)
+  std::vector<Word> counted_by_world_;  // instances count_by_world took out (empty: none)
 };
 
 // The thesis's histories, read the way a normalizer reads the sequence:

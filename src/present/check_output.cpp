@@ -541,9 +541,14 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
   }
   if (!r.missing.empty()) {
     out += consistent ? "still to do:" : "missing:";
-    for (const auto& m : r.missing) {
-      out += ' ';
-      out += m;
+    // An object left out of "every ..." is a sentence with a colon of its
+    // own ("b was left out: Put is done for every toy"): "; " sets it apart
+    // from its neighbours; instances and choices stay a list of words.
+    auto sentence = [](const std::string& m) { return m.find(": ") != std::string::npos; };
+    for (std::size_t i = 0; i < r.missing.size(); ++i) {
+      const bool apart = i > 0 && (sentence(r.missing[i]) || sentence(r.missing[i - 1]));
+      out += apart ? "; " : " ";
+      out += r.missing[i];
     }
     out += '\n';
   }
