@@ -140,6 +140,10 @@ precon_test(precon_future_work_tests future_work_test.cpp parameters_cli_test.cp
 # oracle of their hidden rules, its flags, and generate's outputs unchanged.
 precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
+# Merging, adding to and the binary model file of parameterized models; the
+# report and the graphs of them.
+precon_test(precon_parameters_models_tests parameters_models_test.cpp
+  parameters_report_test.cpp LINK precon_tools LIBS rapidcheck RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

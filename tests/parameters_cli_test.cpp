@@ -133,9 +133,10 @@ TEST_F(ParametersCli, TheModelFileKeepsParametersObjectsAndStates) {
   // The same explanation from the file as from the task.
   EXPECT_EQ(run("explain " + model).out, run("explain " + future_work("empty-bowl.yaml")).out);
   EXPECT_EQ(json::parse(read_file(model))["version"], kModelFormatVersion);
+  // The binary model file keeps them too (its version 2).
   auto bin = run("learn " + future_work("empty-bowl.yaml") + " -o " + path("m.bin"));
-  EXPECT_EQ(bin.exit_code, 2);
-  EXPECT_NE(bin.err.find("save this model as JSON"), std::string::npos) << bin.err;
+  ASSERT_EQ(bin.exit_code, 0) << bin.err;
+  EXPECT_EQ(run("explain " + path("m.bin")).out, run("explain " + model).out);
 }
 
 TEST_F(ParametersCli, AModelFileWhoseParametersDoNotFitIsRefused) {

@@ -23,8 +23,10 @@
 #include "tests/parameters_support.hpp"
 #include "formats/btcpp/btcpp.hpp"
 #include "formats/declare/declare.hpp"
+#include "formats/event_log/log_export.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/event_log.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -242,7 +244,7 @@ TEST(ParametersBtcpp, EachParameterIsAPortWithItsLiteralOrItsBlackboardEntry) {
   ASSERT_NE(clean, nullptr) << xml;
   EXPECT_EQ(clean->attributes.at("behavior"), "Clean");
   EXPECT_EQ(clean->attributes.at("amount"), "1");
-  EXPECT_EQ(clean->attributes.at("toy"), "{toy}");  // chosen by the controller
+  EXPECT_EQ(clean->attributes.at("toy"), "{Clean_toy}");  // chosen by the controller
   const BtNode* push = find_node(document, "Step_Push");
   ASSERT_NE(push, nullptr) << xml;
   EXPECT_EQ(push->attributes.at("chair"), "chair_1");  // a constant
@@ -285,19 +287,19 @@ TEST(ParametersBtcpp, EveryToyRunsOncePerObjectTheControllerPutsInTheQueue) {
   ASSERT_FALSE(loops.empty()) << xml;
   for (const BtNode* loop : loops) {
     EXPECT_EQ(loop->attributes.at("queue"), "{Put_toy_queue}");
-    EXPECT_EQ(loop->attributes.at("value"), "{toy}");
+    EXPECT_EQ(loop->attributes.at("value"), "{Put_toy}");
     EXPECT_EQ(loop->attributes.at("if_empty"), "SUCCESS");
     ASSERT_EQ(loop->children.size(), 1U);
     EXPECT_EQ(loop->children.front().kind, "Step_Put");
-    EXPECT_EQ(loop->children.front().attributes.at("toy"), "{toy}");
-    EXPECT_EQ(loop->children.front().attributes.at("place"), "{place}");
+    EXPECT_EQ(loop->children.front().attributes.at("toy"), "{Put_toy}");
+    EXPECT_EQ(loop->children.front().attributes.at("place"), "{Put_place}");
   }
   // The demonstrations put two toys away; a new scene has three, then one.
   for (const std::vector<std::string>& toys :
        {std::vector<std::string>{"t1", "t2", "t3"}, std::vector<std::string>{"t1"},
         std::vector<std::string>{}}) {
     Ticker ticker;
-    ticker.blackboard = {{"toy", "blue_toy"}, {"place", "box"}};
+    ticker.blackboard = {{"Clean_toy", "blue_toy"}, {"Put_place", "box"}};
     ticker.queues["Put_toy_queue"] = {toys.begin(), toys.end()};
     ticker.tick(main_tree(document));
     std::vector<std::string> expected{"Clean(toy=blue_toy)",
@@ -372,9 +374,9 @@ TEST(ParametersBtcpp, AParameterNamedAsANodesOwnAttributeGetsAPortOfItsOwn) {
   const BtNode document = read_xml(xml);  // find_node points into it
   const BtNode* label = find_node(document, "Step_Label");
   ASSERT_NE(label, nullptr) << xml;
-  EXPECT_EQ(label->attributes.at("arg_name"), "{name}");
-  EXPECT_EQ(label->attributes.at("arg__x"), "{_x}");
-  EXPECT_EQ(label->attributes.at("arg_amount"), "{amount}");
+  EXPECT_EQ(label->attributes.at("arg_name"), "{Label_name}");
+  EXPECT_EQ(label->attributes.at("arg__x"), "{Label__x}");
+  EXPECT_EQ(label->attributes.at("arg_amount"), "{Label_amount}");
   EXPECT_EQ(label->attributes.at("amount"), "1");
   EXPECT_EQ(label->attributes.count("name"), 0U);
 }
@@ -674,7 +676,7 @@ TEST(ParametersExports, ALearnedTaskFileExportsItsParameters) {
   const BtNode* clean = find_node(document, "Step_Clean");
   const BtNode* push = find_node(document, "Step_Push");
   ASSERT_TRUE(clean != nullptr && push != nullptr) << tree;
-  EXPECT_EQ(clean->attributes.at("toy"), "{toy}") << tree;
+  EXPECT_EQ(clean->attributes.at("toy"), "{Clean_toy}") << tree;
   EXPECT_EQ(push->attributes.at("distance"), "10") << tree;  // the mean of 8, 12, 10
   if (test::have_xmllint()) {
     std::string schema = test::btcpp_schema_with_actions(
@@ -697,6 +699,168 @@ TEST(ParametersExports, ALearnedTaskFileExportsItsParameters) {
     }
   EXPECT_EQ(decl.find("Not written"), std::string::npos) << decl;
   EXPECT_TRUE(breaks(constraints, "Push", {{"distance", "13"}})) << decl;
+}
+
+
+// ---- BehaviorTree.CPP: one blackboard entry per behavior's parameter ---------
+
+TEST(ParametersBtcpp, BehaviorsSharingAParameterNameHaveTheirOwnEntries) {
+  Task task = parse_task_yaml(
+      "behaviors:\n"
+      "  Find: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "objects:\n"
+      "  blue_toy: {kind: toy, color: blue}\n"
+      "  yellow_toy: {kind: toy, color: yellow}\n"
+      "demonstrations:\n"
+      "  - Find(toy=blue_toy) Clean(toy=yellow_toy)\n"
+      "  - Find(toy=yellow_toy) Clean(toy=blue_toy)\n",
+      "shared.yaml");
+  Learned l = learn_task(task);
+  std::string tree = btcpp_task_tree(*l.model, *l.constraints, l.plan.history,
+                                     learn_parameters(task), task);
+  BtNode document = read_xml(tree);
+  const BtNode* find = find_node(document, "Step_Find");
+  const BtNode* clean = find_node(document, "Step_Clean");
+  ASSERT_TRUE(find != nullptr && clean != nullptr) << tree;
+  EXPECT_EQ(find->attributes.at("toy"), "{Find_toy}") << tree;
+  EXPECT_EQ(clean->attributes.at("toy"), "{Clean_toy}") << tree;
+  // The controller gives each its own object: both are done with theirs.
+  Ticker ticker;
+  ticker.blackboard = {{"Find_toy", "blue_toy"}, {"Clean_toy", "yellow_toy"}};
+  ticker.tick(main_tree(document));
+  EXPECT_EQ(ticker.done, (std::vector<std::string>{"Find(toy=blue_toy)",
+                                                   "Clean(toy=yellow_toy)"}))
+      << tree;
+  EXPECT_TRUE(test::btcpp_load_errors(tree).empty());
+  if (test::have_xmllint()) {
+    std::string schema = test::btcpp_schema_with_actions(
+        {{"Step_Find", {"amount", "behavior", "toy"}},
+         {"Step_Clean", {"amount", "behavior", "toy"}}},
+        scratch("shared.xsd"));
+    EXPECT_EQ(test::schema_errors(tree, schema, scratch("shared")), "") << tree;
+  }
+}
+
+// ---- XES and CSV: an attribute per argument ----------------------------------
+
+Task tidy_task_file() {
+  return parse_task_yaml(
+      "behaviors:\n"
+      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "  Push: {parameters: {distance: {number: cm}}}\n"
+      "  Close: {}\n"
+      "objects:\n"
+      "  blue_toy: {kind: toy, color: blue}\n"
+      "  yellow_toy: {kind: toy, color: yellow}\n"
+      "  red_toy: {kind: toy, color: red}\n"
+      "demonstrations:\n"
+      "  - Clean(toy=blue_toy) Push(distance=8) Close\n"
+      "  - Clean(toy=yellow_toy) Push(distance=25/2) Close\n"
+      "  - Clean(toy=blue_toy) Push(distance=10) Close\n",
+      "tidy.yaml");
+}
+
+std::string exported(const Model& model, LogFormat format) {
+  std::ostringstream out;
+  write_demonstrations_log(model, format, out, model.parameters());
+  return out.str();
+}
+
+// Each XES event's attributes, key to value, and each key's type.
+struct XesEvent {
+  std::map<std::string, std::string> values;
+  std::map<std::string, std::string> types;
+};
+
+std::vector<XesEvent> xes_events(const std::string& xes) {
+  const BtNode document = read_xml(xes);  // the events point into it
+  std::vector<const BtNode*> events;
+  collect(document, "event", events);
+  std::vector<XesEvent> out;
+  for (const BtNode* event : events) {
+    XesEvent e;
+    for (const BtNode& attribute : event->children) {
+      e.values[attribute.attributes.at("key")] = attribute.attributes.at("value");
+      e.types[attribute.attributes.at("key")] = attribute.kind;
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+TEST(ParametersEventLogs, EachArgumentIsAnEventAttributeOfItsOwn) {
+  Task task = tidy_task_file();
+  Learned l = learn_task(task);
+  const std::string xes = exported(*l.model, LogFormat::xes);
+  std::vector<XesEvent> events = xes_events(xes);
+  ASSERT_EQ(events.size(), 9U) << xes;
+  EXPECT_EQ(events[0].values.at("precon:arguments"), "toy=blue_toy");
+  EXPECT_EQ(events[0].values.at("toy"), "blue_toy");
+  EXPECT_EQ(events[0].types.at("toy"), "string");
+  EXPECT_EQ(events[1].values.at("distance"), "8");
+  EXPECT_EQ(events[1].types.at("distance"), "float");  // compared as a number
+  EXPECT_EQ(events[4].values.at("distance"), "12.5");
+  EXPECT_EQ(events[4].values.at("precon:arguments"), "distance=25/2");
+  EXPECT_EQ(events[2].values.count("toy"), 0U);  // Close takes none
+  EXPECT_EQ(events[2].values.count("distance"), 0U);
+
+  // Declare4Py checks explain --format decl's data conditions on these
+  // events as they are: each is an `A.toy`, `A.distance` of the event.
+  const std::string decl =
+      declare_model(*l.model, *l.constraints, learn_parameters(task), task);
+  auto constraints = data_constraints(decl);
+  ASSERT_FALSE(constraints.empty()) << decl;
+  for (const XesEvent& e : events)
+    EXPECT_FALSE(breaks(constraints, e.values.at("concept:name"), e.values))
+        << e.values.at("concept:name") << "\n" << decl;
+  XesEvent red = events[0];
+  red.values["toy"] = "red_toy";  // the one never cleaned
+  EXPECT_TRUE(breaks(constraints, "Clean", red.values)) << decl;
+
+  const std::string csv = exported(*l.model, LogFormat::csv);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "case:concept:name,concept:name,amount,precon:arguments,toy,distance")
+      << csv;
+  EXPECT_NE(csv.find("\n1,Clean,1,toy=blue_toy,blue_toy,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2,Push,1,distance=25/2,,12.5\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,Close,1,,,\n"), std::string::npos) << csv;
+}
+
+// Read back, a log gives the arguments of its precon:arguments: the
+// attributes of their own are ignored (they say the same, and a log from
+// elsewhere may have attributes that happen to bear a parameter's name).
+TEST(ParametersEventLogs, ReadingBackKeepsReadingPreconArguments) {
+  Task task = tidy_task_file();
+  Learned l = learn_task(task);
+  for (LogFormat format : {LogFormat::xes, LogFormat::csv}) {
+    const bool xes = format == LogFormat::xes;
+    std::string text = exported(*l.model, format);
+    LogReadOptions options;
+    options.format = xes ? InputFormat::xes : InputFormat::csv;
+    LoggedTask read = parse_event_log(text, xes ? "l.xes" : "l.csv", options.format,
+                                      options);
+    validate_parameters(read);
+    ASSERT_EQ(read.parameters.arguments.size(), l.model->parameters().arguments.size());
+    for (std::size_t i = 0; i < read.parameters.arguments.size(); ++i)
+      EXPECT_EQ(read.parameters.arguments[i].arguments,
+                l.model->parameters().arguments[i].arguments);
+    // An attribute of its own that says otherwise changes nothing.
+    const std::string own = xes ? "<string key=\"toy\" value=\"blue_toy\"/>" : ",blue_toy,";
+    const std::string other = xes ? "<string key=\"toy\" value=\"red_toy\"/>" : ",red_toy,";
+    text.replace(text.find(own), own.size(), other);
+    LoggedTask changed = parse_event_log(text, "l", options.format, options);
+    validate_parameters(changed);
+    EXPECT_EQ(changed.parameters.arguments.front().arguments.front().value, "blue_toy");
+  }
+}
+
+TEST(ParametersEventLogs, ALogWithoutArgumentsHasNoAttributeMore) {
+  for (const std::string& id : test::example_ids()) {
+    std::shared_ptr<const Model> model = test::load_example(id);
+    for (LogFormat format : {LogFormat::xes, LogFormat::csv})
+      EXPECT_EQ(exported(*model, format), demonstrations_log(*model, format)) << id;
+  }
 }
 
 }  // namespace

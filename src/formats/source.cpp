@@ -129,9 +129,9 @@ Task with_file(const Task& task, const std::string& path, const LogReadOptions& 
     return with_demonstrations(task, parse_task_text(text, name).demonstrations);
   }
   // An event log carries no catalogue: its demonstrations are added as plain
-  // text's are, and its activity names kept.
+  // text's are (with their arguments and states), and its activity names kept.
   LoggedTask logged = read_event_log(path, options);
-  Task more = task_of(logged.header, logged.log);
+  Task more = task_of(logged);
   Task out = with_demonstrations(task, std::move(more.demonstrations));
   if (!out.catalogue_given)
     out.catalogue = detail::keep_names(out.catalogue, task.catalogue, more.catalogue);

@@ -41,12 +41,53 @@ void append_log(LoggedTask& out, const Model& model) {
                     [&](std::size_t d) { out.log.end_demonstration(log.line(d), log.case_id(d)); });
 }
 
+// The objects of two parts of one task: `first`'s, then those only
+// `second` declares. An object both declare with other attributes makes
+// them two tasks (Error).
+std::vector<WorldObject> merged_objects(const Task& first, const Task& second) {
+  std::vector<WorldObject> out = first.objects;
+  for (const WorldObject& object : second.objects) {
+    auto same = std::find_if(out.begin(), out.end(), [&](const WorldObject& o) {
+      return o.name == object.name;
+    });
+    if (same == out.end()) {
+      out.push_back(object);
+    } else if (same->attributes != object.attributes) {
+      throw InputError("not the same task: object '" + object.name + "' has other " +
+                       "attributes in " + (second.source.empty() ? "the second" : second.source) +
+                       " than in " + (first.source.empty() ? "the first" : first.source),
+                       object.where);
+    }
+  }
+  return out;
+}
+
+// `second`'s arguments and states after `first`'s, its demonstrations
+// numbered after `first`'s `offset`: the union's, in the log's order.
+LogParameters merged_parameters(const LogParameters& first, const LogParameters& second,
+                                std::size_t offset) {
+  LogParameters out = first;
+  for (LogParameters::StepArguments step : second.arguments) {
+    step.demonstration += offset;
+    out.arguments.push_back(std::move(step));
+  }
+  for (LogParameters::DemonstrationStates states : second.states) {
+    states.demonstration += offset;
+    out.states.push_back(std::move(states));
+  }
+  return out;
+}
+
 // The two models' demonstrations as one task: `first`'s then `second`'s,
-// told facts merged, the catalogue rebuilt when none was given.
+// told facts merged, the catalogue rebuilt when none was given, the objects
+// joined and the arguments and states kept (checked again as learning them
+// at once checks them: without a catalogue, the parameters are inferred
+// from all of them).
 LoggedTask combined_log(const Model& first, const Model& second) {
   check_same_task(first.header(), second.header());
   ToldFacts told = merge_told(first.told(), second.told());
   LoggedTask out{first.header(), EventLog{}};
+  out.header.objects = merged_objects(first.header(), second.header());
   if (!out.header.catalogue_given) out.header.catalogue = Catalogue{};
   if (out.header.name.empty()) out.header.name = second.header().name;
   out.log.reserve_steps(first.event_log().step_count() + second.event_log().step_count(),
@@ -59,6 +100,9 @@ LoggedTask combined_log(const Model& first, const Model& second) {
   }
   out.header.told = std::move(told);
   validate_told(out.header.told, out.header.catalogue);
+  out.parameters =
+      merged_parameters(first.parameters(), second.parameters(), first.demonstration_count());
+  validate_parameters(out);
   return out;
 }
 
@@ -354,7 +398,10 @@ Task combine_tasks(const Task& first, const Task& second) {
   // Told facts are kept and merged; two answers to one question that differ
   // are an error naming both (before any demonstration is copied).
   ToldFacts told = merge_told(first.told, second.told);
-  Task out = with_demonstrations(first, second.demonstrations);
+  // The objects first: `second`'s demonstrations are checked against them.
+  Task with_objects = first;
+  with_objects.objects = merged_objects(first, second);
+  Task out = with_demonstrations(with_objects, second.demonstrations);
   if (!out.catalogue_given)
     out.catalogue = keep_names(out.catalogue, first.catalogue, second.catalogue);
   if (out.name.empty()) out.name = second.name;
@@ -375,21 +422,7 @@ Task with_demonstrations(const Task& task, std::vector<Demonstration> more) {
   return out;
 }
 
-// Merging what parameters need (objects, arguments, states) is not built:
-// refused rather than merged without them (a model never hides what it was
-// given).
-namespace {
-void refuse_parameters(const Model& first, const Model& second) {
-  if (first.has_parameters() || second.has_parameters()) {
-    throw InputError(
-        "merging models whose tasks have parameters, objects or states is not supported "
-        "yet (docs/parameters.md): learn the demonstrations together instead");
-  }
-}
-}  // namespace
-
 Model merge_models(const Model& first, const Model& second) {
-  refuse_parameters(first, second);
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
   LoggedTask combined = combined_log(first, second);
@@ -406,7 +439,6 @@ std::optional<Model> merge_from_statistics(const Model& first, const Model& seco
 }  // namespace detail
 
 Model add_demonstrations(const Model& model, std::vector<Demonstration> more) {
-  refuse_parameters(model, model);
   return Model::learn(with_demonstrations(model.build_task(), std::move(more)));
 }
 

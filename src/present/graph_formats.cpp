@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 
 #include "formats/btcpp/btcpp.hpp"
 #include "formats/dot/dot.hpp"
@@ -35,8 +36,9 @@ std::string precedence_output(LearnedTask& task, GraphFormat format,
   return render_dot(dot, graph_format_name(format), request.rendering);
 }
 
-std::string precondition_output(const Model& model, GraphFormat format,
+std::string precondition_output(LearnedTask& task, GraphFormat format,
                                 const GraphRequest& request) {
+  const Model& model = task.model();
   const auto& only = request.only;
   if (format == GraphFormat::json) {
     nlohmann::json out = graph_json(model);
@@ -53,6 +55,11 @@ std::string precondition_output(const Model& model, GraphFormat format,
   DotOptions options;
   options.legend = request.legend && format != GraphFormat::dot;
   if (!nothing.empty()) options.note = "no precondition graphs: " + nothing;
+  // Learned only for a task with parameters: the graphs of one without are
+  // drawn as before, without learning anything more.
+  std::shared_ptr<const ParameterModel> parameters =
+      model.has_parameters() ? task.parameters() : nullptr;
+  options.parameters = parameters.get();
   std::string dot = only ? graph_dot(model, *only, options) : graphs_dot(model, options);
   if (format == GraphFormat::dot) return dot;
   return render_dot(dot, graph_format_name(format), request.rendering);
@@ -109,7 +116,7 @@ std::string graph_output(LearnedTask& task, GraphFormat format,
     return btcpp_task_tree(task, request.constraints);
   }
   if (request.precedence) return precedence_output(task, format, request);
-  return precondition_output(task.model(), format, request);
+  return precondition_output(task, format, request);
 }
 
 }  // namespace precon

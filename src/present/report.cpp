@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <set>
 #include <span>
+#include <string>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include "formats/dot/dot.hpp"
 #include "formats/task_graph/task_graph.hpp"
@@ -16,6 +20,7 @@
 #include "precon/exec/policy.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/present/explain.hpp"
 #include "precon/util/hash.hpp"
 #include "precon/util/error.hpp"
@@ -126,8 +131,8 @@ std::string step_html(const Model& model, const Step& step) {
   std::string title = spec != nullptr && !spec->name.empty()
                           ? " title=\"" + html_escape(spec->name) + "\""
                           : "";
-  return "<span class=\"step\"" + title + ">" +
-         html_escape(format_step(step.behavior, step.amount)) + "</span>";
+  return "<span class=\"step\"" + title + ">" + html_escape(format_step(step)) +
+         "</span>";
 }
 
 // What the page computes reads the compact logs (4 bytes a step) and the
@@ -144,8 +149,25 @@ std::vector<char> removed_mask(const Model& m) {
   return mask;
 }
 
-// Demonstration d as the teacher did it.
-std::vector<Step> raw_steps(const Model& m, std::size_t d) {
+// Where each demonstration's arguments start among the model's (which are
+// in the log's order), and one more entry, the end: demonstration d's are
+// [starts[d], starts[d + 1]). Empty for a model without arguments.
+std::vector<std::size_t> argument_starts(const Model& m) {
+  const auto& arguments = m.parameters().arguments;
+  if (arguments.empty()) return {};
+  const std::size_t n = m.demonstration_count();
+  std::vector<std::size_t> starts(n + 1, arguments.size());
+  for (std::size_t i = arguments.size(); i-- > 0;)
+    starts[arguments[i].demonstration] = i;
+  // A demonstration without arguments starts (and ends) where the next does.
+  for (std::size_t d = n; d-- > 0;) starts[d] = std::min(starts[d], starts[d + 1]);
+  return starts;
+}
+
+// Demonstration d as the teacher did it, with its arguments (`starts`:
+// argument_starts; empty, none).
+std::vector<Step> raw_steps(const Model& m, std::size_t d,
+                            const std::vector<std::size_t>& starts) {
   const EventLog& log = m.event_log();
   const auto& behaviors = m.catalogue().behaviors();
   std::vector<Step> steps;
@@ -153,6 +175,10 @@ std::vector<Step> raw_steps(const Model& m, std::size_t d) {
     const Symbol& symbol = log.symbol(s);
     steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, {}});
   }
+  if (starts.empty()) return steps;
+  const auto& arguments = m.parameters().arguments;
+  for (std::size_t i = starts[d]; i < starts[d + 1]; ++i)
+    steps.at(arguments[i].step).arguments = arguments[i].arguments;
   return steps;
 }
 
@@ -213,7 +239,27 @@ struct Variant {
 using StepsHash = detail::SymbolsHash;
 using StepsEqual = detail::SymbolsEqual;
 
-std::vector<Variant> variants_of(const Model& m) {
+// Demonstrations done step for step alike with the same arguments: a model
+// with arguments has variants of their text (its logs are small: learning
+// them reads every step as text anyway).
+std::vector<Variant> variants_with_arguments(const Model& m,
+                                             const std::vector<std::size_t>& starts) {
+  std::vector<Variant> out;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t d = 0; d < m.demonstration_count(); ++d) {
+    auto [it, added] = index.emplace(format_steps(raw_steps(m, d, starts)), out.size());
+    if (added) {
+      out.push_back(Variant{d, 1, {}});
+      continue;
+    }
+    Variant& v = out[it->second];
+    if (v.count++ < kListedDemonstrations) v.more.push_back(d);
+  }
+  return out;
+}
+
+std::vector<Variant> variants_of(const Model& m, const std::vector<std::size_t>& starts) {
+  if (!starts.empty()) return variants_with_arguments(m, starts);
   const EventLog& log = m.event_log();
   std::vector<Variant> out;
   std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
@@ -234,8 +280,15 @@ std::vector<Variant> variants_of(const Model& m) {
 class ReportWriter {
  public:
   ReportWriter(LearnedTask& task, const ReportOptions& options)
-      : task_(task), model_(task.shared_model()), m_(*model_), options_(options) {
+      : task_(task),
+        model_(task.shared_model()),
+        m_(*model_),
+        options_(options),
+        argument_starts_(argument_starts(m_)) {
     for (const auto& r : m_.removed()) removed_.insert(r.behavior);
+    // Learned only for a task with parameters: the page of one without is
+    // the page of before.
+    if (m_.has_parameters()) parameters_ = task_.parameters();
   }
 
   std::string write() {
@@ -383,7 +436,7 @@ class ReportWriter {
   // it; a generalized behavior's steps share one boxed cell, repeats one
   // underlined group with their total, removed steps are struck through.
   [[nodiscard]] std::string demonstration_cells(std::size_t d) const {
-    const std::vector<Step> raw = raw_steps(m_, d);
+    const std::vector<Step> raw = raw_steps(m_, d, argument_starts_);
     const std::vector<Step> aggregated = aggregated_steps(m_, d);
     const UnitSequence units = m_.unit_log().sequence(d);
     std::string cells;
@@ -463,7 +516,7 @@ class ReportWriter {
         "class=\"total\">"
         "= St(3)</span></span> a repeat, done as one total</span><span><span "
         "class=\"count\">×3</span> a variant done in 3 demonstrations</span></p>\n";
-    std::vector<Variant> all = variants_of(m_);
+    std::vector<Variant> all = variants_of(m_, argument_starts_);
     if (all.size() < m_.demonstration_count()) {
       out_ += "<p class=\"meta\">" + count_noun(m_.demonstration_count(), "demonstration") +
               " in " + count_noun(all.size(), "variant") +
@@ -545,7 +598,24 @@ class ReportWriter {
                 " (<code>precon explain</code> sums them up per behavior)</p>\n";
       }
     }
+    if (parameters_) write_parameters();
     out_ += "</section>\n";
+  }
+
+  // What was learned of the behaviors' parameters, the world and "all of
+  // them" (docs/parameters.md), a line each as explain says it.
+  void write_parameters() {
+    out_ += "<h3 id=\"parameters\">Parameters, the world and \"all of them\"</h3>\n";
+    const std::vector<std::string> lines = describe_parameters(*parameters_, m_.header());
+    if (lines.empty()) {
+      out_ += "<p class=\"none\">none: the demonstrations show nothing of the "
+              "parameters</p>\n";
+      return;
+    }
+    out_ += "<ul class=\"findings parameters\">\n";
+    for (const std::string& line : lines)
+      out_ += "<li class=\"parameter\">" + html_escape(line) + "</li>\n";
+    out_ += "</ul>\n";
   }
 
   // explain's findings (docs/constraints.md) and the precedence task graph:
@@ -561,7 +631,9 @@ class ReportWriter {
         "graph is the transitive reduction: an order that follows from a chain of "
         "arrows (x → y → z gives x before z) is required but not drawn; a dashed "
         "arrow is a habit, kept by the demonstrations but not required.</p>\n";
-    out_ += "<pre class=\"explain\">" + html_escape(explain_text(m_, c)) + "</pre>\n";
+    const std::string explained =
+        parameters_ ? explain_text(m_, c, *parameters_) : explain_text(m_, c);
+    out_ += "<pre class=\"explain\">" + html_escape(explained) + "</pre>\n";
     std::string dot = precedence_graph_dot(
         c, m_.header().name.empty() ? "precedence" : m_.header().name);
     out_ +=
@@ -634,6 +706,14 @@ class ReportWriter {
         if (spec != nullptr && !spec->name.empty()) names.push_back(spec->name);
       }
       if (!names.empty()) sub = join(names, " + ") + " · " + sub;
+      if (parameters_) {
+        std::vector<std::string> labels;
+        for (const auto& member : unit.members) {
+          std::string label = behavior_with_parameters(m_, *parameters_, member);
+          if (!label.empty()) labels.push_back(std::move(label));
+        }
+        if (!labels.empty()) sub = join(labels, ", ") + " · " + sub;
+      }
       if (unit.members.size() > 1) sub = "generalized behavior · " + sub;
       out_ += "<figure class=\"graph\" id=\"graph-" + std::to_string(u) +
               "\" data-unit=\"" + html_escape(unit.id) + "\">\n<figcaption>" +
@@ -720,6 +800,9 @@ class ReportWriter {
   std::shared_ptr<const Model> model_;
   const Model& m_;
   const ReportOptions& options_;
+  std::vector<std::size_t> argument_starts_;  // argument_starts(m_)
+  // What was learned of parameters; null for a task without them.
+  std::shared_ptr<const ParameterModel> parameters_;
   std::set<std::string> removed_;
   std::string out_;
 };

@@ -637,6 +637,166 @@ EventLog model_file_read_event_log(BinaryReader& r, const Catalogue& catalogue,
   return log;
 }
 
+// The parameters section (version 2, docs/formats.md "Binary model file"):
+// each behavior's declared parameters, the objects, then the arguments
+// and states of the demonstrations that have some, in the log's order.
+void write_attributes(BinaryWriter& w, const Attributes& attributes) {
+  w.size(attributes.size());
+  for (const auto& [key, value] : attributes) {
+    w.text(key);
+    w.text(value);
+  }
+}
+
+Attributes read_attributes(BinaryReader& r) {
+  Attributes out;
+  const std::size_t n = r.size(16);  // two texts
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string key = r.text();
+    std::string value = r.text();
+    if (!out.emplace(std::move(key), std::move(value)).second)
+      BinaryReader::corrupt("an attribute given twice");
+  }
+  return out;
+}
+
+void write_parameter_specs(BinaryWriter& w, const Catalogue& catalogue) {
+  for (const BehaviorSpec& spec : catalogue.behaviors()) {
+    w.size(spec.parameters.size());
+    for (const ParameterSpec& p : spec.parameters) {
+      w.text(p.name);
+      w.pod<std::uint8_t>(p.kind == ParameterKind::object ? 0 : 1);
+      write_attributes(w, p.category);
+      w.text(p.unit);
+    }
+  }
+}
+
+void read_parameter_specs(BinaryReader& r, Catalogue& catalogue) {
+  Catalogue out;
+  for (BehaviorSpec spec : catalogue.behaviors()) {
+    spec.parameters.resize(r.size(25));  // two texts, a flag, a count
+    for (ParameterSpec& p : spec.parameters) {
+      p.name = r.text();
+      const auto kind = r.pod<std::uint8_t>();
+      if (kind > 1) BinaryReader::corrupt("a bad flag");
+      p.kind = kind == 0 ? ParameterKind::object : ParameterKind::number;
+      p.category = read_attributes(r);
+      p.unit = r.text();
+    }
+    out.add(std::move(spec));
+  }
+  catalogue = std::move(out);
+}
+
+void write_objects(BinaryWriter& w, const std::vector<WorldObject>& objects) {
+  w.size(objects.size());
+  for (const WorldObject& o : objects) {
+    w.text(o.name);
+    write_attributes(w, o.attributes);
+  }
+}
+
+std::vector<WorldObject> read_objects(BinaryReader& r) {
+  std::vector<WorldObject> out(r.size(16));
+  for (WorldObject& o : out) {
+    o.name = r.text();
+    o.attributes = read_attributes(r);
+  }
+  return out;
+}
+
+void write_log_parameters(BinaryWriter& w, const LogParameters& parameters) {
+  w.size(parameters.arguments.size());
+  for (const auto& step : parameters.arguments) {
+    w.size(step.demonstration);
+    w.size(step.step);
+    w.size(step.arguments.size());
+    for (const Argument& a : step.arguments) {
+      w.text(a.name);
+      w.text(a.value);
+    }
+  }
+  w.size(parameters.states.size());
+  for (const auto& demonstration : parameters.states) {
+    w.size(demonstration.demonstration);
+    w.size(demonstration.states.size());
+    for (const StepState& state : demonstration.states) {
+      w.size(state.step);
+      w.size(state.objects.size());
+      for (const ObjectState& o : state.objects) {
+        w.text(o.object);
+        write_attributes(w, o.attributes);
+      }
+    }
+  }
+}
+
+// Each place within `log` and after the one before (the log's order: what
+// apply_parameters walks), so that nothing reads past a demonstration.
+LogParameters read_log_parameters(BinaryReader& r, const EventLog& log) {
+  LogParameters out;
+  out.arguments.resize(r.size(24));
+  for (std::size_t i = 0; i < out.arguments.size(); ++i) {
+    auto& step = out.arguments[i];
+    step.demonstration = r.pod<std::uint64_t>();
+    step.step = r.pod<std::uint64_t>();
+    if (step.demonstration >= log.demonstration_count() ||
+        step.step >= log.demonstration(step.demonstration).size())
+      BinaryReader::corrupt("arguments of a step the demonstrations do not have");
+    if (i > 0 && std::pair(out.arguments[i - 1].demonstration, out.arguments[i - 1].step) >=
+                     std::pair(step.demonstration, step.step))
+      BinaryReader::corrupt("arguments out of order");
+    step.arguments.resize(r.size(16));
+    for (Argument& a : step.arguments) {
+      a.name = r.text();
+      a.value = r.text();
+    }
+  }
+  out.states.resize(r.size(16));
+  for (std::size_t i = 0; i < out.states.size(); ++i) {
+    auto& demonstration = out.states[i];
+    demonstration.demonstration = r.pod<std::uint64_t>();
+    if (demonstration.demonstration >= log.demonstration_count() ||
+        (i > 0 && out.states[i - 1].demonstration >= demonstration.demonstration))
+      BinaryReader::corrupt("states of a demonstration out of order or not there");
+    const std::size_t steps = log.demonstration(demonstration.demonstration).size();
+    demonstration.states.resize(r.size(16));
+    for (std::size_t k = 0; k < demonstration.states.size(); ++k) {
+      StepState& state = demonstration.states[k];
+      state.step = r.pod<std::uint64_t>();
+      if (state.step > steps || (k > 0 && demonstration.states[k - 1].step >= state.step))
+        BinaryReader::corrupt("a state before a step the demonstration does not have");
+      state.objects.resize(r.size(16));
+      for (ObjectState& o : state.objects) {
+        o.object = r.text();
+        o.attributes = read_attributes(r);
+      }
+    }
+  }
+  return out;
+}
+
+void model_file_write_parameters(BinaryWriter& w, const Model& model) {
+  write_parameter_specs(w, model.catalogue());
+  write_objects(w, model.header().objects);
+  write_log_parameters(w, model.parameters());
+}
+
+// Read, then checked as a task's (validate_parameters: every argument
+// declared, of its kind, an object of its category; every state's objects
+// declared), which also gives each number argument its number.
+void model_file_read_parameters(BinaryReader& r, LoggedTask& task) {
+  read_parameter_specs(r, task.header.catalogue);
+  task.header.objects = read_objects(r);
+  task.parameters = read_log_parameters(r, task.log);
+  try {
+    validate_parameters(task);
+  } catch (const InputError& e) {
+    BinaryReader::corrupt(std::string("parameters the task refuses: ") + e.what());
+  }
+}
+
 void model_file_write_index(BinaryWriter& w, const PrefixIndex& index) {
   PrefixIndex::Stored stored = index.stored();
   for (const auto* part : {&stored.first_edge, &stored.edges, &stored.first_end,
@@ -738,6 +898,7 @@ void model_file_write_payload(BinaryWriter& w, const Model& model) {
   header.source.clear();
   binary_write_header(w, header, model.event_log().has_case_ids());
   model_file_write_event_log(w, model.event_log());
+  if (model.has_parameters()) model_file_write_parameters(w, model);
   binary_write_units(w, model.units());
   binary_write_removed(w, model.removed());
   binary_write_unit_log(w, model.unit_log());
@@ -745,13 +906,16 @@ void model_file_write_payload(BinaryWriter& w, const Model& model) {
   model_file_write_statistics(w, Constraints::count(model));
 }
 
-Model model_file_read_payload(std::string_view payload, const std::string& file) {
+// `parameters`: the file's version has the parameters section.
+Model model_file_read_payload(std::string_view payload, const std::string& file,
+                              bool parameters) {
   BinaryReader r(payload);
   LoggedTask task;
   bool case_ids = false;
   task.header = binary_read_header(r, &case_ids);
   task.header.source = file;
   task.log = model_file_read_event_log(r, task.header.catalogue, case_ids);
+  if (parameters) model_file_read_parameters(r, task);
   CompactNormalized learned;
   learned.units = binary_read_units(r);
   learned.removed = binary_read_removed(r);
@@ -790,7 +954,10 @@ std::string reason_of(const InputError& e) {
 std::string save_model_file_binary(const Model& model) {
   std::string out = binary_of([&](BinaryWriter& w) {
     w.put_bytes(kBinaryModelMagic);
-    w.pod<std::uint32_t>(kBinaryModelVersion);
+    // The version that has what the model has: one without parameters is
+    // the file of before, readable by a precon that knows version 1 only.
+    w.pod<std::uint32_t>(model.has_parameters() ? kBinaryModelVersion
+                                                : kBinaryModelPlainVersion);
     w.pod<std::uint32_t>(kByteOrderMark);
     w.pod<std::uint64_t>(0);  // the payload's size and checksum, filled in below
     w.pod<std::uint64_t>(0);
@@ -832,7 +999,7 @@ Model load_model_file_binary(std::string_view bytes, const std::string& file) {
     refuse_model_file(file, "model file checksum does not match its content: the file "
                             "was modified or corrupted; relearn it with 'precon learn'");
   try {
-    return model_file_read_payload(payload, file);
+    return model_file_read_payload(payload, file, version >= kBinaryModelVersion);
   } catch (const InputError& e) {
     // Only a file written so on purpose gets here: its checksum matched.
     refuse_model_file(file, "binary model file is inconsistent (" + reason_of(e) +

@@ -140,7 +140,11 @@ void write_model_binary(BinaryWriter& w, const Model& model);
 // m.bin` writes it; load_model reads it wherever a model file is read,
 // known by its first bytes.
 inline constexpr std::string_view kBinaryModelMagic = "\x89PRECON\n";
-inline constexpr std::uint32_t kBinaryModelVersion = 1;
+// Version 2 (issue 36) adds the parameters section after the event log:
+// written only for a task with parameters, objects or states, so that a
+// model without them is version 1, byte for byte as before.
+inline constexpr std::uint32_t kBinaryModelVersion = 2;
+inline constexpr std::uint32_t kBinaryModelPlainVersion = 1;
 [[nodiscard]] bool is_binary_model_file(std::string_view bytes);
 [[nodiscard]] std::string save_model_file_binary(const Model& model);
 // Throws InputError at `file` for a file cut short, of another version or

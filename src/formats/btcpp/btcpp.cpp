@@ -62,6 +62,13 @@ std::string port_name(const std::string& parameter) {
 
 std::string blackboard_entry(const std::string& key) { return "{" + key + "}"; }
 
+// The blackboard key of one behavior's parameter, `Clean_toy`: each
+// behavior its own, so that two behaviors with a parameter of the same name
+// (Find's toy and Clean's toy) are given their objects apart.
+std::string parameter_key(const std::string& behavior, const std::string& parameter) {
+  return behavior + "_" + parameter;
+}
+
 // The actions the steps are: Step, or for a behavior with parameters
 // (issue 36) Step_<behavior>, with a port per parameter. Made without a
 // ParameterModel, or over a catalogue without parameters, every step is a
@@ -114,8 +121,9 @@ class StepActions {
   // inside the loop over its queue: once per object in it.
   [[nodiscard]] static std::vector<std::string> looped(const Quantifier& q,
                                                        const std::string& step) {
+    const std::string entry = blackboard_entry(parameter_key(q.behavior, q.parameter));
     return {"<LoopString queue=\"" + xml_escape(blackboard_entry(queue_key(q))) +
-                "\" value=\"" + xml_escape(blackboard_entry(q.parameter)) +
+                "\" value=\"" + xml_escape(entry) +
                 "\" if_empty=\"SUCCESS\">",
             "  " + step, "</LoopString>"};
   }
@@ -145,13 +153,14 @@ class StepActions {
       for (const Argument& a : *given)
         if (a.name == p.name) return a.value;
     const Quantifier* q = in_plan ? loop(behavior) : nullptr;
-    if (q != nullptr && q->parameter == p.name) return blackboard_entry(p.name);
+    if (q != nullptr && q->parameter == p.name)
+      return blackboard_entry(parameter_key(behavior, p.name));
     if (const LearnedParameter* learned = parameters_->find(behavior, p.name)) {
       if (learned->constant) return *learned->constant;
       if (p.kind == ParameterKind::number && learned->target)
         return learned->target->to_string();
     }
-    return blackboard_entry(p.name);
+    return blackboard_entry(parameter_key(behavior, p.name));
   }
 
   [[nodiscard]] static std::string port_description(const ParameterSpec& p) {

@@ -20,6 +20,7 @@ std::string csv_header(const LogColumns& columns) {
   if (columns.exact_amount) out += std::string(",") + kExactAmountKey;
   if (columns.arguments) out += std::string(",") + kArgumentsKey;
   if (columns.state) out += std::string(",") + kStateKey;
+  for (const std::string& name : columns.argument_columns) out += "," + name;
   return out + "\n";
 }
 
@@ -32,6 +33,11 @@ std::string csv_row(const LogEvent& e, const LogColumns& columns) {
   if (columns.exact_amount) out += exact ? std::string(",") : "," + e.amount.to_string();
   if (columns.arguments) out += "," + csv_field(e.arguments);
   if (columns.state) out += "," + csv_field(e.state);
+  for (const std::string& name : columns.argument_columns) {
+    out += ",";
+    for (const Argument& a : e.argument_values)
+      if (a.name == name) out += csv_field(argument_attribute_text(a));
+  }
   return out + "\n";
 }
 

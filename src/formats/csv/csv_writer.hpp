@@ -18,8 +18,9 @@ namespace precon::detail {
 // line break.
 [[nodiscard]] std::string csv_field(const std::string& text);
 // A row after its case ID:
-// ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT[,EXACT][,ARGUMENTS][,STATE]\n",
-// AMOUNT a number always (1/3 as its nearest float, EXACT "1/3").
+// ",ACTIVITY[,BEHAVIOR][,ACTOR],AMOUNT[,EXACT][,ARGUMENTS][,STATE][,ARGUMENT...]\n",
+// AMOUNT a number always (1/3 as its nearest float, EXACT "1/3"); one
+// ARGUMENT per columns.argument_columns, empty where the row has none.
 [[nodiscard]] std::string csv_row(const LogEvent& e, const LogColumns& columns);
 // A whole log of `traces`, case IDs from 1.
 [[nodiscard]] std::string csv_log(const std::vector<LogTrace>& traces,

@@ -8,8 +8,10 @@
 #include <utility>
 
 #include "learn/precondition_graph.hpp"
+#include "learn/parameter_words.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/util/error.hpp"
 #include "util/ascii.hpp"
 #include "util/process.hpp"
@@ -37,13 +39,57 @@ std::string member_names(const Model& model, const Unit& unit) {
   return names;
 }
 
-// The heading of a unit's graph: ID, names, and how many demonstrations had it.
-std::string unit_title(const Model& model, UnitId id) {
+// One parameter as a graph names it: what was learned of it, in a few
+// words ("toy that is blue or yellow", "every toy", "chair_1", "10 cm
+// (8–12)", "box or shelf" for a value a rule chooses), else what its
+// declaration says ("toy", "number in cm").
+std::string parameter_phrase(const Model& model, const ParameterModel& parameters,
+                             const std::string& behavior, const ParameterSpec& spec) {
+  const Task& header = model.header();
+  const Quantifier* q = parameters.quantifier(behavior);
+  if (q != nullptr && q->parameter == spec.name)
+    return "every " + describe_category(header, q->category, spec.category);
+  const LearnedParameter* learned = parameters.find(behavior, spec.name);
+  if (spec.kind == ParameterKind::number) {
+    const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
+    if (learned == nullptr || (!learned->target && learned->seen.empty()))
+      return "number" + (spec.unit.empty() ? "" : " in " + spec.unit);
+    if (!learned->target) return detail::either(learned->seen, "or") + unit;
+    std::string text = learned->target->to_string() + unit;
+    if (!learned->constant && learned->low && learned->high)
+      text += " (" + learned->low->to_string() + "\u2013" + learned->high->to_string() + ")";
+    return text;
+  }
+  if (learned == nullptr) return describe_category(header, Category{}, spec.category);
+  if (learned->constant) return *learned->constant;
+  if (learned->rule) return detail::either(learned->seen, "or");
+  const std::string noun = describe_category(header, learned->category, spec.category);
+  return learned->any ? "any " + noun : noun;
+}
+
+// The members that take parameters, one a line ("Clean(toy: toy that is
+// blue or yellow)"); empty without learned parameters.
+std::string member_parameters(const Model& model, const Unit& unit,
+                              const ParameterModel* parameters) {
+  if (parameters == nullptr) return "";
+  std::string lines;
+  for (const auto& member : unit.members) {
+    std::string label = behavior_with_parameters(model, *parameters, member);
+    if (!label.empty()) lines += (lines.empty() ? "" : "\n") + label;
+  }
+  return lines;
+}
+
+// The heading of a unit's graph: ID, names, parameters, and how many
+// demonstrations had it.
+std::string unit_title(const Model& model, UnitId id, const ParameterModel* parameters) {
   const Unit& unit = model.unit(id);
   std::string title = unit.id;
   if (unit.members.size() > 1) title += "  (generalized behavior)";
   std::string names = member_names(model, unit);
   if (!names.empty()) title += "\n" + names;
+  std::string arguments = member_parameters(model, unit, parameters);
+  if (!arguments.empty()) title += "\n" + arguments;
   title += "\nin " + std::to_string(unit.demonstrations) + " of " +
            std::to_string(model.demonstration_count()) + " demonstrations";
   return title;
@@ -358,6 +404,17 @@ std::string dot_quote(std::string_view text) {
   return out + "\"";
 }
 
+std::string behavior_with_parameters(const Model& model, const ParameterModel& parameters,
+                                     const std::string& behavior) {
+  const BehaviorSpec* spec = model.catalogue().find(behavior);
+  if (spec == nullptr || spec->parameters.empty()) return "";
+  std::string list;
+  for (const ParameterSpec& p : spec->parameters)
+    list += (list.empty() ? "" : ", ") + p.name + ": " +
+            parameter_phrase(model, parameters, behavior, p);
+  return behavior + "(" + list + ")";
+}
+
 std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options) {
   if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
   return graph_dot(model, model.graphs().at(unit), options);
@@ -369,7 +426,7 @@ std::string graph_dot(const Model& model, const PreconditionGraph& graph,
   if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
   std::string out = header(model.unit(unit).id, options);
   if (options.title) {
-    out += "  graph [label=" + dot_quote(label_text(unit_title(model, unit))) +
+    out += "  graph [label=" + dot_quote(label_text(unit_title(model, unit, options.parameters))) +
            ", labelloc=t];\n";
   }
   out += GraphWriter(model, graph, options, "  ").write();
@@ -383,7 +440,7 @@ std::string graphs_dot(const Model& model, const DotOptions& options) {
   std::string out = header(title, options);
   for (UnitId u = 0; u < model.units().size(); ++u) {
     out += "  subgraph " + dot_quote("cluster_u" + std::to_string(u)) + " {\n";
-    out += "    graph [label=" + dot_quote(label_text(unit_title(model, u))) +
+    out += "    graph [label=" + dot_quote(label_text(unit_title(model, u, options.parameters))) +
            ", labelloc=t, style=rounded, color=\"#999999\"";
     if (!options.id_prefix.empty()) {
       out += ", id=" + dot_quote(options.id_prefix + "-cluster-u" + std::to_string(u));

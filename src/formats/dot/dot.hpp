@@ -8,6 +8,7 @@
 
 #include "learn/precondition_graph.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 
 namespace precon {
 
@@ -23,7 +24,20 @@ struct DotOptions {
   // graphs_dot: the picture's label, wrapped; says why a model with no unit
   // has no graph (otherwise Graphviz draws an empty, silent picture).
   std::string note;
+  // What was learned of the behaviors' parameters (issue 36): each unit's
+  // title names its members that take some, with them
+  // (behavior_with_parameters). Null, or a catalogue without parameters:
+  // the titles of before.
+  const ParameterModel* parameters = nullptr;
 };
+
+// A behavior with what was learned of its parameters, as the graphs label
+// it: "Clean(toy: toy that is blue or yellow)", "Put(toy: every toy, place:
+// box or shelf)", "Push(chair: chair_1, distance: 10 cm (8–12))"; empty for a
+// behavior that declares none (docs/visualization.md).
+[[nodiscard]] std::string behavior_with_parameters(const Model& model,
+                                                   const ParameterModel& parameters,
+                                                   const std::string& behavior);
 
 // The font of every picture precon draws: the precondition graphs and the
 // task graph (`graph --precedence`, the report's) alike.

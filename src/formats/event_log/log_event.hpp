@@ -6,10 +6,12 @@
 
 #include <charconv>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
 #include "precon/task/amount.hpp"
+#include "precon/task/parameters.hpp"
 
 namespace precon::detail {
 
@@ -25,6 +27,12 @@ struct LogEvent {
   // precon:arguments and precon:state (docs/formats.md): "" for none.
   std::string arguments{};
   std::string state{};
+  // The same arguments one by one: each is also an attribute (a CSV column)
+  // of its own, named as its parameter (`toy` = `blue_toy`), for the tools
+  // that read an event's attributes (Declare4Py's `A.toy` data conditions;
+  // docs/interop.md). Readers ignore them: precon:arguments is what
+  // precon reads back.
+  std::vector<Argument> argument_values{};
 };
 using LogTrace = std::vector<LogEvent>;
 
@@ -47,7 +55,27 @@ struct LogColumns {
   bool exact_amount = false;
   bool arguments = false;  // precon:arguments, once any step has arguments
   bool state = false;      // precon:state, once any step has a state before it
+  // CSV: a column per parameter an argument names (own_attribute), in the
+  // order first given in the log; a row without it leaves it empty.
+  std::vector<std::string> argument_columns{};
 };
+
+// Whether an argument of this parameter is an attribute of its own: each
+// is but one named `amount`, the attribute every event has already, which
+// precon:arguments alone then holds (a parameter's name has no ':', so no
+// other name of a log's can be one).
+[[nodiscard]] inline bool own_attribute(std::string_view parameter) {
+  return parameter != "amount";
+}
+
+// An argument's value as its own attribute writes it: a number as `amount`
+// is written (its decimal text, 25/2 as 12.5, or its nearest float where it
+// has none: a number Declare4Py compares), an object by its name.
+[[nodiscard]] inline std::string argument_attribute_text(const Argument& argument) {
+  if (!argument.number) return argument.value;
+  return argument.number->is_decimal() ? argument.number->to_string()
+                                       : float_text(*argument.number);
+}
 
 // Where a log names a behavior ID (XES: an event attribute of the precon
 // extension; CSV: a column).

@@ -42,6 +42,11 @@ void add_columns(const std::vector<LogEvent>& events, detail::LogColumns& column
   for (const LogEvent& e : events) {
     columns.behavior = columns.behavior || e.needs_id;
     columns.exact_amount = columns.exact_amount || !e.amount.is_decimal();
+    for (const Argument& a : e.argument_values)
+      if (detail::own_attribute(a.name) &&
+          std::find(columns.argument_columns.begin(), columns.argument_columns.end(),
+                    a.name) == columns.argument_columns.end())
+        columns.argument_columns.push_back(a.name);
   }
 }
 
@@ -111,6 +116,18 @@ std::vector<std::string> states_by_step(const LogParameters& parameters, std::si
   return out;
 }
 
+// The parameters the arguments name that get a column of their own, in
+// the order first given.
+std::vector<std::string> argument_columns(const LogParameters& parameters) {
+  std::vector<std::string> names;
+  for (const auto& step : parameters.arguments)
+    for (const Argument& a : step.arguments)
+      if (detail::own_attribute(a.name) &&
+          std::find(names.begin(), names.end(), a.name) == names.end())
+        names.push_back(a.name);
+  return names;
+}
+
 }  // namespace
 
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out,
@@ -130,6 +147,7 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
   add_columns(events, columns);
   columns.arguments = !parameters.arguments.empty();
   columns.state = !parameters.states.empty();
+  columns.argument_columns = argument_columns(parameters);
   ParameterCursor cursor;
   std::vector<std::string> rendered;
   rendered.reserve(events.size());
@@ -184,7 +202,10 @@ void write_parameterized(std::span<const std::uint32_t> steps, std::size_t d,
       continue;
     }
     LogEvent e = events[steps[i]];
-    if (has_arguments) e.arguments = format_arguments(arguments[cursor.arguments++].arguments);
+    if (has_arguments) {
+      e.argument_values = arguments[cursor.arguments++].arguments;
+      e.arguments = format_arguments(e.argument_values);
+    }
     if (has_state) e.state = states[i];
     out << (xes ? detail::xes_event(e) : detail::csv_row(e, columns));
   }

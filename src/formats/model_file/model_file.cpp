@@ -290,11 +290,6 @@ std::string save_model_binary_file(const Model& model) {
 }
 
 std::string save_model_as(const Model& model, std::string_view path) {
-  if (path.ends_with(".bin") && model.has_parameters()) {
-    throw InputError(std::string(path) +
-                     ": the binary model file has no parameters, objects or states yet: "
-                     "save this model as JSON (docs/parameters.md)");
-  }
   return path.ends_with(".bin") ? save_model_binary_file(model) : save_model(model);
 }
 

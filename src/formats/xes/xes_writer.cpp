@@ -65,6 +65,12 @@ std::string xes_event(const LogEvent& e) {
   out += xes_amount(e.amount) + "\n";
   if (!e.arguments.empty())
     out += "      " + xes_attribute("string", kArgumentsKey, e.arguments) + "\n";
+  for (const Argument& a : e.argument_values) {
+    // A number is a float, as `amount`: what a checker compares as a number.
+    if (own_attribute(a.name))
+      out += "      " + xes_attribute(a.number ? "float" : "string", a.name,
+                                      argument_attribute_text(a)) + "\n";
+  }
   if (!e.state.empty()) out += "      " + xes_attribute("string", kStateKey, e.state) + "\n";
   if (!e.actor.empty())
     out += "      " + xes_attribute("string", "org:resource", e.actor) + "\n";

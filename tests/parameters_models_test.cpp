@@ -1,0 +1,221 @@
+// Models of tasks with parameters (issue 36, item 5): merging two models,
+// adding demonstrations to one and the binary model file keep the
+// demonstrations' arguments, the objects and the states, so that what is
+// learned of the parameters is what learning every demonstration at once
+// learns (explain as JSON, byte for byte), and a model loaded from its .bin
+// is the model its JSON gives. Random tasks are `precon generate
+// --parameters`'s (a category, a number, a quantifier, a rule and a choice
+// by the state in each).
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "formats/binary/binary.hpp"
+#include "learn/merge.hpp"
+#include "precon/exec/learned_task.hpp"
+#include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
+#include "precon/learn/constraints.hpp"
+#include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
+#include "precon/present/explain.hpp"
+#include "precon/util/error.hpp"
+#include "tests/cli_support.hpp"
+#include "tools/generate_parameters.hpp"
+#include "util/files.hpp"
+
+namespace precon::parameters_models_test {
+namespace {
+
+using detail::xxh64;
+
+// What a user reads of what was learned: explain as JSON, with the
+// parameters, and as text.
+std::string explained(const Model& model) {
+  LearnedTask learned(std::make_shared<const Model>(model));
+  return explain_json(model, *learned.constraints(), *learned.parameters()).dump() + "\n" +
+         explain_text(model, *learned.constraints(), *learned.parameters());
+}
+
+// A generated task with its demonstrations [from, to), validated.
+Task part(const Task& task, std::size_t from, std::size_t to) {
+  Task out = task;
+  out.demonstrations.assign(task.demonstrations.begin() + static_cast<std::ptrdiff_t>(from),
+                            task.demonstrations.begin() + static_cast<std::ptrdiff_t>(to));
+  validate(out);
+  return out;
+}
+
+Task random_task() {
+  ParameterGenerateOptions options;
+  options.objects = *rc::gen::inRange<std::size_t>(8, 16);
+  options.attributes = *rc::gen::inRange<std::size_t>(2, 4);
+  options.values = *rc::gen::inRange<std::size_t>(2, 4);
+  options.demonstrations = *rc::gen::inRange<std::size_t>(2, 7);
+  options.seed = *rc::gen::arbitrary<std::uint64_t>();
+  return ParameterTaskGenerator(options).task();
+}
+
+Task future_work(const std::string& name) {
+  return load_task(test::source_dir() + "/examples/future-work/" + name);
+}
+
+// ---- merge and add ------------------------------------------------------------
+
+RC_GTEST_PROP(ParametersModels, AMergedModelIsLearningEveryDemonstrationAtOnce, ()) {
+  const Task task = random_task();
+  const std::size_t n = task.demonstrations.size();
+  const auto split = *rc::gen::inRange<std::size_t>(1, n);
+  const Model at_once = Model::learn(part(task, 0, n));
+  const Model merged =
+      merge_models(Model::learn(part(task, 0, split)), Model::learn(part(task, split, n)));
+  RC_ASSERT(merged.parameters().arguments.size() == at_once.parameters().arguments.size());
+  RC_ASSERT(learn_parameters(merged.build_task()) == learn_parameters(at_once.build_task()));
+  RC_ASSERT(explained(merged) == explained(at_once));
+  RC_ASSERT(save_model(merged) == save_model(at_once));
+}
+
+RC_GTEST_PROP(ParametersModels, AddingDemonstrationsIsLearningThemAtOnce, ()) {
+  const Task task = random_task();
+  const std::size_t n = task.demonstrations.size();
+  const auto split = *rc::gen::inRange<std::size_t>(1, n);
+  const Model at_once = Model::learn(part(task, 0, n));
+  const Model added = add_demonstrations(Model::learn(part(task, 0, split)),
+                                         part(task, split, n).demonstrations);
+  RC_ASSERT(explained(added) == explained(at_once));
+}
+
+TEST(ParametersModels, MergingJoinsTheObjectsOfBothParts) {
+  // The second part names an object only it declares (red_toy).
+  const Task task = future_work("blue-or-yellow-toy.yaml");
+  Task first = part(task, 0, 2);
+  first.objects.erase(first.objects.begin() + 2);  // red_toy
+  validate(first);
+  Task second = part(task, 2, 3);
+  second.demonstrations.front().steps[0].arguments[0].value = "red_toy";
+  second.demonstrations.front().steps[1].arguments[0].value = "red_toy";
+  validate(second);
+  const Model merged = merge_models(Model::learn(first), Model::learn(second));
+  ASSERT_EQ(merged.header().objects.size(), task.objects.size());
+  Task whole = part(task, 0, 3);
+  whole.demonstrations[2] = second.demonstrations.front();
+  validate(whole);
+  EXPECT_EQ(learn_parameters(merged.build_task()), learn_parameters(whole));
+  EXPECT_EQ(learn_parameters(combine_tasks(first, second)), learn_parameters(whole));
+}
+
+TEST(ParametersModels, AnObjectWithOtherAttributesIsAnotherTask) {
+  const Task task = future_work("blue-or-yellow-toy.yaml");
+  const Task first = part(task, 0, 2);
+  Task second = part(task, 2, 3);
+  second.objects[0].attributes["color"] = "green";  // blue_toy
+  try {
+    (void)merge_models(Model::learn(first), Model::learn(second));
+    FAIL() << "merged two tasks whose blue_toy differs";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("object 'blue_toy' has other attributes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)combine_tasks(first, second), InputError);
+}
+
+TEST(ParametersModels, ATaskWithoutParametersMergesAsBefore) {
+  const Model a = Model::learn(parse_logged_text("a b c\na c b\n", "a.txt"));
+  const Model b = Model::learn(parse_logged_text("a b c d\n", "b.txt"));
+  const Model merged = merge_models(a, b);
+  EXPECT_FALSE(merged.has_parameters());
+  EXPECT_EQ(save_model(merged),
+            save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
+}
+
+// ---- the binary model file ----------------------------------------------------
+
+RC_GTEST_PROP(ParametersModels, TheBinaryModelFileIsItsJson, ()) {
+  const Task task = random_task();
+  const Model learned = Model::learn(part(task, 0, task.demonstrations.size()));
+  const std::string binary = save_model_binary_file(learned);
+  std::uint32_t version = 0;
+  std::memcpy(&version, binary.data() + 8, sizeof version);
+  RC_ASSERT(version == detail::kBinaryModelVersion);
+  const Model loaded = load_model(binary, "m.bin");
+  RC_ASSERT(loaded.header().objects.size() == learned.header().objects.size());
+  RC_ASSERT(save_model(loaded) == save_model(learned));
+  RC_ASSERT(save_model_binary_file(loaded) == binary);
+  RC_ASSERT(explained(loaded) == explained(load_model(save_model(learned), "m.json")));
+}
+
+TEST(ParametersModels, AModelWithoutParametersIsBinaryVersionOne) {
+  const std::string binary =
+      save_model_binary_file(Model::learn(parse_logged_text("a b c\na c b\n", "t.txt")));
+  std::uint32_t version = 0;
+  std::memcpy(&version, binary.data() + 8, sizeof version);
+  EXPECT_EQ(version, detail::kBinaryModelPlainVersion);
+}
+
+// Whatever byte of a parameterized file is changed, with the checksum made
+// to match, loading it is an InputError or the model of a file that is
+// whole: never a crash, never a read past what the demonstrations have.
+RC_GTEST_PROP(ParametersModels, AChangedParameterizedFileIsStillChecked, ()) {
+  const Task task = future_work(*rc::gen::element<std::string>(
+      "blue-or-yellow-toy.yaml", "empty-bowl.yaml", "push-chair.yaml",
+      "toys-box-shelf.yaml", "sandwich-by-state.yaml"));
+  std::string binary = save_model_binary_file(Model::learn(task));
+  const auto at = *rc::gen::inRange<std::size_t>(32, binary.size());
+  binary[at] = static_cast<char>(binary[at] ^ *rc::gen::inRange(1, 256));
+  const std::uint64_t checksum = xxh64(std::string_view(binary).substr(32));
+  std::memcpy(binary.data() + 24, &checksum, sizeof checksum);
+  try {
+    const Model loaded = load_model(binary, "m.bin");
+    (void)explained(loaded);
+  } catch (const InputError& e) {
+    RC_ASSERT(std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
+  }
+}
+
+// ---- through the commands -----------------------------------------------------
+
+class ParametersModelsCli : public test::CliTest {
+ protected:
+  [[nodiscard]] static std::string future_work_file(const std::string& name) {
+    return test::source_dir() + "/examples/future-work/" + name;
+  }
+};
+
+TEST_F(ParametersModelsCli, MergeAndAddKeepTheArguments) {
+  const std::string task = future_work_file("blue-or-yellow-toy.yaml");
+  ASSERT_EQ(run("learn " + task + " -o " + path("a.json")).exit_code, 0);
+  write("more.txt", "Find(toy=red_toy) Clean(toy=red_toy) Store\n");
+  auto merged = run("merge " + path("a.json") + " " + path("a.json") + " -o " +
+                    path("m.json"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  const std::string twice = run("explain " + path("m.json")).out;
+  EXPECT_NE(twice.find("Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 6 "
+                       "steps)"),
+            std::string::npos)
+      << twice;
+  auto added = run("learn " + path("a.json") + " --add " + path("more.txt") + " -o " +
+                   path("b.bin"));
+  ASSERT_EQ(added.exit_code, 0) << added.err;
+  EXPECT_NE(run("explain " + path("b.bin")).out.find("Clean's toy: any toy (3 of 3 toys"),
+            std::string::npos);
+  // A log exported with the arguments adds them back.
+  ASSERT_EQ(run("learn " + task + " -o " + path("c.json") + " --export-log " +
+                path("l.xes"))
+                .exit_code,
+            0);
+  auto from_log =
+      run("learn " + path("a.json") + " --add " + path("l.xes") + " -o " + path("d.json"));
+  ASSERT_EQ(from_log.exit_code, 0) << from_log.err;
+  EXPECT_EQ(run("explain " + path("d.json") + " --format json").out,
+            run("explain " + path("m.json") + " --format json").out);
+}
+
+}  // namespace
+}  // namespace precon::parameters_models_test
