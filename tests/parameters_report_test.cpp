@@ -118,6 +118,27 @@ TEST(ParametersGraphs, AQuantifiedOneSaysEvery) {
   EXPECT_EQ(behavior_with_parameters(*model, parameters, "Open"), "");
 }
 
+TEST(ParametersGraphs, ThePrecedenceGraphNamesThemToo) {
+  const auto model = future_work("toys-box-shelf.yaml");
+  LearnedTask task(model);
+  GraphRequest request;
+  request.precedence = true;
+  const std::string dot = graph_output(task, GraphFormat::dot, request);
+  EXPECT_NE(dot.find("[label=\"Open+Put+Close (always 1st)\\nPut(toy: every toy, place: "
+                     "box or shelf)\"]"),
+            std::string::npos)
+      << dot;
+  // The report draws the same graph.
+  std::string drawn;
+  ReportOptions options;
+  options.render_svg = [&drawn](std::string_view d) {
+    drawn += std::string(d);
+    return std::string("<svg></svg>");
+  };
+  (void)report_html(model, options);
+  EXPECT_NE(drawn.find("\\nPut(toy: every toy"), std::string::npos) << drawn;
+}
+
 TEST(ParametersGraphs, ANumberIsItsTargetAndRange) {
   const auto model = future_work("push-chair.yaml");
   const ParameterModel parameters = learn_parameters(model->build_task());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "formats/btcpp/btcpp.hpp"
 #include "formats/dot/dot.hpp"
@@ -29,9 +30,13 @@ std::string precedence_output(LearnedTask& task, GraphFormat format,
   if (format == GraphFormat::json) return precedence_graph_json(model, c).dump(2) + "\n";
   if (format == GraphFormat::text) return precedence_graph_text(c);
   std::string nothing = nothing_learned_text(model);
+  // A task with parameters names its behaviors with them (dot.hpp).
+  const std::vector<std::string> notes =
+      model.has_parameters() ? unit_parameter_labels(model, *task.parameters())
+                             : std::vector<std::string>{};
   std::string dot = precedence_graph_dot(
       c, model.header().name.empty() ? "precedence" : model.header().name,
-      nothing.empty() ? "" : "no task graph: " + nothing);
+      nothing.empty() ? "" : "no task graph: " + nothing, notes);
   if (format == GraphFormat::dot) return dot;
   return render_dot(dot, graph_format_name(format), request.rendering);
 }

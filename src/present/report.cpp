@@ -635,7 +635,8 @@ class ReportWriter {
         parameters_ ? explain_text(m_, c, *parameters_) : explain_text(m_, c);
     out_ += "<pre class=\"explain\">" + html_escape(explained) + "</pre>\n";
     std::string dot = precedence_graph_dot(
-        c, m_.header().name.empty() ? "precedence" : m_.header().name);
+        c, m_.header().name.empty() ? "precedence" : m_.header().name, {},
+        parameters_ ? unit_parameter_labels(m_, *parameters_) : std::vector<std::string>{});
     out_ +=
         "<figure class=\"graph\" id=\"precedence\">\n<figcaption>Precedence "
         "<span class=\"sub\">" +
@@ -705,7 +706,6 @@ class ReportWriter {
         const BehaviorSpec* spec = m_.catalogue().find(member);
         if (spec != nullptr && !spec->name.empty()) names.push_back(spec->name);
       }
-      if (!names.empty()) sub = join(names, " + ") + " · " + sub;
       if (parameters_) {
         std::vector<std::string> labels;
         for (const auto& member : unit.members) {
@@ -714,6 +714,7 @@ class ReportWriter {
         }
         if (!labels.empty()) sub = join(labels, ", ") + " · " + sub;
       }
+      if (!names.empty()) sub = join(names, " + ") + " · " + sub;
       if (unit.members.size() > 1) sub = "generalized behavior · " + sub;
       out_ += "<figure class=\"graph\" id=\"graph-" + std::to_string(u) +
               "\" data-unit=\"" + html_escape(unit.id) + "\">\n<figcaption>" +

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "learn/precondition_graph.hpp"
 #include "learn/parameter_words.hpp"
@@ -413,6 +414,14 @@ std::string behavior_with_parameters(const Model& model, const ParameterModel& p
     list += (list.empty() ? "" : ", ") + p.name + ": " +
             parameter_phrase(model, parameters, behavior, p);
   return behavior + "(" + list + ")";
+}
+
+std::vector<std::string> unit_parameter_labels(const Model& model,
+                                               const ParameterModel& parameters) {
+  std::vector<std::string> out;
+  for (const Unit& unit : model.units())
+    out.push_back(member_parameters(model, unit, &parameters));
+  return out;
 }
 
 std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "learn/precondition_graph.hpp"
 #include "precon/learn/model.hpp"
@@ -38,6 +39,11 @@ struct DotOptions {
 [[nodiscard]] std::string behavior_with_parameters(const Model& model,
                                                    const ParameterModel& parameters,
                                                    const std::string& behavior);
+// Per unit of the model (by UnitId), its members that take parameters so
+// labelled, one a line ("" for a unit without): what the precedence task
+// graph's nodes add under their ID.
+[[nodiscard]] std::vector<std::string> unit_parameter_labels(
+    const Model& model, const ParameterModel& parameters);
 
 // The font of every picture precon draws: the precondition graphs and the
 // task graph (`graph --precedence`, the report's) alike.

@@ -148,7 +148,8 @@ std::map<std::string, std::vector<std::string>> read_task_graph_members(
 }
 
 std::string precedence_graph_dot(const Constraints& c, const std::string& title,
-                                 std::string_view note) {
+                                 std::string_view note,
+                                 const std::vector<std::string>& unit_notes) {
   // The font of every other picture (dot.hpp), not Graphviz's serif default.
   std::string out = "digraph " + dot_quote(title) + " {\n" + dot_font_attributes() +
                     "  rankdir=LR;\n  node [shape=box];\n";
@@ -156,9 +157,12 @@ std::string precedence_graph_dot(const Constraints& c, const std::string& title,
   out += "  \"START\" [shape=circle];\n  \"END\" [shape=doublecircle];\n";
   for (const auto& i : c.instances()) {
     out += "  " + dot_quote(i.id);
-    if (auto p = c.fixed_position(&i - c.instances().data())) {
-      out += " [label=" + dot_quote(i.id + " (always " + ordinal(*p) + ")") + "]";
-    }
+    std::string label = i.id;
+    if (auto p = c.fixed_position(&i - c.instances().data()))
+      label += " (always " + ordinal(*p) + ")";
+    if (i.unit < unit_notes.size() && !unit_notes[i.unit].empty())
+      label += "\n" + unit_notes[i.unit];
+    if (label != i.id) out += " [label=" + dot_quote(label) + "]";
     out += ";\n";
   }
   std::set<std::pair<InstanceId, InstanceId>> told;

@@ -28,10 +28,12 @@ namespace precon {
                                                    const Constraints& c);
 // The same graph in Graphviz DOT (render it with `dot -Tsvg`), in the font
 // of every picture (kDotFont); `note`, when given, is its label (why it is
-// only START -> END).
-[[nodiscard]] std::string precedence_graph_dot(const Constraints& c,
-                                               const std::string& title,
-                                               std::string_view note = {});
+// only START -> END). `unit_notes`, when given, has a line or more per unit
+// (by UnitId; empty for none) that its instances' nodes add under their ID:
+// the behaviors with their parameters (unit_parameter_labels).
+[[nodiscard]] std::string precedence_graph_dot(
+    const Constraints& c, const std::string& title, std::string_view note = {},
+    const std::vector<std::string>& unit_notes = {});
 // The same graph as text: one "a -> b" line per edge.
 [[nodiscard]] std::string precedence_graph_text(const Constraints& c);
 
