@@ -40,32 +40,42 @@ std::string member_names(const Model& model, const Unit& unit) {
   return names;
 }
 
-// One parameter as a graph names it: what was learned of it, in a few
-// words ("toy that is blue or yellow", "every toy", "chair_1", "10 cm
-// (8–12)", "box or shelf" for a value a rule chooses), else what its
-// declaration says ("toy", "number in cm").
-std::string parameter_phrase(const Model& model, const ParameterModel& parameters,
-                             const std::string& behavior, const ParameterSpec& spec) {
-  const Task& header = model.header();
-  const Quantifier* q = parameters.quantifier(behavior);
-  if (q != nullptr && q->parameter == spec.name)
-    return "every " + describe_category(header, q->category, spec.category);
-  const LearnedParameter* learned = parameters.find(behavior, spec.name);
-  if (spec.kind == ParameterKind::number) {
-    const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
-    if (learned == nullptr || (!learned->target && learned->seen.empty()))
-      return "number" + (spec.unit.empty() ? "" : " in " + spec.unit);
-    if (!learned->target) return detail::either(learned->seen, "or") + unit;
-    std::string text = learned->target->to_string() + unit;
-    if (!learned->constant && learned->low && learned->high)
-      text += " (" + learned->low->to_string() + "\u2013" + learned->high->to_string() + ")";
-    return text;
-  }
+// A number parameter as a graph names it: its target and the range seen
+// ("10 cm (8–12)"), a constant's value, the values seen without a target,
+// else its declaration ("number in cm").
+std::string number_phrase(const ParameterSpec& spec, const LearnedParameter* learned) {
+  const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
+  if (learned == nullptr || (!learned->target && learned->seen.empty()))
+    return "number" + (spec.unit.empty() ? "" : " in " + spec.unit);
+  if (!learned->target) return detail::either(learned->seen, "or") + unit;
+  std::string text = learned->target->to_string() + unit;
+  if (!learned->constant && learned->low && learned->high)
+    text += " (" + learned->low->to_string() + "\u2013" + learned->high->to_string() + ")";
+  return text;
+}
+
+// An object parameter as a graph names it: its learned category ("toy
+// that is blue or yellow", "any toy"), a constant's value, the values seen
+// where a rule chooses ("box or shelf"), else its declared category ("toy").
+std::string object_phrase(const Task& header, const ParameterSpec& spec,
+                          const LearnedParameter* learned) {
   if (learned == nullptr) return describe_category(header, Category{}, spec.category);
   if (learned->constant) return *learned->constant;
   if (learned->rule) return detail::either(learned->seen, "or");
   const std::string noun = describe_category(header, learned->category, spec.category);
   return learned->any ? "any " + noun : noun;
+}
+
+// One parameter as a graph names it: "every toy" for a quantified one, else
+// what was learned of it in a few words.
+std::string parameter_phrase(const Model& model, const ParameterModel& parameters,
+                             const std::string& behavior, const ParameterSpec& spec) {
+  const Quantifier* q = parameters.quantifier(behavior);
+  if (q != nullptr && q->parameter == spec.name)
+    return "every " + describe_category(model.header(), q->category, spec.category);
+  const LearnedParameter* learned = parameters.find(behavior, spec.name);
+  return spec.kind == ParameterKind::number ? number_phrase(spec, learned)
+                                            : object_phrase(model.header(), spec, learned);
 }
 
 // The members that take parameters, one a line ("Clean(toy: toy that is
