@@ -6,10 +6,13 @@
 #include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "learn/precondition_graph.hpp"
+#include "learn/parameter_words.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/util/error.hpp"
 #include "util/ascii.hpp"
 #include "util/process.hpp"
@@ -37,13 +40,67 @@ std::string member_names(const Model& model, const Unit& unit) {
   return names;
 }
 
-// The heading of a unit's graph: ID, names, and how many demonstrations had it.
-std::string unit_title(const Model& model, UnitId id) {
+// A number parameter as a graph names it: its target and the range seen
+// ("10 cm (8–12)"), a constant's value, the values seen without a target,
+// else its declaration ("number in cm").
+std::string number_phrase(const ParameterSpec& spec, const LearnedParameter* learned) {
+  const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
+  if (learned == nullptr || (!learned->target && learned->seen.empty()))
+    return "number" + (spec.unit.empty() ? "" : " in " + spec.unit);
+  if (!learned->target) return detail::either(learned->seen, "or") + unit;
+  std::string text = learned->target->to_string() + unit;
+  if (!learned->constant && learned->low && learned->high)
+    text += " (" + learned->low->to_string() + "\u2013" + learned->high->to_string() + ")";
+  return text;
+}
+
+// An object parameter as a graph names it: its learned category ("toy
+// that is blue or yellow", "any toy"), a constant's value, the values seen
+// where a rule chooses ("box or shelf"), else its declared category ("toy").
+std::string object_phrase(const Task& header, const ParameterSpec& spec,
+                          const LearnedParameter* learned) {
+  if (learned == nullptr) return describe_category(header, Category{}, spec.category);
+  if (learned->constant) return *learned->constant;
+  if (learned->rule) return detail::either(learned->seen, "or");
+  const std::string noun = describe_category(header, learned->category, spec.category);
+  return learned->any ? "any " + noun : noun;
+}
+
+// One parameter as a graph names it: "every toy" for a quantified one, else
+// what was learned of it in a few words.
+std::string parameter_phrase(const Model& model, const ParameterModel& parameters,
+                             const std::string& behavior, const ParameterSpec& spec) {
+  const Quantifier* q = parameters.quantifier(behavior);
+  if (q != nullptr && q->parameter == spec.name)
+    return "every " + describe_category(model.header(), q->category, spec.category);
+  const LearnedParameter* learned = parameters.find(behavior, spec.name);
+  return spec.kind == ParameterKind::number ? number_phrase(spec, learned)
+                                            : object_phrase(model.header(), spec, learned);
+}
+
+// The members that take parameters, one a line ("Clean(toy: toy that is
+// blue or yellow)"); empty without learned parameters.
+std::string member_parameters(const Model& model, const Unit& unit,
+                              const ParameterModel* parameters) {
+  if (parameters == nullptr) return "";
+  std::string lines;
+  for (const auto& member : unit.members) {
+    std::string label = behavior_with_parameters(model, *parameters, member);
+    if (!label.empty()) lines += (lines.empty() ? "" : "\n") + label;
+  }
+  return lines;
+}
+
+// The heading of a unit's graph: ID, names, parameters, and how many
+// demonstrations had it.
+std::string unit_title(const Model& model, UnitId id, const ParameterModel* parameters) {
   const Unit& unit = model.unit(id);
   std::string title = unit.id;
   if (unit.members.size() > 1) title += "  (generalized behavior)";
   std::string names = member_names(model, unit);
   if (!names.empty()) title += "\n" + names;
+  std::string arguments = member_parameters(model, unit, parameters);
+  if (!arguments.empty()) title += "\n" + arguments;
   title += "\nin " + std::to_string(unit.demonstrations) + " of " +
            std::to_string(model.demonstration_count()) + " demonstrations";
   return title;
@@ -358,6 +415,25 @@ std::string dot_quote(std::string_view text) {
   return out + "\"";
 }
 
+std::string behavior_with_parameters(const Model& model, const ParameterModel& parameters,
+                                     const std::string& behavior) {
+  const BehaviorSpec* spec = model.catalogue().find(behavior);
+  if (spec == nullptr || spec->parameters.empty()) return "";
+  std::string list;
+  for (const ParameterSpec& p : spec->parameters)
+    list += (list.empty() ? "" : ", ") + p.name + ": " +
+            parameter_phrase(model, parameters, behavior, p);
+  return behavior + "(" + list + ")";
+}
+
+std::vector<std::string> unit_parameter_labels(const Model& model,
+                                               const ParameterModel& parameters) {
+  std::vector<std::string> out;
+  for (const Unit& unit : model.units())
+    out.push_back(member_parameters(model, unit, &parameters));
+  return out;
+}
+
 std::string graph_dot(const Model& model, UnitId unit, const DotOptions& options) {
   if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
   return graph_dot(model, model.graphs().at(unit), options);
@@ -369,7 +445,7 @@ std::string graph_dot(const Model& model, const PreconditionGraph& graph,
   if (unit >= model.units().size()) throw InputError("graph_dot: no such unit");
   std::string out = header(model.unit(unit).id, options);
   if (options.title) {
-    out += "  graph [label=" + dot_quote(label_text(unit_title(model, unit))) +
+    out += "  graph [label=" + dot_quote(label_text(unit_title(model, unit, options.parameters))) +
            ", labelloc=t];\n";
   }
   out += GraphWriter(model, graph, options, "  ").write();
@@ -383,7 +459,7 @@ std::string graphs_dot(const Model& model, const DotOptions& options) {
   std::string out = header(title, options);
   for (UnitId u = 0; u < model.units().size(); ++u) {
     out += "  subgraph " + dot_quote("cluster_u" + std::to_string(u)) + " {\n";
-    out += "    graph [label=" + dot_quote(label_text(unit_title(model, u))) +
+    out += "    graph [label=" + dot_quote(label_text(unit_title(model, u, options.parameters))) +
            ", labelloc=t, style=rounded, color=\"#999999\"";
     if (!options.id_prefix.empty()) {
       out += ", id=" + dot_quote(options.id_prefix + "-cluster-u" + std::to_string(u));
