@@ -500,12 +500,19 @@ std::size_t events(const precon::Task& task) {
 void learn_each_iteration(benchmark::State& state, const precon::Task& task,
                           bool graphs = true) {
   for (auto _ : state) {
+    if (!graphs) {
+      // learn_parameters reads the task: no copy to make and free (before
+      // stop 44 freeing the copy was timed too, about a tenth of it).
+      precon::ParameterModel parameters = precon::learn_parameters(task);
+      benchmark::DoNotOptimize(parameters);
+      continue;
+    }
     state.PauseTiming();
     precon::Task copy = task;
     state.ResumeTiming();
     precon::ParameterModel parameters = precon::learn_parameters(copy);
     benchmark::DoNotOptimize(parameters);
-    if (graphs) benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
+    benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
                           static_cast<std::int64_t>(events(task)));

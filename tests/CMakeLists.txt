@@ -131,6 +131,10 @@ precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LI
 # learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
 precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
   LINK precon_core LIBS rapidcheck)
+# Issue 36, stop 44: learn_parameters over numbered worlds learns what the
+# learner of maps of strings learned (kept as the reference of the test).
+precon_test(precon_parameters_speed_tests parameters_speed_test.cpp
+  parameters_reference.cpp LINK precon_tools LIBS rapidcheck)
 # Issue 36: the thesis's Chapter 5 sentences (examples/future-work/)
 # learned as they say and executed in random new scenes; the CLI's
 # parameters (explain, run --world, check, the model file).

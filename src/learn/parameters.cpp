@@ -4,19 +4,25 @@
 //
 // Deterministic: everything is kept in ordered containers or sorted before a
 // choice, and every tie is broken by a stated order. Exact: numbers are
-// Amounts. Bounded: the worlds before the steps are made once (a copy where
-// a state is recorded, Worlds), each learner reads the steps once, and the
-// searches are over the attributes present (their bounds are said where
-// they are made).
+// Amounts. Bounded: the strings are numbered once in their sorted order
+// (Names), the worlds before the steps are made once as arrays of those
+// numbers (a new one where a state is recorded, Worlds), the steps'
+// arguments are numbered once (Steps), and the searches are over the
+// attributes present (their bounds are said where they are made).
 #include "precon/learn/parameters.hpp"
 
 #include <algorithm>
+#include <compare>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
-#include <tuple>
+#include <span>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "learn/parameter_words.hpp"
@@ -65,6 +71,9 @@ using detail::with_article;
 
 using ObjectTable = std::map<std::string, Attributes, std::less<>>;
 
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t kNoWorld = std::numeric_limits<std::size_t>::max();
+
 const Argument* argument_of(const Step& step, std::string_view name) {
   for (const auto& argument : step.arguments) {
     if (argument.name == name) return &argument;
@@ -72,104 +81,424 @@ const Argument* argument_of(const Step& step, std::string_view name) {
   return nullptr;
 }
 
+// ---------------------------------------------------------------------------
+// Numbers instead of strings. Every learner below compares objects,
+// attributes and values; they are numbered once (Names), the worlds are
+// arrays of numbers (Worlds) and so are the steps' arguments (Steps), and
+// the strings come back only in what is learned.
+
+// The strings the learners compare (objects, attributes, values, argument
+// values, parameter names), numbered in their sorted order: numbers compare
+// as their strings do, so every stated order of tests (by subject,
+// attribute and value) is the order of their numbers. Each is read as a
+// number once.
+class Names {
+ public:
+  // Before seal(): a string the learners may compare.
+  void add(std::string_view name) { ids_.try_emplace(name, kNone); }
+  void seal() {
+    names_.reserve(ids_.size());
+    for (const auto& entry : ids_) names_.push_back(entry.first);
+    std::sort(names_.begin(), names_.end());
+    numbers_.reserve(names_.size());
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      ids_.find(names_[i])->second = static_cast<std::uint32_t>(i);
+      numbers_.push_back(attribute_number(names_[i]));
+    }
+  }
+  // kNone for a string no object, attribute or argument has.
+  [[nodiscard]] std::uint32_t id(std::string_view name) const {
+    auto it = ids_.find(name);
+    return it == ids_.end() ? kNone : it->second;
+  }
+  [[nodiscard]] std::string_view name(std::uint32_t id) const { return names_[id]; }
+  [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
+  [[nodiscard]] const std::optional<Amount>& number(std::uint32_t id) const {
+    return numbers_[id];
+  }
+  [[nodiscard]] std::size_t size() const { return names_.size(); }
+
+ private:
+  std::unordered_map<std::string_view, std::uint32_t> ids_;
+  std::vector<std::string_view> names_;  // by number; views into the task
+  std::vector<std::optional<Amount>> numbers_;
+};
+
+Names names_of(const Task& task) {
+  Names names;
+  auto add_attributes = [&](const Attributes& attributes) {
+    for (const auto& [key, value] : attributes) {
+      names.add(key);
+      names.add(value);
+    }
+  };
+  for (const auto& object : task.objects) {
+    names.add(object.name);
+    add_attributes(object.attributes);
+  }
+  for (const auto& behavior : task.catalogue.behaviors()) {
+    for (const auto& spec : behavior.parameters) names.add(spec.name);
+  }
+  for (const auto& demo : task.demonstrations) {
+    for (const auto& state : demo.states) {
+      for (const auto& recorded : state.objects) {
+        names.add(recorded.object);
+        add_attributes(recorded.attributes);
+      }
+    }
+    for (const auto& step : demo.steps) {
+      for (const auto& argument : step.arguments) names.add(argument.value);
+    }
+  }
+  names.seal();
+  return names;
+}
+
+// One attribute of an object, numbered.
+struct Pair {
+  std::uint32_t key = 0;
+  std::uint32_t value = 0;
+};
+using PairSpan = std::span<const Pair>;
+
+// The value of `key` in `attributes` (sorted by key), or kNone.
+std::uint32_t value_in(PairSpan attributes, std::uint32_t key) {
+  for (const Pair& pair : attributes) {
+    if (pair.key == key) return pair.value;
+    if (pair.key > key) break;
+  }
+  return kNone;
+}
+
+// `base` with `recorded` over it (recorded's keys replace base's), sorted
+// by key, appended to `out`.
+void overlay(PairSpan base, const Attributes& recorded, const Names& names,
+             std::vector<Pair>& out) {
+  auto from = base.begin();
+  for (const auto& [key_name, value_name] : recorded) {
+    const Pair pair{names.id(key_name), names.id(value_name)};
+    while (from != base.end() && from->key < pair.key) out.push_back(*from++);
+    if (from != base.end() && from->key == pair.key) ++from;
+    out.push_back(pair);
+  }
+  out.insert(out.end(), from, base.end());
+}
+
+// A (subject, attribute, value) test or fact, numbered: ordered as their
+// strings are.
+struct Triple {
+  std::uint32_t subject = 0;
+  std::uint32_t attribute = 0;
+  std::uint32_t value = 0;
+  friend auto operator<=>(const Triple&, const Triple&) = default;
+  friend bool operator==(const Triple&, const Triple&) = default;
+};
+struct TripleHash {
+  std::size_t operator()(const Triple& t) const {
+    std::uint64_t h = t.subject;
+    h = h * 0x9E3779B97F4A7C15ULL + t.attribute;
+    h = h * 0x9E3779B97F4A7C15ULL + t.value;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+AttributeTest test_of(const Names& names, const Triple& t) {
+  return AttributeTest{names.text(t.subject), names.text(t.attribute), names.text(t.value),
+                       false};
+}
+
 // The worlds before the steps (as state_before() computes them), made once
 // for every learner: one world a stretch of steps between two recorded
-// states, so a world is copied only where a state is recorded. Memory: the
-// scenes and the states, as objects x attributes.
+// states, so a world is made anew only where a state is recorded. A world
+// is a run of entries (its objects present, by number), each a run of
+// attributes (by key): arrays of numbers, no map. Memory: the scenes and the
+// states, as objects x attributes.
 class Worlds {
  public:
-  explicit Worlds(const Task& task) {
-    // Every demonstration that records no state has the same world: every
-    // declared object, made once.
+  Worlds(const Task& task, const Names& names) : names_(names) {
+    number_declared(task);
     std::optional<std::size_t> unrecorded;
+    world_first_.push_back(0);
+    entry_first_.push_back(0);
     for (const auto& demo : task.demonstrations) {
       offsets_.push_back(at_.size());
       if (demo.states.empty()) {
+        // Every demonstration that records none has the same world: every
+        // declared object, made once.
         if (!unrecorded) {
-          unrecorded = worlds_.size();
-          worlds_.push_back(initial_state(task.objects, demo.states));
+          unrecorded = size();
+          add_declared_world();
         }
         scenes_.push_back(*unrecorded);
         at_.insert(at_.end(), demo.steps.size(), *unrecorded);
         continue;
       }
-      scenes_.push_back(worlds_.size());
-      worlds_.push_back(initial_state(task.objects, demo.states));
+      scenes_.push_back(size());
+      if (demo.states.front().step == 0) {
+        add_world_from(kNoWorld, demo.states.front());
+      } else {
+        add_declared_world();
+      }
       std::size_t next = 0;
       for (std::size_t i = 0; i < demo.steps.size(); ++i) {
-        bool copied = false;
+        // The states recorded before step i, applied in their order to one
+        // new world (a scene's other states at step 0 are not read, as
+        // state_before() does not read them).
+        const std::size_t before = size() - 1;
+        bool made = false;
         while (next < demo.states.size() && demo.states[next].step <= i) {
           if (demo.states[next].step != 0) {
-            if (!copied) {
-              WorldState copy = worlds_.back();
-              worlds_.push_back(std::move(copy));
-              copied = true;
-            }
-            apply_state(worlds_.back(), task.objects, demo.states[next]);
+            // Several states before one step: each over the one before it
+            // (the worlds between are never before a step).
+            add_world_from(made ? size() - 1 : before, demo.states[next]);
+            made = true;
           }
           ++next;
         }
-        at_.push_back(worlds_.size() - 1);
+        at_.push_back(size() - 1);
       }
     }
   }
+
   // The number of the world before step `step` of demonstration `demo`.
   [[nodiscard]] std::size_t index(std::size_t demo, std::size_t step) const {
     return at_[offsets_[demo] + step];
   }
-  [[nodiscard]] const WorldState& world(std::size_t index) const {
-    return worlds_[index];
-  }
-  [[nodiscard]] const WorldState& scene(std::size_t demo) const {
-    return worlds_[scenes_[demo]];
-  }
-  [[nodiscard]] std::size_t size() const { return worlds_.size(); }
+  [[nodiscard]] std::size_t scene(std::size_t demo) const { return scenes_[demo]; }
+  [[nodiscard]] std::size_t size() const { return world_first_.size() - 1; }
 
-  // The facts of world `index` ("bowl_2's empty is true"), numbered in the
-  // stated order of tests (object, attribute, value) over every world: made
-  // once, the first time a learner tests the world.
-  [[nodiscard]] const std::vector<std::uint32_t>& facts(std::size_t index) const {
-    if (fact_tests_.empty() && !worlds_.empty()) number_facts();
-    return facts_[index];
+  // World `world`'s objects: the entries [first, end), by object number.
+  [[nodiscard]] std::uint32_t first(std::size_t world) const {
+    return world_first_[world];
   }
-  [[nodiscard]] const std::vector<AttributeTest>& fact_tests() const {
-    if (fact_tests_.empty() && !worlds_.empty()) number_facts();
-    return fact_tests_;
+  [[nodiscard]] std::uint32_t end(std::size_t world) const {
+    return world_first_[world + 1];
+  }
+  [[nodiscard]] std::uint32_t object(std::uint32_t entry) const {
+    return entry_object_[entry];
+  }
+  [[nodiscard]] PairSpan attributes(std::uint32_t entry) const {
+    return {pairs_.data() + entry_first_[entry], pairs_.data() + entry_first_[entry + 1]};
+  }
+  // The entry of `object` in world `world`, or kNone when it is absent.
+  [[nodiscard]] std::uint32_t find(std::size_t world, std::uint32_t object) const {
+    const auto begin = entry_object_.begin() + first(world);
+    const auto stop = entry_object_.begin() + end(world);
+    auto it = std::lower_bound(begin, stop, object);
+    if (it == stop || *it != object) return kNone;
+    return static_cast<std::uint32_t>(it - entry_object_.begin());
+  }
+  [[nodiscard]] std::size_t entries() const { return entry_object_.size(); }
+
+  // The facts of world `world` ("bowl_2's empty is true"), numbered in the
+  // stated order of tests (object, attribute, value) over every world,
+  // ascending: made once, the first time a learner tests a world.
+  [[nodiscard]] std::span<const std::uint32_t> facts(std::size_t world) const {
+    if (fact_tests_.empty() && !pairs_.empty()) number_facts();
+    const std::uint32_t from = entry_first_[first(world)];
+    const std::uint32_t to = entry_first_[end(world)];
+    return {facts_.data() + from, facts_.data() + to};
+  }
+  [[nodiscard]] std::size_t fact_count() const {
+    if (fact_tests_.empty() && !pairs_.empty()) number_facts();
+    return fact_tests_.size();
+  }
+  [[nodiscard]] AttributeTest fact_test(std::uint32_t fact) const {
+    return test_of(names_, fact_tests_[fact]);
   }
 
  private:
+  // The declared objects (the first declaration of a name), by number.
+  void number_declared(const Task& task) {
+    declared_.assign(names_.size(), kNone);
+    std::vector<Pair> pairs;
+    for (const auto& object : task.objects) {
+      const std::uint32_t id = names_.id(object.name);
+      if (declared_[id] != kNone) continue;
+      declared_[id] = static_cast<std::uint32_t>(declared_first_.size());
+      declared_first_.push_back(static_cast<std::uint32_t>(declared_pairs_.size()));
+      declared_objects_.push_back(id);
+      overlay({}, object.attributes, names_, declared_pairs_);
+    }
+    declared_first_.push_back(static_cast<std::uint32_t>(declared_pairs_.size()));
+    std::sort(declared_objects_.begin(), declared_objects_.end());
+  }
+  [[nodiscard]] PairSpan declared_attributes(std::uint32_t object) const {
+    const std::uint32_t d = declared_[object];
+    if (d == kNone) return {};
+    return {declared_pairs_.data() + declared_first_[d],
+            declared_pairs_.data() + declared_first_[d + 1]};
+  }
+  void add_entry(std::uint32_t object) {
+    entry_object_.push_back(object);
+    entry_first_.push_back(static_cast<std::uint32_t>(pairs_.size()));
+  }
+  void close_world() { world_first_.push_back(static_cast<std::uint32_t>(entries())); }
+  void add_declared_world() {
+    for (std::uint32_t object : declared_objects_) {
+      const PairSpan attributes = declared_attributes(object);
+      pairs_.insert(pairs_.end(), attributes.begin(), attributes.end());
+      add_entry(object);
+    }
+    close_world();
+  }
+  // A new world: world `base` (none: empty) with `state` applied, each
+  // object it records taking its attributes over those it had (or, entering,
+  // its declared ones).
+  void add_world_from(std::size_t base, const StepState& state) {
+    // The recorded objects by number; one recorded twice, in its order.
+    recorded_.clear();
+    for (std::size_t r = 0; r < state.objects.size(); ++r)
+      recorded_.emplace_back(names_.id(state.objects[r].object), r);
+    std::stable_sort(recorded_.begin(), recorded_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::uint32_t from = base == kNoWorld ? 0 : first(base);
+    const std::uint32_t stop = base == kNoWorld ? 0 : end(base);
+    auto copy_entry = [&](std::uint32_t entry) {
+      const PairSpan attributes = this->attributes(entry);
+      scratch_.assign(attributes.begin(), attributes.end());
+      pairs_.insert(pairs_.end(), scratch_.begin(), scratch_.end());
+      add_entry(entry_object_[entry]);
+    };
+    for (std::size_t r = 0; r < recorded_.size();) {
+      const std::uint32_t object = recorded_[r].first;
+      while (from < stop && entry_object_[from] < object) copy_entry(from++);
+      if (from < stop && entry_object_[from] == object) {
+        const PairSpan had = attributes(from++);
+        current_.assign(had.begin(), had.end());
+      } else {
+        const PairSpan declared = declared_attributes(object);
+        current_.assign(declared.begin(), declared.end());
+      }
+      for (; r < recorded_.size() && recorded_[r].first == object; ++r) {
+        scratch_.clear();
+        overlay(current_, state.objects[recorded_[r].second].attributes, names_, scratch_);
+        current_.swap(scratch_);
+      }
+      pairs_.insert(pairs_.end(), current_.begin(), current_.end());
+      add_entry(object);
+    }
+    while (from < stop) copy_entry(from++);
+    close_world();
+  }
   void number_facts() const {
-    using Fact = std::tuple<std::string_view, std::string_view, std::string_view>;
-    std::map<Fact, std::uint32_t> ids;
-    facts_.assign(worlds_.size(), {});
-    for (std::size_t w = 0; w < worlds_.size(); ++w) {
-      for (const auto& [object, attributes] : worlds_[w]) {
-        for (const auto& [key, value] : attributes) {
-          auto it = ids.try_emplace(Fact{object, key, value},
-                                    static_cast<std::uint32_t>(ids.size()));
-          facts_[w].push_back(it.first->second);
+    std::unordered_map<Triple, std::uint32_t, TripleHash> ids;
+    facts_.resize(pairs_.size());
+    for (std::uint32_t e = 0; e < entries(); ++e) {
+      for (std::uint32_t p = entry_first_[e]; p < entry_first_[e + 1]; ++p) {
+        const Triple fact{entry_object_[e], pairs_[p].key, pairs_[p].value};
+        facts_[p] = ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size()))
+                        .first->second;
+      }
+    }
+    fact_tests_.resize(ids.size());
+    for (const auto& [fact, id] : ids) fact_tests_[id] = fact;
+    std::vector<std::uint32_t> order(ids.size());
+    std::iota(order.begin(), order.end(), 0U);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return fact_tests_[a] < fact_tests_[b];
+    });
+    std::vector<std::uint32_t> rank(ids.size());
+    std::vector<Triple> sorted(ids.size());
+    for (std::uint32_t r = 0; r < order.size(); ++r) {
+      rank[order[r]] = r;
+      sorted[r] = fact_tests_[order[r]];
+    }
+    fact_tests_ = std::move(sorted);
+    // Within a world the facts are by object then attribute: ascending.
+    for (auto& fact : facts_) fact = rank[fact];
+  }
+
+  const Names& names_;
+  std::vector<std::uint32_t> declared_;        // by name: index of declaration
+  std::vector<std::uint32_t> declared_first_;  // by declaration, into declared_pairs_
+  std::vector<Pair> declared_pairs_;
+  std::vector<std::uint32_t> declared_objects_;  // sorted
+  std::vector<std::uint32_t> world_first_;       // by world, into the entries
+  std::vector<std::uint32_t> entry_object_;      // by entry
+  std::vector<std::uint32_t> entry_first_;       // by entry, into pairs_
+  std::vector<Pair> pairs_;
+  mutable std::vector<std::uint32_t> facts_;  // by pair
+  mutable std::vector<Triple> fact_tests_;    // by fact number
+  std::vector<std::size_t> scenes_;           // by demonstration
+  std::vector<std::size_t> offsets_;          // by demonstration, into at_
+  std::vector<std::size_t> at_;               // by step
+  // Buffers of add_world_from.
+  std::vector<std::pair<std::uint32_t, std::size_t>> recorded_;
+  std::vector<Pair> current_;
+  std::vector<Pair> scratch_;
+};
+
+// The steps, numbered once: each step's behavior (its catalogue index), and
+// for each behavior the steps that do it, in the demonstrations' order,
+// with the value given to each of its parameters (its first argument of
+// that name; kNone without one) and the world before it.
+class Steps {
+ public:
+  struct Occurrence {
+    std::size_t demo = 0;
+    std::size_t world = 0;
+  };
+  Steps(const Task& task, const Names& names, const Worlds& worlds) {
+    const auto& behaviors = task.catalogue.behaviors();
+    occurrences_.resize(behaviors.size());
+    values_.resize(behaviors.size());
+    std::unordered_map<std::string_view, std::uint32_t> index;
+    for (std::size_t b = 0; b < behaviors.size(); ++b)
+      index.emplace(behaviors[b].id, static_cast<std::uint32_t>(b));
+    for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+      demo_first_.push_back(behavior_of_.size());
+      const auto& steps = task.demonstrations[d].steps;
+      for (std::size_t i = 0; i < steps.size(); ++i) {
+        auto it = index.find(steps[i].behavior);
+        if (it == index.end()) {
+          behavior_of_.push_back(kNone);
+          continue;
+        }
+        const std::uint32_t b = it->second;
+        behavior_of_.push_back(b);
+        occurrences_[b].push_back(Occurrence{d, worlds.index(d, i)});
+        const auto& parameters = behaviors[b].parameters;
+        const std::size_t at = values_[b].size();
+        values_[b].resize(at + parameters.size(), kNone);
+        for (const auto& argument : steps[i].arguments) {
+          for (std::size_t p = 0; p < parameters.size(); ++p) {
+            if (parameters[p].name != argument.name) continue;
+            if (values_[b][at + p] == kNone) values_[b][at + p] = names.id(argument.value);
+            break;
+          }
         }
       }
     }
-    std::vector<std::uint32_t> rank(ids.size());
-    for (const auto& [fact, id] : ids) {
-      rank[id] = static_cast<std::uint32_t>(fact_tests_.size());
-      fact_tests_.push_back(AttributeTest{std::string(std::get<0>(fact)),
-                                          std::string(std::get<1>(fact)),
-                                          std::string(std::get<2>(fact)), false});
-    }
-    for (auto& facts : facts_) {
-      for (auto& id : facts) id = rank[id];
-      std::sort(facts.begin(), facts.end());
-    }
+    demo_first_.push_back(behavior_of_.size());
+  }
+  [[nodiscard]] const std::vector<Occurrence>& of(std::size_t behavior) const {
+    return occurrences_[behavior];
+  }
+  // The value occurrence `occurrence` of `behavior` gives its parameter
+  // `parameter` (of `parameters` declared), or kNone.
+  [[nodiscard]] std::uint32_t value(std::size_t behavior, std::size_t occurrence,
+                                    std::size_t parameter, std::size_t parameters) const {
+    return values_[behavior][occurrence * parameters + parameter];
+  }
+  // The catalogue index of demonstration `demo`'s steps (kNone: not in it).
+  [[nodiscard]] std::span<const std::uint32_t> behaviors(std::size_t demo) const {
+    return {behavior_of_.data() + demo_first_[demo], behavior_of_.data() + demo_first_[demo + 1]};
   }
 
-  std::vector<WorldState> worlds_;
-  mutable std::vector<std::vector<std::uint32_t>> facts_;
-  mutable std::vector<AttributeTest> fact_tests_;
-  std::vector<std::size_t> scenes_;   // by demonstration
-  std::vector<std::size_t> offsets_;  // by demonstration, into at_
-  std::vector<std::size_t> at_;       // by step
+ private:
+  std::vector<std::vector<Occurrence>> occurrences_;  // by behavior
+  std::vector<std::vector<std::uint32_t>> values_;    // by behavior: occurrence x parameter
+  std::vector<std::uint32_t> behavior_of_;            // by step
+  std::vector<std::size_t> demo_first_;               // by demonstration, into behavior_of_
+};
+
+// What every learner reads: the task, its names, worlds and steps.
+struct Numbered {
+  const Task& task;
+  const Names& names;
+  const Worlds& worlds;
+  const Steps& steps;
 };
 
 bool has_states(const Task& task) {
@@ -209,9 +538,9 @@ ObjectTable universe_of(const Task& task) {
 }
 
 const Attributes& attributes_in(const ObjectTable& table, std::string_view name) {
-  static const Attributes kNone;
+  static const Attributes kNoAttributes;
   auto it = table.find(name);
-  return it == table.end() ? kNone : it->second;
+  return it == table.end() ? kNoAttributes : it->second;
 }
 
 // ---------------------------------------------------------------------------
@@ -283,108 +612,176 @@ std::size_t count_in(const ObjectTable& universe, const Category& category) {
       [&](const auto& entry) { return in_category(entry.second, category); }));
 }
 
-// ---------------------------------------------------------------------------
-// Decision lists, over tests numbered in the order docs/parameters.md states:
-// tests of the step's own arguments (TestTable) before tests of the world
-// (Worlds::facts), each by subject, attribute and value.
-
-constexpr std::size_t kNoWorld = std::numeric_limits<std::size_t>::max();
-
-class TestTable;
-
-// One decision: the tests true of its own step (`holds`), those of its
-// world (Worlds::facts of world `world`, shared by the decisions made in
-// it), and the value chosen.
-struct Decision {
-  std::vector<std::uint32_t> holds;  // ascending
-  std::size_t world = kNoWorld;
-  std::uint32_t target = 0;
-};
-
-// The tests are the argument tests, then the world's facts (numbered from
-// `offset` on: the stated order puts the world after the arguments).
-struct Decisions {
-  std::vector<Decision> items;
-  const Worlds* worlds = nullptr;
-  std::uint32_t offset = 0;
-};
-
-class TestTable {
+// A category numbered, tested on a world's entries as in_category() tests
+// attributes: a string no object has can be no object's attribute.
+class NumberedCategory {
  public:
-  std::uint32_t id(std::string_view subject, std::string_view attribute,
-                   std::string_view value) {
-    const std::tuple<std::string_view, std::string_view, std::string_view> wanted{
-        subject, attribute, value};
-    auto it = ids_.find(wanted);
-    if (it != ids_.end()) return it->second;
-    const auto id = static_cast<std::uint32_t>(ids_.size());
-    ids_.emplace(Key{std::string(subject), std::string(attribute), std::string(value)},
-                 id);
-    return id;
-  }
-  // Renumbers every decision's tests by the stated order; the tests, in it.
-  std::vector<AttributeTest> order(Decisions& decisions) const {
-    std::vector<std::uint32_t> rank(ids_.size());
-    std::vector<AttributeTest> tests;
-    tests.reserve(ids_.size());
-    for (const auto& [key, id] : ids_) {
-      rank[id] = static_cast<std::uint32_t>(tests.size());
-      tests.push_back(
-          AttributeTest{std::get<0>(key), std::get<1>(key), std::get<2>(key), false});
+  NumberedCategory(const Category& category, const Names& names) {
+    for (const auto& [key, value] : category.shared) {
+      const Pair pair{names.id(key), names.id(value)};
+      if (pair.key == kNone || pair.value == kNone) never_ = true;
+      shared_.push_back(pair);
     }
-    auto renumber = [&](std::vector<std::uint32_t>& holds) {
-      for (auto& test : holds) test = rank[test];
-      std::sort(holds.begin(), holds.end());
-      holds.erase(std::unique(holds.begin(), holds.end()), holds.end());
-    };
-    for (auto& decision : decisions.items) renumber(decision.holds);
-    return tests;
+    if (!category.varying.empty()) {
+      varying_ = names.id(category.varying);
+      if (varying_ == kNone) never_ = true;
+      for (const auto& value : category.values) {
+        if (const std::uint32_t id = names.id(value); id != kNone) values_.push_back(id);
+      }
+      if (values_.empty()) never_ = true;
+    }
+    for (const auto& [key, value] : category.excluded) {
+      const Pair pair{names.id(key), names.id(value)};
+      if (pair.key != kNone && pair.value != kNone) excluded_.push_back(pair);
+    }
+  }
+  [[nodiscard]] bool contains(PairSpan attributes) const {
+    if (never_) return false;
+    // Both sorted by key: one pass.
+    auto it = attributes.begin();
+    for (const Pair& wanted : shared_) {
+      while (it != attributes.end() && it->key < wanted.key) ++it;
+      if (it == attributes.end() || it->key != wanted.key || it->value != wanted.value)
+        return false;
+    }
+    if (varying_ != kNone) {
+      const std::uint32_t value = value_in(attributes, varying_);
+      if (value == kNone ||
+          std::find(values_.begin(), values_.end(), value) == values_.end())
+        return false;
+    }
+    for (const Pair& pair : excluded_) {
+      if (value_in(attributes, pair.key) == pair.value) return false;
+    }
+    return true;
+  }
+  [[nodiscard]] bool shares_key(std::uint32_t key) const {
+    return std::any_of(shared_.begin(), shared_.end(),
+                       [&](const Pair& p) { return p.key == key; });
   }
 
  private:
-  using Key = std::tuple<std::string, std::string, std::string>;
-  using View = std::tuple<std::string_view, std::string_view, std::string_view>;
-  // Keys and views compared as views: the same order, and a lookup by view
-  // without a string made (std::less<> would compare a tuple of strings with
-  // one of views, which clang's libstdc++ tuple comparison does not take).
-  struct KeyLess {
-    using is_transparent = void;
-    static View view(const Key& k) { return {std::get<0>(k), std::get<1>(k), std::get<2>(k)}; }
-    static const View& view(const View& v) { return v; }
-    template <typename A, typename B>
-    bool operator()(const A& a, const B& b) const {
-      return view(a) < view(b);
-    }
-  };
-  std::map<Key, std::uint32_t, KeyLess> ids_;
+  bool never_ = false;
+  std::vector<Pair> shared_;  // sorted by key (a map's order)
+  std::uint32_t varying_ = kNone;
+  std::vector<std::uint32_t> values_;
+  std::vector<Pair> excluded_;
 };
 
-// The tests of `decisions`, in the stated order: its argument tests (of
-// `table`), then, when it tests the world, every world fact.
-std::vector<AttributeTest> tests_of(Decisions& decisions, const TestTable& table) {
-  std::vector<AttributeTest> tests = table.order(decisions);
-  decisions.offset = static_cast<std::uint32_t>(tests.size());
-  if (decisions.worlds) {
-    const auto& facts = decisions.worlds->fact_tests();
-    tests.insert(tests.end(), facts.begin(), facts.end());
+// ---------------------------------------------------------------------------
+// Decision lists, over tests numbered in the order docs/parameters.md states:
+// tests of the step's own arguments before tests of the world
+// (Worlds::facts), each by subject, attribute and value.
+
+// The decisions of one rule: for each, the tests true of its own step
+// (`holds`, ascending), its world (whose facts are tests too, shared by the
+// decisions made in it) and the value chosen.
+struct Decisions {
+  std::vector<std::uint32_t> target;    // by decision
+  std::vector<std::size_t> world;       // by decision; kNoWorld: not tested
+  std::vector<std::uint32_t> holds;     // every decision's, one after another
+  std::vector<std::uint32_t> first{0};  // by decision, into holds
+  const Worlds* worlds = nullptr;       // set when the world is tested
+  [[nodiscard]] std::size_t size() const { return target.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> holds_of(std::size_t i) const {
+    return {holds.data() + first[i], holds.data() + first[i + 1]};
   }
+  void close(std::uint32_t chosen, std::size_t in_world) {
+    target.push_back(chosen);
+    world.push_back(in_world);
+    first.push_back(static_cast<std::uint32_t>(holds.size()));
+  }
+};
+
+// The tests of a rule: its argument tests (sorted), then, when it tests the
+// world, every world fact.
+struct Tests {
+  const Names& names;
+  std::vector<Triple> arguments;
+  const Worlds* worlds = nullptr;
+  [[nodiscard]] std::uint32_t offset() const {
+    return static_cast<std::uint32_t>(arguments.size());
+  }
+  [[nodiscard]] std::size_t size() const {
+    return arguments.size() + (worlds ? worlds->fact_count() : 0);
+  }
+  [[nodiscard]] AttributeTest at(std::uint32_t test) const {
+    return test < offset() ? test_of(names, arguments[test])
+                           : worlds->fact_test(test - offset());
+  }
+};
+
+// The argument tests of a rule, numbered as first made (each decision's
+// holds name them so); then in the stated order (number_tests).
+class TestTable {
+ public:
+  std::uint32_t id(const Triple& test) {
+    auto [it, added] = ids_.try_emplace(test, static_cast<std::uint32_t>(made_.size()));
+    if (added) made_.push_back(test);
+    return it->second;
+  }
+  [[nodiscard]] const std::vector<Triple>& made() const { return made_; }
+
+ private:
+  std::unordered_map<Triple, std::uint32_t, TripleHash> ids_;
+  std::vector<Triple> made_;
+};
+
+// Renumbers the argument tests of `decisions` (as `table` made them) in the
+// stated order, each decision's ascending and once.
+Tests number_tests(const Names& names, Decisions& decisions, const TestTable& table) {
+  const std::vector<Triple>& made = table.made();
+  std::vector<std::uint32_t> order(made.size());
+  std::iota(order.begin(), order.end(), 0U);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return made[a] < made[b]; });
+  Tests tests{names, {}, decisions.worlds};
+  tests.arguments.reserve(made.size());
+  std::vector<std::uint32_t> rank(made.size());
+  for (std::uint32_t r = 0; r < order.size(); ++r) {
+    rank[order[r]] = r;
+    tests.arguments.push_back(made[order[r]]);
+  }
+  std::uint32_t out = 0;
+  for (std::size_t i = 0; i < decisions.size(); ++i) {
+    const std::uint32_t begin = decisions.first[i];
+    const std::uint32_t stop = decisions.first[i + 1];
+    for (std::uint32_t k = begin; k < stop; ++k) decisions.holds[k] = rank[decisions.holds[k]];
+    std::sort(decisions.holds.begin() + begin, decisions.holds.begin() + stop);
+    decisions.first[i] = out;
+    for (std::uint32_t k = begin; k < stop; ++k) {
+      if (k > begin && decisions.holds[k] == decisions.holds[k - 1]) continue;
+      decisions.holds[out++] = decisions.holds[k];
+    }
+  }
+  decisions.first[decisions.size()] = out;
+  decisions.holds.resize(out);
   return tests;
 }
 
 // Targets numbered by first appearance.
 class Targets {
  public:
-  std::uint32_t id(const std::string& value) {
-    auto [it, added] = ids_.try_emplace(value, static_cast<std::uint32_t>(names_.size()));
-    if (added) names_.push_back(value);
-    return it->second;
+  explicit Targets(const Names& names) : names_(names), ids_(names.size(), kNone) {}
+  std::uint32_t id(std::uint32_t value) {
+    if (ids_[value] == kNone) {
+      ids_[value] = static_cast<std::uint32_t>(values_.size());
+      values_.push_back(value);
+    }
+    return ids_[value];
   }
-  [[nodiscard]] const std::string& name(std::uint32_t id) const { return names_[id]; }
-  [[nodiscard]] std::size_t size() const { return names_.size(); }
+  // Their names, by number.
+  [[nodiscard]] std::vector<std::string> names() const {
+    std::vector<std::string> texts;
+    texts.reserve(values_.size());
+    for (std::uint32_t value : values_) texts.push_back(names_.text(value));
+    return texts;
+  }
 
  private:
-  std::map<std::string, std::uint32_t, std::less<>> ids_;
-  std::vector<std::string> names_;
+  const Names& names_;
+  std::vector<std::uint32_t> ids_;  // by name
+  std::vector<std::uint32_t> values_;
 };
 
 // Greedy, a case at a time, each case one test: the first test (in the
@@ -394,24 +791,24 @@ class Targets {
 // every decision, has fewer cases than targets, and has fewer entries (cases
 // and `otherwise`) than decisions: simpler than listing them. Cost: at most
 // targets - 1 rounds, each O(tests true over the decisions left + tests).
-std::optional<DecisionList> learn_list(const Decisions& all,
-                                       const std::vector<AttributeTest>& tests,
-                                       const Targets& targets) {
-  const std::vector<Decision>& decisions = all.items;
-  static const std::vector<std::uint32_t> kNone;
-  auto world_of = [&](const Decision& d) -> const std::vector<std::uint32_t>& {
-    return d.world == kNoWorld ? kNone : all.worlds->facts(d.world);
+std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& tests,
+                                       const std::vector<std::string>& targets) {
+  auto world_of = [&](std::size_t i) -> std::span<const std::uint32_t> {
+    return decisions.world[i] == kNoWorld ? std::span<const std::uint32_t>{}
+                                          : decisions.worlds->facts(decisions.world[i]);
   };
   if (decisions.size() < 3 || targets.size() < 2) return std::nullopt;
   constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
   constexpr std::uint32_t kNoTarget = kMixed - 1;
+  const std::uint32_t offset = tests.offset();
   std::vector<char> alive(decisions.size(), 1);
   std::vector<std::size_t> left(targets.size(), 0);
-  for (const auto& d : decisions) ++left[d.target];
+  for (std::uint32_t target : decisions.target) ++left[target];
   DecisionList list;
   list.decisions = decisions.size();
-  std::vector<std::size_t> covered(tests.size());
-  std::vector<std::uint32_t> target_of(tests.size());
+  const std::size_t test_count = tests.size();
+  std::vector<std::size_t> covered(test_count);
+  std::vector<std::uint32_t> target_of(test_count);
   while (true) {
     const auto remaining = static_cast<std::size_t>(
         std::count_if(left.begin(), left.end(), [](std::size_t n) { return n > 0; }));
@@ -419,7 +816,7 @@ std::optional<DecisionList> learn_list(const Decisions& all,
       const auto last = static_cast<std::size_t>(
           std::find_if(left.begin(), left.end(), [](std::size_t n) { return n > 0; }) -
           left.begin());
-      list.otherwise = targets.name(static_cast<std::uint32_t>(last));
+      list.otherwise = targets[last];
       break;
     }
     if (list.cases.size() + 1 >= targets.size()) return std::nullopt;
@@ -427,19 +824,20 @@ std::optional<DecisionList> learn_list(const Decisions& all,
     std::fill(target_of.begin(), target_of.end(), kNoTarget);
     for (std::size_t i = 0; i < decisions.size(); ++i) {
       if (!alive[i]) continue;
+      const std::uint32_t target = decisions.target[i];
       auto count = [&](std::uint32_t t) {
         ++covered[t];
         if (target_of[t] == kNoTarget) {
-          target_of[t] = decisions[i].target;
-        } else if (target_of[t] != decisions[i].target) {
+          target_of[t] = target;
+        } else if (target_of[t] != target) {
           target_of[t] = kMixed;
         }
       };
-      for (std::uint32_t t : decisions[i].holds) count(t);
-      for (std::uint32_t t : world_of(decisions[i])) count(all.offset + t);
+      for (std::uint32_t t : decisions.holds_of(i)) count(t);
+      for (std::uint32_t t : world_of(i)) count(offset + t);
     }
     std::optional<std::uint32_t> best;
-    for (std::uint32_t t = 0; t < tests.size(); ++t) {
+    for (std::uint32_t t = 0; t < test_count; ++t) {
       if (covered[t] == 0 || target_of[t] >= kNoTarget) continue;
       const bool finishes = remaining == 2 && covered[t] == left[target_of[t]];
       if (finishes) {
@@ -451,16 +849,16 @@ std::optional<DecisionList> learn_list(const Decisions& all,
     if (!best) return std::nullopt;
     const std::uint32_t chosen = *best;
     list.cases.push_back(
-        DecisionCase{{tests[chosen]}, targets.name(target_of[chosen]), covered[chosen]});
+        DecisionCase{{tests.at(chosen)}, targets[target_of[chosen]], covered[chosen]});
     for (std::size_t i = 0; i < decisions.size(); ++i) {
       if (!alive[i]) continue;
-      const auto& own = decisions[i].holds;
-      const auto& world = world_of(decisions[i]);
-      if (chosen < all.offset
+      const auto own = decisions.holds_of(i);
+      const auto world = world_of(i);
+      if (chosen < offset
               ? std::binary_search(own.begin(), own.end(), chosen)
-              : std::binary_search(world.begin(), world.end(), chosen - all.offset)) {
+              : std::binary_search(world.begin(), world.end(), chosen - offset)) {
         alive[i] = 0;
-        --left[decisions[i].target];
+        --left[decisions.target[i]];
       }
     }
   }
@@ -470,45 +868,40 @@ std::optional<DecisionList> learn_list(const Decisions& all,
 }
 
 // ---------------------------------------------------------------------------
-// One behavior's parameter: its uses across the demonstrations.
+// One behavior's parameter: the values its uses gave, in the demonstrations'
+// order.
 
-struct Use {
-  std::size_t demo = 0;
-  std::size_t step = 0;
-  std::string value;
-};
-
-std::vector<Use> uses_of(const Task& task, std::string_view behavior,
-                         std::string_view name) {
-  std::vector<Use> uses;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    const auto& steps = task.demonstrations[d].steps;
-    for (std::size_t i = 0; i < steps.size(); ++i) {
-      if (steps[i].behavior != behavior) continue;
-      if (const Argument* argument = argument_of(steps[i], name)) {
-        uses.push_back(Use{d, i, argument->value});
-      }
-    }
+std::vector<std::uint32_t> uses_of(const Numbered& n, std::size_t behavior,
+                                   std::size_t parameter) {
+  const std::size_t count = n.task.catalogue.behaviors()[behavior].parameters.size();
+  const auto& occurrences = n.steps.of(behavior);
+  std::vector<std::uint32_t> uses;
+  for (std::size_t o = 0; o < occurrences.size(); ++o) {
+    const std::uint32_t value = n.steps.value(behavior, o, parameter, count);
+    if (value != kNone) uses.push_back(value);
   }
   return uses;
 }
 
-std::vector<std::string> distinct_in_order(const std::vector<Use>& uses) {
+std::vector<std::string> distinct_in_order(const Names& names,
+                                           const std::vector<std::uint32_t>& uses) {
   std::vector<std::string> seen;
-  std::set<std::string, std::less<>> known;
-  for (const auto& use : uses) {
-    if (known.insert(use.value).second) seen.push_back(use.value);
+  std::vector<std::uint32_t> known;
+  for (std::uint32_t use : uses) {
+    if (std::find(known.begin(), known.end(), use) != known.end()) continue;
+    known.push_back(use);
+    seen.push_back(names.text(use));
   }
   return seen;
 }
 
-void learn_number(LearnedParameter& learned, const std::vector<Use>& uses,
-                  const ParameterSpec& spec) {
+void learn_number(LearnedParameter& learned, const Names& names,
+                  const std::vector<std::uint32_t>& uses, const ParameterSpec& spec) {
   learned.unit = spec.unit;
   Amount sum;
   std::int64_t count = 0;
-  for (const auto& use : uses) {
-    std::optional<Amount> value = attribute_number(use.value);
+  for (std::uint32_t use : uses) {
+    const std::optional<Amount>& value = names.number(use);
     if (!value) continue;  // validate() rejects it; nothing to learn of it
     if (!learned.low || *value < *learned.low) learned.low = *value;
     if (!learned.high || *value > *learned.high) learned.high = *value;
@@ -526,72 +919,60 @@ void learn_number(LearnedParameter& learned, const std::vector<Use>& uses,
   learned.target = Amount(sum.num() / g, den);
 }
 
-// The decisions of one object or number parameter for a rule: the tests
-// true at each step (of the arguments declared before it, and, with
-// `world`, of every object present) and the value given.
-Decisions rule_decisions(const Task& task, const Worlds& worlds,
-                         const BehaviorSpec& behavior, std::size_t parameter, bool world,
-                         TestTable& tests, Targets& targets) {
-  Decisions decisions;
-  if (world) decisions.worlds = &worlds;
-  const std::string& name = behavior.parameters[parameter].name;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    const auto& steps = task.demonstrations[d].steps;
-    for (std::size_t i = 0; i < steps.size(); ++i) {
-      const Step& step = steps[i];
-      if (step.behavior != behavior.id) continue;
-      const Argument* given = argument_of(step, name);
-      if (!given) continue;
-      const std::size_t index = worlds.index(d, i);
-      const WorldState& state = worlds.world(index);
-      Decision decision;
-      decision.target = targets.id(given->value);
-      for (std::size_t q = 0; q < parameter; ++q) {
-        const ParameterSpec& earlier = behavior.parameters[q];
-        if (earlier.kind != ParameterKind::object) continue;
-        const Argument* other = argument_of(step, earlier.name);
-        if (!other) continue;
-        auto object = state.find(other->value);
-        if (object == state.end()) continue;
-        for (const auto& [key, value] : object->second) {
-          decision.holds.push_back(tests.id(earlier.name, key, value));
-        }
-      }
-      if (world) decision.world = index;
-      decisions.items.push_back(std::move(decision));
-    }
-  }
-  return decisions;
-}
-
-std::optional<DecisionList> learn_rule(const Task& task, const Worlds& worlds,
-                                       const BehaviorSpec& behavior,
+// The rule naming one object or number parameter's value: the decisions
+// are its uses, each with the tests true at its step (of the arguments
+// declared before it, and, with `world`, of every object present) and the
+// value given.
+std::optional<DecisionList> learn_rule(const Numbered& n, std::size_t b,
                                        std::size_t parameter, bool world) {
+  const auto& parameters = n.task.catalogue.behaviors()[b].parameters;
+  const auto& occurrences = n.steps.of(b);
+  Decisions decisions;
+  if (world) decisions.worlds = &n.worlds;
+  Targets targets(n.names);
   TestTable table;
-  Targets targets;
-  Decisions decisions =
-      rule_decisions(task, worlds, behavior, parameter, world, table, targets);
-  const std::vector<AttributeTest> tests = tests_of(decisions, table);
-  return learn_list(decisions, tests, targets);
+  for (std::size_t o = 0; o < occurrences.size(); ++o) {
+    const std::uint32_t given = n.steps.value(b, o, parameter, parameters.size());
+    if (given == kNone) continue;
+    const std::size_t at = occurrences[o].world;
+    for (std::size_t q = 0; q < parameter; ++q) {
+      if (parameters[q].kind != ParameterKind::object) continue;
+      const std::uint32_t other = n.steps.value(b, o, q, parameters.size());
+      if (other == kNone) continue;
+      const std::uint32_t entry = n.worlds.find(at, other);
+      if (entry == kNone) continue;
+      const std::uint32_t subject = n.names.id(parameters[q].name);
+      for (const Pair& pair : n.worlds.attributes(entry))
+        decisions.holds.push_back(table.id(Triple{subject, pair.key, pair.value}));
+    }
+    decisions.close(targets.id(given), world ? at : kNoWorld);
+  }
+  const Tests tests = number_tests(n.names, decisions, table);
+  return learn_list(decisions, tests, targets.names());
 }
 
 // ---------------------------------------------------------------------------
 // Object choices: which of the objects of the category present the teacher
 // took, where two or more were.
 
-struct ChoiceDecision {
-  // The candidates' attributes, by name (in Worlds, which outlive them).
-  std::vector<const Attributes*> copies;
-  std::size_t chosen = 0;  // index in copies
-  std::size_t first_not_used = 0;
+// Every decision's candidates (entries of its world), one after another.
+struct ChoiceDecisions {
+  std::vector<std::uint32_t> candidates;
+  std::vector<std::uint32_t> first{0};  // by decision, into candidates
+  std::vector<std::uint32_t> chosen;          // by decision: index among its candidates
+  std::vector<std::uint32_t> first_not_used;  // by decision: likewise
+  [[nodiscard]] std::size_t size() const { return chosen.size(); }
+  [[nodiscard]] std::span<const std::uint32_t> of(std::size_t i) const {
+    return {candidates.data() + first[i], candidates.data() + first[i + 1]};
+  }
 };
 
 struct Preference {
-  std::optional<std::pair<std::string, std::string>> prefer;
-  std::string order_by;
+  std::optional<Pair> prefer;
+  std::uint32_t order_by = kNone;
   bool descending = false;
   [[nodiscard]] int parts() const {
-    return (prefer ? 1 : 0) + (order_by.empty() ? 0 : 1);
+    return (prefer ? 1 : 0) + (order_by == kNone ? 0 : 1);
   }
 };
 
@@ -599,81 +980,82 @@ struct Preference {
 // certain: none meets the test, several are left with no order, an order
 // attribute missing or not a number, or a tie. (So a learned choice never
 // relies on a tie-break.)
-std::optional<std::size_t> predict(const ChoiceDecision& decision,
+std::optional<std::size_t> predict(const Numbered& n, std::span<const std::uint32_t> candidates,
                                    const Preference& preference) {
   std::optional<std::size_t> best;
-  std::optional<Amount> best_key;
+  const Amount* best_key = nullptr;
   std::size_t left = 0;
   bool tie = false;
-  for (std::size_t c = 0; c < decision.copies.size(); ++c) {
-    const Attributes& attributes = *decision.copies[c];
-    if (preference.prefer) {
-      auto it = attributes.find(preference.prefer->first);
-      if (it == attributes.end() || it->second != preference.prefer->second) continue;
-    }
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const PairSpan attributes = n.worlds.attributes(candidates[c]);
+    if (preference.prefer &&
+        value_in(attributes, preference.prefer->key) != preference.prefer->value)
+      continue;
     ++left;
-    if (preference.order_by.empty()) {
+    if (preference.order_by == kNone) {
       best = c;
       continue;
     }
-    auto it = attributes.find(preference.order_by);
-    if (it == attributes.end()) return std::nullopt;
-    std::optional<Amount> key = attribute_number(it->second);
+    const std::uint32_t value = value_in(attributes, preference.order_by);
+    if (value == kNone) return std::nullopt;
+    const std::optional<Amount>& key = n.names.number(value);
     if (!key) return std::nullopt;
     if (!best_key || (preference.descending ? *key > *best_key : *key < *best_key)) {
       best = c;
-      best_key = key;
+      best_key = &*key;
       tie = false;
     } else if (*key == *best_key) {
       tie = true;
     }
   }
-  if (left == 0 || tie || (preference.order_by.empty() && left != 1)) return std::nullopt;
+  if (left == 0 || tie || (preference.order_by == kNone && left != 1)) return std::nullopt;
   return best;
 }
 
-std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& worlds,
-                                             const std::string& behavior,
-                                             const std::string& name,
-                                             const Category& category, bool quantified) {
-  std::vector<ChoiceDecision> decisions;
+ChoiceDecisions choice_decisions(const Numbered& n, std::size_t b, std::size_t parameter,
+                                 const NumberedCategory& category, bool quantified) {
+  const auto& parameters = n.task.catalogue.behaviors()[b].parameters;
+  const auto& occurrences = n.steps.of(b);
+  ChoiceDecisions decisions;
   // The objects of the category in a world, found once for the steps that
   // share the world (a stretch between two recorded states; every
   // demonstration that records none).
   std::size_t members_of = kNoWorld;
-  std::vector<const WorldState::value_type*> members;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    const auto& steps = task.demonstrations[d].steps;
-    std::set<std::string_view, std::less<>> used;
-    for (std::size_t i = 0; i < steps.size(); ++i) {
-      const Step& step = steps[i];
-      if (step.behavior != behavior) continue;
-      const Argument* given = argument_of(step, name);
-      if (!given) continue;
-      if (const std::size_t index = worlds.index(d, i); index != members_of) {
-        members.clear();
-        for (const auto& entry : worlds.world(index)) {
-          if (in_category(entry.second, category)) members.push_back(&entry);
-        }
-        members_of = index;
+  std::vector<std::uint32_t> members;
+  // The objects used in the demonstration so far: those marked with it.
+  std::vector<std::size_t> used(n.names.size(), kNoWorld);
+  for (std::size_t o = 0; o < occurrences.size(); ++o) {
+    const std::uint32_t given = n.steps.value(b, o, parameter, parameters.size());
+    if (given == kNone) continue;
+    const std::size_t demo = occurrences[o].demo;
+    if (const std::size_t index = occurrences[o].world; index != members_of) {
+      members.clear();
+      for (std::uint32_t e = n.worlds.first(index); e < n.worlds.end(index); ++e) {
+        if (category.contains(n.worlds.attributes(e))) members.push_back(e);
       }
-      ChoiceDecision decision;
-      std::optional<std::size_t> chosen;
-      std::optional<std::size_t> first_not_used;
-      for (const auto* member : members) {
-        const auto& [object, attributes] = *member;
-        if (quantified && used.contains(object) && object != given->value) continue;
-        if (object == given->value) chosen = decision.copies.size();
-        if (!first_not_used && !used.contains(object))
-          first_not_used = decision.copies.size();
-        decision.copies.push_back(&attributes);
-      }
-      used.insert(given->value);
-      if (!chosen || decision.copies.size() < 2) continue;
-      decision.chosen = *chosen;
-      decision.first_not_used = first_not_used.value_or(0);
-      decisions.push_back(std::move(decision));
+      members_of = index;
     }
+    std::optional<std::uint32_t> chosen;
+    std::optional<std::uint32_t> first_not_used;
+    std::uint32_t count = 0;
+    const std::size_t start = decisions.candidates.size();
+    for (std::uint32_t member : members) {
+      const std::uint32_t object = n.worlds.object(member);
+      const bool was_used = used[object] == demo;
+      if (quantified && was_used && object != given) continue;
+      if (object == given) chosen = count;
+      if (!first_not_used && !was_used) first_not_used = count;
+      decisions.candidates.push_back(member);
+      ++count;
+    }
+    used[given] = demo;
+    if (!chosen || count < 2) {
+      decisions.candidates.resize(start);
+      continue;
+    }
+    decisions.first.push_back(static_cast<std::uint32_t>(decisions.candidates.size()));
+    decisions.chosen.push_back(*chosen);
+    decisions.first_not_used.push_back(first_not_used.value_or(0));
   }
   return decisions;
 }
@@ -685,57 +1067,64 @@ std::vector<ChoiceDecision> choice_decisions(const Task& task, const Worlds& wor
 // Search: (1 + tests on the candidates' non-number attributes) x (1 + 2 x
 // their number attributes) preferences, each over every decision's
 // candidates.
-std::optional<ObjectChoice> learn_choice(const Task& task, const Worlds& worlds,
-                                         const std::string& behavior,
-                                         const std::string& name,
-                                         const Category& category, bool quantified) {
-  const std::vector<ChoiceDecision> decisions =
-      choice_decisions(task, worlds, behavior, name, category, quantified);
-  if (decisions.empty()) return std::nullopt;
-  std::set<std::pair<std::string, std::string>> tests;
-  std::set<std::string> orders;
-  std::set<const Attributes*> read;  // candidates shared by the steps of one world
-  for (const auto& decision : decisions) {
-    for (const Attributes* attributes : decision.copies) {
-      if (!read.insert(attributes).second) continue;
-      for (const auto& [key, value] : *attributes) {
-        if (attribute_number(value)) {
-          orders.insert(key);
-        } else if (!category.shared.contains(key)) {
-          tests.emplace(key, value);
-        }
+std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
+                                         std::size_t parameter, const Category& category,
+                                         bool quantified) {
+  const NumberedCategory numbered(category, n.names);
+  const ChoiceDecisions decisions = choice_decisions(n, b, parameter, numbered, quantified);
+  if (decisions.size() == 0) return std::nullopt;
+  // The candidates' attributes, each entry read once (the steps of one world
+  // share them), each test and order attribute kept once.
+  std::vector<char> read(n.worlds.entries(), 0);
+  std::vector<char> ordered(n.names.size(), 0);
+  std::unordered_set<std::uint64_t> tested;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> tests;
+  std::vector<std::uint32_t> orders;
+  for (std::uint32_t entry : decisions.candidates) {
+    if (read[entry]) continue;
+    read[entry] = 1;
+    for (const Pair& pair : n.worlds.attributes(entry)) {
+      if (n.names.number(pair.value)) {
+        if (!ordered[pair.key]) orders.push_back(pair.key);
+        ordered[pair.key] = 1;
+      } else if (!numbered.shares_key(pair.key) &&
+                 tested.insert(std::uint64_t{pair.key} << 32 | pair.value).second) {
+        tests.emplace_back(pair.key, pair.value);
       }
     }
   }
+  std::sort(tests.begin(), tests.end());
+  std::sort(orders.begin(), orders.end());
   std::vector<Preference> preferences;
-  std::vector<std::optional<std::pair<std::string, std::string>>> prefers{std::nullopt};
-  for (const auto& test : tests) prefers.emplace_back(test);
+  std::vector<std::optional<Pair>> prefers{std::nullopt};
+  for (const auto& [key, value] : tests) prefers.emplace_back(Pair{key, value});
   for (const auto& prefer : prefers) {
-    if (prefer) preferences.push_back(Preference{prefer, "", false});
-    for (const auto& order : orders) {
+    if (prefer) preferences.push_back(Preference{prefer, kNone, false});
+    for (std::uint32_t order : orders) {
       preferences.push_back(Preference{prefer, order, false});
       preferences.push_back(Preference{prefer, order, true});
     }
   }
   std::stable_sort(
       preferences.begin(), preferences.end(),
-      [](const Preference& a, const Preference& b) { return a.parts() < b.parts(); });
+      [](const Preference& a, const Preference& c) { return a.parts() < c.parts(); });
   std::size_t baseline = 0;
-  for (const auto& decision : decisions) {
-    if (decision.first_not_used == decision.chosen) ++baseline;
+  for (std::size_t i = 0; i < decisions.size(); ++i) {
+    if (decisions.first_not_used[i] == decisions.chosen[i]) ++baseline;
   }
   if (baseline == decisions.size()) return std::nullopt;
   for (const auto& preference : preferences) {
-    const bool all = std::all_of(
-        decisions.begin(), decisions.end(),
-        [&](const ChoiceDecision& d) { return predict(d, preference) == d.chosen; });
+    bool all = true;
+    for (std::size_t i = 0; i < decisions.size() && all; ++i) {
+      all = predict(n, decisions.of(i), preference) == decisions.chosen[i];
+    }
     if (!all) continue;
     ObjectChoice choice;
     if (preference.prefer) {
-      choice.prefer.push_back(
-          AttributeTest{"", preference.prefer->first, preference.prefer->second, false});
+      choice.prefer.push_back(AttributeTest{"", n.names.text(preference.prefer->key),
+                                            n.names.text(preference.prefer->value), false});
     }
-    choice.order_by = preference.order_by;
+    if (preference.order_by != kNone) choice.order_by = n.names.text(preference.order_by);
     choice.descending = preference.descending;
     choice.correct = decisions.size();
     choice.decisions = decisions.size();
@@ -770,35 +1159,54 @@ Category as_exclusion(Category category, const ObjectTable& universe) {
   return category;
 }
 
-std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& worlds,
-                                           const std::string& behavior,
-                                           const std::string& name,
+std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
+                                           std::size_t parameter,
                                            const ObjectTable& universe) {
-  std::vector<std::set<std::string_view, std::less<>>> done(task.demonstrations.size());
+  const auto& behavior = n.task.catalogue.behaviors()[b];
+  const auto& occurrences = n.steps.of(b);
+  const std::size_t demos = n.task.demonstrations.size();
+  // The objects done in each demonstration, one after another (the
+  // occurrences are in the demonstrations' order), each marked with it.
+  std::vector<std::uint32_t> done;
+  std::vector<std::size_t> done_first(demos + 1, 0);
+  std::vector<std::size_t> mark(n.names.size(), kNoWorld);
+  std::vector<char> known(n.names.size(), 0);
   std::vector<std::string> seen;
-  std::set<std::string, std::less<>> known;
-  std::size_t showing = 0;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    for (const auto& step : task.demonstrations[d].steps) {
-      if (step.behavior != behavior) continue;
-      const Argument* given = argument_of(step, name);
-      if (!given || !done[d].insert(given->value).second) return std::nullopt;  // twice
-      if (known.insert(given->value).second) seen.push_back(given->value);
+  for (std::size_t o = 0; o < occurrences.size(); ++o) {
+    const std::uint32_t given =
+        n.steps.value(b, o, parameter, behavior.parameters.size());
+    const std::size_t demo = occurrences[o].demo;
+    if (given == kNone || mark[given] == demo) return std::nullopt;  // twice
+    mark[given] = demo;
+    done.push_back(given);
+    ++done_first[demo + 1];
+    if (!known[given]) {
+      known[given] = 1;
+      seen.push_back(n.names.text(given));
     }
-    if (!done[d].empty()) ++showing;
+  }
+  std::size_t showing = 0;
+  for (std::size_t d = 0; d < demos; ++d) {
+    if (done_first[d + 1] > 0) ++showing;
+    done_first[d + 1] += done_first[d];
   }
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // Judged against the universe, which holds every object of the scenes.
   Category category = as_exclusion(category_of(seen, universe), universe);
-  Quantifier quantifier{behavior, name, category, task.demonstrations.size(), {}};
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+  const NumberedCategory numbered(category, n.names);
+  Quantifier quantifier{behavior.id, behavior.parameters[parameter].name, category, demos,
+                        {}};
+  std::fill(mark.begin(), mark.end(), kNoWorld);
+  for (std::size_t d = 0; d < demos; ++d) {
+    for (std::size_t k = done_first[d]; k < done_first[d + 1]; ++k) mark[done[k]] = d;
+    const std::size_t scene = n.worlds.scene(d);
     std::size_t present = 0;
-    for (const auto& [object, attributes] : worlds.scene(d)) {
-      if (!in_category(attributes, category)) continue;
-      if (!done[d].contains(object)) return std::nullopt;  // one left out
+    for (std::uint32_t e = n.worlds.first(scene); e < n.worlds.end(scene); ++e) {
+      if (!numbered.contains(n.worlds.attributes(e))) continue;
+      if (mark[n.worlds.object(e)] != d) return std::nullopt;  // one left out
       ++present;
     }
-    if (present != done[d].size())
+    if (present != done_first[d + 1] - done_first[d])
       return std::nullopt;  // one not of the category, or absent
     quantifier.counts.push_back(present);
   }
@@ -809,32 +1217,32 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& world
 // Behavior choices: behaviors never done in the same demonstration, chosen
 // by the world before the first step of the one done.
 
-std::vector<std::vector<std::string>> exclusive_groups(const Task& task) {
-  const auto& behaviors = task.catalogue.behaviors();
-  const std::size_t n = behaviors.size();
-  std::vector<char> together(n * n, 0);
-  std::vector<char> occurs(n, 0);
+std::vector<std::vector<std::size_t>> exclusive_groups(const Numbered& n) {
+  const std::size_t count = n.task.catalogue.behaviors().size();
+  std::vector<char> together(count * count, 0);
+  std::vector<char> occurs(count, 0);
   std::vector<std::size_t> present;
-  for (const auto& demo : task.demonstrations) {
-    std::set<std::size_t> in_demo;
-    for (const auto& step : demo.steps) {
-      if (auto index = task.catalogue.index_of(step.behavior)) in_demo.insert(*index);
+  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+    present.clear();
+    for (std::uint32_t b : n.steps.behaviors(d)) {
+      if (b != kNone) present.push_back(b);
     }
-    present.assign(in_demo.begin(), in_demo.end());
+    std::sort(present.begin(), present.end());
+    present.erase(std::unique(present.begin(), present.end()), present.end());
     for (std::size_t a : present) {
       occurs[a] = 1;
-      for (std::size_t b : present) together[a * n + b] = 1;
+      for (std::size_t b : present) together[a * count + b] = 1;
     }
   }
   // Greedy in catalogue order: a behavior joins the first group none of
   // whose members it was ever done with.
   std::vector<std::vector<std::size_t>> groups;
-  for (std::size_t a = 0; a < n; ++a) {
+  for (std::size_t a = 0; a < count; ++a) {
     if (!occurs[a]) continue;
     bool placed = false;
     for (auto& group : groups) {
       if (std::none_of(group.begin(), group.end(),
-                       [&](std::size_t b) { return together[a * n + b]; })) {
+                       [&](std::size_t b) { return together[a * count + b]; })) {
         group.push_back(a);
         placed = true;
         break;
@@ -842,61 +1250,57 @@ std::vector<std::vector<std::string>> exclusive_groups(const Task& task) {
     }
     if (!placed) groups.push_back({a});
   }
-  std::vector<std::vector<std::string>> named;
-  for (const auto& group : groups) {
-    if (group.size() < 2) continue;
-    std::vector<std::string> ids;
-    for (std::size_t b : group) ids.push_back(behaviors[b].id);
-    named.push_back(std::move(ids));
-  }
-  return named;
+  std::erase_if(groups, [](const auto& group) { return group.size() < 2; });
+  return groups;
 }
 
-std::optional<BehaviorChoice> learn_behavior_choice(
-    const Task& task, const Worlds& worlds, const std::vector<std::string>& options) {
-  TestTable table;
-  Targets targets;
+std::optional<BehaviorChoice> learn_behavior_choice(const Numbered& n,
+                                                    const std::vector<std::size_t>& group) {
+  const auto& behaviors = n.task.catalogue.behaviors();
   Decisions decisions;
-  decisions.worlds = &worlds;
-  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-    const auto& steps = task.demonstrations[d].steps;
+  decisions.worlds = &n.worlds;
+  // The behaviors as targets, numbered by first appearance.
+  std::vector<std::uint32_t> target_of(behaviors.size(), kNone);
+  std::vector<std::string> target_names;
+  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+    const auto steps = n.steps.behaviors(d);
     for (std::size_t i = 0; i < steps.size(); ++i) {
-      const std::string& behavior = steps[i].behavior;
-      if (std::find(options.begin(), options.end(), behavior) == options.end()) continue;
-      Decision decision;
-      decision.target = targets.id(behavior);
-      decision.world = worlds.index(d, i);
-      decisions.items.push_back(std::move(decision));
+      const std::uint32_t b = steps[i];
+      if (b == kNone || std::find(group.begin(), group.end(), b) == group.end()) continue;
+      if (target_of[b] == kNone) {
+        target_of[b] = static_cast<std::uint32_t>(target_names.size());
+        target_names.push_back(behaviors[b].id);
+      }
+      decisions.close(target_of[b], n.worlds.index(d, i));
       break;  // the first step of the one done
     }
   }
-  const std::vector<AttributeTest> tests = tests_of(decisions, table);
-  std::optional<DecisionList> rule = learn_list(decisions, tests, targets);
+  const Tests tests = number_tests(n.names, decisions, TestTable{});
+  std::optional<DecisionList> rule = learn_list(decisions, tests, target_names);
   if (!rule) return std::nullopt;
+  std::vector<std::string> options;
+  for (std::size_t b : group) options.push_back(behaviors[b].id);
   return BehaviorChoice{options, *rule};
 }
 
 // ---------------------------------------------------------------------------
 
-LearnedParameter learn_one(const Task& task, const Worlds& worlds,
-                           const BehaviorSpec& behavior, std::size_t parameter,
-                           const std::vector<Use>& uses, const ObjectTable& universe,
-                           const Quantifier* quantifier) {
+LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t parameter,
+                           const std::vector<std::uint32_t>& uses,
+                           const ObjectTable& universe, const Quantifier* quantifier) {
+  const BehaviorSpec& behavior = n.task.catalogue.behaviors()[b];
   const ParameterSpec& spec = behavior.parameters[parameter];
   LearnedParameter learned;
   learned.behavior = behavior.id;
   learned.name = spec.name;
   learned.kind = spec.kind;
   learned.uses = uses.size();
-  learned.seen = distinct_in_order(uses);
+  learned.seen = distinct_in_order(n.names, uses);
   if (learned.seen.size() == 1) learned.constant = learned.seen.front();
   if (spec.kind == ParameterKind::number) {
-    learn_number(learned, uses, spec);
-    if (!learned.constant)
-      learned.rule = learn_rule(task, worlds, behavior, parameter, false);
-    if (!learned.constant && !learned.rule) {
-      learned.rule = learn_rule(task, worlds, behavior, parameter, true);
-    }
+    learn_number(learned, n.names, uses, spec);
+    if (!learned.constant) learned.rule = learn_rule(n, b, parameter, false);
+    if (!learned.constant && !learned.rule) learned.rule = learn_rule(n, b, parameter, true);
     return learned;
   }
   learned.category = category_of(learned.seen, universe);
@@ -907,55 +1311,56 @@ LearnedParameter learn_one(const Task& task, const Worlds& worlds,
   // What the step itself says (an earlier argument), then which of the
   // qualifying objects, then the world naming the value; a quantified
   // parameter's value is "each one": no rule names it.
-  learned.rule = learn_rule(task, worlds, behavior, parameter, false);
+  learned.rule = learn_rule(n, b, parameter, false);
   if (!learned.rule) {
-    learned.choice = learn_choice(task, worlds, behavior.id, spec.name, learned.category,
-                                  quantifier != nullptr);
+    learned.choice = learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
   }
   if (!learned.rule && !learned.choice && !quantifier) {
-    learned.rule = learn_rule(task, worlds, behavior, parameter, true);
+    learned.rule = learn_rule(n, b, parameter, true);
   }
   return learned;
 }
 
 ParameterModel learn(const Task& task) {
   ParameterModel model;
-  const bool any_parameter =
-      std::any_of(task.catalogue.behaviors().begin(), task.catalogue.behaviors().end(),
-                  [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+  const auto& behaviors = task.catalogue.behaviors();
+  const bool any_parameter = std::any_of(behaviors.begin(), behaviors.end(),
+                                         [](const BehaviorSpec& b) { return !b.parameters.empty(); });
   const bool states = has_states(task);
   if (!any_parameter && !states) return model;
-  const Worlds worlds(task);
+  const Names names = names_of(task);
+  const Worlds worlds(task, names);
+  const Steps steps(task, names, worlds);
+  const Numbered numbered{task, names, worlds, steps};
   if (any_parameter) {
     const ObjectTable universe = universe_of(task);
-    for (const auto& behavior : task.catalogue.behaviors()) {
-      for (const auto& spec : behavior.parameters) {
-        if (spec.kind != ParameterKind::object) continue;
-        if (auto q = learn_quantifier(task, worlds, behavior.id, spec.name, universe)) {
+    for (std::size_t b = 0; b < behaviors.size(); ++b) {
+      const BehaviorSpec& behavior = behaviors[b];
+      for (std::size_t p = 0; p < behavior.parameters.size(); ++p) {
+        if (behavior.parameters[p].kind != ParameterKind::object) continue;
+        if (auto q = learn_quantifier(numbered, b, p, universe)) {
           model.quantifiers.push_back(std::move(*q));
           break;  // one quantifier a behavior
         }
       }
       for (std::size_t p = 0; p < behavior.parameters.size(); ++p) {
-        std::vector<Use> uses = uses_of(task, behavior.id, behavior.parameters[p].name);
+        const std::vector<std::uint32_t> uses = uses_of(numbered, b, p);
         if (uses.empty()) continue;
         const Quantifier* q = model.quantifier(behavior.id);
         if (q && q->parameter != behavior.parameters[p].name) q = nullptr;
-        model.parameters.push_back(
-            learn_one(task, worlds, behavior, p, uses, universe, q));
+        model.parameters.push_back(learn_one(numbered, b, p, uses, universe, q));
       }
     }
   }
   if (states) {
-    for (const auto& options : exclusive_groups(task)) {
-      if (auto choice = learn_behavior_choice(task, worlds, options)) {
+    for (const auto& group : exclusive_groups(numbered)) {
+      if (auto choice = learn_behavior_choice(numbered, group)) {
         model.choices.push_back(std::move(*choice));
       }
     }
   }
   return model;
 }
-
 // ---------------------------------------------------------------------------
 // Words (docs/parameters.md, "In words").
 
