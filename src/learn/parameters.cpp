@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <compare>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -94,16 +95,31 @@ const Argument* argument_of(const Step& step, std::string_view name) {
 // number once.
 class Names {
  public:
-  // Before seal(): a string the learners may compare.
-  void add(std::string_view name) { ids_.try_emplace(name, kNone); }
-  void seal() {
-    names_.reserve(ids_.size());
-    for (const auto& entry : ids_) names_.push_back(entry.first);
-    std::sort(names_.begin(), names_.end());
+  // Before seal(): a string the learners may compare, its number (as first
+  // met, until seal()) kept on `tape` in the order it is read.
+  void add(std::string_view name, std::vector<std::uint32_t>& tape) {
+    auto [it, added] = ids_.try_emplace(name, static_cast<std::uint32_t>(names_.size()));
+    if (added) names_.push_back(name);
+    tape.push_back(it->second);
+  }
+  // Numbers the strings in their sorted order, on the tapes too.
+  void seal(std::initializer_list<std::vector<std::uint32_t>*> tapes) {
+    std::vector<std::uint32_t> order(names_.size());
+    std::iota(order.begin(), order.end(), 0U);
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return names_[a] < names_[b]; });
+    std::vector<std::uint32_t> rank(names_.size());
+    std::vector<std::string_view> sorted(names_.size());
     numbers_.reserve(names_.size());
-    for (std::size_t i = 0; i < names_.size(); ++i) {
-      ids_.find(names_[i])->second = static_cast<std::uint32_t>(i);
-      numbers_.push_back(attribute_number(names_[i]));
+    for (std::uint32_t r = 0; r < order.size(); ++r) {
+      rank[order[r]] = r;
+      sorted[r] = names_[order[r]];
+      numbers_.push_back(attribute_number(sorted[r]));
+    }
+    names_ = std::move(sorted);
+    for (auto& entry : ids_) entry.second = rank[entry.second];
+    for (auto* tape : tapes) {
+      for (auto& id : *tape) id = rank[id];
     }
   }
   // kNone for a string no object, attribute or argument has.
@@ -124,33 +140,67 @@ class Names {
   std::vector<std::optional<Amount>> numbers_;
 };
 
-Names names_of(const Task& task) {
+// The numbers of the task's strings, in the order they are read (so that
+// each string is looked up once): the declared objects (each its name, then
+// its attributes' keys and values), the recorded states (likewise, each
+// object of each state of each demonstration) and the steps' argument
+// values.
+struct Tapes {
+  std::vector<std::uint32_t> declared;
+  std::vector<std::uint32_t> states;
+  std::vector<std::size_t> state_first;  // by state (of every demonstration), into states
+  std::vector<std::size_t> demo_first;   // by demonstration: its first state's index
+  std::vector<std::uint32_t> arguments;
+  std::vector<std::uint32_t> parameters;  // unread: the names only
+};
+
+Names names_of(const Task& task, Tapes& tapes) {
+  // The tapes' lengths first (sizes, no string read): each made once.
+  std::size_t declared = 0;
+  std::size_t states = 0;
+  std::size_t on_states = 0;
+  std::size_t arguments = 0;
+  for (const auto& object : task.objects) declared += 1 + 2 * object.attributes.size();
+  for (const auto& demo : task.demonstrations) {
+    states += demo.states.size();
+    for (const auto& state : demo.states) {
+      for (const auto& object : state.objects) on_states += 1 + 2 * object.attributes.size();
+    }
+    for (const auto& step : demo.steps) arguments += step.arguments.size();
+  }
+  tapes.declared.reserve(declared);
+  tapes.states.reserve(on_states);
+  tapes.state_first.reserve(states);
+  tapes.demo_first.reserve(task.demonstrations.size());
+  tapes.arguments.reserve(arguments);
   Names names;
-  auto add_attributes = [&](const Attributes& attributes) {
+  auto add_attributes = [&](const Attributes& attributes, std::vector<std::uint32_t>& tape) {
     for (const auto& [key, value] : attributes) {
-      names.add(key);
-      names.add(value);
+      names.add(key, tape);
+      names.add(value, tape);
     }
   };
   for (const auto& object : task.objects) {
-    names.add(object.name);
-    add_attributes(object.attributes);
+    names.add(object.name, tapes.declared);
+    add_attributes(object.attributes, tapes.declared);
   }
   for (const auto& behavior : task.catalogue.behaviors()) {
-    for (const auto& spec : behavior.parameters) names.add(spec.name);
+    for (const auto& spec : behavior.parameters) names.add(spec.name, tapes.parameters);
   }
   for (const auto& demo : task.demonstrations) {
+    tapes.demo_first.push_back(tapes.state_first.size());
     for (const auto& state : demo.states) {
+      tapes.state_first.push_back(tapes.states.size());
       for (const auto& recorded : state.objects) {
-        names.add(recorded.object);
-        add_attributes(recorded.attributes);
+        names.add(recorded.object, tapes.states);
+        add_attributes(recorded.attributes, tapes.states);
       }
     }
     for (const auto& step : demo.steps) {
-      for (const auto& argument : step.arguments) names.add(argument.value);
+      for (const auto& argument : step.arguments) names.add(argument.value, tapes.arguments);
     }
   }
-  names.seal();
+  names.seal({&tapes.declared, &tapes.states, &tapes.arguments, &tapes.parameters});
   return names;
 }
 
@@ -170,13 +220,14 @@ std::uint32_t value_in(PairSpan attributes, std::uint32_t key) {
   return kNone;
 }
 
-// `base` with `recorded` over it (recorded's keys replace base's), sorted
-// by key, appended to `out`.
-void overlay(PairSpan base, const Attributes& recorded, const Names& names,
+// `base` with `count` recorded attributes over it (their keys replace
+// base's; on a tape, key and value, by key), sorted by key, appended to
+// `out`.
+void overlay(PairSpan base, const std::uint32_t* recorded, std::size_t count,
              std::vector<Pair>& out) {
   auto from = base.begin();
-  for (const auto& [key_name, value_name] : recorded) {
-    const Pair pair{names.id(key_name), names.id(value_name)};
+  for (std::size_t k = 0; k < count; ++k) {
+    const Pair pair{recorded[2 * k], recorded[2 * k + 1]};
     while (from != base.end() && from->key < pair.key) out.push_back(*from++);
     if (from != base.end() && from->key == pair.key) ++from;
     out.push_back(pair);
@@ -215,12 +266,17 @@ AttributeTest test_of(const Names& names, const Triple& t) {
 // states, as objects x attributes.
 class Worlds {
  public:
-  Worlds(const Task& task, const Names& names) : names_(names) {
-    number_declared(task);
+  Worlds(const Task& task, const Names& names, const Tapes& tapes) : names_(names) {
+    number_declared(task, tapes.declared);
     std::optional<std::size_t> unrecorded;
     world_first_.push_back(0);
     entry_first_.push_back(0);
-    for (const auto& demo : task.demonstrations) {
+    for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+      const Demonstration& demo = task.demonstrations[d];
+      // State s of this demonstration on the tape.
+      auto taped = [&](std::size_t s) {
+        return tapes.states.data() + tapes.state_first[tapes.demo_first[d] + s];
+      };
       offsets_.push_back(at_.size());
       if (demo.states.empty()) {
         // Every demonstration that records none has the same world: every
@@ -235,7 +291,7 @@ class Worlds {
       }
       scenes_.push_back(size());
       if (demo.states.front().step == 0) {
-        add_world_from(kNoWorld, demo.states.front());
+        add_world_from(kNoWorld, demo.states.front(), taped(0));
       } else {
         add_declared_world();
       }
@@ -250,7 +306,7 @@ class Worlds {
           if (demo.states[next].step != 0) {
             // Several states before one step: each over the one before it
             // (the worlds between are never before a step).
-            add_world_from(made ? size() - 1 : before, demo.states[next]);
+            add_world_from(made ? size() - 1 : before, demo.states[next], taped(next));
             made = true;
           }
           ++next;
@@ -258,7 +314,14 @@ class Worlds {
         at_.push_back(size() - 1);
       }
     }
+    find_origins();
   }
+
+  // The first entry of the same object with the same attributes as
+  // `entry`, through the worlds in their order: what is known of one holds
+  // of the other (an object's entry most often has the attributes of its
+  // entry in the world before).
+  [[nodiscard]] std::uint32_t origin(std::uint32_t entry) const { return origin_[entry]; }
 
   // The number of the world before step `step` of demonstration `demo`.
   [[nodiscard]] std::size_t index(std::size_t demo, std::size_t step) const {
@@ -309,16 +372,19 @@ class Worlds {
 
  private:
   // The declared objects (the first declaration of a name), by number.
-  void number_declared(const Task& task) {
+  void number_declared(const Task& task, const std::vector<std::uint32_t>& tape) {
     declared_.assign(names_.size(), kNone);
-    std::vector<Pair> pairs;
+    const std::uint32_t* at = tape.data();
     for (const auto& object : task.objects) {
-      const std::uint32_t id = names_.id(object.name);
+      const std::uint32_t id = *at++;
+      const std::size_t count = object.attributes.size();
+      const std::uint32_t* attributes = at;
+      at += 2 * count;
       if (declared_[id] != kNone) continue;
       declared_[id] = static_cast<std::uint32_t>(declared_first_.size());
       declared_first_.push_back(static_cast<std::uint32_t>(declared_pairs_.size()));
       declared_objects_.push_back(id);
-      overlay({}, object.attributes, names_, declared_pairs_);
+      overlay({}, attributes, count, declared_pairs_);
     }
     declared_first_.push_back(static_cast<std::uint32_t>(declared_pairs_.size()));
     std::sort(declared_objects_.begin(), declared_objects_.end());
@@ -345,13 +411,16 @@ class Worlds {
   // A new world: world `base` (none: empty) with `state` applied, each
   // object it records taking its attributes over those it had (or, entering,
   // its declared ones).
-  void add_world_from(std::size_t base, const StepState& state) {
+  void add_world_from(std::size_t base, const StepState& state, const std::uint32_t* tape) {
     // The recorded objects by number; one recorded twice, in its order.
     recorded_.clear();
-    for (std::size_t r = 0; r < state.objects.size(); ++r)
-      recorded_.emplace_back(names_.id(state.objects[r].object), r);
+    for (const auto& object : state.objects) {
+      const std::size_t count = object.attributes.size();
+      recorded_.push_back(Recorded{tape[0], tape + 1, count});
+      tape += 1 + 2 * count;
+    }
     std::stable_sort(recorded_.begin(), recorded_.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+                     [](const Recorded& a, const Recorded& b) { return a.object < b.object; });
     std::uint32_t from = base == kNoWorld ? 0 : first(base);
     const std::uint32_t stop = base == kNoWorld ? 0 : end(base);
     auto copy_entry = [&](std::uint32_t entry) {
@@ -361,7 +430,7 @@ class Worlds {
       add_entry(entry_object_[entry]);
     };
     for (std::size_t r = 0; r < recorded_.size();) {
-      const std::uint32_t object = recorded_[r].first;
+      const std::uint32_t object = recorded_[r].object;
       while (from < stop && entry_object_[from] < object) copy_entry(from++);
       if (from < stop && entry_object_[from] == object) {
         const PairSpan had = attributes(from++);
@@ -370,9 +439,9 @@ class Worlds {
         const PairSpan declared = declared_attributes(object);
         current_.assign(declared.begin(), declared.end());
       }
-      for (; r < recorded_.size() && recorded_[r].first == object; ++r) {
+      for (; r < recorded_.size() && recorded_[r].object == object; ++r) {
         scratch_.clear();
-        overlay(current_, state.objects[recorded_[r].second].attributes, names_, scratch_);
+        overlay(current_, recorded_[r].attributes, recorded_[r].count, scratch_);
         current_.swap(scratch_);
       }
       pairs_.insert(pairs_.end(), current_.begin(), current_.end());
@@ -381,12 +450,34 @@ class Worlds {
     while (from < stop) copy_entry(from++);
     close_world();
   }
+  void find_origins() {
+    origin_.resize(entries());
+    std::vector<std::uint32_t> last(names_.size(), kNone);  // by object: its entry
+    for (std::uint32_t e = 0; e < entries(); ++e) {
+      const std::uint32_t before = std::exchange(last[entry_object_[e]], e);
+      origin_[e] = e;
+      if (before == kNone) continue;
+      const PairSpan now = attributes(e);
+      const PairSpan then = attributes(before);
+      if (std::equal(now.begin(), now.end(), then.begin(), then.end(),
+                     [](const Pair& a, const Pair& b) {
+                       return a.key == b.key && a.value == b.value;
+                     }))
+        origin_[e] = origin_[before];
+    }
+  }
   void number_facts() const {
     std::unordered_map<Triple, std::uint32_t, TripleHash> ids;
     facts_.resize(pairs_.size());
     for (std::uint32_t e = 0; e < entries(); ++e) {
+      const std::uint32_t object = entry_object_[e];
+      if (const std::uint32_t same = origin_[e]; same != e) {
+        std::copy_n(facts_.begin() + entry_first_[same], entry_first_[e + 1] - entry_first_[e],
+                    facts_.begin() + entry_first_[e]);
+        continue;
+      }
       for (std::uint32_t p = entry_first_[e]; p < entry_first_[e + 1]; ++p) {
-        const Triple fact{entry_object_[e], pairs_[p].key, pairs_[p].value};
+        const Triple fact{object, pairs_[p].key, pairs_[p].value};
         facts_[p] = ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size()))
                         .first->second;
       }
@@ -418,13 +509,19 @@ class Worlds {
   std::vector<std::uint32_t> entry_object_;      // by entry
   std::vector<std::uint32_t> entry_first_;       // by entry, into pairs_
   std::vector<Pair> pairs_;
+  std::vector<std::uint32_t> origin_;         // by entry
   mutable std::vector<std::uint32_t> facts_;  // by pair
   mutable std::vector<Triple> fact_tests_;    // by fact number
   std::vector<std::size_t> scenes_;           // by demonstration
   std::vector<std::size_t> offsets_;          // by demonstration, into at_
   std::vector<std::size_t> at_;               // by step
   // Buffers of add_world_from.
-  std::vector<std::pair<std::uint32_t, std::size_t>> recorded_;
+  struct Recorded {
+    std::uint32_t object = 0;
+    const std::uint32_t* attributes = nullptr;  // on the tape
+    std::size_t count = 0;
+  };
+  std::vector<Recorded> recorded_;
   std::vector<Pair> current_;
   std::vector<Pair> scratch_;
 };
@@ -439,32 +536,48 @@ class Steps {
     std::size_t demo = 0;
     std::size_t world = 0;
   };
-  Steps(const Task& task, const Names& names, const Worlds& worlds) {
+  Steps(const Task& task, const Tapes& tapes, const Worlds& worlds) {
     const auto& behaviors = task.catalogue.behaviors();
     occurrences_.resize(behaviors.size());
     values_.resize(behaviors.size());
     std::unordered_map<std::string_view, std::uint32_t> index;
-    for (std::size_t b = 0; b < behaviors.size(); ++b)
-      index.emplace(behaviors[b].id, static_cast<std::uint32_t>(b));
+    if (behaviors.size() > kFewBehaviors) {
+      for (std::size_t b = 0; b < behaviors.size(); ++b)
+        index.emplace(behaviors[b].id, static_cast<std::uint32_t>(b));
+    }
+    // A catalogue of a few behaviors is searched in order: faster than a
+    // hash of each step's behavior.
+    auto index_of = [&](std::string_view id) {
+      if (behaviors.size() <= kFewBehaviors) {
+        for (std::size_t b = 0; b < behaviors.size(); ++b) {
+          if (behaviors[b].id == id) return static_cast<std::uint32_t>(b);
+        }
+        return kNone;
+      }
+      auto it = index.find(id);
+      return it == index.end() ? kNone : it->second;
+    };
+    const std::uint32_t* value = tapes.arguments.data();
     for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
       demo_first_.push_back(behavior_of_.size());
       const auto& steps = task.demonstrations[d].steps;
       for (std::size_t i = 0; i < steps.size(); ++i) {
-        auto it = index.find(steps[i].behavior);
-        if (it == index.end()) {
+        const std::uint32_t b = index_of(steps[i].behavior);
+        if (b == kNone) {
           behavior_of_.push_back(kNone);
+          value += steps[i].arguments.size();
           continue;
         }
-        const std::uint32_t b = it->second;
         behavior_of_.push_back(b);
         occurrences_[b].push_back(Occurrence{d, worlds.index(d, i)});
         const auto& parameters = behaviors[b].parameters;
         const std::size_t at = values_[b].size();
         values_[b].resize(at + parameters.size(), kNone);
         for (const auto& argument : steps[i].arguments) {
+          const std::uint32_t id = *value++;
           for (std::size_t p = 0; p < parameters.size(); ++p) {
             if (parameters[p].name != argument.name) continue;
-            if (values_[b][at + p] == kNone) values_[b][at + p] = names.id(argument.value);
+            if (values_[b][at + p] == kNone) values_[b][at + p] = id;
             break;
           }
         }
@@ -487,6 +600,7 @@ class Steps {
   }
 
  private:
+  static constexpr std::size_t kFewBehaviors = 16;
   std::vector<std::vector<Occurrence>> occurrences_;  // by behavior
   std::vector<std::vector<std::uint32_t>> values_;    // by behavior: occurrence x parameter
   std::vector<std::uint32_t> behavior_of_;            // by step
@@ -668,6 +782,26 @@ class NumberedCategory {
   std::vector<Pair> excluded_;
 };
 
+// Whether the worlds' entries are of a category, each object's attributes
+// tested once (Worlds::origin).
+class Members {
+ public:
+  Members(const Worlds& worlds, const NumberedCategory& category)
+      : worlds_(worlds), category_(category), known_(worlds.entries(), kUnknown) {}
+  [[nodiscard]] bool contains(std::uint32_t entry) {
+    signed char& known = known_[worlds_.origin(entry)];
+    if (known == kUnknown)
+      known = category_.contains(worlds_.attributes(entry)) ? 1 : 0;
+    return known == 1;
+  }
+
+ private:
+  static constexpr signed char kUnknown = -1;
+  const Worlds& worlds_;
+  const NumberedCategory& category_;
+  std::vector<signed char> known_;  // by entry (its origin)
+};
+
 // ---------------------------------------------------------------------------
 // Decision lists, over tests numbered in the order docs/parameters.md states:
 // tests of the step's own arguments before tests of the world
@@ -789,8 +923,10 @@ class Targets {
 // one target for the rest (the list ends there: `otherwise`); else the test
 // with one target covering the most decisions. Kept only when it reproduces
 // every decision, has fewer cases than targets, and has fewer entries (cases
-// and `otherwise`) than decisions: simpler than listing them. Cost: at most
-// targets - 1 rounds, each O(tests true over the decisions left + tests).
+// and `otherwise`) than decisions: simpler than listing them. Cost: the
+// tests true of each decision are counted once, by target, and taken off as
+// cases cover their decisions; each of at most targets - 1 rounds then reads
+// the counts, O(tests x targets).
 std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& tests,
                                        const std::vector<std::string>& targets) {
   auto world_of = [&](std::size_t i) -> std::span<const std::uint32_t> {
@@ -798,17 +934,42 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
                                           : decisions.worlds->facts(decisions.world[i]);
   };
   if (decisions.size() < 3 || targets.size() < 2) return std::nullopt;
-  constexpr std::uint32_t kMixed = std::numeric_limits<std::uint32_t>::max();
-  constexpr std::uint32_t kNoTarget = kMixed - 1;
+  const std::size_t test_count = tests.size();
+  if (test_count == 0) return std::nullopt;  // no case to make
   const std::uint32_t offset = tests.offset();
+  const std::size_t target_count = targets.size();
+  // Of the decisions not yet covered: by test, how many it holds in
+  // (`covered`), how many of them by target, and how many targets those are.
+  std::vector<std::size_t> covered(test_count, 0);
+  std::vector<std::uint32_t> by_target(test_count * target_count, 0);
+  std::vector<std::uint32_t> kinds(test_count, 0);
+  auto count = [&](std::size_t i, int sign) {
+    const std::uint32_t target = decisions.target[i];
+    auto one = [&](std::size_t t) {
+      std::uint32_t& n = by_target[t * target_count + target];
+      if (sign > 0) {
+        ++covered[t];
+        if (n++ == 0) ++kinds[t];
+      } else {
+        --covered[t];
+        if (--n == 0) --kinds[t];
+      }
+    };
+    for (std::uint32_t t : decisions.holds_of(i)) one(t);
+    for (std::uint32_t t : world_of(i)) one(offset + t);
+  };
+  for (std::size_t i = 0; i < decisions.size(); ++i) count(i, 1);
+  auto only_target = [&](std::size_t t) {
+    const std::uint32_t* row = by_target.data() + t * target_count;
+    return static_cast<std::uint32_t>(std::find_if(row, row + target_count,
+                                                   [](std::uint32_t n) { return n > 0; }) -
+                                      row);
+  };
   std::vector<char> alive(decisions.size(), 1);
-  std::vector<std::size_t> left(targets.size(), 0);
+  std::vector<std::size_t> left(target_count, 0);
   for (std::uint32_t target : decisions.target) ++left[target];
   DecisionList list;
   list.decisions = decisions.size();
-  const std::size_t test_count = tests.size();
-  std::vector<std::size_t> covered(test_count);
-  std::vector<std::uint32_t> target_of(test_count);
   while (true) {
     const auto remaining = static_cast<std::size_t>(
         std::count_if(left.begin(), left.end(), [](std::size_t n) { return n > 0; }));
@@ -819,28 +980,11 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
       list.otherwise = targets[last];
       break;
     }
-    if (list.cases.size() + 1 >= targets.size()) return std::nullopt;
-    std::fill(covered.begin(), covered.end(), 0);
-    std::fill(target_of.begin(), target_of.end(), kNoTarget);
-    for (std::size_t i = 0; i < decisions.size(); ++i) {
-      if (!alive[i]) continue;
-      const std::uint32_t target = decisions.target[i];
-      auto count = [&](std::uint32_t t) {
-        ++covered[t];
-        if (target_of[t] == kNoTarget) {
-          target_of[t] = target;
-        } else if (target_of[t] != target) {
-          target_of[t] = kMixed;
-        }
-      };
-      for (std::uint32_t t : decisions.holds_of(i)) count(t);
-      for (std::uint32_t t : world_of(i)) count(offset + t);
-    }
+    if (list.cases.size() + 1 >= target_count) return std::nullopt;
     std::optional<std::uint32_t> best;
     for (std::uint32_t t = 0; t < test_count; ++t) {
-      if (covered[t] == 0 || target_of[t] >= kNoTarget) continue;
-      const bool finishes = remaining == 2 && covered[t] == left[target_of[t]];
-      if (finishes) {
+      if (covered[t] == 0 || kinds[t] != 1) continue;
+      if (remaining == 2 && covered[t] == left[only_target(t)]) {  // it ends the list
         best = t;
         break;
       }
@@ -849,7 +993,7 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
     if (!best) return std::nullopt;
     const std::uint32_t chosen = *best;
     list.cases.push_back(
-        DecisionCase{{tests.at(chosen)}, targets[target_of[chosen]], covered[chosen]});
+        DecisionCase{{tests.at(chosen)}, targets[only_target(chosen)], covered[chosen]});
     for (std::size_t i = 0; i < decisions.size(); ++i) {
       if (!alive[i]) continue;
       const auto own = decisions.holds_of(i);
@@ -859,6 +1003,7 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
               : std::binary_search(world.begin(), world.end(), chosen - offset)) {
         alive[i] = 0;
         --left[decisions.target[i]];
+        count(i, -1);
       }
     }
   }
@@ -1022,6 +1167,7 @@ ChoiceDecisions choice_decisions(const Numbered& n, std::size_t b, std::size_t p
   // demonstration that records none).
   std::size_t members_of = kNoWorld;
   std::vector<std::uint32_t> members;
+  Members in_category(n.worlds, category);
   // The objects used in the demonstration so far: those marked with it.
   std::vector<std::size_t> used(n.names.size(), kNoWorld);
   for (std::size_t o = 0; o < occurrences.size(); ++o) {
@@ -1031,7 +1177,7 @@ ChoiceDecisions choice_decisions(const Numbered& n, std::size_t b, std::size_t p
     if (const std::size_t index = occurrences[o].world; index != members_of) {
       members.clear();
       for (std::uint32_t e = n.worlds.first(index); e < n.worlds.end(index); ++e) {
-        if (category.contains(n.worlds.attributes(e))) members.push_back(e);
+        if (in_category.contains(e)) members.push_back(e);
       }
       members_of = index;
     }
@@ -1077,7 +1223,19 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
   // share them), each test and order attribute kept once.
   std::vector<char> read(n.worlds.entries(), 0);
   std::vector<char> ordered(n.names.size(), 0);
+  // A value is most often of one attribute: the first one it was tested
+  // with is kept by value, any other in a set.
+  std::vector<std::uint32_t> tested_key(n.names.size(), kNone);
   std::unordered_set<std::uint64_t> tested;
+  auto first_test = [&](const Pair& pair) {
+    std::uint32_t& key = tested_key[pair.value];
+    if (key == kNone) {
+      key = pair.key;
+      return true;
+    }
+    return key != pair.key &&
+           tested.insert(std::uint64_t{pair.key} << 32 | pair.value).second;
+  };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> tests;
   std::vector<std::uint32_t> orders;
   for (std::uint32_t entry : decisions.candidates) {
@@ -1087,8 +1245,7 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
       if (n.names.number(pair.value)) {
         if (!ordered[pair.key]) orders.push_back(pair.key);
         ordered[pair.key] = 1;
-      } else if (!numbered.shares_key(pair.key) &&
-                 tested.insert(std::uint64_t{pair.key} << 32 | pair.value).second) {
+      } else if (!numbered.shares_key(pair.key) && first_test(pair)) {
         tests.emplace_back(pair.key, pair.value);
       }
     }
@@ -1194,6 +1351,7 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
   // Judged against the universe, which holds every object of the scenes.
   Category category = as_exclusion(category_of(seen, universe), universe);
   const NumberedCategory numbered(category, n.names);
+  Members in_category(n.worlds, numbered);
   Quantifier quantifier{behavior.id, behavior.parameters[parameter].name, category, demos,
                         {}};
   std::fill(mark.begin(), mark.end(), kNoWorld);
@@ -1202,7 +1360,7 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
     const std::size_t scene = n.worlds.scene(d);
     std::size_t present = 0;
     for (std::uint32_t e = n.worlds.first(scene); e < n.worlds.end(scene); ++e) {
-      if (!numbered.contains(n.worlds.attributes(e))) continue;
+      if (!in_category.contains(e)) continue;
       if (mark[n.worlds.object(e)] != d) return std::nullopt;  // one left out
       ++present;
     }
@@ -1328,9 +1486,10 @@ ParameterModel learn(const Task& task) {
                                          [](const BehaviorSpec& b) { return !b.parameters.empty(); });
   const bool states = has_states(task);
   if (!any_parameter && !states) return model;
-  const Names names = names_of(task);
-  const Worlds worlds(task, names);
-  const Steps steps(task, names, worlds);
+  Tapes tapes;
+  const Names names = names_of(task, tapes);
+  const Worlds worlds(task, names, tapes);
+  const Steps steps(task, tapes, worlds);
   const Numbered numbered{task, names, worlds, steps};
   if (any_parameter) {
     const ObjectTable universe = universe_of(task);
