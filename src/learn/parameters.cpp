@@ -127,7 +127,6 @@ class Names {
     auto it = ids_.find(name);
     return it == ids_.end() ? kNone : it->second;
   }
-  [[nodiscard]] std::string_view name(std::uint32_t id) const { return names_[id]; }
   [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
   [[nodiscard]] const std::optional<Amount>& number(std::uint32_t id) const {
     return numbers_[id];
@@ -268,51 +267,25 @@ class Worlds {
  public:
   Worlds(const Task& task, const Names& names, const Tapes& tapes) : names_(names) {
     number_declared(task, tapes.declared);
-    std::optional<std::size_t> unrecorded;
     world_first_.push_back(0);
     entry_first_.push_back(0);
+    std::optional<std::size_t> unrecorded;
     for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
       const Demonstration& demo = task.demonstrations[d];
-      // State s of this demonstration on the tape.
-      auto taped = [&](std::size_t s) {
-        return tapes.states.data() + tapes.state_first[tapes.demo_first[d] + s];
-      };
       offsets_.push_back(at_.size());
-      if (demo.states.empty()) {
-        // Every demonstration that records none has the same world: every
-        // declared object, made once.
-        if (!unrecorded) {
-          unrecorded = size();
-          add_declared_world();
-        }
-        scenes_.push_back(*unrecorded);
-        at_.insert(at_.end(), demo.steps.size(), *unrecorded);
+      if (!demo.states.empty()) {
+        add_demonstration(demo, tapes.states.data(),
+                          tapes.state_first.data() + tapes.demo_first[d]);
         continue;
       }
-      scenes_.push_back(size());
-      if (demo.states.front().step == 0) {
-        add_world_from(kNoWorld, demo.states.front(), taped(0));
-      } else {
+      // Every demonstration that records none has the same world: every
+      // declared object, made once.
+      if (!unrecorded) {
+        unrecorded = size();
         add_declared_world();
       }
-      std::size_t next = 0;
-      for (std::size_t i = 0; i < demo.steps.size(); ++i) {
-        // The states recorded before step i, applied in their order to one
-        // new world (a scene's other states at step 0 are not read, as
-        // state_before() does not read them).
-        const std::size_t before = size() - 1;
-        bool made = false;
-        while (next < demo.states.size() && demo.states[next].step <= i) {
-          if (demo.states[next].step != 0) {
-            // Several states before one step: each over the one before it
-            // (the worlds between are never before a step).
-            add_world_from(made ? size() - 1 : before, demo.states[next], taped(next));
-            made = true;
-          }
-          ++next;
-        }
-        at_.push_back(size() - 1);
-      }
+      scenes_.push_back(*unrecorded);
+      at_.insert(at_.end(), demo.steps.size(), *unrecorded);
     }
     find_origins();
   }
@@ -371,6 +344,36 @@ class Worlds {
   }
 
  private:
+  // The worlds of a demonstration that records states (its state s on
+  // `tape` from `first[s]` on): its scene, then one world a stretch of steps
+  // between two recorded states.
+  void add_demonstration(const Demonstration& demo, const std::uint32_t* tape,
+                         const std::size_t* first) {
+    scenes_.push_back(size());
+    if (demo.states.front().step == 0) {
+      add_world_from(kNoWorld, demo.states.front(), tape + first[0]);
+    } else {
+      add_declared_world();
+    }
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+      // The states recorded before step i, applied in their order to one
+      // new world (a scene's other states at step 0 are not read, as
+      // state_before() does not read them).
+      const std::size_t before = size() - 1;
+      bool made = false;
+      while (next < demo.states.size() && demo.states[next].step <= i) {
+        if (demo.states[next].step != 0) {
+          // Several states before one step: each over the one before it
+          // (the worlds between are never before a step).
+          add_world_from(made ? size() - 1 : before, demo.states[next], tape + first[next]);
+          made = true;
+        }
+        ++next;
+      }
+      at_.push_back(size() - 1);
+    }
+  }
   // The declared objects (the first declaration of a name), by number.
   void number_declared(const Task& task, const std::vector<std::uint32_t>& tape) {
     declared_.assign(names_.size(), kNone);
@@ -399,7 +402,12 @@ class Worlds {
     entry_object_.push_back(object);
     entry_first_.push_back(static_cast<std::uint32_t>(pairs_.size()));
   }
-  void close_world() { world_first_.push_back(static_cast<std::uint32_t>(entries())); }
+  void close_world() {
+    // Numbered in 32 bits: far beyond what fits in memory as strings.
+    if (pairs_.size() >= kNone || entries() >= kNone)
+      throw InputError("the worlds of the demonstrations hold more than 2^32 - 1 facts");
+    world_first_.push_back(static_cast<std::uint32_t>(entries()));
+  }
   void add_declared_world() {
     for (std::uint32_t object : declared_objects_) {
       const PairSpan attributes = declared_attributes(object);
