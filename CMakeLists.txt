@@ -117,6 +117,7 @@ precon_library(precon_core
   src/task/segment.cpp
   src/task/task.cpp
   src/task/told.cpp
+  src/learn/category_search.cpp
   src/learn/constraints.cpp
   src/learn/questions.cpp
   src/learn/merge.cpp

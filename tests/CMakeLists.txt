@@ -131,6 +131,10 @@ precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LI
 # learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
 precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
   LINK precon_core LIBS rapidcheck)
+# Issue 36: the category search (learn/category_search.hpp): random
+# universes and hidden categories, consistent always, exact where determined.
+precon_test(precon_category_search_tests category_search_test.cpp
+  LINK precon_core LIBS rapidcheck)
 # Issue 36: the thesis's Chapter 5 sentences (examples/future-work/)
 # learned as they say and executed in random new scenes; the CLI's
 # parameters (explain, run --world, check, the model file).

@@ -19,6 +19,7 @@
 #include <tuple>
 #include <utility>
 
+#include "learn/category_search.hpp"
 #include "learn/parameter_words.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
@@ -215,66 +216,41 @@ const Attributes& attributes_in(const ObjectTable& table, std::string_view name)
 }
 
 // ---------------------------------------------------------------------------
-// Categories. The values seen share some attributes (`shared`). When objects
-// with those attributes exist that were never given, and exactly one
-// attribute (every seen value has it, with values that differ) leaves some
-// of them out, the category is narrowed to the values seen of it ("a toy
-// that is blue or yellow"). Two or more such attributes: the demonstrations
-// do not say which, so none (the category stays `shared`).
+// Categories: searched among the hypotheses the demonstrations leave
+// (learn/category_search.hpp), from the values given, the objects present
+// where each was given, and, for "every", the objects of a scene not done.
 
-Attributes shared_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
-  Attributes shared = attributes_in(universe, seen.front());
-  for (std::size_t i = 1; i < seen.size(); ++i) {
-    const Attributes& next = attributes_in(universe, seen[i]);
-    for (auto it = shared.begin(); it != shared.end();) {
-      auto other = next.find(it->first);
-      it = (other == next.end() || other->second != it->second) ? shared.erase(it)
-                                                                : std::next(it);
-    }
-  }
-  return shared;
-}
-
-Category category_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
-  Category category;
-  category.shared = shared_of(seen, universe);
-  const std::set<std::string, std::less<>> seen_set(seen.begin(), seen.end());
-  std::vector<const Attributes*> unseen;
-  for (const auto& [name, attributes] : universe) {
-    if (!seen_set.contains(name) && matches(attributes, category.shared)) {
-      unseen.push_back(&attributes);
-    }
-  }
-  if (unseen.empty() || seen.size() < 2) return category;
-  std::vector<std::pair<std::string, std::vector<std::string>>> narrowing;
-  for (const auto& entry : attributes_in(universe, seen.front())) {
-    const std::string& key = entry.first;
-    if (category.shared.contains(key)) continue;
-    std::set<std::string> values;
-    bool everyone = true;
-    for (const auto& name : seen) {
-      const Attributes& attributes = attributes_in(universe, name);
-      auto it = attributes.find(key);
-      if (it == attributes.end()) {
-        everyone = false;
-        break;
+detail::CategoryEvidence category_evidence(const Task& task, const Worlds& worlds,
+                                           std::string_view behavior,
+                                           std::string_view name, bool every) {
+  detail::CategoryEvidence evidence;
+  evidence.every = every;
+  std::set<std::string_view, std::less<>> known;
+  std::map<std::size_t, std::size_t> numbered;  // a world's index -> evidence.worlds
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const auto& steps = task.demonstrations[d].steps;
+    std::set<std::string_view, std::less<>> done;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const Argument* given =
+          steps[i].behavior == behavior ? argument_of(steps[i], name) : nullptr;
+      if (!given) continue;
+      if (known.insert(given->value).second) evidence.seen.push_back(given->value);
+      done.insert(given->value);
+      if (every) continue;
+      auto [at, fresh] = numbered.try_emplace(worlds.index(d, i), evidence.worlds.size());
+      if (fresh) {
+        evidence.worlds.emplace_back();
+        for (const auto& entry : worlds.world(at->first))
+          evidence.worlds.back().push_back(entry.first);
       }
-      values.insert(it->second);
+      evidence.draws.emplace_back(at->second, given->value);
     }
-    if (!everyone) continue;
-    const bool leaves_out =
-        std::any_of(unseen.begin(), unseen.end(), [&](const Attributes* a) {
-          auto it = a->find(key);
-          return it == a->end() || !values.contains(it->second);
-        });
-    if (leaves_out)
-      narrowing.emplace_back(key, std::vector<std::string>(values.begin(), values.end()));
+    if (!every) continue;
+    for (const auto& entry : worlds.scene(d)) {
+      if (!done.contains(entry.first)) evidence.outside.push_back(entry.first);
+    }
   }
-  if (narrowing.size() == 1) {
-    category.varying = narrowing.front().first;
-    category.values = narrowing.front().second;
-  }
-  return category;
+  return evidence;
 }
 
 std::size_t count_in(const ObjectTable& universe, const Category& category) {
@@ -789,7 +765,10 @@ std::optional<Quantifier> learn_quantifier(const Task& task, const Worlds& world
   }
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // Judged against the universe, which holds every object of the scenes.
-  Category category = as_exclusion(category_of(seen, universe), universe);
+  Category category = as_exclusion(
+      detail::search_category(category_evidence(task, worlds, behavior, name, true), universe)
+          .category,
+      universe);
   Quantifier quantifier{behavior, name, category, task.demonstrations.size(), {}};
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     std::size_t present = 0;
@@ -878,6 +857,12 @@ std::optional<BehaviorChoice> learn_behavior_choice(
 
 // ---------------------------------------------------------------------------
 
+void set_category(LearnedParameter& learned, detail::CategorySearch search) {
+  learned.category = std::move(search.category);
+  learned.alternatives = search.alternatives;
+  learned.alternative = std::move(search.alternative);
+}
+
 LearnedParameter learn_one(const Task& task, const Worlds& worlds,
                            const BehaviorSpec& behavior, std::size_t parameter,
                            const std::vector<Use>& uses, const ObjectTable& universe,
@@ -899,7 +884,9 @@ LearnedParameter learn_one(const Task& task, const Worlds& worlds,
     }
     return learned;
   }
-  learned.category = category_of(learned.seen, universe);
+  detail::CategoryEvidence evidence =
+      category_evidence(task, worlds, behavior.id, spec.name, quantifier != nullptr);
+  set_category(learned, detail::search_category(evidence, universe));
   // Evidence: how many of the objects with the shared attributes were seen.
   learned.available = count_in(universe, Category{learned.category.shared, {}, {}, {}});
   learned.any = learned.available == learned.seen.size();
@@ -911,6 +898,18 @@ LearnedParameter learn_one(const Task& task, const Worlds& worlds,
   if (!learned.rule) {
     learned.choice = learn_choice(task, worlds, behavior.id, spec.name, learned.category,
                                   quantifier != nullptr);
+    // Choices a preference explains were not made at random among the
+    // category's objects: the objects not taken are then no evidence of a
+    // narrower category, when the preference explains the choices among
+    // every object with the shared attributes too (docs/parameters.md).
+    const Category broad{learned.category.shared, {}, {}, {}};
+    if (learned.choice && !quantifier && learned.category != broad) {
+      if (auto explained = learn_choice(task, worlds, behavior.id, spec.name, broad, false)) {
+        evidence.draws.clear();
+        set_category(learned, detail::search_category(evidence, universe));
+        learned.choice = std::move(explained);
+      }
+    }
   }
   if (!learned.rule && !learned.choice && !quantifier) {
     learned.rule = learn_rule(task, worlds, behavior, parameter, true);
@@ -1050,6 +1049,20 @@ std::string number_words(const LearnedParameter& learned) {
          ")";
 }
 
+// "; not determined: also fits any toy": the demonstrations fit another
+// category as well (the first other in the stated order, and how many more).
+std::string undetermined_words(const LearnedParameter& learned, const Task& header) {
+  if (!learned.alternative) return "";
+  const Category& other = *learned.alternative;
+  const std::string noun = describe_category(header, other);
+  std::string text = "; not determined: also fits " +
+                     (other.varying.empty() && other.excluded.empty() ? "any " + noun
+                                                                      : with_article(noun));
+  if (learned.alternatives > 1)
+    text += " and " + std::to_string(learned.alternatives - 1) + " more";
+  return text;
+}
+
 std::string object_words(const LearnedParameter& learned, const Task& header) {
   if (learned.constant)
     return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
@@ -1058,7 +1071,7 @@ std::string object_words(const LearnedParameter& learned, const Task& header) {
   return head + " (" + std::to_string(learned.seen.size()) + " of " +
          std::to_string(learned.available) + " " +
          plural_noun(noun_of(learned.category)) + " seen, " + steps_words(learned.uses) +
-         ")";
+         undetermined_words(learned, header) + ")";
 }
 
 std::string quantifier_words(const Quantifier& q, const Task& header) {

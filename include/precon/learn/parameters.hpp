@@ -98,6 +98,12 @@ struct LearnedParameter {
   Category category{};
   std::size_t available = 0;
   bool any = false;
+  // How many other categories the demonstrations fit as well (as likely,
+  // with other members among the objects; docs/parameters.md, "An object
+  // parameter: the category"): then `category` is the one preferred, not
+  // determined, and `alternative` is the first other (in the stated order).
+  std::size_t alternatives = 0;
+  std::optional<Category> alternative{};
   // The value chosen by another argument or the world ("place = box when
   // toy.color = yellow, else shelf"), when the demonstrations show one.
   std::optional<DecisionList> rule{};

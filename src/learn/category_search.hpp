@@ -1,0 +1,62 @@
+// The category of an object parameter, searched among the hypotheses the
+// demonstrations leave (docs/parameters.md, "An object parameter: the
+// category"). Independent of how the worlds are kept: plain names and
+// Attributes in, a Category out.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "precon/learn/parameters.hpp"
+
+namespace precon::detail {
+
+// The objects a category is judged against, by name (the task's declared
+// ones, or those of its scenes and states).
+using CategoryObjects = std::map<std::string, Attributes, std::less<>>;
+
+// What the demonstrations show of one object parameter.
+struct CategoryEvidence {
+  // The distinct values given, in the order first seen: each is in the
+  // category.
+  std::vector<std::string> seen;
+  // The worlds where a step gave a value: the names of the objects present.
+  std::vector<std::vector<std::string_view>> worlds;
+  // Each step that gave a value: its world (an index into `worlds`) and the
+  // value (one chosen among the category's objects present).
+  std::vector<std::pair<std::size_t, std::string_view>> draws;
+  // Objects known to be outside the category: for a quantified behavior
+  // ("every"), those present in a demonstration's scene and not done in it.
+  std::vector<std::string_view> outside;
+  // Quantified: every object of the category present was done, so there is
+  // no choice among them (`draws` are not read).
+  bool every = false;
+};
+
+// The category chosen, and how many other hypotheses the evidence cannot
+// tell from it (equally likely, with other members among the objects), the
+// first of them in the stated order.
+struct CategorySearch {
+  Category category;
+  std::size_t alternatives = 0;
+  std::optional<Category> alternative;
+};
+
+// The hypotheses: the attributes every value seen shares (`shared`), alone
+// or with one more attribute that every value seen has, narrowed to the
+// values seen of it; at most 1 + the attributes of the first value seen.
+// Of those admitting no object of `outside`, the most likely (each draw a
+// choice among the category's objects present in its world, all alike: the
+// smallest product of the members present), then the fewest parts (no
+// narrowing first), then the narrowing attribute by name. None consistent:
+// `shared` alone. Cost: hypotheses x (objects + objects present over the
+// worlds + draws).
+[[nodiscard]] CategorySearch search_category(const CategoryEvidence& evidence,
+                                             const CategoryObjects& objects);
+
+}  // namespace precon::detail

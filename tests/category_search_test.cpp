@@ -1,0 +1,267 @@
+// The category search (learn/category_search.hpp; docs/parameters.md, "An
+// object parameter: the category"): random universes and hidden categories,
+// the evidence drawn from them as demonstrations would show it. Always: the
+// category learned admits every value seen and no object known outside.
+// Where the evidence determines the category (the condition each property
+// states), the category learned has the hidden one's members.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "learn/category_search.hpp"
+#include "precon/learn/parameters.hpp"
+#include "precon/task/task.hpp"
+#include "tests/parameters_support.hpp"
+
+namespace precon::detail {
+namespace {
+
+const std::vector<std::string> kKinds{"toy", "cup"};
+const std::vector<std::string> kColors{"blue", "green", "red", "yellow"};
+const std::vector<std::string> kSizes{"big", "medium", "small"};
+const std::vector<std::string> kShapes{"flat", "round"};
+const std::vector<std::string> kVarying{"color", "size", "shape"};
+
+const std::vector<std::string>& values_of(const std::string& attribute) {
+  if (attribute == "color") return kColors;
+  if (attribute == "size") return kSizes;
+  return kShapes;
+}
+
+std::string name_of(std::size_t i) { return "item_" + std::to_string(i); }
+
+// From 4 to 14 objects with a kind, a color, a size and a shape.
+CategoryObjects random_objects() {
+  const auto n = *rc::gen::inRange<std::size_t>(4, 15);
+  CategoryObjects objects;
+  for (std::size_t i = 0; i < n; ++i) {
+    objects[name_of(i)] = {{"kind", *rc::gen::elementOf(kKinds)},
+                           {"color", *rc::gen::elementOf(kColors)},
+                           {"size", *rc::gen::elementOf(kSizes)},
+                           {"shape", *rc::gen::elementOf(kShapes)}};
+  }
+  return objects;
+}
+
+// Toys, or toys whose attribute (color, size or shape) is one of two
+// values or more (fewer than all).
+Category random_category() {
+  Category hidden{{{"kind", "toy"}}, {}, {}, {}};
+  if (*rc::gen::arbitrary<bool>()) return hidden;
+  hidden.varying = *rc::gen::elementOf(kVarying);
+  const auto& values = values_of(hidden.varying);
+  if (values.size() < 3) return Category{{{"kind", "toy"}, {hidden.varying, values[0]}}, {}, {}, {}};
+  const auto count = *rc::gen::inRange<std::size_t>(2, values.size());
+  hidden.values = *rc::gen::unique<std::vector<std::string>>(count, rc::gen::elementOf(values));
+  std::sort(hidden.values.begin(), hidden.values.end());
+  return hidden;
+}
+
+std::vector<std::string> members(const CategoryObjects& objects, const Category& c) {
+  std::vector<std::string> out;
+  for (const auto& [name, attributes] : objects) {
+    if (in_category(attributes, c)) out.push_back(name);
+  }
+  return out;
+}
+
+bool same_members(const CategoryObjects& objects, const Category& a, const Category& b) {
+  return members(objects, a) == members(objects, b);
+}
+
+// A random subset of the objects, holding `one` (a member) at least.
+std::vector<std::string_view> random_world(const CategoryObjects& objects,
+                                           const std::string& one) {
+  std::vector<std::string_view> present;
+  for (const auto& entry : objects) {
+    if (entry.first == one || *rc::gen::arbitrary<bool>()) present.push_back(entry.first);
+  }
+  return present;
+}
+
+void add_seen(CategoryEvidence& evidence, const std::string& value) {
+  if (std::find(evidence.seen.begin(), evidence.seen.end(), value) == evidence.seen.end())
+    evidence.seen.push_back(value);
+}
+
+void assert_consistent(const CategoryEvidence& evidence, const CategoryObjects& objects,
+                       const Category& learned) {
+  for (const auto& value : evidence.seen) RC_ASSERT(in_category(objects.at(value), learned));
+  for (std::string_view name : evidence.outside)
+    RC_ASSERT(!in_category(objects.find(name)->second, learned));
+}
+
+// "Every": each scene a random subset, every member present done, the
+// others outside. Determined when every object was in some scene (each is
+// then known to be in or out).
+RC_GTEST_PROP(CategorySearch, EveryIsConsistentAndExactWhereEveryObjectWasSeen, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  CategoryEvidence evidence;
+  evidence.every = true;
+  std::set<std::string_view> shown;
+  const auto scenes = *rc::gen::inRange<std::size_t>(1, 7);
+  for (std::size_t s = 0; s < scenes; ++s) {
+    for (std::string_view name : random_world(objects, *rc::gen::elementOf(inside))) {
+      shown.insert(name);
+      if (in_category(objects.find(name)->second, hidden)) {
+        add_seen(evidence, std::string(name));
+      } else {
+        evidence.outside.push_back(name);
+      }
+    }
+  }
+  const CategorySearch found = search_category(evidence, objects);
+  assert_consistent(evidence, objects, found.category);
+  const bool determined = shown.size() == objects.size();
+  RC_TAG(determined);
+  if (determined) {
+    RC_ASSERT(same_members(objects, found.category, hidden));
+    RC_ASSERT(found.alternatives == 0u);
+  }
+}
+
+// One choice a step, at random among the members present. Determined when
+// every world holds every object (no recorded state), every member was
+// seen, and no attribute but the hidden one, narrowed to its values seen,
+// leaves out an object with the attributes the values seen share.
+RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  const bool whole = *rc::gen::arbitrary<bool>();
+  CategoryEvidence evidence;
+  const auto steps = *rc::gen::inRange<std::size_t>(1, 9);
+  for (std::size_t s = 0; s < steps; ++s) {
+    const std::string taken = *rc::gen::elementOf(inside);
+    std::vector<std::string_view> world;
+    if (whole) {
+      for (const auto& entry : objects) world.push_back(entry.first);
+    } else {
+      world = random_world(objects, taken);
+    }
+    evidence.worlds.push_back(std::move(world));
+    evidence.draws.emplace_back(s, std::string_view(objects.find(taken)->first));
+    add_seen(evidence, taken);
+  }
+  const CategorySearch found = search_category(evidence, objects);
+  assert_consistent(evidence, objects, found.category);
+  // Never narrower than the values seen: every hypothesis keeps them all;
+  // and an alternative, when one is said, keeps them too.
+  if (found.alternative) assert_consistent(evidence, objects, *found.alternative);
+
+  std::vector<std::string> seen = evidence.seen;
+  std::sort(seen.begin(), seen.end());
+  Attributes shared = objects.at(seen.front());
+  for (const auto& name : seen) {
+    const Attributes& a = objects.at(name);
+    for (auto it = shared.begin(); it != shared.end();)
+      it = a.count(it->first) && a.at(it->first) == it->second ? std::next(it) : shared.erase(it);
+  }
+  bool others_cover = true;
+  for (const auto& attribute : kVarying) {
+    if (attribute == hidden.varying || shared.count(attribute)) continue;
+    std::set<std::string> values;
+    for (const auto& name : seen) values.insert(objects.at(name).at(attribute));
+    for (const auto& [name, attributes] : objects) {
+      if (matches(attributes, shared) && !values.count(attributes.at(attribute)))
+        others_cover = false;
+    }
+  }
+  const bool determined = whole && seen == inside && others_cover;
+  RC_TAG(determined);
+  if (determined) RC_ASSERT(same_members(objects, found.category, hidden));
+}
+
+// Two narrowings that leave out one object each: the evidence does not say
+// which; the first by attribute name is taken, and the other is said.
+TEST(CategorySearch, ATieIsSaid) {
+  const CategoryObjects objects{
+      {"blue_small", {{"kind", "toy"}, {"color", "blue"}, {"size", "small"}}},
+      {"yellow_big", {{"kind", "toy"}, {"color", "yellow"}, {"size", "big"}}},
+      {"red_small", {{"kind", "toy"}, {"color", "red"}, {"size", "small"}}},
+      {"blue_medium", {{"kind", "toy"}, {"color", "blue"}, {"size", "medium"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"blue_small", "yellow_big"};
+  evidence.worlds = {{"blue_small", "yellow_big", "red_small", "blue_medium"}};
+  evidence.draws = {{0, "blue_small"}, {0, "yellow_big"}};
+  const CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}));
+  EXPECT_EQ(found.alternatives, 1u);
+  ASSERT_TRUE(found.alternative);
+  EXPECT_EQ(*found.alternative, (Category{{{"kind", "toy"}}, "size", {"big", "small"}, {}}));
+}
+
+// The narrowing that leaves out more of the objects present where the
+// choices were made is the likelier: no tie.
+TEST(CategorySearch, TheLikelierNarrowingWins) {
+  const CategoryObjects objects{
+      {"blue_small", {{"kind", "toy"}, {"color", "blue"}, {"size", "small"}}},
+      {"yellow_big", {{"kind", "toy"}, {"color", "yellow"}, {"size", "big"}}},
+      {"red_small", {{"kind", "toy"}, {"color", "red"}, {"size", "small"}}},
+      {"red_big", {{"kind", "toy"}, {"color", "red"}, {"size", "big"}}},
+      {"blue_medium", {{"kind", "toy"}, {"color", "blue"}, {"size", "medium"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"blue_small", "yellow_big"};
+  evidence.worlds = {{"blue_small", "yellow_big", "red_small", "red_big", "blue_medium"}};
+  evidence.draws = {{0, "blue_small"}, {0, "yellow_big"}};
+  const CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}));
+  EXPECT_EQ(found.alternatives, 0u);
+}
+
+// An object never present where a choice was made is no evidence: the
+// category is not narrowed to leave it out, and the narrowing is said.
+TEST(CategorySearch, AnObjectNeverPresentIsNoEvidence) {
+  const CategoryObjects objects{{"blue", {{"kind", "toy"}, {"color", "blue"}}},
+                                {"yellow", {{"kind", "toy"}, {"color", "yellow"}}},
+                                {"red", {{"kind", "toy"}, {"color", "red"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"blue", "yellow"};
+  evidence.worlds = {{"blue"}, {"yellow"}};
+  evidence.draws = {{0, "blue"}, {1, "yellow"}};
+  const CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, {}, {}, {}}));
+  EXPECT_EQ(found.alternatives, 1u);
+}
+
+// In words: explain says that the demonstrations fit another category too.
+TEST(CategorySearch, ExplainSaysNotDetermined) {
+  Task task;
+  task.name = "test";
+  task.catalogue.add(test::behavior("Clean", {test::object_parameter("toy")}));
+  task.catalogue_given = true;
+  task.objects = {
+      test::object("blue_small", {{"kind", "toy"}, {"color", "blue"}, {"size", "small"}}),
+      test::object("yellow_big", {{"kind", "toy"}, {"color", "yellow"}, {"size", "big"}}),
+      test::object("red_small", {{"kind", "toy"}, {"color", "red"}, {"size", "small"}}),
+      test::object("blue_medium", {{"kind", "toy"}, {"color", "blue"}, {"size", "medium"}})};
+  for (const char* toy : {"blue_small", "yellow_big"}) {
+    Demonstration d;
+    Step s;
+    s.behavior = "Clean";
+    s.arguments.push_back(Argument{"toy", toy, {}, {}});
+    d.steps.push_back(s);
+    task.demonstrations.push_back(d);
+  }
+  const ParameterModel model = learn_parameters(task);
+  const LearnedParameter* toy = model.find("Clean", "toy");
+  ASSERT_NE(toy, nullptr);
+  EXPECT_EQ(toy->alternatives, 1u);
+  const std::vector<std::string> lines = describe_parameters(model, task);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front(),
+            "Clean's toy: a toy that is blue or yellow (2 of 4 toys seen, in 2 steps; not "
+            "determined: also fits a toy that is big or small)");
+}
+
+}  // namespace
+}  // namespace precon::detail
