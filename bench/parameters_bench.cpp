@@ -8,7 +8,9 @@
 //       attributes (2, 3, 4) with 3 values each: the share of tasks (seeds
 //       1..T) whose learned rule equals the hidden one, for each rule, for
 //       all five at once, and for all five giving the same answers on the
-//       task's objects; then the fewest demonstrations that reach 90%.
+//       task's objects, what the demonstrations determine, and the
+//       categories learned wrong without a word that they are not
+//       determined; then the fewest demonstrations that reach 90%.
 //   precon_parameters_bench [Google Benchmark flags]
 //       learning's speed per event on the generated logs (Model::learn and
 //       learn_parameters), against the same logs without arguments, states
@@ -362,7 +364,9 @@ Determined determined(const ParameterTaskGenerator& g, const precon::Task& task)
   const AttributeTest& color = find(hidden, "Sort", "place")->rule->cases.at(0).when.at(0);
   auto other_test = [&](const std::vector<const Attributes*>& yes,
                         const std::vector<const Attributes*>& no) {
-    for (const auto& [key, value] : common_attributes(yes)) {
+    for (const auto& pair : common_attributes(yes)) {
+      const std::string& key = pair.first;  // not a structured binding: clang < 16
+      const std::string& value = pair.second;  // captures none
       if (key == color.attribute && value == color.value) continue;
       bool separates = std::none_of(no.begin(), no.end(), [&](const Attributes* o) {
         auto it = o->find(key);
@@ -383,13 +387,16 @@ Determined determined(const ParameterTaskGenerator& g, const precon::Task& task)
 // Its columns: the five rules, then Push's category and Put's quantifier
 // together (issue 36's goal), all five, all five on the task's objects, and
 // the tasks whose demonstrations determine the category and the quantifier,
-// and all five (what any learner could reach).
+// and all five (what any learner could reach); then the tasks whose Push
+// category is learned wrong without saying that it is not determined
+// (LearnedParameter::alternatives 0: wrong silently).
 constexpr std::size_t kObjectRules = kRules;
 constexpr std::size_t kAll = kRules + 1;
 constexpr std::size_t kAllOnObjects = kRules + 2;
 constexpr std::size_t kObjectRulesDetermined = kRules + 3;
 constexpr std::size_t kAllDetermined = kRules + 4;
-constexpr std::size_t kColumns = kRules + 5;
+constexpr std::size_t kCategoryWrongUnsaid = kRules + 5;
+constexpr std::size_t kColumns = kRules + 6;
 
 int run_accuracy() {
   const std::size_t tasks = full_scale() ? 100 : 10;
@@ -403,7 +410,8 @@ int run_accuracy() {
   std::printf("| items | attributes | demonstrations |");
   for (const char* name : kRuleNames) std::printf(" %s |", name);
   std::printf(" category and quantifier | all | all, on the task's objects |"
-              " determined: category and quantifier | determined: all |\n"
+              " determined: category and quantifier | determined: all |"
+              " category wrong, not said undetermined |\n"
               "|---|---|---|");
   for (std::size_t r = 0; r < kColumns; ++r) std::printf("---|");
   std::printf("\n");
@@ -437,6 +445,9 @@ int run_accuracy() {
           const Determined shown = determined(g, task);
           exact[kObjectRulesDetermined] += shown.category_and_quantifier ? 1 : 0;
           exact[kAllDetermined] += shown.all ? 1 : 0;
+          const LearnedParameter* push = find(model, "Push", "item");
+          exact[kCategoryWrongUnsaid] +=
+              !learned[1] && (push == nullptr || push->alternatives == 0) ? 1 : 0;
         }
         std::printf("| %zu | %zu | %zu |", n_objects, n_attributes, demos);
         for (std::size_t count : exact) std::printf(" %zu |", count * 100 / tasks);

@@ -149,8 +149,10 @@ RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
       world = random_world(objects, taken);
     }
     evidence.worlds.push_back(std::move(world));
-    evidence.draws.emplace_back(s, std::string_view(objects.find(taken)->first));
     add_seen(evidence, taken);
+    const auto index = static_cast<std::size_t>(
+        std::find(evidence.seen.begin(), evidence.seen.end(), taken) - evidence.seen.begin());
+    evidence.draws.emplace_back(s, index);
   }
   const CategorySearch found = search_category(evidence, objects);
   assert_consistent(evidence, objects, found.category);
@@ -192,7 +194,7 @@ TEST(CategorySearch, ATieIsSaid) {
   CategoryEvidence evidence;
   evidence.seen = {"blue_small", "yellow_big"};
   evidence.worlds = {{"blue_small", "yellow_big", "red_small", "blue_medium"}};
-  evidence.draws = {{0, "blue_small"}, {0, "yellow_big"}};
+  evidence.draws = {{0, 0}, {0, 1}};
   const CategorySearch found = search_category(evidence, objects);
   EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}));
   EXPECT_EQ(found.alternatives, 1u);
@@ -212,7 +214,7 @@ TEST(CategorySearch, TheLikelierNarrowingWins) {
   CategoryEvidence evidence;
   evidence.seen = {"blue_small", "yellow_big"};
   evidence.worlds = {{"blue_small", "yellow_big", "red_small", "red_big", "blue_medium"}};
-  evidence.draws = {{0, "blue_small"}, {0, "yellow_big"}};
+  evidence.draws = {{0, 0}, {0, 1}};
   const CategorySearch found = search_category(evidence, objects);
   EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}));
   EXPECT_EQ(found.alternatives, 0u);
@@ -227,7 +229,7 @@ TEST(CategorySearch, AnObjectNeverPresentIsNoEvidence) {
   CategoryEvidence evidence;
   evidence.seen = {"blue", "yellow"};
   evidence.worlds = {{"blue"}, {"yellow"}};
-  evidence.draws = {{0, "blue"}, {1, "yellow"}};
+  evidence.draws = {{0, 0}, {1, 1}};
   const CategorySearch found = search_category(evidence, objects);
   EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, {}, {}, {}}));
   EXPECT_EQ(found.alternatives, 1u);

@@ -66,25 +66,41 @@ std::vector<Category> hypotheses_of(const std::vector<std::string>& seen,
 }
 
 // The objects, numbered in name order; a name not among them is kUnknown
-// (no attribute known).
+// (no attribute known). Numbers are found by binary search of the names.
 class Numbering {
  public:
   explicit Numbering(const CategoryObjects& objects) {
-    for (const auto& entry : objects) attributes_.push_back(&entry.second);
-    objects_ = &objects;
+    for (const auto& [name, attributes] : objects) {
+      names_.emplace_back(name);
+      attributes_.push_back(&attributes);
+    }
   }
   [[nodiscard]] std::size_t number(std::string_view name) const {
-    auto it = objects_->find(name);
-    return it == objects_->end()
+    auto it = std::lower_bound(names_.begin(), names_.end(), name);
+    return it == names_.end() || *it != name
                ? kUnknown
-               : static_cast<std::size_t>(std::distance(objects_->begin(), it));
+               : static_cast<std::size_t>(it - names_.begin());
+  }
+  // The numbers of `names`, walking the objects' names along each run of
+  // ascending names (a world map gives its objects in order: one walk).
+  [[nodiscard]] std::vector<std::size_t> numbers(
+      const std::vector<std::string_view>& names) const {
+    std::vector<std::size_t> out;
+    out.reserve(names.size());
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (i > 0 && names[i] < names[i - 1]) at = 0;  // a new run
+      while (at < names_.size() && names_[at] < names[i]) ++at;
+      out.push_back(at < names_.size() && names_[at] == names[i] ? at : kUnknown);
+    }
+    return out;
   }
   [[nodiscard]] const std::vector<const Attributes*>& attributes() const {
     return attributes_;
   }
 
  private:
-  const CategoryObjects* objects_ = nullptr;
+  std::vector<std::string_view> names_;  // ascending, as the map keeps them
   std::vector<const Attributes*> attributes_;
 };
 
@@ -136,17 +152,19 @@ struct Draws {
 
 Draws read_draws(const CategoryEvidence& evidence, const Numbering& numbering) {
   Draws draws;
-  for (const auto& names : evidence.worlds) {
-    std::vector<std::size_t> numbers;
-    numbers.reserve(names.size());
-    for (std::string_view name : names) numbers.push_back(numbering.number(name));
-    draws.worlds.push_back(std::move(numbers));
-  }
+  for (const auto& names : evidence.worlds) draws.worlds.push_back(numbering.numbers(names));
+  std::vector<std::size_t> seen;  // by index into evidence.seen
+  for (const auto& value : evidence.seen) seen.push_back(numbering.number(value));
   for (const auto& [world, value] : evidence.draws) {
+    const auto& numbers = draws.worlds[world];
+    const std::size_t taken = seen[value];
     const auto& names = evidence.worlds[world];
+    const bool present =
+        taken != kUnknown
+            ? std::find(numbers.begin(), numbers.end(), taken) != numbers.end()
+            : std::find(names.begin(), names.end(), evidence.seen[value]) != names.end();
     draws.world.push_back(world);
-    draws.absent.push_back(std::find(names.begin(), names.end(), value) == names.end() ? 1
-                                                                                      : 0);
+    draws.absent.push_back(present ? 0 : 1);
   }
   return draws;
 }
@@ -178,20 +196,35 @@ struct Scored {
 CategorySearch search_category(const CategoryEvidence& evidence,
                                const CategoryObjects& objects) {
   std::vector<Category> hypotheses = hypotheses_of(evidence.seen, objects);
+  CategorySearch found;
+  if (hypotheses.size() == 1) {  // `shared` alone: nothing to weigh
+    found.category = std::move(hypotheses.front());
+    return found;
+  }
   const Numbering numbering(objects);
-  std::vector<std::size_t> outside;
-  for (std::string_view name : evidence.outside) {
-    // A value seen is in the category whatever else says it is outside.
-    if (std::find(evidence.seen.begin(), evidence.seen.end(), name) == evidence.seen.end())
-      outside.push_back(numbering.number(name));
+  // Known outside, by number; a value seen is in the category whatever else
+  // says it is outside.
+  std::vector<char> outside(numbering.attributes().size(), 0);
+  bool unknown_outside = false;
+  for (std::size_t number : numbering.numbers(evidence.outside)) {
+    if (number == kUnknown) {
+      unknown_outside = true;
+    } else {
+      outside[number] = 1;
+    }
+  }
+  for (const auto& value : evidence.seen) {
+    if (const std::size_t number = numbering.number(value); number != kUnknown)
+      outside[number] = 0;
   }
   const Draws draws = evidence.every ? Draws{} : read_draws(evidence, numbering);
   std::vector<Scored> consistent;
   for (std::size_t h = 0; h < hypotheses.size(); ++h) {
     Members members = members_of(hypotheses[h], numbering);
-    if (std::any_of(outside.begin(), outside.end(),
-                    [&](std::size_t number) { return members.admits(number); }))
-      continue;
+    bool admits_outside = unknown_outside && members.unknown;
+    for (std::size_t n = 0; n < outside.size() && !admits_outside; ++n)
+      admits_outside = outside[n] != 0 && members.admitted[n] != 0;
+    if (admits_outside) continue;
     Scored scored{h, std::move(members), {}, 0};
     if (!evidence.every) {
       scored.product = product_of(scored.members, draws);
@@ -199,7 +232,6 @@ CategorySearch search_category(const CategoryEvidence& evidence,
     }
     consistent.push_back(std::move(scored));
   }
-  CategorySearch found;
   if (consistent.empty()) {
     found.category = hypotheses.front();
     return found;

@@ -28,8 +28,9 @@ struct CategoryEvidence {
   // The worlds where a step gave a value: the names of the objects present.
   std::vector<std::vector<std::string_view>> worlds;
   // Each step that gave a value: its world (an index into `worlds`) and the
-  // value (one chosen among the category's objects present).
-  std::vector<std::pair<std::size_t, std::string_view>> draws;
+  // value (an index into `seen`), one chosen among the category's objects
+  // present.
+  std::vector<std::pair<std::size_t, std::size_t>> draws;
   // Objects known to be outside the category: for a quantified behavior
   // ("every"), those present in a demonstration's scene and not done in it.
   std::vector<std::string_view> outside;

@@ -225,7 +225,7 @@ detail::CategoryEvidence category_evidence(const Task& task, const Worlds& world
                                            std::string_view name, bool every) {
   detail::CategoryEvidence evidence;
   evidence.every = every;
-  std::set<std::string_view, std::less<>> known;
+  std::map<std::string_view, std::size_t, std::less<>> known;  // -> evidence.seen
   std::map<std::size_t, std::size_t> numbered;  // a world's index -> evidence.worlds
   for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
     const auto& steps = task.demonstrations[d].steps;
@@ -234,16 +234,19 @@ detail::CategoryEvidence category_evidence(const Task& task, const Worlds& world
       const Argument* given =
           steps[i].behavior == behavior ? argument_of(steps[i], name) : nullptr;
       if (!given) continue;
-      if (known.insert(given->value).second) evidence.seen.push_back(given->value);
-      done.insert(given->value);
-      if (every) continue;
+      auto [value, added] = known.try_emplace(given->value, evidence.seen.size());
+      if (added) evidence.seen.push_back(given->value);
+      if (every) {
+        done.insert(given->value);
+        continue;
+      }
       auto [at, fresh] = numbered.try_emplace(worlds.index(d, i), evidence.worlds.size());
       if (fresh) {
-        evidence.worlds.emplace_back();
+        evidence.worlds.emplace_back().reserve(worlds.world(at->first).size());
         for (const auto& entry : worlds.world(at->first))
           evidence.worlds.back().push_back(entry.first);
       }
-      evidence.draws.emplace_back(at->second, given->value);
+      evidence.draws.emplace_back(at->second, value->second);
     }
     if (!every) continue;
     for (const auto& entry : worlds.scene(d)) {
