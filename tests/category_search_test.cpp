@@ -265,5 +265,56 @@ TEST(CategorySearch, ExplainSaysNotDetermined) {
             "determined: also fits a toy that is big or small)");
 }
 
+// The nearest empty bowl taken in three scenes: the green bowl, present in
+// each, was never the nearest empty one, and never taken. The object
+// choice explains that among every bowl, so the green bowl is no evidence
+// of "a bowl that is blue or red": the category stays "bowl", with the
+// choice, and the narrowing is said as an alternative.
+TEST(CategorySearch, ChoicesAPreferenceExplainsDoNotNarrow) {
+  Task task;
+  task.name = "test";
+  task.catalogue.add(test::behavior("Take", {test::object_parameter("bowl")}));
+  task.catalogue_given = true;
+  for (const char* color : {"blue", "green", "red"})
+    task.objects.push_back(
+        test::object(std::string("bowl_") + color, {{"kind", "bowl"}, {"color", color}}));
+  struct Seen {
+    const char* taken;
+    const char* empty[3];     // blue, green, red
+    const char* distance[3];  // blue, green, red
+  };
+  const Seen scenes[] = {{"bowl_blue", {"true", "false", "true"}, {"10", "5", "20"}},
+                         {"bowl_red", {"false", "true", "true"}, {"10", "30", "20"}},
+                         {"bowl_blue", {"true", "true", "false"}, {"4", "9", "1"}}};
+  for (const Seen& seen : scenes) {
+    Demonstration d;
+    StepState state;
+    state.step = 0;
+    const char* const names[3] = {"bowl_blue", "bowl_green", "bowl_red"};
+    for (std::size_t b = 0; b < 3; ++b) {
+      state.objects.push_back(ObjectState{
+          names[b], {{"empty", seen.empty[b]}, {"distance", seen.distance[b]}}, {}});
+    }
+    d.states.push_back(state);
+    Step step;
+    step.behavior = "Take";
+    step.arguments.push_back(Argument{"bowl", seen.taken, {}, {}});
+    d.steps.push_back(step);
+    task.demonstrations.push_back(d);
+  }
+  const ParameterModel model = learn_parameters(task);
+  const LearnedParameter* bowl = model.find("Take", "bowl");
+  ASSERT_NE(bowl, nullptr);
+  EXPECT_EQ(bowl->category, (Category{{{"kind", "bowl"}}, {}, {}, {}}));
+  ASSERT_TRUE(bowl->choice);
+  EXPECT_EQ(bowl->choice->prefer,
+            (std::vector<AttributeTest>{AttributeTest{"", "empty", "true", false}}));
+  EXPECT_EQ(bowl->choice->order_by, "distance");
+  EXPECT_FALSE(bowl->choice->descending);
+  EXPECT_EQ(bowl->alternatives, 1u);
+  ASSERT_TRUE(bowl->alternative);
+  EXPECT_EQ(*bowl->alternative, (Category{{{"kind", "bowl"}}, "color", {"blue", "red"}, {}}));
+}
+
 }  // namespace
 }  // namespace precon::detail
