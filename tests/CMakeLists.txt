@@ -135,6 +135,10 @@ precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
 # learner of maps of strings learned (kept as the reference of the test).
 precon_test(precon_parameters_speed_tests parameters_speed_test.cpp
   parameters_reference.cpp LINK precon_tools LIBS rapidcheck)
+# Issue 36: the category search (learn/category_search.hpp): random
+# universes and hidden categories, consistent always, exact where determined.
+precon_test(precon_category_search_tests category_search_test.cpp
+  LINK precon_core LIBS rapidcheck)
 # Issue 36: the thesis's Chapter 5 sentences (examples/future-work/)
 # learned as they say and executed in random new scenes; the CLI's
 # parameters (explain, run --world, check, the model file).

@@ -26,6 +26,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "learn/category_search.hpp"
 #include "learn/parameter_words.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
@@ -128,6 +129,7 @@ class Names {
     return it == ids_.end() ? kNone : it->second;
   }
   [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
+  [[nodiscard]] std::string_view view(std::uint32_t id) const { return names_[id]; }
   [[nodiscard]] const std::optional<Amount>& number(std::uint32_t id) const {
     return numbers_[id];
   }
@@ -666,66 +668,53 @@ const Attributes& attributes_in(const ObjectTable& table, std::string_view name)
 }
 
 // ---------------------------------------------------------------------------
-// Categories. The values seen share some attributes (`shared`). When objects
-// with those attributes exist that were never given, and exactly one
-// attribute (every seen value has it, with values that differ) leaves some
-// of them out, the category is narrowed to the values seen of it ("a toy
-// that is blue or yellow"). Two or more such attributes: the demonstrations
-// do not say which, so none (the category stays `shared`).
+// Categories: searched among the hypotheses the demonstrations leave
+// (learn/category_search.hpp), from the values given, the objects present
+// where each was given, and, for "every", the objects of a scene not done.
 
-Attributes shared_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
-  Attributes shared = attributes_in(universe, seen.front());
-  for (std::size_t i = 1; i < seen.size(); ++i) {
-    const Attributes& next = attributes_in(universe, seen[i]);
-    for (auto it = shared.begin(); it != shared.end();) {
-      auto other = next.find(it->first);
-      it = (other == next.end() || other->second != it->second) ? shared.erase(it)
-                                                                : std::next(it);
-    }
-  }
-  return shared;
-}
-
-Category category_of(const std::vector<std::string>& seen, const ObjectTable& universe) {
-  Category category;
-  category.shared = shared_of(seen, universe);
-  const std::set<std::string, std::less<>> seen_set(seen.begin(), seen.end());
-  std::vector<const Attributes*> unseen;
-  for (const auto& [name, attributes] : universe) {
-    if (!seen_set.contains(name) && matches(attributes, category.shared)) {
-      unseen.push_back(&attributes);
-    }
-  }
-  if (unseen.empty() || seen.size() < 2) return category;
-  std::vector<std::pair<std::string, std::vector<std::string>>> narrowing;
-  for (const auto& entry : attributes_in(universe, seen.front())) {
-    const std::string& key = entry.first;
-    if (category.shared.contains(key)) continue;
-    std::set<std::string> values;
-    bool everyone = true;
-    for (const auto& name : seen) {
-      const Attributes& attributes = attributes_in(universe, name);
-      auto it = attributes.find(key);
-      if (it == attributes.end()) {
-        everyone = false;
-        break;
+// The names are views into the task (Names), as CategoryEvidence asks.
+detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
+                                           std::size_t parameter, bool every) {
+  detail::CategoryEvidence evidence;
+  evidence.every = every;
+  const std::size_t parameters = n.task.catalogue.behaviors()[b].parameters.size();
+  const auto& occurrences = n.steps.of(b);
+  constexpr std::size_t kUnseen = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> seen_at(n.names.size(), kUnseen);  // -> evidence.seen
+  std::unordered_map<std::size_t, std::size_t> numbered;  // a world -> evidence.worlds
+  // every: the demonstration (+ 1) in which each object was done.
+  std::vector<std::size_t> done_in(every ? n.names.size() : 0, 0);
+  std::size_t o = 0;
+  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+    for (; o < occurrences.size() && occurrences[o].demo == d; ++o) {
+      const std::uint32_t given = n.steps.value(b, o, parameter, parameters);
+      if (given == kNone) continue;
+      if (seen_at[given] == kUnseen) {
+        seen_at[given] = evidence.seen.size();
+        evidence.seen.push_back(n.names.text(given));
       }
-      values.insert(it->second);
+      if (every) {
+        done_in[given] = d + 1;
+        continue;
+      }
+      const std::size_t world = occurrences[o].world;
+      auto [at, fresh] = numbered.try_emplace(world, evidence.worlds.size());
+      if (fresh) {
+        auto& objects = evidence.worlds.emplace_back();
+        objects.reserve(n.worlds.end(world) - n.worlds.first(world));
+        for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
+          objects.push_back(n.names.view(n.worlds.object(e)));
+      }
+      evidence.draws.emplace_back(at->second, seen_at[given]);
     }
-    if (!everyone) continue;
-    const bool leaves_out =
-        std::any_of(unseen.begin(), unseen.end(), [&](const Attributes* a) {
-          auto it = a->find(key);
-          return it == a->end() || !values.contains(it->second);
-        });
-    if (leaves_out)
-      narrowing.emplace_back(key, std::vector<std::string>(values.begin(), values.end()));
+    if (!every) continue;
+    const std::size_t scene = n.worlds.scene(d);
+    for (std::uint32_t e = n.worlds.first(scene); e < n.worlds.end(scene); ++e) {
+      const std::uint32_t object = n.worlds.object(e);
+      if (done_in[object] != d + 1) evidence.outside.push_back(n.names.view(object));
+    }
   }
-  if (narrowing.size() == 1) {
-    category.varying = narrowing.front().first;
-    category.values = narrowing.front().second;
-  }
-  return category;
+  return evidence;
 }
 
 std::size_t count_in(const ObjectTable& universe, const Category& category) {
@@ -1357,7 +1346,9 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
   }
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // Judged against the universe, which holds every object of the scenes.
-  Category category = as_exclusion(category_of(seen, universe), universe);
+  Category category = as_exclusion(
+      detail::search_category(category_evidence(n, b, parameter, true), universe).category,
+      universe);
   const NumberedCategory numbered(category, n.names);
   Members in_category(n.worlds, numbered);
   Quantifier quantifier{behavior.id, behavior.parameters[parameter].name, category, demos,
@@ -1451,6 +1442,12 @@ std::optional<BehaviorChoice> learn_behavior_choice(const Numbered& n,
 
 // ---------------------------------------------------------------------------
 
+void set_category(LearnedParameter& learned, detail::CategorySearch search) {
+  learned.category = std::move(search.category);
+  learned.alternatives = search.alternatives;
+  learned.alternative = std::move(search.alternative);
+}
+
 LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t parameter,
                            const std::vector<std::uint32_t>& uses,
                            const ObjectTable& universe, const Quantifier* quantifier) {
@@ -1469,7 +1466,8 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
     if (!learned.constant && !learned.rule) learned.rule = learn_rule(n, b, parameter, true);
     return learned;
   }
-  learned.category = category_of(learned.seen, universe);
+  detail::CategoryEvidence evidence = category_evidence(n, b, parameter, quantifier != nullptr);
+  set_category(learned, detail::search_category(evidence, universe));
   // Evidence: how many of the objects with the shared attributes were seen.
   learned.available = count_in(universe, Category{learned.category.shared, {}, {}, {}});
   learned.any = learned.available == learned.seen.size();
@@ -1480,6 +1478,18 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   learned.rule = learn_rule(n, b, parameter, false);
   if (!learned.rule) {
     learned.choice = learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
+    // Choices a preference explains were not made at random among the
+    // category's objects: the objects not taken are then no evidence of a
+    // narrower category, when the preference explains the choices among
+    // every object with the shared attributes too (docs/parameters.md).
+    const Category broad{learned.category.shared, {}, {}, {}};
+    if (learned.choice && !quantifier && learned.category != broad) {
+      if (auto explained = learn_choice(n, b, parameter, broad, false)) {
+        evidence.draws.clear();
+        set_category(learned, detail::search_category(evidence, universe));
+        learned.choice = std::move(explained);
+      }
+    }
   }
   if (!learned.rule && !learned.choice && !quantifier) {
     learned.rule = learn_rule(n, b, parameter, true);
@@ -1622,6 +1632,20 @@ std::string number_words(const LearnedParameter& learned) {
          ")";
 }
 
+// "; not determined: also fits any toy": the demonstrations fit another
+// category as well (the first other in the stated order, and how many more).
+std::string undetermined_words(const LearnedParameter& learned, const Task& header) {
+  if (!learned.alternative) return "";
+  const Category& other = *learned.alternative;
+  const std::string noun = describe_category(header, other);
+  std::string text = "; not determined: also fits " +
+                     (other.varying.empty() && other.excluded.empty() ? "any " + noun
+                                                                      : with_article(noun));
+  if (learned.alternatives > 1)
+    text += " and " + std::to_string(learned.alternatives - 1) + " more";
+  return text;
+}
+
 std::string object_words(const LearnedParameter& learned, const Task& header) {
   if (learned.constant)
     return "always " + *learned.constant + " (" + steps_words(learned.uses) + ")";
@@ -1630,7 +1654,7 @@ std::string object_words(const LearnedParameter& learned, const Task& header) {
   return head + " (" + std::to_string(learned.seen.size()) + " of " +
          std::to_string(learned.available) + " " +
          plural_noun(noun_of(learned.category)) + " seen, " + steps_words(learned.uses) +
-         ")";
+         undetermined_words(learned, header) + ")";
 }
 
 std::string quantifier_words(const Quantifier& q, const Task& header) {

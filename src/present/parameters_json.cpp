@@ -58,6 +58,11 @@ json parameter_json(const LearnedParameter& p) {
     out["category"] = category_json(p.category);
     out["available"] = p.available;
     out["any"] = p.any;
+    // Not determined: how many other categories fit as well, and the first.
+    if (p.alternatives > 0) {
+      out["alternatives"] = p.alternatives;
+      if (p.alternative) out["alternative"] = category_json(*p.alternative);
+    }
     if (p.rule) out["rule"] = list_json(*p.rule);
     if (p.choice) {
       out["choice"] = {{"prefer", tests_json(p.choice->prefer)},

@@ -1,0 +1,256 @@
+// The category search (learn/category_search.hpp; docs/parameters.md, "An
+// object parameter: the category", states the hypotheses and the
+// preference in words).
+//
+// Exact where it decides: two hypotheses are equally likely exactly when
+// the products of their members present over the draws are equal, which is
+// decided on the products' prime factors; only which of two unequal products
+// is smaller is read from their logarithms.
+#include "learn/category_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <utility>
+
+namespace precon::detail {
+namespace {
+
+constexpr std::size_t kUnknown = std::numeric_limits<std::size_t>::max();
+
+const Attributes& attributes_of(const CategoryObjects& objects, std::string_view name) {
+  static const Attributes kNone;
+  auto it = objects.find(name);
+  return it == objects.end() ? kNone : it->second;
+}
+
+Attributes shared_by(const std::vector<std::string>& seen, const CategoryObjects& objects) {
+  if (seen.empty()) return {};
+  Attributes shared = attributes_of(objects, seen.front());
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    const Attributes& next = attributes_of(objects, seen[i]);
+    for (auto it = shared.begin(); it != shared.end();) {
+      auto other = next.find(it->first);
+      it = (other == next.end() || other->second != it->second) ? shared.erase(it)
+                                                                : std::next(it);
+    }
+  }
+  return shared;
+}
+
+// `shared` alone, then one narrowing for each attribute every value seen has
+// and does not share, by attribute name (the stated order).
+std::vector<Category> hypotheses_of(const std::vector<std::string>& seen,
+                                    const CategoryObjects& objects) {
+  std::vector<Category> hypotheses{Category{shared_by(seen, objects), {}, {}, {}}};
+  if (seen.size() < 2) return hypotheses;
+  const Attributes shared = hypotheses.front().shared;  // a copy: hypotheses grows
+  for (const auto& entry : attributes_of(objects, seen.front())) {
+    const std::string& key = entry.first;
+    if (shared.contains(key)) continue;
+    std::set<std::string> values;
+    const bool everyone = std::all_of(seen.begin(), seen.end(), [&](const std::string& name) {
+      const Attributes& attributes = attributes_of(objects, name);
+      auto it = attributes.find(key);
+      if (it == attributes.end()) return false;
+      values.insert(it->second);
+      return true;
+    });
+    if (everyone) {
+      hypotheses.push_back(
+          Category{shared, key, std::vector<std::string>(values.begin(), values.end()), {}});
+    }
+  }
+  return hypotheses;
+}
+
+// The objects, numbered in name order; a name not among them is kUnknown
+// (no attribute known). Numbers are found by binary search of the names.
+class Numbering {
+ public:
+  explicit Numbering(const CategoryObjects& objects) {
+    for (const auto& [name, attributes] : objects) {
+      names_.emplace_back(name);
+      attributes_.push_back(&attributes);
+    }
+  }
+  [[nodiscard]] std::size_t number(std::string_view name) const {
+    auto it = std::lower_bound(names_.begin(), names_.end(), name);
+    return it == names_.end() || *it != name
+               ? kUnknown
+               : static_cast<std::size_t>(it - names_.begin());
+  }
+  // The numbers of `names`, walking the objects' names along each run of
+  // ascending names (a world map gives its objects in order: one walk).
+  [[nodiscard]] std::vector<std::size_t> numbers(
+      const std::vector<std::string_view>& names) const {
+    std::vector<std::size_t> out;
+    out.reserve(names.size());
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (i > 0 && names[i] < names[i - 1]) at = 0;  // a new run
+      while (at < names_.size() && names_[at] < names[i]) ++at;
+      out.push_back(at < names_.size() && names_[at] == names[i] ? at : kUnknown);
+    }
+    return out;
+  }
+  [[nodiscard]] const std::vector<const Attributes*>& attributes() const {
+    return attributes_;
+  }
+
+ private:
+  std::vector<std::string_view> names_;  // ascending, as the map keeps them
+  std::vector<const Attributes*> attributes_;
+};
+
+// Which objects a hypothesis admits, by number, and whether it admits an
+// object of no known attribute.
+struct Members {
+  std::vector<char> admitted;
+  bool unknown = false;
+  [[nodiscard]] bool admits(std::size_t number) const {
+    return number == kUnknown ? unknown : admitted[number] != 0;
+  }
+};
+
+Members members_of(const Category& category, const Numbering& numbering) {
+  Members members;
+  for (const Attributes* attributes : numbering.attributes())
+    members.admitted.push_back(in_category(*attributes, category) ? 1 : 0);
+  members.unknown = in_category(Attributes{}, category);
+  return members;
+}
+
+// A product of counts, as the exponents of its prime factors.
+using Factors = std::map<std::size_t, std::size_t>;
+
+void multiply(Factors& product, std::size_t count, std::size_t times) {
+  for (std::size_t p = 2; p * p <= count; ++p) {
+    while (count % p == 0) {
+      product[p] += times;
+      count /= p;
+    }
+  }
+  if (count > 1) product[count] += times;
+}
+
+long double logarithm(const Factors& product) {
+  long double sum = 0;
+  for (const auto& [prime, exponent] : product)
+    sum += static_cast<long double>(exponent) * std::log(static_cast<long double>(prime));
+  return sum;
+}
+
+// The draws, read once: each one's world and whether its value was among
+// the objects present there (if not, it counts as present all the same).
+struct Draws {
+  std::vector<std::vector<std::size_t>> worlds;  // object numbers
+  std::vector<std::size_t> world;                // by draw
+  std::vector<char> absent;                      // by draw
+};
+
+Draws read_draws(const CategoryEvidence& evidence, const Numbering& numbering) {
+  Draws draws;
+  for (const auto& names : evidence.worlds) draws.worlds.push_back(numbering.numbers(names));
+  std::vector<std::size_t> seen;  // by index into evidence.seen
+  for (const auto& value : evidence.seen) seen.push_back(numbering.number(value));
+  for (const auto& [world, value] : evidence.draws) {
+    const auto& numbers = draws.worlds[world];
+    const std::size_t taken = seen[value];
+    const auto& names = evidence.worlds[world];
+    const bool present =
+        taken != kUnknown
+            ? std::find(numbers.begin(), numbers.end(), taken) != numbers.end()
+            : std::find(names.begin(), names.end(), evidence.seen[value]) != names.end();
+    draws.world.push_back(world);
+    draws.absent.push_back(present ? 0 : 1);
+  }
+  return draws;
+}
+
+// The product over the draws of the hypothesis' members present: the
+// smaller, the likelier the teacher's choices (each a choice among them).
+Factors product_of(const Members& members, const Draws& draws) {
+  std::vector<std::size_t> present(draws.worlds.size(), 0);
+  for (std::size_t w = 0; w < draws.worlds.size(); ++w) {
+    for (std::size_t number : draws.worlds[w]) present[w] += members.admits(number) ? 1 : 0;
+  }
+  std::map<std::size_t, std::size_t> histogram;  // members present -> draws
+  for (std::size_t d = 0; d < draws.world.size(); ++d)
+    ++histogram[present[draws.world[d]] + (draws.absent[d] ? 1 : 0)];
+  Factors product;
+  for (const auto& [count, times] : histogram) multiply(product, count, times);
+  return product;
+}
+
+struct Scored {
+  std::size_t index = 0;  // into the hypotheses
+  Members members;
+  Factors product;
+  long double log_product = 0;
+};
+
+}  // namespace
+
+CategorySearch search_category(const CategoryEvidence& evidence,
+                               const CategoryObjects& objects) {
+  std::vector<Category> hypotheses = hypotheses_of(evidence.seen, objects);
+  CategorySearch found;
+  if (hypotheses.size() == 1) {  // `shared` alone: nothing to weigh
+    found.category = std::move(hypotheses.front());
+    return found;
+  }
+  const Numbering numbering(objects);
+  // Known outside, by number; a value seen is in the category whatever else
+  // says it is outside.
+  std::vector<char> outside(numbering.attributes().size(), 0);
+  bool unknown_outside = false;
+  for (std::size_t number : numbering.numbers(evidence.outside)) {
+    if (number == kUnknown) {
+      unknown_outside = true;
+    } else {
+      outside[number] = 1;
+    }
+  }
+  for (const auto& value : evidence.seen) {
+    if (const std::size_t number = numbering.number(value); number != kUnknown)
+      outside[number] = 0;
+  }
+  const Draws draws = evidence.every ? Draws{} : read_draws(evidence, numbering);
+  std::vector<Scored> consistent;
+  for (std::size_t h = 0; h < hypotheses.size(); ++h) {
+    Members members = members_of(hypotheses[h], numbering);
+    bool admits_outside = unknown_outside && members.unknown;
+    for (std::size_t n = 0; n < outside.size() && !admits_outside; ++n)
+      admits_outside = outside[n] != 0 && members.admitted[n] != 0;
+    if (admits_outside) continue;
+    Scored scored{h, std::move(members), {}, 0};
+    if (!evidence.every) {
+      scored.product = product_of(scored.members, draws);
+      scored.log_product = logarithm(scored.product);
+    }
+    consistent.push_back(std::move(scored));
+  }
+  if (consistent.empty()) {
+    found.category = hypotheses.front();
+    return found;
+  }
+  // The stated order breaks ties: the earliest of the likeliest.
+  const Scored* best = &consistent.front();
+  for (const auto& scored : consistent) {
+    if (scored.product != best->product && scored.log_product < best->log_product)
+      best = &scored;
+  }
+  found.category = hypotheses[best->index];
+  for (const auto& scored : consistent) {
+    if (&scored == best || scored.product != best->product ||
+        scored.members.admitted == best->members.admitted)
+      continue;
+    if (!found.alternative) found.alternative = hypotheses[scored.index];
+    ++found.alternatives;
+  }
+  return found;
+}
+
+}  // namespace precon::detail
