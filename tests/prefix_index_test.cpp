@@ -159,5 +159,66 @@ RC_GTEST_PROP(PrefixIndex, StepsAsItFinds, ()) {
   }
 }
 
+// A subset's demonstrations as a unit log of their own, symbols numbered
+// in order of first use, as normalizing them alone numbers them.
+std::shared_ptr<const UnitLog> kept_log(const UnitLog& log, PrefixIndex::Subset subset) {
+  auto out = std::make_shared<UnitLog>();
+  for (std::uint32_t d = 0; d < log.demonstration_count(); ++d) {
+    if (!subset.keeps(d)) continue;
+    for (std::uint32_t s : log.demonstration(d)) out->push(out->intern(log.symbol(s)));
+    out->end_demonstration();
+  }
+  return out;
+}
+
+void expect_same_arrays(const PrefixIndex& got, const PrefixIndex& expected) {
+  const PrefixIndex::Stored a = got.stored();
+  const PrefixIndex::Stored b = expected.stored();
+  RC_ASSERT(a.depth == b.depth);
+  RC_ASSERT(a.first == b.first);
+  RC_ASSERT(a.first_end == b.first_end);
+  RC_ASSERT(a.ending == b.ending);
+  RC_ASSERT(a.first_edge == b.first_edge);
+  RC_ASSERT(a.edges == b.edges);
+}
+
+// eval's folds (all but one demonstration, the first few) take their index
+// from the whole log's: the same index, array for array, as building it
+// from the fold's demonstrations.
+RC_GTEST_PROP(PrefixIndex, RestrictedIsBuildingTheSubsetsIndex, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  const PrefixIndex& index = model.prefix_index();
+  const UnitLog& log = model.unit_log();
+  const std::size_t n = log.demonstration_count();
+  const PrefixIndex::EdgeSteps steps = index.edge_steps();
+  const bool without = n >= 2 && *rc::gen::arbitrary<bool>();
+  const PrefixIndex::Subset subset =
+      without ? PrefixIndex::Subset::without(*rc::gen::inRange<std::size_t>(0, n))
+              : PrefixIndex::Subset::first(*rc::gen::inRange<std::size_t>(1, n + 1));
+  std::shared_ptr<const UnitLog> kept = kept_log(log, subset);
+  expect_same_arrays(index.restricted(steps, subset, kept), PrefixIndex(kept));
+}
+
+// Many demonstrations of one unit with different amounts: the most common
+// step of an edge changes with the subset (a tie broken by the earliest).
+RC_GTEST_PROP(PrefixIndex, RestrictedNamesTheSubsetsMostCommonStep, ()) {
+  const auto amounts = *rc::gen::container<std::vector<int>>(
+      *rc::gen::inRange<std::size_t>(2, 30), rc::gen::inRange(1, 4));
+  std::string text;
+  for (int a : amounts) text += "a(" + std::to_string(a) + ") b\n";
+  Model model = Model::learn(parse_task_text(text, "log.txt"));
+  const PrefixIndex& index = model.prefix_index();
+  const UnitLog& log = model.unit_log();
+  const std::size_t n = log.demonstration_count();
+  const PrefixIndex::EdgeSteps steps = index.edge_steps();
+  for (std::size_t d = 0; d < n; ++d) {
+    for (PrefixIndex::Subset subset :
+         {PrefixIndex::Subset::without(d), PrefixIndex::Subset::first(d + 1)}) {
+      std::shared_ptr<const UnitLog> kept = kept_log(log, subset);
+      expect_same_arrays(index.restricted(steps, subset, kept), PrefixIndex(kept));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace precon

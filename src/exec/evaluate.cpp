@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <map>
 #include <utility>
 
 #include "learn/merge.hpp"
+#include "learn/prefix_index.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
@@ -13,6 +15,10 @@
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace precon {
 
@@ -344,6 +350,14 @@ class Blocks {
       block_models_.push_back(assemble_shards(*all_, units_, shard, log));
       statistics_.push_back(Constraints::count(block_models_.back()));
     }
+    std::vector<const LoggedTask*> shards;
+    std::vector<const ShardUnitLog*> logs;
+    for (std::size_t b = 0; b < shards_.size(); ++b) {
+      shards.push_back(&shards_[b]);
+      logs.push_back(&unit_logs_[b]);
+    }
+    whole_ = assemble_shards(*all_, units_, shards, logs);
+    edge_steps_ = whole_->prefix_index().edge_steps();
   }
 
   // The block that starts at demonstration d.
@@ -387,8 +401,18 @@ class Blocks {
         logs.push_back(&own_logs.back());
       }
     }
-    Model fold = assemble_shards(*plan, std::move(units), shards, logs);
-    if (!reuse) return fold;
+    if (!reuse) return assemble_shards(*plan, std::move(units), shards, logs);
+    // The fold's demonstrations normalize as they do in the whole log: its
+    // prefix index is the whole one's restricted to them, when they are
+    // all but one or the first few.
+    const std::optional<PrefixIndex::Subset> subset = subset_of(chosen);
+    std::function<PrefixIndex(std::shared_ptr<const UnitLog>)> index_of;
+    if (subset) {
+      index_of = [&](std::shared_ptr<const UnitLog> log) {
+        return whole_->prefix_index().restricted(edge_steps_, *subset, std::move(log));
+      };
+    }
+    Model fold = assemble_shards(*plan, std::move(units), shards, logs, index_of);
     return fold.with_constraint_statistics(statistics_of(chosen));
   }
 
@@ -425,6 +449,24 @@ class Blocks {
     return detail::statistics_of_union(units_.size(), parts);
   }
 
+  // Blocks `chosen` (increasing) as a subset of the demonstrations: the
+  // first blocks, or all but a block of one demonstration.
+  [[nodiscard]] std::optional<PrefixIndex::Subset> subset_of(
+      const std::vector<std::size_t>& chosen) const {
+    std::size_t missing = chosen.size();
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      if (chosen[i] != i) {
+        missing = i;
+        break;
+      }
+    }
+    if (missing == chosen.size()) return PrefixIndex::Subset::first(cuts_[chosen.size()]);
+    const bool one_out = chosen.size() + 1 == shards_.size() &&
+                         cuts_[missing + 1] - cuts_[missing] == 1;
+    if (!one_out) return std::nullopt;
+    return PrefixIndex::Subset::without(cuts_[missing]);
+  }
+
   [[nodiscard]] std::vector<std::size_t> demonstrations_of(
       const std::vector<std::size_t>& chosen) const {
     std::vector<std::size_t> out;
@@ -447,6 +489,10 @@ class Blocks {
   // statistics.
   std::vector<Model> block_models_;
   std::vector<ConstraintStatistics> statistics_;
+  // All the blocks with those units (the model's normalization), and what
+  // restricting its prefix index to a fold needs.
+  std::optional<Model> whole_;
+  PrefixIndex::EdgeSteps edge_steps_;
 };
 
 // A model learned from some of the demonstrations, and its constraints:
@@ -586,6 +632,30 @@ class Evaluation {
   std::size_t total_ = 0;
 };
 
+// eval makes its folds one after another, each a few buffers of the log's
+// size, freed before the next: glibc returns the top of its heap to the
+// system at every free past a small threshold, so that every fold faulted
+// its buffers in again (a page at a time: 158,000 faults for 70 folds of
+// 100,000 demonstrations, a third of eval's time). A heap grown with room
+// to spare keeps the folds on pages already there; the default padding is
+// put back after.
+class FoldHeap {
+ public:
+  FoldHeap() { set_top_pad(kFoldPad); }
+  ~FoldHeap() { set_top_pad(kDefaultPad); }
+  FoldHeap(const FoldHeap&) = delete;
+  FoldHeap& operator=(const FoldHeap&) = delete;
+
+ private:
+  static constexpr int kFoldPad = 64 << 20;
+  static constexpr int kDefaultPad = 128 << 10;  // glibc's (mallopt(3))
+  static void set_top_pad([[maybe_unused]] int bytes) {
+#if defined(__GLIBC__)
+    mallopt(M_TOP_PAD, bytes);
+#endif
+  }
+};
+
 void require_two(std::size_t demonstrations, const std::string& source) {
   if (demonstrations >= 2) return;
   throw InputError("eval needs at least 2 demonstrations (" +
@@ -651,6 +721,7 @@ EvaluationReport evaluate(LearnedTask& learned, const EvaluateOptions& options) 
   const Model& model = learned.model();
   check_limits(options);
   require_two(model.demonstration_count(), model.header().source);
+  const FoldHeap heap;
   return Evaluation(learned, options).run();
 }
 

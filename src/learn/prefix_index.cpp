@@ -34,7 +34,10 @@ inline void prefetch(const void* address) {
 // the order of ends) come out as they would one demonstration at a time.
 class PrefixIndex::Builder {
  public:
-  Builder(const UnitLog& log, PrefixIndex& index) : log_(log), index_(index) {
+  // With `record`, each edge's demonstrations are noted by step there
+  // (EdgeSteps).
+  Builder(const UnitLog& log, PrefixIndex& index, EdgeSteps* record = nullptr)
+      : log_(log), index_(index), record_(record) {
     // Keys by symbol, in a flat table the partition passes read.
     std::uint32_t top = kEnds;
     key_of_.reserve(log.symbol_count());
@@ -73,6 +76,9 @@ class PrefixIndex::Builder {
       pending_.pop_back();
       add_node(node);
     }
+    if (record_ != nullptr)
+      record_->first_group.resize(index_.edges_.size() + 1,
+                                  static_cast<std::uint32_t>(record_->step.size()));
   }
 
  private:
@@ -140,6 +146,7 @@ class PrefixIndex::Builder {
   void add_edge(const Pending& node, std::uint32_t begin, std::uint32_t end) {
     std::uint32_t count = end - begin;
     std::uint32_t step = most_common(steps_[node.buffer], begin, end);
+    if (record_ != nullptr) record_groups(node, begin, end);
     UnitId unit = log_.unit_of(step);
     if (count == 1) {
       index_.edges_.push_back(
@@ -149,6 +156,29 @@ class PrefixIndex::Builder {
     auto edge = static_cast<std::uint32_t>(index_.edges_.size());
     index_.edges_.push_back(PrefixIndex::Edge{unit, count, step, kNone});
     pending_.push_back(Pending{begin, end, node.depth + 1, edge, node.buffer});
+  }
+
+  // The groups of the edge about to be added (EdgeSteps), when its
+  // demonstrations take more than one step.
+  void record_groups(const Pending& node, std::uint32_t begin, std::uint32_t end) {
+    EdgeSteps& r = *record_;
+    const std::vector<Walk>& walks = walks_[node.buffer];
+    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    r.first_group.resize(index_.edges_.size() + 1, static_cast<std::uint32_t>(r.step.size()));
+    if (std::all_of(steps.begin() + begin, steps.begin() + end,
+                    [&](std::uint32_t s) { return s == steps[begin]; }))
+      return;
+    if (r.first_demo.empty()) r.first_demo.push_back(0);
+    const auto groups_from = static_cast<std::ptrdiff_t>(r.step.size());
+    for (std::uint32_t i = begin; i < end; ++i) {
+      if (std::find(r.step.begin() + groups_from, r.step.end(), steps[i]) != r.step.end())
+        continue;  // its group is made
+      r.step.push_back(steps[i]);
+      for (std::uint32_t j = i; j < end; ++j) {
+        if (steps[j] == steps[i]) r.demos.push_back(walks[j].demo);
+      }
+      r.first_demo.push_back(static_cast<std::uint32_t>(r.demos.size()));
+    }
   }
 
   // Orders the node's walks by the unit each takes at its depth (ends
@@ -232,6 +262,7 @@ class PrefixIndex::Builder {
   std::vector<std::uint32_t> present_;  // the keys of the node being partitioned
   std::vector<Vote> votes_;
   std::vector<Pending> pending_;
+  EdgeSteps* record_;
 };
 
 PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
@@ -268,6 +299,183 @@ PrefixIndex PrefixIndex::from_stored(std::shared_ptr<const UnitLog> demonstratio
   }
   index.check_structure();
   return index;
+}
+
+PrefixIndex::Subset PrefixIndex::Subset::without(std::size_t demonstration) {
+  return Subset(true, static_cast<std::uint32_t>(demonstration));
+}
+
+PrefixIndex::Subset PrefixIndex::Subset::first(std::size_t count) {
+  return Subset(false, static_cast<std::uint32_t>(count));
+}
+
+bool PrefixIndex::Subset::keeps(std::uint32_t d) const {
+  return without_ ? d != at_ : d < at_;
+}
+
+std::uint32_t PrefixIndex::Subset::renumbered(std::uint32_t d) const {
+  return without_ && d > at_ ? d - 1 : d;
+}
+
+std::size_t PrefixIndex::Subset::kept(std::span<const std::uint32_t> ascending) const {
+  if (without_)
+    return ascending.size() -
+           (std::binary_search(ascending.begin(), ascending.end(), at_) ? 1 : 0);
+  return static_cast<std::size_t>(
+      std::lower_bound(ascending.begin(), ascending.end(), at_) - ascending.begin());
+}
+
+std::uint32_t PrefixIndex::Subset::first_kept(
+    std::span<const std::uint32_t> ascending) const {
+  for (std::size_t i = 0; i < ascending.size() && i < 2; ++i) {
+    if (keeps(ascending[i])) return ascending[i];
+    if (!without_) break;  // the smallest is not kept: none is
+  }
+  return Cursor::kNoDemo;
+}
+
+PrefixIndex::EdgeSteps PrefixIndex::edge_steps() const {
+  PrefixIndex again(log_, Unchecked{});
+  EdgeSteps out;
+  Builder(*log_, again, &out).build();
+  if (again.edges_.size() != edges_.size())
+    throw InternalError("the prefix index built again has other edges");
+  if (out.first_demo.empty()) out.first_demo.push_back(0);
+  return out;
+}
+
+namespace {
+
+// Per symbol of `from`, the symbol of `to` for the same unit step
+// (Cursor::kNoDemo where `to` has none).
+std::vector<std::uint32_t> same_symbols(const UnitLog& from, const UnitLog& to) {
+  std::vector<std::vector<std::uint32_t>> by_unit;
+  for (std::uint32_t t = 0; t < to.symbol_count(); ++t) {
+    const UnitId u = to.unit_of(t);
+    if (by_unit.size() <= u) by_unit.resize(u + 1);
+    by_unit[u].push_back(t);
+  }
+  std::vector<std::uint32_t> out(from.symbol_count(), PrefixIndex::Cursor::kNoDemo);
+  for (std::uint32_t s = 0; s < from.symbol_count(); ++s) {
+    const UnitId u = from.unit_of(s);
+    if (u >= by_unit.size()) continue;
+    for (std::uint32_t t : by_unit[u]) {
+      if (to.symbol(t) == from.symbol(s)) out[s] = t;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
+                                    std::shared_ptr<const UnitLog> demonstrations) const {
+  constexpr std::uint32_t kNone = Cursor::kNoDemo;
+  const std::size_t nodes = depth_.size();
+  if (steps.first_group.size() != edges_.size() + 1)
+    throw InternalError("edge steps of another prefix index");
+  auto ends_of = [&](std::size_t n) {
+    return std::span<const std::uint32_t>(ending_.data() + first_end_[n],
+                                          ending_.data() + first_end_[n + 1]);
+  };
+  // Children first: the kept demonstrations through each node, and the
+  // smallest of them.
+  std::vector<std::uint32_t> kept(nodes, 0);
+  std::vector<std::uint32_t> first(nodes, kNone);
+  for (std::size_t n = nodes; n-- > 0;) {
+    auto k = static_cast<std::uint32_t>(subset.kept(ends_of(n)));
+    std::uint32_t f = subset.first_kept(ends_of(n));
+    for (const Edge& e : edges(static_cast<std::uint32_t>(n))) {
+      if (e.count == 1) {
+        if (!subset.keeps(e.to)) continue;
+        ++k;
+        f = std::min(f, e.to);
+      } else {
+        k += kept[e.to];
+        f = std::min(f, first[e.to]);
+      }
+    }
+    kept[n] = k;
+    first[n] = f;
+  }
+  // A node stays when two kept demonstrations share it; the nodes keep
+  // their order (the tree's preorder without the subtrees that go).
+  std::vector<std::uint32_t> id(nodes, kNone);
+  std::vector<char> stays(nodes, 0);
+  stays[0] = 1;
+  std::uint32_t next_id = 0;
+  for (std::size_t n = 0; n < nodes; ++n) {
+    if (stays[n] == 0) continue;
+    id[n] = next_id++;
+    for (const Edge& e : edges(static_cast<std::uint32_t>(n))) {
+      if (e.count >= 2 && kept[e.to] >= 2) stays[e.to] = 1;
+    }
+  }
+  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  const UnitLog& log = *out.log_;
+  if (log.demonstration_count() != kept[0])
+    throw InternalError("a subset's unit log of another size");
+  const std::vector<std::uint32_t> symbol = same_symbols(*log_, log);
+  auto mapped = [&](std::uint32_t s) {
+    if (symbol[s] == kNone) throw InternalError("a subset's unit log without a step");
+    return symbol[s];
+  };
+  // The most common step of edge e's kept demonstrations (tie: the one
+  // used first).
+  auto step_of = [&](std::size_t e) {
+    if (steps.first_group[e] == steps.first_group[e + 1]) return mapped(edges_[e].step);
+    std::size_t best_count = 0;
+    std::uint32_t best_first = kNone;
+    std::uint32_t best = kNone;
+    for (std::uint32_t g = steps.first_group[e]; g < steps.first_group[e + 1]; ++g) {
+      std::span<const std::uint32_t> group(steps.demos.data() + steps.first_demo[g],
+                                           steps.demos.data() + steps.first_demo[g + 1]);
+      const std::size_t count = subset.kept(group);
+      const std::uint32_t earliest = subset.first_kept(group);
+      if (count > best_count || (count == best_count && count > 0 && earliest < best_first)) {
+        best_count = count;
+        best_first = earliest;
+        best = steps.step[g];
+      }
+    }
+    return mapped(best);
+  };
+  // At most the whole index's sizes: reserved, so that no array grows by
+  // copies.
+  out.depth_.reserve(next_id);
+  out.first_.reserve(next_id);
+  out.first_edge_.reserve(next_id + 1);
+  out.first_end_.reserve(next_id + 1);
+  out.edges_.reserve(edges_.size());
+  out.ending_.reserve(ending_.size());
+  out.first_edge_.assign(1, 0);
+  out.first_end_.assign(1, 0);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    if (stays[n] == 0) continue;
+    out.depth_.push_back(depth_[n]);
+    out.first_.push_back(first[n] == kNone ? kNone : subset.renumbered(first[n]));
+    for (std::uint32_t d : ends_of(n)) {
+      if (subset.keeps(d)) out.ending_.push_back(subset.renumbered(d));
+    }
+    out.first_end_.push_back(static_cast<std::uint32_t>(out.ending_.size()));
+    const auto all = edges(static_cast<std::uint32_t>(n));
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Edge& e = all[i];
+      const std::size_t at = first_edge_[n] + i;
+      if (e.count == 1) {
+        if (subset.keeps(e.to))
+          out.edges_.push_back(Edge{e.unit, 1, mapped(e.step), subset.renumbered(e.to)});
+      } else if (kept[e.to] == 1) {
+        // The one kept demonstration through the node: its tail from here.
+        const std::uint32_t d = subset.renumbered(first[e.to]);
+        out.edges_.push_back(Edge{e.unit, 1, log.demonstration(d)[depth_[n]], d});
+      } else if (kept[e.to] >= 2) {
+        out.edges_.push_back(Edge{e.unit, kept[e.to], step_of(at), id[e.to]});
+      }
+    }
+    out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
+  }
+  return out;
 }
 
 namespace {

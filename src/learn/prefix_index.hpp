@@ -88,6 +88,49 @@ class PrefixIndex {
   [[nodiscard]] static PrefixIndex from_stored(
       std::shared_ptr<const UnitLog> demonstrations, Stored stored);
 
+  // Some of the demonstrations, renumbered in their order: all but one, or
+  // the first few (eval's folds: exec/evaluate.cpp).
+  class Subset {
+   public:
+    [[nodiscard]] static Subset without(std::size_t demonstration);
+    [[nodiscard]] static Subset first(std::size_t count);
+    [[nodiscard]] bool keeps(std::uint32_t d) const;
+    // d's number among the kept demonstrations (d kept).
+    [[nodiscard]] std::uint32_t renumbered(std::uint32_t d) const;
+    // Of ascending demonstration numbers: how many are kept, and the first
+    // kept one (Cursor::kNoDemo for none).
+    [[nodiscard]] std::size_t kept(std::span<const std::uint32_t> ascending) const;
+    [[nodiscard]] std::uint32_t first_kept(std::span<const std::uint32_t> ascending) const;
+
+   private:
+    Subset(bool without, std::uint32_t at) : without_(without), at_(at) {}
+    bool without_;
+    std::uint32_t at_;  // the demonstration left out, or how many are kept
+  };
+  // Per edge whose demonstrations take more than one unit step there, those
+  // demonstrations grouped by step (groups in order of first use, each
+  // ascending): what naming an edge's most common step again for a subset
+  // needs, which no count gives. Edge e's groups are [first_group[e],
+  // first_group[e + 1]); group g's demonstrations [first_demo[g],
+  // first_demo[g + 1]) of `demos`.
+  struct EdgeSteps {
+    std::vector<std::uint32_t> first_group;
+    std::vector<std::uint32_t> step;  // per group: its UnitLog symbol
+    std::vector<std::uint32_t> first_demo;
+    std::vector<std::uint32_t> demos;
+  };
+  // One more build of this index, noting the groups.
+  [[nodiscard]] EdgeSteps edge_steps() const;
+  // The index of `subset`'s demonstrations, whose unit log `demonstrations`
+  // is (their units in order; symbols numbered as it numbers them), made
+  // from this one in one pass over its nodes and edges rather than by
+  // partitioning the demonstrations again: a prefix is a node when two kept
+  // demonstrations share it, the counts are the kept ones, and a node's
+  // subtree kept by one demonstration becomes its tail. Equal to
+  // PrefixIndex(demonstrations) in every array. `steps` is edge_steps().
+  [[nodiscard]] PrefixIndex restricted(const EdgeSteps& steps, Subset subset,
+                                       std::shared_ptr<const UnitLog> demonstrations) const;
+
  private:
   // An edge to a node when count >= 2; with count 1 it starts the tail of
   // demonstration `to` at the node's depth.

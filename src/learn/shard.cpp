@@ -231,9 +231,10 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later) {
   }
 }
 
-Model assemble_shards(const ShardPlan& plan, std::vector<Unit> units,
-                      std::span<const LoggedTask* const> shards,
-                      std::span<const ShardUnitLog* const> unit_logs) {
+Model assemble_shards(
+    const ShardPlan& plan, std::vector<Unit> units, std::span<const LoggedTask* const> shards,
+    std::span<const ShardUnitLog* const> unit_logs,
+    const std::function<PrefixIndex(std::shared_ptr<const UnitLog>)>& index_of) {
   if (shards.size() != unit_logs.size())
     throw InputError("as many unit logs as shards expected");
   LoggedTask all{plan.header, EventLog{}};
@@ -258,8 +259,10 @@ Model assemble_shards(const ShardPlan& plan, std::vector<Unit> units,
     for (std::size_t u = 0; u < units.size(); ++u)
       units[u].demonstrations += part.containing[u];
   }
-  CompactNormalized learned{std::move(units), std::move(unit_log), plan.removed};
-  return Model::assemble(std::move(all), std::move(learned));
+  CompactNormalized learned{std::move(units), unit_log, plan.removed};
+  if (!index_of) return Model::assemble(std::move(all), std::move(learned));
+  PrefixIndex index = index_of(std::move(unit_log));
+  return Model::assemble(std::move(all), std::move(learned), std::move(index));
 }
 
 ShardRounds run_shard_rounds(std::span<const LoggedTask> shards, const ShardPlan& plan) {

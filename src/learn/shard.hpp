@@ -19,10 +19,13 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "learn/normalize.hpp"
+#include "learn/prefix_index.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
@@ -113,10 +116,15 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later);
 [[nodiscard]] ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
                                        const std::vector<Unit>& units);
 
-// The model of all shards' demonstrations, in shard order.
-[[nodiscard]] Model assemble_shards(const ShardPlan& plan, std::vector<Unit> units,
-                                    std::span<const LoggedTask* const> shards,
-                                    std::span<const ShardUnitLog* const> unit_logs);
+// The model of all shards' demonstrations, in shard order. With
+// `index_of`, its prefix index is what that makes of the assembled unit log
+// (eval's folds restrict the whole log's index: PrefixIndex::restricted)
+// rather than built.
+[[nodiscard]] Model assemble_shards(
+    const ShardPlan& plan, std::vector<Unit> units,
+    std::span<const LoggedTask* const> shards,
+    std::span<const ShardUnitLog* const> unit_logs,
+    const std::function<PrefixIndex(std::shared_ptr<const UnitLog>)>& index_of = {});
 
 // The rounds after the plan, in one process: the neighbour tables merged,
 // the units, and each shard's unit log (with the pointers the assembly
