@@ -442,11 +442,55 @@ class Blocks {
     for (UnitId u = 0; u < same.size(); ++u) same[u] = u;
     std::vector<detail::StatisticsPart> parts;
     std::size_t start = 0;
+    const std::size_t first = cuts_[chosen.front()];
     for (std::size_t b : chosen) {
-      parts.push_back({&block_models_[b], same, statistics_[b], start});
+      parts.push_back({&block_models_[b], same, statistics_[b], start, at_positions(b, first)});
       start += cuts_[b + 1] - cuts_[b];
     }
     return detail::statistics_of_union(units_.size(), parts);
+  }
+
+  // Per instance of block b (in its statistics' order: each unit's, one per
+  // time a demonstration does it), how many of the block's demonstrations
+  // have it at the position demonstration r has it: the one count of the
+  // statistics that does not add up, counted once per block and first
+  // demonstration (a fold's is the model's first or second) rather than in
+  // a pass over every block per fold.
+  [[nodiscard]] const std::vector<std::size_t>& at_positions(std::size_t b,
+                                                             std::size_t r) const {
+    const std::pair<std::size_t, std::size_t> key{b, r};
+    if (auto found = at_positions_.find(key); found != at_positions_.end())
+      return found->second;
+    std::vector<std::vector<std::size_t>> reference(units_.size());
+    const auto r_block = static_cast<std::size_t>(
+        std::upper_bound(cuts_.begin(), cuts_.end(), r) - cuts_.begin() - 1);
+    std::size_t at = 1;
+    for (std::uint32_t s : unit_logs_[r_block].log.demonstration(r - cuts_[r_block])) {
+      const UnitId u = unit_logs_[r_block].log.unit_of(s);
+      reference[u].push_back(at);
+      at += units_[u].members.size();
+    }
+    const auto& votes = statistics_[b].count_votes;
+    std::vector<std::size_t> base(votes.size(), 0);
+    std::size_t instances = 0;
+    for (std::size_t u = 0; u < votes.size(); ++u) {
+      base[u] = instances;
+      instances += votes[u].empty() ? 0 : votes[u].size() - 1;
+    }
+    std::vector<std::size_t> out(instances, 0);
+    std::vector<std::size_t> done(units_.size(), 0);
+    const UnitLog& log = unit_logs_[b].log;
+    for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+      at = 1;
+      for (std::uint32_t s : log.demonstration(d)) {
+        const UnitId u = log.unit_of(s);
+        const std::size_t k = done[u]++;
+        if (k < reference[u].size() && reference[u][k] == at) ++out[base[u] + k];
+        at += units_[u].members.size();
+      }
+      for (std::uint32_t s : log.demonstration(d)) done[log.unit_of(s)] = 0;
+    }
+    return at_positions_.emplace(key, std::move(out)).first->second;
   }
 
   // Blocks `chosen` (increasing) as a subset of the demonstrations: the
@@ -493,6 +537,9 @@ class Blocks {
   // restricting its prefix index to a fold needs.
   std::optional<Model> whole_;
   PrefixIndex::EdgeSteps edge_steps_;
+  // at_positions by (block, first demonstration), counted when first asked.
+  mutable std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>>
+      at_positions_;
 };
 
 // A model learned from some of the demonstrations, and its constraints:

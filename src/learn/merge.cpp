@@ -246,7 +246,16 @@ ConstraintStatistics merged_statistics(std::size_t units, const std::vector<Part
       return position[i] != 0 && same_known[i] == 0;
     });
     if (!recount) continue;
-    const std::vector<std::size_t> counted = at_positions(part, layout, position);
+    std::vector<std::size_t> counted;
+    if (part.at_first_positions.empty()) {
+      counted = at_positions(part, layout, position);
+    } else {
+      if (part.at_first_positions.size() != places.size())
+        throw InternalError("counts at the first positions of another part");
+      counted.assign(n, 0);
+      for (std::size_t i = 0; i < places.size(); ++i)
+        counted[places[i]] = part.at_first_positions[i];
+    }
     for (std::size_t i : places) {
       if (position[i] != 0 && same_known[i] == 0)
         out.instances[i].same_position += counted[i];
@@ -319,7 +328,7 @@ std::optional<Model> merged_from_statistics(const Model& first, const Model& sec
   for (const Model* model : {&first, &second}) {
     std::optional<std::vector<UnitId>> places = places_of_units(*model, unit_places);
     if (!places) return std::nullopt;
-    parts.push_back(Part{model, std::move(*places), Constraints::count(*model), start});
+    parts.push_back(Part{model, std::move(*places), Constraints::count(*model), start, {}});
     start += model->demonstration_count();
   }
   for (const Part& part : parts) {

@@ -58,6 +58,12 @@ struct StatisticsPart {
   std::vector<UnitId> units;  // per unit of the part: the union's
   ConstraintStatistics statistics;
   std::size_t first_demonstration;  // in the union
+  // Per instance of the part (in the order of statistics.count_votes: each
+  // unit's, one per time a demonstration does it), how many of its
+  // demonstrations have it where the union's first demonstration has it
+  // (0 where that one has none), when the caller knows; empty: counted from
+  // the part's unit log.
+  std::vector<std::size_t> at_first_positions;
 };
 // The constraint statistics of the union of `parts` (in order, over `units`
 // units) from theirs: what Constraints::count gives for the union, when the
