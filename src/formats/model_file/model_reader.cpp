@@ -960,6 +960,9 @@ bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
     if (!first || *first < after) return false;
     after = *first + 1;
   }
+  if (learned.removed.empty()) return true;
+  // A pass over the event log (a twentieth of loading): only a removal's
+  // count needs it.
   const std::vector<std::size_t> containing =
       demonstrations_containing(logged.log, logged.header.catalogue.behaviors().size());
   after = 0;
