@@ -334,6 +334,11 @@ std::uint32_t PrefixIndex::Subset::first_kept(
   return Cursor::kNoDemo;
 }
 
+std::optional<std::uint32_t> PrefixIndex::Subset::left_out() const {
+  if (!without_) return std::nullopt;
+  return at_;
+}
+
 PrefixIndex::EdgeSteps PrefixIndex::edge_steps() const {
   PrefixIndex again(log_, Unchecked{});
   EdgeSteps out;
@@ -366,14 +371,39 @@ std::vector<std::uint32_t> same_symbols(const UnitLog& from, const UnitLog& to) 
   return out;
 }
 
+// The most common step of edge e's kept demonstrations (tie: the one used
+// first), a symbol of the whole log; `step`, the edge's, when its
+// demonstrations take one step there.
+std::uint32_t kept_step(const PrefixIndex::EdgeSteps& steps, std::size_t e,
+                        std::uint32_t step, const PrefixIndex::Subset& subset) {
+  if (steps.first_group[e] == steps.first_group[e + 1]) return step;
+  std::size_t best_count = 0;
+  std::uint32_t best_first = PrefixIndex::Cursor::kNoDemo;
+  std::uint32_t best = step;
+  for (std::uint32_t g = steps.first_group[e]; g < steps.first_group[e + 1]; ++g) {
+    std::span<const std::uint32_t> group(steps.demos.data() + steps.first_demo[g],
+                                         steps.demos.data() + steps.first_demo[g + 1]);
+    const std::size_t count = subset.kept(group);
+    const std::uint32_t earliest = subset.first_kept(group);
+    if (count > best_count || (count == best_count && count > 0 && earliest < best_first)) {
+      best_count = count;
+      best_first = earliest;
+      best = steps.step[g];
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
                                     std::shared_ptr<const UnitLog> demonstrations) const {
-  constexpr std::uint32_t kNone = Cursor::kNoDemo;
-  const std::size_t nodes = depth_.size();
   if (steps.first_group.size() != edges_.size() + 1)
     throw InternalError("edge steps of another prefix index");
+  if (std::optional<std::uint32_t> d = subset.left_out())
+    return without(steps, *d, std::move(demonstrations));
+  constexpr std::uint32_t kNone = Cursor::kNoDemo;
+  const std::size_t nodes = depth_.size();
   auto ends_of = [&](std::size_t n) {
     return std::span<const std::uint32_t>(ending_.data() + first_end_[n],
                                           ending_.data() + first_end_[n + 1]);
@@ -420,25 +450,8 @@ PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
     if (symbol[s] == kNone) throw InternalError("a subset's unit log without a step");
     return symbol[s];
   };
-  // The most common step of edge e's kept demonstrations (tie: the one
-  // used first).
   auto step_of = [&](std::size_t e) {
-    if (steps.first_group[e] == steps.first_group[e + 1]) return mapped(edges_[e].step);
-    std::size_t best_count = 0;
-    std::uint32_t best_first = kNone;
-    std::uint32_t best = kNone;
-    for (std::uint32_t g = steps.first_group[e]; g < steps.first_group[e + 1]; ++g) {
-      std::span<const std::uint32_t> group(steps.demos.data() + steps.first_demo[g],
-                                           steps.demos.data() + steps.first_demo[g + 1]);
-      const std::size_t count = subset.kept(group);
-      const std::uint32_t earliest = subset.first_kept(group);
-      if (count > best_count || (count == best_count && count > 0 && earliest < best_first)) {
-        best_count = count;
-        best_first = earliest;
-        best = steps.step[g];
-      }
-    }
-    return mapped(best);
+    return mapped(kept_step(steps, e, edges_[e].step, subset));
   };
   // At most the whole index's sizes: reserved, so that no array grows by
   // copies.
@@ -474,6 +487,106 @@ PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
       }
     }
     out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
+  }
+  return out;
+}
+
+PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
+                                 std::shared_ptr<const UnitLog> demonstrations) const {
+  constexpr std::uint32_t kNone = Cursor::kNoDemo;
+  const Subset subset = Subset::without(left_out);
+  // Its path: the nodes it passes (the root first) and the edges into them.
+  std::vector<std::uint32_t> path{0};
+  std::vector<std::uint32_t> into{kNone};
+  const auto steps_of_it = log_->demonstration(left_out);
+  for (std::size_t depth = 0; depth < steps_of_it.size(); ++depth) {
+    const auto list = edges(path.back());
+    const UnitId unit = log_->unit_of(steps_of_it[depth]);
+    auto it = std::lower_bound(list.begin(), list.end(), unit,
+                               [](const Edge& e, UnitId u) { return e.unit < u; });
+    if (it == list.end() || it->unit != unit || it->count == 1) break;
+    into.push_back(first_edge_[path.back()] + static_cast<std::uint32_t>(it - list.begin()));
+    path.push_back(it->to);
+  }
+  // The first node of the path only one other demonstration shares, and
+  // the nodes after it (a chain, consecutive in preorder): they go.
+  std::size_t cut = path.size();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (edges_[into[i]].count == 2) {
+      cut = i;
+      break;
+    }
+  }
+  const std::uint32_t gone_from = cut < path.size() ? path[cut] : kNone;
+  const auto gone = static_cast<std::uint32_t>(path.size() - cut);
+  auto id_of = [&](std::uint32_t n) { return n < gone_from ? n : n - gone; };
+  // The smallest other demonstration through each node of the path,
+  // children first.
+  std::vector<std::uint32_t> first(path.size(), kNone);
+  for (std::size_t i = path.size(); i-- > 0;) {
+    const std::uint32_t n = path[i];
+    if (first_[n] != left_out) {
+      first[i] = first_[n];
+      continue;
+    }
+    std::uint32_t f = subset.first_kept(std::span<const std::uint32_t>(
+        ending_.data() + first_end_[n], ending_.data() + first_end_[n + 1]));
+    for (const Edge& e : edges(n)) {
+      if (e.count == 1) {
+        if (e.to != left_out) f = std::min(f, e.to);
+      } else {
+        f = std::min(f, i + 1 < path.size() && e.to == path[i + 1] ? first[i + 1] : first_[e.to]);
+      }
+    }
+    first[i] = f;
+  }
+  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  const UnitLog& log = *out.log_;
+  if (log.demonstration_count() + 1 != log_->demonstration_count())
+    throw InternalError("a subset's unit log of another size");
+  const std::vector<std::uint32_t> symbol = same_symbols(*log_, log);
+  auto mapped = [&](std::uint32_t s) {
+    if (symbol[s] == kNone) throw InternalError("a subset's unit log without a step");
+    return symbol[s];
+  };
+  const std::size_t nodes = depth_.size() - gone;
+  out.depth_.reserve(nodes);
+  out.first_.reserve(nodes);
+  out.first_edge_.reserve(nodes + 1);
+  out.first_end_.reserve(nodes + 1);
+  out.edges_.reserve(edges_.size());
+  out.ending_.reserve(ending_.size());
+  out.first_edge_.assign(1, 0);
+  out.first_end_.assign(1, 0);
+  std::size_t on_path = 0;  // path[on_path] is the next node of the path
+  for (std::uint32_t n = 0; n < depth_.size(); ++n) {
+    if (n >= gone_from && n < gone_from + gone) continue;
+    const bool passes = on_path < cut && path[on_path] == n;
+    out.depth_.push_back(depth_[n]);
+    const std::uint32_t f = passes ? first[on_path] : first_[n];
+    out.first_.push_back(f == kNone ? kNone : subset.renumbered(f));
+    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e) {
+      if (ending_[e] != left_out) out.ending_.push_back(subset.renumbered(ending_[e]));
+    }
+    out.first_end_.push_back(static_cast<std::uint32_t>(out.ending_.size()));
+    for (std::uint32_t i = first_edge_[n]; i < first_edge_[n + 1]; ++i) {
+      const Edge& e = edges_[i];
+      if (e.count == 1) {
+        if (e.to != left_out)
+          out.edges_.push_back(Edge{e.unit, 1, mapped(e.step), subset.renumbered(e.to)});
+      } else if (e.to == gone_from) {
+        // The one other demonstration through it: its tail from here.
+        const std::uint32_t d = subset.renumbered(first[cut]);
+        out.edges_.push_back(Edge{e.unit, 1, log.demonstration(d)[depth_[n]], d});
+      } else if (passes && on_path + 1 < cut && e.to == path[on_path + 1]) {
+        out.edges_.push_back(
+            Edge{e.unit, e.count - 1, mapped(kept_step(steps, i, e.step, subset)), id_of(e.to)});
+      } else {
+        out.edges_.push_back(Edge{e.unit, e.count, mapped(e.step), id_of(e.to)});
+      }
+    }
+    out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
+    if (passes) ++on_path;
   }
   return out;
 }

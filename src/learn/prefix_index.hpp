@@ -101,6 +101,8 @@ class PrefixIndex {
     // kept one (Cursor::kNoDemo for none).
     [[nodiscard]] std::size_t kept(std::span<const std::uint32_t> ascending) const;
     [[nodiscard]] std::uint32_t first_kept(std::span<const std::uint32_t> ascending) const;
+    // The demonstration left out, for all but one.
+    [[nodiscard]] std::optional<std::uint32_t> left_out() const;
 
    private:
     Subset(bool without, std::uint32_t at) : without_(without), at_(at) {}
@@ -145,6 +147,10 @@ class PrefixIndex {
   // Empty arrays over `demonstrations`, for from_stored to fill.
   PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked);
   void check_structure() const;
+  // restricted() for all demonstrations but `left_out`: only its path
+  // changes, so one pass copies the rest.
+  [[nodiscard]] PrefixIndex without(const EdgeSteps& steps, std::uint32_t left_out,
+                                    std::shared_ptr<const UnitLog> demonstrations) const;
 
   [[nodiscard]] std::span<const Edge> edges(std::uint32_t node) const {
     return {edges_.data() + first_edge_[node], edges_.data() + first_edge_[node + 1]};
