@@ -1,5 +1,6 @@
 // precon eval TASK|MODEL: leave-one-demonstration-out on the user's own
 // data, and a learning curve: has the user shown enough? (docs/cli.md)
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -55,7 +56,22 @@ class Progress {
   bool shown_ = false;
 };
 
+// eval makes its folds one after another, each a few buffers of the log's
+// size, freed before the next: glibc returns the top of its heap to the
+// system at every free past a small threshold, so that every fold faulted
+// its buffers in again (a page at a time: 158,000 faults for 70 folds of
+// 100,000 demonstrations, a third of eval's time). A heap grown with room
+// to spare keeps the folds on pages already there. A setting of the whole
+// process, so the process (this command) makes it, not the library: an
+// embedder's allocator is its own (mallopt(3)).
+void pad_heap_for_folds() {
+#if defined(__GLIBC__)
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
+}
+
 void run_eval(const EvalOptions& opt) {
+  pad_heap_for_folds();
   auto model = load(opt.source, opt.log);
   warn_about_told_breaks("eval", *model);
   EvaluateOptions options;

@@ -17,7 +17,6 @@
 #include "util/strings.hpp"
 
 #if defined(__GLIBC__)
-#include <malloc.h>
 #endif
 
 namespace precon {
@@ -679,30 +678,6 @@ class Evaluation {
   std::size_t total_ = 0;
 };
 
-// eval makes its folds one after another, each a few buffers of the log's
-// size, freed before the next: glibc returns the top of its heap to the
-// system at every free past a small threshold, so that every fold faulted
-// its buffers in again (a page at a time: 158,000 faults for 70 folds of
-// 100,000 demonstrations, a third of eval's time). A heap grown with room
-// to spare keeps the folds on pages already there; the default padding is
-// put back after.
-class FoldHeap {
- public:
-  FoldHeap() { set_top_pad(kFoldPad); }
-  ~FoldHeap() { set_top_pad(kDefaultPad); }
-  FoldHeap(const FoldHeap&) = delete;
-  FoldHeap& operator=(const FoldHeap&) = delete;
-
- private:
-  static constexpr int kFoldPad = 64 << 20;
-  static constexpr int kDefaultPad = 128 << 10;  // glibc's (mallopt(3))
-  static void set_top_pad([[maybe_unused]] int bytes) {
-#if defined(__GLIBC__)
-    mallopt(M_TOP_PAD, bytes);
-#endif
-  }
-};
-
 void require_two(std::size_t demonstrations, const std::string& source) {
   if (demonstrations >= 2) return;
   throw InputError("eval needs at least 2 demonstrations (" +
@@ -768,7 +743,6 @@ EvaluationReport evaluate(LearnedTask& learned, const EvaluateOptions& options) 
   const Model& model = learned.model();
   check_limits(options);
   require_two(model.demonstration_count(), model.header().source);
-  const FoldHeap heap;
   return Evaluation(learned, options).run();
 }
 
