@@ -116,7 +116,7 @@ RC_GTEST_PROP(PrefixIndex, AnswersAsAScanOfTheDemonstrations, ()) {
       std::vector<UnitId> history(demos[d].begin(),
                                   demos[d].begin() + static_cast<std::ptrdiff_t>(length));
       expect_index_answers(index, log, demos, history);
-      history.push_back(*rc::gen::inRange<UnitId>(0, model.units().size()));
+      history.push_back(*rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model.units().size())));
       expect_index_answers(index, log, demos, history);
     }
   }
