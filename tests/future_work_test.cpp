@@ -45,15 +45,17 @@ std::string joined(const std::vector<std::string>& lines) {
   return out;
 }
 
-// The robot alone, in `world`: the constraint model's plan, given its
-// arguments (and its quantified runs their objects) in that world.
+// The robot alone, in `world`: a session of the constraint model's policy
+// that knows the world, its steps with their arguments.
 std::vector<Step> executed_in(const Task& task, const WorldState& world) {
   auto model = std::make_shared<const Model>(Model::learn(task));
   LearnedTask learned(model);
-  SessionState done = execute(model, learned.policy(Mode::generalize), 0);
-  std::vector<Step> plan;
-  for (const auto& step : done.steps) plan.push_back(Step{step.behavior, step.amount, {}});
-  return parameterize_plan(*learned.parameters(), model->header(), plan, world);
+  Session session(model, learned.policy(Mode::generalize), 0, learned.parameters());
+  session.observe(world);
+  std::vector<Step> out;
+  for (const auto& step : execute(std::move(session)).steps)
+    out.push_back(Step{step.behavior, step.amount, {}, step.arguments});
+  return out;
 }
 
 const std::string* argument(const Step& step, const std::string& name) {

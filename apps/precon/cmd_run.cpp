@@ -1,8 +1,9 @@
 // precon run TASK|MODEL: execute the learned task, with scripted helper events.
+#include <algorithm>
+
 #include "apps/precon/cli_common.hpp"
 #include "apps/precon/world_option.hpp"
 #include "precon/exec/learned_task.hpp"
-#include "precon/exec/parameters.hpp"
 #include "apps/precon/cli_warnings.hpp"
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/log_options.hpp"
@@ -28,19 +29,33 @@ struct RunOptions {
   std::string world;  // --world: the scene (docs/parameters.md)
 };
 
-// The run's steps given their arguments in the world (the task's objects
-// all present without --world): what parameters.hpp's rules choose, and a
-// quantified behavior done once per object of its category present.
-std::vector<Step> parameterized_steps(const std::shared_ptr<const Model>& model,
-                                      const SessionState& state, const std::string& world) {
-  LearnedTask task(model);
-  std::vector<Step> plan;
-  for (const auto& step : state.steps) {
-    if (!step.ignored) plan.push_back(Step{step.behavior, step.amount, {}});
+// The run's steps with their arguments, as the session gave them (the
+// robot's chosen in the session's world, a helper's as it said).
+std::vector<Step> steps_with_arguments(const SessionState& state) {
+  std::vector<Step> out;
+  for (const auto& done : state.steps) {
+    if (done.ignored) continue;
+    Step step;
+    step.behavior = done.behavior;
+    step.amount = done.amount;
+    step.arguments = done.arguments;
+    out.push_back(std::move(step));
   }
-  const std::vector<StepState> scene = world_states(world, model->header());
-  return parameterize_plan(*task.parameters(), model->header(), plan,
-                           initial_state(model->header().objects, scene));
+  return out;
+}
+
+// A helper's told state names objects of the task (when it declares any).
+void check_told_objects(const HelperEvent& event, const std::string& text,
+                        const Task& header) {
+  if (header.objects.empty()) return;
+  for (const ObjectState& told : event.state) {
+    auto declared = std::find_if(header.objects.begin(), header.objects.end(),
+                                 [&](const WorldObject& o) { return o.name == told.object; });
+    if (declared == header.objects.end()) {
+      throw InputError("--helper \"" + text + "\": unknown object '" + told.object +
+                       "' (the task's objects are declared in its `objects:`)");
+    }
+  }
 }
 
 void run_run(const RunOptions& opt) {
@@ -48,13 +63,29 @@ void run_run(const RunOptions& opt) {
   warn_if_nothing_learned("run", *model);
   check_world_option(opt.world, *model);
   auto helpers = parse_helpers(opt.helpers);
-  for (const HelperEvent& event : helpers) validate_steps("run", *model, {event.step});
+  for (std::size_t k = 0; k < helpers.size(); ++k) {
+    validate_steps("run", *model, {helpers[k].step});
+    check_told_objects(helpers[k], opt.helpers[k], model->header());
+  }
   // Checked when parsed, in any mode, though only generalize uses it.
   const ConstraintOptions& constraints = opt.constraints;
   std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
-  SessionState state = execute(model, policy, opt.seed, helpers);
   std::optional<std::vector<Step>> with_arguments;
-  if (model->has_parameters()) with_arguments = parameterized_steps(model, state, opt.world);
+  SessionState state;
+  if (model->has_parameters()) {
+    // The session knows the world (--world, else the task's objects) and
+    // gives each step its arguments (docs/parameters.md).
+    LearnedTask task(model);
+    Session session(model, policy, opt.seed, task.parameters());
+    if (!opt.world.empty()) {
+      const Task& header = model->header();
+      session.observe(initial_state(header.objects, world_states(opt.world, header)));
+    }
+    state = execute(std::move(session), helpers);
+    with_arguments = steps_with_arguments(state);
+  } else {
+    state = execute(model, policy, opt.seed, helpers);
+  }
   if (opt.format == Format::json) {
     nlohmann::json out = execution_json(state);
     out["seed"] = opt.seed;

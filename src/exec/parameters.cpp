@@ -530,30 +530,9 @@ std::vector<Step> parameterize_plan(const ParameterModel& model, const Task& hea
                                     const WorldState& world) {
   using namespace parameters_exec;
   std::vector<Step> out;
+  // Which behavior a learned choice takes is the session's to decide, as it
+  // plans (Session::next, choose_in_world): not rewritten here.
   std::vector<Step> shaped = shape_quantified(model, header, plan, world);
-  // A learned choice the plan made one way (it does exactly one of the
-  // choice's options) is made the way the world asks (the policy chose
-  // without it); a plan with two of its options is left as it is.
-  for (const auto& choice : model.choices) {
-    std::set<std::string, std::less<>> done;
-    for (const Step& step : shaped) {
-      if (std::find(choice.options.begin(), choice.options.end(), step.behavior) !=
-          choice.options.end())
-        done.insert(step.behavior);
-    }
-    if (done.size() != 1) continue;
-    auto chosen = choose_behavior(model, choice.options, world);
-    if (!chosen || *chosen == *done.begin()) continue;
-    const BehaviorSpec* spec = header.catalogue.find(*chosen);
-    for (Step& step : shaped) {
-      if (step.behavior != *done.begin()) continue;
-      if (spec != nullptr && !spec->amounts.empty() &&
-          std::find(spec->amounts.begin(), spec->amounts.end(), step.amount) ==
-              spec->amounts.end())
-        step.amount = spec->amounts.front();
-      step.behavior = *chosen;
-    }
-  }
   for (Step step : shaped) {
     step.arguments = choose_arguments(model, header, step.behavior, world, out);
     out.push_back(std::move(step));

@@ -2,10 +2,31 @@
 
 #include <algorithm>
 
+#include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
+
+namespace {
+
+// "[STATE] STEP" of a helper event: one step, the state before it.
+void read_told_step(HelperEvent& event, std::string_view text, const Location& where) {
+  Demonstration told = parse_demonstration(text, where);
+  if (told.steps.size() != 1) {
+    throw InputError("expected one step after the state, got " +
+                         count_noun(told.steps.size(), "step"),
+                     where);
+  }
+  for (auto& state : told.states) {
+    if (state.step != 0)
+      throw InputError("a helper's state comes before its step", state.where);
+    for (auto& object : state.objects) event.state.push_back(std::move(object));
+  }
+  event.step = std::move(told.steps.front());
+}
+
+}  // namespace
 
 HelperEvent parse_helper_event(std::string_view text, const Location& where) {
   auto colon = text.find(':');
@@ -29,7 +50,12 @@ HelperEvent parse_helper_event(std::string_view text, const Location& where) {
   Location step_where = where;
   if (step_where.column > 0) step_where.column += static_cast<int>(colon + 1);
   try {
-    event.step = parse_step(text.substr(colon + 1), step_where);
+    std::string_view rest = text.substr(colon + 1);
+    if (rest.find('[') == std::string_view::npos) {
+      event.step = parse_step(rest, step_where);
+    } else {
+      read_told_step(event, rest, step_where);
+    }
   } catch (const Error& e) {
     throw InputError("helper event \"" + std::string(text) + "\": " + e.message(),
                      e.where());
@@ -38,22 +64,34 @@ HelperEvent parse_helper_event(std::string_view text, const Location& where) {
 }
 
 std::string format_helper_event(const HelperEvent& event) {
-  return std::to_string(event.after) + ": " +
-         format_step(event.step.behavior, event.step.amount);
+  std::string out = std::to_string(event.after) + ": ";
+  if (!event.state.empty()) out += "[" + format_state(event.state) + "] ";
+  return out + (event.step.arguments.empty()
+                    ? format_step(event.step.behavior, event.step.amount)
+                    : format_step(event.step));
 }
 
 SessionState execute(std::shared_ptr<const Model> model,
                      std::shared_ptr<const Policy> policy, std::uint64_t seed,
                      std::vector<HelperEvent> helpers) {
+  return execute(Session(std::move(model), std::move(policy), seed), std::move(helpers));
+}
+
+SessionState execute(Session session, std::vector<HelperEvent> helpers) {
   std::stable_sort(
       helpers.begin(), helpers.end(),
       [](const HelperEvent& a, const HelperEvent& b) { return a.after < b.after; });
-  Session session(std::move(model), std::move(policy), seed);
   std::size_t next_event = 0;
   while (true) {
     while (next_event < helpers.size() &&
            helpers[next_event].after <= session.state().steps.size()) {
-      session.record(helpers[next_event].step, Actor::helper);
+      const HelperEvent& event = helpers[next_event];
+      if (!event.state.empty()) {
+        WorldState world = session.world();
+        apply_state(world, session.model().header().objects, StepState{0, event.state, {}});
+        session.observe(std::move(world));
+      }
+      session.record(event.step, Actor::helper);
       ++next_event;
     }
     auto proposal = session.next();

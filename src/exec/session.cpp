@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "learn/normalize.hpp"
+#include "precon/exec/parameters.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
@@ -61,6 +62,15 @@ const std::string* last_behavior(const std::vector<ExecutedStep>& steps,
     if (!steps[k].ignored) return &steps[k].behavior;
   }
   return nullptr;
+}
+
+// The step as it was given (its behavior, amount and arguments).
+Step given_step(const ExecutedStep& done) {
+  Step step;
+  step.behavior = done.behavior;
+  step.amount = done.amount;
+  step.arguments = done.arguments;
+  return step;
 }
 
 // The first member still to do of a unit's progress.
@@ -128,14 +138,159 @@ void resume_owed(SessionState& state, const MemberRef& where) {
 
 Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
                  std::uint64_t seed)
+    : Session(std::move(model), std::move(policy), seed, nullptr) {}
+
+Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+                 std::uint64_t seed, std::shared_ptr<const ParameterModel> parameters)
     : model_(std::move(model)),
       policy_(std::move(policy)),
+      // An empty model is none: nothing of the session changes with it.
+      parameters_(parameters && !parameters->empty() ? std::move(parameters) : nullptr),
       seed_(seed),
       cursor_(checked(model_, policy_).start()),
       tie_(seed),
       options_(cursor_.options()) {
+  world_ = initial_state(model_->header().objects, {});
   state_.warnings = policy_->warnings();
-  update_outcome();
+  settle();
+}
+
+void Session::observe(WorldState world) {
+  world_ = std::move(world);
+  state_.observations.push_back(Observation{state_.steps.size(), world_});
+  // A quantified behavior's target follows the world (more objects, or
+  // fewer); without parameters nothing depends on it.
+  if (parameters_ && state_.outcome != Outcome::diverged) settle();
+}
+
+Option Session::chosen_option() const {
+  // Never a unit that starts with the behavior just done when another is
+  // possible: the two steps would read as one (a member a helper left
+  // undone, done last, can be the first member of a planned unit).
+  const std::string* last = last_behavior(state_.steps, 0);
+  // Nor a quantified behavior with nothing left to do here while another
+  // has something (pass_empty_option() passes it when none has).
+  auto empty = [&](const Option& o) {
+    auto left = objects_left(model_->unit(o.unit).members.front());
+    return left && *left == 0;
+  };
+  std::vector<Option> apart;
+  for (const Option& o : options_) {
+    if ((last == nullptr || model_->unit(o.unit).members.front() != *last) &&
+        !(parameters_ && empty(o)))
+      apart.push_back(o);
+  }
+  if (apart.empty() && parameters_) {
+    for (const Option& o : options_) {
+      if (last == nullptr || model_->unit(o.unit).members.front() != *last)
+        apart.push_back(o);
+    }
+  }
+  const std::vector<Option>& among = apart.empty() ? options_ : apart;
+  return choose_in_world(*model_, among, tie_, parameters_.get(), world_,
+                         choice_alternatives(among));
+}
+
+std::vector<Option> Session::choice_alternatives(const std::vector<Option>& among) const {
+  std::vector<Option> out;
+  if (!parameters_) return out;
+  auto offered = [&](const std::string& behavior) {
+    auto starts = [&](const Option& o) {
+      return model_->unit(o.unit).members.front() == behavior;
+    };
+    return std::any_of(among.begin(), among.end(), starts) ||
+           std::any_of(out.begin(), out.end(), starts);
+  };
+  for (const auto& choice : parameters_->choices) {
+    if (std::none_of(choice.options.begin(), choice.options.end(), offered)) continue;
+    for (const auto& behavior : choice.options) {
+      if (offered(behavior)) continue;
+      auto where = model_->locate(behavior);
+      if (!where || where->member != 0) continue;
+      auto start = cursor_.unplanned(where->unit);
+      if (start && start->broken.empty()) out.push_back(start->start);
+    }
+  }
+  return out;
+}
+
+std::vector<Step> Session::done_of(std::string_view behavior) const {
+  std::vector<Step> out;
+  for (const auto& s : state_.steps) {
+    if (!s.ignored && s.behavior == behavior)
+      out.push_back(given_step(s));
+  }
+  return out;
+}
+
+std::optional<std::size_t> Session::objects_left(std::string_view behavior) const {
+  if (!parameters_) return std::nullopt;
+  const Quantifier* q = parameters_->quantifier(behavior);
+  if (q == nullptr) return std::nullopt;
+  WorldState left = world_;
+  for (const auto& s : state_.steps) {
+    if (s.ignored || s.behavior != behavior) continue;
+    for (const auto& a : s.arguments) {
+      if (a.name == q->parameter) left.erase(a.value);
+    }
+  }
+  return quantified_count(*parameters_, behavior, left);
+}
+
+Amount Session::target_of(const std::string& behavior, const Amount& planned,
+                          const Amount& done) const {
+  auto left = objects_left(behavior);
+  if (!left) return planned;
+  // One step per object: what is done of it, and one more per object left.
+  return done + Amount(static_cast<std::int64_t>(*left));
+}
+
+void Session::retarget_member() {
+  if (!parameters_ || !state_.in_progress) return;
+  UnitProgress& p = *state_.in_progress;
+  const std::string& behavior = model_->unit(p.unit).members[p.member];
+  p.targets[p.member] = target_of(behavior, p.targets[p.member], p.done[p.member]);
+}
+
+bool Session::pass_empty_option() {
+  if (!parameters_ || parameters_->quantifiers.empty()) return false;
+  if (state_.outcome != Outcome::in_progress || state_.in_progress || options_.empty())
+    return false;
+  Option chosen = chosen_option();
+  auto left = objects_left(model_->unit(chosen.unit).members.front());
+  if (!left || *left != 0) return false;
+  start_unit(chosen);
+  return true;
+}
+
+void Session::check_arguments_of(const ExecutedStep& step) {
+  const BehaviorSpec* spec = model_->header().catalogue.find(step.behavior);
+  if (spec == nullptr || spec->parameters.empty()) return;
+  // The step in the world now, after the earlier steps of its behavior when
+  // they matter (a quantified one is done once per object): check_arguments
+  // of that short sequence, its last step's problems.
+  std::vector<Step> sequence;
+  if (parameters_->quantifier(step.behavior) != nullptr) {
+    sequence = done_of(step.behavior);
+  } else {
+    sequence.push_back(given_step(step));
+  }
+  std::vector<StepState> scene;
+  if (!world_.empty()) {
+    StepState now;
+    for (const auto& [name, attributes] : world_)
+      now.objects.push_back(ObjectState{name, attributes, {}});
+    scene.push_back(std::move(now));
+  }
+  for (ArgumentProblem problem :
+       check_arguments(*parameters_, model_->header(), sequence, scene)) {
+    if (problem.step + 1 != sequence.size() || !problem.breaks() ||
+        problem.kind == ArgumentProblemKind::left_out)
+      continue;
+    problem.step = state_.steps.size() - 1;
+    state_.warnings.push_back(std::string(to_string(step.actor)) + " " +
+                              format_argument_problem(problem));
+  }
 }
 
 std::optional<Proposal> Session::next() const {
@@ -149,31 +304,34 @@ std::optional<Proposal> Session::next() const {
     remaining = state_.remaining();
   } else {
     if (options_.empty()) return std::nullopt;
-    // Never a unit that starts with the behavior just done when another is
-    // possible: the two steps would read as one (a member a helper left
-    // undone, done last, can be the first member of a planned unit).
-    const std::string* last = last_behavior(state_.steps, 0);
-    std::vector<Option> apart;
-    for (const Option& o : options_) {
-      if (last == nullptr || model_->unit(o.unit).members.front() != *last)
-        apart.push_back(o);
-    }
-    const std::vector<Option>& among = apart.empty() ? options_ : apart;
-    const Option& chosen = among[choose(among, tie_)];
+    const Option chosen = chosen_option();
     unit = chosen.unit;
-    remaining = chosen.targets.empty() ? Amount(1) : chosen.targets.front();
+    remaining = target_of(model_->unit(unit).members.front(),
+                          chosen.targets.empty() ? Amount(1) : chosen.targets.front(),
+                          Amount{});
   }
   const std::string& behavior = model_->unit(unit).members[member];
   // Only the first step of the plan: listing all of a long repeat's steps
   // on every call would make a run quadratic in its length.
   auto part = first_part(remaining, model_->allowed_amounts(behavior));
   if (!part) return std::nullopt;
-  return Proposal{Step{behavior, *part, {}}, unit, member};
+  Proposal proposal{Step{behavior, *part, {}}, unit, member, {}};
+  const BehaviorSpec* spec = model_->header().catalogue.find(behavior);
+  if (parameters_ && spec != nullptr && !spec->parameters.empty()) {
+    const Task& header = model_->header();
+    proposal.step.arguments =
+        choose_arguments(*parameters_, header, behavior, world_, done_of(behavior));
+    proposal.missing_arguments =
+        missing_arguments(header, behavior, proposal.step.arguments);
+  }
+  return proposal;
 }
 
 Outcome Session::record(const Step& step, Actor actor) {
-  state_.steps.push_back(ExecutedStep{step.behavior, step.amount, actor, false});
+  state_.steps.push_back(
+      ExecutedStep{step.behavior, step.amount, actor, false, step.arguments});
   if (state_.outcome == Outcome::diverged) return state_.outcome;
+  if (parameters_ && !step.arguments.empty()) check_arguments_of(state_.steps.back());
   auto where = model_->locate(step.behavior);
   if (!where) {
     state_.steps.back().ignored = true;
@@ -350,7 +508,27 @@ void Session::apply(const Step& step) {
 }
 
 void Session::settle() {
+  // Each unit passed without a step once at most: a policy that offers it
+  // again and again is not followed round in circles.
+  std::vector<UnitId> passed;
+  do {
+    settle_progress();
+    update_outcome();
+    if (!state_.in_progress && state_.outcome == Outcome::in_progress &&
+        !options_.empty() && parameters_) {
+      const UnitId unit = chosen_option().unit;
+      if (std::find(passed.begin(), passed.end(), unit) != passed.end()) break;
+      if (!pass_empty_option()) break;
+      passed.push_back(unit);
+    } else {
+      break;
+    }
+  } while (true);
+}
+
+void Session::settle_progress() {
   while (state_.in_progress) {
+    retarget_member();
     UnitProgress& p = *state_.in_progress;
     const std::string& behavior = model_->unit(p.unit).members[p.member];
     Amount remaining = p.targets[p.member] - p.done[p.member];
@@ -382,7 +560,6 @@ void Session::settle() {
       }
     }
   }
-  update_outcome();
 }
 
 void Session::complete_unit(UnitId unit) {
@@ -412,6 +589,7 @@ Session::Checkpoint::Checkpoint(const Session& session)
     : history_size_(session.state_.history.size()),
       steps_size_(session.state_.steps.size()),
       warnings_size_(session.state_.warnings.size()),
+      observations_size_(session.state_.observations.size()),
       in_progress_(session.state_.in_progress),
       unfinished_(session.state_.unfinished),
       outcome_(session.state_.outcome),
@@ -424,7 +602,8 @@ void Session::restore(Checkpoint checkpoint) {
   SessionState& s = state_;
   if (s.history.size() < checkpoint.history_size_ ||
       s.steps.size() < checkpoint.steps_size_ ||
-      s.warnings.size() < checkpoint.warnings_size_) {
+      s.warnings.size() < checkpoint.warnings_size_ ||
+      s.observations.size() < checkpoint.observations_size_) {
     throw InternalError("a session checkpoint restored onto another session");
   }
   s.history.resize(checkpoint.history_size_);
@@ -433,6 +612,13 @@ void Session::restore(Checkpoint checkpoint) {
   s.warnings.erase(
       s.warnings.begin() + static_cast<std::ptrdiff_t>(checkpoint.warnings_size_),
       s.warnings.end());
+  s.observations.erase(
+      s.observations.begin() + static_cast<std::ptrdiff_t>(checkpoint.observations_size_),
+      s.observations.end());
+  // The world is the last one observed (kept in the list): no copy of it in
+  // the checkpoint.
+  world_ = s.observations.empty() ? initial_state(model_->header().objects, {})
+                                   : s.observations.back().world;
   s.in_progress = std::move(checkpoint.in_progress_);
   s.unfinished = std::move(checkpoint.unfinished_);
   s.outcome = checkpoint.outcome_;
@@ -454,14 +640,30 @@ std::string Session::expected_now() const {
 
 Session Session::replayed(std::size_t count) const {
   std::span<const ExecutedStep> steps(state_.steps);
-  return replay(model_, policy_, seed_, steps.first(std::min(count, steps.size())));
+  return replay(model_, policy_, seed_, parameters_,
+                steps.first(std::min(count, steps.size())), state_.observations);
 }
 
 Session replay(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
                std::uint64_t seed, std::span<const ExecutedStep> steps) {
-  Session session(std::move(model), std::move(policy), seed);
-  for (const auto& step : steps)
-    session.record(Step{step.behavior, step.amount, {}}, step.actor);
+  return replay(std::move(model), std::move(policy), seed, nullptr, steps, {});
+}
+
+Session replay(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+               std::uint64_t seed, std::shared_ptr<const ParameterModel> parameters,
+               std::span<const ExecutedStep> steps,
+               std::span<const Observation> observations) {
+  Session session(std::move(model), std::move(policy), seed, std::move(parameters));
+  std::size_t next = 0;
+  // The worlds observed before each step, then the step; those observed
+  // after the last step replayed too (not those after a later one).
+  for (std::size_t i = 0; i <= steps.size(); ++i) {
+    for (; next < observations.size() && observations[next].step <= i; ++next)
+      session.observe(observations[next].world);
+    if (i == steps.size()) break;
+    const ExecutedStep& step = steps[i];
+    session.record(given_step(step), step.actor);
+  }
   return session;
 }
 

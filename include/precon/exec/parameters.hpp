@@ -53,9 +53,10 @@ namespace precon {
 
 // A plan's steps (the policy's, without arguments) given their arguments in
 // `world`, the run of each quantified behavior made one step per object of
-// its category present (more or fewer steps than the plan had), and a step
-// that is an option of a learned behavior choice made the option the world
-// asks for (choose_behavior over that choice's options).
+// its category present (more or fewer steps than the plan had). A learned
+// behavior choice is not made here: a Session made with the parameters
+// makes it as it plans (session.hpp), and gives its steps their arguments
+// itself; this is for a plan made without one.
 [[nodiscard]] std::vector<Step> parameterize_plan(const ParameterModel& model,
                                                   const Task& header,
                                                   const std::vector<Step>& plan,

@@ -16,6 +16,7 @@
 #include "precon/exec/tie_break.hpp"
 #include "precon/learn/fwd.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/parameters.hpp"
 
 namespace precon {
 
@@ -37,6 +38,17 @@ struct ExecutedStep {
   Amount amount;
   Actor actor = Actor::robot;
   bool ignored = false;  // a removed or unknown behavior, not matched
+  // As given: the robot's are choose_arguments' (exec/parameters.hpp), a
+  // helper's what it said it used. Empty for a task without parameters.
+  std::vector<Argument> arguments{};
+};
+
+// A state sensed or told during a session (Session::observe): the world
+// from then on, until the next one.
+struct Observation {
+  std::size_t step = 0;  // how many steps were done when it was observed
+  WorldState world{};
+  friend bool operator==(const Observation&, const Observation&) = default;
 };
 
 // The unit being executed: its members' targets and what is done so far.
@@ -68,6 +80,8 @@ struct SessionState {
   // something else can come between; empty otherwise.
   std::vector<UnitProgress> unfinished;
   std::vector<ExecutedStep> steps;
+  // The worlds observed, in order (what replay() replays besides the steps).
+  std::vector<Observation> observations;
   Outcome outcome = Outcome::in_progress;
   std::optional<Divergence> divergence;
   std::vector<std::string> warnings;
@@ -78,9 +92,12 @@ struct SessionState {
 
 // What the robot should do now.
 struct Proposal {
-  Step step;
+  Step step;  // with its arguments, chosen in the session's world
   UnitId unit = 0;
   std::size_t member = 0;
+  // The parameters the step has no value for in this world (no object of
+  // their category present): the caller asks for them (missing_arguments).
+  std::vector<std::string> missing_arguments{};
 };
 
 // One execution (OMPL's planner lifecycle): made from a model, a policy made
@@ -89,18 +106,42 @@ struct Proposal {
 // policy's cursor, the tie-break state, the units applicable now); the
 // policy and the model are shared and never change. A copy is an
 // independent session in the same state (for rollback, or to try a step).
+//
+// With what was learned of parameters (LearnedTask::parameters(), the one
+// owner of it), the session also knows the world (docs/parameters.md,
+// "Sessions with a world"): it starts as the task's `objects:` and changes
+// only by observe(). Then next()'s steps carry their arguments, a
+// quantified behavior is done once per object of its category present and
+// not done yet, and a learned behavior choice decides among the behaviors
+// the policy allows, in this world.
 class Session {
  public:
   // Throws std::invalid_argument when either is missing or the policy was
-  // made for another model.
+  // made for another model. Without `parameters` (or with an empty model),
+  // steps carry no arguments: the session is what it was before parameters.
   Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
           std::uint64_t seed);
+  Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
+          std::uint64_t seed, std::shared_ptr<const ParameterModel> parameters);
+
+  // The state sensed or told now, before the next step: it replaces the
+  // session's world (kept in state().observations, for replay).
+  void observe(WorldState world);
+  [[nodiscard]] const WorldState& world() const { return world_; }
+  // What was learned of parameters; nullptr when the session has none.
+  [[nodiscard]] const std::shared_ptr<const ParameterModel>& parameters() const {
+    return parameters_;
+  }
 
   // The step to do now, or nullopt when the outcome is not in_progress.
   // Calling it again without record() gives the same step.
   [[nodiscard]] std::optional<Proposal> next() const;
-  // Reports a step done by the robot or a helper. Returns the outcome; a step
-  // the model cannot place makes it diverged (never an exception).
+  // Reports a step done by the robot or a helper, with its arguments.
+  // Returns the outcome; a step the model cannot place makes it diverged
+  // (never an exception). An object it names is done: a quantified behavior
+  // does not do it again. A value outside what was learned (another
+  // category, out of range, done twice) is a warning (the helper is a
+  // person: the session carries on); another allowed value is accepted.
   Outcome record(const Step& step, Actor actor);
 
   [[nodiscard]] const SessionState& state() const { return state_; }
@@ -119,6 +160,7 @@ class Session {
     std::size_t history_size_;
     std::size_t steps_size_;
     std::size_t warnings_size_;
+    std::size_t observations_size_;
     std::optional<UnitProgress> in_progress_;
     std::vector<UnitProgress> unfinished_;
     Outcome outcome_;
@@ -133,7 +175,8 @@ class Session {
   void restore(Checkpoint checkpoint);
 
   // The session as it was after only the first `count` of its steps (all of
-  // them when there are fewer): undo, by replay (see replay()).
+  // them when there are fewer) and the worlds observed before any later
+  // step: undo, by replay (see replay()).
   [[nodiscard]] Session replayed(std::size_t count) const;
 
  private:
@@ -147,8 +190,10 @@ class Session {
   void start_unit(const Option& option);
   void apply(const Step& step);
   // Moves past members that are done (or cannot be completed exactly), and
-  // past the unit when all are; then updates the outcome.
+  // past the unit when all are; then updates the outcome, and passes a unit
+  // with nothing to do in this world (pass_empty_option).
   void settle();
+  void settle_progress();
   // The history grew by `unit`: the cursor, the tie-break and the options
   // follow it.
   void complete_unit(UnitId unit);
@@ -156,8 +201,33 @@ class Session {
   void diverge(std::string message);
   [[nodiscard]] std::string expected_now() const;
 
+  // Parameters (none of these does anything without them).
+  // The option next() starts when no unit is in progress.
+  [[nodiscard]] Option chosen_option() const;
+  // The other options of a learned behavior choice one of `among` starts,
+  // that the policy can start without breaking a rule (the generalize
+  // planner plans a choice one way before it is made): the world makes it.
+  [[nodiscard]] std::vector<Option> choice_alternatives(const std::vector<Option>& among) const;
+  // The steps done so far of `behavior`, with their arguments.
+  [[nodiscard]] std::vector<Step> done_of(std::string_view behavior) const;
+  // The objects of a quantified behavior's category present and not done
+  // yet; nullopt for a behavior without a quantifier.
+  [[nodiscard]] std::optional<std::size_t> objects_left(std::string_view behavior) const;
+  // A member's target, `planned` for most; a quantified one's follows the
+  // world: what is done of it and the objects left.
+  [[nodiscard]] Amount target_of(const std::string& behavior, const Amount& planned,
+                                 const Amount& done) const;
+  void retarget_member();
+  // Starts the option next() would take when its first member has nothing
+  // to do in this world (a quantified behavior without objects left): it is
+  // done without a step. True when it did.
+  bool pass_empty_option();
+  void check_arguments_of(const ExecutedStep& step);
+
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Policy> policy_;
+  std::shared_ptr<const ParameterModel> parameters_;  // null: none
+  WorldState world_;
   std::uint64_t seed_;
   PolicyCursor cursor_;
   TieBreak tie_;
@@ -172,5 +242,12 @@ class Session {
 [[nodiscard]] Session replay(std::shared_ptr<const Model> model,
                              std::shared_ptr<const Policy> policy, std::uint64_t seed,
                              std::span<const ExecutedStep> steps);
+// The same with what was learned of parameters, and the worlds observed
+// (each before the step it names: Observation::step steps done).
+[[nodiscard]] Session replay(std::shared_ptr<const Model> model,
+                             std::shared_ptr<const Policy> policy, std::uint64_t seed,
+                             std::shared_ptr<const ParameterModel> parameters,
+                             std::span<const ExecutedStep> steps,
+                             std::span<const Observation> observations);
 
 }  // namespace precon

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "precon/learn/fwd.hpp"
+#include "precon/task/parameters.hpp"
 #include "precon/util/hash.hpp"
 
 namespace precon {
@@ -37,6 +38,21 @@ class TieBreak {
   std::uint64_t hash_;
   std::size_t length_ = 0;
 };
+
+struct Option;  // policy.hpp
+
+// The policy's choice among non-empty `options` (choose(), policy.hpp),
+// made first by the world where a learned behavior choice is about them
+// (choose_behavior, exec/parameters.hpp): the options that start with the
+// behavior it takes in `world` are the ones left to choose among.
+// `alternatives` are options the policy did not offer but can start
+// without breaking a rule (another option of a choice it planned one way
+// before the choice was made): taken only when the world's choice takes
+// them. `parameters` may be null (nothing learned: choose() alone).
+[[nodiscard]] Option choose_in_world(const Model& model, const std::vector<Option>& options,
+                                     const TieBreak& tie, const ParameterModel* parameters,
+                                     const WorldState& world,
+                                     const std::vector<Option>& alternatives);
 
 // TieBreak(seed) advanced over `history`, then pick(n).
 [[nodiscard]] std::size_t tie_break(std::uint64_t seed,
