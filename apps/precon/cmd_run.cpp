@@ -30,7 +30,8 @@ struct RunOptions {
 };
 
 // The run's steps with their arguments, as the session gave them (the
-// robot's chosen in the session's world, a helper's as it said).
+// robot's chosen in the session's world, a helper's as it said); the
+// execution's own text (execution_text) writes them without, as always.
 std::vector<Step> steps_with_arguments(const SessionState& state) {
   std::vector<Step> out;
   for (const auto& done : state.steps) {
@@ -71,12 +72,14 @@ void run_run(const RunOptions& opt) {
   const ConstraintOptions& constraints = opt.constraints;
   std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
   std::optional<std::vector<Step>> with_arguments;
+  std::shared_ptr<const ParameterModel> parameters;
   SessionState state;
   if (model->has_parameters()) {
     // The session knows the world (--world, else the task's objects) and
     // gives each step its arguments (docs/parameters.md).
     LearnedTask task(model);
-    Session session(model, policy, opt.seed, task.parameters());
+    parameters = task.parameters();
+    Session session(model, policy, opt.seed, parameters);
     if (!opt.world.empty()) {
       const Task& header = model->header();
       session.observe(initial_state(header.objects, world_states(opt.world, header)));
@@ -99,6 +102,11 @@ void run_run(const RunOptions& opt) {
   } else if (opt.format == Format::xes || opt.format == Format::csv) {
     emit(execution_log(*model, state,
                        opt.format == Format::xes ? LogFormat::xes : LogFormat::csv));
+  } else if (opt.format == Format::btcpp && parameters) {
+    // The ports of each robot step the values the session gave it.
+    std::vector<std::vector<Argument>> arguments;
+    for (const auto& step : state.steps) arguments.push_back(step.arguments);
+    emit(btcpp_execution_tree(*model, state, *parameters, model->header(), arguments));
   } else if (opt.format == Format::btcpp) {
     emit(btcpp_execution_tree(*model, state));
   } else {

@@ -42,6 +42,9 @@ void add_columns(const std::vector<LogEvent>& events, detail::LogColumns& column
   for (const LogEvent& e : events) {
     columns.behavior = columns.behavior || e.needs_id;
     columns.exact_amount = columns.exact_amount || !e.amount.is_decimal();
+    // An execution's arguments (execution_log); a demonstrations' log sets
+    // its columns from its LogParameters.
+    columns.arguments = columns.arguments || !e.arguments.empty();
   }
 }
 
@@ -205,6 +208,7 @@ std::string execution_log(const Model& model, const SessionState& state,
     LogEvent e = log_event(model, s.behavior, s.amount);
     e.actor = s.actor == Actor::helper ? "helper" : "robot";
     e.ignored = s.ignored;
+    e.arguments = format_arguments(s.arguments);  // "" without: as before
     trace.push_back(std::move(e));
   }
   return write_log(model, {trace}, format, true);

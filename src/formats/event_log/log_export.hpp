@@ -41,7 +41,8 @@ void write_demonstrations_log(const Model& model, LogFormat format, std::ostream
 void write_demonstrations_log(const Model& model, LogFormat format, std::ostream& out,
                               const LogParameters& parameters);
 // One trace, the execution: every step with org:resource "robot" or
-// "helper" (and "precon:ignored" true for a step the model did not match).
+// "helper" (and "precon:ignored" true for a step the model did not match),
+// and precon:arguments for a step with arguments (a session's with a world).
 [[nodiscard]] std::string execution_log(const Model& model, const SessionState& state,
                                         LogFormat format);
 
