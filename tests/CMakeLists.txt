@@ -141,9 +141,10 @@ precon_test(precon_future_work_tests future_work_test.cpp parameters_cli_test.cp
 precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
 # Issue 36: sessions with a world and arguments (exec/session.hpp): the
-# thesis's sentences and RapidCheck over generated tasks with hidden rules.
-precon_test(precon_session_world_tests session_world_test.cpp
-  LINK precon_tools LIBS rapidcheck)
+# thesis's sentences and RapidCheck over generated tasks with hidden rules;
+# run --helper, run --format and interactive with them.
+precon_test(precon_session_world_tests session_world_test.cpp session_world_cli_test.cpp
+  LINK precon_tools LIBS rapidcheck RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

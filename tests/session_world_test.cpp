@@ -99,15 +99,6 @@ WorldState world_of(const Task& task, const std::vector<std::string>& present) {
   return world;
 }
 
-std::set<std::string> toys_in(const WorldState& world) {
-  std::set<std::string> out;
-  for (const auto& [name, attributes] : world) {
-    auto kind = attributes.find("kind");
-    if (kind != attributes.end() && kind->second == "toy") out.insert(name);
-  }
-  return out;
-}
-
 // All a session's state says, for comparing two sessions.
 std::string fingerprint(const Session& session) {
   const SessionState& s = session.state();

@@ -19,7 +19,9 @@
 #include "apps/precon/constraints_cli.hpp"
 #include "apps/precon/line_editor.hpp"
 #include "apps/precon/log_options.hpp"
+#include "apps/precon/world_option.hpp"
 #include "learn/unit_log.hpp"
+#include "precon/exec/learned_task.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
@@ -57,13 +59,29 @@ std::string catalogue_step(const Catalogue& catalogue, std::size_t index,
   return format_step(spec.id, spec.amounts.empty() ? Amount(1) : spec.amounts.front());
 }
 
-// The commands, with examples made of this task's behaviors.
-std::string help_text(const Catalogue& catalogue) {
+// A state line's example: the task's first object present ("[box]"), for
+// the help of a task with parameters.
+std::string state_example(const Task& header) {
+  return "[" + (header.objects.empty() ? std::string("box") : header.objects.front().name) +
+         "]";
+}
+
+// The commands, with examples made of this task's behaviors; with
+// parameters, the line that tells what is seen.
+std::string help_text(const Model& model) {
+  const Catalogue& catalogue = model.catalogue();
   std::string first = catalogue_step(catalogue, 0, "E(1)");
   std::string second = catalogue_step(catalogue, 1, "F(2)");
+  std::string world;
+  if (model.has_parameters()) {
+    world = help_line(state_example(model.header()),
+                      "what is seen now, in the state notation (the objects present, "
+                      "OBJ.ATTR=VALUE); before a step: [..] STEP");
+  }
   return help_line("Enter or y", "the robot did the proposed step") +
          help_line(first, "what the helper did (several steps: " + first + " " + second +
                               ")") +
+         world +
          help_line("robot " + second, "the robot did something else than proposed") +
          help_line("undo", "take back the last recorded step (robot's or helper's)") +
          help_line("generalize", "carry on in generalize mode (the learned constraints)") +
@@ -266,15 +284,48 @@ std::string nearest(const std::string& typed, const std::vector<std::string>& na
   return best;
 }
 
+// A step as typed: "F(2)", with its arguments "Put(1, toy=duck, place=box)".
+std::string step_text(const Step& step) {
+  return step.arguments.empty() ? format_step(step.behavior, step.amount) : format_step(step);
+}
+
+std::string executed_text(const ExecutedStep& done) {
+  Step step;
+  step.behavior = done.behavior;
+  step.amount = done.amount;
+  step.arguments = done.arguments;
+  return step_text(step);
+}
+
 // "F(2)  (Add Flour, 2 cups)"
 std::string describe_step(const Model& model, const Step& step) {
-  std::string out = format_step(step.behavior, step.amount);
+  std::string out = step_text(step);
   const BehaviorSpec* spec = model.catalogue().find(step.behavior);
   if (spec == nullptr || spec->name.empty()) return out;
   return out + "  (" + spec->name + ", " + format_quantity(step.amount, spec->unit) + ")";
 }
 
-std::string state_text(const Model& model, const SessionState& state) {
+// The steps with their arguments, helper steps in [brackets].
+std::string with_arguments(const SessionState& state) {
+  std::string out;
+  for (const auto& done : state.steps) {
+    std::string text = executed_text(done);
+    out += (out.empty() ? "" : " ") +
+           (done.actor == Actor::helper ? "[" + text + "]" : text);
+  }
+  return out.empty() ? "(none yet)" : out;
+}
+
+// The world in the state notation: "[box duck.color=yellow]".
+std::string world_text(const WorldState& world) {
+  std::vector<ObjectState> objects;
+  for (const auto& [name, attributes] : world)
+    objects.push_back(ObjectState{name, attributes, {}});
+  return "[" + format_state(objects) + "]";
+}
+
+std::string state_text(const Model& model, const SessionState& state,
+                       const WorldState& world) {
   std::string out = "  done: " + model.describe(state.history) + "\n";
   if (state.in_progress) {
     const UnitProgress& p = *state.in_progress;
@@ -291,6 +342,10 @@ std::string state_text(const Model& model, const SessionState& state) {
   }
   std::string steps = format_execution(state.steps, true);
   out += "  steps: " + (steps.empty() ? std::string("(none yet)") : steps) + "\n";
+  if (model.has_parameters()) {
+    out += "  with arguments: " + with_arguments(state) + "\n";
+    out += "  world: " + world_text(world) + "\n";
+  }
   out += "  outcome so far: " + std::string(to_string(state.outcome)) + "\n";
   for (const auto& w : state.warnings) out += "  warning: " + w + "\n";
   return out;
@@ -298,17 +353,23 @@ std::string state_text(const Model& model, const SessionState& state) {
 
 class Conversation {
  public:
+  // `parameters`: what was learned of them (null for a task without); the
+  // session starts in `world` when it is given (--world).
   Conversation(std::shared_ptr<const Model> model, Mode mode,
-               ConstraintOptions constraints, std::uint64_t seed, LineSource& in,
-               std::ostream& out)
+               ConstraintOptions constraints, std::uint64_t seed,
+               std::shared_ptr<const ParameterModel> parameters,
+               const std::optional<WorldState>& world, LineSource& in, std::ostream& out)
       : model_(std::move(model)),
         mode_(mode),
         constraints_(std::move(constraints)),
         seed_(seed),
+        parameters_(std::move(parameters)),
         policy_(make_policy(mode_, model_, constraints_)),
-        session_(model_, policy_, seed_),
+        session_(model_, policy_, seed_, parameters_),
         in_(in),
-        out_(out) {}
+        out_(out) {
+    if (world) session_.observe(*world);
+  }
 
   // False when Ctrl-C ended it.
   bool run() {
@@ -316,13 +377,18 @@ class Conversation {
     out_ << "precon interactive: " << (task.name.empty() ? task.source : task.name)
          << "\nlearned " << model_->units().size() << " units from "
          << model_->demonstration_count() << " demonstrations. Commands:\n"
-         << help_text(model_->catalogue());
+         << help_text(*model_);
     bool interrupted = false;
     while (true) {
       std::optional<Proposal> proposal = session_.next();
       if (proposal) {
         out_ << "\n[" << session_.state().steps.size() + 1
              << "] next: " << describe_step(*model_, proposal->step) << "\n";
+        if (!proposal->missing_arguments.empty()) {
+          out_ << "  no " << join(proposal->missing_arguments, ", ")
+               << " here: none of what it takes is present. Type the step with it, "
+                  "or what is seen ([...])\n";
+        }
       } else if (session_.outcome() == Outcome::done) {
         break;
       } else {
@@ -350,7 +416,9 @@ class Conversation {
       in_.remember(trim(line));
       if (!answer(trim(line), proposal)) break;
     }
-    out_ << "\n" << execution_text(session_.state()) << std::flush;
+    out_ << "\n";
+    if (parameters_) out_ << "with arguments: " << with_arguments(session_.state()) << "\n";
+    out_ << execution_text(session_.state()) << std::flush;
     return !interrupted;
   }
 
@@ -368,7 +436,7 @@ class Conversation {
     if (!session_.state().steps.empty()) {
       const ExecutedStep& last = session_.state().steps.back();
       out += " undo to take back " + std::string(to_string(last.actor)) + " step " +
-             format_step(last.behavior, last.amount) + ",";
+             executed_text(last) + ",";
     }
     if (mode_ != Mode::generalize) {
       out +=
@@ -379,7 +447,7 @@ class Conversation {
   }
 
   std::string example_step(const std::optional<Proposal>& proposal) const {
-    if (proposal) return format_step(proposal->step.behavior, proposal->step.amount);
+    if (proposal) return step_text(proposal->step);
     const auto& behaviors = model_->catalogue().behaviors();
     return behaviors.empty() ? "F(1)" : format_step(behaviors.front().id, Amount(1));
   }
@@ -395,7 +463,7 @@ class Conversation {
     if (first_word != command && !bare.empty() && !is_behavior) {
       out_ << "'" << first_word << "' takes no word after it";
       if (bare == "help") {
-        out_ << "; the commands:\n" << help_text(model_->catalogue());
+        out_ << "; the commands:\n" << help_text(*model_);
       } else {
         out_ << "; nothing done. Type " << first_word
              << " alone to do it, or help for the commands.\n";
@@ -405,9 +473,9 @@ class Conversation {
     const std::string named = bare_command(command);
     if (named == "quit") return false;
     if (named == "state") {
-      out_ << state_text(*model_, session_.state());
+      out_ << state_text(*model_, session_.state(), session_.world());
     } else if (named == "help") {
-      out_ << help_text(model_->catalogue());
+      out_ << help_text(*model_);
     } else if (command == "undo") {
       undo();
     } else if (command == "generalize") {
@@ -422,7 +490,7 @@ class Conversation {
       record({proposal->step}, Actor::robot);
     } else if (command == "n" || command == "no") {
       out_ << "type what the helper did instead, such as "
-           << format_step(proposal->step.behavior, proposal->step.amount)
+           << step_text(proposal->step)
            << ", or undo, or quit\n";
     } else {
       record_text(line);
@@ -441,10 +509,29 @@ class Conversation {
       }
     }
     std::vector<Step> steps;
+    std::vector<StepState> states;
     try {
-      steps = parse_steps(steps_text, Location{"", 0, 1});
+      // Steps with arguments, and what is seen in [brackets] (the state
+      // notation, as `check` reads STEPS): only a task with parameters.
+      if (parameters_ && steps_text.find('[') != std::string::npos) {
+        Demonstration told = parse_demonstration(steps_text, Location{"", 0, 1});
+        steps = std::move(told.steps);
+        states = std::move(told.states);
+      } else {
+        steps = parse_steps(steps_text, Location{"", 0, 1});
+      }
     } catch (const Error& e) {
       out_ << "not understood: " << e.message() << ". Type help for the commands.\n";
+      return;
+    }
+    if (std::string unknown = undeclared_object(states); !unknown.empty()) {
+      out_ << "not recorded: unknown object '" << shown(unknown)
+           << "' (the task's objects are declared in its `objects:`); nothing of the "
+              "line is recorded\n";
+      return;
+    }
+    if (steps.empty() && !states.empty()) {
+      observe_before(states, 0);
       return;
     }
     if (steps.empty()) {
@@ -470,7 +557,37 @@ class Conversation {
       }
     }
     for (const auto& said : notes) out_ << "note: " << said << "\n";
-    record(steps, actor);
+    record(steps, actor, states);
+  }
+
+  // The first object `states` name that the task does not declare (when it
+  // declares objects), else "".
+  std::string undeclared_object(const std::vector<StepState>& states) const {
+    const auto& declared = model_->header().objects;
+    if (declared.empty()) return "";
+    for (const auto& state : states) {
+      for (const auto& told : state.objects) {
+        if (std::none_of(declared.begin(), declared.end(),
+                         [&](const WorldObject& o) { return o.name == told.object; }))
+          return told.object;
+      }
+    }
+    return "";
+  }
+
+  // Tells the session what the line's states before its step `step` say:
+  // each object's attributes over the world it knows.
+  void observe_before(const std::vector<StepState>& states, std::size_t step) {
+    std::vector<ObjectState> told;
+    WorldState world = session_.world();
+    for (const auto& state : states) {
+      if (state.step != step) continue;
+      apply_state(world, model_->header().objects, state);
+      told.insert(told.end(), state.objects.begin(), state.objects.end());
+    }
+    if (told.empty()) return;
+    session_.observe(std::move(world));
+    out_ << "seen: [" << format_state(told) << "]\n";
   }
 
   std::string unknown_text(const std::string& word) const {
@@ -493,16 +610,19 @@ class Conversation {
     return out + ". Type help for the commands.";
   }
 
-  // Records every step of the line, or none of them if one is rejected.
-  void record(const std::vector<Step>& steps, Actor actor) {
+  // Records every step of the line, or none of them if one is rejected;
+  // `states` (by the line's step) are observed before their steps.
+  void record(const std::vector<Step>& steps, Actor actor,
+              const std::vector<StepState>& states = {}) {
     std::size_t steps_before = session_.state().steps.size();
     std::size_t warnings_before = session_.state().warnings.size();
     try {
-      for (const auto& step : steps) {
-        session_.record(step, actor);
-        out_ << to_string(actor) << " did " << format_step(step.behavior, step.amount)
-             << "\n";
+      for (std::size_t i = 0; i < steps.size(); ++i) {
+        observe_before(states, i);
+        session_.record(steps[i], actor);
+        out_ << to_string(actor) << " did " << step_text(steps[i]) << "\n";
       }
+      observe_before(states, steps.size());
     } catch (const Error& e) {
       session_ = session_.replayed(steps_before);
       out_ << "not recorded: " << e.what() << "\n";
@@ -523,7 +643,7 @@ class Conversation {
     ExecutedStep last = steps.back();
     session_ = session_.replayed(steps.size() - 1);
     out_ << "undone: " << to_string(last.actor) << " step "
-         << format_step(last.behavior, last.amount) << "\n";
+         << executed_text(last) << "\n";
   }
 
   void generalize() {
@@ -535,7 +655,8 @@ class Conversation {
     policy_ = make_policy(mode_, model_, constraints_);
     // The same steps, placed by the new policy.
     std::vector<ExecutedStep> steps = session_.state().steps;
-    session_ = replay(model_, policy_, seed_, steps);
+    std::vector<Observation> observations = session_.state().observations;
+    session_ = replay(model_, policy_, seed_, parameters_, steps, observations);
     out_ << "carrying on in generalize mode: the same steps, placed by the learned "
             "constraints instead of one demonstrated history\n";
     for (const auto& w : session_.state().warnings) out_ << "warning: " << w << "\n";
@@ -548,6 +669,7 @@ class Conversation {
   Mode mode_;
   ConstraintOptions constraints_;
   std::uint64_t seed_;
+  std::shared_ptr<const ParameterModel> parameters_;
   std::shared_ptr<const Policy> policy_;
   Session session_;
   LineSource& in_;
@@ -560,11 +682,25 @@ struct InteractiveOptions {
   std::uint64_t seed = 0;
   Mode mode = Mode::imitate;
   ConstraintOptions constraints;
+  std::string world;  // --world: the scene (docs/parameters.md)
 };
 
 void run_interactive(const InteractiveOptions& opt) {
   ConstraintOptions constraints = opt.constraints;
   auto model = load(opt.source, opt.log);
+  check_world_option(opt.world, *model);
+  // What was learned of parameters (its one owner, a LearnedTask), and the
+  // scene: before any line is read.
+  std::shared_ptr<const ParameterModel> parameters;
+  std::optional<WorldState> world;
+  if (model->has_parameters()) {
+    LearnedTask task(model);
+    parameters = task.parameters();
+    if (!opt.world.empty()) {
+      const Task& header = model->header();
+      world = initial_state(header.objects, world_states(opt.world, header));
+    }
+  }
   Mode mode = opt.mode;
   InterruptHandler interrupts;
   bool finished = false;
@@ -575,7 +711,9 @@ void run_interactive(const InteractiveOptions& opt) {
     } else {
       in = std::make_unique<PlainSource>(std::cout, ::isatty(STDIN_FILENO) != 0);
     }
-    finished = Conversation(model, mode, constraints, opt.seed, *in, std::cout).run();
+    finished = Conversation(model, mode, constraints, opt.seed, parameters, world, *in,
+                            std::cout)
+                   .run();
   }
   std::cout.flush();
   if (!std::cout) throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);
@@ -593,6 +731,9 @@ void add_interactive_command(CLI::App& app) {
   add_seed_option(*cmd, opt->seed);
   add_mode_option(*cmd, opt->mode);
   add_constraint_options(*cmd, opt->constraints);
+  cmd->add_option("--world", opt->world,
+                  "The scene to start in, for a task with parameters: \"[t1 t2 "
+                  "box.open=true]\" or a file holding it (default: the task's objects)");
   cmd->callback([opt, cmd] {
     warn_if_constraint_flags_unused(*cmd, opt->mode);
     run_interactive(*opt);

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "learn/normalize.hpp"
-#include "precon/exec/parameters.hpp"
 #include "learn/unit_log.hpp"
+#include "precon/exec/parameters.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "task/decompose.hpp"
@@ -252,13 +252,15 @@ void Session::retarget_member() {
   p.targets[p.member] = target_of(behavior, p.targets[p.member], p.done[p.member]);
 }
 
-bool Session::pass_empty_option() {
+bool Session::pass_empty_option(std::vector<UnitId>& passed) {
   if (!parameters_ || parameters_->quantifiers.empty()) return false;
   if (state_.outcome != Outcome::in_progress || state_.in_progress || options_.empty())
     return false;
-  Option chosen = chosen_option();
+  const Option chosen = chosen_option();
+  if (std::find(passed.begin(), passed.end(), chosen.unit) != passed.end()) return false;
   auto left = objects_left(model_->unit(chosen.unit).members.front());
   if (!left || *left != 0) return false;
+  passed.push_back(chosen.unit);
   start_unit(chosen);
   return true;
 }
@@ -514,16 +516,7 @@ void Session::settle() {
   do {
     settle_progress();
     update_outcome();
-    if (!state_.in_progress && state_.outcome == Outcome::in_progress &&
-        !options_.empty() && parameters_) {
-      const UnitId unit = chosen_option().unit;
-      if (std::find(passed.begin(), passed.end(), unit) != passed.end()) break;
-      if (!pass_empty_option()) break;
-      passed.push_back(unit);
-    } else {
-      break;
-    }
-  } while (true);
+  } while (pass_empty_option(passed));
 }
 
 void Session::settle_progress() {

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "learn/unit_log.hpp"
 #include "precon/exec/parameters.hpp"
 #include "precon/exec/policy.hpp"
 #include "precon/learn/model.hpp"

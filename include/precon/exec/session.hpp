@@ -220,8 +220,9 @@ class Session {
   void retarget_member();
   // Starts the option next() would take when its first member has nothing
   // to do in this world (a quantified behavior without objects left): it is
-  // done without a step. True when it did.
-  bool pass_empty_option();
+  // done without a step, settled next. True when it did; a unit already in
+  // `passed` (this settling's) is not passed again.
+  bool pass_empty_option(std::vector<UnitId>& passed);
   void check_arguments_of(const ExecutedStep& step);
 
   std::shared_ptr<const Model> model_;
