@@ -157,6 +157,11 @@ precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
 # report and the graphs of them.
 precon_test(precon_parameters_models_tests parameters_models_test.cpp
   parameters_report_test.cpp LINK precon_tools LIBS rapidcheck RUNS_CLI)
+# Issue 36: sessions with a world and arguments (exec/session.hpp): the
+# thesis's sentences and RapidCheck over generated tasks with hidden rules;
+# run --helper, run --format and interactive with them.
+precon_test(precon_session_world_tests session_world_test.cpp session_world_cli_test.cpp
+  LINK precon_tools LIBS rapidcheck RUNS_CLI)
 # Sharded learning (src/learn/shard.hpp) equals learning at once.
 precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
   LINK precon_tools LIBS rapidcheck)

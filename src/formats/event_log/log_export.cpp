@@ -47,6 +47,9 @@ void add_columns(const std::vector<LogEvent>& events, detail::LogColumns& column
           std::find(columns.argument_columns.begin(), columns.argument_columns.end(),
                     a.name) == columns.argument_columns.end())
         columns.argument_columns.push_back(a.name);
+    // An execution's arguments (execution_log); a demonstrations' log sets
+    // its columns from its LogParameters.
+    columns.arguments = columns.arguments || !e.arguments.empty();
   }
 }
 
@@ -226,6 +229,8 @@ std::string execution_log(const Model& model, const SessionState& state,
     LogEvent e = log_event(model, s.behavior, s.amount);
     e.actor = s.actor == Actor::helper ? "helper" : "robot";
     e.ignored = s.ignored;
+    e.arguments = format_arguments(s.arguments);  // "" without: as before
+    e.argument_values = s.arguments;  // each its own attribute too
     trace.push_back(std::move(e));
   }
   return write_log(model, {trace}, format, true);
