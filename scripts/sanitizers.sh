@@ -8,10 +8,13 @@
 # COST_HINTS: a CTestCostData.txt (the plain build's) that orders the tests,
 # longest first, in a fresh build-asan (docs/development.md, "CI times").
 #
-# Four things keep it short without leaving a test out:
+# Five things keep it short without leaving a test out:
 # - the programs are linked without PIE: a sanitized program's 1.4 million
 #   relative relocations cost half of its 0.25 s start, and every test and
 #   every precon the CLI tests run pays that start;
+# - by lld (Debian's lld, which `scripts/setup.sh test` installs; gold, of
+#   binutils, where it is missing): a sanitized test program of 150 MB links
+#   in 1.6 CPU-seconds instead of GNU ld's 4.3 (gold's 2.3), for 40 programs;
 # - debug information is line tables only (-g1): what a sanitizer's report
 #   names (functions, files and lines) for 15% less compile time;
 # - scripts/batched_ctest.py runs each test program's cases in a few
@@ -25,7 +28,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 hints="${1:-}"
 
-cmake --preset asan -DCMAKE_EXE_LINKER_FLAGS=-no-pie -DCMAKE_CXX_FLAGS_DEBUG=-g1 > /dev/null
+linker=gold
+if command -v ld.lld > /dev/null; then linker=lld; fi
+cmake --preset asan "-DCMAKE_EXE_LINKER_FLAGS=-no-pie -fuse-ld=$linker" \
+  "-DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=$linker" -DCMAKE_CXX_FLAGS_DEBUG=-g1 > /dev/null
 cmake --build --preset asan
 
 rc_params="${RC_PARAMS:-}"

@@ -20,6 +20,7 @@ build=(make   # `make demo` itself: a minimal Debian 12 has none (run this scrip
 demo=(graphviz)  # precon demo --reports draws the graphs with Graphviz
 test=(
   clang libclang-rt-14-dev                       # the clang build and the fuzzers
+  lld           # links the sanitizer build's programs 2.7 times as fast as GNU ld (scripts/sanitizers.sh)
   libgtest-dev librapidcheck-dev libbenchmark-dev
   chromium libxml2-utils                         # the HTML report in a browser, SVG checks
   nodejs        # the browser tests of `precon web` (tests/web/: playwright-core from npm, Node >= 18)

@@ -3,9 +3,17 @@ find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 
+# A test program's own sources compile at -O1 in an optimized build (the
+# libraries and the program they test stay at the build type's -O3): they
+# are two thirds of a fresh build's compiling, and -O1 compiles them in two
+# thirds of -O3's time (docs/development.md, "Build and test times"). A
+# Debug build (the sanitizers') keeps -O0.
+set(PRECON_TEST_OPTIMIZATION $<$<NOT:$<CONFIG:Debug>>:-O1>)
+
 # What every test program shares (tests/test_support.hpp): the core, and the
 # task files it reads the examples from (formats).
 add_library(precon_test_support STATIC test_support.cpp)
+target_compile_options(precon_test_support PRIVATE ${PRECON_TEST_OPTIMIZATION})
 target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_test_support PUBLIC precon_formats GTest::gtest)
@@ -28,9 +36,18 @@ set(PRECON_TEST_TIMEOUT 300)
 # layer that reaches up fails to link
 # (docs/development.md). RUNS_CLI: it runs the precon program as a process
 # (PRECON_BINARY). LABEL: the label of all its tests (default `unit`).
+# PRECON_BUILD_SLOW_TESTS=OFF leaves out the programs whose tests are all
+# labelled slow (browser, soak, fault injection), for a build that runs
+# `-LE slow`: the asan preset (scripts/sanitizers.sh), which would otherwise
+# compile and link four sanitized programs for nothing.
+option(PRECON_BUILD_SLOW_TESTS "Build the test programs labelled slow.*" ON)
 function(precon_test name)
   cmake_parse_arguments(T "RUNS_CLI" "LINK;LABEL" "LIBS" ${ARGN})
+  if(T_LABEL MATCHES "^slow" AND NOT PRECON_BUILD_SLOW_TESTS)
+    return()
+  endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
   if(T_RUNS_CLI)
@@ -222,6 +239,9 @@ precon_test(precon_file_safety_tests file_safety_test.cpp concurrent_add_test.cp
 precon_test(precon_fault_tests fault_injection_test.cpp kill_during_write_test.cpp
   LINK precon_core LIBS pthread LABEL slow.faults RUNS_CLI)
 foreach(t precon_file_safety_tests precon_fault_tests precon_web_tests)
+  if(NOT TARGET ${t})
+    continue()
+  endif()
   target_compile_definitions(${t} PRIVATE PRECON_FAULT_SHIM="$<TARGET_FILE:precon_fault_shim>")
   add_dependencies(${t} precon_fault_shim)
 endforeach()

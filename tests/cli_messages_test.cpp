@@ -296,6 +296,16 @@ TEST_F(CliMessages, EverySeedsDefaultIsSaidInHelpAndInTheDocs) {
 
 // --- item 8: typos ------------------------------------------------------------------
 
+// Under AddressSanitizer a precon start costs ten times the plain one, and
+// this test starts 534: there each flag is mistyped once, without and with
+// the TASK in turn (so every command gets both), half the starts for the
+// same expectations; the plain build tries both for every flag.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kEveryFlagBothWays = false;
+#else
+constexpr bool kEveryFlagBothWays = true;
+#endif
+
 // Every flag of every command, typed with one letter too many, gets that
 // flag as the nearest, with or without the command's TASK (CLI11 would say
 // that TASK is required first).
@@ -315,7 +325,11 @@ TEST_F(CliMessages, EveryCommandsMistypedFlagGetsTheNearestOne) {
       if (!std::regex_search(line, m, std::regex(R"(^  (?:-\w, ?)?(--[a-z][a-z-]+))")))
         continue;
       std::string flag = m[1];
-      for (const std::string& task : {std::string(), " " + data("tea.yaml")}) {
+      const std::vector<std::string> tasks = {std::string(), " " + data("tea.yaml")};
+      for (std::size_t i = 0; i < tasks.size(); ++i) {
+        if (!kEveryFlagBothWays && i != static_cast<std::size_t>(checked) % tasks.size())
+          continue;
+        const std::string& task = tasks[i];
         Result typo = run(command + " " + flag + "x" + task);
         EXPECT_EQ(typo.exit_code, 2) << command << " " << flag;
         EXPECT_TRUE(has(typo.err, "unknown flag '" + flag + "x'; did you mean '" + flag +
