@@ -8,13 +8,13 @@
 # COST_HINTS: a CTestCostData.txt (the plain build's) that orders the tests,
 # longest first, in a fresh build-asan (docs/development.md, "CI times").
 #
-# Five things keep it short without leaving a test out:
+# Five things keep it short without leaving out a test of precon's code:
 # - the programs are linked without PIE: a sanitized program's 1.4 million
 #   relative relocations cost half of its 0.25 s start, and every test and
 #   every precon the CLI tests run pays that start;
 # - by lld (Debian's lld, which `scripts/setup.sh test` installs; gold, of
 #   binutils, where it is missing): a sanitized test program of 150 MB links
-#   in 1.6 CPU-seconds instead of GNU ld's 4.3 (gold's 2.3), for 40 programs;
+#   in 1.6 CPU-seconds instead of GNU ld's 4.3 (gold's 2.3), and it links 36;
 # - debug information is line tables only (-g1): what a sanitizer's report
 #   names (functions, files and lines) for 15% less compile time;
 # - scripts/batched_ctest.py runs each test program's cases in a few
