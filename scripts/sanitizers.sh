@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (the
-# `asan` preset: g++, -Werror), but for the tests labelled slow.*: CI's
-# second stage and `make asan`.
+# `asan` preset: g++, -Werror), but for the tests labelled slow.* and the
+# scripts that run no program of precon's (the asan test preset's exclude):
+# CI's second stage and `make asan`.
 #
 #   scripts/sanitizers.sh [COST_HINTS]
 #
