@@ -208,6 +208,7 @@ if(PRECON_BUILD_TOOLS)
     src/serve/serve_check.cpp
     src/serve/serve_sensing.cpp
     src/serve/serve_undo.cpp
+    src/serve/serve_world.cpp
     src/serve/web_http.cpp
     src/serve/web_log.cpp
     src/serve/web_server.cpp

@@ -82,6 +82,9 @@ precon_test(precon_io_tests
 precon_test(precon_graph_labels_tests graph_labels_test.cpp
   LINK precon_present LIBS rapidcheck RUNS_CLI)
 
+# Issue 36: the serve protocol with steps' arguments and a world (observe).
+precon_test(precon_serve_parameters_tests serve_parameters_test.cpp LINK precon_tools)
+
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
 precon_test(precon_tools_tests

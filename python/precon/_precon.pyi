@@ -18,6 +18,9 @@ LogLike = Union[pandas.DataFrame, str, "os.PathLike[str]", "Task"]
 # Told facts (issue 31): {"preconditions": {behavior: [needs]}, "required": [...],
 # "optional": [...], "alternatives": [[...]], "not_alternatives": [[...]]}.
 ToldDict = Dict[str, Any]
+# A world, the objects present with their attributes (docs/parameters.md):
+# {"blue_toy": {"kind": "toy", "color": "blue"}, "box": {}}.
+WorldDict = Dict[str, Dict[str, str]]
 
 __version__: str
 MODEL_FORMAT_VERSION: int
@@ -113,6 +116,11 @@ class Task:
     def catalogue_given(self) -> bool: ...
     @property
     def demonstrations(self) -> List[List[Step]]: ...
+    @property
+    def objects(self) -> WorldDict: ...
+    @property
+    def states(self) -> List[Dict[int, WorldDict]]: ...
+    def world_before(self, demonstration: int, step: int = 0) -> WorldDict: ...
     @property
     def event_count(self) -> int: ...
     def tell(self, *, preconditions: Optional[Dict[str, Iterable[str]]] = None,

@@ -199,6 +199,19 @@ py::dict arguments_dict(const std::vector<Argument>& arguments) {
   return out;
 }
 
+py::dict attributes_dict(const Attributes& attributes) {
+  py::dict out;
+  for (const auto& [key, value] : attributes) out[py::str(key)] = value;
+  return out;
+}
+
+py::dict world_dict(const WorldState& world) {
+  py::dict out;
+  for (const auto& [object, attributes] : world)
+    out[py::str(object)] = attributes_dict(attributes);
+  return out;
+}
+
 std::vector<Step> to_steps(py::handle value, const Location& where) {
   if (PyUnicode_Check(value.ptr())) return parse_steps(value.cast<std::string>(), where);
   std::vector<Step> steps;

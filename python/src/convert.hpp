@@ -36,6 +36,10 @@ namespace py = pybind11;
                                                  const std::string& behavior);
 // {name: value}: an object's name as str, a number as fractions.Fraction.
 [[nodiscard]] py::dict arguments_dict(const std::vector<Argument>& arguments);
+// {attribute: value} (str: str).
+[[nodiscard]] py::dict attributes_dict(const Attributes& attributes);
+// {object: {attribute: value}}: the objects present and their attributes.
+[[nodiscard]] py::dict world_dict(const WorldState& world);
 // Steps from a string in step notation, or an iterable of steps as above.
 [[nodiscard]] std::vector<Step> to_steps(py::handle value, const Location& where);
 // Helper events from "K: STEP" strings or (K, step) pairs.

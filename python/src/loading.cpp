@@ -71,6 +71,7 @@ PyTask task_from_file(const std::string& path, const LogArgs& args) {
     PyTask out;
     out.task.header = header_of(task);
     out.task.log = event_log_of(task);
+    out.task.parameters = parameters_of(task);
     return out;
   }
   std::string text = read_file(path);
@@ -79,7 +80,7 @@ PyTask task_from_file(const std::string& path, const LogArgs& args) {
 
 py::list steps_list(const std::vector<Step>& steps) {
   py::list out;
-  for (const auto& s : steps) out.append(py::cast(Step{s.behavior, s.amount, {}}));
+  for (const auto& s : steps) out.append(py::cast(Step{s.behavior, s.amount, {}, s.arguments}));
   return out;
 }
 

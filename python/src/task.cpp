@@ -132,6 +132,9 @@ PyTask make_task(const py::object& demonstrations, const py::object& catalogue,
                        where))
         throw InputError("empty demonstration", where);
     }
+    // Arguments and states, checked as a task file's are (nothing to do
+    // without them).
+    validate_parameters(out.task);
     return out;
   }
   int index = 0;
@@ -144,6 +147,7 @@ PyTask make_task(const py::object& demonstrations, const py::object& catalogue,
   PyTask out;
   out.task.header = header_of(task);
   out.task.log = event_log_of(task);
+  out.task.parameters = parameters_of(task);
   return out;
 }
 
@@ -153,7 +157,22 @@ std::shared_ptr<const Model> learn_task(const LoggedTask& task) {
   return std::make_shared<const Model>(Model::learn(std::move(copy)));
 }
 
-py::list demonstrations_list(const Task& header, const EventLog& log) {
+bool has_parameters(const LoggedTask& task) {
+  if (!task.parameters.empty() || !task.header.objects.empty()) return true;
+  const auto& behaviors = task.header.catalogue.behaviors();
+  return std::any_of(behaviors.begin(), behaviors.end(),
+                     [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+}
+
+py::list demonstrations_list(const LoggedTask& task) {
+  const Task& header = task.header;
+  const EventLog& log = task.log;
+  if (!task.parameters.empty()) {
+    // The steps with their arguments: the log's symbols have none.
+    py::list out;
+    for (const Demonstration& demo : task_of(task).demonstrations) out.append(py::cast(demo.steps));
+    return out;
+  }
   py::list out;
   const auto& behaviors = header.catalogue.behaviors();
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
@@ -167,14 +186,166 @@ py::list demonstrations_list(const Task& header, const EventLog& log) {
   return out;
 }
 
-// A Task pickles as the binary format (src/formats/binary/): its header and
-// event log.
-py::bytes task_pickle(const LoggedTask& task) {
-  return pickled([&](detail::BinaryWriter& w) { detail::write_task_binary(w, task); });
+py::dict objects_dict(const std::vector<WorldObject>& objects) {
+  py::dict out;
+  for (const WorldObject& object : objects)
+    out[py::str(object.name)] = attributes_dict(object.attributes);
+  return out;
 }
 
-LoggedTask task_unpickle(const py::bytes& bytes) {
-  std::string_view view = bytes_view(bytes);
+// Per demonstration, {step: {object: {attribute: value}}}: the states
+// recorded before its steps (an object named alone has {}).
+py::list states_list(const LoggedTask& task) {
+  std::vector<const std::vector<StepState>*> by_demonstration(task.log.demonstration_count(),
+                                                               nullptr);
+  for (const auto& s : task.parameters.states) by_demonstration.at(s.demonstration) = &s.states;
+  py::list out;
+  for (const auto* states : by_demonstration) {
+    py::dict demo;
+    if (states != nullptr) {
+      for (const StepState& state : *states) {
+        py::dict objects;
+        for (const ObjectState& object : state.objects)
+          objects[py::str(object.object)] = attributes_dict(object.attributes);
+        demo[py::int_(state.step)] = objects;
+      }
+    }
+    out.append(demo);
+  }
+  return out;
+}
+
+// The world before step `step` of demonstration `demonstration` (its scene
+// and the states recorded up to that step, over the declared objects).
+py::dict world_before(const LoggedTask& task, std::size_t demonstration, std::size_t step) {
+  const std::size_t count = task.log.demonstration_count();
+  if (demonstration >= count)
+    throw py::index_error("demonstration " + std::to_string(demonstration) + ": the task has " +
+                          std::to_string(count));
+  const std::size_t steps = task.log.demonstration(demonstration).size();
+  if (step > steps)
+    throw py::index_error("step " + std::to_string(step) + ": demonstration " +
+                          std::to_string(demonstration) + " has " + std::to_string(steps) +
+                          " steps");
+  static const std::vector<StepState> kNone;
+  const std::vector<StepState>* states = &kNone;
+  for (const auto& s : task.parameters.states)
+    if (s.demonstration == demonstration) states = &s.states;
+  return world_dict(state_before(task.header.objects, *states, step));
+}
+
+// What the binary task format has none of yet (parameters.hpp): the
+// behaviors' declared parameters, the objects, and each demonstration with
+// arguments or states in the plain-text notation, as JSON (the model file's
+// "parameters", docs/formats.md).
+std::string parameters_text(const LoggedTask& task) {
+  nlohmann::json behaviors = nlohmann::json::object();
+  for (const auto& spec : task.header.catalogue.behaviors()) {
+    if (spec.parameters.empty()) continue;
+    nlohmann::json list = nlohmann::json::array();
+    for (const ParameterSpec& p : spec.parameters) {
+      nlohmann::json item = {{"name", p.name},
+                             {"kind", p.kind == ParameterKind::object ? "object" : "number"},
+                             {"unit", p.unit},
+                             {"category", p.category}};
+      list.push_back(std::move(item));
+    }
+    behaviors[spec.id] = std::move(list);
+  }
+  nlohmann::json objects = nlohmann::json::array();
+  for (const WorldObject& object : task.header.objects)
+    objects.push_back({{"name", object.name}, {"attributes", object.attributes}});
+  std::vector<std::size_t> which;
+  for (const auto& a : task.parameters.arguments) which.push_back(a.demonstration);
+  for (const auto& s : task.parameters.states) which.push_back(s.demonstration);
+  std::sort(which.begin(), which.end());
+  which.erase(std::unique(which.begin(), which.end()), which.end());
+  nlohmann::json demonstrations = nlohmann::json::array();
+  if (!which.empty()) {
+    const Task whole = task_of(task);
+    for (std::size_t d : which)
+      demonstrations.push_back({d, format_demonstration(whole.demonstrations.at(d))});
+  }
+  return nlohmann::json{{"behaviors", std::move(behaviors)},
+                        {"objects", std::move(objects)},
+                        {"demonstrations", std::move(demonstrations)}}
+      .dump();
+}
+
+// Gives `task` (read from the binary format) what parameters_text wrote, and
+// checks it as a task's parameters are checked.
+void apply_parameters_text(LoggedTask& task, std::string_view text) {
+  auto malformed = [](const std::string& what) {
+    return InputError("malformed Task pickle: " + what);
+  };
+  try {
+    const nlohmann::json value = nlohmann::json::parse(text);
+    Catalogue catalogue;
+    const nlohmann::json& behaviors = value.at("behaviors");
+    for (BehaviorSpec spec : task.header.catalogue.behaviors()) {
+      if (behaviors.contains(spec.id)) {
+        for (const auto& p : behaviors.at(spec.id)) {
+          ParameterSpec parameter;
+          parameter.name = p.at("name").get<std::string>();
+          parameter.kind = p.at("kind").get<std::string>() == "number" ? ParameterKind::number
+                                                                       : ParameterKind::object;
+          parameter.unit = p.at("unit").get<std::string>();
+          for (const auto& [key, v] : p.at("category").items())
+            parameter.category[key] = v.get<std::string>();
+          spec.parameters.push_back(std::move(parameter));
+        }
+      }
+      catalogue.add(std::move(spec));
+    }
+    task.header.catalogue = std::move(catalogue);
+    for (const auto& o : value.at("objects")) {
+      WorldObject object{o.at("name").get<std::string>(), {}, {}};
+      for (const auto& [key, v] : o.at("attributes").items())
+        object.attributes[key] = v.get<std::string>();
+      task.header.objects.push_back(std::move(object));
+    }
+    for (const auto& entry : value.at("demonstrations")) {
+      const std::size_t d = entry.at(0).get<std::size_t>();
+      if (d >= task.log.demonstration_count())
+        throw malformed("no demonstration " + std::to_string(d));
+      Demonstration demo = parse_demonstration(entry.at(1).get<std::string>());
+      if (demo.steps.size() != task.log.demonstration(d).size())
+        throw malformed("demonstration " + std::to_string(d) + " has other steps");
+      for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+        if (!demo.steps[i].arguments.empty())
+          task.parameters.arguments.push_back({d, i, std::move(demo.steps[i].arguments)});
+      }
+      if (!demo.states.empty()) task.parameters.states.push_back({d, std::move(demo.states)});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw malformed(e.what());
+  }
+  validate_parameters(task);
+}
+
+// A Task pickles as the binary format (src/formats/binary/): its header and
+// event log; one with parameters, objects or states as a pair of those bytes
+// and parameters_text, which the binary format has no room for yet.
+py::object task_pickle(const LoggedTask& task) {
+  py::bytes bytes =
+      pickled([&](detail::BinaryWriter& w) { detail::write_task_binary(w, task); });
+  if (!has_parameters(task)) return bytes;
+  return py::make_tuple(bytes, py::str(parameters_text(task)));
+}
+
+LoggedTask task_unpickle(const py::object& state) {
+  if (py::isinstance<py::tuple>(state)) {
+    auto pair = py::reinterpret_borrow<py::tuple>(state);
+    if (pair.size() != 2 || !py::isinstance<py::bytes>(pair[0]) ||
+        !py::isinstance<py::str>(pair[1]))
+      throw InputError("malformed Task pickle: expected (bytes, str)");
+    LoggedTask task = task_unpickle(pair[0]);
+    apply_parameters_text(task, pair[1].cast<std::string>());
+    return task;
+  }
+  if (!py::isinstance<py::bytes>(state))
+    throw InputError("malformed Task pickle: expected bytes");
+  std::string_view view = bytes_view(py::reinterpret_borrow<py::bytes>(state));
   py::gil_scoped_release release;
   return detail::load_task_binary(view);
 }
@@ -218,8 +389,26 @@ place (file "<demonstrations>", line = the demonstration's position, 1-based).)d
           "Whether the catalogue was given (else built from the demonstrations).")
       .def_property_readonly(
           "demonstrations",
-          [](const PyTask& t) { return demonstrations_list(t.task.header, t.task.log); },
-          "The demonstrations as lists of Steps.")
+          [](const PyTask& t) { return demonstrations_list(t.task); },
+          "The demonstrations as lists of Steps (with their arguments).")
+      .def_property_readonly(
+          "objects", [](const PyTask& t) { return objects_dict(t.task.header.objects); },
+          R"doc(The task's objects (its `objects:`), each with the attributes declared:
+{"blue_toy": {"kind": "toy", "color": "blue"}}; {} for a task without them
+(docs/parameters.md).)doc")
+      .def_property_readonly(
+          "states", [](const PyTask& t) { return states_list(t.task); },
+          R"doc(Per demonstration, the states recorded before its steps: {step: {object:
+{attribute: value}}} (step 0's is the demonstration's scene); {} where none was.)doc")
+      .def(
+          "world_before",
+          [](const PyTask& t, std::size_t demonstration, std::size_t step) {
+            return world_before(t.task, demonstration, step);
+          },
+          py::arg("demonstration"), py::arg("step") = 0,
+          R"doc(The world before step ``step`` (0-based) of demonstration ``demonstration``:
+{object: {attribute: value}}, the objects present with their declared attributes
+overlaid by the states recorded up to that step. IndexError out of range.)doc")
       .def(
           "tell",
           [](const PyTask& t, const PreconditionsArg& preconditions,
@@ -250,7 +439,7 @@ order told.)doc")
       .def("__len__", [](const PyTask& t) { return t.task.log.demonstration_count(); })
       .def(
           py::pickle([](const PyTask& t) { return task_pickle(t.task); },
-                     [](const py::bytes& bytes) { return PyTask{task_unpickle(bytes)}; }))
+                     [](const py::object& state) { return PyTask{task_unpickle(state)}; }))
       .def(
           "_log_columns",
           [](const PyTask& t) {

@@ -324,7 +324,9 @@ Step request_step(const json& request, const std::string& key) {
       if (amount.is_zero())
         throw ProtocolError(json_quote(key) + ": amount must be greater than 0");
     }
-    return Step{behavior, amount, {}};
+    Step step{behavior, amount, {}};
+    if (value.contains("arguments")) step.arguments = request_arguments(value, key);
+    return step;
   }
   throw ProtocolError(json_quote(key) +
                       ": expected a step such as \"E(1)\" or {\"behavior\": \"E\", "
@@ -373,9 +375,14 @@ std::uint64_t request_seed(const json& request, const std::string& key) {
 }
 
 json proposal_json(const Model& model, const Proposal& proposal) {
-  return {{"behavior", proposal.step.behavior},
-          {"name", activity_name(model, proposal.step.behavior)},
-          {"amount", amount_json(proposal.step.amount)}};
+  json out = {{"behavior", proposal.step.behavior},
+              {"name", activity_name(model, proposal.step.behavior)},
+              {"amount", amount_json(proposal.step.amount)}};
+  // Only a step with arguments has the key: the replies of a task without
+  // parameters stay as they were.
+  if (!proposal.step.arguments.empty())
+    out["arguments"] = arguments_json(proposal.step.arguments);
+  return out;
 }
 
 json session_state_json(const Model& model, const SessionState& state) {

@@ -18,6 +18,7 @@
 #include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/task/task.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon {
@@ -146,8 +147,28 @@ class ServeSession {
                                                   const std::string& key);
 [[nodiscard]] std::string request_string(const nlohmann::json& request,
                                          const std::string& key);
-// A step as "E(1)" or as {"behavior": "E", "amount": 1} (what `next` replies).
+// A step as "E(1)" or "Clean(1, toy=blue_toy)", or as {"behavior": "E",
+// "amount": 1} with, optionally, "arguments": {"toy": "blue_toy"} (what
+// `next` replies).
 [[nodiscard]] Step request_step(const nlohmann::json& request, const std::string& key);
+// The "arguments" of a step object (`key` the request's field, for messages):
+// {"toy": "blue_toy", "distance": 10}, a value an object's name or a number
+// (a JSON number, or a string such as "1/2"); ProtocolError otherwise.
+[[nodiscard]] std::vector<Argument> request_arguments(const nlohmann::json& step,
+                                                      const std::string& key);
+// {"toy": "blue_toy", "distance": 10}: a number as amount_json writes it.
+[[nodiscard]] nlohmann::json arguments_json(const std::vector<Argument>& arguments);
+// The objects a request's field `key` names, with their attributes, as a
+// state (its `step` 0): in the state notation, "[blue_toy box.open=true]"
+// (the brackets optional), or as an object {"blue_toy": {"color": "blue"},
+// "box": null} (an attribute's value a string, a number, true or false).
+// ProtocolError naming the field for a bad name or value, or an object the
+// task does not declare (when it declares objects).
+[[nodiscard]] StepState request_state(const nlohmann::json& request, const std::string& key,
+                                      const Task& header);
+// {"blue_toy": {"color": "blue", "kind": "toy"}, "box": {}}: every object
+// present with its attributes, as the `observe` and `state` replies give it.
+[[nodiscard]] nlohmann::json world_json(const WorldState& world);
 // validate_step for a step of a request's field `key`: a step the task's
 // catalogue does not allow is a ProtocolError naming the field; without a
 // catalogue, what it notes is returned.

@@ -1,0 +1,73 @@
+"""Parameters, objects and the world in Python (issue 36; docs/parameters.md,
+docs/python.md): a task's objects, states and worlds, pickles that keep
+them, and sessions that take a world and give steps their arguments."""
+
+import pickle
+
+import pytest
+
+import precon
+from conftest import SOURCE
+
+FUTURE = SOURCE / "examples" / "future-work"
+TOYS = str(FUTURE / "toys-box-shelf.yaml")
+
+
+def test_a_task_file_gives_its_objects_states_and_arguments():
+    task = precon.load_task(TOYS)
+    assert task.objects["duck"] == {"kind": "toy", "color": "yellow"}
+    assert task.objects["box"] == {"kind": "place"}
+    assert task.demonstrations[0][1] == precon.Step("Put", 1, {"toy": "duck", "place": "box"})
+    # The scene before step 0: exactly the objects it names.
+    assert task.states[0] == {0: {"duck": {}, "car": {}, "box": {}, "shelf": {}}}
+    assert task.world_before(0) == {
+        "box": {"kind": "place"}, "car": {"kind": "toy", "color": "red"},
+        "duck": {"kind": "toy", "color": "yellow"}, "shelf": {"kind": "place"}}
+    with pytest.raises(IndexError):
+        task.world_before(99)
+    with pytest.raises(IndexError):
+        task.world_before(0, 99)
+
+
+def test_a_state_before_a_later_step_changes_the_world_from_there():
+    task = precon.Task(demonstrations=["[b1.empty=true b2.empty=false] Take(bowl=b1) "
+                                       "[b1.empty=false] Take(bowl=b2)"])
+    assert task.states == [{0: {"b1": {"empty": "true"}, "b2": {"empty": "false"}},
+                            1: {"b1": {"empty": "false"}}}]
+    assert task.world_before(0, 0)["b1"] == {"empty": "true"}
+    assert task.world_before(0, 1)["b1"] == {"empty": "false"}
+    assert task.world_before(0, 2)["b2"] == {"empty": "false"}
+
+
+def test_a_task_without_parameters_has_none_and_pickles_as_before():
+    task = precon.Task(demonstrations=["F(2) St(1)"])
+    assert task.objects == {} and task.states == [{}]
+    assert isinstance(task.__reduce_ex__(2)[2], bytes)  # the binary format, unchanged
+    assert pickle.loads(pickle.dumps(task)).demonstrations == task.demonstrations
+
+
+def test_a_task_pickle_keeps_arguments_objects_and_states():
+    task = precon.load_task(TOYS)
+    again = pickle.loads(pickle.dumps(task))
+    assert again.demonstrations == task.demonstrations
+    assert again.objects == task.objects
+    assert again.states == task.states
+    assert again.catalogue == task.catalogue
+    assert again.learn().explain(format="dict")["parameters"] == \
+        task.learn().explain(format="dict")["parameters"]
+    # A task made in Python keeps its arguments too (number ones as numbers).
+    made = precon.Task(demonstrations=["Clean(toy=a) Push(chair=c, distance=10)"])
+    assert pickle.loads(pickle.dumps(made)).demonstrations == made.demonstrations
+    assert made.demonstrations[0][1].arguments == {"chair": "c", "distance": 10}
+
+
+def test_a_corrupt_task_pickle_is_an_input_error():
+    state = precon.load_task(TOYS).__reduce_ex__(2)[2]
+    with pytest.raises(precon.InputError, match="malformed Task pickle"):
+        pickle.loads(pickle.dumps(precon.load_task(TOYS)).replace(b'"objects"', b'"objectz"'))
+    assert isinstance(state, tuple) and isinstance(state[0], bytes)
+
+
+def test_parse_steps_keeps_arguments():
+    assert precon.parse_steps("Clean(toy=a) F(2)") == [
+        precon.Step("Clean", 1, {"toy": "a"}), precon.Step("F", 2)]
