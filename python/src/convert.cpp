@@ -212,6 +212,89 @@ py::dict world_dict(const WorldState& world) {
   return out;
 }
 
+namespace {
+
+// An object a scene names must be one of the task's, when it declares any.
+void check_scene_object(const std::string& object, const Task& header) {
+  if (!is_valid_object_name(object))
+    throw InputError("world: '" + object +
+                     "' is not an object name (letters, digits and '_', starting with a "
+                     "letter)");
+  if (header.objects.empty()) return;
+  for (const WorldObject& declared : header.objects)
+    if (declared.name == object) return;
+  throw InputError("world: unknown object '" + object +
+                   "' (the task's objects are declared in its `objects:`)");
+}
+
+// An attribute's value: a str, a bool (true, false) or a number.
+std::string scene_value(const std::string& object, const std::string& attribute,
+                        py::handle value) {
+  std::string text;
+  if (PyBool_Check(value.ptr())) {
+    text = value.ptr() == Py_True ? "true" : "false";
+  } else if (PyUnicode_Check(value.ptr())) {
+    text = value.cast<std::string>();
+  } else if (PyLong_Check(value.ptr()) || py::isinstance(value, cached("numbers", "Rational"))) {
+    text = py::str(value).cast<std::string>();
+  }
+  if (text.empty() || !is_valid_attribute_value(text))
+    throw InputError("world: " + object + "." + attribute +
+                     ": expected a value (a word, a number, True or False), got " +
+                     py::repr(value).cast<std::string>());
+  return text;
+}
+
+}  // namespace
+
+StepState to_scene(const py::object& value, const Task& header) {
+  StepState scene;
+  if (PyUnicode_Check(value.ptr())) {
+    std::string text = value.cast<std::string>();
+    std::string_view inner = text;
+    const std::size_t first = inner.find_first_not_of(" \t");
+    int column = 1;
+    if (first != std::string_view::npos && inner[first] == '[') {
+      const std::size_t close = inner.rfind(']');
+      if (close == std::string_view::npos || close < first ||
+          inner.find_first_not_of(" \t", close + 1) != std::string_view::npos)
+        throw InputError("world: expected the state to end with ']'");
+      column = static_cast<int>(first) + 2;
+      inner = inner.substr(first + 1, close - first - 1);
+    }
+    scene.objects = parse_state(inner, Location{"<world>", 1, column});
+    for (const ObjectState& object : scene.objects) check_scene_object(object.object, header);
+    return scene;
+  }
+  if (!PyDict_Check(value.ptr()))
+    throw py::type_error(
+        "world: expected a dict {object: {attribute: value}} or a str such as "
+        "\"[duck box.open=true]\", got " +
+        py::repr(value).cast<std::string>());
+  for (auto [key, attributes] : py::reinterpret_borrow<py::dict>(value)) {
+    if (!PyUnicode_Check(key.ptr()))
+      throw py::type_error("world: objects are named by str, got " +
+                           py::repr(key).cast<std::string>());
+    ObjectState state{key.cast<std::string>(), {}, {}};
+    check_scene_object(state.object, header);
+    if (!attributes.is_none()) {
+      if (!PyDict_Check(attributes.ptr()))
+        throw py::type_error("world: the attributes of '" + state.object +
+                             "' are a dict {attribute: value} or None, got " +
+                             py::repr(attributes).cast<std::string>());
+      for (auto [name, item] : py::reinterpret_borrow<py::dict>(attributes)) {
+        std::string attribute = py::str(name).cast<std::string>();
+        if (!PyUnicode_Check(name.ptr()) || !is_valid_object_name(attribute))
+          throw InputError("world: " + state.object + ": " +
+                           py::repr(name).cast<std::string>() + " is not an attribute name");
+        state.attributes[attribute] = scene_value(state.object, attribute, item);
+      }
+    }
+    scene.objects.push_back(std::move(state));
+  }
+  return scene;
+}
+
 std::vector<Step> to_steps(py::handle value, const Location& where) {
   if (PyUnicode_Check(value.ptr())) return parse_steps(value.cast<std::string>(), where);
   std::vector<Step> steps;

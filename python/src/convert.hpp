@@ -10,6 +10,7 @@
 #include "precon/exec/run.hpp"
 #include "precon/task/amount.hpp"
 #include "precon/task/demonstration.hpp"
+#include "precon/task/task.hpp"
 #include "precon/util/error.hpp"
 
 namespace precon::python {
@@ -40,6 +41,12 @@ namespace py = pybind11;
 [[nodiscard]] py::dict attributes_dict(const Attributes& attributes);
 // {object: {attribute: value}}: the objects present and their attributes.
 [[nodiscard]] py::dict world_dict(const WorldState& world);
+// A scene or a state from Python, over `header`'s objects: a dict {object:
+// {attribute: value} or None} (a value a str, an int, a Fraction or a bool),
+// or a str in the state notation, "[duck box.open=true]" (the brackets
+// optional). InputError for an object the task does not declare (when it
+// declares objects), a bad name or value.
+[[nodiscard]] StepState to_scene(const py::object& value, const Task& header);
 // Steps from a string in step notation, or an iterable of steps as above.
 [[nodiscard]] std::vector<Step> to_steps(py::handle value, const Location& where);
 // Helper events from "K: STEP" strings or (K, step) pairs.

@@ -196,7 +196,15 @@ order_support, confidence: as ``--order-support`` and ``--confidence``.)doc")
           [](PyModel& m, const py::int_& seed, const std::string& mode,
              const AmountArg& order_support, const OptionalAmountArg& confidence) {
             auto policy = policy_of(m, mode, order_support, confidence);
-            return PySession{m.model, policy, Session(m.model, policy, seed_of(seed)),
+            // With what was learned of parameters: steps with arguments, in
+            // the session's world (an empty model for a task without them).
+            std::shared_ptr<const ParameterModel> parameters;
+            {
+              py::gil_scoped_release release;
+              parameters = m.task->parameters();
+            }
+            return PySession{m.model, policy,
+                             Session(m.model, policy, seed_of(seed), std::move(parameters)),
                              mode};
           },
           py::arg("seed") = 0, py::arg("mode") = "imitate", py::arg("order_support") = 1,

@@ -27,7 +27,8 @@ exception).)doc")
             if (!proposal) return std::nullopt;
             return std::move(proposal->step);
           },
-          "The step to do now (a Step), or None when the execution is over.")
+          "The step to do now (a Step, with its arguments chosen in the session's world), "
+          "or None when the execution is over.")
       .def(
           "record",
           [](PySession& s, const py::handle& step, const std::string& actor) {
@@ -42,7 +43,44 @@ exception).)doc")
           py::arg("step"), py::arg("actor") = "robot",
           R"doc(Reports a step done: a Step, "E(1)" or ("E", 1); actor "robot" or "helper".
 
-Returns the outcome: "in_progress", "done", "diverged" or "stuck".)doc")
+A step's arguments are what it was done with (``Step("Put", 1, {"toy": "duck"})``
+or ``"Put(toy=duck)"``): a helper's other allowed value is taken, one outside what
+was learned is a warning in ``state().warnings``. Returns the outcome:
+"in_progress", "done", "diverged" or "stuck".)doc")
+      .def(
+          "observe",
+          [](PySession& s, const py::object& world, const py::object& state) {
+            const Task& header = s.model->header();
+            if (!s.model->has_parameters())
+              throw InputError("observe: the task has no parameters or objects, so no world "
+                               "(docs/parameters.md)");
+            if (world.is_none() == state.is_none())
+              throw py::type_error(
+                  "observe: give world= (the objects present) or state= (what changed), "
+                  "one of them");
+            if (!world.is_none()) {
+              s.session.observe(initial_state(header.objects, {to_scene(world, header)}));
+              return;
+            }
+            WorldState now = s.session.world();
+            apply_state(now, header.objects, to_scene(state, header));
+            s.session.observe(std::move(now));
+          },
+          py::arg("world") = py::none(), py::arg("state") = py::none(),
+          R"doc(Tells the session the state of the world now, before its next step.
+
+``world``: the objects present, each with the attributes sensed (over its declared
+ones): ``{"duck": {}, "box": {"open": "true"}}`` or the state notation
+``"[duck box box.open=true]"``; it replaces the world. ``state``: what changed, in
+the same forms, applied over the world (each object named gets the attributes
+given; the others stay). One of the two. The next steps' arguments, how many
+times a quantified behavior is done and a behavior chosen by the world follow it
+(docs/parameters.md). InputError for an object the task does not declare, or a
+task without parameters or objects.)doc")
+      .def_property_readonly(
+          "world", [](const PySession& s) { return world_dict(s.session.world()); },
+          R"doc(The world the session is in: {object: {attribute: value}}, the task's objects
+until observe() says otherwise; {} for a task without objects.)doc")
       .def(
           "state",
           [](const PySession& s) {

@@ -102,6 +102,10 @@ Unpacks as ``behavior, amount, actor = step``.)doc")
           "\"robot\" or \"helper\".")
       .def_readonly("ignored", &ExecutedStep::ignored,
                     "True for a removed or unknown behavior the model did not place.")
+      .def_property_readonly(
+          "arguments", [](const ExecutedStep& s) { return arguments_dict(s.arguments); },
+          "What it was done with, as Step.arguments: {name: value}; {} for a behavior "
+          "without parameters.")
       .def("__len__", [](const ExecutedStep&) { return 3; })
       .def("__getitem__",
            [](const ExecutedStep& s, int i) -> py::object {

@@ -42,6 +42,10 @@ json op_next(ServeSession& serve, const json& /*request*/) {
   if (proposal) {
     reply["step"] = proposal_json(serve.model(), *proposal);
     reply["unit"] = serve.model().unit(proposal->unit).id;
+    // The parameters no object present can be given for: the controller
+    // says which (a record with them), or observes a world that has one.
+    if (!proposal->missing_arguments.empty())
+      reply["missing_arguments"] = proposal->missing_arguments;
   } else {
     reply["step"] = nullptr;
     if (session.state().divergence)
@@ -72,11 +76,7 @@ json op_record(ServeSession& serve, const json& request) {
 }
 
 json op_state(ServeSession& serve, const json& /*request*/) {
-  const Session& session = std::as_const(serve).session();
-  json reply = session_state_json(serve.model(), session.state());
-  reply["seed"] = session.seed();
-  reply["mode"] = std::string(to_string(serve.mode()));
-  return reply;
+  return detail::state_reply(std::as_const(serve));
 }
 
 json op_reset(ServeSession& serve, const json& request) {
@@ -94,6 +94,16 @@ json op_ops(ServeSession& serve, const json& /*request*/) {
 }  // namespace
 
 namespace detail {
+
+json state_reply(const ServeSession& serve) {
+  const Session& session = serve.session();
+  json reply = session_state_json(serve.model(), session.state());
+  reply["seed"] = session.seed();
+  reply["mode"] = std::string(to_string(serve.mode()));
+  // Only a task with parameters or objects has a world to show.
+  if (serve.model().has_parameters()) reply["world"] = world_json(session.world());
+  return reply;
+}
 
 void refuse_after_divergence(const Session& session) {
   const auto& divergence = session.state().divergence;
@@ -132,9 +142,13 @@ ServeSession::ServeSession(std::shared_ptr<LearnedTask> task, Mode mode,
       model_(task_->shared_model()),
       policy_(task_->policy(mode, options)),
       mode_(mode),
-      session_(model_, policy_, seed),
+      session_(model_, policy_, seed, task_->parameters()),
       ops_(default_ops()),
-      options_(options) {}
+      options_(options) {
+  // Only a task with parameters or objects has a world to observe: the ops
+  // of one without them are what they were.
+  if (model_->has_parameters()) ops_["observe"] = detail::op_observe;
+}
 
 ServeSession::ServeSession(ServeSession&&) noexcept = default;
 ServeSession& ServeSession::operator=(ServeSession&&) noexcept = default;
@@ -157,7 +171,7 @@ std::vector<std::string> ServeSession::op_names() const {
 }
 
 void ServeSession::reset(std::uint64_t seed) {
-  replace_session(Session(model_, policy_, seed));
+  replace_session(Session(model_, policy_, seed, task_->parameters()));
 }
 
 void ServeSession::replace_session(Session session) {
@@ -171,9 +185,10 @@ void ServeSession::change_task(std::shared_ptr<LearnedTask> task) {
   if (!task) throw InternalError("ServeSession::change_task: no task");
   auto model = task->shared_model();
   auto policy = task->policy(mode_, options_);
-  Session replay(model, policy, session_.seed());
-  for (const auto& step : session_.state().steps)
-    replay.record(Step{step.behavior, step.amount, {}}, step.actor);
+  // The steps with their arguments, and the worlds observed between them.
+  const SessionState& state = session_.state();
+  Session replayed = replay(model, policy, session_.seed(), task->parameters(), state.steps,
+                            state.observations);
   // Nothing throws from here on. A rollback keeps task and session together:
   // what it kept of the old session no longer applies.
   replaced_.reset();
@@ -181,7 +196,7 @@ void ServeSession::change_task(std::shared_ptr<LearnedTask> task) {
   task_ = std::move(task);
   model_ = std::move(model);
   policy_ = std::move(policy);
-  session_ = std::move(replay);
+  session_ = std::move(replayed);
   checkers_[0].reset();
   checkers_[1].reset();
 }
@@ -417,6 +432,7 @@ json session_state_json(const Model& model, const SessionState& state) {
   for (const auto& step : state.steps) {
     steps.push_back(step_json(step));
     steps.back()["name"] = activity_name(model, step.behavior);
+    if (!step.arguments.empty()) steps.back()["arguments"] = arguments_json(step.arguments);
   }
   json out = {{"history", history},
               {"in_progress", in_progress},

@@ -20,6 +20,21 @@ namespace precon::detail {
 // after a divergence, back to before the step that diverged (serve_undo.cpp).
 [[nodiscard]] nlohmann::json op_undo(ServeSession& serve, const nlohmann::json& request);
 
+// {"op": "observe", "world": SCENE} or {"op": "observe", "state": STATE}: the
+// session's world, replaced by a scene or changed by a state sensed
+// (serve_world.cpp; docs/protocol.md, "Parameters and the world").
+[[nodiscard]] nlohmann::json op_observe(ServeSession& serve, const nlohmann::json& request);
+
+// {"op": "observe", "world": SCENE} or {"op": "observe", "state": STATE}: the
+// session's world, replaced by a scene or changed by a state sensed
+// (serve_world.cpp; docs/protocol.md, "Parameters and the world"). Only a
+// task with parameters or objects has the op.
+[[nodiscard]] nlohmann::json op_observe(ServeSession& serve, const nlohmann::json& request);
+
+// The `state` reply (and undo's): session_state_json with the seed, the
+// mode and, for a task with parameters or objects, "world" (protocol.cpp).
+[[nodiscard]] nlohmann::json state_reply(const ServeSession& serve);
+
 // ProtocolError when `session` has diverged: it takes no more steps (record,
 // or a frame that recognizes one) until undo or reset (protocol.cpp).
 void refuse_after_divergence(const Session& session);

@@ -24,11 +24,7 @@ json op_undo(ServeSession& serve, const json& /*request*/) {
   // The replay is built before the session is replaced: nothing can fail
   // after the change, and a rollback gets the session before it back whole.
   serve.replace_session(current.replayed(kept));
-  const Session& now = std::as_const(serve).session();
-  json reply = session_state_json(serve.model(), now.state());
-  reply["seed"] = now.seed();
-  reply["mode"] = std::string(to_string(serve.mode()));
-  return reply;
+  return state_reply(std::as_const(serve));
 }
 
 }  // namespace precon::detail

@@ -195,3 +195,33 @@ json world_json(const WorldState& world) {
 }
 
 }  // namespace precon
+
+namespace precon::detail {
+
+using nlohmann::json;
+
+// {"op": "observe", "world": SCENE} or {"op": "observe", "state": STATE}:
+// the session's world becomes the scene (exactly the objects it names
+// present, each with its declared attributes under the ones given), or has
+// the state applied over it (as a state recorded before a step is: each
+// object named gets the attributes given, the others stay). The reply is
+// the world now.
+json op_observe(ServeSession& serve, const json& request) {
+  const Task& header = serve.model().header();
+  const bool scene = request.contains("world");
+  if (scene == request.contains("state"))
+    throw ProtocolError("observe: expected \"world\" (the objects present) or \"state\" "
+                        "(what changed), one of them");
+  StepState given = request_state(request, scene ? "world" : "state", header);
+  WorldState world;
+  if (scene) {
+    world = initial_state(header.objects, {given});
+  } else {
+    world = std::as_const(serve).session().world();
+    apply_state(world, header.objects, given);
+  }
+  serve.session().observe(std::move(world));
+  return {{"world", world_json(std::as_const(serve).session().world())}};
+}
+
+}  // namespace precon::detail

@@ -37,10 +37,10 @@ using nlohmann::json;
 
 // The ops a session takes over HTTP (POST /api/sessions/ID/OP), and those of
 // them that change it (logged, and announced to the event streams).
-const std::vector<std::string> kOps = {"next",  "record", "state",
-                                       "check", "reset",  "undo"};
+const std::vector<std::string> kOps = {"next",  "record", "state",  "check",
+                                       "reset", "undo",   "observe"};
 bool changes(const std::string& op) {
-  return op == "record" || op == "reset" || op == "undo";
+  return op == "record" || op == "reset" || op == "undo" || op == "observe";
 }
 
 // The longest path routed: the library matches each route's std::regex

@@ -37,6 +37,19 @@ json behaviors_json(const Model& model) {
     for (const auto& a : model.allowed_amounts(spec.id))
       amounts.push_back(amount_json(a));
     b["amounts"] = amounts;
+    // Only a behavior with parameters has the key (/api/task of a task
+    // without them stays as it was): the page's choices of objects.
+    if (!spec.parameters.empty()) {
+      json parameters = json::array();
+      for (const ParameterSpec& p : spec.parameters) {
+        json parameter = {{"name", p.name},
+                          {"kind", p.kind == ParameterKind::object ? "object" : "number"}};
+        if (p.kind == ParameterKind::object) parameter["category"] = p.category;
+        if (!p.unit.empty()) parameter["unit"] = p.unit;
+        parameters.push_back(std::move(parameter));
+      }
+      b["parameters"] = std::move(parameters);
+    }
     out.push_back(std::move(b));
   }
   return out;

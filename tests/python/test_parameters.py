@@ -71,3 +71,75 @@ def test_a_corrupt_task_pickle_is_an_input_error():
 def test_parse_steps_keeps_arguments():
     assert precon.parse_steps("Clean(toy=a) F(2)") == [
         precon.Step("Clean", 1, {"toy": "a"}), precon.Step("F", 2)]
+
+
+def run_to_the_end(session):
+    """The robot does every step proposed; the Put steps' (toy, place)."""
+    put = {}
+    for _ in range(40):
+        step = session.next()
+        if step is None:
+            break
+        if step.behavior == "Put":
+            assert step.arguments["toy"] not in put
+            put[step.arguments["toy"]] = step.arguments["place"]
+        session.record(step, "robot")
+    return put
+
+
+def test_a_session_in_a_world_gives_its_steps_their_arguments():
+    session = precon.load(TOYS).session(seed=0)
+    assert sorted(session.world) == ["ball", "banana", "box", "car", "duck", "frog", "shelf",
+                                     "star"]
+    session.observe("[banana frog ball box shelf]")
+    assert session.world["banana"] == {"kind": "toy", "color": "yellow"}
+    assert sorted(session.world) == ["ball", "banana", "box", "frog", "shelf"]
+    assert run_to_the_end(session) == {"ball": "shelf", "banana": "box", "frog": "shelf"}
+    assert session.outcome == "done"
+    puts = [s for s in session.state().steps if s.behavior == "Put"]
+    assert [s.arguments["toy"] for s in puts] == sorted(s.arguments["toy"] for s in puts)
+    assert all(s.arguments for s in puts)
+
+
+def test_observe_takes_a_dict_and_a_state_changes_only_what_it_names():
+    session = precon.load(TOYS).session(seed=0)
+    session.observe({"duck": None, "box": {"open": True}})
+    assert session.world == {"box": {"kind": "place", "open": "true"},
+                             "duck": {"kind": "toy", "color": "yellow"}}
+    session.observe(state={"car": {}, "duck": {"distance": 2}})
+    assert session.world["duck"]["distance"] == "2" and "car" in session.world
+    assert session.world["box"]["open"] == "true"
+    with pytest.raises(precon.InputError, match="unknown object 'teddy'"):
+        session.observe({"teddy": None})
+    with pytest.raises(TypeError, match="one of them"):
+        session.observe()
+    with pytest.raises(precon.InputError, match="duck.open"):
+        session.observe({"duck": {"open": None}})
+    # A copy is a session of its own, world and all.
+    other = session.copy()
+    other.observe("[duck]")
+    assert "box" in session.world and "box" not in other.world
+
+
+def test_a_helpers_step_keeps_its_arguments_and_the_robot_goes_on_from_it():
+    session = precon.load(TOYS).session(seed=0)
+    session.observe("[banana frog box shelf]")
+    session.record("Open", "robot")
+    session.record(precon.Step("Put", 1, {"toy": "frog", "place": "box"}), "helper")
+    assert session.state().steps[1].arguments == {"toy": "frog", "place": "box"}
+    assert session.next() == precon.Step("Put", 1, {"toy": "banana", "place": "box"})
+
+
+def test_a_helpers_value_outside_what_was_learned_is_a_warning():
+    session = precon.load(str(FUTURE / "blue-or-yellow-toy.yaml")).session(seed=0)
+    assert session.next().arguments["toy"] in ("blue_toy", "yellow_toy")
+    session.record("Find(toy=red_toy)", "helper")
+    assert any("red_toy" in w for w in session.state().warnings)
+
+
+def test_a_session_of_a_task_without_parameters_has_no_world():
+    session = precon.Task(demonstrations=["F(2) St(1)"]).learn().session()
+    assert session.world == {}
+    assert session.next().arguments == {}
+    with pytest.raises(precon.InputError, match="no parameters or objects"):
+        session.observe("[a]")

@@ -520,6 +520,44 @@ async function endASession(context) {
   }
 }
 
+// Parameters and the world (issue 36): a session told its world through the
+// API shows the next step with its arguments and the world; the helper says
+// which toy they used (a select of the toys present), and the robot goes on
+// with the toy left.
+async function parametersAndWorld(context) {
+  console.log('parameters: which toy');
+  const server = await startServer(path.join(args.root, 'examples', 'future-work', 'toys-box-shelf.yaml'));
+  try {
+    const sid = (await server.api('POST', '/api/sessions', {})).id;
+    const observed = await server.api('POST', `/api/sessions/${sid}/observe`, { world: '[banana frog box shelf]' });
+    eq(Object.keys(observed.world || {}), ['banana', 'box', 'frog', 'shelf'], 'observe gives the world');
+    const page = await context.newPage();
+    await page.goto(server.url + '#' + sid);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    eq((await page.textContent('#world-line')).trim(), 'World: banana, box, frog, shelf', 'the page shows the world');
+    await page.click('#btn-robot');
+    if (!await waitSteps(page, 1, 'parameters: Open')) return;
+    await page.waitForFunction(() => /^Put/.test(document.querySelector('#next-step').textContent), null, { timeout: 10000 });
+    const next = (await viewOf(server, sid)).next.step;
+    eq(Object.keys(next.arguments || {}), ['place', 'toy'], 'the next step has its arguments');
+    check((await page.textContent('#next-step')).includes('toy ' + next.arguments.toy), 'the next step shows its toy');
+    eq(await page.$$eval('#arg-toy option', (o) => o.map((x) => x.value)), ['banana', 'frog'], 'the toys present to choose from');
+    eq(await page.inputValue('#arg-toy'), next.arguments.toy, 'the proposed toy is chosen');
+    const other = next.arguments.toy === 'frog' ? 'banana' : 'frog';
+    await page.selectOption('#arg-toy', other);
+    await page.click('#btn-helper');
+    if (!await waitSteps(page, 2, 'parameters: the helper\'s Put')) return;
+    const view = await viewOf(server, sid);
+    eq(view.state.steps[1].arguments, { place: next.arguments.place, toy: other }, 'the helper\'s toy is recorded');
+    eq(view.next.step.arguments.toy, next.arguments.toy, 'the robot goes on with the toy left');
+    eq((await page.$$eval('#timeline li[data-step]', (l) => l.map((x) => x.dataset.step)))[1],
+       `Put(1, place=${next.arguments.place}, toy=${other})`, 'the timeline shows what the helper used');
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
 // Asking the teacher (issue 31): robot-3's first question, "What must be
 // done before CC?", answered through the panel (one toggle changed, Done);
 // the server is told exactly the pressed behaviors, and this page and a
@@ -653,6 +691,7 @@ async function main() {
     if (!args.only || args.only === 'ask') await askTheTeacher(context);
     if (!args.only || args.only === 'ask') await askAlternatives(context);
     if (!args.only || args.only === 'end') await endASession(context);
+    if (!args.only || args.only === 'parameters') await parametersAndWorld(context);
   } catch (e) {
     check(false, 'the test ran to its end: ' + (e && e.stack || e));
   } finally {
