@@ -552,6 +552,16 @@ async function parametersAndWorld(context) {
     eq(view.next.step.arguments.toy, next.arguments.toy, 'the robot goes on with the toy left');
     eq((await page.$$eval('#timeline li[data-step]', (l) => l.map((x) => x.dataset.step)))[1],
        `Put(1, place=${next.arguments.place}, toy=${other})`, 'the timeline shows what the helper used');
+    // The picker offers the same choices for the behavior picked.
+    await page.click('#btn-other');
+    await page.waitForSelector('#other-dialog[open]');
+    eq(await page.inputValue('#other-behavior'), 'Put', 'the picker starts at the next step');
+    eq(await page.$$eval('#other-arg-place option', (o) => o.map((x) => x.value)), ['box', 'shelf'], 'the places present to choose from');
+    await page.selectOption('#other-arg-place', 'shelf');
+    await page.click('#other-submit');
+    if (!await waitSteps(page, 3, 'parameters: the picker\'s Put')) return;
+    eq((await viewOf(server, sid)).state.steps[2].arguments, { place: 'shelf', toy: next.arguments.toy },
+       'the picker records the objects chosen');
     await page.close();
   } finally {
     await server.stop();
