@@ -201,7 +201,7 @@ precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
 # (built with the library's options, as web_server.cpp is); its session log
 # under the fault shim, and its limits (issue 35).
 precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp web_log_test.cpp
-  web_limits_test.cpp
+  web_limits_test.cpp web_parameters_test.cpp
   LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
 target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
