@@ -566,6 +566,21 @@ async function parametersAndWorld(context) {
   } finally {
     await server.stop();
   }
+  // A toy outside what was learned ("blue or yellow") is a mistake in the check.
+  const toy = await startServer(path.join(args.root, 'examples', 'future-work', 'blue-or-yellow-toy.yaml'));
+  try {
+    const sid = (await toy.api('POST', '/api/sessions', {})).id;
+    await toy.api('POST', `/api/sessions/${sid}/record`, { step: 'Find(toy=red_toy)', actor: 'helper' });
+    const page = await context.newPage();
+    await page.goto(toy.url + '#' + sid);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true' && document.body.dataset.steps === '1', null, { timeout: 15000 });
+    const said = await page.$$eval('#check li.mistake', (l) => l.map((x) => x.textContent));
+    check(said.some((t) => t.includes("Step 1: Find's toy red_toy is not a toy that is blue or yellow")),
+      `the check says the red toy is not one learned (${JSON.stringify(said)})`);
+    await page.close();
+  } finally {
+    await toy.stop();
+  }
 }
 
 // Asking the teacher (issue 31): robot-3's first question, "What must be
