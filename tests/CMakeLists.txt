@@ -99,6 +99,9 @@ precon_test(precon_io_tests
 precon_test(precon_graph_labels_tests graph_labels_test.cpp
   LINK precon_present LIBS rapidcheck RUNS_CLI)
 
+# Issue 36: the serve protocol with steps' arguments and a world (observe).
+precon_test(precon_serve_parameters_tests serve_parameters_test.cpp LINK precon_tools)
+
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
 precon_test(precon_tools_tests
@@ -237,7 +240,7 @@ precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
 # (built with the library's options, as web_server.cpp is); its session log
 # under the fault shim, and its limits (issue 35).
 precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp web_log_test.cpp
-  web_limits_test.cpp
+  web_limits_test.cpp web_parameters_test.cpp
   LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
 target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
