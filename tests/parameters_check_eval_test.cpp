@@ -317,11 +317,11 @@ TEST(EvalParameters, TheSentencesOfTheThesisArePredicted) {
   }
   ASSERT_NE(quantifier, nullptr);
   // 2, 3 and 4 toys, each count once: the most frequent count of the others
-  // is never right. "Every toy" from the first two leaves out the blue ball
-  // (never seen: "every toy that is not blue"), so the last scene's four
-  // toys are predicted three.
+  // is never right. "Every toy" from any two: a toy never present in their
+  // scenes is no evidence of a narrower category (the category search), so
+  // every scene's toys are all predicted, the last one's four too.
   EXPECT_EQ(quantifier->of, 3U);
-  EXPECT_EQ(quantifier->predicted, 2U);
+  EXPECT_EQ(quantifier->predicted, 3U);
   EXPECT_EQ(quantifier->baseline, 0U);
   ASSERT_NE(place, nullptr);
   EXPECT_EQ(place->kind, PredictionKind::rule);
@@ -505,7 +505,7 @@ TEST_F(CheckEvalCli, EvalReportsPredictionsForParametersOnly) {
   EXPECT_NE(r.out.find("parameters, predicted in each held-out demonstration's world"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("  Put (quantifier): predicted the count in 2 of 3 held-out "
+  EXPECT_NE(r.out.find("  Put (quantifier): predicted the count in 3 of 3 held-out "
                        "demonstrations (most frequent count: 0)"),
             std::string::npos)
       << r.out;
@@ -515,7 +515,7 @@ TEST_F(CheckEvalCli, EvalReportsPredictionsForParametersOnly) {
   ASSERT_TRUE(out.contains("parameters"));
   EXPECT_EQ(out["parameters"]["held_out"], json({1, 2, 3}));
   EXPECT_EQ(out["parameters"]["by_kind"]["quantifier"],
-            json({{"of", 3}, {"predicted", 2}, {"most_frequent", 0}}));
+            json({{"of", 3}, {"predicted", 3}, {"most_frequent", 0}}));
   // A task without parameters: as before, no parameters anywhere.
   const std::string plain = write("t.txt", "A B C\nA C B\nA B C\n");
   auto p = run("eval " + plain);

@@ -251,18 +251,7 @@ StepState to_scene(const py::object& value, const Task& header) {
   StepState scene;
   if (PyUnicode_Check(value.ptr())) {
     std::string text = value.cast<std::string>();
-    std::string_view inner = text;
-    const std::size_t first = inner.find_first_not_of(" \t");
-    int column = 1;
-    if (first != std::string_view::npos && inner[first] == '[') {
-      const std::size_t close = inner.rfind(']');
-      if (close == std::string_view::npos || close < first ||
-          inner.find_first_not_of(" \t", close + 1) != std::string_view::npos)
-        throw InputError("world: expected the state to end with ']'");
-      column = static_cast<int>(first) + 2;
-      inner = inner.substr(first + 1, close - first - 1);
-    }
-    scene.objects = parse_state(inner, Location{"<world>", 1, column});
+    scene.objects = parse_told_state(text, Location{"<world>", 1, 1});
     for (const ObjectState& object : scene.objects) check_scene_object(object.object, header);
     return scene;
   }

@@ -106,6 +106,15 @@ void write_demonstrations(const PyModel& m, LogFormat format, const std::string&
 }
 
 
+// A model with parameters has its steps' arguments checked as the CLI's
+// check does (in the task's objects, the states the steps record); one
+// without checks none.
+ArgumentCheck argument_check(const PyModel& m) {
+  ArgumentCheck arguments;
+  if (m.model->has_parameters()) arguments.model = m.task->parameters().get();
+  return arguments;
+}
+
 // check_log's one call: every demonstration of `logged` checked by one
 // Checker, without the GIL, as `precon check --file LOG` checks them. As
 // columns: consistent, complete, first_error (None when nothing broke),
@@ -124,17 +133,12 @@ py::dict check_logged(PyModel& m, const PyTask& logged, const std::string& mode,
     Checker checker = m.task->checker(parsed, options);
     validate_symbols(checker.model().header(), log,
                      [&](const std::string& note) { notes.push_back(note); });
-    const auto& behaviors = log.header.catalogue.behaviors();
     reports.reserve(log.log.demonstration_count());
-    std::vector<Step> steps;
-    for (std::size_t d = 0; d < log.log.demonstration_count(); ++d) {
-      steps.clear();
-      for (std::uint32_t s : log.log.demonstration(d)) {
-        const Symbol& symbol = log.log.symbol(s);
-        steps.push_back(Step{behaviors[symbol.behavior].id, symbol.amount, {}});
-      }
-      reports.push_back(checker.check(steps));
-    }
+    // With the log's arguments and states, as `precon check --file LOG`.
+    check_log_reports(checker, log, argument_check(m),
+                      [&](std::size_t, CheckReport&& report) {
+                        reports.push_back(std::move(report));
+                      });
   }
   py::list consistent, complete, first_error, texts;
   std::string text;
@@ -246,7 +250,10 @@ byte for byte) or "dict" (that JSON parsed).)doc")
               py::gil_scoped_release release;
               return m.task->checker(parsed, options);
             }();
-            return Check{checker.check(list)};
+            CheckReport report = checker.check(list);
+            const ArgumentCheck arguments = argument_check(m);
+            add_argument_check(report, arguments, m.model->header(), list, {});
+            return Check{std::move(report)};
           },
           py::arg("steps"), py::arg("mode") = "imitate", py::arg("order_support") = 1,
           py::arg("confidence") = py::none(),
@@ -268,7 +275,8 @@ histories) or "generalize" (against the learned constraints). A CheckResult.)doc
               Checker checker = m.task->checker(parsed, options);
               // The library's streaming check, as `precon check --file`.
               check_sequences(checker, path, chosen, input_limit(),
-                              [&](std::string_view text) { out += text; });
+                              [&](std::string_view text) { out += text; }, {},
+                              argument_check(m));
             }
             return out;
           },

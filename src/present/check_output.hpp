@@ -113,5 +113,11 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                const std::function<void(std::string_view)>& write,
                const std::function<void(const std::string&)>& note = {},
                const ArgumentCheck& arguments = {});
+// The reports check_log writes, demonstration by demonstration (`each(d,
+// report)`), for a front end that gathers them itself (Python's check_log):
+// no validation notes, nothing written.
+void check_log_reports(Checker& checker, const LoggedTask& logged,
+                       const ArgumentCheck& arguments,
+                       const std::function<void(std::size_t, CheckReport&&)>& each);
 
 }  // namespace precon

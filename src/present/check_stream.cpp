@@ -235,20 +235,15 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
   out.finish();
 }
 
-void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
-               const std::function<void(std::string_view)>& write,
-               const std::function<void(const std::string&)>& note,
-               const ArgumentCheck& arguments) {
+void check_log_reports(Checker& checker, const LoggedTask& logged,
+                       const ArgumentCheck& arguments,
+                       const std::function<void(std::size_t, CheckReport&&)>& each) {
   const auto& behaviors = logged.header.catalogue.behaviors();
-  validate_symbols(checker.model().header(), logged, note);
   // The log's arguments and states are in its order: one cursor each.
   const LogParameters& given = logged.parameters;
   auto next_arguments = given.arguments.begin();
   auto next_states = given.states.begin();
   const std::vector<StepState> no_states;
-  ReportStream out(format,
-                   "no sequences in " + logged.header.source + " (no case with a step)\n",
-                   write);
   std::vector<Step> steps;
   for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
     steps.clear();
@@ -269,9 +264,21 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                          has_states ? next_states->states : no_states);
       if (has_states) ++next_states;
     }
-    out.add(report, static_cast<std::size_t>(logged.log.line(d)),
-            logged.log.logged_case(d));
+    each(d, std::move(report));
   }
+}
+
+void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
+               const std::function<void(std::string_view)>& write,
+               const std::function<void(const std::string&)>& note,
+               const ArgumentCheck& arguments) {
+  validate_symbols(checker.model().header(), logged, note);
+  ReportStream out(format,
+                   "no sequences in " + logged.header.source + " (no case with a step)\n",
+                   write);
+  check_log_reports(checker, logged, arguments, [&](std::size_t d, CheckReport&& report) {
+    out.add(report, static_cast<std::size_t>(logged.log.line(d)), logged.log.logged_case(d));
+  });
   out.finish();
 }
 

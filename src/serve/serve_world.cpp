@@ -94,20 +94,9 @@ std::vector<ObjectState> mapping_objects(const std::string& key, const Task& hea
 // or "t1 box.open=true".
 std::vector<ObjectState> notation_objects(const std::string& key, const Task& header,
                                           const std::string& text) {
-  std::string_view inner = text;
-  const std::size_t first = inner.find_first_not_of(" \t");
-  int column = 1;
-  if (first != std::string_view::npos && inner[first] == '[') {
-    const std::size_t close = inner.rfind(']');
-    if (close == std::string_view::npos || close < first ||
-        inner.find_first_not_of(" \t", close + 1) != std::string_view::npos)
-      throw ProtocolError(quoted(key) + ": expected the state to end with ']'");
-    column = static_cast<int>(first) + 2;
-    inner = inner.substr(first + 1, close - first - 1);
-  }
   std::vector<ObjectState> objects;
   try {
-    objects = parse_state(inner, Location{"", 1, column});
+    objects = parse_told_state(text, Location{"", 1, 1});
   } catch (const Error& e) {
     throw field_error(key, e);
   }

@@ -160,6 +160,17 @@ std::vector<ObjectState> parse_state(std::string_view text, const Location& star
   return out;
 }
 
+std::vector<ObjectState> parse_told_state(std::string_view text, const Location& start) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos || text[first] != '[') return parse_state(text, start);
+  const std::size_t close = text.rfind(']');
+  if (close == std::string_view::npos || close < first ||
+      text.find_first_not_of(" \t", close + 1) != std::string_view::npos)
+    throw InputError("expected the state to end with ']'", Location{start.file, start.line, 0});
+  return parse_state(text.substr(first + 1, close - first - 1),
+                     detail::shifted(start, first + 1));
+}
+
 std::string format_state(const std::vector<ObjectState>& objects) {
   std::string out;
   for (const auto& object : objects) {

@@ -2,6 +2,7 @@
 docs/python.md): a task's objects, states and worlds, pickles that keep
 them, and sessions that take a world and give steps their arguments."""
 
+import json
 import pickle
 
 import pytest
@@ -143,3 +144,45 @@ def test_a_session_of_a_task_without_parameters_has_no_world():
     assert session.next().arguments == {}
     with pytest.raises(precon.InputError, match="no parameters or objects"):
         session.observe("[a]")
+
+
+BLUE_OR_YELLOW = str(FUTURE / "blue-or-yellow-toy.yaml")
+
+
+def test_check_checks_arguments_as_the_cli_does(cli):
+    model = precon.load(BLUE_OR_YELLOW)
+    for steps in ("Find(toy=red_toy) Clean(toy=red_toy) Store",
+                  "Find(toy=yellow_toy) Clean(toy=yellow_toy) Store"):
+        result = model.check(steps)
+        assert result.to_json() == cli("check", BLUE_OR_YELLOW, steps, "--format", "json")
+    # The red toy is not a toy that is blue or yellow: broken at its first step.
+    bad = model.check("Find(toy=red_toy) Clean(toy=red_toy) Store")
+    assert not bad.consistent and bad.first_error == 1  # step 1, as the CLI says
+    assert "parameters" in bad.to_dict()
+    assert model.check("Find(toy=yellow_toy) Clean(toy=yellow_toy) Store").ok
+
+
+def test_check_file_checks_arguments_as_the_cli_does(tmp_path, cli):
+    model = precon.load(BLUE_OR_YELLOW)
+    path = tmp_path / "seqs.txt"
+    path.write_text("Find(toy=red_toy) Clean(toy=red_toy) Store\n"
+                    "Find(toy=blue_toy) Clean(toy=blue_toy) Store\n")
+    for fmt in ("text", "json"):
+        out = model.check_file(str(path), format=fmt)
+        assert out == cli("check", BLUE_OR_YELLOW, "--file", str(path), "--format", fmt)
+    assert "red_toy" in model.check_file(str(path))
+
+
+def test_check_log_checks_a_logs_arguments_as_the_cli_does(tmp_path, cli):
+    model = precon.load(BLUE_OR_YELLOW)
+    log = tmp_path / "demos.csv"
+    cli("learn", BLUE_OR_YELLOW, "-o", str(tmp_path / "m.json"), "--export-log", str(log))
+    # One demonstration done with the red toy instead: outside the category.
+    text = log.read_text()
+    assert "yellow_toy" in text
+    log.write_text(text.replace("yellow_toy", "red_toy"))
+    rows = model.check_log(str(log))
+    cli_reports = json.loads(
+        cli("check", BLUE_OR_YELLOW, "--file", str(log), "--format", "json"))
+    assert list(rows["consistent"]) == [r["consistent"] for r in cli_reports]
+    assert list(rows["consistent"]).count(False) == 1

@@ -135,6 +135,13 @@ void apply_state(WorldState& world, const std::vector<WorldObject>& objects,
 // errors (InputError) point at the offending item.
 [[nodiscard]] std::vector<ObjectState> parse_state(std::string_view text,
                                                    const Location& start = {});
+// A state told on its own (run --world, serve's observe, Python's
+// observe): the notation with its brackets or without them, "[t1
+// box.open=true]" or "t1 box.open=true". An unclosed '[' is an InputError
+// "expected the state to end with ']'" (no column); the items' errors are
+// parse_state's, their columns in `text`.
+[[nodiscard]] std::vector<ObjectState> parse_told_state(std::string_view text,
+                                                        const Location& start = {});
 // What parse_state reads back: each object in order, as `OBJ` when it has no
 // attribute, else as `OBJ.ATTR=VALUE` for each attribute.
 [[nodiscard]] std::string format_state(const std::vector<ObjectState>& objects);
