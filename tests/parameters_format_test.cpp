@@ -125,6 +125,16 @@ RC_GTEST_PROP(ParametersFormat, StatesReadBackWhatIsWritten, ()) {
   RC_ASSERT(same_states(parse_state(format_state(state)), state));
 }
 
+// A state told on its own (serve's observe, Python's observe): with its
+// brackets or without them, the same objects (docs/formats.md).
+RC_GTEST_PROP(ParametersFormat, ToldStatesReadTheSameWithOrWithoutBrackets, ()) {
+  const std::vector<ObjectState> state = random_state();
+  const std::string text = format_state(state);
+  const std::string pad(*rc::gen::inRange<std::size_t>(0, 3), ' ');
+  RC_ASSERT(same_states(parse_told_state(text), state));
+  RC_ASSERT(same_states(parse_told_state(pad + "[" + text + "]" + pad), state));
+}
+
 RC_GTEST_PROP(ParametersFormat, DemonstrationsWithStatesReadBack, ()) {
   Demonstration demo;
   const auto count = *rc::gen::inRange<std::size_t>(1, 5);
@@ -220,6 +230,25 @@ std::string state_error(const std::string& text) {
     return std::to_string(e.where().column) + ": " + e.message();
   }
   return "no error";
+}
+
+std::string told_error(const std::string& text) {
+  try {
+    (void)parse_told_state(text, Location{"", 1, 1});
+  } catch (const InputError& e) {
+    return std::to_string(e.where().column) + ": " + e.message();
+  }
+  return "no error";
+}
+
+TEST(ParametersFormat, ToldStatesAreLocatedInTheirText) {
+  // An item's column counts the '[' before it (and the spaces before that).
+  EXPECT_EQ(told_error("  [t1 2x]"), state_error("   t1 2x"));
+  EXPECT_EQ(told_error("[t1 2x]"), "5: expected an object's name (a letter, then letters, "
+                                   "digits or '_') in the state, found '2'");
+  EXPECT_EQ(told_error("[t1 box.open=true"), "0: expected the state to end with ']'");
+  EXPECT_EQ(told_error("[t1] t2"), "0: expected the state to end with ']'");
+  EXPECT_EQ(told_error("t1 box.open=true"), "no error");
 }
 
 TEST(ParametersFormat, BadStatesAreLocatedErrors) {

@@ -165,12 +165,6 @@ ObjectTable universe_of(const Task& task) {
   return table;
 }
 
-const Attributes& attributes_in(const ObjectTable& table, std::string_view name) {
-  static const Attributes kNone;
-  auto it = table.find(name);
-  return it == table.end() ? kNone : it->second;
-}
-
 // ---------------------------------------------------------------------------
 // Categories: searched among the hypotheses the demonstrations leave
 // (learn/category_search.hpp), from the values given, the objects present
