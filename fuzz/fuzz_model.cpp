@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "formats/binary/binary.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
@@ -15,7 +16,10 @@ std::string outcome(std::string_view text) {
   try {
     return precon::save_model(precon::load_model(text, "fuzz.json"));
   } catch (const precon::InputError& e) {
-    if (e.where().line <= 0 || e.where().column <= 0) __builtin_trap();
+    // A binary model file's errors name the file only: it has no lines.
+    const bool located = e.where().line > 0 && e.where().column > 0;
+    if (!located && !(precon::detail::is_binary_model_file(text) && e.where().file == "fuzz.json"))
+      __builtin_trap();
     return std::string("error: ") + e.what();
   }
 }

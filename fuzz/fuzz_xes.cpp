@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "formats/event_log/log_export.hpp"
 #include "formats/xes/xes_reader.hpp"
@@ -34,9 +35,25 @@ std::string outcome(const precon::LoggedTask& logged) {
   }
 }
 
+// The log with the case IDs the writer gives it: a trace without one is
+// named by its number (docs/formats.md), so that a tool of the field can
+// tell the traces apart; read back, the names are the log's.
+std::string with_exported_ids(precon::LoggedTask logged) {
+  std::vector<std::string> ids;
+  ids.reserve(logged.log.demonstration_count());
+  for (std::size_t d = 0; d < logged.log.demonstration_count(); ++d) {
+    const std::string_view id = logged.log.case_id(d);
+    ids.push_back(id.empty() ? std::to_string(d + 1) : std::string(id));
+  }
+  logged.log.set_case_ids(ids);
+  return outcome(logged);
+}
+
 // The text read at once, or the error; only InputErrors may come out.
+// `exported`: the model the log's export must read back to.
 std::string read_at_once(std::string_view text, const precon::LogReadOptions& o,
-                         std::shared_ptr<const precon::Model>* model) {
+                         std::shared_ptr<const precon::Model>* model,
+                         std::string* exported) {
   precon::LoggedTask logged;
   try {
     logged = precon::parse_xes(text, "fuzz.xes", o);
@@ -47,6 +64,7 @@ std::string read_at_once(std::string_view text, const precon::LogReadOptions& o,
     __builtin_trap();  // a rejected text is an InputError, nothing else
   }
   std::string out = outcome(logged);
+  *exported = with_exported_ids(logged);
   try {
     *model =
         std::make_shared<const precon::Model>(precon::Model::learn(std::move(logged)));
@@ -64,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.sort_by_time = size % 3 == 0;
   o.lifecycle = static_cast<precon::Lifecycle>(size % 3);
   std::shared_ptr<const precon::Model> model;
-  std::string whole = read_at_once(text, o, &model);
+  std::string exported;
+  std::string whole = read_at_once(text, o, &model, &exported);
 
   if (model) {
     auto state = precon::execute(model, precon::make_policy("imitate", model), 0);
@@ -80,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const precon::Error&) {
       __builtin_trap();  // the writer wrote what the reader refuses
     }
-    if (reread != whole) __builtin_trap();
+    if (reread != exported) __builtin_trap();
   }
 
   // Plain text in two chunks, cut where the input's first byte says.

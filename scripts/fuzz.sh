@@ -35,7 +35,11 @@ for target in "${targets[@]}"; do
   echo "fuzz_$target: ${seconds}s"
   cat "$out/$target"
 done
-if ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* >/dev/null 2>&1; then
-  echo "fuzzing found a problem: $(ls build-fuzz/crash-* build-fuzz/leak-* build-fuzz/timeout-* 2>/dev/null)" >&2
+# Any finding fails the stage (compgen: true when a pattern matches; `ls` of
+# several patterns fails when one of them matches nothing, which hid the
+# findings until stop 44).
+findings=$(compgen -G 'build-fuzz/crash-*'; compgen -G 'build-fuzz/leak-*'; compgen -G 'build-fuzz/timeout-*') || true
+if [[ -n "$findings" ]]; then
+  echo "fuzzing found a problem: $findings" >&2
   exit 1
 fi
