@@ -239,15 +239,14 @@ struct Variant {
 using StepsHash = detail::SymbolsHash;
 using StepsEqual = detail::SymbolsEqual;
 
-// Demonstrations done step for step alike with the same arguments: a model
-// with arguments has variants of their text (its logs are small: learning
-// them reads every step as text anyway).
-std::vector<Variant> variants_with_arguments(const Model& m,
-                                             const std::vector<std::size_t>& starts) {
+// The demonstrations grouped by `index` (a map from a demonstration's key
+// to its variant's number): each variant with its first demonstration, its
+// count and the next few.
+template <typename Index, typename KeyOf>
+std::vector<Variant> grouped(std::size_t demonstrations, Index& index, KeyOf key_of) {
   std::vector<Variant> out;
-  std::map<std::string, std::size_t> index;
-  for (std::size_t d = 0; d < m.demonstration_count(); ++d) {
-    auto [it, added] = index.emplace(format_steps(raw_steps(m, d, starts)), out.size());
+  for (std::size_t d = 0; d < demonstrations; ++d) {
+    auto [it, added] = index.emplace(key_of(d), out.size());
     if (added) {
       out.push_back(Variant{d, 1, {}});
       continue;
@@ -258,23 +257,23 @@ std::vector<Variant> variants_with_arguments(const Model& m,
   return out;
 }
 
+// A variant is a sequence of steps: with their arguments when the task has
+// them (`starts`: a variant of their text, the logs of such a model are
+// small: learning them reads every step as text anyway), else the event
+// log's symbols as they are.
 std::vector<Variant> variants_of(const Model& m, const std::vector<std::size_t>& starts) {
-  if (!starts.empty()) return variants_with_arguments(m, starts);
+  if (!starts.empty()) {
+    std::map<std::string, std::size_t> index;
+    return grouped(m.demonstration_count(), index, [&](std::size_t d) {
+      return format_steps(raw_steps(m, d, starts));
+    });
+  }
   const EventLog& log = m.event_log();
-  std::vector<Variant> out;
   std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
       index;
   index.reserve(log.demonstration_count());
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    auto [it, added] = index.emplace(log.demonstration(d), out.size());
-    if (added) {
-      out.push_back(Variant{d, 1, {}});
-      continue;
-    }
-    Variant& v = out[it->second];
-    if (v.count++ < kListedDemonstrations) v.more.push_back(d);
-  }
-  return out;
+  return grouped(log.demonstration_count(), index,
+                 [&](std::size_t d) { return log.demonstration(d); });
 }
 
 class ReportWriter {
