@@ -371,6 +371,21 @@ std::vector<std::uint32_t> same_symbols(const UnitLog& from, const UnitLog& to) 
   return out;
 }
 
+// The subset's symbol for each of the whole log's; one the subset's log has
+// not is an internal error (the edges kept are its demonstrations' steps).
+class SymbolMap {
+ public:
+  SymbolMap(const UnitLog& from, const UnitLog& to) : symbol_(same_symbols(from, to)) {}
+  [[nodiscard]] std::uint32_t operator()(std::uint32_t s) const {
+    if (symbol_[s] == PrefixIndex::Cursor::kNoDemo)
+      throw InternalError("a subset's unit log without a step");
+    return symbol_[s];
+  }
+
+ private:
+  std::vector<std::uint32_t> symbol_;
+};
+
 // The most common step of edge e's kept demonstrations (tie: the one used
 // first), a symbol of the whole log; `step`, the edge's, when its
 // demonstrations take one step there.
@@ -395,6 +410,24 @@ std::uint32_t kept_step(const PrefixIndex::EdgeSteps& steps, std::size_t e,
 }
 
 }  // namespace
+
+PrefixIndex PrefixIndex::subset_shell(std::shared_ptr<const UnitLog> demonstrations,
+                                      std::size_t count, std::size_t nodes) const {
+  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  if (out.log_->demonstration_count() != count)
+    throw InternalError("a subset's unit log of another size");
+  // At most the whole index's sizes: reserved, so that no array grows by
+  // copies.
+  out.depth_.reserve(nodes);
+  out.first_.reserve(nodes);
+  out.first_edge_.reserve(nodes + 1);
+  out.first_end_.reserve(nodes + 1);
+  out.edges_.reserve(edges_.size());
+  out.ending_.reserve(ending_.size());
+  out.first_edge_.assign(1, 0);
+  out.first_end_.assign(1, 0);
+  return out;
+}
 
 PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
                                     std::shared_ptr<const UnitLog> demonstrations) const {
@@ -441,28 +474,12 @@ PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
       if (e.count >= 2 && kept[e.to] >= 2) stays[e.to] = 1;
     }
   }
-  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  PrefixIndex out = subset_shell(std::move(demonstrations), kept[0], next_id);
   const UnitLog& log = *out.log_;
-  if (log.demonstration_count() != kept[0])
-    throw InternalError("a subset's unit log of another size");
-  const std::vector<std::uint32_t> symbol = same_symbols(*log_, log);
-  auto mapped = [&](std::uint32_t s) {
-    if (symbol[s] == kNone) throw InternalError("a subset's unit log without a step");
-    return symbol[s];
-  };
+  const SymbolMap mapped(*log_, log);
   auto step_of = [&](std::size_t e) {
     return mapped(kept_step(steps, e, edges_[e].step, subset));
   };
-  // At most the whole index's sizes: reserved, so that no array grows by
-  // copies.
-  out.depth_.reserve(next_id);
-  out.first_.reserve(next_id);
-  out.first_edge_.reserve(next_id + 1);
-  out.first_end_.reserve(next_id + 1);
-  out.edges_.reserve(edges_.size());
-  out.ending_.reserve(ending_.size());
-  out.first_edge_.assign(1, 0);
-  out.first_end_.assign(1, 0);
   for (std::size_t n = 0; n < nodes; ++n) {
     if (stays[n] == 0) continue;
     out.depth_.push_back(depth_[n]);
@@ -540,24 +557,11 @@ PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
     }
     first[i] = f;
   }
-  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  PrefixIndex out =
+      subset_shell(std::move(demonstrations), log_->demonstration_count() - 1,
+                   depth_.size() - gone);
   const UnitLog& log = *out.log_;
-  if (log.demonstration_count() + 1 != log_->demonstration_count())
-    throw InternalError("a subset's unit log of another size");
-  const std::vector<std::uint32_t> symbol = same_symbols(*log_, log);
-  auto mapped = [&](std::uint32_t s) {
-    if (symbol[s] == kNone) throw InternalError("a subset's unit log without a step");
-    return symbol[s];
-  };
-  const std::size_t nodes = depth_.size() - gone;
-  out.depth_.reserve(nodes);
-  out.first_.reserve(nodes);
-  out.first_edge_.reserve(nodes + 1);
-  out.first_end_.reserve(nodes + 1);
-  out.edges_.reserve(edges_.size());
-  out.ending_.reserve(ending_.size());
-  out.first_edge_.assign(1, 0);
-  out.first_end_.assign(1, 0);
+  const SymbolMap mapped(*log_, log);
   std::size_t on_path = 0;  // path[on_path] is the next node of the path
   for (std::uint32_t n = 0; n < depth_.size(); ++n) {
     if (n >= gone_from && n < gone_from + gone) continue;

@@ -147,6 +147,11 @@ class PrefixIndex {
   // Empty arrays over `demonstrations`, for from_stored to fill.
   PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked);
   void check_structure() const;
+  // The empty index of a subset of `count` demonstrations, its arrays
+  // reserved for `nodes` nodes and at most this index's edges and ends
+  // (restricted() and without() fill it).
+  [[nodiscard]] PrefixIndex subset_shell(std::shared_ptr<const UnitLog> demonstrations,
+                                         std::size_t count, std::size_t nodes) const;
   // restricted() for all demonstrations but `left_out`: only its path
   // changes, so one pass copies the rest.
   [[nodiscard]] PrefixIndex without(const EdgeSteps& steps, std::uint32_t left_out,
