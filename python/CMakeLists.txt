@@ -25,6 +25,11 @@ if(NOT pybind11_FOUND)
 endif()
 
 set(PRECON_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
+# No link-time optimization (pybind11_add_module's default when this is not
+# set): the bindings call into the libraries, which are not compiled for it,
+# so it gained nothing, and it compiled the whole module again in one link
+# step at the end of the build (23 s of a 7.5-minute build on 2 cores).
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 # One file per bound class or group (src/bindings.hpp); module.cpp only
 # calls them.
 pybind11_add_module(precon_python MODULE

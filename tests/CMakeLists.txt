@@ -18,6 +18,17 @@ target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_test_support PUBLIC precon_formats GTest::gtest)
 target_compile_definitions(precon_test_support PUBLIC PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One precompiled header (tests/precompiled.hpp: the standard library's,
+# GoogleTest's, RapidCheck's and nlohmann/json's headers) made for the
+# support library and reused by every test program: each test file skips
+# parsing them (a fifth to a third of its compile time; docs/
+# development.md, "Build and test times"). The programs' own definitions
+# (PRECON_BINARY, ...) appear in no header of it, so GCC can use it.
+option(PRECON_TEST_PCH "Compile the test programs with one precompiled header" ON)
+if(PRECON_TEST_PCH)
+  target_link_libraries(precon_test_support PUBLIC rapidcheck)
+  target_precompile_headers(precon_test_support PRIVATE precompiled.hpp)
+endif()
 
 # Every test has a timeout (docs/development.md, "Tests"): a hang fails that
 # test after PRECON_TEST_TIMEOUT seconds instead of running until CI's limit.
@@ -48,6 +59,9 @@ function(precon_test name)
   endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
+  if(PRECON_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM precon_test_support)
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
   if(T_RUNS_CLI)
@@ -76,14 +90,18 @@ precon_test(precon_core_tests
   utf8_test.cpp
   evaluate_test.cpp
   order_evidence_test.cpp
+  # Issue 36: the next step's arguments, "every toy" in a new world, behavior
+  # choices by the world, and check's argument problems (exec/parameters.hpp);
+  # parameters, choices by the world's state and "all of them", learned
+  # (learn/parameters.hpp): the thesis's sentences, hidden rules; the
+  # category search (learn/category_search.hpp): random universes and hidden
+  # categories, consistent always, exact where determined.
+  parameters_exec_test.cpp
+  parameters_learn_test.cpp
+  category_search_test.cpp
   LINK precon_core LIBS rapidcheck)
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
-
-# Issue 36: the next step's arguments, "every toy" in a new world, behavior
-# choices by the world, and check's argument problems (exec/parameters.hpp).
-precon_test(precon_parameters_exec_tests parameters_exec_test.cpp
-  LINK precon_core LIBS rapidcheck)
 
 # The formats and present layers: explain, check and task-graph output, DOT
 # read back by Graphviz.
@@ -94,13 +112,9 @@ precon_test(precon_io_tests
   explain_repeats_test.cpp
   generalize_test.cpp
   visual_support.cpp
-  LINK precon_present LIBS rapidcheck yaml-cpp)
-# Graph labels over random IDs, and the legend of `graph --format svg`.
-precon_test(precon_graph_labels_tests graph_labels_test.cpp
-  LINK precon_present LIBS rapidcheck RUNS_CLI)
-
-# Issue 36: the serve protocol with steps' arguments and a world (observe).
-precon_test(precon_serve_parameters_tests serve_parameters_test.cpp LINK precon_tools)
+  # Graph labels over random IDs, and the legend of `graph --format svg`.
+  graph_labels_test.cpp
+  LINK precon_present LIBS rapidcheck yaml-cpp RUNS_CLI)
 
 # Unit, scenario and property tests that use the tools layer (the thesis
 # scenarios' expectations, the task generator, the kitchen, the report).
@@ -131,97 +145,99 @@ precon_test(precon_tools_tests
   told_test.cpp
   track_gen_test.cpp
   visual_support.cpp
+  # Issue 36: the serve protocol with steps' arguments and a world (observe).
+  serve_parameters_test.cpp
+  # Generalize's planner against its property (speed and the same plans).
+  generalize_speed_property_test.cpp
+  # Issue 34: relevance judges a choice's options together; habits agree
+  # with fixed positions and say why they are weak.
+  choice_relevance_test.cpp
+  # Issue 31: "Are L and M alternatives?", told alternatives and
+  # not_alternatives.
+  alternatives_test.cpp
+  # Issue 36, stop 44: learn_parameters over numbered worlds learns what the
+  # learner of maps of strings learned (kept as the reference of the test).
+  parameters_speed_test.cpp
+  parameters_reference.cpp
+  # Sharded learning (src/learn/shard.hpp) equals learning at once.
+  shard_learn_property_test.cpp
+  # One case order for every log reader, case IDs kept; behaviors by name in
+  # serve and check JSON (issue 33).
+  case_ids_test.cpp
+  behavior_names_test.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp)
 # The report in headless Chromium: one scenario's DOM, a screenshot, a PDF.
 precon_test(precon_report_browser_tests report_browser_test.cpp visual_support.cpp
   LINK precon_tools LABEL slow.browser)
 target_compile_options(precon_tools_tests PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-pedantic -Wno-conversion -Wno-old-style-cast>)
-precon_test(precon_generalize_speed_tests generalize_speed_property_test.cpp
-  LINK precon_tools LIBS rapidcheck)
-# Issue 34: relevance judges a choice's options together; habits agree with
-# fixed positions and say why they are weak.
-precon_test(precon_choice_relevance_tests choice_relevance_test.cpp LINK precon_tools)
-# What the outputs say (issue 34, "Confusing"): words, the report, a model
-# with nothing left, the task graph's font.
-precon_test(precon_wording_tests wording_test.cpp LINK precon_tools RUNS_CLI)
-# Issue 31: "Are L and M alternatives?", told alternatives and not_alternatives.
-precon_test(precon_alternatives_tests alternatives_test.cpp LINK precon_tools LIBS rapidcheck)
-# Issue 36: parameters, choices by the world's state and "all of them",
-# learned (learn/parameters.hpp): the thesis's sentences, hidden rules.
-precon_test(precon_parameters_learn_tests parameters_learn_test.cpp
-  LINK precon_core LIBS rapidcheck)
-# Issue 36, stop 44: learn_parameters over numbered worlds learns what the
-# learner of maps of strings learned (kept as the reference of the test).
-precon_test(precon_parameters_speed_tests parameters_speed_test.cpp
-  parameters_reference.cpp LINK precon_tools LIBS rapidcheck)
-# Issue 36: the category search (learn/category_search.hpp): random
-# universes and hidden categories, consistent always, exact where determined.
-precon_test(precon_category_search_tests category_search_test.cpp
-  LINK precon_core LIBS rapidcheck)
-# Issue 36: the thesis's Chapter 5 sentences (examples/future-work/)
-# learned as they say and executed in random new scenes; the CLI's
-# parameters (explain, run --world, check, the model file).
-precon_test(precon_future_work_tests future_work_test.cpp parameters_cli_test.cpp
-  LINK precon_present LIBS rapidcheck RUNS_CLI)
-# Issue 36: check --file and logs checked with their arguments and states,
-# the quantified count left to the quantifier, eval's predictions of the
-# held-out choices (against an oracle of the generator's hidden rules).
-precon_test(precon_parameters_check_eval_tests parameters_check_eval_test.cpp
-  LINK precon_tools LIBS rapidcheck RUNS_CLI)
-# Issue 36: `precon generate --parameters`, its demonstrations against an
-# oracle of their hidden rules, its flags, and generate's outputs unchanged.
-precon_test(precon_parameters_generate_tests parameters_generate_test.cpp
+# The tools layer through the command line as well: what the outputs say
+# (issue 34, "Confusing": words, the report, a model with nothing left, the
+# task graph's font); issue 36's check --file and logs with arguments and
+# states, eval's predictions of the held-out choices (against an oracle of
+# the generator's hidden rules), `precon generate --parameters` against an
+# oracle of its hidden rules, merging, adding to and the binary model file
+# of parameterized models with their report and graphs, sessions with a
+# world (exec/session.hpp; run --helper, run --format, interactive); the
+# compact binary format of pickles and precon.dask's rounds
+# (src/formats/binary/: round trips, earlier builds' pickles, corruption).
+precon_test(precon_tools_cli_tests
+  wording_test.cpp
+  parameters_check_eval_test.cpp
+  parameters_generate_test.cpp
+  parameters_models_test.cpp
+  parameters_report_test.cpp
+  session_world_test.cpp
+  session_world_cli_test.cpp
+  binary_format_test.cpp
+  model_binary_file_test.cpp
   LINK precon_tools LIBS rapidcheck yaml-cpp RUNS_CLI)
-# Merging, adding to and the binary model file of parameterized models; the
-# report and the graphs of them.
-precon_test(precon_parameters_models_tests parameters_models_test.cpp
-  parameters_report_test.cpp LINK precon_tools LIBS rapidcheck RUNS_CLI)
-# Issue 36: sessions with a world and arguments (exec/session.hpp): the
-# thesis's sentences and RapidCheck over generated tasks with hidden rules;
-# run --helper, run --format and interactive with them.
-precon_test(precon_session_world_tests session_world_test.cpp session_world_cli_test.cpp
-  LINK precon_tools LIBS rapidcheck RUNS_CLI)
-# Sharded learning (src/learn/shard.hpp) equals learning at once.
-precon_test(precon_shard_learn_tests shard_learn_property_test.cpp
-  LINK precon_tools LIBS rapidcheck)
-# The compact binary format of pickles and precon.dask's rounds
-# (src/formats/binary/): round trips, pickles of earlier builds, corruption.
-precon_test(precon_binary_format_tests binary_format_test.cpp model_binary_file_test.cpp RUNS_CLI
-  LINK precon_tools LIBS rapidcheck)
-# One case order for every log reader, case IDs kept; behaviors by name in
-# serve and check JSON (issue 33).
-precon_test(precon_case_ids_tests case_ids_test.cpp behavior_names_test.cpp
-  LINK precon_tools LIBS rapidcheck)
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
-# activity-name mapping, through the library and the command line.
-precon_test(precon_log_import_tests log_import_test.cpp log_import_property_test.cpp
-  xes_behavior_test.cpp xes_wellformed_property_test.cpp csv_stream_test.cpp LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
+# activity-name mapping, through the library and the command line; precon
+# ask's told facts written into a task file's text, and the terminal; the
+# plain demonstrations list read without yaml-cpp; the notation of
+# parameters, objects and states in every reader and writer, and their
+# exports (issue 36).
+precon_test(precon_formats_tests
+  log_import_test.cpp
+  log_import_property_test.cpp
+  xes_behavior_test.cpp
+  xes_wellformed_property_test.cpp
+  csv_stream_test.cpp
+  told_writer_test.cpp
+  plain_demonstrations_test.cpp
+  parameters_format_test.cpp
+  ask_cli_test.cpp
+  parameters_export_test.cpp
+  LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
 
 # The command-line program, run as a separate process: outputs, exit codes,
-# the catalogue of bad inputs (tests/data/bad/cases.yaml), explain/check/
-# compare, graph pictures, scale, sensing.
-precon_test(precon_cli_tests cli_test.cpp LINK precon_present RUNS_CLI)
-# What the program says when used a little wrong (issue 34, "Confusing").
-precon_test(precon_cli_messages_tests cli_messages_test.cpp LINK precon_core RUNS_CLI)
-# precon ask: told facts written into a task file's text, and the terminal.
-precon_test(precon_told_writer_tests told_writer_test.cpp LINK precon_formats LIBS rapidcheck)
-precon_test(precon_plain_demonstrations_tests plain_demonstrations_test.cpp LINK precon_formats LIBS rapidcheck)
-# The notation of parameters, objects and states, in every reader and writer (issue 36).
-precon_test(precon_parameters_format_tests parameters_format_test.cpp LINK precon_formats LIBS rapidcheck)
-precon_test(precon_ask_cli_tests ask_cli_test.cpp LINK precon_formats RUNS_CLI)
-# Exports (XES, CSV, Declare, BehaviorTree.CPP) validated with xmllint and
-# read back (issue 18).
-precon_test(precon_export_tests export_test.cpp export_property_test.cpp
+# explain/check/compare; exports (XES, CSV, Declare, BehaviorTree.CPP)
+# validated with xmllint and read back (issue 18); issue 36's thesis
+# Chapter 5 sentences (examples/future-work/) learned as they say and
+# executed in random new scenes, and the CLI's parameters (explain, run
+# --world, check, the model file).
+precon_test(precon_cli_tests
+  cli_test.cpp
+  export_test.cpp
+  export_property_test.cpp
+  future_work_test.cpp
+  parameters_cli_test.cpp
   LINK precon_present LIBS rapidcheck RUNS_CLI)
-precon_test(precon_parameters_export_tests parameters_export_test.cpp LINK precon_formats)
-precon_test(precon_bad_input_tests bad_input_test.cpp LINK precon_core LIBS yaml-cpp RUNS_CLI)
-precon_test(precon_explain_cli_tests explain_cli_test.cpp LINK precon_core RUNS_CLI)
-precon_test(precon_eval_cli_tests eval_cli_test.cpp LINK precon_core RUNS_CLI)
-precon_test(precon_graph_cli_tests graph_render_test.cpp visual_support.cpp
-  LINK precon_core RUNS_CLI)
-precon_test(precon_scale_cli_tests scale_cli_test.cpp LINK precon_core RUNS_CLI)
-precon_test(precon_sensing_cli_tests sensing_cli_test.cpp LINK precon_core RUNS_CLI)
+# The program as a process, through the core alone: what it says when used a
+# little wrong (issue 34, "Confusing"), the catalogue of bad inputs
+# (tests/data/bad/cases.yaml), explain, eval, graph pictures, scale,
+# sensing.
+precon_test(precon_cli_core_tests
+  cli_messages_test.cpp
+  bad_input_test.cpp
+  explain_cli_test.cpp
+  eval_cli_test.cpp
+  graph_render_test.cpp
+  visual_support.cpp
+  scale_cli_test.cpp
+  sensing_cli_test.cpp
+  LINK precon_core LIBS yaml-cpp RUNS_CLI)
 # serve and interactive, over pipes and a pseudo-terminal.
 # Bounded cost and consistent input rules (issue 20, items 6-9, 13, 14).
 precon_test(precon_bounded_tests input_rules_test.cpp long_repeat_test.cpp

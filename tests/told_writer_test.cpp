@@ -12,7 +12,7 @@
 #include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 
-namespace precon {
+namespace precon::told_writer_test {
 namespace {
 
 const std::vector<std::string> kIds = {"a", "b", "c", "d", "e"};
@@ -274,4 +274,4 @@ TEST(ToldWriter, RefusesWhatIsNotABlockMapping) {
 }
 
 }  // namespace
-}  // namespace precon
+}  // namespace precon::told_writer_test

@@ -80,7 +80,17 @@ PyTask task_from_file(const std::string& path, const LogArgs& args) {
 
 py::list steps_list(const std::vector<Step>& steps) {
   py::list out;
-  for (const auto& s : steps) out.append(py::cast(Step{s.behavior, s.amount, {}, s.arguments}));
+  // Each step without where it was written (a Python Step has no place);
+  // set member by member: g++ 12 took the braced temporary's Location for
+  // uninitialized (-Wmaybe-uninitialized, once the module is compiled
+  // without link-time optimization).
+  for (const auto& s : steps) {
+    Step step;
+    step.behavior = s.behavior;
+    step.amount = s.amount;
+    step.arguments = s.arguments;
+    out.append(py::cast(std::move(step)));
+  }
   return out;
 }
 
