@@ -36,7 +36,10 @@ rc::Gen<std::string> gen_log_text(bool with_mistakes) {
       "LongBehaviorName_2(3/4)"};
   if (with_mistakes) {
     for (const char* bad : {"(", ")", "F(", "F()", "F(0)", "F(-1)", "A+B", "2x", "F(1/0)",
-                            "F)", "\xff", "St(1", "F(2)G"}) {
+                            "F)", "\xff", "St(1", "F(2)G",
+                            // After a bare ID and blanks, one step with it
+                            // ("F (2)"); after any other step, an error.
+                            "(2)", "(1/2)"}) {
       pieces.emplace_back(bad);
     }
   }

@@ -1,6 +1,7 @@
 #include "precon/task/event_log.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <limits>
 
@@ -21,6 +22,33 @@ constexpr std::uint64_t kMaxSymbols = std::numeric_limits<std::uint32_t>::max();
 using detail::is_id_char;
 using detail::is_id_start;
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// The length of the word at `p` up to its first space, when that is within
+// 16 bytes and 16 bytes can be read there; 0 otherwise. Eight bytes at a
+// time (a zero byte of word ^ spaces is a space), where a byte loop's
+// branch per byte costs more than the table's lookup.
+std::size_t word_length(const char* p, std::size_t left, std::uint64_t& a,
+                        std::uint64_t& b) {
+  if constexpr (std::endian::native != std::endian::little) return 0;
+  if (left < 2 * sizeof(std::uint64_t)) return 0;
+  constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+  constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+  constexpr std::uint64_t kSpaces = 0x2020202020202020ULL;
+  // The lowest marked byte is exactly the first space (a borrow can only
+  // mark bytes above a true one).
+  auto first_space = [&](std::uint64_t word) {
+    std::uint64_t x = word ^ kSpaces;
+    std::uint64_t marks = (x - kOnes) & ~x & kHighs;
+    return marks == 0 ? std::size_t{8}
+                      : static_cast<std::size_t>(std::countr_zero(marks) / 8);
+  };
+  a = detail::step_text_load8(p);
+  b = detail::step_text_load8(p + 8);
+  std::size_t n = first_space(a);
+  if (n < 8) return n;
+  n = 8 + first_space(b);
+  return n < 16 ? n : 0;
+}
 
 }  // namespace
 
@@ -119,8 +147,8 @@ std::size_t plain_step_end(std::string_view line, std::size_t begin) {
     std::size_t open = pos++;
     // Arguments ("F(1, toy=t1)") are the full reader's: a step's text then
     // is more than its symbol.
-    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' && line[pos] != '=' &&
-           line[pos] != ',' && !is_blank(line[pos])) {
+    while (pos < line.size() && line[pos] != ')' && line[pos] != '(' &&
+           line[pos] != '=' && line[pos] != ',' && !is_blank(line[pos])) {
       ++pos;
     }
     if (pos == line.size() || line[pos] != ')' || pos == open + 1) return 0;
@@ -150,6 +178,10 @@ bool LogReader::read(std::string_view text, const Location& start) {
   while (true) {
     while (pos < text.size() && is_blank(text[pos])) ++pos;
     if (pos == text.size()) break;
+    if (const std::uint32_t* known = known_step(text, pos)) {
+      out_.log.push(*known);
+      continue;
+    }
     out_.log.push(read_step(text, pos, start, out_.log.step_count() - before));
   }
   if (out_.log.step_count() == before) {
@@ -165,10 +197,34 @@ bool LogReader::read(std::string_view text, const Location& start) {
 void LogReader::read_with_states(std::string_view text, const Location& start) {
   const std::size_t demonstration = out_.log.demonstration_count();
   Demonstration demo = parse_demonstration(text, start);
-  for (std::size_t i = 0; i < demo.steps.size(); ++i) out_.log.push(intern_step(demo.steps[i], i));
+  for (std::size_t i = 0; i < demo.steps.size(); ++i)
+    out_.log.push(intern_step(demo.steps[i], i));
   if (!demo.states.empty())
     out_.parameters.states.push_back(
         LogParameters::DemonstrationStates{demonstration, std::move(demo.states)});
+}
+
+const std::uint32_t* LogReader::known_step(std::string_view text,
+                                           std::size_t& pos) const {
+  // The text up to the next space: a step read before when the table has it
+  // whole, since the table holds only plain texts (no blank in one), each
+  // the step plain_step_end would find there, but for a bare ID followed
+  // by blanks and a parenthesis ("St (1/4)", one step): the full reader's.
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  const std::size_t n = word_length(text.data() + pos, text.size() - pos, a, b);
+  if (n == 0) return nullptr;
+  const std::string_view word = text.substr(pos, n);
+  const std::uint32_t* known =
+      by_text_->find(word, detail::StepTextTable::key_of_words(a, b, n));
+  if (known == nullptr) return nullptr;
+  if (word.back() != ')') {
+    std::size_t after = pos + n;
+    while (after < text.size() && is_blank(text[after])) ++after;
+    if (after < text.size() && text[after] == '(') return nullptr;
+  }
+  pos += n;
+  return known;
 }
 
 std::uint32_t LogReader::read_step(std::string_view text, std::size_t& pos,
@@ -263,7 +319,8 @@ LogParameters parameters_of(const Task& task) {
     const Demonstration& demo = task.demonstrations[d];
     for (std::size_t i = 0; i < demo.steps.size(); ++i) {
       if (!demo.steps[i].arguments.empty())
-        out.arguments.push_back(LogParameters::StepArguments{d, i, demo.steps[i].arguments});
+        out.arguments.push_back(
+            LogParameters::StepArguments{d, i, demo.steps[i].arguments});
     }
     if (!demo.states.empty())
       out.states.push_back(LogParameters::DemonstrationStates{d, demo.states});
@@ -281,7 +338,8 @@ void apply_parameters(Task& task, const LogParameters& parameters) {
   }
   for (const auto& given : parameters.states) {
     if (given.demonstration >= demos.size())
-      throw InternalError("apply_parameters: states of a demonstration the log does not have");
+      throw InternalError(
+          "apply_parameters: states of a demonstration the log does not have");
     demos[given.demonstration].states = given.states;
   }
 }
@@ -294,9 +352,10 @@ Task task_of(const LoggedTask& logged) {
 
 void validate_parameters(LoggedTask& logged) {
   if (logged.parameters.empty() && logged.header.objects.empty()) {
-    bool declared = std::any_of(
-        logged.header.catalogue.behaviors().begin(), logged.header.catalogue.behaviors().end(),
-        [](const BehaviorSpec& spec) { return !spec.parameters.empty(); });
+    bool declared =
+        std::any_of(logged.header.catalogue.behaviors().begin(),
+                    logged.header.catalogue.behaviors().end(),
+                    [](const BehaviorSpec& spec) { return !spec.parameters.empty(); });
     if (!declared) return;
   }
   if (logged.log.demonstration_count() == 0) return;

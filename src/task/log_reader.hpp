@@ -39,6 +39,9 @@ class LogReader {
   bool read(std::string_view text, const Location& start);
 
  private:
+  // The symbol of the step at `pos` when its text up to the next space is
+  // one read before (then `pos` moves past it); nullptr otherwise.
+  const std::uint32_t* known_step(std::string_view text, std::size_t& pos) const;
   // The step at `pos`, the `index`th of its demonstration.
   std::uint32_t read_step(std::string_view text, std::size_t& pos, const Location& start,
                           std::size_t index);
