@@ -156,6 +156,23 @@ TEST(BinaryFormat, ModelPickleOfAnEarlierBuildLoadsWithoutRelearning) {
   EXPECT_EQ(executions(model), executions(learned));
 }
 
+// The same model as a version 3 file, written by precon before version 6
+// (its checksum FNV-1a): it still loads, to the model learned, and the file
+// written now differs from it only in its version and its checksum.
+TEST(BinaryFormat, AModelFileOfVersionThreeStillLoads) {
+  const std::string v3 = fixture("model-v3.json");
+  const std::string v6 = fixture("model.json");
+  EXPECT_EQ(save_model(load_model(v3, "m.json")), v6);
+  std::string back = v6;
+  back.replace(back.find("\"version\": 6"), 12, "\"version\": 3");
+  const std::string key = "\"checksum\": \"";
+  const std::size_t at = back.find(key) + key.size();
+  const std::size_t v3_at = v3.find(key) + key.size();
+  back.replace(at, back.find('"', at) - at,
+               v3.substr(v3_at, v3.find('"', v3_at) - v3_at));
+  EXPECT_EQ(back, v3);
+}
+
 TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   std::string bytes = fixture("task.bin");
   auto task = [](std::string_view b) { return load_task_binary(b); };
@@ -164,7 +181,8 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 7;  // the version (2: 1 with told facts, 3 with told alternatives; 4-6 with case IDs)
+  other[0] = 7;  // the version (2: 1 with told facts, 3 with told alternatives; 4-6 with
+                 // case IDs)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
   other[0] = 4;  // version 1 with case IDs after the steps, and no bytes of them
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (it ends early)");

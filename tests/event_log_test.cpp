@@ -212,7 +212,7 @@ TEST(ModelFile, ReadsVersionOneFiles) {
   Model model = Model::learn(
       parse_task_text("F(2) St(1)\nSt(1) F(2)\nF(2) St(1) St(1)\n", "t.txt"));
   auto v1 = nlohmann::json::parse(save_model(model));
-  EXPECT_EQ(v1["version"], kModelFormatVersionWithoutTold);
+  EXPECT_EQ(v1["version"], kModelFormatVersion);
   EXPECT_FALSE(v1["learned"]["units"][0].contains("branches"));
   v1["version"] = 1;
   v1["learned"] = graph_json(model);

@@ -214,7 +214,7 @@ std::string edited_model(const std::string& from, const std::string& to) {
 }
 
 TEST(ModelRules, AVersionThatIsNotAWholeNumberIsRejected) {
-  std::string text = edited_model("\"version\": 3", "\"version\": 2.9");
+  std::string text = edited_model("\"version\": 6", "\"version\": 2.9");
   EXPECT_EQ(error_of([&] { (void)load_model(text, "v.json"); }),
             "v.json:" + position_in(text, "2.9") +
                 ": model format version must be a whole number, got 2.9");
@@ -227,14 +227,16 @@ TEST(ModelRules, ACatalogueAmountOfZeroIsRejected) {
   j["checksum"] = detail::model_checksum(j.dump());  // resealed: only the 0 is wrong
   std::string text = j.dump(2);
   std::string message = error_of([&] { (void)load_model(text, "z.json"); });
-  EXPECT_EQ(message, "z.json:" + position_in(text, "\"0\"") +
-                         ": behavior 'F': an allowed amount must be greater than 0, got 0");
+  EXPECT_EQ(message,
+            "z.json:" + position_in(text, "\"0\"") +
+                ": behavior 'F': an allowed amount must be greater than 0, got 0");
 }
 
 // The model file's text with its checksum made again for it.
 std::string resealed(std::string text) {
-  const std::string sample = "fnv1a64:0123456789abcdef";
-  text.replace(text.find("fnv1a64:"), sample.size(), detail::model_checksum(text));
+  const std::string key = "\"checksum\": \"";
+  const std::size_t at = text.find(key) + key.size();
+  text.replace(at, text.find('"', at) - at, detail::model_checksum(text));
   return text;
 }
 
@@ -243,7 +245,8 @@ std::string resealed(std::string text) {
 // that only the version is wrong.
 TEST(ModelRules, AVersionPastAnyIntIsNewerNotWrapped) {
   for (std::string version : {"4294967298", "4294967299", "18446744073709551618"}) {
-    std::string text = resealed(edited_model("\"version\": 3", "\"version\": " + version));
+    std::string text =
+        resealed(edited_model("\"version\": 6", "\"version\": " + version));
     EXPECT_EQ(error_of([&] { (void)load_model(text, "v.json"); }),
               "v.json:" + position_in(text, version) + ": model format version " +
                   version + " is newer than this precon reads (" +
@@ -274,8 +277,9 @@ TEST(ModelRules, ABehaviorsAmountsMustBeANonEmptyList) {
     const std::string key = "\"amounts\": ";
     std::string where = position_in(text, key + c.at);
     std::size_t colon = where.find(':');
-    std::string value_at = where.substr(0, colon + 1) +
-                           std::to_string(std::stoul(where.substr(colon + 1)) + key.size());
+    std::string value_at =
+        where.substr(0, colon + 1) +
+        std::to_string(std::stoul(where.substr(colon + 1)) + key.size());
     EXPECT_EQ(error_of([&] { (void)load_model(text, "a.json"); }),
               "a.json:" + value_at + ": " + c.message)
         << c.at;

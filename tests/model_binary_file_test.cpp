@@ -27,6 +27,7 @@
 #include "present/check_output.hpp"
 #include "tests/cli_support.hpp"
 #include "tests/corpus_support.hpp"
+#include "util/xxh64.hpp"
 
 namespace precon {
 namespace {
@@ -118,7 +119,8 @@ RC_GTEST_PROP(BinaryModelFile, AChangeWithItsChecksumIsStillChecked, ()) {
   try {
     (void)load_model(binary, "m.bin");
   } catch (const InputError& e) {
-    RC_ASSERT(std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
+    RC_ASSERT(
+        std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
   }
 }
 
@@ -130,6 +132,27 @@ TEST(BinaryModelFile, TheChecksumIsXxh64) {
   // The reference implementation's values (xxhsum -H64).
   EXPECT_EQ(xxh64(""), 0xEF46DB3751D8E999ULL);
   EXPECT_EQ(xxh64("abc"), 0x44BC2CF5AD770999ULL);
+  // Past a 32-byte round, and with every tail (libxxhash 0.8.1's XXH64).
+  EXPECT_EQ(xxh64("0123456789abcdef0123456789abcdef0123456789"), 0xA76190C3ACF08A1CULL);
+  std::string bytes;
+  for (int i = 0; i < 512; ++i) bytes += static_cast<char>(i & 0xFF);
+  EXPECT_EQ(xxh64(bytes + "xyz"), 0x4B52CA150D7D875FULL);
+}
+
+// Fed in pieces (the JSON model file's checksum), the same value as at once.
+RC_GTEST_PROP(BinaryModelFile, Xxh64InPiecesIsXxh64AtOnce, ()) {
+  const std::string bytes = *rc::gen::container<std::string>(rc::gen::arbitrary<char>());
+  detail::Xxh64 pieces;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const std::size_t n = *rc::gen::inRange<std::size_t>(0, 70);
+    if (n == 0) {
+      pieces += bytes[at++];
+      continue;
+    }
+    pieces += std::string_view(bytes).substr(at, n);
+    at += std::min(n, bytes.size() - at);
+  }
+  RC_ASSERT(pieces.value() == xxh64(bytes));
 }
 
 TEST(BinaryModelFile, TheHeaderIsChecked) {
@@ -146,12 +169,14 @@ TEST(BinaryModelFile, TheHeaderIsChecked) {
   std::string swapped = binary;
   std::swap(swapped[12], swapped[15]);
   EXPECT_NE(load_error(swapped).find("another byte order"), std::string::npos);
-  EXPECT_NE(load_error(binary + "x").find("it was cut short or added to"), std::string::npos);
+  EXPECT_NE(load_error(binary + "x").find("it was cut short or added to"),
+            std::string::npos);
   std::string changed = binary;
   changed.back() = static_cast<char>(changed.back() ^ 1);
-  EXPECT_EQ(load_error(changed),
-            "m.bin: model file checksum does not match its content: the file was modified "
-            "or corrupted; relearn it with 'precon learn'");
+  EXPECT_EQ(
+      load_error(changed),
+      "m.bin: model file checksum does not match its content: the file was modified "
+      "or corrupted; relearn it with 'precon learn'");
 }
 
 TEST(BinaryModelFile, AnyNameLoadsEitherForm) {
@@ -191,7 +216,10 @@ TEST(BinaryModelFile, AStoredPrefixIndexIsCheckedForStructure) {
   EXPECT_TRUE(refused([](auto& s) { s.edges[3] = 1000; }));  // the first edge's target
   EXPECT_TRUE(refused([](auto& s) { s.edges[2] = 1000; }));  // its step
   EXPECT_TRUE(refused([](auto& s) { s.edges[1] += 1; }));    // its count
-  EXPECT_TRUE(refused([](auto& s) { s.ending.push_back(0); s.first_end.back() += 1; }));
+  EXPECT_TRUE(refused([](auto& s) {
+    s.ending.push_back(0);
+    s.first_end.back() += 1;
+  }));
 }
 
 // The commands: `learn -o m.bin` writes the binary form, every command
@@ -218,15 +246,17 @@ TEST_F(BinaryModelFileCli, CommandsReadItAsTheJson) {
   ASSERT_EQ(run("merge " + path("m.bin") + " " + path("m.json") + " -o " + path("mm.bin"))
                 .exit_code,
             0);
-  ASSERT_EQ(run("merge " + path("m.json") + " " + path("m.json") + " -o " + path("mm.json"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run("merge " + path("m.json") + " " + path("m.json") + " -o " + path("mm.json"))
+          .exit_code,
+      0);
   EXPECT_EQ(save_model(load_model(test::read_text(path("mm.bin")), "mm")),
             save_model(load_model(test::read_text(path("mm.json")), "mm")));
   write("cut.bin", binary.substr(0, binary.size() / 2));
   CliResult cut = run("run " + path("cut.bin"));
   EXPECT_EQ(cut.exit_code, 2);
-  EXPECT_NE(cut.err.find("cut.bin: the binary model file has"), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("cut.bin: the binary model file has"), std::string::npos)
+      << cut.err;
 }
 
 }  // namespace

@@ -6,14 +6,18 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <string>
 
+#include "formats/binary/binary.hpp"
 #include "formats/json/json.hpp"
 #include "formats/model_file/model_file_detail.hpp"
 #include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
 #include "tests/random_text.hpp"
 
 namespace precon::model_io_test {
@@ -50,10 +54,11 @@ std::size_t demonstration_start(const std::string& saved, std::size_t d) {
 
 // The file's checksum made again for its text as it now is.
 std::string with_checksum(std::string text) {
-  std::size_t at = text.find("fnv1a64:");
+  const std::string key = "\"checksum\": \"";
+  std::size_t at = text.find(key);
   if (at == std::string::npos) return text;
-  text.replace(at, std::string("fnv1a64:0123456789abcdef").size(),
-               detail::model_checksum(text));
+  at += key.size();
+  text.replace(at, text.find('"', at) - at, detail::model_checksum(text));
   return text;
 }
 
@@ -102,6 +107,79 @@ RC_GTEST_PROP(ModelFileText, ADemonstrationWithAnEscapedTabLoads, ()) {
   RC_PRE(space < saved.find('"', at));  // two steps or more
   std::string tabbed = with_checksum(saved.replace(space, 1, "\\t"));
   RC_ASSERT(!is_error(outcome(tabbed)));
+}
+
+// The content's compact JSON, every key but "checksum" (nlohmann::json
+// sorts the keys): what the checksum is taken over (docs/formats.md).
+std::string content_of(const std::string& text) {
+  json root = json::parse(text);
+  root.erase("checksum");
+  return root.dump();
+}
+
+std::string xxh64_hex(std::string_view bytes) {
+  char digits[17];
+  std::snprintf(digits, sizeof digits, "%016llx",
+                static_cast<unsigned long long>(detail::xxh64(bytes)));
+  return std::string("xxh64:") + digits;
+}
+
+std::string fnv1a_hex(std::string_view bytes) {
+  Fnv1a hash;
+  hash += bytes;
+  return hash.hex();
+}
+
+// `text` as version `version`, with the checksum `checksum`.
+std::string as_version(const std::string& text, int version,
+                       const std::string& checksum) {
+  json root = json::parse(text);
+  root["version"] = version;
+  root["checksum"] = checksum;
+  return root.dump(2);
+}
+
+// Version 6: the checksum is XXH64 over the content (the whole compact
+// text at once, against the reader's and the writer's pieces); a file of
+// versions 1 to 5 keeps FNV-1a, and loads to the same model. Neither hash
+// passes for the other's version: a checksum's meaning is its version's.
+RC_GTEST_PROP(ModelFileText, TheChecksumIsXxh64FromVersionSixFnvBefore, ()) {
+  const std::string saved = saved_model();
+  RC_ASSERT(json::parse(saved)["version"] == kModelFormatVersion);
+  const std::string content = content_of(saved);
+  RC_ASSERT(json::parse(saved)["checksum"] == xxh64_hex(content));
+  const int old =
+      *rc::gen::inRange(kModelFormatVersionWithoutTold, kModelFormatVersionXxh64);
+  RC_ASSERT(outcome(as_version(
+                saved, old, fnv1a_hex(content_of(as_version(saved, old, ""))))) == saved);
+  const std::string old_with_xxh64 =
+      as_version(saved, old, xxh64_hex(content_of(as_version(saved, old, ""))));
+  RC_ASSERT(outcome(old_with_xxh64).find("model file checksum does not match") !=
+            std::string::npos);
+  const std::string new_with_fnv =
+      as_version(saved, kModelFormatVersion, fnv1a_hex(content));
+  RC_ASSERT(outcome(new_with_fnv).find("model file checksum does not match") !=
+            std::string::npos);
+}
+
+// A byte of a version 6 file changed so that it is still a valid file of
+// valid steps (another amount of a demonstration's step) is caught by the
+// checksum, at the checksum's place.
+RC_GTEST_PROP(ModelFileText, AChangedByteOfVersionSixIsCaughtByTheChecksum, ()) {
+  const std::string saved = saved_model();
+  std::size_t count = json::parse(saved)["demonstrations"].size();
+  std::size_t at = demonstration_start(saved, *rc::gen::inRange<std::size_t>(0, count));
+  const std::size_t digit = saved.find_first_of("123456789", at);
+  RC_PRE(digit < saved.find('"', at));
+  std::string changed = saved;
+  changed[digit] = changed[digit] == '1' ? '2' : '1';
+  const std::string result = outcome(changed);
+  RC_ASSERT(result.find("model file checksum does not match") != std::string::npos);
+  const std::size_t checksum_at = saved.find("\"xxh64:");
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(
+              saved.begin(), saved.begin() + static_cast<long>(checksum_at), '\n'));
+  RC_ASSERT(result.find("model.json:" + std::to_string(line) + ":") != std::string::npos);
 }
 
 // A changed demonstration, a demonstration that is not a string, a second
@@ -226,8 +304,8 @@ TEST(ModelFileErrors, SayWhereAndWhatWasExpected) {
             std::string::npos)
       << error_of(text);
 
-  text = edited("\"checksum\": \"fnv1a64:", "\"checksum\": \"fnv1a64:0", false);
-  EXPECT_NE(error_of(text).find("m.json:" + position_of(text, "\"fnv1a64:") +
+  text = edited("\"checksum\": \"xxh64:", "\"checksum\": \"xxh64:0", false);
+  EXPECT_NE(error_of(text).find("m.json:" + position_of(text, "\"xxh64:") +
                                 ": model file checksum does not match"),
             std::string::npos)
       << error_of(text);
@@ -238,7 +316,8 @@ TEST(ModelFileErrors, SayWhereAndWhatWasExpected) {
 TEST(ModelFileText, AModelWithManyInstancesReadsBackIdentically) {
   std::string line;
   for (int i = 0; i < 520; ++i) line += "A B ";  // 1,040 instances
-  std::string saved = save_model(Model::learn(parse_task_text(line + "\nB A\n", "many.txt")));
+  std::string saved =
+      save_model(Model::learn(parse_task_text(line + "\nB A\n", "many.txt")));
   ASSERT_GT(json::parse(saved)["constraint_statistics"]["instances"].size(), 1024U);
   EXPECT_EQ(save_model(load_model(saved, "many.json")), saved);
 }
@@ -254,9 +333,10 @@ TEST(ModelFileErrors, TooManyInstancesAreRefusedBeforeTheirTable) {
   root.erase("checksum");
   root["checksum"] = detail::model_checksum(root.dump());
   std::string message = error_of(root.dump());
-  EXPECT_NE(message.find("constraint_statistics: the constraint statistics do not fit the "
-                         "model: one entry per instance expected"),
-            std::string::npos)
+  EXPECT_NE(
+      message.find("constraint_statistics: the constraint statistics do not fit the "
+                   "model: one entry per instance expected"),
+      std::string::npos)
       << message;
 }
 

@@ -212,7 +212,7 @@ TEST(Told, ATaskFilesToldFactsSurviveTheModelFileAddAndMerge) {
   Model model = Model::learn(task);
   Model loaded = load_model(save_model(model), "tea.json");
   EXPECT_EQ(loaded.told(), task.told);
-  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersionWithTold);
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersion);
   // --add keeps them (the task rebuilt from the model, more demonstrations).
   Model added = add_demonstrations(
       loaded, parse_task_text("W T Bo P\n", "more.txt").demonstrations);
@@ -304,10 +304,10 @@ TEST(Told, ADemonstrationThatBreaksAToldFactIsNamedNotDropped) {
 
 TEST(Told, TheDeclareExportHasTheToldOrdersAsTold) {
   // T before P in 2 of 3 demonstrations: no candidate, but told.
-  Model model = Model::learn(parse_task_yaml(
-      "demonstrations:\n  - \"W T P\"\n  - \"T W P\"\n  - \"W P T\"\n"
-      "preconditions: {P: [T]}\n",
-      "t.yaml"));
+  Model model = Model::learn(
+      parse_task_yaml("demonstrations:\n  - \"W T P\"\n  - \"T W P\"\n  - \"W P T\"\n"
+                      "preconditions: {P: [T]}\n",
+                      "t.yaml"));
   std::string decl = declare_model(model, Constraints::learn(model));
   // Written though demonstration 3 breaks it: a told fact is never hidden.
   EXPECT_NE(decl.find("# T before P (told by the teacher; in 2 of 3 demonstrations with "
@@ -509,10 +509,11 @@ TEST(Told, ATaskFilesToldFactsInTheJsonLayoutAreTheSameFacts) {
   EXPECT_EQ(listed.told.preconditions[1].behavior.where.line, 9);
 }
 
-TEST(Told, ATaskFileWithoutToldFactsWritesTheOldModelVersion) {
+// Version 6 for every model (its checksum is XXH64); a model without told
+// facts has no "told" key, as before.
+TEST(Told, ATaskFileWithoutToldFactsWritesNoToldKey) {
   Model model = Model::learn(tea_with(""));
-  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"],
-            kModelFormatVersionWithoutTold);
+  EXPECT_EQ(nlohmann::json::parse(save_model(model))["version"], kModelFormatVersion);
   EXPECT_FALSE(nlohmann::json::parse(save_model(model)).contains("told"));
 }
 

@@ -14,12 +14,18 @@ namespace precon {
 
 // 2: "learned" without the graphs' branches (version 1 files still load);
 // 3: constraint statistics; 4: told facts ("told"); 5: parameters, objects
-// and states ("parameters", docs/parameters.md).
-inline constexpr int kModelFormatVersion = 5;
-// The version written for a model with told facts and no parameters.
+// and states ("parameters", docs/parameters.md); 6: the checksum XXH64
+// ("xxh64:"), where 1 to 5 have FNV-1a ("fnv1a64:"). Every model is written
+// as version 6; files of every earlier version still load, each checked
+// with its own checksum.
+inline constexpr int kModelFormatVersion = 6;
+// The first version whose checksum is XXH64.
+inline constexpr int kModelFormatVersionXxh64 = 6;
+// The version written before version 6 for a model with told facts and no
+// parameters.
 inline constexpr int kModelFormatVersionWithTold = 4;
-// The version written for a model without told facts or parameters (its
-// layout did not change), so that an older precon still reads it.
+// The version written before version 6 for a model without told facts or
+// parameters.
 inline constexpr int kModelFormatVersionWithoutTold = 3;
 
 [[nodiscard]] std::string save_model(const Model& model);

@@ -13,6 +13,7 @@
 #include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 #include "util/utf8.hpp"
+#include "util/xxh64.hpp"
 
 namespace precon::detail {
 
@@ -216,7 +217,7 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool gro
 
 // `case_ids`: the event log that follows ends with case IDs.
 void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = false) {
-  const std::uint32_t version = header.told.empty()                ? kBinaryVersion
+  const std::uint32_t version = header.told.empty()              ? kBinaryVersion
                                 : binary_has_groups(header.told) ? kBinaryGroupsVersion
                                                                  : kBinaryToldVersion;
   w.pod(version + (case_ids ? kBinaryCaseIdsStep : 0));
@@ -270,8 +271,7 @@ Task binary_read_header(BinaryReader& r, bool* case_ids = nullptr) {
     header.catalogue.add(std::move(spec));  // checks the ID
   }
   if (version != kBinaryVersion)
-    header.told =
-        binary_read_told(r, header.catalogue, version == kBinaryGroupsVersion);
+    header.told = binary_read_told(r, header.catalogue, version == kBinaryGroupsVersion);
   return header;
 }
 
@@ -296,7 +296,8 @@ void binary_read_case_ids(BinaryReader& r, EventLog& log) {
   ids.reserve(ends.size());
   std::uint64_t begin = 0;
   for (std::uint64_t end : ends) {
-    if (end < begin || end > bytes.size()) BinaryReader::corrupt("a case ID out of range");
+    if (end < begin || end > bytes.size())
+      BinaryReader::corrupt("a case ID out of range");
     ids.push_back(bytes.substr(begin, end - begin));
     // Each becomes a Python str: whole characters, not a cut through one.
     if (!valid_utf8(ids.back())) BinaryReader::corrupt("a case ID that is not UTF-8");
@@ -325,7 +326,8 @@ void binary_write_event_log(BinaryWriter& w, const EventLog& log) {
 }
 
 // Returns how many were read.
-std::size_t binary_read_symbols(BinaryReader& r, const Catalogue& catalogue, EventLog& log) {
+std::size_t binary_read_symbols(BinaryReader& r, const Catalogue& catalogue,
+                                EventLog& log) {
   const auto& behaviors = catalogue.behaviors();
   std::size_t symbols = r.size(20);
   for (std::size_t s = 0; s < symbols; ++s) {
@@ -548,59 +550,12 @@ ShardUnitLog load_shard_unit_log(std::string_view bytes, const std::vector<Unit>
   return log;
 }
 
-
 // --- the binary model file (docs/formats.md, "Binary model file") ----------
 
 std::uint64_t xxh64(std::string_view bytes) {
-  constexpr std::uint64_t kP1 = 0x9E3779B185EBCA87ULL;
-  constexpr std::uint64_t kP2 = 0xC2B2AE3D27D4EB4FULL;
-  constexpr std::uint64_t kP3 = 0x165667B19E3779F9ULL;
-  constexpr std::uint64_t kP4 = 0x85EBCA77C2B2AE63ULL;
-  constexpr std::uint64_t kP5 = 0x27D4EB2F165667C5ULL;
-  auto word = [](const char* at) {
-    std::uint64_t w = 0;
-    std::memcpy(&w, at, sizeof w);
-    return w;
-  };
-  auto round = [](std::uint64_t acc, std::uint64_t input) {
-    return std::rotl(acc + input * kP2, 31) * kP1;
-  };
-  const char* p = bytes.data();
-  const char* const end = p + bytes.size();
-  std::uint64_t h = 0;
-  if (bytes.size() >= 32) {
-    // Four independent lanes: four multiplications in flight at once.
-    std::uint64_t v1 = kP1 + kP2;
-    std::uint64_t v2 = kP2;
-    std::uint64_t v3 = 0;
-    std::uint64_t v4 = 0 - kP1;
-    for (; end - p >= 32; p += 32) {
-      v1 = round(v1, word(p));
-      v2 = round(v2, word(p + 8));
-      v3 = round(v3, word(p + 16));
-      v4 = round(v4, word(p + 24));
-    }
-    h = std::rotl(v1, 1) + std::rotl(v2, 7) + std::rotl(v3, 12) + std::rotl(v4, 18);
-    for (std::uint64_t v : {v1, v2, v3, v4}) h = (h ^ round(0, v)) * kP1 + kP4;
-  } else {
-    h = kP5;
-  }
-  h += bytes.size();
-  for (; end - p >= 8; p += 8) h = std::rotl(h ^ round(0, word(p)), 27) * kP1 + kP4;
-  if (end - p >= 4) {
-    std::uint32_t half = 0;
-    std::memcpy(&half, p, sizeof half);
-    h = std::rotl(h ^ (std::uint64_t{half} * kP1), 23) * kP2 + kP3;
-    p += 4;
-  }
-  for (; p < end; ++p)
-    h = std::rotl(h ^ (std::uint64_t{static_cast<unsigned char>(*p)} * kP5), 11) * kP1;
-  h ^= h >> 33;
-  h *= kP2;
-  h ^= h >> 29;
-  h *= kP3;
-  h ^= h >> 32;
-  return h;
+  Xxh64 hash;
+  hash += bytes;
+  return hash.value();
 }
 
 bool is_binary_model_file(std::string_view bytes) {
@@ -744,8 +699,9 @@ LogParameters read_log_parameters(BinaryReader& r, const EventLog& log) {
     if (step.demonstration >= log.demonstration_count() ||
         step.step >= log.demonstration(step.demonstration).size())
       BinaryReader::corrupt("arguments of a step the demonstrations do not have");
-    if (i > 0 && std::pair(out.arguments[i - 1].demonstration, out.arguments[i - 1].step) >=
-                     std::pair(step.demonstration, step.step))
+    if (i > 0 &&
+        std::pair(out.arguments[i - 1].demonstration, out.arguments[i - 1].step) >=
+            std::pair(step.demonstration, step.step))
       BinaryReader::corrupt("arguments out of order");
     step.arguments.resize(r.size(16));
     for (Argument& a : step.arguments) {
@@ -815,7 +771,8 @@ PrefixIndex::Stored model_file_read_index(BinaryReader& r) {
 void model_file_write_statistics(BinaryWriter& w, const ConstraintStatistics& st) {
   w.size(st.demonstrations);
   w.size(st.count_votes.size());
-  for (const auto& votes : st.count_votes) w.array<std::uint64_t>(binary_counts_of(votes));
+  for (const auto& votes : st.count_votes)
+    w.array<std::uint64_t>(binary_counts_of(votes));
   w.size(st.instances.size());
   for (const auto& i : st.instances) {
     w.size(i.support);
@@ -973,11 +930,13 @@ std::string save_model_file_binary(const Model& model) {
 
 Model load_model_file_binary(std::string_view bytes, const std::string& file) {
   if (!is_binary_model_file(bytes))
-    refuse_model_file(file, "not a precon binary model file (its first bytes are not "
-                            "the format's)");
+    refuse_model_file(file,
+                      "not a precon binary model file (its first bytes are not "
+                      "the format's)");
   if (bytes.size() < kBinaryModelHeader)
-    refuse_model_file(file, "the binary model file ends within its header: it was cut "
-                            "short; save it again with 'precon learn'");
+    refuse_model_file(file,
+                      "the binary model file ends within its header: it was cut "
+                      "short; save it again with 'precon learn'");
   const auto version = header_field<std::uint32_t>(bytes, kBinaryModelMagic.size());
   if (version == 0 || version > kBinaryModelVersion)
     refuse_model_file(file, "binary model format version " + std::to_string(version) +
@@ -985,19 +944,21 @@ Model load_model_file_binary(std::string_view bytes, const std::string& file) {
                                 std::to_string(kBinaryModelVersion) +
                                 "); upgrade precon");
   if (header_field<std::uint32_t>(bytes, 12) != kByteOrderMark)
-    refuse_model_file(file, "the binary model file was written on a machine of another "
-                            "byte order; save it as JSON there (precon learn -o m.json)");
+    refuse_model_file(file,
+                      "the binary model file was written on a machine of another "
+                      "byte order; save it as JSON there (precon learn -o m.json)");
   const auto size = header_field<std::uint64_t>(bytes, kPayloadSizeAt);
   std::string_view payload = bytes.substr(kBinaryModelHeader);
   if (size != payload.size())
-    refuse_model_file(file, "the binary model file has " + std::to_string(payload.size()) +
-                                " bytes after its header, and its header says " +
-                                std::to_string(size) +
-                                ": it was cut short or added to; save it again with "
-                                "'precon learn'");
+    refuse_model_file(
+        file, "the binary model file has " + std::to_string(payload.size()) +
+                  " bytes after its header, and its header says " + std::to_string(size) +
+                  ": it was cut short or added to; save it again with "
+                  "'precon learn'");
   if (xxh64(payload) != header_field<std::uint64_t>(bytes, kChecksumAt))
-    refuse_model_file(file, "model file checksum does not match its content: the file "
-                            "was modified or corrupted; relearn it with 'precon learn'");
+    refuse_model_file(file,
+                      "model file checksum does not match its content: the file "
+                      "was modified or corrupted; relearn it with 'precon learn'");
   try {
     return model_file_read_payload(payload, file, version >= kBinaryModelVersion);
   } catch (const InputError& e) {

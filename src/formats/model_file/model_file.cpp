@@ -16,6 +16,7 @@
 #include "util/files.hpp"
 #include "util/huge_pages.hpp"
 #include "util/strings.hpp"
+#include "util/xxh64.hpp"
 
 namespace precon {
 namespace {
@@ -95,7 +96,7 @@ class DemonstrationTexts {
 
 // Writes `root` with a "demonstrations" array spliced in at its place among
 // the keys, exactly as nlohmann::json would dump the whole object (compact,
-// or with 2-space indentation), into `out`: a string, or an Fnv1a for the
+// or with 2-space indentation), into `out`: a string, or an Xxh64 for the
 // checksum. A model's demonstrations are most of its size, and a json value
 // per demonstration costs more than learning them. `demonstrations` has
 // size() and write(out, d), which writes demonstration d as a JSON string.
@@ -245,20 +246,11 @@ std::string save_model(const Model& model) {
               {"behaviors", behaviors},
               {"learned", learned_json(model)},
               {"constraint_statistics", statistics_json(Constraints::count(model))}};
-  // A model with told facts needs a reader that knows them (version 4): an
-  // older one would refuse it rather than drop what the teacher said.
-  if (!task.told.empty()) {
-    out["version"] = kModelFormatVersionWithTold;
-    out["told"] = told_json(task.told);
-  } else {
-    out["version"] = kModelFormatVersionWithoutTold;
-  }
-  // Parameters, objects and states need a reader that knows them (version
-  // 5): an older one refuses the file rather than drop them.
-  if (model.has_parameters()) {
-    out["version"] = kModelFormatVersion;
-    out["parameters"] = parameters_json(model);
-  }
+  // Version 6 for every model: its checksum is XXH64, which a precon older
+  // than version 6 cannot check, so it refuses the file as newer than it
+  // reads (as it would refuse told facts or parameters it does not know).
+  if (!task.told.empty()) out["told"] = told_json(task.told);
+  if (model.has_parameters()) out["parameters"] = parameters_json(model);
   // The case IDs of a log's demonstrations, in their order: optional, and
   // read by no older precon (it ignores a key it does not know, which the
   // checksum still covers), which learns the same model without them.
@@ -270,7 +262,7 @@ std::string save_model(const Model& model) {
     out["cases"] = std::move(cases);
   }
   DemonstrationTexts demonstrations(model);
-  Fnv1a hash;
+  detail::Xxh64 hash;
   write_model_object(hash, out, demonstrations, /*pretty=*/false);
   out["checksum"] = hash.hex();
   // Sized up front: a model file is as large as its log, and growing the

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <deque>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,11 +30,11 @@
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/told.hpp"
-#include <nlohmann/json.hpp>
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
 #include "task/log_reader.hpp"
 #include "util/strings.hpp"
+#include "util/xxh64.hpp"
 
 namespace precon {
 namespace model_reading {
@@ -265,15 +266,24 @@ class ModelText {
     return demonstrations_error_;
   }
 
-  // FNV-1a over the compact, key-sorted JSON of every member but
-  // "checksum": what save_model computes over what it writes.
-  [[nodiscard]] std::string checksum() const {
+  // The checksum over the compact, key-sorted JSON of every member but
+  // "checksum", what save_model computes over what it writes: FNV-1a in
+  // versions 1 to 5, XXH64 from version 6 (a byte at a time against 32 a
+  // round: a tenth of loading, against about 1%).
+  [[nodiscard]] std::string checksum(int version) const {
+    if (version >= kModelFormatVersionXxh64) return checksum_by<detail::Xxh64>();
+    return checksum_by<Fnv1a>();
+  }
+
+ private:
+  template <class Hash>
+  [[nodiscard]] std::string checksum_by() const {
     std::vector<const Member*> sorted;
     for (const Member& m : members_)
       if (m.key != "checksum") sorted.push_back(&m);
     std::sort(sorted.begin(), sorted.end(),
               [](const Member* a, const Member* b) { return a->key < b->key; });
-    Fnv1a hash;
+    Hash hash;
     hash += '{';
     for (std::size_t i = 0; i < sorted.size(); ++i) {
       if (i > 0) hash += ',';
@@ -289,7 +299,6 @@ class ModelText {
     return hash.hex();
   }
 
- private:
   // The array of strings of "demonstrations", kept as views; anything else
   // there is an error kept for its turn (after format and version).
   void read_demonstrations(JsonReader& reader) {
@@ -502,9 +511,10 @@ std::vector<BehaviorSpec> read_behaviors(JsonReader& reader) {
               (has_id ? "\"amounts\"" : "\"id\""),
           reader.location(at));
     if (empty_at)
-      throw InputError("behavior '" + printable(spec.id) +
-                           "': \"amounts\" is empty: expected at least one allowed amount",
-                       reader.location(*empty_at));
+      throw InputError(
+          "behavior '" + printable(spec.id) +
+              "': \"amounts\" is empty: expected at least one allowed amount",
+          reader.location(*empty_at));
     if (zero_at)
       throw InputError("behavior '" + printable(spec.id) +
                            "': an allowed amount must be greater than 0, got 0",
@@ -570,7 +580,8 @@ ToldFacts read_told(JsonReader& reader) {
         group.behaviors = names(key);
         groups.push_back(std::move(group));
       });
-      (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
+      (key == "alternatives" ? told.alternatives : told.not_alternatives) =
+          std::move(groups);
     } else {
       facts.fail("unknown key '" + printable(key) + "'");
     }
@@ -787,7 +798,7 @@ int check_header(const ModelText& file) {
   const int version = read_version(file, *version_field);
   if (const auto& error = file.demonstrations_error()) throw *error;
   const Member* checksum = file.find("checksum");
-  if (checksum == nullptr || checksum->canonical != "\"" + file.checksum() + "\"")
+  if (checksum == nullptr || checksum->canonical != "\"" + file.checksum(version) + "\"")
     throw InputError(
         "model file checksum does not match its content: the file was modified or "
         "corrupted; relearn it with 'precon learn'",
@@ -853,10 +864,12 @@ void read_cases(JsonReader& reader, EventLog& log) {
   Fields list(reader, "\"cases\"");
   list.list([&] { cases.push_back(list.string()); });
   if (cases.size() != log.demonstration_count())
-    throw InputError("malformed model file: \"cases\": expected one case ID per "
-                     "demonstration (" + std::to_string(log.demonstration_count()) +
-                         "), got " + std::to_string(cases.size()),
-                     at);
+    throw InputError(
+        "malformed model file: \"cases\": expected one case ID per "
+        "demonstration (" +
+            std::to_string(log.demonstration_count()) + "), got " +
+            std::to_string(cases.size()),
+        at);
   log.set_case_ids(cases);
 }
 
@@ -1031,8 +1044,10 @@ void read_parameters(const ModelText& file, const Member& member, LoggedTask& lo
           ParameterSpec parameter;
           parameter.name = p.at("name").get<std::string>();
           const std::string kind = p.at("kind").get<std::string>();
-          if (kind != "object" && kind != "number") throw malformed("unknown kind '" + kind + "'");
-          parameter.kind = kind == "object" ? ParameterKind::object : ParameterKind::number;
+          if (kind != "object" && kind != "number")
+            throw malformed("unknown kind '" + kind + "'");
+          parameter.kind =
+              kind == "object" ? ParameterKind::object : ParameterKind::number;
           if (p.contains("category")) {
             for (const auto& [key, v] : p.at("category").items())
               parameter.category[key] = v.get<std::string>();
@@ -1060,7 +1075,8 @@ void read_parameters(const ModelText& file, const Member& member, LoggedTask& lo
     const auto& specs = task.catalogue.behaviors();
     for (const auto& entry : value.at("demonstrations")) {
       const std::size_t d = entry.at(0).get<std::size_t>();
-      if (d >= log.demonstration_count()) throw malformed("no demonstration " + std::to_string(d));
+      if (d >= log.demonstration_count())
+        throw malformed("no demonstration " + std::to_string(d));
       Demonstration demo = parse_demonstration(entry.at(1).get<std::string>(), at);
       auto steps = log.demonstration(d);
       bool same = steps.size() == demo.steps.size();
@@ -1074,9 +1090,11 @@ void read_parameters(const ModelText& file, const Member& member, LoggedTask& lo
                         " does not have the steps of the file's demonstration");
       for (std::size_t i = 0; i < demo.steps.size(); ++i) {
         if (!demo.steps[i].arguments.empty())
-          logged.parameters.arguments.push_back({d, i, std::move(demo.steps[i].arguments)});
+          logged.parameters.arguments.push_back(
+              {d, i, std::move(demo.steps[i].arguments)});
       }
-      if (!demo.states.empty()) logged.parameters.states.push_back({d, std::move(demo.states)});
+      if (!demo.states.empty())
+        logged.parameters.states.push_back({d, std::move(demo.states)});
     }
   } catch (const nlohmann::json::exception& e) {
     throw malformed(std::string("expected behaviors, objects and demonstrations (") +
@@ -1130,7 +1148,8 @@ Model read_model(const ModelText& file) {
     assembled = assemble_stored(file, *learned, logged);
     if (!assembled) ++relearned_on_load;
   }
-  Model model = assembled ? std::move(*assembled) : learn_located(file, std::move(logged));
+  Model model =
+      assembled ? std::move(*assembled) : learn_located(file, std::move(logged));
   if (learned != nullptr) {
     nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
     if (learned->canonical != expected.dump()) inconsistent_learned(file, *learned);
@@ -1149,14 +1168,23 @@ Model read_model(const ModelText& file) {
 
 namespace detail {
 std::string model_checksum(std::string_view model_json) {
-  return model_reading::ModelText(model_json, "model.json").checksum();
+  const model_reading::ModelText file(model_json, "model.json");
+  // By the file's version, read leniently: one that is not a whole number
+  // has the checksum of the versions before 6, and fails at its version.
+  int version = 0;
+  if (const auto* field = file.find("version")) {
+    const std::string& text = field->canonical;
+    (void)std::from_chars(text.data(), text.data() + text.size(), version);
+  }
+  return file.checksum(version);
 }
 std::size_t models_relearned_on_load() { return model_reading::relearned_on_load.load(); }
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
   // Known by its first bytes, whatever its name (docs/formats.md).
-  if (detail::is_binary_model_file(text)) return detail::load_model_file_binary(text, file);
+  if (detail::is_binary_model_file(text))
+    return detail::load_model_file_binary(text, file);
   return model_reading::read_model(model_reading::ModelText(text, file));
 }
 
