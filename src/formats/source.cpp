@@ -34,9 +34,11 @@ bool looks_like_model_file(std::string_view text, const std::string& path) {
 // binary model file is read where it lies instead of copied first.
 class MappedFile {
  public:
-  explicit MappedFile(const InputFile& file) : size_(static_cast<std::size_t>(file.size())) {
+  explicit MappedFile(const InputFile& file)
+      : size_(static_cast<std::size_t>(file.size())) {
     if (size_ == 0) return;
-    void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd(), 0);
+    void* at =
+        ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd(), 0);
     if (at != MAP_FAILED) data_ = at;
   }
   MappedFile(const MappedFile&) = delete;
@@ -46,7 +48,8 @@ class MappedFile {
   }
   // Empty when it could not be mapped (then the file is read as any other).
   [[nodiscard]] std::string_view bytes() const {
-    return data_ == nullptr ? std::string_view() : std::string_view(static_cast<const char*>(data_), size_);
+    return data_ == nullptr ? std::string_view()
+                            : std::string_view(static_cast<const char*>(data_), size_);
   }
 
  private:
@@ -71,10 +74,24 @@ std::shared_ptr<const Model> load_mapped_binary_model(const std::string& path) {
   return std::make_shared<const Model>(load_model(mapped.bytes(), path));
 }
 
+// The model of a JSON model file named `path` (*.json), loaded from its
+// mapping: copying 18 MB into fresh pages was a tenth of loading one. The
+// model keeps no view of the text. nullptr when it cannot be mapped (a
+// pipe, an empty file): then it is read as any other.
+std::shared_ptr<const Model> load_mapped_json_model(const std::string& path) {
+  if (path == "-" || !path.ends_with(".json")) return nullptr;
+  InputFile file(path);
+  if (!file.regular()) return nullptr;
+  MappedFile mapped(file);
+  if (mapped.bytes().empty()) return nullptr;
+  return load_source_text(mapped.bytes(), path);
+}
+
 }  // namespace
 
 std::shared_ptr<const Model> load_source(const std::string& path) {
   if (auto model = load_mapped_binary_model(path)) return model;
+  if (auto model = load_mapped_json_model(path)) return model;
   return load_source_text(read_file(path), path);
 }
 
