@@ -396,7 +396,7 @@ TEST_F(Cli, LearnWritesAModelThatEveryCommandAcceptsWithIdenticalResults) {
   ASSERT_EQ(learned.exit_code, 0) << learned.err;
   auto j = nlohmann::json::parse(test::read_text(model));
   EXPECT_EQ(j["format"], "precon-model");
-  EXPECT_EQ(j["version"], 3);
+  EXPECT_EQ(j["version"], kModelFormatVersion);
   EXPECT_TRUE(j.contains("constraint_statistics"));
   for (const std::string args :
        {"run {} --seed 3", "run {} --helper '0: B(2)' --format json", "graph {}",
