@@ -36,7 +36,10 @@ rc::Gen<std::string> gen_log_text(bool with_mistakes) {
       "LongBehaviorName_2(3/4)"};
   if (with_mistakes) {
     for (const char* bad : {"(", ")", "F(", "F()", "F(0)", "F(-1)", "A+B", "2x", "F(1/0)",
-                            "F)", "\xff", "St(1", "F(2)G"}) {
+                            "F)", "\xff", "St(1", "F(2)G",
+                            // After a bare ID and blanks, one step with it
+                            // ("F (2)"); after any other step, an error.
+                            "(2)", "(1/2)"}) {
       pieces.emplace_back(bad);
     }
   }
@@ -209,7 +212,7 @@ TEST(ModelFile, ReadsVersionOneFiles) {
   Model model = Model::learn(
       parse_task_text("F(2) St(1)\nSt(1) F(2)\nF(2) St(1) St(1)\n", "t.txt"));
   auto v1 = nlohmann::json::parse(save_model(model));
-  EXPECT_EQ(v1["version"], kModelFormatVersionWithoutTold);
+  EXPECT_EQ(v1["version"], kModelFormatVersion);
   EXPECT_FALSE(v1["learned"]["units"][0].contains("branches"));
   v1["version"] = 1;
   v1["learned"] = graph_json(model);
