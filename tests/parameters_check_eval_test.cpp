@@ -6,9 +6,9 @@
 // "How eval judges the rules").
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
-
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -168,12 +168,13 @@ TEST_F(CheckFile, ALineReportsAnObjectLeftOut) {
   LearnedTask learned(model);
   Checker checker = learned.checker(Mode::generalize);
   const auto parameters = learned.parameters();
-  const std::string path = write("log.txt",
-                                 "# a sequence a line, states in brackets\n"
-                                 "[duck car box shelf] Open Put(toy=duck, place=box) "
-                                 "Put(toy=car, place=shelf) Close\n"
-                                 "\n"
-                                 "[duck car box shelf] Open Put(toy=duck, place=box) Close\n");
+  const std::string path =
+      write("log.txt",
+            "# a sequence a line, states in brackets\n"
+            "[duck car box shelf] Open Put(toy=duck, place=box) "
+            "Put(toy=car, place=shelf) Close\n"
+            "\n"
+            "[duck car box shelf] Open Put(toy=duck, place=box) Close\n");
   std::string out;
   check_sequences(
       checker, path, CheckFormat::text, std::uint64_t{1} << 20,
@@ -183,10 +184,11 @@ TEST_F(CheckFile, ALineReportsAnObjectLeftOut) {
             std::string::npos)
       << out;
   // A prefix: the car may still be put away.
-  EXPECT_NE(out.find("line 4: generalize check of 3 steps: consistent so far (a prefix: "
-                     "not complete)\nstill to do: car was left out: Put is done for every "
-                     "toy\n"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find("line 4: generalize check of 3 steps: consistent so far (a prefix: "
+               "not complete)\nstill to do: car was left out: Put is done for every "
+               "toy\n"),
+      std::string::npos)
       << out;
 }
 
@@ -287,9 +289,10 @@ TEST(QuantifiedUnit, ItsOccurrencesAreAsManyAsTheToys) {
   }
   const CheckReport left_out = check("[a b box] Open Pick(toy=a) Put(toy=a) Close");
   EXPECT_TRUE(left_out.consistent) << check_text(left_out);
-  EXPECT_NE(check_text(left_out).find("still to do: b was left out: Pick is done for every "
-                                      "toy; b was left out: Put is done for every toy\n"),
-            std::string::npos)
+  EXPECT_NE(
+      check_text(left_out).find("still to do: b was left out: Pick is done for every "
+                                "toy; b was left out: Put is done for every toy\n"),
+      std::string::npos)
       << check_text(left_out);
 }
 
@@ -386,8 +389,8 @@ RC_GTEST_PROP(EvalParameters, TheHiddenRulesPredictEveryChoiceTheyMake, ()) {
   std::vector<std::size_t> held;
   for (std::size_t d = 0; d < n; ++d) held.push_back(d);
   const ParameterModel& hidden = g.hidden();
-  const ParameterEvaluation oracle = evaluate_parameters(
-      task, hidden, held, [&](const Task&) { return hidden; });
+  const ParameterEvaluation oracle =
+      evaluate_parameters(task, hidden, held, [&](const Task&) { return hidden; });
   std::size_t arguments = 0;
   for (const auto& c : oracle.counts) {
     RC_ASSERT(c.predicted <= c.of);
@@ -420,6 +423,116 @@ RC_GTEST_PROP(EvalParameters, TheHiddenRulesPredictEveryChoiceTheyMake, ()) {
   RC_ASSERT(summed == by_kind);
 }
 
+// eval's leave-one-out acceptance of a task with a quantifier (issue 36):
+// a fold judges a quantified behavior's count by what its own
+// demonstrations teach ("every yellow toy"), in the held-out
+// demonstration's scene, not by the others' totals.
+// Whether `r` is about how many times `behavior` is done: an amount
+// ("Put total 2", "Take+Put: Put total 2", docs/cli.md's eval) or the
+// quantifier's ("Put for every toy", "Put once for every toy").
+bool names_count_of(const Rejection& r, const std::string& behavior) {
+  if (r.kind == RejectionKind::amount) {
+    std::string named = r.constraint.substr(0, r.constraint.find(" total "));
+    if (auto colon = named.rfind(": "); colon != std::string::npos)
+      named = named.substr(colon + 2);
+    return named == behavior || named.starts_with(behavior + "#");
+  }
+  return (r.kind == RejectionKind::missing || r.kind == RejectionKind::extra) &&
+         r.constraint.starts_with(behavior + " ");
+}
+
+TEST(EvalQuantified, EveryToyIsAcceptedWhateverTheirNumber) {
+  // 2, 3 and 4 toys: each total differs from the others', and each
+  // demonstration puts every toy away.
+  const Task task = load_task(future_work("toys-box-shelf.yaml"));
+  const EvaluationReport r = evaluate(task);
+  ASSERT_EQ(r.held_out.size(), 3U);
+  for (const HeldOut& h : r.held_out) {
+    EXPECT_TRUE(h.verdicts.generalize.accepted)
+        << "demonstration " << h.demonstration << ": "
+        << (h.verdicts.generalize.reasons.empty()
+                ? std::string()
+                : h.verdicts.generalize.reasons.front().constraint);
+  }
+  EXPECT_EQ(r.modes.generalize.accepted, 3U);
+}
+
+TEST(EvalQuantified, AToyLeftOutIsRejectedForIt) {
+  Task task = load_task(future_work("toys-box-shelf.yaml"));
+  // The third scene has four toys; its last Put (the frog) is dropped.
+  std::vector<Step>& steps = task.demonstrations.at(2).steps;
+  auto frog = std::find_if(steps.begin(), steps.end(), [](const Step& s) {
+    return !s.arguments.empty() && s.arguments.front().value == "frog";
+  });
+  ASSERT_NE(frog, steps.end());
+  steps.erase(frog);
+  const EvaluationReport r = evaluate(task);
+  const Verdict& third = r.held_out.at(2).verdicts.generalize;
+  EXPECT_FALSE(third.accepted);
+  ASSERT_EQ(third.reasons.size(), 1U);
+  EXPECT_EQ(third.reasons.front().kind, RejectionKind::missing);
+  EXPECT_EQ(third.reasons.front().constraint, "Put for every toy");
+  EXPECT_EQ(third.reasons.front().did, "leaves frog out");
+}
+
+TEST(EvalQuantified, ATaskWithoutParametersIsJudgedByItsAmounts) {
+  const Task task = parse_task_text("A B B C\nA B C\nA B B B C\n", "t.txt");
+  const EvaluationReport r = evaluate(task);
+  EXPECT_LT(r.modes.generalize.accepted, 3U);
+}
+
+// Over generated tasks (Put once for every item of a kind and color in the
+// scene, from one to all of the items): a held-out demonstration, which
+// does every such item, is never rejected for Put's count when the fold
+// learned Put's quantifier; with one of its Puts left out it is rejected.
+RC_GTEST_PROP(EvalQuantified, AHeldOutDemonstrationDoingEveryObjectIsAccepted, ()) {
+  const auto seed = *rc::gen::inRange<std::uint64_t>(1, 1u << 30);
+  const auto objects = *rc::gen::inRange<std::size_t>(8, 13);
+  const auto n = *rc::gen::inRange<std::size_t>(3, 7);
+  ParameterTaskGenerator g(options(objects, 2, 3, n, seed));
+  Task task = g.task();
+  const EvaluationReport whole = evaluate(task);
+  std::size_t quantified = 0;
+  for (const HeldOut& h : whole.held_out) {
+    std::vector<std::size_t> others;
+    for (std::size_t d = 0; d < n; ++d) {
+      if (d != h.demonstration) others.push_back(d);
+    }
+    if (learn_parameters(task_with(task, others)).quantifier("Put") == nullptr) continue;
+    ++quantified;
+    for (const Rejection& reason : h.verdicts.generalize.reasons) {
+      RC_LOG() << h.demonstration << ": " << to_string(reason.kind) << " "
+               << reason.constraint;
+      RC_ASSERT(!names_count_of(reason, "Put"));
+    }
+  }
+  RC_TAG(quantified > 0 ? "a fold learned the quantifier" : "none did");
+  // One Put left out of the first demonstration that has one.
+  for (std::size_t d = 0; d < n; ++d) {
+    std::vector<Step>& steps = task.demonstrations[d].steps;
+    auto put = std::find_if(steps.begin(), steps.end(),
+                            [](const Step& s) { return s.behavior == "Put"; });
+    if (put == steps.end()) continue;
+    const std::string item = put->arguments.front().value;
+    const auto at = static_cast<std::size_t>(put - steps.begin());
+    steps.erase(put);
+    for (auto& state : task.demonstrations[d].states) {
+      if (state.step > at) --state.step;
+    }
+    std::vector<std::size_t> others;
+    for (std::size_t o = 0; o < n; ++o) {
+      if (o != d) others.push_back(o);
+    }
+    const ParameterModel fold = learn_parameters(task_with(task, others));
+    const EvaluationReport left = evaluate(task);
+    RC_LOG() << "left " << item << " out of " << d;
+    if (fold.quantifier("Put") != nullptr) {
+      RC_ASSERT(!left.held_out.at(d).verdicts.generalize.accepted);
+    }
+    break;
+  }
+}
+
 // Through the commands.
 class CheckEvalCli : public test::CliTest {};
 
@@ -435,8 +548,8 @@ TEST_F(CheckEvalCli, CheckFileReportsAsSteps) {
     ASSERT_EQ(lines.exit_code, 0) << lines.err;
     EXPECT_EQ(lines.out, "line 1: " + steps.out) << lines.out;
     EXPECT_NE(lines.out.find("car was left out"), std::string::npos) << lines.out;
-    auto steps_j = run("check " + task + " \"" + sequence + "\" --mode " + mode +
-                       " --format json");
+    auto steps_j =
+        run("check " + task + " \"" + sequence + "\" --mode " + mode + " --format json");
     auto lines_j =
         run("check " + task + " --file " + file + " --mode " + mode + " --format json");
     json expected = json::parse(steps_j.out);
@@ -448,13 +561,15 @@ TEST_F(CheckEvalCli, CheckFileReportsAsSteps) {
 }
 
 TEST_F(CheckEvalCli, ABadLineIsAnErrorAtItsPlaceBeforeAnyOutput) {
-  const std::string file = write("seq.txt",
-                                 "[duck car box shelf] Open Put(toy=duck, place=box) Close\n"
-                                 "[duck box shelf] Open Put(toy=duck, place=car) Close\n");
+  const std::string file =
+      write("seq.txt",
+            "[duck car box shelf] Open Put(toy=duck, place=box) Close\n"
+            "[duck box shelf] Open Put(toy=duck, place=car) Close\n");
   auto r = run("check " + future_work("toys-box-shelf.yaml") + " --file " + file);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "");
-  EXPECT_NE(r.err.find("seq.txt:2:37: car is not kind: place"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("seq.txt:2:37: car is not kind: place"), std::string::npos)
+      << r.err;
   const std::string unread = write("bad.txt", "[duck box Open\n");
   auto u = run("check " + future_work("toys-box-shelf.yaml") + " --file " + unread);
   EXPECT_EQ(u.exit_code, 2);
@@ -490,7 +605,8 @@ TEST_F(CheckEvalCli, AnExportedLogIsCheckedWithItsArguments) {
 
 TEST_F(CheckEvalCli, ALogWithAWrongArgumentIsBroken) {
   const std::string task = future_work("blue-or-yellow-toy.yaml");
-  const std::string file = write("seq.txt", "Find(toy=red_toy) Clean(toy=red_toy) Store\n");
+  const std::string file =
+      write("seq.txt", "Find(toy=red_toy) Clean(toy=red_toy) Store\n");
   auto r = run("check " + task + " --file " + file);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("broken: step 1: Find's toy red_toy is not a toy that is blue or "

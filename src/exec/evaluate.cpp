@@ -12,7 +12,9 @@
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
+#include "precon/exec/parameters.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
 
@@ -208,8 +210,8 @@ void add_reason(std::vector<Rejection>& reasons, RejectionKind kind, std::string
 }
 
 std::vector<Rejection> reasons_of(const CheckReport& report,
-                                  const std::vector<Step>& steps) {
-  std::vector<Rejection> out;
+                                  const std::vector<Step>& steps,
+                                  std::vector<Rejection> out = {}) {
   if (const auto* found = std::get_if<ImitateFindings>(&report.findings)) {
     if (!report.consistent)
       add_reason(out, RejectionKind::diverged, without_step(found->leaves),
@@ -246,6 +248,61 @@ std::vector<Rejection> reasons_of(const CheckReport& report,
 // amounts allowed) and each symbol interned where it is first used, as
 // event_log_of interns the task's steps. Learning it is learning
 // task_with(model.build_task(), keep), without a Step per step.
+// A quantified behavior's object left out or done twice (check_arguments),
+// as a reason of its own: the rule broken, "Put for every toy" ("Put once
+// for every toy"), the same for every held-out demonstration that breaks it
+// (summarize counts them together), and what it did ("leaves duck out").
+// The other argument problems are the predictions' (eval's parameters
+// section), not the acceptance's.
+std::optional<Rejection> quantifier_reason(const ArgumentProblem& problem) {
+  const bool left_out = problem.kind == ArgumentProblemKind::left_out;
+  if (!left_out && problem.kind != ArgumentProblemKind::done_twice) return std::nullopt;
+  // The message ends in check's "... is done for every yellow toy".
+  constexpr std::string_view kEvery = "every ";
+  const auto at = problem.message.rfind(kEvery);
+  const std::string category = at == std::string::npos
+                                   ? problem.parameter
+                                   : problem.message.substr(at + kEvery.size());
+  if (left_out)
+    return Rejection{RejectionKind::missing, problem.behavior + " for every " + category,
+                     "leaves " + problem.value + " out"};
+  return Rejection{RejectionKind::extra, problem.behavior + " once for every " + category,
+                   "does " + problem.behavior + " for " + problem.value + " twice"};
+}
+
+// How generalize judges `demo` when the fold learned quantifiers: its
+// counts of a quantified behavior are the fold's quantifiers' in the
+// demonstration's own scene (Checker::quantify), so one that does every
+// object of the category is accepted whatever their number, and one that
+// leaves one out (or does one twice) is rejected for it.
+Verdict judge_quantified(const std::shared_ptr<const Model>& model,
+                         const std::shared_ptr<const Constraints>& c,
+                         const ParameterModel& parameters, const Task& header,
+                         const Demonstration& demo) {
+  Checker checker(model, c, Mode::generalize);
+  checker.quantify(parameters);
+  CheckReport r = checker.check(demo.steps);
+  std::vector<Rejection> problems;
+  for (const ArgumentProblem& p :
+       check_arguments(parameters, header, demo.steps, demo.states)) {
+    std::optional<Rejection> reason = quantifier_reason(p);
+    if (!reason) continue;
+    if (p.kind == ArgumentProblemKind::left_out) {
+      r.complete = false;
+    } else {
+      r.consistent = false;
+      if (!r.first_error || p.step + 1 < *r.first_error) r.first_error = p.step + 1;
+    }
+    if (std::find(problems.begin(), problems.end(), *reason) == problems.end())
+      problems.push_back(std::move(*reason));
+  }
+  Verdict v;
+  v.accepted = r.consistent && r.complete;
+  v.first_error = r.first_error;
+  if (!v.accepted) v.reasons = reasons_of(r, demo.steps, std::move(problems));
+  return v;
+}
+
 LoggedTask logged_with(const Model& model, const std::vector<std::size_t>& keep) {
   const EventLog& log = model.event_log();
   LoggedTask out{model.header(), {}};
@@ -372,7 +429,8 @@ class Blocks {
     std::vector<ShardRelevance> relevance;
     for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
     std::optional<ShardPlan> plan = plan_of(relevance);
-    if (!plan || !all_) return Model::learn(logged_with(model_, demonstrations_of(chosen)));
+    if (!plan || !all_)
+      return Model::learn(logged_with(model_, demonstrations_of(chosen)));
     const bool same_removed =
         removed_behaviors(plan->removed) == removed_behaviors(all_->removed);
     std::vector<ShardNeighbours> own_neighbours;
@@ -417,6 +475,16 @@ class Blocks {
 
   [[nodiscard]] std::size_t size() const { return shards_.size(); }
 
+  // The demonstrations (0-based, increasing) of blocks `chosen`.
+  [[nodiscard]] std::vector<std::size_t> demonstrations_of(
+      const std::vector<std::size_t>& chosen) const {
+    std::vector<std::size_t> out;
+    for (std::size_t b : chosen) {
+      for (std::size_t d = cuts_[b]; d < cuts_[b + 1]; ++d) out.push_back(d);
+    }
+    return out;
+  }
+
  private:
   // The plan of round 1 with the model's own header: every block has the
   // model's catalogue, which a catalogue rebuilt from the blocks lists in
@@ -443,7 +511,8 @@ class Blocks {
     std::size_t start = 0;
     const std::size_t first = cuts_[chosen.front()];
     for (std::size_t b : chosen) {
-      parts.push_back({&block_models_[b], same, statistics_[b], start, at_positions(b, first)});
+      parts.push_back(
+          {&block_models_[b], same, statistics_[b], start, at_positions(b, first)});
       start += cuts_[b + 1] - cuts_[b];
     }
     return detail::statistics_of_union(units_.size(), parts);
@@ -504,19 +573,10 @@ class Blocks {
       }
     }
     if (missing == chosen.size()) return PrefixIndex::Subset::first(cuts_[chosen.size()]);
-    const bool one_out = chosen.size() + 1 == shards_.size() &&
-                         cuts_[missing + 1] - cuts_[missing] == 1;
+    const bool one_out =
+        chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1;
     if (!one_out) return std::nullopt;
     return PrefixIndex::Subset::without(cuts_[missing]);
-  }
-
-  [[nodiscard]] std::vector<std::size_t> demonstrations_of(
-      const std::vector<std::size_t>& chosen) const {
-    std::vector<std::size_t> out;
-    for (std::size_t b : chosen) {
-      for (std::size_t d = cuts_[b]; d < cuts_[b + 1]; ++d) out.push_back(d);
-    }
-    return out;
   }
 
   const Model& model_;
@@ -543,16 +603,35 @@ class Blocks {
 
 // A model learned from some of the demonstrations, and its constraints:
 // what the others are judged against.
+//
+// For a task with parameters, also what the fold's demonstrations teach of
+// them (learn_parameters on the fold's own: a quantifier the others show),
+// with which generalize judges a quantified behavior's count.
 class Fold {
  public:
   Fold(Model learned, const ConstraintOptions& options)
       : model_(std::make_shared<const Model>(std::move(learned))),
         constraints_(LearnedTask(model_).constraints(options)) {}
+  Fold(Model learned, const ConstraintOptions& options, const Task& task,
+       const std::vector<std::size_t>& demonstrations)
+      : Fold(std::move(learned), options) {
+    parameters_ = learn_parameters(task_with(task, demonstrations));
+    task_ = &task;
+  }
 
-  [[nodiscard]] ByMode<Verdict> judge(const std::vector<Step>& steps) const {
+  // Demonstration d of the model (`task_`'s, with its arguments, when there
+  // are parameters).
+  [[nodiscard]] ByMode<Verdict> judge(const Model& model, std::size_t d) const {
     ByMode<Verdict> out;
-    for (Mode mode : {Mode::imitate, Mode::generalize})
-      out[mode] = precon::judge(model_, *constraints_, steps, mode);
+    const std::vector<Step> steps =
+        task_ != nullptr ? task_->demonstrations.at(d).steps : steps_of(model, d);
+    out.imitate = precon::judge(model_, *constraints_, steps, Mode::imitate);
+    if (task_ != nullptr && !parameters_.quantifiers.empty()) {
+      out.generalize = judge_quantified(model_, constraints_, parameters_, *task_,
+                                        task_->demonstrations.at(d));
+    } else {
+      out.generalize = precon::judge(model_, *constraints_, steps, Mode::generalize);
+    }
     return out;
   }
   [[nodiscard]] ConstraintCounts counts() const {
@@ -562,6 +641,8 @@ class Fold {
  private:
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Constraints> constraints_;
+  ParameterModel parameters_;
+  const Task* task_ = nullptr;  // with parameters only
 };
 
 // Where the blocks are cut: at each held-out demonstration and after it,
@@ -615,6 +696,16 @@ class Evaluation {
     if (options_.progress) options_.progress(done_, total_);
   }
 
+  // The fold of blocks `chosen`; with what its demonstrations teach of
+  // parameters when the task has them.
+  [[nodiscard]] Fold fold_of(const std::vector<std::size_t>& chosen) {
+    Model learned = blocks_->learn(chosen);
+    if (!model_.has_parameters()) return Fold(std::move(learned), options_.constraints);
+    if (!task_) task_ = model_.build_task();
+    return Fold(std::move(learned), options_.constraints, *task_,
+                blocks_->demonstrations_of(chosen));
+  }
+
   void leave_out(std::size_t d) {
     // Every block but d's own.
     const std::size_t own = blocks_->starting_at(d);
@@ -622,8 +713,8 @@ class Evaluation {
     for (std::size_t b = 0; b < blocks_->size(); ++b) {
       if (b != own) chosen.push_back(b);
     }
-    Fold fold(blocks_->learn(chosen), options_.constraints);
-    report_.held_out.push_back(HeldOut{d, fold.judge(steps_of(model_, d))});
+    Fold fold = fold_of(chosen);
+    report_.held_out.push_back(HeldOut{d, fold.judge(model_, d)});
     ++done_;
     tick();
   }
@@ -632,12 +723,12 @@ class Evaluation {
     // The blocks before the one that starts at `size`.
     std::vector<std::size_t> chosen(blocks_->starting_at(size));
     for (std::size_t b = 0; b < chosen.size(); ++b) chosen[b] = b;
-    Fold fold(blocks_->learn(chosen), options_.constraints);
+    Fold fold = fold_of(chosen);
     CurvePoint point;
     point.demonstrations = size;
     point.checked = later(report_.demonstrations, size, options_.max_held_out);
     for (std::size_t d : point.checked) {
-      ByMode<Verdict> v = fold.judge(steps_of(model_, d));
+      ByMode<Verdict> v = fold.judge(model_, d);
       for (Mode mode : {Mode::imitate, Mode::generalize})
         point.accepted[mode] += v[mode].accepted ? 1 : 0;
     }
@@ -673,6 +764,8 @@ class Evaluation {
   const Model& model_;
   const EvaluateOptions& options_;
   std::optional<Blocks> blocks_;
+  // The model's task with its arguments and scenes (parameters only).
+  std::optional<Task> task_;
   EvaluationReport report_;
   std::size_t done_ = 0;
   std::size_t total_ = 0;
