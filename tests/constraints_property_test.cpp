@@ -17,6 +17,8 @@
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/present/explain.hpp"
+#include "precon/util/error.hpp"
 #include "tests/own_demonstrations.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
@@ -474,9 +476,8 @@ std::string check_missing(const std::string& demonstrations, const SessionState&
 }
 
 bool has_warning(const SessionState& state, const std::string& part) {
-  return std::any_of(state.warnings.begin(), state.warnings.end(), [&](const auto& w) {
-    return w.find(part) != std::string::npos;
-  });
+  return std::any_of(state.warnings.begin(), state.warnings.end(),
+                     [&](const auto& w) { return w.find(part) != std::string::npos; });
 }
 
 // The property's failing case (RapidCheck, 1 run in about 40): b3 → b1 → b0
@@ -589,7 +590,8 @@ RC_GTEST_PROP(Planner, WithHelpersInterruptingAnywhereNoRequiredStepIsLeftUndone
       robot_does(session);
     }
   }
-  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 1000; ++guard) {
+  for (int guard = 0; session.outcome() == Outcome::in_progress && guard < 1000;
+       ++guard) {
     note_forced();
     robot_does(session);
   }
@@ -698,6 +700,46 @@ RC_GTEST_PROP(Check, ASequenceMissingAnInstanceNamesIt, ()) {
   steps.pop_back();
   CheckReport r = check_generalize(*model, c, steps);
   RC_ASSERT(!r.complete);
+}
+
+// A view of an instance log (its first few demonstrations, or those but
+// one: eval's folds) shows exactly those of its log, in order, with their
+// steps; and the constraints learned with the demonstrations given are
+// those learned counting them (the model's own given as a view of all).
+RC_GTEST_PROP(ConstraintModel, AnInstanceLogViewShowsItsDemonstrations, ()) {
+  const Task task = parse_task_text(*test::random_demonstrations({6, 12, 8, 3}), "t.txt");
+  const Model model = Model::learn(task);
+  const Constraints counted = Constraints::learn(model);
+  auto base = std::make_shared<const InstanceLog>(counted.demonstrations());
+  const std::size_t n = base->size();
+  const auto count = *rc::gen::inRange<std::size_t>(0, n + 1);
+  const bool skip = count > 0 && *rc::gen::arbitrary<bool>();
+  const std::size_t skipped =
+      skip ? *rc::gen::inRange<std::size_t>(0, count) : InstanceLog::kNoSkip;
+  const InstanceLog view = InstanceLog::subset(base, count, skipped);
+  std::vector<std::size_t> kept;
+  for (std::size_t d = 0; d < count; ++d) {
+    if (d != skipped) kept.push_back(d);
+  }
+  RC_ASSERT(view.size() == kept.size());
+  std::size_t steps = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const auto shown = view[i];
+    const auto original = (*base)[kept[i]];
+    RC_ASSERT(std::equal(shown.begin(), shown.end(), original.begin(), original.end()));
+    steps += original.size();
+  }
+  RC_ASSERT(view.step_count() == steps);
+  RC_ASSERT_THROWS_AS(InstanceLog::subset(base, n + 1), InternalError);
+  const Constraints given = Constraints::learn(model, Constraints::count(model), {},
+                                               InstanceLog::subset(base, n));
+  RC_ASSERT(explain_text(model, given) == explain_text(model, counted));
+  RC_ASSERT(given.demonstrations().size() == n);
+  if (n > 1) {
+    RC_ASSERT_THROWS_AS(Constraints::learn(model, Constraints::count(model), {},
+                                           InstanceLog::subset(base, n, 0)),
+                        InternalError);
+  }
 }
 
 }  // namespace

@@ -381,6 +381,13 @@ bool same_behaviors(const Catalogue& a, const Catalogue& b) {
 // held-out demonstration broke), when the fold's blocks are counted again
 // under its own. What is left per fold is the concatenation, the prefix
 // index and the constraints.
+// A fold's model, and its demonstrations as instances when they are known
+// without counting them again (Constraints::learn with them given).
+struct FoldModel {
+  Model model;
+  std::optional<InstanceLog> instances;
+};
+
 class Blocks {
  public:
   // `cuts`: increasing, the first 0 and the last the number of
@@ -414,6 +421,11 @@ class Blocks {
     }
     whole_ = assemble_shards(*all_, units_, shards, logs);
     edge_steps_ = whole_->prefix_index().edge_steps();
+    std::vector<std::size_t> every(shards_.size());
+    for (std::size_t b = 0; b < every.size(); ++b) every[b] = b;
+    whole_statistics_ = statistics_of(every);
+    whole_instances_ = std::make_shared<const InstanceLog>(
+        Constraints::learn(*whole_, whole_statistics_, {}).demonstrations());
   }
 
   // The block that starts at demonstration d.
@@ -424,13 +436,15 @@ class Blocks {
   }
 
   // The model Model::learn gives for the demonstrations of blocks `chosen`
-  // (increasing) in order, as eval learned each fold before (logged_with).
-  [[nodiscard]] Model learn(const std::vector<std::size_t>& chosen) const {
+  // (increasing) in order, as eval learned each fold before (logged_with);
+  // with its demonstrations as instances when they are a view of the whole
+  // model's.
+  [[nodiscard]] FoldModel learn(const std::vector<std::size_t>& chosen) const {
     std::vector<ShardRelevance> relevance;
     for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
     std::optional<ShardPlan> plan = plan_of(relevance);
     if (!plan || !all_)
-      return Model::learn(logged_with(model_, demonstrations_of(chosen)));
+      return {Model::learn(logged_with(model_, demonstrations_of(chosen))), std::nullopt};
     const bool same_removed =
         removed_behaviors(plan->removed) == removed_behaviors(all_->removed);
     std::vector<ShardNeighbours> own_neighbours;
@@ -458,7 +472,8 @@ class Blocks {
         logs.push_back(&own_logs.back());
       }
     }
-    if (!reuse) return assemble_shards(*plan, std::move(units), shards, logs);
+    if (!reuse)
+      return {assemble_shards(*plan, std::move(units), shards, logs), std::nullopt};
     // The fold's demonstrations normalize as they do in the whole log: its
     // prefix index is the whole one's restricted to them, when they are
     // all but one or the first few.
@@ -470,7 +485,10 @@ class Blocks {
       };
     }
     Model fold = assemble_shards(*plan, std::move(units), shards, logs, index_of);
-    return fold.with_constraint_statistics(statistics_of(chosen));
+    ConstraintStatistics statistics = statistics_of(chosen);
+    std::optional<InstanceLog> instances;
+    if (subset && same_instances(statistics)) instances = instances_of(*subset, chosen);
+    return {fold.with_constraint_statistics(std::move(statistics)), std::move(instances)};
   }
 
   [[nodiscard]] std::size_t size() const { return shards_.size(); }
@@ -561,6 +579,30 @@ class Blocks {
     return at_positions_.emplace(key, std::move(out)).first->second;
   }
 
+  // Whether a fold with these statistics has the whole model's instances:
+  // as many of each unit (Constraints numbers them by unit, then
+  // occurrence), so that, with the same units, each of its demonstrations
+  // is the same instances as in the whole model.
+  [[nodiscard]] bool same_instances(const ConstraintStatistics& fold) const {
+    auto most = [](const ConstraintStatistics& s, std::size_t u) -> std::size_t {
+      if (u >= s.count_votes.size() || s.count_votes[u].empty()) return 0;
+      return s.count_votes[u].size() - 1;
+    };
+    for (std::size_t u = 0; u < units_.size(); ++u) {
+      if (most(fold, u) != most(whole_statistics_, u)) return false;
+    }
+    return true;
+  }
+
+  // The fold's demonstrations as instances: the whole model's, its first
+  // few or all but one, as a view (no pass over the steps).
+  [[nodiscard]] InstanceLog instances_of(const PrefixIndex::Subset& subset,
+                                         const std::vector<std::size_t>& chosen) const {
+    if (const auto out = subset.left_out())
+      return InstanceLog::subset(whole_instances_, whole_instances_->size(), *out);
+    return InstanceLog::subset(whole_instances_, cuts_[chosen.size()]);
+  }
+
   // Blocks `chosen` (increasing) as a subset of the demonstrations: the
   // first blocks, or all but a block of one demonstration.
   [[nodiscard]] std::optional<PrefixIndex::Subset> subset_of(
@@ -596,6 +638,10 @@ class Blocks {
   // restricting its prefix index to a fold needs.
   std::optional<Model> whole_;
   PrefixIndex::EdgeSteps edge_steps_;
+  // Its constraint statistics and demonstrations as instances, what a
+  // fold with the same instances views.
+  ConstraintStatistics whole_statistics_;
+  std::shared_ptr<const InstanceLog> whole_instances_;
   // at_positions by (block, first demonstration), counted when first asked.
   mutable std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>>
       at_positions_;
@@ -609,10 +655,10 @@ class Blocks {
 // with which generalize judges a quantified behavior's count.
 class Fold {
  public:
-  Fold(Model learned, const ConstraintOptions& options)
-      : model_(std::make_shared<const Model>(std::move(learned))),
-        constraints_(LearnedTask(model_).constraints(options)) {}
-  Fold(Model learned, const ConstraintOptions& options, const Task& task,
+  Fold(FoldModel learned, const ConstraintOptions& options)
+      : model_(std::make_shared<const Model>(std::move(learned.model))),
+        constraints_(constraints_of(model_, std::move(learned.instances), options)) {}
+  Fold(FoldModel learned, const ConstraintOptions& options, const Task& task,
        const std::vector<std::size_t>& demonstrations)
       : Fold(std::move(learned), options) {
     parameters_ = learn_parameters(task_with(task, demonstrations));
@@ -639,6 +685,18 @@ class Fold {
   }
 
  private:
+  // As LearnedTask learns them (from the model's statistics), the
+  // instances given when they are known.
+  static std::shared_ptr<const Constraints> constraints_of(
+      const std::shared_ptr<const Model>& model, std::optional<InstanceLog> instances,
+      const ConstraintOptions& options) {
+    const ConstraintStatistics* statistics = model->constraint_statistics();
+    if (!instances || statistics == nullptr)
+      return LearnedTask(model).constraints(options);
+    return std::make_shared<const Constraints>(
+        Constraints::learn(*model, *statistics, options, std::move(*instances)));
+  }
+
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Constraints> constraints_;
   ParameterModel parameters_;
@@ -699,7 +757,7 @@ class Evaluation {
   // The fold of blocks `chosen`; with what its demonstrations teach of
   // parameters when the task has them.
   [[nodiscard]] Fold fold_of(const std::vector<std::size_t>& chosen) {
-    Model learned = blocks_->learn(chosen);
+    FoldModel learned = blocks_->learn(chosen);
     if (!model_.has_parameters()) return Fold(std::move(learned), options_.constraints);
     if (!task_) task_ = model_.build_task();
     return Fold(std::move(learned), options_.constraints, *task_,

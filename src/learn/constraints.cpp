@@ -76,6 +76,27 @@ void InstanceLog::reserve(std::size_t steps, std::size_t demonstrations) {
   starts_.reserve(demonstrations + 1);
 }
 
+InstanceLog InstanceLog::subset(std::shared_ptr<const InstanceLog> base,
+                                std::size_t count, std::size_t skip) {
+  if (!base || count > base->size() || (skip != kNoSkip && skip >= count))
+    throw InternalError("an instance log subset outside its log");
+  InstanceLog out;
+  // The view's steps: its first `count`'s, less the one skipped (each of
+  // base's demonstrations is a span into its flat steps, in order).
+  std::size_t steps = 0;
+  if (count > 0) {
+    const auto first = (*base)[0];
+    const auto last = (*base)[count - 1];
+    steps = static_cast<std::size_t>(last.data() + last.size() - first.data());
+  }
+  if (skip != kNoSkip) steps -= (*base)[skip].size();
+  out.count_ = count;
+  out.skip_ = skip;
+  out.steps_in_view_ = steps;
+  out.base_ = std::move(base);
+  return out;
+}
+
 namespace {
 
 void check_options(const ConstraintOptions& options) {
@@ -149,6 +170,20 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
   check_fits(model, counts);
   c.make_instances(model, counts);
   c.count_demonstrations(model.unit_log(), nullptr);
+  c.decide(model, counts);
+  return c;
+}
+
+Constraints Constraints::learn(const Model& model, const ConstraintStatistics& counts,
+                               const ConstraintOptions& options,
+                               InstanceLog demonstrations) {
+  Constraints c = with_options(options);
+  check_fits(model, counts);
+  if (demonstrations.size() != model.unit_log().demonstration_count() ||
+      demonstrations.step_count() != model.unit_log().step_count())
+    throw InternalError("the instances given are not the model's demonstrations");
+  c.make_instances(model, counts);
+  c.demonstrations_ = std::move(demonstrations);
   c.decide(model, counts);
   return c;
 }
@@ -883,11 +918,11 @@ std::optional<std::size_t> Constraints::more_to_require(const Precedence& p) con
 
 std::string Constraints::why_habit(const Precedence& p) const {
   const std::string& x = instances_.at(p.before).id;
-  const std::string kept = p.holds == p.together
-                               ? "kept in " + std::to_string(p.holds) + " of " +
-                                     std::to_string(p.together)
-                               : "kept in only " + std::to_string(p.holds) + " of " +
-                                     std::to_string(p.together);
+  const std::string kept =
+      p.holds == p.together
+          ? "kept in " + std::to_string(p.holds) + " of " + std::to_string(p.together)
+          : "kept in only " + std::to_string(p.holds) + " of " +
+                std::to_string(p.together);
   const std::string strength = "strength " + strength_text(p.strength) + " < " +
                                strength_text(confidence_.to_double());
   const Instance& after = instances_.at(p.after);
@@ -916,11 +951,10 @@ std::string Constraints::why_habit(const Precedence& p) const {
   }
   // p in whole percent, as a person reads a chance.
   const auto chance_permille = static_cast<std::int64_t>(std::lround(*p.chance * 1000));
-  const std::string by_chance =
-      chance_permille == 500
-          ? "either order is as likely by chance"
-          : "the other orders alone put " + x + " first " + percent(chance_permille, 1000) +
-                " of the time";
+  const std::string by_chance = chance_permille == 500
+                                    ? "either order is as likely by chance"
+                                    : "the other orders alone put " + x + " first " +
+                                          percent(chance_permille, 1000) + " of the time";
   std::string out = kept + ", but " + by_chance + ", so " + std::to_string(p.together) +
                     (p.together == 1 ? " is" : " are") +
                     " too few to call it required (" + strength;

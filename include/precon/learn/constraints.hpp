@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -28,13 +29,13 @@ using InstanceId = std::size_t;  // index into Constraints::instances()
 struct Instance {
   std::string id;
   UnitId unit = 0;
-  std::size_t occurrence = 1;         // k, 1-based
-  std::vector<Amount> totals;         // target amount per member: the most common
-  std::vector<Amount> lowest;         // per member, the smallest total seen
-  std::vector<Amount> highest;        // per member, the largest total seen
-  std::size_t demonstrations = 0;     // how many demonstrations contain it (its support)
-  bool required = false;              // every demonstration contains it
-  bool planned = false;               // the planner does it (docs/constraints.md)
+  std::size_t occurrence = 1;      // k, 1-based
+  std::vector<Amount> totals;      // target amount per member: the most common
+  std::vector<Amount> lowest;      // per member, the smallest total seen
+  std::vector<Amount> highest;     // per member, the largest total seen
+  std::size_t demonstrations = 0;  // how many demonstrations contain it (its support)
+  bool required = false;           // every demonstration contains it
+  bool planned = false;            // the planner does it (docs/constraints.md)
   // Told (docs/constraints.md, "Told facts"): `required` was told, not
   // counted; `preconditions_told`: what must come before it is complete.
   bool required_told = false;
@@ -113,22 +114,44 @@ inline constexpr const char* kConfidenceField = "confidence";
 // expected ..." (the field kConfidenceField) unless 0 < C <= 1.
 [[nodiscard]] Amount parse_confidence(const std::string& text);
 
-// The normalized demonstrations as instances, flat: 4 bytes a step.
+// The normalized demonstrations as instances, flat: 4 bytes a step. Either
+// its own steps (pushed), or a view of another log's demonstrations, the
+// first few or all but one (subset), sharing its steps.
 class InstanceLog {
  public:
+  // Appending: an own log only (not a view).
   void push(InstanceId id) { steps_.push_back(static_cast<std::uint32_t>(id)); }
   void end_demonstration() { starts_.push_back(steps_.size()); }
   void reserve(std::size_t steps, std::size_t demonstrations);
 
-  [[nodiscard]] std::size_t size() const { return starts_.size() - 1; }
-  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  // `base`'s demonstrations [0, count) without `skip` (kNoSkip: none), in
+  // order, in O(1): eval's folds, whose instances are the whole model's
+  // (Constraints::learn with the demonstrations given). Throws
+  // InternalError unless count <= base's size and skip < count or kNoSkip.
+  static constexpr std::size_t kNoSkip = static_cast<std::size_t>(-1);
+  [[nodiscard]] static InstanceLog subset(std::shared_ptr<const InstanceLog> base,
+                                          std::size_t count, std::size_t skip = kNoSkip);
+
+  [[nodiscard]] std::size_t size() const {
+    return base_ ? count_ - (skip_ == kNoSkip ? 0 : 1) : starts_.size() - 1;
+  }
+  [[nodiscard]] std::size_t step_count() const {
+    return base_ ? steps_in_view_ : steps_.size();
+  }
   [[nodiscard]] std::span<const std::uint32_t> operator[](std::size_t d) const {
+    if (base_) return (*base_)[d < skip_ ? d : d + 1];
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
 
  private:
   std::vector<std::uint32_t> steps_;
   std::vector<std::size_t> starts_{0};
+  // A view's: the log it shows, how many of its first demonstrations, the
+  // one left out, and its steps.
+  std::shared_ptr<const InstanceLog> base_;
+  std::size_t count_ = 0;
+  std::size_t skip_ = kNoSkip;
+  std::size_t steps_in_view_ = 0;
 };
 
 // What the constraint model is learned from, counted from the normalized
@@ -177,6 +200,15 @@ class Constraints {
   [[nodiscard]] static Constraints learn(const Model& model,
                                          const ConstraintStatistics& counts,
                                          const ConstraintOptions& options = {});
+  // The same, the demonstrations as instances given instead of counted
+  // again from the model's unit log: they must be what that counting gives
+  // (eval's folds: a view of the whole model's, when the fold has the same
+  // units and each as many instances). Throws InternalError when their
+  // number of demonstrations or steps is not the model's.
+  [[nodiscard]] static Constraints learn(const Model& model,
+                                         const ConstraintStatistics& counts,
+                                         const ConstraintOptions& options,
+                                         InstanceLog demonstrations);
   // Throws InputError unless `statistics` could be this model's: one entry
   // per unit, instance and pair, amounts per member, as many demonstrations.
   static void check_fits(const Model& model, const ConstraintStatistics& statistics);
@@ -284,7 +316,8 @@ class Constraints {
   [[nodiscard]] std::string describe(const Precedence& p) const;
   // The told orders that are in the model (both ends demonstrated), as
   // (before, after) instances, in the order told.
-  [[nodiscard]] const std::vector<std::pair<InstanceId, InstanceId>>& told_orders() const {
+  [[nodiscard]] const std::vector<std::pair<InstanceId, InstanceId>>& told_orders()
+      const {
     return told_orders_;
   }
 
