@@ -23,6 +23,7 @@
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/formats/task_file.hpp"
+#include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
 #include "tests/test_support.hpp"
 #include "tools/generate_parameters.hpp"
@@ -456,6 +457,145 @@ RC_GTEST_PROP(SessionWorldProperty, CheckpointRestoreAndReplayAreEqual, ()) {
   RC_ASSERT(fingerprint(session.replayed(session.state().steps.size())) == after);
   session.restore(std::move(checkpoint));
   RC_ASSERT(fingerprint(session) == before);
+}
+
+// --- random tasks with a behavior choice by the world -------------------------------
+
+// A task whose teacher, after a prefix of `prefix` steps (A0 A1 ...), did one
+// of `options` behaviors (O0 O1 ...) by the color of `thing` (color c_i:
+// option i mod options), then Z; each demonstration records the state
+// before its first step or right before the choice. The first demonstrations
+// show every option once.
+struct ChoiceTask {
+  Task task;
+  std::vector<std::string> options;
+  std::size_t prefix = 0;
+  std::size_t colors = 0;
+};
+
+ChoiceTask choice_task() {
+  ChoiceTask out;
+  const auto options = *rc::gen::inRange<std::size_t>(2, 4);
+  out.prefix = *rc::gen::inRange<std::size_t>(1, 3);
+  out.colors = options;
+  const auto count = *rc::gen::inRange<std::size_t>(2 * options, 9);
+  std::string yaml = "name: choice by the world\nbehaviors:\n";
+  for (std::size_t i = 0; i < out.prefix; ++i)
+    yaml += "  A" + std::to_string(i) + ": {name: a}\n";
+  for (std::size_t i = 0; i < options; ++i) {
+    out.options.push_back("O" + std::to_string(i));
+    yaml += "  O" + std::to_string(i) + ": {name: o}\n";
+  }
+  yaml += "  Z: {name: z}\nobjects:\n  thing: {kind: thing}\ndemonstrations:\n";
+  for (std::size_t d = 0; d < count; ++d) {
+    const std::size_t color =
+        d < options ? d : *rc::gen::inRange<std::size_t>(0, out.colors);
+    const std::string state = "[thing.color=c" + std::to_string(color) + "] ";
+    const bool early = *rc::gen::arbitrary<bool>();
+    std::string steps = early ? state : "";
+    for (std::size_t i = 0; i < out.prefix; ++i) steps += "A" + std::to_string(i) + " ";
+    steps += (early ? "" : state) + out.options[color % options] + " Z";
+    yaml += "  - \"" + steps + "\"\n";
+  }
+  out.task = parse_task_yaml(yaml, "choice.yaml");
+  return out;
+}
+
+WorldState colored(std::size_t color) {
+  return WorldState{
+      {"thing", {{"kind", "thing"}, {"color", "c" + std::to_string(color)}}}};
+}
+
+// The learned rule's answer in `world`, read as docs/parameters.md says: the
+// first case whose tests all hold (an attribute the world lacks makes a test
+// false, a negated one true), else its otherwise.
+std::string rule_answer(const DecisionList& rule, const WorldState& world) {
+  auto holds = [&](const AttributeTest& t) {
+    auto object = world.find(t.subject);
+    bool equal = false;
+    if (object != world.end()) {
+      auto value = object->second.find(t.attribute);
+      equal = value != object->second.end() && value->second == t.value;
+    }
+    return equal != t.negated;
+  };
+  for (const auto& c : rule.cases) {
+    if (std::all_of(c.when.begin(), c.when.end(), holds)) return c.then;
+  }
+  return rule.otherwise;
+}
+
+// The session at the choice: the prefix done by the robot, the world
+// observed at the start and, when `later` is set, again before a random
+// prefix step (after planning started).
+struct AtTheChoice {
+  Learned l;
+  Session session;
+  WorldState world;  // the one observed last
+};
+
+AtTheChoice at_the_choice(const ChoiceTask& c, Mode mode, std::uint64_t seed) {
+  Learned l = learned(c.task, mode);
+  Session session = l.session(seed);
+  WorldState world = colored(*rc::gen::inRange<std::size_t>(0, c.colors));
+  session.observe(world);
+  const bool later = *rc::gen::arbitrary<bool>();
+  const auto when = *rc::gen::inRange<std::size_t>(0, c.prefix + 1);
+  for (std::size_t k = 0; k <= c.prefix; ++k) {
+    if (later && k == when) {
+      world = colored(*rc::gen::inRange<std::size_t>(0, c.colors));
+      session.observe(world);
+    }
+    if (k == c.prefix) break;
+    auto p = session.next();
+    RC_ASSERT(p.has_value());
+    session.record(p->step, Actor::robot);
+  }
+  return AtTheChoice{std::move(l), std::move(session), std::move(world)};
+}
+
+RC_GTEST_PROP(SessionWorldProperty, TheChoiceIsTheLearnedRulesAnswerInTheWorldBeforeIt,
+              ()) {
+  const ChoiceTask c = choice_task();
+  const Mode mode = *rc::gen::element(Mode::imitate, Mode::generalize);
+  const auto seed = *rc::gen::inRange<std::uint64_t>(0, 1000);
+  AtTheChoice at = at_the_choice(c, mode, seed);
+  const ParameterModel& parameters = *at.l.task->parameters();
+  RC_ASSERT(parameters.choices.size() == 1u);
+  const BehaviorChoice& choice = parameters.choices.front();
+  RC_ASSERT(std::set<std::string>(choice.options.begin(), choice.options.end()) ==
+            std::set<std::string>(c.options.begin(), c.options.end()));
+  // The plan keeps the choice open: every option of it may start now.
+  std::set<std::string> offered;
+  for (const Option& o : cursor_after(*at.l.policy, at.session.state().history).options())
+    offered.insert(at.l.model->unit(o.unit).members.front());
+  for (const auto& o : c.options) RC_ASSERT(offered.count(o) == 1u);
+  auto proposal = at.session.next();
+  RC_ASSERT(proposal.has_value());
+  RC_ASSERT(proposal->step.behavior == rule_answer(choice.rule, at.world));
+  run_robot(at.session);
+  RC_ASSERT(at.session.outcome() == Outcome::done);
+}
+
+RC_GTEST_PROP(SessionWorldProperty, AHelperDoingAnotherOptionOfTheChoiceIsAccepted, ()) {
+  const ChoiceTask c = choice_task();
+  const auto seed = *rc::gen::inRange<std::uint64_t>(0, 1000);
+  AtTheChoice at = at_the_choice(c, Mode::generalize, seed);
+  auto proposal = at.session.next();
+  RC_ASSERT(proposal.has_value());
+  std::vector<std::string> others;
+  for (const auto& o : c.options) {
+    if (o != proposal->step.behavior) others.push_back(o);
+  }
+  const std::string other = *rc::gen::elementOf(others);
+  const std::size_t warnings = at.session.state().warnings.size();
+  RC_ASSERT(at.session.record(step_with(other, {}), Actor::helper) ==
+            Outcome::in_progress);
+  RC_ASSERT(at.session.state().warnings.size() == warnings);
+  run_robot(at.session);
+  RC_ASSERT(at.session.outcome() == Outcome::done);
+  RC_ASSERT(
+      format_execution(at.session.state().steps, false).ends_with(other + "(1) Z(1)"));
 }
 
 }  // namespace

@@ -510,9 +510,11 @@ std::string unreachable_by(const Model& model, const Constraints& c,
 // execution moves each demonstration along once.
 class GeneralizePolicy::Cursor : public PolicyCursor::State {
  public:
-  Cursor(std::shared_ptr<const Model> model, std::shared_ptr<const Constraints> c)
+  Cursor(std::shared_ptr<const Model> model, std::shared_ptr<const Constraints> c,
+         std::shared_ptr<const std::vector<bool>> open)
       : model_(std::move(model)),
         c_(std::move(c)),
+        open_(std::move(open)),
         progress_(start_progress(*model_, *c_)),
         cursor_(c_->demonstrations().size(), 0),
         waiting_at_(c_->instances().size()) {
@@ -542,6 +544,7 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
       // with nothing to enforce the execution still looks like them.
       out.push_back(Option{instance.unit, waiting_at_[i].size(), instance.totals});
     }
+    add_open(plan, out);
     std::sort(out.begin(), out.end(),
               [](const Option& a, const Option& b) { return a.unit < b.unit; });
     return out;
@@ -571,6 +574,29 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
   }
 
  private:
+  // The other options of each open choice whose planned option `plan`
+  // allows (the choice is not made yet: its other options are skipped, not
+  // done), each where the plan with it planned instead would start it now:
+  // the world decides among them when the step is next (Session::next).
+  void add_open(const PlanStep& plan, std::vector<Option>& out) const {
+    for (InstanceId i : plan.allowed) {
+      auto choice = c_->instance(i).choice;
+      if (!choice || !(*open_)[*choice]) continue;
+      for (InstanceId o : c_->choices()[*choice].options) {
+        if (o == i || progress_.done[o] || !progress_.skipped[o]) continue;
+        Progress swapped = progress_;
+        swapped.skipped[i] = true;
+        swapped.skipped[o] = false;
+        const PlanStep then = plan_from(*c_, swapped);
+        if (std::find(then.allowed.begin(), then.allowed.end(), o) == then.allowed.end())
+          continue;
+        const Instance& instance = c_->instance(o);
+        out.push_back(
+            Option{instance.unit, waiting_at_[o].size(), instance.totals, true});
+      }
+    }
+  }
+
   // "L or M (L was done; ...)" when `i` is an option of a choice another
   // option of which was done; empty otherwise.
   [[nodiscard]] std::string choice_made(InstanceId i) const {
@@ -603,16 +629,43 @@ class GeneralizePolicy::Cursor : public PolicyCursor::State {
 
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Constraints> c_;
+  std::shared_ptr<const std::vector<bool>> open_;  // per choice: kept open
   Progress progress_;
   std::vector<std::size_t> cursor_;                   // per demonstration
   std::vector<std::vector<std::size_t>> waiting_at_;  // per instance
 };
 
-GeneralizePolicy::GeneralizePolicy(std::shared_ptr<const Model> model,
-                                   std::shared_ptr<const Constraints> constraints)
+namespace {
+
+// Per choice of the constraint model: whether two or more of its options
+// start with behaviors of one learned behavior choice (its options).
+std::vector<bool> open_choices_of(const Model& model, const Constraints& c,
+                                  const std::vector<std::vector<std::string>>& learned) {
+  std::vector<bool> out(c.choices().size(), false);
+  for (std::size_t k = 0; k < c.choices().size(); ++k) {
+    for (const auto& options : learned) {
+      std::size_t among = 0;
+      for (InstanceId o : c.choices()[k].options) {
+        const std::string& first = model.unit(c.instance(o).unit).members.front();
+        among +=
+            std::find(options.begin(), options.end(), first) != options.end() ? 1 : 0;
+      }
+      if (among >= 2) out[k] = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+GeneralizePolicy::GeneralizePolicy(
+    std::shared_ptr<const Model> model, std::shared_ptr<const Constraints> constraints,
+    const std::vector<std::vector<std::string>>& open_choices)
     : Policy(std::move(model)),
       constraints_(std::move(constraints)),
-      start_(std::make_unique<Cursor>(this->model(), constraints_)) {
+      open_(open_choices_of(*this->model(), *constraints_, open_choices)),
+      start_(std::make_unique<Cursor>(this->model(), constraints_,
+                                      std::make_shared<const std::vector<bool>>(open_))) {
   // The search is exhaustive: if the first step needs a relaxation, no order
   // obeys every constraint, and the user should hear it before the robot starts.
   PlanStep first = plan_next(*this->model(), *constraints_, {});

@@ -72,9 +72,14 @@ struct PlanStep {
 class GeneralizePolicy : public Policy {
  public:
   // Over the constraint model of `model` (LearnedTask::policy makes one per
-  // option set).
+  // option set). `open_choices` are the options (behaviors) of each learned
+  // behavior choice by the world (ParameterModel::choices): a choice of the
+  // constraint model between them is kept open, every option of it that can
+  // take the planned one's place offered (Option::open), for the world to
+  // decide when it is next (docs/parameters.md); empty: none.
   GeneralizePolicy(std::shared_ptr<const Model> model,
-                   std::shared_ptr<const Constraints> constraints);
+                   std::shared_ptr<const Constraints> constraints,
+                   const std::vector<std::vector<std::string>>& open_choices = {});
   ~GeneralizePolicy() override;
 
   [[nodiscard]] std::string_view name() const override { return "generalize"; }
@@ -88,6 +93,7 @@ class GeneralizePolicy : public Policy {
   class Cursor;
 
   std::shared_ptr<const Constraints> constraints_;
+  std::vector<bool> open_;         // per choice of the constraint model
   std::unique_ptr<Cursor> start_;  // at the empty history, copied by start()
   std::vector<std::string> warnings_;
 };

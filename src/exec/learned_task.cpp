@@ -63,6 +63,17 @@ struct LearnedTask::Learned {
     ++constraint_models;
     return e.constraints;
   }
+
+  // What was learned of parameters, learned now if it is not yet (the
+  // caller holds `mutex`).
+  const std::shared_ptr<const ParameterModel>& parameters_locked(const Model& model) {
+    if (!parameters) {
+      parameters = std::make_shared<const ParameterModel>(
+          model.has_parameters() ? learn_parameters(model.build_task())
+                                 : ParameterModel{});
+    }
+    return parameters;
+  }
 };
 
 LearnedTask::LearnedTask(std::shared_ptr<const Model> model)
@@ -90,8 +101,15 @@ std::shared_ptr<const Policy> LearnedTask::policy(Mode mode,
   }
   Learned::ForOptions& e = learned_->entry(options);
   if (!e.generalize) {
+    // The planner keeps each learned behavior choice open for the world
+    // (docs/parameters.md, "Behavior choices by the world").
+    std::vector<std::vector<std::string>> open;
+    if (model_->has_parameters()) {
+      for (const auto& choice : learned_->parameters_locked(*model_)->choices)
+        open.push_back(choice.options);
+    }
     e.generalize = std::make_shared<const GeneralizePolicy>(
-        model_, learned_->constraints_locked(*model_, e));
+        model_, learned_->constraints_locked(*model_, e), open);
   }
   return e.generalize;
 }
@@ -109,12 +127,7 @@ std::vector<Question> LearnedTask::questions(const ConstraintOptions& options) {
 
 std::shared_ptr<const ParameterModel> LearnedTask::parameters() {
   std::lock_guard lock(learned_->mutex);
-  if (!learned_->parameters) {
-    learned_->parameters = std::make_shared<const ParameterModel>(
-        model_->has_parameters() ? learn_parameters(model_->build_task())
-                                 : ParameterModel{});
-  }
-  return learned_->parameters;
+  return learned_->parameters_locked(*model_);
 }
 
 std::size_t LearnedTask::constraint_models_learned() const {

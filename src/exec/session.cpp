@@ -187,38 +187,13 @@ Option Session::chosen_option() const {
     }
   }
   const std::vector<Option>& among = apart.empty() ? options_ : apart;
-  return choose_in_world(*model_, among, tie_, parameters_.get(), world_,
-                         choice_alternatives(among));
-}
-
-std::vector<Option> Session::choice_alternatives(const std::vector<Option>& among) const {
-  std::vector<Option> out;
-  if (!parameters_) return out;
-  auto offered = [&](const std::string& behavior) {
-    auto starts = [&](const Option& o) {
-      return model_->unit(o.unit).members.front() == behavior;
-    };
-    return std::any_of(among.begin(), among.end(), starts) ||
-           std::any_of(out.begin(), out.end(), starts);
-  };
-  for (const auto& choice : parameters_->choices) {
-    if (std::none_of(choice.options.begin(), choice.options.end(), offered)) continue;
-    for (const auto& behavior : choice.options) {
-      if (offered(behavior)) continue;
-      auto where = model_->locate(behavior);
-      if (!where || where->member != 0) continue;
-      auto start = cursor_.unplanned(where->unit);
-      if (start && start->broken.empty()) out.push_back(start->start);
-    }
-  }
-  return out;
+  return choose_in_world(*model_, among, tie_, parameters_.get(), world_);
 }
 
 std::vector<Step> Session::done_of(std::string_view behavior) const {
   std::vector<Step> out;
   for (const auto& s : state_.steps) {
-    if (!s.ignored && s.behavior == behavior)
-      out.push_back(given_step(s));
+    if (!s.ignored && s.behavior == behavior) out.push_back(given_step(s));
   }
   return out;
 }

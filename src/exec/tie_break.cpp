@@ -9,20 +9,33 @@
 
 namespace precon {
 
+namespace {
+
+// The options the plan made, without those it keeps open for the world
+// (Option::open): all of them when it keeps none.
+std::vector<Option> planned_of(const std::vector<Option>& options) {
+  std::vector<Option> out;
+  for (const Option& o : options) {
+    if (!o.open) out.push_back(o);
+  }
+  return out.empty() ? options : out;
+}
+
+}  // namespace
+
 Option choose_in_world(const Model& model, const std::vector<Option>& options,
                        const TieBreak& tie, const ParameterModel* parameters,
-                       const WorldState& world, const std::vector<Option>& alternatives) {
+                       const WorldState& world) {
+  const std::vector<Option> planned = planned_of(options);
   if (parameters == nullptr || parameters->choices.empty())
-    return options[choose(options, tie)];
-  std::vector<Option> all = options;
-  all.insert(all.end(), alternatives.begin(), alternatives.end());
+    return planned[choose(planned, tie)];
   std::vector<std::string> behaviors;
-  for (const Option& o : all) behaviors.push_back(model.unit(o.unit).members.front());
+  for (const Option& o : options) behaviors.push_back(model.unit(o.unit).members.front());
   auto taken = choose_behavior(*parameters, behaviors, world);
-  if (!taken) return options[choose(options, tie)];
+  if (!taken) return planned[choose(planned, tie)];
   std::vector<Option> narrowed;
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (behaviors[i] == *taken) narrowed.push_back(all[i]);
+  for (std::size_t i = 0; i < options.size(); ++i) {
+    if (behaviors[i] == *taken) narrowed.push_back(options[i]);
   }
   return narrowed[choose(narrowed, tie)];
 }

@@ -33,6 +33,11 @@ struct Option {
   UnitId unit = 0;
   std::size_t weight = 0;  // how strongly the demonstrations favour it
   std::vector<Amount> targets;
+  // Another option of a behavior choice the planner keeps open for the
+  // world (docs/parameters.md, "Behavior choices by the world"): the world
+  // decides it when it is next; where the world does not, the planned
+  // options are the ones chosen among.
+  bool open = false;
 };
 
 // A helper's step the plan did not offer, taken on (PolicyCursor::unplanned).

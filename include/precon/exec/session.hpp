@@ -204,10 +204,6 @@ class Session {
   // Parameters (none of these does anything without them).
   // The option next() starts when no unit is in progress.
   [[nodiscard]] Option chosen_option() const;
-  // The other options of a learned behavior choice one of `among` starts,
-  // that the policy can start without breaking a rule (the generalize
-  // planner plans a choice one way before it is made): the world makes it.
-  [[nodiscard]] std::vector<Option> choice_alternatives(const std::vector<Option>& among) const;
   // The steps done so far of `behavior`, with their arguments.
   [[nodiscard]] std::vector<Step> done_of(std::string_view behavior) const;
   // The objects of a quantified behavior's category present and not done

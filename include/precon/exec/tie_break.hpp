@@ -44,15 +44,13 @@ struct Option;  // policy.hpp
 // The policy's choice among non-empty `options` (choose(), policy.hpp),
 // made first by the world where a learned behavior choice is about them
 // (choose_behavior, exec/parameters.hpp): the options that start with the
-// behavior it takes in `world` are the ones left to choose among.
-// `alternatives` are options the policy did not offer but can start
-// without breaking a rule (another option of a choice it planned one way
-// before the choice was made): taken only when the world's choice takes
-// them. `parameters` may be null (nothing learned: choose() alone).
+// behavior it takes in `world` are the ones left to choose among. The
+// options a planner keeps open for the world (Option::open) are taken only
+// so: without a choice the world makes, the planned ones are chosen among.
+// `parameters` may be null (nothing learned: choose() alone).
 [[nodiscard]] Option choose_in_world(const Model& model, const std::vector<Option>& options,
                                      const TieBreak& tie, const ParameterModel* parameters,
-                                     const WorldState& world,
-                                     const std::vector<Option>& alternatives);
+                                     const WorldState& world);
 
 // TieBreak(seed) advanced over `history`, then pick(n).
 [[nodiscard]] std::size_t tie_break(std::uint64_t seed,
