@@ -9,9 +9,12 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "formats/dot/dot.hpp"
 #include "precon/exec/learned_task.hpp"
+#include "precon/exec/run.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
@@ -83,6 +86,35 @@ TEST(ParametersReport, AGraphsCaptionNamesItsBehaviorsWithTheirParameters) {
   EXPECT_NE(section(html, "graphs").find("Clean(toy: toy that is blue or yellow)"),
             std::string::npos)
       << section(html, "graphs");
+}
+
+// The execution's timelines show their steps as `run` does, arguments and
+// all: in the task's objects, every toy put once, a yellow one in the box and
+// the others on the shelf (the thesis's sentence); a helper's step with the
+// arguments it said.
+TEST(ParametersReport, TheExecutionsTimelinesHaveTheirArguments) {
+  const auto model = future_work("toys-box-shelf.yaml");
+  ReportOptions options;
+  options.render_svg = [](std::string_view) { return std::string("<svg></svg>"); };
+  options.helpers = {parse_helper_event("1: Put(1, toy=frog, place=shelf)")};
+  const std::string html = report_html(model, options);
+  const std::string alone = section(html, "execution").substr(
+      0, section(html, "execution").find("id=\"run-helper\""));
+  for (const auto& [toy, place] :
+       std::vector<std::pair<std::string, std::string>>{{"duck", "box"},
+                                                        {"banana", "box"},
+                                                        {"star", "box"},
+                                                        {"car", "shelf"},
+                                                        {"frog", "shelf"},
+                                                        {"ball", "shelf"}})
+    EXPECT_EQ(count(alone, ">Put(1, toy=" + toy + ", place=" + place + ")<"), 1U)
+        << toy << "\n"
+        << alone;
+  EXPECT_EQ(count(alone, ">Put(1, toy="), 6U) << alone;
+  EXPECT_NE(alone.find(">Open(1)<"), std::string::npos) << alone;
+  const std::string helped = section(html, "execution").substr(alone.size());
+  EXPECT_EQ(count(helped, ">Put(1, toy=frog, place=shelf)<"), 1U) << helped;
+  EXPECT_EQ(count(helped, ">Put(1, toy="), 6U) << helped;
 }
 
 TEST(ParametersReport, APageWithoutParametersIsThePageOfBefore) {

@@ -723,6 +723,24 @@ class ReportWriter {
     out_ += "</div>\n</section>\n";
   }
 
+  // A step of a run as `run` prints it: with its arguments when it has any.
+  [[nodiscard]] static std::string executed_step(const ExecutedStep& s) {
+    if (s.arguments.empty()) return format_step(s.behavior, s.amount);
+    Step step;
+    step.behavior = s.behavior;
+    step.amount = s.amount;
+    step.arguments = s.arguments;
+    return format_step(step);
+  }
+
+  // A run as `run` makes it: with what was learned of parameters (the world
+  // the task's objects, the steps with their arguments) when there is any.
+  [[nodiscard]] SessionState run_of(const std::shared_ptr<const Policy>& policy,
+                                    std::vector<HelperEvent> helpers) const {
+    if (!parameters_) return execute(model_, policy, options_.seed, std::move(helpers));
+    return execute(Session(model_, policy, options_.seed, parameters_), std::move(helpers));
+  }
+
   [[nodiscard]] std::string timeline(const SessionState& state,
                                      const std::string& id) const {
     std::string out = "<ol class=\"timeline\" id=\"" + id + "\">\n";
@@ -736,8 +754,7 @@ class ReportWriter {
       if (s.ignored) title += " (ignored: not in the model)";
       out += "<li class=\"" + cls + "\" title=\"" + html_escape(title) +
              "\"><span class=\"n\">" + std::to_string(i + 1) +
-             "</span><span class=\"what\">" +
-             html_escape(format_step(s.behavior, s.amount)) +
+             "</span><span class=\"what\">" + html_escape(executed_step(s)) +
              "</span><span class=\"who\">" + who + "</span></li>\n";
     }
     out += "</ol>\n";
@@ -778,7 +795,7 @@ class ReportWriter {
             ", seed " + std::to_string(options_.seed) +
             ".</span><span style=\"color:var(--robot)\">■ robot step</span><span "
             "style=\"color:var(--helper)\">▨ helper step (dashed)</span></p>\n";
-    SessionState alone = execute(model_, policy, options_.seed);
+    SessionState alone = run_of(policy, {});
     out_ += run_html(alone, "run-alone", "The robot alone");
     if (options_.helpers.empty()) {
       out_ +=
@@ -790,7 +807,7 @@ class ReportWriter {
       for (const auto& e : options_.helpers) {
         events.push_back("<code>" + html_escape(format_helper_event(e)) + "</code>");
       }
-      SessionState helped = execute(model_, policy, options_.seed, options_.helpers);
+      SessionState helped = run_of(policy, options_.helpers);
       out_ += run_html(helped, "run-helper", "With the helper: " + join(events, ", "));
     }
     out_ += "</section>\n";
