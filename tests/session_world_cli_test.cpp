@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/cli_support.hpp"
+#include "tests/export_support.hpp"
 
 namespace precon::session_world_cli_test {
 namespace {
@@ -80,6 +81,24 @@ TEST_F(SessionWorldCli, TheExportsWriteTheArguments) {
                         "toy=\"car\" place=\"shelf\"/>"),
             std::string::npos)
       << bt.out;
+}
+
+// The helper's steps of `run --format btcpp` are comments with their
+// arguments (docs/interop.md), and the tree still loads as BehaviorTree.CPP
+// 4.10's schema says.
+TEST_F(SessionWorldCli, RunsBtcppTreeWritesAHelpersStepWithItsArguments) {
+  auto bt = run("run " + future_work("toys-box-shelf.yaml") +
+                " --world \"[duck box shelf]\" --helper \"1: [frog] Put(1, toy=frog, "
+                "place=box)\" --format btcpp");
+  ASSERT_EQ(bt.exit_code, 0) << bt.err;
+  EXPECT_NE(bt.out.find("<!-- helper: Put(1, toy=frog, place=box) -->"), std::string::npos)
+      << bt.out;
+  EXPECT_NE(bt.out.find("toy=\"duck\" place=\"box\"/>"), std::string::npos) << bt.out;
+  EXPECT_TRUE(test::btcpp_load_errors(bt.out).empty()) << bt.out;
+  if (!test::have_xmllint()) GTEST_SKIP() << "xmllint (libxml2-utils) is not installed";
+  std::string schema = test::btcpp_schema_with_actions(
+      {{"Step_Put", {"amount", "behavior", "place", "toy"}}}, write("schema.xsd", ""));
+  EXPECT_EQ(test::schema_errors(bt.out, schema, write("run", "")), "") << bt.out;
 }
 
 TEST_F(SessionWorldCli, InteractiveShowsTheArgumentsAndReadsWhatIsSeen) {

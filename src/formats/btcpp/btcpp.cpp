@@ -499,6 +499,15 @@ std::string task_tree(const Model& model, const Constraints& c,
                   main, actions);
 }
 
+// An executed step as a Step, with its arguments.
+Step given_step(const ExecutedStep& done) {
+  Step step;
+  step.behavior = done.behavior;
+  step.amount = done.amount;
+  step.arguments = done.arguments;
+  return step;
+}
+
 std::string execution_tree(const Model& model, const SessionState& state,
                            const StepActions& actions,
                            const std::vector<std::vector<Argument>>* arguments) {
@@ -508,6 +517,9 @@ std::string execution_tree(const Model& model, const SessionState& state,
     const ExecutedStep& step = state.steps[i];
     std::string text = format_step(step.behavior, step.amount);
     if (step.actor == Actor::helper) {
+      // The helper's step as it said it, with its arguments (the objects it
+      // used): a comment, for it is not the robot's to do.
+      if (!step.arguments.empty()) text = format_step(given_step(step));
       main += "      <!-- helper: " + comment_text(text) + " -->\n";
     } else if (step.ignored) {
       main += "      <!-- ignored: " + comment_text(text) + " -->\n";
