@@ -70,7 +70,7 @@ void run_run(const RunOptions& opt) {
   }
   // Checked when parsed, in any mode, though only generalize uses it.
   const ConstraintOptions& constraints = opt.constraints;
-  std::shared_ptr<const Policy> policy = make_policy(opt.mode, model, constraints);
+  std::shared_ptr<const Policy> policy;
   std::optional<std::vector<Step>> with_arguments;
   std::shared_ptr<const ParameterModel> parameters;
   SessionState state;
@@ -79,6 +79,9 @@ void run_run(const RunOptions& opt) {
     // gives each step its arguments (docs/parameters.md).
     LearnedTask task(model);
     parameters = task.parameters();
+    // The policy of the same task: what it keeps open for the world comes
+    // from these parameters, learned once.
+    policy = task.policy(opt.mode, constraints);
     Session session(model, policy, opt.seed, parameters);
     if (!opt.world.empty()) {
       const Task& header = model->header();
@@ -87,6 +90,7 @@ void run_run(const RunOptions& opt) {
     state = execute(std::move(session), helpers);
     with_arguments = steps_with_arguments(state);
   } else {
+    policy = make_policy(opt.mode, model, constraints);
     state = execute(model, policy, opt.seed, helpers);
   }
   if (opt.format == Format::json) {

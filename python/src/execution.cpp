@@ -1,6 +1,9 @@
 // Execution: what model.run() or session.state() did.
 #include <pybind11/stl.h>
 
+#include <optional>
+#include <vector>
+
 #include "bindings.hpp"
 #include "formats/json/json.hpp"
 #include "present/describe.hpp"
@@ -8,6 +11,29 @@
 namespace precon::python {
 
 namespace {
+
+// A step's arguments as serve's replies have them ({"toy": "duck"}, a
+// number as the JSON's amounts are): docs/protocol.md.
+nlohmann::json arguments_object(const std::vector<Argument>& arguments) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const Argument& a : arguments) {
+    std::optional<Amount> number = a.number ? a.number : Amount::parse(a.value);
+    out[a.name] = number ? amount_json(*number) : nlohmann::json(a.value);
+  }
+  return out;
+}
+
+// to_json()'s object, each step with arguments carrying them.
+nlohmann::json execution_dict_json(const Execution& e) {
+  nlohmann::json out = execution_json(e.state);
+  out["seed"] = e.seed;
+  out["mode"] = e.mode;
+  for (std::size_t i = 0; i < e.state.steps.size(); ++i) {
+    const auto& arguments = e.state.steps[i].arguments;
+    if (!arguments.empty()) out["steps"][i]["arguments"] = arguments_object(arguments);
+  }
+  return out;
+}
 
 std::string execution_json_text(const Execution& e) {
   nlohmann::json out = execution_json(e.state);
@@ -55,13 +81,10 @@ prints.)doc")
            "The execution as JSON text, byte for byte ``precon run --format json``.")
       .def(
           "to_dict",
-          [](const Execution& e) {
-            nlohmann::json out = execution_json(e.state);
-            out["seed"] = e.seed;
-            out["mode"] = e.mode;
-            return json_to_python(out);
-          },
-          "The JSON of to_json() as a dict (amounts as the JSON has them).")
+          [](const Execution& e) { return json_to_python(execution_dict_json(e)); },
+          "The JSON of to_json() as a dict (amounts as the JSON has them); a step with "
+          "arguments has them too: \"arguments\": {\"toy\": \"duck\"}, as serve's "
+          "replies have them.")
       .def_property_readonly(
           "text", [](const Execution& e) { return execution_text(e.state); },
           "What ``precon run`` prints: the sequence ([X] = helper), outcome, warnings.")

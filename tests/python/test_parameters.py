@@ -186,3 +186,21 @@ def test_check_log_checks_a_logs_arguments_as_the_cli_does(tmp_path, cli):
         cli("check", BLUE_OR_YELLOW, "--file", str(log), "--format", "json"))
     assert list(rows["consistent"]) == [r["consistent"] for r in cli_reports]
     assert list(rows["consistent"]).count(False) == 1
+
+
+def test_an_executions_dict_carries_its_steps_arguments():
+    session = precon.load(TOYS).session(seed=0)
+    session.observe("[banana frog box shelf]")
+    session.record("Open", "robot")
+    session.record(precon.Step("Put", 1, {"toy": "frog", "place": "box"}), "helper")
+    run_to_the_end(session)
+    steps = session.state().to_dict()["steps"]
+    assert "arguments" not in steps[0] and steps[0]["behavior"] == "Open"
+    assert steps[1]["actor"] == "helper"
+    assert steps[1]["arguments"] == {"toy": "frog", "place": "box"}
+    assert steps[2]["arguments"] == {"toy": "banana", "place": "box"}
+    assert [s["behavior"] for s in steps] == ["Open", "Put", "Put", "Close"]
+    # Without parameters, the dict of before: no step has arguments.
+    plain = precon.Task(demonstrations=["F(2) St(1)"]).learn().run()
+    assert all("arguments" not in s for s in plain.to_dict()["steps"])
+    assert plain.to_dict() == json.loads(plain.to_json())
