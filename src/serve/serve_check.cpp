@@ -76,8 +76,14 @@ json op_check(ServeSession& serve, const json& request) {
     if (parameters && (states.empty() || states.front().step != 0))
       states.insert(states.begin(), scene_of(session.world(), 0));
   } else {
-    for (const auto& s : session.state().steps)
-      steps.push_back(Step{s.behavior, s.amount, {}, s.arguments});
+    // Member by member: g++ 12 took a braced temporary's Location for
+    // uninitialized (-Wmaybe-uninitialized).
+    for (const auto& s : session.state().steps) {
+      Step& step = steps.emplace_back();
+      step.behavior = s.behavior;
+      step.amount = s.amount;
+      step.arguments = s.arguments;
+    }
     if (parameters) states = observed_states(serve.model().header(), session.state());
   }
   Mode mode = serve.mode();
