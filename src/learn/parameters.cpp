@@ -96,12 +96,20 @@ const Argument* argument_of(const Step& step, std::string_view name) {
 // number once.
 class Names {
  public:
+  Names() : slots_(kFirstSlots) {}
   // Before seal(): a string the learners may compare, its number (as first
   // met, until seal()) kept on `tape` in the order it is read.
   void add(std::string_view name, std::vector<std::uint32_t>& tape) {
-    auto [it, added] = ids_.try_emplace(name, static_cast<std::uint32_t>(names_.size()));
-    if (added) names_.push_back(name);
-    tape.push_back(it->second);
+    const std::uint64_t hash = hash_of(name);
+    Slot& slot = slots_[slot_of(name, hash)];
+    if (slot.id == kNone) {
+      slot = Slot{hash, static_cast<std::uint32_t>(names_.size())};
+      names_.push_back(name);
+      if (2 * names_.size() > slots_.size()) grow();
+      tape.push_back(static_cast<std::uint32_t>(names_.size() - 1));
+      return;
+    }
+    tape.push_back(slot.id);
   }
   // Numbers the strings in their sorted order, on the tapes too.
   void seal(std::initializer_list<std::vector<std::uint32_t>*> tapes) {
@@ -118,15 +126,16 @@ class Names {
       numbers_.push_back(attribute_number(sorted[r]));
     }
     names_ = std::move(sorted);
-    for (auto& entry : ids_) entry.second = rank[entry.second];
+    for (auto& slot : slots_) {
+      if (slot.id != kNone) slot.id = rank[slot.id];
+    }
     for (auto* tape : tapes) {
       for (auto& id : *tape) id = rank[id];
     }
   }
   // kNone for a string no object, attribute or argument has.
   [[nodiscard]] std::uint32_t id(std::string_view name) const {
-    auto it = ids_.find(name);
-    return it == ids_.end() ? kNone : it->second;
+    return slots_[slot_of(name, hash_of(name))].id;
   }
   [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
   [[nodiscard]] std::string_view view(std::uint32_t id) const { return names_[id]; }
@@ -136,7 +145,38 @@ class Names {
   [[nodiscard]] std::size_t size() const { return names_.size(); }
 
  private:
-  std::unordered_map<std::string_view, std::uint32_t> ids_;
+  // An open-addressed table of the numbers (linear probing, at most half
+  // full): every string of the task is looked up once, and a node per
+  // string and a division per lookup cost more than the lookups themselves.
+  struct Slot {
+    std::uint64_t hash = 0;
+    std::uint32_t id = kNone;
+  };
+  static constexpr std::size_t kFirstSlots = 1024;  // a power of 2
+  static std::uint64_t hash_of(std::string_view name) {
+    return std::hash<std::string_view>{}(name);
+  }
+  // The slot of `name`: its own, or the empty one where it would go.
+  [[nodiscard]] std::size_t slot_of(std::string_view name, std::uint64_t hash) const {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t at = hash & mask;; at = (at + 1) & mask) {
+      const Slot& slot = slots_[at];
+      if (slot.id == kNone || (slot.hash == hash && names_[slot.id] == name)) return at;
+    }
+  }
+  void grow() {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    const std::size_t mask = slots_.size() - 1;
+    for (const Slot& slot : old) {
+      if (slot.id == kNone) continue;
+      std::size_t at = slot.hash & mask;
+      while (slots_[at].id != kNone) at = (at + 1) & mask;
+      slots_[at] = slot;
+    }
+  }
+
+  std::vector<Slot> slots_;
   std::vector<std::string_view> names_;  // by number; views into the task
   std::vector<std::optional<Amount>> numbers_;
 };
@@ -682,8 +722,43 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
   constexpr std::size_t kUnseen = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> seen_at(n.names.size(), kUnseen);  // -> evidence.seen
   std::unordered_map<std::size_t, std::size_t> numbered;  // a world -> evidence.worlds
+  // Worlds of the same objects are one world of the evidence (the search
+  // reads only which objects are present): by a hash of their objects, the
+  // evidence's worlds and a world of each.
+  std::unordered_multimap<std::uint64_t, std::pair<std::size_t, std::size_t>> by_objects;
+  auto objects_hash = [&](std::size_t world) {
+    std::uint64_t h = 0;
+    for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
+      h = (h ^ n.worlds.object(e)) * 0x100000001B3ULL;
+    return h;
+  };
+  auto same_objects = [&](std::size_t x, std::size_t y) {
+    const std::uint32_t size = n.worlds.end(x) - n.worlds.first(x);
+    if (n.worlds.end(y) - n.worlds.first(y) != size) return false;
+    for (std::uint32_t k = 0; k < size; ++k) {
+      if (n.worlds.object(n.worlds.first(x) + k) !=
+          n.worlds.object(n.worlds.first(y) + k))
+        return false;
+    }
+    return true;
+  };
+  auto evidence_world = [&](std::size_t world) {
+    const std::uint64_t h = objects_hash(world);
+    for (auto [it, stop] = by_objects.equal_range(h); it != stop; ++it) {
+      if (same_objects(it->second.second, world)) return it->second.first;
+    }
+    const std::size_t index = evidence.worlds.size();
+    by_objects.emplace(h, std::pair{index, world});
+    auto& objects = evidence.worlds.emplace_back();
+    objects.reserve(n.worlds.end(world) - n.worlds.first(world));
+    for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
+      objects.push_back(n.names.view(n.worlds.object(e)));
+    return index;
+  };
   // every: the demonstration (+ 1) in which each object was done.
   std::vector<std::size_t> done_in(every ? n.names.size() : 0, 0);
+  // every: the objects already said outside (the search reads a set).
+  std::vector<char> said_outside(every ? n.names.size() : 0, 0);
   std::size_t o = 0;
   for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
     for (; o < occurrences.size() && occurrences[o].demo == d; ++o) {
@@ -698,20 +773,17 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
         continue;
       }
       const std::size_t world = occurrences[o].world;
-      auto [at, fresh] = numbered.try_emplace(world, evidence.worlds.size());
-      if (fresh) {
-        auto& objects = evidence.worlds.emplace_back();
-        objects.reserve(n.worlds.end(world) - n.worlds.first(world));
-        for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
-          objects.push_back(n.names.view(n.worlds.object(e)));
-      }
+      auto [at, fresh] = numbered.try_emplace(world, 0);
+      if (fresh) at->second = evidence_world(world);
       evidence.draws.emplace_back(at->second, seen_at[given]);
     }
     if (!every) continue;
     const std::size_t scene = n.worlds.scene(d);
     for (std::uint32_t e = n.worlds.first(scene); e < n.worlds.end(scene); ++e) {
       const std::uint32_t object = n.worlds.object(e);
-      if (done_in[object] != d + 1) evidence.outside.push_back(n.names.view(object));
+      if (done_in[object] == d + 1 || said_outside[object] != 0) continue;
+      said_outside[object] = 1;
+      evidence.outside.push_back(n.names.view(object));
     }
   }
   return evidence;
