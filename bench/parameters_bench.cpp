@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
 #include "precon/task/amount.hpp"
@@ -545,6 +546,70 @@ void BM_LearnParametersOnly(benchmark::State& state) {
                        false);
 }
 
+// Model::learn alone on the parameterized logs: the precondition graphs
+// work on behaviors, so it should cost what BM_LearnWithoutArguments does.
+void BM_ModelLearnParameterized(benchmark::State& state) {
+  const precon::Task task = parameterized_task(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    state.PauseTiming();
+    precon::Task copy = task;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(precon::Model::learn(std::move(copy)));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(events(task)));
+  state.counters["events"] = static_cast<double>(events(task));
+}
+
+// The whole path from text, as `precon explain` takes it (formats/source.cpp,
+// exec/learned_task.cpp): the YAML task file read into an event log,
+// Model::learn, and learn_parameters on the task the model gives back.
+void read_and_learn_each_iteration(benchmark::State& state, const std::string& text,
+                                   std::size_t steps) {
+  for (auto _ : state) {
+    precon::Model model =
+        precon::Model::learn(precon::parse_logged_yaml(text, "bench.yaml"));
+    if (model.has_parameters()) {
+      precon::ParameterModel parameters = precon::learn_parameters(model.build_task());
+      benchmark::DoNotOptimize(parameters);
+    }
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(steps));
+  state.counters["events"] = static_cast<double>(steps);
+  state.counters["bytes"] = static_cast<double>(text.size());
+}
+
+precon::ParameterTaskGenerator speed_generator(std::size_t n) {
+  ParameterGenerateOptions o;
+  o.objects = 16;
+  o.attributes = 3;
+  o.demonstrations = n;
+  o.seed = 1;
+  return ParameterTaskGenerator(o);
+}
+
+// `precon generate --parameters`' file of the benchmark's task.
+void BM_ReadAndLearnParameterized(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0));
+  read_and_learn_each_iteration(state, precon::parameter_task_yaml(speed_generator(n)),
+                                events(parameterized_task(n)));
+}
+
+// The same demonstrations' steps without arguments, scenes or objects: a
+// plain `demonstrations:` list, each step its behavior.
+void BM_ReadAndLearnWithoutArguments(benchmark::State& state) {
+  const precon::Task task = parameterized_task(static_cast<std::size_t>(state.range(0)));
+  std::string text = "name: without-arguments\ndemonstrations:\n";
+  for (const auto& demo : task.demonstrations) {
+    text += "  -";
+    for (const auto& step : demo.steps) text += ' ' + step.behavior;
+    text += '\n';
+  }
+  read_and_learn_each_iteration(state, text, events(task));
+}
+
 void register_speed() {
   std::vector<std::int64_t> sizes = {1000};
   if (full_scale()) sizes.push_back(10000);
@@ -556,6 +621,17 @@ void register_speed() {
         ->Arg(n)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_LearnParametersOnly", BM_LearnParametersOnly)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_ModelLearnParameterized", BM_ModelLearnParameterized)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_ReadAndLearnParameterized",
+                                 BM_ReadAndLearnParameterized)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_ReadAndLearnWithoutArguments",
+                                 BM_ReadAndLearnWithoutArguments)
         ->Arg(n)
         ->Unit(benchmark::kMillisecond);
   }

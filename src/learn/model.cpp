@@ -60,7 +60,15 @@ void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
 struct Model::State {
   Task header;  // everything but the demonstrations
   EventLog log;
-  LogParameters parameters;  // the demonstrations' arguments and states
+  // The demonstrations' arguments and states: given with an event log, or
+  // read on first use from `task` (Model::learn(Task) keeps the task: a
+  // copy of every argument and state up front cost more than learning the
+  // graphs of the steps, and their freeing as much again).
+  Lazy<LogParameters> parameters;
+  bool from_task = false;  // `parameters` read from `task` on first use
+  void set_parameters(LogParameters given) {
+    std::call_once(parameters.once, [&] { parameters.value = std::move(given); });
+  }
   std::vector<Unit> units;
   std::vector<Removal> removed;
   PrefixIndex index;
@@ -78,7 +86,7 @@ Model Model::learn(Task task) {
   auto state = std::make_shared<State>();
   state->header = header_of(task);
   state->log = event_log_of(task);
-  state->parameters = parameters_of(task);
+  state->from_task = true;
   std::call_once(state->task.once, [&] { state->task.value = std::move(task); });
   return learn_state(std::move(state));
 }
@@ -87,7 +95,7 @@ Model Model::learn(LoggedTask task) {
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
-  state->parameters = std::move(task.parameters);
+  state->set_parameters(std::move(task.parameters));
   return learn_state(std::move(state));
 }
 
@@ -102,7 +110,7 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned) {
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
-  state->parameters = std::move(task.parameters);
+  state->set_parameters(std::move(task.parameters));
   return with_learned(std::move(state), std::move(learned));
 }
 
@@ -113,7 +121,7 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned, PrefixIndex in
   auto state = std::make_shared<State>();
   state->header = std::move(task.header);
   state->log = std::move(task.log);
-  state->parameters = std::move(task.parameters);
+  state->set_parameters(std::move(task.parameters));
   return with_learned(std::move(state), std::move(learned), &index);
 }
 
@@ -136,15 +144,37 @@ const Task& Model::build_task() const {
   std::call_once(state_->task.once,
                  [this] {
                    state_->task.value = task_of(state_->header, state_->log);
-                   apply_parameters(*state_->task.value, state_->parameters);
+                   apply_parameters(*state_->task.value, parameters());
                  });
   return *state_->task.value;
 }
 
-const LogParameters& Model::parameters() const { return state_->parameters; }
+const LogParameters& Model::parameters() const {
+  // Without one given, the task is there (Model::learn(Task)).
+  std::call_once(state_->parameters.once, [this] {
+    state_->parameters.value = parameters_of(*state_->task.value);
+  });
+  return *state_->parameters.value;
+}
+
+namespace {
+// An argument or a state in the task: what parameters_of() would keep.
+bool has_arguments_or_states(const Task& task) {
+  return std::any_of(task.demonstrations.begin(), task.demonstrations.end(),
+                     [](const Demonstration& demo) {
+                       return !demo.states.empty() ||
+                              std::any_of(
+                                  demo.steps.begin(), demo.steps.end(),
+                                  [](const Step& s) { return !s.arguments.empty(); });
+                     });
+}
+}  // namespace
 
 bool Model::has_parameters() const {
-  if (!state_->parameters.empty() || !state_->header.objects.empty()) return true;
+  // Read from the task as it is, not from a copy of its arguments.
+  const bool given = state_->from_task ? has_arguments_or_states(*state_->task.value)
+                                       : !parameters().empty();
+  if (given || !state_->header.objects.empty()) return true;
   const auto& behaviors = state_->header.catalogue.behaviors();
   return std::any_of(behaviors.begin(), behaviors.end(),
                      [](const BehaviorSpec& b) { return !b.parameters.empty(); });
@@ -161,7 +191,7 @@ Model Model::with_told(ToldFacts told) const {
   state->header = state_->header;
   state->header.told = std::move(told);
   state->log = state_->log;
-  state->parameters = state_->parameters;
+  state->set_parameters(parameters());
   return learn_state(std::move(state));
 }
 const Catalogue& Model::catalogue() const { return state_->header.catalogue; }
