@@ -25,6 +25,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
 #include "precon/present/explain.hpp"
+#include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
 #include "tests/cli_support.hpp"
 #include "tools/generate_parameters.hpp"
@@ -133,6 +134,75 @@ TEST(ParametersModels, ATaskWithoutParametersMergesAsBefore) {
   EXPECT_FALSE(merged.has_parameters());
   EXPECT_EQ(save_model(merged),
             save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
+}
+
+// ---- a model's arguments and states ----------------------------------------
+
+// What a model says it holds of `task`'s arguments and states
+// (Model::parameters, learn/model.hpp): each step that has arguments, as
+// (demonstration, step, arguments written), and each demonstration that
+// records states, as (demonstration, states written), in the log's order.
+std::vector<std::string> held(const LogParameters& parameters) {
+  std::vector<std::string> out;
+  for (const auto& given : parameters.arguments) {
+    out.push_back(std::to_string(given.demonstration) + ":" + std::to_string(given.step) +
+                  " " + format_arguments(given.arguments));
+  }
+  for (const auto& given : parameters.states) {
+    std::string states = std::to_string(given.demonstration) + ":";
+    for (const auto& state : given.states)
+      states += " @" + std::to_string(state.step) + format_state(state.objects);
+    out.push_back(states);
+  }
+  return out;
+}
+
+// The same, read from the task itself: what a model of it must hold.
+std::vector<std::string> written(const Task& task) {
+  std::vector<std::string> arguments;
+  std::vector<std::string> states;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    const Demonstration& demo = task.demonstrations[d];
+    for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+      if (demo.steps[i].arguments.empty()) continue;
+      arguments.push_back(std::to_string(d) + ":" + std::to_string(i) + " " +
+                          format_arguments(demo.steps[i].arguments));
+    }
+    if (demo.states.empty()) continue;
+    std::string line = std::to_string(d) + ":";
+    for (const auto& state : demo.states)
+      line += " @" + std::to_string(state.step) + format_state(state.objects);
+    states.push_back(line);
+  }
+  arguments.insert(arguments.end(), states.begin(), states.end());
+  return arguments;
+}
+
+// Model::learn(Task) reads the arguments and states from the task it keeps
+// (on first use): the same as a model of the task's event log, told facts
+// or not, and the same whichever is asked first.
+RC_GTEST_PROP(ParametersModels, AModelHoldsItsTasksArgumentsAndStates, ()) {
+  const Task task = random_task();
+  const Model model = Model::learn(task);
+  const bool ask_first = *rc::gen::arbitrary<bool>();
+  if (ask_first) RC_ASSERT(model.has_parameters());
+  RC_ASSERT(held(model.parameters()) == written(task));
+  RC_ASSERT(model.has_parameters());
+  RC_ASSERT(held(model.with_told(model.told()).parameters()) == written(task));
+  const Model logged =
+      Model::learn(LoggedTask{header_of(task), event_log_of(task), parameters_of(task)});
+  RC_ASSERT(held(logged.parameters()) == written(task));
+  RC_ASSERT(explained(logged) == explained(model));
+}
+
+TEST(ParametersModels, AThesisTaskHoldsNoArgumentsAndNoStates) {
+  Task task;
+  task.name = "thesis";
+  task.demonstrations = {parse_demonstration("a b c"), parse_demonstration("a c b")};
+  validate(task);
+  const Model model = Model::learn(task);
+  EXPECT_FALSE(model.has_parameters());
+  EXPECT_TRUE(model.parameters().empty());
 }
 
 // ---- the binary model file ----------------------------------------------------

@@ -721,7 +721,8 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
   const auto& occurrences = n.steps.of(b);
   constexpr std::size_t kUnseen = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> seen_at(n.names.size(), kUnseen);  // -> evidence.seen
-  std::unordered_map<std::size_t, std::size_t> numbered;  // a world -> evidence.worlds
+  // A world -> evidence.worlds (kUnseen: not yet).
+  std::vector<std::size_t> numbered(every ? 0 : n.worlds.size(), kUnseen);
   // Worlds of the same objects are one world of the evidence (the search
   // reads only which objects are present): by a hash of their objects, the
   // evidence's worlds and a world of each.
@@ -773,9 +774,8 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
         continue;
       }
       const std::size_t world = occurrences[o].world;
-      auto [at, fresh] = numbered.try_emplace(world, 0);
-      if (fresh) at->second = evidence_world(world);
-      evidence.draws.emplace_back(at->second, seen_at[given]);
+      if (numbered[world] == kUnseen) numbered[world] = evidence_world(world);
+      evidence.draws.emplace_back(numbered[world], seen_at[given]);
     }
     if (!every) continue;
     const std::size_t scene = n.worlds.scene(d);
