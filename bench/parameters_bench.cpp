@@ -15,7 +15,11 @@
 //       learning's speed per event on the generated logs (Model::learn and
 //       learn_parameters), against the same logs without arguments, states
 //       or objects: BM_LearnParameterized/N and BM_LearnWithoutArguments/N
-//       (and BM_LearnParametersOnly/N, learn_parameters' share).
+//       (and BM_LearnParametersOnly/N, learn_parameters' share;
+//       BM_ModelLearnParameterized/N, Model::learn's); and the whole path
+//       from text, the task file read, Model::learn and learn_parameters:
+//       BM_ReadAndLearnParameterized/N against
+//       BM_ReadAndLearnWithoutArguments/N.
 //
 // PRECON_BENCH_SCALE=quick (the default; CI, seconds) has T = 10 and
 // N = 1,000 demonstrations; PRECON_BENCH_SCALE=full, T = 100 and N up to
