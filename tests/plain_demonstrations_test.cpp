@@ -20,19 +20,36 @@ namespace precon {
 namespace {
 
 // A task as text, every field that reading fills: equal strings, equal tasks.
-// `columns`: where each demonstration and step starts (an event log keeps
-// only a demonstration's line).
+// `columns`: where each demonstration, step, argument and state starts (an
+// event log keeps only a demonstration's line).
 std::string describe(const Task& task, bool columns = true) {
+  auto at = [&](const Location& where) {
+    return columns ? "@" + std::to_string(where.line) + ":" + std::to_string(where.column)
+                   : std::string();
+  };
   std::string out = "name=" + task.name + " threshold=" + task.threshold.to_string() + "\n";
-  for (const auto& b : task.catalogue.behaviors()) out += "behavior " + b.id + "\n";
+  for (const auto& b : task.catalogue.behaviors()) {
+    out += "behavior " + b.id;
+    for (const auto& p : b.parameters) out += " " + p.name;
+    out += "\n";
+  }
   for (const auto& d : task.demonstrations) {
     out += std::to_string(d.where.line) +
            (columns ? ":" + std::to_string(d.where.column) : std::string()) + " ";
     for (const auto& s : d.steps) {
-      out += s.behavior + "(" + s.amount.to_string() + ")";
-      if (columns)
-        out += "@" + std::to_string(s.where.line) + ":" + std::to_string(s.where.column);
-      out += " ";
+      out += s.behavior + "(" + s.amount.to_string();
+      for (const auto& a : s.arguments)
+        out += " " + a.name + "=" + a.value +
+               (a.number ? "#" + a.number->to_string() : "") + at(a.where);
+      out += ")" + at(s.where) + " ";
+    }
+    for (const auto& state : d.states) {
+      out += "[" + std::to_string(state.step) + at(state.where);
+      for (const auto& o : state.objects) {
+        out += " " + o.object + at(o.where);
+        for (const auto& [name, value] : o.attributes) out += "." + name + "=" + value;
+      }
+      out += "] ";
     }
     out += "\n";
   }
@@ -67,24 +84,88 @@ std::string plain_steps() {
   return out;
 }
 
-// What breaks the plain form (or is an error): yaml-cpp reads these.
+// Steps the notation refuses (each error at its place in the file), and a
+// state with no step after it (an empty demonstration).
+const std::vector<std::string> kBadSteps = {
+    "A(",          "A()",        "A(0)", "(1)",    "B(x=)", "[t1 box",
+    "[t1] [t2] A", "Bo(toy=t1,", "=x",   "A(1/0)", "[t1]",  "A(x=1, x=2)"};
+const std::vector<std::string> kScenes = {"[t1 box] ", "[t1.color=red box.open=true] ",
+                                          "[box] ", "[t1]  "};
+const std::vector<std::string> kArgumentSteps = {"Put(toy=t1)", "Put(toy=t1, place=box)",
+                                                 "Bo(2, toy=t1)", "W(place=box)"};
+
+// An item in quotes, `"TEXT"` or `'TEXT'`, that the plain reading takes: the
+// steps, perhaps after a scene, with arguments, spaces inside the quotes, a
+// wrong step (an error at its place), and spaces after.
+std::string quoted_item(const std::string& steps) {
+  std::string text = spaces(0, 1);
+  if (*rc::gen::arbitrary<bool>()) text += *rc::gen::elementOf(kScenes);
+  text += steps;
+  if (*rc::gen::arbitrary<bool>()) text += " " + *rc::gen::elementOf(kArgumentSteps);
+  if (*rc::gen::inRange(0, 8) == 0) text += " " + *rc::gen::elementOf(kBadSteps);
+  text += spaces(0, 1);
+  const std::string quote = *rc::gen::arbitrary<bool>() ? "\"" : "'";
+  return quote + text + quote + spaces(0, 2);
+}
+
+// What breaks the plain form (or is an error): yaml-cpp reads these. Quoted
+// ones: an escape, a quote inside, a tab, non-ASCII, a comment or more text
+// after the closing quote, no closing quote on the line, an empty or blank
+// text (its error is at the quote), characters outside the notation.
 std::string breaker_item(const std::string& steps) {
-  switch (*rc::gen::inRange(0, 14)) {
-    case 0: return "\"" + steps + "\"";
-    case 1: return "'" + steps + "'";
-    case 2: return "[A, Bo(2)]";
-    case 3: return steps + " # a comment";
-    case 4: return steps + "#x";
-    case 5: return "~";
-    case 6: return "null";
-    case 7: return "";
-    case 8: return "A: B";
-    case 9: return "\xC3\x84(1) A";  // Ä
-    case 10: return "A(";
-    case 11: return "- A B";
-    case 12: return "{a: b}";
-    case 13: return "A\tB";
-    default: return "&x A";
+  switch (*rc::gen::inRange(0, 26)) {
+    case 0:
+      return "\"" + steps + "\\x41\"";
+    case 1:
+      return "'" + steps + " it''s'";
+    case 2:
+      return "[A, Bo(2)]";
+    case 3:
+      return steps + " # a comment";
+    case 4:
+      return steps + "#x";
+    case 5:
+      return "~";
+    case 6:
+      return "null";
+    case 7:
+      return "";
+    case 8:
+      return "A: B";
+    case 9:
+      return "\xC3\x84(1) A";  // Ä
+    case 10:
+      return "A(";
+    case 11:
+      return "- A B";
+    case 12:
+      return "{a: b}";
+    case 13:
+      return "A\tB";
+    case 14:
+      return "\"" + steps + " \\\"A\\\"\"";  // "... \"A\""
+    case 15:
+      return "\"" + steps + "\tA\"";
+    case 16:
+      return "'\xC3\x84 " + steps + "'";
+    case 17:
+      return "\"" + steps + "\" # a comment";
+    case 18:
+      return "\"" + steps + "\" A";
+    case 19:
+      return "\"\"";
+    case 20:
+      return "'  '";
+    case 21:
+      return "\"" + steps + " A#B: C\"";
+    case 22:
+      return "\"" + steps;  // not closed on its line
+    case 23:
+      return "'" + steps + " \"A\"'";
+    case 24:
+      return "\"" + steps + "\\\n\"";
+    default:
+      return "&x A";
   }
 }
 
@@ -125,6 +206,15 @@ Document random_document() {
         line += breaker_item(steps);
         doc.plain = false;
         break;
+      case 3:
+      case 4:
+      case 5:
+        line += quoted_item(steps);
+        break;
+      case 6:  // a wrong step, unquoted
+        line += steps + " " + *rc::gen::elementOf(kBadSteps);
+        doc.plain = false;  // `[t1]` alone is not plain
+        break;
       case 1:  // another indentation
         line = std::string(static_cast<std::size_t>(indent + 1), ' ') + "- " + steps;
         doc.plain = false;
@@ -163,18 +253,54 @@ RC_GTEST_PROP(PlainDemonstrations, ReadAsYamlCppReadsTheWholeFile, ()) {
 }
 
 // Read into an event log (what learning reads), the same task as the tree,
-// or the same error.
+// with the same arguments and states, or the same error.
 RC_GTEST_PROP(PlainDemonstrations, AsAnEventLogTheSameTaskAsYamlCppReads, ()) {
   const Document doc = random_document();
-  const std::string logged = outcome(
-      [&] {
-        LoggedTask t = parse_logged_yaml(doc.text, "t.yaml");
-        return task_of(t.header, t.log);
-      },
-      false);
+  const std::string logged =
+      outcome([&] { return task_of(parse_logged_yaml(doc.text, "t.yaml")); }, false);
   const std::string tree =
       outcome([&] { return detail::parse_task_yaml_tree(doc.text, "t.yaml"); }, false);
   RC_ASSERT(logged == tree);
+}
+
+// Where the items are: when reading them fails (a wrong step, unquoted or
+// in quotes, is the first error of a file whose header is right), yaml-cpp's
+// reading of the whole file fails with the same error at the same place.
+// (parse_task_yaml itself gives yaml-cpp's error for a file of up to 4 MiB.)
+RC_GTEST_PROP(PlainDemonstrations, AWrongItemIsWhereYamlCppSaysItIs, ()) {
+  const Document doc = random_document();
+  // The key twice is yaml-cpp's error, found in the split's rest: read whole.
+  const bool once = doc.text.find("demonstrations:") == doc.text.rfind("demonstrations:");
+  const auto plain = once ? detail::split_plain_demonstrations(doc.text) : std::nullopt;
+  const std::string items = outcome([&] {
+    Task task;
+    if (plain) detail::add_plain_demonstrations(*plain, "t.yaml", task);
+    return task;
+  });
+  RC_TAG(plain ? "split" : "not split", items.starts_with("ok") ? "ok" : "error");
+  if (!items.starts_with("error")) return;
+  RC_ASSERT(items ==
+            outcome([&] { return detail::parse_task_yaml_tree(doc.text, "t.yaml"); }));
+}
+
+// A quoted item is where yaml-cpp puts it: the demonstration at the quote,
+// its steps in the text after it.
+TEST(PlainDemonstrations, AQuotedItemsTextStartsAfterTheQuote) {
+  const std::string text = "demonstrations:\n  - \" [t1] A(toy=t1)  \"  \n  - 'Bo'\n";
+  auto plain = detail::split_plain_demonstrations(text);
+  ASSERT_TRUE(plain.has_value());
+  ASSERT_EQ(plain->items.size(), 2u);
+  EXPECT_EQ(plain->items[0].text, " [t1] A(toy=t1)  ");
+  EXPECT_EQ(plain->items[0].column, 6);
+  EXPECT_TRUE(plain->items[0].quoted);
+  EXPECT_EQ(plain->items[1].text, "Bo");
+  EXPECT_EQ(plain->items[1].column, 6);
+  const Task task = parse_task_yaml(text, "t.yaml");
+  ASSERT_EQ(task.demonstrations.size(), 2u);
+  EXPECT_EQ(task.demonstrations[0].where.column, 5);
+  EXPECT_EQ(task.demonstrations[0].steps.at(0).where.column, 12);
+  EXPECT_EQ(task.demonstrations[1].where.column, 5);
+  EXPECT_EQ(task.demonstrations[1].steps.at(0).where.column, 6);
 }
 
 // Where the plain items are: each line emptied, the key's line `[]`, every
@@ -195,25 +321,38 @@ TEST(PlainDemonstrations, TheRestKeepsEveryOtherLineWhereItWas) {
 }
 
 // A large task file whose list is not plain is refused, pointing at the
-// forms that are read fast; a plain one of the same size is read.
+// forms that are read fast; a plain one of the same size is read, unquoted
+// or quoted, and a wrong step in it is an error at its place (as yaml-cpp's
+// reading says it in a small file with the same line).
 TEST(PlainDemonstrations, ALargeListThatIsNotPlainIsRefusedWithWhatToDo) {
+  const std::string wrong = "  - \"A B(0) Bo\"\n";
   std::string plain = "demonstrations:\n";
   std::string quoted = "demonstrations:\n";
+  std::string escaped = "demonstrations:\n";
+  std::string quoted_wrong = "demonstrations:\n" + wrong;
   std::size_t items = 0;
   while (plain.size() <= detail::kMaxYamlTreeBytes) {
     plain += "  - A B(2) Bo\n";
-    quoted += "  - \"A B(2) Bo\"\n";
+    quoted += "  - \"[t1] A B(2) Bo\"\n";
+    escaped += "  - \"A B(2)\\x20Bo\"\n";
+    quoted_wrong += "  - 'A B(2) Bo'\n";
     ++items;
   }
   EXPECT_EQ(parse_task_yaml(plain, "big.yaml").demonstrations.size(), items);
+  EXPECT_EQ(parse_task_yaml(quoted, "big.yaml").demonstrations.size(), items);
+  EXPECT_EQ(
+      outcome([&] { return parse_task_yaml(quoted_wrong, "big.yaml"); }), outcome([&] {
+        return detail::parse_task_yaml_tree("demonstrations:\n" + wrong, "big.yaml");
+      }));
   try {
-    (void)parse_task_yaml(quoted, "big.yaml");
+    (void)parse_task_yaml(escaped, "big.yaml");
     FAIL() << "read";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "big.yaml:1:1: a YAML task file of more than 4 MiB whose demonstrations are "
-              "not a plain list (one `- STEPS` a line, unquoted): write them so, or use "
-              "the text form or an event log (docs/formats.md)");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "big.yaml:1:1: a YAML task file of more than 4 MiB whose demonstrations are "
+        "not a plain list (one `- STEPS` or `- \"STEPS\"` a line): write them so, or "
+        "use the text form or an event log (docs/formats.md)");
   }
 }
 

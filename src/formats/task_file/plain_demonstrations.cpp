@@ -65,6 +65,27 @@ std::size_t plain_text_length(std::string_view line, std::size_t from) {
   return end - from;
 }
 
+// The item at [from, end of line) when it is one scalar in quotes, `"TEXT"`
+// or `'TEXT'`, then only spaces, and TEXT of the plain characters, not all
+// spaces: the length of TEXT, else 0. In YAML 1.2 such a scalar means TEXT
+// as it is (in double quotes only a `\` escape and the folding of a line
+// break change the text, in single quotes only `''`; none can be in it), and
+// a leading `[` (a scene) or space is text inside quotes. A blank TEXT is
+// left to yaml-cpp: its "empty demonstration" is at the quote, not the text.
+std::size_t quoted_text_length(std::string_view line, std::size_t from) {
+  const char quote = line[from];
+  if (quote != '"' && quote != '\'') return 0;
+  std::size_t end = line.size();
+  while (end > from + 1 && line[end - 1] == ' ') --end;
+  if (end < from + 3 || line[end - 1] != quote) return 0;
+  bool blank = true;
+  for (std::size_t i = from + 1; i + 1 < end; ++i) {
+    if (!is_plain(line[i])) return 0;
+    blank = blank && line[i] == ' ';
+  }
+  return blank ? 0 : end - from - 2;
+}
+
 }  // namespace
 
 std::optional<PlainDemonstrations> split_plain_demonstrations(std::string_view text) {
@@ -98,10 +119,13 @@ std::optional<PlainDemonstrations> split_plain_demonstrations(std::string_view t
         if (indent == std::string_view::npos) indent = dash;
         if (dash != indent) return std::nullopt;
         const std::size_t from = dash + 1 + leading_spaces(line.substr(dash + 1));
-        const std::size_t length = plain_text_length(line, from);
+        std::size_t length = plain_text_length(line, from);
+        const bool quoted = length == 0;
+        if (quoted) length = quoted_text_length(line, from);
         if (length == 0) return std::nullopt;
-        out.items.push_back(PlainItem{line.substr(from, length), line_number,
-                                      static_cast<int>(from) + 1});
+        const std::size_t text_from = from + (quoted ? 1 : 0);
+        out.items.push_back(PlainItem{line.substr(text_from, length), line_number,
+                                      static_cast<int>(text_from) + 1, quoted});
         out.rest.append(text.substr(copied, at - copied));
         copied = end;  // the item's line stays, empty
       } else if (kind == LineKind::next_key) {

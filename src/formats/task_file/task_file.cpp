@@ -528,21 +528,23 @@ ToldFacts load_told(const std::string& path) {
   return parse_told_yaml(read_file(path), path);
 }
 
-namespace {
-
 // The items of the plain list (plain_demonstrations.hpp) as demonstrations,
 // where yaml-cpp would have put them.
-void add_plain_demonstrations(const detail::PlainDemonstrations& plain,
-                              const std::string& file, Task& task) {
+void detail::add_plain_demonstrations(const detail::PlainDemonstrations& plain,
+                                      const std::string& file, Task& task) {
   task.demonstrations.reserve(plain.items.size());
   for (const detail::PlainItem& item : plain.items) {
-    Location where{file, item.line, item.column};
-    Demonstration demo = parse_demonstration(item.text, where);
+    Demonstration demo =
+        parse_demonstration(item.text, Location{file, item.line, item.column});
+    // The demonstration is where its node is: at the quote when quoted.
+    demo.where.column = item.column - (item.quoted ? 1 : 0);
     if (demo.steps.empty())
-      throw InputError("empty demonstration: expected at least one step", where);
+      throw InputError("empty demonstration: expected at least one step", demo.where);
     task.demonstrations.push_back(std::move(demo));
   }
 }
+
+namespace {
 
 // The task of a YAML document; with `plain`, the document is its `rest` and
 // the list is its items: nullopt when the document does not have the list's
@@ -591,7 +593,7 @@ std::optional<Task> task_of_yaml(const YAML::Node& root, std::string_view text,
           if (!value.IsSequence() || value.size() != 0 ||
               entry.first.Mark().line + 1 != plain->key_line)
             return std::nullopt;
-          if (!header_only) add_plain_demonstrations(*plain, file, task);
+          if (!header_only) detail::add_plain_demonstrations(*plain, file, task);
           continue;
         }
         if (!value.IsSequence() || value.size() == 0) {
@@ -674,8 +676,8 @@ Task tree_task(std::string_view text, const std::string& file, TaskUse use) {
   if (text.size() > detail::kMaxYamlTreeBytes)
     throw InputError(
         "a YAML task file of more than " + byte_size_text(detail::kMaxYamlTreeBytes) +
-            " whose demonstrations are not a plain list (one `- STEPS` a line, "
-            "unquoted): write them so, or use the text form or an event log "
+            " whose demonstrations are not a plain list (one `- STEPS` or "
+            "`- \"STEPS\"` a line): write them so, or use the text form or an event log "
             "(docs/formats.md)",
         Location{file, 1, 1});
   return detail::parse_task_yaml_tree(text, file, use);
@@ -701,7 +703,7 @@ LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
         if (declares_parameters(*header) || has_parameters(plain)) {
           // Steps that must give arguments: read as Steps, located to the column.
           Task task = std::move(*header);
-          add_plain_demonstrations(plain, file, task);
+          detail::add_plain_demonstrations(plain, file, task);
           validate(task);
           out.log = event_log_of(task);
           out.parameters = parameters_of(task);
