@@ -671,6 +671,34 @@ bool has_parameters(const detail::PlainDemonstrations& plain) {
   });
 }
 
+// parameters_of(task) (event_log.hpp) with the arguments and states moved
+// out of `task`, which is not read again: copying each and freeing both was
+// a tenth of reading a parameterized file (perf, BM_ReadAndLearnParameterized).
+LogParameters take_parameters(Task& task) {
+  LogParameters out;
+  for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    Demonstration& demo = task.demonstrations[d];
+    for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+      if (!demo.steps[i].arguments.empty())
+        out.arguments.push_back(
+            LogParameters::StepArguments{d, i, std::move(demo.steps[i].arguments)});
+    }
+    if (!demo.states.empty())
+      out.states.push_back(LogParameters::DemonstrationStates{d, std::move(demo.states)});
+  }
+  return out;
+}
+
+// A validated task as an event log with its arguments and states, `task`
+// left without them.
+LoggedTask logged_of(Task& task) {
+  LoggedTask out;
+  out.log = event_log_of(task);
+  out.parameters = take_parameters(task);
+  out.header = header_of(task);
+  return out;
+}
+
 // The text through yaml-cpp's node tree, within the size that is read so.
 Task tree_task(std::string_view text, const std::string& file, TaskUse use) {
   if (text.size() > detail::kMaxYamlTreeBytes)
@@ -705,10 +733,7 @@ LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
           Task task = std::move(*header);
           detail::add_plain_demonstrations(plain, file, task);
           validate(task);
-          out.log = event_log_of(task);
-          out.parameters = parameters_of(task);
-          out.header = header_of(task);
-          return out;
+          return logged_of(task);
         }
         out.header = std::move(*header);
         // A step takes at least two bytes; an item is a demonstration.
@@ -723,11 +748,7 @@ LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
       });
   if (logged) return std::move(*logged);
   Task task = tree_task(text, file, TaskUse::learning);
-  LoggedTask out;
-  out.log = event_log_of(task);
-  out.parameters = parameters_of(task);
-  out.header = header_of(task);
-  return out;
+  return logged_of(task);
 }
 
 Task detail::parse_task_yaml_tree(std::string_view text, const std::string& file,
