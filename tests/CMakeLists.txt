@@ -18,17 +18,6 @@ target_include_directories(precon_test_support PUBLIC ${PROJECT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_test_support PUBLIC precon_formats GTest::gtest)
 target_compile_definitions(precon_test_support PUBLIC PRECON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# One precompiled header (tests/precompiled.hpp: the standard library's,
-# GoogleTest's, RapidCheck's and nlohmann/json's headers) made for the
-# support library and reused by every test program: each test file skips
-# parsing them (a fifth to a third of its compile time; docs/
-# development.md, "Build and test times"). The programs' own definitions
-# (PRECON_BINARY, ...) appear in no header of it, so GCC can use it.
-option(PRECON_TEST_PCH "Compile the test programs with one precompiled header" ON)
-if(PRECON_TEST_PCH)
-  target_link_libraries(precon_test_support PUBLIC rapidcheck)
-  target_precompile_headers(precon_test_support PRIVATE precompiled.hpp)
-endif()
 
 # Every test has a timeout (docs/development.md, "Tests"): a hang fails that
 # test after PRECON_TEST_TIMEOUT seconds instead of running until CI's limit.
@@ -59,9 +48,6 @@ function(precon_test name)
   endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
-  if(PRECON_TEST_PCH)
-    target_precompile_headers(${name} REUSE_FROM precon_test_support)
-  endif()
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
   if(T_RUNS_CLI)
