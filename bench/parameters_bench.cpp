@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -398,6 +399,113 @@ constexpr std::size_t kAllDetermined = kRules + 4;
 constexpr std::size_t kCategoryWrongUnsaid = kRules + 5;
 constexpr std::size_t kColumns = kRules + 6;
 
+// ----- Asking the teacher (docs/learning.md, "Parameters: asking the
+// teacher"): after 6 demonstrations, a simulated teacher answers up to 3
+// category questions ("Would X do as Push's item?") from the generator's
+// hidden rules, the parameters learned again after each answer.
+
+// The hidden category of a behavior's parameter: its LearnedParameter's, or
+// the quantifier's for Put.
+const Category* hidden_category(const ParameterModel& hidden, const std::string& behavior,
+                                const std::string& parameter) {
+  for (const auto& q : hidden.quantifiers)
+    if (q.behavior == behavior && q.parameter == parameter) return &q.category;
+  const LearnedParameter* p = find(hidden, behavior, parameter);
+  return p == nullptr ? nullptr : &p->category;
+}
+
+// The question precon would ask first among the category questions (the
+// highest doubt of its "yes" mass; ties: behavior, then parameter), that
+// the hidden rules answer; nullptr when none is left.
+const LearnedParameter* first_question(const ParameterModel& model,
+                                       const ParameterModel& hidden) {
+  const LearnedParameter* best = nullptr;
+  double best_doubt = -1;
+  for (const auto& p : model.parameters) {
+    if (!p.ask || hidden_category(hidden, p.behavior, p.name) == nullptr) continue;
+    const double doubt = 1 - std::abs(2 * p.ask->yes - 1);
+    if (doubt > best_doubt) {
+      best = &p;
+      best_doubt = doubt;
+    }
+  }
+  return best;
+}
+
+// The teacher's answer as a told fact of the task: the object into `fits`
+// or `does_not_fit` of "BEHAVIOR.PARAMETER".
+void tell(precon::Task& task, const LearnedParameter& asked, bool fits) {
+  const std::string key = asked.behavior + "." + asked.name;
+  auto& lists = fits ? task.told.fits : task.told.does_not_fit;
+  std::vector<precon::ToldObjects> entries = lists.entries();
+  auto it = std::find_if(entries.begin(), entries.end(),
+                         [&](const precon::ToldObjects& o) { return o.parameter.id == key; });
+  if (it == entries.end()) {
+    entries.push_back(precon::ToldObjects{precon::ToldName{key, {}}, {}});
+    it = entries.end() - 1;
+  }
+  it->objects.push_back(precon::ToldName{asked.ask->object, {}});
+  lists = entries;
+}
+
+constexpr std::size_t kMaxAnswers = 3;
+constexpr std::size_t kAskedAfter = 6;
+
+int run_accuracy_with_answers(std::size_t tasks) {
+  const std::size_t objects[] = {8, 16, 32};
+  const std::size_t attributes[] = {2, 3, 4};
+  std::printf("\nCategory and quantifier learned exactly after %zu demonstrations, %% of "
+              "%zu tasks, with 0 to %zu category questions answered by the hidden rules\n\n",
+              kAskedAfter, tasks, kMaxAnswers);
+  std::printf("| items | attributes |");
+  for (std::size_t a = 0; a <= kMaxAnswers; ++a) std::printf(" %zu answers |", a);
+  std::printf(" questions asked (mean of 3 allowed) |\n|---|---|");
+  for (std::size_t a = 0; a <= kMaxAnswers + 1; ++a) std::printf("---|");
+  std::printf("\n");
+  for (std::size_t n_objects : objects) {
+    for (std::size_t n_attributes : attributes) {
+      std::array<std::size_t, kMaxAnswers + 1> exact{};
+      std::size_t asked_total = 0;
+      for (std::size_t seed = 1; seed <= tasks; ++seed) {
+        ParameterGenerateOptions o;
+        o.objects = n_objects;
+        o.attributes = n_attributes;
+        o.values = 3;
+        o.demonstrations = kAskedAfter;
+        o.seed = seed;
+        ParameterTaskGenerator g(o);
+        precon::Task task = g.task();
+        precon::validate(task);
+        const ParameterModel& hidden = g.hidden();
+        ParameterModel model = precon::learn_parameters(task);
+        for (std::size_t answers = 0; answers <= kMaxAnswers; ++answers) {
+          const auto learned = rules_learned(g, model);
+          exact[answers] += learned[1] && learned[3] ? 1 : 0;
+          if (answers == kMaxAnswers) break;
+          const LearnedParameter* asked = first_question(model, hidden);
+          if (asked == nullptr) {  // nothing left to ask: the same from here on
+            for (std::size_t rest = answers + 1; rest <= kMaxAnswers; ++rest)
+              exact[rest] += learned[1] && learned[3] ? 1 : 0;
+            break;
+          }
+          ++asked_total;
+          const Category& rule = *hidden_category(hidden, asked->behavior, asked->name);
+          auto object = std::find_if(
+              task.objects.begin(), task.objects.end(),
+              [&](const precon::WorldObject& w) { return w.name == asked->ask->object; });
+          tell(task, *asked, object != task.objects.end() &&
+                                 precon::in_category(object->attributes, rule));
+          model = precon::learn_parameters(task);
+        }
+      }
+      std::printf("| %zu | %zu |", n_objects, n_attributes);
+      for (std::size_t count : exact) std::printf(" %zu |", count * 100 / tasks);
+      std::printf(" %.2f |\n", static_cast<double>(asked_total) / static_cast<double>(tasks));
+    }
+  }
+  return 0;
+}
+
 int run_accuracy() {
   const std::size_t tasks = full_scale() ? 100 : 10;
   const std::size_t objects[] = {8, 16, 32};
@@ -466,7 +574,7 @@ int run_accuracy() {
   }
   std::printf("\nFewest demonstrations with the rules exact in >= 90%% of tasks:\n");
   for (const auto& line : fewest) std::printf("- %s\n", line.c_str());
-  return 0;
+  return run_accuracy_with_answers(tasks);
 }
 
 // ----- Learning's speed per event.

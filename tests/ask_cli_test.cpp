@@ -128,6 +128,47 @@ TEST_F(AskCliTest, AnAlternativesAnswerIsWrittenIntoTheTaskFile) {
   }
 }
 
+// Issue 36: a category the demonstrations leave undetermined is asked
+// about, and the answer is written as a told fits/does_not_fit.
+TEST_F(AskCliTest, ACategoryAnswerIsWrittenIntoTheTaskFile) {
+  const std::string toys =
+      "behaviors:\n"
+      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "objects:\n"
+      "  blue_small: {kind: toy, color: blue, size: small}\n"
+      "  yellow_big: {kind: toy, color: yellow, size: big}\n"
+      "  red_small: {kind: toy, color: red, size: small}\n"
+      "  blue_medium: {kind: toy, color: blue, size: medium}\n"
+      "demonstrations:\n"
+      "  - Clean(toy=blue_small)\n"
+      "  - Clean(toy=yellow_big)\n";
+  for (const std::string word : {"yes", "no"}) {
+    std::string task = write("toys.yaml", toys);
+    CliResult list = run("ask " + task + " --list");
+    ASSERT_EQ(list.exit_code, 0) << list.err;
+    std::size_t at = list.out.find(". Would blue_medium do as Clean's toy?");
+    ASSERT_NE(at, std::string::npos) << list.out;
+    const std::size_t number =
+        std::stoul(list.out.substr(list.out.rfind('\n', at) + 1, at));
+    std::string answers;
+    for (std::size_t i = 1; i < number; ++i) answers += "skip\n";
+    CliResult r = ask(task + " --max 1", answers + "?\n" + word + "\n");
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    EXPECT_NE(r.out.find("(the values seen)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(word == "yes" ? "recorded: blue_medium would do as Clean's toy (told)"
+                                       : "recorded: blue_medium would not do as Clean's toy "
+                                         "(told)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(read_text(task), toys + (word == "yes" ? "fits:\n  Clean.toy: [blue_medium]\n"
+                                                     : "does_not_fit:\n  Clean.toy: "
+                                                       "[blue_medium]\n"));
+    CliResult again = run("ask " + task + " --list");
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_EQ(again.out.find("Would blue_medium do"), std::string::npos) << again.out;
+  }
+}
+
 TEST_F(AskCliTest, ACycleOrAnUnknownBehaviorIsRefusedAndAskedAgain) {
   std::string task = write("t.yaml", kTask);
   CliResult r = ask(task + " --max 2",

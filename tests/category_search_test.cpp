@@ -183,6 +183,142 @@ RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
   if (determined) RC_ASSERT(same_members(objects, found.category, hidden));
 }
 
+// The hypotheses as docs/parameters.md states them, over the values that
+// must be in: the attributes they all share alone, or with one more that
+// each has, narrowed to their values of it.
+std::vector<Category> stated_hypotheses(const CategoryObjects& objects,
+                                        const std::vector<std::string>& in) {
+  Attributes shared = objects.at(in.front());
+  for (const auto& name : in) {
+    const Attributes& a = objects.at(name);
+    for (auto it = shared.begin(); it != shared.end();)
+      it = a.count(it->first) && a.at(it->first) == it->second ? std::next(it) : shared.erase(it);
+  }
+  std::vector<Category> out{Category{shared, {}, {}, {}}};
+  if (in.size() < 2) return out;
+  for (const auto& [key, value] : objects.at(in.front())) {
+    if (shared.count(key)) continue;
+    std::set<std::string> values;
+    for (const auto& name : in) values.insert(objects.at(name).at(key));
+    out.push_back(Category{shared, key, {values.begin(), values.end()}, {}});
+  }
+  return out;
+}
+
+// The teacher answers every question asked from the hidden category, and
+// the search runs again after each answer (as precon ask does). Always: the
+// category learned never contradicts an answer, and an object told is not
+// asked again. Where the hidden category is one of the hypotheses the
+// values seen leave (by its members), it is the one learned at the end,
+// within as many questions as there were hypotheses.
+RC_GTEST_PROP(CategorySearch, AnsweringTheQuestionsEndsAtTheHiddenCategory, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  const bool whole = *rc::gen::arbitrary<bool>();
+  CategoryEvidence evidence;
+  const auto steps = *rc::gen::inRange<std::size_t>(1, 9);
+  for (std::size_t s = 0; s < steps; ++s) {
+    const std::string taken = *rc::gen::elementOf(inside);
+    std::vector<std::string_view> world;
+    if (whole) {
+      for (const auto& entry : objects) world.push_back(entry.first);
+    } else {
+      world = random_world(objects, taken);
+    }
+    evidence.worlds.push_back(std::move(world));
+    add_seen(evidence, taken);
+    const auto index = static_cast<std::size_t>(
+        std::find(evidence.seen.begin(), evidence.seen.end(), taken) - evidence.seen.begin());
+    evidence.draws.emplace_back(s, index);
+  }
+  const std::vector<Category> hypotheses = stated_hypotheses(objects, evidence.seen);
+  const bool reachable =
+      std::any_of(hypotheses.begin(), hypotheses.end(),
+                  [&](const Category& h) { return members(objects, h) == inside; });
+  RC_TAG(reachable);
+  CategorySearch found = search_category(evidence, objects);
+  std::set<std::string> told;
+  std::size_t asked = 0;
+  while (found.ask) {
+    const CategoryAsk& ask = *found.ask;
+    RC_ASSERT(ask.yes > 0.0);
+    RC_ASSERT(ask.yes < 1.0);
+    RC_ASSERT(ask.hypotheses.size() >= 2u);
+    RC_ASSERT(told.insert(ask.object).second);  // never asked twice
+    RC_ASSERT(asked < objects.size());          // ends
+    ++asked;
+    if (in_category(objects.at(ask.object), hidden)) {
+      evidence.fits.push_back(objects.find(ask.object)->first);
+    } else {
+      evidence.outside.push_back(objects.find(ask.object)->first);
+    }
+    found = search_category(evidence, objects);
+    for (std::string_view fit : evidence.fits)
+      RC_ASSERT(in_category(objects.find(fit)->second, found.category));
+    for (std::string_view out : evidence.outside)
+      RC_ASSERT(!in_category(objects.find(out)->second, found.category));
+  }
+  if (reachable) {
+    RC_ASSERT(members(objects, found.category) == inside);
+    RC_ASSERT(asked <= hypotheses.size());
+  }
+}
+
+// Equally likely hypotheses: the question splits them evenly, about the
+// first object by name they disagree on.
+TEST(CategorySearch, TheQuestionSplitsATie) {
+  const CategoryObjects objects{
+      {"blue_small", {{"kind", "toy"}, {"color", "blue"}, {"size", "small"}}},
+      {"yellow_big", {{"kind", "toy"}, {"color", "yellow"}, {"size", "big"}}},
+      {"red_small", {{"kind", "toy"}, {"color", "red"}, {"size", "small"}}},
+      {"blue_medium", {{"kind", "toy"}, {"color", "blue"}, {"size", "medium"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"blue_small", "yellow_big"};
+  evidence.worlds = {{"blue_small", "yellow_big", "red_small", "blue_medium"}};
+  evidence.draws = {{0, 0}, {0, 1}};
+  const CategorySearch found = search_category(evidence, objects);
+  ASSERT_TRUE(found.ask);
+  // Three hypotheses: any toy (product 4 x 4), blue or yellow (3 x 3), big
+  // or small (3 x 3): weights 1/16, 1/9, 1/9 normalized.
+  ASSERT_EQ(found.ask->hypotheses.size(), 3u);
+  const double any = (1.0 / 16) / (1.0 / 16 + 2.0 / 9);
+  EXPECT_NEAR(found.ask->weights.back(), any, 1e-12);
+  // blue_medium: in "any" and "blue or yellow": 1 - any / 2 ... each object
+  // in two of three: red_small (any, big or small), blue_medium (any, blue or
+  // yellow), both (1/16 + 1/9) / total; the first by name is asked.
+  EXPECT_EQ(found.ask->object, "blue_medium");
+  EXPECT_NEAR(found.ask->yes, (1.0 / 16 + 1.0 / 9) / (1.0 / 16 + 2.0 / 9), 1e-12);
+}
+
+// Told: a fit widens the hypotheses as a value seen does, and a told "does
+// not fit" rules out the hypotheses that take it in.
+TEST(CategorySearch, ToldObjectsDecide) {
+  const CategoryObjects objects{
+      {"blue_small", {{"kind", "toy"}, {"color", "blue"}, {"size", "small"}}},
+      {"yellow_big", {{"kind", "toy"}, {"color", "yellow"}, {"size", "big"}}},
+      {"red_small", {{"kind", "toy"}, {"color", "red"}, {"size", "small"}}},
+      {"blue_medium", {{"kind", "toy"}, {"color", "blue"}, {"size", "medium"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"blue_small", "yellow_big"};
+  evidence.worlds = {{"blue_small", "yellow_big", "red_small", "blue_medium"}};
+  evidence.draws = {{0, 0}, {0, 1}};
+  evidence.outside = {"red_small"};
+  CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}}, "color", {"blue", "yellow"}, {}}));
+  EXPECT_EQ(found.alternatives, 0u);
+  EXPECT_FALSE(found.ask);  // only "blue or yellow" is left
+  evidence.outside.clear();
+  evidence.fits = {"red_small"};
+  found = search_category(evidence, objects);
+  // Blue, yellow or red; any toy; big or small: the narrowing on color now
+  // takes red in, and "big or small" leaves out blue_medium.
+  EXPECT_TRUE(in_category(objects.at("red_small"), found.category));
+  ASSERT_TRUE(found.ask);
+  EXPECT_EQ(found.ask->object, "blue_medium");
+}
+
 // Two narrowings that leave out one object each: the evidence does not say
 // which; the first by attribute name is taken, and the other is said.
 TEST(CategorySearch, ATieIsSaid) {

@@ -132,7 +132,7 @@ TEST_F(ParametersCli, TheModelFileKeepsParametersObjectsAndStates) {
   }
   // The same explanation from the file as from the task.
   EXPECT_EQ(run("explain " + model).out, run("explain " + future_work("empty-bowl.yaml")).out);
-  EXPECT_EQ(json::parse(read_file(model))["version"], kModelFormatVersion);
+  EXPECT_EQ(json::parse(read_file(model))["version"], kModelFormatVersionWithParameters);
   // The binary model file keeps them too (its version 2).
   auto bin = run("learn " + future_work("empty-bowl.yaml") + " -o " + path("m.bin"));
   ASSERT_EQ(bin.exit_code, 0) << bin.err;

@@ -516,5 +516,116 @@ TEST(Told, ATaskFileWithoutToldFactsWritesTheOldModelVersion) {
   EXPECT_FALSE(nlohmann::json::parse(save_model(model)).contains("told"));
 }
 
+// Issue 36: told objects of a parameter's category.
+constexpr const char* kToys =
+    "behaviors:\n"
+    "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+    "objects:\n"
+    "  blue_small: {kind: toy, color: blue, size: small}\n"
+    "  yellow_big: {kind: toy, color: yellow, size: big}\n"
+    "  red_small: {kind: toy, color: red, size: small}\n"
+    "  blue_medium: {kind: toy, color: blue, size: medium}\n"
+    "demonstrations:\n"
+    "  - Clean(toy=blue_small)\n"
+    "  - Clean(toy=yellow_big)\n";
+
+Task toys_with(const std::string& told, const std::string& file = "toys.yaml") {
+  return parse_task_yaml(std::string(kToys) + told, file);
+}
+
+TEST(ToldObjects, ReadWrittenAndKeptByTheModelFilesAndMerge) {
+  Task task = toys_with("fits: {Clean.toy: [red_small]}
+does_not_fit: {Clean.toy: [blue_medium]}
+");
+  ASSERT_EQ(task.told.fits.size(), 1u);
+  EXPECT_EQ(task.told.fits[0].parameter.id, "Clean.toy");
+  EXPECT_EQ(task.told.fits[0].parameter.where.line, 11);
+  EXPECT_EQ(task.told.does_not_fit[0].objects[0].id, "blue_medium");
+  Model model = Model::learn(task);
+  const std::string saved = save_model(model);
+  EXPECT_EQ(nlohmann::json::parse(saved)["version"], kModelFormatVersion);
+  EXPECT_EQ(load_model(saved, "toys.json").told(), task.told);
+  EXPECT_EQ(load_model(save_model_binary_file(model), "toys.bin").told(), task.told);
+  // The JSON layout reads back as a told file; the task file's text too.
+  EXPECT_EQ(parse_told_yaml(told_json(task.told).dump(), "told.json"), task.told);
+  EXPECT_EQ(parse_told_yaml(with_told_facts("", task.told, "told.yaml"), "told.yaml"),
+            task.told);
+  // Merge: the objects of one parameter joined, each once.
+  Model other = Model::learn(toys_with("fits: {Clean.toy: [red_small, blue_medium]}
+"));
+  EXPECT_THROW((void)merge_models(model, other), InputError);  // blue_medium both ways
+  Model more = Model::learn(toys_with("fits: {Clean.toy: [blue_small]}
+"));
+  Model merged = merge_models(model, more);
+  ASSERT_EQ(merged.told().fits.size(), 1u);
+  EXPECT_EQ(merged.told().fits[0].objects.size(), 2u);
+  // Tasks without them: the version of before.
+  EXPECT_EQ(nlohmann::json::parse(save_model(Model::learn(toys_with(""))))["version"],
+            kModelFormatVersionWithParameters);
+}
+
+TEST(ToldObjects, BadOnesAreRefusedWithTheirPlace) {
+  const std::vector<BadTold> cases = {
+      {"fits: {Wash.toy: [red_small]}
+", 11, 8, "'Wash', which is not a behavior"},
+      {"fits: {Clean.cup: [red_small]}
+", 11, 8, "has no parameter 'cup'"},
+      {"fits: {Clean: [red_small]}
+", 11, 8, "BEHAVIOR.PARAMETER"},
+      {"fits: {Clean.toy: [car]}
+", 11, 20, "unknown object 'car'"},
+      {"fits: {Clean.toy: [red_small, red_small]}
+", 11, 31, "listed twice"},
+      {"fits: {Clean.toy: [red_small]}
+does_not_fit: {Clean.toy: [red_small]}
+", 12, 28,
+       "told to fit"},
+      {"fits: [red_small]
+", 11, 7, "BEHAVIOR.PARAMETER to lists"},
+      {"does_not_fit: {Clean.toy: red_small}
+", 11, 27, "lists of objects"},
+  };
+  for (const auto& bad : cases) {
+    try {
+      (void)toys_with(bad.told);
+      ADD_FAILURE() << "accepted: " << bad.told;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().line, bad.line) << bad.told << e.what();
+      EXPECT_EQ(e.where().column, bad.column) << bad.told << e.what();
+      EXPECT_NE(std::string(e.what()).find(bad.message), std::string::npos)
+          << bad.told << e.what();
+    }
+  }
+}
+
+TEST(ToldObjects, TheQuestionIsAskedAndItsAnswerDecides) {
+  Model model = Model::learn(toys_with(""));
+  std::vector<Question> asked = questions(model, Constraints::learn(model));
+  auto category = std::find_if(asked.begin(), asked.end(), [](const Question& q) {
+    return q.kind == QuestionKind::category;
+  });
+  ASSERT_NE(category, asked.end());
+  EXPECT_EQ(category->text(), "Would blue_medium do as Clean's toy?");
+  EXPECT_EQ(category->score, doubt(category->probability));
+  // Told not to fit: the narrowing on size or color that leaves it out is
+  // what is left; a told fit is never asked again.
+  Model told = model.with_told(category_answer(*category, false, Location{}));
+  for (const Question& q : questions(told, Constraints::learn(told)))
+    EXPECT_FALSE(q.kind == QuestionKind::category && q.object == "blue_medium");
+  EXPECT_EQ(told.told().does_not_fit.size(), 1u);
+}
+
+TEST(ToldObjects, AStepGivenAnObjectToldNotToFitIsAToldBreak) {
+  Model model = Model::learn(toys_with("does_not_fit: {Clean.toy: [yellow_big]}
+"));
+  std::size_t total = 0;
+  auto breaks = told_breaks(model, 10, &total);
+  ASSERT_EQ(total, 1u);
+  EXPECT_EQ(breaks[0].demonstration, 1u);
+  EXPECT_EQ(breaks[0].fact, "yellow_big would not do as Clean's toy");
+  EXPECT_EQ(breaks[0].what, "Clean(toy=yellow_big) at step 1");
+  EXPECT_EQ(model.demonstration_count(), 2u);
+}
+
 }  // namespace
 }  // namespace precon

@@ -146,6 +146,7 @@ AnswerFile answer_file_of(const AskOptions& options) {
 std::string question_key(const Question& q) {
   std::string key = std::string(question_kind_name(q.kind)) + " " + q.behavior;
   for (const auto& o : q.options) key += " " + o;
+  if (q.kind == QuestionKind::category) key += "." + q.parameter;
   return key;
 }
 
@@ -210,6 +211,9 @@ std::string recorded_text(const Question& q, const ToldFacts& answered) {
       return answered.alternatives.empty()
                  ? describe_not_alternatives(answered.not_alternatives.front())
                  : describe_alternatives(answered.alternatives.front());
+    case QuestionKind::category:
+      return answered.fits.empty() ? describe_objects(answered.does_not_fit.front(), false)
+                                   : describe_objects(answered.fits.front(), true);
     case QuestionKind::preconditions:
       break;
   }
@@ -231,6 +235,8 @@ void show_question(const Question& q, std::size_t number, const Catalogue& catal
               << " demonstrations (yes: required, no: optional)\n";
   } else if (q.kind == QuestionKind::alternatives) {
     std::cout << "   yes: one of them each time, never two; no: each judged alone\n";
+  } else if (q.kind == QuestionKind::category) {
+    std::cout << "   seen: " << join(q.seen, ", ") << " (yes: it would do; no: it would not)\n";
   }
 }
 
@@ -321,6 +327,14 @@ void ask_in_terminal(const AskOptions& options, std::shared_ptr<const Model> mod
           } else {
             throw InputError(
                 "expected yes (one of them each time, never two) or no (each judged alone)");
+          }
+        } else if (q->kind == QuestionKind::category) {
+          if (word == "yes" || word == "y") {
+            answered = category_answer(*q, true, Location{"<answer>", 1, 1});
+          } else if (word == "no" || word == "n") {
+            answered = category_answer(*q, false, Location{"<answer>", 1, 1});
+          } else {
+            throw InputError("expected yes (it would do) or no (it would not)");
           }
         } else {
           ToldPreconditions p{y, {}};

@@ -93,6 +93,14 @@ py::dict told_dict(const ToldFacts& told) {
   };
   out["alternatives"] = groups(told.alternatives);
   out["not_alternatives"] = groups(told.not_alternatives);
+  // Only when told (issue 36): {"Clean.toy": ["red_toy"]}.
+  auto objects = [](const ToldList<ToldObjects>& list) {
+    py::dict d;
+    for (const auto& entry : list) d[py::str(entry.parameter.id)] = id_list(entry.objects);
+    return d;
+  };
+  if (!told.fits.empty()) out["fits"] = objects(told.fits);
+  if (!told.does_not_fit.empty()) out["does_not_fit"] = objects(told.does_not_fit);
   return out;
 }
 

@@ -191,11 +191,85 @@ struct Scored {
   long double log_product = 0;
 };
 
+// The values the hypotheses must take in: those seen, then the told fits
+// not seen (of the objects: one of no known attribute would leave nothing
+// shared).
+std::vector<std::string> members_known(const CategoryEvidence& evidence,
+                                       const CategoryObjects& objects) {
+  std::vector<std::string> out = evidence.seen;
+  for (std::string_view fit : evidence.fits) {
+    if (objects.contains(fit) && std::find(out.begin(), out.end(), fit) == out.end())
+      out.emplace_back(fit);
+  }
+  return out;
+}
+
+// The posterior of the consistent hypotheses and the object that splits it
+// most evenly; none when they agree on every object.
+std::optional<CategoryAsk> ask_of(const std::vector<Category>& hypotheses,
+                                  const std::vector<Scored>& consistent,
+                                  const CategoryObjects& objects) {
+  if (consistent.size() < 2) return std::nullopt;
+  // Distinct member sets, each with its likelihood (1 / product), relative
+  // to the likeliest so that the exponent stays in range.
+  long double least = consistent.front().log_product;
+  for (const auto& scored : consistent) least = std::min(least, scored.log_product);
+  std::vector<const Scored*> distinct;
+  std::vector<long double> weight;
+  for (const auto& scored : consistent) {
+    const long double w = std::exp(least - scored.log_product);
+    auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Scored* d) {
+      return d->members.admitted == scored.members.admitted;
+    });
+    if (same == distinct.end()) {
+      distinct.push_back(&scored);
+      weight.push_back(w);
+    } else {
+      weight[static_cast<std::size_t>(same - distinct.begin())] += w;
+    }
+  }
+  if (distinct.size() < 2) return std::nullopt;
+  long double total = 0;
+  for (long double w : weight) total += w;
+  std::optional<CategoryAsk> ask;
+  long double best = 2;
+  std::size_t n = 0;
+  for (auto it = objects.begin(); it != objects.end(); ++it, ++n) {
+    long double yes = 0;
+    std::size_t admitting = 0;
+    for (std::size_t h = 0; h < distinct.size(); ++h) {
+      if (distinct[h]->members.admitted[n] == 0) continue;
+      yes += weight[h];
+      ++admitting;
+    }
+    if (admitting == 0 || admitting == distinct.size()) continue;  // all agree
+    yes /= total;
+    const long double off = std::fabs(yes - 0.5L);
+    if (off < best) {  // the first by name among equals
+      best = off;
+      if (!ask) ask.emplace();
+      ask->object = it->first;
+      ask->yes = static_cast<double>(yes);
+    }
+  }
+  if (!ask) return std::nullopt;
+  // Likeliest first; among equals, the stated order.
+  std::vector<std::size_t> order(distinct.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
+  for (std::size_t i : order) {
+    ask->hypotheses.push_back(hypotheses[distinct[i]->index]);
+    ask->weights.push_back(static_cast<double>(weight[i] / total));
+  }
+  return ask;
+}
+
 }  // namespace
 
 CategorySearch search_category(const CategoryEvidence& evidence,
                                const CategoryObjects& objects) {
-  std::vector<Category> hypotheses = hypotheses_of(evidence.seen, objects);
+  std::vector<Category> hypotheses = hypotheses_of(members_known(evidence, objects), objects);
   CategorySearch found;
   if (hypotheses.size() == 1) {  // `shared` alone: nothing to weigh
     found.category = std::move(hypotheses.front());
@@ -214,6 +288,10 @@ CategorySearch search_category(const CategoryEvidence& evidence,
     }
   }
   for (const auto& value : evidence.seen) {
+    if (const std::size_t number = numbering.number(value); number != kUnknown)
+      outside[number] = 0;
+  }
+  for (std::string_view value : evidence.fits) {
     if (const std::size_t number = numbering.number(value); number != kUnknown)
       outside[number] = 0;
   }
@@ -243,6 +321,7 @@ CategorySearch search_category(const CategoryEvidence& evidence,
       best = &scored;
   }
   found.category = hypotheses[best->index];
+  found.ask = ask_of(hypotheses, consistent, objects);
   for (const auto& scored : consistent) {
     if (&scored == best || scored.product != best->product ||
         scored.members.admitted == best->members.admitted)

@@ -37,6 +37,10 @@ struct CategoryEvidence {
   // Quantified: every object of the category present was done, so there is
   // no choice among them (`draws` are not read).
   bool every = false;
+  // Objects the teacher told would do (issue 36, told `fits`): in the
+  // category, and taken into the hypotheses as a value seen is, but no
+  // choice (no draw). Those told not to do are in `outside`.
+  std::vector<std::string_view> fits;
 };
 
 // The category chosen, and how many other hypotheses the evidence cannot
@@ -46,6 +50,9 @@ struct CategorySearch {
   Category category;
   std::size_t alternatives = 0;
   std::optional<Category> alternative;
+  // What to ask the teacher where the consistent hypotheses disagree on an
+  // object (docs/constraints.md, "Questions"); none when they all agree.
+  std::optional<CategoryAsk> ask;
 };
 
 // The hypotheses: the attributes every value seen shares (`shared`), alone
@@ -55,7 +62,11 @@ struct CategorySearch {
 // choice among the category's objects present in its world, all alike: the
 // smallest product of the members present), then the fewest parts (no
 // narrowing first), then the narrowing attribute by name. None consistent:
-// `shared` alone. Cost: hypotheses x (objects + objects present over the
+// `shared` alone. The hypotheses are built from the values seen and the
+// told fits. `ask`: the consistent hypotheses (distinct in their members
+// among `objects`) weighted by their likelihood, the product's inverse,
+// normalized (the posterior under equal priors); the object whose "yes" mass
+// is closest to 1/2 (ties: the first by name) among those they disagree on. Cost: hypotheses x (objects + objects present over the
 // worlds + draws).
 [[nodiscard]] CategorySearch search_category(const CategoryEvidence& evidence,
                                              const CategoryObjects& objects);

@@ -672,6 +672,20 @@ const Attributes& attributes_in(const ObjectTable& table, std::string_view name)
 // (learn/category_search.hpp), from the values given, the objects present
 // where each was given, and, for "every", the objects of a scene not done.
 
+// What the teacher told of the parameter (fits, does_not_fit: issue 36),
+// as views into the task's told facts.
+void add_told(detail::CategoryEvidence& evidence, const Task& task, const BehaviorSpec& behavior,
+              std::size_t parameter) {
+  if (!task.told.has_objects()) return;
+  const std::string key = behavior.id + "." + behavior.parameters[parameter].name;
+  if (const ToldObjects* fits = task.told.fits.find(key)) {
+    for (const ToldName& object : fits->objects) evidence.fits.emplace_back(object.id);
+  }
+  if (const ToldObjects* out = task.told.does_not_fit.find(key)) {
+    for (const ToldName& object : out->objects) evidence.outside.emplace_back(object.id);
+  }
+}
+
 // The names are views into the task (Names), as CategoryEvidence asks.
 detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
                                            std::size_t parameter, bool every) {
@@ -714,6 +728,7 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
       if (done_in[object] != d + 1) evidence.outside.push_back(n.names.view(object));
     }
   }
+  add_told(evidence, n.task, n.task.catalogue.behaviors()[b], parameter);
   return evidence;
 }
 
@@ -1446,6 +1461,7 @@ void set_category(LearnedParameter& learned, detail::CategorySearch search) {
   learned.category = std::move(search.category);
   learned.alternatives = search.alternatives;
   learned.alternative = std::move(search.alternative);
+  learned.ask = learned.constant ? std::nullopt : std::move(search.ask);
 }
 
 LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t parameter,

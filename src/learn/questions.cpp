@@ -7,6 +7,7 @@
 #include "learn/order_evidence.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/learn/model.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/task/event_log.hpp"
 #include "util/strings.hpp"
 
@@ -20,6 +21,8 @@ const char* question_kind_name(QuestionKind kind) {
       return "required";
     case QuestionKind::alternatives:
       return "alternatives";
+    case QuestionKind::category:
+      return "category";
   }
   return "preconditions";
 }
@@ -42,6 +45,8 @@ std::string listed(const std::vector<std::string>& names, const char* last) {
 
 std::string Question::text() const {
   if (kind == QuestionKind::required) return "Is " + behavior + " needed every time?";
+  if (kind == QuestionKind::category)
+    return "Would " + object + " do as " + behavior + "'s " + parameter + "?";
   if (kind == QuestionKind::alternatives)
     return "Are " + listed(options, " and ") + " alternatives?";
   return "What must be done before " + behavior + "?";
@@ -52,6 +57,15 @@ std::vector<std::string> Question::evidence() const {
   if (kind == QuestionKind::required) {
     out.push_back(behavior + " is in " + std::to_string(demonstrations) + " of " +
                   std::to_string(of) + " demonstrations");
+    return out;
+  }
+  if (kind == QuestionKind::category) {
+    out.push_back(behavior + "'s " + parameter + " was given " + listed(seen, " and ") +
+                  " (the values seen)");
+    for (std::size_t h = 0; h < hypotheses.size(); ++h)
+      out.push_back(hypotheses[h] + ": probability " + strength_text(hypothesis_weights[h]) +
+                    (hypothesis_takes[h] ? ", with " : ", without ") + object);
+    out.push_back(object + " would do with probability " + strength_text(probability));
     return out;
   }
   if (kind == QuestionKind::alternatives) {
@@ -234,6 +248,46 @@ std::vector<Question> alternatives_questions(const Model& model, const Constrain
   return out;
 }
 
+// "Would red_toy do as Clean's toy?" for each object parameter whose
+// category's consistent hypotheses disagree on an object (its
+// LearnedParameter::ask, learned with the told objects, which are not asked
+// again: every hypothesis takes them in or leaves them out).
+std::vector<Question> category_questions(const Model& model) {
+  std::vector<Question> out;
+  if (!model.has_parameters()) return out;
+  const Task& task = model.build_task();
+  const ParameterModel parameters = learn_parameters(task);
+  for (const LearnedParameter& learned : parameters.parameters) {
+    if (!learned.ask) continue;
+    const CategoryAsk& ask = *learned.ask;
+    Question q;
+    q.kind = QuestionKind::category;
+    q.behavior = learned.behavior;
+    q.instance = learned.behavior;
+    q.parameter = learned.name;
+    q.object = ask.object;
+    q.seen = learned.seen;
+    Attributes declared;
+    if (const BehaviorSpec* spec = task.catalogue.find(learned.behavior)) {
+      for (const ParameterSpec& p : spec->parameters)
+        if (p.name == learned.name) declared = p.category;
+    }
+    const auto object = std::find_if(task.objects.begin(), task.objects.end(),
+                                     [&](const WorldObject& o) { return o.name == ask.object; });
+    for (std::size_t h = 0; h < ask.hypotheses.size(); ++h) {
+      q.hypotheses.push_back(describe_category(task, ask.hypotheses[h], declared));
+      q.hypothesis_weights.push_back(ask.weights[h]);
+      q.hypothesis_takes.push_back(object != task.objects.end() &&
+                                   in_category(object->attributes, ask.hypotheses[h]));
+    }
+    q.probability = ask.yes;
+    q.decides = 1;
+    q.score = doubt(ask.yes);
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
 }  // namespace
 
 double alternatives_probability(const std::vector<std::size_t>& counts, std::size_t n) {
@@ -260,13 +314,25 @@ std::vector<Question> questions(const Model& model, const Constraints& c) {
     out.insert(out.end(), std::make_move_iterator(asked.begin()),
                std::make_move_iterator(asked.end()));
   }
+  std::vector<Question> asked = category_questions(model);
+  out.insert(out.end(), std::make_move_iterator(asked.begin()),
+             std::make_move_iterator(asked.end()));
   std::stable_sort(out.begin(), out.end(), [](const Question& a, const Question& b) {
     if (a.score != b.score) return a.score > b.score;
     if (a.kind != b.kind) return a.kind < b.kind;
     if (a.behavior != b.behavior) return a.behavior < b.behavior;
-    return a.options < b.options;
+    if (a.options != b.options) return a.options < b.options;
+    return a.parameter < b.parameter;
   });
   return out;
+}
+
+ToldFacts category_answer(const Question& q, bool fits, const Location& where) {
+  ToldFacts told;
+  ToldObjects entry{ToldName{q.behavior + "." + q.parameter, where},
+                    {ToldName{q.object, where}}};
+  (fits ? told.fits : told.does_not_fit).push_back(std::move(entry));
+  return told;
 }
 
 std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
@@ -275,8 +341,11 @@ std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
   std::vector<ToldBreak> out;
   std::size_t count = 0;
   if (total != nullptr) *total = 0;
-  if (told.preconditions.empty() && told.required.empty() && told.alternatives.empty())
+  if (told.preconditions.empty() && told.required.empty() && told.alternatives.empty() &&
+      told.does_not_fit.empty())
     return out;
+  // A step given an object told not to fit its parameter (issue 36).
+  const Task* task = told.does_not_fit.empty() ? nullptr : &model.build_task();
   const Catalogue& catalogue = model.catalogue();
   const EventLog& log = model.event_log();
   constexpr std::size_t kNever = static_cast<std::size_t>(-1);
@@ -319,6 +388,23 @@ std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
       for (const auto& b : group.behaviors) all.push_back(b.id);
       report(listed(all, " or ") + " are alternatives",
              (done.size() == 2 ? "both " : "") + listed(done, " and "));
+    }
+    if (task != nullptr && d < task->demonstrations.size()) {
+      const auto& demo = task->demonstrations[d].steps;
+      for (std::size_t i = 0; i < demo.size(); ++i) {
+        for (const Argument& argument : demo[i].arguments) {
+          const ToldObjects* out_of =
+              told.does_not_fit.find(demo[i].behavior + "." + argument.name);
+          if (out_of == nullptr) continue;
+          for (const ToldName& object : out_of->objects) {
+            if (object.id == argument.value)
+              report(object.id + " would not do as " + demo[i].behavior + "'s " +
+                         argument.name,
+                     demo[i].behavior + "(" + argument.name + "=" + argument.value +
+                         ") at step " + std::to_string(i + 1));
+          }
+        }
+      }
     }
     for (std::uint32_t s : steps) first[log.symbol(s).behavior] = kNever;
   }

@@ -290,6 +290,8 @@ std::vector<std::string> told_lines(const Model& model) {
   for (const auto& g : told.alternatives)
     lines.push_back(describe_alternatives(g) + ": one of them, never two");
   for (const auto& g : told.not_alternatives) lines.push_back(describe_not_alternatives(g));
+  for (const auto& o : told.fits) lines.push_back(describe_objects(o, true));
+  for (const auto& o : told.does_not_fit) lines.push_back(describe_objects(o, false));
   return lines;
 }
 

@@ -39,6 +39,18 @@ nlohmann::json question_json(const Question& q) {
     out["choice"] = q.learned_choice;
     out["probability"] = rounded_strength(q.probability);
   }
+  if (q.kind == QuestionKind::category) {
+    out["parameter"] = q.parameter;
+    out["object"] = q.object;
+    out["seen"] = q.seen;
+    out["probability"] = rounded_strength(q.probability);
+    nlohmann::json hypotheses = nlohmann::json::array();
+    for (std::size_t h = 0; h < q.hypotheses.size(); ++h)
+      hypotheses.push_back({{"category", q.hypotheses[h]},
+                            {"probability", rounded_strength(q.hypothesis_weights[h])},
+                            {"takes", static_cast<bool>(q.hypothesis_takes[h])}});
+    out["hypotheses"] = std::move(hypotheses);
+  }
   return out;
 }
 

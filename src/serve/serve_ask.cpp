@@ -89,9 +89,20 @@ ToldFacts answer_fact(const json& request) {
         .push_back(answer_name(behavior));
   } else if (kind == "alternatives") {
     fact = alternatives_answer(request, behavior);
+  } else if (kind == "category") {
+    // {"kind": "category", "behavior": "Clean", "parameter": "toy", "object":
+    // "red_toy", "fits": true}
+    const std::string parameter = request_string(request, "parameter");
+    const std::string object = request_string(request, "object");
+    const json& fits = request_field(request, "fits");
+    if (!fits.is_boolean())
+      throw ProtocolError("\"fits\": expected true or false, got " + dumped(fits));
+    ToldObjects told{answer_name(behavior + "." + parameter), {answer_name(object)}};
+    (fits.get<bool>() ? fact.fits : fact.does_not_fit).push_back(std::move(told));
   } else {
     throw ProtocolError(
-        "\"kind\" must be \"preconditions\", \"required\" or \"alternatives\", got " +
+        "\"kind\" must be \"preconditions\", \"required\", \"alternatives\" or "
+        "\"category\", got " +
         json_text(kind));
   }
   return fact;
@@ -123,6 +134,15 @@ std::shared_ptr<LearnedTask> answered_task(const LearnedTask& task,
   };
   placed_groups(answer.alternatives, fact.alternatives);
   placed_groups(answer.not_alternatives, fact.not_alternatives);
+  auto placed_objects = [&](const ToldList<ToldObjects>& from, ToldList<ToldObjects>& to) {
+    for (const auto& o : from) {
+      ToldObjects told{placed(o.parameter), {}};
+      for (const auto& n : o.objects) told.objects.push_back(placed(n));
+      to.push_back(std::move(told));
+    }
+  };
+  placed_objects(answer.fits, fact.fits);
+  placed_objects(answer.does_not_fit, fact.does_not_fit);
   try {
     ToldFacts told = merge_told(task.model().told(), fact);
     auto model = std::make_shared<const Model>(task.model().with_told(std::move(told)));

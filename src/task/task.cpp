@@ -278,6 +278,12 @@ void validate(Task& task) {
     check_states(demo, objects);
   }
   validate_told(task.told, task.catalogue);
+  if (task.told.has_objects()) {
+    std::vector<std::string> declared;
+    for (const auto& object : task.objects) declared.push_back(object.name);
+    std::sort(declared.begin(), declared.end());
+    validate_told_objects(task.told, declared);
+  }
 }
 
 std::optional<std::string> validate_step(const Task& task, const Step& step) {

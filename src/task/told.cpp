@@ -135,6 +135,73 @@ void check_alternatives(const ToldFacts& told) {
   }
 }
 
+// "Clean.toy": an object parameter of a behavior of the catalogue.
+void check_parameter_key(const ToldName& key, const Catalogue& catalogue, const char* list) {
+  const std::size_t dot = key.id.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.id.size())
+    throw InputError(std::string(list) + ": expected a key BEHAVIOR.PARAMETER, such as " +
+                         "Clean.toy, got '" + key.id + "'",
+                     key.where);
+  const std::string behavior = key.id.substr(0, dot);
+  const std::string name = key.id.substr(dot + 1);
+  const BehaviorSpec* spec = catalogue.find(behavior);
+  if (spec == nullptr)
+    throw InputError(std::string(list) + " names '" + behavior +
+                         "', which is not a behavior of the task",
+                     key.where);
+  auto it = std::find_if(spec->parameters.begin(), spec->parameters.end(),
+                         [&](const ParameterSpec& p) { return p.name == name; });
+  if (it == spec->parameters.end())
+    throw InputError(std::string(list) + ": '" + behavior + "' has no parameter '" + name +
+                         "'",
+                     key.where);
+  if (it->kind != ParameterKind::object)
+    throw InputError(std::string(list) + ": " + behavior + "'s " + name +
+                         " is a number, not an object",
+                     key.where);
+}
+
+void check_objects_list(const ToldList<ToldObjects>& list, const Catalogue& catalogue,
+                        const char* key) {
+  for (const ToldObjects& told : list) {
+    check_parameter_key(told.parameter, catalogue, key);
+    const ToldObjects* first = list.find(told.parameter.id);
+    if (first != &told)
+      throw InputError(std::string(key) + ": '" + told.parameter.id +
+                           "' is told twice (first at " +
+                           first->parameter.where.to_string() + ")",
+                       told.parameter.where);
+    std::set<std::string_view> listed;
+    for (const ToldName& object : told.objects) {
+      if (!listed.insert(object.id).second)
+        throw InputError(std::string(key) + " of '" + told.parameter.id + "': '" +
+                             object.id + "' is listed twice",
+                         object.where);
+    }
+  }
+}
+
+const ToldName* object_in(const ToldObjects& told, std::string_view id) {
+  for (const auto& n : told.objects)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+// No object told both to fit a parameter and not to (merge_told checks it
+// too).
+void check_fits(const ToldFacts& told) {
+  for (const ToldObjects& in : told.fits) {
+    const ToldObjects* out = told.does_not_fit.find(in.parameter.id);
+    if (out == nullptr) continue;
+    for (const ToldName& object : out->objects) {
+      if (const ToldName* fit = object_in(in, object.id))
+        throw InputError("'" + object.id + "' is told to fit " + in.parameter.id + " (at " +
+                             fit->where.to_string() + ") and not to fit it",
+                         object.where);
+    }
+  }
+}
+
 }  // namespace
 
 const ToldGroup* ToldFacts::alternatives_of(std::string_view id) const {
@@ -197,6 +264,23 @@ void validate_told(const ToldFacts& told, const Catalogue& catalogue) {
   for (const auto& group : told.not_alternatives)
     check_group(group, catalogue, "not_alternatives");
   check_alternatives(told);
+  check_objects_list(told.fits, catalogue, "fits");
+  check_objects_list(told.does_not_fit, catalogue, "does_not_fit");
+  check_fits(told);
+}
+
+void validate_told_objects(const ToldFacts& told, const std::vector<std::string>& declared) {
+  if (declared.empty()) return;
+  for (const auto* list : {&told.fits, &told.does_not_fit}) {
+    for (const ToldObjects& entry : *list) {
+      for (const ToldName& object : entry.objects) {
+        if (!std::binary_search(declared.begin(), declared.end(), object.id))
+          throw InputError((list == &told.fits ? "fits of '" : "does_not_fit of '") +
+                               entry.parameter.id + "': unknown object '" + object.id + "'",
+                           object.where);
+      }
+    }
+  }
 }
 
 namespace {
@@ -205,6 +289,25 @@ void add_names(ToldList<ToldName>& into, const ToldList<ToldName>& from) {
   for (const auto& n : from) {
     if (into.find(n.id) == nullptr) into.push_back(n);
   }
+}
+
+// The objects told of each parameter, joined (each object once, in the
+// order told: a's first). A list cannot change in place: it is rebuilt.
+ToldList<ToldObjects> joined_objects(const ToldList<ToldObjects>& a,
+                                     const ToldList<ToldObjects>& b) {
+  std::vector<ToldObjects> out = a.entries();
+  for (const ToldObjects& told : b) {
+    auto mine = std::find_if(out.begin(), out.end(), [&](const ToldObjects& o) {
+      return o.parameter.id == told.parameter.id;
+    });
+    if (mine == out.end()) {
+      out.push_back(told);
+      continue;
+    }
+    for (const ToldName& object : told.objects)
+      if (object_in(*mine, object.id) == nullptr) mine->objects.push_back(object);
+  }
+  return out;
 }
 
 }  // namespace
@@ -260,6 +363,9 @@ ToldFacts merge_told(const ToldFacts& a, const ToldFacts& b) {
     if (!known) out.not_alternatives.push_back(group);
   }
   check_alternatives(out);
+  out.fits = joined_objects(a.fits, b.fits);
+  out.does_not_fit = joined_objects(a.does_not_fit, b.does_not_fit);
+  check_fits(out);
   return out;
 }
 
@@ -292,6 +398,18 @@ std::string describe_alternatives(const ToldGroup& group) {
 
 std::string describe_not_alternatives(const ToldGroup& group) {
   return joined(group, " and ") + " are not alternatives (told)";
+}
+
+std::string describe_objects(const ToldObjects& told, bool fits) {
+  std::string out;
+  for (std::size_t i = 0; i < told.objects.size(); ++i) {
+    if (i > 0) out += i + 1 == told.objects.size() ? " and " : ", ";
+    out += told.objects[i].id;
+  }
+  std::string parameter = told.parameter.id;
+  if (const std::size_t dot = parameter.find('.'); dot != std::string::npos)
+    parameter = parameter.substr(0, dot) + "'s " + parameter.substr(dot + 1);
+  return out + (fits ? " would do as " : " would not do as ") + parameter + " (told)";
 }
 
 }  // namespace precon

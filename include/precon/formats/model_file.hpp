@@ -14,8 +14,11 @@ namespace precon {
 
 // 2: "learned" without the graphs' branches (version 1 files still load);
 // 3: constraint statistics; 4: told facts ("told"); 5: parameters, objects
-// and states ("parameters", docs/parameters.md).
-inline constexpr int kModelFormatVersion = 5;
+// and states ("parameters", docs/parameters.md); 6: told objects of
+// parameters ("told": "fits", "does_not_fit").
+inline constexpr int kModelFormatVersion = 6;
+// The version written for a model with parameters and no told objects.
+inline constexpr int kModelFormatVersionWithParameters = 5;
 // The version written for a model with told facts and no parameters.
 inline constexpr int kModelFormatVersionWithTold = 4;
 // The version written for a model without told facts or parameters (its

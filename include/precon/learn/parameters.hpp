@@ -80,6 +80,20 @@ struct ObjectChoice {
   friend bool operator==(const ObjectChoice&, const ObjectChoice&) = default;
 };
 
+// "Would red_toy do as Clean's toy?" (issue 36): where the category's
+// consistent hypotheses disagree on an object, the one whose answer splits
+// their posterior most evenly. `hypotheses` (distinct in their members among
+// the objects) with `weights`, their posterior (each the likelihood of the
+// teacher's choices under it, normalized: equal priors), likeliest first;
+// `yes`, the posterior mass of those that take `object` in.
+struct CategoryAsk {
+  std::string object{};
+  double yes = 0;
+  std::vector<Category> hypotheses{};
+  std::vector<double> weights{};
+  friend bool operator==(const CategoryAsk&, const CategoryAsk&) = default;
+};
+
 // One parameter of one behavior, generalized from the values it was given.
 struct LearnedParameter {
   std::string behavior;
@@ -104,6 +118,9 @@ struct LearnedParameter {
   // determined, and `alternative` is the first other (in the stated order).
   std::size_t alternatives = 0;
   std::optional<Category> alternative{};
+  // What to ask the teacher of the category, when the demonstrations and
+  // the told objects leave it uncertain (never for a constant).
+  std::optional<CategoryAsk> ask{};
   // The value chosen by another argument or the world ("place = box when
   // toy.color = yellow, else shelf"), when the demonstrations show one.
   std::optional<DecisionList> rule{};

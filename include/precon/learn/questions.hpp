@@ -13,6 +13,7 @@
 
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/fwd.hpp"
+#include "precon/task/told.hpp"
 
 namespace precon {
 
@@ -20,6 +21,7 @@ enum class QuestionKind {
   preconditions,  // "What must be done before Y?": Y's told preconditions
   required,       // "Is Y needed every time?": required or optional
   alternatives,   // "Are L and M alternatives?": a choice or independent
+  category,       // "Would red_toy do as Clean's toy?": fits or does_not_fit
 };
 
 [[nodiscard]] const char* question_kind_name(QuestionKind kind);
@@ -59,8 +61,18 @@ struct Question {
   std::vector<std::string> option_instances;
   std::vector<std::size_t> option_demonstrations;
   bool learned_choice = false;
-  // alternatives: the posterior that they are alternatives.
+  // alternatives: the posterior that they are alternatives; category: the
+  // posterior that `object` is in the category.
   double probability = 0;
+  // category: the parameter (`behavior` is its behavior), the object asked
+  // about, the values seen, and the hypotheses it decides between (in words,
+  // with their posterior, likeliest first, and whether each takes it in).
+  std::string parameter;
+  std::string object;
+  std::vector<std::string> seen;
+  std::vector<std::string> hypotheses;
+  std::vector<double> hypothesis_weights;
+  std::vector<bool> hypothesis_takes;
   // How many constraints the answer decides (candidate orders, or 1), and
   // the same count weighted by how unsure each is: the ranking's score.
   std::size_t decides = 0;
@@ -83,10 +95,12 @@ struct Question {
 // the score is twice the edges the answer is expected to correct); a later
 // member of a generalized behavior, the doubt of its link; a required
 // question, the doubt of (s + 1) / (n + 2) for s of n demonstrations; an
-// alternatives question, the doubt of alternatives_probability.
+// alternatives question, the doubt of alternatives_probability; a category
+// question, the doubt of the posterior that the object is in the category.
 // Every question whose answer would decide something, by score (highest
-// first; ties: preconditions, then required, then alternatives questions,
-// then by behavior ID and options): deterministic. What is told
+// first; ties: preconditions, then required, then alternatives, then
+// category questions, then by behavior ID, options and parameter):
+// deterministic. What is told
 // already is not asked again.
 [[nodiscard]] std::vector<Question> questions(const Model& model, const Constraints& c);
 
@@ -99,6 +113,11 @@ struct Question {
 [[nodiscard]] double alternatives_probability(const std::vector<std::size_t>& counts,
                                               std::size_t n);
 
+// A category question answered: the object in `fits` (yes) or in
+// `does_not_fit` (no) of the question's "BEHAVIOR.PARAMETER", told at
+// `where`.
+[[nodiscard]] ToldFacts category_answer(const Question& q, bool fits, const Location& where);
+
 // A demonstration that breaks what the teacher said (learn and eval warn;
 // the demonstration is kept: a model accepts the data it learned from).
 struct ToldBreak {
@@ -108,8 +127,8 @@ struct ToldBreak {
   std::string what;               // "P at step 2 with no Bo before it", "no T"
 };
 
-// Every break of a told precondition, a told "required" or told alternatives
-// (two of them done), by
+// Every break of a told precondition, a told "required", told alternatives
+// (two of them done) or a told "does not fit" (a step given that object), by
 // demonstration, at most `limit` (the count of all is `*total` when given).
 [[nodiscard]] std::vector<ToldBreak> told_breaks(const Model& model, std::size_t limit,
                                                  std::size_t* total = nullptr);

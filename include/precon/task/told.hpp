@@ -131,17 +131,35 @@ struct ToldGroup {
   }
 };
 
+// "Would red_toy do as Clean's toy?" answered (issue 36), for one object
+// parameter: `parameter` is "BEHAVIOR.PARAMETER" ("Clean.toy"), `objects` the
+// objects told (in `fits`: they would do; in `does_not_fit`: they would not).
+struct ToldObjects {
+  ToldName parameter;             // "Clean.toy", where it was written
+  std::vector<ToldName> objects;  // in the order told, distinct
+  friend bool operator==(const ToldObjects&, const ToldObjects&) = default;
+};
+
+[[nodiscard]] inline const std::string& told_id(const ToldObjects& told) {
+  return told.parameter.id;
+}
+
 struct ToldFacts {
   ToldList<ToldPreconditions> preconditions;  // one per behavior, in the order told
   ToldList<ToldName> required;                // done every time
   ToldList<ToldName> optional;                // may be left out
   std::vector<ToldGroup> alternatives;        // exclusive choices; a behavior in one
   std::vector<ToldGroup> not_alternatives;    // groups of which no two are a choice
+  ToldList<ToldObjects> fits;                 // objects in a parameter's category
+  ToldList<ToldObjects> does_not_fit;         // objects outside it
 
   [[nodiscard]] bool empty() const {
     return preconditions.empty() && required.empty() && optional.empty() &&
-           alternatives.empty() && not_alternatives.empty();
+           alternatives.empty() && not_alternatives.empty() && fits.empty() &&
+           does_not_fit.empty();
   }
+  // Whether any object is told about a parameter (fits or does_not_fit).
+  [[nodiscard]] bool has_objects() const { return !fits.empty() || !does_not_fit.empty(); }
   // Y's told preconditions, nullptr when nothing was told about them.
   // These lookups are hash lookups (ToldList's index).
   [[nodiscard]] const ToldPreconditions* preconditions_of(std::string_view y) const {
@@ -162,11 +180,14 @@ struct ToldFacts {
   [[nodiscard]] const ToldGroup* alternatives_of(std::string_view id) const;
   // Whether a told not_alternatives group has both a and b.
   [[nodiscard]] bool told_not_alternatives(std::string_view a, std::string_view b) const;
-  // How many answers these facts are: one per told behavior, list entry and
-  // group.
+  // How many answers these facts are: one per told behavior, list entry,
+  // group and told object.
   [[nodiscard]] std::size_t size() const {
+    std::size_t objects = 0;
+    for (const auto* list : {&fits, &does_not_fit})
+      for (const ToldObjects& told : *list) objects += told.objects.size();
     return preconditions.size() + required.size() + optional.size() +
-           alternatives.size() + not_alternatives.size();
+           alternatives.size() + not_alternatives.size() + objects;
   }
   friend bool operator==(const ToldFacts&, const ToldFacts&) = default;
 };
@@ -177,13 +198,21 @@ struct ToldFacts {
 // no cycle ("P needs T, T needs P"), every alternatives group has two or more
 // distinct behaviors, no behavior is in two alternatives groups or told
 // required and one of alternatives, no group is told twice, and no pair is
-// told both alternatives and not.
+// told both alternatives and not; and every fits/does_not_fit key names an
+// object parameter of its behavior ("Clean.toy"), is told once in each, and
+// no object is told both in and out of one parameter's category.
 void validate_told(const ToldFacts& told, const Catalogue& catalogue);
+
+// When the task declares its objects (`declared` not empty, by name,
+// ascending): every object told fits or does_not_fit is one of them.
+void validate_told_objects(const ToldFacts& told, const std::vector<std::string>& declared);
 
 // The facts of both; the same fact twice is kept once. Two answers to one
 // question that differ (Y's preconditions, Y required in one and optional in
 // the other; L and M alternatives in one and not in the other; L one of two
-// different alternatives groups) are an InputError naming both places.
+// different alternatives groups; an object told to fit a parameter in one
+// and not to in the other) are an InputError naming both places. The objects
+// told of one parameter are joined.
 [[nodiscard]] ToldFacts merge_told(const ToldFacts& a, const ToldFacts& b);
 
 // "P needs Bo and T (told)", "P needs nothing first (told)".
@@ -191,5 +220,8 @@ void validate_told(const ToldFacts& told, const Catalogue& catalogue);
 // "Ha or Tu (told)", "L and M are not alternatives (told)".
 [[nodiscard]] std::string describe_alternatives(const ToldGroup& group);
 [[nodiscard]] std::string describe_not_alternatives(const ToldGroup& group);
+// "red_toy and blue_toy would do as Clean's toy (told)", "car would not do as
+// Clean's toy (told)".
+[[nodiscard]] std::string describe_objects(const ToldObjects& told, bool fits);
 
 }  // namespace precon

@@ -215,7 +215,22 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool gro
 }
 
 // `case_ids`: the event log that follows ends with case IDs.
-void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = false) {
+// `objects_follow`: the told objects of parameters are written after the
+// parameters section (the binary model file, version 3); elsewhere (a
+// pickle) they have no place yet, and are refused rather than dropped.
+void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = false,
+                         bool objects_follow = false) {
+  if (header.told.has_objects()) {
+    if (!objects_follow)
+      throw InputError(
+          "told objects of parameters (fits, does_not_fit) are not kept in a pickle; "
+          "save the model as a model file");
+    Task without = header;
+    without.told.fits.clear();
+    without.told.does_not_fit.clear();
+    binary_write_header(w, without, case_ids);
+    return;
+  }
   const std::uint32_t version = header.told.empty()                ? kBinaryVersion
                                 : binary_has_groups(header.told) ? kBinaryGroupsVersion
                                                                  : kBinaryToldVersion;
@@ -781,6 +796,38 @@ void model_file_write_parameters(BinaryWriter& w, const Model& model) {
   write_parameter_specs(w, model.catalogue());
   write_objects(w, model.header().objects);
   write_log_parameters(w, model.parameters());
+  const ToldFacts& told = model.told();
+  if (!told.has_objects()) return;
+  for (const auto* list : {&told.fits, &told.does_not_fit}) {
+    w.size(list->size());
+    for (const ToldObjects& entry : *list) {
+      binary_write_told_name(w, entry.parameter);
+      binary_write_told_names(w, entry.objects);
+    }
+  }
+}
+
+// The told objects (version 3), checked as a task file's are.
+void model_file_read_told_objects(BinaryReader& r, LoggedTask& task) {
+  ToldFacts& told = task.header.told;
+  for (auto* list : {&told.fits, &told.does_not_fit}) {
+    std::vector<ToldObjects> entries(r.size(16));
+    for (ToldObjects& entry : entries) {
+      entry.parameter = binary_read_told_name(r);
+      entry.objects = binary_read_told_names(r);
+    }
+    *list = std::move(entries);
+  }
+  if (!told.has_objects()) BinaryReader::corrupt("version 3 without told objects");
+  try {
+    validate_told(told, task.header.catalogue);
+    std::vector<std::string> declared;
+    for (const auto& object : task.header.objects) declared.push_back(object.name);
+    std::sort(declared.begin(), declared.end());
+    validate_told_objects(told, declared);
+  } catch (const InputError& e) {
+    BinaryReader::corrupt(std::string("told facts the task refuses: ") + e.what());
+  }
 }
 
 // Read, then checked as a task's (validate_parameters: every argument
@@ -896,7 +943,7 @@ void model_file_write_payload(BinaryWriter& w, const Model& model) {
   // The source is the file's own name once loaded, as from the JSON.
   Task header = model.header();
   header.source.clear();
-  binary_write_header(w, header, model.event_log().has_case_ids());
+  binary_write_header(w, header, model.event_log().has_case_ids(), true);
   model_file_write_event_log(w, model.event_log());
   if (model.has_parameters()) model_file_write_parameters(w, model);
   binary_write_units(w, model.units());
@@ -908,7 +955,7 @@ void model_file_write_payload(BinaryWriter& w, const Model& model) {
 
 // `parameters`: the file's version has the parameters section.
 Model model_file_read_payload(std::string_view payload, const std::string& file,
-                              bool parameters) {
+                              bool parameters, bool told_objects) {
   BinaryReader r(payload);
   LoggedTask task;
   bool case_ids = false;
@@ -916,6 +963,7 @@ Model model_file_read_payload(std::string_view payload, const std::string& file,
   task.header.source = file;
   task.log = model_file_read_event_log(r, task.header.catalogue, case_ids);
   if (parameters) model_file_read_parameters(r, task);
+  if (told_objects) model_file_read_told_objects(r, task);
   CompactNormalized learned;
   learned.units = binary_read_units(r);
   learned.removed = binary_read_removed(r);
@@ -956,8 +1004,9 @@ std::string save_model_file_binary(const Model& model) {
     w.put_bytes(kBinaryModelMagic);
     // The version that has what the model has: one without parameters is
     // the file of before, readable by a precon that knows version 1 only.
-    w.pod<std::uint32_t>(model.has_parameters() ? kBinaryModelVersion
-                                                : kBinaryModelPlainVersion);
+    w.pod<std::uint32_t>(model.told().has_objects() ? kBinaryModelToldObjectsVersion
+                         : model.has_parameters()    ? kBinaryModelVersion
+                                                     : kBinaryModelPlainVersion);
     w.pod<std::uint32_t>(kByteOrderMark);
     w.pod<std::uint64_t>(0);  // the payload's size and checksum, filled in below
     w.pod<std::uint64_t>(0);
@@ -979,10 +1028,10 @@ Model load_model_file_binary(std::string_view bytes, const std::string& file) {
     refuse_model_file(file, "the binary model file ends within its header: it was cut "
                             "short; save it again with 'precon learn'");
   const auto version = header_field<std::uint32_t>(bytes, kBinaryModelMagic.size());
-  if (version == 0 || version > kBinaryModelVersion)
+  if (version == 0 || version > kBinaryModelToldObjectsVersion)
     refuse_model_file(file, "binary model format version " + std::to_string(version) +
                                 " is newer than this precon reads (" +
-                                std::to_string(kBinaryModelVersion) +
+                                std::to_string(kBinaryModelToldObjectsVersion) +
                                 "); upgrade precon");
   if (header_field<std::uint32_t>(bytes, 12) != kByteOrderMark)
     refuse_model_file(file, "the binary model file was written on a machine of another "
@@ -999,7 +1048,8 @@ Model load_model_file_binary(std::string_view bytes, const std::string& file) {
     refuse_model_file(file, "model file checksum does not match its content: the file "
                             "was modified or corrupted; relearn it with 'precon learn'");
   try {
-    return model_file_read_payload(payload, file, version >= kBinaryModelVersion);
+    return model_file_read_payload(payload, file, version >= kBinaryModelVersion,
+                                   version >= kBinaryModelToldObjectsVersion);
   } catch (const InputError& e) {
     // Only a file written so on purpose gets here: its checksum matched.
     refuse_model_file(file, "binary model file is inconsistent (" + reason_of(e) +

@@ -144,6 +144,10 @@ inline constexpr std::string_view kBinaryModelMagic = "\x89PRECON\n";
 // written only for a task with parameters, objects or states, so that a
 // model without them is version 1, byte for byte as before.
 inline constexpr std::uint32_t kBinaryModelVersion = 2;
+// Version 3 (issue 36): version 2 whose parameters section ends with the
+// told objects of parameters (fits, does_not_fit); written only when some
+// are told.
+inline constexpr std::uint32_t kBinaryModelToldObjectsVersion = 3;
 inline constexpr std::uint32_t kBinaryModelPlainVersion = 1;
 [[nodiscard]] bool is_binary_model_file(std::string_view bytes);
 [[nodiscard]] std::string save_model_file_binary(const Model& model);

@@ -128,6 +128,16 @@ nlohmann::json told_json(const ToldFacts& told) {
   if (!told.alternatives.empty()) out["alternatives"] = groups(told.alternatives);
   if (!told.not_alternatives.empty())
     out["not_alternatives"] = groups(told.not_alternatives);
+  // In the order told, as preconditions are: [{"parameter": "Clean.toy",
+  // "objects": [...]}].
+  auto objects = [&](const ToldList<ToldObjects>& list) {
+    nlohmann::json o = nlohmann::json::array();
+    for (const ToldObjects& entry : list)
+      o.push_back({{"parameter", entry.parameter.id}, {"objects", names(entry.objects)}});
+    return o;
+  };
+  if (!told.fits.empty()) out["fits"] = objects(told.fits);
+  if (!told.does_not_fit.empty()) out["does_not_fit"] = objects(told.does_not_fit);
   return out;
 }
 

@@ -32,7 +32,8 @@ void add_removed_json(nlohmann::json& out, const Model& model);
 // The told facts in the order told (docs/formats.md, "Told facts"):
 // {"preconditions": [{"behavior": "P", "needs": ["Bo", "T"]}], "required":
 // [...], "optional": [...]}, and "alternatives" and "not_alternatives" ([["Ha",
-// "Tu"]]) when told: the model file's "told", explain's and serve's
+// "Tu"]]) when told, and "fits" and "does_not_fit" ([{"parameter":
+// "Clean.toy", "objects": ["red_toy"]}]) when told: the model file's "told", explain's and serve's
 // (a --told file may have this layout too).
 [[nodiscard]] nlohmann::json told_json(const ToldFacts& told);
 // {"step", "message"}: "step" counts from 1, as every step number in

@@ -256,9 +256,12 @@ std::string save_model(const Model& model) {
   // Parameters, objects and states need a reader that knows them (version
   // 5): an older one refuses the file rather than drop them.
   if (model.has_parameters()) {
-    out["version"] = kModelFormatVersion;
+    out["version"] = kModelFormatVersionWithParameters;
     out["parameters"] = parameters_json(model);
   }
+  // Told objects (fits, does_not_fit: version 6): an older reader refuses
+  // the file rather than drop those answers.
+  if (task.told.has_objects()) out["version"] = kModelFormatVersion;
   // The case IDs of a log's demonstrations, in their order: optional, and
   // read by no older precon (it ignores a key it does not know, which the
   // checksum still covers), which learns the same model without them.

@@ -571,6 +571,33 @@ ToldFacts read_told(JsonReader& reader) {
         groups.push_back(std::move(group));
       });
       (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
+    } else if (key == "fits" || key == "does_not_fit") {
+      std::vector<ToldObjects> entries;
+      Fields list(reader, "\"told\": " + key);
+      list.list([&] {
+        reader.peek();
+        JsonPosition at = reader.position();
+        std::optional<ToldName> parameter;
+        std::optional<std::vector<ToldName>> objects;
+        list.object([&](const std::string& field) {
+          if (field == "parameter") {
+            reader.peek();
+            Location where = reader.location();
+            parameter =
+                ToldName{Fields(reader, "\"told\": " + key + ": parameter").string(), where};
+          } else if (field == "objects") {
+            objects = names("objects");
+          } else {
+            reader.skip_value();
+          }
+        });
+        if (!parameter || !objects)
+          throw InputError("malformed model file: \"told\": " + key +
+                               ": expected {\"parameter\": ..., \"objects\": [...]}",
+                           reader.location(at));
+        entries.push_back(ToldObjects{*parameter, std::move(*objects)});
+      });
+      (key == "fits" ? told.fits : told.does_not_fit) = std::move(entries);
     } else {
       facts.fail("unknown key '" + printable(key) + "'");
     }
@@ -1116,12 +1143,21 @@ Model read_model(const ModelText& file) {
   });
   read_member(file, "told", false, [&](JsonReader& r) {
     task.told = read_told(r);
-    validate_told(task.told, task.catalogue);
+    // Told objects name parameters, which "parameters" declares: checked
+    // after it.
+    if (!task.told.has_objects()) validate_told(task.told, task.catalogue);
   });
   read_demonstrations(file, logged);
   read_member(file, "cases", false, [&](JsonReader& r) { read_cases(r, logged.log); });
   if (const Member* parameters = file.find("parameters"); parameters != nullptr)
     read_parameters(file, *parameters, logged);
+  if (task.told.has_objects()) {
+    validate_told(task.told, task.catalogue);
+    std::vector<std::string> declared;
+    for (const auto& object : task.objects) declared.push_back(object.name);
+    std::sort(declared.begin(), declared.end());
+    validate_told_objects(task.told, declared);
+  }
   // Version 1's "learned" lists every graph branch: only learning again
   // gives them to compare.
   const Member* learned = file.find("learned");

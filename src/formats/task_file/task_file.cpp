@@ -468,6 +468,46 @@ std::vector<ToldPreconditions> told_preconditions(const YAML::Node& node,
   return out;
 }
 
+// fits: {Clean.toy: [red_toy, blue_toy]}: for each object parameter, the
+// objects told (docs/formats.md, "Told facts").
+std::vector<ToldObjects> told_objects(const YAML::Node& node, const std::string& file,
+                                      const char* key) {
+  std::vector<ToldObjects> out;
+  if (node.IsNull()) return out;
+  auto expected = [&](const YAML::Node& at) {
+    fail_at(at, file,
+            std::string("expected '") + key +
+                "' as a mapping of BEHAVIOR.PARAMETER to lists of objects, such as "
+                "{Clean.toy: [red_toy]}");
+  };
+  auto entry_of = [&](const YAML::Node& name, const YAML::Node& objects) {
+    ToldObjects told{
+        ToldName{scalar_of(name, file, "BEHAVIOR.PARAMETER"), text_start(name, file)}, {}};
+    if (!objects.IsSequence()) expected(objects.IsDefined() ? objects : name);
+    for (const auto& item : objects)
+      told.objects.push_back(
+          ToldName{scalar_of(item, file, "an object's name"), text_start(item, file)});
+    out.push_back(std::move(told));
+  };
+  if (node.IsSequence()) {  // precon's JSON layout: [{parameter, objects}]
+    for (const auto& entry : node) {
+      if (!entry.IsMap() || !entry["parameter"]) expected(entry);
+      for (const auto& field : entry) {
+        const std::string name = field.first.IsScalar() ? field.first.Scalar() : "";
+        if (name != "parameter" && name != "objects")
+          fail_at(field.first, file,
+                  "unknown key '" + printable(name) + "' in a '" + key +
+                      "' entry: expected parameter and objects");
+      }
+      entry_of(entry["parameter"], entry["objects"]);
+    }
+    return out;
+  }
+  if (!node.IsMap()) expected(node);
+  for (const auto& entry : node) entry_of(entry.first, entry.second);
+  return out;
+}
+
 // One of the told-fact keys into `told`; false for any other key.
 bool read_told_key(const std::string& key, const YAML::Node& value,
                    const std::string& file, ToldFacts& told) {
@@ -481,6 +521,10 @@ bool read_told_key(const std::string& key, const YAML::Node& value,
     told.alternatives = told_groups(value, file, "alternatives");
   } else if (key == "not_alternatives") {
     told.not_alternatives = told_groups(value, file, "not_alternatives");
+  } else if (key == "fits") {
+    told.fits = told_objects(value, file, "fits");
+  } else if (key == "does_not_fit") {
+    told.does_not_fit = told_objects(value, file, "does_not_fit");
   } else {
     return false;
   }
@@ -507,7 +551,7 @@ ToldFacts parse_told_yaml(std::string_view text, const std::string& file) {
   if (!root.IsMap())
     throw InputError(
         "expected told facts: a mapping with preconditions, required, optional, "
-        "alternatives, not_alternatives",
+        "alternatives, not_alternatives, fits, does_not_fit",
         location_of(root, file));
   try {
     for (const auto& entry : root) {
@@ -515,7 +559,7 @@ ToldFacts parse_told_yaml(std::string_view text, const std::string& file) {
       if (!read_told_key(key, entry.second, file, told))
         fail_at(entry.first, file,
                 "unknown key '" + key + "' (expected preconditions, required, optional, alternatives, "
-                "not_alternatives)");
+                "not_alternatives, fits, does_not_fit)");
     }
   } catch (const YAML::Exception& e) {
     throw InputError("invalid told facts: " + e.msg,
@@ -609,7 +653,8 @@ std::optional<Task> task_of_yaml(const YAML::Node& root, std::string_view text,
         fail_at(entry.first, file,
                 "unknown key '" + key +
                     "' (expected name, threshold, behaviors, objects, demonstrations, "
-                    "preconditions, required, optional, alternatives, not_alternatives)");
+                    "preconditions, required, optional, alternatives, not_alternatives, "
+                    "fits, does_not_fit)");
       }
     }
   } catch (const YAML::Exception& e) {

@@ -1,5 +1,6 @@
 // Told facts written into a YAML text (precon ask): the top-level
-// preconditions, required, optional, alternatives and not_alternatives entries are replaced where they are,
+// preconditions, required, optional, alternatives, not_alternatives, fits and
+// does_not_fit entries are replaced where they are,
 // or appended after the last entry; every other line stays byte for byte.
 #include <yaml-cpp/yaml.h>
 
@@ -20,8 +21,9 @@
 namespace precon {
 namespace {
 
-constexpr std::array<std::string_view, 5> kToldWriterKeys = {
-    "preconditions", "required", "optional", "alternatives", "not_alternatives"};
+constexpr std::array<std::string_view, 7> kToldWriterKeys = {
+    "preconditions", "required",     "optional", "alternatives", "not_alternatives",
+    "fits",          "does_not_fit"};
 
 // A behavior ID as YAML reads it back: plain unless YAML would read it as
 // something else (null, a boolean word) or it is not a plain identifier.
@@ -44,6 +46,17 @@ std::string told_yaml_name(const std::string& id) {
   return out + "\"";
 }
 
+// "Clean.toy" as a YAML key: plain when both halves are plain names.
+std::string told_yaml_key(const std::string& key) {
+  const std::size_t dot = key.find('.');
+  if (dot != std::string::npos && key.find('.', dot + 1) == std::string::npos) {
+    const std::string behavior = told_yaml_name(key.substr(0, dot));
+    const std::string parameter = told_yaml_name(key.substr(dot + 1));
+    if (behavior.front() != '"' && parameter.front() != '"') return key;
+  }
+  return told_yaml_name(key);  // quoted (a dot is not plain)
+}
+
 std::string told_flow_list(const std::vector<ToldName>& names) {
   std::string out = "[";
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -63,6 +76,13 @@ std::string told_key_block(std::string_view key, const ToldFacts& told,
     for (const auto& p : told.preconditions)
       out += indent + "  " + told_yaml_name(p.behavior.id) + ": " +
              told_flow_list(p.needs) + eol;
+  } else if (key == "fits" || key == "does_not_fit") {
+    const auto& lists = key == "fits" ? told.fits : told.does_not_fit;
+    if (lists.empty()) return out;
+    out = indent + std::string(key) + ":" + eol;
+    for (const auto& entry : lists)
+      out += indent + "  " + told_yaml_key(entry.parameter.id) + ": " +
+             told_flow_list(entry.objects) + eol;
   } else if (key == "alternatives" || key == "not_alternatives") {
     const auto& groups = key == "alternatives" ? told.alternatives : told.not_alternatives;
     if (groups.empty()) return out;
