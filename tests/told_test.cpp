@@ -534,9 +534,7 @@ Task toys_with(const std::string& told, const std::string& file = "toys.yaml") {
 }
 
 TEST(ToldObjects, ReadWrittenAndKeptByTheModelFilesAndMerge) {
-  Task task = toys_with("fits: {Clean.toy: [red_small]}
-does_not_fit: {Clean.toy: [blue_medium]}
-");
+  Task task = toys_with("fits: {Clean.toy: [red_small]}\ndoes_not_fit: {Clean.toy: [blue_medium]}\n");
   ASSERT_EQ(task.told.fits.size(), 1u);
   EXPECT_EQ(task.told.fits[0].parameter.id, "Clean.toy");
   EXPECT_EQ(task.told.fits[0].parameter.where.line, 11);
@@ -551,11 +549,9 @@ does_not_fit: {Clean.toy: [blue_medium]}
   EXPECT_EQ(parse_told_yaml(with_told_facts("", task.told, "told.yaml"), "told.yaml"),
             task.told);
   // Merge: the objects of one parameter joined, each once.
-  Model other = Model::learn(toys_with("fits: {Clean.toy: [red_small, blue_medium]}
-"));
+  Model other = Model::learn(toys_with("fits: {Clean.toy: [red_small, blue_medium]}\n"));
   EXPECT_THROW((void)merge_models(model, other), InputError);  // blue_medium both ways
-  Model more = Model::learn(toys_with("fits: {Clean.toy: [blue_small]}
-"));
+  Model more = Model::learn(toys_with("fits: {Clean.toy: [blue_small]}\n"));
   Model merged = merge_models(model, more);
   ASSERT_EQ(merged.told().fits.size(), 1u);
   EXPECT_EQ(merged.told().fits[0].objects.size(), 2u);
@@ -566,24 +562,15 @@ does_not_fit: {Clean.toy: [blue_medium]}
 
 TEST(ToldObjects, BadOnesAreRefusedWithTheirPlace) {
   const std::vector<BadTold> cases = {
-      {"fits: {Wash.toy: [red_small]}
-", 11, 8, "'Wash', which is not a behavior"},
-      {"fits: {Clean.cup: [red_small]}
-", 11, 8, "has no parameter 'cup'"},
-      {"fits: {Clean: [red_small]}
-", 11, 8, "BEHAVIOR.PARAMETER"},
-      {"fits: {Clean.toy: [car]}
-", 11, 20, "unknown object 'car'"},
-      {"fits: {Clean.toy: [red_small, red_small]}
-", 11, 31, "listed twice"},
-      {"fits: {Clean.toy: [red_small]}
-does_not_fit: {Clean.toy: [red_small]}
-", 12, 28,
+      {"fits: {Wash.toy: [red_small]}\n", 11, 8, "'Wash', which is not a behavior"},
+      {"fits: {Clean.cup: [red_small]}\n", 11, 8, "has no parameter 'cup'"},
+      {"fits: {Clean: [red_small]}\n", 11, 8, "BEHAVIOR.PARAMETER"},
+      {"fits: {Clean.toy: [car]}\n", 11, 20, "unknown object 'car'"},
+      {"fits: {Clean.toy: [red_small, red_small]}\n", 11, 31, "listed twice"},
+      {"fits: {Clean.toy: [red_small]}\ndoes_not_fit: {Clean.toy: [red_small]}\n", 12, 28,
        "told to fit"},
-      {"fits: [red_small]
-", 11, 7, "BEHAVIOR.PARAMETER to lists"},
-      {"does_not_fit: {Clean.toy: red_small}
-", 11, 27, "lists of objects"},
+      {"fits: [red_small]\n", 11, 8, "BEHAVIOR.PARAMETER to lists"},
+      {"does_not_fit: {Clean.toy: red_small}\n", 11, 27, "lists of objects"},
   };
   for (const auto& bad : cases) {
     try {
@@ -616,8 +603,7 @@ TEST(ToldObjects, TheQuestionIsAskedAndItsAnswerDecides) {
 }
 
 TEST(ToldObjects, AStepGivenAnObjectToldNotToFitIsAToldBreak) {
-  Model model = Model::learn(toys_with("does_not_fit: {Clean.toy: [yellow_big]}
-"));
+  Model model = Model::learn(toys_with("does_not_fit: {Clean.toy: [yellow_big]}\n"));
   std::size_t total = 0;
   auto breaks = told_breaks(model, 10, &total);
   ASSERT_EQ(total, 1u);
