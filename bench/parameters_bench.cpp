@@ -459,13 +459,14 @@ int run_accuracy_with_answers(std::size_t tasks) {
               kAskedAfter, tasks, kMaxAnswers);
   std::printf("| items | attributes |");
   for (std::size_t a = 0; a <= kMaxAnswers; ++a) std::printf(" %zu answers |", a);
-  std::printf(" questions asked (mean of 3 allowed) |\n|---|---|");
-  for (std::size_t a = 0; a <= kMaxAnswers + 1; ++a) std::printf("---|");
+  std::printf(" questions asked (mean of 3 allowed) | wrong, nothing left to ask |\n|---|---|");
+  for (std::size_t a = 0; a <= kMaxAnswers + 2; ++a) std::printf("---|");
   std::printf("\n");
   for (std::size_t n_objects : objects) {
     for (std::size_t n_attributes : attributes) {
       std::array<std::size_t, kMaxAnswers + 1> exact{};
       std::size_t asked_total = 0;
+      std::size_t wrong_unasked = 0;  // wrong, and no question left
       for (std::size_t seed = 1; seed <= tasks; ++seed) {
         ParameterGenerateOptions o;
         o.objects = n_objects;
@@ -486,6 +487,7 @@ int run_accuracy_with_answers(std::size_t tasks) {
           if (asked == nullptr) {  // nothing left to ask: the same from here on
             for (std::size_t rest = answers + 1; rest <= kMaxAnswers; ++rest)
               exact[rest] += learned[1] && learned[3] ? 1 : 0;
+            wrong_unasked += learned[1] && learned[3] ? 0 : 1;
             break;
           }
           ++asked_total;
@@ -500,7 +502,8 @@ int run_accuracy_with_answers(std::size_t tasks) {
       }
       std::printf("| %zu | %zu |", n_objects, n_attributes);
       for (std::size_t count : exact) std::printf(" %zu |", count * 100 / tasks);
-      std::printf(" %.2f |\n", static_cast<double>(asked_total) / static_cast<double>(tasks));
+      std::printf(" %.2f | %zu |\n", static_cast<double>(asked_total) / static_cast<double>(tasks),
+                  wrong_unasked * 100 / tasks);
     }
   }
   return 0;
