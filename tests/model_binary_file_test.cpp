@@ -139,9 +139,9 @@ TEST(BinaryModelFile, TheHeaderIsChecked) {
             "m.bin: the binary model file ends within its header: it was cut short; save "
             "it again with 'precon learn'");
   std::string newer = binary;
-  newer[8] = 3;
+  newer[8] = 4;
   EXPECT_EQ(load_error(newer),
-            "m.bin: binary model format version 3 is newer than this precon reads (2); "
+            "m.bin: binary model format version 4 is newer than this precon reads (3); "
             "upgrade precon");
   std::string swapped = binary;
   std::swap(swapped[12], swapped[15]);

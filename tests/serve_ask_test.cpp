@@ -123,6 +123,62 @@ TEST(ServeAsk, AnAlternativesAnswerIsToldAndNotAskedAgain) {
   EXPECT_TRUE(serve.model().told().empty());
 }
 
+// Issue 36: "Would blue_medium do as Clean's toy?" answered over serve is a
+// told fits (or does_not_fit), and not asked again.
+TEST(ServeAsk, ACategoryAnswerIsToldAndNotAskedAgain) {
+  const std::string toys =
+      "behaviors:\n"
+      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+      "objects:\n"
+      "  blue_small: {kind: toy, color: blue, size: small}\n"
+      "  yellow_big: {kind: toy, color: yellow, size: big}\n"
+      "  red_small: {kind: toy, color: red, size: small}\n"
+      "  blue_medium: {kind: toy, color: blue, size: medium}\n"
+      "demonstrations:\n"
+      "  - Clean(toy=blue_small)\n"
+      "  - Clean(toy=yellow_big)\n";
+  for (bool yes : {true, false}) {
+    auto model =
+        std::make_shared<const Model>(Model::learn(parse_task_yaml(toys, "toys.yaml")));
+    ServeSession serve(model, Mode::imitate, 0);
+    json before = ask(serve, {{"op", "questions"}});
+    json q;
+    for (const auto& each : before["questions"])
+      if (each["kind"] == "category") q = each;
+    ASSERT_FALSE(q.is_null()) << before;
+    EXPECT_EQ(q["text"], "Would blue_medium do as Clean's toy?");
+    EXPECT_EQ(q["parameter"], "toy");
+    EXPECT_EQ(q["object"], "blue_medium");
+    EXPECT_EQ(q["hypotheses"].size(), 3u);
+    json answer = ask(serve, {{"op", "answer"},
+                              {"kind", "category"},
+                              {"behavior", "Clean"},
+                              {"parameter", "toy"},
+                              {"object", "blue_medium"},
+                              {"fits", yes}});
+    ASSERT_EQ(answer["ok"], true) << answer;
+    EXPECT_EQ(answer["told"][yes ? "fits" : "does_not_fit"],
+              json::array({json{{"parameter", "Clean.toy"}, {"objects", {"blue_medium"}}}}));
+    for (const auto& each : ask(serve, {{"op", "questions"}})["questions"])
+      EXPECT_FALSE(each["kind"] == "category" && each["object"] == "blue_medium") << each;
+    // Refused: an unknown parameter, a fits that is not a boolean.
+    EXPECT_EQ(ask(serve, {{"op", "answer"},
+                          {"kind", "category"},
+                          {"behavior", "Clean"},
+                          {"parameter", "cup"},
+                          {"object", "red_small"},
+                          {"fits", true}})["ok"],
+              false);
+    EXPECT_EQ(ask(serve, {{"op", "answer"},
+                          {"kind", "category"},
+                          {"behavior", "Clean"},
+                          {"parameter", "toy"},
+                          {"object", "red_small"},
+                          {"fits", "yes"}})["ok"],
+              false);
+  }
+}
+
 TEST(ServeAsk, ABadAnswerIsRefusedAndNothingChanges) {
   auto serve = robot3();
   ASSERT_EQ(ask(serve, {{"op", "record"}, {"step", "Su(1)"}, {"actor", "robot"}})["ok"],
@@ -142,7 +198,8 @@ TEST(ServeAsk, ABadAnswerIsRefusedAndNothingChanges) {
   json base = {{"op", "answer"}, {"kind", "preconditions"}, {"behavior", "CC"}};
   refused({{"op", "answer"}, {"behavior", "CC"}, {"needs", json::array()}}, "missing \"kind\"");
   refused({{"op", "answer"}, {"kind", "maybe"}, {"behavior", "CC"}},
-          "\"kind\" must be \"preconditions\", \"required\" or \"alternatives\"");
+          "\"kind\" must be \"preconditions\", \"required\", \"alternatives\" or "
+          "\"category\"");
   refused(base, "missing \"needs\"");
   json bad = base;
   bad["needs"] = "St";
