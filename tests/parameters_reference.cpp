@@ -814,6 +814,7 @@ void set_category(LearnedParameter& learned, detail::CategorySearch search) {
   learned.category = std::move(search.category);
   learned.alternatives = search.alternatives;
   learned.alternative = std::move(search.alternative);
+  learned.ask = learned.constant ? std::nullopt : std::move(search.ask);
 }
 
 LearnedParameter learn_one(const Task& task, const Worlds& worlds,

@@ -161,7 +161,14 @@ TEST(ServeAsk, ACategoryAnswerIsToldAndNotAskedAgain) {
               json::array({json{{"parameter", "Clean.toy"}, {"objects", {"blue_medium"}}}}));
     for (const auto& each : ask(serve, {{"op", "questions"}})["questions"])
       EXPECT_FALSE(each["kind"] == "category" && each["object"] == "blue_medium") << each;
-    // Refused: an unknown parameter, a fits that is not a boolean.
+    // Refused: an unknown parameter or object, a fits that is not a boolean.
+    EXPECT_EQ(ask(serve, {{"op", "answer"},
+                          {"kind", "category"},
+                          {"behavior", "Clean"},
+                          {"parameter", "toy"},
+                          {"object", "car"},
+                          {"fits", true}})["ok"],
+              false);
     EXPECT_EQ(ask(serve, {{"op", "answer"},
                           {"kind", "category"},
                           {"behavior", "Clean"},

@@ -23,7 +23,7 @@
 - {name: invalid UTF-8, file: invalid-utf8.txt, args: "learn {} -o {out}", exit: 2, error: 'invalid-utf8\.txt:2:8: invalid UTF-8'}
 - {name: binary file, file: binary.txt, args: "learn {} -o {out}", exit: 2, error: 'binary\.txt:1:8: binary data'}
 - {name: truncated model, file: model-truncated.json, args: "run {}", exit: 2, error: 'model-truncated\.json:\d+:\d+: invalid JSON'}
-- {name: newer model, file: model-newer-version.json, args: "learn {} -o {out}", exit: 2, error: 'model-newer-version\.json:\d+:\d+: model format version 6 is newer'}
+- {name: newer model, file: model-newer-version.json, args: "learn {} -o {out}", exit: 2, error: 'model-newer-version\.json:\d+:\d+: model format version 7 is newer'}
 - {name: edited model, file: model-edited.json, args: "run {}", exit: 2, error: 'model-edited\.json:\d+:\d+: model file checksum does not match'}
 - {name: inconsistent model, file: model-inconsistent.json, args: "run {}", exit: 2, error: 'model-inconsistent\.json:\d+:\d+: model file is inconsistent'}
 - {name: YAML nested 100000 deep, generate: deep-flow, file: deep.yaml, args: "learn {} -o {out}", exit: 2, error: 'deep\.yaml:1:\d+: nested too deeply'}
