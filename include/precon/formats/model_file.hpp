@@ -15,9 +15,10 @@ namespace precon {
 // 2: "learned" without the graphs' branches (version 1 files still load);
 // 3: constraint statistics; 4: told facts ("told"); 5: parameters, objects
 // and states ("parameters", docs/parameters.md); 6: the checksum XXH64
-// ("xxh64:"), where 1 to 5 have FNV-1a ("fnv1a64:"). Every model is written
-// as version 6; files of every earlier version still load, each checked
-// with its own checksum.
+// ("xxh64:"), where 1 to 5 have FNV-1a ("fnv1a64:"), and told objects of
+// parameters ("told": "fits", "does_not_fit"), which only version 6 reads.
+// Every model is written as version 6; files of every earlier version
+// still load, each checked with its own checksum.
 inline constexpr int kModelFormatVersion = 6;
 // The first version whose checksum is XXH64.
 inline constexpr int kModelFormatVersionXxh64 = 6;

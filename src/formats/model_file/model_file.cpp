@@ -248,7 +248,8 @@ std::string save_model(const Model& model) {
               {"constraint_statistics", statistics_json(Constraints::count(model))}};
   // Version 6 for every model: its checksum is XXH64, which a precon older
   // than version 6 cannot check, so it refuses the file as newer than it
-  // reads (as it would refuse told facts or parameters it does not know).
+  // reads (as it would refuse told facts, parameters or told objects of
+  // parameters it does not know).
   if (!task.told.empty()) out["told"] = told_json(task.told);
   if (model.has_parameters()) out["parameters"] = parameters_json(model);
   // The case IDs of a log's demonstrations, in their order: optional, and
