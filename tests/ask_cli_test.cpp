@@ -14,6 +14,7 @@
 
 #include "precon/formats/task_file.hpp"
 #include "tests/cli_support.hpp"
+#include "tests/parameters_support.hpp"
 
 namespace precon::test {
 namespace {
@@ -131,17 +132,7 @@ TEST_F(AskCliTest, AnAlternativesAnswerIsWrittenIntoTheTaskFile) {
 // Issue 36: a category the demonstrations leave undetermined is asked
 // about, and the answer is written as a told fits/does_not_fit.
 TEST_F(AskCliTest, ACategoryAnswerIsWrittenIntoTheTaskFile) {
-  const std::string toys =
-      "behaviors:\n"
-      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
-      "objects:\n"
-      "  blue_small: {kind: toy, color: blue, size: small}\n"
-      "  yellow_big: {kind: toy, color: yellow, size: big}\n"
-      "  red_small: {kind: toy, color: red, size: small}\n"
-      "  blue_medium: {kind: toy, color: blue, size: medium}\n"
-      "demonstrations:\n"
-      "  - Clean(toy=blue_small)\n"
-      "  - Clean(toy=yellow_big)\n";
+  const std::string toys = test::kToysOfAnUndeterminedCategory;
   for (const std::string word : {"yes", "no"}) {
     std::string task = write("toys.yaml", toys);
     CliResult list = run("ask " + task + " --list");

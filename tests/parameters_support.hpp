@@ -12,6 +12,22 @@
 
 namespace precon::test {
 
+// Clean's toy taken twice, blue_small and yellow_big, among four toys of
+// three colors and three sizes: a category the demonstrations leave
+// undetermined (of the color or of the size), so precon asks about an
+// object of it ("Would blue_medium do as Clean's toy?"; issue 36).
+inline constexpr const char* kToysOfAnUndeterminedCategory =
+    "behaviors:\n"
+    "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
+    "objects:\n"
+    "  blue_small: {kind: toy, color: blue, size: small}\n"
+    "  yellow_big: {kind: toy, color: yellow, size: big}\n"
+    "  red_small: {kind: toy, color: red, size: small}\n"
+    "  blue_medium: {kind: toy, color: blue, size: medium}\n"
+    "demonstrations:\n"
+    "  - Clean(toy=blue_small)\n"
+    "  - Clean(toy=yellow_big)\n";
+
 inline ParameterSpec object_parameter(const std::string& name, Attributes category = {}) {
   ParameterSpec p;
   p.name = name;

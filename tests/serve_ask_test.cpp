@@ -6,6 +6,7 @@
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "serve/protocol.hpp"
+#include "tests/parameters_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace precon {
@@ -126,17 +127,7 @@ TEST(ServeAsk, AnAlternativesAnswerIsToldAndNotAskedAgain) {
 // Issue 36: "Would blue_medium do as Clean's toy?" answered over serve is a
 // told fits (or does_not_fit), and not asked again.
 TEST(ServeAsk, ACategoryAnswerIsToldAndNotAskedAgain) {
-  const std::string toys =
-      "behaviors:\n"
-      "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
-      "objects:\n"
-      "  blue_small: {kind: toy, color: blue, size: small}\n"
-      "  yellow_big: {kind: toy, color: yellow, size: big}\n"
-      "  red_small: {kind: toy, color: red, size: small}\n"
-      "  blue_medium: {kind: toy, color: blue, size: medium}\n"
-      "demonstrations:\n"
-      "  - Clean(toy=blue_small)\n"
-      "  - Clean(toy=yellow_big)\n";
+  const std::string toys = test::kToysOfAnUndeterminedCategory;
   for (bool yes : {true, false}) {
     auto model =
         std::make_shared<const Model>(Model::learn(parse_task_yaml(toys, "toys.yaml")));

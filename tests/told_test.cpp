@@ -28,6 +28,7 @@
 #include "precon/learn/questions.hpp"
 #include "precon/present/explain.hpp"
 #include "precon/task/catalogue.hpp"
+#include "tests/parameters_support.hpp"
 #include "tests/test_support.hpp"
 #include "tools/generate.hpp"
 
@@ -518,17 +519,7 @@ TEST(Told, ATaskFileWithoutToldFactsWritesNoToldKey) {
 }
 
 // Issue 36: told objects of a parameter's category.
-constexpr const char* kToys =
-    "behaviors:\n"
-    "  Clean: {parameters: {toy: {object: {kind: toy}}}}\n"
-    "objects:\n"
-    "  blue_small: {kind: toy, color: blue, size: small}\n"
-    "  yellow_big: {kind: toy, color: yellow, size: big}\n"
-    "  red_small: {kind: toy, color: red, size: small}\n"
-    "  blue_medium: {kind: toy, color: blue, size: medium}\n"
-    "demonstrations:\n"
-    "  - Clean(toy=blue_small)\n"
-    "  - Clean(toy=yellow_big)\n";
+constexpr const char* kToys = test::kToysOfAnUndeterminedCategory;
 
 Task toys_with(const std::string& told, const std::string& file = "toys.yaml") {
   return parse_task_yaml(std::string(kToys) + told, file);
