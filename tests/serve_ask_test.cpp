@@ -150,7 +150,10 @@ TEST(ServeAsk, ACategoryAnswerIsToldAndNotAskedAgain) {
     ASSERT_EQ(answer["ok"], true) << answer;
     EXPECT_EQ(answer["told"][yes ? "fits" : "does_not_fit"],
               json::array({json{{"parameter", "Clean.toy"}, {"objects", {"blue_medium"}}}}));
-    for (const auto& each : ask(serve, {{"op", "questions"}})["questions"])
+    // Kept: a range over a member of the temporary reply would read freed
+    // memory (the reply dies before the loop).
+    const json after = ask(serve, {{"op", "questions"}});
+    for (const auto& each : after["questions"])
       EXPECT_FALSE(each["kind"] == "category" && each["object"] == "blue_medium") << each;
     // Refused: an unknown parameter or object, a fits that is not a boolean.
     EXPECT_EQ(ask(serve, {{"op", "answer"},
