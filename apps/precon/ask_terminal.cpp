@@ -33,8 +33,9 @@ constexpr std::size_t kMaxAnswerLine = 64 * 1024;
 
 constexpr const char* kAnswers =
     "  answer with the behaviors that must come first (IDs or names, separated by\n"
-    "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\" and for\n"
-    "  \"alternatives?\"; `skip`, `?` (the evidence), `quit` (or Ctrl-D)\n";
+    "  spaces or commas), `none`; `yes`/`no` for \"needed every time?\",\n"
+    "  \"alternatives?\" and \"would X do?\"; `skip`, `?` (the evidence), `quit`\n"
+    "  (or Ctrl-D)\n";
 
 std::string trim_answer(std::string_view text) {
   auto begin = text.find_first_not_of(" \t\r\n");
