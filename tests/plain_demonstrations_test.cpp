@@ -7,6 +7,7 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -301,6 +302,20 @@ TEST(PlainDemonstrations, AQuotedItemsTextStartsAfterTheQuote) {
   EXPECT_EQ(task.demonstrations[0].steps.at(0).where.column, 12);
   EXPECT_EQ(task.demonstrations[1].where.column, 5);
   EXPECT_EQ(task.demonstrations[1].steps.at(0).where.column, 6);
+}
+
+// An item of nothing after its dash, at the very end of the text, is left
+// to yaml-cpp, and nothing past the text is read: the text is copied into a
+// buffer of exactly its size, so that AddressSanitizer sees a read past it
+// (fuzz_task found one: the quoted reading looked at the character after
+// `- `).
+TEST(PlainDemonstrations, AnEmptyItemAtTheEndIsLeftToYamlCpp) {
+  for (const std::string text : {"demonstrations:\n  - ", "demonstrations:\n  - A\n  - "}) {
+    const std::unique_ptr<char[]> exact(new char[text.size()]);
+    std::copy(text.begin(), text.end(), exact.get());
+    EXPECT_FALSE(detail::split_plain_demonstrations({exact.get(), text.size()}).has_value())
+        << text;
+  }
 }
 
 // Where the plain items are: each line emptied, the key's line `[]`, every

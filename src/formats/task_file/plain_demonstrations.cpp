@@ -73,6 +73,7 @@ std::size_t plain_text_length(std::string_view line, std::size_t from) {
 // a leading `[` (a scene) or space is text inside quotes. A blank TEXT is
 // left to yaml-cpp: its "empty demonstration" is at the quote, not the text.
 std::size_t quoted_text_length(std::string_view line, std::size_t from) {
+  if (from >= line.size()) return 0;  // `- ` and nothing after it
   const char quote = line[from];
   if (quote != '"' && quote != '\'') return 0;
   std::size_t end = line.size();
