@@ -128,22 +128,23 @@ RC_GTEST_PROP(CategorySearch, EveryIsConsistentAndExactWhereEveryObjectWasSeen, 
   }
 }
 
-// One choice a step, at random among the members present. Determined when
-// every world holds every object (no recorded state), every member was
-// seen, and no attribute but the hidden one, narrowed to its values seen,
-// leaves out an object with the attributes the values seen share.
-RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
-  const CategoryObjects objects = random_objects();
-  const Category hidden = random_category();
-  const std::vector<std::string> inside = members(objects, hidden);
-  RC_PRE(!inside.empty());
-  const bool whole = *rc::gen::arbitrary<bool>();
+// One to eight choices, each at random among the members (`inside`)
+// present: in worlds of every object (`whole`) or of a random few.
+struct RandomChoices {
   CategoryEvidence evidence;
+  bool whole = false;
+};
+
+RandomChoices random_choices(const CategoryObjects& objects,
+                             const std::vector<std::string>& inside) {
+  RandomChoices out;
+  out.whole = *rc::gen::arbitrary<bool>();
+  CategoryEvidence& evidence = out.evidence;
   const auto steps = *rc::gen::inRange<std::size_t>(1, 9);
   for (std::size_t s = 0; s < steps; ++s) {
     const std::string taken = *rc::gen::elementOf(inside);
     std::vector<std::string_view> world;
-    if (whole) {
+    if (out.whole) {
       for (const auto& entry : objects) world.push_back(entry.first);
     } else {
       world = random_world(objects, taken);
@@ -154,6 +155,21 @@ RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
         std::find(evidence.seen.begin(), evidence.seen.end(), taken) - evidence.seen.begin());
     evidence.draws.emplace_back(s, index);
   }
+  return out;
+}
+
+// One choice a step, at random among the members present. Determined when
+// every world holds every object (no recorded state), every member was
+// seen, and no attribute but the hidden one, narrowed to its values seen,
+// leaves out an object with the attributes the values seen share.
+RC_GTEST_PROP(CategorySearch, ChoicesAreConsistentAndExactWhereDetermined, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  RandomChoices choices = random_choices(objects, inside);
+  CategoryEvidence& evidence = choices.evidence;
+  const bool whole = choices.whole;
   const CategorySearch found = search_category(evidence, objects);
   assert_consistent(evidence, objects, found.category);
   // Never narrower than the values seen: every hypothesis keeps them all;
@@ -216,23 +232,7 @@ RC_GTEST_PROP(CategorySearch, AnsweringTheQuestionsEndsAtTheHiddenCategory, ()) 
   const Category hidden = random_category();
   const std::vector<std::string> inside = members(objects, hidden);
   RC_PRE(!inside.empty());
-  const bool whole = *rc::gen::arbitrary<bool>();
-  CategoryEvidence evidence;
-  const auto steps = *rc::gen::inRange<std::size_t>(1, 9);
-  for (std::size_t s = 0; s < steps; ++s) {
-    const std::string taken = *rc::gen::elementOf(inside);
-    std::vector<std::string_view> world;
-    if (whole) {
-      for (const auto& entry : objects) world.push_back(entry.first);
-    } else {
-      world = random_world(objects, taken);
-    }
-    evidence.worlds.push_back(std::move(world));
-    add_seen(evidence, taken);
-    const auto index = static_cast<std::size_t>(
-        std::find(evidence.seen.begin(), evidence.seen.end(), taken) - evidence.seen.begin());
-    evidence.draws.emplace_back(s, index);
-  }
+  CategoryEvidence evidence = random_choices(objects, inside).evidence;
   const std::vector<Category> hypotheses = stated_hypotheses(objects, evidence.seen);
   const bool reachable =
       std::any_of(hypotheses.begin(), hypotheses.end(),

@@ -64,15 +64,6 @@ const std::string* last_behavior(const std::vector<ExecutedStep>& steps,
   return nullptr;
 }
 
-// The step as it was given (its behavior, amount and arguments).
-Step given_step(const ExecutedStep& done) {
-  Step step;
-  step.behavior = done.behavior;
-  step.amount = done.amount;
-  step.arguments = done.arguments;
-  return step;
-}
-
 // The first member still to do of a unit's progress.
 const std::string& next_member(const Model& model, const UnitProgress& p) {
   return model.unit(p.unit).members[p.member];
@@ -135,6 +126,16 @@ void resume_owed(SessionState& state, const MemberRef& where) {
 }
 
 }  // namespace
+
+// Set member by member: g++ 12 takes a braced temporary's Location for
+// uninitialized (-Wmaybe-uninitialized).
+Step given_step(const ExecutedStep& done) {
+  Step step;
+  step.behavior = done.behavior;
+  step.amount = done.amount;
+  step.arguments = done.arguments;
+  return step;
+}
 
 Session::Session(std::shared_ptr<const Model> model, std::shared_ptr<const Policy> policy,
                  std::uint64_t seed)

@@ -5,6 +5,7 @@
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/exec/parameters.hpp"
+#include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "present/check_output.hpp"
@@ -76,14 +77,7 @@ json op_check(ServeSession& serve, const json& request) {
     if (parameters && (states.empty() || states.front().step != 0))
       states.insert(states.begin(), scene_of(session.world(), 0));
   } else {
-    // Member by member: g++ 12 took a braced temporary's Location for
-    // uninitialized (-Wmaybe-uninitialized).
-    for (const auto& s : session.state().steps) {
-      Step& step = steps.emplace_back();
-      step.behavior = s.behavior;
-      step.amount = s.amount;
-      step.arguments = s.arguments;
-    }
+    for (const auto& s : session.state().steps) steps.push_back(given_step(s));
     if (parameters) states = observed_states(serve.model().header(), session.state());
   }
   Mode mode = serve.mode();

@@ -43,6 +43,10 @@ struct ExecutedStep {
   std::vector<Argument> arguments{};
 };
 
+// The step as it was given: its behavior, amount and arguments (no place in
+// a file). What replay, the BT export of a run and serve's check read back.
+[[nodiscard]] Step given_step(const ExecutedStep& done);
+
 // A state sensed or told during a session (Session::observe): the world
 // from then on, until the next one.
 struct Observation {

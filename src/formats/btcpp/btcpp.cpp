@@ -8,6 +8,7 @@
 
 #include "learn/unit_log.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/demonstration.hpp"
@@ -497,15 +498,6 @@ std::string task_tree(const Model& model, const Constraints& c,
   return document("precon: the learned order of " + title(model) +
                       " as a BehaviorTree.CPP tree (docs/formats.md)",
                   main, actions);
-}
-
-// An executed step as a Step, with its arguments.
-Step given_step(const ExecutedStep& done) {
-  Step step;
-  step.behavior = done.behavior;
-  step.amount = done.amount;
-  step.arguments = done.arguments;
-  return step;
 }
 
 std::string execution_tree(const Model& model, const SessionState& state,
