@@ -10,7 +10,9 @@
 //       all five at once, and for all five giving the same answers on the
 //       task's objects, what the demonstrations determine, and the
 //       categories learned wrong without a word that they are not
-//       determined; then the fewest demonstrations that reach 90%.
+//       determined; then the fewest demonstrations that reach 90%; then,
+//       after 6 demonstrations, the same with 0 to 3 category questions
+//       answered from the hidden rules.
 //   precon_parameters_bench [Google Benchmark flags]
 //       learning's speed per event on the generated logs (Model::learn and
 //       learn_parameters), against the same logs without arguments, states
@@ -23,7 +25,8 @@
 //
 // PRECON_BENCH_SCALE=quick (the default; CI, seconds) has T = 10 and
 // N = 1,000 demonstrations; PRECON_BENCH_SCALE=full, T = 100 and N up to
-// 10,000.
+// 10,000. PRECON_BENCH_FIRST_SEED=F (default 1) makes the accuracy tables'
+// tasks seeds F..F+T-1 (101 for the held-out range of docs/learning.md).
 //
 // "Equal" is equal in meaning over the attributes' values (the generator's
 // vocabulary, the values the rules name, and none): a category that admits
@@ -65,6 +68,21 @@ using precon::ParameterTaskGenerator;
 bool full_scale() {
   const char* scale = std::getenv("PRECON_BENCH_SCALE");
   return scale != nullptr && std::strcmp(scale, "full") == 0;
+}
+
+// The accuracy tables' first seed (PRECON_BENCH_FIRST_SEED, default 1): the
+// tasks are seeds F..F+T-1, so that another range checks held-out tasks.
+std::size_t first_seed() {
+  const char* text = std::getenv("PRECON_BENCH_FIRST_SEED");
+  if (text == nullptr || *text == '\0') return 1;
+  char* end = nullptr;
+  const unsigned long long seed = std::strtoull(text, &end, 10);
+  if (*end != '\0' || seed == 0) {
+    std::fprintf(
+        stderr, "PRECON_BENCH_FIRST_SEED: expected a positive integer, got '%s'\n", text);
+    std::exit(2);
+  }
+  return static_cast<std::size_t>(seed);
 }
 
 // ----- Equal in meaning.
@@ -457,11 +475,14 @@ constexpr std::size_t kMaxAnswers = 3;
 constexpr std::size_t kAskedAfter = 6;
 
 int run_accuracy_with_answers(std::size_t tasks) {
+  const std::size_t first = first_seed();
   const std::size_t objects[] = {8, 16, 32};
   const std::size_t attributes[] = {2, 3, 4};
-  std::printf("\nCategory and quantifier learned exactly after %zu demonstrations, %% of "
-              "%zu tasks, with 0 to %zu category questions answered by the hidden rules\n\n",
-              kAskedAfter, tasks, kMaxAnswers);
+  std::printf(
+      "\nCategory and quantifier learned exactly after %zu demonstrations, %% of "
+      "%zu tasks (seeds %zu..%zu), with 0 to %zu category questions answered by the "
+      "hidden rules\n\n",
+      kAskedAfter, tasks, first, first + tasks - 1, kMaxAnswers);
   std::printf("| items | attributes |");
   for (std::size_t a = 0; a <= kMaxAnswers; ++a) std::printf(" %zu answers |", a);
   std::printf(" questions asked (mean of 3 allowed) | wrong, nothing left to ask |\n|---|---|");
@@ -472,7 +493,7 @@ int run_accuracy_with_answers(std::size_t tasks) {
       std::array<std::size_t, kMaxAnswers + 1> exact{};
       std::size_t asked_total = 0;
       std::size_t wrong_unasked = 0;  // wrong, and no question left
-      for (std::size_t seed = 1; seed <= tasks; ++seed) {
+      for (std::size_t seed = first; seed < first + tasks; ++seed) {
         ParameterGenerateOptions o;
         o.objects = n_objects;
         o.attributes = n_attributes;
@@ -516,13 +537,15 @@ int run_accuracy_with_answers(std::size_t tasks) {
 
 int run_accuracy() {
   const std::size_t tasks = full_scale() ? 100 : 10;
+  const std::size_t first = first_seed();
   const std::size_t objects[] = {8, 16, 32};
   const std::size_t attributes[] = {2, 3, 4};
   constexpr std::size_t kValues = 3;
   constexpr std::size_t kMaxDemonstrations = 8;
-  std::printf("Hidden rules learned exactly, %% of %zu tasks (seeds 1..%zu), %zu values "
-              "per attribute\n\n",
-              tasks, tasks, kValues);
+  std::printf(
+      "Hidden rules learned exactly, %% of %zu tasks (seeds %zu..%zu), %zu values "
+      "per attribute\n\n",
+      tasks, first, first + tasks - 1, kValues);
   std::printf("| items | attributes | demonstrations |");
   for (const char* name : kRuleNames) std::printf(" %s |", name);
   std::printf(" category and quantifier | all | all, on the task's objects |"
@@ -538,7 +561,7 @@ int run_accuracy() {
       std::optional<std::size_t> first_ninety_objects;
       for (std::size_t demos = 1; demos <= kMaxDemonstrations; ++demos) {
         std::array<std::size_t, kColumns> exact{};
-        for (std::size_t seed = 1; seed <= tasks; ++seed) {
+        for (std::size_t seed = first; seed < first + tasks; ++seed) {
           ParameterGenerateOptions o;
           o.objects = n_objects;
           o.attributes = n_attributes;

@@ -221,6 +221,68 @@ std::vector<Category> stated_hypotheses(const CategoryObjects& objects,
   return out;
 }
 
+// The stated hypotheses and their widenings by one step, counted as
+// docs/parameters.md ("Asking the teacher") states them: a narrowed
+// attribute taken to one more of the objects' values of it; an attribute of
+// `shared` taken to its value and one more (when none is narrowed yet), or
+// dropped.
+std::size_t with_widenings(const CategoryObjects& objects,
+                           const std::vector<Category>& hypotheses) {
+  auto values_of_key = [&](const std::string& key) {
+    std::set<std::string> values;
+    for (const auto& entry : objects) {
+      if (entry.second.count(key)) values.insert(entry.second.at(key));
+    }
+    return values;
+  };
+  std::size_t count = 0;
+  for (const Category& h : hypotheses) {
+    ++count;
+    if (!h.varying.empty()) count += values_of_key(h.varying).size() - h.values.size();
+    for (const auto& entry : h.shared)
+      count += 1 + (h.varying.empty() ? values_of_key(entry.first).size() - 1 : 0);
+  }
+  return count;
+}
+
+// The widenings by one step of `category` (docs/parameters.md, "Asking
+// the teacher") that could take in an object of attributes `a`: its
+// narrowed attribute taken to a's value too; an attribute of its shared ones
+// taken to its value and a's (when none is narrowed), or dropped.
+std::vector<Category> widened_by_one_step(const Category& category, const Attributes& a) {
+  std::vector<Category> out;
+  if (!category.varying.empty() && a.count(category.varying)) {
+    Category c = category;
+    c.values.push_back(a.at(category.varying));
+    out.push_back(c);
+  }
+  for (const auto& [key, value] : category.shared) {
+    Category dropped = category;
+    dropped.shared.erase(key);
+    if (category.varying.empty() && a.count(key)) {
+      Category c = dropped;
+      c.varying = key;
+      c.values = {value, a.at(key)};
+      out.push_back(c);
+    }
+    out.push_back(dropped);
+  }
+  return out;
+}
+
+// The attributes every one of `names` has alike.
+Attributes shared_of(const CategoryObjects& objects,
+                     const std::vector<std::string>& names) {
+  Attributes shared = objects.at(names.front());
+  for (const auto& name : names) {
+    const Attributes& a = objects.at(name);
+    for (auto it = shared.begin(); it != shared.end();)
+      it = a.count(it->first) && a.at(it->first) == it->second ? std::next(it)
+                                                               : shared.erase(it);
+  }
+  return shared;
+}
+
 // The teacher answers every question asked from the hidden category, and
 // the search runs again after each answer (as precon ask does). Always: the
 // category learned never contradicts an answer, and an object told is not
@@ -262,8 +324,136 @@ RC_GTEST_PROP(CategorySearch, AnsweringTheQuestionsEndsAtTheHiddenCategory, ()) 
   }
   if (reachable) {
     RC_ASSERT(members(objects, found.category) == inside);
-    RC_ASSERT(asked <= hypotheses.size());
+    RC_ASSERT(asked <= with_widenings(objects, hypotheses));
   }
+}
+
+// An attribute the values seen share by chance (tagged): a member of the
+// hidden category does not have it, so no hypothesis the values seen leave
+// takes that member in. The questions weigh the hypotheses widened by one
+// step too (docs/parameters.md, "Asking the teacher"), so a teacher
+// answering every question from the hidden category reaches it, or the
+// answers say why not: every widening by one step of the category learned
+// that takes in a member still left out takes in an object told not to fit
+// as well (checked wherever two values or more were seen: one is a
+// constant, never asked about). Always: a told fit is in the category
+// learned, a told "does not fit" out, no object is asked about twice.
+RC_GTEST_PROP(CategorySearch, AnAttributeSharedByChanceIsAskedAbout, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  CategoryEvidence evidence = random_choices(objects, inside).evidence;
+  const Attributes shared = shared_of(objects, evidence.seen);
+  const bool by_chance =
+      evidence.seen.size() >= 2u &&  // one value: a constant, never asked
+      std::any_of(inside.begin(), inside.end(), [&](const std::string& name) {
+        return !matches(objects.at(name), shared);
+      });
+  RC_TAG(by_chance ? "shared by chance" : "no attribute shared by chance");
+  CategorySearch found = search_category(evidence, objects);
+  std::set<std::string> told;
+  while (found.ask) {
+    const std::string object = found.ask->object;
+    RC_ASSERT(found.ask->yes > 0.0);
+    RC_ASSERT(found.ask->yes < 1.0);
+    RC_ASSERT(told.insert(object).second);  // never asked twice, so it ends
+    if (in_category(objects.at(object), hidden)) {
+      evidence.fits.push_back(objects.find(object)->first);
+    } else {
+      evidence.outside.push_back(objects.find(object)->first);
+    }
+    found = search_category(evidence, objects);
+    for (std::string_view fit : evidence.fits)
+      RC_ASSERT(in_category(objects.find(fit)->second, found.category));
+    for (std::string_view out : evidence.outside)
+      RC_ASSERT(!in_category(objects.find(out)->second, found.category));
+  }
+  const std::vector<std::string> learned = members(objects, found.category);
+  const bool reached = learned == inside;
+  RC_TAG(reached ? "reached" : "why not said");
+  if (reached || evidence.seen.size() < 2u) return;
+  // Nothing outside the hidden category is taken in: each was asked about.
+  for (const auto& name : learned) RC_ASSERT(in_category(objects.at(name), hidden));
+  // Why not: every widening of the category by one step that takes in a
+  // member left out takes in an object told not to fit, too.
+  auto told_out = [&](const Category& widened) {
+    return std::any_of(evidence.outside.begin(), evidence.outside.end(),
+                       [&](std::string_view out) {
+                         return in_category(objects.find(out)->second, widened);
+                       });
+  };
+  for (const auto& name : inside) {
+    if (in_category(objects.at(name), found.category)) continue;
+    const Attributes& a = objects.at(name);
+    for (const Category& widened : widened_by_one_step(found.category, a)) {
+      if (!in_category(a, widened)) continue;
+      RC_LOG() << name << " is left out, and a widening that takes it in is not told out";
+      RC_ASSERT(told_out(widened));
+    }
+  }
+}
+
+// Values seen all small by chance, the hidden rule "any toy": the values
+// seen leave one hypothesis (a small toy), so before the widened ones there
+// was nothing to ask. Widened, "a toy that is big or small" (both sizes)
+// weighs (1/4 · 1/4) against (1/2 · 1/2) for the small toys, two of four
+// present at each of the two choices: yes = (1/16) / (1/4 + 1/16) = 1/5, and
+// the first big toy by name is asked about. Told it fits, the category is
+// any toy, and nothing is left to ask.
+TEST(CategorySearch, AnAttributeSharedByChanceIsTheFirstQuestion) {
+  const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
+                                {"big_duck", {{"kind", "toy"}, {"size", "big"}}},
+                                {"small_car", {{"kind", "toy"}, {"size", "small"}}},
+                                {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"small_duck", "small_car"};
+  evidence.worlds = {{"big_car", "big_duck", "small_car", "small_duck"}};
+  evidence.draws = {{0, 0}, {0, 1}};
+  CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}, {"size", "small"}}, {}, {}, {}}));
+  EXPECT_EQ(found.alternatives, 0u);
+  ASSERT_TRUE(found.ask);
+  EXPECT_EQ(found.ask->object, "big_car");
+  EXPECT_NEAR(found.ask->yes, 1.0 / 5, 1e-12);
+  ASSERT_EQ(found.ask->hypotheses.size(), 2u);
+  EXPECT_EQ(found.ask->hypotheses.back(),
+            (Category{{{"kind", "toy"}}, "size", {"big", "small"}, {}}));
+  evidence.fits = {"big_car"};
+  found = search_category(evidence, objects);
+  EXPECT_EQ(members(objects, found.category),
+            (std::vector<std::string>{"big_car", "big_duck", "small_car", "small_duck"}));
+  EXPECT_FALSE(found.ask);
+}
+
+// Told does not fit, the widened hypothesis is out, and the category stays
+// the small toys, with nothing left to ask.
+TEST(CategorySearch, AWidenedHypothesisToldOutIsNotAskedAgain) {
+  const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
+                                {"big_duck", {{"kind", "toy"}, {"size", "big"}}},
+                                {"small_car", {{"kind", "toy"}, {"size", "small"}}},
+                                {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"small_duck", "small_car"};
+  evidence.worlds = {{"big_car", "big_duck", "small_car", "small_duck"}};
+  evidence.draws = {{0, 0}, {0, 1}};
+  evidence.outside = {"big_car"};
+  const CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}, {"size", "small"}}, {}, {}, {}}));
+  EXPECT_FALSE(found.ask);
+}
+
+// Choices a preference explains (no draws left to weigh): nothing weighs a
+// widened hypothesis, so none is asked about.
+TEST(CategorySearch, WithoutDrawsNothingIsWidened) {
+  const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
+                                {"small_car", {{"kind", "toy"}, {"size", "small"}}},
+                                {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
+  CategoryEvidence evidence;
+  evidence.seen = {"small_duck", "small_car"};
+  const CategorySearch found = search_category(evidence, objects);
+  EXPECT_EQ(found.category, (Category{{{"kind", "toy"}, {"size", "small"}}, {}, {}, {}}));
+  EXPECT_FALSE(found.ask);
 }
 
 // Equally likely hypotheses: the question splits them evenly, about the

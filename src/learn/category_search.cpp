@@ -204,6 +204,77 @@ std::vector<std::string> members_known(const CategoryEvidence& evidence,
   return out;
 }
 
+// The widened hypotheses, for asking (docs/parameters.md, "Asking the
+// teacher"): each consistent hypothesis (`consistent`, indices into
+// `hypotheses`) widened by one step, what one more value seen unlike the
+// others in one attribute would make of it: its narrowed attribute taken to
+// one more of the objects' values of it; or an attribute of `shared` taken
+// to its value and one more (when it narrows none yet), or dropped. In that
+// order, attributes by name, values ascending; appended to `hypotheses` and
+// `consistent`. A widened hypothesis takes in every member of the one it
+// widens, so only consistent ones are widened; it is kept when it is
+// consistent and its members are none of the others' (the same members
+// would count one set twice), scored as the others are.
+void add_widened(std::vector<Category>& hypotheses, std::vector<Scored>& consistent,
+                 const Numbering& numbering, const std::vector<char>& outside,
+                 bool unknown_outside, const Draws& draws, bool every) {
+  auto add = [&](Category widened) {
+    Members members = members_of(widened, numbering);
+    bool admits_outside = unknown_outside && members.unknown;
+    for (std::size_t n = 0; n < outside.size() && !admits_outside; ++n)
+      admits_outside = outside[n] != 0 && members.admitted[n] != 0;
+    if (admits_outside) return;
+    if (std::any_of(consistent.begin(), consistent.end(), [&](const Scored& s) {
+          return s.members.admitted == members.admitted;
+        }))
+      return;
+    Scored scored{hypotheses.size(), std::move(members), {}, 0};
+    if (!every) {
+      scored.product = product_of(scored.members, draws);
+      scored.log_product = logarithm(scored.product);
+    }
+    hypotheses.push_back(std::move(widened));
+    consistent.push_back(std::move(scored));
+  };
+  // The objects' values of `key` that are not among `values`, ascending.
+  auto other_values = [&](const std::string& key,
+                          const std::vector<std::string>& values) {
+    std::set<std::string_view> others;
+    for (const Attributes* attributes : numbering.attributes()) {
+      auto it = attributes->find(key);
+      if (it != attributes->end() &&
+          std::find(values.begin(), values.end(), it->second) == values.end())
+        others.insert(it->second);
+    }
+    return others;
+  };
+  auto one_more = [](Category c, const std::string& key, std::vector<std::string> values,
+                     std::string_view other) {
+    c.varying = key;
+    c.values = std::move(values);
+    c.values.emplace_back(other);
+    std::sort(c.values.begin(), c.values.end());
+    return c;
+  };
+  const std::size_t base = consistent.size();
+  for (std::size_t c = 0; c < base; ++c) {
+    const Category from = hypotheses[consistent[c].index];  // a copy: hypotheses grows
+    if (!from.varying.empty()) {
+      for (std::string_view other : other_values(from.varying, from.values))
+        add(one_more(from, from.varying, from.values, other));
+    }
+    for (const auto& [key, value] : from.shared) {
+      Category dropped = from;
+      dropped.shared.erase(key);
+      if (from.varying.empty()) {
+        for (std::string_view other : other_values(key, {value}))
+          add(one_more(dropped, key, {value}, other));
+      }
+      add(std::move(dropped));
+    }
+  }
+}
+
 // The posterior of the consistent hypotheses and the object that splits it
 // most evenly; none when they agree on every object.
 std::optional<CategoryAsk> ask_of(const std::vector<Category>& hypotheses,
@@ -218,6 +289,7 @@ std::optional<CategoryAsk> ask_of(const std::vector<Category>& hypotheses,
   std::vector<long double> weight;
   for (const auto& scored : consistent) {
     const long double w = std::exp(least - scored.log_product);
+    if (w == 0) continue;  // no mass left to ask about
     auto same = std::find_if(distinct.begin(), distinct.end(), [&](const Scored* d) {
       return d->members.admitted == scored.members.admitted;
     });
@@ -269,9 +341,10 @@ std::optional<CategoryAsk> ask_of(const std::vector<Category>& hypotheses,
 
 CategorySearch search_category(const CategoryEvidence& evidence,
                                const CategoryObjects& objects) {
-  std::vector<Category> hypotheses = hypotheses_of(members_known(evidence, objects), objects);
+  const std::vector<std::string> known = members_known(evidence, objects);
+  std::vector<Category> hypotheses = hypotheses_of(known, objects);
   CategorySearch found;
-  if (hypotheses.size() == 1) {  // `shared` alone: nothing to weigh
+  if (known.size() < 2) {  // one value: a constant, nothing to weigh or ask
     found.category = std::move(hypotheses.front());
     return found;
   }
@@ -321,7 +394,6 @@ CategorySearch search_category(const CategoryEvidence& evidence,
       best = &scored;
   }
   found.category = hypotheses[best->index];
-  found.ask = ask_of(hypotheses, consistent, objects);
   for (const auto& scored : consistent) {
     if (&scored == best || scored.product != best->product ||
         scored.members.admitted == best->members.admitted)
@@ -329,6 +401,14 @@ CategorySearch search_category(const CategoryEvidence& evidence,
     if (!found.alternative) found.alternative = hypotheses[scored.index];
     ++found.alternatives;
   }
+  // The learned category is the data's; the question also weighs what the
+  // values seen share by chance (`best` is not read from here on).
+  // Weighed by the draws' product, or for "every" by the objects present and
+  // not done; choices a preference explains (no draws) weigh none of them.
+  if (evidence.every || !draws.world.empty())
+    add_widened(hypotheses, consistent, numbering, outside, unknown_outside, draws,
+                evidence.every);
+  found.ask = ask_of(hypotheses, consistent, objects);
   return found;
 }
 

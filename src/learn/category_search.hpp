@@ -64,10 +64,18 @@ struct CategorySearch {
 // narrowing first), then the narrowing attribute by name. None consistent:
 // `shared` alone. The hypotheses are built from the values seen and the
 // told fits. `ask`: the consistent hypotheses (distinct in their members
-// among `objects`) weighted by their likelihood, the product's inverse,
-// normalized (the posterior under equal priors); the object whose "yes" mass
-// is closest to 1/2 (ties: the first by name) among those they disagree on. Cost: hypotheses x (objects + objects present over the
-// worlds + draws).
+// among `objects`), and, where draws or "every" weigh them, each consistent
+// one widened by one step (its narrowed attribute taken to one more of the
+// objects' values of it, or an attribute of `shared` taken to its value and
+// one more, when none is narrowed, or dropped; kept when consistent and of
+// other members than the rest: what a value shared by chance leaves out),
+// weighted by their likelihood, the product's inverse, normalized (the
+// posterior under equal priors); the object whose "yes" mass is closest to
+// 1/2 (ties: the first by name) among those they disagree on. The category
+// and `alternatives` are the unwidened hypotheses' alone. Cost: (1 + the
+// attributes of the first value seen) x (1 + its attributes x the values
+// of an attribute among the objects) hypotheses at most, each x (objects +
+// objects present over the worlds + draws).
 [[nodiscard]] CategorySearch search_category(const CategoryEvidence& evidence,
                                              const CategoryObjects& objects);
 
