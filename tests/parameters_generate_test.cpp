@@ -522,6 +522,128 @@ TEST_F(ParametersGenerateCli, BadFlagsExitTwo) {
   EXPECT_NE(r.err.find("YAML"), std::string::npos) << r.err;
 }
 
+// ----- Asking about a generated task (docs/learning.md, "Parameters: asking
+// the teacher"; docs/parameters.md, "Asking the teacher").
+
+// The widenings by one step of `category` that could take in an object of
+// attributes `a`, as docs/parameters.md states them: the narrowed attribute
+// taken to a's value too; an attribute of the shared ones taken to its value
+// and a's (when none is narrowed), or dropped.
+std::vector<Category> widened_by_one_step(const Category& category, const Attributes& a) {
+  std::vector<Category> out;
+  if (!category.varying.empty() && a.count(category.varying) != 0) {
+    Category c = category;
+    c.values.push_back(a.at(category.varying));
+    out.push_back(c);
+  }
+  for (const auto& [key, value] : category.shared) {
+    Category dropped = category;
+    dropped.shared.erase(key);
+    if (category.varying.empty() && a.count(key) != 0) {
+      Category c = dropped;
+      c.varying = key;
+      c.values = {value, a.at(key)};
+      out.push_back(c);
+    }
+    out.push_back(dropped);
+  }
+  return out;
+}
+
+// The teacher's answer about Push's item, into the task's told facts.
+void tell_push(Task& task, const std::string& object, bool fits) {
+  auto& lists = fits ? task.told.fits : task.told.does_not_fit;
+  std::vector<ToldObjects> entries = lists.entries();
+  if (entries.empty()) entries.push_back(ToldObjects{ToldName{"Push.item", {}}, {}});
+  entries.front().objects.push_back(ToldName{object, {}});
+  lists = entries;
+}
+
+// A generated task whose Push category the demonstrations leave open: a
+// teacher answers every question about Push's item from the hidden rule,
+// learning again after each answer (as precon ask does). Always: the
+// category learned takes in every told fit and no told "does not fit", and
+// no object is asked about twice (so it ends). At the end the category has
+// the hidden one's members among the task's objects, or the answers say
+// why not: every widening by one step that would take in a member left out
+// takes in an object known outside (told, or for "every" present and not
+// done), or the choices are a preference's (no widened hypothesis is
+// weighed there). Tagged: whether the values seen first shared an
+// attribute by chance (a member of the hidden category without it).
+RC_GTEST_PROP(ParametersGenerate, AnsweringPushsQuestionsReachesItsCategoryOrSaysWhyNot,
+              ()) {
+  const auto objects = *rc::gen::inRange<std::size_t>(8, 33);
+  const auto attributes = *rc::gen::inRange<std::size_t>(2, 5);
+  const auto n = *rc::gen::inRange<std::size_t>(2, 9);
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  const ParameterTaskGenerator generator(options(objects, attributes, 3, n, seed));
+  Task task = generator.task();
+  const Category& hidden = hidden_parameter(generator, "Push", "item").category;
+  auto attributes_of = [&](const std::string& name) -> const Attributes& {
+    for (const auto& o : task.objects)
+      if (o.name == name) return o.attributes;
+    throw std::runtime_error("no object " + name);
+  };
+  std::set<std::string> told;
+  std::vector<std::string> fits;
+  std::vector<std::string> out;
+  ParameterModel model = learn_parameters(task);
+  const LearnedParameter* push = model.find("Push", "item");
+  const bool asked_about = push != nullptr && !push->constant;  // a constant never is
+  RC_PRE(asked_about);
+  bool by_chance = false;
+  for (const auto& o : task.objects) {
+    if (!belongs(o.attributes, hidden)) continue;
+    for (const auto& [key, value] : push->category.shared)
+      by_chance = by_chance || !has(o.attributes, key, value);
+  }
+  RC_TAG(by_chance ? "shared by chance" : "nothing shared by chance");
+  while (push->ask) {
+    const std::string object = push->ask->object;
+    RC_ASSERT(told.insert(object).second);  // never asked twice, so it ends
+    const bool yes = belongs(attributes_of(object), hidden);
+    (yes ? fits : out).push_back(object);
+    tell_push(task, object, yes);
+    model = learn_parameters(task);
+    push = model.find("Push", "item");
+    const bool learned = push != nullptr;
+    RC_ASSERT(learned);
+    for (const auto& fit : fits) RC_ASSERT(belongs(attributes_of(fit), push->category));
+    for (const auto& no : out) RC_ASSERT(!belongs(attributes_of(no), push->category));
+  }
+  std::vector<std::string> left_out;
+  for (const auto& o : task.objects) {
+    if (belongs(o.attributes, hidden) && !belongs(o.attributes, push->category))
+      left_out.push_back(o.name);
+  }
+  RC_TAG(left_out.empty() ? "reached" : push->choice ? "a preference's" : "why not said");
+  if (left_out.empty() || push->choice) return;
+  // Known outside: told, and for "every" present in a scene and not done.
+  std::set<std::string> outside(out.begin(), out.end());
+  if (model.quantifier("Push") != nullptr) {
+    for (const auto& demo : task.demonstrations) {
+      std::set<std::string> done;
+      for (const auto& step : demo.steps) {
+        if (step.behavior == "Push" && argument(step, "item") != nullptr)
+          done.insert(*argument(step, "item"));
+      }
+      for (const auto& entry : scene_world(task, demo))
+        if (done.count(entry.first) == 0) outside.insert(entry.first);
+    }
+  }
+  for (const auto& name : left_out) {
+    for (const Category& widened :
+         widened_by_one_step(push->category, attributes_of(name))) {
+      if (!belongs(attributes_of(name), widened)) continue;
+      RC_LOG() << name
+               << " is left out; a widening that takes it in takes in nothing outside";
+      RC_ASSERT(std::any_of(outside.begin(), outside.end(), [&](const std::string& o) {
+        return belongs(attributes_of(o), widened);
+      }));
+    }
+  }
+}
+
 // What `precon generate` wrote before --parameters existed (main at
 // f5faf2f), byte for byte, by FNV-1a of its output.
 TEST_F(ParametersGenerateCli, EveryOutputWithoutParametersIsUnchanged) {
