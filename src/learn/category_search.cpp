@@ -213,8 +213,9 @@ std::vector<std::string> members_known(const CategoryEvidence& evidence,
 // order, attributes by name, values ascending; appended to `hypotheses` and
 // `consistent`. A widened hypothesis takes in every member of the one it
 // widens, so only consistent ones are widened; it is kept when it is
-// consistent and its members are none of the others' (the same members
-// would count one set twice), scored as the others are.
+// consistent and its members are none of the hypotheses' already weighed
+// (it is there for the objects they leave out, not to weigh a set of theirs
+// again), scored as the others are.
 void add_widened(std::vector<Category>& hypotheses, std::vector<Scored>& consistent,
                  const Numbering& numbering, const std::vector<char>& outside,
                  bool unknown_outside, const Draws& draws, bool every) {
