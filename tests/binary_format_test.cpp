@@ -17,11 +17,13 @@
 #include "precon/exec/learned_task.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/told.hpp"
 #include "precon/util/error.hpp"
 #include "tests/corpus_support.hpp"
+#include "tests/parameters_support.hpp"
 #include "util/files.hpp"
 
 namespace precon {
@@ -181,8 +183,8 @@ TEST(BinaryFormat, CorruptBuffersNameWhatIsWrong) {
   EXPECT_EQ(load_error(task, bytes + "x"),
             "<pickle>: not a precon pickle (bytes after its end)");
   std::string other = bytes;
-  other[0] = 7;  // the version (2: 1 with told facts, 3 with told alternatives; 4-6 with
-                 // case IDs)
+  other[0] = 9;  // the version (2: 1 with told facts, 3 with told alternatives; 4-6 with
+                 // case IDs; 7 with told objects, 8 that with case IDs)
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (another version)");
   other[0] = 4;  // version 1 with case IDs after the steps, and no bytes of them
   EXPECT_EQ(load_error(task, other), "<pickle>: not a precon pickle (it ends early)");
@@ -226,6 +228,40 @@ TEST(BinaryFormat, ToldFactsAreVersionTwo) {
   other[0] = 2;
   EXPECT_NE(load_error([](std::string_view b) { return load_task_binary(b); }, other),
             "");
+}
+
+// Told objects of parameters (issue 36) make version 7: a task's bytes keep
+// them with where each was told, for a caller that gives the parameters
+// afterwards (the Python Task pickle) to check; without that caller they
+// name no parameter of the bytes' catalogue and are refused, never dropped.
+TEST(BinaryFormat, ToldObjectsAreVersionSeven) {
+  for (const std::string told : {"fits: {Clean.toy: [red_small]}\n",
+                                 "does_not_fit: {Clean.toy: [blue_medium]}\n"
+                                 "alternatives: []\nrequired: [Clean]\n"}) {
+    Task task = parse_task_yaml(test::kToysOfAnUndeterminedCategory + told, "toys.yaml");
+    ASSERT_TRUE(task.told.has_objects());
+    const LoggedTask given{header_of(task), event_log_of(task), parameters_of(task)};
+    const std::string bytes = save_task_binary(given);
+    EXPECT_EQ(bytes[0], 7);
+    LoggedTask back = load_task_binary(bytes, true);
+    EXPECT_EQ(back.header.told, task.told);
+    const ToldObjects& first =
+        task.told.fits.empty() ? task.told.does_not_fit[0] : task.told.fits[0];
+    const ToldObjects& read = task.told.fits.empty() ? back.header.told.does_not_fit[0]
+                                                     : back.header.told.fits[0];
+    EXPECT_EQ(read.objects[0].where.to_string(), first.objects[0].where.to_string());
+    EXPECT_EQ(save_task_binary(back), bytes);
+    EXPECT_EQ(load_error([](std::string_view b) { return load_task_binary(b); }, bytes),
+              std::string(kCorrupt) + "told facts the task refuses: toys.yaml:11:" +
+                  std::to_string(first.parameter.where.column) + ": " +
+                  (task.told.fits.empty() ? "does_not_fit" : "fits") +
+                  ": 'Clean' has no parameter 'toy')");
+    // Cut anywhere, the bytes are an InputError.
+    for (std::size_t n = 0; n < bytes.size(); ++n)
+      EXPECT_NE(load_error([](std::string_view b) { return load_task_binary(b, true); },
+                           bytes.substr(0, n)),
+                "");
+  }
 }
 
 // --- Round trips over random tasks.

@@ -84,7 +84,8 @@ struct Check {
 
 // Told facts as Python values (told.cpp): tell()'s keyword arguments
 // ({behavior: [needs]}, [required], [optional], [[alternatives]],
-// [[not_alternatives]]; each ID told at "<told>:N",
+// [[not_alternatives]], {BEHAVIOR.PARAMETER: [objects]} fits and
+// does_not_fit; each ID told at "<told>:N",
 // N counting the IDs given, for messages), validated on their own against
 // the catalogue, and the told dict; Model.questions (`precon ask --format
 // json`'s list, the first `max`).
@@ -92,7 +93,8 @@ struct Check {
                                 const py::object& preconditions,
                                 const py::object& required, const py::object& optional,
                                 const py::object& alternatives,
-                                const py::object& not_alternatives);
+                                const py::object& not_alternatives,
+                                const py::object& fits, const py::object& does_not_fit);
 [[nodiscard]] py::dict told_dict(const ToldFacts& told);
 [[nodiscard]] py::object questions_of(PyModel& m, const py::object& max,
                                       const py::object& order_support,

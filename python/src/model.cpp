@@ -317,11 +317,12 @@ is told is not asked again.)doc")
           "tell",
           [](const PyModel& m, const PreconditionsArg& preconditions,
              const BehaviorsArg& required, const BehaviorsArg& optional,
-             const GroupsArg& alternatives, const GroupsArg& not_alternatives) {
+             const GroupsArg& alternatives, const GroupsArg& not_alternatives,
+             const ToldObjectsArg& fits, const ToldObjectsArg& does_not_fit) {
             ToldFacts told = merge_told(
                 m.model->told(),
                 told_of(m.model->catalogue(), preconditions, required, optional,
-                        alternatives, not_alternatives));
+                        alternatives, not_alternatives, fits, does_not_fit));
             std::shared_ptr<const Model> out;
             {
               py::gil_scoped_release release;
@@ -332,21 +333,25 @@ is told is not asked again.)doc")
           py::kw_only(), py::arg("preconditions") = py::none(),
           py::arg("required") = py::none(), py::arg("optional") = py::none(),
           py::arg("alternatives") = py::none(), py::arg("not_alternatives") = py::none(),
+          py::arg("fits") = py::none(), py::arg("does_not_fit") = py::none(),
           R"doc(A new Model: this one with the teacher's answers added to its told facts, learned again.
 
 preconditions: {"P": ["Bo", "T"], "T": []}: everything that must be done
 before P (a complete list; [] is "nothing"); required: behaviors done every
 time; optional: behaviors that may be left out; alternatives: [["Ha", "Tu"]],
 groups of which each demonstration does one and never two; not_alternatives:
-[["L", "M"]], groups of which none excludes another. As a task file's keys of the
-same names (and ``--told FILE``). A behavior not in the catalogue, a fact
-told twice or differently from before, a behavior needing itself or a cycle
-raise InputError with the place "<told>:N" (N counts the IDs given).)doc")
+[["L", "M"]], groups of which none excludes another; fits: {"Clean.toy":
+["red_toy"]}, objects that would do as a parameter's (the answer yes to "Would
+red_toy do as Clean's toy?"), does_not_fit: the same for no. As a task file's keys of the
+same names (and ``--told FILE``). A behavior, parameter or object not in the task, a fact
+told twice or differently from before (an object told both to fit and not to), a
+behavior needing itself or a cycle raise InputError with the place "<told>:N" (N
+counts the IDs and parameters given) and the CLI's message.)doc")
       .def_property_readonly(
           "told", [](const PyModel& m) { return told_dict(m.model->told()); },
           R"doc(The told facts: {"preconditions": {behavior: [needs]}, "required": [...],
 "optional": [...], "alternatives": [[...]], "not_alternatives": [[...]]}, in the
-order told.)doc");
+order told; "fits" and "does_not_fit" ({"Clean.toy": [objects]}) only when told.)doc");
 }
 
 // graph, the model file and merge.
@@ -479,7 +484,11 @@ void bind_model_properties(py::class_<PyModel>& model) {
       .def_property_readonly(
           "task",
           [](const PyModel& m) {
-            return PyTask{LoggedTask{m.model->header(), m.model->event_log()}};
+            // With its steps' arguments and states: without them a task
+            // with parameters is not the one learned from (and its pickle
+            // does not load: "Find leaves out its parameter 'toy'").
+            return PyTask{LoggedTask{m.model->header(), m.model->event_log(),
+                                     m.model->parameters()}};
           },
           "The task it was learned from (a Task).");
 }

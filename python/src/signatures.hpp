@@ -41,6 +41,9 @@ struct OptionalInt {
 struct Preconditions {
   static constexpr auto name = pyd::const_name("Optional[Dict[str, Iterable[str]]]");
 };
+struct ToldObjects {
+  static constexpr auto name = pyd::const_name("Optional[Dict[str, Iterable[str]]]");
+};
 struct Behaviors {
   static constexpr auto name = pyd::const_name("Optional[Iterable[str]]");
 };
@@ -67,6 +70,7 @@ using StepsArg = Typed<spelling::Steps>;
 using HelpersArg = Typed<spelling::Helpers>;
 using OptionalIntArg = Typed<spelling::OptionalInt>;
 using PreconditionsArg = Typed<spelling::Preconditions>;
+using ToldObjectsArg = Typed<spelling::ToldObjects>;
 using BehaviorsArg = Typed<spelling::Behaviors>;
 using GroupsArg = Typed<spelling::Groups>;
 using TextOrDict = Typed<spelling::TextOrDict>;

@@ -157,6 +157,14 @@ std::shared_ptr<const Model> learn_task(const LoggedTask& task) {
   return std::make_shared<const Model>(Model::learn(std::move(copy)));
 }
 
+// The task's objects by name, ascending (what validate_told_objects reads).
+std::vector<std::string> declared_objects(const Task& header) {
+  std::vector<std::string> names;
+  for (const auto& object : header.objects) names.push_back(object.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 bool has_parameters(const LoggedTask& task) {
   if (!task.parameters.empty() || !task.header.objects.empty()) return true;
   const auto& behaviors = task.header.catalogue.behaviors();
@@ -333,21 +341,41 @@ py::object task_pickle(const LoggedTask& task) {
   return py::make_tuple(bytes, py::str(parameters_text(task)));
 }
 
+// `objects_checked_later`: the parameters text follows, and the told
+// objects of parameters the bytes keep are checked once it is applied.
+LoggedTask task_of_bytes(const py::handle& bytes, bool objects_checked_later) {
+  std::string_view view = bytes_view(py::reinterpret_borrow<py::bytes>(bytes));
+  py::gil_scoped_release release;
+  return detail::load_task_binary(view, objects_checked_later);
+}
+
+// The told objects (fits, does_not_fit) checked as a task file's are, now
+// that the task has its parameters and objects.
+void check_told_objects(const LoggedTask& task) {
+  if (!task.header.told.has_objects()) return;
+  try {
+    validate_told(task.header.told, task.header.catalogue);
+    validate_told_objects(task.header.told, declared_objects(task.header));
+  } catch (const InputError& e) {
+    throw InputError(std::string("malformed Task pickle: told facts the task refuses: ") +
+                     e.what());
+  }
+}
+
 LoggedTask task_unpickle(const py::object& state) {
   if (py::isinstance<py::tuple>(state)) {
     auto pair = py::reinterpret_borrow<py::tuple>(state);
     if (pair.size() != 2 || !py::isinstance<py::bytes>(pair[0]) ||
         !py::isinstance<py::str>(pair[1]))
       throw InputError("malformed Task pickle: expected (bytes, str)");
-    LoggedTask task = task_unpickle(pair[0]);
+    LoggedTask task = task_of_bytes(pair[0], true);
     apply_parameters_text(task, pair[1].cast<std::string>());
+    check_told_objects(task);
     return task;
   }
   if (!py::isinstance<py::bytes>(state))
     throw InputError("malformed Task pickle: expected bytes");
-  std::string_view view = bytes_view(py::reinterpret_borrow<py::bytes>(state));
-  py::gil_scoped_release release;
-  return detail::load_task_binary(view);
+  return task_of_bytes(state, false);
 }
 
 }  // namespace
@@ -388,8 +416,7 @@ place (file "<demonstrations>", line = the demonstration's position, 1-based).)d
           [](const PyTask& t) { return t.task.header.catalogue_given; },
           "Whether the catalogue was given (else built from the demonstrations).")
       .def_property_readonly(
-          "demonstrations",
-          [](const PyTask& t) { return demonstrations_list(t.task); },
+          "demonstrations", [](const PyTask& t) { return demonstrations_list(t.task); },
           "The demonstrations as lists of Steps (with their arguments).")
       .def_property_readonly(
           "objects", [](const PyTask& t) { return objects_dict(t.task.header.objects); },
@@ -413,18 +440,22 @@ overlaid by the states recorded up to that step. IndexError out of range.)doc")
           "tell",
           [](const PyTask& t, const PreconditionsArg& preconditions,
              const BehaviorsArg& required, const BehaviorsArg& optional,
-             const GroupsArg& alternatives, const GroupsArg& not_alternatives) {
+             const GroupsArg& alternatives, const GroupsArg& not_alternatives,
+             const ToldObjectsArg& fits, const ToldObjectsArg& does_not_fit) {
             PyTask out = t;
             out.task.header.told = merge_told(
                 t.task.header.told,
                 told_of(t.task.header.catalogue, preconditions, required, optional,
-                        alternatives, not_alternatives));
+                        alternatives, not_alternatives, fits, does_not_fit));
             validate_told(out.task.header.told, out.task.header.catalogue);
+            validate_told_objects(out.task.header.told,
+                                  declared_objects(out.task.header));
             return out;
           },
           py::kw_only(), py::arg("preconditions") = py::none(),
           py::arg("required") = py::none(), py::arg("optional") = py::none(),
           py::arg("alternatives") = py::none(), py::arg("not_alternatives") = py::none(),
+          py::arg("fits") = py::none(), py::arg("does_not_fit") = py::none(),
           R"doc(A new Task: this one with the teacher's answers added to its told facts.
 
 The same arguments and errors as Model.tell; learn() then uses them.)doc")
@@ -432,14 +463,14 @@ The same arguments and errors as Model.tell; learn() then uses them.)doc")
           "told", [](const PyTask& t) { return told_dict(t.task.header.told); },
           R"doc(The told facts: {"preconditions": {behavior: [needs]}, "required": [...],
 "optional": [...], "alternatives": [[...]], "not_alternatives": [[...]]}, in the
-order told.)doc")
+order told; "fits" and "does_not_fit" ({"Clean.toy": [objects]}) only when told.)doc")
       .def_property_readonly(
           "event_count", [](const PyTask& t) { return t.task.log.step_count(); },
           "The number of steps (events) in all demonstrations.")
       .def("__len__", [](const PyTask& t) { return t.task.log.demonstration_count(); })
-      .def(
-          py::pickle([](const PyTask& t) { return task_pickle(t.task); },
-                     [](const py::object& state) { return PyTask{task_unpickle(state)}; }))
+      .def(py::pickle(
+          [](const PyTask& t) { return task_pickle(t.task); },
+          [](const py::object& state) { return PyTask{task_unpickle(state)}; }))
       .def(
           "_log_columns",
           [](const PyTask& t) {

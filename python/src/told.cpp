@@ -40,6 +40,35 @@ std::vector<ToldGroup> told_groups(const py::handle& value, const std::string& w
   return out;
 }
 
+// fits / does_not_fit: {"Clean.toy": ["red_toy"]}, as the task file's keys.
+std::vector<ToldObjects> told_objects(const py::handle& value, const std::string& what,
+                                      int& answer) {
+  if (!py::isinstance<py::dict>(value))
+    throw py::type_error(what +
+                         ": expected a dict {BEHAVIOR.PARAMETER: [objects]}, such as "
+                         "{'Clean.toy': ['red_toy']}");
+  std::vector<ToldObjects> out;
+  for (auto [key, objects] : py::reinterpret_borrow<py::dict>(value)) {
+    if (!PyUnicode_Check(key.ptr()))
+      throw py::type_error(what + ": keys are BEHAVIOR.PARAMETER strings, got " +
+                           py::repr(key).cast<std::string>());
+    ToldObjects told;
+    told.parameter = ToldName{key.cast<std::string>(), Location{"<told>", ++answer, 0}};
+    const std::string of = what + "['" + told.parameter.id + "']";
+    if (PyUnicode_Check(objects.ptr()))
+      throw py::type_error(of + ": expected a list of objects, got a string");
+    for (py::handle item : py::iter(objects)) {
+      if (!PyUnicode_Check(item.ptr()))
+        throw py::type_error(of + ": objects are named by strings, got " +
+                             py::repr(item).cast<std::string>());
+      told.objects.push_back(
+          ToldName{item.cast<std::string>(), Location{"<told>", ++answer, 0}});
+    }
+    out.push_back(std::move(told));
+  }
+  return out;
+}
+
 py::list id_list(const std::vector<ToldName>& names) {
   py::list out;
   for (const auto& n : names) out.append(n.id);
@@ -50,7 +79,8 @@ py::list id_list(const std::vector<ToldName>& names) {
 
 ToldFacts told_of(const Catalogue& catalogue, const py::object& preconditions,
                   const py::object& required, const py::object& optional,
-                  const py::object& alternatives, const py::object& not_alternatives) {
+                  const py::object& alternatives, const py::object& not_alternatives,
+                  const py::object& fits, const py::object& does_not_fit) {
   ToldFacts told;
   int answer = 0;  // the place of each fact: "<told>:N", N counting every ID given
   if (!preconditions.is_none()) {
@@ -73,8 +103,11 @@ ToldFacts told_of(const Catalogue& catalogue, const py::object& preconditions,
     told.alternatives = told_groups(alternatives, "alternatives", answer);
   if (!not_alternatives.is_none())
     told.not_alternatives = told_groups(not_alternatives, "not_alternatives", answer);
-  validate_told(told,
-                catalogue);  // on their own, as a task file's: B told twice is an error
+  if (!fits.is_none()) told.fits = told_objects(fits, "fits", answer);
+  if (!does_not_fit.is_none())
+    told.does_not_fit = told_objects(does_not_fit, "does_not_fit", answer);
+  // On their own, as a task file's: B told twice is an error.
+  validate_told(told, catalogue);
   return told;
 }
 

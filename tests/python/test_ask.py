@@ -5,6 +5,8 @@ and loads keep them."""
 
 import json
 import pickle
+import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -187,3 +189,142 @@ def test_alternatives_are_asked_told_and_kept(tmp_path, cli):
         told.tell(not_alternatives=[["Ha", "Tu"]])
     with pytest.raises(TypeError):
         model.tell(alternatives=["Ha", "Tu"])
+
+
+# Issue 36: "Would red_toy do as Clean's toy?", the category question, and
+# its answers told from Python (fits=, does_not_fit=).
+TOYS = str(SOURCE / "examples" / "future-work" / "blue-or-yellow-toy.yaml")
+
+
+def told_objects_yaml(name, told):
+    return "".join(f"{name}: {{{key}: [{', '.join(objects)}]}}\n"
+                   for key, objects in told.items())
+
+
+def test_a_category_question_is_answered_from_python(tmp_path, cli):
+    """Asked by Model.questions as `precon ask` asks it; answered yes (fits)
+    or no (does_not_fit) by Model.tell: told, not asked again, and the same
+    model, questions and explanation as the CLI's --told file of that key."""
+    model = precon.load(TOYS)
+    asked = model.questions()
+    assert asked == ask_json(cli, TOYS)
+    q = asked[0]
+    assert q["kind"] == "category" and q["text"] == "Would red_toy do as Clean's toy?"
+    key = q["behavior"] + "." + q["parameter"]
+    for name in ("fits", "does_not_fit"):
+        answer = {key: [q["object"]]}
+        told = model.tell(**{name: answer})
+        assert told.told[name] == answer and name not in model.told
+        assert ("fits" if name == "does_not_fit" else "does_not_fit") not in told.told
+        again = told.questions()
+        assert not any(x["kind"] == "category" and x["behavior"] == q["behavior"]
+                       and x["object"] == q["object"] for x in again)
+        assert len(again) == len(asked) - 1
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(told_objects_yaml(name, answer))
+        assert again == ask_json(cli, TOYS, "--told", str(path))
+        assert told.explain(format="json") == cli("explain", TOYS, "--told", str(path),
+                                                  "--format", "json")
+        assert told.model_file() == precon.load(TOYS, told=str(path)).model_file()
+        # The next question answered too: both kept, in the order told.
+        following = again[0]
+        assert following["kind"] == "category"
+        both = told.tell(**{name: {following["behavior"] + "." + following["parameter"]:
+                                   [following["object"]]}})
+        assert list(both.told[name]) == [key, following["behavior"] + "."
+                                         + following["parameter"]]
+        # A Task told the same learns the same model.
+        assert precon.load_task(TOYS).tell(**{name: answer}).learn().model_file() \
+            == told.model_file()
+
+
+def cli_error(precon_binary, *args):
+    done = subprocess.run([precon_binary, *args], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 2, (args, done.stdout, done.stderr)
+    return done.stderr.strip()
+
+
+def without_place(message):
+    """The message without its place ("<told>:3: ", "FILE:1:8: ")."""
+    return re.sub(r"^.*?:\d+(:\d+)?: ", "", message, count=1)
+
+
+def places_aside(message):
+    return re.sub(r"\(at [^)]*\)", "(at ...)", without_place(message))
+
+
+def test_bad_told_objects_raise_the_cli_s_message(tmp_path, precon_binary):
+    """An unknown behavior, parameter or object, a key that is not
+    BEHAVIOR.PARAMETER, an object told both ways: InputError at "<told>:N"
+    whose message is the CLI's for the same --told file, from Model.tell and
+    Task.tell alike."""
+    model = precon.load(TOYS)
+    cases = [
+        (dict(fits={"Wash.toy": ["red_toy"]}),
+         "fits names 'Wash', which is not a behavior of the task"),
+        (dict(fits={"Clean.ball": ["red_toy"]}), "fits: 'Clean' has no parameter 'ball'"),
+        (dict(does_not_fit={"Clean.toy": ["green_toy"]}),
+         "does_not_fit of 'Clean.toy': unknown object 'green_toy'"),
+        (dict(fits={"Clean": ["red_toy"]}),
+         "fits: expected a key BEHAVIOR.PARAMETER, such as Clean.toy, got 'Clean'"),
+        (dict(fits={"Clean.toy": ["red_toy"]}, does_not_fit={"Clean.toy": ["red_toy"]}),
+         "'red_toy' is told to fit Clean.toy (at <told>:2) and not to fit it"),
+        (dict(fits={"Clean.toy": ["red_toy", "red_toy"]}),
+         "fits of 'Clean.toy': 'red_toy' is listed twice"),
+    ]
+    for i, (kwargs, message) in enumerate(cases):
+        path = tmp_path / f"told{i}.yaml"
+        path.write_text("".join(told_objects_yaml(name, value)
+                                for name, value in kwargs.items()))
+        expected = without_place(cli_error(precon_binary, "explain", TOYS, "--told",
+                                           str(path)))
+        for teller in (model, model.task):
+            with pytest.raises(precon.InputError) as error:
+                teller.tell(**kwargs)
+            assert error.value.file == "<told>"
+            assert str(error.value).startswith("<told>:"), str(error.value)
+            assert message in str(error.value), (kwargs, str(error.value))
+            # The CLI's words, the places aside (the first answer's too).
+            assert places_aside(str(error.value)) == places_aside(expected), \
+                (expected, str(error.value))
+    # Told yes, then told no: the answers disagree.
+    with pytest.raises(precon.InputError, match="'red_toy' is told to fit Clean.toy"):
+        model.tell(fits={"Clean.toy": ["red_toy"]}).tell(
+            does_not_fit={"Clean.toy": ["red_toy"]})
+    for kwargs in (dict(fits=["Clean.toy"]), dict(fits={"Clean.toy": "red_toy"}),
+                   dict(does_not_fit={1: ["red_toy"]}), dict(fits={"Clean.toy": [1]})):
+        with pytest.raises(TypeError):
+            model.tell(**kwargs)
+
+
+def test_told_objects_survive_pickles_of_models_and_tasks():
+    """A model or a task told objects pickles with them: the same told, the
+    same questions and outputs after pickle.loads(pickle.dumps(...))."""
+    told = {"fits": {"Clean.toy": ["red_toy"]}, "does_not_fit": {"Find.toy": ["red_toy"]}}
+    model = precon.load(TOYS).tell(**told)
+    again = pickle.loads(pickle.dumps(model))
+    assert again.told == model.told and again.told["fits"] == told["fits"]
+    assert again.questions() == model.questions()
+    assert again.model_file() == model.model_file()
+    assert again.explain() == model.explain()
+    for seed in range(3):
+        assert again.run(seed=seed, mode="generalize").to_dict() \
+            == model.run(seed=seed, mode="generalize").to_dict()
+    task = precon.load_task(TOYS).tell(**told)
+    back = pickle.loads(pickle.dumps(task))
+    assert back.told == task.told
+    assert back.learn().model_file() == task.learn().model_file() == model.model_file()
+    assert pickle.loads(pickle.dumps(model.task)).told == model.told
+    # A task's pickle without told objects is the bytes it was before them.
+    plain = precon.load_task(TOYS)
+    assert pickle.dumps(plain) == pickle.dumps(pickle.loads(pickle.dumps(plain)))
+
+
+def test_a_model_s_task_keeps_its_steps_arguments():
+    """Model.task of a task with parameters is the task learned from, its
+    steps' arguments too: it pickles and learns the model again (before, its
+    steps had lost their arguments and its pickle did not load)."""
+    model = precon.load(TOYS)
+    assert model.task.demonstrations == precon.load_task(TOYS).demonstrations
+    assert pickle.loads(pickle.dumps(model.task)).learn().model_file() == model.model_file()

@@ -71,7 +71,12 @@ constexpr std::uint32_t kBinaryGroupsVersion = 3;
 // Versions 4, 5 and 6 (issue 33) are 1, 2 and 3 whose event log ends with
 // its demonstrations' case IDs; a log without case IDs is written as before.
 constexpr std::uint32_t kBinaryCaseIdsStep = 3;
-constexpr std::uint32_t kBinaryLastVersion = kBinaryGroupsVersion + kBinaryCaseIdsStep;
+// Version 7 (issue 36): the told facts as version 3 lays them out (its
+// groups possibly none) and then the told objects of parameters (fits,
+// does_not_fit), as the binary model file's parameters section ends with
+// them; written only when some are told. Version 8 is 7 with case IDs.
+constexpr std::uint32_t kBinaryObjectsVersion = 7;
+constexpr std::uint32_t kBinaryLastVersion = kBinaryObjectsVersion + 1;
 
 // A log's step symbols, all demonstrations back to back (they are stored so).
 template <typename Log>
@@ -175,7 +180,8 @@ bool binary_has_groups(const ToldFacts& told) {
   return !told.alternatives.empty() || !told.not_alternatives.empty();
 }
 
-void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
+// `groups`: the groups written even when there are none (version 7).
+void binary_write_told(BinaryWriter& w, const ToldFacts& told, bool groups = false) {
   w.size(told.preconditions.size());
   for (const auto& p : told.preconditions) {
     binary_write_told_name(w, p.behavior);
@@ -183,15 +189,50 @@ void binary_write_told(BinaryWriter& w, const ToldFacts& told) {
   }
   binary_write_told_names(w, told.required);
   binary_write_told_names(w, told.optional);
-  if (binary_has_groups(told)) {
+  if (groups || binary_has_groups(told)) {
     binary_write_told_groups(w, told.alternatives);
     binary_write_told_groups(w, told.not_alternatives);
   }
 }
 
+// The told objects of parameters: fits, then does_not_fit, each a list of
+// a parameter ("Clean.toy") and its objects, with where each was told. The
+// binary model file's parameters section ends with them, and a version 7
+// pickle's told facts.
+void binary_write_told_objects(BinaryWriter& w, const ToldFacts& told) {
+  for (const auto* list : {&told.fits, &told.does_not_fit}) {
+    w.size(list->size());
+    for (const ToldObjects& entry : *list) {
+      binary_write_told_name(w, entry.parameter);
+      binary_write_told_names(w, entry.objects);
+    }
+  }
+}
+
+// Read into `told`, unchecked; none told at all is corrupt (such facts are
+// written without the section).
+void binary_read_told_objects(BinaryReader& r, ToldFacts& told, const char* version) {
+  for (auto* list : {&told.fits, &told.does_not_fit}) {
+    std::vector<ToldObjects> entries(r.size(16));
+    for (ToldObjects& entry : entries) {
+      entry.parameter = binary_read_told_name(r);
+      entry.objects = binary_read_told_names(r);
+    }
+    *list = std::move(entries);
+  }
+  if (!told.has_objects())
+    BinaryReader::corrupt(std::string(version) + " without told objects");
+}
+
 // Read, then checked as a task file's are (validate_told); what it refuses
 // is a corrupt buffer.
-ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool groups) {
+// `objects`: version 7, whose groups may be none and whose told objects
+// follow. The catalogue of a header has no parameters (they travel apart:
+// the Python Task pickle's parameters text), so told objects are checked
+// here only where `objects_checked_later` is false, and then refused: they
+// name no parameter of it.
+ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool groups,
+                           bool objects, bool objects_checked_later) {
   ToldFacts told;
   std::vector<ToldPreconditions> preconditions(r.size(32));  // a name and a count
   for (auto& p : preconditions) {
@@ -204,11 +245,20 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool gro
   if (groups) {
     told.alternatives = binary_read_told_groups(r);
     told.not_alternatives = binary_read_told_groups(r);
-    if (!binary_has_groups(told)) BinaryReader::corrupt("version 3 without told groups");
+    if (!objects && !binary_has_groups(told))
+      BinaryReader::corrupt("version 3 without told groups");
   }
+  if (objects) binary_read_told_objects(r, told, "version 7");
   if (told.empty()) BinaryReader::corrupt("version 2 without told facts");
   try {
-    validate_told(told, catalogue);
+    if (objects && objects_checked_later) {
+      ToldFacts behaviors = told;
+      behaviors.fits.clear();
+      behaviors.does_not_fit.clear();
+      validate_told(behaviors, catalogue);
+    } else {
+      validate_told(told, catalogue);
+    }
   } catch (const InputError& e) {
     BinaryReader::corrupt(std::string("told facts the task refuses: ") + e.what());
   }
@@ -217,25 +267,26 @@ ToldFacts binary_read_told(BinaryReader& r, const Catalogue& catalogue, bool gro
 
 // `case_ids`: the event log that follows ends with case IDs.
 // `objects_follow`: the told objects of parameters are written after the
-// parameters section (the binary model file, version 3); elsewhere (a
-// pickle) they have no place yet, and are refused rather than dropped.
+// parameters section (the binary model file, version 3), not here;
+// elsewhere (a pickle) the header keeps them (version 7).
 void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = false,
                          bool objects_follow = false) {
-  if (header.told.has_objects()) {
-    if (!objects_follow)
-      throw InputError(
-          "told objects of parameters (fits, does_not_fit) are not kept in a pickle; "
-          "save the model as a model file");
+  if (header.told.has_objects() && objects_follow) {
     Task without = header;
     without.told.fits.clear();
     without.told.does_not_fit.clear();
     binary_write_header(w, without, case_ids);
     return;
   }
-  const std::uint32_t version = header.told.empty()                ? kBinaryVersion
-                                : binary_has_groups(header.told) ? kBinaryGroupsVersion
-                                                                 : kBinaryToldVersion;
-  w.pod(version + (case_ids ? kBinaryCaseIdsStep : 0));
+  const bool objects = header.told.has_objects();
+  if (objects) {
+    w.pod(kBinaryObjectsVersion + (case_ids ? 1 : 0));
+  } else {
+    const std::uint32_t version = header.told.empty()              ? kBinaryVersion
+                                  : binary_has_groups(header.told) ? kBinaryGroupsVersion
+                                                                   : kBinaryToldVersion;
+    w.pod(version + (case_ids ? kBinaryCaseIdsStep : 0));
+  }
   w.text(header.name);
   w.text(header.source);
   w.amount(header.threshold);
@@ -249,19 +300,29 @@ void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = fa
     w.size(b.amounts.size());
     for (const auto& a : b.amounts) w.amount(a);
   }
-  if (!header.told.empty()) binary_write_told(w, header.told);
+  if (objects) {
+    binary_write_told(w, header.told, true);
+    binary_write_told_objects(w, header.told);
+  } else if (!header.told.empty()) {
+    binary_write_told(w, header.told);
+  }
 }
 
 // `case_ids` (null where no event log follows) says whether the event log
-// that follows ends with case IDs.
-Task binary_read_header(BinaryReader& r, bool* case_ids = nullptr) {
+// that follows ends with case IDs. `objects_checked_later`: told objects
+// are checked by the caller once the parameters are known (a Python Task
+// pickle's parameters text); elsewhere they are refused.
+Task binary_read_header(BinaryReader& r, bool* case_ids = nullptr,
+                        bool objects_checked_later = false) {
   auto version = r.pod<std::uint32_t>();
   if (version < kBinaryVersion || version > kBinaryLastVersion)
     BinaryReader::corrupt("another version");
-  const bool with_case_ids = version > kBinaryGroupsVersion;
+  const bool objects = version >= kBinaryObjectsVersion;
+  const bool with_case_ids =
+      objects ? version > kBinaryObjectsVersion : version > kBinaryGroupsVersion;
   if (with_case_ids) {
     if (case_ids == nullptr) BinaryReader::corrupt("case IDs without an event log");
-    version -= kBinaryCaseIdsStep;
+    version -= objects ? 1 : kBinaryCaseIdsStep;
   }
   if (case_ids != nullptr) *case_ids = with_case_ids;
   Task header;
@@ -286,7 +347,8 @@ Task binary_read_header(BinaryReader& r, bool* case_ids = nullptr) {
     header.catalogue.add(std::move(spec));  // checks the ID
   }
   if (version != kBinaryVersion)
-    header.told = binary_read_told(r, header.catalogue, version == kBinaryGroupsVersion);
+    header.told = binary_read_told(r, header.catalogue, version >= kBinaryGroupsVersion,
+                                   objects, objects_checked_later);
   return header;
 }
 
@@ -449,11 +511,11 @@ std::string save_task_binary(const LoggedTask& task) {
   return binary_of([&](BinaryWriter& w) { write_task_binary(w, task); });
 }
 
-LoggedTask load_task_binary(std::string_view bytes) {
+LoggedTask load_task_binary(std::string_view bytes, bool objects_checked_later) {
   BinaryReader r(bytes);
   LoggedTask task;
   bool case_ids = false;
-  task.header = binary_read_header(r, &case_ids);
+  task.header = binary_read_header(r, &case_ids, objects_checked_later);
   task.log = binary_read_event_log(r, task.header.catalogue, case_ids);
   r.finish();
   return task;
@@ -752,29 +814,13 @@ void model_file_write_parameters(BinaryWriter& w, const Model& model) {
   write_parameter_specs(w, model.catalogue());
   write_objects(w, model.header().objects);
   write_log_parameters(w, model.parameters());
-  const ToldFacts& told = model.told();
-  if (!told.has_objects()) return;
-  for (const auto* list : {&told.fits, &told.does_not_fit}) {
-    w.size(list->size());
-    for (const ToldObjects& entry : *list) {
-      binary_write_told_name(w, entry.parameter);
-      binary_write_told_names(w, entry.objects);
-    }
-  }
+  if (model.told().has_objects()) binary_write_told_objects(w, model.told());
 }
 
 // The told objects (version 3), checked as a task file's are.
 void model_file_read_told_objects(BinaryReader& r, LoggedTask& task) {
   ToldFacts& told = task.header.told;
-  for (auto* list : {&told.fits, &told.does_not_fit}) {
-    std::vector<ToldObjects> entries(r.size(16));
-    for (ToldObjects& entry : entries) {
-      entry.parameter = binary_read_told_name(r);
-      entry.objects = binary_read_told_names(r);
-    }
-    *list = std::move(entries);
-  }
-  if (!told.has_objects()) BinaryReader::corrupt("version 3 without told objects");
+  binary_read_told_objects(r, told, "version 3");
   try {
     validate_told(told, task.header.catalogue);
     std::vector<std::string> declared;

@@ -14,7 +14,9 @@
 // catalogue, with where each was told; a header without told facts is
 // written as version 1, the same bytes as before. Versions 3 and 4 are 1
 // and 2 with the event log's case IDs after its steps (issue 33); a log
-// without case IDs is written as before.
+// without case IDs is written as before. Version 7 (and 8, with case IDs;
+// issue 36) keeps the told objects of parameters (fits, does_not_fit) after
+// the other told facts, written only when some are told.
 #pragma once
 
 #include <cstddef>
@@ -123,10 +125,15 @@ std::string binary_of(Write write) {
   return out;
 }
 
-// A task: its header and event log.
+// A task: its header and event log. The header keeps the told objects of
+// parameters (version 7), but not the parameters they name: a caller that
+// gives the task its parameters afterwards (the Python Task pickle) says
+// `objects_checked_later` and checks them then; otherwise told objects are
+// refused as naming no parameter.
 void write_task_binary(BinaryWriter& w, const LoggedTask& task);
 [[nodiscard]] std::string save_task_binary(const LoggedTask& task);
-[[nodiscard]] LoggedTask load_task_binary(std::string_view bytes);
+[[nodiscard]] LoggedTask load_task_binary(std::string_view bytes,
+                                          bool objects_checked_later = false);
 
 // A model: its task, then what was learned (units, removed behaviors, the
 // unit log), assembled without relearning (Model::assemble checks it).
