@@ -163,6 +163,51 @@ TEST(Interactive, GeneralizeAfterADivergenceCarriesOnInGeneralizeMode) {
   }
 }
 
+// The session's end: "with arguments: ..." (a task with parameters), its
+// steps and its outcome, as `precon run` prints them.
+std::string summary_of(const std::string& out) {
+  const std::size_t at = out.rfind("with arguments: ");
+  return at == std::string::npos ? "" : out.substr(at);
+}
+
+std::string run_output(const std::vector<std::string>& args) {
+  ChildProcess child(args);
+  child.close_input();
+  std::string out = child.read_all();
+  EXPECT_EQ(child.wait(), 0) << out;
+  return out;
+}
+
+// A task with parameters in generalize mode (issue 36): the session's
+// parameters and every policy come from one LearnedTask, learned once.
+// Accepting every proposal performs what `precon run` performs with the
+// same seed (its policy and parameters share a LearnedTask too), arguments
+// and all; so does the generalize command before the first step (the same
+// steps, none, placed by the generalize policy).
+TEST(Interactive, WithParametersGeneralizeModePerformsWhatRunPerforms) {
+  for (const char* name : {"toys-box-shelf.yaml", "blue-or-yellow-toy.yaml"}) {
+    const std::string task = test::source_dir() + "/examples/future-work/" + name;
+    for (const char* seed : {"0", "1", "2"}) {
+      SCOPED_TRACE(std::string(name) + " seed " + seed);
+      const std::string expected =
+          run_output({"run", task, "--mode", "generalize", "--seed", seed});
+      ASSERT_TRUE(contains(expected, "outcome: done")) << expected;
+      for (bool command : {false, true}) {
+        std::vector<std::string> args = {"interactive", task, "--seed", seed};
+        if (!command) args.insert(args.end(), {"--mode", "generalize"});
+        ChildProcess child(args);
+        if (command) child.write_line("generalize");
+        for (int i = 0; i < 40; ++i) child.write_line("");
+        child.close_input();
+        const std::string out = child.read_all();
+        EXPECT_EQ(child.wait(), 0) << out;
+        EXPECT_EQ(contains(out, "carrying on in generalize mode"), command) << out;
+        EXPECT_EQ(summary_of(out), expected) << out;
+      }
+    }
+  }
+}
+
 TEST(Interactive, TyposAreQuestionsAndNeverRecordedAsSteps) {
   Session s = converse("sim-1", {"hlep", "undo", "bso", "bso(1)", "F(2) frob", "Quit"});
   EXPECT_EQ(s.exit_code, 0);
@@ -209,7 +254,8 @@ TEST_F(InteractiveTea, ACommandWithAnExtraWordSaysItTakesNone) {
   Session s = converse_task(tea(), {"help run", "quit now", "undo it", "Bo"});
   EXPECT_EQ(s.exit_code, 0);
   EXPECT_FALSE(contains(s.out, "did you mean")) << s.out;
-  EXPECT_TRUE(contains(s.out, "'help' takes no word after it; the commands:\n  Enter or y"))
+  EXPECT_TRUE(
+      contains(s.out, "'help' takes no word after it; the commands:\n  Enter or y"))
       << s.out;
   EXPECT_TRUE(contains(s.out, "'quit' takes no word after it; nothing done")) << s.out;
   EXPECT_TRUE(contains(s.out, "'undo' takes no word after it; nothing done")) << s.out;

@@ -17,10 +17,12 @@
 
 #include "precon/exec/check.hpp"
 #include "precon/formats/model_file.hpp"
+#include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "serve/protocol.hpp"
 #include "serve/web.hpp"
+#include "tests/parameters_support.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 
@@ -129,6 +131,31 @@ TEST(LearnedTask, ThreadsAskingForPoliciesAndCheckersAtOnceLearnEachOptionSetOnc
     }
     EXPECT_EQ(task.constraint_models_learned(), options.size());
   }
+}
+
+// What `precon interactive` asks of its one LearnedTask (issue 36): the
+// first mode's policy, the generalize command's, and the session's
+// parameters. The parameters are learned once, for the generalize policy's
+// open choices and for the session alike, and are what learning them from
+// scratch gives.
+TEST(LearnedTask, ThePoliciesAndTheSessionShareOneParameterModel) {
+  for (Mode first : {Mode::imitate, Mode::generalize}) {
+    auto model = std::make_shared<const Model>(
+        Model::learn(parse_task_yaml(test::kToysOfAnUndeterminedCategory, "toys.yaml")));
+    ASSERT_TRUE(model->has_parameters());
+    LearnedTask task(model);
+    EXPECT_EQ(task.parameter_models_learned(), 0u);
+    (void)task.policy(first);
+    auto parameters = task.parameters();
+    (void)task.policy(Mode::generalize);
+    EXPECT_EQ(task.parameters(), parameters);  // the same object
+    EXPECT_EQ(task.parameter_models_learned(), 1u);
+    EXPECT_EQ(*parameters, learn_parameters(model->build_task()));
+  }
+  // A task without parameters learns nothing of them for its policies.
+  LearnedTask plain(test::learn(kTask));
+  (void)plain.policy(Mode::generalize);
+  EXPECT_EQ(plain.parameter_models_learned(), 0u);
 }
 
 TEST(LearnedTask, NeedsAModel) {
@@ -261,10 +288,12 @@ TEST(LearnedTask, SessionsCreatedAtOnceOnTheWebShareOneConstraintModel) {
     browsers.emplace_back([&, b] {
       auto client = web.client();
       for (int i = 0; i < 2; ++i) {
-        json created = post_json(*client, headers, "/api/sessions", {{"seed", b * 10 + i}});
+        json created =
+            post_json(*client, headers, "/api/sessions", {{"seed", b * 10 + i}});
         const std::string id = created.value("id", "");
         if (id.empty()) continue;
-        if (post_json(*client, headers, "/api/sessions/" + id + "/check", {{"steps", "F(2)"}})
+        if (post_json(*client, headers, "/api/sessions/" + id + "/check",
+                      {{"steps", "F(2)"}})
                 .contains("check"))
           ++checked[static_cast<std::size_t>(b)];
       }

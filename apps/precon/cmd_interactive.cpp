@@ -22,7 +22,6 @@
 #include "apps/precon/world_option.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/learned_task.hpp"
-#include "precon/exec/policy_factory.hpp"
 #include "precon/exec/session.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -353,18 +352,19 @@ std::string state_text(const Model& model, const SessionState& state,
 
 class Conversation {
  public:
-  // `parameters`: what was learned of them (null for a task without); the
+  // `task`: what is learned, one owner for the policies (the first mode's
+  // and generalize's) and the parameters (null for a task without); the
   // session starts in `world` when it is given (--world).
-  Conversation(std::shared_ptr<const Model> model, Mode mode,
+  Conversation(std::shared_ptr<LearnedTask> task, Mode mode,
                ConstraintOptions constraints, std::uint64_t seed,
-               std::shared_ptr<const ParameterModel> parameters,
                const std::optional<WorldState>& world, LineSource& in, std::ostream& out)
-      : model_(std::move(model)),
+      : task_(std::move(task)),
+        model_(task_->shared_model()),
         mode_(mode),
         constraints_(std::move(constraints)),
         seed_(seed),
-        parameters_(std::move(parameters)),
-        policy_(make_policy(mode_, model_, constraints_)),
+        parameters_(model_->has_parameters() ? task_->parameters() : nullptr),
+        policy_(task_->policy(mode_, constraints_)),
         session_(model_, policy_, seed_, parameters_),
         in_(in),
         out_(out) {
@@ -652,7 +652,7 @@ class Conversation {
       return;
     }
     mode_ = Mode::generalize;
-    policy_ = make_policy(mode_, model_, constraints_);
+    policy_ = task_->policy(mode_, constraints_);
     // The same steps, placed by the new policy.
     std::vector<ExecutedStep> steps = session_.state().steps;
     std::vector<Observation> observations = session_.state().observations;
@@ -665,6 +665,7 @@ class Conversation {
            << "\n";
   }
 
+  std::shared_ptr<LearnedTask> task_;
   std::shared_ptr<const Model> model_;
   Mode mode_;
   ConstraintOptions constraints_;
@@ -689,18 +690,16 @@ void run_interactive(const InteractiveOptions& opt) {
   ConstraintOptions constraints = opt.constraints;
   auto model = load(opt.source, opt.log);
   check_world_option(opt.world, *model);
-  // What was learned of parameters (its one owner, a LearnedTask), and the
-  // scene: before any line is read.
-  std::shared_ptr<const ParameterModel> parameters;
+  // The scene, before any line is read.
   std::optional<WorldState> world;
-  if (model->has_parameters()) {
-    LearnedTask task(model);
-    parameters = task.parameters();
-    if (!opt.world.empty()) {
-      const Task& header = model->header();
-      world = initial_state(header.objects, world_states(opt.world, header));
-    }
+  if (model->has_parameters() && !opt.world.empty()) {
+    const Task& header = model->header();
+    world = initial_state(header.objects, world_states(opt.world, header));
   }
+  // What is learned, once (docs/development.md, "What is learned, and who
+  // owns it"): the session's parameters and every policy of the
+  // conversation, the generalize command's too, from this one owner.
+  auto task = std::make_shared<LearnedTask>(model);
   Mode mode = opt.mode;
   InterruptHandler interrupts;
   bool finished = false;
@@ -711,9 +710,8 @@ void run_interactive(const InteractiveOptions& opt) {
     } else {
       in = std::make_unique<PlainSource>(std::cout, ::isatty(STDIN_FILENO) != 0);
     }
-    finished = Conversation(model, mode, constraints, opt.seed, parameters, world, *in,
-                            std::cout)
-                   .run();
+    finished =
+        Conversation(task, mode, constraints, opt.seed, world, *in, std::cout).run();
   }
   std::cout.flush();
   if (!std::cout) throw SystemError("<stdout>", "cannot write", errno != 0 ? errno : EIO);

@@ -35,6 +35,7 @@ struct LearnedTask::Learned {
   std::shared_ptr<const Policy> imitate;
   std::shared_ptr<const ParameterModel> parameters;
   std::size_t constraint_models = 0;
+  std::size_t parameter_models = 0;
 
   ForOptions& entry(const ConstraintOptions& options) {
     for (auto& e : by_options) {
@@ -71,6 +72,7 @@ struct LearnedTask::Learned {
       parameters = std::make_shared<const ParameterModel>(
           model.has_parameters() ? learn_parameters(model.build_task())
                                  : ParameterModel{});
+      ++parameter_models;
     }
     return parameters;
   }
@@ -133,6 +135,11 @@ std::shared_ptr<const ParameterModel> LearnedTask::parameters() {
 std::size_t LearnedTask::constraint_models_learned() const {
   std::lock_guard lock(learned_->mutex);
   return learned_->constraint_models;
+}
+
+std::size_t LearnedTask::parameter_models_learned() const {
+  std::lock_guard lock(learned_->mutex);
+  return learned_->parameter_models;
 }
 
 }  // namespace precon

@@ -67,6 +67,9 @@ class LearnedTask {
   // How many constraint models this task has learned so far: one per option
   // set asked for (what the tests count).
   [[nodiscard]] std::size_t constraint_models_learned() const;
+  // How many times this task has learned its parameters: 0 or 1 (the
+  // generalize policy's open choices and parameters() share the one).
+  [[nodiscard]] std::size_t parameter_models_learned() const;
 
  private:
   struct Learned;  // src/exec/learned_task.cpp
