@@ -11,7 +11,9 @@
 // highlighted branch of the precondition graph, the task graph's states, the
 // outcome; a second page follows live; a reload keeps the session; variants
 // filter and highlight a path; a mistake is reported and undone (imitate), a
-// broken learned order is reported with its warning (generalize). Screenshots
+// broken learned order is reported with its warning (generalize); the
+// teacher's questions (preconditions, alternatives, a parameter's category)
+// are answered through the panel. Screenshots
 // at phone and desktop sizes go into the artifact folder. Any request that
 // leaves 127.0.0.1 fails the test. Prints "N passed, M failed".
 import { spawn } from 'node:child_process';
@@ -679,6 +681,70 @@ async function askAlternatives(context) {
   }
 }
 
+// "Would red_toy do as Clean's toy?" (issue 36: a parameter whose category
+// the demonstrations leave undetermined, blue or yellow toy or any toy):
+// Yes, No and Skip. Yes tells the server red_toy fits Clean's toy, and the
+// page shows the next question, which No answers (red_toy does not fit
+// Find's toy); neither is asked again. Skip moves on without telling.
+async function askCategory(context) {
+  console.log('ask: a parameter\'s category');
+  const server = await startServer(path.join(args.root, 'examples', 'future-work', 'blue-or-yellow-toy.yaml'));
+  try {
+    const page = await context.newPage();
+    await page.goto(server.url);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    const first = (await server.api('GET', '/api/questions')).questions;
+    check(first.length >= 2 && first[0].kind === 'category' && first[1].kind === 'category',
+      `the toys' first two questions are category questions (${first.map((q) => q.kind).join(' ')})`);
+    eq(await page.evaluate(() => document.body.dataset.question), first[0].text, 'the panel shows the category question');
+    check((await page.textContent('#ask-text')).includes('Would red_toy do as'), 'the question is in words');
+    check(await page.isVisible('#ask-yes') && await page.isVisible('#ask-no') && await page.isVisible('#ask-skip'),
+      'a category question has Yes, No and Skip');
+    eq((await page.textContent('#ask-help')).trim(), `Yes: ${first[0].object} would do as its ${first[0].parameter}. No: it would not.`,
+      'the help says what Yes and No mean');
+    const answered = async (text) => {
+      try {
+        await page.waitForFunction((t) => document.body.dataset.question !== t, text, { timeout: 15000 });
+      } catch (e) { /* reported below */ }
+    };
+    const toldOf = (told, key, parameter) => ((told[key] || []).find((e) => e.parameter === parameter) || { objects: [] }).objects;
+    // Yes: red_toy would do as Clean's toy.
+    await page.click('#ask-yes');
+    await answered(first[0].text);
+    let told = (await server.api('GET', '/api/told')).told;
+    const yesKey = `${first[0].behavior}.${first[0].parameter}`;
+    eq(toldOf(told, 'fits', yesKey), [first[0].object], `Yes: the server was told ${first[0].object} fits ${yesKey}`);
+    check(!('does_not_fit' in told), 'Yes tells nothing does not fit');
+    eq((await page.textContent('#status')).trim(), `Thank you: the robot learned it again with your answer to "${first[0].text}"`,
+      'the page says the answer was learned');
+    let after = (await server.api('GET', '/api/questions')).questions;
+    check(!after.some((q) => q.kind === 'category' && q.behavior === first[0].behavior && q.object === first[0].object),
+      'the answered category question is not asked again');
+    eq(await page.evaluate(() => document.body.dataset.question), after[0].text, 'the page shows the next question');
+    eq(after[0].text, first[1].text, 'the next question is the other category question');
+    // No: red_toy would not do as Find's toy.
+    await page.click('#ask-no');
+    await answered(after[0].text);
+    told = (await server.api('GET', '/api/told')).told;
+    const noKey = `${after[0].behavior}.${after[0].parameter}`;
+    eq(toldOf(told, 'does_not_fit', noKey), [after[0].object], `No: the server was told ${after[0].object} does not fit ${noKey}`);
+    eq(toldOf(told, 'fits', yesKey), [first[0].object], 'the Yes before is still told');
+    const last = (await server.api('GET', '/api/questions')).questions;
+    check(!last.some((q) => q.kind === 'category'), 'no category question is left');
+    eq(await page.evaluate(() => document.body.dataset.question), last.length ? last[0].text : '', 'the page shows the question after');
+    // Skip tells nothing.
+    if (last.length > 1) {
+      await page.click('#ask-skip');
+      eq(await page.evaluate(() => document.body.dataset.question), last[1].text, 'Skip shows the question after it');
+      eq((await server.api('GET', '/api/told')).told, told, 'Skip tells the server nothing');
+    }
+    await page.screenshot({ path: path.join(args.artifacts, 'toys-ask-category.png'), fullPage: true });
+    await page.close();
+  } finally {
+    await server.stop();
+  }
+}
+
 async function main() {
   const major = Number(process.versions.node.split('.')[0]);
   // playwright-core is pinned (package.json) at 1.61.1, its last release for
@@ -715,6 +781,7 @@ async function main() {
     }
     if (!args.only || args.only === 'ask') await askTheTeacher(context);
     if (!args.only || args.only === 'ask') await askAlternatives(context);
+    if (!args.only || args.only === 'ask') await askCategory(context);
     if (!args.only || args.only === 'end') await endASession(context);
     if (!args.only || args.only === 'parameters') await parametersAndWorld(context);
   } catch (e) {
