@@ -254,8 +254,7 @@ TEST_F(InteractiveTea, ACommandWithAnExtraWordSaysItTakesNone) {
   Session s = converse_task(tea(), {"help run", "quit now", "undo it", "Bo"});
   EXPECT_EQ(s.exit_code, 0);
   EXPECT_FALSE(contains(s.out, "did you mean")) << s.out;
-  EXPECT_TRUE(
-      contains(s.out, "'help' takes no word after it; the commands:\n  Enter or y"))
+  EXPECT_TRUE(contains(s.out, "'help' takes no word after it; the commands:\n  Enter or y"))
       << s.out;
   EXPECT_TRUE(contains(s.out, "'quit' takes no word after it; nothing done")) << s.out;
   EXPECT_TRUE(contains(s.out, "'undo' takes no word after it; nothing done")) << s.out;

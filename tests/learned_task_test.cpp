@@ -288,12 +288,10 @@ TEST(LearnedTask, SessionsCreatedAtOnceOnTheWebShareOneConstraintModel) {
     browsers.emplace_back([&, b] {
       auto client = web.client();
       for (int i = 0; i < 2; ++i) {
-        json created =
-            post_json(*client, headers, "/api/sessions", {{"seed", b * 10 + i}});
+        json created = post_json(*client, headers, "/api/sessions", {{"seed", b * 10 + i}});
         const std::string id = created.value("id", "");
         if (id.empty()) continue;
-        if (post_json(*client, headers, "/api/sessions/" + id + "/check",
-                      {{"steps", "F(2)"}})
+        if (post_json(*client, headers, "/api/sessions/" + id + "/check", {{"steps", "F(2)"}})
                 .contains("check"))
           ++checked[static_cast<std::size_t>(b)];
       }
