@@ -681,11 +681,11 @@ async function askAlternatives(context) {
   }
 }
 
-// "Would red_toy do as Clean's toy?" (issue 36: a parameter whose category
+// "Would blue_ball do as Clean's toy?" (issue 36: a parameter whose category
 // the demonstrations leave undetermined, blue or yellow toy or any toy):
-// Yes, No and Skip. Yes tells the server red_toy fits Clean's toy, and the
-// page shows the next question, which No answers (red_toy does not fit
-// Find's toy); neither is asked again. Skip moves on without telling.
+// Yes, No and Skip. Yes tells the server the object fits, and the page
+// shows the next question, which No answers; neither is asked again, and
+// the other behavior's question stays. Skip moves on without telling.
 async function askCategory(context) {
   console.log('ask: a parameter\'s category');
   const server = await startServer(path.join(args.root, 'examples', 'future-work', 'blue-or-yellow-toy.yaml'));
@@ -697,7 +697,10 @@ async function askCategory(context) {
     check(first.length >= 2 && first[0].kind === 'category' && first[1].kind === 'category',
       `the toys' first two questions are category questions (${first.map((q) => q.kind).join(' ')})`);
     eq(await page.evaluate(() => document.body.dataset.question), first[0].text, 'the panel shows the category question');
-    check((await page.textContent('#ask-text')).includes('Would red_toy do as'), 'the question is in words');
+    const words = (await page.textContent('#ask-text')).trim();
+    // The behavior by its name in words ("Clean up (Clean)'s toy").
+    check(words.startsWith(`Would ${first[0].object} do as `) && words.includes(`(${first[0].behavior})'s ${first[0].parameter}?`),
+      `the question is in words (${words})`);
     check(await page.isVisible('#ask-yes') && await page.isVisible('#ask-no') && await page.isVisible('#ask-skip'),
       'a category question has Yes, No and Skip');
     eq((await page.textContent('#ask-help')).trim(), `Yes: ${first[0].object} would do as its ${first[0].parameter}. No: it would not.`,
@@ -708,7 +711,7 @@ async function askCategory(context) {
       } catch (e) { /* reported below */ }
     };
     const toldOf = (told, key, parameter) => ((told[key] || []).find((e) => e.parameter === parameter) || { objects: [] }).objects;
-    // Yes: red_toy would do as Clean's toy.
+    // Yes: the first object would do as that behavior's parameter.
     await page.click('#ask-yes');
     await answered(first[0].text);
     let told = (await server.api('GET', '/api/told')).told;
@@ -721,8 +724,10 @@ async function askCategory(context) {
     check(!after.some((q) => q.kind === 'category' && q.behavior === first[0].behavior && q.object === first[0].object),
       'the answered category question is not asked again');
     eq(await page.evaluate(() => document.body.dataset.question), after[0].text, 'the page shows the next question');
-    eq(after[0].text, first[1].text, 'the next question is the other category question');
-    // No: red_toy would not do as Find's toy.
+    // The answer is about one behavior's parameter: the other's question stays.
+    check(after.some((q) => q.kind === 'category' && q.behavior === first[1].behavior),
+      `${first[1].behavior}'s category question is still asked`);
+    // No: the next one would not.
     await page.click('#ask-no');
     await answered(after[0].text);
     told = (await server.api('GET', '/api/told')).told;
@@ -730,7 +735,8 @@ async function askCategory(context) {
     eq(toldOf(told, 'does_not_fit', noKey), [after[0].object], `No: the server was told ${after[0].object} does not fit ${noKey}`);
     eq(toldOf(told, 'fits', yesKey), [first[0].object], 'the Yes before is still told');
     const last = (await server.api('GET', '/api/questions')).questions;
-    check(!last.some((q) => q.kind === 'category'), 'no category question is left');
+    const asked = (qs, q) => qs.some((x) => x.kind === 'category' && x.behavior === q.behavior && x.parameter === q.parameter && x.object === q.object);
+    check(!asked(last, first[0]) && !asked(last, after[0]), 'neither answered category question is asked again');
     eq(await page.evaluate(() => document.body.dataset.question), last.length ? last[0].text : '', 'the page shows the question after');
     // Skip tells nothing.
     if (last.length > 1) {
