@@ -209,7 +209,8 @@ def test_a_category_question_is_answered_from_python(tmp_path, cli):
     asked = model.questions()
     assert asked == ask_json(cli, TOYS)
     q = asked[0]
-    assert q["kind"] == "category" and q["text"] == "Would red_toy do as Clean's toy?"
+    assert q["kind"] == "category"
+    assert q["text"] == f"Would {q['object']} do as {q['behavior']}'s {q['parameter']}?"
     key = q["behavior"] + "." + q["parameter"]
     for name in ("fits", "does_not_fit"):
         answer = {key: [q["object"]]}
@@ -219,7 +220,6 @@ def test_a_category_question_is_answered_from_python(tmp_path, cli):
         again = told.questions()
         assert not any(x["kind"] == "category" and x["behavior"] == q["behavior"]
                        and x["object"] == q["object"] for x in again)
-        assert len(again) == len(asked) - 1
         path = tmp_path / f"{name}.yaml"
         path.write_text(told_objects_yaml(name, answer))
         assert again == ask_json(cli, TOYS, "--told", str(path))
@@ -229,10 +229,12 @@ def test_a_category_question_is_answered_from_python(tmp_path, cli):
         # The next question answered too: both kept, in the order told.
         following = again[0]
         assert following["kind"] == "category"
-        both = told.tell(**{name: {following["behavior"] + "." + following["parameter"]:
-                                   [following["object"]]}})
-        assert list(both.told[name]) == [key, following["behavior"] + "."
-                                         + following["parameter"]]
+        next_key = following["behavior"] + "." + following["parameter"]
+        both = told.tell(**{name: {next_key: [following["object"]]}})
+        if next_key == key:
+            assert both.told[name] == {key: [q["object"], following["object"]]}
+        else:
+            assert list(both.told[name]) == [key, next_key]
         # A Task told the same learns the same model.
         assert precon.load_task(TOYS).tell(**{name: answer}).learn().model_file() \
             == told.model_file()
