@@ -685,7 +685,7 @@ void read_and_learn_each_iteration(benchmark::State& state, const std::string& t
     precon::Model model =
         precon::Model::learn(precon::parse_logged_yaml(text, "bench.yaml"));
     if (model.has_parameters()) {
-      precon::ParameterModel parameters = precon::learn_parameters(model.build_task());
+      precon::ParameterModel parameters = precon::learn_parameters(model);
       benchmark::DoNotOptimize(parameters);
     }
     benchmark::DoNotOptimize(model);

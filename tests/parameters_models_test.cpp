@@ -40,28 +40,31 @@ using detail::xxh64;
 // parameters, and as text.
 std::string explained(const Model& model) {
   LearnedTask learned(std::make_shared<const Model>(model));
-  return explain_json(model, *learned.constraints(), *learned.parameters()).dump() + "\n" +
-         explain_text(model, *learned.constraints(), *learned.parameters());
+  return explain_json(model, *learned.constraints(), *learned.parameters()).dump() +
+         "\n" + explain_text(model, *learned.constraints(), *learned.parameters());
 }
 
 // A generated task with its demonstrations [from, to), validated.
 Task part(const Task& task, std::size_t from, std::size_t to) {
   Task out = task;
-  out.demonstrations.assign(task.demonstrations.begin() + static_cast<std::ptrdiff_t>(from),
-                            task.demonstrations.begin() + static_cast<std::ptrdiff_t>(to));
+  out.demonstrations.assign(
+      task.demonstrations.begin() + static_cast<std::ptrdiff_t>(from),
+      task.demonstrations.begin() + static_cast<std::ptrdiff_t>(to));
   validate(out);
   return out;
 }
 
-Task random_task() {
+ParameterTaskGenerator random_generator() {
   ParameterGenerateOptions options;
   options.objects = *rc::gen::inRange<std::size_t>(8, 16);
   options.attributes = *rc::gen::inRange<std::size_t>(2, 4);
   options.values = *rc::gen::inRange<std::size_t>(2, 4);
   options.demonstrations = *rc::gen::inRange<std::size_t>(2, 7);
   options.seed = *rc::gen::arbitrary<std::uint64_t>();
-  return ParameterTaskGenerator(options).task();
+  return ParameterTaskGenerator(options);
 }
+
+Task random_task() { return random_generator().task(); }
 
 Task future_work(const std::string& name) {
   return load_task(test::source_dir() + "/examples/future-work/" + name);
@@ -74,10 +77,12 @@ RC_GTEST_PROP(ParametersModels, AMergedModelIsLearningEveryDemonstrationAtOnce, 
   const std::size_t n = task.demonstrations.size();
   const auto split = *rc::gen::inRange<std::size_t>(1, n);
   const Model at_once = Model::learn(part(task, 0, n));
-  const Model merged =
-      merge_models(Model::learn(part(task, 0, split)), Model::learn(part(task, split, n)));
-  RC_ASSERT(merged.parameters().arguments.size() == at_once.parameters().arguments.size());
-  RC_ASSERT(learn_parameters(merged.build_task()) == learn_parameters(at_once.build_task()));
+  const Model merged = merge_models(Model::learn(part(task, 0, split)),
+                                    Model::learn(part(task, split, n)));
+  RC_ASSERT(merged.parameters().arguments.size() ==
+            at_once.parameters().arguments.size());
+  RC_ASSERT(learn_parameters(merged.build_task()) ==
+            learn_parameters(at_once.build_task()));
   RC_ASSERT(explained(merged) == explained(at_once));
   RC_ASSERT(save_model(merged) == save_model(at_once));
 }
@@ -132,8 +137,9 @@ TEST(ParametersModels, ATaskWithoutParametersMergesAsBefore) {
   const Model b = Model::learn(parse_logged_text("a b c d\n", "b.txt"));
   const Model merged = merge_models(a, b);
   EXPECT_FALSE(merged.has_parameters());
-  EXPECT_EQ(save_model(merged),
-            save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
+  EXPECT_EQ(
+      save_model(merged),
+      save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
 }
 
 // ---- a model's arguments and states ----------------------------------------
@@ -195,6 +201,27 @@ RC_GTEST_PROP(ParametersModels, AModelHoldsItsTasksArgumentsAndStates, ()) {
   RC_ASSERT(explained(logged) == explained(model));
 }
 
+// learn_parameters(model) reads a model's event log and parameters without
+// a task made of them: what it learns is what learn_parameters learns of
+// the task itself, whichever way the model was made (from the task, from
+// its event log, its task file read, its model file loaded, told again).
+RC_GTEST_PROP(ParametersModels, LearningFromAModelIsLearningFromItsTask, ()) {
+  const ParameterTaskGenerator generator = random_generator();
+  const Task task = generator.task();
+  const ParameterModel expected = learn_parameters(task);
+  RC_ASSERT(learn_parameters(Model::learn(task)) == expected);
+  const Model logged =
+      Model::learn(LoggedTask{header_of(task), event_log_of(task), parameters_of(task)});
+  RC_ASSERT(logged.task_learned_from() == nullptr);
+  RC_ASSERT(learn_parameters(logged) == expected);
+  RC_ASSERT(learn_parameters(logged.with_told(logged.told())) == expected);
+  RC_ASSERT(learn_parameters(load_model(save_model(logged), "m.json")) == expected);
+  const Model read =
+      Model::learn(parse_logged_yaml(parameter_task_yaml(generator), "t.yaml"));
+  RC_ASSERT(read.task_learned_from() == nullptr);
+  RC_ASSERT(learn_parameters(read) == learn_parameters(read.build_task()));
+}
+
 TEST(ParametersModels, AThesisTaskHoldsNoArgumentsAndNoStates) {
   Task task;
   task.name = "thesis";
@@ -245,7 +272,8 @@ RC_GTEST_PROP(ParametersModels, AChangedParameterizedFileIsStillChecked, ()) {
     const Model loaded = load_model(binary, "m.bin");
     (void)explained(loaded);
   } catch (const InputError& e) {
-    RC_ASSERT(std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
+    RC_ASSERT(
+        std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
   }
 }
 
@@ -262,13 +290,14 @@ TEST_F(ParametersModelsCli, MergeAndAddKeepTheArguments) {
   const std::string task = future_work_file("blue-or-yellow-toy.yaml");
   ASSERT_EQ(run("learn " + task + " -o " + path("a.json")).exit_code, 0);
   write("more.txt", "Find(toy=red_toy) Clean(toy=red_toy) Store\n");
-  auto merged = run("merge " + path("a.json") + " " + path("a.json") + " -o " +
-                    path("m.json"));
+  auto merged =
+      run("merge " + path("a.json") + " " + path("a.json") + " -o " + path("m.json"));
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   const std::string twice = run("explain " + path("m.json")).out;
-  EXPECT_NE(twice.find("Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 6 "
-                       "steps)"),
-            std::string::npos)
+  EXPECT_NE(
+      twice.find("Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 6 "
+                 "steps)"),
+      std::string::npos)
       << twice;
   auto added = run("learn " + path("a.json") + " --add " + path("more.txt") + " -o " +
                    path("b.bin"));
@@ -276,12 +305,12 @@ TEST_F(ParametersModelsCli, MergeAndAddKeepTheArguments) {
   EXPECT_NE(run("explain " + path("b.bin")).out.find("Clean's toy: any toy (3 of 3 toys"),
             std::string::npos);
   // A log exported with the arguments adds them back.
-  ASSERT_EQ(run("learn " + task + " -o " + path("c.json") + " --export-log " +
-                path("l.xes"))
-                .exit_code,
-            0);
-  auto from_log =
-      run("learn " + path("a.json") + " --add " + path("l.xes") + " -o " + path("d.json"));
+  ASSERT_EQ(
+      run("learn " + task + " -o " + path("c.json") + " --export-log " + path("l.xes"))
+          .exit_code,
+      0);
+  auto from_log = run("learn " + path("a.json") + " --add " + path("l.xes") + " -o " +
+                      path("d.json"));
   ASSERT_EQ(from_log.exit_code, 0) << from_log.err;
   EXPECT_EQ(run("explain " + path("d.json") + " --format json").out,
             run("explain " + path("m.json") + " --format json").out);

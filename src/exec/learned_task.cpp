@@ -69,7 +69,7 @@ struct LearnedTask::Learned {
   const std::shared_ptr<const ParameterModel>& parameters_locked(const Model& model) {
     if (!parameters) {
       parameters = std::make_shared<const ParameterModel>(
-          model.has_parameters() ? learn_parameters(model.build_task())
+          model.has_parameters() ? learn_parameters(model)
                                  : ParameterModel{});
     }
     return parameters;

@@ -1,7 +1,6 @@
 #include "precon/learn/model.hpp"
 
 #include <algorithm>
-
 #include <mutex>
 
 #include "learn/normalize.hpp"
@@ -129,8 +128,8 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
                           PrefixIndex* index) {
   state->units = std::move(learned.units);
   state->removed = std::move(learned.removed);
-  state->index =
-      index != nullptr ? std::move(*index) : PrefixIndex(std::move(learned.demonstrations));
+  state->index = index != nullptr ? std::move(*index)
+                                  : PrefixIndex(std::move(learned.demonstrations));
   const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
     state->unit_ids.emplace(units[u].id, u);
@@ -141,11 +140,10 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
 }
 
 const Task& Model::build_task() const {
-  std::call_once(state_->task.once,
-                 [this] {
-                   state_->task.value = task_of(state_->header, state_->log);
-                   apply_parameters(*state_->task.value, parameters());
-                 });
+  std::call_once(state_->task.once, [this] {
+    state_->task.value = task_of(state_->header, state_->log);
+    apply_parameters(*state_->task.value, parameters());
+  });
   return *state_->task.value;
 }
 
@@ -178,6 +176,10 @@ bool Model::has_parameters() const {
   const auto& behaviors = state_->header.catalogue.behaviors();
   return std::any_of(behaviors.begin(), behaviors.end(),
                      [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+}
+
+const Task* Model::task_learned_from() const {
+  return state_->from_task ? &*state_->task.value : nullptr;
 }
 
 const Task& Model::header() const { return state_->header; }

@@ -28,6 +28,7 @@
 
 #include "learn/category_search.hpp"
 #include "learn/parameter_words.hpp"
+#include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
 
@@ -76,12 +77,103 @@ using ObjectTable = std::map<std::string, Attributes, std::less<>>;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::size_t kNoWorld = std::numeric_limits<std::size_t>::max();
 
-const Argument* argument_of(const Step& step, std::string_view name) {
-  for (const auto& argument : step.arguments) {
+const Argument* argument_of(std::span<const Argument> arguments, std::string_view name) {
+  for (const auto& argument : arguments) {
     if (argument.name == name) return &argument;
   }
   return nullptr;
 }
+
+// The demonstrations as the learners read them: each step's behavior (its
+// catalogue index; kNone for one not in the catalogue) and arguments, each
+// demonstration's states. From a task's demonstrations, or from a model's
+// event log and parameters as they are: the task a model builds of them
+// (Model::build_task) copies every argument and state, and that copy and
+// its freeing cost a tenth of the path from a task file to what is learned.
+class Demos {
+ public:
+  explicit Demos(const Task& task) {
+    step_first_.reserve(task.demonstrations.size() + 1);
+    states_.reserve(task.demonstrations.size());
+    const auto& specs = task.catalogue.behaviors();
+    // A catalogue of a few behaviors is searched in order: faster than a
+    // hash of each step's behavior.
+    auto index_of = [&](std::string_view id) {
+      if (specs.size() <= kFewBehaviors) {
+        for (std::size_t b = 0; b < specs.size(); ++b) {
+          if (specs[b].id == id) return static_cast<std::uint32_t>(b);
+        }
+        return kNone;
+      }
+      const auto index = task.catalogue.index_of(id);
+      return index ? static_cast<std::uint32_t>(*index) : kNone;
+    };
+    for (const auto& demo : task.demonstrations) {
+      step_first_.push_back(behaviors_.size());
+      states_.push_back(demo.states);
+      for (const auto& step : demo.steps) {
+        behaviors_.push_back(index_of(step.behavior));
+        arguments_.push_back(step.arguments);
+      }
+    }
+    step_first_.push_back(behaviors_.size());
+  }
+  // `parameters` of the log's steps; the log's symbols name `catalogue`'s
+  // behaviors by their index.
+  Demos(const Catalogue& catalogue, const EventLog& log,
+        const LogParameters& parameters) {
+    const std::size_t demos = log.demonstration_count();
+    step_first_.reserve(demos + 1);
+    behaviors_.reserve(log.step_count());
+    for (std::size_t d = 0; d < demos; ++d) {
+      step_first_.push_back(behaviors_.size());
+      for (std::uint32_t s : log.demonstration(d)) {
+        const std::uint32_t b = log.symbol(s).behavior;
+        behaviors_.push_back(b < catalogue.behaviors().size() ? b : kNone);
+      }
+    }
+    step_first_.push_back(behaviors_.size());
+    arguments_.resize(behaviors_.size());
+    for (const auto& given : parameters.arguments) {
+      if (given.demonstration >= demos || given.step >= steps(given.demonstration))
+        throw InternalError(
+            "learn_parameters: arguments of a step the log does not have");
+      arguments_[step_first_[given.demonstration] + given.step] = given.arguments;
+    }
+    states_.resize(demos);
+    for (const auto& given : parameters.states) {
+      if (given.demonstration >= demos)
+        throw InternalError(
+            "learn_parameters: states of a demonstration the log does not have");
+      states_[given.demonstration] = given.states;
+    }
+  }
+  [[nodiscard]] std::size_t size() const { return step_first_.size() - 1; }
+  [[nodiscard]] std::size_t steps(std::size_t demo) const {
+    return step_first_[demo + 1] - step_first_[demo];
+  }
+  [[nodiscard]] std::uint32_t behavior(std::size_t demo, std::size_t step) const {
+    return behaviors_[step_first_[demo] + step];
+  }
+  [[nodiscard]] std::span<const Argument> arguments(std::size_t demo,
+                                                    std::size_t step) const {
+    return arguments_[step_first_[demo] + step];
+  }
+  [[nodiscard]] std::span<const StepState> states(std::size_t demo) const {
+    return states_[demo];
+  }
+  [[nodiscard]] bool has_states() const {
+    return std::any_of(states_.begin(), states_.end(),
+                       [](std::span<const StepState> s) { return !s.empty(); });
+  }
+
+ private:
+  static constexpr std::size_t kFewBehaviors = 16;
+  std::vector<std::size_t> step_first_;               // by demonstration, into the steps'
+  std::vector<std::uint32_t> behaviors_;              // by step
+  std::vector<std::span<const Argument>> arguments_;  // by step
+  std::vector<std::span<const StepState>> states_;    // by demonstration
+};
 
 // ---------------------------------------------------------------------------
 // Numbers instead of strings. Every learner below compares objects,
@@ -137,7 +229,9 @@ class Names {
   [[nodiscard]] std::uint32_t id(std::string_view name) const {
     return slots_[slot_of(name, hash_of(name))].id;
   }
-  [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
+  [[nodiscard]] std::string text(std::uint32_t id) const {
+    return std::string(names_[id]);
+  }
   [[nodiscard]] std::string_view view(std::uint32_t id) const { return names_[id]; }
   [[nodiscard]] const std::optional<Amount>& number(std::uint32_t id) const {
     return numbers_[id];
@@ -195,27 +289,30 @@ struct Tapes {
   std::vector<std::uint32_t> parameters;  // unread: the names only
 };
 
-Names names_of(const Task& task, Tapes& tapes) {
+Names names_of(const Task& task, const Demos& demos, Tapes& tapes) {
   // The tapes' lengths first (sizes, no string read): each made once.
   std::size_t declared = 0;
   std::size_t states = 0;
   std::size_t on_states = 0;
   std::size_t arguments = 0;
   for (const auto& object : task.objects) declared += 1 + 2 * object.attributes.size();
-  for (const auto& demo : task.demonstrations) {
-    states += demo.states.size();
-    for (const auto& state : demo.states) {
-      for (const auto& object : state.objects) on_states += 1 + 2 * object.attributes.size();
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    states += demos.states(d).size();
+    for (const auto& state : demos.states(d)) {
+      for (const auto& object : state.objects)
+        on_states += 1 + 2 * object.attributes.size();
     }
-    for (const auto& step : demo.steps) arguments += step.arguments.size();
+    for (std::size_t i = 0; i < demos.steps(d); ++i)
+      arguments += demos.arguments(d, i).size();
   }
   tapes.declared.reserve(declared);
   tapes.states.reserve(on_states);
   tapes.state_first.reserve(states);
-  tapes.demo_first.reserve(task.demonstrations.size());
+  tapes.demo_first.reserve(demos.size());
   tapes.arguments.reserve(arguments);
   Names names;
-  auto add_attributes = [&](const Attributes& attributes, std::vector<std::uint32_t>& tape) {
+  auto add_attributes = [&](const Attributes& attributes,
+                            std::vector<std::uint32_t>& tape) {
     for (const auto& [key, value] : attributes) {
       names.add(key, tape);
       names.add(value, tape);
@@ -228,17 +325,18 @@ Names names_of(const Task& task, Tapes& tapes) {
   for (const auto& behavior : task.catalogue.behaviors()) {
     for (const auto& spec : behavior.parameters) names.add(spec.name, tapes.parameters);
   }
-  for (const auto& demo : task.demonstrations) {
+  for (std::size_t d = 0; d < demos.size(); ++d) {
     tapes.demo_first.push_back(tapes.state_first.size());
-    for (const auto& state : demo.states) {
+    for (const auto& state : demos.states(d)) {
       tapes.state_first.push_back(tapes.states.size());
       for (const auto& recorded : state.objects) {
         names.add(recorded.object, tapes.states);
         add_attributes(recorded.attributes, tapes.states);
       }
     }
-    for (const auto& step : demo.steps) {
-      for (const auto& argument : step.arguments) names.add(argument.value, tapes.arguments);
+    for (std::size_t i = 0; i < demos.steps(d); ++i) {
+      for (const auto& argument : demos.arguments(d, i))
+        names.add(argument.value, tapes.arguments);
     }
   }
   names.seal({&tapes.declared, &tapes.states, &tapes.arguments, &tapes.parameters});
@@ -295,8 +393,8 @@ struct TripleHash {
 };
 
 AttributeTest test_of(const Names& names, const Triple& t) {
-  return AttributeTest{names.text(t.subject), names.text(t.attribute), names.text(t.value),
-                       false};
+  return AttributeTest{names.text(t.subject), names.text(t.attribute),
+                       names.text(t.value), false};
 }
 
 // The worlds before the steps (as state_before() computes them), made once
@@ -307,16 +405,16 @@ AttributeTest test_of(const Names& names, const Triple& t) {
 // states, as objects x attributes.
 class Worlds {
  public:
-  Worlds(const Task& task, const Names& names, const Tapes& tapes) : names_(names) {
+  Worlds(const Task& task, const Demos& demos, const Names& names, const Tapes& tapes)
+      : names_(names) {
     number_declared(task, tapes.declared);
     world_first_.push_back(0);
     entry_first_.push_back(0);
     std::optional<std::size_t> unrecorded;
-    for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
-      const Demonstration& demo = task.demonstrations[d];
+    for (std::size_t d = 0; d < demos.size(); ++d) {
       offsets_.push_back(at_.size());
-      if (!demo.states.empty()) {
-        add_demonstration(demo, tapes.states.data(),
+      if (!demos.states(d).empty()) {
+        add_demonstration(demos.states(d), demos.steps(d), tapes.states.data(),
                           tapes.state_first.data() + tapes.demo_first[d]);
         continue;
       }
@@ -327,7 +425,7 @@ class Worlds {
         add_declared_world();
       }
       scenes_.push_back(*unrecorded);
-      at_.insert(at_.end(), demo.steps.size(), *unrecorded);
+      at_.insert(at_.end(), demos.steps(d), *unrecorded);
     }
     find_origins();
   }
@@ -389,26 +487,26 @@ class Worlds {
   // The worlds of a demonstration that records states (its state s on
   // `tape` from `first[s]` on): its scene, then one world a stretch of steps
   // between two recorded states.
-  void add_demonstration(const Demonstration& demo, const std::uint32_t* tape,
-                         const std::size_t* first) {
+  void add_demonstration(std::span<const StepState> states, std::size_t steps,
+                         const std::uint32_t* tape, const std::size_t* first) {
     scenes_.push_back(size());
-    if (demo.states.front().step == 0) {
-      add_world_from(kNoWorld, demo.states.front(), tape + first[0]);
+    if (states.front().step == 0) {
+      add_world_from(kNoWorld, states.front(), tape + first[0]);
     } else {
       add_declared_world();
     }
     std::size_t next = 0;
-    for (std::size_t i = 0; i < demo.steps.size(); ++i) {
+    for (std::size_t i = 0; i < steps; ++i) {
       // The states recorded before step i, applied in their order to one
       // new world (a scene's other states at step 0 are not read, as
       // state_before() does not read them).
       const std::size_t before = size() - 1;
       bool made = false;
-      while (next < demo.states.size() && demo.states[next].step <= i) {
-        if (demo.states[next].step != 0) {
+      while (next < states.size() && states[next].step <= i) {
+        if (states[next].step != 0) {
           // Several states before one step: each over the one before it
           // (the worlds between are never before a step).
-          add_world_from(made ? size() - 1 : before, demo.states[next], tape + first[next]);
+          add_world_from(made ? size() - 1 : before, states[next], tape + first[next]);
           made = true;
         }
         ++next;
@@ -461,7 +559,8 @@ class Worlds {
   // A new world: world `base` (none: empty) with `state` applied, each
   // object it records taking its attributes over those it had (or, entering,
   // its declared ones).
-  void add_world_from(std::size_t base, const StepState& state, const std::uint32_t* tape) {
+  void add_world_from(std::size_t base, const StepState& state,
+                      const std::uint32_t* tape) {
     // The recorded objects by number; one recorded twice, in its order.
     recorded_.clear();
     for (const auto& object : state.objects) {
@@ -469,8 +568,9 @@ class Worlds {
       recorded_.push_back(Recorded{tape[0], tape + 1, count});
       tape += 1 + 2 * count;
     }
-    std::stable_sort(recorded_.begin(), recorded_.end(),
-                     [](const Recorded& a, const Recorded& b) { return a.object < b.object; });
+    std::stable_sort(
+        recorded_.begin(), recorded_.end(),
+        [](const Recorded& a, const Recorded& b) { return a.object < b.object; });
     std::uint32_t from = base == kNoWorld ? 0 : first(base);
     const std::uint32_t stop = base == kNoWorld ? 0 : end(base);
     auto copy_entry = [&](std::uint32_t entry) {
@@ -522,14 +622,15 @@ class Worlds {
     for (std::uint32_t e = 0; e < entries(); ++e) {
       const std::uint32_t object = entry_object_[e];
       if (const std::uint32_t same = origin_[e]; same != e) {
-        std::copy_n(facts_.begin() + entry_first_[same], entry_first_[e + 1] - entry_first_[e],
+        std::copy_n(facts_.begin() + entry_first_[same],
+                    entry_first_[e + 1] - entry_first_[e],
                     facts_.begin() + entry_first_[e]);
         continue;
       }
       for (std::uint32_t p = entry_first_[e]; p < entry_first_[e + 1]; ++p) {
         const Triple fact{object, pairs_[p].key, pairs_[p].value};
-        facts_[p] = ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size()))
-                        .first->second;
+        facts_[p] =
+            ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size())).first->second;
       }
     }
     fact_tests_.resize(ids.size());
@@ -586,36 +687,18 @@ class Steps {
     std::size_t demo = 0;
     std::size_t world = 0;
   };
-  Steps(const Task& task, const Tapes& tapes, const Worlds& worlds) {
+  Steps(const Task& task, const Demos& demos, const Tapes& tapes, const Worlds& worlds) {
     const auto& behaviors = task.catalogue.behaviors();
     occurrences_.resize(behaviors.size());
     values_.resize(behaviors.size());
-    std::unordered_map<std::string_view, std::uint32_t> index;
-    if (behaviors.size() > kFewBehaviors) {
-      for (std::size_t b = 0; b < behaviors.size(); ++b)
-        index.emplace(behaviors[b].id, static_cast<std::uint32_t>(b));
-    }
-    // A catalogue of a few behaviors is searched in order: faster than a
-    // hash of each step's behavior.
-    auto index_of = [&](std::string_view id) {
-      if (behaviors.size() <= kFewBehaviors) {
-        for (std::size_t b = 0; b < behaviors.size(); ++b) {
-          if (behaviors[b].id == id) return static_cast<std::uint32_t>(b);
-        }
-        return kNone;
-      }
-      auto it = index.find(id);
-      return it == index.end() ? kNone : it->second;
-    };
     const std::uint32_t* value = tapes.arguments.data();
-    for (std::size_t d = 0; d < task.demonstrations.size(); ++d) {
+    for (std::size_t d = 0; d < demos.size(); ++d) {
       demo_first_.push_back(behavior_of_.size());
-      const auto& steps = task.demonstrations[d].steps;
-      for (std::size_t i = 0; i < steps.size(); ++i) {
-        const std::uint32_t b = index_of(steps[i].behavior);
+      for (std::size_t i = 0; i < demos.steps(d); ++i) {
+        const std::uint32_t b = demos.behavior(d, i);
         if (b == kNone) {
           behavior_of_.push_back(kNone);
-          value += steps[i].arguments.size();
+          value += demos.arguments(d, i).size();
           continue;
         }
         behavior_of_.push_back(b);
@@ -623,7 +706,7 @@ class Steps {
         const auto& parameters = behaviors[b].parameters;
         const std::size_t at = values_[b].size();
         values_[b].resize(at + parameters.size(), kNone);
-        for (const auto& argument : steps[i].arguments) {
+        for (const auto& argument : demos.arguments(d, i)) {
           const std::uint32_t id = *value++;
           for (std::size_t p = 0; p < parameters.size(); ++p) {
             if (parameters[p].name != argument.name) continue;
@@ -646,53 +729,50 @@ class Steps {
   }
   // The catalogue index of demonstration `demo`'s steps (kNone: not in it).
   [[nodiscard]] std::span<const std::uint32_t> behaviors(std::size_t demo) const {
-    return {behavior_of_.data() + demo_first_[demo], behavior_of_.data() + demo_first_[demo + 1]};
+    return {behavior_of_.data() + demo_first_[demo],
+            behavior_of_.data() + demo_first_[demo + 1]};
   }
 
  private:
-  static constexpr std::size_t kFewBehaviors = 16;
   std::vector<std::vector<Occurrence>> occurrences_;  // by behavior
-  std::vector<std::vector<std::uint32_t>> values_;    // by behavior: occurrence x parameter
-  std::vector<std::uint32_t> behavior_of_;            // by step
-  std::vector<std::size_t> demo_first_;               // by demonstration, into behavior_of_
+  std::vector<std::vector<std::uint32_t>> values_;  // by behavior: occurrence x parameter
+  std::vector<std::uint32_t> behavior_of_;          // by step
+  std::vector<std::size_t> demo_first_;             // by demonstration, into behavior_of_
 };
 
 // What every learner reads: the task, its names, worlds and steps.
 struct Numbered {
-  const Task& task;
+  const Task& task;  // the header: catalogue, objects, told facts
+  const Demos& demos;
   const Names& names;
   const Worlds& worlds;
   const Steps& steps;
 };
 
-bool has_states(const Task& task) {
-  return std::any_of(task.demonstrations.begin(), task.demonstrations.end(),
-                     [](const Demonstration& d) { return !d.states.empty(); });
-}
-
 // The objects a category is judged against: the task's declared ones, or,
 // without a declaration, every object of the scenes and recorded states
 // (with the attributes first recorded for it).
-ObjectTable universe_of(const Task& task) {
+ObjectTable universe_of(const Task& task, const Demos& demos) {
   ObjectTable table;
   if (!task.objects.empty()) {
     for (const auto& object : task.objects) table.emplace(object.name, object.attributes);
     return table;
   }
-  for (const auto& demo : task.demonstrations) {
-    for (const auto& state : demo.states) {
+  for (std::size_t d = 0; d < demos.size(); ++d) {
+    for (const auto& state : demos.states(d)) {
       for (const auto& recorded : state.objects)
         table.emplace(recorded.object, recorded.attributes);
     }
   }
   // An object only named by a step: no attribute known.
-  for (const auto& behavior : task.catalogue.behaviors()) {
-    for (const auto& spec : behavior.parameters) {
+  const auto& behaviors = task.catalogue.behaviors();
+  for (std::uint32_t b = 0; b < behaviors.size(); ++b) {
+    for (const auto& spec : behaviors[b].parameters) {
       if (spec.kind != ParameterKind::object) continue;
-      for (const auto& demo : task.demonstrations) {
-        for (const auto& step : demo.steps) {
-          if (step.behavior != behavior.id) continue;
-          if (const Argument* given = argument_of(step, spec.name))
+      for (std::size_t d = 0; d < demos.size(); ++d) {
+        for (std::size_t i = 0; i < demos.steps(d); ++i) {
+          if (demos.behavior(d, i) != b) continue;
+          if (const Argument* given = argument_of(demos.arguments(d, i), spec.name))
             table.try_emplace(given->value);
         }
       }
@@ -714,8 +794,8 @@ const Attributes& attributes_in(const ObjectTable& table, std::string_view name)
 
 // What the teacher told of the parameter (fits, does_not_fit: issue 36),
 // as views into the task's told facts.
-void add_told(detail::CategoryEvidence& evidence, const Task& task, const BehaviorSpec& behavior,
-              std::size_t parameter) {
+void add_told(detail::CategoryEvidence& evidence, const Task& task,
+              const BehaviorSpec& behavior, std::size_t parameter) {
   if (!task.told.has_objects()) return;
   const std::string key = behavior.id + "." + behavior.parameters[parameter].name;
   if (const ToldObjects* fits = task.told.fits.find(key)) {
@@ -775,7 +855,7 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
   // every: the objects already said outside (the search reads a set).
   std::vector<char> said_outside(every ? n.names.size() : 0, 0);
   std::size_t o = 0;
-  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+  for (std::size_t d = 0; d < n.demos.size(); ++d) {
     for (; o < occurrences.size() && occurrences[o].demo == d; ++o) {
       const std::uint32_t given = n.steps.value(b, o, parameter, parameters);
       if (given == kNone) continue;
@@ -874,8 +954,7 @@ class Members {
       : worlds_(worlds), category_(category), known_(worlds.entries(), kUnknown) {}
   [[nodiscard]] bool contains(std::uint32_t entry) {
     signed char& known = known_[worlds_.origin(entry)];
-    if (known == kUnknown)
-      known = category_.contains(worlds_.attributes(entry)) ? 1 : 0;
+    if (known == kUnknown) known = category_.contains(worlds_.attributes(entry)) ? 1 : 0;
     return known == 1;
   }
 
@@ -964,7 +1043,8 @@ Tests number_tests(const Names& names, Decisions& decisions, const TestTable& ta
   for (std::size_t i = 0; i < decisions.size(); ++i) {
     const std::uint32_t begin = decisions.first[i];
     const std::uint32_t stop = decisions.first[i + 1];
-    for (std::uint32_t k = begin; k < stop; ++k) decisions.holds[k] = rank[decisions.holds[k]];
+    for (std::uint32_t k = begin; k < stop; ++k)
+      decisions.holds[k] = rank[decisions.holds[k]];
     std::sort(decisions.holds.begin() + begin, decisions.holds.begin() + stop);
     decisions.first[i] = out;
     for (std::uint32_t k = begin; k < stop; ++k) {
@@ -1045,9 +1125,9 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
   for (std::size_t i = 0; i < decisions.size(); ++i) count(i, 1);
   auto only_target = [&](std::size_t t) {
     const std::uint32_t* row = by_target.data() + t * target_count;
-    return static_cast<std::uint32_t>(std::find_if(row, row + target_count,
-                                                   [](std::uint32_t n) { return n > 0; }) -
-                                      row);
+    return static_cast<std::uint32_t>(
+        std::find_if(row, row + target_count, [](std::uint32_t n) { return n > 0; }) -
+        row);
   };
   std::vector<char> alive(decisions.size(), 1);
   std::vector<std::size_t> left(target_count, 0);
@@ -1187,7 +1267,7 @@ std::optional<DecisionList> learn_rule(const Numbered& n, std::size_t b,
 // Every decision's candidates (entries of its world), one after another.
 struct ChoiceDecisions {
   std::vector<std::uint32_t> candidates;
-  std::vector<std::uint32_t> first{0};  // by decision, into candidates
+  std::vector<std::uint32_t> first{0};        // by decision, into candidates
   std::vector<std::uint32_t> chosen;          // by decision: index among its candidates
   std::vector<std::uint32_t> first_not_used;  // by decision: likewise
   [[nodiscard]] std::size_t size() const { return chosen.size(); }
@@ -1209,7 +1289,8 @@ struct Preference {
 // certain: none meets the test, several are left with no order, an order
 // attribute missing or not a number, or a tie. (So a learned choice never
 // relies on a tie-break.)
-std::optional<std::size_t> predict(const Numbered& n, std::span<const std::uint32_t> candidates,
+std::optional<std::size_t> predict(const Numbered& n,
+                                   std::span<const std::uint32_t> candidates,
                                    const Preference& preference) {
   std::optional<std::size_t> best;
   const Amount* best_key = nullptr;
@@ -1237,7 +1318,8 @@ std::optional<std::size_t> predict(const Numbered& n, std::span<const std::uint3
       tie = true;
     }
   }
-  if (left == 0 || tie || (preference.order_by == kNone && left != 1)) return std::nullopt;
+  if (left == 0 || tie || (preference.order_by == kNone && left != 1))
+    return std::nullopt;
   return best;
 }
 
@@ -1301,7 +1383,8 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
                                          std::size_t parameter, const Category& category,
                                          bool quantified) {
   const NumberedCategory numbered(category, n.names);
-  const ChoiceDecisions decisions = choice_decisions(n, b, parameter, numbered, quantified);
+  const ChoiceDecisions decisions =
+      choice_decisions(n, b, parameter, numbered, quantified);
   if (decisions.size() == 0) return std::nullopt;
   // The candidates' attributes, each entry read once (the steps of one world
   // share them), each test and order attribute kept once.
@@ -1363,7 +1446,8 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
     ObjectChoice choice;
     if (preference.prefer) {
       choice.prefer.push_back(AttributeTest{"", n.names.text(preference.prefer->key),
-                                            n.names.text(preference.prefer->value), false});
+                                            n.names.text(preference.prefer->value),
+                                            false});
     }
     if (preference.order_by != kNone) choice.order_by = n.names.text(preference.order_by);
     choice.descending = preference.descending;
@@ -1405,7 +1489,7 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
                                            const ObjectTable& universe) {
   const auto& behavior = n.task.catalogue.behaviors()[b];
   const auto& occurrences = n.steps.of(b);
-  const std::size_t demos = n.task.demonstrations.size();
+  const std::size_t demos = n.demos.size();
   // The objects done in each demonstration, one after another (the
   // occurrences are in the demonstrations' order), each marked with it.
   std::vector<std::uint32_t> done;
@@ -1434,12 +1518,13 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // Judged against the universe, which holds every object of the scenes.
   Category category = as_exclusion(
-      detail::search_category(category_evidence(n, b, parameter, true), universe).category,
+      detail::search_category(category_evidence(n, b, parameter, true), universe)
+          .category,
       universe);
   const NumberedCategory numbered(category, n.names);
   Members in_category(n.worlds, numbered);
-  Quantifier quantifier{behavior.id, behavior.parameters[parameter].name, category, demos,
-                        {}};
+  Quantifier quantifier{
+      behavior.id, behavior.parameters[parameter].name, category, demos, {}};
   std::fill(mark.begin(), mark.end(), kNoWorld);
   for (std::size_t d = 0; d < demos; ++d) {
     for (std::size_t k = done_first[d]; k < done_first[d + 1]; ++k) mark[done[k]] = d;
@@ -1466,7 +1551,7 @@ std::vector<std::vector<std::size_t>> exclusive_groups(const Numbered& n) {
   std::vector<char> together(count * count, 0);
   std::vector<char> occurs(count, 0);
   std::vector<std::size_t> present;
-  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+  for (std::size_t d = 0; d < n.demos.size(); ++d) {
     present.clear();
     for (std::uint32_t b : n.steps.behaviors(d)) {
       if (b != kNone) present.push_back(b);
@@ -1498,15 +1583,15 @@ std::vector<std::vector<std::size_t>> exclusive_groups(const Numbered& n) {
   return groups;
 }
 
-std::optional<BehaviorChoice> learn_behavior_choice(const Numbered& n,
-                                                    const std::vector<std::size_t>& group) {
+std::optional<BehaviorChoice> learn_behavior_choice(
+    const Numbered& n, const std::vector<std::size_t>& group) {
   const auto& behaviors = n.task.catalogue.behaviors();
   Decisions decisions;
   decisions.worlds = &n.worlds;
   // The behaviors as targets, numbered by first appearance.
   std::vector<std::uint32_t> target_of(behaviors.size(), kNone);
   std::vector<std::string> target_names;
-  for (std::size_t d = 0; d < n.task.demonstrations.size(); ++d) {
+  for (std::size_t d = 0; d < n.demos.size(); ++d) {
     const auto steps = n.steps.behaviors(d);
     for (std::size_t i = 0; i < steps.size(); ++i) {
       const std::uint32_t b = steps[i];
@@ -1551,10 +1636,12 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   if (spec.kind == ParameterKind::number) {
     learn_number(learned, n.names, uses, spec);
     if (!learned.constant) learned.rule = learn_rule(n, b, parameter, false);
-    if (!learned.constant && !learned.rule) learned.rule = learn_rule(n, b, parameter, true);
+    if (!learned.constant && !learned.rule)
+      learned.rule = learn_rule(n, b, parameter, true);
     return learned;
   }
-  detail::CategoryEvidence evidence = category_evidence(n, b, parameter, quantifier != nullptr);
+  detail::CategoryEvidence evidence =
+      category_evidence(n, b, parameter, quantifier != nullptr);
   set_category(learned, detail::search_category(evidence, universe));
   // Evidence: how many of the objects with the shared attributes were seen.
   learned.available = count_in(universe, Category{learned.category.shared, {}, {}, {}});
@@ -1565,7 +1652,8 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   // parameter's value is "each one": no rule names it.
   learned.rule = learn_rule(n, b, parameter, false);
   if (!learned.rule) {
-    learned.choice = learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
+    learned.choice =
+        learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
     // Choices a preference explains were not made at random among the
     // category's objects: the objects not taken are then no evidence of a
     // narrower category, when the preference explains the choices among
@@ -1585,20 +1673,21 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   return learned;
 }
 
-ParameterModel learn(const Task& task) {
+ParameterModel learn(const Task& task, const Demos& demos) {
   ParameterModel model;
   const auto& behaviors = task.catalogue.behaviors();
-  const bool any_parameter = std::any_of(behaviors.begin(), behaviors.end(),
-                                         [](const BehaviorSpec& b) { return !b.parameters.empty(); });
-  const bool states = has_states(task);
+  const bool any_parameter =
+      std::any_of(behaviors.begin(), behaviors.end(),
+                  [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+  const bool states = demos.has_states();
   if (!any_parameter && !states) return model;
   Tapes tapes;
-  const Names names = names_of(task, tapes);
-  const Worlds worlds(task, names, tapes);
-  const Steps steps(task, tapes, worlds);
-  const Numbered numbered{task, names, worlds, steps};
+  const Names names = names_of(task, demos, tapes);
+  const Worlds worlds(task, demos, names, tapes);
+  const Steps steps(task, demos, tapes, worlds);
+  const Numbered numbered{task, demos, names, worlds, steps};
   if (any_parameter) {
-    const ObjectTable universe = universe_of(task);
+    const ObjectTable universe = universe_of(task, demos);
     for (std::size_t b = 0; b < behaviors.size(); ++b) {
       const BehaviorSpec& behavior = behaviors[b];
       for (std::size_t p = 0; p < behavior.parameters.size(); ++p) {
@@ -1726,9 +1815,10 @@ std::string undetermined_words(const LearnedParameter& learned, const Task& head
   if (!learned.alternative) return "";
   const Category& other = *learned.alternative;
   const std::string noun = describe_category(header, other);
-  std::string text = "; not determined: also fits " +
-                     (other.varying.empty() && other.excluded.empty() ? "any " + noun
-                                                                      : with_article(noun));
+  std::string text =
+      "; not determined: also fits " + (other.varying.empty() && other.excluded.empty()
+                                            ? "any " + noun
+                                            : with_article(noun));
   if (learned.alternatives > 1)
     text += " and " + std::to_string(learned.alternatives - 1) + " more";
   return text;
@@ -1781,7 +1871,16 @@ std::vector<std::string> describe(const ParameterModel& model, const Task& heade
 }  // namespace parameter_learning
 
 ParameterModel learn_parameters(const Task& task) {
-  return parameter_learning::learn(task);
+  return parameter_learning::learn(task, parameter_learning::Demos(task));
+}
+
+ParameterModel learn_parameters(const Model& model) {
+  // A model learned from a task keeps it: read it as it is.
+  if (const Task* task = model.task_learned_from()) return learn_parameters(*task);
+  const Task& header = model.header();
+  return parameter_learning::learn(
+      header,
+      parameter_learning::Demos(header.catalogue, model.event_log(), model.parameters()));
 }
 
 std::vector<std::string> describe_parameters(const ParameterModel& model,

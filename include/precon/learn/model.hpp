@@ -98,6 +98,11 @@ class Model {
   // Whether the task has anything of parameters: a behavior that declares
   // some, an object, an argument or a state.
   [[nodiscard]] bool has_parameters() const;
+  // The task this model was learned from (Model::learn(Task) keeps it), or
+  // nullptr when it was learned from an event log (then build_task() makes
+  // one): what reads the demonstrations' arguments reads them there as they
+  // are, without a copy.
+  [[nodiscard]] const Task* task_learned_from() const;
 
   // What the teacher told (header().told): the facts the constraint model
   // takes as given (docs/constraints.md, "Told facts").

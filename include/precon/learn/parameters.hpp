@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "precon/learn/fwd.hpp"
 #include "precon/task/task.hpp"
 
 namespace precon {
@@ -180,6 +181,11 @@ struct ParameterModel {
 // demonstrations record no state (choices between behaviors need only
 // states). docs/parameters.md, "What is learned", states each rule.
 [[nodiscard]] ParameterModel learn_parameters(const Task& task);
+
+// The same, from a model's demonstrations (what learn_parameters of
+// model.build_task() learns), read from its event log and parameters
+// without a task made of them.
+[[nodiscard]] ParameterModel learn_parameters(const Model& model);
 
 // A category in words, without its article, the one wording of every
 // saying of parameters (describe_parameters, check's messages): "yellow
