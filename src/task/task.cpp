@@ -228,7 +228,8 @@ void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
         "unknown behavior '" + step.behavior + "' (the catalogue has: " + known + ")",
         step.where);
   }
-  if (!catalogue.allows(step.behavior, step.amount)) {
+  // Catalogue::allows of the spec found (one lookup of the behavior a step).
+  if (!std::binary_search(spec->amounts.begin(), spec->amounts.end(), step.amount)) {
     throw InputError("behavior '" + step.behavior + "' cannot do " +
                          step.amount.to_string() +
                          " in one step (allowed: " + allowed_list(*spec) + ")",
