@@ -40,16 +40,15 @@ using detail::xxh64;
 // parameters, and as text.
 std::string explained(const Model& model) {
   LearnedTask learned(std::make_shared<const Model>(model));
-  return explain_json(model, *learned.constraints(), *learned.parameters()).dump() +
-         "\n" + explain_text(model, *learned.constraints(), *learned.parameters());
+  return explain_json(model, *learned.constraints(), *learned.parameters()).dump() + "\n" +
+         explain_text(model, *learned.constraints(), *learned.parameters());
 }
 
 // A generated task with its demonstrations [from, to), validated.
 Task part(const Task& task, std::size_t from, std::size_t to) {
   Task out = task;
-  out.demonstrations.assign(
-      task.demonstrations.begin() + static_cast<std::ptrdiff_t>(from),
-      task.demonstrations.begin() + static_cast<std::ptrdiff_t>(to));
+  out.demonstrations.assign(task.demonstrations.begin() + static_cast<std::ptrdiff_t>(from),
+                            task.demonstrations.begin() + static_cast<std::ptrdiff_t>(to));
   validate(out);
   return out;
 }
@@ -77,12 +76,10 @@ RC_GTEST_PROP(ParametersModels, AMergedModelIsLearningEveryDemonstrationAtOnce, 
   const std::size_t n = task.demonstrations.size();
   const auto split = *rc::gen::inRange<std::size_t>(1, n);
   const Model at_once = Model::learn(part(task, 0, n));
-  const Model merged = merge_models(Model::learn(part(task, 0, split)),
-                                    Model::learn(part(task, split, n)));
-  RC_ASSERT(merged.parameters().arguments.size() ==
-            at_once.parameters().arguments.size());
-  RC_ASSERT(learn_parameters(merged.build_task()) ==
-            learn_parameters(at_once.build_task()));
+  const Model merged =
+      merge_models(Model::learn(part(task, 0, split)), Model::learn(part(task, split, n)));
+  RC_ASSERT(merged.parameters().arguments.size() == at_once.parameters().arguments.size());
+  RC_ASSERT(learn_parameters(merged.build_task()) == learn_parameters(at_once.build_task()));
   RC_ASSERT(explained(merged) == explained(at_once));
   RC_ASSERT(save_model(merged) == save_model(at_once));
 }
@@ -137,9 +134,8 @@ TEST(ParametersModels, ATaskWithoutParametersMergesAsBefore) {
   const Model b = Model::learn(parse_logged_text("a b c d\n", "b.txt"));
   const Model merged = merge_models(a, b);
   EXPECT_FALSE(merged.has_parameters());
-  EXPECT_EQ(
-      save_model(merged),
-      save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
+  EXPECT_EQ(save_model(merged),
+            save_model(Model::learn(parse_logged_text("a b c\na c b\na b c d\n", "a.txt"))));
 }
 
 // ---- a model's arguments and states ----------------------------------------
@@ -272,8 +268,7 @@ RC_GTEST_PROP(ParametersModels, AChangedParameterizedFileIsStillChecked, ()) {
     const Model loaded = load_model(binary, "m.bin");
     (void)explained(loaded);
   } catch (const InputError& e) {
-    RC_ASSERT(
-        std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
+    RC_ASSERT(std::string(e.what()).starts_with("m.bin: binary model file is inconsistent ("));
   }
 }
 
@@ -290,14 +285,13 @@ TEST_F(ParametersModelsCli, MergeAndAddKeepTheArguments) {
   const std::string task = future_work_file("blue-or-yellow-toy.yaml");
   ASSERT_EQ(run("learn " + task + " -o " + path("a.json")).exit_code, 0);
   write("more.txt", "Find(toy=red_toy) Clean(toy=red_toy) Store\n");
-  auto merged =
-      run("merge " + path("a.json") + " " + path("a.json") + " -o " + path("m.json"));
+  auto merged = run("merge " + path("a.json") + " " + path("a.json") + " -o " +
+                    path("m.json"));
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   const std::string twice = run("explain " + path("m.json")).out;
-  EXPECT_NE(
-      twice.find("Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 6 "
-                 "steps)"),
-      std::string::npos)
+  EXPECT_NE(twice.find("Clean's toy: a toy that is blue or yellow (2 of 3 toys seen, in 6 "
+                       "steps)"),
+            std::string::npos)
       << twice;
   auto added = run("learn " + path("a.json") + " --add " + path("more.txt") + " -o " +
                    path("b.bin"));
@@ -305,12 +299,12 @@ TEST_F(ParametersModelsCli, MergeAndAddKeepTheArguments) {
   EXPECT_NE(run("explain " + path("b.bin")).out.find("Clean's toy: any toy (3 of 3 toys"),
             std::string::npos);
   // A log exported with the arguments adds them back.
-  ASSERT_EQ(
-      run("learn " + task + " -o " + path("c.json") + " --export-log " + path("l.xes"))
-          .exit_code,
-      0);
-  auto from_log = run("learn " + path("a.json") + " --add " + path("l.xes") + " -o " +
-                      path("d.json"));
+  ASSERT_EQ(run("learn " + task + " -o " + path("c.json") + " --export-log " +
+                path("l.xes"))
+                .exit_code,
+            0);
+  auto from_log =
+      run("learn " + path("a.json") + " --add " + path("l.xes") + " -o " + path("d.json"));
   ASSERT_EQ(from_log.exit_code, 0) << from_log.err;
   EXPECT_EQ(run("explain " + path("d.json") + " --format json").out,
             run("explain " + path("m.json") + " --format json").out);

@@ -1,6 +1,7 @@
 #include "precon/learn/model.hpp"
 
 #include <algorithm>
+
 #include <mutex>
 
 #include "learn/normalize.hpp"
@@ -128,8 +129,8 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
                           PrefixIndex* index) {
   state->units = std::move(learned.units);
   state->removed = std::move(learned.removed);
-  state->index = index != nullptr ? std::move(*index)
-                                  : PrefixIndex(std::move(learned.demonstrations));
+  state->index =
+      index != nullptr ? std::move(*index) : PrefixIndex(std::move(learned.demonstrations));
   const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
     state->unit_ids.emplace(units[u].id, u);
@@ -140,10 +141,11 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
 }
 
 const Task& Model::build_task() const {
-  std::call_once(state_->task.once, [this] {
-    state_->task.value = task_of(state_->header, state_->log);
-    apply_parameters(*state_->task.value, parameters());
-  });
+  std::call_once(state_->task.once,
+                 [this] {
+                   state_->task.value = task_of(state_->header, state_->log);
+                   apply_parameters(*state_->task.value, parameters());
+                 });
   return *state_->task.value;
 }
 

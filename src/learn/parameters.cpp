@@ -229,9 +229,7 @@ class Names {
   [[nodiscard]] std::uint32_t id(std::string_view name) const {
     return slots_[slot_of(name, hash_of(name))].id;
   }
-  [[nodiscard]] std::string text(std::uint32_t id) const {
-    return std::string(names_[id]);
-  }
+  [[nodiscard]] std::string text(std::uint32_t id) const { return std::string(names_[id]); }
   [[nodiscard]] std::string_view view(std::uint32_t id) const { return names_[id]; }
   [[nodiscard]] const std::optional<Amount>& number(std::uint32_t id) const {
     return numbers_[id];
@@ -299,8 +297,7 @@ Names names_of(const Task& task, const Demos& demos, Tapes& tapes) {
   for (std::size_t d = 0; d < demos.size(); ++d) {
     states += demos.states(d).size();
     for (const auto& state : demos.states(d)) {
-      for (const auto& object : state.objects)
-        on_states += 1 + 2 * object.attributes.size();
+      for (const auto& object : state.objects) on_states += 1 + 2 * object.attributes.size();
     }
     for (std::size_t i = 0; i < demos.steps(d); ++i)
       arguments += demos.arguments(d, i).size();
@@ -311,8 +308,7 @@ Names names_of(const Task& task, const Demos& demos, Tapes& tapes) {
   tapes.demo_first.reserve(demos.size());
   tapes.arguments.reserve(arguments);
   Names names;
-  auto add_attributes = [&](const Attributes& attributes,
-                            std::vector<std::uint32_t>& tape) {
+  auto add_attributes = [&](const Attributes& attributes, std::vector<std::uint32_t>& tape) {
     for (const auto& [key, value] : attributes) {
       names.add(key, tape);
       names.add(value, tape);
@@ -393,8 +389,8 @@ struct TripleHash {
 };
 
 AttributeTest test_of(const Names& names, const Triple& t) {
-  return AttributeTest{names.text(t.subject), names.text(t.attribute),
-                       names.text(t.value), false};
+  return AttributeTest{names.text(t.subject), names.text(t.attribute), names.text(t.value),
+                       false};
 }
 
 // The worlds before the steps (as state_before() computes them), made once
@@ -559,8 +555,7 @@ class Worlds {
   // A new world: world `base` (none: empty) with `state` applied, each
   // object it records taking its attributes over those it had (or, entering,
   // its declared ones).
-  void add_world_from(std::size_t base, const StepState& state,
-                      const std::uint32_t* tape) {
+  void add_world_from(std::size_t base, const StepState& state, const std::uint32_t* tape) {
     // The recorded objects by number; one recorded twice, in its order.
     recorded_.clear();
     for (const auto& object : state.objects) {
@@ -568,9 +563,8 @@ class Worlds {
       recorded_.push_back(Recorded{tape[0], tape + 1, count});
       tape += 1 + 2 * count;
     }
-    std::stable_sort(
-        recorded_.begin(), recorded_.end(),
-        [](const Recorded& a, const Recorded& b) { return a.object < b.object; });
+    std::stable_sort(recorded_.begin(), recorded_.end(),
+                     [](const Recorded& a, const Recorded& b) { return a.object < b.object; });
     std::uint32_t from = base == kNoWorld ? 0 : first(base);
     const std::uint32_t stop = base == kNoWorld ? 0 : end(base);
     auto copy_entry = [&](std::uint32_t entry) {
@@ -622,15 +616,14 @@ class Worlds {
     for (std::uint32_t e = 0; e < entries(); ++e) {
       const std::uint32_t object = entry_object_[e];
       if (const std::uint32_t same = origin_[e]; same != e) {
-        std::copy_n(facts_.begin() + entry_first_[same],
-                    entry_first_[e + 1] - entry_first_[e],
+        std::copy_n(facts_.begin() + entry_first_[same], entry_first_[e + 1] - entry_first_[e],
                     facts_.begin() + entry_first_[e]);
         continue;
       }
       for (std::uint32_t p = entry_first_[e]; p < entry_first_[e + 1]; ++p) {
         const Triple fact{object, pairs_[p].key, pairs_[p].value};
-        facts_[p] =
-            ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size())).first->second;
+        facts_[p] = ids.try_emplace(fact, static_cast<std::uint32_t>(ids.size()))
+                        .first->second;
       }
     }
     fact_tests_.resize(ids.size());
@@ -729,15 +722,14 @@ class Steps {
   }
   // The catalogue index of demonstration `demo`'s steps (kNone: not in it).
   [[nodiscard]] std::span<const std::uint32_t> behaviors(std::size_t demo) const {
-    return {behavior_of_.data() + demo_first_[demo],
-            behavior_of_.data() + demo_first_[demo + 1]};
+    return {behavior_of_.data() + demo_first_[demo], behavior_of_.data() + demo_first_[demo + 1]};
   }
 
  private:
   std::vector<std::vector<Occurrence>> occurrences_;  // by behavior
-  std::vector<std::vector<std::uint32_t>> values_;  // by behavior: occurrence x parameter
-  std::vector<std::uint32_t> behavior_of_;          // by step
-  std::vector<std::size_t> demo_first_;             // by demonstration, into behavior_of_
+  std::vector<std::vector<std::uint32_t>> values_;    // by behavior: occurrence x parameter
+  std::vector<std::uint32_t> behavior_of_;            // by step
+  std::vector<std::size_t> demo_first_;               // by demonstration, into behavior_of_
 };
 
 // What every learner reads: the task, its names, worlds and steps.
@@ -794,8 +786,8 @@ const Attributes& attributes_in(const ObjectTable& table, std::string_view name)
 
 // What the teacher told of the parameter (fits, does_not_fit: issue 36),
 // as views into the task's told facts.
-void add_told(detail::CategoryEvidence& evidence, const Task& task,
-              const BehaviorSpec& behavior, std::size_t parameter) {
+void add_told(detail::CategoryEvidence& evidence, const Task& task, const BehaviorSpec& behavior,
+              std::size_t parameter) {
   if (!task.told.has_objects()) return;
   const std::string key = behavior.id + "." + behavior.parameters[parameter].name;
   if (const ToldObjects* fits = task.told.fits.find(key)) {
@@ -954,7 +946,8 @@ class Members {
       : worlds_(worlds), category_(category), known_(worlds.entries(), kUnknown) {}
   [[nodiscard]] bool contains(std::uint32_t entry) {
     signed char& known = known_[worlds_.origin(entry)];
-    if (known == kUnknown) known = category_.contains(worlds_.attributes(entry)) ? 1 : 0;
+    if (known == kUnknown)
+      known = category_.contains(worlds_.attributes(entry)) ? 1 : 0;
     return known == 1;
   }
 
@@ -1043,8 +1036,7 @@ Tests number_tests(const Names& names, Decisions& decisions, const TestTable& ta
   for (std::size_t i = 0; i < decisions.size(); ++i) {
     const std::uint32_t begin = decisions.first[i];
     const std::uint32_t stop = decisions.first[i + 1];
-    for (std::uint32_t k = begin; k < stop; ++k)
-      decisions.holds[k] = rank[decisions.holds[k]];
+    for (std::uint32_t k = begin; k < stop; ++k) decisions.holds[k] = rank[decisions.holds[k]];
     std::sort(decisions.holds.begin() + begin, decisions.holds.begin() + stop);
     decisions.first[i] = out;
     for (std::uint32_t k = begin; k < stop; ++k) {
@@ -1125,9 +1117,9 @@ std::optional<DecisionList> learn_list(const Decisions& decisions, const Tests& 
   for (std::size_t i = 0; i < decisions.size(); ++i) count(i, 1);
   auto only_target = [&](std::size_t t) {
     const std::uint32_t* row = by_target.data() + t * target_count;
-    return static_cast<std::uint32_t>(
-        std::find_if(row, row + target_count, [](std::uint32_t n) { return n > 0; }) -
-        row);
+    return static_cast<std::uint32_t>(std::find_if(row, row + target_count,
+                                                   [](std::uint32_t n) { return n > 0; }) -
+                                      row);
   };
   std::vector<char> alive(decisions.size(), 1);
   std::vector<std::size_t> left(target_count, 0);
@@ -1267,7 +1259,7 @@ std::optional<DecisionList> learn_rule(const Numbered& n, std::size_t b,
 // Every decision's candidates (entries of its world), one after another.
 struct ChoiceDecisions {
   std::vector<std::uint32_t> candidates;
-  std::vector<std::uint32_t> first{0};        // by decision, into candidates
+  std::vector<std::uint32_t> first{0};  // by decision, into candidates
   std::vector<std::uint32_t> chosen;          // by decision: index among its candidates
   std::vector<std::uint32_t> first_not_used;  // by decision: likewise
   [[nodiscard]] std::size_t size() const { return chosen.size(); }
@@ -1289,8 +1281,7 @@ struct Preference {
 // certain: none meets the test, several are left with no order, an order
 // attribute missing or not a number, or a tie. (So a learned choice never
 // relies on a tie-break.)
-std::optional<std::size_t> predict(const Numbered& n,
-                                   std::span<const std::uint32_t> candidates,
+std::optional<std::size_t> predict(const Numbered& n, std::span<const std::uint32_t> candidates,
                                    const Preference& preference) {
   std::optional<std::size_t> best;
   const Amount* best_key = nullptr;
@@ -1318,8 +1309,7 @@ std::optional<std::size_t> predict(const Numbered& n,
       tie = true;
     }
   }
-  if (left == 0 || tie || (preference.order_by == kNone && left != 1))
-    return std::nullopt;
+  if (left == 0 || tie || (preference.order_by == kNone && left != 1)) return std::nullopt;
   return best;
 }
 
@@ -1383,8 +1373,7 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
                                          std::size_t parameter, const Category& category,
                                          bool quantified) {
   const NumberedCategory numbered(category, n.names);
-  const ChoiceDecisions decisions =
-      choice_decisions(n, b, parameter, numbered, quantified);
+  const ChoiceDecisions decisions = choice_decisions(n, b, parameter, numbered, quantified);
   if (decisions.size() == 0) return std::nullopt;
   // The candidates' attributes, each entry read once (the steps of one world
   // share them), each test and order attribute kept once.
@@ -1446,8 +1435,7 @@ std::optional<ObjectChoice> learn_choice(const Numbered& n, std::size_t b,
     ObjectChoice choice;
     if (preference.prefer) {
       choice.prefer.push_back(AttributeTest{"", n.names.text(preference.prefer->key),
-                                            n.names.text(preference.prefer->value),
-                                            false});
+                                            n.names.text(preference.prefer->value), false});
     }
     if (preference.order_by != kNone) choice.order_by = n.names.text(preference.order_by);
     choice.descending = preference.descending;
@@ -1518,13 +1506,12 @@ std::optional<Quantifier> learn_quantifier(const Numbered& n, std::size_t b,
   if (showing < 2 || seen.size() < 2) return std::nullopt;
   // Judged against the universe, which holds every object of the scenes.
   Category category = as_exclusion(
-      detail::search_category(category_evidence(n, b, parameter, true), universe)
-          .category,
+      detail::search_category(category_evidence(n, b, parameter, true), universe).category,
       universe);
   const NumberedCategory numbered(category, n.names);
   Members in_category(n.worlds, numbered);
-  Quantifier quantifier{
-      behavior.id, behavior.parameters[parameter].name, category, demos, {}};
+  Quantifier quantifier{behavior.id, behavior.parameters[parameter].name, category, demos,
+                        {}};
   std::fill(mark.begin(), mark.end(), kNoWorld);
   for (std::size_t d = 0; d < demos; ++d) {
     for (std::size_t k = done_first[d]; k < done_first[d + 1]; ++k) mark[done[k]] = d;
@@ -1583,8 +1570,8 @@ std::vector<std::vector<std::size_t>> exclusive_groups(const Numbered& n) {
   return groups;
 }
 
-std::optional<BehaviorChoice> learn_behavior_choice(
-    const Numbered& n, const std::vector<std::size_t>& group) {
+std::optional<BehaviorChoice> learn_behavior_choice(const Numbered& n,
+                                                    const std::vector<std::size_t>& group) {
   const auto& behaviors = n.task.catalogue.behaviors();
   Decisions decisions;
   decisions.worlds = &n.worlds;
@@ -1636,12 +1623,10 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   if (spec.kind == ParameterKind::number) {
     learn_number(learned, n.names, uses, spec);
     if (!learned.constant) learned.rule = learn_rule(n, b, parameter, false);
-    if (!learned.constant && !learned.rule)
-      learned.rule = learn_rule(n, b, parameter, true);
+    if (!learned.constant && !learned.rule) learned.rule = learn_rule(n, b, parameter, true);
     return learned;
   }
-  detail::CategoryEvidence evidence =
-      category_evidence(n, b, parameter, quantifier != nullptr);
+  detail::CategoryEvidence evidence = category_evidence(n, b, parameter, quantifier != nullptr);
   set_category(learned, detail::search_category(evidence, universe));
   // Evidence: how many of the objects with the shared attributes were seen.
   learned.available = count_in(universe, Category{learned.category.shared, {}, {}, {}});
@@ -1652,8 +1637,7 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
   // parameter's value is "each one": no rule names it.
   learned.rule = learn_rule(n, b, parameter, false);
   if (!learned.rule) {
-    learned.choice =
-        learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
+    learned.choice = learn_choice(n, b, parameter, learned.category, quantifier != nullptr);
     // Choices a preference explains were not made at random among the
     // category's objects: the objects not taken are then no evidence of a
     // narrower category, when the preference explains the choices among
@@ -1676,9 +1660,8 @@ LearnedParameter learn_one(const Numbered& n, std::size_t b, std::size_t paramet
 ParameterModel learn(const Task& task, const Demos& demos) {
   ParameterModel model;
   const auto& behaviors = task.catalogue.behaviors();
-  const bool any_parameter =
-      std::any_of(behaviors.begin(), behaviors.end(),
-                  [](const BehaviorSpec& b) { return !b.parameters.empty(); });
+  const bool any_parameter = std::any_of(behaviors.begin(), behaviors.end(),
+                                         [](const BehaviorSpec& b) { return !b.parameters.empty(); });
   const bool states = demos.has_states();
   if (!any_parameter && !states) return model;
   Tapes tapes;
@@ -1815,10 +1798,9 @@ std::string undetermined_words(const LearnedParameter& learned, const Task& head
   if (!learned.alternative) return "";
   const Category& other = *learned.alternative;
   const std::string noun = describe_category(header, other);
-  std::string text =
-      "; not determined: also fits " + (other.varying.empty() && other.excluded.empty()
-                                            ? "any " + noun
-                                            : with_article(noun));
+  std::string text = "; not determined: also fits " +
+                     (other.varying.empty() && other.excluded.empty() ? "any " + noun
+                                                                      : with_article(noun));
   if (learned.alternatives > 1)
     text += " and " + std::to_string(learned.alternatives - 1) + " more";
   return text;
