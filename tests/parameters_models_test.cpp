@@ -53,15 +53,17 @@ Task part(const Task& task, std::size_t from, std::size_t to) {
   return out;
 }
 
-Task random_task() {
+ParameterTaskGenerator random_generator() {
   ParameterGenerateOptions options;
   options.objects = *rc::gen::inRange<std::size_t>(8, 16);
   options.attributes = *rc::gen::inRange<std::size_t>(2, 4);
   options.values = *rc::gen::inRange<std::size_t>(2, 4);
   options.demonstrations = *rc::gen::inRange<std::size_t>(2, 7);
   options.seed = *rc::gen::arbitrary<std::uint64_t>();
-  return ParameterTaskGenerator(options).task();
+  return ParameterTaskGenerator(options);
 }
+
+Task random_task() { return random_generator().task(); }
 
 Task future_work(const std::string& name) {
   return load_task(test::source_dir() + "/examples/future-work/" + name);
@@ -193,6 +195,27 @@ RC_GTEST_PROP(ParametersModels, AModelHoldsItsTasksArgumentsAndStates, ()) {
       Model::learn(LoggedTask{header_of(task), event_log_of(task), parameters_of(task)});
   RC_ASSERT(held(logged.parameters()) == written(task));
   RC_ASSERT(explained(logged) == explained(model));
+}
+
+// learn_parameters(model) reads a model's event log and parameters without
+// a task made of them: what it learns is what learn_parameters learns of
+// the task itself, whichever way the model was made (from the task, from
+// its event log, its task file read, its model file loaded, told again).
+RC_GTEST_PROP(ParametersModels, LearningFromAModelIsLearningFromItsTask, ()) {
+  const ParameterTaskGenerator generator = random_generator();
+  const Task task = generator.task();
+  const ParameterModel expected = learn_parameters(task);
+  RC_ASSERT(learn_parameters(Model::learn(task)) == expected);
+  const Model logged =
+      Model::learn(LoggedTask{header_of(task), event_log_of(task), parameters_of(task)});
+  RC_ASSERT(logged.task_learned_from() == nullptr);
+  RC_ASSERT(learn_parameters(logged) == expected);
+  RC_ASSERT(learn_parameters(logged.with_told(logged.told())) == expected);
+  RC_ASSERT(learn_parameters(load_model(save_model(logged), "m.json")) == expected);
+  const Model read =
+      Model::learn(parse_logged_yaml(parameter_task_yaml(generator), "t.yaml"));
+  RC_ASSERT(read.task_learned_from() == nullptr);
+  RC_ASSERT(learn_parameters(read) == learn_parameters(read.build_task()));
 }
 
 TEST(ParametersModels, AThesisTaskHoldsNoArgumentsAndNoStates) {

@@ -70,7 +70,7 @@ struct LearnedTask::Learned {
   const std::shared_ptr<const ParameterModel>& parameters_locked(const Model& model) {
     if (!parameters) {
       parameters = std::make_shared<const ParameterModel>(
-          model.has_parameters() ? learn_parameters(model.build_task())
+          model.has_parameters() ? learn_parameters(model)
                                  : ParameterModel{});
       ++parameter_models;
     }

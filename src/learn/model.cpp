@@ -180,6 +180,10 @@ bool Model::has_parameters() const {
                      [](const BehaviorSpec& b) { return !b.parameters.empty(); });
 }
 
+const Task* Model::task_learned_from() const {
+  return state_->from_task ? &*state_->task.value : nullptr;
+}
+
 const Task& Model::header() const { return state_->header; }
 const ToldFacts& Model::told() const { return state_->header.told; }
 
