@@ -116,7 +116,8 @@ RC_GTEST_PROP(PrefixIndex, AnswersAsAScanOfTheDemonstrations, ()) {
       std::vector<UnitId> history(demos[d].begin(),
                                   demos[d].begin() + static_cast<std::ptrdiff_t>(length));
       expect_index_answers(index, log, demos, history);
-      history.push_back(*rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model.units().size())));
+      history.push_back(
+          *rc::gen::inRange<UnitId>(0, static_cast<UnitId>(model.units().size())));
       expect_index_answers(index, log, demos, history);
     }
   }
@@ -218,6 +219,109 @@ RC_GTEST_PROP(PrefixIndex, RestrictedNamesTheSubsetsMostCommonStep, ()) {
       expect_same_arrays(index.restricted(steps, subset, kept), PrefixIndex(kept));
     }
   }
+}
+
+// The index's arrays of `got` over `got_log` and `expected` over
+// `expected_log`, whose symbols may be numbered apart: an edge's step is
+// compared as the unit step it names.
+void expect_same_index(const PrefixIndex& got, const UnitLog& got_log,
+                       const PrefixIndex& expected, const UnitLog& expected_log) {
+  PrefixIndex::Stored a = got.stored();
+  PrefixIndex::Stored b = expected.stored();
+  RC_ASSERT(a.depth == b.depth);
+  RC_ASSERT(a.first == b.first);
+  RC_ASSERT(a.first_end == b.first_end);
+  RC_ASSERT(a.ending == b.ending);
+  RC_ASSERT(a.first_edge == b.first_edge);
+  RC_ASSERT(a.edges.size() == b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); i += 4) {
+    RC_ASSERT(a.edges[i] == b.edges[i]);          // unit
+    RC_ASSERT(a.edges[i + 1] == b.edges[i + 1]);  // count
+    RC_ASSERT(got_log.symbol(a.edges[i + 2]) == expected_log.symbol(b.edges[i + 2]));
+    RC_ASSERT(a.edges[i + 3] == b.edges[i + 3]);  // to
+  }
+}
+
+// eval's fold as the whole model with demonstrations taken away (all but
+// one, or the first few): its unit log a view of the whole one's, its index
+// restricted over the view, its event log made when asked
+// (Model::assemble with `events`). Where learning the fold's
+// demonstrations alone finds the whole model's units and removals (when
+// eval takes this path), every output is learning's: the units (their
+// counts given), the demonstrations as unit steps, the index (array for
+// array, a step by what it names) and its answers; the events are not made
+// until asked.
+RC_GTEST_PROP(PrefixIndex, AModelWithDemonstrationsTakenAwayIsLearningWithoutThem, ()) {
+  const Task task = parse_task_text(*demonstrations(), "log.txt");
+  const auto whole = std::make_shared<const Model>(Model::learn(task));
+  const std::size_t n = whole->demonstration_count();
+  const bool without = n >= 2 && *rc::gen::arbitrary<bool>();
+  const std::size_t left_out = without ? *rc::gen::inRange<std::size_t>(0, n) : n;
+  const std::size_t count = without ? n - 1 : *rc::gen::inRange<std::size_t>(1, n + 1);
+  const PrefixIndex::Subset subset = without ? PrefixIndex::Subset::without(left_out)
+                                             : PrefixIndex::Subset::first(count);
+  std::vector<std::size_t> keep;
+  for (std::size_t d = 0; d < n; ++d) {
+    if (subset.keeps(static_cast<std::uint32_t>(d))) keep.push_back(d);
+  }
+  RC_ASSERT(keep.size() == count);
+  Task kept = header_of(task);
+  for (std::size_t d : keep) kept.demonstrations.push_back(task.demonstrations[d]);
+  const Model learned = Model::learn(kept);
+
+  // The view shows the kept demonstrations, and nothing is copied to show them.
+  const std::shared_ptr<const UnitLog> whole_log(whole, &whole->unit_log());
+  const std::shared_ptr<const UnitLog> view = UnitLog::view(whole_log, count, left_out);
+  RC_ASSERT(view->demonstration_count() == count);
+  std::size_t steps = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    RC_ASSERT(view->sequence(i) == whole_log->sequence(keep[i]));
+    RC_ASSERT(view->demonstration(i).data() == whole_log->demonstration(keep[i]).data());
+    steps += view->demonstration(i).size();
+  }
+  RC_ASSERT(view->step_count() == steps);
+
+  auto same_units = [](const std::vector<Unit>& a, const std::vector<Unit>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                      [](const Unit& x, const Unit& y) {
+                        return x.id == y.id && x.members == y.members;
+                      });
+  };
+  auto removed = [](const Model& m) {
+    std::vector<std::string> out;
+    for (const auto& r : m.removed()) out.push_back(r.behavior);
+    return out;
+  };
+  const bool same =
+      same_units(learned.units(), whole->units()) && removed(learned) == removed(*whole);
+  RC_CLASSIFY(same, "the whole model's units");
+  if (!same) return;
+
+  PrefixIndex index =
+      whole->prefix_index().restricted(whole->prefix_index().edge_steps(), subset, view);
+  bool made = false;
+  auto events = [&] {
+    made = true;
+    return learned.event_log();
+  };
+  const Model fold = Model::assemble(whole->header(), events, learned.units(),
+                                     learned.removed(), std::move(index));
+  RC_ASSERT(fold.demonstration_count() == count);
+  RC_ASSERT(!made);  // counted without the events
+  for (std::size_t i = 0; i < count; ++i)
+    RC_ASSERT(fold.unit_log().sequence(i) == learned.unit_log().sequence(i));
+  expect_same_index(fold.prefix_index(), fold.unit_log(), learned.prefix_index(),
+                    learned.unit_log());
+  std::vector<std::vector<UnitId>> demos;
+  for (std::size_t i = 0; i < count; ++i) demos.push_back(units_of(fold.unit_log(), i));
+  const std::size_t d = *rc::gen::inRange<std::size_t>(0, count);
+  for (std::size_t length = 0; length <= demos[d].size(); ++length) {
+    const std::vector<UnitId> history(
+        demos[d].begin(), demos[d].begin() + static_cast<std::ptrdiff_t>(length));
+    expect_index_answers(fold.prefix_index(), fold.unit_log(), demos, history);
+  }
+  RC_ASSERT(fold.event_log().step_count() == learned.event_log().step_count());
+  RC_ASSERT(made);
 }
 
 }  // namespace

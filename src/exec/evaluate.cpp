@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "learn/merge.hpp"
+#include "learn/normalize.hpp"
 #include "learn/prefix_index.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
@@ -396,9 +397,19 @@ class Blocks {
       : model_(model), cuts_(std::move(cuts)) {
     for (std::size_t i = 0; i + 1 < cuts_.size(); ++i) {
       shards_.push_back(logged_range(model, cuts_[i], cuts_[i + 1]));
-      relevance_.push_back(relevance_of(shards_.back()));
+      // Without its choice evidence, read when first needed (plan_of).
+      const LoggedTask& shard = shards_.back();
+      ShardRelevance relevance{
+          shard.header,
+          shard.log.demonstration_count(),
+          demonstrations_containing(shard.log, shard.header.catalogue.behaviors().size()),
+          {}};
+      relevance_.push_back(std::move(relevance));
     }
-    all_ = plan_of(relevance_);
+    choices_read_.assign(shards_.size(), 0);
+    std::vector<std::size_t> every(shards_.size());
+    for (std::size_t b = 0; b < every.size(); ++b) every[b] = b;
+    all_ = plan_of(every);
     if (!all_) return;
     for (const auto& shard : shards_) neighbours_.push_back(neighbours_of(shard, *all_));
     ShardNeighbours merged = neighbours_.front();
@@ -420,9 +431,10 @@ class Blocks {
       logs.push_back(&unit_logs_[b]);
     }
     whole_ = assemble_shards(*all_, units_, shards, logs);
+    // Kept with the model it is part of.
+    whole_unit_log_ = std::shared_ptr<const UnitLog>(
+        std::make_shared<const Model>(*whole_), &whole_->unit_log());
     edge_steps_ = whole_->prefix_index().edge_steps();
-    std::vector<std::size_t> every(shards_.size());
-    for (std::size_t b = 0; b < every.size(); ++b) every[b] = b;
     whole_statistics_ = statistics_of(every);
     whole_instances_ = std::make_shared<const InstanceLog>(
         Constraints::learn(*whole_, whole_statistics_, {}).demonstrations());
@@ -440,9 +452,7 @@ class Blocks {
   // with its demonstrations as instances when they are a view of the whole
   // model's.
   [[nodiscard]] FoldModel learn(const std::vector<std::size_t>& chosen) const {
-    std::vector<ShardRelevance> relevance;
-    for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
-    std::optional<ShardPlan> plan = plan_of(relevance);
+    std::optional<ShardPlan> plan = plan_of(chosen);
     if (!plan || !all_)
       return {Model::learn(logged_with(model_, demonstrations_of(chosen))), std::nullopt};
     const bool same_removed =
@@ -474,17 +484,12 @@ class Blocks {
     }
     if (!reuse)
       return {assemble_shards(*plan, std::move(units), shards, logs), std::nullopt};
-    // The fold's demonstrations normalize as they do in the whole log: its
-    // prefix index is the whole one's restricted to them, when they are
-    // all but one or the first few.
+    // The fold's demonstrations normalize as they do in the whole log: when
+    // they are all but one or the first few, its unit log is a view of the
+    // whole one's and its prefix index the whole one's restricted to them.
     const std::optional<PrefixIndex::Subset> subset = subset_of(chosen);
-    std::function<PrefixIndex(std::shared_ptr<const UnitLog>)> index_of;
-    if (subset) {
-      index_of = [&](std::shared_ptr<const UnitLog> log) {
-        return whole_->prefix_index().restricted(edge_steps_, *subset, std::move(log));
-      };
-    }
-    Model fold = assemble_shards(*plan, std::move(units), shards, logs, index_of);
+    Model fold = subset ? viewed(*plan, std::move(units), chosen, *subset)
+                        : assemble_shards(*plan, std::move(units), shards, logs);
     ConstraintStatistics statistics = statistics_of(chosen);
     std::optional<InstanceLog> instances;
     if (subset && same_instances(statistics)) instances = instances_of(*subset, chosen);
@@ -504,14 +509,62 @@ class Blocks {
   }
 
  private:
-  // The plan of round 1 with the model's own header: every block has the
-  // model's catalogue, which a catalogue rebuilt from the blocks lists in
-  // the same order (checked) but without what only the model's keeps (the
-  // units of measure, the parameters). nullopt if it were another order:
-  // then the fold is learned at once.
+  // What assemble_shards gives for blocks `chosen`, the demonstrations of
+  // `subset`, without a pass over their steps: the units' counts of
+  // demonstrations added up, the unit log a view of the whole one's (its
+  // symbols numbered as the whole log numbers them, which no output
+  // shows), the prefix index restricted from the whole one's, and the
+  // event log, which a fold is never asked for, made if it ever is.
+  [[nodiscard]] Model viewed(const ShardPlan& plan, std::vector<Unit> units,
+                             const std::vector<std::size_t>& chosen,
+                             const PrefixIndex::Subset& subset) const {
+    for (auto& unit : units) unit.demonstrations = 0;
+    for (std::size_t b : chosen) {
+      for (std::size_t u = 0; u < units.size(); ++u)
+        units[u].demonstrations += unit_logs_[b].containing[u];
+    }
+    const std::size_t n = model_.demonstration_count();
+    const std::optional<std::uint32_t> left_out = subset.left_out();
+    const std::size_t count = left_out ? n - 1 : cuts_[chosen.size()];
+    std::shared_ptr<const UnitLog> log =
+        UnitLog::view(whole_unit_log_, count, left_out ? *left_out : count);
+    PrefixIndex index =
+        whole_->prefix_index().restricted(edge_steps_, subset, std::move(log));
+    auto events = [model = model_, left_out, count] {
+      std::vector<std::size_t> keep;
+      for (std::size_t d = 0; d < count + (left_out ? 1 : 0); ++d) {
+        if (d != left_out) keep.push_back(d);
+      }
+      return logged_with(model, keep).log;
+    };
+    return Model::assemble(plan.header, std::move(events), std::move(units), plan.removed,
+                           std::move(index));
+  }
+
+  // The plan of round 1 for blocks `chosen`, with the model's own header:
+  // every block has the model's catalogue, which a catalogue rebuilt from
+  // the blocks lists in the same order (checked) but without what only the
+  // model's keeps (the units of measure, the parameters). nullopt if it
+  // were another order: then the fold is learned at once. The blocks'
+  // choice evidence is read only when the plain rule removes something
+  // (plan_shards reads it only then; in the generated logs no fold does).
   [[nodiscard]] std::optional<ShardPlan> plan_of(
-      const std::vector<ShardRelevance>& relevance) const {
+      const std::vector<std::size_t>& chosen) const {
+    std::vector<ShardRelevance> relevance;
+    relevance.reserve(chosen.size());
+    for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
     ShardPlan plan = plan_shards(relevance);
+    if (!plan.removed.empty()) {
+      for (std::size_t i = 0; i < chosen.size(); ++i) {
+        const std::size_t b = chosen[i];
+        if (choices_read_[b] == 0) {
+          relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
+          choices_read_[b] = 1;
+        }
+        relevance[i].choices = relevance_[b].choices;
+      }
+      plan = plan_shards(relevance);
+    }
     if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
     plan.header = model_.header();
     return plan;
@@ -624,7 +677,9 @@ class Blocks {
   const Model& model_;
   std::vector<std::size_t> cuts_;
   std::vector<LoggedTask> shards_;
-  std::vector<ShardRelevance> relevance_;
+  // Each block's relevance; its choices only once choices_read_ says so.
+  mutable std::vector<ShardRelevance> relevance_;
+  mutable std::vector<char> choices_read_;
   // Rounds 2 and 3 of every block under the plan of all of them.
   std::optional<ShardPlan> all_;
   std::vector<Unit> units_;
@@ -637,6 +692,7 @@ class Blocks {
   // All the blocks with those units (the model's normalization), and what
   // restricting its prefix index to a fold needs.
   std::optional<Model> whole_;
+  std::shared_ptr<const UnitLog> whole_unit_log_;
   PrefixIndex::EdgeSteps edge_steps_;
   // Its constraint statistics and demonstrations as instances, what a
   // fold with the same instances views.

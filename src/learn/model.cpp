@@ -1,7 +1,7 @@
 #include "precon/learn/model.hpp"
 
 #include <algorithm>
-
+#include <functional>
 #include <mutex>
 
 #include "learn/normalize.hpp"
@@ -29,30 +29,35 @@ struct Lazy {
 
 // What Model::assemble checks: that every index is in range and every name
 // known, so that nothing reading the model can go out of bounds.
-void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
-  const Catalogue& catalogue = task.header.catalogue;
+void check_learned(const Catalogue& catalogue, std::size_t demonstrations,
+                   const std::vector<Unit>& units, const std::vector<Removal>& removed,
+                   const UnitLog* log) {
   StringMap<char> placed;
-  for (const auto& unit : learned.units) {
+  for (const auto& unit : units) {
     if (unit.members.empty()) inconsistent("a unit without members");
     for (const auto& member : unit.members) {
       if (catalogue.find(member) == nullptr || !placed.emplace(member, 1).second)
         inconsistent("unit '" + unit.id + "': an unknown or repeated member");
     }
   }
-  for (const auto& removal : learned.removed) {
+  for (const auto& removal : removed) {
     if (catalogue.find(removal.behavior) == nullptr || placed.contains(removal.behavior))
       inconsistent("removed behavior '" + removal.behavior + "'");
   }
-  if (!learned.demonstrations) inconsistent("no unit log");
-  const UnitLog& log = *learned.demonstrations;
-  if (log.demonstration_count() != task.log.demonstration_count())
+  if (log == nullptr) inconsistent("no unit log");
+  if (log->demonstration_count() != demonstrations)
     inconsistent("the unit log's demonstrations");
-  for (std::uint32_t s = 0; s < log.symbol_count(); ++s) {
-    const UnitStep& step = log.symbol(s);
-    if (step.unit >= learned.units.size() ||
-        step.amounts.size() != learned.units[step.unit].members.size())
+  for (std::uint32_t s = 0; s < log->symbol_count(); ++s) {
+    const UnitStep& step = log->symbol(s);
+    if (step.unit >= units.size() ||
+        step.amounts.size() != units[step.unit].members.size())
       inconsistent("unit step " + std::to_string(s));
   }
+}
+
+void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
+  check_learned(task.header.catalogue, task.log.demonstration_count(), learned.units,
+                learned.removed, learned.demonstrations.get());
 }
 
 }  // namespace
@@ -60,6 +65,20 @@ void check_learned(const LoggedTask& task, const CompactNormalized& learned) {
 struct Model::State {
   Task header;  // everything but the demonstrations
   EventLog log;
+  // Given for a log made on first use (Model::assemble with `events`):
+  // `log` is empty until events() is first called.
+  std::function<EventLog()> make_log;
+  std::once_flag log_once;
+  const EventLog& events() {
+    if (make_log) {
+      std::call_once(log_once, [this] {
+        log = make_log();
+        if (log.demonstration_count() != index.demonstrations().demonstration_count())
+          throw InternalError("an event log made of other demonstrations");
+      });
+    }
+    return log;
+  }
   // The demonstrations' arguments and states: given with an event log, or
   // read on first use from `task` (Model::learn(Task) keeps the task: a
   // copy of every argument and state up front cost more than learning the
@@ -125,12 +144,31 @@ Model Model::assemble(LoggedTask task, CompactNormalized learned, PrefixIndex in
   return with_learned(std::move(state), std::move(learned), &index);
 }
 
+Model Model::assemble(Task header, std::function<EventLog()> events,
+                      std::vector<Unit> units, std::vector<Removal> removed,
+                      PrefixIndex index) {
+  check_learned(header.catalogue, index.demonstrations().demonstration_count(), units,
+                removed, &index.demonstrations());
+  auto state = std::make_shared<State>();
+  state->header = std::move(header);
+  state->make_log = std::move(events);
+  state->set_parameters({});
+  state->units = std::move(units);
+  state->removed = std::move(removed);
+  state->index = std::move(index);
+  return with_index(std::move(state));
+}
+
 Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learned,
                           PrefixIndex* index) {
   state->units = std::move(learned.units);
   state->removed = std::move(learned.removed);
-  state->index =
-      index != nullptr ? std::move(*index) : PrefixIndex(std::move(learned.demonstrations));
+  state->index = index != nullptr ? std::move(*index)
+                                  : PrefixIndex(std::move(learned.demonstrations));
+  return with_index(std::move(state));
+}
+
+Model Model::with_index(std::shared_ptr<State> state) {
   const auto& units = state->units;
   for (UnitId u = 0; u < units.size(); ++u) {
     state->unit_ids.emplace(units[u].id, u);
@@ -141,11 +179,10 @@ Model Model::with_learned(std::shared_ptr<State> state, CompactNormalized learne
 }
 
 const Task& Model::build_task() const {
-  std::call_once(state_->task.once,
-                 [this] {
-                   state_->task.value = task_of(state_->header, state_->log);
-                   apply_parameters(*state_->task.value, parameters());
-                 });
+  std::call_once(state_->task.once, [this] {
+    state_->task.value = task_of(state_->header, state_->events());
+    apply_parameters(*state_->task.value, parameters());
+  });
   return *state_->task.value;
 }
 
@@ -196,13 +233,13 @@ Model Model::with_told(ToldFacts told) const {
   auto state = std::make_shared<State>();
   state->header = state_->header;
   state->header.told = std::move(told);
-  state->log = state_->log;
+  state->log = state_->events();
   state->set_parameters(parameters());
   return learn_state(std::move(state));
 }
 const Catalogue& Model::catalogue() const { return state_->header.catalogue; }
 const Amount& Model::threshold() const { return state_->header.threshold; }
-const EventLog& Model::event_log() const { return state_->log; }
+const EventLog& Model::event_log() const { return state_->events(); }
 const UnitLog& Model::unit_log() const { return state_->index.demonstrations(); }
 const std::vector<Unit>& Model::units() const { return state_->units; }
 const Unit& Model::unit(UnitId id) const { return state_->units.at(id); }
@@ -220,13 +257,16 @@ Model Model::with_constraint_statistics(ConstraintStatistics counts) const {
 }
 const PrefixIndex& Model::prefix_index() const { return state_->index; }
 std::size_t Model::demonstration_count() const {
-  return state_->log.demonstration_count();
+  // The unit log's: as many (check_learned), and there without the event
+  // log made.
+  return unit_log().demonstration_count();
 }
 
 const Normalized& Model::normalized() const {
   std::call_once(state_->normalized.once, [this] {
-    state_->normalized.value = normalized_view(state_->units, state_->removed, unit_log(),
-                                               state_->log, state_->header.catalogue);
+    state_->normalized.value =
+        normalized_view(state_->units, state_->removed, unit_log(), state_->events(),
+                        state_->header.catalogue);
   });
   return *state_->normalized.value;
 }

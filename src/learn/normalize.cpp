@@ -755,14 +755,19 @@ ShardRelevance relevance_of(const LoggedTask& shard) {
   out.demonstrations = shard.log.demonstration_count();
   out.containing =
       demonstrations_containing(shard.log, shard.header.catalogue.behaviors().size());
+  out.choices = shard_choices(shard, out.containing);
+  return out;
+}
+
+ChoiceEvidence shard_choices(const LoggedTask& shard,
+                             std::span<const std::size_t> containing) {
   // Any behavior may lack from another shard's demonstration: places for
   // all; pairs with one every demonstration here has are implied.
-  std::vector<char> demonstrated(out.containing.size(), 0);
+  std::vector<char> demonstrated(containing.size(), 0);
   for (std::size_t b = 0; b < demonstrated.size(); ++b)
-    demonstrated[b] = static_cast<char>(out.containing[b] > 0);
-  out.choices = choice_evidence(shard.log, demonstrated,
-                                choice_candidates(out.containing, out.demonstrations));
-  return out;
+    demonstrated[b] = static_cast<char>(containing[b] > 0);
+  return choice_evidence(shard.log, demonstrated,
+                         choice_candidates(containing, shard.log.demonstration_count()));
 }
 
 ShardNeighbours neighbours_of(const LoggedTask& shard, const ShardPlan& plan) {

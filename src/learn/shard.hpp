@@ -83,6 +83,11 @@ void check_same_task(const Task& first, const Task& second);
                                    std::span<const Catalogue* const> from);
 
 [[nodiscard]] ShardRelevance relevance_of(const LoggedTask& shard);
+// Its `choices` alone (`containing` its counts): what plan_shards reads only
+// when the plain rule removes a behavior, so that a caller who plans many
+// runs of shards may read it only then.
+[[nodiscard]] ChoiceEvidence shard_choices(const LoggedTask& shard,
+                                           std::span<const std::size_t> containing);
 // Relevance from the counts: the behaviors contained in fewer than
 // `threshold` of `demonstrations`, in catalogue order; with `choices`, an
 // option of an exclusive choice is judged by the demonstrations that make

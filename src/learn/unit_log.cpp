@@ -1,5 +1,6 @@
 #include "learn/unit_log.hpp"
 
+#include "precon/util/error.hpp"
 #include "util/huge_pages.hpp"
 
 namespace precon {
@@ -11,6 +12,25 @@ std::size_t UnitLog::StepHash::operator()(const UnitStep& step) const noexcept {
     h = h * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(a.den());
   }
   return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+std::shared_ptr<const UnitLog> UnitLog::view(std::shared_ptr<const UnitLog> whole,
+                                             std::size_t count, std::size_t left_out) {
+  const std::size_t n = whole->demonstration_count();
+  const bool all_but_one = left_out < count;
+  if (whole->view_ || (all_but_one && count + 1 != n) || (!all_but_one && count > n))
+    throw InternalError("a view of demonstrations the log does not have");
+  View v;
+  v.count = count;
+  v.left_out = all_but_one ? left_out : count;
+  v.steps = all_but_one ? whole->steps_.size() - whole->demonstration(left_out).size()
+                        : whole->starts_[count];
+  auto out = std::make_shared<UnitLog>();
+  out->symbols_ = whole->symbols_;
+  out->symbol_ids_ = whole->symbol_ids_;
+  v.whole = std::move(whole);
+  out->view_ = std::make_shared<const View>(std::move(v));
+  return out;
 }
 
 void UnitLog::reserve_steps(std::size_t steps, std::size_t demonstrations) {

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -38,6 +39,15 @@ using UnitSequence = std::vector<UnitStep>;
 // step, a symbol being a distinct UnitStep (a unit with its members' totals).
 class UnitLog {
  public:
+  // A view of some of `whole`'s demonstrations, renumbered in their order:
+  // the first `count` when `left_out` is `count` or more, otherwise all but
+  // `left_out` (then `count` is whole's number less one). It shares whole's
+  // steps (no copy: eval's folds, exec/evaluate.cpp) and has its symbols,
+  // numbered as whole numbers them (some perhaps unused). A view is read,
+  // never written; `whole` is no view.
+  [[nodiscard]] static std::shared_ptr<const UnitLog> view(
+      std::shared_ptr<const UnitLog> whole, std::size_t count, std::size_t left_out);
+
   // The symbol for `step`, added when new.
   std::uint32_t intern(const UnitStep& step);
   void push(std::uint32_t symbol) { steps_.push_back(symbol); }
@@ -47,9 +57,15 @@ class UnitLog {
   // pages for a copy.
   void reserve_steps(std::size_t steps, std::size_t demonstrations);
 
-  [[nodiscard]] std::size_t demonstration_count() const { return starts_.size() - 1; }
-  [[nodiscard]] std::size_t step_count() const { return steps_.size(); }
+  [[nodiscard]] std::size_t demonstration_count() const {
+    return view_ ? view_->count : starts_.size() - 1;
+  }
+  [[nodiscard]] std::size_t step_count() const {
+    return view_ ? view_->steps : steps_.size();
+  }
   [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
+    if (view_) [[unlikely]]
+      return view_->whole->demonstration(d < view_->left_out ? d : d + 1);
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
@@ -62,6 +78,14 @@ class UnitLog {
   struct StepHash {
     std::size_t operator()(const UnitStep& step) const noexcept;
   };
+  struct View {
+    std::shared_ptr<const UnitLog> whole;
+    std::size_t count = 0;
+    std::size_t left_out = 0;
+    std::size_t steps = 0;
+  };
+  // Set for a view (its steps_ and starts_ then unused; symbols_ copied).
+  std::shared_ptr<const View> view_;
   std::vector<std::uint32_t> steps_;
   std::vector<std::uint64_t> starts_{0};
   std::vector<UnitStep> symbols_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,13 @@ class Model {
   // binary model file's, PrefixIndex::from_stored), not built again.
   [[nodiscard]] static Model assemble(LoggedTask task, CompactNormalized learned,
                                       PrefixIndex index);
+  // The same for a task whose event log is made on first use by `events`
+  // (the demonstrations of `index`'s unit log; without parameters): eval's
+  // folds, whose models are asked for their units, index and statistics,
+  // never for their events. Checked as above.
+  [[nodiscard]] static Model assemble(Task header, std::function<EventLog()> events,
+                                      std::vector<Unit> units,
+                                      std::vector<Removal> removed, PrefixIndex index);
 
   // The task with its demonstrations as steps: a Step per step, built from
   // the event log on the first call (then kept, and shared by copies). A
@@ -117,6 +125,8 @@ class Model {
   // `index`: the prefix index over `learned`, moved from (built when null).
   static Model with_learned(std::shared_ptr<State> state, CompactNormalized learned,
                             PrefixIndex* index = nullptr);
+  // The lookups of `state`'s units, its index set.
+  static Model with_index(std::shared_ptr<State> state);
 
   std::shared_ptr<State> state_;
   std::shared_ptr<const ConstraintStatistics> statistics_;
