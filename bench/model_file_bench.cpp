@@ -78,12 +78,12 @@ void BM_MergeModelFiles(benchmark::State& state) {
   std::size_t half = 0;  // past the generator's comment and n / 2 lines
   for (std::size_t line = 0; line < n / 2 + 1; ++line) half = text.find('\n', half) + 1;
   precon::Model first = precon::load_model(
-      precon::save_model(precon::Model::learn(precon::parse_logged_text(
-          text.substr(0, half), "a.txt"))),
+      precon::save_model(
+          precon::Model::learn(precon::parse_logged_text(text.substr(0, half), "a.txt"))),
       "a.json");
   precon::Model second = precon::load_model(
-      precon::save_model(precon::Model::learn(precon::parse_logged_text(
-          text.substr(half), "b.txt"))),
+      precon::save_model(
+          precon::Model::learn(precon::parse_logged_text(text.substr(half), "b.txt"))),
       "b.json");
   for (auto _ : state)
     benchmark::DoNotOptimize(precon::save_model(precon::merge_models(first, second)));
@@ -110,6 +110,7 @@ BENCHMARK(BM_LoadModelFile)
     ->Arg(25000)
     ->Arg(50000)
     ->Arg(100000)
+    ->Arg(1000000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinary)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadModelBinaryFile)
@@ -118,6 +119,7 @@ BENCHMARK(BM_LoadModelBinaryFile)
     ->Arg(25000)
     ->Arg(50000)
     ->Arg(100000)
+    ->Arg(1000000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LearnLogText)
     ->Arg(1000)
@@ -125,6 +127,7 @@ BENCHMARK(BM_LearnLogText)
     ->Arg(25000)
     ->Arg(50000)
     ->Arg(100000)
+    ->Arg(1000000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeModelFiles)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SaveModelFile)->Arg(100000)->Unit(benchmark::kMillisecond);

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -190,6 +192,46 @@ TEST(BinaryModelFile, AnyNameLoadsEitherForm) {
     auto loaded = load_source_text(save_model_binary_file(model), name);
     EXPECT_EQ(save_model(*loaded), save_model(*load_source_text(json, name))) << name;
   }
+}
+
+// The event log's steps and lengths as the file stores them (docs/formats.md:
+// the lengths' count and lengths, the steps' count and steps), changed and
+// the checksum made to match: each refused by the check that names it,
+// though the steps are now checked after they are copied.
+TEST(BinaryModelFile, StoredStepsAndLengthsAreChecked) {
+  const Model model = thesis_model();
+  const std::string binary = save_model_binary_file(model);
+  const EventLog& log = model.event_log();
+  std::string steps;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    for (std::uint32_t s : log.demonstration(d))
+      steps.append(reinterpret_cast<const char*>(&s), sizeof s);
+  const std::size_t at = binary.find(steps);
+  ASSERT_NE(at, std::string::npos);
+  const std::uint64_t count = log.step_count();
+  ASSERT_EQ(binary.compare(at - 8, 8, reinterpret_cast<const char*>(&count), 8), 0);
+  const std::size_t first_length = at - 8 - 8 * log.demonstration_count();
+  auto changed = [&](std::size_t where, auto value) {
+    std::string out = binary;
+    std::memcpy(out.data() + where, &value, sizeof value);
+    const std::uint64_t checksum = xxh64(std::string_view(out).substr(32));
+    std::memcpy(out.data() + 24, &checksum, sizeof checksum);
+    return load_error(out);
+  };
+  const std::string inconsistent = "m.bin: binary model file is inconsistent (";
+  const auto symbols = static_cast<std::uint32_t>(log.symbol_count());
+  EXPECT_EQ(changed(at + 4 * (count - 1), symbols),
+            inconsistent + "a step's symbol); relearn it with 'precon learn'");
+  EXPECT_EQ(changed(at, std::uint32_t{0xFFFFFFFFu}),
+            inconsistent + "a step's symbol); relearn it with 'precon learn'");
+  const std::uint64_t length = log.demonstration(0).size();
+  EXPECT_EQ(changed(first_length, length + 1),
+            inconsistent + "a demonstration's length); relearn it with 'precon learn'");
+  EXPECT_EQ(changed(first_length, length - 1),
+            inconsistent +
+                "steps after the last demonstration); relearn it with 'precon learn'");
+  EXPECT_EQ(changed(first_length, std::uint64_t{1} << 62),
+            inconsistent + "a demonstration's length); relearn it with 'precon learn'");
 }
 
 // A prefix index that is not a tree over the demonstrations is refused

@@ -41,6 +41,11 @@ class UnitLog {
   // The symbol for `step`, added when new.
   std::uint32_t intern(const UnitStep& step);
   void push(std::uint32_t symbol) { steps_.push_back(symbol); }
+  // Appends the steps [first, last) in one piece (a stored log read back).
+  template <typename Steps>
+  void push_all(Steps first, Steps last) {
+    steps_.insert(steps_.end(), first, last);
+  }
   void end_demonstration() { starts_.push_back(steps_.size()); }
   // Room for this many steps and demonstrations: pages reserved but never
   // written cost no memory, and each growth of a large buffer costs fresh

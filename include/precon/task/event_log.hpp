@@ -46,6 +46,12 @@ class EventLog {
   std::uint32_t intern(std::uint32_t behavior, const Amount& amount);
   // Appends a step to the demonstration being written.
   void push(std::uint32_t symbol) { steps_.push_back(symbol); }
+  // Appends the steps [first, last) in one piece (a stored log read back:
+  // one copy, where a push per step checks the room each time).
+  template <typename Steps>
+  void push_all(Steps first, Steps last) {
+    steps_.insert(steps_.end(), first, last);
+  }
   // Closes the demonstration being written; `line` is where it starts in its
   // file (0 when it has no line), `case_id` the case it was read from (a
   // log's case ID, the trace's concept:name; empty when it has none).

@@ -90,31 +90,36 @@ void binary_write_lengths(BinaryWriter& w, const Log& log) {
 
 // Reads the lengths and steps into `log` (an EventLog or a UnitLog),
 // checking them against `symbols`; calls end(d) per demonstration. The
-// steps are read in place, checked in one pass and pushed into room
-// reserved up front: a model's steps are most of its bytes.
+// lengths are checked first, then the steps copied a demonstration at a
+// time into room reserved up front and checked there while in the cache
+// (one pass over the file's bytes, where a scan then a copy read them
+// twice): a model's steps are most of its bytes.
 template <typename Log, typename End>
 void binary_read_steps(BinaryReader& r, std::size_t symbols, std::size_t demonstrations,
                        Log& log, End end) {
-  auto lengths = r.array<std::uint64_t>();
-  const std::size_t count = r.size(sizeof(std::uint32_t));
-  const char* bytes = r.take(count * sizeof(std::uint32_t));
-  if (lengths.size() != demonstrations) BinaryReader::corrupt("a demonstration count");
-  auto step_at = [&](std::size_t i) {
-    std::uint32_t s = 0;
-    std::memcpy(&s, bytes + i * sizeof s, sizeof s);
-    return s;
-  };
-  std::uint32_t top = 0;
-  for (std::size_t i = 0; i < count; ++i) top = std::max(top, step_at(i));
-  if (count > 0 && top >= symbols) BinaryReader::corrupt("a step's symbol");
-  log.reserve_steps(count, demonstrations);
+  const auto [lengths, lengths_end] = r.stored_array<std::uint64_t>();
+  const auto [first, last] = r.stored_array<std::uint32_t>();
+  if (static_cast<std::size_t>(lengths_end - lengths) != demonstrations)
+    BinaryReader::corrupt("a demonstration count");
+  const auto count = static_cast<std::size_t>(last - first);
   std::size_t at = 0;
-  for (std::size_t d = 0; d < lengths.size(); ++d) {
-    if (lengths[d] > count - at) BinaryReader::corrupt("a demonstration's length");
-    for (const std::size_t stop = at + lengths[d]; at < stop; ++at) log.push(step_at(at));
-    end(d);
+  for (auto length = lengths; length != lengths_end; ++length) {
+    if (*length > count - at) BinaryReader::corrupt("a demonstration's length");
+    at += *length;
   }
   if (at != count) BinaryReader::corrupt("steps after the last demonstration");
+  log.reserve_steps(count, demonstrations);
+  std::uint32_t top = 0;
+  auto from = first;
+  for (std::size_t d = 0; d < demonstrations; ++d) {
+    const auto to =
+        from + static_cast<std::ptrdiff_t>(lengths[static_cast<std::ptrdiff_t>(d)]);
+    log.push_all(from, to);
+    end(d);
+    for (std::uint32_t s : log.demonstration(d)) top = std::max(top, s);
+    from = to;
+  }
+  if (count > 0 && top >= symbols) BinaryReader::corrupt("a step's symbol");
 }
 
 // Counts as the rounds write them: 64-bit whatever size_t is.
@@ -232,7 +237,7 @@ void binary_write_header(BinaryWriter& w, const Task& header, bool case_ids = fa
     binary_write_header(w, without, case_ids);
     return;
   }
-  const std::uint32_t version = header.told.empty()                ? kBinaryVersion
+  const std::uint32_t version = header.told.empty()              ? kBinaryVersion
                                 : binary_has_groups(header.told) ? kBinaryGroupsVersion
                                                                  : kBinaryToldVersion;
   w.pod(version + (case_ids ? kBinaryCaseIdsStep : 0));
@@ -962,8 +967,8 @@ std::string save_model_file_binary(const Model& model) {
     // The version that has what the model has: one without parameters is
     // the file of before, readable by a precon that knows version 1 only.
     w.pod<std::uint32_t>(model.told().has_objects() ? kBinaryModelToldObjectsVersion
-                         : model.has_parameters()    ? kBinaryModelVersion
-                                                     : kBinaryModelPlainVersion);
+                         : model.has_parameters()   ? kBinaryModelVersion
+                                                    : kBinaryModelPlainVersion);
     w.pod<std::uint32_t>(kByteOrderMark);
     w.pod<std::uint64_t>(0);  // the payload's size and checksum, filled in below
     w.pod<std::uint64_t>(0);

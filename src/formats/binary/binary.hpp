@@ -20,9 +20,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "learn/shard.hpp"
@@ -72,6 +74,64 @@ class BinaryWriter {
   std::size_t at_ = 0;
 };
 
+// The values of type T stored back to back from `at`, in any alignment,
+// read one at a time by memcpy: a vector filled from them (by its range
+// constructor, or insert) is written once, where a vector of n zeros then a
+// copy into it writes every fresh page twice.
+template <typename T>
+class StoredValues {
+ public:
+  using iterator_category = std::random_access_iterator_tag;
+  using value_type = T;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const T*;
+  using reference = T;
+
+  StoredValues() = default;
+  explicit StoredValues(const char* at) : at_(at) {}
+
+  T operator*() const {
+    T value;
+    std::memcpy(&value, at_, sizeof value);
+    return value;
+  }
+  T operator[](difference_type i) const { return *(*this + i); }
+  StoredValues& operator++() {
+    at_ += sizeof(T);
+    return *this;
+  }
+  StoredValues operator++(int) {
+    StoredValues was = *this;
+    ++*this;
+    return was;
+  }
+  StoredValues& operator--() {
+    at_ -= sizeof(T);
+    return *this;
+  }
+  StoredValues operator--(int) {
+    StoredValues was = *this;
+    --*this;
+    return was;
+  }
+  StoredValues& operator+=(difference_type n) {
+    at_ += n * static_cast<difference_type>(sizeof(T));
+    return *this;
+  }
+  StoredValues& operator-=(difference_type n) { return *this += -n; }
+  friend StoredValues operator+(StoredValues it, difference_type n) { return it += n; }
+  friend StoredValues operator+(difference_type n, StoredValues it) { return it += n; }
+  friend StoredValues operator-(StoredValues it, difference_type n) { return it -= n; }
+  friend difference_type operator-(StoredValues a, StoredValues b) {
+    return (a.at_ - b.at_) / static_cast<difference_type>(sizeof(T));
+  }
+  friend bool operator==(StoredValues a, StoredValues b) { return a.at_ == b.at_; }
+  friend auto operator<=>(StoredValues a, StoredValues b) { return a.at_ <=> b.at_; }
+
+ private:
+  const char* at_ = nullptr;
+};
+
 // Reads what BinaryWriter wrote, checking every read against the buffer's
 // end.
 class BinaryReader {
@@ -93,11 +153,15 @@ class BinaryReader {
   Amount amount();     // positive denominator, not negative, in lowest terms
   template <typename T>
   std::vector<T> array() {
-    std::size_t n = size(sizeof(T));
-    std::vector<T> out(n);
-    if (n > 0) std::memcpy(out.data(), in_.data() + pos_, n * sizeof(T));
-    pos_ += n * sizeof(T);
-    return out;
+    auto [first, last] = stored_array<T>();
+    return std::vector<T>(first, last);
+  }
+  // An array's values in place, as a range (no copy).
+  template <typename T>
+  std::pair<StoredValues<T>, StoredValues<T>> stored_array() {
+    const std::size_t n = size(sizeof(T));
+    StoredValues<T> first(take(n * sizeof(T)));
+    return {first, first + static_cast<std::ptrdiff_t>(n)};
   }
   // The next n bytes, in place (InputError when fewer are left).
   const char* take(std::size_t n);
@@ -153,7 +217,8 @@ inline constexpr std::uint32_t kBinaryModelPlainVersion = 1;
 [[nodiscard]] std::string save_model_file_binary(const Model& model);
 // Throws InputError at `file` for a file cut short, of another version or
 // byte order, whose checksum does not match, or whose parts do not fit.
-[[nodiscard]] Model load_model_file_binary(std::string_view bytes, const std::string& file);
+[[nodiscard]] Model load_model_file_binary(std::string_view bytes,
+                                           const std::string& file);
 // XXH64 with seed 0 (Yann Collet's xxHash, 64 bits): the binary model
 // file's checksum of its payload, 32 bytes a round in four lanes.
 [[nodiscard]] std::uint64_t xxh64(std::string_view bytes);
