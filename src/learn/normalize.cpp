@@ -210,17 +210,24 @@ class UnitStepTrie {
   static constexpr std::uint32_t kUntracked = kNoSymbol;
 
   explicit UnitStepTrie(std::size_t event_symbols)
-      : from_root_(event_symbols, kUntracked), symbols_(1, kNoSymbol) {}
+      : events_(event_symbols),
+        dense_nodes_(std::max<std::size_t>(
+            1, kDenseEntries / std::max<std::size_t>(1, event_symbols))),
+        dense_(event_symbols, kUntracked),
+        symbols_(1, kNoSymbol) {}
 
   // The node for `node`'s events followed by `event`, made when new;
   // kUntracked once the trie is full (the caller then interns the step from
   // its amounts).
   [[nodiscard]] std::uint32_t child(std::uint32_t node, std::uint32_t event) {
     if (node == kUntracked) return kUntracked;
-    if (node == kRoot) {
-      std::uint32_t& slot = from_root_[event];
-      if (slot == kUntracked) slot = make_node();
-      return slot;
+    if (node < dense_nodes_) {
+      const std::size_t at = node * events_ + event;
+      if (dense_[at] == kUntracked) {
+        const std::uint32_t made = make_node();  // may grow dense_
+        dense_[at] = made;
+      }
+      return dense_[at];
     }
     std::uint64_t key = (static_cast<std::uint64_t>(node) << 32) | event;
     std::size_t at = slot_of(key);
@@ -244,6 +251,8 @@ class UnitStepTrie {
   std::uint32_t make_node() {
     if (symbols_.size() >= kMaxNodes) return kUntracked;
     symbols_.push_back(kNoSymbol);
+    if (symbols_.size() <= dense_nodes_)
+      dense_.resize(dense_.size() + events_, kUntracked);
     return static_cast<std::uint32_t>(symbols_.size() - 1);
   }
 
@@ -267,7 +276,14 @@ class UnitStepTrie {
     }
   }
 
-  std::vector<std::uint32_t> from_root_;  // by event symbol
+  // The first nodes' children in a row per node, by event symbol (a load,
+  // where the hash table's probe is a hash and a cache miss: the events
+  // after a prefix are few, but amounts make them vary); the rest in the
+  // table.
+  static constexpr std::size_t kDenseEntries = std::size_t{1} << 18;
+  std::size_t events_;       // event symbols: a row's length
+  std::size_t dense_nodes_;  // nodes with a row
+  std::vector<std::uint32_t> dense_;
   std::vector<std::uint64_t> keys_ =
       std::vector<std::uint64_t>(64, 0);  // node << 32 | event, 0 empty
   std::vector<std::uint32_t> values_ = std::vector<std::uint32_t>(64);
@@ -293,57 +309,64 @@ class UnitWriter {
     for (const auto& unit : units) member_counts_.push_back(unit.members.size());
   }
 
+  // One demonstration's unit steps, each read as its members' runs in one
+  // loop over the events (a run: the kept events of one behavior, removed
+  // ones between them skipped), then appended to the log in one piece: the
+  // state of a step is in locals, not a member per event, and no event is
+  // copied aside (a new step's amounts are summed from the demonstration).
   void write(std::span<const std::uint32_t> demo, std::uint32_t d) {
-    for (std::uint32_t s : demo) {
-      std::uint32_t b = kept_[s];
-      if (b == kRemoved) continue;
-      if (b != run_behavior_) {
-        if (run_behavior_ != kNoSymbol) end_run(d);
-        start_run(b);
+    if (symbols_.size() < demo.size()) symbols_.resize(demo.size());
+    std::size_t written = 0;
+    const std::uint32_t* p = demo.data();
+    const std::uint32_t* const end = p + demo.size();
+    while (true) {
+      while (p != end && kept_[*p] == kRemoved) ++p;
+      if (p == end) break;
+      const std::uint32_t* const start = p;
+      std::uint32_t behavior = kept_[*p];
+      Membership m = membership_[behavior];
+      if (m.member != 0)
+        throw InternalError("generalized behavior split in a demonstration");
+      const std::uint32_t unit = m.unit;
+      const std::size_t members = member_counts_[unit];
+      std::uint32_t node = UnitStepTrie::kRoot;
+      for (std::uint32_t member = 0;; ++member) {
+        for (; p != end; ++p) {
+          const std::uint32_t b = kept_[*p];
+          if (b == kRemoved) continue;
+          if (b != behavior) break;
+          node = trie_.child(node, *p);
+        }
+        if (member + 1 == members) break;
+        if (p == end)
+          throw InternalError("generalized behavior cut short in a demonstration");
+        behavior = kept_[*p];
+        m = membership_[behavior];
+        if (m.unit != unit || m.member != member + 1)
+          throw InternalError("generalized behavior split in a demonstration");
       }
-      node_ = trie_.child(node_, s);
-      events_.push_back(s);
+      symbols_[written++] = unit_symbol(node, unit, {start, p});
+      if (last_demo_[unit] != d) {
+        last_demo_[unit] = d;
+        ++units_[unit].demonstrations;
+      }
     }
-    if (run_behavior_ != kNoSymbol) {
-      if (member_ + 1 != member_counts_[unit_])
-        throw InternalError("generalized behavior cut short in a demonstration");
-      end_run(d);
-    }
+    out_.push_all(symbols_.data(), symbols_.data() + written);
     out_.end_demonstration();
   }
 
  private:
-  void start_run(std::uint32_t behavior) {
-    Membership m = membership_[behavior];
-    bool continues_unit = node_ != UnitStepTrie::kRoot;
-    if (continues_unit ? (m.unit != unit_ || m.member != member_ + 1) : m.member != 0)
-      throw InternalError("generalized behavior split in a demonstration");
-    unit_ = m.unit;
-    member_ = m.member;
-    run_behavior_ = behavior;
-  }
-
-  // A run ends where another behavior's begins; with its unit's last member,
-  // the unit step is complete.
-  void end_run(std::uint32_t d) {
-    run_behavior_ = kNoSymbol;
-    if (member_ + 1 != member_counts_[unit_]) return;
-    out_.push(unit_symbol());
-    if (last_demo_[unit_] != d) {
-      last_demo_[unit_] = d;
-      ++units_[unit_].demonstrations;
-    }
-    node_ = UnitStepTrie::kRoot;
-    events_.clear();
-  }
-
-  std::uint32_t unit_symbol() {
-    if (node_ != UnitStepTrie::kUntracked && trie_.symbol(node_) != kNoSymbol)
-      return trie_.symbol(node_);
-    scratch_.unit = unit_;
+  // The symbol of the unit step of `unit` made of `events` (kept and
+  // removed), whose trie node is `node`.
+  std::uint32_t unit_symbol(std::uint32_t node, std::uint32_t unit,
+                            std::span<const std::uint32_t> events) {
+    if (node != UnitStepTrie::kUntracked && trie_.symbol(node) != kNoSymbol)
+      return trie_.symbol(node);
+    scratch_.unit = unit;
     scratch_.amounts.clear();
     std::uint32_t behavior = kNoSymbol;
-    for (std::uint32_t e : events_) {
+    for (std::uint32_t e : events) {
+      if (kept_[e] == kRemoved) continue;
       const Symbol& symbol = log_.symbol(e);
       if (symbol.behavior == behavior) {
         scratch_.amounts.back() += symbol.amount;
@@ -353,7 +376,7 @@ class UnitWriter {
       }
     }
     std::uint32_t made = out_.intern(scratch_);
-    if (node_ != UnitStepTrie::kUntracked) trie_.symbol(node_) = made;
+    if (node != UnitStepTrie::kUntracked) trie_.symbol(node) = made;
     return made;
   }
 
@@ -365,14 +388,7 @@ class UnitWriter {
   UnitStepTrie trie_;
   std::vector<std::size_t> member_counts_;  // per unit
   std::vector<std::uint32_t> last_demo_;    // per unit
-  // The unit step being read: its unit, the member whose run is being read
-  // (run_behavior_ its behavior, kNoSymbol between runs), its trie node and
-  // its events.
-  std::uint32_t unit_ = 0;
-  std::uint32_t member_ = 0;
-  std::uint32_t run_behavior_ = kNoSymbol;
-  std::uint32_t node_ = UnitStepTrie::kRoot;
-  std::vector<std::uint32_t> events_;
+  std::vector<std::uint32_t> symbols_;      // the demonstration's unit steps
   UnitStep scratch_;
 };
 
@@ -410,10 +426,11 @@ std::shared_ptr<UnitLog> write_unit_log(const EventLog& log,
       // fault: say which, by its line (the file is the caller's to add).
       if (!e.where().file.empty() || e.where().line > 0) throw;
       std::string_view case_id = log.case_id(d);
-      throw InputError("demonstration " + std::to_string(d + 1) +
-                           (case_id.empty() ? "" : " (case '" + std::string(case_id) + "')") +
-                           ": the total of a repeated behavior: " + e.message(),
-                       Location{"", log.line(d), 0});
+      throw InputError(
+          "demonstration " + std::to_string(d + 1) +
+              (case_id.empty() ? "" : " (case '" + std::string(case_id) + "')") +
+              ": the total of a repeated behavior: " + e.message(),
+          Location{"", log.line(d), 0});
     }
   }
   return out;
@@ -459,7 +476,8 @@ std::vector<Membership> membership_of(const std::vector<Unit>& units,
 
 // A flat list of K-tuples as tuples, and back: sets of places and pairs.
 template <std::size_t K>
-std::vector<std::array<std::uint32_t, K>> tuples_of(const std::vector<std::uint32_t>& flat) {
+std::vector<std::array<std::uint32_t, K>> tuples_of(
+    const std::vector<std::uint32_t>& flat) {
   std::vector<std::array<std::uint32_t, K>> out(flat.size() / K);
   for (std::size_t i = 0; i < out.size(); ++i)
     std::copy_n(flat.begin() + static_cast<std::ptrdiff_t>(i * K), K, out[i].begin());
