@@ -17,6 +17,7 @@
 // without case IDs is written as before.
 #pragma once
 
+#include <compare>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
