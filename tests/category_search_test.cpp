@@ -245,30 +245,7 @@ std::size_t with_widenings(const CategoryObjects& objects,
   return count;
 }
 
-// The widenings by one step of `category` (docs/parameters.md, "Asking
-// the teacher") that could take in an object of attributes `a`: its
-// narrowed attribute taken to a's value too; an attribute of its shared ones
-// taken to its value and a's (when none is narrowed), or dropped.
-std::vector<Category> widened_by_one_step(const Category& category, const Attributes& a) {
-  std::vector<Category> out;
-  if (!category.varying.empty() && a.count(category.varying)) {
-    Category c = category;
-    c.values.push_back(a.at(category.varying));
-    out.push_back(c);
-  }
-  for (const auto& [key, value] : category.shared) {
-    Category dropped = category;
-    dropped.shared.erase(key);
-    if (category.varying.empty() && a.count(key)) {
-      Category c = dropped;
-      c.varying = key;
-      c.values = {value, a.at(key)};
-      out.push_back(c);
-    }
-    out.push_back(dropped);
-  }
-  return out;
-}
+using test::widened_by_one_step;
 
 // The attributes every one of `names` has alike.
 Attributes shared_of(const CategoryObjects& objects,

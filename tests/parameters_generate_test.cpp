@@ -24,6 +24,7 @@
 #include "precon/util/error.hpp"
 #include "precon/util/hash.hpp"
 #include "tests/cli_support.hpp"
+#include "tests/parameters_support.hpp"
 
 namespace precon {
 namespace {
@@ -525,30 +526,7 @@ TEST_F(ParametersGenerateCli, BadFlagsExitTwo) {
 // ----- Asking about a generated task (docs/learning.md, "Parameters: asking
 // the teacher"; docs/parameters.md, "Asking the teacher").
 
-// The widenings by one step of `category` that could take in an object of
-// attributes `a`, as docs/parameters.md states them: the narrowed attribute
-// taken to a's value too; an attribute of the shared ones taken to its value
-// and a's (when none is narrowed), or dropped.
-std::vector<Category> widened_by_one_step(const Category& category, const Attributes& a) {
-  std::vector<Category> out;
-  if (!category.varying.empty() && a.count(category.varying) != 0) {
-    Category c = category;
-    c.values.push_back(a.at(category.varying));
-    out.push_back(c);
-  }
-  for (const auto& [key, value] : category.shared) {
-    Category dropped = category;
-    dropped.shared.erase(key);
-    if (category.varying.empty() && a.count(key) != 0) {
-      Category c = dropped;
-      c.varying = key;
-      c.values = {value, a.at(key)};
-      out.push_back(c);
-    }
-    out.push_back(dropped);
-  }
-  return out;
-}
+using test::widened_by_one_step;
 
 // The teacher's answer about Push's item, into the task's told facts.
 void tell_push(Task& task, const std::string& object, bool fits) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "precon/task/catalogue.hpp"
+#include "precon/learn/parameters.hpp"
 #include "precon/task/parameters.hpp"
 
 namespace precon::test {
@@ -59,6 +60,33 @@ inline WorldObject object(const std::string& name, Attributes attributes) {
   o.name = name;
   o.attributes = std::move(attributes);
   return o;
+}
+
+// The widenings by one step of `category` that could take in an object of
+// attributes `a`, as docs/parameters.md ("Asking the teacher") states them:
+// its narrowed attribute taken to a's value too; an attribute of its shared
+// ones taken to its value and a's (when none is narrowed), or dropped. The
+// oracle of the tests of the category questions.
+inline std::vector<Category> widened_by_one_step(const Category& category,
+                                                 const Attributes& a) {
+  std::vector<Category> out;
+  if (!category.varying.empty() && a.count(category.varying) != 0) {
+    Category c = category;
+    c.values.push_back(a.at(category.varying));
+    out.push_back(c);
+  }
+  for (const auto& [key, value] : category.shared) {
+    Category dropped = category;
+    dropped.shared.erase(key);
+    if (category.varying.empty() && a.count(key) != 0) {
+      Category c = dropped;
+      c.varying = key;
+      c.values = {value, a.at(key)};
+      out.push_back(c);
+    }
+    out.push_back(dropped);
+  }
+  return out;
 }
 
 }  // namespace precon::test
