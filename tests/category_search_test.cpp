@@ -371,6 +371,24 @@ RC_GTEST_PROP(CategorySearch, AnAttributeSharedByChanceIsAskedAbout, ()) {
   }
 }
 
+// Four toys, two big and two small, and the two small ones taken, each
+// with all four present: "small" shared by chance if the rule is any toy.
+const CategoryObjects& big_and_small_toys() {
+  static const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
+                                       {"big_duck", {{"kind", "toy"}, {"size", "big"}}},
+                                       {"small_car", {{"kind", "toy"}, {"size", "small"}}},
+                                       {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
+  return objects;
+}
+
+CategoryEvidence the_small_toys_taken() {
+  CategoryEvidence evidence;
+  evidence.seen = {"small_duck", "small_car"};
+  evidence.worlds = {{"big_car", "big_duck", "small_car", "small_duck"}};
+  evidence.draws = {{0, 0}, {0, 1}};
+  return evidence;
+}
+
 // Values seen all small by chance, the hidden rule "any toy": the values
 // seen leave one hypothesis (a small toy), so before the widened ones there
 // was nothing to ask. Widened, "a toy that is big or small" (both sizes)
@@ -379,14 +397,8 @@ RC_GTEST_PROP(CategorySearch, AnAttributeSharedByChanceIsAskedAbout, ()) {
 // the first big toy by name is asked about. Told it fits, the category is
 // any toy, and nothing is left to ask.
 TEST(CategorySearch, AnAttributeSharedByChanceIsTheFirstQuestion) {
-  const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
-                                {"big_duck", {{"kind", "toy"}, {"size", "big"}}},
-                                {"small_car", {{"kind", "toy"}, {"size", "small"}}},
-                                {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
-  CategoryEvidence evidence;
-  evidence.seen = {"small_duck", "small_car"};
-  evidence.worlds = {{"big_car", "big_duck", "small_car", "small_duck"}};
-  evidence.draws = {{0, 0}, {0, 1}};
+  const CategoryObjects& objects = big_and_small_toys();
+  CategoryEvidence evidence = the_small_toys_taken();
   CategorySearch found = search_category(evidence, objects);
   EXPECT_EQ(found.category, (Category{{{"kind", "toy"}, {"size", "small"}}, {}, {}, {}}));
   EXPECT_EQ(found.alternatives, 0u);
@@ -406,14 +418,8 @@ TEST(CategorySearch, AnAttributeSharedByChanceIsTheFirstQuestion) {
 // Told does not fit, the widened hypothesis is out, and the category stays
 // the small toys, with nothing left to ask.
 TEST(CategorySearch, AWidenedHypothesisToldOutIsNotAskedAgain) {
-  const CategoryObjects objects{{"big_car", {{"kind", "toy"}, {"size", "big"}}},
-                                {"big_duck", {{"kind", "toy"}, {"size", "big"}}},
-                                {"small_car", {{"kind", "toy"}, {"size", "small"}}},
-                                {"small_duck", {{"kind", "toy"}, {"size", "small"}}}};
-  CategoryEvidence evidence;
-  evidence.seen = {"small_duck", "small_car"};
-  evidence.worlds = {{"big_car", "big_duck", "small_car", "small_duck"}};
-  evidence.draws = {{0, 0}, {0, 1}};
+  const CategoryObjects& objects = big_and_small_toys();
+  CategoryEvidence evidence = the_small_toys_taken();
   evidence.outside = {"big_car"};
   const CategorySearch found = search_category(evidence, objects);
   EXPECT_EQ(found.category, (Category{{{"kind", "toy"}, {"size", "small"}}, {}, {}, {}}));
