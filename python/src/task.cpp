@@ -157,14 +157,6 @@ std::shared_ptr<const Model> learn_task(const LoggedTask& task) {
   return std::make_shared<const Model>(Model::learn(std::move(copy)));
 }
 
-// The task's objects by name, ascending (what validate_told_objects reads).
-std::vector<std::string> declared_objects(const Task& header) {
-  std::vector<std::string> names;
-  for (const auto& object : header.objects) names.push_back(object.name);
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 bool has_parameters(const LoggedTask& task) {
   if (!task.parameters.empty() || !task.header.objects.empty()) return true;
   const auto& behaviors = task.header.catalogue.behaviors();
@@ -355,7 +347,7 @@ void check_told_objects(const LoggedTask& task) {
   if (!task.header.told.has_objects()) return;
   try {
     validate_told(task.header.told, task.header.catalogue);
-    validate_told_objects(task.header.told, declared_objects(task.header));
+    validate_told_objects(task.header.told, task.header.objects);
   } catch (const InputError& e) {
     throw InputError(std::string("malformed Task pickle: told facts the task refuses: ") +
                      e.what());
@@ -448,8 +440,7 @@ overlaid by the states recorded up to that step. IndexError out of range.)doc")
                 told_of(t.task.header.catalogue, preconditions, required, optional,
                         alternatives, not_alternatives, fits, does_not_fit));
             validate_told(out.task.header.told, out.task.header.catalogue);
-            validate_told_objects(out.task.header.told,
-                                  declared_objects(out.task.header));
+            validate_told_objects(out.task.header.told, out.task.header.objects);
             return out;
           },
           py::kw_only(), py::arg("preconditions") = py::none(),

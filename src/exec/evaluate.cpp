@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "learn/merge.hpp"
-#include "learn/normalize.hpp"
 #include "learn/prefix_index.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
@@ -398,13 +397,7 @@ class Blocks {
     for (std::size_t i = 0; i + 1 < cuts_.size(); ++i) {
       shards_.push_back(logged_range(model, cuts_[i], cuts_[i + 1]));
       // Without its choice evidence, read when first needed (plan_of).
-      const LoggedTask& shard = shards_.back();
-      ShardRelevance relevance{
-          shard.header,
-          shard.log.demonstration_count(),
-          demonstrations_containing(shard.log, shard.header.catalogue.behaviors().size()),
-          {}};
-      relevance_.push_back(std::move(relevance));
+      relevance_.push_back(relevance_counts_of(shards_.back()));
     }
     choices_read_.assign(shards_.size(), 0);
     std::vector<std::size_t> every(shards_.size());
@@ -432,8 +425,8 @@ class Blocks {
     }
     whole_ = assemble_shards(*all_, units_, shards, logs);
     // Kept with the model it is part of.
-    whole_unit_log_ = std::shared_ptr<const UnitLog>(
-        std::make_shared<const Model>(*whole_), &whole_->unit_log());
+    auto whole = std::make_shared<const Model>(*whole_);
+    whole_unit_log_ = std::shared_ptr<const UnitLog>(whole, &whole->unit_log());
     edge_steps_ = whole_->prefix_index().edge_steps();
     whole_statistics_ = statistics_of(every);
     whole_instances_ = std::make_shared<const InstanceLog>(

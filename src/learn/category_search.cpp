@@ -191,6 +191,33 @@ struct Scored {
   long double log_product = 0;
 };
 
+// The objects known outside the category, by number, and whether one of no
+// known attribute is.
+struct Outside {
+  std::vector<char> known;
+  bool unknown = false;
+  // Whether a hypothesis of these members is consistent: it takes in none
+  // of them.
+  [[nodiscard]] bool kept_out_by(const Members& members) const {
+    if (unknown && members.unknown) return false;
+    for (std::size_t n = 0; n < known.size(); ++n) {
+      if (known[n] != 0 && members.admitted[n] != 0) return false;
+    }
+    return true;
+  }
+};
+
+// Hypothesis `index` of these members scored: by the draws' product, or
+// for "every" (no draws to weigh) unscored.
+Scored scored(std::size_t index, Members members, const Draws& draws, bool every) {
+  Scored out{index, std::move(members), {}, 0};
+  if (!every) {
+    out.product = product_of(out.members, draws);
+    out.log_product = logarithm(out.product);
+  }
+  return out;
+}
+
 // The values the hypotheses must take in: those seen, then the told fits
 // not seen (of the objects: one of no known attribute would leave nothing
 // shared).
@@ -217,25 +244,17 @@ std::vector<std::string> members_known(const CategoryEvidence& evidence,
 // (it is there for the objects they leave out, not to weigh a set of theirs
 // again), scored as the others are.
 void add_widened(std::vector<Category>& hypotheses, std::vector<Scored>& consistent,
-                 const Numbering& numbering, const std::vector<char>& outside,
-                 bool unknown_outside, const Draws& draws, bool every) {
+                 const Numbering& numbering, const Outside& outside, const Draws& draws,
+                 bool every) {
   auto add = [&](Category widened) {
     Members members = members_of(widened, numbering);
-    bool admits_outside = unknown_outside && members.unknown;
-    for (std::size_t n = 0; n < outside.size() && !admits_outside; ++n)
-      admits_outside = outside[n] != 0 && members.admitted[n] != 0;
-    if (admits_outside) return;
+    if (!outside.kept_out_by(members)) return;
     if (std::any_of(consistent.begin(), consistent.end(), [&](const Scored& s) {
           return s.members.admitted == members.admitted;
         }))
       return;
-    Scored scored{hypotheses.size(), std::move(members), {}, 0};
-    if (!every) {
-      scored.product = product_of(scored.members, draws);
-      scored.log_product = logarithm(scored.product);
-    }
+    consistent.push_back(scored(hypotheses.size(), std::move(members), draws, every));
     hypotheses.push_back(std::move(widened));
-    consistent.push_back(std::move(scored));
   };
   // The objects' values of `key` that are not among `values`, ascending.
   auto other_values = [&](const std::string& key,
@@ -352,37 +371,29 @@ CategorySearch search_category(const CategoryEvidence& evidence,
   const Numbering numbering(objects);
   // Known outside, by number; a value seen is in the category whatever else
   // says it is outside.
-  std::vector<char> outside(numbering.attributes().size(), 0);
-  bool unknown_outside = false;
+  Outside outside;
+  outside.known.assign(numbering.attributes().size(), 0);
   for (std::size_t number : numbering.numbers(evidence.outside)) {
     if (number == kUnknown) {
-      unknown_outside = true;
+      outside.unknown = true;
     } else {
-      outside[number] = 1;
+      outside.known[number] = 1;
     }
   }
   for (const auto& value : evidence.seen) {
     if (const std::size_t number = numbering.number(value); number != kUnknown)
-      outside[number] = 0;
+      outside.known[number] = 0;
   }
   for (std::string_view value : evidence.fits) {
     if (const std::size_t number = numbering.number(value); number != kUnknown)
-      outside[number] = 0;
+      outside.known[number] = 0;
   }
   const Draws draws = evidence.every ? Draws{} : read_draws(evidence, numbering);
   std::vector<Scored> consistent;
   for (std::size_t h = 0; h < hypotheses.size(); ++h) {
     Members members = members_of(hypotheses[h], numbering);
-    bool admits_outside = unknown_outside && members.unknown;
-    for (std::size_t n = 0; n < outside.size() && !admits_outside; ++n)
-      admits_outside = outside[n] != 0 && members.admitted[n] != 0;
-    if (admits_outside) continue;
-    Scored scored{h, std::move(members), {}, 0};
-    if (!evidence.every) {
-      scored.product = product_of(scored.members, draws);
-      scored.log_product = logarithm(scored.product);
-    }
-    consistent.push_back(std::move(scored));
+    if (outside.kept_out_by(members))
+      consistent.push_back(scored(h, std::move(members), draws, evidence.every));
   }
   if (consistent.empty()) {
     found.category = hypotheses.front();
@@ -407,8 +418,7 @@ CategorySearch search_category(const CategoryEvidence& evidence,
   // Weighed by the draws' product, or for "every" by the objects present and
   // not done; choices a preference explains (no draws) weigh none of them.
   if (evidence.every || !draws.world.empty())
-    add_widened(hypotheses, consistent, numbering, outside, unknown_outside, draws,
-                evidence.every);
+    add_widened(hypotheses, consistent, numbering, outside, draws, evidence.every);
   found.ask = ask_of(hypotheses, consistent, objects);
   return found;
 }

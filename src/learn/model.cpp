@@ -228,12 +228,7 @@ const ToldFacts& Model::told() const { return state_->header.told; }
 // the constraint statistics are counted over the units.
 Model Model::with_told(ToldFacts told) const {
   validate_told(told, state_->header.catalogue);
-  if (told.has_objects()) {
-    std::vector<std::string> declared;
-    for (const auto& object : state_->header.objects) declared.push_back(object.name);
-    std::sort(declared.begin(), declared.end());
-    validate_told_objects(told, declared);
-  }
+  validate_told_objects(told, state_->header.objects);
   auto state = std::make_shared<State>();
   state->header = state_->header;
   state->header.told = std::move(told);

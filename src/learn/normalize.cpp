@@ -767,12 +767,17 @@ CompactNormalized normalize_log(const EventLog& log, const Catalogue& catalogue,
   return out;
 }
 
-ShardRelevance relevance_of(const LoggedTask& shard) {
+ShardRelevance relevance_counts_of(const LoggedTask& shard) {
   ShardRelevance out;
   out.header = shard.header;
   out.demonstrations = shard.log.demonstration_count();
   out.containing =
       demonstrations_containing(shard.log, shard.header.catalogue.behaviors().size());
+  return out;
+}
+
+ShardRelevance relevance_of(const LoggedTask& shard) {
+  ShardRelevance out = relevance_counts_of(shard);
   out.choices = shard_choices(shard, out.containing);
   return out;
 }

@@ -83,6 +83,8 @@ void check_same_task(const Task& first, const Task& second);
                                    std::span<const Catalogue* const> from);
 
 [[nodiscard]] ShardRelevance relevance_of(const LoggedTask& shard);
+// The same without its `choices` (its counts alone).
+[[nodiscard]] ShardRelevance relevance_counts_of(const LoggedTask& shard);
 // Its `choices` alone (`containing` its counts): what plan_shards reads only
 // when the plain rule removes a behavior, so that a caller who plans many
 // runs of shards may read it only then.

@@ -54,10 +54,13 @@ std::optional<std::size_t> Catalogue::index_of(std::string_view id) const {
   return it->second;
 }
 
+bool BehaviorSpec::allows(const Amount& amount) const {
+  return std::binary_search(amounts.begin(), amounts.end(), amount);
+}
+
 bool Catalogue::allows(std::string_view id, const Amount& amount) const {
   const BehaviorSpec* spec = find(id);
-  return spec != nullptr &&
-         std::binary_search(spec->amounts.begin(), spec->amounts.end(), amount);
+  return spec != nullptr && spec->allows(amount);
 }
 
 namespace {

@@ -228,8 +228,8 @@ void check_against_catalogue(const Step& step, const Catalogue& catalogue) {
         "unknown behavior '" + step.behavior + "' (the catalogue has: " + known + ")",
         step.where);
   }
-  // Catalogue::allows of the spec found (one lookup of the behavior a step).
-  if (!std::binary_search(spec->amounts.begin(), spec->amounts.end(), step.amount)) {
+  // The spec found above: one lookup of the behavior a step.
+  if (!spec->allows(step.amount)) {
     throw InputError("behavior '" + step.behavior + "' cannot do " +
                          step.amount.to_string() +
                          " in one step (allowed: " + allowed_list(*spec) + ")",
@@ -279,12 +279,15 @@ void validate(Task& task) {
     check_states(demo, objects);
   }
   validate_told(task.told, task.catalogue);
-  if (task.told.has_objects()) {
-    std::vector<std::string> declared;
-    for (const auto& object : task.objects) declared.push_back(object.name);
-    std::sort(declared.begin(), declared.end());
-    validate_told_objects(task.told, declared);
-  }
+  validate_told_objects(task.told, task.objects);
+}
+
+void validate_told_objects(const ToldFacts& told, const std::vector<WorldObject>& objects) {
+  if (!told.has_objects()) return;
+  std::vector<std::string> declared;
+  for (const auto& object : objects) declared.push_back(object.name);
+  std::sort(declared.begin(), declared.end());
+  validate_told_objects(told, declared);
 }
 
 std::optional<std::string> validate_step(const Task& task, const Step& step) {

@@ -94,6 +94,12 @@ function eq(actual, expected, what) {
   check(ok, what + (ok ? '' : `\n       expected ${JSON.stringify(expected)}\n       actual   ${JSON.stringify(actual)}`));
 }
 
+// Opens `url` in `page` and waits until the page says it is ready.
+async function loadPage(page, url) {
+  await page.goto(url);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+}
+
 // ---- precon web, started and stopped by the test ---------------------------------------
 async function startServer(task, extra = []) {
   const child = spawn(args.precon, ['web', task, '--port', '0', ...extra], { stdio: ['ignore', 'pipe', 'pipe'] });
@@ -214,8 +220,7 @@ async function scenarioRun(context, expected, name) {
     const consoleErrors = [];
     page.on('pageerror', (e) => consoleErrors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const sid = new URL(page.url()).hash.slice(1);
     check(/^s\d+$/.test(sid), `the session id is kept in the URL fragment (${page.url()})`);
     eq((await page.textContent('#task-name')).trim(), task.task, 'the task name is shown');
@@ -249,8 +254,7 @@ async function scenarioRun(context, expected, name) {
       if (count === 3) {
         // A second page on the same session sees what the first records, live.
         second = await context.newPage();
-        await second.goto(server.url.replace(/#.*$/, '') + '#' + sid);
-        await second.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+        await loadPage(second, server.url.replace(/#.*$/, '') + '#' + sid);
         eq(await timeline(second), await timeline(page), 'a second page shows the same timeline');
         await second.waitForFunction(() => document.getElementById('live').textContent === 'live', null, { timeout: 10000 }).catch(() => {});
       }
@@ -338,8 +342,7 @@ async function scenarioRun(context, expected, name) {
     eq(back.state.steps.map(stepTextOf), steps, 'the other session is unchanged');
 
     // Phone size: the page fits its width.
-    await page.goto(server.url.replace(/#.*$/, '') + '#' + sid);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url.replace(/#.*$/, '') + '#' + sid);
     await page.setViewportSize({ width: 390, height: 844 });
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     check(overflow <= 1, `the page fits a phone's width (overflow ${overflow} px)`);
@@ -361,8 +364,7 @@ async function keyboardAndLayout(context) {
   try {
     const page = await context.newPage();
     await page.setViewportSize({ width: 390, height: 844 });
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const tags = await page.$$eval('#btn-robot, #btn-helper, #btn-other, #btn-undo', (b) => b.map((x) => x.tagName));
     eq(tags, ['BUTTON', 'BUTTON', 'BUTTON', 'BUTTON'], 'the four controls are buttons');
     const order = [];
@@ -405,8 +407,7 @@ async function generalizeMistake(context) {
   try {
     const page = await context.newPage();
     await page.setViewportSize({ width: 1280, height: 800 });
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const sid = new URL(page.url()).hash.slice(1);
     // sim-6 requires Sa before E (explain: "Sa always before E (3 of 3)").
     const task = await server.api('GET', '/api/task');
@@ -457,8 +458,7 @@ async function doneWithMistakes(context) {
   try {
     const page = await context.newPage();
     await page.setViewportSize({ width: 1280, height: 800 });
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const sid = new URL(page.url()).hash.slice(1);
     let count = 0;
     for (const step of ['Bo(1)', 'T(1)', 'R(1)']) {
@@ -502,8 +502,7 @@ async function endASession(context) {
     await page.goto(server.url + '#s1');
     await page.waitForFunction(() => document.body.dataset.ready === 'true' && location.hash === '#s1', null, { timeout: 15000 });
     const second = await context.newPage();
-    await second.goto(server.url + '#s1');
-    await second.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(second, server.url + '#s1');
     let asked = '';
     page.once('dialog', (d) => { asked = d.message(); d.accept(); });
     await page.click('#end-session');
@@ -534,8 +533,7 @@ async function parametersAndWorld(context) {
     const observed = await server.api('POST', `/api/sessions/${sid}/observe`, { world: '[banana frog box shelf]' });
     eq(Object.keys(observed.world || {}), ['banana', 'box', 'frog', 'shelf'], 'observe gives the world');
     const page = await context.newPage();
-    await page.goto(server.url + '#' + sid);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url + '#' + sid);
     eq((await page.textContent('#world-line')).trim(), 'World: banana, box, frog, shelf', 'the page shows the world');
     await page.click('#btn-robot');
     if (!await waitSteps(page, 1, 'parameters: Open')) return;
@@ -595,11 +593,9 @@ async function askTheTeacher(context) {
   try {
     const page = await context.newPage();
     await page.setViewportSize({ width: 1280, height: 800 });
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const other = await context.newPage();
-    await other.goto(server.url);
-    await other.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(other, server.url);
     const first = (await server.api('GET', '/api/questions')).questions;
     eq(await page.textContent('#ask-h'), 'The robot is not sure', 'the panel is titled');
     eq(await page.evaluate(() => document.body.dataset.question), first[0].text, 'the panel shows the top question');
@@ -659,8 +655,7 @@ async function askAlternatives(context) {
   const server = await startServer(path.join(args.root, 'tests', 'data', 'sandwich.yaml'));
   try {
     const page = await context.newPage();
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const asked = (await server.api('GET', '/api/questions')).questions;
     const at = asked.findIndex((q) => q.kind === 'alternatives');
     check(at >= 0, 'the sandwich asks whether Ha and Tu are alternatives');
@@ -691,8 +686,7 @@ async function askCategory(context) {
   const server = await startServer(path.join(args.root, 'examples', 'future-work', 'blue-or-yellow-toy.yaml'));
   try {
     const page = await context.newPage();
-    await page.goto(server.url);
-    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 15000 });
+    await loadPage(page, server.url);
     const first = (await server.api('GET', '/api/questions')).questions;
     check(first.length >= 2 && first[0].kind === 'category' && first[1].kind === 'category',
       `the toys' first two questions are category questions (${first.map((q) => q.kind).join(' ')})`);

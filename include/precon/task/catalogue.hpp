@@ -26,6 +26,9 @@ struct BehaviorSpec {
   // The parameters its steps give values to, in declaration order
   // (parameters.hpp); none for a behavior of the thesis.
   std::vector<ParameterSpec> parameters{};
+
+  // Whether one step of it can do `amount` (one of `amounts`).
+  [[nodiscard]] bool allows(const Amount& amount) const;
 };
 
 class Catalogue {

@@ -45,6 +45,11 @@ struct Task {
 // (docs/formats.md, "What is checked").
 void validate(Task& task);
 
+// The told objects (fits, does_not_fit) against the task's `objects`, by
+// name, when it declares some (validate_told_objects of told.hpp): what
+// every reader of told facts checks once the objects are known.
+void validate_told_objects(const ToldFacts& told, const std::vector<WorldObject>& objects);
+
 // A step someone gives a front end to check or to record (check's STEPS and
 // --file, run --helper, serve's and the web's record, interactive), against
 // the task's catalogue as validate() checks a demonstration's steps. When

@@ -828,10 +828,7 @@ void model_file_read_told_objects(BinaryReader& r, LoggedTask& task) {
   binary_read_told_objects(r, told, "version 3");
   try {
     validate_told(told, task.header.catalogue);
-    std::vector<std::string> declared;
-    for (const auto& object : task.header.objects) declared.push_back(object.name);
-    std::sort(declared.begin(), declared.end());
-    validate_told_objects(told, declared);
+    validate_told_objects(told, task.header.objects);
   } catch (const InputError& e) {
     BinaryReader::corrupt(std::string("told facts the task refuses: ") + e.what());
   }

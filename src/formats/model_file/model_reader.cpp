@@ -1170,10 +1170,7 @@ Model read_model(const ModelText& file) {
     read_parameters(file, *parameters, logged);
   if (task.told.has_objects()) {
     validate_told(task.told, task.catalogue);
-    std::vector<std::string> declared;
-    for (const auto& object : task.objects) declared.push_back(object.name);
-    std::sort(declared.begin(), declared.end());
-    validate_told_objects(task.told, declared);
+    validate_told_objects(task.told, task.objects);
   }
   // Version 1's "learned" lists every graph branch: only learning again
   // gives them to compare.
