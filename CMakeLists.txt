@@ -91,6 +91,11 @@ function(precon_library target)
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:precon_warnings>)
+  # The fuzz targets steer by the libraries' coverage; the programs and tests
+  # of the same tree link them too (the sanitizer runtime has the hooks).
+  if(PRECON_BUILD_FUZZERS)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # The libraries follow the layers (docs/development.md, "Layers and

@@ -1,6 +1,9 @@
 # The two commands of the README: `make demo` and `make test`.
 PRESET ?= default
 BUILD_DIR ?= build
+# More cache settings for a fresh build tree's configure, e.g. CI's
+# CMAKE_ARGS=-DCMAKE_CXX_FLAGS=-Werror (a warning of g++ fails CI).
+CMAKE_ARGS ?=
 
 .PHONY: demo test test-fast build configure-demo configure-test bench bench-smoke asan clean format
 
@@ -25,12 +28,12 @@ build: configure-test
 # (and needs their packages). A tree that has them keeps them.
 configure-demo:
 	@./scripts/setup.sh demo
-	@[ -f $(BUILD_DIR)/build.ninja ] || cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=OFF -DPRECON_BUILD_BENCH=OFF
+	@[ -f $(BUILD_DIR)/build.ninja ] || cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=OFF -DPRECON_BUILD_BENCH=OFF $(CMAKE_ARGS)
 
 configure-test:
 	@./scripts/setup.sh test
 	@if [ ! -f $(BUILD_DIR)/build.ninja ] || grep -q '^PRECON_BUILD_TESTS:BOOL=OFF' $(BUILD_DIR)/CMakeCache.txt; then \
-	  cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=ON -DPRECON_BUILD_BENCH=ON; fi
+	  cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=ON -DPRECON_BUILD_BENCH=ON $(CMAKE_ARGS); fi
 
 bench: build
 	./$(BUILD_DIR)/bench/precon_bench

@@ -289,9 +289,18 @@ if(PRECON_TEST_PACKAGING)
   add_test(NAME packaging.InstalledFindPackageAndPkgConfig
            COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/installed_test.sh
                    ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
+  # The add_subdirectory test compiles precon's libraries again, unoptimized:
+  # with clang where there is one (CI's machine has it), in about half of
+  # g++'s CPU time (61 against 109 CPU-seconds; docs/development.md, "Build
+  # and test times"). What it checks, the targets add_subdirectory defines
+  # and what they link, does not depend on the compiler.
+  find_program(PRECON_SUBDIRECTORY_CXX NAMES clang++ NO_CACHE)
+  if(NOT PRECON_SUBDIRECTORY_CXX)
+    set(PRECON_SUBDIRECTORY_CXX ${CMAKE_CXX_COMPILER})
+  endif()
   add_test(NAME packaging.AddSubdirectory
            COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/subdirectory_test.sh
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+                   ${PROJECT_SOURCE_DIR} ${PRECON_SUBDIRECTORY_CXX})
   # COST (seconds, 2 cores): on a fresh build directory, which has no record
   # of the tests' times, ctest starts the longest tests first instead of
   # leaving them to run alone at the end (docs/development.md, "CI times").

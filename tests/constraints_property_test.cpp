@@ -730,14 +730,14 @@ RC_GTEST_PROP(ConstraintModel, AnInstanceLogViewShowsItsDemonstrations, ()) {
     steps += original.size();
   }
   RC_ASSERT(view.step_count() == steps);
-  RC_ASSERT_THROWS_AS(InstanceLog::subset(base, n + 1), InternalError);
+  RC_ASSERT_THROWS_AS((void)InstanceLog::subset(base, n + 1), InternalError);
   const Constraints given = Constraints::learn(model, Constraints::count(model), {},
                                                InstanceLog::subset(base, n));
   RC_ASSERT(explain_text(model, given) == explain_text(model, counted));
   RC_ASSERT(given.demonstrations().size() == n);
   if (n > 1) {
-    RC_ASSERT_THROWS_AS(Constraints::learn(model, Constraints::count(model), {},
-                                           InstanceLog::subset(base, n, 0)),
+    RC_ASSERT_THROWS_AS((void)Constraints::learn(model, Constraints::count(model), {},
+                                                 InstanceLog::subset(base, n, 0)),
                         InternalError);
   }
 }

@@ -392,7 +392,9 @@ TEST(XesImport, WellFormedXmlAsTheSpecificationSays) {
 // The text in two chunks, cut anywhere: what reading it at once gives, the
 // log or the same error at the same place.
 TEST(XesImport, TwoChunksCutAnywhereReadAsTheWholeText) {
-  for (const auto& [text, expected] : xml_cases()) {
+  for (const auto& xml_case : xml_cases()) {
+    // A name of its own: clang 14 cannot capture a structured binding (P1091).
+    const std::string& text = xml_case.first;
     std::string whole = outcome_of(text);
     for (std::size_t cut = 0; cut <= text.size(); ++cut) {
       std::string parts = outcome_of([&] {

@@ -375,7 +375,9 @@ void change_randomly(ToldFacts& t) {
       t.preconditions.push_back(random_preconditions());
       break;
     case 1:
-      t.preconditions.emplace_back(random_name(), std::vector<ToldName>{random_name()});
+      // Braces: clang 14 has no parenthesized aggregate initialization (P0960).
+      t.preconditions.emplace_back(
+          ToldPreconditions{random_name(), std::vector<ToldName>{random_name()}});
       break;
     case 2:
       t.required.push_back(random_name());
