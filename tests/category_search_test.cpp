@@ -9,6 +9,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -623,6 +624,39 @@ TEST(CategorySearch, ChoicesAPreferenceExplainsDoNotNarrow) {
   EXPECT_EQ(bowl->alternatives, 1u);
   ASSERT_TRUE(bowl->alternative);
   EXPECT_EQ(*bowl->alternative, (Category{{{"kind", "bowl"}}, "color", {"blue", "red"}, {}}));
+}
+
+// The worlds given as numbers among the objects (CategoryEvidence::
+// world_numbers, as learn_parameters gives them), an object present that is
+// not among them numbered SIZE_MAX, are the same evidence as their names:
+// the same category, alternatives and question.
+RC_GTEST_PROP(CategorySearch, NumberedWorldsAreTheirNames, ()) {
+  const CategoryObjects objects = random_objects();
+  const Category hidden = random_category();
+  const std::vector<std::string> inside = members(objects, hidden);
+  RC_PRE(!inside.empty());
+  CategoryEvidence named = random_choices(objects, inside).evidence;
+  const std::string stranger = "stranger";  // present, not among the objects
+  for (auto& world : named.worlds) {
+    if (*rc::gen::arbitrary<bool>()) world.push_back(stranger);
+  }
+  CategoryEvidence numbered = named;
+  numbered.worlds.clear();
+  for (const auto& world : named.worlds) {
+    auto& numbers = numbered.world_numbers.emplace_back();
+    for (std::string_view name : world) {
+      const auto it = objects.find(name);
+      numbers.push_back(it == objects.end() ? static_cast<std::size_t>(-1)
+                                            : static_cast<std::size_t>(
+                                                  std::distance(objects.begin(), it)));
+    }
+  }
+  const CategorySearch by_names = search_category(named, objects);
+  const CategorySearch by_numbers = search_category(numbered, objects);
+  RC_ASSERT(by_numbers.category == by_names.category);
+  RC_ASSERT(by_numbers.alternatives == by_names.alternatives);
+  RC_ASSERT(by_numbers.alternative == by_names.alternative);
+  RC_ASSERT(by_numbers.ask == by_names.ask);
 }
 
 }  // namespace

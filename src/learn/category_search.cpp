@@ -152,17 +152,25 @@ struct Draws {
 
 Draws read_draws(const CategoryEvidence& evidence, const Numbering& numbering) {
   Draws draws;
-  for (const auto& names : evidence.worlds) draws.worlds.push_back(numbering.numbers(names));
+  const bool numbered = !evidence.world_numbers.empty();
+  if (numbered) {
+    draws.worlds = evidence.world_numbers;
+  } else {
+    for (const auto& names : evidence.worlds) draws.worlds.push_back(numbering.numbers(names));
+  }
   std::vector<std::size_t> seen;  // by index into evidence.seen
   for (const auto& value : evidence.seen) seen.push_back(numbering.number(value));
   for (const auto& [world, value] : evidence.draws) {
     const auto& numbers = draws.worlds[world];
     const std::size_t taken = seen[value];
-    const auto& names = evidence.worlds[world];
-    const bool present =
-        taken != kUnknown
-            ? std::find(numbers.begin(), numbers.end(), taken) != numbers.end()
-            : std::find(names.begin(), names.end(), evidence.seen[value]) != names.end();
+    bool present = false;
+    if (taken != kUnknown) {
+      present = std::find(numbers.begin(), numbers.end(), taken) != numbers.end();
+    } else if (!numbered) {
+      const auto& names = evidence.worlds[world];
+      present =
+          std::find(names.begin(), names.end(), evidence.seen[value]) != names.end();
+    }
     draws.world.push_back(world);
     draws.absent.push_back(present ? 0 : 1);
   }

@@ -27,6 +27,14 @@ struct CategoryEvidence {
   std::vector<std::string> seen;
   // The worlds where a step gave a value: the names of the objects present.
   std::vector<std::vector<std::string_view>> worlds;
+  // Or, instead of `worlds`, the same worlds' objects by their position
+  // among the search's `objects` (SIZE_MAX for one not among them), from a
+  // caller that has them numbered already (learn_parameters' worlds are
+  // numbers): the search then reads these, without finding each name among
+  // the objects' or a view made per object present. Only when every value
+  // seen is among the objects (a value seen that is not is then in no
+  // world); otherwise `worlds`.
+  std::vector<std::vector<std::size_t>> world_numbers;
   // Each step that gave a value: its world (an index into `worlds`) and the
   // value (an index into `seen`), one chosen among the category's objects
   // present.

@@ -30,6 +30,7 @@
 #include "learn/parameter_words.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
+#include "util/short_hash.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
@@ -245,8 +246,9 @@ class Names {
     std::uint32_t id = kNone;
   };
   static constexpr std::size_t kFirstSlots = 1024;  // a power of 2
+  // The task's strings are short: perf, std::hash was a third of names_of.
   static std::uint64_t hash_of(std::string_view name) {
-    return std::hash<std::string_view>{}(name);
+    return detail::short_string_hash(name);
   }
   // The slot of `name`: its own, or the empty one where it would go.
   [[nodiscard]] std::size_t slot_of(std::string_view name, std::uint64_t hash) const {
@@ -739,6 +741,9 @@ struct Numbered {
   const Names& names;
   const Worlds& worlds;
   const Steps& steps;
+  // By name number: its position among the universe's objects (kUnknownObject
+  // for a name no object of it has), as the category search numbers them.
+  const std::vector<std::size_t>& in_universe;
 };
 
 // The objects a category is judged against: the task's declared ones, or,
@@ -771,6 +776,21 @@ ObjectTable universe_of(const Task& task, const Demos& demos) {
     }
   }
   return table;
+}
+
+constexpr std::size_t kUnknownObject = std::numeric_limits<std::size_t>::max();
+
+// Numbered::in_universe: the universe is sorted by name, as the search's
+// objects are numbered.
+std::vector<std::size_t> universe_numbers(const Names& names,
+                                          const ObjectTable& universe) {
+  std::vector<std::size_t> out(names.size(), kUnknownObject);
+  std::size_t position = 0;
+  for (const auto& entry : universe) {
+    if (const std::uint32_t id = names.id(entry.first); id != kNone) out[id] = position;
+    ++position;
+  }
+  return out;
 }
 
 const Attributes& attributes_in(const ObjectTable& table, std::string_view name) {
@@ -829,17 +849,22 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
     }
     return true;
   };
+  // The evidence's worlds by their numbers among the universe; each one's
+  // world, for their names should a value given be outside the universe.
+  std::vector<std::size_t> world_of;
+  bool outside_universe = false;
   auto evidence_world = [&](std::size_t world) {
     const std::uint64_t h = objects_hash(world);
     for (auto [it, stop] = by_objects.equal_range(h); it != stop; ++it) {
       if (same_objects(it->second.second, world)) return it->second.first;
     }
-    const std::size_t index = evidence.worlds.size();
+    const std::size_t index = evidence.world_numbers.size();
     by_objects.emplace(h, std::pair{index, world});
-    auto& objects = evidence.worlds.emplace_back();
-    objects.reserve(n.worlds.end(world) - n.worlds.first(world));
+    world_of.push_back(world);
+    auto& numbers = evidence.world_numbers.emplace_back();
+    numbers.reserve(n.worlds.end(world) - n.worlds.first(world));
     for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
-      objects.push_back(n.names.view(n.worlds.object(e)));
+      numbers.push_back(n.in_universe[n.worlds.object(e)]);
     return index;
   };
   // every: the demonstration (+ 1) in which each object was done.
@@ -854,6 +879,7 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
       if (seen_at[given] == kUnseen) {
         seen_at[given] = evidence.seen.size();
         evidence.seen.push_back(n.names.text(given));
+        outside_universe = outside_universe || n.in_universe[given] == kUnknownObject;
       }
       if (every) {
         done_in[given] = d + 1;
@@ -871,6 +897,16 @@ detail::CategoryEvidence category_evidence(const Numbered& n, std::size_t b,
       said_outside[object] = 1;
       evidence.outside.push_back(n.names.view(object));
     }
+  }
+  if (outside_universe) {
+    // The search finds such a value among the names present (a task not
+    // validated: its values are not all objects of it).
+    for (const std::size_t world : world_of) {
+      auto& objects = evidence.worlds.emplace_back();
+      for (std::uint32_t e = n.worlds.first(world); e < n.worlds.end(world); ++e)
+        objects.push_back(n.names.view(n.worlds.object(e)));
+    }
+    evidence.world_numbers.clear();
   }
   add_told(evidence, n.task, n.task.catalogue.behaviors()[b], parameter);
   return evidence;
@@ -1668,9 +1704,10 @@ ParameterModel learn(const Task& task, const Demos& demos) {
   const Names names = names_of(task, demos, tapes);
   const Worlds worlds(task, demos, names, tapes);
   const Steps steps(task, demos, tapes, worlds);
-  const Numbered numbered{task, demos, names, worlds, steps};
+  const ObjectTable universe = any_parameter ? universe_of(task, demos) : ObjectTable{};
+  const std::vector<std::size_t> in_universe = universe_numbers(names, universe);
+  const Numbered numbered{task, demos, names, worlds, steps, in_universe};
   if (any_parameter) {
-    const ObjectTable universe = universe_of(task, demos);
     for (std::size_t b = 0; b < behaviors.size(); ++b) {
       const BehaviorSpec& behavior = behaviors[b];
       for (std::size_t p = 0; p < behavior.parameters.size(); ++p) {

@@ -8,6 +8,9 @@
 
 namespace precon {
 namespace {
+// A catalogue of at most this many behaviors is searched in order (index_of).
+constexpr std::size_t kFewBehaviors = 8;
+
 void insert_sorted(std::vector<Amount>& amounts, const Amount& amount) {
   auto it = std::lower_bound(amounts.begin(), amounts.end(), amount);
   if (it == amounts.end() || *it != amount) amounts.insert(it, amount);
@@ -49,6 +52,15 @@ const BehaviorSpec* Catalogue::find(std::string_view id) const {
 }
 
 std::optional<std::size_t> Catalogue::index_of(std::string_view id) const {
+  // A catalogue of a few behaviors is searched in order: a parameterized
+  // task's reading looks each step's behavior up, and hashing its ID costs
+  // more than comparing it with a few (perf, BM_ReadAndLearnParameterized).
+  if (behaviors_.size() <= kFewBehaviors) {
+    for (std::size_t b = 0; b < behaviors_.size(); ++b) {
+      if (behaviors_[b].id == id) return b;
+    }
+    return std::nullopt;
+  }
   auto it = index_.find(id);
   if (it == index_.end()) return std::nullopt;
   return it->second;

@@ -72,6 +72,7 @@ class StepReader {
   // "2, toy=t1, distance=10". The first item is the amount unless it is an
   // argument (a name and '='); an amount alone reads as it always did.
   void read_parenthesis(Step& step) {
+    reserve_arguments(step);
     skip_space();
     Location where = here();
     std::string_view token = read_token();
@@ -94,6 +95,15 @@ class StepReader {
       fail(describe_unexpected("',' or ')' after the argument"));
     }
     ++pos_;
+  }
+
+  // Room for the arguments up to the closing parenthesis (an '=' each): the
+  // vector grown one by one moved every argument read before.
+  void reserve_arguments(Step& step) const {
+    std::size_t count = 0;
+    for (std::size_t at = pos_; at < text_.size() && text_[at] != ')'; ++at)
+      count += text_[at] == '=' ? 1 : 0;
+    if (count > 1) step.arguments.reserve(count);
   }
 
   // "name=value", spaces around it skipped.
@@ -130,14 +140,15 @@ class StepReader {
     }
     ++pos_;  // '='
     skip_space();
-    Location value_at = here();
+    const std::size_t value_begin = pos_;  // its Location made only for an error
     std::string_view value = read_token();
     if (value.empty()) fail(describe_unexpected("a value after '" + std::string(name) + "='"));
     if (!is_valid_behavior_id(value) && !Amount::parse(value)) {
+      pos_ = value_begin;
       throw InputError("invalid value '" + printable(value) + "' for '" + std::string(name) +
                            "': expected an object's name (a letter, then letters, digits "
                            "or '_') or a number (10, 0.5, 1/2)",
-                       value_at);
+                       here());
     }
     skip_space();
     return Argument{std::string(name), std::string(value), std::nullopt, where};
@@ -180,7 +191,9 @@ class StepReader {
   }
 
   std::string_view text_;
-  Location start_;
+  // The caller's: a reader lives within the call that makes it, and a copy
+  // of the file's name a step was one more string made and freed per step.
+  const Location& start_;
   std::size_t pos_ = 0;
 };
 

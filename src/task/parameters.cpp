@@ -138,10 +138,12 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
          "invalid value '" + printable(value) + "' for " + std::string(object) + "." +
              std::string(attribute) +
              ": expected letters, digits or '_ . / + -' (true, blue, 0.4, box)");
-  if (known->attributes.count(attribute) != 0)
+  // One walk of the map: where the attribute is, or goes.
+  const auto place = known->attributes.lower_bound(attribute);
+  if (place != known->attributes.end() && place->first == attribute)
     fail(0, std::string(object) + "." + std::string(attribute) +
                 " is given twice in one state");
-  known->attributes.emplace(std::string(attribute), std::string(value));
+  known->attributes.emplace_hint(place, std::string(attribute), std::string(value));
 }
 
 }  // namespace

@@ -4,8 +4,8 @@
 #include <map>
 
 #include "precon/util/error.hpp"
-#include "precon/util/hash.hpp"
 #include "task/step_reading.hpp"
+#include "util/short_hash.hpp"
 #include "util/strings.hpp"
 
 namespace precon {
@@ -47,17 +47,22 @@ const ParameterSpec* parameter_named(const BehaviorSpec& spec, std::string_view 
 class ObjectIndex {
  public:
   explicit ObjectIndex(const std::vector<WorldObject>& objects) : objects_(objects) {
+    std::size_t size = 16;
+    while (size < 2 * objects.size()) size *= 2;
+    slots_.resize(size);
     for (const auto& object : objects) {
-      if (!index_.emplace(object.name, &object).second)
+      const std::uint64_t hash = detail::short_string_hash(object.name);
+      Slot& slot = slots_[slot_of(object.name, hash)];
+      if (slot.object != nullptr)
         throw InputError("object '" + object.name + "' is declared twice", object.where);
+      slot = Slot{hash, &object};
     }
   }
   // Whether the task declares its objects (`objects:`): then every value and
   // state names one of them.
   [[nodiscard]] bool given() const { return !objects_.empty(); }
   [[nodiscard]] const WorldObject* find(std::string_view name) const {
-    auto it = index_.find(name);
-    return it == index_.end() ? nullptr : it->second;
+    return slots_[slot_of(name, detail::short_string_hash(name))].object;
   }
   [[nodiscard]] std::string unknown(std::string_view name, const char* where) const {
     std::string known;
@@ -74,9 +79,27 @@ class ObjectIndex {
   }
 
  private:
+  // An open-addressed table (linear probing, at most half full): every
+  // state's object and every object argument is looked up, and a hash map's
+  // node and division per lookup cost more than the lookup (perf,
+  // BM_ReadAndLearnParameterized).
+  struct Slot {
+    std::uint64_t hash = 0;
+    const WorldObject* object = nullptr;
+  };
+  // The slot of `name`: its own, or the empty one where it would go.
+  [[nodiscard]] std::size_t slot_of(std::string_view name, std::uint64_t hash) const {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t at = hash & mask;; at = (at + 1) & mask) {
+      const Slot& slot = slots_[at];
+      if (slot.object == nullptr || (slot.hash == hash && slot.object->name == name))
+        return at;
+    }
+  }
+
   static constexpr std::size_t kListed = 12;
   const std::vector<WorldObject>& objects_;
-  StringMap<const WorldObject*> index_;
+  std::vector<Slot> slots_;
 };
 
 void check_twice(const std::vector<Argument>& arguments) {
