@@ -1,5 +1,7 @@
 #include "precon/task/demonstration.hpp"
 
+#include <utility>
+
 #include "task/step_reading.hpp"
 #include "util/ascii.hpp"
 #include "util/strings.hpp"
@@ -78,7 +80,7 @@ class StepReader {
     std::string_view token = read_token();
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '=') {
-      step.arguments.push_back(read_argument(token, where));
+      step.arguments.push_back(read_argument(token, std::move(where)));
     } else {
       if (pos_ >= text_.size() || (text_[pos_] != ')' && text_[pos_] != ',')) {
         fail(describe_unexpected("')' to close the amount"));
@@ -118,7 +120,7 @@ class StepReader {
                            printable(name) + "'",
                        at);
     }
-    return read_argument(name, at);
+    return read_argument(name, std::move(at));
   }
 
   // The characters up to a delimiter of the parentheses' items.
@@ -131,8 +133,9 @@ class StepReader {
     return text_.substr(begin, pos_ - begin);
   }
 
-  // "name=value", the name read and pos_ at the '='.
-  Argument read_argument(std::string_view name, const Location& where) {
+  // "name=value", the name read and pos_ at the '='. `where` is moved into
+  // the argument: a copy of it was a copy of the file's name an argument.
+  Argument read_argument(std::string_view name, Location where) {
     if (!is_valid_behavior_id(name)) {
       throw InputError("invalid parameter name '" + printable(name) +
                            "': expected a letter, then letters, digits or '_'",
@@ -151,7 +154,7 @@ class StepReader {
                        here());
     }
     skip_space();
-    return Argument{std::string(name), std::string(value), std::nullopt, where};
+    return Argument{std::string(name), std::string(value), std::nullopt, std::move(where)};
   }
 
   static Amount parse_amount(std::string_view token, const Location& where) {

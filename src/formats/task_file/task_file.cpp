@@ -756,11 +756,35 @@ Task tree_task(std::string_view text, const std::string& file, TaskUse use) {
   return detail::parse_task_yaml_tree(text, file, use);
 }
 
+// task_of_yaml of a plain list's header: `plain.rest` without the empty
+// lines its items left after the last line that holds something. yaml-cpp
+// and the structure check read each of those lines (perf: a thousand of
+// them were a tenth of reading a parameterized task), and no line before
+// them moves. Should the shorter text be refused, the whole one is read,
+// so that an error is the one it always was, at the same place.
+std::optional<Task> header_of_plain(const detail::PlainDemonstrations& plain,
+                                    const std::string& file, TaskUse use,
+                                    bool header_only) {
+  const std::string_view rest = plain.rest;
+  std::string_view header = rest;
+  while (header.size() > 1 && header.back() == '\n' && header[header.size() - 2] == '\n')
+    header.remove_suffix(1);
+  if (header.size() < rest.size()) {
+    try {
+      return task_of_yaml(load_checked_yaml(header, file), header, file, use, &plain,
+                          header_only);
+    } catch (const InputError&) {
+      // Read again below, whole.
+    }
+  }
+  return task_of_yaml(load_checked_yaml(rest, file), rest, file, use, &plain, header_only);
+}
+
 }  // namespace
 
 Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use) {
   std::optional<Task> task = read_plain(text, file, [&](const auto& plain) {
-    return task_of_yaml(load_checked_yaml(plain.rest, file), plain.rest, file, use, &plain);
+    return header_of_plain(plain, file, use, false);
   });
   return task ? std::move(*task) : tree_task(text, file, use);
 }
@@ -768,9 +792,7 @@ Task parse_task_yaml(std::string_view text, const std::string& file, TaskUse use
 LoggedTask parse_logged_yaml(std::string_view text, const std::string& file) {
   std::optional<LoggedTask> logged =
       read_plain(text, file, [&](const auto& plain) -> std::optional<LoggedTask> {
-        std::optional<Task> header =
-            task_of_yaml(load_checked_yaml(plain.rest, file), plain.rest, file,
-                         TaskUse::learning, &plain, true);
+        std::optional<Task> header = header_of_plain(plain, file, TaskUse::learning, true);
         if (!header) return std::nullopt;
         LoggedTask out;
         if (declares_parameters(*header) || has_parameters(plain)) {
