@@ -1,5 +1,7 @@
 #include "precon/task/demonstration.hpp"
 
+#include <utility>
+
 #include "task/step_reading.hpp"
 #include "util/ascii.hpp"
 #include "util/strings.hpp"
@@ -72,12 +74,13 @@ class StepReader {
   // "2, toy=t1, distance=10". The first item is the amount unless it is an
   // argument (a name and '='); an amount alone reads as it always did.
   void read_parenthesis(Step& step) {
+    reserve_arguments(step);
     skip_space();
     Location where = here();
     std::string_view token = read_token();
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '=') {
-      step.arguments.push_back(read_argument(token, where));
+      step.arguments.push_back(read_argument(token, std::move(where)));
     } else {
       if (pos_ >= text_.size() || (text_[pos_] != ')' && text_[pos_] != ',')) {
         fail(describe_unexpected("')' to close the amount"));
@@ -96,6 +99,15 @@ class StepReader {
     ++pos_;
   }
 
+  // Room for the arguments up to the closing parenthesis (an '=' each): the
+  // vector grown one by one moved every argument read before.
+  void reserve_arguments(Step& step) const {
+    std::size_t count = 0;
+    for (std::size_t at = pos_; at < text_.size() && text_[at] != ')'; ++at)
+      count += text_[at] == '=' ? 1 : 0;
+    if (count > 1) step.arguments.reserve(count);
+  }
+
   // "name=value", spaces around it skipped.
   Argument read_named_argument() {
     skip_space();
@@ -108,7 +120,7 @@ class StepReader {
                            printable(name) + "'",
                        at);
     }
-    return read_argument(name, at);
+    return read_argument(name, std::move(at));
   }
 
   // The characters up to a delimiter of the parentheses' items.
@@ -121,8 +133,9 @@ class StepReader {
     return text_.substr(begin, pos_ - begin);
   }
 
-  // "name=value", the name read and pos_ at the '='.
-  Argument read_argument(std::string_view name, const Location& where) {
+  // "name=value", the name read and pos_ at the '='. `where` is moved into
+  // the argument: a copy of it was a copy of the file's name an argument.
+  Argument read_argument(std::string_view name, Location where) {
     if (!is_valid_behavior_id(name)) {
       throw InputError("invalid parameter name '" + printable(name) +
                            "': expected a letter, then letters, digits or '_'",
@@ -130,17 +143,18 @@ class StepReader {
     }
     ++pos_;  // '='
     skip_space();
-    Location value_at = here();
+    const std::size_t value_begin = pos_;  // its Location made only for an error
     std::string_view value = read_token();
     if (value.empty()) fail(describe_unexpected("a value after '" + std::string(name) + "='"));
     if (!is_valid_behavior_id(value) && !Amount::parse(value)) {
+      pos_ = value_begin;
       throw InputError("invalid value '" + printable(value) + "' for '" + std::string(name) +
                            "': expected an object's name (a letter, then letters, digits "
                            "or '_') or a number (10, 0.5, 1/2)",
-                       value_at);
+                       here());
     }
     skip_space();
-    return Argument{std::string(name), std::string(value), std::nullopt, where};
+    return Argument{std::string(name), std::string(value), std::nullopt, std::move(where)};
   }
 
   static Amount parse_amount(std::string_view token, const Location& where) {
@@ -180,7 +194,9 @@ class StepReader {
   }
 
   std::string_view text_;
-  Location start_;
+  // The caller's: a reader lives within the call that makes it, and a copy
+  // of the file's name a step was one more string made and freed per step.
+  const Location& start_;
   std::size_t pos_ = 0;
 };
 
