@@ -242,6 +242,95 @@ void expect_same_index(const PrefixIndex& got, const UnitLog& got_log,
   }
 }
 
+// The units of each of `log`'s demonstrations.
+std::vector<std::vector<UnitId>> all_units(const UnitLog& log) {
+  std::vector<std::vector<UnitId>> out;
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d)
+    out.push_back(units_of(log, d));
+  return out;
+}
+
+// The whole model's index with demonstration `left_out` subtracted (a view)
+// against the index built from the other demonstrations: array for array
+// (a step by what it names), and every answer after every prefix of `picks`
+// (demonstrations of the whole log: the one left out among them, so that
+// its own path is walked), and each prefix with one more unit.
+void expect_subtracted_is_the_others(const std::shared_ptr<const Model>& whole,
+                                     std::uint32_t left_out,
+                                     const std::vector<std::size_t>& picks) {
+  const std::size_t n = whole->demonstration_count();
+  const std::shared_ptr<const UnitLog> whole_log(whole, &whole->unit_log());
+  const std::shared_ptr<const PrefixIndex> whole_index(whole, &whole->prefix_index());
+  const std::shared_ptr<const UnitLog> view = UnitLog::view(whole_log, n - 1, left_out);
+  const PrefixIndex subtracted =
+      PrefixIndex::subtracted(whole_index, whole_index->edge_steps(), left_out, view);
+  const std::shared_ptr<const UnitLog> others =
+      kept_log(*whole_log, PrefixIndex::Subset::without(left_out));
+  const PrefixIndex built(others);
+  RC_ASSERT(subtracted.node_count() == built.node_count());
+  RC_ASSERT(&subtracted.demonstrations() == view.get());
+  expect_same_index(subtracted, *view, built, *others);
+  const std::vector<std::vector<UnitId>> demos = all_units(*view);
+  const std::vector<std::vector<UnitId>> every = all_units(*whole_log);
+  const auto units = static_cast<UnitId>(whole->units().size());
+  for (std::size_t d : picks) {
+    for (std::size_t length = 0; length <= every[d].size(); ++length) {
+      std::vector<UnitId> history(every[d].begin(),
+                                  every[d].begin() + static_cast<std::ptrdiff_t>(length));
+      expect_index_answers(subtracted, *view, demos, history);
+      history.push_back(*rc::gen::inRange<UnitId>(0, units));
+      expect_index_answers(subtracted, *view, demos, history);
+    }
+  }
+  // Walking one unit at a time, through the view's nodes and tails.
+  for (std::size_t d = 0; d < demos.size(); d += 1 + demos.size() / 8) {
+    auto at = std::optional<PrefixIndex::Cursor>(PrefixIndex::root());
+    for (UnitId unit : demos[d]) {
+      at = subtracted.step(*at, unit);
+      RC_ASSERT(at.has_value());
+    }
+    RC_ASSERT(subtracted.ends(*at) >= 1);
+    RC_ASSERT(subtracted.demonstrations_from(*at) ==
+              built.demonstrations_from(*built.find(demos[d])));
+  }
+  // A view read as a plain index: restricted further, its edge steps.
+  const std::size_t first = *rc::gen::inRange<std::size_t>(1, n);
+  expect_same_arrays(
+      subtracted.restricted(subtracted.edge_steps(), PrefixIndex::Subset::first(first),
+                            kept_log(*view, PrefixIndex::Subset::first(first))),
+      PrefixIndex(kept_log(*others, PrefixIndex::Subset::first(first))));
+}
+
+// eval's leave-one-out folds take the whole index with the left-out
+// demonstration's path subtracted, as a view: it answers every question
+// as the index of the other demonstrations does.
+RC_GTEST_PROP(PrefixIndex, ASubtractedViewAnswersAsTheIndexOfTheOthers, ()) {
+  const auto whole = std::make_shared<const Model>(
+      Model::learn(parse_task_text(*demonstrations(), "log.txt")));
+  const std::size_t n = whole->demonstration_count();
+  RC_PRE(n >= 2);
+  const auto left_out =
+      *rc::gen::inRange<std::uint32_t>(0, static_cast<std::uint32_t>(n));
+  std::vector<std::size_t> picks{left_out, left_out == 0 ? 1 : left_out - 1};
+  if (left_out + 1 < n) picks.push_back(left_out + 1);
+  picks.push_back(*rc::gen::inRange<std::size_t>(0, n));
+  expect_subtracted_is_the_others(whole, left_out, picks);
+}
+
+// One unit at several amounts: the most common step of an edge on the
+// subtracted path changes (a tie broken by the earliest), for every
+// demonstration left out.
+RC_GTEST_PROP(PrefixIndex, ASubtractedViewNamesTheOthersMostCommonStep, ()) {
+  const auto amounts = *rc::gen::container<std::vector<int>>(
+      *rc::gen::inRange<std::size_t>(2, 30), rc::gen::inRange(1, 4));
+  std::string text;
+  for (int a : amounts) text += "a(" + std::to_string(a) + ") b\n";
+  const auto whole =
+      std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+  const std::size_t n = whole->demonstration_count();
+  for (std::uint32_t d = 0; d < n; ++d) expect_subtracted_is_the_others(whole, d, {d});
+}
+
 // eval's fold as the whole model with demonstrations taken away (all but
 // one, or the first few): its unit log a view of the whole one's, its index
 // restricted over the view, its event log made when asked

@@ -427,6 +427,7 @@ class Blocks {
     // Kept with the model it is part of.
     auto whole = std::make_shared<const Model>(*whole_);
     whole_unit_log_ = std::shared_ptr<const UnitLog>(whole, &whole->unit_log());
+    whole_index_ = std::shared_ptr<const PrefixIndex>(whole, &whole->prefix_index());
     edge_steps_ = whole_->prefix_index().edge_steps();
     whole_statistics_ = statistics_of(every);
     whole_instances_ = std::make_shared<const InstanceLog>(
@@ -521,8 +522,12 @@ class Blocks {
     const std::size_t count = left_out ? n - 1 : cuts_[chosen.size()];
     std::shared_ptr<const UnitLog> log =
         UnitLog::view(whole_unit_log_, count, left_out ? *left_out : count);
+    // All but one: the whole index with its path subtracted, a view (O(its
+    // length)); the first few: a pass over the whole index.
     PrefixIndex index =
-        whole_->prefix_index().restricted(edge_steps_, subset, std::move(log));
+        left_out ? PrefixIndex::subtracted(whole_index_, edge_steps_, *left_out,
+                                           std::move(log))
+                 : whole_->prefix_index().restricted(edge_steps_, subset, std::move(log));
     auto events = [model = model_, left_out, count] {
       std::vector<std::size_t> keep;
       for (std::size_t d = 0; d < count + (left_out ? 1 : 0); ++d) {
@@ -686,6 +691,7 @@ class Blocks {
   // restricting its prefix index to a fold needs.
   std::optional<Model> whole_;
   std::shared_ptr<const UnitLog> whole_unit_log_;
+  std::shared_ptr<const PrefixIndex> whole_index_;
   PrefixIndex::EdgeSteps edge_steps_;
   // Its constraint statistics and demonstrations as instances, what a
   // fold with the same instances views.

@@ -164,7 +164,8 @@ class PrefixIndex::Builder {
     EdgeSteps& r = *record_;
     const std::vector<Walk>& walks = walks_[node.buffer];
     const std::vector<std::uint32_t>& steps = steps_[node.buffer];
-    r.first_group.resize(index_.edges_.size() + 1, static_cast<std::uint32_t>(r.step.size()));
+    r.first_group.resize(index_.edges_.size() + 1,
+                         static_cast<std::uint32_t>(r.step.size()));
     if (std::all_of(steps.begin() + begin, steps.begin() + end,
                     [&](std::uint32_t s) { return s == steps[begin]; }))
       return;
@@ -276,9 +277,11 @@ PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecke
     : log_(std::move(demonstrations)) {}
 
 PrefixIndex::Stored PrefixIndex::stored() const {
+  if (overlay_) return materialized().stored();
   Stored out{first_edge_, {}, first_end_, ending_, depth_, first_};
   out.edges.reserve(4 * edges_.size());
-  for (const Edge& e : edges_) out.edges.insert(out.edges.end(), {e.unit, e.count, e.step, e.to});
+  for (const Edge& e : edges_)
+    out.edges.insert(out.edges.end(), {e.unit, e.count, e.step, e.to});
   return out;
 }
 
@@ -340,6 +343,7 @@ std::optional<std::uint32_t> PrefixIndex::Subset::left_out() const {
 }
 
 PrefixIndex::EdgeSteps PrefixIndex::edge_steps() const {
+  if (overlay_) return materialized().edge_steps();
   PrefixIndex again(log_, Unchecked{});
   EdgeSteps out;
   Builder(*log_, again, &out).build();
@@ -400,7 +404,8 @@ std::uint32_t kept_step(const PrefixIndex::EdgeSteps& steps, std::size_t e,
                                          steps.demos.data() + steps.first_demo[g + 1]);
     const std::size_t count = subset.kept(group);
     const std::uint32_t earliest = subset.first_kept(group);
-    if (count > best_count || (count == best_count && count > 0 && earliest < best_first)) {
+    if (count > best_count ||
+        (count == best_count && count > 0 && earliest < best_first)) {
       best_count = count;
       best_first = earliest;
       best = steps.step[g];
@@ -431,6 +436,8 @@ PrefixIndex PrefixIndex::subset_shell(std::shared_ptr<const UnitLog> demonstrati
 
 PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
                                     std::shared_ptr<const UnitLog> demonstrations) const {
+  if (overlay_)
+    return materialized().restricted(steps, subset, std::move(demonstrations));
   if (steps.first_group.size() != edges_.size() + 1)
     throw InternalError("edge steps of another prefix index");
   if (std::optional<std::uint32_t> d = subset.left_out())
@@ -508,42 +515,39 @@ PrefixIndex PrefixIndex::restricted(const EdgeSteps& steps, Subset subset,
   return out;
 }
 
-PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
-                                 std::shared_ptr<const UnitLog> demonstrations) const {
+PrefixIndex::Path PrefixIndex::path_of(std::uint32_t left_out) const {
   constexpr std::uint32_t kNone = Cursor::kNoDemo;
   const Subset subset = Subset::without(left_out);
-  // Its path: the nodes it passes (the root first) and the edges into them.
-  std::vector<std::uint32_t> path{0};
-  std::vector<std::uint32_t> into{kNone};
+  Path p;
+  p.nodes.push_back(0);
+  p.into.push_back(kNone);
   const auto steps_of_it = log_->demonstration(left_out);
   for (std::size_t depth = 0; depth < steps_of_it.size(); ++depth) {
-    const auto list = edges(path.back());
+    const auto list = edges(p.nodes.back());
     const UnitId unit = log_->unit_of(steps_of_it[depth]);
     auto it = std::lower_bound(list.begin(), list.end(), unit,
                                [](const Edge& e, UnitId u) { return e.unit < u; });
     if (it == list.end() || it->unit != unit || it->count == 1) break;
-    into.push_back(first_edge_[path.back()] + static_cast<std::uint32_t>(it - list.begin()));
-    path.push_back(it->to);
+    p.into.push_back(first_edge_[p.nodes.back()] +
+                     static_cast<std::uint32_t>(it - list.begin()));
+    p.nodes.push_back(it->to);
   }
   // The first node of the path only one other demonstration shares, and
   // the nodes after it (a chain, consecutive in preorder): they go.
-  std::size_t cut = path.size();
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    if (edges_[into[i]].count == 2) {
-      cut = i;
+  p.cut = p.nodes.size();
+  for (std::size_t i = 1; i < p.nodes.size(); ++i) {
+    if (edges_[p.into[i]].count == 2) {
+      p.cut = i;
       break;
     }
   }
-  const std::uint32_t gone_from = cut < path.size() ? path[cut] : kNone;
-  const auto gone = static_cast<std::uint32_t>(path.size() - cut);
-  auto id_of = [&](std::uint32_t n) { return n < gone_from ? n : n - gone; };
   // The smallest other demonstration through each node of the path,
   // children first.
-  std::vector<std::uint32_t> first(path.size(), kNone);
-  for (std::size_t i = path.size(); i-- > 0;) {
-    const std::uint32_t n = path[i];
+  p.first.assign(p.nodes.size(), kNone);
+  for (std::size_t i = p.nodes.size(); i-- > 0;) {
+    const std::uint32_t n = p.nodes[i];
     if (first_[n] != left_out) {
-      first[i] = first_[n];
+      p.first[i] = first_[n];
       continue;
     }
     std::uint32_t f = subset.first_kept(std::span<const std::uint32_t>(
@@ -552,14 +556,28 @@ PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
       if (e.count == 1) {
         if (e.to != left_out) f = std::min(f, e.to);
       } else {
-        f = std::min(f, i + 1 < path.size() && e.to == path[i + 1] ? first[i + 1] : first_[e.to]);
+        f = std::min(f, i + 1 < p.nodes.size() && e.to == p.nodes[i + 1] ? p.first[i + 1]
+                                                                         : first_[e.to]);
       }
     }
-    first[i] = f;
+    p.first[i] = f;
   }
-  PrefixIndex out =
-      subset_shell(std::move(demonstrations), log_->demonstration_count() - 1,
-                   depth_.size() - gone);
+  return p;
+}
+
+PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
+                                 std::shared_ptr<const UnitLog> demonstrations) const {
+  constexpr std::uint32_t kNone = Cursor::kNoDemo;
+  const Subset subset = Subset::without(left_out);
+  const Path p = path_of(left_out);
+  const std::vector<std::uint32_t>& path = p.nodes;
+  const std::vector<std::uint32_t>& first = p.first;
+  const std::size_t cut = p.cut;
+  const std::uint32_t gone_from = cut < path.size() ? path[cut] : kNone;
+  const auto gone = static_cast<std::uint32_t>(path.size() - cut);
+  auto id_of = [&](std::uint32_t n) { return n < gone_from ? n : n - gone; };
+  PrefixIndex out = subset_shell(std::move(demonstrations),
+                                 log_->demonstration_count() - 1, depth_.size() - gone);
   const UnitLog& log = *out.log_;
   const SymbolMap mapped(*log_, log);
   std::size_t on_path = 0;  // path[on_path] is the next node of the path
@@ -583,14 +601,148 @@ PrefixIndex PrefixIndex::without(const EdgeSteps& steps, std::uint32_t left_out,
         const std::uint32_t d = subset.renumbered(first[cut]);
         out.edges_.push_back(Edge{e.unit, 1, log.demonstration(d)[depth_[n]], d});
       } else if (passes && on_path + 1 < cut && e.to == path[on_path + 1]) {
-        out.edges_.push_back(
-            Edge{e.unit, e.count - 1, mapped(kept_step(steps, i, e.step, subset)), id_of(e.to)});
+        out.edges_.push_back(Edge{e.unit, e.count - 1,
+                                  mapped(kept_step(steps, i, e.step, subset)),
+                                  id_of(e.to)});
       } else {
         out.edges_.push_back(Edge{e.unit, e.count, mapped(e.step), id_of(e.to)});
       }
     }
     out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
     if (passes) ++on_path;
+  }
+  return out;
+}
+
+// A subtracted() view's nodes: those the left-out demonstration passes and
+// that stay, each with its edges, ends and first demonstration as the
+// plain index without it has them (numbered as the whole index numbers
+// demonstrations and nodes).
+struct PrefixIndex::Overlay {
+  std::uint32_t left_out = 0;
+  std::uint32_t gone_from = Cursor::kNoDemo;  // the first node that goes
+  std::uint32_t gone = 0;                     // the chain of nodes from it
+  std::vector<std::uint32_t> nodes;           // ascending (a path in preorder)
+  std::vector<std::uint32_t> first;
+  std::vector<std::uint32_t> first_edge{0};
+  std::vector<Edge> edges;
+  std::vector<std::uint32_t> first_end{0};
+  std::vector<std::uint32_t> ending;
+
+  // The node's place in `nodes`, or nodes.size() when it is the whole index's.
+  [[nodiscard]] std::size_t find(std::uint32_t node) const {
+    auto it = std::lower_bound(nodes.begin(), nodes.end(), node);
+    return it != nodes.end() && *it == node ? static_cast<std::size_t>(it - nodes.begin())
+                                            : nodes.size();
+  }
+};
+
+PrefixIndex PrefixIndex::subtracted(std::shared_ptr<const PrefixIndex> whole,
+                                    const EdgeSteps& steps, std::uint32_t left_out,
+                                    std::shared_ptr<const UnitLog> demonstrations) {
+  const PrefixIndex& t = *whole;
+  if (t.overlay_) throw InternalError("a view of a prefix index view");
+  if (steps.first_group.size() != t.edges_.size() + 1)
+    throw InternalError("edge steps of another prefix index");
+  const std::size_t n = t.log_->demonstration_count();
+  if (left_out >= n || demonstrations->demonstration_count() + 1 != n ||
+      demonstrations->symbol_count() != t.log_->symbol_count())
+    throw InternalError("a subtracted prefix index over another unit log");
+  const Subset subset = Subset::without(left_out);
+  const Path p = t.path_of(left_out);
+  auto o = std::make_shared<Overlay>();
+  o->left_out = left_out;
+  if (p.cut < p.nodes.size()) o->gone_from = p.nodes[p.cut];
+  o->gone = static_cast<std::uint32_t>(p.nodes.size() - p.cut);
+  for (std::size_t i = 0; i < p.cut; ++i) {
+    const std::uint32_t node = p.nodes[i];
+    o->nodes.push_back(node);
+    o->first.push_back(p.first[i]);
+    for (std::uint32_t e = t.first_end_[node]; e < t.first_end_[node + 1]; ++e) {
+      if (t.ending_[e] != left_out) o->ending.push_back(t.ending_[e]);
+    }
+    o->first_end.push_back(static_cast<std::uint32_t>(o->ending.size()));
+    for (std::uint32_t k = t.first_edge_[node]; k < t.first_edge_[node + 1]; ++k) {
+      const Edge& e = t.edges_[k];
+      if (e.count == 1) {
+        if (e.to != left_out) o->edges.push_back(e);
+      } else if (e.to == o->gone_from) {
+        // The one other demonstration through it: its tail from here.
+        const std::uint32_t d = p.first[p.cut];
+        o->edges.push_back(Edge{e.unit, 1, t.log_->demonstration(d)[t.depth_[node]], d});
+      } else if (i + 1 < p.cut && e.to == p.nodes[i + 1]) {
+        o->edges.push_back(
+            Edge{e.unit, e.count - 1, kept_step(steps, k, e.step, subset), e.to});
+      } else {
+        o->edges.push_back(e);
+      }
+    }
+    o->first_edge.push_back(static_cast<std::uint32_t>(o->edges.size()));
+  }
+  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  out.base_ = std::move(whole);
+  out.overlay_ = std::move(o);
+  return out;
+}
+
+std::span<const PrefixIndex::Edge> PrefixIndex::edges_at(std::uint32_t node) const {
+  if (overlay_) [[unlikely]] {
+    const Overlay& o = *overlay_;
+    const std::size_t i = o.find(node);
+    if (i == o.nodes.size()) return base_->edges(node);
+    return {o.edges.data() + o.first_edge[i], o.edges.data() + o.first_edge[i + 1]};
+  }
+  return edges(node);
+}
+
+std::span<const std::uint32_t> PrefixIndex::ends_at(std::uint32_t node) const {
+  const PrefixIndex& t = tree();
+  if (overlay_) [[unlikely]] {
+    const Overlay& o = *overlay_;
+    const std::size_t i = o.find(node);
+    if (i < o.nodes.size())
+      return {o.ending.data() + o.first_end[i], o.ending.data() + o.first_end[i + 1]};
+  }
+  return {t.ending_.data() + t.first_end_[node],
+          t.ending_.data() + t.first_end_[node + 1]};
+}
+
+std::uint32_t PrefixIndex::first_at(std::uint32_t node) const {
+  if (overlay_) [[unlikely]] {
+    const Overlay& o = *overlay_;
+    const std::size_t i = o.find(node);
+    return i < o.nodes.size() ? o.first[i] : base_->first_[node];
+  }
+  return first_[node];
+}
+
+std::uint32_t PrefixIndex::number(std::uint32_t d) const {
+  if (overlay_ && d != Cursor::kNoDemo && d > overlay_->left_out) [[unlikely]]
+    return d - 1;
+  return d;
+}
+
+std::size_t PrefixIndex::node_count() const {
+  return overlay_ ? base_->depth_.size() - overlay_->gone : depth_.size();
+}
+
+PrefixIndex PrefixIndex::materialized() const {
+  if (!overlay_) return *this;
+  const PrefixIndex& t = *base_;
+  const Overlay& o = *overlay_;
+  auto id_of = [&](std::uint32_t n) { return n < o.gone_from ? n : n - o.gone; };
+  PrefixIndex out = t.subset_shell(log_, log_->demonstration_count(), node_count());
+  for (std::uint32_t n = 0; n < t.depth_.size(); ++n) {
+    if (n >= o.gone_from && n < o.gone_from + o.gone) continue;
+    out.depth_.push_back(t.depth_[n]);
+    out.first_.push_back(number(first_at(n)));
+    for (std::uint32_t d : ends_at(n)) out.ending_.push_back(number(d));
+    out.first_end_.push_back(static_cast<std::uint32_t>(out.ending_.size()));
+    for (const Edge& e : edges_at(n)) {
+      out.edges_.push_back(e.count == 1 ? Edge{e.unit, 1, e.step, number(e.to)}
+                                        : Edge{e.unit, e.count, e.step, id_of(e.to)});
+    }
+    out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
   }
   return out;
 }
@@ -603,7 +755,8 @@ namespace {
 
 // Marks demonstration d as placed by the index: each exactly once.
 void place(std::vector<char>& placed, std::uint32_t d) {
-  if (d >= placed.size() || placed[d] != 0) bad_index("a demonstration placed twice or unknown");
+  if (d >= placed.size() || placed[d] != 0)
+    bad_index("a demonstration placed twice or unknown");
   placed[d] = 1;
 }
 
@@ -619,7 +772,8 @@ void PrefixIndex::check_structure() const {
   if (first_edge_.size() != nodes + 1 || first_end_.size() != nodes + 1 ||
       first_.size() != nodes)
     bad_index("one entry per node expected");
-  auto ascending_from_zero = [](const std::vector<std::uint32_t>& starts, std::size_t end) {
+  auto ascending_from_zero = [](const std::vector<std::uint32_t>& starts,
+                                std::size_t end) {
     return starts.front() == 0 && starts.back() == end &&
            std::is_sorted(starts.begin(), starts.end());
   };
@@ -635,7 +789,8 @@ void PrefixIndex::check_structure() const {
     const std::uint32_t depth = depth_[n];
     if (first_[n] >= demos && !(demos == 0 && first_[n] == Cursor::kNoDemo))
       bad_index("a node's first demonstration");
-    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e) place(placed, ending_[e]);
+    for (std::uint32_t e = first_end_[n]; e < first_end_[n + 1]; ++e)
+      place(placed, ending_[e]);
     std::size_t total = first_end_[n + 1] - first_end_[n];
     const Edge* previous = nullptr;
     for (const Edge& e : edges(static_cast<std::uint32_t>(n))) {
@@ -670,11 +825,11 @@ std::optional<PrefixIndex::Cursor> PrefixIndex::step(Cursor at, UnitId unit) con
     if (at.pos >= rest.size() || log_->unit_of(rest[at.pos]) != unit) return std::nullopt;
     return Cursor{0, at.demo, at.pos + 1};
   }
-  auto list = edges(at.node);
+  auto list = edges_at(at.node);
   auto it = std::lower_bound(list.begin(), list.end(), unit,
                              [](const Edge& e, UnitId u) { return e.unit < u; });
   if (it == list.end() || it->unit != unit) return std::nullopt;
-  if (it->count == 1) return Cursor{0, it->to, depth_[at.node] + 1};
+  if (it->count == 1) return Cursor{0, number(it->to), tree().depth_[at.node] + 1};
   return Cursor{it->to};
 }
 
@@ -697,7 +852,8 @@ std::vector<PrefixEdge> PrefixIndex::next(Cursor at) const {
       out.push_back(PrefixEdge{log_->unit_of(rest[at.pos]), 1, rest[at.pos]});
     return out;
   }
-  for (const Edge& e : edges(at.node)) out.push_back(PrefixEdge{e.unit, e.count, e.step});
+  for (const Edge& e : edges_at(at.node))
+    out.push_back(PrefixEdge{e.unit, e.count, e.step});
   return out;
 }
 
@@ -705,7 +861,7 @@ std::size_t PrefixIndex::ends(Cursor at) const {
   if (at.demo != Cursor::kNoDemo) {
     return at.pos == log_->demonstration(at.demo).size() ? 1 : 0;
   }
-  return first_end_[at.node + 1] - first_end_[at.node];
+  return ends_at(at.node).size();
 }
 
 namespace {
@@ -739,11 +895,10 @@ std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
   while (!pending.empty()) {
     std::uint32_t node = pending.back();
     pending.pop_back();
-    out.insert(out.end(), ending_.begin() + first_end_[node],
-               ending_.begin() + first_end_[node + 1]);
-    for (const Edge& e : edges(node)) {
+    for (std::uint32_t d : ends_at(node)) out.push_back(number(d));
+    for (const Edge& e : edges_at(node)) {
       if (e.count == 1) {
-        out.push_back(e.to);
+        out.push_back(number(e.to));
       } else {
         pending.push_back(e.to);
       }
@@ -754,8 +909,8 @@ std::vector<std::size_t> PrefixIndex::demonstrations_from(Cursor at) const {
 
 std::size_t PrefixIndex::count(Cursor at) const {
   if (at.demo != Cursor::kNoDemo) return 1;
-  std::size_t n = first_end_[at.node + 1] - first_end_[at.node];
-  for (const Edge& e : edges(at.node)) n += e.count;
+  std::size_t n = ends_at(at.node).size();
+  for (const Edge& e : edges_at(at.node)) n += e.count;
   return n;
 }
 
@@ -769,17 +924,19 @@ std::vector<std::size_t> PrefixIndex::first_demonstrations(Cursor at,
   }
   // Best first, smallest demonstration first: a candidate is a node (keyed
   // by the first demonstration through it), a single demonstration (a tail),
-  // or the demonstrations ending at a node from ending_[at] on (ascending).
-  // Only the nodes on the way to the first `limit` are opened, each once.
+  // or the demonstrations ending at a node from its `at`th end on
+  // (ascending). Only the nodes on the way to the first `limit` are opened,
+  // each once.
   enum class Kind : std::uint8_t { node, demo, ends };
   struct Candidate {
     std::uint32_t key;  // the smallest demonstration it stands for
     Kind kind;
-    std::uint32_t at;   // the node, or the index into ending_
-    std::uint32_t end;  // for ends: the node's last index + 1
+    std::uint32_t node;  // the node (node, ends)
+    std::uint32_t at;    // for ends: the place among the node's ends
   };
   auto later = [](const Candidate& a, const Candidate& b) { return a.key > b.key; };
-  std::vector<Candidate> heap{Candidate{first_[at.node], Kind::node, at.node, 0}};
+  std::vector<Candidate> heap{
+      Candidate{number(first_at(at.node)), Kind::node, at.node, 0}};
   while (!heap.empty() && out.size() < limit) {
     std::pop_heap(heap.begin(), heap.end(), later);
     Candidate c = heap.back();
@@ -792,19 +949,19 @@ std::vector<std::size_t> PrefixIndex::first_demonstrations(Cursor at,
       case Kind::demo:
         out.push_back(c.key);
         break;
-      case Kind::ends:
+      case Kind::ends: {
         out.push_back(c.key);
-        if (c.at + 1 < c.end)
-          push(Candidate{ending_[c.at + 1], Kind::ends, c.at + 1, c.end});
+        const auto ends = ends_at(c.node);
+        if (c.at + 1 < ends.size())
+          push(Candidate{number(ends[c.at + 1]), Kind::ends, c.node, c.at + 1});
         break;
+      }
       case Kind::node:
-        if (first_end_[c.at] < first_end_[c.at + 1]) {
-          push(Candidate{ending_[first_end_[c.at]], Kind::ends, first_end_[c.at],
-                         first_end_[c.at + 1]});
-        }
-        for (const Edge& e : edges(c.at)) {
-          push(e.count == 1 ? Candidate{e.to, Kind::demo, 0, 0}
-                            : Candidate{first_[e.to], Kind::node, e.to, 0});
+        if (const auto ends = ends_at(c.node); !ends.empty())
+          push(Candidate{number(ends.front()), Kind::ends, c.node, 0});
+        for (const Edge& e : edges_at(c.node)) {
+          push(e.count == 1 ? Candidate{number(e.to), Kind::demo, 0, 0}
+                            : Candidate{number(first_at(e.to)), Kind::node, e.to, 0});
         }
         break;
     }

@@ -64,7 +64,7 @@ class PrefixIndex {
                                                               std::size_t limit) const;
   [[nodiscard]] const UnitLog& demonstrations() const { return *log_; }
   // Nodes (shared prefixes) in the tree.
-  [[nodiscard]] std::size_t node_count() const { return depth_.size(); }
+  [[nodiscard]] std::size_t node_count() const;
 
   // The index's arrays as a binary model file stores them (docs/formats.md,
   // "Binary model file"): per node its first edge, first end, depth and first
@@ -100,7 +100,8 @@ class PrefixIndex {
     // Of ascending demonstration numbers: how many are kept, and the first
     // kept one (Cursor::kNoDemo for none).
     [[nodiscard]] std::size_t kept(std::span<const std::uint32_t> ascending) const;
-    [[nodiscard]] std::uint32_t first_kept(std::span<const std::uint32_t> ascending) const;
+    [[nodiscard]] std::uint32_t first_kept(
+        std::span<const std::uint32_t> ascending) const;
     // The demonstration left out, for all but one.
     [[nodiscard]] std::optional<std::uint32_t> left_out() const;
 
@@ -130,8 +131,23 @@ class PrefixIndex {
   // demonstrations share it, the counts are the kept ones, and a node's
   // subtree kept by one demonstration becomes its tail. Equal to
   // PrefixIndex(demonstrations) in every array. `steps` is edge_steps().
-  [[nodiscard]] PrefixIndex restricted(const EdgeSteps& steps, Subset subset,
-                                       std::shared_ptr<const UnitLog> demonstrations) const;
+  [[nodiscard]] PrefixIndex restricted(
+      const EdgeSteps& steps, Subset subset,
+      std::shared_ptr<const UnitLog> demonstrations) const;
+  // restricted(steps, Subset::without(left_out), demonstrations) as a view
+  // of `whole` (no view itself) rather than a copy: only the nodes that
+  // `left_out` passes differ (their counts one less, the first one that only
+  // one other demonstration shares becoming that one's tail, the chain
+  // below it gone), so those few are kept beside `whole` and every other
+  // node is read from it, its demonstrations after `left_out` numbered one
+  // lower. O(the length of its path), not a pass over the index (eval's
+  // leave-one-out folds). `demonstrations` is UnitLog::view(whole's log,
+  // n - 1, left_out). Every answer is restricted()'s; a cursor of the view
+  // is for the view only. stored(), edge_steps() and restricted() of a view
+  // read it as a plain index first (a pass over it).
+  [[nodiscard]] static PrefixIndex subtracted(
+      std::shared_ptr<const PrefixIndex> whole, const EdgeSteps& steps,
+      std::uint32_t left_out, std::shared_ptr<const UnitLog> demonstrations);
 
  private:
   // An edge to a node when count >= 2; with count 1 it starts the tail of
@@ -161,6 +177,32 @@ class PrefixIndex {
     return {edges_.data() + first_edge_[node], edges_.data() + first_edge_[node + 1]};
   }
 
+  // What a demonstration's path through the index is, for taking it away:
+  // the nodes it passes (the root first), the edges into them, where the
+  // nodes that go begin (the first only one other demonstration shares;
+  // path.size() for none), and the smallest other demonstration through
+  // each node of the path.
+  struct Path {
+    std::vector<std::uint32_t> nodes;
+    std::vector<std::uint32_t> into;
+    std::size_t cut = 0;
+    std::vector<std::uint32_t> first;
+  };
+  [[nodiscard]] Path path_of(std::uint32_t left_out) const;
+
+  // A subtracted() view's own nodes (defined in prefix_index.cpp).
+  struct Overlay;
+  // The walks read a node through these, the overlay's where it has the
+  // node, so that a view answers as its plain index would; numbers are
+  // the whole index's (number() renumbers a demonstration for the view).
+  [[nodiscard]] const PrefixIndex& tree() const { return base_ ? *base_ : *this; }
+  [[nodiscard]] std::span<const Edge> edges_at(std::uint32_t node) const;
+  [[nodiscard]] std::span<const std::uint32_t> ends_at(std::uint32_t node) const;
+  [[nodiscard]] std::uint32_t first_at(std::uint32_t node) const;
+  [[nodiscard]] std::uint32_t number(std::uint32_t d) const;
+  // A view as the plain index it stands for.
+  [[nodiscard]] PrefixIndex materialized() const;
+
   std::shared_ptr<const UnitLog> log_;
   std::vector<std::uint32_t>
       first_edge_;           // node n's edges: [first_edge_[n], first_edge_[n+1])
@@ -172,6 +214,10 @@ class PrefixIndex {
   // Per node: the first (smallest) demonstration through it, which orders
   // the search of first_demonstrations.
   std::vector<std::uint32_t> first_;
+  // For a subtracted() view: the whole index it reads and its own nodes
+  // (the arrays above then empty).
+  std::shared_ptr<const PrefixIndex> base_;
+  std::shared_ptr<const Overlay> overlay_;
 };
 
 }  // namespace precon
