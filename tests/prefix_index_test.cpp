@@ -331,6 +331,75 @@ RC_GTEST_PROP(PrefixIndex, ASubtractedViewNamesTheOthersMostCommonStep, ()) {
   for (std::uint32_t d = 0; d < n; ++d) expect_subtracted_is_the_others(whole, d, {d});
 }
 
+// eval's learning curve takes the index of the first few demonstrations as
+// a view of the whole one, grown by adding them in order: at each size it
+// answers as the index built from them, and reads as it array for array.
+RC_GTEST_PROP(PrefixIndex, TheFirstFewAddedInOrderAnswerAsTheirIndex, ()) {
+  const auto whole = std::make_shared<const Model>(
+      Model::learn(parse_task_text(*demonstrations(), "log.txt")));
+  const std::size_t n = whole->demonstration_count();
+  const std::shared_ptr<const UnitLog> whole_log(whole, &whole->unit_log());
+  const std::shared_ptr<const PrefixIndex> whole_index(whole, &whole->prefix_index());
+  const auto steps =
+      std::make_shared<const PrefixIndex::EdgeSteps>(whole_index->edge_steps());
+  PrefixIndex::FirstFew first_few(whole_index, steps);
+  auto sizes = *rc::gen::container<std::vector<std::size_t>>(
+      *rc::gen::inRange<std::size_t>(1, 6), rc::gen::inRange<std::size_t>(1, n + 1));
+  std::sort(sizes.begin(), sizes.end());
+  const auto units = static_cast<UnitId>(whole->units().size());
+  for (std::size_t count : sizes) {
+    first_few.add_up_to(count);
+    RC_ASSERT(first_few.added() == count);
+    const std::shared_ptr<const UnitLog> view = UnitLog::view(whole_log, count, count);
+    const PrefixIndex index = first_few.index(view);
+    const std::shared_ptr<const UnitLog> kept =
+        kept_log(*whole_log, PrefixIndex::Subset::first(count));
+    const PrefixIndex built(kept);
+    RC_ASSERT(index.node_count() == built.node_count());
+    expect_same_index(index, *view, built, *kept);
+    const std::vector<std::vector<UnitId>> demos = all_units(*view);
+    const std::vector<std::vector<UnitId>> every = all_units(*whole_log);
+    // Prefixes of kept demonstrations and of later ones (which may part
+    // from every kept one anywhere).
+    for (std::size_t d : {std::size_t{0}, count - 1, count < n ? count : count - 1,
+                          *rc::gen::inRange<std::size_t>(0, n)}) {
+      for (std::size_t length = 0; length <= every[d].size(); ++length) {
+        std::vector<UnitId> history(
+            every[d].begin(), every[d].begin() + static_cast<std::ptrdiff_t>(length));
+        expect_index_answers(index, *view, demos, history);
+        history.push_back(*rc::gen::inRange<UnitId>(0, units));
+        expect_index_answers(index, *view, demos, history);
+      }
+    }
+  }
+}
+
+// The same over one unit at several amounts, every size in turn: an edge's
+// most common step among the first few changes as they grow.
+RC_GTEST_PROP(PrefixIndex, TheFirstFewNameTheirMostCommonStep, ()) {
+  const auto amounts = *rc::gen::container<std::vector<int>>(
+      *rc::gen::inRange<std::size_t>(2, 30), rc::gen::inRange(1, 4));
+  std::string text;
+  for (int a : amounts) text += "a(" + std::to_string(a) + ") b\n";
+  const auto whole =
+      std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+  const std::shared_ptr<const UnitLog> whole_log(whole, &whole->unit_log());
+  const std::shared_ptr<const PrefixIndex> whole_index(whole, &whole->prefix_index());
+  PrefixIndex::FirstFew first_few(
+      whole_index,
+      std::make_shared<const PrefixIndex::EdgeSteps>(whole_index->edge_steps()));
+  for (std::size_t count = 1; count <= whole->demonstration_count(); ++count) {
+    first_few.add_up_to(count);
+    const std::shared_ptr<const UnitLog> view = UnitLog::view(whole_log, count, count);
+    const std::shared_ptr<const UnitLog> kept =
+        kept_log(*whole_log, PrefixIndex::Subset::first(count));
+    expect_same_index(first_few.index(view), *view, PrefixIndex(kept), *kept);
+    const PrefixIndex index = first_few.index(view);
+    expect_index_answers(index, *view, all_units(*view), {});
+    expect_index_answers(index, *view, all_units(*view), units_of(*view, 0));
+  }
+}
+
 // eval's fold as the whole model with demonstrations taken away (all but
 // one, or the first few): its unit log a view of the whole one's, its index
 // restricted over the view, its event log made when asked

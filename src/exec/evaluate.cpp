@@ -392,8 +392,10 @@ class Blocks {
  public:
   // `cuts`: increasing, the first 0 and the last the number of
   // demonstrations; block i is [cuts[i], cuts[i+1]).
-  Blocks(const Model& model, std::vector<std::size_t> cuts)
-      : model_(model), cuts_(std::move(cuts)) {
+  // `model` is the model of all the demonstrations (`shared`, shared).
+  Blocks(const std::shared_ptr<const Model>& shared, std::vector<std::size_t> cuts)
+      : model_(*shared), cuts_(std::move(cuts)) {
+    const Model& model = model_;
     for (std::size_t i = 0; i + 1 < cuts_.size(); ++i) {
       shards_.push_back(logged_range(model, cuts_[i], cuts_[i + 1]));
       // Without its choice evidence, read when first needed (plan_of).
@@ -417,21 +419,29 @@ class Blocks {
       block_models_.push_back(assemble_shards(*all_, units_, shard, log));
       statistics_.push_back(Constraints::count(block_models_.back()));
     }
-    std::vector<const LoggedTask*> shards;
-    std::vector<const ShardUnitLog*> logs;
-    for (std::size_t b = 0; b < shards_.size(); ++b) {
-      shards.push_back(&shards_[b]);
-      logs.push_back(&unit_logs_[b]);
+    // All the blocks with those units: the model itself when it has them
+    // (assembling the blocks is learning their demonstrations), assembled
+    // from them otherwise.
+    std::shared_ptr<const Model> whole = shared;
+    if (!same_units(model.units(), units_) ||
+        removed_behaviors(model.removed()) != removed_behaviors(all_->removed)) {
+      std::vector<const LoggedTask*> shards;
+      std::vector<const ShardUnitLog*> logs;
+      for (std::size_t b = 0; b < shards_.size(); ++b) {
+        shards.push_back(&shards_[b]);
+        logs.push_back(&unit_logs_[b]);
+      }
+      whole = std::make_shared<const Model>(assemble_shards(*all_, units_, shards, logs));
     }
-    whole_ = assemble_shards(*all_, units_, shards, logs);
-    // Kept with the model it is part of.
-    auto whole = std::make_shared<const Model>(*whole_);
+    // Kept with the model they are part of.
     whole_unit_log_ = std::shared_ptr<const UnitLog>(whole, &whole->unit_log());
     whole_index_ = std::shared_ptr<const PrefixIndex>(whole, &whole->prefix_index());
-    edge_steps_ = whole_->prefix_index().edge_steps();
+    edge_steps_ =
+        std::make_shared<const PrefixIndex::EdgeSteps>(whole_index_->edge_steps());
+    first_few_.emplace(whole_index_, edge_steps_);
     whole_statistics_ = statistics_of(every);
     whole_instances_ = std::make_shared<const InstanceLog>(
-        Constraints::learn(*whole_, whole_statistics_, {}).demonstrations());
+        Constraints::learn(*whole, whole_statistics_, {}).demonstrations());
   }
 
   // The block that starts at demonstration d.
@@ -522,12 +532,19 @@ class Blocks {
     const std::size_t count = left_out ? n - 1 : cuts_[chosen.size()];
     std::shared_ptr<const UnitLog> log =
         UnitLog::view(whole_unit_log_, count, left_out ? *left_out : count);
-    // All but one: the whole index with its path subtracted, a view (O(its
-    // length)); the first few: a pass over the whole index.
-    PrefixIndex index =
-        left_out ? PrefixIndex::subtracted(whole_index_, edge_steps_, *left_out,
-                                           std::move(log))
-                 : whole_->prefix_index().restricted(edge_steps_, subset, std::move(log));
+    // Both views of the whole index: all but one, its path subtracted
+    // (O(its length)); the first few, the curve's demonstrations added in
+    // order since the last point (O(their paths)), a pass over the whole
+    // index only if a point came out of order.
+    PrefixIndex index = [&] {
+      if (left_out)
+        return PrefixIndex::subtracted(whole_index_, *edge_steps_, *left_out,
+                                       std::move(log));
+      if (count < first_few_->added())
+        return whole_index_->restricted(*edge_steps_, subset, std::move(log));
+      first_few_->add_up_to(count);
+      return first_few_->index(std::move(log));
+    }();
     auto events = [model = model_, left_out, count] {
       std::vector<std::size_t> keep;
       for (std::size_t d = 0; d < count + (left_out ? 1 : 0); ++d) {
@@ -689,10 +706,11 @@ class Blocks {
   std::vector<ConstraintStatistics> statistics_;
   // All the blocks with those units (the model's normalization), and what
   // restricting its prefix index to a fold needs.
-  std::optional<Model> whole_;
   std::shared_ptr<const UnitLog> whole_unit_log_;
   std::shared_ptr<const PrefixIndex> whole_index_;
-  PrefixIndex::EdgeSteps edge_steps_;
+  std::shared_ptr<const PrefixIndex::EdgeSteps> edge_steps_;
+  // The curve's folds, the first few demonstrations, added in order.
+  mutable std::optional<PrefixIndex::FirstFew> first_few_;
   // Its constraint statistics and demonstrations as instances, what a
   // fold with the same instances views.
   ConstraintStatistics whole_statistics_;
@@ -783,7 +801,7 @@ std::vector<std::size_t> later(std::size_t total, std::size_t n, std::size_t lim
 class Evaluation {
  public:
   Evaluation(LearnedTask& learned, const EvaluateOptions& options)
-      : model_(learned.model()), options_(options) {
+      : shared_(learned.shared_model()), model_(*shared_), options_(options) {
     report_.demonstrations = model_.demonstration_count();
     report_.constraints =
         count_constraints(learned.model(), *learned.constraints(options.constraints));
@@ -795,7 +813,7 @@ class Evaluation {
     std::vector<std::size_t> sizes = curve_sizes(n, options_.max_curve_points);
     total_ = held.size() + sizes.size();
     tick();
-    blocks_.emplace(model_, cuts_for(n, held, sizes));
+    blocks_.emplace(shared_, cuts_for(n, held, sizes));
     for (std::size_t d : held) leave_out(d);
     for (Mode mode : {Mode::imitate, Mode::generalize})
       report_.modes[mode] = summarize(report_.held_out, mode);
@@ -874,6 +892,7 @@ class Evaluation {
     }
   }
 
+  std::shared_ptr<const Model> shared_;
   const Model& model_;
   const EvaluateOptions& options_;
   std::optional<Blocks> blocks_;

@@ -628,6 +628,13 @@ struct PrefixIndex::Overlay {
   std::vector<Edge> edges;
   std::vector<std::uint32_t> first_end{0};
   std::vector<std::uint32_t> ending;
+  // A FirstFew view: the demonstrations kept are the first `count`, and
+  // `kept` says how many of them pass each node of the whole index.
+  bool first_few = false;
+  std::uint32_t count = 0;
+  std::vector<std::uint32_t> kept;
+  std::shared_ptr<const EdgeSteps> steps;
+  std::size_t node_count = 0;
 
   // The node's place in `nodes`, or nodes.size() when it is the whole index's.
   [[nodiscard]] std::size_t find(std::uint32_t node) const {
@@ -685,31 +692,115 @@ PrefixIndex PrefixIndex::subtracted(std::shared_ptr<const PrefixIndex> whole,
   return out;
 }
 
-std::span<const PrefixIndex::Edge> PrefixIndex::edges_at(std::uint32_t node) const {
-  if (overlay_) [[unlikely]] {
-    const Overlay& o = *overlay_;
-    const std::size_t i = o.find(node);
-    if (i == o.nodes.size()) return base_->edges(node);
-    return {o.edges.data() + o.first_edge[i], o.edges.data() + o.first_edge[i + 1]};
+PrefixIndex::FirstFew::FirstFew(std::shared_ptr<const PrefixIndex> whole,
+                                std::shared_ptr<const EdgeSteps> steps)
+    : whole_(std::move(whole)), steps_(std::move(steps)) {
+  if (whole_->overlay_) throw InternalError("the first few of a prefix index view");
+  if (steps_->first_group.size() != whole_->edges_.size() + 1)
+    throw InternalError("edge steps of another prefix index");
+  kept_.assign(whole_->depth_.size(), 0);
+}
+
+void PrefixIndex::FirstFew::add_up_to(std::size_t count) {
+  const PrefixIndex& t = *whole_;
+  if (count < added_ || count > t.log_->demonstration_count())
+    throw InternalError("the first few demonstrations added out of order");
+  for (; added_ < count; ++added_) {
+    // Down its path: the nodes it passes, until its tail or its end.
+    ++kept_[0];
+    std::uint32_t node = 0;
+    for (std::uint32_t s : t.log_->demonstration(added_)) {
+      const auto list = t.edges(node);
+      const UnitId unit = t.log_->unit_of(s);
+      auto it = std::lower_bound(list.begin(), list.end(), unit,
+                                 [](const Edge& e, UnitId u) { return e.unit < u; });
+      if (it == list.end() || it->unit != unit)
+        throw InternalError("a demonstration the prefix index does not have");
+      if (it->count == 1) break;
+      node = it->to;
+      if (++kept_[node] == 2) ++nodes_;
+    }
   }
-  return edges(node);
+}
+
+PrefixIndex PrefixIndex::FirstFew::index(
+    std::shared_ptr<const UnitLog> demonstrations) const {
+  if (demonstrations->demonstration_count() != added_ ||
+      demonstrations->symbol_count() != whole_->log_->symbol_count())
+    throw InternalError("the first few demonstrations over another unit log");
+  auto o = std::make_shared<Overlay>();
+  o->left_out = Cursor::kNoDemo;  // none: the numbers stay
+  o->first_few = true;
+  o->count = static_cast<std::uint32_t>(added_);
+  o->kept = kept_;
+  o->steps = steps_;
+  o->node_count = nodes_;
+  PrefixIndex out(std::move(demonstrations), Unchecked{});
+  out.base_ = whole_;
+  out.overlay_ = std::move(o);
+  return out;
+}
+
+PrefixIndex::EdgeList PrefixIndex::edges_at(std::uint32_t node) const {
+  if (!overlay_) [[likely]]
+    return EdgeList(edges(node));
+  const Overlay& o = *overlay_;
+  const PrefixIndex& t = *base_;
+  if (!o.first_few) {
+    const std::size_t i = o.find(node);
+    if (i == o.nodes.size()) return EdgeList(t.edges(node));
+    return EdgeList(std::span<const Edge>(o.edges.data() + o.first_edge[i],
+                                          o.edges.data() + o.first_edge[i + 1]));
+  }
+  // The first `count` only: a tail of another goes, a child node passed by
+  // one of them becomes its tail (the smallest through it), and a node's
+  // count and most common step are theirs.
+  const Subset subset = Subset::first(o.count);
+  std::vector<Edge> out;
+  for (std::uint32_t k = t.first_edge_[node]; k < t.first_edge_[node + 1]; ++k) {
+    const Edge& e = t.edges_[k];
+    if (e.count == 1) {
+      if (e.to < o.count) out.push_back(e);
+      continue;
+    }
+    const std::uint32_t kept = o.kept[e.to];
+    if (kept == 1) {
+      const std::uint32_t d = t.first_[e.to];
+      out.push_back(Edge{e.unit, 1, t.log_->demonstration(d)[t.depth_[node]], d});
+    } else if (kept >= 2) {
+      out.push_back(Edge{e.unit, kept, kept_step(*o.steps, k, e.step, subset), e.to});
+    }
+  }
+  return EdgeList(std::move(out));
+}
+
+bool PrefixIndex::has_node(std::uint32_t node) const {
+  if (!overlay_) return node < depth_.size();
+  const Overlay& o = *overlay_;
+  if (o.first_few) return node == 0 || o.kept[node] >= 2;
+  return node < o.gone_from || node >= o.gone_from + o.gone;
 }
 
 std::span<const std::uint32_t> PrefixIndex::ends_at(std::uint32_t node) const {
   const PrefixIndex& t = tree();
+  std::span<const std::uint32_t> all(t.ending_.data() + t.first_end_[node],
+                                     t.ending_.data() + t.first_end_[node + 1]);
   if (overlay_) [[unlikely]] {
     const Overlay& o = *overlay_;
+    if (o.first_few)  // ascending: those below the count
+      return all.first(static_cast<std::size_t>(
+          std::lower_bound(all.begin(), all.end(), o.count) - all.begin()));
     const std::size_t i = o.find(node);
     if (i < o.nodes.size())
       return {o.ending.data() + o.first_end[i], o.ending.data() + o.first_end[i + 1]};
   }
-  return {t.ending_.data() + t.first_end_[node],
-          t.ending_.data() + t.first_end_[node + 1]};
+  return all;
 }
 
 std::uint32_t PrefixIndex::first_at(std::uint32_t node) const {
   if (overlay_) [[unlikely]] {
     const Overlay& o = *overlay_;
+    if (o.first_few) return base_->first_[node];  // the smallest: one of the first
     const std::size_t i = o.find(node);
     return i < o.nodes.size() ? o.first[i] : base_->first_[node];
   }
@@ -723,27 +814,35 @@ std::uint32_t PrefixIndex::number(std::uint32_t d) const {
 }
 
 std::size_t PrefixIndex::node_count() const {
-  return overlay_ ? base_->depth_.size() - overlay_->gone : depth_.size();
+  if (!overlay_) return depth_.size();
+  if (overlay_->first_few) return overlay_->node_count;
+  return base_->depth_.size() - overlay_->gone;
 }
 
 PrefixIndex PrefixIndex::materialized() const {
   if (!overlay_) return *this;
   const PrefixIndex& t = *base_;
-  const Overlay& o = *overlay_;
-  auto id_of = [&](std::uint32_t n) { return n < o.gone_from ? n : n - o.gone; };
+  // The nodes kept, numbered in their order (the tree's preorder).
+  std::vector<std::uint32_t> id(t.depth_.size(), Cursor::kNoDemo);
+  std::uint32_t next_id = 0;
+  for (std::uint32_t n = 0; n < t.depth_.size(); ++n) {
+    if (has_node(n)) id[n] = next_id++;
+  }
   PrefixIndex out = t.subset_shell(log_, log_->demonstration_count(), node_count());
   for (std::uint32_t n = 0; n < t.depth_.size(); ++n) {
-    if (n >= o.gone_from && n < o.gone_from + o.gone) continue;
+    if (id[n] == Cursor::kNoDemo) continue;
     out.depth_.push_back(t.depth_[n]);
     out.first_.push_back(number(first_at(n)));
     for (std::uint32_t d : ends_at(n)) out.ending_.push_back(number(d));
     out.first_end_.push_back(static_cast<std::uint32_t>(out.ending_.size()));
     for (const Edge& e : edges_at(n)) {
       out.edges_.push_back(e.count == 1 ? Edge{e.unit, 1, e.step, number(e.to)}
-                                        : Edge{e.unit, e.count, e.step, id_of(e.to)});
+                                        : Edge{e.unit, e.count, e.step, id[e.to]});
     }
     out.first_edge_.push_back(static_cast<std::uint32_t>(out.edges_.size()));
   }
+  if (next_id != node_count())
+    throw InternalError("a prefix index view's nodes miscounted");
   return out;
 }
 

@@ -149,6 +149,30 @@ class PrefixIndex {
       std::shared_ptr<const PrefixIndex> whole, const EdgeSteps& steps,
       std::uint32_t left_out, std::shared_ptr<const UnitLog> demonstrations);
 
+  // The indexes of the first demonstrations of `whole` (no view), grown by
+  // adding them in order (eval's learning curve): each added costs O(its
+  // path), counting the demonstrations through each node, and index() is
+  // restricted(steps, Subset::first(added()), demonstrations) as a view of
+  // `whole` with those counts (a copy of one word per node), not a pass
+  // over the index.
+  class FirstFew {
+   public:
+    FirstFew(std::shared_ptr<const PrefixIndex> whole,
+             std::shared_ptr<const EdgeSteps> steps);
+    // Adds the demonstrations from added() up to `count`.
+    void add_up_to(std::size_t count);
+    [[nodiscard]] std::size_t added() const { return added_; }
+    // `demonstrations` is UnitLog::view(whole's log, added(), added()).
+    [[nodiscard]] PrefixIndex index(std::shared_ptr<const UnitLog> demonstrations) const;
+
+   private:
+    std::shared_ptr<const PrefixIndex> whole_;
+    std::shared_ptr<const EdgeSteps> steps_;
+    std::vector<std::uint32_t> kept_;  // per node of whole_: the added ones through it
+    std::size_t added_ = 0;
+    std::size_t nodes_ = 1;  // those with two or more, and the root
+  };
+
  private:
   // An edge to a node when count >= 2; with count 1 it starts the tail of
   // demonstration `to` at the node's depth.
@@ -190,13 +214,30 @@ class PrefixIndex {
   };
   [[nodiscard]] Path path_of(std::uint32_t left_out) const;
 
-  // A subtracted() view's own nodes (defined in prefix_index.cpp).
+  // A subtracted() or FirstFew view's own nodes (prefix_index.cpp).
   struct Overlay;
   // The walks read a node through these, the overlay's where it has the
   // node, so that a view answers as its plain index would; numbers are
   // the whole index's (number() renumbers a demonstration for the view).
   [[nodiscard]] const PrefixIndex& tree() const { return base_ ? *base_ : *this; }
-  [[nodiscard]] std::span<const Edge> edges_at(std::uint32_t node) const;
+  // A node's edges: the whole index's or the overlay's, or made for a
+  // FirstFew view (then owned here).
+  class EdgeList {
+   public:
+    explicit EdgeList(std::span<const Edge> edges) : edges_(edges) {}
+    explicit EdgeList(std::vector<Edge> own) : own_(std::move(own)), edges_(own_) {}
+    EdgeList(const EdgeList&) = delete;
+    EdgeList& operator=(const EdgeList&) = delete;
+    [[nodiscard]] const Edge* begin() const { return edges_.data(); }
+    [[nodiscard]] const Edge* end() const { return edges_.data() + edges_.size(); }
+
+   private:
+    std::vector<Edge> own_;  // its buffer stays where it is when moved
+    std::span<const Edge> edges_;
+  };
+  [[nodiscard]] EdgeList edges_at(std::uint32_t node) const;
+  // Whether a node of tree() is one of this index's.
+  [[nodiscard]] bool has_node(std::uint32_t node) const;
   [[nodiscard]] std::span<const std::uint32_t> ends_at(std::uint32_t node) const;
   [[nodiscard]] std::uint32_t first_at(std::uint32_t node) const;
   [[nodiscard]] std::uint32_t number(std::uint32_t d) const;
@@ -214,7 +255,7 @@ class PrefixIndex {
   // Per node: the first (smallest) demonstration through it, which orders
   // the search of first_demonstrations.
   std::vector<std::uint32_t> first_;
-  // For a subtracted() view: the whole index it reads and its own nodes
+  // For a view: the whole index it reads and its own nodes
   // (the arrays above then empty).
   std::shared_ptr<const PrefixIndex> base_;
   std::shared_ptr<const Overlay> overlay_;
