@@ -699,25 +699,24 @@ PrefixIndex::FirstFew::FirstFew(std::shared_ptr<const PrefixIndex> whole,
   if (steps_->first_group.size() != whole_->edges_.size() + 1)
     throw InternalError("edge steps of another prefix index");
   kept_.assign(whole_->depth_.size(), 0);
+  // Each node's parent and where each demonstration ends or its tail
+  // starts, in one pass: adding one then climbs from there to the root.
+  const PrefixIndex& t = *whole_;
+  parent_.assign(t.depth_.size(), 0);
+  last_node_.assign(t.log_->demonstration_count(), 0);
+  for (std::uint32_t n = 0; n < t.depth_.size(); ++n) {
+    for (std::uint32_t e = t.first_end_[n]; e < t.first_end_[n + 1]; ++e)
+      last_node_[t.ending_[e]] = n;
+    for (const Edge& e : t.edges(n)) (e.count == 1 ? last_node_ : parent_)[e.to] = n;
+  }
 }
 
 void PrefixIndex::FirstFew::add_up_to(std::size_t count) {
-  const PrefixIndex& t = *whole_;
-  if (count < added_ || count > t.log_->demonstration_count())
+  if (count < added_ || count > last_node_.size())
     throw InternalError("the first few demonstrations added out of order");
   for (; added_ < count; ++added_) {
-    // Down its path: the nodes it passes, until its tail or its end.
     ++kept_[0];
-    std::uint32_t node = 0;
-    for (std::uint32_t s : t.log_->demonstration(added_)) {
-      const auto list = t.edges(node);
-      const UnitId unit = t.log_->unit_of(s);
-      auto it = std::lower_bound(list.begin(), list.end(), unit,
-                                 [](const Edge& e, UnitId u) { return e.unit < u; });
-      if (it == list.end() || it->unit != unit)
-        throw InternalError("a demonstration the prefix index does not have");
-      if (it->count == 1) break;
-      node = it->to;
+    for (std::uint32_t node = last_node_[added_]; node != 0; node = parent_[node]) {
       if (++kept_[node] == 2) ++nodes_;
     }
   }

@@ -151,7 +151,7 @@ class PrefixIndex {
 
   // The indexes of the first demonstrations of `whole` (no view), grown by
   // adding them in order (eval's learning curve): each added costs O(its
-  // path), counting the demonstrations through each node, and index() is
+  // path in nodes), counting the demonstrations through each node, and index() is
   // restricted(steps, Subset::first(added()), demonstrations) as a view of
   // `whole` with those counts (a copy of one word per node), not a pass
   // over the index.
@@ -168,7 +168,9 @@ class PrefixIndex {
    private:
     std::shared_ptr<const PrefixIndex> whole_;
     std::shared_ptr<const EdgeSteps> steps_;
-    std::vector<std::uint32_t> kept_;  // per node of whole_: the added ones through it
+    std::vector<std::uint32_t> kept_;    // per node of whole_: the added ones through it
+    std::vector<std::uint32_t> parent_;  // per node (the root's: 0)
+    std::vector<std::uint32_t> last_node_;  // per demonstration: where it ends or parts
     std::size_t added_ = 0;
     std::size_t nodes_ = 1;  // those with two or more, and the root
   };
