@@ -181,7 +181,8 @@ precon_test(precon_tools_cli_tests
 # Event logs in (issue 18, "Import"): XES, CSV, interval annotations, the
 # activity-name mapping, through the library and the command line; precon
 # ask's told facts written into a task file's text, and the terminal; the
-# plain demonstrations list read without yaml-cpp; the notation of
+# plain demonstrations list read without yaml-cpp (and a model file's, with
+# its cache of steps); the notation of
 # parameters, objects and states in every reader and writer, and their
 # exports (issue 36).
 precon_test(precon_formats_tests
@@ -192,6 +193,7 @@ precon_test(precon_formats_tests
   csv_stream_test.cpp
   told_writer_test.cpp
   plain_demonstrations_test.cpp
+  model_step_cache_test.cpp
   parameters_format_test.cpp
   ask_cli_test.cpp
   parameters_export_test.cpp

@@ -22,6 +22,7 @@
 #include "formats/json/json.hpp"
 #include "formats/json/json_reader.hpp"
 #include "formats/model_file/model_file_detail.hpp"
+#include "formats/model_file/step_cache.hpp"
 #include "learn/normalize.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
@@ -580,7 +581,8 @@ ToldFacts read_told(JsonReader& reader) {
         group.behaviors = names(key);
         groups.push_back(std::move(group));
       });
-      (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
+      (key == "alternatives" ? told.alternatives : told.not_alternatives) =
+          std::move(groups);
     } else if (key == "fits" || key == "does_not_fit") {
       std::vector<ToldObjects> entries;
       Fields list(reader, "\"told\": " + key);
@@ -593,8 +595,8 @@ ToldFacts read_told(JsonReader& reader) {
           if (field == "parameter") {
             reader.peek();
             Location where = reader.location();
-            parameter =
-                ToldName{Fields(reader, "\"told\": " + key + ": parameter").string(), where};
+            parameter = ToldName{
+                Fields(reader, "\"told\": " + key + ": parameter").string(), where};
           } else if (field == "objects") {
             objects = names("objects");
           } else {
@@ -857,7 +859,8 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   std::size_t bytes = 0;
   for (std::string_view text : file.demonstrations()) bytes += text.size();
   logged.log.reserve_steps(bytes / 2 + 1, file.demonstrations().size());
-  LogReader reader(logged);
+  // LogReader's reading, a cache of the steps in front of it.
+  detail::CachedStepReader reader(logged);
   // Read at line 0, as a model's demonstrations have always been (the log
   // keeps the line, and outputs show it), and column 1: an error's column
   // is then 1 + its offset in the text, which gives its place in the file.
