@@ -581,8 +581,7 @@ ToldFacts read_told(JsonReader& reader) {
         group.behaviors = names(key);
         groups.push_back(std::move(group));
       });
-      (key == "alternatives" ? told.alternatives : told.not_alternatives) =
-          std::move(groups);
+      (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
     } else if (key == "fits" || key == "does_not_fit") {
       std::vector<ToldObjects> entries;
       Fields list(reader, "\"told\": " + key);
@@ -595,8 +594,8 @@ ToldFacts read_told(JsonReader& reader) {
           if (field == "parameter") {
             reader.peek();
             Location where = reader.location();
-            parameter = ToldName{
-                Fields(reader, "\"told\": " + key + ": parameter").string(), where};
+            parameter =
+                ToldName{Fields(reader, "\"told\": " + key + ": parameter").string(), where};
           } else if (field == "objects") {
             objects = names("objects");
           } else {
