@@ -224,6 +224,7 @@ class ModelText {
   }
 
   [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] std::string_view text() const { return text_; }
   [[nodiscard]] Location location(JsonPosition at) const {
     return detail::json_location(file_, at);
   }
@@ -865,10 +866,13 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   // is then 1 + its offset in the text, which gives its place in the file.
   const Location start{file.file(), 0, 1};
   const auto& texts = file.demonstrations();
+  const char* const file_end = file.text().data() + file.text().size();
   for (std::size_t d = 0; d < texts.size(); ++d) {
     bool read = false;
     try {
-      read = reader.read(texts[d], start);
+      // A text that is a view of the file may be read up to the file's end.
+      const char* readable = file.escaped(d) ? nullptr : file_end;
+      read = reader.read(texts[d], start, readable);
     } catch (const InputError& e) {
       // An escaped text's offsets are not the file's: its start, then.
       std::size_t within =

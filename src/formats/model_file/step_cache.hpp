@@ -4,6 +4,7 @@
 // model file's reader (and its tests).
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -32,10 +33,13 @@ class CachedStepReader {
   explicit CachedStepReader(LoggedTask& out) : out_(out), reader_(out) {}
 
   // LogReader::read: one demonstration's text, which starts at `start`;
-  // false when it has no steps.
-  bool read(std::string_view text, const Location& start) {
-    if (read_known(text)) {
-      out_.log.push_all(symbols_.data(), symbols_.data() + symbols_.size());
+  // false when it has no steps. The bytes from `text` up to `readable`
+  // (its end, or further: the rest of the file it is a view of) may be
+  // read, for a word at a time up to its end.
+  bool read(std::string_view text, const Location& start,
+            const char* readable = nullptr) {
+    if (read_known(text, readable != nullptr ? readable : text.data() + text.size())) {
+      out_.log.push_all(symbols_.data(), symbols_.data() + known_);
       out_.log.end_demonstration(start.line);
       return true;
     }
@@ -87,8 +91,10 @@ class CachedStepReader {
     std::memcpy(&word, p, 8);
     return word;
   }
+  // The low n bytes of a word (n at most 8), a shift of all ones without
+  // a branch: n = 0 shifts by 64, done as two shifts of 32.
   static std::uint64_t low_bytes(std::size_t n) {
-    return n >= 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * n)) - 1;
+    return ~((~std::uint64_t{0} << (4 * n)) << (4 * n));
   }
   // The index of the first space byte of `word` (little endian), 8 when
   // none: the lowest marked byte of (x - ones) & ~x & highs is exactly the
@@ -101,25 +107,30 @@ class CachedStepReader {
     const std::uint64_t marks = (x - kOnes) & ~x & kHighs;
     return static_cast<std::size_t>(std::countr_zero(marks) / 8);  // 64 / 8 when none
   }
+  // Mixed twice: the tokens differ in a byte or two ("b3(1)", "b13(1)"),
+  // which one multiplication leaves in clusters of slots (0.7 probes more
+  // per lookup in a table a quarter full, measured on a model file's steps).
   [[nodiscard]] std::size_t first_probe(std::uint64_t a, std::uint64_t b) const {
-    const std::uint64_t h = (a ^ (b * 0xc2b2ae3d27d4eb4fULL)) * 0x9e3779b97f4a7c15ULL;
-    return static_cast<std::size_t>(h >> 40) & (slots_.size() - 1);
+    std::uint64_t h = (a * 0x9e3779b97f4a7c15ULL) ^ (b * 0xc2b2ae3d27d4eb4fULL);
+    h ^= h >> 32;
+    return static_cast<std::size_t>((h * 0x9e3779b97f4a7c15ULL) >> 32) & mask_;
   }
   [[nodiscard]] std::uint32_t find(std::uint64_t a, std::uint64_t b) const {
-    const std::size_t mask = slots_.size() - 1;
-    for (std::size_t i = first_probe(a, b);; i = (i + 1) & mask) {
+    for (std::size_t i = first_probe(a, b);; i = (i + 1) & mask_) {
       const Slot& slot = slots_[i];
       if (slot.symbol == kEmpty || (slot.a == a && slot.b == b)) return slot.symbol;
     }
   }
 
-  // Every step of `text` from the cache into symbols_: false (symbols_ then
-  // meaningless) unless the text is cached tokens each followed by one
-  // space, the last by the end.
-  bool read_known(std::string_view text) {
+  // Every step of `text` from the cache into symbols_[0, known_): false
+  // unless the text is cached tokens each followed by one space, the last by
+  // the end.
+  bool read_known(std::string_view text, const char* readable) {
     if constexpr (std::endian::native != std::endian::little) return false;
-    symbols_.clear();
     if (used_ == 0 || text.empty()) return false;
+    // A token takes two bytes at least, with its space.
+    if (symbols_.size() < text.size() / 2 + 1) symbols_.resize(text.size() / 2 + 1);
+    std::uint32_t* out = symbols_.data();
     const char* p = text.data();
     const char* const end = p + text.size();
     char tail[16];
@@ -127,7 +138,7 @@ class CachedStepReader {
       std::uint64_t a = 0;
       std::uint64_t b = 0;
       const auto left = static_cast<std::size_t>(end - p);
-      if (left >= 16) {
+      if (readable - p >= 16) {
         a = load8(p);
         b = load8(p + 8);
       } else {
@@ -138,16 +149,19 @@ class CachedStepReader {
         b = load8(tail + 8);
       }
       const std::size_t in_a = first_space(a);
-      const std::size_t n = in_a < 8 ? in_a : 8 + first_space(b);
+      // The token ends at its space or at the text's end, whichever is first.
+      const std::size_t n = std::min(in_a < 8 ? in_a : 8 + first_space(b), left);
       if (n == 0 || n > kMaxLength) return false;
       const std::uint32_t symbol =
-          find(a & low_bytes(n), n > 8 ? b & low_bytes(n - 8) : 0);
+          find(a & low_bytes(n), b & low_bytes(n < 8 ? 0 : n - 8));
       if (symbol == kEmpty) return false;
-      symbols_.push_back(symbol);
-      if (n >= left) return true;
+      *out++ = symbol;
+      if (n == left) break;
       p += n + 1;                  // past the token and its space
       if (p == end) return false;  // a space at the end: LogReader's
     }
+    known_ = static_cast<std::size_t>(out - symbols_.data());
+    return true;
   }
 
   // Caches the tokens of `text`, just read by LogReader into steps from
@@ -177,9 +191,10 @@ class CachedStepReader {
     const std::uint64_t a = load8(bytes);
     const std::uint64_t b = load8(bytes + 8);
     if (find(a, b) != kEmpty) return;
-    if (4 * (used_ + 1) > slots_.size()) {
+    if (8 * (used_ + 1) > slots_.size()) {  // an eighth full at most
       std::vector<Slot> old(slots_.size() * 2);
       old.swap(slots_);
+      mask_ = slots_.size() - 1;
       for (const Slot& slot : old) {
         if (slot.symbol != kEmpty) place(slot);
       }
@@ -190,15 +205,17 @@ class CachedStepReader {
 
   void place(const Slot& slot) {
     std::size_t i = first_probe(slot.a, slot.b);
-    while (slots_[i].symbol != kEmpty) i = (i + 1) & (slots_.size() - 1);
+    while (slots_[i].symbol != kEmpty) i = (i + 1) & mask_;
     slots_[i] = slot;
   }
 
   LoggedTask& out_;
   LogReader reader_;
   std::vector<Slot> slots_ = std::vector<Slot>(64);
+  std::size_t mask_ = 63;
   std::size_t used_ = 0;
-  std::vector<std::uint32_t> symbols_;    // the demonstration being read
+  std::vector<std::uint32_t> symbols_;  // the demonstration being read: known_ of them
+  std::size_t known_ = 0;
   std::vector<std::string_view> tokens_;  // the one being learned from
 };
 
