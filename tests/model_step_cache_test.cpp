@@ -18,6 +18,22 @@
 namespace precon {
 namespace {
 
+// The cache reading texts that are views of one buffer, as a model file's
+// are of the file, which it may read up to the buffer's end: each text
+// followed by what a file has after one (a quote, a comma, spaces, steps).
+class ViewedReader {
+ public:
+  explicit ViewedReader(LoggedTask& out) : reader_(out) {}
+  bool read(const std::string& text, const Location& start) {
+    std::string file = text + "\", \"b(1) a(1)\" ";
+    return reader_.read(std::string_view(file).substr(0, text.size()), start,
+                        file.data() + file.size());
+  }
+
+ private:
+  detail::CachedStepReader reader_;
+};
+
 // What reading gave: each text's result (read, empty, or the error), then
 // the log, catalogue and parameters.
 template <class Reader>
