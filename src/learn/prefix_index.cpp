@@ -115,6 +115,10 @@ class PrefixIndex::Builder {
   }
 
   void add_node(Pending node) {
+    if (node.end - node.begin == 2 && record_ == nullptr) {
+      add_pair(node);
+      return;
+    }
     auto id = static_cast<std::uint32_t>(index_.depth_.size());
     if (node.edge != kNone) index_.edges_[node.edge].to = id;
     index_.depth_.push_back(node.depth);
@@ -140,6 +144,48 @@ class PrefixIndex::Builder {
     // Children are taken in unit order.
     std::reverse(pending_.begin() + static_cast<std::ptrdiff_t>(first_child),
                  pending_.end());
+  }
+
+  // A node two demonstrations share, and its subtree: the chain of nodes
+  // while they take the same unit, then where they part (their ends, or
+  // their tails in unit order). What add_node gives node by node, without a
+  // partition per depth (half the nodes of a large log are such pairs, and
+  // a partition's cost is mostly per node there). Each node's first
+  // demonstration is the pair's first, and an edge of both takes the
+  // first's step (a tie goes to the earliest).
+  void add_pair(const Pending& node) {
+    const Walk first = walks_[node.buffer][node.begin];
+    const Walk second = walks_[node.buffer][node.begin + 1];
+    std::uint32_t into = node.edge;
+    for (std::uint32_t depth = node.depth;; ++depth) {
+      if (into != kNone)
+        index_.edges_[into].to = static_cast<std::uint32_t>(index_.depth_.size());
+      index_.depth_.push_back(depth);
+      index_.first_.push_back(first.demo);
+      const std::uint32_t a = depth < first.length ? first.steps[depth] : kEnded;
+      const std::uint32_t b = depth < second.length ? second.steps[depth] : kEnded;
+      if (a == kEnded) index_.ending_.push_back(first.demo);
+      if (b == kEnded) index_.ending_.push_back(second.demo);
+      index_.first_end_.push_back(static_cast<std::uint32_t>(index_.ending_.size()));
+      if (a != kEnded && b != kEnded && key(a) == key(b)) {
+        into = static_cast<std::uint32_t>(index_.edges_.size());
+        index_.edges_.push_back(PrefixIndex::Edge{log_.unit_of(a), 2, a, kNone});
+        index_.first_edge_.push_back(static_cast<std::uint32_t>(index_.edges_.size()));
+        continue;
+      }
+      // They part: a tail each, in unit order (an end's key is below every
+      // unit's).
+      const bool second_first = key(b) < key(a);
+      for (const Walk* walk :
+           {second_first ? &second : &first, second_first ? &first : &second}) {
+        const std::uint32_t step = walk == &first ? a : b;
+        if (step != kEnded)
+          index_.edges_.push_back(
+              PrefixIndex::Edge{log_.unit_of(step), 1, step, walk->demo});
+      }
+      index_.first_edge_.push_back(static_cast<std::uint32_t>(index_.edges_.size()));
+      return;
+    }
   }
 
   // The edge for the part [begin, end) of `node`, all taking one unit.
