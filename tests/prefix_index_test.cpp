@@ -141,6 +141,73 @@ RC_GTEST_PROP(PrefixIndex, HasANodePerSharedPrefix, ()) {
   RC_ASSERT(model.prefix_index().node_count() == shared + 1);
 }
 
+// The arrays a binary model file stores (docs/formats.md), from their
+// definition: the nodes in preorder, children in unit order; per node its
+// depth, its smallest demonstration, the demonstrations ending there
+// (ascending) and per unit that follows an edge: the demonstrations through
+// it, their most common step (a tie: the one used first), and the child
+// node, or the demonstration when it is one. Large generated logs have many
+// prefixes that only two demonstrations share (built apart, add_pair).
+class StoredOracle {
+ public:
+  explicit StoredOracle(const UnitLog& log) : log_(log) {
+    std::vector<std::uint32_t> all(log.demonstration_count());
+    for (std::uint32_t d = 0; d < all.size(); ++d) all[d] = d;
+    out_.first_edge.push_back(0);
+    out_.first_end.push_back(0);
+    visit(all, 0);
+  }
+  [[nodiscard]] const PrefixIndex::Stored& stored() const { return out_; }
+
+ private:
+  void visit(const std::vector<std::uint32_t>& through, std::uint32_t depth) {
+    out_.depth.push_back(depth);
+    out_.first.push_back(through.empty() ? 0xFFFFFFFFu : through.front());
+    std::map<UnitId, std::vector<std::uint32_t>> next;  // ascending demonstrations
+    for (std::uint32_t d : through) {
+      auto steps = log_.demonstration(d);
+      if (steps.size() == depth) {
+        out_.ending.push_back(d);
+      } else {
+        next[log_.unit_of(steps[depth])].push_back(d);
+      }
+    }
+    out_.first_end.push_back(static_cast<std::uint32_t>(out_.ending.size()));
+    std::vector<std::size_t> to_child;  // the "to" word of each edge to a node
+    for (const auto& [unit, demos] : next) {
+      std::vector<std::uint32_t> steps;
+      for (std::uint32_t d : demos) steps.push_back(log_.demonstration(d)[depth]);
+      const auto count = static_cast<std::uint32_t>(demos.size());
+      out_.edges.insert(out_.edges.end(),
+                        {unit, count, most_common(steps), demos.front()});
+      if (count >= 2) to_child.push_back(out_.edges.size() - 1);
+    }
+    out_.first_edge.push_back(static_cast<std::uint32_t>(out_.edges.size() / 4));
+    std::size_t child = 0;
+    for (const auto& [unit, demos] : next) {
+      if (demos.size() < 2) continue;
+      out_.edges[to_child[child++]] = static_cast<std::uint32_t>(out_.depth.size());
+      visit(demos, depth + 1);
+    }
+  }
+
+  const UnitLog& log_;
+  PrefixIndex::Stored out_;
+};
+
+RC_GTEST_PROP(PrefixIndex, StoresItsArraysAsDefined, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  const PrefixIndex::Stored got = model.prefix_index().stored();
+  const StoredOracle oracle(model.unit_log());
+  const PrefixIndex::Stored& expected = oracle.stored();
+  RC_ASSERT(got.depth == expected.depth);
+  RC_ASSERT(got.first == expected.first);
+  RC_ASSERT(got.first_end == expected.first_end);
+  RC_ASSERT(got.ending == expected.ending);
+  RC_ASSERT(got.first_edge == expected.first_edge);
+  RC_ASSERT(got.edges == expected.edges);
+}
+
 // Stepping one unit at a time reaches the same place as finding the whole
 // history, through nodes and single-demonstration tails alike.
 RC_GTEST_PROP(PrefixIndex, StepsAsItFinds, ()) {
