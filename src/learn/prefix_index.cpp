@@ -233,7 +233,10 @@ class PrefixIndex::Builder {
   std::uint32_t partition(const Pending& node) {
     const std::vector<Walk>& walks = walks_[node.buffer];
     std::vector<std::uint32_t>& steps = steps_[node.buffer];
-    constexpr std::uint32_t kAhead = 16;
+    // A walk's step is a miss in a large log (its demonstrations far apart):
+    // asked for 64 walks ahead, a memory latency's worth of passes, where 16
+    // left a fifth of the build waiting (perf of run m.json at 100 k).
+    constexpr std::uint32_t kAhead = 64;
     present_.clear();
     for (std::uint32_t i = node.begin; i < node.end; ++i) {
       if (i + kAhead < node.end && node.depth < walks[i + kAhead].length) {
