@@ -305,6 +305,7 @@ class UnitWriter {
         membership_(membership),
         out_(out),
         trie_(log.symbol_count()),
+        single_(log.symbol_count(), kNoSymbol),
         last_demo_(units.size(), kNoSymbol) {
     for (const auto& unit : units) member_counts_.push_back(unit.members.size());
   }
@@ -329,6 +330,18 @@ class UnitWriter {
         throw InternalError("generalized behavior split in a demonstration");
       const std::uint32_t unit = m.unit;
       const std::size_t members = member_counts_[unit];
+      if (members == 1 && (p + 1 == end || (kept_[p[1]] != behavior && kept_[p[1]] != kRemoved))) {
+        // A lone behavior's step of one event, most of a log's: its symbol
+        // by the event, one load, where the trie's walk keeps its node in
+        // memory across the loop.
+        std::uint32_t& single = single_[*p];
+        if (single == kNoSymbol)
+          single = unit_symbol(trie_.child(UnitStepTrie::kRoot, *p), unit, {p, p + 1});
+        symbols_[written++] = single;
+        ++p;
+        count_in(unit, d);
+        continue;
+      }
       std::uint32_t node = UnitStepTrie::kRoot;
       for (std::uint32_t member = 0;; ++member) {
         for (; p != end; ++p) {
@@ -346,16 +359,21 @@ class UnitWriter {
           throw InternalError("generalized behavior split in a demonstration");
       }
       symbols_[written++] = unit_symbol(node, unit, {start, p});
-      if (last_demo_[unit] != d) {
-        last_demo_[unit] = d;
-        ++units_[unit].demonstrations;
-      }
+      count_in(unit, d);
     }
     out_.push_all(symbols_.data(), symbols_.data() + written);
     out_.end_demonstration();
   }
 
  private:
+  // Demonstration d has `unit`: counted once.
+  void count_in(std::uint32_t unit, std::uint32_t d) {
+    if (last_demo_[unit] != d) {
+      last_demo_[unit] = d;
+      ++units_[unit].demonstrations;
+    }
+  }
+
   // The symbol of the unit step of `unit` made of `events` (kept and
   // removed), whose trie node is `node`.
   std::uint32_t unit_symbol(std::uint32_t node, std::uint32_t unit,
@@ -386,6 +404,7 @@ class UnitWriter {
   const std::vector<Membership>& membership_;
   UnitLog& out_;
   UnitStepTrie trie_;
+  std::vector<std::uint32_t> single_;       // per event symbol: its step alone, once made
   std::vector<std::size_t> member_counts_;  // per unit
   std::vector<std::uint32_t> last_demo_;    // per unit
   std::vector<std::uint32_t> symbols_;      // the demonstration's unit steps
