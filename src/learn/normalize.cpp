@@ -330,13 +330,15 @@ class UnitWriter {
         throw InternalError("generalized behavior split in a demonstration");
       const std::uint32_t unit = m.unit;
       const std::size_t members = member_counts_[unit];
-      if (members == 1 && (p + 1 == end || (kept_[p[1]] != behavior && kept_[p[1]] != kRemoved))) {
+      if (members == 1 &&
+          (p + 1 == end || (kept_[p[1]] != behavior && kept_[p[1]] != kRemoved))) {
         // A lone behavior's step of one event, most of a log's: its symbol
         // by the event, one load, where the trie's walk keeps its node in
         // memory across the loop. Made from its amount the first time (no
         // trie node: a second call of child() would take it out of line).
         std::uint32_t& single = single_[*p];
-        if (single == kNoSymbol) single = unit_symbol(UnitStepTrie::kUntracked, unit, {p, p + 1});
+        if (single == kNoSymbol)
+          single = unit_symbol(UnitStepTrie::kUntracked, unit, {p, p + 1});
         symbols_[written++] = single;
         ++p;
         count_in(unit, d);
