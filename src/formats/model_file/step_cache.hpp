@@ -44,9 +44,9 @@ class CachedStepReader {
       return true;
     }
     const std::size_t before = out_.log.step_count();
-    const bool read = reader_.read(text, start);
-    if (read) learn(text, before);
-    return read;
+    const bool has_steps = reader_.read(text, start);
+    if (has_steps) learn(text, before);
+    return has_steps;
   }
 
   // Steps the cache holds (for tests).
