@@ -22,6 +22,7 @@
 #include "formats/json/json.hpp"
 #include "formats/json/json_reader.hpp"
 #include "formats/model_file/model_file_detail.hpp"
+#include "formats/model_file/step_cache.hpp"
 #include "learn/normalize.hpp"
 #include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
@@ -223,6 +224,7 @@ class ModelText {
   }
 
   [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] std::string_view text() const { return text_; }
   [[nodiscard]] Location location(JsonPosition at) const {
     return detail::json_location(file_, at);
   }
@@ -857,16 +859,20 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   std::size_t bytes = 0;
   for (std::string_view text : file.demonstrations()) bytes += text.size();
   logged.log.reserve_steps(bytes / 2 + 1, file.demonstrations().size());
-  LogReader reader(logged);
+  // LogReader's reading, a cache of the steps in front of it.
+  detail::CachedStepReader reader(logged);
   // Read at line 0, as a model's demonstrations have always been (the log
   // keeps the line, and outputs show it), and column 1: an error's column
   // is then 1 + its offset in the text, which gives its place in the file.
   const Location start{file.file(), 0, 1};
   const auto& texts = file.demonstrations();
+  const char* const file_end = file.text().data() + file.text().size();
   for (std::size_t d = 0; d < texts.size(); ++d) {
     bool read = false;
     try {
-      read = reader.read(texts[d], start);
+      // A text that is a view of the file may be read up to the file's end.
+      const char* readable = file.escaped(d) ? nullptr : file_end;
+      read = reader.read(texts[d], start, readable);
     } catch (const InputError& e) {
       // An escaped text's offsets are not the file's: its start, then.
       std::size_t within =
