@@ -12,9 +12,12 @@ demo: configure-demo
 	cmake --build --preset $(PRESET) --target precon_cli
 	./$(BUILD_DIR)/precon demo --reports $(BUILD_DIR)/reports
 
-# Everything: the test packages, every target, every test.
+# Everything: the test packages, every target, every test. Three at a time
+# on two cores: the browser test keeps half a core busy over its minute
+# (33 CPU-seconds in 64 s: it waits on Chromium and on precon web), and the
+# third test fills what it leaves (docs/development.md, "Build and test times").
 test: build
-	ctest --preset $(PRESET) --output-on-failure -j2
+	ctest --preset $(PRESET) --output-on-failure -j3
 
 # While working: everything but the tests labelled slow (browser, packaging,
 # Python, soak, fault injection), a minute or two (docs/development.md).

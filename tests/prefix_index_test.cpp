@@ -384,16 +384,21 @@ RC_GTEST_PROP(PrefixIndex, ASubtractedViewAnswersAsTheIndexOfTheOthers, ()) {
   expect_subtracted_is_the_others(whole, left_out, picks);
 }
 
-// One unit at several amounts: the most common step of an edge on the
-// subtracted path changes (a tie broken by the earliest), for every
-// demonstration left out.
-RC_GTEST_PROP(PrefixIndex, ASubtractedViewNamesTheOthersMostCommonStep, ()) {
+// One unit at several amounts, 2 to 30 demonstrations of "a(k) b": the
+// most common step of its edge depends on which demonstrations are counted.
+std::shared_ptr<const Model> one_unit_at_several_amounts() {
   const auto amounts = *rc::gen::container<std::vector<int>>(
       *rc::gen::inRange<std::size_t>(2, 30), rc::gen::inRange(1, 4));
   std::string text;
   for (int a : amounts) text += "a(" + std::to_string(a) + ") b\n";
-  const auto whole =
-      std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+  return std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+}
+
+// One unit at several amounts: the most common step of an edge on the
+// subtracted path changes (a tie broken by the earliest), for every
+// demonstration left out.
+RC_GTEST_PROP(PrefixIndex, ASubtractedViewNamesTheOthersMostCommonStep, ()) {
+  const auto whole = one_unit_at_several_amounts();
   const std::size_t n = whole->demonstration_count();
   for (std::uint32_t d = 0; d < n; ++d) expect_subtracted_is_the_others(whole, d, {d});
 }
@@ -444,12 +449,7 @@ RC_GTEST_PROP(PrefixIndex, TheFirstFewAddedInOrderAnswerAsTheirIndex, ()) {
 // The same over one unit at several amounts, every size in turn: an edge's
 // most common step among the first few changes as they grow.
 RC_GTEST_PROP(PrefixIndex, TheFirstFewNameTheirMostCommonStep, ()) {
-  const auto amounts = *rc::gen::container<std::vector<int>>(
-      *rc::gen::inRange<std::size_t>(2, 30), rc::gen::inRange(1, 4));
-  std::string text;
-  for (int a : amounts) text += "a(" + std::to_string(a) + ") b\n";
-  const auto whole =
-      std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+  const auto whole = one_unit_at_several_amounts();
   const std::shared_ptr<const UnitLog> whole_log(whole, &whole->unit_log());
   const std::shared_ptr<const PrefixIndex> whole_index(whole, &whole->prefix_index());
   PrefixIndex::FirstFew first_few(
