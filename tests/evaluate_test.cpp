@@ -428,13 +428,17 @@ RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
 // folds do that (a threshold that removes behaviors or not, a declared
 // catalogue with a behavior nobody does, told facts, few behaviors and
 // many demonstrations per block).
-RC_GTEST_PROP(Evaluate, TheBlocksOfAFoldAreRelearningIt, ()) {
+// A task whose folds remove other behaviors or find other units or not (a
+// threshold that removes behaviors or not, a declared catalogue with a
+// behavior nobody does, told facts, few behaviors and many demonstrations
+// per block).
+Task random_block_task() {
   const int behaviors = *rc::gen::inRange(1, 5);
   const std::string demonstrations =
       *test::random_demonstrations({behaviors + 1, 40, 7, 3});
-  std::string yaml = "threshold: " +
-                     *rc::gen::element<std::string>("0", "0.25", "0.5", "0.75", "1") +
-                     "\n";
+  std::string yaml =
+      "threshold: " + *rc::gen::element<std::string>("0", "0.25", "0.5", "0.75", "1") +
+      "\n";
   const bool catalogue = *rc::gen::arbitrary<bool>();
   if (catalogue) {
     yaml += "behaviors:\n";
@@ -450,12 +454,60 @@ RC_GTEST_PROP(Evaluate, TheBlocksOfAFoldAreRelearningIt, ()) {
     yaml += "  - " + demonstrations.substr(from, to - from) + "\n";
     from = to + 1;
   }
-  Task full = parse_task_yaml(yaml, "test.yaml");
+  return parse_task_yaml(yaml, "test.yaml");
+}
+
+RC_GTEST_PROP(Evaluate, TheBlocksOfAFoldAreRelearningIt, ()) {
+  Task full = random_block_task();
   RC_PRE(full.demonstrations.size() >= 2);
   EvaluateOptions options;
   options.max_held_out = *rc::gen::inRange<std::size_t>(1, 6);
   options.max_curve_points = *rc::gen::inRange<std::size_t>(2, 6);
   expect_the_oracle(full, options);
+}
+
+// A fold's constraint statistics are its blocks' added up: the curve's as a
+// running sum, a leave-one-out fold's as the blocks before and after the
+// held-out one. Whatever order the folds are asked in (the running sum
+// started again when a curve point comes after a larger one), they are the
+// statistics counted from the fold's demonstrations relearned.
+RC_GTEST_PROP(Evaluate, AFoldsStatisticsAreCountingItsDemonstrations, ()) {
+  Task full = random_block_task();
+  const std::size_t n = full.demonstrations.size();
+  RC_PRE(n >= 2);
+  const auto model = std::make_shared<const Model>(Model::learn(full));
+  const std::vector<std::size_t> held =
+      evenly_spaced(n, *rc::gen::inRange<std::size_t>(1, 8));
+  const std::vector<std::size_t> sizes =
+      curve_sizes(n, *rc::gen::inRange<std::size_t>(2, 8));
+  std::vector<detail::FoldAsked> folds;
+  for (std::size_t d : held) folds.push_back({d, true});
+  for (std::size_t size : sizes) folds.push_back({size, false});
+  if (*rc::gen::arbitrary<bool>()) {  // else in eval's order
+    const auto keys =
+        *rc::gen::container<std::vector<int>>(folds.size(), rc::gen::inRange(0, 4));
+    std::vector<std::size_t> order(folds.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+    std::vector<detail::FoldAsked> shuffled;
+    for (std::size_t i : order) shuffled.push_back(folds[i]);
+    folds = std::move(shuffled);
+  }
+  const auto statistics = detail::fold_statistics(model, held, sizes, folds);
+  RC_ASSERT(statistics.size() == folds.size());
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < folds.size(); ++i) {
+    if (!statistics[i]) continue;
+    std::vector<std::size_t> keep;
+    for (std::size_t d = 0; d < (folds[i].leave_out ? n : folds[i].demonstration); ++d) {
+      if (!folds[i].leave_out || d != folds[i].demonstration) keep.push_back(d);
+    }
+    const Model relearned = Model::learn(task_with(full, keep));
+    RC_ASSERT(*statistics[i] == Constraints::count(relearned));
+    ++counted;
+  }
+  RC_CLASSIFY(counted > 0, "some fold not counted again");
 }
 
 }  // namespace

@@ -411,6 +411,8 @@ class Blocks {
     for (std::size_t i = 1; i < neighbours_.size(); ++i)
       merge_neighbours(merged, neighbours_[i]);
     units_ = units_of(merged, *all_);
+    same_units_.resize(units_.size());
+    for (UnitId u = 0; u < same_units_.size(); ++u) same_units_[u] = u;
     for (const auto& shard : shards_)
       unit_logs_.push_back(unit_log_of(shard, *all_, units_));
     for (std::size_t b = 0; b < shards_.size(); ++b) {
@@ -439,7 +441,7 @@ class Blocks {
     edge_steps_ =
         std::make_shared<const PrefixIndex::EdgeSteps>(whole_index_->edge_steps());
     first_few_.emplace(whole_index_, edge_steps_);
-    whole_statistics_ = statistics_of(every);
+    whole_statistics_ = summed(every);
     whole_instances_ = std::make_shared<const InstanceLog>(
         Constraints::learn(*whole, whole_statistics_, {}).demonstrations());
   }
@@ -588,20 +590,142 @@ class Blocks {
   // The constraint statistics of blocks `chosen` with the units of all the
   // demonstrations: their blocks' added up (detail::statistics_of_union,
   // what merging two models from their statistics does), which is counting
-  // them at once.
+  // them at once. Adding up is associative (counts add, the amounts' votes
+  // stay in order of their first demonstration, the position is the first
+  // part's), so the curve's folds, the first blocks, are a running sum, and
+  // a leave-one-out fold is the sum of the blocks before and after its own:
+  // two parts, not every block, per fold.
   [[nodiscard]] ConstraintStatistics statistics_of(
       const std::vector<std::size_t>& chosen) const {
-    std::vector<UnitId> same(units_.size());
-    for (UnitId u = 0; u < same.size(); ++u) same[u] = u;
+    std::size_t missing = chosen.size();
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      if (chosen[i] != i) {
+        missing = i;
+        break;
+      }
+    }
+    if (missing == chosen.size() && !chosen.empty()) return first_blocks(chosen.size());
+    const bool all_but_one = chosen.size() + 1 == shards_.size() && missing > 0;
+    if (all_but_one) {
+      if (auto out = all_but_block(missing)) return std::move(*out);
+    }
+    return summed(chosen);
+  }
+
+  // Every block of `chosen` added up at once.
+  [[nodiscard]] ConstraintStatistics summed(
+      const std::vector<std::size_t>& chosen) const {
     std::vector<detail::StatisticsPart> parts;
     std::size_t start = 0;
     const std::size_t first = cuts_[chosen.front()];
     for (std::size_t b : chosen) {
-      parts.push_back(
-          {&block_models_[b], same, statistics_[b], start, at_positions(b, first)});
+      parts.push_back(block_part(b, start, first));
       start += cuts_[b + 1] - cuts_[b];
     }
     return detail::statistics_of_union(units_.size(), parts);
+  }
+
+  // Block b as a part of a union that starts at demonstration `first`.
+  [[nodiscard]] detail::StatisticsPart block_part(std::size_t b, std::size_t start,
+                                                  std::size_t first) const {
+    return {&block_models_[b], same_units_, statistics_[b], start,
+            at_positions(b, first)};
+  }
+
+  // A sum of blocks as the first part of a union (its model is never read:
+  // the first part's positions are the union's).
+  [[nodiscard]] detail::StatisticsPart sum_part(ConstraintStatistics sum) const {
+    return {&block_models_.front(), same_units_, std::move(sum), 0, {}};
+  }
+
+  // The first k blocks (k >= 1): the running sum carried on from the last
+  // call, started again only when asked for fewer.
+  [[nodiscard]] ConstraintStatistics first_blocks(std::size_t k) const {
+    if (prefix_blocks_ == 0 || k < prefix_blocks_) {
+      prefix_ = summed({0});
+      prefix_blocks_ = 1;
+    }
+    for (; prefix_blocks_ < k; ++prefix_blocks_) {
+      const std::size_t b = prefix_blocks_;
+      std::vector<detail::StatisticsPart> parts;
+      parts.push_back(sum_part(std::move(prefix_)));
+      parts.push_back(block_part(b, cuts_[b], 0));
+      prefix_ = detail::statistics_of_union(units_.size(), parts);
+    }
+    return prefix_;
+  }
+
+  // Every block but j (j >= 1, so the first demonstration is the model's):
+  // the first j blocks and the sum of those after j, whose positions are
+  // counted at the first demonstration's. nullopt when the blocks after j
+  // were not summed (j's block is not one demonstration).
+  [[nodiscard]] std::optional<ConstraintStatistics> all_but_block(std::size_t j) const {
+    if (j + 1 == shards_.size()) return first_blocks(j);
+    if (!suffixes_summed_) sum_suffixes();
+    const auto found = suffixes_.find(j);
+    if (found == suffixes_.end()) return std::nullopt;
+    std::vector<detail::StatisticsPart> parts;
+    parts.push_back(sum_part(first_blocks(j)));
+    parts.push_back({&block_models_[j + 1], same_units_, found->second.statistics,
+                     cuts_[j], found->second.at_first});
+    return detail::statistics_of_union(units_.size(), parts);
+  }
+
+  // The sums of the blocks after each block of one demonstration (a
+  // held-out one's), from the last block back: each without positions (an
+  // empty first part gives none), with how many of its demonstrations have
+  // each instance where the model's first demonstration has it, which
+  // at_positions counts once per block.
+  void sum_suffixes() const {
+    suffixes_summed_ = true;
+    // Instances by unit and occurrence, as many of each as any block has.
+    std::vector<std::size_t> start(units_.size(), 0);
+    std::size_t instances = 0;
+    for (std::size_t u = 0; u < units_.size(); ++u) {
+      std::size_t most = 0;
+      for (const auto& st : statistics_) {
+        if (u < st.count_votes.size() && !st.count_votes[u].empty())
+          most = std::max(most, st.count_votes[u].size() - 1);
+      }
+      start[u] = instances;
+      instances += most;
+    }
+    std::vector<std::size_t> at_first(instances, 0);
+    std::optional<ConstraintStatistics> after;
+    for (std::size_t j = shards_.size() - 1; j >= 1; --j) {
+      if (after && cuts_[j + 1] - cuts_[j] == 1)
+        suffixes_.emplace(j, Suffix{*after, in_order_of(*after, at_first, start)});
+      std::vector<detail::StatisticsPart> parts;
+      parts.push_back({&block_models_[j], {}, ConstraintStatistics{}, 0, {}});
+      parts.push_back({&block_models_[j], same_units_, statistics_[j], 0, {}});
+      if (after)
+        parts.push_back({&block_models_[j],
+                         same_units_,
+                         std::move(*after),
+                         cuts_[j + 1] - cuts_[j],
+                         {}});
+      after = detail::statistics_of_union(units_.size(), parts);
+      const std::vector<std::size_t>& at = at_positions(j, 0);
+      const auto& votes = statistics_[j].count_votes;
+      std::size_t i = 0;
+      for (std::size_t u = 0; u < votes.size(); ++u) {
+        for (std::size_t k = 1; k < votes[u].size(); ++k)
+          at_first[start[u] + k - 1] += at[i++];
+      }
+    }
+  }
+
+  // Counts by (unit, occurrence) at `start`, in the order of `sum`'s
+  // instances.
+  [[nodiscard]] static std::vector<std::size_t> in_order_of(
+      const ConstraintStatistics& sum, const std::vector<std::size_t>& counts,
+      const std::vector<std::size_t>& start) {
+    std::vector<std::size_t> out;
+    for (std::size_t u = 0; u < sum.count_votes.size(); ++u) {
+      for (std::size_t k = 1; k < sum.count_votes[u].size(); ++k)
+        out.push_back(counts[start[u] + k - 1]);
+    }
+    return out;
   }
 
   // Per instance of block b (in its statistics' order: each unit's, one per
@@ -698,6 +822,8 @@ class Blocks {
   // Rounds 2 and 3 of every block under the plan of all of them.
   std::optional<ShardPlan> all_;
   std::vector<Unit> units_;
+  // Each unit its own number: the blocks' units are the union's.
+  std::vector<UnitId> same_units_;
   std::vector<ShardNeighbours> neighbours_;
   std::vector<ShardUnitLog> unit_logs_;
   // Each block learned alone with those units, and its constraint
@@ -715,6 +841,18 @@ class Blocks {
   // fold with the same instances views.
   ConstraintStatistics whole_statistics_;
   std::shared_ptr<const InstanceLog> whole_instances_;
+  // The running sum of the first prefix_blocks_ blocks' statistics.
+  mutable ConstraintStatistics prefix_;
+  mutable std::size_t prefix_blocks_ = 0;
+  // By block j of one demonstration: the blocks after j added up, and per
+  // instance how many of their demonstrations have it where the first
+  // demonstration has it.
+  struct Suffix {
+    ConstraintStatistics statistics;
+    std::vector<std::size_t> at_first;
+  };
+  mutable std::map<std::size_t, Suffix> suffixes_;
+  mutable bool suffixes_summed_ = false;
   // at_positions by (block, first demonstration), counted when first asked.
   mutable std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>>
       at_positions_;
@@ -977,5 +1115,26 @@ EvaluationReport evaluate(const Task& task, const EvaluateOptions& options) {
   LearnedTask learned(std::make_shared<const Model>(Model::learn(task)));
   return evaluate(learned, options);
 }
+
+namespace detail {
+std::vector<std::optional<ConstraintStatistics>> fold_statistics(
+    const std::shared_ptr<const Model>& model, const std::vector<std::size_t>& held,
+    const std::vector<std::size_t>& sizes, const std::vector<FoldAsked>& folds) {
+  const Blocks blocks(model, cuts_for(model->demonstration_count(), held, sizes));
+  std::vector<std::optional<ConstraintStatistics>> out;
+  for (const FoldAsked& fold : folds) {
+    // As Evaluation's leave_out and add_point choose the blocks.
+    std::vector<std::size_t> chosen;
+    const std::size_t at = blocks.starting_at(fold.demonstration);
+    for (std::size_t b = 0; b < (fold.leave_out ? blocks.size() : at); ++b) {
+      if (!fold.leave_out || b != at) chosen.push_back(b);
+    }
+    const FoldModel learned = blocks.learn(chosen);
+    const ConstraintStatistics* statistics = learned.model.constraint_statistics();
+    out.push_back(statistics ? std::optional(*statistics) : std::nullopt);
+  }
+  return out;
+}
+}  // namespace detail
 
 }  // namespace precon

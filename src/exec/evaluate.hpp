@@ -215,4 +215,19 @@ struct EvaluationReport {
 [[nodiscard]] EvaluationReport evaluate(LearnedTask& learned,
                                         const EvaluateOptions& options = {});
 
+namespace detail {
+// For tests: the constraint statistics evaluate gives each fold, asked in
+// this order, of the model's demonstrations cut into blocks at `held` and
+// `sizes` as evaluate cuts them. A fold is all but held-out demonstration
+// `demonstration` (`leave_out`) or the first `demonstration` of them (a
+// curve size). nullopt where the fold is counted again (other units).
+struct FoldAsked {
+  std::size_t demonstration = 0;
+  bool leave_out = false;
+};
+[[nodiscard]] std::vector<std::optional<ConstraintStatistics>> fold_statistics(
+    const std::shared_ptr<const Model>& model, const std::vector<std::size_t>& held,
+    const std::vector<std::size_t>& sizes, const std::vector<FoldAsked>& folds);
+}  // namespace detail
+
 }  // namespace precon
