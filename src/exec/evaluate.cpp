@@ -4,6 +4,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <span>
 #include <utility>
 
 #include "learn/merge.hpp"
@@ -567,24 +568,54 @@ class Blocks {
   // (plan_shards reads it only then; in the generated logs no fold does).
   [[nodiscard]] std::optional<ShardPlan> plan_of(
       const std::vector<std::size_t>& chosen) const {
-    std::vector<ShardRelevance> relevance;
-    relevance.reserve(chosen.size());
-    for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
-    ShardPlan plan = plan_shards(relevance);
+    ShardPlan plan = planned(chosen);
     if (!plan.removed.empty()) {
-      for (std::size_t i = 0; i < chosen.size(); ++i) {
-        const std::size_t b = chosen[i];
+      for (std::size_t b : chosen) {
         if (choices_read_[b] == 0) {
           relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
           choices_read_[b] = 1;
         }
-        relevance[i].choices = relevance_[b].choices;
       }
-      plan = plan_shards(relevance);
+      plan = planned(chosen);
     }
     if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
     plan.header = model_.header();
     return plan;
+  }
+
+  // plan_shards over the relevance of blocks `chosen`, in order: read in
+  // place for the first blocks and for all but one (that one moved to the
+  // end while planning, and back: moves, where a copy per block would copy
+  // its header, a Task), copied otherwise.
+  [[nodiscard]] ShardPlan planned(const std::vector<std::size_t>& chosen) const {
+    const std::size_t missing = first_missing(chosen);
+    const std::span<const ShardRelevance> all(relevance_);
+    if (missing == chosen.size()) return plan_shards(all.first(chosen.size()));
+    if (chosen.size() + 1 == relevance_.size()) {
+      const auto at = relevance_.begin() + static_cast<std::ptrdiff_t>(missing);
+      std::rotate(at, at + 1, relevance_.end());
+      struct Back {  // also when plan_shards throws
+        std::vector<ShardRelevance>& relevance;
+        std::ptrdiff_t at;
+        ~Back() {
+          std::rotate(relevance.begin() + at, relevance.end() - 1, relevance.end());
+        }
+      } back{relevance_, static_cast<std::ptrdiff_t>(missing)};
+      return plan_shards(all.first(chosen.size()));
+    }
+    std::vector<ShardRelevance> relevance;
+    relevance.reserve(chosen.size());
+    for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
+    return plan_shards(relevance);
+  }
+
+  // The first i with chosen[i] != i (blocks `chosen` increasing): its size
+  // when they are the first blocks.
+  [[nodiscard]] static std::size_t first_missing(const std::vector<std::size_t>& chosen) {
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      if (chosen[i] != i) return i;
+    }
+    return chosen.size();
   }
 
   // The constraint statistics of blocks `chosen` with the units of all the
@@ -597,13 +628,7 @@ class Blocks {
   // two parts, not every block, per fold.
   [[nodiscard]] ConstraintStatistics statistics_of(
       const std::vector<std::size_t>& chosen) const {
-    std::size_t missing = chosen.size();
-    for (std::size_t i = 0; i < chosen.size(); ++i) {
-      if (chosen[i] != i) {
-        missing = i;
-        break;
-      }
-    }
+    const std::size_t missing = first_missing(chosen);
     if (missing == chosen.size() && !chosen.empty()) return first_blocks(chosen.size());
     const bool all_but_one = chosen.size() + 1 == shards_.size() && missing > 0;
     if (all_but_one) {
@@ -799,13 +824,7 @@ class Blocks {
   // first blocks, or all but a block of one demonstration.
   [[nodiscard]] std::optional<PrefixIndex::Subset> subset_of(
       const std::vector<std::size_t>& chosen) const {
-    std::size_t missing = chosen.size();
-    for (std::size_t i = 0; i < chosen.size(); ++i) {
-      if (chosen[i] != i) {
-        missing = i;
-        break;
-      }
-    }
+    const std::size_t missing = first_missing(chosen);
     if (missing == chosen.size()) return PrefixIndex::Subset::first(cuts_[chosen.size()]);
     const bool one_out =
         chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1;
