@@ -36,13 +36,16 @@
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
 #include "precon/exec/session.hpp"
+#include "precon/formats/model_file.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
 #include "present/check_output.hpp"
+#include "present/report.hpp"
 #include "serve/protocol.hpp"
 #include "tools/generate.hpp"
+#include "tools/kitchen.hpp"
 #include "util/files.hpp"
 
 namespace {
@@ -317,6 +320,38 @@ void BM_ConstraintsDoubling(benchmark::State& state) {
   });
 }
 
+// The time of `precon learn LOG -o m.json` in process, the median of `runs`:
+// parse, learn, and the model file's text (save_model, with the constraint
+// statistics): what issue 32's targets compare a command with.
+double learn_command_seconds(const std::string& text, std::size_t runs) {
+  std::vector<double> times;
+  for (std::size_t r = 0; r < runs; ++r) {
+    const auto start = Clock::now();
+    const precon::Model model =
+        precon::Model::learn(precon::parse_logged_text(text, "bench.txt"));
+    const std::string saved = precon::save_model(model);
+    benchmark::DoNotOptimize(saved);
+    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+// `name`: a command's median time at N (as measure_doubling took it) over
+// the learn command's on that log.
+void set_over_learn(benchmark::State& state, const char* name,
+                    const std::string& largest) {
+  const double events = static_cast<double>(
+      precon::parse_logged_text(largest, "bench.txt").log.step_count());
+  const double time = state.counters["ns_per_event_N"] * events / 1e9;
+  state.counters[name] = time / learn_command_seconds(largest, 5);
+}
+
+std::shared_ptr<const precon::Model> learned_model(const std::string& text) {
+  return std::make_shared<const precon::Model>(
+      precon::Model::learn(precon::parse_logged_text(text, "bench.txt")));
+}
+
 // `precon eval` in process (parse, learn, leave-one-out and the learning
 // curve with the default limits: 50 held out, 20 points) on the logs of
 // N / 8 ... N demonstrations, per event; eval_over_learn: its median time
@@ -325,23 +360,60 @@ void BM_EvalDoubling(benchmark::State& state) {
   use_memory(Memory::fresh);
   auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
                               static_cast<std::size_t>(state.range(1)));
-  std::vector<double> learn_times;
   measure_doubling(state, [&](std::size_t i) {
-    auto start = Clock::now();
-    auto model = std::make_shared<const precon::Model>(
-        precon::Model::learn(precon::parse_logged_text(texts[i], "bench.txt")));
-    if (i == texts.size() - 1)
-      learn_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    auto model = learned_model(texts[i]);
     precon::LearnedTask learned(model);
     precon::EvaluationReport report = precon::evaluate(learned, {});
     benchmark::DoNotOptimize(report);
     return model->event_log().step_count();
   });
-  std::sort(learn_times.begin(), learn_times.end());
-  const double events = static_cast<double>(
-      precon::parse_logged_text(texts.back(), "bench.txt").log.step_count());
-  const double eval_time = state.counters["ns_per_event_N"] * events / 1e9;
-  state.counters["eval_over_learn"] = eval_time / learn_times[learn_times.size() / 2];
+  set_over_learn(state, "eval_over_learn", texts.back());
+}
+
+// `precon simulate --trials T` in process (parse, learn, the imitate policy
+// and the demonstrated bowls once, T trials of the simulated kitchen) on the
+// logs of N / 8 ... N demonstrations, per event; simulate_over_learn: its
+// median time at N over learning that log's (issue 32's target: 10,000
+// trials at N = 100,000 within 2 times one `learn`, plus the steps).
+void BM_SimulateDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
+                              static_cast<std::size_t>(state.range(1)));
+  precon::SimulationOptions options;
+  options.trials = static_cast<std::size_t>(state.range(2));
+  std::size_t steps = 0;  // the trials' steps at N, robot's and helper's
+  measure_doubling(state, [&](std::size_t i) {
+    auto model = learned_model(texts[i]);
+    precon::LearnedTask learned(model);
+    const precon::Simulation simulation(model, learned.policy(precon::Mode::imitate));
+    precon::SimulationReport report = simulation.run(options);
+    steps = report.robot_steps + report.helper_steps;
+    benchmark::DoNotOptimize(report);
+    return model->event_log().step_count();
+  });
+  set_over_learn(state, "simulate_over_learn", texts.back());
+  state.counters["trial_steps_N"] = static_cast<double>(steps);
+}
+
+// `precon report` in process (parse, learn, the page; Graphviz draws the
+// graphs small enough to draw) on the logs of N / 8 ... N demonstrations,
+// per event; report_over_learn as above, page_bytes_N the page's size at N
+// (issue 32's targets: at most 2 MB and 2 times one `learn` at N = 100,000).
+void BM_ReportDoubling(benchmark::State& state) {
+  use_memory(Memory::fresh);
+  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
+                              static_cast<std::size_t>(state.range(1)));
+  precon::ReportOptions options;
+  options.source = "bench.txt";
+  std::size_t bytes = 0;
+  measure_doubling(state, [&](std::size_t i) {
+    auto model = learned_model(texts[i]);
+    const std::string page = precon::report_html(model, options);
+    if (i == texts.size() - 1) bytes = page.size();
+    return model->event_log().step_count();
+  });
+  set_over_learn(state, "report_over_learn", texts.back());
+  state.counters["page_bytes_N"] = static_cast<double>(bytes);
 }
 
 // Constraints::learn on a learned model, per event of the log.
@@ -631,8 +703,17 @@ void register_all() {
         ->Iterations(full ? 21 : 3)
         ->Unit(benchmark::kMillisecond);
   }
-  // Issue 32: eval at A = 20, N = 100,000 (quick: 1,000).
+  // Issue 32: eval, simulate (10,000 trials; quick: 100) and report at
+  // A = 20, N = 100,000 (quick: 1,000).
   benchmark::RegisterBenchmark("BM_EvalDoubling", BM_EvalDoubling)
+      ->Args({20, full ? 100000 : 1000})
+      ->Iterations(full ? 5 : 3)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_SimulateDoubling", BM_SimulateDoubling)
+      ->Args({20, full ? 100000 : 1000, full ? 10000 : 100})
+      ->Iterations(full ? 5 : 3)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ReportDoubling", BM_ReportDoubling)
       ->Args({20, full ? 100000 : 1000})
       ->Iterations(full ? 5 : 3)
       ->Unit(benchmark::kMillisecond);
