@@ -352,67 +352,66 @@ std::shared_ptr<const precon::Model> learned_model(const std::string& text) {
       precon::Model::learn(precon::parse_logged_text(text, "bench.txt")));
 }
 
-// `precon eval` in process (parse, learn, leave-one-out and the learning
-// curve with the default limits: 50 held out, 20 points) on the logs of
-// N / 8 ... N demonstrations, per event; eval_over_learn: its median time
-// at N over learning that log's (issue 32's target: 2).
-void BM_EvalDoubling(benchmark::State& state) {
+// A command in process on the logs of N / 8 ... N demonstrations (A =
+// range(0), N = range(1)): each log parsed and learned, then `command(model,
+// largest)`, per event; `over_learn` its median time at N over the learn
+// command's (set_over_learn).
+template <typename Command>
+void measure_command_doubling(benchmark::State& state, const char* over_learn,
+                              Command command) {
   use_memory(Memory::fresh);
   auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
                               static_cast<std::size_t>(state.range(1)));
   measure_doubling(state, [&](std::size_t i) {
     auto model = learned_model(texts[i]);
+    command(model, i == texts.size() - 1);
+    return model->event_log().step_count();
+  });
+  set_over_learn(state, over_learn, texts.back());
+}
+
+// `precon eval` (leave-one-out and the learning curve with the default
+// limits: 50 held out, 20 points); eval_over_learn: issue 32's target 2.
+void BM_EvalDoubling(benchmark::State& state) {
+  measure_command_doubling(state, "eval_over_learn", [](const auto& model, bool) {
     precon::LearnedTask learned(model);
     precon::EvaluationReport report = precon::evaluate(learned, {});
     benchmark::DoNotOptimize(report);
-    return model->event_log().step_count();
   });
-  set_over_learn(state, "eval_over_learn", texts.back());
 }
 
-// `precon simulate --trials T` in process (parse, learn, the imitate policy
-// and the demonstrated bowls once, T trials of the simulated kitchen) on the
-// logs of N / 8 ... N demonstrations, per event; simulate_over_learn: its
-// median time at N over learning that log's (issue 32's target: 10,000
-// trials at N = 100,000 within 2 times one `learn`, plus the steps).
+// `precon simulate --trials T` (T = range(2): the imitate policy and the
+// demonstrated bowls once, T trials of the simulated kitchen);
+// simulate_over_learn: issue 32's target 10,000 trials at N = 100,000 within
+// 2 times one `learn`, plus the steps (trial_steps_N: the robot's and the
+// helper's at N).
 void BM_SimulateDoubling(benchmark::State& state) {
-  use_memory(Memory::fresh);
-  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
-                              static_cast<std::size_t>(state.range(1)));
   precon::SimulationOptions options;
   options.trials = static_cast<std::size_t>(state.range(2));
-  std::size_t steps = 0;  // the trials' steps at N, robot's and helper's
-  measure_doubling(state, [&](std::size_t i) {
-    auto model = learned_model(texts[i]);
-    precon::LearnedTask learned(model);
-    const precon::Simulation simulation(model, learned.policy(precon::Mode::imitate));
-    precon::SimulationReport report = simulation.run(options);
-    steps = report.robot_steps + report.helper_steps;
-    benchmark::DoNotOptimize(report);
-    return model->event_log().step_count();
-  });
-  set_over_learn(state, "simulate_over_learn", texts.back());
+  std::size_t steps = 0;
+  measure_command_doubling(
+      state, "simulate_over_learn", [&](const auto& model, bool largest) {
+        precon::LearnedTask learned(model);
+        const precon::Simulation simulation(model, learned.policy(precon::Mode::imitate));
+        precon::SimulationReport report = simulation.run(options);
+        if (largest) steps = report.robot_steps + report.helper_steps;
+        benchmark::DoNotOptimize(report);
+      });
   state.counters["trial_steps_N"] = static_cast<double>(steps);
 }
 
-// `precon report` in process (parse, learn, the page; Graphviz draws the
-// graphs small enough to draw) on the logs of N / 8 ... N demonstrations,
-// per event; report_over_learn as above, page_bytes_N the page's size at N
-// (issue 32's targets: at most 2 MB and 2 times one `learn` at N = 100,000).
+// `precon report` (the page; Graphviz draws the graphs small enough to
+// draw); report_over_learn and page_bytes_N, the page's size at N: issue
+// 32's targets at most 2 MB and 2 times one `learn` at N = 100,000.
 void BM_ReportDoubling(benchmark::State& state) {
-  use_memory(Memory::fresh);
-  auto texts = doubling_texts(static_cast<std::size_t>(state.range(0)),
-                              static_cast<std::size_t>(state.range(1)));
   precon::ReportOptions options;
   options.source = "bench.txt";
   std::size_t bytes = 0;
-  measure_doubling(state, [&](std::size_t i) {
-    auto model = learned_model(texts[i]);
-    const std::string page = precon::report_html(model, options);
-    if (i == texts.size() - 1) bytes = page.size();
-    return model->event_log().step_count();
-  });
-  set_over_learn(state, "report_over_learn", texts.back());
+  measure_command_doubling(state, "report_over_learn",
+                           [&](const auto& model, bool largest) {
+                             const std::string page = precon::report_html(model, options);
+                             if (largest) bytes = page.size();
+                           });
   state.counters["page_bytes_N"] = static_cast<double>(bytes);
 }
 

@@ -15,6 +15,7 @@
 #include "precon/task/event_log.hpp"
 #include "precon/util/error.hpp"
 #include "task/log_reader.hpp"
+#include "task/step_text_table.hpp"
 #include "util/ascii.hpp"
 
 namespace precon::detail {
@@ -86,11 +87,8 @@ class CachedStepReader {
     std::uint32_t symbol = kEmpty;
   };
 
-  static std::uint64_t load8(const char* p) {
-    std::uint64_t word = 0;
-    std::memcpy(&word, p, 8);
-    return word;
-  }
+  // LogReader's table's load of 8 bytes (task/step_text_table.hpp).
+  static std::uint64_t load8(const char* p) { return step_text_load8(p); }
   // The low n bytes of a word (n at most 8), a shift of all ones without
   // a branch: n = 0 shifts by 64, done as two shifts of 32.
   static std::uint64_t low_bytes(std::size_t n) {
