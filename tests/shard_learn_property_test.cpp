@@ -69,6 +69,36 @@ RC_GTEST_PROP(ShardLearn, NeighbourTablesMergeInAnyOrder, ()) {
   RC_ASSERT(whole.prev == forward.prev);
 }
 
+// unit_log_of counts, in its one pass, the demonstrations that have each
+// behavior the plan removes: by definition, those among the task's
+// demonstrations with a step of it (0 for the behaviors it keeps).
+RC_GTEST_PROP(ShardLearn, AUnitLogCountsTheDemonstrationsOfEachRemovedBehavior, ()) {
+  Corpus corpus = random_corpus(1, 30, true);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  const Task task = corpus.slice(0, n);
+  const LoggedTask shard = logged(task);
+  const auto& behaviors = shard.header.catalogue.behaviors();
+  ShardPlan plan{shard.header, {}, n};
+  for (const auto& spec : behaviors) {
+    if (*rc::gen::inRange(0, 3) == 0) plan.removed.push_back(Removal{spec.id, 0, n});
+  }
+  const std::vector<Unit> units = units_of(neighbours_of(shard, plan), plan);
+  std::vector<std::size_t> removed_containing;
+  (void)unit_log_of(shard, plan, units, &removed_containing);
+  RC_ASSERT(removed_containing.size() == behaviors.size());
+  for (std::size_t b = 0; b < behaviors.size(); ++b) {
+    const bool removed =
+        std::any_of(plan.removed.begin(), plan.removed.end(),
+                    [&](const Removal& r) { return r.behavior == behaviors[b].id; });
+    std::size_t with = 0;
+    for (const auto& demo : task.demonstrations) {
+      with += std::any_of(demo.steps.begin(), demo.steps.end(),
+                          [&](const Step& s) { return s.behavior == behaviors[b].id; });
+    }
+    RC_ASSERT(removed_containing[b] == (removed ? with : 0));
+  }
+}
+
 TEST(ShardLearn, RelevanceIsDecidedOverAllShards) {
   // c is in 1 of 1 demonstrations of the first shard, 1 of 3 overall.
   std::vector<LoggedTask> shards;

@@ -321,7 +321,7 @@ class UnitWriter {
     const std::uint32_t* p = demo.data();
     const std::uint32_t* const end = p + demo.size();
     while (true) {
-      while (p != end && kept_[*p] == kRemoved) ++p;
+      while (p != end && kept_[*p] == kRemoved) count_removed(*p++, d);
       if (p == end) break;
       const std::uint32_t* const start = p;
       std::uint32_t behavior = kept_[*p];
@@ -348,7 +348,10 @@ class UnitWriter {
       for (std::uint32_t member = 0;; ++member) {
         for (; p != end; ++p) {
           const std::uint32_t b = kept_[*p];
-          if (b == kRemoved) continue;
+          if (b == kRemoved) {
+            count_removed(*p, d);
+            continue;
+          }
           if (b != behavior) break;
           node = trie_.child(node, *p);
         }
@@ -367,12 +370,33 @@ class UnitWriter {
     out_.end_demonstration();
   }
 
+  // Per behavior of the log's catalogue, the demonstrations with it, for
+  // the removed ones (0 for the rest): what relevance counted when it
+  // removed them, seen in the same pass (a model file's check of its
+  // removals needs nothing else; a second pass was a twelfth of loading).
+  [[nodiscard]] const std::vector<std::size_t>& removed_containing() const {
+    return removed_containing_;
+  }
+
  private:
   // Demonstration d has `unit`: counted once.
   void count_in(std::uint32_t unit, std::uint32_t d) {
     if (last_demo_[unit] != d) {
       last_demo_[unit] = d;
       ++units_[unit].demonstrations;
+    }
+  }
+
+  // Demonstration d has the removed event `e`'s behavior: counted once.
+  void count_removed(std::uint32_t e, std::uint32_t d) {
+    const std::uint32_t b = log_.symbol(e).behavior;
+    if (b >= removed_containing_.size()) {
+      removed_containing_.resize(b + 1, 0);
+      removed_last_.resize(b + 1, kNoSymbol);
+    }
+    if (removed_last_[b] != d) {
+      removed_last_[b] = d;
+      ++removed_containing_[b];
     }
   }
 
@@ -411,6 +435,8 @@ class UnitWriter {
   std::vector<std::uint32_t> last_demo_;    // per unit
   std::vector<std::uint32_t> symbols_;      // the demonstration's unit steps
   UnitStep scratch_;
+  std::vector<std::size_t> removed_containing_;  // per log behavior
+  std::vector<std::uint32_t> removed_last_;      // per log behavior
 };
 
 // The kept behaviors some demonstration has.
@@ -432,10 +458,10 @@ NeighbourTable neighbours_in(const EventLog& log, const std::vector<std::uint32_
 }
 
 // The log's demonstrations as unit steps, counting into `units`.
-std::shared_ptr<UnitLog> write_unit_log(const EventLog& log,
-                                        const std::vector<std::uint32_t>& kept,
-                                        std::vector<Unit>& units,
-                                        const std::vector<Membership>& membership) {
+std::shared_ptr<UnitLog> write_unit_log(
+    const EventLog& log, const std::vector<std::uint32_t>& kept, std::vector<Unit>& units,
+    const std::vector<Membership>& membership,
+    std::vector<std::size_t>* removed_containing = nullptr) {
   auto out = std::make_shared<UnitLog>();
   out->reserve_steps(log.step_count(), log.demonstration_count());
   UnitWriter writer(log, kept, units, membership, *out);
@@ -454,6 +480,7 @@ std::shared_ptr<UnitLog> write_unit_log(const EventLog& log,
           Location{"", log.line(d), 0});
     }
   }
+  if (removed_containing != nullptr) *removed_containing = writer.removed_containing();
   return out;
 }
 
@@ -842,7 +869,8 @@ std::vector<Unit> units_of(const ShardNeighbours& merged, const ShardPlan& plan)
 }
 
 ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
-                         const std::vector<Unit>& units) {
+                         const std::vector<Unit>& units,
+                         std::vector<std::size_t>* removed_containing) {
   std::vector<std::uint32_t> kept = kept_in(shard, plan);
   std::vector<Membership> membership = membership_of(units, plan.header.catalogue);
   for (std::uint32_t b : kept) {
@@ -853,7 +881,10 @@ ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
   }
   std::vector<Unit> counted = units;
   for (auto& unit : counted) unit.demonstrations = 0;
-  std::shared_ptr<UnitLog> log = write_unit_log(shard.log, kept, counted, membership);
+  std::shared_ptr<UnitLog> log =
+      write_unit_log(shard.log, kept, counted, membership, removed_containing);
+  if (removed_containing != nullptr)
+    removed_containing->resize(shard.header.catalogue.behaviors().size(), 0);
   ShardUnitLog out;
   for (const auto& unit : counted) out.containing.push_back(unit.demonstrations);
   out.log = std::move(*log);

@@ -119,9 +119,13 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later);
                                          const ShardPlan& plan);
 
 // Throws InputError when `units` do not cover the shard's kept behaviors
-// (units from another plan), or a repeat's total overflows.
-[[nodiscard]] ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
-                                       const std::vector<Unit>& units);
+// (units from another plan), or a repeat's total overflows. With
+// `removed_containing`, also the demonstrations with each behavior of the
+// shard's catalogue that the plan removes (0 for the kept ones), counted in
+// the same pass: what demonstrations_containing says of those.
+[[nodiscard]] ShardUnitLog unit_log_of(
+    const LoggedTask& shard, const ShardPlan& plan, const std::vector<Unit>& units,
+    std::vector<std::size_t>* removed_containing = nullptr);
 
 // The model of all shards' demonstrations, in shard order. With
 // `index_of`, its prefix index is what that makes of the assembled unit log

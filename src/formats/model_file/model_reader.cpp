@@ -989,7 +989,8 @@ StoredLearned read_learned(JsonReader& reader) {
 // removals in catalogue order, and every count of demonstrations the one
 // the demonstrations give.
 bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
-                const ShardUnitLog& rebuilt) {
+                const ShardUnitLog& rebuilt,
+                const std::vector<std::size_t>& removed_containing) {
   const Catalogue& catalogue = logged.header.catalogue;
   const std::size_t demonstrations = logged.log.demonstration_count();
   // The catalogue index of the entry before, plus one (0: none yet): a
@@ -1005,15 +1006,11 @@ bool counts_fit(const StoredLearned& learned, const LoggedTask& logged,
     if (!first || *first < after) return false;
     after = *first + 1;
   }
-  if (learned.removed.empty()) return true;
-  // A pass over the event log (a twentieth of loading): only a removal's
-  // count needs it.
-  const std::vector<std::size_t> containing =
-      demonstrations_containing(logged.log, logged.header.catalogue.behaviors().size());
   after = 0;
   for (const Removal& removal : learned.removed) {
     auto at = catalogue.index_of(removal.behavior);
-    if (!at || removal.of != demonstrations || removal.demonstrations != containing[*at])
+    if (!at || removal.of != demonstrations ||
+        removal.demonstrations != removed_containing[*at])
       return false;
     // In catalogue order, as relevance lists them: each once.
     if (*at < after) return false;
@@ -1033,8 +1030,9 @@ std::optional<Model> assemble_stored(const ModelText& file, const Member& learne
     JsonReader reader = file.read(learned_member);
     StoredLearned learned = read_learned(reader);
     ShardPlan plan{logged.header, learned.removed, logged.log.demonstration_count()};
-    ShardUnitLog rebuilt = unit_log_of(logged, plan, learned.units);
-    if (!counts_fit(learned, logged, rebuilt)) return std::nullopt;
+    std::vector<std::size_t> removed_containing;
+    ShardUnitLog rebuilt = unit_log_of(logged, plan, learned.units, &removed_containing);
+    if (!counts_fit(learned, logged, rebuilt, removed_containing)) return std::nullopt;
     auto unit_log = std::make_shared<UnitLog>(std::move(rebuilt.log));
     handed_over = true;
     return Model::assemble(
