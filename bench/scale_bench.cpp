@@ -26,6 +26,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "exec/evaluate.hpp"
@@ -380,11 +381,35 @@ void BM_EvalDoubling(benchmark::State& state) {
   });
 }
 
+// The median time of T trials of `precon simulate` on `model` (the
+// policy and the simulation set up once, outside the time), and their steps.
+std::pair<double, std::size_t> trials_seconds(
+    const std::shared_ptr<const precon::Model>& model,
+    const precon::SimulationOptions& options, std::size_t runs) {
+  precon::LearnedTask learned(model);
+  const precon::Simulation simulation(model, learned.policy(precon::Mode::imitate));
+  std::vector<double> times;
+  std::size_t steps = 0;
+  for (std::size_t r = 0; r < runs; ++r) {
+    const auto start = Clock::now();
+    precon::SimulationReport report = simulation.run(options);
+    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    steps = report.robot_steps + report.helper_steps;
+    benchmark::DoNotOptimize(report);
+  }
+  std::sort(times.begin(), times.end());
+  return {times[times.size() / 2], steps};
+}
+
 // `precon simulate --trials T` (T = range(2): the imitate policy and the
 // demonstrated bowls once, T trials of the simulated kitchen);
-// simulate_over_learn: issue 32's target 10,000 trials at N = 100,000 within
-// 2 times one `learn`, plus the steps (trial_steps_N: the robot's and the
-// helper's at N).
+// simulate_over_learn: the command (parse, learn, simulate) over the learn
+// command at N (trial_steps_N: the robot's and the helper's steps at N).
+// Issue 32's target is 10,000 trials at N = 100,000 "within 2 times one
+// `learn`, plus the steps": the steps' own cost is T trials of the same
+// generator's task learned from 1,000 demonstrations (its log costs little),
+// scaled to the steps at N (steps_over_learn, over the learn command at N),
+// and simulate_minus_steps_over_learn the rest, for the target's 2.
 void BM_SimulateDoubling(benchmark::State& state) {
   precon::SimulationOptions options;
   options.trials = static_cast<std::size_t>(state.range(2));
@@ -398,6 +423,19 @@ void BM_SimulateDoubling(benchmark::State& state) {
         benchmark::DoNotOptimize(report);
       });
   state.counters["trial_steps_N"] = static_cast<double>(steps);
+  const auto a = static_cast<std::size_t>(state.range(0));
+  const std::string largest =
+      doubling_texts(a, static_cast<std::size_t>(state.range(1))).back();
+  const auto [small_seconds, small_steps] =
+      trials_seconds(learned_model(doubling_texts(a, 1000).back()), options, 5);
+  const double steps_seconds =
+      small_steps == 0
+          ? 0.0
+          : small_seconds * static_cast<double>(steps) / static_cast<double>(small_steps);
+  const double steps_over_learn = steps_seconds / learn_command_seconds(largest, 5);
+  state.counters["steps_over_learn"] = steps_over_learn;
+  state.counters["simulate_minus_steps_over_learn"] =
+      state.counters["simulate_over_learn"] - steps_over_learn;
 }
 
 // `precon report` (the page; Graphviz draws the graphs small enough to
