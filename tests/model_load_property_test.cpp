@@ -152,18 +152,20 @@ RC_GTEST_PROP(ModelMerge, MergingTwoFilesIsLearningTheirUnion, ()) {
   const std::string at_once = save_model(Model::learn(corpus.slice(0, n)));
   Model first = load_model(save_model(Model::learn(corpus.slice(0, cut))), "a.json");
   Model second = load_model(save_model(Model::learn(corpus.slice(cut, n))), "b.json");
-  std::optional<Model> from_statistics = detail::merge_from_statistics(first, second);
-  RC_CLASSIFY(from_statistics.has_value(), "from the statistics");
-  if (from_statistics) RC_ASSERT(save_model(*from_statistics) == at_once);
+  std::size_t replanned = 0;
+  const Model merged = detail::merge_from_statistics(first, second, &replanned);
+  RC_CLASSIFY(replanned == 0, "both parts' statistics as they are");
+  RC_CLASSIFY(replanned > 0, "a part normalized again under the union's plan");
+  RC_ASSERT(save_model(merged) == at_once);
   RC_ASSERT(save_model(merge_models(first, second)) == at_once);
   // Models learned here, without a file's statistics, merge alike.
   RC_ASSERT(save_model(merge_models(Model::learn(corpus.slice(0, cut)),
                                     Model::learn(corpus.slice(cut, n)))) == at_once);
 }
 
-// The statistics path is the one taken when the parts remove what the union
-// removes and no generalized behavior changes: the common case of shards of
-// one log.
+// Both parts' statistics are taken as they are when the parts remove what
+// the union removes and no generalized behavior changes: the common case of
+// shards of one log.
 TEST(ModelMerge, ShardsOfOneLogMergeFromTheirStatistics) {
   for (std::size_t optional : {0, 40}) {
     GenerateOptions options;
@@ -175,10 +177,29 @@ TEST(ModelMerge, ShardsOfOneLogMergeFromTheirStatistics) {
     Model second = Model::learn(corpus.slice(150, 400));
     Model at_once = Model::learn(corpus.slice(0, 400));
     EXPECT_EQ(at_once.removed().empty(), optional == 0);
-    std::optional<Model> merged = detail::merge_from_statistics(first, second);
-    ASSERT_TRUE(merged.has_value()) << optional;
-    EXPECT_EQ(save_model(*merged), save_model(at_once));
+    std::size_t replanned = 1;
+    const Model merged = detail::merge_from_statistics(first, second, &replanned);
+    EXPECT_EQ(replanned, 0U) << optional;
+    EXPECT_EQ(save_model(merged), save_model(at_once));
   }
+}
+
+// A part whose removals the union does not share is normalized again under
+// the union's plan, the other's statistics kept: c is in both of the first
+// part's demonstrations (kept there) and in none of the second's four (1/2
+// threshold: removed from the union, 2 of 6), and d the other way round.
+TEST(ModelMerge, APartTheUnionRemovesOtherwiseIsNormalizedAgain) {
+  const Model first = Model::learn(parse_logged_text("a c b\nc a b\n", "a.txt"));
+  const Model second =
+      Model::learn(parse_logged_text("a b\nb a\na b\na b\n", "b.txt"));
+  const Model at_once =
+      Model::learn(parse_logged_text("a c b\nc a b\na b\nb a\na b\na b\n", "a.txt"));
+  ASSERT_NE(at_once.removal("c"), nullptr);
+  ASSERT_EQ(first.removal("c"), nullptr);
+  std::size_t replanned = 0;
+  const Model merged = detail::merge_from_statistics(first, second, &replanned);
+  EXPECT_EQ(replanned, 1U);
+  EXPECT_EQ(save_model(merged), save_model(at_once));
 }
 
 }  // namespace

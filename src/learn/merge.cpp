@@ -347,34 +347,77 @@ bool keeps_the_same(const Model& model, const std::vector<Removal>& removed) {
                      [&](const Removal& r) { return !model.locate(r.behavior); });
 }
 
-// merge_models from what the models learned, without normalizing their
-// demonstrations again: the relevance counts are the units' and removals'
-// counts, the generalized behaviors those of the units' neighbour tables
-// joined, the unit logs concatenated and the constraint statistics added.
-// nullopt where that is not exact: when the union removes other behaviors
-// than a part (the part's runs would change), or the union's units are not
-// the parts' (their unit logs would be rewritten).
-std::optional<Model> merged_from_statistics(const Model& first, const Model& second,
-                                            LoggedTask& combined) {
+// A part that does not keep what the union keeps, or whose units the union
+// splits: its demonstrations normalized again under the union's plan and
+// units (sharded learning's round 3, over this part alone), as the model of
+// those demonstrations alone, whose statistics then add up with the rest.
+struct Replanned {
+  LoggedTask shard;
+  Model model;
+};
+
+std::unique_ptr<Replanned> normalized_again(const Model& model, const ShardPlan& plan,
+                                     const std::vector<Unit>& units) {
+  LoggedTask shard{model.header(), model.event_log()};
+  ShardUnitLog unit_log = unit_log_of(shard, plan, units);
+  const LoggedTask* shards[] = {&shard};
+  const ShardUnitLog* unit_logs[] = {&unit_log};
+  Model part = assemble_shards(plan, units, shards, unit_logs);
+  return std::make_unique<Replanned>(Replanned{std::move(shard), std::move(part)});
+}
+
+// merge_models from what the models learned, without normalizing the
+// union's demonstrations again: the relevance counts are the units' and
+// removals' counts, the generalized behaviors those of the parts' neighbour
+// tables joined, the unit logs concatenated and the constraint statistics
+// added. A part that keeps what the union keeps gives its own neighbour
+// table (its units'), unit log and statistics; one that does not (the
+// union removes a behavior it kept, or keeps one it removed: its runs
+// change) gives its demonstrations' table under the union's plan, and one
+// whose units the union splits or joins is normalized again under the
+// union's units (normalized_again): that part's demonstrations are read again, the
+// other's are not.
+Model merged_from_statistics(const Model& first, const Model& second,
+                             LoggedTask& combined, std::size_t* replanned = nullptr) {
   std::vector<Removal> removed = union_removals(first, second, combined);
-  if (!keeps_the_same(first, removed) || !keeps_the_same(second, removed))
-    return std::nullopt;
   const Catalogue& catalogue = combined.header.catalogue;
   ShardPlan plan{combined.header, removed,
                  first.demonstration_count() + second.demonstration_count()};
-  ShardNeighbours table = neighbours_of_units(first, catalogue);
-  merge_neighbours(table, neighbours_of_units(second, catalogue));
+  const Model* models[] = {&first, &second};
+  bool keeps[2];
+  ShardNeighbours table;
+  for (std::size_t i = 0; i < 2; ++i) {
+    keeps[i] = keeps_the_same(*models[i], removed);
+    ShardNeighbours own =
+        keeps[i] ? neighbours_of_units(*models[i], catalogue)
+                 : neighbours_of(LoggedTask{models[i]->header(), models[i]->event_log()}, plan);
+    if (i == 0) {
+      table = std::move(own);
+    } else {
+      merge_neighbours(table, own);
+    }
+  }
   std::vector<Unit> units = units_of(table, plan);
   StringMap<UnitId> unit_places;
   for (UnitId u = 0; u < units.size(); ++u) unit_places.emplace(units[u].id, u);
+  std::vector<std::unique_ptr<Replanned>> again;
   std::vector<Part> parts;
   std::size_t start = 0;
-  for (const Model* model : {&first, &second}) {
-    std::optional<std::vector<UnitId>> places = places_of_units(*model, unit_places);
-    if (!places) return std::nullopt;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Model* model = models[i];
+    std::optional<std::vector<UnitId>> places;
+    if (keeps[i]) places = places_of_units(*model, unit_places);
+    if (!places) {
+      again.push_back(normalized_again(*model, plan, units));
+      model = &again.back()->model;
+      places.emplace(units.size());
+      for (UnitId u = 0; u < units.size(); ++u) (*places)[u] = u;
+    }
     parts.push_back(Part{model, std::move(*places), Constraints::count(*model), start, {}});
     start += model->demonstration_count();
   }
+  if (replanned != nullptr) *replanned = again.size();
+  for (auto& unit : units) unit.demonstrations = 0;
   for (const Part& part : parts) {
     for (std::size_t u = 0; u < part.units.size(); ++u)
       units[part.units[u]].demonstrations += part.model->units()[u].demonstrations;
@@ -435,15 +478,14 @@ Model merge_models(const Model& first, const Model& second) {
   // combine_tasks on the models' event logs: the same task, learned the same
   // way, without a Step per step (the Python module's tree of merges).
   LoggedTask combined = combined_log(first, second);
-  if (std::optional<Model> merged = merged_from_statistics(first, second, combined))
-    return std::move(*merged);
-  return Model::learn(std::move(combined));
+  return merged_from_statistics(first, second, combined);
 }
 
 namespace detail {
-std::optional<Model> merge_from_statistics(const Model& first, const Model& second) {
+Model merge_from_statistics(const Model& first, const Model& second,
+                            std::size_t* replanned) {
   LoggedTask combined = combined_log(first, second);
-  return merged_from_statistics(first, second, combined);
+  return merged_from_statistics(first, second, combined, replanned);
 }
 }  // namespace detail
 

@@ -46,10 +46,11 @@ namespace detail {
 // had in `a` or `b` (an event log's activity names: docs/formats.md).
 [[nodiscard]] Catalogue keep_names(const Catalogue& rebuilt, const Catalogue& a,
                                    const Catalogue& b);
-// merge_models' path from the statistics alone: nullopt where it is not
-// exact (for tests: which merges take it).
-[[nodiscard]] std::optional<Model> merge_from_statistics(const Model& first,
-                                                         const Model& second);
+// merge_models, saying in `replanned` how many of the two models were
+// normalized again under the union's plan and units (0: the union was put
+// together from what both learned; for tests).
+[[nodiscard]] Model merge_from_statistics(const Model& first, const Model& second,
+                                          std::size_t* replanned);
 
 // One of the models whose constraint statistics are added up, with where
 // its units and demonstrations go in the union.
