@@ -3,7 +3,11 @@
 #include "precon/exec/check.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
+#include <set>
+
+#include "exec/pair_marks.hpp"
 #include "precon/formats/task_file.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
@@ -239,6 +243,27 @@ TEST(Check, JsonHasTheDocumentedKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["broken"][0]["step"], 1);
+}
+
+// The marks of check's broken orders and habits are a set of pairs that
+// clear() empties, as bits (few instances) or as a hash set (many):
+// checked against std::set over random marks and clears.
+RC_GTEST_PROP(PairMarks, MarkOnceUntilClearedInBitsOrInASet, ()) {
+  const auto instances = *rc::gen::inRange<std::size_t>(1, 40);
+  const bool bits = *rc::gen::arbitrary<bool>();
+  detail::PairMarks marks(instances, bits ? detail::PairMarks::kMaxBits : instances - 1);
+  RC_ASSERT(marks.in_bits() == bits);
+  std::set<std::uint64_t> oracle;
+  const auto ops = *rc::gen::container<std::vector<std::size_t>>(
+      rc::gen::inRange<std::size_t>(0, instances * instances + 1));
+  for (std::size_t op : ops) {
+    if (op == instances * instances) {  // one op in n*n+1: clear
+      marks.clear();
+      oracle.clear();
+      continue;
+    }
+    RC_ASSERT(marks.mark(op) == oracle.insert(op).second);
+  }
 }
 
 }  // namespace

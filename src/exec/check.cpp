@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "exec/pair_marks.hpp"
 #include "learn/normalize.hpp"
 #include "learn/prefix_index.hpp"
 #include "precon/learn/constraints.hpp"
@@ -108,7 +109,9 @@ class Checker::Generalize {
         fixed_strength_(c.fixed_strength()),
         sequence_strength_(model.units().size()),
         done_(words_, 0),
-        started_(instances_, 0) {
+        started_(instances_, 0),
+        reported_orders_(instances_),
+        reported_habits_(instances_) {
     for (const auto& h : c.habitual()) {
       habits_[h.before].push_back(h);
       habits_[h.after].push_back(h);
@@ -477,7 +480,7 @@ class Checker::Generalize {
         // each many times.
         const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
                                             : std::uint64_t{x} * instances_ + *id;
-        if (!reported_orders_.insert(order).second) continue;
+        if (!reported_orders_.mark(order)) continue;
         const std::string& name = c_.instance(*id).id;
         if (!done(x)) {
           record(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
@@ -568,22 +571,30 @@ class Checker::Generalize {
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
       if (!broken ||
-          !reported_habits_.insert(std::uint64_t{h.before} * instances_ + h.after).second)
+          !reported_habits_.mark(std::uint64_t{h.before} * instances_ + h.after))
         continue;
       // Why a habit kept every time is still weak, in the teacher's terms.
-      report_.notes.push_back("step " + std::to_string(step) + ": breaks " +
-                              c_.describe(h) + ", a habit, not a mistake: " +
-                              why_habit(h));
+      std::string& note = report_.notes.emplace_back("step ");
+      note += std::to_string(step);
+      note += ": ";
+      note += habit_note(h);
     }
   }
 
-  // Constraints::why_habit depends on the habit only, and may weigh up to a
-  // thousand more demonstrations to say how many would make it required:
-  // worked out once per habit and checker, not once per sequence breaking it.
-  const std::string& why_habit(const Precedence& h) {
+  // "breaks HABIT, a habit, not a mistake: WHY", which depends on the habit
+  // only: Constraints::why_habit may weigh up to a thousand more
+  // demonstrations to say how many would make it required, and a sequence
+  // that breaks many habits breaks each in many sequences. Worked out once
+  // per habit and checker, not once per sequence breaking it.
+  const std::string& habit_note(const Precedence& h) {
     const std::uint64_t key = std::uint64_t{h.before} * instances_ + h.after;
-    auto it = why_habit_.find(key);
-    if (it == why_habit_.end()) it = why_habit_.emplace(key, c_.why_habit(h)).first;
+    auto it = habit_notes_.find(key);
+    if (it == habit_notes_.end()) {
+      it = habit_notes_
+               .emplace(key, "breaks " + c_.describe(h) + ", a habit, not a mistake: " +
+                                 c_.why_habit(h))
+               .first;
+    }
     return it->second;
   }
 
@@ -732,7 +743,7 @@ class Checker::Generalize {
   double fixed_strength_;                        // c_.fixed_strength()
   // Memos of what depends on the constraints only, filled as checks ask.
   std::vector<std::optional<double>> sequence_strength_;  // per unit
-  std::unordered_map<std::uint64_t, std::string> why_habit_;  // per habit
+  std::unordered_map<std::uint64_t, std::string> habit_notes_;  // per habit
 
   // Per check.
   CheckReport report_;
@@ -748,8 +759,8 @@ class Checker::Generalize {
   std::vector<std::size_t> covered_;
   std::unordered_set<std::string> reported_;  // what was reported once: order unused
   // Precedences (broken orders) and habits among them, by their instances.
-  std::unordered_set<std::uint64_t> reported_orders_;
-  std::unordered_set<std::uint64_t> reported_habits_;
+  detail::PairMarks reported_orders_;
+  detail::PairMarks reported_habits_;
 
   // Per model and constraints, last: Checker::quantify's, per unit and
   // member as member_done_ (empty: none).
