@@ -8,6 +8,7 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -123,6 +124,44 @@ RC_GTEST_PROP(ParametersFormat, StepWithoutArgumentsIsWrittenAsBefore, ()) {
 RC_GTEST_PROP(ParametersFormat, StatesReadBackWhatIsWritten, ()) {
   const std::vector<ObjectState> state = random_state();
   RC_ASSERT(same_states(parse_state(format_state(state)), state));
+}
+
+// A state's items in any order, apart by any blanks (docs/formats.md, "The
+// state notation"): each object once, in the order it is first named, with
+// every attribute any of its items gives. The reader reserves room by the
+// spaces and looks at the last object first: neither may change what it
+// reads when an object's items are not side by side or not one space apart.
+RC_GTEST_PROP(ParametersFormat, StateItemsInAnyOrderAndSpacingReadAsTheirObjects, ()) {
+  const std::vector<ObjectState> objects = random_state();
+  std::vector<std::string> items;
+  for (const auto& object : objects) {
+    if (object.attributes.empty() || *rc::gen::arbitrary<bool>())
+      items.push_back(object.object);  // named bare, as well as by its attributes
+    for (const auto& [key, value] : object.attributes)
+      items.push_back(object.object + "." + key + "=" + value);
+  }
+  const auto order = *rc::gen::container<std::vector<std::size_t>>(
+      items.size(), rc::gen::arbitrary<std::size_t>());
+  for (std::size_t i = items.size(); i > 1; --i)
+    std::swap(items[i - 1], items[order[i - 1] % i]);
+  std::string text;
+  for (const auto& item : items) {
+    text += *rc::gen::element<std::string>(" ", "  ", "\t", " \t ", "\n");
+    text += item;
+  }
+  // The oracle: the items read one by one, from the notation's definition.
+  std::vector<ObjectState> expected;
+  for (const auto& item : items) {
+    const std::size_t dot = item.find('.');
+    const std::string name = item.substr(0, dot);
+    auto it = std::find_if(expected.begin(), expected.end(),
+                           [&](const ObjectState& o) { return o.object == name; });
+    if (it == expected.end()) it = expected.insert(expected.end(), ObjectState{name});
+    if (dot == std::string::npos) continue;
+    const std::size_t equals = item.find('=', dot);
+    it->attributes[item.substr(dot + 1, equals - dot - 1)] = item.substr(equals + 1);
+  }
+  RC_ASSERT(same_states(parse_state(text), expected));
 }
 
 // A state told on its own (serve's observe, Python's observe): with its

@@ -66,6 +66,9 @@ Amount::Amount(std::int64_t num, std::int64_t den) {
 }
 
 std::optional<Amount> Amount::parse(std::string_view text) {
+  // Every amount begins with a digit (its whole part, or its numerator): an
+  // object's name, the usual argument, is refused before any search of it.
+  if (text.empty() || text.front() < '0' || text.front() > '9') return std::nullopt;
   if (auto slash = text.find('/'); slash != std::string_view::npos) {
     auto num = parse_integer(text.substr(0, slash));
     auto den = parse_integer(text.substr(slash + 1));

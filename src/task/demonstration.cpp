@@ -40,16 +40,18 @@ class StepReader {
     return pos_ >= text_.size();
   }
 
-  Step read() {
+  // Into `step`, every field set: a Step made in place, not moved there.
+  void read(Step& step) {
     skip_space();
-    Step step;
     step.where = here();
+    step.amount = Amount{1};
+    step.arguments.clear();
     std::size_t begin = pos_;
     if (pos_ >= text_.size() || !is_id_start(text_[pos_])) {
       fail(describe_unexpected("a behavior ID (a letter, then letters, digits or '_')"));
     }
     while (pos_ < text_.size() && is_id_char(text_[pos_])) ++pos_;
-    step.behavior = std::string(text_.substr(begin, pos_ - begin));
+    step.behavior.assign(text_.substr(begin, pos_ - begin));
     if (pos_ < text_.size() && text_[pos_] == '+') {
       fail(
           "'+' is reserved for generalized behaviors (B+E+V); write the members as "
@@ -66,7 +68,6 @@ class StepReader {
         fail(describe_unexpected("'(' or a space after the behavior ID"));
       }
     }
-    return step;
   }
 
  private:
@@ -216,7 +217,7 @@ bool read_step(std::string_view text, std::size_t& pos, const Location& start,
                Step& out) {
   StepReader reader(text, start, pos);
   if (reader.at_end()) return false;
-  out = reader.read();
+  reader.read(out);
   pos = reader.position();
   return true;
 }
@@ -226,7 +227,7 @@ bool read_step(std::string_view text, std::size_t& pos, const Location& start,
 std::vector<Step> parse_steps(std::string_view text, const Location& start) {
   StepReader reader(text, start);
   std::vector<Step> steps;
-  while (!reader.at_end()) steps.push_back(reader.read());
+  while (!reader.at_end()) reader.read(steps.emplace_back());
   return steps;
 }
 
@@ -271,9 +272,8 @@ Demonstration parse_demonstration(std::string_view text, const Location& start) 
       demo.states.push_back(read_bracketed_state(text, pos, start, step));
       continue;
     }
-    Step step;
-    detail::read_step(text, pos, start, step);
-    demo.steps.push_back(std::move(step));
+    // Read in place: a Step moved into the vector was one more made and freed.
+    detail::read_step(text, pos, start, demo.steps.emplace_back());
   }
   return demo;
 }

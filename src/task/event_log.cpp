@@ -214,7 +214,11 @@ const std::uint32_t* LogReader::known_step(std::string_view text,
   std::uint64_t b = 0;
   const std::size_t n = word_length(text.data() + pos, text.size() - pos, a, b);
   if (n == 0) return nullptr;
-  const std::string_view word = text.substr(pos, n);
+  // Within the text (word_length read 16 bytes there): no bounds check to
+  // make, so that the compiler sees the word is shorter than 16 bytes and
+  // compares only the table's keys, whatever else it inlines into this
+  // file's unity batch (a substr left out of line cost 3% of a plain log).
+  const std::string_view word(text.data() + pos, n);
   const std::uint32_t* known =
       by_text_->find(word, detail::StepTextTable::key_of_words(a, b, n));
   if (known == nullptr) return nullptr;

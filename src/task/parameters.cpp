@@ -113,8 +113,13 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
     fail(0, "expected an object's name (a letter, then letters, digits or '_') in the "
             "state, found '" + character_at(item, 0) + "'");
   const std::string_view object = item.substr(0, name_end);
-  auto known = std::find_if(out.begin(), out.end(),
-                            [&](const ObjectState& o) { return o.object == object; });
+  // An object's items are usually side by side ("t1.empty=true t1.size=2"):
+  // the last object first, then the others.
+  auto known = !out.empty() && out.back().object == object
+                   ? out.end() - 1
+                   : std::find_if(out.begin(), out.end(), [&](const ObjectState& o) {
+                       return o.object == object;
+                     });
   if (known == out.end()) {
     out.push_back(ObjectState{std::string(object), {}, detail::shifted(start, begin)});
     known = out.end() - 1;
@@ -146,10 +151,24 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
   known->attributes.emplace_hint(place, std::string(attribute), std::string(value));
 }
 
+// The objects a state's text names, at most when its items are apart by
+// one space each (as format_state writes them): its items. Room for them up
+// front, so that no ObjectState (a string, a map and a location) is moved as
+// the vector grows (callgrind: the moves were a sixth of reading a state).
+// The spaces are counted by one vectorized pass: a loop that told one
+// object's items apart, exact, cost more than the moves. Other spacing only
+// makes it a guess, never wrong; the room left over is at most an
+// ObjectState for each attribute after an object's first, beside the map
+// node that attribute holds anyway.
+std::size_t objects_at_most(std::string_view text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), ' ')) + 1;
+}
+
 }  // namespace
 
 std::vector<ObjectState> parse_state(std::string_view text, const Location& start) {
   std::vector<ObjectState> out;
+  out.reserve(objects_at_most(text));
   std::size_t pos = 0;
   while (true) {
     while (pos < text.size() && detail::is_space(text[pos])) ++pos;
