@@ -1,5 +1,6 @@
 #include "formats/task_file/plain_demonstrations.hpp"
 
+#include <array>
 #include <cstddef>
 
 namespace precon::detail {
@@ -7,18 +8,30 @@ namespace {
 
 constexpr std::string_view kKey = "demonstrations:";
 
-bool is_letter_or_digit(char c) {
+constexpr bool is_letter_or_digit(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
 }
 
 // A character of an item's text whose YAML meaning is itself wherever it is
 // after the first (no comment, no mapping, no quote; `[ ] ,` are flow
 // indicators only in a flow collection, and an item here is a block one).
-bool is_plain(char c) {
+constexpr bool is_plain_character(char c) {
   return is_letter_or_digit(c) || c == ' ' || c == '_' || c == '(' || c == ')' ||
          c == '.' || c == '/' || c == '+' || c == '-' || c == '=' || c == ',' ||
          c == '[' || c == ']';
 }
+
+// is_plain_character of each byte, looked up: an item's every byte is
+// tested, and the chain of comparisons cost more than the rest of splitting
+// the list (callgrind, a parameterized task's quoted items).
+constexpr std::array<bool, 256> kPlain = [] {
+  std::array<bool, 256> table{};
+  for (std::size_t c = 0; c < table.size(); ++c)
+    table[c] = is_plain_character(static_cast<char>(c));
+  return table;
+}();
+
+bool is_plain(char c) { return kPlain[static_cast<unsigned char>(c)]; }
 
 std::size_t leading_spaces(std::string_view line) {
   std::size_t n = 0;
