@@ -21,7 +21,10 @@
 //       BM_ModelLearnParameterized/N, Model::learn's); and the whole path
 //       from text, the task file read, Model::learn and learn_parameters:
 //       BM_ReadAndLearnParameterized/N against
-//       BM_ReadAndLearnWithoutArguments/N.
+//       BM_ReadAndLearnWithoutArguments/N; and what bounds their ratio: a
+//       minimal pass over each file's bytes, BM_MinimalPassParameterized/N
+//       (with the worlds' facts per event) and
+//       BM_MinimalPassWithoutArguments/N.
 //
 // PRECON_BENCH_SCALE=quick (the default; CI, seconds) has T = 10 and
 // N = 1,000 demonstrations; PRECON_BENCH_SCALE=full, T = 100 and N up to
@@ -38,6 +41,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -699,6 +703,59 @@ void BM_ModelLearnParameterized(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events(task));
 }
 
+// ----- What bounds the ratio (docs/parameters.md, "What bounds the ratio").
+
+// The facts of the worlds learning reads, per event: each demonstration's
+// world before each step that records a state, every attribute of every
+// object present (declared, overlaid by the recorded ones).
+double world_facts_per_event(const precon::Task& task) {
+  std::size_t facts = 0;
+  for (const auto& demo : task.demonstrations) {
+    std::vector<std::size_t> steps = {0};
+    for (const auto& state : demo.states)
+      if (state.step != 0) steps.push_back(state.step);
+    for (std::size_t step : steps) {
+      for (const auto& [object, attributes] :
+           precon::state_before(task.objects, demo.states, step))
+        facts += attributes.size();
+    }
+  }
+  return static_cast<double>(facts) / static_cast<double>(events(task));
+}
+
+// The least a reader of the text does: every byte classified once and each
+// name (a run of letters, digits and '_') hashed as it is read; nothing
+// checked, looked up or kept. A lower bound on reading the bytes at all,
+// not a reader.
+std::uint64_t minimal_pass(const std::string& text) {
+  std::uint64_t names = 0;
+  std::uint64_t sum = 0;
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  bool in_name = false;
+  for (const unsigned char c : text) {
+    const bool name = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                      (c >= '0' && c <= '9') || c == '_';
+    if (name) {
+      hash = (hash ^ c) * 0x100000001b3ULL;
+    } else if (in_name) {
+      sum += hash;
+      ++names;
+      hash = 0xcbf29ce484222325ULL;
+    }
+    in_name = name;
+  }
+  return sum + names;
+}
+
+void minimal_pass_each_iteration(benchmark::State& state, const std::string& text,
+                                 std::size_t steps) {
+  for (auto _ : state) benchmark::DoNotOptimize(minimal_pass(text));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(steps));
+  state.counters["events"] = static_cast<double>(steps);
+  state.counters["bytes"] = static_cast<double>(text.size());
+}
+
 // The whole path from text, as `precon explain` takes it (formats/source.cpp,
 // exec/learned_task.cpp): the YAML task file read into an event log,
 // Model::learn, and learn_parameters on the task the model gives back.
@@ -737,15 +794,34 @@ void BM_ReadAndLearnParameterized(benchmark::State& state) {
 
 // The same demonstrations' steps without arguments, scenes or objects: a
 // plain `demonstrations:` list, each step its behavior.
-void BM_ReadAndLearnWithoutArguments(benchmark::State& state) {
-  const precon::Task task = parameterized_task(static_cast<std::size_t>(state.range(0)));
+std::string text_without_arguments(const precon::Task& task) {
   std::string text = "name: without-arguments\ndemonstrations:\n";
   for (const auto& demo : task.demonstrations) {
     text += "  -";
     for (const auto& step : demo.steps) text += ' ' + step.behavior;
     text += '\n';
   }
-  read_and_learn_each_iteration(state, text, events(task));
+  return text;
+}
+
+void BM_ReadAndLearnWithoutArguments(benchmark::State& state) {
+  const precon::Task task = parameterized_task(static_cast<std::size_t>(state.range(0)));
+  read_and_learn_each_iteration(state, text_without_arguments(task), events(task));
+}
+
+// The minimal pass over each file's bytes (what bounds reading them), and
+// the facts of the worlds per event (what bounds learning from them).
+void BM_MinimalPassParameterized(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0));
+  const precon::Task task = parameterized_task(n);
+  minimal_pass_each_iteration(state, precon::parameter_task_yaml(speed_generator(n)),
+                              events(task));
+  state.counters["world_facts_per_event"] = world_facts_per_event(task);
+}
+
+void BM_MinimalPassWithoutArguments(benchmark::State& state) {
+  const precon::Task task = parameterized_task(static_cast<std::size_t>(state.range(0)));
+  minimal_pass_each_iteration(state, text_without_arguments(task), events(task));
 }
 
 void register_speed() {
@@ -770,6 +846,14 @@ void register_speed() {
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_ReadAndLearnWithoutArguments",
                                  BM_ReadAndLearnWithoutArguments)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_MinimalPassParameterized",
+                                 BM_MinimalPassParameterized)
+        ->Arg(n)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_MinimalPassWithoutArguments",
+                                 BM_MinimalPassWithoutArguments)
         ->Arg(n)
         ->Unit(benchmark::kMillisecond);
   }
