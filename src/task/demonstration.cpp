@@ -26,10 +26,10 @@ class StepReader {
   std::vector<Argument> read_argument_list() {
     std::vector<Argument> arguments;
     if (at_end()) return arguments;
-    arguments.push_back(read_named_argument());
+    read_named_argument(arguments.emplace_back());
     while (pos_ < text_.size() && text_[pos_] == ',') {
       ++pos_;
-      arguments.push_back(read_named_argument());
+      read_named_argument(arguments.emplace_back());
     }
     if (pos_ < text_.size()) fail(describe_unexpected("',' or the end after the argument"));
     return arguments;
@@ -81,7 +81,7 @@ class StepReader {
     std::string_view token = read_token();
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '=') {
-      step.arguments.push_back(read_argument(token, std::move(where)));
+      read_argument(token, std::move(where), step.arguments.emplace_back());
     } else {
       if (pos_ >= text_.size() || (text_[pos_] != ')' && text_[pos_] != ',')) {
         fail(describe_unexpected("')' to close the amount"));
@@ -92,7 +92,7 @@ class StepReader {
     }
     while (pos_ < text_.size() && text_[pos_] == ',') {
       ++pos_;
-      step.arguments.push_back(read_named_argument());
+      read_named_argument(step.arguments.emplace_back());
     }
     if (pos_ >= text_.size() || text_[pos_] != ')') {
       fail(describe_unexpected("',' or ')' after the argument"));
@@ -109,8 +109,8 @@ class StepReader {
     if (count > 1) step.arguments.reserve(count);
   }
 
-  // "name=value", spaces around it skipped.
-  Argument read_named_argument() {
+  // "name=value", spaces around it skipped, into `out`.
+  void read_named_argument(Argument& out) {
     skip_space();
     Location at = here();
     std::string_view name = read_token();
@@ -121,7 +121,7 @@ class StepReader {
                            printable(name) + "'",
                        at);
     }
-    return read_argument(name, std::move(at));
+    read_argument(name, std::move(at), out);
   }
 
   // The characters up to a delimiter of the parentheses' items.
@@ -134,9 +134,11 @@ class StepReader {
     return text_.substr(begin, pos_ - begin);
   }
 
-  // "name=value", the name read and pos_ at the '='. `where` is moved into
-  // the argument: a copy of it was a copy of the file's name an argument.
-  Argument read_argument(std::string_view name, Location where) {
+  // "name=value", the name read and pos_ at the '=', into `out` (made in
+  // place: an Argument moved into the step was one more made and freed).
+  // `where` is moved into it: a copy of it was a copy of the file's name an
+  // argument.
+  void read_argument(std::string_view name, Location where, Argument& out) {
     if (!is_valid_behavior_id(name)) {
       throw InputError("invalid parameter name '" + printable(name) +
                            "': expected a letter, then letters, digits or '_'",
@@ -155,7 +157,9 @@ class StepReader {
                        here());
     }
     skip_space();
-    return Argument{std::string(name), std::string(value), std::nullopt, std::move(where)};
+    out.name.assign(name);
+    out.value.assign(value);
+    out.where = std::move(where);
   }
 
   static Amount parse_amount(std::string_view token, const Location& where) {

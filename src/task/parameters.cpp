@@ -121,7 +121,10 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
                        return o.object == object;
                      });
   if (known == out.end()) {
-    out.push_back(ObjectState{std::string(object), {}, detail::shifted(start, begin)});
+    // Made in place: a temporary moved in was one more ObjectState an object.
+    ObjectState& added = out.emplace_back();
+    added.object.assign(object);
+    added.where = detail::shifted(start, begin);
     known = out.end() - 1;
   }
   if (name_end == item.size()) return;
