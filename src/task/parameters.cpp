@@ -162,9 +162,11 @@ void read_state_item(std::string_view text, std::size_t begin, std::size_t end,
 // object's items apart, exact, cost more than the moves. Other spacing only
 // makes it a guess, never wrong; the room left over is at most an
 // ObjectState for each attribute after an object's first, beside the map
-// node that attribute holds anyway.
+// node that attribute holds anyway. An item and its space take two bytes:
+// a text of spaces gets no more room than one of one-letter objects.
 std::size_t objects_at_most(std::string_view text) {
-  return static_cast<std::size_t>(std::count(text.begin(), text.end(), ' ')) + 1;
+  const auto spaces = static_cast<std::size_t>(std::count(text.begin(), text.end(), ' '));
+  return std::min(spaces + 1, text.size() / 2 + 1);
 }
 
 }  // namespace
