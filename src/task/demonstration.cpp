@@ -26,10 +26,10 @@ class StepReader {
   std::vector<Argument> read_argument_list() {
     std::vector<Argument> arguments;
     if (at_end()) return arguments;
-    arguments.push_back(read_named_argument());
+    read_named_argument(arguments.emplace_back());
     while (pos_ < text_.size() && text_[pos_] == ',') {
       ++pos_;
-      arguments.push_back(read_named_argument());
+      read_named_argument(arguments.emplace_back());
     }
     if (pos_ < text_.size()) fail(describe_unexpected("',' or the end after the argument"));
     return arguments;
@@ -40,16 +40,18 @@ class StepReader {
     return pos_ >= text_.size();
   }
 
-  Step read() {
+  // Into `step`, every field set: a Step made in place, not moved there.
+  void read(Step& step) {
     skip_space();
-    Step step;
     step.where = here();
+    step.amount = Amount{1};
+    step.arguments.clear();
     std::size_t begin = pos_;
     if (pos_ >= text_.size() || !is_id_start(text_[pos_])) {
       fail(describe_unexpected("a behavior ID (a letter, then letters, digits or '_')"));
     }
     while (pos_ < text_.size() && is_id_char(text_[pos_])) ++pos_;
-    step.behavior = std::string(text_.substr(begin, pos_ - begin));
+    step.behavior.assign(text_.substr(begin, pos_ - begin));
     if (pos_ < text_.size() && text_[pos_] == '+') {
       fail(
           "'+' is reserved for generalized behaviors (B+E+V); write the members as "
@@ -66,7 +68,6 @@ class StepReader {
         fail(describe_unexpected("'(' or a space after the behavior ID"));
       }
     }
-    return step;
   }
 
  private:
@@ -80,7 +81,7 @@ class StepReader {
     std::string_view token = read_token();
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '=') {
-      step.arguments.push_back(read_argument(token, std::move(where)));
+      read_argument(token, std::move(where), step.arguments.emplace_back());
     } else {
       if (pos_ >= text_.size() || (text_[pos_] != ')' && text_[pos_] != ',')) {
         fail(describe_unexpected("')' to close the amount"));
@@ -91,7 +92,7 @@ class StepReader {
     }
     while (pos_ < text_.size() && text_[pos_] == ',') {
       ++pos_;
-      step.arguments.push_back(read_named_argument());
+      read_named_argument(step.arguments.emplace_back());
     }
     if (pos_ >= text_.size() || text_[pos_] != ')') {
       fail(describe_unexpected("',' or ')' after the argument"));
@@ -108,8 +109,8 @@ class StepReader {
     if (count > 1) step.arguments.reserve(count);
   }
 
-  // "name=value", spaces around it skipped.
-  Argument read_named_argument() {
+  // "name=value", spaces around it skipped, into `out`.
+  void read_named_argument(Argument& out) {
     skip_space();
     Location at = here();
     std::string_view name = read_token();
@@ -120,7 +121,7 @@ class StepReader {
                            printable(name) + "'",
                        at);
     }
-    return read_argument(name, std::move(at));
+    read_argument(name, std::move(at), out);
   }
 
   // The characters up to a delimiter of the parentheses' items.
@@ -133,9 +134,11 @@ class StepReader {
     return text_.substr(begin, pos_ - begin);
   }
 
-  // "name=value", the name read and pos_ at the '='. `where` is moved into
-  // the argument: a copy of it was a copy of the file's name an argument.
-  Argument read_argument(std::string_view name, Location where) {
+  // "name=value", the name read and pos_ at the '=', into `out` (made in
+  // place: an Argument moved into the step was one more made and freed).
+  // `where` is moved into it: a copy of it was a copy of the file's name an
+  // argument.
+  void read_argument(std::string_view name, Location where, Argument& out) {
     if (!is_valid_behavior_id(name)) {
       throw InputError("invalid parameter name '" + printable(name) +
                            "': expected a letter, then letters, digits or '_'",
@@ -154,7 +157,9 @@ class StepReader {
                        here());
     }
     skip_space();
-    return Argument{std::string(name), std::string(value), std::nullopt, std::move(where)};
+    out.name.assign(name);
+    out.value.assign(value);
+    out.where = std::move(where);
   }
 
   static Amount parse_amount(std::string_view token, const Location& where) {
@@ -216,7 +221,7 @@ bool read_step(std::string_view text, std::size_t& pos, const Location& start,
                Step& out) {
   StepReader reader(text, start, pos);
   if (reader.at_end()) return false;
-  out = reader.read();
+  reader.read(out);
   pos = reader.position();
   return true;
 }
@@ -226,7 +231,7 @@ bool read_step(std::string_view text, std::size_t& pos, const Location& start,
 std::vector<Step> parse_steps(std::string_view text, const Location& start) {
   StepReader reader(text, start);
   std::vector<Step> steps;
-  while (!reader.at_end()) steps.push_back(reader.read());
+  while (!reader.at_end()) reader.read(steps.emplace_back());
   return steps;
 }
 
@@ -271,9 +276,8 @@ Demonstration parse_demonstration(std::string_view text, const Location& start) 
       demo.states.push_back(read_bracketed_state(text, pos, start, step));
       continue;
     }
-    Step step;
-    detail::read_step(text, pos, start, step);
-    demo.steps.push_back(std::move(step));
+    // Read in place: a Step moved into the vector was one more made and freed.
+    detail::read_step(text, pos, start, demo.steps.emplace_back());
   }
   return demo;
 }
