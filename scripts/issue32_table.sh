@@ -157,7 +157,7 @@ if [ "$benchmarks" = 1 ]; then
     grep '^BM_' | tr ' ' '\n' | grep -E '^BM_|ratio=|over_learn=|_N=' | paste -sd' ' |
     sed 's/ BM_/\nBM_/g'
   "$bench/precon_model_file_bench" \
-    --benchmark_filter='BM_(LoadModelFile|LoadModelBinaryFile|LearnLogText)/(12500|25000|50000|100000)$' 2>&1 |
+    --benchmark_filter='BM_(LoadModelFile|LoadModelBinaryFile|LearnLogText)/(12500|25000|50000|100000|1000000)$' 2>&1 |
     grep '^BM_'
   echo '```'
 fi

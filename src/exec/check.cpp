@@ -4,6 +4,8 @@
 #include <bit>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
+#include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -482,16 +484,23 @@ class Checker::Generalize {
                                             : std::uint64_t{x} * instances_ + *id;
         if (!reported_orders_.mark(order)) continue;
         const std::string& name = c_.instance(*id).id;
+        const std::string& other = c_.instance(x).id;
+        // Each text made in one string (a chain of + makes a temporary a
+        // piece, and this is once per broken order of every sequence).
+        std::string message = joined({name, " at step ", std::to_string(o.step)});
         if (!done(x)) {
-          record(ConstraintKind::precedence, c_.instance(x).id + " before " + name, o.step,
-                name + " at step " + std::to_string(o.step) + " before " +
-                    c_.instance(x).id,
-                c_.pair(x, *id).strength);
+          message += " before ";
+          message += other;
+          record(ConstraintKind::precedence, joined({other, " before ", name}), o.step,
+                 std::move(message), c_.pair(x, *id).strength);
         } else {
-          record(ConstraintKind::precedence, name + " before " + c_.instance(x).id, o.step,
-                name + " at step " + std::to_string(o.step) + " after " +
-                    c_.instance(x).id + " (step " + std::to_string(started_[x]) + ")",
-                c_.pair(*id, x).strength);
+          message += " after ";
+          message += other;
+          message += " (step ";
+          message += std::to_string(started_[x]);
+          message += ')';
+          record(ConstraintKind::precedence, joined({name, " before ", other}), o.step,
+                 std::move(message), c_.pair(*id, x).strength);
         }
       }
     }
@@ -696,15 +705,16 @@ class Checker::Generalize {
 
   // A constraint broken: a mistake when its strength reaches the confidence,
   // else a note.
-  void broke(ConstraintKind kind, const std::string& constraint, std::size_t step,
-             const std::string& message, double strength) {
+  void broke(ConstraintKind kind, std::string constraint, std::size_t step,
+             std::string message, double strength) {
     if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
-    record(kind, constraint, step, message, strength);
+    record(kind, std::move(constraint), step, std::move(message), strength);
   }
 
-  // broke() for a constraint known to be reported for the first time.
-  void record(ConstraintKind kind, const std::string& constraint, std::size_t step,
-              const std::string& message, double strength) {
+  // broke() for a constraint known to be reported for the first time. The
+  // texts are moved into the report, not copied.
+  void record(ConstraintKind kind, std::string constraint, std::size_t step,
+              std::string message, double strength) {
     if (strength < c_.confidence().to_double()) {
       report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
                               constraint + ", strength " + two_decimals(strength) +
@@ -712,7 +722,17 @@ class Checker::Generalize {
       return;
     }
     report_.generalize().broken.push_back(
-        BrokenConstraint{kind, constraint, step, message, strength});
+        BrokenConstraint{kind, std::move(constraint), step, std::move(message), strength});
+  }
+
+  // The pieces in one string, its room made once.
+  static std::string joined(std::initializer_list<std::string_view> pieces) {
+    std::size_t size = 0;
+    for (std::string_view piece : pieces) size += piece.size();
+    std::string out;
+    out.reserve(size + 24);  // and what a message appends after
+    for (std::string_view piece : pieces) out += piece;
+    return out;
   }
 
   void note_error(std::size_t step) {

@@ -22,11 +22,25 @@ namespace precon {
 namespace {
 
 // Printable ASCII without '"' or '\\': what nlohmann writes as it is.
-// Eight bytes at a time (a note is some thirty).
+// Sixteen bytes at a time where the compiler has vectors (a report of many
+// broken orders writes hundreds of megabytes of such texts), then eight (a
+// note is some thirty).
 bool plain_json_text(std::string_view text) {
   constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
   constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
   std::size_t i = 0;
+#if defined(__GNUC__) || defined(__clang__)
+  using Bytes = unsigned char __attribute__((vector_size(16)));
+  for (; i + 16 <= text.size(); i += 16) {
+    Bytes v;
+    std::memcpy(&v, text.data() + i, 16);
+    // Each comparison is all ones in a byte where it holds.
+    const auto special = (v < 0x20) | (v >= 0x80) | (v == '"') | (v == '\\');
+    std::uint64_t halves[2];
+    std::memcpy(halves, &special, 16);
+    if ((halves[0] | halves[1]) != 0) return false;
+  }
+#endif
   for (; i + 8 <= text.size(); i += 8) {
     std::uint64_t w = 0;
     std::memcpy(&w, text.data() + i, 8);
