@@ -16,17 +16,17 @@ namespace {
 
 using nlohmann::json;
 
-json ask(ServeSession& serve, const std::string& line) {
+json ask_line(ServeSession& serve, const std::string& line) {
   return json::parse(serve.handle_line(line));
 }
 
 TEST(BehaviorNames, ServeNamesTheStepsItProposesAndRecords) {
   ServeSession serve(test::load_example("sim-1"), Mode::imitate, 0);
-  json next = ask(serve, R"j({"op": "next"})j");
+  json next = ask_line(serve, R"j({"op": "next"})j");
   EXPECT_EQ(next["step"]["behavior"], "F");
   EXPECT_EQ(next["step"]["name"], "Add Flour");
-  ask(serve, R"j({"op": "record", "step": "F(1)", "actor": "robot"})j");
-  json state = ask(serve, R"j({"op": "state"})j");
+  ask_line(serve, R"j({"op": "record", "step": "F(1)", "actor": "robot"})j");
+  json state = ask_line(serve, R"j({"op": "state"})j");
   EXPECT_EQ(state["in_progress"]["behavior"], "F");
   EXPECT_EQ(state["in_progress"]["name"], "Add Flour");
   EXPECT_EQ(state["steps"][0]["name"], "Add Flour");
@@ -36,15 +36,15 @@ TEST(BehaviorNames, ABehaviorWithoutANameIsNamedByItsId) {
   auto model = std::make_shared<const Model>(
       Model::learn(parse_logged_text("A B\nA B\n", "t.txt")));
   ServeSession serve(model, Mode::imitate, 0);
-  json next = ask(serve, R"j({"op": "next"})j");
+  json next = ask_line(serve, R"j({"op": "next"})j");
   EXPECT_EQ(next["step"], (json{{"behavior", "A"}, {"name", "A"}, {"amount", 1}}));
-  ask(serve, R"j({"op": "record", "step": "Zz(1)", "actor": "helper"})j");
-  EXPECT_EQ(ask(serve, R"j({"op": "state"})j")["steps"][0]["name"], "Zz");
+  ask_line(serve, R"j({"op": "record", "step": "Zz(1)", "actor": "helper"})j");
+  EXPECT_EQ(ask_line(serve, R"j({"op": "state"})j")["steps"][0]["name"], "Zz");
 }
 
 TEST(BehaviorNames, TheCheckJsonNamesEachAmountsBehavior) {
   ServeSession serve(test::load_example("sim-1"), Mode::generalize, 0);
-  json reply = ask(serve, R"j({"op": "check", "steps": "F(2) F(2)"})j");
+  json reply = ask_line(serve, R"j({"op": "check", "steps": "F(2) F(2)"})j");
   ASSERT_EQ(reply["ok"], true) << reply.dump();
   const json& amounts = reply["check"]["amounts"];
   ASSERT_FALSE(amounts.empty()) << reply.dump();

@@ -32,7 +32,7 @@
 namespace precon {
 namespace {
 
-rc::Gen<std::string> demonstrations() {
+rc::Gen<std::string> stream_demonstrations() {
   // Small random logs (anything goes), and generated ones with chains,
   // optional steps and repeats, large enough that a prefix is shared by
   // many demonstrations.
@@ -106,7 +106,7 @@ void assert_finds(const CheckReport& report, const test::CheckFindings& expected
 // reports, and each finds what the oracle finds, in both modes, at the
 // default confidence and with every candidate order required.
 RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsSpecified, ()) {
-  auto model = learn(*demonstrations());
+  auto model = learn(*stream_demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
   for (const ConstraintOptions& options : {ConstraintOptions{}, test::always_before()}) {
     auto c = test::constraints_of(*model, options);
@@ -240,7 +240,7 @@ void assert_written_as_dumped(const CheckReport& r) {
 // byte what check_json(r).dump(2) writes, in the array or alone, on the
 // reports of real checks in both modes.
 RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumps, ()) {
-  auto model = learn(*demonstrations());
+  auto model = learn(*stream_demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
   auto c = test::constraints_of(
       *model, *rc::gen::element(ConstraintOptions{}, test::always_before()));
@@ -346,7 +346,7 @@ RC_GTEST_PROP(CheckStream, TheJsonWriterWritesWhatCheckJsonDumpsOfAnyReport, ())
 // the demonstrations that begin with the units it followed; the report
 // counts them and names the first ones, ascending, 1-based.
 RC_GTEST_PROP(CheckStream, ImitateCountsTheDemonstrationsItFollowsAndNamesTheFirst, ()) {
-  auto model = learn(*demonstrations());
+  auto model = learn(*stream_demonstrations());
   const UnitLog& log = model->unit_log();
   auto units_of = [&](std::size_t d) {
     std::vector<UnitId> out;

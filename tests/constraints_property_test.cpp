@@ -40,7 +40,7 @@ std::string name(int b) { return "b" + std::to_string(b); }
 
 // Uniform in [lo, hi) at every test size (inRange is scaled by the size, so
 // the first, small cases would all be total orders).
-int uniform(int lo, int hi) { return *rc::gen::resize(100, rc::gen::inRange(lo, hi)); }
+int uniform_in(int lo, int hi) { return *rc::gen::resize(100, rc::gen::inRange(lo, hi)); }
 
 // A linear extension: repeatedly one of the available behaviors, chosen by
 // `pick` (an index into those available, modulo their number).
@@ -98,17 +98,17 @@ std::string demonstrations_text(const Generating& g, const std::vector<bool>& sp
 rc::Gen<Generating> covering_task() {
   return rc::gen::exec([] {
     Generating g;
-    g.n = uniform(3, 7);
+    g.n = uniform_in(3, 7);
     g.before.assign(g.n, std::vector<bool>(g.n, false));
     for (int a = 0; a < g.n; ++a) {
-      for (int b = a + 1; b < g.n; ++b) g.before[a][b] = uniform(0, 3) == 0;
+      for (int b = a + 1; b < g.n; ++b) g.before[a][b] = uniform_in(0, 3) == 0;
     }
     g.before[0][g.n - 1] = true;  // at least one required order
     for (int k = 0; k < g.n; ++k)
       for (int a = 0; a < g.n; ++a)
         for (int b = 0; b < g.n; ++b)
           if (g.before[a][k] && g.before[k][b]) g.before[a][b] = true;
-    for (int b = 0; b < g.n; ++b) g.total.push_back(uniform(1, 4));
+    for (int b = 0; b < g.n; ++b) g.total.push_back(uniform_in(1, 4));
     auto picks = *rc::gen::container<std::vector<int>>(g.n, rc::gen::inRange(0, 100));
     g.demonstrations.push_back(extension(g, picks));
     for (int a = 0; a < g.n; ++a) {
@@ -189,8 +189,8 @@ RC_GTEST_PROP(ConstraintModel, OptionalBehaviorsAndRangesAreTheGeneratingOnes, (
   std::vector<bool> optional(g.n, false);
   std::vector<bool> ranged(g.n, false);
   for (int b = 0; b < g.n; ++b) {
-    optional[b] = uniform(0, 3) == 0;
-    ranged[b] = uniform(0, 3) == 0;
+    optional[b] = uniform_in(0, 3) == 0;
+    ranged[b] = uniform_in(0, 3) == 0;
   }
   // The demonstrations as text: the covering ones (the first with the ranged
   // totals one higher), then one without each optional behavior.

@@ -52,15 +52,15 @@ rc::Gen<std::string> gen_log_text(bool with_mistakes) {
       });
 }
 
-struct Outcome {
+struct ReadOutcome {
   std::optional<Task> task;
   std::string error;
   Location where;
 };
 
 template <typename Parse>
-Outcome outcome_of(Parse parse) {
-  Outcome out;
+ReadOutcome outcome_of(Parse parse) {
+  ReadOutcome out;
   try {
     out.task = parse();
   } catch (const Error& e) {
@@ -88,11 +88,11 @@ void expect_same_task(const Task& logged, const Task& stepped) {
 
 RC_GTEST_PROP(EventLog, ReadsAnyTextAsTheStepReaderDoes, ()) {
   std::string text = *gen_log_text(*rc::gen::arbitrary<bool>());
-  Outcome logged = outcome_of([&] {
+  ReadOutcome logged = outcome_of([&] {
     LoggedTask t = parse_logged_text(text, "log.txt");
     return task_of(t.header, t.log);
   });
-  Outcome stepped = outcome_of([&] { return parse_task_text(text, "log.txt"); });
+  ReadOutcome stepped = outcome_of([&] { return parse_task_text(text, "log.txt"); });
   RC_ASSERT(logged.error == stepped.error);
   RC_ASSERT(logged.where.line == stepped.where.line);
   RC_ASSERT(logged.where.column == stepped.where.column);

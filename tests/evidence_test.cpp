@@ -91,7 +91,7 @@ TEST(OwnDemonstrations, AreAcceptedInBothModesForEveryExample) {
 }
 
 // The tea: milk in 3 of 5, sugar once taken twice.
-constexpr const char* kTea =
+constexpr const char* kEvidenceTea =
     "W(1) T(1) M(1) Su(1) St(1)\n"
     "W(1) T(1) Su(1) St(1)\n"
     "W(1) T(1) M(1) Su(1) Su(1) St(1)\n"
@@ -99,7 +99,7 @@ constexpr const char* kTea =
     "W(1) T(1) Su(1) St(1)\n";
 
 TEST(Tea, MilkIsOptionalSugarOneOrTwoAndEveryDemonstrationIsAccepted) {
-  auto model = learn(kTea);
+  auto model = learn(kEvidenceTea);
   Constraints c = Constraints::learn(*model);
   const Instance& milk = instance_named(c, "M");
   EXPECT_FALSE(milk.required);
@@ -129,7 +129,7 @@ TEST(Tea, MilkIsOptionalSugarOneOrTwoAndEveryDemonstrationIsAccepted) {
 }
 
 TEST(Tea, WithoutARequiredStepIsMissingItButWithoutAnOptionalOneIsNot) {
-  auto model = learn(kTea);
+  auto model = learn(kEvidenceTea);
   Constraints c = Constraints::learn(*model);
   CheckReport r = check_generalize(*model, c, parse_steps("W(1) T(1) M(1) St(1)"));
   EXPECT_FALSE(r.complete);

@@ -23,13 +23,13 @@ std::shared_ptr<const Model> future_work(const std::string& name) {
       Model::learn(load_task(test::source_dir() + "/examples/future-work/" + name)));
 }
 
-json ask(ServeSession& serve, const json& request) {
+json send(ServeSession& serve, const json& request) {
   return json::parse(serve.handle_line(request.dump()));
 }
 
 // The error of a rejected request (and that it was rejected).
 std::string refused(ServeSession& serve, const json& request) {
-  json reply = ask(serve, request);
+  json reply = send(serve, request);
   EXPECT_EQ(reply["ok"], false) << reply.dump();
   return reply.value("error", "");
 }
@@ -133,7 +133,7 @@ TEST(ServeParameters, ABadStateIsAProtocolErrorNamingTheField) {
 std::map<std::string, std::string> run_to_the_end(ServeSession& serve) {
   std::map<std::string, std::string> put;
   for (int guard = 0; guard < 40; ++guard) {
-    json next = ask(serve, {{"op", "next"}});
+    json next = send(serve, {{"op", "next"}});
     EXPECT_EQ(next["ok"], true) << next.dump();
     if (next["step"].is_null()) break;
     const json& step = next["step"];
@@ -141,7 +141,7 @@ std::map<std::string, std::string> run_to_the_end(ServeSession& serve) {
       EXPECT_FALSE(put.count(step["arguments"]["toy"].get<std::string>())) << step.dump();
       put[step["arguments"]["toy"].get<std::string>()] = step["arguments"]["place"].get<std::string>();
     }
-    json recorded = ask(serve, {{"op", "record"}, {"step", step}, {"actor", "robot"}});
+    json recorded = send(serve, {{"op", "record"}, {"step", step}, {"actor", "robot"}});
     EXPECT_EQ(recorded["ok"], true) << recorded.dump();
   }
   return put;
@@ -150,17 +150,17 @@ std::map<std::string, std::string> run_to_the_end(ServeSession& serve) {
 TEST(ServeParameters, ObserveGivesTheSessionItsWorldAndTheStepsTheirArguments) {
   for (Mode mode : {Mode::imitate, Mode::generalize}) {
     ServeSession serve(future_work("toys-box-shelf.yaml"), mode, 0);
-    json observed = ask(serve, {{"op", "observe"}, {"world", "[banana frog ball box shelf]"}});
+    json observed = send(serve, {{"op", "observe"}, {"world", "[banana frog ball box shelf]"}});
     ASSERT_EQ(observed["ok"], true) << observed.dump();
     EXPECT_EQ(observed["world"]["banana"], (json{{"color", "yellow"}, {"kind", "toy"}}));
     EXPECT_EQ(observed["world"].size(), 5U);
-    EXPECT_EQ(ask(serve, {{"op", "state"}})["world"], observed["world"]);
+    EXPECT_EQ(send(serve, {{"op", "state"}})["world"], observed["world"]);
     // Every toy of this world, once each; the yellow one in the box (the
     // learned rule), the others on the shelf.
     EXPECT_EQ(run_to_the_end(serve), (std::map<std::string, std::string>{
                                          {"ball", "shelf"}, {"banana", "box"}, {"frog", "shelf"}}))
         << to_string(mode);
-    json state = ask(serve, {{"op", "state"}});
+    json state = send(serve, {{"op", "state"}});
     EXPECT_EQ(state["outcome"], "done") << state.dump();
     for (const json& step : state["steps"]) {
       if (step["behavior"] == "Put") EXPECT_TRUE(step.contains("arguments")) << step.dump();
@@ -172,16 +172,16 @@ TEST(ServeParameters, ObserveGivesTheSessionItsWorldAndTheStepsTheirArguments) {
 TEST(ServeParameters, ObservingAStateChangesOnlyWhatItNames) {
   ServeSession serve(future_work("toys-box-shelf.yaml"), Mode::imitate, 0);
   // Before any observe, the world is the task's objects.
-  json before = ask(serve, {{"op", "state"}})["world"];
+  json before = send(serve, {{"op", "state"}})["world"];
   EXPECT_EQ(before.size(), 8U);
-  json observed = ask(serve, {{"op", "observe"}, {"state", {{"box", {{"open", true}}}}}});
+  json observed = send(serve, {{"op", "observe"}, {"state", {{"box", {{"open", true}}}}}});
   ASSERT_EQ(observed["ok"], true) << observed.dump();
   json expected = before;
   expected["box"]["open"] = "true";
   EXPECT_EQ(observed["world"], expected);
   // A scene replaces the world; a state then changes it.
-  (void)ask(serve, {{"op", "observe"}, {"world", {{"duck", nullptr}, {"box", nullptr}}}});
-  json changed = ask(serve, {{"op", "observe"}, {"state", "car duck.dirty=true"}});
+  (void)send(serve, {{"op", "observe"}, {"world", {{"duck", nullptr}, {"box", nullptr}}}});
+  json changed = send(serve, {{"op", "observe"}, {"state", "car duck.dirty=true"}});
   EXPECT_EQ(changed["world"],
             (json{{"box", {{"kind", "place"}}},
                   {"car", {{"color", "red"}, {"kind", "toy"}}},
@@ -190,7 +190,7 @@ TEST(ServeParameters, ObservingAStateChangesOnlyWhatItNames) {
 
 TEST(ServeParameters, ABadObserveIsRefusedAndChangesNothing) {
   ServeSession serve(future_work("toys-box-shelf.yaml"), Mode::imitate, 0);
-  json before = ask(serve, {{"op", "state"}});
+  json before = send(serve, {{"op", "state"}});
   EXPECT_EQ(refused(serve, {{"op", "observe"}}),
             "observe: expected \"world\" (the objects present) or \"state\" (what changed), one "
             "of them");
@@ -200,55 +200,55 @@ TEST(ServeParameters, ABadObserveIsRefusedAndChangesNothing) {
   EXPECT_EQ(refused(serve, {{"op", "observe"}, {"world", "[duck teddy]"}}),
             "\"world\": unknown object \"teddy\" (the task's objects are declared in its "
             "`objects:`)");
-  EXPECT_EQ(ask(serve, {{"op", "state"}}), before);
+  EXPECT_EQ(send(serve, {{"op", "state"}}), before);
 }
 
 TEST(ServeParameters, ATaskWithoutParametersHasNoWorldAndNoObserve) {
   ServeSession serve(test::load_example("sim-1"), Mode::imitate, 0);
-  json ops = ask(serve, {{"op", "ops"}})["ops"];
+  json ops = send(serve, {{"op", "ops"}})["ops"];
   EXPECT_EQ(std::find(ops.begin(), ops.end(), "observe"), ops.end()) << ops.dump();
-  EXPECT_FALSE(ask(serve, {{"op", "state"}}).contains("world"));
-  EXPECT_FALSE(ask(serve, {{"op", "next"}})["step"].contains("arguments"));
+  EXPECT_FALSE(send(serve, {{"op", "state"}}).contains("world"));
+  EXPECT_FALSE(send(serve, {{"op", "next"}})["step"].contains("arguments"));
   EXPECT_EQ(refused(serve, {{"op", "observe"}, {"world", "[a]"}}).rfind("unknown op \"observe\"", 0),
             0U);
 }
 
 TEST(ServeParameters, RecordKeepsAHelpersArgumentsAndTheRobotGoesOnFromThem) {
   ServeSession serve(future_work("toys-box-shelf.yaml"), Mode::imitate, 0);
-  (void)ask(serve, {{"op", "observe"}, {"world", "[banana frog box shelf]"}});
-  ASSERT_EQ(ask(serve, {{"op", "record"}, {"step", "Open"}, {"actor", "robot"}})["ok"], true);
+  (void)send(serve, {{"op", "observe"}, {"world", "[banana frog box shelf]"}});
+  ASSERT_EQ(send(serve, {{"op", "record"}, {"step", "Open"}, {"actor", "robot"}})["ok"], true);
   // The helper put the frog away, in the box: allowed (a place), not the rule's.
-  json recorded = ask(serve, {{"op", "record"},
+  json recorded = send(serve, {{"op", "record"},
                               {"step", {{"behavior", "Put"}, {"arguments", {{"toy", "frog"}, {"place", "box"}}}}},
                               {"actor", "helper"}});
   ASSERT_EQ(recorded["ok"], true) << recorded.dump();
-  json state = ask(serve, {{"op", "state"}});
+  json state = send(serve, {{"op", "state"}});
   EXPECT_EQ(state["steps"][1]["arguments"], (json{{"toy", "frog"}, {"place", "box"}}));
   // The frog is done: the robot puts the banana away next.
-  json next = ask(serve, {{"op", "next"}});
+  json next = send(serve, {{"op", "next"}});
   EXPECT_EQ(next["step"]["behavior"], "Put") << next.dump();
   EXPECT_EQ(next["step"]["arguments"], (json{{"toy", "banana"}, {"place", "box"}})) << next.dump();
   // Undo keeps the world observed before the step taken back.
-  json undone = ask(serve, {{"op", "undo"}});
+  json undone = send(serve, {{"op", "undo"}});
   EXPECT_EQ(undone["world"].size(), 4U) << undone.dump();
   EXPECT_EQ(undone["steps"].size(), 1U);
 }
 
 TEST(ServeParameters, AStepNamingAnUndeclaredObjectIsRefused) {
   ServeSession serve(future_work("toys-box-shelf.yaml"), Mode::imitate, 0);
-  (void)ask(serve, {{"op", "record"}, {"step", "Open"}, {"actor", "robot"}});
+  (void)send(serve, {{"op", "record"}, {"step", "Open"}, {"actor", "robot"}});
   std::string error =
       refused(serve, {{"op", "record"}, {"step", "Put(toy=teddy, place=box)"}, {"actor", "helper"}});
   EXPECT_NE(error.find("teddy"), std::string::npos) << error;
-  EXPECT_EQ(ask(serve, {{"op", "state"}})["steps"].size(), 1U);
+  EXPECT_EQ(send(serve, {{"op", "state"}})["steps"].size(), 1U);
 }
 
 TEST(ServeParameters, AHelpersValueOutsideWhatWasLearnedIsAWarning) {
   ServeSession serve(future_work("blue-or-yellow-toy.yaml"), Mode::imitate, 0);
-  json next = ask(serve, {{"op", "next"}});
+  json next = send(serve, {{"op", "next"}});
   EXPECT_EQ(next["step"]["behavior"], "Find") << next.dump();
   EXPECT_TRUE(next["step"].contains("arguments")) << next.dump();
-  json recorded = ask(serve, {{"op", "record"}, {"step", "Find(toy=red_toy)"}, {"actor", "helper"}});
+  json recorded = send(serve, {{"op", "record"}, {"step", "Find(toy=red_toy)"}, {"actor", "helper"}});
   ASSERT_EQ(recorded["ok"], true) << recorded.dump();
   ASSERT_EQ(recorded["warnings"].size(), 1U) << recorded.dump();
   EXPECT_NE(recorded["warnings"][0].get<std::string>().find("red_toy"), std::string::npos)
@@ -257,19 +257,19 @@ TEST(ServeParameters, AHelpersValueOutsideWhatWasLearnedIsAWarning) {
 
 TEST(ServeParameters, CheckReadsArgumentsAndStates) {
   ServeSession serve(future_work("blue-or-yellow-toy.yaml"), Mode::imitate, 0);
-  json report = ask(serve, {{"op", "check"}, {"steps", "Find(toy=red_toy) Clean(toy=red_toy) Store"}});
+  json report = send(serve, {{"op", "check"}, {"steps", "Find(toy=red_toy) Clean(toy=red_toy) Store"}});
   ASSERT_EQ(report["ok"], true) << report.dump();
   EXPECT_EQ(report["check"]["consistent"], false) << report.dump();
   EXPECT_EQ(report["check"]["parameters"].size(), 2U) << report.dump();
-  EXPECT_EQ(ask(serve, {{"op", "check"}, {"steps", "Find(toy=blue_toy) Clean(toy=blue_toy) Store"}})
+  EXPECT_EQ(send(serve, {{"op", "check"}, {"steps", "Find(toy=blue_toy) Clean(toy=blue_toy) Store"}})
                 ["check"]["consistent"],
             true);
   // The session's own steps, with their arguments.
-  (void)ask(serve, {{"op", "record"}, {"step", "Find(toy=red_toy)"}, {"actor", "helper"}});
-  EXPECT_EQ(ask(serve, {{"op", "check"}})["check"]["consistent"], false);
+  (void)send(serve, {{"op", "record"}, {"step", "Find(toy=red_toy)"}, {"actor", "helper"}});
+  EXPECT_EQ(send(serve, {{"op", "check"}})["check"]["consistent"], false);
   // "All of them" in the world of the steps' own scene.
   ServeSession toys(future_work("toys-box-shelf.yaml"), Mode::generalize, 0);
-  json left = ask(toys, {{"op", "check"},
+  json left = send(toys, {{"op", "check"},
                          {"steps", "[duck car box shelf] Open Put(toy=duck, place=box) Close"}});
   EXPECT_NE(left["check"].dump().find("car was left out"), std::string::npos) << left.dump();
 }
