@@ -10,6 +10,14 @@ include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 # Debug build (the sanitizers') keeps -O0.
 set(PRECON_TEST_OPTIMIZATION $<$<NOT:$<CONFIG:Debug>>:-O1>)
 
+# Each test program's sources compile as one unity batch (0: all of them),
+# not in batches of eight: what a batch costs is mostly what every batch
+# compiles again (GoogleTest's, RapidCheck's and the library headers' inline
+# code), so one batch instead of five saves about a third of a program's
+# compiling (docs/development.md, "Build and test times"). The sources of a
+# test program must therefore keep their internal names apart.
+set(PRECON_TEST_UNITY_BATCH_SIZE 0)
+
 # What every test program shares (tests/test_support.hpp): the core, and the
 # task files it reads the examples from (formats).
 add_library(precon_test_support STATIC test_support.cpp)
@@ -48,6 +56,7 @@ function(precon_test name)
   endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE ${PRECON_TEST_UNITY_BATCH_SIZE})
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
   if(T_RUNS_CLI)

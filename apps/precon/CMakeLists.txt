@@ -42,7 +42,10 @@ add_executable(precon_cli
   cmd_eval.cpp
   ${embedded}
 )
-set_target_properties(precon_cli PROPERTIES OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Two unity batches of fifteen sources, not four of eight: each batch parses
+# CLI11 and generates its inline code again (docs/development.md, "Build and
+# test times").
+set_target_properties(precon_cli PROPERTIES UNITY_BUILD_BATCH_SIZE 15 OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(precon_cli PRIVATE precon::precon_tools CLI11::CLI11 precon_warnings)
 # Line editing and history for `precon interactive` and `precon ask` at a
