@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 # CMAKE_ARGS=-DCMAKE_CXX_FLAGS=-Werror (a warning of g++ fails CI).
 CMAKE_ARGS ?=
 
-.PHONY: demo test test-fast build configure-demo configure-test bench bench-smoke asan clean format
+.PHONY: demo test test-fast build build-bench configure-demo configure-test bench bench-smoke asan clean format
 
 # Only what the demo needs: the build's and the demo's packages, the program.
 demo: configure-demo
@@ -38,7 +38,12 @@ configure-test:
 	@if [ ! -f $(BUILD_DIR)/build.ninja ] || grep -q '^PRECON_BUILD_TESTS:BOOL=OFF' $(BUILD_DIR)/CMakeCache.txt; then \
 	  cmake --preset $(PRESET) -DPRECON_BUILD_TESTS=ON -DPRECON_BUILD_BENCH=ON $(CMAKE_ARGS); fi
 
-bench: build
+# The benchmarks are not in `all` (bench/CMakeLists.txt): these build them all,
+# so that CI's bench-smoke keeps every one of them compiling.
+build-bench: build
+	cmake --build --preset $(PRESET) --target precon_benchmarks
+
+bench: build-bench
 	./$(BUILD_DIR)/bench/precon_bench
 	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_scale_bench
 	PRECON_BENCH_SCALE=full ./$(BUILD_DIR)/bench/precon_parameters_bench --accuracy
@@ -46,7 +51,7 @@ bench: build
 
 # The scale benchmarks with N <= 1,000 (CI, under two minutes): docs/performance.md;
 # the parameters benchmark's quick table and speed (docs/learning.md).
-bench-smoke: build
+bench-smoke: build-bench
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_scale_bench --benchmark_min_time=0.05
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_parameters_bench --accuracy
 	PRECON_BENCH_SCALE=quick ./$(BUILD_DIR)/bench/precon_parameters_bench --benchmark_min_time=0.05
