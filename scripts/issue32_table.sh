@@ -29,6 +29,8 @@ done
 precon=$(cd "$build" && pwd)/precon
 bench=$(cd "$build" && pwd)/bench
 [ -x "$precon" ] || { echo "$0: no program at $precon" >&2; exit 2; }
+# The benchmarks are not in the build's `all` (bench/CMakeLists.txt).
+if [ "$benchmarks" = 1 ]; then cmake --build "$build" --target precon_benchmarks > /dev/null; fi
 
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2> /dev/null || true; rm -rf "$work"' EXIT
@@ -125,7 +127,7 @@ echo "| at N = $N (A = 20; check: A = 50) | CPU s | over learn ($L s) | target |
 echo "|---|---|---|---|---|"
 echo "| \`run m.json\` (the whole run; its first step is printed before the end) | ${t[run_json,$N]} | $(ratio "${t[run_json,$N]}" "$L") | < 0.1 s | $(yes_if "${t[run_json,$N]} < 0.1") |"
 echo "| \`run m7.json\` (\`--seed 7\`: behaviors removed) | ${t[run_json7,$N]} | | < 0.1 s | $(yes_if "${t[run_json7,$N]} < 0.1") |"
-echo "| \`run m.bin\` (the binary form) | ${t[run_bin,$N]} | $(ratio "${t[run_bin,$N]}" "$L") | loading ≤ 0.1 × learn | $(yes_if "${t[run_bin,$N]} <= 0.1 * $L") |"
+echo "| \`run m.bin\` (the binary form; the process: start, load, run) | ${t[run_bin,$N]} | $(ratio "${t[run_bin,$N]}" "$L") | (loading ≤ 0.1 × learn: \`--benchmarks\`, BM_LoadModelBinaryFile over BM_LearnLogText) | |"
 echo "| \`simulate log.txt --trials 10000\` | ${t[simulate,$N]} | $(ratio "${t[simulate,$N]}" "$L") | ≤ 2 × learn + the steps (${t[steps,$N]} s: the same trials on 1,000 demonstrations) | $(yes_if "${t[simulate,$N]} <= 2 * $L + ${t[steps,$N]}") |"
 echo "| \`eval log.txt\` | ${t[eval,$N]} | $(ratio "${t[eval,$N]}" "$L") | ≤ 2 × learn | $(yes_if "${t[eval,$N]} <= 2 * $L") |"
 echo "| \`report log.txt -o r.html\` (${report_kb[$N]} KB) | ${t[report,$N]} | $(ratio "${t[report,$N]}" "$L") | ≤ 2 MB, ≤ 2 × learn | $(yes_if "${t[report,$N]} <= 2 * $L && ${report_kb[$N]} <= 2048") |"

@@ -21,6 +21,8 @@ bench() {
 }
 # PLOT_ONLY=1 redraws from the CSV files already there.
 if [ -z "${PLOT_ONLY:-}" ]; then
+  # The benchmarks are not in the build's `all` (bench/CMakeLists.txt).
+  cmake --build "$build" --target precon_benchmarks
   bench 'BM_Parse|BM_LearnFromText' learning.csv
   bench 'BM_LearnDoubling' doubling.csv
   bench 'BM_PeakMemory' memory.csv
