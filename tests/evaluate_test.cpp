@@ -421,6 +421,32 @@ RC_GTEST_PROP(Evaluate, TheReportIsRelearningEachFoldFromTheTask, ()) {
   expect_the_oracle(full, options);
 }
 
+// Found by the property above (RapidCheck, seed 2): the fold of the first
+// five demonstrations removes b1 (in 2 of 5, under the threshold of 1/2)
+// where the whole log keeps it (3 of 6). The held-out fold before it had
+// read the choice evidence of its own blocks only, and this fold's plan then
+// took that part as all of it: b1 stayed as an alternative, nothing removed
+// said to read the rest, and the sixth demonstration was rejected where
+// relearning the five accepts it.
+TEST(Evaluate, AFoldPlansWithAllOrNoneOfItsBlocksChoices) {
+  const Task full = task(
+      "b2(1)\nb0(1) b2(1) b0(1) b0(1)\nb0(1) b2(2)\nb1(1)\nb0(1) b1(1) b0(1) b1(1) b0(2)\n"
+      "b1(1) b2(1) b0(2)\n");
+  EvaluateOptions options;
+  options.max_held_out = 1;
+  options.max_curve_points = 4;
+  const EvaluationReport r = evaluate(full, options);
+  const OracleReport oracle = evaluate_by_relearning(full, options);
+  ASSERT_EQ(r.curve.size(), oracle.curve.size());
+  for (std::size_t i = 0; i < r.curve.size(); ++i) {
+    for (Mode mode : {Mode::imitate, Mode::generalize})
+      EXPECT_EQ(r.curve[i].accepted[mode], oracle.curve[i].accepted[mode])
+          << r.curve[i].demonstrations;
+  }
+  ASSERT_EQ(r.curve.back().demonstrations, 5U);
+  EXPECT_EQ(r.curve.back().accepted[Mode::generalize], 1U);
+}
+
 // eval learns each fold by assembling blocks of demonstrations (cut at the
 // held-out ones and the curve sizes) as shards, counting a block's
 // neighbours and unit log again only when the fold removes other behaviors

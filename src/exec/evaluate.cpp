@@ -568,19 +568,32 @@ class Blocks {
   // (plan_shards reads it only then; in the generated logs no fold does).
   [[nodiscard]] std::optional<ShardPlan> plan_of(
       const std::vector<std::size_t>& chosen) const {
+    // The evidence of choices is all the chosen blocks' or none of it: some
+    // blocks' alone (read for an earlier fold) could keep a behavior as an
+    // alternative that the others' would show is not one, and then nothing
+    // removed would say to read the rest.
+    const auto read = [&](std::size_t b) { return choices_read_[b] != 0; };
+    if (std::any_of(chosen.begin(), chosen.end(), read) &&
+        !std::all_of(chosen.begin(), chosen.end(), read))
+      read_choices(chosen);
     ShardPlan plan = planned(chosen);
-    if (!plan.removed.empty()) {
-      for (std::size_t b : chosen) {
-        if (choices_read_[b] == 0) {
-          relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
-          choices_read_[b] = 1;
-        }
-      }
+    if (!plan.removed.empty() && !std::all_of(chosen.begin(), chosen.end(), read)) {
+      read_choices(chosen);
       plan = planned(chosen);
     }
     if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
     plan.header = model_.header();
     return plan;
+  }
+
+  // The choice evidence of blocks `chosen` not read yet.
+  void read_choices(const std::vector<std::size_t>& chosen) const {
+    for (std::size_t b : chosen) {
+      if (choices_read_[b] == 0) {
+        relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
+        choices_read_[b] = 1;
+      }
+    }
   }
 
   // plan_shards over the relevance of blocks `chosen`, in order: read in
