@@ -50,6 +50,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "precon/formats/task_file.hpp"
@@ -827,35 +828,19 @@ void BM_MinimalPassWithoutArguments(benchmark::State& state) {
 void register_speed() {
   std::vector<std::int64_t> sizes = {1000};
   if (full_scale()) sizes.push_back(10000);
+  const std::pair<const char*, void (*)(benchmark::State&)> speed[] = {
+      {"BM_LearnParameterized", BM_LearnParameterized},
+      {"BM_LearnWithoutArguments", BM_LearnWithoutArguments},
+      {"BM_LearnParametersOnly", BM_LearnParametersOnly},
+      {"BM_ModelLearnParameterized", BM_ModelLearnParameterized},
+      {"BM_ReadAndLearnParameterized", BM_ReadAndLearnParameterized},
+      {"BM_ReadAndLearnWithoutArguments", BM_ReadAndLearnWithoutArguments},
+      {"BM_MinimalPassParameterized", BM_MinimalPassParameterized},
+      {"BM_MinimalPassWithoutArguments", BM_MinimalPassWithoutArguments},
+  };
   for (std::int64_t n : sizes) {
-    benchmark::RegisterBenchmark("BM_LearnParameterized", BM_LearnParameterized)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_LearnWithoutArguments", BM_LearnWithoutArguments)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_LearnParametersOnly", BM_LearnParametersOnly)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_ModelLearnParameterized", BM_ModelLearnParameterized)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_ReadAndLearnParameterized",
-                                 BM_ReadAndLearnParameterized)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_ReadAndLearnWithoutArguments",
-                                 BM_ReadAndLearnWithoutArguments)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_MinimalPassParameterized",
-                                 BM_MinimalPassParameterized)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_MinimalPassWithoutArguments",
-                                 BM_MinimalPassWithoutArguments)
-        ->Arg(n)
-        ->Unit(benchmark::kMillisecond);
+    for (const auto& [name, run] : speed)
+      benchmark::RegisterBenchmark(name, run)->Arg(n)->Unit(benchmark::kMillisecond);
   }
 }
 
