@@ -351,19 +351,13 @@ bool keeps_the_same(const Model& model, const std::vector<Removal>& removed) {
 // splits: its demonstrations normalized again under the union's plan and
 // units (sharded learning's round 3, over this part alone), as the model of
 // those demonstrations alone, whose statistics then add up with the rest.
-struct Replanned {
-  LoggedTask shard;
-  Model model;
-};
-
-std::unique_ptr<Replanned> normalized_again(const Model& model, const ShardPlan& plan,
-                                     const std::vector<Unit>& units) {
-  LoggedTask shard{model.header(), model.event_log()};
-  ShardUnitLog unit_log = unit_log_of(shard, plan, units);
+std::unique_ptr<Model> normalized_again(const Model& model, const ShardPlan& plan,
+                                        const std::vector<Unit>& units) {
+  const LoggedTask shard{model.header(), model.event_log()};
+  const ShardUnitLog unit_log = unit_log_of(shard, plan, units);
   const LoggedTask* shards[] = {&shard};
   const ShardUnitLog* unit_logs[] = {&unit_log};
-  Model part = assemble_shards(plan, units, shards, unit_logs);
-  return std::make_unique<Replanned>(Replanned{std::move(shard), std::move(part)});
+  return std::make_unique<Model>(assemble_shards(plan, units, shards, unit_logs));
 }
 
 // merge_models from what the models learned, without normalizing the
@@ -375,8 +369,8 @@ std::unique_ptr<Replanned> normalized_again(const Model& model, const ShardPlan&
 // union removes a behavior it kept, or keeps one it removed: its runs
 // change) gives its demonstrations' table under the union's plan, and one
 // whose units the union splits or joins is normalized again under the
-// union's units (normalized_again): that part's demonstrations are read again, the
-// other's are not.
+// union's units (normalized_again): that part's demonstrations are read
+// again, the other's are not.
 Model merged_from_statistics(const Model& first, const Model& second,
                              LoggedTask& combined, std::size_t* replanned = nullptr) {
   std::vector<Removal> removed = union_removals(first, second, combined);
@@ -400,7 +394,7 @@ Model merged_from_statistics(const Model& first, const Model& second,
   std::vector<Unit> units = units_of(table, plan);
   StringMap<UnitId> unit_places;
   for (UnitId u = 0; u < units.size(); ++u) unit_places.emplace(units[u].id, u);
-  std::vector<std::unique_ptr<Replanned>> again;
+  std::vector<std::unique_ptr<Model>> again;
   std::vector<Part> parts;
   std::size_t start = 0;
   for (std::size_t i = 0; i < 2; ++i) {
@@ -409,7 +403,7 @@ Model merged_from_statistics(const Model& first, const Model& second,
     if (keeps[i]) places = places_of_units(*model, unit_places);
     if (!places) {
       again.push_back(normalized_again(*model, plan, units));
-      model = &again.back()->model;
+      model = again.back().get();
       places.emplace(units.size());
       for (UnitId u = 0; u < units.size(); ++u) (*places)[u] = u;
     }
