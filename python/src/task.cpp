@@ -227,8 +227,8 @@ py::dict world_before(const LoggedTask& task, std::size_t demonstration, std::si
     throw py::index_error("step " + std::to_string(step) + ": demonstration " +
                           std::to_string(demonstration) + " has " + std::to_string(steps) +
                           " steps");
-  static const std::vector<StepState> kNone;
-  const std::vector<StepState>* states = &kNone;
+  static const std::vector<StepState> kNoStates;
+  const std::vector<StepState>* states = &kNoStates;
   for (const auto& s : task.parameters.states)
     if (s.demonstration == demonstration) states = &s.states;
   return world_dict(state_before(task.header.objects, *states, step));
