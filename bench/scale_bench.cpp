@@ -26,6 +26,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -742,18 +743,19 @@ void register_all() {
   }
   // Issue 32: eval, simulate (10,000 trials; quick: 100) and report at
   // A = 20, N = 100,000 (quick: 1,000).
-  benchmark::RegisterBenchmark("BM_EvalDoubling", BM_EvalDoubling)
-      ->Args({20, full ? 100000 : 1000})
-      ->Iterations(full ? 5 : 3)
-      ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("BM_SimulateDoubling", BM_SimulateDoubling)
-      ->Args({20, full ? 100000 : 1000, full ? 10000 : 100})
-      ->Iterations(full ? 5 : 3)
-      ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("BM_ReportDoubling", BM_ReportDoubling)
-      ->Args({20, full ? 100000 : 1000})
-      ->Iterations(full ? 5 : 3)
-      ->Unit(benchmark::kMillisecond);
+  const std::int64_t command_n = full ? 100000 : 1000;
+  const std::tuple<const char*, void (*)(benchmark::State&), std::vector<std::int64_t>>
+      commands[] = {
+          {"BM_EvalDoubling", BM_EvalDoubling, {20, command_n}},
+          {"BM_SimulateDoubling", BM_SimulateDoubling, {20, command_n, full ? 10000 : 100}},
+          {"BM_ReportDoubling", BM_ReportDoubling, {20, command_n}},
+      };
+  for (const auto& [name, run, args] : commands) {
+    benchmark::RegisterBenchmark(name, run)
+        ->Args(args)
+        ->Iterations(full ? 5 : 3)
+        ->Unit(benchmark::kMillisecond);
+  }
   // next(): imitate over every size; generalize up to A = 200 instances.
   for (auto a : sizes_a) {
     for (auto n : sizes_n) {

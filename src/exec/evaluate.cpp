@@ -572,12 +572,11 @@ class Blocks {
     // blocks' alone (read for an earlier fold) could keep a behavior as an
     // alternative that the others' would show is not one, and then nothing
     // removed would say to read the rest.
-    const auto read = [&](std::size_t b) { return choices_read_[b] != 0; };
-    if (std::any_of(chosen.begin(), chosen.end(), read) &&
-        !std::all_of(chosen.begin(), chosen.end(), read))
-      read_choices(chosen);
+    const bool some_read = std::any_of(chosen.begin(), chosen.end(),
+                                       [&](std::size_t b) { return choices_read_[b] != 0; });
+    if (some_read) read_choices(chosen);
     ShardPlan plan = planned(chosen);
-    if (!plan.removed.empty() && !std::all_of(chosen.begin(), chosen.end(), read)) {
+    if (!some_read && !plan.removed.empty()) {
       read_choices(chosen);
       plan = planned(chosen);
     }

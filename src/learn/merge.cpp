@@ -378,19 +378,14 @@ Model merged_from_statistics(const Model& first, const Model& second,
   ShardPlan plan{combined.header, removed,
                  first.demonstration_count() + second.demonstration_count()};
   const Model* models[] = {&first, &second};
-  bool keeps[2];
-  ShardNeighbours table;
-  for (std::size_t i = 0; i < 2; ++i) {
-    keeps[i] = keeps_the_same(*models[i], removed);
-    ShardNeighbours own =
-        keeps[i] ? neighbours_of_units(*models[i], catalogue)
-                 : neighbours_of(LoggedTask{models[i]->header(), models[i]->event_log()}, plan);
-    if (i == 0) {
-      table = std::move(own);
-    } else {
-      merge_neighbours(table, own);
-    }
-  }
+  const bool keeps[] = {keeps_the_same(first, removed), keeps_the_same(second, removed)};
+  auto own_table = [&](std::size_t i) {
+    const Model& model = *models[i];
+    return keeps[i] ? neighbours_of_units(model, catalogue)
+                    : neighbours_of(LoggedTask{model.header(), model.event_log()}, plan);
+  };
+  ShardNeighbours table = own_table(0);
+  merge_neighbours(table, own_table(1));
   std::vector<Unit> units = units_of(table, plan);
   StringMap<UnitId> unit_places;
   for (UnitId u = 0; u < units.size(); ++u) unit_places.emplace(units[u].id, u);
@@ -411,7 +406,6 @@ Model merged_from_statistics(const Model& first, const Model& second,
     start += model->demonstration_count();
   }
   if (replanned != nullptr) *replanned = again.size();
-  for (auto& unit : units) unit.demonstrations = 0;
   for (const Part& part : parts) {
     for (std::size_t u = 0; u < part.units.size(); ++u)
       units[part.units[u]].demonstrations += part.model->units()[u].demonstrations;
