@@ -179,8 +179,10 @@ precon_library(precon_formats
   src/formats/xes/xes_reader.cpp
   src/formats/xes/xes_writer.cpp
 )
+# Threads: a large model file's demonstrations are read in two parts at once.
+find_package(Threads REQUIRED)
 target_link_libraries(precon_formats PUBLIC precon_core
-  PRIVATE yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 
 # present: for people (explain, describe, check and eval output, the graphs
 # of `precon graph`, the HTML report). Its public headers give JSON.
@@ -229,7 +231,6 @@ if(PRECON_BUILD_TOOLS)
   # classes differ.
   find_path(PRECON_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
   find_library(PRECON_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
-  find_package(Threads REQUIRED)
   set(PRECON_HTTPLIB_DEFINITIONS
     CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
   set_source_files_properties(src/serve/web_server.cpp src/serve/web_http.cpp PROPERTIES
@@ -311,9 +312,11 @@ if(PRECON_INSTALL)
   if(BUILD_SHARED_LIBS)
     set(PRECON_PC_REQUIRES "nlohmann_json >= 3")
     set(PRECON_PC_REQUIRES_PRIVATE "yaml-cpp, zlib")
+    set(PRECON_PC_THREADS "")
   else()
     set(PRECON_PC_REQUIRES "nlohmann_json >= 3, yaml-cpp, zlib")
     set(PRECON_PC_REQUIRES_PRIVATE "")
+    set(PRECON_PC_THREADS " -pthread")  # the formats library's threads
   endif()
   file(RELATIVE_PATH PRECON_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
   string(REGEX REPLACE "/$" "" PRECON_PC_TO_PREFIX "${PRECON_PC_TO_PREFIX}")

@@ -325,13 +325,22 @@ Document random_document() {
 }
 
 // The reader's tokens of `text` (as Document writes them), or nothing and
-// `error` set.
-std::vector<std::string> read_tokens(std::string_view text, std::string& error) {
+// `error` set. With `plain`, the strings read_plain_strings takes before
+// each token (the positions of the tokens after them noted, as an error's
+// place depends on them).
+std::vector<std::string> read_tokens(std::string_view text, std::string& error,
+                                     bool plain = false) {
   std::vector<std::string> out;
   try {
     JsonReader reader(text, "t.json");
     std::string scratch;
+    std::vector<std::string_view> strings;
     while (true) {
+      if (plain) {
+        strings.clear();
+        reader.read_plain_strings(strings);
+        for (std::string_view s : strings) out.push_back("s:" + std::string(s));
+      }
       JsonToken token = reader.next();
       switch (token) {
         case JsonToken::begin_object:
@@ -405,9 +414,33 @@ RC_GTEST_PROP(JsonReader, AcceptsAChangedDocumentExactlyWhenTheGrammarDoes, ()) 
       if (at < text.size()) text[at] = byte;
   }
   std::string error;
-  read_tokens(text, error);
+  const std::vector<std::string> tokens = read_tokens(text, error);
   RC_CLASSIFY(error.empty(), "still JSON");
   RC_ASSERT(error.empty() == Grammar(text).accepts());
+  // Strings taken many at a time are the tokens, and the same error.
+  std::string plain_error;
+  RC_ASSERT(read_tokens(text, plain_error, true) == tokens);
+  RC_ASSERT(plain_error == error);
+}
+
+// Arrays of plain strings read many at a time: the tokens one at a time
+// give, an error at the same place.
+RC_GTEST_PROP(JsonReader, PlainStringsReadManyAtATimeAreTheTokens, ()) {
+  std::string text = "[";
+  const std::size_t n = *rc::gen::inRange<std::size_t>(0, 12);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) text += *rc::gen::element<std::string>(",", ", ", ",\n    ", " ,\n");
+    text += "\"" +
+            *rc::gen::container<std::string>(rc::gen::element(
+                'a', 'b', '(', ')', ' ', '1', '\\', '"', '\xC3', '\n', '/', '.')) +
+            "\"";
+  }
+  text += *rc::gen::element<std::string>("]", "\n]", ",]", "", "]]", " 1]");
+  std::string error;
+  const std::vector<std::string> tokens = read_tokens(text, error);
+  std::string plain_error;
+  RC_ASSERT(read_tokens(text, plain_error, true) == tokens);
+  RC_ASSERT(plain_error == error);
 }
 
 // What the grammar leaves to the reader: its limits and its messages.

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -68,7 +69,8 @@ RC_GTEST_PROP(ModelLoad, LoadingIsLearning, ()) {
   const std::string file = save_model(*learned);
   const std::size_t relearned = detail::models_relearned_on_load();
   auto loaded = std::make_shared<const Model>(load_model(file, "m.json"));
-  RC_ASSERT(detail::models_relearned_on_load() == relearned);  // put together, not learned
+  RC_ASSERT(detail::models_relearned_on_load() ==
+            relearned);  // put together, not learned
   RC_ASSERT(save_model(*loaded) == file);
   RC_ASSERT(same_unit_logs(loaded->unit_log(), learned->unit_log()));
   RC_ASSERT(loaded->removed().size() == learned->removed().size());
@@ -113,8 +115,10 @@ RC_GTEST_PROP(ModelLoad, AnEditedUnitIsRefusedWhereItIs, ()) {
       }
       break;
     case 2:  // the units in another order
-      if (units.size() < 2) units[u]["id"] = "renamed";
-      else std::swap(units[0], units[units.size() - 1]);
+      if (units.size() < 2)
+        units[u]["id"] = "renamed";
+      else
+        std::swap(units[0], units[units.size() - 1]);
       break;
     default:  // a behavior said to be removed
       j["learned"]["removed_details"].push_back(
@@ -129,7 +133,8 @@ RC_GTEST_PROP(ModelLoad, AnEditedUnitIsRefusedWhereItIs, ()) {
   j["checksum"] = detail::model_checksum(j.dump());
   const std::string resealed = j.dump();
   error = load_error(resealed);
-  RC_ASSERT(error.find(place_of(resealed, "learned") + "model file is inconsistent") == 0);
+  RC_ASSERT(error.find(place_of(resealed, "learned") + "model file is inconsistent") ==
+            0);
 }
 
 RC_GTEST_PROP(ModelLoad, EditedStatisticsAreRefusedByTheChecksum, ()) {
@@ -143,6 +148,89 @@ RC_GTEST_PROP(ModelLoad, EditedStatisticsAreRefusedByTheChecksum, ()) {
   const std::string edited = j.dump();
   RC_ASSERT(load_error(edited).find(place_of(edited, "checksum") +
                                     "model file checksum does not match") == 0);
+}
+
+// Reading a file's demonstrations in two parts at once (load_model's way
+// from detail::kModelPartsFrom demonstrations on) against reading them in
+// one piece, the specification: the same model, or the same error.
+struct Loaded {
+  std::string error;  // what load_model threw, or ""
+  std::string saved;  // the model saved again, and what a user sees of it
+  std::string seen;
+};
+
+Loaded load_with(const std::string& text, std::size_t parts_from) {
+  Loaded out;
+  try {
+    auto model = std::make_shared<const Model>(
+        detail::load_model_in_parts_from(text, "m.json", parts_from));
+    out.saved = save_model(*model);
+    out.seen = outputs(model);
+  } catch (const InputError& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+// `j` with its checksum made again for what it now holds.
+std::string resealed(nlohmann::json j) {
+  j["checksum"] = detail::model_checksum(j.dump());
+  return j.dump();
+}
+
+RC_GTEST_PROP(ModelLoad, ReadingInTwoPartsIsReadingInOne, ()) {
+  Corpus corpus = random_corpus(2, 40, true);
+  const std::size_t n = corpus.generator.options().demonstrations;
+  const std::string file = save_model(Model::learn(corpus.slice(0, n)));
+  auto j = nlohmann::json::parse(file);
+  // Case IDs, some of them needing escapes, for half the files.
+  if (*rc::gen::arbitrary<bool>()) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (std::size_t d = 0; d < n; ++d)
+      cases.push_back(*rc::gen::element<std::string>(
+          "c" + std::to_string(d), "", "a \"quoted\" case", "\xc3\xa9t\xc3\xa9"));
+    j["cases"] = std::move(cases);
+  }
+  const std::string valid = resealed(j);
+  const std::size_t before = detail::models_read_in_parts();
+  const Loaded parts = load_with(valid, 2);
+  RC_ASSERT(detail::models_read_in_parts() == before + 1);  // the way was taken
+  const Loaded one = load_with(valid, std::numeric_limits<std::size_t>::max());
+  RC_ASSERT(one.error.empty());
+  RC_ASSERT(parts.error == one.error);
+  RC_ASSERT(parts.saved == one.saved);
+  RC_ASSERT(parts.seen == one.seen);
+  if (!j.contains("cases")) RC_ASSERT(parts.saved == file);
+
+  // A demonstration edited, by a byte or whole, with the checksum made
+  // again or not: the same error from both, or the same model.
+  const std::size_t d = *rc::gen::inRange<std::size_t>(0, n);
+  std::string text = j["demonstrations"][d].get<std::string>();
+  switch (*rc::gen::inRange(0, 5)) {
+    case 0:
+      text = "";
+      break;
+    case 1:
+      text += " zz(1)";  // a behavior the catalogue lacks
+      break;
+    case 2:
+      text += " " + text.substr(0, text.find(' '));  // a step more
+      break;
+    case 3:
+      text[*rc::gen::inRange<std::size_t>(0, text.size())] =
+          *rc::gen::element('(', ')', ' ', '[', 'x', '\\', '"', '\n', '7');
+      break;
+    default:
+      text = text.substr(text.find(' ') == std::string::npos ? 0 : text.find(' ') + 1);
+  }
+  j["demonstrations"][d] = text;
+  if (j.contains("cases") && *rc::gen::arbitrary<bool>()) j["cases"].erase(0);
+  const std::string edited = *rc::gen::arbitrary<bool>() ? resealed(j) : j.dump();
+  const Loaded edited_parts = load_with(edited, 2);
+  const Loaded edited_one = load_with(edited, std::numeric_limits<std::size_t>::max());
+  RC_ASSERT(edited_parts.error == edited_one.error);
+  RC_ASSERT(edited_parts.saved == edited_one.saved);
+  RC_ASSERT(edited_parts.seen == edited_one.seen);
 }
 
 RC_GTEST_PROP(ModelMerge, MergingTwoFilesIsLearningTheirUnion, ()) {
@@ -190,8 +278,7 @@ TEST(ModelMerge, ShardsOfOneLogMergeFromTheirStatistics) {
 // threshold: removed from the union, 2 of 6), and d the other way round.
 TEST(ModelMerge, APartTheUnionRemovesOtherwiseIsNormalizedAgain) {
   const Model first = Model::learn(parse_logged_text("a c b\nc a b\n", "a.txt"));
-  const Model second =
-      Model::learn(parse_logged_text("a b\nb a\na b\na b\n", "b.txt"));
+  const Model second = Model::learn(parse_logged_text("a b\nb a\na b\na b\n", "b.txt"));
   const Model at_once =
       Model::learn(parse_logged_text("a c b\nc a b\na b\nb a\na b\na b\n", "a.txt"));
   ASSERT_NE(at_once.removal("c"), nullptr);

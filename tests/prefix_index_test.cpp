@@ -8,7 +8,9 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -206,6 +208,42 @@ RC_GTEST_PROP(PrefixIndex, StoresItsArraysAsDefined, ()) {
   RC_ASSERT(got.ending == expected.ending);
   RC_ASSERT(got.first_edge == expected.first_edge);
   RC_ASSERT(got.edges == expected.edges);
+}
+
+// Built by two threads (from 2 demonstrations on, so that a small log
+// takes the way a large one does), every array is the one thread's and
+// the definition's.
+RC_GTEST_PROP(PrefixIndex, BuiltByTwoThreadsIsBuiltByOne, ()) {
+  Model model = Model::learn(parse_task_text(*demonstrations(), "log.txt"));
+  auto log = std::make_shared<const UnitLog>(model.unit_log());
+  const std::size_t before = PrefixIndex::builds_in_two();
+  const PrefixIndex::Stored two = PrefixIndex(log, 2).stored();
+  RC_CLASSIFY(PrefixIndex::builds_in_two() > before, "split between two threads");
+  const PrefixIndex::Stored one =
+      PrefixIndex(log, std::numeric_limits<std::size_t>::max()).stored();
+  const StoredOracle oracle(*log);
+  for (const PrefixIndex::Stored* expected : {&one, &oracle.stored()}) {
+    RC_ASSERT(two.depth == expected->depth);
+    RC_ASSERT(two.first == expected->first);
+    RC_ASSERT(two.first_end == expected->first_end);
+    RC_ASSERT(two.ending == expected->ending);
+    RC_ASSERT(two.first_edge == expected->first_edge);
+    RC_ASSERT(two.edges == expected->edges);
+  }
+}
+
+// A log whose demonstrations part at the root in four ways is split.
+TEST(PrefixIndex, ALogThatPartsAtTheRootIsBuiltByTwoThreads) {
+  std::string text;
+  for (int d = 0; d < 40; ++d)
+    text += std::string(1, static_cast<char>('A' + d % 4)) + "(1) E(1) F(1)\n";
+  Model model = Model::learn(parse_task_text(text, "log.txt"));
+  auto log = std::make_shared<const UnitLog>(model.unit_log());
+  const std::size_t before = PrefixIndex::builds_in_two();
+  const PrefixIndex::Stored two = PrefixIndex(log, 2).stored();
+  EXPECT_EQ(PrefixIndex::builds_in_two(), before + 1);
+  EXPECT_EQ(two.edges, model.prefix_index().stored().edges);
+  EXPECT_EQ(two.first_edge, model.prefix_index().stored().first_edge);
 }
 
 // Stepping one unit at a time reaches the same place as finding the whole

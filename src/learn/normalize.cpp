@@ -461,9 +461,10 @@ NeighbourTable neighbours_in(const EventLog& log, const std::vector<std::uint32_
 std::shared_ptr<UnitLog> write_unit_log(
     const EventLog& log, const std::vector<std::uint32_t>& kept, std::vector<Unit>& units,
     const std::vector<Membership>& membership,
-    std::vector<std::size_t>* removed_containing = nullptr) {
+    std::vector<std::size_t>* removed_containing = nullptr, LogRoom room = {}) {
   auto out = std::make_shared<UnitLog>();
-  out->reserve_steps(log.step_count(), log.demonstration_count());
+  out->reserve_steps(std::max(room.steps, log.step_count()),
+                     std::max(room.demonstrations, log.demonstration_count()));
   UnitWriter writer(log, kept, units, membership, *out);
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
     try {
@@ -870,7 +871,7 @@ std::vector<Unit> units_of(const ShardNeighbours& merged, const ShardPlan& plan)
 
 ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
                          const std::vector<Unit>& units,
-                         std::vector<std::size_t>* removed_containing) {
+                         std::vector<std::size_t>* removed_containing, LogRoom room) {
   std::vector<std::uint32_t> kept = kept_in(shard, plan);
   std::vector<Membership> membership = membership_of(units, plan.header.catalogue);
   for (std::uint32_t b : kept) {
@@ -882,7 +883,7 @@ ShardUnitLog unit_log_of(const LoggedTask& shard, const ShardPlan& plan,
   std::vector<Unit> counted = units;
   for (auto& unit : counted) unit.demonstrations = 0;
   std::shared_ptr<UnitLog> log =
-      write_unit_log(shard.log, kept, counted, membership, removed_containing);
+      write_unit_log(shard.log, kept, counted, membership, removed_containing, room);
   if (removed_containing != nullptr)
     removed_containing->resize(shard.header.catalogue.behaviors().size(), 0);
   ShardUnitLog out;

@@ -1,8 +1,12 @@
 #include "learn/prefix_index.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <exception>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 #include "precon/util/error.hpp"
 #include "util/huge_pages.hpp"
@@ -10,6 +14,8 @@
 namespace precon {
 
 namespace {
+
+std::atomic<std::size_t> builds_in_two_{0};
 
 // Asks for the cache line at `address` ahead of its use: the reads of a
 // partition pass are independent, so many can be in flight at once.
@@ -35,9 +41,15 @@ inline void prefetch(const void* address) {
 class PrefixIndex::Builder {
  public:
   // With `record`, each edge's demonstrations are noted by step there
-  // (EdgeSteps).
-  Builder(const UnitLog& log, PrefixIndex& index, EdgeSteps* record = nullptr)
-      : log_(log), index_(index), record_(record) {
+  // (EdgeSteps). From `two_threads_from` demonstrations on (and without
+  // `record`), a second thread builds the subtrees placed last (below).
+  Builder(const UnitLog& log, PrefixIndex& index, EdgeSteps* record = nullptr,
+          std::size_t two_threads_from = kNever)
+      : log_(log),
+        index_(index),
+        buffers_(own_buffers_),
+        record_(record),
+        two_threads_from_(two_threads_from) {
     // Keys by symbol, in a flat table the partition passes read.
     std::uint32_t top = kEnds;
     key_of_.reserve(log.symbol_count());
@@ -60,21 +72,22 @@ class PrefixIndex::Builder {
     detail::reserve_on_huge_pages(index_.first_end_, demos + 2);
     detail::reserve_on_huge_pages(index_.edges_, 2 * std::size_t{demos});
     detail::reserve_on_huge_pages(index_.ending_, demos);
-    for (auto& buffer : walks_) detail::reserve_on_huge_pages(buffer, demos);
-    for (auto& buffer : steps_) detail::reserve_on_huge_pages(buffer, demos);
-    for (auto& buffer : walks_) buffer.resize(demos);
-    for (auto& buffer : steps_) buffer.resize(demos);
+    for (auto& buffer : buffers_.walks) detail::reserve_on_huge_pages(buffer, demos);
+    for (auto& buffer : buffers_.steps) detail::reserve_on_huge_pages(buffer, demos);
+    for (auto& buffer : buffers_.walks) buffer.resize(demos);
+    for (auto& buffer : buffers_.steps) buffer.resize(demos);
     for (std::uint32_t d = 0; d < demos; ++d) {
       auto steps = log_.demonstration(d);
-      walks_[0][d] = Walk{steps.data(), static_cast<std::uint32_t>(steps.size()), d};
+      buffers_.walks[0][d] =
+          Walk{steps.data(), static_cast<std::uint32_t>(steps.size()), d};
     }
     index_.first_edge_.assign(1, 0);
     index_.first_end_.assign(1, 0);
-    pending_.push_back(Pending{0, demos, 0, kNone, 0});
-    while (!pending_.empty()) {
-      Pending node = pending_.back();
-      pending_.pop_back();
-      add_node(node);
+    pending_.push_back(Pending{0, demos, 0, kNone, 0, false});
+    if (record_ == nullptr && demos >= two_threads_from_) {
+      build_in_two();
+    } else {
+      add_pending();
     }
     if (record_ != nullptr)
       record_->first_group.resize(index_.edges_.size() + 1,
@@ -87,6 +100,7 @@ class PrefixIndex::Builder {
   // every unit.
   static constexpr std::uint32_t kEnded = kNone;
   static constexpr std::uint32_t kEnds = 0;
+  static constexpr std::size_t kNever = std::numeric_limits<std::size_t>::max();
 
   // A demonstration being placed: where its steps are, and its number. Kept
   // beside it so that a pass reads only the log's lines it needs.
@@ -95,15 +109,166 @@ class PrefixIndex::Builder {
     std::uint32_t length;
     std::uint32_t demo;
   };
-  // A node still to partition: walks_[buffer][begin, end) share its prefix of
+  // A node still to partition: buffers_.walks[buffer][begin, end) share its prefix of
   // `depth` units; edges_[edge] leads to it (kNone for the root).
+  // `foreign`: the edge is the first builder's (a subtree handed to the
+  // second thread), linked when the two are joined.
   struct Pending {
     std::uint32_t begin;
     std::uint32_t end;
     std::uint32_t depth;
     std::uint32_t edge;
     std::uint32_t buffer;
+    bool foreign;
   };
+  // Two buffers of the demonstrations being placed ("walks"), each with the
+  // step every one takes at its node's depth: a partition moves a node's
+  // walks from one buffer to the other. The two threads' builders share
+  // them: their nodes' walks are apart.
+  struct Buffers {
+    std::vector<Walk> walks[2];
+    std::vector<std::uint32_t> steps[2];
+  };
+  // An edge of the first builder that leads to a node of the second.
+  struct Link {
+    std::uint32_t edge;
+    std::uint32_t node;
+  };
+
+  // The second thread's builder: `first`'s log, keys and buffers, into
+  // `index`, from the nodes `pending` (handed over in stack order).
+  Builder(const Builder& first, PrefixIndex& index, std::vector<Pending> pending)
+      : log_(first.log_),
+        index_(index),
+        key_of_(first.key_of_),
+        buffers_(first.buffers_),
+        count_(first.count_.size(), 0),
+        pending_(std::move(pending)),
+        record_(nullptr),
+        two_threads_from_(kNever) {
+    std::size_t demos = 0;
+    for (const Pending& node : pending_) demos += node.end - node.begin;
+    detail::reserve_on_huge_pages(index_.depth_, demos);
+    detail::reserve_on_huge_pages(index_.first_, demos);
+    detail::reserve_on_huge_pages(index_.first_edge_, demos + 1);
+    detail::reserve_on_huge_pages(index_.first_end_, demos + 1);
+    detail::reserve_on_huge_pages(index_.edges_, 2 * demos);
+    detail::reserve_on_huge_pages(index_.ending_, demos);
+    index_.first_edge_.assign(1, 0);
+    index_.first_end_.assign(1, 0);
+  }
+
+  void add_pending() {
+    while (!pending_.empty()) {
+      Pending node = pending_.back();
+      pending_.pop_back();
+      add_node(node);
+    }
+  }
+
+  // The tree is numbered depth first, children in unit order, and the
+  // nodes still pending at the bottom of the stack come last: their
+  // subtrees, built apart with nodes, edges and ends numbered from 0, are
+  // what the one-thread build appends after all else, their numbers
+  // shifted by what came before. So once the bottom of the stack holds
+  // about half of the demonstrations still to place, it is handed to a
+  // second thread, and the arrays are joined after; the result is the one
+  // thread's, array for array.
+  void build_in_two() {
+    // Tried while the first nodes are placed: a tree whose top is one
+    // chain or one large part is split lower, and one that never splits is
+    // built in one.
+    constexpr int kTries = 64;
+    for (int tries = 0; tries < kTries && !pending_.empty(); ++tries) {
+      const std::size_t bottom = bottom_half();
+      if (bottom > 0) {
+        std::vector<Pending> handed(
+            pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(bottom));
+        for (Pending& node : handed) node.foreign = node.edge != kNone;
+        PrefixIndex later(index_.log_, Unchecked{});
+        Builder second(*this, later, std::move(handed));
+        std::exception_ptr failure;
+        {
+          std::jthread thread;
+          try {
+            thread = std::jthread([&] {
+              try {
+                second.add_pending();
+              } catch (...) {
+                failure = std::current_exception();
+              }
+            });
+          } catch (const std::system_error&) {
+            break;  // no thread to be had: in one
+          }
+          pending_.erase(pending_.begin(),
+                         pending_.begin() + static_cast<std::ptrdiff_t>(bottom));
+          add_pending();
+        }
+        if (failure) std::rethrow_exception(failure);
+        append(later, second.links_);
+        ++builds_in_two_;
+        return;
+      }
+      Pending node = pending_.back();
+      pending_.pop_back();
+      add_node(node);
+    }
+    add_pending();
+  }
+
+  // How many entries from the bottom of the stack hold between a quarter
+  // and three quarters of its demonstrations, nearest half (0: none do, or
+  // the stack has one entry).
+  std::size_t bottom_half() const {
+    if (pending_.size() < 2) return 0;
+    std::size_t total = 0;
+    for (const Pending& node : pending_) total += node.end - node.begin;
+    std::size_t best = 0;
+    std::size_t best_gap = total;
+    std::size_t sum = 0;
+    for (std::size_t j = 1; j < pending_.size(); ++j) {
+      sum += pending_[j - 1].end - pending_[j - 1].begin;
+      if (4 * sum < total) continue;
+      if (4 * sum > 3 * total) break;
+      const std::size_t gap = sum > total / 2 ? sum - total / 2 : total / 2 - sum;
+      if (gap < best_gap) {
+        best = j;
+        best_gap = gap;
+      }
+    }
+    return best;
+  }
+
+  // The second builder's arrays after this one's, numbers shifted.
+  void append(const PrefixIndex& later, const std::vector<Link>& links) {
+    const auto nodes = static_cast<std::uint32_t>(index_.depth_.size());
+    const auto edges = static_cast<std::uint32_t>(index_.edges_.size());
+    const auto ends = static_cast<std::uint32_t>(index_.ending_.size());
+    index_.depth_.insert(index_.depth_.end(), later.depth_.begin(), later.depth_.end());
+    index_.first_.insert(index_.first_.end(), later.first_.begin(), later.first_.end());
+    for (std::size_t i = 1; i < later.first_edge_.size(); ++i)
+      index_.first_edge_.push_back(later.first_edge_[i] + edges);
+    for (std::size_t i = 1; i < later.first_end_.size(); ++i)
+      index_.first_end_.push_back(later.first_end_[i] + ends);
+    index_.ending_.insert(index_.ending_.end(), later.ending_.begin(),
+                          later.ending_.end());
+    for (Edge edge : later.edges_) {
+      if (edge.count >= 2) edge.to += nodes;  // to a node; with 1, a demonstration
+      index_.edges_.push_back(edge);
+    }
+    for (const Link& link : links) index_.edges_[link.edge].to = link.node + nodes;
+  }
+
+  // Edge `edge` of this builder, or of the first when `foreign`, leads to
+  // node `node`.
+  void link(std::uint32_t edge, bool foreign, std::uint32_t node) {
+    if (foreign) {
+      links_.push_back(Link{edge, node});
+    } else {
+      index_.edges_[edge].to = node;
+    }
+  }
   // Distinct unit steps through an edge, in order of first use.
   struct Vote {
     std::uint32_t step;
@@ -120,15 +285,15 @@ class PrefixIndex::Builder {
       return;
     }
     auto id = static_cast<std::uint32_t>(index_.depth_.size());
-    if (node.edge != kNone) index_.edges_[node.edge].to = id;
+    if (node.edge != kNone) link(node.edge, node.foreign, id);
     index_.depth_.push_back(node.depth);
     // The partitions are stable, so a node's walks are in the order of the
     // demonstrations: the first is the smallest through it.
-    index_.first_.push_back(node.begin < node.end ? walks_[node.buffer][node.begin].demo
-                                                  : kNone);
+    index_.first_.push_back(
+        node.begin < node.end ? buffers_.walks[node.buffer][node.begin].demo : kNone);
     node.buffer = partition(node);
-    const std::vector<Walk>& walks = walks_[node.buffer];
-    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    const std::vector<Walk>& walks = buffers_.walks[node.buffer];
+    const std::vector<std::uint32_t>& steps = buffers_.steps[node.buffer];
     std::uint32_t at = node.begin;
     while (at < node.end && steps[at] == kEnded)
       index_.ending_.push_back(walks[at++].demo);
@@ -154,12 +319,14 @@ class PrefixIndex::Builder {
   // demonstration is the pair's first, and an edge of both takes the
   // first's step (a tie goes to the earliest).
   void add_pair(const Pending& node) {
-    const Walk first = walks_[node.buffer][node.begin];
-    const Walk second = walks_[node.buffer][node.begin + 1];
+    const Walk first = buffers_.walks[node.buffer][node.begin];
+    const Walk second = buffers_.walks[node.buffer][node.begin + 1];
     std::uint32_t into = node.edge;
+    bool foreign = node.foreign;
     for (std::uint32_t depth = node.depth;; ++depth) {
       if (into != kNone)
-        index_.edges_[into].to = static_cast<std::uint32_t>(index_.depth_.size());
+        link(into, foreign, static_cast<std::uint32_t>(index_.depth_.size()));
+      foreign = false;
       index_.depth_.push_back(depth);
       index_.first_.push_back(first.demo);
       const std::uint32_t a = depth < first.length ? first.steps[depth] : kEnded;
@@ -191,25 +358,25 @@ class PrefixIndex::Builder {
   // The edge for the part [begin, end) of `node`, all taking one unit.
   void add_edge(const Pending& node, std::uint32_t begin, std::uint32_t end) {
     std::uint32_t count = end - begin;
-    std::uint32_t step = most_common(steps_[node.buffer], begin, end);
+    std::uint32_t step = most_common(buffers_.steps[node.buffer], begin, end);
     if (record_ != nullptr) record_groups(node, begin, end);
     UnitId unit = log_.unit_of(step);
     if (count == 1) {
       index_.edges_.push_back(
-          PrefixIndex::Edge{unit, 1, step, walks_[node.buffer][begin].demo});
+          PrefixIndex::Edge{unit, 1, step, buffers_.walks[node.buffer][begin].demo});
       return;
     }
     auto edge = static_cast<std::uint32_t>(index_.edges_.size());
     index_.edges_.push_back(PrefixIndex::Edge{unit, count, step, kNone});
-    pending_.push_back(Pending{begin, end, node.depth + 1, edge, node.buffer});
+    pending_.push_back(Pending{begin, end, node.depth + 1, edge, node.buffer, false});
   }
 
   // The groups of the edge about to be added (EdgeSteps), when its
   // demonstrations take more than one step.
   void record_groups(const Pending& node, std::uint32_t begin, std::uint32_t end) {
     EdgeSteps& r = *record_;
-    const std::vector<Walk>& walks = walks_[node.buffer];
-    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    const std::vector<Walk>& walks = buffers_.walks[node.buffer];
+    const std::vector<std::uint32_t>& steps = buffers_.steps[node.buffer];
     r.first_group.resize(index_.edges_.size() + 1,
                          static_cast<std::uint32_t>(r.step.size()));
     if (std::all_of(steps.begin() + begin, steps.begin() + end,
@@ -232,8 +399,8 @@ class PrefixIndex::Builder {
   // first), stably, with that step beside each; returns the buffer that holds
   // them.
   std::uint32_t partition(const Pending& node) {
-    const std::vector<Walk>& walks = walks_[node.buffer];
-    std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    const std::vector<Walk>& walks = buffers_.walks[node.buffer];
+    std::vector<std::uint32_t>& steps = buffers_.steps[node.buffer];
     // A walk's step is a miss in a large log (its demonstrations far apart):
     // asked for 64 walks ahead, a memory latency's worth of passes, where 16
     // left a fifth of the build waiting (perf of run m.json at 100 k).
@@ -265,12 +432,12 @@ class PrefixIndex::Builder {
       offset += n;
     }
     std::uint32_t other = 1 - node.buffer;
-    const std::vector<Walk>& walks = walks_[node.buffer];
-    const std::vector<std::uint32_t>& steps = steps_[node.buffer];
+    const std::vector<Walk>& walks = buffers_.walks[node.buffer];
+    const std::vector<std::uint32_t>& steps = buffers_.steps[node.buffer];
     for (std::uint32_t i = node.begin; i < node.end; ++i) {
       std::uint32_t to = count_[key(steps[i])]++;
-      walks_[other][to] = walks[i];
-      steps_[other][to] = steps[i];
+      buffers_.walks[other][to] = walks[i];
+      buffers_.steps[other][to] = steps[i];
     }
     for (std::uint32_t key : present_) count_[key] = 0;
     return other;
@@ -303,23 +470,32 @@ class PrefixIndex::Builder {
   const UnitLog& log_;
   PrefixIndex& index_;
   std::vector<std::uint32_t> key_of_;  // per symbol: its unit + 1
-  // Two buffers of the demonstrations being placed ("walks"), each with the
-  // step every one takes at its node's depth: a partition moves a node's
-  // walks from one buffer to the other.
-  std::vector<Walk> walks_[2];
-  std::vector<std::uint32_t> steps_[2];
+  Buffers own_buffers_;                // the first builder's; the second's unused
+  Buffers& buffers_;
   std::vector<std::uint32_t> count_;    // per key: the walks with it, then where they go
   std::vector<std::uint32_t> present_;  // the keys of the node being partitioned
   std::vector<Vote> votes_;
   std::vector<Pending> pending_;
+  std::vector<Link> links_;  // the second builder's, to the first's edges
   EdgeSteps* record_;
+  std::size_t two_threads_from_;
 };
+
+std::size_t PrefixIndex::builds_in_two() { return builds_in_two_.load(); }
 
 PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
 
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations)
+    : PrefixIndex(std::move(demonstrations), kTwoThreadsFrom) {}
+
+PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations,
+                         std::size_t two_threads_from)
     : log_(std::move(demonstrations)) {
-  Builder(*log_, *this).build();
+  // A second core, or none to be had.
+  const bool two = std::thread::hardware_concurrency() != 1;
+  Builder(*log_, *this, nullptr,
+          two ? two_threads_from : std::numeric_limits<std::size_t>::max())
+      .build();
 }
 
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked)

@@ -43,6 +43,17 @@ class PrefixIndex {
 
   PrefixIndex();
   explicit PrefixIndex(std::shared_ptr<const UnitLog> demonstrations);
+  // The same, built by two threads from `two_threads_from` demonstrations
+  // on (the one above: kTwoThreadsFrom; tests: 2, so that a small log takes
+  // the way a large one does). Every array is the one thread's.
+  PrefixIndex(std::shared_ptr<const UnitLog> demonstrations,
+              std::size_t two_threads_from);
+  // Below this many demonstrations a thread costs about what it saves
+  // (a build of 16 k demonstrations takes about 2 ms).
+  static constexpr std::size_t kTwoThreadsFrom = 16384;
+  // How many builds in this process were split between two threads (for
+  // tests: that the way was taken).
+  [[nodiscard]] static std::size_t builds_in_two();
 
   [[nodiscard]] static Cursor root() { return Cursor{}; }
   // The position after `history`, or nullopt when no demonstration begins with it.

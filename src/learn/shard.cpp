@@ -106,8 +106,8 @@ ChoiceEvidence choices_in_plan(const ShardRelevance& shard, const Catalogue& cat
     global[b] = static_cast<std::uint32_t>(*catalogue.index_of(behaviors[b].id));
   auto to_global = [&](std::uint32_t b) {
     if (b == ChoiceEvidence::kEnd) return b;
-    if (b >= global.size()) throw InputError("a shard's choice evidence names behavior " +
-                                             std::to_string(b));
+    if (b >= global.size())
+      throw InputError("a shard's choice evidence names behavior " + std::to_string(b));
     return global[b];
   };
   const ChoiceEvidence& local = shard.choices;
@@ -147,7 +147,8 @@ ChoiceEvidence merged_choices(std::span<const ShardRelevance> shards,
                               std::size_t demonstrations) {
   const std::vector<char> candidates = choice_candidates(containing, demonstrations);
   ChoiceEvidence out;
-  for (const auto& shard : shards) out.merge(choices_in_plan(shard, catalogue, candidates));
+  for (const auto& shard : shards)
+    out.merge(choices_in_plan(shard, catalogue, candidates));
   return out;
 }
 
@@ -206,8 +207,8 @@ ShardPlan plan_shards(std::span<const ShardRelevance> shards) {
   // As learning all at once: the choices are read only when the plain rule
   // removes something.
   if (!plan.removed.empty()) {
-    ChoiceEvidence choices = merged_choices(shards, catalogue, containing,
-                                            plan.demonstrations);
+    ChoiceEvidence choices =
+        merged_choices(shards, catalogue, containing, plan.demonstrations);
     plan.removed = removals_of(containing, plan.demonstrations, catalogue,
                                plan.header.threshold, &choices, &plan.header.told);
   }
@@ -232,7 +233,8 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later) {
 }
 
 Model assemble_shards(
-    const ShardPlan& plan, std::vector<Unit> units, std::span<const LoggedTask* const> shards,
+    const ShardPlan& plan, std::vector<Unit> units,
+    std::span<const LoggedTask* const> shards,
     std::span<const ShardUnitLog* const> unit_logs,
     const std::function<PrefixIndex(std::shared_ptr<const UnitLog>)>& index_of) {
   if (shards.size() != unit_logs.size())
@@ -265,6 +267,25 @@ Model assemble_shards(
   return Model::assemble(std::move(all), std::move(learned), std::move(index));
 }
 
+void append_shard_units(ShardUnitLog& into, const ShardUnitLog& later) {
+  if (later.containing.size() != into.containing.size())
+    throw InputError("a shard's unit log does not fit the units");
+  into.log.reserve_steps(
+      into.log.step_count() + later.log.step_count(),
+      into.log.demonstration_count() + later.log.demonstration_count());
+  append_units(into.log, later.log);
+  for (std::size_t u = 0; u < into.containing.size(); ++u)
+    into.containing[u] += later.containing[u];
+}
+
+void append_shard_events(LoggedTask& into, const LoggedTask& later) {
+  into.log.reserve_steps(
+      into.log.step_count() + later.log.step_count(),
+      into.log.demonstration_count() + later.log.demonstration_count());
+  append_events(into.log, later.log,
+                plan_behaviors(later.header.catalogue, into.header.catalogue));
+}
+
 ShardRounds run_shard_rounds(std::span<const LoggedTask> shards, const ShardPlan& plan) {
   ShardNeighbours neighbours = neighbours_of(shards.front(), plan);
   for (const auto& shard : shards.subspan(1))
@@ -285,7 +306,8 @@ Model learn_sharded(std::span<const LoggedTask> shards) {
   for (const auto& shard : shards) relevance.push_back(relevance_of(shard));
   ShardPlan plan = plan_shards(relevance);
   ShardRounds rounds = run_shard_rounds(shards, plan);
-  return assemble_shards(plan, std::move(rounds.units), rounds.shards, rounds.unit_log_ptrs);
+  return assemble_shards(plan, std::move(rounds.units), rounds.shards,
+                         rounds.unit_log_ptrs);
 }
 
 }  // namespace precon

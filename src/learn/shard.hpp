@@ -123,9 +123,22 @@ void merge_neighbours(ShardNeighbours& into, const ShardNeighbours& later);
 // `removed_containing`, also the demonstrations with each behavior of the
 // shard's catalogue that the plan removes (0 for the kept ones), counted in
 // the same pass: what demonstrations_containing says of those.
+// `room`: the steps and demonstrations to make room for in its unit log, when
+// more than the shard's own (shards appended to it later).
+struct LogRoom {
+  std::size_t steps = 0;
+  std::size_t demonstrations = 0;
+};
 [[nodiscard]] ShardUnitLog unit_log_of(
     const LoggedTask& shard, const ShardPlan& plan, const std::vector<Unit>& units,
-    std::vector<std::size_t>* removed_containing = nullptr);
+    std::vector<std::size_t>* removed_containing = nullptr, LogRoom room = {});
+
+// Two shards of one plan as one, symbols re-interned in order of first
+// appearance, as assemble_shards concatenates them (the model file's
+// reading in two parts): `later`'s unit log appended to `into`'s with its
+// counts of demonstrations per unit added, and its event log to `into`'s.
+void append_shard_units(ShardUnitLog& into, const ShardUnitLog& later);
+void append_shard_events(LoggedTask& into, const LoggedTask& later);
 
 // The model of all shards' demonstrations, in shard order. With
 // `index_of`, its prefix index is what that makes of the assembled unit log

@@ -56,6 +56,14 @@ class UnitLog {
   void push_all(Steps first, Steps last) {
     steps_.insert(steps_.end(), first, last);
   }
+  // Appends `steps` of another log, each symbol s as `symbols[s]`.
+  void push_translated(std::span<const std::uint32_t> steps,
+                       const std::uint32_t* symbols) {
+    const std::size_t at = steps_.size();
+    steps_.resize(at + steps.size());
+    std::uint32_t* out = steps_.data() + at;
+    for (std::size_t i = 0; i < steps.size(); ++i) out[i] = symbols[steps[i]];
+  }
   void end_demonstration() { starts_.push_back(steps_.size()); }
   // Room for this many steps and demonstrations: pages reserved but never
   // written cost no memory, and each growth of a large buffer costs fresh

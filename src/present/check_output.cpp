@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "formats/json/json.hpp"
+#include "formats/json/json_reader.hpp"
 #include "precon/util/error.hpp"
 #include "util/choice.hpp"
 #include "util/strings.hpp"
@@ -20,45 +21,6 @@
 namespace precon {
 
 namespace {
-
-// Printable ASCII without '"' or '\\': what nlohmann writes as it is.
-// Sixteen bytes at a time where the compiler has vectors (a report of many
-// broken orders writes hundreds of megabytes of such texts), then eight (a
-// note is some thirty).
-bool plain_json_text(std::string_view text) {
-  constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
-  constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
-  std::size_t i = 0;
-#if defined(__GNUC__) || defined(__clang__)
-  using Bytes = unsigned char __attribute__((vector_size(16)));
-  for (; i + 16 <= text.size(); i += 16) {
-    Bytes v;
-    std::memcpy(&v, text.data() + i, 16);
-    // Each comparison is all ones in a byte where it holds.
-    const auto special = (v < 0x20) | (v >= 0x80) | (v == '"') | (v == '\\');
-    std::uint64_t halves[2];
-    std::memcpy(halves, &special, 16);
-    if ((halves[0] | halves[1]) != 0) return false;
-  }
-#endif
-  for (; i + 8 <= text.size(); i += 8) {
-    std::uint64_t w = 0;
-    std::memcpy(&w, text.data() + i, 8);
-    // A byte under 0x20, one with its high bit, or one equal to '"' or
-    // '\\' (a zero byte after the xor) sets its high bit here.
-    std::uint64_t low = (w - kOnes * 0x20) & ~w;
-    std::uint64_t quote = w ^ (kOnes * '"');
-    std::uint64_t backslash = w ^ (kOnes * '\\');
-    std::uint64_t special =
-        low | w | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash);
-    if ((special & kHighs) != 0) return false;
-  }
-  for (; i < text.size(); ++i) {
-    auto byte = static_cast<unsigned char>(text[i]);
-    if (byte < 0x20 || byte >= 0x80 || byte == '"' || byte == '\\') return false;
-  }
-  return true;
-}
 
 // The forms both JSON sinks build from their primitives (open, element,
 // string, integer, number, null, close): one definition, so the text and the
@@ -169,7 +131,7 @@ class JsonWriter : public JsonForms<JsonWriter> {
     // The common text (printable ASCII, no quote or backslash) is copied;
     // anything else is dumped by nlohmann itself, which escapes it and
     // rejects invalid UTF-8 as check_json(...).dump(2) does.
-    if (!plain_json_text(value)) {
+    if (!detail::json_plain_text(value)) {
       write(nlohmann::json(std::string(value)).dump());
       return;
     }
@@ -256,7 +218,7 @@ class JsonValueWriter : public JsonForms<JsonValueWriter> {
   void string(std::string_view value) {
     // Dumped once when it is not plain: text that is not UTF-8 throws here,
     // as it does in the text writer, not later in whoever dumps the value.
-    if (!plain_json_text(value)) (void)nlohmann::json(std::string(value)).dump();
+    if (!detail::json_plain_text(value)) (void)nlohmann::json(std::string(value)).dump();
     place(std::string(value));
   }
   [[nodiscard]] nlohmann::json take() { return std::move(root_); }
@@ -558,7 +520,9 @@ void append_generalize_findings(std::string& out, const GeneralizeFindings& r,
     // An object left out of "every ..." is a sentence with a colon of its
     // own ("b was left out: Put is done for every toy"): "; " sets it apart
     // from its neighbours; instances and choices stay a list of words.
-    auto sentence = [](const std::string& m) { return m.find(": ") != std::string::npos; };
+    auto sentence = [](const std::string& m) {
+      return m.find(": ") != std::string::npos;
+    };
     for (std::size_t i = 0; i < r.missing.size(); ++i) {
       const bool apart = i > 0 && (sentence(r.missing[i]) || sentence(r.missing[i - 1]));
       out += apart ? "; " : " ";

@@ -52,6 +52,14 @@ class EventLog {
   void push_all(Steps first, Steps last) {
     steps_.insert(steps_.end(), first, last);
   }
+  // Appends `steps` of another log, each symbol s as `symbols[s]`.
+  void push_translated(std::span<const std::uint32_t> steps,
+                       const std::uint32_t* symbols) {
+    const std::size_t at = steps_.size();
+    steps_.resize(at + steps.size());
+    std::uint32_t* out = steps_.data() + at;
+    for (std::size_t i = 0; i < steps.size(); ++i) out[i] = symbols[steps[i]];
+  }
   // Closes the demonstration being written; `line` is where it starts in its
   // file (0 when it has no line), `case_id` the case it was read from (a
   // log's case ID, the trace's concept:name; empty when it has none).
@@ -171,18 +179,25 @@ void validate_parameters(LoggedTask& logged);
 
 // Appends `log`'s demonstrations to `out` (an EventLog or a UnitLog), each of
 // `log`'s symbols translated into one of `out`'s once, where demonstration d
-// first uses it, by `translate(symbol, d)`; `end(d)` closes demonstration d
-// in `out`. What concatenating logs costs: a table lookup per step.
+// first uses it, by `translate(symbol, d)` (called in that order, before
+// any demonstration is appended); `end(d)` closes demonstration d in `out`.
+// What concatenating logs costs: a table lookup per step, written a
+// demonstration at a time.
 template <typename Out, typename Log, typename Translate, typename End>
 void append_translated(Out& out, const Log& log, Translate translate, End end) {
   constexpr std::uint32_t kUnseen = 0xFFFFFFFFu;
   std::vector<std::uint32_t> symbols(log.symbol_count(), kUnseen);
-  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+  // A log uses each of its symbols (a view may not: it stops at the end).
+  std::size_t unseen = symbols.size();
+  for (std::size_t d = 0; d < log.demonstration_count() && unseen > 0; ++d) {
     for (std::uint32_t s : log.demonstration(d)) {
-      std::uint32_t& symbol = symbols[s];
-      if (symbol == kUnseen) symbol = translate(s, d);
-      out.push(symbol);
+      if (symbols[s] != kUnseen) continue;
+      symbols[s] = translate(s, d);
+      --unseen;
     }
+  }
+  for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
+    out.push_translated(log.demonstration(d), symbols.data());
     end(d);
   }
 }

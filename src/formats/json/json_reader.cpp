@@ -1,11 +1,16 @@
 #include "formats/json/json_reader.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <utility>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "util/strings.hpp"
 #include "util/utf8.hpp"
@@ -24,17 +29,87 @@ int json_hex_value(char c) {
   return -1;
 }
 
-// Whether text[begin, end) holds a byte a string cannot take as it is: a
-// backslash, a control character or a non-ASCII byte. Written as one OR
-// over the bytes, without a branch each, so that a long string (a model's
-// demonstration) costs a vector instruction per 16 or 32 bytes.
-bool json_has_special_byte(std::string_view text, std::size_t begin, std::size_t end) {
-  unsigned char special = 0;
-  for (std::size_t i = begin; i < end; ++i) {
-    auto c = static_cast<unsigned char>(text[i]);
-    special |= static_cast<unsigned char>((c < 0x20) | (c == '\\') | (c >= 0x80));
+}  // namespace
+
+// Sixteen bytes at a time where the compiler has vectors (a report of many
+// broken orders writes hundreds of megabytes of such texts, a model file
+// holds as many of its demonstrations), the marks gathered without a branch
+// and the last sixteen read again for the rest; eight, then one, for what
+// is shorter (a note is some thirty).
+bool json_plain_text(std::string_view text) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+  constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+  std::size_t i = 0;
+#if defined(__GNUC__) || defined(__clang__)
+  if (text.size() >= 16) {
+    using Bytes = signed char __attribute__((vector_size(16)));
+    // As signed bytes, those under 0x20 and those from 0x80 (negative) are
+    // the ones less than 0x20; each comparison is all ones where it holds.
+    auto special = [&](std::size_t at) {
+      Bytes v;
+      std::memcpy(&v, text.data() + at, 16);
+      return (v < 0x20) | (v == '"') | (v == '\\');
+    };
+    Bytes marks = special(text.size() - 16);
+    for (; i + 16 <= text.size(); i += 16) marks |= special(i);
+    std::uint64_t halves[2];
+    std::memcpy(halves, &marks, 16);
+    return (halves[0] | halves[1]) == 0;
   }
-  return special != 0;
+#endif
+  for (; i + 8 <= text.size(); i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, text.data() + i, 8);
+    // A byte under 0x20, one with its high bit, or one equal to '"' or
+    // '\\' (a zero byte after the xor) sets its high bit here.
+    std::uint64_t low = (w - kOnes * 0x20) & ~w;
+    std::uint64_t quote = w ^ (kOnes * '"');
+    std::uint64_t backslash = w ^ (kOnes * '\\');
+    std::uint64_t special =
+        low | w | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash);
+    if ((special & kHighs) != 0) return false;
+  }
+  for (; i < text.size(); ++i) {
+    auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x20 || byte >= 0x80 || byte == '"' || byte == '\\') return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Where the string whose bytes start at `begin` closes (its '"'), when
+// every byte before it is one json_plain_text takes; npos otherwise (an
+// escape, a control or non-ASCII byte, no closing quote). One pass, sixteen
+// bytes at a time where SSE2 is, where finding the quote and then checking
+// the bytes before it is two.
+std::size_t plain_string_end(std::string_view text, std::size_t begin) {
+  std::size_t i = begin;
+#if defined(__SSE2__)
+  const __m128i quote = _mm_set1_epi8('"');
+  const __m128i backslash = _mm_set1_epi8('\\');
+  const __m128i space = _mm_set1_epi8(0x20);
+  for (; i + 16 <= text.size(); i += 16) {
+    __m128i v;
+    std::memcpy(&v, text.data() + i, 16);
+    const auto quotes =
+        static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, quote)));
+    // As signed bytes, those under 0x20 and those from 0x80 are less than 0x20.
+    const auto special = static_cast<unsigned>(_mm_movemask_epi8(
+        _mm_or_si128(_mm_cmplt_epi8(v, space), _mm_cmpeq_epi8(v, backslash))));
+    if ((quotes | special) == 0) continue;
+    if (quotes == 0) return std::string_view::npos;  // a special byte first
+    const auto at = static_cast<unsigned>(std::countr_zero(quotes));
+    if ((special & ((1u << at) - 1)) != 0) return std::string_view::npos;
+    return i + at;
+  }
+#endif
+  for (; i < text.size(); ++i) {
+    auto byte = static_cast<unsigned char>(text[i]);
+    if (byte == '"') return i;
+    if (byte < 0x20 || byte >= 0x80 || byte == '\\') return std::string_view::npos;
+  }
+  return std::string_view::npos;
 }
 
 }  // namespace
@@ -143,6 +218,58 @@ void JsonReader::skip_value() {
     if (token == JsonToken::end_object || token == JsonToken::end_array) --depth;
     if (token == JsonToken::end) fail("expected a value");
   } while (depth > 0);
+}
+
+void JsonReader::read_plain_strings(std::vector<std::string_view>& out) {
+  if (peeked_ || open_.empty() || open_.back() != '[') return;
+  if (expect_ != Expect::value_or_end && expect_ != Expect::separator_or_end) return;
+  std::size_t pos = pos_;
+  std::size_t line = line_;
+  std::size_t line_start = line_start_;
+  auto skip = [&] {
+    while (pos < text_.size()) {
+      const char c = text_[pos];
+      if (c == '\n') {
+        line_start = ++pos;
+        ++line;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++pos;
+      } else {
+        return;
+      }
+    }
+  };
+  bool first = expect_ == Expect::value_or_end;
+  while (true) {
+    if (!first) {
+      if (pos >= text_.size() || text_[pos] != ',') {
+        skip();
+        if (pos >= text_.size() || text_[pos] != ',') return;
+      }
+      ++pos;
+    }
+    // A model file's layout first (a newline, then spaces), then any.
+    if (pos < text_.size() && text_[pos] == '\n') {
+      line_start = ++pos;
+      ++line;
+    }
+    while (pos < text_.size() && text_[pos] == ' ') ++pos;
+    skip();
+    if (pos >= text_.size() || text_[pos] != '"') return;
+    const std::size_t begin = pos + 1;
+    const std::size_t end = plain_string_end(text_, begin);
+    if (end == std::string_view::npos) return;
+    out.push_back(text_.substr(begin, end - begin));
+    // As next() leaves it after the string.
+    token_at_ = JsonPosition{pos, line, line_start};
+    raw_ = out.back();
+    escaped_ = false;
+    pos_ = token_end_ = pos = end + 1;
+    line_ = line;
+    line_start_ = line_start;
+    expect_ = Expect::separator_or_end;
+    first = false;
+  }
 }
 
 JsonToken JsonReader::read_token() {
@@ -351,7 +478,7 @@ void JsonReader::read_string() {
   // memchr, and the bytes before it checked in one pass.
   if (const void* quote = std::memchr(text_.data() + begin, '"', text_.size() - begin)) {
     auto end = static_cast<std::size_t>(static_cast<const char*>(quote) - text_.data());
-    if (!json_has_special_byte(text_, begin, end)) {
+    if (json_plain_text(text_.substr(begin, end - begin))) {
       raw_ = text_.substr(begin, end - begin);
       pos_ = token_end_ = end + 1;
       return;

@@ -44,6 +44,10 @@ struct JsonPosition {
 // `at` in `file` as a Location (columns past INT_MAX stay at INT_MAX).
 [[nodiscard]] Location json_location(const std::string& file, JsonPosition at);
 
+// Printable ASCII without '"' or '\\': what a JSON string holds as it is,
+// and what nlohmann::json writes unchanged.
+[[nodiscard]] bool json_plain_text(std::string_view text);
+
 class JsonReader {
  public:
   static constexpr std::size_t kMaxDepth = 200;
@@ -61,6 +65,13 @@ class JsonReader {
   JsonToken next();
   // Consumes the next value, whatever it holds.
   void skip_value();
+  // Inside an array (after its '[' or an element, nothing peeked): consumes
+  // its elements while each is a string of printable ASCII without an
+  // escape, appending their bytes between the quotes to `out`, and stops
+  // before anything else (a ']', another value, an error), which next()
+  // then reads. What next() would read of them, without a token each: a
+  // model file's demonstrations are such strings.
+  void read_plain_strings(std::vector<std::string_view>& out);
 
   // A string's or key's bytes between its quotes, or a number's text.
   [[nodiscard]] std::string_view raw() const { return raw_; }

@@ -8,6 +8,7 @@
 
 #include "formats/binary/binary.hpp"
 #include "formats/json/json.hpp"
+#include "formats/json/json_reader.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "precon/task/event_log.hpp"
@@ -23,14 +24,6 @@ namespace {
 
 using nlohmann::json;
 
-// True when nlohmann::json writes `text` as it is, between quotes.
-bool is_plain(std::string_view text) {
-  return std::all_of(text.begin(), text.end(), [](char c) {
-    auto byte = static_cast<unsigned char>(c);
-    return byte >= 0x20 && byte < 0x80 && c != '"' && c != '\\';
-  });
-}
-
 // The demonstrations in step notation as JSON strings, written from the
 // event log: one text per distinct step, so neither a Step nor a json value
 // is built per demonstration.
@@ -41,7 +34,7 @@ class DemonstrationTexts {
     for (std::uint32_t s = 0; s < log_.symbol_count(); ++s) {
       const Symbol& symbol = log_.symbol(s);
       text_.push_back(format_step(behaviors[symbol.behavior].id, symbol.amount));
-      plain_.push_back(is_plain(text_.back()) ? 1 : 0);
+      plain_.push_back(detail::json_plain_text(text_.back()) ? 1 : 0);
     }
   }
 

@@ -15,4 +15,17 @@ namespace precon::detail {
 // their "learned" did not fit (docs/formats.md, "Loading without
 // relearning"), in this process: for tests, that a valid file never is.
 [[nodiscard]] std::size_t models_relearned_on_load();
+
+// From how many demonstrations on load_model reads a JSON model file's
+// demonstrations in two parts at once (docs/formats.md, "Reading a large
+// file in two parts"): below it a thread costs about what it saves.
+inline constexpr std::size_t kModelPartsFrom = 1000;
+// load_model with the parts from `parts_from` demonstrations on (tests: 2,
+// so that a small file takes the way a large one does; SIZE_MAX: never).
+[[nodiscard]] Model load_model_in_parts_from(std::string_view text,
+                                             const std::string& file,
+                                             std::size_t parts_from);
+// How many files this process has read in two parts: for tests, that the
+// way was taken.
+[[nodiscard]] std::size_t models_read_in_parts();
 }  // namespace precon::detail

@@ -12,10 +12,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <deque>
+#include <exception>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "formats/binary/binary.hpp"
@@ -313,7 +317,9 @@ class ModelText {
       return;
     }
     reader.next();
-    while (reader.peek() != JsonToken::end_array) {
+    while (true) {
+      reader.read_plain_strings(texts_);
+      if (reader.peek() == JsonToken::end_array) break;
       if (JsonToken got = reader.peek(); got != JsonToken::string) {
         if (!demonstrations_error_)
           demonstrations_error_ = InputError(
@@ -582,7 +588,8 @@ ToldFacts read_told(JsonReader& reader) {
         group.behaviors = names(key);
         groups.push_back(std::move(group));
       });
-      (key == "alternatives" ? told.alternatives : told.not_alternatives) = std::move(groups);
+      (key == "alternatives" ? told.alternatives : told.not_alternatives) =
+          std::move(groups);
     } else if (key == "fits" || key == "does_not_fit") {
       std::vector<ToldObjects> entries;
       Fields list(reader, "\"told\": " + key);
@@ -595,8 +602,8 @@ ToldFacts read_told(JsonReader& reader) {
           if (field == "parameter") {
             reader.peek();
             Location where = reader.location();
-            parameter =
-                ToldName{Fields(reader, "\"told\": " + key + ": parameter").string(), where};
+            parameter = ToldName{
+                Fields(reader, "\"told\": " + key + ": parameter").string(), where};
           } else if (field == "objects") {
             objects = names("objects");
           } else {
@@ -813,7 +820,7 @@ int read_version(const ModelText& file, const Member& field) {
 }
 
 // The checks before the content: a precon model file, of a version this
-// precon reads, whose checksum matches. Returns the version.
+// precon reads (its checksum next: checksum_matches). Returns the version.
 int check_header(const ModelText& file) {
   const Member* format = file.find("format");
   if (format == nullptr || format->canonical != "\"precon-model\"")
@@ -825,13 +832,21 @@ int check_header(const ModelText& file) {
     throw InputError("model file has no 'version'", file.object_location());
   const int version = read_version(file, *version_field);
   if (const auto& error = file.demonstrations_error()) throw *error;
-  const Member* checksum = file.find("checksum");
-  if (checksum == nullptr || checksum->canonical != "\"" + file.checksum(version) + "\"")
-    throw InputError(
-        "model file checksum does not match its content: the file was modified or "
-        "corrupted; relearn it with 'precon learn'",
-        checksum != nullptr ? file.location(checksum->value_at) : file.object_location());
   return version;
+}
+
+bool checksum_matches(const ModelText& file, int version) {
+  const Member* checksum = file.find("checksum");
+  return checksum != nullptr &&
+         checksum->canonical == "\"" + file.checksum(version) + "\"";
+}
+
+[[noreturn]] void checksum_mismatch(const ModelText& file) {
+  const Member* checksum = file.find("checksum");
+  throw InputError(
+      "model file checksum does not match its content: the file was modified or "
+      "corrupted; relearn it with 'precon learn'",
+      checksum != nullptr ? file.location(checksum->value_at) : file.object_location());
 }
 
 // The member `key` of `file`, read by `read(reader)`; a missing one is an
@@ -849,16 +864,16 @@ void read_member(const ModelText& file, const char* key, bool required, F read) 
   read(reader);
 }
 
-void read_demonstrations(const ModelText& file, LoggedTask& logged) {
-  const Member* member = file.demonstrations_member();
-  if (member == nullptr)
-    throw InputError("model file has no 'demonstrations'", file.object_location());
-  // Reserved as parse_logged_text does (a step takes at least two bytes):
-  // growing the log copies it at every doubling; pages never written cost
-  // nothing.
+// The bytes of demonstrations [first, last): what reading them takes room for.
+std::size_t text_bytes(const ModelText& file, std::size_t first, std::size_t last) {
   std::size_t bytes = 0;
-  for (std::string_view text : file.demonstrations()) bytes += text.size();
-  logged.log.reserve_steps(bytes / 2 + 1, file.demonstrations().size());
+  for (std::size_t d = first; d < last; ++d) bytes += file.demonstrations()[d].size();
+  return bytes;
+}
+
+// Demonstrations [first, last) of the file read into `logged`'s event log.
+void read_demonstrations(const ModelText& file, LoggedTask& logged, std::size_t first,
+                         std::size_t last) {
   // LogReader's reading, a cache of the steps in front of it.
   detail::CachedStepReader reader(logged);
   // Read at line 0, as a model's demonstrations have always been (the log
@@ -867,7 +882,7 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
   const Location start{file.file(), 0, 1};
   const auto& texts = file.demonstrations();
   const char* const file_end = file.text().data() + file.text().size();
-  for (std::size_t d = 0; d < texts.size(); ++d) {
+  for (std::size_t d = first; d < last; ++d) {
     bool read = false;
     try {
       // A text that is a view of the file may be read up to the file's end.
@@ -884,25 +899,37 @@ void read_demonstrations(const ModelText& file, LoggedTask& logged) {
       throw InputError("empty demonstration",
                        file.location_of_offset(file.offset(d) - 1));
   }
-  if (file.demonstrations().empty())
+}
+
+void read_demonstrations(const ModelText& file, LoggedTask& logged) {
+  const Member* member = file.demonstrations_member();
+  if (member == nullptr)
+    throw InputError("model file has no 'demonstrations'", file.object_location());
+  const std::size_t n = file.demonstrations().size();
+  // Reserved as parse_logged_text does (a step takes at least two bytes):
+  // growing the log copies it at every doubling; pages never written cost
+  // nothing.
+  logged.log.reserve_steps(text_bytes(file, 0, n) / 2 + 1, n);
+  read_demonstrations(file, logged, 0, n);
+  if (n == 0)
     throw InputError("the task has no demonstrations", file.location(member->value_at));
 }
 
-// "cases": the demonstrations' case IDs, a string each, in their order.
-void read_cases(JsonReader& reader, EventLog& log) {
+// "cases": the demonstrations' case IDs, a string each, in their order, one
+// for each of the `demonstrations`.
+std::vector<std::string> read_cases(JsonReader& reader, std::size_t demonstrations) {
   reader.peek();
   Location at = reader.location();
   std::vector<std::string> cases;
   Fields list(reader, "\"cases\"");
   list.list([&] { cases.push_back(list.string()); });
-  if (cases.size() != log.demonstration_count())
+  if (cases.size() != demonstrations)
     throw InputError(
         "malformed model file: \"cases\": expected one case ID per "
         "demonstration (" +
-            std::to_string(log.demonstration_count()) + "), got " +
-            std::to_string(cases.size()),
+            std::to_string(demonstrations) + "), got " + std::to_string(cases.size()),
         at);
-  log.set_case_ids(cases);
+  return cases;
 }
 
 // Model::learn over the file's demonstrations. What learning finds wrong
@@ -1134,11 +1161,12 @@ void read_parameters(const ModelText& file, const Member& member, LoggedTask& lo
 }
 
 std::atomic<std::size_t> relearned_on_load{0};
+std::atomic<std::size_t> read_in_parts{0};
 
-Model read_model(const ModelText& file) {
-  const int version = check_header(file);
-  LoggedTask logged;
-  Task& task = logged.header;
+// The task as the file's members before the demonstrations give it: name,
+// threshold, catalogue and told facts (told objects are checked after
+// "parameters", which declares what they name).
+void read_header(const ModelText& file, Task& task) {
   task.source = file.file();
   read_member(file, "name", false,
               [&](JsonReader& r) { task.name = Fields(r, "\"name\"").string(); });
@@ -1164,12 +1192,197 @@ Model read_model(const ModelText& file) {
   });
   read_member(file, "told", false, [&](JsonReader& r) {
     task.told = read_told(r);
-    // Told objects name parameters, which "parameters" declares: checked
-    // after it.
     if (!task.told.has_objects()) validate_told(task.told, task.catalogue);
   });
+}
+
+// What follows the model's assembly: "learned" must be what the model says
+// it learned, and the constraint statistics fit it.
+Model checked_and_counted(const ModelText& file, int version, Model model) {
+  if (const Member* learned = file.find("learned"); learned != nullptr) {
+    nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
+    if (learned->canonical != expected.dump()) inconsistent_learned(file, *learned);
+  }
+  // Version 3 keeps what the constraint model is learned from; older
+  // files count it again when a command needs it.
+  std::optional<ConstraintStatistics> statistics;
+  read_member(file, "constraint_statistics", false,
+              [&](JsonReader& r) { statistics = read_statistics(r, model); });
+  if (statistics) return model.with_constraint_statistics(std::move(*statistics));
+  return model;
+}
+
+// Reading in two parts (docs/formats.md, "Reading a large file in two
+// parts"). The demonstrations' steps and their unit log are most of
+// loading, and a demonstration's are its own: the first part's are read
+// here while a thread checks the checksum and reads the second's, each
+// under a copy of the header as a shard of the file's plan; the second is
+// then appended to the first (symbols re-interned in order of first
+// appearance, as reading them in one piece numbers them) and the prefix
+// index is built over the whole.
+struct Part {
+  LoggedTask logged;
+  ShardUnitLog units;
+  std::vector<std::size_t> removed_containing;
+};
+
+// Whether reading left the catalogue as the file gives it: reading adds a
+// behavior or amount that a catalogue not given lacks, and the parts would
+// then number them apart.
+bool same_catalogue(const Catalogue& read, const Catalogue& file) {
+  const auto& a = read.behaviors();
+  const auto& b = file.behaviors();
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].amounts.size() != b[i].amounts.size()) return false;
+  return true;
+}
+
+// Demonstrations [first, last) read into `part` and normalized as a shard
+// of `plan`, with room for `room_for` demonstrations: false when anything
+// is not as a valid file has it (an error, an addition to the catalogue,
+// an argument or a state), for the reading in one piece to say what.
+bool read_part(const ModelText& file, const ShardPlan& plan,
+               const std::vector<Unit>& units, std::size_t first, std::size_t last,
+               std::size_t room_for, Part& part) noexcept {
+  try {
+    part.logged.header = plan.header;
+    // A step takes two bytes or more (as read_demonstrations reserves).
+    const LogRoom room{text_bytes(file, first, first + room_for) / 2 + 1, room_for};
+    part.logged.log.reserve_steps(room.steps, room.demonstrations);
+    read_demonstrations(file, part.logged, first, last);
+    const LogParameters& parameters = part.logged.parameters;
+    if (!same_catalogue(part.logged.header.catalogue, plan.header.catalogue) ||
+        !parameters.arguments.empty() || !parameters.states.empty())
+      return false;
+    part.units = unit_log_of(part.logged, plan, units, &part.removed_containing, room);
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+// Where the second part starts: the first takes this share of the
+// demonstrations' bytes, as the second also computes the checksum (about a
+// tenth of what reading a part costs: callgrind, `precon run m.json` at
+// N = 100 k).
+constexpr std::size_t kFirstPartPercent = 54;
+
+std::size_t second_part_start(const ModelText& file) {
+  const std::size_t n = file.demonstrations().size();
+  const std::size_t goal = text_bytes(file, 0, n) / 100 * kFirstPartPercent;
+  std::size_t bytes = 0;
+  std::size_t d = 0;
+  while (d + 1 < n && bytes < goal) bytes += file.demonstrations()[d++].size();
+  return std::max<std::size_t>(d, 1);
+}
+
+// The model read in two parts at once: for a file of version 2 or later
+// without parameters and with `parts_from` demonstrations or more. nullopt
+// when that does not apply, or when anything but the checksum is amiss, for
+// read_model to read the file in one piece and say what; the checksum's
+// error is its first, and is thrown here as it throws it.
+std::optional<Model> read_in_two_parts(const ModelText& file, int version,
+                                       std::size_t parts_from) {
+  const std::size_t n = file.demonstrations().size();
+  const Member* learned_member = file.find("learned");
+  if (version < 2 || learned_member == nullptr || file.find("parameters") != nullptr ||
+      file.demonstrations_member() == nullptr || n < std::max<std::size_t>(parts_from, 2))
+    return std::nullopt;
+  Task header;
+  StoredLearned learned;
+  std::vector<std::string> cases;
+  try {
+    read_header(file, header);
+    if (header.told.has_objects()) return std::nullopt;
+    JsonReader reader = file.read(*learned_member);
+    learned = read_learned(reader);
+    read_member(file, "cases", false, [&](JsonReader& r) { cases = read_cases(r, n); });
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+  const ShardPlan plan{std::move(header), learned.removed, n};
+  const std::size_t split = second_part_start(file);
+  Part first;
+  Part second;
+  bool first_read = false;
+  bool second_read = false;
+  bool checksum_ok = false;
+  std::exception_ptr checksum_failure;
+  auto read_second = [&] {
+    try {
+      checksum_ok = checksum_matches(file, version);
+    } catch (...) {
+      checksum_failure = std::current_exception();
+    }
+    second_read = read_part(file, plan, learned.units, split, n, n - split, second);
+  };
+  {
+    std::jthread other;
+    try {
+      other = std::jthread(read_second);
+    } catch (const std::system_error&) {
+      return std::nullopt;  // no thread to be had: in one piece
+    }
+    // Room for all: the second part is appended to the first.
+    first_read = read_part(file, plan, learned.units, 0, split, n, first);
+  }
+  if (checksum_failure) std::rethrow_exception(checksum_failure);
+  if (!checksum_ok) checksum_mismatch(file);
+  if (!first_read || !second_read) return std::nullopt;
+  try {
+    append_shard_units(first.units, second.units);
+    for (std::size_t b = 0; b < first.removed_containing.size(); ++b)
+      first.removed_containing[b] += second.removed_containing.at(b);
+    auto unit_log = std::make_shared<UnitLog>(std::move(first.units.log));
+    // The event logs are appended while the prefix index is built over the
+    // unit log.
+    std::exception_ptr append_failure;
+    auto append_events = [&] {
+      try {
+        append_shard_events(first.logged, second.logged);
+        if (!cases.empty()) first.logged.log.set_case_ids(cases);
+      } catch (...) {
+        append_failure = std::current_exception();
+      }
+    };
+    std::optional<PrefixIndex> index;
+    {
+      std::jthread appending;
+      try {
+        appending = std::jthread(append_events);
+      } catch (const std::system_error&) {
+        append_events();
+      }
+      index.emplace(unit_log);
+    }
+    if (append_failure) std::rethrow_exception(append_failure);
+    if (!counts_fit(learned, first.logged, first.units, first.removed_containing))
+      return std::nullopt;
+    Model model =
+        Model::assemble(std::move(first.logged),
+                        CompactNormalized{std::move(learned.units), std::move(unit_log),
+                                          std::move(learned.removed)},
+                        std::move(*index));
+    ++read_in_parts;
+    return model;
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+Model read_model(const ModelText& file, std::size_t parts_from) {
+  const int version = check_header(file);
+  if (std::optional<Model> model = read_in_two_parts(file, version, parts_from))
+    return checked_and_counted(file, version, std::move(*model));
+  if (!checksum_matches(file, version)) checksum_mismatch(file);
+  LoggedTask logged;
+  Task& task = logged.header;
+  read_header(file, task);
   read_demonstrations(file, logged);
-  read_member(file, "cases", false, [&](JsonReader& r) { read_cases(r, logged.log); });
+  read_member(file, "cases", false, [&](JsonReader& r) {
+    logged.log.set_case_ids(read_cases(r, logged.log.demonstration_count()));
+  });
   if (const Member* parameters = file.find("parameters"); parameters != nullptr)
     read_parameters(file, *parameters, logged);
   if (task.told.has_objects()) {
@@ -1184,19 +1397,9 @@ Model read_model(const ModelText& file) {
     assembled = assemble_stored(file, *learned, logged);
     if (!assembled) ++relearned_on_load;
   }
-  Model model =
-      assembled ? std::move(*assembled) : learn_located(file, std::move(logged));
-  if (learned != nullptr) {
-    nlohmann::json expected = version == 1 ? graph_json(model) : learned_json(model);
-    if (learned->canonical != expected.dump()) inconsistent_learned(file, *learned);
-  }
-  // Version 3 keeps what the constraint model is learned from; older
-  // files count it again when a command needs it.
-  std::optional<ConstraintStatistics> statistics;
-  read_member(file, "constraint_statistics", false,
-              [&](JsonReader& r) { statistics = read_statistics(r, model); });
-  if (statistics) return model.with_constraint_statistics(std::move(*statistics));
-  return model;
+  return checked_and_counted(
+      file, version,
+      assembled ? std::move(*assembled) : learn_located(file, std::move(logged)));
 }
 
 }  // namespace
@@ -1215,13 +1418,22 @@ std::string model_checksum(std::string_view model_json) {
   return file.checksum(version);
 }
 std::size_t models_relearned_on_load() { return model_reading::relearned_on_load.load(); }
+std::size_t models_read_in_parts() { return model_reading::read_in_parts.load(); }
+
+Model load_model_in_parts_from(std::string_view text, const std::string& file,
+                               std::size_t parts_from) {
+  // Known by its first bytes, whatever its name (docs/formats.md).
+  if (is_binary_model_file(text)) return load_model_file_binary(text, file);
+  return model_reading::read_model(model_reading::ModelText(text, file), parts_from);
+}
 }  // namespace detail
 
 Model load_model(std::string_view text, const std::string& file) {
-  // Known by its first bytes, whatever its name (docs/formats.md).
-  if (detail::is_binary_model_file(text))
-    return detail::load_model_file_binary(text, file);
-  return model_reading::read_model(model_reading::ModelText(text, file));
+  // Two parts only where a second core is to be had.
+  const bool two_cores = std::thread::hardware_concurrency() != 1;
+  return detail::load_model_in_parts_from(
+      text, file,
+      two_cores ? detail::kModelPartsFrom : std::numeric_limits<std::size_t>::max());
 }
 
 }  // namespace precon
