@@ -44,6 +44,30 @@ subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNUL
 r = resource.getrusage(resource.RUSAGE_CHILDREN)
 print("%.3f" % (r.ru_utime + r.ru_stime))' "$@"
 }
+# Wall seconds until one run of "$@" prints its first line to a
+# pseudo-terminal (as a user at a shell sees it), the rest of its output
+# read and discarded.
+first_line() {
+  /usr/bin/python3 -c '
+import os, pty, subprocess, sys, time
+master, slave = pty.openpty()
+start = time.perf_counter()
+p = subprocess.Popen(sys.argv[1:], stdout=slave, stderr=subprocess.DEVNULL)
+os.close(slave)
+seen, first = b"", None
+while True:
+    try:
+        chunk = os.read(master, 65536)
+    except OSError:
+        break
+    if not chunk:
+        break
+    seen += chunk
+    if first is None and b"\n" in seen:
+        first = time.perf_counter() - start
+p.wait()
+print("%.3f" % (first if first is not None else time.perf_counter() - start))' "$@"
+}
 # The median of three.
 median3() { { "$@"; "$@"; "$@"; } | sort -n | sed -n 2p; }
 # CPU seconds of `precon web MODEL` until it prints its URL.
@@ -64,8 +88,8 @@ minus() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
 yes_if() { awk "BEGIN { print ($1) ? \"**yes**\" : \"**no**\" }"; }
 
 declare -A t   # t[row,N]: CPU seconds
-rows=(learn run_json run_json7 run_bin simulate steps eval report web serve merge merge_batch
-      learn_bad check check_json)
+rows=(learn run_json run_json_first run_json7 run_bin simulate steps eval learn7 eval7 report
+      web serve merge merge_batch learn_bad check check_json)
 
 # Every row at N demonstrations (check: the same 20,000 sequences against
 # a model of N demonstrations of A = 50, learning as many events).
@@ -95,6 +119,7 @@ measure() {
 
   t[learn,$N]=$(median3 cpu "$precon" learn log.txt -o x.json -q)
   t[run_json,$N]=$(median3 cpu "$precon" run m.json)
+  t[run_json_first,$N]=$(median3 first_line "$precon" run m.json)
   t[run_json7,$N]=$(median3 cpu "$precon" run m7.json)
   t[run_bin,$N]=$(median3 cpu "$precon" run m.bin)
   t[simulate,$N]=$(median3 cpu "$precon" simulate log.txt --trials 10000)
@@ -102,6 +127,8 @@ measure() {
   # demonstrations, whose log costs little.
   t[steps,$N]=$(median3 cpu "$precon" simulate small.txt --trials 10000)
   t[eval,$N]=$(median3 cpu "$precon" eval log.txt)
+  t[learn7,$N]=$(median3 cpu "$precon" learn log7.txt -o x.json -q)
+  t[eval7,$N]=$(median3 cpu "$precon" eval log7.txt)
   t[report,$N]=$(median3 cpu "$precon" report log.txt -o r.html)
   report_kb[$N]=$(($(stat -c %s r.html) / 1024))
   t[web,$N]=$(median3 web_start m.json)
@@ -126,10 +153,12 @@ L=${t[learn,$N]}
 echo "| at N = $N (A = 20; check: A = 50) | CPU s | over learn ($L s) | target | met? |"
 echo "|---|---|---|---|---|"
 echo "| \`run m.json\` (the whole run; its first step is printed before the end) | ${t[run_json,$N]} | $(ratio "${t[run_json,$N]}" "$L") | < 0.1 s | $(yes_if "${t[run_json,$N]} < 0.1") |"
+echo "| \`run m.json\`: wall time to its first line on a terminal (two threads read the file) | ${t[run_json_first,$N]} | | < 0.1 s | $(yes_if "${t[run_json_first,$N]} < 0.1") |"
 echo "| \`run m7.json\` (\`--seed 7\`: behaviors removed) | ${t[run_json7,$N]} | | < 0.1 s | $(yes_if "${t[run_json7,$N]} < 0.1") |"
 echo "| \`run m.bin\` (the binary form; the process: start, load, run) | ${t[run_bin,$N]} | $(ratio "${t[run_bin,$N]}" "$L") | (loading ≤ 0.1 × learn: \`--benchmarks\`, BM_LoadModelBinaryFile over BM_LearnLogText) | |"
 echo "| \`simulate log.txt --trials 10000\` | ${t[simulate,$N]} | $(ratio "${t[simulate,$N]}" "$L") | ≤ 2 × learn + the steps (${t[steps,$N]} s: the same trials on 1,000 demonstrations) | $(yes_if "${t[simulate,$N]} <= 2 * $L + ${t[steps,$N]}") |"
 echo "| \`eval log.txt\` | ${t[eval,$N]} | $(ratio "${t[eval,$N]}" "$L") | ≤ 2 × learn | $(yes_if "${t[eval,$N]} <= 2 * $L") |"
+echo "| \`eval log7.txt\` (\`--seed 7\`: choices), over learning log7.txt (${t[learn7,$N]} s) | ${t[eval7,$N]} | $(ratio "${t[eval7,$N]}" "${t[learn7,$N]}") | ≤ 2 × learn | $(yes_if "${t[eval7,$N]} <= 2 * ${t[learn7,$N]}") |"
 echo "| \`report log.txt -o r.html\` (${report_kb[$N]} KB) | ${t[report,$N]} | $(ratio "${t[report,$N]}" "$L") | ≤ 2 MB, ≤ 2 × learn | $(yes_if "${t[report,$N]} <= 2 * $L && ${report_kb[$N]} <= 2048") |"
 echo "| \`web m.json\` until its URL | ${t[web,$N]} | $(ratio "${t[web,$N]}" "$L") | ≤ learn + 0.2 s | $(yes_if "${t[web,$N]} <= $L + 0.2") |"
 echo "| \`serve m.json\`, one \`next\` | ${t[serve,$N]} | $(ratio "${t[serve,$N]}" "$L") | ≤ learn + 0.2 s | $(yes_if "${t[serve,$N]} <= $L + 0.2") |"

@@ -6,10 +6,12 @@
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <set>
 
 #include "exec/generalize_policy.hpp"
+#include "learn/normalize.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
@@ -22,6 +24,8 @@
 #include "tests/own_demonstrations.hpp"
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
+#include "tools/generate.hpp"
+#include "util/tuple_set.hpp"
 
 namespace precon {
 namespace {
@@ -740,6 +744,130 @@ RC_GTEST_PROP(ConstraintModel, AnInstanceLogViewShowsItsDemonstrations, ()) {
                                                  InstanceLog::subset(base, n, 0)),
                         InternalError);
   }
+}
+
+// Eval's folds give the choices' places of their blocks (each found with
+// the instances the whole model requires) instead of a pass over their
+// steps: any split of the demonstrations into blocks learns, from the union
+// of its blocks' places, what finding them again learns; places found with
+// other required instances are not used.
+RC_GTEST_PROP(ConstraintModel, ChoicePlacesOfBlocksLearnWhatTheirStepsDo, ()) {
+  // Choices for sure: between S and E, one of a few options or none.
+  auto chosen = rc::gen::exec([] {
+    const std::size_t options = *rc::gen::inRange<std::size_t>(2, 5);
+    const std::size_t n = *rc::gen::inRange<std::size_t>(2, 30);
+    std::string out;
+    for (std::size_t d = 0; d < n; ++d) {
+      out += "S(1) ";
+      const std::size_t o = *rc::gen::inRange<std::size_t>(0, options + 1);
+      if (o < options) out += "O" + std::to_string(o) + "(1) ";
+      if (*rc::gen::inRange(0, 4) == 0) out += "X(1) ";
+      out += "E(1)\n";
+    }
+    return out;
+  });
+  const std::string text = *rc::gen::oneOf(
+      chosen,
+      test::random_demonstrations({.behaviors = 6, .demonstrations = 14, .length = 7}),
+      rc::gen::exec([] {
+        GenerateOptions options;
+        options.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
+        options.demonstrations = *rc::gen::inRange<std::size_t>(2, 60);
+        options.optional_percent = *rc::gen::inRange<std::size_t>(20, 90);
+        options.seed = *rc::gen::arbitrary<std::uint64_t>();
+        return generated_text(TaskGenerator(options));
+      }));
+  const Model model = Model::learn(parse_task_text(text, "log.txt"));
+  const ConstraintStatistics counts = Constraints::count(model);
+  const Constraints plain = Constraints::learn(model, counts);
+  const std::size_t n = model.demonstration_count();
+  // Random cuts into blocks.
+  std::vector<std::size_t> cuts{0, n};
+  for (std::size_t d : *rc::gen::container<std::vector<std::size_t>>(
+           rc::gen::inRange<std::size_t>(1, std::max<std::size_t>(n, 2))))
+    if (d < n) cuts.push_back(d);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  std::vector<char> required = plain.required_instances();
+  Constraints::ChoicePlaces places =
+      Constraints::places_of(plain.demonstrations(), required, cuts[0], cuts[1]);
+  for (std::size_t b = 1; b + 1 < cuts.size(); ++b)
+    places.merge(
+        Constraints::places_of(plain.demonstrations(), required, cuts[b], cuts[b + 1]));
+  RC_CLASSIFY(!plain.exclusive_pairs().empty(), "with exclusive choices");
+  const Constraints given =
+      Constraints::learn(model, counts, {}, plain.demonstrations(), &places);
+  RC_ASSERT(given.exclusive_pairs() == plain.exclusive_pairs());
+  RC_ASSERT(explain_text(model, given) == explain_text(model, plain));
+  // Found with other required instances: found again.
+  if (!required.empty()) {
+    const std::size_t i = *rc::gen::inRange<std::size_t>(0, required.size());
+    required[i] = static_cast<char>(required[i] == 0);
+    Constraints::ChoicePlaces other =
+        Constraints::places_of(plain.demonstrations(), required, 0, n);
+    const Constraints again =
+        Constraints::learn(model, counts, {}, plain.demonstrations(), &other);
+    RC_ASSERT(again.exclusive_pairs() == plain.exclusive_pairs());
+  }
+}
+
+// Choice evidence merged, in order or not: the union of its tuples, each
+// once, in order.
+RC_GTEST_PROP(ChoiceEvidence, MergingIsTheUnionInOrder, ()) {
+  auto tuples = [](std::size_t k) {
+    return rc::gen::container<std::vector<std::uint32_t>>(
+        rc::gen::inRange<std::uint32_t>(0, 4));
+  };
+  auto evidence = [&] {
+    ChoiceEvidence e;
+    e.repeated = *tuples(1);
+    e.places = *tuples(3);
+    e.places.resize(e.places.size() / 3 * 3);
+    e.together = *tuples(2);
+    e.together.resize(e.together.size() / 2 * 2);
+    if (*rc::gen::arbitrary<bool>()) {  // as counting leaves it: in order
+      ChoiceEvidence ordered;
+      ordered.merge(e);
+      return ordered;
+    }
+    return e;
+  };
+  ChoiceEvidence a = evidence();
+  const ChoiceEvidence b = evidence();
+  auto union_of = [](std::size_t k, const std::vector<std::uint32_t>& x,
+                     const std::vector<std::uint32_t>& y) {
+    std::set<std::vector<std::uint32_t>> all;
+    for (const auto* v : {&x, &y})
+      for (std::size_t i = 0; i + k <= v->size(); i += k)
+        all.insert(
+            std::vector<std::uint32_t>(v->begin() + static_cast<std::ptrdiff_t>(i),
+                                       v->begin() + static_cast<std::ptrdiff_t>(i + k)));
+    std::vector<std::uint32_t> out;
+    for (const auto& t : all) out.insert(out.end(), t.begin(), t.end());
+    return out;
+  };
+  const auto repeated = union_of(1, a.repeated, b.repeated);
+  const auto places = union_of(3, a.places, b.places);
+  const auto together = union_of(2, a.together, b.together);
+  a.merge(b);
+  RC_ASSERT(a.repeated == repeated);
+  RC_ASSERT(a.places == places);
+  RC_ASSERT(a.together == together);
+}
+
+// Tuples kept once each, whatever the order or repeats they come in.
+RC_GTEST_PROP(TupleSet, HoldsEachTupleOnceInOrder, ()) {
+  const auto words = *rc::gen::container<std::vector<std::uint32_t>>(rc::gen::oneOf(
+      rc::gen::inRange<std::uint32_t>(0, 6), rc::gen::arbitrary<std::uint32_t>()));
+  detail::TupleSet<2> set;
+  std::set<std::array<std::uint32_t, 2>> oracle;
+  for (std::size_t i = 0; i + 1 < words.size(); ++i) {
+    set.insert({words[i], words[i + 1]});
+    oracle.insert({words[i], words[i + 1]});
+  }
+  RC_ASSERT(set.size() == oracle.size());
+  const auto sorted = set.sorted();
+  RC_ASSERT(std::equal(sorted.begin(), sorted.end(), oracle.begin(), oracle.end()));
 }
 
 }  // namespace

@@ -387,6 +387,8 @@ bool same_behaviors(const Catalogue& a, const Catalogue& b) {
 struct FoldModel {
   Model model;
   std::optional<InstanceLog> instances;
+  // With the instances: where the optional ones stand in its blocks.
+  std::optional<Constraints::ChoicePlaces> places;
 };
 
 class Blocks {
@@ -443,8 +445,11 @@ class Blocks {
         std::make_shared<const PrefixIndex::EdgeSteps>(whole_index_->edge_steps());
     first_few_.emplace(whole_index_, edge_steps_);
     whole_statistics_ = summed(every);
-    whole_instances_ = std::make_shared<const InstanceLog>(
-        Constraints::learn(*whole, whole_statistics_, {}).demonstrations());
+    const Constraints whole_constraints =
+        Constraints::learn(*whole, whole_statistics_, {});
+    whole_instances_ =
+        std::make_shared<const InstanceLog>(whole_constraints.demonstrations());
+    whole_required_ = whole_constraints.required_instances();
   }
 
   // The block that starts at demonstration d.
@@ -461,7 +466,8 @@ class Blocks {
   [[nodiscard]] FoldModel learn(const std::vector<std::size_t>& chosen) const {
     std::optional<ShardPlan> plan = plan_of(chosen);
     if (!plan || !all_)
-      return {Model::learn(logged_with(model_, demonstrations_of(chosen))), std::nullopt};
+      return {Model::learn(logged_with(model_, demonstrations_of(chosen))), std::nullopt,
+              std::nullopt};
     const bool same_removed =
         removed_behaviors(plan->removed) == removed_behaviors(all_->removed);
     std::vector<ShardNeighbours> own_neighbours;
@@ -490,7 +496,8 @@ class Blocks {
       }
     }
     if (!reuse)
-      return {assemble_shards(*plan, std::move(units), shards, logs), std::nullopt};
+      return {assemble_shards(*plan, std::move(units), shards, logs), std::nullopt,
+              std::nullopt};
     // The fold's demonstrations normalize as they do in the whole log: when
     // they are all but one or the first few, its unit log is a view of the
     // whole one's and its prefix index the whole one's restricted to them.
@@ -499,8 +506,13 @@ class Blocks {
                         : assemble_shards(*plan, std::move(units), shards, logs);
     ConstraintStatistics statistics = statistics_of(chosen);
     std::optional<InstanceLog> instances;
-    if (subset && same_instances(statistics)) instances = instances_of(*subset, chosen);
-    return {fold.with_constraint_statistics(std::move(statistics)), std::move(instances)};
+    std::optional<Constraints::ChoicePlaces> places;
+    if (subset && same_instances(statistics)) {
+      instances = instances_of(*subset, chosen);
+      places = places_of(chosen);
+    }
+    return {fold.with_constraint_statistics(std::move(statistics)), std::move(instances),
+            std::move(places)};
   }
 
   [[nodiscard]] std::size_t size() const { return shards_.size(); }
@@ -572,8 +584,9 @@ class Blocks {
     // blocks' alone (read for an earlier fold) could keep a behavior as an
     // alternative that the others' would show is not one, and then nothing
     // removed would say to read the rest.
-    const bool some_read = std::any_of(chosen.begin(), chosen.end(),
-                                       [&](std::size_t b) { return choices_read_[b] != 0; });
+    const bool some_read = std::any_of(chosen.begin(), chosen.end(), [&](std::size_t b) {
+      return choices_read_[b] != 0;
+    });
     if (some_read) read_choices(chosen);
     ShardPlan plan = planned(chosen);
     if (!some_read && !plan.removed.empty()) {
@@ -825,6 +838,21 @@ class Blocks {
 
   // The fold's demonstrations as instances: the whole model's, its first
   // few or all but one, as a view (no pass over the steps).
+  // Where the optional instances stand in blocks `chosen`, found with the
+  // instances the whole model requires: each block's once (the first fold
+  // that asks), then their union.
+  [[nodiscard]] Constraints::ChoicePlaces places_of(
+      const std::vector<std::size_t>& chosen) const {
+    if (block_places_.empty()) {
+      for (std::size_t b = 0; b < shards_.size(); ++b)
+        block_places_.push_back(Constraints::places_of(*whole_instances_, whole_required_,
+                                                       cuts_[b], cuts_[b + 1]));
+    }
+    Constraints::ChoicePlaces out = block_places_[chosen.front()];
+    for (std::size_t i = 1; i < chosen.size(); ++i) out.merge(block_places_[chosen[i]]);
+    return out;
+  }
+
   [[nodiscard]] InstanceLog instances_of(const PrefixIndex::Subset& subset,
                                          const std::vector<std::size_t>& chosen) const {
     if (const auto out = subset.left_out())
@@ -872,6 +900,8 @@ class Blocks {
   // fold with the same instances views.
   ConstraintStatistics whole_statistics_;
   std::shared_ptr<const InstanceLog> whole_instances_;
+  std::vector<char> whole_required_;  // per instance of the whole model
+  mutable std::vector<Constraints::ChoicePlaces> block_places_;  // per block, when asked
   // The running sum of the first prefix_blocks_ blocks' statistics.
   mutable ConstraintStatistics prefix_;
   mutable std::size_t prefix_blocks_ = 0;
@@ -899,7 +929,9 @@ class Fold {
  public:
   Fold(FoldModel learned, const ConstraintOptions& options)
       : model_(std::make_shared<const Model>(std::move(learned.model))),
-        constraints_(constraints_of(model_, std::move(learned.instances), options)) {}
+        constraints_(constraints_of(model_, std::move(learned.instances),
+                                    learned.places ? &*learned.places : nullptr,
+                                    options)) {}
   Fold(FoldModel learned, const ConstraintOptions& options, const Task& task,
        const std::vector<std::size_t>& demonstrations)
       : Fold(std::move(learned), options) {
@@ -931,12 +963,12 @@ class Fold {
   // instances given when they are known.
   static std::shared_ptr<const Constraints> constraints_of(
       const std::shared_ptr<const Model>& model, std::optional<InstanceLog> instances,
-      const ConstraintOptions& options) {
+      const Constraints::ChoicePlaces* places, const ConstraintOptions& options) {
     const ConstraintStatistics* statistics = model->constraint_statistics();
     if (!instances || statistics == nullptr)
       return LearnedTask(model).constraints(options);
     return std::make_shared<const Constraints>(
-        Constraints::learn(*model, *statistics, options, std::move(*instances)));
+        Constraints::learn(*model, *statistics, options, std::move(*instances), places));
   }
 
   std::shared_ptr<const Model> model_;

@@ -1,8 +1,8 @@
 #include "precon/learn/constraints.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <set>
 
 #include "learn/normalize.hpp"
 #include "learn/order_evidence.hpp"
@@ -10,6 +10,7 @@
 #include "precon/learn/model.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
+#include "util/tuple_set.hpp"
 
 namespace precon {
 namespace {
@@ -177,6 +178,12 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
 Constraints Constraints::learn(const Model& model, const ConstraintStatistics& counts,
                                const ConstraintOptions& options,
                                InstanceLog demonstrations) {
+  return learn(model, counts, options, std::move(demonstrations), nullptr);
+}
+
+Constraints Constraints::learn(const Model& model, const ConstraintStatistics& counts,
+                               const ConstraintOptions& options,
+                               InstanceLog demonstrations, const ChoicePlaces* places) {
   Constraints c = with_options(options);
   check_fits(model, counts);
   if (demonstrations.size() != model.unit_log().demonstration_count() ||
@@ -184,8 +191,91 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
     throw InternalError("the instances given are not the model's demonstrations");
   c.make_instances(model, counts);
   c.demonstrations_ = std::move(demonstrations);
+  c.given_places_ = places;
   c.decide(model, counts);
+  c.given_places_ = nullptr;
   return c;
+}
+
+std::vector<char> Constraints::required_instances() const {
+  std::vector<char> out(instances_.size(), 0);
+  for (std::size_t i = 0; i < instances_.size(); ++i)
+    out[i] = static_cast<char>(instances_[i].required);
+  return out;
+}
+
+namespace {
+
+// Each optional instance's occurrence between the required ones around it:
+// one pass, the occurrences since the last required one waiting for the
+// next.
+template <typename Note>
+void for_each_place(std::span<const std::uint32_t> demo,
+                    const std::vector<char>& required,
+                    std::vector<std::uint32_t>& waiting, Note note) {
+  constexpr std::uint32_t kNone = Constraints::ChoicePlaces::kNone;
+  std::uint32_t before = kNone;
+  waiting.clear();
+  for (std::uint32_t i : demo) {
+    if (required[i] == 0) {
+      waiting.push_back(i);
+      continue;
+    }
+    for (std::uint32_t w : waiting) note(w, before, i);
+    waiting.clear();
+    before = i;
+  }
+  for (std::uint32_t w : waiting) note(w, before, kNone);
+}
+
+}  // namespace
+
+Constraints::ChoicePlaces Constraints::places_of(const InstanceLog& demonstrations,
+                                                 std::vector<char> required,
+                                                 std::size_t first, std::size_t last) {
+  detail::TupleSet<3> seen;
+  std::vector<std::uint32_t> waiting;
+  for (std::size_t d = first; d < last; ++d) {
+    for_each_place(demonstrations[d], required, waiting,
+                   [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+                     seen.insert({i, before, after});
+                   });
+  }
+  ChoicePlaces out;
+  out.required = std::move(required);
+  out.places.reserve(3 * seen.size());
+  for (const auto& t : seen.sorted())
+    out.places.insert(out.places.end(), t.begin(), t.end());
+  return out;
+}
+
+void Constraints::ChoicePlaces::merge(const ChoicePlaces& other) {
+  if (other.required != required)
+    throw InternalError("choice places found with other required instances");
+  std::vector<std::uint32_t> out;
+  out.reserve(places.size() + other.places.size());
+  auto at = [](const std::vector<std::uint32_t>& v, std::size_t k) {
+    return std::array<std::uint32_t, 3>{v[k], v[k + 1], v[k + 2]};
+  };
+  std::size_t x = 0;
+  std::size_t y = 0;
+  while (x < places.size() || y < other.places.size()) {
+    std::array<std::uint32_t, 3> next;
+    if (y == other.places.size() ||
+        (x < places.size() && at(places, x) < at(other.places, y))) {
+      next = at(places, x);
+      x += 3;
+    } else if (x == places.size() || at(other.places, y) < at(places, x)) {
+      next = at(other.places, y);
+      y += 3;
+    } else {
+      next = at(places, x);
+      x += 3;
+      y += 3;
+    }
+    out.insert(out.end(), next.begin(), next.end());
+  }
+  places = std::move(out);
 }
 
 ConstraintStatistics Constraints::count(const Model& model) {
@@ -459,6 +549,22 @@ namespace {
 // around it (kAbsent for the start or the end).
 using Place = std::pair<std::size_t, std::size_t>;
 
+// Whether two lists in order share an element.
+bool share_one(const std::vector<Place>& a, const std::vector<Place>& b) {
+  auto x = a.begin();
+  auto y = b.begin();
+  while (x != a.end() && y != b.end()) {
+    if (*x < *y) {
+      ++x;
+    } else if (*y < *x) {
+      ++y;
+    } else {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 // A choice's options become one choice: its demonstrations are those with
@@ -506,34 +612,57 @@ void Constraints::add_told_choices(const Model& model, std::vector<bool>& groupe
 // Two optional units done once, never in the same demonstration, at the
 // same place: the demonstrations chose between them. Told alternatives
 // come first; a told not_alternatives pair is never grouped.
+// Per instance, the places of a single one (learn_choices), in order: from
+// the places given when they were found with these required instances,
+// else from a pass over the demonstrations.
+std::vector<std::vector<Place>> Constraints::single_places(
+    const std::vector<char>& is_single) const {
+  const std::size_t n = instances_.size();
+  auto place = [](std::uint32_t before, std::uint32_t after) {
+    auto widen = [](std::uint32_t i) {
+      return i == ChoicePlaces::kNone ? kAbsent : std::size_t{i};
+    };
+    return Place{widen(before), widen(after)};
+  };
+  const std::vector<char> required = required_instances();
+  if (given_places_ != nullptr && given_places_->required == required) {
+    std::vector<std::vector<Place>> out(n);
+    const auto& given = given_places_->places;
+    for (std::size_t k = 0; k + 2 < given.size(); k += 3) {
+      if (given[k] < n && is_single[given[k]] != 0)
+        out[given[k]].push_back(place(given[k + 1], given[k + 2]));
+    }
+    return out;  // in order: the triples are
+  }
+  detail::TupleSet<3> seen;
+  std::vector<std::uint32_t> waiting;
+  for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
+    for_each_place(demonstrations_[d], required, waiting,
+                   [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+                     if (is_single[i] != 0) seen.insert({i, before, after});
+                   });
+  }
+  std::vector<std::vector<Place>> out(n);
+  for (const auto& [i, before, after] : seen.sorted())
+    out[i].push_back(place(before, after));
+  return out;
+}
+
 void Constraints::learn_choices(const Model& model) {
   const std::size_t n = instances_.size();
   std::vector<bool> grouped(n, false);
   add_told_choices(model, grouped);
-  auto single = [&](InstanceId i) {
-    return !instances_[i].required && by_unit_[instances_[i].unit].size() == 1 &&
-           instances_[i].demonstrations > 0 && !grouped[i];
-  };
-  if (std::none_of(
-          instances_.begin(), instances_.end(),
-          [&, i = InstanceId{0}](const Instance&) mutable { return single(i++); }))
+  // Once per instance, as it is asked at every step.
+  std::vector<char> is_single(n, 0);
+  for (InstanceId i = 0; i < n; ++i)
+    is_single[i] = static_cast<char>(!instances_[i].required &&
+                                     by_unit_[instances_[i].unit].size() == 1 &&
+                                     instances_[i].demonstrations > 0 && !grouped[i]);
+  // Options grouped into a choice below are no longer single.
+  auto single = [&](InstanceId i) { return is_single[i] != 0 && !grouped[i]; };
+  if (std::none_of(is_single.begin(), is_single.end(), [](char c) { return c != 0; }))
     return;
-  std::vector<std::set<Place>> places(n);
-  std::vector<std::size_t> previous;
-  for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
-    const auto demo = demonstrations_[d];
-    previous.assign(demo.size(), kAbsent);
-    std::size_t last = kAbsent;
-    for (std::size_t j = 0; j < demo.size(); ++j) {
-      previous[j] = last;
-      if (instances_[demo[j]].required) last = demo[j];
-    }
-    std::size_t following = kAbsent;
-    for (std::size_t j = demo.size(); j-- > 0;) {
-      if (single(demo[j])) places[demo[j]].insert({previous[j], following});
-      if (instances_[demo[j]].required) following = demo[j];
-    }
-  }
+  const std::vector<std::vector<Place>> places = single_places(is_single);
   const ToldFacts& told = model.told();
   auto told_apart = [&](InstanceId a, InstanceId b) {
     if (told.not_alternatives.empty()) return false;
@@ -547,9 +676,7 @@ void Constraints::learn_choices(const Model& model) {
   };
   auto compatible = [&](InstanceId a, InstanceId b) {
     if (pairs_[a][b].together > 0) return false;
-    return std::any_of(places[a].begin(), places[a].end(),
-                       [&](const Place& p) { return places[b].count(p) != 0; }) &&
-           !told_apart(a, b);
+    return share_one(places[a], places[b]) && !told_apart(a, b);
   };
   for (InstanceId a = 0; a < n; ++a) {
     if (!single(a)) continue;

@@ -9,6 +9,7 @@
 #include "precon/util/error.hpp"
 #include "util/huge_pages.hpp"
 #include "util/strings.hpp"
+#include "util/tuple_set.hpp"
 
 namespace precon {
 namespace {
@@ -543,13 +544,57 @@ std::vector<std::uint32_t> flat_of(std::vector<std::array<std::uint32_t, K>> tup
   return out;
 }
 
+// Whether the K-tuples of `flat` are in order without duplicates.
+template <std::size_t K>
+bool strictly_ordered(const std::vector<std::uint32_t>& flat) {
+  for (std::size_t i = K; i + K <= flat.size(); i += K) {
+    if (!std::lexicographical_compare(flat.begin() + static_cast<std::ptrdiff_t>(i - K),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i + K)))
+      return false;
+  }
+  return true;
+}
+
+// In one pass over the two when each is in order, as the evidence counted
+// or merged before is (eval's folds merge the evidence of many blocks, one
+// at a time: sorting the whole union again at each was most of eval on a
+// log with choices); sorted otherwise.
 template <std::size_t K>
 std::vector<std::uint32_t> union_of(const std::vector<std::uint32_t>& a,
                                     const std::vector<std::uint32_t>& b) {
-  auto tuples = tuples_of<K>(a);
-  auto more = tuples_of<K>(b);
-  tuples.insert(tuples.end(), more.begin(), more.end());
-  return flat_of<K>(std::move(tuples));
+  if (!strictly_ordered<K>(a) || !strictly_ordered<K>(b)) {
+    auto tuples = tuples_of<K>(a);
+    auto more = tuples_of<K>(b);
+    tuples.insert(tuples.end(), more.begin(), more.end());
+    return flat_of<K>(std::move(tuples));
+  }
+  std::vector<std::uint32_t> out;
+  out.reserve(a.size() + b.size());
+  const std::uint32_t* x = a.data();
+  const std::uint32_t* const x_end = x + a.size();
+  const std::uint32_t* y = b.data();
+  const std::uint32_t* const y_end = y + b.size();
+  auto less = [](const std::uint32_t* p, const std::uint32_t* q) {
+    return std::lexicographical_compare(p, p + K, q, q + K);
+  };
+  while (x != x_end && y != y_end) {
+    if (less(x, y)) {
+      out.insert(out.end(), x, x + K);
+      x += K;
+    } else if (less(y, x)) {
+      out.insert(out.end(), y, y + K);
+      y += K;
+    } else {
+      out.insert(out.end(), x, x + K);
+      x += K;
+      y += K;
+    }
+  }
+  out.insert(out.end(), x, x_end);
+  out.insert(out.end(), y, y_end);
+  return out;
 }
 
 // The exclusive choices among behaviors, as the constraint model finds them
@@ -663,9 +708,9 @@ std::vector<char> choice_candidates(std::span<const std::size_t> containing,
 ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& counted,
                                const std::vector<char>& paired) {
   const std::vector<std::uint32_t> behavior_of = behaviors_of_symbols(log);
-  std::set<std::array<std::uint32_t, 3>> places;
-  std::set<std::array<std::uint32_t, 2>> together;
-  std::set<std::array<std::uint32_t, 1>> repeated;
+  detail::TupleSet<3> places;
+  detail::TupleSet<2> together;
+  detail::TupleSet<1> repeated;
   std::vector<std::uint32_t> runs;
   std::vector<char> seen(counted.size(), 0);
   std::vector<std::uint32_t> present;  // the paired behaviors of one demonstration
@@ -695,9 +740,9 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
     for (std::size_t j = 0; j < runs.size(); ++j) seen[runs[j]] = 0;
   }
   ChoiceEvidence out;
-  out.repeated = flat_of<1>({repeated.begin(), repeated.end()});
-  out.places = flat_of<3>({places.begin(), places.end()});
-  out.together = flat_of<2>({together.begin(), together.end()});
+  out.repeated = flat_of<1>(repeated.sorted());
+  out.places = flat_of<3>(places.sorted());
+  out.together = flat_of<2>(together.sorted());
   return out;
 }
 

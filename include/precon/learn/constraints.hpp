@@ -209,6 +209,33 @@ class Constraints {
                                          const ConstraintStatistics& counts,
                                          const ConstraintOptions& options,
                                          InstanceLog demonstrations);
+
+  // Where the optional instances of some demonstrations stand: for each of
+  // their occurrences, the required instances right before and after it
+  // (the choices' evidence, learned from the demonstrations, not the
+  // counts), with the required instances they were found with. Eval's
+  // folds are blocks of one model's demonstrations: the union of their
+  // blocks' places is what learning a fold finds when the fold requires
+  // the same instances, without a pass over its steps.
+  struct ChoicePlaces {
+    static constexpr std::uint32_t kNone = 0xFFFFFFFFu;  // the start or the end
+    std::vector<char> required;                          // per instance
+    std::vector<std::uint32_t> places;  // (instance, before, after), in order, once each
+    void merge(const ChoicePlaces& other);
+  };
+  // Demonstrations [first, last) of `demonstrations`, with `required`.
+  [[nodiscard]] static ChoicePlaces places_of(const InstanceLog& demonstrations,
+                                              std::vector<char> required,
+                                              std::size_t first, std::size_t last);
+  // Per instance, whether it is required.
+  [[nodiscard]] std::vector<char> required_instances() const;
+  // learn with the demonstrations given, and their places (used when the
+  // required instances are `places`' own; found again otherwise).
+  [[nodiscard]] static Constraints learn(const Model& model,
+                                         const ConstraintStatistics& counts,
+                                         const ConstraintOptions& options,
+                                         InstanceLog demonstrations,
+                                         const ChoicePlaces* places);
   // Throws InputError unless `statistics` could be this model's: one entry
   // per unit, instance and pair, amounts per member, as many demonstrations.
   static void check_fits(const Model& model, const ConstraintStatistics& statistics);
@@ -334,6 +361,8 @@ class Constraints {
   void learn_fixed_positions(const ConstraintStatistics& counts);
   void learn_pairs(const ConstraintStatistics& counts);
   void learn_choices(const Model& model);
+  [[nodiscard]] std::vector<std::vector<std::pair<std::size_t, std::size_t>>>
+  single_places(const std::vector<char>& is_single) const;
   void add_told_choices(const Model& model, std::vector<bool>& grouped);
   void add_choice(Choice choice, std::vector<bool>& grouped);
   void plan_instances();
@@ -364,6 +393,7 @@ class Constraints {
   // name an instance this model has not (never demonstrated, removed).
   std::vector<std::pair<InstanceId, InstanceId>> told_orders_;
   InstanceLog demonstrations_;
+  const ChoicePlaces* given_places_ = nullptr;  // while learning only
   std::string class_;
   std::vector<std::string> parts_;
   Amount order_support_{1};
