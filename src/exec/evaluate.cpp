@@ -404,7 +404,6 @@ class Blocks {
       // Without its choice evidence, read when first needed (plan_of).
       relevance_.push_back(relevance_counts_of(shards_.back()));
     }
-    choices_read_.assign(shards_.size(), 0);
     std::vector<std::size_t> every(shards_.size());
     for (std::size_t b = 0; b < every.size(); ++b) every[b] = b;
     all_ = plan_of(every);
@@ -577,45 +576,75 @@ class Blocks {
   // model's keeps (the units of measure, the parameters). nullopt if it
   // were another order: then the fold is learned at once. The blocks'
   // choice evidence is read only when the plain rule removes something
-  // (plan_shards reads it only then; in the generated logs no fold does).
+  // (plan_shards reads it only then; in most generated logs no fold does),
+  // and then all of it: some blocks' alone could keep a behavior as an
+  // alternative that the others' would show is not one.
   [[nodiscard]] std::optional<ShardPlan> plan_of(
       const std::vector<std::size_t>& chosen) const {
-    // The evidence of choices is all the chosen blocks' or none of it: some
-    // blocks' alone (read for an earlier fold) could keep a behavior as an
-    // alternative that the others' would show is not one, and then nothing
-    // removed would say to read the rest.
-    const bool some_read = std::any_of(chosen.begin(), chosen.end(), [&](std::size_t b) {
-      return choices_read_[b] != 0;
-    });
-    if (some_read) read_choices(chosen);
-    ShardPlan plan = planned(chosen);
-    if (!some_read && !plan.removed.empty()) {
-      read_choices(chosen);
-      plan = planned(chosen);
+    // First by the plain rule (no evidence: no choices), then, when that
+    // removes something, with the evidence.
+    ShardPlan plan = planned(chosen, [](const Catalogue&) { return ChoiceEvidence{}; });
+    if (!plan.removed.empty()) {
+      unite_choices();
+      plan = planned(chosen, [&](const Catalogue& catalogue) {
+        return choices_of(chosen, catalogue);
+      });
     }
     if (!same_behaviors(plan.header.catalogue, model_.catalogue())) return std::nullopt;
     plan.header = model_.header();
     return plan;
   }
 
-  // The choice evidence of blocks `chosen` not read yet.
-  void read_choices(const std::vector<std::size_t>& chosen) const {
-    for (std::size_t b : chosen) {
-      if (choices_read_[b] == 0) {
-        relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
-        choices_read_[b] = 1;
-      }
+  // Every block's choice evidence over the model's catalogue, and the
+  // unions of the first k blocks and of those from k on: a fold's is one
+  // of them or the union of two (all but one block), not a union of every
+  // block per fold.
+  void unite_choices() const {
+    if (!block_choices_.empty()) return;
+    const std::size_t blocks = shards_.size();
+    for (std::size_t b = 0; b < blocks; ++b) {
+      relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
+      block_choices_.push_back(implied_choices(relevance_[b], model_.catalogue()));
     }
+    first_choices_.assign(blocks + 1, ChoiceEvidence{});
+    for (std::size_t b = 0; b < blocks; ++b) {
+      first_choices_[b + 1] = first_choices_[b];
+      first_choices_[b + 1].merge(block_choices_[b]);
+    }
+    later_choices_.assign(blocks + 1, ChoiceEvidence{});
+    for (std::size_t b = blocks; b-- > 0;) {
+      later_choices_[b] = block_choices_[b];
+      later_choices_[b].merge(later_choices_[b + 1]);
+    }
+  }
+
+  // The choice evidence of blocks `chosen` over `catalogue` (unite_choices
+  // done). Over another catalogue than the model's the plan is not used
+  // (plan_of learns such a fold at once): none then.
+  [[nodiscard]] ChoiceEvidence choices_of(const std::vector<std::size_t>& chosen,
+                                          const Catalogue& catalogue) const {
+    if (!same_behaviors(catalogue, model_.catalogue())) return {};
+    const std::size_t missing = first_missing(chosen);
+    if (missing == chosen.size()) return first_choices_[chosen.size()];
+    ChoiceEvidence out;
+    if (chosen.size() + 1 == shards_.size()) {
+      out = first_choices_[missing];
+      out.merge(later_choices_[missing + 1]);
+      return out;
+    }
+    for (std::size_t b : chosen) out.merge(block_choices_[b]);
+    return out;
   }
 
   // plan_shards over the relevance of blocks `chosen`, in order: read in
   // place for the first blocks and for all but one (that one moved to the
   // end while planning, and back: moves, where a copy per block would copy
   // its header, a Task), copied otherwise.
-  [[nodiscard]] ShardPlan planned(const std::vector<std::size_t>& chosen) const {
+  [[nodiscard]] ShardPlan planned(const std::vector<std::size_t>& chosen,
+                                  const ChoicesOf& choices) const {
     const std::size_t missing = first_missing(chosen);
     const std::span<const ShardRelevance> all(relevance_);
-    if (missing == chosen.size()) return plan_shards(all.first(chosen.size()));
+    if (missing == chosen.size()) return plan_shards(all.first(chosen.size()), choices);
     if (chosen.size() + 1 == relevance_.size()) {
       const auto at = relevance_.begin() + static_cast<std::ptrdiff_t>(missing);
       std::rotate(at, at + 1, relevance_.end());
@@ -626,12 +655,12 @@ class Blocks {
           std::rotate(relevance.begin() + at, relevance.end() - 1, relevance.end());
         }
       } back{relevance_, static_cast<std::ptrdiff_t>(missing)};
-      return plan_shards(all.first(chosen.size()));
+      return plan_shards(all.first(chosen.size()), choices);
     }
     std::vector<ShardRelevance> relevance;
     relevance.reserve(chosen.size());
     for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
-    return plan_shards(relevance);
+    return plan_shards(relevance, choices);
   }
 
   // The first i with chosen[i] != i (blocks `chosen` increasing): its size
@@ -875,9 +904,14 @@ class Blocks {
   const Model& model_;
   std::vector<std::size_t> cuts_;
   std::vector<LoggedTask> shards_;
-  // Each block's relevance; its choices only once choices_read_ says so.
+  // Each block's relevance; its choices once unite_choices has read them.
   mutable std::vector<ShardRelevance> relevance_;
-  mutable std::vector<char> choices_read_;
+  // Per block its choice evidence (implied_choices), and the unions of the
+  // first k blocks and of the blocks from k on (k = 0 ... blocks): made
+  // when a fold's plan first reads them.
+  mutable std::vector<ChoiceEvidence> block_choices_;
+  mutable std::vector<ChoiceEvidence> first_choices_;
+  mutable std::vector<ChoiceEvidence> later_choices_;
   // Rounds 2 and 3 of every block under the plan of all of them.
   std::optional<ShardPlan> all_;
   std::vector<Unit> units_;

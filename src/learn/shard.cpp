@@ -183,7 +183,17 @@ Catalogue with_names(const Catalogue& rebuilt, std::span<const Catalogue* const>
   return out;
 }
 
+ChoiceEvidence implied_choices(const ShardRelevance& shard, const Catalogue& catalogue) {
+  return choices_in_plan(shard, catalogue,
+                         std::vector<char>(catalogue.behaviors().size(), 1));
+}
+
 ShardPlan plan_shards(std::span<const ShardRelevance> shards) {
+  return plan_shards(shards, ChoicesOf{});
+}
+
+ShardPlan plan_shards(std::span<const ShardRelevance> shards,
+                      const ChoicesOf& choices_of) {
   if (shards.empty()) throw InputError("the task has no demonstrations (no shards)");
   ShardPlan plan;
   plan.header = shards.front().header;
@@ -208,7 +218,8 @@ ShardPlan plan_shards(std::span<const ShardRelevance> shards) {
   // removes something.
   if (!plan.removed.empty()) {
     ChoiceEvidence choices =
-        merged_choices(shards, catalogue, containing, plan.demonstrations);
+        choices_of ? choices_of(catalogue)
+                   : merged_choices(shards, catalogue, containing, plan.demonstrations);
     plan.removed = removals_of(containing, plan.demonstrations, catalogue,
                                plan.header.threshold, &choices, &plan.header.told);
   }

@@ -109,6 +109,20 @@ void check_same_task(const Task& first, const Task& second);
                                                   std::size_t demonstrations);
 // Throws InputError when the shards are not the same task, or there are none.
 [[nodiscard]] ShardPlan plan_shards(std::span<const ShardRelevance> shards);
+// The same, the shards' choice evidence merged over the plan's catalogue
+// given by `choices(catalogue)` when relevance reads it (a caller that
+// plans many unions of the same shards, eval's folds, merges each once).
+// What it gives may hold more pairs than the shards' own, in pairs with a
+// behavior that is no candidate (in every demonstration or in none):
+// relevance reads the pairs of candidates only (implied_choices).
+using ChoicesOf = std::function<ChoiceEvidence(const Catalogue&)>;
+[[nodiscard]] ShardPlan plan_shards(std::span<const ShardRelevance> shards,
+                                    const ChoicesOf& choices);
+// A shard's choice evidence over `catalogue` (its choices read), with the
+// pairs its counts imply for every behavior, candidate or not: what
+// plan_shards reads of it, in any union of shards.
+[[nodiscard]] ChoiceEvidence implied_choices(const ShardRelevance& shard,
+                                             const Catalogue& catalogue);
 
 [[nodiscard]] ShardNeighbours neighbours_of(const LoggedTask& shard,
                                             const ShardPlan& plan);
