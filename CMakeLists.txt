@@ -101,7 +101,9 @@ endfunction()
 # The libraries follow the layers (docs/development.md, "Layers and
 # targets"). precon_core: util, task, learn, exec: everything a robot
 # controller needs to learn demonstrations given in step notation and execute
-# or check them. It has no dependency.
+# or check them. It has no dependency but the system's threads (a large
+# prefix index is built by two).
+find_package(Threads REQUIRED)
 precon_library(precon_core
   src/util/error.cpp
   src/util/files.cpp
@@ -149,6 +151,7 @@ precon_library(precon_core
   src/exec/step_reader.cpp
   src/exec/tie_break.cpp
 )
+target_link_libraries(precon_core PRIVATE Threads::Threads)
 
 # formats: one folder per file format, reader and writer together (task
 # files, model files, XES, CSV, interval annotations, Declare,
@@ -180,7 +183,6 @@ precon_library(precon_formats
   src/formats/xes/xes_writer.cpp
 )
 # Threads: a large model file's demonstrations are read in two parts at once.
-find_package(Threads REQUIRED)
 target_link_libraries(precon_formats PUBLIC precon_core
   PRIVATE yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -13,6 +13,7 @@
 
 #include "precon/learn/fwd.hpp"
 #include "precon/task/amount.hpp"
+#include "precon/task/event_log.hpp"
 
 namespace precon {
 
@@ -59,10 +60,7 @@ class UnitLog {
   // Appends `steps` of another log, each symbol s as `symbols[s]`.
   void push_translated(std::span<const std::uint32_t> steps,
                        const std::uint32_t* symbols) {
-    const std::size_t at = steps_.size();
-    steps_.resize(at + steps.size());
-    std::uint32_t* out = steps_.data() + at;
-    for (std::size_t i = 0; i < steps.size(); ++i) out[i] = symbols[steps[i]];
+    detail::push_translated(steps_, steps, symbols);
   }
   void end_demonstration() { starts_.push_back(steps_.size()); }
   // Room for this many steps and demonstrations: pages reserved but never

@@ -40,6 +40,19 @@ struct LoggedCase {
   std::string name;
 };
 
+namespace detail {
+// `steps` appended to `out`, each symbol s as `symbols[s]`: a log's steps
+// appended to another's (EventLog, UnitLog).
+inline void push_translated(std::vector<std::uint32_t>& out,
+                            std::span<const std::uint32_t> steps,
+                            const std::uint32_t* symbols) {
+  const std::size_t at = out.size();
+  out.resize(at + steps.size());
+  std::uint32_t* to = out.data() + at;
+  for (std::size_t i = 0; i < steps.size(); ++i) to[i] = symbols[steps[i]];
+}
+}  // namespace detail
+
 class EventLog {
  public:
   // The symbol for (behavior, amount), added when new.
@@ -55,10 +68,7 @@ class EventLog {
   // Appends `steps` of another log, each symbol s as `symbols[s]`.
   void push_translated(std::span<const std::uint32_t> steps,
                        const std::uint32_t* symbols) {
-    const std::size_t at = steps_.size();
-    steps_.resize(at + steps.size());
-    std::uint32_t* out = steps_.data() + at;
-    for (std::size_t i = 0; i < steps.size(); ++i) out[i] = symbols[steps[i]];
+    detail::push_translated(steps_, steps, symbols);
   }
   // Closes the demonstration being written; `line` is where it starts in its
   // file (0 when it has no line), `case_id` the case it was read from (a

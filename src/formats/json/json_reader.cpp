@@ -180,14 +180,17 @@ std::string JsonReader::describe(JsonToken token) {
   return "a token";
 }
 
-void JsonReader::skip_space() {
-  while (pos_ < text_.size()) {
-    char c = text_[pos_];
+void JsonReader::skip_space() { skip_space(text_, pos_, line_, line_start_); }
+
+void JsonReader::skip_space(std::string_view text, std::size_t& pos, std::size_t& line,
+                            std::size_t& line_start) {
+  while (pos < text.size()) {
+    char c = text[pos];
     if (c == '\n') {
-      line_start_ = ++pos_;
-      ++line_;
+      line_start = ++pos;
+      ++line;
     } else if (c == ' ' || c == '\t' || c == '\r') {
-      ++pos_;
+      ++pos;
     } else {
       return;
     }
@@ -226,19 +229,7 @@ void JsonReader::read_plain_strings(std::vector<std::string_view>& out) {
   std::size_t pos = pos_;
   std::size_t line = line_;
   std::size_t line_start = line_start_;
-  auto skip = [&] {
-    while (pos < text_.size()) {
-      const char c = text_[pos];
-      if (c == '\n') {
-        line_start = ++pos;
-        ++line;
-      } else if (c == ' ' || c == '\t' || c == '\r') {
-        ++pos;
-      } else {
-        return;
-      }
-    }
-  };
+  auto skip = [&] { skip_space(text_, pos, line, line_start); };
   bool first = expect_ == Expect::value_or_end;
   while (true) {
     if (!first) {

@@ -121,6 +121,10 @@ class JsonReader {
   void read_number();
   void read_literal(std::string_view word);
   void skip_space();
+  // Past spaces, tabs, carriage returns and newlines from `pos`, counting
+  // the lines.
+  static void skip_space(std::string_view text, std::size_t& pos, std::size_t& line,
+                         std::size_t& line_start);
   void mark_token();
   [[noreturn]] void fail_at(std::size_t offset, const std::string& what) const;
   // "expected `what`, got" what is at pos_ (a character, or the end).
