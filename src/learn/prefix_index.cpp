@@ -485,17 +485,17 @@ std::size_t PrefixIndex::builds_in_two() { return builds_in_two_.load(); }
 
 PrefixIndex::PrefixIndex() : PrefixIndex(std::make_shared<const UnitLog>()) {}
 
+// Two threads where a second core is to be had (or none is known).
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations)
-    : PrefixIndex(std::move(demonstrations), kTwoThreadsFrom) {}
+    : PrefixIndex(std::move(demonstrations),
+                  std::thread::hardware_concurrency() != 1
+                      ? kTwoThreadsFrom
+                      : std::numeric_limits<std::size_t>::max()) {}
 
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations,
                          std::size_t two_threads_from)
     : log_(std::move(demonstrations)) {
-  // A second core, or none to be had.
-  const bool two = std::thread::hardware_concurrency() != 1;
-  Builder(*log_, *this, nullptr,
-          two ? two_threads_from : std::numeric_limits<std::size_t>::max())
-      .build();
+  Builder(*log_, *this, nullptr, two_threads_from).build();
 }
 
 PrefixIndex::PrefixIndex(std::shared_ptr<const UnitLog> demonstrations, Unchecked)

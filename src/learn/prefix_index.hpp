@@ -44,8 +44,9 @@ class PrefixIndex {
   PrefixIndex();
   explicit PrefixIndex(std::shared_ptr<const UnitLog> demonstrations);
   // The same, built by two threads from `two_threads_from` demonstrations
-  // on (the one above: kTwoThreadsFrom; tests: 2, so that a small log takes
-  // the way a large one does). Every array is the one thread's.
+  // on (the one above: kTwoThreadsFrom where the machine has a second core;
+  // tests: 2, so that a small log takes the way a large one does). Every
+  // array is the one thread's.
   PrefixIndex(std::shared_ptr<const UnitLog> demonstrations,
               std::size_t two_threads_from);
   // Below this many demonstrations a thread costs about what it saves
