@@ -243,39 +243,14 @@ Constraints::ChoicePlaces Constraints::places_of(const InstanceLog& demonstratio
   }
   ChoicePlaces out;
   out.required = std::move(required);
-  out.places.reserve(3 * seen.size());
-  for (const auto& t : seen.sorted())
-    out.places.insert(out.places.end(), t.begin(), t.end());
+  out.places = seen.flat();
   return out;
 }
 
 void Constraints::ChoicePlaces::merge(const ChoicePlaces& other) {
   if (other.required != required)
     throw InternalError("choice places found with other required instances");
-  std::vector<std::uint32_t> out;
-  out.reserve(places.size() + other.places.size());
-  auto at = [](const std::vector<std::uint32_t>& v, std::size_t k) {
-    return std::array<std::uint32_t, 3>{v[k], v[k + 1], v[k + 2]};
-  };
-  std::size_t x = 0;
-  std::size_t y = 0;
-  while (x < places.size() || y < other.places.size()) {
-    std::array<std::uint32_t, 3> next;
-    if (y == other.places.size() ||
-        (x < places.size() && at(places, x) < at(other.places, y))) {
-      next = at(places, x);
-      x += 3;
-    } else if (x == places.size() || at(other.places, y) < at(places, x)) {
-      next = at(other.places, y);
-      y += 3;
-    } else {
-      next = at(places, x);
-      x += 3;
-      y += 3;
-    }
-    out.insert(out.end(), next.begin(), next.end());
-  }
-  places = std::move(out);
+  places = detail::merged_in_order<3>(places, other.places);
 }
 
 ConstraintStatistics Constraints::count(const Model& model) {

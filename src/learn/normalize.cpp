@@ -544,19 +544,6 @@ std::vector<std::uint32_t> flat_of(std::vector<std::array<std::uint32_t, K>> tup
   return out;
 }
 
-// Whether the K-tuples of `flat` are in order without duplicates.
-template <std::size_t K>
-bool strictly_ordered(const std::vector<std::uint32_t>& flat) {
-  for (std::size_t i = K; i + K <= flat.size(); i += K) {
-    if (!std::lexicographical_compare(flat.begin() + static_cast<std::ptrdiff_t>(i - K),
-                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
-                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
-                                      flat.begin() + static_cast<std::ptrdiff_t>(i + K)))
-      return false;
-  }
-  return true;
-}
-
 // In one pass over the two when each is in order, as the evidence counted
 // or merged before is (eval's folds merge the evidence of many blocks, one
 // at a time: sorting the whole union again at each was most of eval on a
@@ -564,37 +551,12 @@ bool strictly_ordered(const std::vector<std::uint32_t>& flat) {
 template <std::size_t K>
 std::vector<std::uint32_t> union_of(const std::vector<std::uint32_t>& a,
                                     const std::vector<std::uint32_t>& b) {
-  if (!strictly_ordered<K>(a) || !strictly_ordered<K>(b)) {
-    auto tuples = tuples_of<K>(a);
-    auto more = tuples_of<K>(b);
-    tuples.insert(tuples.end(), more.begin(), more.end());
-    return flat_of<K>(std::move(tuples));
-  }
-  std::vector<std::uint32_t> out;
-  out.reserve(a.size() + b.size());
-  const std::uint32_t* x = a.data();
-  const std::uint32_t* const x_end = x + a.size();
-  const std::uint32_t* y = b.data();
-  const std::uint32_t* const y_end = y + b.size();
-  auto less = [](const std::uint32_t* p, const std::uint32_t* q) {
-    return std::lexicographical_compare(p, p + K, q, q + K);
-  };
-  while (x != x_end && y != y_end) {
-    if (less(x, y)) {
-      out.insert(out.end(), x, x + K);
-      x += K;
-    } else if (less(y, x)) {
-      out.insert(out.end(), y, y + K);
-      y += K;
-    } else {
-      out.insert(out.end(), x, x + K);
-      x += K;
-      y += K;
-    }
-  }
-  out.insert(out.end(), x, x_end);
-  out.insert(out.end(), y, y_end);
-  return out;
+  if (detail::strictly_ordered<K>(a) && detail::strictly_ordered<K>(b))
+    return detail::merged_in_order<K>(a, b);
+  auto tuples = tuples_of<K>(a);
+  auto more = tuples_of<K>(b);
+  tuples.insert(tuples.end(), more.begin(), more.end());
+  return flat_of<K>(std::move(tuples));
 }
 
 // The exclusive choices among behaviors, as the constraint model finds them
@@ -740,9 +702,9 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
     for (std::size_t j = 0; j < runs.size(); ++j) seen[runs[j]] = 0;
   }
   ChoiceEvidence out;
-  out.repeated = flat_of<1>(repeated.sorted());
-  out.places = flat_of<3>(places.sorted());
-  out.together = flat_of<2>(together.sorted());
+  out.repeated = repeated.flat();
+  out.places = places.flat();
+  out.together = together.flat();
   return out;
 }
 

@@ -62,16 +62,7 @@ class PrefixIndex::Builder {
 
   void build() {
     auto demos = static_cast<std::uint32_t>(log_.demonstration_count());
-    // Room for a node per demonstration and an edge per node and tail, more
-    // than a log of many demonstrations needs (a long prefix that only a few
-    // share needs more: the vectors then grow). Room never written costs
-    // address space, not memory, and spares the copies of growing.
-    detail::reserve_on_huge_pages(index_.depth_, demos + 1);
-    detail::reserve_on_huge_pages(index_.first_, demos + 1);
-    detail::reserve_on_huge_pages(index_.first_edge_, demos + 2);
-    detail::reserve_on_huge_pages(index_.first_end_, demos + 2);
-    detail::reserve_on_huge_pages(index_.edges_, 2 * std::size_t{demos});
-    detail::reserve_on_huge_pages(index_.ending_, demos);
+    reserve_index(demos + std::size_t{1});
     for (auto& buffer : buffers_.walks) detail::reserve_on_huge_pages(buffer, demos);
     for (auto& buffer : buffers_.steps) detail::reserve_on_huge_pages(buffer, demos);
     for (auto& buffer : buffers_.walks) buffer.resize(demos);
@@ -148,14 +139,23 @@ class PrefixIndex::Builder {
         two_threads_from_(kNever) {
     std::size_t demos = 0;
     for (const Pending& node : pending_) demos += node.end - node.begin;
-    detail::reserve_on_huge_pages(index_.depth_, demos);
-    detail::reserve_on_huge_pages(index_.first_, demos);
-    detail::reserve_on_huge_pages(index_.first_edge_, demos + 1);
-    detail::reserve_on_huge_pages(index_.first_end_, demos + 1);
-    detail::reserve_on_huge_pages(index_.edges_, 2 * demos);
-    detail::reserve_on_huge_pages(index_.ending_, demos);
+    reserve_index(demos);
     index_.first_edge_.assign(1, 0);
     index_.first_end_.assign(1, 0);
+  }
+
+  // Room for `nodes` nodes (about one per demonstration placed) and an
+  // edge per node and tail, more than a log of many demonstrations needs (a
+  // long prefix that only a few share needs more: the vectors then grow).
+  // Room never written costs address space, not memory, and spares the
+  // copies of growing.
+  void reserve_index(std::size_t nodes) {
+    detail::reserve_on_huge_pages(index_.depth_, nodes);
+    detail::reserve_on_huge_pages(index_.first_, nodes);
+    detail::reserve_on_huge_pages(index_.first_edge_, nodes + 1);
+    detail::reserve_on_huge_pages(index_.first_end_, nodes + 1);
+    detail::reserve_on_huge_pages(index_.edges_, 2 * nodes);
+    detail::reserve_on_huge_pages(index_.ending_, nodes);
   }
 
   void add_pending() {

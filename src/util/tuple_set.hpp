@@ -41,6 +41,14 @@ class TupleSet {
     return out;
   }
 
+  // The same as one flat list of words, K a tuple.
+  [[nodiscard]] std::vector<std::uint32_t> flat() const {
+    std::vector<std::uint32_t> out;
+    out.reserve(K * size_);
+    for (const Tuple& t : sorted()) out.insert(out.end(), t.begin(), t.end());
+    return out;
+  }
+
  private:
   [[nodiscard]] std::size_t slot_of(const Tuple& tuple) const {
     std::uint64_t h = 0x9E3779B97F4A7C15ULL;
@@ -67,5 +75,50 @@ class TupleSet {
   std::vector<char> used_;
   std::size_t size_ = 0;
 };
+
+// Whether the K-tuples of the flat list `flat` are in order, each once.
+template <std::size_t K>
+[[nodiscard]] bool strictly_ordered(const std::vector<std::uint32_t>& flat) {
+  for (std::size_t i = K; i + K <= flat.size(); i += K) {
+    if (!std::lexicographical_compare(flat.begin() + static_cast<std::ptrdiff_t>(i - K),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i),
+                                      flat.begin() + static_cast<std::ptrdiff_t>(i + K)))
+      return false;
+  }
+  return true;
+}
+
+// The union of two flat lists of K-tuples, each in order and each tuple
+// once (strictly_ordered), in one pass: in order, each tuple once.
+template <std::size_t K>
+[[nodiscard]] std::vector<std::uint32_t> merged_in_order(
+    const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+  std::vector<std::uint32_t> out;
+  out.reserve(a.size() + b.size());
+  const std::uint32_t* x = a.data();
+  const std::uint32_t* const x_end = x + a.size();
+  const std::uint32_t* y = b.data();
+  const std::uint32_t* const y_end = y + b.size();
+  auto less = [](const std::uint32_t* p, const std::uint32_t* q) {
+    return std::lexicographical_compare(p, p + K, q, q + K);
+  };
+  while (x != x_end && y != y_end) {
+    if (less(x, y)) {
+      out.insert(out.end(), x, x + K);
+      x += K;
+    } else if (less(y, x)) {
+      out.insert(out.end(), y, y + K);
+      y += K;
+    } else {
+      out.insert(out.end(), x, x + K);
+      x += K;
+      y += K;
+    }
+  }
+  out.insert(out.end(), x, x_end);
+  out.insert(out.end(), y, y_end);
+  return out;
+}
 
 }  // namespace precon::detail

@@ -465,15 +465,13 @@ void JsonReader::read_escape(std::size_t& i) {
 
 void JsonReader::read_string() {
   std::size_t begin = pos_ + 1;
-  // Most strings have no escape and are ASCII: the closing quote found by
-  // memchr, and the bytes before it checked in one pass.
-  if (const void* quote = std::memchr(text_.data() + begin, '"', text_.size() - begin)) {
-    auto end = static_cast<std::size_t>(static_cast<const char*>(quote) - text_.data());
-    if (json_plain_text(text_.substr(begin, end - begin))) {
-      raw_ = text_.substr(begin, end - begin);
-      pos_ = token_end_ = end + 1;
-      return;
-    }
+  // Most strings have no escape and are ASCII: the closing quote and the
+  // bytes before it checked in one pass.
+  if (const std::size_t end = plain_string_end(text_, begin);
+      end != std::string_view::npos) {
+    raw_ = text_.substr(begin, end - begin);
+    pos_ = token_end_ = end + 1;
+    return;
   }
   std::size_t i = begin;
   while (i < text_.size()) {
