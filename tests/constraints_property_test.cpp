@@ -12,6 +12,7 @@
 
 #include "exec/generalize_policy.hpp"
 #include "learn/normalize.hpp"
+#include "learn/shard.hpp"
 #include "learn/unit_log.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/policy_factory.hpp"
@@ -868,6 +869,111 @@ RC_GTEST_PROP(TupleSet, HoldsEachTupleOnceInOrder, ()) {
   RC_ASSERT(set.size() == oracle.size());
   const auto sorted = set.sorted();
   RC_ASSERT(std::equal(sorted.begin(), sorted.end(), oracle.begin(), oracle.end()));
+}
+
+// Tuples seen in demonstrations read in order: the first few's are those
+// one of them shows, all but one's those another shows (oracle: a set per
+// demonstration).
+RC_GTEST_PROP(TupleSightings, TheFirstFewAndAllButOneAreTheTuplesTheyShow, ()) {
+  const auto demonstrations =
+      *rc::gen::container<std::vector<std::vector<std::uint32_t>>>(
+          rc::gen::container<std::vector<std::uint32_t>>(
+              rc::gen::inRange<std::uint32_t>(0, 5)));
+  detail::TupleSightings<2> sightings;
+  std::vector<std::set<std::array<std::uint32_t, 2>>> shown(demonstrations.size());
+  for (std::size_t d = 0; d < demonstrations.size(); ++d) {
+    const auto& words = demonstrations[d];
+    for (std::size_t i = 0; i + 1 < words.size(); ++i) {
+      sightings.see({words[i], words[i + 1]}, d);
+      shown[d].insert({words[i], words[i + 1]});
+    }
+  }
+  sightings.finish();
+  auto flat = [](const std::set<std::array<std::uint32_t, 2>>& tuples) {
+    std::vector<std::uint32_t> out;
+    for (const auto& t : tuples) out.insert(out.end(), t.begin(), t.end());
+    return out;
+  };
+  const std::size_t n = demonstrations.size();
+  const std::size_t count = *rc::gen::inRange<std::size_t>(0, n + 2);
+  std::set<std::array<std::uint32_t, 2>> before;
+  for (std::size_t d = 0; d < std::min(count, n); ++d)
+    before.insert(shown[d].begin(), shown[d].end());
+  RC_ASSERT(sightings.before(count) == flat(before));
+  const std::size_t left_out = *rc::gen::inRange<std::size_t>(0, n + 1);
+  std::set<std::array<std::uint32_t, 2>> others;
+  for (std::size_t d = 0; d < n; ++d)
+    if (d != left_out) others.insert(shown[d].begin(), shown[d].end());
+  RC_ASSERT(sightings.without(left_out) == flat(others));
+}
+
+// The demonstrations `keep` (increasing) of `log`, as a log of their own.
+EventLog demonstrations_of(const EventLog& log, const std::vector<std::size_t>& keep) {
+  EventLog out;
+  for (std::size_t d : keep) {
+    for (std::uint32_t s : log.demonstration(d))
+      out.push(out.intern(log.symbol(s).behavior, log.symbol(s).amount));
+    out.end_demonstration(0);
+  }
+  return out;
+}
+
+// The choice evidence of the first few demonstrations, and of all but one,
+// read off one pass over the log, is counting theirs (oracle: choice_evidence
+// over a log of those demonstrations, with the same behaviors counted).
+RC_GTEST_PROP(ChoiceSightings, AreTheEvidenceOfTheFirstFewAndOfAllButOne, ()) {
+  const std::string text = *rc::gen::oneOf(
+      test::random_demonstrations({.behaviors = 6, .demonstrations = 14, .length = 7}),
+      rc::gen::exec([] {
+        GenerateOptions options;
+        options.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
+        options.demonstrations = *rc::gen::inRange<std::size_t>(2, 40);
+        options.optional_percent = *rc::gen::inRange<std::size_t>(20, 90);
+        options.seed = *rc::gen::arbitrary<std::uint64_t>();
+        return generated_text(TaskGenerator(options));
+      }));
+  const Model model = Model::learn(parse_task_text(text, "log.txt"));
+  const EventLog& log = model.event_log();
+  const std::size_t n = log.demonstration_count();
+  const std::vector<char> candidates = choice_candidates(
+      demonstrations_containing(log, model.catalogue().behaviors().size()), n);
+  const ChoiceSightings sightings(log, candidates);
+  const std::size_t count = *rc::gen::inRange<std::size_t>(0, n + 1);
+  std::vector<std::size_t> first(count);
+  for (std::size_t d = 0; d < count; ++d) first[d] = d;
+  RC_ASSERT(sightings.first(count) ==
+            choice_evidence(demonstrations_of(log, first), candidates, candidates));
+  const std::size_t left_out = *rc::gen::inRange<std::size_t>(0, n);
+  std::vector<std::size_t> others;
+  for (std::size_t d = 0; d < n; ++d)
+    if (d != left_out) others.push_back(d);
+  RC_ASSERT(sightings.without(left_out) ==
+            choice_evidence(demonstrations_of(log, others), candidates, candidates));
+}
+
+// A view of a model's demonstrations [from, to) shows them, and counting
+// the constraint statistics over a view of all of them is counting the
+// model's (oracle: the model's unit log and Constraints::count(model)).
+RC_GTEST_PROP(UnitLog, ARangeOfDemonstrationsShowsThemAndCountsAsTheModel, ()) {
+  const std::string text =
+      *test::random_demonstrations({.behaviors = 6, .demonstrations = 14, .length = 7});
+  const auto shared =
+      std::make_shared<const Model>(Model::learn(parse_task_text(text, "log.txt")));
+  const Model& model = *shared;
+  const std::shared_ptr<const UnitLog> whole(shared, &model.unit_log());
+  const std::size_t n = whole->demonstration_count();
+  const std::size_t from = *rc::gen::inRange<std::size_t>(0, n + 1);
+  const std::size_t to = *rc::gen::inRange<std::size_t>(from, n + 1);
+  const std::shared_ptr<const UnitLog> range = UnitLog::range(whole, from, to);
+  RC_ASSERT(range->demonstration_count() == to - from);
+  std::size_t steps = 0;
+  for (std::size_t d = 0; d < to - from; ++d) {
+    RC_ASSERT(range->sequence(d) == whole->sequence(from + d));
+    steps += whole->demonstration(from + d).size();
+  }
+  RC_ASSERT(range->step_count() == steps);
+  RC_ASSERT(Constraints::count(model.units(), *UnitLog::range(whole, 0, n)) ==
+            Constraints::count(model));
 }
 
 }  // namespace

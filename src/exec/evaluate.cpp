@@ -18,6 +18,7 @@
 #include "precon/learn/parameters.hpp"
 #include "precon/util/error.hpp"
 #include "util/strings.hpp"
+#include "util/tuple_set.hpp"
 
 #if defined(__GLIBC__)
 #endif
@@ -375,13 +376,18 @@ bool same_behaviors(const Catalogue& a, const Catalogue& b) {
 // it is assembling their shards (assemble_shards gives exactly what
 // Model::learn gives for the blocks' demonstrations in order), so what a
 // block contributes to normalization is found once, not once per fold:
-// relevance's counts and choice evidence always; its neighbour table and
-// unit log under the plan and units of all the demonstrations, which are
+// relevance's counts always; its neighbour table, unit log and constraint
+// statistics under the plan and units of all the demonstrations, which are
 // the fold's unless the fold removes other behaviors or finds other units
 // (a behavior at relevance's threshold, a generalized behavior only the
 // held-out demonstration broke), when the fold's blocks are counted again
-// under its own. What is left per fold is the concatenation, the prefix
-// index and the constraints.
+// under its own. With the model's own units a block's unit log is the
+// model's cut at the block (a view), and the choice evidence and the
+// options' places of the folds that are the first few demonstrations or
+// all but one are read off sightings made in one pass over the model
+// (learn/normalize.hpp's ChoiceSightings, util/tuple_set.hpp's
+// TupleSightings). What is left per fold is the plan, the views of the
+// prefix index and instances, and the constraints.
 // A fold's model, and its demonstrations as instances when they are known
 // without counting them again (Constraints::learn with them given).
 struct FoldModel {
@@ -395,8 +401,10 @@ class Blocks {
  public:
   // `cuts`: increasing, the first 0 and the last the number of
   // demonstrations; block i is [cuts[i], cuts[i+1]).
-  // `model` is the model of all the demonstrations (`shared`, shared).
-  Blocks(const std::shared_ptr<const Model>& shared, std::vector<std::size_t> cuts)
+  // `model` is the model of all the demonstrations (`shared`, shared);
+  // `options`, the constraints' (model_constraints).
+  Blocks(const std::shared_ptr<const Model>& shared, std::vector<std::size_t> cuts,
+         const ConstraintOptions& options = {})
       : model_(*shared), cuts_(std::move(cuts)) {
     const Model& model = model_;
     for (std::size_t i = 0; i + 1 < cuts_.size(); ++i) {
@@ -415,20 +423,29 @@ class Blocks {
     units_ = units_of(merged, *all_);
     same_units_.resize(units_.size());
     for (UnitId u = 0; u < same_units_.size(); ++u) same_units_[u] = u;
-    for (const auto& shard : shards_)
-      unit_logs_.push_back(unit_log_of(shard, *all_, units_));
+    // The blocks' unit logs: views of the model's when it has these units
+    // and removals (assembling the blocks is learning their
+    // demonstrations, so the model's demonstrations cut at the blocks are
+    // theirs), written otherwise. Each block's statistics counted over its
+    // own.
+    const bool model_units =
+        same_units(model.units(), units_) &&
+        removed_behaviors(model.removed()) == removed_behaviors(all_->removed);
+    const std::shared_ptr<const UnitLog> model_log(shared, &model.unit_log());
     for (std::size_t b = 0; b < shards_.size(); ++b) {
-      const std::array<const LoggedTask*, 1> shard{&shards_[b]};
-      const std::array<const ShardUnitLog*, 1> log{&unit_logs_[b]};
-      block_models_.push_back(assemble_shards(*all_, units_, shard, log));
-      statistics_.push_back(Constraints::count(block_models_.back()));
+      if (model_units) {
+        unit_logs_.push_back(
+            ShardUnitLog{{}, *UnitLog::range(model_log, cuts_[b], cuts_[b + 1])});
+      } else {
+        unit_logs_.push_back(unit_log_of(shards_[b], *all_, units_));
+      }
+      statistics_.push_back(Constraints::count(units_, unit_logs_[b].log));
+      if (model_units) unit_logs_[b].containing = containing_of(statistics_[b]);
     }
-    // All the blocks with those units: the model itself when it has them
-    // (assembling the blocks is learning their demonstrations), assembled
-    // from them otherwise.
+    // All the blocks with those units: the model itself when it has them,
+    // assembled from them otherwise.
     std::shared_ptr<const Model> whole = shared;
-    if (!same_units(model.units(), units_) ||
-        removed_behaviors(model.removed()) != removed_behaviors(all_->removed)) {
+    if (!model_units) {
       std::vector<const LoggedTask*> shards;
       std::vector<const ShardUnitLog*> logs;
       for (std::size_t b = 0; b < shards_.size(); ++b) {
@@ -443,12 +460,21 @@ class Blocks {
     edge_steps_ =
         std::make_shared<const PrefixIndex::EdgeSteps>(whole_index_->edge_steps());
     first_few_.emplace(whole_index_, edge_steps_);
+    // Their constraints, from the blocks' statistics added up (which is
+    // counting them at once, without a pass over the pairs again).
     whole_statistics_ = summed(every);
-    const Constraints whole_constraints =
-        Constraints::learn(*whole, whole_statistics_, {});
+    auto constraints = std::make_shared<const Constraints>(
+        Constraints::learn(*whole, whole_statistics_, options));
+    if (whole == shared) model_constraints_ = constraints;
     whole_instances_ =
-        std::make_shared<const InstanceLog>(whole_constraints.demonstrations());
-    whole_required_ = whole_constraints.required_instances();
+        std::shared_ptr<const InstanceLog>(constraints, &constraints->demonstrations());
+    whole_required_ = constraints->required_instances();
+  }
+
+  // The model's constraints under the options given, when the blocks
+  // learned them (their units are the model's); null otherwise.
+  [[nodiscard]] const std::shared_ptr<const Constraints>& model_constraints() const {
+    return model_constraints_;
   }
 
   // The block that starts at demonstration d.
@@ -574,18 +600,17 @@ class Blocks {
   // every block has the model's catalogue, which a catalogue rebuilt from
   // the blocks lists in the same order (checked) but without what only the
   // model's keeps (the units of measure, the parameters). nullopt if it
-  // were another order: then the fold is learned at once. The blocks'
-  // choice evidence is read only when the plain rule removes something
-  // (plan_shards reads it only then; in most generated logs no fold does),
-  // and then all of it: some blocks' alone could keep a behavior as an
-  // alternative that the others' would show is not one.
+  // were another order: then the fold is learned at once. The choice
+  // evidence is read only when the plain rule removes something (in most
+  // generated logs no fold does), and then all of the fold's: some blocks'
+  // alone could keep a behavior as an alternative that the others' would
+  // show is not one.
   [[nodiscard]] std::optional<ShardPlan> plan_of(
       const std::vector<std::size_t>& chosen) const {
     // First by the plain rule (no evidence: no choices), then, when that
     // removes something, with the evidence.
     ShardPlan plan = planned(chosen, [](const Catalogue&) { return ChoiceEvidence{}; });
     if (!plan.removed.empty()) {
-      unite_choices();
       plan = planned(chosen, [&](const Catalogue& catalogue) {
         return choices_of(chosen, catalogue);
       });
@@ -595,45 +620,42 @@ class Blocks {
     return plan;
   }
 
-  // Every block's choice evidence over the model's catalogue, and the
-  // unions of the first k blocks and of those from k on: a fold's is one
-  // of them or the union of two (all but one block), not a union of every
-  // block per fold.
-  void unite_choices() const {
-    if (!block_choices_.empty()) return;
-    const std::size_t blocks = shards_.size();
-    for (std::size_t b = 0; b < blocks; ++b) {
-      relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
-      block_choices_.push_back(implied_choices(relevance_[b], model_.catalogue()));
-    }
-    first_choices_.assign(blocks + 1, ChoiceEvidence{});
-    for (std::size_t b = 0; b < blocks; ++b) {
-      first_choices_[b + 1] = first_choices_[b];
-      first_choices_[b + 1].merge(block_choices_[b]);
-    }
-    later_choices_.assign(blocks + 1, ChoiceEvidence{});
-    for (std::size_t b = blocks; b-- > 0;) {
-      later_choices_[b] = block_choices_[b];
-      later_choices_[b].merge(later_choices_[b + 1]);
-    }
-  }
-
-  // The choice evidence of blocks `chosen` over `catalogue` (unite_choices
-  // done). Over another catalogue than the model's the plan is not used
-  // (plan_of learns such a fold at once): none then.
+  // The choice evidence of blocks `chosen` over `catalogue`. Over another
+  // catalogue than the model's the plan is not used (plan_of learns such a
+  // fold at once): none then. The first few demonstrations' and all but
+  // one's are read off the model's sightings (one pass over its event log);
+  // any other run of blocks is the union of its blocks' evidence.
   [[nodiscard]] ChoiceEvidence choices_of(const std::vector<std::size_t>& chosen,
                                           const Catalogue& catalogue) const {
     if (!same_behaviors(catalogue, model_.catalogue())) return {};
     const std::size_t missing = first_missing(chosen);
-    if (missing == chosen.size()) return first_choices_[chosen.size()];
-    ChoiceEvidence out;
-    if (chosen.size() + 1 == shards_.size()) {
-      out = first_choices_[missing];
-      out.merge(later_choices_[missing + 1]);
-      return out;
+    if (missing == chosen.size()) return sightings().first(cuts_[chosen.size()]);
+    if (chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1)
+      return sightings().without(cuts_[missing]);
+    if (!block_choices_read_) {
+      for (std::size_t b = 0; b < shards_.size(); ++b)
+        relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
+      block_choices_read_ = true;
     }
-    for (std::size_t b : chosen) out.merge(block_choices_[b]);
+    ChoiceEvidence out;
+    for (std::size_t b : chosen)
+      out.merge(implied_choices(relevance_[b], model_.catalogue()));
     return out;
+  }
+
+  // The model's choice evidence by demonstration, over the behaviors some
+  // demonstration lacks and some does (a fold's candidates are among them).
+  [[nodiscard]] const ChoiceSightings& sightings() const {
+    if (!sightings_) {
+      std::vector<std::size_t> containing(model_.catalogue().behaviors().size(), 0);
+      for (const auto& r : relevance_) {
+        for (std::size_t b = 0; b < containing.size() && b < r.containing.size(); ++b)
+          containing[b] += r.containing[b];
+      }
+      sightings_.emplace(model_.event_log(),
+                         choice_candidates(containing, model_.demonstration_count()));
+    }
+    return *sightings_;
   }
 
   // plan_shards over the relevance of blocks `chosen`, in order: read in
@@ -661,6 +683,18 @@ class Blocks {
     relevance.reserve(chosen.size());
     for (std::size_t b : chosen) relevance.push_back(relevance_[b]);
     return plan_shards(relevance, choices);
+  }
+
+  // Per unit, how many of the demonstrations counted do it (their votes for
+  // each count but none).
+  [[nodiscard]] std::vector<std::size_t> containing_of(
+      const ConstraintStatistics& statistics) const {
+    std::vector<std::size_t> out(units_.size(), 0);
+    for (std::size_t u = 0; u < out.size() && u < statistics.count_votes.size(); ++u) {
+      const auto& votes = statistics.count_votes[u];
+      for (std::size_t k = 1; k < votes.size(); ++k) out[u] += votes[k];
+    }
+    return out;
   }
 
   // The first i with chosen[i] != i (blocks `chosen` increasing): its size
@@ -707,14 +741,13 @@ class Blocks {
   // Block b as a part of a union that starts at demonstration `first`.
   [[nodiscard]] detail::StatisticsPart block_part(std::size_t b, std::size_t start,
                                                   std::size_t first) const {
-    return {&block_models_[b], same_units_, statistics_[b], start,
-            at_positions(b, first)};
+    return {nullptr, same_units_, statistics_[b], start, at_positions(b, first)};
   }
 
   // A sum of blocks as the first part of a union (its model is never read:
   // the first part's positions are the union's).
   [[nodiscard]] detail::StatisticsPart sum_part(ConstraintStatistics sum) const {
-    return {&block_models_.front(), same_units_, std::move(sum), 0, {}};
+    return {nullptr, same_units_, std::move(sum), 0, {}};
   }
 
   // The first k blocks (k >= 1): the running sum carried on from the last
@@ -745,8 +778,8 @@ class Blocks {
     if (found == suffixes_.end()) return std::nullopt;
     std::vector<detail::StatisticsPart> parts;
     parts.push_back(sum_part(first_blocks(j)));
-    parts.push_back({&block_models_[j + 1], same_units_, found->second.statistics,
-                     cuts_[j], found->second.at_first});
+    parts.push_back({nullptr, same_units_, found->second.statistics, cuts_[j],
+                     found->second.at_first});
     return detail::statistics_of_union(units_.size(), parts);
   }
 
@@ -775,14 +808,11 @@ class Blocks {
       if (after && cuts_[j + 1] - cuts_[j] == 1)
         suffixes_.emplace(j, Suffix{*after, in_order_of(*after, at_first, start)});
       std::vector<detail::StatisticsPart> parts;
-      parts.push_back({&block_models_[j], {}, ConstraintStatistics{}, 0, {}});
-      parts.push_back({&block_models_[j], same_units_, statistics_[j], 0, {}});
+      parts.push_back({nullptr, {}, ConstraintStatistics{}, 0, {}});
+      parts.push_back({nullptr, same_units_, statistics_[j], 0, {}});
       if (after)
-        parts.push_back({&block_models_[j],
-                         same_units_,
-                         std::move(*after),
-                         cuts_[j + 1] - cuts_[j],
-                         {}});
+        parts.push_back(
+            {nullptr, same_units_, std::move(*after), cuts_[j + 1] - cuts_[j], {}});
       after = detail::statistics_of_union(units_.size(), parts);
       const std::vector<std::size_t>& at = at_positions(j, 0);
       const auto& votes = statistics_[j].count_votes;
@@ -865,13 +895,18 @@ class Blocks {
     return true;
   }
 
-  // The fold's demonstrations as instances: the whole model's, its first
-  // few or all but one, as a view (no pass over the steps).
-  // Where the optional instances stand in blocks `chosen`, found with the
-  // instances the whole model requires: each block's once (the first fold
-  // that asks), then their union.
+  // Where the optional instances stand in blocks `chosen`, with the
+  // instances the whole model requires: for the first few demonstrations
+  // and all but one, read off the whole model's places by demonstration
+  // (one pass over its instances); otherwise each block's once (the first
+  // fold that asks), then their union.
   [[nodiscard]] Constraints::ChoicePlaces places_of(
       const std::vector<std::size_t>& chosen) const {
+    const std::size_t missing = first_missing(chosen);
+    if (missing == chosen.size())
+      return {whole_required_, place_sightings().before(cuts_[chosen.size()])};
+    if (chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1)
+      return {whole_required_, place_sightings().without(cuts_[missing])};
     if (block_places_.empty()) {
       for (std::size_t b = 0; b < shards_.size(); ++b)
         block_places_.push_back(Constraints::places_of(*whole_instances_, whole_required_,
@@ -882,6 +917,21 @@ class Blocks {
     return out;
   }
 
+  [[nodiscard]] const detail::TupleSightings<3>& place_sightings() const {
+    if (!place_sightings_) {
+      place_sightings_.emplace();
+      Constraints::for_each_place(
+          *whole_instances_, whole_required_, 0, whole_instances_->size(),
+          [&](std::size_t d, std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+            place_sightings_->see({i, before, after}, d);
+          });
+      place_sightings_->finish();
+    }
+    return *place_sightings_;
+  }
+
+  // The fold's demonstrations as instances: the whole model's, its first
+  // few or all but one, as a view (no pass over the steps).
   [[nodiscard]] InstanceLog instances_of(const PrefixIndex::Subset& subset,
                                          const std::vector<std::size_t>& chosen) const {
     if (const auto out = subset.left_out())
@@ -904,14 +954,12 @@ class Blocks {
   const Model& model_;
   std::vector<std::size_t> cuts_;
   std::vector<LoggedTask> shards_;
-  // Each block's relevance; its choices once unite_choices has read them.
+  // Each block's relevance; its choices once choices_of has read them.
   mutable std::vector<ShardRelevance> relevance_;
-  // Per block its choice evidence (implied_choices), and the unions of the
-  // first k blocks and of the blocks from k on (k = 0 ... blocks): made
-  // when a fold's plan first reads them.
-  mutable std::vector<ChoiceEvidence> block_choices_;
-  mutable std::vector<ChoiceEvidence> first_choices_;
-  mutable std::vector<ChoiceEvidence> later_choices_;
+  // The model's choice evidence by demonstration, made when a fold's plan
+  // first reads it.
+  mutable std::optional<ChoiceSightings> sightings_;
+  mutable bool block_choices_read_ = false;
   // Rounds 2 and 3 of every block under the plan of all of them.
   std::optional<ShardPlan> all_;
   std::vector<Unit> units_;
@@ -919,9 +967,7 @@ class Blocks {
   std::vector<UnitId> same_units_;
   std::vector<ShardNeighbours> neighbours_;
   std::vector<ShardUnitLog> unit_logs_;
-  // Each block learned alone with those units, and its constraint
-  // statistics.
-  std::vector<Model> block_models_;
+  // Each block's constraint statistics with those units.
   std::vector<ConstraintStatistics> statistics_;
   // All the blocks with those units (the model's normalization), and what
   // restricting its prefix index to a fold needs.
@@ -936,6 +982,8 @@ class Blocks {
   std::shared_ptr<const InstanceLog> whole_instances_;
   std::vector<char> whole_required_;  // per instance of the whole model
   mutable std::vector<Constraints::ChoicePlaces> block_places_;  // per block, when asked
+  mutable std::optional<detail::TupleSightings<3>> place_sightings_;  // the whole's
+  std::shared_ptr<const Constraints> model_constraints_;
   // The running sum of the first prefix_blocks_ blocks' statistics.
   mutable ConstraintStatistics prefix_;
   mutable std::size_t prefix_blocks_ = 0;
@@ -1036,10 +1084,11 @@ std::vector<std::size_t> later(std::size_t total, std::size_t n, std::size_t lim
 class Evaluation {
  public:
   Evaluation(LearnedTask& learned, const EvaluateOptions& options)
-      : shared_(learned.shared_model()), model_(*shared_), options_(options) {
+      : learned_(learned),
+        shared_(learned.shared_model()),
+        model_(*shared_),
+        options_(options) {
     report_.demonstrations = model_.demonstration_count();
-    report_.constraints =
-        count_constraints(learned.model(), *learned.constraints(options.constraints));
   }
 
   EvaluationReport run() {
@@ -1048,7 +1097,12 @@ class Evaluation {
     std::vector<std::size_t> sizes = curve_sizes(n, options_.max_curve_points);
     total_ = held.size() + sizes.size();
     tick();
-    blocks_.emplace(shared_, cuts_for(n, held, sizes));
+    blocks_.emplace(shared_, cuts_for(n, held, sizes), options_.constraints);
+    // The model's constraints: the blocks' when they learned them (from
+    // their statistics), the learned task's otherwise.
+    std::shared_ptr<const Constraints> constraints = blocks_->model_constraints();
+    if (!constraints) constraints = learned_.constraints(options_.constraints);
+    report_.constraints = count_constraints(model_, *constraints);
     for (std::size_t d : held) leave_out(d);
     for (Mode mode : {Mode::imitate, Mode::generalize})
       report_.modes[mode] = summarize(report_.held_out, mode);
@@ -1127,6 +1181,7 @@ class Evaluation {
     }
   }
 
+  LearnedTask& learned_;
   std::shared_ptr<const Model> shared_;
   const Model& model_;
   const EvaluateOptions& options_;

@@ -169,7 +169,7 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
                                const ConstraintOptions& options) {
   Constraints c = with_options(options);
   check_fits(model, counts);
-  c.make_instances(model, counts);
+  c.make_instances(model.units(), counts);
   c.count_demonstrations(model.unit_log(), nullptr);
   c.decide(model, counts);
   return c;
@@ -189,7 +189,7 @@ Constraints Constraints::learn(const Model& model, const ConstraintStatistics& c
   if (demonstrations.size() != model.unit_log().demonstration_count() ||
       demonstrations.step_count() != model.unit_log().step_count())
     throw InternalError("the instances given are not the model's demonstrations");
-  c.make_instances(model, counts);
+  c.make_instances(model.units(), counts);
   c.demonstrations_ = std::move(demonstrations);
   c.given_places_ = places;
   c.decide(model, counts);
@@ -210,9 +210,8 @@ namespace {
 // one pass, the occurrences since the last required one waiting for the
 // next.
 template <typename Note>
-void for_each_place(std::span<const std::uint32_t> demo,
-                    const std::vector<char>& required,
-                    std::vector<std::uint32_t>& waiting, Note note) {
+void places_in(std::span<const std::uint32_t> demo, const std::vector<char>& required,
+               std::vector<std::uint32_t>& waiting, Note note) {
   constexpr std::uint32_t kNone = Constraints::ChoicePlaces::kNone;
   std::uint32_t before = kNone;
   waiting.clear();
@@ -236,15 +235,29 @@ Constraints::ChoicePlaces Constraints::places_of(const InstanceLog& demonstratio
   detail::TupleSet<3> seen;
   std::vector<std::uint32_t> waiting;
   for (std::size_t d = first; d < last; ++d) {
-    for_each_place(demonstrations[d], required, waiting,
-                   [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
-                     seen.insert({i, before, after});
-                   });
+    places_in(demonstrations[d], required, waiting,
+              [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+                seen.insert({i, before, after});
+              });
   }
   ChoicePlaces out;
   out.required = std::move(required);
   out.places = seen.flat();
   return out;
+}
+
+void Constraints::for_each_place(
+    const InstanceLog& demonstrations, const std::vector<char>& required,
+    std::size_t first, std::size_t last,
+    const std::function<void(std::size_t, std::uint32_t, std::uint32_t, std::uint32_t)>&
+        note) {
+  std::vector<std::uint32_t> waiting;
+  for (std::size_t d = first; d < last; ++d) {
+    places_in(demonstrations[d], required, waiting,
+              [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+                note(d, i, before, after);
+              });
+  }
 }
 
 void Constraints::ChoicePlaces::merge(const ChoicePlaces& other) {
@@ -259,6 +272,12 @@ ConstraintStatistics Constraints::count(const Model& model) {
   return c.count_into(model);
 }
 
+ConstraintStatistics Constraints::count(const std::vector<Unit>& units,
+                                        const UnitLog& log) {
+  Constraints c;
+  return c.count_into(units, log);
+}
+
 Constraints Constraints::with_options(const ConstraintOptions& options) {
   check_options(options);
   Constraints c;
@@ -270,10 +289,14 @@ Constraints Constraints::with_options(const ConstraintOptions& options) {
 // The counting: the instances and the demonstrations as instances, kept,
 // and the statistics returned.
 ConstraintStatistics Constraints::count_into(const Model& model) {
-  const UnitLog& log = model.unit_log();
+  return count_into(model.units(), model.unit_log());
+}
+
+ConstraintStatistics Constraints::count_into(const std::vector<Unit>& units,
+                                             const UnitLog& log) {
   ConstraintStatistics counts;
   count_units(log, counts);
-  make_instances(model, counts);
+  make_instances(units, counts);
   count_demonstrations(log, &counts);
   return counts;
 }
@@ -321,13 +344,14 @@ void Constraints::count_units(const UnitLog& log, ConstraintStatistics& counts) 
 // represents each demonstration it learned from. The target: the most common
 // count among the demonstrations that do the unit; ties to the smaller, so
 // that a rare extra occurrence is not planned.
-void Constraints::make_instances(const Model& model, const ConstraintStatistics& counts) {
-  const std::size_t units = model.units().size();
+void Constraints::make_instances(const std::vector<Unit>& unit_list,
+                                 const ConstraintStatistics& counts) {
+  const std::size_t units = unit_list.size();
   counts_.assign(units, 0);
   min_counts_.assign(units, 0);
   by_unit_.assign(units, {});
   unit_sizes_.clear();
-  for (const auto& unit : model.units()) unit_sizes_.push_back(unit.members.size());
+  for (const auto& unit : unit_list) unit_sizes_.push_back(unit.members.size());
   for (UnitId u = 0; u < units; ++u) {
     const std::vector<std::size_t> none;
     const auto& votes = u < counts.count_votes.size() ? counts.count_votes[u] : none;
@@ -345,7 +369,7 @@ void Constraints::make_instances(const Model& model, const ConstraintStatistics&
         if (votes[k] > 0) min_counts_[u] = k;
       }
     }
-    const Unit& unit = model.unit(u);
+    const Unit& unit = unit_list[u];
     const std::size_t max_count = votes.empty() ? 0 : votes.size() - 1;
     for (std::size_t k = 1; k <= max_count; ++k) {
       Instance instance;
@@ -612,10 +636,10 @@ std::vector<std::vector<Place>> Constraints::single_places(
   detail::TupleSet<3> seen;
   std::vector<std::uint32_t> waiting;
   for (std::size_t d = 0; d < demonstrations_.size(); ++d) {
-    for_each_place(demonstrations_[d], required, waiting,
-                   [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
-                     if (is_single[i] != 0) seen.insert({i, before, after});
-                   });
+    places_in(demonstrations_[d], required, waiting,
+              [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+                if (is_single[i] != 0) seen.insert({i, before, after});
+              });
   }
   std::vector<std::vector<Place>> out(n);
   for (const auto& [i, before, after] : seen.sorted())

@@ -215,6 +215,8 @@ std::vector<std::size_t> instance_places(const Part& part, const InstanceLayout&
 // not kept. One pass over the part's unit log.
 std::vector<std::size_t> at_positions(const Part& part, const InstanceLayout& layout,
                                       const std::vector<std::size_t>& position) {
+  if (part.model == nullptr)
+    throw InternalError("a part without its model nor its counts at the first positions");
   const UnitLog& log = part.model->unit_log();
   const auto& units = part.model->units();
   std::vector<std::size_t> out(layout.count, 0);

@@ -55,6 +55,8 @@ namespace detail {
 // One of the models whose constraint statistics are added up, with where
 // its units and demonstrations go in the union.
 struct StatisticsPart {
+  // Read only for counts at the first positions not given (may be null
+  // where the caller gives them: eval's blocks).
   const Model* model;
   std::vector<UnitId> units;  // per unit of the part: the union's
   ConstraintStatistics statistics;

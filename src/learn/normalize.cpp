@@ -667,12 +667,16 @@ std::vector<char> choice_candidates(std::span<const std::size_t> containing,
   return out;
 }
 
-ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& counted,
-                               const std::vector<char>& paired) {
+namespace {
+
+// The pass choice_evidence makes: each demonstration's runs, and for the
+// behaviors `counted` marks their places (sink.place) and second runs
+// (sink.repeat), for those `paired` marks each pair in one demonstration
+// (sink.pair), with the demonstration's number.
+template <class Sink>
+void scan_choices(const EventLog& log, const std::vector<char>& counted,
+                  const std::vector<char>& paired, Sink& sink) {
   const std::vector<std::uint32_t> behavior_of = behaviors_of_symbols(log);
-  detail::TupleSet<3> places;
-  detail::TupleSet<2> together;
-  detail::TupleSet<1> repeated;
   std::vector<std::uint32_t> runs;
   std::vector<char> seen(counted.size(), 0);
   std::vector<std::uint32_t> present;  // the paired behaviors of one demonstration
@@ -685,10 +689,11 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
     for (std::size_t j = 0; j < runs.size(); ++j) {
       const std::uint32_t b = runs[j];
       if (counted[b] == 0) continue;
-      places.insert({b, j > 0 ? runs[j - 1] : ChoiceEvidence::kEnd,
-                     j + 1 < runs.size() ? runs[j + 1] : ChoiceEvidence::kEnd});
+      sink.place({b, j > 0 ? runs[j - 1] : ChoiceEvidence::kEnd,
+                  j + 1 < runs.size() ? runs[j + 1] : ChoiceEvidence::kEnd},
+                 d);
       if (seen[b] != 0) {
-        repeated.insert({b});
+        sink.repeat({b}, d);
         continue;
       }
       seen[b] = 1;
@@ -697,14 +702,56 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
     std::sort(present.begin(), present.end());
     for (std::size_t i = 0; i < present.size(); ++i) {
       for (std::size_t k = i + 1; k < present.size(); ++k)
-        together.insert({present[i], present[k]});
+        sink.pair({present[i], present[k]}, d);
     }
     for (std::size_t j = 0; j < runs.size(); ++j) seen[runs[j]] = 0;
   }
+}
+
+// Each tuple once.
+struct EvidenceSets {
+  detail::TupleSet<3> places;
+  detail::TupleSet<2> together;
+  detail::TupleSet<1> repeated;
+  void place(const std::array<std::uint32_t, 3>& t, std::size_t) { places.insert(t); }
+  void repeat(const std::array<std::uint32_t, 1>& t, std::size_t) { repeated.insert(t); }
+  void pair(const std::array<std::uint32_t, 2>& t, std::size_t) { together.insert(t); }
+};
+
+}  // namespace
+
+ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& counted,
+                               const std::vector<char>& paired) {
+  EvidenceSets sets;
+  scan_choices(log, counted, paired, sets);
   ChoiceEvidence out;
-  out.repeated = repeated.flat();
-  out.places = places.flat();
-  out.together = together.flat();
+  out.repeated = sets.repeated.flat();
+  out.places = sets.places.flat();
+  out.together = sets.together.flat();
+  return out;
+}
+
+ChoiceSightings::ChoiceSightings(const EventLog& log,
+                                 const std::vector<char>& candidates) {
+  scan_choices(log, candidates, candidates, *this);
+  repeated_.finish();
+  places_.finish();
+  together_.finish();
+}
+
+ChoiceEvidence ChoiceSightings::first(std::size_t count) const {
+  ChoiceEvidence out;
+  out.repeated = repeated_.before(count);
+  out.places = places_.before(count);
+  out.together = together_.before(count);
+  return out;
+}
+
+ChoiceEvidence ChoiceSightings::without(std::size_t d) const {
+  ChoiceEvidence out;
+  out.repeated = repeated_.without(d);
+  out.places = places_.without(d);
+  out.together = together_.without(d);
   return out;
 }
 

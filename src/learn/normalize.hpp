@@ -4,6 +4,7 @@
 // generalized behaviors (1.3.2).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -15,9 +16,10 @@
 #include "learn/unit_log.hpp"
 #include "precon/task/amount.hpp"
 #include "precon/task/demonstration.hpp"
-#include "precon/task/told.hpp"
 #include "precon/task/event_log.hpp"
 #include "precon/task/task.hpp"
+#include "precon/task/told.hpp"
+#include "util/tuple_set.hpp"
 
 namespace precon {
 
@@ -56,6 +58,35 @@ struct ChoiceEvidence {
 [[nodiscard]] ChoiceEvidence choice_evidence(const EventLog& log,
                                              const std::vector<char>& counted,
                                              const std::vector<char>& paired);
+
+// choice_evidence(log, candidates, candidates) of some of the log's
+// demonstrations, from one pass over all of them: each tuple with the first
+// two demonstrations that show it, so that the first few demonstrations'
+// evidence (the tuples seen before) and all but one's (the tuples another
+// demonstration shows too) are read off without counting again. For the
+// choices among behaviors those demonstrations lack and do (exclusive_choices
+// reads no other), it is theirs when `candidates` marks every behavior some
+// demonstration of the log lacks and does: a subset's are among them.
+class ChoiceSightings {
+ public:
+  ChoiceSightings(const EventLog& log, const std::vector<char>& candidates);
+  // The evidence of demonstrations [0, count).
+  [[nodiscard]] ChoiceEvidence first(std::size_t count) const;
+  // The evidence of every demonstration but d.
+  [[nodiscard]] ChoiceEvidence without(std::size_t d) const;
+
+  // What the pass over the log tells it (scan_choices).
+  void place(const std::array<std::uint32_t, 3>& t, std::size_t d) { places_.see(t, d); }
+  void repeat(const std::array<std::uint32_t, 1>& t, std::size_t d) {
+    repeated_.see(t, d);
+  }
+  void pair(const std::array<std::uint32_t, 2>& t, std::size_t d) { together_.see(t, d); }
+
+ private:
+  detail::TupleSightings<1> repeated_;
+  detail::TupleSightings<3> places_;
+  detail::TupleSightings<2> together_;
+};
 
 struct Normalized {
   std::vector<Unit> units;  // ordered by the catalogue position of the first member

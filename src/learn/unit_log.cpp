@@ -25,6 +25,23 @@ std::shared_ptr<const UnitLog> UnitLog::view(std::shared_ptr<const UnitLog> whol
   v.left_out = all_but_one ? left_out : count;
   v.steps = all_but_one ? whole->steps_.size() - whole->demonstration(left_out).size()
                         : whole->starts_[count];
+  return viewing(std::move(whole), std::move(v));
+}
+
+std::shared_ptr<const UnitLog> UnitLog::range(std::shared_ptr<const UnitLog> whole,
+                                              std::size_t from, std::size_t to) {
+  if (whole->view_ || from > to || to > whole->demonstration_count())
+    throw InternalError("a view of demonstrations the log does not have");
+  View v;
+  v.first = from;
+  v.count = to - from;
+  v.left_out = v.count;
+  v.steps = whole->starts_[to] - whole->starts_[from];
+  return viewing(std::move(whole), std::move(v));
+}
+
+std::shared_ptr<const UnitLog> UnitLog::viewing(std::shared_ptr<const UnitLog> whole,
+                                                View v) {
   auto out = std::make_shared<UnitLog>();
   out->symbols_ = whole->symbols_;
   out->symbol_ids_ = whole->symbol_ids_;

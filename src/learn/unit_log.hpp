@@ -48,6 +48,10 @@ class UnitLog {
   // never written; `whole` is no view.
   [[nodiscard]] static std::shared_ptr<const UnitLog> view(
       std::shared_ptr<const UnitLog> whole, std::size_t count, std::size_t left_out);
+  // A view of `whole`'s demonstrations [from, to), renumbered from 0 (eval's
+  // blocks), as above.
+  [[nodiscard]] static std::shared_ptr<const UnitLog> range(
+      std::shared_ptr<const UnitLog> whole, std::size_t from, std::size_t to);
 
   // The symbol for `step`, added when new.
   std::uint32_t intern(const UnitStep& step);
@@ -76,7 +80,8 @@ class UnitLog {
   }
   [[nodiscard]] std::span<const std::uint32_t> demonstration(std::size_t d) const {
     if (view_) [[unlikely]]
-      return view_->whole->demonstration(d < view_->left_out ? d : d + 1);
+      return view_->whole->demonstration(view_->first +
+                                         (d < view_->left_out ? d : d + 1));
     return {steps_.data() + starts_[d], steps_.data() + starts_[d + 1]};
   }
   [[nodiscard]] std::size_t symbol_count() const { return symbols_.size(); }
@@ -91,12 +96,15 @@ class UnitLog {
   };
   struct View {
     std::shared_ptr<const UnitLog> whole;
+    std::size_t first = 0;  // whole's number of the view's first demonstration
     std::size_t count = 0;
     std::size_t left_out = 0;
     std::size_t steps = 0;
   };
   // Set for a view (its steps_ and starts_ then unused; symbols_ copied).
   std::shared_ptr<const View> view_;
+  [[nodiscard]] static std::shared_ptr<const UnitLog> viewing(
+      std::shared_ptr<const UnitLog> whole, View v);
   std::vector<std::uint32_t> steps_;
   std::vector<std::uint64_t> starts_{0};
   std::vector<UnitStep> symbols_;

@@ -8,28 +8,45 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace precon::detail {
 
-template <std::size_t K>
-class TupleSet {
+// The same table with a value per tuple (made by V{} when first inserted):
+// what was seen, and where (eval's choice evidence by demonstration).
+template <std::size_t K, class V>
+class TupleMap {
  public:
   using Tuple = std::array<std::uint32_t, K>;
 
-  void insert(const Tuple& tuple) {
+  // The tuple's value, and whether the tuple is new.
+  std::pair<V&, bool> insert(const Tuple& tuple) {
     if (2 * (size_ + 1) > slots_.size()) grow();
     std::size_t at = slot_of(tuple);
     while (used_[at] != 0) {
-      if (slots_[at] == tuple) return;
+      if (slots_[at] == tuple) return {values_[at], false};
       at = (at + 1) & (slots_.size() - 1);
     }
     slots_[at] = tuple;
+    values_[at] = V{};
     used_[at] = 1;
     ++size_;
+    return {values_[at], true};
   }
 
   [[nodiscard]] std::size_t size() const { return size_; }
+
+  // The tuples and their values, in the tuples' order.
+  [[nodiscard]] std::vector<std::pair<Tuple, V>> sorted_entries() const {
+    std::vector<std::pair<Tuple, V>> out;
+    out.reserve(size_);
+    for (std::size_t i = 0; i < slots_.size(); ++i)
+      if (used_[i] != 0) out.emplace_back(slots_[i], values_[i]);
+    std::sort(out.begin(), out.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    return out;
+  }
 
   // The tuples in order.
   [[nodiscard]] std::vector<Tuple> sorted() const {
@@ -62,18 +79,98 @@ class TupleSet {
 
   void grow() {
     std::vector<Tuple> old = std::move(slots_);
+    std::vector<V> old_values = std::move(values_);
     std::vector<char> old_used = std::move(used_);
     const std::size_t capacity = std::max<std::size_t>(64, 2 * old.size());
     slots_.assign(capacity, Tuple{});
+    values_.assign(capacity, V{});
     used_.assign(capacity, 0);
     size_ = 0;
     for (std::size_t i = 0; i < old.size(); ++i)
-      if (old_used[i] != 0) insert(old[i]);
+      if (old_used[i] != 0) insert(old[i]).first = std::move(old_values[i]);
   }
 
   std::vector<Tuple> slots_;
+  std::vector<V> values_;
   std::vector<char> used_;
   std::size_t size_ = 0;
+};
+
+// A TupleMap without values.
+template <std::size_t K>
+class TupleSet {
+ public:
+  using Tuple = std::array<std::uint32_t, K>;
+
+  void insert(const Tuple& tuple) { map_.insert(tuple); }
+  [[nodiscard]] std::size_t size() const { return map_.size(); }
+  [[nodiscard]] std::vector<Tuple> sorted() const { return map_.sorted(); }
+  [[nodiscard]] std::vector<std::uint32_t> flat() const { return map_.flat(); }
+
+ private:
+  struct Nothing {};
+  TupleMap<K, Nothing> map_;
+};
+
+// Where a tuple was seen: the first two demonstrations (of a log read in
+// order) that show it.
+struct Sighting {
+  static constexpr std::uint32_t kNone = 0xffffffffU;
+  std::uint32_t first = kNone;
+  std::uint32_t second = kNone;  // another demonstration than first's
+};
+
+// K-tuples seen in the demonstrations of a log read in order (see with
+// increasing d), each with its Sighting: after finish(), the tuples of the
+// first few demonstrations and of all but one, in order, without reading
+// the log again (eval's folds).
+template <std::size_t K>
+class TupleSightings {
+ public:
+  void see(const std::array<std::uint32_t, K>& tuple, std::size_t d) {
+    auto [seen, added] = map_.insert(tuple);
+    const auto demo = static_cast<std::uint32_t>(d);
+    if (added) {
+      seen.first = demo;
+    } else if (seen.second == Sighting::kNone && seen.first != demo) {
+      seen.second = demo;
+    }
+  }
+
+  // Done seeing: the tuples in order.
+  void finish() {
+    for (const auto& [tuple, where] : map_.sorted_entries()) {
+      tuples_.insert(tuples_.end(), tuple.begin(), tuple.end());
+      seen_.push_back(where);
+    }
+    map_ = {};
+  }
+
+  // The tuples demonstrations [0, count) show, a flat list in order.
+  [[nodiscard]] std::vector<std::uint32_t> before(std::size_t count) const {
+    return where([count](const Sighting& s) { return s.first < count; });
+  }
+  // The tuples some demonstration but d shows.
+  [[nodiscard]] std::vector<std::uint32_t> without(std::size_t d) const {
+    return where(
+        [d](const Sighting& s) { return s.first != d || s.second != Sighting::kNone; });
+  }
+
+ private:
+  template <class Keep>
+  [[nodiscard]] std::vector<std::uint32_t> where(const Keep& keep) const {
+    std::vector<std::uint32_t> out;
+    for (std::size_t i = 0; i < seen_.size(); ++i) {
+      if (keep(seen_[i]))
+        out.insert(out.end(), tuples_.begin() + static_cast<std::ptrdiff_t>(K * i),
+                   tuples_.begin() + static_cast<std::ptrdiff_t>(K * (i + 1)));
+    }
+    return out;
+  }
+
+  TupleMap<K, Sighting> map_;
+  std::vector<std::uint32_t> tuples_;
+  std::vector<Sighting> seen_;
 };
 
 // Whether the K-tuples of the flat list `flat` are in order, each once.

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -196,6 +197,11 @@ class Constraints {
   // Counts what the model is learned from: linear in the steps of the
   // demonstrations, plus a counter per pair of instances.
   [[nodiscard]] static ConstraintStatistics count(const Model& model);
+  // The same for demonstrations whose unit log is `log` over `units` (a
+  // model's demonstrations cut in blocks: eval counts each block's without
+  // a model of its own).
+  [[nodiscard]] static ConstraintStatistics count(const std::vector<Unit>& units,
+                                                  const UnitLog& log);
   // From counts of this model's demonstrations (a model file's).
   [[nodiscard]] static Constraints learn(const Model& model,
                                          const ConstraintStatistics& counts,
@@ -227,6 +233,13 @@ class Constraints {
   [[nodiscard]] static ChoicePlaces places_of(const InstanceLog& demonstrations,
                                               std::vector<char> required,
                                               std::size_t first, std::size_t last);
+  // Each place of places_of's, with the demonstration it is in:
+  // note(d, instance, before, after), d from first to last.
+  static void for_each_place(
+      const InstanceLog& demonstrations, const std::vector<char>& required,
+      std::size_t first, std::size_t last,
+      const std::function<void(std::size_t, std::uint32_t, std::uint32_t, std::uint32_t)>&
+          note);
   // Per instance, whether it is required.
   [[nodiscard]] std::vector<char> required_instances() const;
   // learn with the demonstrations given, and their places (used when the
@@ -351,9 +364,11 @@ class Constraints {
  private:
   [[nodiscard]] static Constraints with_options(const ConstraintOptions& options);
   [[nodiscard]] ConstraintStatistics count_into(const Model& model);
+  [[nodiscard]] ConstraintStatistics count_into(const std::vector<Unit>& units,
+                                                const UnitLog& log);
   void decide(const Model& model, const ConstraintStatistics& counts);
   static void count_units(const UnitLog& log, ConstraintStatistics& counts);
-  void make_instances(const Model& model, const ConstraintStatistics& counts);
+  void make_instances(const std::vector<Unit>& units, const ConstraintStatistics& counts);
   void count_demonstrations(const UnitLog& log, ConstraintStatistics* counts);
   void learn_amounts(const ConstraintStatistics& counts);
   void apply_told_requirements(const Model& model);
