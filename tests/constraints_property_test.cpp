@@ -26,6 +26,7 @@
 #include "tests/random_text.hpp"
 #include "tests/test_support.hpp"
 #include "tools/generate.hpp"
+#include "util/symbols_key.hpp"
 #include "util/tuple_set.hpp"
 
 namespace precon {
@@ -974,6 +975,28 @@ RC_GTEST_PROP(UnitLog, ARangeOfDemonstrationsShowsThemAndCountsAsTheModel, ()) {
   RC_ASSERT(range->step_count() == steps);
   RC_ASSERT(Constraints::count(model.units(), *UnitLog::range(whole, 0, n)) ==
             Constraints::count(model));
+}
+
+// Sequences grouped by equality: one group per distinct sequence, numbered
+// in order of its first (oracle: a std::map from the sequence to the
+// number it was first given); hash collisions of near-equal sequences are
+// told apart.
+RC_GTEST_PROP(GroupSequences, OneGroupPerDistinctSequenceInOrderOfFirst, ()) {
+  const auto sequences = *rc::gen::container<std::vector<std::vector<std::uint32_t>>>(
+      rc::gen::container<std::vector<std::uint32_t>>(rc::gen::oneOf(
+          rc::gen::inRange<std::uint32_t>(0, 3), rc::gen::arbitrary<std::uint32_t>())));
+  std::size_t groups = 0;
+  const std::vector<std::uint32_t> group = detail::group_sequences(
+      sequences.size(),
+      [&](std::size_t i) { return std::span<const std::uint32_t>(sequences[i]); },
+      &groups);
+  std::map<std::vector<std::uint32_t>, std::uint32_t> oracle;
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    const auto made = static_cast<std::uint32_t>(oracle.size());
+    const std::uint32_t expected = oracle.emplace(sequences[i], made).first->second;
+    RC_ASSERT(group[i] == expected);
+  }
+  RC_ASSERT(groups == oracle.size());
 }
 
 }  // namespace

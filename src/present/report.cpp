@@ -7,7 +7,6 @@
 #include <set>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -22,8 +21,8 @@
 #include "precon/learn/model.hpp"
 #include "precon/learn/parameters.hpp"
 #include "precon/present/explain.hpp"
-#include "precon/util/hash.hpp"
 #include "precon/util/error.hpp"
+#include "precon/util/hash.hpp"
 #include "present/describe.hpp"
 #include "util/markup.hpp"
 #include "util/strings.hpp"
@@ -157,8 +156,7 @@ std::vector<std::size_t> argument_starts(const Model& m) {
   if (arguments.empty()) return {};
   const std::size_t n = m.demonstration_count();
   std::vector<std::size_t> starts(n + 1, arguments.size());
-  for (std::size_t i = arguments.size(); i-- > 0;)
-    starts[arguments[i].demonstration] = i;
+  for (std::size_t i = arguments.size(); i-- > 0;) starts[arguments[i].demonstration] = i;
   // A demonstration without arguments starts (and ends) where the next does.
   for (std::size_t d = n; d-- > 0;) starts[d] = std::min(starts[d], starts[d + 1]);
   return starts;
@@ -215,7 +213,8 @@ Repeats repeats_of(const Model& m, std::size_t limit) {
       if (run.parts < 2) continue;
       if (out.count++ >= limit) continue;
       Repeat repeat{d, m.catalogue().behaviors()[run.behavior].id, {}, run.total};
-      for (std::uint32_t s : reader.parts(run)) repeat.parts.push_back(log.symbol(s).amount);
+      for (std::uint32_t s : reader.parts(run))
+        repeat.parts.push_back(log.symbol(s).amount);
       out.first.push_back(std::move(repeat));
     }
   }
@@ -234,24 +233,17 @@ struct Variant {
   std::vector<std::size_t> more;
 };
 
-// A demonstration's steps (event-log symbols: a distinct behavior and
-// amount each) as a key, viewed in the model's log.
-using StepsHash = detail::SymbolsHash;
-using StepsEqual = detail::SymbolsEqual;
-
-// The demonstrations grouped by `index` (a map from a demonstration's key
-// to its variant's number): each variant with its first demonstration, its
-// count and the next few.
-template <typename Index, typename KeyOf>
-std::vector<Variant> grouped(std::size_t demonstrations, Index& index, KeyOf key_of) {
+// The variants of demonstrations numbered by `group` (group_sequences'
+// numbering: in order of first demonstration): each with its first
+// demonstration, its count and the next few.
+std::vector<Variant> variants_of_groups(const std::vector<std::uint32_t>& group) {
   std::vector<Variant> out;
-  for (std::size_t d = 0; d < demonstrations; ++d) {
-    auto [it, added] = index.emplace(key_of(d), out.size());
-    if (added) {
+  for (std::size_t d = 0; d < group.size(); ++d) {
+    if (group[d] == out.size()) {
       out.push_back(Variant{d, 1, {}});
       continue;
     }
-    Variant& v = out[it->second];
+    Variant& v = out[group[d]];
     if (v.count++ < kListedDemonstrations) v.more.push_back(d);
   }
   return out;
@@ -263,17 +255,17 @@ std::vector<Variant> grouped(std::size_t demonstrations, Index& index, KeyOf key
 // log's symbols as they are.
 std::vector<Variant> variants_of(const Model& m, const std::vector<std::size_t>& starts) {
   if (!starts.empty()) {
-    std::map<std::string, std::size_t> index;
-    return grouped(m.demonstration_count(), index, [&](std::size_t d) {
-      return format_steps(raw_steps(m, d, starts));
-    });
+    std::map<std::string, std::uint32_t> index;
+    std::vector<std::uint32_t> group(m.demonstration_count());
+    for (std::size_t d = 0; d < group.size(); ++d) {
+      const auto made = static_cast<std::uint32_t>(index.size());
+      group[d] = index.emplace(format_steps(raw_steps(m, d, starts)), made).first->second;
+    }
+    return variants_of_groups(group);
   }
   const EventLog& log = m.event_log();
-  std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
-      index;
-  index.reserve(log.demonstration_count());
-  return grouped(log.demonstration_count(), index,
-                 [&](std::size_t d) { return log.demonstration(d); });
+  return variants_of_groups(detail::group_sequences(
+      log.demonstration_count(), [&](std::size_t d) { return log.demonstration(d); }));
 }
 
 class ReportWriter {
@@ -395,11 +387,9 @@ class ReportWriter {
       out_ += "<tr class=\"behavior\" data-behavior=\"" + html_escape(spec.id) +
               "\"><td><code>" + html_escape(spec.id) + "</code></td><td>" +
               html_escape(spec.name) + "</td><td>" + join(amounts, ", ") + "</td><td>" +
-              html_escape(spec.unit) + "</td><td>" +
-              std::to_string(with[b]) + " of " +
+              html_escape(spec.unit) + "</td><td>" + std::to_string(with[b]) + " of " +
               std::to_string(m_.demonstration_count()) + "</td><td>" +
-              status(*learned, spec.id) +
-              "</td></tr>\n";
+              status(*learned, spec.id) + "</td></tr>\n";
     }
     out_ += "</tbody>\n</table>\n";
     out_ +=
@@ -517,8 +507,9 @@ class ReportWriter {
         "class=\"count\">×3</span> a variant done in 3 demonstrations</span></p>\n";
     std::vector<Variant> all = variants_of(m_, argument_starts_);
     if (all.size() < m_.demonstration_count()) {
-      out_ += "<p class=\"meta\">" + count_noun(m_.demonstration_count(), "demonstration") +
-              " in " + count_noun(all.size(), "variant") +
+      out_ += "<p class=\"meta\">" +
+              count_noun(m_.demonstration_count(), "demonstration") + " in " +
+              count_noun(all.size(), "variant") +
               " (demonstrations done step for step alike), each shown once with its "
               "first demonstration and how many did it.</p>\n";
     }
@@ -530,8 +521,7 @@ class ReportWriter {
     out_ += "</tbody>\n</table></div>\n";
     if (all.size() > kShownVariants) {
       std::size_t rest = 0;
-      for (std::size_t v = kShownVariants; v < all.size(); ++v)
-        rest += all[v].count;
+      for (std::size_t v = kShownVariants; v < all.size(); ++v) rest += all[v].count;
       out_ += "<p class=\"none\">and " +
               count_noun(all.size() - kShownVariants, "more variant") + " (" +
               count_noun(rest, "demonstration") +
@@ -607,8 +597,9 @@ class ReportWriter {
     out_ += "<h3 id=\"parameters\">Parameters, the world and \"all of them\"</h3>\n";
     const std::vector<std::string> lines = describe_parameters(*parameters_, m_.header());
     if (lines.empty()) {
-      out_ += "<p class=\"none\">none: the demonstrations show nothing of the "
-              "parameters</p>\n";
+      out_ +=
+          "<p class=\"none\">none: the demonstrations show nothing of the "
+          "parameters</p>\n";
       return;
     }
     out_ += "<ul class=\"findings parameters\">\n";
@@ -635,7 +626,8 @@ class ReportWriter {
     out_ += "<pre class=\"explain\">" + html_escape(explained) + "</pre>\n";
     std::string dot = precedence_graph_dot(
         c, m_.header().name.empty() ? "precedence" : m_.header().name, {},
-        parameters_ ? unit_parameter_labels(m_, *parameters_) : std::vector<std::string>{});
+        parameters_ ? unit_parameter_labels(m_, *parameters_)
+                    : std::vector<std::string>{});
     out_ +=
         "<figure class=\"graph\" id=\"precedence\">\n<figcaption>Precedence "
         "<span class=\"sub\">" +
@@ -679,7 +671,8 @@ class ReportWriter {
         "arrow</span> goes back to the root when it occurred earlier in the same "
         "history (Figure 3.4), and what followed continues from the root.</p>\n";
     out_ += "<div class=\"graphs\">\n";
-    const std::vector<std::size_t> sizes = graph_sizes(m_.prefix_index(), m_.units().size());
+    const std::vector<std::size_t> sizes =
+        graph_sizes(m_.prefix_index(), m_.units().size());
     for (UnitId u = 0; u < m_.units().size(); ++u) {
       const Unit& unit = m_.unit(u);
       DotOptions dot_options;
@@ -695,8 +688,9 @@ class ReportWriter {
                   html_escape(unit.id) + ".svg</code> draws it alone.</p>\n";
       } else {
         const std::string dot = graph_dot(m_, build_graph(m_.unit_log(), u), dot_options);
-        drawing = inline_svg(options_.render_svg ? options_.render_svg(dot)
-                                                 : render_dot(dot, "svg", options_.rendering));
+        drawing =
+            inline_svg(options_.render_svg ? options_.render_svg(dot)
+                                           : render_dot(dot, "svg", options_.rendering));
       }
       std::string sub = "in " + std::to_string(unit.demonstrations) + " of " +
                         std::to_string(m_.demonstration_count()) + " demonstrations";
@@ -738,7 +732,8 @@ class ReportWriter {
   [[nodiscard]] SessionState run_of(const std::shared_ptr<const Policy>& policy,
                                     std::vector<HelperEvent> helpers) const {
     if (!parameters_) return execute(model_, policy, options_.seed, std::move(helpers));
-    return execute(Session(model_, policy, options_.seed, parameters_), std::move(helpers));
+    return execute(Session(model_, policy, options_.seed, parameters_),
+                   std::move(helpers));
   }
 
   [[nodiscard]] std::string timeline(const SessionState& state,

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 
 #include "formats/json/json.hpp"
@@ -42,8 +41,9 @@ json behaviors_json(const Model& model) {
     if (!spec.parameters.empty()) {
       json parameters = json::array();
       for (const ParameterSpec& p : spec.parameters) {
-        json parameter = {{"name", p.name},
-                          {"kind", p.kind == ParameterKind::object ? "object" : "number"}};
+        json parameter = {
+            {"name", p.name},
+            {"kind", p.kind == ParameterKind::object ? "object" : "number"}};
         if (p.kind == ParameterKind::object) parameter["category"] = p.category;
         if (!p.unit.empty()) parameter["unit"] = p.unit;
         parameters.push_back(std::move(parameter));
@@ -54,10 +54,6 @@ json behaviors_json(const Model& model) {
   }
   return out;
 }
-
-// A demonstration's steps (event-log symbols) as a key, viewed in the log.
-using StepsHash = detail::SymbolsHash;
-using StepsEqual = detail::SymbolsEqual;
 
 // The demonstrations grouped by their exact sequence of steps: a model of
 // 100,000 demonstrations usually has far fewer variants, and the page shows
@@ -76,16 +72,14 @@ std::vector<Variant> group_variants(const Model& model) {
   }
   std::vector<std::size_t> used_by(catalogue.size(), 0);  // the variant + 1
   std::vector<Variant> variants;
-  std::unordered_map<std::span<const std::uint32_t>, std::size_t, StepsHash, StepsEqual>
-      index;
-  index.reserve(log.demonstration_count());
+  const std::vector<std::uint32_t> group = detail::group_sequences(
+      log.demonstration_count(), [&](std::size_t d) { return log.demonstration(d); });
   for (std::size_t d = 0; d < log.demonstration_count(); ++d) {
-    auto steps = log.demonstration(d);
-    auto [it, added] = index.emplace(steps, variants.size());
-    if (!added) {
-      ++variants[it->second].count;
+    if (group[d] < variants.size()) {
+      ++variants[group[d]].count;
       continue;
     }
+    auto steps = log.demonstration(d);
     Variant v;
     v.count = 1;
     v.first = d + 1;
@@ -115,7 +109,8 @@ json variant_json(const Model& model, const Variant& v) {
   json units = json::array();
   for (std::uint32_t s : v.unit_steps)
     units.push_back(model.unit(model.unit_log().unit_of(s)).id);
-  json out = {{"steps", v.steps}, {"count", v.count}, {"units", units}, {"first", v.first}};
+  json out = {
+      {"steps", v.steps}, {"count", v.count}, {"units", units}, {"first", v.first}};
   // The case ID beside the index, when the log has them (a CSV's, an XES
   // trace's concept:name): what the user's own tools call it.
   if (std::string_view id = model.event_log().case_id(v.first - 1); !id.empty())
@@ -170,8 +165,8 @@ UnitGraphs::UnitGraphs(std::shared_ptr<const Model> model)
 const PreconditionGraph& UnitGraphs::graph(UnitId unit) {
   if (unit >= graphs_.size()) throw InternalError("UnitGraphs: no such unit");
   std::call_once(built_[unit], [&] {
-    graphs_[unit] = std::make_unique<const PreconditionGraph>(
-        build_graph(model_->unit_log(), unit));
+    graphs_[unit] =
+        std::make_unique<const PreconditionGraph>(build_graph(model_->unit_log(), unit));
   });
   return *graphs_[unit];
 }
@@ -196,8 +191,9 @@ TaskViews::TaskViews(const std::shared_ptr<LearnedTask>& task, Mode mode,
     instances_[instance["id"].get<std::string>()] = {
         *unit, instance.value("occurrence", std::size_t{1})};
   }
-  variants_ = std::async(std::launch::async, [model = model_] { return group_variants(*model); })
-                  .share();
+  variants_ = std::async(std::launch::async, [model = model_] {
+                return group_variants(*model);
+              }).share();
   json units = json::array();
   for (const auto& u : m.units()) units.push_back(u.id);
   json reply = {{"ok", true},
@@ -318,7 +314,8 @@ json TaskViews::view(ServeSession& serve) const {
   }
   json states = json::object();
   for (const auto& [id, is_done] : done)
-    states[id] = is_done ? std::string_view("done") : open_node_state(s.outcome, ready[id]);
+    states[id] =
+        is_done ? std::string_view("done") : open_node_state(s.outcome, ready[id]);
   view["precedence_states"] = std::move(states);
   // The demonstrations that agree with what was done so far.
   std::vector<UnitId> so_far = units_so_far(s);
