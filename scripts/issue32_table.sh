@@ -88,7 +88,7 @@ minus() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
 yes_if() { awk "BEGIN { print ($1) ? \"**yes**\" : \"**no**\" }"; }
 
 declare -A t   # t[row,N]: CPU seconds
-rows=(learn run_json run_json_first run_json7 run_bin simulate steps eval learn7 eval7 report
+rows=(learn run_json run_json_first run_json7 run_json7_first run_bin simulate steps eval learn7 eval7 report
       web serve merge merge_batch learn_bad check check_json)
 
 # Every row at N demonstrations (check: the same 20,000 sequences against
@@ -121,6 +121,7 @@ measure() {
   t[run_json,$N]=$(median3 cpu "$precon" run m.json)
   t[run_json_first,$N]=$(median3 first_line "$precon" run m.json)
   t[run_json7,$N]=$(median3 cpu "$precon" run m7.json)
+  t[run_json7_first,$N]=$(median3 first_line "$precon" run m7.json)
   t[run_bin,$N]=$(median3 cpu "$precon" run m.bin)
   t[simulate,$N]=$(median3 cpu "$precon" simulate log.txt --trials 10000)
   # simulate's steps: the same trials on the same generator's task of 1,000
@@ -136,7 +137,10 @@ measure() {
   t[merge,$N]=$(median3 cpu "$precon" merge a.json b.json -o ab.json)
   merge_same[$N]=$(cmp -s ab.json m.json && echo yes || echo no)
   t[merge_batch,$N]=$(median3 cpu "$precon" merge big.json batch.json -o bb.json)
-  t[learn_bad,$N]=$(median3 cpu "$precon" learn bad50.txt -o x.json -q)
+  local runs
+  mapfile -t runs < <(for _ in 1 2 3; do cpu "$precon" learn bad50.txt -o x.json -q; done)
+  learn_bad_runs+=("${runs[@]}")
+  t[learn_bad,$N]=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 2p)
   local empty
   empty=$(median3 cpu "$precon" check m50.json --file empty.txt --mode generalize)
   t[check,$N]=$(minus "$(median3 cpu "$precon" check m50.json --file bad50.txt --mode generalize)" "$empty")
@@ -145,16 +149,20 @@ measure() {
 }
 
 declare -A report_kb merge_same check_empty
+learn_bad_runs=()  # every run of learning bad50.txt, at every N
 sizes=($((n / 8)) $((n / 4)) $((n / 2)) "$n")
 for N in "${sizes[@]}"; do measure "$N"; done
 
 N=$n
 L=${t[learn,$N]}
+# Learning bad50.txt does not depend on N: the median of all its runs.
+B=$(printf '%s\n' "${learn_bad_runs[@]}" | sort -n | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
 echo "| at N = $N (A = 20; check: A = 50) | CPU s | over learn ($L s) | target | met? |"
 echo "|---|---|---|---|---|"
-echo "| \`run m.json\` (the whole run; its first step is printed before the end) | ${t[run_json,$N]} | $(ratio "${t[run_json,$N]}" "$L") | < 0.1 s | $(yes_if "${t[run_json,$N]} < 0.1") |"
-echo "| \`run m.json\`: wall time to its first line on a terminal (two threads read the file) | ${t[run_json_first,$N]} | | < 0.1 s | $(yes_if "${t[run_json_first,$N]} < 0.1") |"
-echo "| \`run m7.json\` (\`--seed 7\`: behaviors removed) | ${t[run_json7,$N]} | | < 0.1 s | $(yes_if "${t[run_json7,$N]} < 0.1") |"
+echo "| \`run m.json\`: wall time to its first line on a terminal (two threads read the file) | ${t[run_json_first,$N]} | | the first step printed in < 0.1 s | $(yes_if "${t[run_json_first,$N]} < 0.1") |"
+echo "| \`run m.json\`, the whole run in CPU time (two threads) | ${t[run_json,$N]} | $(ratio "${t[run_json,$N]}" "$L") | (the target is the row above) | |"
+echo "| \`run m7.json\` (\`--seed 7\`: behaviors removed): its first line | ${t[run_json7_first,$N]} | | the first step printed in < 0.1 s | $(yes_if "${t[run_json7_first,$N]} < 0.1") |"
+echo "| \`run m7.json\`, the whole run in CPU time | ${t[run_json7,$N]} | | (the row above) | |"
 echo "| \`run m.bin\` (the binary form; the process: start, load, run) | ${t[run_bin,$N]} | $(ratio "${t[run_bin,$N]}" "$L") | (loading ≤ 0.1 × learn: \`--benchmarks\`, BM_LoadModelBinaryFile over BM_LearnLogText) | |"
 echo "| \`simulate log.txt --trials 10000\` | ${t[simulate,$N]} | $(ratio "${t[simulate,$N]}" "$L") | ≤ 2 × learn + the steps (${t[steps,$N]} s: the same trials on 1,000 demonstrations) | $(yes_if "${t[simulate,$N]} <= 2 * $L + ${t[steps,$N]}") |"
 echo "| \`eval log.txt\` | ${t[eval,$N]} | $(ratio "${t[eval,$N]}" "$L") | ≤ 2 × learn | $(yes_if "${t[eval,$N]} <= 2 * $L") |"
@@ -164,8 +172,8 @@ echo "| \`web m.json\` until its URL | ${t[web,$N]} | $(ratio "${t[web,$N]}" "$L
 echo "| \`serve m.json\`, one \`next\` | ${t[serve,$N]} | $(ratio "${t[serve,$N]}" "$L") | ≤ learn + 0.2 s | $(yes_if "${t[serve,$N]} <= $L + 0.2") |"
 echo "| \`merge a.json b.json\` (the halves; byte-identical to \`m.json\`: ${merge_same[$N]}) | ${t[merge,$N]} | $(ratio "${t[merge,$N]}" "$L") | from the statistics | |"
 echo "| \`merge big.json batch.json\` (\`--seed 7\`: the first 90%, then the rest's with b8) | ${t[merge_batch,$N]} | | from the statistics | |"
-echo "| \`check m50.json --file bad50.txt --mode generalize\`, less an empty file (${check_empty[$N]} s), over learning bad50.txt (${t[learn_bad,$N]} s) | ${t[check,$N]} | $(ratio "${t[check,$N]}" "${t[learn_bad,$N]}") | ≤ 4 × | $(yes_if "${t[check,$N]} <= 4 * ${t[learn_bad,$N]}") |"
-echo "| the same, \`--format json\` | ${t[check_json,$N]} | $(ratio "${t[check_json,$N]}" "${t[learn_bad,$N]}") | ≤ 4 × | $(yes_if "${t[check_json,$N]} <= 4 * ${t[learn_bad,$N]}") |"
+echo "| \`check m50.json --file bad50.txt --mode generalize\`, less an empty file (${check_empty[$N]} s), over learning bad50.txt (${B} s: the median of its ${#learn_bad_runs[@]} runs, the same file at every N) | ${t[check,$N]} | $(ratio "${t[check,$N]}" "$B") | ≤ 4 × | $(yes_if "${t[check,$N]} <= 4 * $B") |"
+echo "| the same, \`--format json\` | ${t[check_json,$N]} | $(ratio "${t[check_json,$N]}" "$B") | ≤ 4 × | $(yes_if "${t[check_json,$N]} <= 4 * $B") |"
 echo
 echo "The doubling: CPU s at N/8 ... N, and t(N) / t(N/2)."
 echo

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -507,6 +509,33 @@ TEST(JsonReader, ReadsOnePartAgainWithItsPositions) {
   EXPECT_EQ(reader.location().to_string(), "t.json:2:3");
   EXPECT_EQ(reader.next(), JsonToken::end_array);
   EXPECT_EQ(reader.next(), JsonToken::end);
+}
+
+// Text json_plain_text or json_as_is calls writable as it is: nlohmann
+// writes exactly its bytes between quotes; for any other text it writes
+// something else or refuses it (oracle: nlohmann::json's own dump, what
+// check's JSON writer must equal).
+RC_GTEST_PROP(JsonText, WhatIsWrittenAsItIsIsWhatNlohmannWritesUnchanged, ()) {
+  const std::string text = *rc::gen::oneOf(
+      rc::gen::container<std::string>(
+          rc::gen::element<char>('a', ' ', '~', '"', '\\', '\x01', '\x1f', '\x7f', '\xe2',
+                                 '\x86', '\x92', '\xc3', '\xa9', '\xff')),
+      rc::gen::map(
+          rc::gen::container<std::vector<std::string>>(rc::gen::element<std::string>(
+              "b19", " \xe2\x86\x92 ", "caf\xc3\xa9", " ", "\"", "\\", "\n")),
+          [](const std::vector<std::string>& parts) {
+            std::string out;
+            for (const auto& p : parts) out += p;
+            return out;
+          }));
+  std::optional<std::string> dumped;
+  try {
+    dumped = nlohmann::json(text).dump();
+  } catch (const nlohmann::json::exception&) {
+  }
+  const bool unchanged = dumped && *dumped == "\"" + text + "\"";
+  RC_ASSERT(detail::json_as_is(text) == unchanged);
+  if (detail::json_plain_text(text)) RC_ASSERT(unchanged);
 }
 
 }  // namespace

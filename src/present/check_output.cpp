@@ -128,10 +128,11 @@ class JsonWriter : public JsonForms<JsonWriter> {
     write(std::string_view(text.data(), static_cast<std::size_t>(end - text.data())));
   }
   void string(std::string_view value) {
-    // The common text (printable ASCII, no quote or backslash) is copied;
-    // anything else is dumped by nlohmann itself, which escapes it and
-    // rejects invalid UTF-8 as check_json(...).dump(2) does.
-    if (!detail::json_plain_text(value)) {
+    // Text nlohmann writes unchanged (UTF-8 without a control byte, quote
+    // or backslash) is copied; anything else is dumped by nlohmann itself,
+    // which escapes it and rejects invalid UTF-8 as check_json(...).dump(2)
+    // does.
+    if (!detail::json_as_is(value)) {
       write(nlohmann::json(std::string(value)).dump());
       return;
     }
@@ -218,7 +219,7 @@ class JsonValueWriter : public JsonForms<JsonValueWriter> {
   void string(std::string_view value) {
     // Dumped once when it is not plain: text that is not UTF-8 throws here,
     // as it does in the text writer, not later in whoever dumps the value.
-    if (!detail::json_plain_text(value)) (void)nlohmann::json(std::string(value)).dump();
+    if (!detail::json_as_is(value)) (void)nlohmann::json(std::string(value)).dump();
     place(std::string(value));
   }
   [[nodiscard]] nlohmann::json take() { return std::move(root_); }

@@ -76,6 +76,15 @@ bool json_plain_text(std::string_view text) {
   return true;
 }
 
+bool json_as_is(std::string_view text) {
+  if (json_plain_text(text)) return true;
+  for (char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == '"' || byte == '\\') return false;
+  }
+  return valid_utf8(text);
+}
+
 namespace {
 
 // Where the string whose bytes start at `begin` closes (its '"'), when

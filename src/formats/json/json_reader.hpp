@@ -47,6 +47,10 @@ struct JsonPosition {
 // Printable ASCII without '"' or '\\': what a JSON string holds as it is,
 // and what nlohmann::json writes unchanged.
 [[nodiscard]] bool json_plain_text(std::string_view text);
+// The same or UTF-8 beyond ASCII (a "→" of a strict sequence), still
+// without a control byte, '"' or '\\': what nlohmann::json also writes
+// unchanged (it escapes no other byte, and refuses text that is not UTF-8).
+[[nodiscard]] bool json_as_is(std::string_view text);
 
 class JsonReader {
  public:
