@@ -876,33 +876,36 @@ RC_GTEST_PROP(TupleSet, HoldsEachTupleOnceInOrder, ()) {
 // one of them shows, all but one's those another shows (oracle: a set per
 // demonstration).
 RC_GTEST_PROP(TupleSightings, TheFirstFewAndAllButOneAreTheTuplesTheyShow, ()) {
+  using Sightings = detail::TupleSightings<3>;
   const auto demonstrations =
       *rc::gen::container<std::vector<std::vector<std::uint32_t>>>(
-          rc::gen::container<std::vector<std::uint32_t>>(
-              rc::gen::inRange<std::uint32_t>(0, 5)));
-  detail::TupleSightings<2> sightings;
-  std::vector<std::set<std::array<std::uint32_t, 2>>> shown(demonstrations.size());
+          rc::gen::container<std::vector<std::uint32_t>>(rc::gen::oneOf(
+              rc::gen::inRange<std::uint32_t>(0, 5), rc::gen::just(Sightings::kLast))));
+  // Noted by index (words below it), by hash (none), or both (some above).
+  Sightings sightings(*rc::gen::inRange<std::uint32_t>(0, 7));
+  using Tuple = std::array<std::uint32_t, 3>;
+  std::vector<std::set<Tuple>> shown(demonstrations.size());
   for (std::size_t d = 0; d < demonstrations.size(); ++d) {
     const auto& words = demonstrations[d];
-    for (std::size_t i = 0; i + 1 < words.size(); ++i) {
-      sightings.see({words[i], words[i + 1]}, d);
-      shown[d].insert({words[i], words[i + 1]});
+    for (std::size_t i = 0; i + 2 < words.size(); ++i) {
+      sightings.see({words[i], words[i + 1], words[i + 2]}, d);
+      shown[d].insert({words[i], words[i + 1], words[i + 2]});
     }
   }
   sightings.finish();
-  auto flat = [](const std::set<std::array<std::uint32_t, 2>>& tuples) {
+  auto flat = [](const std::set<Tuple>& tuples) {
     std::vector<std::uint32_t> out;
     for (const auto& t : tuples) out.insert(out.end(), t.begin(), t.end());
     return out;
   };
   const std::size_t n = demonstrations.size();
   const std::size_t count = *rc::gen::inRange<std::size_t>(0, n + 2);
-  std::set<std::array<std::uint32_t, 2>> before;
+  std::set<Tuple> before;
   for (std::size_t d = 0; d < std::min(count, n); ++d)
     before.insert(shown[d].begin(), shown[d].end());
   RC_ASSERT(sightings.before(count) == flat(before));
   const std::size_t left_out = *rc::gen::inRange<std::size_t>(0, n + 1);
-  std::set<std::array<std::uint32_t, 2>> others;
+  std::set<Tuple> others;
   for (std::size_t d = 0; d < n; ++d)
     if (d != left_out) others.insert(shown[d].begin(), shown[d].end());
   RC_ASSERT(sightings.without(left_out) == flat(others));

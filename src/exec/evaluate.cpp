@@ -919,7 +919,9 @@ class Blocks {
 
   [[nodiscard]] const detail::TupleSightings<3>& place_sightings() const {
     if (!place_sightings_) {
-      place_sightings_.emplace();
+      // Dense over the instances and the start or end (ChoicePlaces::kNone).
+      static_assert(Constraints::ChoicePlaces::kNone == detail::TupleSightings<3>::kLast);
+      place_sightings_.emplace(static_cast<std::uint32_t>(whole_required_.size()));
       Constraints::for_each_place(
           *whole_instances_, whole_required_, 0, whole_instances_->size(),
           [&](std::size_t d, std::uint32_t i, std::uint32_t before, std::uint32_t after) {

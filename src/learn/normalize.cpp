@@ -731,8 +731,12 @@ ChoiceEvidence choice_evidence(const EventLog& log, const std::vector<char>& cou
   return out;
 }
 
-ChoiceSightings::ChoiceSightings(const EventLog& log,
-                                 const std::vector<char>& candidates) {
+// Dense over the behaviors (and the end, ChoiceEvidence::kEnd): the places
+// of a few dozen behaviors' runs are noted by index.
+ChoiceSightings::ChoiceSightings(const EventLog& log, const std::vector<char>& candidates)
+    : repeated_(static_cast<std::uint32_t>(candidates.size())),
+      places_(static_cast<std::uint32_t>(candidates.size())),
+      together_(static_cast<std::uint32_t>(candidates.size())) {
   scan_choices(log, candidates, candidates, *this);
   repeated_.finish();
   places_.finish();

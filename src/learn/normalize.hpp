@@ -83,6 +83,7 @@ class ChoiceSightings {
   void pair(const std::array<std::uint32_t, 2>& t, std::size_t d) { together_.see(t, d); }
 
  private:
+  static_assert(ChoiceEvidence::kEnd == detail::TupleSightings<3>::kLast);
   detail::TupleSightings<1> repeated_;
   detail::TupleSightings<3> places_;
   detail::TupleSightings<2> together_;

@@ -127,23 +127,65 @@ struct Sighting {
 template <std::size_t K>
 class TupleSightings {
  public:
-  void see(const std::array<std::uint32_t, K>& tuple, std::size_t d) {
-    auto [seen, added] = map_.insert(tuple);
-    const auto demo = static_cast<std::uint32_t>(d);
-    if (added) {
-      seen.first = demo;
-    } else if (seen.second == Sighting::kNone && seen.first != demo) {
-      seen.second = demo;
+  static constexpr std::uint32_t kLast = 0xffffffffU;  // an end marker: the largest word
+  static constexpr std::size_t kDenseSlots = std::size_t{1} << 16;
+
+  // With `dense_below`, tuples of words below it (or kLast) are noted in a
+  // table indexed by the tuple when it has at most kDenseSlots slots: the
+  // places of a behavior's runs among a few dozen behaviors cost an index,
+  // not a hash and a probe. Any other tuple goes to the hash table.
+  explicit TupleSightings(std::uint32_t dense_below = 0) {
+    std::size_t slots = 1;
+    for (std::size_t k = 0; k < K && dense_below > 0; ++k) {
+      slots *= std::size_t{dense_below} + 1;
+      if (slots > kDenseSlots) return;
     }
+    if (dense_below == 0) return;
+    radix_ = std::size_t{dense_below} + 1;
+    dense_.assign(slots, Sighting{});
+  }
+
+  void see(const std::array<std::uint32_t, K>& tuple, std::size_t d) {
+    if (!dense_.empty()) {
+      std::size_t at = 0;
+      bool fits = true;
+      for (std::uint32_t word : tuple) {
+        const std::size_t digit = word == kLast ? radix_ - 1 : word;
+        fits = fits && (word == kLast || digit + 1 < radix_);
+        at = at * radix_ + digit;
+      }
+      if (fits) {
+        sight(dense_[at], d);
+        return;
+      }
+    }
+    sight(map_.insert(tuple).first, d);
   }
 
   // Done seeing: the tuples in order.
   void finish() {
-    for (const auto& [tuple, where] : map_.sorted_entries()) {
+    std::vector<std::pair<std::array<std::uint32_t, K>, Sighting>> dense;
+    for (std::size_t at = 0; at < dense_.size(); ++at) {
+      if (dense_[at].first == Sighting::kNone) continue;
+      std::array<std::uint32_t, K> tuple{};
+      for (std::size_t k = K, rest = at; k-- > 0; rest /= radix_) {
+        const std::size_t digit = rest % radix_;
+        tuple[k] = digit + 1 == radix_ ? kLast : static_cast<std::uint32_t>(digit);
+      }
+      dense.emplace_back(tuple, dense_[at]);
+    }
+    const auto hashed = map_.sorted_entries();
+    auto x = dense.begin();
+    auto y = hashed.begin();
+    while (x != dense.end() || y != hashed.end()) {
+      const bool from_dense =
+          y == hashed.end() || (x != dense.end() && x->first < y->first);
+      const auto& [tuple, where] = from_dense ? *x++ : *y++;
       tuples_.insert(tuples_.end(), tuple.begin(), tuple.end());
       seen_.push_back(where);
     }
     map_ = {};
+    dense_ = {};
   }
 
   // The tuples demonstrations [0, count) show, a flat list in order.
@@ -157,6 +199,15 @@ class TupleSightings {
   }
 
  private:
+  static void sight(Sighting& seen, std::size_t d) {
+    const auto demo = static_cast<std::uint32_t>(d);
+    if (seen.first == Sighting::kNone) {
+      seen.first = demo;
+    } else if (seen.second == Sighting::kNone && seen.first != demo) {
+      seen.second = demo;
+    }
+  }
+
   template <class Keep>
   [[nodiscard]] std::vector<std::uint32_t> where(const Keep& keep) const {
     std::vector<std::uint32_t> out;
@@ -168,6 +219,8 @@ class TupleSightings {
     return out;
   }
 
+  std::size_t radix_ = 0;
+  std::vector<Sighting> dense_;  // by the tuple's digits, when it is small
   TupleMap<K, Sighting> map_;
   std::vector<std::uint32_t> tuples_;
   std::vector<Sighting> seen_;
