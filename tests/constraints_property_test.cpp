@@ -748,6 +748,18 @@ RC_GTEST_PROP(ConstraintModel, AnInstanceLogViewShowsItsDemonstrations, ()) {
   }
 }
 
+// The generator's logs of 2 to `most` demonstrations, with optional steps.
+rc::Gen<std::string> generated_logs(std::size_t most) {
+  return rc::gen::exec([most] {
+    GenerateOptions options;
+    options.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
+    options.demonstrations = *rc::gen::inRange<std::size_t>(2, most);
+    options.optional_percent = *rc::gen::inRange<std::size_t>(20, 90);
+    options.seed = *rc::gen::arbitrary<std::uint64_t>();
+    return generated_text(TaskGenerator(options));
+  });
+}
+
 // Eval's folds give the choices' places of their blocks (each found with
 // the instances the whole model requires) instead of a pass over their
 // steps: any split of the demonstrations into blocks learns, from the union
@@ -771,14 +783,7 @@ RC_GTEST_PROP(ConstraintModel, ChoicePlacesOfBlocksLearnWhatTheirStepsDo, ()) {
   const std::string text = *rc::gen::oneOf(
       chosen,
       test::random_demonstrations({.behaviors = 6, .demonstrations = 14, .length = 7}),
-      rc::gen::exec([] {
-        GenerateOptions options;
-        options.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
-        options.demonstrations = *rc::gen::inRange<std::size_t>(2, 60);
-        options.optional_percent = *rc::gen::inRange<std::size_t>(20, 90);
-        options.seed = *rc::gen::arbitrary<std::uint64_t>();
-        return generated_text(TaskGenerator(options));
-      }));
+      generated_logs(60));
   const Model model = Model::learn(parse_task_text(text, "log.txt"));
   const ConstraintStatistics counts = Constraints::count(model);
   const Constraints plain = Constraints::learn(model, counts);
@@ -928,14 +933,7 @@ EventLog demonstrations_of(const EventLog& log, const std::vector<std::size_t>& 
 RC_GTEST_PROP(ChoiceSightings, AreTheEvidenceOfTheFirstFewAndOfAllButOne, ()) {
   const std::string text = *rc::gen::oneOf(
       test::random_demonstrations({.behaviors = 6, .demonstrations = 14, .length = 7}),
-      rc::gen::exec([] {
-        GenerateOptions options;
-        options.behaviors = *rc::gen::inRange<std::size_t>(2, 9);
-        options.demonstrations = *rc::gen::inRange<std::size_t>(2, 40);
-        options.optional_percent = *rc::gen::inRange<std::size_t>(20, 90);
-        options.seed = *rc::gen::arbitrary<std::uint64_t>();
-        return generated_text(TaskGenerator(options));
-      }));
+      generated_logs(40));
   const Model model = Model::learn(parse_task_text(text, "log.txt"));
   const EventLog& log = model.event_log();
   const std::size_t n = log.demonstration_count();

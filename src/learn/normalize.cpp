@@ -743,20 +743,21 @@ ChoiceSightings::ChoiceSightings(const EventLog& log, const std::vector<char>& c
   together_.finish();
 }
 
-ChoiceEvidence ChoiceSightings::first(std::size_t count) const {
+template <class Read>
+ChoiceEvidence ChoiceSightings::read(const Read& read) const {
   ChoiceEvidence out;
-  out.repeated = repeated_.before(count);
-  out.places = places_.before(count);
-  out.together = together_.before(count);
+  out.repeated = read(repeated_);
+  out.places = read(places_);
+  out.together = read(together_);
   return out;
 }
 
+ChoiceEvidence ChoiceSightings::first(std::size_t count) const {
+  return read([count](const auto& sightings) { return sightings.before(count); });
+}
+
 ChoiceEvidence ChoiceSightings::without(std::size_t d) const {
-  ChoiceEvidence out;
-  out.repeated = repeated_.without(d);
-  out.places = places_.without(d);
-  out.together = together_.without(d);
-  return out;
+  return read([d](const auto& sightings) { return sightings.without(d); });
 }
 
 std::vector<Removal> removals_of(std::span<const std::size_t> containing,

@@ -83,6 +83,10 @@ class ChoiceSightings {
   void pair(const std::array<std::uint32_t, 2>& t, std::size_t d) { together_.see(t, d); }
 
  private:
+  // Each part's tuples as `read` reads them off its sightings.
+  template <class Read>
+  [[nodiscard]] ChoiceEvidence read(const Read& read) const;
+
   static_assert(ChoiceEvidence::kEnd == detail::TupleSightings<3>::kLast);
   detail::TupleSightings<1> repeated_;
   detail::TupleSightings<3> places_;
