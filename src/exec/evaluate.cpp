@@ -738,14 +738,16 @@ class Blocks {
     return detail::statistics_of_union(units_.size(), parts);
   }
 
-  // Block b as a part of a union that starts at demonstration `first`.
+  // Block b as a part of a union that starts at demonstration `first`,
+  // with its counts at that demonstration's positions (no model).
   [[nodiscard]] detail::StatisticsPart block_part(std::size_t b, std::size_t start,
                                                   std::size_t first) const {
     return {nullptr, same_units_, statistics_[b], start, at_positions(b, first)};
   }
 
-  // A sum of blocks as the first part of a union (its model is never read:
-  // the first part's positions are the union's).
+  // A sum of blocks as the first part of a union (no model: the first
+  // part's positions are the union's, and no part is counted again from a
+  // unit log: each gives its counts at the first positions).
   [[nodiscard]] detail::StatisticsPart sum_part(ConstraintStatistics sum) const {
     return {nullptr, same_units_, std::move(sum), 0, {}};
   }
