@@ -233,13 +233,11 @@ Constraints::ChoicePlaces Constraints::places_of(const InstanceLog& demonstratio
                                                  std::vector<char> required,
                                                  std::size_t first, std::size_t last) {
   detail::TupleSet<3> seen;
-  std::vector<std::uint32_t> waiting;
-  for (std::size_t d = first; d < last; ++d) {
-    places_in(demonstrations[d], required, waiting,
-              [&](std::uint32_t i, std::uint32_t before, std::uint32_t after) {
-                seen.insert({i, before, after});
-              });
-  }
+  for_each_place(
+      demonstrations, required, first, last,
+      [&](std::size_t, std::uint32_t i, std::uint32_t before, std::uint32_t after) {
+        seen.insert({i, before, after});
+      });
   ChoicePlaces out;
   out.required = std::move(required);
   out.places = seen.flat();
