@@ -628,10 +628,10 @@ class Blocks {
   [[nodiscard]] ChoiceEvidence choices_of(const std::vector<std::size_t>& chosen,
                                           const Catalogue& catalogue) const {
     if (!same_behaviors(catalogue, model_.catalogue())) return {};
-    const std::size_t missing = first_missing(chosen);
-    if (missing == chosen.size()) return sightings().first(cuts_[chosen.size()]);
-    if (chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1)
-      return sightings().without(cuts_[missing]);
+    if (const auto subset = subset_of(chosen)) {
+      if (const auto left_out = subset->left_out()) return sightings().without(*left_out);
+      return sightings().first(cuts_[chosen.size()]);
+    }
     if (!block_choices_read_) {
       for (std::size_t b = 0; b < shards_.size(); ++b)
         relevance_[b].choices = shard_choices(shards_[b], relevance_[b].containing);
@@ -904,11 +904,11 @@ class Blocks {
   // fold that asks), then their union.
   [[nodiscard]] Constraints::ChoicePlaces places_of(
       const std::vector<std::size_t>& chosen) const {
-    const std::size_t missing = first_missing(chosen);
-    if (missing == chosen.size())
+    if (const auto subset = subset_of(chosen)) {
+      if (const auto left_out = subset->left_out())
+        return {whole_required_, place_sightings().without(*left_out)};
       return {whole_required_, place_sightings().before(cuts_[chosen.size()])};
-    if (chosen.size() + 1 == shards_.size() && cuts_[missing + 1] - cuts_[missing] == 1)
-      return {whole_required_, place_sightings().without(cuts_[missing])};
+    }
     if (block_places_.empty()) {
       for (std::size_t b = 0; b < shards_.size(); ++b)
         block_places_.push_back(Constraints::places_of(*whole_instances_, whole_required_,
