@@ -608,7 +608,8 @@ void BM_CheckImitate(benchmark::State& state) {
 // another log of the same task (the generator's demonstrations after the
 // model's N, which it never saw), each distinct step located once as the
 // command's parser locates it, and each report written as its JSON into a
-// reused buffer (what --format json adds): events/s. Mode 0 imitate, 1
+// reused buffer (what --format json adds) and given back to the checker:
+// events/s. Mode 0 imitate, 1
 // generalize (the constraint model learned before the timing).
 void BM_CheckFile(benchmark::State& state) {
   use_memory(Memory::reused);
@@ -648,6 +649,7 @@ void BM_CheckFile(benchmark::State& state) {
       out.clear();
       precon::append_check_json(out, report, i + 1, 1);
       benchmark::DoNotOptimize(out.data());
+      checker.recycle(std::move(report));
     }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * per_pass));

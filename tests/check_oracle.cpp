@@ -5,6 +5,7 @@
 #include "tests/check_oracle.hpp"
 
 #include <algorithm>
+#include <regex>
 #include <sstream>
 #include <tuple>
 
@@ -129,24 +130,38 @@ void report_broken(const Sequence& s, CheckFindings& f, ConstraintKind kind,
   f.broken.push_back(OracleBroken{kind, std::move(constraint), step, strength});
 }
 
-// x before y, required: broken at y's step when x (required) was not done
-// before y, or at x's step when x (optional) arrives after y.
+// x before y: where the sequence breaks it, if it does: at y's step when x
+// (required) was not done before y, or at x's step when x (optional) arrives
+// after y.
+std::optional<std::size_t> order_broken_at(const Sequence& s, const Precedence& p) {
+  const Occurrence* y = s.done(p.after);
+  if (y == nullptr) return std::nullopt;
+  const Occurrence* x = s.done(p.before);
+  bool late = x == nullptr || x->first > y->first;
+  if (!late) return std::nullopt;
+  if (s.c.instance(p.before).required) return s.step_of(*y);
+  if (x != nullptr) return s.step_of(*x);
+  return std::nullopt;
+}
+
+std::string order_text(const Sequence& s, const Precedence& p) {
+  return s.c.instance(p.before).id + " before " + s.c.instance(p.after).id;
+}
+
+// A required order broken (where order_broken_at says).
 void check_precedence(const Sequence& s, CheckFindings& f) {
   for (const Precedence& p : s.c.precedence()) {
-    const Occurrence* y = s.done(p.after);
-    if (y == nullptr) continue;
-    const Occurrence* x = s.done(p.before);
-    bool late = x == nullptr || x->first > y->first;
-    if (!late) continue;
-    std::optional<std::size_t> step;
-    if (s.c.instance(p.before).required)
-      step = s.step_of(*y);
-    else if (x != nullptr)
-      step = s.step_of(*x);
-    if (!step) continue;
-    report_broken(s, f, ConstraintKind::precedence,
-                  s.c.instance(p.before).id + " before " + s.c.instance(p.after).id,
-                  *step, p.strength);
+    if (auto step = order_broken_at(s, p))
+      report_broken(s, f, ConstraintKind::precedence, order_text(s, p), *step,
+                    p.strength);
+  }
+}
+
+// A habit (an order below the confidence) breaks as an order does, once:
+// a note at that step.
+void check_habits(const Sequence& s, CheckFindings& f) {
+  for (const Precedence& h : s.c.habitual()) {
+    if (auto step = order_broken_at(s, h)) f.habits.emplace_back(order_text(s, h), *step);
   }
 }
 
@@ -289,6 +304,7 @@ CheckFindings generalize(const Model& model, const Constraints& c,
   f.mode = Mode::generalize;
   f.steps = steps.size();
   check_precedence(s, f);
+  check_habits(s, f);
   check_fixed_positions(s, f);
   check_strict_sequences(s, f);
   check_extra(s, f);
@@ -377,6 +393,7 @@ void CheckFindings::normalize() {
             });
   std::sort(missing.begin(), missing.end());
   std::sort(extra.begin(), extra.end());
+  std::sort(habits.begin(), habits.end());
   std::sort(amounts.begin(), amounts.end(),
             [](const OracleAmount& a, const OracleAmount& b) {
               return std::tie(a.step, a.instance, a.behavior) <
@@ -404,6 +421,14 @@ CheckFindings findings_of(const CheckReport& r) {
       f.broken.push_back(OracleBroken{b.kind, b.constraint, b.step, b.strength});
     f.missing = g->missing;
     f.extra = g->extra;
+    // "step N: breaks X before Y, a habit, not a mistake: why"
+    static const std::regex habit(
+        "^step ([0-9]+): breaks (.+?), a habit, not a mistake: ");
+    for (const std::string& note : r.notes) {
+      std::smatch m;
+      if (std::regex_search(note, m, habit))
+        f.habits.emplace_back(m[2].str(), std::stoul(m[1].str()));
+    }
     for (const auto& a : g->amounts)
       f.amounts.push_back(
           OracleAmount{a.instance, a.behavior, a.target, a.actual, a.step, a.pending});
@@ -428,6 +453,7 @@ std::string describe(const CheckFindings& f) {
         << " (" << b.strength << ")";
   for (const auto& m : f.missing) out << "\n  missing " << m;
   for (const auto& e : f.extra) out << "\n  extra " << e.first << " at " << e.second;
+  for (const auto& h : f.habits) out << "\n  habit " << h.first << " at " << h.second;
   for (const auto& a : f.amounts)
     out << "\n  amount " << a.instance << " " << a.behavior << " " << a.target.to_string()
         << " -> " << a.actual.to_string() << " at " << a.step

@@ -6,7 +6,9 @@
 //
 // It gives what a check finds, in its own plain structs; findings_of() reads
 // the same out of a CheckReport (the one place that knows the report's
-// shape). The wording of messages and notes is not part of the findings.
+// shape). The wording of messages and notes is not part of the findings,
+// but for the habit a note says is broken (its documented form, "step 1:
+// breaks Sa before E, a habit, not a mistake: ...").
 #pragma once
 
 #include <cstddef>
@@ -53,6 +55,8 @@ struct CheckFindings {
   std::vector<std::string> missing;
   std::vector<std::pair<std::string, std::size_t>> extra;
   std::vector<OracleAmount> amounts;
+  // The habits broken ("Sa before E", at its step): notes, not mistakes.
+  std::vector<std::pair<std::string, std::size_t>> habits;
   // imitate
   std::size_t followed = 0;
   std::size_t demonstrations = 0;

@@ -103,8 +103,11 @@ void assert_finds(const CheckReport& report, const test::CheckFindings& expected
 }
 
 // One Checker for all the sequences and one per sequence give the same
-// reports, and each finds what the oracle finds, in both modes, at the
-// default confidence and with every candidate order required.
+// reports, and each finds what the oracle finds (the habits it breaks too),
+// in both modes, at the default confidence and with every candidate order
+// required. The one Checker is given back some of its reports to write the
+// next into (Checker::recycle, what check --file does): the reports are
+// the same.
 RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsSpecified, ()) {
   auto model = learn(*stream_demonstrations());
   std::vector<std::vector<Step>> sequences = sequences_for(*model);
@@ -116,6 +119,7 @@ RC_GTEST_PROP(CheckStream, ACheckerChecksEachSequenceAsAloneAndAsSpecified, ()) 
         CheckReport streamed = checker.check(steps);
         assert_same(streamed, check(model, *c, steps, mode));
         assert_finds(streamed, test::oracle_check(model, *c, steps, mode));
+        if (*rc::gen::inRange(0, 4) != 0) checker.recycle(std::move(streamed));
       }
     }
   }

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <initializer_list>
 #include <string_view>
 #include <unordered_map>
-#include <unordered_set>
+#include <utility>
 
 #include "exec/pair_marks.hpp"
 #include "learn/normalize.hpp"
@@ -101,7 +102,8 @@ class Checker::Generalize {
         c_(c),
         instances_(c.instances().size()),
         words_(words_for(instances_)),
-        habits_(instances_),
+        habits_before_(instances_),
+        habits_after_(instances_),
         habit_follow_(instances_ * words_, 0),
         habit_precede_(instances_ * words_, 0),
         must_follow_(instances_ * words_, 0),
@@ -110,13 +112,21 @@ class Checker::Generalize {
         fixed_of_(instances_),
         fixed_strength_(c.fixed_strength()),
         sequence_strength_(model.units().size()),
+        chains_(model.units().size()),
+        habit_notes_(c.habitual().size()),
         done_(words_, 0),
         started_(instances_, 0),
         reported_orders_(instances_),
-        reported_habits_(instances_) {
-    for (const auto& h : c.habitual()) {
-      habits_[h.before].push_back(h);
-      habits_[h.after].push_back(h);
+        reported_habits_(instances_),
+        reported_sequences_(model.units().size()),
+        reported_fixed_(c.fixed_positions().size()) {
+    for (std::size_t i = 0; i < c.habitual().size(); ++i) {
+      const Precedence& h = c.habitual()[i];
+      habits_before_[h.after].emplace_back(h.before, i);
+      habits_after_[h.before].emplace_back(h.after, i);
+    }
+    for (auto* table : {&habits_before_, &habits_after_}) {
+      for (auto& of : *table) std::sort(of.begin(), of.end());
     }
     for (UnitId u = 0; u < model_.units().size(); ++u) {
       const Unit& unit = model_.unit(u);
@@ -165,9 +175,17 @@ class Checker::Generalize {
     }
     const auto& fixed = c.fixed_positions();
     for (std::size_t f = 0; f < fixed.size(); ++f) {
-      if (!fixed_of_[fixed[f].instance]) fixed_of_[fixed[f].instance] = fixed[f].position;
+      if (!fixed_of_[fixed[f].instance]) fixed_of_[fixed[f].instance] = f;
       if (fixed[f].position >= fixed_at_.size()) fixed_at_.resize(fixed[f].position + 1);
       fixed_at_[fixed[f].position].push_back(f);
+    }
+    // A rule is its instance and position: reported once however many
+    // entries say it.
+    std::unordered_map<std::uint64_t, std::size_t> first_of_rule;
+    for (std::size_t f = 0; f < fixed.size(); ++f) {
+      const std::uint64_t rule =
+          std::uint64_t{fixed[f].instance} * (fixed_at_.size() + 1) + fixed[f].position;
+      fixed_rule_.push_back(first_of_rule.emplace(rule, f).first->second);
     }
   }
 
@@ -198,10 +216,13 @@ class Checker::Generalize {
   CheckReport run(std::span<const LocatedStep> steps) {
     report_ = CheckReport{};
     report_.findings = GeneralizeFindings{};
+    report_.notes = std::move(notes_room_);
+    report_.generalize().broken = std::move(broken_room_);
     report_.steps = steps.size();
-    reported_.clear();
     reported_orders_.clear();
     reported_habits_.clear();
+    reported_sequences_.clear();
+    reported_fixed_.clear();
     steps_ = steps;
     aggregate(steps);
     group();
@@ -292,18 +313,6 @@ class Checker::Generalize {
     return !quantified_member_.empty() && quantified_member_[member_at_[u] + member] != 0;
   }
 
-  // Whether doing `id` now leaves out one of its `follow` (not done yet) or
-  // comes after one of its `precede` (done already).
-  bool breaks_any(const std::vector<Word>& follow, const std::vector<Word>& precede,
-                  InstanceId id) const {
-    for (std::size_t w = 0; w < words_; ++w) {
-      if (((follow[id * words_ + w] & ~done_[w]) |
-           (precede[id * words_ + w] & done_[w])) != 0)
-        return true;
-    }
-    return false;
-  }
-
   // Two located steps have the same behavior when they have the same place:
   // a place holds one behavior (the unit's member there).
   static bool same_place(const MemberRef& a, const MemberRef& b) {
@@ -317,10 +326,17 @@ class Checker::Generalize {
       const std::optional<MemberRef>& where = steps[s].where;
       if (!where) {
         if (const Removal* r = model_.removal(step.behavior)) {
-          report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
-                                  " was removed as irrelevant (in " +
-                                  std::to_string(r->demonstrations) + " of " +
-                                  std::to_string(r->of) + " demonstrations); ignored");
+          std::string note = fresh(step.behavior.size() + 100);
+          note += "step ";
+          append_decimal(note, s + 1);
+          note += ": ";
+          note += step.behavior;
+          note += " was removed as irrelevant (in ";
+          append_decimal(note, r->demonstrations);
+          note += " of ";
+          append_decimal(note, r->of);
+          note += " demonstrations); ignored";
+          report_.notes.push_back(std::move(note));
         } else {
           report_.generalize().extra.emplace_back(step.behavior, s + 1);
           report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
@@ -337,10 +353,26 @@ class Checker::Generalize {
     }
   }
 
-  std::string chain(UnitId u) const {
-    std::string out;
-    for (const auto& m : model_.unit(u).members) out += (out.empty() ? "" : " → ") + m;
+  // "B → E → V": unit u's strict sequence, made once per unit and checker.
+  const std::string& chain(UnitId u) {
+    std::string& out = chains_[u];
+    if (out.empty()) {
+      for (const auto& m : model_.unit(u).members) {
+        if (!out.empty()) out += " → ";
+        out += m;
+      }
+    }
     return out;
+  }
+
+  // Unit u's strict sequence broken at `step`: once per sequence checked,
+  // told apart before its text is made (a sequence that breaks it breaks it
+  // at many occurrences).
+  void broke_sequence(UnitId u, std::size_t step,
+                      std::initializer_list<std::string_view> message) {
+    if (!reported_sequences_.mark(u)) return;
+    record(ConstraintKind::strict_sequence, joined({chain(u)}), step, joined(message),
+           sequence_strength(u));
   }
 
   // Starts an occurrence with its first member `a`, the i-th aggregated step.
@@ -361,10 +393,9 @@ class Checker::Generalize {
       const Unit& unit = *units_[a.ref.unit];
       if (a.ref.member != 0) {
         // A later member without its start: outside its strict sequence.
-        broke(ConstraintKind::strict_sequence, chain(a.ref.unit), a.step,
-              *a.behavior + " is only ever done right after " +
-                  unit.members[a.ref.member - 1],
-              sequence_strength(a.ref.unit));
+        broke_sequence(a.ref.unit, a.step,
+                       {*a.behavior, " is only ever done right after ",
+                        unit.members[a.ref.member - 1]});
         occurrences_.push_back(start(a, i, true));
         ++i;
         continue;
@@ -379,10 +410,9 @@ class Checker::Generalize {
         ++j;
       }
       if (o.length < unit.members.size() && j < agg.size()) {
-        broke(ConstraintKind::strict_sequence, chain(a.ref.unit), agg[j].step,
-              *agg[j].behavior + " where " + unit.members[o.length] + " always follows " +
-                  unit.members[o.length - 1],
-              sequence_strength(a.ref.unit));
+        broke_sequence(a.ref.unit, agg[j].step,
+                       {*agg[j].behavior, " where ", unit.members[o.length],
+                        " always follows ", unit.members[o.length - 1]});
       }
       occurrences_.push_back(o);
       i = j;
@@ -439,15 +469,14 @@ class Checker::Generalize {
     for (std::size_t index : covered_) {
       const FixedPosition& f = c_.fixed_positions()[index];
       if (done(f.instance) || f.instance == self) continue;
-      const std::string rule =
-          c_.instance(f.instance).id + " always " + ordinal(f.position);
+      if (!reported_fixed_.mark(fixed_rule_[index])) continue;
       // In places only, as the rule counts (with why they are not the step
       // numbers, when they are not).
       const std::string& fixed = c_.instance(f.instance).id;
-      broke(ConstraintKind::fixed_position, rule, step,
-            what + " is " + places(position, length) + " here" + counting(position) +
-                ", taking " + fixed + "'s place before " + fixed + " was done",
-            fixed_strength_);
+      record(ConstraintKind::fixed_position, fixed_rule(index), step,
+             what + " is " + places(position, length) + " here" + counting(position) +
+                 ", taking " + fixed + "'s place before " + fixed + " was done",
+             fixed_strength_);
     }
   }
 
@@ -477,7 +506,7 @@ class Checker::Generalize {
       Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
       for (; bits != 0; bits &= bits - 1) {
         auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        // Each order once (what broke() does for the other kinds), told apart
+        // Each order once (as the other kinds are, by their marks), told apart
         // before its text is made: a sequence that breaks many orders breaks
         // each many times.
         const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
@@ -504,12 +533,12 @@ class Checker::Generalize {
         }
       }
     }
-    if (auto p = fixed_of_[*id]; p && *p != o.position) {
-      broke(ConstraintKind::fixed_position,
-            c_.instance(*id).id + " always " + ordinal(*p), o.step,
-            c_.instance(*id).id + " is " + ordinal(o.position) + " here" +
-                counting(o.position),
-            fixed_strength_);
+    if (auto f = fixed_of_[*id]; f && c_.fixed_positions()[*f].position != o.position &&
+                                 reported_fixed_.mark(fixed_rule_[*f])) {
+      record(ConstraintKind::fixed_position, fixed_rule(*f), o.step,
+             c_.instance(*id).id + " is " + ordinal(o.position) + " here" +
+                 counting(o.position),
+             fixed_strength_);
     }
     cover(o, id, c_.instance(*id).id);
     set_bit(done_.data(), *id);
@@ -537,13 +566,15 @@ class Checker::Generalize {
       if (seen && !pending) {
         // One string, appended to: a report of a long log has many such
         // notes ("usually 2" made once per instance).
-        std::string& note = report_.notes.emplace_back("step ");
-        note += std::to_string(step);
+        std::string note = fresh(unit.members[m].size() + usual_[id][m].size() + 48);
+        note += "step ";
+        append_decimal(note, step);
         note += ": ";
         note += unit.members[m];
         note += ": ";
         note += format_quantity(actual, *measures_[o.unit][m]);
         note += usual_[id][m];
+        report_.notes.push_back(std::move(note));
         continue;
       }
       if (less(instance.highest[m], actual)) step = step_over(piece, instance.highest[m]);
@@ -569,25 +600,101 @@ class Checker::Generalize {
   }
 
   // A habitual order the step does not keep: a note, not a mistake, at the
-  // first step that breaks it.
+  // first step that breaks it. The habits it breaks are those of the
+  // instances its masks pick (a required x of "x before it" not done yet,
+  // a done x of "it before x"), noted in the order of c_.habitual().
   void note_habits(InstanceId id, std::size_t step) {
-    if (!breaks_any(habit_follow_, habit_precede_, id)) return;
-    for (const Precedence& h : habits_[id]) {
-      bool broken =
-          (h.after == id && !done(h.before) && c_.instance(h.before).required &&
-           !counted_by_world(h.before)) ||
-          (h.before == id && done(h.after));
+    broken_habits_.clear();
+    const Word* follow = &habit_follow_[id * words_];
+    const Word* precede = &habit_precede_[id * words_];
+    for (std::size_t w = 0; w < words_; ++w) {
+      for (Word bits = follow[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
+        const auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        broken_habits_.push_back(first_habit(habits_before_[id], x));
+      }
+      for (Word bits = precede[w] & done_[w]; bits != 0; bits &= bits - 1) {
+        const auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
+        broken_habits_.push_back(first_habit(habits_after_[id], x));
+      }
+    }
+    if (broken_habits_.size() > 1)
+      std::sort(broken_habits_.begin(), broken_habits_.end());
+    for (std::size_t habit : broken_habits_) {
+      const Precedence& h = c_.habitual()[habit];
       // Once per habit, like a broken constraint: its two ends may each
       // break it (the later one done first, then the earlier one after it).
-      if (!broken ||
-          !reported_habits_.mark(std::uint64_t{h.before} * instances_ + h.after))
+      if (!reported_habits_.mark(std::uint64_t{h.before} * instances_ + h.after))
         continue;
       // Why a habit kept every time is still weak, in the teacher's terms.
-      std::string& note = report_.notes.emplace_back("step ");
-      note += std::to_string(step);
-      note += ": ";
-      note += habit_note(h);
+      step_note(step, habit_note(habit));
     }
+  }
+
+  // The first habit (by index) with `other` in `of`, sorted (other, index):
+  // one the masks say there is.
+  static std::size_t first_habit(
+      const std::vector<std::pair<std::size_t, std::size_t>>& of, std::size_t other) {
+    return std::lower_bound(of.begin(), of.end(),
+                            std::pair<std::size_t, std::size_t>{other, 0})
+        ->second;
+  }
+
+  // "step N: TEXT" as a note, in a string of its size (a report of a long
+  // log has hundreds of thousands of them).
+  void step_note(std::size_t step, std::string_view text) {
+    char digits[20];  // any 64-bit count
+    const auto length = static_cast<std::size_t>(
+        std::to_chars(digits, digits + sizeof digits, step).ptr - digits);
+    std::string note = fresh(7 + length + text.size());
+    note.append("step ", 5).append(digits, length).append(": ", 2).append(text);
+    report_.notes.push_back(std::move(note));
+  }
+
+  // A string for a text of the report about `size` bytes long, its room
+  // made: a recycled report's (cleared), else a new one. A check of many
+  // sequences writes some fifty texts for each, and a malloc and a free
+  // each was a fifth of its cost.
+  std::string fresh(std::size_t size) {
+    std::vector<std::string>& pool = size <= kSmallText ? spare_small_ : spare_large_;
+    std::string out;
+    if (!pool.empty()) {
+      out = std::move(pool.back());
+      pool.pop_back();
+      out.clear();
+    }
+    out.reserve(size);
+    return out;
+  }
+
+ public:
+  // Keeps the strings of a report done with for fresh() (at most
+  // kMaxSpare of each size).
+  void recycle(CheckReport&& report) {
+    auto keep = [&](std::string& text) {
+      std::vector<std::string>& pool =
+          text.capacity() <= kSmallText ? spare_small_ : spare_large_;
+      if (text.capacity() > 15 && pool.size() < kMaxSpare)
+        pool.push_back(std::move(text));
+    };
+    for (std::string& note : report.notes) keep(note);
+    // The lists too, emptied: the next report grows into their room.
+    report.notes.clear();
+    notes_room_ = std::move(report.notes);
+    if (auto* found = std::get_if<GeneralizeFindings>(&report.findings)) {
+      for (BrokenConstraint& b : found->broken) {
+        keep(b.constraint);
+        keep(b.message);
+      }
+      found->broken.clear();
+      broken_room_ = std::move(found->broken);
+    }
+  }
+
+ private:
+  // "B always 5th": fixed position f's rule.
+  std::string fixed_rule(std::size_t f) const {
+    const FixedPosition& fixed = c_.fixed_positions()[f];
+    return c_.instance(fixed.instance).id + " always " + ordinal(fixed.position);
   }
 
   // "breaks HABIT, a habit, not a mistake: WHY", which depends on the habit
@@ -595,16 +702,13 @@ class Checker::Generalize {
   // demonstrations to say how many would make it required, and a sequence
   // that breaks many habits breaks each in many sequences. Worked out once
   // per habit and checker, not once per sequence breaking it.
-  const std::string& habit_note(const Precedence& h) {
-    const std::uint64_t key = std::uint64_t{h.before} * instances_ + h.after;
-    auto it = habit_notes_.find(key);
-    if (it == habit_notes_.end()) {
-      it = habit_notes_
-               .emplace(key, "breaks " + c_.describe(h) + ", a habit, not a mistake: " +
-                                 c_.why_habit(h))
-               .first;
+  const std::string& habit_note(std::size_t habit) {
+    std::string& note = habit_notes_[habit];
+    if (note.empty()) {
+      const Precedence& h = c_.habitual()[habit];
+      note = "breaks " + c_.describe(h) + ", a habit, not a mistake: " + c_.why_habit(h);
     }
-    return it->second;
+    return note;
   }
 
   // The strength of unit u's strict sequence, once per unit and checker.
@@ -703,16 +807,9 @@ class Checker::Generalize {
     }
   }
 
-  // A constraint broken: a mistake when its strength reaches the confidence,
-  // else a note.
-  void broke(ConstraintKind kind, std::string constraint, std::size_t step,
-             std::string message, double strength) {
-    if (!reported_.insert(std::string(to_string(kind)) + ":" + constraint).second) return;
-    record(kind, std::move(constraint), step, std::move(message), strength);
-  }
-
-  // broke() for a constraint known to be reported for the first time. The
-  // texts are moved into the report, not copied.
+  // A constraint broken, known to be reported for the first time in this
+  // sequence: a mistake when its strength reaches the confidence, else a
+  // note. The texts are moved into the report, not copied.
   void record(ConstraintKind kind, std::string constraint, std::size_t step,
               std::string message, double strength) {
     if (strength < c_.confidence().to_double()) {
@@ -726,11 +823,10 @@ class Checker::Generalize {
   }
 
   // The pieces in one string, its room made once.
-  static std::string joined(std::initializer_list<std::string_view> pieces) {
+  std::string joined(std::initializer_list<std::string_view> pieces) {
     std::size_t size = 0;
     for (std::string_view piece : pieces) size += piece.size();
-    std::string out;
-    out.reserve(size + 24);  // and what a message appends after
+    std::string out = fresh(size + 24);  // and what a message appends after
     for (std::string_view piece : pieces) out += piece;
     return out;
   }
@@ -746,14 +842,19 @@ class Checker::Generalize {
   const Constraints& c_;
   std::size_t instances_;
   std::size_t words_;                            // per instance mask
-  std::vector<std::vector<Precedence>> habits_;  // per instance: its habitual pairs
+  // Per instance: its habits' (other instance, index in c_.habitual()),
+  // sorted, those "other before it" and those "it before other".
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> habits_before_;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> habits_after_;
   std::vector<Word> habit_follow_;   // per instance: required x of "x before it" habits
   std::vector<Word> habit_precede_;  // per instance: x of "it before x" habits
   std::vector<std::vector<InstanceId>> instances_of_;  // per unit, by occurrence
   std::vector<Word> must_follow_;   // per instance: required x it must follow
   std::vector<Word> must_precede_;  // per instance: x it must come before
   std::vector<Word> required_;      // the required instances
-  std::vector<std::optional<std::size_t>> fixed_of_;  // per instance: its position
+  std::vector<std::optional<std::size_t>>
+      fixed_of_;                         // per instance: its first fixed position
+  std::vector<std::size_t> fixed_rule_;  // per fixed position: the first with its rule
   std::vector<std::vector<std::size_t>> fixed_at_;    // per position: fixed_positions()
   std::vector<const Unit*> units_;                    // model_.unit(u), without a call
   // Per unit: where its members start in member_done_.
@@ -763,7 +864,8 @@ class Checker::Generalize {
   double fixed_strength_;                        // c_.fixed_strength()
   // Memos of what depends on the constraints only, filled as checks ask.
   std::vector<std::optional<double>> sequence_strength_;  // per unit
-  std::unordered_map<std::uint64_t, std::string> habit_notes_;  // per habit
+  std::vector<std::string> chains_;       // per unit: chain(u), "" until asked
+  std::vector<std::string> habit_notes_;  // per habit: habit_note(), "" until asked
 
   // Per check.
   CheckReport report_;
@@ -777,10 +879,21 @@ class Checker::Generalize {
   std::vector<std::size_t> member_pieces_;  // the same members' aggregated_ index
   std::span<const LocatedStep> steps_;      // the checked steps, during run()
   std::vector<std::size_t> covered_;
-  std::unordered_set<std::string> reported_;  // what was reported once: order unused
-  // Precedences (broken orders) and habits among them, by their instances.
+  std::vector<std::size_t> broken_habits_;  // note_habits', by index
+  // Recycled reports' strings for fresh(): of up to kSmallText bytes, and longer.
+  static constexpr std::size_t kSmallText = 64;
+  static constexpr std::size_t kMaxSpare = 4096;
+  std::vector<std::string> spare_small_;
+  std::vector<std::string> spare_large_;
+  std::vector<std::string> notes_room_;        // a recycled report's notes, empty
+  std::vector<BrokenConstraint> broken_room_;  // and its broken constraints
+  // What was reported once: precedences (broken orders) and habits among
+  // them by their instances, strict sequences by unit, fixed positions by
+  // fixed_rule_.
   detail::PairMarks reported_orders_;
   detail::PairMarks reported_habits_;
+  detail::Marks reported_sequences_;
+  detail::Marks reported_fixed_;
 
   // Per model and constraints, last: Checker::quantify's, per unit and
   // member as member_done_ (empty: none).
@@ -930,6 +1043,10 @@ CheckReport Checker::check(const std::vector<Step>& steps) {
 
 CheckReport Checker::check(std::span<const LocatedStep> steps) {
   return mode_ == Mode::generalize ? generalize_->run(steps) : imitate_->run(steps);
+}
+
+void Checker::recycle(CheckReport&& report) {
+  if (generalize_) generalize_->recycle(std::move(report));
 }
 
 CheckReport check_generalize(const Model& model, const Constraints& c,

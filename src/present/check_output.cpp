@@ -6,6 +6,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string_view>
 #include <type_traits>
@@ -59,6 +60,29 @@ class JsonForms {
  private:
   Sink& self() { return static_cast<Sink&>(*this); }
 };
+
+// nlohmann's shortest round-trip form of a finite `value`, remembered for
+// the last values by their bits: a report of many sequences writes the same
+// few hundred strengths hundreds of thousands of times, and each was a
+// grisu2.
+std::string_view number_text(double value) {
+  struct Entry {
+    std::uint64_t bits = 0;
+    std::size_t size = 0;  // 0: nothing remembered
+    std::array<char, 32> text{};
+  };
+  thread_local std::array<Entry, 256> memo{};
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  Entry& entry = memo[(bits * 0x9E3779B97F4A7C15ULL) >> 56];
+  if (entry.size == 0 || entry.bits != bits) {
+    char* end = nlohmann::detail::to_chars(entry.text.data(),
+                                           entry.text.data() + entry.text.size(), value);
+    entry.size = static_cast<std::size_t>(end - entry.text.data());
+    entry.bits = bits;
+  }
+  return {entry.text.data(), entry.size};
+}
 
 // A JSON writer that writes what nlohmann's dump(2) writes for the same
 // value: objects' keys are given in its (sorted) order, strings escaped as
@@ -123,9 +147,7 @@ class JsonWriter : public JsonForms<JsonWriter> {
       write("null");
       return;
     }
-    std::array<char, 64> text{};
-    char* end = nlohmann::detail::to_chars(text.data(), text.data() + text.size(), value);
-    write(std::string_view(text.data(), static_cast<std::size_t>(end - text.data())));
+    write(number_text(value));
   }
   void string(std::string_view value) {
     // Text nlohmann writes unchanged (UTF-8 without a control byte, quote

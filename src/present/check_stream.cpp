@@ -167,6 +167,7 @@ void check_demonstration_lines(Checker& checker, const std::string& path,
     add_argument_check(report, arguments, checker.model().header(), demo.steps,
                        demo.states);
     out.add(report, lines.number());
+    checker.recycle(std::move(report));
   }
 }
 
@@ -230,7 +231,9 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
   for (std::string_view line; lines.next(line);) {
     if (!is_sequence(line)) continue;
     reader.read(line, lines.number(), steps, /*padded=*/true);
-    out.add(checker.check(std::span<const LocatedStep>(steps)), lines.number());
+    CheckReport report = checker.check(std::span<const LocatedStep>(steps));
+    out.add(report, lines.number());
+    checker.recycle(std::move(report));
   }
   out.finish();
 }
@@ -278,6 +281,7 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
                    write);
   check_log_reports(checker, logged, arguments, [&](std::size_t d, CheckReport&& report) {
     out.add(report, static_cast<std::size_t>(logged.log.line(d)), logged.log.logged_case(d));
+    checker.recycle(std::move(report));
   });
   out.finish();
 }

@@ -155,6 +155,11 @@ class Checker {
   [[nodiscard]] CheckReport check(const std::vector<Step>& steps);
   // The same, each step's `where` as locate() gives it.
   [[nodiscard]] CheckReport check(std::span<const LocatedStep> steps);
+  // Gives back a report done with (written out, say): the next checks write
+  // their texts into its strings rather than allocating new ones, as a
+  // check of many sequences writes some fifty of them per sequence.
+  // Optional; the reports are the same either way.
+  void recycle(CheckReport&& report);
   // Model::locate: where the checked model has `behavior`.
   [[nodiscard]] std::optional<MemberRef> locate(std::string_view behavior) const;
   // The behaviors `parameters` quantifies ("Put every toy"): how many times
