@@ -54,6 +54,10 @@ target_include_directories(precon_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 # is mostly pybind11's and the library headers' inline code, which every
 # batch compiles again (56 -> 41 CPU-seconds, stop 48); the files keep
 # their internal names apart.
+# The bindings at -O1 in an optimized build: they convert arguments and
+# call into the libraries, which keep the build type's level; -O1 compiles
+# the module in 62% of -O3's time (43 -> 27 CPU-seconds, stop 51).
+target_compile_options(precon_python PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 set_target_properties(precon_python PROPERTIES
   UNITY_BUILD_BATCH_SIZE 0
   OUTPUT_NAME _precon

@@ -9,6 +9,13 @@ include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 # thirds of -O3's time (docs/development.md, "Build and test times"). A
 # Debug build (the sanitizers') keeps -O0.
 set(PRECON_TEST_OPTIMIZATION $<$<NOT:$<CONFIG:Debug>>:-O1>)
+# ... and at -O0 for the programs marked UNOPTIMIZED: those whose time is
+# the processes they start or the libraries they call, measured (stop 51):
+# -O0 compiles them in 50-75% of -O1's time, and runs them within a
+# second or two of it (-O0 would cost precon_tools_tests 20 CPU-seconds
+# more in its oracles than it saves, precon_tools_cli_tests and
+# precon_io_tests about as much as it saves).
+set(PRECON_TEST_UNOPTIMIZED $<$<NOT:$<CONFIG:Debug>>:-O0>)
 
 # Each test program's sources compile as one unity batch (0: all of them),
 # not in batches of eight: what a batch costs is mostly what every batch
@@ -43,19 +50,24 @@ set(PRECON_TEST_TIMEOUT 300)
 # precon_present, precon_serve or precon_tools), so that a test of a lower
 # layer that reaches up fails to link
 # (docs/development.md). RUNS_CLI: it runs the precon program as a process
-# (PRECON_BINARY). LABEL: the label of all its tests (default `unit`).
+# (PRECON_BINARY). UNOPTIMIZED: its own sources at -O0 (above). LABEL: the
+# label of all its tests (default `unit`).
 # PRECON_BUILD_SLOW_TESTS=OFF leaves out the programs whose tests are all
 # labelled slow (browser, soak, fault injection), for a build that runs
 # `-LE slow`: the asan preset (scripts/sanitizers.sh), which would otherwise
 # compile and link four sanitized programs for nothing.
 option(PRECON_BUILD_SLOW_TESTS "Build the test programs labelled slow.*" ON)
 function(precon_test name)
-  cmake_parse_arguments(T "RUNS_CLI" "LINK;LABEL" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "RUNS_CLI;UNOPTIMIZED" "LINK;LABEL" "LIBS" ${ARGN})
   if(T_LABEL MATCHES "^slow" AND NOT PRECON_BUILD_SLOW_TESTS)
     return()
   endif()
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
+  if(T_UNOPTIMIZED)
+    target_compile_options(${name} PRIVATE ${PRECON_TEST_UNOPTIMIZED})
+  else()
+    target_compile_options(${name} PRIVATE ${PRECON_TEST_OPTIMIZATION})
+  endif()
   set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE ${PRECON_TEST_UNITY_BATCH_SIZE})
   target_link_libraries(${name} PRIVATE ${T_LINK} precon_test_support GTest::gtest_main
                         ${T_LIBS})
@@ -94,7 +106,7 @@ precon_test(precon_core_tests
   parameters_exec_test.cpp
   parameters_learn_test.cpp
   category_search_test.cpp
-  LINK precon_core LIBS rapidcheck)
+  LINK precon_core LIBS rapidcheck UNOPTIMIZED)
 # task_io_test checks a private header of the util layer against its oracle.
 target_include_directories(precon_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
@@ -206,7 +218,7 @@ precon_test(precon_formats_tests
   parameters_format_test.cpp
   ask_cli_test.cpp
   parameters_export_test.cpp
-  LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI)
+  LINK precon_formats LIBS rapidcheck ZLIB::ZLIB RUNS_CLI UNOPTIMIZED)
 
 # The command-line program, run as a separate process: outputs, exit codes,
 # explain/check/compare; exports (XES, CSV, Declare, BehaviorTree.CPP)
@@ -220,7 +232,7 @@ precon_test(precon_cli_tests
   export_property_test.cpp
   future_work_test.cpp
   parameters_cli_test.cpp
-  LINK precon_present LIBS rapidcheck RUNS_CLI)
+  LINK precon_present LIBS rapidcheck RUNS_CLI UNOPTIMIZED)
 # The program as a process, through the core alone: what it says when used a
 # little wrong (issue 34, "Confusing"), the catalogue of bad inputs
 # (tests/data/bad/cases.yaml), explain, eval, graph pictures, scale,
@@ -234,17 +246,17 @@ precon_test(precon_cli_core_tests
   visual_support.cpp
   scale_cli_test.cpp
   sensing_cli_test.cpp
-  LINK precon_core LIBS yaml-cpp RUNS_CLI)
+  LINK precon_core LIBS yaml-cpp RUNS_CLI UNOPTIMIZED)
 # serve and interactive, over pipes and a pseudo-terminal.
 # Bounded cost and consistent input rules (issue 20, items 6-9, 13, 14).
 precon_test(precon_bounded_tests input_rules_test.cpp long_repeat_test.cpp
   serve_rollback_test.cpp serve_stream_test.cpp
-  LINK precon_tools LIBS rapidcheck pthread RUNS_CLI)
+  LINK precon_tools LIBS rapidcheck pthread RUNS_CLI UNOPTIMIZED)
 # input_rules_test checks the alias budget of a private header of util.
 target_include_directories(precon_bounded_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 precon_test(precon_serve_process_tests serve_process_test.cpp interactive_test.cpp
-  serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI)
+  serve_robustness_test.cpp LINK precon_tools LIBS util pthread RUNS_CLI UNOPTIMIZED)
 # 100,000 requests with flat memory.
 precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
   LABEL slow.soak RUNS_CLI)
@@ -254,7 +266,7 @@ precon_test(precon_soak_tests serve_soak_test.cpp LINK precon_core LIBS pthread
 # under the fault shim, and its limits (issue 35).
 precon_test(precon_web_tests web_api_test.cpp learned_task_test.cpp web_log_test.cpp
   web_limits_test.cpp web_parameters_test.cpp
-  LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI)
+  LINK precon_tools LIBS rapidcheck ${PRECON_HTTPLIB_LIBRARY} pthread RUNS_CLI UNOPTIMIZED)
 target_compile_definitions(precon_web_tests PRIVATE ${PRECON_HTTPLIB_DEFINITIONS})
 target_include_directories(precon_web_tests SYSTEM PRIVATE ${PRECON_HTTPLIB_INCLUDE_DIR})
 # 64 slow connections, 64 event streams and 2,000 malformed requests at once
@@ -270,7 +282,7 @@ add_library(precon_fault_shim MODULE fault_injection/fault_shim.cpp)
 set_target_properties(precon_fault_shim PROPERTIES PREFIX "")
 target_link_libraries(precon_fault_shim PRIVATE ${CMAKE_DL_LIBS})
 precon_test(precon_file_safety_tests file_safety_test.cpp concurrent_add_test.cpp
-  LINK precon_core LIBS pthread RUNS_CLI)
+  LINK precon_core LIBS pthread RUNS_CLI UNOPTIMIZED)
 # Every failed call and kills at random moments, for every writing command:
 # hundreds of runs of the program (label `slow`; skipped under the
 # sanitizers, whose runtime must be loaded before the shim).

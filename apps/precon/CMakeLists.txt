@@ -47,6 +47,12 @@ add_executable(precon_cli
 # test times").
 set_target_properties(precon_cli PROPERTIES UNITY_BUILD_BATCH_SIZE 15 OUTPUT_NAME precon RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(precon_cli PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+# The subcommand files at -O1 in an optimized build: they set up options
+# (CLI11) and call the libraries, which do the work at the build type's
+# level; -O1 compiles the two batches in 49% of -O3's time (62 -> 31
+# CPU-seconds, stop 51), and the commands of docs/performance.md's issue 32
+# table run as fast.
+target_compile_options(precon_cli PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 target_link_libraries(precon_cli PRIVATE precon::precon_tools CLI11::CLI11 precon_warnings)
 # Line editing and history for `precon interactive` and `precon ask` at a
 # terminal (Debian's libedit-dev, scripts/setup.sh).
