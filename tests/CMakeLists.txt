@@ -4,7 +4,7 @@ include(GoogleTest)
 include(${PROJECT_SOURCE_DIR}/examples/thesis/scenarios.cmake)
 
 # A test program's own sources compile at -O1 in an optimized build (the
-# libraries and the program they test stay at the build type's -O3): they
+# libraries they test stay at the build type's -O3): they
 # are two thirds of a fresh build's compiling, and -O1 compiles them in two
 # thirds of -O3's time (docs/development.md, "Build and test times"). A
 # Debug build (the sanitizers') keeps -O0.
