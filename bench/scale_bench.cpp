@@ -657,6 +657,91 @@ void BM_CheckFile(benchmark::State& state) {
   state.SetLabel(generalize ? "generalize" : "imitate");
 }
 
+// Sequences that break many orders: the demonstrations of another log of
+// the same generator (seed 2), each reversed, as issue 32's table checks
+// them (scripts/issue32_table.sh, bad50.txt). The text of a log.
+std::string reversed_demonstrations(std::size_t a, std::size_t sequences) {
+  precon::GenerateOptions options = generate_options(a, sequences);
+  options.seed = 2;
+  const std::string text = precon::generated_text(precon::TaskGenerator(options));
+  std::string out;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + begin, end - begin);
+    begin = end + 1;
+    if (line.empty() || line.front() == '#') continue;
+    std::vector<std::string_view> steps;
+    for (std::size_t at = 0; at < line.size();) {
+      std::size_t space = line.find(' ', at);
+      if (space == std::string_view::npos) space = line.size();
+      if (space > at) steps.push_back(line.substr(at, space - at));
+      at = space + 1;
+    }
+    for (std::size_t i = steps.size(); i-- > 0;) {
+      out += steps[i];
+      out += i == 0 ? '\n' : ' ';
+    }
+  }
+  return out;
+}
+
+// `precon check m.json --file bad.txt --mode generalize` without its file
+// (issue 32: "check of sequences that break many orders <= 4 x learning as
+// many events"): a Checker over the reversed demonstrations (20,000 in the
+// full set, 1,000 quick) against the model of N = range(1) demonstrations
+// (A = range(0)), each report written as text (range(2) 0) or JSON (1) into
+// a reused buffer and given back, as check --file does. check_over_learn:
+// the time over the learn command's on the same sequences (parse, learn,
+// save_model), the target's 4.
+void BM_CheckBrokenOrders(benchmark::State& state) {
+  use_memory(Memory::reused);
+  const auto a = static_cast<std::size_t>(state.range(0));
+  const bool json = state.range(2) != 0;
+  const std::string bad = reversed_demonstrations(a, full_scale() ? 20000 : 1000);
+  precon::Task log = precon::parse_task_text(bad, "bad.txt");
+  precon::LearnedTask task(model_for(a, static_cast<std::size_t>(state.range(1))));
+  precon::Checker checker = task.checker(precon::Mode::generalize);
+  std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
+  std::vector<std::vector<precon::LocatedStep>> located;
+  std::size_t events = 0;
+  for (const auto& demo : log.demonstrations) {
+    located.emplace_back();
+    for (const auto& step : demo.steps) {
+      auto it = places.find(step.behavior);
+      if (it == places.end())
+        it = places.emplace(step.behavior, checker.locate(step.behavior)).first;
+      located.back().push_back(precon::LocatedStep{&step, it->second});
+    }
+    events += demo.steps.size();
+  }
+  std::string out;
+  std::vector<double> times;
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    for (std::size_t i = 0; i < located.size(); ++i) {
+      precon::CheckReport report =
+          checker.check(std::span<const precon::LocatedStep>(located[i]));
+      out.clear();
+      if (json) {
+        precon::append_check_json(out, report, i + 1, 1);
+      } else {
+        precon::append_check_text(out, report);
+      }
+      benchmark::DoNotOptimize(out.data());
+      checker.recycle(std::move(report));
+    }
+    times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events));
+  state.counters["events"] = static_cast<double>(events);
+  state.counters["check_over_learn"] =
+      times[times.size() / 2] / learn_command_seconds(bad, 5);
+  state.SetLabel(json ? "json" : "text");
+}
+
 // The literal Section 3.4 procedure against the prefix index, on the same
 // histories (the first steps of an execution, walked by a cursor as a
 // session walks them): literal_ns / real_ns.
@@ -755,6 +840,13 @@ void register_all() {
   for (const auto& [name, run, args] : commands) {
     benchmark::RegisterBenchmark(name, run)
         ->Args(args)
+        ->Iterations(full ? 5 : 3)
+        ->Unit(benchmark::kMillisecond);
+  }
+  // ... and check of sequences that break many orders, at A = 50.
+  for (std::int64_t format : {0, 1}) {
+    benchmark::RegisterBenchmark("BM_CheckBrokenOrders", BM_CheckBrokenOrders)
+        ->Args({50, command_n, format})
         ->Iterations(full ? 5 : 3)
         ->Unit(benchmark::kMillisecond);
   }

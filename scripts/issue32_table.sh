@@ -192,7 +192,7 @@ if [ "$benchmarks" = 1 ]; then
   echo
   echo '```text'
   PRECON_BENCH_SCALE=full "$bench/precon_scale_bench" \
-    --benchmark_filter='BM_(Learn|Eval|Simulate|Report)Doubling/20/' 2>&1 |
+    --benchmark_filter='BM_((Learn|Eval|Simulate|Report)Doubling/20/|CheckBrokenOrders/)' 2>&1 |
     grep '^BM_' | tr ' ' '\n' | grep -E '^BM_|ratio=|over_learn=|_N=' | paste -sd' ' |
     sed 's/ BM_/\nBM_/g'
   "$bench/precon_model_file_bench" \
