@@ -604,6 +604,30 @@ void BM_CheckImitate(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(events));
 }
 
+// Each demonstration's steps located in the checker's model as check
+// --file's parser locates them: each distinct step once.
+std::vector<std::vector<precon::LocatedStep>> located_steps(
+    const precon::Checker& checker, const precon::Task& log) {
+  std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
+  std::vector<std::vector<precon::LocatedStep>> located;
+  for (const auto& demo : log.demonstrations) {
+    located.emplace_back();
+    for (const auto& step : demo.steps) {
+      auto it = places.find(step.behavior);
+      if (it == places.end())
+        it = places.emplace(step.behavior, checker.locate(step.behavior)).first;
+      located.back().push_back(precon::LocatedStep{&step, it->second});
+    }
+  }
+  return located;
+}
+
+std::size_t step_count(const std::vector<std::vector<precon::LocatedStep>>& located) {
+  std::size_t steps = 0;
+  for (const auto& demo : located) steps += demo.size();
+  return steps;
+}
+
 // check --file without its file: a Checker over the demonstrations of
 // another log of the same task (the generator's demonstrations after the
 // model's N, which it never saw), each distinct step located once as the
@@ -628,19 +652,9 @@ void BM_CheckFile(benchmark::State& state) {
   precon::LearnedTask task(model);
   precon::Checker checker =
       task.checker(generalize ? precon::Mode::generalize : precon::Mode::imitate);
-  std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
-  std::vector<std::vector<precon::LocatedStep>> located;
-  std::size_t per_pass = 0;
-  for (const auto& demo : log.demonstrations) {
-    located.emplace_back();
-    for (const auto& step : demo.steps) {
-      auto it = places.find(step.behavior);
-      if (it == places.end())
-        it = places.emplace(step.behavior, checker.locate(step.behavior)).first;
-      located.back().push_back(precon::LocatedStep{&step, it->second});
-    }
-    per_pass += demo.steps.size();
-  }
+  const std::vector<std::vector<precon::LocatedStep>> located =
+      located_steps(checker, log);
+  const std::size_t per_pass = step_count(located);
   std::string out;
   for (auto _ : state) {
     for (std::size_t i = 0; i < located.size(); ++i) {
@@ -703,19 +717,9 @@ void BM_CheckBrokenOrders(benchmark::State& state) {
   precon::Task log = precon::parse_task_text(bad, "bad.txt");
   precon::LearnedTask task(model_for(a, static_cast<std::size_t>(state.range(1))));
   precon::Checker checker = task.checker(precon::Mode::generalize);
-  std::map<std::string, std::optional<precon::MemberRef>, std::less<>> places;
-  std::vector<std::vector<precon::LocatedStep>> located;
-  std::size_t events = 0;
-  for (const auto& demo : log.demonstrations) {
-    located.emplace_back();
-    for (const auto& step : demo.steps) {
-      auto it = places.find(step.behavior);
-      if (it == places.end())
-        it = places.emplace(step.behavior, checker.locate(step.behavior)).first;
-      located.back().push_back(precon::LocatedStep{&step, it->second});
-    }
-    events += demo.steps.size();
-  }
+  const std::vector<std::vector<precon::LocatedStep>> located =
+      located_steps(checker, log);
+  const std::size_t events = step_count(located);
   std::string out;
   std::vector<double> times;
   for (auto _ : state) {
