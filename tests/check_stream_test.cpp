@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "formats/json/json.hpp"
@@ -97,6 +98,16 @@ void assert_same(const CheckReport& a, const CheckReport& b) {
 // finds: the same constraints broken at the same steps, missing, extra and
 // amounts, the same verdicts (the wording of messages and notes aside).
 void assert_finds(const CheckReport& report, const test::CheckFindings& expected) {
+  // The broken constraints are listed by step, then kind, then text
+  // (docs/constraints.md): the order is part of the report.
+  if (report.mode() == Mode::generalize) {
+    const auto& broken = report.generalize().broken;
+    RC_ASSERT(std::is_sorted(broken.begin(), broken.end(),
+                             [](const BrokenConstraint& a, const BrokenConstraint& b) {
+                               return std::tie(a.step, a.kind, a.constraint) <
+                                      std::tie(b.step, b.kind, b.constraint);
+                             }));
+  }
   test::CheckFindings found = test::findings_of(report);
   if (!(found == expected))
     RC_FAIL("found " + test::describe(found) + "\nexpected " + test::describe(expected));

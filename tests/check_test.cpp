@@ -6,6 +6,9 @@
 #include <rapidcheck/gtest.h>
 
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "exec/pair_marks.hpp"
 #include "precon/formats/task_file.hpp"
@@ -198,6 +201,28 @@ TEST(Check, AReusedCheckerReportsWhatOneOffChecksDo) {
           << text;
     }
   }
+}
+
+// The broken constraints of a step are listed by kind, then text
+// (docs/constraints.md), whatever order they were found in: c first breaks
+// z before c and a before c (found in that order: z is the first
+// instance), and c always 3rd.
+TEST(Check, TheBrokenConstraintsOfAStepAreListedByKindThenText) {
+  std::string demonstrations;
+  for (int i = 0; i < 6; ++i) demonstrations += "z a c\na z c\n";
+  const Model model = Model::learn(parse_task_text(demonstrations, "za.txt"));
+  const CheckReport r =
+      check_generalize(model, Constraints::learn(model), parse_steps("c z a"));
+  std::vector<std::pair<ConstraintKind, std::string>> broken;
+  for (const auto& b : r.generalize().broken) {
+    EXPECT_EQ(b.step, 1u);
+    broken.emplace_back(b.kind, b.constraint);
+  }
+  const std::vector<std::pair<ConstraintKind, std::string>> expected = {
+      {ConstraintKind::precedence, "a before c"},
+      {ConstraintKind::precedence, "z before c"},
+      {ConstraintKind::fixed_position, "c always 3rd"}};
+  EXPECT_EQ(broken, expected) << check_text(r);
 }
 
 TEST(Check, AShortLastAmountMayStillBeInProgress) {

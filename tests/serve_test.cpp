@@ -3,16 +3,18 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
+
+#include "formats/task_file/scene_file.hpp"
 #include "learn/normalize.hpp"
 #include "precon/exec/check.hpp"
 #include "precon/exec/learned_task.hpp"
 #include "precon/exec/policy_factory.hpp"
 #include "precon/exec/run.hpp"
+#include "precon/formats/source.hpp"
 #include "precon/learn/constraints.hpp"
 #include "precon/learn/model.hpp"
 #include "present/check_output.hpp"
-#include "formats/task_file/scene_file.hpp"
-#include "precon/formats/source.hpp"
 #include "serve/protocol.hpp"
 #include "serve/serve_sensing.hpp"
 #include "tests/test_support.hpp"
@@ -380,7 +382,10 @@ TEST(Serve, TheConstraintOptionsReachTheCheckOp) {
                       test::always_before());
   json reply = json::parse(strict.handle_line(request.dump()));
   EXPECT_EQ(reply["check"]["consistent"], false) << reply;
-  EXPECT_EQ(reply["check"]["broken"][0]["constraint"], "Sa before E") << reply;
+  const json& broken = reply["check"]["broken"];
+  EXPECT_TRUE(std::any_of(broken.begin(), broken.end(), [](const json& b) {
+    return b["constraint"] == "Sa before E";
+  })) << reply;
 }
 
 }  // namespace

@@ -269,9 +269,14 @@ class Checker::Generalize {
     for (const auto& a : report_.generalize().amounts) {
       if (!a.pending) note_error(a.step);
     }
+    // By step, then kind, then the constraint's text: a total order of the
+    // findings themselves, so that the report is the same whatever the
+    // standard library's sort does with ties (std::sort is not stable).
     std::sort(report_.generalize().broken.begin(), report_.generalize().broken.end(),
               [](const BrokenConstraint& a, const BrokenConstraint& b) {
-                return a.step < b.step;
+                if (a.step != b.step) return a.step < b.step;
+                if (a.kind != b.kind) return a.kind < b.kind;
+                return a.constraint < b.constraint;
               });
     return std::move(report_);
   }
