@@ -622,6 +622,25 @@ std::vector<std::vector<precon::LocatedStep>> located_steps(
   return located;
 }
 
+// What check --file does with each sequence: checks it, writes its report
+// into the reused `out` (JSON or text) and gives the report back.
+void check_each(precon::Checker& checker,
+                const std::vector<std::vector<precon::LocatedStep>>& located, bool json,
+                std::string& out) {
+  for (std::size_t i = 0; i < located.size(); ++i) {
+    precon::CheckReport report =
+        checker.check(std::span<const precon::LocatedStep>(located[i]));
+    out.clear();
+    if (json) {
+      precon::append_check_json(out, report, i + 1, 1);
+    } else {
+      precon::append_check_text(out, report);
+    }
+    benchmark::DoNotOptimize(out.data());
+    checker.recycle(std::move(report));
+  }
+}
+
 std::size_t step_count(const std::vector<std::vector<precon::LocatedStep>>& located) {
   std::size_t steps = 0;
   for (const auto& demo : located) steps += demo.size();
@@ -656,16 +675,7 @@ void BM_CheckFile(benchmark::State& state) {
       located_steps(checker, log);
   const std::size_t per_pass = step_count(located);
   std::string out;
-  for (auto _ : state) {
-    for (std::size_t i = 0; i < located.size(); ++i) {
-      precon::CheckReport report =
-          checker.check(std::span<const precon::LocatedStep>(located[i]));
-      out.clear();
-      precon::append_check_json(out, report, i + 1, 1);
-      benchmark::DoNotOptimize(out.data());
-      checker.recycle(std::move(report));
-    }
-  }
+  for (auto _ : state) check_each(checker, located, /*json=*/true, out);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * per_pass));
   state.counters["events"] = static_cast<double>(per_pass);
   state.SetLabel(generalize ? "generalize" : "imitate");
@@ -724,18 +734,7 @@ void BM_CheckBrokenOrders(benchmark::State& state) {
   std::vector<double> times;
   for (auto _ : state) {
     const auto start = Clock::now();
-    for (std::size_t i = 0; i < located.size(); ++i) {
-      precon::CheckReport report =
-          checker.check(std::span<const precon::LocatedStep>(located[i]));
-      out.clear();
-      if (json) {
-        precon::append_check_json(out, report, i + 1, 1);
-      } else {
-        precon::append_check_text(out, report);
-      }
-      benchmark::DoNotOptimize(out.data());
-      checker.recycle(std::move(report));
-    }
+    check_each(checker, located, json, out);
     times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <initializer_list>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 
@@ -274,9 +275,8 @@ class Checker::Generalize {
     // standard library's sort does with ties (std::sort is not stable).
     std::sort(report_.generalize().broken.begin(), report_.generalize().broken.end(),
               [](const BrokenConstraint& a, const BrokenConstraint& b) {
-                if (a.step != b.step) return a.step < b.step;
-                if (a.kind != b.kind) return a.kind < b.kind;
-                return a.constraint < b.constraint;
+                return std::tie(a.step, a.kind, a.constraint) <
+                       std::tie(b.step, b.kind, b.constraint);
               });
     return std::move(report_);
   }
@@ -318,6 +318,22 @@ class Checker::Generalize {
     return !quantified_member_.empty() && quantified_member_[member_at_[u] + member] != 0;
   }
 
+  // f(x) for each instance x that doing `id` now breaks an order with, by
+  // the masks `follow` (x not done yet: too late for it now) and `precede`
+  // (x done already), in the order of x. The two are disjoint: one needs x
+  // done, the other not.
+  template <class F>
+  void for_each_broken(const std::vector<Word>& follow, const std::vector<Word>& precede,
+                       InstanceId id, F f) const {
+    const Word* after = &follow[id * words_];
+    const Word* before = &precede[id * words_];
+    for (std::size_t w = 0; w < words_; ++w) {
+      for (Word bits = (after[w] & ~done_[w]) | (before[w] & done_[w]); bits != 0;
+           bits &= bits - 1)
+        f(w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits)));
+    }
+  }
+
   // Two located steps have the same behavior when they have the same place:
   // a place holds one behavior (the unit's member there).
   static bool same_place(const MemberRef& a, const MemberRef& b) {
@@ -331,21 +347,12 @@ class Checker::Generalize {
       const std::optional<MemberRef>& where = steps[s].where;
       if (!where) {
         if (const Removal* r = model_.removal(step.behavior)) {
-          std::string note = fresh(step.behavior.size() + 100);
-          note += "step ";
-          append_decimal(note, s + 1);
-          note += ": ";
-          note += step.behavior;
-          note += " was removed as irrelevant (in ";
-          append_decimal(note, r->demonstrations);
-          note += " of ";
-          append_decimal(note, r->of);
-          note += " demonstrations); ignored";
-          report_.notes.push_back(std::move(note));
+          step_note(s + 1, {step.behavior, " was removed as irrelevant (in ",
+                            std::to_string(r->demonstrations), " of ",
+                            std::to_string(r->of), " demonstrations); ignored"});
         } else {
           report_.generalize().extra.emplace_back(step.behavior, s + 1);
-          report_.notes.push_back("step " + std::to_string(s + 1) + ": " + step.behavior +
-                                  " was never demonstrated");
+          step_note(s + 1, {step.behavior, " was never demonstrated"});
         }
         continue;
       }
@@ -493,9 +500,8 @@ class Checker::Generalize {
     if (!id && quantified(o.unit)) return;
     if (!id) {
       report_.generalize().extra.emplace_back(unit.id + "#" + std::to_string(k), o.step);
-      report_.notes.push_back("step " + std::to_string(o.step) + ": " + unit.id +
-                              " is done at most " + times_word(c_.max_count(o.unit)) +
-                              " in the demonstrations; this is the " + ordinal(k));
+      step_note(o.step, {unit.id, " is done at most ", times_word(c_.max_count(o.unit)),
+                         " in the demonstrations; this is the ", ordinal(k)});
       cover(o, std::nullopt, unit.id + "#" + std::to_string(k));
       return;
     }
@@ -503,41 +509,34 @@ class Checker::Generalize {
     // The orders it breaks, in the order of the other instance: a required x
     // not done yet that must come before it (x is in every demonstration,
     // so it must still come: too late now), or a done x it must come before
-    // (an optional instance breaks an order only by arriving late). The two
-    // sets are disjoint: one needs x done, the other not.
-    const Word* follow = &must_follow_[*id * words_];
-    const Word* precede = &must_precede_[*id * words_];
-    for (std::size_t w = 0; w < words_; ++w) {
-      Word bits = (follow[w] & ~done_[w]) | (precede[w] & done_[w]);
-      for (; bits != 0; bits &= bits - 1) {
-        auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        // Each order once (as the other kinds are, by their marks), told apart
-        // before its text is made: a sequence that breaks many orders breaks
-        // each many times.
-        const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
-                                            : std::uint64_t{x} * instances_ + *id;
-        if (!reported_orders_.mark(order)) continue;
-        const std::string& name = c_.instance(*id).id;
-        const std::string& other = c_.instance(x).id;
-        // Each text made in one string (a chain of + makes a temporary a
-        // piece, and this is once per broken order of every sequence).
-        std::string message = joined({name, " at step ", std::to_string(o.step)});
-        if (!done(x)) {
-          message += " before ";
-          message += other;
-          record(ConstraintKind::precedence, joined({other, " before ", name}), o.step,
-                 std::move(message), c_.pair(x, *id).strength);
-        } else {
-          message += " after ";
-          message += other;
-          message += " (step ";
-          message += std::to_string(started_[x]);
-          message += ')';
-          record(ConstraintKind::precedence, joined({name, " before ", other}), o.step,
-                 std::move(message), c_.pair(*id, x).strength);
-        }
+    // (an optional instance breaks an order only by arriving late).
+    for_each_broken(must_follow_, must_precede_, *id, [&](std::size_t x) {
+      // Each order once (as the other kinds are, by their marks), told apart
+      // before its text is made: a sequence that breaks many orders breaks
+      // each many times.
+      const std::uint64_t order = done(x) ? std::uint64_t{*id} * instances_ + x
+                                          : std::uint64_t{x} * instances_ + *id;
+      if (!reported_orders_.mark(order)) return;
+      const std::string& name = c_.instance(*id).id;
+      const std::string& other = c_.instance(x).id;
+      // Each text made in one string (a chain of + makes a temporary a
+      // piece, and this is once per broken order of every sequence).
+      std::string message = joined({name, " at step ", std::to_string(o.step)});
+      if (!done(x)) {
+        message += " before ";
+        message += other;
+        record(ConstraintKind::precedence, joined({other, " before ", name}), o.step,
+               std::move(message), c_.pair(x, *id).strength);
+      } else {
+        message += " after ";
+        message += other;
+        message += " (step ";
+        message += std::to_string(started_[x]);
+        message += ')';
+        record(ConstraintKind::precedence, joined({name, " before ", other}), o.step,
+               std::move(message), c_.pair(*id, x).strength);
       }
-    }
+    });
     if (auto f = fixed_of_[*id]; f && c_.fixed_positions()[*f].position != o.position &&
                                  reported_fixed_.mark(fixed_rule_[*f])) {
       record(ConstraintKind::fixed_position, fixed_rule(*f), o.step,
@@ -569,17 +568,10 @@ class Checker::Generalize {
       const Aggregated& piece = aggregated_[member_pieces_[o.first + m]];
       std::size_t step = piece.step;
       if (seen && !pending) {
-        // One string, appended to: a report of a long log has many such
-        // notes ("usually 2" made once per instance).
-        std::string note = fresh(unit.members[m].size() + usual_[id][m].size() + 48);
-        note += "step ";
-        append_decimal(note, step);
-        note += ": ";
-        note += unit.members[m];
-        note += ": ";
-        note += format_quantity(actual, *measures_[o.unit][m]);
-        note += usual_[id][m];
-        report_.notes.push_back(std::move(note));
+        // A report of a long log has many such notes ("usually 2" made
+        // once per instance).
+        step_note(step, {unit.members[m], ": ",
+                         format_quantity(actual, *measures_[o.unit][m]), usual_[id][m]});
         continue;
       }
       if (less(instance.highest[m], actual)) step = step_over(piece, instance.highest[m]);
@@ -610,18 +602,10 @@ class Checker::Generalize {
   // a done x of "it before x"), noted in the order of c_.habitual().
   void note_habits(InstanceId id, std::size_t step) {
     broken_habits_.clear();
-    const Word* follow = &habit_follow_[id * words_];
-    const Word* precede = &habit_precede_[id * words_];
-    for (std::size_t w = 0; w < words_; ++w) {
-      for (Word bits = follow[w] & ~done_[w]; bits != 0; bits &= bits - 1) {
-        const auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        broken_habits_.push_back(first_habit(habits_before_[id], x));
-      }
-      for (Word bits = precede[w] & done_[w]; bits != 0; bits &= bits - 1) {
-        const auto x = w * kWordBits + static_cast<std::size_t>(std::countr_zero(bits));
-        broken_habits_.push_back(first_habit(habits_after_[id], x));
-      }
-    }
+    for_each_broken(habit_follow_, habit_precede_, id, [&](std::size_t x) {
+      broken_habits_.push_back(
+          first_habit(done(x) ? habits_after_[id] : habits_before_[id], x));
+    });
     if (broken_habits_.size() > 1)
       std::sort(broken_habits_.begin(), broken_habits_.end());
     for (std::size_t habit : broken_habits_) {
@@ -631,7 +615,7 @@ class Checker::Generalize {
       if (!reported_habits_.mark(std::uint64_t{h.before} * instances_ + h.after))
         continue;
       // Why a habit kept every time is still weak, in the teacher's terms.
-      step_note(step, habit_note(habit));
+      step_note(step, {habit_note(habit)});
     }
   }
 
@@ -644,14 +628,17 @@ class Checker::Generalize {
         ->second;
   }
 
-  // "step N: TEXT" as a note, in a string of its size (a report of a long
-  // log has hundreds of thousands of them).
-  void step_note(std::size_t step, std::string_view text) {
+  // "step N: " and the pieces as a note, in a string of its size (a report
+  // of a long log has hundreds of thousands of them).
+  void step_note(std::size_t step, std::initializer_list<std::string_view> pieces) {
     char digits[20];  // any 64-bit count
     const auto length = static_cast<std::size_t>(
         std::to_chars(digits, digits + sizeof digits, step).ptr - digits);
-    std::string note = fresh(7 + length + text.size());
-    note.append("step ", 5).append(digits, length).append(": ", 2).append(text);
+    std::size_t size = 7 + length;
+    for (std::string_view piece : pieces) size += piece.size();
+    std::string note = fresh(size);
+    note.append("step ", 5).append(digits, length).append(": ", 2);
+    for (std::string_view piece : pieces) note += piece;
     report_.notes.push_back(std::move(note));
   }
 
@@ -667,7 +654,9 @@ class Checker::Generalize {
       pool.pop_back();
       out.clear();
     }
-    out.reserve(size);
+    // Rounded up to 64 bytes (less the terminator): a string given back
+    // serves the next text of about its size without growing.
+    out.reserve(size | 63);
     return out;
   }
 
@@ -818,9 +807,8 @@ class Checker::Generalize {
   void record(ConstraintKind kind, std::string constraint, std::size_t step,
               std::string message, double strength) {
     if (strength < c_.confidence().to_double()) {
-      report_.notes.push_back("step " + std::to_string(step) + ": " + message + " (" +
-                              constraint + ", strength " + two_decimals(strength) +
-                              " < " + confidence_text() + "); not a mistake");
+      step_note(step, {message, " (", constraint, ", strength ", two_decimals(strength),
+                       " < ", confidence_text(), "); not a mistake"});
       return;
     }
     report_.generalize().broken.push_back(

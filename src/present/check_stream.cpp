@@ -29,18 +29,22 @@ bool is_sequence(std::string_view line) {
 
 // The reports of many sequences as one output, a report at a time: text
 // ("line N: " and check_text) or the JSON array, in pieces of about
-// kWriteChunk bytes. `none` is the text when there is no sequence.
+// kWriteChunk bytes. `none` is the text when there is no sequence. Each
+// report written is given back to `checker` (Checker::recycle), whose next
+// reports write into its strings.
 class ReportStream {
  public:
   ReportStream(CheckFormat format, std::string none,
-               const std::function<void(std::string_view)>& write)
-      : json_(format == CheckFormat::json), none_(std::move(none)), write_(write) {
+               const std::function<void(std::string_view)>& write, Checker& checker)
+      : json_(format == CheckFormat::json),
+        none_(std::move(none)),
+        write_(write),
+        checker_(checker) {
     out_.reserve(kWriteChunk + 4096);
   }
 
   // `logged`: what an event log calls the sequence (null for a text file).
-  void add(const CheckReport& report, std::size_t line,
-           const LoggedCase* logged = nullptr) {
+  void add(CheckReport&& report, std::size_t line, const LoggedCase* logged = nullptr) {
     // Written straight into the buffer: the JSON as the dump(2) of the
     // array of the reports, each with its "line", would write it.
     if (json_) {
@@ -51,6 +55,7 @@ class ReportStream {
       append_check_text(out_, report);
     }
     first_ = false;
+    checker_.recycle(std::move(report));
     if (out_.size() >= kWriteChunk) {
       write_(out_);
       out_.clear();
@@ -99,6 +104,7 @@ class ReportStream {
   bool json_;
   std::string none_;
   const std::function<void(std::string_view)>& write_;
+  Checker& checker_;
   std::string out_;
   bool first_ = true;
 };
@@ -166,8 +172,7 @@ void check_demonstration_lines(Checker& checker, const std::string& path,
     CheckReport report = checker.check(reader.locate(demo.steps));
     add_argument_check(report, arguments, checker.model().header(), demo.steps,
                        demo.states);
-    out.add(report, lines.number());
-    checker.recycle(std::move(report));
+    out.add(std::move(report), lines.number());
   }
 }
 
@@ -212,8 +217,9 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
                      const ArgumentCheck& arguments) {
   const std::string name = path == "-" ? "<stdin>" : path;
   if (arguments.active()) {
-    ReportStream out(
-        format, "no sequences in " + name + " (only blank lines and # comments)\n", write);
+    ReportStream out(format,
+                     "no sequences in " + name + " (only blank lines and # comments)\n",
+                     write, checker);
     check_demonstration_lines(checker, path, input_limit, out, note, arguments);
     out.finish();
     return;
@@ -225,15 +231,14 @@ void check_sequences(Checker& checker, const std::string& path, CheckFormat form
     }
   });
   detail::LineReader lines = input.lines();
-  ReportStream out(
-      format, "no sequences in " + name + " (only blank lines and # comments)\n", write);
+  ReportStream out(format,
+                   "no sequences in " + name + " (only blank lines and # comments)\n",
+                   write, checker);
   std::vector<LocatedStep> steps;
   for (std::string_view line; lines.next(line);) {
     if (!is_sequence(line)) continue;
     reader.read(line, lines.number(), steps, /*padded=*/true);
-    CheckReport report = checker.check(std::span<const LocatedStep>(steps));
-    out.add(report, lines.number());
-    checker.recycle(std::move(report));
+    out.add(checker.check(std::span<const LocatedStep>(steps)), lines.number());
   }
   out.finish();
 }
@@ -278,10 +283,10 @@ void check_log(Checker& checker, const LoggedTask& logged, CheckFormat format,
   validate_symbols(checker.model().header(), logged, note);
   ReportStream out(format,
                    "no sequences in " + logged.header.source + " (no case with a step)\n",
-                   write);
+                   write, checker);
   check_log_reports(checker, logged, arguments, [&](std::size_t d, CheckReport&& report) {
-    out.add(report, static_cast<std::size_t>(logged.log.line(d)), logged.log.logged_case(d));
-    checker.recycle(std::move(report));
+    out.add(std::move(report), static_cast<std::size_t>(logged.log.line(d)),
+            logged.log.logged_case(d));
   });
   out.finish();
 }
